@@ -1,0 +1,255 @@
+"""Linear mount blocks: python-control ``StateSpace`` two-ports with named signals (eqs. 10-11).
+
+Conventions used everywhere in mountctl:
+
+* +z up; ``x_top``/``v_top`` and ``x_base``/``v_base`` are the absolute displacements (m) and
+  velocities (m/s) of the two bodies the mount connects, along the mount axis. Velocities are
+  inputs because a viscous element k + c s is improper and cannot be a state-space block
+  otherwise.
+* ``f_top``/``f_base`` are the forces (N, +z up) the mount applies to those bodies;
+  ``f_base = -f_top`` (paper eq. 11).
+* the dynamic stiffness is K* = f_base / x_top with the base fixed, phasors e^{+i omega t};
+  a dissipative mount has a positive loss angle.
+
+The hydraulic block's fluid states are the chamber displacement ``x_chamber`` and velocity
+``v_chamber`` (chamber coordinates, relative to the base, see :mod:`mountctl.track`). Its
+nonlinear channel is the input ``f_track`` (the track's loss force in chamber coordinates) and the
+output ``v_chamber``; the solvers close the loss law around it. With a linear damping
+(``track=...``, see :func:`mountctl.track.track_damping`) the builder closes it internally.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import control as ct
+import numpy as np
+
+from .params import HydraulicMount, RubberMount
+from .rubber import CausalRubber, causal_rubber
+from .track import track_damping
+
+__all__ = ["hydraulic_mount", "mount_block", "rubber_mount"]
+
+_PORT_INPUTS = ["x_top", "v_top", "x_base", "v_base"]
+
+
+class _Assembler:
+    """Collects states, and rows of A/B/C/D for a small mechanical block."""
+
+    def __init__(self, inputs: list[str]):
+        self.inputs = list(inputs)
+        self.states: list[str] = []
+        self.rows_a: list[dict] = []  # state derivative rows: {("x"|"u", name): coef}
+        self.outputs: dict[str, dict] = {}
+
+    def add_state(self, name: str) -> None:
+        self.states.append(name)
+        self.rows_a.append({})
+
+    def deriv(self, state: str) -> dict:
+        return self.rows_a[self.states.index(state)]
+
+    def add_element(self, el: CausalRubber, disp: dict, vel: dict, prefix: str) -> dict:
+        """Add a causal rubber element on a deformation; return its force as a linear form."""
+        force: dict = {}
+        _axpy(force, el.k0, disp)
+        _axpy(force, el.c, vel)
+        for i, (k, tau) in enumerate(zip(el.k_branch, el.tau_branch, strict=True)):
+            y = f"{prefix}_branch{i}"
+            self.add_state(y)
+            # tau dy/dt = disp - y ; branch force k (disp - y)
+            row = self.deriv(y)
+            _axpy(row, 1.0 / tau, disp)
+            _axpy(row, -1.0 / tau, {("x", y): 1.0})
+            _axpy(force, k, disp)
+            _axpy(force, -k, {("x", y): 1.0})
+        return force
+
+    def build(self, name: str, rename: Mapping[str, str] | None) -> ct.StateSpace:
+        nx, nu, ny = len(self.states), len(self.inputs), len(self.outputs)
+        a, b = np.zeros((nx, nx)), np.zeros((nx, nu))
+        c, d = np.zeros((ny, nx)), np.zeros((ny, nu))
+        for i, row in enumerate(self.rows_a):
+            self._fill(row, a[i], b[i])
+        for i, form in enumerate(self.outputs.values()):
+            self._fill(form, c[i], d[i])
+        rename = dict(rename or {})
+        unknown = set(rename) - set(self.inputs) - set(self.outputs) - set(self.states)
+        if unknown:
+            raise ValueError(f"rename: unknown signal(s) {sorted(unknown)}")
+        return ct.ss(
+            a,
+            b,
+            c,
+            d,
+            name=name,
+            inputs=[rename.get(s, s) for s in self.inputs],
+            outputs=[rename.get(s, s) for s in self.outputs],
+            states=[rename.get(s, s) for s in self.states],
+        )
+
+    def _fill(self, form, row_x, row_u):
+        for (kind, sig), coef in form.items():
+            if kind == "x":
+                row_x[self.states.index(sig)] += coef
+            else:
+                row_u[self.inputs.index(sig)] += coef
+
+
+def _axpy(target: dict, alpha: float, form: dict) -> None:
+    if alpha == 0.0:
+        return
+    for key, coef in form.items():
+        target[key] = target.get(key, 0.0) + alpha * coef
+
+
+def _scaled(alpha: float, form: dict) -> dict:
+    out: dict = {}
+    _axpy(out, alpha, form)
+    return out
+
+
+_X_REL = {("u", "x_top"): 1.0, ("u", "x_base"): -1.0}
+_V_REL = {("u", "v_top"): 1.0, ("u", "v_base"): -1.0}
+
+
+def rubber_mount(
+    params: RubberMount | HydraulicMount,
+    *,
+    name: str = "mount",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    rename: Mapping[str, str] | None = None,
+) -> ct.StateSpace:
+    """Rubber mount (the main rubber's vertical stiffness K_m (1 + i eta_m)) as an LTI two-port.
+
+    Parameters
+    ----------
+    params : RubberMount or HydraulicMount
+        Only ``k_rubber`` and ``eta_rubber`` are used (a hydraulic mount gives its main rubber).
+    name : str
+        System name for ``ct.interconnect``.
+    rubber : {"viscous", "prony", "elastic"}
+        Causal model of the rubber loss, see :mod:`mountctl.rubber`.
+    reference_frequency : float
+        Hz, where the causal model matches K_m (1 + i eta_m).
+    rename : mapping, optional
+        New names for any of the signals, e.g. ``{"x_top": "z_engine"}``.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``x_top, v_top, x_base, v_base`` (m, m/s); outputs ``f_top, f_base`` (N);
+        states: the Prony branches, if any.
+    """
+    if not isinstance(params, RubberMount | HydraulicMount):
+        raise ValueError(f"params must be a RubberMount or HydraulicMount, got {params!r}")
+    el = causal_rubber(params.k_rubber, params.eta_rubber, rubber, reference_frequency)
+    asm = _Assembler(_PORT_INPUTS)
+    force = asm.add_element(el, _X_REL, _V_REL, "rubber")
+    asm.outputs["f_top"] = _scaled(-1.0, force)
+    asm.outputs["f_base"] = force
+    return asm.build(name, rename)
+
+
+def hydraulic_mount(
+    params: HydraulicMount,
+    *,
+    name: str = "mount",
+    track="small_amplitude",
+    chamber_amplitude: float | None = None,
+    frequency: float | None = None,
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    rename: Mapping[str, str] | None = None,
+) -> ct.StateSpace:
+    """Hydraulic mount (paper Fig. 4, eqs. 4-7 and 10-11) as an LTI two-port.
+
+    .. math::
+
+        M_e \\ddot x_c = F_b - f_{track},\\quad F_b = K_b^*(x_r - x_c),\\quad
+        f_{base} = -f_{top} = K_m^* x_r + F_b,\\quad p = -F_b / A_c
+
+    with x_r = x_top - x_base and the rubber K^* replaced by its causal model (``rubber``).
+    With ``rubber="elastic"`` and ``track="paper"`` this is exactly the paper's eqs. (10)-(11)
+    in chamber coordinates (x_c = (A_t/A_c) x_i).
+
+    Parameters
+    ----------
+    params : HydraulicMount
+    name : str
+        System name for ``ct.interconnect``.
+    track : "open", "small_amplitude", "paper", "equivalent" or float
+        ``"open"`` keeps the nonlinear channel open: input ``f_track`` (N, loss force on the
+        fluid in chamber coordinates). Otherwise the channel is closed with the linear damping
+        of :func:`mountctl.track.track_damping` (N s/m, chamber coordinates); the default is
+        the small-amplitude (laminar) limit of the loss law.
+    chamber_amplitude, frequency : float, optional
+        m and Hz, for ``track="equivalent"``.
+    rubber : {"viscous", "prony", "elastic"}
+        Causal model of the rubber and bulge losses, see :mod:`mountctl.rubber`.
+    reference_frequency : float
+        Hz, where the causal rubber matches K (1 + i eta).
+    rename : mapping, optional
+        New names for any of the signals.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``x_top, v_top, x_base, v_base`` (and ``f_track`` when open); outputs
+        ``f_top, f_base`` (N), ``p_chamber`` (Pa, gauge, eq. 6; compression raises it),
+        ``x_chamber`` (m), ``v_chamber`` (m/s); states ``x_chamber, v_chamber`` and the Prony
+        branches.
+    """
+    if not isinstance(params, HydraulicMount):
+        raise ValueError(f"params must be a HydraulicMount, got {params!r}")
+    if params.decoupler is not None:
+        raise NotImplementedError(
+            "the linear block has no decoupler; use mountctl.dynamic_stiffness (harmonic "
+            "balance) or dataclasses.replace(mount, decoupler=None)"
+        )
+    open_channel = isinstance(track, str) and track == "open"
+    c_track = (
+        0.0
+        if open_channel
+        else track_damping(params, track, chamber_amplitude=chamber_amplitude, frequency=frequency)
+    )
+    asm = _Assembler([*_PORT_INPUTS, "f_track"] if open_channel else _PORT_INPUTS)
+    asm.add_state("x_chamber")
+    asm.add_state("v_chamber")
+    xc, vc = {("x", "x_chamber"): 1.0}, {("x", "v_chamber"): 1.0}
+    el_m = causal_rubber(params.k_rubber, params.eta_rubber, rubber, reference_frequency)
+    el_b = causal_rubber(params.k_bulge, params.eta_bulge, rubber, reference_frequency)
+    f_m = asm.add_element(el_m, _X_REL, _V_REL, "rubber")
+    bulge_x = dict(_X_REL)
+    _axpy(bulge_x, -1.0, xc)
+    bulge_v = dict(_V_REL)
+    _axpy(bulge_v, -1.0, vc)
+    f_b = asm.add_element(el_b, bulge_x, bulge_v, "bulge")
+    asm.deriv("x_chamber")[("x", "v_chamber")] = 1.0
+    acc = asm.deriv("v_chamber")
+    me = params.equivalent_fluid_mass
+    _axpy(acc, 1.0 / me, f_b)
+    _axpy(acc, -c_track / me, vc)
+    if open_channel:
+        _axpy(acc, -1.0 / me, {("u", "f_track"): 1.0})
+    f_base = dict(f_m)
+    _axpy(f_base, 1.0, f_b)
+    asm.outputs["f_top"] = _scaled(-1.0, f_base)
+    asm.outputs["f_base"] = f_base
+    asm.outputs["p_chamber"] = _scaled(-1.0 / params.chamber_area, f_b)
+    asm.outputs["x_chamber"] = xc
+    asm.outputs["v_chamber"] = vc
+    return asm.build(name, rename)
+
+
+def mount_block(params, **kwargs) -> ct.StateSpace:
+    """The LTI two-port of either mount type (dispatch to the two builders)."""
+    if isinstance(params, HydraulicMount):
+        return hydraulic_mount(params, **kwargs)
+    if isinstance(params, RubberMount):
+        for key in ("track", "chamber_amplitude", "frequency"):
+            kwargs.pop(key, None)
+        return rubber_mount(params, **kwargs)
+    raise ValueError(f"not a mount parameter set: {params!r}")

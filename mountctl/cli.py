@@ -1,0 +1,54 @@
+"""The ``mountctl`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["main"]
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="mountctl",
+        description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
+    )
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    r = sub.add_parser(
+        "reproduce",
+        help="run every registered analysis of the paper; write figures, summary.json, report.md",
+        description="Run the registered analyses of the paper and write PNG figures, "
+        "summary.json (headline numbers) and report.md into --out.",
+    )
+    r.add_argument("--out", required=True, help="output folder (created if missing)")
+    r.add_argument("--quick", action="store_true", help="coarse grids, for a fast check")
+    r.add_argument(
+        "--only", nargs="+", metavar="NAME", help="run only these analyses (see `mountctl list`)"
+    )
+    sub.add_parser("list", help="list the registered analyses", description="List analyses.")
+    return p
+
+
+def main(argv=None) -> int:
+    """Entry point; returns the exit status."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    from . import registry
+
+    if args.command == "list":
+        for a in registry.analyses():
+            print(f"{a.name:24s} {a.title}")
+        return 0
+    try:
+        registry.run_all(args.out, quick=args.quick, only=args.only)
+    except (ValueError, OSError) as exc:
+        print(f"mountctl: error: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

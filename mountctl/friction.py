@@ -1,0 +1,145 @@
+"""Friction-factor models of the inertia track and the quadratic loss law (paper eq. 5).
+
+The pressure drop across the inertia track at the mean flow velocity ``u`` (m/s) is
+
+.. math::
+
+    \\Delta p = \\left(f \\frac{L_t}{D_h} + K\\right) \\frac{\\rho}{2} |u| u \\qquad (5)
+
+with the Darcy friction factor ``f`` given by one of these models:
+
+``"laminar"``
+    Hagen-Poiseuille, ``f = 64 / Re``; the loss becomes linear in ``u``. Note that the paper's
+    track (9 mm^2 area, 3 mm hydraulic diameter) is a square duct, whose laminar ``f Re`` is
+    about 56.9 rather than 64 (Shah and London, 1978): pass a custom constant if that matters.
+``"blasius"``
+    smooth turbulent pipe, ``f = 0.3164 Re^-0.25`` (valid about 4e3 < Re < 1e5). It has no
+    laminar branch, so its small-amplitude limit is loss-free; use ``"churchill"`` for all regimes.
+``"churchill"``
+    Churchill (1977), smooth pipe, one formula over laminar, transitional and turbulent flow;
+    tends to ``64/Re`` as ``Re -> 0``.
+a number
+    a constant friction factor, the paper's eq. (7) assumption.
+
+Every model is written as one expression ``f(u) |u| u`` in ``u`` whose value and derivative
+stay finite at ``u = 0`` (not ``f(Re(u))`` times ``|u| u``), so that the same code runs on
+NumPy arrays and on CasADi symbols inside a Newton solve.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+__all__ = [
+    "FRICTION_MODELS",
+    "check_friction",
+    "friction_factor",
+    "friction_loss",
+    "loss_pressure",
+    "reynolds_number",
+]
+
+FRICTION_MODELS = ("laminar", "blasius", "churchill")
+
+# Velocity scale (m/s) below which |u| is smoothed in the Blasius and Churchill expressions;
+# it only guards log(0) and 0**-0.25 and moves the loss by far less than round-off.
+_U_EPS = 1e-12
+
+
+def check_friction(name: str, value):
+    """Validate a friction model: a known name or a finite non-negative constant."""
+    if isinstance(value, str):
+        if value not in FRICTION_MODELS:
+            raise ValueError(
+                f"{name} must be one of {FRICTION_MODELS} or a constant number, got {value!r}"
+            )
+        return value
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        v = float(value)
+        if not math.isfinite(v) or v < 0:
+            raise ValueError(f"{name} constant must be finite and non-negative, got {value!r}")
+        return v
+    raise ValueError(
+        f"{name} must be one of {FRICTION_MODELS} or a constant number, got {value!r}"
+    )
+
+
+def _ops(u):
+    """Return (sqrt, log, exp, fabs, logaddexp) for NumPy input or CasADi symbols."""
+    if isinstance(u, np.ndarray | numbers.Real):
+        return np.sqrt, np.log, np.exp, np.abs, np.logaddexp
+    import casadi as ca
+
+    def logaddexp(a, b):
+        m = ca.fmax(a, b)
+        return m + ca.log(ca.exp(a - m) + ca.exp(b - m))
+
+    return ca.sqrt, ca.log, ca.exp, ca.fabs, logaddexp
+
+
+def reynolds_number(u, diameter: float, viscosity: float):
+    """Reynolds number ``|u| D_h / nu`` of the track flow.
+
+    Parameters
+    ----------
+    u : float or array
+        Mean flow velocity in the track, m/s.
+    diameter : float
+        Hydraulic diameter D_h, m.
+    viscosity : float
+        Kinematic viscosity nu, m^2/s.
+    """
+    return np.abs(np.asarray(u, dtype=float)) * diameter / viscosity
+
+
+def friction_loss(model, u, diameter: float, viscosity: float):
+    """The friction part ``f(u) |u| u`` of the loss law, m^2/s^2.
+
+    Works on floats, NumPy arrays and CasADi ``SX``/``MX`` symbols. Value and derivative are
+    finite at ``u = 0`` for every model.
+    """
+    sqrt, log, exp, fabs, logaddexp = _ops(u)
+    if not isinstance(model, str):
+        return model * fabs(u) * u
+    if model == "laminar":
+        return (64.0 * viscosity / diameter) * u
+    s = sqrt(u * u + _U_EPS**2)  # smooth |u|, exact to round-off above 1e-12 m/s
+    if model == "blasius":
+        return 0.3164 * (viscosity / diameter) ** 0.25 * s**0.75 * u
+    if model == "churchill":
+        # f = 8 [(8/Re)^12 + (A + B)^-1.5]^(1/12), smooth pipe:
+        # A = (2.457 ln((Re/7)^0.9))^16, B = (37530/Re)^16.
+        # f |u| u = (64 nu/D) u [1 + (Re/8)^12 (A + B)^-1.5]^(1/12), evaluated in logs.
+        re = s * diameter / viscosity
+        ln_re7 = log(re / 7.0)
+        # A is negligible against B below Re ~ 1e3; the smooth positive part of ln(Re/7)
+        # only keeps log(A) finite at Re = 7 (relative change < 1e-6 above Re = 100).
+        lpos = 0.5 * (ln_re7 + sqrt(ln_re7 * ln_re7 + 1e-4))
+        log_a = 16.0 * log(2.457 * 0.9 * lpos)
+        log_b = 16.0 * (math.log(37530.0) - log(re))
+        log_term = 12.0 * log(re / 8.0) - 1.5 * logaddexp(log_a, log_b)
+        return (64.0 * viscosity / diameter) * u * (1.0 + exp(log_term)) ** (1.0 / 12.0)
+    raise ValueError(f"unknown friction model {model!r}; use one of {FRICTION_MODELS} or a number")
+
+
+def friction_factor(model, u, diameter: float, viscosity: float):
+    """Darcy friction factor ``f`` at track velocity ``u`` (m/s); infinite at ``u = 0``."""
+    u = np.asarray(u, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.asarray(friction_loss(model, u, diameter, viscosity)) / (np.abs(u) * u)
+    if not isinstance(model, str):
+        return np.full_like(u, float(model))
+    return np.where(u == 0, np.inf, f)
+
+
+def loss_pressure(model, u, *, length, diameter, viscosity, density, minor_loss):
+    """Pressure drop (Pa) across the track, eq. (5): ``(f L/D + K) (rho/2) |u| u``.
+
+    Works on NumPy and CasADi input (see :func:`friction_loss`).
+    """
+    _, _, _, fabs, _ = _ops(u)
+    phi = friction_loss(model, u, diameter, viscosity)
+    return 0.5 * density * (length / diameter * phi + minor_loss * fabs(u) * u)

@@ -1,0 +1,75 @@
+"""Plot twins of the compute functions. Each returns the matplotlib Axes it drew on."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["dynamic_stiffness_plot", "transmissibility_plot"]
+
+
+def _axes(ax, nrows=1):
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(nrows, 1, sharex=True, figsize=(6.4, 2.6 + 2.2 * nrows))
+    fig.set_layout_engine("constrained")
+    return axes
+
+
+def _amplitude_label(a: float) -> str:
+    return "linear (X -> 0)" if a == 0 else f"X = {a * 1e3:g} mm"
+
+
+def dynamic_stiffness_plot(result, ax=None, *, quantity="both", label=None, **line_kw):
+    """Plot |K*| (N/mm) and the loss angle (deg) against frequency, one line per amplitude.
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult
+    ax : Axes or array of two Axes, optional
+        For ``quantity="both"`` two Axes (magnitude, loss angle); otherwise one.
+    quantity : {"both", "magnitude", "loss_angle", "loss_factor"}
+    label : str, optional
+        Prefix of the legend entries.
+
+    Returns
+    -------
+    Axes or ndarray of Axes
+    """
+    valid = ("both", "magnitude", "loss_angle", "loss_factor")
+    if quantity not in valid:
+        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
+    axes = _axes(ax, 2 if quantity == "both" else 1)
+    pairs = {
+        "magnitude": (result.magnitude / 1e3, "|K*| (N/mm)"),
+        "loss_angle": (result.loss_angle, "loss angle (deg)"),
+        "loss_factor": (result.loss_factor, "loss factor Im K*/Re K*"),
+    }
+    wanted = ["magnitude", "loss_angle"] if quantity == "both" else [quantity]
+    axs = np.atleast_1d(axes)
+    for a_ax, q in zip(axs, wanted, strict=True):
+        data, ylabel = pairs[q]
+        for i, amp in enumerate(result.amplitude):
+            lab = _amplitude_label(amp)
+            if label:
+                lab = f"{label}, {lab}"
+            a_ax.plot(result.freq, data[i], label=lab, **line_kw)
+        a_ax.set_ylabel(ylabel)
+        a_ax.grid(True, alpha=0.3)
+    axs[0].legend(fontsize="small")
+    axs[-1].set_xlabel("frequency (Hz)")
+    return axes
+
+
+def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
+    """Plot |T| (log scale) against frequency; returns the Axes."""
+    ax = _axes(ax)
+    ax.semilogy(result.freq, result.magnitude, label=label, **line_kw)
+    ax.axhline(1.0, color="0.6", lw=0.8)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("transmissibility |T|")
+    ax.grid(True, which="both", alpha=0.3)
+    if label:
+        ax.legend(fontsize="small")
+    return ax

@@ -1,0 +1,176 @@
+"""The inertia track: its loss force in chamber coordinates and its linear damping options.
+
+Chamber coordinates (paper eq. 4): the chamber displacement x_c is the fluid volume pumped
+through the track divided by A_c, so the track velocity is u = (A_c/A_t) v_c. The loss force on
+the fluid in chamber coordinates is the pressure drop of eq. (5) times A_c:
+
+.. math::
+
+    f_{track} = A_c \\left(f \\frac{L_t}{D_h} + K\\right) \\frac{\\rho}{2} |u| u,
+    \\qquad u = \\frac{A_c}{A_t} v_c
+
+A damping c_t in track coordinates (force on the track fluid per track velocity, as the paper's
+c = 0.24 N s/m of eq. 10) is c_t (A_c/A_t)^2 in chamber coordinates.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ._validate import positive
+from .friction import loss_pressure
+from .params import HydraulicMount
+
+__all__ = [
+    "PAPER_TRACK_DAMPING",
+    "TRACK_DAMPING_METHODS",
+    "equivalent_damping",
+    "loss_force",
+    "track_damping",
+    "track_velocity_for_damping",
+]
+
+PAPER_TRACK_DAMPING = 0.24
+"""The paper's linear track damping for the vehicle simulation, N s/m in track coordinates."""
+
+TRACK_DAMPING_METHODS = ("small_amplitude", "paper", "equivalent")
+
+_N_QUAD = 4096  # samples of the describing-function quadrature (periodic trapezoid)
+
+
+def loss_force(mount: HydraulicMount, v_chamber):
+    """Track loss force in chamber coordinates, N, at chamber velocity ``v_chamber`` (m/s).
+
+    Works on NumPy arrays and CasADi symbols; see :mod:`mountctl.friction`.
+    """
+    u = mount.area_ratio * v_chamber
+    return mount.chamber_area * loss_pressure(
+        mount.friction,
+        u,
+        length=mount.track_length,
+        diameter=mount.track_diameter,
+        viscosity=mount.viscosity,
+        density=mount.density,
+        minor_loss=mount.minor_loss,
+    )
+
+
+def _small_amplitude(mount: HydraulicMount) -> float:
+    """d f_track / d v_c at v_c = 0, N s/m (chamber coordinates): the laminar limit."""
+    if mount.friction in ("laminar", "churchill"):
+        return (
+            32.0
+            * mount.density
+            * mount.viscosity
+            * mount.track_length
+            * mount.chamber_area**2
+            / (mount.track_diameter**2 * mount.track_area)
+        )
+    return 0.0
+
+
+def equivalent_damping(mount: HydraulicMount, chamber_amplitude, frequency):
+    """One-term equivalent damping C_e of the track, N s/m (chamber coordinates), eq. (7).
+
+    For a chamber motion x_c = X_c sin(omega t) it is the first Fourier coefficient of the loss
+    force divided by the velocity amplitude X_c omega (a describing function). For a constant
+    friction factor f this is exactly the paper's
+
+    .. math::
+
+        C_e = \\frac{4}{3\\pi}\\left(f\\frac{L_t}{D_h} + K\\right)\\rho A_t
+              \\left(\\frac{A_c}{A_t}\\right)^3 X_c \\omega \\qquad (7)
+
+    and for Reynolds-dependent friction it is evaluated by quadrature over the cycle.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+    chamber_amplitude : float or array
+        X_c, m (> 0).
+    frequency : float or array
+        Frequency of the motion, Hz (> 0); for the engine this is twice the crank frequency.
+    """
+    xc = np.asarray(chamber_amplitude, dtype=float)
+    f = np.asarray(frequency, dtype=float)
+    for name, val in (("chamber_amplitude", xc), ("frequency", f)):
+        if np.any(~np.isfinite(val)) or np.any(val <= 0):
+            raise ValueError(f"{name} must be finite and positive, got {val!r}")
+    v = xc * 2 * math.pi * f
+    return _describing(mount, v)
+
+
+def _describing(mount: HydraulicMount, v_amp):
+    """First-harmonic gain of the loss force for v_c = V sin(theta), N s/m."""
+    v_amp = np.asarray(v_amp, dtype=float)
+    if not isinstance(mount.friction, str):
+        return 8.0 / (3.0 * math.pi) * mount._quadratic(mount.friction) * v_amp
+    theta = 2 * math.pi * np.arange(_N_QUAD) / _N_QUAD
+    s = np.sin(theta)
+    vv = v_amp[..., None] * s
+    force = loss_force(mount, vv)
+    return 2.0 * np.mean(force * s, axis=-1) / v_amp
+
+
+def track_damping(
+    mount: HydraulicMount,
+    method="small_amplitude",
+    *,
+    chamber_amplitude: float | None = None,
+    frequency: float | None = None,
+) -> float:
+    """Linear track damping in chamber coordinates, N s/m: the one linearization of the track.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+    method : {"small_amplitude", "paper", "equivalent"} or float
+        ``"small_amplitude"``: the slope of the loss law at zero flow (laminar Poiseuille
+        friction 32 rho nu L_t A_c^2 / (D_h^2 A_t) for the ``"laminar"`` and ``"churchill"``
+        models; zero for the others). ``"paper"``: the paper's vehicle value c = 0.24 N s/m in
+        track coordinates (eq. 10), times (A_c/A_t)^2. ``"equivalent"``: eq. (7)'s C_e at
+        ``chamber_amplitude`` (m) and ``frequency`` (Hz), see :func:`equivalent_damping`.
+        A number is taken as the damping itself (N s/m, chamber coordinates).
+    chamber_amplitude, frequency : float
+        Needed for ``"equivalent"`` only.
+    """
+    if isinstance(method, int | float) and not isinstance(method, bool):
+        if not math.isfinite(method) or method < 0:
+            raise ValueError(f"track damping must be finite and non-negative, got {method!r}")
+        return float(method)
+    if method == "small_amplitude":
+        return _small_amplitude(mount)
+    if method == "paper":
+        return PAPER_TRACK_DAMPING * mount.area_ratio**2
+    if method == "equivalent":
+        if chamber_amplitude is None or frequency is None:
+            raise ValueError("method='equivalent' needs chamber_amplitude (m) and frequency (Hz)")
+        return float(equivalent_damping(mount, chamber_amplitude, frequency))
+    raise ValueError(
+        f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number, got {method!r}"
+    )
+
+
+def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRACK_DAMPING):
+    """Track velocity amplitude U (m/s) at which eq. (7)'s C_e equals a linear damping.
+
+    ``damping`` is in track coordinates (N s/m; default the paper's 0.24). In chamber
+    coordinates it is damping (A_c/A_t)^2 (4630 N s/m for Table 3), which makes the fluid mode
+    overdamped (damping ratio about 1.5).
+    """
+    c_target = positive("damping", damping) * mount.area_ratio**2
+    ratio = mount.area_ratio
+
+    def gap(log_u):
+        return _describing(mount, math.exp(log_u) / ratio) - c_target
+
+    lo, hi = math.log(1e-6), math.log(1e4)
+    if gap(lo) > 0 or gap(hi) < 0:
+        raise ValueError(
+            f"no track velocity in [1e-6, 1e4] m/s gives C_e = {c_target:.4g} N s/m "
+            f"(chamber coordinates) with friction={mount.friction!r}"
+        )
+    return math.exp(brentq(gap, lo, hi, xtol=1e-12, rtol=1e-12))

@@ -1,0 +1,50 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from mountctl import cli
+
+
+def test_reproduce_quick_linear(tmp_path):
+    assert (
+        cli.main(["reproduce", "--out", str(tmp_path), "--quick", "--only", "linear_mount"]) == 0
+    )
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["mount"]["equivalent_fluid_mass_kg"] == pytest.approx(22.57, abs=0.01)
+    assert s["mount"]["fluid_resonance_hz"] == pytest.approx(11.11, abs=0.01)
+    assert s["mount"]["static_stiffness_n_per_m"] == 393e3
+    assert s["mount"]["high_frequency_stiffness_n_per_m"] == 503e3
+    assert (tmp_path / "linear_dynamic_stiffness.png").stat().st_size > 1000
+    assert "linear_dynamic_stiffness.png" in (tmp_path / "report.md").read_text()
+
+
+def test_bad_arguments_give_one_line_errors(tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "mountctl.cli", "reproduce"], capture_output=True, text=True
+    )
+    assert r.returncode != 0 and "Traceback" not in r.stderr and "--out" in r.stderr
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mountctl.cli",
+            "reproduce",
+            "--out",
+            str(tmp_path),
+            "--only",
+            "nosuch",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert r.stderr.strip().count("\n") == 0 and "nosuch" in r.stderr
+
+
+def test_help_lists_subcommands():
+    r = subprocess.run(
+        [sys.executable, "-m", "mountctl.cli", "--help"], capture_output=True, text=True
+    )
+    assert r.returncode == 0 and "reproduce" in r.stdout and "list" in r.stdout
