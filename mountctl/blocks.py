@@ -200,32 +200,52 @@ def hydraulic_mount(
         Inputs ``x_top, v_top, x_base, v_base`` (and ``f_track`` when open); outputs
         ``f_top, f_base`` (N), ``p_chamber`` (Pa, gauge, eq. 6; compression raises it),
         ``x_chamber`` (m), ``v_chamber`` (m/s); states ``x_chamber, v_chamber`` and the Prony
-        branches.
+        branches. With a decoupler (:class:`mountctl.params.Decoupler`) also the plate states
+        ``x_plate, v_plate`` (m, m/s), the output ``x_plate`` and, when open, the input
+        ``f_cage`` (N, the cage's contact force on the plate, see
+        :func:`mountctl.channels.cage_force`); closed, the plate floats freely (``f_cage = 0``,
+        the small-amplitude limit inside the gap).
+
+    Notes
+    -----
+    The decoupler plate (area A_d, mass m_d) sweeps a volume A_d x_d that bypasses the track:
+    the bulge deformation becomes x_r - x_c - (A_d/A_c) x_d and the plate obeys
+    m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage (the chamber pressure -F_b/A_c
+    pushes on it).
     """
     if not isinstance(params, HydraulicMount):
         raise ValueError(f"params must be a HydraulicMount, got {params!r}")
-    if params.decoupler is not None:
-        raise NotImplementedError(
-            "the linear block has no decoupler; use mountctl.dynamic_stiffness (harmonic "
-            "balance) or dataclasses.replace(mount, decoupler=None)"
-        )
     open_channel = isinstance(track, str) and track == "open"
     c_track = (
         0.0
         if open_channel
         else track_damping(params, track, chamber_amplitude=chamber_amplitude, frequency=frequency)
     )
-    asm = _Assembler([*_PORT_INPUTS, "f_track"] if open_channel else _PORT_INPUTS)
+    dec = params.decoupler
+    inputs = list(_PORT_INPUTS)
+    if open_channel:
+        inputs.append("f_track")
+        if dec is not None:
+            inputs.append("f_cage")
+    asm = _Assembler(inputs)
     asm.add_state("x_chamber")
     asm.add_state("v_chamber")
     xc, vc = {("x", "x_chamber"): 1.0}, {("x", "v_chamber"): 1.0}
     el_m = causal_rubber(params.k_rubber, params.eta_rubber, rubber, reference_frequency)
     el_b = causal_rubber(params.k_bulge, params.eta_bulge, rubber, reference_frequency)
     f_m = asm.add_element(el_m, _X_REL, _V_REL, "rubber")
+    # bulge deformation in chamber coordinates: x_r - x_c - (A_d/A_c) x_d
     bulge_x = dict(_X_REL)
     _axpy(bulge_x, -1.0, xc)
     bulge_v = dict(_V_REL)
     _axpy(bulge_v, -1.0, vc)
+    if dec is not None:
+        asm.add_state("x_plate")
+        asm.add_state("v_plate")
+        xd, vd = {("x", "x_plate"): 1.0}, {("x", "v_plate"): 1.0}
+        lever = dec.area / params.chamber_area
+        _axpy(bulge_x, -lever, xd)
+        _axpy(bulge_v, -lever, vd)
     f_b = asm.add_element(el_b, bulge_x, bulge_v, "bulge")
     asm.deriv("x_chamber")[("x", "v_chamber")] = 1.0
     acc = asm.deriv("v_chamber")
@@ -234,6 +254,15 @@ def hydraulic_mount(
     _axpy(acc, -c_track / me, vc)
     if open_channel:
         _axpy(acc, -1.0 / me, {("u", "f_track"): 1.0})
+    if dec is not None:
+        # plate: m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage  (f_cage = 0 in the gap)
+        asm.deriv("x_plate")[("x", "v_plate")] = 1.0
+        acc_d = asm.deriv("v_plate")
+        _axpy(acc_d, lever / dec.mass, f_b)
+        _axpy(acc_d, -dec.stiffness / dec.mass, xd)
+        _axpy(acc_d, -dec.damping / dec.mass, vd)
+        if open_channel:
+            _axpy(acc_d, -1.0 / dec.mass, {("u", "f_cage"): 1.0})
     f_base = dict(f_m)
     _axpy(f_base, 1.0, f_b)
     asm.outputs["f_top"] = _scaled(-1.0, f_base)
@@ -241,6 +270,8 @@ def hydraulic_mount(
     asm.outputs["p_chamber"] = _scaled(-1.0 / params.chamber_area, f_b)
     asm.outputs["x_chamber"] = xc
     asm.outputs["v_chamber"] = vc
+    if dec is not None:
+        asm.outputs["x_plate"] = xd
     return asm.build(name, rename)
 
 

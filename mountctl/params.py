@@ -23,10 +23,12 @@ __all__ = ["Decoupler", "Engine", "HydraulicMount", "RubberMount"]
 class Decoupler:
     """A floating decoupler plate in parallel with the inertia track.
 
-    The plate (area ``area``, mass ``mass``) moves freely within ``+-gap`` in its cage; the
-    volume it sweeps passes between the chambers without going through the track. Beyond the
-    gap the cage stops it with stiffness ``cage_stiffness`` (smoothly switched, see
-    :mod:`mountctl.decoupler`). Its own flow path loses ``damping`` (N s/m on the plate).
+    The plate or membrane (area ``area``, mass ``mass``) moves within ``+-gap`` in its cage,
+    held only by a soft centering stiffness ``stiffness`` (the paper calls the decoupler "a
+    flexible membrane"; without it the plate position would be indeterminate, a pole at zero);
+    the volume it sweeps passes between the chambers without going through the track. Beyond
+    the gap the cage stops it with stiffness ``cage_stiffness`` (smoothly switched, see
+    :func:`mountctl.channels.cage_force`). Its own flow path loses ``damping`` (N s/m).
 
     Parameters
     ----------
@@ -36,6 +38,8 @@ class Decoupler:
         Free travel to either side, m.
     mass : float
         Plate mass plus entrained fluid, kg.
+    stiffness : float
+        Centering (membrane) stiffness inside the gap, N/m.
     damping : float
         Linear loss of the plate's flow path, N s/m (on the plate).
     cage_stiffness : float
@@ -47,6 +51,7 @@ class Decoupler:
     area: float
     gap: float
     mass: float
+    stiffness: float
     damping: float
     cage_stiffness: float
     smoothing: float
@@ -58,6 +63,7 @@ class Decoupler:
                 "area": positive,
                 "gap": positive,
                 "mass": positive,
+                "stiffness": positive,
                 "damping": nonnegative,
                 "cage_stiffness": positive,
                 "smoothing": positive,

@@ -13,6 +13,8 @@ __all__ = [
     "assumed_decoupler",
     "yim2002_engine",
     "yim2002_mount",
+    "yim2002_powertrain",
+    "yim2002_rubber_material",
     "yim2002_rubber_mount",
 ]
 
@@ -72,6 +74,27 @@ def yim2002_rubber_mount() -> RubberMount:
     )
 
 
+def yim2002_rubber_material():
+    """The main rubber's material of Yim et al., Table 1.
+
+    Shear modulus 9.8e5 N/m^2, Poisson's ratio 0.5, density 920 kg/m^3, loss factor 0.08.
+    """
+    from .fe import RubberMaterial
+
+    return RubberMaterial(shear_modulus=9.8e5, poisson_ratio=0.5, density=920.0, loss_factor=0.08)
+
+
+def yim2002_powertrain():
+    """The powertrain of Yim et al., Table 4, on a default mount layout.
+
+    See :func:`mountctl.powertrain.yim2002_powertrain` for the reading of Table 4 and the
+    mount layout.
+    """
+    from .powertrain import yim2002_powertrain as _build
+
+    return _build()
+
+
 def yim2002_engine() -> Engine:
     """The engine of Yim et al., Table 3: M_en = 75 kg, M_p = 1.67 kg, R = 0.0445 m, L = 0.155 m.
 
@@ -85,12 +108,15 @@ def assumed_decoupler() -> Decoupler:
 
     Orders of magnitude from the hydraulic-mount literature (Singh, Kim and Ravindra, J. Sound
     Vib. 158 (1992); Geisberger, Khajepour and Golnaraghi, 2002): a plate of about 30 mm
-    diameter (700 mm^2), free travel +-0.5 mm, a few grams with its entrained fluid.
+    diameter (700 mm^2), free travel +-0.5 mm, a few grams with its entrained fluid, a soft
+    membrane (3 N/mm, an order below the bulge stiffness seen by the plate,
+    K_b (A_d/A_c)^2 = 34 N/mm), a stiff cage (500 N/mm) switched over 0.05 mm.
     """
     return Decoupler(
         area=700 * _MM2,
         gap=0.5 * _MM,
         mass=0.01,
+        stiffness=3e3,
         damping=2.0,
         cage_stiffness=5e5,
         smoothing=0.05 * _MM,
