@@ -1,0 +1,385 @@
+"""LTI blocks of the powertrain: rigid body, three-directional mount, powertrain on mounts.
+
+All blocks are python-control ``StateSpace`` systems with named signals, wired with
+``ct.interconnect`` by signal name. Powertrain axes (ISO 8855: x forward, y left, z up); SI.
+
+Signal names
+------------
+rigid body (:func:`rigid_body_block`), for each attachment point ``p``:
+    inputs ``fx_p, fy_p, fz_p`` (N, force on the body at p), and at the CG
+    ``fx, fy, fz`` (N), ``mx, my, mz`` (N m); outputs ``x_p, y_p, z_p`` (m) and
+    ``vx_p, vy_p, vz_p`` (m/s) of each point, CG ``x, y, z, rx, ry, rz`` (m, rad),
+    ``vx, vy, vz, wx, wy, wz`` (m/s, rad/s), ``ax, ay, az, alphax, alphay, alphaz``
+    (m/s^2, rad/s^2).
+mount (:func:`mount_block_3d`):
+    inputs ``x_top, y_top, z_top, vx_top, vy_top, vz_top`` and the same for ``_base``
+    (absolute motion of the two bodies at the mount, powertrain axes); outputs
+    ``fx_top, fy_top, fz_top`` (force on the top body, powertrain axes), ``fx_base,
+    fy_base, fz_base`` (on the base) and ``fu, fv, fw``: the force on the base in mount axes
+    (the transmitted force; the foundation's ``f_base`` along each axis). A hydraulic mount
+    adds ``p_chamber, x_chamber, v_chamber`` (and ``x_plate``), and, with ``track="open"``,
+    the inputs ``f_track`` (and ``f_cage``) of :func:`mountctl.channels.nonlinear_channels`.
+powertrain (:func:`powertrain_block`), mount ``n``:
+    the CG inputs and outputs of the rigid body; base motions ``xb_n, yb_n, zb_n, vxb_n,
+    vyb_n, vzb_n`` (with ``base="moving"``); outputs ``fu_n, fv_n, fw_n`` and, hydraulic,
+    ``p_chamber_n, x_chamber_n, v_chamber_n`` (``x_plate_n``), inputs ``f_track_n``
+    (``f_cage_n``) when open; see :func:`powertrain_channels`.
+
+Rotations are small (linearized about rest); the crankshaft's gyroscopic coupling is
+neglected.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from dataclasses import replace
+
+import control as ct
+import numpy as np
+
+from .._validate import positive
+from ..blocks import hydraulic_mount, rubber_mount
+from ..channels import Channel, nonlinear_channels
+from ..params import HydraulicMount, RubberMount
+from .model import Mount, Powertrain, _rotation, _vector3, check_inertia, point_transform
+
+__all__ = [
+    "CG_INPUTS",
+    "CG_OUTPUTS",
+    "mount_block_3d",
+    "powertrain_block",
+    "powertrain_channels",
+    "rigid_body_block",
+]
+
+CG_INPUTS = ["fx", "fy", "fz", "mx", "my", "mz"]
+"""Rigid-body inputs at the CG: forces (N) and moments (N m)."""
+
+_Q = ["x", "y", "z", "rx", "ry", "rz"]
+_V = ["vx", "vy", "vz", "wx", "wy", "wz"]
+_A = ["ax", "ay", "az", "alphax", "alphay", "alphaz"]
+CG_OUTPUTS = _Q + _V + _A
+"""Rigid-body outputs at the CG: displacement, velocity, acceleration (SI)."""
+
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_XYZ = ("x", "y", "z")
+
+
+def _static(d: np.ndarray, inputs, outputs, name) -> ct.StateSpace:
+    """A state-less gain block (a rotation of signals)."""
+    return ct.ss(
+        np.zeros((0, 0)),
+        np.zeros((0, len(inputs))),
+        np.zeros((len(outputs), 0)),
+        d,
+        inputs=list(inputs),
+        outputs=list(outputs),
+        name=name,
+    )
+
+
+def rigid_body_block(mass, inertia, points: Mapping, *, name: str = "body") -> ct.StateSpace:
+    """A free 6-DOF rigid body with named attachment points (linearized about rest).
+
+    .. math:: M \\ddot q = \\sum_p T(r_p)^T f_p + Q_{cg},\\qquad u_p = T(r_p) q
+
+    Parameters
+    ----------
+    mass : float
+        kg.
+    inertia : 3 x 3 array
+        Inertia tensor about the CG, kg m^2 (off-diagonal: minus the products of inertia).
+    points : mapping of str to 3 floats
+        Attachment points relative to the CG, m; names are letters, digits, underscores.
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.StateSpace
+        12 states ``x..rz, vx..wz``; inputs and outputs as in the module docstring.
+    """
+    m_ = positive("mass", mass)
+    j = check_inertia("inertia", inertia)
+    if not isinstance(points, Mapping):
+        raise ValueError(f"points must be a mapping name -> position, got {points!r}")
+    mm = np.zeros((6, 6))
+    mm[:3, :3] = m_ * np.eye(3)
+    mm[3:, 3:] = j
+    minv = np.linalg.inv(mm)
+    trans = []
+    for p, r in points.items():
+        if not isinstance(p, str) or not _NAME.match(p):
+            raise ValueError(f"point name must be letters, digits and underscores, got {p!r}")
+        trans.append(point_transform(_vector3(f"point {p!r}", r)))
+    n_p = len(trans)
+    # generalized force Q = G u, u = [f_p1 (3), ..., f_pn (3), f_cg (6)]
+    g = np.hstack([t.T for t in trans] + [np.eye(6)]) if n_p else np.eye(6)
+    a = np.zeros((12, 12))
+    a[:6, 6:] = np.eye(6)
+    b = np.zeros((12, g.shape[1]))
+    b[6:] = minv @ g
+    rows_c, rows_d = [], []
+    zero6 = np.zeros((6, 6))
+    for t in trans:
+        rows_c.append(np.hstack([t, np.zeros((3, 6))]))
+        rows_d.append(np.zeros((3, g.shape[1])))
+    for t in trans:
+        rows_c.append(np.hstack([np.zeros((3, 6)), t]))
+        rows_d.append(np.zeros((3, g.shape[1])))
+    rows_c += [np.hstack([np.eye(6), zero6]), np.hstack([zero6, np.eye(6)]), np.zeros((6, 12))]
+    rows_d += [np.zeros((6, g.shape[1])), np.zeros((6, g.shape[1])), minv @ g]
+    names = list(points)
+    inputs = [f"f{ax}_{p}" for p in names for ax in _XYZ] + CG_INPUTS
+    outputs = (
+        [f"{ax}_{p}" for p in names for ax in _XYZ]
+        + [f"v{ax}_{p}" for p in names for ax in _XYZ]
+        + CG_OUTPUTS
+    )
+    return ct.ss(
+        a, b, np.vstack(rows_c), np.vstack(rows_d),
+        inputs=inputs, outputs=outputs, states=_Q + _V, name=name,
+    )  # fmt: skip
+
+
+def _port_names(hydraulic: bool, open_channel: bool, decoupler: bool):
+    ins = [f"{p}{ax}_{side}" for side in ("top", "base") for p in ("", "v") for ax in _XYZ]
+    outs = [f"f{ax}_{side}" for side in ("top", "base") for ax in _XYZ] + ["fu", "fv", "fw"]
+    if hydraulic:
+        outs += ["p_chamber", "x_chamber", "v_chamber"] + (["x_plate"] if decoupler else [])
+        if open_channel:
+            ins += ["f_track"] + (["f_cage"] if decoupler else [])
+    return ins, outs
+
+
+def mount_block_3d(
+    mount,
+    orientation=None,
+    *,
+    name: str = "mount",
+    track="small_amplitude",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    rename: Mapping[str, str] | None = None,
+) -> ct.StateSpace:
+    """A mount acting in three directions, as an LTI two-port between two bodies.
+
+    Its axial part (mount axis w) is the foundation's two-port
+    (:func:`mountctl.hydraulic_mount` with its fluid and track, or
+    :func:`mountctl.rubber_mount`); its transverse parts (u, v) are rubber
+    (``k_horizontal (1 + i eta_horizontal)``, or the numeric stiffnesses of a
+    :class:`Mount`). Displacements are rotated into mount axes and forces back, the pieces
+    wired by ``ct.interconnect``.
+
+    Parameters
+    ----------
+    mount : Mount, RubberMount or HydraulicMount
+        A :class:`Mount` brings its own orientation (and numeric stiffnesses); a parameter
+        set of the foundation is taken upright unless ``orientation`` is given.
+    orientation : 3 x 3 array, optional
+        Rotation from mount axes to powertrain axes (columns u, v, w); overrides the
+        :class:`Mount`'s.
+    name : str
+        System name (sub-blocks are named ``<name>_u``, ``<name>_v``, ``<name>_w``).
+    track : str or float
+        Track of a hydraulic mount: ``"open"`` keeps the nonlinear channel open (input
+        ``f_track``, output ``v_chamber``, closed by :func:`mountctl.channels.nonlinear_channels`),
+        otherwise a linear damping (see :func:`mountctl.hydraulic_mount`).
+    rubber : {"viscous", "prony", "elastic"}
+        Causal rubber model of all three directions (see :mod:`mountctl.rubber`).
+    reference_frequency : float
+        Hz, where the causal rubber matches K (1 + i eta).
+    rename : mapping, optional
+        New names for any of the ports.
+
+    Returns
+    -------
+    control.StateSpace
+        See the module docstring for the signals.
+    """
+    if isinstance(mount, Mount):
+        rot = mount.rotation if orientation is None else _rotation("orientation", orientation)
+        params = mount.stiffness
+        eta = mount.loss_factor
+    elif isinstance(mount, RubberMount | HydraulicMount):
+        rot = np.eye(3) if orientation is None else _rotation("orientation", orientation)
+        params, eta = mount, None
+    else:
+        raise ValueError(f"mount must be a Mount, RubberMount or HydraulicMount, got {mount!r}")
+    kw = {"rubber": rubber, "reference_frequency": reference_frequency}
+    hydraulic = isinstance(params, HydraulicMount)
+    open_channel = hydraulic and isinstance(track, str) and track == "open"
+    decoupler = hydraulic and params.decoupler is not None
+
+    def port(axis):
+        return {
+            "x_top": f"d{axis}_top",
+            "v_top": f"v{axis}_top",
+            "x_base": f"d{axis}_base",
+            "v_base": f"v{axis}_base",
+            "f_top": f"f{axis}_top",
+            "f_base": f"f{axis}",
+        }
+
+    subs = []
+    if isinstance(params, RubberMount | HydraulicMount):
+        trans = RubberMount(
+            k_rubber=params.k_horizontal,
+            eta_rubber=params.eta_horizontal,
+            k_horizontal=params.k_horizontal,
+            eta_horizontal=params.eta_horizontal,
+        )
+        for axis in ("u", "v"):
+            subs.append(rubber_mount(trans, name=f"{name}_{axis}", rename=port(axis), **kw))
+        if hydraulic:
+            subs.append(
+                hydraulic_mount(params, name=f"{name}_w", track=track, rename=port("w"), **kw)
+            )
+        else:
+            subs.append(rubber_mount(params, name=f"{name}_w", rename=port("w"), **kw))
+    else:
+        for axis, k, e in zip("uvw", params, eta, strict=True):
+            p = RubberMount(k_rubber=k, eta_rubber=e, k_horizontal=k, eta_horizontal=e)
+            subs.append(rubber_mount(p, name=f"{name}_{axis}", rename=port(axis), **kw))
+    # rotations: powertrain -> mount axes for motions, mount -> powertrain axes for forces
+    blk = np.kron(np.eye(4), rot.T)
+    ins_g = [f"{p}{ax}_{s}" for s in ("top", "base") for p in ("", "v") for ax in _XYZ]
+    ins_l = [f"{p}{ax}_{s}" for s in ("top", "base") for p in ("d", "v") for ax in "uvw"]
+    subs.append(_static(blk, ins_g, ins_l, f"{name}_in"))
+    f_l = ["fu_top", "fv_top", "fw_top", "fu", "fv", "fw"]
+    f_g = [f"f{ax}_{s}" for s in ("top", "base") for ax in _XYZ]
+    subs.append(_static(np.kron(np.eye(2), rot), f_l, f_g, f"{name}_out"))
+    ins, outs = _port_names(hydraulic, open_channel, decoupler)
+    rename = dict(rename or {})
+    unknown = set(rename) - set(ins) - set(outs)
+    if unknown:
+        raise ValueError(f"rename: unknown port(s) {sorted(unknown)}; ports: {ins + outs}")
+    return ct.interconnect(
+        subs,
+        inplist=ins,
+        outlist=outs,
+        inputs=[rename.get(s, s) for s in ins],
+        outputs=[rename.get(s, s) for s in outs],
+        name=name,
+    )
+
+
+def _mount_rename(n: str, block_ins, block_outs) -> dict:
+    ren = {}
+    for ax in _XYZ:
+        ren[f"{ax}_top"] = f"{ax}_{n}"
+        ren[f"v{ax}_top"] = f"v{ax}_{n}"
+        ren[f"{ax}_base"] = f"{ax}b_{n}"
+        ren[f"v{ax}_base"] = f"v{ax}b_{n}"
+        ren[f"f{ax}_top"] = f"f{ax}_{n}"
+        ren[f"f{ax}_base"] = f"f{ax}b_{n}"
+    for s in ("fu", "fv", "fw", "p_chamber", "x_chamber", "v_chamber", "x_plate"):
+        ren[s] = f"{s}_{n}"
+    for s in ("f_track", "f_cage"):
+        ren[s] = f"{s}_{n}"
+    return {k: v for k, v in ren.items() if k in block_ins or k in block_outs}
+
+
+def powertrain_block(
+    powertrain: Powertrain,
+    *,
+    base: str = "fixed",
+    track="small_amplitude",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    name: str = "powertrain",
+) -> ct.StateSpace:
+    """The powertrain's rigid body on its mounts, over a fixed or moving base.
+
+    Parameters
+    ----------
+    powertrain : Powertrain
+    base : {"fixed", "moving"}
+        ``"moving"`` adds, for each mount ``n``, the base motion inputs ``xb_n, yb_n, zb_n``
+        (m) and ``vxb_n, vyb_n, vzb_n`` (m/s), powertrain axes.
+    track, rubber, reference_frequency
+        Passed to :func:`mount_block_3d` for every mount (``track="open"`` keeps the
+        hydraulic mounts' nonlinear channels open: see :func:`powertrain_channels`).
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs: CG forces and moments ``fx, fy, fz, mx, my, mz``, then the base motions
+        (moving base), then the open channels' inputs. Outputs: CG ``x..rz``, ``vx..wz``,
+        ``ax..alphaz``; then per mount ``fu_n, fv_n, fw_n`` (N, force on the base in mount
+        axes) and the hydraulic outputs ``p_chamber_n, x_chamber_n, v_chamber_n``
+        (``x_plate_n``).
+    """
+    if not isinstance(powertrain, Powertrain):
+        raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
+    if base not in ("fixed", "moving"):
+        raise ValueError(f"base must be 'fixed' or 'moving', got {base!r}")
+    body = rigid_body_block(
+        powertrain.mass,
+        powertrain.inertia_tensor,
+        {m.name: m.position for m in powertrain.mounts},
+        name=f"{name}_body",
+    )
+    subs = [body]
+    inplist = list(CG_INPUTS)
+    outlist = list(CG_OUTPUTS)
+    base_inputs, chan_inputs, ignore = [], [], []
+    for m in powertrain.mounts:
+        n = m.name
+        hydraulic = m.frequency_dependent
+        ins, outs = _port_names(
+            hydraulic,
+            hydraulic and isinstance(track, str) and track == "open",
+            hydraulic and m.stiffness.decoupler is not None,
+        )
+        ren = _mount_rename(n, ins, outs)
+        blk = mount_block_3d(
+            m,
+            name=f"{name}_{n}",
+            track=track,
+            rubber=rubber,
+            reference_frequency=reference_frequency,
+            rename=ren,
+        )
+        subs.append(blk)
+        base_inputs += [ren[f"{p}{ax}_base"] for p in ("", "v") for ax in _XYZ]
+        chan_inputs += [ren[s] for s in ("f_track", "f_cage") if s in ren]
+        outlist += [ren[s] for s in ("fu", "fv", "fw") if s in ren]
+        outlist += [ren[s] for s in ("p_chamber", "x_chamber", "v_chamber", "x_plate") if s in ren]
+        ignore += [f"{name}_{n}.{ren[f'f{ax}_base']}" for ax in _XYZ]
+    ignore_inputs = []
+    if base == "moving":
+        inplist += base_inputs
+    else:
+        ignore_inputs = list(base_inputs)
+    inplist += chan_inputs
+    return ct.interconnect(
+        subs,
+        inplist=inplist,
+        outlist=outlist,
+        inputs=inplist,
+        outputs=outlist,
+        ignore_inputs=ignore_inputs or None,
+        ignore_outputs=ignore or None,
+        name=name,
+    )
+
+
+def powertrain_channels(powertrain: Powertrain) -> list[tuple[str, Channel]]:
+    """The nonlinear channels of an open :func:`powertrain_block` (``track="open"``).
+
+    Returns ``(mount name, channel)`` pairs, the channel's ``input``/``output`` renamed to
+    the block's ``f_track_n``/``v_chamber_n`` (and ``f_cage_n``/``x_plate_n``).
+    """
+    if not isinstance(powertrain, Powertrain):
+        raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
+    out = []
+    for m in powertrain.mounts:
+        if m.frequency_dependent:
+            for ch in nonlinear_channels(m.stiffness):
+                ren = replace(ch, input=f"{ch.input}_{m.name}", output=f"{ch.output}_{m.name}")
+                out.append((m.name, ren))
+    return out

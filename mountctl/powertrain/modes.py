@@ -1,0 +1,340 @@
+"""Undamped modes of the powertrain on its mounts, energy decoupling, torque roll axis.
+
+With frequency-independent mounts the modes solve ``K phi = omega^2 M phi`` once, K the static
+stiffness. A hydraulic mount's axial stiffness depends on frequency (and amplitude), so each
+mode k is iterated to consistency: its frequency f_k must be the k-th eigenfrequency of
+``(Re K(f_k), M)``, the mounts' storage stiffness evaluated *at the mode's own frequency* (and,
+with ``amplitude``, at each mount's own deflection amplitude in that mode). The fixed point is
+found by a safeguarded secant iteration on ``h(f) = g(f) - f``, g(f) the frequency of the mode
+tracked (by mass-weighted MAC) from the static-stiffness mode.
+
+Near the fluid resonance of a lightly damped track the consistency equation can have more than
+one root: the powertrain mode and the fluid column form a coupled pair, both of which the LTI
+block (:func:`mountctl.powertrain.powertrain_block`) shows as poles. The iteration returns the
+root it reaches from the static-stiffness mode; with no damping every root is an undamped pole
+of that block (a tested property). The amplitude-dependent stiffness (turbulent track losses)
+damps the fluid resonance and in practice leaves one root.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import eigh
+
+from .._validate import positive
+from .model import COORDINATES, Powertrain
+
+__all__ = ["ModesResult", "elastic_centre", "modes", "torque_roll_axis"]
+
+
+@dataclass(frozen=True)
+class ModesResult:
+    """Undamped modes of a powertrain.
+
+    Attributes
+    ----------
+    powertrain : Powertrain
+    frequencies : ndarray (6,)
+        Natural frequencies, Hz, ascending.
+    shapes : ndarray (6, 6)
+        Mode shapes, columns in the order of ``frequencies``; rows x, y, z (m), rx, ry, rz
+        (rad) about the CG; mass-normalized (phi^T M phi = 1); sign: largest entry positive.
+    energy : ndarray (6, 6)
+        Kinetic energy distribution: entry (j, k) = phi_jk (M phi_k)_j / (phi_k^T M phi_k), the
+        fraction of mode k's kinetic energy in coordinate j; each column sums to 1.
+    stiffness : ndarray (6, 6, 6)
+        The (real) stiffness matrix each mode was solved with, ``stiffness[k]``.
+    iterations : ndarray (6,) of int
+        Consistency iterations per mode (0 for frequency-independent mounts).
+    amplitude : float or None
+        The modal amplitude the hydraulic mounts were evaluated at (m), or None (linear).
+    torque_roll_axis : ndarray (3,)
+        Unit direction of J^-1 e_crank.
+    elastic_centre : ndarray (3,)
+        See :func:`elastic_centre`, m.
+    alternatives : tuple of tuple of float
+        For each mode, the *other* frequencies (Hz) consistent with the mounts' dynamic
+        stiffness found by a scan over 0.3-3 times its static-stiffness frequency (linear
+        stiffness only; empty when the root is unique or the scan was not made).
+    """
+
+    powertrain: Powertrain
+    frequencies: np.ndarray
+    shapes: np.ndarray
+    energy: np.ndarray
+    stiffness: np.ndarray
+    iterations: np.ndarray
+    amplitude: float | None
+    torque_roll_axis: np.ndarray
+    elastic_centre: np.ndarray
+    alternatives: tuple = ()
+
+    @property
+    def energy_fraction_max(self) -> np.ndarray:
+        """For each mode, its largest single-coordinate kinetic-energy fraction (6,)."""
+        return self.energy.max(axis=0)
+
+    @property
+    def dominant(self) -> list[str]:
+        """For each mode, the coordinate holding most of its kinetic energy."""
+        return [COORDINATES[j] for j in self.energy.argmax(axis=0)]
+
+    @property
+    def decoupling_index(self) -> float:
+        """Mean of :attr:`energy_fraction_max`: 1 for fully decoupled modes."""
+        return float(self.energy_fraction_max.mean())
+
+    @property
+    def tra_decoupling(self) -> float:
+        """Largest mass-weighted MAC of a mode with pure rotation about the torque roll axis.
+
+        1 when one mode is exactly a rotation about the TRA (the mount system is decoupled
+        about it).
+        """
+        psi = np.concatenate([np.zeros(3), self.torque_roll_axis])
+        m = self.powertrain.mass_matrix()
+        num = (self.shapes.T @ m @ psi) ** 2
+        den = (psi @ m @ psi) * np.einsum("jk,jl,lk->k", self.shapes, m, self.shapes)
+        return float((num / den).max())
+
+    @property
+    def roll_mode(self) -> int:
+        """Index (0-based) of the mode closest to rotation about the torque roll axis."""
+        psi = np.concatenate([np.zeros(3), self.torque_roll_axis])
+        m = self.powertrain.mass_matrix()
+        return int(np.argmax(np.abs(self.shapes.T @ m @ psi)))
+
+    def table(self) -> str:
+        """The mode table with energy distribution as markdown."""
+        head = "| mode | f (Hz) | " + " | ".join(COORDINATES) + " | dominant |\n"
+        head += "|---" * (len(COORDINATES) + 3) + "|\n"
+        rows = []
+        for k in range(6):
+            e = " | ".join(f"{100 * v:.1f}" for v in self.energy[:, k])
+            rows.append(f"| {k + 1} | {self.frequencies[k]:.2f} | {e} | {self.dominant[k]} |")
+        return head + "\n".join(rows) + "\n"
+
+
+def torque_roll_axis(powertrain: Powertrain) -> np.ndarray:
+    """Unit direction of the torque roll axis J^-1 e_crank, oriented along the crank axis.
+
+    .. math:: \\hat a_{TRA} = J^{-1} \\hat e_c / \\lVert J^{-1} \\hat e_c \\rVert
+    """
+    a = np.linalg.solve(powertrain.inertia_tensor, powertrain.crank)
+    a /= np.linalg.norm(a)
+    return a if a @ powertrain.crank >= 0 else -a
+
+
+def elastic_centre(powertrain: Powertrain, freq=None) -> np.ndarray:
+    """The elastic centre: the point e (m, from the CG) of least stiffness coupling.
+
+    Referred to a point e, the translation-rotation block of the stiffness matrix is
+    ``K_tr(e) = K_tr(0) + K_tt [e]_x``; e minimizes its Frobenius norm (least squares). For a
+    layout that has an exact elastic centre (a force there only translates, a couple only
+    rotates) the coupling vanishes there.
+
+    Parameters
+    ----------
+    powertrain : Powertrain
+    freq : float, optional
+        Hz: use the storage stiffness at that frequency (static by default).
+    """
+    k = powertrain.stiffness_matrix(freq)
+    k = np.real(k)
+    ktt, ktr = k[:3, :3], k[:3, 3:]
+    basis = [np.array(v, dtype=float) for v in np.eye(3)]
+    from .model import skew
+
+    a = np.column_stack([(ktt @ skew(b)).ravel() for b in basis])
+    e, *_ = np.linalg.lstsq(a, -ktr.ravel(), rcond=None)
+    return e
+
+
+def _normalize(phi: np.ndarray, m: np.ndarray) -> np.ndarray:
+    phi = phi / math.sqrt(float(phi @ m @ phi))
+    j = int(np.argmax(np.abs(phi)))
+    return phi if phi[j] >= 0 else -phi
+
+
+def _energy(phi: np.ndarray, m: np.ndarray) -> np.ndarray:
+    return phi * (m @ phi) / float(phi @ m @ phi)
+
+
+def modes(
+    powertrain: Powertrain,
+    *,
+    amplitude: float | None = None,
+    harmonics: int = 1,
+    track="small_amplitude",
+    tol: float = 1e-9,
+    max_iter: int = 60,
+) -> ModesResult:
+    """Undamped modes of the powertrain, each consistent with its mounts' dynamic stiffness.
+
+    Parameters
+    ----------
+    powertrain : Powertrain
+    amplitude : float, optional
+        Modal amplitude, m: the largest axial deflection amplitude of any frequency-dependent
+        mount in the mode. Each such mount is evaluated at its own deflection in the mode
+        (proportional to its modal deflection, at least 1e-3 of ``amplitude``) by the
+        harmonic balance (:func:`mountctl.dynamic_stiffness` with ``amplitude``). ``None``:
+        the linear (small-amplitude) dynamic stiffness.
+    harmonics : int
+        Harmonics of the harmonic balance (with ``amplitude``).
+    track : str or float
+        Linear track damping for the linear hydraulic stiffness (default: the laminar
+        small-amplitude limit, the same as :func:`mountctl.dynamic_stiffness`).
+    tol : float
+        Relative frequency tolerance of the consistency iteration.
+    max_iter : int
+        Iterations per mode before giving up.
+
+    Returns
+    -------
+    ModesResult
+
+    Raises
+    ------
+    RuntimeError
+        If a mode's consistency iteration does not converge.
+    """
+    if not isinstance(powertrain, Powertrain):
+        raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
+    if amplitude is not None:
+        amplitude = positive("amplitude", amplitude)
+    m = powertrain.mass_matrix()
+    k0 = powertrain.stiffness_matrix()
+    lam, vec = eigh(k0, m)
+    f0 = np.sqrt(lam) / (2 * math.pi)
+    freqs, shapes, stiff, iters = f0.copy(), vec.copy(), np.repeat(k0[None], 6, axis=0), []
+    alternatives = [()] * 6
+    if powertrain.frequency_dependent:
+        for k in range(6):
+            fk, phi, kk, n = _consistent_mode(
+                powertrain, m, f0[k], vec[:, k], amplitude, harmonics, track, tol, max_iter, k
+            )
+            freqs[k], shapes[:, k], stiff[k] = fk, phi, kk
+            iters.append(n)
+        if amplitude is None:
+            roots = _scan_roots(powertrain, m, f0, vec, track)
+            alternatives = [
+                tuple(r for r in roots[k] if abs(r - freqs[k]) > 1e-6 * freqs[k]) for k in range(6)
+            ]
+    else:
+        iters = [0] * 6
+    order = np.argsort(freqs)
+    alternatives = tuple(alternatives[i] for i in order)
+    freqs, shapes, stiff = freqs[order], shapes[:, order], stiff[order]
+    iters = np.asarray(iters)[order]
+    shapes = np.column_stack([_normalize(shapes[:, k], m) for k in range(6)])
+    energy = np.column_stack([_energy(shapes[:, k], m) for k in range(6)])
+    return ModesResult(
+        powertrain=powertrain,
+        frequencies=freqs,
+        shapes=shapes,
+        energy=energy,
+        stiffness=stiff,
+        iterations=iters,
+        amplitude=amplitude,
+        torque_roll_axis=torque_roll_axis(powertrain),
+        elastic_centre=elastic_centre(powertrain),
+        alternatives=alternatives,
+    )
+
+
+def _mount_amplitudes(powertrain, phi, amplitude):
+    """Per-mount axial amplitudes (m) of mode ``phi`` scaled to ``amplitude``."""
+    if amplitude is None:
+        return None
+    dep = [m.frequency_dependent for m in powertrain.mounts]
+    w = np.array([abs((m.transform @ phi)[2]) for m in powertrain.mounts])
+    peak = max(w[i] for i in range(len(w)) if dep[i])
+    if peak == 0:
+        return [amplitude if d else None for d in dep]
+    return [
+        max(amplitude * wi / peak, 1e-3 * amplitude) if d else None
+        for wi, d in zip(w, dep, strict=True)
+    ]
+
+
+def _consistent_mode(pt, m, f0, phi0, amplitude, harmonics, track, tol, max_iter, index):
+    """Secant iteration on h(f) = g(f) - f for one mode; returns (f, phi, K, evaluations)."""
+    ref = phi0.copy()
+
+    def g(f):
+        nonlocal ref
+        amps = _mount_amplitudes(pt, ref, amplitude)
+        kk = pt.stiffness_matrix(f, amplitude=amps, harmonics=harmonics, track=track).real
+        lam, vec = eigh(kk, m)
+        if lam[0] <= 0:
+            raise RuntimeError(
+                f"mode {index + 1}: the storage stiffness at {f:.4g} Hz is not positive "
+                "definite (a mount's dynamic stiffness has a negative real part there)"
+            )
+        j = int(np.argmax(np.abs(vec.T @ m @ ref)))
+        ref = vec[:, j]
+        return math.sqrt(lam[j]) / (2 * math.pi), vec[:, j], kk
+
+    fa = f0
+    ga, phi, kk = g(fa)
+    ha = ga - fa
+    n = 1
+    if abs(ha) <= tol * fa:
+        return ga, phi, kk, n
+    fb = ga
+    while n < max_iter:
+        gb, phi, kk = g(fb)
+        n += 1
+        hb = gb - fb
+        if abs(hb) <= tol * fb:
+            return fb, phi, kk, n
+        step = hb * (fb - fa) / (hb - ha) if hb != ha else math.inf
+        fc = fb - step
+        if not math.isfinite(fc) or not (0.25 * fb < fc < 4.0 * fb):
+            fc = fb + 0.5 * hb  # relaxed fixed point
+        fa, ha, fb = fb, hb, fc
+    raise RuntimeError(
+        f"mode {index + 1}: the frequency did not converge to consistency with the mounts' "
+        f"dynamic stiffness in {max_iter} iterations (last {fb:.6g} Hz, residual "
+        f"{hb:.3g} Hz); start f0 = {f0:.6g} Hz"
+    )
+
+
+def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
+    """All roots of h_k(f) = g_k(f) - f on 0.3-3 f0_k (linear stiffness), per mode k."""
+    from scipy.optimize import brentq
+
+    grid = np.geomspace(0.3 * f0.min(), 3.0 * f0.max(), n_grid)
+    local = [mt.local_stiffness(grid, track=track).real for mt in pt.mounts]
+    trans = [mt.transform for mt in pt.mounts]
+
+    def g(k, f, kl_rows=None):
+        if kl_rows is None:
+            kk = pt.stiffness_matrix(f, track=track).real
+        else:
+            kk = sum(t.T @ (kl[:, None] * t) for t, kl in zip(trans, kl_rows, strict=True))
+        lam, v = eigh(kk, m)
+        j = int(np.argmax(np.abs(v.T @ m @ vec[:, k])))
+        return math.sqrt(max(lam[j], 0.0)) / (2 * math.pi)
+
+    roots = []
+    for k in range(6):
+        lo, hi = 0.3 * f0[k], 3.0 * f0[k]
+        sel = np.flatnonzero((grid >= lo) & (grid <= hi))
+        h = np.array([g(k, grid[i], [kl[i] for kl in local]) - grid[i] for i in sel])
+        found = []
+        for a, b in zip(range(len(sel) - 1), range(1, len(sel)), strict=True):
+            if h[a] == 0 or h[a] * h[b] < 0:
+                fa, fb = grid[sel[a]], grid[sel[b]]
+                try:
+                    r = brentq(lambda f, k=k: g(k, f) - f, fa, fb, xtol=1e-12, rtol=1e-12)
+                except ValueError:
+                    continue
+                if abs(g(k, r) - r) <= 1e-7 * r:  # a true root, not a mode-tracking jump
+                    found.append(r)
+        roots.append(found)
+    return roots

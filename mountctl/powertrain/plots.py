@@ -1,0 +1,107 @@
+"""Plot twins of the powertrain analyses. Each returns the matplotlib Axes it drew on."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .model import COORDINATES
+
+__all__ = ["energy_plot", "forced_response_plot"]
+
+
+def _axes(ax):
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, ax = plt.subplots(figsize=(6.4, 3.8), layout="constrained")
+    return ax
+
+
+def energy_plot(result, ax=None, *, title=None):
+    """Stacked bars of each mode's kinetic-energy distribution over the six coordinates.
+
+    Parameters
+    ----------
+    result : ModesResult
+    ax : Axes, optional
+    title : str, optional
+
+    Returns
+    -------
+    Axes
+    """
+    ax = _axes(ax)
+    x = np.arange(6)
+    bottom = np.zeros(6)
+    energy = np.clip(result.energy, 0.0, None)
+    for j, name in enumerate(COORDINATES):
+        ax.bar(x, 100 * energy[j], bottom=bottom, label=name)
+        bottom += 100 * energy[j]
+    ax.set_xticks(x, [f"{k + 1}\n{f:.1f} Hz" for k, f in enumerate(result.frequencies)])
+    ax.set_ylabel("kinetic energy (%)")
+    ax.set_ylim(0, 105)
+    ax.legend(ncols=6, fontsize="small", loc="lower center", bbox_to_anchor=(0.5, 1.0))
+    if title:
+        ax.set_title(title, pad=24)
+    return ax
+
+
+def forced_response_plot(
+    result, ax=None, *, quantity="mount_force", axis="w", coordinate="z", order=None,
+    label=None, **line_kw,
+):  # fmt: skip
+    """Response amplitude against engine speed.
+
+    Parameters
+    ----------
+    result : ForcedResponseResult
+    ax : Axes, optional
+    quantity : {"mount_force", "displacement", "acceleration"}
+        ``"mount_force"``: |force on the base| along mount ``axis`` for every mount (N);
+        otherwise the CG ``coordinate`` (m or rad; m/s^2 or rad/s^2).
+    axis : {"u", "v", "w"}
+        Mount axis for ``"mount_force"``.
+    coordinate : str
+        One of x, y, z, rx, ry, rz.
+    order : int, optional
+        Engine order to plot (default: the first of the result).
+    label : str, optional
+        Prefix of the legend entries.
+
+    Returns
+    -------
+    Axes
+    """
+    valid = ("mount_force", "displacement", "acceleration")
+    if quantity not in valid:
+        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
+    if axis not in ("u", "v", "w"):
+        raise ValueError(f"axis must be 'u', 'v' or 'w', got {axis!r}")
+    if coordinate not in COORDINATES:
+        raise ValueError(f"coordinate must be one of {COORDINATES}, got {coordinate!r}")
+    orders = list(result.orders)
+    order = orders[0] if order is None else order
+    if order not in orders:
+        raise ValueError(f"order {order!r} not in the result's orders {orders}")
+    i = orders.index(order)
+    ax = _axes(ax)
+    prefix = f"{label}, " if label else ""
+    if quantity == "mount_force":
+        a = "uvw".index(axis)
+        for m, name in enumerate(result.mount_names):
+            ax.plot(result.rpm, np.abs(result.mount_force[i, :, m, a]),
+                    label=f"{prefix}{name}", **line_kw)  # fmt: skip
+        ax.set_ylabel(f"|force on base| along {axis} (N)")
+    else:
+        data = result.displacement if quantity == "displacement" else result.acceleration
+        j = COORDINATES.index(coordinate)
+        ax.plot(result.rpm, np.abs(data[i, :, j]), label=f"{prefix}{coordinate}", **line_kw)
+        unit = ("m" if j < 3 else "rad") + ("" if quantity == "displacement" else "/s^2")
+        ax.set_ylabel(f"|{coordinate}| ({unit})")
+    ax.set_yscale("log")
+    ax.set_xlabel("engine speed (rpm)")
+    ax.set_title(f"engine order {order}", fontsize="medium")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
