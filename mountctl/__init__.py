@@ -19,6 +19,7 @@ solvers (:mod:`mountctl.frequency`, :mod:`mountctl.harmonic_balance`), then resu
 
 from . import friction, presets, rubber, track
 from .blocks import hydraulic_mount, mount_block, rubber_mount
+from .engine import engine_response
 from .frequency import (
     DynamicStiffnessResult,
     TransmissibilityResult,
@@ -43,6 +44,7 @@ __all__ = [
     "TransmissibilityResult",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
+    "engine_response",
     "equivalent_damping",
     "friction",
     "hydraulic_mount",

@@ -101,7 +101,7 @@ def friction_loss(model, u, diameter: float, viscosity: float):
     Works on floats, NumPy arrays and CasADi ``SX``/``MX`` symbols. Value and derivative are
     finite at ``u = 0`` for every model.
     """
-    sqrt, log, exp, fabs, logaddexp = _ops(u)
+    sqrt, log, _, fabs, _ = _ops(u)
     if not isinstance(model, str):
         return model * fabs(u) * u
     if model == "laminar":
@@ -110,18 +110,29 @@ def friction_loss(model, u, diameter: float, viscosity: float):
     if model == "blasius":
         return 0.3164 * (viscosity / diameter) ** 0.25 * s**0.75 * u
     if model == "churchill":
-        # f = 8 [(8/Re)^12 + (A + B)^-1.5]^(1/12), smooth pipe:
-        # A = (2.457 ln((Re/7)^0.9))^16, B = (37530/Re)^16.
-        # f |u| u = (64 nu/D) u [1 + (Re/8)^12 (A + B)^-1.5]^(1/12), evaluated in logs.
-        re = s * diameter / viscosity
-        ln_re7 = log(re / 7.0)
-        # A is negligible against B below Re ~ 1e3; the smooth positive part of ln(Re/7)
-        # only keeps log(A) finite at Re = 7 (relative change < 1e-6 above Re = 100).
-        lpos = 0.5 * (ln_re7 + sqrt(ln_re7 * ln_re7 + 1e-4))
-        log_a = 16.0 * log(2.457 * 0.9 * lpos)
-        log_b = 16.0 * (math.log(37530.0) - log(re))
-        log_term = 12.0 * log(re / 8.0) - 1.5 * logaddexp(log_a, log_b)
-        return (64.0 * viscosity / diameter) * u * (1.0 + exp(log_term)) ** (1.0 / 12.0)
+        # f = 8 [(8/Re)^12 + (A + B)^-1.5]^(1/12), smooth pipe, with
+        # A = (2.457 ln((Re/7)^0.9))^16 and B = (37530/Re)^16. Rewritten as
+        # f |u| u = (64 nu/D) u (1 + T)^(1/12),
+        # T = (Re/8)^12 (Re/37530)^24 (1 + A/B)^-1.5,  A/B = (2.2113 Re ln(Re/7) / 37530)^16,
+        # with integer powers by repeated squaring: finite at Re -> 0 (T ~ Re^36), no
+        # overflow below Re ~ 1e8, and only three transcendental calls per sample.
+        re = s * (diameter / viscosity)
+        ratio = (2.457 * 0.9 / 37530.0) * re * log(re / 7.0)
+        r2 = ratio * ratio
+        r4 = r2 * r2
+        r8 = r4 * r4
+        q = 1.0 + r8 * r8
+        x8 = re / 8.0
+        x8_2 = x8 * x8
+        x8_4 = x8_2 * x8_2
+        x8_12 = x8_4 * x8_4 * x8_4
+        xb = re / 37530.0
+        xb2 = xb * xb
+        xb4 = xb2 * xb2
+        xb8 = xb4 * xb4
+        xb24 = xb8 * xb8 * xb8
+        t = x8_12 * xb24 / (q * sqrt(q))
+        return (64.0 * viscosity / diameter) * u * (1.0 + t) ** (1.0 / 12.0)
     raise ValueError(f"unknown friction model {model!r}; use one of {FRICTION_MODELS} or a number")
 
 
