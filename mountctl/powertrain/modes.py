@@ -213,8 +213,9 @@ def modes(
     freqs, shapes, stiff, iters = f0.copy(), vec.copy(), np.repeat(k0[None], 6, axis=0), []
     alternatives = [()] * 6
     if powertrain.frequency_dependent:
+        solve = _consistent_mode if amplitude is None else _consistent_mode_amplitude
         for k in range(6):
-            fk, phi, kk, n = _consistent_mode(
+            fk, phi, kk, n = solve(
                 powertrain, m, f0[k], vec[:, k], amplitude, harmonics, track, tol, max_iter, k
             )
             freqs[k], shapes[:, k], stiff[k] = fk, phi, kk
@@ -246,29 +247,78 @@ def modes(
     )
 
 
-def _mount_amplitudes(powertrain, phi, amplitude):
-    """Per-mount axial amplitudes (m) of mode ``phi`` scaled to ``amplitude``."""
-    if amplitude is None:
-        return None
-    dep = [m.frequency_dependent for m in powertrain.mounts]
-    w = np.array([abs((m.transform @ phi)[2]) for m in powertrain.mounts])
-    peak = max(w[i] for i in range(len(w)) if dep[i])
-    if peak == 0:
-        return [amplitude if d else None for d in dep]
-    return [
-        max(amplitude * wi / peak, 1e-3 * amplitude) if d else None
-        for wi, d in zip(w, dep, strict=True)
-    ]
+def _axial_fractions(powertrain, phi, dep):
+    """Axial deflection of each frequency-dependent mount in ``phi`` over the largest."""
+    w = np.array([abs((mt.transform @ phi)[2]) for mt in powertrain.mounts])[dep]
+    return w / w.max() if w.max() > 0 else np.ones_like(w)
+
+
+def _consistent_mode_amplitude(pt, m, f0, phi0, amplitude, harmonics, track, tol, max_iter, i):
+    """Mode i consistent with frequency- and amplitude-dependent stiffness.
+
+    Unknowns x = (f / f_lin, rho): the frequency and the axial deflection of each hydraulic
+    mount relative to the largest. The map x -> (frequency, rho) of the eigenmode of
+    Re K(f, A rho) tracked by MAC with the linear consistent mode (f_lin, from
+    :func:`_consistent_mode`) is solved for its fixed point with MINPACK's hybrid method,
+    started there (under plain iteration the per-mount amplitudes drift slowly). Returns
+    (f, phi, K, evaluations).
+    """
+    from scipy.optimize import root
+
+    # start from (and track by MAC against) the linear consistent mode
+    f_lin, phi_ref, _, n_lin = _consistent_mode(
+        pt, m, f0, phi0, None, harmonics, track, tol, max_iter, i
+    )
+    dep = np.array([mt.frequency_dependent for mt in pt.mounts])
+    floor = 1e-3
+    state = {"n": n_lin}
+
+    def evaluate(x):
+        f = f_lin * float(x[0])
+        if not f > 0:
+            raise RuntimeError(f"mode {i + 1}: the iteration left f > 0 (f = {f!r} Hz)")
+        rho = np.clip(x[1:], floor, 1.0)
+        amps = [None] * len(pt.mounts)
+        for j, r in zip(np.flatnonzero(dep), rho, strict=True):
+            amps[j] = amplitude * float(r)
+        kk = pt.stiffness_matrix(f, amplitude=amps, harmonics=harmonics, track=track).real
+        lam, vec = eigh(kk, m)
+        if lam[0] <= 0:
+            raise RuntimeError(
+                f"mode {i + 1}: the storage stiffness at {f:.4g} Hz is not positive definite"
+            )
+        j = int(np.argmax(np.abs(vec.T @ m @ phi_ref)))
+        state["n"] += 1
+        return math.sqrt(lam[j]) / (2 * math.pi), vec[:, j], kk
+
+    def residual(x):
+        fk, phi, _ = evaluate(x)
+        return np.concatenate([[fk / f_lin - x[0]], _axial_fractions(pt, phi, dep) - x[1:]])
+
+    x0 = np.concatenate([[1.0], _axial_fractions(pt, phi_ref, dep)])
+    sol = root(residual, x0, method="hybr", options={"xtol": tol, "maxfev": 20 * max_iter})
+    res = residual(sol.x)
+    if not np.all(np.isfinite(res)) or np.abs(res).max() > max(1e3 * tol, 1e-8):
+        raise RuntimeError(
+            f"mode {i + 1}: the frequency and amplitudes did not converge to consistency with "
+            f"the mounts' dynamic stiffness (residual {np.abs(res).max():.3g}, "
+            f"{sol.message}); start f0 = {f0:.6g} Hz"
+        )
+    fk, phi, kk = evaluate(sol.x)
+    return fk, phi, kk, state["n"]
 
 
 def _consistent_mode(pt, m, f0, phi0, amplitude, harmonics, track, tol, max_iter, index):
-    """Secant iteration on h(f) = g(f) - f for one mode; returns (f, phi, K, evaluations)."""
+    """Secant iteration on h(f) = g(f) - f for one mode (linear stiffness).
+
+    Returns (f, phi, K, evaluations); ``amplitude`` and ``harmonics`` are unused (the
+    signature is shared with :func:`_consistent_mode_amplitude`).
+    """
     ref = phi0.copy()
 
     def g(f):
         nonlocal ref
-        amps = _mount_amplitudes(pt, ref, amplitude)
-        kk = pt.stiffness_matrix(f, amplitude=amps, harmonics=harmonics, track=track).real
+        kk = pt.stiffness_matrix(f, track=track).real
         lam, vec = eigh(kk, m)
         if lam[0] <= 0:
             raise RuntimeError(
