@@ -128,7 +128,7 @@ def test_bad_inertia_raises():
         Powertrain(200.0, [[10, 0, 0], [0, -10, 0], [0, 0, 10]], _mounts())
     with pytest.raises(ValueError, match="not positive definite"):
         Powertrain(200.0, [[10, 11, 0], [11, 10, 0], [0, 0, 10]], _mounts())
-    with pytest.raises(ValueError, match="I1 \\+ I2 >= I3"):
+    with pytest.raises(ValueError, match=r"I1 \+ I2 >= I3"):
         Powertrain(200.0, np.diag([1.0, 1.0, 5.0]), _mounts())
     with pytest.raises(ValueError, match="3 x 3"):
         Powertrain(200.0, np.eye(2), _mounts())
@@ -161,7 +161,7 @@ def test_rank_deficient_layout_raises():
         Powertrain(200.0, j, same)
     # mounts on a line along x: the body turns freely about that line
     line = [Mount((x, 0.0, 0.0), (1e5, 1e5, 1e5)) for x in (-0.3, 0.0, 0.3)]
-    with pytest.raises(ValueError, match="rank 5 < 6.*rx \\+1.000"):
+    with pytest.raises(ValueError, match=r"rank 5 < 6.*rx [+-]1\.000"):
         Powertrain(200.0, j, line)
     with pytest.raises(ValueError, match="at least two mounts"):
         Powertrain(200.0, j, line[:1])
