@@ -171,6 +171,7 @@ def modes(
     track="small_amplitude",
     tol: float = 1e-9,
     max_iter: int = 60,
+    scan: bool = True,
 ) -> ModesResult:
     """Undamped modes of the powertrain, each consistent with its mounts' dynamic stiffness.
 
@@ -192,6 +193,9 @@ def modes(
         Relative frequency tolerance of the consistency iteration.
     max_iter : int
         Iterations per mode before giving up.
+    scan : bool
+        Also scan 0.3-3 times each static-stiffness frequency for the other consistent
+        roots (:attr:`ModesResult.alternatives`; linear stiffness only).
 
     Returns
     -------
@@ -220,7 +224,7 @@ def modes(
             )
             freqs[k], shapes[:, k], stiff[k] = fk, phi, kk
             iters.append(n)
-        if amplitude is None:
+        if amplitude is None and scan:
             roots = _scan_roots(powertrain, m, f0, vec, track)
             alternatives = [
                 tuple(r for r in roots[k] if abs(r - freqs[k]) > 1e-6 * freqs[k]) for k in range(6)
@@ -362,20 +366,26 @@ def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
     local = [mt.local_stiffness(grid, track=track).real for mt in pt.mounts]
     trans = [mt.transform for mt in pt.mounts]
 
-    def g(k, f, kl_rows=None):
-        if kl_rows is None:
-            kk = pt.stiffness_matrix(f, track=track).real
-        else:
-            kk = sum(t.T @ (kl[:, None] * t) for t, kl in zip(trans, kl_rows, strict=True))
+    def eig(kk):
         lam, v = eigh(kk, m)
-        j = int(np.argmax(np.abs(v.T @ m @ vec[:, k])))
-        return math.sqrt(max(lam[j], 0.0)) / (2 * math.pi)
+        return np.sqrt(np.clip(lam, 0.0, None)) / (2 * math.pi), v
 
+    def pick(k, freqs, v):
+        return freqs[int(np.argmax(np.abs(v.T @ m @ vec[:, k])))]
+
+    def g(k, f):
+        return pick(k, *eig(pt.stiffness_matrix(f, track=track).real))
+
+    # one eigen-solution per grid point, shared by the six modes
+    grid_eig = [
+        eig(sum(t.T @ (kl[i][:, None] * t) for t, kl in zip(trans, local, strict=True)))
+        for i in range(grid.size)
+    ]
     roots = []
     for k in range(6):
         lo, hi = 0.3 * f0[k], 3.0 * f0[k]
         sel = np.flatnonzero((grid >= lo) & (grid <= hi))
-        h = np.array([g(k, grid[i], [kl[i] for kl in local]) - grid[i] for i in sel])
+        h = np.array([pick(k, *grid_eig[i]) - grid[i] for i in sel])
         found = []
         for a, b in zip(range(len(sel) - 1), range(1, len(sel)), strict=True):
             if h[a] == 0 or h[a] * h[b] < 0:
