@@ -208,3 +208,35 @@ def test_block_bad_input():
         mount_block_3d(mountctl.presets.yim2002_mount(), rename={"nope": "x"})
     with pytest.raises(ValueError, match="base"):
         powertrain_block(yim2002_powertrain(), base="wobbly")
+
+
+def test_amplitude_dependent_response_is_the_single_mount_harmonic_balance():
+    pytest.importorskip("mountctl.harmonic_balance")
+    from mountctl.powertrain import EngineExcitation
+
+    hyd = mountctl.presets.yim2002_mount()
+    eng = mountctl.presets.yim2002_engine()
+    # four hydraulic mounts under a 300 kg body, symmetric about the CG, pure vertical load:
+    # each mount carries a 75 kg engine and a quarter of the force, the paper's eq. (9) model
+    mounts = [Mount((sx * 0.3, sy * 0.2, 0.0), hyd) for sx in (1, -1) for sy in (1, -1)]
+    pt = Powertrain(4 * eng.mass, np.diag([9.0, 14.0, 12.0]), mounts)
+    fz = 4 * 4 * eng.reciprocating_mass * eng.crank_radius**2 / eng.rod_length
+    exc = EngineExcitation(
+        orders=np.array([2]),
+        per_omega2=np.array([[0, 0, fz, 0, 0, 0]], dtype=complex),
+        constant=np.zeros((1, 6), dtype=complex),
+    )
+    rpm = np.array([250.0, 330.0, 400.0, 900.0])
+    res = forced_response(pt, rpm, exc, amplitude_dependent=True)
+    ref = mountctl.engine_response(hyd, eng, rpm, harmonics=1)
+    np.testing.assert_allclose(np.abs(res.displacement[0, :, 2]), ref.displacement, rtol=1e-7)
+    np.testing.assert_allclose(np.abs(res.mount_force[0, :, 0, 2]), ref.transmitted_force,
+                               rtol=1e-7)  # fmt: skip
+    assert res.amplitude_dependent and res.iterations > 1
+    # a vanishing load recovers the linear (laminar) response
+    small = EngineExcitation(exc.orders, exc.per_omega2 * 1e-6, exc.constant)
+    lin = forced_response(pt, rpm, small)
+    nl = forced_response(pt, rpm, small, amplitude_dependent=True)
+    np.testing.assert_allclose(nl.displacement, lin.displacement, rtol=1e-3)
+    with pytest.raises(ValueError, match="rpm > 0"):
+        forced_response(pt, [0.0, 300.0], exc, amplitude_dependent=True)

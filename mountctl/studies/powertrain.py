@@ -18,7 +18,15 @@ from ..registry import register
 __all__ = ["compute", "plot", "run"]
 
 
-def compute(n_rpm: int = 300, *, amplitude: float | None = None):
+def _have_harmonic_balance() -> bool:
+    try:
+        import mountctl.harmonic_balance  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3):
     """Modes and second/fourth-order response of the Table 4 powertrain, rubber and hydraulic.
 
     Parameters
@@ -26,7 +34,9 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = None):
     n_rpm : int
         Engine speeds between 150 and 3000 rpm.
     amplitude : float, optional
-        If given (m), also the hydraulic modes at that modal amplitude (harmonic balance).
+        Modal amplitude (m) of the amplitude-dependent hydraulic modes; with it also the
+        amplitude-dependent (harmonic-balance) forced response. Skipped (``None``) when
+        :mod:`mountctl.harmonic_balance` is not available.
     """
     rubber, hydraulic = yim2002_powertrain("rubber"), yim2002_powertrain("hydraulic")
     rpm = np.linspace(150.0, 3000.0, n_rpm)
@@ -39,8 +49,12 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = None):
             "response": forced_response(pt, rpm, exc),
         }
     out["static_load_kg"] = hydraulic.static_deflection(9.81)[1][:, 2] / 9.81
-    if amplitude is not None:
+    out["amplitude"] = amplitude if _have_harmonic_balance() else None
+    if out["amplitude"] is not None:
         out["hydraulic"]["modes_amplitude"] = hydraulic.modes(amplitude=amplitude)
+        out["hydraulic"]["response_hb"] = forced_response(
+            hydraulic, rpm, engine_excitation(hydraulic, orders=(2,)), amplitude_dependent=True
+        )
     return out
 
 
@@ -51,12 +65,17 @@ def plot(data):
     fig1, axs = plt.subplots(2, 1, figsize=(6.4, 7.0), layout="constrained")
     energy_plot(data["rubber"]["modes"], axs[0], title="rubber mounts")
     energy_plot(data["hydraulic"]["modes"], axs[1], title="hydraulic mounts (linear)")
+    hb = "response_hb" in data["hydraulic"]
+    right = data["hydraulic"]["response_hb" if hb else "response"]
     fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
     forced_response_plot(data["rubber"]["response"], axs[0], label="rubber", order=2)
-    forced_response_plot(data["hydraulic"]["response"], axs[1], label="hydraulic", order=2)
+    forced_response_plot(right, axs[1], label="hydraulic" + (" (HB)" if hb else ""), order=2)
     fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
-    for key, style in (("rubber", "-"), ("hydraulic", "--")):
-        res = data[key]["response"]
+    curves = [("rubber", data["rubber"]["response"], "-"),
+              ("hydraulic, linear", data["hydraulic"]["response"], "--")]  # fmt: skip
+    if hb:
+        curves.append(("hydraulic, HB", data["hydraulic"]["response_hb"], ":"))
+    for key, res, style in curves:
         forced_response_plot(res, axs[0], quantity="displacement", coordinate="z",
                              label=key, ls=style)  # fmt: skip
         forced_response_plot(res, axs[1], quantity="displacement", coordinate="ry",
@@ -98,8 +117,10 @@ def run(ctx):
     ctx.record("powertrain.reciprocating_mass_kg", pt.crank_train.reciprocating_mass)
     ctx.record("powertrain.static_load_per_mount_kg", data["static_load_kg"])
     peaks, at = {}, {}
-    for key in ("rubber", "hydraulic"):
-        res = data[key]["response"]
+    cases = {"rubber": data["rubber"]["response"], "hydraulic": data["hydraulic"]["response"]}
+    if "response_hb" in data["hydraulic"]:
+        cases["hydraulic_hb"] = data["hydraulic"]["response_hb"]
+    for key, res in cases.items():
         axial = np.abs(res.mount_force[0, :, :, 2]).max(axis=1)
         peaks[key], at[key] = float(axial.max()), float(res.rpm[int(axial.argmax())])
     ctx.record("powertrain.peak_axial_mount_force_order2_n", peaks)
@@ -125,11 +146,21 @@ def run(ctx):
             "roots (the mode pairs with the fluid column): " + "; ".join(alt) + ".\n"
         )
     ctx.report("| quantity | value |\n|---|---|\n" + _axis_table(mh))
-    ctx.report(
-        "Largest second-order axial mount force, 150-3000 rpm (linear mounts, inertia "
-        f"excitation only): rubber {peaks['rubber']:.0f} N at {at['rubber']:.0f} rpm, "
-        f"hydraulic {peaks['hydraulic']:.0f} N at {at['hydraulic']:.0f} rpm.\n"
+    if "modes_amplitude" in data["hydraulic"]:
+        ma = data["hydraulic"]["modes_amplitude"]
+        ctx.record("powertrain.hydraulic_frequencies_hz_at_amplitude", ma.frequencies)
+        ctx.report(
+            f"**Hydraulic mounts at {1e3 * data['amplitude']:g} mm modal amplitude** (each "
+            "mode consistent with the harmonic-balance stiffness of every mount at its own "
+            "deflection in the mode):\n\n" + ma.table() + "\n"
+        )
+    text = "Largest second-order axial mount force, 150-3000 rpm (inertia excitation only): " + (
+        ", ".join(
+            f"{k.replace('_hb', ' (harmonic balance)')} {peaks[k]:.0f} N at {at[k]:.0f} rpm"
+            for k in peaks
+        )
     )
+    ctx.report(text + ".\n")
     fig1, fig2, fig3 = plot(data)
     ctx.report(ctx.savefig(fig1, "powertrain_energy.png", "Modal kinetic-energy distribution"))
     ctx.report(ctx.savefig(fig2, "powertrain_mount_force.png", "Second-order axial mount forces"))
