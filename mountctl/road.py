@@ -1,0 +1,409 @@
+"""Road inputs: profiles as pure functions of distance, and the wheel inputs along the road.
+
+A road is an object with ``elevation(x)``: the height (m, +z up) of the road surface at the
+distance ``x`` (m) along it. The generators are seeded and repeatable:
+
+:func:`iso8608_road`
+    ISO 8608 random road of class A to H: a sum of cosines with deterministic amplitudes and
+    random phases (the method of ISO 8608:2016, Annex F, after Shinozuka), displacement PSD
+    G_d(n) = G_d(n_0) (n/n_0)^{-w} with n_0 = 0.1 cycle/m, waviness w = 2 and the geometric
+    mean class value G_d(n_0) = 16e-6 4^k m^3 (k = 0 for A, ..., 7 for H).
+:func:`paper_rough_road`
+    the "typical rough road profile of 5 cm" of Yim et al., Section V (see there for what the
+    5 cm measures).
+:class:`Bump`
+    a single raised-cosine (haversine) bump.
+
+Random profiles are zero for x < 0 and fade in over ``fade_in`` metres (a raised-cosine ramp),
+so that a vehicle starting at rest at static equilibrium on the flat approach meets the
+roughness without a step.
+
+:func:`road_inputs` turns a road into the time histories at the wheels of a vehicle driving at
+constant speed: the rear axle sees the front axle's input delayed by wheelbase/speed
+(:func:`axle_delay`); the left and right tracks are either identical (fully coherent: no roll
+excitation) or two independent realizations (incoherent at every wavelength; real roads lie
+in between, with a coherence that falls with wavenumber, which ISO 8608 does not specify).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import nonnegative, positive
+
+__all__ = [
+    "ISO8608_CLASSES",
+    "ISO8608_N0",
+    "MPH",
+    "PAPER_ROUGH_ROAD_RANGE",
+    "PAPER_SPEED",
+    "Bump",
+    "HarmonicRoad",
+    "axle_delay",
+    "iso8608_class_value",
+    "iso8608_psd",
+    "iso8608_road",
+    "paper_rough_road",
+    "road_inputs",
+]
+
+MPH = 0.44704
+"""One mile per hour in m/s."""
+
+PAPER_SPEED = 18 * MPH
+"""The paper's vehicle speed, 18 mph = 8.047 m/s (Section V)."""
+
+PAPER_ROUGH_ROAD_RANGE = 0.05
+"""The paper's "rough road profile of 5 cm", read as the elevation range (max - min), m."""
+
+ISO8608_N0 = 0.1
+"""ISO 8608 reference spatial frequency n_0, cycle/m."""
+
+ISO8608_CLASSES = "ABCDEFGH"
+"""ISO 8608 road classes, A (very good) to H (very poor)."""
+
+_ISO_BAND = (0.011, 2.83)  # the spatial-frequency band of ISO 8608's classification, cycle/m
+_CHUNK = 2**20  # elements per block when summing cosines (memory bound, ~8 MB)
+
+
+def iso8608_class_value(road_class: str) -> float:
+    """Geometric-mean displacement PSD G_d(n_0) of an ISO 8608 class, m^3 (= m^2/(cycle/m)).
+
+    ``16e-6 * 4**k`` with k = 0 for class A, 1 for B, ..., 7 for H (ISO 8608:2016, Table 1).
+
+    >>> iso8608_class_value("C") * 1e6
+    256.0
+    """
+    if (
+        not isinstance(road_class, str)
+        or len(road_class) != 1
+        or road_class.upper() not in (ISO8608_CLASSES)
+    ):
+        raise ValueError(f"road_class must be one of {list(ISO8608_CLASSES)}, got {road_class!r}")
+    return 16e-6 * 4.0 ** ISO8608_CLASSES.index(road_class.upper())
+
+
+def iso8608_psd(n, road_class: str, waviness: float = 2.0):
+    """ISO 8608 displacement PSD G_d(n) = G_d(n_0) (n/n_0)^{-w}, m^3, at spatial frequency n.
+
+    Parameters
+    ----------
+    n : float or array
+        Spatial frequency, cycle/m (> 0).
+    road_class : str
+        ``"A"`` to ``"H"``.
+    waviness : float
+        Exponent w (ISO 8608: 2).
+    """
+    n = np.asarray(n, dtype=float)
+    if np.any(~np.isfinite(n)) or np.any(n <= 0):
+        raise ValueError(f"n must be finite and positive (cycle/m), got {n!r}")
+    w = positive("waviness", waviness)
+    return iso8608_class_value(road_class) * (n / ISO8608_N0) ** (-w)
+
+
+def _fade(x, fade_in: float):
+    """Raised-cosine ramp: 0 for x <= 0, 1 for x >= fade_in."""
+    x = np.asarray(x, dtype=float)
+    if fade_in == 0.0:
+        return (x >= 0).astype(float)
+    s = np.clip(x / fade_in, 0.0, 1.0)
+    return 0.5 * (1.0 - np.cos(math.pi * s))
+
+
+@dataclass(frozen=True, eq=False)
+class HarmonicRoad:
+    """A road profile as a finite sum of cosines, faded in from x = 0.
+
+    .. math::
+
+        z(x) = r(x) \\sum_i a_i \\cos(2\\pi n_i x + \\varphi_i)
+
+    with the raised-cosine ramp r(x) (0 for x < 0, 1 beyond ``fade_in``).
+
+    Attributes
+    ----------
+    wavenumber : ndarray
+        Spatial frequencies n_i, cycle/m.
+    amplitude : ndarray
+        Amplitudes a_i, m.
+    phase : ndarray
+        Phases phi_i, rad.
+    fade_in : float
+        Length of the ramp, m.
+    description : str
+        How the profile was made (generator, class, seed).
+    """
+
+    wavenumber: np.ndarray
+    amplitude: np.ndarray
+    phase: np.ndarray
+    fade_in: float = 0.0
+    description: str = ""
+
+    def __post_init__(self):
+        n = np.asarray(self.wavenumber, dtype=float).ravel()
+        a = np.asarray(self.amplitude, dtype=float).ravel()
+        p = np.asarray(self.phase, dtype=float).ravel()
+        if not (n.shape == a.shape == p.shape) or n.size == 0:
+            raise ValueError(
+                f"wavenumber, amplitude and phase must be non-empty and of equal length, "
+                f"got {n.size}, {a.size}, {p.size}"
+            )
+        for name, v in (("wavenumber", n), ("amplitude", a), ("phase", p)):
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"{name} must be finite")
+        if np.any(n < 0) or np.any(a < 0):
+            raise ValueError("wavenumber and amplitude must be non-negative")
+        object.__setattr__(self, "wavenumber", n)
+        object.__setattr__(self, "amplitude", a)
+        object.__setattr__(self, "phase", p)
+        object.__setattr__(self, "fade_in", nonnegative("fade_in", self.fade_in))
+
+    @property
+    def variance(self) -> float:
+        """Variance of the profile beyond the ramp, sum a_i^2 / 2, m^2."""
+        return float(np.sum(self.amplitude**2) / 2)
+
+    def elevation(self, x) -> np.ndarray:
+        """Road height z(x), m, at distance(s) ``x`` (m)."""
+        x = np.asarray(x, dtype=float)
+        if not np.all(np.isfinite(x)):
+            raise ValueError("x must be finite (m)")
+        flat = x.ravel()
+        out = np.empty_like(flat)
+        step = max(1, _CHUNK // self.wavenumber.size)
+        k = 2 * math.pi * self.wavenumber
+        for i in range(0, flat.size, step):
+            xs = flat[i : i + step]
+            out[i : i + step] = np.cos(np.outer(xs, k) + self.phase) @ self.amplitude
+        return (out * _fade(flat, self.fade_in)).reshape(x.shape)
+
+    def scaled(self, factor: float, description: str | None = None) -> HarmonicRoad:
+        """The same profile with every amplitude multiplied by ``factor``."""
+        return HarmonicRoad(
+            self.wavenumber,
+            self.amplitude * positive("factor", factor),
+            self.phase,
+            self.fade_in,
+            self.description if description is None else description,
+        )
+
+
+@dataclass(frozen=True)
+class Bump:
+    """A single raised-cosine bump on a flat road.
+
+    .. math::
+
+        z(x) = \\frac{h}{2}\\left(1 - \\cos\\frac{2\\pi (x - x_0)}{\\ell}\\right),
+        \\quad x_0 \\le x \\le x_0 + \\ell, \\qquad 0 \\text{ elsewhere}
+
+    Parameters
+    ----------
+    height : float
+        Bump height h, m (negative for a pothole).
+    length : float
+        Bump length l along the road, m.
+    position : float
+        Start of the bump x_0, m.
+    """
+
+    height: float
+    length: float
+    position: float = 5.0
+
+    def __post_init__(self):
+        h = float(self.height)
+        if not math.isfinite(h) or h == 0:
+            raise ValueError(f"height must be finite and non-zero (m), got {self.height!r}")
+        object.__setattr__(self, "height", h)
+        object.__setattr__(self, "length", positive("length", self.length))
+        p = float(self.position)
+        if not math.isfinite(p):
+            raise ValueError(f"position must be finite (m), got {self.position!r}")
+        object.__setattr__(self, "position", p)
+
+    def elevation(self, x) -> np.ndarray:
+        """Road height z(x), m, at distance(s) ``x`` (m)."""
+        x = np.asarray(x, dtype=float)
+        s = (x - self.position) / self.length
+        inside = (s >= 0) & (s <= 1)
+        return np.where(inside, 0.5 * self.height * (1 - np.cos(2 * math.pi * s)), 0.0)
+
+
+def iso8608_road(
+    road_class: str,
+    length: float = 200.0,
+    *,
+    seed: int = 0,
+    band=_ISO_BAND,
+    waviness: float = 2.0,
+    fade_in: float = 5.0,
+) -> HarmonicRoad:
+    """ISO 8608 random road of a class: a sum of cosines with random phases.
+
+    .. math::
+
+        z(x) = \\sum_i \\sqrt{2 G_d(n_i) \\Delta n} \\cos(2\\pi n_i x + \\varphi_i),
+        \\qquad n_i = i \\Delta n,\\ \\Delta n = 1/\\text{length}
+
+    over the spatial frequencies n_i in ``band``, phases phi_i uniform on [0, 2 pi) drawn
+    from ``numpy.random.default_rng(seed)``. Each cosine carries the PSD's power in its bin,
+    so the one-sided PSD of the profile is G_d(n) and its variance
+    G_d(n_0) n_0^2 (1/n_lo - 1/n_hi) for w = 2. The profile repeats after ``length``.
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` (very good) to ``"H"`` (very poor), see :func:`iso8608_class_value`.
+    length : float
+        Road length, m: sets the frequency spacing 1/length (use at least the distance driven).
+    seed : int
+        Seed of the random phases.
+    band : (float, float)
+        Spatial-frequency band, cycle/m. Default: ISO 8608's classification band 0.011-2.83
+        cycle/m (wavelengths 91 m to 0.35 m; at 18 mph, 0.09 to 23 Hz).
+    waviness : float
+        PSD exponent w (ISO 8608: 2).
+    fade_in : float
+        Ramp length at the start, m.
+
+    Returns
+    -------
+    HarmonicRoad
+    """
+    length = positive("length", length)
+    lo, hi = (positive("band[0]", band[0]), positive("band[1]", band[1]))
+    if hi <= lo:
+        raise ValueError(f"band must be increasing (cycle/m), got {band!r}")
+    dn = 1.0 / length
+    i = np.arange(math.ceil(lo / dn), math.floor(hi / dn) + 1)
+    if i.size < 2:
+        raise ValueError(f"length {length} m is too short for the band {band!r} cycle/m")
+    n = i * dn
+    amp = np.sqrt(2.0 * iso8608_psd(n, road_class, waviness) * dn)
+    rng = np.random.default_rng(seed)
+    phase = rng.uniform(0.0, 2 * math.pi, n.size)
+    return HarmonicRoad(
+        n,
+        amp,
+        phase,
+        fade_in,
+        f"ISO 8608 class {road_class.upper()}, w = {waviness:g}, band {lo:g}-{hi:g} cycle/m, "
+        f"length {length:g} m, seed {seed}",
+    )
+
+
+def paper_rough_road(
+    length: float = 200.0,
+    *,
+    seed: int = 2002,
+    elevation_range: float = PAPER_ROUGH_ROAD_RANGE,
+    band=(0.1, _ISO_BAND[1]),
+    fade_in: float = 5.0,
+) -> HarmonicRoad:
+    """The paper's "typical rough road profile of 5 cm" (Yim et al., Section V), made definite.
+
+    The paper gives only "5 cm" and the speed (18 mph). We read the 5 cm as the **elevation
+    range** of the profile, crest to trough (max - min over ``length``): the number one reads
+    off a plotted profile, and the only reading that fixes a random road's severity with one
+    length. The profile is an ISO 8608 random road (waviness 2) restricted to the wavelengths
+    that excite a car at 18 mph, 10 m to 0.35 m (0.1-2.83 cycle/m, 0.8-23 Hz: body bounce,
+    engine bounce on the mounts near 11 Hz, wheel hop), so that the 5 cm is not spent on
+    undulations too long to shake anything; it is scaled so that max - min over
+    ``0 <= x <= length`` equals ``elevation_range`` exactly. For the default seed this is an
+    ISO class D (poor) road by its G_d(n_0) (:attr:`HarmonicRoad.description` gives the value).
+
+    Parameters
+    ----------
+    length : float
+        Road length, m (200 m: 25 s at 18 mph).
+    seed : int
+        Seed of the phases.
+    elevation_range : float
+        Max - min of the profile, m (0.05).
+    band : (float, float)
+        Spatial-frequency band, cycle/m.
+    fade_in : float
+        Ramp length, m.
+
+    Returns
+    -------
+    HarmonicRoad
+    """
+    base = iso8608_road("A", length, seed=seed, band=band, fade_in=fade_in)
+    x = np.linspace(0.0, length, int(length / 0.01) + 1)
+    z = base.elevation(x)
+    factor = positive("elevation_range", elevation_range) / (z.max() - z.min())
+    g0 = iso8608_class_value("A") * factor**2
+    k = math.log(g0 / 16e-6, 4)
+    cls = ISO8608_CLASSES[min(7, max(0, round(k)))]
+    return base.scaled(
+        factor,
+        f"paper rough road: range {elevation_range * 100:g} cm over {length:g} m, ISO 8608 "
+        f"shape w = 2, band {band[0]:g}-{band[1]:g} cycle/m, G_d(n0) = {g0 * 1e6:.0f}e-6 m^3 "
+        f"(class {cls}), seed {seed}",
+    )
+
+
+def axle_delay(wheelbase: float, speed: float) -> float:
+    """Time (s) between the front and the rear axle passing the same point: wheelbase/speed."""
+    return positive("wheelbase", wheelbase) / positive("speed", speed)
+
+
+def road_inputs(road, time, speed: float, *, wheelbase=None, right=None, start: float = 0.0):
+    """Road heights under the wheels of a vehicle at constant speed, m.
+
+    The front axle is at distance ``start + speed t``; the rear axle ``wheelbase`` behind it
+    (the same input delayed by :func:`axle_delay`).
+
+    Parameters
+    ----------
+    road : object with ``elevation(x)``
+        The (left) track, e.g. :func:`iso8608_road`, :func:`paper_rough_road`, :class:`Bump`.
+    time : array_like
+        Time points, s.
+    speed : float
+        m/s (> 0).
+    wheelbase : float, optional
+        m. Without it: one input (a quarter car).
+    right : "identical" or road, optional
+        The right track for a four-wheel vehicle: ``"identical"`` (the same profile: no roll
+        input) or an independent road. Needs ``wheelbase``.
+    start : float
+        Front-axle position at t = 0, m.
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``{"z_road": ...}`` (quarter car), ``{"z_road_front", "z_road_rear"}`` (half car) or
+        ``{"z_road_fl", "z_road_fr", "z_road_rl", "z_road_rr"}`` (full vehicle).
+    """
+    if not callable(getattr(road, "elevation", None)):
+        raise ValueError(f"road must have an elevation(x) method, got {road!r}")
+    t = np.asarray(time, dtype=float)
+    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
+        raise ValueError("time must be a non-empty 1-D array of finite times (s)")
+    v = positive("speed", speed)
+    x = start + v * t
+    if wheelbase is None:
+        if right is not None:
+            raise ValueError("right needs a wheelbase (a four-wheel vehicle)")
+        return {"z_road": road.elevation(x)}
+    wb = positive("wheelbase", wheelbase)
+    front, rear = road.elevation(x), road.elevation(x - wb)
+    if right is None:
+        return {"z_road_front": front, "z_road_rear": rear}
+    if isinstance(right, str):
+        if right != "identical":
+            raise ValueError(f"right must be 'identical' or a road, got {right!r}")
+        rf, rr = front, rear
+    elif callable(getattr(right, "elevation", None)):
+        rf, rr = right.elevation(x), right.elevation(x - wb)
+    else:
+        raise ValueError(f"right must be 'identical' or a road, got {right!r}")
+    return {"z_road_fl": front, "z_road_fr": rf, "z_road_rl": rear, "z_road_rr": rr}

@@ -1,0 +1,198 @@
+"""The full vehicle: body heave, roll and pitch on four wheels, the 6-DOF powertrain on mounts.
+
+Blocks wired by signal name (ISO 8855 axes, x forward, y left, z up)::
+
+    road fl/fr/rl/rr --tyre-- wheel --suspension-- body (heave, roll, pitch)
+                                                    |  mounts (3-D two-ports,
+                                                    |  :func:`mountctl.powertrain.mount_block_3d`)
+                                                  powertrain (6-DOF rigid body,
+                                                  :func:`mountctl.powertrain.rigid_body_block`)
+                                                    <- f_engine (vertical, at its CG)
+
+The body is a ride model: its longitudinal, lateral and yaw motions are held; a point at
+r = (x, y, z) from its CG moves by (theta z, -phi z, w + phi y - theta x) for heave w, roll
+phi and pitch theta (the small-rotation cross product), so the mounts' horizontal forces act
+on the body's roll and pitch through their height. Each mount's base is the body point at
+the mount's position (powertrain position plus the mount's offset).
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from ._assembly import open_signals
+from .blocks import _static, point_mass, rigid_body, spring_damper, tyre_spring
+from .params import FullVehicleParams
+
+__all__ = ["CORNERS", "full_vehicle"]
+
+CORNERS = ("fl", "fr", "rl", "rr")
+"""Wheel stations: front left, front right, rear left, rear right."""
+
+_XYZ = ("x", "y", "z")
+
+
+def _body_jacobian(r) -> np.ndarray:
+    """3 x 3 map from (heave, roll, pitch) to the displacement of the body point r."""
+    x, y, z = r
+    return np.array([[0.0, 0.0, z], [0.0, -z, 0.0], [1.0, y, -x]])
+
+
+def full_vehicle(
+    params: FullVehicleParams,
+    powertrain=None,
+    *,
+    track="small_amplitude",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    name: str = "full_vehicle",
+) -> ct.StateSpace:
+    """Full vehicle ride model with the powertrain as a 6-DOF rigid body on its mounts.
+
+    Parameters
+    ----------
+    params : FullVehicleParams
+        See :func:`mountctl.vehicle.default_full_vehicle`.
+    powertrain : mountctl.powertrain.Powertrain, optional
+        Mass, inertia tensor and mounts (positions relative to its CG, orientations, rubber
+        or hydraulic), e.g. :func:`mountctl.presets.yim2002_powertrain`; its CG sits at
+        ``params.powertrain_position``. Without it the classic 7-DOF ride model.
+    track, rubber, reference_frequency
+        Passed to every mount (:func:`mountctl.powertrain.mount_block_3d`); with
+        ``track="open"`` mount n's channels are the input ``f_track_{n}`` and the output
+        ``v_chamber_{n}``.
+    name : str
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``z_road_fl, z_road_fr, z_road_rl, z_road_rr`` (m), ``gravity`` (m/s^2) and,
+        with a powertrain, ``f_engine`` (N, vertical at its CG). Outputs: ``z_body,
+        roll_body, pitch_body, v_body, a_body`` (heave at the CG), ``roll_acc_body,
+        pitch_acc_body``, ``a_body_{c}`` (vertical, at each wheel station c); per corner
+        ``z_wheel_{c}, a_wheel_{c}, suspension_travel_{c}, tyre_deflection_{c}, f_tyre_{c}``;
+        with a powertrain ``z_engine, a_engine`` (vertical at its CG), ``ax_engine,
+        ay_engine, roll_engine, pitch_engine, yaw_engine``, ``f_mount`` (total vertical
+        mount force on the body) and per mount n ``a_body_mount_{n}`` (body, vertical, at
+        the attachment), ``f_mount_{n}`` (vertical force on the body), ``mount_deflection_{n}``
+        (vertical) and, hydraulic, ``p_chamber_{n}``.
+    """
+    if not isinstance(params, FullVehicleParams):
+        raise ValueError(f"params must be a FullVehicleParams, got {params!r}")
+    a, b = params.cg_to_front, params.cg_to_rear
+    tf, tr = params.track_front / 2, params.track_rear / 2
+    corner_pos = {"fl": (a, tf, 0.0), "fr": (a, -tf, 0.0), "rl": (-b, tr, 0.0)}
+    corner_pos["rr"] = (-b, -tr, 0.0)
+    points = {c: _body_jacobian(r) for c, r in corner_pos.items()}
+    mounts = []
+    if powertrain is not None:
+        from ..powertrain import Powertrain
+
+        if not isinstance(powertrain, Powertrain):
+            raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
+        mounts = list(powertrain.mounts)
+        p0 = np.array(params.powertrain_position)
+        for m in mounts:
+            points[f"mount_{m.name}"] = _body_jacobian(p0 + m.r)
+    body = rigid_body(
+        params.body_mass,
+        [params.roll_inertia, params.pitch_inertia],
+        ["z", "roll", "pitch"],
+        points,
+        directions="xyz",
+        name="body",
+    )
+    systems = [body]
+    connections = []
+    gravity = ["body.g"]
+    inplist, inputs = [], []
+    outlist = ["body.z", "body.roll", "body.pitch", "body.dz", "body.ddz", "body.ddroll"]
+    outlist += ["body.ddpitch"] + [f"body.az_{c}" for c in CORNERS]
+    outputs = ["z_body", "roll_body", "pitch_body", "v_body", "a_body", "roll_acc_body"]
+    outputs += ["pitch_acc_body"] + [f"a_body_{c}" for c in CORNERS]
+    for c in CORNERS:
+        corner = params.front if c[0] == "f" else params.rear
+        w, s, t = f"wheel_{c}", f"susp_{c}", f"tyre_{c}"
+        systems += [
+            point_mass(corner.unsprung_mass, name=w),
+            spring_damper(corner.k_suspension, corner.c_suspension, name=s),
+            tyre_spring(corner.k_tyre, name=t),
+        ]
+        connections += [
+            [f"{s}.x_top", f"body.z_{c}"],
+            [f"{s}.v_top", f"body.vz_{c}"],
+            [f"{s}.x_base", f"{w}.z"],
+            [f"{s}.v_base", f"{w}.v"],
+            [f"{t}.x_wheel", f"{w}.z"],
+            [f"body.fz_{c}", f"{s}.f_top"],
+            [f"{w}.f", f"{s}.f_base", f"{t}.f_wheel"],
+        ]
+        gravity.append(f"{w}.g")
+        inplist.append([f"{t}.x_road"])
+        inputs.append(f"z_road_{c}")
+        outlist += [f"{w}.z", f"{w}.a", f"{s}.travel", f"{t}.deflection", f"{t}.f_wheel"]
+        outputs += [
+            f"z_wheel_{c}",
+            f"a_wheel_{c}",
+            f"suspension_travel_{c}",
+            f"tyre_deflection_{c}",
+            f"f_tyre_{c}",
+        ]
+    if powertrain is not None:
+        from ..powertrain import mount_block_3d, rigid_body_block
+
+        pt = rigid_body_block(
+            powertrain.mass,
+            powertrain.inertia_tensor,
+            {m.name: m.position for m in mounts},
+            name="powertrain",
+        )
+        pt_g = _static([[-powertrain.mass]], ["g"], ["f"], "powertrain_gravity")
+        systems += [pt, pt_g]
+        gravity.append("powertrain_gravity.g")
+        connections.append(["powertrain.fz", "powertrain_gravity.f"])
+        inplist.append(["powertrain.fz"])
+        inputs.append("f_engine")
+        outlist += ["powertrain.z", "powertrain.az", "powertrain.ax", "powertrain.ay"]
+        outlist += ["powertrain.rx", "powertrain.ry", "powertrain.rz"]
+        outlist.append([f"mount_{m.name}.fz_base" for m in mounts])
+        outputs += ["z_engine", "a_engine", "ax_engine", "ay_engine"]
+        outputs += ["roll_engine", "pitch_engine", "yaw_engine", "f_mount"]
+        for m in mounts:
+            n, bn = m.name, f"mount_{m.name}"
+            blk = mount_block_3d(
+                m, name=bn, track=track, rubber=rubber, reference_frequency=reference_frequency
+            )
+            systems.append(blk)
+            for ax in _XYZ:
+                connections += [
+                    [f"{bn}.{ax}_top", f"powertrain.{ax}_{n}"],
+                    [f"{bn}.v{ax}_top", f"powertrain.v{ax}_{n}"],
+                    [f"{bn}.{ax}_base", f"body.{ax}_{bn}"],
+                    [f"{bn}.v{ax}_base", f"body.v{ax}_{bn}"],
+                    [f"powertrain.f{ax}_{n}", f"{bn}.f{ax}_top"],
+                    [f"body.f{ax}_{bn}", f"{bn}.f{ax}_base"],
+                ]
+            outlist += [f"body.az_{bn}", f"{bn}.fz_base", [f"powertrain.z_{n}", f"-body.z_{bn}"]]
+            outputs += [f"a_body_{bn}", f"f_mount_{n}", f"mount_deflection_{n}"]
+            if "p_chamber" in blk.output_labels:
+                outlist.append(f"{bn}.p_chamber")
+                outputs.append(f"p_chamber_{n}")
+            ch_in, ch_inputs, ch_out, ch_outputs = open_signals(m.stiffness, n, track)
+            inplist += [[s.replace(f"{n}.", f"{bn}.", 1)] for s in ch_in]
+            inputs += ch_inputs
+            outlist += [s.replace(f"{n}.", f"{bn}.", 1) for s in ch_out]
+            outputs += ch_outputs
+    inplist.insert(4, gravity)
+    inputs.insert(4, "gravity")
+    return ct.interconnect(
+        systems,
+        connections=connections,
+        inplist=inplist,
+        inputs=inputs,
+        outlist=outlist,
+        outputs=outputs,
+        name=name,
+        check_unused=False,
+    )

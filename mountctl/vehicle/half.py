@@ -1,0 +1,205 @@
+"""The pitch-plane half car (bicycle model) with the engine on its mounts.
+
+Blocks wired by signal name::
+
+    road front --tyre-- wheel --suspension--+                 +-- mount1 --+
+                                             body (heave, pitch)-- mount2 -- engine (heave,
+    road rear  --tyre-- wheel --suspension--+                 +-- mount3 --+  pitch) <- f_engine
+
+Axes: x forward, z up, pitch positive nose down, so a point at x rises by z - x theta
+(:mod:`mountctl.vehicle.blocks`). Each mount is vertical and attaches to the body directly
+under its engine point.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import control as ct
+
+from ._assembly import check_mount, mount_system, open_signals
+from .blocks import point_mass, rigid_body, spring_damper, tyre_spring
+from .params import HalfCarParams, PitchPlaneEngine
+
+__all__ = ["half_car", "mount_names"]
+
+
+def mount_names(n: int) -> list[str]:
+    """Names of the ``n`` mounts of the half car and full vehicle: ``mount1 ... mount{n}``."""
+    return [f"mount{i + 1}" for i in range(n)]
+
+
+def _mount_list(mount, n: int) -> list:
+    if isinstance(mount, Sequence) and not isinstance(mount, str):
+        mounts = list(mount)
+        if len(mounts) != n:
+            raise ValueError(f"mount: {n} mounts needed, got {len(mounts)}")
+    else:
+        mounts = [mount] * n
+    for i, m in enumerate(mounts):
+        check_mount(m, f"mount[{i}]")
+    return mounts
+
+
+def half_car(
+    params: HalfCarParams,
+    engine: PitchPlaneEngine | None = None,
+    mount=None,
+    *,
+    track="small_amplitude",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    name: str = "half_car",
+) -> ct.StateSpace:
+    """Pitch-plane half car, with the engine (heave and pitch) on vertical mounts.
+
+    .. math::
+
+        m_b \\ddot z = \\sum_p f_p - m_b g,\\qquad I_b \\ddot\\theta = -\\sum_p x_p f_p
+
+    for the body and alike for the engine, with the point forces of the suspensions (at
+    x = +a front, -b rear) and the mounts (at the engine's position plus the mount offset).
+
+    Parameters
+    ----------
+    params : HalfCarParams
+        Body and axles; see :func:`mountctl.vehicle.default_half_car`.
+    engine : PitchPlaneEngine, optional
+        See :func:`mountctl.vehicle.default_half_car_engine`. Without it the classic 4-DOF
+        half car.
+    mount : mount parameters or sequence of them
+        One for all mounts, or one per mount (in the order of ``engine.mount_positions``).
+    track, rubber, reference_frequency
+        As :func:`mountctl.vehicle.quarter_car`; with ``track="open"`` mount i's channels
+        are the input ``f_track_mount{i}`` and output ``v_chamber_mount{i}``.
+    name : str
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``z_road_front, z_road_rear`` (m), ``gravity`` (m/s^2) and with an engine
+        ``f_engine`` (N, vertical, at the engine CG). Outputs: ``z_body, pitch_body``
+        (m, rad) with rates ``v_body, pitch_rate_body`` and accelerations ``a_body``
+        (heave at the CG) and ``pitch_acc_body``; ``a_body_front, a_body_rear``;
+        ``z_wheel_{ax}, a_wheel_{ax}, suspension_travel_{ax}, tyre_deflection_{ax},
+        f_tyre_{ax}`` for ax in front, rear; with an engine ``z_engine, a_engine, pitch_engine``,
+        ``f_mount`` (sum of the mount forces on the body), and per mount
+        ``a_body_mount{i}`` (body at the attachment), ``f_mount{i}``, ``mount_deflection{i}``
+        and, hydraulic, ``p_chamber_mount{i}``.
+    """
+    if not isinstance(params, HalfCarParams):
+        raise ValueError(f"params must be a HalfCarParams, got {params!r}")
+    if (engine is None) != (mount is None):
+        raise ValueError("give both engine and mount, or neither (the classic half car)")
+    a, b = params.cg_to_front, params.cg_to_rear
+    points = {"front": [1.0, -a], "rear": [1.0, b]}
+    names: list[str] = []
+    if engine is not None:
+        if not isinstance(engine, PitchPlaneEngine):
+            raise ValueError(f"engine must be a PitchPlaneEngine, got {engine!r}")
+        names = mount_names(len(engine.mount_positions))
+        for n, x in zip(names, engine.mount_positions, strict=True):
+            points[n] = [1.0, -(engine.position + x)]
+    body = rigid_body(
+        params.body_mass, [params.pitch_inertia], ["z", "pitch"], points, name="body"
+    )
+    systems = [body]
+    connections = []
+    inplist, inputs, outlist, outputs = [], [], [], []
+    gravity = ["body.g"]
+    for ax, corner in (("front", params.front), ("rear", params.rear)):
+        w, s, t = f"wheel_{ax}", f"susp_{ax}", f"tyre_{ax}"
+        systems += [
+            point_mass(corner.unsprung_mass, name=w),
+            spring_damper(corner.k_suspension, corner.c_suspension, name=s),
+            tyre_spring(corner.k_tyre, name=t),
+        ]
+        connections += [
+            [f"{s}.x_top", f"body.z_{ax}"],
+            [f"{s}.v_top", f"body.v_{ax}"],
+            [f"{s}.x_base", f"{w}.z"],
+            [f"{s}.v_base", f"{w}.v"],
+            [f"{t}.x_wheel", f"{w}.z"],
+            [f"body.f_{ax}", f"{s}.f_top"],
+            [f"{w}.f", f"{s}.f_base", f"{t}.f_wheel"],
+        ]
+        gravity.append(f"{w}.g")
+        inplist.append([f"{t}.x_road"])
+        inputs.append(f"z_road_{ax}")
+        outlist += [f"{w}.z", f"{w}.a", f"{s}.travel", f"{t}.deflection", f"{t}.f_wheel"]
+        outputs += [
+            f"z_wheel_{ax}",
+            f"a_wheel_{ax}",
+            f"suspension_travel_{ax}",
+            f"tyre_deflection_{ax}",
+            f"f_tyre_{ax}",
+        ]
+    inplist.append(gravity)
+    inputs.append("gravity")
+    outlist = [
+        "body.z",
+        "body.pitch",
+        "body.dz",
+        "body.dpitch",
+        "body.ddz",
+        "body.ddpitch",
+        "body.a_front",
+        "body.a_rear",
+        *outlist,
+    ]
+    outputs = [
+        "z_body",
+        "pitch_body",
+        "v_body",
+        "pitch_rate_body",
+        "a_body",
+        "pitch_acc_body",
+        "a_body_front",
+        "a_body_rear",
+        *outputs,
+    ]
+    if engine is not None:
+        mounts = _mount_list(mount, len(names))
+        epoints = {n: [1.0, -x] for n, x in zip(names, engine.mount_positions, strict=True)}
+        epoints["cg"] = [1.0, 0.0]
+        systems.append(
+            rigid_body(engine.mass, [engine.pitch_inertia], ["z", "pitch"], epoints, name="engine")
+        )
+        gravity.append("engine.g")
+        inplist.append(["engine.f_cg"])
+        inputs.append("f_engine")
+        outlist += ["engine.z", "engine.ddz", "engine.pitch", [f"{n}.f_base" for n in names]]
+        outputs += ["z_engine", "a_engine", "pitch_engine", "f_mount"]
+        for n, m in zip(names, mounts, strict=True):
+            blk = mount_system(
+                m, n, track=track, rubber=rubber, reference_frequency=reference_frequency
+            )
+            systems.append(blk)
+            connections += [
+                [f"{n}.x_top", f"engine.z_{n}"],
+                [f"{n}.v_top", f"engine.v_{n}"],
+                [f"{n}.x_base", f"body.z_{n}"],
+                [f"{n}.v_base", f"body.v_{n}"],
+                [f"engine.f_{n}", f"{n}.f_top"],
+                [f"body.f_{n}", f"{n}.f_base"],
+            ]
+            outlist += [f"body.a_{n}", f"{n}.f_base", [f"engine.z_{n}", f"-body.z_{n}"]]
+            outputs += [f"a_body_{n}", f"f_{n}", f"mount_deflection{n[5:]}"]
+            if "p_chamber" in blk.output_labels:
+                outlist.append(f"{n}.p_chamber")
+                outputs.append(f"p_chamber_{n}")
+            ch_in, ch_inputs, ch_out, ch_outputs = open_signals(m, n, track)
+            inplist += [[s] for s in ch_in]
+            inputs += ch_inputs
+            outlist += ch_out
+            outputs += ch_outputs
+    return ct.interconnect(
+        systems,
+        connections=connections,
+        inplist=inplist,
+        inputs=inputs,
+        outlist=outlist,
+        outputs=outputs,
+        name=name,
+        check_unused=False,
+    )

@@ -1,0 +1,95 @@
+"""Plot twins of the vehicle computations. Each returns the matplotlib Axes it drew on.
+
+Transmissibility-type plots of a :class:`~mountctl.vehicle.frequency.TransferResult` go through
+the package's :func:`mountctl.plots.transmissibility_plot` (it has ``freq`` and ``magnitude``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..plots import _axes, transmissibility_plot
+
+__all__ = [
+    "run_up_plot",
+    "spectrum_plot",
+    "time_response_plot",
+    "transfer_plot",
+    "transmissibility_plot",
+    "weighting_plot",
+]
+
+
+def transfer_plot(result, ax=None, *, label=None, phase: bool = False, **line_kw):
+    """Bode plot of a :class:`~mountctl.vehicle.frequency.TransferResult`.
+
+    Magnitude on log-log axes, and with ``phase=True`` the phase (deg) below (``ax`` is then
+    two Axes). Returns the Axes (or the array of two).
+    """
+    axes = _axes(ax, 2 if phase else 1)
+    axs = np.atleast_1d(axes)
+    axs[0].loglog(result.freq, result.magnitude, label=label, **line_kw)
+    axs[0].set_ylabel(f"|{result.output} / {result.input}|")
+    axs[0].grid(True, which="both", alpha=0.3)
+    if phase:
+        axs[1].semilogx(result.freq, result.phase, label=label, **line_kw)
+        axs[1].set_ylabel("phase (deg)")
+        axs[1].grid(True, which="both", alpha=0.3)
+    axs[-1].set_xlabel("frequency (Hz)")
+    if label:
+        axs[0].legend(fontsize="small")
+    return axes
+
+
+def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw):
+    """Plot one output of a :class:`~mountctl.vehicle.simulate.TimeResponse` against time."""
+    ax = _axes(ax)
+    ax.plot(response.time, response[output], label=label, **line_kw)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(output)
+    ax.grid(True, alpha=0.3)
+    if label:
+        ax.legend(fontsize="small")
+    return ax
+
+
+def spectrum_plot(
+    response, output: str, ax=None, *, transient: float = 0.0, label=None, **line_kw
+):
+    """Welch PSD of one output (semilog-y) of a TimeResponse; returns the Axes."""
+    ax = _axes(ax)
+    f, p = response.psd(output, transient=transient)
+    ax.semilogy(f[1:], p[1:], label=label, **line_kw)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel(f"PSD of {output}")
+    ax.grid(True, which="both", alpha=0.3)
+    if label:
+        ax.legend(fontsize="small")
+    return ax
+
+
+def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0, **line_kw):
+    """Windowed amplitude of ``output`` against crank speed along a run-up."""
+    ax = _axes(ax)
+    ax.plot(result.rpm, scale * result.amplitude[output], label=label, **line_kw)
+    ax.set_xlabel("engine speed (rpm)")
+    ax.set_ylabel(f"amplitude of {output}")
+    ax.grid(True, alpha=0.3)
+    if label:
+        ax.legend(fontsize="small")
+    return ax
+
+
+def weighting_plot(names=("Wk", "Wd", "Wb"), ax=None, freq=None):
+    """Magnitudes of the ISO 2631 weightings (:func:`mountctl.comfort.weighting`)."""
+    from ..comfort import weighting_magnitude
+
+    ax = _axes(ax)
+    f = np.logspace(-1, 2.5, 300) if freq is None else np.asarray(freq, dtype=float)
+    for n in names:
+        ax.loglog(f, weighting_magnitude(n, f), label=n)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("|W|")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax

@@ -1,0 +1,120 @@
+"""Engine run-up: a slow linear sweep of the crank speed, and its steady-state references.
+
+The shaking force of eq. (9) grows with omega^2 at twice the crank frequency; sweeping the
+engine through 300-400 rpm crosses the engine-bounce resonance on the mount (11-12 Hz). A
+sweep slow against the resonance's bandwidth is quasi-steady: the amplitude measured over a
+few force cycles follows the steady-state curve, which is what the harmonic balance computes
+(:func:`mountctl.engine_response`) and, for a linear model, the frequency response
+|H(2 omega)| F(omega).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validate import positive
+from ..params import Engine
+from .frequency import transfer_function
+from .simulate import EngineDrive, TimeResponse, run_up_drive, simulate_linear, simulate_nonlinear
+
+__all__ = ["RunUpResult", "linear_steady_state", "run_up"]
+
+
+@dataclass(frozen=True, eq=False)
+class RunUpResult:
+    """Amplitudes along a run-up, window by window.
+
+    Attributes
+    ----------
+    rpm : ndarray
+        Mean crank speed of each window, rev/min.
+    amplitude : dict of str to ndarray
+        Half the peak-to-peak value of each output in each window (SI units).
+    response : TimeResponse
+        The time histories.
+    drive : EngineDrive
+    cycles : int
+        Force cycles per window.
+    """
+
+    rpm: np.ndarray
+    amplitude: dict
+    response: TimeResponse
+    drive: EngineDrive
+    cycles: int
+
+    def peak(self, output: str) -> tuple[float, float]:
+        """(rpm, amplitude) of the largest windowed amplitude of ``output``."""
+        a = self.amplitude[output]
+        i = int(np.argmax(a))
+        return float(self.rpm[i]), float(a[i])
+
+
+def run_up(
+    system,
+    engine: Engine,
+    rpm_start: float,
+    rpm_end: float,
+    duration: float,
+    *,
+    outputs=("z_engine", "f_mount"),
+    dt: float = 1e-3,
+    mounts=None,
+    cycles: int = 2,
+    options=None,
+) -> RunUpResult:
+    """Simulate a linear sweep of the engine speed and window the amplitudes.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A model with the input ``f_engine``; with open channels (``track="open"``) it is
+        simulated nonlinearly (give ``mounts``), otherwise linearly.
+    engine : Engine
+    rpm_start, rpm_end : float
+        rev/min.
+    duration : float
+        s.
+    outputs : sequence of str
+        Outputs whose amplitudes are measured.
+    dt : float
+        Output time step, s.
+    mounts : mapping, optional
+        For :func:`mountctl.vehicle.simulate_nonlinear`.
+    cycles : int
+        Force cycles per window.
+    options : SimulationOptions, optional
+    """
+    drive = run_up_drive(engine, rpm_start, rpm_end, duration)
+    t = np.arange(0.0, positive("duration", duration) + 0.5 * dt, positive("dt", dt))
+    if mounts is not None:
+        resp = simulate_nonlinear(system, t, mounts=mounts, engine=drive, options=options)
+    else:
+        resp = simulate_linear(system, t, engine=drive)
+    # windows of `cycles` force periods: the force phase is 2 theta(t)
+    theta = drive.omega0 * t + 0.5 * drive.alpha * t**2
+    k = np.floor(2 * theta / (2 * math.pi * int(cycles))).astype(int)
+    edges = np.flatnonzero(np.diff(k)) + 1
+    bounds = list(itertools.pairwise(edges))
+    if len(bounds) < 3:
+        raise ValueError("the run-up is too short for three windows; lengthen duration")
+    rpm = np.array([drive.rpm_at(t[a:b]).mean() for a, b in bounds])
+    amp = {}
+    for name in outputs:
+        y = resp[name]
+        amp[name] = np.array([0.5 * (y[a:b].max() - y[a:b].min()) for a, b in bounds])
+    return RunUpResult(rpm=rpm, amplitude=amp, response=resp, drive=drive, cycles=int(cycles))
+
+
+def linear_steady_state(system, engine: Engine, rpm, output: str) -> np.ndarray:
+    """Steady-state amplitude of ``output`` under the engine force: |H(2 f_crank)| F(rpm).
+
+    ``system`` must be linear (closed channels) with the input ``f_engine``.
+    """
+    rpm = np.asarray(rpm, dtype=float)
+    tr = transfer_function(system, "f_engine", output, 2 * rpm / 60.0)
+    return tr.magnitude * engine.shaking_force_amplitude(rpm)
