@@ -71,3 +71,12 @@ def test_preset_stub_builds_the_powertrain():
     pt = mountctl.presets.yim2002_powertrain()
     assert pt.mass == 225.0 and pt.frequency_dependent
     assert pt.crank_train.reciprocating_mass == pytest.approx(1.668, abs=1e-3)
+
+
+def test_powertrain_package_doctest():
+    import doctest
+
+    import mountctl.powertrain
+
+    res = doctest.testmod(mountctl.powertrain)
+    assert res.attempted > 0 and res.failed == 0
