@@ -6,7 +6,11 @@ mode k is iterated to consistency: its frequency f_k must be the k-th eigenfrequ
 ``(Re K(f_k), M)``, the mounts' storage stiffness evaluated *at the mode's own frequency* (and,
 with ``amplitude``, at each mount's own deflection amplitude in that mode). The fixed point is
 found by a safeguarded secant iteration on ``h(f) = g(f) - f``, g(f) the frequency of the mode
-tracked (by mass-weighted MAC) from the static-stiffness mode.
+tracked (by mass-weighted MAC) from the static-stiffness mode. With an ``amplitude`` the
+unknowns are the frequency and each hydraulic mount's share of the modal amplitude (its axial
+deflection in the mode over the largest), solved from the linear consistent mode by MINPACK's
+hybrid method, each mount's stiffness coming from the harmonic balance
+(:func:`mountctl.dynamic_stiffness` with ``amplitude``).
 
 Near the fluid resonance of a lightly damped track the consistency equation can have more than
 one root: the powertrain mode and the fluid column form a coupled pair, both of which the LTI
