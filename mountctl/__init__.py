@@ -17,7 +17,7 @@ solvers (:mod:`mountctl.frequency`, :mod:`mountctl.harmonic_balance`), then resu
 ['x_top', 'v_top', 'x_base', 'v_base']
 """
 
-from . import friction, presets, rubber, track
+from . import channels, friction, harmonic_balance, powertrain, presets, rubber, track
 from .blocks import hydraulic_mount, mount_block, rubber_mount
 from .engine import engine_response
 from .frequency import (
@@ -29,7 +29,7 @@ from .frequency import (
 )
 from .io import load_toml
 from .params import Decoupler, Engine, HydraulicMount, RubberMount
-from .plots import dynamic_stiffness_plot, transmissibility_plot
+from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
 from .stiffness import dynamic_stiffness
 from .track import equivalent_damping, track_damping, track_velocity_for_damping
 
@@ -42,16 +42,20 @@ __all__ = [
     "HydraulicMount",
     "RubberMount",
     "TransmissibilityResult",
+    "channels",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
     "engine_response",
+    "engine_response_plot",
     "equivalent_damping",
     "friction",
+    "harmonic_balance",
     "hydraulic_mount",
     "linear_dynamic_stiffness",
     "linear_two_port",
     "load_toml",
     "mount_block",
+    "powertrain",
     "presets",
     "rubber",
     "rubber_mount",

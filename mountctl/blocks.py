@@ -160,6 +160,7 @@ def hydraulic_mount(
     track="small_amplitude",
     chamber_amplitude: float | None = None,
     frequency: float | None = None,
+    amplitude: float | None = None,
     rubber: str = "viscous",
     reference_frequency: float = 10.0,
     rename: Mapping[str, str] | None = None,
@@ -180,13 +181,16 @@ def hydraulic_mount(
     params : HydraulicMount
     name : str
         System name for ``ct.interconnect``.
-    track : "open", "small_amplitude", "paper", "equivalent" or float
+    track : "open", "small_amplitude", "paper", "equivalent", "harmonic_balance" or float
         ``"open"`` keeps the nonlinear channel open: input ``f_track`` (N, loss force on the
         fluid in chamber coordinates). Otherwise the channel is closed with the linear damping
         of :func:`mountctl.track.track_damping` (N s/m, chamber coordinates); the default is
         the small-amplitude (laminar) limit of the loss law.
     chamber_amplitude, frequency : float, optional
         m and Hz, for ``track="equivalent"``.
+    amplitude : float, optional
+        Top displacement amplitude (m) for ``track="harmonic_balance"`` (with ``frequency``):
+        the damping of the one-term harmonic balance at that operating point.
     rubber : {"viscous", "prony", "elastic"}
         Causal model of the rubber and bulge losses, see :mod:`mountctl.rubber`.
     reference_frequency : float
@@ -203,8 +207,8 @@ def hydraulic_mount(
         branches. With a decoupler (:class:`mountctl.params.Decoupler`) also the plate states
         ``x_plate, v_plate`` (m, m/s), the output ``x_plate`` and, when open, the input
         ``f_cage`` (N, the cage's contact force on the plate, see
-        :func:`mountctl.channels.cage_force`); closed, the plate floats freely (``f_cage = 0``,
-        the small-amplitude limit inside the gap).
+        :func:`mountctl.channels.cage_force`); closed, the plate floats on its membrane with
+        the cage's small-signal stiffness (the small-amplitude limit inside the gap).
 
     Notes
     -----
@@ -219,7 +223,13 @@ def hydraulic_mount(
     c_track = (
         0.0
         if open_channel
-        else track_damping(params, track, chamber_amplitude=chamber_amplitude, frequency=frequency)
+        else track_damping(
+            params,
+            track,
+            chamber_amplitude=chamber_amplitude,
+            frequency=frequency,
+            amplitude=amplitude,
+        )
     )
     dec = params.decoupler
     inputs = list(_PORT_INPUTS)
@@ -255,11 +265,15 @@ def hydraulic_mount(
     if open_channel:
         _axpy(acc, -1.0 / me, {("u", "f_track"): 1.0})
     if dec is not None:
-        # plate: m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage  (f_cage = 0 in the gap)
+        # plate: m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage; closed, the cage acts
+        # with its small-signal stiffness at the centre of the gap
+        from .channels import cage_small_signal_stiffness
+
+        k_plate = dec.stiffness + (0.0 if open_channel else cage_small_signal_stiffness(dec))
         asm.deriv("x_plate")[("x", "v_plate")] = 1.0
         acc_d = asm.deriv("v_plate")
         _axpy(acc_d, lever / dec.mass, f_b)
-        _axpy(acc_d, -dec.stiffness / dec.mass, xd)
+        _axpy(acc_d, -k_plate / dec.mass, xd)
         _axpy(acc_d, -dec.damping / dec.mass, vd)
         if open_channel:
             _axpy(acc_d, -1.0 / dec.mass, {("u", "f_cage"): 1.0})
@@ -280,7 +294,7 @@ def mount_block(params, **kwargs) -> ct.StateSpace:
     if isinstance(params, HydraulicMount):
         return hydraulic_mount(params, **kwargs)
     if isinstance(params, RubberMount):
-        for key in ("track", "chamber_amplitude", "frequency"):
+        for key in ("track", "chamber_amplitude", "frequency", "amplitude"):
             kwargs.pop(key, None)
         return rubber_mount(params, **kwargs)
     raise ValueError(f"not a mount parameter set: {params!r}")

@@ -14,6 +14,7 @@ Every law works on NumPy arrays and on CasADi symbols.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
@@ -23,7 +24,7 @@ import numpy as np
 from .params import Decoupler, HydraulicMount
 from .track import loss_force, track_damping
 
-__all__ = ["Channel", "cage_force", "nonlinear_channels"]
+__all__ = ["Channel", "cage_force", "cage_small_signal_stiffness", "nonlinear_channels"]
 
 
 @dataclass(frozen=True)
@@ -49,9 +50,9 @@ class Channel:
 
 
 def _smooth_plus(x, width):
-    """Smooth max(x, 0): 0.5 (x + sqrt(x^2 + w^2)) - w/2, zero-offset at large negative x."""
+    """Smooth max(x, 0): 0.5 (x + sqrt(x^2 + w^2)); tends to 0 for x << -w and to x for x >> w."""
     sqrt = np.sqrt if isinstance(x, np.ndarray | float | int) else _ca_sqrt
-    return 0.5 * (x + sqrt(x * x + width * width) - width)
+    return 0.5 * (x + sqrt(x * x + width * width))
 
 
 def _ca_sqrt(x):
@@ -65,13 +66,21 @@ def cage_force(decoupler: Decoupler, x_plate):
 
     .. math::
 
-        f = k_c [s(x - g) - s(-x - g)],\\qquad s(y) = \\tfrac12(y + \\sqrt{y^2 + w^2} - w)
+        f = k_c [s(x - g) - s(-x - g)],\\qquad s(y) = \\tfrac12(y + \\sqrt{y^2 + w^2})
 
     with gap g, smoothing w and contact stiffness k_c: a smooth dead zone, odd and monotone.
-    Inside the gap the force is of order k_c w^2/(g - |x|), i.e. small.
+    Inside the gap the force is at most about k_c w^2 |x| / (2 (g^2 - x^2)) (its slope at the
+    centre, :func:`cage_small_signal_stiffness`, is k_c (1 - g / sqrt(g^2 + w^2))); beyond it
+    the force tends to k_c (|x| - g) sign(x).
     """
     g, w, k = decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness
     return k * (_smooth_plus(x_plate - g, w) - _smooth_plus(-x_plate - g, w))
+
+
+def cage_small_signal_stiffness(decoupler: Decoupler) -> float:
+    """Slope of :func:`cage_force` at the centre of the gap, N/m."""
+    g, w = decoupler.gap, decoupler.smoothing
+    return decoupler.cage_stiffness * (1.0 - g / math.sqrt(g * g + w * w))
 
 
 def nonlinear_channels(mount: HydraulicMount) -> list[Channel]:
@@ -80,5 +89,8 @@ def nonlinear_channels(mount: HydraulicMount) -> list[Channel]:
         raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
     out = [Channel("f_track", "v_chamber", partial(loss_force, mount), track_damping(mount))]
     if mount.decoupler is not None:
-        out.append(Channel("f_cage", "x_plate", partial(cage_force, mount.decoupler), 0.0))
+        d = mount.decoupler
+        out.append(
+            Channel("f_cage", "x_plate", partial(cage_force, d), cage_small_signal_stiffness(d))
+        )
     return out

@@ -130,6 +130,8 @@ def linear_two_port(mount, omega, *, track="small_amplitude"):
     if isinstance(mount, RubberMount):
         zero = np.zeros_like(km)
         return km, zero, zero
+    if mount.decoupler is not None:
+        return _decoupler_two_port(mount, omega, track)
     c = track_damping(mount, track)
     kb = hysteretic_stiffness(mount.k_bulge, mount.eta_bulge, omega)
     zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
@@ -137,6 +139,26 @@ def linear_two_port(mount, omega, *, track="small_amplitude"):
     stiffness = km + kb * (1 - gain)
     pressure = -kb * (1 - gain) / mount.chamber_area
     return stiffness, gain, pressure
+
+
+def _decoupler_two_port(mount, omega, track):
+    """Linear two-port of a mount with a decoupler: the open block's exact gains (hysteretic
+    rubber, see :class:`mountctl.lure.LurePlant`) closed with the small-signal laws: the
+    track's linear damping and the plate on its membrane plus the cage's centre stiffness."""
+    from .channels import nonlinear_channels
+    from .harmonic_balance import mount_plant
+
+    plant = mount_plant(mount)
+    gains = np.array([c.small_signal_gain for c in nonlinear_channels(mount)])
+    gains[0] = track_damping(mount, track)
+    w = np.abs(omega.ravel())
+    g_yw, g_yu, g_zw, g_zu = plant.gains(np.where(w == 0, 1e-9, w))  # DC: limit from above
+    eye = np.eye(gains.size)
+    y = np.linalg.solve(eye - g_yu * gains[None, None, :], g_yw[..., None])[..., 0]
+    z = g_zw + np.einsum("nzc,nc->nz", g_zu, gains * y)
+    shape = omega.shape
+    # outputs of mount_plant: f_base, p_chamber, x_chamber (per unit x_top)
+    return z[:, 0].reshape(shape), z[:, 2].reshape(shape), z[:, 1].reshape(shape)
 
 
 def linear_dynamic_stiffness(mount, freq, *, track="small_amplitude") -> DynamicStiffnessResult:

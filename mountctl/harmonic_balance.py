@@ -293,11 +293,14 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     qmap = ca.DM(_q_map(h))
     gmap = ca.DM(_g_map(h, nc))
     ydim = nc * m
-    us = ca.SX.sym("u")
-    law_f = [ca.Function(f"law{j}", [us], [laws[j](us)]) for j in range(nc)]
-    dlaw_f = [ca.Function(f"dlaw{j}", [us], [ca.jacobian(laws[j](us), us)]) for j in range(nc)]
-    law_m = [f.map(n) for f in law_f]
-    dlaw_m = [f.map(n) for f in dlaw_f]
+    # the laws as vectorized SX functions over the n time samples (one call each, no per-sample
+    # call overhead); the slope d law/d u sample by sample from the diagonal Jacobian
+    s_sym = ca.SX.sym("s", n)
+    law_m, dlaw_m = [], []
+    for j in range(nc):
+        expr = laws[j](s_sym)
+        law_m.append(ca.Function(f"law{j}", [s_sym], [expr]))
+        dlaw_m.append(ca.Function(f"dlaw{j}", [s_sym], [ca.diag(ca.jacobian(expr, s_sym))]))
 
     yv = ca.MX.sym("y", ydim)
     pv = ca.MX.sym("p", nc + ydim + 2 * (h + 1) * nc * nc)
@@ -309,14 +312,14 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     yphys = yv * svec
     ymat = ca.reshape(yphys, m, nc)
     samples = ca.mtimes(ca.DM(e), ymat)  # n x nc
-    ucols = [law_m[j](samples[:, j].T).T for j in range(nc)]
+    ucols = [law_m[j](samples[:, j]) for j in range(nc)]
     ucoef = ca.reshape(ca.mtimes(ca.DM(d), ca.horzcat(*ucols)), ydim, 1)
     gbig = ca.reshape(ca.mtimes(gmap, gvec), ydim, ydim)
     res = (yphys - rr - ca.mtimes(gbig, ucoef)) / svec
 
     qblocks = []
     for j in range(nc):
-        dl = dlaw_m[j](samples[:, j].T).T
+        dl = dlaw_m[j](samples[:, j])
         qblocks.append(ca.reshape(ca.mtimes(qmap, ca.mtimes(fourier, dl)), m, m))
     qbig = ca.diagcat(*qblocks)
     jac = ca.MX.eye(ydim) - ca.mtimes(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["dynamic_stiffness_plot", "transmissibility_plot"]
+__all__ = ["dynamic_stiffness_plot", "engine_response_plot", "transmissibility_plot"]
 
 
 def _axes(ax, nrows=1):
@@ -73,3 +73,38 @@ def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
     if label:
         ax.legend(fontsize="small")
     return ax
+
+
+def engine_response_plot(result, ax=None, *, quantity="both", label=None, **line_kw):
+    """Plot engine displacement (mm) and transmitted force (N) against engine speed (rpm).
+
+    Parameters
+    ----------
+    result : EngineResponseResult
+    ax : Axes or array of two Axes, optional
+    quantity : {"both", "displacement", "transmitted_force"}
+    label : str, optional
+
+    Returns
+    -------
+    Axes or ndarray of Axes
+    """
+    valid = ("both", "displacement", "transmitted_force")
+    if quantity not in valid:
+        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
+    axes = _axes(ax, 2 if quantity == "both" else 1)
+    pairs = {
+        "displacement": (result.displacement * 1e3, "engine displacement (mm)"),
+        "transmitted_force": (result.transmitted_force, "transmitted force (N)"),
+    }
+    wanted = ["displacement", "transmitted_force"] if quantity == "both" else [quantity]
+    axs = np.atleast_1d(axes)
+    for a_ax, q in zip(axs, wanted, strict=True):
+        data, ylabel = pairs[q]
+        a_ax.plot(result.rpm, data, label=label, **line_kw)
+        a_ax.set_ylabel(ylabel)
+        a_ax.grid(True, alpha=0.3)
+    if label:
+        axs[0].legend(fontsize="small")
+    axs[-1].set_xlabel("engine speed (rpm)")
+    return axes

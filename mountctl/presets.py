@@ -110,7 +110,8 @@ def assumed_decoupler() -> Decoupler:
     Vib. 158 (1992); Geisberger, Khajepour and Golnaraghi, 2002): a plate of about 30 mm
     diameter (700 mm^2), free travel +-0.5 mm, a few grams with its entrained fluid, a soft
     membrane (3 N/mm, an order below the bulge stiffness seen by the plate,
-    K_b (A_d/A_c)^2 = 34 N/mm), a stiff cage (500 N/mm) switched over 0.05 mm.
+    K_b (A_d/A_c)^2 = 34 N/mm), a stiff cage (500 N/mm) switched over 0.02 mm (which adds
+    0.4 N/mm at the centre).
     """
     return Decoupler(
         area=700 * _MM2,
@@ -119,5 +120,5 @@ def assumed_decoupler() -> Decoupler:
         stiffness=3e3,
         damping=2.0,
         cage_stiffness=5e5,
-        smoothing=0.05 * _MM,
+        smoothing=0.02 * _MM,
     )

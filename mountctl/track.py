@@ -36,7 +36,7 @@ __all__ = [
 PAPER_TRACK_DAMPING = 0.24
 """The paper's linear track damping for the vehicle simulation, N s/m in track coordinates."""
 
-TRACK_DAMPING_METHODS = ("small_amplitude", "paper", "equivalent")
+TRACK_DAMPING_METHODS = ("small_amplitude", "paper", "equivalent", "harmonic_balance")
 
 _N_QUAD = 4096  # samples of the describing-function quadrature (periodic trapezoid)
 
@@ -121,6 +121,7 @@ def track_damping(
     *,
     chamber_amplitude: float | None = None,
     frequency: float | None = None,
+    amplitude: float | None = None,
 ) -> float:
     """Linear track damping in chamber coordinates, N s/m: the one linearization of the track.
 
@@ -133,9 +134,16 @@ def track_damping(
         models; zero for the others). ``"paper"``: the paper's vehicle value c = 0.24 N s/m in
         track coordinates (eq. 10), times (A_c/A_t)^2. ``"equivalent"``: eq. (7)'s C_e at
         ``chamber_amplitude`` (m) and ``frequency`` (Hz), see :func:`equivalent_damping`.
+        ``"harmonic_balance"``: the equivalent damping of the one-term harmonic-balance solution
+        of the mount driven at ``amplitude`` (m, top displacement, base fixed) and
+        ``frequency`` (Hz): the amplitude-dependent linear mount.
         A number is taken as the damping itself (N s/m, chamber coordinates).
-    chamber_amplitude, frequency : float
-        Needed for ``"equivalent"`` only.
+    chamber_amplitude : float
+        X_c (m), for ``"equivalent"``.
+    frequency : float
+        Hz, for ``"equivalent"`` and ``"harmonic_balance"``.
+    amplitude : float
+        Top displacement amplitude X (m), for ``"harmonic_balance"``.
     """
     if isinstance(method, int | float) and not isinstance(method, bool):
         if not math.isfinite(method) or method < 0:
@@ -149,6 +157,19 @@ def track_damping(
         if chamber_amplitude is None or frequency is None:
             raise ValueError("method='equivalent' needs chamber_amplitude (m) and frequency (Hz)")
         return float(equivalent_damping(mount, chamber_amplitude, frequency))
+    if method == "harmonic_balance":
+        if amplitude is None or frequency is None:
+            raise ValueError("method='harmonic_balance' needs amplitude (m) and frequency (Hz)")
+        if mount.decoupler is not None:
+            raise ValueError(
+                "method='harmonic_balance' linearizes the track alone; a mount with a decoupler "
+                "has no single linear equivalent (its plate bottoms out)"
+            )
+        from .harmonic_balance import nonlinear_dynamic_stiffness
+
+        res = nonlinear_dynamic_stiffness(mount, [frequency], [amplitude], harmonics=1)
+        xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
+        return float(equivalent_damping(mount, xc, frequency))
     raise ValueError(
         f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number, got {method!r}"
     )
