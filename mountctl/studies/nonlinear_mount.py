@@ -38,7 +38,8 @@ def _engine_part(ctx):
     rpm = np.linspace(50.0, 3000.0, 150 if ctx.quick else 600)
     ctx.log("  engine response (Figs. 5-6)")
     hyd, rub = compare_engine(rpm)
-    hyd7 = engine_response(yim2002_mount(), yim2002_engine(), rpm, 7)
+    rpm7 = np.linspace(50.0, 3000.0, 60) if ctx.quick else rpm
+    hyd7 = engine_response(yim2002_mount(), yim2002_engine(), rpm7, 7)
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.4), layout="constrained")
     engine_response_plot(rub, axs, label="rubber mount", color="k")
     engine_response_plot(hyd, axs, label="hydraulic mount (paper method, H = 1)", color="C0")
@@ -55,7 +56,8 @@ def _engine_part(ctx):
     for name, res in (("hydraulic", hyd), ("rubber", rub)):
         ctx.record(f"engine_response.at_300rpm.{name}.displacement_m", res.displacement[i300])
         ctx.record(f"engine_response.at_300rpm.{name}.force_n", res.transmitted_force[i300])
-    err = np.abs(hyd.transmitted_force / hyd7.transmitted_force - 1)
+    hyd_at7 = engine_response(yim2002_mount(), yim2002_engine(), rpm7, 1)
+    err = np.abs(hyd_at7.transmitted_force / hyd7.transmitted_force - 1)
     ctx.report(
         ctx.savefig(
             fig,
@@ -75,7 +77,7 @@ def _engine_part(ctx):
         f"{lower[-1] if lower else rpm[0]:.0f} and {cross[0] if cross else rpm[-1]:.0f} rpm and "
         f"more above that crossover (its dynamic stiffness is higher, up to K_m + K_b, once the "
         f"track fluid is blocked) and below it. The one-term method's force error against "
-        f"H = 7 is at most {err.max() * 100:.2f} % (at {rpm[np.argmax(err)]:.0f} rpm).\n"
+        f"H = 7 is at most {err.max() * 100:.2f} % (at {rpm7[np.argmax(err)]:.0f} rpm).\n"
     )
 
 
@@ -86,7 +88,7 @@ def _stiffness_part(ctx):
     mount = yim2002_mount()
     ctx.log("  dynamic stiffness (Figs. 7-8)")
     one = dynamic_stiffness(mount, freq, AMPLITUDES, harmonics=1)
-    h_many = 7 if ctx.quick else 11
+    h_many = 5 if ctx.quick else 11
     many = dynamic_stiffness(mount, freq, AMPLITUDES, harmonics=h_many)
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.4), layout="constrained")
     dynamic_stiffness_plot(one, axs[0], quantity="magnitude")
@@ -142,10 +144,10 @@ def _cavitation_part(ctx):
     import matplotlib.pyplot as plt
 
     mount = yim2002_mount()
-    freq = np.linspace(1.0, 50.0, 40 if ctx.quick else 120)
-    amps = np.linspace(0.1e-3, 3e-3, 12 if ctx.quick else 30)
+    freq = np.linspace(1.0, 50.0, 25 if ctx.quick else 120)
+    amps = np.linspace(0.1e-3, 3e-3, 8 if ctx.quick else 30)
     ctx.log("  cavitation map")
-    res = dynamic_stiffness(mount, freq, amps, harmonics=5 if ctx.quick else 7)
+    res = dynamic_stiffness(mount, freq, amps, harmonics=3 if ctx.quick else 7)
     fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
     cs = ax.contourf(freq, amps * 1e3, res.min_pressure / 1e3, levels=20, cmap="viridis")
     fig.colorbar(cs, ax=ax, label="minimum absolute chamber pressure (kPa)")
@@ -179,7 +181,7 @@ def _decoupler_part(ctx):
     import matplotlib.pyplot as plt
 
     mount = dataclasses.replace(yim2002_mount(), decoupler=assumed_decoupler())
-    freq = np.linspace(1.0, 50.0, 30 if ctx.quick else 99)
+    freq = np.linspace(1.0, 50.0, 20 if ctx.quick else 99)
     amps = (0.05e-3, 0.1e-3, 0.5e-3, 2e-3)
     ctx.log("  decoupler")
     res = dynamic_stiffness(mount, freq, amps, harmonics=3 if ctx.quick else 7)
