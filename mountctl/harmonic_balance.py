@@ -49,7 +49,7 @@ class HBOptions:
     ----------
     samples : int or None
         Time samples per period of the alternating frequency-time transform. ``None`` picks
-        ``max(1024, 64 (2H + 1))``: |u| u has an infinite spectrum whose harmonics decay as
+        ``max(1024, 32 (2H + 1))``: |u| u has an infinite spectrum whose harmonics decay as
         k^-3, so aliasing, not the cubic rule N = 4H + 1, sets N (doubling 1024 changes the
         first-harmonic force by less than 1e-8; see the tests).
     tol : float
@@ -71,7 +71,7 @@ class HBOptions:
             if self.samples < 2 * harmonics + 2:
                 raise ValueError(f"samples = {self.samples} is too few for {harmonics} harmonics")
             return int(self.samples)
-        return max(1024, 64 * (2 * harmonics + 1))
+        return max(1024, 32 * (2 * harmonics + 1))
 
 
 @dataclass(frozen=True)
@@ -277,9 +277,12 @@ def _g_map(h: int, nc: int) -> np.ndarray:
 def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     """CasADi rootfinder of the AFT balance, with the analytic (Toeplitz-Hankel) Jacobian.
 
-    An MX graph: dense DFT products, the channel laws mapped over the time samples (SX),
-    and the Jacobian J = I - S^-1 G Q S assembled from the Fourier sums of the laws' slopes
-    (passed to CasADi as a custom Jacobian; checked against finite differences in the tests).
+    An MX graph: dense DFT products and the channel laws as vectorized SX functions of the
+    time samples. The Jacobian J = I - S^-1 G Q S is assembled from the Fourier sums of the
+    laws' slopes (Toeplitz-plus-Hankel, O(N H) instead of AD's O(N H^2)) and given to CasADi
+    as the inner function's ``custom_jacobian`` (with the exact derivative with respect to the
+    parameters too); the rootfinder differentiates an outer call node, which with
+    ``jac_penalty = 0`` uses it. Both are checked against finite differences in the tests.
     """
     import casadi as ca
 
@@ -300,7 +303,7 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     for j in range(nc):
         expr = laws[j](s_sym)
         law_m.append(ca.Function(f"law{j}", [s_sym], [expr]))
-        dlaw_m.append(ca.Function(f"dlaw{j}", [s_sym], [ca.diag(ca.jacobian(expr, s_sym))]))
+        dlaw_m.append(ca.Function(f"dlaw{j}", [s_sym], [expr, ca.diag(ca.jacobian(expr, s_sym))]))
 
     yv = ca.MX.sym("y", ydim)
     pv = ca.MX.sym("p", nc + ydim + 2 * (h + 1) * nc * nc)
@@ -317,16 +320,29 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     gbig = ca.reshape(ca.mtimes(gmap, gvec), ydim, ydim)
     res = (yphys - rr - ca.mtimes(gbig, ucoef)) / svec
 
-    qblocks = []
+    # analytic Jacobians (the rootfinder's AD of the call node uses them: jac_penalty = 0)
+    qblocks, u2 = [], []
     for j in range(nc):
-        dl = dlaw_m[j](samples[:, j])
+        uj, dl = dlaw_m[j](samples[:, j])
+        u2.append(uj)
         qblocks.append(ca.reshape(ca.mtimes(qmap, ca.mtimes(fourier, dl)), m, m))
+    ucoef2 = ca.reshape(ca.mtimes(ca.DM(d), ca.horzcat(*u2)), ydim, 1)
     qbig = ca.diagcat(*qblocks)
-    jac = ca.MX.eye(ydim) - ca.mtimes(
-        ca.diag(1.0 / svec), ca.mtimes(gbig, ca.mtimes(qbig, ca.diag(svec)))
+    inv_s = ca.diag(1.0 / svec)
+    gq = ca.mtimes(gbig, qbig)
+    jac_y = ca.MX.eye(ydim) - ca.mtimes(inv_s, ca.mtimes(gq, ca.diag(svec)))
+    mask = ca.DM(np.kron(np.eye(nc), np.ones((m, 1))))  # unknown i belongs to channel c
+    pred = rr + ca.mtimes(gbig, ucoef2)
+    jac_scale = ca.mtimes(ca.diag(pred / (svec * svec)), mask) - ca.mtimes(
+        inv_s, ca.mtimes(gq, ca.mtimes(ca.diag(yv), mask))
     )
-    jac_f = ca.Function("jac_res", [yv, pv, ca.MX.sym("out", ydim)], [jac])
-    resf = ca.Function("res", [yv, pv], [res], {"custom_jacobian": jac_f, "jac_penalty": 0})
+    jac_r = -inv_s
+    jac_g = -ca.mtimes(inv_s, ca.mtimes(ca.kron(ucoef2.T, ca.MX.eye(ydim)), gmap))
+    jac_p = ca.horzcat(jac_scale, jac_r, jac_g)
+    jac_f = ca.Function("jac_res", [yv, pv, ca.MX.sym("out", ydim)], [jac_y, jac_p])
+    inner = ca.Function("res", [yv, pv], [res], {"custom_jacobian": jac_f, "jac_penalty": 0})
+    y_o, p_o = ca.MX.sym("y", ydim), ca.MX.sym("p", pv.shape[0])
+    resf = ca.Function("res_outer", [y_o, p_o], [inner(y_o, p_o)])
     rf = ca.rootfinder(
         "hb", "newton", resf, {"abstol": tol, "max_iter": max_iter, "error_on_fail": False}
     )
