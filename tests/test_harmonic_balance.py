@@ -250,3 +250,39 @@ def test_rubber_mount_same_call(rubber):
     f = np.linspace(1, 40, 5)
     res = mountctl.dynamic_stiffness(rubber, f, [1e-3, 2e-3], harmonics=3)
     assert np.allclose(res.stiffness, rubber.k_rubber * (1 + 1j * rubber.eta_rubber))
+
+
+@pytest.mark.parametrize("decoupler", [False, True])
+def test_aft_jacobians_match_finite_differences(mount, decoupler):
+    import casadi as ca
+
+    from mountctl.channels import nonlinear_channels
+    from mountctl.harmonic_balance import _aft_solver, _law_key
+
+    m = mount
+    if decoupler:
+        m = dataclasses.replace(mount, decoupler=mountctl.presets.assumed_decoupler())
+    keys = tuple(_law_key(c.law) for c in nonlinear_channels(m))
+    h, n = 3, 128
+    _, resf = _aft_solver(keys, h, n, 1e-10, 60)
+    nx, n_p = resf.size1_in(0), resf.size1_in(1)
+    rng = np.random.default_rng(1)
+    xv = rng.normal(size=nx) * 0.3
+    pv = rng.normal(size=n_p)
+    pv[: len(keys)] = np.abs(pv[: len(keys)]) + 0.5  # positive scales
+    pv[: len(keys)] *= [0.05, 1e-3][: len(keys)]
+    xs, ps = ca.MX.sym("x", nx), ca.MX.sym("p", n_p)
+    jac = ca.Function(
+        "j", [xs, ps], [ca.jacobian(resf(xs, ps), xs), ca.jacobian(resf(xs, ps), ps)]
+    )
+    jx, jp = (np.array(v) for v in jac(xv, pv))
+    f0 = np.array(resf(xv, pv)).ravel()
+    eps = 1e-7
+    fd_x = np.column_stack(
+        [(np.array(resf(xv + eps * e, pv)).ravel() - f0) / eps for e in np.eye(nx)]
+    )
+    fd_p = np.column_stack(
+        [(np.array(resf(xv, pv + eps * e)).ravel() - f0) / eps for e in np.eye(n_p)]
+    )
+    assert np.abs(jx - fd_x).max() < 1e-4 * np.abs(fd_x).max()
+    assert np.abs(jp - fd_p).max() < 1e-4 * np.abs(fd_p).max()
