@@ -58,3 +58,16 @@ def test_nonlinear_study_quick(tmp_path):
     # the loss peak falls and flattens with amplitude (C_e grows with X_c omega)
     assert ds["peak_loss_angle_deg"] == sorted(ds["peak_loss_angle_deg"], reverse=True)
     assert 5 <= min(ds["peak_loss_frequency_hz"]) and max(ds["peak_loss_frequency_hz"]) <= 15
+
+
+def test_readme_examples_run(tmp_path, monkeypatch):
+    import re
+
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert blocks
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    for code in blocks:
+        exec(compile(code, "README.md", "exec"), namespace)
+    assert (tmp_path / "stiffness.png").exists()
