@@ -40,9 +40,11 @@ class LurePlant:
         ``build(reference_frequency)`` returns the linear system (every rubber with
         ``rubber="viscous", reference_frequency=reference_frequency``), or a fixed system
         (no hysteresis).
-    excitation : mapping of str to int
-        Input names driven by the excitation and the time derivative each receives, e.g.
-        ``{"x_top": 0, "v_top": 1}`` for a displacement, ``{"f_ext": 0}`` for a force.
+    excitation : mapping of str to int or (int, complex)
+        Input names driven by the scalar excitation and the time derivative each receives,
+        e.g. ``{"x_top": 0, "v_top": 1}`` for a displacement, ``{"f_ext": 0}`` for a force;
+        a pair ``(order, gain)`` also scales the input by a fixed complex ratio, e.g.
+        ``{"f_z": 0, "m_y": (0, 0.12)}`` for a force with a proportional torque.
     channels : sequence of Channel
         Nonlinear channels; their ``input``/``output`` are signal names of the system.
     outputs : sequence of str
@@ -75,7 +77,9 @@ class LurePlant:
             if name not in outs:
                 raise ValueError(f"output {name!r} not in the system's outputs {outs}")
         self._iw = [ins.index(n) for n in self.excitation]
-        self._order = np.array(list(self.excitation.values()))
+        spec = [v if isinstance(v, tuple) else (v, 1.0) for v in self.excitation.values()]
+        self._order = np.array([int(o) for o, _ in spec])
+        self._gain = np.array([complex(g) for _, g in spec])
         self._iu = [ins.index(c.input) for c in self.channels]
         self._iy = [outs.index(c.output) for c in self.channels]
         self._iz = [outs.index(n) for n in self.outputs]
@@ -132,7 +136,11 @@ class LurePlant:
         omega = np.atleast_1d(np.asarray(omega, dtype=float)).ravel()
         g = self._evaluate(*self._stacked(omega), omega)
         s = 1j * omega
-        wcol = np.einsum("nyk,nk->ny", g[:, :, self._iw], s[:, None] ** self._order[None, :])
+        wcol = np.einsum(
+            "nyk,nk->ny",
+            g[:, :, self._iw],
+            self._gain[None, :] * s[:, None] ** self._order[None, :],
+        )
         return (
             wcol[:, self._iy],
             g[:, self._iy][:, :, self._iu],

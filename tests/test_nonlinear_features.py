@@ -142,3 +142,23 @@ def test_linear_dynamic_stiffness_with_decoupler_matches_block(decoupled):
     hb = mountctl.dynamic_stiffness(decoupled, f, 1e-8, harmonics=1)
     assert np.allclose(hb.stiffness, lin.stiffness, rtol=1e-4)
     assert lin.stiffness[0, 0].real == pytest.approx(decoupled.k_rubber, rel=0.05)
+
+
+def test_lure_plant_excitation_with_fixed_ratio(mount):
+    # a displacement excitation written as x_top (order 0) and v_top = i w x_top (order 1)
+    # equals the same with explicit gains; a gain of 2 doubles the response
+    from mountctl.harmonic_balance import mount_plant
+    from mountctl.lure import LurePlant
+
+    base = mount_plant(mount)
+    build = base._build
+    pl2 = LurePlant(
+        build,
+        excitation={"x_top": (0, 2.0), "v_top": (1, 2.0)},
+        channels=base.channels,
+        outputs=base.outputs,
+    )
+    w = 2 * math.pi * np.array([5.0, 12.0])
+    g1, g2 = base.gains(w), pl2.gains(w)
+    assert np.allclose(g2[0], 2 * g1[0]) and np.allclose(g2[2], 2 * g1[2])
+    assert np.allclose(g2[1], g1[1])
