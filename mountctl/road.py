@@ -67,6 +67,12 @@ ISO8608_CLASSES = "ABCDEFGH"
 
 _ISO_BAND = (0.011, 2.83)  # the spatial-frequency band of ISO 8608's classification, cycle/m
 _CHUNK = 2**20  # elements per block when summing cosines (memory bound, ~8 MB)
+_BLOCK = 256  # points per block of the uniform-grid evaluation
+
+
+def _uniform(x: np.ndarray) -> bool:
+    d = np.diff(x)
+    return bool(d[0] > 0 and np.max(np.abs(d - d[0])) <= 1e-9 * d[0])
 
 
 def iso8608_class_value(road_class: str) -> float:
@@ -174,13 +180,27 @@ class HarmonicRoad:
         if not np.all(np.isfinite(x)):
             raise ValueError("x must be finite (m)")
         flat = x.ravel()
-        out = np.empty_like(flat)
-        step = max(1, _CHUNK // self.wavenumber.size)
         k = 2 * math.pi * self.wavenumber
-        for i in range(0, flat.size, step):
-            xs = flat[i : i + step]
-            out[i : i + step] = np.cos(np.outer(xs, k) + self.phase) @ self.amplitude
+        if flat.size > 2 * _BLOCK and _uniform(flat):
+            out = self._uniform_sum(flat[0], flat[1] - flat[0], flat.size, k)
+        else:
+            out = np.empty_like(flat)
+            step = max(1, _CHUNK // self.wavenumber.size)
+            for i in range(0, flat.size, step):
+                xs = flat[i : i + step]
+                out[i : i + step] = np.cos(np.outer(xs, k) + self.phase) @ self.amplitude
         return (out * _fade(flat, self.fade_in)).reshape(x.shape)
+
+    def _uniform_sum(self, x0, dx, n, k):
+        """sum_i a_i cos(k_i x_j + phi_i) on x_j = x0 + j dx, by blocks of exact phasors."""
+        steps = np.exp(1j * np.outer(np.arange(_BLOCK) * dx, k))  # (B, n_k)
+        coef = self.amplitude * np.exp(1j * self.phase)
+        out = np.empty(n)
+        for start in range(0, n, _BLOCK):
+            m = min(_BLOCK, n - start)
+            base = coef * np.exp(1j * k * (x0 + start * dx))
+            out[start : start + m] = (steps[:m] @ base).real
+        return out
 
     def scaled(self, factor: float, description: str | None = None) -> HarmonicRoad:
         """The same profile with every amplitude multiplied by ``factor``."""

@@ -63,7 +63,7 @@ def _powertrains():
 
 def _roads(duration, dt, wheelbase):
     t = np.arange(0.0, duration + 0.5 * dt, dt)
-    length = road.PAPER_SPEED * duration + 20.0
+    length = max(200.0, road.PAPER_SPEED * duration + 20.0)  # one realization for all
     left = road.paper_rough_road(length)
     right = road.paper_rough_road(length, seed=2003)
     return t, road.road_inputs(left, t, road.PAPER_SPEED, wheelbase=wheelbase, right=right)
@@ -177,7 +177,7 @@ def compute_run_up(duration=30.0, rpm=(250.0, 500.0)):
             ),
         }
     try:
-        from ..harmonic_balance import engine_response
+        from ..engine import engine_response
     except ImportError:
         engine_response = None
     if engine_response is not None:
@@ -299,7 +299,7 @@ def _plot_run_up(data):
         if "hydraulic_hb" in d:
             ax.plot(
                 d["rpm"],
-                1e3 * np.abs(d["hydraulic_hb"].displacement).ravel(),
+                1e3 * d["hydraulic_hb"].displacement,
                 "C0:",
                 label="hydraulic, harmonic balance",
             )
@@ -317,7 +317,7 @@ def _plot_run_up(data):
 @register("vehicle", "Vehicle over a rough road: Figs. 9-10, ride comfort, run-up", order=60)
 def run(ctx):
     """Registered analysis: see the module docstring."""
-    duration = 5.0 if ctx.quick else 20.0
+    duration = 6.0 if ctx.quick else 20.0
     ctx.log(f"  full vehicle, {duration:g} s over the rough road at 18 mph, {ENGINE_RPM:g} rpm")
     rough = compute_rough_road(duration, log=ctx.log)
     st = rough["stats"]

@@ -22,6 +22,7 @@ run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`). Road inputs
 True
 """
 
+from . import plots
 from .blocks import point_mass, rigid_body, spring_damper, tyre_spring
 from .frequency import (
     TransferResult,
@@ -77,6 +78,7 @@ __all__ = [
     "linear_steady_state",
     "mount_names",
     "nonlinear_iosys",
+    "plots",
     "point_mass",
     "quarter_car",
     "rigid_body",
