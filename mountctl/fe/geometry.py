@@ -1,0 +1,376 @@
+"""Parametric axisymmetric rubber bodies and their structured triangle meshes.
+
+Every body here is a solid of revolution about the z axis; its meridian section (r, z) is a
+quadrilateral with straight sides, meshed by a transfinite (bilinear) map of a structured grid
+on the unit square, each cell split into two triangles. The sides are named boundaries of the
+:class:`skfem.MeshTri` (``mesh.boundaries``). All lengths are in m.
+
+* :class:`MainRubber`: the main rubber of the hydraulic mount (paper Figs. 2-3), bonded to the
+  core (top, driven) and to the can (base, fixed), wetted by the upper chamber underneath.
+* :class:`AnnularBush`: validation body, rubber bonded between two coaxial cylinders, ends free.
+* :class:`ThickTube`: validation body for the pressure-volume check (Lame).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .._validate import check_fields, positive
+
+__all__ = ["DEFAULT_GRADING", "AnnularBush", "MainRubber", "ThickTube", "mapped_quad_mesh"]
+
+#: Default mesh grading towards the corners of the section (where the bonds end).
+DEFAULT_GRADING = 0.5
+
+
+def _graded(n: int, grading: float) -> np.ndarray:
+    """n + 1 points on [0, 1] clustered at both ends: x = t - g sin(2 pi t) / (2 pi)."""
+    t = np.linspace(0.0, 1.0, n + 1)
+    return t - grading * np.sin(2 * np.pi * t) / (2 * np.pi)
+
+
+def mapped_quad_mesh(corners, n_xi: int, n_eta: int, grading: float = 0.0):
+    """Structured triangle mesh of a quadrilateral by a bilinear map of the unit square.
+
+    Parameters
+    ----------
+    corners : array_like (4, 2)
+        Corners P1, P2, P3, P4 in (r, z), m, counter-clockwise; xi runs P1 -> P2, eta P1 -> P4.
+    n_xi, n_eta : int
+        Cells along xi and eta (each cell is split into two triangles).
+    grading : float
+        In [0, 1): cells shrink towards the corners by the factor ``1 - grading`` (0: uniform).
+
+    Returns
+    -------
+    skfem.MeshTri
+        With boundaries ``"eta0"`` (P1-P2), ``"xi1"`` (P2-P3), ``"eta1"`` (P4-P3) and
+        ``"xi0"`` (P1-P4).
+    """
+    from skfem import MeshTri
+
+    c = np.asarray(corners, dtype=float)
+    if c.shape != (4, 2) or not np.all(np.isfinite(c)):
+        raise ValueError(f"corners must be a finite (4, 2) array, got {corners!r}")
+    for name, n in (("n_xi", n_xi), ("n_eta", n_eta)):
+        if int(n) != n or n < 1:
+            raise ValueError(f"{name} must be a positive integer, got {n!r}")
+    if not 0.0 <= grading < 1.0:
+        raise ValueError(f"grading must lie in [0, 1), got {grading!r}")
+    _check_convex(c)
+    ref = MeshTri.init_tensor(_graded(int(n_xi), grading), _graded(int(n_eta), grading))
+    tol = 1e-12
+    ref = ref.with_boundaries(
+        {
+            "eta0": lambda x: x[1] < tol,
+            "xi1": lambda x: x[0] > 1 - tol,
+            "eta1": lambda x: x[1] > 1 - tol,
+            "xi0": lambda x: x[0] < tol,
+        }
+    )
+    xi, eta = ref.p
+    p = (
+        np.outer(c[0], (1 - xi) * (1 - eta))
+        + np.outer(c[1], xi * (1 - eta))
+        + np.outer(c[2], xi * eta)
+        + np.outer(c[3], (1 - xi) * eta)
+    )
+    return replace(ref, doflocs=p)
+
+
+def _check_convex(c: np.ndarray) -> None:
+    for i in range(4):
+        e1 = c[(i + 1) % 4] - c[i]
+        e2 = c[(i + 2) % 4] - c[(i + 1) % 4]
+        if e1[0] * e2[1] - e1[1] * e2[0] <= 0.0:
+            raise ValueError(
+                f"the section with corners {c.tolist()} (m) is not a convex counter-clockwise "
+                f"quadrilateral (turn at corner {(i + 1) % 4 + 1})"
+            )
+
+
+def _divisions(length: float, h: float) -> int:
+    return max(1, math.ceil(length / h - 1e-9))
+
+
+def _mesh_size(value, default: float) -> float:
+    if value is None:
+        return default
+    return positive("mesh_size", value)
+
+
+class _Annulus:
+    """Shared rules and mesh of the rectangular annular sections (bush, tube)."""
+
+    def __post_init__(self):
+        check_fields(
+            self, {"inner_radius": positive, "outer_radius": positive, "length": positive}
+        )
+        if self.outer_radius <= self.inner_radius:
+            raise ValueError(
+                f"outer_radius ({self.outer_radius!r} m) must exceed inner_radius "
+                f"({self.inner_radius!r} m)"
+            )
+
+    @property
+    def thickness(self) -> float:
+        """Radial wall thickness b - a, m."""
+        return self.outer_radius - self.inner_radius
+
+    @property
+    def default_mesh_size(self) -> float:
+        """Default element size: a sixth of the wall thickness, m."""
+        return self.thickness / 6
+
+    def mesh(self, mesh_size=None, grading: float = DEFAULT_GRADING):
+        """Triangle mesh of the section; boundaries ``inner``, ``outer``, ``bottom``, ``top``.
+
+        Parameters
+        ----------
+        mesh_size : float, optional
+            Element size, m (default :attr:`default_mesh_size`).
+        grading : float
+            Cells shrink towards the corners by ``1 - grading``, in [0, 1).
+        """
+        h = _mesh_size(mesh_size, self.default_mesh_size)
+        a, b, L = self.inner_radius, self.outer_radius, self.length
+        m = mapped_quad_mesh(
+            [(a, 0.0), (b, 0.0), (b, L), (a, L)],
+            _divisions(b - a, h),
+            _divisions(L, h),
+            grading,
+        )
+        return _rename(m, {"xi0": "inner", "xi1": "outer", "eta0": "bottom", "eta1": "top"})
+
+
+@dataclass(frozen=True)
+class AnnularBush(_Annulus):
+    """Rubber bonded between an inner and an outer rigid cylinder, both ends free.
+
+    The inner cylinder (radius ``inner_radius``) is driven, the outer one (``outer_radius``) is
+    fixed. Cases: ``"axial"`` (inner cylinder slides along z), ``"radial"`` (translates along
+    x, Fourier harmonic n = 1) and ``"torsional"`` (turns about z).
+
+    Parameters
+    ----------
+    inner_radius : float
+        Radius a of the inner cylinder, m.
+    outer_radius : float
+        Radius b > a of the outer cylinder, m.
+    length : float
+        Axial length L of the rubber, m.
+    """
+
+    inner_radius: float
+    outer_radius: float
+    length: float
+
+    cases = ("axial", "radial", "torsional")
+
+
+@dataclass(frozen=True)
+class ThickTube(_Annulus):
+    """A thick-walled tube under internal pressure, in plane strain (Lame's problem).
+
+    The ends slide on rigid smooth plates (``u_z = 0``), the outer surface is free and the
+    inner surface carries the pressure. Case ``"pressure"``: the result's compliance is the
+    change of the enclosed volume per unit pressure, m^3/Pa.
+
+    Parameters
+    ----------
+    inner_radius, outer_radius : float
+        Radii a < b, m.
+    length : float
+        Axial length, m.
+    """
+
+    inner_radius: float
+    outer_radius: float
+    length: float
+
+    cases = ("pressure",)
+
+
+@dataclass(frozen=True)
+class MainRubber:
+    """The main rubber of a hydraulic mount: a conical rubber wall between core and can.
+
+    Meridian section (r, z), z up, z = 0 at the lower end of the can bond; a convex
+    quadrilateral with straight sides:
+
+    * the bond to the core, a cone from ``(core_radius, core_height)`` up to
+      ``(core_top_radius, core_height + core_bond_length)``;
+    * the bond to the can (the base ring), a cone from ``(can_radius, 0)`` up to
+      ``(can_top_radius, can_bond_length)``;
+    * the free upper surface, from the top of the core bond to the top of the can bond;
+    * the wetted lower surface, from the bottom of the core bond to the bottom of the can
+      bond, which closes the upper chamber. The core's flat lower face (area
+      ``pi core_radius^2``) is wetted too; it moves with the core and counts in the
+      equivalent piston area.
+
+    **Default shape.** With Table 1's material (G = 0.98 MPa, nu = 0.5) it gives, within
+    0.5 % (converged meshes, see :mod:`mountctl.fe.shape_search`), Table 2's vertical
+    (393 N/mm), bulge (110 N/mm) and horizontal (116 N/mm) stiffnesses and Table 3's piston
+    area (1250 mm^2). It is the conical ring of rectangular section (mm)
+    ``conical_ring(core_radius=9.684, bond_width=21.267, wall_length=31.703,
+    bond_angle=26.017 deg)`` rounded to 0.1 mm: a 21 mm thick wall, 32 mm long, leaning
+    64 deg from the horizontal, bonded at its ends to a flared core and a flared ring whose
+    faces are square to the wall; overall diameter 85 mm, height 38 mm. Of the many shapes of
+    this family that meet the four targets it is the one whose smallest corner angle is
+    largest (no thin rubber wedges at the bond edges); the search is
+    :func:`mountctl.fe.shape_search.fit_main_rubber`.
+
+    Parameters
+    ----------
+    core_radius : float
+        Core radius at the lower (wetted) end of its bond, m.
+    core_top_radius : float
+        Core radius at the upper end of its bond, m.
+    core_bond_length : float
+        Axial length of the core bond, m.
+    core_height : float
+        Height of the core's lower bond end above the can's lower bond end, m.
+    can_radius : float
+        Can (ring) radius at the lower end of its bond, m.
+    can_bond_length : float
+        Axial length of the can bond, m.
+    can_top_radius : float
+        Can radius at the upper end of its bond, m (``can_radius``: a cylindrical can).
+    """
+
+    core_radius: float = 9.7e-3
+    core_top_radius: float = 28.8e-3
+    core_bond_length: float = 9.3e-3
+    core_height: float = 28.5e-3
+    can_radius: float = 23.6e-3
+    can_bond_length: float = 9.3e-3
+    can_top_radius: float = 42.7e-3
+
+    cases = ("vertical", "bulge", "horizontal")
+
+    def __post_init__(self):
+        check_fields(
+            self,
+            {
+                "core_radius": positive,
+                "core_top_radius": positive,
+                "core_bond_length": positive,
+                "can_radius": positive,
+                "can_bond_length": positive,
+                "can_top_radius": positive,
+            },
+        )
+        h = self.core_height
+        try:
+            h = float(h)
+        except (TypeError, ValueError):
+            raise ValueError(f"core_height must be a number, got {self.core_height!r}") from None
+        if not math.isfinite(h):
+            raise ValueError(f"core_height must be finite, got {self.core_height!r}")
+        object.__setattr__(self, "core_height", h)
+        _check_convex(self.corners)
+
+    @classmethod
+    def conical_ring(
+        cls, core_radius: float, bond_width: float, wall_length: float, bond_angle: float
+    ) -> MainRubber:
+        """A wall of rectangular section bonded at its two ends (the default's family).
+
+        Parameters
+        ----------
+        core_radius : float
+            Radius of the wall's lower inner corner on the core, m.
+        bond_width : float
+            Width of each bond face (the wall's thickness), m.
+        wall_length : float
+            Length of the wall from core bond to can bond, m.
+        bond_angle : float
+            Inclination of the bond faces above the horizontal, rad (the wall leans
+            ``pi/2 - bond_angle`` from the horizontal, outward and down).
+        """
+        a = positive("core_radius", core_radius)
+        w = positive("bond_width", bond_width)
+        length = positive("wall_length", wall_length)
+        phi = float(bond_angle)
+        if not 0.0 < phi < math.pi / 2:
+            raise ValueError(f"bond_angle must lie in (0, pi/2) rad, got {bond_angle!r}")
+        c, s = math.cos(phi), math.sin(phi)
+        return cls(
+            core_radius=a,
+            core_top_radius=a + w * c,
+            core_bond_length=w * s,
+            core_height=length * c,
+            can_radius=a + length * s,
+            can_bond_length=w * s,
+            can_top_radius=a + length * s + w * c,
+        )
+
+    @property
+    def corners(self) -> np.ndarray:
+        """Section corners (4, 2), m: core bottom, can bottom, can top, core top."""
+        return np.array(
+            [
+                (self.core_radius, self.core_height),
+                (self.can_radius, 0.0),
+                (self.can_top_radius, self.can_bond_length),
+                (self.core_top_radius, self.core_height + self.core_bond_length),
+            ]
+        )
+
+    @property
+    def core_face_area(self) -> float:
+        """Area of the core's wetted lower face, pi core_radius^2, m^2."""
+        return math.pi * self.core_radius**2
+
+    @property
+    def shortest_side(self) -> float:
+        """Length of the shortest side of the section, m."""
+        c = self.corners
+        return float(min(np.linalg.norm(c[(i + 1) % 4] - c[i]) for i in range(4)))
+
+    @property
+    def corner_angles(self) -> np.ndarray:
+        """Interior angles of the section at its four corners, degrees."""
+        c = self.corners
+        out = []
+        for i in range(4):
+            u, v = c[i - 1] - c[i], c[(i + 1) % 4] - c[i]
+            cosang = u @ v / (np.linalg.norm(u) * np.linalg.norm(v))
+            out.append(math.degrees(math.acos(max(-1.0, min(1.0, cosang)))))
+        return np.array(out)
+
+    @property
+    def default_mesh_size(self) -> float:
+        """Default element size, a tenth of the shortest side, m (about 0.4 % from the
+        converged stiffnesses of the default shape with the default grading)."""
+        return self.shortest_side / 10
+
+    def mesh(self, mesh_size=None, grading: float = DEFAULT_GRADING, divisions=None):
+        """Triangle mesh of the section; boundaries ``core``, ``can``, ``wetted``, ``free``.
+
+        Parameters
+        ----------
+        mesh_size : float, optional
+            Element size, m (default :attr:`default_mesh_size`).
+        grading : float
+            Cells shrink towards the corners by ``1 - grading``, in [0, 1).
+        divisions : (int, int), optional
+            Cells from core to can and from the wetted to the free surface; overrides
+            ``mesh_size`` (a mesh whose topology does not change with the shape).
+        """
+        c = self.corners
+        if divisions is None:
+            h = _mesh_size(mesh_size, self.default_mesh_size)
+            n_xi = _divisions(max(np.linalg.norm(c[1] - c[0]), np.linalg.norm(c[2] - c[3])), h)
+            n_eta = _divisions(max(np.linalg.norm(c[3] - c[0]), np.linalg.norm(c[2] - c[1])), h)
+        else:
+            n_xi, n_eta = divisions
+        m = mapped_quad_mesh(c, n_xi, n_eta, grading)
+        return _rename(m, {"xi0": "core", "xi1": "can", "eta0": "wetted", "eta1": "free"})
+
+
+def _rename(mesh, names: dict):
+    return replace(mesh, _boundaries={names[k]: v for k, v in mesh.boundaries.items()})

@@ -1,0 +1,94 @@
+"""The rubber as a linear viscoelastic solid: complex shear modulus G (1 + i eta).
+
+Yim et al., Table 1, gives the main rubber's shear modulus, Poisson's ratio, density and loss
+factor; :func:`mountctl.presets.yim2002_rubber_material` builds that set. All fields are SI.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .._validate import check_fields, loss_factor, nonnegative, positive
+
+__all__ = ["RubberMaterial"]
+
+
+def _poisson(name: str, value) -> float:
+    v = nonnegative(name, value)
+    if v > 0.5:
+        raise ValueError(f"{name} must lie in [0, 0.5] (0.5: incompressible), got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class RubberMaterial:
+    """A homogeneous, isotropic, linear viscoelastic rubber (hysteretic damping).
+
+    The complex moduli are ``G* = G (1 + i eta)`` and ``kappa* = kappa (1 + i eta)``: Poisson's
+    ratio is real, so the loss factor is the same in shear and in bulk (at ``nu = 0.5`` the bulk
+    modulus is infinite and only the shear loss remains).
+
+    Parameters
+    ----------
+    shear_modulus : float
+        Storage shear modulus G, Pa (Table 1: 9.8e5 N/m^2).
+    poisson_ratio : float
+        Poisson's ratio nu in [0, 0.5]; 0.5 is incompressible (Table 1).
+    density : float
+        Mass density rho, kg/m^3 (Table 1: 920); used only when a frequency is given.
+    loss_factor : float
+        Loss factor eta in [0, 1) (Table 1: 0.08).
+
+    Examples
+    --------
+    >>> m = RubberMaterial(shear_modulus=1e6, poisson_ratio=0.45, density=1000.0,
+    ...                    loss_factor=0.1)
+    >>> round(m.bulk_modulus / 1e6, 3), m.complex_shear_modulus
+    (9.667, (1000000+100000j))
+    """
+
+    shear_modulus: float
+    poisson_ratio: float
+    density: float
+    loss_factor: float
+
+    def __post_init__(self):
+        check_fields(
+            self,
+            {
+                "shear_modulus": positive,
+                "poisson_ratio": _poisson,
+                "density": nonnegative,
+                "loss_factor": loss_factor,
+            },
+        )
+
+    @property
+    def incompressible(self) -> bool:
+        """True when ``poisson_ratio == 0.5``."""
+        return self.poisson_ratio == 0.5
+
+    @property
+    def bulk_modulus(self) -> float:
+        """Storage bulk modulus kappa = 2 G (1 + nu) / (3 (1 - 2 nu)), Pa (``inf`` at 0.5)."""
+        if self.incompressible:
+            return math.inf
+        nu = self.poisson_ratio
+        return 2.0 * self.shear_modulus * (1.0 + nu) / (3.0 * (1.0 - 2.0 * nu))
+
+    @property
+    def youngs_modulus(self) -> float:
+        """Storage Young's modulus E = 2 G (1 + nu), Pa."""
+        return 2.0 * self.shear_modulus * (1.0 + self.poisson_ratio)
+
+    @property
+    def complex_shear_modulus(self) -> complex:
+        """G* = G (1 + i eta), Pa."""
+        return complex(self.shear_modulus, self.shear_modulus * self.loss_factor)
+
+    @property
+    def complex_bulk_modulus(self) -> complex:
+        """kappa* = kappa (1 + i eta), Pa (``inf`` when incompressible)."""
+        k = self.bulk_modulus
+        return complex(math.inf) if math.isinf(k) else complex(k, k * self.loss_factor)

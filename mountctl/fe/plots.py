@@ -1,0 +1,186 @@
+"""Plot twins of the FE results: the mesh and the deformed shapes. Each returns its Axes.
+
+Axes are in mm. The section is drawn on both sides of the axis (x = +r is the plane
+theta = 0, x = -r the plane theta = pi), so that the lateral (n = 1) case shows the core
+moving sideways and tilting the wall.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["deformed_shape_plot", "mesh_plot"]
+
+_COLORS = {
+    "core": "tab:red",
+    "inner": "tab:red",
+    "can": "tab:blue",
+    "outer": "tab:blue",
+    "wetted": "tab:cyan",
+}
+
+
+def _ax(ax):
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _fig, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
+    return ax
+
+
+def _mesh_of(obj):
+    from .solve import FEResult
+
+    if isinstance(obj, FEResult):
+        return obj.mesh
+    if hasattr(obj, "mesh") and callable(obj.mesh):
+        return obj.mesh()
+    if hasattr(obj, "t") and hasattr(obj, "p"):
+        return obj
+    raise ValueError(f"expected a geometry, an FEResult or a skfem mesh, got {obj!r}")
+
+
+def _boundary_lines(ax, mesh, x, mirror):
+    import matplotlib.collections as mc
+
+    for name, facets in mesh.boundaries.items():
+        seg = x[:, mesh.facets[:, facets]].transpose(2, 1, 0) * 1e3
+        segs = [seg] + ([seg * np.array([-1.0, 1.0])] if mirror else [])
+        for k, s in enumerate(segs):
+            ax.add_collection(
+                mc.LineCollection(
+                    s,
+                    colors=_COLORS.get(name, "k"),
+                    linewidths=2.0,
+                    label=name if k == 0 else None,
+                )
+            )
+
+
+def mesh_plot(obj, ax=None, *, mirror: bool = True):
+    """Draw the meridian-section mesh with its named boundaries coloured.
+
+    Parameters
+    ----------
+    obj : MainRubber, AnnularBush, ThickTube, FEResult or skfem.MeshTri
+        A geometry is meshed with its default mesh size.
+    ax : Axes, optional
+    mirror : bool
+        Also draw the section at x = -r.
+
+    Returns
+    -------
+    Axes
+    """
+    ax = _ax(ax)
+    mesh = _mesh_of(obj)
+    p = mesh.p * 1e3
+    ax.triplot(p[0], p[1], mesh.t.T, color="0.55", lw=0.5)
+    if mirror:
+        ax.triplot(-p[0], p[1], mesh.t.T, color="0.55", lw=0.5)
+        ax.axvline(0.0, color="k", lw=0.6, ls="-.")
+    _boundary_lines(ax, mesh, mesh.p, mirror)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x = r (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.legend(fontsize="small", loc="upper left")
+    ax.set_title(f"{mesh.t.shape[1]} triangles")
+    return ax
+
+
+def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressure"):
+    """Draw the deformed section of one FE result, coloured by pressure or displacement.
+
+    Parameters
+    ----------
+    result : FEResult
+    ax : Axes, optional
+    scale : float, optional
+        Displacement magnification; default: the largest displacement drawn as 8 % of the
+        section's size.
+    quantity : {"pressure", "displacement"}
+        Colour: hydrostatic pressure (per unit input, Pa) or displacement magnitude.
+
+    Returns
+    -------
+    Axes
+    """
+    from .solve import FEResult
+
+    if not isinstance(result, FEResult):
+        raise ValueError(f"result must be an FEResult, got {result!r}")
+    valid = ("pressure", "displacement")
+    if quantity not in valid:
+        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
+    ax = _ax(ax)
+    mesh = result.mesh
+    u = dict(zip(result.components, result.displacement, strict=True))
+    # the field at the phase of its largest entry (real for the quasi-static cases)
+    big = result.displacement.flat[np.argmax(np.abs(result.displacement))]
+    rot = np.conj(big) / abs(big) if big != 0 else 1.0
+    ur = np.real(u.get("u_r", 0.0 * mesh.p[0]) * rot)
+    uz = np.real(u.get("u_z", 0.0 * mesh.p[0]) * rot)
+    if result.harmonic == "torsion":
+        ur = uz = 0.0 * mesh.p[0]
+    size = np.ptp(mesh.p, axis=1).max()
+    umax = max(np.abs(ur).max(), np.abs(uz).max(), 1e-300)
+    if scale is None:
+        scale = 0.08 * size / umax
+    # theta = 0 half at x = r; theta = pi half at x = -r (n = 1: u_x keeps its sign and u_z
+    # flips; n = 0: u_x flips and u_z keeps its sign)
+    sx, sz = (1.0, -1.0) if result.harmonic == "fourier1" else (-1.0, 1.0)
+    if quantity == "pressure" and result.pressure is not None:
+        c = np.real(result.pressure * rot)
+        label = "pressure per unit input (Pa)"
+        c_mirror = c if result.harmonic != "fourier1" else -c
+    else:
+        c = (
+            np.hypot(ur, uz)
+            if result.harmonic != "torsion"
+            else np.abs(np.real(u["u_theta"] * rot))
+        )
+        label = "|u| per unit input"
+        c_mirror = c
+    halves = (
+        (mesh.p[0] + scale * ur, mesh.p[1] + scale * uz, c),
+        (-mesh.p[0] + scale * sx * ur, mesh.p[1] + scale * sz * uz, c_mirror),
+    )
+    vmax = np.abs(c).max() or 1.0
+    vmin = -vmax if quantity == "pressure" and result.pressure is not None else 0.0
+    for x, z, col in halves:
+        pc = ax.tripcolor(
+            x * 1e3,
+            z * 1e3,
+            mesh.t.T,
+            col,
+            shading="gouraud",
+            cmap="coolwarm",
+            vmin=vmin,
+            vmax=vmax,
+        )
+        ax.triplot(x * 1e3, z * 1e3, mesh.t.T, color="k", lw=0.2, alpha=0.4)
+    for xs in (1.0, -1.0):
+        _outline(ax, mesh, xs)
+    ax.figure.colorbar(pc, ax=ax, label=label, shrink=0.8)
+    ax.axvline(0.0, color="k", lw=0.6, ls="-.")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("z (mm)")
+    k = result.stiffness
+    ax.set_title(
+        f"{result.case}: |K*| = {abs(k):.4g} {result.units}, eta = {result.loss_factor:.3f} "
+        f"(x{scale:.3g})",
+        fontsize="medium",
+    )
+    return ax
+
+
+def _outline(ax, mesh, xs):
+    b = mesh.boundary_facets()
+    seg = mesh.p[:, mesh.facets[:, b]].transpose(2, 1, 0) * 1e3
+    import matplotlib.collections as mc
+
+    ax.add_collection(
+        mc.LineCollection(seg * np.array([xs, 1.0]), colors="0.4", linewidths=0.8, linestyles=":")
+    )

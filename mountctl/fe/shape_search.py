@@ -1,0 +1,251 @@
+"""How the default main-rubber shape was chosen: fit the shape to Tables 2-3.
+
+The paper gives the main rubber's material (Table 1) and its FE results (Table 2: vertical
+393 N/mm, bulge 110 N/mm, horizontal 116 N/mm; Table 3: piston area 1250 mm^2) but not its
+shape. The default :class:`~mountctl.fe.MainRubber` was found once, offline, in three steps
+(Table 1's material, quasi-static):
+
+1. **Cylindrical can** (``can_top_radius = can_radius``, six parameters): 400 random shapes
+   and Nelder-Mead from the best three. No such shape reaches the targets: the best drives
+   the core radius to zero and still misses (vertical 8 % low at the target piston area).
+   A vertical bond to the can carries the vertical load in shear; the vertical-to-horizontal
+   ratio 393/116 = 3.4 at this size needs compression, i.e. bond faces inclined to the axis.
+2. **General section** (both bonds conical, seven parameters; only the three ratios
+   K / (G sqrt(A_c)) matter, the size then sets A_c): 300 random shapes, Nelder-Mead from
+   the best four: all four reach the targets to 1e-4, with different shapes. The family is
+   under-determined (seven parameters, four targets), so one more criterion is needed.
+   Maximizing the smallest corner angle of the section (SLSQP, the four targets as equality
+   constraints; no thin rubber wedges at the bond edges, which also keeps the mesh regular)
+   led from all four starts to the same shape: a rectangle (all corners 90 deg).
+3. **Rectangular section** (:meth:`MainRubber.conical_ring`, four parameters for four
+   targets): :func:`fit_main_rubber` solves the four equations (least squares in log
+   ratios) on successively finer meshes; at 24 x 24 cells (grading 0.5) the solution is
+   core radius 9.684 mm, bond width 21.267 mm, wall length 31.703 mm, bond angle
+   26.017 deg. The default rounds its corners to 0.1 mm.
+
+What no shape of this family can match: the loss factors. A homogeneous hysteretic material
+gives every quasi-static stiffness the material's loss factor, 0.08 for Table 1, while
+Table 2 lists 0.077 (vertical, bulge) and 0.050 (horizontal). That needs a material model
+the paper does not give (frequency-dependent or inhomogeneous rubber, or the ABAQUS run's
+time-domain identification); it is reported, not fitted.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import MainRubber
+from .material import RubberMaterial
+from .solve import _solve_on_mesh
+
+__all__ = ["ShapeFit", "evaluate_shape", "fit_main_rubber", "widest_shape"]
+
+#: Table 2-3 targets: vertical, bulge, horizontal stiffness (N/m) and piston area (m^2).
+TABLE2_TARGETS = (393e3, 110e3, 116e3, 1250e-6)
+
+
+@dataclass(frozen=True, eq=False)
+class ShapeFit:
+    """Result of :func:`fit_main_rubber`.
+
+    Attributes
+    ----------
+    geometry : MainRubber
+    parameters : dict
+        ``core_radius``, ``bond_width``, ``wall_length`` (m) and ``bond_angle`` (rad).
+    achieved : ndarray (4,)
+        Vertical, bulge, horizontal stiffness (N/m) and piston area (m^2) on the fit mesh.
+    targets : ndarray (4,)
+    n_evaluations : int
+        Shapes evaluated (three FE cases each).
+    """
+
+    geometry: MainRubber
+    parameters: dict
+    achieved: np.ndarray
+    targets: np.ndarray
+    n_evaluations: int
+
+    @property
+    def relative_error(self) -> np.ndarray:
+        """achieved / targets - 1."""
+        return self.achieved / self.targets - 1.0
+
+
+def evaluate_shape(
+    geometry: MainRubber, material: RubberMaterial, *, divisions=(16, 16), grading: float = 0.5
+) -> np.ndarray:
+    """Vertical, bulge, horizontal storage stiffness (N/m) and piston area (m^2).
+
+    On a mesh of fixed ``divisions`` (cells along and across the wall), so that the result
+    is a smooth function of the shape.
+    """
+    mesh = geometry.mesh(divisions=divisions, grading=grading)
+    args = (mesh, 0.0, None, "taylor-hood", 2, 0.0)
+    axi = _solve_on_mesh(geometry, material, ("vertical", "bulge"), *args)
+    hor = _solve_on_mesh(geometry, material, ("horizontal",), *args)["horizontal"]
+    v, b = axi["vertical"], axi["bulge"]
+    return np.array(
+        [v.storage_stiffness, b.storage_stiffness, hor.storage_stiffness, v.piston_area]
+    )
+
+
+def fit_main_rubber(
+    material: RubberMaterial | None = None,
+    *,
+    targets=TABLE2_TARGETS,
+    start: dict | None = None,
+    divisions=(16, 16),
+    grading: float = 0.5,
+) -> ShapeFit:
+    """Fit a rectangular-section conical ring to the four targets of Tables 2-3.
+
+    Solves ``log(achieved / target) = 0`` for the four parameters of
+    :meth:`MainRubber.conical_ring` (``scipy.optimize.least_squares``).
+
+    Parameters
+    ----------
+    material : RubberMaterial, optional
+        Default Table 1.
+    targets : sequence of 4 floats
+        Vertical, bulge, horizontal stiffness (N/m) and piston area (m^2).
+    start : dict, optional
+        Initial ``core_radius``, ``bond_width``, ``wall_length`` (m), ``bond_angle`` (rad);
+        default: the default shape's.
+    divisions, grading
+        Mesh of every evaluation (see :func:`evaluate_shape`).
+
+    Returns
+    -------
+    ShapeFit
+    """
+    from scipy.optimize import least_squares
+
+    from ..presets import yim2002_rubber_material
+
+    material = yim2002_rubber_material() if material is None else material
+    t = np.asarray(targets, dtype=float)
+    if t.shape != (4,) or not np.all(np.isfinite(t) & (t > 0)):
+        raise ValueError(f"targets must be four positive numbers, got {targets!r}")
+    names = ("core_radius", "bond_width", "wall_length", "bond_angle")
+    p0 = dict(
+        core_radius=9.684e-3,
+        bond_width=21.267e-3,
+        wall_length=31.703e-3,
+        bond_angle=math.radians(26.017),
+    )
+    if start is not None:
+        unknown = set(start) - set(names)
+        if unknown:
+            raise ValueError(f"unknown start parameter {sorted(unknown)[0]!r}; valid: {names}")
+        p0 |= start
+    count = [0]
+
+    def residual(p):
+        count[0] += 1
+        try:
+            g = MainRubber.conical_ring(*p)
+        except ValueError:
+            return np.full(4, 10.0)
+        return np.log(evaluate_shape(g, material, divisions=divisions, grading=grading) / t)
+
+    x0 = np.array([p0[n] for n in names])
+    sol = least_squares(
+        residual, x0, x_scale=np.array([1e-3, 1e-3, 1e-3, 1e-2]), diff_step=1e-4, xtol=1e-10
+    )
+    if not sol.success or np.max(np.abs(sol.fun)) > 1e-3:
+        raise RuntimeError(
+            f"the shape fit did not reach the targets: residuals {sol.fun} ({sol.message})"
+        )
+    geom = MainRubber.conical_ring(*sol.x)
+    return ShapeFit(
+        geometry=geom,
+        parameters=dict(zip(names, (float(v) for v in sol.x), strict=True)),
+        achieved=t * np.exp(sol.fun),
+        targets=t,
+        n_evaluations=count[0],
+    )
+
+
+def widest_shape(
+    start: MainRubber,
+    material: RubberMaterial | None = None,
+    *,
+    targets=TABLE2_TARGETS,
+    divisions=(8, 8),
+    grading: float = 0.3,
+    maxiter: int = 60,
+) -> MainRubber:
+    """Step 2 of the search: the shape meeting the targets whose smallest corner is widest.
+
+    SLSQP over the seven parameters of :class:`MainRubber` in units of ``can_radius``
+    (only ratios matter; the shape is scaled afterwards to the target piston area): maximize
+    t subject to every corner angle >= t and the three stiffness ratios K / (G sqrt(A_c)) of
+    ``targets``.
+
+    Returns
+    -------
+    MainRubber
+        Scaled to the target piston area.
+    """
+    from scipy.optimize import minimize
+
+    from ..presets import yim2002_rubber_material
+
+    material = yim2002_rubber_material() if material is None else material
+    t = np.asarray(targets, dtype=float)
+    G = material.shear_modulus
+    ratio_target = t[:3] / (G * math.sqrt(t[3]))
+    keys = (
+        "core_radius",
+        "core_top_radius",
+        "core_bond_length",
+        "core_height",
+        "can_bond_length",
+        "can_top_radius",
+    )
+
+    def shape(x, scale=1.0):
+        return MainRubber(can_radius=scale, **{k: v * scale for k, v in zip(keys, x, strict=True)})
+
+    cache = {}
+
+    def evaluate(x):
+        key = tuple(np.round(x, 12))
+        if key not in cache:
+            g = shape(x)
+            y = evaluate_shape(g, material, divisions=divisions, grading=grading)
+            cache[key] = (np.log(y[:3] / (G * math.sqrt(y[3])) / ratio_target), g.corner_angles)
+        return cache[key]
+
+    x0 = np.array([getattr(start, k) for k in keys]) / start.can_radius
+    z0 = np.r_[x0, start.corner_angles.min()]
+    cons = [
+        {"type": "eq", "fun": lambda z: evaluate(z[:6])[0]},
+        {"type": "ineq", "fun": lambda z: evaluate(z[:6])[1] - z[6]},
+    ]
+    bounds = [
+        (0.2, 1.5),
+        (0.2, 3.0),
+        (0.15, 3.0),
+        (-1.0, 3.0),
+        (0.15, 3.0),
+        (0.5, 3.0),
+        (0.0, 90.0),
+    ]
+    sol = minimize(
+        lambda z: -z[6],
+        z0,
+        constraints=cons,
+        bounds=bounds,
+        method="SLSQP",
+        options={"maxiter": maxiter, "ftol": 1e-6},
+    )
+    if not sol.success:
+        raise RuntimeError(f"the widest-shape search did not converge: {sol.message}")
+    g = shape(sol.x[:6])
+    area = evaluate_shape(g, material, divisions=divisions, grading=grading)[3]
+    return shape(sol.x[:6], math.sqrt(t[3] / area))
