@@ -63,6 +63,20 @@ def test_casadi_matches_input_output_response_full_vehicle():
     )
 
 
+def test_casadi_matches_input_output_response_with_a_decoupler(qc_kw, mount, engine):
+    dec = dataclasses.replace(mount, decoupler=mountctl.presets.assumed_decoupler())
+    sys = vehicle.quarter_car(**qc_kw, engine=engine, mount=dec, track="open")
+    assert "f_cage_mount" in sys.input_labels
+    t = np.arange(0.0, 0.1, 1e-3)
+    res = _compare_with_nlsys(
+        sys, {"mount": dec}, t, _rough(t + 0.8), vehicle.EngineDrive(engine, 1500.0),
+        ["x_plate_mount", "a_engine"],
+    )  # fmt: skip
+    assert res.peak("x_plate_mount") > dec.decoupler.gap  # the cage is reached
+    closed = vehicle.quarter_car(**qc_kw, engine=engine, mount=dec)
+    assert "x_plate_mount" in closed.output_labels
+
+
 def test_nonlinear_tends_to_the_small_amplitude_linear_model(qc_kw, mount, engine):
     lin = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount)  # small_amplitude track
     nl = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="open")

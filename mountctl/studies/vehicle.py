@@ -151,7 +151,11 @@ def compute_transfers(freq=None):
 
 def compute_run_up(duration=30.0, rpm=(250.0, 500.0)):
     """Engine run-up through the 300-400 rpm resonance: engine on a rigid base and on the
-    quarter car, hydraulic (nonlinear) and rubber, with the steady-state references."""
+    quarter car, hydraulic (nonlinear) and rubber, with the steady-state references.
+
+    The time models use the Prony rubber (:mod:`mountctl.rubber`); the harmonic balance
+    (:func:`mountctl.engine_response`, rigid base) the exact hysteretic rubber.
+    """
     from dataclasses import asdict
 
     eng, hyd, rub = yim2002_engine(), yim2002_mount(), yim2002_rubber_mount()
@@ -160,9 +164,11 @@ def compute_run_up(duration=30.0, rpm=(250.0, 500.0)):
     for base in ("rigid", "quarter_car"):
 
         def build(mount, base=base, **kw):
+            # Prony rubber: a loss factor constant over frequency, as the harmonic balance's
+            # exact hysteretic K (1 + i eta)
             if base == "rigid":
-                return engine_on_mount(eng, mount, **kw)
-            return quarter_car(**qc, engine=eng, mount=mount, **kw)
+                return engine_on_mount(eng, mount, rubber="prony", **kw)
+            return quarter_car(**qc, engine=eng, mount=mount, rubber="prony", **kw)
 
         hyd_ru = run_up(build(hyd, track="open"), eng, *rpm, duration, mounts={"mount": hyd})
         rub_ru = run_up(build(rub), eng, *rpm, duration)

@@ -189,6 +189,9 @@ def half_car(
                 outlist.append(f"{n}.p_chamber")
                 outputs.append(f"p_chamber_{n}")
             ch_in, ch_inputs, ch_out, ch_outputs = open_signals(m, n, track)
+            if "x_plate" in blk.output_labels and not ch_out:
+                outlist.append(f"{n}.x_plate")
+                outputs.append(f"x_plate_{n}")
             inplist += [[s] for s in ch_in]
             inputs += ch_inputs
             outlist += ch_out

@@ -80,7 +80,7 @@ def quarter_car(
         (z_body - z_wheel), ``tyre_deflection`` (z_wheel - z_road), ``f_tyre`` (on the
         wheel); with an engine also ``z_engine, v_engine, a_engine, f_mount`` (the mount's
         force on the body), ``mount_deflection`` (z_engine - z_body) and, for a hydraulic
-        mount, ``p_chamber``.
+        mount, ``p_chamber`` (and with a decoupler ``x_plate_mount``, m).
 
     Examples
     --------
@@ -156,6 +156,9 @@ def quarter_car(
             outlist.append("mount.p_chamber")
             outputs.append("p_chamber")
         ch_in, ch_inputs, ch_out, ch_outputs = open_signals(mount, "mount", track)
+        if "x_plate" in mnt.output_labels and not ch_out:
+            outlist.append("mount.x_plate")
+            outputs.append("x_plate_mount")
         inplist += [[s] for s in ch_in]
         inputs += ch_inputs
         outlist += ch_out

@@ -1,0 +1,115 @@
+"""Benchmark: the nonlinear full vehicle over 20 s of rough road, CasADi/CVODES vs python-control.
+
+The model: :func:`mountctl.vehicle.full_vehicle` (body heave/roll/pitch, four wheels, the
+225 kg powertrain of Table 4 as a 6-DOF body on three hydraulic mounts with the nonlinear
+track loss, 32 states), the paper's rough road at 18 mph on independent tracks, the engine at
+1500 rpm, output at 1 kHz. The same model and excitation run through
+
+* :func:`mountctl.vehicle.simulate_nonlinear`: CasADi SX right-hand side with its exact
+  Jacobian, one CVODES (BDF) call over the whole grid;
+* ``control.input_output_response`` of :func:`mountctl.vehicle.nonlinear_iosys` (a Python
+  right-hand side per evaluation, scipy ``solve_ivp``), at the same tolerances, and at
+  python-control's default ones.
+
+Run ``python benchmarks/vehicle.py [--duration 20]``. Prints a table with the wall times and
+the speed-up of CasADi over the python-control path measured in the same run. Targets: under
+2 s, and at least 10 times faster than python-control.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import control as ct
+import numpy as np
+
+import mountctl
+from mountctl import road, vehicle
+from mountctl.powertrain import yim2002_powertrain
+
+
+def setup(duration: float, dt: float = 1e-3):
+    """The open full vehicle, its mounts, the time grid, the road inputs and the engine."""
+    params = vehicle.default_full_vehicle()
+    pt = yim2002_powertrain("hydraulic")
+    sys = vehicle.full_vehicle(params, pt, track="open")
+    mounts = {m.name: m.stiffness for m in pt.mounts}
+    t = np.arange(0.0, duration + 0.5 * dt, dt)
+    length = max(200.0, road.PAPER_SPEED * duration + 20.0)
+    z = road.road_inputs(
+        road.paper_rough_road(length),
+        t,
+        road.PAPER_SPEED,
+        wheelbase=params.wheelbase,
+        right=road.paper_rough_road(length, seed=2003),
+    )
+    drive = vehicle.EngineDrive(mountctl.presets.yim2002_engine(), 1500.0)
+    return sys, mounts, t, z, drive
+
+
+def _timed(fn, repeat=1):
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return out, times
+
+
+def main(argv=None):
+    """Run the benchmark and print the table; returns the measured rows."""
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--duration", type=float, default=20.0, help="simulated time, s")
+    p.add_argument("--repeat", type=int, default=3, help="repetitions of the CasADi run")
+    args = p.parse_args(argv)
+    t0 = time.perf_counter()
+    sys, mounts, t, z, drive = setup(args.duration)
+    t_setup = time.perf_counter() - t0
+    opts = vehicle.SimulationOptions()
+
+    def casadi_run():
+        return vehicle.simulate_nonlinear(
+            sys, t, mounts=mounts, road=z, engine=drive, options=opts
+        )
+
+    res, ca_times = _timed(casadi_run, args.repeat)
+    nl = vehicle.nonlinear_iosys(sys, t, mounts=mounts, road=z, engine=drive)
+    tol = {"rtol": opts.reltol, "atol": opts.abstol}
+    ref, (t_ref,) = _timed(
+        lambda: ct.input_output_response(nl, t, 0, solve_ivp_kwargs={"method": "RK45", **tol})
+    )
+    _, (t_def,) = _timed(lambda: ct.input_output_response(nl, t, 0))
+    i = sys.output_labels.index("a_engine")
+    j = sys.output_labels.index("a_body")
+    err_e = np.max(np.abs(ref.outputs[i] - res["a_engine"])) / np.max(np.abs(res["a_engine"]))
+    err_b = np.max(np.abs(ref.outputs[j] - res["a_body"])) / np.max(np.abs(res["a_body"]))
+    warm = statistics.median(ca_times[1:]) if len(ca_times) > 1 else ca_times[0]
+    rows = [
+        ("casadi cvodes, first call (incl. build)", ca_times[0], t_ref / ca_times[0]),
+        (f"casadi cvodes, median of {max(1, len(ca_times) - 1)} more", warm, t_ref / warm),
+        (f"control.input_output_response RK45, rtol {opts.reltol:g}", t_ref, 1.0),
+        ("control.input_output_response, defaults", t_def, t_ref / t_def),
+    ]
+    print(
+        f"nonlinear full vehicle ({sys.nstates} states, 3 hydraulic mounts), "
+        f"{args.duration:g} s at 1 kHz output ({t.size} points), road + engine at 1500 rpm"
+    )
+    print(f"setup (model, road): {t_setup:.2f} s; CVODES steps {res.options['steps']}, "
+          f"RHS evaluations {res.options['rhs_evaluations']}")  # fmt: skip
+    print(f"{'path':<52s} {'wall time (s)':>13s} {'speed-up vs RK45':>17s}")
+    for name, wall, ratio in rows:
+        print(f"{name:<52s} {wall:13.3f} {ratio:17.1f}")
+    print(
+        f"max |difference| casadi vs RK45 (relative to the peak): a_engine {err_e:.1e}, "
+        f"a_body {err_b:.1e}"
+    )
+    ok_time, ok_ratio = warm < 2.0, t_ref / warm >= 10.0
+    print(f"targets: < 2 s: {'met' if ok_time else 'MISSED'}; >= 10x: "
+          f"{'met' if ok_ratio else 'MISSED'}")  # fmt: skip
+    return rows
+
+
+if __name__ == "__main__":
+    main()
