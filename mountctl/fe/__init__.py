@@ -14,7 +14,7 @@ the vertical and bulge cases and the Fourier n = 1 harmonic for the horizontal o
 >>> round(res.vertical.storage_stiffness / 1e3), round(res.chamber_area * 1e6)
 (393, 1251)
 >>> mount = fe.fe_hydraulic_mount(res)
->>> round(mount.k_bulge / 1e3), mount.eta_bulge
+>>> round(mount.k_bulge / 1e3), round(mount.eta_bulge, 6)
 (110, 0.08)
 """
 

@@ -93,7 +93,7 @@ def main_rubber_stiffness(
     >>> f = res.mount_fields()
     >>> [round(f[k] / 1e3) for k in ("k_rubber", "k_bulge", "k_horizontal")]  # N/mm
     [393, 110, 116]
-    >>> round(f["chamber_area"] * 1e6), f["eta_rubber"]  # mm^2, Table 1's loss factor
+    >>> round(f["chamber_area"] * 1e6), round(f["eta_rubber"], 6)  # mm^2; Table 1 loss factor
     (1251, 0.08)
     """
     from ..presets import yim2002_rubber_material

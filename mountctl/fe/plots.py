@@ -130,9 +130,11 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     # theta = 0 half at x = r; theta = pi half at x = -r (n = 1: u_x keeps its sign and u_z
     # flips; n = 0: u_x flips and u_z keeps its sign)
     sx, sz = (1.0, -1.0) if result.harmonic == "fourier1" else (-1.0, 1.0)
+    per_pressure = result.case in ("bulge", "pressure")
     if quantity == "pressure" and result.pressure is not None:
-        c = np.real(result.pressure * rot)
-        label = "pressure per unit input (Pa)"
+        # per unit pressure: Pa/Pa; per unit displacement: kPa per mm (1e-6 Pa/m)
+        c = np.real(result.pressure * rot) * (1.0 if per_pressure else 1e-6)
+        label = "rubber pressure / chamber pressure" if per_pressure else "pressure (kPa/mm)"
         c_mirror = c if result.harmonic != "fourier1" else -c
     else:
         c = (
@@ -140,7 +142,7 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
             if result.harmonic != "torsion"
             else np.abs(np.real(u["u_theta"] * rot))
         )
-        label = "|u| per unit input"
+        label = "|u| per chamber pressure (m/Pa)" if per_pressure else "|u| / core motion"
         c_mirror = c
     halves = (
         (mesh.p[0] + scale * ur, mesh.p[1] + scale * uz, c),

@@ -1,0 +1,143 @@
+"""FE API: validation, errors, result objects, meshes and plots."""
+
+import doctest
+import math
+
+import numpy as np
+import pytest
+
+from mountctl import fe
+from mountctl.fe import AnnularBush, MainRubber, RubberMaterial, ThickTube, solve
+
+MAT = RubberMaterial(shear_modulus=1e6, poisson_ratio=0.5, density=1000.0, loss_factor=0.1)
+
+
+@pytest.mark.parametrize(
+    "module",
+    ["material", "solve", "mount", "__init__"],
+)
+def test_doctests(module):
+    import importlib
+
+    mod = importlib.import_module(
+        "mountctl.fe" if module == "__init__" else f"mountctl.fe.{module}"
+    )
+    res = doctest.testmod(mod)
+    assert res.attempted > 0 and res.failed == 0
+
+
+@pytest.mark.parametrize(
+    "kwargs, word",
+    [
+        ({"shear_modulus": 0.0}, "shear_modulus"),
+        ({"shear_modulus": math.nan}, "shear_modulus"),
+        ({"poisson_ratio": 0.51}, "poisson_ratio"),
+        ({"poisson_ratio": -0.1}, "poisson_ratio"),
+        ({"density": -1.0}, "density"),
+        ({"loss_factor": 1.0}, "loss_factor"),
+    ],
+)
+def test_material_rejects_bad_values(kwargs, word):
+    base = {"shear_modulus": 1e6, "poisson_ratio": 0.45, "density": 1.0, "loss_factor": 0.1}
+    with pytest.raises(ValueError, match=word):
+        RubberMaterial(**(base | kwargs))
+
+
+def test_material_moduli():
+    m = RubberMaterial(shear_modulus=1e6, poisson_ratio=0.3, density=0.0, loss_factor=0.0)
+    # kappa = E / (3 (1 - 2 nu)), E = 2 G (1 + nu)
+    assert m.youngs_modulus == pytest.approx(2.6e6)
+    assert m.bulk_modulus == pytest.approx(2.6e6 / (3 * 0.4))
+
+
+def test_geometry_rejects_bad_shapes():
+    with pytest.raises(ValueError, match="outer_radius"):
+        AnnularBush(0.02, 0.01, 0.05)
+    with pytest.raises(ValueError, match="length"):
+        ThickTube(0.01, 0.02, -1.0)
+    with pytest.raises(ValueError, match="convex"):
+        MainRubber(core_height=-0.05)
+    with pytest.raises(ValueError, match="core_height"):
+        MainRubber(core_height=math.inf)
+    with pytest.raises(ValueError, match="bond_angle"):
+        MainRubber.conical_ring(0.01, 0.02, 0.03, 2.0)
+
+
+def _shoelace(c):
+    x, y = c[:, 0], c[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def test_mesh_covers_the_section_and_names_every_side():
+    g = MainRubber()
+    m = g.mesh(0.003)
+    p = m.p[:, m.t]
+    area = 0.5 * np.abs(
+        (p[0, 1] - p[0, 0]) * (p[1, 2] - p[1, 0]) - (p[0, 2] - p[0, 0]) * (p[1, 1] - p[1, 0])
+    )
+    assert area.sum() == pytest.approx(_shoelace(g.corners), rel=1e-12)
+    named = np.concatenate(list(m.boundaries.values()))
+    assert sorted(named) == sorted(m.boundary_facets())  # every side once
+    assert set(m.boundaries) == {"core", "can", "wetted", "free"}
+
+
+def test_conical_ring_is_rectangular():
+    g = MainRubber.conical_ring(0.01, 0.02, 0.03, math.radians(30))
+    assert g.corner_angles == pytest.approx([90.0] * 4, abs=1e-9)
+    assert g.core_bond_length == g.can_bond_length == pytest.approx(0.01)
+
+
+def test_unknown_case_and_geometry():
+    with pytest.raises(ValueError, match="valid: \\('vertical', 'bulge', 'horizontal'\\)"):
+        solve(MainRubber(), MAT, "axial")
+    with pytest.raises(ValueError, match="geometry must be"):
+        solve("bush", MAT, "axial")
+    with pytest.raises(ValueError, match="material"):
+        solve(AnnularBush(0.01, 0.02, 0.02), {"G": 1e6}, "axial")
+    with pytest.raises(ValueError, match="mesh_size"):
+        solve(AnnularBush(0.01, 0.02, 0.02), MAT, "axial", mesh_size=-1.0)
+    with pytest.raises(ValueError, match="frequency"):
+        solve(AnnularBush(0.01, 0.02, 0.02), MAT, "axial", frequency=-5.0)
+    with pytest.raises(ValueError, match=r"poisson_ratio < 0\.5"):
+        solve(AnnularBush(0.01, 0.02, 0.02), MAT, "axial", formulation="displacement")
+    with pytest.raises(ValueError, match="formulation"):
+        solve(AnnularBush(0.01, 0.02, 0.02), MAT, "axial", formulation="hybrid")
+    with pytest.raises(ValueError, match="grading"):
+        solve(AnnularBush(0.01, 0.02, 0.02), MAT, "axial", grading=1.0)
+    with pytest.raises(ValueError, match="MainRubberStiffness"):
+        fe.fe_hydraulic_mount(None)
+
+
+def test_hydraulic_mount_fields_checks_cases():
+    r = solve(MainRubber(), MAT, "vertical", mesh_size=0.005)
+    with pytest.raises(ValueError, match="bulge"):
+        fe.hydraulic_mount_fields(r, r, r)
+
+
+def test_result_object():
+    r = solve(AnnularBush(0.01, 0.02, 0.02), MAT, "axial", mesh_size=0.005)
+    assert r.displacement.shape == (2, r.mesh.p.shape[1])
+    assert r.pressure.shape == (r.mesh.p.shape[1],)
+    assert r.n_dofs > 0 and r.units == "N/m" and r.piston_area is None
+    assert r.loss_factor == pytest.approx(0.1, abs=1e-12)
+    assert fe.complex_stiffness(
+        AnnularBush(0.01, 0.02, 0.02), MAT, "axial", mesh_size=0.005
+    ) == pytest.approx(r.stiffness)
+
+
+def test_plots_return_axes():
+    import matplotlib.pyplot as plt
+
+    res = fe.main_rubber_stiffness(MainRubber(), MAT, mesh_size=0.005)
+    ax = fe.mesh_plot(MainRubber())
+    assert ax.get_xlabel().startswith("x")
+    for case in ("vertical", "bulge", "horizontal"):
+        ax = fe.deformed_shape_plot(getattr(res, case))
+        assert case in ax.get_title()
+    tor = solve(AnnularBush(0.01, 0.02, 0.02), MAT, "torsional", mesh_size=0.005)
+    fe.deformed_shape_plot(tor, quantity="displacement")
+    with pytest.raises(ValueError, match="quantity"):
+        fe.deformed_shape_plot(res.vertical, quantity="strain")
+    with pytest.raises(ValueError, match="FEResult"):
+        fe.deformed_shape_plot(MainRubber())
+    plt.close("all")
