@@ -58,3 +58,29 @@ def test_quick_study_writes_the_summary_keys(tmp_path):
         assert set(summary[key]) == {"hydraulic", "rubber"}
     assert summary["body_wk_rms_m_s2"]["hydraulic"] < summary["body_wk_rms_m_s2"]["rubber"]
     assert (tmp_path / "vehicle_fig9_engine_acceleration.png").exists()
+
+
+def test_vehicle_plots_return_axes():
+    import matplotlib.pyplot as plt
+
+    import mountctl
+    from mountctl import road, vehicle
+
+    eng, mnt = mountctl.presets.yim2002_engine(), mountctl.presets.yim2002_rubber_mount()
+    sys = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3, engine=eng, mount=mnt)
+    t = np.arange(0.0, 2.0, 1e-3)
+    res = vehicle.simulate_linear(sys, t, road=road.road_inputs(road.Bump(0.02, 0.5), t, 8.0))
+    tr = vehicle.transfer_function(sys, "f_engine", "f_mount", np.logspace(0, 2, 20))
+    ru = vehicle.run_up(sys, eng, 300.0, 400.0, 3.0)
+    axes = [
+        vehicle.plots.transfer_plot(tr, label="rubber"),
+        vehicle.plots.transmissibility_plot(tr),
+        vehicle.plots.time_response_plot(res, "a_body"),
+        vehicle.plots.spectrum_plot(res, "a_body"),
+        vehicle.plots.run_up_plot(ru, "z_engine"),
+        vehicle.plots.weighting_plot(),
+    ]
+    two = vehicle.plots.transfer_plot(tr, phase=True)
+    assert len(two) == 2
+    assert all(hasattr(ax, "plot") for ax in axes)
+    plt.close("all")

@@ -211,3 +211,16 @@ def test_simulation_input_validation(qc_kw, mount, engine):
             engine=vehicle.EngineDrive(engine, 3000.0),
             options=vehicle.SimulationOptions(max_num_steps=1, max_step=1e-6),
         )
+
+
+def test_half_car_nonlinear_small_road_is_linear(mount):
+    p, e = vehicle.default_half_car(), vehicle.default_half_car_engine()
+    names = vehicle.mount_names(len(e.mount_positions))
+    t = np.arange(0.0, 2.0, 1e-3)
+    z = {k: 1e-4 * v for k, v in _rough(t, wheelbase=p.wheelbase).items()}
+    nl = vehicle.simulate_nonlinear(
+        vehicle.half_car(p, e, mount, track="open"), t, mounts=dict.fromkeys(names, mount), road=z
+    )
+    lin = vehicle.simulate_linear(vehicle.half_car(p, e, mount), t, road=z)
+    for name in ("a_engine", "a_body", "f_mount2"):
+        assert np.max(np.abs(nl[name] - lin[name])) < 5e-3 * lin.peak(name), name
