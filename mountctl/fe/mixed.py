@@ -26,6 +26,13 @@ amplitudes (2 pi for n = 0): that weight, times r, sits inside every form (as in
 axisymmetric example ``ex50``). A lateral rigid translation X of the core is
 ``U_r = X, U_theta = -X, U_z = 0``; its virtual work with these weights is the force F_x.
 
+Why the n = 1 harmonic for the horizontal case rather than a 3-D model: body, bonds and
+material are axisymmetric and the load (a lateral translation of the core, its rotation
+held) is exactly the first cos/sin harmonic, so the n = 1 field *is* the 3-D solution, not
+an approximation of it. It costs one 2-D solve with three components on the same mesh as
+the vertical case (about 1.4 times the unknowns) instead of a 3-D mesh of the same resolution
+with hundreds of times more unknowns, and its accuracy follows the same mesh study.
+
 Formulations (mixed displacement-pressure, locking-free, Taylor-Hood):
 
 .. math::

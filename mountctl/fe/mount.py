@@ -63,6 +63,8 @@ def main_rubber_stiffness(
     mesh_size=None,
     frequency=None,
     grading: float = DEFAULT_GRADING,
+    formulation: str = "taylor-hood",
+    order: int = 2,
 ) -> MainRubberStiffness:
     """Vertical, bulge and horizontal complex stiffness of the main rubber (paper Table 2).
 
@@ -81,6 +83,8 @@ def main_rubber_stiffness(
         Hz, to include the rubber's inertia; ``None``: quasi-static.
     grading : float
         Mesh grading towards the corners, in [0, 1).
+    formulation, order
+        See :func:`~mountctl.fe.solve` (``"displacement"`` is the locking baseline).
 
     Returns
     -------
@@ -106,7 +110,7 @@ def main_rubber_stiffness(
         mesh_size = geometry.default_mesh_size
     t0 = time.perf_counter()
     mesh = geometry.mesh(mesh_size, grading=grading)
-    args = (mesh, mesh_size, frequency, "taylor-hood", 2)
+    args = (mesh, mesh_size, frequency, formulation, order)
     axi = _solve_on_mesh(geometry, material, ("vertical", "bulge"), *args, t0)
     hor = _solve_on_mesh(geometry, material, ("horizontal",), *args, time.perf_counter())
     return MainRubberStiffness(

@@ -6,17 +6,19 @@ shape. The default :class:`~mountctl.fe.MainRubber` was found once, offline, in 
 (Table 1's material, quasi-static):
 
 1. **Cylindrical can** (``can_top_radius = can_radius``, six parameters): 400 random shapes
-   and Nelder-Mead from the best three. No such shape reaches the targets: the best drives
-   the core radius to zero and still misses (vertical 8 % low at the target piston area).
-   A vertical bond to the can carries the vertical load in shear; the vertical-to-horizontal
-   ratio 393/116 = 3.4 at this size needs compression, i.e. bond faces inclined to the axis.
+   (357 valid; radii 5-45 mm, bond lengths 3-30 mm) and Nelder-Mead from the best three.
+   No such shape reaches the targets: the best drives the core radius to zero and still
+   misses, vertical 8 % low and bulge 6 % high at the target piston area. A vertical bond
+   to the can carries the vertical load in shear; the vertical-to-horizontal ratio
+   393/116 = 3.4 at this size needs compression, i.e. bond faces inclined to the axis.
 2. **General section** (both bonds conical, seven parameters; only the three ratios
    K / (G sqrt(A_c)) matter, the size then sets A_c): 300 random shapes, Nelder-Mead from
-   the best four: all four reach the targets to 1e-4, with different shapes. The family is
-   under-determined (seven parameters, four targets), so one more criterion is needed.
-   Maximizing the smallest corner angle of the section (SLSQP, the four targets as equality
-   constraints; no thin rubber wedges at the bond edges, which also keeps the mesh regular)
-   led from all four starts to the same shape: a rectangle (all corners 90 deg).
+   the best four: all four reach the targets to 0.05 %, with four different shapes. The
+   family is under-determined (seven parameters, four targets), so one more criterion is
+   needed. Maximizing the smallest corner angle of the section (:func:`widest_shape`:
+   SLSQP, the targets as equality constraints; no thin rubber wedges at the bond edges,
+   which also keeps the mesh regular) led from all four starts to the same shape: a
+   rectangle (all corners 90 deg).
 3. **Rectangular section** (:meth:`MainRubber.conical_ring`, four parameters for four
    targets): :func:`fit_main_rubber` solves the four equations (least squares in log
    ratios) on successively finer meshes; at 24 x 24 cells (grading 0.5) the solution is
