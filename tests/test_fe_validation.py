@@ -157,7 +157,7 @@ def test_no_inertia_loss_factor_is_the_material_one():
     assert bush.loss_factor == pytest.approx(0.2, abs=1e-10)
 
 
-def test_inertia_changes_main_rubber_loss_factor():
+def test_main_rubber_with_inertia():
     mat = RubberMaterial(shear_modulus=9.8e5, poisson_ratio=0.5, density=920.0, loss_factor=0.08)
     low = solve(MainRubber(), mat, "vertical", mesh_size=0.004, frequency=1.0)
     high = solve(MainRubber(), mat, "vertical", mesh_size=0.004, frequency=300.0)
