@@ -17,7 +17,19 @@ solvers (:mod:`mountctl.frequency`, :mod:`mountctl.harmonic_balance`), then resu
 ['x_top', 'v_top', 'x_base', 'v_base']
 """
 
-from . import channels, friction, harmonic_balance, powertrain, presets, rubber, track
+from . import (
+    channels,
+    comfort,
+    fe,
+    friction,
+    harmonic_balance,
+    powertrain,
+    presets,
+    road,
+    rubber,
+    track,
+    vehicle,
+)
 from .blocks import hydraulic_mount, mount_block, rubber_mount
 from .engine import engine_response
 from .frequency import (
@@ -43,11 +55,13 @@ __all__ = [
     "RubberMount",
     "TransmissibilityResult",
     "channels",
+    "comfort",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
     "engine_response",
     "engine_response_plot",
     "equivalent_damping",
+    "fe",
     "friction",
     "harmonic_balance",
     "hydraulic_mount",
@@ -57,6 +71,7 @@ __all__ = [
     "mount_block",
     "powertrain",
     "presets",
+    "road",
     "rubber",
     "rubber_mount",
     "track",
@@ -64,4 +79,5 @@ __all__ = [
     "track_velocity_for_damping",
     "transmissibility",
     "transmissibility_plot",
+    "vehicle",
 ]

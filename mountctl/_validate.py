@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import fields
 
 import numpy as np
@@ -10,23 +11,24 @@ import numpy as np
 __all__: list[str] = []
 
 
+def _number(name: str, value) -> float:
+    """A real number (not a string, not a bool) as float."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a real number (SI units), got {value!r}")
+    return float(value)
+
+
 def positive(name: str, value) -> float:
-    """Return ``value`` as float; raise ``ValueError`` unless finite and > 0."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    """Return ``value`` as float; raise ``ValueError`` unless a finite real number > 0."""
+    v = _number(name, value)
     if not math.isfinite(v) or v <= 0.0:
         raise ValueError(f"{name} must be finite and positive, got {value!r}")
     return v
 
 
 def nonnegative(name: str, value) -> float:
-    """Return ``value`` as float; raise ``ValueError`` unless finite and >= 0."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    """Return ``value`` as float; raise ``ValueError`` unless a finite real number >= 0."""
+    v = _number(name, value)
     if not math.isfinite(v) or v < 0.0:
         raise ValueError(f"{name} must be finite and non-negative, got {value!r}")
     return v
@@ -51,9 +53,27 @@ def check_fields(obj, rules: dict) -> None:
             object.__setattr__(obj, f.name, rule(f.name, getattr(obj, f.name)))
 
 
+def harmonics_count(value) -> int:
+    """Validate the number of balanced harmonics: an integer >= 1."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"harmonics must be a positive integer, got {value!r}")
+    if value < 1:
+        raise ValueError(f"harmonics must be a positive integer, got {value!r}")
+    return int(value)
+
+
+def _float_array(value, name: str, unit: str) -> np.ndarray:
+    if value is None:
+        raise ValueError(f"{name} is None: give an array of values in {unit}")
+    try:
+        return np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers in {unit}, got {value!r}") from None
+
+
 def frequency_grid(freq, name: str = "freq") -> np.ndarray:
     """Return a 1-D float array of frequencies (Hz); raise on empty, non-finite or negative."""
-    f = np.atleast_1d(np.asarray(freq, dtype=float))
+    f = _float_array(freq, name, "Hz")
     if f.ndim != 1:
         raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {f.shape}")
     if f.size == 0:
@@ -66,12 +86,25 @@ def frequency_grid(freq, name: str = "freq") -> np.ndarray:
 
 
 def amplitude_grid(amplitude, name: str = "amplitude") -> np.ndarray:
-    """Return a 1-D float array of amplitudes (m); raise on empty, non-finite or negative."""
-    a = np.atleast_1d(np.asarray(amplitude, dtype=float))
+    """Return a 1-D float array of amplitudes (m); raise on empty, non-finite or non-positive."""
+    a = _float_array(amplitude, name, "m")
     if a.ndim != 1 or a.size == 0:
         raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {amplitude!r}")
     bad = ~np.isfinite(a) | (a <= 0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"{name}[{i}] = {a[i]!r} m is not a finite positive amplitude")
+        hint = " (use amplitude=None for the linear small-amplitude limit)" if a[i] == 0 else ""
+        raise ValueError(f"{name}[{i}] = {a[i]!r} m is not a finite positive amplitude{hint}")
     return a
+
+
+def speed_grid(rpm, name: str = "rpm") -> np.ndarray:
+    """Return a 1-D float array of engine speeds (rev/min); raise unless finite and > 0."""
+    r = _float_array(rpm, name, "rev/min")
+    if r.ndim != 1 or r.size == 0:
+        raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {rpm!r}")
+    bad = ~np.isfinite(r) | (r <= 0)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"{name}[{i}] = {r[i]!r} rev/min is not a finite positive speed")
+    return r

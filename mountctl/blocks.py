@@ -131,7 +131,10 @@ def rubber_mount(
     name : str
         System name for ``ct.interconnect``.
     rubber : {"viscous", "prony", "elastic"}
-        Causal model of the rubber loss, see :mod:`mountctl.rubber`.
+        Causal model of the rubber loss, see :mod:`mountctl.rubber`. Note that the Prony
+        ladder's static stiffness is below K_m (0.75 K_m at eta = 0.077, f_ref = 10 Hz: a
+        constant loss factor forces the storage stiffness to rise with frequency); the block's
+        own DC gain gives its static sag.
     reference_frequency : float
         Hz, where the causal model matches K_m (1 + i eta_m).
     rename : mapping, optional
@@ -192,7 +195,8 @@ def hydraulic_mount(
         Top displacement amplitude (m) for ``track="harmonic_balance"`` (with ``frequency``):
         the damping of the one-term harmonic balance at that operating point.
     rubber : {"viscous", "prony", "elastic"}
-        Causal model of the rubber and bulge losses, see :mod:`mountctl.rubber`.
+        Causal model of the rubber and bulge losses, see :mod:`mountctl.rubber` (the Prony
+        ladder's static stiffness is below K_m, see :func:`rubber_mount`).
     reference_frequency : float
         Hz, where the causal rubber matches K (1 + i eta).
     rename : mapping, optional

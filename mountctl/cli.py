@@ -13,6 +13,9 @@ def _parser() -> argparse.ArgumentParser:
         prog="mountctl",
         description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
     )
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"mountctl {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     r = sub.add_parser(
         "reproduce",

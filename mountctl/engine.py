@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from ._validate import positive
+from ._validate import harmonics_count, positive, speed_grid
 from .blocks import mount_block
 from .channels import nonlinear_channels
 from .harmonic_balance import HBOptions, _min_pressure, solve_periodic
@@ -47,8 +47,9 @@ def shaking_force_harmonics(engine: Engine, rpm, harmonics: int, model: str = "p
     crank-slider series of the in-line four (orders 2, 4, 6, ... of the crank speed).
     Returns an array of shape (n_rpm, H + 1), phasor convention F = Re sum F_k e^{i k 2 omega t}.
     """
-    rpm = np.atleast_1d(np.asarray(rpm, dtype=float))
-    amp = engine.shaking_force_amplitude(rpm)  # validates rpm
+    rpm = speed_grid(rpm)
+    harmonics = harmonics_count(harmonics)
+    amp = engine.shaking_force_amplitude(rpm)
     out = np.zeros((rpm.size, harmonics + 1), complex)
     if model == "paper":
         out[:, 1] = amp
@@ -145,7 +146,9 @@ class EngineResponseResult:
         First-harmonic amplitude of the force on the base, N (the paper's
         (K_m + K_b) x_en - K_b x_c).
     displacement_harmonics, force_harmonics : ndarray, complex, (n_rpm, H + 1)
-        Phasors of all balanced harmonics.
+        Phasors of all balanced harmonics k = 0..H of the excitation frequency (m, N).
+    excitation : ndarray, complex, (n_rpm, H + 1)
+        Phasors of the shaking force applied to the engine, N.
     chamber_pressure : ndarray
         First-harmonic chamber pressure amplitude, Pa (zero for a rubber mount).
     min_pressure : ndarray or None
@@ -219,16 +222,18 @@ def engine_response(
         raise ValueError(f"engine must be an Engine, got {engine!r}")
     if not isinstance(mount, HydraulicMount | RubberMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
-    r = np.atleast_1d(np.asarray(rpm, dtype=float))
-    if r.size == 0 or np.any(~np.isfinite(r)) or np.any(r <= 0):
-        raise ValueError(f"rpm must be a non-empty array of finite positive speeds, got {rpm!r}")
-    h = int(harmonics)
+    r = speed_grid(rpm)
+    h = harmonics_count(harmonics)
     forcing = shaking_force_harmonics(engine, r, h, force)[None]
-    if mount.__class__ is RubberMount:
-        plant = engine_plant(mount, engine)
-    else:
-        plant = engine_plant(mount, engine)
-    sol = solve_periodic(plant, 2 * r / 60.0, forcing, h, options, labels=["engine"])
+    plant = engine_plant(mount, engine)
+    sol = solve_periodic(
+        plant,
+        2 * r / 60.0,
+        forcing,
+        h,
+        options,
+        describe=lambda ia, jf: f"{r[jf]:g} rpm (excitation {2 * r[jf] / 60:g} Hz)",
+    )
     z = sol.z[0]
     hyd = isinstance(mount, HydraulicMount)
     return EngineResponseResult(

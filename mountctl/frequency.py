@@ -44,7 +44,10 @@ class DynamicStiffnessResult:
     freq : ndarray (n_freq,)
         Hz.
     amplitude : ndarray (n_amplitude,)
-        Input displacement amplitudes X, m (0 means the small-amplitude linear limit).
+        Input displacement amplitudes X, m. A linear result (``amplitude=None`` in
+        :func:`mountctl.dynamic_stiffness`) holds ``[0.0]``, the small-amplitude limit; its
+        ``chamber_pressure`` and ``reynolds`` are then zero (per-unit values are in
+        ``pressure_gain`` and ``chamber_gain``).
     stiffness : ndarray (n_amplitude, n_freq), complex
         First harmonic of the force on the base over X, N/m (phasors e^{+i omega t}).
     chamber_gain : ndarray (n_amplitude, n_freq), complex
@@ -56,7 +59,8 @@ class DynamicStiffnessResult:
     method : str
         ``"linear"``, ``"equivalent damping"`` or ``"harmonic balance"``.
     force_harmonics : ndarray (n_amplitude, n_freq, harmonics + 1), complex, or None
-        Harmonics k = 0..H of the force on the base, N (``F_k`` with f = Re sum F_k e^{ik wt}).
+        Harmonics k = 0..H of the force on the base, N (``F_k`` with f = Re sum F_k e^{ik wt});
+        None for a linear result.
     min_pressure : ndarray (n_amplitude, n_freq) or None
         Minimum absolute chamber pressure over the cycle, Pa.
     """
@@ -135,10 +139,19 @@ def linear_two_port(mount, omega, *, track="small_amplitude"):
     c = track_damping(mount, track)
     kb = hysteretic_stiffness(mount.k_bulge, mount.eta_bulge, omega)
     zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
-    gain = kb / (kb + zf)
-    stiffness = km + kb * (1 - gain)
-    pressure = -kb * (1 - gain) / mount.chamber_area
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gain = kb / (kb + zf)
+        stiffness = km + kb * (1 - gain)
+        pressure = -kb * (1 - gain) / mount.chamber_area
+    _check_finite(stiffness, omega, "an undamped fluid resonance (no rubber or track loss)")
     return stiffness, gain, pressure
+
+
+def _check_finite(values, omega, why):
+    bad = ~np.isfinite(values)
+    if np.any(bad):
+        w = float(np.asarray(omega).ravel()[np.flatnonzero(np.asarray(bad).ravel())[0]])
+        raise ValueError(f"the linear response is unbounded at {w / (2 * math.pi):g} Hz: {why}")
 
 
 def _decoupler_two_port(mount, omega, track):
@@ -222,6 +235,13 @@ def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
     """
     m = positive("mass", mass)
     f = frequency_grid(freq)
+    if isinstance(mount, HydraulicMount):
+        track_damping(mount, track)  # validates the option
+    elif not isinstance(mount, RubberMount):
+        raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
     w = 2 * math.pi * f
     k, _, _ = linear_two_port(mount, w, track=track)
-    return TransmissibilityResult(mount=mount, mass=m, freq=f, transmissibility=k / (k - w**2 * m))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = k / (k - w**2 * m)
+    _check_finite(t, w, f"an undamped resonance of the {m:g} kg mass on the mount")
+    return TransmissibilityResult(mount=mount, mass=m, freq=f, transmissibility=t)

@@ -25,7 +25,7 @@ from functools import lru_cache, partial
 
 import numpy as np
 
-from ._validate import amplitude_grid, frequency_grid
+from ._validate import amplitude_grid, frequency_grid, harmonics_count
 from .channels import Channel, nonlinear_channels
 from .frequency import DynamicStiffnessResult
 from .lure import LurePlant
@@ -385,6 +385,7 @@ def solve_periodic(
     options: HBOptions | None = None,
     *,
     labels=None,
+    describe=None,
 ) -> PeriodicSolution:
     """Periodic steady state of a Lur'e plant under a periodic excitation.
 
@@ -399,7 +400,9 @@ def solve_periodic(
         H: the mean and harmonics 1..H of the fundamental are balanced.
     options : HBOptions, optional
     labels : array_like (n_a,), optional
-        Amplitude labels used in error messages.
+        Amplitudes (m) named in error messages.
+    describe : callable, optional
+        ``describe(i_amplitude, i_freq) -> str`` names a point in error messages instead.
 
     Raises
     ------
@@ -408,9 +411,7 @@ def solve_periodic(
         the residual.
     """
     opts = options or HBOptions()
-    h = int(harmonics)
-    if h < 1 or h != harmonics:
-        raise ValueError(f"harmonics must be a positive integer, got {harmonics!r}")
+    h = harmonics_count(harmonics)
     f = frequency_grid(freq)
     if np.any(f <= 0):
         raise ValueError(f"freq must be positive for a periodic solve, got {f[f <= 0][0]!r} Hz")
@@ -446,12 +447,14 @@ def solve_periodic(
     bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
     if np.any(bad):
         ia, jf = np.argwhere(bad)[0]
-        lab = ""
-        if labels is not None:
-            v = np.asarray(labels)[ia]
-            lab = f", amplitude {float(v):g} m" if np.issubdtype(type(v), np.number) else f", {v}"
+        if describe is not None:
+            where = describe(ia, jf)
+        else:
+            where = f"{float(f[jf]):g} Hz"
+            if labels is not None:
+                where += f", amplitude {float(np.asarray(labels)[ia]):g} m"
         raise ValueError(
-            f"harmonic balance did not converge at {float(f[jf]):g} Hz{lab} (harmonics={h}): "
+            f"harmonic balance did not converge at {where} (harmonics={h}): "
             f"relative residual {resid[ia, jf]:.3g}"
         )
     z = g_zw[None] * w[..., None] + np.einsum("fkzc,afkc->afkz", g_zu, u)
@@ -554,8 +557,8 @@ def nonlinear_dynamic_stiffness(
     a = amplitude_grid(amplitude)
     if np.any(f <= 0):
         raise ValueError(f"freq must be positive, got {f[f <= 0][0]!r} Hz")
+    h = harmonics_count(harmonics)
     plant = mount_plant(mount)
-    h = int(harmonics)
     forcing = np.zeros((a.size, f.size, 2), complex)
     forcing[..., 1] = -1j * a[:, None]
     sol = solve_periodic(plant, f, forcing, h, options, labels=a)
@@ -577,7 +580,13 @@ def nonlinear_dynamic_stiffness(
         chamber_gain=chamber,
         pressure_gain=pressure,
         harmonics=h,
-        method="equivalent damping" if h == 1 else "harmonic balance",
-        force_harmonics=sol.z[..., 0] if h > 1 else None,
+        method=(
+            "linear"
+            if plant.n_channels == 0
+            else "equivalent damping"
+            if sol.equivalent_gain is not None
+            else "harmonic balance"
+        ),
+        force_harmonics=sol.z[..., 0],
         min_pressure=pmin,
     )

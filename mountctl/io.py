@@ -34,7 +34,10 @@ def _build(cls, table: dict, where: str):
     values = dict(table)
     if cls is HydraulicMount and isinstance(values.get("decoupler"), dict):
         values["decoupler"] = _build(Decoupler, values["decoupler"], f"{where}.decoupler")
-    return cls(**values)
+    try:
+        return cls(**values)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
 
 
 def load_toml(path, kind: str | None = None):
@@ -57,7 +60,10 @@ def load_toml(path, kind: str | None = None):
     ValueError
         Unknown or missing keys (named), unknown kind, or a value that fails validation.
     """
-    data = tomllib.loads(Path(path).read_text())
+    try:
+        data = tomllib.loads(Path(path).read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: not valid TOML: {exc}") from None
     tables = [k for k in data if k in _KINDS]
     extra = [k for k in data if k not in _KINDS]
     if extra:

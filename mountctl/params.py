@@ -69,6 +69,10 @@ class Decoupler:
                 "smoothing": positive,
             },
         )
+        if self.smoothing >= self.gap:
+            raise ValueError(
+                f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
+            )
 
 
 @dataclass(frozen=True)
@@ -198,6 +202,16 @@ class HydraulicMount:
         )
         if self.decoupler is not None and not isinstance(self.decoupler, Decoupler):
             raise ValueError(f"decoupler must be a Decoupler or None, got {self.decoupler!r}")
+        if self.decoupler is not None and self.decoupler.area >= self.chamber_area:
+            raise ValueError(
+                f"decoupler.area ({self.decoupler.area!r} m^2) must be smaller than "
+                f"chamber_area ({self.chamber_area!r} m^2)"
+            )
+        if self.vapour_pressure >= self.static_pressure:
+            raise ValueError(
+                f"vapour_pressure ({self.vapour_pressure!r} Pa) must be below static_pressure "
+                f"({self.static_pressure!r} Pa, absolute)"
+            )
         if self.track_area >= self.chamber_area:
             raise ValueError(
                 f"track_area ({self.track_area!r} m^2) must be smaller than chamber_area "

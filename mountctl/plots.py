@@ -17,11 +17,22 @@ def _axes(ax, nrows=1):
     return axes
 
 
+def _check_axes(axes, n, quantity):
+    got = np.atleast_1d(axes).size
+    if got != n:
+        raise ValueError(
+            f"quantity={quantity!r} draws on {n} Axes, got {got}; with a single Axes pass one "
+            "quantity"
+        )
+
+
 def _amplitude_label(a: float) -> str:
     return "linear (X -> 0)" if a == 0 else f"X = {a * 1e3:g} mm"
 
 
-def dynamic_stiffness_plot(result, ax=None, *, quantity="both", label=None, **line_kw):
+def dynamic_stiffness_plot(
+    result, ax=None, *, quantity="both", label=None, legend=True, **line_kw
+):
     """Plot |K*| (N/mm) and the loss angle (deg) against frequency, one line per amplitude.
 
     Parameters
@@ -32,6 +43,8 @@ def dynamic_stiffness_plot(result, ax=None, *, quantity="both", label=None, **li
     quantity : {"both", "magnitude", "loss_angle", "loss_factor"}
     label : str, optional
         Prefix of the legend entries.
+    legend : bool
+        Draw a legend on the first Axes.
 
     Returns
     -------
@@ -41,6 +54,9 @@ def dynamic_stiffness_plot(result, ax=None, *, quantity="both", label=None, **li
     if quantity not in valid:
         raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
     axes = _axes(ax, 2 if quantity == "both" else 1)
+    _check_axes(axes, 2 if quantity == "both" else 1, quantity)
+    if not hasattr(result, "stiffness"):
+        raise ValueError(f"dynamic_stiffness_plot needs a DynamicStiffnessResult, got {result!r}")
     pairs = {
         "magnitude": (result.magnitude / 1e3, "|K*| (N/mm)"),
         "loss_angle": (result.loss_angle, "loss angle (deg)"),
@@ -57,13 +73,21 @@ def dynamic_stiffness_plot(result, ax=None, *, quantity="both", label=None, **li
             a_ax.plot(result.freq, data[i], label=lab, **line_kw)
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
-    axs[0].legend(fontsize="small")
+    if legend:
+        axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("frequency (Hz)")
     return axes
 
 
 def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
     """Plot |T| (log scale) against frequency; returns the Axes."""
+    if not (hasattr(result, "freq") and hasattr(result, "magnitude")) or hasattr(
+        result, "stiffness"
+    ):
+        raise ValueError(
+            f"transmissibility_plot needs a result with .freq and .magnitude (a "
+            f"TransmissibilityResult), got {type(result).__name__}"
+        )
     ax = _axes(ax)
     ax.semilogy(result.freq, result.magnitude, label=label, **line_kw)
     ax.axhline(1.0, color="0.6", lw=0.8)
@@ -93,9 +117,12 @@ def engine_response_plot(result, ax=None, *, quantity="both", label=None, **line
     if quantity not in valid:
         raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
     axes = _axes(ax, 2 if quantity == "both" else 1)
+    _check_axes(axes, 2 if quantity == "both" else 1, quantity)
+    if not hasattr(result, "transmitted_force"):
+        raise ValueError(f"engine_response_plot needs an EngineResponseResult, got {result!r}")
     pairs = {
-        "displacement": (result.displacement * 1e3, "engine displacement (mm)"),
-        "transmitted_force": (result.transmitted_force, "transmitted force (N)"),
+        "displacement": (result.displacement * 1e3, "engine displacement amplitude (mm)"),
+        "transmitted_force": (result.transmitted_force, "transmitted force amplitude (N)"),
     }
     wanted = ["displacement", "transmitted_force"] if quantity == "both" else [quantity]
     axs = np.atleast_1d(axes)

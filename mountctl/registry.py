@@ -118,10 +118,6 @@ def run_all(out: Path, *, quick: bool = False, only=None, progress=None) -> Cont
 
     matplotlib.use("Agg")
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    if progress is None:
-        progress = sys.stderr.isatty()
-    ctx = Context(out=out, quick=quick, progress=progress)
     todo = analyses()
     if only:
         names = {a.name for a in todo}
@@ -129,6 +125,10 @@ def run_all(out: Path, *, quick: bool = False, only=None, progress=None) -> Cont
         if unknown:
             raise ValueError(f"unknown analysis {unknown[0]!r}; known: {sorted(names)}")
         todo = [a for a in todo if a.name in only]
+    out.mkdir(parents=True, exist_ok=True)
+    if progress is None:
+        progress = sys.stderr.isatty()
+    ctx = Context(out=out, quick=quick, progress=progress)
     ctx.report(
         "# mountctl: reproduction of Yim, Choi, Lee, *A Computer Simulation Method for Dynamic "
         "Analysis of Hydraulic Engine Mount System*\n\n"
@@ -138,7 +138,11 @@ def run_all(out: Path, *, quick: bool = False, only=None, progress=None) -> Cont
         ctx.log(f"[{i}/{len(todo)}] {a.title} ...")
         ctx.report(f"## {a.title}")
         a.run(ctx)
-    (out / "summary.json").write_text(json.dumps(ctx.summary, indent=2, sort_keys=True) + "\n")
-    (out / "report.md").write_text("\n".join(ctx.sections))
+        _write(ctx)  # after each analysis: a late failure keeps the earlier results
     ctx.log(f"wrote {out / 'report.md'} and {out / 'summary.json'}")
     return ctx
+
+
+def _write(ctx: Context) -> None:
+    (ctx.out / "summary.json").write_text(json.dumps(ctx.summary, indent=2, sort_keys=True) + "\n")
+    (ctx.out / "report.md").write_text("\n".join(ctx.sections))

@@ -150,6 +150,8 @@ def causal_rubber(
     eta = loss_factor("eta", eta)
     f_ref = positive("reference_frequency", reference_frequency)
     w_ref = 2 * math.pi * f_ref
+    if model not in RUBBER_MODELS:
+        raise ValueError(f"rubber model must be one of {RUBBER_MODELS}, got {model!r}")
     if model == "elastic" or eta == 0.0:
         return CausalRubber(k0=k, c=0.0)
     if model == "viscous":

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ._validate import harmonics_count
 from .frequency import DynamicStiffnessResult, linear_dynamic_stiffness
 from .params import HydraulicMount, RubberMount
 
@@ -17,10 +18,13 @@ def dynamic_stiffness(mount, freq, amplitude=None, harmonics: int = 1) -> Dynami
     freq : array_like
         Frequencies, Hz (finite, non-negative, non-empty).
     amplitude : float, array_like or None
-        Input amplitudes X, m. ``None`` gives the linear answer with the small-amplitude
-        (laminar) limit of the track loss law and the exact hysteretic rubber.
+        Input amplitudes X, m (> 0). ``None`` gives the linear answer: the exact hysteretic
+        rubber and the small-amplitude limit of the track loss law (laminar Poiseuille
+        damping for ``friction="laminar"`` or ``"churchill"``; loss-free for ``"blasius"`` and
+        a constant friction factor, whose losses vanish faster than linearly).
     harmonics : int
         Harmonics balanced for the nonlinear track (1: the paper's one-term method, eq. 7).
+        A linear answer has only the first harmonic, whatever its value.
 
     Returns
     -------
@@ -29,6 +33,7 @@ def dynamic_stiffness(mount, freq, amplitude=None, harmonics: int = 1) -> Dynami
     """
     if not isinstance(mount, RubberMount | HydraulicMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
+    harmonics = harmonics_count(harmonics)
     if amplitude is None:
         return linear_dynamic_stiffness(mount, freq)
     from .harmonic_balance import nonlinear_dynamic_stiffness

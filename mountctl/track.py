@@ -16,6 +16,7 @@ c = 0.24 N s/m of eq. 10) is c_t (A_c/A_t)^2 in chamber coordinates.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 from scipy.optimize import brentq
@@ -145,7 +146,7 @@ def track_damping(
     amplitude : float
         Top displacement amplitude X (m), for ``"harmonic_balance"``.
     """
-    if isinstance(method, int | float) and not isinstance(method, bool):
+    if isinstance(method, numbers.Real) and not isinstance(method, bool | np.bool_):
         if not math.isfinite(method) or method < 0:
             raise ValueError(f"track damping must be finite and non-negative, got {method!r}")
         return float(method)
@@ -156,6 +157,11 @@ def track_damping(
     if method == "equivalent":
         if chamber_amplitude is None or frequency is None:
             raise ValueError("method='equivalent' needs chamber_amplitude (m) and frequency (Hz)")
+        if np.ndim(chamber_amplitude) or np.ndim(frequency):
+            raise ValueError(
+                "track_damping gives one linear damping: pass scalar chamber_amplitude and "
+                "frequency (use equivalent_damping for arrays)"
+            )
         return float(equivalent_damping(mount, chamber_amplitude, frequency))
     if method == "harmonic_balance":
         if amplitude is None or frequency is None:
@@ -171,7 +177,8 @@ def track_damping(
         xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
         return float(equivalent_damping(mount, xc, frequency))
     raise ValueError(
-        f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number, got {method!r}"
+        f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number "
+        f"(or 'open' for a block's nonlinear channel), got {method!r}"
     )
 
 

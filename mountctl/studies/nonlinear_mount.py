@@ -15,6 +15,7 @@ from ..stiffness import dynamic_stiffness
 __all__ = ["compare_engine", "crossings", "run"]
 
 AMPLITUDES = (0.1e-3, 0.5e-3, 1e-3, 2e-3)
+"""Input amplitudes of Figs. 7-8, m: the paper shows "several input amplitudes" without values."""
 
 
 def crossings(x, a, b):
@@ -35,10 +36,10 @@ def compare_engine(rpm, harmonics=1):
 def _engine_part(ctx):
     import matplotlib.pyplot as plt
 
-    rpm = np.linspace(50.0, 3000.0, 150 if ctx.quick else 600)
+    rpm = np.union1d(np.linspace(50.0, 3000.0, 150 if ctx.quick else 600), [300.0])
     ctx.log("  engine response (Figs. 5-6)")
     hyd, rub = compare_engine(rpm)
-    rpm7 = np.linspace(50.0, 3000.0, 60) if ctx.quick else rpm
+    rpm7 = np.union1d(np.linspace(50.0, 3000.0, 60), [300.0]) if ctx.quick else rpm
     hyd7 = engine_response(yim2002_mount(), yim2002_engine(), rpm7, 7)
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.4), layout="constrained")
     engine_response_plot(rub, axs, label="rubber mount", color="k")
@@ -47,7 +48,7 @@ def _engine_part(ctx):
     for a in axs:
         a.set_yscale("log")
     axs[0].set_title("Figs. 5-6: engine on the mount, F = 4 M_p w^2 R^2/L cos 2wt")
-    i300 = int(np.argmin(np.abs(rpm - 300.0)))
+    i300 = int(np.flatnonzero(rpm == 300.0)[0])
     cross = [c for c in crossings(rpm, hyd.transmitted_force, rub.transmitted_force) if c > 300]
     lower = [c for c in crossings(rpm, hyd.transmitted_force, rub.transmitted_force) if c < 300]
     ctx.record("engine_response.rubber_peak_rpm", float(rpm[np.argmax(rub.displacement)]))
@@ -75,8 +76,9 @@ def _engine_part(ctx):
         f"excitation), the hydraulic mount at {rpm[np.argmax(hyd.displacement)]:.0f} rpm. The "
         f"hydraulic mount transmits less force between "
         f"{lower[-1] if lower else rpm[0]:.0f} and {cross[0] if cross else rpm[-1]:.0f} rpm and "
-        f"more above that crossover (its dynamic stiffness is higher, up to K_m + K_b, once the "
-        f"track fluid is blocked) and below it. The one-term method's force error against "
+        f"more above that crossover, where its dynamic stiffness is higher (up to K_m + K_b once "
+        f"the track fluid is blocked); it also transmits slightly more at the lowest speeds, "
+        f"where the forces are small. The one-term method's force error against "
         f"H = 7 is at most {err.max() * 100:.2f} % (at {rpm7[np.argmax(err)]:.0f} rpm).\n"
     )
 
@@ -86,13 +88,18 @@ def _stiffness_part(ctx):
 
     freq = np.linspace(1.0, 50.0, 60 if ctx.quick else 246)
     mount = yim2002_mount()
+    ctx.report(
+        f"Track friction: `{mount.friction}` (Churchill 1977, smooth pipe; the paper names no "
+        "friction-factor model). Input amplitudes 0.1, 0.5, 1 and 2 mm are this package's "
+        "choice: the paper shows several amplitudes without giving them.\n"
+    )
     ctx.log("  dynamic stiffness (Figs. 7-8)")
     one = dynamic_stiffness(mount, freq, AMPLITUDES, harmonics=1)
     h_many = 5 if ctx.quick else 11
     many = dynamic_stiffness(mount, freq, AMPLITUDES, harmonics=h_many)
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.4), layout="constrained")
     dynamic_stiffness_plot(one, axs[0], quantity="magnitude")
-    dynamic_stiffness_plot(one, axs[1], quantity="loss_factor")
+    dynamic_stiffness_plot(one, axs[1], quantity="loss_factor", legend=False)
     for i in range(len(AMPLITUDES)):
         axs[0].plot(freq, many.magnitude[i] / 1e3, "k:", lw=0.8)
         axs[1].plot(freq, many.loss_factor[i], "k:", lw=0.8)
@@ -126,14 +133,14 @@ def _stiffness_part(ctx):
     for i, a in enumerate(AMPLITUDES):
         ax.semilogy(freq, np.maximum(err[i], 1e-12), label=f"X = {a * 1e3:g} mm")
     ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel(f"|K*(H=1) / K*(H={h_many}) - 1|")
+    ax.set_ylabel(f"complex relative error |K*(H=1) / K*(H={h_many}) - 1|")
     ax.set_title("Error of the paper's one-term method")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     ctx.record("dynamic_stiffness.one_term_max_error", err.max(axis=1))
     ctx.report(
         ctx.savefig(fig2, "one_term_error.png", "One-term (eq. 7) error against multi-harmonic")
-        + f"\nThe one-term method errs by at most {err.max() * 100:.2f} % in |K*| terms "
+        + f"\nThe one-term method's complex relative error is at most {err.max() * 100:.2f} % "
         f"(largest at {AMPLITUDES[int(err.max(axis=1).argmax())] * 1e3:g} mm, "
         f"{freq[int(err[err.max(axis=1).argmax()].argmax())]:.1f} Hz).\n"
     )
@@ -149,17 +156,19 @@ def _cavitation_part(ctx):
     ctx.log("  cavitation map")
     res = dynamic_stiffness(mount, freq, amps, harmonics=3 if ctx.quick else 7)
     fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
-    cs = ax.contourf(freq, amps * 1e3, res.min_pressure / 1e3, levels=20, cmap="viridis")
-    fig.colorbar(cs, ax=ax, label="minimum absolute chamber pressure (kPa)")
+    shown = np.clip(res.min_pressure, 0.0, None) / 1e3
+    cs = ax.contourf(freq, amps * 1e3, shown, levels=20, cmap="viridis")
+    fig.colorbar(cs, ax=ax, label="min. absolute chamber pressure (kPa, clipped at 0)")
     ax.contour(freq, amps * 1e3, res.min_pressure, levels=[mount.vapour_pressure], colors="r")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("input amplitude (mm)")
     ax.set_title("Cavitation map (red: vapour pressure, static 101.3 kPa)")
     cav = res.cavitation
-    first = None
+    first = below = None
     if cav.any():
         i = int(np.flatnonzero(cav.any(axis=1))[0])
         first = amps[i]
+        below = amps[i - 1] if i > 0 else 0.0
     ctx.record("cavitation.amplitude_threshold_m", first)
     p1 = dynamic_stiffness(mount, freq, [1e-3, 2e-3], harmonics=1).chamber_pressure.max(axis=1)
     ctx.report(
@@ -168,9 +177,10 @@ def _cavitation_part(ctx):
         f"{p1[1] / 1e3:.0f} kPa near the track resonance, so the absolute pressure would fall "
         "below the vapour pressure: "
         + (
-            f"cavitation is flagged from {first * 1e3:.2f} mm upward, **inside the paper's own "
-            "Figs. 7-8** (the model, like the paper's, keeps the fluid incompressible and "
-            "continuous there, so its answers at those points are optimistic).\n"
+            f"cavitation starts between {below * 1e3:.2f} and {first * 1e3:.2f} mm (grid "
+            "spacing), **inside the paper's own Figs. 7-8** (the model, like the paper's, keeps "
+            "the fluid incompressible and continuous there, so its answers at those points are "
+            "optimistic; the map clips the unphysical negative absolute pressures at 0).\n"
             if first is not None
             else "no operating point of the map cavitates.\n"
         )
@@ -181,7 +191,7 @@ def _decoupler_part(ctx):
     import matplotlib.pyplot as plt
 
     mount = dataclasses.replace(yim2002_mount(), decoupler=assumed_decoupler())
-    freq = np.linspace(1.0, 50.0, 20 if ctx.quick else 99)
+    freq = np.union1d(np.linspace(1.0, 50.0, 20 if ctx.quick else 99), [10.0])
     amps = (0.05e-3, 0.1e-3, 0.5e-3, 2e-3)
     ctx.log("  decoupler")
     res = dynamic_stiffness(mount, freq, amps, harmonics=3 if ctx.quick else 7)
@@ -190,7 +200,7 @@ def _decoupler_part(ctx):
     dynamic_stiffness_plot(res, axs)
     dynamic_stiffness_plot(ref, axs, label="no decoupler", color="k", ls=":")
     axs[0].set_title("Decoupler (assumed plate, gap +-0.5 mm): amplitude switching")
-    i10 = int(np.argmin(np.abs(freq - 10.0)))
+    i10 = int(np.flatnonzero(freq == 10.0)[0])
     ctx.record("decoupler.stiffness_10hz_n_per_m", res.magnitude[:, i10])
     ctx.report(
         ctx.savefig(fig, "decoupler.png", "Dynamic stiffness with a decoupler")
