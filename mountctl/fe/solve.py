@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse.linalg as spla
@@ -111,10 +111,10 @@ class FEResult:
     volume_gain: complex | None
     compliance: complex | None
     core_force: complex | None
-    mesh: object
+    mesh: object = field(repr=False)
     components: tuple
-    displacement: np.ndarray
-    pressure: np.ndarray | None
+    displacement: np.ndarray = field(repr=False)
+    pressure: np.ndarray | None = field(repr=False)
     n_dofs: int
     mesh_size: float
     frequency: float | None
