@@ -17,14 +17,13 @@ series is computed here numerically from the kinematics, not truncated.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
-import control as ct
 import numpy as np
 
-from ._validate import harmonics_count, positive, speed_grid
-from .blocks import mount_block
+from ._validate import harmonics_count, speed_grid
 from .channels import nonlinear_channels
 from .harmonic_balance import HBOptions, _min_pressure, solve_periodic
 from .lure import LurePlant
@@ -32,7 +31,6 @@ from .params import Engine, HydraulicMount, RubberMount
 
 __all__ = [
     "EngineResponseResult",
-    "engine_on_mount",
     "engine_response",
     "shaking_force_harmonics",
 ]
@@ -77,59 +75,6 @@ def shaking_force_harmonics(engine: Engine, rpm, harmonics: int, model: str = "p
     series[0] = coef[0]
     omega = 2 * math.pi * rpm / 60
     return engine.reciprocating_mass * omega[:, None] ** 2 * series[None, :]
-
-
-def engine_on_mount(
-    mount,
-    engine: Engine | float,
-    *,
-    track="small_amplitude",
-    rubber: str = "viscous",
-    reference_frequency: float = 10.0,
-) -> ct.StateSpace:
-    """The engine mass on one mount over a fixed base (paper eq. 9), by ``ct.interconnect``.
-
-    Inputs ``f_ext`` (N, force on the engine, +z up) and, with ``track="open"``, the mount's
-    nonlinear channel inputs; outputs ``z_engine`` (m), ``v_engine`` (m/s), ``a_engine``
-    (m/s^2), ``f_base`` (N, force on the base) and the mount's fluid outputs.
-    """
-    mass = engine.mass if isinstance(engine, Engine) else positive("engine mass", engine)
-    body = ct.ss(
-        [[0, 1], [0, 0]],
-        [[0], [1 / mass]],
-        [[1, 0], [0, 1], [0, 0]],
-        [[0], [0], [1 / mass]],
-        name="engine",
-        inputs=["f"],
-        outputs=["z", "v", "a"],
-        states=["z_engine", "v_engine"],
-    )
-    blk = mount_block(
-        mount, track=track, rubber=rubber, reference_frequency=reference_frequency, name="mount"
-    )
-    # a_engine has a feedthrough from f_top: f_top depends on x/v inputs only, no loop
-    extra_in = [s for s in blk.input_labels if s in ("f_track", "f_cage")]
-    extra_out = [s for s in blk.output_labels if s not in ("f_top", "f_base")]
-    return ct.interconnect(
-        [body, blk],
-        connections=[
-            ["mount.x_top", "engine.z"],
-            ["mount.v_top", "engine.v"],
-            ["engine.f", "mount.f_top"],
-        ],
-        inplist=["engine.f", *[f"mount.{s}" for s in extra_in]],
-        inputs=["f_ext", *extra_in],
-        outlist=[
-            "engine.z",
-            "engine.v",
-            "engine.a",
-            "mount.f_base",
-            *[f"mount.{s}" for s in extra_out],
-        ],
-        outputs=["z_engine", "v_engine", "a_engine", "f_base", *extra_out],
-        check_unused=False,
-        name="engine_on_mount",
-    )
 
 
 @dataclass(frozen=True)
@@ -182,15 +127,26 @@ class EngineResponseResult:
 
 
 def engine_plant(mount, engine: Engine) -> LurePlant:
-    """Lur'e plant of the engine on the mount, excited by ``f_ext``."""
+    """Lur'e plant of the engine on the mount (:func:`mountctl.vehicle.engine_on_mount`, eq. 9),
+    excited by ``f_engine``; its open channels are named ``<channel>_mount``."""
+    from .vehicle.quarter import engine_on_mount
+
     hyd = isinstance(mount, HydraulicMount)
+    channels = [
+        dataclasses.replace(c, input=f"{c.input}_mount", output=f"{c.output}_mount")
+        for c in (nonlinear_channels(mount) if hyd else [])
+    ]
     return LurePlant(
         lambda f_ref: engine_on_mount(
-            mount, engine, track="open" if hyd else None, reference_frequency=f_ref
+            engine,
+            mount,
+            track="open" if hyd else "small_amplitude",
+            rubber="viscous",
+            reference_frequency=f_ref,
         ),
-        excitation={"f_ext": 0},
-        channels=nonlinear_channels(mount) if hyd else [],
-        outputs=["z_engine", "f_base", *(["p_chamber"] if hyd else [])],
+        excitation={"f_engine": 0},
+        channels=channels,
+        outputs=["z_engine", "f_mount", *(["p_chamber"] if hyd else [])],
     )
 
 

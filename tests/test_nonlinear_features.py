@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl.engine import engine_on_mount, shaking_force_harmonics
+from mountctl.engine import shaking_force_harmonics
+from mountctl.vehicle import engine_on_mount
 
 
 @pytest.fixture
@@ -115,7 +116,7 @@ def test_exact_crank_slider_series(engine):
 
 
 def test_engine_on_mount_block_poles_match_rubber_closed_form(rubber, engine):
-    sys = engine_on_mount(rubber, engine, rubber="elastic")
+    sys = engine_on_mount(engine, rubber, rubber="elastic")
     w_n = math.sqrt(rubber.k_rubber / engine.mass)
     assert np.allclose(np.sort(np.abs(sys.poles())), [w_n, w_n])
 

@@ -21,8 +21,8 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from ._assembly import open_signals
-from .blocks import _static, point_mass, rigid_body, spring_damper, tyre_spring
+from ._assembly import add_wheel_corner, open_signals
+from .blocks import _static, rigid_body
 from .params import FullVehicleParams
 
 __all__ = ["CORNERS", "full_vehicle"]
@@ -111,34 +111,18 @@ def full_vehicle(
     outlist += ["body.ddpitch"] + [f"body.az_{c}" for c in CORNERS]
     outputs = ["z_body", "roll_body", "pitch_body", "v_body", "a_body", "roll_acc_body"]
     outputs += ["pitch_acc_body"] + [f"a_body_{c}" for c in CORNERS]
+    parts = {
+        "systems": systems,
+        "connections": connections,
+        "gravity": gravity,
+        "inplist": inplist,
+        "inputs": inputs,
+        "outlist": outlist,
+        "outputs": outputs,
+    }
     for c in CORNERS:
         corner = params.front if c[0] == "f" else params.rear
-        w, s, t = f"wheel_{c}", f"susp_{c}", f"tyre_{c}"
-        systems += [
-            point_mass(corner.unsprung_mass, name=w),
-            spring_damper(corner.k_suspension, corner.c_suspension, name=s),
-            tyre_spring(corner.k_tyre, name=t),
-        ]
-        connections += [
-            [f"{s}.x_top", f"body.z_{c}"],
-            [f"{s}.v_top", f"body.vz_{c}"],
-            [f"{s}.x_base", f"{w}.z"],
-            [f"{s}.v_base", f"{w}.v"],
-            [f"{t}.x_wheel", f"{w}.z"],
-            [f"body.fz_{c}", f"{s}.f_top"],
-            [f"{w}.f", f"{s}.f_base", f"{t}.f_wheel"],
-        ]
-        gravity.append(f"{w}.g")
-        inplist.append([f"{t}.x_road"])
-        inputs.append(f"z_road_{c}")
-        outlist += [f"{w}.z", f"{w}.a", f"{s}.travel", f"{t}.deflection", f"{t}.f_wheel"]
-        outputs += [
-            f"z_wheel_{c}",
-            f"a_wheel_{c}",
-            f"suspension_travel_{c}",
-            f"tyre_deflection_{c}",
-            f"f_tyre_{c}",
-        ]
+        add_wheel_corner(parts, corner, c, z=f"body.z_{c}", v=f"body.vz_{c}", f=f"body.fz_{c}")
     if powertrain is not None:
         from ..powertrain import mount_block_3d, rigid_body_block
 

@@ -17,8 +17,8 @@ from collections.abc import Sequence
 
 import control as ct
 
-from ._assembly import check_mount, mount_system, open_signals
-from .blocks import point_mass, rigid_body, spring_damper, tyre_spring
+from ._assembly import add_wheel_corner, check_mount, mount_system, open_signals
+from .blocks import rigid_body
 from .params import HalfCarParams, PitchPlaneEngine
 
 __all__ = ["half_car", "mount_names"]
@@ -107,33 +107,17 @@ def half_car(
     connections = []
     inplist, inputs, outlist, outputs = [], [], [], []
     gravity = ["body.g"]
+    parts = {
+        "systems": systems,
+        "connections": connections,
+        "gravity": gravity,
+        "inplist": inplist,
+        "inputs": inputs,
+        "outlist": outlist,
+        "outputs": outputs,
+    }
     for ax, corner in (("front", params.front), ("rear", params.rear)):
-        w, s, t = f"wheel_{ax}", f"susp_{ax}", f"tyre_{ax}"
-        systems += [
-            point_mass(corner.unsprung_mass, name=w),
-            spring_damper(corner.k_suspension, corner.c_suspension, name=s),
-            tyre_spring(corner.k_tyre, name=t),
-        ]
-        connections += [
-            [f"{s}.x_top", f"body.z_{ax}"],
-            [f"{s}.v_top", f"body.v_{ax}"],
-            [f"{s}.x_base", f"{w}.z"],
-            [f"{s}.v_base", f"{w}.v"],
-            [f"{t}.x_wheel", f"{w}.z"],
-            [f"body.f_{ax}", f"{s}.f_top"],
-            [f"{w}.f", f"{s}.f_base", f"{t}.f_wheel"],
-        ]
-        gravity.append(f"{w}.g")
-        inplist.append([f"{t}.x_road"])
-        inputs.append(f"z_road_{ax}")
-        outlist += [f"{w}.z", f"{w}.a", f"{s}.travel", f"{t}.deflection", f"{t}.f_wheel"]
-        outputs += [
-            f"z_wheel_{ax}",
-            f"a_wheel_{ax}",
-            f"suspension_travel_{ax}",
-            f"tyre_deflection_{ax}",
-            f"f_tyre_{ax}",
-        ]
+        add_wheel_corner(parts, corner, ax, z=f"body.z_{ax}", v=f"body.v_{ax}", f=f"body.f_{ax}")
     inplist.append(gravity)
     inputs.append("gravity")
     outlist = [
