@@ -41,12 +41,15 @@ class Channel:
         The static law, NumPy or CasADi.
     small_signal_gain : float
         d law / d output at zero (the linear closure of the closed blocks).
+    odd : bool
+        The law is odd, law(-y) = -law(y) (enables the half-wave symmetric solver).
     """
 
     input: str
     output: str
     law: Callable
     small_signal_gain: float
+    odd: bool = False
 
 
 def _smooth_plus(x, width):
@@ -87,10 +90,12 @@ def nonlinear_channels(mount: HydraulicMount) -> list[Channel]:
     """The nonlinear channels of a hydraulic mount's open block, in block input order."""
     if not isinstance(mount, HydraulicMount):
         raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
-    out = [Channel("f_track", "v_chamber", partial(loss_force, mount), track_damping(mount))]
+    out = [Channel("f_track", "v_chamber", partial(loss_force, mount), track_damping(mount), True)]
     if mount.decoupler is not None:
         d = mount.decoupler
         out.append(
-            Channel("f_cage", "x_plate", partial(cage_force, d), cage_small_signal_stiffness(d))
+            Channel(
+                "f_cage", "x_plate", partial(cage_force, d), cage_small_signal_stiffness(d), True
+            )
         )
     return out

@@ -101,7 +101,7 @@ def friction_loss(model, u, diameter: float, viscosity: float):
     Works on floats, NumPy arrays and CasADi ``SX``/``MX`` symbols. Value and derivative are
     finite at ``u = 0`` for every model.
     """
-    sqrt, log, _, fabs, _ = _ops(u)
+    sqrt, log, exp, fabs, _ = _ops(u)
     if not isinstance(model, str):
         return model * fabs(u) * u
     if model == "laminar":
@@ -115,8 +115,10 @@ def friction_loss(model, u, diameter: float, viscosity: float):
         # f |u| u = (64 nu/D) u (1 + T)^(1/12),
         # T = (Re/8)^12 (Re/37530)^24 (1 + A/B)^-1.5,  A/B = (2.2113 Re ln(Re/7) / 37530)^16,
         # with integer powers by repeated squaring: finite at Re -> 0 (T ~ Re^36), no
-        # overflow below Re ~ 1e8, and only three transcendental calls per sample.
-        re = s * (diameter / viscosity)
+        # overflow below Re ~ 1e8, and few transcendental calls per sample.
+        # |u| + tiny keeps log(Re/7) finite at u = 0, where T ~ Re^36 vanishes with all its
+        # derivatives; (1 + T)^(1/12) as exp(log(1 + T)/12), whose derivative reuses the value
+        re = (fabs(u) + 1e-300) * (diameter / viscosity)
         ratio = (2.457 * 0.9 / 37530.0) * re * log(re / 7.0)
         r2 = ratio * ratio
         r4 = r2 * r2
@@ -132,7 +134,7 @@ def friction_loss(model, u, diameter: float, viscosity: float):
         xb8 = xb4 * xb4
         xb24 = xb8 * xb8 * xb8
         t = x8_12 * xb24 / (q * sqrt(q))
-        return (64.0 * viscosity / diameter) * u * (1.0 + t) ** (1.0 / 12.0)
+        return (64.0 * viscosity / diameter) * u * exp(log(1.0 + t) / 12.0)
     raise ValueError(f"unknown friction model {model!r}; use one of {FRICTION_MODELS} or a number")
 
 

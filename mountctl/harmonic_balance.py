@@ -58,12 +58,20 @@ class HBOptions:
         Newton iterations.
     threads : int
         Worker threads for ``Function.map``.
+    symmetry : bool
+        Exploit half-wave symmetry when it holds: with odd channel laws (every loss law and
+        the decoupler cage are odd) and an excitation with odd harmonics only, the periodic
+        solution satisfies y(t + T/2) = -y(t), so its mean and even harmonics vanish
+        identically; the solver then balances the odd harmonics on half a period (the same
+        solution at about half the cost; the tests check it against ``symmetry=False``).
+        An excitation with even harmonics (the exact crank-slider force) balances all.
     """
 
     samples: int | None = None
     tol: float = 1e-10
     max_iter: int = 60
     threads: int = 2
+    symmetry: bool = True
 
     def n_samples(self, harmonics: int) -> int:
         """Number of AFT samples used for ``harmonics``."""
@@ -198,37 +206,52 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter):
 # --- CasADi alternating frequency-time solver ------------------------------------------------
 
 
-def _dft_matrices(h: int, n: int):
-    theta = 2 * math.pi * np.arange(n) / n
-    cols = [np.ones(n)]
-    for k in range(1, h + 1):
-        cols += [np.cos(k * theta), np.sin(k * theta)]
-    e = np.column_stack(cols)  # coefficients -> samples
+def _layout(ks):
+    """Coefficient layout of a harmonic list: [(k, "a0" | "a" | "b"), ...]."""
+    out = []
+    for k in ks:
+        out += [(0, "a0")] if k == 0 else [(k, "a"), (k, "b")]
+    return out
+
+
+def _dft_matrices(ks, n: int, span: float = 2 * math.pi):
+    """Coefficients -> samples (E) and samples -> coefficients (D) over ``n`` samples of
+    ``span`` (2 pi, or pi for half-wave symmetric signals of odd harmonics only)."""
+    theta = span * np.arange(n) / n
+    cols = []
+    for k, kind in _layout(ks):
+        cols.append(
+            np.ones(n) if kind == "a0" else np.cos(k * theta) if kind == "a" else np.sin(k * theta)
+        )
+    e = np.column_stack(cols)
     d = e.T * (2.0 / n)
-    d[0] *= 0.5  # samples -> coefficients
+    if ks[0] == 0:
+        d[0] *= 0.5
     return e, d
 
 
-def _q_map(h: int) -> np.ndarray:
-    """Constant map from the Fourier sums [Lc_0..Lc_2h, Ls_0..Ls_2h] of l' to vec(Q).
+def _q_map(ks) -> np.ndarray:
+    """Constant map from the Fourier sums [Lc_0..Lc_2K, Ls_0..Ls_2K] of l' to vec(Q).
 
-    Q = D diag(l') E is the AFT Jacobian of one channel (m x m, m = 2h + 1, coefficient order
-    [a0, a1, b1, ...]); its entries are sums and differences of the Fourier sums of l'
-    (products of cosines and sines), so Q is Toeplitz-plus-Hankel. vec is column-major.
+    Q = D diag(l') E is the AFT Jacobian of one channel in the coefficient layout of ``ks``;
+    its entries are sums and differences of the Fourier sums of l' (products of cosines and
+    sines), so Q is Toeplitz-plus-Hankel. vec is column-major.
     """
-    m, nl = 2 * h + 1, 2 * h + 1
+    lay = _layout(ks)
+    m = len(lay)
+    nl = 2 * max(ks) + 1
     out = np.zeros((m * m, 2 * nl))
 
     def put(r, q, kind, idx, coef):
         out[q * m + r, (0 if kind == "c" else nl) + idx] += coef
 
-    for r in range(m):
-        rk, rs = (r + 1) // 2, (r % 2 == 0 and r > 0)
-        for q in range(m):
-            qk, qs = (q + 1) // 2, (q % 2 == 0 and q > 0)
-            if r == 0:
+    for r, (rk, rkind) in enumerate(lay):
+        rs = rkind == "b"
+        for q, (qk, qkind) in enumerate(lay):
+            qs = qkind == "b"
+            if rkind == "a0":
                 put(r, q, "s" if qs else "c", qk, 1.0)
-            elif q == 0:
+            elif qkind == "a0":
                 put(r, q, "s" if rs else "c", rk, 2.0)
             else:
                 dk, sk = abs(rk - qk), rk + qk
@@ -247,25 +270,29 @@ def _q_map(h: int) -> np.ndarray:
     return out
 
 
-def _g_map(h: int, nc: int) -> np.ndarray:
-    """Constant map from [gr; gi] (per harmonic, column-major nc x nc) to vec(Gbig).
+def _g_map(ks, nc: int) -> np.ndarray:
+    """Constant map from [gr; gi] (per harmonic of ``ks``, column-major nc x nc) to vec(Gbig).
 
     Gbig (nc m x nc m, channel-major) applies the linear part to coefficient vectors: for
     harmonic k its (i, c) block acts on (a_k, b_k) as [[gr, gi], [-gi, gr]] (phasor a - i b).
     """
-    m = 2 * h + 1
+    lay = _layout(ks)
+    m = len(lay)
     n = nc * m
-    ng = (h + 1) * nc * nc
+    ng = len(ks) * nc * nc
+    pos = {}
+    for idx, (k, kind) in enumerate(lay):
+        pos[(k, kind)] = idx
     out = np.zeros((n * n, 2 * ng))
-    for k in range(h + 1):
+    for ik, k in enumerate(ks):
         for i in range(nc):
             for c in range(nc):
-                g = k * nc * nc + c * nc + i  # column-major index of (i, c)
+                g = ik * nc * nc + c * nc + i  # column-major index of (i, c)
                 if k == 0:
-                    out[(c * m) * n + i * m, g] = 1.0
+                    out[(c * m + pos[(0, "a0")]) * n + i * m + pos[(0, "a0")], g] = 1.0
                     continue
-                ra, rb = i * m + 2 * k - 1, i * m + 2 * k
-                ca_, cb = c * m + 2 * k - 1, c * m + 2 * k
+                ra, rb = i * m + pos[(k, "a")], i * m + pos[(k, "b")]
+                ca_, cb = c * m + pos[(k, "a")], c * m + pos[(k, "b")]
                 out[ca_ * n + ra, g] += 1.0  # a <- gr a
                 out[cb * n + ra, ng + g] += 1.0  # a <- gi b
                 out[cb * n + rb, g] += 1.0  # b <- gr b
@@ -274,7 +301,7 @@ def _g_map(h: int, nc: int) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
+def _aft_solver(law_keys: tuple, ks: tuple, n: int, tol: float, max_iter: int, span: float):
     """CasADi rootfinder of the AFT balance, with the analytic (Toeplitz-Hankel) Jacobian.
 
     An MX graph: dense DFT products and the channel laws as vectorized SX functions of the
@@ -288,13 +315,13 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
 
     laws = [_rebuild_law(k) for k in law_keys]
     nc = len(laws)
-    m = 2 * h + 1
-    e, d = _dft_matrices(h, n)
-    theta = 2 * math.pi * np.arange(n) / n
-    kk = np.arange(2 * h + 1)
+    m = len(_layout(ks))
+    e, d = _dft_matrices(ks, n, span)
+    theta = span * np.arange(n) / n
+    kk = np.arange(2 * max(ks) + 1)
     fourier = ca.DM(np.vstack([np.cos(np.outer(kk, theta)), np.sin(np.outer(kk, theta))]) / n)
-    qmap = ca.DM(_q_map(h))
-    gmap = ca.DM(_g_map(h, nc))
+    qmap = ca.sparsify(ca.DM(_q_map(ks)))  # sparse constants: a few entries per row
+    gmap = ca.sparsify(ca.DM(_g_map(ks, nc)))
     ydim = nc * m
     # the laws as vectorized SX functions over the n time samples (one call each, no per-sample
     # call overhead); the slope d law/d u sample by sample from the diagonal Jacobian
@@ -306,7 +333,7 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
         dlaw_m.append(ca.Function(f"dlaw{j}", [s_sym], [expr, ca.diag(ca.jacobian(expr, s_sym))]))
 
     yv = ca.MX.sym("y", ydim)
-    pv = ca.MX.sym("p", nc + ydim + 2 * (h + 1) * nc * nc)
+    pv = ca.MX.sym("p", nc + ydim + 2 * len(ks) * nc * nc)
     scale = pv[:nc]
     rr = pv[nc : nc + ydim]
     gvec = pv[nc + ydim :]
@@ -331,7 +358,7 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     inv_s = ca.diag(1.0 / svec)
     gq = ca.mtimes(gbig, qbig)
     jac_y = ca.MX.eye(ydim) - ca.mtimes(inv_s, ca.mtimes(gq, ca.diag(svec)))
-    mask = ca.DM(np.kron(np.eye(nc), np.ones((m, 1))))  # unknown i belongs to channel c
+    mask = ca.sparsify(ca.DM(np.kron(np.eye(nc), np.ones((m, 1)))))  # unknown i in channel c
     pred = rr + ca.mtimes(gbig, ucoef2)
     jac_scale = ca.mtimes(ca.diag(pred / (svec * svec)), mask) - ca.mtimes(
         inv_s, ca.mtimes(gq, ca.mtimes(ca.diag(yv), mask))
@@ -349,32 +376,35 @@ def _aft_solver(law_keys: tuple, h: int, n: int, tol: float, max_iter: int):
     return rf, resf
 
 
-def _to_coef(ph):
-    """Phasors (..., H+1) -> coefficients (..., 2H+1): [a0, a1, b1, ...]."""
-    h = ph.shape[-1] - 1
-    out = np.empty((*ph.shape[:-1], 2 * h + 1))
-    out[..., 0] = ph[..., 0].real
-    out[..., 1::2] = ph[..., 1:].real
-    out[..., 2::2] = -ph[..., 1:].imag
-    return out
+def _to_coef(ph, ks):
+    """Phasors (..., len(ks)) of the harmonics ``ks`` -> coefficients in their layout."""
+    cols = []
+    for i, k in enumerate(ks):
+        cols += [ph[..., i].real] if k == 0 else [ph[..., i].real, -ph[..., i].imag]
+    return np.stack(cols, axis=-1)
 
 
-def _to_phasor(co):
-    h = (co.shape[-1] - 1) // 2
-    ph = np.empty((*co.shape[:-1], h + 1), complex)
-    ph[..., 0] = co[..., 0]
-    ph[..., 1:] = co[..., 1::2] - 1j * co[..., 2::2]
-    return ph
+def _to_phasor(co, ks):
+    """Coefficients in the layout of ``ks`` -> phasors (..., len(ks))."""
+    out, j = [], 0
+    for k in ks:
+        if k == 0:
+            out.append(co[..., j] + 0j)
+            j += 1
+        else:
+            out.append(co[..., j] - 1j * co[..., j + 1])
+            j += 2
+    return np.stack(out, axis=-1)
 
 
 def _law_harmonics(channels, y_ph, n):
-    """Harmonics of the channel inputs for given channel-output harmonics (NumPy)."""
-    h = y_ph.shape[-2] - 1
-    e, d = _dft_matrices(h, n)
-    coef = _to_coef(np.moveaxis(y_ph, -1, -2))  # (..., nc, 2h+1)
+    """Harmonics 0..H of the channel inputs for given channel-output harmonics (NumPy)."""
+    ks = tuple(range(y_ph.shape[-2]))
+    e, d = _dft_matrices(ks, n)
+    coef = _to_coef(np.moveaxis(y_ph, -1, -2), ks)  # (..., nc, 2h+1)
     samples = coef @ e.T  # (..., nc, n)
     u = np.stack([ch.law(samples[..., j, :]) for j, ch in enumerate(channels)], axis=-2)
-    return np.moveaxis(_to_phasor(u @ d.T), -2, -1)  # (..., h+1, nc)
+    return np.moveaxis(_to_phasor(u @ d.T, ks), -2, -1)  # (..., h+1, nc)
 
 
 def solve_periodic(
@@ -442,7 +472,14 @@ def solve_periodic(
         y[..., 1, 0] = y1
         u = y * gain[..., None, None]
     else:
-        y, resid = _solve_aft(plant, r, g_yu, h, n_samp, opts)
+        symmetric = (
+            opts.symmetry
+            and h > 1
+            and all(c.odd for c in plant.channels)
+            and not np.any(w[..., 0::2])
+        )
+        ks = tuple(range(1, h + 1, 2)) if symmetric else tuple(range(h + 1))
+        y, resid = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
         u = _law_harmonics(plant.channels, y, n_samp)
     bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
     if np.any(bad):
@@ -463,11 +500,15 @@ def solve_periodic(
     )
 
 
-def _solve_aft(plant, r, g_yu, h, n_samp, opts):
-    n_a, n_f = r.shape[:2]
+def _solve_aft(plant, r, g_yu, ks, n_samp, opts):
+    """AFT Newton over the harmonics ``ks`` (all 0..H, or the odd ones under half-wave
+    symmetry, sampled over half a period); returns phasors 0..H and the residual."""
+    n_a, n_f, hp1 = r.shape[:3]
     nc = plant.n_channels
     keys = tuple(_law_key(c.law) for c in plant.channels)
-    rf, resf = _aft_solver(keys, h, n_samp, opts.tol, opts.max_iter)
+    half = ks[0] != 0
+    span, n_s = (math.pi, n_samp // 2) if half else (2 * math.pi, n_samp)
+    rf, resf = _aft_solver(keys, ks, n_s, opts.tol, opts.max_iter, span)
     # initial guess: the one-term (H = 1) answer for a single odd channel, padded with the
     # linear closure at its equivalent gain; otherwise the small-signal linear closure
     g0 = np.array([c.small_signal_gain for c in plant.channels], dtype=float)
@@ -482,15 +523,17 @@ def _solve_aft(plant, r, g_yu, h, n_samp, opts):
     lin = np.linalg.solve(eye - g_yu[None] * gains[:, :, None, None, :], r[..., None])[..., 0]
     if y1 is not None:
         lin[..., 1, 0] = y1
+    sel = list(ks)
     scale = np.maximum(np.abs(r).max(axis=2), 1e-30)  # (n_a, n_f, nc)
-    y0 = _to_coef(np.moveaxis(lin, -1, -2)) / scale[..., None]  # (n_a, n_f, nc, 2h+1)
-    gr = np.moveaxis(g_yu.real, 2, 3).reshape(n_f, -1)  # column-major nc x nc per k
-    gi = np.moveaxis(g_yu.imag, 2, 3).reshape(n_f, -1)
+    y0 = _to_coef(np.moveaxis(lin[:, :, sel], -1, -2), ks) / scale[..., None]
+    g_sel = g_yu[:, sel]
+    gr = np.moveaxis(g_sel.real, 2, 3).reshape(n_f, -1)  # column-major nc x nc per k
+    gi = np.moveaxis(g_sel.imag, 2, 3).reshape(n_f, -1)
     npts = n_a * n_f
     p = np.concatenate(
         [
             scale.reshape(npts, nc),
-            (_to_coef(np.moveaxis(r, -1, -2)) / 1.0).reshape(npts, -1),
+            _to_coef(np.moveaxis(r[:, :, sel], -1, -2), ks).reshape(npts, -1),
             np.broadcast_to(gr[None], (n_a, *gr.shape)).reshape(npts, -1),
             np.broadcast_to(gi[None], (n_a, *gi.shape)).reshape(npts, -1),
         ],
@@ -500,11 +543,36 @@ def _solve_aft(plant, r, g_yu, h, n_samp, opts):
     mapped = rf.map(npts, "thread", max(1, opts.threads))
     x = np.array(mapped(x0, p))
     res = np.array(resf.map(npts)(x, p))
-    resid = np.abs(res).max(axis=0).reshape(n_a, n_f)
+    resid = np.abs(res).max(axis=0)
     resid = np.where(np.isfinite(resid), resid, np.inf)
-    coef = x.T.reshape(n_a, n_f, nc, 2 * h + 1) * scale[..., None]
-    y = np.moveaxis(_to_phasor(coef), -1, -2)  # (n_a, n_f, h+1, nc)
+    tol_ok = max(opts.tol * 1e3, 1e-8)
+    for j in np.flatnonzero(~(resid <= tol_ok)):
+        for steps in (12, 48):
+            x[:, j], resid[j] = _continuation(rf, resf, x0[:, j], p[:, j], nc, steps)
+            if resid[j] <= tol_ok:
+                break
+    resid = resid.reshape(n_a, n_f)
+    coef = x.T.reshape(n_a, n_f, nc, -1) * scale[..., None]
+    y = np.zeros((n_a, n_f, hp1, nc), complex)
+    y[:, :, sel] = np.moveaxis(_to_phasor(coef, ks), -1, -2)
     return y, resid
+
+
+def _continuation(rf, resf, x0, p, nc, steps):
+    """Retry one point by amplitude continuation: the forcing ramped from 1/steps to 1, each
+    Newton solve started from the previous one (sharp laws, e.g. a decoupler hitting its cage,
+    can send a plain Newton iteration astray from the linear initial guess)."""
+    ydim = x0.size
+    x = x0.copy()
+    for alpha in np.linspace(1.0 / steps, 1.0, steps):
+        pa = p.copy()
+        pa[:nc] *= alpha  # scale (the unknowns stay normalized)
+        pa[nc : nc + ydim] *= alpha  # forcing
+        x = np.array(rf(x, pa)).ravel()
+        if not np.all(np.isfinite(x)):
+            break
+    res = np.abs(np.array(resf(x, p)).ravel()).max()
+    return x, (res if np.isfinite(res) else np.inf)
 
 
 # --- mounts -----------------------------------------------------------------------------------

@@ -91,7 +91,7 @@ def test_one_term_fast_path_equals_aft_h1(mount):
         np.broadcast_to(g_yw.reshape(4, 2, 1)[None], (2, 4, 2, 1))
         * np.stack([np.zeros((2, 4)), -1j * np.repeat(a[:, None], 4, 1)], -1)[..., None]
     )
-    y, _ = _solve_aft(plant, r, g_yu.reshape(4, 2, 1, 1), 1, 1024, HBOptions())
+    y, _ = _solve_aft(plant, r, g_yu.reshape(4, 2, 1, 1), (0, 1), 1024, HBOptions())
     y_fast = fast.chamber_gain * (-1j * a[:, None]) * (1j * 2 * math.pi * f)
     assert np.allclose(y[..., 1, 0], y_fast, rtol=1e-6)
 
@@ -252,8 +252,9 @@ def test_rubber_mount_same_call(rubber):
     assert np.allclose(res.stiffness, rubber.k_rubber * (1 + 1j * rubber.eta_rubber))
 
 
+@pytest.mark.parametrize("half", [False, True])
 @pytest.mark.parametrize("decoupler", [False, True])
-def test_aft_jacobians_match_finite_differences(mount, decoupler):
+def test_aft_jacobians_match_finite_differences(mount, decoupler, half):
     import casadi as ca
 
     from mountctl.channels import nonlinear_channels
@@ -263,8 +264,8 @@ def test_aft_jacobians_match_finite_differences(mount, decoupler):
     if decoupler:
         m = dataclasses.replace(mount, decoupler=mountctl.presets.assumed_decoupler())
     keys = tuple(_law_key(c.law) for c in nonlinear_channels(m))
-    h, n = 3, 128
-    _, resf = _aft_solver(keys, h, n, 1e-10, 60)
+    ks, n, span = ((1, 3, 5), 64, math.pi) if half else ((0, 1, 2, 3), 128, 2 * math.pi)
+    _, resf = _aft_solver(keys, ks, n, 1e-10, 60, span)
     nx, n_p = resf.size1_in(0), resf.size1_in(1)
     rng = np.random.default_rng(1)
     xv = rng.normal(size=nx) * 0.3
@@ -276,13 +277,39 @@ def test_aft_jacobians_match_finite_differences(mount, decoupler):
         "j", [xs, ps], [ca.jacobian(resf(xs, ps), xs), ca.jacobian(resf(xs, ps), ps)]
     )
     jx, jp = (np.array(v) for v in jac(xv, pv))
-    f0 = np.array(resf(xv, pv)).ravel()
-    eps = 1e-7
-    fd_x = np.column_stack(
-        [(np.array(resf(xv + eps * e, pv)).ravel() - f0) / eps for e in np.eye(nx)]
-    )
-    fd_p = np.column_stack(
-        [(np.array(resf(xv, pv + eps * e)).ravel() - f0) / eps for e in np.eye(n_p)]
-    )
-    assert np.abs(jx - fd_x).max() < 1e-4 * np.abs(fd_x).max()
-    assert np.abs(jp - fd_p).max() < 1e-4 * np.abs(fd_p).max()
+
+    # central differences, steps relative to each entry (the scales are ~1e-3)
+    def central(fun, v):
+        cols = []
+        for i in range(v.size):
+            step = 1e-6 * max(abs(v[i]), 1e-3)
+            e = np.zeros(v.size)
+            e[i] = step
+            cols.append((np.array(fun(v + e)).ravel() - np.array(fun(v - e)).ravel()) / (2 * step))
+        return np.column_stack(cols)
+
+    fd_x = central(lambda x: resf(x, pv), xv)
+    fd_p = central(lambda q: resf(xv, q), pv)
+    assert np.abs(jx - fd_x).max() < 1e-6 * np.abs(fd_x).max()
+    assert np.abs(jp - fd_p).max() < 1e-6 * np.abs(fd_p).max()
+
+
+def test_half_wave_symmetry_is_exact(mount, engine):
+    f = np.array([4.0, 9.0, 12.0, 30.0])
+    a = [0.3e-3, 2e-3]
+    full = HBOptions(symmetry=False)
+    sym = nonlinear_dynamic_stiffness(mount, f, a, 7)
+    ref = nonlinear_dynamic_stiffness(mount, f, a, 7, full)
+    assert np.allclose(sym.stiffness, ref.stiffness, rtol=1e-9)
+    # the full balance finds the mean and even harmonics zero, as symmetry says
+    assert np.abs(ref.force_harmonics[..., 0::2]).max() < 1e-9 * np.abs(ref.force_harmonics).max()
+    dec = dataclasses.replace(mount, decoupler=mountctl.presets.assumed_decoupler())
+    s2 = nonlinear_dynamic_stiffness(dec, f[:2], a, 5)
+    r2 = nonlinear_dynamic_stiffness(dec, f[:2], a, 5, full)
+    assert np.allclose(s2.stiffness, r2.stiffness, rtol=1e-8)
+    e1 = mountctl.engine_response(mount, engine, [250.0, 420.0], harmonics=5)
+    e2 = mountctl.engine_response(mount, engine, [250.0, 420.0], harmonics=5, options=full)
+    assert np.allclose(e1.transmitted_force, e2.transmitted_force, rtol=1e-9)
+    # the exact crank-slider force has even harmonics: they are balanced, not dropped
+    ex = mountctl.engine_response(mount, engine, [420.0], harmonics=4, force="exact")
+    assert abs(ex.force_harmonics[0, 2]) > 1e-3 * abs(ex.force_harmonics[0, 1])
