@@ -85,9 +85,12 @@ _Q1 = 1.0 / math.sqrt(2.0)
 
 
 def _parameters(name: str) -> WeightingParameters:
-    if name not in WEIGHTINGS:
-        raise ValueError(f"weighting name must be one of {sorted(WEIGHTINGS)}, got {name!r}")
-    return WEIGHTINGS[name]
+    """The weighting's parameters; the name is matched case-insensitively ("wk" is "Wk")."""
+    if isinstance(name, str):
+        for key in WEIGHTINGS:
+            if key.lower() == name.lower():
+                return WEIGHTINGS[key]
+    raise ValueError(f"weighting name must be one of {sorted(WEIGHTINGS)}, got {name!r}")
 
 
 @lru_cache(maxsize=8)

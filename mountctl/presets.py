@@ -84,15 +84,15 @@ def yim2002_rubber_material():
     return RubberMaterial(shear_modulus=9.8e5, poisson_ratio=0.5, density=920.0, loss_factor=0.08)
 
 
-def yim2002_powertrain():
+def yim2002_powertrain(*args, **kwargs):
     """The powertrain of Yim et al., Table 4, on a default mount layout.
 
-    See :func:`mountctl.powertrain.yim2002_powertrain` for the reading of Table 4 and the
-    mount layout.
+    Takes the same arguments as :func:`mountctl.powertrain.yim2002_powertrain` (e.g.
+    ``mount="rubber"``), where the reading of Table 4 and the mount layout are documented.
     """
     from .powertrain import yim2002_powertrain as _build
 
-    return _build()
+    return _build(*args, **kwargs)
 
 
 def yim2002_engine() -> Engine:

@@ -114,3 +114,22 @@ def test_result_method_labels(mount, rubber):
     assert mountctl.dynamic_stiffness(dec, [10.0], 1e-3).method == "harmonic balance"
     assert mountctl.dynamic_stiffness(rubber, [10.0], 1e-3).method == "linear"
     assert mountctl.dynamic_stiffness(mount, [10.0], 1e-3, 3).force_harmonics.shape == (1, 1, 4)
+
+
+def test_review_two_inputs():
+    from mountctl import comfort, fe, powertrain
+
+    assert comfort.weighting("wk") is not None
+    with pytest.raises(ValueError, match="metres"):
+        fe.solve(
+            fe.MainRubber(), mountctl.presets.yim2002_rubber_material(), "vertical", mesh_size=1.0
+        )
+    with pytest.raises(ValueError, match="hundreds of thousands"):
+        fe.MainRubber().mesh(1e-6)
+    rubber_pt = mountctl.presets.yim2002_powertrain(mount="rubber")
+    assert rubber_pt.modes().frequencies.size == 6
+    ct_ = powertrain.yim2002_crank_train()
+    with pytest.raises(ValueError, match="cylinders"):
+        dataclasses.replace(ct_, cylinders=4.0)
+    ex = powertrain.engine_excitation(mountctl.presets.yim2002_powertrain(), orders=2)
+    assert ex is not None

@@ -163,8 +163,10 @@ def test_rank_deficient_layout_raises():
     line = [Mount((x, 0.0, 0.0), (1e5, 1e5, 1e5)) for x in (-0.3, 0.0, 0.3)]
     with pytest.raises(ValueError, match=r"rank 5 < 6.*rx [+-]1\.000"):
         Powertrain(200.0, j, line)
-    with pytest.raises(ValueError, match="at least two mounts"):
+    with pytest.raises(ValueError, match="at least three mounts"):
         Powertrain(200.0, j, line[:1])
+    with pytest.raises(ValueError, match="at least three mounts"):
+        Powertrain(200.0, j, line[:2])
     with pytest.raises(ValueError, match="duplicate mount names"):
         Powertrain(200.0, j, [replace_name(m, "a") for m in _mounts()])
     with pytest.raises(ValueError, match="crank_axis"):

@@ -97,9 +97,26 @@ def _divisions(length: float, h: float) -> int:
 
 
 def _mesh_size(value, default: float) -> float:
+    """Validate an element size (m) against the geometry's default size.
+
+    Sizes above 4 x the default (less than about two elements across the rubber: a size
+    given in mm is the usual cause) or below 1/25 of it (hundreds of thousands of elements)
+    are rejected.
+    """
     if value is None:
         return default
-    return positive("mesh_size", value)
+    h = positive("mesh_size", value)
+    if h > 4.0 * default:
+        raise ValueError(
+            f"mesh_size = {value!r} m is coarser than 4 x the default {default:.3g} m "
+            "(sizes are in metres)"
+        )
+    if h < default / 25.0:
+        raise ValueError(
+            f"mesh_size = {value!r} m is finer than 1/25 of the default {default:.3g} m "
+            "(the mesh would have hundreds of thousands of elements)"
+        )
+    return h
 
 
 class _Annulus:

@@ -122,11 +122,11 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     ur = np.real(u.get("u_r", 0.0 * mesh.p[0]) * rot)
     uz = np.real(u.get("u_z", 0.0 * mesh.p[0]) * rot)
     if result.harmonic == "torsion":
-        ur = uz = 0.0 * mesh.p[0]
+        ur = uz = 0.0 * mesh.p[0]  # the motion is out of plane: drawn undeformed
     size = np.ptp(mesh.p, axis=1).max()
-    umax = max(np.abs(ur).max(), np.abs(uz).max(), 1e-300)
+    umax = max(np.abs(ur).max(), np.abs(uz).max())
     if scale is None:
-        scale = 0.08 * size / umax
+        scale = 0.08 * size / umax if umax > 0 else 0.0
     # theta = 0 half at x = r; theta = pi half at x = -r (n = 1: u_x keeps its sign and u_z
     # flips; n = 0: u_x flips and u_z keeps its sign)
     sx, sz = (1.0, -1.0) if result.harmonic == "fourier1" else (-1.0, 1.0)
@@ -170,9 +170,10 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
     k = result.stiffness
+    shown = f"(x{scale:.3g})" if scale else "(out-of-plane motion, colour only)"
     ax.set_title(
-        f"{result.case}: |K*| = {abs(k):.4g} {result.units}, eta = {result.loss_factor:.3f} "
-        f"(x{scale:.3g})",
+        f"{result.case}: Re K* = {k.real:.4g} {result.units}, eta = {result.loss_factor:.3f} "
+        f"{shown}",
         fontsize="medium",
     )
     return ax

@@ -256,6 +256,8 @@ def engine_excitation(
     firing_torque = nonnegative("firing_torque", firing_torque)
     firing_order = powertrain.crank_train.cylinders // 2
     wanted = []
+    if np.ndim(orders) == 0:
+        orders = (orders,)
     for k in orders:
         if int(k) != k or k < 1 or k > series.orders.max():
             raise ValueError(f"orders must be integers in 1..{series.orders.max()}, got {k!r}")

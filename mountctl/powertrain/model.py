@@ -294,8 +294,15 @@ class CrankTrain:
                 f"crank_radius ({self.crank_radius!r} m) must be smaller than rod_length "
                 f"({self.rod_length!r} m)"
             )
-        if self.cylinders != 4:
-            raise ValueError(f"cylinders = {self.cylinders!r}: only the in-line four is modelled")
+        if (
+            not isinstance(self.cylinders, int)
+            or isinstance(self.cylinders, bool)
+            or (self.cylinders != 4)
+        ):
+            raise ValueError(
+                f"cylinders = {self.cylinders!r}: only the in-line four (the integer 4) is "
+                "modelled"
+            )
 
     @property
     def reciprocating_mass(self) -> float:
@@ -375,8 +382,11 @@ class Powertrain:
         if self.crank_train is not None and not isinstance(self.crank_train, CrankTrain):
             raise ValueError(f"crank_train must be a CrankTrain or None, got {self.crank_train!r}")
         mounts = tuple(self.mounts) if not isinstance(self.mounts, Mount) else (self.mounts,)
-        if len(mounts) < 2:
-            raise ValueError(f"a powertrain needs at least two mounts, got {len(mounts)}")
+        if len(mounts) < 3:
+            raise ValueError(
+                f"a powertrain needs at least three mounts (two leave the rotation about the "
+                f"line through them free), got {len(mounts)}"
+            )
         named = []
         for i, m in enumerate(mounts, 1):
             if not isinstance(m, Mount):

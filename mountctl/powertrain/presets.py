@@ -30,7 +30,8 @@ inertia lists the three moments then the three products (as DADS and ADAMS input
 three largest values pass the moments' triangle inequality, and the last three are small
 against them. Which product is which matters: 5.39 as P_xz (the order P_xy, P_xz, P_yz, also
 ADAMS's IXY, IZX, IYZ) gives principal moments 6.23, 21.35, 24.20 kg m2; as P_yz (the cyclic
-order P_xy, P_yz, P_zx) 8.47, 15.71, 27.60 kg m2, the middle one 36 % lower. We take P_xz: two
+order P_xy, P_yz, P_zx) 8.47, 15.71, 27.60 kg m2: the smallest 36 % higher, the middle one
+26 % lower. We take P_xz: two
 of the three common orders agree on it, and in the engine axes below it couples the crankshaft
 direction with the vertical, which is where a transaxle hanging low at one end of the engine
 puts its largest product. The sign of the products is not given; they are taken as printed,

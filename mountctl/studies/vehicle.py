@@ -78,11 +78,13 @@ def _stats(res):
     return out
 
 
-def compute_rough_road(duration=20.0, dt=1e-3, rpm=ENGINE_RPM, log=print):
+def compute_rough_road(duration=20.0, dt=1e-3, rpm=ENGINE_RPM, log=print, rubber="viscous"):
     """Figs. 9-10: time histories of the four vehicles over the paper's rough road.
 
     Returns a dict of TimeResponse by case (``"hydraulic"``, ``"rubber"``,
     ``"paper_hydraulic"``, ``"paper_rubber"``) and their statistics under ``"stats"``.
+    ``rubber`` is the causal rubber model of the headline runs (``"viscous"``, matched at
+    10 Hz, or ``"prony"``, the constant-loss ladder: slower, 164 states).
     """
     veh = default_full_vehicle()
     pt_h, pt_r = _powertrains()
@@ -92,10 +94,19 @@ def compute_rough_road(duration=20.0, dt=1e-3, rpm=ENGINE_RPM, log=print):
     out = {}
     log("  rough road: hydraulic mount, nonlinear track (CasADi/CVODES)")
     out["hydraulic"] = simulate_nonlinear(
-        full_vehicle(veh, pt_h, track="open"), t, mounts=mounts, road=z, engine=drive
+        full_vehicle(veh, pt_h, track="open", rubber=rubber),
+        t,
+        mounts=mounts,
+        road=z,
+        engine=drive,
     )
     log("  rough road: rubber mount, paper variants")
-    out["rubber"] = simulate_linear(full_vehicle(veh, pt_r), t, road=z, engine=drive)
+    out["rubber"] = simulate_linear(
+        full_vehicle(veh, pt_r, rubber=rubber), t, road=z, engine=drive
+    )
+    if rubber != "viscous":
+        out["stats"] = {k: _stats(v) for k, v in out.items()}
+        return out
     out["paper_hydraulic"] = simulate_linear(
         full_vehicle(veh, pt_h, track="paper", rubber="elastic"), t, road=z, engine=drive
     )
@@ -377,8 +388,32 @@ def run(ctx):
         f"{_change(h['a_body_wk'], r['a_body_wk']):+.1f} % Wk-weighted). At "
         f"{ENGINE_RPM:g} rpm the engine's own shaking force (at {2 * ENGINE_RPM / 60:g} Hz) "
         "dominates its acceleration, which is mass-controlled and hardly depends on the "
-        "mount; the road-excited engine bounce near 11 Hz is what the fluid damps.\n"
+        "mount; the road-excited engine bounce near 11 Hz is what the fluid damps.\n\n"
+        "Rubber loss in the headline runs: viscous, matched to K (1 + i eta) at 10 Hz, so its "
+        "loss factor is 5 times too high at the 50 Hz engine line. The paper variant's "
+        "loss-free rubber mount leaves engine modes with damping ratios near 2e-5: its "
+        "response keeps growing over the run, so its RMS values depend on the run length "
+        f"({duration:g} s here) and its percentage changes are indicative only.\n"
     )
+    if not ctx.quick:
+        ctx.log("  rough road: constant-loss (Prony) rubber, sensitivity")
+        pst = compute_rough_road(duration, log=lambda m: None, rubber="prony")["stats"]
+        ph_, pr_ = pst["hydraulic"], pst["rubber"]
+        for key in ("hydraulic", "rubber"):
+            ctx.record(
+                f"vehicle.prony_rubber.body_acceleration_rms_m_s2.{key}", pst[key]["a_body_rms"]
+            )
+        ctx.report(
+            "Sensitivity to the rubber model (the causal constant-loss Prony ladder instead of "
+            "the viscous match): engine RMS "
+            f"{pr_['a_engine_rms']:.3f} (rubber) vs {ph_['a_engine_rms']:.3f} m/s^2 (hydraulic, "
+            f"{_change(ph_['a_engine_rms'], pr_['a_engine_rms']):+.1f} %), body RMS "
+            f"{pr_['a_body_rms']:.3f} vs {ph_['a_body_rms']:.3f} m/s^2 "
+            f"({_change(ph_['a_body_rms'], pr_['a_body_rms']):+.1f} %), body Wk "
+            f"{pr_['a_body_wk']:.3f} vs {ph_['a_body_wk']:.3f} m/s^2 "
+            f"({_change(ph_['a_body_wk'], pr_['a_body_wk']):+.1f} %). The conclusion holds with "
+            "either model; the size of the benefit depends on it.\n"
+        )
     ctx.log("  rough road: road only")
     road_only = compute_rough_road(duration, rpm=None, log=lambda m: None)["stats"]
     ctx.record(

@@ -25,7 +25,10 @@ __all__ = ["half_car", "mount_names"]
 
 
 def mount_names(n: int) -> list[str]:
-    """Names of the ``n`` mounts of the half car and full vehicle: ``mount1 ... mount{n}``."""
+    """Names of the ``n`` mounts of the half car: ``mount1 ... mount{n}``.
+
+    (The full vehicle uses the powertrain's own mount names, e.g. ``engine``, ``rear``.)
+    """
     return [f"mount{i + 1}" for i in range(n)]
 
 

@@ -308,10 +308,10 @@ def default_half_car() -> HalfCarParams:
 def default_half_car_engine() -> PitchPlaneEngine:
     """The paper's 225 kg powertrain (Table 4) in the pitch plane, on three vertical mounts.
 
-    Pitch inertia 8.51 kg m^2 (Table 4's smallest principal value; the crankshaft of a
-    transverse engine lies along the vehicle's y axis). **Assumed layout**: mounts 0.25 m
-    ahead of, at and 0.25 m behind the engine CG, which sits 1.0 m ahead of the body CG, so
-    that each carries 75 kg statically (Table 3's M_en).
+    Pitch inertia 8.51 kg m^2 (Table 4's moment about the crank axis, not a principal
+    value; the crankshaft of a transverse engine lies along the vehicle's y axis).
+    **Assumed layout**: mounts 0.25 m ahead of, at and 0.25 m behind the engine CG, which
+    sits 1.0 m ahead of the body CG, so that each carries 75 kg statically (Table 3's M_en).
     """
     v = default_full_vehicle()
     return PitchPlaneEngine(

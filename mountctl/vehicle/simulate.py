@@ -549,7 +549,8 @@ def simulate_nonlinear(
         Uniformly spaced output times, s.
     mounts : mapping of str to mount parameters
         The mount of each open channel by mount name (``{"mount": params}`` for the quarter
-        car, ``mount1 ...`` for the half car and full vehicle).
+        car, ``mount1 ...`` for the half car, the powertrain's mount names for the full
+        vehicle).
     road, engine, inputs
         As :func:`simulate_linear`.
     options : SimulationOptions, optional
