@@ -32,14 +32,15 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3):
     Parameters
     ----------
     n_rpm : int
-        Engine speeds between 150 and 3000 rpm.
+        Engine speeds between 150 and 3000 rpm (plus n_rpm/2 between 250 and 650 rpm).
     amplitude : float, optional
         Modal amplitude (m) of the amplitude-dependent hydraulic modes; with it also the
         amplitude-dependent (harmonic-balance) forced response. Skipped (``None``) when
         :mod:`mountctl.harmonic_balance` is not available.
     """
     rubber, hydraulic = yim2002_powertrain("rubber"), yim2002_powertrain("hydraulic")
-    rpm = np.linspace(150.0, 3000.0, n_rpm)
+    # a denser band through the mount resonances (order 2 near 300-600 rpm) for the peaks
+    rpm = np.union1d(np.linspace(150.0, 3000.0, n_rpm), np.linspace(250.0, 650.0, n_rpm // 2))
     out = {"rpm": rpm, "rubber": {}, "hydraulic": {}}
     for key, pt in (("rubber", rubber), ("hydraulic", hydraulic)):
         exc = engine_excitation(pt, orders=(2, 4))
@@ -70,6 +71,10 @@ def plot(data):
     fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
     forced_response_plot(data["rubber"]["response"], axs[0], label="rubber", order=2)
     forced_response_plot(right, axs[1], label="hydraulic" + (" (HB)" if hb else ""), order=2)
+    if hb:
+        forced_response_plot(
+            data["hydraulic"]["response"], axs[1], label="hydraulic (linear)", order=2, ls="--"
+        )
     fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
     curves = [("rubber", data["rubber"]["response"], "-"),
               ("hydraulic, linear", data["hydraulic"]["response"], "--")]  # fmt: skip

@@ -201,7 +201,35 @@ def compute_run_up(duration=30.0, rpm=(250.0, 500.0)):
         grid = out["rigid"]["rpm"]
         out["rigid"]["hydraulic_hb"] = engine_response(hyd, eng, grid, harmonics=1)
         out["rigid"]["rubber_hb"] = engine_response(rub, eng, grid, harmonics=1)
+        out["quarter_car"]["hydraulic_hb"] = _quarter_car_hb(qc, eng, hyd, grid)
     return out
+
+
+def _quarter_car_hb(qc, eng, hyd, rpm):
+    """Steady state of the engine on the quarter car by the same harmonic balance: the
+    quarter-car interconnection as a Lur'e plant (exact hysteretic rubber at each harmonic)."""
+    import dataclasses
+    from types import SimpleNamespace
+
+    from ..channels import nonlinear_channels
+    from ..engine import shaking_force_harmonics
+    from ..harmonic_balance import solve_periodic
+    from ..lure import LurePlant
+
+    plant = LurePlant(
+        lambda f_ref: quarter_car(
+            **qc, engine=eng, mount=hyd, track="open", rubber="viscous", reference_frequency=f_ref
+        ),
+        excitation={"f_engine": 0},
+        channels=[
+            dataclasses.replace(c, input=f"{c.input}_mount", output=f"{c.output}_mount")
+            for c in nonlinear_channels(hyd)
+        ],
+        outputs=["z_engine"],
+    )
+    forcing = shaking_force_harmonics(eng, rpm, 1)[None]
+    sol = solve_periodic(plant, 2 * rpm / 60.0, forcing, 1)
+    return SimpleNamespace(displacement=np.abs(sol.z[0, :, 1, 0]))
 
 
 def _change(h, r):

@@ -56,12 +56,19 @@ def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw)
 def spectrum_plot(
     response, output: str, ax=None, *, transient: float = 0.0, label=None, **line_kw
 ):
-    """Welch PSD of one output (semilog-y) of a TimeResponse; returns the Axes."""
+    """Welch PSD of one output (semilog-y) of a TimeResponse; returns the Axes.
+
+    The y axis spans eight decades below the largest value drawn so far (numerical floor
+    values of the PSD would otherwise stretch it over twenty).
+    """
     ax = _axes(ax)
     f, p = response.psd(output, transient=transient)
     ax.semilogy(f[1:], p[1:], label=label, **line_kw)
+    top = max(float(np.max(line.get_ydata())) for line in ax.get_lines())
+    ax.set_ylim(top * 1e-8, top * 3.0)
     ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel(f"PSD of {output}")
+    unit = {"a": "(m/s^2)^2/Hz", "f": "N^2/Hz", "z": "m^2/Hz", "v": "(m/s)^2/Hz"}
+    ax.set_ylabel(f"PSD of {output} ({unit.get(output.split('_')[0], 'unit^2/Hz')})")
     ax.grid(True, which="both", alpha=0.3)
     if label:
         ax.legend(fontsize="small")
