@@ -85,26 +85,24 @@ def frequency_grid(freq, name: str = "freq") -> np.ndarray:
     return f
 
 
-def amplitude_grid(amplitude, name: str = "amplitude") -> np.ndarray:
-    """Return a 1-D float array of amplitudes (m); raise on empty, non-finite or non-positive."""
-    a = _float_array(amplitude, name, "m")
-    if a.ndim != 1 or a.size == 0:
-        raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {amplitude!r}")
-    bad = ~np.isfinite(a) | (a <= 0)
+def _positive_grid(value, name: str, unit: str, what: str, hint: str = "") -> np.ndarray:
+    v = _float_array(value, name, unit)
+    if v.ndim != 1 or v.size == 0:
+        raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {value!r}")
+    bad = ~np.isfinite(v) | (v <= 0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        hint = " (use amplitude=None for the linear small-amplitude limit)" if a[i] == 0 else ""
-        raise ValueError(f"{name}[{i}] = {a[i]!r} m is not a finite positive amplitude{hint}")
-    return a
+        extra = hint if v[i] == 0 else ""
+        raise ValueError(f"{name}[{i}] = {v[i]!r} {unit} is not a finite positive {what}{extra}")
+    return v
+
+
+def amplitude_grid(amplitude, name: str = "amplitude") -> np.ndarray:
+    """Return a 1-D float array of amplitudes (m); raise on empty, non-finite or non-positive."""
+    hint = " (use amplitude=None for the linear small-amplitude limit)"
+    return _positive_grid(amplitude, name, "m", "amplitude", hint)
 
 
 def speed_grid(rpm, name: str = "rpm") -> np.ndarray:
     """Return a 1-D float array of engine speeds (rev/min); raise unless finite and > 0."""
-    r = _float_array(rpm, name, "rev/min")
-    if r.ndim != 1 or r.size == 0:
-        raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {rpm!r}")
-    bad = ~np.isfinite(r) | (r <= 0)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"{name}[{i}] = {r[i]!r} rev/min is not a finite positive speed")
-    return r
+    return _positive_grid(rpm, name, "rev/min", "speed")
