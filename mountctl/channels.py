@@ -24,7 +24,13 @@ import numpy as np
 from .params import Decoupler, HydraulicMount
 from .track import loss_force, track_damping
 
-__all__ = ["Channel", "cage_force", "cage_small_signal_stiffness", "nonlinear_channels"]
+__all__ = [
+    "Channel",
+    "cage_force",
+    "cage_small_signal_stiffness",
+    "first_harmonic_gain",
+    "nonlinear_channels",
+]
 
 
 @dataclass(frozen=True)
@@ -50,6 +56,16 @@ class Channel:
     law: Callable
     small_signal_gain: float
     odd: bool = False
+
+
+def first_harmonic_gain(law, amplitude, samples: int = 1024):
+    """First-harmonic gain of an odd static law, (1/(pi V)) int law(V sin t) sin t dt.
+
+    Periodic trapezoid over ``samples`` points, broadcast over the amplitudes ``V``.
+    """
+    v = np.asarray(amplitude, dtype=float)
+    s = np.sin(2 * math.pi * np.arange(samples) / samples)
+    return 2.0 * np.mean(law(v[..., None] * s) * s, axis=-1) / v
 
 
 def _smooth_plus(x, width):

@@ -26,7 +26,7 @@ from functools import lru_cache, partial
 import numpy as np
 
 from ._validate import amplitude_grid, frequency_grid, harmonics_count
-from .channels import Channel, nonlinear_channels
+from .channels import Channel, first_harmonic_gain, nonlinear_channels
 from .frequency import DynamicStiffnessResult
 from .lure import LurePlant
 from .params import HydraulicMount, RubberMount
@@ -128,16 +128,12 @@ def _law_key(law):
 
 
 @lru_cache(maxsize=32)
-def _describing_table(law_key, small_signal_gain: float):
-    law = _rebuild_law(law_key)
-    logv = np.linspace(math.log(1e-9), math.log(1e3), 1201)
-    v = np.exp(logv)
-    n = 1024
-    s = np.sin(2 * math.pi * np.arange(n) / n)
-    gain = 2.0 * np.mean(law(v[:, None] * s[None, :]) * s[None, :], axis=1) / v
+def _describing_table(law_key):
+    """Cubic spline of the describing function against log V over 1e-9..1e3."""
     from scipy.interpolate import CubicSpline
 
-    return CubicSpline(logv, gain), float(gain[0]) if small_signal_gain == 0 else small_signal_gain
+    logv = np.linspace(math.log(1e-9), math.log(1e3), 1201)
+    return CubicSpline(logv, first_harmonic_gain(_rebuild_law(law_key), np.exp(logv)))
 
 
 def _rebuild_law(key):
@@ -152,25 +148,19 @@ def describing_function(channel: Channel, amplitude):
     ``N(V) = (1/(pi V)) int law(V sin t) sin t dt``: for the track loss law this is the
     equivalent damping C_e of eq. (7) (N s/m) at chamber-velocity amplitude V (m/s).
     """
-    spline, _ = _describing_table(_law_key(channel.law), channel.small_signal_gain)
+    spline = _describing_table(_law_key(channel.law))
     v = np.asarray(amplitude, dtype=float)
     lv = np.log(np.clip(v, 1e-9, 1e3))
     out = spline(lv)
     out = np.where(v <= 1e-9, spline(math.log(1e-9)), out)
     big = v > 1e3
     if np.any(big):
-        out = np.where(big, _direct_df(channel.law, np.where(big, v, 1.0)), out)
+        out = np.where(big, first_harmonic_gain(channel.law, np.where(big, v, 1.0)), out)
     return out
 
 
-def _direct_df(law, v):
-    n = 1024
-    s = np.sin(2 * math.pi * np.arange(n) / n)
-    return 2.0 * np.mean(law(v[..., None] * s) * s, axis=-1) / v
-
-
 def _df_derivative(channel: Channel, v):
-    spline, _ = _describing_table(_law_key(channel.law), channel.small_signal_gain)
+    spline = _describing_table(_law_key(channel.law))
     lv = np.log(np.clip(v, 1e-9, 1e3))
     return np.where((v > 1e-9) & (v < 1e3), spline(lv, 1) / np.maximum(v, 1e-300), 0.0)
 

@@ -17,13 +17,20 @@ def _axes(ax, nrows=1):
     return axes
 
 
-def _check_axes(axes, n, quantity):
+def _quantity_axes(ax, quantity, both, singles):
+    """Validate ``quantity`` ("both" or one of ``singles``); return (axes, quantities drawn)."""
+    valid = ("both", *singles)
+    if quantity not in valid:
+        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
+    wanted = list(both) if quantity == "both" else [quantity]
+    axes = _axes(ax, len(wanted))
     got = np.atleast_1d(axes).size
-    if got != n:
+    if got != len(wanted):
         raise ValueError(
-            f"quantity={quantity!r} draws on {n} Axes, got {got}; with a single Axes pass one "
-            "quantity"
+            f"quantity={quantity!r} draws on {len(wanted)} Axes, got {got}; with a single "
+            "Axes pass one quantity"
         )
+    return axes, wanted
 
 
 def _amplitude_label(a: float) -> str:
@@ -50,11 +57,9 @@ def dynamic_stiffness_plot(
     -------
     Axes or ndarray of Axes
     """
-    valid = ("both", "magnitude", "loss_angle", "loss_factor")
-    if quantity not in valid:
-        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
-    axes = _axes(ax, 2 if quantity == "both" else 1)
-    _check_axes(axes, 2 if quantity == "both" else 1, quantity)
+    axes, wanted = _quantity_axes(
+        ax, quantity, ("magnitude", "loss_angle"), ("magnitude", "loss_angle", "loss_factor")
+    )
     if not hasattr(result, "stiffness"):
         raise ValueError(f"dynamic_stiffness_plot needs a DynamicStiffnessResult, got {result!r}")
     pairs = {
@@ -62,7 +67,6 @@ def dynamic_stiffness_plot(
         "loss_angle": (result.loss_angle, "loss angle (deg)"),
         "loss_factor": (result.loss_factor, "loss factor Im K*/Re K*"),
     }
-    wanted = ["magnitude", "loss_angle"] if quantity == "both" else [quantity]
     axs = np.atleast_1d(axes)
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
@@ -113,18 +117,14 @@ def engine_response_plot(result, ax=None, *, quantity="both", label=None, **line
     -------
     Axes or ndarray of Axes
     """
-    valid = ("both", "displacement", "transmitted_force")
-    if quantity not in valid:
-        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
-    axes = _axes(ax, 2 if quantity == "both" else 1)
-    _check_axes(axes, 2 if quantity == "both" else 1, quantity)
+    both = ("displacement", "transmitted_force")
+    axes, wanted = _quantity_axes(ax, quantity, both, both)
     if not hasattr(result, "transmitted_force"):
         raise ValueError(f"engine_response_plot needs an EngineResponseResult, got {result!r}")
     pairs = {
         "displacement": (result.displacement * 1e3, "engine displacement amplitude (mm)"),
         "transmitted_force": (result.transmitted_force, "transmitted force amplitude (N)"),
     }
-    wanted = ["displacement", "transmitted_force"] if quantity == "both" else [quantity]
     axs = np.atleast_1d(axes)
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]

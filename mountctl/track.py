@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from functools import partial
 
 import numpy as np
 from scipy.optimize import brentq
@@ -109,11 +110,9 @@ def _describing(mount: HydraulicMount, v_amp):
     v_amp = np.asarray(v_amp, dtype=float)
     if not isinstance(mount.friction, str):
         return 8.0 / (3.0 * math.pi) * mount._quadratic(mount.friction) * v_amp
-    theta = 2 * math.pi * np.arange(_N_QUAD) / _N_QUAD
-    s = np.sin(theta)
-    vv = v_amp[..., None] * s
-    force = loss_force(mount, vv)
-    return 2.0 * np.mean(force * s, axis=-1) / v_amp
+    from .channels import first_harmonic_gain
+
+    return first_harmonic_gain(partial(loss_force, mount), v_amp, _N_QUAD)
 
 
 def track_damping(
