@@ -36,6 +36,7 @@ from ..vehicle import (
     simulate_nonlinear,
     vehicle_transfers,
 )
+from ..vehicle.plots import spectrum_plot
 
 __all__ = [
     "ENGINE_RPM",
@@ -264,15 +265,10 @@ def _plot_rough(data):
         figs.append(fig)
     fig, axs = plt.subplots(1, 2, figsize=(9.0, 3.8), layout="constrained")
     for ax, name in zip(axs, ("a_engine", "a_body"), strict=True):
-        for key, style in (("rubber", "k-"), ("hydraulic", "C3:")):
-            f, p = data[key].psd(name, transient=TRANSIENT)
-            ax.semilogy(f[1:], p[1:], style, label=f"{key} mount")
+        for key, style in (("rubber", {"color": "k"}), ("hydraulic", {"color": "C3", "ls": ":"})):
+            spectrum_plot(data[key], name, ax, transient=TRANSIENT, label=f"{key} mount", **style)
         ax.set_xlim(0, 60)
-        ax.set_xlabel("frequency (Hz)")
-        ax.set_ylabel(f"PSD of {name} ((m/s$^2$)$^2$/Hz)")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="small")
-    fig.suptitle("Spectra over the rough road (Welch, 4 s windows)")
+    fig.suptitle("Spectra over the rough road (Welch PSD)")
     figs.append(fig)
     return figs
 
