@@ -17,8 +17,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import mountctl
-from mountctl.harmonic_balance import _aft_solver, _describing_table
-from mountctl.track import loss_force
+from mountctl.mount.laws import loss_force
+from mountctl.nonlinear.aft import _aft_solver
+from mountctl.nonlinear.describing import _describing_table
 
 
 def _time(fn):

@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+from . import registry
+from ._version import __version__
+
 __all__ = ["main"]
 
 
@@ -13,8 +16,6 @@ def _parser() -> argparse.ArgumentParser:
         prog="mountctl",
         description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
     )
-    from . import __version__
-
     p.add_argument("--version", action="version", version=f"mountctl {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     r = sub.add_parser(
@@ -39,8 +40,6 @@ def main(argv=None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
-    from . import registry
-
     if args.command == "list":
         for a in registry.analyses():
             print(f"{a.name:24s} {a.title}")

@@ -6,7 +6,7 @@ import dataclasses
 import tomllib
 from pathlib import Path
 
-from .params import Decoupler, Engine, HydraulicMount, RubberMount
+from .mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
 __all__ = ["load_toml"]
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from mountctl.friction import check_friction, friction_factor, friction_loss
+from mountctl.mount.friction import check_friction, friction_factor, friction_loss
 
 D, NU = 3e-3, 1.8e-6
 

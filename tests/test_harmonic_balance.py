@@ -10,7 +10,8 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import mountctl
-from mountctl.harmonic_balance import HBOptions, nonlinear_dynamic_stiffness
+from mountctl.mount.stiffness import nonlinear_dynamic_stiffness
+from mountctl.nonlinear.harmonic_balance import HBOptions
 
 F_CONST = 0.03  # constant friction factor for the oracle runs
 
@@ -79,7 +80,8 @@ def test_one_term_fast_path_equals_aft_h1(mount):
     f = np.array([4.0, 9.0, 11.0, 30.0])
     a = np.array([0.2e-3, 1.5e-3])
     fast = mountctl.dynamic_stiffness(mount, f, a, 1)
-    from mountctl.harmonic_balance import _solve_aft, mount_plant
+    from mountctl.mount.channels import mount_plant
+    from mountctl.nonlinear.aft import _solve_aft
 
     plant = mount_plant(mount)
     w = 2 * math.pi * f[:, None] * np.arange(2)
@@ -257,8 +259,9 @@ def test_rubber_mount_same_call(rubber):
 def test_aft_jacobians_match_finite_differences(mount, decoupler, half):
     import casadi as ca
 
-    from mountctl.channels import nonlinear_channels
-    from mountctl.harmonic_balance import _aft_solver, _law_key
+    from mountctl.mount.channels import nonlinear_channels
+    from mountctl.nonlinear.aft import _aft_solver
+    from mountctl.nonlinear.describing import _law_key
 
     m = mount
     if decoupler:

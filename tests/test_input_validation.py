@@ -65,7 +65,7 @@ def test_clear_messages(mount, engine):
         mountctl.engine_response(mount, engine, [[300.0, 400.0]])
     with pytest.raises(ValueError, match="amplitude=None"):
         mountctl.dynamic_stiffness(mount, [10.0], 0.0)
-    from mountctl.harmonic_balance import HBOptions
+    from mountctl.nonlinear.harmonic_balance import HBOptions
 
     with pytest.raises(ValueError, match="300 rpm"):
         mountctl.engine_response(

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl.engine import shaking_force_harmonics
+from mountctl.mount.engine import shaking_force_harmonics
 from mountctl.vehicle import engine_on_mount
 
 
@@ -46,7 +46,7 @@ def test_decoupler_linear_block_limit(decoupled):
 def test_cage_force_is_smooth_dead_zone():
     d = mountctl.presets.assumed_decoupler()
     x = np.linspace(-2 * d.gap, 2 * d.gap, 2001)
-    f = mountctl.channels.cage_force(d, x)
+    f = mountctl.mount.laws.cage_force(d, x)
     assert np.allclose(f, -f[::-1])
     assert np.all(np.diff(f) >= 0)
     inside = np.abs(x) < 0.9 * d.gap
@@ -148,8 +148,8 @@ def test_linear_dynamic_stiffness_with_decoupler_matches_block(decoupled):
 def test_lure_plant_excitation_with_fixed_ratio(mount):
     # a displacement excitation written as x_top (order 0) and v_top = i w x_top (order 1)
     # equals the same with explicit gains; a gain of 2 doubles the response
-    from mountctl.harmonic_balance import mount_plant
-    from mountctl.lure import LurePlant
+    from mountctl.mount.channels import mount_plant
+    from mountctl.nonlinear.lure import LurePlant
 
     base = mount_plant(mount)
     build = base._build

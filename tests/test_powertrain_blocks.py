@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import mountctl
-from mountctl.channels import nonlinear_channels
+from mountctl.mount.channels import nonlinear_channels
 from mountctl.powertrain import (
     Mount,
     Powertrain,
@@ -211,7 +211,6 @@ def test_block_bad_input():
 
 
 def test_amplitude_dependent_response_is_the_single_mount_harmonic_balance():
-    pytest.importorskip("mountctl.harmonic_balance")
     from mountctl.powertrain import EngineExcitation
 
     hyd = mountctl.presets.yim2002_mount()

@@ -189,7 +189,6 @@ def test_modes_bad_input_and_non_convergence():
 
 
 def test_amplitude_dependent_modes():
-    pytest.importorskip("mountctl.harmonic_balance")
     pt = yim2002_powertrain()
     lin = pt.modes()
     tiny = pt.modes(amplitude=1e-6)

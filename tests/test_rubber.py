@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from mountctl.rubber import causal_rubber, storage_rise_per_decade
+from mountctl.mount.rubber import causal_rubber, storage_rise_per_decade
 
 
 @pytest.mark.parametrize("eta", [0.05, 0.077, 0.08, 0.2])

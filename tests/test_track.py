@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import quad
 
 import mountctl
-from mountctl.track import equivalent_damping, loss_force, track_damping
+from mountctl.mount.laws import equivalent_damping, loss_force, track_damping
 
 
 def test_eq7_constant_friction(mount):

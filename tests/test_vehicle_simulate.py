@@ -144,7 +144,7 @@ def test_rms_from_psd_long_simulation_slow(qc_kw):
 
 
 def test_run_up_follows_the_harmonic_balance(engine):
-    engine_mod = pytest.importorskip("mountctl.engine")
+    engine_mod = mountctl.mount.engine
     if not hasattr(engine_mod, "engine_response"):
         pytest.skip("engine_response not available")
     # loss-free rubber: the only damping is the nonlinear track, the same law in both solvers

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from .._validate import check_fields, loss_factor, nonnegative, positive
 
-__all__ = ["RubberMaterial"]
+__all__ = ["RubberMaterial", "yim2002_rubber_material"]
 
 
 def _poisson(name: str, value) -> float:
@@ -92,3 +92,20 @@ class RubberMaterial:
         """kappa* = kappa (1 + i eta), Pa (``inf`` when incompressible)."""
         k = self.bulk_modulus
         return complex(math.inf) if math.isinf(k) else complex(k, k * self.loss_factor)
+
+
+def yim2002_rubber_material() -> RubberMaterial:
+    """The main rubber's material of Yim et al., Table 1.
+
+    Shear modulus 9.8e5 N/m^2, Poisson's ratio 0.5, density 920 kg/m^3, loss factor 0.08.
+
+    Returns
+    -------
+    RubberMaterial
+
+    Examples
+    --------
+    >>> yim2002_rubber_material().shear_modulus
+    980000.0
+    """
+    return RubberMaterial(shear_modulus=9.8e5, poisson_ratio=0.5, density=920.0, loss_factor=0.08)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
-from ..params import HydraulicMount
+from ..mount.params import HydraulicMount
 from .geometry import DEFAULT_GRADING, MainRubber
 from .material import RubberMaterial
 from .solve import FEResult, _solve_on_mesh
@@ -100,7 +100,7 @@ def main_rubber_stiffness(
     >>> round(f["chamber_area"] * 1e6), round(f["eta_rubber"], 6)  # mm^2; Table 1 loss factor
     (1251, 0.08)
     """
-    from ..presets import yim2002_rubber_material
+    from .material import yim2002_rubber_material
 
     geometry = MainRubber() if geometry is None else geometry
     if not isinstance(geometry, MainRubber):
@@ -164,7 +164,7 @@ def fe_hydraulic_mount(
         Supplies the track, the fluid and the rest (default: Table 3,
         :func:`mountctl.presets.yim2002_mount`).
     """
-    from ..presets import yim2002_mount
+    from ..mount.presets import yim2002_mount
 
     if not isinstance(stiffness, MainRubberStiffness):
         raise ValueError(f"stiffness must be a MainRubberStiffness, got {stiffness!r}")

@@ -126,7 +126,7 @@ def fit_main_rubber(
     """
     from scipy.optimize import least_squares
 
-    from ..presets import yim2002_rubber_material
+    from .material import yim2002_rubber_material
 
     material = yim2002_rubber_material() if material is None else material
     t = np.asarray(targets, dtype=float)
@@ -195,7 +195,7 @@ def widest_shape(
     """
     from scipy.optimize import minimize
 
-    from ..presets import yim2002_rubber_material
+    from .material import yim2002_rubber_material
 
     material = yim2002_rubber_material() if material is None else material
     t = np.asarray(targets, dtype=float)

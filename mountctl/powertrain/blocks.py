@@ -39,9 +39,9 @@ import control as ct
 import numpy as np
 
 from .._validate import positive
-from ..blocks import hydraulic_mount, rubber_mount
-from ..channels import Channel, nonlinear_channels
-from ..params import HydraulicMount, RubberMount
+from ..mount.blocks import hydraulic_mount, rubber_mount
+from ..mount.channels import Channel, nonlinear_channels
+from ..mount.params import HydraulicMount, RubberMount
 from .model import Mount, Powertrain, _rotation, _vector3, check_inertia, point_transform
 
 __all__ = [

@@ -22,7 +22,7 @@ import numpy as np
 
 from .._validate import loss_factor as _check_loss
 from .._validate import positive
-from ..params import Engine, HydraulicMount, RubberMount
+from ..mount.params import Engine, HydraulicMount, RubberMount
 
 __all__ = ["COORDINATES", "CrankTrain", "Mount", "Powertrain", "point_transform", "skew"]
 
@@ -226,11 +226,11 @@ class Mount:
             if isinstance(s, RubberMount):
                 out[:, 2] = s.k_rubber * (1 + 1j * s.eta_rubber)
             elif amplitude is None:
-                from ..frequency import linear_dynamic_stiffness
+                from ..mount.linear import linear_dynamic_stiffness
 
                 out[:, 2] = linear_dynamic_stiffness(s, f, track=track).stiffness[0]
             else:
-                from ..stiffness import dynamic_stiffness
+                from ..mount.stiffness import dynamic_stiffness
 
                 res = dynamic_stiffness(s, f, amplitude=amplitude, harmonics=harmonics)
                 out[:, 2] = res.stiffness[0]

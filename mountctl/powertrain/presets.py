@@ -63,8 +63,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..params import HydraulicMount, RubberMount
-from ..presets import yim2002_mount, yim2002_rubber_mount
+from ..mount.params import HydraulicMount, RubberMount
+from ..mount.presets import yim2002_mount, yim2002_rubber_mount
 from .model import CrankTrain, Mount, Powertrain
 
 __all__ = [

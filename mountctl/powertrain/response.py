@@ -237,7 +237,7 @@ def _amplitude_iteration(pt, hyd, local, q, defl, solve, freq, harmonics, tol, m
 
 def _hb_stiffness(mount, freq, amplitude, harmonics, chunk: int = 20):
     """Axial HB stiffness at matched (frequency, amplitude) pairs, N/m (n,)."""
-    from ..stiffness import dynamic_stiffness
+    from ..mount.stiffness import dynamic_stiffness
 
     out = np.empty(freq.size, dtype=complex)
     amp = np.maximum(amplitude, 1e-12)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..frequency import linear_dynamic_stiffness, transmissibility
-from ..plots import dynamic_stiffness_plot, transmissibility_plot
+from ..mount.laws import track_damping, track_velocity_for_damping
+from ..mount.linear import linear_dynamic_stiffness, transmissibility
+from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ..registry import register
-from ..track import track_damping, track_velocity_for_damping
 
 __all__ = ["compute", "plot", "run"]
 

@@ -6,11 +6,11 @@ import dataclasses
 
 import numpy as np
 
-from ..engine import engine_response
-from ..plots import dynamic_stiffness_plot, engine_response_plot
+from ..mount.engine import engine_response
+from ..mount.plots import dynamic_stiffness_plot, engine_response_plot
+from ..mount.stiffness import dynamic_stiffness
 from ..presets import assumed_decoupler, yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ..registry import register
-from ..stiffness import dynamic_stiffness
 
 __all__ = ["compare_engine", "crossings", "run"]
 

@@ -11,10 +11,10 @@ from ..fe import (
     main_rubber_stiffness,
     mesh_plot,
 )
-from ..plots import dynamic_stiffness_plot
+from ..mount.plots import dynamic_stiffness_plot
+from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
 from ..registry import register
-from ..stiffness import dynamic_stiffness
 
 __all__ = ["TABLE2", "compute", "convergence", "run"]
 

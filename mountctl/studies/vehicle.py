@@ -195,7 +195,7 @@ def compute_run_up(duration=30.0, rpm=(250.0, 500.0)):
             ),
         }
     try:
-        from ..engine import engine_response
+        from ..mount.engine import engine_response
     except ImportError:
         engine_response = None
     if engine_response is not None:
@@ -212,10 +212,10 @@ def _quarter_car_hb(qc, eng, hyd, rpm):
     import dataclasses
     from types import SimpleNamespace
 
-    from ..channels import nonlinear_channels
-    from ..engine import shaking_force_harmonics
-    from ..harmonic_balance import solve_periodic
-    from ..lure import LurePlant
+    from ..mount.channels import nonlinear_channels
+    from ..mount.engine import shaking_force_harmonics
+    from ..nonlinear.harmonic_balance import solve_periodic
+    from ..nonlinear.lure import LurePlant
 
     plant = LurePlant(
         lambda f_ref: quarter_car(
@@ -276,7 +276,7 @@ def _plot_rough(data):
 def _plot_transfers(data):
     import matplotlib.pyplot as plt
 
-    from ..plots import transmissibility_plot
+    from ..mount.plots import transmissibility_plot
 
     fig, axs = plt.subplots(1, 3, figsize=(12.0, 3.8), layout="constrained")
     for ax, key, title in zip(

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import control as ct
 
-from ..blocks import mount_block
-from ..channels import nonlinear_channels
-from ..params import Engine, HydraulicMount, RubberMount
+from ..mount.blocks import mount_block
+from ..mount.channels import nonlinear_channels
+from ..mount.params import Engine, HydraulicMount, RubberMount
 
 __all__: list[str] = []
 

@@ -21,8 +21,8 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
+from ..bodies import _static, rigid_body
 from ._assembly import add_wheel_corner, open_signals
-from .blocks import _static, rigid_body
 from .params import FullVehicleParams
 
 __all__ = ["CORNERS", "full_vehicle"]

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..plots import _axes, transmissibility_plot
+from ..mount.plots import _axes, transmissibility_plot
 
 __all__ = [
     "run_up_plot",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import control as ct
 
+from ..mount.engine import engine_on_mount
 from ._assembly import check_mount, engine_mass, mount_system, open_signals
 from .blocks import point_mass, spring_damper, tyre_spring
 
@@ -173,50 +174,6 @@ def quarter_car(
         inputs=inputs,
         outlist=outlist,
         outputs=outputs,
-        name=name,
-        check_unused=False,
-    )
-
-
-def engine_on_mount(
-    engine,
-    mount,
-    *,
-    track="small_amplitude",
-    rubber: str = "viscous",
-    reference_frequency: float = 10.0,
-    name: str = "engine_on_mount",
-) -> ct.StateSpace:
-    """The paper's eq. (9) system: the engine on one mount on a rigid base.
-
-    Inputs ``f_engine`` (N), ``gravity`` (m/s^2) and the open channels (as
-    :func:`quarter_car`); outputs ``z_engine, v_engine, a_engine`` and ``f_mount`` (the
-    force transmitted to the base, N) and ``p_chamber`` for a hydraulic mount.
-    """
-    check_mount(mount)
-    eng = point_mass(engine_mass(engine), name="engine")
-    mnt = mount_system(
-        mount, "mount", track=track, rubber=rubber, reference_frequency=reference_frequency
-    )
-    inplist = [["engine.f"], ["engine.g"]]
-    inputs = ["f_engine", "gravity"]
-    outlist = ["engine.z", "engine.v", "engine.a", "mount.f_base"]
-    outputs = ["z_engine", "v_engine", "a_engine", "f_mount"]
-    if "p_chamber" in mnt.output_labels:
-        outlist.append("mount.p_chamber")
-        outputs.append("p_chamber")
-    ch_in, ch_inputs, ch_out, ch_outputs = open_signals(mount, "mount", track)
-    return ct.interconnect(
-        [eng, mnt],
-        connections=[
-            ["mount.x_top", "engine.z"],
-            ["mount.v_top", "engine.v"],
-            ["engine.f", "mount.f_top"],
-        ],
-        inplist=inplist + [[s] for s in ch_in],
-        inputs=inputs + ch_inputs,
-        outlist=outlist + ch_out,
-        outputs=outputs + ch_outputs,
         name=name,
         check_unused=False,
     )

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import positive
-from ..params import Engine
+from ..mount.params import Engine
 from .frequency import transfer_function
 from .simulate import EngineDrive, TimeResponse, run_up_drive, simulate_linear, simulate_nonlinear
 

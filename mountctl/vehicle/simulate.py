@@ -38,9 +38,9 @@ import control as ct
 import numpy as np
 
 from .._validate import nonnegative, positive
-from ..channels import nonlinear_channels
 from ..comfort import rms, weighted_rms
-from ..params import Engine, HydraulicMount, RubberMount
+from ..mount.channels import nonlinear_channels
+from ..mount.params import Engine, HydraulicMount, RubberMount
 
 __all__ = [
     "EngineDrive",

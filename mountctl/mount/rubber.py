@@ -28,7 +28,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import nnls
 
-from ._validate import loss_factor, positive
+from .._validate import loss_factor, positive
 
 __all__ = [
     "RUBBER_MODELS",

@@ -17,20 +17,25 @@ series is computed here numerically from the kinematics, not truncated.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass
 
+import control as ct
 import numpy as np
 
-from ._validate import harmonics_count, speed_grid
-from .channels import nonlinear_channels
-from .harmonic_balance import HBOptions, _min_pressure, solve_periodic
-from .lure import LurePlant
+from .._validate import harmonics_count, speed_grid
+from ..bodies import point_mass
+from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.lure import LurePlant
+from .blocks import mount_block
+from .channels import block_channels, nonlinear_channels
 from .params import Engine, HydraulicMount, RubberMount
+from .results import EngineResponseResult
+from .stiffness import min_pressure
 
 __all__ = [
     "EngineResponseResult",
+    "engine_on_mount",
+    "engine_plant",
     "engine_response",
     "shaking_force_harmonics",
 ]
@@ -77,65 +82,110 @@ def shaking_force_harmonics(engine: Engine, rpm, harmonics: int, model: str = "p
     return engine.reciprocating_mass * omega[:, None] ** 2 * series[None, :]
 
 
-@dataclass(frozen=True)
-class EngineResponseResult:
-    """Engine on the mount against engine speed (paper Figs. 5-6).
+def engine_on_mount(
+    engine,
+    mount,
+    *,
+    track="small_amplitude",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    name: str = "engine_on_mount",
+) -> ct.StateSpace:
+    """The paper's eq. (9) system: the engine on one mount on a rigid base.
 
-    Attributes
+    .. math::
+
+        M_{en} \\ddot x_{en} = F_{en}(t) + f_{top} - M_{en} g
+
+    Parameters
     ----------
-    rpm : ndarray
-        Crankshaft speed, rev/min; the excitation is at 2 x rpm / 60 Hz.
-    displacement : ndarray
-        First-harmonic amplitude of the engine displacement, m.
-    transmitted_force : ndarray
-        First-harmonic amplitude of the force on the base, N (the paper's
-        (K_m + K_b) x_en - K_b x_c).
-    displacement_harmonics, force_harmonics : ndarray, complex, (n_rpm, H + 1)
-        Phasors of all balanced harmonics k = 0..H of the excitation frequency (m, N).
-    excitation : ndarray, complex, (n_rpm, H + 1)
-        Phasors of the shaking force applied to the engine, N.
-    chamber_pressure : ndarray
-        First-harmonic chamber pressure amplitude, Pa (zero for a rubber mount).
-    min_pressure : ndarray or None
-        Minimum absolute chamber pressure over the cycle, Pa.
+    engine : Engine or float
+        The engine, or its mass on the mount, kg.
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+    track : str or float
+        The track's linear damping (see :func:`~mountctl.mount.laws.track_damping`), or
+        ``"open"`` to leave its nonlinear channel open.
+    rubber : {"viscous", "prony", "elastic"}
+        Causal model of the rubber losses.
+    reference_frequency : float
+        Hz, where the causal rubber matches K (1 + i eta).
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``f_engine`` (N), ``gravity`` (m/s^2) and, when open, the channel inputs
+        ``f_track_mount`` (and ``f_cage_mount``); outputs ``z_engine, v_engine, a_engine``
+        (m, m/s, m/s^2), ``f_mount`` (the force transmitted to the base, N), ``p_chamber``
+        (Pa) for a hydraulic mount and, when open, ``v_chamber_mount`` (and ``x_plate_mount``).
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
+    >>> sys = engine_on_mount(yim2002_engine(), yim2002_mount(), track="open")
+    >>> sys.input_labels
+    ['f_engine', 'gravity', 'f_track_mount']
     """
+    if not isinstance(mount, HydraulicMount | RubberMount):
+        raise ValueError(f"mount must be a HydraulicMount or RubberMount, got {mount!r}")
+    eng = point_mass(_engine_mass(engine), name="engine")
+    mnt = mount_block(
+        mount, name="mount", track=track, rubber=rubber, reference_frequency=reference_frequency
+    )
+    inplist = [["engine.f"], ["engine.g"]]
+    inputs = ["f_engine", "gravity"]
+    outlist = ["engine.z", "engine.v", "engine.a", "mount.f_base"]
+    outputs = ["z_engine", "v_engine", "a_engine", "f_mount"]
+    if "p_chamber" in mnt.output_labels:
+        outlist.append("mount.p_chamber")
+        outputs.append("p_chamber")
+    is_open = isinstance(mount, HydraulicMount) and isinstance(track, str) and track == "open"
+    chans = nonlinear_channels(mount) if is_open else []
+    named = [c.renamed("mount") for c in chans]
+    return ct.interconnect(
+        [eng, mnt],
+        connections=[
+            ["mount.x_top", "engine.z"],
+            ["mount.v_top", "engine.v"],
+            ["engine.f", "mount.f_top"],
+        ],
+        inplist=inplist + [[f"mount.{c.input}"] for c in chans],
+        inputs=inputs + [c.input for c in named],
+        outlist=outlist + [f"mount.{c.output}" for c in chans],
+        outputs=outputs + [c.output for c in named],
+        name=name,
+        check_unused=False,
+    )
 
-    mount: RubberMount | HydraulicMount
-    engine: Engine
-    rpm: np.ndarray
-    harmonics: int
-    force_model: str
-    displacement: np.ndarray
-    transmitted_force: np.ndarray
-    displacement_harmonics: np.ndarray
-    force_harmonics: np.ndarray
-    excitation: np.ndarray
-    chamber_pressure: np.ndarray
-    min_pressure: np.ndarray | None
 
-    @property
-    def frequency(self) -> np.ndarray:
-        """Excitation (second-order) frequency, Hz."""
-        return 2 * self.rpm / 60.0
-
-    @property
-    def cavitation(self) -> np.ndarray:
-        """True where the minimum absolute chamber pressure is below the vapour pressure."""
-        if self.min_pressure is None:
-            return np.zeros(self.rpm.shape, bool)
-        return self.min_pressure < self.mount.vapour_pressure
+def _engine_mass(engine) -> float:
+    """The mass (kg) of an :class:`~mountctl.mount.params.Engine` or a plain number."""
+    if isinstance(engine, Engine):
+        return engine.mass
+    if isinstance(engine, int | float) and not isinstance(engine, bool) and engine > 0:
+        return float(engine)
+    raise ValueError(f"engine must be an Engine or a positive mass (kg), got {engine!r}")
 
 
 def engine_plant(mount, engine: Engine) -> LurePlant:
-    """Lur'e plant of the engine on the mount (:func:`mountctl.vehicle.engine_on_mount`, eq. 9),
-    excited by ``f_engine``; its open channels are named ``<channel>_mount``."""
-    from .vehicle.quarter import engine_on_mount
+    """Lur'e plant of the engine on the mount (:func:`engine_on_mount`, eq. 9).
 
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+    engine : Engine
+        The engine on it.
+
+    Returns
+    -------
+    LurePlant
+        Excited by ``f_engine`` (N); outputs ``z_engine`` (m), ``f_mount`` (N) and, for a
+        hydraulic mount, ``p_chamber`` (Pa); its open channels are named ``<channel>_mount``.
+    """
     hyd = isinstance(mount, HydraulicMount)
-    channels = [
-        dataclasses.replace(c, input=f"{c.input}_mount", output=f"{c.output}_mount")
-        for c in (nonlinear_channels(mount) if hyd else [])
-    ]
     return LurePlant(
         lambda f_ref: engine_on_mount(
             engine,
@@ -145,7 +195,7 @@ def engine_plant(mount, engine: Engine) -> LurePlant:
             reference_frequency=f_ref,
         ),
         excitation={"f_engine": 0},
-        channels=channels,
+        channels=block_channels(mount, "mount"),
         outputs=["z_engine", "f_mount", *(["p_chamber"] if hyd else [])],
     )
 
@@ -204,5 +254,6 @@ def engine_response(
         force_harmonics=z[:, :, 1],
         excitation=forcing[0],
         chamber_pressure=np.abs(z[:, 1, 2]) if hyd else np.zeros(r.size),
-        min_pressure=_min_pressure(mount, z[:, :, 2]) if hyd else None,
+        min_pressure=min_pressure(mount, z[:, :, 2]) if hyd else None,
+        options=sol.options,
     )

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import check_fields, loss_factor, nonnegative, positive
-from .friction import check_friction, friction_loss, reynolds_number
+from .._validate import check_fields, loss_factor, nonnegative, positive
+from .friction import check_friction, friction_factor, friction_loss, reynolds_number
 
 __all__ = ["Decoupler", "Engine", "HydraulicMount", "RubberMount"]
 
@@ -279,8 +279,6 @@ class HydraulicMount:
 
     def friction_factor(self, u):
         """Darcy friction factor at track velocity ``u`` (m/s), per :attr:`friction`."""
-        from .friction import friction_factor
-
         return friction_factor(self.friction, u, self.track_diameter, self.viscosity)
 
     def _friction_loss(self, u):

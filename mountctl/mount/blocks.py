@@ -12,10 +12,10 @@ Conventions used everywhere in mountctl:
   a dissipative mount has a positive loss angle.
 
 The hydraulic block's fluid states are the chamber displacement ``x_chamber`` and velocity
-``v_chamber`` (chamber coordinates, relative to the base, see :mod:`mountctl.track`). Its
+``v_chamber`` (chamber coordinates, relative to the base, see :mod:`mountctl.mount.laws`). Its
 nonlinear channel is the input ``f_track`` (the track's loss force in chamber coordinates) and the
 output ``v_chamber``; the solvers close the loss law around it. With a linear damping
-(``track=...``, see :func:`mountctl.track.track_damping`) the builder closes it internally.
+(``track=...``, see :func:`mountctl.mount.laws.track_damping`) the builder closes it internally.
 """
 
 from __future__ import annotations
@@ -25,9 +25,9 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
+from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .rubber import CausalRubber, causal_rubber
-from .track import track_damping
 
 __all__ = ["hydraulic_mount", "mount_block", "rubber_mount"]
 
@@ -131,7 +131,7 @@ def rubber_mount(
     name : str
         System name for ``ct.interconnect``.
     rubber : {"viscous", "prony", "elastic"}
-        Causal model of the rubber loss, see :mod:`mountctl.rubber`. Note that the Prony
+        Causal model of the rubber loss, see :mod:`mountctl.mount.rubber`. Note that the Prony
         ladder's static stiffness is below K_m (0.75 K_m at eta = 0.077, f_ref = 10 Hz: a
         constant loss factor forces the storage stiffness to rise with frequency); the block's
         own DC gain gives its static sag.
@@ -187,7 +187,7 @@ def hydraulic_mount(
     track : "open", "small_amplitude", "paper", "equivalent", "harmonic_balance" or float
         ``"open"`` keeps the nonlinear channel open: input ``f_track`` (N, loss force on the
         fluid in chamber coordinates). Otherwise the channel is closed with the linear damping
-        of :func:`mountctl.track.track_damping` (N s/m, chamber coordinates); the default is
+        of :func:`mountctl.mount.laws.track_damping` (N s/m, chamber coordinates); the default is
         the small-amplitude (laminar) limit of the loss law.
     chamber_amplitude, frequency : float, optional
         m and Hz, for ``track="equivalent"``.
@@ -195,7 +195,7 @@ def hydraulic_mount(
         Top displacement amplitude (m) for ``track="harmonic_balance"`` (with ``frequency``):
         the damping of the one-term harmonic balance at that operating point.
     rubber : {"viscous", "prony", "elastic"}
-        Causal model of the rubber and bulge losses, see :mod:`mountctl.rubber` (the Prony
+        Causal model of the rubber and bulge losses, see :mod:`mountctl.mount.rubber` (the Prony
         ladder's static stiffness is below K_m, see :func:`rubber_mount`).
     reference_frequency : float
         Hz, where the causal rubber matches K (1 + i eta).
@@ -208,10 +208,10 @@ def hydraulic_mount(
         Inputs ``x_top, v_top, x_base, v_base`` (and ``f_track`` when open); outputs
         ``f_top, f_base`` (N), ``p_chamber`` (Pa, gauge, eq. 6; compression raises it),
         ``x_chamber`` (m), ``v_chamber`` (m/s); states ``x_chamber, v_chamber`` and the Prony
-        branches. With a decoupler (:class:`mountctl.params.Decoupler`) also the plate states
+        branches. With a decoupler (:class:`mountctl.mount.params.Decoupler`) also the plate states
         ``x_plate, v_plate`` (m, m/s), the output ``x_plate`` and, when open, the input
         ``f_cage`` (N, the cage's contact force on the plate, see
-        :func:`mountctl.channels.cage_force`); closed, the plate floats on its membrane with
+        :func:`mountctl.mount.laws.cage_force`); closed, the plate floats on its membrane with
         the cage's small-signal stiffness (the small-amplitude limit inside the gap).
 
     Notes
@@ -271,8 +271,6 @@ def hydraulic_mount(
     if dec is not None:
         # plate: m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage; closed, the cage acts
         # with its small-signal stiffness at the centre of the gap
-        from .channels import cage_small_signal_stiffness
-
         k_plate = dec.stiffness + (0.0 if open_channel else cage_small_signal_stiffness(dec))
         asm.deriv("x_plate")[("x", "v_plate")] = 1.0
         acc_d = asm.deriv("v_plate")

@@ -3,7 +3,7 @@
 A :class:`LurePlant` wraps a python-control system built from the foundation's blocks: one scalar
 excitation (a force, or a displacement fed to a displacement input and its derivative to a
 velocity input), the nonlinear channels (block input driven by a static law of a block output,
-see :mod:`mountctl.channels`) and the performance outputs. It evaluates the linear part's gains
+see :class:`Channel`) and the performance outputs. It evaluates the linear part's gains
 at any set of harmonics k omega.
 
 Exact hysteresis. The rubber's K (1 + i eta) is exact in the frequency domain. A viscous rubber
@@ -20,15 +20,62 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 
 import control as ct
 import numpy as np
 
-from .channels import Channel
-
-__all__ = ["LurePlant"]
+__all__ = ["Channel", "LurePlant"]
 
 _REF = (10.0, 20.0, 40.0)  # reference frequencies (Hz) of the affine check
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One nonlinear feedback channel: ``block.<input> = law(block.<output>)``.
+
+    Attributes
+    ----------
+    input : str
+        Block input driven by the law (``"f_track"``, ``"f_cage"``), N.
+    output : str
+        Block output the law reads (``"v_chamber"`` in m/s, ``"x_plate"`` in m).
+    law : callable
+        The static law, NumPy or CasADi.
+    small_signal_gain : float
+        d law / d output at zero (the linear closure of the closed blocks).
+    odd : bool
+        The law is odd, law(-y) = -law(y) (enables the half-wave symmetric solver).
+    """
+
+    input: str
+    output: str
+    law: Callable
+    small_signal_gain: float
+    odd: bool = False
+
+    def renamed(self, suffix: str) -> Channel:
+        """The same channel on signals ``<input>_<suffix>`` and ``<output>_<suffix>``.
+
+        Parameters
+        ----------
+        suffix : str
+            Name of the block the channel belongs to in an interconnection (its signals are
+            prefixed per block, e.g. ``f_track_front`` and ``v_chamber_front``).
+
+        Returns
+        -------
+        Channel
+
+        Examples
+        --------
+        >>> Channel("f_track", "v_chamber", abs, 0.0, True).renamed("front").input
+        'f_track_front'
+        """
+        return Channel(
+            f"{self.input}_{suffix}", f"{self.output}_{suffix}", self.law,
+            self.small_signal_gain, self.odd,
+        )  # fmt: skip
 
 
 class LurePlant:

@@ -16,14 +16,15 @@ so that K*(0) = K_m^* and K*(omega -> infinity) = K_m^* + K_b^*.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import frequency_grid, positive
+from .._validate import frequency_grid, positive
+from .channels import mount_plant, nonlinear_channels
+from .laws import track_damping
 from .params import HydraulicMount, RubberMount
+from .results import DynamicStiffnessResult, TransmissibilityResult
 from .rubber import hysteretic_stiffness
-from .track import track_damping
 
 __all__ = [
     "DynamicStiffnessResult",
@@ -32,94 +33,6 @@ __all__ = [
     "linear_two_port",
     "transmissibility",
 ]
-
-
-@dataclass(frozen=True)
-class DynamicStiffnessResult:
-    """Dynamic stiffness of a mount, first harmonic, for each amplitude and frequency.
-
-    Attributes
-    ----------
-    mount : RubberMount or HydraulicMount
-    freq : ndarray (n_freq,)
-        Hz.
-    amplitude : ndarray (n_amplitude,)
-        Input displacement amplitudes X, m. A linear result (``amplitude=None`` in
-        :func:`mountctl.dynamic_stiffness`) holds ``[0.0]``, the small-amplitude limit; its
-        ``chamber_pressure`` and ``reynolds`` are then zero (per-unit values are in
-        ``pressure_gain`` and ``chamber_gain``).
-    stiffness : ndarray (n_amplitude, n_freq), complex
-        First harmonic of the force on the base over X, N/m (phasors e^{+i omega t}).
-    chamber_gain : ndarray (n_amplitude, n_freq), complex
-        First-harmonic chamber displacement over X (zero for a rubber mount).
-    pressure_gain : ndarray (n_amplitude, n_freq), complex
-        First-harmonic chamber gauge pressure over X, Pa/m.
-    harmonics : int
-        Number of harmonics balanced (1: the paper's one-term method; linear results say 1).
-    method : str
-        ``"linear"``, ``"equivalent damping"`` or ``"harmonic balance"``.
-    force_harmonics : ndarray (n_amplitude, n_freq, harmonics + 1), complex, or None
-        Harmonics k = 0..H of the force on the base, N (``F_k`` with f = Re sum F_k e^{ik wt});
-        None for a linear result.
-    min_pressure : ndarray (n_amplitude, n_freq) or None
-        Minimum absolute chamber pressure over the cycle, Pa.
-    """
-
-    mount: RubberMount | HydraulicMount
-    freq: np.ndarray
-    amplitude: np.ndarray
-    stiffness: np.ndarray
-    chamber_gain: np.ndarray
-    pressure_gain: np.ndarray
-    harmonics: int = 1
-    method: str = "linear"
-    force_harmonics: np.ndarray | None = None
-    min_pressure: np.ndarray | None = None
-
-    @property
-    def omega(self) -> np.ndarray:
-        """Angular frequency, rad/s."""
-        return 2 * math.pi * self.freq
-
-    @property
-    def magnitude(self) -> np.ndarray:
-        """|K*|, N/m."""
-        return np.abs(self.stiffness)
-
-    @property
-    def loss_angle(self) -> np.ndarray:
-        """Loss angle arg K*, degrees (positive for a dissipative mount)."""
-        return np.degrees(np.angle(self.stiffness))
-
-    @property
-    def loss_factor(self) -> np.ndarray:
-        """Im K* / Re K* (the paper's dynamic loss factor, Fig. 8)."""
-        return self.stiffness.imag / self.stiffness.real
-
-    @property
-    def chamber_pressure(self) -> np.ndarray:
-        """First-harmonic chamber gauge pressure amplitude, Pa."""
-        return np.abs(self.pressure_gain) * self.amplitude[:, None]
-
-    @property
-    def reynolds(self) -> np.ndarray:
-        """Track Reynolds number at the first-harmonic velocity amplitude."""
-        if not isinstance(self.mount, HydraulicMount):
-            return np.zeros_like(self.magnitude)
-        u = (
-            self.mount.area_ratio
-            * self.omega
-            * np.abs(self.chamber_gain)
-            * self.amplitude[:, None]
-        )
-        return self.mount.reynolds_number(u)
-
-    @property
-    def cavitation(self) -> np.ndarray:
-        """True where the minimum absolute chamber pressure falls below the vapour pressure."""
-        if self.min_pressure is None or not isinstance(self.mount, HydraulicMount):
-            return np.zeros(self.stiffness.shape, dtype=bool)
-        return self.min_pressure < self.mount.vapour_pressure
 
 
 def linear_two_port(mount, omega, *, track="small_amplitude"):
@@ -158,9 +71,6 @@ def _decoupler_two_port(mount, omega, track):
     """Linear two-port of a mount with a decoupler: the open block's exact gains (hysteretic
     rubber, see :class:`mountctl.lure.LurePlant`) closed with the small-signal laws: the
     track's linear damping and the plate on its membrane plus the cage's centre stiffness."""
-    from .channels import nonlinear_channels
-    from .harmonic_balance import mount_plant
-
     plant = mount_plant(mount)
     gains = np.array([c.small_signal_gain for c in nonlinear_channels(mount)])
     gains[0] = track_damping(mount, track)
@@ -194,36 +104,8 @@ def linear_dynamic_stiffness(mount, freq, *, track="small_amplitude") -> Dynamic
         stiffness=k[None, :],
         chamber_gain=g[None, :],
         pressure_gain=p[None, :],
+        track=track,
     )
-
-
-@dataclass(frozen=True)
-class TransmissibilityResult:
-    """Transmissibility of a mass on a mount: T = X_mass / X_base = F_base / F_applied.
-
-    Attributes
-    ----------
-    freq : ndarray
-        Hz.
-    mass : float
-        kg.
-    transmissibility : ndarray, complex
-    """
-
-    mount: RubberMount | HydraulicMount
-    mass: float
-    freq: np.ndarray
-    transmissibility: np.ndarray
-
-    @property
-    def magnitude(self) -> np.ndarray:
-        """|T|."""
-        return np.abs(self.transmissibility)
-
-    @property
-    def phase(self) -> np.ndarray:
-        """arg T, degrees."""
-        return np.degrees(np.angle(self.transmissibility))
 
 
 def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):

@@ -1,4 +1,4 @@
-"""The inertia track: its loss force in chamber coordinates and its linear damping options.
+"""The mount's static laws: the track loss force, the decoupler cage, their linearizations.
 
 Chamber coordinates (paper eq. 4): the chamber displacement x_c is the fluid volume pumped
 through the track divided by A_c, so the track velocity is u = (A_c/A_t) v_c. The loss force on
@@ -17,20 +17,25 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Callable
 from functools import partial
 
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validate import positive
+from .._validate import positive
+from ..nonlinear.describing import first_harmonic_gain
 from .friction import loss_pressure
-from .params import HydraulicMount
+from .params import Decoupler, HydraulicMount
 
 __all__ = [
     "PAPER_TRACK_DAMPING",
     "TRACK_DAMPING_METHODS",
+    "cage_force",
+    "cage_small_signal_stiffness",
     "equivalent_damping",
     "loss_force",
+    "register_track_linearization",
     "track_damping",
     "track_velocity_for_damping",
 ]
@@ -41,6 +46,28 @@ PAPER_TRACK_DAMPING = 0.24
 TRACK_DAMPING_METHODS = ("small_amplitude", "paper", "equivalent", "harmonic_balance")
 
 _N_QUAD = 4096  # samples of the describing-function quadrature (periodic trapezoid)
+
+_LINEARIZATIONS: dict[str, Callable] = {}
+
+
+def register_track_linearization(method: str, linearize: Callable) -> None:
+    """Make ``track_damping(mount, method, ...)`` call ``linearize``.
+
+    The linearizations that need a solver of the periodic steady state (``"harmonic_balance"``,
+    registered by :mod:`mountctl.mount.stiffness`) live above the solver; this table lets the
+    blocks, which the solver builds on, still accept them by name.
+
+    Parameters
+    ----------
+    method : str
+        The method name, one of :data:`TRACK_DAMPING_METHODS`.
+    linearize : callable
+        ``linearize(mount, *, amplitude, frequency) -> float``: the damping, N s/m in chamber
+        coordinates, at top amplitude ``amplitude`` (m) and frequency ``frequency`` (Hz).
+    """
+    if method not in TRACK_DAMPING_METHODS:
+        raise ValueError(f"method must be one of {TRACK_DAMPING_METHODS}, got {method!r}")
+    _LINEARIZATIONS[method] = linearize
 
 
 def loss_force(mount: HydraulicMount, v_chamber):
@@ -110,8 +137,6 @@ def _describing(mount: HydraulicMount, v_amp):
     v_amp = np.asarray(v_amp, dtype=float)
     if not isinstance(mount.friction, str):
         return 8.0 / (3.0 * math.pi) * mount._quadratic(mount.friction) * v_amp
-    from .channels import first_harmonic_gain
-
     return first_harmonic_gain(partial(loss_force, mount), v_amp, _N_QUAD)
 
 
@@ -162,19 +187,8 @@ def track_damping(
                 "frequency (use equivalent_damping for arrays)"
             )
         return float(equivalent_damping(mount, chamber_amplitude, frequency))
-    if method == "harmonic_balance":
-        if amplitude is None or frequency is None:
-            raise ValueError("method='harmonic_balance' needs amplitude (m) and frequency (Hz)")
-        if mount.decoupler is not None:
-            raise ValueError(
-                "method='harmonic_balance' linearizes the track alone; a mount with a decoupler "
-                "has no single linear equivalent (its plate bottoms out)"
-            )
-        from .harmonic_balance import nonlinear_dynamic_stiffness
-
-        res = nonlinear_dynamic_stiffness(mount, [frequency], [amplitude], harmonics=1)
-        xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
-        return float(equivalent_damping(mount, xc, frequency))
+    if method in _LINEARIZATIONS:
+        return float(_LINEARIZATIONS[method](mount, amplitude=amplitude, frequency=frequency))
     raise ValueError(
         f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number "
         f"(or 'open' for a block's nonlinear channel), got {method!r}"
@@ -201,3 +215,37 @@ def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRA
             f"(chamber coordinates) with friction={mount.friction!r}"
         )
     return math.exp(brentq(gap, lo, hi, xtol=1e-12, rtol=1e-12))
+
+
+def _smooth_plus(x, width):
+    """Smooth max(x, 0): 0.5 (x + sqrt(x^2 + w^2)); tends to 0 for x << -w and to x for x >> w."""
+    sqrt = np.sqrt if isinstance(x, np.ndarray | float | int) else _ca_sqrt
+    return 0.5 * (x + sqrt(x * x + width * width))
+
+
+def _ca_sqrt(x):
+    import casadi as ca  # heavy; loaded only for symbolic arguments
+
+    return ca.sqrt(x)
+
+
+def cage_force(decoupler: Decoupler, x_plate):
+    """Contact force of the decoupler cage on the plate, N (acts against the plate's motion).
+
+    .. math::
+
+        f = k_c [s(x - g) - s(-x - g)],\\qquad s(y) = \\tfrac12(y + \\sqrt{y^2 + w^2})
+
+    with gap g, smoothing w and contact stiffness k_c: a smooth dead zone, odd and monotone.
+    Inside the gap the force is at most about k_c w^2 |x| / (2 (g^2 - x^2)) (its slope at the
+    centre, :func:`cage_small_signal_stiffness`, is k_c (1 - g / sqrt(g^2 + w^2))); beyond it
+    the force tends to k_c (|x| - g) sign(x).
+    """
+    g, w, k = decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness
+    return k * (_smooth_plus(x_plate - g, w) - _smooth_plus(-x_plate - g, w))
+
+
+def cage_small_signal_stiffness(decoupler: Decoupler) -> float:
+    """Slope of :func:`cage_force` at the centre of the gap, N/m."""
+    g, w = decoupler.gap, decoupler.smoothing
+    return decoupler.cage_stiffness * (1.0 - g / math.sqrt(g * g + w * w))

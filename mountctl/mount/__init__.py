@@ -1,0 +1,70 @@
+"""The single mount, in pipeline order.
+
+:mod:`~mountctl.mount.params` (frozen parameter sets) and :mod:`~mountctl.mount.presets`
+(the paper's Tables 2-3), the laws (:mod:`~mountctl.mount.rubber`,
+:mod:`~mountctl.mount.friction`, :mod:`~mountctl.mount.laws`), the python-control blocks
+(:mod:`~mountctl.mount.blocks`) and their nonlinear channels (:mod:`~mountctl.mount.channels`),
+the exact linear response (:mod:`~mountctl.mount.linear`), the dynamic stiffness, linear or by
+harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
+(:mod:`~mountctl.mount.engine`), the results and their plots.
+
+>>> from mountctl import mount
+>>> m = mount.presets.yim2002_mount()
+>>> res = mount.dynamic_stiffness(m, [5.0, 20.0], amplitude=1e-3, harmonics=3)
+>>> res.options.symmetry, res.friction
+(True, 'churchill')
+"""
+
+from . import friction, laws, presets, rubber
+from .blocks import hydraulic_mount, mount_block, rubber_mount
+from .channels import block_channels, mount_plant, nonlinear_channels
+from .engine import engine_on_mount, engine_plant, engine_response, shaking_force_harmonics
+from .laws import (
+    cage_force,
+    equivalent_damping,
+    loss_force,
+    track_damping,
+    track_velocity_for_damping,
+)
+from .linear import linear_dynamic_stiffness, linear_two_port, transmissibility
+from .params import Decoupler, Engine, HydraulicMount, RubberMount
+from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
+from .results import DynamicStiffnessResult, EngineResponseResult, TransmissibilityResult
+from .stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
+
+__all__ = [
+    "Decoupler",
+    "DynamicStiffnessResult",
+    "Engine",
+    "EngineResponseResult",
+    "HydraulicMount",
+    "RubberMount",
+    "TransmissibilityResult",
+    "block_channels",
+    "cage_force",
+    "dynamic_stiffness",
+    "dynamic_stiffness_plot",
+    "engine_on_mount",
+    "engine_plant",
+    "engine_response",
+    "engine_response_plot",
+    "equivalent_damping",
+    "friction",
+    "hydraulic_mount",
+    "laws",
+    "linear_dynamic_stiffness",
+    "linear_two_port",
+    "loss_force",
+    "mount_block",
+    "mount_plant",
+    "nonlinear_channels",
+    "nonlinear_dynamic_stiffness",
+    "presets",
+    "rubber",
+    "rubber_mount",
+    "shaking_force_harmonics",
+    "track_damping",
+    "track_velocity_for_damping",
+    "transmissibility",
+    "transmissibility_plot",
+]

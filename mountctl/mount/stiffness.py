@@ -1,0 +1,189 @@
+"""Dynamic stiffness of a mount: linear, one-term (eq. 7) and multi-harmonic (harmonic balance).
+
+The amplitude-dependent results come from :func:`~mountctl.nonlinear.harmonic_balance.
+solve_periodic` on the mount's Lur'e plant (:func:`~mountctl.mount.channels.mount_plant`); the
+track linearization by harmonic balance (``track_damping(mount, "harmonic_balance", ...)``) is
+defined here, above that solver, and registered with :mod:`mountctl.mount.laws`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._validate import amplitude_grid, frequency_grid, harmonics_count
+from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from .channels import mount_plant
+from .laws import equivalent_damping, register_track_linearization
+from .linear import linear_dynamic_stiffness
+from .params import HydraulicMount, RubberMount
+from .results import DynamicStiffnessResult
+
+__all__ = [
+    "dynamic_stiffness",
+    "harmonic_balance_track_damping",
+    "min_pressure",
+    "nonlinear_dynamic_stiffness",
+]
+
+
+def dynamic_stiffness(
+    mount, freq, amplitude=None, harmonics: int = 1, *, options: HBOptions | None = None
+) -> DynamicStiffnessResult:
+    """Dynamic stiffness K* = F_base / X of a mount driven x_top = X sin(2 pi f t), base fixed.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+    freq : array_like
+        Frequencies, Hz (finite, non-negative, non-empty).
+    amplitude : float, array_like or None
+        Input amplitudes X, m (> 0). ``None`` gives the linear answer: the exact hysteretic
+        rubber and the small-amplitude limit of the track loss law (laminar Poiseuille
+        damping for ``friction="laminar"`` or ``"churchill"``; loss-free for ``"blasius"`` and
+        a constant friction factor, whose losses vanish faster than linearly).
+    harmonics : int
+        Harmonics balanced for the nonlinear track (1: the paper's one-term method, eq. 7).
+        A linear answer has only the first harmonic, whatever its value.
+    options : HBOptions, optional
+        Options of the harmonic-balance solver (amplitude-dependent results only).
+
+    Returns
+    -------
+    DynamicStiffnessResult
+        ``.stiffness`` has shape (n_amplitude, n_freq).
+    """
+    if not isinstance(mount, RubberMount | HydraulicMount):
+        raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
+    harmonics = harmonics_count(harmonics)
+    if amplitude is None:
+        return linear_dynamic_stiffness(mount, freq)
+    return nonlinear_dynamic_stiffness(
+        mount, freq, amplitude, harmonics=harmonics, options=options
+    )
+
+
+def min_pressure(mount, p_ph, samples=512):
+    """Minimum absolute chamber pressure over the cycle, Pa.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (its static chamber pressure, Pa absolute).
+    p_ph : array_like, complex, (..., H + 1)
+        Phasors of the chamber gauge pressure at harmonics k = 0..H, Pa.
+    samples : int
+        Time samples over the period.
+
+    Returns
+    -------
+    ndarray (...)
+        Pa, absolute.
+    """
+    k = np.arange(p_ph.shape[-1])
+    theta = 2 * math.pi * np.arange(samples) / samples
+    wave = np.real(np.einsum("...k,kt->...t", p_ph, np.exp(1j * np.outer(k, theta))))
+    return mount.static_pressure + wave.min(axis=-1)
+
+
+def nonlinear_dynamic_stiffness(
+    mount, freq, amplitude, harmonics: int = 1, options: HBOptions | None = None
+) -> DynamicStiffnessResult:
+    """Amplitude-dependent dynamic stiffness by harmonic balance (see :func:`dynamic_stiffness`).
+
+    The top is driven x_top = X sin(2 pi f t) (phasor -i X), the base is fixed; the stiffness
+    is the first harmonic of the force on the base over X.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters (SI units).
+    freq : array_like
+        Frequencies, Hz (> 0).
+    amplitude : float or array_like
+        Top displacement amplitudes X, m (> 0).
+    harmonics : int
+        Harmonics balanced (1: the paper's one-term method, eq. 7).
+    options : HBOptions, optional
+        Options of the harmonic-balance solver.
+
+    Returns
+    -------
+    DynamicStiffnessResult
+    """
+    f = frequency_grid(freq)
+    a = amplitude_grid(amplitude)
+    if np.any(f <= 0):
+        raise ValueError(f"freq must be positive, got {f[f <= 0][0]!r} Hz")
+    h = harmonics_count(harmonics)
+    plant = mount_plant(mount)
+    forcing = np.zeros((a.size, f.size, 2), complex)
+    forcing[..., 1] = -1j * a[:, None]
+    sol = solve_periodic(plant, f, forcing, h, options, labels=a)
+    x1 = -1j * a[:, None]
+    stiffness = sol.z[..., 1, 0] / x1
+    if isinstance(mount, HydraulicMount):
+        chamber = sol.z[..., 1, 2] / x1
+        pressure = sol.z[..., 1, 1] / x1
+        pmin = min_pressure(mount, sol.z[..., 1])
+    else:
+        chamber = np.zeros_like(stiffness)
+        pressure = np.zeros_like(stiffness)
+        pmin = None
+    return DynamicStiffnessResult(
+        mount=mount,
+        freq=f,
+        amplitude=a,
+        stiffness=stiffness,
+        chamber_gain=chamber,
+        pressure_gain=pressure,
+        harmonics=h,
+        method=(
+            "linear"
+            if plant.n_channels == 0
+            else "equivalent damping"
+            if sol.equivalent_gain is not None
+            else "harmonic balance"
+        ),
+        force_harmonics=sol.z[..., 0],
+        min_pressure=pmin,
+        options=sol.options,
+        track="nonlinear",
+    )
+
+
+def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequency) -> float:
+    """Equivalent track damping of the one-term harmonic balance at one operating point.
+
+    The mount is driven at the top, x_top = X sin(2 pi f t), base fixed; the one-term balance
+    gives the chamber amplitude X_c, and eq. (7)'s C_e at X_c is the damping of the
+    amplitude-dependent linear mount (``track_damping(mount, "harmonic_balance", ...)``).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount, without a decoupler.
+    amplitude : float
+        Top displacement amplitude X, m (> 0).
+    frequency : float
+        Hz (> 0).
+
+    Returns
+    -------
+    float
+        N s/m, chamber coordinates.
+    """
+    if amplitude is None or frequency is None:
+        raise ValueError("method='harmonic_balance' needs amplitude (m) and frequency (Hz)")
+    if mount.decoupler is not None:
+        raise ValueError(
+            "method='harmonic_balance' linearizes the track alone; a mount with a decoupler "
+            "has no single linear equivalent (its plate bottoms out)"
+        )
+    res = nonlinear_dynamic_stiffness(mount, [frequency], [amplitude], harmonics=1)
+    xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
+    return float(equivalent_damping(mount, xc, frequency))
+
+
+register_track_linearization("harmonic_balance", harmonic_balance_track_damping)

@@ -1,0 +1,136 @@
+"""The one-term describing function of an odd static law (the paper's eq. 7 method).
+
+For a single odd channel the one-term balance U_1 = N(|Y_1|) Y_1 is solved by a scalar
+safeguarded Newton iteration on |Y_1|; for the track loss law N is eq. (7)'s equivalent damping
+C_e. :func:`describing_function` interpolates N over the amplitude with a cubic spline in log V
+(built once per law and cached).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from functools import lru_cache, partial
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .lure import Channel
+
+__all__ = ["describing_function", "first_harmonic_gain"]
+
+_TABLE_LOCK = threading.Lock()
+
+
+def first_harmonic_gain(law, amplitude, samples: int = 1024):
+    """First-harmonic gain of an odd static law, the describing function.
+
+    .. math::
+
+        N(V) = \\frac{1}{\\pi V} \\int_0^{2\\pi} \\mathrm{law}(V \\sin t) \\sin t \\, dt
+
+    Parameters
+    ----------
+    law : callable
+        Odd static law, NumPy-vectorized (output units per input units, e.g. N per m/s).
+    amplitude : float or array_like
+        Input amplitudes V (units of the law's input), > 0.
+    samples : int
+        Points of the periodic trapezoid over one cycle.
+
+    Returns
+    -------
+    ndarray
+        N(V), broadcast over ``amplitude`` (law output per unit input: N s/m for a loss force
+        of a velocity).
+
+    Examples
+    --------
+    A linear law has its slope as gain; ``|u| u`` has ``8 V / (3 pi)``:
+
+    >>> import numpy as np
+    >>> float(first_harmonic_gain(lambda u: 3.0 * u, 2.0))
+    3.0
+    >>> g = first_harmonic_gain(lambda u: np.abs(u) * u, 1.5)
+    >>> bool(np.isclose(g, 8 * 1.5 / (3 * np.pi)))
+    True
+    """
+    v = np.asarray(amplitude, dtype=float)
+    s = np.sin(2 * math.pi * np.arange(samples) / samples)
+    return 2.0 * np.mean(law(v[..., None] * s) * s, axis=-1) / v
+
+
+def _law_key(law):
+    if isinstance(law, partial):
+        return (law.func, law.args, tuple(sorted(law.keywords.items())))
+    return law
+
+
+@lru_cache(maxsize=32)
+def _describing_table_cached(law_key):
+    """Cubic spline of the describing function against log V over 1e-9..1e3."""
+    logv = np.linspace(math.log(1e-9), math.log(1e3), 1201)
+    return CubicSpline(logv, first_harmonic_gain(_rebuild_law(law_key), np.exp(logv)))
+
+
+def _describing_table(law_key):
+    """The cached spline of :func:`_describing_table_cached`, built under a lock."""
+    with _TABLE_LOCK:
+        return _describing_table_cached(law_key)
+
+
+def _rebuild_law(key):
+    if isinstance(key, tuple) and len(key) == 3 and callable(key[0]):
+        return partial(key[0], *key[1], **dict(key[2]))
+    return key
+
+
+def describing_function(channel: Channel, amplitude):
+    """First-harmonic gain of an odd static law for an input amplitude ``amplitude``.
+
+    ``N(V) = (1/(pi V)) int law(V sin t) sin t dt``: for the track loss law this is the
+    equivalent damping C_e of eq. (7) (N s/m) at chamber-velocity amplitude V (m/s).
+    """
+    spline = _describing_table(_law_key(channel.law))
+    v = np.asarray(amplitude, dtype=float)
+    lv = np.log(np.clip(v, 1e-9, 1e3))
+    out = spline(lv)
+    out = np.where(v <= 1e-9, spline(math.log(1e-9)), out)
+    big = v > 1e3
+    if np.any(big):
+        out = np.where(big, first_harmonic_gain(channel.law, np.where(big, v, 1.0)), out)
+    return out
+
+
+def _df_derivative(channel: Channel, v):
+    spline = _describing_table(_law_key(channel.law))
+    lv = np.log(np.clip(v, 1e-9, 1e3))
+    return np.where((v > 1e-9) & (v < 1e3), spline(lv, 1) / np.maximum(v, 1e-300), 0.0)
+
+
+def _solve_one_term(channel, g_yu, r, tol, max_iter):
+    """Solve V |1 - G N(V)| = |R| for V = |Y_1| (vectorized safeguarded Newton)."""
+    rabs = np.abs(r)
+    v = rabs / np.abs(1.0 - g_yu * describing_function(channel, 1e-9))
+    lo, hi = np.zeros_like(rabs), rabs * (1 + 1e-12) + 1e-300  # passivity: V <= |R|
+    for _ in range(max_iter):
+        n = describing_function(channel, v)
+        dn = _df_derivative(channel, v)
+        m = 1.0 - g_yu * n
+        phi = v * np.abs(m) - rabs
+        lo = np.where(phi < 0, v, lo)
+        hi = np.where(phi > 0, v, hi)
+        dphi = np.abs(m) + v * np.real(np.conj(m) * (-g_yu * dn)) / np.maximum(np.abs(m), 1e-300)
+        step = np.where(dphi > 0, phi / np.where(dphi > 0, dphi, 1.0), 0.0)
+        v_new = v - step
+        bad = (v_new <= lo) | (v_new >= hi) | ~np.isfinite(v_new)
+        v_new = np.where(bad, 0.5 * (lo + hi), v_new)
+        if np.all(np.abs(v_new - v) <= tol * np.maximum(rabs, 1e-300)):
+            v = v_new
+            break
+        v = v_new
+    n = describing_function(channel, v)
+    y = r / (1.0 - g_yu * n)
+    resid = np.abs(np.abs(y) * np.abs(1 - g_yu * n) - rabs) / np.maximum(rabs, 1e-300)
+    resid = np.where(rabs == 0, 0.0, resid)
+    return y, n, resid

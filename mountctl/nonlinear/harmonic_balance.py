@@ -1,0 +1,213 @@
+"""Harmonic balance of Lur'e systems with mounts (the paper's eq. 9 method, and beyond).
+
+The unknowns are the harmonics k = 0..H of the nonlinear channels' outputs (chamber velocity,
+decoupler plate position), in cosine/sine form y(t) = a_0 + sum_k a_k cos k theta + b_k sin k theta
+(phasor a_k - i b_k, convention e^{+i omega t}). With the linear part's gains G at each k omega
+(:class:`mountctl.nonlinear.lure.LurePlant`, exact hysteretic rubber) the balance is
+
+.. math::
+
+    Y_k = G_{yw}(ik\\omega) W_k + G_{yu}(ik\\omega)\\, U_k(Y),\\qquad
+    U = \\mathrm{DFT}\\, \\mathrm{law}(\\mathrm{IDFT}\\, Y)
+
+(alternating frequency-time). ``harmonics=1`` is the paper's one-term equivalent-damping method:
+for a single odd channel it reduces to the describing function U_1 = C_e(|Y_1|) Y_1 (eq. 7's C_e
+for a constant friction factor) solved by a scalar Newton iteration on |Y_1|. ``harmonics > 1``
+uses CasADi: exact Jacobians, ``casadi.rootfinder`` Newton, points mapped over threads, and an
+explicit residual check after every solve.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._validate import frequency_grid, harmonics_count
+from .aft import _law_harmonics, _solve_aft
+from .describing import _solve_one_term
+from .lure import LurePlant
+
+__all__ = ["HBOptions", "PeriodicSolution", "solve_periodic"]
+
+
+@dataclass(frozen=True)
+class HBOptions:
+    """Options of the harmonic-balance solver.
+
+    Attributes
+    ----------
+    samples : int or None
+        Time samples per period of the alternating frequency-time transform. ``None`` picks
+        ``max(1024, 32 (2H + 1))``: |u| u has an infinite spectrum whose harmonics decay as
+        k^-3, so aliasing, not the cubic rule N = 4H + 1, sets N (doubling 1024 changes the
+        first-harmonic force by less than 1e-8; see the tests).
+    tol : float
+        Convergence tolerance on the residual, relative to the forcing's size.
+    max_iter : int
+        Newton iterations.
+    threads : int
+        Worker threads for ``Function.map``.
+    symmetry : bool
+        Exploit half-wave symmetry when it holds: with odd channel laws (every loss law and
+        the decoupler cage are odd) and an excitation with odd harmonics only, the periodic
+        solution satisfies y(t + T/2) = -y(t), so its mean and even harmonics vanish
+        identically; the solver then balances the odd harmonics on half a period (the same
+        solution at about half the cost; the tests check it against ``symmetry=False``).
+        An excitation with even harmonics (the exact crank-slider force) balances all.
+    """
+
+    samples: int | None = None
+    tol: float = 1e-10
+    max_iter: int = 60
+    threads: int = 2
+    symmetry: bool = True
+
+    def n_samples(self, harmonics: int) -> int:
+        """Number of AFT samples used for ``harmonics``."""
+        if self.samples is not None:
+            if self.samples < 2 * harmonics + 2:
+                raise ValueError(f"samples = {self.samples} is too few for {harmonics} harmonics")
+            return int(self.samples)
+        return max(1024, 32 * (2 * harmonics + 1))
+
+
+@dataclass(frozen=True)
+class PeriodicSolution:
+    """Periodic steady state of a Lur'e plant at each point (amplitude, frequency).
+
+    Attributes
+    ----------
+    freq : ndarray (n_f,)
+        Fundamental frequencies, Hz.
+    y, u, z : ndarray, complex
+        Phasors of harmonics k = 0..H of channel outputs (n_a, n_f, H+1, n_c), channel inputs
+        (same) and performance outputs (n_a, n_f, H+1, n_z).
+    harmonics : int
+    samples : int
+    residual : ndarray (n_a, n_f)
+        Final relative residual of the balance.
+    equivalent_gain : ndarray or None
+        H = 1 with one channel: the describing-function gain C_e (N s/m for the track).
+    options : HBOptions
+        The solver options the solution was computed with.
+    """
+
+    freq: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    z: np.ndarray
+    harmonics: int
+    samples: int
+    residual: np.ndarray
+    equivalent_gain: np.ndarray | None = None
+    options: HBOptions = field(default_factory=HBOptions)
+
+    def time_series(self, which: str = "z", index: int = 0, samples: int = 256):
+        """Waveforms over one period, shape (n_a, n_f, samples), from the harmonics."""
+        ph = getattr(self, which)[..., index]
+        k = np.arange(ph.shape[-1])
+        theta = 2 * math.pi * np.arange(samples) / samples
+        return np.real(np.einsum("afk,kt->aft", ph, np.exp(1j * np.outer(k, theta))))
+
+
+def solve_periodic(
+    plant: LurePlant,
+    freq,
+    forcing,
+    harmonics: int = 1,
+    options: HBOptions | None = None,
+    *,
+    labels=None,
+    describe=None,
+) -> PeriodicSolution:
+    """Periodic steady state of a Lur'e plant under a periodic excitation.
+
+    Parameters
+    ----------
+    plant : LurePlant
+    freq : array_like (n_f,)
+        Fundamental frequency, Hz (> 0).
+    forcing : array_like, complex, shape (n_a, n_f, H_f + 1)
+        Phasors W_k of the excitation's harmonics k = 0..H_f (missing ones are zero).
+    harmonics : int
+        H: the mean and harmonics 1..H of the fundamental are balanced.
+    options : HBOptions, optional
+    labels : array_like (n_a,), optional
+        Amplitudes (m) named in error messages.
+    describe : callable, optional
+        ``describe(i_amplitude, i_freq) -> str`` names a point in error messages instead.
+
+    Raises
+    ------
+    ValueError
+        If a point does not converge: the message names the frequency, the amplitude label and
+        the residual.
+    """
+    opts = options or HBOptions()
+    h = harmonics_count(harmonics)
+    f = frequency_grid(freq)
+    if np.any(f <= 0):
+        raise ValueError(f"freq must be positive for a periodic solve, got {f[f <= 0][0]!r} Hz")
+    w_in = np.asarray(forcing, dtype=complex)
+    n_a, n_f = w_in.shape[:2]
+    w = np.zeros((n_a, n_f, h + 1), complex)
+    kk = min(h + 1, w_in.shape[2])
+    w[..., :kk] = w_in[..., :kk]
+    omega = 2 * math.pi * f[:, None] * np.arange(h + 1)[None, :]
+    g_yw, g_yu, g_zw, g_zu = plant.gains(omega.ravel())
+    nc, nz = plant.n_channels, len(plant.outputs)
+    g_yw = g_yw.reshape(n_f, h + 1, nc)
+    g_yu = g_yu.reshape(n_f, h + 1, nc, nc)
+    g_zw = g_zw.reshape(n_f, h + 1, nz)
+    g_zu = g_zu.reshape(n_f, h + 1, nz, nc)
+    r = g_yw[None] * w[..., None]  # (n_a, n_f, h+1, nc)
+    n_samp = opts.n_samples(h)
+    gain = None
+    if nc == 0:
+        y = np.zeros((n_a, n_f, h + 1, 0), complex)
+        u = y.copy()
+        resid = np.zeros((n_a, n_f))
+    elif h == 1 and nc == 1 and np.all(w[..., 0] == 0):
+        y1, gain, resid = _solve_one_term(
+            plant.channels[0], g_yu[None, :, 1, 0, 0], r[..., 1, 0], opts.tol, opts.max_iter
+        )
+        y = np.zeros((n_a, n_f, 2, 1), complex)
+        y[..., 1, 0] = y1
+        u = y * gain[..., None, None]
+    else:
+        symmetric = (
+            opts.symmetry
+            and h > 1
+            and all(c.odd for c in plant.channels)
+            and not np.any(w[..., 0::2])
+        )
+        ks = tuple(range(1, h + 1, 2)) if symmetric else tuple(range(h + 1))
+        y, resid = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
+        u = _law_harmonics(plant.channels, y, n_samp)
+    bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
+    if np.any(bad):
+        ia, jf = np.argwhere(bad)[0]
+        if describe is not None:
+            where = describe(ia, jf)
+        else:
+            where = f"{float(f[jf]):g} Hz"
+            if labels is not None:
+                where += f", amplitude {float(np.asarray(labels)[ia]):g} m"
+        raise ValueError(
+            f"harmonic balance did not converge at {where} (harmonics={h}): "
+            f"relative residual {resid[ia, jf]:.3g}"
+        )
+    z = g_zw[None] * w[..., None] + np.einsum("fkzc,afkc->afkz", g_zu, u)
+    return PeriodicSolution(
+        freq=f,
+        y=y,
+        u=u,
+        z=z,
+        harmonics=h,
+        samples=n_samp,
+        residual=resid,
+        equivalent_gain=gain,
+        options=opts,
+    )
