@@ -34,6 +34,7 @@ from .stiffness import min_pressure
 
 __all__ = [
     "EngineResponseResult",
+    "engine_mass",
     "engine_on_mount",
     "engine_plant",
     "engine_response",
@@ -130,7 +131,7 @@ def engine_on_mount(
     """
     if not isinstance(mount, HydraulicMount | RubberMount):
         raise ValueError(f"mount must be a HydraulicMount or RubberMount, got {mount!r}")
-    eng = point_mass(_engine_mass(engine), name="engine")
+    eng = point_mass(engine_mass(engine), name="engine")
     mnt = mount_block(
         mount, name="mount", track=track, rubber=rubber, reference_frequency=reference_frequency
     )
@@ -160,8 +161,19 @@ def engine_on_mount(
     )
 
 
-def _engine_mass(engine) -> float:
-    """The mass (kg) of an :class:`~mountctl.mount.params.Engine` or a plain number."""
+def engine_mass(engine) -> float:
+    """The mass on the mount of an engine, kg.
+
+    Parameters
+    ----------
+    engine : Engine or float
+        An :class:`~mountctl.mount.params.Engine`, or the mass itself (kg, > 0).
+
+    Returns
+    -------
+    float
+        kg.
+    """
     if isinstance(engine, Engine):
         return engine.mass
     if isinstance(engine, int | float) and not isinstance(engine, bool) and engine > 0:

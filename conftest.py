@@ -1,0 +1,7 @@
+"""Shared by the test suite and the package's doctests: a non-interactive matplotlib."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+collect_ignore = ["mountctl/__main__.py"]
