@@ -1,91 +1,37 @@
-"""Study: the paper's Figs. 5-8 by harmonic balance.
+"""Study: the paper's Figs. 5-8 by harmonic balance, with cavitation and a decoupler.
 
-Run ``python analyses/nonlinear_mount.py --out DIR``. Computes the engine displacement and the
-transmitted force against engine speed on the hydraulic and the rubber mount (eq. 9, Figs. 5-6)
-and the amplitude-dependent dynamic stiffness and loss factor (Figs. 7-8), prints the headline
-numbers and writes two PNG figures.
+Run ``python analyses/nonlinear_mount.py --out DIR [--quick]``. Computes the engine
+displacement and the transmitted force against engine speed on the hydraulic and the rubber
+mount (eq. 9, Figs. 5-6), the amplitude-dependent dynamic stiffness and loss factor with the
+error of the paper's one-term method (Figs. 7-8), the cavitation map and a mount with a
+decoupler (:mod:`mountctl.studies.nonlinear_mount`); prints the report and writes five PNG
+figures.
 """
 
-from __future__ import annotations
-
 import argparse
-from pathlib import Path
 
-import numpy as np
-
-import mountctl
-
-
-def compute(n_rpm: int = 300, n_freq: int = 200, harmonics: int = 1):
-    """Engine response (50-3000 rpm) and dynamic stiffness (1-50 Hz, 0.1-2 mm)."""
-    mount = mountctl.presets.yim2002_mount()
-    rubber = mountctl.presets.yim2002_rubber_mount()
-    engine = mountctl.presets.yim2002_engine()
-    rpm = np.linspace(50.0, 3000.0, n_rpm)
-    freq = np.linspace(1.0, 50.0, n_freq)
-    return {
-        "hydraulic": mountctl.engine_response(mount, engine, rpm, harmonics),
-        "rubber": mountctl.engine_response(rubber, engine, rpm, harmonics),
-        "stiffness": mountctl.dynamic_stiffness(
-            mount, freq, [0.1e-3, 0.5e-3, 1e-3, 2e-3], harmonics
-        ),
-    }
-
-
-def headline(data, rpm=300.0):
-    """Displacement and force of both mounts at ``rpm`` (the paper's comparison point)."""
-    hyd, rub = data["hydraulic"], data["rubber"]
-    i = int(np.argmin(np.abs(hyd.rpm - rpm)))
-    return {
-        "rpm": float(hyd.rpm[i]),
-        "hydraulic_displacement_m": float(hyd.displacement[i]),
-        "rubber_displacement_m": float(rub.displacement[i]),
-        "hydraulic_force_n": float(hyd.transmitted_force[i]),
-        "rubber_force_n": float(rub.transmitted_force[i]),
-    }
-
-
-def plot(data):
-    """Figs. 5-6 and Figs. 7-8; returns the two Figures."""
-    import matplotlib.pyplot as plt
-
-    fig1, axs = plt.subplots(2, 1, sharex=True, layout="constrained")
-    mountctl.engine_response_plot(data["rubber"], axs, label="rubber", color="k")
-    mountctl.engine_response_plot(data["hydraulic"], axs, label="hydraulic", ls=":")
-    for ax in axs:
-        ax.set_yscale("log")
-    fig2, axs2 = plt.subplots(2, 1, sharex=True, layout="constrained")
-    mountctl.dynamic_stiffness_plot(data["stiffness"], axs2[0], quantity="magnitude")
-    mountctl.dynamic_stiffness_plot(data["stiffness"], axs2[1], quantity="loss_factor")
-    return fig1, fig2
+from mountctl.registry import save_figures
+from mountctl.studies import nonlinear_mount as study
 
 
 def main(argv=None):
-    """Command line: compute, print the comparison at 300 rpm, save the figures."""
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--out", default=".", help="output folder")
-    p.add_argument("--n-rpm", type=int, default=300)
-    p.add_argument("--n-freq", type=int, default=200)
-    p.add_argument("--harmonics", type=int, default=1)
-    args = p.parse_args(argv)
-    data = compute(args.n_rpm, args.n_freq, args.harmonics)
-    h = headline(data)
-    print(
-        f"at {h['rpm']:.0f} rpm: engine displacement {h['hydraulic_displacement_m'] * 1e3:.3f}"
-        f" mm (hydraulic) vs {h['rubber_displacement_m'] * 1e3:.3f} mm (rubber); force "
-        f"{h['hydraulic_force_n']:.0f} N vs {h['rubber_force_n']:.0f} N"
-    )
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    fig1, fig2 = plot(data)
-    fig1.savefig(out / "fig5_6.png", dpi=120)
-    fig2.savefig(out / "fig7_8.png", dpi=120)
-    data["headline"] = h
-    return data
+    """Command line: compute, print the report, save the figures; returns the result."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", default=".", help="output folder")
+    parser.add_argument("--quick", action="store_true", help="coarse grids, fewer harmonics")
+    parser.add_argument("--n-rpm", type=int, help="engine speeds, 50-3000 rpm")
+    parser.add_argument("--n-freq", type=int, help="frequencies of Figs. 7-8, 1-50 Hz")
+    args = parser.parse_args(argv)
+    options = study.settings(args.quick)
+    if args.n_rpm:
+        options["engine"] = {**options["engine"], "n_rpm": args.n_rpm, "n_rpm_multi": args.n_rpm}
+    if args.n_freq:
+        options["stiffness"] = {**options["stiffness"], "n_freq": args.n_freq}
+    result = study.compute(**options, log=print)
+    print("\n".join(study.report(result)))
+    save_figures(study.plot(result), args.out)
+    return result
 
 
 if __name__ == "__main__":
-    import matplotlib
-
-    matplotlib.use("Agg")
     main()

@@ -1,99 +1,151 @@
 """Benchmark: amplitude-frequency maps of the hydraulic mount by harmonic balance.
 
-Run ``python benchmarks/harmonic_balance.py``. A 4-amplitude by 200-frequency map of the Table 3
-mount with its default (Reynolds-dependent, Churchill) friction at H = 1, 7 and 11; the first call
-of each H includes building the CasADi functions (cold), the second is warm. The baseline, measured
-in the same run, is a brute-force time integration (scipy DOP853, same loss law, run to a periodic
-steady state) of a few points of the same map: its per-point time against the H = 11 per-point
-time is the speed-up.
+Run ``python benchmarks/harmonic_balance.py`` (``--large`` adds the 100 000-point row of the
+scaling table). The map is the paper's Figs. 7-8: the Table 3 mount with its default
+(Reynolds-dependent, Churchill) friction, 4 amplitudes (0.1, 0.5, 1, 2 mm) x 200 frequencies
+(1-50 Hz), at H = 1 (eq. 7), 7 and 11; cold (first call, solvers built) and warm.
+
+The baseline, measured in the same run, is the fastest time integration a user would write
+without mountctl: CasADi CVODES on a right-hand side generated to C and compiled with -O3, one
+integrator for every frequency (phase time tau = omega t, omega and the amplitude are
+parameters), the same loss law, run over 60 periods to a periodic steady state (rtol 1e-10),
+the first harmonic of the base force taken over the last period. A time integration cannot
+represent the rubber's frequency-independent hysteresis, so both sides run on the mount with
+eta = 0 for the ratio (the harmonic balance's cost does not depend on eta).
 """
 
 from __future__ import annotations
 
+import argparse
+import dataclasses
 import math
+import os
+import subprocess
+import sys
+import tempfile
 import time
 
+import casadi as ca
 import numpy as np
-from scipy.integrate import solve_ivp
 
 import mountctl
 from mountctl.mount.laws import loss_force
-from mountctl.nonlinear.aft import _aft_solver
-from mountctl.nonlinear.describing import _describing_table
+from mountctl.nonlinear.aft import _build_aft_solver
+from mountctl.nonlinear.describing import _describing_table_cached
+
+FREQ = np.linspace(1.0, 50.0, 200)
+AMPS = np.array([0.1e-3, 0.5e-3, 1e-3, 2e-3])
 
 
-def _time(fn):
-    t = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t, out
+def _time(fn, repeat=1):
+    best, out = math.inf, None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
 
 
-def time_integration_point(mount, amp, freq, periods=60):
-    """First-harmonic stiffness by brute-force integration (eta = 0 for a time-domain form)."""
-    w = 2 * math.pi * freq
-    km, kb, me = mount.k_rubber, mount.k_bulge, mount.equivalent_fluid_mass
+def cvodes_integrator(mount, periods=60, n_out=64, rtol=1e-10):
+    """CVODES in phase time with a compiled right-hand side; returns (integrator, output phases).
 
-    def rhs(t, y):
-        xr = amp * math.sin(w * t)
-        return [y[1], (kb * (xr - y[0]) - float(loss_force(mount, np.float64(y[1])))) / me]
-
-    period = 2 * math.pi / w
-    sol = solve_ivp(
-        rhs,
-        (0, periods * period),
-        [0.0, 0.0],
-        method="DOP853",
-        rtol=1e-10,
-        atol=1e-13,
-        dense_output=True,
+    States x_c and dx_c/dtau; parameters omega (rad/s) and the amplitude X (m);
+    M_e omega^2 x_c'' = K_b (X sin tau - x_c) - f_track(omega x_c').
+    """
+    x = ca.SX.sym("x", 2)
+    p = ca.SX.sym("p", 2)
+    tau = ca.SX.sym("t")
+    w, amp = p[0], p[1]
+    acc = (mount.k_bulge * (amp * ca.sin(tau) - x[0]) - loss_force(mount, w * x[1])) / (
+        mount.equivalent_fluid_mass * w * w
     )
-    t = (periods - 1) * period + period * np.arange(1024) / 1024
-    xr = amp * np.sin(w * t)
-    f = km * xr + kb * (xr - sol.sol(t)[0])
-    return 2 * np.mean(f * np.exp(-1j * w * t)) / (-1j * amp)
+    rhs = ca.Function("rhs", [x, p, tau], [ca.vertcat(x[1], acc)], ["x", "p", "t"], ["ode"])
+    folder = tempfile.mkdtemp(prefix="mountctl-bench-")
+    src = os.path.join(folder, "rhs.c")
+    lib = os.path.join(folder, "rhs.so")
+    cwd = os.getcwd()
+    try:
+        os.chdir(folder)
+        gen = ca.CodeGenerator("rhs.c")
+        gen.add(rhs)
+        gen.add(rhs.jacobian())  # "jac_rhs": CVODES's Newton matrix, also compiled
+        gen.generate()
+    finally:
+        os.chdir(cwd)
+    subprocess.run(["gcc", "-O3", "-shared", "-fPIC", src, "-o", lib], check=True)
+    compiled = ca.external("rhs", lib)
+    xm, pm, tm = ca.MX.sym("x", 2), ca.MX.sym("p", 2), ca.MX.sym("t")
+    dae = {"x": xm, "p": pm, "t": tm, "ode": compiled(xm, pm, tm)}
+    grid = 2 * math.pi * (periods - 1) + 2 * math.pi * np.arange(1, n_out + 1) / n_out
+    opts = {"reltol": rtol, "abstol": 1e-14, "max_num_steps": 500000}
+    return ca.integrator("F", "cvodes", dae, 0.0, list(grid), opts), grid
 
 
-def main():
+def cvodes_stiffness(mount, integrator, grid, amp, freq):
+    """First-harmonic K* = F_1 / X (N/m) of the base force over the last period."""
+    xc = integrator(x0=[0.0, 0.0], p=[2 * math.pi * freq, amp])["xf"].full()[0]
+    xr = amp * np.sin(grid)
+    f = mount.k_rubber * xr + mount.k_bulge * (xr - xc)
+    return 2 * np.mean(f * np.exp(-1j * grid)) / (-1j * amp)
+
+
+def _clear_caches():
+    _build_aft_solver.cache_clear()
+    _describing_table_cached.cache_clear()
+
+
+def main(argv=None):
+    args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    args.add_argument("--large", action="store_true", help="add the 100 000-point scaling row")
+    opts = args.parse_args(argv)
     mount = mountctl.presets.yim2002_mount()
-    freq = np.linspace(1.0, 50.0, 200)
-    amps = np.array([0.1e-3, 0.5e-3, 1e-3, 2e-3])
-    npts = freq.size * amps.size
+    m0 = dataclasses.replace(mount, eta_rubber=0.0, eta_bulge=0.0)
+    npts = FREQ.size * AMPS.size
+    print(f"uptime: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
+    print(f"map: {AMPS.size} amplitudes x {FREQ.size} frequencies = {npts} points, "
+          f"friction={mount.friction!r}")  # fmt: skip
+
+    # the baseline: 8 points spread over the map
+    t_build, (integ, grid) = _time(lambda: cvodes_integrator(m0))
+    pts = [(a, f) for a in AMPS for f in (2.0, 11.0, 25.0, 45.0)][::2]
+    t_int, k_int = _time(lambda: [cvodes_stiffness(m0, integ, grid, a, f) for a, f in pts])
+    per_int = t_int / len(pts)
+
     rows = []
     for h in (1, 7, 11):
-        _aft_solver.cache_clear()
-        _describing_table.cache_clear()
-        cold, _ = _time(lambda h=h: mountctl.dynamic_stiffness(mount, freq, amps, h))
-        warm, res = _time(lambda h=h: mountctl.dynamic_stiffness(mount, freq, amps, h))
+        _clear_caches()
+        cold, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h))
+        warm, res = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h), repeat=3)
         rows.append((h, cold, warm, res))
-    flat = mountctl.presets.yim2002_mount()
-    import dataclasses
-
-    m0 = dataclasses.replace(flat, eta_rubber=0.0, eta_bulge=0.0)
-    pts = [(1e-3, 10.0), (2e-3, 5.0), (0.5e-3, 20.0)]
-    t_int, k_int = _time(lambda: [time_integration_point(m0, a, f) for a, f in pts])
-    per_int = t_int / len(pts)
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
     err = max(abs(kh / ki - 1) for kh, ki in zip(k_hb, k_int, strict=True))
-    print(
-        f"map: {amps.size} amplitudes x {freq.size} frequencies = {npts} points, "
-        f"friction={mount.friction!r}"
-    )
-    print(
-        f"{'method':28s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} "
-        f"{'speed-up vs time int.':>22s}"
-    )
+
+    head = f"{'method':34s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}"
+    print(head)
     for h, cold, warm, _ in rows:
         name = "one-term (eq. 7), H = 1" if h == 1 else f"AFT harmonic balance, H = {h}"
         per = warm / npts
-        print(f"{name:28s} {cold:9.3f} {warm:9.3f} {per * 1e6:15.1f} {per_int / per:22.0f}")
-    print(f"{'time integration (baseline)':28s} {'':9s} {'':9s} {per_int * 1e6:15.0f} {1.0:22.0f}")
-    print(
-        f"H = 11 against the time integration on {len(pts)} points: max relative "
-        f"difference {err:.2e}"
-    )
-    k1, k11 = rows[0][3].stiffness, rows[2][3].stiffness
-    print(f"one-term error against H = 11 over the map: max {np.abs(k1 / k11 - 1).max():.2e}")
+        print(f"{name:34s} {cold:9.3f} {warm:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
+    print(f"{'CVODES, compiled RHS (baseline)':34s} {t_build:9.3f} {'':9s} "
+          f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
+    print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
+
+    print("\nscaling, warm, H = 7 (points = amplitudes x frequencies):")
+    print(f"{'points':>8s} {'time (s)':>9s} {'per point (us)':>15s}")
+    sizes = [(1, 100), (5, 200), (10, 1000), *([(100, 1000)] if opts.large else [])]
+    for na, nf in sizes:
+        amps = np.linspace(0.1e-3, 2e-3, na)
+        freq = np.linspace(1.0, 50.0, nf)
+        dt, _ = _time(lambda a=amps, f=freq: mountctl.dynamic_stiffness(m0, f, a, 7))
+        print(f"{na * nf:8d} {dt:9.3f} {dt / (na * nf) * 1e6:15.1f}")
+    print("\nscaling, warm, 4 x 200 map, against H:")
+    print(f"{'H':>3s} {'time (s)':>9s} {'per point (us)':>15s}")
+    for h in (1, 3, 5, 7, 11, 15):
+        mountctl.dynamic_stiffness(m0, FREQ[:2], AMPS[:1], h)  # build
+        dt, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h))
+        print(f"{h:3d} {dt:9.3f} {dt / npts * 1e6:15.1f}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

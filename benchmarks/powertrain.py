@@ -8,7 +8,10 @@ ratio to a baseline measured in the same run:
   response from the LTI block (:func:`powertrain_block`, ``ct.frequency_response``; rubber
   "viscous", so the two differ away from the reference frequency: timing only);
 * consistent hydraulic modes: the safeguarded secant of :func:`modes` against plain
-  fixed-point iteration f <- g(f) (same tolerance).
+  fixed-point iteration f <- g(f) (same tolerance);
+* the amplitude-dependent response (harmonic balance of the open powertrain block), 200
+  speeds, against the linear batched solve at the same speeds (the price of the nonlinear
+  tracks).
 """
 
 from __future__ import annotations
@@ -20,7 +23,14 @@ import control as ct
 import numpy as np
 from scipy.linalg import eigh
 
-from mountctl.powertrain import engine_excitation, powertrain_block, yim2002_powertrain
+from mountctl.powertrain import (
+    engine_excitation,
+    forced_response,
+    modes,
+    powertrain_block,
+    stiffness_matrix,
+    yim2002_powertrain,
+)
 
 
 def _best(fun, repeat=3):
@@ -35,13 +45,13 @@ def _best(fun, repeat=3):
 
 def _fixed_point_modes(pt, tol=1e-9, max_iter=500):
     m = pt.mass_matrix()
-    lam, vec = eigh(pt.stiffness_matrix(), m)
+    lam, vec = eigh(stiffness_matrix(pt), m)
     out, iters = [], []
     for k in range(6):
         f, ref = math.sqrt(lam[k]) / (2 * math.pi), vec[:, k]
         n_used = -1  # -1: did not converge
         for n in range(1, max_iter + 1):
-            lam_f, v = eigh(pt.stiffness_matrix(f).real, m)
+            lam_f, v = eigh(stiffness_matrix(pt, f).real, m)
             j = int(np.argmax(np.abs(v.T @ m @ ref)))
             g, ref = math.sqrt(lam_f[j]) / (2 * math.pi), v[:, j]
             if abs(g - f) <= tol * f:
@@ -58,7 +68,7 @@ def main():
     rpm = np.linspace(150, 6000, 2000)
     exc = engine_excitation(pt)
     rows = []
-    t_fr, _ = _best(lambda: pt.forced_response(rpm, exc))
+    t_fr, _ = _best(lambda: forced_response(pt, rpm, exc))
     sys = powertrain_block(pt)
     omega = 2 * math.pi * exc.frequencies(rpm)[0]
 
@@ -68,11 +78,15 @@ def main():
 
     t_lti, _ = _best(lti)
     rows.append(("forced response, 2000 speeds", "batched solve", t_fr, t_lti))
-    t_modes, res = _best(lambda: pt.modes(scan=False))
+    t_modes, res = _best(lambda: modes(pt, scan=False))
     t_fp, (f_fp, iters) = _best(lambda: _fixed_point_modes(pt))
     rows.append(("consistent hydraulic modes", "secant", t_modes, t_fp))
-    t_scan, _ = _best(lambda: pt.modes())
+    t_scan, _ = _best(lambda: modes(pt))
     rows.append(("  same, with the root scan", "secant + scan", t_scan, t_fp))
+    r200 = np.linspace(150, 3000, 200)
+    t_hb, _ = _best(lambda: forced_response(pt, r200, exc, amplitude_dependent=True), repeat=1)
+    t_lin, _ = _best(lambda: forced_response(pt, r200, exc))
+    rows.append(("amplitude-dependent response, 200", "harmonic bal.", t_hb, t_lin))
     print(f"{'case':38s} {'method':14s} {'time (s)':>10s} {'baseline (s)':>13s} {'ratio':>8s}")
     for case, meth, t, base in rows:
         print(f"{case:38s} {meth:14s} {t:10.4f} {base:13.4f} {base / t:8.1f}")

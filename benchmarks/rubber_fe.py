@@ -1,4 +1,4 @@
-"""Benchmark: FE main rubber (issue 4) - unknowns, time and stiffness on a mesh sequence.
+"""Benchmark: FE main rubber - unknowns, time and stiffness on a mesh sequence.
 
 Run ``python benchmarks/rubber_fe.py``. For the default :class:`mountctl.fe.MainRubber` with
 Table 1's material, all three load cases (vertical + bulge share one axisymmetric

@@ -78,17 +78,25 @@ def frequency_grid(freq, name: str = "freq") -> np.ndarray:
         raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {f.shape}")
     if f.size == 0:
         raise ValueError(f"{name} is empty: give at least one frequency (Hz)")
-    bad = ~np.isfinite(f) | (f < 0)
+    return _nonnegative(f, name, "Hz", "frequency")
+
+
+def _nonnegative(v: np.ndarray, name: str, unit: str, what: str) -> np.ndarray:
+    bad = ~np.isfinite(v) | (v < 0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"{name}[{i}] = {f[i]!r} Hz is not a finite non-negative frequency")
-    return f
+        raise ValueError(f"{name}[{i}] = {v[i]!r} {unit} is not a finite non-negative {what}")
+    return v
 
 
-def _positive_grid(value, name: str, unit: str, what: str, hint: str = "") -> np.ndarray:
+def _positive_grid(
+    value, name: str, unit: str, what: str, hint: str = "", *, allow_zero: bool = False
+) -> np.ndarray:
     v = _float_array(value, name, unit)
     if v.ndim != 1 or v.size == 0:
         raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got {value!r}")
+    if allow_zero:
+        return _nonnegative(v, name, unit, what)
     bad = ~np.isfinite(v) | (v <= 0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -103,6 +111,69 @@ def amplitude_grid(amplitude, name: str = "amplitude") -> np.ndarray:
     return _positive_grid(amplitude, name, "m", "amplitude", hint)
 
 
-def speed_grid(rpm, name: str = "rpm") -> np.ndarray:
-    """Return a 1-D float array of engine speeds (rev/min); raise unless finite and > 0."""
-    return _positive_grid(rpm, name, "rev/min", "speed")
+def speed_grid(rpm, name: str = "rpm", *, allow_zero: bool = False) -> np.ndarray:
+    """Return a 1-D float array of engine speeds (rev/min); raise unless finite and > 0.
+
+    The one validator of crank speeds: the single mount's engine, the powertrain's excitation
+    and its forced response all use it.
+
+    Parameters
+    ----------
+    rpm : float or array_like
+        Crankshaft speeds, rev/min (a scalar or a non-empty 1-D array).
+    name : str
+        The argument's name, for the error message.
+    allow_zero : bool
+        Accept 0 rev/min (an engine at rest, whose inertia loads vanish).
+
+    Returns
+    -------
+    ndarray
+        1-D float array, rev/min.
+    """
+    return _positive_grid(rpm, name, "rev/min", "speed", allow_zero=allow_zero)
+
+
+def inertia_tensor(name: str, value, size: int = 3) -> np.ndarray:
+    """Return a validated inertia matrix (kg m^2): symmetric, positive definite, physical.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error message.
+    value : array_like
+        The matrix, kg m^2: an inertia tensor is the tensor itself, its off-diagonal entries
+        minus the products of inertia.
+    size : int
+        Its expected size; a 3 x 3 tensor must also obey the triangle inequality of the
+        principal moments, I1 + I2 >= I3.
+
+    Returns
+    -------
+    ndarray
+        The symmetrized matrix, kg m^2.
+    """
+    try:
+        j = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name} must be a {size} x {size} inertia tensor, got {value!r}"
+        ) from None
+    if j.shape != (size, size) or not np.all(np.isfinite(j)):
+        raise ValueError(f"{name} must be a finite {size} x {size} tensor (kg m^2), got {value!r}")
+    asym = np.abs(j - j.T).max()
+    if asym > 1e-9 * np.abs(j).max():
+        raise ValueError(f"{name} is not symmetric: max |J - J^T| = {asym:.3g} kg m^2")
+    j = 0.5 * (j + j.T)
+    p = np.linalg.eigvalsh(j)
+    if p[0] <= 0:
+        raise ValueError(
+            f"{name} is not positive definite: principal moments {np.round(p, 6).tolist()} "
+            "kg m^2 (off-diagonal entries are minus the products of inertia)"
+        )
+    if size == 3 and p[0] + p[1] < p[2] * (1 - 1e-9):
+        raise ValueError(
+            f"{name} is not the inertia of a body: principal moments "
+            f"{np.round(p, 6).tolist()} kg m^2 violate I1 + I2 >= I3"
+        )
+    return j

@@ -1,4 +1,11 @@
-"""The ``mountctl`` command line."""
+"""The ``mountctl`` command line: ``mountctl reproduce --out DIR [--quick] [--only NAME...]``
+runs the registered analyses (:mod:`mountctl.registry`), ``mountctl list`` lists them.
+
+>>> main(["list"])  # doctest: +ELLIPSIS
+rubber_fe                Main rubber by finite elements (Tables 1-2, Figs. 2-3)
+...
+0
+"""
 
 from __future__ import annotations
 
@@ -34,7 +41,19 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Entry point; returns the exit status."""
+    """Entry point of the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 1 on a bad analysis name or an unwritable folder, 2 without
+        a command.
+    """
     parser = _parser()
     args = parser.parse_args(argv)
     if args.command is None:

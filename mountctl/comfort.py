@@ -23,6 +23,18 @@ Wb      0.4    100    16     16     0.55  2.5    0.9   4      0.95  1.024
 
 Wk: vertical whole-body vibration of a seated person (ISO 2631-1); Wd: horizontal; Wb:
 vertical, ISO 2631-4 / BS 6841.
+
+A seat vibrating at 5 Hz with 1 m/s^2 amplitude (RMS 0.71 m/s^2): the weighted RMS is the
+RMS times |Wk| at 5 Hz, where Wk is slightly above one (the band people feel most):
+
+>>> import numpy as np
+>>> from mountctl import comfort
+>>> t = np.linspace(0.0, 20.0, 4001)  # s
+>>> a = np.sin(2 * np.pi * 5.0 * t)  # m/s^2
+>>> round(comfort.rms(t, a), 3), round(float(comfort.weighting_magnitude("Wk", 5.0)[0]), 3)
+(0.707, 1.039)
+>>> round(comfort.weighted_rms(t, a, "Wk", transient=2.0), 2)  # m/s^2
+0.73
 """
 
 from __future__ import annotations
@@ -50,9 +62,26 @@ __all__ = [
 
 @dataclass(frozen=True)
 class WeightingParameters:
-    """Parameters of an ISO 2631 / ISO 8041 frequency weighting (Hz, dimensionless).
+    """Parameters of an ISO 2631 / ISO 8041 frequency weighting.
 
-    ``f5 = f6 = None`` means no upward step.
+    ``f5 = f6 = None`` means no upward step (see the module docstring for the filters).
+
+    Attributes
+    ----------
+    f1, f2 : float
+        Corner frequencies of the high pass and the low pass of the band limiting, Hz.
+    f3, f4 : float
+        Acceleration-velocity transition: zero at f3 and pole pair at f4, Hz.
+    q4 : float
+        Quality factor of the f4 pole pair (dimensionless).
+    f5, f6 : float or None
+        Upward step: zero pair at f5 and pole pair at f6, Hz.
+    q5, q6 : float or None
+        Quality factors of the f5 and f6 pairs (dimensionless).
+    gain : float
+        Overall gain K (dimensionless).
+    standard : str
+        The standard and direction the weighting belongs to.
     """
 
     f1: float
@@ -132,7 +161,20 @@ def weighting(name: str) -> ct.TransferFunction:
 
 
 def weighting_magnitude(name: str, freq) -> np.ndarray:
-    """|W(i 2 pi f)| of a weighting at the frequencies ``freq`` (Hz)."""
+    """|W(i 2 pi f)| of a weighting at the frequencies ``freq`` (Hz).
+
+    Parameters
+    ----------
+    name : {"Wk", "Wd", "Wb"}
+        The weighting, see :func:`weighting`.
+    freq : float or array_like
+        Frequencies, Hz (finite, non-negative).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless gains, one per frequency.
+    """
     f = frequency_grid(freq)
     w = weighting(name)
     resp = ct.frequency_response(w, 2 * math.pi * f).complex
@@ -159,8 +201,22 @@ def _time_grid(time, signal):
 def weighted_signal(time, signal, name: str) -> np.ndarray:
     """The frequency-weighted time history, m/s^2 (exact for a piecewise-linear input).
 
-    ``signal`` (m/s^2) is filtered through :func:`weighting` with python-control's
+    ``signal`` is filtered through :func:`weighting` with python-control's
     ``forced_response`` from zero initial state.
+
+    Parameters
+    ----------
+    time : array_like
+        Uniformly spaced, increasing time points, s.
+    signal : array_like
+        Acceleration at ``time``, m/s^2.
+    name : {"Wk", "Wd", "Wb"}
+        The weighting.
+
+    Returns
+    -------
+    ndarray
+        Weighted acceleration at ``time``, m/s^2.
     """
     t, x = _time_grid(time, signal)
     w = ct.ss(weighting(name))
@@ -168,7 +224,21 @@ def weighted_signal(time, signal, name: str) -> np.ndarray:
 
 
 def rms(time, signal, *, transient: float = 0.0) -> float:
-    """Root mean square of a uniformly sampled signal over ``time >= time[0] + transient``."""
+    """Root mean square of a uniformly sampled signal over ``time >= time[0] + transient``.
+
+    Parameters
+    ----------
+    time : array_like
+        Uniformly spaced, increasing time points, s.
+    signal : array_like
+        The signal at ``time`` (its RMS has the signal's units, e.g. m/s^2).
+    transient : float
+        Seconds at the start left out of the mean.
+
+    Returns
+    -------
+    float
+    """
     t, x = _time_grid(time, signal)
     keep = t >= t[0] + transient
     if keep.sum() < 2:
@@ -190,6 +260,10 @@ def weighted_rms(time, signal, name: str = "Wk", *, transient: float = 0.0) -> f
     transient : float
         Seconds at the start left out of the mean (the filter's start-up; the weighting's
         0.4 Hz high pass settles in about 2 s).
+
+    Returns
+    -------
+    float
     """
     t = np.asarray(time, dtype=float)
     return rms(t, weighted_signal(t, signal, name), transient=transient)
@@ -211,6 +285,11 @@ def weighted_rms_psd(freq, psd, name: str = "Wk") -> float:
     psd : array_like
         One-sided PSD S_a(f), (m/s^2)^2/Hz.
     name : {"Wk", "Wd", "Wb"}
+        The weighting.
+
+    Returns
+    -------
+    float
     """
     f = frequency_grid(freq)
     s = np.asarray(psd, dtype=float)

@@ -1,10 +1,14 @@
 """Registry of the analyses that ``mountctl reproduce`` runs.
 
 An analysis is a function ``run(ctx) -> None`` registered with :func:`register`; it lives in a
-module of :mod:`mountctl.studies`, which :func:`discover` imports (every module there is found
-automatically: a new study is a new file, the CLI is not touched). Through the
-:class:`Context` it saves figures, adds headline numbers to ``summary.json`` (dotted keys become
-nested objects) and writes a section of ``report.md``.
+module of :mod:`mountctl.studies`, which :func:`discover` imports by name (every module there is
+found automatically: a new study is a new file, the CLI is not touched). Each study computes a
+frozen result, draws its figures from it and writes its report from it; ``run`` hands the three
+to :meth:`Context.publish`, which saves the figures, adds the headline numbers to
+``summary.json`` (dotted keys become nested objects) and appends the sections of ``report.md``.
+
+>>> [a.name for a in analyses()]
+['rubber_fe', 'linear_mount', 'nonlinear_mount', 'powertrain', 'vehicle']
 """
 
 from __future__ import annotations
@@ -13,18 +17,41 @@ import importlib
 import json
 import pkgutil
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Analysis", "Context", "analyses", "discover", "register", "run_all"]
+from . import studies
+
+__all__ = [
+    "Analysis",
+    "Context",
+    "analyses",
+    "discover",
+    "figure_markdown",
+    "register",
+    "run_all",
+    "save_figures",
+]
 
 
 @dataclass(frozen=True)
 class Analysis:
-    """A registered analysis: a name, a title, an order key and its run function."""
+    """A registered analysis.
+
+    Attributes
+    ----------
+    name : str
+        Short name, used by ``mountctl reproduce --only``.
+    title : str
+        Section title in ``report.md``.
+    run : callable
+        ``run(ctx)`` with a :class:`Context`.
+    order : int
+        Sort key of the run order (smaller first).
+    """
 
     name: str
     title: str
@@ -36,7 +63,22 @@ _REGISTRY: dict[str, Analysis] = {}
 
 
 def register(name: str, title: str, order: int = 100):
-    """Decorator: register ``run(ctx)`` under ``name``; duplicate names raise."""
+    """Decorator: register ``run(ctx)`` under ``name``; duplicate names raise.
+
+    Parameters
+    ----------
+    name : str
+        Short name of the analysis.
+    title : str
+        Section title in ``report.md``.
+    order : int
+        Sort key of the run order (smaller first).
+
+    Returns
+    -------
+    callable
+        The decorator; it returns the function unchanged.
+    """
 
     def deco(func):
         if name in _REGISTRY and _REGISTRY[name].run is not func:
@@ -49,14 +91,17 @@ def register(name: str, title: str, order: int = 100):
 
 def discover() -> None:
     """Import every module of :mod:`mountctl.studies` so that they register."""
-    from . import studies
-
     for mod in pkgutil.iter_modules(studies.__path__):
         importlib.import_module(f"{studies.__name__}.{mod.name}")
 
 
 def analyses() -> list[Analysis]:
-    """All registered analyses, in run order."""
+    """All registered analyses, in run order.
+
+    Returns
+    -------
+    list of Analysis
+    """
     discover()
     return sorted(_REGISTRY.values(), key=lambda a: (a.order, a.name))
 
@@ -73,9 +118,74 @@ def _jsonable(value):
     return value
 
 
+def figure_markdown(filename: str, caption: str) -> str:
+    """The Markdown that shows a saved figure with its caption in ``report.md``.
+
+    Parameters
+    ----------
+    filename : str
+        File name of the figure in the output folder.
+    caption : str
+        Caption text.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> figure_markdown("a.png", "A figure")
+    '![A figure](a.png)\\n\\n*A figure*\\n'
+    """
+    return f"![{caption}]({filename})\n\n*{caption}*\n"
+
+
+def save_figures(figures: Mapping, out, *, dpi: int = 120) -> list[Path]:
+    """Save figures as PNG files in a folder and close them.
+
+    Parameters
+    ----------
+    figures : mapping of str to matplotlib.figure.Figure
+        File name to figure, as a study's ``plot`` returns them.
+    out : path-like
+        Output folder, created if missing.
+    dpi : int
+        Resolution, dots per inch.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for filename, fig in figures.items():
+        fig.savefig(out / filename, dpi=dpi)
+        plt.close(fig)
+        paths.append(out / filename)
+    return paths
+
+
 @dataclass
 class Context:
-    """What an analysis gets: output folder, the quick flag, and sinks for results."""
+    """What an analysis gets: output folder, the quick flag, and sinks for results.
+
+    Attributes
+    ----------
+    out : Path
+        Output folder (exists).
+    quick : bool
+        Coarse grids, for a fast check.
+    progress : bool
+        Print progress messages to stderr.
+    summary : dict
+        The nested headline numbers written to ``summary.json``.
+    sections : list of str
+        The Markdown sections of ``report.md``.
+    """
 
     out: Path
     quick: bool = False
@@ -84,16 +194,35 @@ class Context:
     sections: list[str] = field(default_factory=list)
 
     def savefig(self, fig, filename: str, caption: str) -> str:
-        """Save a figure as PNG in the output folder; return the markdown that shows it."""
-        path = self.out / filename
-        fig.savefig(path, dpi=120)
-        import matplotlib.pyplot as plt
+        """Save a figure as PNG in the output folder and close it.
 
-        plt.close(fig)
-        return f"![{caption}]({filename})\n\n*{caption}*\n"
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure
+            The figure.
+        filename : str
+            File name in the output folder.
+        caption : str
+            Caption of the figure.
+
+        Returns
+        -------
+        str
+            The Markdown that shows it (:func:`figure_markdown`).
+        """
+        save_figures({filename: fig}, self.out)
+        return figure_markdown(filename, caption)
 
     def record(self, key: str, value) -> None:
-        """Add a headline number: ``record("mount.fluid_resonance_hz", 11.1)``."""
+        """Add a headline number: ``record("mount.fluid_resonance_hz", 11.1)``.
+
+        Parameters
+        ----------
+        key : str
+            Dotted key; each dot opens a nested object of ``summary.json``.
+        value : float, array_like, dict or None
+            The value (SI units, as the key says); NumPy values become JSON numbers.
+        """
         node = self.summary
         parts = key.split(".")
         for p in parts[:-1]:
@@ -103,17 +232,64 @@ class Context:
         node[parts[-1]] = _jsonable(value)
 
     def report(self, markdown: str) -> None:
-        """Append a markdown section to ``report.md``."""
+        """Append a Markdown section to ``report.md``.
+
+        Parameters
+        ----------
+        markdown : str
+            The section.
+        """
         self.sections.append(markdown.strip() + "\n")
 
+    def publish(self, summary: Mapping, figures: Mapping, sections: Iterable[str]) -> None:
+        """Record a study's headline numbers, save its figures and append its report.
+
+        Parameters
+        ----------
+        summary : mapping of str to value
+            Dotted keys and values, see :meth:`record`.
+        figures : mapping of str to Figure
+            File name in the output folder to figure; each is saved and closed.
+        sections : iterable of str
+            Markdown sections, see :meth:`report`; they show the figures by file name.
+        """
+        for key, value in summary.items():
+            self.record(key, value)
+        save_figures(figures, self.out)
+        for section in sections:
+            self.report(section)
+
     def log(self, message: str) -> None:
-        """Progress message, on a terminal only."""
+        """Progress message, on a terminal only.
+
+        Parameters
+        ----------
+        message : str
+            One line.
+        """
         if self.progress:
             print(message, file=sys.stderr, flush=True)
 
 
 def run_all(out: Path, *, quick: bool = False, only=None, progress=None) -> Context:
-    """Run the registered analyses (or those named in ``only``) and write the outputs."""
+    """Run the registered analyses (or those named in ``only``) and write the outputs.
+
+    Parameters
+    ----------
+    out : path-like
+        Output folder, created if missing: PNG figures, ``summary.json``, ``report.md``.
+    quick : bool
+        Coarse grids, for a fast check.
+    only : sequence of str, optional
+        Names of the analyses to run (default: all); an unknown name raises.
+    progress : bool, optional
+        Progress messages on stderr (default: when stderr is a terminal).
+
+    Returns
+    -------
+    Context
+        With the summary and the report sections.
+    """
     import matplotlib
 
     matplotlib.use("Agg")

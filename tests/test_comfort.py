@@ -25,7 +25,7 @@ def test_weighting_matches_iso_2631_table_3(name, table):
     assert got == pytest.approx(table, rel=4e-3)
 
 
-def test_issue_spot_values():
+def test_wk_and_wd_spot_values():
     wk = comfort.weighting_magnitude("Wk", [1.0, 4.0, 8.0, 16.0])
     assert wk == pytest.approx([0.482, 0.967, 1.036, 0.768], abs=1e-3)
     wd = comfort.weighting_magnitude("Wd", [1.0, 2.0, 10.0])

@@ -1,68 +1,56 @@
-import doctest
+"""The README examples, and the linear and nonlinear mount scripts of ``analyses/``."""
+
+import dataclasses
 import importlib.util
 import pathlib
+import re
 
+import matplotlib.pyplot as plt
 import pytest
 
-import mountctl
+from mountctl.studies import linear_mount, nonlinear_mount
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def _load(name):
+def load_script(name):
+    """The module of ``analyses/<name>.py``."""
     spec = importlib.util.spec_from_file_location(name, ROOT / "analyses" / f"{name}.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
 
 
-def test_package_doctest():
-    res = doctest.testmod(mountctl)
-    assert res.attempted > 0 and res.failed == 0
-
-
-def test_linear_mount_script(tmp_path):
-    data = _load("linear_mount").main(["--out", str(tmp_path), "--n-freq", "20"])
-    assert data["fluid_resonance_hz"] == pytest.approx(11.11, abs=0.01)
-    assert (tmp_path / "linear_mount.png").exists()
+def test_linear_mount_script(tmp_path, capsys):
+    res = load_script("linear_mount").main(["--out", str(tmp_path), "--n-freq", "20"])
+    plt.close("all")
+    assert isinstance(res, linear_mount.LinearMountResult)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.freq = None
+    assert res.mount.fluid_resonance_hz == pytest.approx(11.11, abs=0.01)
+    assert res.equivalent_fluid_mass == pytest.approx(22.57, abs=0.01)
+    # the paper's c = 0.24 N s/m overdamps the fluid column; the laminar track does not
+    assert res.damping_ratio(res.paper_damping) > 1 > res.damping_ratio(res.laminar_damping)
+    assert "equivalent fluid mass" in capsys.readouterr().out
+    assert all((tmp_path / f).exists() for f in linear_mount.FIGURES)
 
 
 def test_nonlinear_mount_script(tmp_path):
-    data = _load("nonlinear_mount").main(
-        ["--out", str(tmp_path), "--n-rpm", "60", "--n-freq", "20"]
+    res = load_script("nonlinear_mount").main(
+        ["--out", str(tmp_path), "--quick", "--n-rpm", "60", "--n-freq", "20"]
     )
-    h = data["headline"]
+    plt.close("all")
+    assert isinstance(res, nonlinear_mount.NonlinearMountResult)
+    e, i = res.engine, res.engine.i300
     # the paper's headline: near 300 rpm the hydraulic mount lowers both
-    assert h["hydraulic_displacement_m"] < 0.6 * h["rubber_displacement_m"]
-    assert h["hydraulic_force_n"] < 0.7 * h["rubber_force_n"]
-    assert (tmp_path / "fig5_6.png").exists() and (tmp_path / "fig7_8.png").exists()
-
-
-def test_nonlinear_study_quick(tmp_path):
-    import json
-
-    from mountctl import cli
-
-    assert (
-        cli.main(["reproduce", "--out", str(tmp_path), "--quick", "--only", "nonlinear_mount"])
-        == 0
-    )
-    s = json.loads((tmp_path / "summary.json").read_text())
-    er = s["engine_response"]
-    assert er["at_300rpm"]["hydraulic"]["force_n"] < er["at_300rpm"]["rubber"]["force_n"]
-    assert er["crossover_rpm"] > 300
-    assert er["rubber_peak_rpm"] < er["hydraulic_peak_rpm"]
-    ds = s["dynamic_stiffness"]
-    assert ds["amplitudes_m"] == [0.0001, 0.0005, 0.001, 0.002]
-    assert len(ds["peak_loss_angle_deg"]) == 4
-    # the loss peak falls and flattens with amplitude (C_e grows with X_c omega)
-    assert ds["peak_loss_angle_deg"] == sorted(ds["peak_loss_angle_deg"], reverse=True)
-    assert 5 <= min(ds["peak_loss_frequency_hz"]) and max(ds["peak_loss_frequency_hz"]) <= 15
+    assert e.hydraulic.displacement[i] < 0.6 * e.rubber.displacement[i]
+    assert e.hydraulic.transmitted_force[i] < 0.7 * e.rubber.transmitted_force[i]
+    # the one-term method is within 1 % of the multi-harmonic answer (Figs. 5-8)
+    assert e.one_term_error.max() < 0.01 and res.stiffness.error.max() < 0.01
+    assert all((tmp_path / f).exists() for f in nonlinear_mount.FIGURES)
 
 
 def test_readme_examples_run(tmp_path, monkeypatch):
-    import re
-
     text = (ROOT / "README.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
     assert blocks

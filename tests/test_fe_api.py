@@ -141,3 +141,16 @@ def test_plots_return_axes():
     with pytest.raises(ValueError, match="FEResult"):
         fe.deformed_shape_plot(MainRubber())
     plt.close("all")
+
+
+def test_module_paths_keep_their_names():
+    # the result object, the case table and the mesher live in their own modules; the
+    # modules that held them still export them
+    from mountctl.fe import cases, geometry, mesh, result
+    from mountctl.fe.solve import CASES, FEResult
+
+    assert CASES is cases.CASES is fe.CASES
+    assert FEResult is result.FEResult is fe.FEResult
+    assert geometry.mapped_quad_mesh is mesh.mapped_quad_mesh is fe.mapped_quad_mesh
+    assert geometry.DEFAULT_GRADING == mesh.DEFAULT_GRADING == fe.DEFAULT_GRADING
+    assert callable(fe.solve) and fe.solve.__module__ == "mountctl.fe.solve"

@@ -37,7 +37,7 @@ def test_default_shape_matches_table2(default_result):
 
 
 def test_loss_factors_are_the_materials_not_table2(default_result):
-    """Homogeneous eta = 0.08: Table 2's 0.077 and 0.050 cannot come out (issue item 2)."""
+    """Homogeneous eta = 0.08: Table 2's 0.077 and 0.050 cannot come out."""
     for case in TABLE2:
         assert getattr(default_result, case).loss_factor == pytest.approx(0.08, abs=1e-12)
     paper = yim2002_mount()

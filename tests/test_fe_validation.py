@@ -1,4 +1,4 @@
-"""FE validation against closed forms (issue 4, item 7).
+"""FE validation against closed forms.
 
 Long-bush formulas hold away from the free ends, so the stiffness per unit length is taken
 from the difference of two lengths, K(2L) - K(L), which cancels the two identical end zones.
@@ -8,8 +8,8 @@ The oracles are textbook elasticity, derived independently of the code:
 * torsion: K = 4 pi L G / (1/a^2 - 1/b^2) (no end effect: u_theta(r) leaves the ends free);
 * radial (plane strain, Michell's n = 1 solution with u(a) = (1, -1), u(b) = 0):
   K / (G L) = 8 pi (1 - nu)(3 - 4 nu)(beta^2 + 1) /
-  ((3 - 4 nu)^2 (beta^2 + 1) ln beta - (beta^2 - 1)), beta = b/a, which at nu = 1/2 is the
-  issue's 4 pi (beta^2 + 1) / ((beta^2 + 1) ln beta - (beta^2 - 1));
+  ((3 - 4 nu)^2 (beta^2 + 1) ln beta - (beta^2 - 1)), beta = b/a, which at nu = 1/2 is
+  4 pi (beta^2 + 1) / ((beta^2 + 1) ln beta - (beta^2 - 1));
 * Lame tube in plane strain, inner pressure p, outer surface free:
   u(a) = p a ((1 - 2 nu) a^2 + b^2) / (2 G (b^2 - a^2)), dV/dp = 2 pi a L u(a) / p;
 * axial bush with inertia: u(r) = A J0(k r) + B Y0(k r), k^2 = rho omega^2 / G*.
@@ -53,7 +53,7 @@ def radial_closed_form(nu, beta=B / A):
 
 
 def test_radial_closed_form_limit():
-    # the compressible formula tends to the issue's incompressible one
+    # the compressible formula tends to the incompressible one
     assert radial_closed_form(0.5 - 1e-10) == pytest.approx(radial_closed_form(0.5), rel=1e-6)
 
 

@@ -1,4 +1,4 @@
-"""Bad input gets a clear error naming the parameter and the value (review findings)."""
+"""Bad input gets a clear error naming the parameter and the value in every wing."""
 
 import dataclasses
 import subprocess
@@ -116,7 +116,7 @@ def test_result_method_labels(mount, rubber):
     assert mountctl.dynamic_stiffness(mount, [10.0], 1e-3, 3).force_harmonics.shape == (1, 1, 4)
 
 
-def test_review_two_inputs():
+def test_inputs_of_fe_comfort_and_powertrain():
     from mountctl import comfort, fe, powertrain
 
     assert comfort.weighting("wk") is not None
@@ -127,7 +127,7 @@ def test_review_two_inputs():
     with pytest.raises(ValueError, match="hundreds of thousands"):
         fe.MainRubber().mesh(1e-6)
     rubber_pt = mountctl.presets.yim2002_powertrain(mount="rubber")
-    assert rubber_pt.modes().frequencies.size == 6
+    assert powertrain.modes(rubber_pt).frequencies.size == 6
     ct_ = powertrain.yim2002_crank_train()
     with pytest.raises(ValueError, match="cylinders"):
         dataclasses.replace(ct_, cylinders=4.0)

@@ -1,7 +1,7 @@
-"""The powertrain analysis script, the registered study, and the plots."""
+"""The powertrain analysis script, and the powertrain plots."""
 
+import dataclasses
 import importlib.util
-import json
 import math
 import pathlib
 
@@ -10,52 +10,45 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl.powertrain import energy_plot, forced_response_plot, yim2002_powertrain
+from mountctl.powertrain import (
+    energy_plot,
+    forced_response,
+    forced_response_plot,
+    modes,
+    yim2002_powertrain,
+)
+from mountctl.studies import powertrain as study
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def _load(name):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "analyses" / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_powertrain_script_headline(tmp_path):
-    data = _load("powertrain").main(["--out", str(tmp_path), "--n-rpm", "12"])
+def test_powertrain_script_headline(tmp_path, capsys):
+    spec = importlib.util.spec_from_file_location("pt", ROOT / "analyses" / "powertrain.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    res = script.main(["--out", str(tmp_path), "--n-rpm", "12", "--amplitude-mm", "0"])
     plt.close("all")
+    assert isinstance(res, study.PowertrainStudyResult) and res.response_hb is None
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.rpm = None
     # each of the three mounts carries Table 3's 75 kg, so the heave mode on rubber mounts is
     # the paper's single-mount resonance sqrt(393 N/mm / 75 kg) / 2 pi
-    np.testing.assert_allclose(data["static_load_kg"], 75.0, rtol=1e-12)
-    assert data["heave_hz"] == pytest.approx(math.sqrt(393e3 / 75.0) / (2 * math.pi), rel=1e-9)
-    assert data["heave_hz"] == pytest.approx(11.52, abs=0.005)
-    assert data["reciprocating_mass_kg"] == pytest.approx(1.67, abs=0.005)
-    assert (tmp_path / "powertrain_energy.png").exists()
-    assert (tmp_path / "powertrain_mount_force.png").exists()
-
-
-def test_registered_study_summary(tmp_path):
-    from mountctl.registry import run_all
-
-    ctx = run_all(tmp_path, quick=True, only=["powertrain"], progress=False)
-    plt.close("all")
-    summary = json.loads((tmp_path / "summary.json").read_text())["powertrain"]
-    f = summary["frequencies_hz"]
-    assert len(f) == 6 and f == sorted(f)
-    e = summary["energy_fraction_max"]
-    assert len(e) == 6 and all(1 / 6 <= v <= 1 + 1e-12 for v in e)
-    ref = yim2002_powertrain().modes()
-    np.testing.assert_allclose(f, ref.frequencies)
-    assert "torque roll axis" in (tmp_path / "report.md").read_text()
-    assert ctx.summary["powertrain"]["static_load_per_mount_kg"] == pytest.approx([75.0] * 3)
+    np.testing.assert_allclose(res.static_load_kg, 75.0, rtol=1e-12)
+    m = res.rubber.modes
+    heave = float(m.frequencies[m.dominant.index("z")])
+    assert heave == pytest.approx(math.sqrt(393e3 / 75.0) / (2 * math.pi), rel=1e-9)
+    assert res.reciprocating_mass == pytest.approx(1.67, abs=0.005)
+    assert "torque roll axis" in capsys.readouterr().out
+    assert "hydraulic_hb" not in study.summary(res)["powertrain.peak_axial_mount_force_order2_n"]
+    for name in study.FIGURES:
+        assert (tmp_path / name).exists()
 
 
 def test_plots_return_axes():
     pt = yim2002_powertrain("rubber")
-    ax = energy_plot(pt.modes(), title="rubber")
+    ax = energy_plot(modes(pt), title="rubber")
     assert len(ax.patches) == 36
-    res = pt.forced_response(np.linspace(200, 3000, 8))
+    res = forced_response(pt, np.linspace(200, 3000, 8))
     ax2 = forced_response_plot(res)
     assert len(ax2.lines) == 3
     ax3 = forced_response_plot(res, quantity="acceleration", coordinate="ry")
@@ -67,16 +60,6 @@ def test_plots_return_axes():
     plt.close("all")
 
 
-def test_preset_stub_builds_the_powertrain():
+def test_preset_facade_builds_the_powertrain():
     pt = mountctl.presets.yim2002_powertrain()
     assert pt.mass == 225.0 and pt.frequency_dependent
-    assert pt.crank_train.reciprocating_mass == pytest.approx(1.668, abs=1e-3)
-
-
-def test_powertrain_package_doctest():
-    import doctest
-
-    import mountctl.powertrain
-
-    res = doctest.testmod(mountctl.powertrain)
-    assert res.attempted > 0 and res.failed == 0

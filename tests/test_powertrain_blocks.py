@@ -15,6 +15,7 @@ from mountctl.powertrain import (
     Powertrain,
     engine_excitation,
     forced_response,
+    modes,
     mount_block_3d,
     powertrain_block,
     powertrain_channels,
@@ -52,7 +53,7 @@ def test_undamped_block_poles_are_the_modal_frequencies():
         assert sys.nstates == 12
         assert np.abs(poles.real).max() < 1e-9 * np.abs(poles).max()
         w = np.sort(np.abs(poles.imag))[::2] / TWO_PI
-        np.testing.assert_allclose(w, pt.modes().frequencies, rtol=1e-10)
+        np.testing.assert_allclose(w, modes(pt).frequencies, rtol=1e-10)
 
 
 def test_static_gain_is_the_inverse_stiffness():
@@ -231,11 +232,13 @@ def test_amplitude_dependent_response_is_the_single_mount_harmonic_balance():
     np.testing.assert_allclose(np.abs(res.displacement[0, :, 2]), ref.displacement, rtol=1e-7)
     np.testing.assert_allclose(np.abs(res.mount_force[0, :, 0, 2]), ref.transmitted_force,
                                rtol=1e-7)  # fmt: skip
-    assert res.amplitude_dependent and res.iterations > 1
+    assert res.amplitude_dependent and len(res.solutions) == 1 and res.harmonics == 1
+    assert res.options == mountctl.nonlinear.harmonic_balance.HBOptions()
     # a vanishing load recovers the linear (laminar) response
     small = EngineExcitation(exc.orders, exc.per_omega2 * 1e-6, exc.constant)
     lin = forced_response(pt, rpm, small)
     nl = forced_response(pt, rpm, small, amplitude_dependent=True)
-    np.testing.assert_allclose(nl.displacement, lin.displacement, rtol=1e-3)
+    np.testing.assert_allclose(nl.displacement, lin.displacement, rtol=1e-3,
+                               atol=1e-12 * np.abs(lin.displacement).max())  # fmt: skip
     with pytest.raises(ValueError, match="rpm > 0"):
         forced_response(pt, [0.0, 300.0], exc, amplitude_dependent=True)

@@ -1,5 +1,6 @@
 """Powertrain model: independent M/K assembly, Table 4 reading, layout, bad input."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -7,10 +8,13 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import mountctl
+from mountctl.mount.params import Engine
 from mountctl.powertrain import (
-    CrankTrain,
     Mount,
     Powertrain,
+    mount_stiffness,
+    static_deflection,
+    stiffness_matrix,
     table4_inertia,
     yim2002_crank_train,
     yim2002_inertia,
@@ -58,7 +62,7 @@ def test_mass_and_stiffness_match_independent_assembly():
         inertia=inertia,
         mounts=[Mount(r, k, orientation=rot, loss_factor=0.1) for r, rot, k in layout],
     )
-    np.testing.assert_allclose(pt2.stiffness_matrix(12.0), k_ref * (1 + 0.1j), rtol=1e-12)
+    np.testing.assert_allclose(stiffness_matrix(pt2, 12.0), k_ref * (1 + 0.1j), rtol=1e-12)
 
 
 def test_foundation_mount_axes_hydraulic_along_w():
@@ -66,12 +70,12 @@ def test_foundation_mount_axes_hydraulic_along_w():
     rot = Rotation.from_euler("xyz", [0.3, -0.5, 0.2]).as_matrix()
     m = Mount((0.1, 0.2, 0.3), hyd, orientation=rot)
     np.testing.assert_allclose(m.static_stiffness, [116e3, 116e3, 393e3])
-    k = m.local_stiffness([5.0, 20.0])
+    k = mount_stiffness(m, [5.0, 20.0])
     ref = mountctl.dynamic_stiffness(hyd, [5.0, 20.0]).stiffness[0]
     np.testing.assert_allclose(k[:, 2], ref)
     np.testing.assert_allclose(k[:, 0], 116e3 * (1 + 0.05j))
     rub = Mount((0, 0, 0), mountctl.presets.yim2002_rubber_mount())
-    np.testing.assert_allclose(rub.local_stiffness(7.0)[0, 2], 393e3 * (1 + 0.077j))
+    np.testing.assert_allclose(mount_stiffness(rub, 7.0)[0, 2], 393e3 * (1 + 0.077j))
 
 
 def test_table4_reading_reciprocating_mass():
@@ -83,7 +87,8 @@ def test_table4_reading_reciprocating_mass():
     assert ct.reciprocating_mass == pytest.approx(eng.reciprocating_mass, abs=0.005)
     assert (ct.crank_radius, ct.rod_length) == (eng.crank_radius, eng.rod_length)
     assert ct.rod_cg_big_end + ct.rod_cg_small_end == pytest.approx(ct.rod_length)
-    e = ct.engine(75.0)
+    assert ct.mass is None and ct.piston_mass == pytest.approx(1.34, rel=1e-14)
+    e = dataclasses.replace(ct, mass=75.0)
     assert e.shaking_force_amplitude(3000.0) == pytest.approx(
         4 * 1.668 * (2 * math.pi * 50) ** 2 * 0.0445**2 / 0.155, rel=1e-3
     )
@@ -110,7 +115,7 @@ def test_default_layout_shares_the_weight_equally():
     # three identical mounts, CG at their plan centroid: each carries Table 3's M_en = 75 kg
     for kind in ("rubber", "hydraulic"):
         pt = yim2002_powertrain(kind)
-        q, forces = pt.static_deflection(9.81)
+        q, forces = static_deflection(pt, 9.81)
         np.testing.assert_allclose(forces[:, 2], 75.0 * 9.81, rtol=1e-12)
         np.testing.assert_allclose(forces[:, :2], 0.0, atol=1e-9)
         assert q[2] == pytest.approx(-75.0 * 9.81 / 393e3, rel=1e-12)
@@ -181,15 +186,25 @@ def replace_name(m, name):
 
 def test_bad_crank_train_raises():
     ok = dict(
-        piston_mass=1.34, rod_mass=1.13, rod_inertia=0.00349, rod_cg_big_end=0.045,
-        rod_cg_small_end=0.11, crank_radius=0.0445, rod_length=0.155,
+        mass=None, reciprocating_mass=1.34 + 1.13 * 0.045 / 0.155, crank_radius=0.0445,
+        rod_length=0.155, rod_mass=1.13, rod_inertia=0.00349, rod_cg_big_end=0.045,
     )  # fmt: skip
-    CrankTrain(**ok)
-    with pytest.raises(ValueError, match="must equal rod_length"):
-        CrankTrain(**{**ok, "rod_cg_small_end": 0.12})
+    assert Engine(**ok) == yim2002_crank_train()
+    with pytest.raises(ValueError, match="exceeds rod_length"):
+        Engine(**{**ok, "rod_cg_big_end": 0.2})
     with pytest.raises(ValueError, match="smaller than rod_length"):
-        CrankTrain(**{**ok, "crank_radius": 0.2, "rod_length": 0.155})
+        Engine(**{**ok, "crank_radius": 0.2, "rod_length": 0.155})
     with pytest.raises(ValueError, match="in-line four"):
-        CrankTrain(**ok, cylinders=6)
+        Engine(**ok, cylinders=6)
+    with pytest.raises(ValueError, match="in-line four"):
+        Engine(**ok, cylinders=4.0)
     with pytest.raises(ValueError, match="rod_inertia"):
-        CrankTrain(**{**ok, "rod_inertia": -1.0})
+        Engine(**{**ok, "rod_inertia": -1.0})
+    with pytest.raises(ValueError, match="small-end share"):
+        Engine(**{**ok, "reciprocating_mass": 0.3})
+    with pytest.raises(ValueError, match="reciprocating_mass is required"):
+        Engine(mass=75.0, crank_radius=0.0445, rod_length=0.155)
+    with pytest.raises(ValueError, match="no mass on the mount"):
+        mountctl.engine_response(mountctl.presets.yim2002_mount(), yim2002_crank_train(), [900.0])
+    with pytest.raises(ValueError, match="crank_train must be an Engine"):
+        Powertrain(200.0, np.eye(3) * 10, _mounts(), crank_train="I4")

@@ -13,6 +13,7 @@ from mountctl.powertrain import (
     Mount,
     Powertrain,
     elastic_centre,
+    modes,
     powertrain_block,
     rigid_body_block,
     torque_roll_axis,
@@ -30,7 +31,7 @@ def _symmetric(a=0.35, b=0.25, h=0.0, k=(8e4, 1.2e5, 2.5e5), j=(9.0, 14.0, 12.0)
 
 def test_symmetric_layout_closed_forms_all_six():
     a, b, (kx, ky, kz), (jx, jy, jz), m = 0.35, 0.25, (8e4, 1.2e5, 2.5e5), (9.0, 14.0, 12.0), 150
-    res = _symmetric().modes()
+    res = modes(_symmetric())
     expected = {
         "x": math.sqrt(4 * kx / m),
         "y": math.sqrt(4 * ky / m),
@@ -57,7 +58,7 @@ def test_mounts_above_cg_couple_x_with_ry_in_closed_form():
         (9, 14, 12),
         150,
     )
-    res = _symmetric(h=h).modes()
+    res = modes(_symmetric(h=h))
     # 2 x 2 blocks: (x, ry) and (y, rx); z and rz stay alone
     pairs = {
         "x-ry": ([[4 * kx, 4 * kx * h], [4 * kx * h, 4 * (kz * a**2 + kx * h**2)]], [m, jy]),
@@ -75,7 +76,7 @@ def test_mounts_above_cg_couple_x_with_ry_in_closed_form():
 
 
 def test_energy_and_shapes_are_consistent():
-    res = yim2002_powertrain("rubber").modes()
+    res = modes(yim2002_powertrain("rubber"))
     m = res.powertrain.mass_matrix()
     np.testing.assert_allclose(res.energy.sum(axis=0), 1.0, atol=1e-12)
     np.testing.assert_allclose(res.shapes.T @ m @ res.shapes, np.eye(6), atol=1e-12)
@@ -96,11 +97,11 @@ def test_torque_roll_axis_is_the_free_body_rotation_under_crank_torque():
     np.testing.assert_allclose(tra, ref / np.linalg.norm(ref), rtol=1e-12)
     # independently: a free rigid body's angular acceleration under a torque about the crank
     body = rigid_body_block(pt.mass, pt.inertia_tensor, {})
-    d = body.D[[body.output_labels.index(s) for s in ("alphax", "alphay", "alphaz")]]
+    d = body.D[[body.output_labels.index(s) for s in ("ddrx", "ddry", "ddrz")]]
     alpha = d[:, body.input_labels.index("my")]
     np.testing.assert_allclose(alpha / np.linalg.norm(alpha), tra, rtol=1e-12)
     assert tra @ pt.crank > 0
-    np.testing.assert_allclose(pt.modes().torque_roll_axis, tra)
+    np.testing.assert_allclose(modes(pt).torque_roll_axis, tra)
 
 
 def test_rotating_the_whole_system_leaves_frequencies_unchanged():
@@ -118,7 +119,7 @@ def test_rotating_the_whole_system_leaves_frequencies_unchanged():
             [dataclasses.replace(m, position=q @ m.r, orientation=q @ m.rotation) for m in mounts],
             crank_axis=q @ base.crank,
         )
-        r0, r1 = pt.modes(), rot.modes()
+        r0, r1 = modes(pt), modes(rot)
         np.testing.assert_allclose(r1.frequencies, r0.frequencies, rtol=1e-10)
         np.testing.assert_allclose(r1.torque_roll_axis, q @ r0.torque_roll_axis, atol=1e-12)
         np.testing.assert_allclose(r1.elastic_centre, q @ r0.elastic_centre, atol=1e-10)
@@ -146,7 +147,7 @@ def test_consistent_modes_are_the_undamped_poles_with_the_fluid():
     # no damping anywhere: det(K(w) - w^2 M) = 0 is exactly the LTI pole condition, so every
     # consistent root (the modes and their alternatives) is a pole of the block with fluid
     pt = yim2002_powertrain(_lossless_hydraulic())
-    res = pt.modes(track=0.0)
+    res = modes(pt, track=0.0)
     roots = np.sort(np.concatenate([res.frequencies, [f for a in res.alternatives for f in a]]))
     sys = powertrain_block(pt, rubber="elastic", track=0.0)
     poles = ct.poles(sys)
@@ -158,7 +159,7 @@ def test_consistent_modes_are_the_undamped_poles_with_the_fluid():
 
 def test_each_consistent_mode_solves_its_own_eigenproblem():
     pt = yim2002_powertrain()
-    res = pt.modes()
+    res = modes(pt)
     m = pt.mass_matrix()
     mount = mountctl.presets.yim2002_mount()
     for k, f in enumerate(res.frequencies):
@@ -174,27 +175,27 @@ def test_each_consistent_mode_solves_its_own_eigenproblem():
         assert np.min(np.abs(np.sqrt(lam) / TWO_PI - f)) < 1e-7 * f, k
     assert res.iterations.min() > 0
     # the hydraulic mount stiffens above its fluid resonance: bounce moves up from 11.5 Hz
-    rub = yim2002_powertrain("rubber").modes()
+    rub = modes(yim2002_powertrain("rubber"))
     assert res.frequencies[res.dominant.index("z")] > rub.frequencies[rub.dominant.index("z")]
 
 
 def test_modes_bad_input_and_non_convergence():
     pt = yim2002_powertrain()
     with pytest.raises(ValueError, match="amplitude"):
-        pt.modes(amplitude=-1e-3)
+        modes(pt, amplitude=-1e-3)
     with pytest.raises(RuntimeError, match="did not converge"):
-        pt.modes(max_iter=2)
+        modes(pt, max_iter=2)
     with pytest.raises(ValueError, match="Powertrain"):
         mountctl.powertrain.modes("engine")
 
 
 def test_amplitude_dependent_modes():
     pt = yim2002_powertrain()
-    lin = pt.modes()
-    tiny = pt.modes(amplitude=1e-6)
+    lin = modes(pt)
+    tiny = modes(pt, amplitude=1e-6)
     # amplitude -> 0 recovers the linear (laminar) modes
     np.testing.assert_allclose(tiny.frequencies, lin.frequencies, rtol=2e-3)
-    big = pt.modes(amplitude=1e-3)
+    big = modes(pt, amplitude=1e-3)
     assert big.amplitude == 1e-3
     # consistency at the mode's own frequency and amplitudes, checked independently
     mount = mountctl.presets.yim2002_mount()

@@ -99,3 +99,24 @@ def test_tracks_identical_or_independent():
     with pytest.raises(ValueError, match="speed"):
         road.road_inputs(left, t, -1.0)
     assert math.isclose(road.MPH * 18, road.PAPER_SPEED)
+
+
+def test_road_names_stay_importable_from_the_package():
+    # the package's submodules (iso8608, profiles, inputs) are re-exported as before
+    names = {
+        "ISO8608_CLASSES",
+        "ISO8608_N0",
+        "MPH",
+        "PAPER_ROUGH_ROAD_RANGE",
+        "PAPER_SPEED",
+        "Bump",
+        "HarmonicRoad",
+        "axle_delay",
+        "iso8608_class_value",
+        "iso8608_psd",
+        "iso8608_road",
+        "paper_rough_road",
+        "road_inputs",
+    }
+    assert set(road.__all__) == names
+    assert all(hasattr(road, n) for n in names)

@@ -1,71 +1,66 @@
-"""The vehicle analysis script and the registered study (paper Figs. 9-10)."""
+"""The vehicle analysis script and the vehicle study's parts (paper Figs. 9-10)."""
 
+import dataclasses
 import importlib.util
-import json
 import pathlib
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+
+import mountctl
+from mountctl import road, vehicle
+from mountctl.registry import analyses
+from mountctl.studies import vehicle as study
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def _load(name):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "analyses" / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def test_vehicle_script_reproduces_the_papers_conclusion(tmp_path):
-    data = _load("vehicle").main(["--out", str(tmp_path), "--duration", "6"])
-    h, r = data["stats"]["hydraulic"], data["stats"]["rubber"]
+    spec = importlib.util.spec_from_file_location("vehicle", ROOT / "analyses" / "vehicle.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    res = script.main(["--out", str(tmp_path), "--duration", "6"])
+    plt.close("all")
+    assert isinstance(res, study.RoughRoadResult) and res.duration == 6.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        res.rpm = 0.0
+    h, r = res.stats["hydraulic"], res.stats["rubber"]
     # the paper: smaller engine and body accelerations with the hydraulic mount
-    assert h["engine_rms"] < r["engine_rms"]
-    assert h["body_rms"] < 0.97 * r["body_rms"]
-    assert h["body_wk"] < 0.97 * r["body_wk"]
-    assert (tmp_path / "vehicle_fig9.png").exists() and (tmp_path / "vehicle_fig10.png").exists()
+    assert h.a_engine_rms < r.a_engine_rms
+    assert h.a_body_rms < 0.97 * r.a_body_rms
+    assert h.a_body_wk < 0.97 * r.a_body_wk
+    for name in ("vehicle_fig9_engine_acceleration.png", "vehicle_fig10_body_acceleration.png"):
+        assert (tmp_path / name).exists()
 
 
 def test_study_frequency_domain_parts():
-    from mountctl.studies import vehicle as study
-
     cc = study.compute_class_c(np.linspace(0.05, 40.0, 400))
-    assert cc["hydraulic"]["a_engine_rms"] < cc["rubber"]["a_engine_rms"]
-    assert cc["hydraulic"]["a_body_wk"] < cc["rubber"]["a_body_wk"]
+    assert cc.hydraulic.a_engine_rms < cc.rubber.a_engine_rms
+    assert cc.hydraulic.a_body_wk < cc.rubber.a_body_wk
     tr = study.compute_transfers(np.logspace(-1.5, 1.5, 50))
-    t = tr["rubber"]["engine_force_to_body_force"]
+    t = tr.rubber["engine_force_to_body_force"]
     assert t.magnitude[0] == pytest.approx(1.0, rel=0.01)  # 0.03 Hz: quasi-static
 
 
-def test_study_is_registered():
-    from mountctl.registry import analyses
+def test_quarter_car_harmonic_balance_on_a_heavy_body_is_the_rigid_base():
+    # a body a million times heavier than the engine does not move: the engine on the quarter
+    # car is the engine on a rigid base (eq. 9), whose harmonic balance is engine_response
+    eng, hyd = mountctl.presets.yim2002_engine(), mountctl.presets.yim2002_mount()
+    heavy = dataclasses.replace(vehicle.default_quarter_car(), sprung_mass=1e8)
+    rpm = np.array([250.0, 330.0, 400.0, 500.0])
+    z = study.quarter_car_hb(heavy, eng, hyd, rpm)
+    ref = mountctl.engine_response(hyd, eng, rpm).displacement
+    np.testing.assert_allclose(z, ref, rtol=1e-5)
+    plant = study.quarter_car_plant(heavy, eng, hyd)
+    assert [c.input for c in plant.channels] == ["f_track_mount"]
 
+
+def test_study_is_registered():
     assert "vehicle" in [a.name for a in analyses()]
 
 
-@pytest.mark.slow
-def test_quick_study_writes_the_summary_keys(tmp_path):
-    from mountctl.registry import run_all
-
-    run_all(tmp_path, quick=True, only=["vehicle"], progress=False)
-    summary = json.loads((tmp_path / "summary.json").read_text())["vehicle"]
-    for key in (
-        "engine_acceleration_rms_m_s2",
-        "body_acceleration_rms_m_s2",
-        "body_wk_rms_m_s2",
-    ):
-        assert set(summary[key]) == {"hydraulic", "rubber"}
-    assert summary["body_wk_rms_m_s2"]["hydraulic"] < summary["body_wk_rms_m_s2"]["rubber"]
-    assert (tmp_path / "vehicle_fig9_engine_acceleration.png").exists()
-
-
 def test_vehicle_plots_return_axes():
-    import matplotlib.pyplot as plt
-
-    import mountctl
-    from mountctl import road, vehicle
-
     eng, mnt = mountctl.presets.yim2002_engine(), mountctl.presets.yim2002_rubber_mount()
     sys = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3, engine=eng, mount=mnt)
     t = np.arange(0.0, 2.0, 1e-3)

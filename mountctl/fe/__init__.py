@@ -3,11 +3,19 @@
 The main rubber (paper Section III, Figs. 2-3, Tables 1-2) is an axisymmetric rubber body
 bonded to the core and the can. It is discretized on its meridian section with scikit-fem:
 mixed Taylor-Hood P2/P1 elements (locking-free up to nu = 0.5), the axisymmetric harmonic for
-the vertical and bulge cases and the Fourier n = 1 harmonic for the horizontal one
-(:mod:`~mountctl.fe.mixed`). The data flow: :class:`RubberMaterial` and a geometry
-(:class:`MainRubber`; :class:`AnnularBush` and :class:`ThickTube` for validation), then
-:func:`solve` (one case) or :func:`main_rubber_stiffness` (all three), then
-:func:`fe_hydraulic_mount` for the mount model.
+the vertical and bulge cases and the Fourier n = 1 harmonic for the horizontal one. The
+modules follow the data flow:
+
+1. :mod:`~mountctl.fe.material`: :class:`RubberMaterial`, the viscoelastic rubber;
+2. :mod:`~mountctl.fe.geometry`: the bodies, :class:`MainRubber` (and :class:`AnnularBush`,
+   :class:`ThickTube` for the closed-form checks), meshed by :mod:`~mountctl.fe.mesh`;
+3. :mod:`~mountctl.fe.mixed`: the weak forms with the ``2 pi r`` weight inside them;
+4. :mod:`~mountctl.fe.cases`: the load cases (:data:`CASES`);
+5. :mod:`~mountctl.fe.solve`: :func:`solve` (one case; the factorization in
+   :mod:`~mountctl.fe.dirichlet`), returning an :class:`FEResult` (:mod:`~mountctl.fe.result`);
+6. :mod:`~mountctl.fe.mount`: :func:`main_rubber_stiffness` (all three cases) and
+   :func:`fe_hydraulic_mount`, the mount model;
+7. :mod:`~mountctl.fe.plots`: the mesh and the deformed shapes.
 
 >>> from mountctl import fe, presets
 >>> res = fe.main_rubber_stiffness(fe.MainRubber(), presets.yim2002_rubber_material())
@@ -18,8 +26,10 @@ the vertical and bulge cases and the Fourier n = 1 harmonic for the horizontal o
 (110, 0.08)
 """
 
-from .geometry import DEFAULT_GRADING, AnnularBush, MainRubber, ThickTube, mapped_quad_mesh
+from .cases import CASES
+from .geometry import AnnularBush, MainRubber, ThickTube
 from .material import RubberMaterial
+from .mesh import DEFAULT_GRADING, mapped_quad_mesh
 from .mixed import Discretization, discretize
 from .mount import (
     MainRubberStiffness,
@@ -28,8 +38,9 @@ from .mount import (
     main_rubber_stiffness,
 )
 from .plots import deformed_shape_plot, mesh_plot
+from .result import FEResult
 from .shape_search import ShapeFit, fit_main_rubber
-from .solve import CASES, FEResult, complex_stiffness, solve
+from .solve import complex_stiffness, solve
 
 __all__ = [
     "CASES",

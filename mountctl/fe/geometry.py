@@ -1,9 +1,8 @@
-"""Parametric axisymmetric rubber bodies and their structured triangle meshes.
+"""Parametric axisymmetric rubber bodies.
 
 Every body here is a solid of revolution about the z axis; its meridian section (r, z) is a
-quadrilateral with straight sides, meshed by a transfinite (bilinear) map of a structured grid
-on the unit square, each cell split into two triangles. The sides are named boundaries of the
-:class:`skfem.MeshTri` (``mesh.boundaries``). All lengths are in m.
+convex quadrilateral with straight sides, meshed by :mod:`~mountctl.fe.mesh`; the sides are
+named boundaries of the :class:`skfem.MeshTri` (``mesh.boundaries``). All lengths are in m.
 
 * :class:`MainRubber`: the main rubber of the hydraulic mount (paper Figs. 2-3), bonded to the
   core (top, driven) and to the can (base, fixed), wetted by the upper chamber underneath.
@@ -14,109 +13,21 @@ on the unit square, each cell split into two triangles. The sides are named boun
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from .._validate import check_fields, positive
+from .mesh import (
+    DEFAULT_GRADING,
+    _check_convex,
+    _mesh_size,
+    _section_mesh,
+    _side_lengths,
+    mapped_quad_mesh,
+)
 
 __all__ = ["DEFAULT_GRADING", "AnnularBush", "MainRubber", "ThickTube", "mapped_quad_mesh"]
-
-#: Default mesh grading towards the corners of the section (where the bonds end).
-DEFAULT_GRADING = 0.5
-
-
-def _graded(n: int, grading: float) -> np.ndarray:
-    """n + 1 points on [0, 1] clustered at both ends: x = t - g sin(2 pi t) / (2 pi)."""
-    t = np.linspace(0.0, 1.0, n + 1)
-    return t - grading * np.sin(2 * np.pi * t) / (2 * np.pi)
-
-
-def mapped_quad_mesh(corners, n_xi: int, n_eta: int, grading: float = 0.0):
-    """Structured triangle mesh of a quadrilateral by a bilinear map of the unit square.
-
-    Parameters
-    ----------
-    corners : array_like (4, 2)
-        Corners P1, P2, P3, P4 in (r, z), m, counter-clockwise; xi runs P1 -> P2, eta P1 -> P4.
-    n_xi, n_eta : int
-        Cells along xi and eta (each cell is split into two triangles).
-    grading : float
-        In [0, 1): cells shrink towards the corners by the factor ``1 - grading`` (0: uniform).
-
-    Returns
-    -------
-    skfem.MeshTri
-        With boundaries ``"eta0"`` (P1-P2), ``"xi1"`` (P2-P3), ``"eta1"`` (P4-P3) and
-        ``"xi0"`` (P1-P4).
-    """
-    from skfem import MeshTri
-
-    c = np.asarray(corners, dtype=float)
-    if c.shape != (4, 2) or not np.all(np.isfinite(c)):
-        raise ValueError(f"corners must be a finite (4, 2) array, got {corners!r}")
-    for name, n in (("n_xi", n_xi), ("n_eta", n_eta)):
-        if int(n) != n or n < 1:
-            raise ValueError(f"{name} must be a positive integer, got {n!r}")
-    if not 0.0 <= grading < 1.0:
-        raise ValueError(f"grading must lie in [0, 1), got {grading!r}")
-    _check_convex(c)
-    ref = MeshTri.init_tensor(_graded(int(n_xi), grading), _graded(int(n_eta), grading))
-    tol = 1e-12
-    ref = ref.with_boundaries(
-        {
-            "eta0": lambda x: x[1] < tol,
-            "xi1": lambda x: x[0] > 1 - tol,
-            "eta1": lambda x: x[1] > 1 - tol,
-            "xi0": lambda x: x[0] < tol,
-        }
-    )
-    xi, eta = ref.p
-    p = (
-        np.outer(c[0], (1 - xi) * (1 - eta))
-        + np.outer(c[1], xi * (1 - eta))
-        + np.outer(c[2], xi * eta)
-        + np.outer(c[3], (1 - xi) * eta)
-    )
-    return replace(ref, doflocs=p)
-
-
-def _check_convex(c: np.ndarray) -> None:
-    for i in range(4):
-        e1 = c[(i + 1) % 4] - c[i]
-        e2 = c[(i + 2) % 4] - c[(i + 1) % 4]
-        if e1[0] * e2[1] - e1[1] * e2[0] <= 0.0:
-            raise ValueError(
-                f"the section with corners {c.tolist()} (m) is not a convex counter-clockwise "
-                f"quadrilateral (turn at corner {(i + 1) % 4 + 1})"
-            )
-
-
-def _divisions(length: float, h: float) -> int:
-    return max(1, math.ceil(length / h - 1e-9))
-
-
-def _mesh_size(value, default: float) -> float:
-    """Validate an element size (m) against the geometry's default size.
-
-    Sizes above 4 x the default (less than about two elements across the rubber: a size
-    given in mm is the usual cause) or below 1/25 of it (hundreds of thousands of elements)
-    are rejected.
-    """
-    if value is None:
-        return default
-    h = positive("mesh_size", value)
-    if h > 4.0 * default:
-        raise ValueError(
-            f"mesh_size = {value!r} m is coarser than 4 x the default {default:.3g} m "
-            "(sizes are in metres)"
-        )
-    if h < default / 25.0:
-        raise ValueError(
-            f"mesh_size = {value!r} m is finer than 1/25 of the default {default:.3g} m "
-            "(the mesh would have hundreds of thousands of elements)"
-        )
-    return h
 
 
 class _Annulus:
@@ -152,15 +63,13 @@ class _Annulus:
         grading : float
             Cells shrink towards the corners by ``1 - grading``, in [0, 1).
         """
-        h = _mesh_size(mesh_size, self.default_mesh_size)
         a, b, L = self.inner_radius, self.outer_radius, self.length
-        m = mapped_quad_mesh(
+        return _section_mesh(
             [(a, 0.0), (b, 0.0), (b, L), (a, L)],
-            _divisions(b - a, h),
-            _divisions(L, h),
+            ("inner", "outer", "bottom", "top"),
+            _mesh_size(mesh_size, self.default_mesh_size),
             grading,
         )
-        return _rename(m, {"xi0": "inner", "xi1": "outer", "eta0": "bottom", "eta1": "top"})
 
 
 @dataclass(frozen=True)
@@ -345,8 +254,7 @@ class MainRubber:
     @property
     def shortest_side(self) -> float:
         """Length of the shortest side of the section, m."""
-        c = self.corners
-        return float(min(np.linalg.norm(c[(i + 1) % 4] - c[i]) for i in range(4)))
+        return min(_side_lengths(self.corners))
 
     @property
     def corner_angles(self) -> np.ndarray:
@@ -378,16 +286,7 @@ class MainRubber:
             Cells from core to can and from the wetted to the free surface; overrides
             ``mesh_size`` (a mesh whose topology does not change with the shape).
         """
-        c = self.corners
-        if divisions is None:
-            h = _mesh_size(mesh_size, self.default_mesh_size)
-            n_xi = _divisions(max(np.linalg.norm(c[1] - c[0]), np.linalg.norm(c[2] - c[3])), h)
-            n_eta = _divisions(max(np.linalg.norm(c[3] - c[0]), np.linalg.norm(c[2] - c[1])), h)
-        else:
-            n_xi, n_eta = divisions
-        m = mapped_quad_mesh(c, n_xi, n_eta, grading)
-        return _rename(m, {"xi0": "core", "xi1": "can", "eta0": "wetted", "eta1": "free"})
-
-
-def _rename(mesh, names: dict):
-    return replace(mesh, _boundaries={names[k]: v for k, v in mesh.boundaries.items()})
+        h = None if divisions is not None else _mesh_size(mesh_size, self.default_mesh_size)
+        return _section_mesh(
+            self.corners, ("core", "can", "wetted", "free"), h, grading, divisions
+        )

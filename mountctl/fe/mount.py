@@ -8,13 +8,14 @@ whose fluid and track are taken from another parameter set (Table 3 by default).
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, replace
 
 from ..mount.params import HydraulicMount
+from ..mount.presets import yim2002_mount
 from .geometry import DEFAULT_GRADING, MainRubber
-from .material import RubberMaterial
-from .solve import FEResult, _solve_on_mesh
+from .material import RubberMaterial, yim2002_rubber_material
+from .result import FEResult
+from .solve import _solve_groups
 
 __all__ = [
     "MainRubberStiffness",
@@ -22,6 +23,9 @@ __all__ = [
     "hydraulic_mount_fields",
     "main_rubber_stiffness",
 ]
+
+#: The main rubber's cases by harmonic: vertical and bulge share one factorization.
+_GROUPS = (("vertical", "bulge"), ("horizontal",))
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,8 +35,11 @@ class MainRubberStiffness:
     Attributes
     ----------
     geometry : MainRubber
+        The main rubber's section (lengths in m).
     material : RubberMaterial
+        The rubber (moduli in Pa, density in kg/m^3).
     vertical, bulge, horizontal : FEResult
+        The three load cases (stiffnesses in N/m), see :mod:`~mountctl.fe.cases`.
     """
 
     geometry: MainRubber
@@ -74,17 +81,20 @@ def main_rubber_stiffness(
     Parameters
     ----------
     geometry : MainRubber, optional
-        Default ``MainRubber()``.
+        The section (lengths in m); default ``MainRubber()``.
     material : RubberMaterial, optional
-        Default Table 1, :func:`mountctl.presets.yim2002_rubber_material`.
+        The rubber (Pa, kg/m^3); default Table 1,
+        :func:`mountctl.presets.yim2002_rubber_material`.
     mesh_size : float, optional
         Element size, m (default ``geometry.default_mesh_size``).
     frequency : float, optional
         Hz, to include the rubber's inertia; ``None``: quasi-static.
     grading : float
         Mesh grading towards the corners, in [0, 1).
-    formulation, order
+    formulation : {"taylor-hood", "displacement"}
         See :func:`~mountctl.fe.solve` (``"displacement"`` is the locking baseline).
+    order : {1, 2}
+        Displacement order of the ``"displacement"`` formulation.
 
     Returns
     -------
@@ -100,26 +110,15 @@ def main_rubber_stiffness(
     >>> round(f["chamber_area"] * 1e6), round(f["eta_rubber"], 6)  # mm^2; Table 1 loss factor
     (1251, 0.08)
     """
-    from .material import yim2002_rubber_material
-
     geometry = MainRubber() if geometry is None else geometry
     if not isinstance(geometry, MainRubber):
         raise ValueError(f"geometry must be a MainRubber, got {geometry!r}")
     material = yim2002_rubber_material() if material is None else material
-    if mesh_size is None:
-        mesh_size = geometry.default_mesh_size
-    t0 = time.perf_counter()
-    mesh = geometry.mesh(mesh_size, grading=grading)
-    args = (mesh, mesh_size, frequency, formulation, order)
-    axi = _solve_on_mesh(geometry, material, ("vertical", "bulge"), *args, t0)
-    hor = _solve_on_mesh(geometry, material, ("horizontal",), *args, time.perf_counter())
-    return MainRubberStiffness(
-        geometry=geometry,
-        material=material,
-        vertical=axi["vertical"],
-        bulge=axi["bulge"],
-        horizontal=hor["horizontal"],
+    options = {"frequency": frequency, "formulation": formulation, "order": order}
+    res = _solve_groups(
+        geometry, material, _GROUPS, mesh_size=mesh_size, grading=grading, **options
     )
+    return MainRubberStiffness(geometry=geometry, material=material, **res)
 
 
 def hydraulic_mount_fields(vertical: FEResult, bulge: FEResult, horizontal: FEResult) -> dict:
@@ -127,6 +126,15 @@ def hydraulic_mount_fields(vertical: FEResult, bulge: FEResult, horizontal: FERe
 
     ``k_* = Re K*`` and ``eta_* = Im K* / Re K*`` (eqs. 1-3); ``chamber_area`` is the vertical
     case's equivalent piston area A_c.
+
+    Parameters
+    ----------
+    vertical : FEResult
+        Case ``"vertical"``: K_m* (N/m) and the piston area (m^2).
+    bulge : FEResult
+        Case ``"bulge"``: K_b* (N/m).
+    horizontal : FEResult
+        Case ``"horizontal"``: K_h* (N/m).
 
     Returns
     -------
@@ -160,12 +168,15 @@ def fe_hydraulic_mount(
     Parameters
     ----------
     stiffness : MainRubberStiffness
+        The FE main rubber (N/m, m^2), from :func:`main_rubber_stiffness`.
     base : HydraulicMount, optional
         Supplies the track, the fluid and the rest (default: Table 3,
         :func:`mountctl.presets.yim2002_mount`).
-    """
-    from ..mount.presets import yim2002_mount
 
+    Returns
+    -------
+    HydraulicMount
+    """
     if not isinstance(stiffness, MainRubberStiffness):
         raise ValueError(f"stiffness must be a MainRubberStiffness, got {stiffness!r}")
     base = yim2002_mount() if base is None else base

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .result import FEResult
+
 __all__ = ["deformed_shape_plot", "mesh_plot"]
 
 _COLORS = {
@@ -30,8 +32,6 @@ def _ax(ax):
 
 
 def _mesh_of(obj):
-    from .solve import FEResult
-
     if isinstance(obj, FEResult):
         return obj.mesh
     if hasattr(obj, "mesh") and callable(obj.mesh):
@@ -41,20 +41,25 @@ def _mesh_of(obj):
     raise ValueError(f"expected a geometry, an FEResult or a skfem mesh, got {obj!r}")
 
 
-def _boundary_lines(ax, mesh, x, mirror):
+def _facet_lines(ax, mesh, facets, *, mirror: float = 1.0, **style):
+    """Draw the ``facets`` of ``mesh`` (m) in mm, at x = ``mirror`` r."""
     import matplotlib.collections as mc
 
+    seg = mesh.p[:, mesh.facets[:, facets]].transpose(2, 1, 0) * 1e3
+    ax.add_collection(mc.LineCollection(seg * np.array([mirror, 1.0]), **style))
+
+
+def _boundary_lines(ax, mesh, mirror):
     for name, facets in mesh.boundaries.items():
-        seg = x[:, mesh.facets[:, facets]].transpose(2, 1, 0) * 1e3
-        segs = [seg] + ([seg * np.array([-1.0, 1.0])] if mirror else [])
-        for k, s in enumerate(segs):
-            ax.add_collection(
-                mc.LineCollection(
-                    s,
-                    colors=_COLORS.get(name, "k"),
-                    linewidths=2.0,
-                    label=name if k == 0 else None,
-                )
+        for side in (1.0, -1.0) if mirror else (1.0,):
+            _facet_lines(
+                ax,
+                mesh,
+                facets,
+                mirror=side,
+                colors=_COLORS.get(name, "k"),
+                linewidths=2.0,
+                label=name if side > 0 else None,
             )
 
 
@@ -64,8 +69,9 @@ def mesh_plot(obj, ax=None, *, mirror: bool = True):
     Parameters
     ----------
     obj : MainRubber, AnnularBush, ThickTube, FEResult or skfem.MeshTri
-        A geometry is meshed with its default mesh size.
+        A geometry is meshed with its default mesh size (lengths in m, drawn in mm).
     ax : Axes, optional
+        Axes to draw into (default: a new figure).
     mirror : bool
         Also draw the section at x = -r.
 
@@ -80,7 +86,7 @@ def mesh_plot(obj, ax=None, *, mirror: bool = True):
     if mirror:
         ax.triplot(-p[0], p[1], mesh.t.T, color="0.55", lw=0.5)
         ax.axvline(0.0, color="k", lw=0.6, ls="-.")
-    _boundary_lines(ax, mesh, mesh.p, mirror)
+    _boundary_lines(ax, mesh, mirror)
     ax.set_aspect("equal")
     ax.set_xlabel("x = r (mm)")
     ax.set_ylabel("z (mm)")
@@ -95,7 +101,9 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     Parameters
     ----------
     result : FEResult
+        One load case (displacements in m per unit input).
     ax : Axes, optional
+        Axes to draw into (default: a new figure).
     scale : float, optional
         Displacement magnification; default: the largest displacement drawn as 8 % of the
         section's size.
@@ -106,8 +114,6 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     -------
     Axes
     """
-    from .solve import FEResult
-
     if not isinstance(result, FEResult):
         raise ValueError(f"result must be an FEResult, got {result!r}")
     valid = ("pressure", "displacement")
@@ -162,8 +168,16 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
             vmax=vmax,
         )
         ax.triplot(x * 1e3, z * 1e3, mesh.t.T, color="k", lw=0.2, alpha=0.4)
-    for xs in (1.0, -1.0):
-        _outline(ax, mesh, xs)
+    for side in (1.0, -1.0):
+        _facet_lines(
+            ax,
+            mesh,
+            mesh.boundary_facets(),
+            mirror=side,
+            colors="0.4",
+            linewidths=0.8,
+            linestyles=":",
+        )
     ax.figure.colorbar(pc, ax=ax, label=label, shrink=0.8)
     ax.axvline(0.0, color="k", lw=0.6, ls="-.")
     ax.set_aspect("equal")
@@ -177,13 +191,3 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
         fontsize="medium",
     )
     return ax
-
-
-def _outline(ax, mesh, xs):
-    b = mesh.boundary_facets()
-    seg = mesh.p[:, mesh.facets[:, b]].transpose(2, 1, 0) * 1e3
-    import matplotlib.collections as mc
-
-    ax.add_collection(
-        mc.LineCollection(seg * np.array([xs, 1.0]), colors="0.4", linewidths=0.8, linestyles=":")
-    )

@@ -38,10 +38,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import least_squares, minimize
 
 from .geometry import MainRubber
-from .material import RubberMaterial
-from .solve import _solve_on_mesh
+from .material import RubberMaterial, yim2002_rubber_material
+from .mount import _GROUPS
+from .solve import _solve_groups
 
 __all__ = ["ShapeFit", "evaluate_shape", "fit_main_rubber", "widest_shape"]
 
@@ -56,11 +58,13 @@ class ShapeFit:
     Attributes
     ----------
     geometry : MainRubber
+        The fitted shape (lengths in m).
     parameters : dict
         ``core_radius``, ``bond_width``, ``wall_length`` (m) and ``bond_angle`` (rad).
     achieved : ndarray (4,)
         Vertical, bulge, horizontal stiffness (N/m) and piston area (m^2) on the fit mesh.
     targets : ndarray (4,)
+        The targets, in the units of ``achieved``.
     n_evaluations : int
         Shapes evaluated (three FE cases each).
     """
@@ -84,15 +88,35 @@ def evaluate_shape(
 
     On a mesh of fixed ``divisions`` (cells along and across the wall), so that the result
     is a smooth function of the shape.
+
+    Parameters
+    ----------
+    geometry : MainRubber
+        The shape (lengths in m).
+    material : RubberMaterial
+        The rubber (moduli in Pa); quasi-static.
+    divisions : (int, int)
+        Cells from core to can and from the wetted to the free surface.
+    grading : float
+        Mesh grading towards the corners, in [0, 1).
+
+    Returns
+    -------
+    ndarray (4,)
     """
     mesh = geometry.mesh(divisions=divisions, grading=grading)
-    args = (mesh, 0.0, None, "taylor-hood", 2, 0.0)
-    axi = _solve_on_mesh(geometry, material, ("vertical", "bulge"), *args)
-    hor = _solve_on_mesh(geometry, material, ("horizontal",), *args)["horizontal"]
-    v, b = axi["vertical"], axi["bulge"]
-    return np.array(
-        [v.storage_stiffness, b.storage_stiffness, hor.storage_stiffness, v.piston_area]
-    )
+    res = _solve_groups(geometry, material, _GROUPS, mesh=mesh, mesh_size=0.0)
+    k = [res[case].storage_stiffness for case in ("vertical", "bulge", "horizontal")]
+    return np.array([*k, res["vertical"].piston_area])
+
+
+def _material_and_targets(material, targets):
+    """Table 1 for a missing material; the targets as four positive floats."""
+    material = yim2002_rubber_material() if material is None else material
+    t = np.asarray(targets, dtype=float)
+    if t.shape != (4,) or not np.all(np.isfinite(t) & (t > 0)):
+        raise ValueError(f"targets must be four positive numbers, got {targets!r}")
+    return material, t
 
 
 def fit_main_rubber(
@@ -117,21 +141,16 @@ def fit_main_rubber(
     start : dict, optional
         Initial ``core_radius``, ``bond_width``, ``wall_length`` (m), ``bond_angle`` (rad);
         default: the default shape's.
-    divisions, grading
-        Mesh of every evaluation (see :func:`evaluate_shape`).
+    divisions : (int, int)
+        Cells of the mesh of every evaluation (see :func:`evaluate_shape`).
+    grading : float
+        Mesh grading towards the corners, in [0, 1).
 
     Returns
     -------
     ShapeFit
     """
-    from scipy.optimize import least_squares
-
-    from .material import yim2002_rubber_material
-
-    material = yim2002_rubber_material() if material is None else material
-    t = np.asarray(targets, dtype=float)
-    if t.shape != (4,) or not np.all(np.isfinite(t) & (t > 0)):
-        raise ValueError(f"targets must be four positive numbers, got {targets!r}")
+    material, t = _material_and_targets(material, targets)
     names = ("core_radius", "bond_width", "wall_length", "bond_angle")
     p0 = dict(
         core_radius=9.684e-3,
@@ -188,17 +207,27 @@ def widest_shape(
     t subject to every corner angle >= t and the three stiffness ratios K / (G sqrt(A_c)) of
     ``targets``.
 
+    Parameters
+    ----------
+    start : MainRubber
+        Initial shape (lengths in m; only its proportions matter).
+    material : RubberMaterial, optional
+        Default Table 1.
+    targets : sequence of 4 floats
+        Vertical, bulge, horizontal stiffness (N/m) and piston area (m^2).
+    divisions : (int, int)
+        Cells of the mesh of every evaluation (see :func:`evaluate_shape`).
+    grading : float
+        Mesh grading towards the corners, in [0, 1).
+    maxiter : int
+        Iterations of SLSQP.
+
     Returns
     -------
     MainRubber
         Scaled to the target piston area.
     """
-    from scipy.optimize import minimize
-
-    from .material import yim2002_rubber_material
-
-    material = yim2002_rubber_material() if material is None else material
-    t = np.asarray(targets, dtype=float)
+    material, t = _material_and_targets(material, targets)
     G = material.shear_modulus
     ratio_target = t[:3] / (G * math.sqrt(t[3]))
     keys = (

@@ -220,6 +220,19 @@ def hydraulic_mount(
     the bulge deformation becomes x_r - x_c - (A_d/A_c) x_d and the plate obeys
     m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage (the chamber pressure -F_b/A_c
     pushes on it).
+
+    Examples
+    --------
+    The block's static stiffness is the main rubber's, K_m (the fluid carries no static load):
+
+    >>> import control as ct
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> block = hydraulic_mount(yim2002_mount(), rubber="elastic")
+    >>> block.output_labels[:3]
+    ['f_top', 'f_base', 'p_chamber']
+    >>> k_static = ct.dcgain(block)[1, 0]  # f_base per x_top, N/m
+    >>> round(float(k_static) / 1e3)  # N/mm
+    393
     """
     if not isinstance(params, HydraulicMount):
         raise ValueError(f"params must be a HydraulicMount, got {params!r}")
@@ -292,7 +305,20 @@ def hydraulic_mount(
 
 
 def mount_block(params, **kwargs) -> ct.StateSpace:
-    """The LTI two-port of either mount type (dispatch to the two builders)."""
+    """The LTI two-port of either mount type (dispatch to the two builders).
+
+    Parameters
+    ----------
+    params : RubberMount or HydraulicMount
+        The mount's parameters.
+    **kwargs
+        Options of :func:`hydraulic_mount` or :func:`rubber_mount` (the track options are
+        dropped for a rubber mount).
+
+    Returns
+    -------
+    control.StateSpace
+    """
     if isinstance(params, HydraulicMount):
         return hydraulic_mount(params, **kwargs)
     if isinstance(params, RubberMount):

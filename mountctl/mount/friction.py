@@ -50,7 +50,25 @@ _U_EPS = 1e-12
 
 
 def check_friction(name: str, value):
-    """Validate a friction model: a known name or a finite non-negative constant."""
+    """Validate a friction model: a known name or a finite non-negative constant.
+
+    Parameters
+    ----------
+    name : str
+        The field name, for the error message.
+    value : str or float
+        One of :data:`FRICTION_MODELS`, or a constant Darcy friction factor (>= 0).
+
+    Returns
+    -------
+    str or float
+        The model name, or the constant as a float.
+
+    Examples
+    --------
+    >>> check_friction("friction", 0.04)
+    0.04
+    """
     if isinstance(value, str):
         if value not in FRICTION_MODELS:
             raise ValueError(
@@ -100,6 +118,22 @@ def friction_loss(model, u, diameter: float, viscosity: float):
 
     Works on floats, NumPy arrays and CasADi ``SX``/``MX`` symbols. Value and derivative are
     finite at ``u = 0`` for every model.
+
+    Parameters
+    ----------
+    model : {"laminar", "blasius", "churchill"} or float
+        Friction model, or a constant Darcy friction factor (dimensionless).
+    u : float, array or CasADi symbol
+        Mean flow velocity in the track, m/s.
+    diameter : float
+        Hydraulic diameter D_h, m.
+    viscosity : float
+        Kinematic viscosity nu, m^2/s.
+
+    Returns
+    -------
+    float, array or CasADi symbol
+        f(u) |u| u, m^2/s^2.
     """
     sqrt, log, exp, fabs, _ = _ops(u)
     if not isinstance(model, str):
@@ -139,7 +173,31 @@ def friction_loss(model, u, diameter: float, viscosity: float):
 
 
 def friction_factor(model, u, diameter: float, viscosity: float):
-    """Darcy friction factor ``f`` at track velocity ``u`` (m/s); infinite at ``u = 0``."""
+    """Darcy friction factor ``f`` at track velocity ``u``; infinite at ``u = 0``.
+
+    Parameters
+    ----------
+    model : {"laminar", "blasius", "churchill"} or float
+        Friction model, or a constant Darcy friction factor (dimensionless).
+    u : float or array
+        Mean flow velocity in the track, m/s.
+    diameter : float
+        Hydraulic diameter D_h, m.
+    viscosity : float
+        Kinematic viscosity nu, m^2/s.
+
+    Returns
+    -------
+    ndarray
+        f (dimensionless).
+
+    Examples
+    --------
+    Laminar flow has f = 64 / Re:
+
+    >>> float(friction_factor("laminar", 0.1, 0.01, 1e-6))  # Re = 1000
+    0.064
+    """
     u = np.asarray(u, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         f = np.asarray(friction_loss(model, u, diameter, viscosity)) / (np.abs(u) * u)
@@ -152,6 +210,28 @@ def loss_pressure(model, u, *, length, diameter, viscosity, density, minor_loss)
     """Pressure drop (Pa) across the track, eq. (5): ``(f L/D + K) (rho/2) |u| u``.
 
     Works on NumPy and CasADi input (see :func:`friction_loss`).
+
+    Parameters
+    ----------
+    model : {"laminar", "blasius", "churchill"} or float
+        Friction model, or a constant Darcy friction factor (dimensionless).
+    u : float, array or CasADi symbol
+        Mean flow velocity in the track, m/s.
+    length : float
+        Track length L_t, m.
+    diameter : float
+        Hydraulic diameter D_h, m.
+    viscosity : float
+        Kinematic viscosity nu, m^2/s.
+    density : float
+        Fluid density rho, kg/m^3.
+    minor_loss : float
+        Minor (entry and exit) loss coefficient K, dimensionless.
+
+    Returns
+    -------
+    float, array or CasADi symbol
+        Pa.
     """
     _, _, _, fabs, _ = _ops(u)
     phi = friction_loss(model, u, diameter, viscosity)

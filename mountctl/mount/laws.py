@@ -71,9 +71,28 @@ def register_track_linearization(method: str, linearize: Callable) -> None:
 
 
 def loss_force(mount: HydraulicMount, v_chamber):
-    """Track loss force in chamber coordinates, N, at chamber velocity ``v_chamber`` (m/s).
+    """Track loss force in chamber coordinates, N, at chamber velocity ``v_chamber``.
 
-    Works on NumPy arrays and CasADi symbols; see :mod:`mountctl.friction`.
+    Works on NumPy arrays and CasADi symbols; see :mod:`mountctl.mount.friction`.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (track geometry, fluid, friction law).
+    v_chamber : float, array or CasADi symbol
+        Chamber velocity v_c, m/s (the track velocity is (A_c/A_t) v_c).
+
+    Returns
+    -------
+    float, array or CasADi symbol
+        N.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> m = yim2002_mount()
+    >>> bool(loss_force(m, -0.1) == -loss_force(m, 0.1))  # odd in the velocity
+    True
     """
     u = mount.area_ratio * v_chamber
     return mount.chamber_area * loss_pressure(
@@ -198,9 +217,20 @@ def track_damping(
 def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRACK_DAMPING):
     """Track velocity amplitude U (m/s) at which eq. (7)'s C_e equals a linear damping.
 
-    ``damping`` is in track coordinates (N s/m; default the paper's 0.24). In chamber
-    coordinates it is damping (A_c/A_t)^2 (4630 N s/m for Table 3), which makes the fluid mode
-    overdamped (damping ratio about 1.5).
+    In chamber coordinates the paper's 0.24 N s/m is damping (A_c/A_t)^2 (4630 N s/m for
+    Table 3), which makes the fluid mode overdamped (damping ratio about 1.5).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    damping : float
+        Linear damping in track coordinates, N s/m (default the paper's 0.24, eq. 10).
+
+    Returns
+    -------
+    float
+        U, m/s.
     """
     c_target = positive("damping", damping) * mount.area_ratio**2
     ratio = mount.area_ratio
@@ -232,6 +262,13 @@ def _ca_sqrt(x):
 def cage_force(decoupler: Decoupler, x_plate):
     """Contact force of the decoupler cage on the plate, N (acts against the plate's motion).
 
+    Parameters
+    ----------
+    decoupler : Decoupler
+        The plate and its cage (gap g, smoothing w, contact stiffness k_c).
+    x_plate : float, array or CasADi symbol
+        Plate displacement from the centre of the gap, m.
+
     .. math::
 
         f = k_c [s(x - g) - s(-x - g)],\\qquad s(y) = \\tfrac12(y + \\sqrt{y^2 + w^2})
@@ -246,6 +283,17 @@ def cage_force(decoupler: Decoupler, x_plate):
 
 
 def cage_small_signal_stiffness(decoupler: Decoupler) -> float:
-    """Slope of :func:`cage_force` at the centre of the gap, N/m."""
+    """Slope of :func:`cage_force` at the centre of the gap, N/m.
+
+    Parameters
+    ----------
+    decoupler : Decoupler
+        The plate and its cage.
+
+    Returns
+    -------
+    float
+        k_c (1 - g / sqrt(g^2 + w^2)), N/m.
+    """
     g, w = decoupler.gap, decoupler.smoothing
     return decoupler.cage_stiffness * (1.0 - g / math.sqrt(g * g + w * w))

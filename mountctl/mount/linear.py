@@ -38,9 +38,20 @@ __all__ = [
 def linear_two_port(mount, omega, *, track="small_amplitude"):
     """Exact linear responses of a mount with the base fixed, per unit top displacement.
 
-    Returns ``(stiffness, chamber_gain, pressure_gain)`` at angular frequencies ``omega``
-    (rad/s): K* = F_base/X (N/m), X_c/X, P/X (Pa/m). ``track`` is a linear track damping, see
-    :func:`mountctl.track.track_damping` (ignored for a rubber mount).
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+    omega : array_like
+        Angular frequencies, rad/s.
+    track : str or float
+        A linear track damping, see :func:`mountctl.mount.laws.track_damping` (ignored for a
+        rubber mount).
+
+    Returns
+    -------
+    stiffness, chamber_gain, pressure_gain : ndarray, complex
+        K* = F_base/X (N/m), X_c/X, P/X (Pa/m), shaped as ``omega``.
     """
     omega = np.asarray(omega, dtype=float)
     km = hysteretic_stiffness(mount.k_rubber, mount.eta_rubber, omega)
@@ -114,6 +125,28 @@ def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
     Equal to the displacement transmissibility for base excitation and to the force
     transmissibility (force on a fixed base over force on the mass). Uses the exact complex
     stiffness of :func:`linear_two_port`.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+    mass : float
+        The mass on the mount, kg (> 0).
+    freq : array_like
+        Frequencies, Hz.
+    track : str or float
+        Linear track damping (default: the small-amplitude limit of the loss law).
+
+    Returns
+    -------
+    TransmissibilityResult
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_rubber_mount
+    >>> t = transmissibility(yim2002_rubber_mount(), 75.0, [0.0])
+    >>> round(float(abs(t.transmissibility[0])), 6)  # a static load passes unchanged
+    1.0
     """
     m = positive("mass", mass)
     f = frequency_grid(freq)
@@ -126,4 +159,4 @@ def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
     with np.errstate(divide="ignore", invalid="ignore"):
         t = k / (k - w**2 * m)
     _check_finite(t, w, f"an undamped resonance of the {m:g} kg mass on the mount")
-    return TransmissibilityResult(mount=mount, mass=m, freq=f, transmissibility=t)
+    return TransmissibilityResult(mount=mount, mass=m, freq=f, transmissibility=t, track=track)

@@ -9,14 +9,20 @@ in m, m^2, N/m, kg, Pa and s. Published sets live in :mod:`mountctl.presets`; va
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import numbers
+from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 
-from .._validate import check_fields, loss_factor, nonnegative, positive
+from .._validate import check_fields, loss_factor, nonnegative, positive, speed_grid
 from .friction import check_friction, friction_factor, friction_loss, reynolds_number
 
 __all__ = ["Decoupler", "Engine", "HydraulicMount", "RubberMount"]
+
+
+def _rules(checker, names: str) -> dict:
+    """``{field: checker}`` for the space-separated field ``names`` (see ``check_fields``)."""
+    return dict.fromkeys(names.split(), checker)
 
 
 @dataclass(frozen=True)
@@ -57,18 +63,8 @@ class Decoupler:
     smoothing: float
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "area": positive,
-                "gap": positive,
-                "mass": positive,
-                "stiffness": positive,
-                "damping": nonnegative,
-                "cage_stiffness": positive,
-                "smoothing": positive,
-            },
-        )
+        rules = _rules(positive, "area gap mass stiffness cage_stiffness smoothing")
+        check_fields(self, {**rules, "damping": nonnegative})
         if self.smoothing >= self.gap:
             raise ValueError(
                 f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
@@ -97,15 +93,8 @@ class RubberMount:
     eta_horizontal: float
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "k_rubber": positive,
-                "eta_rubber": loss_factor,
-                "k_horizontal": positive,
-                "eta_horizontal": loss_factor,
-            },
-        )
+        rules = _rules(positive, "k_rubber k_horizontal") | _rules(loss_factor, "eta_rubber")
+        check_fields(self, rules | _rules(loss_factor, "eta_horizontal"))
 
     @property
     def static_stiffness(self) -> float:
@@ -158,6 +147,13 @@ class HydraulicMount:
         Absolute vapour pressure of the fluid, Pa (water-glycol: about 2.3 kPa at 20 C).
     static_pressure : float
         Absolute static pressure in the chambers, Pa (atmospheric by default).
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> m = yim2002_mount()  # Table 3, in SI units
+    >>> m.k_rubber, round(m.equivalent_fluid_mass, 2), round(m.fluid_resonance_hz, 2)
+    (393000.0, 22.57, 11.11)
     """
 
     k_rubber: float
@@ -181,24 +177,11 @@ class HydraulicMount:
     def __post_init__(self):
         check_fields(
             self,
-            {
-                "k_rubber": positive,
-                "eta_rubber": loss_factor,
-                "k_bulge": positive,
-                "eta_bulge": loss_factor,
-                "k_horizontal": positive,
-                "eta_horizontal": loss_factor,
-                "chamber_area": positive,
-                "track_area": positive,
-                "track_length": positive,
-                "track_diameter": positive,
-                "minor_loss": nonnegative,
-                "density": positive,
-                "viscosity": positive,
-                "friction": check_friction,
-                "vapour_pressure": nonnegative,
-                "static_pressure": positive,
-            },
+            _rules(positive, "k_rubber k_bulge k_horizontal chamber_area track_area")
+            | _rules(positive, "track_length track_diameter density viscosity static_pressure")
+            | _rules(loss_factor, "eta_rubber eta_bulge eta_horizontal")
+            | _rules(nonnegative, "minor_loss vapour_pressure")
+            | {"friction": check_friction},
         )
         if self.decoupler is not None and not isinstance(self.decoupler, Decoupler):
             raise ValueError(f"decoupler must be a Decoupler or None, got {self.decoupler!r}")
@@ -287,59 +270,122 @@ class HydraulicMount:
 
 @dataclass(frozen=True)
 class Engine:
-    """The engine as a rigid mass on the mount, excited by its reciprocating inertia (eq. 9).
+    """An in-line four: its mass on the mount and its crank train (eq. 9, Tables 3 and 4).
+
+    Table 3's engine is lumped, ``Engine(mass, reciprocating_mass, crank_radius, rod_length)``:
+    all of M_p moves with the piston pin. Table 4 adds the rod (keywords ``rod_mass``,
+    ``rod_inertia``, ``rod_cg_big_end``), which the torque on the block needs; M_p then is
+    the piston plus the rod's small-end share, and :attr:`piston_mass` the difference. In a
+    :class:`~mountctl.powertrain.Powertrain` the ``mass`` is not used (``None`` there).
 
     Parameters
     ----------
-    mass : float
-        Engine mass on the mount M_en, kg (Table 3: 75 kg).
+    mass : float or None
+        Engine mass on the mount M_en, kg (Table 3: 75 kg); ``None`` for a crank train only.
     reciprocating_mass : float
-        Equivalent piston mass M_p per cylinder (piston plus the connecting rod's small-end
-        share), kg (Table 3: 1.67 kg).
+        Equivalent piston mass M_p per cylinder (the piston plus the rod's small-end share
+        ``rod_mass rod_cg_big_end / rod_length``), kg (Table 3: 1.67 kg).
     crank_radius : float
         Crank radius R, m (0.0445 m).
     rod_length : float
         Connecting-rod length L (centre to centre), m (0.155 m).
     cylinders : int
-        Number of cylinders of the in-line engine. The paper's force formula
-        ``F = 4 M_p omega^2 R^2/L cos 2 omega t`` holds for an in-line four only, the default.
+        Number of cylinders: the in-line four (the integer 4) of the paper's force formula
+        ``F = 4 M_p omega^2 R^2/L cos 2 omega t``.
+    rod_mass : float
+        Connecting-rod mass, kg (Table 4: 1.13 kg); 0 (default): the lumped engine.
+    rod_inertia : float
+        The rod's moment of inertia about its CG (axis parallel to the crankshaft), kg m^2
+        (Table 4: 0.00349 kg m^2; default 0).
+    rod_cg_big_end : float
+        Distance of the rod's CG from the crank-pin (big-end) centre, m, at most L (Table 4:
+        0.045 m; default 0).
+
+    Examples
+    --------
+    >>> table3 = Engine(75.0, 1.67, 0.0445, 0.155)
+    >>> round(float(table3.shaking_force_amplitude(3000.0)), 1)  # N, eq. (9)
+    8423.0
+    >>> table4 = Engine(None, 1.34 + 1.13 * 0.045 / 0.155, 0.0445, 0.155, rod_mass=1.13,
+    ...                 rod_inertia=0.00349, rod_cg_big_end=0.045)
+    >>> round(table4.reciprocating_mass, 3), round(table4.piston_mass, 12)
+    (1.668, 1.34)
     """
 
-    mass: float
-    reciprocating_mass: float
-    crank_radius: float
-    rod_length: float
+    mass: float | None = None
+    reciprocating_mass: float | None = None
+    crank_radius: float | None = None
+    rod_length: float | None = None
     cylinders: int = 4
+    _: KW_ONLY
+    rod_mass: float = 0.0
+    rod_inertia: float = 0.0
+    rod_cg_big_end: float = 0.0
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "mass": positive,
-                "reciprocating_mass": positive,
-                "crank_radius": positive,
-                "rod_length": positive,
-            },
-        )
-        if self.crank_radius >= self.rod_length:
+        for f in ("reciprocating_mass", "crank_radius", "rod_length"):
+            if getattr(self, f) is None:
+                raise ValueError(f"{f} is required (SI units)")
+        rules = _rules(positive, "reciprocating_mass crank_radius rod_length")
+        rules |= _rules(nonnegative, "rod_mass rod_inertia rod_cg_big_end")
+        check_fields(self, rules | ({} if self.mass is None else {"mass": positive}))
+        r, length, c = self.crank_radius, self.rod_length, self.cylinders
+        if r >= length:
             raise ValueError(
-                f"crank_radius ({self.crank_radius!r} m) must be smaller than rod_length "
-                f"({self.rod_length!r} m)"
+                f"crank_radius ({r!r} m) must be smaller than rod_length ({length!r} m)"
             )
-        if self.cylinders != 4:
+        if not isinstance(c, numbers.Integral) or isinstance(c, bool) or c != 4:
             raise ValueError(
-                f"cylinders = {self.cylinders!r}: only the in-line four of the paper is modelled"
+                f"cylinders = {c!r}: only the in-line four (the integer 4) is modelled"
             )
+        if self.rod_cg_big_end > length:
+            raise ValueError(f"rod_cg_big_end ({self.rod_cg_big_end!r} m) exceeds rod_length")
+        if self.piston_mass <= 0:
+            raise ValueError(
+                f"reciprocating_mass ({self.reciprocating_mass!r} kg) must exceed the rod's "
+                "small-end share rod_mass rod_cg_big_end / rod_length (the piston's mass)"
+            )
+
+    @property
+    def piston_mass(self) -> float:
+        """The piston's own mass, M_p less the rod's small-end share, kg (Table 4: 1.34)."""
+        return self.reciprocating_mass - self.rod_mass * self.rod_cg_big_end / self.rod_length
+
+    @property
+    def rod_cg_small_end(self) -> float:
+        """Distance of the rod's CG from the piston-pin (small-end) centre, L - d_big, m."""
+        return self.rod_length - self.rod_cg_big_end
+
+    @property
+    def two_mass_inertia(self) -> float:
+        """Rod inertia of the two-point-mass model, m_rod d_big d_small, kg m^2.
+
+        A rod with exactly this inertia about its CG is dynamically equivalent to two point
+        masses at its pins; the real rod's difference from it adds an inertia-torque term.
+        """
+        return self.rod_mass * self.rod_cg_big_end * self.rod_cg_small_end
+
+    @property
+    def rod_ratio(self) -> float:
+        """lambda = R / L."""
+        return self.crank_radius / self.rod_length
 
     def shaking_force_amplitude(self, rpm):
         """Amplitude of the second-order vertical shaking force, N: 4 M_p omega^2 R^2 / L (eq. 9).
 
-        ``rpm`` is the crankshaft speed (rev/min, scalar or array); the force oscillates at
-        twice the crank frequency.
+        Parameters
+        ----------
+        rpm : float or array_like
+            Crankshaft speed, rev/min (finite, >= 0); the force oscillates at twice the
+            crank frequency.
+
+        Returns
+        -------
+        float or ndarray
+            N, of the shape of ``rpm``.
         """
-        r = np.asarray(rpm, dtype=float)
-        bad = ~np.isfinite(r) | (r < 0)
-        if bad.any():
-            raise ValueError(f"rpm must be finite and non-negative, got {r[bad].flat[0]!r}")
+        shape = np.shape(rpm)
+        r = speed_grid(np.ravel(rpm) if shape else rpm, allow_zero=True)
         omega = 2 * math.pi * r / 60.0
-        return 4.0 * self.reciprocating_mass * omega**2 * self.crank_radius**2 / self.rod_length
+        amp = 4.0 * self.reciprocating_mass * omega**2 * self.crank_radius**2 / self.rod_length
+        return amp.reshape(shape)[()]

@@ -84,7 +84,23 @@ def dynamic_stiffness_plot(
 
 
 def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
-    """Plot |T| (log scale) against frequency; returns the Axes."""
+    """Plot |T| (log scale) against frequency; returns the Axes.
+
+    Parameters
+    ----------
+    result : TransmissibilityResult
+        From :func:`~mountctl.mount.linear.transmissibility`.
+    ax : matplotlib Axes, optional
+        Where to draw (a new figure if None).
+    label : str, optional
+        Legend label of the curve.
+    **line_kw
+        Passed to ``Axes.semilogy``.
+
+    Returns
+    -------
+    matplotlib Axes
+    """
     if not (hasattr(result, "freq") and hasattr(result, "magnitude")) or hasattr(
         result, "stiffness"
     ):

@@ -125,17 +125,23 @@ class TransmissibilityResult:
 
     Attributes
     ----------
+    mount : RubberMount or HydraulicMount
+        The mount.
+    mass : float
+        The mass on it, kg.
     freq : ndarray
         Hz.
-    mass : float
-        kg.
     transmissibility : ndarray, complex
+        T, dimensionless.
+    track : str or float
+        The linear track damping used (method name or N s/m).
     """
 
     mount: RubberMount | HydraulicMount
     mass: float
     freq: np.ndarray
     transmissibility: np.ndarray
+    track: str | float = "small_amplitude"
 
     @property
     def magnitude(self) -> np.ndarray:

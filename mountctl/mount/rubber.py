@@ -50,6 +50,25 @@ def hysteretic_stiffness(k: float, eta: float, omega):
     """Exact hysteretic complex stiffness K (1 + i eta sign(omega)), N/m (eqs. 1-3).
 
     At omega = 0 the limit from positive frequencies, K (1 + i eta), is returned.
+
+    Parameters
+    ----------
+    k : float
+        Storage stiffness K, N/m.
+    eta : float
+        Loss factor eta, dimensionless.
+    omega : array_like
+        Angular frequencies, rad/s.
+
+    Returns
+    -------
+    ndarray, complex
+        N/m.
+
+    Examples
+    --------
+    >>> complex(hysteretic_stiffness(1000.0, 0.1, 5.0))
+    (1000+100j)
     """
     omega = np.asarray(omega, dtype=float)
     return k * (1.0 + 1j * eta * np.where(omega < 0, -1.0, 1.0))
@@ -59,6 +78,16 @@ def storage_rise_per_decade(eta: float) -> float:
     """Rise of storage stiffness per decade forced by a constant loss factor (Kramers-Kronig).
 
     ``10**a - 1`` with ``a = (2/pi) atan(eta)``; 0.124 at eta = 0.08.
+
+    Parameters
+    ----------
+    eta : float
+        Loss factor, dimensionless.
+
+    Returns
+    -------
+    float
+        Relative rise per decade of frequency, dimensionless.
     """
     return 10.0 ** (2.0 / math.pi * math.atan(eta)) - 1.0
 

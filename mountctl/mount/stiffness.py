@@ -53,6 +53,19 @@ def dynamic_stiffness(
     -------
     DynamicStiffnessResult
         ``.stiffness`` has shape (n_amplitude, n_freq).
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> m = yim2002_mount()
+    >>> lin = dynamic_stiffness(m, [1.0, 10.0, 20.0])
+    >>> lin.magnitude.shape, lin.method
+    ((1, 3), 'linear')
+    >>> hb = dynamic_stiffness(m, [10.0], amplitude=[0.1e-3, 1e-3], harmonics=7)
+    >>> hb.method, hb.options.tol
+    ('harmonic balance', 1e-10)
+    >>> bool(hb.loss_angle[0, 0] > hb.loss_angle[1, 0])  # the larger motion is damped less
+    True
     """
     if not isinstance(mount, RubberMount | HydraulicMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")

@@ -9,14 +9,16 @@ eq. 7 method), :mod:`~mountctl.nonlinear.aft` the CasADi alternating frequency-t
 
 from .describing import describing_function, first_harmonic_gain
 from .harmonic_balance import HBOptions, PeriodicSolution, solve_periodic
-from .lure import Channel, LurePlant
+from .lure import Channel, LurePartition, LurePlant, lure_partition
 
 __all__ = [
     "Channel",
     "HBOptions",
+    "LurePartition",
     "LurePlant",
     "PeriodicSolution",
     "describing_function",
     "first_harmonic_gain",
+    "lure_partition",
     "solve_periodic",
 ]

@@ -90,6 +90,19 @@ def describing_function(channel: Channel, amplitude):
 
     ``N(V) = (1/(pi V)) int law(V sin t) sin t dt``: for the track loss law this is the
     equivalent damping C_e of eq. (7) (N s/m) at chamber-velocity amplitude V (m/s).
+    Interpolated from a cubic spline in log V over 1e-9..1e3 (exact quadrature beyond).
+
+    Parameters
+    ----------
+    channel : Channel
+        A channel with an odd static law.
+    amplitude : float or array_like
+        Input amplitude V, in the units of the channel's output (m/s for the track).
+
+    Returns
+    -------
+    ndarray
+        N(V), law output per unit input (N s/m for the track).
     """
     spline = _describing_table(_law_key(channel.law))
     v = np.asarray(amplitude, dtype=float)

@@ -139,11 +139,39 @@ def solve_periodic(
     describe : callable, optional
         ``describe(i_amplitude, i_freq) -> str`` names a point in error messages instead.
 
+    Returns
+    -------
+    PeriodicSolution
+        Harmonics of channel outputs, inputs and performance outputs at every point, with
+        the residual and the options used.
+
     Raises
     ------
     ValueError
         If a point does not converge: the message names the frequency, the amplitude label and
         the residual.
+
+    Examples
+    --------
+    A mass on a spring with a light linear damper c_1 and a quadratic damper c |v| v, forced
+    at 1 N at the undamped resonance; the one-term balance gives the amplitude X with
+    (c_1 + c_e) X omega = 1, c_e = 8 c X omega / (3 pi):
+
+    >>> import math
+    >>> import numpy as np
+    >>> import control as ct
+    >>> from mountctl.nonlinear import Channel, LurePlant
+    >>> k, m, c1, c = 1.0e4, 1.0, 2.0, 50.0  # N/m, kg, N s/m, N s^2/m^2
+    >>> sys = ct.ss([[0, 1], [-k / m, -c1 / m]], [[0, 0], [1 / m, -1 / m]], [[1, 0], [0, 1]], 0,
+    ...             inputs=["f", "f_damp"], outputs=["x", "v"])
+    >>> damper = Channel("f_damp", "v", lambda v: c * abs(v) * v, 0.0, True)
+    >>> plant = LurePlant(sys, excitation={"f": 0}, channels=[damper], outputs=["x"])
+    >>> f0 = math.sqrt(k / m) / (2 * math.pi)
+    >>> sol = solve_periodic(plant, [f0], np.array([[[0.0, 1.0]]]), harmonics=1)
+    >>> x = abs(sol.z[0, 0, 1, 0])
+    >>> w = 2 * math.pi * f0
+    >>> bool(np.isclose((c1 + 8 * c * x * w / (3 * math.pi)) * x * w, 1.0, rtol=1e-6))
+    True
     """
     opts = options or HBOptions()
     h = harmonics_count(harmonics)

@@ -1,4 +1,19 @@
-"""Lur'e form of a system with mounts: a linear part with named nonlinear channels.
+r"""Lur'e form of a system with mounts: a linear part with named nonlinear channels.
+
+A system in Lur'e form is a linear part with three kinds of inputs and two kinds of outputs,
+
+.. math::
+
+    \dot x = A x + B_w w + B_u u,\quad
+    y = C_y x + D_{yw} w + D_{yu} u,\quad
+    z = C_z x + D_{zw} w + D_{zu} u,\quad
+    u_j = \varphi_j(y_j),
+
+with the excitation w, the channel inputs u driven by the static laws phi of the channel
+outputs y (one :class:`Channel` per pair), and the performance outputs z.
+:func:`lure_partition` splits a python-control system into these index sets and matrices by
+signal name; it is the one partition used by the frequency domain (:class:`LurePlant`, the
+harmonic balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
 
 A :class:`LurePlant` wraps a python-control system built from the foundation's blocks: one scalar
 excitation (a force, or a displacement fed to a displacement input and its derivative to a
@@ -25,9 +40,14 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-__all__ = ["Channel", "LurePlant"]
+__all__ = ["Channel", "LurePartition", "LurePlant", "lure_partition"]
 
 _REF = (10.0, 20.0, 40.0)  # reference frequencies (Hz) of the affine check
+
+
+def _abcd(sys) -> tuple:
+    """The system's A, B, C, D as float arrays."""
+    return tuple(np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
 
 
 @dataclass(frozen=True)
@@ -78,6 +98,135 @@ class Channel:
         )  # fmt: skip
 
 
+@dataclass(frozen=True, eq=False)
+class LurePartition:
+    """A state-space system split into its Lur'e signals (see the module's equations).
+
+    Built by :func:`lure_partition`. The matrices are slices of the system's A, B, C, D, in
+    the order of the names; units are the system's (SI: state units per input unit).
+
+    Attributes
+    ----------
+    excitation : tuple of str
+        Input names of the excitation w.
+    channels : tuple of Channel
+        The nonlinear channels, in order: channel j drives input ``channels[j].input`` (u_j)
+        by its law of output ``channels[j].output`` (y_j).
+    outputs : tuple of str
+        Performance output names z.
+    excitation_index, channel_input_index, channel_output_index, output_index : tuple of int
+        Positions of w and u in the system's inputs and of y and z in its outputs.
+    a : ndarray (n_x, n_x)
+        State matrix A.
+    b_w, b_u : ndarray (n_x, n_w), (n_x, n_u)
+        Input matrices of the excitation and of the channel inputs.
+    c_y, d_yw, d_yu : ndarray
+        Channel outputs: (n_u, n_x), (n_u, n_w), (n_u, n_u).
+    c_z, d_zw, d_zu : ndarray
+        Performance outputs: (n_z, n_x), (n_z, n_w), (n_z, n_u).
+    """
+
+    excitation: tuple
+    channels: tuple
+    outputs: tuple
+    excitation_index: tuple
+    channel_input_index: tuple
+    channel_output_index: tuple
+    output_index: tuple
+    a: np.ndarray
+    b_w: np.ndarray
+    b_u: np.ndarray
+    c_y: np.ndarray
+    d_yw: np.ndarray
+    d_yu: np.ndarray
+    c_z: np.ndarray
+    d_zw: np.ndarray
+    d_zu: np.ndarray
+
+    @property
+    def laws(self) -> list:
+        """The channels' static laws phi_j, in channel order."""
+        return [c.law for c in self.channels]
+
+    @property
+    def algebraic_loop(self) -> bool:
+        """True if a channel input feeds through directly to a channel output (D_yu != 0).
+
+        A time integration of ``x' = A x + B_u phi(C_y x + ...)`` needs ``False``; the
+        frequency-domain solvers do not.
+        """
+        return bool(np.any(self.d_yu != 0))
+
+
+def lure_partition(
+    system: ct.StateSpace,
+    *,
+    excitation: Sequence[str] = (),
+    channels: Sequence[Channel] = (),
+    outputs: Sequence[str] = (),
+) -> LurePartition:
+    """Split a python-control system into its Lur'e index sets and matrices by signal name.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The linear part with named inputs and outputs (SI units).
+    excitation : sequence of str
+        Input names of the excitation w (forces in N, displacements in m, ...).
+    channels : sequence of Channel
+        Nonlinear channels; their ``input``/``output`` are signal names of ``system``.
+    outputs : sequence of str
+        Performance output names z.
+
+    Returns
+    -------
+    LurePartition
+
+    Examples
+    --------
+    A mass on a spring and a damper whose force is left open as a channel:
+
+    >>> import control as ct
+    >>> sys = ct.ss([[0, 1], [-4, 0]], [[0, 0], [1, 1]], [[1, 0], [0, 1]], 0,
+    ...             inputs=["f", "f_damper"], outputs=["x", "v"])
+    >>> damper = Channel("f_damper", "v", lambda v: -0.1 * v, -0.1)
+    >>> part = lure_partition(sys, excitation=["f"], channels=[damper], outputs=["x"])
+    >>> part.b_u.ravel().tolist(), part.c_y.tolist(), part.algebraic_loop
+    ([0.0, 1.0], [[0.0, 1.0]], False)
+    """
+    ins, outs = list(system.input_labels), list(system.output_labels)
+    excitation, channels, outputs = tuple(excitation), tuple(channels), tuple(outputs)
+    for name in [*excitation, *(c.input for c in channels)]:
+        if name not in ins:
+            raise ValueError(f"input {name!r} not in the system's inputs {ins}")
+    for name in [*(c.output for c in channels), *outputs]:
+        if name not in outs:
+            raise ValueError(f"output {name!r} not in the system's outputs {outs}")
+    i_w = tuple(ins.index(n) for n in excitation)
+    i_u = tuple(ins.index(c.input) for c in channels)
+    i_y = tuple(outs.index(c.output) for c in channels)
+    i_z = tuple(outs.index(n) for n in outputs)
+    a, b, c, d = _abcd(system)
+    return LurePartition(
+        excitation=excitation,
+        channels=channels,
+        outputs=outputs,
+        excitation_index=i_w,
+        channel_input_index=i_u,
+        channel_output_index=i_y,
+        output_index=i_z,
+        a=a,
+        b_w=b[:, list(i_w)],
+        b_u=b[:, list(i_u)],
+        c_y=c[list(i_y)],
+        d_yw=d[np.ix_(i_y, i_w)],
+        d_yu=d[np.ix_(i_y, i_u)],
+        c_z=c[list(i_z)],
+        d_zw=d[np.ix_(i_z, i_w)],
+        d_zu=d[np.ix_(i_z, i_u)],
+    )
+
+
 class LurePlant:
     """Linear part of a Lur'e system, evaluated exactly at harmonics of the excitation.
 
@@ -96,6 +245,26 @@ class LurePlant:
         Nonlinear channels; their ``input``/``output`` are signal names of the system.
     outputs : sequence of str
         Performance outputs to report.
+
+    Attributes
+    ----------
+    system : control.StateSpace
+        The linear part (built at the first reference frequency).
+    partition : LurePartition
+        Its split into excitation, channel and performance signals (:func:`lure_partition`).
+
+    Examples
+    --------
+    A mass (1 kg) on a spring (4 N/m) under a force, with an open damper channel:
+
+    >>> import control as ct
+    >>> sys = ct.ss([[0, 1], [-4, 0]], [[0, 0], [1, 1]], [[1, 0], [0, 1]], 0,
+    ...             inputs=["f", "f_damper"], outputs=["x", "v"])
+    >>> plant = LurePlant(sys, excitation={"f": 0}, outputs=["x"],
+    ...                   channels=[Channel("f_damper", "v", lambda v: -0.1 * v, -0.1)])
+    >>> g_yw, g_yu, g_zw, g_zu = plant.gains([0.0])
+    >>> float(g_zw[0, 0].real)  # static compliance, m/N
+    0.25
     """
 
     def __init__(
@@ -116,20 +285,16 @@ class LurePlant:
             sys0 = build(_REF[0])
             self._build = build
         self.system = sys0
-        ins, outs = list(sys0.input_labels), list(sys0.output_labels)
-        for name in [*self.excitation, *(c.input for c in self.channels)]:
-            if name not in ins:
-                raise ValueError(f"input {name!r} not in the system's inputs {ins}")
-        for name in [*(c.output for c in self.channels), *self.outputs]:
-            if name not in outs:
-                raise ValueError(f"output {name!r} not in the system's outputs {outs}")
-        self._iw = [ins.index(n) for n in self.excitation]
+        self.partition = lure_partition(
+            sys0, excitation=list(self.excitation), channels=self.channels, outputs=self.outputs
+        )
+        self._iw = list(self.partition.excitation_index)
         spec = [v if isinstance(v, tuple) else (v, 1.0) for v in self.excitation.values()]
         self._order = np.array([int(o) for o, _ in spec])
         self._gain = np.array([complex(g) for _, g in spec])
-        self._iu = [ins.index(c.input) for c in self.channels]
-        self._iy = [outs.index(c.output) for c in self.channels]
-        self._iz = [outs.index(n) for n in self.outputs]
+        self._iu = list(self.partition.channel_input_index)
+        self._iy = list(self.partition.channel_output_index)
+        self._iz = list(self.partition.output_index)
         self._affine = None
         if self._build is not None:
             mats = [self._matrices(self._build(f)) for f in _REF]
@@ -151,9 +316,7 @@ class LurePlant:
         """Number of nonlinear channels."""
         return len(self.channels)
 
-    @staticmethod
-    def _matrices(sys):
-        return tuple(np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+    _matrices = staticmethod(_abcd)
 
     def _stacked(self, omega):
         """System matrices stacked over omega, the rubber matched at each omega (none at 0)."""

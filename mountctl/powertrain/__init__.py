@@ -1,18 +1,29 @@
 """The powertrain on its mounts: a 6-DOF rigid body on three-directional mounts.
 
-The data flow: parameters (:class:`Mount`, :class:`CrankTrain`, :class:`Powertrain`; the
-paper's Table 4 in :func:`yim2002_powertrain`), analyses (:func:`modes` with the energy
-distribution, torque roll axis and elastic centre; :func:`engine_excitation` and
-:func:`forced_response`), LTI blocks for the vehicle model (:func:`rigid_body_block`,
-:func:`mount_block_3d`, :func:`powertrain_block`) and plots.
+The data flow, one module per step: the geometry of the rigid body (:mod:`.geometry`), the
+parameters (:class:`Mount` in :mod:`.mounts`, :class:`Powertrain` in :mod:`.model`, holding
+the crank train as the package's one engine class :class:`mountctl.mount.params.Engine`; the
+paper's Table 4 in :func:`yim2002_powertrain`), the mounts' dynamic stiffness
+(:func:`mount_stiffness`, :func:`stiffness_matrix`, :func:`static_deflection`), the modes
+with their energy distribution, torque roll axis and elastic centre (:func:`modes`), the
+engine's loads at the CG (:func:`engine_excitation`, built on the single-mount engine's
+crank-slider series :func:`crank_train_series`), the LTI blocks (:func:`rigid_body_block`,
+:func:`mount_block_3d`, :func:`powertrain_block`, :func:`powertrain_channels`), the forced
+response (:func:`forced_response`: a batched linear solve, or with the hydraulic mounts'
+nonlinear tracks the harmonic balance of the open block), results and plots. The parameters
+are data: every analysis is a function that takes them.
 
+>>> from mountctl.powertrain import engine_excitation, forced_response, modes
 >>> from mountctl.powertrain import yim2002_powertrain
 >>> pt = yim2002_powertrain("rubber")
->>> res = pt.modes()
+>>> res = modes(pt)
 >>> res.dominant[3], float(round(res.frequencies[3], 2))  # heave: 75 kg on 393 N/mm
 ('z', 11.52)
 >>> round(pt.crank_train.reciprocating_mass, 2)  # Table 3's M_p from Table 4
 1.67
+>>> resp = forced_response(pt, [1500.0, 3000.0], engine_excitation(pt, orders=(2,)))
+>>> [round(float(f), 1) for f in resp.total_transmitted_force[0, :, 2]]  # N, vertical
+[120.8, 115.9]
 """
 
 from .blocks import (
@@ -24,8 +35,9 @@ from .blocks import (
     rigid_body_block,
 )
 from .excitation import CrankSeries, EngineExcitation, crank_train_series, engine_excitation
-from .model import COORDINATES, CrankTrain, Mount, Powertrain
-from .modes import ModesResult, elastic_centre, modes, torque_roll_axis
+from .model import COORDINATES, CrankTrain, Powertrain
+from .modes import elastic_centre, modes, torque_roll_axis
+from .mounts import Mount
 from .plots import energy_plot, forced_response_plot
 from .presets import (
     DEFAULT_LAYOUT,
@@ -35,7 +47,9 @@ from .presets import (
     yim2002_inertia,
     yim2002_powertrain,
 )
-from .response import ForcedResponseResult, forced_response
+from .response import forced_response
+from .results import ForcedResponseResult, ModesResult
+from .stiffness import mount_stiffness, static_deflection, stiffness_matrix
 
 __all__ = [
     "CG_INPUTS",
@@ -58,9 +72,12 @@ __all__ = [
     "forced_response_plot",
     "modes",
     "mount_block_3d",
+    "mount_stiffness",
     "powertrain_block",
     "powertrain_channels",
     "rigid_body_block",
+    "static_deflection",
+    "stiffness_matrix",
     "table4_inertia",
     "torque_roll_axis",
     "yim2002_crank_train",

@@ -5,12 +5,13 @@ All blocks are python-control ``StateSpace`` systems with named signals, wired w
 
 Signal names
 ------------
-rigid body (:func:`rigid_body_block`), for each attachment point ``p``:
-    inputs ``fx_p, fy_p, fz_p`` (N, force on the body at p), and at the CG
-    ``fx, fy, fz`` (N), ``mx, my, mz`` (N m); outputs ``x_p, y_p, z_p`` (m) and
-    ``vx_p, vy_p, vz_p`` (m/s) of each point, CG ``x, y, z, rx, ry, rz`` (m, rad),
-    ``vx, vy, vz, wx, wy, wz`` (m/s, rad/s), ``ax, ay, az, alphax, alphay, alphaz``
-    (m/s^2, rad/s^2).
+rigid body (:func:`rigid_body_block`, the package's one rigid-body builder
+:func:`mountctl.bodies.rigid_body` with its vocabulary), for each attachment point ``p``:
+    inputs ``fx_p, fy_p, fz_p`` (N, force on the body at p), at the CG ``fx, fy, fz`` (N)
+    and ``mx, my, mz`` (N m), and ``g`` (m/s^2, the weight along -z); outputs ``x_p, y_p,
+    z_p`` (m), ``vx_p, vy_p, vz_p`` (m/s) and ``ax_p, ay_p, az_p`` (m/s^2) of each point; the
+    CG coordinates ``x, y, z, rx, ry, rz`` (m, rad), their rates ``dx .. drz`` (m/s, rad/s)
+    and accelerations ``ddx .. ddrz`` (m/s^2, rad/s^2).
 mount (:func:`mount_block_3d`):
     inputs ``x_top, y_top, z_top, vx_top, vy_top, vz_top`` and the same for ``_base``
     (absolute motion of the two bodies at the mount, powertrain axes); outputs
@@ -31,18 +32,19 @@ neglected.
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
-from dataclasses import replace
 
 import control as ct
 import numpy as np
 
-from .._validate import positive
+from .._validate import inertia_tensor
+from ..bodies import rigid_body
 from ..mount.blocks import hydraulic_mount, rubber_mount
-from ..mount.channels import Channel, nonlinear_channels
+from ..mount.channels import Channel, block_channels
 from ..mount.params import HydraulicMount, RubberMount
-from .model import Mount, Powertrain, _rotation, _vector3, check_inertia, point_transform
+from .geometry import COORDINATES, _rotation, _vector3, point_transform
+from .model import Powertrain
+from .mounts import Mount
 
 __all__ = [
     "CG_INPUTS",
@@ -56,13 +58,9 @@ __all__ = [
 CG_INPUTS = ["fx", "fy", "fz", "mx", "my", "mz"]
 """Rigid-body inputs at the CG: forces (N) and moments (N m)."""
 
-_Q = ["x", "y", "z", "rx", "ry", "rz"]
-_V = ["vx", "vy", "vz", "wx", "wy", "wz"]
-_A = ["ax", "ay", "az", "alphax", "alphay", "alphaz"]
-CG_OUTPUTS = _Q + _V + _A
-"""Rigid-body outputs at the CG: displacement, velocity, acceleration (SI)."""
+CG_OUTPUTS = list(COORDINATES) + [f"d{q}" for q in COORDINATES] + [f"dd{q}" for q in COORDINATES]
+"""Rigid-body outputs at the CG: coordinates, rates ``d{q}``, accelerations ``dd{q}`` (SI)."""
 
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 _XYZ = ("x", "y", "z")
 
 
@@ -82,7 +80,11 @@ def _static(d: np.ndarray, inputs, outputs, name) -> ct.StateSpace:
 def rigid_body_block(mass, inertia, points: Mapping, *, name: str = "body") -> ct.StateSpace:
     """A free 6-DOF rigid body with named attachment points (linearized about rest).
 
-    .. math:: M \\ddot q = \\sum_p T(r_p)^T f_p + Q_{cg},\\qquad u_p = T(r_p) q
+    .. math:: M \\ddot q = \\sum_p T(r_p)^T f_p + Q_{cg} - m g\\, e_z,\\qquad u_p = T(r_p) q
+
+    :func:`mountctl.bodies.rigid_body` with the six coordinates ``x .. rz``, the point
+    Jacobians ``T(r_p)`` (:func:`~mountctl.powertrain.geometry.point_transform`) and the CG
+    loads :data:`CG_INPUTS`.
 
     Parameters
     ----------
@@ -98,48 +100,15 @@ def rigid_body_block(mass, inertia, points: Mapping, *, name: str = "body") -> c
     Returns
     -------
     control.StateSpace
-        12 states ``x..rz, vx..wz``; inputs and outputs as in the module docstring.
+        12 states ``x .. rz, dx .. drz``; inputs and outputs as in the module docstring.
     """
-    m_ = positive("mass", mass)
-    j = check_inertia("inertia", inertia)
+    j = inertia_tensor("inertia", inertia)
     if not isinstance(points, Mapping):
         raise ValueError(f"points must be a mapping name -> position, got {points!r}")
-    mm = np.zeros((6, 6))
-    mm[:3, :3] = m_ * np.eye(3)
-    mm[3:, 3:] = j
-    minv = np.linalg.inv(mm)
-    trans = []
-    for p, r in points.items():
-        if not isinstance(p, str) or not _NAME.match(p):
-            raise ValueError(f"point name must be letters, digits and underscores, got {p!r}")
-        trans.append(point_transform(_vector3(f"point {p!r}", r)))
-    n_p = len(trans)
-    # generalized force Q = G u, u = [f_p1 (3), ..., f_pn (3), f_cg (6)]
-    g = np.hstack([t.T for t in trans] + [np.eye(6)]) if n_p else np.eye(6)
-    a = np.zeros((12, 12))
-    a[:6, 6:] = np.eye(6)
-    b = np.zeros((12, g.shape[1]))
-    b[6:] = minv @ g
-    rows_c, rows_d = [], []
-    zero6 = np.zeros((6, 6))
-    for t in trans:
-        rows_c.append(np.hstack([t, np.zeros((3, 6))]))
-        rows_d.append(np.zeros((3, g.shape[1])))
-    for t in trans:
-        rows_c.append(np.hstack([np.zeros((3, 6)), t]))
-        rows_d.append(np.zeros((3, g.shape[1])))
-    rows_c += [np.hstack([np.eye(6), zero6]), np.hstack([zero6, np.eye(6)]), np.zeros((6, 12))]
-    rows_d += [np.zeros((6, g.shape[1])), np.zeros((6, g.shape[1])), minv @ g]
-    names = list(points)
-    inputs = [f"f{ax}_{p}" for p in names for ax in _XYZ] + CG_INPUTS
-    outputs = (
-        [f"{ax}_{p}" for p in names for ax in _XYZ]
-        + [f"v{ax}_{p}" for p in names for ax in _XYZ]
-        + CG_OUTPUTS
-    )
-    return ct.ss(
-        a, b, np.vstack(rows_c), np.vstack(rows_d),
-        inputs=inputs, outputs=outputs, states=_Q + _V, name=name,
+    jac = {p: point_transform(_vector3(f"point {p!r}", r)) for p, r in points.items()}
+    return rigid_body(
+        mass, j, COORDINATES, jac, directions="xyz", translations=3, loads=CG_INPUTS,
+        vertical="z", name=name,
     )  # fmt: skip
 
 
@@ -295,12 +264,17 @@ def powertrain_block(
     Parameters
     ----------
     powertrain : Powertrain
+        The powertrain on its mounts.
     base : {"fixed", "moving"}
         ``"moving"`` adds, for each mount ``n``, the base motion inputs ``xb_n, yb_n, zb_n``
         (m) and ``vxb_n, vyb_n, vzb_n`` (m/s), powertrain axes.
-    track, rubber, reference_frequency
-        Passed to :func:`mount_block_3d` for every mount (``track="open"`` keeps the
-        hydraulic mounts' nonlinear channels open: see :func:`powertrain_channels`).
+    track : str or float
+        Track of every hydraulic mount (:func:`mount_block_3d`); ``"open"`` keeps the
+        nonlinear channels open: see :func:`powertrain_channels`.
+    rubber : {"viscous", "prony", "elastic"}
+        Causal rubber model of every mount.
+    reference_frequency : float
+        Hz, where the causal rubber matches K (1 + i eta).
     name : str
         System name.
 
@@ -308,10 +282,10 @@ def powertrain_block(
     -------
     control.StateSpace
         Inputs: CG forces and moments ``fx, fy, fz, mx, my, mz``, then the base motions
-        (moving base), then the open channels' inputs. Outputs: CG ``x..rz``, ``vx..wz``,
-        ``ax..alphaz``; then per mount ``fu_n, fv_n, fw_n`` (N, force on the base in mount
-        axes) and the hydraulic outputs ``p_chamber_n, x_chamber_n, v_chamber_n``
-        (``x_plate_n``).
+        (moving base), then the open channels' inputs. Outputs: CG ``x .. rz``,
+        ``dx .. drz``, ``ddx .. ddrz``; then per mount ``fu_n, fv_n, fw_n`` (N, force on the
+        base in mount axes) and the hydraulic outputs ``p_chamber_n, x_chamber_n,
+        v_chamber_n`` (``x_plate_n``).
     """
     if not isinstance(powertrain, Powertrain):
         raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
@@ -350,11 +324,12 @@ def powertrain_block(
         outlist += [ren[s] for s in ("fu", "fv", "fw") if s in ren]
         outlist += [ren[s] for s in ("p_chamber", "x_chamber", "v_chamber", "x_plate") if s in ren]
         ignore += [f"{name}_{n}.{ren[f'f{ax}_base']}" for ax in _XYZ]
-    ignore_inputs = []
+        ignore += [f"{name}_body.a{ax}_{n}" for ax in _XYZ]
+    ignore_inputs = [f"{name}_body.g"]  # about static equilibrium
     if base == "moving":
         inplist += base_inputs
     else:
-        ignore_inputs = list(base_inputs)
+        ignore_inputs += base_inputs
     inplist += chan_inputs
     return ct.interconnect(
         subs,
@@ -362,8 +337,8 @@ def powertrain_block(
         outlist=outlist,
         inputs=inplist,
         outputs=outlist,
-        ignore_inputs=ignore_inputs or None,
-        ignore_outputs=ignore or None,
+        ignore_inputs=ignore_inputs,
+        ignore_outputs=ignore,
         name=name,
     )
 
@@ -371,15 +346,22 @@ def powertrain_block(
 def powertrain_channels(powertrain: Powertrain) -> list[tuple[str, Channel]]:
     """The nonlinear channels of an open :func:`powertrain_block` (``track="open"``).
 
-    Returns ``(mount name, channel)`` pairs, the channel's ``input``/``output`` renamed to
-    the block's ``f_track_n``/``v_chamber_n`` (and ``f_cage_n``/``x_plate_n``).
+    Parameters
+    ----------
+    powertrain : Powertrain
+        The powertrain on its mounts.
+
+    Returns
+    -------
+    list of (str, Channel)
+        ``(mount name, channel)`` pairs, the channel's ``input``/``output`` renamed to the
+        block's ``f_track_n``/``v_chamber_n`` (and ``f_cage_n``/``x_plate_n``).
     """
     if not isinstance(powertrain, Powertrain):
         raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
-    out = []
-    for m in powertrain.mounts:
-        if m.frequency_dependent:
-            for ch in nonlinear_channels(m.stiffness):
-                ren = replace(ch, input=f"{ch.input}_{m.name}", output=f"{ch.output}_{m.name}")
-                out.append((m.name, ren))
-    return out
+    return [
+        (m.name, ch)
+        for m in powertrain.mounts
+        if m.frequency_dependent
+        for ch in block_channels(m.stiffness, m.name)
+    ]

@@ -1,30 +1,12 @@
-"""Engine excitation of an in-line four: exact crank-slider inertia series and a firing order.
+"""Engine excitation of an in-line four at the powertrain CG: inertia series and firing torque.
 
-At constant crank speed omega every inertia load of the crank train scales with omega^2, so the
-loads are stored per omega^2 as Fourier coefficients in engine orders k (cycles per crank
-revolution), real signals ``F(t) = omega^2 Re sum_k F_k exp(i k omega t)`` (phasors
-e^{+i omega t}, crank angle theta = omega t from top dead centre of cylinder 1).
-
-Kinematics of one cylinder, exact (no series truncation): with cylinder axis u, crank axis n
-and s = n x u, crank angle theta and lambda = R/L, the crank pin is at R (cos theta u +
-sin theta s), the piston pin at (R cos theta + L cos phi) u with sin phi = lambda sin theta,
-the rod's CG a distance d_big from the crank pin along the rod, the rod's angle alpha = -phi
-about n. On the engine block (the crankshaft turning at constant speed, the output torque
-steady) the moving parts exert
-
-.. math::
-
-    F = -\\frac{d^2}{dt^2} \\sum m\\, r_{cg}, \\qquad
-    T_n = \\frac{1}{\\omega}\\frac{dE_k}{dt} - \\frac{dH_n}{dt}
-
-with E_k the kinetic energy and H_n the angular momentum about the crank axis of the pistons
-and rods: the first term of T_n is the classical inertia torque (its reaction through the
-flywheel), the second the rods' own swing. The samples are exact; the Fourier coefficients
-come from the FFT of a smooth periodic function (spectrally accurate) and the derivatives are
-taken in the Fourier domain. For the in-line four (crank throws 0, 180, 180, 0 deg) the odd
-orders and the rocking couples cancel; the shaking force acts along the cylinder axis through
-the crank axis, its second order 4 M_p omega^2 R^2/L cos 2 omega t to leading order in lambda
-(paper eq. 9).
+The crank train's inertia loads per omega^2 are the one crank-slider series of the single-mount
+engine (:func:`mountctl.mount.engine.crank_train_series`, re-exported here): forces along the
+cylinder axis u and along s = n x u (crank axis n), the torque about n. Placed at the crank's
+mid-plane and summed with an optional firing torque, they become the generalized load of the
+powertrain's six coordinates, by engine order. For the in-line four (crank throws 0, 180, 180,
+0 deg) the odd orders and the rocking couples cancel; the second order is
+4 M_p omega^2 R^2/L cos 2 omega t to leading order in lambda (paper eq. 9).
 """
 
 from __future__ import annotations
@@ -34,8 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import nonnegative, positive
-from .model import CrankTrain, Powertrain, _unit
+from .._validate import nonnegative, positive, speed_grid
+from ..mount.engine import CrankSeries, crank_train_series
+from .geometry import _unit, _vector3
+from .model import Powertrain
 
 __all__ = [
     "CrankSeries",
@@ -43,117 +27,6 @@ __all__ = [
     "crank_train_series",
     "engine_excitation",
 ]
-
-_THROWS_I4 = (0.0, math.pi, math.pi, 0.0)
-
-
-@dataclass(frozen=True)
-class CrankSeries:
-    """Inertia loads of the whole crank train on the block per omega^2, by engine order.
-
-    Attributes
-    ----------
-    crank_train : CrankTrain
-    orders : ndarray of int
-        Engine orders 1..n_max.
-    force : ndarray, complex
-        Shaking force along the cylinder axis, N s^2 (times omega^2 in rad/s).
-    lateral_force : ndarray, complex
-        Force along s = n x u (zero for the in-line four up to round-off), N s^2.
-    torque : ndarray, complex
-        Inertia torque about the crank axis on the block, N m s^2.
-    """
-
-    crank_train: CrankTrain
-    orders: np.ndarray
-    force: np.ndarray
-    lateral_force: np.ndarray
-    torque: np.ndarray
-
-    def coefficient(self, order: int, quantity: str = "force") -> complex:
-        """The coefficient of one order (``"force"``, ``"lateral_force"`` or ``"torque"``)."""
-        if quantity not in ("force", "lateral_force", "torque"):
-            raise ValueError(
-                f"quantity must be 'force', 'lateral_force' or 'torque', got {quantity!r}"
-            )
-        idx = np.flatnonzero(self.orders == order)
-        if idx.size == 0:
-            raise ValueError(f"order {order!r} not in the series (1..{self.orders.max()})")
-        return complex(getattr(self, quantity)[idx[0]])
-
-
-def _spectral_derivative(x: np.ndarray, times: int = 1) -> np.ndarray:
-    n = x.shape[-1]
-    k = np.fft.fftfreq(n, d=1.0 / n)
-    if n % 2 == 0:
-        k[n // 2] = 0.0
-    return np.fft.ifft((1j * k) ** times * np.fft.fft(x, axis=-1), axis=-1).real
-
-
-def crank_train_series(crank_train: CrankTrain, *, n_samples: int = 256) -> CrankSeries:
-    """Exact inertia loads of an in-line four's crank train, as engine-order coefficients.
-
-    Parameters
-    ----------
-    crank_train : CrankTrain
-    n_samples : int
-        Samples per revolution (even, >= 32); the coefficients converge spectrally (256
-        gives round-off for lambda < 0.4).
-
-    Returns
-    -------
-    CrankSeries
-        Orders 1..n_samples/4.
-    """
-    if not isinstance(crank_train, CrankTrain):
-        raise ValueError(f"crank_train must be a CrankTrain, got {crank_train!r}")
-    if int(n_samples) != n_samples or n_samples < 32 or n_samples % 2:
-        raise ValueError(f"n_samples must be an even integer >= 32, got {n_samples!r}")
-    n = int(n_samples)
-    ct = crank_train
-    r, length, d = ct.crank_radius, ct.rod_length, ct.rod_cg_big_end
-    theta = 2 * math.pi * np.arange(n) / n
-    mom_u = np.zeros(n)  # sum m r_cg . u
-    mom_s = np.zeros(n)
-    energy = np.zeros(n)  # kinetic energy per omega^2
-    ang = np.zeros(n)  # angular momentum about n per omega
-    for throw in _THROWS_I4[: ct.cylinders]:
-        th = theta + throw
-        sin_phi = ct.rod_ratio * np.sin(th)
-        cos_phi = np.sqrt(1.0 - sin_phi**2)
-        pin_u, pin_s = r * np.cos(th), r * np.sin(th)
-        pist_u = pin_u + length * cos_phi
-        e_u, e_s = (pist_u - pin_u) / length, -pin_s / length
-        cg_u, cg_s = pin_u + d * e_u, pin_s + d * e_s
-        alpha = np.arctan2(e_s, e_u)
-        d_pist = _spectral_derivative(pist_u)
-        d_cgu, d_cgs = _spectral_derivative(cg_u), _spectral_derivative(cg_s)
-        d_alpha = _spectral_derivative(alpha)
-        mom_u += ct.piston_mass * pist_u + ct.rod_mass * cg_u
-        mom_s += ct.rod_mass * cg_s
-        energy += 0.5 * (
-            ct.piston_mass * d_pist**2
-            + ct.rod_mass * (d_cgu**2 + d_cgs**2)
-            + ct.rod_inertia * d_alpha**2
-        )
-        # (r x v) . n with r = a u + b s and u x s = n: a v_b - b v_a (piston: b = 0)
-        ang += ct.rod_mass * (cg_u * d_cgs - cg_s * d_cgu) + ct.rod_inertia * d_alpha
-    force_u = -_spectral_derivative(mom_u, 2)
-    force_s = -_spectral_derivative(mom_s, 2)
-    torque = _spectral_derivative(energy) - _spectral_derivative(ang)
-    kmax = n // 4
-    orders = np.arange(1, kmax + 1)
-
-    def coef(x):
-        return 2.0 * np.fft.fft(x)[1 : kmax + 1] / n
-
-    return CrankSeries(
-        crank_train=ct,
-        orders=orders,
-        force=coef(force_u),
-        lateral_force=coef(force_s),
-        torque=coef(torque),
-    )
 
 
 @dataclass(frozen=True)
@@ -173,6 +46,7 @@ class EngineExcitation:
     constant : ndarray (n_orders, 6), complex
         Speed-independent part (the firing torque), N and N m.
     description : str
+        What the loads are (orders, firing torque).
     """
 
     orders: np.ndarray
@@ -181,24 +55,25 @@ class EngineExcitation:
     description: str = ""
 
     def load(self, rpm) -> np.ndarray:
-        """Generalized load amplitudes, shape (n_orders, n_rpm, 6), at crank speeds (rpm)."""
-        w = 2 * math.pi * _rpm(rpm) / 60.0
+        """Generalized load amplitudes, shape (n_orders, n_rpm, 6), N and N m.
+
+        Parameters
+        ----------
+        rpm : float or array_like
+            Crank speeds, rev/min (>= 0).
+        """
+        w = 2 * math.pi * speed_grid(rpm, allow_zero=True) / 60.0
         return self.per_omega2[:, None, :] * (w**2)[None, :, None] + self.constant[:, None, :]
 
     def frequencies(self, rpm) -> np.ndarray:
-        """Excitation frequencies (Hz), shape (n_orders, n_rpm)."""
-        return self.orders[:, None] * _rpm(rpm)[None, :] / 60.0
+        """Excitation frequencies (Hz), shape (n_orders, n_rpm).
 
-
-def _rpm(rpm) -> np.ndarray:
-    r = np.atleast_1d(np.asarray(rpm, dtype=float))
-    if r.ndim != 1 or r.size == 0:
-        raise ValueError(f"rpm must be a scalar or a non-empty 1-D array, got {rpm!r}")
-    bad = ~np.isfinite(r) | (r < 0)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"rpm[{i}] = {r[i]!r} is not a finite non-negative crank speed")
-    return r
+        Parameters
+        ----------
+        rpm : float or array_like
+            Crank speeds, rev/min (>= 0).
+        """
+        return self.orders[:, None] * speed_grid(rpm, allow_zero=True)[None, :] / 60.0
 
 
 def engine_excitation(
@@ -216,7 +91,8 @@ def engine_excitation(
     Parameters
     ----------
     powertrain : Powertrain
-        Supplies the crank axis and the crank train (``crank_train`` must be set).
+        Supplies the crank axis and the crank train (``crank_train`` must be set, an
+        :class:`~mountctl.mount.params.Engine`).
     orders : sequence of int
         Engine orders of the inertia series to keep (even orders for the in-line four;
         default the second).
@@ -249,8 +125,6 @@ def engine_excitation(
         raise ValueError(
             f"cylinder_axis {u.tolist()} must be perpendicular to the crank axis {n.tolist()}"
         )
-    from .model import _vector3
-
     rc = _vector3("crank_position", crank_position)
     series = crank_train_series(powertrain.crank_train, n_samples=n_samples)
     firing_torque = nonnegative("firing_torque", firing_torque)

@@ -23,109 +23,38 @@ damps the fluid resonance and in practice leaves one root.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import eigh
+from scipy.optimize import brentq, root
 
+from .._compat import deprecated
 from .._validate import positive
-from .model import COORDINATES, Powertrain
+from .geometry import skew
+from .model import Powertrain
+from .results import ModesResult
+from .stiffness import mount_stiffness, stiffness_matrix
 
 __all__ = ["ModesResult", "elastic_centre", "modes", "torque_roll_axis"]
-
-
-@dataclass(frozen=True)
-class ModesResult:
-    """Undamped modes of a powertrain.
-
-    Attributes
-    ----------
-    powertrain : Powertrain
-    frequencies : ndarray (6,)
-        Natural frequencies, Hz, ascending.
-    shapes : ndarray (6, 6)
-        Mode shapes, columns in the order of ``frequencies``; rows x, y, z (m), rx, ry, rz
-        (rad) about the CG; mass-normalized (phi^T M phi = 1); sign: largest entry positive.
-    energy : ndarray (6, 6)
-        Kinetic energy distribution: entry (j, k) = phi_jk (M phi_k)_j / (phi_k^T M phi_k), the
-        fraction of mode k's kinetic energy in coordinate j; each column sums to 1.
-    stiffness : ndarray (6, 6, 6)
-        The (real) stiffness matrix each mode was solved with, ``stiffness[k]``.
-    iterations : ndarray (6,) of int
-        Consistency iterations per mode (0 for frequency-independent mounts).
-    amplitude : float or None
-        The modal amplitude the hydraulic mounts were evaluated at (m), or None (linear).
-    torque_roll_axis : ndarray (3,)
-        Unit direction of J^-1 e_crank.
-    elastic_centre : ndarray (3,)
-        See :func:`elastic_centre`, m.
-    alternatives : tuple of tuple of float
-        For each mode, the *other* frequencies (Hz) consistent with the mounts' dynamic
-        stiffness found by a scan over 0.3-3 times its static-stiffness frequency (linear
-        stiffness only; empty when the root is unique or the scan was not made).
-    """
-
-    powertrain: Powertrain
-    frequencies: np.ndarray
-    shapes: np.ndarray
-    energy: np.ndarray
-    stiffness: np.ndarray
-    iterations: np.ndarray
-    amplitude: float | None
-    torque_roll_axis: np.ndarray
-    elastic_centre: np.ndarray
-    alternatives: tuple = ()
-
-    @property
-    def energy_fraction_max(self) -> np.ndarray:
-        """For each mode, its largest single-coordinate kinetic-energy fraction (6,)."""
-        return self.energy.max(axis=0)
-
-    @property
-    def dominant(self) -> list[str]:
-        """For each mode, the coordinate holding most of its kinetic energy."""
-        return [COORDINATES[j] for j in self.energy.argmax(axis=0)]
-
-    @property
-    def decoupling_index(self) -> float:
-        """Mean of :attr:`energy_fraction_max`: 1 for fully decoupled modes."""
-        return float(self.energy_fraction_max.mean())
-
-    @property
-    def tra_decoupling(self) -> float:
-        """Largest mass-weighted MAC of a mode with pure rotation about the torque roll axis.
-
-        1 when one mode is exactly a rotation about the TRA (the mount system is decoupled
-        about it).
-        """
-        psi = np.concatenate([np.zeros(3), self.torque_roll_axis])
-        m = self.powertrain.mass_matrix()
-        num = (self.shapes.T @ m @ psi) ** 2
-        den = (psi @ m @ psi) * np.einsum("jk,jl,lk->k", self.shapes, m, self.shapes)
-        return float((num / den).max())
-
-    @property
-    def roll_mode(self) -> int:
-        """Index (0-based) of the mode closest to rotation about the torque roll axis."""
-        psi = np.concatenate([np.zeros(3), self.torque_roll_axis])
-        m = self.powertrain.mass_matrix()
-        return int(np.argmax(np.abs(self.shapes.T @ m @ psi)))
-
-    def table(self) -> str:
-        """The mode table with energy distribution as markdown."""
-        head = "| mode | f (Hz) | " + " | ".join(COORDINATES) + " | dominant |\n"
-        head += "|---" * (len(COORDINATES) + 3) + "|\n"
-        rows = []
-        for k in range(6):
-            e = " | ".join(f"{100 * v:.1f}" for v in self.energy[:, k])
-            rows.append(f"| {k + 1} | {self.frequencies[k]:.2f} | {e} | {self.dominant[k]} |")
-        return head + "\n".join(rows) + "\n"
 
 
 def torque_roll_axis(powertrain: Powertrain) -> np.ndarray:
     """Unit direction of the torque roll axis J^-1 e_crank, oriented along the crank axis.
 
+    The axis (through the CG) about which the free body starts to rotate under a torque
+    about the crankshaft.
+
     .. math:: \\hat a_{TRA} = J^{-1} \\hat e_c / \\lVert J^{-1} \\hat e_c \\rVert
+
+    Parameters
+    ----------
+    powertrain : Powertrain
+        Its inertia tensor and crank axis.
+
+    Returns
+    -------
+    ndarray (3,)
+        Unit vector, positive component along the crank axis.
     """
     a = np.linalg.solve(powertrain.inertia_tensor, powertrain.crank)
     a /= np.linalg.norm(a)
@@ -143,15 +72,18 @@ def elastic_centre(powertrain: Powertrain, freq=None) -> np.ndarray:
     Parameters
     ----------
     powertrain : Powertrain
+        The powertrain on its mounts.
     freq : float, optional
         Hz: use the storage stiffness at that frequency (static by default).
+
+    Returns
+    -------
+    ndarray (3,)
+        m, from the CG (powertrain axes).
     """
-    k = powertrain.stiffness_matrix(freq)
-    k = np.real(k)
+    k = np.real(stiffness_matrix(powertrain, freq))
     ktt, ktr = k[:3, :3], k[:3, 3:]
     basis = [np.array(v, dtype=float) for v in np.eye(3)]
-    from .model import skew
-
     a = np.column_stack([(ktt @ skew(b)).ravel() for b in basis])
     e, *_ = np.linalg.lstsq(a, -ktr.ravel(), rcond=None)
     return e
@@ -182,6 +114,7 @@ def modes(
     Parameters
     ----------
     powertrain : Powertrain
+        The powertrain on its mounts.
     amplitude : float, optional
         Modal amplitude, m: the largest axial deflection amplitude of any frequency-dependent
         mount in the mode. Each such mount is evaluated at its own deflection in the mode
@@ -215,7 +148,7 @@ def modes(
     if amplitude is not None:
         amplitude = positive("amplitude", amplitude)
     m = powertrain.mass_matrix()
-    k0 = powertrain.stiffness_matrix()
+    k0 = stiffness_matrix(powertrain)
     lam, vec = eigh(k0, m)
     f0 = np.sqrt(lam) / (2 * math.pi)
     freqs, shapes, stiff, iters = f0.copy(), vec.copy(), np.repeat(k0[None], 6, axis=0), []
@@ -271,8 +204,6 @@ def _consistent_mode_amplitude(pt, m, f0, phi0, amplitude, harmonics, track, tol
     started there (under plain iteration the per-mount amplitudes drift slowly). Returns
     (f, phi, K, evaluations).
     """
-    from scipy.optimize import root
-
     # start from (and track by MAC against) the linear consistent mode
     f_lin, phi_ref, _, n_lin = _consistent_mode(
         pt, m, f0, phi0, None, harmonics, track, tol, max_iter, i
@@ -289,7 +220,7 @@ def _consistent_mode_amplitude(pt, m, f0, phi0, amplitude, harmonics, track, tol
         amps = [None] * len(pt.mounts)
         for j, r in zip(np.flatnonzero(dep), rho, strict=True):
             amps[j] = amplitude * float(r)
-        kk = pt.stiffness_matrix(f, amplitude=amps, harmonics=harmonics, track=track).real
+        kk = stiffness_matrix(pt, f, amplitude=amps, harmonics=harmonics, track=track).real
         lam, vec = eigh(kk, m)
         if lam[0] <= 0:
             raise RuntimeError(
@@ -326,7 +257,7 @@ def _consistent_mode(pt, m, f0, phi0, amplitude, harmonics, track, tol, max_iter
 
     def g(f):
         nonlocal ref
-        kk = pt.stiffness_matrix(f, track=track).real
+        kk = stiffness_matrix(pt, f, track=track).real
         lam, vec = eigh(kk, m)
         if lam[0] <= 0:
             raise RuntimeError(
@@ -364,10 +295,8 @@ def _consistent_mode(pt, m, f0, phi0, amplitude, harmonics, track, tol, max_iter
 
 def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
     """All roots of h_k(f) = g_k(f) - f on 0.3-3 f0_k (linear stiffness), per mode k."""
-    from scipy.optimize import brentq
-
     grid = np.geomspace(0.3 * f0.min(), 3.0 * f0.max(), n_grid)
-    local = [mt.local_stiffness(grid, track=track).real for mt in pt.mounts]
+    local = [mount_stiffness(mt, grid, track=track).real for mt in pt.mounts]
     trans = [mt.transform for mt in pt.mounts]
 
     def eig(kk):
@@ -378,7 +307,7 @@ def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
         return freqs[int(np.argmax(np.abs(v.T @ m @ vec[:, k])))]
 
     def g(k, f):
-        return pick(k, *eig(pt.stiffness_matrix(f, track=track).real))
+        return pick(k, *eig(stiffness_matrix(pt, f, track=track).real))
 
     # one eigen-solution per grid point, shared by the six modes
     grid_eig = [
@@ -402,3 +331,15 @@ def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
                     found.append(r)
         roots.append(found)
     return roots
+
+
+# the old method spellings, kept for one release (the parameters are data)
+Powertrain.modes = deprecated(modes, "Powertrain.modes", "mountctl.powertrain.modes(powertrain)")
+Powertrain.torque_roll_axis = deprecated(
+    torque_roll_axis,
+    "Powertrain.torque_roll_axis",
+    "mountctl.powertrain.torque_roll_axis(powertrain)",
+)
+Powertrain.elastic_centre = deprecated(
+    elastic_centre, "Powertrain.elastic_centre", "mountctl.powertrain.elastic_centre(powertrain)"
+)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import COORDINATES
+from .geometry import COORDINATES
 
 __all__ = ["energy_plot", "forced_response_plot"]
 

@@ -64,8 +64,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..mount.params import HydraulicMount, RubberMount
-from ..mount.presets import yim2002_mount, yim2002_rubber_mount
-from .model import CrankTrain, Mount, Powertrain
+from ..mount.presets import yim2002_crank_train, yim2002_mount, yim2002_rubber_mount
+from .model import Powertrain
+from .mounts import Mount
 
 __all__ = [
     "DEFAULT_LAYOUT",
@@ -94,20 +95,6 @@ DEFAULT_LAYOUT = {
 """Default mount positions relative to the CG, m (ISO vehicle axes; assumed, see module)."""
 
 
-def yim2002_crank_train() -> CrankTrain:
-    """One cylinder's crank train of Yim et al., Table 4 (see the module for the reading)."""
-    return CrankTrain(
-        piston_mass=1.34,
-        rod_mass=1.13,
-        rod_inertia=0.00349,
-        rod_cg_big_end=0.045,
-        rod_cg_small_end=0.11,
-        crank_radius=0.0445,
-        rod_length=0.155,
-        cylinders=4,
-    )
-
-
 def table4_inertia(products: str = "xy-xz-yz") -> np.ndarray:
     """The inertia tensor of Table 4 in its own (engine) axes, kg m^2.
 
@@ -116,6 +103,11 @@ def table4_inertia(products: str = "xy-xz-yz") -> np.ndarray:
     products : {"xy-xz-yz", "xy-yz-zx"}
         Which products the values 0.54, 5.39, 0.27 are (the default, see the module; the
         alternative is offered to show the effect of the reading).
+
+    Returns
+    -------
+    ndarray (3, 3)
+        kg m^2, off-diagonal minus the products.
     """
     ixx, iyy, izz = 8.51, 24.18, 19.09
     p1, p2, p3 = 0.54, 5.39, 0.27
@@ -129,7 +121,18 @@ def table4_inertia(products: str = "xy-xz-yz") -> np.ndarray:
 
 
 def yim2002_inertia(products: str = "xy-xz-yz") -> np.ndarray:
-    """Table 4's inertia tensor in ISO vehicle axes (crank along y), kg m^2."""
+    """Table 4's inertia tensor in ISO vehicle axes (crank along y), kg m^2.
+
+    Parameters
+    ----------
+    products : {"xy-xz-yz", "xy-yz-zx"}
+        The reading of Table 4's products (see :func:`table4_inertia`).
+
+    Returns
+    -------
+    ndarray (3, 3)
+        kg m^2.
+    """
     q = ENGINE_TO_VEHICLE
     return q @ table4_inertia(products) @ q.T
 
@@ -137,7 +140,16 @@ def yim2002_inertia(products: str = "xy-xz-yz") -> np.ndarray:
 def default_mounts(mount: RubberMount | HydraulicMount | None = None) -> tuple[Mount, ...]:
     """The default three-mount layout (:data:`DEFAULT_LAYOUT`), all with ``mount``.
 
-    ``mount`` defaults to the paper's hydraulic mount :func:`mountctl.presets.yim2002_mount`.
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount, optional
+        The mount at every position; the paper's hydraulic mount
+        (:func:`mountctl.presets.yim2002_mount`) by default.
+
+    Returns
+    -------
+    tuple of Mount
+        Named ``engine``, ``transmission``, ``rear``, axes upright.
     """
     mount = yim2002_mount() if mount is None else mount
     return tuple(Mount(pos, mount, name=name) for name, pos in DEFAULT_LAYOUT.items())
@@ -156,7 +168,14 @@ def yim2002_powertrain(mount: str | RubberMount | HydraulicMount = "hydraulic") 
     Returns
     -------
     Powertrain
-        225 kg, Table 4's inertia in vehicle axes, crank along y, the Table 4 crank train.
+        225 kg, Table 4's inertia in vehicle axes, crank along y, the Table 4 crank train
+        (:func:`yim2002_crank_train`, an :class:`~mountctl.mount.params.Engine`).
+
+    Examples
+    --------
+    >>> pt = yim2002_powertrain("rubber")
+    >>> pt.mass, pt.mount_names, round(pt.crank_train.reciprocating_mass, 3)
+    (225.0, ['engine', 'transmission', 'rear'], 1.668)
     """
     if isinstance(mount, str):
         if mount == "hydraulic":

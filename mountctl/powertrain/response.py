@@ -1,103 +1,44 @@
 """Steady-state forced response of the powertrain to the engine excitation.
 
-For each engine order k at crank speed omega the CG response solves
+For each engine order k at crank speed omega the linear CG response solves
 
 .. math:: \\left(K^*(k\\omega) - (k\\omega)^2 M\\right) \\hat q = \\hat Q
 
 with the mounts' exact complex stiffness K* (hysteretic rubber K (1 + i eta); the hydraulic
-mount's exact linear dynamic stiffness, :func:`mountctl.frequency.linear_dynamic_stiffness`).
-The force each mount transmits to its (fixed) base, in mount axes, is
-``f_i = diag(k*_i) R_i^T T(r_i) q``.
+mount's exact linear dynamic stiffness, :func:`mountctl.linear_dynamic_stiffness`). The force
+each mount transmits to its (fixed) base, in mount axes, is ``f_i = diag(k*_i) R_i^T T(r_i) q``.
 
-With ``amplitude_dependent=True`` each hydraulic mount's axial stiffness is its one-term
-harmonic-balance stiffness at its own axial deflection amplitude
-(:func:`mountctl.dynamic_stiffness` with ``amplitude``), iterated to consistency at every speed
-(fixed point on the log amplitudes with Anderson(1) acceleration): with one harmonic this is the
-harmonic balance of the whole powertrain (each mount's nonlinear track sees only its own
-harmonic deflection). Each engine order is then solved on its own (a nonlinear mount does not
-superpose orders).
+With ``amplitude_dependent=True`` the hydraulic mounts' tracks keep their nonlinear loss law:
+the response is the periodic steady state of the Lur'e system made of the open LTI block
+(:func:`~mountctl.powertrain.powertrain_block` with ``track="open"``, exact hysteretic rubber
+at every harmonic) and its channels (:func:`~mountctl.powertrain.powertrain_channels`), solved
+by the package's harmonic balance (:func:`mountctl.nonlinear.harmonic_balance.solve_periodic`)
+over ``harmonics`` harmonics of each order's frequency. With one harmonic each mount's track
+sees its own first harmonic: the one-term equivalent damping of the paper (eq. 7) at every
+mount at once. Each engine order is solved on its own (a nonlinear mount does not superpose
+orders).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import replace
 
+import control as ct
 import numpy as np
 
-from .excitation import EngineExcitation, _rpm, engine_excitation
+from .._compat import deprecated
+from .._validate import harmonics_count, speed_grid
+from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.lure import LurePlant
+from .blocks import CG_INPUTS, powertrain_block, powertrain_channels
+from .excitation import EngineExcitation, engine_excitation
+from .geometry import COORDINATES
 from .model import Powertrain
+from .results import ForcedResponseResult
+from .stiffness import mount_stiffness
 
 __all__ = ["ForcedResponseResult", "forced_response"]
-
-
-@dataclass(frozen=True)
-class ForcedResponseResult:
-    """Steady-state response to an engine excitation, one engine order at a time.
-
-    Attributes
-    ----------
-    powertrain : Powertrain
-    excitation : EngineExcitation
-    rpm : ndarray (n_rpm,)
-        Crank speeds, rev/min.
-    orders : ndarray (n_orders,)
-    freq : ndarray (n_orders, n_rpm)
-        Excitation frequencies, Hz.
-    load : ndarray (n_orders, n_rpm, 6), complex
-        Generalized load at the CG (N, N m).
-    displacement : ndarray (n_orders, n_rpm, 6), complex
-        CG displacement (m) and rotation (rad).
-    mount_force : ndarray (n_orders, n_rpm, n_mounts, 3), complex
-        Force on each mount's base along its axes u, v, w, N.
-    mount_names : list of str
-    track : str or float
-        The linear track damping used for hydraulic mounts.
-    amplitude_dependent : bool
-        True if the hydraulic mounts were evaluated at their own amplitudes (harmonic balance).
-    iterations : int
-        Consistency iterations (amplitude-dependent only).
-    """
-
-    powertrain: Powertrain
-    excitation: EngineExcitation
-    rpm: np.ndarray
-    orders: np.ndarray
-    freq: np.ndarray
-    load: np.ndarray
-    displacement: np.ndarray
-    mount_force: np.ndarray
-    mount_names: list
-    track: object = "small_amplitude"
-    amplitude_dependent: bool = False
-    iterations: int = 0
-
-    @property
-    def acceleration(self) -> np.ndarray:
-        """CG acceleration amplitudes (m/s^2, rad/s^2), -omega^2 q, like ``displacement``."""
-        w = 2 * math.pi * self.freq
-        return -(w**2)[..., None] * self.displacement
-
-    @property
-    def mount_force_magnitude(self) -> np.ndarray:
-        """|f| per order, speed, mount and axis, N."""
-        return np.abs(self.mount_force)
-
-    @property
-    def total_transmitted_force(self) -> np.ndarray:
-        """Amplitude of the sum of all mounts' forces on the base (powertrain axes), N.
-
-        Shape (n_orders, n_rpm, 3).
-        """
-        rot = np.array([m.rotation for m in self.powertrain.mounts])
-        glob = np.einsum("mij,ormj->ormi", rot, self.mount_force)
-        return np.abs(glob.sum(axis=2))
-
-    def mount(self, name: str) -> np.ndarray:
-        """Complex force (n_orders, n_rpm, 3) on the base of the mount ``name``, N."""
-        if name not in self.mount_names:
-            raise ValueError(f"no mount {name!r}; mounts: {self.mount_names}")
-        return self.mount_force[:, :, self.mount_names.index(name)]
 
 
 def forced_response(
@@ -108,30 +49,35 @@ def forced_response(
     track="small_amplitude",
     amplitude_dependent: bool = False,
     harmonics: int = 1,
-    tol: float = 1e-8,
-    max_iter: int = 50,
+    tol: float | None = None,
+    max_iter: int | None = None,
+    options: HBOptions | None = None,
 ) -> ForcedResponseResult:
     """Steady-state response of the powertrain to its engine's excitation.
 
     Parameters
     ----------
     powertrain : Powertrain
+        The powertrain on its mounts.
     rpm : array_like
-        Crank speeds, rev/min.
+        Crank speeds, rev/min (>= 0; > 0 with ``amplitude_dependent``).
     excitation : EngineExcitation, optional
         Default: :func:`engine_excitation` of the powertrain (second-order inertia loads of
         its crank train, no firing torque).
     track : str or float
-        Linear track damping of hydraulic mounts (see :func:`mountctl.track.track_damping`).
+        Linear track damping of hydraulic mounts (see :func:`mountctl.track_damping`) for
+        the linear response.
     amplitude_dependent : bool
-        Evaluate each hydraulic mount at its own axial deflection amplitude (harmonic balance,
-        ``harmonics``), iterated to consistency at each speed (rpm > 0).
+        Keep the hydraulic mounts' nonlinear track losses: the harmonic balance of the
+        whole powertrain at each speed (see the module).
     harmonics : int
-        Harmonics of the mounts' harmonic balance.
-    tol : float
-        Relative tolerance on the mount amplitudes of that iteration.
-    max_iter : int
-        Iterations before giving up (raises ``RuntimeError``).
+        Harmonics of each order's frequency balanced (with ``amplitude_dependent``).
+    tol : float, optional
+        Relative residual tolerance of the harmonic balance (overrides ``options.tol``).
+    max_iter : int, optional
+        Newton iterations of the harmonic balance (overrides ``options.max_iter``).
+    options : HBOptions, optional
+        Options of the harmonic-balance solver.
 
     Returns
     -------
@@ -139,41 +85,25 @@ def forced_response(
     """
     if not isinstance(powertrain, Powertrain):
         raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
-    r = _rpm(rpm)
+    r = speed_grid(rpm, allow_zero=True)
     exc = engine_excitation(powertrain) if excitation is None else excitation
     if not isinstance(exc, EngineExcitation):
         raise ValueError(f"excitation must be an EngineExcitation, got {exc!r}")
+    nonlinear = amplitude_dependent and powertrain.frequency_dependent
     if amplitude_dependent and np.any(r <= 0):
         raise ValueError("amplitude_dependent=True needs positive engine speeds (rpm > 0)")
     freq = exc.frequencies(r)
     load = exc.load(r)
-    m = powertrain.mass_matrix()
     n_o, n_r = freq.shape
-    f_flat = freq.ravel()
-    safe = np.where(f_flat > 0, f_flat, 1e-9)
-    local = np.stack(
-        [mt.local_stiffness(safe, track=track) for mt in powertrain.mounts], axis=1
-    )  # (n_f, n_m, 3)
-    trans = np.array([mt.transform for mt in powertrain.mounts])  # (n_m, 3, 6)
-    loads = load.reshape(-1, 6)
-
-    w2 = (2 * math.pi * f_flat) ** 2
-
-    def solve(loc, idx):
-        k = np.einsum("mai,fma,maj->fij", trans, loc, trans)
-        z = k - w2[idx, None, None] * m[None]
-        q = np.linalg.solve(z, loads[idx][..., None])[..., 0]
-        return q, np.einsum("mai,fi->fma", trans, q)
-
-    everything = np.arange(f_flat.size)
-    q, defl = solve(local, everything)
-    n_iter = 0
-    hyd = [i for i, mt in enumerate(powertrain.mounts) if mt.frequency_dependent]
-    if amplitude_dependent and hyd:
-        n_iter = _amplitude_iteration(
-            powertrain, hyd, local, q, defl, solve, f_flat, harmonics, tol, max_iter
-        )
-    force = local * defl
+    n_m = len(powertrain.mounts)
+    fields = {}
+    if nonlinear:
+        opts = _options(options, tol, max_iter)
+        h = harmonics_count(harmonics)
+        q, force, sols = _periodic_response(powertrain, exc, r, h, opts)
+        fields = {"harmonics": h, "options": opts, "solutions": sols}
+    else:
+        q, force = _linear_response(powertrain, freq.ravel(), load.reshape(-1, 6), track)
     return ForcedResponseResult(
         powertrain=powertrain,
         excitation=exc,
@@ -182,67 +112,88 @@ def forced_response(
         freq=freq,
         load=load,
         displacement=q.reshape(n_o, n_r, 6),
-        mount_force=force.reshape(n_o, n_r, len(powertrain.mounts), 3),
+        mount_force=force.reshape(n_o, n_r, n_m, 3),
         mount_names=powertrain.mount_names,
         track=track,
         amplitude_dependent=amplitude_dependent,
-        iterations=n_iter,
+        **fields,
     )
 
 
-def _amplitude_iteration(pt, hyd, local, q, defl, solve, freq, harmonics, tol, max_iter):
-    """Fixed point of the hydraulic mounts' axial amplitudes, in place; returns iterations.
+def _linear_response(pt: Powertrain, freq, loads, track):
+    """CG response (n_f, 6) and mount forces (n_f, n_m, 3), one batched complex solve."""
+    safe = np.where(freq > 0, freq, 1e-9)
+    local = np.stack([mount_stiffness(mt, safe, track=track) for mt in pt.mounts], axis=1)
+    trans = np.array([mt.transform for mt in pt.mounts])  # (n_m, 3, 6)
+    k = np.einsum("mai,fma,maj->fij", trans, local, trans)
+    z = k - ((2 * math.pi * freq) ** 2)[:, None, None] * pt.mass_matrix()[None]
+    q = np.linalg.solve(z, loads[..., None])[..., 0]
+    return q, local * np.einsum("mai,fi->fma", trans, q)
 
-    x = log(amplitudes) per speed; G(x) = log of the amplitudes the response to the stiffness
-    at exp(x) gives. Anderson(1) per speed, on the speeds not yet converged.
+
+def _options(options, tol, max_iter) -> HBOptions:
+    opts = HBOptions() if options is None else options
+    if not isinstance(opts, HBOptions):
+        raise ValueError(f"options must be an HBOptions, got {opts!r}")
+    change = {k: v for k, v in (("tol", tol), ("max_iter", max_iter)) if v is not None}
+    return replace(opts, **change) if change else opts
+
+
+def _with_constant_load(sys: ct.StateSpace) -> ct.StateSpace:
+    """The block with a second set of CG inputs ``<input>_constant`` (the same columns)."""
+    cols = [sys.input_labels.index(s) for s in CG_INPUTS]
+    return ct.ss(
+        sys.A, np.hstack([sys.B, sys.B[:, cols]]), sys.C, np.hstack([sys.D, sys.D[:, cols]]),
+        inputs=[*sys.input_labels, *(f"{s}_constant" for s in CG_INPUTS)],
+        outputs=sys.output_labels, states=sys.state_labels, name=sys.name,
+    )  # fmt: skip
+
+
+def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, options):
+    """Harmonic balance of the open powertrain block, one engine order at a time.
+
+    The order-k load ``Q = P omega^2 + C`` (inertia and firing parts) is the scalar excitation
+    W = 1 at the order's frequency Omega = k omega: the inertia part enters the CG inputs as
+    its second time derivative, -(P / k^2) (i Omega)^2 W, the constant part a second set of
+    CG inputs. Returns the first harmonics of the CG coordinates (n_o n_r, 6) and of the mount
+    forces (n_o n_r, n_m, 3), and the solutions.
     """
-    floor = 1e-12
+    mounts = pt.mount_names
+    outputs = list(COORDINATES) + [f"f{a}_{n}" for n in mounts for a in "uvw"]
+    channels = [ch for _, ch in powertrain_channels(pt)]
+    blocks = {}
 
-    def g_map(x, idx):
-        for j, i in enumerate(hyd):
-            local[idx, i, 2] = _hb_stiffness(pt.mounts[i].stiffness, freq[idx], np.exp(x[:, j]),
-                                             harmonics)  # fmt: skip
-        qi, di = solve(local[idx], idx)
-        q[idx], defl[idx] = qi, di
-        return np.log(np.maximum(np.abs(di[:, hyd, 2]), floor))
+    def build(f_ref, constant):
+        if f_ref not in blocks:
+            blocks[f_ref] = powertrain_block(pt, track="open", reference_frequency=f_ref)
+        return _with_constant_load(blocks[f_ref]) if constant else blocks[f_ref]
 
-    x = np.log(np.maximum(np.abs(defl[:, hyd, 2]), floor))
-    active = np.arange(freq.size)
-    prev = None  # (x_prev, g_prev) on the active set
-    n = 0
-    while active.size:
-        if n >= max_iter:
-            raise RuntimeError(
-                f"the hydraulic mounts' amplitudes did not converge in {max_iter} iterations "
-                f"at {active.size} engine speed(s), e.g. {freq[active[0]]:.4g} Hz"
-            )
-        xa = x[active]
-        ga = g_map(xa, active)
-        n += 1
-        res = ga - xa
-        done = np.max(np.abs(res), axis=1) <= tol  # relative change of the amplitudes
-        new = ga.copy()
-        if prev is not None:
-            dx_res = res - (prev[1] - prev[0])
-            den = np.einsum("ij,ij->i", dx_res, dx_res)
-            gamma = np.where(den > 0, np.einsum("ij,ij->i", res, dx_res) / np.where(
-                den > 0, den, 1.0), 0.0)  # fmt: skip
-            new = ga - gamma[:, None] * (ga - prev[1])
-        x[active] = np.where(done[:, None], ga, new)
-        keep = ~done
-        prev = (xa[keep], ga[keep])
-        active = active[keep]
-    return n
+    forcing = np.zeros((1, rpm.size, 2), complex)
+    forcing[..., 1] = 1.0
+    qs, fs, sols = [], [], []
+    for k, per, const in zip(exc.orders, exc.per_omega2, exc.constant, strict=True):
+        spec = {s: (2, -per[i] / k**2) for i, s in enumerate(CG_INPUTS)}
+        has_constant = bool(np.any(const != 0))
+        if has_constant:
+            spec |= {f"{s}_constant": (0, const[i]) for i, s in enumerate(CG_INPUTS)}
+        plant = LurePlant(
+            lambda f_ref, c=has_constant: build(f_ref, c),
+            excitation=spec,
+            channels=channels,
+            outputs=outputs,
+        )
+        where = lambda ia, jf, k=k: f"{rpm[jf]:g} rpm, order {k}"  # noqa: E731
+        sol = solve_periodic(plant, k * rpm / 60.0, forcing, harmonics, options, describe=where)
+        z = sol.z[0, :, 1]  # first harmonic, (n_r, n_z)
+        qs.append(z[:, :6])
+        fs.append(z[:, 6:].reshape(rpm.size, len(mounts), 3))
+        sols.append(sol)
+    return np.concatenate(qs), np.concatenate(fs), tuple(sols)
 
 
-def _hb_stiffness(mount, freq, amplitude, harmonics, chunk: int = 20):
-    """Axial HB stiffness at matched (frequency, amplitude) pairs, N/m (n,)."""
-    from ..mount.stiffness import dynamic_stiffness
-
-    out = np.empty(freq.size, dtype=complex)
-    amp = np.maximum(amplitude, 1e-12)
-    for start in range(0, freq.size, chunk):
-        sl = slice(start, start + chunk)
-        res = dynamic_stiffness(mount, freq[sl], amplitude=amp[sl], harmonics=harmonics)
-        out[sl] = np.diagonal(res.stiffness)
-    return out
+# the old method spelling, kept for one release (the parameters are data)
+Powertrain.forced_response = deprecated(
+    forced_response,
+    "Powertrain.forced_response",
+    "mountctl.powertrain.forced_response(powertrain, rpm, ...)",
+)

@@ -1,65 +1,220 @@
-"""Linear mount analysis: Table 3 derived quantities and the small-amplitude dynamic stiffness."""
+"""Linear mount analysis: Table 3 derived quantities and the small-amplitude dynamic stiffness.
+
+>>> res = compute(n_freq=20)
+>>> round(res.mount.fluid_resonance_hz, 2), round(res.equivalent_fluid_mass, 2)
+(11.11, 22.57)
+"""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..mount.laws import track_damping, track_velocity_for_damping
 from ..mount.linear import linear_dynamic_stiffness, transmissibility
+from ..mount.params import Engine, HydraulicMount, RubberMount
 from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
+from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from ..registry import register
+from ..registry import figure_markdown, register
 
-__all__ = ["compute", "plot", "run"]
+__all__ = [
+    "FIGURES",
+    "LinearMountResult",
+    "compute",
+    "plot",
+    "report",
+    "run",
+    "settings",
+    "summary",
+]
+
+FIGURES = {
+    "linear_dynamic_stiffness.png": "Linear dynamic stiffness",
+    "linear_transmissibility.png": "Transmissibility, 75 kg",
+}
+"""File name and caption of each figure of :func:`plot`."""
 
 
-def compute(n_freq: int = 400):
-    """Linear dynamic stiffness and transmissibility of the paper's mounts (1-50 Hz)."""
+@dataclass(frozen=True, eq=False)
+class LinearMountResult:
+    """The paper's mounts in the linear limit, 0.5-50 Hz.
+
+    Attributes
+    ----------
+    mount : HydraulicMount
+        The hydraulic mount (Tables 2-3).
+    rubber : RubberMount
+        The rubber mount with the same main rubber.
+    engine : Engine
+        The engine on the mount (Table 3).
+    freq : ndarray
+        Frequencies, Hz.
+    stiffness_hydraulic : DynamicStiffnessResult
+        Hydraulic mount, laminar (small-amplitude) track damping.
+    stiffness_paper_c : DynamicStiffnessResult
+        Hydraulic mount with the paper's track damping c = 0.24 N s/m.
+    stiffness_rubber : DynamicStiffnessResult
+        Rubber mount.
+    trans_hydraulic : TransmissibilityResult
+        Transmissibility of the engine mass on the hydraulic mount.
+    trans_rubber : TransmissibilityResult
+        Transmissibility of the engine mass on the rubber mount.
+    laminar_damping : float
+        Laminar track damping in chamber coordinates, N s/m.
+    paper_damping : float
+        The paper's c in chamber coordinates, N s/m.
+    damping_velocity : float
+        Track velocity at which eq. (7)'s C_e equals the paper's c, m/s.
+    """
+
+    mount: HydraulicMount
+    rubber: RubberMount
+    engine: Engine
+    freq: np.ndarray
+    stiffness_hydraulic: DynamicStiffnessResult
+    stiffness_paper_c: DynamicStiffnessResult
+    stiffness_rubber: DynamicStiffnessResult
+    trans_hydraulic: TransmissibilityResult
+    trans_rubber: TransmissibilityResult
+    laminar_damping: float
+    paper_damping: float
+    damping_velocity: float
+
+    @property
+    def equivalent_fluid_mass(self) -> float:
+        """M_e = rho L_t A_c^2 / A_t (eq. 7), kg."""
+        return self.mount.equivalent_fluid_mass
+
+    def damping_ratio(self, c: float) -> float:
+        """Damping ratio of the fluid column on the bulge stiffness for a track damping.
+
+        Parameters
+        ----------
+        c : float
+            Track damping in chamber coordinates, N s/m.
+
+        Returns
+        -------
+        float
+            c / (2 sqrt(K_b M_e)).
+        """
+        return c / (2 * np.sqrt(self.mount.k_bulge * self.equivalent_fluid_mass))
+
+
+def settings(quick: bool) -> dict:
+    """Keyword arguments of :func:`compute` for ``mountctl reproduce``.
+
+    Parameters
+    ----------
+    quick : bool
+        Coarse grids.
+
+    Returns
+    -------
+    dict
+    """
+    return {"n_freq": 100 if quick else 400}
+
+
+def compute(n_freq: int = 400) -> LinearMountResult:
+    """Linear dynamic stiffness and transmissibility of the paper's mounts (0.5-50 Hz).
+
+    Parameters
+    ----------
+    n_freq : int
+        Number of frequencies between 0.5 and 50 Hz.
+
+    Returns
+    -------
+    LinearMountResult
+    """
     freq = np.linspace(0.5, 50.0, n_freq)
     hyd, rub, eng = yim2002_mount(), yim2002_rubber_mount(), yim2002_engine()
-    return {
-        "mount": hyd,
-        "stiffness_hydraulic": linear_dynamic_stiffness(hyd, freq),
-        "stiffness_paper_c": linear_dynamic_stiffness(hyd, freq, track="paper"),
-        "stiffness_rubber": linear_dynamic_stiffness(rub, freq),
-        "trans_hydraulic": transmissibility(hyd, eng.mass, freq),
-        "trans_rubber": transmissibility(rub, eng.mass, freq),
-    }
+    return LinearMountResult(
+        mount=hyd,
+        rubber=rub,
+        engine=eng,
+        freq=freq,
+        stiffness_hydraulic=linear_dynamic_stiffness(hyd, freq),
+        stiffness_paper_c=linear_dynamic_stiffness(hyd, freq, track="paper"),
+        stiffness_rubber=linear_dynamic_stiffness(rub, freq),
+        trans_hydraulic=transmissibility(hyd, eng.mass, freq),
+        trans_rubber=transmissibility(rub, eng.mass, freq),
+        laminar_damping=track_damping(hyd),
+        paper_damping=track_damping(hyd, "paper"),
+        damping_velocity=track_velocity_for_damping(hyd),
+    )
 
 
-def plot(data):
-    """Two figures: dynamic stiffness and transmissibility; returns (fig1, fig2)."""
+def plot(result: LinearMountResult) -> dict:
+    """The dynamic stiffness and transmissibility figures.
+
+    Parameters
+    ----------
+    result : LinearMountResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Keyed by the file names of :data:`FIGURES`.
+    """
     import matplotlib.pyplot as plt
 
     fig1, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
-    dynamic_stiffness_plot(data["stiffness_rubber"], axs, label="rubber", color="k")
-    dynamic_stiffness_plot(data["stiffness_hydraulic"], axs, label="hydraulic, laminar track")
+    dynamic_stiffness_plot(result.stiffness_rubber, axs, label="rubber", color="k")
+    dynamic_stiffness_plot(result.stiffness_hydraulic, axs, label="hydraulic, laminar track")
     dynamic_stiffness_plot(
-        data["stiffness_paper_c"], axs, label="hydraulic, paper c = 0.24 N s/m", ls="--"
+        result.stiffness_paper_c, axs, label="hydraulic, paper c = 0.24 N s/m", ls="--"
     )
     axs[0].set_title("Linear dynamic stiffness (exact hysteretic rubber)")
     fig2, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
-    transmissibility_plot(data["trans_rubber"], ax, label="rubber mount", color="k")
-    transmissibility_plot(data["trans_hydraulic"], ax, label="hydraulic mount (laminar track)")
+    transmissibility_plot(result.trans_rubber, ax, label="rubber mount", color="k")
+    transmissibility_plot(result.trans_hydraulic, ax, label="hydraulic mount (laminar track)")
     ax.set_title("Transmissibility of the 75 kg engine mass (Table 3)")
-    return fig1, fig2
+    return dict(zip(FIGURES, (fig1, fig2), strict=True))
 
 
-@register("linear_mount", "Linear mount: Table 3 derived quantities", order=10)
-def run(ctx):
-    """Registered analysis: derived quantities, linear stiffness and transmissibility."""
-    data = compute(100 if ctx.quick else 400)
-    m = data["mount"]
-    ctx.record("mount.equivalent_fluid_mass_kg", m.equivalent_fluid_mass)
-    ctx.record("mount.fluid_resonance_hz", m.fluid_resonance_hz)
-    ctx.record("mount.static_stiffness_n_per_m", m.static_stiffness)
-    ctx.record("mount.high_frequency_stiffness_n_per_m", m.high_frequency_stiffness)
-    fig1, fig2 = plot(data)
-    c_lam = track_damping(m)
-    c_pap = track_damping(m, "paper")
-    me = m.equivalent_fluid_mass
-    zeta = lambda c: c / (2 * np.sqrt(m.k_bulge * me))  # noqa: E731
-    ctx.report(
+def summary(result: LinearMountResult) -> dict:
+    """Headline numbers for ``summary.json``.
+
+    Parameters
+    ----------
+    result : LinearMountResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict of str to float
+        Dotted keys (units in the names).
+    """
+    m = result.mount
+    return {
+        "mount.equivalent_fluid_mass_kg": m.equivalent_fluid_mass,
+        "mount.fluid_resonance_hz": m.fluid_resonance_hz,
+        "mount.static_stiffness_n_per_m": m.static_stiffness,
+        "mount.high_frequency_stiffness_n_per_m": m.high_frequency_stiffness,
+    }
+
+
+def report(result: LinearMountResult) -> list[str]:
+    """The report: Table 3's derived quantities and the two figures.
+
+    Parameters
+    ----------
+    result : LinearMountResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    list of str
+        Markdown sections.
+    """
+    m, me = result.mount, result.equivalent_fluid_mass
+    c_lam, c_pap, zeta = result.laminar_damping, result.paper_damping, result.damping_ratio
+    table = (
         "| quantity | value |\n|---|---|\n"
         f"| equivalent fluid mass M_e = rho L_t A_c^2/A_t (eq. 7) | {me:.2f} kg |\n"
         f"| fluid mass in the track | {m.track_fluid_mass * 1e3:.3f} g |\n"
@@ -70,8 +225,19 @@ def run(ctx):
         "\n"
         f"| paper's c = 0.24 N s/m in chamber coords | {c_pap:.0f} N s/m (zeta "
         f"{zeta(c_pap):.2f}, overdamped) |\n"
-        f"| track velocity where eq. (7) C_e = paper's c | {track_velocity_for_damping(m):.1f} "
-        "m/s |\n"
+        f"| track velocity where eq. (7) C_e = paper's c | {result.damping_velocity:.1f} m/s |\n"
     )
-    ctx.report(ctx.savefig(fig1, "linear_dynamic_stiffness.png", "Linear dynamic stiffness"))
-    ctx.report(ctx.savefig(fig2, "linear_transmissibility.png", "Transmissibility, 75 kg"))
+    return [table, *(figure_markdown(f, c) for f, c in FIGURES.items())]
+
+
+@register("linear_mount", "Linear mount: Table 3 derived quantities", order=10)
+def run(ctx):
+    """Registered analysis: derived quantities, linear stiffness and transmissibility.
+
+    Parameters
+    ----------
+    ctx : mountctl.registry.Context
+        Output folder, quick flag and sinks.
+    """
+    result = compute(**settings(ctx.quick))
+    ctx.publish(summary(result), plot(result), report(result))

@@ -1,91 +1,247 @@
-"""Powertrain study: Table 4's engine on three mounts: modes, energy, TRA, engine response."""
+"""Powertrain study: Table 4's engine on three mounts: modes, energy, TRA, engine response.
+
+>>> res = compute(n_rpm=8, amplitude=None)
+>>> round(float(res.rubber.modes.frequencies[3]), 2)  # heave: 75 kg on 393 N/mm
+11.52
+"""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..powertrain import (
+    ForcedResponseResult,
+    ModesResult,
+    Powertrain,
     energy_plot,
     engine_excitation,
     forced_response,
     forced_response_plot,
+    modes,
+    static_deflection,
     yim2002_powertrain,
 )
-from ..registry import register
+from ..registry import figure_markdown, register
 
-__all__ = ["compute", "plot", "run"]
+__all__ = [
+    "FIGURES",
+    "PowertrainCase",
+    "PowertrainStudyResult",
+    "compute",
+    "plot",
+    "report",
+    "run",
+    "settings",
+    "summary",
+]
+
+FIGURES = {
+    "powertrain_energy.png": "Modal kinetic-energy distribution",
+    "powertrain_mount_force.png": "Second-order axial mount forces",
+    "powertrain_cg_response.png": "CG heave and roll, order 2",
+}
+"""File name and caption of each figure of :func:`plot`."""
+
+GRAVITY = 9.81
+"""Acceleration of gravity for the static mount loads, m/s^2."""
 
 
-def _have_harmonic_balance() -> bool:
-    try:
-        import mountctl.harmonic_balance  # noqa: F401
-    except ImportError:
-        return False
-    return True
+@dataclass(frozen=True, eq=False)
+class PowertrainCase:
+    """One powertrain on its mounts: its modes and its second/fourth-order response.
+
+    Attributes
+    ----------
+    powertrain : Powertrain
+        The Table 4 powertrain on rubber or on hydraulic mounts.
+    modes : ModesResult
+        Undamped modes (each consistent with the mounts' linear dynamic stiffness).
+    response : ForcedResponseResult
+        Linear response to the orders 2 and 4 of the inertia excitation.
+    """
+
+    powertrain: Powertrain
+    modes: ModesResult
+    response: ForcedResponseResult
 
 
-def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3):
+@dataclass(frozen=True, eq=False)
+class PowertrainStudyResult:
+    """The Table 4 powertrain on rubber and on hydraulic mounts.
+
+    Attributes
+    ----------
+    rpm : ndarray
+        Crank speeds of the forced responses, rev/min.
+    rubber, hydraulic : PowertrainCase
+        The two mount kinds.
+    static_load_kg : ndarray
+        Static load of each mount, kg (vertical support force over g).
+    amplitude : float or None
+        Modal amplitude of the amplitude-dependent hydraulic results, m.
+    modes_amplitude : ModesResult or None
+        Hydraulic modes at ``amplitude`` (harmonic-balance mount stiffness).
+    response_hb : ForcedResponseResult or None
+        Amplitude-dependent (harmonic-balance) order-2 response of the hydraulic powertrain.
+    """
+
+    rpm: np.ndarray
+    rubber: PowertrainCase
+    hydraulic: PowertrainCase
+    static_load_kg: np.ndarray
+    amplitude: float | None = None
+    modes_amplitude: ModesResult | None = None
+    response_hb: ForcedResponseResult | None = None
+
+    @property
+    def reciprocating_mass(self) -> float:
+        """Equivalent reciprocating mass of the crank train, kg (Table 3: 1.67)."""
+        return self.hydraulic.powertrain.crank_train.reciprocating_mass
+
+    def responses(self) -> dict:
+        """The order-2 responses by case: ``rubber``, ``hydraulic`` and ``hydraulic_hb``."""
+        out = {"rubber": self.rubber.response, "hydraulic": self.hydraulic.response}
+        if self.response_hb is not None:
+            out["hydraulic_hb"] = self.response_hb
+        return out
+
+    def peak_axial_force(self) -> tuple[dict, dict]:
+        """Largest second-order axial mount force by case, N, and its speed, rev/min."""
+        peaks, at = {}, {}
+        for key, res in self.responses().items():
+            axial = np.abs(res.mount_force[0, :, :, 2]).max(axis=1)
+            peaks[key], at[key] = float(axial.max()), float(res.rpm[int(axial.argmax())])
+        return peaks, at
+
+
+def settings(quick: bool) -> dict:
+    """Keyword arguments of :func:`compute` for ``mountctl reproduce``.
+
+    Parameters
+    ----------
+    quick : bool
+        Coarse speed grid.
+
+    Returns
+    -------
+    dict
+    """
+    return {"n_rpm": 60 if quick else 300}
+
+
+def _case(pt: Powertrain, rpm) -> PowertrainCase:
+    exc = engine_excitation(pt, orders=(2, 4))
+    return PowertrainCase(pt, modes(pt), forced_response(pt, rpm, exc))
+
+
+def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainStudyResult:
     """Modes and second/fourth-order response of the Table 4 powertrain, rubber and hydraulic.
 
     Parameters
     ----------
     n_rpm : int
-        Engine speeds between 150 and 3000 rpm (plus n_rpm/2 between 250 and 650 rpm).
+        Engine speeds between 150 and 3000 rpm (plus n_rpm/2 between 250 and 650 rpm, through
+        the mount resonances of order 2).
     amplitude : float, optional
         Modal amplitude (m) of the amplitude-dependent hydraulic modes; with it also the
-        amplitude-dependent (harmonic-balance) forced response. Skipped (``None``) when
-        :mod:`mountctl.harmonic_balance` is not available.
+        amplitude-dependent (harmonic-balance) forced response. ``None``: linear results only.
+
+    Returns
+    -------
+    PowertrainStudyResult
     """
     rubber, hydraulic = yim2002_powertrain("rubber"), yim2002_powertrain("hydraulic")
-    # a denser band through the mount resonances (order 2 near 300-600 rpm) for the peaks
     rpm = np.union1d(np.linspace(150.0, 3000.0, n_rpm), np.linspace(250.0, 650.0, n_rpm // 2))
-    out = {"rpm": rpm, "rubber": {}, "hydraulic": {}}
-    for key, pt in (("rubber", rubber), ("hydraulic", hydraulic)):
-        exc = engine_excitation(pt, orders=(2, 4))
-        out[key] = {
-            "powertrain": pt,
-            "modes": pt.modes(),
-            "response": forced_response(pt, rpm, exc),
-        }
-    out["static_load_kg"] = hydraulic.static_deflection(9.81)[1][:, 2] / 9.81
-    out["amplitude"] = amplitude if _have_harmonic_balance() else None
-    if out["amplitude"] is not None:
-        out["hydraulic"]["modes_amplitude"] = hydraulic.modes(amplitude=amplitude)
-        out["hydraulic"]["response_hb"] = forced_response(
+    modes_a = response_hb = None
+    if amplitude is not None:
+        modes_a = modes(hydraulic, amplitude=amplitude)
+        response_hb = forced_response(
             hydraulic, rpm, engine_excitation(hydraulic, orders=(2,)), amplitude_dependent=True
         )
-    return out
+    return PowertrainStudyResult(
+        rpm=rpm,
+        rubber=_case(rubber, rpm),
+        hydraulic=_case(hydraulic, rpm),
+        static_load_kg=static_deflection(hydraulic, GRAVITY)[1][:, 2] / GRAVITY,
+        amplitude=amplitude,
+        modes_amplitude=modes_a,
+        response_hb=response_hb,
+    )
 
 
-def plot(data):
-    """Figures: energy distributions, mount forces, CG response; returns three Figures."""
+def plot(result: PowertrainStudyResult) -> dict:
+    """Energy distributions, mount forces and CG response.
+
+    Parameters
+    ----------
+    result : PowertrainStudyResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Keyed by the file names of :data:`FIGURES`.
+    """
     import matplotlib.pyplot as plt
 
+    rub, hyd, hb = result.rubber.response, result.hydraulic.response, result.response_hb
     fig1, axs = plt.subplots(2, 1, figsize=(6.4, 7.0), layout="constrained")
-    energy_plot(data["rubber"]["modes"], axs[0], title="rubber mounts")
-    energy_plot(data["hydraulic"]["modes"], axs[1], title="hydraulic mounts (linear)")
-    hb = "response_hb" in data["hydraulic"]
-    right = data["hydraulic"]["response_hb" if hb else "response"]
+    energy_plot(result.rubber.modes, axs[0], title="rubber mounts")
+    energy_plot(result.hydraulic.modes, axs[1], title="hydraulic mounts (linear)")
     fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
-    forced_response_plot(data["rubber"]["response"], axs[0], label="rubber", order=2)
-    forced_response_plot(right, axs[1], label="hydraulic" + (" (HB)" if hb else ""), order=2)
-    if hb:
-        forced_response_plot(
-            data["hydraulic"]["response"], axs[1], label="hydraulic (linear)", order=2, ls="--"
-        )
+    forced_response_plot(rub, axs[0], label="rubber", order=2)
+    forced_response_plot(
+        hyd if hb is None else hb,
+        axs[1],
+        label="hydraulic" + ("" if hb is None else " (HB)"),
+        order=2,
+    )
+    if hb is not None:
+        forced_response_plot(hyd, axs[1], label="hydraulic (linear)", order=2, ls="--")
     fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
-    curves = [("rubber", data["rubber"]["response"], "-"),
-              ("hydraulic, linear", data["hydraulic"]["response"], "--")]  # fmt: skip
-    if hb:
-        curves.append(("hydraulic, HB", data["hydraulic"]["response_hb"], ":"))
+    curves = [("rubber", rub, "-"), ("hydraulic, linear", hyd, "--")]
+    if hb is not None:
+        curves.append(("hydraulic, HB", hb, ":"))
     for key, res, style in curves:
-        forced_response_plot(res, axs[0], quantity="displacement", coordinate="z",
-                             label=key, ls=style)  # fmt: skip
-        forced_response_plot(res, axs[1], quantity="displacement", coordinate="ry",
-                             label=key, ls=style)  # fmt: skip
-    return fig1, fig2, fig3
+        for ax, coordinate in zip(axs, ("z", "ry"), strict=True):
+            forced_response_plot(
+                res, ax, quantity="displacement", coordinate=coordinate, label=key, ls=style
+            )
+    return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
+
+
+def summary(result: PowertrainStudyResult) -> dict:
+    """Headline numbers for ``summary.json``.
+
+    Parameters
+    ----------
+    result : PowertrainStudyResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict
+        Dotted keys (units in the names).
+    """
+    mr, mh = result.rubber.modes, result.hydraulic.modes
+    out = {
+        "powertrain.frequencies_hz": mh.frequencies,
+        "powertrain.energy_fraction_max": mh.energy_fraction_max,
+        "powertrain.rubber_frequencies_hz": mr.frequencies,
+        "powertrain.rubber_energy_fraction_max": mr.energy_fraction_max,
+        "powertrain.torque_roll_axis": mh.torque_roll_axis,
+        "powertrain.reciprocating_mass_kg": result.reciprocating_mass,
+        "powertrain.static_load_per_mount_kg": result.static_load_kg,
+        "powertrain.peak_axial_mount_force_order2_n": result.peak_axial_force()[0],
+    }
+    if result.modes_amplitude is not None:
+        out["powertrain.hydraulic_frequencies_hz_at_amplitude"] = (
+            result.modes_amplitude.frequencies
+        )
+    return out
 
 
 def _axis_table(modes) -> str:
@@ -103,70 +259,73 @@ def _axis_table(modes) -> str:
     )
 
 
-@register(
-    "powertrain",
-    "Powertrain on three mounts: modes, energy decoupling, torque roll axis (Table 4)",
-    order=40,
-)
-def run(ctx):
-    """Registered analysis: mode tables, TRA, engine-order response, rubber vs hydraulic."""
-    ctx.log("powertrain: modes and forced response ...")
-    data = compute(60 if ctx.quick else 300)
-    mr, mh = data["rubber"]["modes"], data["hydraulic"]["modes"]
-    ctx.record("powertrain.frequencies_hz", mh.frequencies)
-    ctx.record("powertrain.energy_fraction_max", mh.energy_fraction_max)
-    ctx.record("powertrain.rubber_frequencies_hz", mr.frequencies)
-    ctx.record("powertrain.rubber_energy_fraction_max", mr.energy_fraction_max)
-    ctx.record("powertrain.torque_roll_axis", mh.torque_roll_axis)
-    pt = data["hydraulic"]["powertrain"]
-    ctx.record("powertrain.reciprocating_mass_kg", pt.crank_train.reciprocating_mass)
-    ctx.record("powertrain.static_load_per_mount_kg", data["static_load_kg"])
-    peaks, at = {}, {}
-    cases = {"rubber": data["rubber"]["response"], "hydraulic": data["hydraulic"]["response"]}
-    if "response_hb" in data["hydraulic"]:
-        cases["hydraulic_hb"] = data["hydraulic"]["response_hb"]
-    for key, res in cases.items():
-        axial = np.abs(res.mount_force[0, :, :, 2]).max(axis=1)
-        peaks[key], at[key] = float(axial.max()), float(res.rpm[int(axial.argmax())])
-    ctx.record("powertrain.peak_axial_mount_force_order2_n", peaks)
-    ctx.report(
+def report(result: PowertrainStudyResult) -> list[str]:
+    """The report: the mode tables, the torque roll axis, the mount forces, the figures.
+
+    Parameters
+    ----------
+    result : PowertrainStudyResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    list of str
+        Markdown sections.
+    """
+    mr, mh = result.rubber.modes, result.hydraulic.modes
+    out = [
         "Table 4's 225 kg powertrain (inertia read as documented in "
         "`mountctl.powertrain.presets`) on three identical Table 2 mounts in the default "
         "transverse FWD layout (timing-side and gearbox-side mounts 0.20 m above the CG, a rear "
         "mount 0.10 m below; equal static loads of "
-        f"{data['static_load_kg'][0]:.1f} kg each, Table 3's M_en). Equivalent reciprocating "
-        f"mass from Table 4: {pt.crank_train.reciprocating_mass:.3f} kg (Table 3: 1.67 kg).\n\n"
+        f"{result.static_load_kg[0]:.1f} kg each, Table 3's M_en). Equivalent reciprocating "
+        f"mass from Table 4: {result.reciprocating_mass:.3f} kg (Table 3: 1.67 kg).\n\n"
         "**Rubber mounts** (frequency-independent):\n\n" + mr.table() + "\n"
         "**Hydraulic mounts**, each mode iterated to consistency with the mounts' linear "
         "dynamic stiffness at its own frequency (energy in %):\n\n" + mh.table() + "\n"
-    )
+    ]
     alt = [
         f"mode {k + 1}: " + ", ".join(f"{f:.2f}" for f in a) + " Hz"
         for k, a in enumerate(mh.alternatives)
         if a
     ]
     if alt:
-        ctx.report(
+        out.append(
             "Near the track's fluid resonance (11.1 Hz) the consistency equation has further "
             "roots (the mode pairs with the fluid column): " + "; ".join(alt) + ".\n"
         )
-    ctx.report("| quantity | value |\n|---|---|\n" + _axis_table(mh))
-    if "modes_amplitude" in data["hydraulic"]:
-        ma = data["hydraulic"]["modes_amplitude"]
-        ctx.record("powertrain.hydraulic_frequencies_hz_at_amplitude", ma.frequencies)
-        ctx.report(
-            f"**Hydraulic mounts at {1e3 * data['amplitude']:g} mm modal amplitude** (each "
+    out.append("| quantity | value |\n|---|---|\n" + _axis_table(mh))
+    if result.modes_amplitude is not None:
+        out.append(
+            f"**Hydraulic mounts at {1e3 * result.amplitude:g} mm modal amplitude** (each "
             "mode consistent with the harmonic-balance stiffness of every mount at its own "
-            "deflection in the mode):\n\n" + ma.table() + "\n"
+            "deflection in the mode):\n\n" + result.modes_amplitude.table() + "\n"
         )
-    text = "Largest second-order axial mount force, 150-3000 rpm (inertia excitation only): " + (
-        ", ".join(
+    peaks, at = result.peak_axial_force()
+    out.append(
+        "Largest second-order axial mount force, 150-3000 rpm (inertia excitation only): "
+        + ", ".join(
             f"{k.replace('_hb', ' (harmonic balance)')} {peaks[k]:.0f} N at {at[k]:.0f} rpm"
             for k in peaks
         )
+        + ".\n"
     )
-    ctx.report(text + ".\n")
-    fig1, fig2, fig3 = plot(data)
-    ctx.report(ctx.savefig(fig1, "powertrain_energy.png", "Modal kinetic-energy distribution"))
-    ctx.report(ctx.savefig(fig2, "powertrain_mount_force.png", "Second-order axial mount forces"))
-    ctx.report(ctx.savefig(fig3, "powertrain_cg_response.png", "CG heave and roll, order 2"))
+    return out + [figure_markdown(f, c) for f, c in FIGURES.items()]
+
+
+@register(
+    "powertrain",
+    "Powertrain on three mounts: modes, energy decoupling, torque roll axis (Table 4)",
+    order=40,
+)
+def run(ctx):
+    """Registered analysis: mode tables, TRA, engine-order response, rubber vs hydraulic.
+
+    Parameters
+    ----------
+    ctx : mountctl.registry.Context
+        Output folder, quick flag and sinks.
+    """
+    ctx.log("powertrain: modes and forced response ...")
+    result = compute(**settings(ctx.quick))
+    ctx.publish(summary(result), plot(result), report(result))

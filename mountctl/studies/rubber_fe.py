@@ -1,22 +1,45 @@
-"""Main rubber by finite elements: Table 2 from Table 1 and a shape, and the mount it makes."""
+"""Main rubber by finite elements: Table 2 from Table 1 and a shape, and the mount it makes.
+
+>>> res = compute(n_freq=10)
+>>> round(res.fe.vertical.storage_stiffness / 1e3)  # N/mm, Table 2: 393
+393
+"""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..fe import (
     MainRubber,
+    MainRubberStiffness,
     deformed_shape_plot,
     fe_hydraulic_mount,
     main_rubber_stiffness,
     mesh_plot,
 )
+from ..mount.params import HydraulicMount
 from ..mount.plots import dynamic_stiffness_plot
+from ..mount.results import DynamicStiffnessResult
 from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
-from ..registry import register
+from ..registry import figure_markdown, register
 
-__all__ = ["TABLE2", "compute", "convergence", "run"]
+__all__ = [
+    "CONVERGENCE_MESH_SIZES",
+    "FIGURES",
+    "TABLE2",
+    "ConvergenceResult",
+    "RubberFEResult",
+    "compute",
+    "convergence",
+    "plot",
+    "report",
+    "run",
+    "settings",
+    "summary",
+]
 
 #: Yim et al., Table 2 (N/m, loss factor) and Table 3's piston area (m^2).
 TABLE2 = {
@@ -26,61 +49,218 @@ TABLE2 = {
     "chamber_area": 1250e-6,
 }
 
+CONVERGENCE_MESH_SIZES = (0.004, 0.002, 0.001, 0.0005)
+"""Element sizes of the mesh convergence study, m (each half the previous)."""
 
-def compute(mesh_size=None, n_freq: int = 300):
-    """FE stiffnesses of the default main rubber and the two mounts' dynamic stiffness."""
-    fe_res = main_rubber_stiffness(MainRubber(), yim2002_rubber_material(), mesh_size=mesh_size)
-    paper = yim2002_mount()
-    fe_mount = fe_hydraulic_mount(fe_res, paper)
-    freq = np.linspace(0.5, 50.0, n_freq)
-    return {
-        "fe": fe_res,
-        "paper_mount": paper,
-        "fe_mount": fe_mount,
-        "stiffness_paper": dynamic_stiffness(paper, freq, amplitude=None),
-        "stiffness_fe": dynamic_stiffness(fe_mount, freq, amplitude=None),
-    }
+FIGURES = {
+    "rubber_fe_mesh.png": "FE mesh of the main rubber",
+    "rubber_fe_deformed.png": "Deformed shapes of the three load cases (Fig. 3), pressure colour",
+    "rubber_fe_mount_stiffness.png": "Mount dynamic stiffness: Table 2's rubber and the FE rubber",
+}
+"""File name and caption of each figure of :func:`plot`."""
+
+_CASES = ("vertical", "bulge", "horizontal")
 
 
-def convergence(mesh_sizes=(0.004, 0.002, 0.001, 0.0005), grading=0.5):
+@dataclass(frozen=True, eq=False)
+class ConvergenceResult:
     """Storage stiffnesses and piston area on a sequence of meshes, with Richardson.
 
-    Returns a dict: ``mesh_size`` (m), ``n_dofs`` (axisymmetric, n = 1), ``values`` (rows:
-    vertical, bulge, horizontal N/m, area m^2), ``rate`` and ``extrapolated`` (last three
-    meshes, halving h).
+    Attributes
+    ----------
+    mesh_size : ndarray
+        Element sizes, m (each half the previous).
+    grading : float
+        Mesh grading towards the corners.
+    n_dofs : list of (int, int)
+        Unknowns of the axisymmetric (n = 0) and the n = 1 problems on each mesh.
+    values : ndarray (n_mesh, 4)
+        Rows: vertical, bulge, horizontal storage stiffness (N/m) and piston area (m^2).
+    rate : ndarray (4,)
+        Observed convergence rate of the last three meshes.
+    extrapolated : ndarray (4,)
+        Richardson extrapolation of the last three meshes (N/m, m^2).
+    """
+
+    mesh_size: np.ndarray
+    grading: float
+    n_dofs: list
+    values: np.ndarray
+    rate: np.ndarray
+    extrapolated: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class RubberFEResult:
+    """The FE main rubber and the hydraulic mount built on it.
+
+    Attributes
+    ----------
+    fe : MainRubberStiffness
+        The three load cases of the default main rubber with Table 1's material.
+    paper_mount : HydraulicMount
+        The mount of Tables 2-3.
+    fe_mount : HydraulicMount
+        The same mount with the FE main rubber.
+    stiffness_paper, stiffness_fe : DynamicStiffnessResult
+        Linear dynamic stiffness of the two mounts, 0.5-50 Hz.
+    convergence : ConvergenceResult or None
+        The mesh convergence study, if computed.
+    """
+
+    fe: MainRubberStiffness
+    paper_mount: HydraulicMount
+    fe_mount: HydraulicMount
+    stiffness_paper: DynamicStiffnessResult
+    stiffness_fe: DynamicStiffnessResult
+    convergence: ConvergenceResult | None = None
+
+
+def convergence(mesh_sizes=CONVERGENCE_MESH_SIZES, grading: float = 0.5) -> ConvergenceResult:
+    """Storage stiffnesses and piston area on a sequence of meshes, with Richardson.
+
+    Parameters
+    ----------
+    mesh_sizes : sequence of float
+        Element sizes, m, each half the previous (the extrapolation uses the last three).
+    grading : float
+        Mesh grading towards the corners, in [0, 1).
+
+    Returns
+    -------
+    ConvergenceResult
     """
     mat = yim2002_rubber_material()
     vals, dofs = [], []
     for h in mesh_sizes:
         r = main_rubber_stiffness(MainRubber(), mat, mesh_size=h, grading=grading)
-        vals.append(
-            [
-                r.vertical.storage_stiffness,
-                r.bulge.storage_stiffness,
-                r.horizontal.storage_stiffness,
-                r.chamber_area,
-            ]
-        )
+        vals.append([*(getattr(r, c).storage_stiffness for c in _CASES), r.chamber_area])
         dofs.append((r.vertical.n_dofs, r.horizontal.n_dofs))
     v = np.array(vals)
     d1, d2 = v[-2] - v[-3], v[-1] - v[-2]
     rate = np.log2(d1 / d2)
-    return {
-        "mesh_size": np.array(mesh_sizes),
-        "n_dofs": dofs,
-        "values": v,
-        "rate": rate,
-        "extrapolated": v[-1] + d2 / (2**rate - 1),
-    }
+    return ConvergenceResult(
+        mesh_size=np.array(mesh_sizes),
+        grading=grading,
+        n_dofs=dofs,
+        values=v,
+        rate=rate,
+        extrapolated=v[-1] + d2 / (2**rate - 1),
+    )
 
 
-def _table(res, ext=None) -> str:
+def settings(quick: bool) -> dict:
+    """Keyword arguments of :func:`compute` for ``mountctl reproduce``.
+
+    Parameters
+    ----------
+    quick : bool
+        Coarse frequency grid and no mesh convergence study.
+
+    Returns
+    -------
+    dict
+    """
+    if quick:
+        return {"n_freq": 100, "convergence_mesh_sizes": None}
+    return {"n_freq": 300, "convergence_mesh_sizes": CONVERGENCE_MESH_SIZES}
+
+
+def compute(mesh_size=None, n_freq: int = 300, convergence_mesh_sizes=None) -> RubberFEResult:
+    """FE stiffnesses of the default main rubber and the two mounts' dynamic stiffness.
+
+    Parameters
+    ----------
+    mesh_size : float, optional
+        Element size, m (default: the geometry's).
+    n_freq : int
+        Frequencies between 0.5 and 50 Hz of the dynamic stiffness.
+    convergence_mesh_sizes : sequence of float, optional
+        Element sizes (m) of a mesh convergence study (:func:`convergence`); ``None``: none.
+
+    Returns
+    -------
+    RubberFEResult
+    """
+    fe_res = main_rubber_stiffness(MainRubber(), yim2002_rubber_material(), mesh_size=mesh_size)
+    paper = yim2002_mount()
+    fe_mount = fe_hydraulic_mount(fe_res, paper)
+    freq = np.linspace(0.5, 50.0, n_freq)
+    return RubberFEResult(
+        fe=fe_res,
+        paper_mount=paper,
+        fe_mount=fe_mount,
+        stiffness_paper=dynamic_stiffness(paper, freq, amplitude=None),
+        stiffness_fe=dynamic_stiffness(fe_mount, freq, amplitude=None),
+        convergence=None
+        if convergence_mesh_sizes is None
+        else convergence(convergence_mesh_sizes),
+    )
+
+
+def plot(result: RubberFEResult) -> dict:
+    """The mesh, the deformed shapes and the two mounts' dynamic stiffness.
+
+    Parameters
+    ----------
+    result : RubberFEResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Keyed by the file names of :data:`FIGURES`.
+    """
+    import matplotlib.pyplot as plt
+
+    res = result.fe
+    fig1, ax = plt.subplots(figsize=(7.0, 3.6), layout="constrained")
+    mesh_plot(res.vertical, ax)
+    ax.set_title(f"Main rubber section (Fig. 2): {res.vertical.mesh.t.shape[1]} P2 triangles")
+    fig2, axs = plt.subplots(3, 1, figsize=(7.0, 10.0), layout="constrained")
+    for a, case in zip(axs, _CASES, strict=True):
+        deformed_shape_plot(getattr(res, case), a)
+    fig3, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
+    dynamic_stiffness_plot(result.stiffness_paper, axs, label="Table 2 values", color="k")
+    dynamic_stiffness_plot(result.stiffness_fe, axs, label="FE main rubber", ls="--")
+    axs[0].set_title("Linear dynamic stiffness of the hydraulic mount")
+    return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
+
+
+def summary(result: RubberFEResult) -> dict:
+    """Headline numbers for ``summary.json``.
+
+    Parameters
+    ----------
+    result : RubberFEResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict of str to float
+        Dotted keys (units in the names).
+    """
+    res, out = result.fe, {}
+    for case in _CASES:
+        r = getattr(res, case)
+        out[f"rubber_fe.{case}.stiffness_n_per_m"] = r.storage_stiffness
+        out[f"rubber_fe.{case}.loss_factor"] = r.loss_factor
+    out["rubber_fe.chamber_area_m2"] = res.chamber_area
+    if result.convergence is not None:
+        e = result.convergence.extrapolated
+        for i, case in enumerate(_CASES):
+            out[f"rubber_fe.converged.{case}.stiffness_n_per_m"] = e[i]
+        out["rubber_fe.converged.chamber_area_m2"] = e[3]
+    return out
+
+
+def _table(res) -> str:
     rows = [
         "| quantity | paper (Tables 2-3) | FE | FE / paper - 1 | paper loss factor | FE loss "
         "factor |",
         "|---|---|---|---|---|---|",
     ]
-    for case in ("vertical", "bulge", "horizontal"):
+    for case in _CASES:
         k, eta = TABLE2[case]
         r = getattr(res, case)
         rows.append(
@@ -95,21 +275,46 @@ def _table(res, ext=None) -> str:
     return "\n".join(rows) + "\n"
 
 
-@register("rubber_fe", "Main rubber by finite elements (Tables 1-2, Figs. 2-3)", order=5)
-def run(ctx):
-    """Registered analysis: Table 2 by FE, mesh, deformed shapes, the mount's stiffness."""
-    import matplotlib.pyplot as plt
+def _convergence_table(conv: ConvergenceResult) -> str:
+    rows = [
+        "| h (mm) | unknowns n=0 / n=1 | vertical (N/mm) | bulge (N/mm) | horizontal "
+        "(N/mm) | A_c (mm^2) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for h, (n0, n1), v in zip(conv.mesh_size, conv.n_dofs, conv.values, strict=True):
+        rows.append(
+            f"| {h * 1e3:.2g} | {n0} / {n1} | {v[0] / 1e3:.2f} | {v[1] / 1e3:.2f} "
+            f"| {v[2] / 1e3:.2f} | {v[3] * 1e6:.1f} |"
+        )
+    e, r = conv.extrapolated, conv.rate
+    rows.append(
+        f"| Richardson | | {e[0] / 1e3:.2f} | {e[1] / 1e3:.2f} | {e[2] / 1e3:.2f} "
+        f"| {e[3] * 1e6:.1f} |"
+    )
+    rows.append(f"| observed rate | | {r[0]:.2f} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f} |")
+    return (
+        f"Mesh convergence (grading {conv.grading:g} towards the corners):\n\n"
+        + "\n".join(rows)
+        + "\n"
+    )
 
-    ctx.log("  FE: vertical, bulge, horizontal (Taylor-Hood P2/P1, n = 0 and n = 1)")
-    data = compute(n_freq=100 if ctx.quick else 300)
-    res = data["fe"]
-    for case in ("vertical", "bulge", "horizontal"):
-        r = getattr(res, case)
-        ctx.record(f"rubber_fe.{case}.stiffness_n_per_m", r.storage_stiffness)
-        ctx.record(f"rubber_fe.{case}.loss_factor", r.loss_factor)
-    ctx.record("rubber_fe.chamber_area_m2", res.chamber_area)
+
+def report(result: RubberFEResult) -> list[str]:
+    """The report: the FE model, Table 2 beside the FE values, the figures.
+
+    Parameters
+    ----------
+    result : RubberFEResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    list of str
+        Markdown sections.
+    """
+    res = result.fe
     g = res.geometry
-    ctx.report(
+    out = [
         "The main rubber is an axisymmetric body on its meridian section (scikit-fem, mixed "
         "Taylor-Hood P2/P1 displacement-pressure elements: locking-free at Table 1's "
         "nu = 0.5). Vertical and bulge cases use the axisymmetric harmonic, the horizontal case "
@@ -121,74 +326,40 @@ def run(ctx):
         f"{g.can_top_radius * 1e3:.1f} mm, height {(g.core_height + g.core_bond_length) * 1e3:.1f}"
         " mm) was fitted once to Tables 2-3 (see `mountctl.fe.shape_search`). Mesh: "
         f"{res.vertical.mesh.t.shape[1]} triangles, {res.vertical.n_dofs} unknowns (n = 0) and "
-        f"{res.horizontal.n_dofs} (n = 1); all three cases in {res.solve_time:.2f} s.\n"
-    )
-    ctx.report(_table(res))
-    ctx.report(
+        f"{res.horizontal.n_dofs} (n = 1); all three cases in {res.solve_time:.2f} s.\n",
+        _table(res),
         "The loss factors cannot match: a homogeneous rubber with the hysteretic modulus "
         "G (1 + 0.08 i) gives every quasi-static stiffness the loss factor 0.08 exactly (each "
         "stiffness is proportional to G). Table 2's 0.077 (vertical, bulge) and 0.050 "
         "(horizontal) need something the paper does not give (frequency-dependent or "
         "inhomogeneous rubber, or its identification from a time-domain run); the FE values "
-        "are reported as they come, not fitted.\n"
-    )
-    if not ctx.quick:
-        ctx.log("  FE mesh convergence")
-        conv = convergence()
-        rows = [
-            "| h (mm) | unknowns n=0 / n=1 | vertical (N/mm) | bulge (N/mm) | horizontal "
-            "(N/mm) | A_c (mm^2) |",
-            "|---|---|---|---|---|---|",
-        ]
-        for h, (n0, n1), v in zip(conv["mesh_size"], conv["n_dofs"], conv["values"], strict=True):
-            rows.append(
-                f"| {h * 1e3:.2g} | {n0} / {n1} | {v[0] / 1e3:.2f} | {v[1] / 1e3:.2f} "
-                f"| {v[2] / 1e3:.2f} | {v[3] * 1e6:.1f} |"
-            )
-        e, r = conv["extrapolated"], conv["rate"]
-        rows.append(
-            f"| Richardson | | {e[0] / 1e3:.2f} | {e[1] / 1e3:.2f} | {e[2] / 1e3:.2f} "
-            f"| {e[3] * 1e6:.1f} |"
-        )
-        rows.append(f"| observed rate | | {r[0]:.2f} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f} |")
-        ctx.report(
-            "Mesh convergence (grading 0.5 towards the corners):\n\n" + "\n".join(rows) + "\n"
-        )
-        for i, case in enumerate(("vertical", "bulge", "horizontal")):
-            ctx.record(f"rubber_fe.converged.{case}.stiffness_n_per_m", e[i])
-        ctx.record("rubber_fe.converged.chamber_area_m2", e[3])
-    fig, ax = plt.subplots(figsize=(7.0, 3.6), layout="constrained")
-    mesh_plot(res.vertical, ax)
-    ax.set_title(f"Main rubber section (Fig. 2): {res.vertical.mesh.t.shape[1]} P2 triangles")
-    ctx.report(ctx.savefig(fig, "rubber_fe_mesh.png", "FE mesh of the main rubber"))
-    fig, axs = plt.subplots(3, 1, figsize=(7.0, 10.0), layout="constrained")
-    for a, case in zip(axs, ("vertical", "bulge", "horizontal"), strict=True):
-        deformed_shape_plot(getattr(res, case), a)
-    ctx.report(
-        ctx.savefig(
-            fig,
-            "rubber_fe_deformed.png",
-            "Deformed shapes of the three load cases (Fig. 3), pressure colour",
-        )
-    )
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
-    dynamic_stiffness_plot(data["stiffness_paper"], axs, label="Table 2 values", color="k")
-    dynamic_stiffness_plot(data["stiffness_fe"], axs, label="FE main rubber", ls="--")
-    axs[0].set_title("Linear dynamic stiffness of the hydraulic mount")
-    ctx.report(
-        ctx.savefig(
-            fig,
-            "rubber_fe_mount_stiffness.png",
-            "Mount dynamic stiffness: Table 2's rubber and the FE rubber",
-        )
-    )
-    sp, sf = data["stiffness_paper"], data["stiffness_fe"]
+        "are reported as they come, not fitted.\n",
+    ]
+    if result.convergence is not None:
+        out.append(_convergence_table(result.convergence))
+    out += [figure_markdown(f, c) for f, c in FIGURES.items()]
+    sp, sf = result.stiffness_paper, result.stiffness_fe
     ratio = sf.magnitude[0] / sp.magnitude[0]
-    ctx.report(
+    out.append(
         f"With the FE rubber the mount's |K*| stays within {np.max(np.abs(ratio - 1)):.1%} of "
         "the Table 2 mount over 0.5-50 Hz; the loss angle differs by at most "
         f"{np.max(np.abs(sf.loss_angle - sp.loss_angle)):.2f} deg, mostly the 0.080 versus "
         "0.077 rubber loss factor. Fluid resonance sqrt(K_b/M_e)/2pi: "
-        f"{data['fe_mount'].fluid_resonance_hz:.2f} Hz (FE) versus "
-        f"{data['paper_mount'].fluid_resonance_hz:.2f} Hz (Tables 2-3).\n"
+        f"{result.fe_mount.fluid_resonance_hz:.2f} Hz (FE) versus "
+        f"{result.paper_mount.fluid_resonance_hz:.2f} Hz (Tables 2-3).\n"
     )
+    return out
+
+
+@register("rubber_fe", "Main rubber by finite elements (Tables 1-2, Figs. 2-3)", order=5)
+def run(ctx):
+    """Registered analysis: Table 2 by FE, mesh, deformed shapes, the mount's stiffness.
+
+    Parameters
+    ----------
+    ctx : mountctl.registry.Context
+        Output folder, quick flag and sinks.
+    """
+    ctx.log("  FE: vertical, bulge, horizontal (Taylor-Hood P2/P1, n = 0 and n = 1)")
+    result = compute(**settings(ctx.quick))
+    ctx.publish(summary(result), plot(result), report(result))

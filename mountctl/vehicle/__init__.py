@@ -1,12 +1,18 @@
 """Vehicle models around the mounts (paper Section V): quarter car, half car, full vehicle.
 
 The data flow: default parameters (:mod:`~mountctl.vehicle.params`), building blocks
-(:mod:`~mountctl.vehicle.blocks`) wired by signal name into the models
-(:func:`quarter_car`, :func:`engine_on_mount`, :func:`half_car`, :func:`full_vehicle`), then
-frequency responses (:mod:`~mountctl.vehicle.frequency`), time simulation
-(:func:`simulate_linear` with python-control, :func:`simulate_nonlinear` with CasADi/CVODES),
-run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`). Road inputs are in
-:mod:`mountctl.road`, ride comfort in :mod:`mountctl.comfort`.
+(:mod:`mountctl.bodies`, :func:`mountctl.mount.blocks.mount_block`) wired by signal name into
+the models (:func:`quarter_car`, :func:`engine_on_mount`, :func:`half_car`,
+:func:`full_vehicle`), then frequency responses (:mod:`~mountctl.vehicle.frequency`) and time
+simulation (:mod:`~mountctl.vehicle.simulate`): the excitation (:class:`EngineDrive`, sampled
+road inputs), :func:`simulate_linear` with python-control, :func:`simulate_nonlinear` with
+CasADi/CVODES on the Lur'e partition of :mod:`mountctl.nonlinear.lure`, both returning a
+:class:`TimeResponse`; run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`).
+Road inputs are in :mod:`mountctl.road`, ride comfort in :mod:`mountctl.comfort`.
+
+A model built with ``track="open"`` leaves each hydraulic mount's nonlinear channels open, named
+after the mount block (``f_track_mount``/``v_chamber_mount`` for the quarter car);
+:func:`simulate_nonlinear` closes them with the mounts' laws:
 
 >>> from dataclasses import asdict
 >>> import numpy as np
@@ -15,6 +21,8 @@ run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`). Road inputs
 >>> engine, mount = mountctl.presets.yim2002_engine(), mountctl.presets.yim2002_mount()
 >>> qc = vehicle.quarter_car(**asdict(vehicle.default_quarter_car()), engine=engine,
 ...                          mount=mount, track="open")
+>>> qc.input_labels
+['z_road', 'gravity', 'f_engine', 'f_track_mount']
 >>> t = np.arange(0.0, 2.0, 1e-3)
 >>> z = road.road_inputs(road.Bump(0.02, 0.5), t, road.PAPER_SPEED)
 >>> res = vehicle.simulate_nonlinear(qc, t, mounts={"mount": mount}, road=z)

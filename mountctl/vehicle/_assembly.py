@@ -1,59 +1,99 @@
-"""Private helpers shared by the vehicle builders: mount blocks and their open channels."""
+"""Private helpers shared by the vehicle builders and solvers: wheel corners, open channels.
+
+A mount block named ``name`` with ``track="open"`` leaves its nonlinear channels
+(:func:`mountctl.mount.channels.block_channels`) as the vehicle's input ``f_track_<name>`` and
+output ``v_chamber_<name>`` (with a decoupler also ``f_cage_<name>`` and ``x_plate_<name>``).
+"""
 
 from __future__ import annotations
 
-import control as ct
+from collections.abc import Sequence
 
-from ..mount.blocks import mount_block
-from ..mount.channels import nonlinear_channels
-from ..mount.params import Engine, HydraulicMount, RubberMount
+from ..bodies import point_mass, spring_damper, tyre_spring
+from ..mount.channels import block_channels, nonlinear_channels
+from ..mount.params import HydraulicMount, RubberMount
 
 __all__: list[str] = []
 
-
-def engine_mass(engine) -> float:
-    """The mass (kg) of an :class:`~mountctl.params.Engine` or a plain number."""
-    if isinstance(engine, Engine):
-        return engine.mass
-    if isinstance(engine, int | float) and not isinstance(engine, bool) and engine > 0:
-        return float(engine)
-    raise ValueError(f"engine must be an Engine or a positive mass (kg), got {engine!r}")
+_TRACK_INPUT = "f_track"  # the track channel's block input, present on every open mount
+_CHANNEL_INPUTS = (_TRACK_INPUT, "f_cage")  # block inputs of the open channels
 
 
-def check_mount(mount, what: str = "mount"):
-    if not isinstance(mount, HydraulicMount | RubberMount):
-        raise ValueError(f"{what} must be a HydraulicMount or RubberMount, got {mount!r}")
-    return mount
-
-
-def mount_system(mount, name: str, *, track, rubber, reference_frequency) -> ct.StateSpace:
-    """The LTI two-port of a mount, named ``name``."""
-    check_mount(mount)
-    kwargs = {"name": name, "rubber": rubber, "reference_frequency": reference_frequency}
-    if isinstance(mount, HydraulicMount):
-        kwargs["track"] = track
-    return mount_block(mount, **kwargs)
+def mount_list(mount, n: int, what: str = "mount") -> list:
+    """``n`` mount parameter sets: ``mount`` repeated, or a sequence of ``n`` of them."""
+    if isinstance(mount, Sequence) and not isinstance(mount, str):
+        mounts = list(mount)
+        if len(mounts) != n:
+            raise ValueError(f"{what}: {n} mounts needed, got {len(mounts)}")
+        labels = [f"{what}[{i}]" for i in range(n)]
+    else:
+        mounts, labels = [mount] * n, [what] * n
+    for m, label in zip(mounts, labels, strict=True):
+        if not isinstance(m, HydraulicMount | RubberMount):
+            raise ValueError(f"{label} must be a HydraulicMount or RubberMount, got {m!r}")
+    return mounts
 
 
 def is_open(mount, track) -> bool:
+    """Whether a mount block built with ``track`` leaves its nonlinear channels open."""
     return isinstance(mount, HydraulicMount) and isinstance(track, str) and track == "open"
 
 
-def open_signals(mount, name: str, track):
+def open_signals(mount, name: str, track, suffix: str | None = None):
     """(inplist, inputs, outlist, outputs) exposing a mount's open nonlinear channels.
 
-    Channel ``c`` of mount ``name`` becomes the vehicle input ``{c.input}_{name}`` and output
-    ``{c.output}_{name}`` (e.g. ``f_track_mount`` and ``v_chamber_mount``).
+    Channel ``c`` of the block ``name`` becomes the vehicle input and output of
+    ``c.renamed(suffix)`` (``suffix`` defaults to the block name: e.g. ``f_track_mount`` and
+    ``v_chamber_mount``).
     """
     if not is_open(mount, track):
         return [], [], [], []
     chans = nonlinear_channels(mount)
+    named = block_channels(mount, name if suffix is None else suffix)
     return (
         [f"{name}.{c.input}" for c in chans],
-        [f"{c.input}_{name}" for c in chans],
+        [c.input for c in named],
         [f"{name}.{c.output}" for c in chans],
-        [f"{c.output}_{name}" for c in chans],
+        [c.output for c in named],
     )
+
+
+def add_mount_signals(
+    parts: dict, block, mount, track, *, pressure: str, suffix: str | None = None
+) -> None:
+    """Expose a mount block's own outputs and open channels in an interconnection being built.
+
+    ``parts`` holds the lists ``inplist, inputs, outlist, outputs``; ``block`` is the mount's
+    system, named as in the interconnection, and ``suffix`` (default: that name) names its
+    signals. Adds the chamber pressure as the output ``pressure`` (hydraulic mounts, Pa), the
+    decoupler plate position as ``x_plate_<suffix>`` (a closed cage, m) and the open channels
+    of :func:`open_signals`.
+    """
+    name, labels = block.name, block.output_labels
+    suffix = name if suffix is None else suffix
+    if "p_chamber" in labels:
+        parts["outlist"].append(f"{name}.p_chamber")
+        parts["outputs"].append(pressure)
+    ch_in, ch_inputs, ch_out, ch_outputs = open_signals(mount, name, track, suffix)
+    if "x_plate" in labels and not ch_out:
+        parts["outlist"].append(f"{name}.x_plate")
+        parts["outputs"].append(f"x_plate_{suffix}")
+    parts["inplist"] += [[s] for s in ch_in]
+    parts["inputs"] += ch_inputs
+    parts["outlist"] += ch_out
+    parts["outputs"] += ch_outputs
+
+
+def open_channel_inputs(system) -> list[str]:
+    """The inputs of ``system`` that are open mount channels (``f_track_<mount>`` ...)."""
+    prefixes = tuple(f"{p}_" for p in _CHANNEL_INPUTS)
+    return [s for s in system.input_labels if s.startswith(prefixes)]
+
+
+def open_mount_names(system) -> list[str]:
+    """Names of the mount blocks whose channels ``system`` leaves open, in input order."""
+    prefix = f"{_TRACK_INPUT}_"
+    return [s[len(prefix) :] for s in system.input_labels if s.startswith(prefix)]
 
 
 def add_wheel_corner(parts: dict, corner, suffix: str, *, z: str, v: str, f: str) -> None:
@@ -65,8 +105,6 @@ def add_wheel_corner(parts: dict, corner, suffix: str, *, z: str, v: str, f: str
     and the outputs ``z_wheel_, a_wheel_, suspension_travel_, tyre_deflection_, f_tyre_``
     with that suffix.
     """
-    from .blocks import point_mass, spring_damper, tyre_spring
-
     w, s, t = f"wheel_{suffix}", f"susp_{suffix}", f"tyre_{suffix}"
     parts["systems"] += [
         point_mass(corner.unsprung_mass, name=w),

@@ -92,6 +92,22 @@ def _response(system, freq):
 def transfer_function(system, input: str, output: str, freq) -> TransferResult:
     """Frequency response from one input to one output, at ``freq`` (Hz).
 
+    Parameters
+    ----------
+    system : control.StateSpace
+        A linear vehicle model (closed channels).
+    input : str
+        Input name, e.g. ``"z_road"`` (m) or ``"f_engine"`` (N).
+    output : str
+        Output name, e.g. ``"a_body"`` (m/s^2) or ``"f_mount"`` (N).
+    freq : array_like
+        Frequencies, Hz (>= 0).
+
+    Returns
+    -------
+    TransferResult
+        Output per unit input (SI units of output per input).
+
     Examples
     --------
     >>> from mountctl.vehicle import quarter_car
@@ -148,12 +164,26 @@ def road_transfer(
     system : control.StateSpace
         A vehicle with inputs ``z_road`` or ``z_road_front/rear`` or ``z_road_fl...rr``.
     output : str
+        Output name (SI units: m, m/s^2, N, ...).
     freq : array_like
-        Hz.
+        Frequencies, Hz (>= 0).
     speed : float
-        m/s.
+        Vehicle speed, m/s.
     wheelbase : float, optional
         m (needed with two axles).
+
+    Returns
+    -------
+    TransferResult
+        Input ``"road"``: output per metre of road height.
+
+    Examples
+    --------
+    >>> from mountctl.vehicle import default_half_car, half_car
+    >>> p = default_half_car()
+    >>> h = road_transfer(half_car(p), "z_body", [0.0], 10.0, wheelbase=p.wheelbase)
+    >>> round(float(h.magnitude[0]), 6)  # both axles follow a slow road
+    1.0
     """
     positive("speed", speed)
     f, tracks = _track_responses(system, output, freq, speed, wheelbase)
@@ -187,6 +217,7 @@ def road_psd_response(
         Spatial-frequency band of the road (cycle/m): the PSD is zero outside (as the
         profiles of :func:`mountctl.road.iso8608_road`).
     waviness : float
+        ISO 8608 waviness exponent w of G_d(n) = G_d(n_0) (n / n_0)^-w (dimensionless).
 
     Returns
     -------
@@ -213,10 +244,25 @@ def road_psd_response(
 def vehicle_transfers(system, freq, speed: float, *, wheelbase=None) -> dict:
     """The standard transfer functions of a vehicle with an engine on mounts.
 
-    Returns a dict: ``"road_to_body_acceleration"`` (1/s^2), ``"road_to_engine_acceleration"``
-    (1/s^2), ``"engine_force_to_body_force"`` (the mounts' total force on the body per
-    engine force, dimensionless: the force transmissibility) and
-    ``"engine_force_to_body_acceleration"`` (m/s^2 per N).
+    Parameters
+    ----------
+    system : control.StateSpace
+        A linear vehicle with an engine (inputs ``f_engine`` and the road, outputs
+        ``a_body``, ``a_engine``, ``f_mount``).
+    freq : array_like
+        Frequencies, Hz (>= 0).
+    speed : float
+        Vehicle speed, m/s.
+    wheelbase : float, optional
+        m (needed with two axles).
+
+    Returns
+    -------
+    dict of str to TransferResult
+        ``"road_to_body_acceleration"`` (1/s^2), ``"road_to_engine_acceleration"``
+        (1/s^2), ``"engine_force_to_body_force"`` (the mounts' total force on the body per
+        engine force, dimensionless: the force transmissibility) and
+        ``"engine_force_to_body_acceleration"`` (m/s^2 per N).
     """
     out = {
         "road_to_body_acceleration": road_transfer(

@@ -21,8 +21,10 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from ..bodies import _static, rigid_body
-from ._assembly import add_wheel_corner, open_signals
+from ..bodies import rigid_body
+from ..powertrain.blocks import mount_block_3d, rigid_body_block
+from ..powertrain.model import Powertrain
+from ._assembly import add_mount_signals, add_wheel_corner
 from .params import FullVehicleParams
 
 __all__ = ["CORNERS", "full_vehicle"]
@@ -53,16 +55,22 @@ def full_vehicle(
     Parameters
     ----------
     params : FullVehicleParams
-        See :func:`mountctl.vehicle.default_full_vehicle`.
+        Body, axles and the powertrain's position; see
+        :func:`mountctl.vehicle.default_full_vehicle`.
     powertrain : mountctl.powertrain.Powertrain, optional
         Mass, inertia tensor and mounts (positions relative to its CG, orientations, rubber
         or hydraulic), e.g. :func:`mountctl.presets.yim2002_powertrain`; its CG sits at
         ``params.powertrain_position``. Without it the classic 7-DOF ride model.
-    track, rubber, reference_frequency
-        Passed to every mount (:func:`mountctl.powertrain.mount_block_3d`); with
+    track : str or float
+        Track of every hydraulic mount (:func:`mountctl.powertrain.mount_block_3d`); with
         ``track="open"`` mount n's channels are the input ``f_track_{n}`` and the output
         ``v_chamber_{n}``.
+    rubber : {"viscous", "prony", "elastic"}
+        Causal rubber model of every mount.
+    reference_frequency : float
+        Hz, where the causal rubber matches K (1 + i eta).
     name : str
+        System name.
 
     Returns
     -------
@@ -87,8 +95,6 @@ def full_vehicle(
     points = {c: _body_jacobian(r) for c, r in corner_pos.items()}
     mounts = []
     if powertrain is not None:
-        from ..powertrain import Powertrain
-
         if not isinstance(powertrain, Powertrain):
             raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
         mounts = list(powertrain.mounts)
@@ -124,21 +130,17 @@ def full_vehicle(
         corner = params.front if c[0] == "f" else params.rear
         add_wheel_corner(parts, corner, c, z=f"body.z_{c}", v=f"body.vz_{c}", f=f"body.fz_{c}")
     if powertrain is not None:
-        from ..powertrain import mount_block_3d, rigid_body_block
-
         pt = rigid_body_block(
             powertrain.mass,
             powertrain.inertia_tensor,
             {m.name: m.position for m in mounts},
             name="powertrain",
         )
-        pt_g = _static([[-powertrain.mass]], ["g"], ["f"], "powertrain_gravity")
-        systems += [pt, pt_g]
-        gravity.append("powertrain_gravity.g")
-        connections.append(["powertrain.fz", "powertrain_gravity.f"])
+        systems.append(pt)
+        gravity.append("powertrain.g")
         inplist.append(["powertrain.fz"])
         inputs.append("f_engine")
-        outlist += ["powertrain.z", "powertrain.az", "powertrain.ax", "powertrain.ay"]
+        outlist += ["powertrain.z", "powertrain.ddz", "powertrain.ddx", "powertrain.ddy"]
         outlist += ["powertrain.rx", "powertrain.ry", "powertrain.rz"]
         outlist.append([f"mount_{m.name}.fz_base" for m in mounts])
         outputs += ["z_engine", "a_engine", "ax_engine", "ay_engine"]
@@ -160,14 +162,7 @@ def full_vehicle(
                 ]
             outlist += [f"body.az_{bn}", f"{bn}.fz_base", [f"powertrain.z_{n}", f"-body.z_{bn}"]]
             outputs += [f"a_body_{bn}", f"f_mount_{n}", f"mount_deflection_{n}"]
-            if "p_chamber" in blk.output_labels:
-                outlist.append(f"{bn}.p_chamber")
-                outputs.append(f"p_chamber_{n}")
-            ch_in, ch_inputs, ch_out, ch_outputs = open_signals(m.stiffness, n, track)
-            inplist += [[s.replace(f"{n}.", f"{bn}.", 1)] for s in ch_in]
-            inputs += ch_inputs
-            outlist += [s.replace(f"{n}.", f"{bn}.", 1) for s in ch_out]
-            outputs += ch_outputs
+            add_mount_signals(parts, blk, m.stiffness, track, pressure=f"p_chamber_{n}", suffix=n)
     inplist.insert(4, gravity)
     inputs.insert(4, "gravity")
     return ct.interconnect(

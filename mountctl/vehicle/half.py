@@ -13,12 +13,11 @@ under its engine point.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import control as ct
 
-from ._assembly import add_wheel_corner, check_mount, mount_system, open_signals
-from .blocks import rigid_body
+from ..bodies import rigid_body
+from ..mount.blocks import mount_block
+from ._assembly import add_mount_signals, add_wheel_corner, mount_list
 from .params import HalfCarParams, PitchPlaneEngine
 
 __all__ = ["half_car", "mount_names"]
@@ -28,20 +27,22 @@ def mount_names(n: int) -> list[str]:
     """Names of the ``n`` mounts of the half car: ``mount1 ... mount{n}``.
 
     (The full vehicle uses the powertrain's own mount names, e.g. ``engine``, ``rear``.)
+
+    Parameters
+    ----------
+    n : int
+        Number of mounts (``len(engine.mount_positions)``).
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> mount_names(3)
+    ['mount1', 'mount2', 'mount3']
     """
     return [f"mount{i + 1}" for i in range(n)]
-
-
-def _mount_list(mount, n: int) -> list:
-    if isinstance(mount, Sequence) and not isinstance(mount, str):
-        mounts = list(mount)
-        if len(mounts) != n:
-            raise ValueError(f"mount: {n} mounts needed, got {len(mounts)}")
-    else:
-        mounts = [mount] * n
-    for i, m in enumerate(mounts):
-        check_mount(m, f"mount[{i}]")
-    return mounts
 
 
 def half_car(
@@ -76,6 +77,7 @@ def half_car(
         As :func:`mountctl.vehicle.quarter_car`; with ``track="open"`` mount i's channels
         are the input ``f_track_mount{i}`` and output ``v_chamber_mount{i}``.
     name : str
+        System name.
 
     Returns
     -------
@@ -123,7 +125,7 @@ def half_car(
         add_wheel_corner(parts, corner, ax, z=f"body.z_{ax}", v=f"body.v_{ax}", f=f"body.f_{ax}")
     inplist.append(gravity)
     inputs.append("gravity")
-    outlist = [
+    outlist[:0] = [  # the body's outputs first (in place: ``parts`` holds these lists)
         "body.z",
         "body.pitch",
         "body.dz",
@@ -132,9 +134,8 @@ def half_car(
         "body.ddpitch",
         "body.a_front",
         "body.a_rear",
-        *outlist,
     ]
-    outputs = [
+    outputs[:0] = [
         "z_body",
         "pitch_body",
         "v_body",
@@ -143,10 +144,9 @@ def half_car(
         "pitch_acc_body",
         "a_body_front",
         "a_body_rear",
-        *outputs,
     ]
     if engine is not None:
-        mounts = _mount_list(mount, len(names))
+        mounts = mount_list(mount, len(names))
         epoints = {n: [1.0, -x] for n, x in zip(names, engine.mount_positions, strict=True)}
         epoints["cg"] = [1.0, 0.0]
         systems.append(
@@ -158,8 +158,8 @@ def half_car(
         outlist += ["engine.z", "engine.ddz", "engine.pitch", [f"{n}.f_base" for n in names]]
         outputs += ["z_engine", "a_engine", "pitch_engine", "f_mount"]
         for n, m in zip(names, mounts, strict=True):
-            blk = mount_system(
-                m, n, track=track, rubber=rubber, reference_frequency=reference_frequency
+            blk = mount_block(
+                m, name=n, track=track, rubber=rubber, reference_frequency=reference_frequency
             )
             systems.append(blk)
             connections += [
@@ -172,17 +172,7 @@ def half_car(
             ]
             outlist += [f"body.a_{n}", f"{n}.f_base", [f"engine.z_{n}", f"-body.z_{n}"]]
             outputs += [f"a_body_{n}", f"f_{n}", f"mount_deflection{n[5:]}"]
-            if "p_chamber" in blk.output_labels:
-                outlist.append(f"{n}.p_chamber")
-                outputs.append(f"p_chamber_{n}")
-            ch_in, ch_inputs, ch_out, ch_outputs = open_signals(m, n, track)
-            if "x_plate" in blk.output_labels and not ch_out:
-                outlist.append(f"{n}.x_plate")
-                outputs.append(f"x_plate_{n}")
-            inplist += [[s] for s in ch_in]
-            inputs += ch_inputs
-            outlist += ch_out
-            outputs += ch_outputs
+            add_mount_signals(parts, blk, m, track, pressure=f"p_chamber_{n}")
     return ct.interconnect(
         systems,
         connections=connections,

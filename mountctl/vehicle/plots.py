@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..comfort import weighting_magnitude
 from ..mount.plots import _axes, transmissibility_plot
 
 __all__ = [
@@ -23,8 +24,22 @@ __all__ = [
 def transfer_plot(result, ax=None, *, label=None, phase: bool = False, **line_kw):
     """Bode plot of a :class:`~mountctl.vehicle.frequency.TransferResult`.
 
-    Magnitude on log-log axes, and with ``phase=True`` the phase (deg) below (``ax`` is then
-    two Axes). Returns the Axes (or the array of two).
+    Parameters
+    ----------
+    result : TransferResult
+        The frequency response (Hz, SI units of output per input).
+    ax : matplotlib Axes or array of two, optional
+        Where to draw (new axes if omitted).
+    label : str, optional
+        Legend label.
+    phase : bool
+        Also draw the phase (deg) below the magnitude (``ax`` is then two Axes).
+    **line_kw
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    Axes or ndarray of Axes
     """
     axes = _axes(ax, 2 if phase else 1)
     axs = np.atleast_1d(axes)
@@ -42,7 +57,25 @@ def transfer_plot(result, ax=None, *, label=None, phase: bool = False, **line_kw
 
 
 def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw):
-    """Plot one output of a :class:`~mountctl.vehicle.simulate.TimeResponse` against time."""
+    """Plot one output of a :class:`~mountctl.vehicle.results.TimeResponse` against time.
+
+    Parameters
+    ----------
+    response : TimeResponse
+        The simulation (time in s).
+    output : str
+        Output name (SI units).
+    ax : matplotlib Axes, optional
+        Where to draw (new axes if omitted).
+    label : str, optional
+        Legend label.
+    **line_kw
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    Axes
+    """
     ax = _axes(ax)
     ax.plot(response.time, response[output], label=label, **line_kw)
     ax.set_xlabel("time (s)")
@@ -56,10 +89,29 @@ def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw)
 def spectrum_plot(
     response, output: str, ax=None, *, transient: float = 0.0, label=None, **line_kw
 ):
-    """Welch PSD of one output (semilog-y) of a TimeResponse; returns the Axes.
+    """Welch PSD of one output (semilog-y) of a TimeResponse.
 
     The y axis spans eight decades below the largest value drawn so far (numerical floor
     values of the PSD would otherwise stretch it over twenty).
+
+    Parameters
+    ----------
+    response : TimeResponse
+        The simulation.
+    output : str
+        Output name; the PSD is in its SI unit squared per Hz.
+    ax : matplotlib Axes, optional
+        Where to draw (new axes if omitted).
+    transient : float
+        Time skipped at the start, s.
+    label : str, optional
+        Legend label.
+    **line_kw
+        Passed to ``Axes.semilogy``.
+
+    Returns
+    -------
+    Axes
     """
     ax = _axes(ax)
     f, p = response.psd(output, transient=transient)
@@ -76,7 +128,27 @@ def spectrum_plot(
 
 
 def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0, **line_kw):
-    """Windowed amplitude of ``output`` against crank speed along a run-up."""
+    """Windowed amplitude of ``output`` against crank speed along a run-up.
+
+    Parameters
+    ----------
+    result : RunUpResult
+        The run-up (speeds in rev/min).
+    output : str
+        One of the outputs whose amplitudes the run-up measured.
+    ax : matplotlib Axes, optional
+        Where to draw (new axes if omitted).
+    label : str, optional
+        Legend label.
+    scale : float
+        Factor on the amplitude (e.g. 1e3 for mm), dimensionless.
+    **line_kw
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    Axes
+    """
     ax = _axes(ax)
     ax.plot(result.rpm, scale * result.amplitude[output], label=label, **line_kw)
     ax.set_xlabel("engine speed (rpm)")
@@ -88,9 +160,21 @@ def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0,
 
 
 def weighting_plot(names=("Wk", "Wd", "Wb"), ax=None, freq=None):
-    """Magnitudes of the ISO 2631 weightings (:func:`mountctl.comfort.weighting`)."""
-    from ..comfort import weighting_magnitude
+    """Magnitudes of the ISO 2631 weightings (:func:`mountctl.comfort.weighting`).
 
+    Parameters
+    ----------
+    names : sequence of str
+        Weightings to draw (``"Wk"``, ``"Wd"``, ``"Wb"``, ...).
+    ax : matplotlib Axes, optional
+        Where to draw (new axes if omitted).
+    freq : array_like, optional
+        Frequencies, Hz (default 0.1-316 Hz, logarithmic).
+
+    Returns
+    -------
+    Axes
+    """
     ax = _axes(ax)
     f = np.logspace(-1, 2.5, 300) if freq is None else np.asarray(freq, dtype=float)
     for n in names:

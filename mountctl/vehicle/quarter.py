@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import control as ct
 
-from ..mount.engine import engine_on_mount
-from ._assembly import check_mount, engine_mass, mount_system, open_signals
-from .blocks import point_mass, spring_damper, tyre_spring
+from ..bodies import point_mass, spring_damper, tyre_spring
+from ..mount.blocks import mount_block
+from ..mount.engine import engine_mass, engine_on_mount
+from ._assembly import add_mount_signals, mount_list
 
 __all__ = ["engine_on_mount", "quarter_car"]
 
@@ -85,7 +86,6 @@ def quarter_car(
 
     Examples
     --------
-    >>> import mountctl
     >>> qc = quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3)
     >>> qc.input_labels
     ['z_road', 'gravity']
@@ -134,10 +134,14 @@ def quarter_car(
         "f_tyre",
     ]
     if engine is not None:
-        check_mount(mount)
+        (mount,) = mount_list(mount, 1)
         eng = point_mass(engine_mass(engine), name="engine")
-        mnt = mount_system(
-            mount, "mount", track=track, rubber=rubber, reference_frequency=reference_frequency
+        mnt = mount_block(
+            mount,
+            name="mount",
+            track=track,
+            rubber=rubber,
+            reference_frequency=reference_frequency,
         )
         systems += [eng, mnt]
         connections += [
@@ -153,17 +157,8 @@ def quarter_car(
         inputs.append("f_engine")
         outlist += ["engine.z", "engine.v", "engine.a", "mount.f_base", ["engine.z", "-body.z"]]
         outputs += ["z_engine", "v_engine", "a_engine", "f_mount", "mount_deflection"]
-        if "p_chamber" in mnt.output_labels:
-            outlist.append("mount.p_chamber")
-            outputs.append("p_chamber")
-        ch_in, ch_inputs, ch_out, ch_outputs = open_signals(mount, "mount", track)
-        if "x_plate" in mnt.output_labels and not ch_out:
-            outlist.append("mount.x_plate")
-            outputs.append("x_plate_mount")
-        inplist += [[s] for s in ch_in]
-        inputs += ch_inputs
-        outlist += ch_out
-        outputs += ch_outputs
+        parts = {"inplist": inplist, "inputs": inputs, "outlist": outlist, "outputs": outputs}
+        add_mount_signals(parts, mnt, mount, track, pressure="p_chamber")
     connections.append(body_forces)
     inplist.insert(1, gravity)
     inputs.insert(1, "gravity")

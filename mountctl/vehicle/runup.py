@@ -18,8 +18,11 @@ import numpy as np
 
 from .._validate import positive
 from ..mount.params import Engine
+from .excitation import EngineDrive, run_up_drive
 from .frequency import transfer_function
-from .simulate import EngineDrive, TimeResponse, run_up_drive, simulate_linear, simulate_nonlinear
+from .linear_sim import simulate_linear
+from .nonlinear_sim import simulate_nonlinear
+from .results import TimeResponse
 
 __all__ = ["RunUpResult", "linear_steady_state", "run_up"]
 
@@ -37,6 +40,7 @@ class RunUpResult:
     response : TimeResponse
         The time histories.
     drive : EngineDrive
+        The engine sweep (rev/min at t = 0 and its rate, rev/min per s).
     cycles : int
         Force cycles per window.
     """
@@ -75,19 +79,26 @@ def run_up(
         A model with the input ``f_engine``; with open channels (``track="open"``) it is
         simulated nonlinearly (give ``mounts``), otherwise linearly.
     engine : Engine
+        Sets the shaking force of eq. (9).
     rpm_start, rpm_end : float
         rev/min.
     duration : float
-        s.
+        Length of the sweep, s.
     outputs : sequence of str
         Outputs whose amplitudes are measured.
     dt : float
         Output time step, s.
-    mounts : mapping, optional
-        For :func:`mountctl.vehicle.simulate_nonlinear`.
+    mounts : mapping of str to mount parameters, or one mount parameter set, optional
+        For :func:`mountctl.vehicle.simulate_nonlinear`; given, the sweep is simulated
+        nonlinearly, otherwise linearly.
     cycles : int
         Force cycles per window.
     options : SimulationOptions, optional
+        Of the nonlinear integrator.
+
+    Returns
+    -------
+    RunUpResult
     """
     drive = run_up_drive(engine, rpm_start, rpm_end, duration)
     t = np.arange(0.0, positive("duration", duration) + 0.5 * dt, positive("dt", dt))
@@ -113,7 +124,30 @@ def run_up(
 def linear_steady_state(system, engine: Engine, rpm, output: str) -> np.ndarray:
     """Steady-state amplitude of ``output`` under the engine force: |H(2 f_crank)| F(rpm).
 
-    ``system`` must be linear (closed channels) with the input ``f_engine``.
+    Parameters
+    ----------
+    system : control.StateSpace
+        A linear model (closed channels) with the input ``f_engine``.
+    engine : Engine
+        Sets the force amplitude F = 4 M_p omega^2 R^2 / L (eq. 9).
+    rpm : array_like
+        Crank speeds, rev/min.
+    output : str
+        Output name (SI units).
+
+    Returns
+    -------
+    ndarray
+        Amplitude of ``output`` at each speed (its SI unit).
+
+    Examples
+    --------
+    >>> from mountctl import presets, vehicle
+    >>> engine = presets.yim2002_engine()
+    >>> sys = vehicle.engine_on_mount(engine, presets.yim2002_rubber_mount())
+    >>> z = linear_steady_state(sys, engine, [300.0, 350.0, 400.0], "z_engine")
+    >>> z.shape, bool(z.max() > 0.0)
+    ((3,), True)
     """
     rpm = np.asarray(rpm, dtype=float)
     tr = transfer_function(system, "f_engine", output, 2 * rpm / 60.0)

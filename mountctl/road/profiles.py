@@ -1,28 +1,10 @@
-"""Road inputs: profiles as pure functions of distance, and the wheel inputs along the road.
+"""Road profiles as pure functions of distance: random roads and a single bump.
 
 A road is an object with ``elevation(x)``: the height (m, +z up) of the road surface at the
-distance ``x`` (m) along it. The generators are seeded and repeatable:
-
-:func:`iso8608_road`
-    ISO 8608 random road of class A to H: a sum of cosines with deterministic amplitudes and
-    random phases (the method of ISO 8608:2016, Annex F, after Shinozuka), displacement PSD
-    G_d(n) = G_d(n_0) (n/n_0)^{-w} with n_0 = 0.1 cycle/m, waviness w = 2 and the geometric
-    mean class value G_d(n_0) = 16e-6 4^k m^3 (k = 0 for A, ..., 7 for H).
-:func:`paper_rough_road`
-    the "typical rough road profile of 5 cm" of Yim et al., Section V (see there for what the
-    5 cm measures).
-:class:`Bump`
-    a single raised-cosine (haversine) bump.
-
-Random profiles are zero for x < 0 and fade in over ``fade_in`` metres (a raised-cosine ramp),
-so that a vehicle starting at rest at static equilibrium on the flat approach meets the
-roughness without a step.
-
-:func:`road_inputs` turns a road into the time histories at the wheels of a vehicle driving at
-constant speed: the rear axle sees the front axle's input delayed by wheelbase/speed
-(:func:`axle_delay`); the left and right tracks are either identical (fully coherent: no roll
-excitation) or two independent realizations (incoherent at every wavelength; real roads lie
-in between, with a coherence that falls with wavenumber, which ISO 8608 does not specify).
+distance ``x`` (m) along it. :class:`HarmonicRoad` is a finite sum of cosines, which
+:func:`iso8608_road` fills with the PSD of :mod:`~mountctl.road.iso8608` and random phases
+(seeded, repeatable) and :func:`paper_rough_road` scales to the paper's 5 cm; :class:`Bump`
+is one raised-cosine bump.
 """
 
 from __future__ import annotations
@@ -32,40 +14,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import nonnegative, positive
+from .._validate import nonnegative, positive
+from .iso8608 import _ISO_BAND, _nearest_class, iso8608_class_value, iso8608_psd
 
-__all__ = [
-    "ISO8608_CLASSES",
-    "ISO8608_N0",
-    "MPH",
-    "PAPER_ROUGH_ROAD_RANGE",
-    "PAPER_SPEED",
-    "Bump",
-    "HarmonicRoad",
-    "axle_delay",
-    "iso8608_class_value",
-    "iso8608_psd",
-    "iso8608_road",
-    "paper_rough_road",
-    "road_inputs",
-]
-
-MPH = 0.44704
-"""One mile per hour in m/s."""
-
-PAPER_SPEED = 18 * MPH
-"""The paper's vehicle speed, 18 mph = 8.047 m/s (Section V)."""
+__all__ = ["PAPER_ROUGH_ROAD_RANGE", "Bump", "HarmonicRoad", "iso8608_road", "paper_rough_road"]
 
 PAPER_ROUGH_ROAD_RANGE = 0.05
 """The paper's "rough road profile of 5 cm", read as the elevation range (max - min), m."""
 
-ISO8608_N0 = 0.1
-"""ISO 8608 reference spatial frequency n_0, cycle/m."""
-
-ISO8608_CLASSES = "ABCDEFGH"
-"""ISO 8608 road classes, A (very good) to H (very poor)."""
-
-_ISO_BAND = (0.011, 2.83)  # the spatial-frequency band of ISO 8608's classification, cycle/m
 _CHUNK = 2**20  # elements per block when summing cosines (memory bound, ~8 MB)
 _BLOCK = 256  # points per block of the uniform-grid evaluation
 
@@ -73,42 +29,6 @@ _BLOCK = 256  # points per block of the uniform-grid evaluation
 def _uniform(x: np.ndarray) -> bool:
     d = np.diff(x)
     return bool(d[0] > 0 and np.max(np.abs(d - d[0])) <= 1e-9 * d[0])
-
-
-def iso8608_class_value(road_class: str) -> float:
-    """Geometric-mean displacement PSD G_d(n_0) of an ISO 8608 class, m^3 (= m^2/(cycle/m)).
-
-    ``16e-6 * 4**k`` with k = 0 for class A, 1 for B, ..., 7 for H (ISO 8608:2016, Table 1).
-
-    >>> iso8608_class_value("C") * 1e6
-    256.0
-    """
-    if (
-        not isinstance(road_class, str)
-        or len(road_class) != 1
-        or road_class.upper() not in (ISO8608_CLASSES)
-    ):
-        raise ValueError(f"road_class must be one of {list(ISO8608_CLASSES)}, got {road_class!r}")
-    return 16e-6 * 4.0 ** ISO8608_CLASSES.index(road_class.upper())
-
-
-def iso8608_psd(n, road_class: str, waviness: float = 2.0):
-    """ISO 8608 displacement PSD G_d(n) = G_d(n_0) (n/n_0)^{-w}, m^3, at spatial frequency n.
-
-    Parameters
-    ----------
-    n : float or array
-        Spatial frequency, cycle/m (> 0).
-    road_class : str
-        ``"A"`` to ``"H"``.
-    waviness : float
-        Exponent w (ISO 8608: 2).
-    """
-    n = np.asarray(n, dtype=float)
-    if np.any(~np.isfinite(n)) or np.any(n <= 0):
-        raise ValueError(f"n must be finite and positive (cycle/m), got {n!r}")
-    w = positive("waviness", waviness)
-    return iso8608_class_value(road_class) * (n / ISO8608_N0) ** (-w)
 
 
 def _fade(x, fade_in: float):
@@ -203,7 +123,15 @@ class HarmonicRoad:
         return out
 
     def scaled(self, factor: float, description: str | None = None) -> HarmonicRoad:
-        """The same profile with every amplitude multiplied by ``factor``."""
+        """The same profile with every amplitude multiplied by ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            Amplitude factor (> 0, dimensionless).
+        description : str, optional
+            The new profile's description (default: this one's).
+        """
         return HarmonicRoad(
             self.wavenumber,
             self.amplitude * positive("factor", factor),
@@ -360,70 +288,10 @@ def paper_rough_road(
     z = base.elevation(x)
     factor = positive("elevation_range", elevation_range) / (z.max() - z.min())
     g0 = iso8608_class_value("A") * factor**2
-    k = math.log(g0 / 16e-6, 4)
-    cls = ISO8608_CLASSES[min(7, max(0, round(k)))]
+    cls = _nearest_class(g0)
     return base.scaled(
         factor,
         f"paper rough road: range {elevation_range * 100:g} cm over {length:g} m, ISO 8608 "
         f"shape w = 2, band {band[0]:g}-{band[1]:g} cycle/m, G_d(n0) = {g0 * 1e6:.0f}e-6 m^3 "
         f"(class {cls}), seed {seed}",
     )
-
-
-def axle_delay(wheelbase: float, speed: float) -> float:
-    """Time (s) between the front and the rear axle passing the same point: wheelbase/speed."""
-    return positive("wheelbase", wheelbase) / positive("speed", speed)
-
-
-def road_inputs(road, time, speed: float, *, wheelbase=None, right=None, start: float = 0.0):
-    """Road heights under the wheels of a vehicle at constant speed, m.
-
-    The front axle is at distance ``start + speed t``; the rear axle ``wheelbase`` behind it
-    (the same input delayed by :func:`axle_delay`).
-
-    Parameters
-    ----------
-    road : object with ``elevation(x)``
-        The (left) track, e.g. :func:`iso8608_road`, :func:`paper_rough_road`, :class:`Bump`.
-    time : array_like
-        Time points, s.
-    speed : float
-        m/s (> 0).
-    wheelbase : float, optional
-        m. Without it: one input (a quarter car).
-    right : "identical" or road, optional
-        The right track for a four-wheel vehicle: ``"identical"`` (the same profile: no roll
-        input) or an independent road. Needs ``wheelbase``.
-    start : float
-        Front-axle position at t = 0, m.
-
-    Returns
-    -------
-    dict of str to ndarray
-        ``{"z_road": ...}`` (quarter car), ``{"z_road_front", "z_road_rear"}`` (half car) or
-        ``{"z_road_fl", "z_road_fr", "z_road_rl", "z_road_rr"}`` (full vehicle).
-    """
-    if not callable(getattr(road, "elevation", None)):
-        raise ValueError(f"road must have an elevation(x) method, got {road!r}")
-    t = np.asarray(time, dtype=float)
-    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
-        raise ValueError("time must be a non-empty 1-D array of finite times (s)")
-    v = positive("speed", speed)
-    x = start + v * t
-    if wheelbase is None:
-        if right is not None:
-            raise ValueError("right needs a wheelbase (a four-wheel vehicle)")
-        return {"z_road": road.elevation(x)}
-    wb = positive("wheelbase", wheelbase)
-    front, rear = road.elevation(x), road.elevation(x - wb)
-    if right is None:
-        return {"z_road_front": front, "z_road_rear": rear}
-    if isinstance(right, str):
-        if right != "identical":
-            raise ValueError(f"right must be 'identical' or a road, got {right!r}")
-        rf, rr = front, rear
-    elif callable(getattr(right, "elevation", None)):
-        rf, rr = right.elevation(x), right.elevation(x - wb)
-    else:
-        raise ValueError(f"right must be 'identical' or a road, got {right!r}")
-    return {"z_road_fl": front, "z_road_fr": rf, "z_road_rl": rear, "z_road_rr": rr}

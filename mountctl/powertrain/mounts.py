@@ -1,0 +1,117 @@
+"""A mount of the powertrain: where it sits, how it is turned, what it is made of.
+
+A mount with axes ``R`` (columns: its axes u, v, w in powertrain axes) and local stiffnesses
+``k_u, k_v, k_w`` at ``r`` contributes ``T^T R diag(k) R^T T`` to the powertrain's stiffness
+matrix, ``T = T(r)`` (:func:`~mountctl.powertrain.geometry.point_transform`). Its frequency-
+and amplitude-dependent stiffness is computed by :func:`mountctl.powertrain.mount_stiffness`;
+the parameters here are data only.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validate import loss_factor as _check_loss
+from .._validate import positive
+from ..mount.params import HydraulicMount, RubberMount
+from .geometry import _as_tuple, _rotation, _vector3, point_transform
+
+__all__ = ["Mount"]
+
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class Mount:
+    """A mount acting in three directions at a point of the powertrain.
+
+    Parameters
+    ----------
+    position : sequence of 3 float
+        Elastic centre of the mount relative to the powertrain CG, m (powertrain axes).
+    stiffness : sequence of 3 float, RubberMount or HydraulicMount
+        Local stiffnesses along the mount's axes u, v, w, N/m (all positive; a torque rod can
+        be given a small transverse stiffness). Or a mount of the foundation: its axial
+        (vertical) part along w (for a hydraulic mount the frequency- and amplitude-dependent
+        dynamic stiffness of :func:`mountctl.dynamic_stiffness`; ``K_m`` at 0 Hz), its
+        horizontal stiffness ``k_horizontal (1 + i eta_horizontal)`` along u and v.
+    orientation : 3 x 3 array, optional
+        Rotation from mount axes to powertrain axes: its columns are the mount's u, v, w axes in
+        powertrain axes. Identity (w along z, up) by default.
+    loss_factor : float or sequence of 3 float
+        Hysteretic loss factors of numeric stiffnesses, in [0, 1) (K (1 + i eta)). A
+        foundation mount carries its own loss factors; give 0 then.
+    name : str, optional
+        Identifier used in signal names (letters, digits, underscores). :class:`Powertrain`
+        names unnamed mounts ``mount1``, ``mount2``, ...
+    """
+
+    position: tuple
+    stiffness: tuple | RubberMount | HydraulicMount
+    orientation: tuple | None = None
+    loss_factor: float | tuple = 0.0
+    name: str | None = None
+
+    def __post_init__(self):
+        label = f"mount {self.name!r}" if self.name else "mount"
+        object.__setattr__(
+            self, "position", _as_tuple(_vector3(f"{label} position", self.position))
+        )
+        s = self.stiffness
+        if isinstance(s, RubberMount | HydraulicMount):
+            if np.any(np.asarray(self.loss_factor, dtype=float) != 0):
+                raise ValueError(
+                    f"{label}: loss_factor must be 0 with a {type(s).__name__} (it carries "
+                    f"its own loss factors), got {self.loss_factor!r}"
+                )
+            object.__setattr__(self, "loss_factor", (0.0, 0.0, 0.0))
+        else:
+            k = _vector3(f"{label} stiffness", s)
+            for axis, ki in zip("uvw", k, strict=True):
+                positive(f"{label} stiffness along {axis} (N/m)", ki)
+            object.__setattr__(self, "stiffness", _as_tuple(k))
+            eta = np.broadcast_to(np.asarray(self.loss_factor, dtype=float), (3,))
+            eta = [
+                _check_loss(f"{label} loss_factor along {a}", e)
+                for a, e in zip("uvw", eta, strict=True)
+            ]
+            object.__setattr__(self, "loss_factor", tuple(eta))
+        rot = np.eye(3) if self.orientation is None else self.orientation
+        object.__setattr__(self, "orientation", _as_tuple(_rotation(f"{label} orientation", rot)))
+        bad_name = not isinstance(self.name, str) or not _NAME.match(self.name)
+        if self.name is not None and bad_name:
+            raise ValueError(
+                f"mount name must be letters, digits and underscores, got {self.name!r}"
+            )
+
+    # --- geometry -----------------------------------------------------------------------
+    @property
+    def r(self) -> np.ndarray:
+        """Position relative to the CG, m."""
+        return np.array(self.position)
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """Rotation matrix from mount axes to powertrain axes."""
+        return np.array(self.orientation)
+
+    @property
+    def transform(self) -> np.ndarray:
+        """3 x 6 map from CG coordinates to the mount deflection in mount axes (u, v, w)."""
+        return self.rotation.T @ point_transform(self.position)
+
+    @property
+    def frequency_dependent(self) -> bool:
+        """True for a hydraulic mount (its axial stiffness depends on frequency)."""
+        return isinstance(self.stiffness, HydraulicMount)
+
+    @property
+    def static_stiffness(self) -> np.ndarray:
+        """Local storage stiffnesses (u, v, w) at 0 Hz, N/m."""
+        s = self.stiffness
+        if isinstance(s, RubberMount | HydraulicMount):
+            return np.array([s.k_horizontal, s.k_horizontal, s.k_rubber])
+        return np.array(s)

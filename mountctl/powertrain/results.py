@@ -1,0 +1,191 @@
+"""Results of the powertrain analyses: modes and the steady-state forced response."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..nonlinear.harmonic_balance import HBOptions
+from .excitation import EngineExcitation
+from .geometry import COORDINATES
+from .model import Powertrain
+
+__all__ = ["ForcedResponseResult", "ModesResult"]
+
+
+@dataclass(frozen=True)
+class ModesResult:
+    """Undamped modes of a powertrain.
+
+    Attributes
+    ----------
+    powertrain : Powertrain
+        The powertrain the modes are of.
+    frequencies : ndarray (6,)
+        Natural frequencies, Hz, ascending.
+    shapes : ndarray (6, 6)
+        Mode shapes, columns in the order of ``frequencies``; rows x, y, z (m), rx, ry, rz
+        (rad) about the CG; mass-normalized (phi^T M phi = 1); sign: largest entry positive.
+    energy : ndarray (6, 6)
+        Kinetic energy distribution: entry (j, k) = phi_jk (M phi_k)_j / (phi_k^T M phi_k), the
+        fraction of mode k's kinetic energy in coordinate j; each column sums to 1.
+    stiffness : ndarray (6, 6, 6)
+        The (real) stiffness matrix each mode was solved with, ``stiffness[k]``.
+    iterations : ndarray (6,) of int
+        Consistency iterations per mode (0 for frequency-independent mounts).
+    amplitude : float or None
+        The modal amplitude the hydraulic mounts were evaluated at (m), or None (linear).
+    torque_roll_axis : ndarray (3,)
+        Unit direction of J^-1 e_crank.
+    elastic_centre : ndarray (3,)
+        See :func:`elastic_centre`, m.
+    alternatives : tuple of tuple of float
+        For each mode, the *other* frequencies (Hz) consistent with the mounts' dynamic
+        stiffness found by a scan over 0.3-3 times its static-stiffness frequency (linear
+        stiffness only; empty when the root is unique or the scan was not made).
+    """
+
+    powertrain: Powertrain
+    frequencies: np.ndarray
+    shapes: np.ndarray
+    energy: np.ndarray
+    stiffness: np.ndarray
+    iterations: np.ndarray
+    amplitude: float | None
+    torque_roll_axis: np.ndarray
+    elastic_centre: np.ndarray
+    alternatives: tuple = ()
+
+    @property
+    def energy_fraction_max(self) -> np.ndarray:
+        """For each mode, its largest single-coordinate kinetic-energy fraction (6,)."""
+        return self.energy.max(axis=0)
+
+    @property
+    def dominant(self) -> list[str]:
+        """For each mode, the coordinate holding most of its kinetic energy."""
+        return [COORDINATES[j] for j in self.energy.argmax(axis=0)]
+
+    @property
+    def decoupling_index(self) -> float:
+        """Mean of :attr:`energy_fraction_max`: 1 for fully decoupled modes."""
+        return float(self.energy_fraction_max.mean())
+
+    @property
+    def tra_decoupling(self) -> float:
+        """Largest mass-weighted MAC of a mode with pure rotation about the torque roll axis.
+
+        1 when one mode is exactly a rotation about the TRA (the mount system is decoupled
+        about it).
+        """
+        psi = np.concatenate([np.zeros(3), self.torque_roll_axis])
+        m = self.powertrain.mass_matrix()
+        num = (self.shapes.T @ m @ psi) ** 2
+        den = (psi @ m @ psi) * np.einsum("jk,jl,lk->k", self.shapes, m, self.shapes)
+        return float((num / den).max())
+
+    @property
+    def roll_mode(self) -> int:
+        """Index (0-based) of the mode closest to rotation about the torque roll axis."""
+        psi = np.concatenate([np.zeros(3), self.torque_roll_axis])
+        m = self.powertrain.mass_matrix()
+        return int(np.argmax(np.abs(self.shapes.T @ m @ psi)))
+
+    def table(self) -> str:
+        """The mode table with energy distribution as markdown."""
+        head = "| mode | f (Hz) | " + " | ".join(COORDINATES) + " | dominant |\n"
+        head += "|---" * (len(COORDINATES) + 3) + "|\n"
+        rows = []
+        for k in range(6):
+            e = " | ".join(f"{100 * v:.1f}" for v in self.energy[:, k])
+            rows.append(f"| {k + 1} | {self.frequencies[k]:.2f} | {e} | {self.dominant[k]} |")
+        return head + "\n".join(rows) + "\n"
+
+
+@dataclass(frozen=True)
+class ForcedResponseResult:
+    """Steady-state response to an engine excitation, one engine order at a time.
+
+    Attributes
+    ----------
+    powertrain : Powertrain
+        The powertrain.
+    excitation : EngineExcitation
+        The engine's loads at the CG.
+    rpm : ndarray (n_rpm,)
+        Crank speeds, rev/min.
+    orders : ndarray (n_orders,)
+        Engine orders, each solved on its own.
+    freq : ndarray (n_orders, n_rpm)
+        Excitation frequencies, Hz.
+    load : ndarray (n_orders, n_rpm, 6), complex
+        Generalized load at the CG (N, N m).
+    displacement : ndarray (n_orders, n_rpm, 6), complex
+        CG displacement (m) and rotation (rad).
+    mount_force : ndarray (n_orders, n_rpm, n_mounts, 3), complex
+        Force on each mount's base along its axes u, v, w, N.
+    mount_names : list of str
+        Names of the mounts, in the order of ``mount_force``.
+    track : str or float
+        The linear track damping used for hydraulic mounts (linear response).
+    amplitude_dependent : bool
+        True if the hydraulic mounts' nonlinear tracks were balanced at the response's own
+        amplitude (:func:`mountctl.nonlinear.harmonic_balance.solve_periodic`).
+    iterations : int
+        0: the harmonic balance is solved by Newton's method (its options in ``options``,
+        its residuals in ``solutions``).
+    harmonics : int
+        Harmonics of each order's frequency balanced (amplitude-dependent only; the response
+        fields hold the first).
+    options : HBOptions or None
+        The solver options (amplitude-dependent only).
+    solutions : tuple of PeriodicSolution
+        One per order (amplitude-dependent only): all harmonics of the CG coordinates and
+        mount forces (the performance outputs ``x..rz`` then ``fu_n, fv_n, fw_n``), the
+        channels and the residuals.
+    """
+
+    powertrain: Powertrain
+    excitation: EngineExcitation
+    rpm: np.ndarray
+    orders: np.ndarray
+    freq: np.ndarray
+    load: np.ndarray
+    displacement: np.ndarray
+    mount_force: np.ndarray
+    mount_names: list
+    track: object = "small_amplitude"
+    amplitude_dependent: bool = False
+    iterations: int = 0
+    harmonics: int = 1
+    options: HBOptions | None = None
+    solutions: tuple = ()
+
+    @property
+    def acceleration(self) -> np.ndarray:
+        """CG acceleration amplitudes (m/s^2, rad/s^2), -omega^2 q, like ``displacement``."""
+        w = 2 * math.pi * self.freq
+        return -(w**2)[..., None] * self.displacement
+
+    @property
+    def mount_force_magnitude(self) -> np.ndarray:
+        """|f| per order, speed, mount and axis, N."""
+        return np.abs(self.mount_force)
+
+    @property
+    def total_transmitted_force(self) -> np.ndarray:
+        """Amplitude of the sum of all mounts' forces on the base (powertrain axes), N.
+
+        Shape (n_orders, n_rpm, 3).
+        """
+        rot = np.array([m.rotation for m in self.powertrain.mounts])
+        glob = np.einsum("mij,ormj->ormi", rot, self.mount_force)
+        return np.abs(glob.sum(axis=2))
+
+    def mount(self, name: str) -> np.ndarray:
+        """Complex force (n_orders, n_rpm, 3) on the base of the mount ``name``, N."""
+        if name not in self.mount_names:
+            raise ValueError(f"no mount {name!r}; mounts: {self.mount_names}")
+        return self.mount_force[:, :, self.mount_names.index(name)]

@@ -1,0 +1,64 @@
+"""Nonlinear hydraulic mount: paper Figs. 5-8 by harmonic balance, decoupler, cavitation.
+
+The study in three steps: :func:`compute` (:mod:`.parts`) returns a frozen
+:class:`NonlinearMountResult`, :func:`plot` (:mod:`.plots`) draws its figures and
+:func:`report` / :func:`summary` (:mod:`.report`) write its Markdown and headline numbers;
+:func:`run` hands them to ``mountctl reproduce``.
+"""
+
+from ...registry import register
+from .parts import (
+    AMPLITUDES,
+    DECOUPLER_AMPLITUDES,
+    CavitationPart,
+    DecouplerPart,
+    EnginePart,
+    NonlinearMountResult,
+    StiffnessPart,
+    compare_engine,
+    compute,
+    compute_cavitation,
+    compute_decoupler,
+    compute_engine,
+    compute_stiffness,
+    crossings,
+    settings,
+)
+from .plots import FIGURES, plot
+from .report import report, summary
+
+__all__ = [
+    "AMPLITUDES",
+    "DECOUPLER_AMPLITUDES",
+    "FIGURES",
+    "CavitationPart",
+    "DecouplerPart",
+    "EnginePart",
+    "NonlinearMountResult",
+    "StiffnessPart",
+    "compare_engine",
+    "compute",
+    "compute_cavitation",
+    "compute_decoupler",
+    "compute_engine",
+    "compute_stiffness",
+    "crossings",
+    "plot",
+    "report",
+    "run",
+    "settings",
+    "summary",
+]
+
+
+@register("nonlinear_mount", "Nonlinear hydraulic mount: Figs. 5-8, decoupler, cavitation", 20)
+def run(ctx):
+    """Registered analysis: the four parts, their figures and report.
+
+    Parameters
+    ----------
+    ctx : mountctl.registry.Context
+        Output folder, quick flag and sinks.
+    """
+    result = compute(**settings(ctx.quick), log=ctx.log)
+    ctx.publish(summary(result), plot(result), report(result))

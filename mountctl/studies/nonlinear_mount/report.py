@@ -1,0 +1,157 @@
+"""Headline numbers and the Markdown report of the nonlinear mount study, from its result."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...registry import figure_markdown
+from .parts import AMPLITUDES, DECOUPLER_AMPLITUDES
+from .plots import FIGURES
+
+__all__ = ["report", "summary"]
+
+
+def summary(result) -> dict:
+    """Headline numbers for ``summary.json``.
+
+    Parameters
+    ----------
+    result : NonlinearMountResult
+        From :func:`~mountctl.studies.nonlinear_mount.compute`.
+
+    Returns
+    -------
+    dict
+        Dotted keys (units in the names).
+    """
+    e, s = result.engine, result.stiffness
+    rpm, i = e.rpm, e.i300
+    cross = [c for c in e.force_crossings if c > 300]
+    out = {
+        "engine_response.rubber_peak_rpm": float(rpm[np.argmax(e.rubber.displacement)]),
+        "engine_response.hydraulic_peak_rpm": float(rpm[np.argmax(e.hydraulic.displacement)]),
+        "engine_response.crossover_rpm": cross[0] if cross else None,
+    }
+    for name, res in (("hydraulic", e.hydraulic), ("rubber", e.rubber)):
+        out[f"engine_response.at_300rpm.{name}.displacement_m"] = res.displacement[i]
+        out[f"engine_response.at_300rpm.{name}.force_n"] = res.transmitted_force[i]
+    out["dynamic_stiffness.amplitudes_m"] = list(AMPLITUDES)
+    out["dynamic_stiffness.peak_loss_angle_deg"] = s.one.loss_angle.max(axis=1)
+    out["dynamic_stiffness.peak_loss_frequency_hz"] = s.one.freq[s.peak_index]
+    out["dynamic_stiffness.one_term_max_error"] = s.error.max(axis=1)
+    out["cavitation.amplitude_threshold_m"] = result.cavitation.threshold[0]
+    d = result.decoupler
+    out["decoupler.stiffness_10hz_n_per_m"] = d.with_decoupler.magnitude[:, d.i10]
+    return out
+
+
+def _figure(name: str) -> str:
+    return figure_markdown(name, FIGURES[name])
+
+
+def _engine(e) -> str:
+    rpm, i = e.rpm, e.i300
+    hyd, rub = e.hydraulic, e.rubber
+    cross = [c for c in e.force_crossings if c > 300]
+    lower = [c for c in e.force_crossings if c < 300]
+    err = e.one_term_error
+    return (
+        _figure("fig5_6_engine_response.png")
+        + "\n| at 300 rpm | hydraulic | rubber |\n|---|---|---|\n"
+        f"| engine displacement | {hyd.displacement[i] * 1e3:.3f} mm | "
+        f"{rub.displacement[i] * 1e3:.3f} mm |\n"
+        f"| transmitted force | {hyd.transmitted_force[i]:.1f} N | "
+        f"{rub.transmitted_force[i]:.1f} N |\n\n"
+        f"The paper: *for the hydraulic engine mount, the displacement of the engine and the "
+        f"transmitted force are decreased near the 300 rpm*. Reproduced: the rubber mount "
+        f"resonates at {rpm[np.argmax(rub.displacement)]:.0f} rpm (sqrt(K_m/M_en) as an order-2 "
+        f"excitation), the hydraulic mount at {rpm[np.argmax(hyd.displacement)]:.0f} rpm. The "
+        f"hydraulic mount transmits less force between "
+        f"{lower[-1] if lower else rpm[0]:.0f} and {cross[0] if cross else rpm[-1]:.0f} rpm and "
+        f"more above that crossover, where its dynamic stiffness is higher (up to K_m + K_b once "
+        f"the track fluid is blocked); it also transmits slightly more at the lowest speeds, "
+        f"where the forces are small. The one-term method's force error against "
+        f"H = {e.multi_harmonics} is at most {err.max() * 100:.2f} % (at "
+        f"{e.hydraulic_multi.rpm[np.argmax(err)]:.0f} rpm).\n"
+    )
+
+
+def _stiffness(s, mount) -> list[str]:
+    one, freq, peak, err = s.one, s.one.freq, s.peak_index, s.error
+    rows = "".join(
+        f"| {a * 1e3:g} mm | {one.loss_angle[i].max():.1f} deg at {freq[peak[i]]:.1f} Hz | "
+        f"{one.magnitude[i].min() / 1e3:.0f}-{one.magnitude[i].max() / 1e3:.0f} N/mm |\n"
+        for i, a in enumerate(AMPLITUDES)
+    )
+    worst = int(err.max(axis=1).argmax())
+    return [
+        f"Track friction: `{mount.friction}` (Churchill 1977, smooth pipe; the paper names no "
+        "friction-factor model). Input amplitudes 0.1, 0.5, 1 and 2 mm are this package's "
+        "choice: the paper shows several amplitudes without giving them.\n",
+        _figure("fig7_8_dynamic_stiffness.png")
+        + "\n| amplitude | peak loss angle | |K*| range |\n|---|---|---|\n"
+        + rows
+        + "\nThe paper: *the damping significantly affects the dynamic stiffness and the "
+        "dynamic loss factor between 5 and 15 Hz*. Reproduced: the loss peak falls from "
+        f"{freq[peak[0]]:.1f} Hz to {freq[peak[-1]]:.1f} Hz and flattens as the amplitude grows "
+        "(C_e grows with X_c omega, eq. 7).\n",
+        _figure("one_term_error.png")
+        + f"\nThe one-term method's complex relative error is at most {err.max() * 100:.2f} % "
+        f"(largest at {AMPLITUDES[worst] * 1e3:g} mm, {freq[int(err[worst].argmax())]:.1f} Hz).\n",
+    ]
+
+
+def _cavitation(c) -> str:
+    first, below = c.threshold
+    p1 = c.first_harmonic.chamber_pressure.max(axis=1)
+    return (
+        _figure("cavitation_map.png")
+        + f"\nFirst-harmonic chamber pressure at 1 and 2 mm peaks at {p1[0] / 1e3:.0f} and "
+        f"{p1[1] / 1e3:.0f} kPa near the track resonance, so the absolute pressure would fall "
+        "below the vapour pressure: "
+        + (
+            f"cavitation starts between {below * 1e3:.2f} and {first * 1e3:.2f} mm (grid "
+            "spacing), **inside the paper's own Figs. 7-8** (the model, like the paper's, keeps "
+            "the fluid incompressible and continuous there, so its answers at those points are "
+            "optimistic; the map clips the unphysical negative absolute pressures at 0).\n"
+            if first is not None
+            else "no operating point of the map cavitates.\n"
+        )
+    )
+
+
+def _decoupler(d) -> str:
+    res, i10 = d.with_decoupler, d.i10
+    return (
+        _figure("decoupler.png")
+        + "\nAt 10 Hz |K*| is "
+        + ", ".join(
+            f"{res.magnitude[i, i10] / 1e3:.0f} N/mm at {a * 1e3:g} mm"
+            for i, a in enumerate(DECOUPLER_AMPLITUDES)
+        )
+        + ": at small amplitude the plate short-circuits the track (stiffness near K_m, no "
+        "track resonance), at large amplitude it bottoms out and the track takes over. The "
+        "plate's parameters are assumed (see `mountctl.presets.assumed_decoupler`); the paper "
+        "describes the decoupler but does not model it.\n"
+    )
+
+
+def report(result) -> list[str]:
+    """The report: Figs. 5-8 with their tables, the one-term error, cavitation, decoupler.
+
+    Parameters
+    ----------
+    result : NonlinearMountResult
+        From :func:`~mountctl.studies.nonlinear_mount.compute`.
+
+    Returns
+    -------
+    list of str
+        Markdown sections.
+    """
+    return [
+        _engine(result.engine),
+        *_stiffness(result.stiffness, result.mount),
+        _cavitation(result.cavitation),
+        _decoupler(result.decoupler),
+    ]

@@ -1,0 +1,198 @@
+"""The excitation of the time simulations: the engine drive and the sampled inputs.
+
+* the engine's second-order shaking force :class:`EngineDrive`, generated exactly from the
+  crank speed (constant, or a linear run-up), never sampled coarsely:
+  F = 4 M_p omega^2 R^2/L cos(2 theta), theta' = omega (paper eq. 9);
+* sampled inputs (road heights under the wheels from :func:`mountctl.road.road_inputs`, any
+  other named input) on a uniform time grid, interpolated between the time points by the
+  not-a-knot cubic spline through the samples (C2, so that the integrators need not restart
+  at every sample; CasADi's ``bspline`` interpolant and ``scipy.interpolate.CubicSpline`` are
+  the same spline).
+
+Inputs not given are zero, so the motion is about static equilibrium (the ``gravity`` input
+is 0).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .._validate import nonnegative, positive
+from ..mount.params import Engine
+
+__all__ = ["EngineDrive", "run_up_drive"]
+
+
+@dataclass(frozen=True)
+class EngineDrive:
+    """The engine running at a crank speed that is constant or ramps linearly.
+
+    .. math::
+
+        n(t) = n_0 + \\dot n\\, t,\\qquad
+        F(t) = \\frac{4 M_p \\omega^2 R^2}{L}\\cos(2\\theta + \\varphi_0),\\quad
+        \\dot\\theta = \\omega = \\frac{2\\pi n}{60}
+
+    Parameters
+    ----------
+    engine : Engine
+        Its :meth:`~mountctl.mount.params.Engine.shaking_force_amplitude` sets the force.
+    rpm : float
+        Crank speed at t = 0, rev/min.
+    rpm_rate : float
+        Ramp rate, rev/min per s (0: constant speed).
+    phase : float
+        Force phase at t = 0, rad.
+    input : str
+        The system input that receives the force, N.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_engine
+    >>> drive = EngineDrive(yim2002_engine(), 1500.0)
+    >>> drive.max_frequency(1.0)  # the second engine order, Hz
+    50.0
+    """
+
+    engine: Engine
+    rpm: float
+    rpm_rate: float = 0.0
+    phase: float = 0.0
+    input: str = "f_engine"
+
+    def __post_init__(self):
+        if not isinstance(self.engine, Engine):
+            raise ValueError(f"engine must be an Engine, got {self.engine!r}")
+        object.__setattr__(self, "rpm", nonnegative("rpm", self.rpm))
+        for name in ("rpm_rate", "phase"):
+            v = float(getattr(self, name))
+            if not math.isfinite(v):
+                raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, v)
+
+    @property
+    def force_coefficient(self) -> float:
+        """F / omega^2, N s^2 (4 M_p R^2 / L)."""
+        return float(self.engine.shaking_force_amplitude(60.0 / (2 * math.pi)))
+
+    @property
+    def omega0(self) -> float:
+        """Crank speed at t = 0, rad/s."""
+        return 2 * math.pi * self.rpm / 60.0
+
+    @property
+    def alpha(self) -> float:
+        """Crank angular acceleration, rad/s^2."""
+        return 2 * math.pi * self.rpm_rate / 60.0
+
+    def rpm_at(self, t) -> np.ndarray:
+        """Crank speed at times ``t`` (s), rev/min; raises if it becomes negative."""
+        n = self.rpm + self.rpm_rate * np.asarray(t, dtype=float)
+        if np.any(n < 0):
+            raise ValueError(
+                f"the run-up reaches a negative speed ({n.min():.4g} rpm) within the time span"
+            )
+        return n
+
+    def force(self, t) -> np.ndarray:
+        """Shaking force at times ``t`` (s), N."""
+        t = np.asarray(t, dtype=float)
+        w = 2 * math.pi * self.rpm_at(t) / 60.0
+        theta = self.omega0 * t + 0.5 * self.alpha * t**2
+        return self.force_coefficient * w**2 * np.cos(2 * theta + self.phase)
+
+    def max_frequency(self, t_end: float) -> float:
+        """Highest force frequency (twice the crank's) on [0, t_end], Hz."""
+        return 2 * float(np.max(self.rpm_at([0.0, t_end]))) / 60.0
+
+
+def run_up_drive(
+    engine: Engine, rpm_start: float, rpm_end: float, duration: float, **kw
+) -> EngineDrive:
+    """An :class:`EngineDrive` sweeping linearly from ``rpm_start`` to ``rpm_end``.
+
+    Parameters
+    ----------
+    engine : Engine
+        Sets the shaking force (:meth:`~mountctl.mount.params.Engine.shaking_force_amplitude`).
+    rpm_start, rpm_end : float
+        Crank speed at t = 0 and at t = ``duration``, rev/min.
+    duration : float
+        Length of the sweep, s (> 0).
+    **kw
+        ``phase`` (rad) and ``input`` of :class:`EngineDrive`.
+
+    Returns
+    -------
+    EngineDrive
+        With ``rpm_rate = (rpm_end - rpm_start) / duration``, rev/min per s.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_engine
+    >>> run_up_drive(yim2002_engine(), 300.0, 500.0, 20.0).rpm_rate
+    10.0
+    """
+    duration = positive("duration", duration)
+    return EngineDrive(engine, rpm_start, (float(rpm_end) - float(rpm_start)) / duration, **kw)
+
+
+# ----------------------------------------------------------------------------------------
+# Sampled inputs (private to the simulation modules)
+# ----------------------------------------------------------------------------------------
+
+
+def _time_grid(time) -> np.ndarray:
+    """The output times as a validated 1-D array: at least two points, uniform, increasing."""
+    t = np.asarray(time, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
+        raise ValueError("time must be a 1-D array of at least two finite points (s)")
+    dt = np.diff(t)
+    if np.any(dt <= 0):
+        raise ValueError("time must be strictly increasing")
+    if np.max(np.abs(dt - dt.mean())) > 1e-6 * dt.mean():
+        raise ValueError("time must be uniformly spaced")
+    return t
+
+
+def _sampled_inputs(system, t, road, inputs, engine) -> dict:
+    """The sampled inputs by name, validated against the time grid and the system's inputs.
+
+    Also checks the engine drive (its input exists, is not sampled too, and its speed stays
+    non-negative over the grid).
+    """
+    given = {}
+    for src in (road or {}), (inputs or {}):
+        for name, val in src.items():
+            if name in given:
+                raise ValueError(f"input {name!r} is given twice")
+            arr = np.asarray(val, dtype=float)
+            if arr.shape != t.shape:
+                raise ValueError(
+                    f"input {name!r} must have the shape of time {t.shape}, got {arr.shape}"
+                )
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"input {name!r} is not finite")
+            given[name] = arr
+    labels = system.input_labels
+    for name in given:
+        if name not in labels:
+            raise ValueError(f"system {system.name!r} has no input {name!r}; inputs: {labels}")
+    if engine is not None:
+        if not isinstance(engine, EngineDrive):
+            raise ValueError(f"engine must be an EngineDrive, got {engine!r}")
+        if engine.input not in labels:
+            raise ValueError(f"system {system.name!r} has no input {engine.input!r}")
+        if engine.input in given:
+            raise ValueError(f"input {engine.input!r} is given both sampled and as the engine")
+        engine.rpm_at(t - t[0])  # validates the speed range
+    return given
+
+
+def _input_splines(t, given) -> dict:
+    """The not-a-knot cubic spline through each sampled input, in time from ``t[0]``."""
+    return {name: CubicSpline(t - t[0], arr) for name, arr in given.items()}

@@ -1,0 +1,110 @@
+"""Linear time simulation of the vehicle models with python-control.
+
+``control.forced_response`` (exact for piecewise-linear inputs) on a grid refined so that every
+engine-force period has at least ``samples_per_period`` points and every sample interval at
+least ``input_refine`` points of the sampled inputs' cubic spline.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import control as ct
+import numpy as np
+
+from .._validate import positive
+from ._assembly import open_channel_inputs
+from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
+from .results import TimeResponse, _time_response
+
+__all__ = ["simulate_linear"]
+
+
+def simulate_linear(
+    system,
+    time,
+    *,
+    road: Mapping | None = None,
+    engine: EngineDrive | None = None,
+    inputs: Mapping | None = None,
+    samples_per_period: int = 100,
+    input_refine: int = 4,
+) -> TimeResponse:
+    """Linear time response with python-control (``control.forced_response``).
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A closed vehicle model (no open nonlinear channels), e.g.
+        :func:`mountctl.vehicle.quarter_car`.
+    time : array_like
+        Uniformly spaced output times, s.
+    road : mapping of str to array, optional
+        Road heights (m) at the ``time`` points by input name, e.g. from
+        :func:`mountctl.road.road_inputs`.
+    engine : EngineDrive, optional
+        The engine's shaking force, generated on the refined grid.
+    inputs : mapping of str to array, optional
+        Any other sampled inputs.
+    samples_per_period : int
+        Minimum samples per engine-force period of the internal grid (the linear
+        interpolation of ``forced_response`` then changes the response by about
+        (2 pi / n)^2 / 12, 3e-4 for 100).
+    input_refine : int
+        Minimum internal points per sample interval of the sampled inputs' spline.
+
+    Returns
+    -------
+    TimeResponse
+        ``options`` records the solver and the grid refinement.
+
+    Examples
+    --------
+    The classic quarter car on a 2 cm bump at 8 m/s:
+
+    >>> import numpy as np
+    >>> from mountctl import road, vehicle
+    >>> qc = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3)
+    >>> t = np.arange(0.0, 2.0, 2e-3)
+    >>> z = road.road_inputs(road.Bump(0.02, 0.5), t, 8.0)
+    >>> res = simulate_linear(qc, t, road=z)
+    >>> bool(res.peak("z_body") > 0.0), res.method
+    (True, 'linear')
+    """
+    t = _time_grid(time)
+    given = _sampled_inputs(system, t, road, inputs, engine)
+    open_ch = open_channel_inputs(system)
+    if open_ch:
+        raise ValueError(
+            f"system {system.name!r} has open nonlinear channels {open_ch}: build it with a "
+            "closed track for a linear simulation, or use simulate_nonlinear"
+        )
+    labels = system.input_labels
+    dt = t[1] - t[0]
+    refine = int(positive("input_refine", input_refine)) if given else 1
+    if engine is not None:
+        f_max = engine.max_frequency(t[-1] - t[0])
+        n_pp = positive("samples_per_period", samples_per_period)
+        refine = max(refine, math.ceil(dt * f_max * n_pp))
+    tf = dt / refine * np.arange((t.size - 1) * refine + 1)
+    u = np.zeros((len(labels), tf.size))
+    for name, spline in _input_splines(t, given).items():
+        u[labels.index(name)] = spline(tf)
+    force = None
+    if engine is not None:
+        fe = engine.force(tf)
+        u[labels.index(engine.input)] = fe
+        force = (engine.input, fe[::refine])
+    resp = ct.forced_response(system, tf, u, return_x=True)
+    x = np.atleast_2d(resp.states)[:, ::refine]
+    return _time_response(
+        system,
+        t,
+        x,
+        u[:, ::refine],
+        given,
+        force,
+        "linear",
+        {"solver": "control.forced_response", "refine": refine},
+    )

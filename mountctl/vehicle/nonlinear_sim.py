@@ -1,0 +1,357 @@
+r"""Nonlinear time simulation of the vehicle models: the mounts' laws closed in CasADi/CVODES.
+
+A vehicle built with ``track="open"`` is a Lur'e system (:mod:`mountctl.nonlinear.lure`),
+
+.. math::
+
+    \dot x = A x + B_s s(t) + B_e F(t) + B_n \varphi(C_n x + D_{ns} s + D_{ne} F),
+
+with the sampled inputs s (cubic spline), the engine force F (exact) and the channel laws phi
+(the track's loss force of eq. 5 in chamber coordinates, the decoupler cage):
+:func:`~mountctl.nonlinear.lure.lure_partition` splits the python-control system into these
+matrices, the excitation w = (s, F) and the channels u = phi(y). This is exact about static
+equilibrium: the laws depend on the chamber velocity and the decoupler plate position, which
+are both zero there.
+
+:func:`simulate_nonlinear`
+    CasADi builds the compiled right-hand side (SX virtual machine) and its exact Jacobian,
+    and SUNDIALS CVODES (BDF) integrates it over the whole time grid in one call.
+:func:`nonlinear_iosys`
+    the same model and excitation as a ``control.nlsys`` with a Python right-hand side, the
+    reference for tests and benchmarks (``control.input_output_response``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import control as ct
+import numpy as np
+
+from ..mount.channels import block_channels
+from ..mount.params import HydraulicMount, RubberMount
+from ..nonlinear.lure import LurePartition, lure_partition
+from ._assembly import open_channel_inputs, open_mount_names
+from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
+from .results import SimulationOptions, TimeResponse, _time_response
+
+__all__ = ["nonlinear_iosys", "simulate_nonlinear"]
+
+
+def _mount_map(system, mounts) -> dict:
+    """The mount parameters by block name (one set given: every open mount of ``system``)."""
+    if mounts is None:
+        return {}
+    if isinstance(mounts, HydraulicMount | RubberMount):
+        return dict.fromkeys(open_mount_names(system), mounts)
+    if not isinstance(mounts, Mapping):
+        raise ValueError(
+            f"mounts must map mount names to parameters (or be one parameter set), got {mounts!r}"
+        )
+    return dict(mounts)
+
+
+def _partition(system, mounts, sampled: list, engine_input) -> LurePartition:
+    """The Lur'e partition of a vehicle: excitation (sampled inputs, engine force), channels."""
+    labels_in, labels_out = system.input_labels, system.output_labels
+    channels = []
+    for name, params in _mount_map(system, mounts).items():
+        if isinstance(params, RubberMount):
+            continue
+        if not isinstance(params, HydraulicMount):
+            raise ValueError(f"mounts[{name!r}] must be a mount parameter set, got {params!r}")
+        for ch in block_channels(params, name):
+            if ch.input not in labels_in or ch.output not in labels_out:
+                raise ValueError(
+                    f"system {system.name!r} has no open channel {ch.input!r}/{ch.output!r} "
+                    f"for mount {name!r}: build it with track='open'"
+                )
+            channels.append(ch)
+    missing = sorted(set(open_channel_inputs(system)) - {c.input for c in channels})
+    if missing:
+        raise ValueError(
+            f"open channels {missing} have no mount parameters: give mounts={{name: params}} "
+            f"for the open mounts {open_mount_names(system)}"
+        )
+    excitation = [*sampled, *([engine_input] if engine_input is not None else [])]
+    part = lure_partition(system, excitation=excitation, channels=channels)
+    if part.algebraic_loop:
+        raise ValueError("the channel outputs feed through directly from the channel inputs")
+    return part
+
+
+def _excitation_blocks(part: LurePartition, n_sampled: int):
+    """(B_s, B_e, D_ns, D_ne): the excitation columns of the sampled inputs and the engine."""
+    return (
+        part.b_w[:, :n_sampled],
+        part.b_w[:, n_sampled:],
+        part.d_yw[:, :n_sampled],
+        part.d_yw[:, n_sampled:],
+    )
+
+
+def _channel_forces(part: LurePartition, x, s, f) -> np.ndarray:
+    """The channel laws phi(y), y = C_n x + D_ns s + D_ne F, at one time or along a grid.
+
+    ``x`` is (n_x,) or (n_x, n_t), ``s`` the sampled inputs (n_s,) or (n_s, n_t), ``f`` the
+    engine force (scalar or (n_t,)) or ``None``; returns (n_channels,) or (n_channels, n_t).
+    """
+    _, _, d_ns, d_ne = _excitation_blocks(part, len(s))
+    y = part.c_y @ x
+    for k in range(len(s)):
+        y = y + np.multiply.outer(d_ns[:, k], s[k])
+    if f is not None:
+        y = y + np.multiply.outer(d_ne[:, 0], f)
+    return np.array([np.asarray(law(y[k]), dtype=float) for k, law in enumerate(part.laws)])
+
+
+def _full_inputs(system, part, t, given, engine, x):
+    """Input matrix (n_inputs, n_time) including the channel forces on the trajectory."""
+    labels = system.input_labels
+    u = np.zeros((len(labels), t.size))
+    for name, arr in given.items():
+        u[labels.index(name)] = arr
+    force = None
+    if engine is not None:
+        fe = engine.force(t - t[0])
+        u[labels.index(engine.input)] = fe
+        force = (engine.input, fe)
+    if part.channels:
+        phi = _channel_forces(part, x, list(given.values()), force[1] if force else None)
+        u[list(part.channel_input_index)] = phi
+    return u, force
+
+
+def _casadi_integrator(part: LurePartition, t, given, engine, options):
+    """CVODES over the grid ``t - t[0]``: states x (and crank angle, speed with an engine)."""
+    import casadi as ca  # heavy; loaded by the first nonlinear simulation
+
+    def sparse(m):
+        return ca.sparsify(ca.DM(m))
+
+    b_s, b_e, d_ns, d_ne = _excitation_blocks(part, len(given))
+    nx = part.a.shape[0]
+    x = ca.SX.sym("x", nx)
+    time = ca.SX.sym("t")
+    tg = list(t - t[0])
+    if given:
+        # one multi-output spline (output index fastest): a single call per evaluation
+        data = np.array(list(given.values()))
+        s = ca.interpolant("inputs", "bspline", [tg], data.T.ravel())(time)
+    else:
+        s = ca.SX(0, 1)
+    rhs = ca.mtimes(sparse(part.a), x) + ca.mtimes(sparse(b_s), s)
+    y = ca.mtimes(sparse(part.c_y), x) + ca.mtimes(sparse(d_ns), s)
+    states, derivs = [x], [None]
+    if engine is not None:
+        # crank angle theta and speed omega: theta' = omega, omega' = alpha
+        theta, omega = ca.SX.sym("theta"), ca.SX.sym("omega")
+        force = engine.force_coefficient * omega**2 * ca.cos(2 * theta + engine.phase)
+        rhs = rhs + ca.mtimes(sparse(b_e), force)
+        y = y + ca.mtimes(sparse(d_ne), force)
+        states += [theta, omega]
+        derivs += [omega, ca.SX(engine.alpha)]
+    if part.channels:
+        phi = ca.vertcat(*[law(y[k]) for k, law in enumerate(part.laws)])
+        rhs = rhs + ca.mtimes(sparse(part.b_u), phi)
+    derivs[0] = rhs
+    dae = {"x": ca.vertcat(*states), "t": time, "ode": ca.vertcat(*derivs)}
+    opts = {
+        "abstol": options.abstol,
+        "reltol": options.reltol,
+        "max_num_steps": int(options.max_num_steps),
+        "max_step_size": options.max_step or float(t[1] - t[0]),
+    }
+    return ca.integrator("vehicle", options.integrator, dae, 0.0, tg[1:], opts)
+
+
+def simulate_nonlinear(
+    system,
+    time,
+    *,
+    mounts=None,
+    road: Mapping | None = None,
+    engine: EngineDrive | None = None,
+    inputs: Mapping | None = None,
+    options: SimulationOptions | None = None,
+) -> TimeResponse:
+    """Nonlinear time response: the mounts' loss laws closed in a CasADi/CVODES integrator.
+
+    .. math::
+
+        \\dot x = A x + B_s s(t) + B_e F(t) + B_n \\varphi(C_n x + D_{ns} s + D_{ne} F)
+
+    with the sampled inputs s (cubic spline), the engine force F (exact) and the channel laws
+    phi (the track's loss force of eq. 5 in chamber coordinates, the decoupler cage).
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A vehicle built with ``track="open"`` (channels ``f_track_{mount}`` and
+        ``v_chamber_{mount}``); a system without channels is integrated as it is.
+    time : array_like
+        Uniformly spaced output times, s.
+    mounts : mapping of str to mount parameters, or one mount parameter set, optional
+        The parameters of each open mount by block name: ``{"mount": params}`` for the
+        quarter car and :func:`~mountctl.vehicle.engine_on_mount`,
+        ``dict.fromkeys(mount_names(n), params)`` (``mount1 ...``) for the half car,
+        ``{m.name: m.stiffness for m in powertrain.mounts}`` for the full vehicle. One
+        parameter set applies to every open mount of ``system``. ``None`` (default): the
+        system has no open channels.
+    road : mapping of str to array, optional
+        Road heights (m) at the ``time`` points by input name, e.g. from
+        :func:`mountctl.road.road_inputs`.
+    engine : EngineDrive, optional
+        The engine's shaking force, generated exactly inside the integrator.
+    inputs : mapping of str to array, optional
+        Any other sampled inputs (SI units of each input).
+    options : SimulationOptions, optional
+        Integrator and tolerances (default ``SimulationOptions()``).
+
+    Returns
+    -------
+    TimeResponse
+        ``options`` records the solver, the tolerances, the number of steps and right-hand
+        side evaluations.
+
+    Examples
+    --------
+    The quarter car with the engine on the hydraulic mount over a 2 cm bump:
+
+    >>> from dataclasses import asdict
+    >>> import numpy as np
+    >>> from mountctl import presets, road, vehicle
+    >>> mount = presets.yim2002_mount()
+    >>> qc = vehicle.quarter_car(**asdict(vehicle.default_quarter_car()),
+    ...                          engine=presets.yim2002_engine(), mount=mount, track="open")
+    >>> t = np.arange(0.0, 1.0, 2e-3)
+    >>> z = road.road_inputs(road.Bump(0.02, 0.5), t, road.PAPER_SPEED)
+    >>> res = simulate_nonlinear(qc, t, mounts=mount, road=z)  # = mounts={"mount": mount}
+    >>> res.method, bool(res.peak("a_engine") > 0.0)
+    ('nonlinear', True)
+    """
+    options = options or SimulationOptions()
+    if not isinstance(options, SimulationOptions):
+        raise ValueError(f"options must be SimulationOptions, got {options!r}")
+    t = _time_grid(time)
+    given = _sampled_inputs(system, t, road, inputs, engine)
+    part = _partition(system, mounts, list(given), engine.input if engine else None)
+    integ = _casadi_integrator(part, t, given, engine, options)
+    nx = part.a.shape[0]
+    x0 = np.zeros(nx)
+    if engine is not None:
+        x0 = np.concatenate([x0, [0.0, engine.omega0]])
+    try:
+        out = integ(x0=x0)
+    except RuntimeError as exc:
+        raise RuntimeError(
+            f"the nonlinear simulation of {system.name!r} failed ({options}): {exc}"
+        ) from exc
+    x = np.hstack([np.zeros((nx, 1)), np.asarray(out["xf"])[:nx]])
+    if not np.all(np.isfinite(x)):
+        raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
+    u_full, force = _full_inputs(system, part, t, given, engine, x)
+    stats = integ.stats()
+    return _time_response(
+        system,
+        t,
+        x,
+        u_full,
+        given,
+        force,
+        "nonlinear",
+        {
+            "solver": f"casadi {options.integrator}",
+            "reltol": options.reltol,
+            "abstol": options.abstol,
+            "steps": stats.get("nsteps"),
+            "rhs_evaluations": stats.get("nfevals"),
+        },
+    )
+
+
+def nonlinear_iosys(
+    system,
+    time,
+    *,
+    mounts=None,
+    road: Mapping | None = None,
+    engine: EngineDrive | None = None,
+    inputs: Mapping | None = None,
+    name: str | None = None,
+) -> ct.NonlinearIOSystem:
+    """The model of :func:`simulate_nonlinear` as a ``control.nlsys`` with a Python RHS.
+
+    The same A, B, C, D, laws and excitation (the sampled inputs' cubic spline on ``time``
+    and the engine force are generated inside the update function, so the system has no
+    inputs): the reference for tests and benchmarks, simulated by
+    ``control.input_output_response(sys, time - time[0])``.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        As :func:`simulate_nonlinear`.
+    time : array_like
+        Uniformly spaced times of the sampled inputs, s.
+    mounts : mapping of str to mount parameters, or one mount parameter set, optional
+        As :func:`simulate_nonlinear`.
+    road, inputs : mapping of str to array, optional
+        Sampled inputs at the ``time`` points (road heights in m), as
+        :func:`simulate_nonlinear`.
+    engine : EngineDrive, optional
+        The engine's shaking force.
+    name : str, optional
+        System name (default ``<system>_nlsys``).
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        No inputs; the outputs and states of ``system``.
+    """
+    t = _time_grid(time)
+    given = _sampled_inputs(system, t, road, inputs, engine)
+    part = _partition(system, mounts, list(given), engine.input if engine else None)
+    b_s, b_e, _, _ = _excitation_blocks(part, len(given))
+    splines = _input_splines(t, given)
+    labels = system.input_labels
+    sampled = list(given)
+    i_s = [labels.index(s) for s in sampled]
+    i_e = labels.index(engine.input) if engine else None
+    i_n = list(part.channel_input_index)
+    c, d = np.asarray(system.C), np.asarray(system.D)
+    b_e = b_e[:, 0] if engine is not None else None
+
+    def excitation(tt, x):
+        s = np.array([float(splines[n](tt)) for n in sampled])
+        f = float(engine.force(tt)) if engine is not None else 0.0
+        phi = _channel_forces(part, x, s, f if engine is not None else None)
+        return s, f, phi
+
+    def updfcn(tt, x, u, params):
+        s, f, phi = excitation(tt, x)
+        dx = part.a @ x
+        if s.size:
+            dx = dx + b_s @ s
+        if phi.size:
+            dx = dx + part.b_u @ phi
+        if engine is not None:
+            dx = dx + b_e * f
+        return dx
+
+    def outfcn(tt, x, u, params):
+        s, f, phi = excitation(tt, x)
+        full = np.zeros(len(labels))
+        full[i_s] = s
+        if engine is not None:
+            full[i_e] = f
+        full[i_n] = phi
+        return c @ x + d @ full
+
+    return ct.nlsys(
+        updfcn,
+        outfcn,
+        inputs=0,
+        outputs=list(system.output_labels),
+        states=list(system.state_labels),
+        name=name or f"{system.name}_nlsys",
+    )

@@ -1,0 +1,180 @@
+"""The quick reproduction against the summary it gave before the layout change.
+
+``tests/data/reference_summary_quick.json`` is ``mountctl reproduce --quick``'s
+``summary.json`` from before the move of the mount into ``mountctl/mount`` and of the solvers
+into ``mountctl/nonlinear``. Every numeric value of today's quick summary must equal it to
+1e-9 relative (1e-15 absolute for zeros), with the same keys, and every study must write the
+same figures. The exceptions, each with its tolerance and its reason, are in :data:`CHANGED`.
+
+The default run covers the studies that take seconds (FE rubber, linear and nonlinear mount,
+powertrain: about 12 s); the whole reproduction with the vehicle (about 20 s more) is marked
+slow. The paper's headline results are asserted on the same runs.
+"""
+
+import json
+import math
+import pathlib
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+from mountctl import cli
+from mountctl.powertrain import modes, yim2002_powertrain
+from mountctl.registry import run_all
+
+REFERENCE = json.loads(
+    (pathlib.Path(__file__).parent / "data" / "reference_summary_quick.json").read_text()
+)
+RTOL, ATOL = 1e-9, 1e-15
+
+CHANGED: dict[str, tuple[float, str]] = {
+    "powertrain.peak_axial_mount_force_order2_n.hydraulic_hb": (
+        1e-8,
+        "the amplitude-dependent powertrain response is now solve_periodic on the powertrain "
+        "plant instead of the powertrain's own fixed-point iteration, which stopped at a "
+        "relative change of 1e-8 (tol=1e-8); the two converged answers differ by 4e-10",
+    ),
+}
+"""Keys allowed to differ from the reference: key -> (relative tolerance, reason)."""
+
+# the top-level summary sections and the figures of each study, as before the change
+STUDIES = {
+    "rubber_fe": (
+        ["rubber_fe"],
+        ["rubber_fe_mesh.png", "rubber_fe_deformed.png", "rubber_fe_mount_stiffness.png"],
+    ),
+    "linear_mount": (["mount"], ["linear_dynamic_stiffness.png", "linear_transmissibility.png"]),
+    "nonlinear_mount": (
+        ["engine_response", "dynamic_stiffness", "cavitation", "decoupler"],
+        [
+            "fig5_6_engine_response.png",
+            "fig7_8_dynamic_stiffness.png",
+            "one_term_error.png",
+            "cavitation_map.png",
+            "decoupler.png",
+        ],
+    ),
+    "powertrain": (
+        ["powertrain"],
+        ["powertrain_energy.png", "powertrain_mount_force.png", "powertrain_cg_response.png"],
+    ),
+    "vehicle": (
+        ["vehicle"],
+        [
+            "vehicle_fig9_engine_acceleration.png",
+            "vehicle_fig10_body_acceleration.png",
+            "vehicle_spectra.png",
+            "vehicle_class_c.png",
+            "vehicle_transmissibility.png",
+            "vehicle_run_up.png",
+        ],
+    ),
+}
+FAST = ("rubber_fe", "linear_mount", "nonlinear_mount", "powertrain")
+
+
+def _flatten(tree, prefix=""):
+    """Leaves of a summary by dotted key, list items as ``key[i]``."""
+    out = {}
+    items = tree.items() if isinstance(tree, dict) else enumerate(tree)
+    for k, v in items:
+        key = f"{prefix}[{k}]" if isinstance(k, int) else (f"{prefix}.{k}" if prefix else k)
+        if isinstance(v, dict | list):
+            out.update(_flatten(v, key))
+        else:
+            out[key] = v
+    return out
+
+
+def _differences(summary, studies):
+    """Keys that differ from the reference beyond their tolerance, as readable lines."""
+    sections = [s for name in studies for s in STUDIES[name][0]]
+    ref = _flatten({s: REFERENCE[s] for s in sections})
+    got = _flatten({s: summary[s] for s in sections if s in summary})
+    bad = [f"{k}: missing" for k in sorted(set(ref) - set(got))]
+    bad += [f"{k}: not in the reference" for k in sorted(set(got) - set(ref))]
+    for key in sorted(set(ref) & set(got)):
+        want, have = ref[key], got[key]
+        if want is None or have is None or isinstance(want, bool | str):
+            if have != want:
+                bad.append(f"{key}: {have!r} != {want!r}")
+            continue
+        rtol = CHANGED.get(key, (RTOL, ""))[0]
+        if not math.isclose(have, want, rel_tol=rtol, abs_tol=ATOL):
+            bad.append(f"{key}: {have!r} != {want!r} (relative {abs(have / want - 1):.2e})")
+    return bad
+
+
+def test_changed_keys_are_in_the_reference():
+    flat = _flatten(REFERENCE)
+    assert all(key in flat and reason for key, (_, reason) in CHANGED.items())
+
+
+@pytest.fixture(scope="module")
+def fast_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("quick")
+    run_all(out, quick=True, only=list(FAST), progress=False)
+    plt.close("all")
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_fast_studies_match_the_reference(fast_run):
+    _, summary = fast_run
+    assert set(summary) == {s for name in FAST for s in STUDIES[name][0]}
+    bad = _differences(summary, FAST)
+    assert not bad, "\n".join(bad)
+
+
+def test_fast_studies_write_the_same_figures(fast_run):
+    out, _ = fast_run
+    want = {f for name in FAST for f in STUDIES[name][1]}
+    assert {p.name for p in out.glob("*.png")} == want
+    assert all((out / f).stat().st_size > 1000 for f in want)
+    report = (out / "report.md").read_text()
+    assert all(f"]({f})" in report for f in want)
+
+
+def test_quick_run_shows_the_papers_headlines(fast_run):
+    out, s = fast_run
+    # Figs. 5-6: near 300 rpm the hydraulic mount transmits less; it resonates above rubber
+    er = s["engine_response"]
+    assert er["at_300rpm"]["hydraulic"]["force_n"] < er["at_300rpm"]["rubber"]["force_n"]
+    assert er["crossover_rpm"] > 300
+    assert er["rubber_peak_rpm"] < er["hydraulic_peak_rpm"]
+    # Figs. 7-8: the loss peak falls and flattens with amplitude (C_e grows with X_c omega)
+    ds = s["dynamic_stiffness"]
+    assert ds["amplitudes_m"] == [0.0001, 0.0005, 0.001, 0.002]
+    assert ds["peak_loss_angle_deg"] == sorted(ds["peak_loss_angle_deg"], reverse=True)
+    assert 5 <= min(ds["peak_loss_frequency_hz"]) and max(ds["peak_loss_frequency_hz"]) <= 15
+    # Table 2 from Table 1's material by FE (loss factors: the homogeneous rubber's 0.08)
+    fe = s["rubber_fe"]
+    for case, k in (("vertical", 393e3), ("bulge", 110e3), ("horizontal", 116e3)):
+        assert fe[case]["stiffness_n_per_m"] == pytest.approx(k, rel=5e-3)
+        assert fe[case]["loss_factor"] == pytest.approx(0.08, abs=1e-12)
+    assert fe["chamber_area_m2"] == pytest.approx(1250e-6, rel=5e-3)
+    # Table 4 powertrain: six sorted modes, a third of the mass (Table 3's 75 kg) per mount
+    pt = s["powertrain"]
+    f, e = pt["frequencies_hz"], pt["energy_fraction_max"]
+    assert len(f) == 6 and f == sorted(f)
+    assert all(1 / 6 <= v <= 1 + 1e-12 for v in e)
+    np.testing.assert_allclose(f, modes(yim2002_powertrain()).frequencies)
+    assert pt["static_load_per_mount_kg"] == pytest.approx([75.0] * 3)
+    report = (out / "report.md").read_text()
+    assert "0.077" in report and "torque roll axis" in report
+
+
+@pytest.mark.slow
+def test_full_quick_reproduction_matches_the_reference(tmp_path):
+    assert cli.main(["reproduce", "--out", str(tmp_path), "--quick"]) == 0
+    plt.close("all")
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert set(summary) == set(REFERENCE)
+    bad = _differences(summary, STUDIES)
+    assert not bad, "\n".join(bad)
+    want = {f for _, figures in STUDIES.values() for f in figures}
+    assert {p.name for p in tmp_path.glob("*.png")} == want
+    # the paper's conclusion (Figs. 9-10): lower engine and body accelerations
+    v = summary["vehicle"]
+    for key in ("engine_acceleration_rms_m_s2", "body_acceleration_rms_m_s2", "body_wk_rms_m_s2"):
+        assert v[key]["hydraulic"] < v[key]["rubber"]

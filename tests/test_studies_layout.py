@@ -1,0 +1,58 @@
+"""Every registered study has the same shape: settings, compute, plot, summary, report, run.
+
+``compute`` returns a frozen dataclass, ``plot`` figures keyed by the file names of
+``FIGURES``, ``report`` Markdown sections; ``run(ctx)`` only hands the three to the context.
+"""
+
+import dataclasses
+import importlib
+import inspect
+
+import pytest
+
+from mountctl import registry
+
+STUDIES = [a.run.__module__ for a in registry.analyses()]
+
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_study_has_the_four_steps(name):
+    mod = importlib.import_module(name)
+    for attr in ("settings", "compute", "plot", "summary", "report", "run", "FIGURES"):
+        assert attr in mod.__all__, f"{name} does not export {attr}"
+    params = inspect.signature(mod.compute).parameters
+    for quick in (True, False):
+        assert set(mod.settings(quick)) <= set(params)
+    # run only wires the steps: no figure, number or text of its own
+    src = inspect.getsource(mod.run)
+    assert "compute(" in src and "publish(" in src and "savefig" not in src
+
+
+@pytest.mark.parametrize("name", STUDIES)
+def test_study_results_are_frozen(name):
+    mod = importlib.import_module(name)
+    classes = [getattr(mod, n) for n in mod.__all__ if inspect.isclass(getattr(mod, n))]
+    results = [c for c in classes if dataclasses.is_dataclass(c)]
+    assert results
+    for cls in results:
+        assert cls.__dataclass_params__.frozen, f"{cls.__name__} is not frozen"
+    ret = inspect.signature(mod.compute).return_annotation
+    assert ret in {c.__name__ for c in results}
+
+
+def test_figure_names_are_unique_across_studies():
+    names = [f for s in STUDIES for f in importlib.import_module(s).FIGURES]
+    assert len(names) == len(set(names)) and all(n.endswith(".png") for n in names)
+
+
+def test_publish_records_saves_and_reports(tmp_path):
+    import matplotlib.pyplot as plt
+
+    ctx = registry.Context(out=tmp_path)
+    fig = plt.figure()
+    ctx.publish({"a.b": 1.0, "a.c": [1, 2]}, {"f.png": fig}, ["text", "more"])
+    assert ctx.summary == {"a": {"b": 1.0, "c": [1, 2]}}
+    assert (tmp_path / "f.png").exists() and not plt.fignum_exists(fig.number)
+    assert ctx.sections == ["text\n", "more\n"]
+    with pytest.raises(ValueError, match="collides"):
+        ctx.record("a.b.c", 2.0)
