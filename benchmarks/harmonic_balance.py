@@ -120,8 +120,8 @@ def main(argv=None):
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
     err = max(abs(kh / ki - 1) for kh, ki in zip(k_hb, k_int, strict=True))
 
-    head = f"{'method':34s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}"
-    print(head)
+    print(f"{'method':34s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} "
+          f"{'x CVODES':>9s}")  # fmt: skip
     for h, cold, warm, _ in rows:
         name = "one-term (eq. 7), H = 1" if h == 1 else f"AFT harmonic balance, H = {h}"
         per = warm / npts

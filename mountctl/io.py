@@ -107,9 +107,7 @@ def _read(path: Path) -> dict:
     except OSError as exc:
         raise ValueError(f"{path}: cannot be read: {exc.strerror or exc}") from None
     if len(raw) > MAX_TOML_BYTES:
-        raise ValueError(
-            f"{path}: larger than {MAX_TOML_BYTES} bytes; not a parameter file"
-        )
+        raise ValueError(f"{path}: larger than {MAX_TOML_BYTES} bytes; not a parameter file")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

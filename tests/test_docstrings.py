@@ -67,8 +67,7 @@ def _parameters(obj) -> list[str]:
     return [
         p.name
         for p in sig.parameters.values()
-        if p.name not in ("self", "cls")
-        and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)
+        if p.name not in ("self", "cls") and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)
     ]
 
 

@@ -55,13 +55,13 @@ def test_decoupler_that_is_not_a_table(tmp_path):
 def test_non_utf8_and_oversized_and_missing_files(tmp_path):
     p = tmp_path / "latin.toml"
     p.write_bytes(b"[engine]\nmass = 75 # \xe9\n")
-    with pytest.raises(ValueError, match="latin.toml: not UTF-8"):
+    with pytest.raises(ValueError, match=r"latin\.toml: not UTF-8"):
         load_toml(p)
     big = tmp_path / "big.toml"
     big.write_bytes(b"#" * (MAX_TOML_BYTES + 10))
-    with pytest.raises(ValueError, match="big.toml: larger than"):
+    with pytest.raises(ValueError, match=r"big\.toml: larger than"):
         load_toml(big)
-    with pytest.raises(ValueError, match="nothere.toml: cannot be read"):
+    with pytest.raises(ValueError, match=r"nothere\.toml: cannot be read"):
         load_toml(tmp_path / "nothere.toml")
 
 

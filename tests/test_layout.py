@@ -134,9 +134,12 @@ def _imports(path: pathlib.Path):
                 if target.split(".")[0] == "mountctl":
                     for alias in child.names:
                         sub = f"{target}.{alias.name}"
-                        full = sub if (PACKAGE.parent / sub.replace(".", "/")).exists() or (
-                            PACKAGE.parent / (sub.replace(".", "/") + ".py")
-                        ).exists() else target
+                        full = (
+                            sub
+                            if (PACKAGE.parent / sub.replace(".", "/")).exists()
+                            or (PACKAGE.parent / (sub.replace(".", "/") + ".py")).exists()
+                            else target
+                        )
                         out.append((full, inner))
             elif isinstance(child, ast.Import):
                 out.extend((a.name, inner) for a in child.names if a.name.startswith("mountctl"))
@@ -173,7 +176,7 @@ def test_no_import_loop():
         stack.append(node)
         for dep in graph.get(node, ()):
             if state.get(dep) == 1:
-                loops.append(stack[stack.index(dep) :] + [dep])
+                loops.append([*stack[stack.index(dep) :], dep])
             elif dep in graph and not state.get(dep):
                 dfs(dep)
         stack.pop()

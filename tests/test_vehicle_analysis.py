@@ -52,8 +52,6 @@ def test_quarter_car_harmonic_balance_on_a_heavy_body_is_the_rigid_base():
     z = study.quarter_car_hb(heavy, eng, hyd, rpm)
     ref = mountctl.engine_response(hyd, eng, rpm).displacement
     np.testing.assert_allclose(z, ref, rtol=1e-5)
-    plant = study.quarter_car_plant(heavy, eng, hyd)
-    assert [c.input for c in plant.channels] == ["f_track_mount"]
 
 
 def test_study_is_registered():

@@ -295,7 +295,7 @@ def engine_mass(engine) -> float:
     raise ValueError(f"engine must be an Engine or a positive mass (kg), got {engine!r}")
 
 
-def engine_plant(mount, engine: Engine) -> LurePlant:
+def engine_plant(mount, engine: Engine, *, build=engine_on_mount) -> LurePlant:
     """Lur'e plant of the engine on the mount (:func:`engine_on_mount`, eq. 9).
 
     Parameters
@@ -304,6 +304,12 @@ def engine_plant(mount, engine: Engine) -> LurePlant:
         The mount's parameters.
     engine : Engine
         The engine on it.
+    build : callable
+        ``build(*, engine, mount, track, reference_frequency)`` returns the system the engine
+        and its mount sit in: :func:`engine_on_mount` (a rigid base), or any system with the
+        same signal names (input ``f_engine``, outputs ``z_engine``, ``f_mount``,
+        ``p_chamber``, the mount block named ``"mount"``), e.g.
+        ``functools.partial(mountctl.vehicle.quarter_car, **asdict(quarter_car_params))``.
 
     Returns
     -------
@@ -314,7 +320,7 @@ def engine_plant(mount, engine: Engine) -> LurePlant:
     hyd = isinstance(mount, HydraulicMount)
     track = "open" if hyd else "small_amplitude"
     return LurePlant(
-        lambda f_ref: engine_on_mount(engine, mount, track=track, reference_frequency=f_ref),
+        lambda f_ref: build(engine=engine, mount=mount, track=track, reference_frequency=f_ref),
         excitation={"f_engine": 0},
         channels=block_channels(mount, "mount"),
         outputs=["z_engine", "f_mount", *(["p_chamber"] if hyd else [])],
@@ -329,6 +335,7 @@ def engine_response(
     *,
     force: str = "paper",
     options: HBOptions | None = None,
+    build=engine_on_mount,
 ) -> EngineResponseResult:
     """Engine displacement and transmitted force against engine speed (eq. 9, Figs. 5-6).
 
@@ -345,6 +352,9 @@ def engine_response(
         The paper's second-order force, or the exact crank-slider series (all even orders).
     options : HBOptions, optional
         Options of the harmonic-balance solver.
+    build : callable
+        The system around the engine and its mount (default a rigid base), see
+        :func:`engine_plant`.
 
     Returns
     -------
@@ -364,7 +374,7 @@ def engine_response(
     r = speed_grid(rpm)
     h = harmonics_count(harmonics)
     forcing = shaking_force_harmonics(engine, r, h, force)[None]
-    plant = engine_plant(mount, engine)
+    plant = engine_plant(mount, engine, build=build)
     where = lambda ia, jf: f"{r[jf]:g} rpm (excitation {2 * r[jf] / 60:g} Hz)"  # noqa: E731
     sol = solve_periodic(plant, 2 * r / 60.0, forcing, h, options, describe=where)
     z = sol.z[0]

@@ -44,7 +44,6 @@ from .runup import (
     RunUpStudyResult,
     compute_run_up,
     quarter_car_hb,
-    quarter_car_plant,
     run_up_plot,
 )
 from .study import FIGURES, VehicleResult, compute, plot, report, settings, summary
@@ -70,7 +69,6 @@ __all__ = [
     "plot",
     "powertrains",
     "quarter_car_hb",
-    "quarter_car_plant",
     "report",
     "rough_road_plots",
     "run",

@@ -4,20 +4,19 @@ The time models sweep the engine speed (:func:`mountctl.vehicle.run_up`) with th
 a loss factor constant over frequency like the harmonic balance's exact hysteretic
 K (1 + i eta). The steady-state references: the linear frequency response
 (:func:`mountctl.vehicle.linear_steady_state`) and the harmonic balance, on the rigid base
-(:func:`mountctl.engine_response`) and on the quarter car (:func:`quarter_car_plant`).
+(:func:`mountctl.engine_response`) and on the quarter car (the same call with the quarter car as
+its ``build``).
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from functools import partial
 
 import numpy as np
 
-from ...mount.channels import block_channels
-from ...mount.engine import engine_response, shaking_force_harmonics
+from ...mount.engine import engine_response
 from ...mount.params import Engine, HydraulicMount
-from ...nonlinear.harmonic_balance import solve_periodic
-from ...nonlinear.lure import LurePlant
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...vehicle import (
     QuarterCarParams,
@@ -35,7 +34,6 @@ __all__ = [
     "RunUpStudyResult",
     "compute_run_up",
     "quarter_car_hb",
-    "quarter_car_plant",
     "run_up_plot",
 ]
 
@@ -110,43 +108,6 @@ class RunUpStudyResult:
         return {"rigid": self.rigid, "quarter_car": self.on_quarter_car}[base]
 
 
-def quarter_car_plant(params: QuarterCarParams, engine: Engine, mount: HydraulicMount):
-    """Lur'e plant of the engine on its mount on the quarter car (exact hysteretic rubber).
-
-    The quarter car with the open mount (:func:`mountctl.vehicle.quarter_car`, mount block
-    ``"mount"``), built like :func:`mountctl.mount.engine.engine_plant` builds the engine on a
-    rigid base.
-
-    Parameters
-    ----------
-    params : QuarterCarParams
-        Masses (kg), stiffnesses (N/m) and damping (N s/m) of the corner.
-    engine : Engine
-        The engine on the mount.
-    mount : HydraulicMount
-        The mount.
-
-    Returns
-    -------
-    LurePlant
-        Excited by ``f_engine`` (N); output ``z_engine`` (m).
-    """
-    qc = asdict(params)
-    return LurePlant(
-        lambda f_ref: quarter_car(
-            **qc,
-            engine=engine,
-            mount=mount,
-            track="open",
-            rubber="viscous",
-            reference_frequency=f_ref,
-        ),
-        excitation={"f_engine": 0},
-        channels=block_channels(mount, "mount"),
-        outputs=["z_engine"],
-    )
-
-
 def quarter_car_hb(params: QuarterCarParams, engine: Engine, mount: HydraulicMount, rpm):
     """Engine displacement amplitude on the quarter car by the one-term harmonic balance.
 
@@ -166,10 +127,8 @@ def quarter_car_hb(params: QuarterCarParams, engine: Engine, mount: HydraulicMou
     ndarray
         m, at each speed.
     """
-    rpm = np.asarray(rpm, dtype=float)
-    forcing = shaking_force_harmonics(engine, rpm, 1)[None]
-    sol = solve_periodic(quarter_car_plant(params, engine, mount), 2 * rpm / 60.0, forcing, 1)
-    return np.abs(sol.z[0, :, 1, 0])
+    build = partial(quarter_car, **asdict(params))
+    return engine_response(mount, engine, rpm, 1, build=build).displacement
 
 
 def compute_run_up(duration: float = 30.0, rpm=(250.0, 500.0)) -> RunUpStudyResult:
