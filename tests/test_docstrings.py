@@ -21,7 +21,7 @@ _NEXT = re.compile(r"^\s*[A-Z][A-Za-z ]+\n\s*-{3,}\n", re.M)
 def _modules():
     yield mountctl
     for info in pkgutil.walk_packages(mountctl.__path__, "mountctl."):
-        if info.name == "mountctl.__main__":
+        if info.name.endswith(".__main__"):
             continue
         yield importlib.import_module(info.name)
 

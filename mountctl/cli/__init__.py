@@ -1,0 +1,86 @@
+"""The ``mountctl`` command line.
+
+Each subcommand is a module of this package that defines ``NAME``, ``HELP``,
+``add_arguments(parser)`` and ``run(args) -> int`` (the exit status); the parser is assembled from
+the modules found here, so a new command is a new module. ``mountctl reproduce --out DIR
+[--quick] [--only NAME...]`` runs the registered analyses (:mod:`mountctl.registry`),
+``mountctl list`` lists them.
+
+>>> main(["list"])  # doctest: +ELLIPSIS
+rubber_fe                Main rubber by finite elements (Tables 1-2, Figs. 2-3)
+...
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+from .._version import __version__
+
+__all__ = ["commands", "main"]
+
+
+def commands() -> list:
+    """The subcommand modules of the command line, in name order.
+
+    Returns
+    -------
+    list of module
+        Each with ``NAME``, ``HELP``, ``add_arguments`` and ``run``.
+    """
+    mods = []
+    for info in pkgutil.iter_modules(__path__):
+        if info.name.startswith("_"):
+            continue
+        mod = importlib.import_module(f"{__name__}.{info.name}")
+        if hasattr(mod, "NAME") and hasattr(mod, "run"):
+            mods.append(mod)
+    return sorted(mods, key=lambda m: m.NAME)
+
+
+def _parser(mods) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="mountctl",
+        description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
+    )
+    p.add_argument("--version", action="version", version=f"mountctl {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    for mod in mods:
+        sp = sub.add_parser(
+            mod.NAME,
+            help=mod.HELP,
+            description=getattr(mod, "DESCRIPTION", mod.HELP),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        mod.add_arguments(sp)
+        sp.set_defaults(_run=mod.run)
+    return p
+
+
+def main(argv=None) -> int:
+    """Entry point of the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 1 on an error the command reports, 2 without a command.
+    """
+    parser = _parser(commands())
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    return args._run(args)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
