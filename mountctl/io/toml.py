@@ -1,4 +1,4 @@
-"""Reading parameter sets from TOML files."""
+"""Parameter sets as TOML files (SI units)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import dataclasses
 import tomllib
 from pathlib import Path
 
-from .mount.params import Decoupler, Engine, HydraulicMount, RubberMount
+from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
 __all__ = ["MAX_TOML_BYTES", "load_toml"]
 
