@@ -1,6 +1,6 @@
 """Benchmark: amplitude-frequency maps of the hydraulic mount by harmonic balance.
 
-Run ``python benchmarks/harmonic_balance.py`` (``--large`` adds the 100 000-point row of the
+Run ``python benchmarks/harmonic_balance.py`` (``--quick`` drops the 100 000-point row of the
 scaling table). The map is the paper's Figs. 7-8: the Table 3 mount with its default
 (Reynolds-dependent, Churchill) friction, 4 amplitudes (0.1, 0.5, 1, 2 mm) x 200 frequencies
 (1-50 Hz), at H = 1 (eq. 7), 7 and 11; cold (first call, solvers built) and warm.
@@ -29,9 +29,12 @@ import casadi as ca
 import numpy as np
 
 import mountctl
+from mountctl.mount.channels import mount_plant
 from mountctl.mount.laws import loss_force
+from mountctl.nonlinear import kernels
 from mountctl.nonlinear.aft import _build_aft_solver
 from mountctl.nonlinear.describing import _describing_table_cached
+from mountctl.nonlinear.harmonic_balance import HBOptions, solve_periodic
 
 FREQ = np.linspace(1.0, 50.0, 200)
 AMPS = np.array([0.1e-3, 0.5e-3, 1e-3, 2e-3])
@@ -90,13 +93,22 @@ def cvodes_stiffness(mount, integrator, grid, amp, freq):
 
 
 def _clear_caches():
+    """Forget the solvers built in this process (the compiled kernels stay on disk)."""
     _build_aft_solver.cache_clear()
     _describing_table_cached.cache_clear()
+    kernels.clear_kernels()
+
+
+def _grid_solve(mount, amps, freq, h):
+    """The periodic solve of a grid (the solver alone, without the result's post-processing)."""
+    forcing = np.zeros((amps.size, freq.size, 2), complex)
+    forcing[..., 1] = -1j * amps[:, None]
+    return solve_periodic(mount_plant(mount), freq, forcing, h)
 
 
 def main(argv=None):
     args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    args.add_argument("--large", action="store_true", help="add the 100 000-point scaling row")
+    args.add_argument("--quick", action="store_true", help="drop the 100 000-point scaling row")
     opts = args.parse_args(argv)
     mount = mountctl.presets.yim2002_mount()
     m0 = dataclasses.replace(mount, eta_rubber=0.0, eta_bulge=0.0)
@@ -112,38 +124,45 @@ def main(argv=None):
     per_int = t_int / len(pts)
 
     rows = []
-    for h in (1, 7, 11):
+    for h, samples in ((1, None), (7, None), (7, 512), (11, None)):
+        hb = HBOptions(samples=samples)
         _clear_caches()
-        cold, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h))
-        warm, res = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h), repeat=3)
-        rows.append((h, cold, warm, res))
+        cold, _ = _time(lambda h=h, o=hb: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o))
+        warm, _ = _time(
+            lambda h=h, o=hb: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o), repeat=3
+        )
+        rows.append((h, cold, warm, samples))
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
     err = max(abs(kh / ki - 1) for kh, ki in zip(k_hb, k_int, strict=True))
 
-    print(f"{'method':34s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} "
+    print(f"{'method':46s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} "
           f"{'x CVODES':>9s}")  # fmt: skip
-    for h, cold, warm, _ in rows:
+    for h, cold, warm, samples in rows:
         name = "one-term (eq. 7), H = 1" if h == 1 else f"AFT harmonic balance, H = {h}"
+        name += f", {samples} samples" if samples else ""
         per = warm / npts
-        print(f"{name:34s} {cold:9.3f} {warm:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
-    print(f"{'CVODES, compiled RHS (baseline)':34s} {t_build:9.3f} {'':9s} "
+        print(f"{name:46s} {cold:9.3f} {warm:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
+    print(f"{'CVODES, compiled RHS (baseline)':46s} {t_build:9.3f} {'':9s} "
           f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
     print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
 
-    print("\nscaling, warm, H = 7 (points = amplitudes x frequencies):")
-    print(f"{'points':>8s} {'time (s)':>9s} {'per point (us)':>15s}")
-    sizes = [(1, 100), (5, 200), (10, 1000), *([(100, 1000)] if opts.large else [])]
+    print("\nscaling, warm, H = 7, against grid size (points = amplitudes x frequencies):")
+    print(f"{'points':>8s} {'time (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}")
+    sizes = [(1, 100), (4, 250), (10, 1000), *([] if opts.quick else [(100, 1000)])]
     for na, nf in sizes:
         amps = np.linspace(0.1e-3, 2e-3, na)
         freq = np.linspace(1.0, 50.0, nf)
-        dt, _ = _time(lambda a=amps, f=freq: mountctl.dynamic_stiffness(m0, f, a, 7))
-        print(f"{na * nf:8d} {dt:9.3f} {dt / (na * nf) * 1e6:15.1f}")
+        dt, _ = _time(lambda a=amps, f=freq: _grid_solve(m0, a, f, 7))
+        per = dt / (na * nf)
+        print(f"{na * nf:8d} {dt:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
     print("\nscaling, warm, 4 x 200 map, against H:")
-    print(f"{'H':>3s} {'time (s)':>9s} {'per point (us)':>15s}")
+    print(f"{'H':>3s} {'time (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}")
     for h in (1, 3, 5, 7, 11, 15):
         mountctl.dynamic_stiffness(m0, FREQ[:2], AMPS[:1], h)  # build
-        dt, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h))
-        print(f"{h:3d} {dt:9.3f} {dt / npts * 1e6:15.1f}")
+        dt, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h), repeat=3)
+        per = dt / npts
+        print(f"{h:3d} {dt:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
+    print(f"compiled kernels: {kernels.cache_dir()}")
     return 0
 
 

@@ -5,21 +5,26 @@ The model: :func:`mountctl.vehicle.full_vehicle` (body heave/roll/pitch, four wh
 track loss, 32 states), the paper's rough road at 18 mph on independent tracks, the engine at
 1500 rpm, output at 1 kHz. The same model and excitation run through
 
-* :func:`mountctl.vehicle.simulate_nonlinear`: CasADi SX right-hand side with its exact
-  Jacobian, one CVODES (BDF) call over the whole grid;
+* :func:`mountctl.vehicle.simulate_nonlinear`: CasADi right-hand side with its exact
+  Jacobian, generated to C and compiled once per model (cached on disk), one CVODES (BDF)
+  call over the whole grid;
+* the same with the SX right-hand side in CasADi's virtual machine (the solver before
+  compilation: the RMS values must agree to 1e-6), and with a LAPACK LU Newton matrix;
 * ``control.input_output_response`` of :func:`mountctl.vehicle.nonlinear_iosys` (a Python
   right-hand side per evaluation, scipy ``solve_ivp``), at the same tolerances, and at
   python-control's default ones.
 
 Run ``python benchmarks/vehicle.py [--duration 20]``. Prints a table with the wall times and
 the speed-up of CasADi over the python-control path measured in the same run. Targets: under
-2 s, and at least 10 times faster than python-control.
+0.5 s, and at least 30 times faster than python-control.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
+import subprocess
 import time
 
 import control as ct
@@ -28,6 +33,7 @@ import numpy as np
 import mountctl
 from mountctl import road, vehicle
 from mountctl.powertrain import yim2002_powertrain
+from mountctl.vehicle import nonlinear_sim
 
 
 def setup(duration: float, dt: float = 1e-3):
@@ -75,6 +81,18 @@ def main(argv=None):
         )
 
     res, ca_times = _timed(casadi_run, args.repeat)
+    os.environ["MOUNTCTL_NO_COMPILE"] = "1"
+    try:
+        vm, (t_vm,) = _timed(casadi_run)
+    finally:
+        del os.environ["MOUNTCTL_NO_COMPILE"]
+    solver, nonlinear_sim.LINEAR_SOLVER = nonlinear_sim.LINEAR_SOLVER, "lapacklu"
+    try:
+        lu, lu_times = _timed(casadi_run, 2)
+    finally:
+        nonlinear_sim.LINEAR_SOLVER = solver
+    lu_err = max(abs(lu.rms(n) / vm.rms(n) - 1) for n in sys.output_labels if n.startswith("a_"))
+    rms_err = max(abs(res.rms(n) / vm.rms(n) - 1) for n in sys.output_labels if n.startswith("a_"))
     nl = vehicle.nonlinear_iosys(sys, t, mounts=mounts, road=z, engine=drive)
     tol = {"rtol": opts.reltol, "atol": opts.abstol}
     ref, (t_ref,) = _timed(
@@ -90,8 +108,11 @@ def main(argv=None):
         ("casadi cvodes, first call (incl. build)", ca_times[0], t_ref / ca_times[0]),
         (f"casadi cvodes, median of {max(1, len(ca_times) - 1)} more", warm, t_ref / warm),
         (f"control.input_output_response RK45, rtol {opts.reltol:g}", t_ref, 1.0),
+        ("casadi cvodes, SX virtual machine (before)", t_vm, t_ref / t_vm),
+        ("casadi cvodes, compiled, LAPACK LU", lu_times[-1], t_ref / lu_times[-1]),
         ("control.input_output_response, defaults", t_def, t_ref / t_def),
     ]
+    print(f"uptime: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
     print(
         f"nonlinear full vehicle ({sys.nstates} states, 3 hydraulic mounts), "
         f"{args.duration:g} s at 1 kHz output ({t.size} points), road + engine at 1500 rpm"
@@ -105,8 +126,10 @@ def main(argv=None):
         f"max |difference| casadi vs RK45 (relative to the peak): a_engine {err_e:.1e}, "
         f"a_body {err_b:.1e}"
     )
-    ok_time, ok_ratio = warm < 2.0, t_ref / warm >= 10.0
-    print(f"targets: < 2 s: {'met' if ok_time else 'MISSED'}; >= 10x: "
+    print(f"RMS of the accelerations against the virtual machine: compiled {rms_err:.1e}, "
+          f"LAPACK LU {lu_err:.1e} (max relative)")  # fmt: skip
+    ok_time, ok_ratio = warm < 0.5, t_ref / warm >= 30.0
+    print(f"targets: < 0.5 s: {'met' if ok_time else 'MISSED'}; >= 30x: "
           f"{'met' if ok_ratio else 'MISSED'}")  # fmt: skip
     return rows
 

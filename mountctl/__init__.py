@@ -14,6 +14,10 @@ Analysis of Hydraulic Engine Mount System*:
 5. the main rubber by finite elements (:mod:`mountctl.fe`), and the paper's studies
    (:mod:`mountctl.studies`, run by ``mountctl reproduce``).
 
+``import mountctl`` is light: the names below and the subpackages are imported when first read
+(PEP 562), so python-control, CasADi, scikit-fem and matplotlib load only when a model,
+solver or plot needs them.
+
 >>> import mountctl
 >>> mount = mountctl.presets.yim2002_mount()          # Tables 2-3, SI units
 >>> round(mount.fluid_resonance_hz, 2)                # Hz
@@ -33,135 +37,125 @@ Analysis of Hydraulic Engine Mount System*:
 True
 """
 
-import sys as _sys
+import importlib as _importlib
 
 from . import _compat as _compat
-from . import (
-    comfort,
-    fe,
-    mount,
-    nonlinear,
-    powertrain,
-    presets,
-    road,
-    vehicle,
-)
-from ._version import __version__
-from .io import load_toml
-from .mount import (
-    Decoupler,
-    DynamicStiffnessResult,
-    Engine,
-    HydraulicMount,
-    RubberMount,
-    TransmissibilityResult,
-    dynamic_stiffness,
-    dynamic_stiffness_plot,
-    engine_response,
-    engine_response_plot,
-    equivalent_damping,
-    friction,
-    hydraulic_mount,
-    linear_dynamic_stiffness,
-    linear_two_port,
-    mount_block,
-    rubber,
-    rubber_mount,
-    track_damping,
-    track_velocity_for_damping,
-    transmissibility,
-    transmissibility_plot,
-)
-from .mount import blocks as _blocks
-from .mount import channels as _channels
-from .mount import engine as _engine
-from .mount import laws as _laws
-from .mount import linear as _linear
-from .mount import params as _params
-from .mount import plots as _plots
-from .mount import results as _results
-from .mount import stiffness as _stiffness
-from .nonlinear import describing as _describing
-from .nonlinear import harmonic_balance as _harmonic_balance
-from .nonlinear import lure as _lure
+from ._version import __version__ as __version__
+
+# public name -> the module it lives in (imported when the name is first read)
+_LAZY = {
+    **dict.fromkeys(
+        [
+            "Decoupler",
+            "DynamicStiffnessResult",
+            "Engine",
+            "HydraulicMount",
+            "RubberMount",
+            "TransmissibilityResult",
+            "dynamic_stiffness",
+            "dynamic_stiffness_plot",
+            "engine_response",
+            "engine_response_plot",
+            "equivalent_damping",
+            "hydraulic_mount",
+            "linear_dynamic_stiffness",
+            "linear_two_port",
+            "mount_block",
+            "rubber_mount",
+            "track_damping",
+            "track_velocity_for_damping",
+            "transmissibility",
+            "transmissibility_plot",
+        ],
+        "mountctl.mount",
+    ),
+    "load_toml": "mountctl.io",
+    "save_toml": "mountctl.io",
+    "stiffness_tf": "mountctl.mount.transfer",
+    "transmissibility_tf": "mountctl.mount.transfer",
+    "sweep": "mountctl.identify",
+    "CavitationWarning": "mountctl.warnings",
+}
+# public modules: the subpackages, and two laws that kept their flat-layout name
+_MODULES = {
+    "comfort": "mountctl.comfort",
+    "fe": "mountctl.fe",
+    "identify": "mountctl.identify",
+    "friction": "mountctl.mount.friction",
+    "mount": "mountctl.mount",
+    "nonlinear": "mountctl.nonlinear",
+    "powertrain": "mountctl.powertrain",
+    "presets": "mountctl.presets",
+    "road": "mountctl.road",
+    "rubber": "mountctl.mount.rubber",
+    "vehicle": "mountctl.vehicle",
+}
 
 _OLD = _compat.install(
     __name__,
     {
         # public modules of the flat layout: their names stay, without a warning
         "channels": (
-            (_channels, _laws, _describing),
+            ("mountctl.mount.channels", "mountctl.mount.laws", "mountctl.nonlinear.describing"),
             ["Channel", "cage_force", "cage_small_signal_stiffness", "first_harmonic_gain",
              "nonlinear_channels"],
             False,
         ),
         "harmonic_balance": (
-            (_harmonic_balance, _describing, _channels, _stiffness),
+            ("mountctl.nonlinear.harmonic_balance", "mountctl.nonlinear.describing",
+             "mountctl.mount.channels", "mountctl.mount.stiffness"),
             ["HBOptions", "PeriodicSolution", "describing_function", "mount_plant",
              "nonlinear_dynamic_stiffness", "solve_periodic"],
             False,
         ),
         "track": (
-            (_laws,),
+            ("mountctl.mount.laws",),
             ["PAPER_TRACK_DAMPING", "TRACK_DAMPING_METHODS", "equivalent_damping", "loss_force",
              "track_damping", "track_velocity_for_damping"],
             False,
         ),
+        "friction": (("mountctl.mount.friction",), None, False),
+        "rubber": (("mountctl.mount.rubber",), None, False),
         # internal modules of the flat layout: a DeprecationWarning names the new place
-        "blocks": ((_blocks,), _blocks.__all__, True),
-        "engine": ((_engine, _results), _engine.__all__, True),
+        "blocks": (("mountctl.mount.blocks",), None, True),
+        "engine": (("mountctl.mount.engine", "mountctl.mount.results"), None, True),
         "frequency": (
-            (_linear, _results),
+            ("mountctl.mount.linear", "mountctl.mount.results"),
             ["DynamicStiffnessResult", "TransmissibilityResult", "linear_dynamic_stiffness",
              "linear_two_port", "transmissibility"],
             True,
         ),
-        "lure": ((_lure,), ["LurePlant"], True),
-        "params": ((_params,), _params.__all__, True),
-        "plots": ((_plots,), _plots.__all__, True),
-        "stiffness": ((_stiffness,), ["dynamic_stiffness"], True),
+        "lure": (("mountctl.nonlinear.lure",), ["LurePlant"], True),
+        "params": (("mountctl.mount.params",), None, True),
+        "plots": (("mountctl.mount.plots",), None, True),
+        "stiffness": (("mountctl.mount.stiffness",), ["dynamic_stiffness"], True),
     },
 )  # fmt: skip
-_sys.modules[f"{__name__}.friction"] = friction
-_sys.modules[f"{__name__}.rubber"] = rubber
 channels = _OLD["channels"]
 harmonic_balance = _OLD["harmonic_balance"]
 track = _OLD["track"]
 
-__all__ = [
-    "Decoupler",
-    "DynamicStiffnessResult",
-    "Engine",
-    "HydraulicMount",
-    "RubberMount",
-    "TransmissibilityResult",
-    "__version__",
-    "channels",
-    "comfort",
-    "dynamic_stiffness",
-    "dynamic_stiffness_plot",
-    "engine_response",
-    "engine_response_plot",
-    "equivalent_damping",
-    "fe",
-    "friction",
-    "harmonic_balance",
-    "hydraulic_mount",
-    "linear_dynamic_stiffness",
-    "linear_two_port",
-    "load_toml",
-    "mount",
-    "mount_block",
-    "nonlinear",
-    "powertrain",
-    "presets",
-    "road",
-    "rubber",
-    "rubber_mount",
-    "track",
-    "track_damping",
-    "track_velocity_for_damping",
-    "transmissibility",
-    "transmissibility_plot",
-    "vehicle",
-]
+__all__ = sorted([*_LAZY, *_MODULES, "__version__", "channels", "harmonic_balance", "track"])
+
+
+def __getattr__(name):
+    """Import a public name, a public module or a subpackage on first use (PEP 562)."""
+    if name in _LAZY:
+        value = getattr(_importlib.import_module(_LAZY[name]), name)
+    elif name in _MODULES:
+        value = _importlib.import_module(_MODULES[name])
+    elif not name.startswith("_"):
+        try:
+            value = _importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

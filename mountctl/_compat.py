@@ -4,12 +4,15 @@ Before the package was laid out along its data flow (``mount/``, ``nonlinear/``)
 mount and the solvers were flat modules (``mountctl.blocks``, ``mountctl.harmonic_balance``,
 ...). :func:`install` registers each old path as a module object that forwards to the new
 homes: the public ones (named in ``mountctl.__all__``) silently, the others with a
-``DeprecationWarning`` that names the new place.
+``DeprecationWarning`` that names the new place. The new homes are named, not imported: each is
+imported when a name is first read through the old path, so that ``import mountctl`` stays
+light.
 """
 
 from __future__ import annotations
 
 import functools
+import importlib
 import sys
 import types
 import warnings
@@ -18,22 +21,30 @@ __all__ = ["deprecated", "install"]
 
 
 class _MovedModule(types.ModuleType):
-    """A module whose names are read from the modules they moved to."""
+    """A module whose names are read from the modules they moved to (imported on first use)."""
 
     def __init__(self, name: str, sources, names, *, warn: bool):
-        super().__init__(name, f"Old path of {', '.join(s.__name__ for s in sources)}.")
-        self.__all__ = list(names)
+        super().__init__(name, f"Old path of {', '.join(sources)}.")
+        self._names = None if names is None else list(names)
         self._sources = tuple(sources)
         self._warn = warn
+
+    @property
+    def __all__(self):
+        """The old module's public names (``None`` given: those of its first new home)."""
+        if self._names is None:
+            self._names = list(importlib.import_module(self._sources[0]).__all__)
+        return self._names
 
     def __getattr__(self, attr):
         if attr.startswith("__"):
             raise AttributeError(attr)
-        for src in self._sources:
+        for src_name in self._sources:
+            src = importlib.import_module(src_name)
             if hasattr(src, attr):
                 if self._warn:
                     warnings.warn(
-                        f"{self.__name__}.{attr} moved to {src.__name__}.{attr}; the old path "
+                        f"{self.__name__}.{attr} moved to {src_name}.{attr}; the old path "
                         "goes in the next release",
                         DeprecationWarning,
                         stacklevel=2,
@@ -53,8 +64,9 @@ def install(package: str, table: dict) -> dict:
     package : str
         The package name, ``"mountctl"``.
     table : dict
-        ``old name -> (sources, names, warn)``: the modules the names now live in, the old
-        module's ``__all__``, and whether reading a name warns.
+        ``old name -> (sources, names, warn)``: the names of the modules the names now live
+        in (imported on first use), the old module's ``__all__`` (``None``: every public name
+        of the first source), and whether reading a name warns.
 
     Returns
     -------

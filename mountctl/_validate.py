@@ -8,7 +8,7 @@ from dataclasses import fields
 
 import numpy as np
 
-__all__: list[str] = []
+__all__: list[str] = []  # private: the limits and checkers are used across the package
 
 
 def _number(name: str, value) -> float:
@@ -53,22 +53,82 @@ def check_fields(obj, rules: dict) -> None:
             object.__setattr__(obj, f.name, rule(f.name, getattr(obj, f.name)))
 
 
-def harmonics_count(value) -> int:
-    """Validate the number of balanced harmonics: an integer >= 1."""
+MAX_HARMONICS = 64
+"""Largest number of balanced harmonics: beyond it a point costs minutes and the memory grows
+with the square of the count, while the mount's spectra have converged long before."""
+
+MAX_RPM = 30_000.0
+"""Largest crankshaft speed, rev/min: well above any road engine (and far from overflow)."""
+
+
+def harmonics_count(value, name: str = "harmonics") -> int:
+    """Validate the number of balanced harmonics: an integer from 1 to :data:`MAX_HARMONICS`."""
     if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"harmonics must be a positive integer, got {value!r}")
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
     if value < 1:
-        raise ValueError(f"harmonics must be a positive integer, got {value!r}")
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    if value > MAX_HARMONICS:
+        raise ValueError(
+            f"{name} = {value!r} exceeds the limit of {MAX_HARMONICS} balanced harmonics"
+        )
     return int(value)
 
 
 def _float_array(value, name: str, unit: str) -> np.ndarray:
+    """``value`` as a float array: real numbers only, never complex, bool or text."""
     if value is None:
         raise ValueError(f"{name} is None: give an array of values in {unit}")
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name} must be real numbers in {unit}, not text: got {value!r}")
     try:
-        return np.atleast_1d(np.asarray(value, dtype=float))
+        raw = np.asarray(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be numbers in {unit}, got {value!r}") from None
+        raise ValueError(f"{name} must be real numbers in {unit}, got {value!r}") from None
+    kind = raw.dtype.kind
+    if kind == "O":  # a ragged or mixed list: check the items one by one
+        items = list(np.ravel(raw))
+        if all(isinstance(x, numbers.Real) and not isinstance(x, bool | np.bool_) for x in items):
+            kind = "f"
+        else:
+            bad = next(
+                x
+                for x in items
+                if not isinstance(x, numbers.Real) or isinstance(x, bool | np.bool_)
+            )
+            raise ValueError(f"{name} must be real numbers in {unit}, got the item {bad!r}")
+    if kind not in "iuf":
+        what = {"c": "complex", "b": "boolean", "U": "text", "S": "text"}.get(kind, raw.dtype)
+        raise ValueError(f"{name} must be real numbers in {unit}, got {what} values {value!r}")
+    try:
+        return np.atleast_1d(raw.astype(float))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be real numbers in {unit}, got {value!r}") from None
+
+
+def finite_values(value, name: str, unit: str) -> np.ndarray:
+    """Return real finite values (any shape, a scalar stays 0-d) as a float array.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The values: real numbers, not complex, bool or text.
+    name : str
+        The argument's name, for the error message.
+    unit : str
+        Their unit, for the error message.
+
+    Returns
+    -------
+    ndarray
+        Float array of the shape of ``value``.
+    """
+    v = _float_array(value, name, unit).reshape(np.shape(value))
+    bad = ~np.isfinite(v)
+    if bad.any():
+        i = np.unravel_index(int(np.flatnonzero(bad)[0]), v.shape) if v.ndim else ()
+        idx = "[" + ", ".join(map(str, i)) + "]" if v.ndim else ""
+        raise ValueError(f"{name}{idx} = {float(v[i])!r} {unit} is not finite")
+    return v
 
 
 def frequency_grid(freq, name: str = "freq") -> np.ndarray:
@@ -85,7 +145,9 @@ def _nonnegative(v: np.ndarray, name: str, unit: str, what: str) -> np.ndarray:
     bad = ~np.isfinite(v) | (v < 0)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise ValueError(f"{name}[{i}] = {v[i]!r} {unit} is not a finite non-negative {what}")
+        raise ValueError(
+            f"{name}[{i}] = {float(v[i])!r} {unit} is not a finite non-negative {what}"
+        )
     return v
 
 
@@ -101,7 +163,9 @@ def _positive_grid(
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         extra = hint if v[i] == 0 else ""
-        raise ValueError(f"{name}[{i}] = {v[i]!r} {unit} is not a finite positive {what}{extra}")
+        raise ValueError(
+            f"{name}[{i}] = {float(v[i])!r} {unit} is not a finite positive {what}{extra}"
+        )
     return v
 
 
@@ -120,7 +184,8 @@ def speed_grid(rpm, name: str = "rpm", *, allow_zero: bool = False) -> np.ndarra
     Parameters
     ----------
     rpm : float or array_like
-        Crankshaft speeds, rev/min (a scalar or a non-empty 1-D array).
+        Crankshaft speeds, rev/min (a scalar or a non-empty 1-D array), at most
+        :data:`MAX_RPM`.
     name : str
         The argument's name, for the error message.
     allow_zero : bool
@@ -131,7 +196,13 @@ def speed_grid(rpm, name: str = "rpm", *, allow_zero: bool = False) -> np.ndarra
     ndarray
         1-D float array, rev/min.
     """
-    return _positive_grid(rpm, name, "rev/min", "speed", allow_zero=allow_zero)
+    r = _positive_grid(rpm, name, "rev/min", "speed", allow_zero=allow_zero)
+    if (r > MAX_RPM).any():
+        i = int(np.flatnonzero(r > MAX_RPM)[0])
+        raise ValueError(
+            f"{name}[{i}] = {float(r[i])!r} rev/min exceeds the limit of {MAX_RPM:.0f} rev/min"
+        )
+    return r
 
 
 def inertia_tensor(name: str, value, size: int = 3) -> np.ndarray:

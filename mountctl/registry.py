@@ -14,20 +14,22 @@ to :meth:`Context.publish`, which saves the figures, adds the headline numbers t
 from __future__ import annotations
 
 import importlib
-import json
 import pkgutil
+import shutil
 import sys
-from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from . import studies
+from . import _rundir, studies
+from ._context import Context, StudyError, figure_markdown, save_figures
+from ._version import __version__
 
 __all__ = [
     "Analysis",
     "Context",
+    "StudyError",
     "analyses",
     "discover",
     "figure_markdown",
@@ -106,219 +108,173 @@ def analyses() -> list[Analysis]:
     return sorted(_REGISTRY.values(), key=lambda a: (a.order, a.name))
 
 
-def _jsonable(value):
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
-def figure_markdown(filename: str, caption: str) -> str:
-    """The Markdown that shows a saved figure with its caption in ``report.md``.
-
-    Parameters
-    ----------
-    filename : str
-        File name of the figure in the output folder.
-    caption : str
-        Caption text.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> figure_markdown("a.png", "A figure")
-    '![A figure](a.png)\\n\\n*A figure*\\n'
-    """
-    return f"![{caption}]({filename})\n\n*{caption}*\n"
-
-
-def save_figures(figures: Mapping, out, *, dpi: int = 120) -> list[Path]:
-    """Save figures as PNG files in a folder and close them.
-
-    Parameters
-    ----------
-    figures : mapping of str to matplotlib.figure.Figure
-        File name to figure, as a study's ``plot`` returns them.
-    out : path-like
-        Output folder, created if missing.
-    dpi : int
-        Resolution, dots per inch.
-
-    Returns
-    -------
-    list of Path
-        The files written.
-    """
-    import matplotlib.pyplot as plt
-
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for filename, fig in figures.items():
-        fig.savefig(out / filename, dpi=dpi)
-        plt.close(fig)
-        paths.append(out / filename)
-    return paths
-
-
-@dataclass
-class Context:
-    """What an analysis gets: output folder, the quick flag, and sinks for results.
-
-    Attributes
-    ----------
-    out : Path
-        Output folder (exists).
-    quick : bool
-        Coarse grids, for a fast check.
-    progress : bool
-        Print progress messages to stderr.
-    summary : dict
-        The nested headline numbers written to ``summary.json``.
-    sections : list of str
-        The Markdown sections of ``report.md``.
-    """
-
-    out: Path
-    quick: bool = False
-    progress: bool = False
-    summary: dict = field(default_factory=dict)
-    sections: list[str] = field(default_factory=list)
-
-    def savefig(self, fig, filename: str, caption: str) -> str:
-        """Save a figure as PNG in the output folder and close it.
-
-        Parameters
-        ----------
-        fig : matplotlib.figure.Figure
-            The figure.
-        filename : str
-            File name in the output folder.
-        caption : str
-            Caption of the figure.
-
-        Returns
-        -------
-        str
-            The Markdown that shows it (:func:`figure_markdown`).
-        """
-        save_figures({filename: fig}, self.out)
-        return figure_markdown(filename, caption)
-
-    def record(self, key: str, value) -> None:
-        """Add a headline number: ``record("mount.fluid_resonance_hz", 11.1)``.
-
-        Parameters
-        ----------
-        key : str
-            Dotted key; each dot opens a nested object of ``summary.json``.
-        value : float, array_like, dict or None
-            The value (SI units, as the key says); NumPy values become JSON numbers.
-        """
-        node = self.summary
-        parts = key.split(".")
-        for p in parts[:-1]:
-            node = node.setdefault(p, {})
-            if not isinstance(node, dict):
-                raise ValueError(f"summary key {key!r} collides with a value at {p!r}")
-        node[parts[-1]] = _jsonable(value)
-
-    def report(self, markdown: str) -> None:
-        """Append a Markdown section to ``report.md``.
-
-        Parameters
-        ----------
-        markdown : str
-            The section.
-        """
-        self.sections.append(markdown.strip() + "\n")
-
-    def publish(self, summary: Mapping, figures: Mapping, sections: Iterable[str]) -> None:
-        """Record a study's headline numbers, save its figures and append its report.
-
-        Parameters
-        ----------
-        summary : mapping of str to value
-            Dotted keys and values, see :meth:`record`.
-        figures : mapping of str to Figure
-            File name in the output folder to figure; each is saved and closed.
-        sections : iterable of str
-            Markdown sections, see :meth:`report`; they show the figures by file name.
-        """
-        for key, value in summary.items():
-            self.record(key, value)
-        save_figures(figures, self.out)
-        for section in sections:
-            self.report(section)
-
-    def log(self, message: str) -> None:
-        """Progress message, on a terminal only.
-
-        Parameters
-        ----------
-        message : str
-            One line.
-        """
-        if self.progress:
-            print(message, file=sys.stderr, flush=True)
-
-
-def run_all(out: Path, *, quick: bool = False, only=None, progress=None) -> Context:
-    """Run the registered analyses (or those named in ``only``) and write the outputs.
-
-    Parameters
-    ----------
-    out : path-like
-        Output folder, created if missing: PNG figures, ``summary.json``, ``report.md``.
-    quick : bool
-        Coarse grids, for a fast check.
-    only : sequence of str, optional
-        Names of the analyses to run (default: all); an unknown name raises.
-    progress : bool, optional
-        Progress messages on stderr (default: when stderr is a terminal).
-
-    Returns
-    -------
-    Context
-        With the summary and the report sections.
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    out = Path(out)
+def _select(only) -> list[Analysis]:
     todo = analyses()
     if only:
         names = {a.name for a in todo}
         unknown = [n for n in only if n not in names]
         if unknown:
-            raise ValueError(f"unknown analysis {unknown[0]!r}; known: {sorted(names)}")
+            raise ValueError(f"unknown analysis {unknown[0]!r} in only; known: {sorted(names)}")
         todo = [a for a in todo if a.name in only]
-    out.mkdir(parents=True, exist_ok=True)
-    if progress is None:
-        progress = sys.stderr.isatty()
-    ctx = Context(out=out, quick=quick, progress=progress)
-    ctx.report(
+    return todo
+
+
+def _check_out(out: Path, state: str, only, force: bool) -> None:
+    if state == "foreign" and not force:
+        raise ValueError(
+            f"out {str(out)!r} is a non-empty folder that is not a mountctl output: choose "
+            "another folder, or pass --force (force=True) to replace it"
+        )
+    if state == "legacy" and only and not force:
+        raise ValueError(
+            f"out {str(out)!r} was written by an older mountctl without a run manifest, so "
+            "--only cannot carry its other studies over: run all studies once, or pass --force "
+            "(force=True) to keep only these"
+        )
+
+
+def _header(quick: bool) -> str:
+    return (
         "# mountctl: reproduction of Yim, Choi, Lee, *A Computer Simulation Method for Dynamic "
         "Analysis of Hydraulic Engine Mount System*\n\n"
         + ("Quick run (coarse grids).\n" if quick else "")
     )
-    for i, a in enumerate(todo, 1):
-        ctx.log(f"[{i}/{len(todo)}] {a.title} ...")
-        ctx.report(f"## {a.title}")
-        a.run(ctx)
-        _write(ctx)  # after each analysis: a late failure keeps the earlier results
-    ctx.log(f"wrote {out / 'report.md'} and {out / 'summary.json'}")
+
+
+def _run_one(a: Analysis, build: Path, quick: bool, progress: bool, run_id: str) -> dict:
+    sub = Context(out=build, quick=quick, progress=progress)
+    t = time.perf_counter()
+    try:
+        a.run(sub)
+    except Exception as exc:
+        raise StudyError(a.name, exc) from exc
+    return {
+        "title": a.title,
+        "summary": sub.entries,
+        "figures": sub.figures,
+        "report": sub.sections,
+        "seconds": round(time.perf_counter() - t, 3),
+        "date": _rundir.now(),
+        "quick": quick,
+        "run_id": run_id,
+        "carried_over": False,
+    }
+
+
+def _assemble(ctx: Context, studies: dict, meta: dict) -> None:
+    for entry in studies.values():
+        ctx.report(f"## {entry['title']}")
+        for key, value in entry["summary"].items():
+            ctx.record(key, value)
+        ctx.figures.extend(entry["figures"])
+        ctx.sections.extend(entry["report"])
+    ctx.record("meta", meta)
+
+
+def run_all(
+    out, *, quick: bool = False, only=None, progress=None, verbose: bool = False, force=False
+) -> Context:
+    """Run the registered analyses (or those named in ``only``) and write the outputs.
+
+    The run is built in a sibling folder and replaces ``out`` atomically when it is complete
+    (:mod:`mountctl._rundir`): a kill at any moment leaves the previous run or the new one.
+    With ``only``, the other studies' figures, summary entries and report sections are carried
+    over from the previous run. If a study raises, the studies finished before it are kept
+    (the rest carried over) and :class:`StudyError` names it.
+
+    Parameters
+    ----------
+    out : path-like
+        Output folder: PNG figures, ``summary.json`` (with a ``meta`` object: versions, quick,
+        date, wall time, each study's time) and ``report.md``. Missing, empty or a previous
+        mountctl output; any other folder is refused unless ``force``.
+    quick : bool
+        Coarse grids, for a fast check.
+    only : sequence of str, optional
+        Names of the analyses to run (default: all); an unknown name raises.
+    progress : bool, optional
+        Live progress on stderr (default: when stderr is a terminal).
+    verbose : bool
+        One line per finished study (with its time) and a closing line on stderr.
+    force : bool
+        Replace a non-empty folder that is not a mountctl output.
+
+    Returns
+    -------
+    Context
+        With the summary and the report sections; ``out`` is the output folder.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    t0 = time.perf_counter()
+    out = _rundir.out_path(out)
+    todo = _select(only)
+    state = _rundir.kind(out)
+    _check_out(out, state, only, force)
+    previous = (_rundir.read_manifest(out) or {}).get("studies", {}) if state == "run" else {}
+    progress = sys.stderr.isatty() if progress is None else progress
+    _rundir.remove_abandoned(out)
+    build = _rundir.new_build(out)
+    run_id = build.name[len(out.name) + 1 :]
+    done: dict = {}
+    failure = None
+    try:
+        for i, a in enumerate(todo, 1):
+            if progress:
+                print(
+                    f"\r\x1b[K[{i}/{len(todo)}] {a.name} ...", end="", file=sys.stderr, flush=True
+                )
+            try:
+                done[a.name] = _run_one(a, build, quick, progress, run_id)
+            except StudyError as exc:
+                failure = exc
+                break
+            if verbose:
+                pre = "\r\x1b[K" if progress else ""
+                print(
+                    f"{pre}mountctl: {a.name} done in {done[a.name]['seconds']:.1f} s",
+                    file=sys.stderr,
+                )
+        if failure is not None and not done:
+            raise failure
+        studies = {}
+        for a in analyses():
+            if a.name in done:
+                studies[a.name] = done[a.name]
+            elif a.name in previous:
+                entry = dict(previous[a.name], carried_over=True)
+                entry["figures"] = _rundir.carry_figures(entry, out, build)
+                studies[a.name] = entry
+        ctx = Context(out=build, quick=quick, progress=progress)
+        ctx.report(_header(quick))
+        meta = {
+            "mountctl": __version__,
+            "versions": _rundir.versions(),
+            "quick": quick,
+            "date": _rundir.now(),
+            "wall_time_s": round(time.perf_counter() - t0, 3),
+            "run_id": run_id,
+            "failed": failure.study if failure else None,
+            "studies": {
+                n: {k: e.get(k) for k in ("seconds", "date", "quick", "run_id", "carried_over")}
+                for n, e in studies.items()
+            },
+        }
+        _assemble(ctx, studies, meta)
+        _rundir.write_run(build, ctx.summary, "\n".join(ctx.sections), studies)
+        _rundir.commit(build, out)
+    finally:
+        if build.exists():
+            shutil.rmtree(build, ignore_errors=True)
+    ctx.out = out
+    if failure is not None:
+        raise failure
+    if verbose:
+        carried = len(studies) - len(done)
+        print(
+            f"mountctl: wrote {out} ({len(done)} run, {carried} carried over, "
+            f"{time.perf_counter() - t0:.1f} s)",
+            file=sys.stderr,
+        )
     return ctx
-
-
-def _write(ctx: Context) -> None:
-    (ctx.out / "summary.json").write_text(json.dumps(ctx.summary, indent=2, sort_keys=True) + "\n")
-    (ctx.out / "report.md").write_text("\n".join(ctx.sections))

@@ -111,7 +111,7 @@ def test_pressure_sign_and_static_value(mount):
 
 def test_transmissibility_viscous_rubber_closed_form(rubber):
     mass, f_ref = 75.0, 10.0
-    blk = rubber_mount(rubber, reference_frequency=f_ref)
+    blk = rubber_mount(rubber, rubber="viscous", reference_frequency=f_ref)
     k, c = rubber.k_rubber, rubber.k_rubber * rubber.eta_rubber / (2 * math.pi * f_ref)
     base = ct.ss([], [], [], np.eye(2), name="base", inputs=["xb", "vb"], outputs=["xb", "vb"])
     sys = ct.interconnect(

@@ -1,6 +1,4 @@
 import json
-import subprocess
-import sys
 
 import pytest
 
@@ -20,31 +18,18 @@ def test_reproduce_quick_linear(tmp_path):
     assert "linear_dynamic_stiffness.png" in (tmp_path / "report.md").read_text()
 
 
-def test_bad_arguments_give_one_line_errors(tmp_path):
-    r = subprocess.run(
-        [sys.executable, "-m", "mountctl.cli", "reproduce"], capture_output=True, text=True
-    )
-    assert r.returncode != 0 and "Traceback" not in r.stderr and "--out" in r.stderr
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mountctl.cli",
-            "reproduce",
-            "--out",
-            str(tmp_path),
-            "--only",
-            "nosuch",
-        ],
-        capture_output=True,
-        text=True,
-    )
-    assert r.returncode == 1 and "Traceback" not in r.stderr
-    assert r.stderr.strip().count("\n") == 0 and "nosuch" in r.stderr
+def test_bad_arguments_give_one_line_errors(tmp_path, capsys):
+    with pytest.raises(SystemExit) as info:
+        cli.main(["reproduce"])
+    err = capsys.readouterr().err
+    assert info.value.code != 0 and "Traceback" not in err and "--out" in err
+    assert cli.main(["reproduce", "--out", str(tmp_path / "o"), "--only", "nosuch"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.strip().count("\n") == 0 and "nosuch" in err
 
 
-def test_help_lists_subcommands():
-    r = subprocess.run(
-        [sys.executable, "-m", "mountctl.cli", "--help"], capture_output=True, text=True
-    )
-    assert r.returncode == 0 and "reproduce" in r.stdout and "list" in r.stdout
+def test_help_lists_subcommands(capsys):
+    with pytest.raises(SystemExit) as info:
+        cli.main(["--help"])
+    out = capsys.readouterr().out
+    assert info.value.code == 0 and "reproduce" in out and "list" in out

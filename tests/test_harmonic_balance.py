@@ -93,9 +93,10 @@ def test_one_term_fast_path_equals_aft_h1(mount):
         np.broadcast_to(g_yw.reshape(4, 2, 1)[None], (2, 4, 2, 1))
         * np.stack([np.zeros((2, 4)), -1j * np.repeat(a[:, None], 4, 1)], -1)[..., None]
     )
-    y, _ = _solve_aft(plant, r, g_yu.reshape(4, 2, 1, 1), (0, 1), 1024, HBOptions())
-    y_fast = fast.chamber_gain * (-1j * a[:, None]) * (1j * 2 * math.pi * f)
-    assert np.allclose(y[..., 1, 0], y_fast, rtol=1e-6)
+    for method in ("batched", "batched-vm", "rootfinder"):
+        y, _, _ = _solve_aft(plant, r, g_yu.reshape(4, 2, 1, 1), (0, 1), 1024, HBOptions(), method)
+        y_fast = fast.chamber_gain * (-1j * a[:, None]) * (1j * 2 * math.pi * f)
+        assert np.allclose(y[..., 1, 0], y_fast, rtol=1e-6)
 
 
 def test_converges_with_harmonics(mount):
@@ -226,11 +227,21 @@ def test_paper_headline_near_300_rpm(mount, rubber, engine):
     assert rpm[np.argmax(r.displacement)] == pytest.approx(f_n * 60 / 2, rel=0.01)
 
 
-def test_non_convergence_raises_with_context(mount):
+def test_non_convergence_raises_with_context(mount, monkeypatch):
     with pytest.raises(
         ValueError, match=r"did not converge at 10 Hz, amplitude 0.002 m .*residual"
     ):
-        nonlinear_dynamic_stiffness(mount, [10.0], [2e-3], 5, HBOptions(max_iter=1, tol=1e-14))
+        nonlinear_dynamic_stiffness(mount, [10.0], [2e-3], 1, HBOptions(max_iter=1, tol=1e-14))
+    # the batched AFT Newton: a point whose residual stays large, even after continuation
+    from mountctl.nonlinear import batched
+
+    def stalled(prob, x, r, g, svec, n, tol, max_iter, accept):
+        return np.full(x.shape[0], 1.0), np.zeros_like(x), np.zeros(x.shape[0], bool)
+
+    monkeypatch.setattr(batched, "_newton", stalled)
+    where = r"at 10 Hz, amplitude 0.002 m \(harmonics=5\).*residual 1"
+    with pytest.raises(ValueError, match=where):
+        nonlinear_dynamic_stiffness(mount, [10.0], [2e-3], 5)
 
 
 def test_bad_inputs(mount, engine):

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import mountctl
+import mountctl.cli
 
 
 @pytest.mark.parametrize("bad", [0, -2, 1.7, "3", True])
@@ -57,7 +58,7 @@ def test_parameter_consistency(mount):
 
 
 def test_clear_messages(mount, engine):
-    with pytest.raises(ValueError, match="freq must be numbers in Hz"):
+    with pytest.raises(ValueError, match="freq must be real numbers in Hz"):
         mountctl.dynamic_stiffness(mount, "abc")
     with pytest.raises(ValueError, match="freq is None"):
         mountctl.dynamic_stiffness(mount, None)
@@ -100,12 +101,8 @@ def test_cli_version_module_and_no_dir_on_bad_only(tmp_path):
     )
     assert r.returncode == 0 and r.stdout.startswith("mountctl ")
     out = tmp_path / "never"
-    r = subprocess.run(
-        [sys.executable, "-m", "mountctl", "reproduce", "--out", str(out), "--only", "bogus"],
-        capture_output=True,
-        text=True,
-    )
-    assert r.returncode == 1 and not out.exists()
+    assert mountctl.cli.main(["reproduce", "--out", str(out), "--only", "bogus"]) == 1
+    assert not out.exists()
 
 
 def test_result_method_labels(mount, rubber):

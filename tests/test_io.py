@@ -1,6 +1,7 @@
 """Reading parameter files: every malformed file is a ValueError naming the file."""
 
 import dataclasses
+import warnings
 
 import pytest
 
@@ -68,3 +69,54 @@ def test_non_utf8_and_oversized_and_missing_files(tmp_path):
 def test_an_endless_file_is_not_read_to_the_end():
     with pytest.raises(ValueError, match="/dev/zero: larger than"):
         load_toml("/dev/zero")
+
+
+def test_save_toml_round_trips_every_kind(tmp_path):
+    from mountctl.io import save_toml
+
+    mount = dataclasses.replace(
+        mountctl.presets.yim2002_mount(friction=0.03),
+        decoupler=mountctl.presets.assumed_decoupler(),
+    )
+    for obj in (mount, mountctl.presets.yim2002_engine(), mountctl.presets.yim2002_rubber_mount()):
+        p = save_toml(obj, tmp_path / "p.toml", comment="a\nb")
+        assert load_toml(p) == obj
+    with pytest.raises(ValueError, match="save_toml writes"):
+        save_toml({"k_rubber": 1.0}, tmp_path / "x.toml")
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "likely"),
+    [
+        ("track_area", 9.0, "mm^2"),
+        ("chamber_area", 1e-9, ""),
+        ("track_length", 125.0, "mm"),
+        ("track_diameter", 1e-5, ""),
+        ("k_rubber", 393.0, "N/mm"),
+        ("k_bulge", 1e9, ""),
+    ],
+)
+def test_implausible_units_warn_naming_field_value_and_unit(tmp_path, field, value, likely):
+    from mountctl.io import save_toml
+
+    mount = mountctl.presets.yim2002_mount()
+    p = save_toml(mount, tmp_path / "m.toml")
+    text = p.read_text().replace(f"{field} = {getattr(mount, field)!r}", f"{field} = {value!r}")
+    p.write_text(text)
+    # a valid set warns; one that also fails validation (area ordering) carries the hint in
+    # its error
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        try:
+            load_toml(p)
+            msg = str(record[0].message) if record else ""
+        except ValueError as exc:
+            msg = str(exc)
+    assert field in msg and repr(value) in msg and likely in msg and "plausible" in msg
+
+
+def test_plausible_file_does_not_warn(tmp_path):
+    from mountctl.io import save_toml
+
+    p = save_toml(mountctl.presets.yim2002_mount(), tmp_path / "m.toml")
+    load_toml(p)  # warnings are errors under pytest

@@ -6,6 +6,20 @@ into ``mountctl/nonlinear``. Every numeric value of today's quick summary must e
 1e-9 relative (1e-15 absolute for zeros), with the same keys, and every study must write the
 same figures. The exceptions, each with its tolerance and its reason, are in :data:`CHANGED`.
 
+Regenerated in the change of the causal rubber: the four-state constant-loss ladder
+(``"prony"``, now the default of the blocks and of ``full_vehicle``) replaced the 11-branch
+ladder and the viscous default. These keys were replaced by the new run's values:
+
+* ``vehicle.class_c.body_wk_rms_m_s2.hydraulic`` 0.372122 -> 0.378521 (+1.72 %) and ``.rubber``
+  0.400188 -> 0.424610 (+6.10 %): the class C spectra use ``full_vehicle``'s default rubber,
+  which was ``"viscous"`` (a loss factor growing with frequency, 0.77 at 100 Hz, over-damping
+  the mounts above 10 Hz) and is now the constant-loss ladder;
+* ``vehicle.run_up.{quarter_car,rigid}.{hydraulic,rubber}_peak_displacement_m``
+  +0.50 %, +0.79 %, +0.49 %, +0.51 %: the run-up asks for ``"prony"``, now the four-branch
+  fit (loss angle within 0.12 deg of atan(eta) instead of within 10 % in the loss factor).
+
+The headline rough-road runs pass ``rubber="viscous"`` explicitly and did not move.
+
 The default run covers the studies that take seconds (FE rubber, linear and nonlinear mount,
 powertrain: about 12 s); the whole reproduction with the vehicle (about 20 s more) is marked
 slow. The paper's headline results are asserted on the same runs.
@@ -34,6 +48,12 @@ CHANGED: dict[str, tuple[float, str]] = {
         "the amplitude-dependent powertrain response is now solve_periodic on the powertrain "
         "plant instead of the powertrain's own fixed-point iteration, which stopped at a "
         "relative change of 1e-8 (tol=1e-8); the two converged answers differ by 4e-10",
+    ),
+    "dynamic_stiffness.one_term_max_error[1]": (
+        1e-8,
+        "the batched Newton of the AFT balance replaced the per-point rootfinder, both "
+        "converged to tol 1e-10 (stiffnesses agree to 2e-10); this key is a difference of two "
+        "stiffnesses (H = 1 against H = 11), which amplifies that by about 100",
     ),
 }
 """Keys allowed to differ from the reference: key -> (relative tolerance, reason)."""
@@ -121,7 +141,7 @@ def fast_run(tmp_path_factory):
 
 def test_fast_studies_match_the_reference(fast_run):
     _, summary = fast_run
-    assert set(summary) == {s for name in FAST for s in STUDIES[name][0]}
+    assert set(summary) - {"meta"} == {s for name in FAST for s in STUDIES[name][0]}
     bad = _differences(summary, FAST)
     assert not bad, "\n".join(bad)
 
@@ -169,7 +189,7 @@ def test_full_quick_reproduction_matches_the_reference(tmp_path):
     assert cli.main(["reproduce", "--out", str(tmp_path), "--quick"]) == 0
     plt.close("all")
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert set(summary) == set(REFERENCE)
+    assert set(summary) - {"meta"} == set(REFERENCE)  # meta: versions, date, wall time
     bad = _differences(summary, STUDIES)
     assert not bad, "\n".join(bad)
     want = {f for _, figures in STUDIES.values() for f in figures}

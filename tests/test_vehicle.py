@@ -155,7 +155,7 @@ def test_full_vehicle_without_powertrain_matches_two_quarter_cars_in_heave():
     # identical front/rear corners and a CG in the middle: heave, pitch and roll uncouple
     c = vehicle.Corner(20e3, 1500.0, 40.0, 200e3)
     v = vehicle.FullVehicleParams(1200.0, 400.0, 1500.0, 1.35, 1.35, 1.5, 1.5, c, c)
-    full = vehicle.full_vehicle(v)
+    full = vehicle.full_vehicle(v, powertrain=None)
     qc = vehicle.quarter_car(300.0, 40.0, 20e3, 1500.0, 200e3)
     heave = np.sort_complex(ct.poles(qc))
     got = ct.poles(full)
@@ -225,3 +225,34 @@ def test_open_track_exposes_channels(qc, engine, mount):
         "f_track_mount2",
         "f_track_mount3",
     ]
+
+
+def test_full_vehicle_records_its_wheelbase_for_the_road_functions():
+    v = vehicle.default_full_vehicle()
+    sys = vehicle.full_vehicle(v, powertrain=None)
+    f = [0.5, 1.0, 2.0]
+    given = vehicle.road_psd_response(sys, "a_body", f, 10.0, wheelbase=v.wheelbase)
+    own = vehicle.road_psd_response(sys, "a_body", f, 10.0)
+    np.testing.assert_array_equal(own[1], given[1])
+    h = vehicle.road_transfer(sys, "z_body", f, 10.0)
+    np.testing.assert_array_equal(
+        h.complex, vehicle.road_transfer(sys, "z_body", f, 10.0, wheelbase=v.wheelbase).complex
+    )
+
+
+def test_full_vehicle_without_a_powertrain_says_so():
+    v = vehicle.default_full_vehicle()
+    with pytest.warns(UserWarning, match="without a powertrain"):
+        sys = vehicle.full_vehicle(v)
+    assert "f_engine" not in sys.input_labels
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        vehicle.full_vehicle(v, powertrain=None)  # on purpose: no warning
+
+
+def test_two_axles_without_wheelbase_raise_a_plain_message():
+    p = vehicle.default_half_car()
+    with pytest.raises(ValueError, match="no wheelbase"):
+        vehicle.road_transfer(vehicle.half_car(p), "z_body", [1.0], 10.0)

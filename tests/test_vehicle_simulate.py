@@ -224,3 +224,21 @@ def test_half_car_nonlinear_small_road_is_linear(mount):
     lin = vehicle.simulate_linear(vehicle.half_car(p, e, mount), t, road=z)
     for name in ("a_engine", "a_body", "f_mount2"):
         assert np.max(np.abs(nl[name] - lin[name])) < 5e-3 * lin.peak(name), name
+
+
+def test_compiled_rhs_equals_the_virtual_machine(qc_kw, mount, engine, monkeypatch):
+    from mountctl.vehicle import nonlinear_sim
+
+    sys = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="open")
+    t = np.arange(0.0, 0.3, 1e-3)
+    kw = {"mounts": mount, "road": _rough(t + 0.8), "engine": vehicle.EngineDrive(engine, 1500.0)}
+    fast = vehicle.simulate_nonlinear(sys, t, **kw)
+    monkeypatch.setenv("MOUNTCTL_NO_COMPILE", "1")
+    ref = vehicle.simulate_nonlinear(sys, t, **kw)
+    for name in ("a_engine", "a_body", "v_chamber_mount"):
+        assert fast.rms(name) == pytest.approx(ref.rms(name), rel=1e-9), name
+        assert np.max(np.abs(fast[name] - ref[name])) < 1e-9 * np.max(np.abs(ref[name]))
+    # another linear solver for CVODES's Newton matrix: the same answer to the tolerance
+    monkeypatch.setattr(nonlinear_sim, "LINEAR_SOLVER", "lapacklu")
+    lu = vehicle.simulate_nonlinear(sys, t, **kw)
+    assert lu.rms("a_engine") == pytest.approx(ref.rms("a_engine"), rel=1e-5)

@@ -6,6 +6,9 @@ the modules found here, so a new command is a new module. ``mountctl reproduce -
 [--quick] [--only NAME...]`` runs the registered analyses (:mod:`mountctl.registry`),
 ``mountctl list`` lists them.
 
+Errors end the command with one line on stderr: exit status 1 for an error, 130 for Ctrl-C;
+``--debug`` (before or after the command) shows the traceback instead.
+
 >>> main(["list"])  # doctest: +ELLIPSIS
 rubber_fe                Main rubber by finite elements (Tables 1-2, Figs. 2-3)
 ...
@@ -48,6 +51,7 @@ def _parser(mods) -> argparse.ArgumentParser:
         description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
     )
     p.add_argument("--version", action="version", version=f"mountctl {__version__}")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an error")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for mod in mods:
         sp = sub.add_parser(
@@ -57,6 +61,9 @@ def _parser(mods) -> argparse.ArgumentParser:
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         mod.add_arguments(sp)
+        sp.add_argument(
+            "--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+        )
         sp.set_defaults(_run=mod.run)
     return p
 
@@ -72,14 +79,34 @@ def main(argv=None) -> int:
     Returns
     -------
     int
-        Exit status: 0 on success, 1 on an error the command reports, 2 without a command.
+        Exit status: 0 on success, 1 on an error, 2 without a command (or on a bad option),
+        130 on Ctrl-C.
     """
     parser = _parser(commands())
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help()
         return 2
-    return args._run(args)
+    try:
+        return args._run(args)
+    except KeyboardInterrupt:
+        if args.debug:
+            raise
+        print("\nmountctl: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        if args.debug:
+            raise
+        print(f"mountctl: error: {_one_line(exc)}", file=sys.stderr)
+        return 1
+
+
+def _one_line(exc: BaseException) -> str:
+    """The error as one line; the type is shown unless it is a ValueError or OSError."""
+    text = " ".join(str(exc).split())
+    if text and (isinstance(exc, ValueError | OSError) or hasattr(exc, "study")):
+        return text
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -12,7 +12,11 @@ NAME = "reproduce"
 HELP = "run every registered analysis of the paper; write figures, summary.json, report.md"
 DESCRIPTION = (
     "Run the registered analyses of the paper and write PNG figures, summary.json (headline "
-    "numbers) and report.md into --out."
+    "numbers, and a meta object: versions, date, wall time) and report.md into --out.\n\n"
+    "The run is built next to --out and replaces it in one step when complete, so an "
+    "interrupted run leaves the previous one intact; --only carries the other studies over "
+    "from the previous run. One line per finished study and a closing line go to stderr "
+    "(--quiet silences them); on a terminal a live progress line shows the running study."
 )
 
 
@@ -24,11 +28,22 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser.
     """
-    parser.add_argument("--out", required=True, help="output folder (created if missing)")
+    parser.add_argument(
+        "--out", required=True, help="output folder (created if missing, replaced atomically)"
+    )
     parser.add_argument("--quick", action="store_true", help="coarse grids, for a fast check")
     parser.add_argument(
-        "--only", nargs="+", metavar="NAME", help="run only these analyses (see `mountctl list`)"
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="run only these analyses (see `mountctl list`); the others are carried over",
     )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="replace --out even if it is a non-empty folder that is not a mountctl output",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress or log lines")
 
 
 def run(args) -> int:
@@ -37,16 +52,27 @@ def run(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        ``out``, ``quick`` and ``only``.
+        ``out``, ``quick``, ``only``, ``force``, ``quiet`` and ``debug``.
 
     Returns
     -------
     int
-        0, or 1 on a bad analysis name or an unwritable folder.
+        0, or 1 on a bad analysis name, an unusable folder or a failed study (one line on
+        stderr naming it; the traceback with ``--debug``).
     """
+    quiet = getattr(args, "quiet", False)
     try:
-        registry.run_all(args.out, quick=args.quick, only=args.only)
-    except (ValueError, OSError) as exc:
-        print(f"mountctl: error: {exc}", file=sys.stderr)
+        registry.run_all(
+            args.out,
+            quick=args.quick,
+            only=args.only,
+            progress=False if quiet else None,
+            verbose=not quiet,
+            force=getattr(args, "force", False),
+        )
+    except (ValueError, OSError, registry.StudyError) as exc:
+        if getattr(args, "debug", False):
+            raise
+        print(f"mountctl: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     return 0

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from .result import FEResult
-
 __all__ = ["deformed_shape_plot", "mesh_plot"]
 
 _COLORS = {
@@ -31,8 +29,13 @@ def _ax(ax):
     return ax
 
 
+def _is_result(obj) -> bool:
+    """An FEResult (duck-typed: :mod:`mountctl.fe.result` imports this module)."""
+    return all(hasattr(obj, a) for a in ("case", "mesh", "displacement", "stiffness"))
+
+
 def _mesh_of(obj):
-    if isinstance(obj, FEResult):
+    if _is_result(obj):
         return obj.mesh
     if hasattr(obj, "mesh") and callable(obj.mesh):
         return obj.mesh()
@@ -114,7 +117,7 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     -------
     Axes
     """
-    if not isinstance(result, FEResult):
+    if not _is_result(result):
         raise ValueError(f"result must be an FEResult, got {result!r}")
     valid = ("pressure", "displacement")
     if quantity not in valid:

@@ -10,14 +10,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..mount.results import _Result
 from .cases import _UNITS
 from .material import RubberMaterial
+from .plots import deformed_shape_plot
 
 __all__ = ["FEResult"]
 
 
-@dataclass(frozen=True, eq=False)
-class FEResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class FEResult(_Result):
     """Finite element solution of one load case for a unit input.
 
     Attributes
@@ -82,6 +84,34 @@ class FEResult:
     formulation: str
     harmonic: str
     solve_time: float
+
+    _plotter = staticmethod(deformed_shape_plot)
+
+    @property
+    def complex(self) -> complex:
+        """K*, in :attr:`units` (python-control's name; alias ``stiffness``)."""
+        return self.stiffness
+
+    def _summary(self):
+        f = "quasi-static" if self.frequency is None else f"{self.frequency:g} Hz"
+        return [
+            f"{type(self.geometry).__name__}, case={self.case!r}, {self.formulation}, "
+            f"{self.harmonic}, {f}",
+            f"K* = {self.storage_stiffness:.6g} {self.units} (1 + {self.loss_factor:.4g} i); "
+            f"{self.n_dofs} dofs, mesh size {self.mesh_size:g} m, {self.solve_time:.2g} s",
+        ]
+
+    def _columns(self):
+        """One row per mesh vertex: ``r_m, z_m``, the displacement per unit input
+        (``{component}_real_m, {component}_imag_m``) and ``pressure_real_pa, pressure_imag_pa``."""
+        r, z = np.asarray(self.mesh.p)
+        cols = {"r_m": r, "z_m": z}
+        for name, u in zip(self.components, self.displacement, strict=True):
+            cols[f"{name}_real_m"], cols[f"{name}_imag_m"] = u.real, u.imag
+        if self.pressure is not None:
+            cols["pressure_real_pa"] = self.pressure.real
+            cols["pressure_imag_pa"] = self.pressure.imag
+        return cols
 
     @property
     def storage_stiffness(self) -> float:

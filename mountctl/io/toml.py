@@ -1,14 +1,19 @@
-"""Parameter sets as TOML files (SI units)."""
+"""Parameter sets as TOML files (SI units): read with :func:`load_toml`, written with
+:func:`save_toml`. Values far outside the plausible SI range of their quantity (an area in mm^2,
+a stiffness in N/mm) are read but draw a :class:`UserWarning` naming the field and the likely
+unit."""
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
+import warnings
 from pathlib import Path
 
 from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
-__all__ = ["MAX_TOML_BYTES", "load_toml"]
+__all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
 
 MAX_TOML_BYTES = 1 << 20
 """Largest parameter file read, bytes (1 MiB; a parameter set is a few hundred bytes)."""
@@ -19,6 +24,43 @@ _KINDS = {
     "engine": Engine,
     "decoupler": Decoupler,
 }
+
+
+# field -> (quantity, SI unit, low, high, unit the value likely is in when too large or too small)
+_AREA = ("an area", "m^2", 1e-7, 0.1, "mm^2", "")
+_LENGTH = ("a length", "m", 1e-3, 1.0, "mm", "")
+_STIFFNESS = ("a stiffness", "N/m", 1e3, 1e8, "", "N/mm")
+_PLAUSIBLE = {
+    "chamber_area": _AREA,
+    "track_area": _AREA,
+    "area": _AREA,
+    "track_length": _LENGTH,
+    "track_diameter": _LENGTH,
+    "crank_radius": _LENGTH,
+    "rod_length": _LENGTH,
+    "k_rubber": _STIFFNESS,
+    "k_bulge": _STIFFNESS,
+    "k_horizontal": _STIFFNESS,
+}
+
+
+def _unit_hints(table: dict, where: str) -> list[str]:
+    """One message per value outside the plausible SI range of its quantity."""
+    out = []
+    for name, value in table.items():
+        rule = _PLAUSIBLE.get(name)
+        if rule is None or isinstance(value, bool) or not isinstance(value, int | float):
+            continue
+        what, unit, low, high, big, small = rule
+        if low <= abs(value) <= high:
+            continue
+        likely = big if abs(value) > high else small
+        hint = f"; it looks like {likely}" if likely else ""
+        out.append(
+            f"{where}: {name} = {value!r} is outside the plausible range {low:g}-{high:g} "
+            f"{unit} for {what} (the file is in SI units){hint}"
+        )
+    return out
 
 
 def _build(cls, table, where: str):
@@ -40,10 +82,15 @@ def _build(cls, table, where: str):
     values = dict(table)
     if cls is HydraulicMount and "decoupler" in values:
         values["decoupler"] = _build(Decoupler, values["decoupler"], f"{where}.decoupler")
+    hints = _unit_hints(table, where)
     try:
-        return cls(**values)
+        built = cls(**values)
     except ValueError as exc:
-        raise ValueError(f"{where}: {exc}") from None
+        more = "".join(f"\n  {h}" for h in hints)
+        raise ValueError(f"{where}: {exc}{more}") from None
+    for h in hints:  # a valid set with implausible values: warn, naming the likely unit
+        warnings.warn(h, UserWarning, stacklevel=3)
+    return built
 
 
 def load_toml(path, kind: str | None = None):
@@ -65,6 +112,12 @@ def load_toml(path, kind: str | None = None):
     Returns
     -------
     HydraulicMount, RubberMount, Engine or Decoupler
+
+    Warns
+    -----
+    UserWarning
+        For an area outside 1e-7-0.1 m^2, a length outside 1e-3-1 m or a stiffness outside
+        1e3-1e8 N/m, naming the field, its value and the likely unit (mm^2, mm, N/mm).
 
     Raises
     ------
@@ -118,3 +171,76 @@ def _read(path: Path) -> dict:
         raise ValueError(f"{path}: not valid TOML: {exc}") from None
     except RecursionError:
         raise ValueError(f"{path}: nested too deeply to be a parameter file") from None
+
+
+def _toml_value(value, where: str) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return repr(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"{where}: {value!r} cannot be written to a parameter file")
+        return repr(value)
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    raise ValueError(f"{where}: cannot write a {type(value).__name__} to TOML")
+
+
+def _lines(obj, header: str) -> list[str]:
+    lines = [f"[{header}]"]
+    nested = []
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if value is None:
+            continue
+        if dataclasses.is_dataclass(value):
+            nested.append((f.name, value))
+            continue
+        lines.append(f"{f.name} = {_toml_value(value, f'{header}.{f.name}')}")
+    for name, value in nested:
+        lines += ["", *_lines(value, f"{header}.{name}")]
+    return lines
+
+
+def save_toml(obj, path, *, comment: str | None = None) -> Path:
+    """Write a parameter set (SI units) as a TOML file that :func:`load_toml` reads back equal.
+
+    Parameters
+    ----------
+    obj : HydraulicMount, RubberMount, Engine or Decoupler
+        The parameter set; ``None`` fields are left out (they read back as their default).
+    path : str or Path
+        The file written (UTF-8); its folder must exist.
+    comment : str, optional
+        A comment written at the top of the file (one ``#`` line per line).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        For an object that is not a parameter set or a value TOML cannot hold.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "mount.toml"
+    >>> m = yim2002_mount(friction=0.03)
+    >>> load_toml(save_toml(m, p, comment="Table 3 mount")) == m
+    True
+    """
+    kinds = {cls: kind for kind, cls in _KINDS.items()}
+    kind = kinds.get(type(obj))
+    if kind is None:
+        raise ValueError(f"save_toml writes {sorted(_KINDS)}, got {type(obj).__name__}")
+    head = [f"# {line}" for line in (comment or "").splitlines()]
+    head.append("# SI units: m, m^2, N/m, kg, Pa, s")
+    text = "\n".join([*head, *_lines(obj, kind)]) + "\n"
+    path = Path(path)
+    path.write_text(text, encoding="utf-8")
+    return path

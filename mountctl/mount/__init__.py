@@ -4,7 +4,8 @@
 (the paper's Tables 2-3), the laws (:mod:`~mountctl.mount.rubber`,
 :mod:`~mountctl.mount.friction`, :mod:`~mountctl.mount.laws`), the python-control blocks
 (:mod:`~mountctl.mount.blocks`) and their nonlinear channels (:mod:`~mountctl.mount.channels`),
-the exact linear response (:mod:`~mountctl.mount.linear`), the dynamic stiffness, linear or by
+the exact linear response (:mod:`~mountctl.mount.linear`) and the transfer functions K*(s) and
+T(s) (:mod:`~mountctl.mount.transfer`), the dynamic stiffness, linear or by
 harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
 (:mod:`~mountctl.mount.engine`), the results and their plots.
 
@@ -26,13 +27,21 @@ from .laws import (
     track_damping,
     track_velocity_for_damping,
 )
-from .linear import linear_dynamic_stiffness, linear_two_port, transmissibility
+from .linear import (
+    linear_dynamic_stiffness,
+    linear_two_port,
+    linear_two_port_omega,
+    transmissibility,
+)
 from .params import Decoupler, Engine, HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
 from .results import DynamicStiffnessResult, EngineResponseResult, TransmissibilityResult
+from .rubber import DEFAULT_RUBBER
 from .stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
+from .transfer import stiffness_tf, transmissibility_tf
 
 __all__ = [
+    "DEFAULT_RUBBER",
     "Decoupler",
     "DynamicStiffnessResult",
     "Engine",
@@ -54,6 +63,7 @@ __all__ = [
     "laws",
     "linear_dynamic_stiffness",
     "linear_two_port",
+    "linear_two_port_omega",
     "loss_force",
     "mount_block",
     "mount_plant",
@@ -63,8 +73,10 @@ __all__ = [
     "rubber",
     "rubber_mount",
     "shaking_force_harmonics",
+    "stiffness_tf",
     "track_damping",
     "track_velocity_for_damping",
     "transmissibility",
     "transmissibility_plot",
+    "transmissibility_tf",
 ]

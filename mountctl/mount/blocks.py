@@ -27,11 +27,32 @@ import numpy as np
 
 from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
-from .rubber import CausalRubber, causal_rubber
+from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
 
 __all__ = ["hydraulic_mount", "mount_block", "rubber_mount"]
 
-_PORT_INPUTS = ["x_top", "v_top", "x_base", "v_base"]
+_PORT_INPUTS = {"free": ["x_top", "v_top", "x_base", "v_base"], "fixed": ["x_top", "v_top"]}
+_X_REL = {
+    "free": {("u", "x_top"): 1.0, ("u", "x_base"): -1.0},
+    "fixed": {("u", "x_top"): 1.0},
+}
+_V_REL = {
+    "free": {("u", "v_top"): 1.0, ("u", "v_base"): -1.0},
+    "fixed": {("u", "v_top"): 1.0},
+}
+
+
+def _check_base(base) -> str:
+    if base not in _PORT_INPUTS:
+        raise ValueError(f"base must be 'free' or 'fixed', got {base!r}")
+    return base
+
+
+def _reference(reference_frequency, frequency=None) -> float:
+    """The rubber's reference frequency, Hz: as given, else the operating point's, else 10."""
+    if reference_frequency is not None:
+        return reference_frequency
+    return 10.0 if frequency is None else frequency
 
 
 class _Assembler:
@@ -110,16 +131,13 @@ def _scaled(alpha: float, form: dict) -> dict:
     return out
 
 
-_X_REL = {("u", "x_top"): 1.0, ("u", "x_base"): -1.0}
-_V_REL = {("u", "v_top"): 1.0, ("u", "v_base"): -1.0}
-
-
 def rubber_mount(
     params: RubberMount | HydraulicMount,
     *,
     name: str = "mount",
-    rubber: str = "viscous",
-    reference_frequency: float = 10.0,
+    rubber: str = DEFAULT_RUBBER,
+    reference_frequency: float | None = None,
+    base: str = "free",
     rename: Mapping[str, str] | None = None,
 ) -> ct.StateSpace:
     """Rubber mount (the main rubber's vertical stiffness K_m (1 + i eta_m)) as an LTI two-port.
@@ -130,27 +148,33 @@ def rubber_mount(
         Only ``k_rubber`` and ``eta_rubber`` are used (a hydraulic mount gives its main rubber).
     name : str
         System name for ``ct.interconnect``.
-    rubber : {"viscous", "prony", "elastic"}
-        Causal model of the rubber loss, see :mod:`mountctl.mount.rubber`. Note that the Prony
-        ladder's static stiffness is below K_m (0.75 K_m at eta = 0.077, f_ref = 10 Hz: a
-        constant loss factor forces the storage stiffness to rise with frequency); the block's
-        own DC gain gives its static sag.
-    reference_frequency : float
-        Hz, where the causal model matches K_m (1 + i eta_m).
+    rubber : {"prony", "viscous", "elastic"}
+        Causal model of the rubber loss, see :mod:`mountctl.mount.rubber`. The default
+        ``"prony"`` is the four-state constant-loss ladder: K_m (1 + i eta_m) at the reference
+        frequency, the causal constant-loss model elsewhere (about -11 % at 1 Hz and +16 % at
+        200 Hz against K_m (1 + i eta_m)), static stiffness 0.82 K_m at eta = 0.077 (the
+        block's DC gain gives its static sag). ``"viscous"`` matches at the reference frequency
+        only.
+    reference_frequency : float, optional
+        Hz, where the causal model equals K_m (1 + i eta_m); default 10 Hz.
+    base : {"free", "fixed"}
+        ``"fixed"``: the base does not move and is no input (inputs ``x_top, v_top`` only).
     rename : mapping, optional
         New names for any of the signals, e.g. ``{"x_top": "z_engine"}``.
 
     Returns
     -------
     control.StateSpace
-        Inputs ``x_top, v_top, x_base, v_base`` (m, m/s); outputs ``f_top, f_base`` (N);
-        states: the Prony branches, if any.
+        Inputs ``x_top, v_top, x_base, v_base`` (m, m/s; ``x_top, v_top`` with the base
+        fixed); outputs ``f_top, f_base`` (N); states: the Prony branches, if any.
     """
     if not isinstance(params, RubberMount | HydraulicMount):
         raise ValueError(f"params must be a RubberMount or HydraulicMount, got {params!r}")
-    el = causal_rubber(params.k_rubber, params.eta_rubber, rubber, reference_frequency)
-    asm = _Assembler(_PORT_INPUTS)
-    force = asm.add_element(el, _X_REL, _V_REL, "rubber")
+    base = _check_base(base)
+    f_ref = _reference(reference_frequency)
+    el = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
+    asm = _Assembler(_PORT_INPUTS[base])
+    force = asm.add_element(el, _X_REL[base], _V_REL[base], "rubber")
     asm.outputs["f_top"] = _scaled(-1.0, force)
     asm.outputs["f_base"] = force
     return asm.build(name, rename)
@@ -164,8 +188,9 @@ def hydraulic_mount(
     chamber_amplitude: float | None = None,
     frequency: float | None = None,
     amplitude: float | None = None,
-    rubber: str = "viscous",
-    reference_frequency: float = 10.0,
+    rubber: str = DEFAULT_RUBBER,
+    reference_frequency: float | None = None,
+    base: str = "free",
     rename: Mapping[str, str] | None = None,
 ) -> ct.StateSpace:
     """Hydraulic mount (paper Fig. 4, eqs. 4-7 and 10-11) as an LTI two-port.
@@ -194,18 +219,23 @@ def hydraulic_mount(
     amplitude : float, optional
         Top displacement amplitude (m) for ``track="harmonic_balance"`` (with ``frequency``):
         the damping of the one-term harmonic balance at that operating point.
-    rubber : {"viscous", "prony", "elastic"}
-        Causal model of the rubber and bulge losses, see :mod:`mountctl.mount.rubber` (the Prony
-        ladder's static stiffness is below K_m, see :func:`rubber_mount`).
-    reference_frequency : float
-        Hz, where the causal rubber matches K (1 + i eta).
+    rubber : {"prony", "viscous", "elastic"}
+        Causal model of the rubber and bulge losses, see :mod:`mountctl.mount.rubber` (the
+        default four-state ladder's static stiffness is below K_m, see :func:`rubber_mount`).
+    reference_frequency : float, optional
+        Hz, where the causal rubber equals K (1 + i eta): default ``frequency`` when given
+        (so an operating-point block matches :func:`mountctl.mount.dynamic_stiffness` there),
+        else 10 Hz.
+    base : {"free", "fixed"}
+        ``"fixed"``: the base does not move and is no input (inputs ``x_top, v_top`` only).
     rename : mapping, optional
         New names for any of the signals.
 
     Returns
     -------
     control.StateSpace
-        Inputs ``x_top, v_top, x_base, v_base`` (and ``f_track`` when open); outputs
+        Inputs ``x_top, v_top, x_base, v_base`` (``x_top, v_top`` with the base fixed; and
+        ``f_track`` when open); outputs
         ``f_top, f_base`` (N), ``p_chamber`` (Pa, gauge, eq. 6; compression raises it),
         ``x_chamber`` (m), ``v_chamber`` (m/s); states ``x_chamber, v_chamber`` and the Prony
         branches. With a decoupler (:class:`mountctl.mount.params.Decoupler`) also the plate states
@@ -227,7 +257,9 @@ def hydraulic_mount(
 
     >>> import control as ct
     >>> from mountctl.mount.presets import yim2002_mount
-    >>> block = hydraulic_mount(yim2002_mount(), rubber="elastic")
+    >>> block = hydraulic_mount(yim2002_mount(), rubber="elastic", base="fixed")
+    >>> block.input_labels
+    ['x_top', 'v_top']
     >>> block.output_labels[:3]
     ['f_top', 'f_base', 'p_chamber']
     >>> k_static = ct.dcgain(block)[1, 0]  # f_base per x_top, N/m
@@ -248,8 +280,11 @@ def hydraulic_mount(
             amplitude=amplitude,
         )
     )
+    base = _check_base(base)
+    f_ref = _reference(reference_frequency, frequency)
+    x_rel, v_rel = _X_REL[base], _V_REL[base]
     dec = params.decoupler
-    inputs = list(_PORT_INPUTS)
+    inputs = list(_PORT_INPUTS[base])
     if open_channel:
         inputs.append("f_track")
         if dec is not None:
@@ -258,13 +293,13 @@ def hydraulic_mount(
     asm.add_state("x_chamber")
     asm.add_state("v_chamber")
     xc, vc = {("x", "x_chamber"): 1.0}, {("x", "v_chamber"): 1.0}
-    el_m = causal_rubber(params.k_rubber, params.eta_rubber, rubber, reference_frequency)
-    el_b = causal_rubber(params.k_bulge, params.eta_bulge, rubber, reference_frequency)
-    f_m = asm.add_element(el_m, _X_REL, _V_REL, "rubber")
+    el_m = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
+    el_b = causal_rubber(params.k_bulge, params.eta_bulge, rubber, f_ref)
+    f_m = asm.add_element(el_m, x_rel, v_rel, "rubber")
     # bulge deformation in chamber coordinates: x_r - x_c - (A_d/A_c) x_d
-    bulge_x = dict(_X_REL)
+    bulge_x = dict(x_rel)
     _axpy(bulge_x, -1.0, xc)
-    bulge_v = dict(_V_REL)
+    bulge_v = dict(v_rel)
     _axpy(bulge_v, -1.0, vc)
     if dec is not None:
         asm.add_state("x_plate")

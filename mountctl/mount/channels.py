@@ -9,16 +9,18 @@ block input it drives, with the static law between them:
   a stiff contact beyond it, switched smoothly (width ``Decoupler.smoothing``) so that Newton
   stays well-posed.
 
-Every law works on NumPy arrays and on CasADi symbols.
+Every law is a :class:`~mountctl.nonlinear.static_law.StaticLaw` (the friction model or the
+cage as its structure, the mount's numbers as its parameters) and works on NumPy arrays and on
+CasADi symbols.
 """
 
 from __future__ import annotations
 
-from functools import partial
+from functools import lru_cache
 
 from ..nonlinear.lure import Channel, LurePlant
 from .blocks import hydraulic_mount, rubber_mount
-from .laws import cage_force, cage_small_signal_stiffness, loss_force, track_damping
+from .laws import cage_law, cage_small_signal_stiffness, track_damping, track_law
 from .params import HydraulicMount, RubberMount
 
 __all__ = [
@@ -45,14 +47,10 @@ def nonlinear_channels(mount: HydraulicMount) -> list[Channel]:
     """
     if not isinstance(mount, HydraulicMount):
         raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
-    out = [Channel("f_track", "v_chamber", partial(loss_force, mount), track_damping(mount), True)]
+    out = [Channel("f_track", "v_chamber", track_law(mount), track_damping(mount), True)]
     if mount.decoupler is not None:
         d = mount.decoupler
-        out.append(
-            Channel(
-                "f_cage", "x_plate", partial(cage_force, d), cage_small_signal_stiffness(d), True
-            )
-        )
+        out.append(Channel("f_cage", "x_plate", cage_law(d), cage_small_signal_stiffness(d), True))
     return out
 
 
@@ -87,6 +85,9 @@ def block_channels(mount, name: str) -> list[Channel]:
 def mount_plant(mount) -> LurePlant:
     """Lur'e plant of a mount driven at the top (x_top, v_top), base fixed.
 
+    Plants are cached per parameter set (the last 64), since building one (three state-space
+    builds and the affine check of :class:`LurePlant`) costs more than a one-term map.
+
     Parameters
     ----------
     mount : RubberMount or HydraulicMount
@@ -98,6 +99,18 @@ def mount_plant(mount) -> LurePlant:
         Excited by the top displacement; performance outputs ``f_base`` (N) and, for a
         hydraulic mount, ``p_chamber`` (Pa) and ``x_chamber`` (m).
     """
+    try:
+        return _cached_plant(mount)
+    except TypeError:  # an unhashable parameter set
+        return _mount_plant(mount)
+
+
+@lru_cache(maxsize=64)
+def _cached_plant(mount) -> LurePlant:
+    return _mount_plant(mount)
+
+
+def _mount_plant(mount) -> LurePlant:
     if isinstance(mount, HydraulicMount):
         return LurePlant(
             lambda f_ref: hydraulic_mount(

@@ -25,6 +25,7 @@ from scipy.optimize import brentq
 
 from .._validate import positive
 from ..nonlinear.describing import first_harmonic_gain
+from ..nonlinear.static_law import StaticLaw
 from .friction import loss_pressure
 from .params import Decoupler, HydraulicMount
 
@@ -32,11 +33,13 @@ __all__ = [
     "PAPER_TRACK_DAMPING",
     "TRACK_DAMPING_METHODS",
     "cage_force",
+    "cage_law",
     "cage_small_signal_stiffness",
     "equivalent_damping",
     "loss_force",
     "register_track_linearization",
     "track_damping",
+    "track_law",
     "track_velocity_for_damping",
 ]
 
@@ -94,15 +97,63 @@ def loss_force(mount: HydraulicMount, v_chamber):
     >>> bool(loss_force(m, -0.1) == -loss_force(m, 0.1))  # odd in the velocity
     True
     """
-    u = mount.area_ratio * v_chamber
-    return mount.chamber_area * loss_pressure(
-        mount.friction,
-        u,
-        length=mount.track_length,
-        diameter=mount.track_diameter,
-        viscosity=mount.viscosity,
-        density=mount.density,
-        minor_loss=mount.minor_loss,
+    return track_law(mount)(v_chamber)
+
+
+def _loss_law(kind, v_chamber, p):
+    """The loss force of :func:`loss_force` with the mount's numbers ``p`` (see
+    :func:`track_law`); ``kind`` is the friction model's name or ``"constant"``."""
+    friction = p[7] if kind == "constant" else kind
+    return p[1] * loss_pressure(
+        friction,
+        p[0] * v_chamber,
+        length=p[2],
+        diameter=p[3],
+        viscosity=p[4],
+        density=p[5],
+        minor_loss=p[6],
+    )
+
+
+def track_law(mount: HydraulicMount) -> StaticLaw:
+    """The track loss force of :func:`loss_force` as a :class:`StaticLaw`.
+
+    Its structure is the friction model (a name, or ``"constant"`` for a constant factor);
+    its parameters are (A_c/A_t, A_c (m^2), L_t (m), D_h (m), nu (m^2/s), rho (kg/m^3), K,
+    f), so that compiled solvers serve every mount with the same friction model.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (track geometry, fluid, friction law).
+
+    Returns
+    -------
+    StaticLaw
+        ``law(v_chamber)`` in N, v_chamber in m/s.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> law = track_law(yim2002_mount())
+    >>> law.kind, bool(law(0.1) == loss_force(yim2002_mount(), 0.1))
+    ('churchill', True)
+    """
+    friction = mount.friction
+    kind = friction if isinstance(friction, str) else "constant"
+    return StaticLaw(
+        _loss_law,
+        kind,
+        (
+            mount.area_ratio,
+            mount.chamber_area,
+            mount.track_length,
+            mount.track_diameter,
+            mount.viscosity,
+            mount.density,
+            mount.minor_loss,
+            0.0 if isinstance(friction, str) else friction,
+        ),
     )
 
 
@@ -249,7 +300,7 @@ def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRA
 
 def _smooth_plus(x, width):
     """Smooth max(x, 0): 0.5 (x + sqrt(x^2 + w^2)); tends to 0 for x << -w and to x for x >> w."""
-    sqrt = np.sqrt if isinstance(x, np.ndarray | float | int) else _ca_sqrt
+    sqrt = np.sqrt if isinstance(x, np.ndarray | numbers.Real) else _ca_sqrt
     return 0.5 * (x + sqrt(x * x + width * width))
 
 
@@ -278,8 +329,31 @@ def cage_force(decoupler: Decoupler, x_plate):
     centre, :func:`cage_small_signal_stiffness`, is k_c (1 - g / sqrt(g^2 + w^2))); beyond it
     the force tends to k_c (|x| - g) sign(x).
     """
-    g, w, k = decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness
+    return cage_law(decoupler)(x_plate)
+
+
+def _cage_law(kind, x_plate, p):
+    """The cage force of :func:`cage_force` with (g, w, k_c) = ``p``."""
+    g, w, k = p[0], p[1], p[2]
     return k * (_smooth_plus(x_plate - g, w) - _smooth_plus(-x_plate - g, w))
+
+
+def cage_law(decoupler: Decoupler) -> StaticLaw:
+    """The cage force of :func:`cage_force` as a :class:`StaticLaw` (structure ``"cage"``).
+
+    Parameters
+    ----------
+    decoupler : Decoupler
+        The plate and its cage: parameters (gap g in m, smoothing w in m, k_c in N/m).
+
+    Returns
+    -------
+    StaticLaw
+        ``law(x_plate)`` in N, x_plate in m.
+    """
+    return StaticLaw(
+        _cage_law, "cage", (decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness)
+    )
 
 
 def cage_small_signal_stiffness(decoupler: Decoupler) -> float:

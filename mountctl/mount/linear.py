@@ -16,27 +16,45 @@ so that K*(0) = K_m^* and K*(omega -> infinity) = K_m^* + K_b^*.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
 from .._validate import frequency_grid, positive
-from .channels import mount_plant, nonlinear_channels
-from .laws import track_damping
+from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .results import DynamicStiffnessResult, TransmissibilityResult
-from .rubber import hysteretic_stiffness
+from .rubber import check_rubber, rubber_stiffness
 
 __all__ = [
     "DynamicStiffnessResult",
     "TransmissibilityResult",
     "linear_dynamic_stiffness",
     "linear_two_port",
+    "linear_two_port_omega",
     "transmissibility",
 ]
 
 
-def linear_two_port(mount, omega, *, track="small_amplitude"):
+def linear_two_port_omega(
+    mount,
+    omega,
+    *,
+    track="small_amplitude",
+    rubber: str = "hysteretic",
+    reference_frequency: float = 10.0,
+):
     """Exact linear responses of a mount with the base fixed, per unit top displacement.
+
+    With a decoupler (plate mass m_d, lever lambda = A_d / A_c, membrane k_d plus the cage's
+    small-signal stiffness, damping c_d) the bulge force is
+
+    .. math::
+
+        \\frac{X_c}{X} = \\frac{K_b^*}{K_b^* + Z_f (1 + \\lambda^2 K_b^* / Z_d)},\\quad
+        Z_d = k_d + k_c - \\omega^2 m_d + i\\omega c_d
+
+    the bulge force F_b = Z_f X_c, K* = K_m^* + F_b / X and P = -F_b / A_c.
 
     Parameters
     ----------
@@ -47,28 +65,66 @@ def linear_two_port(mount, omega, *, track="small_amplitude"):
     track : str or float
         A linear track damping, see :func:`mountctl.mount.laws.track_damping` (ignored for a
         rubber mount).
+    rubber : {"hysteretic", "prony", "viscous", "elastic"}
+        Rubber model (:mod:`mountctl.mount.rubber`); the default ``"hysteretic"``
+        K (1 + i eta) is exact in the frequency domain and not causal.
+    reference_frequency : float
+        Hz, where a causal rubber model equals K (1 + i eta).
 
     Returns
     -------
     stiffness, chamber_gain, pressure_gain : ndarray, complex
         K* = F_base/X (N/m), X_c/X, P/X (Pa/m), shaped as ``omega``.
     """
+    check_rubber(rubber, hysteretic=True)
     omega = np.asarray(omega, dtype=float)
-    km = hysteretic_stiffness(mount.k_rubber, mount.eta_rubber, omega)
+    km = rubber_stiffness(mount.k_rubber, mount.eta_rubber, omega, rubber, reference_frequency)
     if isinstance(mount, RubberMount):
         zero = np.zeros_like(km)
         return km, zero, zero
-    if mount.decoupler is not None:
-        return _decoupler_two_port(mount, omega, track)
     c = track_damping(mount, track)
-    kb = hysteretic_stiffness(mount.k_bulge, mount.eta_bulge, omega)
+    kb = rubber_stiffness(mount.k_bulge, mount.eta_bulge, omega, rubber, reference_frequency)
     zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
+    dec = mount.decoupler
     with np.errstate(divide="ignore", invalid="ignore"):
-        gain = kb / (kb + zf)
-        stiffness = km + kb * (1 - gain)
-        pressure = -kb * (1 - gain) / mount.chamber_area
+        plate = 1.0
+        if dec is not None:
+            lever = dec.area / mount.chamber_area
+            k_plate = dec.stiffness + cage_small_signal_stiffness(dec)
+            zd = k_plate - omega**2 * dec.mass + 1j * omega * dec.damping
+            plate = 1.0 + lever**2 * kb / zd
+        gain = kb / (kb + zf * plate)  # X_c / X
+        f_b = zf * gain  # bulge force per unit top displacement
+        stiffness = km + f_b
+        pressure = -f_b / mount.chamber_area
     _check_finite(stiffness, omega, "an undamped fluid resonance (no rubber or track loss)")
     return stiffness, gain, pressure
+
+
+def linear_two_port(mount, omega, *, track="small_amplitude"):
+    """Deprecated name of :func:`linear_two_port_omega` (rad/s; in Hz: linear_dynamic_stiffness).
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+    omega : array_like
+        Angular frequencies, rad/s.
+    track : str or float
+        A linear track damping.
+
+    Returns
+    -------
+    stiffness, chamber_gain, pressure_gain : ndarray, complex
+        As :func:`linear_two_port_omega`.
+    """
+    warnings.warn(
+        "linear_two_port takes rad/s: call linear_two_port_omega (rad/s) or "
+        "linear_dynamic_stiffness (Hz)",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    return linear_two_port_omega(mount, omega, track=track)
 
 
 def _check_finite(values, omega, why):
@@ -78,36 +134,38 @@ def _check_finite(values, omega, why):
         raise ValueError(f"the linear response is unbounded at {w / (2 * math.pi):g} Hz: {why}")
 
 
-def _decoupler_two_port(mount, omega, track):
-    """Linear two-port of a mount with a decoupler: the open block's exact gains (hysteretic
-    rubber, see :class:`mountctl.lure.LurePlant`) closed with the small-signal laws: the
-    track's linear damping and the plate on its membrane plus the cage's centre stiffness."""
-    plant = mount_plant(mount)
-    gains = np.array([c.small_signal_gain for c in nonlinear_channels(mount)])
-    gains[0] = track_damping(mount, track)
-    w = np.abs(omega.ravel())
-    g_yw, g_yu, g_zw, g_zu = plant.gains(np.where(w == 0, 1e-9, w))  # DC: limit from above
-    eye = np.eye(gains.size)
-    y = np.linalg.solve(eye - g_yu * gains[None, None, :], g_yw[..., None])[..., 0]
-    z = g_zw + np.einsum("nzc,nc->nz", g_zu, gains * y)
-    shape = omega.shape
-    # outputs of mount_plant: f_base, p_chamber, x_chamber (per unit x_top)
-    return z[:, 0].reshape(shape), z[:, 2].reshape(shape), z[:, 1].reshape(shape)
-
-
-def linear_dynamic_stiffness(mount, freq, *, track="small_amplitude") -> DynamicStiffnessResult:
-    """Linear dynamic stiffness K* = F_base / X_top of a mount, exact hysteretic rubber.
+def linear_dynamic_stiffness(
+    mount,
+    freq,
+    *,
+    track="small_amplitude",
+    rubber: str = "hysteretic",
+    reference_frequency: float = 10.0,
+) -> DynamicStiffnessResult:
+    """Linear dynamic stiffness K* = F_base / X_top of a mount, base fixed.
 
     Parameters
     ----------
     mount : RubberMount or HydraulicMount
+        The mount's parameters (SI units).
     freq : array_like
         Frequencies, Hz.
     track : str or float
         Linear track damping (default: the small-amplitude limit of the loss law).
+    rubber : {"hysteretic", "prony", "viscous", "elastic"}
+        Rubber model; the default hysteretic K (1 + i eta) is exact here and not causal (a
+        causal name gives the K* of :func:`mountctl.mount.stiffness_tf` with that model).
+    reference_frequency : float
+        Hz, where a causal rubber model equals K (1 + i eta).
+
+    Returns
+    -------
+    DynamicStiffnessResult
     """
     f = frequency_grid(freq)
-    k, g, p = linear_two_port(mount, 2 * math.pi * f, track=track)
+    k, g, p = linear_two_port_omega(
+        mount, 2 * math.pi * f, track=track, rubber=rubber, reference_frequency=reference_frequency
+    )
     return DynamicStiffnessResult(
         mount=mount,
         freq=f,
@@ -116,15 +174,24 @@ def linear_dynamic_stiffness(mount, freq, *, track="small_amplitude") -> Dynamic
         chamber_gain=g[None, :],
         pressure_gain=p[None, :],
         track=track,
+        rubber=rubber,
     )
 
 
-def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
+def transmissibility(
+    mount,
+    mass: float,
+    freq,
+    *,
+    track="small_amplitude",
+    rubber: str = "hysteretic",
+    reference_frequency: float = 10.0,
+):
     """Transmissibility T = K* / (K* - omega^2 m) of a mass ``mass`` (kg) on a mount.
 
     Equal to the displacement transmissibility for base excitation and to the force
-    transmissibility (force on a fixed base over force on the mass). Uses the exact complex
-    stiffness of :func:`linear_two_port`.
+    transmissibility (force on a fixed base over force on the mass). Uses the complex
+    stiffness of :func:`linear_two_port_omega`.
 
     Parameters
     ----------
@@ -136,6 +203,11 @@ def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
         Frequencies, Hz.
     track : str or float
         Linear track damping (default: the small-amplitude limit of the loss law).
+    rubber : {"hysteretic", "prony", "viscous", "elastic"}
+        Rubber model; the default hysteretic K (1 + i eta) is exact here and not causal (a
+        causal name gives the T of :func:`mountctl.mount.transmissibility_tf`).
+    reference_frequency : float
+        Hz, where a causal rubber model equals K (1 + i eta).
 
     Returns
     -------
@@ -145,7 +217,7 @@ def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
     --------
     >>> from mountctl.mount.presets import yim2002_rubber_mount
     >>> t = transmissibility(yim2002_rubber_mount(), 75.0, [0.0])
-    >>> round(float(abs(t.transmissibility[0])), 6)  # a static load passes unchanged
+    >>> round(float(abs(t.complex[0])), 6)  # a static load passes unchanged
     1.0
     """
     m = positive("mass", mass)
@@ -155,8 +227,12 @@ def transmissibility(mount, mass: float, freq, *, track="small_amplitude"):
     elif not isinstance(mount, RubberMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
     w = 2 * math.pi * f
-    k, _, _ = linear_two_port(mount, w, track=track)
+    k, _, _ = linear_two_port_omega(
+        mount, w, track=track, rubber=rubber, reference_frequency=reference_frequency
+    )
     with np.errstate(divide="ignore", invalid="ignore"):
         t = k / (k - w**2 * m)
     _check_finite(t, w, f"an undamped resonance of the {m:g} kg mass on the mount")
-    return TransmissibilityResult(mount=mount, mass=m, freq=f, transmissibility=t, track=track)
+    return TransmissibilityResult(
+        mount=mount, mass=m, freq=f, transmissibility=t, track=track, rubber=rubber
+    )

@@ -1,25 +1,112 @@
-"""Result objects of the single-mount computations: small, frozen, carrying their provenance.
-
-Each result holds the parameters it was computed from and the options of the solve (the
-number of harmonics, the :class:`~mountctl.nonlinear.harmonic_balance.HBOptions`, the method),
-so a figure or a table made from it can say what it shows.
-"""
+"""Result objects of the single-mount computations: small, frozen, carrying their provenance
+(parameters, harmonics, :class:`~mountctl.nonlinear.harmonic_balance.HBOptions`, method), each
+with ``.plot()``, ``.to_csv()``, a one-screen repr and, in frequency, ``.to_frd()``."""
 
 from __future__ import annotations
 
+import csv
 import math
+import os
+import pathlib
+import tempfile
 from dataclasses import dataclass, field
 
+import control as ct
 import numpy as np
 
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import Engine, HydraulicMount, RubberMount
+from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
 
-__all__ = ["DynamicStiffnessResult", "EngineResponseResult", "TransmissibilityResult"]
+__all__ = [
+    "DynamicStiffnessResult",
+    "EngineResponseResult",
+    "TransmissibilityResult",
+    "write_csv",
+]
 
 
-@dataclass(frozen=True)
-class DynamicStiffnessResult:
+class _Result:
+    """What every result does: ``.plot(...)`` (its ``*_plot`` twin), ``.to_csv(path)`` and a
+    one-screen ``repr`` (subclasses give ``_plotter``, ``_columns()`` and ``_summary()``)."""
+
+    _plotter = None
+
+    def plot(self, *args, **kwargs):
+        """Draw with the result's plot twin (same options); returns its Axes."""
+        return type(self)._plotter(self, *args, **kwargs)
+
+    def to_csv(self, path) -> pathlib.Path:
+        """Write a tidy CSV, one row per point, units in the column names; returns the path.
+
+        Written to a temporary file beside ``path`` and moved into place (``os.replace``).
+        """
+        return write_csv(path, self._columns())
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(" + ",\n    ".join(self._summary()) + ")"
+
+
+def _friction(self):
+    return getattr(self.mount, "friction", None)
+
+
+def write_csv(path, columns: dict) -> pathlib.Path:
+    """Write equal-length columns as a tidy CSV (header, one row per point), atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; written to a temporary file in its folder, then ``os.replace``.
+    columns : dict of str to array_like
+        Column name (with its unit, e.g. ``freq_hz``) to values; floats keep every digit,
+        booleans are written 0/1.
+
+    Returns
+    -------
+    Path
+    """
+    path = pathlib.Path(path)
+    data = [np.asarray(v).ravel() for v in columns.values()]
+    if len({d.size for d in data}) != 1:
+        sizes = {k: d.size for k, d in zip(columns, data, strict=True)}
+        raise ValueError(f"columns of different lengths: {sizes}")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(list(columns))
+            writer.writerows([_cell(v) for v in row] for row in zip(*data, strict=True))
+        os.replace(tmp, path)
+    except BaseException:
+        pathlib.Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _cell(v) -> str:
+    if isinstance(v, bool | np.bool_):
+        return str(int(v))
+    return str(v) if isinstance(v, str | np.str_) else repr(float(v))
+
+
+def span(values, unit: str, scale: float = 1.0) -> str:
+    """``"n points, lo-hi unit"`` of an array (SI times ``scale``), for a one-screen repr."""
+    v = np.asarray(values, dtype=float).ravel() * scale
+    if v.size <= 1:
+        return f"{v[0]:.4g} {unit}".strip() if v.size else "none"
+    return f"{v.size} points, {np.nanmin(v):.4g}-{np.nanmax(v):.4g} {unit}".strip()
+
+
+def frd(response, omega, inputs, outputs, name) -> ct.FrequencyResponseData:
+    """A SISO ``ct.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
+    return ct.frd(
+        np.asarray(response), np.asarray(omega), inputs=inputs, outputs=outputs, name=name
+    )
+
+
+@dataclass(frozen=True, repr=False)
+class DynamicStiffnessResult(_Result):
     """Dynamic stiffness of a mount, first harmonic, for each amplitude and frequency.
 
     Attributes
@@ -53,6 +140,9 @@ class DynamicStiffnessResult:
         The linear track damping of a linear result (a method of
         :func:`~mountctl.mount.laws.track_damping` or N s/m); ``"nonlinear"`` when the loss
         law itself was balanced.
+    rubber : str
+        The rubber model (:mod:`mountctl.mount.rubber`; ``"hysteretic"`` for the harmonic
+        balance).
     """
 
     mount: RubberMount | HydraulicMount
@@ -67,11 +157,14 @@ class DynamicStiffnessResult:
     min_pressure: np.ndarray | None = None
     options: HBOptions | None = None
     track: str | float = "small_amplitude"
+    rubber: str = "hysteretic"
 
     @property
-    def friction(self):
-        """The track friction law the result was computed with (None for a rubber mount)."""
-        return getattr(self.mount, "friction", None)
+    def complex(self) -> np.ndarray:
+        """K*, N/m, (n_amplitude, n_freq) (python-control's name; alias ``stiffness``)."""
+        return self.stiffness
+
+    friction = property(_friction, doc="The track friction law (None for a rubber mount).")
 
     @property
     def omega(self) -> np.ndarray:
@@ -103,13 +196,8 @@ class DynamicStiffnessResult:
         """Track Reynolds number at the first-harmonic velocity amplitude."""
         if not isinstance(self.mount, HydraulicMount):
             return np.zeros_like(self.magnitude)
-        u = (
-            self.mount.area_ratio
-            * self.omega
-            * np.abs(self.chamber_gain)
-            * self.amplitude[:, None]
-        )
-        return self.mount.reynolds_number(u)
+        xc = np.abs(self.chamber_gain) * self.amplitude[:, None]
+        return self.mount.reynolds_number(self.mount.area_ratio * self.omega * xc)
 
     @property
     def cavitation(self) -> np.ndarray:
@@ -118,9 +206,49 @@ class DynamicStiffnessResult:
             return np.zeros(self.stiffness.shape, dtype=bool)
         return self.min_pressure < self.mount.vapour_pressure
 
+    _plotter = staticmethod(dynamic_stiffness_plot)
 
-@dataclass(frozen=True)
-class TransmissibilityResult:
+    def _summary(self):
+        cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
+        return [
+            f"{type(self.mount).__name__}, method={self.method!r}, harmonics={self.harmonics}, "
+            f"rubber={self.rubber!r}, track={self.track!r}",
+            f"freq: {span(self.freq, 'Hz')}; amplitude: {span(self.amplitude, 'mm', 1e3)}",
+            f"|K*|: {span(self.magnitude, 'N/mm', 1e-3)}; "
+            f"loss angle: {span(self.loss_angle, 'deg')}",
+            *cav,
+        ]
+
+    def _columns(self):
+        """``freq_hz, amplitude_mm, stiffness_n_per_mm`` (|K*|), ``loss_angle_deg`` (read by
+        :func:`mountctl.io.read_stiffness_csv`), ``pressure_kpa`` (hydraulic, amplitudes > 0)
+        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1)."""
+        shape = self.stiffness.shape
+        cols = {
+            "freq_hz": np.broadcast_to(self.freq[None, :], shape),
+            "amplitude_mm": np.broadcast_to(1e3 * self.amplitude[:, None], shape),
+            "stiffness_n_per_mm": 1e-3 * self.magnitude,
+            "loss_angle_deg": self.loss_angle,
+        }
+        if isinstance(self.mount, HydraulicMount) and np.any(self.amplitude > 0):
+            cols["pressure_kpa"] = 1e-3 * self.chamber_pressure
+        if self.min_pressure is not None:
+            cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
+            cols["cavitation"] = self.cavitation
+        return cols
+
+    def to_frd(self):
+        """K* as ``ct.FrequencyResponseData`` in rad/s (``x_top`` to ``f_base``, N/m): one for a
+        single amplitude, else a list, one per amplitude."""
+        out = [
+            frd(k, self.omega, ["x_top"], ["f_base"], f"stiffness_{1e3 * a:g}mm".replace(".", "p"))
+            for k, a in zip(self.stiffness, self.amplitude, strict=True)
+        ]
+        return out[0] if len(out) == 1 else out
+
+
+@dataclass(frozen=True, repr=False)
+class TransmissibilityResult(_Result):
     """Transmissibility of a mass on a mount: T = X_mass / X_base = F_base / F_applied.
 
     Attributes
@@ -135,6 +263,8 @@ class TransmissibilityResult:
         T, dimensionless.
     track : str or float
         The linear track damping used (method name or N s/m).
+    rubber : str
+        The rubber model (:mod:`mountctl.mount.rubber`).
     """
 
     mount: RubberMount | HydraulicMount
@@ -142,6 +272,12 @@ class TransmissibilityResult:
     freq: np.ndarray
     transmissibility: np.ndarray
     track: str | float = "small_amplitude"
+    rubber: str = "hysteretic"
+
+    @property
+    def complex(self) -> np.ndarray:
+        """T, dimensionless (python-control's name; alias ``transmissibility``)."""
+        return self.transmissibility
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -153,9 +289,31 @@ class TransmissibilityResult:
         """arg T, degrees."""
         return np.degrees(np.angle(self.transmissibility))
 
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular frequency, rad/s."""
+        return 2 * math.pi * self.freq
 
-@dataclass(frozen=True)
-class EngineResponseResult:
+    _plotter = staticmethod(transmissibility_plot)
+
+    def _summary(self):
+        return [
+            f"{type(self.mount).__name__}, mass={self.mass:g} kg, rubber={self.rubber!r}, "
+            f"track={self.track!r}",
+            f"freq: {span(self.freq, 'Hz')}; |T|: {span(self.magnitude, '')}",
+        ]
+
+    def _columns(self):
+        t = self.transmissibility
+        return {"freq_hz": self.freq, "magnitude": np.abs(t), "phase_deg": self.phase}
+
+    def to_frd(self):
+        """T as ``ct.FrequencyResponseData`` in rad/s (``x_base`` to ``x_top``)."""
+        return frd(self.transmissibility, self.omega, ["x_base"], ["x_top"], "transmissibility")
+
+
+@dataclass(frozen=True, repr=False)
+class EngineResponseResult(_Result):
     """Engine on the mount against engine speed (paper Figs. 5-6).
 
     Attributes
@@ -201,10 +359,7 @@ class EngineResponseResult:
     min_pressure: np.ndarray | None
     options: HBOptions = field(default_factory=HBOptions)
 
-    @property
-    def friction(self):
-        """The track friction law the result was computed with (None for a rubber mount)."""
-        return getattr(self.mount, "friction", None)
+    friction = property(_friction, doc="The track friction law (None for a rubber mount).")
 
     @property
     def frequency(self) -> np.ndarray:
@@ -217,3 +372,28 @@ class EngineResponseResult:
         if self.min_pressure is None:
             return np.zeros(self.rpm.shape, bool)
         return self.min_pressure < self.mount.vapour_pressure
+
+    _plotter = staticmethod(engine_response_plot)
+
+    def _summary(self):
+        cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
+        return [
+            f"{type(self.mount).__name__}, engine {self.engine.mass:g} kg, "
+            f"harmonics={self.harmonics}, force_model={self.force_model!r}",
+            f"rpm: {span(self.rpm, 'rpm')}; displacement: {span(self.displacement, 'mm', 1e3)}; "
+            f"force: {span(self.transmitted_force, 'N')}",
+            *cav,
+        ]
+
+    def _columns(self):
+        cols = {
+            "rpm": self.rpm,
+            "freq_hz": self.frequency,
+            "displacement_mm": 1e3 * self.displacement,
+            "force_n": self.transmitted_force,
+            "chamber_pressure_kpa": 1e-3 * self.chamber_pressure,
+        }
+        if self.min_pressure is not None:
+            cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
+            cols["cavitation"] = self.cavitation
+        return cols

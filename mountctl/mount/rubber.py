@@ -1,22 +1,36 @@
-"""Rubber damping: the exact hysteretic complex stiffness and its causal time-domain equivalents.
+"""Rubber damping: the hysteretic complex stiffness and its causal time-domain models.
 
-The main rubber's complex stiffness K* = K (1 + i eta) (paper eqs. 1-3) is exact in the frequency
-domain but not causal in time: no finite state-space model has a loss factor that is constant at
-every frequency. The LTI blocks therefore use one of these causal equivalents:
+The main rubber's complex stiffness K* = K (1 + i eta) (paper eqs. 1-3) is the *hysteretic*
+model: exact in the frequency domain, but not causal. By Kramers-Kronig a causal material whose
+loss factor is the same at every frequency is the constant-loss model
 
+.. math::
+
+    K^*(\\omega) = \\frac{K}{\\cos(\\pi a / 2)}
+        \\left(\\frac{i\\omega}{\\omega_{ref}}\\right)^a,\\qquad a = \\frac{2}{\\pi}\\arctan\\eta,
+
+equal to K (1 + i eta) at the reference frequency f_ref (10 Hz unless given) and whose
+|K*| rises by 10^a - 1 per decade (12.4 % at eta = 0.077): at eta = 0.077 it is 11 % below
+K (1 + i eta) at 1 Hz and 16 % above it at 200 Hz. No finite state-space model is exactly
+either, so every comparison says which model it uses (``rubber=``):
+
+``"hysteretic"``
+    K (1 + i eta), frequency domain only (non-causal): the default of
+    :func:`~mountctl.mount.stiffness.dynamic_stiffness`,
+    :func:`~mountctl.mount.linear.transmissibility` and the linear two-port.
+``"prony"`` (the causal default, :data:`DEFAULT_RUBBER`)
+    a generalized Maxwell ladder k_0 + sum_i k_i i omega tau_i / (1 + i omega tau_i) with four
+    branches (four states per rubber element), fitted to the constant-loss model: equal to
+    K (1 + i eta) at f_ref, its loss angle within 0.3 deg of atan(eta) and its |K*| within 1 %
+    of the constant-loss model over 0.1-20 f_ref (1-200 Hz at f_ref = 10 Hz; 0.12 deg and
+    0.4 % at eta = 0.077; the bound holds for eta up to about 0.15). Its static stiffness k_0
+    is *below* K: 0.82 K at eta = 0.077 (323 N/mm for the paper's 393 N/mm main rubber).
+``"viscous"``
+    K + i omega c with c = K eta / omega_ref: a one-frequency match, exact at f_ref only; its
+    loss factor grows in proportion to frequency (0.77 at 100 Hz for eta = 0.077) and its
+    static stiffness is K.
 ``"elastic"``
     K only, no rubber loss (the paper's eqs. 10-11).
-``"viscous"``
-    K + i omega c with c = K eta / omega_ref: exact at the reference frequency, the loss factor
-    grows in proportion to frequency elsewhere.
-``"prony"``
-    a generalized Maxwell (Prony) ladder k_0 + sum_i k_i i omega tau_i / (1 + i omega tau_i),
-    fitted to the Kramers-Kronig consistent constant-loss model
-    K* = K / cos(pi a/2) (i omega/omega_ref)^a with a = (2/pi) atan(eta). Its loss factor stays
-    within 10 % of eta over 1-200 Hz and its storage stiffness equals K at the reference
-    frequency. A constant loss factor forces the storage stiffness to rise with frequency by
-    10^a - 1 per decade (12.4 % at eta = 0.08): the ladder's static stiffness k_0 + ... is
-    therefore *lower* than K, by about that rise per decade below the reference frequency.
 """
 
 from __future__ import annotations
@@ -26,24 +40,62 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import nnls
+from scipy.optimize import least_squares
 
 from .._validate import loss_factor, positive
 
 __all__ = [
+    "DEFAULT_RUBBER",
+    "FREQUENCY_RUBBER_MODELS",
     "RUBBER_MODELS",
     "CausalRubber",
     "causal_rubber",
+    "check_rubber",
+    "constant_loss_stiffness",
     "hysteretic_stiffness",
+    "rubber_stiffness",
     "storage_rise_per_decade",
 ]
 
-RUBBER_MODELS = ("elastic", "viscous", "prony")
+RUBBER_MODELS = ("prony", "viscous", "elastic")
+"""Causal rubber models (time domain: blocks and transfer functions)."""
+DEFAULT_RUBBER = "prony"
+"""The one causal default of the blocks, :func:`~mountctl.mount.transfer.stiffness_tf` and
+:func:`~mountctl.mount.transfer.transmissibility_tf`."""
+FREQUENCY_RUBBER_MODELS = ("hysteretic", *RUBBER_MODELS)
+"""Rubber models of the frequency-domain functions (``"hysteretic"`` is their default)."""
 
-# Band over which the Prony ladder holds its loss factor (Hz), and its relaxation frequencies.
-PRONY_BAND_HZ = (1.0, 200.0)
-_PRONY_FIT_HZ = (0.3, 700.0)
-_PRONY_RELAX_HZ = np.logspace(math.log10(0.1), math.log10(2500.0), 11)
+PRONY_BAND = (0.1, 20.0)
+"""Band of the ladder's fit, in multiples of the reference frequency (1-200 Hz at 10 Hz)."""
+PRONY_BRANCHES = 4
+_FIT_MARGIN = 1.3  # the fit extends this factor beyond the band on each side
+_FIT_POINTS = 80
+
+
+def check_rubber(model, *, hysteretic: bool = False) -> str:
+    """Validate a rubber model name.
+
+    Parameters
+    ----------
+    model : str
+        The name.
+    hysteretic : bool
+        Whether the non-causal ``"hysteretic"`` model is allowed (frequency domain only).
+
+    Returns
+    -------
+    str
+        The name.
+    """
+    allowed = FREQUENCY_RUBBER_MODELS if hysteretic else RUBBER_MODELS
+    if model not in allowed:
+        hint = (
+            "; 'hysteretic' K (1 + i eta) is not causal: it exists in the frequency domain only"
+            if model == "hysteretic"
+            else ""
+        )
+        raise ValueError(f"rubber model must be one of {allowed}, got {model!r}{hint}")
+    return model
 
 
 def hysteretic_stiffness(k: float, eta: float, omega):
@@ -72,6 +124,43 @@ def hysteretic_stiffness(k: float, eta: float, omega):
     """
     omega = np.asarray(omega, dtype=float)
     return k * (1.0 + 1j * eta * np.where(omega < 0, -1.0, 1.0))
+
+
+def constant_loss_stiffness(k: float, eta: float, omega, reference_frequency: float = 10.0):
+    """The causal constant-loss model K (i omega / omega_ref)^a / cos(pi a / 2), N/m.
+
+    .. math::
+
+        K^* = \\frac{K}{\\cos(\\pi a/2)} (i\\omega/\\omega_{ref})^a,\\quad
+        a = \\frac{2}{\\pi}\\arctan\\eta
+
+    Parameters
+    ----------
+    k : float
+        Storage stiffness at the reference frequency, N/m.
+    eta : float
+        Loss factor (the same at every frequency), dimensionless.
+    omega : array_like
+        Angular frequencies, rad/s (>= 0).
+    reference_frequency : float
+        Hz, where the model equals K (1 + i eta).
+
+    Returns
+    -------
+    ndarray, complex
+        N/m.
+
+    Examples
+    --------
+    >>> import math
+    >>> k = complex(constant_loss_stiffness(1000.0, 0.1, 2 * math.pi * 10.0))
+    >>> round(k.real, 9), round(k.imag, 9)
+    (1000.0, 100.0)
+    """
+    a = 2.0 / math.pi * math.atan(eta)
+    w_ref = 2 * math.pi * positive("reference_frequency", reference_frequency)
+    w = np.asarray(omega, dtype=float)
+    return k / math.cos(math.pi * a / 2) * (1j * w / w_ref) ** a
 
 
 def storage_rise_per_decade(eta: float) -> float:
@@ -130,34 +219,61 @@ class CausalRubber:
         return out
 
 
-@lru_cache(maxsize=64)
-def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
-    """Prony ladder for unit storage stiffness at omega_ref = 1 rad/s (scaled later)."""
-    a = 2.0 / math.pi * math.atan(eta)
-    # Fit in normalized frequency w = omega/omega_ref over a band of decades around 1.
-    f_lo, f_hi = _PRONY_FIT_HZ
-    w = np.logspace(math.log10(f_lo / 10.0), math.log10(f_hi / 10.0), 200)
-    target = (1j * w) ** a / math.cos(math.pi * a / 2)
-    tau = 1.0 / (_PRONY_RELAX_HZ / 10.0)
-    basis = np.column_stack(
+def _ladder(w, tau):
+    return np.column_stack(
         [np.ones_like(w, dtype=complex)] + [1j * w * t / (1 + 1j * w * t) for t in tau]
     )
-    weight = 1.0 / np.abs(target)
-    # Weight the imaginary part by 1/eta so that the loss factor, not only |K|, is fitted.
-    a_mat = np.vstack([(basis.real.T * weight).T, (basis.imag.T * weight / eta).T])
-    b_vec = np.concatenate([target.real * weight, target.imag * weight / eta])
-    coef, _ = nnls(a_mat, b_vec)
-    k0, kb = coef[0], coef[1:]
-    keep = kb > 1e-9 * coef.sum()
-    kb, tau = kb[keep], tau[keep]
-    storage = k0 + np.sum(kb * tau**2 / (1 + tau**2))  # at w = 1
-    return k0 / storage, tuple(kb / storage), tuple(tau)
+
+
+@lru_cache(maxsize=64)
+def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
+    """Four-branch ladder for K = 1 at omega_ref = 1 (normalized; scaled by the caller).
+
+    The relaxation times are optimized (Levenberg-Marquardt on log tau); for each set the
+    stiffnesses solve a weighted least-squares fit to the constant-loss model with the exact
+    match K (1 + i eta) at omega_ref as an equality constraint. The residual is the complex
+    log of the ratio, scaled by the targets (1 % in |K*|, 0.3 deg in the loss angle).
+    """
+    a = 2.0 / math.pi * math.atan(eta)
+    lo, hi = PRONY_BAND
+    w = np.logspace(math.log10(lo / _FIT_MARGIN), math.log10(hi * _FIT_MARGIN), _FIT_POINTS)
+    target = (1j * w) ** a / math.cos(math.pi * a / 2)
+
+    def coefficients(log_tau):
+        tau = np.exp(log_tau)
+        basis = _ladder(w, tau)
+        wt = 1 / np.abs(target)
+        lhs = np.vstack([(basis.real.T * wt).T, (basis.imag.T * wt * 3 / eta).T])
+        rhs = np.concatenate([target.real * wt, target.imag * wt * 3 / eta])
+        at_ref = _ladder(np.ones(1), tau)[0]
+        con = np.vstack([at_ref.real, at_ref.imag])
+        n = lhs.shape[1]
+        kkt = np.block([[lhs.T @ lhs, con.T], [con, np.zeros((2, 2))]])
+        sol = np.linalg.solve(kkt, np.concatenate([lhs.T @ rhs, [1.0, eta]]))
+        return sol[:n], tau, basis
+
+    def residual(log_tau):
+        coef, _, basis = coefficients(log_tau)
+        r = np.log(basis @ coef / target)
+        return np.concatenate([r.real / 0.01, r.imag / math.radians(0.3)])
+
+    x0 = -np.log(np.logspace(math.log10(lo) - 0.2, math.log10(hi) + 0.2, PRONY_BRANCHES))
+    fit = least_squares(residual, x0, method="lm")
+    coef, tau, _ = coefficients(fit.x)
+    if np.any(coef <= 0):
+        raise ValueError(f"the constant-loss ladder has no passive fit at eta = {eta:g}")
+    order = np.argsort(tau)[::-1]
+    return (
+        float(coef[0]),
+        tuple(float(x) for x in coef[1:][order]),
+        tuple(float(x) for x in tau[order]),
+    )
 
 
 def causal_rubber(
-    k: float, eta: float, model: str = "viscous", reference_frequency: float = 10.0
+    k: float, eta: float, model: str = DEFAULT_RUBBER, reference_frequency: float = 10.0
 ) -> CausalRubber:
-    """Causal time-domain equivalent of the rubber K (1 + i eta).
+    """Causal time-domain model of the rubber K (1 + i eta).
 
     Parameters
     ----------
@@ -165,32 +281,67 @@ def causal_rubber(
         Storage stiffness K at the reference frequency, N/m.
     eta : float
         Loss factor, in [0, 1).
-    model : {"elastic", "viscous", "prony"}
-        See the module docstring.
+    model : {"prony", "viscous", "elastic"}
+        See the module docstring; ``"prony"`` (the default) is the four-branch constant-loss
+        ladder, whose static stiffness is below K (0.82 K at eta = 0.077); ``"viscous"`` is a
+        one-frequency match.
     reference_frequency : float
-        Frequency (Hz) at which the causal model equals K (1 + i eta) (viscous) or has storage
-        stiffness K (prony).
+        Hz, where the model equals K (1 + i eta) (``"prony"`` and ``"viscous"``).
 
     Returns
     -------
     CausalRubber
+
+    Examples
+    --------
+    >>> import math
+    >>> el = causal_rubber(393e3, 0.077)  # the paper's main rubber, N/m
+    >>> el.n_states, round(el.static_stiffness / 1e3)  # 4 branches; N/mm at 0 Hz
+    (4, 323)
+    >>> k10 = complex(el.complex_stiffness(2 * math.pi * 10.0))  # K (1 + i eta) at 10 Hz
+    >>> round(k10.real / 1e3, 6), round(k10.imag / k10.real, 6)
+    (393.0, 0.077)
     """
     k = positive("k", k)
     eta = loss_factor("eta", eta)
     f_ref = positive("reference_frequency", reference_frequency)
+    check_rubber(model)
     w_ref = 2 * math.pi * f_ref
-    if model not in RUBBER_MODELS:
-        raise ValueError(f"rubber model must be one of {RUBBER_MODELS}, got {model!r}")
     if model == "elastic" or eta == 0.0:
         return CausalRubber(k0=k, c=0.0)
     if model == "viscous":
         return CausalRubber(k0=k, c=k * eta / w_ref)
-    if model == "prony":
-        k0, kb, tau = _prony_shape(round(eta, 12))
-        return CausalRubber(
-            k0=k * k0,
-            c=0.0,
-            k_branch=tuple(k * x for x in kb),
-            tau_branch=tuple(t / w_ref for t in tau),
-        )
-    raise ValueError(f"rubber model must be one of {RUBBER_MODELS}, got {model!r}")
+    k0, kb, tau = _prony_shape(round(eta, 12))
+    return CausalRubber(
+        k0=k * k0,
+        c=0.0,
+        k_branch=tuple(k * x for x in kb),
+        tau_branch=tuple(t / w_ref for t in tau),
+    )
+
+
+def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequency: float = 10.0):
+    """Complex stiffness of a rubber element under any model, N/m.
+
+    Parameters
+    ----------
+    k : float
+        Storage stiffness K (at the reference frequency for the causal models), N/m.
+    eta : float
+        Loss factor, dimensionless.
+    omega : array_like
+        Angular frequencies, rad/s.
+    model : {"hysteretic", "prony", "viscous", "elastic"}
+        The rubber model (module docstring).
+    reference_frequency : float
+        Hz, for the causal models.
+
+    Returns
+    -------
+    ndarray, complex
+        N/m, shaped as ``omega``.
+    """
+    check_rubber(model, hysteretic=True)
+    if model == "hysteretic":
+        return hysteretic_stiffness(k, eta, omega)
+    return causal_rubber(k, eta, model, reference_frequency).complex_stiffness(omega)

@@ -19,6 +19,7 @@ from .laws import equivalent_damping, register_track_linearization
 from .linear import linear_dynamic_stiffness
 from .params import HydraulicMount, RubberMount
 from .results import DynamicStiffnessResult
+from .rubber import check_rubber
 
 __all__ = [
     "dynamic_stiffness",
@@ -29,7 +30,14 @@ __all__ = [
 
 
 def dynamic_stiffness(
-    mount, freq, amplitude=None, harmonics: int = 1, *, options: HBOptions | None = None
+    mount,
+    freq,
+    amplitude=None,
+    harmonics: int = 1,
+    *,
+    rubber: str = "hysteretic",
+    reference_frequency: float = 10.0,
+    options: HBOptions | None = None,
 ) -> DynamicStiffnessResult:
     """Dynamic stiffness K* = F_base / X of a mount driven x_top = X sin(2 pi f t), base fixed.
 
@@ -46,13 +54,20 @@ def dynamic_stiffness(
     harmonics : int
         Harmonics balanced for the nonlinear track (1: the paper's one-term method, eq. 7).
         A linear answer has only the first harmonic, whatever its value.
+    rubber : {"hysteretic", "prony", "viscous", "elastic"}
+        Rubber model (:mod:`mountctl.mount.rubber`). The default hysteretic K (1 + i eta) is
+        exact in the frequency domain and not causal; a causal name gives the linear K* of the
+        blocks and of :func:`mountctl.mount.stiffness_tf` with that model (linear results
+        only: the harmonic balance uses the hysteretic rubber).
+    reference_frequency : float
+        Hz, where a causal rubber model equals K (1 + i eta).
     options : HBOptions, optional
         Options of the harmonic-balance solver (amplitude-dependent results only).
 
     Returns
     -------
     DynamicStiffnessResult
-        ``.stiffness`` has shape (n_amplitude, n_freq).
+        ``.complex`` (alias ``.stiffness``) has shape (n_amplitude, n_freq).
 
     Examples
     --------
@@ -70,8 +85,17 @@ def dynamic_stiffness(
     if not isinstance(mount, RubberMount | HydraulicMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
     harmonics = harmonics_count(harmonics)
+    check_rubber(rubber, hysteretic=True)
     if amplitude is None:
-        return linear_dynamic_stiffness(mount, freq)
+        return linear_dynamic_stiffness(
+            mount, freq, rubber=rubber, reference_frequency=reference_frequency
+        )
+    if rubber != "hysteretic":
+        raise ValueError(
+            f"amplitude-dependent results use the hysteretic rubber, got rubber={rubber!r}: "
+            "compare a causal model at its operating point with "
+            "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
+        )
     return nonlinear_dynamic_stiffness(
         mount, freq, amplitude, harmonics=harmonics, options=options
     )
@@ -94,10 +118,16 @@ def min_pressure(mount, p_ph, samples=512):
     ndarray (...)
         Pa, absolute.
     """
+    p_ph = np.asarray(p_ph)
     k = np.arange(p_ph.shape[-1])
     theta = 2 * math.pi * np.arange(samples) / samples
-    wave = np.real(np.einsum("...k,kt->...t", p_ph, np.exp(1j * np.outer(k, theta))))
-    return mount.static_pressure + wave.min(axis=-1)
+    cos, sin = np.cos(np.outer(k, theta)), np.sin(np.outer(k, theta))
+    flat = p_ph.reshape(-1, k.size)
+    out = np.empty(flat.shape[0])
+    for s in range(0, flat.shape[0], 4096):  # bounded memory on large grids
+        part = flat[s : s + 4096]
+        out[s : s + 4096] = (part.real @ cos - part.imag @ sin).min(axis=-1)
+    return mount.static_pressure + out.reshape(p_ph.shape[:-1])
 
 
 def nonlinear_dynamic_stiffness(
@@ -128,7 +158,7 @@ def nonlinear_dynamic_stiffness(
     f = frequency_grid(freq)
     a = amplitude_grid(amplitude)
     if np.any(f <= 0):
-        raise ValueError(f"freq must be positive, got {f[f <= 0][0]!r} Hz")
+        raise ValueError(f"freq must be positive, got {float(f[f <= 0][0]):g} Hz")
     h = harmonics_count(harmonics)
     plant = mount_plant(mount)
     forcing = np.zeros((a.size, f.size, 2), complex)

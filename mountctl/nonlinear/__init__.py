@@ -5,11 +5,19 @@ python-control system with named channels (:class:`~mountctl.nonlinear.lure.Chan
 :mod:`~mountctl.nonlinear.describing` holds the one-term describing function (the paper's
 eq. 7 method), :mod:`~mountctl.nonlinear.aft` the CasADi alternating frequency-time solver, and
 :func:`~mountctl.nonlinear.harmonic_balance.solve_periodic` the one periodic solver on top.
+
+Design of the solve: CasADi is the engine of the nonlinear part. Each channel law is a
+:class:`~mountctl.nonlinear.static_law.StaticLaw` (a structure, e.g. the friction model, and
+a design's numbers); :mod:`~mountctl.nonlinear.kernels` turns a structure into a compiled
+CasADi kernel law(u, p) -> (l, dl/du), cached on disk, and
+:mod:`~mountctl.nonlinear.batched` runs one Newton over every point of a map with NumPy doing
+the batched linear algebra (DFT products, Jacobian assembly, the stacked solves) around it.
 """
 
 from .describing import describing_function, first_harmonic_gain
 from .harmonic_balance import HBOptions, PeriodicSolution, solve_periodic
 from .lure import Channel, LurePartition, LurePlant, lure_partition
+from .static_law import StaticLaw
 
 __all__ = [
     "Channel",
@@ -17,6 +25,7 @@ __all__ = [
     "LurePartition",
     "LurePlant",
     "PeriodicSolution",
+    "StaticLaw",
     "describing_function",
     "first_harmonic_gain",
     "lure_partition",

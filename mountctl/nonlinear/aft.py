@@ -17,75 +17,13 @@ from functools import lru_cache
 
 import numpy as np
 
+from . import batched as _batched
 from .describing import _law_key, _rebuild_law, _solve_one_term
+from .fourier import _dft_matrices, _layout, _q_map, _to_coef, _to_phasor
 
 __all__: list[str] = []
 
 _BUILD_LOCK = threading.Lock()
-
-
-def _layout(ks):
-    """Coefficient layout of a harmonic list: [(k, "a0" | "a" | "b"), ...]."""
-    out = []
-    for k in ks:
-        out += [(0, "a0")] if k == 0 else [(k, "a"), (k, "b")]
-    return out
-
-
-def _dft_matrices(ks, n: int, span: float = 2 * math.pi):
-    """Coefficients -> samples (E) and samples -> coefficients (D) over ``n`` samples of
-    ``span`` (2 pi, or pi for half-wave symmetric signals of odd harmonics only)."""
-    theta = span * np.arange(n) / n
-    cols = []
-    for k, kind in _layout(ks):
-        cols.append(
-            np.ones(n) if kind == "a0" else np.cos(k * theta) if kind == "a" else np.sin(k * theta)
-        )
-    e = np.column_stack(cols)
-    d = e.T * (2.0 / n)
-    if ks[0] == 0:
-        d[0] *= 0.5
-    return e, d
-
-
-def _q_map(ks) -> np.ndarray:
-    """Constant map from the Fourier sums [Lc_0..Lc_2K, Ls_0..Ls_2K] of l' to vec(Q).
-
-    Q = D diag(l') E is the AFT Jacobian of one channel in the coefficient layout of ``ks``;
-    its entries are sums and differences of the Fourier sums of l' (products of cosines and
-    sines), so Q is Toeplitz-plus-Hankel. vec is column-major.
-    """
-    lay = _layout(ks)
-    m = len(lay)
-    nl = 2 * max(ks) + 1
-    out = np.zeros((m * m, 2 * nl))
-
-    def put(r, q, kind, idx, coef):
-        out[q * m + r, (0 if kind == "c" else nl) + idx] += coef
-
-    for r, (rk, rkind) in enumerate(lay):
-        rs = rkind == "b"
-        for q, (qk, qkind) in enumerate(lay):
-            qs = qkind == "b"
-            if rkind == "a0":
-                put(r, q, "s" if qs else "c", qk, 1.0)
-            elif qkind == "a0":
-                put(r, q, "s" if rs else "c", rk, 2.0)
-            else:
-                dk, sk = abs(rk - qk), rk + qk
-                if not rs and not qs:
-                    put(r, q, "c", dk, 1.0)
-                    put(r, q, "c", sk, 1.0)
-                elif not rs and qs:
-                    put(r, q, "s", sk, 1.0)
-                    put(r, q, "s", dk, float(np.sign(qk - rk)))
-                elif rs and not qs:
-                    put(r, q, "s", sk, 1.0)
-                    put(r, q, "s", dk, float(np.sign(rk - qk)))
-                else:
-                    put(r, q, "c", dk, 1.0)
-                    put(r, q, "c", sk, -1.0)
-    return out
 
 
 def _g_map(ks, nc: int) -> np.ndarray:
@@ -200,27 +138,6 @@ def _build_aft_solver(law_keys: tuple, ks: tuple, n: int, tol: float, max_iter: 
     return rf, resf
 
 
-def _to_coef(ph, ks):
-    """Phasors (..., len(ks)) of the harmonics ``ks`` -> coefficients in their layout."""
-    cols = []
-    for i, k in enumerate(ks):
-        cols += [ph[..., i].real] if k == 0 else [ph[..., i].real, -ph[..., i].imag]
-    return np.stack(cols, axis=-1)
-
-
-def _to_phasor(co, ks):
-    """Coefficients in the layout of ``ks`` -> phasors (..., len(ks))."""
-    out, j = [], 0
-    for k in ks:
-        if k == 0:
-            out.append(co[..., j] + 0j)
-            j += 1
-        else:
-            out.append(co[..., j] - 1j * co[..., j + 1])
-            j += 2
-    return np.stack(out, axis=-1)
-
-
 def _law_harmonics(channels, y_ph, n):
     """Harmonics 0..H of the channel inputs for given channel-output harmonics (NumPy)."""
     ks = tuple(range(y_ph.shape[-2]))
@@ -231,17 +148,12 @@ def _law_harmonics(channels, y_ph, n):
     return np.moveaxis(_to_phasor(u @ d.T, ks), -2, -1)  # (..., h+1, nc)
 
 
-def _solve_aft(plant, r, g_yu, ks, n_samp, opts):
-    """AFT Newton over the harmonics ``ks`` (all 0..H, or the odd ones under half-wave
-    symmetry, sampled over half a period); returns phasors 0..H and the residual."""
-    n_a, n_f, hp1 = r.shape[:3]
+def _initial_guess(plant, r, g_yu, ks, opts):
+    """Normalized initial guesses (P, n_y) and scales (n_a, n_f, nc): the one-term (H = 1)
+    answer for a single odd channel, padded with the linear closure at its equivalent gain;
+    otherwise the small-signal linear closure."""
+    n_a, n_f = r.shape[:2]
     nc = plant.n_channels
-    keys = tuple(_law_key(c.law) for c in plant.channels)
-    half = ks[0] != 0
-    span, n_s = (math.pi, n_samp // 2) if half else (2 * math.pi, n_samp)
-    rf, resf = _aft_solver(keys, ks, n_s, opts.tol, opts.max_iter, span)
-    # initial guess: the one-term (H = 1) answer for a single odd channel, padded with the
-    # linear closure at its equivalent gain; otherwise the small-signal linear closure
     g0 = np.array([c.small_signal_gain for c in plant.channels], dtype=float)
     gains = np.broadcast_to(g0, (n_a, n_f, nc)).copy()
     y1 = None
@@ -257,20 +169,69 @@ def _solve_aft(plant, r, g_yu, ks, n_samp, opts):
     sel = list(ks)
     scale = np.maximum(np.abs(r).max(axis=2), 1e-30)  # (n_a, n_f, nc)
     y0 = _to_coef(np.moveaxis(lin[:, :, sel], -1, -2), ks) / scale[..., None]
+    return y0.reshape(n_a * n_f, -1), scale
+
+
+def _solve_aft(plant, r, g_yu, ks, n_samp, opts, method="batched"):
+    """AFT Newton over the harmonics ``ks`` (all 0..H, or the odd ones under half-wave
+    symmetry, sampled over half a period); returns phasors 0..H of the channel outputs and
+    inputs, and the residual of every point.
+
+    ``method="batched"`` (default): one NumPy Newton over all points with the laws in
+    compiled CasADi kernels (:mod:`~mountctl.nonlinear.batched`); ``"batched-vm"`` the same
+    with the kernels in CasADi's VM; ``"rootfinder"``: the per-point ``casadi.rootfinder`` of
+    :func:`_build_aft_solver` (the reference).
+    """
+    n_a, n_f, hp1 = r.shape[:3]
+    nc = plant.n_channels
+    half = ks[0] != 0
+    span, n_s = (math.pi, n_samp // 2) if half else (2 * math.pi, n_samp)
+    x0, scale = _initial_guess(plant, r, g_yu, ks, opts)
+    sel = list(ks)
+    npts = n_a * n_f
+    rcoef = _to_coef(np.moveaxis(r[:, :, sel], -1, -2), ks).reshape(npts, -1)
     g_sel = g_yu[:, sel]
+    if method == "rootfinder":
+        x, resid = _solve_rootfinder(plant, x0, scale, rcoef, g_sel, ks, n_s, span, opts)
+        ucoef = None
+    elif method in ("batched", "batched-vm"):
+        from_f = np.tile(np.arange(n_f), n_a)
+        x, resid, ucoef = _batched.solve_batched(
+            plant.channels, x0, rcoef, _batched._g_blocks(g_sel, ks), from_f,
+            scale.reshape(npts, nc), ks, n_s, opts, compiled=method == "batched",
+        )  # fmt: skip
+    else:
+        raise ValueError(f"method must be 'batched', 'batched-vm' or 'rootfinder', got {method!r}")
+    resid = resid.reshape(n_a, n_f)
+    coef = x.reshape(n_a, n_f, nc, -1) * scale[..., None]
+    y = np.zeros((n_a, n_f, hp1, nc), complex)
+    y[:, :, sel] = np.moveaxis(_to_phasor(coef, ks), -1, -2)
+    u = None
+    if ucoef is not None:
+        u = np.zeros_like(y)
+        u[:, :, sel] = np.moveaxis(_to_phasor(ucoef.reshape(n_a, n_f, nc, -1), ks), -1, -2)
+    return y, resid, u
+
+
+def _solve_rootfinder(plant, x0, scale, rcoef, g_sel, ks, n_s, span, opts):
+    """The per-point CasADi rootfinder, mapped over threads, with the continuation retry."""
+    nc = plant.n_channels
+    keys = tuple(_law_key(c.law) for c in plant.channels)
+    rf, resf = _aft_solver(keys, ks, n_s, opts.tol, opts.max_iter, span)
+    npts, n_f = x0.shape[0], g_sel.shape[0]
+    n_a = npts // n_f
     gr = np.moveaxis(g_sel.real, 2, 3).reshape(n_f, -1)  # column-major nc x nc per k
     gi = np.moveaxis(g_sel.imag, 2, 3).reshape(n_f, -1)
-    npts = n_a * n_f
     p = np.concatenate(
         [
             scale.reshape(npts, nc),
-            _to_coef(np.moveaxis(r[:, :, sel], -1, -2), ks).reshape(npts, -1),
+            rcoef,
             np.broadcast_to(gr[None], (n_a, *gr.shape)).reshape(npts, -1),
             np.broadcast_to(gi[None], (n_a, *gi.shape)).reshape(npts, -1),
         ],
         axis=1,
     ).T
-    x0 = y0.reshape(npts, -1).T
+    x0 = x0.T
     mapped = rf.map(npts, "thread", max(1, opts.threads))
     x = np.array(mapped(x0, p))
     res = np.array(resf.map(npts)(x, p))
@@ -282,11 +243,7 @@ def _solve_aft(plant, r, g_yu, ks, n_samp, opts):
             x[:, j], resid[j] = _continuation(rf, resf, x0[:, j], p[:, j], nc, steps)
             if resid[j] <= tol_ok:
                 break
-    resid = resid.reshape(n_a, n_f)
-    coef = x.T.reshape(n_a, n_f, nc, -1) * scale[..., None]
-    y = np.zeros((n_a, n_f, hp1, nc), complex)
-    y[:, :, sel] = np.moveaxis(_to_phasor(coef, ks), -1, -2)
-    return y, resid
+    return x.T, resid
 
 
 def _continuation(rf, resf, x0, p, nc, steps):

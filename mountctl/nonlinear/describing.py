@@ -66,17 +66,33 @@ def _law_key(law):
     return law
 
 
+def _odd_first_harmonic_gain(law, amplitude, samples: int = 1024):
+    """:func:`first_harmonic_gain` of an odd law from a quarter of the samples.
+
+    law(V sin t) sin t is even in sin t for an odd law, so the periodic trapezoid over
+    ``samples`` points (a multiple of 4) is twice the sum over a quarter period, the ends
+    (sin t = 0 and 1) counted once: the same sum, a quarter of the law evaluations.
+    """
+    v = np.asarray(amplitude, dtype=float)
+    q = samples // 4
+    s = np.sin(2 * math.pi * np.arange(q + 1) / samples)
+    w = np.full(q + 1, 2.0)
+    w[0] = w[-1] = 1.0
+    return 2.0 * (2.0 * ((law(v[..., None] * s) * s) @ w) / samples) / v
+
+
 @lru_cache(maxsize=32)
-def _describing_table_cached(law_key):
+def _describing_table_cached(law_key, odd: bool = False):
     """Cubic spline of the describing function against log V over 1e-9..1e3."""
     logv = np.linspace(math.log(1e-9), math.log(1e3), 1201)
-    return CubicSpline(logv, first_harmonic_gain(_rebuild_law(law_key), np.exp(logv)))
+    gain = _odd_first_harmonic_gain if odd else first_harmonic_gain
+    return CubicSpline(logv, gain(_rebuild_law(law_key), np.exp(logv)))
 
 
-def _describing_table(law_key):
+def _describing_table(law_key, odd: bool = False):
     """The cached spline of :func:`_describing_table_cached`, built under a lock."""
     with _TABLE_LOCK:
-        return _describing_table_cached(law_key)
+        return _describing_table_cached(law_key, odd)
 
 
 def _rebuild_law(key):
@@ -104,7 +120,7 @@ def describing_function(channel: Channel, amplitude):
     ndarray
         N(V), law output per unit input (N s/m for the track).
     """
-    spline = _describing_table(_law_key(channel.law))
+    spline = _describing_table(_law_key(channel.law), bool(channel.odd))
     v = np.asarray(amplitude, dtype=float)
     lv = np.log(np.clip(v, 1e-9, 1e3))
     out = spline(lv)
@@ -116,34 +132,64 @@ def describing_function(channel: Channel, amplitude):
 
 
 def _df_derivative(channel: Channel, v):
-    spline = _describing_table(_law_key(channel.law))
+    return _df_value_slope(channel, v)[1]
+
+
+def _df_value_slope(channel: Channel, v):
+    """N(V) and dN/dV from the spline's pieces (uniform in log V: the piece by arithmetic,
+    value and slope in one Horner pass); V clipped to 1e-9..1e3, slope zero outside."""
+    spline = _describing_table(_law_key(channel.law), bool(channel.odd))
+    x, c = spline.x, spline.c
     lv = np.log(np.clip(v, 1e-9, 1e3))
-    return np.where((v > 1e-9) & (v < 1e3), spline(lv, 1) / np.maximum(v, 1e-300), 0.0)
+    h = (x[-1] - x[0]) / (x.size - 1)
+    i = np.clip(((lv - x[0]) / h).astype(np.intp), 0, x.size - 2)
+    t = lv - x[i]
+    c0, c1, c2, c3 = c[0, i], c[1, i], c[2, i], c[3, i]
+    val = ((c0 * t + c1) * t + c2) * t + c3
+    dval = (3.0 * c0 * t + 2.0 * c1) * t + c2
+    inside = (v > 1e-9) & (v < 1e3)
+    return val, np.where(inside, dval / np.maximum(v, 1e-300), 0.0)
 
 
 def _solve_one_term(channel, g_yu, r, tol, max_iter):
-    """Solve V |1 - G N(V)| = |R| for V = |Y_1| (vectorized safeguarded Newton)."""
-    rabs = np.abs(r)
-    v = rabs / np.abs(1.0 - g_yu * describing_function(channel, 1e-9))
-    lo, hi = np.zeros_like(rabs), rabs * (1 + 1e-12) + 1e-300  # passivity: V <= |R|
+    """Solve V |1 - G N(V)| = |R| for V = |Y_1| (vectorized safeguarded Newton).
+
+    Each point iterates until its step is below ``tol |R|`` and then stays fixed (the
+    bracket [lo, hi] of the root guards the Newton steps; a step leaving it bisects).
+    """
+    g_yu, r = np.broadcast_arrays(np.asarray(g_yu), np.asarray(r))
+    shape = r.shape
+    g_all, r_all = g_yu.reshape(-1), r.reshape(-1)
+    rabs_all = np.abs(r_all)
+    big = rabs_all >= 1e3  # V (<= |R|) may pass 1e3: the exact quadrature beyond
+    v_all = rabs_all / np.abs(1.0 - g_all * describing_function(channel, 1e-9))
+    lo_all, hi_all = np.zeros_like(rabs_all), rabs_all * (1 + 1e-12) + 1e-300  # V <= |R|
+    act = np.flatnonzero(rabs_all > 0)
     for _ in range(max_iter):
-        n = describing_function(channel, v)
-        dn = _df_derivative(channel, v)
-        m = 1.0 - g_yu * n
-        phi = v * np.abs(m) - rabs
+        if act.size == 0:
+            break
+        v, g, rabs, lo, hi = v_all[act], g_all[act], rabs_all[act], lo_all[act], hi_all[act]
+        if np.any(big[act]):
+            n, dn = describing_function(channel, v), _df_derivative(channel, v)
+        else:
+            n, dn = _df_value_slope(channel, v)
+        m = 1.0 - g * n
+        am = np.abs(m)
+        phi = v * am - rabs
         lo = np.where(phi < 0, v, lo)
         hi = np.where(phi > 0, v, hi)
-        dphi = np.abs(m) + v * np.real(np.conj(m) * (-g_yu * dn)) / np.maximum(np.abs(m), 1e-300)
+        dphi = am + v * np.real(np.conj(m) * (-g * dn)) / np.maximum(am, 1e-300)
         step = np.where(dphi > 0, phi / np.where(dphi > 0, dphi, 1.0), 0.0)
         v_new = v - step
-        bad = (v_new <= lo) | (v_new >= hi) | ~np.isfinite(v_new)
+        bad = ((v_new < lo) | (v_new > hi) | ~np.isfinite(v_new)) & (phi != 0)
         v_new = np.where(bad, 0.5 * (lo + hi), v_new)
-        if np.all(np.abs(v_new - v) <= tol * np.maximum(rabs, 1e-300)):
-            v = v_new
-            break
-        v = v_new
-    n = describing_function(channel, v)
+        v_all[act], lo_all[act], hi_all[act] = v_new, lo, hi
+        act = act[np.abs(v_new - v) > tol * np.maximum(rabs, 1e-300)]
+    v_all = v_all.reshape(shape)
+    n = describing_function(channel, v_all)
     y = r / (1.0 - g_yu * n)
-    resid = np.abs(np.abs(y) * np.abs(1 - g_yu * n) - rabs) / np.maximum(rabs, 1e-300)
+    rabs = np.abs(r)
+    # the scalar balance at the returned V (|Y| |1 - G N(|Y|)| = |R| with |Y| = V)
+    resid = np.abs(v_all * np.abs(1 - g_yu * n) - rabs) / np.maximum(rabs, 1e-300)
     resid = np.where(rabs == 0, 0.0, resid)
     return y, n, resid

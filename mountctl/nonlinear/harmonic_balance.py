@@ -13,13 +13,16 @@ decoupler plate position), in cosine/sine form y(t) = a_0 + sum_k a_k cos k thet
 (alternating frequency-time). ``harmonics=1`` is the paper's one-term equivalent-damping method:
 for a single odd channel it reduces to the describing function U_1 = C_e(|Y_1|) Y_1 (eq. 7's C_e
 for a constant friction factor) solved by a scalar Newton iteration on |Y_1|. ``harmonics > 1``
-uses CasADi: exact Jacobians, ``casadi.rootfinder`` Newton, points mapped over threads, and an
-explicit residual check after every solve.
+is one batched Newton over all points (:mod:`~mountctl.nonlinear.batched`): CasADi evaluates
+the channel laws and their exact slopes in compiled kernels keyed by the laws' structure, NumPy
+does the batched linear algebra, and every point's residual is checked on the requested samples
+(failures are retried by amplitude continuation).
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,15 +43,21 @@ class HBOptions:
     ----------
     samples : int or None
         Time samples per period of the alternating frequency-time transform. ``None`` picks
-        ``max(1024, 32 (2H + 1))``: |u| u has an infinite spectrum whose harmonics decay as
-        k^-3, so aliasing, not the cubic rule N = 4H + 1, sets N (doubling 1024 changes the
-        first-harmonic force by less than 1e-8; see the tests).
+        ``max(1024, 32 (2H + 1))``: |u| u has an infinite spectrum and Churchill's
+        laminar-turbulent transition is sharp, so aliasing, not the cubic rule N = 4H + 1,
+        sets N. Measured on the Table 3 mount (Churchill friction, 0.1-2 mm, 1-50 Hz,
+        H = 11) against 4096 samples, the first-harmonic stiffness moves by 8.5e-7 at 256
+        samples, 4.4e-8 at 512 and 1.6e-9 at 1024 (``samples=512`` halves the cost of a map
+        for 5e-8); the tests check that doubling the default changes it by less than 1e-8.
+        The balance converges on 64 samples first and then takes one or two Newton steps on
+        these.
     tol : float
         Convergence tolerance on the residual, relative to the forcing's size.
     max_iter : int
         Newton iterations.
     threads : int
-        Worker threads for ``Function.map``.
+        Worker threads of the compiled law kernels (CasADi ``map`` over blocks of samples;
+        the per-point rootfinder maps its points over them).
     symmetry : bool
         Exploit half-wave symmetry when it holds: with odd channel laws (every loss law and
         the decoupler cage are odd) and an excitation with odd harmonics only, the periodic
@@ -63,6 +72,27 @@ class HBOptions:
     max_iter: int = 60
     threads: int = 2
     symmetry: bool = True
+
+    def __post_init__(self):
+        if self.samples is not None and (
+            isinstance(self.samples, bool | np.bool_)
+            or not isinstance(self.samples, numbers.Integral)
+            or self.samples < 4
+        ):
+            raise ValueError(f"samples must be None or an integer >= 4, got {self.samples!r}")
+        if (
+            isinstance(self.tol, bool | np.bool_)
+            or not isinstance(self.tol, numbers.Real)
+            or not math.isfinite(self.tol)
+            or self.tol <= 0
+        ):
+            raise ValueError(f"tol must be a finite number > 0, got {self.tol!r}")
+        for name in ("max_iter", "threads"):
+            v = getattr(self, name)
+            if isinstance(v, bool | np.bool_) or not isinstance(v, numbers.Integral) or v < 1:
+                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
+        if not isinstance(self.symmetry, bool | np.bool_):
+            raise ValueError(f"symmetry must be a bool, got {self.symmetry!r}")
 
     def n_samples(self, harmonics: int) -> int:
         """Number of AFT samples used for ``harmonics``."""
@@ -212,8 +242,9 @@ def solve_periodic(
             and not np.any(w[..., 0::2])
         )
         ks = tuple(range(1, h + 1, 2)) if symmetric else tuple(range(h + 1))
-        y, resid = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
-        u = _law_harmonics(plant.channels, y, n_samp)
+        y, resid, u = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
+        if u is None:
+            u = _law_harmonics(plant.channels, y, n_samp)
     bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
     if np.any(bad):
         ia, jf = np.argwhere(bad)[0]

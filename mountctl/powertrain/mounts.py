@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validate import _float_array, positive
 from .._validate import loss_factor as _check_loss
-from .._validate import positive
 from ..mount.params import HydraulicMount, RubberMount
 from .geometry import _as_tuple, _rotation, _vector3, point_transform
 
@@ -61,8 +61,14 @@ class Mount:
             self, "position", _as_tuple(_vector3(f"{label} position", self.position))
         )
         s = self.stiffness
+        eta = _float_array(self.loss_factor, f"{label} loss_factor", "[0, 1)")
+        if eta.size not in (1, 3) or eta.ndim != 1:
+            raise ValueError(
+                f"{label} loss_factor must be one value or one per axis (u, v, w), "
+                f"got {self.loss_factor!r}"
+            )
         if isinstance(s, RubberMount | HydraulicMount):
-            if np.any(np.asarray(self.loss_factor, dtype=float) != 0):
+            if np.any(eta != 0):
                 raise ValueError(
                     f"{label}: loss_factor must be 0 with a {type(s).__name__} (it carries "
                     f"its own loss factors), got {self.loss_factor!r}"
@@ -73,7 +79,7 @@ class Mount:
             for axis, ki in zip("uvw", k, strict=True):
                 positive(f"{label} stiffness along {axis} (N/m)", ki)
             object.__setattr__(self, "stiffness", _as_tuple(k))
-            eta = np.broadcast_to(np.asarray(self.loss_factor, dtype=float), (3,))
+            eta = np.broadcast_to(eta, (3,))
             eta = [
                 _check_loss(f"{label} loss_factor along {a}", e)
                 for a, e in zip("uvw", eta, strict=True)

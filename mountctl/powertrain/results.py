@@ -7,16 +7,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..mount.results import _Result, span
 from ..nonlinear.harmonic_balance import HBOptions
 from .excitation import EngineExcitation
 from .geometry import COORDINATES
 from .model import Powertrain
+from .plots import energy_plot, forced_response_plot
+
+_COORD_UNITS = ("m", "m", "m", "rad", "rad", "rad")
 
 __all__ = ["ForcedResponseResult", "ModesResult"]
 
 
-@dataclass(frozen=True)
-class ModesResult:
+@dataclass(frozen=True, repr=False)
+class ModesResult(_Result):
     """Undamped modes of a powertrain.
 
     Attributes
@@ -57,6 +61,22 @@ class ModesResult:
     torque_roll_axis: np.ndarray
     elastic_centre: np.ndarray
     alternatives: tuple = ()
+
+    _plotter = staticmethod(energy_plot)
+
+    def _summary(self):
+        freqs = ", ".join(f"{f:.2f}" for f in self.frequencies)
+        return [f"modes at [{freqs}] Hz", f"dominant: {', '.join(self.dominant)}"]
+
+    def _columns(self):
+        """One row per mode: ``mode, freq_hz``, the shape (``{coordinate}_m`` or ``_rad``,
+        mass-normalized) and the kinetic energy fractions ``energy_{coordinate}``."""
+        cols = {"mode": np.arange(1, 7), "freq_hz": self.frequencies}
+        for j, (c, u) in enumerate(zip(COORDINATES, _COORD_UNITS, strict=True)):
+            cols[f"shape_{c}_{u}"] = self.shapes[j]
+        for j, c in enumerate(COORDINATES):
+            cols[f"energy_{c}"] = self.energy[j]
+        return cols
 
     @property
     def energy_fraction_max(self) -> np.ndarray:
@@ -104,8 +124,8 @@ class ModesResult:
         return head + "\n".join(rows) + "\n"
 
 
-@dataclass(frozen=True)
-class ForcedResponseResult:
+@dataclass(frozen=True, repr=False)
+class ForcedResponseResult(_Result):
     """Steady-state response to an engine excitation, one engine order at a time.
 
     Attributes
@@ -162,6 +182,32 @@ class ForcedResponseResult:
     harmonics: int = 1
     options: HBOptions | None = None
     solutions: tuple = ()
+
+    _plotter = staticmethod(forced_response_plot)
+
+    def _summary(self):
+        return [
+            f"{len(self.mount_names)} mounts, orders {[float(o) for o in self.orders]}, "
+            f"amplitude_dependent={self.amplitude_dependent}, harmonics={self.harmonics}",
+            f"rpm: {span(self.rpm, 'rpm')}; "
+            f"|mount force|: {span(self.mount_force_magnitude, 'N')}",
+        ]
+
+    def _columns(self):
+        """One row per (order, speed): ``order, rpm, freq_hz``, the CG amplitudes
+        ``{coordinate}_m`` / ``_rad`` and each mount's force amplitudes ``f{axis}_{mount}_n``."""
+        n_o, n_r = self.freq.shape
+        cols = {
+            "order": np.repeat(self.orders, n_r),
+            "rpm": np.tile(self.rpm, n_o),
+            "freq_hz": self.freq,
+        }
+        for j, (c, u) in enumerate(zip(COORDINATES, _COORD_UNITS, strict=True)):
+            cols[f"{c}_{u}"] = np.abs(self.displacement[..., j])
+        for m, name in enumerate(self.mount_names):
+            for a, axis in enumerate("uvw"):
+                cols[f"f{axis}_{name}_n"] = self.mount_force_magnitude[:, :, m, a]
+        return cols
 
     @property
     def acceleration(self) -> np.ndarray:

@@ -16,7 +16,7 @@ import warnings
 import numpy as np
 
 from .._compat import deprecated
-from .._validate import frequency_grid, positive
+from .._validate import frequency_grid, nonnegative, positive
 from ..mount.linear import linear_dynamic_stiffness
 from ..mount.params import HydraulicMount, RubberMount
 from ..mount.stiffness import dynamic_stiffness
@@ -128,9 +128,10 @@ def stiffness_matrix(
     amps = _amplitudes(powertrain, amplitude)
     if freq is None:
         return powertrain.stiffness_matrix()
+    freq = nonnegative("freq", freq)  # one frequency: the matrix is at a single point
     k = np.zeros((6, 6), dtype=complex)
     for m, a in zip(powertrain.mounts, amps, strict=True):
-        kl = mount_stiffness(m, float(freq), amplitude=a, harmonics=harmonics, track=track)[0]
+        kl = mount_stiffness(m, freq, amplitude=a, harmonics=harmonics, track=track)[0]
         t = m.transform
         k += t.T @ (kl[:, None] * t)
     return k

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import positive
+from .._validate import _number, finite_values, positive
 
 __all__ = ["MPH", "PAPER_SPEED", "axle_delay", "road_inputs"]
 
@@ -73,14 +73,17 @@ def road_inputs(road, time, speed: float, *, wheelbase=None, right=None, start: 
     """
     if not _is_road(road):
         raise ValueError(f"road must have an elevation(x) method, got {road!r}")
-    t = np.asarray(time, dtype=float)
-    if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
-        raise ValueError("time must be a non-empty 1-D array of finite times (s)")
+    t = finite_values(time, "time", "s")
+    if t.ndim != 1 or t.size == 0:
+        raise ValueError(f"time must be a non-empty 1-D array of times (s), got shape {t.shape}")
     v = positive("speed", speed)
-    x = start + v * t
+    x0 = _number("start", start)
+    if not np.isfinite(x0):
+        raise ValueError(f"start must be a finite position (m), got {start!r}")
+    x = x0 + v * t
     if wheelbase is None:
         if right is not None:
-            raise ValueError("right needs a wheelbase (a four-wheel vehicle)")
+            raise ValueError("right needs a wheelbase (a four-wheel vehicle): give wheelbase=")
         return {"z_road": road.elevation(x)}
     wb = positive("wheelbase", wheelbase)
 

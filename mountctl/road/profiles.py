@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import nonnegative, positive
+from .._validate import _number, finite_values, nonnegative, positive
 from .iso8608 import _ISO_BAND, _nearest_class, iso8608_class_value, iso8608_psd
 
 __all__ = ["PAPER_ROUGH_ROAD_RANGE", "Bump", "HarmonicRoad", "iso8608_road", "paper_rough_road"]
@@ -96,9 +96,7 @@ class HarmonicRoad:
 
     def elevation(self, x) -> np.ndarray:
         """Road height z(x), m, at distance(s) ``x`` (m)."""
-        x = np.asarray(x, dtype=float)
-        if not np.all(np.isfinite(x)):
-            raise ValueError("x must be finite (m)")
+        x = finite_values(x, "x", "m")
         flat = x.ravel()
         k = 2 * math.pi * self.wavenumber
         if flat.size > 2 * _BLOCK and _uniform(flat):
@@ -165,19 +163,30 @@ class Bump:
     position: float = 5.0
 
     def __post_init__(self):
-        h = float(self.height)
+        h = _number("height", self.height)
         if not math.isfinite(h) or h == 0:
             raise ValueError(f"height must be finite and non-zero (m), got {self.height!r}")
         object.__setattr__(self, "height", h)
         object.__setattr__(self, "length", positive("length", self.length))
-        p = float(self.position)
+        p = _number("position", self.position)
         if not math.isfinite(p):
             raise ValueError(f"position must be finite (m), got {self.position!r}")
         object.__setattr__(self, "position", p)
 
     def elevation(self, x) -> np.ndarray:
-        """Road height z(x), m, at distance(s) ``x`` (m)."""
-        x = np.asarray(x, dtype=float)
+        """Road height z(x), m, at distance(s) ``x`` (m); non-finite distances raise.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Distances along the road, m.
+
+        Returns
+        -------
+        ndarray
+            Heights, m, of the shape of ``x``.
+        """
+        x = finite_values(x, "x", "m")
         s = (x - self.position) / self.length
         inside = (s >= 0) & (s <= 1)
         return np.where(inside, 0.5 * self.height * (1 - np.cos(2 * math.pi * s)), 0.0)

@@ -275,9 +275,10 @@ def report(result: PowertrainStudyResult) -> list[str]:
     mr, mh = result.rubber.modes, result.hydraulic.modes
     out = [
         "Table 4's 225 kg powertrain (inertia read as documented in "
-        "`mountctl.powertrain.presets`) on three identical Table 2 mounts in the default "
-        "transverse FWD layout (timing-side and gearbox-side mounts 0.20 m above the CG, a rear "
-        "mount 0.10 m below; equal static loads of "
+        "`mountctl.powertrain.presets`) on three identical Table 2 mounts in an **assumed** "
+        "transverse FWD layout (the paper gives no mount positions: timing-side and "
+        "gearbox-side mounts 0.20 m above the CG, a rear mount 0.10 m below; equal static "
+        "loads of "
         f"{result.static_load_kg[0]:.1f} kg each, Table 3's M_en). Equivalent reciprocating "
         f"mass from Table 4: {result.reciprocating_mass:.3f} kg (Table 3: 1.67 kg).\n\n"
         "**Rubber mounts** (frequency-independent):\n\n" + mr.table() + "\n"

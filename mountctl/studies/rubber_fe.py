@@ -324,7 +324,10 @@ def report(result: RubberFEResult) -> list[str]:
         "shape (core radius "
         f"{g.core_radius * 1e3:.1f} mm, can radii {g.can_radius * 1e3:.1f}-"
         f"{g.can_top_radius * 1e3:.1f} mm, height {(g.core_height + g.core_bond_length) * 1e3:.1f}"
-        " mm) was fitted once to Tables 2-3 (see `mountctl.fe.shape_search`). Mesh: "
+        " mm) was fitted once to Table 2's stiffnesses and Table 3's piston area (see "
+        "`mountctl.fe.shape_search`): the paper gives no dimensions, so the agreement of the FE "
+        "stiffnesses with Table 2 below is a **calibration**, not a validation; the loss "
+        "factors are the model's prediction. Mesh: "
         f"{res.vertical.mesh.t.shape[1]} triangles, {res.vertical.n_dofs} unknowns (n = 0) and "
         f"{res.horizontal.n_dofs} (n = 1); all three cases in {res.solve_time:.2f} s.\n",
         _table(res),

@@ -27,7 +27,10 @@ import control as ct
 import numpy as np
 
 from .._validate import frequency_grid, positive
+from ..mount.results import _Result, frd, span
 from ..road import iso8608_psd
+from .plots import transfer_plot
+from .results import signal_unit
 
 __all__ = [
     "TransferResult",
@@ -38,8 +41,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
-class TransferResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class TransferResult(_Result):
     """A frequency response of a vehicle model.
 
     Attributes
@@ -51,7 +54,8 @@ class TransferResult:
     freq : ndarray
         Hz.
     response : ndarray, complex
-        Output phasor per unit input phasor (SI units of output per input).
+        Output phasor per unit input phasor (SI units of output per input); also
+        ``.complex``, python-control's name.
     """
 
     system: str
@@ -59,6 +63,34 @@ class TransferResult:
     output: str
     freq: np.ndarray
     response: np.ndarray
+
+    _plotter = staticmethod(transfer_plot)
+
+    @property
+    def complex(self) -> np.ndarray:
+        """H, SI units of output per input (python-control's name; alias ``response``)."""
+        return self.response
+
+    def _summary(self):
+        return [
+            f"system={self.system!r}, {self.input!r} -> {self.output!r}",
+            f"freq: {span(self.freq, 'Hz')}; |H|: {span(self.magnitude, self._unit)}",
+        ]
+
+    @property
+    def _unit(self) -> str:
+        return f"{signal_unit(self.output)}_per_{signal_unit(self.input)}"
+
+    def _columns(self):
+        return {
+            "freq_hz": self.freq,
+            f"magnitude_{self._unit}": self.magnitude,
+            "phase_deg": self.phase,
+        }
+
+    def to_frd(self) -> ct.FrequencyResponseData:
+        """H as ``ct.FrequencyResponseData`` in rad/s, named by the system and its signals."""
+        return frd(self.response, self.omega, [self.input], [self.output], self.system)
 
     @property
     def magnitude(self) -> np.ndarray:
@@ -143,8 +175,12 @@ def _track_responses(system, output, freq, speed, wheelbase):
     for front, rear in groups:
         resp = h[o, labels.index(front)].copy()
         if rear is not None:
+            if wheelbase is None:  # the system's own, as full_vehicle records it
+                wheelbase = (getattr(system, "params", None) or {}).get("wheelbase")
             if wheelbase is None:
-                raise ValueError(f"system {system.name!r} has two axles: give the wheelbase (m)")
+                raise ValueError(
+                    f"system {system.name!r} has two axles and no wheelbase: give wheelbase (m)"
+                )
             tau = positive("wheelbase", wheelbase) / positive("speed", speed)
             resp = resp + h[o, labels.index(rear)] * np.exp(-2j * math.pi * f * tau)
         out.append(resp)
@@ -170,7 +206,8 @@ def road_transfer(
     speed : float
         Vehicle speed, m/s.
     wheelbase : float, optional
-        m (needed with two axles).
+        m, for two axles; default the system's own (``system.params["wheelbase"]``, set by
+        :func:`mountctl.vehicle.full_vehicle`).
 
     Returns
     -------
@@ -254,7 +291,7 @@ def vehicle_transfers(system, freq, speed: float, *, wheelbase=None) -> dict:
     speed : float
         Vehicle speed, m/s.
     wheelbase : float, optional
-        m (needed with two axles).
+        m, for two axles; default the system's own (see :func:`road_transfer`).
 
     Returns
     -------

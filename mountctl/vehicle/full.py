@@ -18,10 +18,13 @@ the mount's position (powertrain position plus the mount's offset).
 
 from __future__ import annotations
 
+import warnings
+
 import control as ct
 import numpy as np
 
 from ..bodies import rigid_body
+from ..mount.rubber import DEFAULT_RUBBER
 from ..powertrain.blocks import mount_block_3d, rigid_body_block
 from ..powertrain.model import Powertrain
 from ._assembly import add_mount_signals, add_wheel_corner
@@ -41,12 +44,15 @@ def _body_jacobian(r) -> np.ndarray:
     return np.array([[0.0, 0.0, z], [0.0, -z, 0.0], [1.0, y, -x]])
 
 
+_NOT_GIVEN = object()
+
+
 def full_vehicle(
     params: FullVehicleParams,
-    powertrain=None,
+    powertrain=_NOT_GIVEN,
     *,
     track="small_amplitude",
-    rubber: str = "viscous",
+    rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     name: str = "full_vehicle",
 ) -> ct.StateSpace:
@@ -60,13 +66,16 @@ def full_vehicle(
     powertrain : mountctl.powertrain.Powertrain, optional
         Mass, inertia tensor and mounts (positions relative to its CG, orientations, rubber
         or hydraulic), e.g. :func:`mountctl.presets.yim2002_powertrain`; its CG sits at
-        ``params.powertrain_position``. Without it the classic 7-DOF ride model.
+        ``params.powertrain_position``. ``powertrain=None`` builds the classic 7-DOF ride
+        model without an engine; leaving the argument out does the same but warns
+        (``UserWarning``), since the engine, its mounts and ``f_engine`` are then missing.
     track : str or float
         Track of every hydraulic mount (:func:`mountctl.powertrain.mount_block_3d`); with
         ``track="open"`` mount n's channels are the input ``f_track_{n}`` and the output
         ``v_chamber_{n}``.
-    rubber : {"viscous", "prony", "elastic"}
-        Causal rubber model of every mount.
+    rubber : {"prony", "viscous", "elastic"}
+        Causal rubber model of every mount (:mod:`mountctl.mount.rubber`; the default is the
+        four-state constant-loss ladder, ``"viscous"`` a one-frequency match).
     reference_frequency : float
         Hz, where the causal rubber matches K (1 + i eta).
     name : str
@@ -75,6 +84,8 @@ def full_vehicle(
     Returns
     -------
     control.StateSpace
+        ``params["wheelbase"]`` holds the wheelbase (m), read by
+        :func:`mountctl.vehicle.road_transfer` and :func:`mountctl.vehicle.road_psd_response`.
         Inputs ``z_road_fl, z_road_fr, z_road_rl, z_road_rr`` (m), ``gravity`` (m/s^2) and,
         with a powertrain, ``f_engine`` (N, vertical at its CG). Outputs: ``z_body,
         roll_body, pitch_body, v_body, a_body`` (heave at the CG), ``roll_acc_body,
@@ -88,6 +99,14 @@ def full_vehicle(
     """
     if not isinstance(params, FullVehicleParams):
         raise ValueError(f"params must be a FullVehicleParams, got {params!r}")
+    if powertrain is _NOT_GIVEN:
+        warnings.warn(
+            "full_vehicle without a powertrain: the 7-DOF ride model, no engine, no mounts and "
+            "no f_engine input (pass powertrain=None to build it on purpose)",
+            UserWarning,
+            stacklevel=2,
+        )
+        powertrain = None
     a, b = params.cg_to_front, params.cg_to_rear
     tf, tr = params.track_front / 2, params.track_rear / 2
     corner_pos = {"fl": (a, tf, 0.0), "fr": (a, -tf, 0.0), "rl": (-b, tr, 0.0)}
@@ -174,4 +193,5 @@ def full_vehicle(
         outputs=outputs,
         name=name,
         check_unused=False,
+        params={"wheelbase": params.wheelbase},
     )

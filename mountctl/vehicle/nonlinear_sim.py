@@ -14,8 +14,9 @@ equilibrium: the laws depend on the chamber velocity and the decoupler plate pos
 are both zero there.
 
 :func:`simulate_nonlinear`
-    CasADi builds the compiled right-hand side (SX virtual machine) and its exact Jacobian,
-    and SUNDIALS CVODES (BDF) integrates it over the whole time grid in one call.
+    CasADi builds the right-hand side and its exact Jacobian, generated to C and compiled
+    once per model (cached on disk; the SX virtual machine without a C compiler), and
+    SUNDIALS CVODES (BDF) integrates it over the whole time grid in one call.
 :func:`nonlinear_iosys`
     the same model and excitation as a ``control.nlsys`` with a Python right-hand side, the
     reference for tests and benchmarks (``control.input_output_response``).
@@ -30,12 +31,18 @@ import numpy as np
 
 from ..mount.channels import block_channels
 from ..mount.params import HydraulicMount, RubberMount
+from ..nonlinear.kernels import compile_function
 from ..nonlinear.lure import LurePartition, lure_partition
 from ._assembly import open_channel_inputs, open_mount_names
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
 from .results import SimulationOptions, TimeResponse, _time_response
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
+
+LINEAR_SOLVER = None
+"""CVODES's linear solver for its Newton matrix: ``None`` is CasADi's default (QR);
+``"lapacklu"`` is about 1.6 times faster on the full vehicle but moves the results at the
+integration tolerance (RMS by about 3e-6 relative at rtol 1e-6)."""
 
 
 def _mount_map(system, mounts) -> dict:
@@ -123,7 +130,14 @@ def _full_inputs(system, part, t, given, engine, x):
 
 
 def _casadi_integrator(part: LurePartition, t, given, engine, options):
-    """CVODES over the grid ``t - t[0]``: states x (and crank angle, speed with an engine)."""
+    """CVODES over the grid ``t - t[0]``: states x (and crank angle, speed with an engine).
+
+    The right-hand side f(x, t, s) (linear part, channel laws, engine force) and its Jacobian
+    are generated to C and compiled once per model (cached on disk by a hash of the source,
+    :func:`mountctl.nonlinear.kernels.compile_function`); the sampled inputs s(t) stay one
+    CasADi B-spline outside it, so that a new road reuses the compiled model. Without a C
+    compiler the same SX right-hand side runs in CasADi's virtual machine.
+    """
     import casadi as ca  # heavy; loaded by the first nonlinear simulation
 
     def sparse(m):
@@ -133,13 +147,8 @@ def _casadi_integrator(part: LurePartition, t, given, engine, options):
     nx = part.a.shape[0]
     x = ca.SX.sym("x", nx)
     time = ca.SX.sym("t")
+    s = ca.SX.sym("s", len(given))
     tg = list(t - t[0])
-    if given:
-        # one multi-output spline (output index fastest): a single call per evaluation
-        data = np.array(list(given.values()))
-        s = ca.interpolant("inputs", "bspline", [tg], data.T.ravel())(time)
-    else:
-        s = ca.SX(0, 1)
     rhs = ca.mtimes(sparse(part.a), x) + ca.mtimes(sparse(b_s), s)
     y = ca.mtimes(sparse(part.c_y), x) + ca.mtimes(sparse(d_ns), s)
     states, derivs = [x], [None]
@@ -155,13 +164,34 @@ def _casadi_integrator(part: LurePartition, t, given, engine, options):
         phi = ca.vertcat(*[law(y[k]) for k, law in enumerate(part.laws)])
         rhs = rhs + ca.mtimes(sparse(part.b_u), phi)
     derivs[0] = rhs
-    dae = {"x": ca.vertcat(*states), "t": time, "ode": ca.vertcat(*derivs)}
+    xs, ode = ca.vertcat(*states), ca.vertcat(*derivs)
+    f = ca.Function("vehicle_rhs", [xs, time, s], [ode])
+    compiled = compile_function(f, "vehicle_rhs", [f.jacobian()])
+    if given:
+        # one multi-output spline (output index fastest): a single call per evaluation
+        data = np.array(list(given.values()))
+        spline = ca.interpolant("inputs", "bspline", [tg], data.T.ravel())
+    if compiled is None:
+        s_t = spline(time) if given else ca.SX(0, 1)
+        dae = {"x": xs, "t": time, "ode": f(xs, time, s_t)}
+    else:
+        xm, tm = ca.MX.sym("x", xs.numel()), ca.MX.sym("t")
+        s_t = spline(tm) if given else ca.MX(0, 1)
+        dae = {"x": xm, "t": tm, "ode": compiled(xm, tm, s_t)}
     opts = {
         "abstol": options.abstol,
         "reltol": options.reltol,
         "max_num_steps": int(options.max_num_steps),
         "max_step_size": options.max_step or float(t[1] - t[0]),
     }
+    if LINEAR_SOLVER:
+        try:
+            return ca.integrator(
+                "vehicle", options.integrator, dae, 0.0, tg[1:],
+                {**opts, "linear_solver": LINEAR_SOLVER},
+            )  # fmt: skip
+        except RuntimeError:  # a CasADi build without that plugin
+            pass
     return ca.integrator("vehicle", options.integrator, dae, 0.0, tg[1:], opts)
 
 

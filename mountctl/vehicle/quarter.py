@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import control as ct
 
+from .._validate import nonnegative, positive
 from ..bodies import point_mass, spring_damper, tyre_spring
 from ..mount.blocks import mount_block
 from ..mount.engine import engine_mass, engine_on_mount
@@ -94,6 +95,11 @@ def quarter_car(
     """
     if (engine is None) != (mount is None):
         raise ValueError("give both engine and mount, or neither (the classic quarter car)")
+    sprung_mass = positive("sprung_mass", sprung_mass)
+    unsprung_mass = positive("unsprung_mass", unsprung_mass)
+    k_suspension = positive("k_suspension", k_suspension)
+    c_suspension = nonnegative("c_suspension", c_suspension)
+    k_tyre = positive("k_tyre", k_tyre)
     body = point_mass(sprung_mass, name="body")
     wheel = point_mass(unsprung_mass, name="wheel")
     susp = spring_damper(k_suspension, c_suspension, name="suspension")

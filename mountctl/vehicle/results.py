@@ -14,8 +14,56 @@ from scipy.signal import welch
 
 from .._validate import nonnegative, positive
 from ..comfort import rms, weighted_rms
+from ..mount.results import _Result, span
+from .plots import time_response_plot
 
-__all__ = ["SimulationOptions", "TimeResponse"]
+__all__ = ["SimulationOptions", "TimeResponse", "signal_unit"]
+
+_UNITS = (
+    ("roll_acc", "rad_s2"),
+    ("pitch_acc", "rad_s2"),
+    ("a", "m_s2"),
+    ("ax", "m_s2"),
+    ("ay", "m_s2"),
+    ("gravity", "m_s2"),
+    ("v", "m_s"),
+    ("f", "n"),
+    ("p", "pa"),
+    ("roll", "rad"),
+    ("pitch", "rad"),
+    ("yaw", "rad"),
+    ("road", "m"),
+    ("z", "m"),
+    ("x", "m"),
+    ("suspension", "m"),
+    ("tyre", "m"),
+    ("mount", "m"),
+)
+
+
+def signal_unit(name: str) -> str:
+    """SI unit of a vehicle signal from its name, spelled for a CSV column (``m_s2``, ``n``).
+
+    Parameters
+    ----------
+    name : str
+        Signal name, e.g. ``"a_body"`` (m/s^2), ``"f_mount_1"`` (N), ``"z_road_fl"`` (m).
+
+    Returns
+    -------
+    str
+        ``"m"``, ``"m_s"``, ``"m_s2"``, ``"n"``, ``"pa"``, ``"rad"``, ``"rad_s2"``, or ``"si"``
+        when the name says nothing.
+
+    Examples
+    --------
+    >>> signal_unit("a_body"), signal_unit("f_mount_left"), signal_unit("roll_body")
+    ('m_s2', 'n', 'rad')
+    """
+    for prefix, unit in _UNITS:
+        if name == prefix or name.startswith(prefix + "_"):
+            return unit
+    return "si"
 
 
 @dataclass(frozen=True)
@@ -56,8 +104,8 @@ class SimulationOptions:
             positive("max_step", self.max_step)
 
 
-@dataclass(frozen=True, eq=False)
-class TimeResponse:
+@dataclass(frozen=True, eq=False, repr=False)
+class TimeResponse(_Result):
     """Time histories of a vehicle simulation.
 
     Attributes
@@ -88,6 +136,26 @@ class TimeResponse:
     method: str
     system: str
     options: dict = field(default_factory=dict)
+
+    _plotter = staticmethod(time_response_plot)
+
+    def _summary(self):
+        names = sorted(self.outputs)
+        shown = ", ".join(names[:8]) + (f", ... ({len(names)} in all)" if len(names) > 8 else "")
+        return [
+            f"system={self.system!r}, method={self.method!r}",
+            f"time: {span(self.time, 's')}; states: {len(self.state_labels)}",
+            f"outputs: {shown}",
+            f"inputs: {', '.join(sorted(self.inputs))}",
+        ]
+
+    def _columns(self):
+        """``time_s`` and every output, then every applied input, named with its unit."""
+        cols = {"time_s": self.time}
+        for name, values in {**self.outputs, **self.inputs}.items():
+            v = np.broadcast_to(np.asarray(values, dtype=float), self.time.shape)
+            cols.setdefault(f"{name}_{signal_unit(name)}", v)
+        return cols
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.outputs:

@@ -18,17 +18,19 @@ import numpy as np
 
 from .._validate import positive
 from ..mount.params import Engine
+from ..mount.results import _Result, span
 from .excitation import EngineDrive, run_up_drive
 from .frequency import transfer_function
 from .linear_sim import simulate_linear
 from .nonlinear_sim import simulate_nonlinear
-from .results import TimeResponse
+from .plots import run_up_plot
+from .results import TimeResponse, signal_unit
 
 __all__ = ["RunUpResult", "linear_steady_state", "run_up"]
 
 
-@dataclass(frozen=True, eq=False)
-class RunUpResult:
+@dataclass(frozen=True, eq=False, repr=False)
+class RunUpResult(_Result):
     """Amplitudes along a run-up, window by window.
 
     Attributes
@@ -50,6 +52,20 @@ class RunUpResult:
     response: TimeResponse
     drive: EngineDrive
     cycles: int
+
+    _plotter = staticmethod(run_up_plot)
+
+    def _summary(self):
+        return [
+            f"system={self.response.system!r}, {self.cycles} force cycles per window",
+            f"rpm: {span(self.rpm, 'rpm')}; outputs: {', '.join(self.amplitude)}",
+        ]
+
+    def _columns(self):
+        cols = {"rpm": self.rpm}
+        for name, a in self.amplitude.items():
+            cols[f"amplitude_{name}_{signal_unit(name)}"] = a
+        return cols
 
     def peak(self, output: str) -> tuple[float, float]:
         """(rpm, amplitude) of the largest windowed amplitude of ``output``."""

@@ -72,8 +72,32 @@ def _engine(e) -> str:
         f"the track fluid is blocked); it also transmits slightly more at the lowest speeds, "
         f"where the forces are small. The one-term method's force error against "
         f"H = {e.multi_harmonics} is at most {err.max() * 100:.2f} % (at "
-        f"{e.hydraulic_multi.rpm[np.argmax(err)]:.0f} rpm).\n"
+        f"{e.hydraulic_multi.rpm[np.argmax(err)]:.0f} rpm).\n\n" + _engine_cavitation(e)
     )
+
+
+def _engine_cavitation(e) -> str:
+    """The band of speeds where the hydraulic mount's chamber cavitates, beside the headline."""
+    cav = e.hydraulic.cavitation
+    if not cav.any():
+        return "The chamber pressure stays above the vapour pressure at every speed.\n"
+    lo, hi = e.rpm[cav].min(), e.rpm[cav].max()
+    peak = e.rpm[np.argmax(e.hydraulic.displacement)]
+    inside = [c for c in e.force_crossings if lo <= c <= hi]
+    return (
+        f"**Cavitation band: {lo:.0f}-{hi:.0f} rpm** (grid points; the one-term solution's "
+        "minimum absolute chamber pressure is below the vapour pressure there, crosses in the "
+        f"figure). The hydraulic peak ({peak:.0f} rpm)"
+        + (f" and the force crossover ({inside[0]:.0f} rpm)" if inside else "")
+        + " lie inside it: the model keeps the fluid continuous, so near the peak the real "
+        "mount would cavitate and its response differ; read those numbers as the model's, not "
+        "a mount's.\n"
+    )
+
+
+def _womersley(mount, freq: float) -> float:
+    """Womersley number of the inertia track at ``freq`` Hz."""
+    return mount.track_diameter / 2 * np.sqrt(2 * np.pi * freq / mount.viscosity)
 
 
 def _stiffness(s, mount) -> list[str]:
@@ -86,8 +110,14 @@ def _stiffness(s, mount) -> list[str]:
     worst = int(err.max(axis=1).argmax())
     return [
         f"Track friction: `{mount.friction}` (Churchill 1977, smooth pipe; the paper names no "
-        "friction-factor model). Input amplitudes 0.1, 0.5, 1 and 2 mm are this package's "
-        "choice: the paper shows several amplitudes without giving them.\n",
+        "friction-factor model). It is **quasi-steady**: the steady-flow friction factor at "
+        "the instantaneous Reynolds number. At the track resonance the Womersley number "
+        f"(D_h / 2) sqrt(omega / nu) is about {_womersley(mount, 11.1):.0f} "
+        f"({_womersley(mount, 5.0):.0f}-{_womersley(mount, 50.0):.0f} over 5-50 Hz), where the "
+        "oscillating flow's velocity profile is far from Poiseuille's and the wall shear "
+        "differs from the steady value: a limit of the model (and of the paper's). Input "
+        "amplitudes 0.1, 0.5, 1 and 2 mm are this package's choice: the paper shows several "
+        "amplitudes without giving them.\n",
         _figure("fig7_8_dynamic_stiffness.png")
         + "\n| amplitude | peak loss angle | |K*| range |\n|---|---|---|\n"
         + rows

@@ -10,7 +10,7 @@ import numpy as np
 
 from ... import road
 from ...powertrain import yim2002_powertrain
-from ...presets import yim2002_engine
+from ...presets import yim2002_engine, yim2002_mount
 from ...vehicle import (
     EngineDrive,
     TimeResponse,
@@ -26,9 +26,11 @@ __all__ = [
     "TRANSIENT",
     "RideStats",
     "RoughRoadResult",
+    "cavitating_times",
     "compute_rough_road",
     "powertrains",
     "rough_road_plots",
+    "running_rms",
 ]
 
 ENGINE_RPM = 1500.0
@@ -38,6 +40,18 @@ the paper does not state it."""
 
 TRANSIENT = 2.0
 """Seconds left out of the RMS values (start-up of the road fade-in and the Wk filter)."""
+
+ROAD_BAND = (0.1, 2.83)
+"""Spatial-frequency band of the paper's rough road, cycle/m (see
+:func:`mountctl.road.paper_rough_road`): above 2.83 cycle/m x 8.05 m/s = 22.8 Hz the road
+puts nothing in, so the spectra there hold only the engine orders and the mounts' harmonics."""
+
+RMS_WINDOW = 0.5
+"""Window of the running RMS of Figs. 9-10, s (25 cycles of the 50 Hz engine order, a few of
+the body's 1-2 Hz modes)."""
+
+ZOOM = 0.2
+"""Length of the zoomed time window of Figs. 9-10, s (10 cycles of the 50 Hz engine order)."""
 
 
 def powertrains():
@@ -204,8 +218,96 @@ def compute_rough_road(
     )
 
 
+def running_rms(t, y, window: float = RMS_WINDOW) -> np.ndarray:
+    """Centred running RMS of a uniformly sampled signal.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, s (uniform step).
+    y : array_like
+        The signal (any unit).
+    window : float
+        Window length, s.
+
+    Returns
+    -------
+    ndarray
+        RMS of ``y`` over the window centred on each sample (shorter at the ends), unit of ``y``.
+    """
+    t, y = np.asarray(t, float), np.asarray(y, float)
+    n = max(1, round(window / (t[1] - t[0])))
+    c = np.concatenate([[0.0], np.cumsum(y**2)])
+    i = np.arange(y.size)
+    lo, hi = np.maximum(i - n // 2, 0), np.minimum(i + n - n // 2, y.size)
+    return np.sqrt((c[hi] - c[lo]) / (hi - lo))
+
+
+def cavitating_times(res: TimeResponse, mount=None) -> np.ndarray:
+    """Times at which any hydraulic mount's chamber falls below the vapour pressure.
+
+    Parameters
+    ----------
+    res : TimeResponse
+        A run whose outputs include the chamber gauge pressures ``p_chamber*``, Pa.
+    mount : HydraulicMount, optional
+        Gives the static and the vapour pressure (default: Table 3's mount).
+
+    Returns
+    -------
+    ndarray
+        The sample times, s (empty for a rubber-mounted run).
+    """
+    mount = mount or yim2002_mount()
+    mask = np.zeros(res.time.shape, bool)
+    for name, p in res.outputs.items():
+        if name.startswith("p_chamber"):
+            mask |= mount.static_pressure + np.asarray(p) < mount.vapour_pressure
+    return res.time[mask]
+
+
+def _history(fig, axs, data, name, unit):
+    """Running RMS (all four runs) over the whole run, and a zoomed window of the headline."""
+    ax_rms, ax_zoom = axs
+    for key, style, lab in (
+        ("rubber", {"color": "k"}, "rubber mount"),
+        ("hydraulic", {"color": "C3"}, "hydraulic mount"),
+        ("paper_rubber", {"color": "k", "ls": "--", "lw": 0.8}, "rubber, paper variant"),
+        ("paper_hydraulic", {"color": "C3", "ls": "--", "lw": 0.8}, "hydraulic, paper variant"),
+    ):
+        if key not in data:
+            continue
+        res = data[key]
+        ax_rms.plot(res.time, running_rms(res.time, res[name]), label=lab, **style)
+    ax_rms.axvspan(0.0, TRANSIENT, color="0.85", lw=0, label="start-up (left out of the RMS)")
+    cav = cavitating_times(data["hydraulic"])
+    if cav.size:
+        ax_rms.plot(cav, np.zeros_like(cav), "|", color="C1", ms=10, mew=1.5,
+                    label="hydraulic chamber cavitates (p < p_vapour)")  # fmt: skip
+    ax_rms.set_ylabel(f"running RMS, {RMS_WINDOW:g} s ({unit})")
+    ax_rms.set_xlabel("time (s)")
+    ax_rms.set_ylim(bottom=0.0)
+    ax_rms.set_title("whole run; the paper variant (no rubber loss) grows with run length",
+                     fontsize="medium")  # fmt: skip
+    t0 = TRANSIENT + 1.0
+    for key, style in (("rubber", {"color": "k", "lw": 1.0}), ("hydraulic", {"color": "C3"})):
+        res = data[key]
+        sel = (res.time >= t0) & (res.time <= t0 + ZOOM)
+        ax_zoom.plot(res.time[sel], res[name][sel], **style)
+    inside = cav[(cav >= t0) & (cav <= t0 + ZOOM)]
+    if inside.size:
+        ax_zoom.plot(inside, np.zeros_like(inside), "|", color="C1", ms=10, mew=1.5)
+    ax_zoom.set_xlim(t0, t0 + ZOOM)
+    ax_zoom.set_ylabel(f"{name} ({unit})")
+    ax_zoom.set_xlabel("time (s)")
+    ax_zoom.set_title(f"zoom: {ZOOM:g} s of the headline runs (with losses)", fontsize="medium")
+    for ax in axs:
+        ax.grid(True, alpha=0.3)
+    fig.legend(loc="outside lower center", ncols=3, fontsize="small")
+
+
 def rough_road_plots(result: RoughRoadResult) -> dict:
-    """Figs. 9 and 10 (headline and paper variant) and the spectra of the headline runs.
+    """Figs. 9 and 10 (running RMS and a zoomed window) and the spectra of the headline runs.
 
     Parameters
     ----------
@@ -225,30 +327,29 @@ def rough_road_plots(result: RoughRoadResult) -> dict:
         ("a_engine", "Fig. 9: vertical acceleration of the engine"),
         ("a_body", "Fig. 10: vertical acceleration of the body (at its CG)"),
     ):
-        fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
-        for ax, (h, r, lab) in zip(
-            axs,
-            (
-                ("hydraulic", "rubber", "nonlinear hydraulic vs rubber (with losses)"),
-                ("paper_hydraulic", "paper_rubber", "paper variant (eqs. 10-11, no rubber loss)"),
-            ),
-            strict=True,
-        ):
-            ax.plot(data[r].time, data[r][name], "k-", lw=0.6, label="rubber mount")
-            ax.plot(data[h].time, data[h][name], "C3:", lw=0.9, label="hydraulic mount")
-            ax.set_ylabel(f"{name} (m/s$^2$)")
-            ax.set_title(lab, fontsize="medium")
-            ax.grid(True, alpha=0.3)
-            ax.legend(fontsize="small", loc="upper right")
-        axs[-1].set_xlabel("time (s)")
+        fig, axs = plt.subplots(2, 1, figsize=(7.0, 6.6), layout="constrained")
+        _history(fig, axs, data, name, "m/s$^2$")
         fig.suptitle(title)
         figs.append(fig)
-    fig, axs = plt.subplots(1, 2, figsize=(9.0, 3.8), layout="constrained")
-    for ax, name in zip(axs, ("a_engine", "a_body"), strict=True):
+    fig, axs = plt.subplots(1, 2, figsize=(9.0, 4.4), layout="constrained")
+    top = ROAD_BAND[1] * road.PAPER_SPEED  # Hz: the shortest road wavelength at 18 mph
+    order2 = 2 * (result.rpm or 0.0) / 60.0
+    for i, (ax, name) in enumerate(zip(axs, ("a_engine", "a_body"), strict=True)):
         for key, style in (("rubber", {"color": "k"}), ("hydraulic", {"color": "C3", "ls": ":"})):
-            spectrum_plot(data[key], name, ax, transient=TRANSIENT, label=f"{key} mount", **style)
+            lab = f"{key} mount" if i == 0 else None
+            spectrum_plot(data[key], name, ax, transient=TRANSIENT, label=lab, **style)
+        ax.axvspan(top, 60.0, color="0.92", lw=0, label="no road input" if i == 0 else None)
+        if order2:
+            ax.axvline(order2, color="C0", lw=0.8, ls="--",
+                       label=f"engine order 2 ({order2:g} Hz)" if i == 0 else None)  # fmt: skip
         ax.set_xlim(0, 60)
-    fig.suptitle("Spectra over the rough road (Welch PSD)")
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+    fig.suptitle(
+        f"Spectra over the rough road (Welch PSD): the road holds {ROAD_BAND[0]:g}-"
+        f"{ROAD_BAND[1]:g} cycle/m, i.e. up to {top:.1f} Hz at 18 mph"
+    )
+    fig.legend(loc="outside lower center", ncols=4, fontsize="small")
     figs.append(fig)
     names = (
         "vehicle_fig9_engine_acceleration.png",

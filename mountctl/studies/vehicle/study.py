@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ...presets import yim2002_mount
 from ...registry import figure_markdown
 from .frequency import (
     ClassCResult,
@@ -226,19 +227,41 @@ _ROWS = (
 )
 
 
+def _rows(a, b, keys=_ROWS) -> str:
+    return "".join(
+        f"| {label} | {a[k]:.3f} | {b[k]:.3f} | {_change(b[k], a[k]):+.1f} % |\n"
+        for label, k in keys
+    )
+
+
+def _cavitation_line(res, duration: float) -> str:
+    """How long each hydraulic mount's chamber is below the vapour pressure in a run."""
+    m = yim2002_mount()
+    dt = res.time[1] - res.time[0]
+    below = {
+        name.removeprefix("p_chamber").lstrip("_") or "mount": float(
+            np.count_nonzero(m.static_pressure + np.asarray(p) < m.vapour_pressure) * dt
+        )
+        for name, p in res.outputs.items()
+        if name.startswith("p_chamber")
+    }
+    hit = {k: v for k, v in below.items() if v > 0}
+    if not hit:
+        return "The chamber pressures stay above the vapour pressure throughout the run.\n"
+    return (
+        "**Cavitation:** the chamber pressure drops below the vapour pressure on "
+        f"{len(hit)} of {len(below)} mounts ("
+        + ", ".join(f"{k}: {1e3 * v:.0f} ms" for k, v in hit.items())
+        + f" of the {duration:g} s run; ticks on Figs. 9-10), which the model does not "
+        "represent.\n"
+    )
+
+
 def _rough_section(rough: RoughRoadResult) -> str:
     st, duration, rpm = rough.stats, rough.duration, rough.rpm
     h, r = asdict(st["hydraulic"]), asdict(st["rubber"])
     ph, pr = asdict(st["paper_hydraulic"]), asdict(st["paper_rubber"])
-    table = (
-        "| quantity (m/s^2 unless noted) | rubber | hydraulic | change | paper rubber | "
-        "paper hydraulic | change |\n|---|---|---|---|---|---|---|\n"
-    )
-    for label, k in _ROWS:
-        table += (
-            f"| {label} | {r[k]:.3f} | {h[k]:.3f} | {_change(h[k], r[k]):+.1f} % | "
-            f"{pr[k]:.3f} | {ph[k]:.3f} | {_change(ph[k], pr[k]):+.1f} % |\n"
-        )
+    head = "| quantity (m/s^2 unless noted) | rubber | hydraulic | change |\n|---|---|---|---|\n"
     lower_e = h["a_engine_rms"] < r["a_engine_rms"]
     lower_b = h["a_body_rms"] < r["a_body_rms"]
     return (
@@ -246,9 +269,11 @@ def _rough_section(rough: RoughRoadResult) -> str:
         f"at 18 mph over the paper's rough road (5 cm crest to trough, independent tracks; "
         f"`{rough.responses['hydraulic'].system}`), engine at {rpm:g} rpm; statistics after "
         f"{TRANSIENT:g} s. Headline: nonlinear hydraulic mount vs rubber mount, both with "
-        "their rubber loss. Paper variant: eqs. 10-11 (c = 0.24 N s/m, no rubber loss) vs "
-        "a loss-free rubber mount, as in the paper's DADS model.\n\n"
-        + table
+        "their rubber loss.\n\n"
+        + head
+        + _rows(r, h)
+        + "\n"
+        + _cavitation_line(rough.responses["hydraulic"], duration)
         + f"\n**Check of the paper's conclusion** (headline models): the hydraulic mount "
         f"{'lowers' if lower_e else 'does not lower'} the engine acceleration "
         f"({_change(h['a_engine_rms'], r['a_engine_rms']):+.1f} % RMS) and "
@@ -259,10 +284,14 @@ def _rough_section(rough: RoughRoadResult) -> str:
         "dominates its acceleration, which is mass-controlled and hardly depends on the "
         "mount; the road-excited engine bounce near 11 Hz is what the fluid damps.\n\n"
         "Rubber loss in the headline runs: viscous, matched to K (1 + i eta) at 10 Hz, so its "
-        "loss factor is 5 times too high at the 50 Hz engine line. The paper variant's "
-        "loss-free rubber mount leaves engine modes with damping ratios near 2e-5: its "
-        "response keeps growing over the run, so its RMS values depend on the run length "
-        f"({duration:g} s here) and its percentage changes are indicative only.\n"
+        "loss factor is 5 times too high at the 50 Hz engine line.\n\n"
+        "**Paper variant, run-length dependent (indicative only):** eqs. 10-11 "
+        "(c = 0.24 N s/m, no rubber loss) vs a loss-free rubber mount, as in the paper's DADS "
+        "model. The loss-free rubber mount leaves engine modes with damping ratios near 2e-5: "
+        "its response keeps growing over the run (Fig. 9, dashed), so these RMS values and "
+        f"changes hold for this {duration:g} s run only and are not headline numbers.\n\n"
+        + head.replace("| rubber | hydraulic |", "| paper rubber | paper hydraulic |")
+        + _rows(pr, ph, _ROWS[:4])
     )
 
 

@@ -1,0 +1,132 @@
+"""Shared pieces of the computing subcommands (``stiffness``, ``engine``): the
+``START:STOP:COUNT`` grids, the display units, atomic file writes and the cavitation note."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["UNITS", "linspace", "report_cavitation", "write_atomic", "write_csv", "write_figure"]
+
+# --unit -> (metres per unit, column suffix of a length, column suffix of a stiffness)
+UNITS = {"mm": (1e-3, "mm", "n_per_mm"), "m": (1.0, "m", "n_per_m")}
+
+
+def linspace(text: str) -> np.ndarray:
+    """Parse ``START:STOP:COUNT`` as ``numpy.linspace(START, STOP, COUNT)`` (an argparse type).
+
+    Parameters
+    ----------
+    text : str
+        ``"1:50:200"``; a single number is a one-point grid.
+
+    Returns
+    -------
+    ndarray
+    """
+    parts = text.split(":")
+    try:
+        if len(parts) == 1:
+            return np.array([float(parts[0])])
+        if len(parts) != 3:
+            raise ValueError
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not START:STOP:COUNT (e.g. 1:50:200) or a number"
+        ) from None
+    if count < 1 or not (np.isfinite(start) and np.isfinite(stop)):
+        raise argparse.ArgumentTypeError(f"{text!r}: COUNT must be >= 1, START and STOP finite")
+    return np.linspace(start, stop, count)
+
+
+def write_atomic(path, write) -> Path:
+    """Write a file through a temporary name in its folder, then rename it into place.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    write : callable
+        ``write(tmp_path)`` writes the content.
+
+    Returns
+    -------
+    Path
+    """
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def write_csv(path, header, rows) -> None:
+    """Write a tidy CSV (one row per point) to ``path``, or to standard output for None.
+
+    Parameters
+    ----------
+    path : str, Path or None
+        The file (written atomically), or None for standard output.
+    header : list of str
+        Column names, units in the names.
+    rows : iterable of sequence
+        The rows.
+    """
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    if path is None:
+        sys.stdout.write(buf.getvalue())
+        return
+    write_atomic(path, lambda tmp: Path(tmp).write_text(buf.getvalue(), encoding="utf-8"))
+
+
+def write_figure(fig, path) -> None:
+    """Save a figure atomically, in the format of its file name's suffix, and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+    path : str or Path
+    """
+    import matplotlib.pyplot as plt
+
+    fmt = Path(path).suffix.lstrip(".") or "png"
+    try:
+        write_atomic(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=150))
+    finally:
+        plt.close(fig)
+
+
+def report_cavitation(mask, labels) -> None:
+    """Print one note to standard error when some points cavitate.
+
+    Parameters
+    ----------
+    mask : array_like of bool
+        True where the chamber cavitates.
+    labels : array_like of str
+        The points, same shape.
+    """
+    mask = np.asarray(mask, bool)
+    if not mask.any():
+        return
+    names = np.asarray(labels)[mask].tolist()
+    shown = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+    print(
+        f"mountctl: note: the chamber pressure falls below the vapour pressure at "
+        f"{len(names)} of {mask.size} points ({shown}); the model does not represent "
+        "cavitation there (marked in the CSV and the plot)",
+        file=sys.stderr,
+    )

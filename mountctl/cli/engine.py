@@ -1,0 +1,162 @@
+"""``mountctl engine``: an engine on one mount against engine speed (eq. 9, Figs. 5-6)."""
+
+from __future__ import annotations
+
+import sys
+
+import mountctl
+
+from ._options import UNITS, linspace, report_cavitation, write_csv, write_figure
+
+__all__ = ["add_arguments", "run"]
+
+NAME = "engine"
+HELP = "engine displacement and transmitted force on a mount (TOML) against engine speed"
+DESCRIPTION = (
+    "An in-line four on one mount with a rigid base (the paper's eq. 9): first-harmonic\n"
+    "(zero-to-peak) engine displacement and force transmitted to the base against engine\n"
+    "speed; the second-order excitation is at 2 x rpm / 60 Hz. MOUNT.toml holds a\n"
+    "[hydraulic_mount] or [rubber_mount] table, ENGINE.toml an [engine] table, in SI units\n"
+    "(see analyses/data/). The CSV goes to standard output unless --csv or --plot."
+)
+EPILOG = """examples:
+  mountctl engine analyses/data/yim2002_mount.toml analyses/data/yim2002_engine.toml
+  mountctl engine analyses/data/yim2002_mount.toml analyses/data/yim2002_engine.toml \\
+      --rpm 100:3000:300 --harmonics 3 --csv run.csv --plot run.png
+  mountctl engine analyses/data/yim2002_rubber_mount.toml analyses/data/yim2002_engine.toml \\
+      --force exact --unit m --csv rubber.csv
+
+CSV columns (--unit mm): rpm, frequency_hz (the excitation), displacement_mm,
+transmitted_force_n, chamber_pressure_kpa (first-harmonic amplitude) and, for a hydraulic
+mount, min_pressure_kpa (absolute) and cavitation (true below the vapour pressure).
+"""
+
+
+def add_arguments(parser) -> None:
+    """Add the command's arguments.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.epilog = EPILOG
+    parser.add_argument("mount", metavar="MOUNT.toml", help="the mount's parameters (SI units)")
+    parser.add_argument("engine", metavar="ENGINE.toml", help="the engine's parameters (SI)")
+    parser.add_argument(
+        "--rpm",
+        type=linspace,
+        default="100:3000:300",
+        metavar="START:STOP:COUNT",
+        help="engine speeds, rev/min, as numpy.linspace (default: 100:3000:300)",
+    )
+    parser.add_argument(
+        "--harmonics",
+        type=int,
+        default=1,
+        metavar="H",
+        help="harmonics of the excitation balanced (default 1: the paper's method)",
+    )
+    parser.add_argument(
+        "--force",
+        choices=("paper", "exact"),
+        default="paper",
+        help="the paper's second-order force or the exact crank-slider series",
+    )
+    parser.add_argument(
+        "--unit", choices=sorted(UNITS), default="mm", help="unit of lengths (default: mm)"
+    )
+    parser.add_argument("--csv", metavar="PATH", help="write the tidy CSV here")
+    parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
+
+
+def run(args) -> int:
+    """Compute the engine response and write the CSV and the figure.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``mount``, ``engine``, ``rpm``, ``harmonics``, ``force``, ``unit``, ``csv``, ``plot``.
+
+    Returns
+    -------
+    int
+        0, or 1 on a bad file or argument (one line on standard error).
+    """
+    scale, length, _ = UNITS[args.unit]
+    try:
+        mount = mountctl.load_toml(args.mount)
+        if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
+            raise ValueError(f"{args.mount}: holds a {type(mount).__name__}, not a mount")
+        engine = mountctl.load_toml(args.engine)
+        if not isinstance(engine, mountctl.Engine):
+            raise ValueError(f"{args.engine}: holds a {type(engine).__name__}, not an engine")
+        res = mountctl.engine_response(mount, engine, args.rpm, args.harmonics, force=args.force)
+    except (ValueError, OSError) as exc:
+        print(f"mountctl: error: {exc}", file=sys.stderr)
+        return 1
+    report_cavitation(res.cavitation, [f"{r:g} rpm" for r in res.rpm])
+    try:
+        if args.csv or not args.plot:
+            write_csv(args.csv, *_table(res, scale, length))
+        if args.plot:
+            write_figure(engine_figure(res, args.unit), args.plot)
+    except OSError as exc:
+        print(f"mountctl: error: {exc}", file=sys.stderr)
+        return 1
+    for path in filter(None, (args.csv, args.plot)):
+        print(f"mountctl: wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _table(res, scale, length):
+    """Header and rows of the tidy CSV of an EngineResponseResult."""
+    header = ["rpm", "frequency_hz", f"displacement_{length}", "transmitted_force_n"]
+    header.append("chamber_pressure_kpa")
+    known = res.min_pressure is not None
+    if known:
+        header += ["min_pressure_kpa", "cavitation"]
+    rows = []
+    for k, r in enumerate(res.rpm):
+        row = [f"{r:.6g}", f"{res.frequency[k]:.6g}", f"{res.displacement[k] / scale:.6g}"]
+        row += [f"{res.transmitted_force[k]:.6g}", f"{res.chamber_pressure[k] / 1e3:.6g}"]
+        if known:
+            row += [f"{res.min_pressure[k] / 1e3:.6g}", str(bool(res.cavitation[k]))]
+        rows.append(row)
+    return header, rows
+
+
+def engine_figure(res, unit: str = "mm"):
+    """Displacement and transmitted force against engine speed, cavitating speeds marked.
+
+    Parameters
+    ----------
+    res : EngineResponseResult
+    unit : {"mm", "m"}
+        Display unit of the displacement.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    import matplotlib.pyplot as plt
+
+    scale = UNITS[unit][0]
+    fig, (ax_x, ax_f) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+    ax_x.plot(res.rpm, res.displacement / scale, label="engine on the mount")
+    ax_f.plot(res.rpm, res.transmitted_force)
+    cav = res.cavitation
+    if cav.any():
+        kw = dict(marker="x", ls="none", color="C3", ms=5)
+        ax_x.plot(res.rpm[cav], res.displacement[cav] / scale, label="cavitates", **kw)
+        ax_f.plot(res.rpm[cav], res.transmitted_force[cav], **kw)
+        for ax in (ax_x, ax_f):
+            ax.axvspan(res.rpm[cav].min(), res.rpm[cav].max(), color="C3", alpha=0.08, lw=0)
+    ax_x.set_ylabel(f"engine displacement ({unit}, 0-pk)")
+    ax_f.set_ylabel("transmitted force (N, 0-pk)")
+    ax_f.set_xlabel("engine speed (rpm); excitation at 2 x rpm / 60 Hz")
+    for ax in (ax_x, ax_f):
+        ax.grid(True, alpha=0.3)
+    ax_x.set_title(f"Engine on the mount ({res.force_model} force, H = {res.harmonics})")
+    fig.legend(loc="outside lower center", ncols=2, fontsize="small")
+    return fig

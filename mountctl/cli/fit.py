@@ -1,0 +1,141 @@
+"""``mountctl fit``: the mount parameters that reproduce a measured dynamic-stiffness table."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..identify import fit_mount, fit_plot
+from ..io import load_toml, read_stiffness_csv, save_toml
+from ..mount.params import HydraulicMount
+from ._options import write_atomic, write_csv, write_figure
+
+__all__ = ["add_arguments", "run"]
+
+NAME = "fit"
+HELP = "fit a hydraulic mount (TOML) to a measured |K*| and loss-angle table (CSV)"
+DESCRIPTION = (
+    "Least squares on ln|K*| and the loss angle (rad) of the fields named by --free, the\n"
+    "others fixed at --initial, through the multi-harmonic balance. DATA.csv has the columns\n"
+    "freq_hz, amplitude_mm (or amplitude_m; 0 for the small-amplitude limit),\n"
+    "stiffness_n_per_mm (or _n_per_m) and loss_angle_deg. Writes into --out: mount.toml (the\n"
+    "fitted mount, SI units), residuals.csv, fit.png and report.md (values, 95 % intervals,\n"
+    "unidentifiable parameters); each file through a temporary name.\n\n"
+    "example:\n"
+    "  mountctl fit analyses/data/yim2002_measured.csv \\\n"
+    "      --initial analyses/data/yim2002_mount.toml --free k_rubber,k_bulge --out fitted"
+)
+
+
+def add_arguments(parser) -> None:
+    """Add the command's arguments.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.add_argument("data", metavar="DATA.csv", help="the measured table")
+    parser.add_argument("--initial", required=True, metavar="MOUNT.toml", help="start mount")
+    parser.add_argument(
+        "--free", required=True, help="comma-separated fields fitted, e.g. k_rubber,k_bulge"
+    )
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--harmonics", type=int, default=7, metavar="H", help="harmonics balanced (default 7)"
+    )
+    parser.add_argument("--max-iter", type=int, default=50, help="least-squares iterations")
+    parser.add_argument("--quiet", action="store_true", help="no log lines")
+
+
+def run(args) -> int:
+    """Fit and write the mount, residuals, plot and report.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``data``, ``initial``, ``free``, ``out``, ``harmonics``, ``max_iter``, ``quiet``.
+
+    Returns
+    -------
+    int
+        0, or 1 on an error (raised to :func:`mountctl.cli.main`, one line on stderr).
+    """
+    log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    data = read_stiffness_csv(args.data)
+    initial = load_toml(args.initial)
+    if not isinstance(initial, HydraulicMount):
+        raise ValueError(
+            f"{args.initial}: holds a {type(initial).__name__}, not a hydraulic mount"
+        )
+    log(f"mountctl fit: read {len(data)} points at {data.amplitudes.size} amplitudes")
+    t = time.perf_counter()
+    res = fit_mount(data, initial, args.free, harmonics=args.harmonics, max_iter=args.max_iter)
+    log(
+        f"mountctl fit: fitted {', '.join(res.free)} in {time.perf_counter() - t:.1f} s "
+        f"({res.nfev} evaluations, converged: {res.converged})"
+    )
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    comment = f"fitted to {data.source} by mountctl fit (free: {', '.join(res.free)})"
+    write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
+    n = len(data)
+    rows = [
+        [
+            f"{data.freq[i]:.6g}",
+            f"{data.amplitude[i] * 1e3:.6g}",
+            f"{data.magnitude[i] * 1e-3:.6g}",
+            f"{res.predicted_magnitude[i] * 1e-3:.6g}",
+            f"{data.loss_angle[i]:.6g}",
+            f"{res.predicted_loss_angle[i]:.6g}",
+            f"{res.residuals[i]:.6g}",
+            f"{np.degrees(res.residuals[n + i]):.6g}",
+        ]
+        for i in range(n)
+    ]
+    header = [
+        "freq_hz",
+        "amplitude_mm",
+        "measured_stiffness_n_per_mm",
+        "fitted_stiffness_n_per_mm",
+        "measured_loss_angle_deg",
+        "fitted_loss_angle_deg",
+        "residual_ln_stiffness",
+        "residual_loss_angle_deg",
+    ]
+    write_csv(out / "residuals.csv", header, rows)
+    axes = fit_plot(res)
+    write_figure(axes[0].figure, out / "fit.png")
+    text = _report(res, args)
+    write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    log(f"mountctl fit: wrote mount.toml, residuals.csv, fit.png, report.md to {out}")
+    return 0
+
+
+def _report(res, args) -> str:
+    lines = [
+        "# Fit of a hydraulic mount",
+        "",
+        f"Data: `{args.data}` ({len(res.data)} points), start: `{args.initial}`, "
+        f"H = {res.harmonics}.",
+        f"Converged: {res.converged} ({res.message}); RSS = {res.rss:.4g}; "
+        f"{res.nfev} model evaluations.",
+        "",
+        "| parameter | initial | fitted | 95 % interval |",
+        "|---|---|---|---|",
+    ]
+    for name in res.free:
+        lo, hi = res.intervals[name]
+        lines.append(
+            f"| {name} | {getattr(res.initial, name):.6g} | {getattr(res.mount, name):.6g} | "
+            f"{lo:.6g} - {hi:.6g} |"
+        )
+    lines.append("")
+    if res.unidentifiable:
+        lines.append(f"Unidentifiable from these data: {', '.join(res.unidentifiable)}.")
+    else:
+        lines.append("Every fitted parameter is identifiable from these data.")
+    return "\n".join(lines) + "\n"

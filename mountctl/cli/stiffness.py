@@ -1,0 +1,165 @@
+"""``mountctl stiffness``: the dynamic stiffness of a mount from its TOML file, to CSV and PNG."""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+import mountctl
+
+from ._options import UNITS, linspace, report_cavitation, write_csv, write_figure
+
+__all__ = ["add_arguments", "run"]
+
+NAME = "stiffness"
+HELP = "dynamic stiffness |K*| and loss angle of a mount (TOML) against frequency"
+DESCRIPTION = (
+    "Dynamic stiffness K* = F_base / X of a mount driven x_top = X sin(2 pi f t) with the base\n"
+    "fixed: |K*| and the loss angle for each amplitude X (zero-to-peak) and frequency. Without\n"
+    "--amplitude the linear (small-amplitude) answer; with it the harmonic balance of the\n"
+    "nonlinear inertia track. MOUNT.toml holds one [hydraulic_mount] or [rubber_mount] table in\n"
+    "SI units (see analyses/data/). The CSV goes to standard output unless --csv or --plot."
+)
+EPILOG = """examples:
+  mountctl stiffness analyses/data/yim2002_mount.toml --amplitude 0.1 1 2
+  mountctl stiffness analyses/data/yim2002_mount.toml --amplitude 0.1 1 2 --unit mm \\
+      --freq 1:50:200 --harmonics 7 --csv k.csv --plot k.png
+  mountctl stiffness analyses/data/yim2002_rubber_mount.toml --csv rubber.csv
+
+CSV columns (--unit mm): freq_hz, amplitude_mm, stiffness_n_per_mm, loss_angle_deg and, for a
+hydraulic mount driven at an amplitude, min_pressure_kpa (absolute) and cavitation (true where
+the chamber falls below the vapour pressure).
+"""
+
+
+def add_arguments(parser) -> None:
+    """Add the command's arguments.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.epilog = EPILOG
+    parser.add_argument("mount", metavar="MOUNT.toml", help="the mount's parameters (SI units)")
+    parser.add_argument(
+        "--amplitude",
+        nargs="+",
+        type=float,
+        metavar="X",
+        help="zero-to-peak amplitudes in --unit (default: the linear, small-amplitude answer)",
+    )
+    parser.add_argument(
+        "--unit", choices=sorted(UNITS), default="mm", help="unit of lengths (default: mm)"
+    )
+    parser.add_argument(
+        "--freq",
+        type=linspace,
+        default="1:50:200",
+        metavar="START:STOP:COUNT",
+        help="frequencies, Hz, as numpy.linspace (default: 1:50:200)",
+    )
+    parser.add_argument(
+        "--harmonics",
+        type=int,
+        default=1,
+        metavar="H",
+        help="harmonics balanced (default 1: the paper's one-term method)",
+    )
+    parser.add_argument("--csv", metavar="PATH", help="write the tidy CSV here")
+    parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
+
+
+def run(args) -> int:
+    """Compute the dynamic stiffness and write the CSV and the figure.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``mount``, ``amplitude``, ``unit``, ``freq``, ``harmonics``, ``csv``, ``plot``.
+
+    Returns
+    -------
+    int
+        0, or 1 on a bad file or argument (one line on standard error).
+    """
+    scale, length, stiff = UNITS[args.unit]
+    try:
+        mount = mountctl.load_toml(args.mount)
+        if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
+            raise ValueError(f"{args.mount}: holds a {type(mount).__name__}, not a mount")
+        amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
+        res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
+    except (ValueError, OSError) as exc:
+        print(f"mountctl: error: {exc}", file=sys.stderr)
+        return 1
+    header, rows = _table(res, scale, length, stiff)
+    labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
+    report_cavitation(res.cavitation.ravel(), labels)
+    try:
+        if args.csv or not args.plot:
+            write_csv(args.csv, header, rows)
+        if args.plot:
+            write_figure(stiffness_figure(res, args.unit), args.plot)
+    except OSError as exc:
+        print(f"mountctl: error: {exc}", file=sys.stderr)
+        return 1
+    for path in filter(None, (args.csv, args.plot)):
+        print(f"mountctl: wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _table(res, scale, length, stiff):
+    """Header and rows of the tidy CSV of a DynamicStiffnessResult."""
+    header = ["freq_hz", f"amplitude_{length}", f"stiffness_{stiff}", "loss_angle_deg"]
+    known = res.min_pressure is not None
+    if known:
+        header += ["min_pressure_kpa", "cavitation"]
+    rows = []
+    for i, a in enumerate(res.amplitude):
+        for j, f in enumerate(res.freq):
+            row = [f"{f:.6g}", f"{a / scale:.6g}", f"{res.magnitude[i, j] * scale:.6g}"]
+            row.append(f"{res.loss_angle[i, j]:.6g}")
+            if known:
+                row += [f"{res.min_pressure[i, j] / 1e3:.6g}", str(bool(res.cavitation[i, j]))]
+            rows.append(row)
+    return header, rows
+
+
+def stiffness_figure(res, unit: str = "mm"):
+    """|K*| and the loss angle against frequency, one line per amplitude, cavitation marked.
+
+    Parameters
+    ----------
+    res : DynamicStiffnessResult
+    unit : {"mm", "m"}
+        Display unit of amplitudes and stiffness.
+
+    Returns
+    -------
+    matplotlib Figure
+    """
+    import matplotlib.pyplot as plt
+
+    scale, length, _ = UNITS[unit]
+    fig, (ax_k, ax_d) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+    cav = res.cavitation
+    for i, a in enumerate(res.amplitude):
+        lab = "linear (X -> 0)" if a == 0 else f"X = {a / scale:g} {length}"
+        (line,) = ax_k.plot(res.freq, res.magnitude[i] * scale, label=lab)
+        ax_d.plot(res.freq, res.loss_angle[i], color=line.get_color())
+        if cav[i].any():
+            kw = dict(marker="x", ls="none", color=line.get_color(), ms=5)
+            ax_k.plot(res.freq[cav[i]], res.magnitude[i, cav[i]] * scale, **kw)
+            ax_d.plot(res.freq[cav[i]], res.loss_angle[i, cav[i]], **kw)
+    if cav.any():
+        ax_k.plot([], [], "kx", ls="none", label="cavitates (p_min < p_vapour)")
+    ax_k.set_ylabel(f"|K*| (N/{unit})")
+    ax_d.set_ylabel("loss angle (deg)")
+    ax_d.set_xlabel("frequency (Hz)")
+    for ax in (ax_k, ax_d):
+        ax.grid(True, alpha=0.3)
+    ax_k.set_title(f"Dynamic stiffness, base fixed ({res.method}, H = {res.harmonics})")
+    fig.legend(loc="outside lower center", ncols=min(4, len(res.amplitude) + 1), fontsize="small")
+    return fig

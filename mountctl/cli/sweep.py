@@ -1,0 +1,135 @@
+"""``mountctl sweep``: the loss peak of many designs (a DOE or a tolerance Monte Carlo)."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..identify import sweep
+from ..identify.spec import load_spec
+from ._options import write_atomic
+
+__all__ = ["add_arguments", "run"]
+
+NAME = "sweep"
+HELP = "sweep the loss peak over designs (SPEC.toml [sweep]) on a process pool or dask"
+DESCRIPTION = (
+    "Evaluate the loss-angle peak (frequency, height) of every design of the [sweep] table:\n"
+    'method = "grid" or "lhs" over the [design] ranges, or "monte_carlo" over relative\n'
+    "tolerances around the initial mount. Serial by default, --workers N on a process pool,\n"
+    "--scheduler ADDRESS on a dask.distributed cluster. Writes into --out: sweep.csv (one row\n"
+    "per design), journal.jsonl (a sweep started again skips the finished rows) and\n"
+    "report.md. One log line per finished chunk on stderr.\n\n"
+    "examples:\n"
+    "  mountctl sweep analyses/data/sweep_spec.toml --out spread --workers 2\n"
+    "  mountctl sweep analyses/data/sweep_spec.toml --out spread --scheduler tcp://host:8786"
+)
+
+
+def add_arguments(parser) -> None:
+    """Add the command's arguments.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="N", help="a process pool of N workers")
+    where.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler")
+    parser.add_argument("--n", type=int, help="designs (overrides [sweep] n)")
+    parser.add_argument("--chunk-size", type=int, help="designs per task (default: measured)")
+    parser.add_argument("--quiet", action="store_true", help="no log lines")
+
+
+def _executor(args):
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler)
+        return client.get_executor(), client.close
+    if args.workers:
+        if args.workers < 1:
+            raise ValueError(f"--workers must be >= 1, got {args.workers}")
+        pool = cf.ProcessPoolExecutor(args.workers)
+        return pool, pool.shutdown
+    return None, lambda: None
+
+
+def run(args) -> int:
+    """Run the sweep and write the table and the report.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``spec``, ``out``, ``workers``, ``scheduler``, ``n``, ``chunk_size``, ``quiet``.
+
+    Returns
+    -------
+    int
+        0, or 1 when a design failed (the rows say why).
+    """
+    quiet = args.quiet
+    spec = load_spec(args.spec)
+    if args.n is not None:
+        spec = dataclasses.replace(spec, sweep={**spec.sweep, "n": args.n})
+    designs = spec.designs()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    def progress(done, total, elapsed):
+        if not quiet:
+            print(f"mountctl sweep: {done}/{total} designs, {elapsed:.1f} s", file=sys.stderr)
+
+    executor, close = _executor(args)
+    t = time.perf_counter()
+    try:
+        table = sweep(
+            spec.function(),
+            designs,
+            executor,
+            path=out / "journal.jsonl",
+            chunk_size=args.chunk_size,
+            progress=progress,
+        )
+    finally:
+        close()
+    wall = time.perf_counter() - t
+    write_atomic(out / "sweep.csv", table.to_csv)
+    text = _report(table, spec, wall)
+    write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    if not quiet:
+        print(
+            f"mountctl sweep: wrote sweep.csv, report.md to {out} ({wall:.1f} s)", file=sys.stderr
+        )
+    failed = int(table.failed.sum())
+    if failed:
+        print(f"mountctl: error: {failed} of {len(table)} designs failed", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _report(table, spec, wall) -> str:
+    f = table.columns.get("peak_freq_hz", np.full(len(table), np.nan))
+    ok = np.isfinite(f)
+    lines = [
+        "# Design sweep",
+        "",
+        f"Spec: `{spec.source}`, method {spec.sweep.get('method')}, {len(table)} designs, "
+        f"{wall:.1f} s, chunk size {table.chunk_size}.",
+        "",
+    ]
+    if ok.any():
+        lo, med, hi = np.percentile(f[ok], [2.5, 50, 97.5])
+        lines.append(
+            f"Loss-peak frequency: median {med:.3f} Hz, 95 % of designs in {lo:.3f} - {hi:.3f} Hz."
+        )
+    lines.append(f"Failed designs: {int(table.failed.sum())}.")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,102 @@
+"""``mountctl tune``: the smallest change of a mount's design that meets the targets of a spec."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from ..identify import tune_mount, tune_plot
+from ..identify.spec import load_spec
+from ..io import save_toml
+from ._options import write_atomic, write_figure
+
+__all__ = ["add_arguments", "run"]
+
+NAME = "tune"
+HELP = "tune a mount's design (SPEC.toml: initial, [design], [[target]]) with IPOPT"
+DESCRIPTION = (
+    "Change the [design] fields of the initial mount as little as possible (in logarithms)\n"
+    "so that every [[target]] is met (loss_peak_at, min_peak_loss_angle, stiffness_below,\n"
+    "transmitted_force_below), by IPOPT through CasADi; each target is then checked by an\n"
+    "independent evaluation. Writes into --out: mount.toml (the tuned mount), tune.png\n"
+    "(before and after) and report.md. Exit status 1 when a target is missed, naming it.\n\n"
+    "example:\n"
+    "  mountctl tune analyses/data/tune_spec.toml --out tuned"
+)
+
+
+def add_arguments(parser) -> None:
+    """Add the command's arguments.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument("--max-iter", type=int, default=60, help="IPOPT iterations per stage")
+    parser.add_argument("--quiet", action="store_true", help="no log lines")
+
+
+def run(args) -> int:
+    """Tune and write the mount, the plot and the report.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``spec``, ``out``, ``max_iter``, ``quiet``.
+
+    Returns
+    -------
+    int
+        0 when every target is met, 1 otherwise (the missed targets named on stderr).
+    """
+    log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    spec = load_spec(args.spec)
+    if not spec.design or not spec.targets:
+        raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")
+    log(f"mountctl tune: {len(spec.targets)} targets, design {', '.join(spec.design)}")
+    t = time.perf_counter()
+    res = tune_mount(
+        spec.initial,
+        list(spec.design),
+        spec.design,
+        spec.targets,
+        harmonics=spec.harmonics,
+        max_iter=args.max_iter,
+    )
+    log(
+        f"mountctl tune: solved in {time.perf_counter() - t:.1f} s ({res.iterations} IPOPT "
+        f"iterations, {res.evaluations} evaluations)"
+    )
+    for c in res.checks:
+        log(f"mountctl tune: {c.text}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    comment = f"tuned by mountctl tune from {args.spec}: {res.message}"
+    write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
+    write_figure(tune_plot(res)[0].figure, out / "tune.png")
+    text = _report(res, args)
+    write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    log(f"mountctl tune: wrote mount.toml, tune.png, report.md to {out}")
+    if not res.feasible:
+        print(f"mountctl: error: {res.message}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _report(res, args) -> str:
+    lines = [
+        "# Tuning of a hydraulic mount",
+        "",
+        f"Spec: `{args.spec}`, H = {res.harmonics}. {res.message}.",
+        "",
+        "| field | initial | tuned |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {n} | {a:.6g} | {b:.6g} |" for n, (a, b) in res.values.items()]
+    lines += ["", "Independent check of each target:", ""]
+    lines += [f"- {c.text}" for c in res.checks]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,48 @@
+"""Design studies: fit a mount to test-rig data (:func:`fit_mount`), tune its design to
+targets (:func:`tune_mount`) and sweep a function over many designs on any executor
+(:func:`sweep`).
+
+The steps in order: :mod:`~mountctl.identify.model` (the predicted |K*| and loss angle at a
+table's points, parameters in logarithms), :mod:`~mountctl.identify.fit` (least squares and its
+statistics), :mod:`~mountctl.identify.targets` and :mod:`~mountctl.identify.tune` (design
+targets and the constrained tuning), :mod:`~mountctl.identify.designs` (grids, Latin
+hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` and
+:mod:`~mountctl.identify.table` (chunked, resumable sweeps and their tidy table),
+:mod:`~mountctl.identify.plots` (measured against fitted, before against after).
+"""
+
+from .designs import grid, latin_hypercube, loss_peak, monte_carlo
+from .fit import FitResult, fit_mount
+from .plots import fit_plot, tune_plot
+from .sweep import sweep
+from .table import SweepTable
+from .targets import (
+    LossPeakAt,
+    MinPeakLossAngle,
+    StiffnessBelow,
+    TargetCheck,
+    TransmittedForceBelow,
+    target_from_dict,
+)
+from .tune import TuneResult, tune_mount
+
+__all__ = [
+    "FitResult",
+    "LossPeakAt",
+    "MinPeakLossAngle",
+    "StiffnessBelow",
+    "SweepTable",
+    "TargetCheck",
+    "TransmittedForceBelow",
+    "TuneResult",
+    "fit_mount",
+    "fit_plot",
+    "grid",
+    "latin_hypercube",
+    "loss_peak",
+    "monte_carlo",
+    "sweep",
+    "target_from_dict",
+    "tune_mount",
+    "tune_plot",
+]

@@ -1,0 +1,161 @@
+"""Design sets for sweeps: a full-factorial grid, a Latin hypercube, a seeded tolerance Monte
+Carlo. Each returns a list of designs: ``base`` with the named fields replaced (a
+:class:`~mountctl.mount.params.HydraulicMount` by :func:`dataclasses.replace`, so every design
+is validated), or plain dicts when ``base`` is ``None``."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+
+import numpy as np
+from scipy.stats import qmc
+
+from ..mount.stiffness import dynamic_stiffness
+
+__all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
+
+
+def _ranges(base, ranges) -> dict:
+    out = {}
+    for name, pair in dict(ranges).items():
+        try:
+            low, high = (float(v) for v in pair)
+        except (TypeError, ValueError):
+            raise ValueError(f"range of {name!r} must be [low, high], got {pair!r}") from None
+        if not low <= high:
+            raise ValueError(f"range of {name!r} must have low <= high, got {pair!r}")
+        if base is not None and not hasattr(base, name):
+            raise ValueError(f"{type(base).__name__} has no field {name!r}")
+        out[name] = (low, high)
+    if not out:
+        raise ValueError("no design variables given")
+    return out
+
+
+def _make(base, names, rows) -> list:
+    if base is None:
+        return [dict(zip(names, map(float, r), strict=True)) for r in rows]
+    return [
+        dataclasses.replace(base, **dict(zip(names, map(float, r), strict=True))) for r in rows
+    ]
+
+
+def grid(base, ranges, n: int) -> list:
+    """A full-factorial grid: ``n`` evenly spaced values of each variable (n**d designs).
+
+    Parameters
+    ----------
+    base : dataclass instance or None
+        The design the variables replace fields of (e.g. a ``HydraulicMount``); ``None``
+        gives dicts.
+    ranges : dict
+        name -> (low, high), SI units.
+    n : int
+        Values per variable (>= 1; 1 takes the middle of each range).
+
+    Returns
+    -------
+    list
+        Designs, the last variable varying fastest.
+    """
+    r = _ranges(base, ranges)
+    if int(n) < 1:
+        raise ValueError(f"n must be >= 1, got {n!r}")
+    axes = [np.linspace(lo, hi, int(n)) if n > 1 else [(lo + hi) / 2] for lo, hi in r.values()]
+    return _make(base, list(r), itertools.product(*axes))
+
+
+def latin_hypercube(base, ranges, n: int, *, seed: int) -> list:
+    """A Latin-hypercube sample of ``n`` designs in the box ``ranges`` (seeded).
+
+    Parameters
+    ----------
+    base : dataclass instance or None
+        The design the variables replace fields of; ``None`` gives dicts.
+    ranges : dict
+        name -> (low, high), SI units.
+    n : int
+        Designs (>= 1).
+    seed : int
+        Seed of the sample.
+
+    Returns
+    -------
+    list
+    """
+    r = _ranges(base, ranges)
+    lo, hi = np.array(list(r.values())).T
+    unit = qmc.LatinHypercube(len(r), rng=np.random.default_rng(seed)).random(int(n))
+    return _make(base, list(r), lo + unit * (hi - lo))
+
+
+def monte_carlo(base, tolerances, n: int, *, seed: int) -> list:
+    """Production tolerances: ``n`` designs with each named field uniform in +-tol around
+    its value in ``base`` (seeded).
+
+    Parameters
+    ----------
+    base : dataclass instance
+        The nominal design.
+    tolerances : dict
+        name -> relative tolerance (0.05 for +-5 %).
+    n : int
+        Designs (>= 1).
+    seed : int
+        Seed of the draw.
+
+    Returns
+    -------
+    list
+    """
+    if base is None:
+        raise ValueError("monte_carlo needs a nominal design")
+    ranges = {}
+    for name, tol in dict(tolerances).items():
+        if not hasattr(base, name):
+            raise ValueError(f"{type(base).__name__} has no field {name!r}")
+        if not 0 <= float(tol) < 1:
+            raise ValueError(f"tolerance of {name!r} must be in [0, 1), got {tol!r}")
+        v = float(getattr(base, name))
+        ranges[name] = (v * (1 - tol), v * (1 + tol))
+    r = _ranges(base, ranges)
+    rng = np.random.default_rng(seed)
+    lo, hi = np.array(list(r.values())).T
+    return _make(base, list(r), lo + rng.random((int(n), len(r))) * (hi - lo))
+
+
+def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, harmonics=1):
+    """The loss-angle peak of a mount: a ready picklable function for :func:`sweep`.
+
+    Parameters
+    ----------
+    design : HydraulicMount
+        The mount.
+    amplitude : float or None
+        Amplitude X, m; ``None`` for the linear response.
+    freq : tuple of float
+        Frequency band searched, Hz.
+    points : int
+        Frequencies on the band (the peak is refined by a parabola through three).
+    harmonics : int
+        Harmonics balanced (amplitude-dependent response only).
+
+    Returns
+    -------
+    dict
+        ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``static_stiffness_n_per_m``.
+    """
+    f = np.linspace(freq[0], freq[1], int(points))
+    amp = None if amplitude is None else [amplitude]
+    ang = dynamic_stiffness(design, f, amp, harmonics=harmonics).loss_angle[0]
+    i = int(np.clip(np.argmax(ang), 1, f.size - 2))
+    y0, y1, y2 = ang[i - 1 : i + 2]
+    den = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
+    df = f[1] - f[0]
+    return {
+        "peak_freq_hz": float(f[i] + shift * df),
+        "peak_loss_angle_deg": float(y1 - 0.25 * (y0 - y2) * shift),
+        "static_stiffness_n_per_m": float(design.k_rubber),
+    }

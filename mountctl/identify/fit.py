@@ -1,0 +1,306 @@
+"""Identification: the mount parameters that reproduce a measured dynamic-stiffness table.
+
+Least squares with equal weights on ln|K*| and on the loss angle in radians, over the fields
+named ``free`` in log-parameters theta = ln p:
+
+.. math::
+
+    \\min_\\theta \\sum_j \\left(\\ln|K^*_j(\\theta)| - \\ln|K^*_j|_{meas}\\right)^2
+        + \\left(\\delta_j(\\theta) - \\delta_{j,meas}\\right)^2
+
+solved by a bounded trust-region Gauss-Newton / Levenberg-Marquardt iteration
+(:func:`scipy.optimize.least_squares`, ``method="trf"``). The model is the multi-harmonic
+balance (:func:`~mountctl.mount.stiffness.dynamic_stiffness`), and the Jacobian comes from
+central differences of it in ln p with the step :data:`~mountctl.identify.model.FD_STEP`
+chosen for the balance's tolerance 1e-10 (relative error about 1e-6 on each column): a
+documented first version; the exact sensitivities follow from the implicit function theorem
+on the balance residual once the solver exposes them. Gauss-Newton rather than IPOPT: the
+problem is a small, dense, well-scaled least squares whose Gauss-Newton Hessian J^T J is also
+what the covariance needs.
+
+The covariance of theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p) (n residuals, p
+parameters); the 95 % intervals are exp(theta +- t sigma), Student's t with n - p degrees of
+freedom. Directions whose singular value of J is below 1e-6 of the largest cannot be fixed by
+the data; the parameters that take part in them are named in ``.unidentifiable`` and get no
+interval.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize, stats
+
+from ..io.tables import StiffnessTable
+from ..mount.params import HydraulicMount
+from ..nonlinear.harmonic_balance import HBOptions
+from .model import FD_STEP, check_free, mount_at, predict
+
+__all__ = ["FitResult", "fit_mount"]
+
+_SPREAD = 20.0  # default bounds: a factor 20 either side of the start
+_RANK_TOL = 1e-6  # singular values below this fraction of the largest: unidentifiable
+_LOSS_FACTORS = {"eta_rubber", "eta_bulge", "eta_horizontal"}
+
+
+@dataclass(frozen=True, eq=False)
+class FitResult:
+    """A fitted mount with its statistics.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The fitted mount (the fields not in ``free`` as in ``initial``).
+    initial : HydraulicMount
+        The starting mount.
+    free : tuple of str
+        The fitted fields.
+    data : StiffnessTable
+        The measured table (SI units).
+    harmonics : int
+        Harmonics balanced.
+    residuals : ndarray (2 n,)
+        Model minus measurement: ln|K*| (first n) and loss angle in rad (last n).
+    jacobian : ndarray (2 n, p)
+        d residuals / d ln p at the optimum.
+    covariance : ndarray (p, p)
+        Covariance of the fitted parameters, SI units squared (NaN rows for unidentifiable).
+    intervals : dict
+        name -> (low, high), 95 %, SI units ((0, inf) for an unidentifiable parameter).
+    correlation : ndarray (p, p)
+        Correlation matrix of the parameters.
+    singular_values : ndarray (p,)
+        Singular values of the scaled Jacobian (d residuals / d ln p), descending.
+    unidentifiable : tuple of str
+        Parameters in the directions the data cannot fix.
+    rss : float
+        Residual sum of squares.
+    converged : bool
+        Whether the least-squares iteration met its tolerance.
+    message : str
+        The iteration's termination message.
+    nfev : int
+        Model evaluations, including the Jacobians' (each 2 p evaluations).
+    options : HBOptions or None
+        Harmonic-balance options.
+    """
+
+    mount: HydraulicMount
+    initial: HydraulicMount
+    free: tuple
+    data: StiffnessTable
+    harmonics: int
+    residuals: np.ndarray
+    jacobian: np.ndarray
+    covariance: np.ndarray
+    intervals: dict
+    correlation: np.ndarray
+    singular_values: np.ndarray
+    unidentifiable: tuple
+    rss: float
+    converged: bool
+    message: str
+    nfev: int
+    options: HBOptions | None = None
+
+    @property
+    def values(self) -> dict:
+        """name -> fitted value, SI units."""
+        return {n: float(getattr(self.mount, n)) for n in self.free}
+
+    @property
+    def predicted_magnitude(self) -> np.ndarray:
+        """The fitted |K*| at the table's points, N/m."""
+        n = len(self.data)
+        return self.data.magnitude * np.exp(self.residuals[:n])
+
+    @property
+    def predicted_loss_angle(self) -> np.ndarray:
+        """The fitted loss angle at the table's points, degrees."""
+        n = len(self.data)
+        return self.data.loss_angle + np.degrees(self.residuals[n:])
+
+
+def _bounds(initial, names, bounds):
+    bounds = dict(bounds or {})
+    unknown = [k for k in bounds if k not in names]
+    if unknown:
+        raise ValueError(f"bounds for {unknown[0]!r}, which is not free {names}")
+    lo, hi = [], []
+    for n in names:
+        p0 = float(getattr(initial, n))
+        low, high = bounds.get(n, (p0 / _SPREAD, p0 * _SPREAD))
+        if n in _LOSS_FACTORS:
+            high = min(high, 0.999)
+        if not 0 < low < high:
+            raise ValueError(f"bounds of {n!r} must satisfy 0 < low < high, got {(low, high)}")
+        if not low <= p0 <= high:
+            raise ValueError(f"{n!r} starts at {p0!r}, outside its bounds {(low, high)}")
+        lo.append(math.log(low))
+        hi.append(math.log(high))
+    return np.array(lo), np.array(hi)
+
+
+def _statistics(names, theta, jac, residuals):
+    n, p = jac.shape
+    rss = float(residuals @ residuals)
+    dof = n - p
+    if dof <= 0:
+        raise ValueError(f"{n // 2} points give {n} residuals, too few for {p} parameters")
+    s2 = rss / dof
+    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
+    weak = sv < _RANK_TOL * sv[0]
+    bad = sorted(
+        {names[i] for k in np.flatnonzero(weak) for i in np.flatnonzero(abs(vt[k]) > 0.1)}
+    )
+    keep = ~weak
+    cov_theta = s2 * (vt[keep].T / sv[keep] ** 2) @ vt[keep]
+    values = np.exp(theta)
+    cov = cov_theta * np.outer(values, values)
+    idx = [names.index(b) for b in bad]
+    cov[idx, :] = np.nan
+    cov[:, idx] = np.nan
+    sigma = np.sqrt(np.diag(cov_theta))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov_theta / np.outer(sigma, sigma)
+    corr[idx, :] = np.nan
+    corr[:, idx] = np.nan
+    t = float(stats.t.ppf(0.975, dof))
+    intervals = {}
+    for i, name in enumerate(names):
+        if name in bad:
+            intervals[name] = (0.0, math.inf)
+        else:
+            intervals[name] = (
+                float(values[i] * math.exp(-t * sigma[i])),
+                float(values[i] * math.exp(t * sigma[i])),
+            )
+    return cov, intervals, corr, sv, tuple(bad), rss
+
+
+def fit_mount(
+    data: StiffnessTable,
+    initial: HydraulicMount,
+    free,
+    bounds=None,
+    harmonics: int = 7,
+    *,
+    options: HBOptions | None = None,
+    max_iter: int = 50,
+) -> FitResult:
+    """Fit the ``free`` fields of a hydraulic mount to a measured dynamic-stiffness table.
+
+    Parameters
+    ----------
+    data : StiffnessTable
+        The measured table (from :func:`mountctl.io.read_stiffness_csv`): frequency (Hz),
+        zero-to-peak amplitude (m; 0 for the small-amplitude linear limit), |K*| = |F1/X1|
+        (N/m), loss angle (degrees).
+    initial : HydraulicMount
+        The start; the fields not in ``free`` stay at its values.
+    free : sequence of str or str
+        The fitted fields (comma-separated in a string), e.g. ``k_rubber``, ``eta_rubber``,
+        ``k_bulge``, ``track_length``, ``track_area``, ``minor_loss``, and ``friction`` when it
+        is a constant number. Each must start positive.
+    bounds : dict, optional
+        name -> (low, high), SI units; by default a factor 20 either side of the start (loss
+        factors below 0.999).
+    harmonics : int
+        Harmonics balanced in the model (7 reproduces a time integration to about 2e-4).
+    options : HBOptions, optional
+        Harmonic-balance options.
+    max_iter : int
+        Largest number of least-squares iterations.
+
+    Returns
+    -------
+    FitResult
+        ``.mount``, ``.residuals``, ``.covariance``, ``.intervals`` (95 %), ``.correlation``,
+        ``.singular_values``, ``.unidentifiable``.
+
+    Examples
+    --------
+    Fit the rubber and bulge stiffnesses of a mount to its own small-amplitude response
+    (amplitude 0: the linear limit) from a start 30 % off:
+
+    >>> import dataclasses, numpy as np
+    >>> from mountctl.io import StiffnessTable
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> from mountctl.mount.stiffness import dynamic_stiffness
+    >>> true = yim2002_mount()
+    >>> f = np.linspace(2.0, 30.0, 15)
+    >>> k = dynamic_stiffness(true, f)
+    >>> data = StiffnessTable(f, 0 * f, k.magnitude[0], k.loss_angle[0])
+    >>> start = dataclasses.replace(true, k_rubber=5e5, k_bulge=8e4)
+    >>> fit = fit_mount(data, start, ["k_rubber", "k_bulge"])
+    >>> fit.converged, round(fit.mount.k_rubber), round(fit.mount.k_bulge)
+    (True, 393000, 110000)
+    >>> fit.unidentifiable
+    ()
+    """
+    if not isinstance(data, StiffnessTable):
+        raise ValueError(f"data must be a StiffnessTable (read_stiffness_csv), got {data!r}")
+    names = check_free(initial, free)
+    if 2 * len(data) <= len(names):
+        raise ValueError(
+            f"{len(data)} points give {2 * len(data)} residuals, too few for "
+            f"{len(names)} parameters"
+        )
+    lo, hi = _bounds(initial, names, bounds)
+    meas = np.concatenate([np.log(data.magnitude), np.radians(data.loss_angle)])
+    if np.any(data.magnitude <= 0):
+        raise ValueError("measured |K*| must be positive")
+    count = [0]
+
+    def residual(theta):
+        count[0] += 1
+        try:
+            mount = mount_at(initial, names, theta)
+        except ValueError as exc:
+            raise ValueError(f"the fit left the valid parameter set: {exc}") from None
+        lm, ang = predict(mount, data.freq, data.amplitude, harmonics, options)
+        return np.concatenate([lm, ang]) - meas
+
+    def jacobian(theta):
+        cols = []
+        for i in range(theta.size):
+            step = np.zeros_like(theta)
+            step[i] = FD_STEP
+            cols.append((residual(theta + step) - residual(theta - step)) / (2 * FD_STEP))
+        return np.column_stack(cols)
+
+    theta0 = np.log([float(getattr(initial, n)) for n in names])
+    sol = optimize.least_squares(
+        residual,
+        theta0,
+        jac=jacobian,
+        bounds=(lo, hi),
+        method="trf",
+        x_scale=1.0,
+        xtol=1e-10,
+        ftol=1e-12,
+        gtol=1e-10,
+        max_nfev=max_iter,
+    )
+    cov, intervals, corr, sv, bad, rss = _statistics(list(names), sol.x, sol.jac, sol.fun)
+    return FitResult(
+        mount=mount_at(initial, names, sol.x),
+        initial=initial,
+        free=names,
+        data=data,
+        harmonics=int(harmonics),
+        residuals=sol.fun,
+        jacobian=sol.jac,
+        covariance=cov,
+        intervals=intervals,
+        correlation=corr,
+        singular_values=sv,
+        unidentifiable=bad,
+        rss=rss,
+        converged=bool(sol.status > 0),
+        message=str(sol.message),
+        nfev=count[0],
+        options=options,
+    )

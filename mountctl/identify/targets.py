@@ -1,0 +1,397 @@
+"""Design targets for :func:`~mountctl.identify.tune.tune_mount`.
+
+Each target turns a mount into smooth constraint values with their bounds
+(:meth:`constraints`), computed from the public
+:func:`~mountctl.mount.stiffness.dynamic_stiffness` and
+:func:`~mountctl.mount.engine.engine_response`, and checks a mount independently
+(:meth:`check`: a dense evaluation, not the constraint formula). Targets read from a TOML
+``[[target]]`` table with :func:`target_from_dict`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..mount.engine import engine_response
+from ..mount.params import Engine
+from ..mount.stiffness import dynamic_stiffness
+
+__all__ = [
+    "LossPeakAt",
+    "MinPeakLossAngle",
+    "StiffnessBelow",
+    "TargetCheck",
+    "TransmittedForceBelow",
+    "target_from_dict",
+]
+
+_FD_HZ = 0.05  # frequency step of the slope and curvature of the loss angle, Hz
+_RTOL = 1e-3  # an inequality counts as met within this relative margin
+
+
+def _angles(mount, freq, amplitude, harmonics, options):
+    amp = None if not amplitude else [float(amplitude)]
+    return dynamic_stiffness(mount, freq, amp, harmonics=harmonics, options=options)
+
+
+def _peak(f, ang):
+    """The parabola-refined maximum of samples ``ang`` (deg) on the even grid ``f`` (Hz)."""
+    i = int(np.clip(np.argmax(ang), 1, f.size - 2))
+    y0, y1, y2 = ang[i - 1 : i + 2]
+    den = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
+    return float(f[i] + shift * (f[1] - f[0])), float(y1 - 0.25 * (y0 - y2) * shift)
+
+
+@dataclass(frozen=True)
+class TargetCheck:
+    """An independent check of one target at a mount.
+
+    Parameters
+    ----------
+    target : object
+        The target checked.
+    value : float
+        What the mount achieves (units in ``text``).
+    satisfied : bool
+        Whether the target is met.
+    text : str
+        One line: the target, what was achieved and the verdict.
+    """
+
+    target: object
+    value: float
+    satisfied: bool
+    text: str
+
+
+@dataclass(frozen=True)
+class LossPeakAt:
+    """The loss-angle peak at ``freq``: d(loss angle)/df = 0 there with negative curvature.
+
+    An argmax cannot be differentiated, so the target is imposed as the stationarity of the
+    logarithm of the loss angle (central differences over +-0.05 Hz) with a non-positive second
+    difference; the check finds the peak on a dense grid over [freq / 2, 2 freq].
+
+    Parameters
+    ----------
+    freq : float
+        Frequency of the peak, Hz.
+    amplitude : float or None
+        Zero-to-peak amplitude, m; ``None`` or 0 for the linear response.
+    tol : float
+        Largest distance of the checked peak from ``freq``, Hz.
+    """
+
+    freq: float
+    amplitude: float | None = None
+    tol: float = 0.1
+
+    def __post_init__(self):
+        if not (math.isfinite(self.freq) and self.freq > 2 * _FD_HZ):
+            raise ValueError(f"LossPeakAt: freq must be > {2 * _FD_HZ} Hz, got {self.freq!r}")
+
+    def constraints(self, mount, harmonics=1, options=None):
+        """Relative slope (1/Hz, = 0) and curvature (1/Hz^2, <= 0) of the loss angle at ``freq``.
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount evaluated.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        values, lower, upper : ndarray
+        """
+        f = self.freq + _FD_HZ * np.array([-1.0, 0.0, 1.0])
+        y0, y1, y2 = _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0]
+        slope = (y2 - y0) / (2 * _FD_HZ * abs(y1))
+        curv = (y2 - 2 * y1 + y0) / (_FD_HZ**2 * abs(y1))
+        return np.array([slope, curv]), np.array([0.0, -np.inf]), np.array([0.0, 0.0])
+
+    def check(self, mount, harmonics=1, options=None) -> TargetCheck:
+        """The peak found on a dense grid (0.01 Hz), against ``freq`` +- ``tol``.
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount checked.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        TargetCheck
+        """
+        f = np.arange(max(0.5 * self.freq, 0.1), 2 * self.freq, 0.01)
+        ang = _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0]
+        peak, _ = _peak(f, ang)
+        ok = abs(peak - self.freq) <= self.tol and 0 < np.argmax(ang) < f.size - 1
+        return TargetCheck(
+            self, peak, bool(ok), f"{self}: loss peak at {peak:.3f} Hz ({_verdict(ok)})"
+        )
+
+
+@dataclass(frozen=True)
+class MinPeakLossAngle:
+    """At least ``degrees`` of loss angle at the peak over ``band``.
+
+    Parameters
+    ----------
+    degrees : float
+        Smallest peak loss angle, degrees.
+    amplitude : float or None
+        Zero-to-peak amplitude, m; ``None`` or 0 for the linear response.
+    band : tuple of float
+        Frequencies searched, Hz.
+    points : int
+        Frequencies on the band (the peak refined by a parabola through three).
+    """
+
+    degrees: float
+    amplitude: float | None = None
+    band: tuple = (2.0, 30.0)
+    points: int = 57
+
+    def _peak(self, mount, harmonics, options, points):
+        f = np.linspace(self.band[0], self.band[1], points)
+        return _peak(f, _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0])
+
+    def constraints(self, mount, harmonics=1, options=None):
+        """Peak loss angle minus ``degrees`` (deg, >= 0).
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount evaluated.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        values, lower, upper : ndarray
+        """
+        _, top = self._peak(mount, harmonics, options, self.points)
+        return np.array([top - self.degrees]), np.array([0.0]), np.array([np.inf])
+
+    def check(self, mount, harmonics=1, options=None) -> TargetCheck:
+        """The peak loss angle on a grid four times finer.
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount checked.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        TargetCheck
+        """
+        _, top = self._peak(mount, harmonics, options, 4 * self.points)
+        ok = top >= self.degrees * (1 - _RTOL)
+        return TargetCheck(self, top, bool(ok), f"{self}: peak {top:.3f} deg ({_verdict(ok)})")
+
+
+@dataclass(frozen=True)
+class StiffnessBelow:
+    """|K*| at one operating point (e.g. the idle firing order) at most ``bound``.
+
+    Parameters
+    ----------
+    freq : float
+        Frequency, Hz.
+    amplitude : float or None
+        Zero-to-peak amplitude, m; ``None`` or 0 for the linear response.
+    bound : float
+        Largest |K*|, N/m.
+    """
+
+    freq: float
+    amplitude: float | None
+    bound: float
+
+    def __post_init__(self):
+        if not self.bound > 0:
+            raise ValueError(f"StiffnessBelow: bound must be > 0 N/m, got {self.bound!r}")
+
+    def _k(self, mount, harmonics, options):
+        res = _angles(mount, [self.freq], self.amplitude, harmonics, options)
+        return float(res.magnitude[0, 0])
+
+    def constraints(self, mount, harmonics=1, options=None):
+        """ln(|K*| / bound) (<= 0).
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount evaluated.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        values, lower, upper : ndarray
+        """
+        v = math.log(self._k(mount, harmonics, options) / self.bound)
+        return np.array([v]), np.array([-np.inf]), np.array([0.0])
+
+    def check(self, mount, harmonics=1, options=None) -> TargetCheck:
+        """|K*| by a fresh evaluation, against ``bound``.
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount checked.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        TargetCheck
+        """
+        k = self._k(mount, harmonics, options)
+        ok = k <= self.bound * (1 + _RTOL)
+        return TargetCheck(self, k, bool(ok), f"{self}: |K*| = {k:.6g} N/m ({_verdict(ok)})")
+
+
+@dataclass(frozen=True)
+class TransmittedForceBelow:
+    """The force the engine transmits through the mount at most ``bound`` over ``rpm_band``.
+
+    Parameters
+    ----------
+    engine : Engine
+        The engine on the mount (rigid base).
+    rpm_band : tuple of float
+        Engine speeds, rev/min (low, high).
+    bound : float
+        Largest first-harmonic transmitted force, N.
+    points : int
+        Speeds on the band where the constraint is imposed (the check uses four times more).
+    """
+
+    engine: Engine
+    rpm_band: tuple
+    bound: float
+    points: int = 5
+
+    def __post_init__(self):
+        if not isinstance(self.engine, Engine):
+            raise ValueError(
+                f"TransmittedForceBelow: engine must be an Engine, not {self.engine!r}"
+            )
+        if not self.bound > 0:
+            raise ValueError(f"TransmittedForceBelow: bound must be > 0 N, got {self.bound!r}")
+
+    def _force(self, mount, harmonics, options, points):
+        rpm = np.linspace(float(self.rpm_band[0]), float(self.rpm_band[1]), points)
+        res = engine_response(mount, self.engine, rpm, harmonics, options=options)
+        return res.transmitted_force
+
+    def constraints(self, mount, harmonics=1, options=None):
+        """ln(force / bound) at each speed (<= 0).
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount evaluated.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        values, lower, upper : ndarray
+        """
+        v = np.log(self._force(mount, harmonics, options, self.points) / self.bound)
+        return v, np.full(v.size, -np.inf), np.zeros(v.size)
+
+    def check(self, mount, harmonics=1, options=None) -> TargetCheck:
+        """The largest force on a grid four times finer, against ``bound``.
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount checked.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+
+        Returns
+        -------
+        TargetCheck
+        """
+        top = float(self._force(mount, harmonics, options, 4 * self.points - 3).max())
+        ok = top <= self.bound * (1 + _RTOL)
+        band = f"{self.rpm_band[0]:g}-{self.rpm_band[1]:g} rpm"
+        text = f"TransmittedForceBelow({band}, bound={self.bound:g} N): max {top:.4g} N"
+        return TargetCheck(self, top, bool(ok), f"{text} ({_verdict(ok)})")
+
+
+def _verdict(ok: bool) -> str:
+    return "met" if ok else "VIOLATED"
+
+
+_KINDS = {
+    "loss_peak_at": LossPeakAt,
+    "min_peak_loss_angle": MinPeakLossAngle,
+    "stiffness_below": StiffnessBelow,
+    "transmitted_force_below": TransmittedForceBelow,
+}
+
+
+def target_from_dict(table: dict, engine_loader=None):
+    """A target from a TOML ``[[target]]`` table: ``kind`` plus the target's fields (SI).
+
+    Parameters
+    ----------
+    table : dict
+        ``kind`` (``loss_peak_at``, ``min_peak_loss_angle``, ``stiffness_below``,
+        ``transmitted_force_below``) and the fields, e.g. ``freq`` (Hz), ``amplitude`` (m),
+        ``bound`` (N/m or N), ``rpm_band`` (rev/min), ``engine``.
+    engine_loader : callable, optional
+        ``engine_loader(value) -> Engine`` for the ``engine`` field (a path or a table).
+
+    Returns
+    -------
+    LossPeakAt, MinPeakLossAngle, StiffnessBelow or TransmittedForceBelow
+
+    Examples
+    --------
+    >>> target_from_dict({"kind": "loss_peak_at", "freq": 9.0, "amplitude": 1e-3})
+    LossPeakAt(freq=9.0, amplitude=0.001, tol=0.1)
+    """
+    table = dict(table)
+    kind = table.pop("kind", None)
+    if kind not in _KINDS:
+        raise ValueError(f"target kind {kind!r} unknown; known: {sorted(_KINDS)}")
+    cls = _KINDS[kind]
+    if "engine" in table and engine_loader is not None:
+        table["engine"] = engine_loader(table["engine"])
+    for name in ("band", "rpm_band"):
+        if name in table:
+            table[name] = tuple(table[name])
+    try:
+        return cls(**table)
+    except TypeError as exc:
+        raise ValueError(f"target {kind!r}: {exc}") from None

@@ -1,0 +1,227 @@
+"""One batched AFT Newton over every point of a map: CasADi laws, NumPy linear algebra.
+
+The balance of :mod:`~mountctl.nonlinear.aft`, Y = R + G U(Y) with U = D law(E Y), solved for
+all points at once. CasADi evaluates the nonlinear part, the channel laws and their exact
+slopes, through compiled kernels keyed by the laws' structure
+(:mod:`~mountctl.nonlinear.kernels`, the mount's numbers are their input); NumPy does the
+linear algebra around them as batched BLAS products: the samples E Y, the coefficients
+D law, the Jacobian J = I - G blockdiag(D diag(l') E) from the Fourier sums of l'
+(Toeplitz-plus-Hankel, :func:`~mountctl.nonlinear.fourier._q_map`) and ``np.linalg.solve`` on the
+stack of (n_y, n_y) systems.
+
+Two stages: Newton on a coarse sample grid from the initial guess, then on the requested
+samples from the coarse answer (one or two steps). A point is accepted only when its
+residual, evaluated on the requested samples at the returned unknowns, is below the
+tolerance; points that fail are retried by amplitude continuation (the forcing ramped from
+1/steps to 1, all failed points together). The grid is processed in chunks, so memory does
+not grow with the number of points beyond the results.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .fourier import _dft_matrices, _layout, _q_map
+from .kernels import law_kernel, law_params
+
+__all__: list[str] = []
+
+CHUNK = 2048  # points per chunk
+_COARSE = 64  # samples of the coarse stage (half-wave: over half a period)
+
+
+def _g_blocks(g_sel, ks):
+    """Real (n_f, n_y, n_y) matrices of the linear part on coefficient vectors.
+
+    For harmonic k the (i, c) block acts on (a_k, b_k) as [[gr, gi], [-gi, gr]] (phasor
+    a - i b); channel-major unknowns, the layout of ``ks`` within a channel.
+    """
+    n_f, _, nc, _ = g_sel.shape
+    lay = _layout(ks)
+    m = len(lay)
+    out = np.zeros((n_f, nc * m, nc * m))
+    pos = {key: j for j, key in enumerate(lay)}
+    for ik, k in enumerate(ks):
+        for i in range(nc):
+            for c in range(nc):
+                g = g_sel[:, ik, i, c]
+                if k == 0:
+                    out[:, i * m + pos[(0, "a0")], c * m + pos[(0, "a0")]] = g.real
+                    continue
+                ra, rb = i * m + pos[(k, "a")], i * m + pos[(k, "b")]
+                ca_, cb = c * m + pos[(k, "a")], c * m + pos[(k, "b")]
+                out[:, ra, ca_] = g.real
+                out[:, ra, cb] = g.imag
+                out[:, rb, cb] = g.real
+                out[:, rb, ca_] = -g.imag
+    return out
+
+
+class _Grid:
+    """DFT matrices and the Jacobian map of one sample grid."""
+
+    def __init__(self, ks, n, span):
+        self.e, self.d = _dft_matrices(ks, n, span)
+        theta = span * np.arange(n) / n
+        kk = np.arange(2 * max(ks) + 1)
+        self.fourier = np.vstack([np.cos(np.outer(kk, theta)), np.sin(np.outer(kk, theta))]) / n
+        self.qmap = _q_map(ks)
+        self.m = len(_layout(ks))
+
+
+class _Problem:
+    """The balance at a set of points: laws, parameters, forcing, linear part, threads."""
+
+    def __init__(self, channels, ks, span, threads, compiled):
+        self.kernels = [law_kernel(c.law, compiled) for c in channels]
+        self.params = [law_params(c.law) for c in channels]
+        self.ks, self.span, self.threads = ks, span, threads
+        self.nc = len(channels)
+        self._grids = {}
+
+    def grid(self, n):
+        if n not in self._grids:
+            self._grids[n] = _Grid(self.ks, n, self.span)
+        return self._grids[n]
+
+    def evaluate(self, y, r, g, n, slope=True):
+        """Residual (P, n_y) (and Jacobian (P, n_y, n_y)) at physical unknowns ``y``."""
+        gr = self.grid(n)
+        p, m, nc = y.shape[0], gr.m, self.nc
+        samples = y.reshape(p, nc, m) @ gr.e.T  # (P, nc, n)
+        u = np.empty_like(samples)
+        dl = np.empty_like(samples) if slope else None
+        for j, (ker, par) in enumerate(zip(self.kernels, self.params, strict=True)):
+            out = ker(samples[:, j], par, slope=slope, threads=self.threads)
+            if slope:
+                u[:, j], dl[:, j] = out
+            else:
+                u[:, j] = out
+        ucoef = (u @ gr.d.T).reshape(p, nc * m)
+        res = y - r - (g @ ucoef[..., None])[..., 0]
+        if not slope:
+            return res, ucoef, None
+        sums = dl @ gr.fourier.T  # (P, nc, 2 (2K + 1))
+        q = (sums @ gr.qmap.T).reshape(p, nc, m, m).transpose(0, 1, 3, 2)  # column-major vec
+        qbig = np.zeros((p, nc * m, nc * m))
+        for j in range(nc):
+            qbig[:, j * m : (j + 1) * m, j * m : (j + 1) * m] = q[:, j]
+        jac = np.eye(nc * m)[None] - g @ qbig
+        return res, ucoef, jac
+
+
+def _newton(prob, x, r, g, svec, n, tol, max_iter, accept):
+    """Newton on the ``n``-sample grid for normalized unknowns ``x`` (P, n_y), in place.
+
+    With ``accept`` a point stops when its residual at its current unknowns is at most
+    ``tol``, and the Jacobian is refreshed only every third iteration (a chord step in
+    between: the fine stage starts next to the answer, and a law evaluation without the
+    slope is cheaper); otherwise a point stops when its step is below ``tol / 10``.
+    Returns (residual, coefficients of U, done mask).
+    """
+    p = x.shape[0]
+    resid = np.full(p, np.inf)
+    ucoef = np.zeros_like(x)
+    done = np.zeros(p, bool)
+    active = np.arange(p)
+    jac_all = None
+    for it in range(max_iter + 1):
+        if active.size == 0:
+            break
+        fresh = not accept or it % 3 == 0
+        res, uc, jac = prob.evaluate(x[active] * svec[active], r[active], g[active], n, fresh)
+        if accept:
+            if fresh:
+                if jac_all is None:
+                    jac_all = np.empty((p, *jac.shape[1:]))
+                jac_all[active] = jac
+            else:
+                jac = jac_all[active]
+        rn = np.abs(res / svec[active]).max(axis=1)
+        rn = np.where(np.isfinite(rn), rn, np.inf)
+        resid[active], ucoef[active] = rn, uc
+        keep = np.ones(active.size, bool)
+        if accept:
+            ok = rn <= tol
+            done[active[ok]] = True
+            keep = ~ok
+        if not np.any(keep) or it == max_iter:
+            break
+        act, res, jac = active[keep], res[keep], jac[keep]
+        try:
+            dy = np.linalg.solve(jac, res[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            dy = np.stack([_lstsq(a, b) for a, b in zip(jac, res, strict=True)])
+        dx = dy / svec[act]
+        x[act] -= dx
+        step = np.abs(dx).max(axis=1)
+        finite = np.isfinite(step)
+        if accept:
+            active = act[finite]
+        else:
+            small = step <= 0.1 * tol
+            done[act[small]] = True
+            active = act[~small & finite]
+    return resid, ucoef, done
+
+
+def _lstsq(a, b):
+    if not np.all(np.isfinite(a)) or not np.all(np.isfinite(b)):
+        return np.full(b.shape, np.nan)
+    return np.linalg.lstsq(a, b, rcond=None)[0]
+
+
+def solve_chunk(prob, x0, r, g, svec, n, tol, max_iter):
+    """Solve the points of one chunk: coarse stage, fine stage, continuation for failures.
+
+    ``x0`` (P, n_y) normalized initial guesses, ``r`` (P, n_y) physical forcing
+    coefficients, ``g`` (P, n_y, n_y), ``svec`` (P, n_y) scales. Returns
+    (x, residual, coefficients of U).
+    """
+    x = x0.copy()
+    n_c = min(n, max(_COARSE, 8 * (max(prob.ks) + 1)))
+    if n_c < n:
+        xc = x.copy()
+        _newton(prob, xc, r, g, svec, n_c, tol, max_iter, accept=False)
+        good = np.all(np.isfinite(xc), axis=1)
+        x[good] = xc[good]
+    resid, ucoef, done = _newton(prob, x, r, g, svec, n, tol, max_iter, accept=True)
+    for steps in (12, 48):
+        bad = np.flatnonzero(~done)
+        if bad.size == 0:
+            break
+        xb = x0[bad].copy()
+        for alpha in np.linspace(1.0 / steps, 1.0, steps):  # the last solve (alpha = 1) counts
+            rb, ub, db = _newton(prob, xb, alpha * r[bad], g[bad], alpha * svec[bad], n, tol,
+                                 max_iter, accept=True)  # fmt: skip
+        better = rb < resid[bad]
+        sel = bad[better]
+        x[sel], resid[sel], ucoef[sel], done[sel] = xb[better], rb[better], ub[better], db[better]
+    return x, resid, ucoef
+
+
+def solve_batched(channels, x0, r, g_blocks, f_index, scale, ks, n, opts, compiled=True):
+    """Batched Newton over all points (flattened), chunk by chunk.
+
+    Parameters are in the layout of :func:`~mountctl.nonlinear.aft._solve_aft`: ``x0``
+    (P, n_y) normalized guesses, ``r`` (P, n_y) forcing coefficients, ``g_blocks``
+    (n_f, n_y, n_y) with ``f_index`` (P,) the frequency of each point, ``scale`` (P, nc).
+    Returns (x, residual (P,), U coefficients (P, n_y)), physical U.
+    """
+    half = ks[0] != 0
+    span = math.pi if half else 2 * math.pi
+    prob = _Problem(channels, ks, span, max(1, opts.threads), compiled)
+    m = len(_layout(ks))
+    p = x0.shape[0]
+    x = np.empty_like(x0)
+    resid = np.empty(p)
+    ucoef = np.empty_like(x0)
+    for s in range(0, p, CHUNK):
+        sl = slice(s, min(p, s + CHUNK))
+        svec = np.repeat(scale[sl], m, axis=1)
+        x[sl], resid[sl], ucoef[sl] = solve_chunk(
+            prob, x0[sl], r[sl], g_blocks[f_index[sl]], svec, n, opts.tol, opts.max_iter
+        )
+    return x, resid, ucoef

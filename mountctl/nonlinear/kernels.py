@@ -1,0 +1,263 @@
+"""Compiled CasADi kernels of the static laws, cached on disk by their structure.
+
+A channel's law (a :class:`~mountctl.nonlinear.static_law.StaticLaw`, or any callable that
+works on CasADi symbols) becomes one scalar SX function ``law(u, p) -> (l, dl/du)`` with the
+exact derivative, mapped over a block of :data:`BLOCK` samples. CasADi generates it to C once
+and a C compiler turns it into a shared library; the library is cached on disk under
+:func:`cache_dir`, named by a hash of the generated source (so by the law's structure, never by
+a design's numbers, which are the input ``p``), written to a temporary name and moved into
+place with ``os.replace`` (safe for concurrent processes). Without a C compiler (or with
+``MOUNTCTL_NO_COMPILE=1``) the same SX function runs in CasADi's virtual machine.
+
+Evaluation goes through CasADi's zero-copy function buffers on NumPy arrays, block by block;
+``threads > 1`` maps the blocks over CasADi threads.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+import threading
+
+import numpy as np
+
+from .static_law import StaticLaw
+
+__all__ = ["cache_dir", "compile_function"]
+
+BLOCK = 1024  # samples per call of the compiled map
+_GROUP = 16  # blocks per buffered call of a full group
+_LOCK = threading.Lock()
+_CFLAGS = ("-O3", "-fPIC", "-shared")
+BUILDS = {"kernels": 0, "compiled": 0}  # counters, for tests: kernels built, sources compiled
+
+
+def cache_dir() -> str:
+    """Directory of the compiled kernels.
+
+    ``$MOUNTCTL_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/mountctl``, else
+    ``~/.cache/mountctl``.
+
+    Returns
+    -------
+    str
+        The directory (created on first compile).
+
+    Examples
+    --------
+    >>> import os
+    >>> cache_dir().endswith("mountctl") or "MOUNTCTL_CACHE_DIR" in os.environ
+    True
+    """
+    env = os.environ.get("MOUNTCTL_CACHE_DIR")
+    if env:
+        return env
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "mountctl")
+
+
+def _compiler():
+    if os.environ.get("MOUNTCTL_NO_COMPILE"):
+        return None
+    return shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
+
+
+def compile_function(fn, name: str, extra=()):
+    """``fn`` (a CasADi Function) generated to C, compiled and loaded, or ``None``.
+
+    The shared library is cached in :func:`cache_dir` under a hash of the generated source
+    and the CasADi version (written to a temporary name, then ``os.replace``); a missing
+    compiler, ``MOUNTCTL_NO_COMPILE=1`` or a failed compile returns ``None``.
+
+    Parameters
+    ----------
+    fn : casadi.Function
+        The function to compile.
+    name : str
+        Its name in the library (a C identifier) and the file's prefix.
+    extra : sequence of casadi.Function
+        More functions in the same library (e.g. ``fn.jacobian()``, which the loaded
+        external then uses for its derivative).
+
+    Returns
+    -------
+    casadi.Function or None
+        The loaded external.
+    """
+    import casadi as ca
+
+    cc = _compiler()
+    if cc is None:
+        return None
+    with tempfile.TemporaryDirectory(prefix="mountctl-gen-") as tmp:
+        cwd = os.getcwd()
+        try:
+            os.chdir(tmp)
+            gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+            gen.add(fn)
+            for f in extra:
+                gen.add(f)
+            gen.generate()
+        finally:
+            os.chdir(cwd)
+        with open(os.path.join(tmp, f"{name}.c"), encoding="utf-8") as fh:
+            src = fh.read()
+        key = hashlib.sha256(
+            "\n".join([ca.__version__, " ".join(_CFLAGS), src]).encode()
+        ).hexdigest()[:20]
+        folder = cache_dir()
+        lib = os.path.join(folder, f"{name}-{key}.so")
+        if not os.path.exists(lib):
+            part = None
+            try:
+                os.makedirs(folder, exist_ok=True)
+                fd, part = tempfile.mkstemp(prefix=f".{name}-", suffix=".so", dir=folder)
+                os.close(fd)
+                subprocess.run(
+                    [cc, *_CFLAGS, os.path.join(tmp, f"{name}.c"), "-o", part, "-lm"],
+                    check=True,
+                    capture_output=True,
+                )
+                os.replace(part, lib)  # atomic: another process sees all of it or nothing
+                BUILDS["compiled"] += 1
+            except (OSError, subprocess.CalledProcessError):
+                if part is not None and os.path.exists(part):
+                    os.remove(part)
+                return None
+    try:
+        return ca.external(name, lib)
+    except RuntimeError:
+        return None
+
+
+class LawKernel:
+    """A law and its slope evaluated by CasADi over NumPy arrays of samples.
+
+    Built by :func:`law_kernel`; call ``kernel(u, params, slope=True)``.
+    """
+
+    def __init__(self, law, compiled: bool):
+        import casadi as ca
+
+        u = ca.SX.sym("u")
+        if isinstance(law, StaticLaw):
+            p = ca.SX.sym("p", len(law.params))
+            expr = law.fn(law.kind, u, [p[i] for i in range(len(law.params))])
+            tag = f"{law.fn.__name__.strip('_')}_{law.kind}"
+        else:
+            p = ca.SX.sym("p", 1)
+            expr = law(u)
+            tag = "law"
+        self.n_params = p.numel()
+        dexpr = ca.jacobian(expr, u)
+        scalar = ca.Function("law", [u, p], [expr, dexpr])
+        value = ca.Function("value", [u, p], [expr])
+        self._funcs = {}
+        self.compiled = False
+        for slope, f in ((True, scalar), (False, value)):
+            blk = f.map("blk", "serial", BLOCK, [1], [])
+            uu, pp = ca.MX.sym("u", 1, BLOCK), ca.MX.sym("p", p.numel())
+            out = blk(uu, pp)
+            out = list(out) if isinstance(out, list | tuple) else [out]
+            flat = ca.Function(f"{tag}_{'d' if slope else 'v'}", [uu, pp], out)
+            if compiled:
+                name = "".join(c if c.isalnum() else "_" for c in flat.name())
+                ext = compile_function(flat, name)
+                if ext is not None:
+                    self.compiled = True
+                    flat = ext
+            self._funcs[slope] = flat
+        self._maps = {}
+        BUILDS["kernels"] += 1
+
+    def _buffer(self, slope: bool, threads: int):
+        key = (slope, threads)
+        if key not in self._maps:
+            f = self._funcs[slope]
+            if threads > 1:
+                f = f.map("grp", "thread", _GROUP, [1], [], {"max_num_threads": threads})
+            else:
+                f = f.map("grp", "serial", _GROUP, [1], [])
+            self._maps[key] = (f, *f.buffer())
+        return self._maps[key]
+
+    def __call__(self, u, params, slope: bool = True, threads: int = 1):
+        """Law values (and slopes) at the samples ``u`` (any shape) for ``params``."""
+        u = np.asarray(u, dtype=float)
+        n = u.size
+        total = -(-n // BLOCK) * BLOCK
+        src = np.zeros(total)
+        src[:n] = u.reshape(-1)
+        par = np.ascontiguousarray(np.broadcast_to(np.asarray(params, float), self.n_params))
+        outs = [np.empty(total) for _ in range(2 if slope else 1)]
+        group = BLOCK * _GROUP
+        with _LOCK:  # a buffer is one set of pointers
+            for start, size, (_, buf, trigger) in self._pieces(total, group, slope, threads):
+                buf.set_arg(1, memoryview(par))
+                buf.set_arg(0, memoryview(src[start : start + size]))
+                for j, o in enumerate(outs):
+                    buf.set_res(j, memoryview(o[start : start + size]))
+                trigger()
+        res = [o[:n].reshape(u.shape) for o in outs]
+        return tuple(res) if slope else res[0]
+
+    def _pieces(self, total, group, slope, threads):
+        """(start, size, buffer) covering ``total`` samples: full groups, then blocks."""
+        start = 0
+        while total - start >= group:
+            yield start, group, self._buffer(slope, threads)
+            start += group
+        single = self._single(slope)
+        while start < total:
+            yield start, BLOCK, single
+            start += BLOCK
+
+    def _single(self, slope: bool):
+        key = (slope, 0)
+        if key not in self._maps:
+            f = self._funcs[slope]
+            self._maps[key] = (f, *f.buffer())
+        return self._maps[key]
+
+
+def law_kernel(law, compiled: bool = True) -> LawKernel:
+    """The cached kernel of a law's structure (a StaticLaw) or of the law itself.
+
+    Parameters
+    ----------
+    law : StaticLaw or callable
+        The law; a StaticLaw's kernel serves every law of its structure.
+    compiled : bool
+        Use the compiled C library when a compiler is available (else CasADi's VM).
+
+    Returns
+    -------
+    LawKernel
+    """
+    key = law.structure if isinstance(law, StaticLaw) else ("callable", law)
+    with _LOCK:
+        return _kernel(key, law, bool(compiled))
+
+
+def law_params(law) -> np.ndarray:
+    """The parameter vector a kernel of ``law`` is called with."""
+    return np.asarray(law.params if isinstance(law, StaticLaw) else [0.0], dtype=float)
+
+
+_CACHE: dict = {}
+
+
+def _kernel(key, law, compiled):
+    k = (key, compiled)
+    if k not in _CACHE:
+        _CACHE[k] = LawKernel(law, compiled)
+    return _CACHE[k]
+
+
+def clear_kernels() -> None:
+    """Forget the kernels built in this process (the disk cache stays)."""
+    with _LOCK:
+        _CACHE.clear()

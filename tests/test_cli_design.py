@@ -1,0 +1,132 @@
+"""``mountctl fit``, ``tune`` and ``sweep`` in-process, on the example data and tiny settings."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import pytest
+
+from mountctl.cli import main
+from mountctl.io import load_toml
+from mountctl.mount.presets import yim2002_mount
+
+DATA = Path(__file__).resolve().parents[1] / "analyses" / "data"
+MOUNT = DATA / "yim2002_mount.toml"
+
+
+def _rows(path: Path) -> list:
+    with path.open(encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _spec(tmp_path, body: str) -> Path:
+    p = tmp_path / "spec.toml"
+    p.write_text(f'initial = "{MOUNT.as_posix()}"\n' + body, encoding="utf-8")
+    return p
+
+
+def test_fit_writes_mount_residuals_plot_report(tmp_path, capsys):
+    out = tmp_path / "fit"
+    args = ["fit", str(DATA / "yim2002_measured.csv"), "--initial", str(MOUNT)]
+    rc = main([*args, "--free", "k_rubber,k_bulge", "--out", str(out), "--harmonics", "1"])
+    assert rc == 0
+    assert sorted(p.name for p in out.iterdir()) == [
+        "fit.png",
+        "mount.toml",
+        "report.md",
+        "residuals.csv",
+    ]
+    fitted = load_toml(out / "mount.toml")
+    assert abs(fitted.k_rubber / 393e3 - 1) < 0.02 and abs(fitted.k_bulge / 110e3 - 1) < 0.05
+    rows = _rows(out / "residuals.csv")
+    assert len(rows) == 60 and "residual_loss_angle_deg" in rows[0]
+    assert "k_bulge" in (out / "report.md").read_text()
+    err = capsys.readouterr().err
+    assert "mountctl fit: fitted k_rubber, k_bulge" in err
+
+
+def test_fit_quiet_and_bad_free(tmp_path, capsys):
+    args = ["fit", str(DATA / "yim2002_measured.csv"), "--initial", str(MOUNT), "--quiet"]
+    assert main([*args, "--free", "k_nothing", "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "k_nothing" in err
+
+
+def test_tune_spec_meets_target(tmp_path, capsys):
+    spec = _spec(
+        tmp_path,
+        '[design]\ntrack_length = [0.08, 0.2]\n[[target]]\nkind = "loss_peak_at"\nfreq = 10.0\n',
+    )
+    out = tmp_path / "tuned"
+    assert main(["tune", str(spec), "--out", str(out)]) == 0
+    tuned = load_toml(out / "mount.toml")
+    assert tuned.track_length > yim2002_mount().track_length  # longer track, lower peak
+    assert (out / "tune.png").stat().st_size > 0
+    assert "met" in (out / "report.md").read_text()
+    assert "loss peak at 10.0" in capsys.readouterr().err
+
+
+def test_tune_infeasible_names_target(tmp_path, capsys):
+    body = (
+        "[design]\ntrack_length = [0.1, 0.16]\n"
+        '[[target]]\nkind = "loss_peak_at"\nfreq = 10.0\n'
+        '[[target]]\nkind = "stiffness_below"\nfreq = 10.0\namplitude = 0.0\nbound = 2e5\n'
+    )
+    rc = main(["tune", str(_spec(tmp_path, body)), "--out", str(tmp_path / "t"), "--quiet"])
+    assert rc == 1
+    err = capsys.readouterr().err
+    assert "infeasible" in err and "StiffnessBelow" in err
+
+
+def test_example_tune_spec_reads():
+    from mountctl.identify.spec import load_spec
+
+    spec = load_spec(DATA / "tune_spec.toml")
+    assert spec.targets[0].amplitude == 1e-3 and spec.harmonics == 3
+    sweep = load_spec(DATA / "sweep_spec.toml")
+    assert sweep.sweep["method"] == "monte_carlo" and len(sweep.designs()) == sweep.sweep["n"]
+
+
+def test_sweep_serial_and_pool(tmp_path, capsys):
+    spec = DATA / "sweep_spec.toml"
+    out = tmp_path / "s"
+    assert main(["sweep", str(spec), "--out", str(out), "--n", "4", "--chunk-size", "2"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("designs,") == 2  # one line per finished chunk
+    rows = _rows(out / "sweep.csv")
+    assert len(rows) == 4 and all(7.5 < float(r["peak_freq_hz"]) < 9.5 for r in rows)
+    pool = tmp_path / "p"
+    assert (
+        main(["sweep", str(spec), "--out", str(pool), "--n", "4", "--workers", "2", "--quiet"])
+        == 0
+    )
+    assert capsys.readouterr().err == ""
+    again = _rows(pool / "sweep.csv")
+    assert [r["peak_freq_hz"] for r in again] == [r["peak_freq_hz"] for r in rows]
+
+
+def _dask_cli(tmp_path, processes):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, processes=processes, threads_per_worker=1, dashboard_address=None
+    ) as cluster:
+        spec = DATA / "sweep_spec.toml"
+        out = tmp_path / "d"
+        args = ["sweep", str(spec), "--out", str(out), "--n", "4", "--quiet"]
+        assert main([*args, "--scheduler", cluster.scheduler_address]) == 0
+    rows = _rows(out / "sweep.csv")
+    assert len(rows) == 4 and not any(r["error"] for r in rows)
+
+
+def test_sweep_on_dask_scheduler_threads(tmp_path):
+    _dask_cli(tmp_path, processes=False)
+
+
+@pytest.mark.slow
+def test_sweep_on_dask_scheduler_processes(tmp_path):
+    _dask_cli(tmp_path, processes=True)

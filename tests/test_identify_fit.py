@@ -1,0 +1,103 @@
+"""Identification: synthetic tables recovered within their intervals, a far start converges,
+a direction the data cannot see is named."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from mountctl.identify import fit_mount, fit_plot
+from mountctl.io import StiffnessTable
+from mountctl.mount.presets import yim2002_mount
+from mountctl.mount.stiffness import dynamic_stiffness
+
+FREE = ("k_rubber", "k_bulge", "track_length")
+H = 3  # multi-harmonic, and fast
+
+
+def _table(mount, freq, amplitudes, harmonics=H, noise=0.0, seed=0):
+    res = dynamic_stiffness(mount, freq, amplitudes, harmonics=harmonics)
+    a, f = np.meshgrid(res.amplitude, res.freq, indexing="ij")
+    mag, ang = res.magnitude.ravel(), res.loss_angle.ravel()
+    if noise:
+        rng = np.random.default_rng(seed)
+        # 1 % in the fit's metric: 0.01 on ln|K*| and 0.01 rad on the loss angle
+        mag = mag * np.exp(noise * rng.standard_normal(mag.size))
+        ang = ang + np.degrees(noise * rng.standard_normal(ang.size))
+    return StiffnessTable(f.ravel(), a.ravel(), mag, ang)
+
+
+@pytest.fixture(scope="module")
+def truth():
+    return yim2002_mount(friction=0.03)
+
+
+FREQ = np.linspace(4.0, 20.0, 8)
+AMPS = [0.2e-3, 1e-3]
+
+
+def test_noisy_synthetic_data_recovered_within_intervals(truth):
+    data = _table(truth, FREQ, AMPS, noise=0.01, seed=2)
+    start = dataclasses.replace(truth, k_rubber=4.4e5, k_bulge=1.0e5, track_length=0.14)
+    fit = fit_mount(data, start, FREE, harmonics=H)
+    assert fit.converged and fit.unidentifiable == ()
+    for name in FREE:
+        low, high = fit.intervals[name]
+        assert low < getattr(truth, name) < high, (name, low, high)
+        assert high / low < 1.2  # informative
+    assert fit.covariance.shape == (3, 3) and np.allclose(np.diag(fit.correlation), 1)
+    # RSS/(n-p) estimates the noise: about 1 % on ln|K| and on the angle
+    assert 0.5e-4 < fit.rss / (2 * len(data) - 3) < 2e-4
+
+
+def test_start_two_times_off_converges(truth):
+    data = _table(truth, FREQ[::2], AMPS)
+    start = dataclasses.replace(truth, k_rubber=2 * 393e3, k_bulge=55e3, track_length=0.25)
+    fit = fit_mount(data, start, FREE, harmonics=H)
+    assert fit.converged
+    for name in FREE:
+        assert getattr(fit.mount, name) == pytest.approx(getattr(truth, name), rel=1e-6)
+    assert np.max(abs(fit.residuals)) < 1e-8
+
+
+def test_track_length_and_area_from_the_linear_response_are_unidentifiable(truth):
+    f = np.linspace(2.0, 30.0, 12)
+    k = dynamic_stiffness(truth, f)
+    data = StiffnessTable(f, 0 * f, k.magnitude[0], k.loss_angle[0])
+    start = dataclasses.replace(truth, track_length=0.15, track_area=8e-6)
+    fit = fit_mount(data, start, ["track_length", "track_area", "k_bulge"])
+    assert fit.unidentifiable == ("track_area", "track_length")
+    assert fit.intervals["track_length"] == (0.0, np.inf)
+    assert fit.singular_values[-1] < 1e-6 * fit.singular_values[0]
+    # the combination the data do fix, L_t / A_t, is right
+    ratio = fit.mount.track_length / fit.mount.track_area
+    assert ratio == pytest.approx(truth.track_length / truth.track_area, rel=1e-6)
+    assert np.isfinite(fit.intervals["k_bulge"][1])
+
+
+def test_bad_requests_are_named(truth):
+    data = _table(truth, FREQ[:3], AMPS[:1])
+    with pytest.raises(ValueError, match="unknown parameter 'k_rubbr'"):
+        fit_mount(data, truth, ["k_rubbr"])
+    with pytest.raises(ValueError, match="'friction' is the model 'churchill'"):
+        fit_mount(data, yim2002_mount(), ["friction"])
+    with pytest.raises(ValueError, match="outside its bounds"):
+        fit_mount(data, truth, ["k_rubber"], bounds={"k_rubber": (1e6, 2e6)})
+    with pytest.raises(ValueError, match="too few"):
+        one = StiffnessTable(
+            data.freq[:1], data.amplitude[:1], data.magnitude[:1], data.loss_angle[:1]
+        )
+        fit_mount(one, truth, ["k_rubber", "k_bulge"])
+
+
+def test_fit_plot_draws_points_and_curves(truth):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = _table(truth, FREQ[::2], AMPS)
+    fit = fit_mount(data, truth, ["k_rubber"], harmonics=H)
+    axes = fit_plot(fit, points=20)
+    assert len(axes[0].lines) == 4 and axes[1].get_ylabel() == "loss angle (deg)"
+    plt.close("all")
