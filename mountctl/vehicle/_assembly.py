@@ -96,6 +96,47 @@ def open_mount_names(system) -> list[str]:
     return [s[len(prefix) :] for s in system.input_labels if s.startswith(prefix)]
 
 
+def mount_connections(
+    block: str, top: str, top_point: str, base: str, base_point: str, axes=None
+) -> list:
+    """The connections of a mount block between a point of one body and a point of another.
+
+    Parameters
+    ----------
+    block : str
+        The mount block's name.
+    top, base : str
+        The names of the bodies on the mount's top and base.
+    top_point, base_point : str
+        The point names on those bodies.
+    axes : sequence of str, optional
+        ``None`` for a one-axis mount (signals ``x_top, v_top, f_top``, ...) between vertical
+        points (``z_p, v_p, f_p``); otherwise the axes of a multi-axis mount (``"xyz"``:
+        signals ``{ax}_top, v{ax}_top, f{ax}_top`` and body points ``{ax}_p, v{ax}_p, f{ax}_p``).
+
+    Returns
+    -------
+    list of list of str
+        Displacement and velocity of each body point into the mount, the mount's forces into
+        each body.
+    """
+    if axes is None:
+        names = [("x", "v", "f", "z", "v", "f")]
+    else:
+        names = [(ax, f"v{ax}", f"f{ax}", ax, f"v{ax}", f"f{ax}") for ax in axes]
+    out = []
+    for mx, mv, mf, bx, bv, bf in names:
+        out += [
+            [f"{block}.{mx}_top", f"{top}.{bx}_{top_point}"],
+            [f"{block}.{mv}_top", f"{top}.{bv}_{top_point}"],
+            [f"{block}.{mx}_base", f"{base}.{bx}_{base_point}"],
+            [f"{block}.{mv}_base", f"{base}.{bv}_{base_point}"],
+            [f"{top}.{bf}_{top_point}", f"{block}.{mf}_top"],
+            [f"{base}.{bf}_{base_point}", f"{block}.{mf}_base"],
+        ]
+    return out
+
+
 def add_wheel_corner(parts: dict, corner, suffix: str, *, z: str, v: str, f: str) -> None:
     """Add an unsprung mass, its suspension and its tyre under a body point.
 

@@ -27,7 +27,7 @@ from ..bodies import rigid_body
 from ..mount.rubber import DEFAULT_RUBBER
 from ..powertrain.blocks import mount_block_3d, rigid_body_block
 from ..powertrain.model import Powertrain
-from ._assembly import add_mount_signals, add_wheel_corner
+from ._assembly import add_mount_signals, add_wheel_corner, mount_connections
 from .params import FullVehicleParams
 
 __all__ = ["CORNERS", "full_vehicle"]
@@ -170,15 +170,7 @@ def full_vehicle(
                 m, name=bn, track=track, rubber=rubber, reference_frequency=reference_frequency
             )
             systems.append(blk)
-            for ax in _XYZ:
-                connections += [
-                    [f"{bn}.{ax}_top", f"powertrain.{ax}_{n}"],
-                    [f"{bn}.v{ax}_top", f"powertrain.v{ax}_{n}"],
-                    [f"{bn}.{ax}_base", f"body.{ax}_{bn}"],
-                    [f"{bn}.v{ax}_base", f"body.v{ax}_{bn}"],
-                    [f"powertrain.f{ax}_{n}", f"{bn}.f{ax}_top"],
-                    [f"body.f{ax}_{bn}", f"{bn}.f{ax}_base"],
-                ]
+            connections += mount_connections(bn, "powertrain", n, "body", bn, axes=_XYZ)
             outlist += [f"body.az_{bn}", f"{bn}.fz_base", [f"powertrain.z_{n}", f"-body.z_{bn}"]]
             outputs += [f"a_body_{bn}", f"f_mount_{n}", f"mount_deflection_{n}"]
             add_mount_signals(parts, blk, m.stiffness, track, pressure=f"p_chamber_{n}", suffix=n)

@@ -17,7 +17,7 @@ import control as ct
 
 from ..bodies import rigid_body
 from ..mount.blocks import mount_block
-from ._assembly import add_mount_signals, add_wheel_corner, mount_list
+from ._assembly import add_mount_signals, add_wheel_corner, mount_connections, mount_list
 from .params import HalfCarParams, PitchPlaneEngine
 
 __all__ = ["half_car", "mount_names"]
@@ -162,14 +162,7 @@ def half_car(
                 m, name=n, track=track, rubber=rubber, reference_frequency=reference_frequency
             )
             systems.append(blk)
-            connections += [
-                [f"{n}.x_top", f"engine.z_{n}"],
-                [f"{n}.v_top", f"engine.v_{n}"],
-                [f"{n}.x_base", f"body.z_{n}"],
-                [f"{n}.v_base", f"body.v_{n}"],
-                [f"engine.f_{n}", f"{n}.f_top"],
-                [f"body.f_{n}", f"{n}.f_base"],
-            ]
+            connections += mount_connections(n, "engine", n, "body", n)
             outlist += [f"body.a_{n}", f"{n}.f_base", [f"engine.z_{n}", f"-body.z_{n}"]]
             outputs += [f"a_body_{n}", f"f_{n}", f"mount_deflection{n[5:]}"]
             add_mount_signals(parts, blk, m, track, pressure=f"p_chamber_{n}")
