@@ -1,4 +1,6 @@
 import json
+import subprocess
+import sys
 
 import pytest
 
@@ -33,3 +35,12 @@ def test_help_lists_subcommands(capsys):
         cli.main(["--help"])
     out = capsys.readouterr().out
     assert info.value.code == 0 and "reproduce" in out and "list" in out
+
+
+def test_version_answers_without_loading_the_numerics():
+    code = (
+        "import sys; from mountctl.cli import main; main(['--version']); "
+        "print('numpy' in sys.modules, 'control' in sys.modules)"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.split() == ["mountctl", "0.1.0", "False", "False"]

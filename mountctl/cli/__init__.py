@@ -50,7 +50,7 @@ def _parser(mods) -> argparse.ArgumentParser:
         prog="mountctl",
         description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
     )
-    p.add_argument("--version", action="version", version=f"mountctl {__version__}")
+    p.add_argument("-V", "--version", action="version", version=f"mountctl {__version__}")
     p.add_argument("--debug", action="store_true", help="show the traceback of an error")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for mod in mods:
@@ -82,6 +82,10 @@ def main(argv=None) -> int:
         Exit status: 0 on success, 1 on an error, 2 without a command (or on a bad option),
         130 on Ctrl-C.
     """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv in (["--version"], ["-V"]):  # answered before the commands (and numpy) load
+        print(f"mountctl {__version__}")
+        return 0
     parser = _parser(commands())
     args = parser.parse_args(argv)
     if args.command is None:
