@@ -59,3 +59,8 @@ def test_bad_inputs(mount):
         track_damping(mount, "turbulent")
     with pytest.raises(ValueError, match="needs"):
         track_damping(mount, "equivalent")
+
+
+def test_equivalent_damping_beyond_any_flow_is_an_error_not_an_overflow():
+    with pytest.raises(ValueError, match="chamber_amplitude=.*frequency="):
+        equivalent_damping(mountctl.presets.yim2002_mount(), 1e100, 1e100)

@@ -198,8 +198,15 @@ def equivalent_damping(mount: HydraulicMount, chamber_amplitude, frequency):
     for name, val in (("chamber_amplitude", xc), ("frequency", f)):
         if np.any(~np.isfinite(val)) or np.any(val <= 0):
             raise ValueError(f"{name} must be finite and positive, got {val!r}")
-    v = xc * 2 * math.pi * f
-    return _describing(mount, v)
+    with np.errstate(over="ignore", invalid="ignore"):
+        v = xc * 2 * math.pi * f
+        out = _describing(mount, v)
+    if not np.all(np.isfinite(out)):
+        raise ValueError(
+            f"equivalent damping is not finite for chamber_amplitude={xc.tolist()!r} m and "
+            f"frequency={f.tolist()!r} Hz (a chamber velocity of {np.max(v):.3g} m/s)"
+        )
+    return out
 
 
 def _describing(mount: HydraulicMount, v_amp):
