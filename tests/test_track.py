@@ -62,5 +62,5 @@ def test_bad_inputs(mount):
 
 
 def test_equivalent_damping_beyond_any_flow_is_an_error_not_an_overflow():
-    with pytest.raises(ValueError, match="chamber_amplitude=.*frequency="):
+    with pytest.raises(ValueError, match=r"chamber_amplitude=.*frequency="):
         equivalent_damping(mountctl.presets.yim2002_mount(), 1e100, 1e100)
