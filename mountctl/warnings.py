@@ -11,9 +11,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import warnings
 
-__all__ = ["CavitationWarning", "warn_cavitation"]
+__all__ = ["CavitationWarning", "cavitation_expected", "warn_cavitation"]
 
 
 class CavitationWarning(UserWarning):
@@ -49,3 +50,16 @@ def warn_cavitation(points, where: str, *, stacklevel: int = 3) -> None:
         CavitationWarning,
         stacklevel=stacklevel,
     )
+
+
+@contextlib.contextmanager
+def cavitation_expected():
+    """Ignore :class:`CavitationWarning` inside: a study that computes cavitating points on
+    purpose (and marks them itself). A context manager, or a decorator of such a function.
+
+    >>> with cavitation_expected():
+    ...     warn_cavitation(["405 rpm"], "engine_response")  # nothing is shown
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        yield

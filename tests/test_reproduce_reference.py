@@ -20,6 +20,22 @@ ladder and the viscous default. These keys were replaced by the new run's values
 
 The headline rough-road runs pass ``rubber="viscous"`` explicitly and did not move.
 
+Regenerated again when ``quarter_car``, ``half_car``, ``powertrain_block`` and
+``mount_block_3d`` took the same causal default (:data:`mountctl.mount.rubber.DEFAULT_RUBBER`)
+and the powertrain study's speed grid got ``2 n_rpm`` points between 150 and 650 rpm (before:
+``n_rpm / 2`` between 250 and 650 rpm, so 48 rpm steps over the three lowest modes'
+resonances at 170-215 rpm, which drew as spikes). The new default moved no key (the
+amplitude-dependent powertrain plant is solved at each harmonic's own reference frequency,
+where the ladder and the viscous model agree: 4e-10). The grid moved, each a sharper
+sampling of the same peak:
+
+* ``powertrain.peak_axial_mount_force_order2_n.rubber`` 571.945325 -> 572.628445 (+0.12 %,
+  still at 347 rpm);
+* ``powertrain.peak_axial_mount_force_order2_n.hydraulic`` 550.248928 -> 549.045774
+  (-0.22 %, 443 -> 444 rpm);
+* ``powertrain.peak_axial_mount_force_order2_n.hydraulic_hb`` 294.307291 -> 297.597026
+  (+1.12 %, 429 -> 423 rpm).
+
 The default run covers the studies that take seconds (FE rubber, linear and nonlinear mount,
 powertrain: about 12 s); the whole reproduction with the vehicle (about 20 s more) is marked
 slow. The paper's headline results are asserted on the same runs.

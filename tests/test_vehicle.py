@@ -80,7 +80,9 @@ def test_quarter_car_with_rubber_mount_poles(qc, rubber, engine):
     k = _assemble(3, [(qc.k_suspension, [1, -1, 0]), (qc.k_tyre, [0, 1, 0]),
                       (rubber.k_rubber, [-1, 0, 1])])  # fmt: skip
     c = _assemble(3, [(qc.c_suspension, [1, -1, 0]), (c_r, [-1, 0, 1])])
-    sys = vehicle.quarter_car(**dataclasses.asdict(qc), engine=engine, mount=rubber)
+    sys = vehicle.quarter_car(
+        **dataclasses.asdict(qc), engine=engine, mount=rubber, rubber="viscous"
+    )
     _same_poles(sys, _poles(m, c, k))
 
 
@@ -111,7 +113,9 @@ def test_half_car_poles_with_engine_on_three_mounts(rubber):
 def test_static_deflections_under_gravity(qc, mount, rubber, engine):
     ms, mu, me = qc.sprung_mass, qc.unsprung_mass, engine.mass
     for mnt in (mount, rubber):
-        sys = vehicle.quarter_car(**dataclasses.asdict(qc), engine=engine, mount=mnt)
+        sys = vehicle.quarter_car(  # static stiffness K: the ladder's is below it
+            **dataclasses.asdict(qc), engine=engine, mount=mnt, rubber="viscous"
+        )
         dc = _dc_gravity(sys)
         assert dc["tyre_deflection"] == pytest.approx(-(ms + mu + me) * G / qc.k_tyre, rel=1e-9)
         assert dc["suspension_travel"] == pytest.approx(-(ms + me) * G / qc.k_suspension, rel=1e-9)
@@ -240,6 +244,18 @@ def test_full_vehicle_records_its_wheelbase_for_the_road_functions():
     )
 
 
+def test_half_car_records_its_wheelbase_for_the_road_functions():
+    p = vehicle.default_half_car()
+    sys = vehicle.half_car(p, vehicle.default_half_car_engine(), mountctl.presets.yim2002_mount())
+    assert sys.params["wheelbase"] == p.wheelbase
+    f = [0.5, 1.0, 2.0, 5.0]
+    given = vehicle.road_psd_response(sys, "a_body", f, 10.0, wheelbase=p.wheelbase)
+    own = vehicle.road_psd_response(sys, "a_body", f, 10.0)
+    np.testing.assert_array_equal(own[1], given[1])
+    other = vehicle.road_psd_response(sys, "a_body", f, 10.0, wheelbase=2 * p.wheelbase)
+    assert not np.allclose(other[1], own[1])  # the recorded wheelbase is the one used
+
+
 def test_full_vehicle_without_a_powertrain_says_so():
     v = vehicle.default_full_vehicle()
     with pytest.warns(UserWarning, match="without a powertrain"):
@@ -254,5 +270,7 @@ def test_full_vehicle_without_a_powertrain_says_so():
 
 def test_two_axles_without_wheelbase_raise_a_plain_message():
     p = vehicle.default_half_car()
+    sys = vehicle.half_car(p)
+    sys.params = {}  # a two-axle system that does not record its wheelbase
     with pytest.raises(ValueError, match="no wheelbase"):
-        vehicle.road_transfer(vehicle.half_car(p), "z_body", [1.0], 10.0)
+        vehicle.road_transfer(sys, "z_body", [1.0], 10.0)

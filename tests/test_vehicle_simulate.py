@@ -78,8 +78,9 @@ def test_casadi_matches_input_output_response_with_a_decoupler(qc_kw, mount, eng
 
 
 def test_nonlinear_tends_to_the_small_amplitude_linear_model(qc_kw, mount, engine):
-    lin = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount)  # small_amplitude track
-    nl = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="open")
+    kw = {"engine": engine, "mount": mount, "rubber": "viscous"}
+    lin = vehicle.quarter_car(**qc_kw, **kw)  # small_amplitude track
+    nl = vehicle.quarter_car(**qc_kw, **kw, track="open")
     t = np.arange(0.0, 4.0, 1e-3)
     z = _rough(t)
 
@@ -219,9 +220,12 @@ def test_half_car_nonlinear_small_road_is_linear(mount):
     t = np.arange(0.0, 2.0, 1e-3)
     z = {k: 1e-4 * v for k, v in _rough(t, wheelbase=p.wheelbase).items()}
     nl = vehicle.simulate_nonlinear(
-        vehicle.half_car(p, e, mount, track="open"), t, mounts=dict.fromkeys(names, mount), road=z
+        vehicle.half_car(p, e, mount, track="open", rubber="viscous"),
+        t,
+        mounts=dict.fromkeys(names, mount),
+        road=z,
     )
-    lin = vehicle.simulate_linear(vehicle.half_car(p, e, mount), t, road=z)
+    lin = vehicle.simulate_linear(vehicle.half_car(p, e, mount, rubber="viscous"), t, road=z)
     for name in ("a_engine", "a_body", "f_mount2"):
         assert np.max(np.abs(nl[name] - lin[name])) < 5e-3 * lin.peak(name), name
 

@@ -6,6 +6,7 @@ import sys
 
 import mountctl
 
+from ..warnings import cavitation_expected
 from ._options import UNITS, linspace, report_cavitation, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -91,7 +92,10 @@ def run(args) -> int:
         engine = mountctl.load_toml(args.engine)
         if not isinstance(engine, mountctl.Engine):
             raise ValueError(f"{args.engine}: holds a {type(engine).__name__}, not an engine")
-        res = mountctl.engine_response(mount, engine, args.rpm, args.harmonics, force=args.force)
+        with cavitation_expected():  # the command reports cavitating points itself
+            res = mountctl.engine_response(
+                mount, engine, args.rpm, args.harmonics, force=args.force
+            )
     except (ValueError, OSError) as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1

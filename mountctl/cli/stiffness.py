@@ -8,6 +8,7 @@ import numpy as np
 
 import mountctl
 
+from ..warnings import cavitation_expected
 from ._options import UNITS, linspace, report_cavitation, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -90,7 +91,8 @@ def run(args) -> int:
         if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
             raise ValueError(f"{args.mount}: holds a {type(mount).__name__}, not a mount")
         amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
-        res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
+        with cavitation_expected():  # the command reports cavitating points itself
+            res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
     except (ValueError, OSError) as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1

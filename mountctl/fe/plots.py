@@ -188,9 +188,9 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     ax.set_ylabel("z (mm)")
     k = result.stiffness
     shown = f"(x{scale:.3g})" if scale else "(out-of-plane motion, colour only)"
+    k_shown, units = (k.real / 1e3, "N/mm") if result.units == "N/m" else (k.real, result.units)
     ax.set_title(
-        f"{result.case}: Re K* = {k.real:.4g} {result.units}, eta = {result.loss_factor:.3f} "
-        f"{shown}",
+        f"{result.case}: Re K* = {k_shown:.4g} {units}, eta = {result.loss_factor:.3f} {shown}",
         fontsize="medium",
     )
     return ax

@@ -36,10 +36,12 @@ from .._validate import harmonics_count, speed_grid
 from ..bodies import point_mass
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.lure import LurePlant
+from ..warnings import warn_cavitation
 from .blocks import mount_block
 from .channels import block_channels, nonlinear_channels
 from .params import Engine, HydraulicMount, RubberMount
 from .results import EngineResponseResult
+from .rubber import DEFAULT_RUBBER
 from .stiffness import min_pressure
 
 __all__ = [
@@ -200,7 +202,7 @@ def engine_on_mount(
     mount,
     *,
     track="small_amplitude",
-    rubber: str = "viscous",
+    rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     name: str = "engine_on_mount",
 ) -> ct.StateSpace:
@@ -280,11 +282,6 @@ def engine_mass(engine) -> float:
     ----------
     engine : Engine or float
         An :class:`~mountctl.mount.params.Engine`, or the mass itself (kg, > 0).
-
-    Returns
-    -------
-    float
-        kg.
     """
     if isinstance(engine, Engine):
         if engine.mass is None:
@@ -318,9 +315,9 @@ def engine_plant(mount, engine: Engine, *, build=engine_on_mount) -> LurePlant:
         hydraulic mount, ``p_chamber`` (Pa); its open channels are named ``<channel>_mount``.
     """
     hyd = isinstance(mount, HydraulicMount)
-    track = "open" if hyd else "small_amplitude"
+    kw = {"track": "open" if hyd else "small_amplitude", "rubber": "viscous"}  # matched rubber
     return LurePlant(
-        lambda f_ref: build(engine=engine, mount=mount, track=track, reference_frequency=f_ref),
+        lambda f_ref: build(engine=engine, mount=mount, reference_frequency=f_ref, **kw),
         excitation={"f_engine": 0},
         channels=block_channels(mount, "mount"),
         outputs=["z_engine", "f_mount", *(["p_chamber"] if hyd else [])],
@@ -359,6 +356,7 @@ def engine_response(
     Returns
     -------
     EngineResponseResult
+        A :class:`~mountctl.warnings.CavitationWarning` names the speeds that cavitate.
 
     Examples
     --------
@@ -379,7 +377,7 @@ def engine_response(
     sol = solve_periodic(plant, 2 * r / 60.0, forcing, h, options, describe=where)
     z = sol.z[0]
     hyd = isinstance(mount, HydraulicMount)
-    return EngineResponseResult(
+    res = EngineResponseResult(
         mount=mount,
         engine=engine,
         rpm=r,
@@ -394,3 +392,5 @@ def engine_response(
         min_pressure=min_pressure(mount, z[:, :, 2]) if hyd else None,
         options=sol.options,
     )
+    warn_cavitation([f"{x:g} rpm" for x in r[res.cavitation]], "engine_response")
+    return res

@@ -14,6 +14,7 @@ import numpy as np
 
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..warnings import warn_cavitation
 from .channels import mount_plant
 from .laws import equivalent_damping, register_track_linearization
 from .linear import linear_dynamic_stiffness
@@ -69,6 +70,12 @@ def dynamic_stiffness(
     DynamicStiffnessResult
         ``.complex`` (alias ``.stiffness``) has shape (n_amplitude, n_freq).
 
+    Warns
+    -----
+    CavitationWarning
+        Once per call for an amplitude-dependent result, naming the (amplitude, frequency)
+        points where the minimum chamber pressure falls below the vapour pressure.
+
     Examples
     --------
     >>> from mountctl.mount.presets import yim2002_mount
@@ -96,9 +103,29 @@ def dynamic_stiffness(
             "compare a causal model at its operating point with "
             "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
         )
-    return nonlinear_dynamic_stiffness(
-        mount, freq, amplitude, harmonics=harmonics, options=options
-    )
+    res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
+    warn_cavitation(_cavitating_points(res), "dynamic_stiffness")
+    return res
+
+
+def _cavitating_points(res: DynamicStiffnessResult) -> list[str]:
+    """The (amplitude, frequency) points of a result whose chamber cavitates, as text.
+
+    Parameters
+    ----------
+    res : DynamicStiffnessResult
+        An amplitude-dependent result (``min_pressure`` known).
+
+    Returns
+    -------
+    list of str
+        ``"X = 2 mm, 11.2 Hz"`` per cavitating point, amplitude-major.
+    """
+    ia, jf = np.nonzero(res.cavitation)
+    return [
+        f"X = {1e3 * res.amplitude[i]:g} mm, {res.freq[j]:g} Hz"
+        for i, j in zip(ia, jf, strict=True)
+    ]
 
 
 def min_pressure(mount, p_ph, samples=512):
@@ -154,7 +181,20 @@ def nonlinear_dynamic_stiffness(
     Returns
     -------
     DynamicStiffnessResult
+
+    Warns
+    -----
+    CavitationWarning
+        Once, naming the points where the minimum chamber pressure falls below the vapour
+        pressure (:class:`mountctl.warnings.CavitationWarning`).
     """
+    res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
+    warn_cavitation(_cavitating_points(res), "nonlinear_dynamic_stiffness")
+    return res
+
+
+def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicStiffnessResult:
+    """:func:`nonlinear_dynamic_stiffness` without the cavitation warning."""
     f = frequency_grid(freq)
     a = amplitude_grid(amplitude)
     if np.any(f <= 0):
@@ -224,7 +264,7 @@ def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequenc
             "method='harmonic_balance' linearizes the track alone; a mount with a decoupler "
             "has no single linear equivalent (its plate bottoms out)"
         )
-    res = nonlinear_dynamic_stiffness(mount, [frequency], [amplitude], harmonics=1)
+    res = _nonlinear_stiffness(mount, [frequency], [amplitude], 1, None)
     xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
     return float(equivalent_damping(mount, xc, frequency))
 

@@ -42,6 +42,7 @@ from ..bodies import rigid_body
 from ..mount.blocks import hydraulic_mount, rubber_mount
 from ..mount.channels import Channel, block_channels
 from ..mount.params import HydraulicMount, RubberMount
+from ..mount.rubber import DEFAULT_RUBBER
 from .geometry import COORDINATES, _rotation, _vector3, point_transform
 from .model import Powertrain
 from .mounts import Mount
@@ -128,7 +129,7 @@ def mount_block_3d(
     *,
     name: str = "mount",
     track="small_amplitude",
-    rubber: str = "viscous",
+    rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     rename: Mapping[str, str] | None = None,
 ) -> ct.StateSpace:
@@ -155,8 +156,10 @@ def mount_block_3d(
         Track of a hydraulic mount: ``"open"`` keeps the nonlinear channel open (input
         ``f_track``, output ``v_chamber``, closed by :func:`mountctl.channels.nonlinear_channels`),
         otherwise a linear damping (see :func:`mountctl.hydraulic_mount`).
-    rubber : {"viscous", "prony", "elastic"}
-        Causal rubber model of all three directions (see :mod:`mountctl.rubber`).
+    rubber : {"prony", "viscous", "elastic"}
+        Causal rubber model of all three directions (see :mod:`mountctl.mount.rubber`; the
+        default, :data:`~mountctl.mount.rubber.DEFAULT_RUBBER`, is the four-state
+        constant-loss ladder, ``"viscous"`` a one-frequency match).
     reference_frequency : float
         Hz, where the causal rubber matches K (1 + i eta).
     rename : mapping, optional
@@ -255,7 +258,7 @@ def powertrain_block(
     *,
     base: str = "fixed",
     track="small_amplitude",
-    rubber: str = "viscous",
+    rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     name: str = "powertrain",
 ) -> ct.StateSpace:
@@ -271,8 +274,9 @@ def powertrain_block(
     track : str or float
         Track of every hydraulic mount (:func:`mount_block_3d`); ``"open"`` keeps the
         nonlinear channels open: see :func:`powertrain_channels`.
-    rubber : {"viscous", "prony", "elastic"}
-        Causal rubber model of every mount.
+    rubber : {"prony", "viscous", "elastic"}
+        Causal rubber model of every mount (default
+        :data:`~mountctl.mount.rubber.DEFAULT_RUBBER`, see :func:`mount_block_3d`).
     reference_frequency : float
         Hz, where the causal rubber matches K (1 + i eta).
     name : str

@@ -49,7 +49,7 @@ def energy_plot(result, ax=None, *, title=None):
 
 def forced_response_plot(
     result, ax=None, *, quantity="mount_force", axis="w", coordinate="z", order=None,
-    label=None, **line_kw,
+    label=None, title=None, **line_kw,
 ):  # fmt: skip
     """Response amplitude against engine speed.
 
@@ -58,8 +58,9 @@ def forced_response_plot(
     result : ForcedResponseResult
     ax : Axes, optional
     quantity : {"mount_force", "displacement", "acceleration"}
-        ``"mount_force"``: |force on the base| along mount ``axis`` for every mount (N);
-        otherwise the CG ``coordinate`` (m or rad; m/s^2 or rad/s^2).
+        ``"mount_force"``: |force on the base| along mount ``axis`` for every mount, shown
+        in kN; otherwise the CG ``coordinate``, displacements shown in mm or mrad,
+        accelerations in m/s^2 or rad/s^2 (the result itself stays in SI).
     axis : {"u", "v", "w"}
         Mount axis for ``"mount_force"``.
     coordinate : str
@@ -68,6 +69,10 @@ def forced_response_plot(
         Engine order to plot (default: the first of the result).
     label : str, optional
         Prefix of the legend entries.
+    title : str, optional
+        Axes title (default ``"engine order <order>"``; ``""`` for none).
+    **line_kw
+        Passed to ``Axes.plot``.
 
     Returns
     -------
@@ -90,18 +95,24 @@ def forced_response_plot(
     if quantity == "mount_force":
         a = "uvw".index(axis)
         for m, name in enumerate(result.mount_names):
-            ax.plot(result.rpm, np.abs(result.mount_force[i, :, m, a]),
+            ax.plot(result.rpm, 1e-3 * np.abs(result.mount_force[i, :, m, a]),
                     label=f"{prefix}{name}", **line_kw)  # fmt: skip
-        ax.set_ylabel(f"|force on base| along {axis} (N)")
+        ax.set_ylabel(f"|force on base| along {axis} (kN)")
     else:
         data = result.displacement if quantity == "displacement" else result.acceleration
         j = COORDINATES.index(coordinate)
-        ax.plot(result.rpm, np.abs(data[i, :, j]), label=f"{prefix}{coordinate}", **line_kw)
-        unit = ("m" if j < 3 else "rad") + ("" if quantity == "displacement" else "/s^2")
+        if quantity == "displacement":
+            scale, unit = 1e3, ("mm" if j < 3 else "mrad")
+        else:
+            scale, unit = 1.0, ("m/s^2" if j < 3 else "rad/s^2")
+        ax.plot(result.rpm, scale * np.abs(data[i, :, j]), label=f"{prefix}{coordinate}",
+                **line_kw)  # fmt: skip
         ax.set_ylabel(f"|{coordinate}| ({unit})")
     ax.set_yscale("log")
     ax.set_xlabel("engine speed (rpm)")
-    ax.set_title(f"engine order {order}", fontsize="medium")
+    title = f"engine order {order}" if title is None else title
+    if title:
+        ax.set_title(title, fontsize="medium")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax

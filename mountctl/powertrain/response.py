@@ -165,7 +165,9 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
 
     def build(f_ref, constant):
         if f_ref not in blocks:
-            blocks[f_ref] = powertrain_block(pt, track="open", reference_frequency=f_ref)
+            blocks[f_ref] = powertrain_block(
+                pt, track="open", rubber="viscous", reference_frequency=f_ref
+            )  # exact hysteresis: matched at each harmonic by the plant
         return _with_constant_load(blocks[f_ref]) if constant else blocks[f_ref]
 
     forcing = np.zeros((1, rpm.size, 2), complex)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..mount.results import _Result, span
+from ..mount.results import _Result, frd, span
 from ..nonlinear.harmonic_balance import HBOptions
 from .excitation import EngineExcitation
 from .geometry import COORDINATES
@@ -229,6 +229,43 @@ class ForcedResponseResult(_Result):
         rot = np.array([m.rotation for m in self.powertrain.mounts])
         glob = np.einsum("mij,ormj->ormi", rot, self.mount_force)
         return np.abs(glob.sum(axis=2))
+
+    def to_frd(self, order=None):
+        """The response to each engine order as ``ct.FrequencyResponseData`` in rad/s.
+
+        The input ``order_{k}`` is the order's load at the CG (a unit excitation, so the data
+        are the response phasors); the outputs are the CG coordinates ``x ... rz`` (m, rad) and
+        the mount forces ``f{axis}_{mount}`` (N); the frequencies are 2 pi k rpm / 60.
+
+        Parameters
+        ----------
+        order : float, optional
+            One engine order of ``orders``; default all of them.
+
+        Returns
+        -------
+        control.FrequencyResponseData or list of them
+            One system for a single order, else a list in the order of ``orders``.
+        """
+        picked = range(len(self.orders)) if order is None else [self._order_index(order)]
+        outputs = list(COORDINATES) + [f"f{a}_{n}" for n in self.mount_names for a in "uvw"]
+        out = []
+        for o in picked:
+            omega = 2 * math.pi * self.freq[o]
+            if omega.size < 1 or omega[0] <= 0 or np.any(np.diff(omega) <= 0):
+                raise ValueError("to_frd needs increasing, positive engine speeds (rpm)")
+            resp = np.concatenate(
+                [self.displacement[o], self.mount_force[o].reshape(omega.size, -1)], 1
+            )
+            name = f"order_{self.orders[o]:g}".replace(".", "p")
+            out.append(frd(resp.T[:, None, :], omega, [name], outputs, f"forced_response_{name}"))
+        return out[0] if len(out) == 1 else out
+
+    def _order_index(self, order) -> int:
+        idx = np.flatnonzero(np.isclose(np.asarray(self.orders, float), float(order)))
+        if idx.size == 0:
+            raise ValueError(f"no engine order {order!r}; orders: {list(self.orders)}")
+        return int(idx[0])
 
     def mount(self, name: str) -> np.ndarray:
         """Complex force (n_orders, n_rpm, 3) on the base of the mount ``name``, N."""

@@ -143,8 +143,9 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainSt
     Parameters
     ----------
     n_rpm : int
-        Engine speeds between 150 and 3000 rpm (plus n_rpm/2 between 250 and 650 rpm, through
-        the mount resonances of order 2).
+        Engine speeds between 150 and 3000 rpm, plus ``2 n_rpm`` between 150 and 650 rpm:
+        the six modes (5.6-15 Hz) are excited by order 2 at 170-455 rpm, and the three lowest
+        (5.6-7.1 Hz, 170-215 rpm) have half-power widths of only about 15 rpm.
     amplitude : float, optional
         Modal amplitude (m) of the amplitude-dependent hydraulic modes; with it also the
         amplitude-dependent (harmonic-balance) forced response. ``None``: linear results only.
@@ -154,7 +155,7 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainSt
     PowertrainStudyResult
     """
     rubber, hydraulic = yim2002_powertrain("rubber"), yim2002_powertrain("hydraulic")
-    rpm = np.union1d(np.linspace(150.0, 3000.0, n_rpm), np.linspace(250.0, 650.0, n_rpm // 2))
+    rpm = np.union1d(np.linspace(150.0, 3000.0, n_rpm), np.linspace(150.0, 650.0, 2 * n_rpm))
     modes_a = response_hb = None
     if amplitude is not None:
         modes_a = modes(hydraulic, amplitude=amplitude)
@@ -192,23 +193,36 @@ def plot(result: PowertrainStudyResult) -> dict:
     energy_plot(result.rubber.modes, axs[0], title="rubber mounts")
     energy_plot(result.hydraulic.modes, axs[1], title="hydraulic mounts (linear)")
     fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
-    forced_response_plot(rub, axs[0], label="rubber", order=2)
+    fig2.suptitle("Second-order axial mount forces (inertia excitation)", fontsize="medium")
+    forced_response_plot(rub, axs[0], label="rubber", order=2, title="rubber mounts")
     forced_response_plot(
         hyd if hb is None else hb,
         axs[1],
         label="hydraulic" + ("" if hb is None else " (HB)"),
         order=2,
+        title="hydraulic mounts",
     )
     if hb is not None:
-        forced_response_plot(hyd, axs[1], label="hydraulic (linear)", order=2, ls="--")
+        forced_response_plot(
+            hyd, axs[1], label="hydraulic (linear)", order=2, ls="--", title="hydraulic mounts"
+        )
     fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
+    fig3.suptitle("CG response, engine order 2", fontsize="medium")
     curves = [("rubber", rub, "-"), ("hydraulic, linear", hyd, "--")]
     if hb is not None:
         curves.append(("hydraulic, HB", hb, ":"))
     for key, res, style in curves:
-        for ax, coordinate in zip(axs, ("z", "ry"), strict=True):
+        for ax, coordinate, title in zip(
+            axs, ("z", "ry"), ("heave z", "rotation ry"), strict=True
+        ):
             forced_response_plot(
-                res, ax, quantity="displacement", coordinate=coordinate, label=key, ls=style
+                res,
+                ax,
+                quantity="displacement",
+                coordinate=coordinate,
+                label=key,
+                title=title,
+                ls=style,
             )
     return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
 

@@ -17,6 +17,7 @@ import control as ct
 
 from ..bodies import rigid_body
 from ..mount.blocks import mount_block
+from ..mount.rubber import DEFAULT_RUBBER
 from ._assembly import add_mount_signals, add_wheel_corner, mount_connections, mount_list
 from .params import HalfCarParams, PitchPlaneEngine
 
@@ -51,7 +52,7 @@ def half_car(
     mount=None,
     *,
     track="small_amplitude",
-    rubber: str = "viscous",
+    rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     name: str = "half_car",
 ) -> ct.StateSpace:
@@ -82,6 +83,8 @@ def half_car(
     Returns
     -------
     control.StateSpace
+        ``params["wheelbase"]`` holds the wheelbase (m), read by
+        :func:`mountctl.vehicle.road_transfer` and :func:`mountctl.vehicle.road_psd_response`.
         Inputs ``z_road_front, z_road_rear`` (m), ``gravity`` (m/s^2) and with an engine
         ``f_engine`` (N, vertical, at the engine CG). Outputs: ``z_body, pitch_body``
         (m, rad) with rates ``v_body, pitch_rate_body`` and accelerations ``a_body``
@@ -175,4 +178,5 @@ def half_car(
         outputs=outputs,
         name=name,
         check_unused=False,
+        params={"wheelbase": params.wheelbase},
     )

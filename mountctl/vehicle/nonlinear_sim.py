@@ -33,6 +33,7 @@ from ..mount.channels import block_channels
 from ..mount.params import HydraulicMount, RubberMount
 from ..nonlinear.kernels import compile_function
 from ..nonlinear.lure import LurePartition, lure_partition
+from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
 from .results import SimulationOptions, TimeResponse, _time_response
@@ -282,7 +283,7 @@ def simulate_nonlinear(
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
     u_full, force = _full_inputs(system, part, t, given, engine, x)
     stats = integ.stats()
-    return _time_response(
+    res = _time_response(
         system,
         t,
         x,
@@ -298,6 +299,18 @@ def simulate_nonlinear(
             "rhs_evaluations": stats.get("nfevals"),
         },
     )
+    warn_cavitation(_cavitating(res, _mount_map(system, mounts)), "simulate_nonlinear")
+    return res
+
+
+def _cavitating(res: TimeResponse, mounts: dict) -> list[str]:  # p_chamber* below vapour
+    out, first = [], next(iter(mounts.values()), None)
+    for name, p in res.outputs.items():
+        m = mounts.get(name.removeprefix("p_chamber").lstrip("_") or "mount", first)
+        if name.startswith("p_chamber") and isinstance(m, HydraulicMount):
+            t = res.time[m.static_pressure + np.asarray(p) < m.vapour_pressure]
+            out += [f"{name} for {t.size} samples from t = {t[0]:g} s"] if t.size else []
+    return out
 
 
 def nonlinear_iosys(

@@ -15,6 +15,7 @@ from .._validate import nonnegative, positive
 from ..bodies import point_mass, spring_damper, tyre_spring
 from ..mount.blocks import mount_block
 from ..mount.engine import engine_mass, engine_on_mount
+from ..mount.rubber import DEFAULT_RUBBER
 from ._assembly import add_mount_signals, mount_list
 
 __all__ = ["engine_on_mount", "quarter_car"]
@@ -30,7 +31,7 @@ def quarter_car(
     mount=None,
     *,
     track="small_amplitude",
-    rubber: str = "viscous",
+    rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     name: str = "quarter_car",
 ) -> ct.StateSpace:
@@ -67,8 +68,10 @@ def quarter_car(
         ``"open"`` exposes the nonlinear channels as the input ``f_track_mount`` and the
         output ``v_chamber_mount`` (with a decoupler also ``f_cage_mount``/``x_plate_mount``)
         for :func:`mountctl.vehicle.simulate_nonlinear`.
-    rubber : {"viscous", "prony", "elastic"}
-        Causal rubber model of the mount.
+    rubber : {"prony", "viscous", "elastic"}
+        Causal rubber model of the mount (:mod:`mountctl.mount.rubber`; the default,
+        :data:`~mountctl.mount.rubber.DEFAULT_RUBBER`, is the four-state constant-loss ladder,
+        ``"viscous"`` a one-frequency match).
     reference_frequency : float
         Hz, of the causal rubber model.
     name : str

@@ -22,6 +22,7 @@ from ...mount.params import HydraulicMount
 from ...mount.results import DynamicStiffnessResult, EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import assumed_decoupler, yim2002_engine, yim2002_mount, yim2002_rubber_mount
+from ...warnings import cavitation_expected
 
 __all__ = [
     "AMPLITUDES",
@@ -68,6 +69,7 @@ def crossings(x, a, b) -> list[float]:
     return [float(x[i] - d[i] * (x[i + 1] - x[i]) / (d[i + 1] - d[i])) for i in idx]
 
 
+@cavitation_expected()
 def compare_engine(rpm, harmonics: int = 1):
     """Engine response on the hydraulic and on the rubber mount (Figs. 5-6).
 
@@ -231,6 +233,7 @@ def _rpm_grid(n: int) -> np.ndarray:
     return np.union1d(np.linspace(50.0, 3000.0, n), [300.0])
 
 
+@cavitation_expected()
 def compute_engine(n_rpm: int = 600, n_rpm_multi: int | None = None, harmonics: int = 7):
     """Figs. 5-6: the engine on both mounts, and the one-term method against ``harmonics``.
 
@@ -259,6 +262,7 @@ def compute_engine(n_rpm: int = 600, n_rpm_multi: int | None = None, harmonics: 
     return EnginePart(hyd, rub, multi, one, harmonics)
 
 
+@cavitation_expected()
 def compute_stiffness(n_freq: int = 246, harmonics: int = 11) -> StiffnessPart:
     """Figs. 7-8: dynamic stiffness at :data:`AMPLITUDES`, 1-50 Hz, H = 1 and ``harmonics``.
 
@@ -281,6 +285,7 @@ def compute_stiffness(n_freq: int = 246, harmonics: int = 11) -> StiffnessPart:
     )
 
 
+@cavitation_expected()
 def compute_cavitation(n_freq: int = 120, n_amplitude: int = 30, harmonics: int = 7):
     """Cavitation map: minimum chamber pressure over 1-50 Hz and 0.1-3 mm.
 
@@ -306,6 +311,7 @@ def compute_cavitation(n_freq: int = 120, n_amplitude: int = 30, harmonics: int 
     )
 
 
+@cavitation_expected()
 def compute_decoupler(n_freq: int = 99, harmonics: int = 7) -> DecouplerPart:
     """Dynamic stiffness with the assumed decoupler at :data:`DECOUPLER_AMPLITUDES`.
 
@@ -350,6 +356,7 @@ def settings(quick: bool) -> dict:
     return {"engine": {}, "stiffness": {}, "cavitation": {}, "decoupler": {}}
 
 
+@cavitation_expected()
 def compute(
     engine=None, stiffness=None, cavitation=None, decoupler=None, *, log=None
 ) -> NonlinearMountResult:

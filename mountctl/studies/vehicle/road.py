@@ -20,6 +20,7 @@ from ...vehicle import (
     simulate_nonlinear,
 )
 from ...vehicle.plots import spectrum_plot
+from ...warnings import cavitation_expected
 
 __all__ = [
     "ENGINE_RPM",
@@ -151,6 +152,7 @@ def _roads(duration, dt, wheelbase):
     return t, road.road_inputs(left, t, road.PAPER_SPEED, wheelbase=wheelbase, right=right)
 
 
+@cavitation_expected()
 def compute_rough_road(
     duration: float = 20.0,
     dt: float = 1e-3,

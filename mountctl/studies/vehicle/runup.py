@@ -27,6 +27,7 @@ from ...vehicle import (
     quarter_car,
     run_up,
 )
+from ...warnings import cavitation_expected
 
 __all__ = [
     "BASES",
@@ -108,6 +109,7 @@ class RunUpStudyResult:
         return {"rigid": self.rigid, "quarter_car": self.on_quarter_car}[base]
 
 
+@cavitation_expected()
 def quarter_car_hb(params: QuarterCarParams, engine: Engine, mount: HydraulicMount, rpm):
     """Engine displacement amplitude on the quarter car by the one-term harmonic balance.
 
@@ -131,6 +133,7 @@ def quarter_car_hb(params: QuarterCarParams, engine: Engine, mount: HydraulicMou
     return engine_response(mount, engine, rpm, 1, build=build).displacement
 
 
+@cavitation_expected()
 def compute_run_up(duration: float = 30.0, rpm=(250.0, 500.0)) -> RunUpStudyResult:
     """Engine run-up on a rigid base and on the quarter car, hydraulic and rubber.
 

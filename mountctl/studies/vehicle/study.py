@@ -9,6 +9,7 @@ import numpy as np
 
 from ...presets import yim2002_mount
 from ...registry import figure_markdown
+from ...warnings import cavitation_expected
 from .frequency import (
     ClassCResult,
     TransfersResult,
@@ -97,6 +98,7 @@ def settings(quick: bool) -> dict:
     }
 
 
+@cavitation_expected()
 def compute(
     duration: float = 20.0,
     *,

@@ -1,0 +1,53 @@
+"""CavitationWarning: raised once per call, naming the cavitating points, and not otherwise."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from mountctl.mount.engine import engine_response
+from mountctl.mount.stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
+from mountctl.presets import yim2002_engine, yim2002_mount
+from mountctl.warnings import CavitationWarning, cavitation_expected
+
+
+def _caught(fn, *args, **kwargs):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = fn(*args, **kwargs)
+    return res, [w for w in caught if issubclass(w.category, CavitationWarning)]
+
+
+def test_2mm_near_12hz_warns_once_naming_the_points():
+    with pytest.warns(CavitationWarning, match=r"dynamic_stiffness: .*X = 2 mm, 12 Hz"):
+        dynamic_stiffness(yim2002_mount(), [11.0, 12.0, 13.0], [2e-3])
+    res, caught = _caught(dynamic_stiffness, yim2002_mount(), [11.0, 12.0, 13.0], [2e-3])
+    assert len(caught) == 1 and res.cavitation.any()
+    assert caught[0].filename == __file__  # points at the caller
+    with pytest.warns(CavitationWarning, match=r"nonlinear_dynamic_stiffness: .*X = 2 mm"):
+        nonlinear_dynamic_stiffness(yim2002_mount(), [12.0], [2e-3])
+
+
+def test_01mm_does_not_warn():
+    res, caught = _caught(dynamic_stiffness, yim2002_mount(), [11.0, 12.0, 13.0], [0.1e-3])
+    assert not caught and not res.cavitation.any()
+
+
+def test_engine_near_400rpm_warns_naming_the_speed():
+    with pytest.warns(CavitationWarning, match=r"engine_response: .*400 rpm"):
+        res = engine_response(yim2002_mount(), yim2002_engine(), [400.0, 3000.0])
+    assert res.cavitation.tolist() == [True, False]
+    _, caught = _caught(engine_response, yim2002_mount(), yim2002_engine(), [3000.0])
+    assert not caught
+
+
+def test_cavitation_expected_silences_and_keeps_the_numbers():
+    loud, _ = _caught(dynamic_stiffness, yim2002_mount(), [12.0], [2e-3])
+    with cavitation_expected():
+        quiet, _ = _caught(dynamic_stiffness, yim2002_mount(), [12.0], [2e-3])
+    # record=True inside resets the filters; outside, the context manager ignores them:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", CavitationWarning)
+        with cavitation_expected():
+            dynamic_stiffness(yim2002_mount(), [12.0], [2e-3])
+    assert np.array_equal(loud.stiffness, quiet.stiffness)

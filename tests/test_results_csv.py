@@ -1,0 +1,94 @@
+"""to_csv of the engine, powertrain and FE results (read back with csv), and to_frd."""
+
+import csv
+import math
+
+import control as ct
+import numpy as np
+import pytest
+
+from mountctl import fe
+from mountctl.fe import MainRubber, RubberMaterial
+from mountctl.mount.engine import engine_response
+from mountctl.powertrain import forced_response, yim2002_powertrain
+from mountctl.presets import yim2002_engine, yim2002_mount
+from mountctl.warnings import cavitation_expected
+
+
+def _read(path):
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], rows[1:]
+    return {h: np.array([float(r[k]) for r in body]) for k, h in enumerate(header)}
+
+
+def test_engine_response_csv(tmp_path):
+    with cavitation_expected():
+        res = engine_response(yim2002_mount(), yim2002_engine(), [300.0, 400.0, 3000.0])
+    cols = _read(res.to_csv(tmp_path / "engine.csv"))
+    assert list(cols) == [
+        "rpm", "freq_hz", "displacement_mm", "force_n", "chamber_pressure_kpa",
+        "min_pressure_kpa", "cavitation",
+    ]  # fmt: skip
+    np.testing.assert_array_equal(cols["rpm"], res.rpm)
+    np.testing.assert_array_equal(cols["freq_hz"], res.frequency)
+    np.testing.assert_array_equal(cols["displacement_mm"], 1e3 * res.displacement)
+    np.testing.assert_array_equal(cols["force_n"], res.transmitted_force)
+    np.testing.assert_array_equal(cols["chamber_pressure_kpa"], 1e-3 * res.chamber_pressure)
+    np.testing.assert_array_equal(cols["min_pressure_kpa"], 1e-3 * res.min_pressure)
+    np.testing.assert_array_equal(cols["cavitation"], res.cavitation.astype(float))
+
+
+@pytest.fixture(scope="module")
+def forced():
+    return forced_response(yim2002_powertrain(), np.linspace(600.0, 3000.0, 7))
+
+
+def test_forced_response_csv(tmp_path, forced):
+    res = forced
+    cols = _read(res.to_csv(tmp_path / "forced.csv"))
+    n_o, n_r = res.freq.shape
+    assert len(cols["rpm"]) == n_o * n_r
+    np.testing.assert_array_equal(cols["order"], np.repeat(res.orders, n_r))
+    np.testing.assert_array_equal(cols["rpm"], np.tile(res.rpm, n_o))
+    np.testing.assert_array_equal(cols["freq_hz"], res.freq.ravel())
+    for j, (c, unit) in enumerate(
+        zip(["x", "y", "z", "rx", "ry", "rz"], "mmm" + "r" * 3, strict=True)
+    ):
+        name = f"{c}_{'m' if unit == 'm' else 'rad'}"
+        np.testing.assert_array_equal(cols[name], np.abs(res.displacement[..., j]).ravel())
+    for m, name in enumerate(res.mount_names):
+        for a, axis in enumerate("uvw"):
+            np.testing.assert_array_equal(
+                cols[f"f{axis}_{name}_n"], res.mount_force_magnitude[:, :, m, a].ravel()
+            )
+
+
+def test_forced_response_to_frd(forced):
+    res = forced
+    sys = res.to_frd()
+    sys = sys if isinstance(sys, ct.FrequencyResponseData) else sys[0]
+    assert isinstance(sys, ct.FrequencyResponseData)
+    np.testing.assert_allclose(sys.omega, 2 * math.pi * res.freq[0])
+    assert sys.output_labels[:6] == ["x", "y", "z", "rx", "ry", "rz"]
+    assert sys.noutputs == 6 + 3 * len(res.mount_names) and sys.ninputs == 1
+    np.testing.assert_array_equal(sys.frdata[2, 0], res.displacement[0, :, 2])
+    np.testing.assert_array_equal(sys.frdata[6:9, 0].T, res.mount_force[0, :, 0])
+    with pytest.raises(ValueError, match="order"):
+        res.to_frd(order=99.0)
+
+
+def test_fe_result_csv(tmp_path):
+    mat = RubberMaterial(shear_modulus=1e6, poisson_ratio=0.5, density=1000.0, loss_factor=0.1)
+    res = fe.main_rubber_stiffness(MainRubber(), mat, mesh_size=0.005).vertical
+    cols = _read(res.to_csv(tmp_path / "fe.csv"))
+    r, z = np.asarray(res.mesh.p)
+    np.testing.assert_array_equal(cols["r_m"], r)
+    np.testing.assert_array_equal(cols["z_m"], z)
+    for name, u in zip(res.components, res.displacement, strict=True):
+        np.testing.assert_array_equal(cols[f"{name}_real_m"], u.real)
+        np.testing.assert_array_equal(cols[f"{name}_imag_m"], u.imag)
+    if res.pressure is not None:
+        np.testing.assert_array_equal(cols["pressure_real_pa"], res.pressure.real)
+        np.testing.assert_array_equal(cols["pressure_imag_pa"], res.pressure.imag)
+    assert all(k.endswith(("_m", "_pa")) for k in cols)
