@@ -25,6 +25,7 @@ from ..powertrain import (
     yim2002_powertrain,
 )
 from ..registry import figure_markdown, register
+from ..warnings import cavitation_expected
 
 __all__ = [
     "FIGURES",
@@ -137,6 +138,7 @@ def _case(pt: Powertrain, rpm) -> PowertrainCase:
     return PowertrainCase(pt, modes(pt), forced_response(pt, rpm, exc))
 
 
+@cavitation_expected()  # the amplitude-dependent modes pass through cavitating mount states
 def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainStudyResult:
     """Modes and second/fourth-order response of the Table 4 powertrain, rubber and hydraulic.
 
