@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from dataclasses import fields
 
 import numpy as np
@@ -169,10 +170,33 @@ def _positive_grid(
     return v
 
 
+MAX_PLAUSIBLE_AMPLITUDE = 0.02
+"""Amplitudes above this (m) warn: 20 mm is beyond the travel of any engine mount."""
+
+
 def amplitude_grid(amplitude, name: str = "amplitude") -> np.ndarray:
-    """Return a 1-D float array of amplitudes (m); raise on empty, non-finite or non-positive."""
+    """Return a 1-D float array of amplitudes (m); raise on empty, non-finite or non-positive.
+
+    An amplitude over :data:`MAX_PLAUSIBLE_AMPLITUDE` (20 mm, beyond any engine mount's travel)
+    warns (``UserWarning``): it is most likely a value in mm.
+
+    Parameters
+    ----------
+    amplitude : float or array_like
+        Zero-to-peak amplitudes, m.
+    name : str
+        The argument's name, for the messages.
+    """
     hint = " (use amplitude=None for the linear small-amplitude limit)"
-    return _positive_grid(amplitude, name, "m", "amplitude", hint)
+    out = _positive_grid(amplitude, name, "m", "amplitude", hint)
+    if np.any(out > MAX_PLAUSIBLE_AMPLITUDE):
+        warnings.warn(
+            f"{name} = {float(out.max())!r} m is over {MAX_PLAUSIBLE_AMPLITUDE * 1e3:g} mm, "
+            "beyond a mount's travel: it looks like mm (amplitudes are in m, 1e-3 for 1 mm)",
+            UserWarning,
+            stacklevel=3,
+        )
+    return out
 
 
 def speed_grid(rpm, name: str = "rpm", *, allow_zero: bool = False) -> np.ndarray:

@@ -3,6 +3,7 @@ nonlinear solver; the builders wired from the mount wing's blocks."""
 
 import dataclasses
 
+import control as ct
 import numpy as np
 import pytest
 
@@ -57,8 +58,10 @@ def test_one_mount_parameter_set_closes_every_open_mount(open_half_car, mount):
 def test_missing_mounts_name_the_open_mounts(open_half_car):
     _, sys = open_half_car
     t = np.arange(0.0, 0.01, 1e-3)
+    vehicle.simulate_nonlinear(sys, t)  # the half car recorded its mounts
+    bare = ct.ss(sys.A, sys.B, sys.C, sys.D, inputs=sys.input_labels, outputs=sys.output_labels)
     with pytest.raises(ValueError, match=r"open mounts \['mount1', 'mount2', 'mount3'\]"):
-        vehicle.simulate_nonlinear(sys, t)
+        vehicle.simulate_nonlinear(bare, t)
     with pytest.raises(ValueError, match="must map mount names"):
         vehicle.simulate_nonlinear(sys, t, mounts=["mount1"])
 

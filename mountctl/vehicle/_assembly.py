@@ -96,6 +96,12 @@ def open_mount_names(system) -> list[str]:
     return [s[len(prefix) :] for s in system.input_labels if s.startswith(prefix)]
 
 
+def _open_mounts(track, mounts: dict) -> dict:
+    """``{"mounts": mounts}`` when the track channels are left open, for the system's
+    ``params`` (so that :func:`~mountctl.vehicle.simulate_nonlinear` finds its mounts)."""
+    return {"mounts": dict(mounts)} if isinstance(track, str) and track == "open" else {}
+
+
 def mount_connections(
     block: str, top: str, top_point: str, base: str, base_point: str, axes=None
 ) -> list:

@@ -27,7 +27,7 @@ from ..bodies import rigid_body
 from ..mount.rubber import DEFAULT_RUBBER
 from ..powertrain.blocks import mount_block_3d, rigid_body_block
 from ..powertrain.model import Powertrain
-from ._assembly import add_mount_signals, add_wheel_corner, mount_connections
+from ._assembly import _open_mounts, add_mount_signals, add_wheel_corner, mount_connections
 from .params import FullVehicleParams
 
 __all__ = ["CORNERS", "full_vehicle"]
@@ -185,5 +185,8 @@ def full_vehicle(
         outputs=outputs,
         name=name,
         check_unused=False,
-        params={"wheelbase": params.wheelbase},
+        params={
+            "wheelbase": params.wheelbase,
+            **_open_mounts(track, {m.name: m.stiffness for m in mounts}),
+        },
     )

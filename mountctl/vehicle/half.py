@@ -18,7 +18,13 @@ import control as ct
 from ..bodies import rigid_body
 from ..mount.blocks import mount_block
 from ..mount.rubber import DEFAULT_RUBBER
-from ._assembly import add_mount_signals, add_wheel_corner, mount_connections, mount_list
+from ._assembly import (
+    _open_mounts,
+    add_mount_signals,
+    add_wheel_corner,
+    mount_connections,
+    mount_list,
+)
 from .params import HalfCarParams, PitchPlaneEngine
 
 __all__ = ["half_car", "mount_names"]
@@ -102,6 +108,7 @@ def half_car(
     a, b = params.cg_to_front, params.cg_to_rear
     points = {"front": [1.0, -a], "rear": [1.0, b]}
     names: list[str] = []
+    recorded = {}  # the mounts by block name, for simulate_nonlinear
     if engine is not None:
         if not isinstance(engine, PitchPlaneEngine):
             raise ValueError(f"engine must be a PitchPlaneEngine, got {engine!r}")
@@ -150,6 +157,7 @@ def half_car(
     ]
     if engine is not None:
         mounts = mount_list(mount, len(names))
+        recorded = dict(zip(names, mounts, strict=True))
         epoints = {n: [1.0, -x] for n, x in zip(names, engine.mount_positions, strict=True)}
         epoints["cg"] = [1.0, 0.0]
         systems.append(
@@ -178,5 +186,5 @@ def half_car(
         outputs=outputs,
         name=name,
         check_unused=False,
-        params={"wheelbase": params.wheelbase},
+        params={"wheelbase": params.wheelbase, **_open_mounts(track, recorded)},
     )

@@ -47,9 +47,9 @@ integration tolerance (RMS by about 3e-6 relative at rtol 1e-6)."""
 
 
 def _mount_map(system, mounts) -> dict:
-    """The mount parameters by block name (one set given: every open mount of ``system``)."""
+    """The mounts by block name: one set for every open mount, or the builder's record."""
     if mounts is None:
-        return {}
+        return dict((getattr(system, "params", None) or {}).get("mounts", {}))
     if isinstance(mounts, HydraulicMount | RubberMount):
         return dict.fromkeys(open_mount_names(system), mounts)
     if not isinstance(mounts, Mapping):

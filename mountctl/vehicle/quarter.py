@@ -16,7 +16,7 @@ from ..bodies import point_mass, spring_damper, tyre_spring
 from ..mount.blocks import mount_block
 from ..mount.engine import engine_mass, engine_on_mount
 from ..mount.rubber import DEFAULT_RUBBER
-from ._assembly import add_mount_signals, mount_list
+from ._assembly import _open_mounts, add_mount_signals, mount_list
 
 __all__ = ["engine_on_mount", "quarter_car"]
 
@@ -180,4 +180,5 @@ def quarter_car(
         outputs=outputs,
         name=name,
         check_unused=False,
+        params=_open_mounts(track, {"mount": mount} if mount is not None else {}),
     )
