@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import numbers
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -141,7 +142,8 @@ class SweepTable:
         Path
         """
         path = Path(path)
-        with path.open("w", newline="", encoding="utf-8") as fh:
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        with tmp.open("w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(self.names)
             for i in range(len(self)):
@@ -151,4 +153,5 @@ class SweepTable:
                         for c in self.columns.values()
                     ]
                 )
+        os.replace(tmp, path)  # readers never see a half-written table
         return path

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..mount.results import write_csv
+
 __all__ = ["StiffnessTable", "read_stiffness_csv", "write_stiffness_csv"]
 
 # column name -> (quantity, factor to SI)
@@ -213,14 +215,12 @@ def write_stiffness_csv(table: StiffnessTable, path) -> Path:
     Path
     """
     path = Path(path)
-    head = ["freq_hz", "amplitude_mm", "stiffness_n_per_mm", "loss_angle_deg"]
-    cols = [table.freq, table.amplitude * 1e3, table.magnitude * 1e-3, table.loss_angle]
+    columns = {
+        "freq_hz": table.freq,
+        "amplitude_mm": table.amplitude * 1e3,
+        "stiffness_n_per_mm": table.magnitude * 1e-3,
+        "loss_angle_deg": table.loss_angle,
+    }
     if table.pressure is not None:
-        head.append("pressure_kpa")
-        cols.append(table.pressure * 1e-3)
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
-        w.writerow(head)
-        for row in zip(*cols, strict=True):
-            w.writerow([repr(float(v)) for v in row])
-    return path
+        columns["pressure_kpa"] = table.pressure * 1e-3
+    return write_csv(path, columns)  # a temporary file in the folder, then os.replace
