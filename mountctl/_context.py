@@ -8,7 +8,6 @@ truncated file. :mod:`mountctl.registry` re-exports them.
 from __future__ import annotations
 
 import math
-import os
 import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -16,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._rundir import os_error
+from ._atomic import write_atomic
 
 __all__ = ["Context", "StudyError", "figure_markdown", "save_figures"]
 
@@ -93,13 +92,9 @@ def save_figures(figures: Mapping, out, *, dpi: int = 120) -> list[Path]:
     paths = []
     for filename, fig in figures.items():
         path = out / filename
-        tmp = out / f".{filename}.tmp{os.getpid()}"
+        fmt = path.suffix.lstrip(".") or "png"
         try:
-            fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip(".") or "png")
-            os.replace(tmp, path)
-        except OSError as exc:
-            tmp.unlink(missing_ok=True)
-            raise os_error(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+            write_atomic(path, lambda tmp, fig=fig, fmt=fmt: fig.savefig(tmp, dpi=dpi, format=fmt))
         finally:
             plt.close(fig)
         paths.append(path)

@@ -21,6 +21,9 @@ import shutil
 import time
 from pathlib import Path
 
+from ._atomic import os_error
+from ._atomic import write_atomic as replace_atomic
+
 __all__: list[str] = []
 
 MANIFEST = ".mountctl-run.json"
@@ -30,13 +33,6 @@ FORMAT = 1
 _RUN_ID = re.compile(r"\.(\d{8}T\d{6})-(\d+)-(\d+)$")
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
-
-
-def os_error(err, message: str) -> OSError:
-    """An ``OSError`` whose text is ``message`` alone (no ``[Errno n]``), with ``errno`` set."""
-    exc = OSError(message)
-    exc.errno = err
-    return exc
 
 
 def _renameat2():
@@ -66,17 +62,15 @@ def exchange(a: Path, b: Path) -> None:
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write a text file through a temporary sibling and ``os.replace``; errors name the file."""
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
+    """Write a text file atomically, flushed to disk; errors name the file."""
+
+    def write(tmp):
         with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise os_error(exc.errno, f"cannot write {path}: {exc.strerror}") from None
+
+    replace_atomic(path, write)
 
 
 def read_manifest(folder: Path) -> dict | None:

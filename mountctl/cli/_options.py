@@ -6,11 +6,12 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
+
+from .._atomic import write_atomic
 
 __all__ = ["UNITS", "linspace", "report_cavitation", "write_atomic", "write_csv", "write_figure"]
 
@@ -44,30 +45,6 @@ def linspace(text: str) -> np.ndarray:
     if count < 1 or not (np.isfinite(start) and np.isfinite(stop)):
         raise argparse.ArgumentTypeError(f"{text!r}: COUNT must be >= 1, START and STOP finite")
     return np.linspace(start, stop, count)
-
-
-def write_atomic(path, write) -> Path:
-    """Write a file through a temporary name in its folder, then rename it into place.
-
-    Parameters
-    ----------
-    path : str or Path
-        The file.
-    write : callable
-        ``write(tmp_path)`` writes the content.
-
-    Returns
-    -------
-    Path
-    """
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
 
 
 def write_csv(path, header, rows) -> None:

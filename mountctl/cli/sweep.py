@@ -102,7 +102,7 @@ def run(args) -> int:
     finally:
         close()
     wall = time.perf_counter() - t
-    write_atomic(out / "sweep.csv", table.to_csv)
+    table.to_csv(out / "sweep.csv")  # written atomically
     text = _report(table, spec, wall)
     write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     if not quiet:

@@ -5,11 +5,12 @@ from __future__ import annotations
 import csv
 import dataclasses
 import numbers
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from .._atomic import write_atomic
 
 __all__ = ["SweepTable", "design_inputs"]
 
@@ -141,17 +142,17 @@ class SweepTable:
         -------
         Path
         """
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        with tmp.open("w", newline="", encoding="utf-8") as fh:
-            w = csv.writer(fh)
-            w.writerow(self.names)
-            for i in range(len(self)):
-                w.writerow(
-                    [
-                        repr(float(c[i])) if c.dtype.kind == "f" else str(c[i])
-                        for c in self.columns.values()
-                    ]
-                )
-        os.replace(tmp, path)  # readers never see a half-written table
-        return path
+
+        def write(tmp):
+            with open(tmp, "w", newline="", encoding="utf-8") as fh:
+                w = csv.writer(fh)
+                w.writerow(self.names)
+                for i in range(len(self)):
+                    w.writerow(
+                        [
+                            repr(float(c[i])) if c.dtype.kind == "f" else str(c[i])
+                            for c in self.columns.values()
+                        ]
+                    )
+
+        return write_atomic(path, write)  # readers never see a half-written table

@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import csv
 import math
-import os
 import pathlib
-import tempfile
 from dataclasses import dataclass, field
 
 import control as ct
 import numpy as np
 
+from .._atomic import write_atomic
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import Engine, HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
@@ -71,17 +70,14 @@ def write_csv(path, columns: dict) -> pathlib.Path:
     if len({d.size for d in data}) != 1:
         sizes = {k: d.size for k, d in zip(columns, data, strict=True)}
         raise ValueError(f"columns of different lengths: {sizes}")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
+
+    def write(tmp):
+        with open(tmp, "w", newline="", encoding="utf-8") as fh:
             writer = csv.writer(fh)
             writer.writerow(list(columns))
             writer.writerows([_cell(v) for v in row] for row in zip(*data, strict=True))
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+
+    return write_atomic(path, write)
 
 
 def _cell(v) -> str:
