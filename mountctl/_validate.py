@@ -43,6 +43,22 @@ def loss_factor(name: str, value) -> float:
     return v
 
 
+def field_rules(checker, names: str) -> dict:
+    """``{field: checker}`` for the space-separated field ``names`` (see :func:`check_fields`)."""
+    return dict.fromkeys(names.split(), checker)
+
+
+def one_of(choices: tuple):
+    """A checker that accepts exactly one of the strings ``choices`` (for :func:`check_fields`)."""
+
+    def check(name: str, value):
+        if not isinstance(value, str) or value not in choices:
+            raise ValueError(f"{name} must be one of {choices}, got {value!r}")
+        return value
+
+    return check
+
+
 def check_fields(obj, rules: dict) -> None:
     """Validate and normalize the fields of a frozen dataclass in place.
 

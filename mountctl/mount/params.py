@@ -14,61 +14,29 @@ from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 
-from .._validate import check_fields, loss_factor, nonnegative, positive, speed_grid
+from .._validate import (
+    check_fields,
+    field_rules,
+    loss_factor,
+    nonnegative,
+    one_of,
+    positive,
+    speed_grid,
+)
+from .decoupler import Decoupler
 from .friction import check_friction, friction_factor, friction_loss, reynolds_number
 
-__all__ = ["Decoupler", "Engine", "HydraulicMount", "RubberMount"]
+__all__ = [
+    "CAVITATION_MODELS",
+    "TRACK_FLOW_MODELS",
+    "Decoupler",
+    "Engine",
+    "HydraulicMount",
+    "RubberMount",
+]
 
-
-def _rules(checker, names: str) -> dict:
-    """``{field: checker}`` for the space-separated field ``names`` (see ``check_fields``)."""
-    return dict.fromkeys(names.split(), checker)
-
-
-@dataclass(frozen=True)
-class Decoupler:
-    """A floating decoupler plate in parallel with the inertia track.
-
-    The plate or membrane (area ``area``, mass ``mass``) moves within ``+-gap`` in its cage,
-    held only by a soft centering stiffness ``stiffness`` (the paper calls the decoupler "a
-    flexible membrane"; without it the plate position would be indeterminate, a pole at zero);
-    the volume it sweeps passes between the chambers without going through the track. Beyond
-    the gap the cage stops it with stiffness ``cage_stiffness`` (smoothly switched, see
-    :func:`mountctl.channels.cage_force`). Its own flow path loses ``damping`` (N s/m).
-
-    Parameters
-    ----------
-    area : float
-        Plate area A_d, m^2.
-    gap : float
-        Free travel to either side, m.
-    mass : float
-        Plate mass plus entrained fluid, kg.
-    stiffness : float
-        Centering (membrane) stiffness inside the gap, N/m.
-    damping : float
-        Linear loss of the plate's flow path, N s/m (on the plate).
-    cage_stiffness : float
-        Contact stiffness of the cage once the gap is closed, N/m.
-    smoothing : float
-        Width of the smooth switch at the gap, m (a fraction of ``gap``).
-    """
-
-    area: float
-    gap: float
-    mass: float
-    stiffness: float
-    damping: float
-    cage_stiffness: float
-    smoothing: float
-
-    def __post_init__(self):
-        rules = _rules(positive, "area gap mass stiffness cage_stiffness smoothing")
-        check_fields(self, {**rules, "damping": nonnegative})
-        if self.smoothing >= self.gap:
-            raise ValueError(
-                f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
-            )
+CAVITATION_MODELS = ("flag", "model")
+TRACK_FLOW_MODELS = ("quasi_steady", "unsteady")
 
 
 @dataclass(frozen=True)
@@ -93,8 +61,10 @@ class RubberMount:
     eta_horizontal: float
 
     def __post_init__(self):
-        rules = _rules(positive, "k_rubber k_horizontal") | _rules(loss_factor, "eta_rubber")
-        check_fields(self, rules | _rules(loss_factor, "eta_horizontal"))
+        rules = field_rules(positive, "k_rubber k_horizontal") | field_rules(
+            loss_factor, "eta_rubber"
+        )
+        check_fields(self, rules | field_rules(loss_factor, "eta_horizontal"))
 
     @property
     def static_stiffness(self) -> float:
@@ -147,6 +117,18 @@ class HydraulicMount:
         Absolute vapour pressure of the fluid, Pa (water-glycol: about 2.3 kPa at 20 C).
     static_pressure : float
         Absolute static pressure in the chambers, Pa (atmospheric by default).
+    cavitation : {"flag", "model"}
+        ``"flag"`` (the paper's model): the upper chamber stays linear below the vapour
+        pressure and results that go there are flagged (``CavitationWarning``). ``"model"``:
+        the chamber's pressure-volume law has a floor at ``vapour_pressure`` (a vapour volume
+        grows at nearly constant pressure), see :mod:`mountctl.mount.cavitation`.
+    cavitation_smoothing : float
+        Width w of the one-sided C1 smoothing of the vapour-pressure floor, Pa (1 kPa): the
+        law is exactly linear above ``vapour_pressure + w``.
+    track_flow : {"quasi_steady", "unsteady"}
+        ``"quasi_steady"`` (the paper's model): a plug of fluid mass with the steady loss law.
+        ``"unsteady"``: the exact oscillating laminar (Womersley) impedance of the track, see
+        :mod:`mountctl.mount.track_flow`.
 
     Examples
     --------
@@ -173,15 +155,22 @@ class HydraulicMount:
     decoupler: Decoupler | None = None
     vapour_pressure: float = 2.3e3
     static_pressure: float = 101.325e3
+    cavitation: str = "flag"
+    cavitation_smoothing: float = 1e3
+    track_flow: str = "quasi_steady"
 
     def __post_init__(self):
         check_fields(
             self,
-            _rules(positive, "k_rubber k_bulge k_horizontal chamber_area track_area")
-            | _rules(positive, "track_length track_diameter density viscosity static_pressure")
-            | _rules(loss_factor, "eta_rubber eta_bulge eta_horizontal")
-            | _rules(nonnegative, "minor_loss vapour_pressure")
-            | {"friction": check_friction},
+            field_rules(positive, "k_rubber k_bulge k_horizontal chamber_area track_area")
+            | field_rules(
+                positive, "track_length track_diameter density viscosity static_pressure"
+            )
+            | field_rules(loss_factor, "eta_rubber eta_bulge eta_horizontal")
+            | field_rules(nonnegative, "minor_loss vapour_pressure")
+            | field_rules(positive, "cavitation_smoothing")
+            | {"friction": check_friction, "cavitation": one_of(CAVITATION_MODELS)}
+            | {"track_flow": one_of(TRACK_FLOW_MODELS)},
         )
         if self.decoupler is not None and not isinstance(self.decoupler, Decoupler):
             raise ValueError(f"decoupler must be a Decoupler or None, got {self.decoupler!r}")
@@ -326,8 +315,8 @@ class Engine:
         for f in ("reciprocating_mass", "crank_radius", "rod_length"):
             if getattr(self, f) is None:
                 raise ValueError(f"{f} is required (SI units)")
-        rules = _rules(positive, "reciprocating_mass crank_radius rod_length")
-        rules |= _rules(nonnegative, "rod_mass rod_inertia rod_cg_big_end")
+        rules = field_rules(positive, "reciprocating_mass crank_radius rod_length")
+        rules |= field_rules(nonnegative, "rod_mass rod_inertia rod_cg_big_end")
         check_fields(self, rules | ({} if self.mass is None else {"mass": positive}))
         r, length, c = self.crank_radius, self.rod_length, self.cylinders
         if r >= length:
