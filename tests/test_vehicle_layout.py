@@ -12,6 +12,7 @@ from mountctl.vehicle import excitation, linear_sim, nonlinear_sim, results, sim
 
 SIMULATE_NAMES = [
     "EngineDrive",
+    "EngineTorque",
     "SimulationOptions",
     "TimeResponse",
     "nonlinear_iosys",
@@ -27,6 +28,7 @@ def test_simulate_module_keeps_its_names(name):
     assert getattr(vehicle, name) is obj
     home = {
         "EngineDrive": excitation,
+        "EngineTorque": excitation,
         "run_up_drive": excitation,
         "SimulationOptions": results,
         "TimeResponse": results,

@@ -7,11 +7,13 @@ paper's Table 4 in :func:`yim2002_powertrain`), the mounts' dynamic stiffness
 (:func:`mount_stiffness`, :func:`stiffness_matrix`, :func:`static_deflection`), the modes
 with their energy distribution, torque roll axis and elastic centre (:func:`modes`), the
 engine's loads at the CG (:func:`engine_excitation`, built on the single-mount engine's
-crank-slider series :func:`crank_train_series`), the LTI blocks (:func:`rigid_body_block`,
-:func:`mount_block_3d`, :func:`powertrain_block`, :func:`powertrain_channels`), the forced
-response (:func:`forced_response`: a batched linear solve, or with the hydraulic mounts'
-nonlinear tracks the harmonic balance of the open block), results and plots. The parameters
-are data: every analysis is a function that takes them.
+crank-slider series :func:`crank_train_series`; the torques about the crank axis in closed
+form, :func:`inertia_torque_coefficient` and :class:`FiringTorque`), the LTI blocks
+(:func:`rigid_body_block`, :func:`mount_block_3d`, :func:`powertrain_block`,
+:func:`powertrain_channels`), the forced response (:func:`forced_response`: a batched
+linear solve, or with the hydraulic mounts' nonlinear tracks the harmonic balance of the
+open block), results and plots. The parameters are data: every analysis is a function that
+takes them.
 
 >>> from mountctl.powertrain import engine_excitation, forced_response, modes
 >>> from mountctl.powertrain import yim2002_powertrain
@@ -50,6 +52,7 @@ from .presets import (
 from .response import forced_response
 from .results import ForcedResponseResult, ModesResult
 from .stiffness import mount_stiffness, static_deflection, stiffness_matrix
+from .torque import FiringTorque, inertia_torque_coefficient, torque_polynomials
 
 __all__ = [
     "CG_INPUTS",
@@ -59,6 +62,7 @@ __all__ = [
     "CrankSeries",
     "CrankTrain",
     "EngineExcitation",
+    "FiringTorque",
     "ForcedResponseResult",
     "ModesResult",
     "Mount",
@@ -70,6 +74,7 @@ __all__ = [
     "engine_excitation",
     "forced_response",
     "forced_response_plot",
+    "inertia_torque_coefficient",
     "modes",
     "mount_block_3d",
     "mount_stiffness",
@@ -79,6 +84,7 @@ __all__ = [
     "static_deflection",
     "stiffness_matrix",
     "table4_inertia",
+    "torque_polynomials",
     "torque_roll_axis",
     "yim2002_crank_train",
     "yim2002_inertia",

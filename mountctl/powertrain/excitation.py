@@ -20,6 +20,7 @@ from .._validate import nonnegative, positive, speed_grid
 from ..mount.engine import CrankSeries, crank_train_series
 from .geometry import _unit, _vector3
 from .model import Powertrain
+from .torque import FiringTorque
 
 __all__ = [
     "CrankSeries",
@@ -85,6 +86,8 @@ def engine_excitation(
     firing_torque: float = 0.0,
     firing_phase: float = 0.0,
     n_samples: int = 256,
+    firing: FiringTorque | None = None,
+    inertia_torque: bool = True,
 ) -> EngineExcitation:
     """The engine's inertia loads (and optionally a firing torque) at the powertrain CG.
 
@@ -110,6 +113,13 @@ def engine_excitation(
         Phase of the gas torque (rad) relative to cos(2 theta).
     n_samples : int
         Samples per revolution of :func:`crank_train_series`.
+    firing : FiringTorque, optional
+        The gas torque's second order (:class:`~mountctl.powertrain.torque.FiringTorque`,
+        phase against cos 2 theta); the block receives its reaction. Not with
+        ``firing_torque``. Its mean is a static load and is not part of the orders.
+    inertia_torque : bool
+        Keep the crank train's inertia torque about the crank axis (``False``: the shaking
+        forces only, to compare).
 
     Returns
     -------
@@ -129,6 +139,12 @@ def engine_excitation(
     series = crank_train_series(powertrain.crank_train, n_samples=n_samples)
     firing_torque = nonnegative("firing_torque", firing_torque)
     firing_order = powertrain.crank_train.cylinders // 2
+    if firing is not None:
+        if not isinstance(firing, FiringTorque):
+            raise ValueError(f"firing must be a FiringTorque, got {firing!r}")
+        if firing_torque > 0:
+            raise ValueError("give firing or firing_torque, not both")
+        firing_torque, firing_phase = firing.amplitude, firing.phase
     wanted = []
     if np.ndim(orders) == 0:
         orders = (orders,)
@@ -147,10 +163,11 @@ def engine_excitation(
             series.coefficient(k, "force") * u + series.coefficient(k, "lateral_force") * s_axis
         )
         per[i, :3] = f_vec
-        per[i, 3:] = series.coefficient(k, "torque") * n + np.cross(rc, f_vec)
+        torque = series.coefficient(k, "torque") if inertia_torque else 0.0
+        per[i, 3:] = torque * n + np.cross(rc, f_vec)
         if k == firing_order and firing_torque > 0:
             const[i, 3:] = -firing_torque * np.exp(1j * firing_phase) * n
-    desc = f"in-line four inertia orders {wanted}"
+    desc = f"in-line four inertia orders {wanted}" + ("" if inertia_torque else ", no torque")
     if firing_torque > 0:
         desc += f", firing torque {firing_torque:g} N m at order {firing_order}"
     positive("n_samples", n_samples)

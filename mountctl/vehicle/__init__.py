@@ -56,6 +56,7 @@ from .quarter import engine_on_mount, quarter_car
 from .runup import RunUpResult, linear_steady_state, run_up
 from .simulate import (
     EngineDrive,
+    EngineTorque,
     SimulationOptions,
     TimeResponse,
     nonlinear_iosys,
@@ -68,6 +69,7 @@ __all__ = [
     "CORNERS",
     "Corner",
     "EngineDrive",
+    "EngineTorque",
     "FullVehicleParams",
     "HalfCarParams",
     "PitchPlaneEngine",

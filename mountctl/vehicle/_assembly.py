@@ -8,6 +8,10 @@ output ``v_chamber_<name>`` (with a decoupler also ``f_cage_<name>`` and ``x_pla
 from __future__ import annotations
 
 from collections.abc import Sequence
+from types import MappingProxyType
+
+import control as ct
+import numpy as np
 
 from ..bodies import point_mass, spring_damper, tyre_spring
 from ..mount.channels import block_channels, nonlinear_channels
@@ -17,6 +21,34 @@ __all__: list[str] = []
 
 _TRACK_INPUT = "f_track"  # the track channel's block input, present on every open mount
 _CHANNEL_INPUTS = (_TRACK_INPUT, "f_cage")  # block inputs of the open channels
+
+
+def crank_axis_block(axis, *, name: str = "crank") -> ct.StateSpace:
+    """Static block between a torque about the crank axis n and the body's CG moments.
+
+    Input ``torque`` (N m) and the body's rotations ``rx, ry, rz`` (rad); outputs the moments
+    ``mx, my, mz = n torque`` (N m) and ``roll = n . (rx, ry, rz)`` (rad, the rotation about
+    the crank axis).
+    """
+    n = np.asarray(axis, dtype=float)
+    d = np.zeros((4, 4))
+    d[:3, 0] = n
+    d[3, 1:] = n
+    return ct.ss(
+        np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((4, 0)), d,
+        inputs=["torque", "rx", "ry", "rz"], outputs=["mx", "my", "mz", "roll"], name=name,
+    )  # fmt: skip
+
+
+def mount_layout(powertrain) -> MappingProxyType:
+    """The mounts of a powertrain as the vehicle builders record them.
+
+    ``{name: (position, orientation, parameters)}``: the position relative to the powertrain
+    CG (m), the rotation from mount to vehicle axes, the mount's stiffness or parameter set.
+    """
+    return MappingProxyType(
+        {m.name: (m.position, m.orientation, m.stiffness) for m in powertrain.mounts}
+    )
 
 
 def mount_list(mount, n: int, what: str = "mount") -> list:

@@ -3,6 +3,11 @@
 * the engine's second-order shaking force :class:`EngineDrive`, generated exactly from the
   crank speed (constant, or a linear run-up), never sampled coarsely:
   F = 4 M_p omega^2 R^2/L cos(2 theta), theta' = omega (paper eq. 9);
+* the engine's torque on the powertrain about its crank axis :class:`EngineTorque` (the crank
+  train's second-order inertia torque and the firing torque's reaction), sampled on the
+  time grid in the phase of an :class:`EngineDrive` and given to the simulators as the
+  sampled input ``t_engine`` of :func:`mountctl.vehicle.full_vehicle` and
+  :func:`mountctl.vehicle.half_car`;
 * sampled inputs (road heights under the wheels from :func:`mountctl.road.road_inputs`, any
   other named input) on a uniform time grid, interpolated between the time points by the
   not-a-knot cubic spline through the samples (C2, so that the integrators need not restart
@@ -23,8 +28,9 @@ from scipy.interpolate import CubicSpline
 
 from .._validate import nonnegative, positive
 from ..mount.params import Engine
+from ..powertrain.torque import FiringTorque, inertia_torque_coefficient
 
-__all__ = ["EngineDrive", "run_up_drive"]
+__all__ = ["EngineDrive", "EngineTorque", "run_up_drive"]
 
 
 @dataclass(frozen=True)
@@ -139,6 +145,120 @@ def run_up_drive(
     """
     duration = positive("duration", duration)
     return EngineDrive(engine, rpm_start, (float(rpm_end) - float(rpm_start)) / duration, **kw)
+
+
+@dataclass(frozen=True)
+class EngineTorque:
+    """The engine's second-order torque on the powertrain about its crank axis.
+
+    .. math::
+
+        T(t) = \\mathrm{Re}\\left[\\left(c\\, \\omega^2 - A e^{i\\varphi}\\right)
+        e^{i (2\\theta + \\varphi_0)}\\right]
+
+    with the inertia torque c omega^2 of the crank train
+    (:func:`mountctl.powertrain.torque.inertia_torque_coefficient`, c omega^2 sin 2 theta on
+    the block) and the reaction of the firing torque's second order A e^{i phi}
+    (:class:`~mountctl.powertrain.FiringTorque`), in the crank angle theta and the phase
+    phi_0 of an :class:`EngineDrive` (whose force is F cos(2 theta + phi_0)). The mean firing
+    torque is a static load (a static roll of the powertrain) and is left out: the
+    simulations run about static equilibrium.
+
+    Parameters
+    ----------
+    crank_train : Engine
+        The crank train of the inertia torque (Table 4's with the rod:
+        :func:`mountctl.presets.yim2002_crank_train`).
+    firing : FiringTorque, optional
+        The gas torque; ``None``: the inertia torque only.
+    inertia : bool
+        Include the inertia torque.
+    input : str
+        The system input that receives the torque, N m.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_crank_train, yim2002_engine
+    >>> tq = EngineTorque(yim2002_crank_train())
+    >>> t = np.linspace(0.0, 0.01, 5)
+    >>> bool(abs(tq.torque(EngineDrive(yim2002_engine(), 1500.0), t)).max() > 100.0)  # N m
+    True
+    """
+
+    crank_train: Engine
+    firing: FiringTorque | None = None
+    inertia: bool = True
+    input: str = "t_engine"
+
+    def __post_init__(self):
+        if not isinstance(self.crank_train, Engine):
+            raise ValueError(f"crank_train must be an Engine, got {self.crank_train!r}")
+        if self.firing is not None and not isinstance(self.firing, FiringTorque):
+            raise ValueError(f"firing must be a FiringTorque or None, got {self.firing!r}")
+        if not isinstance(self.input, str) or not self.input:
+            raise ValueError(f"input must be a signal name, got {self.input!r}")
+
+    @property
+    def per_omega2(self) -> complex:
+        """The inertia part c, N m s^2 (0 without it)."""
+        return inertia_torque_coefficient(self.crank_train) if self.inertia else 0j
+
+    @property
+    def constant(self) -> complex:
+        """The firing part on the block, -A e^{i phi}, N m (0 without it)."""
+        return -self.firing.phasor if self.firing is not None else 0j
+
+    def amplitude(self, rpm) -> np.ndarray:
+        """Second-order torque amplitude |c omega^2 - A e^{i phi}| at crank speeds, N m.
+
+        Parameters
+        ----------
+        rpm : float or array_like
+            Crank speeds, rev/min (>= 0).
+        """
+        w = 2 * math.pi * np.asarray(rpm, dtype=float) / 60.0
+        if np.any(~np.isfinite(w)) or np.any(w < 0):
+            raise ValueError(f"rpm must be finite and non-negative, got {rpm!r}")
+        return np.abs(self.per_omega2 * w**2 + self.constant)
+
+    def torque(self, drive: EngineDrive, t) -> np.ndarray:
+        """The torque on the powertrain at times ``t`` (s from the drive's start), N m.
+
+        Parameters
+        ----------
+        drive : EngineDrive
+            Crank speed, its ramp and the phase phi_0.
+        t : array_like
+            Times, s.
+        """
+        if not isinstance(drive, EngineDrive):
+            raise ValueError(f"drive must be an EngineDrive, got {drive!r}")
+        t = np.asarray(t, dtype=float)
+        w = 2 * math.pi * drive.rpm_at(t) / 60.0
+        theta = drive.omega0 * t + 0.5 * drive.alpha * t**2
+        phasor = self.per_omega2 * w**2 + self.constant
+        return np.real(phasor * np.exp(1j * (2 * theta + drive.phase)))
+
+    def inputs(self, drive: EngineDrive, time) -> dict:
+        """The torque sampled on the simulation's time grid, for its ``inputs=`` argument.
+
+        The simulators interpolate it by the cubic spline through the samples: keep at least
+        20 samples per period of the second order (about 1e-4 relative).
+
+        Parameters
+        ----------
+        drive : EngineDrive
+            The engine drive of the same run.
+        time : array_like
+            The output times of the run, s (its start is the drive's t = 0).
+
+        Returns
+        -------
+        dict
+            ``{input: samples}`` in N m.
+        """
+        t = _time_grid(time)
+        return {self.input: self.torque(drive, t - t[0])}
 
 
 # ----------------------------------------------------------------------------------------

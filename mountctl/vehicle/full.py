@@ -8,6 +8,7 @@ Blocks wired by signal name (ISO 8855 axes, x forward, y left, z up)::
                                                   powertrain (6-DOF rigid body,
                                                   :func:`mountctl.powertrain.rigid_body_block`)
                                                     <- f_engine (vertical, at its CG)
+                                                    <- t_engine (about the crank axis)
 
 The body is a ride model: its longitudinal, lateral and yaw motions are held; a point at
 r = (x, y, z) from its CG moves by (theta z, -phi z, w + phi y - theta x) for heave w, roll
@@ -27,7 +28,14 @@ from ..bodies import rigid_body
 from ..mount.rubber import DEFAULT_RUBBER
 from ..powertrain.blocks import mount_block_3d, rigid_body_block
 from ..powertrain.model import Powertrain
-from ._assembly import _open_mounts, add_mount_signals, add_wheel_corner, mount_connections
+from ._assembly import (
+    _open_mounts,
+    add_mount_signals,
+    add_wheel_corner,
+    crank_axis_block,
+    mount_connections,
+    mount_layout,
+)
 from .params import FullVehicleParams
 
 __all__ = ["CORNERS", "full_vehicle"]
@@ -69,6 +77,8 @@ def full_vehicle(
         ``params.powertrain_position``. ``powertrain=None`` builds the classic 7-DOF ride
         model without an engine; leaving the argument out does the same but warns
         (``UserWarning``), since the engine, its mounts and ``f_engine`` are then missing.
+        The same powertrain gives the half car (:func:`mountctl.vehicle.half_car`) its
+        pitch-plane engine on the same mounts.
     track : str or float
         Track of every hydraulic mount (:func:`mountctl.powertrain.mount_block_3d`); with
         ``track="open"`` mount n's channels are the input ``f_track_{n}`` and the output
@@ -86,13 +96,18 @@ def full_vehicle(
     control.StateSpace
         ``params["wheelbase"]`` holds the wheelbase (m), read by
         :func:`mountctl.vehicle.road_transfer` and :func:`mountctl.vehicle.road_psd_response`.
+        ``params["mount_layout"]`` the mounts by name: (position relative to the powertrain
+        CG in m, orientation, stiffness or mount parameters), as the half car records them.
         Inputs ``z_road_fl, z_road_fr, z_road_rl, z_road_rr`` (m), ``gravity`` (m/s^2) and,
-        with a powertrain, ``f_engine`` (N, vertical at its CG). Outputs: ``z_body,
+        with a powertrain, ``f_engine`` (N, vertical at its CG) and ``t_engine`` (N m, the
+        engine's torque on the powertrain about its crank axis, e.g.
+        :class:`mountctl.vehicle.EngineTorque`). Outputs: ``z_body,
         roll_body, pitch_body, v_body, a_body`` (heave at the CG), ``roll_acc_body,
         pitch_acc_body``, ``a_body_{c}`` (vertical, at each wheel station c); per corner
         ``z_wheel_{c}, a_wheel_{c}, suspension_travel_{c}, tyre_deflection_{c}, f_tyre_{c}``;
         with a powertrain ``z_engine, a_engine`` (vertical at its CG), ``ax_engine,
-        ay_engine, roll_engine, pitch_engine, yaw_engine``, ``f_mount`` (total vertical
+        ay_engine, roll_engine, pitch_engine, yaw_engine``, ``crank_roll_engine`` (rad, the
+        engine roll: its rotation about the crank axis), ``f_mount`` (total vertical
         mount force on the body) and per mount n ``a_body_mount_{n}`` (body, vertical, at
         the attachment), ``f_mount_{n}`` (vertical force on the body), ``mount_deflection_{n}``
         (vertical) and, hydraulic, ``p_chamber_{n}``.
@@ -155,15 +170,17 @@ def full_vehicle(
             {m.name: m.position for m in mounts},
             name="powertrain",
         )
-        systems.append(pt)
+        systems += [pt, crank_axis_block(powertrain.crank, name="crank")]
+        connections += [[f"powertrain.m{ax}", f"crank.m{ax}"] for ax in _XYZ]
+        connections += [[f"crank.r{ax}", f"powertrain.r{ax}"] for ax in _XYZ]
         gravity.append("powertrain.g")
-        inplist.append(["powertrain.fz"])
-        inputs.append("f_engine")
+        inplist += [["powertrain.fz"], ["crank.torque"]]
+        inputs += ["f_engine", "t_engine"]
         outlist += ["powertrain.z", "powertrain.ddz", "powertrain.ddx", "powertrain.ddy"]
-        outlist += ["powertrain.rx", "powertrain.ry", "powertrain.rz"]
+        outlist += ["powertrain.rx", "powertrain.ry", "powertrain.rz", "crank.roll"]
         outlist.append([f"mount_{m.name}.fz_base" for m in mounts])
         outputs += ["z_engine", "a_engine", "ax_engine", "ay_engine"]
-        outputs += ["roll_engine", "pitch_engine", "yaw_engine", "f_mount"]
+        outputs += ["roll_engine", "pitch_engine", "yaw_engine", "crank_roll_engine", "f_mount"]
         for m in mounts:
             n, bn = m.name, f"mount_{m.name}"
             blk = mount_block_3d(
@@ -187,6 +204,7 @@ def full_vehicle(
         check_unused=False,
         params={
             "wheelbase": params.wheelbase,
+            **({"mount_layout": mount_layout(powertrain)} if powertrain is not None else {}),
             **_open_mounts(track, {m.name: m.stiffness for m in mounts}),
         },
     )

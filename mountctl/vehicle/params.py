@@ -22,6 +22,7 @@ import math
 from dataclasses import dataclass, field
 
 from .._validate import check_fields, nonnegative, positive
+from ..powertrain.presets import DEFAULT_LAYOUT
 
 __all__ = [
     "Corner",
@@ -309,14 +310,18 @@ def default_half_car_engine() -> PitchPlaneEngine:
     """The paper's 225 kg powertrain (Table 4) in the pitch plane, on three vertical mounts.
 
     Pitch inertia 8.51 kg m^2 (Table 4's moment about the crank axis, not a principal
-    value; the crankshaft of a transverse engine lies along the vehicle's y axis).
-    **Assumed layout**: mounts 0.25 m ahead of, at and 0.25 m behind the engine CG, which
-    sits 1.0 m ahead of the body CG, so that each carries 75 kg statically (Table 3's M_en).
+    value; the crankshaft of a transverse engine lies along the vehicle's y axis). The mounts
+    are the full vehicle's (:data:`mountctl.powertrain.DEFAULT_LAYOUT`, **assumed**): their
+    fore-aft positions, engine-side and gearbox-side mounts 0.10 m ahead of the engine CG
+    and the rear mount 0.20 m behind it, so that each carries 75 kg statically (Table 3's
+    M_en); the engine CG sits 1.0 m ahead of the body CG. These mounts act vertically only:
+    ``half_car(params, yim2002_powertrain(...))`` keeps their horizontal stiffness and
+    heights too (the full vehicle's mounts in its pitch plane).
     """
     v = default_full_vehicle()
     return PitchPlaneEngine(
         mass=225.0,
         pitch_inertia=8.51,
         position=v.powertrain_position[0],
-        mount_positions=(-0.25, 0.0, 0.25),
+        mount_positions=tuple(float(r[0]) for r in DEFAULT_LAYOUT.values()),
     )

@@ -6,7 +6,8 @@ The stages, one module each:
     the excitation both solvers share: sampled inputs (road heights from
     :func:`mountctl.road.road_inputs`, any other named input) through their cubic spline,
     and the engine's shaking force :class:`EngineDrive` generated exactly from the crank
-    speed (constant, or a linear run-up, :func:`run_up_drive`);
+    speed (constant, or a linear run-up, :func:`run_up_drive`), and the engine's torque
+    about its crank axis :class:`EngineTorque`, a sampled input in the drive's phase;
 :mod:`~mountctl.vehicle.results`
     :class:`SimulationOptions` of the nonlinear integrator and the :class:`TimeResponse`
     both solvers return;
@@ -32,13 +33,14 @@ Examples
 ['f_engine']
 """
 
-from .excitation import EngineDrive, run_up_drive
+from .excitation import EngineDrive, EngineTorque, run_up_drive
 from .linear_sim import simulate_linear
 from .nonlinear_sim import nonlinear_iosys, simulate_nonlinear
 from .results import SimulationOptions, TimeResponse
 
 __all__ = [
     "EngineDrive",
+    "EngineTorque",
     "SimulationOptions",
     "TimeResponse",
     "nonlinear_iosys",
