@@ -24,19 +24,25 @@ _CHANNEL_INPUTS = (_TRACK_INPUT, "f_cage")  # block inputs of the open channels
 
 
 def crank_axis_block(axis, *, name: str = "crank") -> ct.StateSpace:
-    """Static block between a torque about the crank axis n and the body's CG moments.
+    """Static block between a torque about the crank axis n and a 6-DOF body's CG.
 
-    Input ``torque`` (N m) and the body's rotations ``rx, ry, rz`` (rad); outputs the moments
-    ``mx, my, mz = n torque`` (N m) and ``roll = n . (rx, ry, rz)`` (rad, the rotation about
-    the crank axis).
+    Inputs ``torque`` (N m), the body's rotations ``rx, ry, rz`` (rad), their accelerations
+    ``ddrx, ddry, ddrz`` (rad/s^2) and the roll and pitch of the body it sits on,
+    ``roll_base, pitch_base`` (rad); outputs the moments ``mx, my, mz = n torque`` (N m),
+    ``roll = n . r`` (rad, the rotation about the crank axis), ``roll_acc`` (rad/s^2) and
+    ``relative_roll = n . (r - r_base)`` (rad, what the mounts see).
     """
     n = np.asarray(axis, dtype=float)
-    d = np.zeros((4, 4))
+    d = np.zeros((6, 9))
     d[:3, 0] = n
-    d[3, 1:] = n
+    d[3, 1:4] = n
+    d[4, 4:7] = n
+    d[5, 1:4] = n
+    d[5, 7:9] = -n[:2]
     return ct.ss(
-        np.zeros((0, 0)), np.zeros((0, 4)), np.zeros((4, 0)), d,
-        inputs=["torque", "rx", "ry", "rz"], outputs=["mx", "my", "mz", "roll"], name=name,
+        np.zeros((0, 0)), np.zeros((0, 9)), np.zeros((6, 0)), d,
+        inputs=["torque", "rx", "ry", "rz", "ddrx", "ddry", "ddrz", "roll_base", "pitch_base"],
+        outputs=["mx", "my", "mz", "roll", "roll_acc", "relative_roll"], name=name,
     )  # fmt: skip
 
 

@@ -107,7 +107,9 @@ def full_vehicle(
         ``z_wheel_{c}, a_wheel_{c}, suspension_travel_{c}, tyre_deflection_{c}, f_tyre_{c}``;
         with a powertrain ``z_engine, a_engine`` (vertical at its CG), ``ax_engine,
         ay_engine, roll_engine, pitch_engine, yaw_engine``, ``crank_roll_engine`` (rad, the
-        engine roll: its rotation about the crank axis), ``f_mount`` (total vertical
+        engine roll: its rotation about the crank axis), ``crank_roll_acc_engine`` (rad/s^2),
+        ``relative_crank_roll_engine`` (rad, relative to the body: what the mounts see),
+        ``f_mount`` (total vertical
         mount force on the body) and per mount n ``a_body_mount_{n}`` (body, vertical, at
         the attachment), ``f_mount_{n}`` (vertical force on the body), ``mount_deflection_{n}``
         (vertical) and, hydraulic, ``p_chamber_{n}``.
@@ -173,14 +175,18 @@ def full_vehicle(
         systems += [pt, crank_axis_block(powertrain.crank, name="crank")]
         connections += [[f"powertrain.m{ax}", f"crank.m{ax}"] for ax in _XYZ]
         connections += [[f"crank.r{ax}", f"powertrain.r{ax}"] for ax in _XYZ]
+        connections += [[f"crank.ddr{ax}", f"powertrain.ddr{ax}"] for ax in _XYZ]
+        connections += [["crank.roll_base", "body.roll"], ["crank.pitch_base", "body.pitch"]]
         gravity.append("powertrain.g")
         inplist += [["powertrain.fz"], ["crank.torque"]]
         inputs += ["f_engine", "t_engine"]
         outlist += ["powertrain.z", "powertrain.ddz", "powertrain.ddx", "powertrain.ddy"]
         outlist += ["powertrain.rx", "powertrain.ry", "powertrain.rz", "crank.roll"]
+        outlist += ["crank.roll_acc", "crank.relative_roll"]
         outlist.append([f"mount_{m.name}.fz_base" for m in mounts])
         outputs += ["z_engine", "a_engine", "ax_engine", "ay_engine"]
-        outputs += ["roll_engine", "pitch_engine", "yaw_engine", "crank_roll_engine", "f_mount"]
+        outputs += ["roll_engine", "pitch_engine", "yaw_engine", "crank_roll_engine"]
+        outputs += ["crank_roll_acc_engine", "relative_crank_roll_engine", "f_mount"]
         for m in mounts:
             n, bn = m.name, f"mount_{m.name}"
             blk = mount_block_3d(

@@ -121,7 +121,8 @@ def half_car(
         and, hydraulic, ``p_chamber_mount{i}``. With a powertrain: the inputs add
         ``t_engine`` (N m about the crank axis), the outputs are named as the full vehicle's
         (``a_body_mount_{n}, f_mount_{n}, mount_deflection_{n}, p_chamber_{n}``) and add
-        ``ax_engine, crank_roll_engine``; ``params["mount_layout"]`` records the mounts.
+        ``ax_engine, crank_roll_engine, crank_roll_acc_engine, relative_crank_roll_engine``
+        (as the full vehicle's); ``params["mount_layout"]`` records the mounts.
     """
     if not isinstance(params, HalfCarParams):
         raise ValueError(f"params must be a HalfCarParams, got {params!r}")
@@ -257,9 +258,11 @@ def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position,
     parts["inplist"] += [parts["gravity"], ["engine.fz"], ["engine.my"]]
     parts["inputs"] += ["gravity", "f_engine", "t_engine"]
     parts["outlist"] += ["engine.z", "engine.ddz", "engine.ddx", "engine.pitch", "engine.pitch"]
+    parts["outlist"] += ["engine.ddpitch", ["engine.pitch", "-body.pitch"]]
     parts["outlist"].append([f"mount_{m.name}.fz_base" for m in pt.mounts])
     parts["outputs"] += ["z_engine", "a_engine", "ax_engine", "pitch_engine"]
-    parts["outputs"] += ["crank_roll_engine", "f_mount"]
+    parts["outputs"] += ["crank_roll_engine", "crank_roll_acc_engine"]
+    parts["outputs"] += ["relative_crank_roll_engine", "f_mount"]
     for m in pt.mounts:
         n, bn = m.name, f"mount_{m.name}"
         blk = mount_block_3d(m, name=bn, track=track, rubber=rubber, reference_frequency=f_ref)
