@@ -214,3 +214,37 @@ def test_torque_in_time_simulation_against_the_frequency_response():
     h = vehicle.transfer_function(sys, "t_engine", "crank_roll_acc_engine", [50.0]).response[0]
     want = h * (torque.per_omega2 * drive.omega0**2 + torque.constant)
     assert abs(got - want) < 3e-3 * abs(want)
+
+
+@pytest.mark.slow
+def test_engine_torque_study_quick():
+    import matplotlib.pyplot as plt
+
+    from mountctl.studies.beyond_paper import engine_torque as study
+
+    res = study.compute(quick=True)
+    s = study.summary(res)
+    assert all(k.startswith("beyond_paper.engine_torque.") for k in s)
+    assert all(math.isfinite(v) for v in s.values())
+    assert s["beyond_paper.engine_torque.inertia_torque_per_omega2_n_m_s2"] == pytest.approx(
+        0.00696, rel=1e-3
+    )
+    # the rubber run is linear: its order-2 roll is the frequency response to force and torque
+    pt = yim2002_powertrain("rubber")
+    sys = vehicle.full_vehicle(vehicle.default_full_vehicle(), pt, rubber="viscous")
+    drive = vehicle.EngineDrive(yim2002_engine(), res.rpm)
+    f2 = 2 * res.rpm / 60.0
+    out = "relative_crank_roll_engine"
+    h_f = vehicle.transfer_function(sys, "f_engine", out, [f2]).response[0]
+    h_t = vehicle.transfer_function(sys, "t_engine", out, [f2]).response[0]
+    force = drive.force_coefficient * drive.omega0**2
+    torque = res.torque.per_omega2 * drive.omega0**2 + res.torque.constant
+    cases = {"force_only": h_f * force, "with_torque": h_f * force + h_t * torque}
+    for variant, want in cases.items():
+        got = res.stats[f"rubber.{variant}"].roll_order2
+        assert got == pytest.approx(abs(want), rel=0.02)
+    figs = study.plot(res)
+    assert set(figs) == set(study.FIGURES)
+    plt.close("all")
+    text = "\n".join(study.report(res))
+    assert all(f"]({name})" in text for name in study.FIGURES)

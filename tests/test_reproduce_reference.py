@@ -36,6 +36,15 @@ sampling of the same peak:
 * ``powertrain.peak_axial_mount_force_order2_n.hydraulic_hb`` 294.307291 -> 297.597026
   (+1.12 %, 429 -> 423 rpm).
 
+Added when the vehicle study began to report the engine's roll and the mount forces (the
+full vehicle's new outputs ``relative_crank_roll_engine`` and ``f_mount_<n>``; the runs
+themselves did not move: every other vehicle key stayed within 1e-9):
+
+* ``vehicle.engine_roll_rms_rad.{hydraulic,rubber}``: RMS of the powertrain's rotation about
+  its crank axis relative to the body, 0.000329 and 0.000824 rad;
+* ``vehicle.peak_mount_force_n.{hydraulic,rubber}``: the largest vertical force of one mount
+  on the body, 487.85 and 713.04 N.
+
 The default run covers the studies that take seconds (FE rubber, linear and nonlinear mount,
 powertrain: about 12 s); the whole reproduction with the vehicle (about 20 s more) is marked
 slow. The paper's headline results are asserted on the same runs.
@@ -71,6 +80,15 @@ CHANGED: dict[str, tuple[float, str]] = {
         "converged to tol 1e-10 (stiffnesses agree to 2e-10); this key is a difference of two "
         "stiffnesses (H = 1 against H = 11), which amplifies that by about 100",
     ),
+    **{
+        f"vehicle.{key}.{mount}": (
+            RTOL,
+            "new key: the vehicle study reports the engine roll about the crank axis and the "
+            "largest mount force (the same runs; the other vehicle keys did not move)",
+        )
+        for key in ("engine_roll_rms_rad", "peak_mount_force_n")
+        for mount in ("hydraulic", "rubber")
+    },
 }
 """Keys allowed to differ from the reference: key -> (relative tolerance, reason)."""
 

@@ -81,6 +81,11 @@ class RideStats:
         Total vertical mount force on the body, N.
     a_body_wk : float
         ISO 2631-1 Wk-weighted RMS of the body acceleration, m/s^2.
+    roll_rms : float
+        Engine roll (its rotation about the crank axis relative to the body, what the mounts
+        see), RMS, rad.
+    mount_force_peak : float
+        The largest vertical force of any one mount on the body, N.
     """
 
     a_engine_rms: float
@@ -92,6 +97,8 @@ class RideStats:
     f_mount_rms: float
     f_mount_peak: float
     a_body_wk: float
+    roll_rms: float
+    mount_force_peak: float
 
     @classmethod
     def of(cls, res: TimeResponse) -> RideStats:
@@ -100,8 +107,8 @@ class RideStats:
         Parameters
         ----------
         res : TimeResponse
-            A run with the outputs ``a_engine``, ``a_body``, ``a_body_mount_engine`` and
-            ``f_mount``.
+            A run with the outputs ``a_engine``, ``a_body``, ``a_body_mount_engine``,
+            ``f_mount``, ``relative_crank_roll_engine`` and ``f_mount_<n>`` per mount.
 
         Returns
         -------
@@ -112,6 +119,9 @@ class RideStats:
             out[f"{name}_rms"] = res.rms(name, transient=TRANSIENT)
             out[f"{name}_peak"] = res.peak(name, transient=TRANSIENT)
         out["a_body_wk"] = res.weighted_rms("a_body", "Wk", transient=TRANSIENT)
+        out["roll_rms"] = res.rms("relative_crank_roll_engine", transient=TRANSIENT)
+        per_mount = [k for k in res.outputs if k.startswith("f_mount_")]
+        out["mount_force_peak"] = max(res.peak(k, transient=TRANSIENT) for k in per_mount)
         return cls(**out)
 
 

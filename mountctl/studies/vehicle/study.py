@@ -195,6 +195,8 @@ def summary(result: VehicleResult) -> dict:
             out[f"{prefix}.{key}.rubber"] = getattr(st[r], stat)
     for key in ("hydraulic", "rubber"):
         out[f"vehicle.body_wk_rms_m_s2.{key}"] = st[key].a_body_wk
+        out[f"vehicle.engine_roll_rms_rad.{key}"] = st[key].roll_rms
+        out[f"vehicle.peak_mount_force_n.{key}"] = st[key].mount_force_peak
         if result.prony is not None:
             out[f"vehicle.prony_rubber.body_acceleration_rms_m_s2.{key}"] = result.prony.stats[
                 key
@@ -227,6 +229,19 @@ _ROWS = (
     ("body acceleration, Wk-weighted RMS (ISO 2631-1)", "a_body_wk"),
     ("total vertical mount force on the body, RMS (N)", "f_mount_rms"),
 )
+
+
+_MOUNT_ROWS = (
+    ("engine roll about the crank axis relative to the body, RMS (mrad)", "roll_rms", 1e3),
+    ("largest vertical force of one mount on the body, peak (N)", "mount_force_peak", 1.0),
+)
+
+
+def _mount_rows(a, b) -> str:
+    return "".join(
+        f"| {label} | {s * a[k]:.3f} | {s * b[k]:.3f} | {_change(b[k], a[k]):+.1f} % |\n"
+        for label, k, s in _MOUNT_ROWS
+    )
 
 
 def _rows(a, b, keys=_ROWS) -> str:
@@ -274,6 +289,7 @@ def _rough_section(rough: RoughRoadResult) -> str:
         "their rubber loss.\n\n"
         + head
         + _rows(r, h)
+        + _mount_rows(r, h)
         + "\n"
         + _cavitation_line(rough.responses["hydraulic"], duration)
         + f"\n**Check of the paper's conclusion** (headline models): the hydraulic mount "
