@@ -299,7 +299,10 @@ def vehicle_transfers(system, freq, speed: float, *, wheelbase=None) -> dict:
         ``"road_to_body_acceleration"`` (1/s^2), ``"road_to_engine_acceleration"``
         (1/s^2), ``"engine_force_to_body_force"`` (the mounts' total force on the body per
         engine force, dimensionless: the force transmissibility) and
-        ``"engine_force_to_body_acceleration"`` (m/s^2 per N).
+        ``"engine_force_to_body_acceleration"`` (m/s^2 per N); with the engine's torque
+        input ``t_engine`` (:func:`mountctl.vehicle.full_vehicle`, the half car on a
+        powertrain) also ``"engine_torque_to_engine_roll"`` (rad per N m, relative to the
+        body) and ``"engine_torque_to_body_force"`` (N per N m).
     """
     out = {
         "road_to_body_acceleration": road_transfer(
@@ -311,4 +314,9 @@ def vehicle_transfers(system, freq, speed: float, *, wheelbase=None) -> dict:
         "engine_force_to_body_force": transfer_function(system, "f_engine", "f_mount", freq),
         "engine_force_to_body_acceleration": transfer_function(system, "f_engine", "a_body", freq),
     }
+    if "t_engine" in system.input_labels:
+        out["engine_torque_to_engine_roll"] = transfer_function(
+            system, "t_engine", "relative_crank_roll_engine", freq
+        )
+        out["engine_torque_to_body_force"] = transfer_function(system, "t_engine", "f_mount", freq)
     return out
