@@ -25,6 +25,7 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
+from .cavitation import open_chamber
 from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
@@ -235,9 +236,11 @@ def hydraulic_mount(
     -------
     control.StateSpace
         Inputs ``x_top, v_top, x_base, v_base`` (``x_top, v_top`` with the base fixed; and
-        ``f_track`` when open); outputs
+        ``f_track`` when open, and ``dp_cavitation`` (Pa) open under ``cavitation="model"``,
+        see :mod:`mountctl.mount.cavitation`); outputs
         ``f_top, f_base`` (N), ``p_chamber`` (Pa, gauge, eq. 6; compression raises it),
-        ``x_chamber`` (m), ``v_chamber`` (m/s); states ``x_chamber, v_chamber`` and the Prony
+        ``x_chamber`` (m), ``v_chamber`` (m/s) (open under ``cavitation="model"``, first
+        ``p_linear``, Pa, the bulge law's gauge pressure); states ``x_chamber, v_chamber``, Prony
         branches. With a decoupler (:class:`mountctl.mount.params.Decoupler`) also the plate states
         ``x_plate, v_plate`` (m, m/s), the output ``x_plate`` and, when open, the input
         ``f_cage`` (N, the cage's contact force on the plate, see
@@ -309,6 +312,8 @@ def hydraulic_mount(
         _axpy(bulge_x, -lever, xd)
         _axpy(bulge_v, -lever, vd)
     f_b = asm.add_element(el_b, bulge_x, bulge_v, "bulge")
+    if open_channel:  # the chamber's vapour-pressure floor (cavitation="model")
+        f_b = open_chamber(asm, params, f_b)
     asm.deriv("x_chamber")[("x", "v_chamber")] = 1.0
     acc = asm.deriv("v_chamber")
     me = params.equivalent_fluid_mass

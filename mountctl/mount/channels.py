@@ -7,7 +7,9 @@ block input it drives, with the static law between them:
 * the inertia track: ``f_track = loss_force(v_chamber)`` (eq. 5 in chamber coordinates);
 * the decoupler cage, if any: ``f_cage = cage_force(x_plate)``: zero inside the free gap,
   a stiff contact beyond it, switched smoothly (width ``Decoupler.smoothing``) so that Newton
-  stays well-posed.
+  stays well-posed;
+* the chamber's vapour-pressure floor under ``cavitation="model"``:
+  ``dp_cavitation = law(p_linear)`` (:mod:`mountctl.mount.cavitation`; not odd).
 
 Every law is a :class:`~mountctl.nonlinear.static_law.StaticLaw` (the friction model or the
 cage as its structure, the mount's numbers as its parameters) and works on NumPy arrays and on
@@ -20,6 +22,7 @@ from functools import lru_cache
 
 from ..nonlinear.lure import Channel, LurePlant
 from .blocks import hydraulic_mount, rubber_mount
+from .cavitation import cavitation_channel
 from .laws import cage_law, cage_small_signal_stiffness, track_damping, track_law
 from .params import HydraulicMount, RubberMount
 
@@ -43,7 +46,9 @@ def nonlinear_channels(mount: HydraulicMount) -> list[Channel]:
     -------
     list of Channel
         The track (``f_track`` from ``v_chamber``, the loss force of eq. 5 in chamber
-        coordinates, N) and, with a decoupler, the cage (``f_cage`` from ``x_plate``, N).
+        coordinates, N), with a decoupler the cage (``f_cage`` from ``x_plate``, N) and, under
+        ``cavitation="model"``, the chamber's vapour-pressure floor (``dp_cavitation`` from
+        ``p_linear``, Pa, :mod:`mountctl.mount.cavitation`).
     """
     if not isinstance(mount, HydraulicMount):
         raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
@@ -51,6 +56,9 @@ def nonlinear_channels(mount: HydraulicMount) -> list[Channel]:
     if mount.decoupler is not None:
         d = mount.decoupler
         out.append(Channel("f_cage", "x_plate", cage_law(d), cage_small_signal_stiffness(d), True))
+    cavitation = cavitation_channel(mount)
+    if cavitation is not None:
+        out.append(cavitation)
     return out
 
 

@@ -28,21 +28,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 
 import control as ct
 import numpy as np
 
 from .._validate import harmonics_count, speed_grid
 from ..bodies import point_mass
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation
 from .blocks import mount_block
+from .cavitation import solve_chamber
 from .channels import block_channels, nonlinear_channels
 from .params import Engine, HydraulicMount, RubberMount
 from .results import EngineResponseResult
 from .rubber import DEFAULT_RUBBER
-from .stiffness import min_pressure
 
 __all__ = [
     "CrankSeries",
@@ -356,7 +357,8 @@ def engine_response(
     Returns
     -------
     EngineResponseResult
-        A :class:`~mountctl.warnings.CavitationWarning` names the speeds that cavitate.
+        A :class:`~mountctl.warnings.CavitationWarning` names the speeds that cavitate under
+        ``cavitation="flag"``; under ``"model"`` ``.cavitation`` marks where the floor acts.
 
     Examples
     --------
@@ -372,11 +374,10 @@ def engine_response(
     r = speed_grid(rpm)
     h = harmonics_count(harmonics)
     forcing = shaking_force_harmonics(engine, r, h, force)[None]
-    plant = engine_plant(mount, engine, build=build)
+    plants = partial(engine_plant, engine=engine, build=build)  # a plant per chamber law
     where = lambda ia, jf: f"{r[jf]:g} rpm (excitation {2 * r[jf] / 60:g} Hz)"  # noqa: E731
-    sol = solve_periodic(plant, 2 * r / 60.0, forcing, h, options, describe=where)
-    z = sol.z[0]
-    hyd = isinstance(mount, HydraulicMount)
+    sol = solve_chamber(plants, mount, 2 * r / 60, forcing, h, options, pressure=2, describe=where)
+    z, hyd, cav = sol.z[0], isinstance(mount, HydraulicMount), sol.min_linear_pressure is not None
     res = EngineResponseResult(
         mount=mount,
         engine=engine,
@@ -389,8 +390,10 @@ def engine_response(
         force_harmonics=z[:, :, 1],
         excitation=forcing[0],
         chamber_pressure=np.abs(z[:, 1, 2]) if hyd else np.zeros(r.size),
-        min_pressure=min_pressure(mount, z[:, :, 2]) if hyd else None,
+        min_pressure=sol.min_pressure[0] if hyd else None,
         options=sol.options,
+        min_linear_pressure=sol.min_linear_pressure[0] if cav else None,
     )
-    warn_cavitation([f"{x:g} rpm" for x in r[res.cavitation]], "engine_response")
+    if not cav:
+        warn_cavitation([f"{x:g} rpm" for x in r[res.cavitation]], "engine_response")
     return res

@@ -4,16 +4,13 @@ with ``.plot()``, ``.to_csv()``, a one-screen repr and, in frequency, ``.to_frd(
 
 from __future__ import annotations
 
-import csv
 import math
-import pathlib
 from dataclasses import dataclass, field
 
-import control as ct
 import numpy as np
 
-from .._atomic import write_atomic
 from ..nonlinear.harmonic_balance import HBOptions
+from ._result_base import _friction, _Result, frd, span, write_csv
 from .params import Engine, HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
 
@@ -25,80 +22,31 @@ __all__ = [
 ]
 
 
-class _Result:
-    """What every result does: ``.plot(...)`` (its ``*_plot`` twin), ``.to_csv(path)`` and a
-    one-screen ``repr`` (subclasses give ``_plotter``, ``_columns()`` and ``_summary()``)."""
+def cavitating(result, shape) -> np.ndarray:
+    """Where a result's chamber cavitates, shape ``shape``.
 
-    _plotter = None
-
-    def plot(self, *args, **kwargs):
-        """Draw with the result's plot twin (same options); returns its Axes."""
-        return type(self)._plotter(self, *args, **kwargs)
-
-    def to_csv(self, path) -> pathlib.Path:
-        """Write a tidy CSV, one row per point, units in the column names; returns the path.
-
-        Written to a temporary file beside ``path`` and moved into place (``os.replace``).
-        """
-        return write_csv(path, self._columns())
-
-    def __repr__(self) -> str:
-        return f"{type(self).__name__}(" + ",\n    ".join(self._summary()) + ")"
-
-
-def _friction(self):
-    return getattr(self.mount, "friction", None)
-
-
-def write_csv(path, columns: dict) -> pathlib.Path:
-    """Write equal-length columns as a tidy CSV (header, one row per point), atomically.
+    Under ``cavitation="flag"``: the minimum absolute chamber pressure falls below the vapour
+    pressure p_v. Under ``"model"``: the floor acts, i.e. the linear chamber law's pressure
+    goes below p_v + w during the cycle (``min_linear_pressure``), which is exactly where the
+    floor's correction is non-zero somewhere on the cycle.
 
     Parameters
     ----------
-    path : str or Path
-        The file; written to a temporary file in its folder, then ``os.replace``.
-    columns : dict of str to array_like
-        Column name (with its unit, e.g. ``freq_hz``) to values; floats keep every digit,
-        booleans are written 0/1.
+    result : DynamicStiffnessResult or EngineResponseResult
+        The result (its mount, ``min_pressure`` and ``min_linear_pressure``).
+    shape : tuple of int
+        The shape of the answer when nothing is known (all False).
 
     Returns
     -------
-    Path
+    ndarray of bool
     """
-    path = pathlib.Path(path)
-    data = [np.asarray(v).ravel() for v in columns.values()]
-    if len({d.size for d in data}) != 1:
-        sizes = {k: d.size for k, d in zip(columns, data, strict=True)}
-        raise ValueError(f"columns of different lengths: {sizes}")
-
-    def write(tmp):
-        with open(tmp, "w", newline="", encoding="utf-8") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(list(columns))
-            writer.writerows([_cell(v) for v in row] for row in zip(*data, strict=True))
-
-    return write_atomic(path, write)
-
-
-def _cell(v) -> str:
-    if isinstance(v, bool | np.bool_):
-        return str(int(v))
-    return str(v) if isinstance(v, str | np.str_) else repr(float(v))
-
-
-def span(values, unit: str, scale: float = 1.0) -> str:
-    """``"n points, lo-hi unit"`` of an array (SI times ``scale``), for a one-screen repr."""
-    v = np.asarray(values, dtype=float).ravel() * scale
-    if v.size <= 1:
-        return f"{v[0]:.4g} {unit}".strip() if v.size else "none"
-    return f"{v.size} points, {np.nanmin(v):.4g}-{np.nanmax(v):.4g} {unit}".strip()
-
-
-def frd(response, omega, inputs, outputs, name) -> ct.FrequencyResponseData:
-    """A SISO ``ct.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
-    return ct.frd(
-        np.asarray(response), np.asarray(omega), inputs=inputs, outputs=outputs, name=name
-    )
+    m = result.mount
+    if not isinstance(m, HydraulicMount) or result.min_pressure is None:
+        return np.zeros(shape, dtype=bool)
+    if result.min_linear_pressure is not None:
+        return result.min_linear_pressure < m.vapour_pressure + m.cavitation_smoothing
+    return result.min_pressure < m.vapour_pressure
 
 
 @dataclass(frozen=True, repr=False)
@@ -129,7 +77,9 @@ class DynamicStiffnessResult(_Result):
         Harmonics k = 0..H of the force on the base, N (``F_k`` with f = Re sum F_k e^{ik wt});
         None for a linear result.
     min_pressure : ndarray (n_amplitude, n_freq) or None
-        Minimum absolute chamber pressure over the cycle, Pa.
+        Minimum absolute chamber pressure over the cycle, Pa; under ``cavitation="model"``
+        the pressure after the vapour-pressure floor (>= p_v,
+        :func:`~mountctl.mount.cavitation.min_floor_pressure`).
     options : HBOptions or None
         The harmonic-balance options of an amplitude-dependent result (None when linear).
     track : str or float
@@ -139,6 +89,10 @@ class DynamicStiffnessResult(_Result):
     rubber : str
         The rubber model (:mod:`mountctl.mount.rubber`; ``"hysteretic"`` for the harmonic
         balance).
+    min_linear_pressure : ndarray (n_amplitude, n_freq) or None
+        Under ``cavitation="model"``: the minimum over the cycle of the linear chamber law's
+        absolute pressure p_s + p_linear, Pa (below p_v where the floor holds the chamber);
+        ``None`` otherwise.
     """
 
     mount: RubberMount | HydraulicMount
@@ -154,6 +108,7 @@ class DynamicStiffnessResult(_Result):
     options: HBOptions | None = None
     track: str | float = "small_amplitude"
     rubber: str = "hysteretic"
+    min_linear_pressure: np.ndarray | None = None
 
     @property
     def complex(self) -> np.ndarray:
@@ -197,10 +152,10 @@ class DynamicStiffnessResult(_Result):
 
     @property
     def cavitation(self) -> np.ndarray:
-        """True where the minimum absolute chamber pressure falls below the vapour pressure."""
-        if self.min_pressure is None or not isinstance(self.mount, HydraulicMount):
+        """Where the chamber cavitates (see :func:`cavitating`)."""
+        if not isinstance(self.mount, HydraulicMount):
             return np.zeros(self.stiffness.shape, dtype=bool)
-        return self.min_pressure < self.mount.vapour_pressure
+        return cavitating(self, self.stiffness.shape)
 
     _plotter = staticmethod(dynamic_stiffness_plot)
 
@@ -336,9 +291,13 @@ class EngineResponseResult(_Result):
     chamber_pressure : ndarray
         First-harmonic chamber pressure amplitude, Pa (zero for a rubber mount).
     min_pressure : ndarray or None
-        Minimum absolute chamber pressure over the cycle, Pa.
+        Minimum absolute chamber pressure over the cycle, Pa (under ``cavitation="model"``
+        after the vapour-pressure floor, >= p_v).
     options : HBOptions
         The harmonic-balance options of the solve.
+    min_linear_pressure : ndarray or None
+        Under ``cavitation="model"``: the minimum over the cycle of the linear chamber law's
+        absolute pressure, Pa; ``None`` otherwise.
     """
 
     mount: RubberMount | HydraulicMount
@@ -354,6 +313,7 @@ class EngineResponseResult(_Result):
     chamber_pressure: np.ndarray
     min_pressure: np.ndarray | None
     options: HBOptions = field(default_factory=HBOptions)
+    min_linear_pressure: np.ndarray | None = None
 
     friction = property(_friction, doc="The track friction law (None for a rubber mount).")
 
@@ -364,10 +324,8 @@ class EngineResponseResult(_Result):
 
     @property
     def cavitation(self) -> np.ndarray:
-        """True where the minimum absolute chamber pressure is below the vapour pressure."""
-        if self.min_pressure is None:
-            return np.zeros(self.rpm.shape, bool)
-        return self.min_pressure < self.mount.vapour_pressure
+        """Where the chamber cavitates (see :func:`cavitating`)."""
+        return cavitating(self, self.rpm.shape)
 
     _plotter = staticmethod(engine_response_plot)
 

@@ -15,6 +15,7 @@ import numpy as np
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..warnings import warn_cavitation
+from .cavitation import solve_chamber
 from .channels import mount_plant
 from .laws import equivalent_damping, register_track_linearization
 from .linear import linear_dynamic_stiffness
@@ -73,8 +74,10 @@ def dynamic_stiffness(
     Warns
     -----
     CavitationWarning
-        Once per call for an amplitude-dependent result, naming the (amplitude, frequency)
-        points where the minimum chamber pressure falls below the vapour pressure.
+        Once per call for an amplitude-dependent result of a ``cavitation="flag"`` mount,
+        naming the (amplitude, frequency) points where the minimum chamber pressure falls
+        below the vapour pressure. Under ``cavitation="model"`` the chamber's pressure has a
+        floor there (:mod:`mountctl.mount.cavitation`) and ``.cavitation`` marks where it acts.
 
     Examples
     --------
@@ -104,8 +107,14 @@ def dynamic_stiffness(
             "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
         )
     res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
-    warn_cavitation(_cavitating_points(res), "dynamic_stiffness")
+    _warn(res, "dynamic_stiffness")
     return res
+
+
+def _warn(res: DynamicStiffnessResult, where: str) -> None:
+    """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount."""
+    if getattr(res.mount, "cavitation", "flag") == "flag":
+        warn_cavitation(_cavitating_points(res), where, stacklevel=4)
 
 
 def _cavitating_points(res: DynamicStiffnessResult) -> list[str]:
@@ -186,10 +195,10 @@ def nonlinear_dynamic_stiffness(
     -----
     CavitationWarning
         Once, naming the points where the minimum chamber pressure falls below the vapour
-        pressure (:class:`mountctl.warnings.CavitationWarning`).
+        pressure (:class:`mountctl.warnings.CavitationWarning`; ``cavitation="flag"`` only).
     """
     res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
-    warn_cavitation(_cavitating_points(res), "nonlinear_dynamic_stiffness")
+    _warn(res, "nonlinear_dynamic_stiffness")
     return res
 
 
@@ -203,13 +212,21 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
     plant = mount_plant(mount)
     forcing = np.zeros((a.size, f.size, 2), complex)
     forcing[..., 1] = -1j * a[:, None]
-    sol = solve_periodic(plant, f, forcing, h, options, labels=a)
+    floor = None
+    if isinstance(mount, HydraulicMount) and mount.cavitation == "model":
+        floor = solve_chamber(
+            mount_plant, mount, f, forcing, h, options, pressure=1,
+            describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m",
+        )  # fmt: skip
+        sol = floor
+    else:
+        sol = solve_periodic(plant, f, forcing, h, options, labels=a)
     x1 = -1j * a[:, None]
     stiffness = sol.z[..., 1, 0] / x1
     if isinstance(mount, HydraulicMount):
         chamber = sol.z[..., 1, 2] / x1
         pressure = sol.z[..., 1, 1] / x1
-        pmin = min_pressure(mount, sol.z[..., 1])
+        pmin = min_pressure(mount, sol.z[..., 1]) if floor is None else floor.min_pressure
     else:
         chamber = np.zeros_like(stiffness)
         pressure = np.zeros_like(stiffness)
@@ -233,6 +250,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         min_pressure=pmin,
         options=sol.options,
         track="nonlinear",
+        min_linear_pressure=None if floor is None else floor.min_linear_pressure,
     )
 
 

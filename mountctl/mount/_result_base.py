@@ -1,0 +1,90 @@
+"""What every single-mount result shares: the ``.plot``/``.to_csv``/``repr`` protocol, the
+tidy CSV writer and the small helpers of the results' one-screen reprs and FRD exports."""
+
+from __future__ import annotations
+
+import csv
+import pathlib
+
+import control as ct
+import numpy as np
+
+from .._atomic import write_atomic
+
+__all__ = ["write_csv"]
+
+
+class _Result:
+    """What every result does: ``.plot(...)`` (its ``*_plot`` twin), ``.to_csv(path)`` and a
+    one-screen ``repr`` (subclasses give ``_plotter``, ``_columns()`` and ``_summary()``)."""
+
+    _plotter = None
+
+    def plot(self, *args, **kwargs):
+        """Draw with the result's plot twin (same options); returns its Axes."""
+        return type(self)._plotter(self, *args, **kwargs)
+
+    def to_csv(self, path) -> pathlib.Path:
+        """Write a tidy CSV, one row per point, units in the column names; returns the path.
+
+        Written to a temporary file beside ``path`` and moved into place (``os.replace``).
+        """
+        return write_csv(path, self._columns())
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(" + ",\n    ".join(self._summary()) + ")"
+
+
+def _friction(self):
+    return getattr(self.mount, "friction", None)
+
+
+def write_csv(path, columns: dict) -> pathlib.Path:
+    """Write equal-length columns as a tidy CSV (header, one row per point), atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file; written to a temporary file in its folder, then ``os.replace``.
+    columns : dict of str to array_like
+        Column name (with its unit, e.g. ``freq_hz``) to values; floats keep every digit,
+        booleans are written 0/1.
+
+    Returns
+    -------
+    Path
+    """
+    path = pathlib.Path(path)
+    data = [np.asarray(v).ravel() for v in columns.values()]
+    if len({d.size for d in data}) != 1:
+        sizes = {k: d.size for k, d in zip(columns, data, strict=True)}
+        raise ValueError(f"columns of different lengths: {sizes}")
+
+    def write(tmp):
+        with open(tmp, "w", newline="", encoding="utf-8") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(list(columns))
+            writer.writerows([_cell(v) for v in row] for row in zip(*data, strict=True))
+
+    return write_atomic(path, write)
+
+
+def _cell(v) -> str:
+    if isinstance(v, bool | np.bool_):
+        return str(int(v))
+    return str(v) if isinstance(v, str | np.str_) else repr(float(v))
+
+
+def span(values, unit: str, scale: float = 1.0) -> str:
+    """``"n points, lo-hi unit"`` of an array (SI times ``scale``), for a one-screen repr."""
+    v = np.asarray(values, dtype=float).ravel() * scale
+    if v.size <= 1:
+        return f"{v[0]:.4g} {unit}".strip() if v.size else "none"
+    return f"{v.size} points, {np.nanmin(v):.4g}-{np.nanmax(v):.4g} {unit}".strip()
+
+
+def frd(response, omega, inputs, outputs, name) -> ct.FrequencyResponseData:
+    """A SISO ``ct.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
+    return ct.frd(
+        np.asarray(response), np.asarray(omega), inputs=inputs, outputs=outputs, name=name
+    )
