@@ -14,7 +14,9 @@ s = p_lin,abs - p_v, the chamber's absolute pressure is
     s & s \\ge w \\end{cases}
 
 a one-sided C1 smoothing of width w (``cavitation_smoothing``): g is exactly linear above
-p_v + w, exactly p_v below p_v, monotone, and g(s) <= s (so p_abs >= p_v everywhere).
+p_v + w, exactly p_v below p_v, monotone, and g(s) <= s (so p_abs >= p_v everywhere). (The
+law's floor is set 1e-9 p_s, 0.1 mPa, above p_v, so that a floored pressure summed from its
+parts in floating point never rounds below p_v.)
 
 Lur'e form. The open block (:func:`~mountctl.mount.blocks.hydraulic_mount`, ``track="open"``)
 outputs the linear gauge pressure ``p_linear`` and takes the law's correction
@@ -69,6 +71,10 @@ CAVITATION_INPUT = "dp_cavitation"
 CAVITATION_OUTPUT = "p_linear"
 """The open block's output of the linear (bulge-compliance) gauge chamber pressure, Pa."""
 
+_GUARD = 1e-9
+"""The floor sits this fraction of the static pressure above p_v (0.1 mPa at 1 atm), so that
+a floored pressure summed from its parts in floating point never rounds below p_v."""
+
 
 def _relu(x):
     """max(x, 0) as 0.5 (x + |x|): exact, and the same code on NumPy and CasADi symbols."""
@@ -111,10 +117,9 @@ def cavitation_law(mount: HydraulicMount) -> StaticLaw:
     """
     if not isinstance(mount, HydraulicMount):
         raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
+    floor = mount.vapour_pressure + _GUARD * mount.static_pressure
     return StaticLaw(
-        _floor_law,
-        "vapour_floor",
-        (mount.static_pressure, mount.vapour_pressure, mount.cavitation_smoothing),
+        _floor_law, "vapour_floor", (mount.static_pressure, floor, mount.cavitation_smoothing)
     )
 
 

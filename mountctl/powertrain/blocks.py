@@ -113,13 +113,15 @@ def rigid_body_block(mass, inertia, points: Mapping, *, name: str = "body") -> c
     )  # fmt: skip
 
 
-def _port_names(hydraulic: bool, open_channel: bool, decoupler: bool):
+def _port_names(hydraulic: bool, open_channel: bool, decoupler: bool, cavitation: bool = False):
     ins = [f"{p}{ax}_{side}" for side in ("top", "base") for p in ("", "v") for ax in _XYZ]
     outs = [f"f{ax}_{side}" for side in ("top", "base") for ax in _XYZ] + ["fu", "fv", "fw"]
     if hydraulic:
         outs += ["p_chamber", "x_chamber", "v_chamber"] + (["x_plate"] if decoupler else [])
         if open_channel:
             ins += ["f_track"] + (["f_cage"] if decoupler else [])
+            ins += ["dp_cavitation"] if cavitation else []  # the chamber's vapour floor
+            outs += ["p_linear"] if cavitation else []
     return ins, outs
 
 
@@ -222,7 +224,8 @@ def mount_block_3d(
     f_l = ["fu_top", "fv_top", "fw_top", "fu", "fv", "fw"]
     f_g = [f"f{ax}_{s}" for s in ("top", "base") for ax in _XYZ]
     subs.append(_static(np.kron(np.eye(2), rot), f_l, f_g, f"{name}_out"))
-    ins, outs = _port_names(hydraulic, open_channel, decoupler)
+    cavitation = hydraulic and params.cavitation == "model"
+    ins, outs = _port_names(hydraulic, open_channel, decoupler, cavitation)
     rename = dict(rename or {})
     unknown = set(rename) - set(ins) - set(outs)
     if unknown:
@@ -246,9 +249,9 @@ def _mount_rename(n: str, block_ins, block_outs) -> dict:
         ren[f"v{ax}_base"] = f"v{ax}b_{n}"
         ren[f"f{ax}_top"] = f"f{ax}_{n}"
         ren[f"f{ax}_base"] = f"f{ax}b_{n}"
-    for s in ("fu", "fv", "fw", "p_chamber", "x_chamber", "v_chamber", "x_plate"):
+    for s in ("fu", "fv", "fw", "p_chamber", "x_chamber", "v_chamber", "x_plate", "p_linear"):
         ren[s] = f"{s}_{n}"
-    for s in ("f_track", "f_cage"):
+    for s in ("f_track", "f_cage", "dp_cavitation"):
         ren[s] = f"{s}_{n}"
     return {k: v for k, v in ren.items() if k in block_ins or k in block_outs}
 
@@ -312,6 +315,7 @@ def powertrain_block(
             hydraulic,
             hydraulic and isinstance(track, str) and track == "open",
             hydraulic and m.stiffness.decoupler is not None,
+            hydraulic and m.stiffness.cavitation == "model",
         )
         ren = _mount_rename(n, ins, outs)
         blk = mount_block_3d(
@@ -324,9 +328,10 @@ def powertrain_block(
         )
         subs.append(blk)
         base_inputs += [ren[f"{p}{ax}_base"] for p in ("", "v") for ax in _XYZ]
-        chan_inputs += [ren[s] for s in ("f_track", "f_cage") if s in ren]
+        chan_inputs += [ren[s] for s in ("f_track", "f_cage", "dp_cavitation") if s in ren]
         outlist += [ren[s] for s in ("fu", "fv", "fw") if s in ren]
         outlist += [ren[s] for s in ("p_chamber", "x_chamber", "v_chamber", "x_plate") if s in ren]
+        outlist += [ren[s] for s in ("p_linear",) if s in ren]
         ignore += [f"{name}_{n}.{ren[f'f{ax}_base']}" for ax in _XYZ]
         ignore += [f"{name}_body.a{ax}_{n}" for ax in _XYZ]
     ignore_inputs = [f"{name}_body.g"]  # about static equilibrium
