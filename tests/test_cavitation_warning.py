@@ -1,5 +1,6 @@
 """CavitationWarning: raised once per call, naming the cavitating points, and not otherwise."""
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -51,3 +52,16 @@ def test_cavitation_expected_silences_and_keeps_the_numbers():
         with cavitation_expected():
             dynamic_stiffness(yim2002_mount(), [12.0], [2e-3])
     assert np.array_equal(loud.stiffness, quiet.stiffness)
+
+
+def test_the_chamber_law_does_not_warn_and_marks_where_the_floor_acts():
+    model = dataclasses.replace(yim2002_mount(), cavitation="model")
+    res, caught = _caught(dynamic_stiffness, model, [11.0, 12.0, 13.0], [0.1e-3, 2e-3])
+    assert not caught
+    assert res.cavitation.tolist() == [[False] * 3, [True] * 3]
+    # the floor acts where the linear pressure goes below p_v + w; the pressure stays above p_v
+    w = model.vapour_pressure + model.cavitation_smoothing
+    assert np.array_equal(res.cavitation, res.min_linear_pressure < w)
+    assert np.all(res.min_pressure >= model.vapour_pressure)
+    eng, caught = _caught(engine_response, model, yim2002_engine(), [400.0, 3000.0])
+    assert not caught and eng.cavitation.tolist() == [True, False]
