@@ -20,6 +20,7 @@ from mountctl.mount.engine import engine_response
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.nonlinear.harmonic_balance import solve_periodic
 from mountctl.presets import assumed_decoupler, yim2002_engine, yim2002_mount
+from mountctl.studies.beyond_paper import cavitation as cavitation_study
 from mountctl.warnings import CavitationWarning
 
 F_CONST = 0.03  # constant friction factor of the oracle runs
@@ -230,3 +231,36 @@ def test_toml_round_trip_keeps_the_chamber_law(tmp_path):
     m = _model(cavitation_smoothing=500.0)
     back = load_toml(save_toml(m, tmp_path / "m.toml"))
     assert back == m and back.cavitation == "model" and back.cavitation_smoothing == 500.0
+
+
+# --- the study ----------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def study():
+    return cavitation_study.compute(quick=True)
+
+
+def test_study_quick_runs_with_a_finite_summary(study):
+    s = cavitation_study.summary(study)
+    assert s and all(k.startswith("beyond_paper.cavitation.") for k in s)
+    for k, v in s.items():
+        assert np.all(np.isfinite(np.asarray(v, dtype=float))), k
+    pv = study.mount.vapour_pressure
+    assert s["beyond_paper.cavitation.engine.model.min_pressure_pa"] >= pv - 1e-6
+    assert s["beyond_paper.cavitation.waveform.model_min_pressure_pa"] >= pv - 1e-6
+    assert s["beyond_paper.cavitation.engine.flag.min_pressure_pa"] < pv  # the paper's goes below
+    assert np.all(study.stiffness["model"].min_pressure >= pv - 1e-6)
+    text = "\n".join(cavitation_study.report(study))
+    assert all(name in text for name in cavitation_study.FIGURES)
+
+
+@pytest.mark.slow
+def test_study_figures(study):
+    import matplotlib.pyplot as plt
+
+    figs = cavitation_study.plot(study)
+    assert sorted(figs) == sorted(cavitation_study.FIGURES)
+    assert all(n.startswith("beyond_cavitation_") for n in figs)
+    for f in figs.values():
+        plt.close(f)
