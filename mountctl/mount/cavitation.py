@@ -30,7 +30,7 @@ plate, ``f_base`` and ``p_chamber``):
 
 The law is not odd, so the harmonic balance carries the mean and every harmonic 0..H
 (``harmonics=1``: the mean and the first harmonic). Against a DOP853 integration of the same
-law (constant friction factor, eta_bulge = 0, 1 and 3 mm, 8-14 Hz) the first-harmonic
+law (Table 3 with eta_bulge = 0, 1 and 3 mm, 8, 11 and 14 Hz) the first-harmonic
 stiffness errs by at most 7.3e-6 at H = 11, 6.5e-5 at H = 7, 2.1e-3 at H = 3 and 2.0e-2 at
 H = 1 (the clipped pressure is far from a sinusoid); the narrow smoothing leaves a sampling
 error of about 5e-7 at the default 1024 samples (against four times as many).
