@@ -28,6 +28,7 @@ import numpy as np
 from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
+from .track_flow import add_fit_states
 
 __all__ = ["hydraulic_mount", "mount_block", "rubber_mount"]
 
@@ -314,6 +315,8 @@ def hydraulic_mount(
     me = params.equivalent_fluid_mass
     _axpy(acc, 1.0 / me, f_b)
     _axpy(acc, -c_track / me, vc)
+    if params.track_flow == "unsteady":  # the rational fit of the Womersley impedance
+        add_fit_states(asm, params)
     if open_channel:
         _axpy(acc, -1.0 / me, {("u", "f_track"): 1.0})
     if dec is not None:

@@ -16,12 +16,14 @@ CasADi symbols.
 
 from __future__ import annotations
 
+import dataclasses
 from functools import lru_cache
 
 from ..nonlinear.lure import Channel, LurePlant
 from .blocks import hydraulic_mount, rubber_mount
 from .laws import cage_law, cage_small_signal_stiffness, track_damping, track_law
 from .params import HydraulicMount, RubberMount
+from .track_flow import track_elements
 
 __all__ = [
     "Channel",
@@ -112,13 +114,16 @@ def _cached_plant(mount) -> LurePlant:
 
 def _mount_plant(mount) -> LurePlant:
     if isinstance(mount, HydraulicMount):
+        # an unsteady track: the plug-flow block and the exact impedance at every harmonic
+        plug = dataclasses.replace(mount, track_flow="quasi_steady")
         return LurePlant(
             lambda f_ref: hydraulic_mount(
-                mount, track="open", rubber="viscous", reference_frequency=f_ref
+                plug, track="open", rubber="viscous", reference_frequency=f_ref
             ),
             excitation={"x_top": 0, "v_top": 1},
             channels=nonlinear_channels(mount),
             outputs=["f_base", "p_chamber", "x_chamber"],
+            elements=track_elements(mount),
         )
     if isinstance(mount, RubberMount):
         return LurePlant(

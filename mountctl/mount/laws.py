@@ -115,12 +115,23 @@ def _loss_law(kind, v_chamber, p):
     )
 
 
+def _unsteady_loss_law(kind, v_chamber, p):
+    """:func:`_loss_law` less its laminar part, (64 nu / D_h) (L_t / D_h) (rho / 2) u A_c."""
+    laminar = kind in ("laminar", "churchill")
+    lam = 32.0 * p[5] * p[4] * p[2] / (p[3] * p[3]) * p[0] * p[1] if laminar else 0.0
+    return _loss_law(kind, v_chamber, p) - lam * v_chamber
+
+
 def track_law(mount: HydraulicMount) -> StaticLaw:
     """The track loss force of :func:`loss_force` as a :class:`StaticLaw`.
 
     Its structure is the friction model (a name, or ``"constant"`` for a constant factor);
     its parameters are (A_c/A_t, A_c (m^2), L_t (m), D_h (m), nu (m^2/s), rho (kg/m^3), K,
-    f), so that compiled solvers serve every mount with the same friction model.
+    f), so that compiled solvers serve every mount with the same friction model. With
+    ``track_flow="unsteady"`` the laminar loss is in the track impedance
+    (:mod:`mountctl.mount.track_flow`), so the law keeps the minor loss and the friction less
+    its laminar part, f - 64/Re ("laminar": none; "churchill": the transitional and
+    turbulent excess; "blasius" and a constant f have no laminar part and stay as they are).
 
     Parameters
     ----------
@@ -142,7 +153,7 @@ def track_law(mount: HydraulicMount) -> StaticLaw:
     friction = mount.friction
     kind = friction if isinstance(friction, str) else "constant"
     return StaticLaw(
-        _loss_law,
+        _unsteady_loss_law if mount.track_flow == "unsteady" else _loss_law,
         kind,
         (
             mount.area_ratio,
@@ -158,7 +169,12 @@ def track_law(mount: HydraulicMount) -> StaticLaw:
 
 
 def _small_amplitude(mount: HydraulicMount) -> float:
-    """d f_track / d v_c at v_c = 0, N s/m (chamber coordinates): the laminar limit."""
+    """d f_track / d v_c at v_c = 0, N s/m (chamber coordinates): the laminar limit.
+
+    Zero for ``track_flow="unsteady"``, whose impedance carries the laminar damping.
+    """
+    if mount.track_flow == "unsteady":
+        return 0.0
     if mount.friction in ("laminar", "churchill"):
         return (
             32.0

@@ -10,7 +10,10 @@ linear track damping c_t (chamber coordinates):
     Z_f = -\\omega^2 M_e + i\\omega c_t,\\qquad
     \\frac{X_c}{X} = \\frac{K_b^*}{K_b^* + Z_f}
 
-so that K*(0) = K_m^* and K*(omega -> infinity) = K_m^* + K_b^*.
+so that K*(0) = K_m^* and K*(omega -> infinity) = K_m^* + K_b^*. With
+``track_flow="unsteady"`` the plug flow's -omega^2 M_e is the exact Womersley impedance
+Z_f = i omega A_c^2 Z(omega) (:func:`mountctl.mount.track_flow.chamber_impedance`), and c_t the
+track damping beyond it (zero in the small-amplitude limit, where Z carries the laminar loss).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .results import DynamicStiffnessResult, TransmissibilityResult
 from .rubber import check_rubber, rubber_stiffness
+from .track_flow import chamber_impedance
 
 __all__ = [
     "DynamicStiffnessResult",
@@ -84,7 +88,10 @@ def linear_two_port_omega(
         return km, zero, zero
     c = track_damping(mount, track)
     kb = rubber_stiffness(mount.k_bulge, mount.eta_bulge, omega, rubber, reference_frequency)
-    zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
+    if mount.track_flow == "unsteady":
+        zf = chamber_impedance(mount, omega) + 1j * omega * c
+    else:
+        zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
     dec = mount.decoupler
     with np.errstate(divide="ignore", invalid="ignore"):
         plate = 1.0

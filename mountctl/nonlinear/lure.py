@@ -15,11 +15,9 @@ outputs y (one :class:`Channel` per pair), and the performance outputs z.
 signal name; it is the one partition used by the frequency domain (:class:`LurePlant`, the
 harmonic balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
 
-A :class:`LurePlant` wraps a python-control system built from the foundation's blocks: one scalar
-excitation (a force, or a displacement fed to a displacement input and its derivative to a
-velocity input), the nonlinear channels (block input driven by a static law of a block output,
-see :class:`Channel`) and the performance outputs. It evaluates the linear part's gains
-at any set of harmonics k omega.
+A :class:`LurePlant` wraps such a system with one scalar excitation (a force, or a displacement
+and its derivative), the nonlinear channels (:class:`Channel`) and the performance outputs, and
+evaluates the linear part's gains at any set of harmonics k omega.
 
 Exact hysteresis. The rubber's K (1 + i eta) is exact in the frequency domain. A viscous rubber
 matched at the reference frequency f_ref, K + i omega K eta / (2 pi f_ref), equals it exactly at
@@ -29,6 +27,12 @@ at the mean, k = 0, where a hysteretic element is purely elastic). The system ma
 interconnections are affine in 1/f_ref; the plant checks that from three builds and then
 evaluates any frequency without rebuilding. If the check fails (an algebraic loop through a
 damper) it rebuilds per frequency.
+
+Frequency elements. A :class:`FrequencyElement` adds G(omega) y_e to a block input at each
+harmonic, e.g. an exact impedance that no finite state space represents: with the open gains g
+and the elements' input and output columns E and O, g_cl = g + g_E D (I - g_OE D)^-1 g_O,
+D = diag(G_j(omega)). They act in the frequency domain only (:attr:`LurePlant.partition` is
+the state-space part without them; a time simulation needs a rational realization of G).
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-__all__ = ["Channel", "LurePartition", "LurePlant", "lure_partition"]
+__all__ = ["Channel", "FrequencyElement", "LurePartition", "LurePlant", "lure_partition"]
 
 _REF = (10.0, 20.0, 40.0)  # reference frequencies (Hz) of the affine check
 
@@ -56,10 +60,9 @@ class Channel:
 
     Attributes
     ----------
-    input : str
-        Block input driven by the law (``"f_track"``, ``"f_cage"``), N.
-    output : str
-        Block output the law reads (``"v_chamber"`` in m/s, ``"x_plate"`` in m).
+    input, output : str
+        Block input driven by the law (``"f_track"``, ``"f_cage"``, N) and the block output it
+        reads (``"v_chamber"`` in m/s, ``"x_plate"`` in m).
     law : callable
         The static law, NumPy or CasADi.
     small_signal_gain : float
@@ -83,10 +86,6 @@ class Channel:
             Name of the block the channel belongs to in an interconnection (its signals are
             prefixed per block, e.g. ``f_track_front`` and ``v_chamber_front``).
 
-        Returns
-        -------
-        Channel
-
         Examples
         --------
         >>> Channel("f_track", "v_chamber", abs, 0.0, True).renamed("front").input
@@ -96,6 +95,24 @@ class Channel:
             f"{self.input}_{suffix}", f"{self.output}_{suffix}", self.law,
             self.small_signal_gain, self.odd,
         )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class FrequencyElement:
+    """A linear element of the frequency domain: ``block.<input> += gain(omega) block.<output>``.
+
+    Attributes
+    ----------
+    input, output : str
+        Block input it drives (``"f_track"``, N) and block output it reads (``"v_chamber"``).
+    gain : callable
+        ``gain(omega) -> complex ndarray`` at omega (rad/s, >= 0, 1-D; 0 is the mean), input
+        units per output unit (N s/m).
+    """
+
+    input: str
+    output: str
+    gain: Callable
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,14 +133,10 @@ class LurePartition:
         Performance output names z.
     excitation_index, channel_input_index, channel_output_index, output_index : tuple of int
         Positions of w and u in the system's inputs and of y and z in its outputs.
-    a : ndarray (n_x, n_x)
-        State matrix A.
-    b_w, b_u : ndarray (n_x, n_w), (n_x, n_u)
-        Input matrices of the excitation and of the channel inputs.
-    c_y, d_yw, d_yu : ndarray
-        Channel outputs: (n_u, n_x), (n_u, n_w), (n_u, n_u).
-    c_z, d_zw, d_zu : ndarray
-        Performance outputs: (n_z, n_x), (n_z, n_w), (n_z, n_u).
+    a, b_w, b_u : ndarray
+        State matrix A (n_x, n_x); input matrices of w (n_x, n_w) and of u (n_x, n_u).
+    c_y, d_yw, d_yu, c_z, d_zw, d_zu : ndarray
+        Channel outputs (n_u, n_x), (n_u, n_w), (n_u, n_u); performance outputs (n_z, ...).
     """
 
     excitation: tuple
@@ -208,23 +221,10 @@ def lure_partition(
     i_z = tuple(outs.index(n) for n in outputs)
     a, b, c, d = _abcd(system)
     return LurePartition(
-        excitation=excitation,
-        channels=channels,
-        outputs=outputs,
-        excitation_index=i_w,
-        channel_input_index=i_u,
-        channel_output_index=i_y,
-        output_index=i_z,
-        a=a,
-        b_w=b[:, list(i_w)],
-        b_u=b[:, list(i_u)],
-        c_y=c[list(i_y)],
-        d_yw=d[np.ix_(i_y, i_w)],
-        d_yu=d[np.ix_(i_y, i_u)],
-        c_z=c[list(i_z)],
-        d_zw=d[np.ix_(i_z, i_w)],
-        d_zu=d[np.ix_(i_z, i_u)],
-    )
+        excitation, channels, outputs, i_w, i_u, i_y, i_z, a, b[:, list(i_w)], b[:, list(i_u)],
+        c[list(i_y)], d[np.ix_(i_y, i_w)], d[np.ix_(i_y, i_u)],
+        c[list(i_z)], d[np.ix_(i_z, i_w)], d[np.ix_(i_z, i_u)],
+    )  # fmt: skip
 
 
 class LurePlant:
@@ -245,6 +245,8 @@ class LurePlant:
         Nonlinear channels; their ``input``/``output`` are signal names of the system.
     outputs : sequence of str
         Performance outputs to report.
+    elements : sequence of FrequencyElement
+        Linear elements closed at each harmonic by their complex gains (default none).
 
     Attributes
     ----------
@@ -274,8 +276,10 @@ class LurePlant:
         excitation: Mapping[str, int],
         channels: Sequence[Channel],
         outputs: Sequence[str],
+        elements: Sequence[FrequencyElement] = (),
     ):
         self.excitation = dict(excitation)
+        self.elements = tuple(elements)
         self.channels = list(channels)
         self.outputs = list(outputs)
         if isinstance(build, ct.StateSpace):
@@ -295,6 +299,12 @@ class LurePlant:
         self._iu = list(self.partition.channel_input_index)
         self._iy = list(self.partition.channel_output_index)
         self._iz = list(self.partition.output_index)
+        ins, outs = list(sys0.input_labels), list(sys0.output_labels)
+        try:
+            self._ie = [ins.index(e.input) for e in self.elements]
+            self._io = [outs.index(e.output) for e in self.elements]
+        except (AttributeError, ValueError):
+            raise ValueError(f"elements must be FrequencyElement on {ins}, {outs}") from None
         self._affine = None
         if self._build is not None:
             mats = [self._matrices(self._build(f)) for f in _REF]
@@ -345,6 +355,8 @@ class LurePlant:
         """
         omega = np.atleast_1d(np.asarray(omega, dtype=float)).ravel()
         g = self._evaluate(*self._stacked(omega), omega)
+        if self.elements:
+            g = self._close_elements(g, omega)
         s = 1j * omega
         wcol = np.einsum(
             "nyk,nk->ny",
@@ -357,6 +369,18 @@ class LurePlant:
             wcol[:, self._iz],
             g[:, self._iz][:, :, self._iu],
         )
+
+    def _close_elements(self, g, omega):
+        """The gains with the frequency elements closed (see the module's equation)."""
+        ge = np.stack([np.broadcast_to(e.gain(omega), omega.shape) for e in self.elements], -1)
+        gd = g[:, :, self._ie] * ge[:, None, :]  # g_E D
+        loop = np.eye(len(self.elements))[None] - gd[:, self._io, :]
+        if np.any(bad := ~np.all(np.isfinite(ge), axis=-1) | (np.linalg.det(loop) == 0)):
+            raise ValueError(
+                "a frequency element is not finite or its loop singular at "
+                f"{float(omega[np.flatnonzero(bad)[0]]) / (2 * math.pi):g} Hz"
+            )
+        return g + gd @ np.linalg.solve(loop, g[:, self._io, :])
 
     @staticmethod
     def _evaluate(a, b, c, d, omega):

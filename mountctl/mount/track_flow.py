@@ -1,0 +1,310 @@
+r"""Unsteady laminar (Womersley) flow in the inertia track: its exact impedance and a fit.
+
+Oscillating laminar flow in a circular duct of radius a = D_h / 2 and flow area A = A_t has the
+exact linear impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution)
+
+.. math::
+
+    Z(\omega) = \frac{i\omega\rho L}{A\,(1 - 2 J_1(ka) / (ka J_0(ka)))},\qquad
+    k = \sqrt{-i\omega/\nu}
+
+(1 - 2 J_1(ka) / (ka J_0(ka)) = -J_2(ka) / J_0(ka) by the recurrence, evaluated with the
+exponentially scaled Bessel functions ``jve``, so no overflow at large |k a|; below sigma = 16
+the power series of I_0 and I_2, exact at omega = 0). Its steady limit is Poiseuille's
+resistance 8 mu L / (A a^2) (f Re = 64) with the inertance (4/3) rho L / A; its high-frequency
+limit the plug-flow inertance rho L / A. In chamber coordinates (paper eq. 4) the fluid's force
+per chamber displacement is Z_f = i omega A_c^2 Z(omega); plug flow gives Z_f = -omega^2 M_e.
+
+Z depends on the design only through scalings: with R_0 = 8 mu L / (A a^2) and the dimensionless
+frequency sigma = omega a^2 / nu (the Womersley number squared), Z = R_0 zeta(i sigma) with
+
+.. math::
+
+    \zeta(\tilde s) = \frac{\tilde s\, I_0(\sqrt{\tilde s})}{8\, I_2(\sqrt{\tilde s})}
+    \approx 1 + \frac{\tilde s}{8} + \sum_{j=1}^{4} \frac{c_j \tilde s}{\tilde s + q_j}.
+
+The rational fit (right) keeps the steady resistance and the plug-flow mass exact and adds four
+Maxwell branches (passive: c_j, q_j > 0), four states in the time domain. It was fitted once,
+by least squares of the relative errors of the real and the imaginary part on 500 log-spaced
+points of sigma in [0.02, 6000] (30 random starts, then Lawson reweighting towards the
+minimax): both parts are within 0.94 % for every
+sigma <= 6000 (Womersley number <= 77; 0.1-200 Hz of the Table 3 mount is sigma = 0.79-1571).
+Every design uses the same constants.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+
+import numpy as np
+from scipy.special import jve
+
+from ..nonlinear.lure import FrequencyElement
+from .params import HydraulicMount
+
+__all__ = [
+    "FIT_POLES",
+    "FIT_RESIDUES",
+    "FIT_SIGMA_MAX",
+    "STOKES_REYNOLDS_LIMIT",
+    "add_fit_states",
+    "chamber_impedance",
+    "fit_impedance",
+    "impedance_ratios",
+    "stokes_reynolds_number",
+    "track_elements",
+    "track_impedance",
+    "womersley_number",
+]
+
+FIT_RESIDUES = (0.7219, 1.7286, 4.0, 11.8475)
+"""c_j of the rational fit of zeta (dimensionless)."""
+FIT_POLES = (30.6667, 168.3657, 909.4182, 5271.3475)
+"""q_j of the rational fit of zeta, in units of nu / a^2 (rad/s per (nu / a^2))."""
+FIT_SIGMA_MAX = 6000.0
+"""Largest dimensionless frequency omega a^2 / nu where the fit holds to 1 %."""
+STOKES_REYNOLDS_LIMIT = 500.0
+"""Stokes-layer Reynolds number U delta / nu above which the laminar solution is doubtful."""
+
+_SERIES_SIGMA = 16.0  # below: the power series of I_0 and I_2 (no cancellation, exact at 0)
+_SERIES_TERMS = 40
+
+
+def _check_omega(omega) -> np.ndarray:
+    w = np.asarray(omega, dtype=float)
+    bad = ~np.isfinite(w) | (w < 0)
+    if np.any(bad):
+        raise ValueError(f"omega must be finite and >= 0 rad/s, got {w[bad].ravel()[0]!r}")
+    return w
+
+
+def _check_mount(mount) -> HydraulicMount:
+    if not isinstance(mount, HydraulicMount):
+        raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
+    return mount
+
+
+def _zeta(sigma):
+    """Z / R_0 at the dimensionless frequency sigma = omega a^2 / nu (>= 0), complex."""
+    sigma = np.asarray(sigma, dtype=float)
+    out = np.empty(sigma.shape, complex)
+    small = sigma <= _SERIES_SIGMA
+    t = 0.25j * sigma[small]  # s~ / 4 with s~ = i sigma
+    num = np.zeros_like(t)
+    den = np.zeros_like(t)
+    term = np.ones_like(t)  # t^m / (m!)^2
+    for m in range(_SERIES_TERMS):
+        num += term
+        den += term / ((m + 1) * (m + 2))  # t^m / (m! (m + 2)!)
+        term = term * t / ((m + 1) ** 2)
+    out[small] = num / (2 * den)
+    big = ~small
+    z = np.sqrt(-1j * sigma[big])  # k a
+    out[big] = 1j * sigma[big] / (-8 * jve(2, z) / jve(0, z))
+    return out
+
+
+def womersley_number(mount: HydraulicMount, freq):
+    """Womersley number of the track, a sqrt(omega / nu), at ``freq`` (Hz).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (a = track_diameter / 2, nu = viscosity).
+    freq : float or array_like
+        Hz (>= 0).
+
+    Returns
+    -------
+    float or ndarray
+        Dimensionless.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> m = yim2002_mount()
+    >>> round(float(womersley_number(m, m.fluid_resonance_hz)), 2)
+    9.34
+    """
+    w = _check_omega(2 * math.pi * np.asarray(freq, dtype=float))
+    return 0.5 * _check_mount(mount).track_diameter * np.sqrt(w / mount.viscosity)
+
+
+def _scales(mount: HydraulicMount) -> tuple[float, float]:
+    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s)."""
+    a = 0.5 * mount.track_diameter
+    r0 = 8 * mount.density * mount.viscosity * mount.track_length / (mount.track_area * a * a)
+    return r0, a * a / mount.viscosity
+
+
+def track_impedance(mount: HydraulicMount, omega):
+    """Exact impedance Z(omega) of oscillating laminar flow in the track, Pa s/m^3.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (track length, area and hydraulic diameter, fluid).
+    omega : float or array_like
+        Angular frequency, rad/s (>= 0; 0 gives Poiseuille's resistance).
+
+    Returns
+    -------
+    complex ndarray
+        Pressure drop per volume flow, shaped as ``omega``.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> m = yim2002_mount()
+    >>> r0 = 8 * m.density * m.viscosity * m.track_length / (m.track_area * 0.0015**2)
+    >>> bool(abs(track_impedance(m, 0.0) / r0 - 1) < 1e-14)
+    True
+    """
+    w = _check_omega(omega)
+    r0, tau = _scales(_check_mount(mount))
+    return r0 * _zeta(w * tau)
+
+
+def fit_impedance(mount: HydraulicMount, omega):
+    """The rational fit of :func:`track_impedance` (the time-domain model), Pa s/m^3.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    omega : float or array_like
+        Angular frequency, rad/s (>= 0).
+
+    Returns
+    -------
+    complex ndarray
+        R_0 (1 + s~/8 + sum_j c_j s~ / (s~ + q_j)), s~ = i omega a^2 / nu.
+    """
+    w = _check_omega(omega)
+    r0, tau = _scales(_check_mount(mount))
+    s = 1j * w * tau
+    return r0 * (
+        1 + s / 8 + sum(c * s / (s + q) for c, q in zip(FIT_RESIDUES, FIT_POLES, strict=True))
+    )
+
+
+def chamber_impedance(mount: HydraulicMount, omega):
+    """Z_f = i omega A_c^2 Z(omega): the fluid's force per chamber displacement, N/m.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    omega : float or array_like
+        Angular frequency, rad/s (>= 0).
+
+    Returns
+    -------
+    complex ndarray
+        N/m; plug flow would give -omega^2 M_e.
+    """
+    w = _check_omega(omega)
+    return 1j * w * mount.chamber_area**2 * track_impedance(mount, w)
+
+
+def impedance_ratios(womersley):
+    """Resistance and inertance of the exact impedance against their steady values.
+
+    Parameters
+    ----------
+    womersley : float or array_like
+        Womersley number a sqrt(omega / nu) (>= 0).
+
+    Returns
+    -------
+    resistance, inertance : ndarray
+        Re Z / (8 mu L / (A a^2)) (1 at 0) and (Im Z / omega) / (rho L / A) (4/3 at 0, 1 at
+        infinity).
+    """
+    wo = _check_omega(womersley)
+    sigma = wo * wo
+    zeta = _zeta(sigma)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inertance = np.where(sigma > 0, 8 * zeta.imag / np.where(sigma > 0, sigma, 1), 4 / 3)
+    return zeta.real, inertance
+
+
+def stokes_reynolds_number(mount: HydraulicMount, chamber_velocity, freq):
+    """Stokes-layer Reynolds number U delta / nu, delta = sqrt(2 nu / omega).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    chamber_velocity : float or array_like
+        Chamber velocity amplitude |v_c|, m/s (the track velocity is U = (A_c/A_t) |v_c|).
+    freq : float or array_like
+        Hz (> 0).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless; the laminar solution holds below about :data:`STOKES_REYNOLDS_LIMIT`.
+    """
+    f = np.asarray(freq, dtype=float)
+    if np.any(~np.isfinite(f) | (f <= 0)):
+        raise ValueError(f"freq must be finite and positive, got {f!r} Hz")
+    u = _check_mount(mount).area_ratio * np.abs(np.asarray(chamber_velocity, dtype=float))
+    delta = np.sqrt(mount.viscosity / (math.pi * f))  # sqrt(2 nu / omega)
+    return u * delta / mount.viscosity
+
+
+def _excess_gain(mount: HydraulicMount, omega):
+    """A_c^2 Z(omega) - i omega M_e: the track force per chamber velocity beyond the plug mass."""
+    w = np.asarray(omega, dtype=float)
+    return mount.chamber_area**2 * track_impedance(mount, w) - 1j * w * mount.equivalent_fluid_mass
+
+
+def track_elements(mount: HydraulicMount, name: str | None = None) -> list[FrequencyElement]:
+    """Frequency elements of an unsteady track on the open block's ``f_track``/``v_chamber``.
+
+    The open block carries the plug-flow mass M_e; the element adds A_c^2 Z - i omega M_e
+    (N s/m) at every harmonic, so the linear part holds the exact impedance.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount; none for ``track_flow="quasi_steady"``.
+    name : str, optional
+        The mount block's name in an interconnection (signals ``f_track_<name>``, ...).
+
+    Returns
+    -------
+    list of FrequencyElement
+    """
+    if _check_mount(mount).track_flow != "unsteady":
+        return []
+    sfx = "" if name is None else f"_{name}"
+    return [FrequencyElement(f"f_track{sfx}", f"v_chamber{sfx}", partial(_excess_gain, mount))]
+
+
+def add_fit_states(asm, mount: HydraulicMount) -> None:
+    """Add the rational fit's four states to a hydraulic block being assembled.
+
+    Each state w_j (m, the chamber displacement filtered at q_j nu / a^2) obeys
+    w_j' = v_c - (q_j / tau) w_j, and the fluid feels the extra track force
+    A_c^2 R_0 [(1 + sum c_j) v_c - sum c_j (q_j / tau) w_j] (N), tau = a^2 / nu.
+
+    Parameters
+    ----------
+    asm : blocks._Assembler
+        The block's assembler, with the states ``x_chamber`` and ``v_chamber``.
+    mount : HydraulicMount
+        The mount.
+    """
+    r0, tau = _scales(mount)
+    gain = mount.chamber_area**2 * r0 / mount.equivalent_fluid_mass  # 1/s
+    acc = asm.deriv("v_chamber")
+    key_v = ("x", "v_chamber")
+    acc[key_v] = acc.get(key_v, 0.0) - gain * (1 + sum(FIT_RESIDUES))
+    for j, (c, q) in enumerate(zip(FIT_RESIDUES, FIT_POLES, strict=True)):
+        state = f"x_track_fit{j}"
+        asm.add_state(state)
+        asm.deriv(state).update({key_v: 1.0, ("x", state): -q / tau})
+        acc[("x", state)] = gain * c * q / tau
