@@ -24,6 +24,7 @@ from mountctl.mount.track_flow import (
     chamber_impedance,
     fit_impedance,
     impedance_ratios,
+    laminar_breakdown,
     stokes_reynolds_number,
     track_impedance,
     womersley_number,
@@ -230,3 +231,15 @@ def test_study_quick():
     assert all(math.isfinite(v) for v in out.values())
     text = "\n".join(study.report(res))
     assert all(name in text for name in study.FIGURES)
+
+
+def test_laminar_breakdown_flags():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        res = dynamic_stiffness(UNSTEADY, [3.0, 11.0], amplitude=[1e-5, 2e-3])
+    flags = laminar_breakdown(res)
+    v_c = abs(res.chamber_gain[1, 1]) * 2e-3 * 2 * math.pi * 11.0
+    u, delta = QUASI.area_ratio * v_c, math.sqrt(QUASI.viscosity / (math.pi * 11.0))
+    assert flags[1, 1] == (u * delta / QUASI.viscosity > 500)
+    assert flags[1, 1] and not flags[0].any()
+    assert not laminar_breakdown(dynamic_stiffness(UNSTEADY, [11.0])).any()

@@ -52,6 +52,7 @@ __all__ = [
     "chamber_impedance",
     "fit_impedance",
     "impedance_ratios",
+    "laminar_breakdown",
     "stokes_reynolds_number",
     "track_elements",
     "track_impedance",
@@ -253,6 +254,28 @@ def stokes_reynolds_number(mount: HydraulicMount, chamber_velocity, freq):
     u = _check_mount(mount).area_ratio * np.abs(np.asarray(chamber_velocity, dtype=float))
     delta = np.sqrt(mount.viscosity / (math.pi * f))  # sqrt(2 nu / omega)
     return u * delta / mount.viscosity
+
+
+def laminar_breakdown(result) -> np.ndarray:
+    """Points of a dynamic-stiffness result beyond the laminar solution's validity.
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult
+        Of a hydraulic mount (amplitudes X in m, chamber gains X_c / X, frequencies in Hz).
+
+    Returns
+    -------
+    ndarray of bool, (n_amplitude, n_freq)
+        True where the Stokes-layer Reynolds number of the first harmonic, with
+        |v_c| = |X_c / X| X omega, exceeds :data:`STOKES_REYNOLDS_LIMIT` (never for a linear
+        result, whose amplitude is zero).
+    """
+    f = np.asarray(result.freq, dtype=float)
+    v_c = np.abs(result.chamber_gain) * np.asarray(result.amplitude)[:, None] * 2 * math.pi * f
+    with np.errstate(invalid="ignore"):
+        re = stokes_reynolds_number(result.mount, v_c, np.where(f > 0, f, 1.0)[None, :])
+    return re > STOKES_REYNOLDS_LIMIT
 
 
 def _excess_gain(mount: HydraulicMount, omega):

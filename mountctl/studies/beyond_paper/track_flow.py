@@ -26,6 +26,7 @@ from ...mount.stiffness import dynamic_stiffness
 from ...mount.track_flow import (
     STOKES_REYNOLDS_LIMIT,
     impedance_ratios,
+    laminar_breakdown,
     stokes_reynolds_number,
     womersley_number,
 )
@@ -316,7 +317,7 @@ def report(result: TrackFlowStudyResult) -> list[str]:
         pk = [r.loss_angle[j].max() for r in result.nonlinear]
         rows.append(f"| {a * 1e3:g} mm | {pk[0]:.1f} deg | {pk[1]:.1f} deg |")
     re_max = float(result.stokes_reynolds.max())
-    flags = result.stokes_reynolds > STOKES_REYNOLDS_LIMIT
+    flags = laminar_breakdown(result.nonlinear[1])
     n_flag = int(flags.sum())
     flagged = ", ".join(
         f"{a * 1e3:g}" for a, f in zip(AMPLITUDES, flags.any(axis=1), strict=True) if f
