@@ -243,3 +243,11 @@ def test_laminar_breakdown_flags():
     assert flags[1, 1] == (u * delta / QUASI.viscosity > 500)
     assert flags[1, 1] and not flags[0].any()
     assert not laminar_breakdown(dynamic_stiffness(UNSTEADY, [11.0])).any()
+
+
+def test_causal_linear_stiffness_is_the_blocks():
+    f = np.array([3.0, 10.0, 40.0])
+    lin = dynamic_stiffness(UNSTEADY, f, rubber="elastic").complex[0]
+    block = hydraulic_mount(UNSTEADY, rubber="elastic", base="fixed")
+    k_block = ct.frequency_response(block, 2 * np.pi * f).complex[1, 0]
+    assert np.allclose(lin, k_block, rtol=1e-10)

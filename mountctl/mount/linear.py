@@ -12,8 +12,9 @@ linear track damping c_t (chamber coordinates):
 
 so that K*(0) = K_m^* and K*(omega -> infinity) = K_m^* + K_b^*. With
 ``track_flow="unsteady"`` the plug flow's -omega^2 M_e is the exact Womersley impedance
-Z_f = i omega A_c^2 Z(omega) (:func:`mountctl.mount.track_flow.chamber_impedance`), and c_t the
-track damping beyond it (zero in the small-amplitude limit, where Z carries the laminar loss).
+Z_f = i omega A_c^2 Z(omega) (:func:`mountctl.mount.track_flow.chamber_impedance`; with a
+causal rubber its rational fit, as in the blocks), and c_t the track damping beyond it (zero in
+the small-amplitude limit, where Z carries the laminar loss).
 """
 
 from __future__ import annotations
@@ -89,7 +90,8 @@ def linear_two_port_omega(
     c = track_damping(mount, track)
     kb = rubber_stiffness(mount.k_bulge, mount.eta_bulge, omega, rubber, reference_frequency)
     if mount.track_flow == "unsteady":
-        zf = chamber_impedance(mount, omega) + 1j * omega * c
+        # exact with the exact rubber; a causal rubber gives the blocks' K* (the fit)
+        zf = chamber_impedance(mount, omega, fit=rubber != "hysteretic") + 1j * omega * c
     else:
         zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
     dec = mount.decoupler

@@ -27,9 +27,8 @@ The rational fit (right) keeps the steady resistance and the plug-flow mass exac
 Maxwell branches (passive: c_j, q_j > 0), four states in the time domain. It was fitted once,
 by least squares of the relative errors of the real and the imaginary part on 500 log-spaced
 points of sigma in [0.02, 6000] (30 random starts, then Lawson reweighting towards the
-minimax): both parts are within 0.94 % for every
-sigma <= 6000 (Womersley number <= 77; 0.1-200 Hz of the Table 3 mount is sigma = 0.79-1571).
-Every design uses the same constants.
+minimax): both parts are within 0.94 % for every sigma <= 6000 (Womersley number <= 77;
+0.1-200 Hz of the Table 3 mount is sigma = 0.79-1571). Every design uses the same constants.
 """
 
 from __future__ import annotations
@@ -190,7 +189,7 @@ def fit_impedance(mount: HydraulicMount, omega):
     )
 
 
-def chamber_impedance(mount: HydraulicMount, omega):
+def chamber_impedance(mount: HydraulicMount, omega, *, fit: bool = False):
     """Z_f = i omega A_c^2 Z(omega): the fluid's force per chamber displacement, N/m.
 
     Parameters
@@ -199,6 +198,9 @@ def chamber_impedance(mount: HydraulicMount, omega):
         The mount.
     omega : float or array_like
         Angular frequency, rad/s (>= 0).
+    fit : bool
+        Use the rational fit (:func:`fit_impedance`, the blocks' time-domain model) instead
+        of the exact impedance.
 
     Returns
     -------
@@ -206,7 +208,8 @@ def chamber_impedance(mount: HydraulicMount, omega):
         N/m; plug flow would give -omega^2 M_e.
     """
     w = _check_omega(omega)
-    return 1j * w * mount.chamber_area**2 * track_impedance(mount, w)
+    z = fit_impedance(mount, w) if fit else track_impedance(mount, w)
+    return 1j * w * mount.chamber_area**2 * z
 
 
 def impedance_ratios(womersley):
