@@ -13,6 +13,7 @@ import warnings
 import control as ct
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from mountctl.mount.blocks import hydraulic_mount
 from mountctl.mount.channels import nonlinear_channels
@@ -30,7 +31,7 @@ from mountctl.mount.track_flow import (
     womersley_number,
 )
 from mountctl.nonlinear.harmonic_balance import solve_periodic
-from mountctl.nonlinear.lure import Channel, FrequencyElement, LurePlant
+from mountctl.nonlinear.lure import Channel, FrequencyElement, LurePlant, lure_partition
 from mountctl.studies.beyond_paper import track_flow as study
 from mountctl.warnings import CavitationWarning
 
@@ -251,3 +252,43 @@ def test_causal_linear_stiffness_is_the_blocks():
     block = hydraulic_mount(UNSTEADY, rubber="elastic", base="fixed")
     k_block = ct.frequency_response(block, 2 * np.pi * f).complex[1, 0]
     assert np.allclose(lin, k_block, rtol=1e-10)
+
+
+@pytest.mark.slow
+def test_time_integration_of_the_fit_block_against_the_balance():
+    # brute force: the fit block with the nonlinear law integrated over 20 periods (elastic
+    # rubber, so both sides have the same linear part), its last period's first harmonic
+    # against the balance of the same block (to the integration's accuracy) and of the exact
+    # impedance (to the fit's)
+    mount = dataclasses.replace(UNSTEADY, eta_rubber=0.0, eta_bulge=0.0)
+    f, x = 10.0, 1e-3
+    w = 2 * np.pi * f
+    block = hydraulic_mount(mount, track="open", rubber="elastic", base="fixed")
+    chans = nonlinear_channels(mount)
+    part = lure_partition(block, excitation=["x_top", "v_top"], channels=chans, outputs=["f_base"])
+    law = chans[0].law
+
+    def rhs(t, s):
+        exc = np.array([x * np.sin(w * t), x * w * np.cos(w * t)])
+        u = law(part.c_y @ s + part.d_yw @ exc)
+        return part.a @ s + part.b_w @ exc + part.b_u @ np.atleast_1d(u)
+
+    n_per, n = 20, 256
+    t_end = n_per / f
+    t = t_end - 1 / f + np.arange(n) / (n * f)
+    sol = solve_ivp(rhs, (0, t_end), np.zeros(part.a.shape[0]), t_eval=t, rtol=1e-10,
+                    atol=1e-14, method="DOP853")  # fmt: skip
+    exc = np.vstack([x * np.sin(w * t), x * w * np.cos(w * t)])
+    u = law(part.c_y @ sol.y + part.d_yw @ exc)
+    force = part.c_z @ sol.y + part.d_zw @ exc + part.d_zu @ np.atleast_2d(u)
+    k_time = 2 * np.mean(force[0] * np.exp(-1j * w * t)) / (-1j * x)
+    fit_plant = LurePlant(block, excitation={"x_top": 0, "v_top": 1}, channels=chans,
+                          outputs=["f_base"])  # fmt: skip
+    forcing = np.zeros((1, 1, 2), complex)
+    forcing[..., 1] = -1j * x
+    k_fit = solve_periodic(fit_plant, [f], forcing, 11).z[0, 0, 1, 0] / (-1j * x)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        k_exact = dynamic_stiffness(mount, [f], amplitude=x, harmonics=11).complex[0, 0]
+    assert abs(k_time / k_fit - 1) < 1e-4
+    assert abs(k_time / k_exact - 1) < 0.01
