@@ -8,7 +8,7 @@ to :meth:`Context.publish`, which saves the figures, adds the headline numbers t
 ``summary.json`` (dotted keys become nested objects) and appends the sections of ``report.md``.
 
 >>> [a.name for a in analyses()]
-['rubber_fe', 'linear_mount', 'nonlinear_mount', 'powertrain', 'vehicle']
+['rubber_fe', 'linear_mount', 'nonlinear_mount', 'powertrain', 'vehicle', 'beyond_paper']
 """
 
 from __future__ import annotations

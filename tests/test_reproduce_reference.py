@@ -61,6 +61,7 @@ import pytest
 from mountctl import cli
 from mountctl.powertrain import modes, yim2002_powertrain
 from mountctl.registry import run_all
+from mountctl.studies import beyond_paper
 
 REFERENCE = json.loads(
     (pathlib.Path(__file__).parent / "data" / "reference_summary_quick.json").read_text()
@@ -223,10 +224,13 @@ def test_full_quick_reproduction_matches_the_reference(tmp_path):
     assert cli.main(["reproduce", "--out", str(tmp_path), "--quick"]) == 0
     plt.close("all")
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert set(summary) - {"meta"} == set(REFERENCE)  # meta: versions, date, wall time
+    # meta: versions, date, wall time; beyond_paper: the models beyond the paper (no reference)
+    assert set(summary) - {"meta", "beyond_paper"} == set(REFERENCE)
     bad = _differences(summary, STUDIES)
     assert not bad, "\n".join(bad)
+    assert set(summary["beyond_paper"]) == {"cavitation", "track_flow", "engine_torque"}
     want = {f for _, figures in STUDIES.values() for f in figures}
+    want |= set(beyond_paper.FIGURES)
     assert {p.name for p in tmp_path.glob("*.png")} == want
     # the paper's conclusion (Figs. 9-10): lower engine and body accelerations
     v = summary["vehicle"]
