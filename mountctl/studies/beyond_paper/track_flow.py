@@ -344,8 +344,8 @@ def report(result: TrackFlowStudyResult) -> list[str]:
         eng.append(f"| {lab} | {heads[0][key] * scale:{fmt}} | {heads[1][key] * scale:{fmt}} |")
     engine = (
         "### Figs. 5-6 both ways\n\n" + "\n".join(eng) + "\n\n"
-        "The engine runs use the one-term balance; the unsteady track enters through the block's "
-        "four-state rational fit of the impedance (within 1 %).\n\n"
+        "The engine runs use the one-term balance; the unsteady track enters with its exact "
+        "impedance at the excitation frequency.\n\n"
         + figure_markdown("beyond_track_flow_engine.png", FIGURES["beyond_track_flow_engine.png"])
     )
     return [intro, stiff, engine]
