@@ -2,12 +2,15 @@
 
 :mod:`~mountctl.mount.params` (frozen parameter sets) and :mod:`~mountctl.mount.presets`
 (the paper's Tables 2-3), the laws (:mod:`~mountctl.mount.rubber`,
-:mod:`~mountctl.mount.friction`, :mod:`~mountctl.mount.laws`), the python-control blocks
+:mod:`~mountctl.mount.friction`, :mod:`~mountctl.mount.laws`; beyond the paper, the chamber's
+vapour-pressure floor :mod:`~mountctl.mount.cavitation` and the track's Womersley impedance
+:mod:`~mountctl.mount.track_flow`), the python-control blocks
 (:mod:`~mountctl.mount.blocks`) and their nonlinear channels (:mod:`~mountctl.mount.channels`),
 the exact linear response (:mod:`~mountctl.mount.linear`) and the transfer functions K*(s) and
 T(s) (:mod:`~mountctl.mount.transfer`), the dynamic stiffness, linear or by
 harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
-(:mod:`~mountctl.mount.engine`), the results and their plots.
+(:mod:`~mountctl.mount.engine`, its excitation :mod:`~mountctl.mount.crank_train`), the results
+and their plots.
 
 >>> from mountctl import mount
 >>> m = mount.presets.yim2002_mount()
@@ -16,7 +19,7 @@ harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
 (True, 'churchill')
 """
 
-from . import friction, laws, presets, rubber
+from . import cavitation, crank_train, friction, laws, presets, rubber, track_flow
 from .blocks import hydraulic_mount, mount_block, rubber_mount
 from .channels import block_channels, mount_plant, nonlinear_channels
 from .engine import engine_on_mount, engine_plant, engine_response, shaking_force_harmonics
@@ -51,6 +54,8 @@ __all__ = [
     "TransmissibilityResult",
     "block_channels",
     "cage_force",
+    "cavitation",
+    "crank_train",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
     "engine_on_mount",
@@ -75,6 +80,7 @@ __all__ = [
     "shaking_force_harmonics",
     "stiffness_tf",
     "track_damping",
+    "track_flow",
     "track_velocity_for_damping",
     "transmissibility",
     "transmissibility_plot",

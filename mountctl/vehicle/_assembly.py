@@ -20,7 +20,7 @@ from ..mount.params import HydraulicMount, RubberMount
 __all__: list[str] = []
 
 _TRACK_INPUT = "f_track"  # the track channel's block input, present on every open mount
-_CHANNEL_INPUTS = (_TRACK_INPUT, "f_cage")  # block inputs of the open channels
+_CHANNEL_INPUTS = (_TRACK_INPUT, "f_cage", "dp_cavitation")  # block inputs of open channels
 
 
 def crank_axis_block(axis, *, name: str = "crank") -> ct.StateSpace:
