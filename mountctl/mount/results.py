@@ -13,6 +13,7 @@ from ..nonlinear.harmonic_balance import HBOptions
 from ._result_base import _friction, _Result, frd, span, write_csv
 from .params import Engine, HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
+from .track_flow import laminar_breakdown
 
 __all__ = [
     "DynamicStiffnessResult",
@@ -157,10 +158,23 @@ class DynamicStiffnessResult(_Result):
             return np.zeros(self.stiffness.shape, dtype=bool)
         return cavitating(self, self.stiffness.shape)
 
+    @property
+    def laminar_breakdown(self) -> np.ndarray:
+        """Where an unsteady track's laminar solution is doubtful (Stokes-layer Reynolds number
+        over :data:`mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`; see
+        :func:`~mountctl.mount.track_flow.laminar_breakdown`); all False for a quasi-steady
+        track, which makes no laminar assumption."""
+        m = self.mount
+        if not isinstance(m, HydraulicMount) or m.track_flow != "unsteady":
+            return np.zeros(self.stiffness.shape, dtype=bool)
+        return laminar_breakdown(self)
+
     _plotter = staticmethod(dynamic_stiffness_plot)
 
     def _summary(self):
         cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
+        if isinstance(self.mount, HydraulicMount) and self.mount.track_flow == "unsteady":
+            cav.append(f"points beyond the laminar track flow {self.laminar_breakdown.sum()}")
         return [
             f"{type(self.mount).__name__}, method={self.method!r}, harmonics={self.harmonics}, "
             f"rubber={self.rubber!r}, track={self.track!r}",
