@@ -25,7 +25,7 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
-from .laws import cage_small_signal_stiffness, track_damping
+from .laws import TRACK_ARGUMENTS, cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
 
@@ -276,7 +276,7 @@ def hydraulic_mount(
             params,
             track,
             chamber_amplitude=chamber_amplitude,
-            frequency=frequency,
+            frequency=frequency if "frequency" in TRACK_ARGUMENTS.get(track, ()) else None,
             amplitude=amplitude,
         )
     )

@@ -217,6 +217,13 @@ def _describing(mount: HydraulicMount, v_amp):
     return first_harmonic_gain(partial(loss_force, mount), v_amp, _N_QUAD)
 
 
+# the operating-point arguments of track_damping that each method reads (the others: none)
+TRACK_ARGUMENTS = {
+    "equivalent": ("chamber_amplitude", "frequency"),
+    "harmonic_balance": ("amplitude", "frequency"),
+}
+
+
 def track_damping(
     mount: HydraulicMount,
     method="small_amplitude",
@@ -226,6 +233,8 @@ def track_damping(
     amplitude: float | None = None,
 ) -> float:
     """Linear track damping in chamber coordinates, N s/m: the one linearization of the track.
+
+    An operating-point argument that the method does not read is an error, never ignored.
 
     Parameters
     ----------
@@ -247,6 +256,17 @@ def track_damping(
     amplitude : float
         Top displacement amplitude X (m), for ``"harmonic_balance"``.
     """
+    given = zip(
+        ("chamber_amplitude", "frequency", "amplitude"),
+        (chamber_amplitude, frequency, amplitude),
+        strict=True,
+    )
+    uses = TRACK_ARGUMENTS.get(method, ()) if isinstance(method, str) else ()
+    for name in [k for k, v in given if v is not None and k not in uses]:
+        if isinstance(method, numbers.Real) or method in TRACK_DAMPING_METHODS:
+            raise ValueError(
+                f"{name} is not used by track damping method {method!r}: leave it out"
+            )
     if isinstance(method, numbers.Real) and not isinstance(method, bool | np.bool_):
         if not math.isfinite(method) or method < 0:
             raise ValueError(f"track damping must be finite and non-negative, got {method!r}")

@@ -214,10 +214,23 @@ def _solve_aft(plant, r, g_yu, ks, n_samp, opts, method="batched"):
 
 
 def _solve_rootfinder(plant, x0, scale, rcoef, g_sel, ks, n_s, span, opts):
-    """The per-point CasADi rootfinder, mapped over threads, with the continuation retry."""
+    """The per-point CasADi rootfinder, mapped over threads, with the continuation retry.
+
+    The rootfinder is silent: CasADi would print a warning for every evaluation that meets a
+    NaN (a diverging Newton step overflows the law) to the process's stderr, so a quiet twin
+    of the cached one is wrapped around the same residual (cheap: the residual and its
+    Jacobian are shared) with ``show_eval_warnings`` off. A failed point keeps its residual
+    (which the caller turns into its one error naming the point) and is returned at zero.
+    """
+    import casadi as ca  # heavy; loaded with the solver
+
     nc = plant.n_channels
     keys = tuple(_law_key(c.law) for c in plant.channels)
-    rf, resf = _aft_solver(keys, ks, n_s, opts.tol, opts.max_iter, span)
+    _, resf = _aft_solver(keys, ks, n_s, opts.tol, opts.max_iter, span)
+    quiet = {"abstol": opts.tol, "max_iter": opts.max_iter, "error_on_fail": False}
+    quiet.update(show_eval_warnings=False, verbose=False, print_time=False)
+    with _BUILD_LOCK:  # CasADi's symbolic layer is not thread-safe
+        rf = ca.rootfinder("hb", "newton", resf, quiet)
     npts, n_f = x0.shape[0], g_sel.shape[0]
     n_a = npts // n_f
     gr = np.moveaxis(g_sel.real, 2, 3).reshape(n_f, -1)  # column-major nc x nc per k
@@ -243,6 +256,9 @@ def _solve_rootfinder(plant, x0, scale, rcoef, g_sel, ks, n_s, span, opts):
             x[:, j], resid[j] = _continuation(rf, resf, x0[:, j], p[:, j], nc, steps)
             if resid[j] <= tol_ok:
                 break
+    # a failed point's unknowns mean nothing and may be huge (the law of them would overflow):
+    # it is returned at rest, its residual tells the caller that it failed
+    x[:, ~(resid <= tol_ok)] = 0.0
     return x.T, resid
 
 
