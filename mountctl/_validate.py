@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import numbers
 import warnings
+from collections.abc import Mapping
 from dataclasses import fields
 
 import numpy as np
@@ -288,3 +289,51 @@ def inertia_tensor(name: str, value, size: int = 3) -> np.ndarray:
             f"{np.round(p, 6).tolist()} kg m^2 violate I1 + I2 >= I3"
         )
     return j
+
+
+def finite_output(value, name: str, points=()):
+    """Return ``value`` if it is finite everywhere; else raise ``ValueError`` naming the first
+    point where it is not (an overflow or 0/0 that would otherwise pass on as NaN or inf).
+
+    Parameters
+    ----------
+    value : array_like or mapping of str to array_like
+        A computed output, real or complex; a mapping (e.g. a simulation's outputs by signal
+        name) is checked entry by entry.
+    name : str
+        What the output is, for the message (e.g. ``"transmitted force"``).
+    points : str or sequence of (str, array_like, str)
+        Where it was computed: a description of the one point (a string), or one
+        ``(label, values, unit)`` per leading axis of ``value``, e.g.
+        ``[("rpm", rpm, "rev/min")]`` (or names, e.g. ``("state", labels, "")``), so that the
+        message gives the point's coordinates.
+
+    Returns
+    -------
+    The ``value`` unchanged.
+    """
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            finite_output(item, f"{name} {key!r}", points)
+        return value
+    a = np.asarray(value)
+    if a.dtype.kind not in "fc" or np.all(np.isfinite(a)):
+        return value
+    idx = np.unravel_index(int(np.flatnonzero(~np.isfinite(a))[0]), a.shape) if a.ndim else ()
+    if isinstance(points, str):
+        where = [points] if points else []
+    else:
+        where = [
+            f"{label} = {_point(np.ravel(np.asarray(values, dtype=object))[i])} {unit}".rstrip()
+            for (label, values, unit), i in zip(points, idx, strict=False)
+        ]
+    if len(idx) > (0 if isinstance(points, str) else len(where)):
+        where.append(f"index {list(map(int, idx))}")
+    raise ValueError(
+        f"{name} is not finite ({a[idx].item()!r}) at {', '.join(where) or 'these inputs'}: "
+        "the computation overflows there (or divides 0 by 0) in double precision"
+    )
+
+
+def _point(value) -> str:
+    return f"{float(value):g}" if isinstance(value, numbers.Real) else str(value)

@@ -46,7 +46,7 @@ from functools import lru_cache
 import control as ct
 import numpy as np
 
-from ._validate import frequency_grid
+from ._validate import finite_output, finite_values, frequency_grid
 
 __all__ = [
     "WEIGHTINGS",
@@ -177,20 +177,30 @@ def weighting_magnitude(name: str, freq) -> np.ndarray:
     """
     f = frequency_grid(freq)
     w = weighting(name)
-    resp = ct.frequency_response(w, 2 * math.pi * f).complex
-    return np.abs(np.asarray(resp).reshape(f.shape))
+    with np.errstate(all="ignore"):
+        mag = np.abs(np.asarray(w(2j * math.pi * f, warn_infinite=False)).ravel())
+        # far above the band the polynomials overflow (or their ratio underflows to 0 too
+        # early): there the factored form, k prod|s - z| / prod|s - p|, in logarithms
+        den = np.asarray(w.den[0][0], dtype=float)
+        reach = (den.size - 1) * np.log10(2 * math.pi * np.maximum(f, 1e-300))
+        far = ~np.isfinite(mag) | (reach + np.log10(np.abs(den).max()) > 250)
+        if far.any():
+            s = 2j * math.pi * f[far, None]
+            k = abs(w.num[0][0][0] / w.den[0][0][0])
+            log = np.log(np.abs(s - w.zeros())).sum(-1) - np.log(np.abs(s - w.poles())).sum(-1)
+            mag[far] = k * np.exp(log)
+    return finite_output(mag, f"the {name} weighting", [("freq", f, "Hz")])
 
 
 def _time_grid(time, signal):
-    t = np.asarray(time, dtype=float)
-    x = np.asarray(signal, dtype=float)
+    t = finite_values(time, "time", "s")
+    x = finite_values(signal, "signal", "(its units)")
     if t.ndim != 1 or t.size < 2:
         raise ValueError("time must be a 1-D array of at least two points (s)")
     if x.shape != t.shape:
         raise ValueError(f"signal must have the shape of time {t.shape}, got {x.shape}")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
-        raise ValueError("time and signal must be finite")
-    dt = np.diff(t)
+    with np.errstate(over="ignore"):
+        dt = finite_output(np.diff(t), "the time step", [("time", t, "s")])
     if np.any(dt <= 0):
         raise ValueError("time must be strictly increasing")
     if np.ptp(dt) > 1e-6 * dt.mean():
@@ -220,7 +230,9 @@ def weighted_signal(time, signal, name: str) -> np.ndarray:
     """
     t, x = _time_grid(time, signal)
     w = ct.ss(weighting(name))
-    return np.asarray(ct.forced_response(w, t - t[0], x).outputs).ravel()
+    with np.errstate(over="ignore", invalid="ignore"):  # a step beyond double precision
+        out = np.asarray(ct.forced_response(w, t - t[0], x).outputs).ravel()
+    return finite_output(out, f"the {name}-weighted signal", [("time", t, "s")])
 
 
 def rms(time, signal, *, transient: float = 0.0) -> float:
@@ -243,7 +255,8 @@ def rms(time, signal, *, transient: float = 0.0) -> float:
     keep = t >= t[0] + transient
     if keep.sum() < 2:
         raise ValueError(f"transient = {transient!r} s leaves fewer than two samples")
-    return float(np.sqrt(np.mean(x[keep] ** 2)))
+    peak = np.abs(x[keep]).max()  # scaled, so that squares of large signals do not overflow
+    return float(peak * np.sqrt(np.mean((x[keep] / peak) ** 2))) if peak > 0 else 0.0
 
 
 def weighted_rms(time, signal, name: str = "Wk", *, transient: float = 0.0) -> float:
@@ -292,12 +305,15 @@ def weighted_rms_psd(freq, psd, name: str = "Wk") -> float:
     float
     """
     f = frequency_grid(freq)
-    s = np.asarray(psd, dtype=float)
+    s = finite_values(psd, "psd", "(m/s^2)^2/Hz")
     if s.shape != f.shape:
         raise ValueError(f"psd must have the shape of freq {f.shape}, got {s.shape}")
-    if np.any(~np.isfinite(s)) or np.any(s < 0):
-        raise ValueError("psd must be finite and non-negative")
+    if np.any(s < 0):
+        raise ValueError(f"psd must be non-negative, got {s[s < 0][0]!r} (m/s^2)^2/Hz")
     if f.size < 2 or np.any(np.diff(f) <= 0):
         raise ValueError("freq must be strictly increasing with at least two points")
     w2 = weighting_magnitude(name, f) ** 2
-    return float(np.sqrt(np.trapezoid(w2 * s, f)))
+    peak = s.max() if s.max() > 0 else 1.0  # scaled, so that large spectra do not overflow
+    with np.errstate(over="ignore"):
+        out = math.sqrt(peak) * np.sqrt(np.trapezoid(w2 * (s / peak), f))
+    return float(finite_output(out, f"the {name}-weighted RMS", f"freq {f[0]:g} to {f[-1]:g} Hz"))

@@ -188,6 +188,42 @@ CASES = [
     ("axle_delay speed negative", lambda: road.axle_delay(2.5, -1.0), "speed"),
     # comfort
     ("weighting unknown", lambda: comfort.weighting("nosuch"), "weighting"),
+    ("rms signal nan", lambda: comfort.rms([0.0, 1.0], [1.0, NAN]), "signal[1]"),
+    ("rms time overflow", lambda: comfort.rms([-1.7e308, 1.7e308], [1.0, 1.0]), "time"),
+    ("weighted psd negative", lambda: comfort.weighted_rms_psd([1.0, 2.0], [1.0, -1.0]), "psd"),
+    # operating-point arguments a track damping method would ignore
+    (
+        "track paper frequency",
+        lambda: mountctl.track_damping(M, "paper", frequency=10.0),
+        "frequency",
+    ),
+    (
+        "track default chamber_amplitude",
+        lambda: mountctl.track_damping(M, chamber_amplitude=1e-3),
+        "chamber_amplitude",
+    ),
+    (
+        "track equivalent amplitude",
+        lambda: mountctl.track_damping(
+            M, "equivalent", chamber_amplitude=1e-3, frequency=10.0, amplitude=1e-3
+        ),
+        "amplitude",
+    ),
+    (
+        "track number frequency",
+        lambda: mountctl.track_damping(M, 500.0, frequency=10.0),
+        "frequency",
+    ),
+    (
+        "block paper chamber_amplitude",
+        lambda: mountctl.hydraulic_mount(M, track="paper", chamber_amplitude=1e-3),
+        "chamber_amplitude",
+    ),
+    (
+        "stiffness_tf paper amplitude",
+        lambda: mountctl.stiffness_tf(M, track="paper", amplitude=1e-3, frequency=10.0),
+        "amplitude",
+    ),
 ]
 
 

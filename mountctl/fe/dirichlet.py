@@ -30,7 +30,11 @@ class _Solver:
             w2rho = 0.0
         else:
             G, kappa = material.complex_shear_modulus, material.complex_bulk_modulus
-            w2rho = (2 * math.pi * frequency) ** 2 * material.density
+            w2rho = (2 * math.pi * frequency) * (2 * math.pi * frequency) * material.density
+            if not math.isfinite(w2rho):
+                raise ValueError(
+                    f"frequency = {frequency!r} Hz: the inertia term (2 pi f)^2 rho overflows"
+                )
             if math.isinf(abs(kappa)):
                 kappa = math.inf
         self.A = disc.operator(G, kappa, w2rho)
@@ -88,5 +92,11 @@ class _Solver:
 
     def _solve_free(self, rhs):
         xf = self.lu.solve(rhs)
-        res = np.linalg.norm(self.a_ff @ xf - rhs) if np.all(np.isfinite(xf)) else np.inf
-        return xf, res, max(np.linalg.norm(rhs), 1e-300)
+        res = _norm(self.a_ff @ xf - rhs) if np.all(np.isfinite(xf)) else np.inf
+        return xf, res, max(_norm(rhs), 1e-300)
+
+
+def _norm(v: np.ndarray) -> float:
+    """Euclidean norm, scaled so that its squares cannot overflow (a stiff rubber's forces)."""
+    peak = float(np.abs(v).max()) if v.size else 0.0
+    return peak * float(np.linalg.norm(v / peak)) if 0.0 < peak < math.inf else peak

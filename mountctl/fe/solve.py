@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._validate import nonnegative
+from .._validate import finite_output, nonnegative
 from .cases import _DRIVEN, _HELD, CASES, _case_harmonic
 from .dirichlet import _Solver
 from .geometry import DEFAULT_GRADING, AnnularBush, MainRubber
@@ -171,6 +171,10 @@ def _solve_on_mesh(
     elapsed = time.perf_counter() - t0
     out = {}
     for case, (x, scale_u, scale_p, fields) in raw.items():
+        where = f"G = {material.shear_modulus:g} Pa, frequency = {frequency} Hz"
+        finite_output(
+            {k: v for k, v in fields.items() if v is not None}, f"the {case} case's", where
+        )
         disp, pres = _vertex_fields(disc, x)
         out[case] = FEResult(
             geometry=geometry,

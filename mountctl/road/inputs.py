@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import _number, finite_values, positive
+from .._validate import _number, finite_output, finite_values, positive
 
 __all__ = ["MPH", "PAPER_SPEED", "axle_delay", "road_inputs"]
 
@@ -40,7 +40,10 @@ def axle_delay(wheelbase: float, speed: float) -> float:
     -------
     float
     """
-    return positive("wheelbase", wheelbase) / positive("speed", speed)
+    delay = positive("wheelbase", wheelbase) / positive("speed", speed)
+    return finite_output(
+        delay, "the axle delay", f"wheelbase {wheelbase!r} m, speed {speed!r} m/s"
+    )
 
 
 def road_inputs(road, time, speed: float, *, wheelbase=None, right=None, start: float = 0.0):
@@ -80,7 +83,9 @@ def road_inputs(road, time, speed: float, *, wheelbase=None, right=None, start: 
     x0 = _number("start", start)
     if not np.isfinite(x0):
         raise ValueError(f"start must be a finite position (m), got {start!r}")
-    x = x0 + v * t
+    with np.errstate(over="ignore"):
+        x = x0 + v * t
+    finite_output(x, "the front axle's position start + speed time", [("time", t, "s")])
     if wheelbase is None:
         if right is not None:
             raise ValueError("right needs a wheelbase (a four-wheel vehicle): give wheelbase=")

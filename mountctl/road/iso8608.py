@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .._validate import positive
+from .._validate import finite_output, finite_values, positive
 
 __all__ = ["ISO8608_CLASSES", "ISO8608_N0", "iso8608_class_value", "iso8608_psd"]
 
@@ -83,8 +83,11 @@ def iso8608_psd(n, road_class: str, waviness: float = 2.0):
     float or ndarray
         G_d(n), m^3 (= m^2/(cycle/m)).
     """
-    n = np.asarray(n, dtype=float)
-    if np.any(~np.isfinite(n)) or np.any(n <= 0):
+    n = finite_values(n, "n", "cycle/m")
+    if np.any(n <= 0):
         raise ValueError(f"n must be finite and positive (cycle/m), got {n!r}")
     w = positive("waviness", waviness)
-    return iso8608_class_value(road_class) * (n / ISO8608_N0) ** (-w)
+    g0 = iso8608_class_value(road_class)
+    with np.errstate(over="ignore"):
+        g = g0 * (n / ISO8608_N0) ** (-w)
+    return finite_output(g, "the ISO 8608 PSD", [("n", n, "cycle/m")])

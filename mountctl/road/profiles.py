@@ -71,19 +71,21 @@ class HarmonicRoad:
     description: str = ""
 
     def __post_init__(self):
-        n = np.asarray(self.wavenumber, dtype=float).ravel()
-        a = np.asarray(self.amplitude, dtype=float).ravel()
-        p = np.asarray(self.phase, dtype=float).ravel()
+        n = finite_values(self.wavenumber, "wavenumber", "cycle/m").ravel()
+        a = finite_values(self.amplitude, "amplitude", "m").ravel()
+        p = finite_values(self.phase, "phase", "rad").ravel()
         if not (n.shape == a.shape == p.shape) or n.size == 0:
             raise ValueError(
                 f"wavenumber, amplitude and phase must be non-empty and of equal length, "
                 f"got {n.size}, {a.size}, {p.size}"
             )
-        for name, v in (("wavenumber", n), ("amplitude", a), ("phase", p)):
-            if not np.all(np.isfinite(v)):
-                raise ValueError(f"{name} must be finite")
         if np.any(n < 0) or np.any(a < 0):
             raise ValueError("wavenumber and amplitude must be non-negative")
+        with np.errstate(over="ignore"):
+            if not np.isfinite(a.sum()):  # the largest elevation, sum a_i, would overflow
+                raise ValueError(
+                    f"amplitude sums to {float(a.sum())!r} m (beyond double precision)"
+                )
         object.__setattr__(self, "wavenumber", n)
         object.__setattr__(self, "amplitude", a)
         object.__setattr__(self, "phase", p)

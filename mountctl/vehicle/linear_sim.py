@@ -13,7 +13,7 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
-from .._validate import positive
+from .._validate import finite_output, positive
 from ._assembly import open_channel_inputs
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
 from .results import TimeResponse, _time_response
@@ -98,6 +98,9 @@ def simulate_linear(
         force = (engine.input, fe[::refine])
     resp = ct.forced_response(system, tf, u, return_x=True)
     x = np.atleast_2d(resp.states)[:, ::refine]
+    finite_output(
+        x, "the linear simulation", [("state", system.state_labels, ""), ("time", t, "s")]
+    )
     return _time_response(
         system,
         t,
