@@ -4,7 +4,9 @@ Each case runs in a fresh interpreter, so that the solver caches are empty (the 
 build the CasADi functions concurrently) and a crash (SIGSEGV) fails the test rather than the
 suite. Four tasks whose first calls need different solver structures (H = 5 and H = 7, with
 and without the decoupler, the engine response) run in four threads, in a process pool and
-serially; the numbers must agree bit for bit.
+serially; the numbers must agree bit for bit. The same interpreter then runs the per-point
+CasADi rootfinder at a point where it fails (NaN inside Newton): the one error names the
+point and the process's stderr (where CasADi's C++ layer would print) stays empty.
 """
 
 import json
@@ -16,11 +18,16 @@ import pytest
 
 SCRIPT = textwrap.dedent(
     """
-    import concurrent.futures, dataclasses, json, sys, threading
+    import concurrent.futures, dataclasses, functools, json, multiprocessing, sys, threading
+    import warnings
     import numpy as np
     import mountctl
     from mountctl import presets
+    from mountctl.mount.channels import mount_plant
+    from mountctl.nonlinear import aft, harmonic_balance as hb
 
+    warnings.simplefilter("error")  # as the test suite: any warning would fail
+    warnings.simplefilter("ignore", mountctl.CavitationWarning)
     M = presets.yim2002_mount()
     D = dataclasses.replace(M, decoupler=presets.assumed_decoupler())
     ENGINE = presets.yim2002_engine()
@@ -61,42 +68,61 @@ SCRIPT = textwrap.dedent(
 
 
     def pool():
-        ctx = __import__("multiprocessing").get_context("fork")
+        ctx = multiprocessing.get_context("fork")
         with concurrent.futures.ProcessPoolExecutor(2, mp_context=ctx) as ex:
             return list(ex.map(task, range(4)))
 
 
+    def quiet_failure():
+        # the per-point CasADi rootfinder at a decoupler point that cannot converge (the
+        # laws overflow to NaN inside Newton): one error naming the point, nothing printed
+        plant = mount_plant(D)
+        amps = np.array([1e-3, 1e100])
+        forcing = np.zeros((2, 1, 4), complex)
+        forcing[..., 1] = -1j * amps[:, None]
+        hb._solve_aft = functools.partial(aft._solve_aft, method="rootfinder")
+        try:
+            hb.solve_periodic(plant, [10.0], forcing, 3, hb.HBOptions(samples=256), labels=amps)
+        except Exception as exc:  # noqa: BLE001 - the test reads which one
+            return f"{type(exc).__name__}: {exc}"
+        return "no error"
+
+
     if __name__ == "__main__":
-        mode = sys.argv[1]
-        result = {"serial": lambda: [task(i) for i in range(4)], "threads": threads, "pool": pool}
-        print(json.dumps(result[mode]()))
+        # one interpreter, in an order that keeps every first build cold: the pool's forked
+        # children start from empty caches, then the threads build in the parent, then the
+        # serial reference and the failing point
+        result = {"pool": pool(), "threads": threads()}
+        result["serial"] = [task(i) for i in range(4)]
+        result["quiet_failure"] = quiet_failure()
+        print(json.dumps(result))
     """
 )
 
 
 @pytest.fixture(scope="module")
-def script(tmp_path_factory):
+def run(tmp_path_factory):
     path = tmp_path_factory.mktemp("threads") / "solver_threads.py"
     path.write_text(SCRIPT)
-    return path
+    r = subprocess.run([sys.executable, str(path)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, f"exit {r.returncode}\n{r.stderr[-3000:]}"
+    return json.loads(r.stdout.strip().splitlines()[-1]), r.stderr
 
 
-def _run(script, mode):
-    r = subprocess.run(
-        [sys.executable, str(script), mode], capture_output=True, text=True, timeout=300
+def test_four_threads_building_solvers_at_once_give_the_serial_numbers(run):
+    out, _ = run
+    assert out["threads"] == out["serial"]
+
+
+def test_a_process_pool_gives_the_serial_numbers(run):
+    out, _ = run
+    assert out["pool"] == out["serial"]
+
+
+def test_a_failing_casadi_rootfinder_is_one_error_naming_the_point_and_prints_nothing(run):
+    out, stderr = run
+    assert out["quiet_failure"].startswith(
+        "ValueError: harmonic balance did not converge at 10 Hz"
     )
-    assert r.returncode == 0, f"{mode}: exit {r.returncode}\n{r.stderr[-3000:]}"
-    return json.loads(r.stdout.strip().splitlines()[-1])
-
-
-@pytest.fixture(scope="module")
-def serial(script):
-    return _run(script, "serial")
-
-
-def test_four_threads_building_solvers_at_once_give_the_serial_numbers(script, serial):
-    assert _run(script, "threads") == serial
-
-
-def test_a_process_pool_gives_the_serial_numbers(script, serial):
-    assert _run(script, "pool") == serial
+    assert "amplitude 1e+100 m" in out["quiet_failure"]
+    assert stderr == ""  # no CasADi warning on the process's stderr (nor any other)
