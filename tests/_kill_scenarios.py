@@ -4,7 +4,8 @@ Called by ``tests/test_reproduce_output.py`` in a fresh interpreter:
 ``python _kill_scenarios.py BASE``. The interpreter imports the package once, writes a
 complete run into ``BASE/template``, then forks one child per scenario, each into its own copy
 of the template; a child is SIGKILLed at a moment (a delay, or a hook at a step of the writer)
-or runs under RLIMIT_FSIZE (below the size of a figure). Figures are written as one
+or runs under RLIMIT_FSIZE (below the size of a figure), or the command line gets a real
+SIGINT (Ctrl-C) in a figure save or just before the commit. Figures are written as one
 prerendered PNG here: the writer is under test, not the renderer, and a run takes a fraction of
 a second. The parent classifies each folder afterwards and prints one JSON
 object: scenario -> {"state": "old" | "new" | "bad: ...", "status": ..., "error": ...}.
@@ -23,7 +24,7 @@ from pathlib import Path
 
 import matplotlib.figure
 
-from mountctl import _rundir, registry
+from mountctl import _rundir, cli, registry
 
 BASE = Path(sys.argv[1])
 ONLY = ["linear_mount"]
@@ -80,7 +81,26 @@ def _half_savefig(original):
     return savefig
 
 
+def _interrupt_self(*_args, **_kwargs):
+    os.kill(os.getpid(), signal.SIGINT)  # a real Ctrl-C: Python's handler raises it here
+    time.sleep(5)  # (the KeyboardInterrupt arrives before this ends)
+
+
+def _sigint_child(out: Path, scenario: str) -> None:
+    """The command line, interrupted by SIGINT in a figure save or just before the commit."""
+    if scenario == "sigint_savefig":
+        matplotlib.figure.Figure.savefig = _interrupt_self
+    else:
+        _rundir.commit = _interrupt_self
+    sys.stderr = open(out.parent / "error.txt", "w")  # flushed before the exit
+    status = cli.main(["reproduce", "--out", str(out), "--quick", "--only", *ONLY, "--quiet"])
+    sys.stderr.flush()
+    os._exit(status)
+
+
 def _child(out: Path, scenario: str) -> None:
+    if scenario.startswith("sigint"):
+        _sigint_child(out, scenario)
     if scenario == "fsize":
         resource.setrlimit(resource.RLIMIT_FSIZE, (1_000, 1_000))
     elif scenario == "in_savefig":
@@ -130,7 +150,7 @@ def main() -> None:
     registry.run_all(template, quick=True, only=ONLY, progress=False)
     old = _files(template)
     scenarios = ["fsize", "in_savefig", "write1", "write2", "write3", "before_commit"]
-    scenarios += ["after_exchange", "completes"]
+    scenarios += ["after_exchange", "completes", "sigint_savefig", "sigint_before_commit"]
     scenarios += [f"delay{d}" for d in (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5)]
     result = {}
     for scenario in scenarios:

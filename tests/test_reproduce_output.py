@@ -173,6 +173,13 @@ def test_sigkill_at_any_moment_leaves_the_old_or_the_new_run(killed):
     assert killed["completes"]["state"] == "new" and killed["completes"]["leftovers"] == []
 
 
+@pytest.mark.parametrize("moment", ["sigint_savefig", "sigint_before_commit"])
+def test_a_real_ctrl_c_is_one_line_exit_130_and_keeps_the_old_run(killed, moment):
+    case = killed[moment]
+    assert case["status"] == 130 and case["error"].strip() == "mountctl: interrupted"
+    assert case["state"] == "old" and case["leftovers"] == []
+
+
 def test_a_full_disk_keeps_the_old_summary_and_names_the_file(killed):
     fsize = killed["fsize"]
     assert fsize["state"] == "old" and fsize["status"] == 3

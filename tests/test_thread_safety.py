@@ -83,7 +83,7 @@ SCRIPT = textwrap.dedent(
         hb._solve_aft = functools.partial(aft._solve_aft, method="rootfinder")
         try:
             hb.solve_periodic(plant, [10.0], forcing, 3, hb.HBOptions(samples=256), labels=amps)
-        except Exception as exc:  # noqa: BLE001 - the test reads which one
+        except Exception as exc:  # any: the test reads which one
             return f"{type(exc).__name__}: {exc}"
         return "no error"
 
