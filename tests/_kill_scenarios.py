@@ -3,17 +3,19 @@
 Called by ``tests/test_reproduce_output.py`` in a fresh interpreter:
 ``python _kill_scenarios.py BASE``. The interpreter imports the package once, writes a
 complete run into ``BASE/template``, then forks one child per scenario, each into its own copy
-of the template; a child is SIGKILLed at a moment (a delay, or a hook at a step of the writer)
-or runs under RLIMIT_FSIZE (below the size of a figure), or the command line gets a real
-SIGINT (Ctrl-C) in a figure save or just before the commit. Figures are written as one
-prerendered PNG here: the writer is under test, not the renderer, and a run takes a fraction of
-a second. The parent classifies each folder afterwards and prints one JSON
-object: scenario -> {"state": "old" | "new" | "bad: ...", "status": ..., "error": ...}.
+of the template (two children at a time); a child is SIGKILLed at a moment (a delay, or a
+hook at a step of the writer) or runs under RLIMIT_FSIZE (below the size of a figure), or
+the command line gets a real SIGINT (Ctrl-C) in a figure save or just before the commit.
+Figures are written as one prerendered PNG here: the writer is under test, not the renderer,
+and a run takes a fraction of a second. The parent classifies each folder afterwards and
+prints one JSON object: scenario -> {"state": "old" | "new" | "bad: ...", "status": ...,
+"error": ...}.
 """
 
 import hashlib
 import io
 import json
+import math
 import os
 import resource
 import shutil
@@ -152,17 +154,25 @@ def main() -> None:
     scenarios = ["fsize", "in_savefig", "write1", "write2", "write3", "before_commit"]
     scenarios += ["after_exchange", "completes", "sigint_savefig", "sigint_before_commit"]
     scenarios += [f"delay{d}" for d in (0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5)]
-    result = {}
-    for scenario in scenarios:
-        out = BASE / scenario / "out"
-        shutil.copytree(template, out)
-        pid = os.fork()
+    result, pending, running = {}, list(scenarios), {}
+    while pending or running:  # two children at a time (one per core), each in its folder
+        while pending and len(running) < 2:
+            scenario = pending.pop(0)
+            out = BASE / scenario / "out"
+            shutil.copytree(template, out)
+            pid = os.fork()
+            if pid == 0:
+                _child(out, "" if scenario.startswith("delay") else scenario)
+            delay = float(scenario[5:]) if scenario.startswith("delay") else math.inf
+            running[pid] = (scenario, out, time.monotonic() + delay)
+        for pid, (_, _, deadline) in running.items():
+            if time.monotonic() >= deadline:
+                os.kill(pid, signal.SIGKILL)
+        pid, status = os.waitpid(-1, os.WNOHANG)
         if pid == 0:
-            _child(out, "" if scenario.startswith("delay") else scenario)
-        if scenario.startswith("delay"):
-            time.sleep(float(scenario[5:]))
-            os.kill(pid, signal.SIGKILL)
-        status = os.waitpid(pid, 0)[1]
+            time.sleep(0.002)
+            continue
+        scenario, out, _ = running.pop(pid)
         if _files(out) == old:
             state = "old"
         else:
