@@ -310,7 +310,8 @@ def finite_output(value, name: str, points=()):
 
     Returns
     -------
-    The ``value`` unchanged.
+    array_like or mapping
+        ``value``, unchanged.
     """
     if isinstance(value, Mapping):
         for key, item in value.items():
