@@ -54,7 +54,8 @@ def test_a_10_by_2000_map_at_h7_peaks_below_500_mb():
 
 @pytest.mark.slow
 def test_a_30_by_4000_map_at_h7_runs():
-    # measured: 71 s, +1.05 GB (the result itself keeps every harmonic of 120 000 points)
+    # measured: 71 s, +1.05 GB; again (/usr/bin/time -v, machine loaded): 135 s wall, 69 s
+    # CPU, +182 MB over the set-up, peak resident set 378 MB
     out = _map(30, 4000, 7)
     assert out["finite"] and out["shape"] == [30, 4000]
     assert out["extra_mb"] <= 2000, out

@@ -5,10 +5,12 @@ in [1/3, 3] (loss factors in [0.01, 0.3]), the amplitude drawn in [0.05, 3] mm a
 frequencies in [1, 50] Hz. The harmonic balance must converge or raise the package's
 ValueError naming the point, and every converged dynamic stiffness must be finite with a
 positive imaginary part (a passive mount dissipates). 200 designs at H = 1 by default and
-2000 under ``-m slow``.
+2000 under ``-m slow``, solved in two worker processes (each design builds its own
+describing-function table, which is most of the cost).
 """
 
 import dataclasses
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -40,22 +42,31 @@ def _design(rng):
     return dataclasses.replace(M, **kw), freq, amplitude
 
 
+def _solve(job):
+    """One design: None when it converged (finite, dissipative), else what was wrong."""
+    i, mount, freq, amplitude, harmonics = job
+    try:
+        res = mountctl.dynamic_stiffness(mount, freq, amplitude, harmonics)
+    except ValueError as exc:  # a named non-convergence is allowed, nothing else
+        ok = "did not converge at" in str(exc) and "Hz" in str(exc)
+        return (i, "failed", str(exc)) if ok else (i, "bad error", str(exc))
+    k = np.asarray(res.complex)
+    if not np.all(np.isfinite(k)):
+        return (i, "not finite", repr((mount, freq, amplitude, k)))
+    if not np.all(k.imag > 0):
+        return (i, "not dissipative", repr((mount, freq, amplitude, k)))
+    return None
+
+
 def _check(n, harmonics, seed):
+    """The designs in two worker processes (one per core): ``mountctl.sweep``'s pool."""
     rng = np.random.default_rng(seed)
-    converged, failures = 0, []
-    for i in range(n):
-        mount, freq, amplitude = _design(rng)
-        try:
-            res = mountctl.dynamic_stiffness(mount, freq, amplitude, harmonics)
-        except ValueError as exc:  # a named non-convergence is allowed, nothing else
-            assert "did not converge at" in str(exc) and "Hz" in str(exc), (i, exc)
-            failures.append(i)
-            continue
-        k = np.asarray(res.complex)
-        assert np.all(np.isfinite(k)), (i, mount, freq, amplitude, k)
-        assert np.all(k.imag > 0), (i, mount, freq, amplitude, k)
-        converged += 1
-    return converged, failures
+    jobs = [(i, *_design(rng), harmonics) for i in range(n)]
+    with ProcessPoolExecutor(2) as pool:
+        outcomes = [o for o in pool.map(_solve, jobs, chunksize=max(1, n // 8)) if o]
+    wrong = [o for o in outcomes if o[1] != "failed"]
+    assert not wrong, wrong
+    return n - len(outcomes), [o[0] for o in outcomes]
 
 
 def test_200_random_designs_converge_finite_and_dissipative():
