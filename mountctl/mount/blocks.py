@@ -26,7 +26,7 @@ import control as ct
 import numpy as np
 
 from .cavitation import open_chamber
-from .laws import cage_small_signal_stiffness, track_damping
+from .laws import TRACK_ARGUMENTS, cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
 from .track_flow import add_fit_states
@@ -280,7 +280,7 @@ def hydraulic_mount(
             params,
             track,
             chamber_amplitude=chamber_amplitude,
-            frequency=frequency,
+            frequency=frequency if "frequency" in TRACK_ARGUMENTS.get(track, ()) else None,
             amplitude=amplitude,
         )
     )

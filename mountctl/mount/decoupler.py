@@ -1,16 +1,22 @@
-"""The decoupler plate of a hydraulic mount: a frozen, validated parameter set in SI units.
+"""The decoupler plate of a hydraulic mount: its parameter set (SI units) and its cage law.
 
-The cage law that stops the plate at its gap is :func:`mountctl.mount.laws.cage_force`; the
+The cage stops the plate at its gap (:func:`cage_force`, a smooth dead zone, as a
+:class:`~mountctl.nonlinear.static_law.StaticLaw` for the solvers: :func:`cage_law`); the
 plate's states live in :func:`mountctl.mount.blocks.hydraulic_mount`.
 """
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
-from .._validate import check_fields, field_rules, nonnegative, positive
+import numpy as np
 
-__all__ = ["Decoupler"]
+from .._validate import check_fields, field_rules, nonnegative, positive
+from ..nonlinear.static_law import StaticLaw
+
+__all__ = ["Decoupler", "cage_force", "cage_law", "cage_small_signal_stiffness"]
 
 
 @dataclass(frozen=True)
@@ -22,7 +28,7 @@ class Decoupler:
     flexible membrane"; without it the plate position would be indeterminate, a pole at zero);
     the volume it sweeps passes between the chambers without going through the track. Beyond
     the gap the cage stops it with stiffness ``cage_stiffness`` (smoothly switched, see
-    :func:`mountctl.channels.cage_force`). Its own flow path loses ``damping`` (N s/m).
+    :func:`cage_force`). Its own flow path loses ``damping`` (N s/m).
 
     Parameters
     ----------
@@ -57,3 +63,78 @@ class Decoupler:
             raise ValueError(
                 f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
             )
+
+
+def _smooth_plus(x, width):
+    """Smooth max(x, 0): 0.5 (x + sqrt(x^2 + w^2)); tends to 0 for x << -w and to x for x >> w."""
+    sqrt = np.sqrt if isinstance(x, np.ndarray | numbers.Real) else _ca_sqrt
+    return 0.5 * (x + sqrt(x * x + width * width))
+
+
+def _ca_sqrt(x):
+    import casadi as ca  # heavy; loaded only for symbolic arguments
+
+    return ca.sqrt(x)
+
+
+def cage_force(decoupler: Decoupler, x_plate):
+    """Contact force of the decoupler cage on the plate, N (acts against the plate's motion).
+
+    Parameters
+    ----------
+    decoupler : Decoupler
+        The plate and its cage (gap g, smoothing w, contact stiffness k_c).
+    x_plate : float, array or CasADi symbol
+        Plate displacement from the centre of the gap, m.
+
+    .. math::
+
+        f = k_c [s(x - g) - s(-x - g)],\\qquad s(y) = \\tfrac12(y + \\sqrt{y^2 + w^2})
+
+    with gap g, smoothing w and contact stiffness k_c: a smooth dead zone, odd and monotone.
+    Inside the gap the force is at most about k_c w^2 |x| / (2 (g^2 - x^2)) (its slope at the
+    centre, :func:`cage_small_signal_stiffness`, is k_c (1 - g / sqrt(g^2 + w^2))); beyond it
+    the force tends to k_c (|x| - g) sign(x).
+    """
+    return cage_law(decoupler)(x_plate)
+
+
+def _cage_law(kind, x_plate, p):
+    """The cage force of :func:`cage_force` with (g, w, k_c) = ``p``."""
+    g, w, k = p[0], p[1], p[2]
+    return k * (_smooth_plus(x_plate - g, w) - _smooth_plus(-x_plate - g, w))
+
+
+def cage_law(decoupler: Decoupler) -> StaticLaw:
+    """The cage force of :func:`cage_force` as a :class:`StaticLaw` (structure ``"cage"``).
+
+    Parameters
+    ----------
+    decoupler : Decoupler
+        The plate and its cage: parameters (gap g in m, smoothing w in m, k_c in N/m).
+
+    Returns
+    -------
+    StaticLaw
+        ``law(x_plate)`` in N, x_plate in m.
+    """
+    return StaticLaw(
+        _cage_law, "cage", (decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness)
+    )
+
+
+def cage_small_signal_stiffness(decoupler: Decoupler) -> float:
+    """Slope of :func:`cage_force` at the centre of the gap, N/m.
+
+    Parameters
+    ----------
+    decoupler : Decoupler
+        The plate and its cage.
+
+    Returns
+    -------
+    float
+        k_c (1 - g / sqrt(g^2 + w^2)), N/m.
+    """
+    g, w = decoupler.gap, decoupler.smoothing
+    return decoupler.cage_stiffness * (1.0 - g / math.sqrt(g * g + w * w))

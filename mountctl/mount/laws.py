@@ -26,8 +26,9 @@ from scipy.optimize import brentq
 from .._validate import positive
 from ..nonlinear.describing import first_harmonic_gain
 from ..nonlinear.static_law import StaticLaw
+from .decoupler import cage_force, cage_law, cage_small_signal_stiffness
 from .friction import loss_pressure
-from .params import Decoupler, HydraulicMount
+from .params import HydraulicMount
 
 __all__ = [
     "PAPER_TRACK_DAMPING",
@@ -233,6 +234,13 @@ def _describing(mount: HydraulicMount, v_amp):
     return first_harmonic_gain(partial(loss_force, mount), v_amp, _N_QUAD)
 
 
+# the operating-point arguments of track_damping that each method reads (the others: none)
+TRACK_ARGUMENTS = {
+    "equivalent": ("chamber_amplitude", "frequency"),
+    "harmonic_balance": ("amplitude", "frequency"),
+}
+
+
 def track_damping(
     mount: HydraulicMount,
     method="small_amplitude",
@@ -242,6 +250,8 @@ def track_damping(
     amplitude: float | None = None,
 ) -> float:
     """Linear track damping in chamber coordinates, N s/m: the one linearization of the track.
+
+    An operating-point argument that the method does not read is an error, never ignored.
 
     Parameters
     ----------
@@ -263,6 +273,17 @@ def track_damping(
     amplitude : float
         Top displacement amplitude X (m), for ``"harmonic_balance"``.
     """
+    given = zip(
+        ("chamber_amplitude", "frequency", "amplitude"),
+        (chamber_amplitude, frequency, amplitude),
+        strict=True,
+    )
+    uses = TRACK_ARGUMENTS.get(method, ()) if isinstance(method, str) else ()
+    for name in [k for k, v in given if v is not None and k not in uses]:
+        if isinstance(method, numbers.Real) or method in TRACK_DAMPING_METHODS:
+            raise ValueError(
+                f"{name} is not used by track damping method {method!r}: leave it out"
+            )
     if isinstance(method, numbers.Real) and not isinstance(method, bool | np.bool_):
         if not math.isfinite(method) or method < 0:
             raise ValueError(f"track damping must be finite and non-negative, got {method!r}")
@@ -319,78 +340,3 @@ def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRA
             f"(chamber coordinates) with friction={mount.friction!r}"
         )
     return math.exp(brentq(gap, lo, hi, xtol=1e-12, rtol=1e-12))
-
-
-def _smooth_plus(x, width):
-    """Smooth max(x, 0): 0.5 (x + sqrt(x^2 + w^2)); tends to 0 for x << -w and to x for x >> w."""
-    sqrt = np.sqrt if isinstance(x, np.ndarray | numbers.Real) else _ca_sqrt
-    return 0.5 * (x + sqrt(x * x + width * width))
-
-
-def _ca_sqrt(x):
-    import casadi as ca  # heavy; loaded only for symbolic arguments
-
-    return ca.sqrt(x)
-
-
-def cage_force(decoupler: Decoupler, x_plate):
-    """Contact force of the decoupler cage on the plate, N (acts against the plate's motion).
-
-    Parameters
-    ----------
-    decoupler : Decoupler
-        The plate and its cage (gap g, smoothing w, contact stiffness k_c).
-    x_plate : float, array or CasADi symbol
-        Plate displacement from the centre of the gap, m.
-
-    .. math::
-
-        f = k_c [s(x - g) - s(-x - g)],\\qquad s(y) = \\tfrac12(y + \\sqrt{y^2 + w^2})
-
-    with gap g, smoothing w and contact stiffness k_c: a smooth dead zone, odd and monotone.
-    Inside the gap the force is at most about k_c w^2 |x| / (2 (g^2 - x^2)) (its slope at the
-    centre, :func:`cage_small_signal_stiffness`, is k_c (1 - g / sqrt(g^2 + w^2))); beyond it
-    the force tends to k_c (|x| - g) sign(x).
-    """
-    return cage_law(decoupler)(x_plate)
-
-
-def _cage_law(kind, x_plate, p):
-    """The cage force of :func:`cage_force` with (g, w, k_c) = ``p``."""
-    g, w, k = p[0], p[1], p[2]
-    return k * (_smooth_plus(x_plate - g, w) - _smooth_plus(-x_plate - g, w))
-
-
-def cage_law(decoupler: Decoupler) -> StaticLaw:
-    """The cage force of :func:`cage_force` as a :class:`StaticLaw` (structure ``"cage"``).
-
-    Parameters
-    ----------
-    decoupler : Decoupler
-        The plate and its cage: parameters (gap g in m, smoothing w in m, k_c in N/m).
-
-    Returns
-    -------
-    StaticLaw
-        ``law(x_plate)`` in N, x_plate in m.
-    """
-    return StaticLaw(
-        _cage_law, "cage", (decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness)
-    )
-
-
-def cage_small_signal_stiffness(decoupler: Decoupler) -> float:
-    """Slope of :func:`cage_force` at the centre of the gap, N/m.
-
-    Parameters
-    ----------
-    decoupler : Decoupler
-        The plate and its cage.
-
-    Returns
-    -------
-    float
-        k_c (1 - g / sqrt(g^2 + w^2)), N/m.
-    """
-    g, w = decoupler.gap, decoupler.smoothing
-    return decoupler.cage_stiffness * (1.0 - g / math.sqrt(g * g + w * w))
