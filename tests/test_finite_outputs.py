@@ -15,6 +15,7 @@ import pytest
 import mountctl
 from mountctl import comfort, fe, road, vehicle
 from mountctl._validate import finite_output
+from mountctl.presets import yim2002_mount
 
 
 def test_finite_output_names_the_first_bad_point():
@@ -98,3 +99,18 @@ def test_a_block_passes_the_frequency_only_to_a_track_method_that_reads_it():
     c_eq = mountctl.track_damping(m, "equivalent", chamber_amplitude=1e-3, frequency=10.0)
     eq = mountctl.hydraulic_mount(m, track="equivalent", chamber_amplitude=1e-3, frequency=10.0)
     assert np.array_equal(eq.A, mountctl.hydraulic_mount(m, track=c_eq, frequency=10.0).A)
+
+
+@pytest.mark.parametrize(
+    ("fields", "derived"),
+    [
+        ({"chamber_area": 1e300, "track_area": 1e-300}, "equivalent_fluid_mass"),
+        ({"track_length": 1e300, "density": 1e300}, "equivalent_fluid_mass"),
+        ({"density": 1e-300, "track_length": 1e-300}, "equivalent_fluid_mass"),
+        ({"k_bulge": 1e-300, "density": 1e300}, "fluid_resonance_hz"),
+    ],
+)
+def test_fields_that_combine_into_overflow_are_named(fields, derived):
+    with pytest.raises(ValueError, match=derived) as info:
+        dataclasses.replace(yim2002_mount(), **fields)
+    assert any(name in str(info.value) for name in fields)
