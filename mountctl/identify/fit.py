@@ -1,22 +1,26 @@
 """Identification: the mount parameters that reproduce a measured dynamic-stiffness table.
 
-Least squares with equal weights on ln|K*| and on the loss angle in radians, over the fields
-named ``free`` in log-parameters theta = ln p:
+Least squares with equal weights on ln|K*| and on the loss angle in radians (and, when the
+table has the chamber pressure, on the log pressure amplitude with the weight w_p, see
+:mod:`~mountctl.identify.residuals`), over the fields named ``free`` in log-parameters
+theta = ln p:
 
 .. math::
 
     \\min_\\theta \\sum_j \\left(\\ln|K^*_j(\\theta)| - \\ln|K^*_j|_{meas}\\right)^2
         + \\left(\\delta_j(\\theta) - \\delta_{j,meas}\\right)^2
+        + w_p^2 \\left(\\ln|P_{1,j}(\\theta)| - \\ln|P_{1,j}|_{meas}\\right)^2
 
 solved by a bounded trust-region Gauss-Newton / Levenberg-Marquardt iteration
-(:func:`scipy.optimize.least_squares`, ``method="trf"``). The model is the multi-harmonic
-balance (:func:`~mountctl.mount.stiffness.dynamic_stiffness`), and the Jacobian comes from
-central differences of it in ln p with the step :data:`~mountctl.identify.model.FD_STEP`
-chosen for the balance's tolerance 1e-10 (relative error about 1e-6 on each column): a
-documented first version; the exact sensitivities follow from the implicit function theorem
-on the balance residual once the solver exposes them. Gauss-Newton rather than IPOPT: the
-problem is a small, dense, well-scaled least squares whose Gauss-Newton Hessian J^T J is also
-what the covariance needs.
+(:func:`scipy.optimize.least_squares`, ``method="trf"``) on the multi-harmonic balance, with
+the exact Jacobian through the balance (``jacobian="exact"``, the default: the implicit
+function theorem on the balance residual, :mod:`~mountctl.identify.gradients`, the laws'
+derivatives by CasADi) or central differences in ln p (``jacobian="fd"``, 2 p more balances
+per Jacobian, kept for comparison). scipy's least squares rather than a CasADi Gauss-Newton:
+the balance is a NumPy Newton outside CasADi's graph, so CasADi could only call it back, while
+``least_squares`` takes the exact Jacobian directly and brings the bounds, the trust region and
+the termination tests; the problem is a small, dense, well-scaled least squares whose
+Gauss-Newton Hessian J^T J is also what the covariance needs.
 
 The covariance of theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p) (n residuals, p
 parameters); the 95 % intervals are exp(theta +- t sigma), Student's t with n - p degrees of
@@ -36,7 +40,8 @@ from scipy import optimize, stats
 from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
-from .model import FD_STEP, check_free, mount_at, predict
+from .model import check_free, mount_at
+from .residuals import TableResiduals
 
 __all__ = ["FitResult", "fit_mount"]
 
@@ -61,9 +66,10 @@ class FitResult:
         The measured table (SI units).
     harmonics : int
         Harmonics balanced.
-    residuals : ndarray (2 n,)
-        Model minus measurement: ln|K*| (first n) and loss angle in rad (last n).
-    jacobian : ndarray (2 n, p)
+    residuals : ndarray (2 n + n_p,)
+        Model minus measurement: ln|K*| (first n), loss angle in rad (next n) and, with a
+        fitted pressure, w_p times ln|P_1| at the n_p points of positive amplitude.
+    jacobian : ndarray (2 n + n_p, p)
         d residuals / d ln p at the optimum.
     covariance : ndarray (p, p)
         Covariance of the fitted parameters, SI units squared (NaN rows for unidentifiable).
@@ -82,9 +88,14 @@ class FitResult:
     message : str
         The iteration's termination message.
     nfev : int
-        Model evaluations, including the Jacobians' (each 2 p evaluations).
+        Model evaluations (harmonic balances solved), including the Jacobians' (none more
+        for an exact Jacobian, 2 p for central differences).
     options : HBOptions or None
         Harmonic-balance options.
+    jacobian_method : str
+        ``"exact"`` or ``"fd"``.
+    pressure_weight : float
+        w_p of the pressure residuals (0 or no pressure column: not fitted).
     """
 
     mount: HydraulicMount
@@ -104,6 +115,8 @@ class FitResult:
     message: str
     nfev: int
     options: HBOptions | None = None
+    jacobian_method: str = "exact"
+    pressure_weight: float = 0.0
 
     @property
     def values(self) -> dict:
@@ -120,7 +133,20 @@ class FitResult:
     def predicted_loss_angle(self) -> np.ndarray:
         """The fitted loss angle at the table's points, degrees."""
         n = len(self.data)
-        return self.data.loss_angle + np.degrees(self.residuals[n:])
+        return self.data.loss_angle + np.degrees(self.residuals[n : 2 * n])
+
+    @property
+    def predicted_pressure(self) -> np.ndarray | None:
+        """The fitted first-harmonic pressure amplitude, Pa (NaN where not fitted), or None."""
+        n = len(self.data)
+        if self.data.pressure is None or self.residuals.size == 2 * n:
+            return None
+        out = np.full(n, np.nan)
+        rows = self.data.amplitude > 0
+        out[rows] = self.data.pressure[rows] * np.exp(
+            self.residuals[2 * n :] / self.pressure_weight
+        )
+        return out
 
 
 def _bounds(initial, names, bounds):
@@ -148,7 +174,7 @@ def _statistics(names, theta, jac, residuals):
     rss = float(residuals @ residuals)
     dof = n - p
     if dof <= 0:
-        raise ValueError(f"{n // 2} points give {n} residuals, too few for {p} parameters")
+        raise ValueError(f"{n} residuals are too few for {p} parameters")
     s2 = rss / dof
     _, sv, vt = np.linalg.svd(jac, full_matrices=False)
     weak = sv < _RANK_TOL * sv[0]
@@ -189,6 +215,8 @@ def fit_mount(
     *,
     options: HBOptions | None = None,
     max_iter: int = 50,
+    jacobian: str = "exact",
+    pressure_weight: float = 1.0,
 ) -> FitResult:
     """Fit the ``free`` fields of a hydraulic mount to a measured dynamic-stiffness table.
 
@@ -212,7 +240,15 @@ def fit_mount(
     options : HBOptions, optional
         Harmonic-balance options.
     max_iter : int
-        Largest number of least-squares iterations.
+        Largest number of model evaluations of the least-squares iteration.
+    jacobian : {"exact", "fd"}
+        The exact Jacobian through the harmonic balance (for the quasi-steady track with
+        flagged cavitation and the fields of :data:`~mountctl.identify.gains.PARAMS`), or
+        central differences in ln p.
+    pressure_weight : float
+        Weight w_p of the log pressure residuals when ``data`` has the chamber pressure (1:
+        a 1 % pressure error counts as a 1 % stiffness error; 0: the pressure is not
+        fitted). Only points of positive amplitude carry a pressure.
 
     Returns
     -------
@@ -249,33 +285,15 @@ def fit_mount(
             f"{len(names)} parameters"
         )
     lo, hi = _bounds(initial, names, bounds)
-    meas = np.concatenate([np.log(data.magnitude), np.radians(data.loss_angle)])
     if np.any(data.magnitude <= 0):
         raise ValueError("measured |K*| must be positive")
-    count = [0]
-
-    def residual(theta):
-        count[0] += 1
-        try:
-            mount = mount_at(initial, names, theta)
-        except ValueError as exc:
-            raise ValueError(f"the fit left the valid parameter set: {exc}") from None
-        lm, ang = predict(mount, data.freq, data.amplitude, harmonics, options)
-        return np.concatenate([lm, ang]) - meas
-
-    def jacobian(theta):
-        cols = []
-        for i in range(theta.size):
-            step = np.zeros_like(theta)
-            step[i] = FD_STEP
-            cols.append((residual(theta + step) - residual(theta - step)) / (2 * FD_STEP))
-        return np.column_stack(cols)
+    model = TableResiduals(initial, names, data, harmonics, options, jacobian, pressure_weight)
 
     theta0 = np.log([float(getattr(initial, n)) for n in names])
     sol = optimize.least_squares(
-        residual,
+        model,
         theta0,
-        jac=jacobian,
+        jac=model.jacobian,
         bounds=(lo, hi),
         method="trf",
         x_scale=1.0,
@@ -301,6 +319,8 @@ def fit_mount(
         rss=rss,
         converged=bool(sol.status > 0),
         message=str(sol.message),
-        nfev=count[0],
+        nfev=model.count,
         options=options,
+        jacobian_method=jacobian,
+        pressure_weight=model.weight if model.n_pressure else 0.0,
     )

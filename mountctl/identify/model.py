@@ -82,7 +82,9 @@ def mount_at(initial: HydraulicMount, names, theta) -> HydraulicMount:
     return dataclasses.replace(initial, **values)
 
 
-def predict(mount, freq, amplitude, harmonics: int, options: HBOptions | None = None):
+def predict(
+    mount, freq, amplitude, harmonics: int, options: HBOptions | None = None, *, pressure=False
+):
     """ln|K*| and the loss angle (rad) of ``mount`` at the points (freq, amplitude).
 
     Points of zero amplitude take the linear (small-amplitude) response; the others one
@@ -100,15 +102,20 @@ def predict(mount, freq, amplitude, harmonics: int, options: HBOptions | None = 
         Harmonics balanced.
     options : HBOptions, optional
         Harmonic-balance options.
+    pressure : bool
+        Also ln(|P_1| / Pa), the first harmonic of the chamber pressure (NaN at zero
+        amplitude).
 
     Returns
     -------
     log_magnitude, loss_angle : ndarray
-        ln(|K*| / (N/m)) and arg K*, rad, one per point.
+        ln(|K*| / (N/m)) and arg K*, rad, one per point (and log_pressure with
+        ``pressure=True``).
     """
     freq = np.asarray(freq, float)
     amplitude = np.asarray(amplitude, float)
     k = np.empty(freq.size, complex)
+    p1 = np.full(freq.size, np.nan)
     lin = amplitude == 0
     if lin.any():
         k[lin] = dynamic_stiffness(mount, freq[lin]).stiffness[0]
@@ -118,4 +125,8 @@ def predict(mount, freq, amplitude, harmonics: int, options: HBOptions | None = 
         au, ai = np.unique(amplitude[nl], return_inverse=True)
         res = dynamic_stiffness(mount, fu, au, harmonics=harmonics, options=options)
         k[nl] = res.stiffness[ai, fi]
+        p1[nl] = np.abs(res.pressure_gain[ai, fi]) * amplitude[nl]
+    if pressure:
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(k)), np.angle(k), np.log(p1)
     return np.log(np.abs(k)), np.angle(k)
