@@ -8,14 +8,14 @@ In log-parameters theta = ln p of the fields named ``design``:
     g_{lo} \\le g(\\theta) \\le g_{hi}, \\quad \\ln p_{lo} \\le \\theta \\le \\ln p_{hi}
 
 with g the stacked constraint values of the targets (:mod:`~mountctl.identify.targets`),
-solved by IPOPT through CasADi (``casadi.nlpsol("ipopt")``). First version, stated plainly:
-the constraints enter as a ``casadi.Callback`` that evaluates the public
-:func:`~mountctl.mount.stiffness.dynamic_stiffness` and
-:func:`~mountctl.mount.engine.engine_response`, and its Jacobian is a second callback of
-central differences in ln p (step :data:`~mountctl.identify.model.FD_STEP`), with a
-limited-memory (L-BFGS) Hessian; the objective is an exact CasADi expression. Exact
-sensitivities through the harmonic balance (the implicit function theorem on its residual) can
-replace the callbacks once the solver exposes them.
+solved by IPOPT through CasADi (``casadi.nlpsol("ipopt")``). The objective is an exact CasADi
+expression; the constraints enter as a ``casadi.Callback`` whose Jacobian callback returns
+the exact gradients through the harmonic balance (``jacobian="exact"``, the default:
+:mod:`~mountctl.identify.target_gradients`, the implicit function theorem on the balance,
+with the exact frequency derivative for a loss peak), or central differences in ln p (step
+:data:`~mountctl.identify.model.FD_STEP`, ``jacobian="fd"``, kept for comparison; a
+:class:`~mountctl.identify.targets.TransmittedForceBelow` is always differenced). The
+Hessian of the Lagrangian is IPOPT's limited-memory (L-BFGS) approximation.
 
 Whatever IPOPT reports, every target is then checked by an independent evaluation (a dense
 frequency grid for a loss peak, a fresh |K*|, a finer speed grid for a force); a target it
@@ -34,6 +34,8 @@ from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
 from .fit import _bounds
 from .model import FD_STEP, check_free, mount_at
+from .residuals import JACOBIANS
+from .target_gradients import exact_constraints
 from .targets import LossPeakAt
 
 __all__ = ["TuneResult", "tune_mount"]
@@ -66,7 +68,8 @@ class TuneResult:
     iterations : int
         IPOPT iterations.
     evaluations : int
-        Constraint evaluations (each a set of harmonic balances), finite differences included.
+        Target evaluations (each a set of harmonic balances, its exact gradient included),
+        finite differences included.
     harmonics : int
         Harmonics balanced.
     options : HBOptions or None
@@ -108,8 +111,8 @@ def _stack(targets, mount, harmonics, options):
     return [np.concatenate([p[i] for p in parts]) for i in range(3)]
 
 
-def _callbacks(ca, fun, n, m, keep):
-    """CasADi callbacks: ``fun(theta) -> g`` and its central-difference Jacobian.
+def _callbacks(ca, fun, jac, n, m, keep):
+    """CasADi callbacks: ``fun(theta) -> g`` and its Jacobian ``jac(theta) -> (m, n)``.
 
     CasADi holds callbacks by a weak reference: every one created is appended to ``keep``,
     which the caller holds for the life of the solver."""
@@ -132,13 +135,7 @@ def _callbacks(ca, fun, n, m, keep):
             return ca.Sparsity.dense(m, n)
 
         def eval(self, arg):
-            theta = np.asarray(arg[0], float).ravel()
-            cols = []
-            for i in range(n):
-                step = np.zeros(n)
-                step[i] = FD_STEP
-                cols.append((fun(theta + step) - fun(theta - step)) / (2 * FD_STEP))
-            return [ca.DM(np.column_stack(cols))]
+            return [ca.DM(jac(np.asarray(arg[0], float).ravel()))]
 
     class _G(ca.Callback):
         def __init__(self):
@@ -191,22 +188,57 @@ def _stages(targets, initial, harmonics, options, step):
     return [*stages, targets]
 
 
-def _solve(ca, initial, names, targets, box, count, harmonics, options, max_iter, tol):
-    """One IPOPT solve from ``box[0]``; the objective ||theta - box[1]||^2."""
-    start, theta0, lo, hi = box
-    _, glo, ghi = _stack(targets, initial, harmonics, options)
+def _fd_columns(fun, theta):
+    """Central differences of ``fun`` in ln p (step FD_STEP), one column per parameter."""
+    cols = []
+    for i in range(theta.size):
+        step = np.zeros(theta.size)
+        step[i] = FD_STEP
+        cols.append((fun(theta + step) - fun(theta - step)) / (2 * FD_STEP))
+    return np.column_stack(cols)
+
+
+def _evaluator(initial, names, targets, count, harmonics, options, method):
+    """``(g(theta), jac(theta))``: the stacked constraints and their Jacobian, cached."""
     cache = {}
 
-    def fun(theta):
-        key = np.asarray(theta, float).tobytes()
+    def values(t, theta):
+        count[0] += 1
+        return t.constraints(mount_at(initial, names, theta), harmonics, options)[0]
+
+    def both(theta):
+        theta = np.asarray(theta, float)
+        key = theta.tobytes()
         if key not in cache:
-            count[0] += 1
             mount = mount_at(initial, names, theta)
-            cache[key] = _stack(targets, mount, harmonics, options)[0]
+            gs, js = [], []
+            for t in targets:
+                ex = None
+                if method == "exact":
+                    count[0] += 1
+                    ex = exact_constraints(t, mount, names, harmonics, options)
+                if ex is None:
+                    gs.append(values(t, theta))
+                    js.append(_fd_columns(lambda th, t=t: values(t, th), theta))
+                else:
+                    gs.append(ex[0])
+                    js.append(ex[1])
+            cache.clear()
+            cache[key] = (np.concatenate(gs), np.vstack(js))
         return cache[key]
 
+    return (lambda th: both(th)[0]), (lambda th: both(th)[1])
+
+
+def _solve(ca, initial, names, targets, box, count, settings):
+    """One IPOPT solve from ``box[0]``; the objective ||theta - box[1]||^2."""
+    harmonics, options, max_iter, tol, method = settings
+    start, theta0, lo, hi = box
+    _, glo, ghi = _stack(targets, initial, harmonics, options)
+    fun, jac = _evaluator(initial, names, targets, count, harmonics, options, method)
+
     keep = []  # the callbacks, alive until the solve ends
-    g_cb = _callbacks(ca, fun, len(names), glo.size, keep)
+    g_cb = _callbacks(ca, fun, jac, len(names), glo.size, keep)
     x = ca.MX.sym("theta", len(names))
     nlp = {"x": x, "f": ca.sumsqr(x - ca.DM(theta0)), "g": g_cb(x)}
     opts = {
@@ -234,13 +266,14 @@ def tune_mount(
     max_iter: int = 60,
     tol: float = 1e-8,
     continuation: float = 0.75,
+    jacobian: str = "exact",
 ) -> TuneResult:
     """Tune the ``design`` fields of a hydraulic mount, changing them least, to meet ``targets``.
 
-    Solved by IPOPT through CasADi; the constraints are callbacks of the public
-    ``dynamic_stiffness`` / ``engine_response`` whose Jacobian is taken by central finite
-    differences in ln p (a first version; see the module docstring). The optimum is checked
-    by an independent evaluation of every target; missed targets are named in ``.violated``.
+    Solved by IPOPT through CasADi with the targets' exact gradients through the harmonic
+    balance (or central differences in ln p, see the module docstring). The optimum is
+    checked by an independent evaluation of every target; missed targets are named in
+    ``.violated``.
 
     Parameters
     ----------
@@ -267,6 +300,9 @@ def tune_mount(
         from the initial peak is reached through intermediate targets, each solve started
         from the last (the loss angle's slope at a fixed frequency is not monotone in the
         design while a sharp peak sweeps past it). ``None``: one stage.
+    jacobian : {"exact", "fd"}
+        The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`;
+        a ``TransmittedForceBelow`` differenced), or central differences for all.
 
     Returns
     -------
@@ -286,6 +322,8 @@ def tune_mount(
     import casadi as ca
 
     names = check_free(initial, design)
+    if jacobian not in JACOBIANS:
+        raise ValueError(f"jacobian must be one of {JACOBIANS}, got {jacobian!r}")
     targets = tuple(targets)
     if not targets:
         raise ValueError("tune_mount needs at least one target")
@@ -304,10 +342,7 @@ def tune_mount(
             stage,
             (theta, theta0, lo, hi),
             count,
-            harmonics,
-            options,
-            max_iter,
-            tol,
+            (harmonics, options, max_iter, tol, jacobian),
         )
         iterations += int(stats.get("iter_count", 0))
     mount = mount_at(initial, names, theta)
