@@ -73,8 +73,8 @@ class TableResiduals:
             if zero.size:
                 j = zero[0]
                 raise ValueError(
-                    f"row {j}: the pressure is {data.pressure[j]!r} Pa at amplitude "
-                    f"{data.amplitude[j]!r} m; a fitted pressure amplitude must be positive"
+                    f"row {j}: the pressure is {float(data.pressure[j])!r} Pa at amplitude "
+                    f"{float(data.amplitude[j])!r} m; a fitted pressure amplitude must be positive"
                 )
             self.pressure_rows = rows
             meas.append(self.weight * np.log(data.pressure[rows]))
