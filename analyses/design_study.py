@@ -5,9 +5,11 @@ the Table 3 mount:
 
 1. fit its rubber and bulge stiffnesses to a synthetic "measured" table (the multi-harmonic
    model at H = 7 with 1 % noise on |K*| and 0.2 deg on the loss angle, seeded), starting 25 %
-   off (:func:`mountctl.identify.fit_mount`);
+   off (:func:`mountctl.identify.fit_mount`, Gauss-Newton with the exact Jacobian through the
+   harmonic balance);
 2. tune the track length and area of the fitted mount so that its 1 mm loss peak moves from
-   about 8.4 Hz to 9 Hz (:func:`mountctl.identify.tune_mount`, IPOPT), checked independently;
+   about 8.4 Hz to 9 Hz (:func:`mountctl.identify.tune_mount`, IPOPT with exact gradients),
+   checked independently;
 3. a tolerance Monte Carlo of the tuned mount, +-5 % on the rubber stiffnesses and the track
    dimensions, on a local dask cluster (:func:`mountctl.identify.sweep`), and the spread of
    the loss-peak frequency plotted.
@@ -75,12 +77,15 @@ def report(result):
     fit, tuned, table = result["fit"], result["tune"], result["table"]
     f = table["peak_freq_hz"][~table.failed]
     lo, med, hi = np.percentile(f, [2.5, 50, 97.5])
-    lines = ["Fit (true: k_rubber 393000, k_bulge 110000 N/m):"]
+    lines = [
+        f"Fit ({fit.jacobian_method} Jacobian, {fit.nfev} harmonic balances; true: k_rubber "
+        "393000, k_bulge 110000 N/m):"
+    ]
     lines += [
         f"  {n} = {v:.6g} N/m  (95 %: {a:.6g}-{b:.6g})"
         for n, v, (a, b) in ((n, fit.values[n], fit.intervals[n]) for n in fit.free)
     ]
-    lines.append(f"Tune: {tuned.message}")
+    lines.append(f"Tune ({tuned.evaluations} target evaluations): {tuned.message}")
     lines += [f"  {n}: {a:.6g} -> {b:.6g}" for n, (a, b) in tuned.values.items()]
     lines += [f"  {c.text}" for c in tuned.checks]
     lines.append(

@@ -3,8 +3,10 @@
 Run ``python benchmarks/design_study.py [--designs 10000] [--harmonics 3]``. Rows:
 
 - fit: k_rubber and k_bulge from a 4 amplitudes x 50 frequencies synthetic table (the model
-  at H = 7 plus 1 % noise), started 25 % off, fitted at ``--harmonics``;
-- tune: track length and area so that the 1 mm loss peak sits at 9 Hz (IPOPT, H = 3);
+  at H = 7 plus 1 % noise), started 25 % off, fitted at ``--harmonics``, with the exact
+  Jacobian through the harmonic balance and with central differences (``jacobian="fd"``);
+- tune: track length and area so that the 1 mm loss peak sits at 9 Hz (IPOPT, H = 3), exact
+  gradients and central differences;
 - sweep: the 1 mm loss peak (H = 1, 49 frequencies) of ``--designs`` tolerance designs
   (+-5 % on k_rubber and k_bulge: the track is fixed, so the solvers built for it are reused
   and the cost per design is the solve, not a rebuild) on a process pool of 1 and 2 workers.
@@ -51,18 +53,34 @@ def main(argv=None):
     rows = []
     data = _table(m)
     start = dataclasses.replace(m, k_rubber=0.75 * m.k_rubber, k_bulge=1.25 * m.k_bulge)
-    t = time.perf_counter()
-    fit = fit_mount(data, start, ["k_rubber", "k_bulge"], harmonics=args.harmonics)
-    rows.append(
-        (f"fit 4 x 50, H = {args.harmonics}", time.perf_counter() - t, f"{fit.nfev} evals")
-    )
-    t = time.perf_counter()
-    tuned = tune_mount(
-        m, ["track_length", "track_area"], targets=[LossPeakAt(9.0, 1e-3)], harmonics=3
-    )
-    rows.append(
-        ("tune 1 mm peak -> 9 Hz, H = 3", time.perf_counter() - t, f"{tuned.evaluations} evals")
-    )
+    for method in ("exact", "fd"):
+        t = time.perf_counter()
+        fit = fit_mount(
+            data, start, ["k_rubber", "k_bulge"], harmonics=args.harmonics, jacobian=method
+        )
+        rows.append(
+            (
+                f"fit 4 x 50, H = {args.harmonics}, jacobian {method}",
+                time.perf_counter() - t,
+                f"{fit.nfev} evals",
+            )
+        )
+    for method in ("exact", "fd"):
+        t = time.perf_counter()
+        tuned = tune_mount(
+            m,
+            ["track_length", "track_area"],
+            targets=[LossPeakAt(9.0, 1e-3)],
+            harmonics=3,
+            jacobian=method,
+        )
+        rows.append(
+            (
+                f"tune 1 mm peak -> 9 Hz, H = 3, {method}",
+                time.perf_counter() - t,
+                f"{tuned.evaluations} evals, {tuned.iterations} iterations",
+            )
+        )
     fun = functools.partial(loss_peak, amplitude=1e-3, freq=(4.0, 16.0), points=49)
     designs = monte_carlo(m, {"k_rubber": 0.05, "k_bulge": 0.05}, args.designs, seed=3)
     base = None
@@ -82,9 +100,9 @@ def main(argv=None):
             )
         )
     print(subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip())
-    print(f"{'step':40s} {'wall (s)':>9s}  notes")
+    print(f"{'step':44s} {'wall (s)':>9s}  notes")
     for name, wall, note in rows:
-        print(f"{name:40s} {wall:9.2f}  {note}")
+        print(f"{name:44s} {wall:9.2f}  {note}")
     return rows
 
 

@@ -13,8 +13,11 @@ pressure error counts as much as a 1 % stiffness error or 0.01 rad of loss angle
 
 ``jacobian="exact"`` differentiates through the harmonic balance
 (:func:`~mountctl.identify.gradients.stiffness_sensitivity`: one balance gives the residuals
-and their Jacobian); ``"fd"`` takes central differences in ln p with the step
-:data:`~mountctl.identify.model.FD_STEP` (2 p more balances per Jacobian), for comparison.
+and their Jacobian, the values those of the balance polished to round-off: at H = 1 the
+AFT balance on the solver's samples, within about 1e-9 of the public solver's spline of the
+describing function); ``"fd"`` takes central differences in ln p of the public
+:func:`~mountctl.identify.model.predict` with the step :data:`~mountctl.identify.model.FD_STEP`
+(2 p more balances per Jacobian), for comparison.
 """
 
 from __future__ import annotations

@@ -143,7 +143,9 @@ class LossPeakAt:
 
 @dataclass(frozen=True)
 class MinPeakLossAngle:
-    """At least ``degrees`` of loss angle at the peak over ``band``.
+    """A lower bound on the peak loss angle: max over ``band`` of the loss angle >= ``degrees``.
+
+    At least this much damping at the resonance (not a bound on the smallest loss angle).
 
     Parameters
     ----------

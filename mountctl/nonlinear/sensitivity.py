@@ -39,7 +39,7 @@ import casadi as ca
 import numpy as np
 
 from .fourier import _dft_matrices, _layout
-from .kernels import compile_function
+from .kernels import compile_function, law_kernel
 from .static_law import StaticLaw
 
 __all__ = ["Balance", "law_derivatives"]
@@ -64,7 +64,8 @@ class _LawDerivatives:
         tag = "".join(c if c.isalnum() else "_" for c in f"{law.fn.__name__}_{law.kind}")
         tag = tag.strip("_")
         self.npar = npar
-        self._outs = {0: [expr, lu], 1: [expr, lu, lt], 2: [luu, lut]}
+        self._outs = {1: [expr, lu, lt], 2: [luu, lut]}
+        self._values = law_kernel(law, compiled)  # the solver's kernel of (l, l_u)
         self._syms, self._tag, self._compiled = (u, th), tag, compiled
         self._f = {}
 
@@ -84,6 +85,8 @@ class _LawDerivatives:
     def __call__(self, samples, params, order=1):
         """Arrays over the flat ``samples``: order 0 (l, l_u), 1 (l, l_u, l_theta (n, npar)),
         2 (l_uu, l_u theta (n, npar))."""
+        if order == 0:
+            return list(self._values(np.asarray(samples, float).ravel(), params))
         s = np.asarray(samples, float).ravel()
         n = s.size
         total = -(-n // _BLOCK) * _BLOCK
@@ -91,7 +94,7 @@ class _LawDerivatives:
         src[:n] = s
         th = np.zeros(self.npar)
         th[: len(params)] = params
-        widths = {0: (1, 1), 1: (1, 1, self.npar), 2: (1, self.npar)}[order]
+        widths = (1, 1, self.npar) if order == 1 else (1, self.npar)
         outs = [np.empty((total, w)) for w in widths]
         with _LOCK:  # a buffer is one set of pointers
             _, buf, trigger = self._function(order)
@@ -101,8 +104,7 @@ class _LawDerivatives:
                 for j, o in enumerate(outs):
                     buf.set_res(j, memoryview(o[i : i + _BLOCK].reshape(-1)))
                 trigger()
-        last = len(widths) if order == 0 else len(widths) - 1
-        res = [o[:n, 0] if j < last else o[:n] for j, o in enumerate(outs)]
+        res = [o[:n, 0] if j < len(widths) - 1 else o[:n] for j, o in enumerate(outs)]
         if order == 2:  # an odd law has l''(0) = 0; guard 0 * inf at a sample exactly at 0
             res = [np.where(np.isfinite(o), o, 0.0) for o in res]
         return res
