@@ -146,8 +146,10 @@ def stiffness_sensitivity(
     --------
     >>> import numpy as np
     >>> from mountctl.mount.presets import yim2002_mount
-    >>> s = stiffness_sensitivity(yim2002_mount(), [10.0], [0.0], ["k_rubber"])
-    >>> bool(0 < s.d_stiffness[0, 0].real < s.stiffness[0].real)  # K_m is part of K*
+    >>> m = yim2002_mount()
+    >>> s = stiffness_sensitivity(m, [10.0, 10.0], [0.0, 1e-3], ["k_rubber"], harmonics=3)
+    >>> km = m.k_rubber * (1 + 1j * m.eta_rubber)  # K* = K_m (1 + i eta_m) + F_b / X
+    >>> bool(np.allclose(s.d_stiffness[:, 0], km))  # dK*/d ln K_m, linear and at 1 mm
     True
     """
     names = _check_names(names)
