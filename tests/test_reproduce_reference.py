@@ -71,6 +71,13 @@ CHANGED: dict[str, tuple[float, str]] = {
         "converged to tol 1e-10 (stiffnesses agree to 2e-10); this key is a difference of two "
         "stiffnesses (H = 1 against H = 11), which amplifies that by about 100",
     ),
+    "dynamic_stiffness.one_term_max_error[0]": (
+        1e-8,
+        "the same difference of two stiffnesses at the first amplitude (2e-9): the batched "
+        "Newton's fine stage became chord steps with the coarse Jacobian and the Churchill law "
+        "a checked table (1e-13); each solve stops at residual 1e-10, and both the old and the "
+        "new solver are within 2e-9 of the same balance solved to 1e-14 (5.9e-13 apart there)",
+    ),
 }
 """Keys allowed to differ from the reference: key -> (relative tolerance, reason)."""
 

@@ -25,11 +25,14 @@ import numpy as np
 
 from .fourier import _dft_matrices, _layout, _q_map
 from .kernels import law_kernel, law_params
+from .law_table import LawTable
 
 __all__: list[str] = []
 
 CHUNK = 2048  # points per chunk
+TABLE_COST = 40  # a law of more SX operations per sample is tabulated (law_table)
 _COARSE = 64  # samples of the coarse stage (half-wave: over half a period)
+_COARSE_STEP = 1e-5  # coarse stage: last step (normalized; Newton leaves an error ~1e-10)
 
 
 def _g_blocks(g_sel, ks):
@@ -74,12 +77,17 @@ class _Grid:
 class _Problem:
     """The balance at a set of points: laws, parameters, forcing, linear part, threads."""
 
-    def __init__(self, channels, ks, span, threads, compiled):
+    def __init__(self, channels, ks, span, threads, compiled, tables=True):
         self.kernels = [law_kernel(c.law, compiled) for c in channels]
         self.params = [law_params(c.law) for c in channels]
+        self.tables = [
+            LawTable(k, p, c.odd) if k.cost > TABLE_COST and tables else None
+            for k, p, c in zip(self.kernels, self.params, channels, strict=True)
+        ]
         self.ks, self.span, self.threads = ks, span, threads
         self.nc = len(channels)
         self._grids = {}
+        self.chord = None  # (Jacobians, fresh mask) of the coarse stage, for the fine one
 
     def grid(self, n):
         if n not in self._grids:
@@ -94,7 +102,11 @@ class _Problem:
         u = np.empty_like(samples)
         dl = np.empty_like(samples) if slope else None
         for j, (ker, par) in enumerate(zip(self.kernels, self.params, strict=True)):
-            out = ker(samples[:, j], par, slope=slope, threads=self.threads)
+            tab = self.tables[j]
+            out = None if tab is None else tab(samples[:, j], slope, self.threads)
+            if out is None:
+                self.tables[j] = None  # refused (not accurate enough): the kernel from now on
+                out = ker(samples[:, j], par, slope=slope, threads=self.threads)
             if slope:
                 u[:, j], dl[:, j] = out
             else:
@@ -115,56 +127,90 @@ class _Problem:
 def _newton(prob, x, r, g, svec, n, tol, max_iter, accept):
     """Newton on the ``n``-sample grid for normalized unknowns ``x`` (P, n_y), in place.
 
-    With ``accept`` a point stops when its residual at its current unknowns is at most
-    ``tol``, and the Jacobian is refreshed only every third iteration (a chord step in
-    between: the fine stage starts next to the answer, and a law evaluation without the
-    slope is cheaper); otherwise a point stops when its step is below ``tol / 10``.
+    ``accept=False`` (the coarse stage): Newton steps until a point's step is below
+    :data:`_COARSE_STEP`; the last Jacobian of each point is left in ``prob.chord`` for the
+    fine stage. ``accept=True``: :func:`_accept` with the chord of ``prob.chord`` (if any).
     Returns (residual, coefficients of U, done mask).
+    """
+    if accept:
+        jac, fresh = prob.chord if prob.chord is not None else (None, None)
+        prob.chord = None
+        return _accept(prob, x, r, g, svec, n, tol, max_iter, jac, fresh)
+    p = x.shape[0]
+    active = np.arange(p)
+    jac_all = np.zeros((p, x.shape[1], x.shape[1]))
+    resid = np.full(p, np.inf)
+    ucoef = np.zeros_like(x)
+    for _ in range(max_iter):
+        if active.size == 0:
+            break
+        res, uc, jac = prob.evaluate(x[active] * svec[active], r[active], g[active], n, True)
+        jac_all[active], ucoef[active] = jac, uc
+        resid[active] = np.abs(res / svec[active]).max(axis=1)
+        dx = _solve(jac, res) / svec[active]
+        x[active] -= dx
+        step = np.abs(dx).max(axis=1)
+        active = active[np.isfinite(step) & (step > _COARSE_STEP)]
+    good = np.all(np.isfinite(x), axis=1) & np.all(np.isfinite(jac_all), axis=(1, 2))
+    prob.chord = (jac_all, ~good)  # Newton on the fine samples where the coarse stage failed
+    return resid, ucoef, good
+
+
+def _solve(jac, res):
+    try:
+        return np.linalg.solve(jac, res[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return np.stack([_lstsq(a, b) for a, b in zip(jac, res, strict=True)])
+
+
+def _accept(prob, x, r, g, svec, n, tol, max_iter, jac=None, fresh=None):
+    """Newton on the ``n``-sample grid until each point's residual is at most ``tol``.
+
+    The residual is evaluated on the ``n`` samples at the current unknowns (the law's values
+    only); the step is a chord with ``jac`` (the coarse stage's Jacobian, which the answer
+    does not depend on) while the residual falls by at least :data:`_CHORD_RATE` per step,
+    else with the Jacobian on the ``n`` samples (also where ``fresh``). Returns (residual,
+    coefficients of U, done).
     """
     p = x.shape[0]
     resid = np.full(p, np.inf)
     ucoef = np.zeros_like(x)
     done = np.zeros(p, bool)
+    if jac is None:
+        jac, fresh = np.zeros((p, x.shape[1], x.shape[1])), np.ones(p, bool)
+    fresh = np.zeros(p, bool) if fresh is None else fresh.copy()
     active = np.arange(p)
-    jac_all = None
     for it in range(max_iter + 1):
         if active.size == 0:
             break
-        fresh = not accept or it % 3 == 0
-        res, uc, jac = prob.evaluate(x[active] * svec[active], r[active], g[active], n, fresh)
-        if accept:
-            if fresh:
-                if jac_all is None:
-                    jac_all = np.empty((p, *jac.shape[1:]))
-                jac_all[active] = jac
-            else:
-                jac = jac_all[active]
+        res, uc = np.empty((active.size, x.shape[1])), np.empty((active.size, x.shape[1]))
+        xa = x[active] * svec[active]
+        need = fresh[active]
+        for sel, slope in ((np.flatnonzero(~need), False), (np.flatnonzero(need), True)):
+            if sel.size:
+                res[sel], uc[sel], jac_s = prob.evaluate(
+                    xa[sel], r[active[sel]], g[active[sel]], n, slope
+                )
+                if slope:
+                    jac[active[sel]] = jac_s
         rn = np.abs(res / svec[active]).max(axis=1)
         rn = np.where(np.isfinite(rn), rn, np.inf)
+        slow = ~(rn <= _CHORD_RATE * resid[active])  # the chord stalls: Newton next time
         resid[active], ucoef[active] = rn, uc
-        keep = np.ones(active.size, bool)
-        if accept:
-            ok = rn <= tol
-            done[active[ok]] = True
-            keep = ~ok
-        if not np.any(keep) or it == max_iter:
+        ok = rn <= tol
+        done[active[ok]] = True
+        if it == max_iter or np.all(ok):
             break
-        act, res, jac = active[keep], res[keep], jac[keep]
-        try:
-            dy = np.linalg.solve(jac, res[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            dy = np.stack([_lstsq(a, b) for a, b in zip(jac, res, strict=True)])
-        dx = dy / svec[act]
+        keep = ~ok
+        act, res = active[keep], res[keep]
+        dx = _solve(jac[act], res) / svec[act]
         x[act] -= dx
-        step = np.abs(dx).max(axis=1)
-        finite = np.isfinite(step)
-        if accept:
-            active = act[finite]
-        else:
-            small = step <= 0.1 * tol
-            done[act[small]] = True
-            active = act[~small & finite]
+        fresh[act] = slow[keep] & (it > 0)
+        active = act[np.all(np.isfinite(dx), axis=1)]
     return resid, ucoef, done
+
+
+_CHORD_RATE = 0.05
 
 
 def _lstsq(a, b):
@@ -182,10 +228,10 @@ def solve_chunk(prob, x0, r, g, svec, n, tol, max_iter):
     """
     x = x0.copy()
     n_c = min(n, max(_COARSE, 8 * (max(prob.ks) + 1)))
+    prob.chord = None
     if n_c < n:
         xc = x.copy()
-        _newton(prob, xc, r, g, svec, n_c, tol, max_iter, accept=False)
-        good = np.all(np.isfinite(xc), axis=1)
+        _, _, good = _newton(prob, xc, r, g, svec, n_c, tol, max_iter, accept=False)
         x[good] = xc[good]
     resid, ucoef, done = _newton(prob, x, r, g, svec, n, tol, max_iter, accept=True)
     for steps in (12, 48):

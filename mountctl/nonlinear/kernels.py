@@ -155,6 +155,7 @@ class LawKernel:
         dexpr = ca.jacobian(expr, u)
         scalar = ca.Function("law", [u, p], [expr, dexpr])
         value = ca.Function("value", [u, p], [expr])
+        self.cost = int(value.n_instructions())  # SX operations per sample of the value
         self._funcs = {}
         self.compiled = False
         for slope, f in ((True, scalar), (False, value)):
