@@ -31,6 +31,7 @@ __all__: list[str] = []
 
 CHUNK = 2048  # points per chunk
 TABLE_COST = 40  # a law of more SX operations per sample is tabulated (law_table)
+TABLE_MIN_SAMPLES = 100_000  # points x samples from which a map tabulates its laws
 _COARSE = 64  # samples of the coarse stage (half-wave: over half a period)
 _COARSE_STEP = 1e-5  # coarse stage: last step (normalized; Newton leaves an error ~1e-10)
 
@@ -168,22 +169,23 @@ def _accept(prob, x, r, g, svec, n, tol, max_iter, jac=None, fresh=None):
 
     The residual is evaluated on the ``n`` samples at the current unknowns (the law's values
     only); the step is a chord with ``jac`` (the coarse stage's Jacobian, which the answer
-    does not depend on) while the residual falls by at least :data:`_CHORD_RATE` per step,
-    else with the Jacobian on the ``n`` samples (also where ``fresh``). Returns (residual,
-    coefficients of U, done).
+    does not depend on; inverted once) while the residual falls by at least
+    :data:`_CHORD_RATE` per step, else with the Jacobian on the ``n`` samples (also where
+    ``fresh``). Returns (residual, coefficients of U, done).
     """
-    p = x.shape[0]
+    p, ny = x.shape
     resid = np.full(p, np.inf)
     ucoef = np.zeros_like(x)
     done = np.zeros(p, bool)
     if jac is None:
-        jac, fresh = np.zeros((p, x.shape[1], x.shape[1])), np.ones(p, bool)
-    fresh = np.zeros(p, bool) if fresh is None else fresh.copy()
+        jinv, fresh = np.zeros((p, ny, ny)), np.ones(p, bool)
+    else:
+        jinv, fresh = _inverse(jac), fresh.copy()
     active = np.arange(p)
     for it in range(max_iter + 1):
         if active.size == 0:
             break
-        res, uc = np.empty((active.size, x.shape[1])), np.empty((active.size, x.shape[1]))
+        res, uc = np.empty((active.size, ny)), np.empty((active.size, ny))
         xa = x[active] * svec[active]
         need = fresh[active]
         for sel, slope in ((np.flatnonzero(~need), False), (np.flatnonzero(need), True)):
@@ -192,7 +194,7 @@ def _accept(prob, x, r, g, svec, n, tol, max_iter, jac=None, fresh=None):
                     xa[sel], r[active[sel]], g[active[sel]], n, slope
                 )
                 if slope:
-                    jac[active[sel]] = jac_s
+                    jinv[active[sel]] = _inverse(jac_s)
         rn = np.abs(res / svec[active]).max(axis=1)
         rn = np.where(np.isfinite(rn), rn, np.inf)
         slow = ~(rn <= _CHORD_RATE * resid[active])  # the chord stalls: Newton next time
@@ -203,11 +205,20 @@ def _accept(prob, x, r, g, svec, n, tol, max_iter, jac=None, fresh=None):
             break
         keep = ~ok
         act, res = active[keep], res[keep]
-        dx = _solve(jac[act], res) / svec[act]
+        dx = (jinv[act] @ res[..., None])[..., 0] / svec[act]
         x[act] -= dx
         fresh[act] = slow[keep] & (it > 0)
         active = act[np.all(np.isfinite(dx), axis=1)]
     return resid, ucoef, done
+
+
+def _inverse(jac):
+    """Inverses of a stack of Jacobians (least squares where one is singular)."""
+    try:
+        return np.linalg.inv(jac)
+    except np.linalg.LinAlgError:
+        eye = np.eye(jac.shape[-1])
+        return np.stack([np.column_stack([_lstsq(a, c) for c in eye.T]) for a in jac])
 
 
 _CHORD_RATE = 0.05
@@ -258,7 +269,8 @@ def solve_batched(channels, x0, r, g_blocks, f_index, scale, ks, n, opts, compil
     """
     half = ks[0] != 0
     span = math.pi if half else 2 * math.pi
-    prob = _Problem(channels, ks, span, max(1, opts.threads), compiled)
+    tables = x0.shape[0] * n >= TABLE_MIN_SAMPLES  # else building it costs more than it saves
+    prob = _Problem(channels, ks, span, max(1, opts.threads), compiled, tables)
     m = len(_layout(ks))
     p = x0.shape[0]
     x = np.empty_like(x0)

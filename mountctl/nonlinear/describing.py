@@ -15,7 +15,9 @@ from functools import lru_cache, partial
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from .kernels import law_kernel, law_params
 from .lure import Channel
+from .static_law import StaticLaw
 
 __all__ = ["describing_function", "first_harmonic_gain"]
 
@@ -83,10 +85,15 @@ def _odd_first_harmonic_gain(law, amplitude, samples: int = 1024):
 
 @lru_cache(maxsize=32)
 def _describing_table_cached(law_key, odd: bool = False):
-    """Cubic spline of the describing function against log V over 1e-9..1e3."""
+    """Cubic spline of the describing function against log V over 1e-9..1e3 (a
+    :class:`~mountctl.nonlinear.static_law.StaticLaw` evaluated by its compiled kernel)."""
     logv = np.linspace(math.log(1e-9), math.log(1e3), 1201)
     gain = _odd_first_harmonic_gain if odd else first_harmonic_gain
-    return CubicSpline(logv, gain(_rebuild_law(law_key), np.exp(logv)))
+    law = _rebuild_law(law_key)
+    if isinstance(law, StaticLaw):  # the compiled kernel: the same law, a few times faster
+        kernel, params = law_kernel(law), law_params(law)
+        return CubicSpline(logv, gain(lambda u: kernel(u, params, slope=False), np.exp(logv)))
+    return CubicSpline(logv, gain(law, np.exp(logv)))
 
 
 def _describing_table(law_key, odd: bool = False):

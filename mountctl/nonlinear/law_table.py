@@ -147,7 +147,7 @@ class LawTable:
             fin = np.abs(flat[np.isfinite(flat)])
             amax = fin.max() if fin.size else 0.0
         if amax == 0.0:
-            return None
+            return self.kernel(u, self.params, slope=slope, threads=threads)
         if not self._ensure(int(np.frexp(amax)[1])):
             return None
         val = np.empty_like(flat)
