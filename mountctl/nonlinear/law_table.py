@@ -171,6 +171,7 @@ class LawTable:
         m, e = np.frexp(a)
         e -= self.e_lo
         out = e.view(np.uint32) >= self._n_oct  # below, above the table (negative: huge)
+        out |= m < 0.5  # zero (frexp gives exponent 0)
         if not finite:
             out |= ~np.isfinite(a)
         fix = np.flatnonzero(out)
