@@ -24,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 
 import casadi as ca
 import numpy as np
@@ -31,7 +32,7 @@ import numpy as np
 import mountctl
 from mountctl.mount.channels import mount_plant
 from mountctl.mount.laws import loss_force
-from mountctl.nonlinear import kernels
+from mountctl.nonlinear import batched, kernels
 from mountctl.nonlinear.aft import _build_aft_solver
 from mountctl.nonlinear.describing import _describing_table_cached
 from mountctl.nonlinear.harmonic_balance import HBOptions, solve_periodic
@@ -106,10 +107,31 @@ def _grid_solve(mount, amps, freq, h):
     return solve_periodic(mount_plant(mount), freq, forcing, h)
 
 
+COLD = """
+import time, warnings
+t0 = time.perf_counter()
+import numpy as np
+import mountctl
+t1 = time.perf_counter()
+warnings.simplefilter("ignore")
+mountctl.dynamic_stiffness(mountctl.presets.yim2002_mount(), np.linspace(1.0, 50.0, 200),
+                           [0.1e-3, 0.5e-3, 1e-3, 2e-3], 7)
+print(t1 - t0, time.perf_counter() - t0)
+"""
+
+
+def cold_start():
+    """(import mountctl, import + first 4 x 200 H = 7 map) in a fresh process, s."""
+    out = subprocess.run([sys.executable, "-c", COLD], capture_output=True, text=True, check=True)
+    t_import, t_total = map(float, out.stdout.split())
+    return t_import, t_total
+
+
 def main(argv=None):
     args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     args.add_argument("--quick", action="store_true", help="drop the 100 000-point scaling row")
     opts = args.parse_args(argv)
+    warnings.simplefilter("ignore", mountctl.CavitationWarning)  # the map crosses cavitation
     mount = mountctl.presets.yim2002_mount()
     m0 = dataclasses.replace(mount, eta_rubber=0.0, eta_bulge=0.0)
     npts = FREQ.size * AMPS.size
@@ -124,27 +146,45 @@ def main(argv=None):
     per_int = t_int / len(pts)
 
     rows = []
-    for h, samples in ((1, None), (7, None), (7, 512), (11, None)):
+    for h, samples, table in ((1, None, True), (7, None, True), (7, None, False), (7, 512, True),
+                              (11, None, True)):  # fmt: skip
         hb = HBOptions(samples=samples)
         _clear_caches()
-        cold, _ = _time(lambda h=h, o=hb: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o))
-        warm, _ = _time(
-            lambda h=h, o=hb: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o), repeat=3
+        limit, batched.TABLE_MIN_SAMPLES = (
+            batched.TABLE_MIN_SAMPLES,
+            (batched.TABLE_MIN_SAMPLES if table else math.inf),
         )
-        rows.append((h, cold, warm, samples))
+        try:
+            cold, _ = _time(
+                lambda h=h, o=hb: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o)
+            )
+            warm, _ = _time(
+                lambda h=h, o=hb: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o),
+                repeat=5,
+            )
+        finally:
+            batched.TABLE_MIN_SAMPLES = limit
+        rows.append((h, cold, warm, samples, table))
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
     err = max(abs(kh / ki - 1) for kh, ki in zip(k_hb, k_int, strict=True))
 
     print(f"{'method':46s} {'cold (s)':>9s} {'warm (s)':>9s} {'per point (us)':>15s} "
           f"{'x CVODES':>9s}")  # fmt: skip
-    for h, cold, warm, samples in rows:
+    for h, cold, warm, samples, table in rows:
         name = "one-term (eq. 7), H = 1" if h == 1 else f"AFT harmonic balance, H = {h}"
         name += f", {samples} samples" if samples else ""
+        name += "" if table or h == 1 else ", law kernels only"
         per = warm / npts
         print(f"{name:46s} {cold:9.3f} {warm:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
     print(f"{'CVODES, compiled RHS (baseline)':46s} {t_build:9.3f} {'':9s} "
           f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
     print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
+    t_imp, t_cold = cold_start()
+    print(f"cold start, fresh process (kernels on disk): import mountctl {t_imp:.2f} s, "
+          f"import + first 4 x 200 H = 7 map {t_cold:.2f} s")  # fmt: skip
+    h7 = next(r for r in rows if r[0] == 7 and r[3] is None and r[4])[2]
+    targets = {"H = 7 map <= 0.25 s": h7 <= 0.25, "H = 7 >= 300x CVODES": per_int * npts / h7
+               >= 300, "cold start <= 3 s": t_cold <= 3.0}  # fmt: skip
 
     print("\nscaling, warm, H = 7, against grid size (points = amplitudes x frequencies):")
     print(f"{'points':>8s} {'time (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}")
@@ -155,6 +195,8 @@ def main(argv=None):
         dt, _ = _time(lambda a=amps, f=freq: _grid_solve(m0, a, f, 7))
         per = dt / (na * nf)
         print(f"{na * nf:8d} {dt:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
+        if na * nf == 100_000:
+            targets["10^5 points <= 30 s"] = dt <= 30.0
     print("\nscaling, warm, 4 x 200 map, against H:")
     print(f"{'H':>3s} {'time (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}")
     for h in (1, 3, 5, 7, 11, 15):
@@ -163,6 +205,7 @@ def main(argv=None):
         per = dt / npts
         print(f"{h:3d} {dt:9.3f} {per * 1e6:15.1f} {per_int / per:9.0f}")
     print(f"compiled kernels: {kernels.cache_dir()}")
+    print("targets: " + "; ".join(f"{k}: {'met' if v else 'MISSED'}" for k, v in targets.items()))
     return 0
 
 

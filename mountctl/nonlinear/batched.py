@@ -9,12 +9,18 @@ D law, the Jacobian J = I - G blockdiag(D diag(l') E) from the Fourier sums of l
 (Toeplitz-plus-Hankel, :func:`~mountctl.nonlinear.fourier._q_map`) and ``np.linalg.solve`` on the
 stack of (n_y, n_y) systems.
 
-Two stages: Newton on a coarse sample grid from the initial guess, then on the requested
-samples from the coarse answer (one or two steps). A point is accepted only when its
-residual, evaluated on the requested samples at the returned unknowns, is below the
-tolerance; points that fail are retried by amplitude continuation (the forcing ramped from
-1/steps to 1, all failed points together). The grid is processed in chunks, so memory does
-not grow with the number of points beyond the results.
+Two stages: Newton on a coarse sample grid from the initial guess (until its step is below
+:data:`_COARSE_STEP`), then chord steps on the requested samples from the coarse answer with
+the inverse of the coarse Jacobian (each step evaluates the law's values only; the answer does
+not depend on the Jacobian), switching a point to Newton with the Jacobian on the requested
+samples where the chord stops contracting. A point is accepted only when its residual,
+evaluated on the requested samples at the returned unknowns, is below the tolerance; points
+that fail are retried by amplitude continuation (the forcing ramped from 1/steps to 1, all
+failed points together). A law of many operations per sample (Churchill's friction factor)
+is evaluated from a :class:`~mountctl.nonlinear.law_table.LawTable` built from its kernel and
+checked against it to 1e-13, on maps of at least :data:`TABLE_MIN_SAMPLES` point-samples. The
+grid is processed in chunks, so memory does not grow with the number of points beyond the
+results.
 """
 
 from __future__ import annotations

@@ -49,8 +49,8 @@ class HBOptions:
         H = 11) against 4096 samples, the first-harmonic stiffness moves by 8.5e-7 at 256
         samples, 4.4e-8 at 512 and 1.6e-9 at 1024 (``samples=512`` halves the cost of a map
         for 5e-8); the tests check that doubling the default changes it by less than 1e-8.
-        The balance converges on 64 samples first and then takes one or two Newton steps on
-        these.
+        The balance converges on 64 samples first and then takes chord steps on these (two
+        or three evaluations of the law per point).
     tol : float
         Convergence tolerance on the residual, relative to the forcing's size.
     max_iter : int
