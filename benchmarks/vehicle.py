@@ -69,6 +69,11 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--duration", type=float, default=20.0, help="simulated time, s")
     p.add_argument("--repeat", type=int, default=3, help="repetitions of the CasADi run")
+    p.add_argument(
+        "--accuracy",
+        action="store_true",
+        help="also integrate at rtol 1e-10 and give each path's RMS error against it",
+    )
     args = p.parse_args(argv)
     t0 = time.perf_counter()
     sys, mounts, t, z, drive = setup(args.duration)
@@ -79,6 +84,8 @@ def main(argv=None):
         return vehicle.simulate_nonlinear(
             sys, t, mounts=mounts, road=z, engine=drive, options=opts
         )
+
+    casadi_run.args, casadi_run.kw = (sys, t), {"mounts": mounts, "road": z, "engine": drive}
 
     res, ca_times = _timed(casadi_run, args.repeat)
     os.environ["MOUNTCTL_NO_COMPILE"] = "1"
@@ -128,10 +135,40 @@ def main(argv=None):
     )
     print(f"RMS of the accelerations against the virtual machine: compiled {rms_err:.1e}, "
           f"LAPACK LU {lu_err:.1e} (max relative)")  # fmt: skip
+    if args.accuracy:
+        _accuracy(casadi_run, sys, res, lu, opts)
     ok_time, ok_ratio = warm < 0.5, t_ref / warm >= 30.0
     print(f"targets: < 0.5 s: {'met' if ok_time else 'MISSED'}; >= 30x: "
           f"{'met' if ok_ratio else 'MISSED'}")  # fmt: skip
     return rows
+
+
+def _accuracy(run, sys, res, lu, opts):
+    """RMS errors of the default and LAPACK LU paths against a tight integration (rtol 1e-10),
+    and LAPACK LU at a tenth of the default tolerances (about the default's cost)."""
+    names = [n for n in sys.output_labels if n.startswith("a_")]
+    t0 = time.perf_counter()
+    tight = vehicle.simulate_nonlinear(
+        *run.args, options=vehicle.SimulationOptions(reltol=1e-10, abstol=1e-13), **run.kw
+    )
+    t_tight = time.perf_counter() - t0
+    solver, nonlinear_sim.LINEAR_SOLVER = nonlinear_sim.LINEAR_SOLVER, "lapacklu"
+    try:
+        o7 = vehicle.SimulationOptions(reltol=0.1 * opts.reltol, abstol=0.1 * opts.abstol)
+        t0 = time.perf_counter()
+        lu7 = vehicle.simulate_nonlinear(*run.args, options=o7, **run.kw)
+        t_lu7 = time.perf_counter() - t0
+    finally:
+        nonlinear_sim.LINEAR_SOLVER = solver
+
+    def err(r):
+        return max(abs(r.rms(n) / tight.rms(n) - 1) for n in names)
+
+    print(
+        f"RMS error against rtol 1e-10 ({t_tight:.1f} s, {tight.options['steps']} steps): "
+        f"default {err(res):.1e}, LAPACK LU {err(lu):.1e}, LAPACK LU at rtol {o7.reltol:g} "
+        f"{err(lu7):.1e} ({t_lu7:.2f} s, {lu7.options['steps']} steps)"
+    )
 
 
 if __name__ == "__main__":
