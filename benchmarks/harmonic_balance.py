@@ -32,7 +32,7 @@ import numpy as np
 import mountctl
 from mountctl.mount.channels import mount_plant
 from mountctl.mount.laws import loss_force
-from mountctl.nonlinear import batched, kernels
+from mountctl.nonlinear import batched, kernels, law_table
 from mountctl.nonlinear.aft import _build_aft_solver
 from mountctl.nonlinear.describing import _describing_table_cached
 from mountctl.nonlinear.harmonic_balance import HBOptions, solve_periodic
@@ -98,6 +98,7 @@ def _clear_caches():
     _build_aft_solver.cache_clear()
     _describing_table_cached.cache_clear()
     kernels.clear_kernels()
+    law_table.clear_tables()
 
 
 def _grid_solve(mount, amps, freq, h):

@@ -15,7 +15,7 @@ from mountctl.nonlinear import batched
 from mountctl.nonlinear.aft import _solve_aft
 from mountctl.nonlinear.harmonic_balance import HBOptions
 from mountctl.nonlinear.kernels import law_kernel, law_params
-from mountctl.nonlinear.law_table import REL_TOL, LawTable
+from mountctl.nonlinear.law_table import REL_TOL, LawTable, cached_table
 from mountctl.nonlinear.static_law import StaticLaw
 
 FREQ = np.array([2.0, 8.0, 10.5, 13.0, 30.0])
@@ -129,3 +129,11 @@ def test_chord_stalls_to_newton(mount, monkeypatch):
     assert np.all(resid <= 1e-10)
     assert np.abs(y - ref).max() < 1e-9 * np.abs(ref).max()
     assert math.isfinite(float(np.abs(y).max()))
+
+
+def test_tables_are_kept_per_design(mount):
+    law = track_law(mount)
+    ker, par = law_kernel(law), law_params(law)
+    assert cached_table(ker, par, True) is cached_table(ker, par, True)
+    other = law_params(track_law(dataclasses.replace(mount, track_length=0.2)))
+    assert cached_table(ker, other, True) is not cached_table(ker, par, True)

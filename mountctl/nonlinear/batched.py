@@ -31,7 +31,7 @@ import numpy as np
 
 from .fourier import _dft_matrices, _layout, _q_map
 from .kernels import law_kernel, law_params
-from .law_table import LawTable
+from .law_table import cached_table
 
 __all__: list[str] = []
 
@@ -88,7 +88,7 @@ class _Problem:
         self.kernels = [law_kernel(c.law, compiled) for c in channels]
         self.params = [law_params(c.law) for c in channels]
         self.tables = [
-            LawTable(k, p, c.odd) if k.cost > TABLE_COST and tables else None
+            cached_table(k, p, c.odd) if k.cost > TABLE_COST and tables else None
             for k, p, c in zip(self.kernels, self.params, channels, strict=True)
         ]
         self.ks, self.span, self.threads = ks, span, threads

@@ -95,45 +95,45 @@ class LawTable:
 
     def __init__(self, kernel, params, odd: bool):
         self.kernel, self.params, self.odd = kernel, np.asarray(params, float), bool(odd)
-        self.e_lo = self.e_hi = None  # tabulated frexp exponents e_lo..e_hi - 1
         self._octaves = {}  # (side, e) -> coefficients (K, d+1)
+        self._state = None  # (coef, base, kf, fac, e_lo, e_hi), replaced whole
+        self._lock = threading.Lock()
         self.ok = True
 
-    def _ensure(self, e_max: int) -> bool:
-        """Tabulate the octaves up to exponent ``e_max`` (and _SPAN below it)."""
+    def _ensure(self, e_max: int):
+        """The table's state with the octaves up to exponent ``e_max`` (and _SPAN below it)
+        tabulated, or None if an octave misses :data:`REL_TOL`."""
         e_lo = e_max - _SPAN
-        if self.e_hi is not None and self.e_lo <= e_lo and e_max < self.e_hi:
-            return self.ok
-        lo = e_lo if self.e_lo is None else min(e_lo, self.e_lo)
-        hi = e_max + 1 if self.e_hi is None else max(e_max + 1, self.e_hi)
-        sides = (1.0,) if self.odd else (1.0, -1.0)
-        for s in sides:
-            todo = [e for e in range(lo, hi) if (s, e) not in self._octaves]
-            built = _octaves(self.kernel, self.params, todo, s) if todo else {}
-            if len(built) < len(todo):
-                self.ok = False
-                return False
-            self._octaves.update({(s, e): c for e, c in built.items()})
-        self.e_lo, self.e_hi = lo, hi
-        self._assemble(sides)
-        return True
+        with self._lock:
+            st = self._state
+            if not self.ok or (st is not None and st[4] <= e_lo and e_max < st[5]):
+                return st if self.ok else None
+            lo = e_lo if st is None else min(e_lo, st[4])
+            hi = e_max + 1 if st is None else max(e_max + 1, st[5])
+            sides = (1.0,) if self.odd else (1.0, -1.0)
+            for s in sides:
+                todo = [e for e in range(lo, hi) if (s, e) not in self._octaves]
+                built = _octaves(self.kernel, self.params, todo, s) if todo else {}
+                if len(built) < len(todo):
+                    self.ok = False
+                    return None
+                self._octaves.update({(s, e): c for e, c in built.items()})
+            self._state = self._assemble(sides, lo, hi)
+            return self._state
 
-    def _assemble(self, sides):
+    def _assemble(self, sides, lo, hi):
         rows, base, kf, fac = [], [], [], []
         n = 0
         for s in sides:
-            for e in range(self.e_lo, self.e_hi):
+            for e in range(lo, hi):
                 c = self._octaves[(s, e)]
                 rows.append(c)
                 base.append(n)
                 kf.append(2.0 * c.shape[0])
                 fac.append(4.0 * c.shape[0] * 2.0**-e)
                 n += c.shape[0]
-        self._coef = np.ascontiguousarray(np.vstack(rows).T)  # (d+1, rows)
-        self._base = np.array(base, np.intp)
-        self._kf = np.array(kf)
-        self._fac = np.array(fac)
-        self._n_oct = self.e_hi - self.e_lo
+        coef = np.ascontiguousarray(np.vstack(rows).T)  # (d+1, rows)
+        return coef, np.array(base, np.intp), np.array(kf), np.array(fac), lo, hi
 
     def __call__(self, u, slope: bool = True, threads: int = 1):
         """Law values (and slopes) at the samples ``u`` (any shape), or None if refused."""
@@ -148,14 +148,15 @@ class LawTable:
             amax = fin.max() if fin.size else 0.0
         if amax == 0.0:
             return self.kernel(u, self.params, slope=slope, threads=threads)
-        if not self._ensure(int(np.frexp(amax)[1])):
+        state = self._ensure(int(np.frexp(amax)[1]))
+        if state is None:
             return None
         val = np.empty_like(flat)
         der = np.empty_like(flat) if slope else None
         pieces = [slice(s, min(flat.size, s + _BLOCK)) for s in range(0, flat.size, _BLOCK)]
 
         def run(sl):
-            self._block(flat[sl], val[sl], der[sl] if slope else None, finite)
+            self._block(state, flat[sl], val[sl], der[sl] if slope else None, finite)
 
         if threads > 1 and len(pieces) > 1:
             list(_pool(threads).map(run, pieces))
@@ -166,11 +167,13 @@ class LawTable:
             return val.reshape(u.shape), der.reshape(u.shape)
         return val.reshape(u.shape)
 
-    def _block(self, u, val, der, finite=True):
+    def _block(self, state, u, val, der, finite=True):
+        coef, base, kf, fac, e_lo, e_hi = state
+        n_oct = e_hi - e_lo
         a = np.abs(u)
         m, e = np.frexp(a)
-        e -= self.e_lo
-        out = e.view(np.uint32) >= self._n_oct  # below, above the table (negative: huge)
+        e -= e_lo
+        out = e.view(np.uint32) >= n_oct  # below, above the table (negative: huge)
         out |= m < 0.5  # zero (frexp gives exponent 0)
         if not finite:
             out |= ~np.isfinite(a)
@@ -178,17 +181,17 @@ class LawTable:
         if fix.size:
             e[fix], m[fix] = 0, 0.5
         if not self.odd:
-            e += (u < 0) * np.int32(self._n_oct)
+            e += (u < 0) * np.int32(n_oct)
         m -= 0.5
-        m *= self._kf[e]
+        m *= kf[e]
         j = m.astype(np.intp)
         t = m
         t -= j
         t *= 2.0
         t -= 1.0
-        row = self._base[e]
+        row = base[e]
         row += j
-        c = self._coef
+        c = coef
         p = c[DEGREE].take(row)
         tmp = np.empty_like(p)
         dp = np.zeros_like(t) if der is not None else None
@@ -205,10 +208,35 @@ class LawTable:
             np.copyto(val, p)
             np.negative(p, out=val, where=u < 0)
         if der is not None:
-            np.multiply(dp, self._fac.take(e), out=der)
+            np.multiply(dp, fac.take(e), out=der)
         if fix.size:
             ex = self.kernel(u[fix], self.params, slope=der is not None)
             if der is not None:
                 val[fix], der[fix] = ex
             else:
                 val[fix] = ex
+
+
+_TABLES: dict = {}
+_TABLES_LOCK = threading.Lock()
+_TABLES_MAX = 32
+
+
+def cached_table(kernel, params, odd: bool) -> LawTable:
+    """The :class:`LawTable` of a kernel, a design's numbers and oddness, kept across solves
+    (the last :data:`_TABLES_MAX`)."""
+    key = (id(kernel), tuple(np.asarray(params, float).tolist()), bool(odd))
+    with _TABLES_LOCK:
+        tab = _TABLES.pop(key, None)
+        if tab is None or tab.kernel is not kernel:
+            tab = LawTable(kernel, params, odd)
+        _TABLES[key] = tab  # most recent last
+        while len(_TABLES) > _TABLES_MAX:
+            _TABLES.pop(next(iter(_TABLES)))
+        return tab
+
+
+def clear_tables() -> None:
+    """Forget the tables kept by :func:`cached_table`."""
+    with _TABLES_LOCK:
+        _TABLES.clear()
