@@ -14,9 +14,10 @@ decoupler plate position), in cosine/sine form y(t) = a_0 + sum_k a_k cos k thet
 for a single odd channel it reduces to the describing function U_1 = C_e(|Y_1|) Y_1 (eq. 7's C_e
 for a constant friction factor) solved by a scalar Newton iteration on |Y_1|. ``harmonics > 1``
 is one batched Newton over all points (:mod:`~mountctl.nonlinear.batched`): CasADi evaluates
-the channel laws and their exact slopes in compiled kernels keyed by the laws' structure, NumPy
-does the batched linear algebra, and every point's residual is checked on the requested samples
-(failures are retried by amplitude continuation).
+the channel laws and their exact slopes in compiled kernels keyed by the laws' structure (a law
+of many operations, Churchill's friction, through a table of its kernel checked to 1e-13 on
+large maps), NumPy does the batched linear algebra, and every point's residual is checked on
+the requested samples (failures are retried by amplitude continuation).
 """
 
 from __future__ import annotations
