@@ -25,7 +25,9 @@ results.
 
 from __future__ import annotations
 
+import copy
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -271,21 +273,35 @@ def solve_batched(channels, x0, r, g_blocks, f_index, scale, ks, n, opts, compil
     Parameters are in the layout of :func:`~mountctl.nonlinear.aft._solve_aft`: ``x0``
     (P, n_y) normalized guesses, ``r`` (P, n_y) forcing coefficients, ``g_blocks``
     (n_f, n_y, n_y) with ``f_index`` (P,) the frequency of each point, ``scale`` (P, nc).
-    Returns (x, residual (P,), U coefficients (P, n_y)), physical U.
+    With ``opts.threads > 1`` and a grid of several chunks, the chunks are solved by that
+    many threads at once (NumPy and the compiled kernels release the GIL), each with one
+    thread inside. Returns (x, residual (P,), U coefficients (P, n_y)), physical U.
     """
     half = ks[0] != 0
     span = math.pi if half else 2 * math.pi
     tables = x0.shape[0] * n >= TABLE_MIN_SAMPLES  # else building it costs more than it saves
-    prob = _Problem(channels, ks, span, max(1, opts.threads), compiled, tables)
-    m = len(_layout(ks))
     p = x0.shape[0]
+    threads = max(1, opts.threads)
+    parallel = threads > 1 and p > CHUNK
+    prob = _Problem(channels, ks, span, 1 if parallel else threads, compiled, tables)
+    m = len(_layout(ks))
     x = np.empty_like(x0)
     resid = np.empty(p)
     ucoef = np.empty_like(x0)
-    for s in range(0, p, CHUNK):
+
+    def run(s):
         sl = slice(s, min(p, s + CHUNK))
         svec = np.repeat(scale[sl], m, axis=1)
         x[sl], resid[sl], ucoef[sl] = solve_chunk(
-            prob, x0[sl], r[sl], g_blocks[f_index[sl]], svec, n, opts.tol, opts.max_iter
-        )
+            copy.copy(prob), x0[sl], r[sl], g_blocks[f_index[sl]], svec, n, opts.tol,
+            opts.max_iter,
+        )  # fmt: skip
+
+    starts = range(0, p, CHUNK)
+    if parallel:
+        with ThreadPoolExecutor(threads, thread_name_prefix="mountctl-hb") as pool:
+            list(pool.map(run, starts))
+    else:
+        for s in starts:
+            run(s)
     return x, resid, ucoef
