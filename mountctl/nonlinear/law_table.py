@@ -224,7 +224,21 @@ _TABLES_MAX = 32
 
 def cached_table(kernel, params, odd: bool) -> LawTable:
     """The :class:`LawTable` of a kernel, a design's numbers and oddness, kept across solves
-    (the last :data:`_TABLES_MAX`)."""
+    (the last :data:`_TABLES_MAX`).
+
+    Parameters
+    ----------
+    kernel : LawKernel
+        The exact law.
+    params : array_like
+        The design's numbers.
+    odd : bool
+        The law is odd.
+
+    Returns
+    -------
+    LawTable
+    """
     key = (id(kernel), tuple(np.asarray(params, float).tolist()), bool(odd))
     with _TABLES_LOCK:
         tab = _TABLES.pop(key, None)
