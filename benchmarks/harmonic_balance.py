@@ -3,7 +3,10 @@
 Run ``python benchmarks/harmonic_balance.py`` (``--quick`` drops the 100 000-point row of the
 scaling table). The map is the paper's Figs. 7-8: the Table 3 mount with its default
 (Reynolds-dependent, Churchill) friction, 4 amplitudes (0.1, 0.5, 1, 2 mm) x 200 frequencies
-(1-50 Hz), at H = 1 (eq. 7), 7 and 11; cold (first call, solvers built) and warm.
+(1-50 Hz), at H = 1 (eq. 7), 7 and 11; cold (first call, solvers built) and warm; H = 7 also
+with the law's compiled kernel instead of its table (the solver's path on small maps) and with
+512 samples. The cold start is a fresh process: ``import mountctl`` and the first H = 7 map,
+with the compiled kernels already on disk. The last line says which targets are met.
 
 The baseline, measured in the same run, is the fastest time integration a user would write
 without mountctl: CasADi CVODES on a right-hand side generated to C and compiled with -O3, one
