@@ -136,3 +136,24 @@ def test_cache_dir_override(monkeypatch, tmp_path):
 def test_options_validated_by_name(field, value):
     with pytest.raises(ValueError, match=field):
         HBOptions(**{field: value})
+
+
+def test_guess_from_the_coarse_describing_table(mount, monkeypatch):
+    """H > 1 starts from the coarse one-term table (cheap per design); H = 1 keeps the exact
+    one (its answer)."""
+    from mountctl.nonlinear import describing
+
+    calls = []
+    orig = describing._describing_table_cached
+
+    def spy(key, odd=False, coarse=False):
+        calls.append(coarse)
+        return orig(key, odd, coarse)
+
+    monkeypatch.setattr(describing, "_describing_table_cached", spy)
+    d = dataclasses.replace(mount, track_length=mount.track_length * 1.13)
+    mountctl.dynamic_stiffness(d, [10.0], 1e-3, 5)
+    assert calls and all(calls)
+    calls.clear()
+    mountctl.dynamic_stiffness(d, [10.0], 1e-3, 1)
+    assert calls and not any(calls)

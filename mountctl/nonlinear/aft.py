@@ -150,8 +150,9 @@ def _law_harmonics(channels, y_ph, n):
 
 def _initial_guess(plant, r, g_yu, ks, opts):
     """Normalized initial guesses (P, n_y) and scales (n_a, n_f, nc): the one-term (H = 1)
-    answer for a single odd channel, padded with the linear closure at its equivalent gain;
-    otherwise the small-signal linear closure."""
+    answer for a single odd channel (from the coarse describing table, a hundredth of the
+    cost of the exact one, which a design sweep would pay per design), padded with the
+    linear closure at its equivalent gain; otherwise the small-signal linear closure."""
     n_a, n_f = r.shape[:2]
     nc = plant.n_channels
     g0 = np.array([c.small_signal_gain for c in plant.channels], dtype=float)
@@ -159,7 +160,12 @@ def _initial_guess(plant, r, g_yu, ks, opts):
     y1 = None
     if nc == 1 and np.all(r[..., 0, :] == 0):
         y1, n1, _ = _solve_one_term(
-            plant.channels[0], g_yu[None, :, 1, 0, 0], r[..., 1, 0], opts.tol, opts.max_iter
+            plant.channels[0],
+            g_yu[None, :, 1, 0, 0],
+            r[..., 1, 0],
+            opts.tol,
+            opts.max_iter,
+            coarse=True,
         )
         gains[..., 0] = n1
     eye = np.eye(nc)

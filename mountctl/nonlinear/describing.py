@@ -84,22 +84,29 @@ def _odd_first_harmonic_gain(law, amplitude, samples: int = 1024):
 
 
 @lru_cache(maxsize=32)
-def _describing_table_cached(law_key, odd: bool = False):
+def _describing_table_cached(law_key, odd: bool = False, coarse: bool = False):
     """Cubic spline of the describing function against log V over 1e-9..1e3 (a
-    :class:`~mountctl.nonlinear.static_law.StaticLaw` evaluated by its compiled kernel)."""
-    logv = np.linspace(math.log(1e-9), math.log(1e3), 1201)
+    :class:`~mountctl.nonlinear.static_law.StaticLaw` evaluated by its compiled kernel).
+
+    ``coarse``: 241 nodes and 64 samples per cycle instead of 1201 and 1024 (about 1e-4 of
+    N, a hundredth of the cost), for the initial guesses of the harmonic balance, which set
+    where its Newton iteration starts but not where it stops."""
+    logv = np.linspace(math.log(1e-9), math.log(1e3), 241 if coarse else 1201)
     gain = _odd_first_harmonic_gain if odd else first_harmonic_gain
+    samples = 64 if coarse else 1024
     law = _rebuild_law(law_key)
     if isinstance(law, StaticLaw):  # the compiled kernel: the same law, a few times faster
         kernel, params = law_kernel(law), law_params(law)
-        return CubicSpline(logv, gain(lambda u: kernel(u, params, slope=False), np.exp(logv)))
-    return CubicSpline(logv, gain(law, np.exp(logv)))
+        return CubicSpline(
+            logv, gain(lambda u: kernel(u, params, slope=False), np.exp(logv), samples)
+        )
+    return CubicSpline(logv, gain(law, np.exp(logv), samples))
 
 
-def _describing_table(law_key, odd: bool = False):
+def _describing_table(law_key, odd: bool = False, coarse: bool = False):
     """The cached spline of :func:`_describing_table_cached`, built under a lock."""
     with _TABLE_LOCK:
-        return _describing_table_cached(law_key, odd)
+        return _describing_table_cached(law_key, odd, coarse)
 
 
 def _rebuild_law(key):
@@ -127,7 +134,12 @@ def describing_function(channel: Channel, amplitude):
     ndarray
         N(V), law output per unit input (N s/m for the track).
     """
-    spline = _describing_table(_law_key(channel.law), bool(channel.odd))
+    return _describing(channel, amplitude)
+
+
+def _describing(channel: Channel, amplitude, coarse: bool = False):
+    """:func:`describing_function`, from the coarse table with ``coarse``."""
+    spline = _describing_table(_law_key(channel.law), bool(channel.odd), coarse)
     v = np.asarray(amplitude, dtype=float)
     lv = np.log(np.clip(v, 1e-9, 1e3))
     out = spline(lv)
@@ -138,14 +150,14 @@ def describing_function(channel: Channel, amplitude):
     return out
 
 
-def _df_derivative(channel: Channel, v):
-    return _df_value_slope(channel, v)[1]
+def _df_derivative(channel: Channel, v, coarse: bool = False):
+    return _df_value_slope(channel, v, coarse)[1]
 
 
-def _df_value_slope(channel: Channel, v):
+def _df_value_slope(channel: Channel, v, coarse: bool = False):
     """N(V) and dN/dV from the spline's pieces (uniform in log V: the piece by arithmetic,
     value and slope in one Horner pass); V clipped to 1e-9..1e3, slope zero outside."""
-    spline = _describing_table(_law_key(channel.law), bool(channel.odd))
+    spline = _describing_table(_law_key(channel.law), bool(channel.odd), coarse)
     x, c = spline.x, spline.c
     lv = np.log(np.clip(v, 1e-9, 1e3))
     h = (x[-1] - x[0]) / (x.size - 1)
@@ -158,7 +170,7 @@ def _df_value_slope(channel: Channel, v):
     return val, np.where(inside, dval / np.maximum(v, 1e-300), 0.0)
 
 
-def _solve_one_term(channel, g_yu, r, tol, max_iter):
+def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     """Solve V |1 - G N(V)| = |R| for V = |Y_1| (vectorized safeguarded Newton).
 
     Each point iterates until its step is below ``tol |R|`` and then stays fixed (the
@@ -169,7 +181,7 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter):
     g_all, r_all = g_yu.reshape(-1), r.reshape(-1)
     rabs_all = np.abs(r_all)
     big = rabs_all >= 1e3  # V (<= |R|) may pass 1e3: the exact quadrature beyond
-    v_all = rabs_all / np.abs(1.0 - g_all * describing_function(channel, 1e-9))
+    v_all = rabs_all / np.abs(1.0 - g_all * _describing(channel, 1e-9, coarse))
     lo_all, hi_all = np.zeros_like(rabs_all), rabs_all * (1 + 1e-12) + 1e-300  # V <= |R|
     act = np.flatnonzero(rabs_all > 0)
     for _ in range(max_iter):
@@ -177,9 +189,9 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter):
             break
         v, g, rabs, lo, hi = v_all[act], g_all[act], rabs_all[act], lo_all[act], hi_all[act]
         if np.any(big[act]):
-            n, dn = describing_function(channel, v), _df_derivative(channel, v)
+            n, dn = _describing(channel, v, coarse), _df_derivative(channel, v, coarse)
         else:
-            n, dn = _df_value_slope(channel, v)
+            n, dn = _df_value_slope(channel, v, coarse)
         m = 1.0 - g * n
         am = np.abs(m)
         phi = v * am - rabs
@@ -193,7 +205,7 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter):
         v_all[act], lo_all[act], hi_all[act] = v_new, lo, hi
         act = act[np.abs(v_new - v) > tol * np.maximum(rabs, 1e-300)]
     v_all = v_all.reshape(shape)
-    n = describing_function(channel, v_all)
+    n = _describing(channel, v_all, coarse)
     y = r / (1.0 - g_yu * n)
     rabs = np.abs(r)
     # the scalar balance at the returned V (|Y| |1 - G N(|Y|)| = |R| with |Y| = V)
