@@ -9,27 +9,39 @@ D law, the Jacobian J = I - G blockdiag(D diag(l') E) from the Fourier sums of l
 (Toeplitz-plus-Hankel, :func:`~mountctl.nonlinear.fourier._q_map`) and ``np.linalg.solve`` on the
 stack of (n_y, n_y) systems.
 
-Two stages: Newton on a coarse sample grid from the initial guess, then on the requested
-samples from the coarse answer (one or two steps). A point is accepted only when its
-residual, evaluated on the requested samples at the returned unknowns, is below the
-tolerance; points that fail are retried by amplitude continuation (the forcing ramped from
-1/steps to 1, all failed points together). The grid is processed in chunks, so memory does
-not grow with the number of points beyond the results.
+Two stages: Newton on a coarse sample grid from the initial guess (until its step is below
+:data:`_COARSE_STEP`), then chord steps on the requested samples from the coarse answer with
+the inverse of the coarse Jacobian (each step evaluates the law's values only; the answer does
+not depend on the Jacobian), switching a point to Newton with the Jacobian on the requested
+samples where the chord stops contracting. A point is accepted only when its residual,
+evaluated on the requested samples at the returned unknowns, is below the tolerance; points
+that fail are retried by amplitude continuation (the forcing ramped from 1/steps to 1, all
+failed points together). A law of many operations per sample (Churchill's friction factor)
+is evaluated from a :class:`~mountctl.nonlinear.law_table.LawTable` built from its kernel and
+checked against it to 1e-13, on maps of at least :data:`TABLE_MIN_SAMPLES` point-samples. The
+grid is processed in chunks, so memory does not grow with the number of points beyond the
+results.
 """
 
 from __future__ import annotations
 
+import copy
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 from .fourier import _dft_matrices, _layout, _q_map
 from .kernels import law_kernel, law_params
+from .law_table import cached_table
 
 __all__: list[str] = []
 
 CHUNK = 2048  # points per chunk
+TABLE_COST = 40  # a law of more SX operations per sample is tabulated (law_table)
+TABLE_MIN_SAMPLES = 100_000  # points x samples from which a map tabulates its laws
 _COARSE = 64  # samples of the coarse stage (half-wave: over half a period)
+_COARSE_STEP = 1e-5  # coarse stage: last step (normalized; Newton leaves an error ~1e-10)
 
 
 def _g_blocks(g_sel, ks):
@@ -74,12 +86,17 @@ class _Grid:
 class _Problem:
     """The balance at a set of points: laws, parameters, forcing, linear part, threads."""
 
-    def __init__(self, channels, ks, span, threads, compiled):
+    def __init__(self, channels, ks, span, threads, compiled, tables=True):
         self.kernels = [law_kernel(c.law, compiled) for c in channels]
         self.params = [law_params(c.law) for c in channels]
+        self.tables = [
+            cached_table(k, p, c.odd) if k.cost > TABLE_COST and tables else None
+            for k, p, c in zip(self.kernels, self.params, channels, strict=True)
+        ]
         self.ks, self.span, self.threads = ks, span, threads
         self.nc = len(channels)
         self._grids = {}
+        self.chord = None  # (Jacobians, fresh mask) of the coarse stage, for the fine one
 
     def grid(self, n):
         if n not in self._grids:
@@ -94,7 +111,11 @@ class _Problem:
         u = np.empty_like(samples)
         dl = np.empty_like(samples) if slope else None
         for j, (ker, par) in enumerate(zip(self.kernels, self.params, strict=True)):
-            out = ker(samples[:, j], par, slope=slope, threads=self.threads)
+            tab = self.tables[j]
+            out = None if tab is None else tab(samples[:, j], slope, self.threads)
+            if out is None:
+                self.tables[j] = None  # refused (not accurate enough): the kernel from now on
+                out = ker(samples[:, j], par, slope=slope, threads=self.threads)
             if slope:
                 u[:, j], dl[:, j] = out
             else:
@@ -115,56 +136,100 @@ class _Problem:
 def _newton(prob, x, r, g, svec, n, tol, max_iter, accept):
     """Newton on the ``n``-sample grid for normalized unknowns ``x`` (P, n_y), in place.
 
-    With ``accept`` a point stops when its residual at its current unknowns is at most
-    ``tol``, and the Jacobian is refreshed only every third iteration (a chord step in
-    between: the fine stage starts next to the answer, and a law evaluation without the
-    slope is cheaper); otherwise a point stops when its step is below ``tol / 10``.
+    ``accept=False`` (the coarse stage): Newton steps until a point's step is below
+    :data:`_COARSE_STEP`; the last Jacobian of each point is left in ``prob.chord`` for the
+    fine stage. ``accept=True``: :func:`_accept` with the chord of ``prob.chord`` (if any).
     Returns (residual, coefficients of U, done mask).
     """
+    if accept:
+        jac, fresh = prob.chord if prob.chord is not None else (None, None)
+        prob.chord = None
+        return _accept(prob, x, r, g, svec, n, tol, max_iter, jac, fresh)
     p = x.shape[0]
+    active = np.arange(p)
+    jac_all = np.zeros((p, x.shape[1], x.shape[1]))
+    resid = np.full(p, np.inf)
+    ucoef = np.zeros_like(x)
+    for _ in range(max_iter):
+        if active.size == 0:
+            break
+        res, uc, jac = prob.evaluate(x[active] * svec[active], r[active], g[active], n, True)
+        jac_all[active], ucoef[active] = jac, uc
+        resid[active] = np.abs(res / svec[active]).max(axis=1)
+        dx = _solve(jac, res) / svec[active]
+        x[active] -= dx
+        step = np.abs(dx).max(axis=1)
+        active = active[np.isfinite(step) & (step > _COARSE_STEP)]
+    good = np.all(np.isfinite(x), axis=1) & np.all(np.isfinite(jac_all), axis=(1, 2))
+    prob.chord = (jac_all, ~good)  # Newton on the fine samples where the coarse stage failed
+    return resid, ucoef, good
+
+
+def _solve(jac, res):
+    try:
+        return np.linalg.solve(jac, res[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return np.stack([_lstsq(a, b) for a, b in zip(jac, res, strict=True)])
+
+
+def _accept(prob, x, r, g, svec, n, tol, max_iter, jac=None, fresh=None):
+    """Newton on the ``n``-sample grid until each point's residual is at most ``tol``.
+
+    The residual is evaluated on the ``n`` samples at the current unknowns (the law's values
+    only); the step is a chord with ``jac`` (the coarse stage's Jacobian, which the answer
+    does not depend on; inverted once) while the residual falls by at least
+    :data:`_CHORD_RATE` per step, else with the Jacobian on the ``n`` samples (also where
+    ``fresh``). Returns (residual, coefficients of U, done).
+    """
+    p, ny = x.shape
     resid = np.full(p, np.inf)
     ucoef = np.zeros_like(x)
     done = np.zeros(p, bool)
+    if jac is None:
+        jinv, fresh = np.zeros((p, ny, ny)), np.ones(p, bool)
+    else:
+        jinv, fresh = _inverse(jac), fresh.copy()
     active = np.arange(p)
-    jac_all = None
     for it in range(max_iter + 1):
         if active.size == 0:
             break
-        fresh = not accept or it % 3 == 0
-        res, uc, jac = prob.evaluate(x[active] * svec[active], r[active], g[active], n, fresh)
-        if accept:
-            if fresh:
-                if jac_all is None:
-                    jac_all = np.empty((p, *jac.shape[1:]))
-                jac_all[active] = jac
-            else:
-                jac = jac_all[active]
+        res, uc = np.empty((active.size, ny)), np.empty((active.size, ny))
+        xa = x[active] * svec[active]
+        need = fresh[active]
+        for sel, slope in ((np.flatnonzero(~need), False), (np.flatnonzero(need), True)):
+            if sel.size:
+                res[sel], uc[sel], jac_s = prob.evaluate(
+                    xa[sel], r[active[sel]], g[active[sel]], n, slope
+                )
+                if slope:
+                    jinv[active[sel]] = _inverse(jac_s)
         rn = np.abs(res / svec[active]).max(axis=1)
         rn = np.where(np.isfinite(rn), rn, np.inf)
+        slow = ~(rn <= _CHORD_RATE * resid[active])  # the chord stalls: Newton next time
         resid[active], ucoef[active] = rn, uc
-        keep = np.ones(active.size, bool)
-        if accept:
-            ok = rn <= tol
-            done[active[ok]] = True
-            keep = ~ok
-        if not np.any(keep) or it == max_iter:
+        ok = rn <= tol
+        done[active[ok]] = True
+        if it == max_iter or np.all(ok):
             break
-        act, res, jac = active[keep], res[keep], jac[keep]
-        try:
-            dy = np.linalg.solve(jac, res[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            dy = np.stack([_lstsq(a, b) for a, b in zip(jac, res, strict=True)])
-        dx = dy / svec[act]
+        keep = ~ok
+        act, res = active[keep], res[keep]
+        dx = (jinv[act] @ res[..., None])[..., 0] / svec[act]
         x[act] -= dx
-        step = np.abs(dx).max(axis=1)
-        finite = np.isfinite(step)
-        if accept:
-            active = act[finite]
-        else:
-            small = step <= 0.1 * tol
-            done[act[small]] = True
-            active = act[~small & finite]
+        fresh[act] = slow[keep] & (it > 0)
+        active = act[np.all(np.isfinite(dx), axis=1)]
     return resid, ucoef, done
+
+
+def _inverse(jac):
+    """Inverses of a stack of Jacobians (least squares where one is singular)."""
+    try:
+        return np.linalg.inv(jac)
+    except np.linalg.LinAlgError:
+        eye = np.eye(jac.shape[-1])
+        return np.stack([np.column_stack([_lstsq(a, c) for c in eye.T]) for a in jac])
+
+
+_CHORD_RATE = 0.05
 
 
 def _lstsq(a, b):
@@ -182,10 +247,10 @@ def solve_chunk(prob, x0, r, g, svec, n, tol, max_iter):
     """
     x = x0.copy()
     n_c = min(n, max(_COARSE, 8 * (max(prob.ks) + 1)))
+    prob.chord = None
     if n_c < n:
         xc = x.copy()
-        _newton(prob, xc, r, g, svec, n_c, tol, max_iter, accept=False)
-        good = np.all(np.isfinite(xc), axis=1)
+        _, _, good = _newton(prob, xc, r, g, svec, n_c, tol, max_iter, accept=False)
         x[good] = xc[good]
     resid, ucoef, done = _newton(prob, x, r, g, svec, n, tol, max_iter, accept=True)
     for steps in (12, 48):
@@ -208,20 +273,35 @@ def solve_batched(channels, x0, r, g_blocks, f_index, scale, ks, n, opts, compil
     Parameters are in the layout of :func:`~mountctl.nonlinear.aft._solve_aft`: ``x0``
     (P, n_y) normalized guesses, ``r`` (P, n_y) forcing coefficients, ``g_blocks``
     (n_f, n_y, n_y) with ``f_index`` (P,) the frequency of each point, ``scale`` (P, nc).
-    Returns (x, residual (P,), U coefficients (P, n_y)), physical U.
+    With ``opts.threads > 1`` and a grid of several chunks, the chunks are solved by that
+    many threads at once (NumPy and the compiled kernels release the GIL), each with one
+    thread inside. Returns (x, residual (P,), U coefficients (P, n_y)), physical U.
     """
     half = ks[0] != 0
     span = math.pi if half else 2 * math.pi
-    prob = _Problem(channels, ks, span, max(1, opts.threads), compiled)
-    m = len(_layout(ks))
+    tables = x0.shape[0] * n >= TABLE_MIN_SAMPLES  # else building it costs more than it saves
     p = x0.shape[0]
+    threads = max(1, opts.threads)
+    parallel = threads > 1 and p > CHUNK
+    prob = _Problem(channels, ks, span, 1 if parallel else threads, compiled, tables)
+    m = len(_layout(ks))
     x = np.empty_like(x0)
     resid = np.empty(p)
     ucoef = np.empty_like(x0)
-    for s in range(0, p, CHUNK):
+
+    def run(s):
         sl = slice(s, min(p, s + CHUNK))
         svec = np.repeat(scale[sl], m, axis=1)
         x[sl], resid[sl], ucoef[sl] = solve_chunk(
-            prob, x0[sl], r[sl], g_blocks[f_index[sl]], svec, n, opts.tol, opts.max_iter
-        )
+            copy.copy(prob), x0[sl], r[sl], g_blocks[f_index[sl]], svec, n, opts.tol,
+            opts.max_iter,
+        )  # fmt: skip
+
+    starts = range(0, p, CHUNK)
+    if parallel:
+        with ThreadPoolExecutor(threads, thread_name_prefix="mountctl-hb") as pool:
+            list(pool.map(run, starts))
+    else:
+        for s in starts:
+            run(s)
     return x, resid, ucoef

@@ -14,9 +14,10 @@ decoupler plate position), in cosine/sine form y(t) = a_0 + sum_k a_k cos k thet
 for a single odd channel it reduces to the describing function U_1 = C_e(|Y_1|) Y_1 (eq. 7's C_e
 for a constant friction factor) solved by a scalar Newton iteration on |Y_1|. ``harmonics > 1``
 is one batched Newton over all points (:mod:`~mountctl.nonlinear.batched`): CasADi evaluates
-the channel laws and their exact slopes in compiled kernels keyed by the laws' structure, NumPy
-does the batched linear algebra, and every point's residual is checked on the requested samples
-(failures are retried by amplitude continuation).
+the channel laws and their exact slopes in compiled kernels keyed by the laws' structure (a law
+of many operations, Churchill's friction, through a table of its kernel checked to 1e-13 on
+large maps), NumPy does the batched linear algebra, and every point's residual is checked on
+the requested samples (failures are retried by amplitude continuation).
 """
 
 from __future__ import annotations
@@ -49,8 +50,8 @@ class HBOptions:
         H = 11) against 4096 samples, the first-harmonic stiffness moves by 8.5e-7 at 256
         samples, 4.4e-8 at 512 and 1.6e-9 at 1024 (``samples=512`` halves the cost of a map
         for 5e-8); the tests check that doubling the default changes it by less than 1e-8.
-        The balance converges on 64 samples first and then takes one or two Newton steps on
-        these.
+        The balance converges on 64 samples first and then takes chord steps on these (two
+        or three evaluations of the law per point).
     tol : float
         Convergence tolerance on the residual, relative to the forcing's size.
     max_iter : int
