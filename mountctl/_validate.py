@@ -60,6 +60,24 @@ def one_of(choices: tuple):
     return check
 
 
+def check_derived(params, derived: dict) -> None:
+    """Raise if the fields, each valid, combine into a non-finite or zero derived quantity.
+
+    ``derived`` maps a property name of ``params`` to the fields it is computed from (named in
+    the error).
+    """
+    for name, fields_used in derived.items():
+        try:
+            value = float(getattr(params, name))
+        except (OverflowError, ZeroDivisionError) as exc:
+            value = exc
+        if not (isinstance(value, float) and math.isfinite(value) and value > 0):
+            raise ValueError(
+                f"{type(params).__name__}: {fields_used} give {name} = {value!r}, not a "
+                "finite positive number; check their units and magnitudes"
+            )
+
+
 def check_fields(obj, rules: dict) -> None:
     """Validate and normalize the fields of a frozen dataclass in place.
 

@@ -15,6 +15,7 @@ from dataclasses import KW_ONLY, dataclass
 import numpy as np
 
 from .._validate import (
+    check_derived,
     check_fields,
     field_rules,
     loss_factor,
@@ -43,20 +44,6 @@ _DERIVED = {
     "equivalent_fluid_mass": "density, track_length, chamber_area and track_area",
     "fluid_resonance_hz": "k_bulge and the equivalent fluid mass",
 }
-
-
-def _check_derived(params, derived: dict) -> None:
-    """Raise if the fields, each valid, combine into a non-finite or zero derived quantity."""
-    for name, fields_used in derived.items():
-        try:
-            value = float(getattr(params, name))
-        except (OverflowError, ZeroDivisionError) as exc:
-            value = exc
-        if not (isinstance(value, float) and math.isfinite(value) and value > 0):
-            raise ValueError(
-                f"{type(params).__name__}: {fields_used} give {name} = {value!r}, not a "
-                "finite positive number; check their units and magnitudes"
-            )
 
 
 @dataclass(frozen=True)
@@ -209,7 +196,7 @@ class HydraulicMount:
                 f"track_area ({self.track_area!r} m^2) must be smaller than chamber_area "
                 f"({self.chamber_area!r} m^2)"
             )
-        _check_derived(self, _DERIVED)
+        check_derived(self, _DERIVED)
 
     # --- derived quantities -------------------------------------------------------------
     @property
