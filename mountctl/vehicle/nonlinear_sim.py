@@ -36,7 +36,7 @@ from ..nonlinear.lure import LurePartition, lure_partition
 from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
-from .results import SimulationOptions, TimeResponse, _time_response
+from .results import SimulationOptions, TimeResponse, _time_response, cavitating_outputs
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
 
@@ -184,7 +184,10 @@ def _casadi_integrator(part: LurePartition, t, given, engine, options):
         "reltol": options.reltol,
         "max_num_steps": int(options.max_num_steps),
         "max_step_size": options.max_step or float(t[1] - t[0]),
+        "show_eval_warnings": False,  # a failure is raised, named, by simulate_nonlinear
     }
+    if options.integrator in ("cvodes", "idas"):
+        opts["disable_internal_warnings"] = True  # SUNDIALS would print to stderr first
     if LINEAR_SOLVER:
         try:
             return ca.integrator(
@@ -299,18 +302,8 @@ def simulate_nonlinear(
             "rhs_evaluations": stats.get("nfevals"),
         },
     )
-    warn_cavitation(_cavitating(res, _mount_map(system, mounts)), "simulate_nonlinear")
+    warn_cavitation(cavitating_outputs(res, _mount_map(system, mounts)), "simulate_nonlinear")
     return res
-
-
-def _cavitating(res: TimeResponse, mounts: dict) -> list[str]:  # p_chamber* below vapour
-    out, first = [], next(iter(mounts.values()), None)
-    for name, p in res.outputs.items():
-        m = mounts.get(name.removeprefix("p_chamber").lstrip("_") or "mount", first)
-        if name.startswith("p_chamber") and isinstance(m, HydraulicMount):
-            t = res.time[m.static_pressure + np.asarray(p) < m.vapour_pressure]
-            out += [f"{name} for {t.size} samples from t = {t[0]:g} s"] if t.size else []
-    return out
 
 
 def nonlinear_iosys(

@@ -14,6 +14,7 @@ from scipy.signal import welch
 
 from .._validate import nonnegative, positive
 from ..comfort import rms, weighted_rms
+from ..mount.params import HydraulicMount
 from ..mount.results import _Result, span
 from .plots import time_response_plot
 
@@ -206,3 +207,30 @@ def _time_response(system, t, x, u_full, given, engine_force, method, options):
         system=system.name,
         options=options,
     )
+
+
+def cavitating_outputs(res: TimeResponse, mounts: dict) -> list[str]:
+    """The chamber-pressure outputs of a time response that fall below the vapour pressure.
+
+    Parameters
+    ----------
+    res : TimeResponse
+        With outputs ``p_chamber`` or ``p_chamber_<mount>`` (Pa, gauge).
+    mounts : dict
+        Mount block name to its parameters (``"mount"`` for an unprefixed ``p_chamber``).
+
+    Returns
+    -------
+    list of str
+        One line per output that goes below ``vapour_pressure`` (absolute) for a mount under
+        ``cavitation="flag"``; a mount under ``"model"`` has its floor and is never listed.
+    """
+    out, first = [], next(iter(mounts.values()), None)
+    for name, p in res.outputs.items():
+        m = mounts.get(name.removeprefix("p_chamber").lstrip("_") or "mount", first)
+        if not name.startswith("p_chamber") or not isinstance(m, HydraulicMount):
+            continue
+        if m.cavitation == "flag":
+            t = res.time[m.static_pressure + np.asarray(p) < m.vapour_pressure]
+            out += [f"{name} for {t.size} samples from t = {t[0]:g} s"] if t.size else []
+    return out
