@@ -8,6 +8,7 @@ the input point instead of passing NaN or inf on.
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -114,3 +115,12 @@ def test_fields_that_combine_into_overflow_are_named(fields, derived):
     with pytest.raises(ValueError, match=derived) as info:
         dataclasses.replace(yim2002_mount(), **fields)
     assert any(name in str(info.value) for name in fields)
+
+
+@pytest.mark.parametrize("harmonics", [1, 7])
+def test_an_overflowing_point_is_named_without_numpy_warnings_first(harmonics):
+    with warnings.catch_warnings():
+        warnings.filterwarnings("error")  # a RuntimeWarning of numpy would fail here
+        warnings.filterwarnings("ignore", message="amplitude", category=UserWarning)
+        with pytest.raises(ValueError, match="did not converge at 10 Hz, amplitude 1e"):
+            mountctl.dynamic_stiffness(yim2002_mount(), [10.0], 1e100, harmonics)

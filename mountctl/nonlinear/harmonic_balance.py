@@ -224,28 +224,30 @@ def solve_periodic(
     r = g_yw[None] * w[..., None]  # (n_a, n_f, h+1, nc)
     n_samp = opts.n_samples(h)
     gain = None
-    if nc == 0:
-        y = np.zeros((n_a, n_f, h + 1, 0), complex)
-        u = y.copy()
-        resid = np.zeros((n_a, n_f))
-    elif h == 1 and nc == 1 and np.all(w[..., 0] == 0):
-        y1, gain, resid = _solve_one_term(
-            plant.channels[0], g_yu[None, :, 1, 0, 0], r[..., 1, 0], opts.tol, opts.max_iter
-        )
-        y = np.zeros((n_a, n_f, 2, 1), complex)
-        y[..., 1, 0] = y1
-        u = y * gain[..., None, None]
-    else:
-        symmetric = (
-            opts.symmetry
-            and h > 1
-            and all(c.odd for c in plant.channels)
-            and not np.any(w[..., 0::2])
-        )
-        ks = tuple(range(1, h + 1, 2)) if symmetric else tuple(range(h + 1))
-        y, resid, u = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
-        if u is None:
-            u = _law_harmonics(plant.channels, y, n_samp)
+    # a point that overflows on its way is reported below by its residual, named
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        if nc == 0:
+            y = np.zeros((n_a, n_f, h + 1, 0), complex)
+            u = y.copy()
+            resid = np.zeros((n_a, n_f))
+        elif h == 1 and nc == 1 and np.all(w[..., 0] == 0):
+            y1, gain, resid = _solve_one_term(
+                plant.channels[0], g_yu[None, :, 1, 0, 0], r[..., 1, 0], opts.tol, opts.max_iter
+            )
+            y = np.zeros((n_a, n_f, 2, 1), complex)
+            y[..., 1, 0] = y1
+            u = y * gain[..., None, None]
+        else:
+            symmetric = (
+                opts.symmetry
+                and h > 1
+                and all(c.odd for c in plant.channels)
+                and not np.any(w[..., 0::2])
+            )
+            ks = tuple(range(1, h + 1, 2)) if symmetric else tuple(range(h + 1))
+            y, resid, u = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
+            if u is None:
+                u = _law_harmonics(plant.channels, y, n_samp)
     bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
     if np.any(bad):
         ia, jf = np.argwhere(bad)[0]
