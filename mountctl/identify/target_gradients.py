@@ -17,9 +17,14 @@ harmonic balance; the closed form at zero amplitude):
   (as :meth:`~mountctl.identify.targets.MinPeakLossAngle.constraints`) minus the bound, >= 0,
   with the exact gradient of the three-point formula at the grid's maximum.
 
-:class:`~mountctl.identify.targets.TransmittedForceBelow` (a mass on the mount: another plant)
-has no exact gradient here: :func:`exact_constraints` returns ``None`` and the tuner takes
-central differences for it alone.
+* :class:`~mountctl.identify.targets.TransmittedForceBelow`: ln(|F_1| / bound) <= 0 at each
+  speed, gradient Re(dF_1 / F_1), from
+  :func:`~mountctl.identify.engine_gradients.transmitted_force_sensitivity` (the engine on the
+  mount: the mount's closed-form two-port closed by the engine's mass, then the same implicit
+  function theorem).
+
+A target without exact gradients here makes :func:`exact_constraints` return ``None`` (the
+tuner then takes central differences for it alone).
 """
 
 from __future__ import annotations
@@ -28,8 +33,15 @@ import math
 
 import numpy as np
 
+from .engine_gradients import transmitted_force_sensitivity
 from .gradients import stiffness_sensitivity
-from .targets import _FD_HZ, LossPeakAt, MinPeakLossAngle, StiffnessBelow
+from .targets import (
+    _FD_HZ,
+    LossPeakAt,
+    MinPeakLossAngle,
+    StiffnessBelow,
+    TransmittedForceBelow,
+)
 
 __all__ = ["exact_constraints"]
 
@@ -89,10 +101,18 @@ def _min_peak(t, mount, names, harmonics, options):
     return np.array([top - t.degrees]), grad[None, :], np.array([0.0]), np.array([np.inf])
 
 
+def _force_below(t, mount, names, harmonics, options):
+    rpm = np.linspace(float(t.rpm_band[0]), float(t.rpm_band[1]), t.points)
+    s = transmitted_force_sensitivity(mount, t.engine, rpm, names, harmonics, options)
+    v = np.log(s.amplitude / t.bound)
+    return v, s.d_log_amplitude, np.full(v.size, -np.inf), np.zeros(v.size)
+
+
 _EXACT = {
     StiffnessBelow: _stiffness_below,
     LossPeakAt: _loss_peak_at,
     MinPeakLossAngle: _min_peak,
+    TransmittedForceBelow: _force_below,
 }
 
 
@@ -116,7 +136,7 @@ def exact_constraints(target, mount, names, harmonics=1, options=None):
     -------
     tuple or None
         ``(values, jacobian (m, p), lower, upper)``; ``None`` for a target without exact
-        gradients (:class:`~mountctl.identify.targets.TransmittedForceBelow`).
+        gradients (a type not listed in the module).
     """
     fn = _EXACT.get(type(target))
     if fn is None:
