@@ -90,6 +90,7 @@ def test_tuning_a_binding_force_bound_exact_equals_fd():
     fd = tune_mount(m, jacobian="fd", **kw)
     assert exact.feasible and fd.feasible, (exact.message, fd.message)
     assert exact.mount.k_rubber < m.k_rubber
+    assert exact.evaluations < fd.evaluations
     assert exact.mount.k_rubber == pytest.approx(fd.mount.k_rubber, rel=1e-5)
     assert exact.checks[0].value == pytest.approx(t.bound, rel=2e-3)
 
