@@ -14,7 +14,8 @@ the exact gradients through the harmonic balance (``jacobian="exact"``, the defa
 :mod:`~mountctl.identify.target_gradients`, the implicit function theorem on the balance,
 with the exact frequency derivative for a loss peak), or central differences in ln p (step
 :data:`~mountctl.identify.model.FD_STEP`, ``jacobian="fd"``, kept for comparison; a
-:class:`~mountctl.identify.targets.TransmittedForceBelow` is always differenced). The
+:class:`~mountctl.identify.targets.TransmittedForceBelow` differentiates the engine on the
+mount, :mod:`~mountctl.identify.engine_gradients`). The
 Hessian of the Lagrangian is IPOPT's limited-memory (L-BFGS) approximation.
 
 Whatever IPOPT reports, every target is then checked by an independent evaluation (a dense
@@ -301,8 +302,8 @@ def tune_mount(
         from the last (the loss angle's slope at a fixed frequency is not monotone in the
         design while a sharp peak sweeps past it). ``None``: one stage.
     jacobian : {"exact", "fd"}
-        The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`;
-        a ``TransmittedForceBelow`` differenced), or central differences for all.
+        The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`, for
+        every target), or central differences for all.
 
     Returns
     -------
