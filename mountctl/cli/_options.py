@@ -13,7 +13,15 @@ import numpy as np
 
 from .._atomic import write_atomic
 
-__all__ = ["UNITS", "linspace", "report_cavitation", "write_atomic", "write_csv", "write_figure"]
+__all__ = [
+    "UNITS",
+    "cavitation_model",
+    "linspace",
+    "report_cavitation",
+    "write_atomic",
+    "write_csv",
+    "write_figure",
+]
 
 # --unit -> (metres per unit, column suffix of a length, column suffix of a stiffness)
 UNITS = {"mm": (1e-3, "mm", "n_per_mm"), "m": (1.0, "m", "n_per_m")}
@@ -86,24 +94,46 @@ def write_figure(fig, path) -> None:
         plt.close(fig)
 
 
-def report_cavitation(mask, labels) -> None:
+def cavitation_model(mount) -> str:
+    """The mount's ``cavitation`` field (``"flag"`` for a rubber mount, which has no chamber).
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount of a result.
+
+    Returns
+    -------
+    str
+    """
+    return getattr(mount, "cavitation", "flag")
+
+
+def report_cavitation(mask, labels, model: str = "flag") -> None:
     """Print one note to standard error when some points cavitate.
 
     Parameters
     ----------
     mask : array_like of bool
-        True where the chamber cavitates.
+        True where the chamber cavitates (under ``"model"``: where the vapour floor acts).
     labels : array_like of str
         The points, same shape.
+    model : {"flag", "model"}
+        The mount's ``cavitation`` field.
     """
     mask = np.asarray(mask, bool)
     if not mask.any():
         return
     names = np.asarray(labels)[mask].tolist()
     shown = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+    if model == "model":
+        what = "the chamber pressure reaches the vapour floor"
+        then = "the floor (cavitation='model') holds it there"
+    else:
+        what = "the chamber pressure falls below the vapour pressure"
+        then = "the model (cavitation='flag') does not represent cavitation there"
     print(
-        f"mountctl: note: the chamber pressure falls below the vapour pressure at "
-        f"{len(names)} of {mask.size} points ({shown}); the model does not represent "
-        "cavitation there (marked in the CSV and the plot)",
+        f"mountctl: note: {what} at {len(names)} of {mask.size} points ({shown}); {then} "
+        "(marked in the CSV and the plot)",
         file=sys.stderr,
     )

@@ -7,7 +7,7 @@ import sys
 import mountctl
 
 from ..warnings import cavitation_expected
-from ._options import UNITS, linspace, report_cavitation, write_csv, write_figure
+from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
 
@@ -99,7 +99,7 @@ def run(args) -> int:
     except (ValueError, OSError) as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
-    report_cavitation(res.cavitation, [f"{r:g} rpm" for r in res.rpm])
+    report_cavitation(res.cavitation, [f"{r:g} rpm" for r in res.rpm], cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
             write_csv(args.csv, *_table(res, scale, length))

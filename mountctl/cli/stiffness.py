@@ -9,7 +9,7 @@ import numpy as np
 import mountctl
 
 from ..warnings import cavitation_expected
-from ._options import UNITS, linspace, report_cavitation, write_csv, write_figure
+from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
 
@@ -98,7 +98,7 @@ def run(args) -> int:
         return 1
     header, rows = _table(res, scale, length, stiff)
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
-    report_cavitation(res.cavitation.ravel(), labels)
+    report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
             write_csv(args.csv, header, rows)
@@ -156,7 +156,12 @@ def stiffness_figure(res, unit: str = "mm"):
             ax_k.plot(res.freq[cav[i]], res.magnitude[i, cav[i]] * scale, **kw)
             ax_d.plot(res.freq[cav[i]], res.loss_angle[i, cav[i]], **kw)
     if cav.any():
-        ax_k.plot([], [], "kx", ls="none", label="cavitates (p_min < p_vapour)")
+        label = (
+            "vapour floor acts"
+            if cavitation_model(res.mount) == "model"
+            else "cavitates (p_min < p_vapour)"
+        )
+        ax_k.plot([], [], "kx", ls="none", label=label)
     ax_k.set_ylabel(f"|K*| (N/{unit})")
     ax_d.set_ylabel("loss angle (deg)")
     ax_d.set_xlabel("frequency (Hz)")

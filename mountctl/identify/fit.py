@@ -13,7 +13,8 @@ theta = ln p:
 
 solved by a bounded trust-region Gauss-Newton / Levenberg-Marquardt iteration
 (:func:`scipy.optimize.least_squares`, ``method="trf"``) on the multi-harmonic balance, with
-the exact Jacobian through the balance (``jacobian="exact"``, the default: the implicit
+the exact Jacobian through the balance (``jacobian="exact"``, taken by the default ``"auto"``
+where it covers the mount's model: the implicit
 function theorem on the balance residual, :mod:`~mountctl.identify.gradients`, the laws'
 derivatives by CasADi) or central differences in ln p (``jacobian="fd"``, 2 p more balances
 per Jacobian, kept for comparison). scipy's least squares rather than a CasADi Gauss-Newton:
@@ -215,7 +216,7 @@ def fit_mount(
     *,
     options: HBOptions | None = None,
     max_iter: int = 50,
-    jacobian: str = "exact",
+    jacobian: str = "auto",
     pressure_weight: float = 1.0,
 ) -> FitResult:
     """Fit the ``free`` fields of a hydraulic mount to a measured dynamic-stiffness table.
@@ -241,10 +242,12 @@ def fit_mount(
         Harmonic-balance options.
     max_iter : int
         Largest number of model evaluations of the least-squares iteration.
-    jacobian : {"exact", "fd"}
+    jacobian : {"auto", "exact", "fd"}
         The exact Jacobian through the harmonic balance (for the quasi-steady track with
         flagged cavitation and the fields of :data:`~mountctl.identify.gains.PARAMS`), or
-        central differences in ln p.
+        central differences in ln p; ``"auto"`` (the default) takes the exact one where it
+        covers the mount and the free fields, differences otherwise (the method used is
+        the result's ``jacobian_method``).
     pressure_weight : float
         Weight w_p of the log pressure residuals when ``data`` has the chamber pressure (1:
         a 1 % pressure error counts as a 1 % stiffness error; 0: the pressure is not
@@ -321,6 +324,6 @@ def fit_mount(
         message=str(sol.message),
         nfev=model.count,
         options=options,
-        jacobian_method=jacobian,
+        jacobian_method=model.method,
         pressure_weight=model.weight if model.n_pressure else 0.0,
     )

@@ -109,6 +109,30 @@ def _check_names(names):
     return names
 
 
+def exact_coverage(mount, names) -> str | None:
+    """Why the exact sensitivities do not cover ``mount`` and ``names``, or None if they do.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (its model: friction, track flow, cavitation, decoupler).
+    names : sequence of str
+        The parameters to differentiate.
+
+    Returns
+    -------
+    str or None
+        The reason (the error an exact evaluation would raise), or None.
+    """
+    try:
+        names = _check_names(names)
+        mount_gains(mount)
+        _theta(mount, [PARAMS.index(n) for n in names])
+    except ValueError as exc:
+        return str(exc)
+    return None
+
+
 def stiffness_sensitivity(
     mount,
     freq,

@@ -24,12 +24,42 @@ from __future__ import annotations
 
 import numpy as np
 
-from .gradients import stiffness_sensitivity
+from .gradients import exact_coverage, stiffness_sensitivity
 from .model import FD_STEP, mount_at, predict
 
-__all__ = ["JACOBIANS", "TableResiduals"]
+__all__ = ["JACOBIANS", "TableResiduals", "resolve_jacobian"]
 
-JACOBIANS = ("exact", "fd")
+JACOBIANS = ("auto", "exact", "fd")
+
+
+def resolve_jacobian(jacobian: str, mount, names) -> str:
+    """The Jacobian method used for ``mount`` and ``names``: ``"exact"`` or ``"fd"``.
+
+    Parameters
+    ----------
+    jacobian : {"auto", "exact", "fd"}
+        ``"auto"``: exact where the sensitivities cover the mount's model and parameters
+        (:func:`~mountctl.identify.gradients.exact_coverage`), central differences otherwise;
+        ``"exact"`` raises where they do not.
+    mount : HydraulicMount
+        The starting mount.
+    names : sequence of str
+        The free parameters.
+
+    Returns
+    -------
+    str
+    """
+    if jacobian not in JACOBIANS:
+        raise ValueError(f"jacobian must be one of {JACOBIANS}, got {jacobian!r}")
+    if jacobian == "fd":
+        return "fd"
+    reason = exact_coverage(mount, names)
+    if reason is None:
+        return "exact"
+    if jacobian == "auto":
+        return "fd"
+    raise ValueError(f"jacobian='exact' is not available: {reason}")
 
 
 class TableResiduals:
@@ -47,8 +77,8 @@ class TableResiduals:
         Harmonics balanced.
     options : HBOptions or None
         Harmonic-balance options.
-    jacobian : {"exact", "fd"}
-        How the Jacobian is taken.
+    jacobian : {"auto", "exact", "fd"}
+        How the Jacobian is taken (see :func:`resolve_jacobian`).
     pressure_weight : float
         w_p, the weight of the log pressure residuals (0: the pressure is not fitted).
 
@@ -59,8 +89,7 @@ class TableResiduals:
     """
 
     def __init__(self, initial, names, data, harmonics, options, jacobian, pressure_weight):
-        if jacobian not in JACOBIANS:
-            raise ValueError(f"jacobian must be one of {JACOBIANS}, got {jacobian!r}")
+        jacobian = resolve_jacobian(jacobian, initial, names)
         if not (np.isfinite(pressure_weight) and pressure_weight >= 0):
             raise ValueError(f"pressure_weight must be >= 0, got {pressure_weight!r}")
         self.initial, self.names, self.data = initial, tuple(names), data

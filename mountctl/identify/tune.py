@@ -10,7 +10,8 @@ In log-parameters theta = ln p of the fields named ``design``:
 with g the stacked constraint values of the targets (:mod:`~mountctl.identify.targets`),
 solved by IPOPT through CasADi (``casadi.nlpsol("ipopt")``). The objective is an exact CasADi
 expression; the constraints enter as a ``casadi.Callback`` whose Jacobian callback returns
-the exact gradients through the harmonic balance (``jacobian="exact"``, the default:
+the exact gradients through the harmonic balance (``jacobian="exact"``, taken by the default
+``"auto"`` where they cover the mount's model:
 :mod:`~mountctl.identify.target_gradients`, the implicit function theorem on the balance,
 with the exact frequency derivative for a loss peak), or central differences in ln p (step
 :data:`~mountctl.identify.model.FD_STEP`, ``jacobian="fd"``, kept for comparison; a
@@ -35,7 +36,7 @@ from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
 from .fit import _bounds
 from .model import FD_STEP, check_free, mount_at
-from .residuals import JACOBIANS
+from .residuals import resolve_jacobian
 from .target_gradients import exact_constraints
 from .targets import LossPeakAt
 
@@ -267,7 +268,7 @@ def tune_mount(
     max_iter: int = 60,
     tol: float = 1e-8,
     continuation: float = 0.75,
-    jacobian: str = "exact",
+    jacobian: str = "auto",
 ) -> TuneResult:
     """Tune the ``design`` fields of a hydraulic mount, changing them least, to meet ``targets``.
 
@@ -301,9 +302,11 @@ def tune_mount(
         from the initial peak is reached through intermediate targets, each solve started
         from the last (the loss angle's slope at a fixed frequency is not monotone in the
         design while a sharp peak sweeps past it). ``None``: one stage.
-    jacobian : {"exact", "fd"}
+    jacobian : {"auto", "exact", "fd"}
         The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`, for
-        every target), or central differences for all.
+        every target), or central differences for all; ``"auto"`` (the default) takes the
+        exact ones where they cover the mount's model and the design fields
+        (:func:`~mountctl.identify.residuals.resolve_jacobian`), differences otherwise.
 
     Returns
     -------
@@ -323,8 +326,7 @@ def tune_mount(
     import casadi as ca
 
     names = check_free(initial, design)
-    if jacobian not in JACOBIANS:
-        raise ValueError(f"jacobian must be one of {JACOBIANS}, got {jacobian!r}")
+    jacobian = resolve_jacobian(jacobian, initial, names)
     targets = tuple(targets)
     if not targets:
         raise ValueError("tune_mount needs at least one target")
