@@ -8,6 +8,7 @@ import pytest
 
 from mountctl.mount.engine import engine_response
 from mountctl.mount.stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
+from mountctl.mount.transfer import stiffness_tf
 from mountctl.presets import yim2002_engine, yim2002_mount
 from mountctl.warnings import CavitationWarning, cavitation_expected
 
@@ -65,3 +66,12 @@ def test_the_chamber_law_does_not_warn_and_marks_where_the_floor_acts():
     assert np.all(res.min_pressure >= model.vapour_pressure)
     eng, caught = _caught(engine_response, model, yim2002_engine(), [400.0, 3000.0])
     assert not caught and eng.cavitation.tolist() == [True, False]
+
+
+def test_a_linear_block_at_a_floored_operating_point_warns():
+    mount = dataclasses.replace(yim2002_mount(), cavitation="model")
+    with pytest.warns(CavitationWarning, match="a linear block.*X = 2 mm, 10 Hz"):
+        stiffness_tf(mount, track="harmonic_balance", amplitude=2e-3, frequency=10.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # below the floor: no warning
+        stiffness_tf(mount, track="harmonic_balance", amplitude=1e-4, frequency=10.0)

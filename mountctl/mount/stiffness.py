@@ -273,7 +273,9 @@ def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequenc
     Returns
     -------
     float
-        N s/m, chamber coordinates.
+        N s/m, chamber coordinates. Where the chamber cavitates at that point (under
+        ``cavitation="model"``: where its vapour floor acts) a :class:`CavitationWarning`
+        says that the linear block keeps the chamber linear.
     """
     if amplitude is None or frequency is None:
         raise ValueError("method='harmonic_balance' needs amplitude (m) and frequency (Hz)")
@@ -283,6 +285,9 @@ def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequenc
             "has no single linear equivalent (its plate bottoms out)"
         )
     res = _nonlinear_stiffness(mount, [frequency], [amplitude], 1, None)
+    if res.cavitation[0, 0]:  # a linear track damping cannot hold the chamber's floor
+        where = "track_damping(method='harmonic_balance'), a linear block"
+        warn_cavitation([f"X = {amplitude * 1e3:g} mm, {frequency:g} Hz"], where, stacklevel=4)
     xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
     return float(equivalent_damping(mount, xc, frequency))
 
