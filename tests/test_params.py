@@ -122,3 +122,17 @@ def test_toml_engine(tmp_path):
     assert load_toml(p) == Engine(75.0, 1.67, 0.0445, 0.155)
     with pytest.raises(ValueError, match="unknown table"):
         load_toml(_write(tmp_path, "[gearbox]\nratio = 3\n"))
+
+
+@pytest.mark.parametrize(
+    ("fields", "match"),
+    [
+        ({"cavitation": "x"}, "cavitation must be one of"),
+        ({"track_flow": "womersley"}, "track_flow must be one of"),
+        ({"cavitation_smoothing": -1.0}, "cavitation_smoothing"),
+        ({"cavitation_smoothing": 1e9}, r"cavitation_smoothing \(1000000000.0 Pa\) must be below"),
+    ],
+)
+def test_beyond_paper_fields_are_validated(mount, fields, match):
+    with pytest.raises(ValueError, match=match):
+        dataclasses.replace(mount, **fields)

@@ -191,6 +191,12 @@ class HydraulicMount:
                 f"vapour_pressure ({self.vapour_pressure!r} Pa) must be below static_pressure "
                 f"({self.static_pressure!r} Pa, absolute)"
             )
+        if self.cavitation_smoothing >= self.static_pressure - self.vapour_pressure:
+            raise ValueError(  # the mount at rest must sit on the floor's linear part
+                f"cavitation_smoothing ({self.cavitation_smoothing!r} Pa) must be below "
+                "static_pressure - vapour_pressure "
+                f"({self.static_pressure - self.vapour_pressure!r} Pa)"
+            )
         if self.track_area >= self.chamber_area:
             raise ValueError(
                 f"track_area ({self.track_area!r} m^2) must be smaller than chamber_area "
