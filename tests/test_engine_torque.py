@@ -248,3 +248,12 @@ def test_engine_torque_study_quick():
     plt.close("all")
     text = "\n".join(study.report(res))
     assert all(f"]({name})" in text for name in study.FIGURES)
+
+
+@pytest.mark.parametrize(
+    ("fields", "unit"),
+    [({"imep": 4.0}, "bar"), ({"displacement": 2.0}, "litres"), ({"phase": -96.0}, "degrees")],
+)
+def test_firing_torque_in_workshop_units_warns(fields, unit):
+    with pytest.warns(UserWarning, match=f"looks like {unit}"):
+        FiringTorque(**fields)

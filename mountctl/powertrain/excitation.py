@@ -110,7 +110,8 @@ def engine_excitation(
         a four-stroke four), N m; the block receives its reaction. The paper has no
         gas-pressure data: a user value, 0 by default.
     firing_phase : float
-        Phase of the gas torque (rad) relative to cos(2 theta).
+        Phase of the gas torque (rad) relative to cos(2 theta), 0 by default (a
+        :class:`~mountctl.powertrain.torque.FiringTorque` carries its own, assumed -96 deg).
     n_samples : int
         Samples per revolution of :func:`crank_train_series`.
     firing : FiringTorque, optional

@@ -40,6 +40,7 @@ phase (assumed: the paper gives no gas-pressure data).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -189,6 +190,7 @@ class FiringTorque:
         if not math.isfinite(phase):
             raise ValueError(f"phase must be finite (rad), got {self.phase!r}")
         object.__setattr__(self, "phase", phase)
+        _warn_units(self)
 
     @property
     def mean_torque(self) -> float:
@@ -265,3 +267,23 @@ class FiringTorque:
             phase=float(np.angle(amp4)),
             source="pressure curve",
         )
+
+
+# (field, test of an implausible SI value, the unit it looks like, the SI reading)
+_UNIT_HINTS = (
+    ("imep", lambda v: 0 < v < 1e3, "bar", "Pa: 4e5 for 4 bar"),
+    ("displacement", lambda v: v > 0.05, "litres or cm^3", "m^3: 2e-3 for 2 L"),
+    ("phase", lambda v: abs(v) > 2 * math.pi, "degrees", "rad"),
+)
+
+
+def _warn_units(firing: FiringTorque) -> None:
+    """Warn when a field of a firing torque looks like it was given in a workshop unit."""
+    for name, implausible, unit, si in _UNIT_HINTS:
+        value = getattr(firing, name)
+        if implausible(value):
+            warnings.warn(
+                f"FiringTorque {name} = {value!r} looks like {unit} (it is in {si})",
+                UserWarning,
+                stacklevel=4,
+            )
