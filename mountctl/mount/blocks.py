@@ -25,7 +25,7 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
-from .cavitation import open_chamber
+from .cavitation import CAVITATION_OUTPUT, open_chamber
 from .laws import TRACK_ARGUMENTS, cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
@@ -344,6 +344,8 @@ def hydraulic_mount(
     asm.outputs["v_chamber"] = vc
     if dec is not None:
         asm.outputs["x_plate"] = xd
+    if CAVITATION_OUTPUT in asm.outputs:  # the floor's channel output after the ports'
+        asm.outputs[CAVITATION_OUTPUT] = asm.outputs.pop(CAVITATION_OUTPUT)
     return asm.build(name, rename)
 
 
