@@ -39,7 +39,8 @@ FIGURES = {
     "vapour floor against the paper's linear chamber",
     "beyond_cavitation_engine.png": "Figs. 5-6 with the vapour floor: engine displacement and "
     "transmitted force",
-    "beyond_cavitation_stiffness.png": "Figs. 7-8 with the vapour floor: |K*| and loss angle",
+    "beyond_cavitation_stiffness.png": "Figs. 7-8 with the vapour floor: stiffness magnitude and "
+    "loss angle",
 }
 """File name and caption of each figure of :func:`plot`."""
 
@@ -334,8 +335,8 @@ def report(result: CavitationStudyResult) -> list[str]:
     band, emm, h = n["floor_band_rpm"], n["engine"]["model_multi"], result.harmonics
     law = (
         '**Cavitation as a chamber law.** With `cavitation="model"` the upper chamber\'s '
-        f"pressure is linear above p_v = {m.vapour_pressure / 1e3:g} kPa + w = "
-        f"{m.cavitation_smoothing / 1e3:g} kPa, floored at p_v below it (a vapour volume that "
+        f"pressure is linear above p_v + w (p_v = {m.vapour_pressure / 1e3:g} kPa, w = "
+        f"{m.cavitation_smoothing / 1e3:g} kPa), floored at p_v below it (a vapour volume that "
         "grows at nearly constant pressure; no gas release), with a one-sided C1 smoothing in "
         "between (`mountctl.mount.cavitation`). The law is not odd: the balance carries the "
         "mean and every harmonic. Where the linear pressure stays above p_v + w the results "
@@ -392,7 +393,8 @@ def report(result: CavitationStudyResult) -> list[str]:
     )
     stiff = (
         _fig("beyond_cavitation_stiffness.png")
-        + "\n| amplitude | peak loss angle, flag | with the floor | max. change of |K*| |\n"
+        + "\n| amplitude | peak loss angle, flag | with the floor | max. change of the stiffness "
+        "magnitude |\n"
         "|---|---|---|---|\n" + srows
         + f"\n{s['floor_points']} of the {len(AMPLITUDES)} x {result.stiffness['model'].freq.size}"
         f" points (H = {result.harmonics}) reach the floor; the small amplitudes are untouched.\n"

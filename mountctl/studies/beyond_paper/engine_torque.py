@@ -64,7 +64,7 @@ FIGURES = {
     "rough road (Figs. 9-10 run), with and without the engine's torques, rubber and hydraulic",
     "beyond_engine_torque_forced_response.png": "Powertrain on its mounts: second-order roll "
     "with the torques (the shaking force alone, at the CG, does not roll this layout) and the "
-    "largest vertical mount force with the torques and with the shaking forces only",
+    "largest axial mount force with the torques and with the shaking forces only",
 }
 """File name and caption of each figure of :func:`plot`."""
 
@@ -369,9 +369,9 @@ def report(result: EngineTorqueStudyResult) -> list[str]:
         f"Powertrain on its mounts (rigid base), order 2 over {lo:g}-{hi:g} rpm, and at "
         f"{IDLE_RPM:g} rpm (idle). The shaking force alone, at the CG, does not roll this "
         "layout (its roll is round-off); the torque's roll is the whole roll:\n\n"
-        "| mounts | roll at idle, with torque (mrad) | peak roll (mrad) | mount force at idle, "
-        "force only (N) | with torque (N) | peak mount force, force only (N) | with torque "
-        "(N) |\n|---|---|---|---|---|---|---|\n"
+        f"| mounts | roll at idle, with torque (mrad) | largest roll, {lo:g}-{hi:g} rpm (mrad) "
+        "| axial mount force at idle, force only (N) | with torque (N) | largest axial mount "
+        "force, force only (N) | with torque (N) |\n|---|---|---|---|---|---|---|\n"
     )
     for case in CASES:
         g = f"{p}.forced"

@@ -41,8 +41,8 @@ MODELS = ("quasi_steady", "unsteady")
 """The two track models, in the order of the result's pairs."""
 
 FIGURES = {
-    "beyond_track_flow_stiffness.png": "Figs. 7-8 both ways: |K*| and loss angle, quasi-steady "
-    "(dashed) against unsteady (solid) track flow, small amplitude and 0.1-2 mm",
+    "beyond_track_flow_stiffness.png": "Figs. 7-8 both ways: stiffness magnitude and loss angle, "
+    "quasi-steady (dashed) against unsteady (solid) track flow, small amplitude and 0.1-2 mm",
     "beyond_track_flow_impedance.png": "Womersley impedance: resistance and inertance against "
     "their steady values, by Womersley number",
     "beyond_track_flow_engine.png": "Figs. 5-6 both ways: engine displacement and transmitted "
@@ -323,7 +323,10 @@ def report(result: TrackFlowStudyResult) -> list[str]:
         f"{a * 1e3:g}" for a, f in zip(AMPLITUDES, flags.any(axis=1), strict=True) if f
     )
     stiff = (
-        "### Figs. 7-8 both ways\n\n" + "\n".join(rows) + "\n\n"
+        "### Figs. 7-8 both ways\n\n"
+        f"Harmonic balance with H = {result.nonlinear[0].harmonics}.\n\n"
+        + "\n".join(rows)
+        + "\n\n"
         f"The larger amplitudes are dominated by the quadratic loss, so the two models close in "
         f"there. The Stokes-layer Reynolds number U delta / nu reaches {re_max:.0f} "
         f"({n_flag} point(s) above {STOKES_REYNOLDS_LIMIT:.0f}, at X = {flagged or 'none'} mm, "
