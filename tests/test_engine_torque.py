@@ -257,3 +257,11 @@ def test_engine_torque_study_quick():
 def test_firing_torque_in_workshop_units_warns(fields, unit):
     with pytest.warns(UserWarning, match=f"looks like {unit}"):
         FiringTorque(**fields)
+
+
+def test_torque_sampled_below_twenty_points_per_period_warns():
+    drive = vehicle.EngineDrive(yim2002_engine(), 1500.0)  # second order at 50 Hz
+    torque = vehicle.EngineTorque(yim2002_crank_train())
+    torque.inputs(drive, np.arange(0.0, 0.2, 1e-3))  # 20 per period: quiet
+    with pytest.warns(UserWarning, match="4 samples per period"):
+        torque.inputs(drive, np.arange(0.0, 0.2, 5e-3))

@@ -21,6 +21,7 @@ is 0).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -258,6 +259,15 @@ class EngineTorque:
             ``{input: samples}`` in N m.
         """
         t = _time_grid(time)
+        per_period = 1.0 / ((t[1] - t[0]) * max(drive.max_frequency(t[-1] - t[0]), 1e-300))
+        if per_period < 20 * (1 - 1e-9):
+            warnings.warn(
+                f"EngineTorque.inputs: {per_period:.3g} samples per period of the second order "
+                f"(at most {drive.max_frequency(t[-1] - t[0]):g} Hz); the spline through them "
+                "misses the torque's amplitude: sample the run at least 20 times per period",
+                UserWarning,
+                stacklevel=2,
+            )
         return {self.input: self.torque(drive, t - t[0])}
 
 
