@@ -36,7 +36,7 @@ def test_stiffness_writes_a_tidy_csv_in_mm_that_matches_the_library(tmp_path, ca
     assert cli.main([*argv, "--harmonics", "3", "--csv", str(out), "--plot", str(png)]) == 0
     rows = _rows(out)
     assert list(rows[0]) == [
-        "freq_hz", "amplitude_mm", "stiffness_n_per_mm", "loss_angle_deg",
+        "freq_hz", "amplitude_mm", "stiffness_n_per_mm", "loss_angle_deg", "pressure_kpa",
         "min_pressure_kpa", "cavitation",
     ]  # fmt: skip
     assert len(rows) == 8 and png.stat().st_size > 0
@@ -45,8 +45,10 @@ def test_stiffness_writes_a_tidy_csv_in_mm_that_matches_the_library(tmp_path, ca
     )
     k = np.array([float(r["stiffness_n_per_mm"]) for r in rows]).reshape(2, 4)
     np.testing.assert_allclose(k, ref.magnitude / 1e3, rtol=1e-5)
+    data = mountctl.io.read_stiffness_csv(out)  # the command's table is a fit's input
+    np.testing.assert_allclose(data.pressure.reshape(2, 4), ref.chamber_pressure, rtol=1e-5)
     assert {r["amplitude_mm"] for r in rows} == {"0.1", "2"}
-    cav = np.array([r["cavitation"] == "True" for r in rows]).reshape(2, 4)
+    cav = np.array([r["cavitation"] == "1" for r in rows]).reshape(2, 4)
     assert (cav == ref.cavitation).all() and cav.any()
     err = capsys.readouterr().err
     assert "vapour pressure" in err and f"wrote {out}" in err
@@ -81,7 +83,7 @@ def test_engine_writes_csv_and_plot_and_names_the_cavitating_speeds(tmp_path, ca
     ref = mountctl.engine_response(load_toml(MOUNT), load_toml(ENGINE), np.linspace(300, 500, 5))
     x = np.array([float(r["displacement_mm"]) for r in rows])
     np.testing.assert_allclose(x, ref.displacement * 1e3, rtol=1e-5)
-    assert [r["cavitation"] == "True" for r in rows] == ref.cavitation.tolist()
+    assert [r["cavitation"] == "1" for r in rows] == ref.cavitation.tolist()
     assert ref.cavitation.any() and "rpm" in capsys.readouterr().err
     assert png.stat().st_size > 0
 

@@ -117,15 +117,16 @@ def _table(res, scale, length):
     """Header and rows of the tidy CSV of an EngineResponseResult."""
     header = ["rpm", "frequency_hz", f"displacement_{length}", "transmitted_force_n"]
     header.append("chamber_pressure_kpa")
-    known = res.min_pressure is not None
-    if known:
-        header += ["min_pressure_kpa", "cavitation"]
+    known, floor = res.min_pressure is not None, res.min_linear_pressure is not None
+    header += ["min_pressure_kpa", "cavitation"] * known + ["min_linear_pressure_kpa"] * floor
     rows = []
     for k, r in enumerate(res.rpm):
         row = [f"{r:.6g}", f"{res.frequency[k]:.6g}", f"{res.displacement[k] / scale:.6g}"]
         row += [f"{res.transmitted_force[k]:.6g}", f"{res.chamber_pressure[k] / 1e3:.6g}"]
         if known:
-            row += [f"{res.min_pressure[k] / 1e3:.6g}", str(bool(res.cavitation[k]))]
+            row += [f"{res.min_pressure[k] / 1e3:.6g}", str(int(res.cavitation[k]))]
+        if floor:
+            row.append(f"{res.min_linear_pressure[k] / 1e3:.6g}")
         rows.append(row)
     return header, rows
 

@@ -115,16 +115,21 @@ def run(args) -> int:
 def _table(res, scale, length, stiff):
     """Header and rows of the tidy CSV of a DynamicStiffnessResult."""
     header = ["freq_hz", f"amplitude_{length}", f"stiffness_{stiff}", "loss_angle_deg"]
-    known = res.min_pressure is not None
-    if known:
-        header += ["min_pressure_kpa", "cavitation"]
+    pressure = isinstance(res.mount, mountctl.HydraulicMount) and bool(np.any(res.amplitude > 0))
+    known, floor = res.min_pressure is not None, res.min_linear_pressure is not None
+    header += ["pressure_kpa"] * pressure + ["min_pressure_kpa", "cavitation"] * known
+    header += ["min_linear_pressure_kpa"] * floor
     rows = []
     for i, a in enumerate(res.amplitude):
         for j, f in enumerate(res.freq):
             row = [f"{f:.6g}", f"{a / scale:.6g}", f"{res.magnitude[i, j] * scale:.6g}"]
             row.append(f"{res.loss_angle[i, j]:.6g}")
+            if pressure:
+                row.append(f"{res.chamber_pressure[i, j] / 1e3:.6g}")
             if known:
-                row += [f"{res.min_pressure[i, j] / 1e3:.6g}", str(bool(res.cavitation[i, j]))]
+                row += [f"{res.min_pressure[i, j] / 1e3:.6g}", str(int(res.cavitation[i, j]))]
+            if floor:
+                row.append(f"{res.min_linear_pressure[i, j] / 1e3:.6g}")
             rows.append(row)
     return header, rows
 

@@ -35,7 +35,7 @@ _COLUMNS = {
     "pressure_kpa": ("pressure", 1e3),
 }
 # columns a computed result's ``to_csv`` adds (model outputs, not measurements): accepted, not read
-_DERIVED = ("min_pressure_kpa", "min_pressure_pa", "cavitation")
+_DERIVED = ("min_pressure_kpa", "min_pressure_pa", "min_linear_pressure_kpa", "cavitation")
 _REQUIRED = ("freq", "amplitude", "magnitude", "loss_angle")
 _QUANTITIES = {"freq", "amplitude", "magnitude", "loss_angle", "pressure"}
 

@@ -187,7 +187,8 @@ class DynamicStiffnessResult(_Result):
     def _columns(self):
         """``freq_hz, amplitude_mm, stiffness_n_per_mm`` (|K*|), ``loss_angle_deg`` (read by
         :func:`mountctl.io.read_stiffness_csv`), ``pressure_kpa`` (hydraulic, amplitudes > 0)
-        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1)."""
+        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1), and
+        ``min_linear_pressure_kpa`` under ``cavitation="model"``."""
         shape = self.stiffness.shape
         cols = {
             "freq_hz": np.broadcast_to(self.freq[None, :], shape),
@@ -200,6 +201,8 @@ class DynamicStiffnessResult(_Result):
         if self.min_pressure is not None:
             cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
             cols["cavitation"] = self.cavitation
+        if self.min_linear_pressure is not None:
+            cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
         return cols
 
     def to_frd(self):
@@ -364,4 +367,6 @@ class EngineResponseResult(_Result):
         if self.min_pressure is not None:
             cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
             cols["cavitation"] = self.cavitation
+        if self.min_linear_pressure is not None:
+            cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
         return cols
