@@ -27,7 +27,7 @@ class CavitationWarning(UserWarning):
     """
 
 
-def warn_cavitation(points, where: str, *, stacklevel: int = 3) -> None:
+def warn_cavitation(points, where: str, *, stacklevel: int = 3, count: int | None = None) -> None:
     """Warn with a :class:`CavitationWarning` that names the cavitating points.
 
     Parameters
@@ -39,14 +39,17 @@ def warn_cavitation(points, where: str, *, stacklevel: int = 3) -> None:
         The function that computed them, for the message.
     stacklevel : int
         Passed to :func:`warnings.warn` (3: the caller of the function that calls this).
+    count : int, optional
+        The number of cavitating points when ``points`` names only the first of them.
     """
     points = list(points)
     if not points:
         return
-    shown = ", ".join(points[:5]) + (f" and {len(points) - 5} more" if len(points) > 5 else "")
+    total = len(points) if count is None else int(count)
+    shown = ", ".join(points[:5]) + (f" and {total - 5} more" if total > 5 else "")
     warnings.warn(
         f"{where}: the chamber pressure falls below the vapour pressure (the mount cavitates, "
-        f"which the model does not represent) at {len(points)} point(s): {shown}",
+        f"which the model does not represent) at {total} point(s): {shown}",
         CavitationWarning,
         stacklevel=stacklevel,
     )

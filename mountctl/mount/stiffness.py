@@ -114,16 +114,19 @@ def dynamic_stiffness(
 def _warn(res: DynamicStiffnessResult, where: str) -> None:
     """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount."""
     if getattr(res.mount, "cavitation", "flag") == "flag":
-        warn_cavitation(_cavitating_points(res), where, stacklevel=4)
+        count = int(np.count_nonzero(res.cavitation))
+        warn_cavitation(_cavitating_points(res, 5), where, stacklevel=4, count=count)
 
 
-def _cavitating_points(res: DynamicStiffnessResult) -> list[str]:
+def _cavitating_points(res: DynamicStiffnessResult, first: int | None = None) -> list[str]:
     """The (amplitude, frequency) points of a result whose chamber cavitates, as text.
 
     Parameters
     ----------
     res : DynamicStiffnessResult
         An amplitude-dependent result (``min_pressure`` known).
+    first : int, optional
+        Only the first this many.
 
     Returns
     -------
@@ -131,6 +134,7 @@ def _cavitating_points(res: DynamicStiffnessResult) -> list[str]:
         ``"X = 2 mm, 11.2 Hz"`` per cavitating point, amplitude-major.
     """
     ia, jf = np.nonzero(res.cavitation)
+    ia, jf = ia[:first], jf[:first]
     return [
         f"X = {1e3 * res.amplitude[i]:g} mm, {res.freq[j]:g} Hz"
         for i, j in zip(ia, jf, strict=True)
