@@ -46,11 +46,11 @@ error of about 5e-7 at the default 1024 samples (against four times as many).
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.lure import Channel
 from ..nonlinear.static_law import StaticLaw
@@ -198,24 +198,6 @@ def open_chamber(asm, params: HydraulicMount, f_bulge: dict) -> dict:
     return out
 
 
-_SAMPLES = 512  # time samples of a waveform's minimum (as mountctl.mount.stiffness.min_pressure)
-
-
-def _waveform_min(phasors, law=None, samples: int = _SAMPLES) -> np.ndarray:
-    """Minimum over a period of y + law(y), y = Re sum_k P_k e^{ik theta}, phasors (..., H + 1)."""
-    ph = np.asarray(phasors)
-    k = np.arange(ph.shape[-1])
-    theta = 2 * math.pi * np.arange(samples) / samples
-    cos, sin = np.cos(np.outer(k, theta)), np.sin(np.outer(k, theta))
-    flat = ph.reshape(-1, k.size)
-    out = np.empty(flat.shape[0])
-    for s in range(0, flat.shape[0], 2048):  # bounded memory on large grids
-        part = flat[s : s + 2048]
-        y = part.real @ cos - part.imag @ sin
-        out[s : s + 2048] = (y if law is None else y + law(y)).min(axis=-1)
-    return out.reshape(ph.shape[:-1])
-
-
 def min_linear_pressure(mount: HydraulicMount, p_linear_phasors) -> np.ndarray:
     """Minimum over the cycle of the linear law's absolute pressure p_s + p_lin, Pa.
 
@@ -231,7 +213,7 @@ def min_linear_pressure(mount: HydraulicMount, p_linear_phasors) -> np.ndarray:
     ndarray (...)
         Pa, absolute (below the vapour pressure where the floor holds the chamber).
     """
-    return mount.static_pressure + _waveform_min(p_linear_phasors)
+    return mount.static_pressure + sampled_minimum(p_linear_phasors)
 
 
 def min_floor_pressure(mount: HydraulicMount, p_linear_phasors) -> np.ndarray:
@@ -253,7 +235,7 @@ def min_floor_pressure(mount: HydraulicMount, p_linear_phasors) -> np.ndarray:
     ndarray (...)
         Pa, absolute.
     """
-    return mount.static_pressure + _waveform_min(p_linear_phasors, cavitation_law(mount))
+    return mount.static_pressure + sampled_minimum(p_linear_phasors, law=cavitation_law(mount))
 
 
 def floor_active(mount: HydraulicMount, min_linear) -> np.ndarray:
@@ -358,7 +340,7 @@ def solve_chamber(
         return ChamberSolution(z, None, None, None, none, base.options, base.equivalent_gain)
     p_lin = z[..., pressure]
     if not model:
-        p_min = mount.static_pressure + _waveform_min(p_lin)
+        p_min = mount.static_pressure + sampled_minimum(p_lin)
         return ChamberSolution(
             z, p_lin, p_min, None, np.zeros(p_min.shape, bool), base.options,
             base.equivalent_gain,

@@ -8,11 +8,10 @@ defined here, above that solver, and registered with :mod:`mountctl.mount.laws`.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
+from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..warnings import warn_cavitation
 from .cavitation import solve_chamber
@@ -158,31 +157,7 @@ def min_pressure(mount, p_ph, samples=512):
     ndarray (...)
         Pa, absolute.
     """
-    p_ph = np.asarray(p_ph)
-    if p_ph.shape[-1] == 2:  # mean + first harmonic: the sampled minimum sits beside pi - phase
-        return mount.static_pressure + _first_harmonic_min(p_ph, samples)
-    k = np.arange(p_ph.shape[-1])
-    theta = 2 * math.pi * np.arange(samples) / samples
-    cos, sin = np.cos(np.outer(k, theta)), np.sin(np.outer(k, theta))
-    flat = p_ph.reshape(-1, k.size)
-    out = np.empty(flat.shape[0])
-    for s in range(0, flat.shape[0], 4096):  # bounded memory on large grids
-        part = flat[s : s + 4096]
-        out[s : s + 4096] = (part.real @ cos - part.imag @ sin).min(axis=-1)
-    return mount.static_pressure + out.reshape(p_ph.shape[:-1])
-
-
-def _first_harmonic_min(p_ph, samples):
-    """min over theta_n = 2 pi n / N of Re(P_0) + Re(P_1 e^{i theta_n}), from the two samples
-    beside the continuous minimum theta = pi - arg P_1 (the same samples the full grid has)."""
-    p0, p1 = p_ph[..., 0].real, p_ph[..., 1]
-    step = 2 * math.pi / samples
-    n0 = np.floor((math.pi - np.angle(p1)) / step)
-    out = np.full(p0.shape, np.inf)
-    for n in (n0, n0 + 1):
-        theta = step * np.mod(n, samples)
-        out = np.minimum(out, p1.real * np.cos(theta) - p1.imag * np.sin(theta))
-    return p0 + out
+    return mount.static_pressure + sampled_minimum(p_ph, samples)
 
 
 def nonlinear_dynamic_stiffness(

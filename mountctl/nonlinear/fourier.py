@@ -3,7 +3,8 @@
 Harmonics are cosine/sine pairs (phasor a - i b, convention e^{+i omega t}): ``_layout`` orders
 them, ``_dft_matrices`` maps coefficients to time samples and back (over a period, or over
 half a period for odd harmonics only), ``_q_map`` assembles the AFT Jacobian of a law from the
-Fourier sums of its slope (Toeplitz-plus-Hankel).
+Fourier sums of its slope (Toeplitz-plus-Hankel). :func:`sampled_minimum` is the minimum of a
+waveform over the samples of a period.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import math
 
 import numpy as np
 
-__all__: list[str] = []
+__all__ = ["sampled_minimum"]
 
 
 def _layout(ks):
@@ -98,3 +99,47 @@ def _to_phasor(co, ks):
             out.append(co[..., j] - 1j * co[..., j + 1])
             j += 2
     return np.stack(out, axis=-1)
+
+
+def sampled_minimum(phasors, samples: int = 512, law=None) -> np.ndarray:
+    """Minimum over theta_n = 2 pi n / N of y + law(y), y = Re sum_k P_k e^{i k theta_n}.
+
+    Parameters
+    ----------
+    phasors : array_like, complex, (..., H + 1)
+        Phasors of the harmonics k = 0..H (the mean's real part at k = 0).
+    samples : int
+        N, the samples of the period.
+    law : callable, optional
+        Applied to the samples before the minimum (``None``: y itself).
+
+    Returns
+    -------
+    ndarray (...)
+        The minimum, in the phasors' unit.
+    """
+    ph = np.asarray(phasors)
+    if ph.shape[-1] == 2 and law is None:  # mean + first harmonic: beside pi - arg P_1
+        return ph[..., 0].real + _first_harmonic_minimum(ph[..., 1], samples)
+    k = np.arange(ph.shape[-1])
+    theta = 2 * math.pi * np.arange(samples) / samples
+    cos, sin = np.cos(np.outer(k, theta)), np.sin(np.outer(k, theta))
+    flat = ph.reshape(-1, k.size)
+    out = np.empty(flat.shape[0])
+    for s in range(0, flat.shape[0], 2048):  # bounded memory on large grids
+        part = flat[s : s + 2048]
+        y = part.real @ cos - part.imag @ sin
+        out[s : s + 2048] = (y if law is None else y + law(y)).min(axis=-1)
+    return out.reshape(ph.shape[:-1])
+
+
+def _first_harmonic_minimum(p1, samples):
+    """min_n Re(P_1 e^{i theta_n}) from the two samples beside the continuous minimum
+    theta = pi - arg P_1 (the same samples the full grid has)."""
+    step = 2 * math.pi / samples
+    n0 = np.floor((math.pi - np.angle(p1)) / step)
+    out = np.full(np.shape(p1), np.inf)
+    for n in (n0, n0 + 1):
+        theta = step * np.mod(n, samples)
+        out = np.minimum(out, p1.real * np.cos(theta) - p1.imag * np.sin(theta))
+    return out
