@@ -28,7 +28,6 @@ in ln p, as :func:`~mountctl.identify.gradients.stiffness_sensitivity` does for 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,12 +41,9 @@ from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.sensitivity import Balance
 from ..warnings import warn_cavitation
 from .gains import PARAMS, mount_gains, param_vector
-from .gradients import _check_names, _scales, _theta
+from .gradients import _RESID, _TWO_PI, _check_names, _scales, _theta
 
 __all__ = ["ForceSensitivity", "engine_gains", "transmitted_force_sensitivity"]
-
-_TWO_PI = 2 * math.pi
-_RESID = 1e-8  # largest relative residual of the polished balance
 
 
 @dataclass(frozen=True, eq=False)
