@@ -113,25 +113,22 @@ def run(args) -> int:
 
 
 def _table(res, scale, length, stiff):
-    """Header and rows of the tidy CSV of a DynamicStiffnessResult."""
-    header = ["freq_hz", f"amplitude_{length}", f"stiffness_{stiff}", "loss_angle_deg"]
-    pressure = isinstance(res.mount, mountctl.HydraulicMount) and bool(np.any(res.amplitude > 0))
-    known, floor = res.min_pressure is not None, res.min_linear_pressure is not None
-    header += ["pressure_kpa"] * pressure + ["min_pressure_kpa", "cavitation"] * known
-    header += ["min_linear_pressure_kpa"] * floor
-    rows = []
-    for i, a in enumerate(res.amplitude):
-        for j, f in enumerate(res.freq):
-            row = [f"{f:.6g}", f"{a / scale:.6g}", f"{res.magnitude[i, j] * scale:.6g}"]
-            row.append(f"{res.loss_angle[i, j]:.6g}")
-            if pressure:
-                row.append(f"{res.chamber_pressure[i, j] / 1e3:.6g}")
-            if known:
-                row += [f"{res.min_pressure[i, j] / 1e3:.6g}", str(int(res.cavitation[i, j]))]
-            if floor:
-                row.append(f"{res.min_linear_pressure[i, j] / 1e3:.6g}")
-            rows.append(row)
-    return header, rows
+    """Header and rows of the tidy CSV of a DynamicStiffnessResult: the result's own columns
+    (those of ``to_csv``), amplitude and stiffness in the command's unit."""
+    cols = {}
+    for name, values in res._columns().items():
+        if name == "amplitude_mm":
+            name, values = f"amplitude_{length}", values * 1e-3 / scale
+        elif name == "stiffness_n_per_mm":
+            name, values = f"stiffness_{stiff}", values * 1e3 * scale
+        cols[name] = np.ravel(values)
+    rows = zip(*cols.values(), strict=True)
+    return list(cols), [[_cell(v) for v in row] for row in rows]
+
+
+def _cell(value) -> str:
+    """A CSV cell: a flag as 0/1, a number to six significant digits."""
+    return str(int(value)) if isinstance(value, np.bool_) else f"{value:.6g}"
 
 
 def stiffness_figure(res, unit: str = "mm"):
