@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import pathlib
 
-import control as ct
 import numpy as np
 
 from .._atomic import write_atomic
@@ -83,8 +82,12 @@ def span(values, unit: str, scale: float = 1.0) -> str:
     return f"{v.size} points, {np.nanmin(v):.4g}-{np.nanmax(v):.4g} {unit}".strip()
 
 
-def frd(response, omega, inputs, outputs, name) -> ct.FrequencyResponseData:
-    """A SISO ``ct.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
+def frd(response, omega, inputs, outputs, name):
+    """A SISO ``control.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
+    # python-control (and with it scipy.signal and matplotlib) loads only for an FRD export,
+    # so that computing and saving a result does not pay for it
+    import control as ct
+
     return ct.frd(
         np.asarray(response), np.asarray(omega), inputs=inputs, outputs=outputs, name=name
     )

@@ -177,7 +177,7 @@ def open_chamber(asm, params: HydraulicMount, f_bulge: dict) -> dict:
     ----------
     asm : object
         The block's assembler (``inputs`` list, ``outputs`` dict of linear forms, as in
-        :mod:`mountctl.mount.blocks`).
+        :mod:`mountctl.mount.block_matrices`).
     params : HydraulicMount
         The mount.
     f_bulge : dict

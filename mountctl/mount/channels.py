@@ -1,7 +1,8 @@
 """The nonlinear channels of a hydraulic mount, for the harmonic-balance and time-domain solvers.
 
-The open hydraulic block (``hydraulic_mount(params, track="open")``) is the linear part of a
-Lur'e system (:func:`mount_plant`); each :class:`Channel` names a block output it reads and a
+The open hydraulic block (``hydraulic_mount(params, track="open")``, read without
+python-control as :func:`~mountctl.mount.block_matrices.hydraulic_matrices`) is the linear part
+of a Lur'e system (:func:`mount_plant`); each :class:`Channel` names a block output it reads and a
 block input it drives, with the static law between them:
 
 * the inertia track: ``f_track = loss_force(v_chamber)`` (eq. 5 in chamber coordinates);
@@ -22,7 +23,7 @@ import dataclasses
 from functools import lru_cache
 
 from ..nonlinear.lure import Channel, LurePlant
-from .blocks import hydraulic_mount, rubber_mount
+from .block_matrices import hydraulic_matrices, rubber_matrices
 from .cavitation import cavitation_channel
 from .laws import cage_law, cage_small_signal_stiffness, track_damping, track_law
 from .params import HydraulicMount, RubberMount
@@ -125,7 +126,7 @@ def _mount_plant(mount) -> LurePlant:
         # an unsteady track: the plug-flow block and the exact impedance at every harmonic
         plug = dataclasses.replace(mount, track_flow="quasi_steady")
         return LurePlant(
-            lambda f_ref: hydraulic_mount(
+            lambda f_ref: hydraulic_matrices(
                 plug, track="open", rubber="viscous", reference_frequency=f_ref
             ),
             excitation={"x_top": 0, "v_top": 1},
@@ -135,7 +136,7 @@ def _mount_plant(mount) -> LurePlant:
         )
     if isinstance(mount, RubberMount):
         return LurePlant(
-            lambda f_ref: rubber_mount(mount, rubber="viscous", reference_frequency=f_ref),
+            lambda f_ref: rubber_matrices(mount, rubber="viscous", reference_frequency=f_ref),
             excitation={"x_top": 0, "v_top": 1},
             channels=[],
             outputs=["f_base"],

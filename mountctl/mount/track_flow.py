@@ -319,7 +319,7 @@ def add_fit_states(asm, mount: HydraulicMount) -> None:
 
     Parameters
     ----------
-    asm : blocks._Assembler
+    asm : block_matrices._Assembler
         The block's assembler, with the states ``x_chamber`` and ``v_chamber``.
     mount : HydraulicMount
         The mount.

@@ -11,9 +11,10 @@ A system in Lur'e form is a linear part with three kinds of inputs and two kinds
 
 with the excitation w, the channel inputs u driven by the static laws phi of the channel
 outputs y (one :class:`Channel` per pair), and the performance outputs z.
-:func:`lure_partition` splits a python-control system into these index sets and matrices by
-signal name; it is the one partition used by the frequency domain (:class:`LurePlant`, the
-harmonic balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
+:func:`lure_partition` splits a state-space system (python-control's, or any record with
+its ``A, B, C, D, input_labels, output_labels``) into these index sets and matrices by signal
+name; it is the one partition used by the frequency domain (:class:`LurePlant`, the harmonic
+balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
 
 A :class:`LurePlant` wraps such a system with one scalar excitation (a force, or a displacement
 and its derivative), the nonlinear channels (:class:`Channel`) and the performance outputs, and
@@ -41,7 +42,6 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
-import control as ct
 import numpy as np
 
 __all__ = ["Channel", "FrequencyElement", "LurePartition", "LurePlant", "lure_partition"]
@@ -172,18 +172,18 @@ class LurePartition:
 
 
 def lure_partition(
-    system: ct.StateSpace,
+    system,
     *,
     excitation: Sequence[str] = (),
     channels: Sequence[Channel] = (),
     outputs: Sequence[str] = (),
 ) -> LurePartition:
-    """Split a python-control system into its Lur'e index sets and matrices by signal name.
+    """Split a state-space system into its Lur'e index sets and matrices by signal name.
 
     Parameters
     ----------
-    system : control.StateSpace
-        The linear part with named inputs and outputs (SI units).
+    system : control.StateSpace or NamedStateSpace
+        The linear part with named inputs and outputs (SI units; see the module's text).
     excitation : sequence of str
         Input names of the excitation w (forces in N, displacements in m, ...).
     channels : sequence of Channel
@@ -232,10 +232,10 @@ class LurePlant:
 
     Parameters
     ----------
-    build : callable or control.StateSpace
+    build : callable, control.StateSpace or NamedStateSpace
         ``build(reference_frequency)`` returns the linear system (every rubber with
         ``rubber="viscous", reference_frequency=reference_frequency``), or a fixed system
-        (no hysteresis).
+        (no hysteresis); a system is either record (see :func:`lure_partition`).
     excitation : mapping of str to int or (int, complex)
         Input names driven by the scalar excitation and the time derivative each receives,
         e.g. ``{"x_top": 0, "v_top": 1}`` for a displacement, ``{"f_ext": 0}`` for a force;
@@ -250,8 +250,8 @@ class LurePlant:
 
     Attributes
     ----------
-    system : control.StateSpace
-        The linear part (built at the first reference frequency).
+    system : control.StateSpace or NamedStateSpace
+        The linear part (built at the first reference frequency), as the builder returned it.
     partition : LurePartition
         Its split into excitation, channel and performance signals (:func:`lure_partition`).
 
@@ -271,7 +271,7 @@ class LurePlant:
 
     def __init__(
         self,
-        build: Callable[[float], ct.StateSpace] | ct.StateSpace,
+        build: Callable | object,
         *,
         excitation: Mapping[str, int],
         channels: Sequence[Channel],
@@ -282,7 +282,7 @@ class LurePlant:
         self.elements = tuple(elements)
         self.channels = list(channels)
         self.outputs = list(outputs)
-        if isinstance(build, ct.StateSpace):
+        if all(hasattr(build, m) for m in ("A", "B", "C", "D", "input_labels")):
             sys0 = build
             self._build = None
         else:
