@@ -2,7 +2,8 @@
 from :mod:`mountctl.mount.block_matrices`, which must equal those of the python-control blocks
 (:func:`mountctl.mount.blocks.hydraulic_mount`, the independent builder of the same equations,
 ``ct.ss`` on the assembled rows) exactly, and a fresh process that runs the first map loads
-neither python-control nor scipy.signal nor matplotlib."""
+neither python-control nor scipy nor matplotlib. The describing tables' spline equals
+``scipy.interpolate.CubicSpline`` bit for bit."""
 
 from __future__ import annotations
 
@@ -13,15 +14,19 @@ import sys
 import control as ct
 import numpy as np
 import pytest
+import scipy.interpolate
 
 import mountctl.mount as mount_pkg
 from mountctl.mount import channels
 from mountctl.mount.block_matrices import NamedStateSpace, hydraulic_matrices, rubber_matrices
 from mountctl.mount.blocks import hydraulic_mount, rubber_mount
 from mountctl.nonlinear.lure import LurePlant
+from mountctl.nonlinear.spline import CubicSpline
 from mountctl.presets import assumed_decoupler, yim2002_mount, yim2002_rubber_mount
 
-HEAVY = ("control", "scipy.signal", "matplotlib")
+# python-control (2.6 s to import, with scipy.signal and matplotlib) and scipy (about 1 s for
+# scipy.interpolate, which loads scipy.optimize and scipy.special): more than the map costs
+HEAVY = ("control", "scipy", "matplotlib")
 
 MOUNTS = {
     "table3": yim2002_mount(),
@@ -111,7 +116,7 @@ def test_every_name_of_the_mount_package_resolves_lazily():
         mount_pkg.no_such_name  # noqa: B018
 
 
-def test_the_first_map_loads_no_python_control_scipy_signal_or_matplotlib():
+def test_the_first_map_loads_no_python_control_scipy_or_matplotlib():
     code = (
         "import sys, warnings\n"
         "import numpy as np\n"
@@ -128,3 +133,33 @@ def test_the_first_map_loads_no_python_control_scipy_signal_or_matplotlib():
     )
     loaded = out.stdout.split()
     assert not loaded, f"the first map loaded {loaded}"
+
+
+def _spline_cases():
+    rng = np.random.default_rng(7)
+    logv = np.linspace(np.log(1e-9), np.log(1e3), 241)  # a describing table's knots
+    yield logv, np.cumsum(rng.normal(size=logv.size)) + np.exp(logv / 5)
+    yield np.array([0.0, 1.0, 1.001, 5.0, 5.1, 9.0]), rng.normal(size=6)  # row interchanges
+    for _ in range(200):
+        n = int(rng.integers(4, 12))
+        yield np.cumsum(rng.uniform(0.0, 1.0, n) ** 4 + 1e-6), rng.normal(size=n)
+
+
+def test_the_spline_is_scipys_not_a_knot_spline_bit_for_bit():
+    rng = np.random.default_rng(8)
+    for x, y in _spline_cases():
+        ours, ref = CubicSpline(x, y), scipy.interpolate.CubicSpline(x, y)
+        np.testing.assert_array_equal(ours.c, ref.c)
+        v = np.concatenate([x, rng.uniform(x[0] - 1.0, x[-1] + 1.0, 200)])
+        np.testing.assert_array_equal(ours(v), ref(v))
+    cubic = CubicSpline(np.arange(5.0), np.arange(5.0) ** 3)  # exact for a cubic
+    np.testing.assert_allclose(cubic([-1.0, 0.3, 2.5, 6.0]), [-1.0, 0.027, 15.625, 216.0])
+
+
+def test_the_spline_rejects_bad_knots():
+    with pytest.raises(ValueError, match="at least 4 knots"):
+        CubicSpline([0.0, 1.0, 2.0], [0.0, 1.0, 2.0])
+    with pytest.raises(ValueError, match="strictly increasing"):
+        CubicSpline([0.0, 1.0, 1.0, 2.0], [0.0, 1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"not finite at x = 2\.0"):
+        CubicSpline([0.0, 1.0, 2.0, 3.0], [0.0, 1.0, np.nan, 3.0])

@@ -21,7 +21,6 @@ from collections.abc import Callable
 from functools import partial
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .._validate import positive
 from ..nonlinear.describing import first_harmonic_gain
@@ -339,4 +338,7 @@ def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRA
             f"no track velocity in [1e-6, 1e4] m/s gives C_e = {c_target:.4g} N s/m "
             f"(chamber coordinates) with friction={mount.friction!r}"
         )
+    # scipy.optimize loads here, not with the laws (about 0.5 s that the maps do not need)
+    from scipy.optimize import brentq
+
     return math.exp(brentq(gap, lo, hi, xtol=1e-12, rtol=1e-12))

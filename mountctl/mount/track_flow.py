@@ -37,7 +37,6 @@ import math
 from functools import partial
 
 import numpy as np
-from scipy.special import jve
 
 from ..nonlinear.lure import FrequencyElement
 from .params import HydraulicMount
@@ -100,6 +99,11 @@ def _zeta(sigma):
         term = term * t / ((m + 1) ** 2)
     out[small] = num / (2 * den)
     big = ~small
+    if not np.any(big):
+        return out
+    # scipy.special loads with the first large sigma, not with the track (about 0.4 s)
+    from scipy.special import jve
+
     z = np.sqrt(-1j * sigma[big])  # k a
     out[big] = 1j * sigma[big] / (-8 * jve(2, z) / jve(0, z))
     return out

@@ -13,10 +13,10 @@ import threading
 from functools import lru_cache, partial
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from .kernels import law_kernel, law_params
 from .lure import Channel
+from .spline import CubicSpline
 from .static_law import StaticLaw
 
 __all__ = ["describing_function", "first_harmonic_gain"]
