@@ -183,9 +183,11 @@ def main(argv=None):
     print(f"{'CVODES, compiled RHS (baseline)':46s} {t_build:9.3f} {'':9s} "
           f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
     print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
-    t_imp, t_cold = cold_start()
-    print(f"cold start, fresh process (kernels on disk): import mountctl {t_imp:.2f} s, "
-          f"import + first 4 x 200 H = 7 map {t_cold:.2f} s")  # fmt: skip
+    runs = sorted((cold_start() for _ in range(3)), key=lambda r: r[1])
+    t_imp, t_cold = runs[1]  # the median of 3 fresh processes
+    print(f"cold start, fresh process (kernels on disk), median of 3: import mountctl "
+          f"{t_imp:.2f} s, import + first 4 x 200 H = 7 map {t_cold:.2f} s "
+          f"(best {runs[0][1]:.2f} s)")  # fmt: skip
     h7 = next(r for r in rows if r[0] == 7 and r[3] is None and r[4])[2]
     targets = {"H = 7 map <= 0.25 s": h7 <= 0.25, "H = 7 >= 300x CVODES": per_int * npts / h7
                >= 300, "cold start <= 3 s": t_cold <= 3.0}  # fmt: skip
