@@ -18,7 +18,8 @@ SCRIPT = textwrap.dedent(
     )
     t = np.arange(0.0, 0.5, 1e-3)
     z = road.road_inputs(road.Bump(0.02, 0.3, position=1.0), t, road.PAPER_SPEED)
-    opts = vehicle.SimulationOptions(max_num_steps=3)  # far too few for a 1 ms output step
+    # far too few steps for a 1 ms output step
+    opts = vehicle.SimulationOptions(integrator="cvodes", max_num_steps=3)
     try:
         vehicle.simulate_nonlinear(qc, t, mounts={"mount": mount}, road=z, options=opts)
     except RuntimeError as exc:

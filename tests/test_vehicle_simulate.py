@@ -10,7 +10,7 @@ import pytest
 import mountctl
 from mountctl import comfort, road, vehicle
 
-TIGHT = vehicle.SimulationOptions(reltol=1e-10, abstol=1e-13)
+TIGHT = vehicle.SimulationOptions(integrator="cvodes", reltol=1e-10, abstol=1e-13)
 SOLVE_IVP = {"method": "LSODA", "rtol": 1e-10, "atol": 1e-13}
 
 
@@ -210,7 +210,7 @@ def test_simulation_input_validation(qc_kw, mount, engine):
             t,
             mounts={"mount": mount},
             engine=vehicle.EngineDrive(engine, 3000.0),
-            options=vehicle.SimulationOptions(max_num_steps=1, max_step=1e-6),
+            options=vehicle.SimulationOptions(integrator="cvodes", max_num_steps=1, max_step=1e-6),
         )
 
 
@@ -231,18 +231,22 @@ def test_half_car_nonlinear_small_road_is_linear(mount):
 
 
 def test_compiled_rhs_equals_the_virtual_machine(qc_kw, mount, engine, monkeypatch):
-    from mountctl.vehicle import nonlinear_sim
+    from mountctl.vehicle import implicit
 
     sys = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="open")
     t = np.arange(0.0, 0.3, 1e-3)
     kw = {"mounts": mount, "road": _rough(t + 0.8), "engine": vehicle.EngineDrive(engine, 1500.0)}
-    fast = vehicle.simulate_nonlinear(sys, t, **kw)
-    monkeypatch.setenv("MOUNTCTL_NO_COMPILE", "1")
-    ref = vehicle.simulate_nonlinear(sys, t, **kw)
-    for name in ("a_engine", "a_body", "v_chamber_mount"):
-        assert fast.rms(name) == pytest.approx(ref.rms(name), rel=1e-9), name
-        assert np.max(np.abs(fast[name] - ref[name])) < 1e-9 * np.max(np.abs(ref[name]))
+    for integrator in ("dopri5", "cvodes"):
+        opts = vehicle.SimulationOptions(integrator=integrator)
+        monkeypatch.delenv("MOUNTCTL_NO_COMPILE", raising=False)
+        fast = vehicle.simulate_nonlinear(sys, t, **kw, options=opts)
+        monkeypatch.setenv("MOUNTCTL_NO_COMPILE", "1")
+        ref = vehicle.simulate_nonlinear(sys, t, **kw, options=opts)
+        for name in ("a_engine", "a_body", "v_chamber_mount"):
+            assert fast.rms(name) == pytest.approx(ref.rms(name), rel=1e-9), name
+            assert np.max(np.abs(fast[name] - ref[name])) < 1e-9 * np.max(np.abs(ref[name]))
     # another linear solver for CVODES's Newton matrix: the same answer to the tolerance
-    monkeypatch.setattr(nonlinear_sim, "LINEAR_SOLVER", "lapacklu")
+    monkeypatch.setattr(implicit, "LINEAR_SOLVER", "lapacklu")
+    kw["options"] = opts
     lu = vehicle.simulate_nonlinear(sys, t, **kw)
     assert lu.rms("a_engine") == pytest.approx(ref.rms("a_engine"), rel=1e-5)

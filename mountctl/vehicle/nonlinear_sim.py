@@ -31,19 +31,19 @@ import numpy as np
 
 from ..mount.channels import block_channels
 from ..mount.params import HydraulicMount, RubberMount
-from ..nonlinear.kernels import compile_function
 from ..nonlinear.lure import LurePartition, lure_partition
 from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
+from .explicit import integrate_explicit
+from .implicit import _excitation_blocks, implicit_states
 from .results import SimulationOptions, TimeResponse, _time_response, cavitating_outputs
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
 
-LINEAR_SOLVER = None
-"""CVODES's linear solver for its Newton matrix: ``None`` is CasADi's default (QR);
-``"lapacklu"`` is about 1.6 times faster on the full vehicle but moves the results at the
-integration tolerance (RMS by about 3e-6 relative at rtol 1e-6)."""
+AUTO_SUBSTEPS = 64
+"""Under ``integrator="auto"``, the most substeps of one output interval before the
+simulation changes from the explicit scheme to CVODES (BDF)."""
 
 
 def _mount_map(system, mounts) -> dict:
@@ -88,16 +88,6 @@ def _partition(system, mounts, sampled: list, engine_input) -> LurePartition:
     return part
 
 
-def _excitation_blocks(part: LurePartition, n_sampled: int):
-    """(B_s, B_e, D_ns, D_ne): the excitation columns of the sampled inputs and the engine."""
-    return (
-        part.b_w[:, :n_sampled],
-        part.b_w[:, n_sampled:],
-        part.d_yw[:, :n_sampled],
-        part.d_yw[:, n_sampled:],
-    )
-
-
 def _channel_forces(part: LurePartition, x, s, f) -> np.ndarray:
     """The channel laws phi(y), y = C_n x + D_ns s + D_ne F, at one time or along a grid.
 
@@ -128,75 +118,6 @@ def _full_inputs(system, part, t, given, engine, x):
         phi = _channel_forces(part, x, list(given.values()), force[1] if force else None)
         u[list(part.channel_input_index)] = phi
     return u, force
-
-
-def _casadi_integrator(part: LurePartition, t, given, engine, options):
-    """CVODES over the grid ``t - t[0]``: states x (and crank angle, speed with an engine).
-
-    The right-hand side f(x, t, s) (linear part, channel laws, engine force) and its Jacobian
-    are generated to C and compiled once per model (cached on disk by a hash of the source,
-    :func:`mountctl.nonlinear.kernels.compile_function`); the sampled inputs s(t) stay one
-    CasADi B-spline outside it, so that a new road reuses the compiled model. Without a C
-    compiler the same SX right-hand side runs in CasADi's virtual machine.
-    """
-    import casadi as ca  # heavy; loaded by the first nonlinear simulation
-
-    def sparse(m):
-        return ca.sparsify(ca.DM(m))
-
-    b_s, b_e, d_ns, d_ne = _excitation_blocks(part, len(given))
-    nx = part.a.shape[0]
-    x = ca.SX.sym("x", nx)
-    time = ca.SX.sym("t")
-    s = ca.SX.sym("s", len(given))
-    tg = list(t - t[0])
-    rhs = ca.mtimes(sparse(part.a), x) + ca.mtimes(sparse(b_s), s)
-    y = ca.mtimes(sparse(part.c_y), x) + ca.mtimes(sparse(d_ns), s)
-    states, derivs = [x], [None]
-    if engine is not None:
-        # crank angle theta and speed omega: theta' = omega, omega' = alpha
-        theta, omega = ca.SX.sym("theta"), ca.SX.sym("omega")
-        force = engine.force_coefficient * omega**2 * ca.cos(2 * theta + engine.phase)
-        rhs = rhs + ca.mtimes(sparse(b_e), force)
-        y = y + ca.mtimes(sparse(d_ne), force)
-        states += [theta, omega]
-        derivs += [omega, ca.SX(engine.alpha)]
-    if part.channels:
-        phi = ca.vertcat(*[law(y[k]) for k, law in enumerate(part.laws)])
-        rhs = rhs + ca.mtimes(sparse(part.b_u), phi)
-    derivs[0] = rhs
-    xs, ode = ca.vertcat(*states), ca.vertcat(*derivs)
-    f = ca.Function("vehicle_rhs", [xs, time, s], [ode])
-    compiled = compile_function(f, "vehicle_rhs", [f.jacobian()])
-    if given:
-        # one multi-output spline (output index fastest): a single call per evaluation
-        data = np.array(list(given.values()))
-        spline = ca.interpolant("inputs", "bspline", [tg], data.T.ravel())
-    if compiled is None:
-        s_t = spline(time) if given else ca.SX(0, 1)
-        dae = {"x": xs, "t": time, "ode": f(xs, time, s_t)}
-    else:
-        xm, tm = ca.MX.sym("x", xs.numel()), ca.MX.sym("t")
-        s_t = spline(tm) if given else ca.MX(0, 1)
-        dae = {"x": xm, "t": tm, "ode": compiled(xm, tm, s_t)}
-    opts = {
-        "abstol": options.abstol,
-        "reltol": options.reltol,
-        "max_num_steps": int(options.max_num_steps),
-        "max_step_size": options.max_step or float(t[1] - t[0]),
-        "show_eval_warnings": False,  # a failure is raised, named, by simulate_nonlinear
-    }
-    if options.integrator in ("cvodes", "idas"):
-        opts["disable_internal_warnings"] = True  # SUNDIALS would print to stderr first
-    if LINEAR_SOLVER:
-        try:
-            return ca.integrator(
-                "vehicle", options.integrator, dae, 0.0, tg[1:],
-                {**opts, "linear_solver": LINEAR_SOLVER},
-            )  # fmt: skip
-        except RuntimeError:  # a CasADi build without that plugin
-            pass
-    return ca.integrator("vehicle", options.integrator, dae, 0.0, tg[1:], opts)
 
 
 def simulate_nonlinear(
@@ -270,22 +191,30 @@ def simulate_nonlinear(
     t = _time_grid(time)
     given = _sampled_inputs(system, t, road, inputs, engine)
     part = _partition(system, mounts, list(given), engine.input if engine else None)
-    integ = _casadi_integrator(part, t, given, engine, options)
-    nx = part.a.shape[0]
-    x0 = np.zeros(nx)
-    if engine is not None:
-        x0 = np.concatenate([x0, [0.0, engine.omega0]])
-    try:
-        out = integ(x0=x0)
-    except RuntimeError as exc:
-        raise RuntimeError(
-            f"the nonlinear simulation of {system.name!r} failed ({options}): {exc}"
-        ) from exc
-    x = np.hstack([np.zeros((nx, 1)), np.asarray(out["xf"])[:nx]])
+    x, details = None, {}
+    if options.integrator in ("auto", "dopri5"):
+        limit = AUTO_SUBSTEPS if options.integrator == "auto" else options.max_num_steps
+        try:
+            run = integrate_explicit(part, t, given, engine, options, max_substeps=limit)
+        except RuntimeError as exc:
+            if options.integrator == "dopri5":
+                raise RuntimeError(f"the nonlinear simulation of {system.name!r}: {exc}") from exc
+            details["explicit"] = str(exc)
+        else:
+            x = run.states
+            details.update(
+                solver="dopri5 (compiled, refined output interval)",
+                steps=run.substeps,
+                rhs_evaluations=run.rhs_evaluations,
+                max_substeps=run.max_substeps,
+                error_estimate=run.error_estimate,
+            )
+    if x is None:
+        x, stats = implicit_states(system, part, t, given, engine, options)
+        details.update(stats)
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
     u_full, force = _full_inputs(system, part, t, given, engine, x)
-    stats = integ.stats()
     res = _time_response(
         system,
         t,
@@ -294,13 +223,7 @@ def simulate_nonlinear(
         given,
         force,
         "nonlinear",
-        {
-            "solver": f"casadi {options.integrator}",
-            "reltol": options.reltol,
-            "abstol": options.abstol,
-            "steps": stats.get("nsteps"),
-            "rhs_evaluations": stats.get("nfevals"),
-        },
+        {"reltol": options.reltol, "abstol": options.abstol, **details},
     )
     warn_cavitation(cavitating_outputs(res, _mount_map(system, mounts)), "simulate_nonlinear")
     return res

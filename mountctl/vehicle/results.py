@@ -18,7 +18,10 @@ from ..mount.params import HydraulicMount
 from ..mount.results import _Result, span
 from .plots import time_response_plot
 
-__all__ = ["SimulationOptions", "TimeResponse", "signal_unit"]
+__all__ = ["INTEGRATORS", "SimulationOptions", "TimeResponse", "signal_unit"]
+
+INTEGRATORS = ("auto", "dopri5", "cvodes", "idas")
+"""The integrators of :func:`mountctl.vehicle.simulate_nonlinear`."""
 
 _UNITS = (
     ("roll_acc", "rad_s2"),
@@ -73,8 +76,14 @@ class SimulationOptions:
 
     Attributes
     ----------
-    integrator : {"cvodes", "idas"}
-        SUNDIALS solver (both BDF with the exact Jacobian).
+    integrator : {"auto", "dopri5", "cvodes", "idas"}
+        ``"dopri5"``: the compiled explicit Dormand–Prince 5(4) pair on substeps of the output
+        interval, every substep passing the local error test
+        (:mod:`mountctl.vehicle.explicit`); ``"cvodes"``, ``"idas"``: SUNDIALS BDF with the
+        exact Jacobian, for stiff models. ``"auto"`` (default) runs ``"dopri5"`` and changes
+        to ``"cvodes"`` where an output interval needs more than 64 substeps (a stiff model,
+        e.g. a decoupler's cage, or a coarse output grid); the result's ``options["solver"]``
+        says which ran.
     reltol, abstol : float
         Tolerances (abstol in the state units: m, m/s, N for the road states...).
     max_num_steps : int
@@ -86,18 +95,18 @@ class SimulationOptions:
     Examples
     --------
     >>> SimulationOptions(reltol=1e-8).integrator
-    'cvodes'
+    'auto'
     """
 
-    integrator: str = "cvodes"
+    integrator: str = "auto"
     reltol: float = 1e-6
     abstol: float = 1e-9
     max_num_steps: int = 20000
     max_step: float | None = None
 
     def __post_init__(self):
-        if self.integrator not in ("cvodes", "idas"):
-            raise ValueError(f"integrator must be 'cvodes' or 'idas', got {self.integrator!r}")
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         positive("reltol", self.reltol)
         positive("abstol", self.abstol)
         positive("max_num_steps", self.max_num_steps)

@@ -1,0 +1,321 @@
+r"""Explicit integration of the vehicle models: compiled Dormand–Prince 5(4) on the output grid.
+
+The Lur'e system of a vehicle with its mounts' laws closed,
+
+.. math::
+
+    \dot x = A x + B_s s(t) + B_e F(t) + B_u \varphi(C_y x + D_{ys} s + D_{ye} F),
+
+is stepped by the Dormand–Prince pair (fifth-order solution, fourth-order embedded estimate,
+first stage same as last) on substeps of the output interval. Every substep's local error is
+tested as an adaptive code tests it (Hairer, Norsett and Wanner, *Solving ODEs I*, II.4): the
+weighted RMS of the estimate, with the weights ``abstol + reltol max(|x_n|, |x_{n+1}|)``, must
+not exceed 1. The steps are restricted to the output interval divided by 2^L: an output
+interval whose substeps fail the test is refined (L raised by the amount the fifth-power law
+of the local error asks for) and its block of intervals is integrated again from the block's
+start, so every accepted step passes the test. Where the model is smooth at the output
+interval (the rough road at 1 kHz, the engine's second order up to some 100 Hz) nearly all
+intervals take one step: six right-hand sides per output point.
+
+The excitation is known at every stage time before the run: the sampled inputs through the
+same not-a-knot cubic spline the implicit solver uses, the engine force from the crank angle
+in closed form. A block of 1000 substeps (the step, the error test and the first-same-as-last
+stage) is one CasADi function generated to C and compiled once per model structure (cached on
+disk by :func:`mountctl.nonlinear.kernels.compile_function`; the CasADi virtual machine without
+a C compiler), called through CasADi's buffer interface on NumPy memory.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import threading
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ..nonlinear.kernels import compile_function
+
+__all__ = ["ExplicitRun", "integrate_explicit"]
+
+_A = (
+    (),
+    (1 / 5,),
+    (3 / 40, 9 / 40),
+    (44 / 45, -56 / 15, 32 / 9),
+    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
+    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
+)
+_B = (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84)
+_B_EMBEDDED = (5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40)
+_C = (1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0)  # stage times of stages 2..6 (and 7 = 1)
+_E = tuple(b - e for b, e in zip((*_B, 0.0), _B_EMBEDDED, strict=True))
+
+BLOCK = 128
+"""Substeps per call of the compiled block."""
+
+_SPAN, _RETRY_SPAN = 2048, 16  # output intervals per run at the base level; after a refinement
+
+MAX_LEVEL = 12
+"""Largest refinement: an output interval is divided into at most 2^12 substeps."""
+
+_BUILT: dict = {}
+_LOCK = threading.Lock()
+
+
+@dataclass(frozen=True)
+class ExplicitRun:
+    """The states of an explicit run at the output times and the run's statistics.
+
+    Attributes
+    ----------
+    states : ndarray (n_states, n_time)
+        The states at the output times (units of each state: m, m/s, N, ...).
+    substeps : int
+        Accepted substeps.
+    rhs_evaluations : int
+        Right-hand side evaluations, repeated blocks included.
+    repeated_blocks : int
+        Runs cut short at an output interval that failed the error test and was refined.
+    max_substeps : int
+        The largest number of substeps of one output interval.
+    error_estimate : float
+        The largest weighted RMS local error estimate of the accepted substeps (at most 1).
+    """
+
+    states: np.ndarray
+    substeps: int
+    rhs_evaluations: int
+    repeated_blocks: int
+    max_substeps: int
+    error_estimate: float
+
+
+def _tree_sum(terms: list):
+    """The sum of SX terms by pairs: short dependency chains for the compiled code."""
+    if not terms:
+        return ca.SX(0.0)
+    while len(terms) > 1:
+        pairs = [terms[i] + terms[i + 1] for i in range(0, len(terms) - 1, 2)]
+        terms = pairs + ([terms[-1]] if len(terms) % 2 else [])
+    return terms[0]
+
+
+def _matvec(m, v) -> ca.SX:
+    """M v for a constant matrix M and an SX vector v, over M's nonzeros only."""
+    m = np.asarray(m, dtype=float)
+    if m.shape[1] != v.numel():
+        raise ValueError(f"matrix of {m.shape[1]} columns times a vector of {v.numel()}")
+    rows = []
+    for row in m:
+        nz = np.flatnonzero(row)
+        rows.append(_tree_sum([v[j] if row[j] == 1.0 else row[j] * v[j] for j in nz]))
+    return ca.vertcat(*rows) if rows else ca.SX(0, 1)
+
+
+def _rhs(part, n_sampled: int, has_engine: bool) -> ca.Function:
+    """f(x, w): the closed loop's right-hand side, w = (sampled inputs, engine force)."""
+    nx = part.a.shape[0]
+    x = ca.SX.sym("x", nx)
+    w = ca.SX.sym("w", n_sampled + 1)
+    s = [w[i] for i in range(n_sampled)]  # (a 1 x 1 SX sliced [:0] is 1 x 0, not 0 x 1)
+    force = w[n_sampled]
+    nx, ny = part.a.shape[0], part.c_y.shape[0]
+    b_s, d_ns = part.b_w[:, :n_sampled], part.d_yw[:, :n_sampled]
+    # the engine force's columns (zero without an engine): w always ends with the force
+    b_e = part.b_w[:, n_sampled:] if has_engine else np.zeros((nx, 1))
+    d_ne = part.d_yw[:, n_sampled:] if has_engine else np.zeros((ny, 1))
+    xs = ca.vertcat(x, *s, force)
+    y = _matvec(np.hstack([part.c_y, d_ns, d_ne]), xs)
+    columns = [part.a, b_s, b_e]
+    if part.channels:
+        xs = ca.vertcat(xs, *[law(y[k]) for k, law in enumerate(part.laws)])
+        columns.append(part.b_u)
+    dx = _matvec(np.hstack(columns), xs)
+    return ca.Function("vehicle_rhs", [x, w], [dx])
+
+
+def _block(f: ca.Function, nx: int, nw: int):
+    """The compiled block of :data:`BLOCK` substeps, acc = (x, f(x), local error estimate).
+
+    Per substep the parameters are (h, reltol, abstol) and the excitation at the five stage
+    times t + c h of stages 2..6 (stage 7, t + h, shares stage 6's time).
+    """
+    acc = ca.MX.sym("acc", 2 * nx + 1)
+    stages = ca.MX.sym("w", nw, len(_C))
+    par = ca.MX.sym("p", 3)
+    h, rtol, atol = par[0], par[1], par[2]
+    x, k = acc[:nx], [acc[nx : 2 * nx]]
+    for i in range(1, 6):
+        inc = sum(a * k[j] for j, a in enumerate(_A[i]) if a != 0.0)
+        k.append(f(x + h * inc, stages[:, i - 1]))
+    x_new = x + h * sum(b * k[j] for j, b in enumerate(_B) if b != 0.0)
+    k7 = f(x_new, stages[:, len(_C) - 1])
+    err = h * (sum(e * k[j] for j, e in enumerate(_E[:6]) if e != 0.0) + _E[6] * k7)
+    scale = atol + rtol * ca.fmax(ca.fabs(x), ca.fabs(x_new))
+    wrms = ca.sqrt(ca.sumsqr(err / scale) / nx)
+    step = ca.Function("dp5_substep", [acc, stages, par], [ca.vertcat(x_new, k7, wrms)])
+    mapped = step.mapaccum(BLOCK)
+    a0 = ca.MX.sym("acc0", 2 * nx + 1)
+    ws, ps = ca.MX.sym("ws", nw, len(_C) * BLOCK), ca.MX.sym("ps", 3, BLOCK)
+    block = ca.Function("vehicle_dp5_block", [a0, ws, ps], [mapped(a0, ws, ps)])
+    return compile_function(block, "vehicle_dp5_block") or block
+
+
+def _key(part, n_sampled: int, has_engine: bool) -> str | None:
+    """A digest of the model's structure and numbers, or ``None`` for unhashable laws."""
+    try:
+        laws = repr([hash(law) for law in part.laws])
+    except TypeError:
+        return None
+    h = hashlib.sha256()
+    for m in (part.a, part.b_w, part.c_y, part.d_yw, part.b_u):
+        h.update(np.ascontiguousarray(m, dtype=float).tobytes())
+        h.update(repr(np.shape(m)).encode())
+    compiled = os.environ.get("MOUNTCTL_NO_COMPILE", "")
+    h.update(f"{n_sampled}|{has_engine}|{laws}|{compiled}".encode())
+    return h.hexdigest()
+
+
+def _functions(part, n_sampled: int, has_engine: bool):
+    """(f, block) of a model, built once per model under a lock."""
+    key = _key(part, n_sampled, has_engine)
+    with _LOCK:
+        if key is not None and key in _BUILT:
+            return _BUILT[key]
+        f = _rhs(part, n_sampled, has_engine)
+        out = (f, _block(f, part.a.shape[0], n_sampled + 1))
+        if key is not None:
+            _BUILT[key] = out
+        return out
+
+
+class _Excitation:
+    """The excitation w(t) = (sampled inputs, engine force) at any times from the grid start.
+
+    The sampled inputs share one not-a-knot cubic spline with a column per input (the same
+    spline as :func:`mountctl.vehicle.excitation._input_splines`, evaluated in one call).
+    """
+
+    def __init__(self, t, given, engine):
+        self.n = len(given)
+        self.spline = None
+        if given:
+            self.spline = CubicSpline(t - t[0], np.array(list(given.values())).T)
+        self.engine = engine
+
+    def __call__(self, tt: np.ndarray) -> np.ndarray:
+        out = np.empty((*tt.shape, self.n + 1))
+        if self.spline is not None:
+            out[..., : self.n] = self.spline(tt)
+        out[..., -1] = 0.0 if self.engine is None else self.engine.force(tt)
+        return out
+
+
+def _run_block(block, acc, times, h, stages, tol, count):
+    """The accumulators after each substep of ``times`` (start times), from ``acc``.
+
+    ``block`` is the (buffer, evaluate) pair of the compiled block; ``count`` accumulates the
+    right-hand side evaluations.
+    """
+    n = times.size
+    calls = -(-n // BLOCK)
+    ws = np.empty((calls * BLOCK, len(_C), stages.shape[-1]))
+    ws[:n] = stages
+    ws[n:] = stages[-1, -1]  # padding: zero steps at the last time keep f(x) valid
+    ps = np.zeros((calls * BLOCK, 3))
+    ps[:n, 0] = h
+    ps[:, 1:] = tol
+    out = np.empty((calls * BLOCK, acc.size))
+    buf, evaluate = block
+    for c in range(calls):
+        sl = slice(c * BLOCK, (c + 1) * BLOCK)
+        w_c, p_c = np.ascontiguousarray(ws[sl]).ravel(), np.ascontiguousarray(ps[sl]).ravel()
+        res = out[sl]
+        buf.set_arg(0, memoryview(acc))
+        buf.set_arg(1, memoryview(w_c))
+        buf.set_arg(2, memoryview(p_c))
+        buf.set_res(0, memoryview(res.reshape(-1)))
+        evaluate()
+        acc = np.ascontiguousarray(res[-1])
+    count[0] += 6 * n
+    return out[:n]
+
+
+def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) -> ExplicitRun:
+    """The states at the output times ``t`` by the refined Dormand–Prince 5(4) scheme.
+
+    Parameters
+    ----------
+    part : LurePartition
+        The vehicle's Lur'e partition, excitation ``(*given, engine input)``.
+    t : ndarray
+        Uniform output times, s.
+    given : dict of str to ndarray
+        The sampled inputs at ``t`` (SI units of each input).
+    engine : EngineDrive or None
+        The engine's shaking force.
+    options : SimulationOptions
+        ``reltol`` and ``abstol`` of the error test; ``max_step`` (s) bounds the substep.
+    max_substeps : int
+        Most substeps of one output interval; an interval that needs more raises.
+
+    Returns
+    -------
+    ExplicitRun
+
+    Raises
+    ------
+    RuntimeError
+        Where an output interval needs more than ``max_substeps`` substeps (the model is
+        stiff at this output interval, or diverges), naming the time.
+    """
+    nx, ns = part.a.shape[0], len(given)
+    f, block = _functions(part, ns, engine is not None)
+    dt, n = float(t[1] - t[0]), t.size - 1
+    base = 0 if options.max_step is None else max(0, math.ceil(math.log2(dt / options.max_step)))
+    exc = _Excitation(t, given, engine)
+    block, tol = block.buffer(), (options.reltol, options.abstol)
+    x = np.zeros((nx, t.size))
+    acc = np.zeros(2 * nx + 1)
+    acc[nx : 2 * nx] = np.asarray(f(acc[:nx], exc(np.zeros(1))[0])).ravel()
+    count, stats = [6], {"substeps": 0, "repeated": 0, "worst": 0.0, "top": 1}
+    pos, level, span = 0, base, _SPAN
+    while pos < n:
+        hi = min(n, pos + max(1, span // 2 ** (level - base)))
+        k = 2**level
+        h = dt / k
+        start = (pos * k + np.arange((hi - pos) * k)) * h
+        stages = exc(start[:, None] + np.asarray(_C)[None, :] * h)
+        out = _run_block(block, acc, start, h, stages, tol, count)
+        est = np.nan_to_num(out[:, -1], nan=np.inf).reshape(hi - pos, k).max(axis=1)
+        bad = np.flatnonzero(~(est <= 1.0))
+        good = hi - pos if bad.size == 0 else int(bad[0])
+        if good:
+            x[:, pos + 1 : pos + good + 1] = out[k - 1 : good * k : k, :nx].T
+            acc = np.ascontiguousarray(out[good * k - 1])
+            stats["substeps"] += good * k
+            stats["worst"] = max(stats["worst"], float(est[:good].max()))
+            stats["top"] = max(stats["top"], k)
+            pos += good
+        if bad.size == 0:
+            # the local error goes as h^5: a halved step count that still passes is taken
+            if level > base and est.max() * 32.0 <= 0.8:
+                level -= 1
+            span = min(2 * span, _SPAN)
+            continue
+        e = float(est[good])
+        level += int(np.ceil(np.log2(max(2.0 * e, 2.0) ** 0.2))) if np.isfinite(e) else 2
+        span, stats["repeated"] = _RETRY_SPAN, stats["repeated"] + 1
+        if 2**level > max_substeps or level > MAX_LEVEL:
+            raise RuntimeError(
+                f"the explicit integration needs more than {max_substeps} substeps in the output "
+                f"interval from t = {t[pos]:.6g} s (local error estimate {e:.3g} of the "
+                f"tolerances): the model is stiff at this output interval, or diverges"
+            )
+    return ExplicitRun(
+        x, stats["substeps"], count[0], stats["repeated"], stats["top"], stats["worst"]
+    )

@@ -1,0 +1,145 @@
+"""The explicit compiled Dormand–Prince scheme of the vehicle simulations, against CVODES (BDF)
+at tight tolerances, python-control's linear simulation, and its own error test."""
+
+import dataclasses
+import threading
+
+import numpy as np
+import pytest
+
+import mountctl
+from mountctl import road, vehicle
+from mountctl.vehicle import explicit, nonlinear_sim
+
+TIGHT = vehicle.SimulationOptions(integrator="cvodes", reltol=1e-11, abstol=1e-14)
+DOPRI = vehicle.SimulationOptions(integrator="dopri5")
+
+
+@pytest.fixture(scope="module")
+def parts():
+    mount, engine = mountctl.presets.yim2002_mount(), mountctl.presets.yim2002_engine()
+    qc = dataclasses.asdict(vehicle.default_quarter_car())
+    return qc, mount, engine
+
+
+def _rough(t):
+    return road.road_inputs(road.paper_rough_road(60.0), t, road.PAPER_SPEED)
+
+
+def _rel_rms(a, b, names):
+    return max(abs(a.rms(n) / b.rms(n) - 1.0) for n in names)
+
+
+def test_quarter_car_on_the_rough_road_equals_tight_cvodes(parts):
+    qc, mount, engine = parts
+    sys = vehicle.quarter_car(**qc, engine=engine, mount=mount, track="open")
+    t = np.arange(0.0, 1.0, 1e-3)
+    kw = {"mounts": mount, "road": _rough(t + 0.5), "engine": vehicle.EngineDrive(engine, 1500.0)}
+    fast = vehicle.simulate_nonlinear(sys, t, **kw)  # "auto": the explicit scheme
+    ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+    assert fast.options["solver"].startswith("dopri5")
+    assert fast.options["error_estimate"] <= 1.0
+    names = ["a_engine", "a_body", "f_mount", "v_chamber_mount"]
+    assert _rel_rms(fast, ref, names) < 1e-6
+    for n in names:
+        assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
+
+
+def test_decoupler_cage_contacts_are_refined_and_match_cvodes(parts):
+    qc, mount, engine = parts
+    dec = dataclasses.replace(mount, decoupler=mountctl.presets.assumed_decoupler())
+    sys = vehicle.quarter_car(**qc, engine=engine, mount=dec, track="open")
+    t = np.arange(0.0, 0.4, 1e-3)
+    kw = {"mounts": dec, "road": _rough(t + 0.8), "engine": vehicle.EngineDrive(engine, 1500.0)}
+    fast = vehicle.simulate_nonlinear(sys, t, **kw, options=DOPRI)
+    ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+    assert ref.peak("x_plate_mount") > dec.decoupler.gap  # the plate reaches the cage
+    assert fast.options["max_substeps"] > 1  # the contacts were stepped finer
+    assert fast.options["error_estimate"] <= 1.0
+    names = ["a_engine", "x_plate_mount", "f_mount"]
+    assert _rel_rms(fast, ref, names) < 2e-6
+    for n in names:
+        assert np.max(np.abs(fast[n] - ref[n])) < 2e-5 * np.max(np.abs(ref[n])), n
+
+
+def test_a_coarse_output_grid_is_subdivided(parts):
+    # 100 Hz engine force on a 4 ms output grid: 2.5 points per period
+    _, mount, engine = parts
+    sys = vehicle.engine_on_mount(engine, mount, track="open")
+    t = np.arange(0.0, 0.4, 4e-3)
+    kw = {"mounts": mount, "engine": vehicle.EngineDrive(engine, 3000.0)}
+    fast = vehicle.simulate_nonlinear(sys, t, **kw, options=DOPRI)
+    ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+    assert fast.options["max_substeps"] >= 4
+    for n in ("z_engine", "f_mount"):
+        assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
+
+
+def test_a_system_without_channels(parts):
+    # the rubber-mounted quarter car: no channel laws, the linear part alone
+    qc, _, engine = parts
+    rubber = mountctl.presets.yim2002_rubber_mount()
+    sys = vehicle.quarter_car(**qc, engine=engine, mount=rubber, rubber="viscous")
+    t = np.arange(0.0, 1.0, 1e-3)
+    z = _rough(t + 0.2)
+    fast = vehicle.simulate_nonlinear(sys, t, road=z, options=DOPRI)
+    ref = vehicle.simulate_nonlinear(sys, t, road=z, options=TIGHT)
+    # python-control interpolates the road linearly between samples, the splines cubically
+    lin = vehicle.simulate_linear(sys, t, road=z)
+    for n in ("a_engine", "a_body", "f_mount"):
+        peak = np.max(np.abs(ref[n]))
+        assert np.max(np.abs(fast[n] - ref[n])) < 1e-6 * peak, n
+        assert np.max(np.abs(fast[n] - lin[n])) < 1e-4 * peak, n
+
+
+def test_too_few_substeps_raise_or_change_to_cvodes(parts, monkeypatch):
+    qc, mount, engine = parts
+    dec = dataclasses.replace(mount, decoupler=mountctl.presets.assumed_decoupler())
+    sys = vehicle.quarter_car(**qc, engine=engine, mount=dec, track="open")
+    t = np.arange(0.0, 0.3, 1e-3)
+    kw = {"mounts": dec, "road": _rough(t + 0.8), "engine": vehicle.EngineDrive(engine, 1500.0)}
+    few = vehicle.SimulationOptions(integrator="dopri5", max_num_steps=1)
+    with pytest.raises(RuntimeError, match=r"more than 1 substeps .* from t = "):
+        vehicle.simulate_nonlinear(sys, t, **kw, options=few)
+    monkeypatch.setattr(nonlinear_sim, "AUTO_SUBSTEPS", 1)
+    res = vehicle.simulate_nonlinear(sys, t, **kw)
+    assert res.options["solver"] == "casadi cvodes"
+    assert "substeps" in res.options["explicit"]
+
+
+def test_the_error_test_follows_the_tolerance(parts):
+    # tighter tolerances: more substeps, and a result closer to the tight reference
+    _, mount, engine = parts
+    sys = vehicle.engine_on_mount(engine, mount, track="open")
+    t = np.arange(0.0, 0.3, 1e-3)
+    kw = {"mounts": mount, "engine": vehicle.EngineDrive(engine, 2400.0)}
+    ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+    errs, steps = [], []
+    for rtol in (1e-5, 1e-9):
+        opts = vehicle.SimulationOptions(integrator="dopri5", reltol=rtol, abstol=rtol * 1e-3)
+        res = vehicle.simulate_nonlinear(sys, t, **kw, options=opts)
+        errs.append(np.max(np.abs(res["f_mount"] - ref["f_mount"])))
+        steps.append(res.options["steps"])
+    assert steps[1] > steps[0]
+    assert errs[1] < 0.1 * errs[0]
+    assert errs[1] < 1e-7 * np.max(np.abs(ref["f_mount"]))
+
+
+def test_threads_share_one_build(parts, monkeypatch):
+    _, mount, engine = parts
+    sys = vehicle.engine_on_mount(engine, mount, track="open")
+    t = np.arange(0.0, 0.2, 1e-3)
+    kw = {"mounts": mount, "engine": vehicle.EngineDrive(engine, 1800.0), "options": DOPRI}
+    monkeypatch.setattr(explicit, "_BUILT", {})
+    out = [None, None]
+
+    def run(i):
+        out[i] = vehicle.simulate_nonlinear(sys, t, **kw)["f_mount"]
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert len(explicit._BUILT) == 1
+    np.testing.assert_array_equal(out[0], out[1])
