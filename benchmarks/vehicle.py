@@ -1,28 +1,32 @@
-"""Benchmark: the nonlinear full vehicle over 20 s of rough road, CasADi/CVODES vs python-control.
+"""Benchmark: the nonlinear full vehicle over 20 s of rough road, against python-control.
 
 The model: :func:`mountctl.vehicle.full_vehicle` (body heave/roll/pitch, four wheels, the
 225 kg powertrain of Table 4 as a 6-DOF body on three hydraulic mounts with the nonlinear
-track loss, 32 states), the paper's rough road at 18 mph on independent tracks, the engine at
+track loss, 80 states), the paper's rough road at 18 mph on independent tracks, the engine at
 1500 rpm, output at 1 kHz. The same model and excitation run through
 
-* :func:`mountctl.vehicle.simulate_nonlinear`: CasADi right-hand side with its exact
-  Jacobian, generated to C and compiled once per model (cached on disk), one CVODES (BDF)
-  call over the whole grid;
-* the same with the SX right-hand side in CasADi's virtual machine (the solver before
-  compilation: the RMS values must agree to 1e-6), and with a LAPACK LU Newton matrix;
+* :func:`mountctl.vehicle.simulate_nonlinear` with its default integrator: the compiled
+  Dormand–Prince 5(4) pair on the output grid, each output interval refined until every
+  substep passes the local error test (:mod:`mountctl.vehicle.explicit`);
+* the same function with ``integrator="cvodes"`` (the default before: CVODES BDF, compiled
+  right-hand side and exact Jacobian, one call over the grid), also with a LAPACK LU Newton
+  matrix;
 * ``control.input_output_response`` of :func:`mountctl.vehicle.nonlinear_iosys` (a Python
-  right-hand side per evaluation, scipy ``solve_ivp``), at the same tolerances, and at
-  python-control's default ones.
+  right-hand side per evaluation, scipy ``solve_ivp``) at the same tolerances, and at
+  python-control's defaults.
+
+Accuracy: the RMS of every acceleration against CVODES at rtol 1e-10 (the converged answer),
+and against the solver before at its default tolerances.
 
 Run ``python benchmarks/vehicle.py [--duration 20]``. Prints a table with the wall times and
-the speed-up of CasADi over the python-control path measured in the same run. Targets: under
-0.5 s, and at least 30 times faster than python-control.
+the speed-ups over the python-control path and over CVODES measured in the same run.
+Targets: under 0.5 s, and at least 30 times faster than python-control.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
+import dataclasses
 import statistics
 import subprocess
 import time
@@ -33,7 +37,7 @@ import numpy as np
 import mountctl
 from mountctl import road, vehicle
 from mountctl.powertrain import yim2002_powertrain
-from mountctl.vehicle import nonlinear_sim
+from mountctl.vehicle import implicit
 
 
 def setup(duration: float, dt: float = 1e-3):
@@ -66,109 +70,73 @@ def _timed(fn, repeat=1):
 
 def main(argv=None):
     """Run the benchmark and print the table; returns the measured rows."""
-    p = argparse.ArgumentParser(description=__doc__)
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--duration", type=float, default=20.0, help="simulated time, s")
-    p.add_argument("--repeat", type=int, default=3, help="repetitions of the CasADi run")
-    p.add_argument(
-        "--accuracy",
-        action="store_true",
-        help="also integrate at rtol 1e-10 and give each path's RMS error against it",
-    )
+    p.add_argument("--repeat", type=int, default=5, help="repetitions of the default run")
     args = p.parse_args(argv)
     t0 = time.perf_counter()
     sys, mounts, t, z, drive = setup(args.duration)
     t_setup = time.perf_counter() - t0
     opts = vehicle.SimulationOptions()
+    kw = {"mounts": mounts, "road": z, "engine": drive}
 
-    def casadi_run():
-        return vehicle.simulate_nonlinear(
-            sys, t, mounts=mounts, road=z, engine=drive, options=opts
-        )
+    def run(**o):
+        return vehicle.simulate_nonlinear(sys, t, **kw, options=dataclasses.replace(opts, **o))
 
-    casadi_run.args, casadi_run.kw = (sys, t), {"mounts": mounts, "road": z, "engine": drive}
-
-    res, ca_times = _timed(casadi_run, args.repeat)
-    os.environ["MOUNTCTL_NO_COMPILE"] = "1"
+    res, times = _timed(run, args.repeat)
+    cv, cv_times = _timed(lambda: run(integrator="cvodes"), 2)
+    solver, implicit.LINEAR_SOLVER = implicit.LINEAR_SOLVER, "lapacklu"
     try:
-        vm, (t_vm,) = _timed(casadi_run)
+        lu, lu_times = _timed(lambda: run(integrator="cvodes"), 2)
     finally:
-        del os.environ["MOUNTCTL_NO_COMPILE"]
-    solver, nonlinear_sim.LINEAR_SOLVER = nonlinear_sim.LINEAR_SOLVER, "lapacklu"
-    try:
-        lu, lu_times = _timed(casadi_run, 2)
-    finally:
-        nonlinear_sim.LINEAR_SOLVER = solver
-    lu_err = max(abs(lu.rms(n) / vm.rms(n) - 1) for n in sys.output_labels if n.startswith("a_"))
-    rms_err = max(abs(res.rms(n) / vm.rms(n) - 1) for n in sys.output_labels if n.startswith("a_"))
-    nl = vehicle.nonlinear_iosys(sys, t, mounts=mounts, road=z, engine=drive)
+        implicit.LINEAR_SOLVER = solver
+    tight = run(integrator="cvodes", reltol=1e-10, abstol=1e-13)
+    nl = vehicle.nonlinear_iosys(sys, t, **kw)
     tol = {"rtol": opts.reltol, "atol": opts.abstol}
     ref, (t_ref,) = _timed(
         lambda: ct.input_output_response(nl, t, 0, solve_ivp_kwargs={"method": "RK45", **tol})
     )
     _, (t_def,) = _timed(lambda: ct.input_output_response(nl, t, 0))
+    names = [n for n in sys.output_labels if n.startswith("a_")]
+
+    def rms_err(r, against):
+        return max(abs(r.rms(n) / against.rms(n) - 1) for n in names)
+
     i = sys.output_labels.index("a_engine")
-    j = sys.output_labels.index("a_body")
-    err_e = np.max(np.abs(ref.outputs[i] - res["a_engine"])) / np.max(np.abs(res["a_engine"]))
-    err_b = np.max(np.abs(ref.outputs[j] - res["a_body"])) / np.max(np.abs(res["a_body"]))
-    warm = statistics.median(ca_times[1:]) if len(ca_times) > 1 else ca_times[0]
+    rk_err = max(abs(np.sqrt(np.mean(ref.outputs[i] ** 2)) / tight.rms("a_engine") - 1), 0.0)
+    warm = statistics.median(times[1:]) if len(times) > 1 else times[0]
+    cv_warm = min(cv_times)
     rows = [
-        ("casadi cvodes, first call (incl. build)", ca_times[0], t_ref / ca_times[0]),
-        (f"casadi cvodes, median of {max(1, len(ca_times) - 1)} more", warm, t_ref / warm),
-        (f"control.input_output_response RK45, rtol {opts.reltol:g}", t_ref, 1.0),
-        ("casadi cvodes, SX virtual machine (before)", t_vm, t_ref / t_vm),
-        ("casadi cvodes, compiled, LAPACK LU", lu_times[-1], t_ref / lu_times[-1]),
-        ("control.input_output_response, defaults", t_def, t_ref / t_def),
+        ("dopri5 compiled (default), first call", times[0], res),
+        (f"dopri5 compiled (default), median of {max(1, len(times) - 1)} more", warm, res),
+        ("casadi cvodes compiled (the solver before)", cv_warm, cv),
+        ("casadi cvodes compiled, LAPACK LU", min(lu_times), lu),
+        (f"control.input_output_response RK45, rtol {opts.reltol:g}", t_ref, None),
+        ("control.input_output_response, defaults", t_def, None),
     ]
     print(f"uptime: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
     print(
         f"nonlinear full vehicle ({sys.nstates} states, 3 hydraulic mounts), "
         f"{args.duration:g} s at 1 kHz output ({t.size} points), road + engine at 1500 rpm"
     )
-    print(f"setup (model, road): {t_setup:.2f} s; CVODES steps {res.options['steps']}, "
-          f"RHS evaluations {res.options['rhs_evaluations']}")  # fmt: skip
-    print(f"{'path':<52s} {'wall time (s)':>13s} {'speed-up vs RK45':>17s}")
-    for name, wall, ratio in rows:
-        print(f"{name:<52s} {wall:13.3f} {ratio:17.1f}")
     print(
-        f"max |difference| casadi vs RK45 (relative to the peak): a_engine {err_e:.1e}, "
-        f"a_body {err_b:.1e}"
+        f"setup (model, road): {t_setup:.2f} s; dopri5 substeps {res.options['steps']} "
+        f"(at most {res.options['max_substeps']} per output interval), RHS evaluations "
+        f"{res.options['rhs_evaluations']}; cvodes steps {cv.options['steps']}, RHS evaluations "
+        f"{cv.options['rhs_evaluations']}"
     )
-    print(f"RMS of the accelerations against the virtual machine: compiled {rms_err:.1e}, "
-          f"LAPACK LU {lu_err:.1e} (max relative)")  # fmt: skip
-    if args.accuracy:
-        _accuracy(casadi_run, sys, res, lu, opts)
+    print(f"{'path':<54s} {'wall (s)':>9s} {'x RK45':>8s} {'x cvodes':>9s} "
+          f"{'RMS err vs rtol 1e-10':>22s} {'vs cvodes before':>17s}")  # fmt: skip
+    for name, wall, r in rows:
+        e1 = f"{rms_err(r, tight):.1e}" if r is not None else "-"
+        e2 = f"{rms_err(r, cv):.1e}" if r is not None else "-"
+        print(f"{name:<54s} {wall:9.3f} {t_ref / wall:8.1f} {cv_warm / wall:9.1f} {e1:>22s} "
+              f"{e2:>17s}")  # fmt: skip
+    print(f"RK45 (rtol {opts.reltol:g}) a_engine RMS error against rtol 1e-10: {rk_err:.1e}")
     ok_time, ok_ratio = warm < 0.5, t_ref / warm >= 30.0
     print(f"targets: < 0.5 s: {'met' if ok_time else 'MISSED'}; >= 30x: "
           f"{'met' if ok_ratio else 'MISSED'}")  # fmt: skip
     return rows
-
-
-def _accuracy(run, sys, res, lu, opts):
-    """RMS errors of the default and LAPACK LU paths against a tight integration (rtol 1e-10),
-    and LAPACK LU at a tenth of the default tolerances (about the default's cost)."""
-    names = [n for n in sys.output_labels if n.startswith("a_")]
-    t0 = time.perf_counter()
-    tight = vehicle.simulate_nonlinear(
-        *run.args, options=vehicle.SimulationOptions(reltol=1e-10, abstol=1e-13), **run.kw
-    )
-    t_tight = time.perf_counter() - t0
-    solver, nonlinear_sim.LINEAR_SOLVER = nonlinear_sim.LINEAR_SOLVER, "lapacklu"
-    try:
-        o7 = vehicle.SimulationOptions(reltol=0.1 * opts.reltol, abstol=0.1 * opts.abstol)
-        t0 = time.perf_counter()
-        lu7 = vehicle.simulate_nonlinear(*run.args, options=o7, **run.kw)
-        t_lu7 = time.perf_counter() - t0
-    finally:
-        nonlinear_sim.LINEAR_SOLVER = solver
-
-    def err(r):
-        return max(abs(r.rms(n) / tight.rms(n) - 1) for n in names)
-
-    print(
-        f"RMS error against rtol 1e-10 ({t_tight:.1f} s, {tight.options['steps']} steps): "
-        f"default {err(res):.1e}, LAPACK LU {err(lu):.1e}, LAPACK LU at rtol {o7.reltol:g} "
-        f"{err(lu7):.1e} ({t_lu7:.2f} s, {lu7.options['steps']} steps)"
-    )
 
 
 if __name__ == "__main__":

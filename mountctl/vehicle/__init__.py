@@ -5,9 +5,10 @@ The data flow: default parameters (:mod:`~mountctl.vehicle.params`), building bl
 the models (:func:`quarter_car`, :func:`engine_on_mount`, :func:`half_car`,
 :func:`full_vehicle`), then frequency responses (:mod:`~mountctl.vehicle.frequency`) and time
 simulation (:mod:`~mountctl.vehicle.simulate`): the excitation (:class:`EngineDrive`, sampled
-road inputs), :func:`simulate_linear` with python-control, :func:`simulate_nonlinear` with
-CasADi/CVODES on the Lur'e partition of :mod:`mountctl.nonlinear.lure`, both returning a
-:class:`TimeResponse`; run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`).
+road inputs), :func:`simulate_linear` with python-control, :func:`simulate_nonlinear` with a
+compiled Dormand–Prince scheme (CVODES for stiff models) on the Lur'e partition of
+:mod:`mountctl.nonlinear.lure`, both returning a :class:`TimeResponse`; run-ups
+(:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`).
 Road inputs are in :mod:`mountctl.road`, ride comfort in :mod:`mountctl.comfort`.
 
 A model built with ``track="open"`` leaves each hydraulic mount's nonlinear channels open, named

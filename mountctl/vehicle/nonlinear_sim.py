@@ -1,4 +1,4 @@
-r"""Nonlinear time simulation of the vehicle models: the mounts' laws closed in CasADi/CVODES.
+r"""Nonlinear time simulation of the vehicle models: the mounts' laws closed in compiled code.
 
 A vehicle built with ``track="open"`` is a Lur'e system (:mod:`mountctl.nonlinear.lure`),
 
@@ -14,9 +14,12 @@ equilibrium: the laws depend on the chamber velocity and the decoupler plate pos
 are both zero there.
 
 :func:`simulate_nonlinear`
-    CasADi builds the right-hand side and its exact Jacobian, generated to C and compiled
-    once per model (cached on disk; the SX virtual machine without a C compiler), and
-    SUNDIALS CVODES (BDF) integrates it over the whole time grid in one call.
+    CasADi builds the right-hand side, generated to C and compiled once per model (cached on
+    disk; CasADi's virtual machine without a C compiler). By default the explicit
+    Dormand–Prince 5(4) pair steps it on the output grid, refining each output interval until
+    every substep passes the local error test (:mod:`~mountctl.vehicle.explicit`); stiff
+    models change to SUNDIALS CVODES (BDF, with the exact Jacobian) over the whole time grid
+    in one call (:mod:`~mountctl.vehicle.implicit`).
 :func:`nonlinear_iosys`
     the same model and excitation as a ``control.nlsys`` with a Python right-hand side, the
     reference for tests and benchmarks (``control.input_output_response``).
@@ -130,7 +133,7 @@ def simulate_nonlinear(
     inputs: Mapping | None = None,
     options: SimulationOptions | None = None,
 ) -> TimeResponse:
-    """Nonlinear time response: the mounts' loss laws closed in a CasADi/CVODES integrator.
+    """Nonlinear time response: the mounts' loss laws closed in a compiled integrator.
 
     .. math::
 

@@ -1,6 +1,6 @@
 """Options and results of the vehicle time simulations.
 
-:class:`SimulationOptions` holds the settings of the nonlinear (CasADi/SUNDIALS) integrator;
+:class:`SimulationOptions` holds the settings of the nonlinear (compiled) integrators;
 :class:`TimeResponse` the time histories of either solver, with the excitation applied and
 the solver's details, and the statistics of ride comfort (RMS, ISO 2631 weighted RMS, PSD).
 """
@@ -72,7 +72,7 @@ def signal_unit(name: str) -> str:
 
 @dataclass(frozen=True)
 class SimulationOptions:
-    """Options of the nonlinear (CasADi) integrator.
+    """Options of the nonlinear (compiled) integrators.
 
     Attributes
     ----------

@@ -16,7 +16,8 @@ The stages, one module each:
 :mod:`~mountctl.vehicle.nonlinear_sim`
     :func:`simulate_nonlinear`, the Lur'e partition of a system built with ``track="open"``
     (:func:`mountctl.nonlinear.lure.lure_partition`) with the mounts' laws closed in a
-    CasADi/CVODES integrator, and :func:`nonlinear_iosys`, the same model as a
+    compiled integrator (:mod:`~mountctl.vehicle.explicit`, :mod:`~mountctl.vehicle.implicit`),
+    and :func:`nonlinear_iosys`, the same model as a
     ``control.nlsys`` (the reference of the tests).
 
 This module gathers their public names.

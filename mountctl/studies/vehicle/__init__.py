@@ -8,7 +8,7 @@ independent left and right tracks) with the engine running at :data:`ENGINE_RPM`
 Two comparisons of hydraulic against rubber mounts:
 
 * **headline**: the hydraulic mount with its nonlinear track loss (eq. 5, Churchill friction,
-  CasADi/CVODES) and rubber loss factor 0.077, against the rubber mount with the same
+  compiled Dormand–Prince) and rubber loss factor 0.077, against the rubber mount with the same
   main rubber;
 * **paper variant**: exactly the paper's vehicle models, eqs. 10-11 (linear track damping
   c = 0.24 N s/m, no rubber loss) against the rubber mount as "vertical stiffness times

@@ -201,7 +201,7 @@ def compute_rough_road(
     drive = EngineDrive(yim2002_engine(), rpm) if rpm else None
     mounts = {m.name: m.stiffness for m in pt_h.mounts}
     out = {}
-    log("  rough road: hydraulic mount, nonlinear track (CasADi/CVODES)")
+    log("  rough road: hydraulic mount, nonlinear track (compiled Dormand-Prince)")
     out["hydraulic"] = simulate_nonlinear(
         full_vehicle(veh, pt_h, track="open", rubber=rubber),
         t,
