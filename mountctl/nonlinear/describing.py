@@ -150,65 +150,119 @@ def _describing(channel: Channel, amplitude, coarse: bool = False):
     return out
 
 
-def _df_derivative(channel: Channel, v, coarse: bool = False):
-    return _df_value_slope(channel, v, coarse)[1]
+def _pieces(channel: Channel, coarse: bool = False):
+    """The describing table's cubic pieces in one array, for the Newton steps of
+    :func:`_solve_one_term` (without the spline's per-call checks).
+
+    Returns ``(tab, s_lo, s_hi, h)``: the table is uniform in s = log V from ``s_lo`` to
+    ``s_hi`` in steps ``h``; row i of ``tab`` holds the value coefficients of its interval in
+    the local coordinate u = (s - s_i) / h in [0, 1], N = ((d0 u + d1) u + d2) u + d3, and
+    those of the slope dN/ds = (e0 u + e1) u + e2.
+    """
+    key = (_law_key(channel.law), bool(channel.odd), coarse)
+    with _TABLE_LOCK:
+        return _pieces_cached(*key)
 
 
-def _df_value_slope(channel: Channel, v, coarse: bool = False):
-    """N(V) and dN/dV from the spline's pieces (uniform in log V: the piece by arithmetic,
-    value and slope in one Horner pass); V clipped to 1e-9..1e3, slope zero outside."""
-    spline = _describing_table(_law_key(channel.law), bool(channel.odd), coarse)
-    x, c = spline.x, spline.c
-    lv = np.log(np.clip(v, 1e-9, 1e3))
-    h = (x[-1] - x[0]) / (x.size - 1)
-    i = np.clip(((lv - x[0]) / h).astype(np.intp), 0, x.size - 2)
-    t = lv - x[i]
-    c0, c1, c2, c3 = c[0, i], c[1, i], c[2, i], c[3, i]
-    val = ((c0 * t + c1) * t + c2) * t + c3
-    dval = (3.0 * c0 * t + 2.0 * c1) * t + c2
-    inside = (v > 1e-9) & (v < 1e3)
-    return val, np.where(inside, dval / np.maximum(v, 1e-300), 0.0)
+@lru_cache(maxsize=32)
+def _pieces_cached(law_key, odd: bool, coarse: bool):
+    spline = _describing_table_cached(law_key, odd, coarse)
+    x, c = np.asarray(spline.x), np.asarray(spline.c)
+    h = float((x[-1] - x[0]) / (x.size - 1))
+    d = c * (h ** np.arange(3, -1, -1.0))[:, None]  # coefficients of u = t / h
+    e = np.array([3.0, 2.0, 1.0])[:, None] * d[:3] / h  # of dN/ds in u
+    return np.ascontiguousarray(np.vstack([d, e]).T), float(x[0]), float(x[-1]), h
+
+
+def _value_slope_log(pieces, s):
+    """N and dN/ds at s = log V from the pieces (one gather, one Horner pass each); s is
+    clipped to the table, the slope is zero outside it."""
+    tab, s_lo, s_hi, h = pieces
+    sc = np.minimum(np.maximum(s, s_lo), s_hi)
+    u = (sc - s_lo) * (1.0 / h)
+    i = u.astype(np.intp)
+    np.minimum(i, tab.shape[0] - 1, out=i)
+    u -= i
+    p = np.take(tab, i, axis=0)
+    n = ((p[:, 0] * u + p[:, 1]) * u + p[:, 2]) * u + p[:, 3]
+    dn = (p[:, 4] * u + p[:, 5]) * u + p[:, 6]
+    dn[sc != s] = 0.0
+    return n, dn
 
 
 def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
-    """Solve V |1 - G N(V)| = |R| for V = |Y_1| (vectorized safeguarded Newton).
+    """Solve V |1 - G N(V)| = |R| for V = |Y_1| (vectorized safeguarded Newton in log V).
 
-    Each point iterates until its step is below ``tol |R|`` and then stays fixed (the
-    bracket [lo, hi] of the root guards the Newton steps; a step leaving it bisects).
+    With s = log V and a = |1 - G N|^2 = 1 - 2 Re(G) N + |G|^2 N^2 the balance is
+    phi(s) = s + log(a) / 2 - log |R| = 0, nearly linear in s for the track's law (N grows
+    like V once turbulent), so Newton from the linear small-amplitude guess
+    V = |R| / |1 - G N(0)| takes a few steps. The points iterate together until every
+    Newton step is below ``tol`` in s (a relative change of V below ``tol``); a bracket
+    [lo, hi] of each root (phi(lo) < 0 < phi(hi), V <= |R|) guards the steps: one leaving
+    it (uphill or not finite) bisects (in s). The last step, below ``tol``, updates N to
+    first order (N + dN/ds ds, exact to ``tol**2``) instead of evaluating the table again.
+
+    Returns
+    -------
+    y, n, resid : ndarray
+        Y_1 = R / (1 - G N), N(V) and the relative residual of the scalar balance
+        |V |1 - G N(V)| - |R|| / |R| at the returned V = |Y_1| (0 where R = 0), shaped like
+        ``r``; a point that did not converge in ``max_iter`` steps keeps its residual.
     """
     g_yu, r = np.broadcast_arrays(np.asarray(g_yu), np.asarray(r))
     shape = r.shape
-    g_all, r_all = g_yu.reshape(-1), r.reshape(-1)
-    rabs_all = np.abs(r_all)
-    big = rabs_all >= 1e3  # V (<= |R|) may pass 1e3: the exact quadrature beyond
-    v_all = rabs_all / np.abs(1.0 - g_all * _describing(channel, 1e-9, coarse))
-    lo_all, hi_all = np.zeros_like(rabs_all), rabs_all * (1 + 1e-12) + 1e-300  # V <= |R|
-    act = np.flatnonzero(rabs_all > 0)
+    g, rabs = g_yu.reshape(-1), np.abs(r).reshape(-1)
+    gr, q = g.real, g.real**2 + g.imag**2
+    live = rabs > 0
+    all_live = bool(live.all())
+    lr = np.log(rabs if all_live else np.where(live, rabs, 1.0))
+    pieces = _pieces(channel, coarse)
+    beyond = bool(np.any(rabs >= 1e3))  # V (<= |R|) may pass 1e3: exact quadrature there
+    n0 = pieces[0][0, 3]  # N at the table's small end
+    s = lr - 0.5 * np.log(1.0 + n0 * (q * n0 - 2.0 * gr))
+    lo, hi = lr - 745.0, lr + 1e-12  # V <= |R|
+    converged = False
     for _ in range(max_iter):
-        if act.size == 0:
+        n, dn = _value_slope_log(pieces, s)
+        if beyond:
+            n = _beyond(channel, s, pieces, n)
+        nb = q * n - gr
+        a = n * (nb - gr) + 1.0  # |1 - G N|^2
+        phi = np.log(a) * 0.5 + s - lr
+        step = phi / (dn * nb / a + 1.0)
+        np.copyto(lo, s, where=phi < 0)
+        np.copyto(hi, s, where=phi > 0)
+        s_new = s - step
+        bad = ~((s_new >= lo) & (s_new <= hi))
+        if bad.any():
+            s_new[bad] = 0.5 * (lo[bad] + hi[bad])
+            step = s - s_new
+        if not all_live:
+            step[~live] = 0.0
+        s = s_new
+        if not (np.abs(step) > tol).any():
+            converged = True
             break
-        v, g, rabs, lo, hi = v_all[act], g_all[act], rabs_all[act], lo_all[act], hi_all[act]
-        if np.any(big[act]):
-            n, dn = _describing(channel, v, coarse), _df_derivative(channel, v, coarse)
-        else:
-            n, dn = _df_value_slope(channel, v, coarse)
-        m = 1.0 - g * n
-        am = np.abs(m)
-        phi = v * am - rabs
-        lo = np.where(phi < 0, v, lo)
-        hi = np.where(phi > 0, v, hi)
-        dphi = am + v * np.real(np.conj(m) * (-g * dn)) / np.maximum(am, 1e-300)
-        step = np.where(dphi > 0, phi / np.where(dphi > 0, dphi, 1.0), 0.0)
-        v_new = v - step
-        bad = ((v_new < lo) | (v_new > hi) | ~np.isfinite(v_new)) & (phi != 0)
-        v_new = np.where(bad, 0.5 * (lo + hi), v_new)
-        v_all[act], lo_all[act], hi_all[act] = v_new, lo, hi
-        act = act[np.abs(v_new - v) > tol * np.maximum(rabs, 1e-300)]
-    v_all = v_all.reshape(shape)
-    n = _describing(channel, v_all, coarse)
-    y = r / (1.0 - g_yu * n)
-    rabs = np.abs(r)
-    # the scalar balance at the returned V (|Y| |1 - G N(|Y|)| = |R| with |Y| = V)
-    resid = np.abs(v_all * np.abs(1 - g_yu * n) - rabs) / np.maximum(rabs, 1e-300)
-    resid = np.where(rabs == 0, 0.0, resid)
+    if converged and not beyond:
+        n -= dn * step
+    else:
+        n, _ = _value_slope_log(pieces, s)
+        if beyond:
+            n = _beyond(channel, s, pieces, n)
+    n, g_yu, r = n.reshape(shape), g_yu.reshape(shape), r.reshape(shape)
+    m = 1.0 - g_yu * n
+    y = r / m if all_live else np.where(live.reshape(shape), r / m, 0.0)
+    v, rabs = np.exp(s).reshape(shape), rabs.reshape(shape)
+    resid = np.abs(v * np.abs(m) - rabs) / (rabs if all_live else np.where(rabs > 0, rabs, 1.0))
+    if not all_live:
+        resid[rabs == 0] = 0.0
     return y, n, resid
+
+
+def _beyond(channel: Channel, s, pieces, n):
+    """N past the table's large end (V > 1e3) by the exact quadrature, in place of the
+    clipped table value (slope zero there, as the table's)."""
+    big = s > pieces[2]
+    if np.any(big):
+        n = np.where(big, first_harmonic_gain(channel.law, np.exp(np.where(big, s, 0.0))), n)
+    return n

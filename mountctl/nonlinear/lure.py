@@ -44,6 +44,8 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
+from .modal import affine_family, family_gains, stacked_gains
+
 __all__ = ["Channel", "FrequencyElement", "LurePartition", "LurePlant", "lure_partition"]
 
 _REF = (10.0, 20.0, 40.0)  # reference frequencies (Hz) of the affine check
@@ -328,24 +330,45 @@ class LurePlant:
 
     _matrices = staticmethod(_abcd)
 
-    def _stacked(self, omega):
-        """System matrices stacked over omega, the rubber matched at each omega (none at 0)."""
-        n = omega.size
-        if self._build is None:
-            return tuple(np.broadcast_to(m, (n, *m.shape)) for m in self._fixed)
+    def _reduced(self):
+        """The outputs and inputs the gains need (rows, cols), each set's positions in them
+        and, for a fixed or affine plant, their :func:`~mountctl.nonlinear.modal.affine_family`."""
+        red = self.__dict__.get("_red")
+        if red is None:
+            rows = list(dict.fromkeys([*self._iy, *self._iz, *self._io]))
+            cols = list(dict.fromkeys([*self._iw, *self._iu, *self._ie]))
+            red = {k: [ax.index(i) for i in idx] for k, ax, idx in (
+                ("y", rows, self._iy), ("z", rows, self._iz), ("o", rows, self._io),
+                ("w", cols, self._iw), ("u", cols, self._iu), ("e", cols, self._ie),
+            )}  # fmt: skip
+            red.update(rows=rows, cols=cols, family=None, rho0=0.0)
+            if self._build is None:
+                red["family"] = affine_family(self._fixed, None, rows, cols)
+            elif self._affine is not None:
+                red["family"] = affine_family(self._affine[0], self._affine[1], rows, cols)
+                red["rho0"] = self._affine[2]
+            self._red = red
+        return red
+
+    def _open_gains(self, omega, red):
+        """Open gains of the reduced rows and columns, the rubber matched at each omega
+        (none at 0): C (i omega I - A)^-1 B + D, shape (n, rows, cols)."""
         rho = np.where(omega > 0, 2 * math.pi / np.where(omega > 0, omega, 1.0), 0.0)
-        if self._affine is not None:
-            m0, slope, rho0 = self._affine
-            return tuple(
-                m[None] + (rho - rho0)[:, None, None] * sl[None]
-                for m, sl in zip(m0, slope, strict=True)
-            )
+        if red["family"] is not None:
+            return family_gains(red["family"], omega, rho - red["rho0"])
         # not affine: rebuild at every frequency (a very large f_ref stands for no damping)
         mats = [self._matrices(self._build(1.0 / r if r > 0 else 1e12)) for r in rho]
-        return tuple(np.stack(ms) for ms in zip(*mats, strict=True))
+        a, b, c, d = (np.stack(ms) for ms in zip(*mats, strict=True))
+        rows, cols = red["rows"], red["cols"]
+        return stacked_gains(a, b[:, :, cols], c[:, rows], d[:, rows][:, :, cols], omega)
 
     def gains(self, omega):
         """Gains at angular frequencies ``omega`` (rad/s, >= 0).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies, rad/s (>= 0; 0 is the mean).
 
         Returns
         -------
@@ -354,46 +377,24 @@ class LurePlant:
             performance outputs per unit excitation phasor and per unit channel-input phasor.
         """
         omega = np.atleast_1d(np.asarray(omega, dtype=float)).ravel()
-        g = self._evaluate(*self._stacked(omega), omega)
+        red = self._reduced()
+        g = self._open_gains(omega, red)
         if self.elements:
-            g = self._close_elements(g, omega)
+            g = self._close_elements(g, omega, red)
         s = 1j * omega
-        wcol = np.einsum(
-            "nyk,nk->ny",
-            g[:, :, self._iw],
-            self._gain[None, :] * s[:, None] ** self._order[None, :],
-        )
-        return (
-            wcol[:, self._iy],
-            g[:, self._iy][:, :, self._iu],
-            wcol[:, self._iz],
-            g[:, self._iz][:, :, self._iu],
-        )
+        ws = self._gain[None, :] * s[:, None] ** self._order[None, :]  # per excitation input
+        wcol = np.einsum("nyk,nk->ny", g[:, :, red["w"]], ws)
+        gu = g[:, :, red["u"]]
+        return wcol[:, red["y"]], gu[:, red["y"]], wcol[:, red["z"]], gu[:, red["z"]]
 
-    def _close_elements(self, g, omega):
+    def _close_elements(self, g, omega, red):
         """The gains with the frequency elements closed (see the module's equation)."""
         ge = np.stack([np.broadcast_to(e.gain(omega), omega.shape) for e in self.elements], -1)
-        gd = g[:, :, self._ie] * ge[:, None, :]  # g_E D
-        loop = np.eye(len(self.elements))[None] - gd[:, self._io, :]
+        gd = g[:, :, red["e"]] * ge[:, None, :]  # g_E D
+        loop = np.eye(len(self.elements))[None] - gd[:, red["o"], :]
         if np.any(bad := ~np.all(np.isfinite(ge), axis=-1) | (np.linalg.det(loop) == 0)):
             raise ValueError(
                 "a frequency element is not finite or its loop singular at "
                 f"{float(omega[np.flatnonzero(bad)[0]]) / (2 * math.pi):g} Hz"
             )
-        return g + gd @ np.linalg.solve(loop, g[:, self._io, :])
-
-    @staticmethod
-    def _evaluate(a, b, c, d, omega):
-        """C (i omega I - A)^-1 B + D for stacked matrices, shape (n, ny, nu)."""
-        nx = a.shape[-1]
-        if nx == 0:
-            return np.array(d, dtype=complex)
-        m = 1j * omega[:, None, None] * np.eye(nx)[None] - a
-        try:
-            x = np.linalg.solve(m, b.astype(complex))
-        except np.linalg.LinAlgError:
-            raise ValueError(
-                "the linear part is singular at one of the harmonic frequencies "
-                f"{omega / (2 * math.pi)} Hz (a pole on the imaginary axis?)"
-            ) from None
-        return c @ x + d
+        return g + gd @ np.linalg.solve(loop, g[:, red["o"], :])
