@@ -214,29 +214,38 @@ def solve_periodic(
     w = np.zeros((n_a, n_f, h + 1), complex)
     kk = min(h + 1, w_in.shape[2])
     w[..., :kk] = w_in[..., :kk]
+    nc, nz = plant.n_channels, len(plant.outputs)
+    if h == 1 and nc == 1 and not np.any(w[..., 0]):
+        # the one-term balance (eq. 7): the first harmonic alone (no mean is forced)
+        g_yw, g_yu, g_zw, g_zu = plant.gains(2 * math.pi * f)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # named below
+            y1, gain, resid = _solve_one_term(
+                plant.channels[0], g_yu[None, :, 0, 0], g_yw[None, :, 0] * w[..., 1], opts.tol,
+                opts.max_iter,
+            )  # fmt: skip
+        _check_converged(resid, opts, f, h, labels, describe)
+        u1 = (y1 * gain)[..., None]
+        z = np.zeros((n_a, n_f, 2, nz), complex)
+        z[..., 1, :] = g_zw[None] * w[..., 1, None] + g_zu[None, :, :, 0] * u1
+        y = np.zeros((n_a, n_f, 2, 1), complex)
+        y[..., 1, 0] = y1
+        return PeriodicSolution(
+            f, y, y * gain[..., None, None], z, h, opts.n_samples(h), resid, gain, opts
+        )
     omega = 2 * math.pi * f[:, None] * np.arange(h + 1)[None, :]
     g_yw, g_yu, g_zw, g_zu = plant.gains(omega.ravel())
-    nc, nz = plant.n_channels, len(plant.outputs)
     g_yw = g_yw.reshape(n_f, h + 1, nc)
     g_yu = g_yu.reshape(n_f, h + 1, nc, nc)
     g_zw = g_zw.reshape(n_f, h + 1, nz)
     g_zu = g_zu.reshape(n_f, h + 1, nz, nc)
     r = g_yw[None] * w[..., None]  # (n_a, n_f, h+1, nc)
     n_samp = opts.n_samples(h)
-    gain = None
     # a point that overflows on its way is reported below by its residual, named
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         if nc == 0:
             y = np.zeros((n_a, n_f, h + 1, 0), complex)
             u = y.copy()
             resid = np.zeros((n_a, n_f))
-        elif h == 1 and nc == 1 and np.all(w[..., 0] == 0):
-            y1, gain, resid = _solve_one_term(
-                plant.channels[0], g_yu[None, :, 1, 0, 0], r[..., 1, 0], opts.tol, opts.max_iter
-            )
-            y = np.zeros((n_a, n_f, 2, 1), complex)
-            y[..., 1, 0] = y1
-            u = y * gain[..., None, None]
         else:
             symmetric = (
                 opts.symmetry
@@ -248,6 +257,15 @@ def solve_periodic(
             y, resid, u = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
             if u is None:
                 u = _law_harmonics(plant.channels, y, n_samp)
+    _check_converged(resid, opts, f, h, labels, describe)
+    z = g_zw[None] * w[..., None] + np.einsum("fkzc,afkc->afkz", g_zu, u)
+    return PeriodicSolution(
+        freq=f, y=y, u=u, z=z, harmonics=h, samples=n_samp, residual=resid, options=opts
+    )
+
+
+def _check_converged(resid, opts, f, h, labels, describe):
+    """Raise naming the first point whose residual is above ``max(1e3 tol, 1e-8)``."""
     bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
     if np.any(bad):
         ia, jf = np.argwhere(bad)[0]
@@ -261,15 +279,3 @@ def solve_periodic(
             f"harmonic balance did not converge at {where} (harmonics={h}): "
             f"relative residual {resid[ia, jf]:.3g}"
         )
-    z = g_zw[None] * w[..., None] + np.einsum("fkzc,afkc->afkz", g_zu, u)
-    return PeriodicSolution(
-        freq=f,
-        y=y,
-        u=u,
-        z=z,
-        harmonics=h,
-        samples=n_samp,
-        residual=resid,
-        equivalent_gain=gain,
-        options=opts,
-    )

@@ -381,9 +381,9 @@ class LurePlant:
         g = self._open_gains(omega, red)
         if self.elements:
             g = self._close_elements(g, omega, red)
-        s = 1j * omega
-        ws = self._gain[None, :] * s[:, None] ** self._order[None, :]  # per excitation input
-        wcol = np.einsum("nyk,nk->ny", g[:, :, red["w"]], ws)
+        wcol = np.zeros(g.shape[:2], complex)  # excitation inputs: gain (i omega)^order each
+        for j, k, o in zip(red["w"], self._gain, self._order, strict=True):
+            wcol += g[:, :, j] * (k * (1j * omega) ** int(o))[:, None]
         gu = g[:, :, red["u"]]
         return wcol[:, red["y"]], gu[:, red["y"]], wcol[:, red["z"]], gu[:, red["z"]]
 

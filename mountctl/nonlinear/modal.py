@@ -56,6 +56,8 @@ class AffineModal:
         V^-1 U and W V.
     a0, a1, b0, b1 : ndarray
         The real matrices, for the backward error and the direct solve.
+    norms : tuple of float
+        Frobenius norms of a0 and a1.
     """
 
     lam: np.ndarray
@@ -68,6 +70,7 @@ class AffineModal:
     a1: np.ndarray
     b0: np.ndarray
     b1: np.ndarray
+    norms: tuple
 
 
 def affine_modal(a0, a1, b0, b1) -> AffineModal | None:
@@ -99,7 +102,8 @@ def affine_modal(a0, a1, b0, b1) -> AffineModal | None:
         return None
     vinv = np.linalg.inv(v)
     u = vinv @ (us[:, :rank] * sv[:rank])
-    return AffineModal(lam, v, vinv @ b0, vinv @ b1, u, vh[:rank] @ v, a0, a1, b0, b1)
+    norms = (float(np.linalg.norm(a0)), float(np.linalg.norm(a1)))
+    return AffineModal(lam, v, vinv @ b0, vinv @ b1, u, vh[:rank] @ v, a0, a1, b0, b1, norms)
 
 
 def solve_shifted(form: AffineModal | None, a0, a1, b0, b1, omega, d):
@@ -130,28 +134,28 @@ def solve_shifted(form: AffineModal | None, a0, a1, b0, b1, omega, d):
         return np.zeros((0, n, np.shape(b0)[-1]), complex)
     if form is None:
         return np.moveaxis(_direct(a0, a1, b0, b1, omega, d), 0, 1)
-    s, dn = 1j * omega, d[None, :, None]
-    k = 1.0 / (s[None, :] - form.lam[:, None])[:, :, None]  # (n_x, n, 1): 1/(i omega - lambda)
-    z = k * (form.r0[:, None, :] + dn * form.r1[:, None, :])  # M_0^-1 B, modal coordinates
+    dn = d[None, :, None]
+    k = (1.0 / (1j * omega[None, :] - form.lam[:, None]))[:, :, None]  # 1/(i omega - lambda)
+    z = k * (form.r1[:, None, :] * dn + form.r0[:, None, :])  # M_0^-1 B, modal coordinates
     rank = form.u.shape[1]
     if rank:
         ku = k * form.u[:, None, :]  # M_0^-1 U, (n_x, n, r)
         wku, wz = _lmul(form.w, ku), _lmul(form.w, z)  # (r, n, r), (r, n, n_b)
         if rank == 1:
-            corr = wz / (1.0 - dn * wku)
+            wz /= 1.0 - dn * wku
         else:
             loop = np.eye(rank)[None] - d[:, None, None] * np.moveaxis(wku, 0, 1)
-            corr = np.moveaxis(np.linalg.solve(loop, np.moveaxis(wz, 0, 1)), 1, 0)
+            wz = np.moveaxis(np.linalg.solve(loop, np.moveaxis(wz, 0, 1)), 1, 0)
         for j in range(rank):
-            z += dn * ku[:, :, j : j + 1] * corr[j][None]
+            z += (dn * ku[:, :, j : j + 1]) * wz[j][None]
     x = _lmul(form.v, z)
     # backward error of each frequency's X; the direct solve where it is not small
-    b = form.b0[:, None, :] + dn * form.b1[:, None, :]
-    res = s[None, :, None] * x - _lmul(form.a0, x) - dn * _lmul(form.a1, x) - b
-    scale = (
-        np.abs(s) * math.sqrt(nx) + np.linalg.norm(form.a0) + np.abs(d) * np.linalg.norm(form.a1)
-    ) * _fro(x) + _fro(b)
-    redo = ~(_fro(res) <= BACKWARD_TOL * scale)
+    b = form.b1[:, None, :] * dn + form.b0[:, None, :]
+    res = x * (1j * omega[None, :, None]) - _lmul(form.a0, x)
+    res -= dn * _lmul(form.a1, x)
+    res -= b
+    norm_m = omega * math.sqrt(nx) + form.norms[0] + np.abs(d) * form.norms[1]
+    redo = ~(_sq(res) <= BACKWARD_TOL**2 * (norm_m * np.sqrt(_sq(x)) + np.sqrt(_sq(b))) ** 2)
     if np.any(redo):
         fix = _direct(form.a0, form.a1, form.b0, form.b1, omega[redo], d[redo])
         x[:, redo] = np.moveaxis(fix, 0, 1)
@@ -163,9 +167,12 @@ def _lmul(m, x):
     return (m @ x.reshape(x.shape[0], x.shape[1] * x.shape[2])).reshape(m.shape[0], *x.shape[1:])
 
 
-def _fro(m):
-    """Frobenius norm of each frequency's matrix of a state-major stack (i, n, j)."""
-    return np.sqrt(np.sum(m.real**2 + m.imag**2, axis=(0, 2)))
+def _sq(m):
+    """Squared Frobenius norm of each frequency's matrix of a state-major stack (i, n, j)."""
+    v = np.ascontiguousarray(m)
+    if np.iscomplexobj(v):
+        v = v.view(float)
+    return np.einsum("inj,inj->n", v, v)
 
 
 def _direct(a0, a1, b0, b1, omega, d):
@@ -201,6 +208,16 @@ class AffineFamily:
     c: tuple
     d: tuple
     modal: AffineModal | None
+
+    @property
+    def c_varies(self) -> bool:
+        """C depends on d."""
+        return bool(np.any(self.c[1]))
+
+    @property
+    def d_varies(self) -> bool:
+        """D depends on d."""
+        return bool(np.any(self.d[1]))
 
 
 def affine_family(m0, slope, rows, cols) -> AffineFamily:
@@ -248,9 +265,13 @@ def family_gains(family: AffineFamily, omega, d):
     dn = d[None, :, None]
     (c0, c1), (d0, d1) = family.c, family.d
     cx = _lmul(c0, x)
-    if np.any(c1):
+    if family.c_varies:
         cx += dn * _lmul(c1, x)
-    return np.moveaxis(cx, 0, 1) + (d0 + d[:, None, None] * d1)
+    cx = np.moveaxis(cx, 0, 1)
+    cx += d0
+    if family.d_varies:
+        cx += d[:, None, None] * d1
+    return cx
 
 
 def stacked_gains(a, b, c, d, omega):
