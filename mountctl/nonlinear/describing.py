@@ -225,7 +225,7 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     for _ in range(max_iter):
         n, dn = _value_slope_log(pieces, s)
         if beyond:
-            n = _beyond(channel, s, pieces, n)
+            n, dn = _beyond(channel, s, pieces, n, dn)
         nb = q * n - gr
         a = n * (nb - gr) + 1.0  # |1 - G N|^2
         phi = np.log(a) * 0.5 + s - lr
@@ -246,9 +246,9 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     if converged and not beyond:
         n -= dn * step
     else:
-        n, _ = _value_slope_log(pieces, s)
+        n, dn = _value_slope_log(pieces, s)
         if beyond:
-            n = _beyond(channel, s, pieces, n)
+            n, _ = _beyond(channel, s, pieces, n, dn)
     n, g_yu, r = n.reshape(shape), g_yu.reshape(shape), r.reshape(shape)
     m = 1.0 - g_yu * n
     y = r / m if all_live else np.where(live.reshape(shape), r / m, 0.0)
@@ -259,10 +259,12 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     return y, n, resid
 
 
-def _beyond(channel: Channel, s, pieces, n):
-    """N past the table's large end (V > 1e3) by the exact quadrature, in place of the
-    clipped table value (slope zero there, as the table's)."""
+def _beyond(channel: Channel, s, pieces, n, dn):
+    """N and dN/ds past the table's large end (V > 1e3) by the exact quadrature (the slope by
+    a central difference in s), in place of the table's clipped value and zero slope."""
     big = s > pieces[2]
     if np.any(big):
-        n = np.where(big, first_harmonic_gain(channel.law, np.exp(np.where(big, s, 0.0))), n)
-    return n
+        sb = s[big]
+        lo, mid, hi = (first_harmonic_gain(channel.law, np.exp(sb + e)) for e in (-1e-4, 0, 1e-4))
+        n[big], dn[big] = mid, (hi - lo) / 2e-4
+    return n, dn

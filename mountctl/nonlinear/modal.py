@@ -3,7 +3,7 @@ eigen-decomposition (the gains of :class:`~mountctl.nonlinear.lure.LurePlant`).
 
 The plant's matrices at each harmonic are affine in d = 1/f_ref - 1/f_0 (a rubber matched
 at that harmonic's frequency), A(d) = A_0 + d A_1 and B(d) = B_0 + d B_1, and A_1 = U W has a
-low rank r (one column of dampers per rubber). With A_0 = V Lambda V^-1 and
+low rank r (one term per damper inside the dynamics). With A_0 = V Lambda V^-1 and
 M_0 = i omega I - A_0, Woodbury's identity gives
 
 .. math::
@@ -14,9 +14,11 @@ M_0 = i omega I - A_0, Woodbury's identity gives
 so X = (i omega I - A)^-1 B at n frequencies costs a few products of n x n_x x n_b arrays
 instead of n LU factorizations. Each frequency's X is checked by its backward error
 ||(i omega I - A) X - B||_F / (||i omega I - A||_F ||X||_F + ||B||_F), and frequencies where
-it exceeds :data:`BACKWARD_TOL` (an ill-conditioned V, a cancelling correction) are solved
-directly; a defective or ill-conditioned A_0 (cond V > :data:`COND_MAX`) or a full-rank A_1
-uses the direct solve throughout.
+it exceeds :data:`BACKWARD_TOL` (an ill-conditioned V, a cancelling correction) or that lie
+next to an eigenvalue of A_0 (:data:`NEAR_POLE`, where LU reports a singular matrix) are
+solved directly; a defective or ill-conditioned A_0 (cond V > :data:`COND_MAX`) or a
+full-rank A_1 uses the direct solve throughout. d is the rubber's 1/f_ref in 1/Hz (s) and the
+matrices carry the system's SI units.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ __all__ = [
 
 COND_MAX = 1e8  # largest condition number of the eigenvector matrix V used
 BACKWARD_TOL = 1e-13  # largest backward error of a modal solution kept (LU's is ~1e-16)
+NEAR_POLE = 1e13  # largest ||i omega I - A|| / |i omega - lambda| kept (a pole beyond: LU)
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,6 +137,25 @@ def solve_shifted(form: AffineModal | None, a0, a1, b0, b1, omega, d):
         return np.zeros((0, n, np.shape(b0)[-1]), complex)
     if form is None:
         return np.moveaxis(_direct(a0, a1, b0, b1, omega, d), 0, 1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # checked below
+        x, kmax = _modal_solve(form, omega, d)
+    # backward error of each frequency's X; the direct solve where it is not small
+    dn = d[None, :, None]
+    b = form.b1[:, None, :] * dn + form.b0[:, None, :]
+    res = x * (1j * omega[None, :, None]) - _lmul(form.a0, x)
+    res -= dn * _lmul(form.a1, x)
+    res -= b
+    norm_m = omega * math.sqrt(nx) + form.norms[0] + np.abs(d) * form.norms[1]
+    redo = ~(_sq(res) <= BACKWARD_TOL**2 * (norm_m * np.sqrt(_sq(x)) + np.sqrt(_sq(b))) ** 2)
+    redo |= ~(kmax * norm_m < NEAR_POLE)  # i omega next to an eigenvalue of A_0: as LU does
+    if np.any(redo):
+        fix = _direct(form.a0, form.a1, form.b0, form.b1, omega[redo], d[redo])
+        x[:, redo] = np.moveaxis(fix, 0, 1)
+    return x
+
+
+def _modal_solve(form, omega, d):
+    """The module's equations: X state-major (n_x, n, n_b), and max |i omega - lambda|^-1."""
     dn = d[None, :, None]
     k = (1.0 / (1j * omega[None, :] - form.lam[:, None]))[:, :, None]  # 1/(i omega - lambda)
     z = k * (form.r1[:, None, :] * dn + form.r0[:, None, :])  # M_0^-1 B, modal coordinates
@@ -148,18 +170,7 @@ def solve_shifted(form: AffineModal | None, a0, a1, b0, b1, omega, d):
             wz = np.moveaxis(np.linalg.solve(loop, np.moveaxis(wz, 0, 1)), 1, 0)
         for j in range(rank):
             z += (dn * ku[:, :, j : j + 1]) * wz[j][None]
-    x = _lmul(form.v, z)
-    # backward error of each frequency's X; the direct solve where it is not small
-    b = form.b1[:, None, :] * dn + form.b0[:, None, :]
-    res = x * (1j * omega[None, :, None]) - _lmul(form.a0, x)
-    res -= dn * _lmul(form.a1, x)
-    res -= b
-    norm_m = omega * math.sqrt(nx) + form.norms[0] + np.abs(d) * form.norms[1]
-    redo = ~(_sq(res) <= BACKWARD_TOL**2 * (norm_m * np.sqrt(_sq(x)) + np.sqrt(_sq(b))) ** 2)
-    if np.any(redo):
-        fix = _direct(form.a0, form.a1, form.b0, form.b1, omega[redo], d[redo])
-        x[:, redo] = np.moveaxis(fix, 0, 1)
-    return x
+    return _lmul(form.v, z), np.abs(k[:, :, 0]).max(axis=0)
 
 
 def _lmul(m, x):
