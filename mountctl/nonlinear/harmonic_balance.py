@@ -224,14 +224,15 @@ def solve_periodic(
                 opts.max_iter,
             )  # fmt: skip
         _check_converged(resid, opts, f, h, labels, describe)
-        u1 = (y1 * gain)[..., None]
-        z = np.zeros((n_a, n_f, 2, nz), complex)
-        z[..., 1, :] = g_zw[None] * w[..., 1, None] + g_zu[None, :, :, 0] * u1
         y = np.zeros((n_a, n_f, 2, 1), complex)
         y[..., 1, 0] = y1
+        u = y * gain[..., None, None]
+        z = np.zeros((n_a, n_f, 2, nz), complex)
+        z[..., 1, :] = g_zw[None] * w[..., 1, None] + g_zu[None, :, :, 0] * u[..., 1, :]
         return PeriodicSolution(
-            f, y, y * gain[..., None, None], z, h, opts.n_samples(h), resid, gain, opts
-        )
+            freq=f, y=y, u=u, z=z, harmonics=h, samples=opts.n_samples(h), residual=resid,
+            equivalent_gain=gain, options=opts,
+        )  # fmt: skip
     omega = 2 * math.pi * f[:, None] * np.arange(h + 1)[None, :]
     g_yw, g_yu, g_zw, g_zu = plant.gains(omega.ravel())
     g_yw = g_yw.reshape(n_f, h + 1, nc)
