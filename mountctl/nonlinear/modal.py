@@ -12,9 +12,9 @@ M_0 = i omega I - A_0, Woodbury's identity gives
     \qquad M_0^{-1} = V (i\omega I - \Lambda)^{-1} V^{-1},
 
 so X = (i omega I - A)^-1 B at n frequencies costs a few products of n x n_x x n_b arrays
-instead of n LU factorizations. Each frequency's X is checked by its backward error
-||(i omega I - A) X - B||_F / (||i omega I - A||_F ||X||_F + ||B||_F), and frequencies where
-it exceeds :data:`BACKWARD_TOL` (an ill-conditioned V, a cancelling correction) or that lie
+instead of n LU factorizations. Each column x of each frequency's X is checked by its
+backward error ||(i omega I - A) x - b|| / (||i omega I - A||_F ||x|| + ||b||), and frequencies
+where one exceeds :data:`BACKWARD_TOL` (an ill-conditioned V, a cancelling correction) or that lie
 next to an eigenvalue of A_0 (:data:`NEAR_POLE`, where LU reports a singular matrix) are
 solved directly; a defective or ill-conditioned A_0 (cond V > :data:`COND_MAX`) or a
 full-rank A_1 uses the direct solve throughout. d is the rubber's 1/f_ref in 1/Hz (s) and the
@@ -146,7 +146,8 @@ def solve_shifted(form: AffineModal | None, a0, a1, b0, b1, omega, d):
     res -= dn * _lmul(form.a1, x)
     res -= b
     norm_m = omega * math.sqrt(nx) + form.norms[0] + np.abs(d) * form.norms[1]
-    redo = ~(_sq(res) <= BACKWARD_TOL**2 * (norm_m * np.sqrt(_sq(x)) + np.sqrt(_sq(b))) ** 2)
+    bound = BACKWARD_TOL * (norm_m[:, None] * np.sqrt(_sq(x)) + np.sqrt(_sq(b)))
+    redo = ~np.all(_sq(res) <= bound**2, axis=1)  # each column on its own scale
     redo |= ~(kmax * norm_m < NEAR_POLE)  # i omega next to an eigenvalue of A_0: as LU does
     if np.any(redo):
         fix = _direct(form.a0, form.a1, form.b0, form.b1, omega[redo], d[redo])
@@ -179,11 +180,13 @@ def _lmul(m, x):
 
 
 def _sq(m):
-    """Squared Frobenius norm of each frequency's matrix of a state-major stack (i, n, j)."""
-    v = np.ascontiguousarray(m)
-    if np.iscomplexobj(v):
-        v = v.view(float)
-    return np.einsum("inj,inj->n", v, v)
+    """Squared 2-norm of each column of each frequency's matrix of a state-major stack
+    (i, n, j): shape (n, j)."""
+    m = np.ascontiguousarray(m)
+    if not np.iscomplexobj(m):
+        return np.einsum("inj,inj->nj", m, m)
+    v = m.view(float)  # (i, n, 2 j): real and imaginary parts side by side
+    return np.einsum("inj,inj->nj", v, v).reshape(m.shape[1], m.shape[2], 2).sum(axis=2)
 
 
 def _direct(a0, a1, b0, b1, omega, d):
