@@ -215,6 +215,8 @@ class AffineFamily:
         C output units per state, D output units per input; M_1 per unit d).
     modal : AffineModal or None
         The modal form of (A, B) (:func:`affine_modal`), None for the direct solve.
+    c_varies, d_varies : bool
+        C and D depend on d.
     """
 
     a: tuple
@@ -222,16 +224,8 @@ class AffineFamily:
     c: tuple
     d: tuple
     modal: AffineModal | None
-
-    @property
-    def c_varies(self) -> bool:
-        """C depends on d."""
-        return bool(np.any(self.c[1]))
-
-    @property
-    def d_varies(self) -> bool:
-        """D depends on d."""
-        return bool(np.any(self.d[1]))
+    c_varies: bool = True
+    d_varies: bool = True
 
 
 def affine_family(m0, slope, rows, cols) -> AffineFamily:
@@ -257,7 +251,8 @@ def affine_family(m0, slope, rows, cols) -> AffineFamily:
         (np.asarray(m[i], dtype=float), np.asarray(sl[i], dtype=float))
         for m, sl, i in zip(m0, slope, cut, strict=True)
     )
-    return AffineFamily(a, b, c, d, affine_modal(*a, *b))
+    varies = bool(np.any(c[1])), bool(np.any(d[1]))
+    return AffineFamily(a, b, c, d, affine_modal(*a, *b), *varies)
 
 
 def family_gains(family: AffineFamily, omega, d):
