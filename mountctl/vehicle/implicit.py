@@ -102,7 +102,35 @@ def _casadi_integrator(part: LurePartition, t, given, engine, plugin: str, optio
 
 
 def implicit_states(system, part, t, given, engine, options):
-    """The states at ``t`` by CVODES or IDAS (BDF), and the solver's step counts."""
+    """The states at the output times by CVODES or IDAS (BDF), and the solver's counts.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The simulated system (its name goes into the error message).
+    part : LurePartition
+        Its Lur'e partition, excitation ``(*given, engine input)``.
+    t : ndarray
+        Uniform output times, s.
+    given : dict of str to ndarray
+        The sampled inputs at ``t`` (SI units of each input).
+    engine : EngineDrive or None
+        The engine's shaking force, generated from the crank angle inside the integrator.
+    options : SimulationOptions
+        Tolerances, step limits; ``"idas"`` selects IDAS, any other integrator CVODES.
+
+    Returns
+    -------
+    x : ndarray (n_states, n_time)
+        The states at ``t``.
+    details : dict
+        ``solver``, ``steps`` and ``rhs_evaluations``.
+
+    Raises
+    ------
+    RuntimeError
+        When SUNDIALS fails, naming the system and the options.
+    """
     plugin = _IMPLICIT.get(options.integrator, "cvodes")
     integ = _casadi_integrator(part, t, given, engine, plugin, options)
     nx = part.a.shape[0]
