@@ -90,6 +90,24 @@ CHANGED: dict[str, tuple[float, str]] = {
         for key in ("engine_roll_rms_rad", "peak_mount_force_n")
         for mount in ("hydraulic", "rubber")
     },
+    **{
+        f"vehicle.{key}": (
+            tol,
+            "the nonlinear vehicle runs are now the explicit Dormand-Prince scheme with a local "
+            "error test instead of CVODES at rtol 1e-6; against CVODES at rtol 1e-10 the old "
+            f"value was {old} off and the new one is {new} off",
+        )
+        for key, tol, old, new in (
+            ("body_acceleration_rms_m_s2.hydraulic", 5e-6, "2.2e-6", "1.9e-9"),
+            ("body_wk_rms_m_s2.hydraulic", 5e-6, "2.1e-6", "2.0e-10"),
+            ("engine_acceleration_rms_m_s2.hydraulic", 3e-6, "1.2e-6", "1.5e-10"),
+            ("engine_roll_rms_rad.hydraulic", 3e-6, "8.4e-7", "5.4e-8"),
+            ("peak_mount_force_n.hydraulic", 3e-5, "1.5e-5", "6.3e-7"),
+            ("road_only.engine_acceleration_rms_m_s2.hydraulic", 3e-6, "1.3e-6", "4.9e-9"),
+            ("run_up.quarter_car.hydraulic_peak_displacement_m", 3e-6, "5.8e-7", "5.3e-7"),
+            ("run_up.rigid.hydraulic_peak_displacement_m", 7e-6, "3.9e-6", "3.6e-7"),
+        )
+    },
     "dynamic_stiffness.one_term_max_error[0]": (
         1e-8,
         "the same difference of two stiffnesses at the first amplitude (2e-9): the batched "
