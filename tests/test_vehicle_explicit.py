@@ -143,3 +143,23 @@ def test_threads_share_one_build(parts, monkeypatch):
         th.join()
     assert len(explicit._BUILT) == 1
     np.testing.assert_array_equal(out[0], out[1])
+
+
+def test_designs_of_one_structure_share_one_compiled_block(parts, monkeypatch):
+    # another body mass and another track: the same block, the new design's own answer
+    qc, mount, engine = parts
+    monkeypatch.setattr(explicit, "_BUILT", {})
+    t = np.arange(0.0, 0.3, 1e-3)
+    drive = vehicle.EngineDrive(engine, 2100.0)
+    designs = [
+        (qc, mount),
+        ({**qc, "sprung_mass": 1.3 * qc["sprung_mass"]},
+         dataclasses.replace(mount, track_length=1.2 * mount.track_length)),
+    ]  # fmt: skip
+    for q, m in designs:
+        sys = vehicle.quarter_car(**q, engine=engine, mount=m, track="open")
+        kw = {"mounts": m, "road": _rough(t + 0.3), "engine": drive}
+        fast = vehicle.simulate_nonlinear(sys, t, **kw, options=DOPRI)
+        ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+        assert _rel_rms(fast, ref, ["a_engine", "f_mount"]) < 1e-6
+    assert len(explicit._BUILT) == 1

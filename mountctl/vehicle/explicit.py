@@ -27,7 +27,6 @@ a C compiler), called through CasADi's buffer interface on NumPy memory.
 
 from __future__ import annotations
 
-import hashlib
 import math
 import os
 import threading
@@ -38,8 +37,9 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from ..nonlinear.kernels import compile_function
+from ..nonlinear.static_law import StaticLaw
 
-__all__ = ["ExplicitRun", "integrate_explicit"]
+__all__ = ["ExplicitRun", "integrate_explicit", "model_values"]
 
 _A = (
     (),
@@ -104,90 +104,144 @@ def _tree_sum(terms: list):
     return terms[0]
 
 
-def _matvec(m, v) -> ca.SX:
-    """M v for a constant matrix M and an SX vector v, over M's nonzeros only."""
-    m = np.asarray(m, dtype=float)
-    if m.shape[1] != v.numel():
-        raise ValueError(f"matrix of {m.shape[1]} columns times a vector of {v.numel()}")
-    rows = []
-    for row in m:
-        nz = np.flatnonzero(row)
-        rows.append(_tree_sum([v[j] if row[j] == 1.0 else row[j] * v[j] for j in nz]))
-    return ca.vertcat(*rows) if rows else ca.SX(0, 1)
+def _matrices(part, n_sampled: int, has_engine: bool):
+    """(M_y, M_dx): y = M_y (x, s, F) and dx = M_dx (x, s, F, phi), the engine force's
+    columns zero without an engine (w always ends with the force)."""
+    nx, ny = part.a.shape[0], part.c_y.shape[0]
+    b_e = part.b_w[:, n_sampled:] if has_engine else np.zeros((nx, 1))
+    d_ne = part.d_yw[:, n_sampled:] if has_engine else np.zeros((ny, 1))
+    m_y = np.hstack([part.c_y, part.d_yw[:, :n_sampled], d_ne])
+    m_dx = np.hstack([part.a, part.b_w[:, :n_sampled], b_e, part.b_u])
+    return np.asarray(m_y, dtype=float), np.asarray(m_dx, dtype=float)
+
+
+def _law_structure(law):
+    """What of a channel law the compiled code fixes: a :class:`StaticLaw`'s structure (its
+    numbers are parameters), any other law itself."""
+    return ("static", law.structure) if isinstance(law, StaticLaw) else ("fixed", law)
+
+
+def model_values(part, n_sampled: int, has_engine: bool) -> np.ndarray:
+    """The numbers of a model that its compiled block takes as parameters.
+
+    The nonzeros of M_dx and M_y (row by row) and the parameters of the :class:`StaticLaw`
+    channel laws; the structure (which entries are nonzero, the laws' kinds) is the block's.
+
+    Parameters
+    ----------
+    part : LurePartition
+        The model's Lur'e partition, excitation ``(*sampled inputs, engine input)``.
+    n_sampled : int
+        Number of sampled inputs.
+    has_engine : bool
+        Whether the excitation ends with the engine force.
+
+    Returns
+    -------
+    ndarray
+        The parameter vector, SI units of each entry.
+    """
+    m_y, m_dx = _matrices(part, n_sampled, has_engine)
+    laws = [law.params for law in part.laws if isinstance(law, StaticLaw)]
+    return np.concatenate([m_dx[m_dx != 0], m_y[m_y != 0], *[np.asarray(p) for p in laws]])
 
 
 def _rhs(part, n_sampled: int, has_engine: bool) -> ca.Function:
-    """f(x, w): the closed loop's right-hand side, w = (sampled inputs, engine force)."""
+    """f(x, w, theta): the closed loop's right-hand side, w = (sampled inputs, engine force),
+    theta = :func:`model_values`."""
+    m_y, m_dx = _matrices(part, n_sampled, has_engine)
     nx = part.a.shape[0]
-    x = ca.SX.sym("x", nx)
-    w = ca.SX.sym("w", n_sampled + 1)
-    s = [w[i] for i in range(n_sampled)]  # (a 1 x 1 SX sliced [:0] is 1 x 0, not 0 x 1)
-    force = w[n_sampled]
-    nx, ny = part.a.shape[0], part.c_y.shape[0]
-    b_s, d_ns = part.b_w[:, :n_sampled], part.d_yw[:, :n_sampled]
-    # the engine force's columns (zero without an engine): w always ends with the force
-    b_e = part.b_w[:, n_sampled:] if has_engine else np.zeros((nx, 1))
-    d_ne = part.d_yw[:, n_sampled:] if has_engine else np.zeros((ny, 1))
-    xs = ca.vertcat(x, *s, force)
-    y = _matvec(np.hstack([part.c_y, d_ns, d_ne]), xs)
-    columns = [part.a, b_s, b_e]
-    if part.channels:
-        xs = ca.vertcat(xs, *[law(y[k]) for k, law in enumerate(part.laws)])
-        columns.append(part.b_u)
-    dx = _matvec(np.hstack(columns), xs)
-    return ca.Function("vehicle_rhs", [x, w], [dx])
+    n_theta = model_values(part, n_sampled, has_engine).size
+    x, w = ca.SX.sym("x", nx), ca.SX.sym("w", n_sampled + 1)
+    theta = ca.SX.sym("theta", n_theta)
+    offset = [0]
+
+    def matvec(m, v):
+        rows = []
+        for row in m != 0:
+            cols = np.flatnonzero(row)
+            k0 = offset[0]
+            offset[0] += cols.size
+            rows.append(_tree_sum([theta[k0 + i] * v[j] for i, j in enumerate(cols)]))
+        return rows
+
+    # (a 1 x 1 SX sliced [:0] is 1 x 0, not 0 x 1: the inputs one by one)
+    xs = [x[i] for i in range(nx)] + [w[i] for i in range(n_sampled + 1)]
+    n_dx = int(np.count_nonzero(m_dx))
+    offset[0] = n_dx
+    y = matvec(m_y, xs)
+    phi = []
+    for k, law in enumerate(part.laws):
+        if isinstance(law, StaticLaw):
+            p = [theta[offset[0] + i] for i in range(len(law.params))]
+            offset[0] += len(law.params)
+            phi.append(law.fn(law.kind, y[k], p))
+        else:
+            phi.append(law(y[k]))
+    offset[0] = 0
+    dx = matvec(m_dx, xs + phi)
+    return ca.Function("vehicle_rhs", [x, w, theta], [ca.vertcat(*dx)])
 
 
-def _block(f: ca.Function, nx: int, nw: int):
+def _block(f: ca.Function, nx: int, nw: int, n_theta: int):
     """The compiled block of :data:`BLOCK` substeps, acc = (x, f(x), local error estimate).
 
     Per substep the parameters are (h, reltol, abstol) and the excitation at the five stage
-    times t + c h of stages 2..6 (stage 7, t + h, shares stage 6's time).
+    times t + c h of stages 2..6 (stage 7, t + h, shares stage 6's time); the model's numbers
+    theta are one more input, the same for every substep.
     """
     acc = ca.MX.sym("acc", 2 * nx + 1)
     stages = ca.MX.sym("w", nw, len(_C))
     par = ca.MX.sym("p", 3)
+    theta = ca.MX.sym("theta", n_theta)
     h, rtol, atol = par[0], par[1], par[2]
     x, k = acc[:nx], [acc[nx : 2 * nx]]
     for i in range(1, 6):
         inc = sum(a * k[j] for j, a in enumerate(_A[i]) if a != 0.0)
-        k.append(f(x + h * inc, stages[:, i - 1]))
+        k.append(f(x + h * inc, stages[:, i - 1], theta))
     x_new = x + h * sum(b * k[j] for j, b in enumerate(_B) if b != 0.0)
-    k7 = f(x_new, stages[:, len(_C) - 1])
+    k7 = f(x_new, stages[:, len(_C) - 1], theta)
     err = h * (sum(e * k[j] for j, e in enumerate(_E[:6]) if e != 0.0) + _E[6] * k7)
     scale = atol + rtol * ca.fmax(ca.fabs(x), ca.fabs(x_new))
     wrms = ca.sqrt(ca.sumsqr(err / scale) / nx)
-    step = ca.Function("dp5_substep", [acc, stages, par], [ca.vertcat(x_new, k7, wrms)])
+    step = ca.Function("dp5_substep", [acc, stages, par, theta], [ca.vertcat(x_new, k7, wrms)])
     mapped = step.mapaccum(BLOCK)
     a0 = ca.MX.sym("acc0", 2 * nx + 1)
     ws, ps = ca.MX.sym("ws", nw, len(_C) * BLOCK), ca.MX.sym("ps", 3, BLOCK)
-    block = ca.Function("vehicle_dp5_block", [a0, ws, ps], [mapped(a0, ws, ps)])
+    block = ca.Function("vehicle_dp5_block", [a0, ws, ps, theta], [mapped(a0, ws, ps, theta)])
     return compile_function(block, "vehicle_dp5_block") or block
 
 
-def _key(part, n_sampled: int, has_engine: bool) -> str | None:
-    """A digest of the model's structure and numbers, or ``None`` for unhashable laws."""
+def _key(part, n_sampled: int, has_engine: bool):
+    """The model's structure: the nonzero patterns, the laws' structures, the excitation's
+    layout and whether compiling is allowed; ``None`` for an unhashable law."""
+    m_y, m_dx = _matrices(part, n_sampled, has_engine)
+    key = (
+        m_dx.shape,
+        np.packbits(m_dx != 0).tobytes(),
+        m_y.shape,
+        np.packbits(m_y != 0).tobytes(),
+        tuple(_law_structure(law) for law in part.laws),
+        n_sampled,
+        os.environ.get("MOUNTCTL_NO_COMPILE", ""),
+    )
     try:
-        laws = repr([hash(law) for law in part.laws])
+        hash(key)
     except TypeError:
         return None
-    h = hashlib.sha256()
-    for m in (part.a, part.b_w, part.c_y, part.d_yw, part.b_u):
-        h.update(np.ascontiguousarray(m, dtype=float).tobytes())
-        h.update(repr(np.shape(m)).encode())
-    compiled = os.environ.get("MOUNTCTL_NO_COMPILE", "")
-    h.update(f"{n_sampled}|{has_engine}|{laws}|{compiled}".encode())
-    return h.hexdigest()
+    return key
 
 
 def _functions(part, n_sampled: int, has_engine: bool):
-    """(f, block) of a model, built once per model under a lock."""
+    """(f, block) of a model's structure, built once per structure under a lock: another
+    design of the same structure (other masses, stiffnesses, friction numbers) reuses them."""
     key = _key(part, n_sampled, has_engine)
     with _LOCK:
         if key is not None and key in _BUILT:
             return _BUILT[key]
         f = _rhs(part, n_sampled, has_engine)
-        out = (f, _block(f, part.a.shape[0], n_sampled + 1))
+        n_theta = int(f.size1_in(2))
+        out = (f, _block(f, part.a.shape[0], n_sampled + 1, n_theta))
         if key is not None:
             _BUILT[key] = out
         return out
@@ -215,7 +269,7 @@ class _Excitation:
         return out
 
 
-def _run_block(block, acc, times, h, stages, tol, count):
+def _run_block(block, acc, times, h, stages, tol, theta, count):
     """The accumulators after each substep of ``times`` (start times), from ``acc``.
 
     ``block`` is the (buffer, evaluate) pair of the compiled block; ``count`` accumulates the
@@ -238,6 +292,7 @@ def _run_block(block, acc, times, h, stages, tol, count):
         buf.set_arg(0, memoryview(acc))
         buf.set_arg(1, memoryview(w_c))
         buf.set_arg(2, memoryview(p_c))
+        buf.set_arg(3, memoryview(theta))
         buf.set_res(0, memoryview(res.reshape(-1)))
         evaluate()
         acc = np.ascontiguousarray(res[-1])
@@ -281,7 +336,8 @@ def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) ->
     block, tol = block.buffer(), (options.reltol, options.abstol)
     x = np.zeros((nx, t.size))
     acc = np.zeros(2 * nx + 1)
-    acc[nx : 2 * nx] = np.asarray(f(acc[:nx], exc(np.zeros(1))[0])).ravel()
+    theta = np.ascontiguousarray(model_values(part, ns, engine is not None))
+    acc[nx : 2 * nx] = np.asarray(f(acc[:nx], exc(np.zeros(1))[0], theta)).ravel()
     count, stats = [6], {"substeps": 0, "repeated": 0, "worst": 0.0, "top": 1}
     pos, level, span = 0, base, _SPAN
     while pos < n:
@@ -290,7 +346,7 @@ def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) ->
         h = dt / k
         start = (pos * k + np.arange((hi - pos) * k)) * h
         stages = exc(start[:, None] + np.asarray(_C)[None, :] * h)
-        out = _run_block(block, acc, start, h, stages, tol, count)
+        out = _run_block(block, acc, start, h, stages, tol, theta, count)
         est = np.nan_to_num(out[:, -1], nan=np.inf).reshape(hi - pos, k).max(axis=1)
         bad = np.flatnonzero(~(est <= 1.0))
         good = hi - pos if bad.size == 0 else int(bad[0])
