@@ -163,3 +163,32 @@ def test_designs_of_one_structure_share_one_compiled_block(parts, monkeypatch):
         ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
         assert _rel_rms(fast, ref, ["a_engine", "f_mount"]) < 1e-6
     assert len(explicit._BUILT) == 1
+
+
+def test_full_vehicle_designs_share_one_factored_block_and_match_cvodes(monkeypatch):
+    # the powertrain's accelerations are the factored dense rows of the right-hand side
+    from mountctl.powertrain import yim2002_powertrain
+
+    pt = yim2002_powertrain("hydraulic")
+    heavy = dataclasses.replace(pt, mass=1.25 * pt.mass)
+    params = vehicle.default_full_vehicle()
+    t = np.arange(0.0, 0.25, 1e-3)
+    z = road.road_inputs(
+        road.paper_rough_road(60.0), t + 0.5, road.PAPER_SPEED, wheelbase=params.wheelbase,
+        right=road.paper_rough_road(60.0, seed=2003),
+    )  # fmt: skip
+    drive = vehicle.EngineDrive(mountctl.presets.yim2002_engine(), 1500.0)
+    monkeypatch.setattr(explicit, "_BUILT", {})
+    names = ["a_engine", "a_body", "a_body_mount_engine", "a_body_mount_rear"]
+    runs = []
+    for p in (pt, heavy):
+        sys = vehicle.full_vehicle(params, p, track="open")
+        kw = {"mounts": {m.name: m.stiffness for m in p.mounts}, "road": z, "engine": drive}
+        fast = vehicle.simulate_nonlinear(sys, t, **kw, options=DOPRI)
+        ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+        assert _rel_rms(fast, ref, names) < 1e-6
+        for n in names:
+            assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
+        runs.append(fast)
+    assert len(explicit._BUILT) == 1
+    assert abs(runs[1].rms("a_engine") / runs[0].rms("a_engine") - 1) > 1e-3  # its own answer

@@ -19,16 +19,17 @@ intervals take one step: six right-hand sides per output point.
 
 The excitation is known at every stage time before the run: the sampled inputs through the
 same not-a-knot cubic spline the implicit solver uses, the engine force from the crank angle
-in closed form. A block of 1000 substeps (the step, the error test and the first-same-as-last
-stage) is one CasADi function generated to C and compiled once per model structure (cached on
-disk by :func:`mountctl.nonlinear.kernels.compile_function`; the CasADi virtual machine without
-a C compiler), called through CasADi's buffer interface on NumPy memory.
+in closed form. A block of :data:`BLOCK` substeps (the step, the error test and the
+first-same-as-last stage) is one CasADi function generated to C and compiled once per model
+structure (cached on disk by :func:`mountctl.nonlinear.kernels.compile_function`; the CasADi
+virtual machine without a C compiler), called through CasADi's buffer interface on NumPy
+memory. Its right-hand side is :func:`mountctl.vehicle.compiled_rhs.rhs_function`: the model's
+numbers are an input, so other designs of the structure reuse the block.
 """
 
 from __future__ import annotations
 
 import math
-import os
 import threading
 from dataclasses import dataclass
 
@@ -37,9 +38,9 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from ..nonlinear.kernels import compile_function
-from ..nonlinear.static_law import StaticLaw
+from .compiled_rhs import model_numbers, rhs_function
 
-__all__ = ["ExplicitRun", "integrate_explicit", "model_values"]
+__all__ = ["ExplicitRun", "integrate_explicit"]
 
 _A = (
     (),
@@ -94,95 +95,6 @@ class ExplicitRun:
     error_estimate: float
 
 
-def _tree_sum(terms: list):
-    """The sum of SX terms by pairs: short dependency chains for the compiled code."""
-    if not terms:
-        return ca.SX(0.0)
-    while len(terms) > 1:
-        pairs = [terms[i] + terms[i + 1] for i in range(0, len(terms) - 1, 2)]
-        terms = pairs + ([terms[-1]] if len(terms) % 2 else [])
-    return terms[0]
-
-
-def _matrices(part, n_sampled: int, has_engine: bool):
-    """(M_y, M_dx): y = M_y (x, s, F) and dx = M_dx (x, s, F, phi), the engine force's
-    columns zero without an engine (w always ends with the force)."""
-    nx, ny = part.a.shape[0], part.c_y.shape[0]
-    b_e = part.b_w[:, n_sampled:] if has_engine else np.zeros((nx, 1))
-    d_ne = part.d_yw[:, n_sampled:] if has_engine else np.zeros((ny, 1))
-    m_y = np.hstack([part.c_y, part.d_yw[:, :n_sampled], d_ne])
-    m_dx = np.hstack([part.a, part.b_w[:, :n_sampled], b_e, part.b_u])
-    return np.asarray(m_y, dtype=float), np.asarray(m_dx, dtype=float)
-
-
-def _law_structure(law):
-    """What of a channel law the compiled code fixes: a :class:`StaticLaw`'s structure (its
-    numbers are parameters), any other law itself."""
-    return ("static", law.structure) if isinstance(law, StaticLaw) else ("fixed", law)
-
-
-def model_values(part, n_sampled: int, has_engine: bool) -> np.ndarray:
-    """The numbers of a model that its compiled block takes as parameters.
-
-    The nonzeros of M_dx and M_y (row by row) and the parameters of the :class:`StaticLaw`
-    channel laws; the structure (which entries are nonzero, the laws' kinds) is the block's.
-
-    Parameters
-    ----------
-    part : LurePartition
-        The model's Lur'e partition, excitation ``(*sampled inputs, engine input)``.
-    n_sampled : int
-        Number of sampled inputs.
-    has_engine : bool
-        Whether the excitation ends with the engine force.
-
-    Returns
-    -------
-    ndarray
-        The parameter vector, SI units of each entry.
-    """
-    m_y, m_dx = _matrices(part, n_sampled, has_engine)
-    laws = [law.params for law in part.laws if isinstance(law, StaticLaw)]
-    return np.concatenate([m_dx[m_dx != 0], m_y[m_y != 0], *[np.asarray(p) for p in laws]])
-
-
-def _rhs(part, n_sampled: int, has_engine: bool) -> ca.Function:
-    """f(x, w, theta): the closed loop's right-hand side, w = (sampled inputs, engine force),
-    theta = :func:`model_values`."""
-    m_y, m_dx = _matrices(part, n_sampled, has_engine)
-    nx = part.a.shape[0]
-    n_theta = model_values(part, n_sampled, has_engine).size
-    x, w = ca.SX.sym("x", nx), ca.SX.sym("w", n_sampled + 1)
-    theta = ca.SX.sym("theta", n_theta)
-    offset = [0]
-
-    def matvec(m, v):
-        rows = []
-        for row in m != 0:
-            cols = np.flatnonzero(row)
-            k0 = offset[0]
-            offset[0] += cols.size
-            rows.append(_tree_sum([theta[k0 + i] * v[j] for i, j in enumerate(cols)]))
-        return rows
-
-    # (a 1 x 1 SX sliced [:0] is 1 x 0, not 0 x 1: the inputs one by one)
-    xs = [x[i] for i in range(nx)] + [w[i] for i in range(n_sampled + 1)]
-    n_dx = int(np.count_nonzero(m_dx))
-    offset[0] = n_dx
-    y = matvec(m_y, xs)
-    phi = []
-    for k, law in enumerate(part.laws):
-        if isinstance(law, StaticLaw):
-            p = [theta[offset[0] + i] for i in range(len(law.params))]
-            offset[0] += len(law.params)
-            phi.append(law.fn(law.kind, y[k], p))
-        else:
-            phi.append(law(y[k]))
-    offset[0] = 0
-    dx = matvec(m_dx, xs + phi)
-    return ca.Function("vehicle_rhs", [x, w, theta], [ca.vertcat(*dx)])
-
-
 def _block(f: ca.Function, nx: int, nw: int, n_theta: int):
     """The compiled block of :data:`BLOCK` substeps, acc = (x, f(x), local error estimate).
 
@@ -212,34 +124,14 @@ def _block(f: ca.Function, nx: int, nw: int, n_theta: int):
     return compile_function(block, "vehicle_dp5_block") or block
 
 
-def _key(part, n_sampled: int, has_engine: bool):
-    """The model's structure: the nonzero patterns, the laws' structures, the excitation's
-    layout and whether compiling is allowed; ``None`` for an unhashable law."""
-    m_y, m_dx = _matrices(part, n_sampled, has_engine)
-    key = (
-        m_dx.shape,
-        np.packbits(m_dx != 0).tobytes(),
-        m_y.shape,
-        np.packbits(m_y != 0).tobytes(),
-        tuple(_law_structure(law) for law in part.laws),
-        n_sampled,
-        os.environ.get("MOUNTCTL_NO_COMPILE", ""),
-    )
-    try:
-        hash(key)
-    except TypeError:
-        return None
-    return key
-
-
-def _functions(part, n_sampled: int, has_engine: bool):
-    """(f, block) of a model's structure, built once per structure under a lock: another
-    design of the same structure (other masses, stiffnesses, friction numbers) reuses them."""
-    key = _key(part, n_sampled, has_engine)
+def _functions(part, n_sampled: int, has_engine: bool, key):
+    """(f, block) of a model's structure ``key`` (:func:`model_numbers`), built once per
+    structure under a lock: another design of the same structure (other masses, stiffnesses,
+    friction numbers) reuses them."""
     with _LOCK:
         if key is not None and key in _BUILT:
             return _BUILT[key]
-        f = _rhs(part, n_sampled, has_engine)
+        f = rhs_function(part, n_sampled, has_engine)
         n_theta = int(f.size1_in(2))
         out = (f, _block(f, part.a.shape[0], n_sampled + 1, n_theta))
         if key is not None:
@@ -329,14 +221,15 @@ def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) ->
         stiff at this output interval, or diverges), naming the time.
     """
     nx, ns = part.a.shape[0], len(given)
-    f, block = _functions(part, ns, engine is not None)
+    key, theta = model_numbers(part, ns, engine is not None)
+    f, block = _functions(part, ns, engine is not None, key)
     dt, n = float(t[1] - t[0]), t.size - 1
     base = 0 if options.max_step is None else max(0, math.ceil(math.log2(dt / options.max_step)))
     exc = _Excitation(t, given, engine)
     block, tol = block.buffer(), (options.reltol, options.abstol)
     x = np.zeros((nx, t.size))
     acc = np.zeros(2 * nx + 1)
-    theta = np.ascontiguousarray(model_values(part, ns, engine is not None))
+    theta = np.ascontiguousarray(theta)
     acc[nx : 2 * nx] = np.asarray(f(acc[:nx], exc(np.zeros(1))[0], theta)).ravel()
     count, stats = [6], {"substeps": 0, "repeated": 0, "worst": 0.0, "top": 1}
     pos, level, span = 0, base, _SPAN
