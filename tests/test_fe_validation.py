@@ -193,3 +193,16 @@ def test_main_rubber_mesh_convergence_rate():
     # the graded default mesh is within 0.5 % of the extrapolated value
     default = solve(MainRubber(), mat, "vertical").storage_stiffness
     assert default == pytest.approx(extrapolated, rel=5e-3)
+
+
+@pytest.mark.parametrize("frequency", [None, 200.0])
+def test_the_stiffness_is_linear_in_the_shear_modulus_over_200_decades(frequency):
+    # the elastic problem scales with G at a fixed rho omega^2 / G: K(s G, s rho) = s K(G, rho)
+    geom = MainRubber()
+    base = solve(geom, rubber(rho=920.0), "vertical", mesh_size=4e-3, frequency=frequency)
+    for s in (1e-106, 1e-3, 1e94):
+        m = RubberMaterial(shear_modulus=s * G, poisson_ratio=0.5, density=s * 920.0,
+                           loss_factor=0.1)  # fmt: skip
+        r = solve(geom, m, "vertical", mesh_size=4e-3, frequency=frequency)
+        assert r.stiffness / s == pytest.approx(base.stiffness, rel=1e-10)
+        np.testing.assert_allclose(r.displacement, base.displacement, rtol=0, atol=1e-10)

@@ -37,6 +37,14 @@ def test_undamped_resonance_raises_not_nan(mount, rubber):
         mountctl.transmissibility(r0, 75.0, [f_n])
 
 
+def test_an_overflowing_frequency_is_named_as_such(mount):
+    # omega^2 M_e overflows: a floating-point limit, not a resonance of the mount
+    with pytest.raises(ValueError, match=r"1e\+300 Hz: the frequency is too high"):
+        mountctl.linear_dynamic_stiffness(mount, [10.0, 1e300])
+    k = mountctl.linear_dynamic_stiffness(mount, [1e150]).stiffness
+    assert np.all(np.isfinite(k))
+
+
 def test_parameter_consistency(mount):
     d = mountctl.presets.assumed_decoupler()
     with pytest.raises(ValueError, match="vapour_pressure"):

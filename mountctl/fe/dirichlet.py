@@ -23,20 +23,26 @@ class _Solver:
 
     def __init__(self, disc: Discretization, material, frequency, fixed):
         self.disc = disc
-        self.scale = 1.0
-        G, kappa = material.shear_modulus, material.bulk_modulus
+        # the operator in units of its own size, A_phys = scale A: the shear modulus, plus the
+        # inertia term over the unit-modulus stiffness with a frequency, so that a very soft
+        # or very stiff rubber solves as well as any (the problem is linear in G and rho w^2)
+        g_ref = material.shear_modulus
+        G, kappa = 1.0, material.bulk_modulus / g_ref
         if frequency is None:
-            self.scale = complex(1.0, material.loss_factor)
+            self.scale = complex(g_ref, g_ref * material.loss_factor)
             w2rho = 0.0
         else:
-            G, kappa = material.complex_shear_modulus, material.complex_bulk_modulus
             w2rho = (2 * math.pi * frequency) * (2 * math.pi * frequency) * material.density
             if not math.isfinite(w2rho):
                 raise ValueError(
                     f"frequency = {frequency!r} Hz: the inertia term (2 pi f)^2 rho overflows"
                 )
-            if math.isinf(abs(kappa)):
-                kappa = math.inf
+            ell2 = float(disc.mass.diagonal().sum()) / float(disc.stiffness.diagonal().sum())
+            g_ref = g_ref + w2rho * ell2
+            self.scale = g_ref
+            G, kappa = material.complex_shear_modulus / g_ref, material.complex_bulk_modulus
+            kappa = math.inf if math.isinf(abs(kappa)) else kappa / g_ref
+            w2rho = w2rho / g_ref
         self.A = disc.operator(G, kappa, w2rho)
         n = self.A.shape[0]
         self.fixed = np.unique(fixed)

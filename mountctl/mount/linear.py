@@ -89,12 +89,18 @@ def linear_two_port_omega(
         return km, zero, zero
     c = track_damping(mount, track)
     kb = rubber_stiffness(mount.k_bulge, mount.eta_bulge, omega, rubber, reference_frequency)
+    dec = mount.decoupler
+    with np.errstate(over="ignore"):
+        inertia = omega**2 * max(mount.equivalent_fluid_mass, dec.mass if dec else 0.0)
+    _check_finite(
+        inertia + km + kb, omega, "the frequency is too high: omega^2 times the fluid's mass "
+        "overflows floating point"
+    )  # fmt: skip
     if mount.track_flow == "unsteady":
         # exact with the exact rubber; a causal rubber gives the blocks' K* (the fit)
         zf = chamber_impedance(mount, omega, fit=rubber != "hysteretic") + 1j * omega * c
     else:
         zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
-    dec = mount.decoupler
     with np.errstate(divide="ignore", invalid="ignore"):
         plate = 1.0
         if dec is not None:
