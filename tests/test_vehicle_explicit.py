@@ -192,3 +192,24 @@ def test_full_vehicle_designs_share_one_factored_block_and_match_cvodes(monkeypa
         runs.append(fast)
     assert len(explicit._BUILT) == 1
     assert abs(runs[1].rms("a_engine") / runs[0].rms("a_engine") - 1) > 1e-3  # its own answer
+
+
+def test_the_least_recently_used_block_is_dropped(parts, monkeypatch):
+    qc, mount, engine = parts
+    sys = vehicle.quarter_car(**qc, engine=engine, mount=mount, track="open")
+    t = np.arange(0.0, 0.1, 1e-3)
+    kw = {"road": _rough(t + 0.3), "options": DOPRI}
+    drive = vehicle.EngineDrive(engine, 2100.0)
+    laminar = dataclasses.replace(mount, friction="laminar")  # another law: another structure
+    monkeypatch.setattr(explicit, "_BUILT", {})
+    monkeypatch.setattr(explicit, "MAX_BUILT", 2)
+    first = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)["a_engine"]
+    vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount)  # no engine: another structure
+    with_engine, without = list(explicit._BUILT)
+    vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)  # now the newest
+    assert list(explicit._BUILT) == [without, with_engine]
+    vehicle.simulate_nonlinear(sys, t, **kw, mounts=laminar)
+    assert len(explicit._BUILT) == 2 and without not in explicit._BUILT
+    assert with_engine in explicit._BUILT
+    again = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)["a_engine"]
+    np.testing.assert_array_equal(again, first)

@@ -63,7 +63,10 @@ _SPAN, _RETRY_SPAN = 2048, 16  # output intervals per run at the base level; aft
 MAX_LEVEL = 12
 """Largest refinement: an output interval is divided into at most 2^12 substeps."""
 
-_BUILT: dict = {}
+MAX_BUILT = 32
+"""Compiled blocks kept in a process, the least recently used dropped first."""
+
+_BUILT: dict = {}  # structure -> (f, block), in order of use
 _LOCK = threading.Lock()
 
 
@@ -130,12 +133,15 @@ def _functions(part, n_sampled: int, has_engine: bool, key):
     friction numbers) reuses them."""
     with _LOCK:
         if key is not None and key in _BUILT:
+            _BUILT[key] = _BUILT.pop(key)  # the most recently used last
             return _BUILT[key]
         f = rhs_function(part, n_sampled, has_engine)
         n_theta = int(f.size1_in(2))
         out = (f, _block(f, part.a.shape[0], n_sampled + 1, n_theta))
         if key is not None:
             _BUILT[key] = out
+            while len(_BUILT) > MAX_BUILT:
+                del _BUILT[next(iter(_BUILT))]
         return out
 
 
