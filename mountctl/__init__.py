@@ -37,9 +37,8 @@ solver or plot needs them.
 True
 """
 
-import importlib as _importlib
-
 from . import _compat as _compat
+from . import _lazy
 from ._version import __version__ as __version__
 
 # public name -> the module it lives in (imported when the name is first read)
@@ -140,19 +139,7 @@ __all__ = sorted([*_LAZY, *_MODULES, "__version__", "channels", "harmonic_balanc
 
 def __getattr__(name):
     """Import a public name, a public module or a subpackage on first use (PEP 562)."""
-    if name in _LAZY:
-        value = getattr(_importlib.import_module(_LAZY[name]), name)
-    elif name in _MODULES:
-        value = _importlib.import_module(_MODULES[name])
-    elif not name.startswith("_"):
-        try:
-            value = _importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
-                raise
-            raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = _lazy.attribute(__name__, name, _LAZY, _MODULES)
     globals()[name] = value
     return value
 

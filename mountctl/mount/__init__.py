@@ -23,7 +23,7 @@ the transfer functions need.
 (True, 'churchill')
 """
 
-import importlib as _importlib
+from .. import _lazy
 
 # public name -> the submodule it lives in (imported when the name is first read)
 _LAZY = {
@@ -101,17 +101,7 @@ __all__ = [
 
 def __getattr__(name):
     """Import a public name or a submodule on first use (PEP 562)."""
-    if name in _LAZY:
-        value = getattr(_importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
-    elif not name.startswith("_"):
-        try:
-            value = _importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
-                raise
-            raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = _lazy.attribute(__name__, name, {k: f"{__name__}.{v}" for k, v in _LAZY.items()})
     globals()[name] = value
     return value
 
