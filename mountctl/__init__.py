@@ -74,6 +74,7 @@ _LAZY = {
     "transmissibility_tf": "mountctl.mount.transfer",
     "sweep": "mountctl.identify",
     "CavitationWarning": "mountctl.warnings",
+    "ConvergenceError": "mountctl.errors",
 }
 # public modules: the subpackages, and two laws that kept their flat-layout name
 _MODULES = {

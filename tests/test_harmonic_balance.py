@@ -229,9 +229,10 @@ def test_paper_headline_near_300_rpm(mount, rubber, engine):
 
 def test_non_convergence_raises_with_context(mount, monkeypatch):
     with pytest.raises(
-        ValueError, match=r"did not converge at 10 Hz, amplitude 0.002 m .*residual"
-    ):
+        mountctl.ConvergenceError, match=r"did not converge at 10 Hz, amplitude 0.002 m .*residual"
+    ) as err:
         nonlinear_dynamic_stiffness(mount, [10.0], [2e-3], 1, HBOptions(max_iter=1, tol=1e-14))
+    assert isinstance(err.value, RuntimeError) and isinstance(err.value, ValueError)
     # the batched AFT Newton: a point whose residual stays large, even after continuation
     from mountctl.nonlinear import batched
 

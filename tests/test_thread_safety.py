@@ -122,7 +122,7 @@ def test_a_process_pool_gives_the_serial_numbers(run):
 def test_a_failing_casadi_rootfinder_is_one_error_naming_the_point_and_prints_nothing(run):
     out, stderr = run
     assert out["quiet_failure"].startswith(
-        "ValueError: harmonic balance did not converge at 10 Hz"
+        "ConvergenceError: harmonic balance did not converge at 10 Hz"
     )
     assert "amplitude 1e+100 m" in out["quiet_failure"]
     assert stderr == ""  # no CasADi warning on the process's stderr (nor any other)

@@ -75,6 +75,37 @@ def test_a_coarse_output_grid_is_subdivided(parts):
         assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
 
 
+def test_an_unstable_first_step_on_a_very_coarse_grid_is_refined_not_a_crash(parts):
+    # 80 ms output interval: the first try diverges (its error estimate near the largest float);
+    # the refinement grows by at most 16 per retry and finds the stable substep
+    qc, mount, engine = parts
+    sys = vehicle.quarter_car(**qc, engine=engine, mount=mount, track="open")
+    t = np.arange(0.0, 3.0, 0.08)
+    kw = {"mounts": mount, "engine": vehicle.EngineDrive(engine, 400.0)}
+    fast = vehicle.simulate_nonlinear(sys, t, **kw, options=DOPRI)
+    ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+    assert 64 < fast.options["max_substeps"] <= 1024
+    assert _rel_rms(fast, ref, ["a_engine", "f_mount"]) < 1e-6
+    auto = vehicle.simulate_nonlinear(sys, t, **kw)  # beyond 64 substeps: CVODES
+    assert auto.options["solver"] == "casadi cvodes" and "64 substeps" in auto.options["explicit"]
+
+
+def test_a_max_step_beyond_the_substep_limit(parts):
+    _, mount, engine = parts
+    sys = vehicle.engine_on_mount(engine, mount, track="open")
+    t = np.arange(0.0, 0.005, 1e-3)
+    kw = {"mounts": mount, "engine": vehicle.EngineDrive(engine, 1500.0)}
+    tiny = vehicle.SimulationOptions(integrator="dopri5", max_step=1e-7)
+    with pytest.raises(RuntimeError, match=r"max_step = 1e-07 s asks for 16384 substeps"):
+        vehicle.simulate_nonlinear(sys, t, **kw, options=tiny)
+    auto = vehicle.simulate_nonlinear(
+        sys, t, **kw, options=dataclasses.replace(tiny, integrator="auto")
+    )
+    assert auto.options["solver"] == "casadi cvodes" and "max_step" in auto.options["explicit"]
+    with pytest.raises(ValueError, match="max_num_steps must be a whole number"):
+        vehicle.SimulationOptions(max_num_steps=2.5)
+
+
 def test_a_system_without_channels(parts):
     # the rubber-mounted quarter car: no channel laws, the linear part alone
     qc, _, engine = parts
@@ -213,3 +244,39 @@ def test_the_least_recently_used_block_is_dropped(parts, monkeypatch):
     assert with_engine in explicit._BUILT
     again = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)["a_engine"]
     np.testing.assert_array_equal(again, first)
+
+
+def test_implicit_runs_of_two_designs_in_threads_give_the_serial_numbers(parts):
+    # each CVODES run generates its model's C code: the generation is private to the call
+    qc, mount, engine = parts
+    t = np.arange(0.0, 0.05, 1e-3)
+    drive = vehicle.EngineDrive(engine, 1800.0)
+    designs = [mount, dataclasses.replace(mount, track_length=1.3 * mount.track_length)]
+    systems = [vehicle.quarter_car(**qc, engine=engine, mount=m, track="open") for m in designs]
+    opts = vehicle.SimulationOptions(integrator="cvodes")
+
+    def run(i):
+        kw = {"mounts": designs[i], "engine": drive, "options": opts}
+        return vehicle.simulate_nonlinear(systems[i], t, **kw)["a_engine"]
+
+    serial = [run(0), run(1)]
+    assert not np.array_equal(serial[0], serial[1])
+    for _ in range(3):
+        out, errors = [None, None], []
+        barrier = threading.Barrier(2)
+
+        def work(i, out=out, errors=errors, barrier=barrier):
+            barrier.wait()
+            try:
+                out[i] = run(i)
+            except Exception as exc:  # any: the assertion names it
+                errors.append(f"{type(exc).__name__}: {exc}")
+
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+        assert not errors, errors
+        for i in range(2):
+            np.testing.assert_array_equal(out[i], serial[i])

@@ -250,3 +250,20 @@ def test_compiled_rhs_equals_the_virtual_machine(qc_kw, mount, engine, monkeypat
     kw["options"] = opts
     lu = vehicle.simulate_nonlinear(sys, t, **kw)
     assert lu.rms("a_engine") == pytest.approx(ref.rms("a_engine"), rel=1e-5)
+
+
+def test_a_short_grid_with_a_sampled_road_and_a_closed_track(qc_kw, mount, engine):
+    sys = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="open")
+    t = np.linspace(0.0, 0.01, 3)
+    z = _rough(t + 0.8)
+    cvodes = vehicle.SimulationOptions(integrator="cvodes")
+    with pytest.raises(ValueError, match=r"need at least 4 time points .* got 3"):
+        vehicle.simulate_nonlinear(sys, t, mounts=mount, road=z, options=cvodes)
+    # the explicit scheme's not-a-knot spline of 3 points is the parabola through them
+    res = vehicle.simulate_nonlinear(sys, t, mounts=mount, road=z)
+    assert res.options["solver"].startswith("dopri5") and np.all(np.isfinite(res["a_engine"]))
+    # one hydraulic parameter set for a system whose track is closed: named, not ignored
+    closed = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="paper")
+    t = np.arange(0.0, 0.05, 1e-3)
+    with pytest.raises(ValueError, match=r"no open mount channel .* track='open'"):
+        vehicle.simulate_nonlinear(closed, t, mounts=mount, road=_rough(t))

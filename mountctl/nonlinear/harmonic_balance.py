@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._validate import frequency_grid, harmonics_count
+from ..errors import ConvergenceError
 from .aft import _law_harmonics, _solve_aft
 from .describing import _solve_one_term
 from .lure import LurePlant
@@ -178,9 +179,9 @@ def solve_periodic(
 
     Raises
     ------
-    ValueError
-        If a point does not converge: the message names the frequency, the amplitude label and
-        the residual.
+    ConvergenceError
+        If a point does not converge (a RuntimeError, and a ValueError as before): the message
+        names the frequency, the amplitude label and the residual.
 
     Examples
     --------
@@ -276,7 +277,7 @@ def _check_converged(resid, opts, f, h, labels, describe):
             where = f"{float(f[jf]):g} Hz"
             if labels is not None:
                 where += f", amplitude {float(np.asarray(labels)[ia]):g} m"
-        raise ValueError(
+        raise ConvergenceError(
             f"harmonic balance did not converge at {where} (harmonics={h}): "
             f"relative residual {resid[ia, jf]:.3g}"
         )

@@ -93,16 +93,12 @@ def compile_function(fn, name: str, extra=()):
     if cc is None:
         return None
     with tempfile.TemporaryDirectory(prefix="mountctl-gen-") as tmp:
-        cwd = os.getcwd()
-        try:
-            os.chdir(tmp)
-            gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
-            gen.add(fn)
-            for f in extra:
-                gen.add(f)
-            gen.generate()
-        finally:
-            os.chdir(cwd)
+        # generated into the private directory by prefix (no chdir: threads share the cwd)
+        gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+        gen.add(fn)
+        for f in extra:
+            gen.add(f)
+        gen.generate(tmp + os.sep)
         with open(os.path.join(tmp, f"{name}.c"), encoding="utf-8") as fh:
             src = fh.read()
         key = hashlib.sha256(

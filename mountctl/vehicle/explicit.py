@@ -231,6 +231,12 @@ def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) ->
     f, block = _functions(part, ns, engine is not None, key)
     dt, n = float(t[1] - t[0]), t.size - 1
     base = 0 if options.max_step is None else max(0, math.ceil(math.log2(dt / options.max_step)))
+    cap = min(int(max_substeps), 2**MAX_LEVEL)
+    if 2**base > cap:
+        raise RuntimeError(
+            f"max_step = {options.max_step:g} s asks for {2**base} substeps per output interval "
+            f"of {dt:g} s, more than the explicit scheme's {cap}"
+        )
     exc = _Excitation(t, given, engine)
     block, tol = block.buffer(), (options.reltol, options.abstol)
     x = np.zeros((nx, t.size))
@@ -263,11 +269,13 @@ def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) ->
             span = min(2 * span, _SPAN)
             continue
         e = float(est[good])
-        level += int(np.ceil(np.log2(max(2.0 * e, 2.0) ** 0.2))) if np.isfinite(e) else 2
+        # e > 1 fails; the step that passes is (2 e)^(1/5) smaller, at most 16 times per retry
+        # (a huge estimate is an unstable step, not the asymptotic error; non-finite: 4 times)
+        level += min(4, max(1, math.ceil(0.2 * (1.0 + math.log2(e))))) if math.isfinite(e) else 2
         span, stats["repeated"] = _RETRY_SPAN, stats["repeated"] + 1
-        if 2**level > max_substeps or level > MAX_LEVEL:
+        if 2**level > cap:
             raise RuntimeError(
-                f"the explicit integration needs more than {max_substeps} substeps in the output "
+                f"the explicit integration needs more than {cap} substeps in the output "
                 f"interval from t = {t[pos]:.6g} s (local error estimate {e:.3g} of the "
                 f"tolerances): the model is stiff at this output interval, or diverges"
             )

@@ -128,10 +128,18 @@ def implicit_states(system, part, t, given, engine, options):
 
     Raises
     ------
+    ValueError
+        With sampled inputs on fewer than 4 time points.
     RuntimeError
         When SUNDIALS fails, naming the system and the options.
     """
     plugin = _IMPLICIT.get(options.integrator, "cvodes")
+    if given and t.size < 4:
+        raise ValueError(
+            f"the sampled inputs {sorted(given)} need at least 4 time points for the implicit "
+            f"integrator {plugin!r} (its cubic B-spline), got {t.size}; integrator='dopri5' "
+            f"takes 2 or more"
+        )
     integ = _casadi_integrator(part, t, given, engine, plugin, options)
     nx = part.a.shape[0]
     x0 = np.zeros(nx) if engine is None else np.concatenate([np.zeros(nx), [0.0, engine.omega0]])

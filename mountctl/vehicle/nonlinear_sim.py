@@ -54,7 +54,13 @@ def _mount_map(system, mounts) -> dict:
     if mounts is None:
         return dict((getattr(system, "params", None) or {}).get("mounts", {}))
     if isinstance(mounts, HydraulicMount | RubberMount):
-        return dict.fromkeys(open_mount_names(system), mounts)
+        names = open_mount_names(system)
+        if not names and isinstance(mounts, HydraulicMount):
+            raise ValueError(
+                f"system {system.name!r} has no open mount channel for the hydraulic mount's "
+                f"nonlinear track law: build it with track='open'"
+            )
+        return dict.fromkeys(names, mounts)
     if not isinstance(mounts, Mapping):
         raise ValueError(
             f"mounts must map mount names to parameters (or be one parameter set), got {mounts!r}"
@@ -154,8 +160,9 @@ def simulate_nonlinear(
         quarter car and :func:`~mountctl.vehicle.engine_on_mount`,
         ``dict.fromkeys(mount_names(n), params)`` (``mount1 ...``) for the half car,
         ``{m.name: m.stiffness for m in powertrain.mounts}`` for the full vehicle. One
-        parameter set applies to every open mount of ``system``. ``None`` (default): the
-        system has no open channels.
+        parameter set applies to every open mount of ``system`` (a hydraulic one needs at
+        least one, else ``ValueError``). ``None`` (default): the mounts the builder recorded
+        (``system.params["mounts"]``), none if it recorded none.
     road : mapping of str to array, optional
         Road heights (m) at the ``time`` points by input name, e.g. from
         :func:`mountctl.road.road_inputs`.
@@ -213,7 +220,12 @@ def simulate_nonlinear(
                 error_estimate=run.error_estimate,
             )
     if x is None:
-        x, stats = implicit_states(system, part, t, given, engine, options)
+        try:
+            x, stats = implicit_states(system, part, t, given, engine, options)
+        except ValueError as exc:
+            if "explicit" not in details:
+                raise
+            raise ValueError(f"{exc} (the explicit scheme: {details['explicit']})") from exc
         details.update(stats)
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")

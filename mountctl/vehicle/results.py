@@ -83,11 +83,15 @@ class SimulationOptions:
         exact Jacobian, for stiff models. ``"auto"`` (default) runs ``"dopri5"`` and changes
         to ``"cvodes"`` where an output interval needs more than 64 substeps (a stiff model,
         e.g. a decoupler's cage, or a coarse output grid); the result's ``options["solver"]``
-        says which ran.
+        says which ran and ``options["explicit"]`` why. The tolerances bound each step's local
+        error: the explicit pair's accumulated error is typically below ``reltol``, CVODES's
+        (BDF, lower order) one to two orders above it, so tighten ``reltol`` where a run
+        that may change to CVODES must keep its accuracy.
     reltol, abstol : float
         Tolerances (abstol in the state units: m, m/s, N for the road states...).
     max_num_steps : int
-        Step limit between two output points.
+        Step limit between two output points (CVODES, IDAS); for ``"dopri5"`` the substep
+        limit of an output interval, at most 2^12.
     max_step : float or None
         Largest step, s; ``None`` takes the output interval, so that no sampled input
         (a short bump) is stepped over.
@@ -109,7 +113,8 @@ class SimulationOptions:
             raise ValueError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         positive("reltol", self.reltol)
         positive("abstol", self.abstol)
-        positive("max_num_steps", self.max_num_steps)
+        if positive("max_num_steps", self.max_num_steps) != int(self.max_num_steps):
+            raise ValueError(f"max_num_steps must be a whole number, got {self.max_num_steps!r}")
         if self.max_step is not None:
             positive("max_step", self.max_step)
 

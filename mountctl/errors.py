@@ -1,0 +1,19 @@
+"""Errors of the package's own.
+
+>>> from mountctl.errors import ConvergenceError
+>>> issubclass(ConvergenceError, RuntimeError), issubclass(ConvergenceError, ValueError)
+(True, True)
+"""
+
+from __future__ import annotations
+
+__all__ = ["ConvergenceError"]
+
+
+class ConvergenceError(RuntimeError, ValueError):
+    """A nonlinear solve that did not converge at a point it names (frequency, amplitude).
+
+    A :class:`RuntimeError` (the solver failed, not the input) and, for code written against
+    earlier versions, a :class:`ValueError`. Near a non-smooth law (a decoupler's cage) at many
+    harmonics, fewer harmonics or a finer frequency grid often converge where these did not.
+    """
