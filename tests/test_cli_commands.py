@@ -88,6 +88,19 @@ def test_engine_writes_csv_and_plot_and_names_the_cavitating_speeds(tmp_path, ca
     assert png.stat().st_size > 0
 
 
+def test_quiet_silences_the_notes_and_log_lines_not_the_results(tmp_path, capsys):
+    out = tmp_path / "k.csv"
+    argv = ["stiffness", MOUNT, "--amplitude", "2", "--freq", "5:20:4", "--csv", str(out)]
+    assert cli.main([*argv, "--quiet"]) == 0
+    assert capsys.readouterr().err == "" and any(r["cavitation"] == "1" for r in _rows(out))
+    out = tmp_path / "e.csv"
+    argv = ["engine", MOUNT, ENGINE, "--rpm", "300:500:5", "--csv", str(out), "--quiet"]
+    assert cli.main(argv) == 0
+    assert capsys.readouterr().err == "" and len(_rows(out)) == 5
+    assert cli.main(["stiffness", "missing.toml", "--quiet"]) == 1  # errors still print
+    assert "missing.toml" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("command", ["stiffness", "engine"])
 def test_help_shows_examples(command, capsys):
     with pytest.raises(SystemExit) as exc:
@@ -103,6 +116,8 @@ def test_help_shows_examples(command, capsys):
         (["stiffness", ENGINE], "not a mount"),
         (["engine", MOUNT, MOUNT], "not an engine"),
         (["stiffness", "no-such-file.toml"], "no-such-file.toml"),
+        (["stiffness", MOUNT, "--amplitude", "1", "-2"], "--amplitude -2 mm"),
+        (["stiffness", MOUNT, "--amplitude", "1", "--freq", "0:10:3"], "freq[0] = 0 Hz"),
     ],
 )
 def test_bad_files_give_one_line_errors(argv, message, capsys):

@@ -29,7 +29,8 @@ EPILOG = """examples:
 
 CSV columns (--unit mm): rpm, frequency_hz (the excitation), displacement_mm,
 transmitted_force_n, chamber_pressure_kpa (first-harmonic amplitude) and, for a hydraulic
-mount, min_pressure_kpa (absolute) and cavitation (true below the vapour pressure).
+mount, min_pressure_kpa (absolute; below the vapour pressure, even below zero, where the model
+flags cavitation) and cavitation (1 below the vapour pressure).
 """
 
 
@@ -69,6 +70,9 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--csv", metavar="PATH", help="write the tidy CSV here")
     parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
+    parser.add_argument(
+        "--quiet", action="store_true", help="no notes or log lines (errors still print)"
+    )
 
 
 def run(args) -> int:
@@ -77,7 +81,8 @@ def run(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        ``mount``, ``engine``, ``rpm``, ``harmonics``, ``force``, ``unit``, ``csv``, ``plot``.
+        ``mount``, ``engine``, ``rpm``, ``harmonics``, ``force``, ``unit``, ``csv``, ``plot``,
+        ``quiet``.
 
     Returns
     -------
@@ -99,7 +104,9 @@ def run(args) -> int:
     except (ValueError, OSError) as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
-    report_cavitation(res.cavitation, [f"{r:g} rpm" for r in res.rpm], cavitation_model(res.mount))
+    if not args.quiet:
+        labels = [f"{r:g} rpm" for r in res.rpm]
+        report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
             write_csv(args.csv, *_table(res, scale, length))
@@ -109,7 +116,8 @@ def run(args) -> int:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
     for path in filter(None, (args.csv, args.plot)):
-        print(f"mountctl: wrote {path}", file=sys.stderr)
+        if not args.quiet:
+            print(f"mountctl: wrote {path}", file=sys.stderr)
     return 0
 
 

@@ -29,8 +29,11 @@ EPILOG = """examples:
   mountctl stiffness analyses/data/yim2002_rubber_mount.toml --csv rubber.csv
 
 CSV columns (--unit mm): freq_hz, amplitude_mm, stiffness_n_per_mm, loss_angle_deg and, for a
-hydraulic mount driven at an amplitude, min_pressure_kpa (absolute) and cavitation (true where
-the chamber falls below the vapour pressure).
+hydraulic mount driven at an amplitude, pressure_kpa (the chamber pressure's first-harmonic
+amplitude), min_pressure_kpa (absolute; below the vapour pressure, even below zero, where the
+model flags cavitation) and cavitation (1 where the chamber falls below the vapour pressure;
+with cavitation = "model" in the TOML, where the vapour floor acts, and then also
+min_linear_pressure_kpa, the minimum without the floor).
 """
 
 
@@ -70,6 +73,9 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--csv", metavar="PATH", help="write the tidy CSV here")
     parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
+    parser.add_argument(
+        "--quiet", action="store_true", help="no notes or log lines (errors still print)"
+    )
 
 
 def run(args) -> int:
@@ -78,7 +84,7 @@ def run(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        ``mount``, ``amplitude``, ``unit``, ``freq``, ``harmonics``, ``csv``, ``plot``.
+        ``mount``, ``amplitude``, ``unit``, ``freq``, ``harmonics``, ``csv``, ``plot``, ``quiet``.
 
     Returns
     -------
@@ -90,6 +96,9 @@ def run(args) -> int:
         mount = mountctl.load_toml(args.mount)
         if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
             raise ValueError(f"{args.mount}: holds a {type(mount).__name__}, not a mount")
+        for a in args.amplitude or ():
+            if not (np.isfinite(a) and a >= 0):
+                raise ValueError(f"--amplitude {a:g} {length}: amplitudes must be >= 0 {length}")
         amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
         with cavitation_expected():  # the command reports cavitating points itself
             res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
@@ -98,7 +107,8 @@ def run(args) -> int:
         return 1
     header, rows = _table(res, scale, length, stiff)
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
-    report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
+    if not args.quiet:
+        report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
             write_csv(args.csv, header, rows)
@@ -108,7 +118,8 @@ def run(args) -> int:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
     for path in filter(None, (args.csv, args.plot)):
-        print(f"mountctl: wrote {path}", file=sys.stderr)
+        if not args.quiet:
+            print(f"mountctl: wrote {path}", file=sys.stderr)
     return 0
 
 

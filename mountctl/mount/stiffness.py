@@ -46,7 +46,8 @@ def dynamic_stiffness(
     ----------
     mount : RubberMount or HydraulicMount
     freq : array_like
-        Frequencies, Hz (finite, non-negative, non-empty).
+        Frequencies, Hz (finite, non-empty; > 0 with an amplitude, >= 0 for the linear
+        answer).
     amplitude : float, array_like or None
         Input amplitudes X, m (> 0). ``None`` gives the linear answer: the exact hysteretic
         rubber and the small-amplitude limit of the track loss law (laminar Poiseuille
@@ -201,7 +202,11 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
     f = frequency_grid(freq)
     a = amplitude_grid(amplitude)
     if np.any(f <= 0):
-        raise ValueError(f"freq must be positive, got {float(f[f <= 0][0]):g} Hz")
+        i = int(np.flatnonzero(f <= 0)[0])
+        raise ValueError(
+            f"freq[{i}] = {float(f[i]):g} Hz: the harmonic balance needs frequencies > 0 "
+            f"(0 Hz, the static stiffness, is the linear answer: amplitude=None)"
+        )
     h = harmonics_count(harmonics)
     plant = mount_plant(mount)
     forcing = np.zeros((a.size, f.size, 2), complex)
