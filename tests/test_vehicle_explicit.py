@@ -2,6 +2,7 @@
 at tight tolerances, python-control's linear simulation, and its own error test."""
 
 import dataclasses
+import math
 import threading
 
 import numpy as np
@@ -86,8 +87,9 @@ def test_an_unstable_first_step_on_a_very_coarse_grid_is_refined_not_a_crash(par
     ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
     assert 64 < fast.options["max_substeps"] <= 1024
     assert _rel_rms(fast, ref, ["a_engine", "f_mount"]) < 1e-6
-    auto = vehicle.simulate_nonlinear(sys, t, **kw)  # beyond 64 substeps: CVODES
-    assert auto.options["solver"] == "casadi cvodes" and "64 substeps" in auto.options["explicit"]
+    # "auto" too: more than 64 substeps, but of more than 1/64 ms, are a coarse grid (not stiff)
+    auto = vehicle.simulate_nonlinear(sys, t, **kw)
+    np.testing.assert_array_equal(auto["a_engine"], fast["a_engine"])
 
 
 def test_a_max_step_beyond_the_substep_limit(parts):
@@ -133,6 +135,7 @@ def test_too_few_substeps_raise_or_change_to_cvodes(parts, monkeypatch):
     with pytest.raises(RuntimeError, match=r"more than 1 substeps .* from t = "):
         vehicle.simulate_nonlinear(sys, t, **kw, options=few)
     monkeypatch.setattr(nonlinear_sim, "AUTO_SUBSTEPS", 1)
+    monkeypatch.setattr(nonlinear_sim, "AUTO_MIN_STEP", math.inf)
     res = vehicle.simulate_nonlinear(sys, t, **kw)
     assert res.options["solver"] == "casadi cvodes"
     assert "substeps" in res.options["explicit"]

@@ -27,6 +27,7 @@ are both zero there.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import control as ct
@@ -45,8 +46,16 @@ from .results import SimulationOptions, TimeResponse, _time_response, cavitating
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
 
 AUTO_SUBSTEPS = 64
-"""Under ``integrator="auto"``, the most substeps of one output interval before the
-simulation changes from the explicit scheme to CVODES (BDF)."""
+"""Under ``integrator="auto"``, the substeps of one output interval that the explicit scheme
+may always take; beyond them (and below :data:`AUTO_MIN_STEP`) the simulation changes to
+CVODES (BDF)."""
+
+AUTO_MIN_STEP = 1e-3 / 64
+"""Under ``integrator="auto"``, the smallest substep (s) of the explicit scheme on an output
+interval of more than :data:`AUTO_SUBSTEPS` substeps: a model that needs smaller steps is stiff
+(a decoupler's cage) and goes to CVODES; a coarse output grid that only needs more substeps
+per interval stays explicit (cheaper there, and some 1000 times closer to the converged
+answer at the same tolerances)."""
 
 
 def _mount_map(system, mounts) -> dict:
@@ -203,7 +212,9 @@ def simulate_nonlinear(
     part = _partition(system, mounts, list(given), engine.input if engine else None)
     x, details = None, {}
     if options.integrator in ("auto", "dopri5"):
-        limit = AUTO_SUBSTEPS if options.integrator == "auto" else options.max_num_steps
+        limit = options.max_num_steps
+        if options.integrator == "auto":
+            limit = max(AUTO_SUBSTEPS, math.floor((t[1] - t[0]) / AUTO_MIN_STEP))
         try:
             run = integrate_explicit(part, t, given, engine, options, max_substeps=limit)
         except RuntimeError as exc:

@@ -81,8 +81,9 @@ class SimulationOptions:
         interval, every substep passing the local error test
         (:mod:`mountctl.vehicle.explicit`); ``"cvodes"``, ``"idas"``: SUNDIALS BDF with the
         exact Jacobian, for stiff models. ``"auto"`` (default) runs ``"dopri5"`` and changes
-        to ``"cvodes"`` where an output interval needs more than 64 substeps (a stiff model,
-        e.g. a decoupler's cage, or a coarse output grid); the result's ``options["solver"]``
+        to ``"cvodes"`` where an output interval needs more than 64 substeps of less than
+        1/64 ms each (a stiff model, e.g. a decoupler's cage; a coarse output grid stays
+        explicit); the result's ``options["solver"]``
         says which ran and ``options["explicit"]`` why. The tolerances bound each step's local
         error: the explicit pair's accumulated error is typically below ``reltol``, CVODES's
         (BDF, lower order) one to two orders above it, so tighten ``reltol`` where a run
