@@ -4,6 +4,7 @@ set of targets named."""
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import matplotlib
 
@@ -100,3 +101,24 @@ def test_tune_plot_and_spec_targets():
         target_from_dict({"kind": "nope"})
     with pytest.raises(ValueError, match="at least one target"):
         tune_mount(m, "track_length")
+
+
+def test_the_continuation_starts_at_the_initial_peak_outside_the_targets_check_band():
+    # a 30 Hz target checks [15, 60] Hz; the Table 3 mount's 1 mm peak (about 8 Hz) lies below
+    from mountctl.identify import tune
+
+    m = yim2002_mount()
+    target = LossPeakAt(30.0, 1e-3)
+    f0 = _peak(m, 1e-3, 1, lo=2.0, hi=20.0)
+    stages = tune._stages([target], m, 1, None, 0.75)
+    first = stages[0][0].freq
+    assert abs(first - f0) <= 0.76 and len(stages) == math.ceil((30.0 - f0) / 0.75)
+    assert stages[-1] == [target]
+
+
+@pytest.mark.slow
+def test_a_far_loss_peak_is_reached_through_the_stages():
+    m = yim2002_mount()
+    res = tune_mount(m, ["track_length", "track_area"], targets=[LossPeakAt(30.0, 1e-3)])
+    assert res.feasible, res.violated
+    assert abs(_peak(res.mount, 1e-3, 1, lo=25.0, hi=35.0) - 30.0) < 0.1

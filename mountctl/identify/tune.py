@@ -38,7 +38,7 @@ from .fit import _bounds
 from .model import FD_STEP, check_free, mount_at
 from .residuals import resolve_jacobian
 from .target_gradients import exact_constraints
-from .targets import LossPeakAt
+from .targets import LossPeakAt, _angles, _peak
 
 __all__ = ["TuneResult", "tune_mount"]
 
@@ -172,12 +172,28 @@ def _callbacks(ca, fun, jac, n, m, keep):
     return g
 
 
+def _peak_frequency(mount, target, harmonics, options):
+    """The loss peak's frequency (Hz) of ``mount`` at the target's amplitude, searched wide:
+    a log grid over 0.2 Hz .. max(4 f, 100 Hz), then an even grid around its maximum."""
+    f = np.geomspace(0.2, max(4.0 * target.freq, 100.0), 160)
+    ang = _angles(mount, f, target.amplitude, harmonics, options).loss_angle[0]
+    i = int(np.argmax(ang))
+    if i in (0, f.size - 1):
+        return float(f[i])  # beyond the search: the continuation starts from its edge
+    fine = np.linspace(f[i - 1], f[i + 1], 41)
+    ang = _angles(mount, fine, target.amplitude, harmonics, options).loss_angle[0]
+    return _peak(fine, ang)[0]
+
+
 def _stages(targets, initial, harmonics, options, step):
-    """Target sets of the continuation: intermediate loss peaks, then ``targets`` itself."""
+    """Target sets of the continuation: intermediate loss peaks, then ``targets`` itself.
+
+    The stages start at the initial design's own loss peak, found on a wide band (not the
+    target's check band, which need not hold it)."""
     peaks = [t for t in targets if isinstance(t, LossPeakAt)]
     if not peaks or not step:
         return [targets]
-    start = [t.check(initial, harmonics, options).value for t in peaks]
+    start = [_peak_frequency(initial, t, harmonics, options) for t in peaks]
     n = max(math.ceil(abs(t.freq - f0) / float(step)) for t, f0 in zip(peaks, start, strict=True))
     stages = []
     for k in range(1, n):
