@@ -64,11 +64,12 @@ class TuneResult:
     violated : tuple of str
         The checks' lines of the targets missed.
     converged : bool
-        Whether IPOPT reported success.
+        Whether IPOPT reported success in the last stage (the targets themselves; the
+        continuation's intermediate stages only lead there).
     status : str
-        IPOPT's return status.
+        IPOPT's return status of the last stage.
     iterations : int
-        IPOPT iterations.
+        IPOPT iterations, summed over the continuation's stages (each at most ``max_iter``).
     evaluations : int
         Target evaluations (each a set of harmonic balances, its exact gradient included),
         finite differences included.
