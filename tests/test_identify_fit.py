@@ -99,5 +99,6 @@ def test_fit_plot_draws_points_and_curves(truth):
     data = _table(truth, FREQ[::2], AMPS)
     fit = fit_mount(data, truth, ["k_rubber"], harmonics=H)
     axes = fit_plot(fit, points=20)
-    assert len(axes[0].lines) == 4 and axes[1].get_ylabel() == "loss angle (deg)"
+    curves = [ln for ln in axes[0].lines if ln.get_marker() != "x"]  # x: cavitating points
+    assert len(curves) == 4 and axes[1].get_ylabel() == "loss angle (deg)"
     plt.close("all")
