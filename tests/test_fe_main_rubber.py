@@ -137,3 +137,16 @@ def test_fit_recovers_default_from_perturbed_start():
     assert fit.parameters["core_radius"] == pytest.approx(9.684e-3, rel=0.03)
     assert fit.parameters["bond_angle"] == pytest.approx(math.radians(26.017), rel=0.03)
     assert fit.geometry.corner_angles == pytest.approx([90.0] * 4, abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("targets", "message"),
+    [
+        ((393.0, 110.0, 116.0, 1250.0), "vertical stiffness 393 N/m looks like N/mm"),
+        ((393e3, 110e3, 116e3, 1250.0), "piston area 1250 m\\^2 looks like mm\\^2"),
+        ((393e3, 110e3, -1.0, 1.25e-3), "four positive numbers"),
+    ],
+)
+def test_shape_fit_targets_in_the_papers_units_are_named(targets, message):
+    with pytest.raises(ValueError, match=message):
+        fe.fit_main_rubber(targets=targets)

@@ -116,6 +116,14 @@ def _material_and_targets(material, targets):
     t = np.asarray(targets, dtype=float)
     if t.shape != (4,) or not np.all(np.isfinite(t) & (t > 0)):
         raise ValueError(f"targets must be four positive numbers, got {targets!r}")
+    # an engine mount's main rubber: some 1e4..1e8 N/m, a piston of some 1e-5..1e-1 m^2
+    for name, value in zip(("vertical", "bulge", "horizontal"), t[:3], strict=True):
+        if value < 1e3:
+            raise ValueError(
+                f"targets: the {name} stiffness {value:g} N/m looks like N/mm (SI units: N/m)"
+            )
+    if t[3] > 0.1:
+        raise ValueError(f"targets: the piston area {t[3]:g} m^2 looks like mm^2 (SI units: m^2)")
     return material, t
 
 
