@@ -130,3 +130,35 @@ def test_sweep_on_dask_scheduler_threads(tmp_path):
 @pytest.mark.slow
 def test_sweep_on_dask_scheduler_processes(tmp_path):
     _dask_cli(tmp_path, processes=True)
+
+
+def test_sweep_refuses_the_journal_of_another_spec_and_resumes_its_own(tmp_path, capsys):
+    text = (DATA / "sweep_spec.toml").read_text(encoding="utf-8")
+    text = text.replace('initial = "yim2002_mount.toml"', f'initial = "{MOUNT.as_posix()}"')
+    first = tmp_path / "a.toml"
+    first.write_text(text, encoding="utf-8")
+    out = tmp_path / "s"
+    args = ["--out", str(out), "--chunk-size", "2", "--quiet"]
+    assert main(["sweep", str(first), *args, "--n", "4"]) == 0
+    journal = out / "journal.jsonl"
+    before = journal.read_text(encoding="utf-8")
+    table = (out / "sweep.csv").read_text(encoding="utf-8")
+    old_rows = _rows(out / "sweep.csv")
+    assert len(before.splitlines()) == 1 + 4  # the study's header, one row per design
+    # the same study at 2 mm instead of 1 mm: the 1 mm rows must not be reported for it
+    other = tmp_path / "b.toml"
+    other.write_text(text.replace("amplitude = 1e-3", "amplitude = 2e-3"), encoding="utf-8")
+    assert "amplitude = 2e-3" in other.read_text(encoding="utf-8")
+    capsys.readouterr()
+    assert main(["sweep", str(other), *args, "--n", "4"]) == 1
+    err = capsys.readouterr().err
+    assert "another study" in err and str(journal) in err and "amplitude=0.002" in err
+    assert journal.read_text(encoding="utf-8") == before
+    assert (out / "sweep.csv").read_text(encoding="utf-8") == table
+    # the same spec (another file, other comments, another n) resumes: 2 new rows only
+    same = tmp_path / "c.toml"
+    same.write_text(text.replace("# designs", "# more designs"), encoding="utf-8")
+    assert main(["sweep", str(same), *args, "--n", "6"]) == 0
+    lines = journal.read_text(encoding="utf-8").splitlines()
+    assert lines[: len(before.splitlines())] == before.splitlines() and len(lines) == 1 + 6
+    assert _rows(out / "sweep.csv")[:4] == old_rows

@@ -57,7 +57,7 @@ def test_resume_runs_only_the_missing_designs(tmp_path):
     designs = grid(None, {"x": (0.0, 7.0)}, 8)
     CALLS.clear()
     sweep(_counting, designs[:5], path=journal, chunk_size=2, progress=False)  # "interrupted"
-    assert len(journal.read_text().splitlines()) == 5
+    assert len(journal.read_text().splitlines()) == 1 + 5  # the study's header, the rows
     CALLS.clear()
     logged = []
     table = sweep(
@@ -65,7 +65,7 @@ def test_resume_runs_only_the_missing_designs(tmp_path):
     )
     assert sorted(CALLS) == [5.0, 6.0, 7.0] and logged[-1][:2] == (3, 3)
     np.testing.assert_array_equal(table["y"][[0, 1, 3, 7]], [0.0, 1.0, 9.0, 49.0])
-    rows = [json.loads(r) for r in journal.read_text().splitlines()]
+    rows = [json.loads(r) for r in journal.read_text().splitlines()[1:]]
     assert [r["index"] for r in rows].count(2) == 1
     assert next(r for r in rows if r["index"] == 2)["error"].startswith("ValueError")
     # a changed design at the same index is run again (its hash differs)

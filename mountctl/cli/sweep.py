@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
+import json
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -23,8 +25,9 @@ DESCRIPTION = (
     'method = "grid" or "lhs" over the [design] ranges, or "monte_carlo" over relative\n'
     "tolerances around the initial mount. Serial by default, --workers N on a process pool,\n"
     "--scheduler ADDRESS on a dask.distributed cluster. Writes into --out: sweep.csv (one row\n"
-    "per design), journal.jsonl (a sweep started again skips the finished rows) and\n"
-    "report.md. One log line per finished chunk on stderr.\n\n"
+    "per design), journal.jsonl (a sweep started again skips the finished rows; the journal\n"
+    "of a spec that differs in more than n is refused) and report.md. One log line per\n"
+    "finished chunk on stderr.\n\n"
     "examples:\n"
     "  mountctl sweep analyses/data/sweep_spec.toml --out spread --workers 2\n"
     "  mountctl sweep analyses/data/sweep_spec.toml --out spread --scheduler tcp://host:8786"
@@ -98,6 +101,7 @@ def run(args) -> int:
             path=out / "journal.jsonl",
             chunk_size=args.chunk_size,
             progress=progress,
+            study=_study(spec),
         )
     finally:
         close()
@@ -114,6 +118,16 @@ def run(args) -> int:
         print(f"mountctl: error: {failed} of {len(table)} designs failed", file=sys.stderr)
         return 1
     return 0
+
+
+def _study(spec) -> str:
+    """The spec's content as the journal's study: parsed (comments and layout do not count),
+    the initial mount by value (not by file name), and without ``[sweep] n`` (more designs
+    extend the same study)."""
+    data = tomllib.loads(Path(spec.source).read_text(encoding="utf-8"))
+    data["initial"] = repr(spec.initial)
+    data["sweep"] = {k: v for k, v in data.get("sweep", {}).items() if k != "n"}
+    return json.dumps(data, sort_keys=True, default=str)
 
 
 def _report(table, spec, wall) -> str:

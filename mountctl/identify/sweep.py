@@ -4,25 +4,32 @@ The designs are cut into chunks, one task each, so that the executor's per-task 
 (measured with an empty task before the sweep) stays below a tenth of the work (the first
 design is timed in this process). With ``path``, every finished chunk is appended to a
 JSON-lines journal, one row per design keyed by its index and a hash of the design; a sweep
-started again with the same ``path`` skips the rows already there. A design whose function
-raises becomes a row with the error message. Serial by default; a ``ProcessPoolExecutor``,
-or a dask.distributed ``Client``'s ``client.get_executor()``, run the same script on a laptop
-or a cluster (dask is imported only by whoever creates the client).
+started again with the same ``path`` skips the rows already there. The journal's first line
+records a fingerprint of the study (the function, and for a :func:`functools.partial` its
+arguments, plus an optional ``study`` text such as a spec's content): a journal of another
+study is refused rather than resumed with rows the new function did not compute. A design whose
+function raises becomes a row with the error message; a worker process that dies stops the
+sweep with a ``RuntimeError``, the finished rows kept in the journal. Serial by default; a
+``ProcessPoolExecutor``, or a dask.distributed ``Client``'s ``client.get_executor()``, run the
+same script on a laptop or a cluster (dask is imported only by whoever creates the client).
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import dataclasses
+import functools
 import hashlib
 import json
 import math
 import sys
 import time
+import types
 from pathlib import Path
 
 from .table import SweepTable, design_inputs
 
-__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "sweep"]
+__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "study_fingerprint", "sweep"]
 
 MIN_TASK_SECONDS = 0.1
 """Work per task aimed at when the designs allow at least eight chunks, s: the round trip of
@@ -35,6 +42,86 @@ OVERHEAD_SHARE = 0.1
 def design_key(design) -> str:
     """A stable 16-hex-digit hash of a design (its repr)."""
     return hashlib.sha256(repr(design).encode()).hexdigest()[:16]
+
+
+def _name(obj) -> str:
+    return f"{getattr(obj, '__module__', None)}.{getattr(obj, '__qualname__', type(obj).__name__)}"
+
+
+def _canonical(obj, depth: int = 0):
+    """A deterministic, repr-able stand-in for ``obj``: no memory addresses, sorted mappings."""
+    if depth > 8:
+        return _name(type(obj))
+    d = depth + 1
+    if obj is None or isinstance(obj, str | bytes | bool | int | float | complex):
+        return repr(obj)
+    if isinstance(obj, functools.partial):
+        kw = sorted((str(k), _canonical(v, d)) for k, v in obj.keywords.items())
+        return ("partial", _canonical(obj.func, d), [_canonical(a, d) for a in obj.args], kw)
+    if isinstance(obj, types.MethodType):
+        return ("method", _canonical(obj.__self__, d), _name(obj.__func__))
+    if isinstance(obj, types.ModuleType):
+        return ("module", obj.__name__)
+    if isinstance(obj, type | types.FunctionType | types.BuiltinFunctionType):
+        return _name(obj)
+    if isinstance(obj, dict):
+        return ("dict", sorted((repr(_canonical(k, d)), _canonical(v, d)) for k, v in obj.items()))
+    if isinstance(obj, list | tuple):
+        return (type(obj).__name__, [_canonical(v, d) for v in obj])
+    if isinstance(obj, set | frozenset):
+        return ("set", sorted(repr(_canonical(v, d)) for v in obj))
+    if hasattr(obj, "dtype") and hasattr(obj, "shape") and hasattr(obj, "tobytes"):
+        digest = hashlib.sha256(obj.tobytes()).hexdigest()
+        return ("array", str(obj.dtype), tuple(obj.shape), digest)
+    if dataclasses.is_dataclass(obj):
+        fields = [(f.name, _canonical(getattr(obj, f.name), d)) for f in dataclasses.fields(obj)]
+        return (_name(type(obj)), fields)
+    if type(obj).__repr__ is object.__repr__:  # "<... at 0x...>" differs from run to run
+        return (_name(type(obj)), _canonical(getattr(obj, "__dict__", {}), d))
+    return repr(obj)
+
+
+def _describe(function) -> str:
+    """The function swept, readable (for the journal's header and its error messages)."""
+    if isinstance(function, functools.partial):
+        args = [repr(a) for a in function.args]
+        args += [f"{k}={v!r}" for k, v in function.keywords.items()]
+        text = f"{_describe(function.func)}({', '.join(['design', *args])})"
+    else:
+        text = _name(function)
+    return text if len(text) <= 200 else text[:197] + "..."
+
+
+def study_fingerprint(function, study=None) -> str:
+    """The sha256 (64 hex digits) that a sweep's journal records for its study.
+
+    Parameters
+    ----------
+    function : callable
+        The function swept: its module and qualified name count, and for a
+        :func:`functools.partial` its function, positional and keyword arguments (by value).
+        The code of the function does not, nor what a closure or lambda captures: give
+        ``study`` to tell such functions apart.
+    study : str, optional
+        More text that identifies the study (e.g. the content of a spec file).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> import functools, math
+    >>> a = study_fingerprint(functools.partial(math.pow, 2.0))
+    >>> a == study_fingerprint(functools.partial(math.pow, 2.0)), len(a)
+    (True, 64)
+    >>> a == study_fingerprint(functools.partial(math.pow, 3.0))
+    False
+    """
+    if study is not None and not isinstance(study, str):
+        raise ValueError(f"study must be a str, got {type(study).__name__}")
+    text = repr((_canonical(function), study))
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _run_chunk(function, items):
@@ -76,14 +163,39 @@ def _task_overhead(executor, repeats: int = 4) -> float:
     return sorted(times)[len(times) // 2]
 
 
-def _journal(path):
+def _journal(path, fingerprint: str, function) -> dict:
+    """The rows of the journal at ``path`` by (index, key); a new journal gets its header.
+
+    A journal whose header records another fingerprint, or has none (written before sweeps
+    recorded one), is refused with a ValueError: its rows may come from another function.
+    """
     done = {}
-    if path is None or not Path(path).exists():
+    if path is None:
         return done
-    for line in Path(path).read_text(encoding="utf-8").splitlines():
-        if line.strip():
-            row = json.loads(line)
-            done[(int(row["index"]), row["key"])] = row
+    path = Path(path)
+    lines = path.read_text(encoding="utf-8").splitlines() if path.exists() else []
+    lines = [line for line in lines if line.strip()]
+    if not lines:
+        header = {"study": fingerprint, "function": _describe(function)}
+        with path.open("a", encoding="utf-8") as fh:
+            fh.write(json.dumps(header) + "\n")
+        return done
+    header = json.loads(lines[0])
+    if "study" not in header:
+        raise ValueError(
+            f"journal {path} records no study fingerprint (written before sweeps recorded "
+            "one), so its rows cannot be told to come from this function; use a new path or "
+            "delete it"
+        )
+    if header["study"] != fingerprint:
+        raise ValueError(
+            f"journal {path} was written by another study ({header.get('function', '?')}, "
+            f"fingerprint {header['study'][:16]}; this sweep: {_describe(function)}, "
+            f"fingerprint {fingerprint[:16]}); use a new path or delete it"
+        )
+    for line in lines[1:]:
+        row = json.loads(line)
+        done[(int(row["index"]), row["key"])] = row
     return done
 
 
@@ -110,7 +222,9 @@ class _Progress:
             sys.stderr.flush()
 
 
-def sweep(function, designs, executor=None, *, path=None, chunk_size=None, progress=None):
+def sweep(
+    function, designs, executor=None, *, path=None, chunk_size=None, progress=None, study=None
+):
     """Run ``function`` over ``designs``; one row per design in the order given.
 
     Parameters
@@ -126,7 +240,9 @@ def sweep(function, designs, executor=None, *, path=None, chunk_size=None, progr
         a dask ``client.get_executor()``.
     path : str or Path, optional
         JSON-lines journal: finished chunks are appended, and rows already in it (same index
-        and design hash) are not run again.
+        and design hash) are not run again. Its first line records
+        :func:`study_fingerprint` of ``function`` and ``study``; a journal with another
+        fingerprint, or none, raises a ValueError (use a new path or delete it).
     chunk_size : int, optional
         Designs per task; by default the smallest that keeps the measured per-task overhead
         below :data:`OVERHEAD_SHARE` of the work, and at least :data:`MIN_TASK_SECONDS` of
@@ -134,12 +250,23 @@ def sweep(function, designs, executor=None, *, path=None, chunk_size=None, progr
     progress : callable, False or None
         ``None``: a live bar on stderr when it is a terminal; ``False``: nothing; a callable
         ``progress(done, total, elapsed_s)`` called after each chunk.
+    study : str, optional
+        More text that identifies the study in the journal's fingerprint (e.g. a spec
+        file's content); needed to tell apart lambdas or closures of the same name.
 
     Returns
     -------
     SweepTable
         Columns ``index``, ``key``, the varying inputs, the outputs and ``error``;
         ``.chunk_size``, ``.task_overhead`` (s) and ``.design_time`` (s) say how it ran.
+
+    Raises
+    ------
+    ValueError
+        ``path`` is the journal of another study.
+    RuntimeError
+        A worker process died (e.g. a native crash in ``function``); the designs finished
+        until then are in the journal, and the same call resumes from there.
 
     Examples
     --------
@@ -151,7 +278,7 @@ def sweep(function, designs, executor=None, *, path=None, chunk_size=None, progr
     """
     designs = list(designs)
     keys = [design_key(d) for d in designs]
-    done = _journal(path)
+    done = _journal(path, study_fingerprint(function, study), function)
     todo = [(i, k, d) for i, (k, d) in enumerate(zip(keys, designs, strict=True))]
     todo = [t for t in todo if (t[0], t[1]) not in done]
     executor = _Serial() if executor is None else executor
@@ -176,12 +303,23 @@ def sweep(function, designs, executor=None, *, path=None, chunk_size=None, progr
         raise ValueError(f"chunk_size must be >= 1, got {chunk_size!r}")
     chunks = [todo[j : j + chunk_size] for j in range(0, len(todo), chunk_size)]
     futures = [executor.submit(_run_chunk, function, c) for c in chunks]
-    for fut in cf.as_completed(futures):
-        got = fut.result()
+
+    def record(got):
         _append(path, got)
         for r in got:
             rows[(r["index"], r["key"])] = r
         bar.update(len(got))
+
+    pending = set(futures)
+    try:
+        for fut in cf.as_completed(futures):
+            pending.discard(fut)
+            record(fut.result())
+    except cf.BrokenExecutor as exc:
+        for fut in futures:  # chunks that finished before the worker died
+            if fut in pending and fut.done() and not fut.cancelled() and fut.exception() is None:
+                record(fut.result())
+        raise RuntimeError(_died(path, rows, keys)) from exc
     ordered = [rows[(i, k)] for i, k in enumerate(keys)]
     return SweepTable.from_rows(
         ordered,
@@ -189,6 +327,19 @@ def sweep(function, designs, executor=None, *, path=None, chunk_size=None, progr
         chunk_size=chunk_size,
         task_overhead=overhead,
         design_time=design_time,
+    )
+
+
+def _died(path, rows, keys) -> str:
+    finished = sum((i, k) in rows for i, k in enumerate(keys))
+    where = (
+        f"kept in the journal {path}; the same sweep with this path resumes from there"
+        if path is not None
+        else "not kept (no path given); give path= to make a sweep resumable"
+    )
+    return (
+        f"a worker process died (a crash in the swept function?); {finished} of {len(keys)} "
+        f"designs are finished and {where}"
     )
 
 
