@@ -163,13 +163,14 @@ def test_a_dead_worker_stops_the_sweep_and_the_finished_rows_resume(tmp_path, mo
     assert str(journal) in msg and "resumes" in msg
     finished = int(re.search(r"(\d+) of 8 designs are finished", msg).group(1))
     kept = _rows(journal)
-    assert sorted(r["index"] for r in kept) == [0, 1, 2, 3, 4] and finished == len(kept)
+    done = sorted(r["index"] for r in kept)  # those that reached the parent before the break
+    assert set(done) <= {0, 1, 2, 3, 4} and finished == len(kept)
     assert all(r["y"] == r["index"] ** 2 and r["error"] == "" for r in kept)
-    # the crash is gone (a healthy run of the same function): only 5, 6, 7 are computed
+    # the crash is gone (a healthy run of the same function): only the others are computed
     monkeypatch.setattr(sys.modules[__name__], "DIE_FROM", math.inf)
     CALLS.clear()
     table = sweep(_dies, designs, path=journal, chunk_size=1, progress=False)
-    assert sorted(CALLS) == [5.0, 6.0, 7.0]
+    assert sorted(CALLS) == [float(i) for i in range(8) if i not in done]
     np.testing.assert_array_equal(table["y"], [x**2 for x in range(8)])
     assert not table.failed.any()
 

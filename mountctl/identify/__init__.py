@@ -7,14 +7,15 @@ table's points, parameters in logarithms), :mod:`~mountctl.identify.fit` (least 
 statistics), :mod:`~mountctl.identify.targets` and :mod:`~mountctl.identify.tune` (design
 targets and the constrained tuning), :mod:`~mountctl.identify.designs` (grids, Latin
 hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` and
-:mod:`~mountctl.identify.table` (chunked, resumable sweeps and their tidy table),
+:mod:`~mountctl.identify.table` (chunked sweeps, resumable from a journal that records
+which study wrote it, and their tidy table),
 :mod:`~mountctl.identify.plots` (measured against fitted, before against after).
 """
 
 from .designs import grid, latin_hypercube, loss_peak, monte_carlo
 from .fit import FitResult, fit_mount
 from .plots import fit_plot, tune_plot
-from .sweep import sweep
+from .sweep import study_fingerprint, sweep
 from .table import SweepTable
 from .targets import (
     LossPeakAt,
@@ -41,6 +42,7 @@ __all__ = [
     "latin_hypercube",
     "loss_peak",
     "monte_carlo",
+    "study_fingerprint",
     "sweep",
     "target_from_dict",
     "tune_mount",
