@@ -75,3 +75,119 @@ def test_a_computed_result_reads_back(tmp_path):
     table = read_stiffness_csv(path)
     np.testing.assert_allclose(table.magnitude, res.magnitude.ravel(), rtol=1e-6)
     np.testing.assert_allclose(table.loss_angle, res.loss_angle.ravel(), rtol=1e-6)
+
+
+ROWS = "10,1.0,450,30\n20,0,500,5\n"
+
+
+def _same_as_plain(t):
+    """The table of ``HEAD`` + ``ROWS``, by hand: mm -> m, N/mm -> N/m."""
+    np.testing.assert_array_equal(t.freq, [10.0, 20.0])
+    np.testing.assert_array_equal(t.amplitude, [1e-3, 0.0])
+    np.testing.assert_array_equal(t.magnitude, [450e3, 500e3])
+    np.testing.assert_array_equal(t.loss_angle, [30.0, 5.0])
+
+
+def test_a_spreadsheet_byte_order_mark_is_dropped(tmp_path):
+    p = tmp_path / "excel.csv"
+    p.write_bytes(b"\xef\xbb\xbf" + f"{HEAD}\r\n{ROWS}".replace("\n", "\r\n").encode())
+    _same_as_plain(read_stiffness_csv(p))
+    p.write_bytes(b"\xef\xbb\xbf# exported\n" + f"{HEAD}\n{ROWS}".encode())  # before a comment
+    _same_as_plain(read_stiffness_csv(p))
+
+
+def test_a_comma_at_the_end_of_every_line_is_ignored(tmp_path):
+    text = "".join(line + ",\n" for line in f"{HEAD}\n{ROWS}".splitlines())
+    _same_as_plain(read_stiffness_csv(_write(tmp_path, text)))
+    mixed = f"{HEAD},,\n10,1.0,450,30,,\n20,0,500,5\n,,,,,\n"  # padding and an empty row
+    _same_as_plain(read_stiffness_csv(_write(tmp_path, mixed, "mixed.csv")))
+    with pytest.raises(ValueError, match=r"bad.csv: row 3: a value '7' under an empty header"):
+        read_stiffness_csv(_write(tmp_path, f"{HEAD},\n10,1.0,450,30,\n20,0,500,5,7\n", "bad.csv"))
+    with pytest.raises(ValueError, match=r"column 2 has no name; accepted columns: freq_hz"):
+        read_stiffness_csv(_write(tmp_path, "freq_hz,,amplitude_mm\n1,,1\n", "bad.csv"))
+
+
+def test_an_unknown_column_is_rejected_listing_the_accepted_ones(tmp_path):
+    p = _write(tmp_path, f"{HEAD},temperature_c\n1,1,1,1,20\n", "bad.csv")
+    with pytest.raises(ValueError, match="unknown column 'temperature_c'") as info:
+        read_stiffness_csv(p)
+    msg = str(info.value)
+    accepted = ["freq_hz", "amplitude_mm", "amplitude_m", "stiffness_n_per_mm"]
+    accepted += ["stiffness_n_per_m", "loss_angle_deg", "pressure_kpa", "pressure_pa"]
+    assert all(f"{name} (" in msg for name in accepted), msg
+    assert "'freq [Hz]'" in msg and "cavitation" in msg
+
+
+@pytest.mark.parametrize(
+    ("head", "scale"),
+    [
+        ("freq [Hz],amplitude [mm],stiffness [N/mm],loss_angle [deg],pressure [kPa]", 1e3),
+        ("Freq (Hz),Amplitude (mm),Stiffness (N/mm),Loss angle (deg),Pressure (kPa)", 1e3),
+        ("freq [Hz], amplitude [m] ,stiffness [N/m],loss angle [°],pressure [Pa]", 1.0),
+    ],
+)
+def test_units_in_brackets_read_as_the_named_columns(tmp_path, head, scale):
+    t = read_stiffness_csv(_write(tmp_path, f"{head}\n10,2,450,30,12\n"))
+    # by hand: 2 mm = 2e-3 m, 450 N/mm = 4.5e5 N/m, 12 kPa = 1.2e4 Pa; or all SI already
+    np.testing.assert_array_equal(t.freq, [10.0])
+    np.testing.assert_array_equal(t.amplitude, [2.0 / scale])
+    np.testing.assert_array_equal(t.magnitude, [450.0 * scale])
+    np.testing.assert_array_equal(t.loss_angle, [30.0])
+    np.testing.assert_array_equal(t.pressure, [12.0 * scale])
+
+
+def test_a_computed_results_model_columns_in_brackets_are_not_read(tmp_path):
+    t = read_stiffness_csv(
+        _write(tmp_path, f"{HEAD},min_pressure [kPa],cavitation\n10,1.0,450,30,-9,1\n")
+    )
+    assert len(t) == 1 and t.pressure is None
+
+
+@pytest.mark.parametrize(
+    ("head", "match"),
+    [
+        ("freq [kHz]", r"'freq \[kHz\]': 'kHz' is not a unit the reader converts: give freq_hz"),
+        ("frequency [Hz]", r"'frequency \[Hz\]': the freq column is spelled freq_hz"),
+        ("freq [mm]", r"'mm' is not a unit .*: give freq_hz \('freq \[Hz\]'\)"),
+        ("freq", r"'freq' has no unit: give freq_hz \('freq \[Hz\]'\)"),
+    ],
+)
+def test_a_frequency_column_in_another_spelling_names_the_expected_one(tmp_path, head, match):
+    p = _write(tmp_path, f"{head},amplitude_mm,stiffness_n_per_mm,loss_angle_deg\n1,1,1,1\n")
+    with pytest.raises(ValueError, match=match):
+        read_stiffness_csv(p)
+
+
+@pytest.mark.parametrize(
+    ("head", "missing", "forms"),
+    [
+        ("freq_hz,amplitude_mm,stiffness_n_per_mm", "loss_angle", ["loss_angle_deg"]),
+        ("amplitude_mm,stiffness_n_per_mm,loss_angle_deg", "freq", ["freq_hz"]),
+        (
+            "freq_hz,stiffness_n_per_mm,loss_angle_deg",
+            "amplitude",
+            ["amplitude_m ", "amplitude_mm"],
+        ),
+    ],
+)
+def test_a_missing_column_names_its_own_units(tmp_path, head, missing, forms):
+    p = _write(tmp_path, f"{head}\n1,1,1\n", "bad.csv")
+    with pytest.raises(ValueError, match=f"bad.csv: no {missing} column") as info:
+        read_stiffness_csv(p)
+    msg = str(info.value)
+    assert all(f in msg for f in forms), msg
+    others = {"loss_angle_deg", "freq_hz", "amplitude_mm", "stiffness_n_per_mm"} - set(forms)
+    assert not any(o in msg for o in others), msg
+
+
+@pytest.mark.parametrize("value", ["0", "0.0", "-5"])
+def test_a_frequency_that_is_not_positive_is_named_by_file_row_and_value(tmp_path, value):
+    p = _write(tmp_path, f"{HEAD}\n10,1,450,30\n{value},1,450,30\n", "bad.csv")
+    with pytest.raises(ValueError, match=rf"bad.csv: row 3, column 'freq_hz': frequency "
+                       rf"{float(value)!r} Hz, must be > 0"):  # fmt: skip
+        read_stiffness_csv(p)
+
+
+def test_a_table_with_a_frequency_that_is_not_positive_is_an_error():
+    with pytest.raises(ValueError, match=r"freq\[1\] = 0.0 Hz, must be > 0"):
+        StiffnessTable([5.0, 0.0], [0.0, 0.0], [1e5, 1e5], [5.0, 5.0])

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,7 +38,6 @@ _COLUMNS = {
 # columns a computed result's ``to_csv`` adds (model outputs, not measurements): accepted, not read
 _DERIVED = ("min_pressure_kpa", "min_pressure_pa", "min_linear_pressure_kpa", "cavitation")
 _REQUIRED = ("freq", "amplitude", "magnitude", "loss_angle")
-_QUANTITIES = {"freq", "amplitude", "magnitude", "loss_angle", "pressure"}
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +47,7 @@ class StiffnessTable:
     Parameters
     ----------
     freq : ndarray
-        Frequencies, Hz.
+        Frequencies, Hz (> 0).
     amplitude : ndarray
         Zero-to-peak displacement amplitudes X, m (0: the small-amplitude limit).
     magnitude : ndarray
@@ -83,6 +83,9 @@ class StiffnessTable:
             object.__setattr__(self, name, v)
         if n == 0:
             raise ValueError("the table is empty")
+        if np.any(self.freq <= 0):
+            i = int(np.flatnonzero(self.freq <= 0)[0])
+            raise ValueError(f"freq[{i}] = {float(self.freq[i])!r} Hz, must be > 0")
 
     def __len__(self) -> int:
         return self.freq.size
@@ -93,7 +96,7 @@ class StiffnessTable:
         return np.unique(self.amplitude)
 
 
-def _number(text: str, row: int, column: str, where: str) -> float:
+def _number(text: str, row: int, column: str, where: str, quantity: str) -> float:
     try:
         v = float(text)
     except ValueError:
@@ -102,48 +105,139 @@ def _number(text: str, row: int, column: str, where: str) -> float:
         ) from None
     if not math.isfinite(v):
         raise ValueError(f"{where}: row {row}, column {column!r}: not finite: {text!r}")
-    if v < 0 and not column.startswith("loss_angle"):
+    if quantity == "freq" and v <= 0:
+        raise ValueError(
+            f"{where}: row {row}, column {column!r}: frequency {v!r} Hz, must be > 0 (a "
+            "dynamic-stiffness test point)"
+        )
+    if v < 0 and quantity != "loss_angle":
         raise ValueError(f"{where}: row {row}, column {column!r}: negative value {v!r}")
     return v
 
 
-def _header(names: list[str], where: str) -> dict[str, tuple[str, float]]:
-    out = {}
-    for raw in names:
-        name = raw.strip().lower()
+# a unit in brackets, ``freq [Hz]`` or ``freq (Hz)``: the spelling -> the column name's suffix
+_UNITS = {
+    "hz": "hz",
+    "m": "m",
+    "mm": "mm",
+    "n/m": "n_per_m",
+    "n/mm": "n_per_mm",
+    "deg": "deg",
+    "°": "deg",
+    "pa": "pa",
+    "kpa": "kpa",
+}
+_BRACKETED = re.compile(
+    r"^(?P<stem>[a-z][a-z_ ]*?)\s*(?:\[(?P<u1>[^\]]*)\]|\((?P<u2>[^)]*)\))$", re.IGNORECASE
+)
+# the stem of a quantity's column names -> the quantity; other words for a stem
+_STEMS = {
+    "freq": "freq",
+    "amplitude": "amplitude",
+    "stiffness": "magnitude",
+    "loss_angle": "loss_angle",
+    "pressure": "pressure",
+}
+_ALIASES = {"frequency": "freq", "magnitude": "stiffness"}
+_SPELLING = {"hz": "Hz", "n_per_m": "N/m", "n_per_mm": "N/mm", "pa": "Pa", "kpa": "kPa"}
+
+
+def _column_name(raw: str) -> str:
+    """The column name of a header cell: lower case, a unit in brackets as the suffix
+    (``Freq [Hz]`` -> ``freq_hz``, ``loss angle (deg)`` -> ``loss_angle_deg``)."""
+    name = raw.strip().lower()
+    m = _BRACKETED.match(name)
+    if m is None:
+        return name
+    unit = (m["u1"] if m["u1"] is not None else m["u2"]).strip()
+    if unit not in _UNITS:
+        return name
+    return f"{_stem(m['stem'])}_{_UNITS[unit]}"
+
+
+def _stem(text: str) -> str:
+    """``loss angle`` -> ``loss_angle``: blanks and underscores as one underscore."""
+    return re.sub(r"[\s_]+", "_", text).strip("_")
+
+
+def _forms(quantity: str) -> str:
+    """The accepted names of a quantity's columns, each with its bracket form."""
+    out = []
+    for name, (q, _) in _COLUMNS.items():
+        if q == quantity:
+            unit = max((u for u in _UNITS.values() if name.endswith("_" + u)), key=len)
+            stem = name.removesuffix("_" + unit)
+            out.append(f"{name} ('{stem} [{_SPELLING.get(unit, unit)}]')")
+    return " or ".join(out)
+
+
+def _accepted() -> str:
+    required = "; ".join(_forms(q) for q in _REQUIRED)
+    return (
+        f"accepted columns: {required}; optionally {_forms('pressure')}; and a computed "
+        f"result's model columns {', '.join(_DERIVED)} (not read)"
+    )
+
+
+def _unknown(raw: str, index: int) -> str:
+    """What is wrong with a header cell that names no column, and what to write instead."""
+    text = raw.strip()
+    if not text:
+        return f"column {index} has no name; {_accepted()}"
+    m = _BRACKETED.match(text)
+    stem = _stem(m["stem"].lower()) if m else text.lower()
+    quantity = _STEMS.get(_ALIASES.get(stem, stem))
+    if quantity is None:
+        return f"unknown column {raw!r}; {_accepted()}"
+    if m is None:
+        return f"column {raw!r} has no unit: give {_forms(quantity)}"
+    if stem in _ALIASES:
+        return f"column {raw!r}: the {quantity} column is spelled {_forms(quantity)}"
+    unit = (m["u1"] if m["u1"] is not None else m["u2"]).strip()
+    return f"column {raw!r}: {unit!r} is not a unit the reader converts: give {_forms(quantity)}"
+
+
+def _header(names: list[str], where: str) -> list[tuple[str, str | None, float]]:
+    """(column as in the file, quantity or None for a column not read, factor to SI) per
+    column."""
+    out = []
+    for i, raw in enumerate(names, start=1):
+        name = _column_name(raw)
         if name in _DERIVED:
-            out[name] = (None, 1.0)
+            out.append((raw.strip(), None, 1.0))
             continue
         if name not in _COLUMNS:
-            if name in _QUANTITIES or name in ("stiffness", "frequency"):
-                raise ValueError(
-                    f"{where}: column {raw!r} has no unit; known columns: {sorted(_COLUMNS)}"
-                )
-            raise ValueError(f"{where}: unknown column {raw!r}; known: {sorted(_COLUMNS)}")
-        quantity = _COLUMNS[name][0]
-        if quantity in {q for q, _ in out.values() if q}:
+            raise ValueError(f"{where}: {_unknown(raw, i)}")
+        quantity, factor = _COLUMNS[name]
+        if quantity in {q for _, q, _ in out}:
             raise ValueError(f"{where}: column {raw!r} repeats the {quantity} column")
-        out[name] = _COLUMNS[name]
-    missing = [q for q in _REQUIRED if q not in {q for q, _ in out.values()}]
+        out.append((raw.strip(), quantity, factor))
+    missing = [q for q in _REQUIRED if q not in {q for _, q, _ in out}]
     if missing:
-        raise ValueError(f"{where}: no {missing[0]} column (with its unit, e.g. freq_hz)")
+        what = " (the stiffness |K*|)" if missing[0] == "magnitude" else ""
+        raise ValueError(f"{where}: no {missing[0]} column{what}: give {_forms(missing[0])}")
     return out
 
 
 def read_stiffness_csv(path) -> StiffnessTable:
     """Read a measured dynamic-stiffness table (CSV, units in the header) into SI units.
 
-    Columns: ``freq_hz``; ``amplitude_mm`` or ``amplitude_m`` (zero-to-peak, 0 for the
+    Columns: ``freq_hz`` (> 0); ``amplitude_mm`` or ``amplitude_m`` (zero-to-peak, 0 for the
     small-amplitude limit); ``stiffness_n_per_mm`` or ``stiffness_n_per_m`` (|K*|, first
     harmonic); ``loss_angle_deg``; optionally ``pressure_kpa`` or ``pressure_pa`` (first
     harmonic of the chamber pressure). The model columns a computed result writes
     (``min_pressure_kpa``, ``cavitation``) are accepted and not read, so a result's ``to_csv``
-    reads back. Blank lines and lines starting with ``#`` are skipped.
+    reads back. Names are case-insensitive, and the unit may stand in brackets:
+    ``freq [Hz]``, ``amplitude (mm)``, ``stiffness [N/mm]``, ``loss angle [deg]`` (or
+    ``[°]``), ``pressure [kPa]`` read as the columns above. Blank lines, lines starting with
+    ``#`` and rows of empty cells are skipped; a byte-order mark (a spreadsheet's "CSV
+    UTF-8") and empty cells at the end of the header, with the cells under them (a comma at
+    the end of every line), are ignored.
 
     Parameters
     ----------
     path : str or Path
-        The CSV file (UTF-8).
+        The CSV file (UTF-8, with or without a byte-order mark).
 
     Returns
     -------
@@ -154,8 +248,11 @@ def read_stiffness_csv(path) -> StiffnessTable:
     ------
     ValueError
         Naming the file, and the row (line number) and column where there is one: an unknown
-        column, a column without its unit, a missing or repeated quantity, a value that is not
-        a number, not finite or negative, a row of the wrong length, an empty table.
+        column (listing the accepted ones: a column of other data, ``temperature_c``, is an
+        error so that a misspelt name does not pass unread), a column without its unit or with
+        a unit not converted, a missing or repeated quantity (naming its accepted columns), a
+        value that is not a number, not finite or negative, a frequency that is not > 0, a row
+        of the wrong length, an empty table.
 
     Examples
     --------
@@ -170,7 +267,7 @@ def read_stiffness_csv(path) -> StiffnessTable:
     path = Path(path)
     where = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark (Excel) is dropped
     except OSError as exc:
         raise ValueError(f"{where}: cannot be read: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
@@ -183,17 +280,28 @@ def read_stiffness_csv(path) -> StiffnessTable:
     if not lines:
         raise ValueError(f"{where}: empty file, no header")
     rows = list(csv.reader([line for _, line in lines]))
-    columns = _header(rows[0], where)
-    names = list(columns)
-    values: dict[str, list[float]] = {q: [] for q, _ in columns.values() if q}
+    head = rows[0]
+    width = len(head)  # the header's cells, with empty ones at its end (a trailing comma)
+    while head and not head[-1].strip():
+        head = head[:-1]
+    columns = _header(head, where)
+    n = len(columns)
+    values: dict[str, list[float]] = {q: [] for _, q, _ in columns if q}
     for (lineno, _), row in zip(lines[1:], rows[1:], strict=True):
-        if len(row) != len(names):
-            raise ValueError(f"{where}: row {lineno}: {len(row)} fields, header has {len(names)}")
-        for name, cell in zip(names, row, strict=True):
-            quantity, factor = columns[name]
+        if not any(cell.strip() for cell in row):
+            continue  # a row of separators only, as spreadsheets export an empty row
+        if not n <= len(row) <= max(n, width):
+            raise ValueError(f"{where}: row {lineno}: {len(row)} fields, header has {n}")
+        extra = [c for c in row[n:] if c.strip()]
+        if extra:
+            raise ValueError(
+                f"{where}: row {lineno}: a value {extra[0]!r} under an empty header cell "
+                f"(the header names {n} columns)"
+            )
+        for (name, quantity, factor), cell in zip(columns, row[:n], strict=True):
             if quantity is None:
                 continue
-            values[quantity].append(_number(cell.strip(), lineno, name, where) * factor)
+            values[quantity].append(_number(cell.strip(), lineno, name, where, quantity) * factor)
     if not values["freq"]:
         raise ValueError(f"{where}: no data rows")
     return StiffnessTable(**values, source=path.name)
