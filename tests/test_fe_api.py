@@ -2,6 +2,7 @@
 
 import doctest
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -61,6 +62,64 @@ def test_geometry_rejects_bad_shapes():
         MainRubber(core_height=math.inf)
     with pytest.raises(ValueError, match="bond_angle"):
         MainRubber.conical_ring(0.01, 0.02, 0.03, 2.0)
+
+
+# the default shape in mm (the reviewer's numbers): a valid body, 1000 times too large
+MM = dict(
+    core_radius=9.7,
+    core_top_radius=28.8,
+    core_bond_length=9.3,
+    core_height=28.5,
+    can_radius=23.6,
+    can_bond_length=9.3,
+    can_top_radius=42.7,
+)
+
+
+@pytest.mark.parametrize(
+    ("changes", "named"),
+    [
+        # convex sections (they passed before) with the core outside the can
+        (
+            {"core_radius": 50e-3, "core_top_radius": 60e-3},
+            "core_radius = 0.05 m .* can_radius = 0.0236 m",
+        ),
+        ({"core_top_radius": 45e-3}, "core_top_radius = 0.045 m .* can_top_radius = 0.0427 m"),
+        (
+            {"core_top_radius": 50e-3, "can_top_radius": 48e-3},
+            "core_top_radius = 0.05 m .* = 0.048 m",
+        ),
+    ],
+)
+def test_a_core_outside_the_can_is_rejected_naming_both_radii(changes, named):
+    with pytest.raises(ValueError, match=f"{named}: the core must lie inside the can"):
+        MainRubber(**changes)
+
+
+def test_a_shape_in_mm_warns_naming_each_length():
+    with pytest.warns(UserWarning) as got:  # one per length (each is over 1 m)
+        g = MainRubber(**MM)
+    assert {str(w.message).split(" = ")[0].removeprefix("MainRubber: ") for w in got} == set(MM)
+    first = str(got[0].message)
+    assert first.startswith("MainRubber: core_radius = 9.7 ") and "looks like mm" in first
+    assert g.corner_angles == pytest.approx(MainRubber().corner_angles)  # the same shape
+    # 30 x the default: only can_top_radius (30 x 42.7 mm = 1.281 m) is over 1 m
+    with pytest.warns(UserWarning, match="can_top_radius = 1.281") as got:
+        MainRubber(**{k: 30e-3 * v for k, v in MM.items()})
+    assert len(got) == 1
+
+
+def test_shapes_in_m_do_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        MainRubber()
+        MainRubber(**{k: 1e-3 * v for k, v in MM.items()})
+        MainRubber.conical_ring(9.684e-3, 21.267e-3, 31.703e-3, math.radians(26.017))
+
+
+def test_an_invalid_shape_in_mm_says_it_looks_like_mm():
+    with pytest.raises(ValueError, match=r"(?s)core_radius = 50\.0 m must be less.*looks like mm"):
+        MainRubber(**(MM | {"core_radius": 50.0}))
 
 
 def _shoelace(c):

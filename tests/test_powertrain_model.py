@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -208,3 +209,20 @@ def test_bad_crank_train_raises():
         mountctl.engine_response(mountctl.presets.yim2002_mount(), yim2002_crank_train(), [900.0])
     with pytest.raises(ValueError, match="crank_train must be an Engine"):
         Powertrain(200.0, np.eye(3) * 10, _mounts(), crank_train="I4")
+
+
+def test_a_mount_position_in_mm_warns_naming_the_coordinate():
+    with pytest.warns(
+        UserWarning, match=r"mount 'front': position x = 120\.0 .*looks like mm"
+    ) as got:
+        Mount((120.0, 0.0, -5.0), (1e5, 1e5, 1e5), name="front")
+    assert len(got) == 1  # -5 m is far, but not mm
+    with pytest.warns(UserWarning, match=r"^mount: position z = -300\.0 "):
+        Mount((0.1, 0.0, -300.0), (1e5, 1e5, 1e5))
+
+
+def test_mount_positions_in_m_do_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Mount((9.9, -9.9, 0.3), (1e5, 1e5, 1e5))
+        yim2002_powertrain()

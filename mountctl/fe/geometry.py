@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._units import BODY_LENGTH, unit_hints, warn_unit_hints
 from .._validate import check_fields, positive
 from .mesh import (
     DEFAULT_GRADING,
@@ -26,6 +27,17 @@ from .mesh import (
     _side_lengths,
     mapped_quad_mesh,
 )
+
+_LENGTHS = (
+    "core_radius",
+    "core_top_radius",
+    "core_bond_length",
+    "core_height",
+    "can_radius",
+    "can_bond_length",
+    "can_top_radius",
+)
+_LENGTH_RULES = dict.fromkeys(_LENGTHS, BODY_LENGTH)
 
 __all__ = ["DEFAULT_GRADING", "AnnularBush", "MainRubber", "ThickTube", "mapped_quad_mesh"]
 
@@ -152,19 +164,34 @@ class MainRubber:
     Parameters
     ----------
     core_radius : float
-        Core radius at the lower (wetted) end of its bond, m.
+        Core radius at the lower (wetted) end of its bond, m; less than ``can_radius``.
     core_top_radius : float
-        Core radius at the upper end of its bond, m.
+        Core radius at the upper end of its bond, m; less than ``can_top_radius``.
     core_bond_length : float
         Axial length of the core bond, m.
     core_height : float
-        Height of the core's lower bond end above the can's lower bond end, m.
+        Height of the core's lower bond end above the can's lower bond end, m (may be
+        negative: a core hanging below the can's bond).
     can_radius : float
         Can (ring) radius at the lower end of its bond, m.
     can_bond_length : float
         Axial length of the can bond, m.
     can_top_radius : float
         Can radius at the upper end of its bond, m (``can_radius``: a cylindrical can).
+
+    Raises
+    ------
+    ValueError
+        A length that is not a finite number (radii and bond lengths: > 0), a core that does
+        not lie inside the can at both ends of the bonds (naming both radii), or a section
+        that is not a convex quadrilateral.
+
+    Warns
+    -----
+    UserWarning
+        For a radius or height over 1 m, naming the field: the shape was most likely given
+        in mm (a body in mm is valid, as every check is scale-free; its stiffnesses come out
+        1000 times too large).
     """
 
     core_radius: float = 9.7e-3
@@ -178,17 +205,17 @@ class MainRubber:
     cases = ("vertical", "bulge", "horizontal")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "core_radius": positive,
-                "core_top_radius": positive,
-                "core_bond_length": positive,
-                "can_radius": positive,
-                "can_bond_length": positive,
-                "can_top_radius": positive,
-            },
+        hints = unit_hints(
+            {f: getattr(self, f) for f in _LENGTHS}, _LENGTH_RULES, "MainRubber", "lengths in m"
         )
+        try:
+            self._check()
+        except ValueError as exc:  # a shape in mm: say so with the error
+            raise ValueError("".join([str(exc), *(f"\n  {h}" for h in hints)])) from None
+        warn_unit_hints(hints, stacklevel=3)  # valid, but a radius or height over 1 m
+
+    def _check(self):
+        check_fields(self, dict.fromkeys(set(_LENGTHS) - {"core_height"}, positive))
         h = self.core_height
         try:
             h = float(h)
@@ -197,6 +224,13 @@ class MainRubber:
         if not math.isfinite(h):
             raise ValueError(f"core_height must be finite, got {self.core_height!r}")
         object.__setattr__(self, "core_height", h)
+        for inner, outer in (("core_radius", "can_radius"), ("core_top_radius", "can_top_radius")):
+            a, b = getattr(self, inner), getattr(self, outer)
+            if a >= b:
+                raise ValueError(
+                    f"{inner} = {a!r} m must be less than {outer} = {b!r} m: the core must lie "
+                    "inside the can, with the rubber between them"
+                )
         _check_convex(self.corners)
 
     @classmethod

@@ -8,9 +8,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import tomllib
-import warnings
 from pathlib import Path
 
+from .._units import AREA, LENGTH, STIFFNESS, unit_hints, warn_unit_hints
 from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
 __all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
@@ -26,41 +26,18 @@ _KINDS = {
 }
 
 
-# field -> (quantity, SI unit, low, high, unit the value likely is in when too large or too small)
-_AREA = ("an area", "m^2", 1e-7, 0.1, "mm^2", "")
-_LENGTH = ("a length", "m", 1e-3, 1.0, "mm", "")
-_STIFFNESS = ("a stiffness", "N/m", 1e3, 1e8, "", "N/mm")
 _PLAUSIBLE = {
-    "chamber_area": _AREA,
-    "track_area": _AREA,
-    "area": _AREA,
-    "track_length": _LENGTH,
-    "track_diameter": _LENGTH,
-    "crank_radius": _LENGTH,
-    "rod_length": _LENGTH,
-    "k_rubber": _STIFFNESS,
-    "k_bulge": _STIFFNESS,
-    "k_horizontal": _STIFFNESS,
+    "chamber_area": AREA,
+    "track_area": AREA,
+    "area": AREA,
+    "track_length": LENGTH,
+    "track_diameter": LENGTH,
+    "crank_radius": LENGTH,
+    "rod_length": LENGTH,
+    "k_rubber": STIFFNESS,
+    "k_bulge": STIFFNESS,
+    "k_horizontal": STIFFNESS,
 }
-
-
-def _unit_hints(table: dict, where: str) -> list[str]:
-    """One message per value outside the plausible SI range of its quantity."""
-    out = []
-    for name, value in table.items():
-        rule = _PLAUSIBLE.get(name)
-        if rule is None or isinstance(value, bool) or not isinstance(value, int | float):
-            continue
-        what, unit, low, high, big, small = rule
-        if low <= abs(value) <= high:
-            continue
-        likely = big if abs(value) > high else small
-        hint = f"; it looks like {likely}" if likely else ""
-        out.append(
-            f"{where}: {name} = {value!r} is outside the plausible range {low:g}-{high:g} "
-            f"{unit} for {what} (the file is in SI units){hint}"
-        )
-    return out
 
 
 def _build(cls, table, where: str):
@@ -82,14 +59,13 @@ def _build(cls, table, where: str):
     values = dict(table)
     if cls is HydraulicMount and "decoupler" in values:
         values["decoupler"] = _build(Decoupler, values["decoupler"], f"{where}.decoupler")
-    hints = _unit_hints(table, where)
+    hints = unit_hints(table, _PLAUSIBLE, where, "the file is in SI units")
     try:
         built = cls(**values)
     except ValueError as exc:
         more = "".join(f"\n  {h}" for h in hints)
         raise ValueError(f"{where}: {exc}{more}") from None
-    for h in hints:  # a valid set with implausible values: warn, naming the likely unit
-        warnings.warn(h, UserWarning, stacklevel=3)
+    warn_unit_hints(hints, stacklevel=3)  # a valid set with implausible values: warn
     return built
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._units import POSITION, unit_hints, warn_unit_hints
 from .._validate import _float_array, positive
 from .._validate import loss_factor as _check_loss
 from ..mount.params import HydraulicMount, RubberMount
@@ -22,6 +23,7 @@ from .geometry import _as_tuple, _rotation, _vector3, point_transform
 __all__ = ["Mount"]
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_POSITION_RULES = dict.fromkeys(("position x", "position y", "position z"), POSITION)
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,11 @@ class Mount:
     name : str, optional
         Identifier used in signal names (letters, digits, underscores). :class:`Powertrain`
         names unnamed mounts ``mount1``, ``mount2``, ...
+
+    Warns
+    -----
+    UserWarning
+        For a coordinate of ``position`` over 10 m, naming it: most likely given in mm.
     """
 
     position: tuple
@@ -57,9 +64,10 @@ class Mount:
 
     def __post_init__(self):
         label = f"mount {self.name!r}" if self.name else "mount"
-        object.__setattr__(
-            self, "position", _as_tuple(_vector3(f"{label} position", self.position))
-        )
+        position = _as_tuple(_vector3(f"{label} position", self.position))
+        object.__setattr__(self, "position", position)
+        coords = {f"position {axis}": v for axis, v in zip("xyz", position, strict=True)}
+        hints = unit_hints(coords, _POSITION_RULES, label, "m, from the powertrain CG")
         s = self.stiffness
         eta = _float_array(self.loss_factor, f"{label} loss_factor", "[0, 1)")
         if eta.size not in (1, 3) or eta.ndim != 1:
@@ -92,6 +100,7 @@ class Mount:
             raise ValueError(
                 f"mount name must be letters, digits and underscores, got {self.name!r}"
             )
+        warn_unit_hints(hints, stacklevel=3)  # valid, but a coordinate over 10 m (mm?)
 
     # --- geometry -----------------------------------------------------------------------
     @property
