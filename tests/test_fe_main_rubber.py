@@ -137,3 +137,11 @@ def test_fit_recovers_default_from_perturbed_start():
     assert fit.parameters["core_radius"] == pytest.approx(9.684e-3, rel=0.03)
     assert fit.parameters["bond_angle"] == pytest.approx(math.radians(26.017), rel=0.03)
     assert fit.geometry.corner_angles == pytest.approx([90.0] * 4, abs=1e-6)
+
+
+def test_widest_shape_search_works_in_metres():
+    """The SLSQP search of step 2 evaluates shapes at the start's size (in m: no length over
+    1 m warns) and keeps the default, a rectangular section, where it is."""
+    g = fe.shape_search.widest_shape(MainRubber(), maxiter=15)
+    assert g.corner_angles == pytest.approx([90.0] * 4, abs=1e-4)
+    assert g.can_radius == pytest.approx(MainRubber().can_radius, rel=0.01)

@@ -239,7 +239,9 @@ def widest_shape(
         "can_top_radius",
     )
 
-    def shape(x, scale=1.0):
+    unit = start.can_radius  # lengths in units of the start's can radius (a size in m)
+
+    def shape(x, scale=unit):
         return MainRubber(can_radius=scale, **{k: v * scale for k, v in zip(keys, x, strict=True)})
 
     cache = {}
@@ -252,14 +254,15 @@ def widest_shape(
             cache[key] = (np.log(y[:3] / (G * math.sqrt(y[3])) / ratio_target), g.corner_angles)
         return cache[key]
 
-    x0 = np.array([getattr(start, k) for k in keys]) / start.can_radius
+    x0 = np.array([getattr(start, k) for k in keys]) / unit
     z0 = np.r_[x0, start.corner_angles.min()]
     cons = [
         {"type": "eq", "fun": lambda z: evaluate(z[:6])[0]},
         {"type": "ineq", "fun": lambda z: evaluate(z[:6])[1] - z[6]},
+        {"type": "ineq", "fun": lambda z: z[5] - z[1]},  # the core inside the can, at the top
     ]
     bounds = [
-        (0.2, 1.5),
+        (0.2, 0.95),  # the core inside the can, at the bottom
         (0.2, 3.0),
         (0.15, 3.0),
         (-1.0, 3.0),
@@ -279,4 +282,4 @@ def widest_shape(
         raise RuntimeError(f"the widest-shape search did not converge: {sol.message}")
     g = shape(sol.x[:6])
     area = evaluate_shape(g, material, divisions=divisions, grading=grading)[3]
-    return shape(sol.x[:6], math.sqrt(t[3] / area))
+    return shape(sol.x[:6], unit * math.sqrt(t[3] / area))
