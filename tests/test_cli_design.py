@@ -123,11 +123,22 @@ def _dask_cli(tmp_path, processes):
     assert len(rows) == 4 and not any(r["error"] for r in rows)
 
 
+# distributed may leave a socket of its in-process scheduler to the garbage collector
+_DASK_SOCKETS = (
+    pytest.mark.filterwarnings("ignore::ResourceWarning"),
+    pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning"),
+)
+
+
+@_DASK_SOCKETS[0]
+@_DASK_SOCKETS[1]
 def test_sweep_on_dask_scheduler_threads(tmp_path):
     _dask_cli(tmp_path, processes=False)
 
 
 @pytest.mark.slow
+@_DASK_SOCKETS[0]
+@_DASK_SOCKETS[1]
 def test_sweep_on_dask_scheduler_processes(tmp_path):
     _dask_cli(tmp_path, processes=True)
 
