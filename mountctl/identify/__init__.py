@@ -14,6 +14,7 @@ hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` and
 from .designs import grid, latin_hypercube, loss_peak, monte_carlo
 from .fit import FitResult, fit_mount
 from .plots import fit_plot, tune_plot
+from .spec import target_from_dict
 from .sweep import sweep
 from .table import SweepTable
 from .targets import (
@@ -22,7 +23,6 @@ from .targets import (
     StiffnessBelow,
     TargetCheck,
     TransmittedForceBelow,
-    target_from_dict,
 )
 from .tune import TuneResult, tune_mount
 

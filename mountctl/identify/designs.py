@@ -7,11 +7,13 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 
 import numpy as np
 from scipy.stats import qmc
 
 from ..mount.stiffness import dynamic_stiffness
+from .peaks import check_band, grid_peak
 
 __all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
 
@@ -137,7 +139,8 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
     freq : tuple of float
         Frequency band searched, Hz.
     points : int
-        Frequencies on the band (the peak is refined by a parabola through three).
+        Frequencies on the band (>= 3; the peak is refined by a parabola through three, never
+        beyond the band).
     harmonics : int
         Harmonics balanced (amplitude-dependent response only).
 
@@ -145,17 +148,17 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
     -------
     dict
         ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``static_stiffness_n_per_m``.
+        When the loss angle is largest at an end of the band, the peak lies outside it:
+        ``peak_freq_hz`` and ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN
+        for that design, not the band's end).
     """
-    f = np.linspace(freq[0], freq[1], int(points))
+    check_band("loss_peak: freq", freq, "loss_peak: points", points)
+    f = np.linspace(float(freq[0]), float(freq[1]), int(points))
     amp = None if amplitude is None else [amplitude]
     ang = dynamic_stiffness(design, f, amp, harmonics=harmonics).loss_angle[0]
-    i = int(np.clip(np.argmax(ang), 1, f.size - 2))
-    y0, y1, y2 = ang[i - 1 : i + 2]
-    den = y0 - 2 * y1 + y2
-    shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
-    df = f[1] - f[0]
+    peak, top = grid_peak(f, ang)
     return {
-        "peak_freq_hz": float(f[i] + shift * df),
-        "peak_loss_angle_deg": float(y1 - 0.25 * (y0 - y2) * shift),
+        "peak_freq_hz": peak,
+        "peak_loss_angle_deg": top if math.isfinite(peak) else math.nan,
         "static_stiffness_n_per_m": float(design.k_rubber),
     }

@@ -31,9 +31,9 @@ from pathlib import Path
 from ..io.toml import load_toml
 from ..mount.params import Engine, HydraulicMount
 from .designs import grid, latin_hypercube, loss_peak, monte_carlo
-from .targets import target_from_dict
+from .targets import LossPeakAt, MinPeakLossAngle, StiffnessBelow, TransmittedForceBelow
 
-__all__ = ["DesignSpec", "load_spec"]
+__all__ = ["DesignSpec", "load_spec", "target_from_dict"]
 
 _TOP = {"initial", "harmonics", "design", "target", "sweep"}
 _SWEEP = {"method", "n", "seed", "tolerances", "amplitude", "freq", "points", "harmonics"}
@@ -191,3 +191,48 @@ def load_spec(path) -> DesignSpec:
         harmonics=int(data.get("harmonics", 1)),
         source=where,
     )
+
+
+_KINDS = {
+    "loss_peak_at": LossPeakAt,
+    "min_peak_loss_angle": MinPeakLossAngle,
+    "stiffness_below": StiffnessBelow,
+    "transmitted_force_below": TransmittedForceBelow,
+}
+
+
+def target_from_dict(table: dict, engine_loader=None):
+    """A target from a TOML ``[[target]]`` table: ``kind`` plus the target's fields (SI).
+
+    Parameters
+    ----------
+    table : dict
+        ``kind`` (``loss_peak_at``, ``min_peak_loss_angle``, ``stiffness_below``,
+        ``transmitted_force_below``) and the fields, e.g. ``freq`` (Hz), ``amplitude`` (m),
+        ``bound`` (N/m or N), ``rpm_band`` (rev/min), ``engine``.
+    engine_loader : callable, optional
+        ``engine_loader(value) -> Engine`` for the ``engine`` field (a path or a table).
+
+    Returns
+    -------
+    LossPeakAt, MinPeakLossAngle, StiffnessBelow or TransmittedForceBelow
+
+    Examples
+    --------
+    >>> target_from_dict({"kind": "loss_peak_at", "freq": 9.0, "amplitude": 1e-3})
+    LossPeakAt(freq=9.0, amplitude=0.001, tol=0.1)
+    """
+    table = dict(table)
+    kind = table.pop("kind", None)
+    if kind not in _KINDS:
+        raise ValueError(f"target kind {kind!r} unknown; known: {sorted(_KINDS)}")
+    cls = _KINDS[kind]
+    if "engine" in table and engine_loader is not None:
+        table["engine"] = engine_loader(table["engine"])
+    for name in ("band", "rpm_band"):
+        if name in table:
+            table[name] = tuple(table[name])
+    try:
+        return cls(**table)
+    except TypeError as exc:
+        raise ValueError(f"target {kind!r}: {exc}") from None

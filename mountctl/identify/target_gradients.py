@@ -15,7 +15,8 @@ harmonic balance; the closed form at zero amplitude):
   minimum; it needs no third derivative this way).
 * :class:`~mountctl.identify.targets.MinPeakLossAngle`: the parabola-refined grid peak
   (as :meth:`~mountctl.identify.targets.MinPeakLossAngle.constraints`) minus the bound, >= 0,
-  with the exact gradient of the three-point formula at the grid's maximum.
+  with the exact gradient of the three-point formula at the grid's maximum (of the end sample
+  when the parabola's vertex lies beyond the three points).
 
 * :class:`~mountctl.identify.targets.TransmittedForceBelow`: ln(|F_1| / bound) <= 0 at each
   speed, gradient Re(dF_1 / F_1), from
@@ -35,6 +36,7 @@ import numpy as np
 
 from .engine_gradients import transmitted_force_sensitivity
 from .gradients import stiffness_sensitivity
+from .peaks import parabola
 from .targets import (
     _FD_HZ,
     LossPeakAt,
@@ -88,16 +90,17 @@ def _min_peak(t, mount, names, harmonics, options):
     s = stiffness_sensitivity(mount, f, _amp(t.amplitude, f.size), names, harmonics, options)
     ang = np.degrees(np.angle(s.stiffness))
     dang = np.degrees((s.d_stiffness / s.stiffness[:, None]).imag)
-    i = int(np.clip(np.argmax(ang), 1, f.size - 2))
+    _, i, shift, top = parabola(ang)
     y0, y1, y2 = ang[i - 1 : i + 2]
     g0, g1, g2 = dang[i - 1 : i + 2]
     den = y0 - 2 * y1 + y2
-    if den < 0:
+    if abs(shift) == 1.0:  # the largest sample at an end of the three: its value
+        grad = dang[i + int(shift)]
+    elif den < 0:
         a = y0 - y2
-        top = y1 - 0.125 * a * a / den
         grad = g1 - 0.25 * a / den * (g0 - g2) + 0.125 * a * a / den**2 * (g0 - 2 * g1 + g2)
     else:
-        top, grad = y1, g1
+        grad = g1
     return np.array([top - t.degrees]), grad[None, :], np.array([0.0]), np.array([np.inf])
 
 

@@ -5,7 +5,7 @@ Each target turns a mount into smooth constraint values with their bounds
 :func:`~mountctl.mount.stiffness.dynamic_stiffness` and
 :func:`~mountctl.mount.engine.engine_response`, and checks a mount independently
 (:meth:`check`: a dense evaluation, not the constraint formula). Targets read from a TOML
-``[[target]]`` table with :func:`target_from_dict`.
+``[[target]]`` table with :func:`~mountctl.identify.spec.target_from_dict`.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import numpy as np
 from ..mount.engine import engine_response
 from ..mount.params import Engine
 from ..mount.stiffness import dynamic_stiffness
+from .peaks import check_band, grid_peak, search_peak
 
 __all__ = [
     "LossPeakAt",
@@ -25,7 +26,6 @@ __all__ = [
     "StiffnessBelow",
     "TargetCheck",
     "TransmittedForceBelow",
-    "target_from_dict",
 ]
 
 _FD_HZ = 0.05  # frequency step of the slope and curvature of the loss angle, Hz
@@ -35,15 +35,6 @@ _RTOL = 1e-3  # an inequality counts as met within this relative margin
 def _angles(mount, freq, amplitude, harmonics, options):
     amp = None if not amplitude else [float(amplitude)]
     return dynamic_stiffness(mount, freq, amp, harmonics=harmonics, options=options)
-
-
-def _peak(f, ang):
-    """The parabola-refined maximum of samples ``ang`` (deg) on the even grid ``f`` (Hz)."""
-    i = int(np.clip(np.argmax(ang), 1, f.size - 2))
-    y0, y1, y2 = ang[i - 1 : i + 2]
-    den = y0 - 2 * y1 + y2
-    shift = 0.5 * (y0 - y2) / den if den < 0 else 0.0
-    return float(f[i] + shift * (f[1] - f[0])), float(y1 - 0.25 * (y0 - y2) * shift)
 
 
 @dataclass(frozen=True)
@@ -74,7 +65,8 @@ class LossPeakAt:
 
     An argmax cannot be differentiated, so the target is imposed as the stationarity of the
     logarithm of the loss angle (central differences over +-0.05 Hz) with a non-positive second
-    difference; the check finds the peak on a dense grid over [freq / 2, 2 freq].
+    difference; the check finds the peak on a dense grid over [freq / 2, 2 freq], widened to
+    [0.1 Hz, 8 freq] when the loss angle still rises at an end of that band.
 
     Parameters
     ----------
@@ -119,6 +111,11 @@ class LossPeakAt:
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
         """The peak found on a dense grid (0.01 Hz), against ``freq`` +- ``tol``.
 
+        The grid spans [freq / 2, 2 freq] (from 0.1 Hz at least); when the loss angle is
+        largest at an end of it, the search is widened to [0.1 Hz, 8 freq]
+        (:func:`~mountctl.identify.peaks.search_peak`). With no peak there either, the value
+        is NaN, the text says "no loss peak in [a, b] Hz" and the target is violated.
+
         Parameters
         ----------
         mount : HydraulicMount
@@ -132,10 +129,15 @@ class LossPeakAt:
         -------
         TargetCheck
         """
-        f = np.arange(max(0.5 * self.freq, 0.1), 2 * self.freq, 0.01)
-        ang = _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0]
-        peak, _ = _peak(f, ang)
-        ok = abs(peak - self.freq) <= self.tol and 0 < np.argmax(ang) < f.size - 1
+
+        def angle(f):
+            return _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0]
+
+        peak, band = search_peak(angle, max(0.5 * self.freq, 0.1), 2 * self.freq, self.freq)
+        if not math.isfinite(peak):
+            text = f"{self}: no loss peak in [{band[0]:g}, {band[1]:g}] Hz ({_verdict(False)})"
+            return TargetCheck(self, math.nan, False, text)
+        ok = abs(peak - self.freq) <= self.tol
         return TargetCheck(
             self, peak, bool(ok), f"{self}: loss peak at {peak:.3f} Hz ({_verdict(ok)})"
         )
@@ -156,7 +158,8 @@ class MinPeakLossAngle:
     band : tuple of float
         Frequencies searched, Hz.
     points : int
-        Frequencies on the band (the peak refined by a parabola through three).
+        Frequencies on the band (>= 3; the largest loss angle refined by a parabola through
+        three, never beyond the band: at an end of the band, the value there).
     """
 
     degrees: float
@@ -164,9 +167,14 @@ class MinPeakLossAngle:
     band: tuple = (2.0, 30.0)
     points: int = 57
 
+    def __post_init__(self):
+        if not math.isfinite(self.degrees):
+            raise ValueError(f"MinPeakLossAngle: degrees must be finite, got {self.degrees!r}")
+        check_band("MinPeakLossAngle: band", self.band, "MinPeakLossAngle: points", self.points)
+
     def _peak(self, mount, harmonics, options, points):
-        f = np.linspace(self.band[0], self.band[1], points)
-        return _peak(f, _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0])
+        f = np.linspace(self.band[0], self.band[1], int(points))
+        return grid_peak(f, _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0])
 
     def constraints(self, mount, harmonics=1, options=None):
         """Peak loss angle minus ``degrees`` (deg, >= 0).
@@ -188,7 +196,8 @@ class MinPeakLossAngle:
         return np.array([top - self.degrees]), np.array([0.0]), np.array([np.inf])
 
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        """The peak loss angle on a grid four times finer.
+        """The peak loss angle on a grid four times finer (the text says when it is the
+        value at an end of the band).
 
         Parameters
         ----------
@@ -203,9 +212,11 @@ class MinPeakLossAngle:
         -------
         TargetCheck
         """
-        _, top = self._peak(mount, harmonics, options, 4 * self.points)
+        freq, top = self._peak(mount, harmonics, options, 4 * self.points)
         ok = top >= self.degrees * (1 - _RTOL)
-        return TargetCheck(self, top, bool(ok), f"{self}: peak {top:.3f} deg ({_verdict(ok)})")
+        where = "" if math.isfinite(freq) else " at an end of the band (the peak lies outside)"
+        text = f"{self}: peak {top:.3f} deg{where} ({_verdict(ok)})"
+        return TargetCheck(self, top, bool(ok), text)
 
 
 @dataclass(frozen=True)
@@ -217,16 +228,18 @@ class StiffnessBelow:
     freq : float
         Frequency, Hz.
     amplitude : float or None
-        Zero-to-peak amplitude, m; ``None`` or 0 for the linear response.
+        Zero-to-peak amplitude, m; ``None`` (the default) or 0 for the linear response.
     bound : float
-        Largest |K*|, N/m.
+        Largest |K*|, N/m (required; by keyword when ``amplitude`` is left out).
     """
 
     freq: float
-    amplitude: float | None
-    bound: float
+    amplitude: float | None = None
+    bound: float | None = None
 
     def __post_init__(self):
+        if self.bound is None:
+            raise ValueError("StiffnessBelow: bound (N/m) is required")
         if not self.bound > 0:
             raise ValueError(f"StiffnessBelow: bound must be > 0 N/m, got {self.bound!r}")
 
@@ -352,48 +365,3 @@ class TransmittedForceBelow:
 
 def _verdict(ok: bool) -> str:
     return "met" if ok else "VIOLATED"
-
-
-_KINDS = {
-    "loss_peak_at": LossPeakAt,
-    "min_peak_loss_angle": MinPeakLossAngle,
-    "stiffness_below": StiffnessBelow,
-    "transmitted_force_below": TransmittedForceBelow,
-}
-
-
-def target_from_dict(table: dict, engine_loader=None):
-    """A target from a TOML ``[[target]]`` table: ``kind`` plus the target's fields (SI).
-
-    Parameters
-    ----------
-    table : dict
-        ``kind`` (``loss_peak_at``, ``min_peak_loss_angle``, ``stiffness_below``,
-        ``transmitted_force_below``) and the fields, e.g. ``freq`` (Hz), ``amplitude`` (m),
-        ``bound`` (N/m or N), ``rpm_band`` (rev/min), ``engine``.
-    engine_loader : callable, optional
-        ``engine_loader(value) -> Engine`` for the ``engine`` field (a path or a table).
-
-    Returns
-    -------
-    LossPeakAt, MinPeakLossAngle, StiffnessBelow or TransmittedForceBelow
-
-    Examples
-    --------
-    >>> target_from_dict({"kind": "loss_peak_at", "freq": 9.0, "amplitude": 1e-3})
-    LossPeakAt(freq=9.0, amplitude=0.001, tol=0.1)
-    """
-    table = dict(table)
-    kind = table.pop("kind", None)
-    if kind not in _KINDS:
-        raise ValueError(f"target kind {kind!r} unknown; known: {sorted(_KINDS)}")
-    cls = _KINDS[kind]
-    if "engine" in table and engine_loader is not None:
-        table["engine"] = engine_loader(table["engine"])
-    for name in ("band", "rpm_band"):
-        if name in table:
-            table[name] = tuple(table[name])
-    try:
-        return cls(**table)
-    except TypeError as exc:
-        raise ValueError(f"target {kind!r}: {exc}") from None

@@ -178,6 +178,7 @@ def _stages(targets, initial, harmonics, options, step):
     if not peaks or not step:
         return [targets]
     start = [t.check(initial, harmonics, options).value for t in peaks]
+    start = [f0 if math.isfinite(f0) else t.freq for t, f0 in zip(peaks, start, strict=True)]
     n = max(math.ceil(abs(t.freq - f0) / float(step)) for t, f0 in zip(peaks, start, strict=True))
     stages = []
     for k in range(1, n):
@@ -299,9 +300,10 @@ def tune_mount(
         IPOPT's convergence tolerance (dimensionless).
     continuation : float or None
         Largest move of a loss peak per stage, Hz: a :class:`LossPeakAt` farther than this
-        from the initial peak is reached through intermediate targets, each solve started
-        from the last (the loss angle's slope at a fixed frequency is not monotone in the
-        design while a sharp peak sweeps past it). ``None``: one stage.
+        from the initial peak (as its check finds it; none found: no intermediate targets for
+        it) is reached through intermediate targets, each solve started from the last (the
+        loss angle's slope at a fixed frequency is not monotone in the design while a sharp
+        peak sweeps past it). ``None``: one stage.
     jacobian : {"auto", "exact", "fd"}
         The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`, for
         every target), or central differences for all; ``"auto"`` (the default) takes the

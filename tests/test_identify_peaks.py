@@ -1,0 +1,119 @@
+"""Loss-angle peaks located only inside their grid: a peak beyond a band is not reported at
+the band's end, a target's check widens its search, and targets reject bad fields early."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mountctl.identify import LossPeakAt, MinPeakLossAngle, StiffnessBelow, loss_peak
+from mountctl.identify.peaks import grid_peak
+from mountctl.identify.tune import _stages
+from mountctl.mount.presets import yim2002_mount
+from mountctl.mount.stiffness import dynamic_stiffness
+
+M = yim2002_mount()
+
+
+@pytest.fixture(scope="module")
+def linear_peak():
+    """Independent oracle: argmax of the linear loss angle on a 0.002 Hz grid, Hz."""
+    f = np.arange(2.0, 30.0, 0.002)
+    return f[np.argmax(dynamic_stiffness(M, f).loss_angle[0])]
+
+
+def test_grid_peak_stays_inside_the_grid():
+    f = np.linspace(0.0, 4.0, 5)
+    # a parabola with its vertex at 1.3 (inside): found exactly
+    assert grid_peak(f, -((f - 1.3) ** 2))[0] == pytest.approx(1.3, abs=1e-12)
+    # still rising at the last point (vertex at 4.7, beyond the grid): no peak, the end value
+    freq, top = grid_peak(f, -((f - 4.7) ** 2))
+    assert math.isnan(freq) and top == pytest.approx(-(0.7**2))
+    # rising at the first point: no peak
+    assert math.isnan(grid_peak(f, -((f + 0.4) ** 2))[0])
+
+
+@pytest.mark.parametrize("freq", [30.0, 5.0])
+def test_loss_peak_at_check_finds_the_peak_outside_its_first_band(freq, linear_peak):
+    """[15, 60] Hz and [2.5, 10] Hz hold no peak (10.47 Hz): the widened search finds it."""
+    check = LossPeakAt(freq).check(M)
+    assert not check.satisfied
+    assert check.value == pytest.approx(linear_peak, abs=0.01)
+    assert f"loss peak at {check.value:.3f} Hz (VIOLATED)" in check.text
+
+
+def test_loss_peak_at_check_without_a_peak_says_so():
+    """Below 4 Hz (0.5 Hz target, widened to [0.1, 4] Hz) the loss angle only rises."""
+    f = np.linspace(0.1, 4.0, 50)
+    assert np.all(np.diff(dynamic_stiffness(M, f).loss_angle[0]) > 0)
+    check = LossPeakAt(0.5).check(M)
+    assert math.isnan(check.value) and not check.satisfied
+    assert "no loss peak in [0.1, 4] Hz (VIOLATED)" in check.text
+
+
+def test_loss_peak_inside_its_band_unchanged(linear_peak):
+    check = LossPeakAt(10.5).check(M)
+    assert check.satisfied and check.value == pytest.approx(linear_peak, abs=0.01)
+
+
+@pytest.mark.parametrize("band", [(2.0, 8.0), (12.0, 30.0)])
+def test_loss_peak_outside_a_sweep_band_is_nan(band):
+    out = loss_peak(M, freq=band, points=41)
+    assert math.isnan(out["peak_freq_hz"]) and math.isnan(out["peak_loss_angle_deg"])
+    assert out["static_stiffness_n_per_m"] == M.k_rubber
+
+
+def test_loss_peak_inside_its_band(linear_peak):
+    out = loss_peak(M, points=113)
+    assert out["peak_freq_hz"] == pytest.approx(linear_peak, abs=0.02)
+
+
+def test_min_peak_loss_angle_on_a_rising_band_is_the_end_value():
+    """Over 2-8 Hz the loss angle rises: its largest value is the one at 8 Hz, not a parabola
+    extrapolated beyond the band."""
+    end = dynamic_stiffness(M, [8.0]).loss_angle[0, 0]
+    target = MinPeakLossAngle(5.0, band=(2.0, 8.0))
+    check = target.check(M)
+    assert check.value == pytest.approx(end, rel=1e-12) and "at an end of the band" in check.text
+    assert target.constraints(M)[0][0] == pytest.approx(end - 5.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"points": 2}, "points must be an integer >= 3, got 2"),
+        ({"points": 3.5}, "points must be an integer >= 3"),
+        ({"band": (8.0, 2.0)}, "band must satisfy 0 < low < high"),
+        ({"band": (0.0, 8.0)}, "band must satisfy 0 < low < high"),
+        ({"band": (2.0, math.inf)}, "band must satisfy 0 < low < high"),
+        ({"band": (2.0, 8.0, 9.0)}, "band must be \\(low, high\\)"),
+    ],
+)
+def test_min_peak_loss_angle_fields_checked_at_construction(kw, match):
+    with pytest.raises(ValueError, match="MinPeakLossAngle: " + match):
+        MinPeakLossAngle(20.0, **kw)
+
+
+def test_loss_peak_points_and_band_checked():
+    with pytest.raises(ValueError, match="loss_peak: points must be an integer >= 3"):
+        loss_peak(M, points=2)
+    with pytest.raises(ValueError, match="loss_peak: freq must satisfy 0 < low < high"):
+        loss_peak(M, freq=(30.0, 2.0))
+
+
+def test_stiffness_below_amplitude_defaults_to_the_linear_response():
+    t = StiffnessBelow(25.0, bound=6e5)
+    assert t.amplitude is None
+    k = dynamic_stiffness(M, [25.0]).magnitude[0, 0]
+    assert t.check(M).value == pytest.approx(k, rel=1e-12)
+    assert StiffnessBelow(25.0, None, 6e5) == t  # positional order unchanged
+    with pytest.raises(ValueError, match="StiffnessBelow: bound \\(N/m\\) is required"):
+        StiffnessBelow(25.0)
+
+
+def test_tune_continuation_without_an_initial_peak_is_one_stage():
+    """A target whose check finds no initial peak gets no intermediate targets."""
+    targets = (LossPeakAt(0.5),)
+    assert _stages(targets, M, 1, None, 0.5) == [targets]
