@@ -2,18 +2,24 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
+import dataclasses
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
 
+import numpy as np
 import pytest
 
 from mountctl.cli import main
-from mountctl.io import load_toml
+from mountctl.cli.fit import _report
+from mountctl.identify import BoundWarning, fit_mount
+from mountctl.io import StiffnessTable, load_toml
 from mountctl.mount.presets import yim2002_mount
+from mountctl.mount.stiffness import dynamic_stiffness
 
 DATA = Path(__file__).resolve().parents[1] / "analyses" / "data"
 MOUNT = DATA / "yim2002_mount.toml"
@@ -130,3 +136,30 @@ def test_sweep_on_dask_scheduler_threads(tmp_path):
 @pytest.mark.slow
 def test_sweep_on_dask_scheduler_processes(tmp_path):
     _dask_cli(tmp_path, processes=True)
+
+
+@pytest.mark.parametrize("command", ["fit", "tune"])
+def test_max_iter_below_one_is_named(tmp_path, capsys, command):
+    if command == "fit":
+        args = ["fit", str(DATA / "yim2002_measured.csv"), "--initial", str(MOUNT)]
+        args += ["--free", "k_rubber"]
+    else:
+        body = '[design]\ntrack_length = [0.08, 0.2]\n[[target]]\nkind = "loss_peak_at"\n'
+        args = ["tune", str(_spec(tmp_path, body + "freq = 10.0\n"))]
+    assert main([*args, "--out", str(tmp_path / "o"), "--max-iter", "0", "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--max-iter must be >= 1, got 0" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_fit_report_names_a_parameter_on_its_bound():
+    m = yim2002_mount()
+    f = np.linspace(2.0, 30.0, 8)
+    k = dynamic_stiffness(m, f)
+    data = StiffnessTable(f, 0 * f, k.magnitude[0], k.loss_angle[0])
+    start = dataclasses.replace(m, k_rubber=3e5)
+    with pytest.warns(BoundWarning, match="k_rubber"):
+        fit = fit_mount(data, start, ["k_rubber", "k_bulge"], bounds={"k_rubber": (2e5, 3.5e5)})
+    text = _report(fit, argparse.Namespace(data="d.csv", initial="m.toml"))
+    assert "| k_rubber | 300000 | 350000 | none: on a bound |" in text
+    assert "On a bound" in text and "k_rubber." in text

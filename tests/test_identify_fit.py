@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from mountctl.identify import fit_mount, fit_plot
+from mountctl.identify import BoundWarning, fit_mount, fit_plot
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
@@ -101,3 +101,63 @@ def test_fit_plot_draws_points_and_curves(truth):
     axes = fit_plot(fit, points=20)
     assert len(axes[0].lines) == 4 and axes[1].get_ylabel() == "loss angle (deg)"
     plt.close("all")
+
+
+@pytest.fixture(scope="module")
+def bounded():
+    """1 % noise on the Table 3 mount at three amplitudes; k_rubber (393 kN/m) held below
+    350 kN/m by its bounds, so the optimum lies beyond the upper bound."""
+    m = yim2002_mount()
+    data = _table(m, np.linspace(2.0, 30.0, 10), [0.5e-3, 1e-3, 2e-3], noise=0.01, seed=0)
+    start = dataclasses.replace(m, k_rubber=3e5, k_bulge=8e4)
+    with pytest.warns(BoundWarning) as record:
+        fit = fit_mount(
+            data, start, ["k_rubber", "k_bulge"], bounds={"k_rubber": (2e5, 3.5e5)}, harmonics=H
+        )
+    return data, m, fit, [str(w.message) for w in record if w.category is BoundWarning]
+
+
+def test_parameter_on_its_bound_is_named_without_an_interval(bounded):
+    _, _, fit, messages = bounded
+    assert fit.at_bound == ("k_rubber",)
+    assert fit.mount.k_rubber == pytest.approx(3.5e5, rel=1e-9)
+    assert all(np.isnan(fit.intervals["k_rubber"]))
+    assert np.isnan(fit.covariance[0]).all() and np.isnan(fit.correlation[:, 0]).all()
+    assert len(messages) == 1
+    assert "k_rubber = 350000 sits on its upper bound 350000" in messages[0]
+    assert "interval is not given" in messages[0]
+
+
+def test_other_intervals_hold_the_bounded_parameter_fixed(bounded):
+    """The k_bulge interval is that of a fit of k_bulge alone with k_rubber fixed at the
+    bound (an independent fit of one parameter)."""
+    data, m, fit, _ = bounded
+    fixed = dataclasses.replace(m, k_rubber=3.5e5, k_bulge=8e4)
+    alone = fit_mount(data, fixed, ["k_bulge"], harmonics=H)
+    assert alone.at_bound == ()
+    assert fit.mount.k_bulge == pytest.approx(alone.mount.k_bulge, rel=1e-5)
+    np.testing.assert_allclose(fit.intervals["k_bulge"], alone.intervals["k_bulge"], rtol=1e-4)
+    assert fit.covariance[1, 1] == pytest.approx(alone.covariance[0, 0], rel=1e-3)
+    assert fit.singular_values.shape == (1,)
+
+
+def test_unbounded_fit_has_nothing_at_a_bound(truth):
+    data = _table(truth, FREQ[::2], AMPS)
+    fit = fit_mount(data, truth, ["k_rubber"], harmonics=H)
+    assert fit.at_bound == () and np.all(np.isfinite(fit.intervals["k_rubber"]))
+
+
+def test_max_iter_below_one_is_named(truth):
+    data = _table(truth, FREQ[:3], AMPS[:1])
+    with pytest.raises(ValueError, match="max_iter must be an integer >= 1, got 0"):
+        fit_mount(data, truth, ["k_rubber"], max_iter=0)
+
+
+def test_repr_is_one_screen(bounded):
+    _, _, fit, _ = bounded
+    text = repr(fit)
+    assert len(text) < 400 and text.count("\n") <= 4
+    low, high = fit.intervals["k_bulge"]
+    assert f"k_bulge={fit.mount.k_bulge:.6g} [{low:.4g}, {high:.4g}]" in text
+    assert "k_rubber=350000 [nan, nan]" in text
+    assert "converged=True" in text and "at_bound=('k_rubber',)" in text

@@ -92,6 +92,9 @@ def test_inequality_targets_met_and_checked():
 def test_tune_plot_and_spec_targets():
     m = yim2002_mount()
     res = tune_mount(m, "track_length", targets=[LossPeakAt(10.0)])
+    text = repr(res)
+    assert len(text) < 400 and text.startswith("TuneResult(track_length=0.125 -> ")
+    assert f"-> {res.mount.track_length:.6g}" in text and "feasible=True (1 of 1" in text
     axes = tune_plot(res, points=20)
     assert len(axes) == 2 and len(axes[1].lines) >= 2
     t = target_from_dict({"kind": "stiffness_below", "freq": 25.0, "amplitude": 0.0, "bound": 1e6})

@@ -23,7 +23,7 @@ DESCRIPTION = (
     "freq_hz, amplitude_mm (or amplitude_m; 0 for the small-amplitude limit),\n"
     "stiffness_n_per_mm (or _n_per_m) and loss_angle_deg. Writes into --out: mount.toml (the\n"
     "fitted mount, SI units), residuals.csv, fit.png and report.md (values, 95 % intervals,\n"
-    "unidentifiable parameters); each file through a temporary name.\n\n"
+    "unidentifiable parameters and those on a bound); each file through a temporary name.\n\n"
     "example:\n"
     "  mountctl fit analyses/data/yim2002_measured.csv \\\n"
     "      --initial analyses/data/yim2002_mount.toml --free k_rubber,k_bulge --out fitted"
@@ -47,7 +47,9 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--harmonics", type=int, default=7, metavar="H", help="harmonics balanced (default 7)"
     )
-    parser.add_argument("--max-iter", type=int, default=50, help="least-squares iterations")
+    parser.add_argument(
+        "--max-iter", type=int, default=50, help="least-squares model evaluations (>= 1)"
+    )
     parser.add_argument("--quiet", action="store_true", help="no log lines")
 
 
@@ -65,6 +67,8 @@ def run(args) -> int:
         0, or 1 on an error (raised to :func:`mountctl.cli.main`, one line on stderr).
     """
     log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    if args.max_iter < 1:
+        raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
     data = read_stiffness_csv(args.data)
     initial = load_toml(args.initial)
     if not isinstance(initial, HydraulicMount):
@@ -129,11 +133,17 @@ def _report(res, args) -> str:
     ]
     for name in res.free:
         lo, hi = res.intervals[name]
+        interval = "none: on a bound" if name in res.at_bound else f"{lo:.6g} - {hi:.6g}"
         lines.append(
             f"| {name} | {getattr(res.initial, name):.6g} | {getattr(res.mount, name):.6g} | "
-            f"{lo:.6g} - {hi:.6g} |"
+            f"{interval} |"
         )
     lines.append("")
+    if res.at_bound:
+        lines.append(
+            f"On a bound (the data ask for a value beyond it; no interval, the others' "
+            f"intervals hold it fixed): {', '.join(res.at_bound)}."
+        )
     if res.unidentifiable:
         lines.append(f"Unidentifiable from these data: {', '.join(res.unidentifiable)}.")
     else:

@@ -36,7 +36,9 @@ def add_arguments(parser) -> None:
     """
     parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    parser.add_argument("--max-iter", type=int, default=60, help="IPOPT iterations per stage")
+    parser.add_argument(
+        "--max-iter", type=int, default=60, help="IPOPT iterations per stage (>= 1)"
+    )
     parser.add_argument("--quiet", action="store_true", help="no log lines")
 
 
@@ -54,6 +56,8 @@ def run(args) -> int:
         0 when every target is met, 1 otherwise (the missed targets named on stderr).
     """
     log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    if args.max_iter < 1:
+        raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
     spec = load_spec(args.spec)
     if not spec.design or not spec.targets:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")

@@ -12,7 +12,7 @@ hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` and
 """
 
 from .designs import grid, latin_hypercube, loss_peak, monte_carlo
-from .fit import FitResult, fit_mount
+from .fit import BoundWarning, FitResult, fit_mount
 from .plots import fit_plot, tune_plot
 from .spec import target_from_dict
 from .sweep import sweep
@@ -27,6 +27,7 @@ from .targets import (
 from .tune import TuneResult, tune_mount
 
 __all__ = [
+    "BoundWarning",
     "FitResult",
     "LossPeakAt",
     "MinPeakLossAngle",

@@ -23,11 +23,15 @@ the balance is a NumPy Newton outside CasADi's graph, so CasADi could only call 
 the termination tests; the problem is a small, dense, well-scaled least squares whose
 Gauss-Newton Hessian J^T J is also what the covariance needs.
 
-The covariance of theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p) (n residuals, p
-parameters); the 95 % intervals are exp(theta +- t sigma), Student's t with n - p degrees of
-freedom. Directions whose singular value of J is below 1e-6 of the largest cannot be fixed by
-the data; the parameters that take part in them are named in ``.unidentifiable`` and get no
-interval.
+The statistics (:mod:`~mountctl.identify.fit_statistics`): the covariance of theta is
+s^2 (J^T J)^-1 with s^2 = RSS / (n - p) (n residuals, p parameters); the 95 % intervals are
+exp(theta +- t sigma), Student's t with n - p degrees of freedom. Directions whose singular
+value of J is below 1e-6 of the largest cannot be fixed by the data; the parameters that take
+part in them are named in ``.unidentifiable`` and get no interval. A parameter that ends on
+one of its bounds (within 1e-6 of ln(high / low)) is no stationary point of the least
+squares, so the Gaussian interval says nothing about it: it is named in ``.at_bound`` with a
+:class:`~mountctl.identify.fit_statistics.BoundWarning`, gets a NaN interval, and the
+statistics of the others are those with it held fixed on the bound.
 """
 
 from __future__ import annotations
@@ -36,18 +40,18 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize, stats
+from scipy import optimize
 
 from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
+from .fit_statistics import BoundWarning, at_bound, held_statistics
 from .model import check_free, mount_at
 from .residuals import TableResiduals
 
-__all__ = ["FitResult", "fit_mount"]
+__all__ = ["BoundWarning", "FitResult", "fit_mount"]
 
 _SPREAD = 20.0  # default bounds: a factor 20 either side of the start
-_RANK_TOL = 1e-6  # singular values below this fraction of the largest: unidentifiable
 _LOSS_FACTORS = {"eta_rubber", "eta_bulge", "eta_horizontal"}
 
 
@@ -73,19 +77,23 @@ class FitResult:
     jacobian : ndarray (2 n + n_p, p)
         d residuals / d ln p at the optimum.
     covariance : ndarray (p, p)
-        Covariance of the fitted parameters, SI units squared (NaN rows for unidentifiable).
+        Covariance of the fitted parameters, SI units squared (NaN rows for unidentifiable
+        parameters and those at a bound).
     intervals : dict
-        name -> (low, high), 95 %, SI units ((0, inf) for an unidentifiable parameter).
+        name -> (low, high), 95 %, SI units ((0, inf) for an unidentifiable parameter,
+        (NaN, NaN) for one at a bound).
     correlation : ndarray (p, p)
-        Correlation matrix of the parameters.
-    singular_values : ndarray (p,)
-        Singular values of the scaled Jacobian (d residuals / d ln p), descending.
+        Correlation matrix of the parameters (NaN rows as ``covariance``).
+    singular_values : ndarray (p - len(at_bound),)
+        Singular values of the scaled Jacobian (d residuals / d ln p) of the parameters off
+        their bounds, descending.
     unidentifiable : tuple of str
         Parameters in the directions the data cannot fix.
     rss : float
         Residual sum of squares.
     converged : bool
-        Whether the least-squares iteration met its tolerance.
+        Whether the bounded least-squares iteration met its tolerance (an optimum on a bound
+        counts; see ``at_bound``).
     message : str
         The iteration's termination message.
     nfev : int
@@ -97,6 +105,9 @@ class FitResult:
         ``"exact"`` or ``"fd"``.
     pressure_weight : float
         w_p of the pressure residuals (0 or no pressure column: not fitted).
+    at_bound : tuple of str
+        Parameters that ended on a bound (within 1e-6 of ln(high / low)); their intervals
+        are NaN and the others' statistics hold them fixed.
     """
 
     mount: HydraulicMount
@@ -118,6 +129,24 @@ class FitResult:
     options: HBOptions | None = None
     jacobian_method: str = "exact"
     pressure_weight: float = 0.0
+    at_bound: tuple = ()
+
+    def __repr__(self) -> str:
+        params = []
+        for name in self.free:
+            low, high = self.intervals[name]
+            params.append(f"{name}={getattr(self.mount, name):.6g} [{low:.4g}, {high:.4g}]")
+        lines = [
+            ", ".join(params),
+            f"converged={self.converged}, rss={self.rss:.4g}, nfev={self.nfev}, "
+            f"harmonics={self.harmonics}, points={len(self.data)}, "
+            f"jacobian_method={self.jacobian_method!r}",
+        ]
+        if self.at_bound:
+            lines.append(f"at_bound={self.at_bound}")
+        if self.unidentifiable:
+            lines.append(f"unidentifiable={self.unidentifiable}")
+        return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
     @property
     def values(self) -> dict:
@@ -170,43 +199,6 @@ def _bounds(initial, names, bounds):
     return np.array(lo), np.array(hi)
 
 
-def _statistics(names, theta, jac, residuals):
-    n, p = jac.shape
-    rss = float(residuals @ residuals)
-    dof = n - p
-    if dof <= 0:
-        raise ValueError(f"{n} residuals are too few for {p} parameters")
-    s2 = rss / dof
-    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
-    weak = sv < _RANK_TOL * sv[0]
-    bad = sorted(
-        {names[i] for k in np.flatnonzero(weak) for i in np.flatnonzero(abs(vt[k]) > 0.1)}
-    )
-    keep = ~weak
-    cov_theta = s2 * (vt[keep].T / sv[keep] ** 2) @ vt[keep]
-    values = np.exp(theta)
-    cov = cov_theta * np.outer(values, values)
-    idx = [names.index(b) for b in bad]
-    cov[idx, :] = np.nan
-    cov[:, idx] = np.nan
-    sigma = np.sqrt(np.diag(cov_theta))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov_theta / np.outer(sigma, sigma)
-    corr[idx, :] = np.nan
-    corr[:, idx] = np.nan
-    t = float(stats.t.ppf(0.975, dof))
-    intervals = {}
-    for i, name in enumerate(names):
-        if name in bad:
-            intervals[name] = (0.0, math.inf)
-        else:
-            intervals[name] = (
-                float(values[i] * math.exp(-t * sigma[i])),
-                float(values[i] * math.exp(t * sigma[i])),
-            )
-    return cov, intervals, corr, sv, tuple(bad), rss
-
-
 def fit_mount(
     data: StiffnessTable,
     initial: HydraulicMount,
@@ -241,7 +233,7 @@ def fit_mount(
     options : HBOptions, optional
         Harmonic-balance options.
     max_iter : int
-        Largest number of model evaluations of the least-squares iteration.
+        Largest number of model evaluations of the least-squares iteration (>= 1).
     jacobian : {"auto", "exact", "fd"}
         The exact Jacobian through the harmonic balance (for the quasi-steady track with
         flagged cavitation and the fields of :data:`~mountctl.identify.gains.PARAMS`), or
@@ -257,7 +249,13 @@ def fit_mount(
     -------
     FitResult
         ``.mount``, ``.residuals``, ``.covariance``, ``.intervals`` (95 %), ``.correlation``,
-        ``.singular_values``, ``.unidentifiable``.
+        ``.singular_values``, ``.unidentifiable``, ``.at_bound``.
+
+    Warns
+    -----
+    BoundWarning
+        For each parameter that ends on one of its bounds (named with the bound; its interval
+        is NaN).
 
     Examples
     --------
@@ -281,6 +279,8 @@ def fit_mount(
     """
     if not isinstance(data, StiffnessTable):
         raise ValueError(f"data must be a StiffnessTable (read_stiffness_csv), got {data!r}")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
     names = check_free(initial, free)
     if 2 * len(data) <= len(names):
         raise ValueError(
@@ -305,7 +305,8 @@ def fit_mount(
         gtol=1e-10,
         max_nfev=max_iter,
     )
-    cov, intervals, corr, sv, bad, rss = _statistics(list(names), sol.x, sol.jac, sol.fun)
+    at = at_bound(names, sol, lo, hi)
+    cov, intervals, corr, sv, bad, rss = held_statistics(list(names), sol, at)
     return FitResult(
         mount=mount_at(initial, names, sol.x),
         initial=initial,
@@ -326,4 +327,5 @@ def fit_mount(
         options=options,
         jacobian_method=model.method,
         pressure_weight=model.weight if model.n_pressure else 0.0,
+        at_bound=tuple(names[i] for i in at),
     )

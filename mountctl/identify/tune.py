@@ -92,6 +92,18 @@ class TuneResult:
     harmonics: int
     options: HBOptions | None = None
 
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{n}={a:.6g} -> {b:.6g}" for n, (a, b) in self.values.items())
+        met = sum(c.satisfied for c in self.checks)
+        lines = [
+            fields,
+            f"feasible={self.feasible} ({met} of {len(self.checks)} targets met), "
+            f"converged={self.converged}, status={self.status!r}, "
+            f"iterations={self.iterations}, evaluations={self.evaluations}",
+            *(f"violated: {v}" for v in self.violated),
+        ]
+        return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
+
     @property
     def values(self) -> dict:
         """name -> (initial, tuned) value, SI units."""
