@@ -13,8 +13,9 @@ which study wrote it, and their tidy table),
 """
 
 from .designs import grid, latin_hypercube, loss_peak, monte_carlo
-from .fit import FitResult, fit_mount
+from .fit import BoundWarning, FitResult, fit_mount
 from .plots import fit_plot, tune_plot
+from .spec import target_from_dict
 from .sweep import study_fingerprint, sweep
 from .table import SweepTable
 from .targets import (
@@ -23,11 +24,11 @@ from .targets import (
     StiffnessBelow,
     TargetCheck,
     TransmittedForceBelow,
-    target_from_dict,
 )
 from .tune import TuneResult, tune_mount
 
 __all__ = [
+    "BoundWarning",
     "FitResult",
     "LossPeakAt",
     "MinPeakLossAngle",

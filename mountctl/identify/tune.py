@@ -36,9 +36,10 @@ from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
 from .fit import _bounds
 from .model import FD_STEP, check_free, mount_at
+from .peaks import grid_peak
 from .residuals import resolve_jacobian
 from .target_gradients import exact_constraints
-from .targets import LossPeakAt, _angles, _peak
+from .targets import LossPeakAt, _angles
 
 __all__ = ["TuneResult", "tune_mount"]
 
@@ -92,6 +93,18 @@ class TuneResult:
     evaluations: int
     harmonics: int
     options: HBOptions | None = None
+
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{n}={a:.6g} -> {b:.6g}" for n, (a, b) in self.values.items())
+        met = sum(c.satisfied for c in self.checks)
+        lines = [
+            fields,
+            f"feasible={self.feasible} ({met} of {len(self.checks)} targets met), "
+            f"converged={self.converged}, status={self.status!r}, "
+            f"iterations={self.iterations}, evaluations={self.evaluations}",
+            *(f"violated: {v}" for v in self.violated),
+        ]
+        return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
     @property
     def values(self) -> dict:
@@ -183,7 +196,8 @@ def _peak_frequency(mount, target, harmonics, options):
         return float(f[i])  # beyond the search: the continuation starts from its edge
     fine = np.linspace(f[i - 1], f[i + 1], 41)
     ang = _angles(mount, fine, target.amplitude, harmonics, options).loss_angle[0]
-    return _peak(fine, ang)[0]
+    peak = grid_peak(fine, ang)[0]
+    return peak if math.isfinite(peak) else float(f[i])
 
 
 def _stages(targets, initial, harmonics, options, step):
@@ -316,9 +330,10 @@ def tune_mount(
         IPOPT's convergence tolerance (dimensionless).
     continuation : float or None
         Largest move of a loss peak per stage, Hz: a :class:`LossPeakAt` farther than this
-        from the initial peak is reached through intermediate targets, each solve started
-        from the last (the loss angle's slope at a fixed frequency is not monotone in the
-        design while a sharp peak sweeps past it). ``None``: one stage.
+        from the initial peak (as its check finds it; none found: no intermediate targets for
+        it) is reached through intermediate targets, each solve started from the last (the
+        loss angle's slope at a fixed frequency is not monotone in the design while a sharp
+        peak sweeps past it). ``None``: one stage.
     jacobian : {"auto", "exact", "fd"}
         The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`, for
         every target), or central differences for all; ``"auto"`` (the default) takes the
