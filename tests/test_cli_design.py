@@ -54,6 +54,22 @@ def test_fit_writes_mount_residuals_plot_report(tmp_path, capsys):
     assert "k_bulge" in (out / "report.md").read_text()
     err = capsys.readouterr().err
     assert "mountctl fit: fitted k_rubber, k_bulge" in err
+    # the points where the fitted mount cavitates: one note, a column, no raw warning
+    cav = [r["cavitation"] == "1" for r in rows]
+    assert any(cav) and f"cavitates at {sum(cav)} of 60 points" in err
+    assert "CavitationWarning" not in err and ".py:" not in err
+
+
+@pytest.mark.filterwarnings("default")  # shown, as outside the test suite
+def test_a_warning_is_one_line_without_its_source(tmp_path, capsys):
+    text = MOUNT.read_text(encoding="utf-8").replace("track_length = 0.125", "track_length = 125")
+    assert "track_length = 125" in text
+    mm = tmp_path / "mm.toml"
+    mm.write_text(text, encoding="utf-8")
+    main(["stiffness", str(mm), "--freq", "5:10:2", "--quiet"])
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if "warning" in ln]
+    assert lines and all(ln.startswith("mountctl: warning: ") for ln in lines)
+    assert "track_length" in lines[0] and ".py" not in lines[0]
 
 
 def test_fit_quiet_and_bad_free(tmp_path, capsys):

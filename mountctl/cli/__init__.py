@@ -21,6 +21,7 @@ import argparse
 import importlib
 import pkgutil
 import sys
+import warnings
 
 from .._version import __version__
 
@@ -92,7 +93,10 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
-        return args._run(args)
+        with warnings.catch_warnings():
+            if not args.debug:
+                warnings.showwarning = _show_warning
+            return args._run(args)
     except KeyboardInterrupt:
         if args.debug:
             raise
@@ -103,6 +107,11 @@ def main(argv=None) -> int:
             raise
         print(f"mountctl: error: {_one_line(exc)}", file=sys.stderr)
         return 1
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """A warning as one line on stderr, without the source line (``--debug`` shows both)."""
+    print(f"mountctl: warning: {' '.join(str(message).split())}", file=sys.stderr)
 
 
 def _one_line(exc: BaseException) -> str:

@@ -11,6 +11,7 @@ import numpy as np
 from ..identify import fit_mount, fit_plot
 from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
+from ..warnings import cavitation_expected
 from ._options import write_atomic, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -77,7 +78,8 @@ def run(args) -> int:
         )
     log(f"mountctl fit: read {len(data)} points at {data.amplitudes.size} amplitudes")
     t = time.perf_counter()
-    res = fit_mount(data, initial, args.free, harmonics=args.harmonics, max_iter=args.max_iter)
+    with cavitation_expected():  # the fitted mount's cavitating points are reported below
+        res = fit_mount(data, initial, args.free, harmonics=args.harmonics, max_iter=args.max_iter)
     log(
         f"mountctl fit: fitted {', '.join(res.free)} in {time.perf_counter() - t:.1f} s "
         f"({res.nfev} evaluations, converged: {res.converged})"
@@ -87,6 +89,13 @@ def run(args) -> int:
     comment = f"fitted to {data.source} by mountctl fit (free: {', '.join(res.free)})"
     write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
     n = len(data)
+    cav = res.cavitation
+    if cav.any():
+        log(
+            f"mountctl fit: note: the fitted mount cavitates at {int(cav.sum())} of {n} points "
+            "(beyond the incompressible model; crossed out in fit.png, 1 in residuals.csv's "
+            "cavitation column)"
+        )
     rows = [
         [
             f"{data.freq[i]:.6g}",
@@ -97,6 +106,7 @@ def run(args) -> int:
             f"{res.predicted_loss_angle[i]:.6g}",
             f"{res.residuals[i]:.6g}",
             f"{np.degrees(res.residuals[n + i]):.6g}",
+            str(int(cav[i])),
         ]
         for i in range(n)
     ]
@@ -109,6 +119,7 @@ def run(args) -> int:
         "fitted_loss_angle_deg",
         "residual_ln_stiffness",
         "residual_loss_angle_deg",
+        "cavitation",
     ]
     write_csv(out / "residuals.csv", header, rows)
     axes = fit_plot(res)

@@ -9,6 +9,7 @@ from pathlib import Path
 from ..identify import tune_mount, tune_plot
 from ..identify.spec import load_spec
 from ..io import save_toml
+from ..warnings import cavitation_expected
 from ._options import write_atomic, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -63,14 +64,15 @@ def run(args) -> int:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")
     log(f"mountctl tune: {len(spec.targets)} targets, design {', '.join(spec.design)}")
     t = time.perf_counter()
-    res = tune_mount(
-        spec.initial,
-        list(spec.design),
-        spec.design,
-        spec.targets,
-        harmonics=spec.harmonics,
-        max_iter=args.max_iter,
-    )
+    with cavitation_expected():  # the designs on the way may cavitate; the targets decide
+        res = tune_mount(
+            spec.initial,
+            list(spec.design),
+            spec.design,
+            spec.targets,
+            harmonics=spec.harmonics,
+            max_iter=args.max_iter,
+        )
     log(
         f"mountctl tune: solved in {time.perf_counter() - t:.1f} s ({res.iterations} IPOPT "
         f"iterations, {res.evaluations} evaluations)"

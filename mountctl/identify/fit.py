@@ -44,7 +44,9 @@ from scipy import optimize
 
 from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
+from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
+from ..warnings import cavitation_expected
 from .fit_statistics import BoundWarning, at_bound, held_statistics
 from .model import check_free, mount_at
 from .residuals import TableResiduals
@@ -176,6 +178,23 @@ class FitResult:
         out[rows] = self.data.pressure[rows] * np.exp(
             self.residuals[2 * n :] / self.pressure_weight
         )
+        return out
+
+    @property
+    def cavitation(self) -> np.ndarray:
+        """Where the fitted mount's chamber falls below the vapour pressure (or, under
+        ``cavitation="model"``, reaches its floor) at the table's points (bool, False for the
+        linear rows): points the incompressible model fits beyond its validity."""
+        out = np.zeros(len(self.data), bool)
+        for amp in self.data.amplitudes:
+            rows = self.data.amplitude == amp
+            if amp > 0:
+                with cavitation_expected():  # reported by the caller, point by point
+                    res = dynamic_stiffness(
+                        self.mount, self.data.freq[rows], [amp], self.harmonics,
+                        options=self.options,
+                    )  # fmt: skip
+                out[rows] = res.cavitation[0]
         return out
 
 

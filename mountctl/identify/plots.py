@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mount.params import HydraulicMount
-from ..mount.stiffness import dynamic_stiffness
-from ..warnings import cavitation_expected
 from .model import predict
 
 __all__ = ["fit_plot", "tune_plot"]
@@ -51,7 +48,7 @@ def fit_plot(result, ax=None, *, points: int = 120):
         raise ValueError(f"fit_plot needs a FitResult, got {result!r}")
     axes = _two_axes(ax)
     data = result.data
-    cavitating = False
+    cavitation = result.cavitation
     for i, amp in enumerate(data.amplitudes):
         color = f"C{i % 10}"
         sel = data.amplitude == amp
@@ -61,12 +58,11 @@ def fit_plot(result, ax=None, *, points: int = 120):
         axes[0].plot(f, np.exp(lm) / 1e3, "-", color=color, label=_label(amp))
         axes[1].plot(data.freq[sel], data.loss_angle[sel], "o", color=color, ms=4)
         axes[1].plot(f, np.degrees(ang), "-", color=color)
-        cav = _cavitating(result, data.freq[sel], amp)
+        cav = cavitation[sel]
         if cav.any():
-            cavitating = True
             for a, y in zip(axes, (data.magnitude[sel] / 1e3, data.loss_angle[sel]), strict=True):
                 a.plot(data.freq[sel][cav], y[cav], "x", color="k", ms=7)
-    if cavitating:
+    if cavitation.any():
         axes[0].plot([], [], "x", color="k", label="fitted mount cavitates")
     axes[0].set_ylabel("|K*| (N/mm)")
     axes[1].set_ylabel("loss angle (deg)")
@@ -75,18 +71,6 @@ def fit_plot(result, ax=None, *, points: int = 120):
     for a in axes:
         a.grid(True, alpha=0.3)
     return axes
-
-
-def _cavitating(result, freq, amp) -> np.ndarray:
-    """Where the fitted hydraulic mount's chamber falls below the vapour pressure (or reaches
-    its floor) at the measured points of one amplitude (all False for a linear row)."""
-    if amp <= 0 or not isinstance(result.mount, HydraulicMount):
-        return np.zeros(freq.size, bool)
-    with cavitation_expected():  # the plot marks the points instead
-        res = dynamic_stiffness(
-            result.mount, freq, [amp], result.harmonics, options=result.options
-        )
-    return np.asarray(res.cavitation[0], bool)
 
 
 def tune_plot(result, ax=None, *, freq=None, points: int = 200):
