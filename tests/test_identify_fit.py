@@ -162,3 +162,21 @@ def test_repr_is_one_screen(bounded):
     assert f"k_bulge={fit.mount.k_bulge:.6g} [{low:.4g}, {high:.4g}]" in text
     assert "k_rubber=350000 [nan, nan]" in text
     assert "converged=True" in text and "at_bound=('k_rubber',)" in text
+
+
+def test_a_one_sided_bound_far_from_the_optimum_is_not_reported():
+    import math
+    import warnings
+
+    m = yim2002_mount()
+    f = np.linspace(2.0, 30.0, 8)
+    k = dynamic_stiffness(m, f)
+    data = StiffnessTable(f, 0 * f, k.magnitude[0], k.loss_angle[0])
+    start = dataclasses.replace(m, k_rubber=3e5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no BoundWarning
+        fit = fit_mount(data, start, ["k_rubber", "k_bulge"], bounds={"k_rubber": (1e5, math.inf)})
+    assert fit.at_bound == ()
+    low, high = fit.intervals["k_rubber"]  # exact data: an interval of zero width at 393e3
+    assert low == pytest.approx(393e3, rel=1e-8) and high == pytest.approx(393e3, rel=1e-8)
+    assert fit.mount.k_rubber == pytest.approx(393e3, rel=1e-8)

@@ -106,6 +106,11 @@ def test_a_max_step_beyond_the_substep_limit(parts):
     assert auto.options["solver"] == "casadi cvodes" and "max_step" in auto.options["explicit"]
     with pytest.raises(ValueError, match="max_num_steps must be a whole number"):
         vehicle.SimulationOptions(max_num_steps=2.5)
+    # CVODES cannot cover an interval in max_num_steps steps of 1e-8 s either: both reasons
+    tinier = vehicle.SimulationOptions(max_step=1e-8)
+    both = r"(?s)failed .*\(before it, the explicit scheme: max_step"
+    with pytest.raises(RuntimeError, match=both):
+        vehicle.simulate_nonlinear(sys, t, **kw, options=tinier)
 
 
 def test_a_system_without_channels(parts):
@@ -283,3 +288,24 @@ def test_implicit_runs_of_two_designs_in_threads_give_the_serial_numbers(parts):
         assert not errors, errors
         for i in range(2):
             np.testing.assert_array_equal(out[i], serial[i])
+
+
+def test_a_small_max_step_runs_in_bounded_pieces(parts, monkeypatch):
+    # memory follows the substeps of one run: at most 2048 (or one output interval)
+    _, mount, engine = parts
+    sys = vehicle.engine_on_mount(engine, mount, track="open")
+    t = np.arange(0.0, 0.05, 1e-3)
+    kw = {"mounts": mount, "engine": vehicle.EngineDrive(engine, 1500.0)}
+    sizes = []
+    run_block = explicit._run_block
+
+    def spy(block, acc, times, *args):
+        sizes.append(times.size)
+        return run_block(block, acc, times, *args)
+
+    monkeypatch.setattr(explicit, "_run_block", spy)
+    fine = vehicle.SimulationOptions(integrator="dopri5", max_step=1e-3 / 256)
+    res = vehicle.simulate_nonlinear(sys, t, **kw, options=fine)
+    assert max(sizes) <= 2048 and sum(sizes) >= 49 * 256
+    ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
+    assert np.max(np.abs(res["f_mount"] - ref["f_mount"])) < 1e-6 * np.max(np.abs(ref["f_mount"]))

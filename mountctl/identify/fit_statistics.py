@@ -80,12 +80,14 @@ def at_bound(names, sol, lo, hi):
     Returns
     -------
     list of int
-        Indices of the parameters closer to a bound than 1e-6 of ln(high / low), or flagged
-        active by the iteration.
+        Indices of the parameters closer to a bound than 1e-6 of ln(high / low) (1e-6 in
+        ln p where a bound is infinite), or flagged active by the iteration.
     """
     at = []
     for i, name in enumerate(names):
-        tol = _BOUND_TOL * (hi[i] - lo[i])
+        # 1e-6 of the range in ln p; a one-sided (infinite) range: 1e-6 in ln p
+        span = hi[i] - lo[i]
+        tol = _BOUND_TOL * (span if math.isfinite(span) else 1.0)
         side = None
         if sol.active_mask[i] < 0 or sol.x[i] - lo[i] <= tol:
             side, bound = "lower", math.exp(lo[i])

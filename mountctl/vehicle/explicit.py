@@ -58,7 +58,10 @@ _E = tuple(b - e for b, e in zip((*_B, 0.0), _B_EMBEDDED, strict=True))
 BLOCK = 128
 """Substeps per call of the compiled block."""
 
-_SPAN, _RETRY_SPAN = 2048, 16  # output intervals per run at the base level; after a refinement
+_SPAN, _RETRY_SPAN = (
+    2048,
+    16,
+)  # substeps per run (at least one output interval); after a refinement
 
 MAX_LEVEL = 12
 """Largest refinement: an output interval is divided into at most 2^12 substeps."""
@@ -246,7 +249,7 @@ def integrate_explicit(part, t, given, engine, options, *, max_substeps: int) ->
     count, stats = [6], {"substeps": 0, "repeated": 0, "worst": 0.0, "top": 1}
     pos, level, span = 0, base, _SPAN
     while pos < n:
-        hi = min(n, pos + max(1, span // 2 ** (level - base)))
+        hi = min(n, pos + max(1, span // 2**level))  # at most `span` substeps per run
         k = 2**level
         h = dt / k
         start = (pos * k + np.arange((hi - pos) * k)) * h

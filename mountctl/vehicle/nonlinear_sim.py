@@ -233,10 +233,11 @@ def simulate_nonlinear(
     if x is None:
         try:
             x, stats = implicit_states(system, part, t, given, engine, options)
-        except ValueError as exc:
+        except (ValueError, RuntimeError) as exc:
             if "explicit" not in details:
                 raise
-            raise ValueError(f"{exc} (the explicit scheme: {details['explicit']})") from exc
+            why = f"{exc} (before it, the explicit scheme: {details['explicit']})"
+            raise type(exc)(why) from exc
         details.update(stats)
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
