@@ -121,3 +121,10 @@ def test_tune_continuation_toward_a_peak_below_the_check_band_starts_at_the_desi
     freqs = [s[0].freq for s in stages]
     assert 9.9 < freqs[0] < 10.5 and freqs[-1] == 0.5
     assert np.all(np.diff(freqs) < 0) and np.all(np.abs(np.diff(freqs)) <= 0.5 + 1e-12)
+
+
+def test_a_non_finite_sample_is_no_peak():
+    f = np.linspace(1.0, 9.0, 9)
+    ang = np.array([1.0, 2.0, 3.0, 4.0, np.nan, 4.0, 3.0, 2.0, 1.0])
+    with pytest.raises(ValueError, match="sample 4 is nan"):
+        grid_peak(f, ang)

@@ -86,6 +86,37 @@ def test_fingerprint_names_the_function_and_the_partial_arguments():
         fp(_square, 3)
 
 
+class _Slotted:
+    """A callable object with slots and no __dict__: its slot values are its state."""
+
+    __slots__ = ("scale",)
+
+    def __init__(self, scale):
+        self.scale = scale
+
+    def __call__(self, design):
+        return {"y": self.scale * design["x"]}
+
+
+def test_fingerprint_reads_slots_numpy_scalars_and_object_arrays_by_value():
+    fp = study_fingerprint
+    assert fp(_Slotted(1.0)) == fp(_Slotted(1.0)) and fp(_Slotted(1.0)) != fp(_Slotted(2.0))
+    # a NumPy scalar is the number it equals (its repr differs between NumPy versions)
+    assert fp(functools.partial(_power, p=np.float64(2.0))) == fp(functools.partial(_power, p=2.0))
+    objs = np.empty(2, object)
+    objs[:] = ["a", _Opaque(2)]
+    again = np.empty(2, object)
+    again[:] = ["a", _Opaque(2)]
+    assert fp(functools.partial(_power, p=objs)) == fp(functools.partial(_power, p=again))
+    again[1] = _Opaque(3)
+    assert fp(functools.partial(_power, p=objs)) != fp(functools.partial(_power, p=again))
+    deep = 1.0
+    for _ in range(40):
+        deep = [deep]
+    with pytest.raises(ValueError, match="deeper than 32 levels"):
+        fp(functools.partial(_power, p=deep))
+
+
 def test_fingerprint_is_the_same_in_another_interpreter():
     code = (
         "import functools; from mountctl.identify import loss_peak; "

@@ -116,6 +116,9 @@ def test_an_unknown_column_is_rejected_listing_the_accepted_ones(tmp_path):
     accepted += ["stiffness_n_per_m", "loss_angle_deg", "pressure_kpa", "pressure_pa"]
     assert all(f"{name} (" in msg for name in accepted), msg
     assert "'freq [Hz]'" in msg and "cavitation" in msg
+    semicolons = _write(tmp_path, HEAD.replace(",", ";") + "\n1;1;1;1\n", "semi.csv")
+    with pytest.raises(ValueError, match="separated by commas, not ';'"):
+        read_stiffness_csv(semicolons)
 
 
 @pytest.mark.parametrize(

@@ -71,6 +71,9 @@ def parabola(ang):
     ang = np.asarray(ang, dtype=float)
     if ang.size < 3:
         raise ValueError(f"a peak needs at least 3 samples, got {ang.size}")
+    bad = np.flatnonzero(~np.isfinite(ang))
+    if bad.size:
+        raise ValueError(f"loss angle sample {int(bad[0])} is {float(ang[bad[0]])}: no peak of it")
     j = int(np.argmax(ang))
     i = min(max(j, 1), ang.size - 2)
     y0, y1, y2 = ang[i - 1 : i + 2]

@@ -27,6 +27,8 @@ import time
 import types
 from pathlib import Path
 
+import numpy as np
+
 from .table import SweepTable, design_inputs
 
 __all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "study_fingerprint", "sweep"]
@@ -50,9 +52,14 @@ def _name(obj) -> str:
 
 def _canonical(obj, depth: int = 0):
     """A deterministic, repr-able stand-in for ``obj``: no memory addresses, sorted mappings."""
-    if depth > 8:
-        return _name(type(obj))
+    if depth > 32:
+        raise ValueError(
+            f"the swept function's arguments nest deeper than 32 levels ({_name(type(obj))}): "
+            "give sweep(study=...) a text that names the study"
+        )
     d = depth + 1
+    if isinstance(obj, np.generic) and obj.ndim == 0 and obj.dtype.kind in "biufc":
+        obj = obj.item()  # a NumPy scalar as the Python number it equals (reprs vary by version)
     if obj is None or isinstance(obj, str | bytes | bool | int | float | complex):
         return repr(obj)
     if isinstance(obj, functools.partial):
@@ -70,6 +77,8 @@ def _canonical(obj, depth: int = 0):
         return (type(obj).__name__, [_canonical(v, d) for v in obj])
     if isinstance(obj, set | frozenset):
         return ("set", sorted(repr(_canonical(v, d)) for v in obj))
+    if isinstance(obj, np.ndarray) and obj.dtype.hasobject:  # pointers: by the elements
+        return ("objects", tuple(obj.shape), [_canonical(v, d) for v in obj.ravel().tolist()])
     if hasattr(obj, "dtype") and hasattr(obj, "shape") and hasattr(obj, "tobytes"):
         digest = hashlib.sha256(obj.tobytes()).hexdigest()
         return ("array", str(obj.dtype), tuple(obj.shape), digest)
@@ -77,8 +86,19 @@ def _canonical(obj, depth: int = 0):
         fields = [(f.name, _canonical(getattr(obj, f.name), d)) for f in dataclasses.fields(obj)]
         return (_name(type(obj)), fields)
     if type(obj).__repr__ is object.__repr__:  # "<... at 0x...>" differs from run to run
-        return (_name(type(obj)), _canonical(getattr(obj, "__dict__", {}), d))
+        state = {n: getattr(obj, n) for n in _slots(type(obj)) if hasattr(obj, n)}
+        state |= getattr(obj, "__dict__", {})
+        return (_name(type(obj)), _canonical(state, d))
     return repr(obj)
+
+
+def _slots(cls) -> list:
+    """The ``__slots__`` names of a class and its bases (a lone name may be a string)."""
+    names = []
+    for c in cls.__mro__:
+        slots = getattr(c, "__slots__", ())
+        names += [slots] if isinstance(slots, str) else list(slots)
+    return [n for n in names if n not in ("__dict__", "__weakref__")]
 
 
 def _describe(function) -> str:

@@ -330,10 +330,10 @@ def tune_mount(
         IPOPT's convergence tolerance (dimensionless).
     continuation : float or None
         Largest move of a loss peak per stage, Hz: a :class:`LossPeakAt` farther than this
-        from the initial peak (as its check finds it; none found: no intermediate targets for
-        it) is reached through intermediate targets, each solve started from the last (the
-        loss angle's slope at a fixed frequency is not monotone in the design while a sharp
-        peak sweeps past it). ``None``: one stage.
+        from the initial design's own peak (found on 0.2 Hz .. max(4 f, 100 Hz)) is reached
+        through intermediate targets, each solve started from the last (the loss angle's
+        slope at a fixed frequency is not monotone in the design while a sharp peak sweeps
+        past it). ``None``: one stage.
     jacobian : {"auto", "exact", "fd"}
         The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`, for
         every target), or central differences for all; ``"auto"`` (the default) takes the

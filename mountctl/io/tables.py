@@ -188,6 +188,9 @@ def _unknown(raw: str, index: int) -> str:
     stem = _stem(m["stem"].lower()) if m else text.lower()
     quantity = _STEMS.get(_ALIASES.get(stem, stem))
     if quantity is None:
+        for sep in (";", "\t"):
+            if sep in text:
+                return f"unknown column {raw!r}: the columns are separated by commas, not {sep!r}"
         return f"unknown column {raw!r}; {_accepted()}"
     if m is None:
         return f"column {raw!r} has no unit: give {_forms(quantity)}"
