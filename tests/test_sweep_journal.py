@@ -214,3 +214,28 @@ def test_a_dead_worker_without_a_journal_says_nothing_is_kept():
         pytest.raises(RuntimeError, match=r"0 of 2 designs .* not kept \(no path given\)"),
     ):
         sweep(_exit_now, designs, pool, chunk_size=1, progress=False)
+
+
+def test_a_write_cut_short_is_dropped_and_a_bad_line_is_named(tmp_path):
+    journal = tmp_path / "j.jsonl"
+    designs = grid(None, {"x": (0.0, 3.0)}, 4)
+    sweep(_square, designs, path=journal, progress=False)
+    lines = journal.read_text().splitlines()
+    # the process killed while it appended the last row: half a line, no newline
+    journal.write_text("\n".join(lines[:-1]) + "\n" + lines[-1][:15])
+    cut = float(json.loads(lines[-1])["index"])  # design x = index on this grid
+    CALLS.clear()
+    table = sweep(_square, designs, path=journal, progress=False)
+    assert CALLS == [cut]  # only the row cut short is computed again
+    np.testing.assert_array_equal(table["y"], [0.0, 1.0, 4.0, 9.0])
+    assert all(json.loads(line) for line in journal.read_text().splitlines())
+    # two sweeps that started the journal at once: the same header twice is fine
+    text = journal.read_text().splitlines()
+    journal.write_text("\n".join([text[0], text[0], *text[1:]]) + "\n")
+    CALLS.clear()
+    sweep(_square, designs, path=journal, progress=False)
+    assert CALLS == []
+    # a damaged line inside the journal is named, not a bare JSON error
+    journal.write_text("\n".join([text[0], "{not json", *text[1:]]) + "\n")
+    with pytest.raises(ValueError, match=r"j.jsonl, line 2: not JSON"):
+        sweep(_square, designs, path=journal, progress=False)

@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._atomic import write_atomic
 from .table import SweepTable, design_inputs
 
 __all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "study_fingerprint", "sweep"]
@@ -193,14 +194,21 @@ def _journal(path, fingerprint: str, function) -> dict:
     if path is None:
         return done
     path = Path(path)
-    lines = path.read_text(encoding="utf-8").splitlines() if path.exists() else []
-    lines = [line for line in lines if line.strip()]
+    text = path.read_text(encoding="utf-8") if path.exists() else ""
+    lines = [line for line in text.splitlines() if line.strip()]
+    if lines and not text.endswith("\n"):
+        try:
+            json.loads(lines[-1])
+        except json.JSONDecodeError:  # a write cut short (the process killed): drop it
+            lines = lines[:-1]
+            kept = "".join(line + "\n" for line in lines)
+            write_atomic(path, lambda tmp: Path(tmp).write_text(kept, encoding="utf-8"))
     if not lines:
         header = {"study": fingerprint, "function": _describe(function)}
         with path.open("a", encoding="utf-8") as fh:
             fh.write(json.dumps(header) + "\n")
         return done
-    header = json.loads(lines[0])
+    header = _record(lines[0], path, 1)
     if "study" not in header:
         raise ValueError(
             f"journal {path} records no study fingerprint (written before sweeps recorded "
@@ -213,10 +221,25 @@ def _journal(path, fingerprint: str, function) -> dict:
             f"fingerprint {header['study'][:16]}; this sweep: {_describe(function)}, "
             f"fingerprint {fingerprint[:16]}); use a new path or delete it"
         )
-    for line in lines[1:]:
-        row = json.loads(line)
+    for number, line in enumerate(lines[1:], start=2):
+        row = _record(line, path, number)
+        if row.get("study") == fingerprint:
+            continue  # a second header of the same study (two sweeps started it at once)
+        if "index" not in row or "key" not in row:
+            raise ValueError(f"journal {path}, line {number}: not a sweep row: {line[:80]!r}")
         done[(int(row["index"]), row["key"])] = row
     return done
+
+
+def _record(line: str, path, number: int) -> dict:
+    """One JSON record of a journal, or a ValueError naming the file and the line."""
+    try:
+        record = json.loads(line)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"journal {path}, line {number}: not JSON ({exc.msg})") from None
+    if not isinstance(record, dict):
+        raise ValueError(f"journal {path}, line {number}: not a record: {line[:80]!r}")
+    return record
 
 
 class _Progress:
