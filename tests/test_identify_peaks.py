@@ -128,3 +128,12 @@ def test_a_non_finite_sample_is_no_peak():
     ang = np.array([1.0, 2.0, 3.0, 4.0, np.nan, 4.0, 3.0, 2.0, 1.0])
     with pytest.raises(ValueError, match="sample 4 is nan"):
         grid_peak(f, ang)
+
+
+def test_a_tolerance_and_an_iteration_limit_are_checked():
+    from mountctl.identify import tune_mount
+
+    with pytest.raises(ValueError, match=r"LossPeakAt: tol must be > 0 Hz, got 0\.0"):
+        LossPeakAt(10.0, tol=0.0)
+    with pytest.raises(ValueError, match="max_iter must be an integer >= 1, got 0"):
+        tune_mount(M, ["track_length"], targets=[LossPeakAt(10.0)], max_iter=0)

@@ -85,6 +85,8 @@ class LossPeakAt:
     def __post_init__(self):
         if not (math.isfinite(self.freq) and self.freq > 2 * _FD_HZ):
             raise ValueError(f"LossPeakAt: freq must be > {2 * _FD_HZ} Hz, got {self.freq!r}")
+        if not (math.isfinite(self.tol) and self.tol > 0):
+            raise ValueError(f"LossPeakAt: tol must be > 0 Hz, got {self.tol!r}")
 
     def constraints(self, mount, harmonics=1, options=None):
         """Relative slope (1/Hz, = 0) and curvature (1/Hz^2, <= 0) of the loss angle at ``freq``.

@@ -357,6 +357,8 @@ def tune_mount(
     """
     import casadi as ca
 
+    if isinstance(max_iter, bool) or not isinstance(max_iter, int | np.integer) or max_iter < 1:
+        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
     names = check_free(initial, design)
     jacobian = resolve_jacobian(jacobian, initial, names)
     targets = tuple(targets)
