@@ -110,6 +110,13 @@ def harmonics_count(value, name: str = "harmonics") -> int:
     return int(value)
 
 
+def iteration_limit(value, name: str = "max_iter") -> int:
+    """Validate an iteration limit: an integer >= 1 (not a bool)."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
 def _float_array(value, name: str, unit: str) -> np.ndarray:
     """``value`` as a float array: real numbers only, never complex, bool or text."""
     if value is None:

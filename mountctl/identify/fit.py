@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
+from .._validate import iteration_limit
 from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
@@ -298,8 +299,7 @@ def fit_mount(
     """
     if not isinstance(data, StiffnessTable):
         raise ValueError(f"data must be a StiffnessTable (read_stiffness_csv), got {data!r}")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
+    max_iter = iteration_limit(max_iter)
     names = check_free(initial, free)
     if 2 * len(data) <= len(names):
         raise ValueError(

@@ -32,14 +32,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._validate import iteration_limit
 from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
 from .fit import _bounds
 from .model import FD_STEP, check_free, mount_at
-from .peaks import grid_peak
 from .residuals import resolve_jacobian
 from .target_gradients import exact_constraints
-from .targets import LossPeakAt, _angles
+from .targets import LossPeakAt, _own_loss_peak
 
 __all__ = ["TuneResult", "tune_mount"]
 
@@ -186,20 +186,6 @@ def _callbacks(ca, fun, jac, n, m, keep):
     return g
 
 
-def _peak_frequency(mount, target, harmonics, options):
-    """The loss peak's frequency (Hz) of ``mount`` at the target's amplitude, searched wide:
-    a log grid over 0.2 Hz .. max(4 f, 100 Hz), then an even grid around its maximum."""
-    f = np.geomspace(0.2, max(4.0 * target.freq, 100.0), 160)
-    ang = _angles(mount, f, target.amplitude, harmonics, options).loss_angle[0]
-    i = int(np.argmax(ang))
-    if i in (0, f.size - 1):
-        return float(f[i])  # beyond the search: the continuation starts from its edge
-    fine = np.linspace(f[i - 1], f[i + 1], 41)
-    ang = _angles(mount, fine, target.amplitude, harmonics, options).loss_angle[0]
-    peak = grid_peak(fine, ang)[0]
-    return peak if math.isfinite(peak) else float(f[i])
-
-
 def _stages(targets, initial, harmonics, options, step):
     """Target sets of the continuation: intermediate loss peaks, then ``targets`` itself.
 
@@ -208,7 +194,7 @@ def _stages(targets, initial, harmonics, options, step):
     peaks = [t for t in targets if isinstance(t, LossPeakAt)]
     if not peaks or not step:
         return [targets]
-    start = [_peak_frequency(initial, t, harmonics, options) for t in peaks]
+    start = [_own_loss_peak(initial, t, harmonics, options) for t in peaks]
     n = max(math.ceil(abs(t.freq - f0) / float(step)) for t, f0 in zip(peaks, start, strict=True))
     stages = []
     for k in range(1, n):
@@ -357,8 +343,7 @@ def tune_mount(
     """
     import casadi as ca
 
-    if isinstance(max_iter, bool) or not isinstance(max_iter, int | np.integer) or max_iter < 1:
-        raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
+    max_iter = iteration_limit(max_iter)
     names = check_free(initial, design)
     jacobian = resolve_jacobian(jacobian, initial, names)
     targets = tuple(targets)
