@@ -2,6 +2,7 @@
 arguments of a partial) is refused, not resumed with rows the new function never computed;
 a worker process that dies stops the sweep with the finished rows kept, and it resumes."""
 
+import concurrent.futures as cf
 import functools
 import json
 import math
@@ -239,3 +240,33 @@ def test_a_write_cut_short_is_dropped_and_a_bad_line_is_named(tmp_path):
     journal.write_text("\n".join([text[0], "{not json", *text[1:]]) + "\n")
     with pytest.raises(ValueError, match=r"j.jsonl, line 2: not JSON"):
         sweep(_square, designs, path=journal, progress=False)
+
+
+class KilledWorker(Exception):
+    """Named as dask's: a task that kept killing the workers that ran it."""
+
+
+class _DaskLike(cf.Executor):
+    """An executor whose second task fails as a dask task that killed its workers."""
+
+    def __init__(self):
+        self.n = 0
+
+    def submit(self, fn, *args, **kwargs):
+        fut = cf.Future()
+        self.n += 1
+        if self.n == 2:
+            fut.set_exception(KilledWorker("('chunk-2', <WorkerState ...>)"))
+        else:
+            fut.set_result(fn(*args, **kwargs))
+        return fut
+
+
+def test_a_killed_dask_worker_is_a_dead_worker_with_the_rows_kept(tmp_path):
+    journal = tmp_path / "j.jsonl"
+    designs = grid(None, {"x": (0.0, 3.0)}, 4)
+    with pytest.raises(RuntimeError, match="a worker process died") as info:
+        sweep(_square, designs, _DaskLike(), path=journal, chunk_size=1, progress=False)
+    assert type(info.value.__cause__).__name__ == "KilledWorker"
+    kept = sorted(r["index"] for r in _rows(journal))
+    assert 1 not in kept and len(kept) == 3 and "3 of 4 designs" in str(info.value)

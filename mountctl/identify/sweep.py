@@ -358,7 +358,10 @@ def sweep(
         for fut in cf.as_completed(futures):
             pending.discard(fut)
             record(fut.result())
-    except cf.BrokenExecutor as exc:
+    except Exception as exc:
+        # a dead process pool, or dask's KilledWorker (a task that kept killing its workers)
+        if not (isinstance(exc, cf.BrokenExecutor) or type(exc).__name__ == "KilledWorker"):
+            raise
         for fut in futures:  # chunks that finished before the worker died
             if fut in pending and fut.done() and not fut.cancelled() and fut.exception() is None:
                 record(fut.result())
