@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-__all__ = ["check_band", "grid_peak", "parabola", "search_peak"]
+__all__ = ["check_band", "grid_peak", "parabola", "search_peak", "wide_peak"]
 
 _WIDE_LOW = 0.1  # lowest frequency of a widened search, Hz
 _WIDE_FACTOR = 8.0  # a widened search reaches this many times the target frequency
@@ -140,10 +140,30 @@ def search_peak(angle, low, high, freq, step=0.01):
     if math.isfinite(peak):
         return peak, (float(low), float(high))
     band = (_WIDE_LOW, _WIDE_FACTOR * float(freq))
-    g = np.geomspace(band[0], band[1], _WIDE_POINTS)
+    return wide_peak(angle, *band, step=step), band
+
+
+def wide_peak(angle, low, high, step=0.01) -> float:
+    """The loss-angle peak over a wide band [low, high]: the largest of a geometric grid of 241
+    points, refined on a dense grid between its neighbours.
+
+    Parameters
+    ----------
+    angle : callable
+        ``angle(f) -> loss angle (deg)`` at the frequencies ``f`` (Hz).
+    low, high : float
+        The band, Hz (0 < low < high).
+    step : float
+        Step of the dense grid, Hz.
+
+    Returns
+    -------
+    float
+        Frequency of the peak, Hz; NaN when the largest sample is an end of the band.
+    """
+    g = np.geomspace(low, high, _WIDE_POINTS)
     j = int(np.argmax(angle(g)))
     if j in (0, g.size - 1):
-        return math.nan, band
+        return math.nan
     f = np.linspace(g[j - 1], g[j + 1], max(5, math.ceil((g[j + 1] - g[j - 1]) / step) + 1))
-    peak, _ = grid_peak(f, angle(f))
-    return peak, band
+    return grid_peak(f, angle(f))[0]

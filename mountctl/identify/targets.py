@@ -37,20 +37,6 @@ def _angles(mount, freq, amplitude, harmonics, options):
     return dynamic_stiffness(mount, freq, amp, harmonics=harmonics, options=options)
 
 
-def _own_loss_peak(mount, target, harmonics, options) -> float:
-    """The loss peak's frequency (Hz) of ``mount`` at the target's amplitude, searched wide:
-    a log grid over 0.2 Hz .. max(4 f, 100 Hz), then an even grid around its maximum."""
-    f = np.geomspace(0.2, max(4.0 * target.freq, 100.0), 160)
-    ang = _angles(mount, f, target.amplitude, harmonics, options).loss_angle[0]
-    i = int(np.argmax(ang))
-    if i in (0, f.size - 1):
-        return float(f[i])  # beyond the search: the continuation starts from its edge
-    fine = np.linspace(f[i - 1], f[i + 1], 41)
-    ang = _angles(mount, fine, target.amplitude, harmonics, options).loss_angle[0]
-    peak = grid_peak(fine, ang)[0]
-    return peak if math.isfinite(peak) else float(f[i])
-
-
 @dataclass(frozen=True)
 class TargetCheck:
     """An independent check of one target at a mount.

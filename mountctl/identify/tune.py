@@ -37,9 +37,10 @@ from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
 from .fit import _bounds
 from .model import FD_STEP, check_free, mount_at
+from .peaks import wide_peak
 from .residuals import resolve_jacobian
 from .target_gradients import exact_constraints
-from .targets import LossPeakAt, _own_loss_peak
+from .targets import LossPeakAt, _angles
 
 __all__ = ["TuneResult", "tune_mount"]
 
@@ -190,11 +191,19 @@ def _stages(targets, initial, harmonics, options, step):
     """Target sets of the continuation: intermediate loss peaks, then ``targets`` itself.
 
     The stages start at the initial design's own loss peak, found on a wide band (not the
-    target's check band, which need not hold it)."""
+    target's check band, which need not hold it); a target whose design has no peak there
+    gets no intermediate stages."""
     peaks = [t for t in targets if isinstance(t, LossPeakAt)]
     if not peaks or not step:
         return [targets]
-    start = [_own_loss_peak(initial, t, harmonics, options) for t in peaks]
+    start = []
+    for t in peaks:
+
+        def angle(f, t=t):
+            return _angles(initial, f, t.amplitude, harmonics, options).loss_angle[0]
+
+        f0 = wide_peak(angle, 0.1, max(8.0 * t.freq, 100.0))
+        start.append(f0 if math.isfinite(f0) else t.freq)
     n = max(math.ceil(abs(t.freq - f0) / float(step)) for t, f0 in zip(peaks, start, strict=True))
     stages = []
     for k in range(1, n):
@@ -316,7 +325,7 @@ def tune_mount(
         IPOPT's convergence tolerance (dimensionless).
     continuation : float or None
         Largest move of a loss peak per stage, Hz: a :class:`LossPeakAt` farther than this
-        from the initial design's own peak (found on 0.2 Hz .. max(4 f, 100 Hz)) is reached
+        from the initial design's own peak (found on 0.1 Hz .. max(8 f, 100 Hz)) is reached
         through intermediate targets, each solve started from the last (the loss angle's
         slope at a fixed frequency is not monotone in the design while a sharp peak sweeps
         past it). ``None``: one stage.
