@@ -2,6 +2,8 @@
 a direction the data cannot see is named."""
 
 import dataclasses
+import math
+import warnings
 
 import numpy as np
 import pytest
@@ -62,8 +64,7 @@ def test_start_two_times_off_converges(truth):
 
 def test_track_length_and_area_from_the_linear_response_are_unidentifiable(truth):
     f = np.linspace(2.0, 30.0, 12)
-    k = dynamic_stiffness(truth, f)
-    data = StiffnessTable(f, 0 * f, k.magnitude[0], k.loss_angle[0])
+    data = _table(truth, f, None)  # the linear response
     start = dataclasses.replace(truth, track_length=0.15, track_area=8e-6)
     fit = fit_mount(data, start, ["track_length", "track_area", "k_bulge"])
     assert fit.unidentifiable == ("track_area", "track_length")
@@ -165,13 +166,8 @@ def test_repr_is_one_screen(bounded):
 
 
 def test_a_one_sided_bound_far_from_the_optimum_is_not_reported():
-    import math
-    import warnings
-
     m = yim2002_mount()
-    f = np.linspace(2.0, 30.0, 8)
-    k = dynamic_stiffness(m, f)
-    data = StiffnessTable(f, 0 * f, k.magnitude[0], k.loss_angle[0])
+    data = _table(m, np.linspace(2.0, 30.0, 8), None)  # the linear response
     start = dataclasses.replace(m, k_rubber=3e5)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no BoundWarning

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy import optimize
@@ -181,11 +182,12 @@ class FitResult:
         )
         return out
 
-    @property
+    @cached_property
     def cavitation(self) -> np.ndarray:
         """Where the fitted mount's chamber falls below the vapour pressure (or, under
         ``cavitation="model"``, reaches its floor) at the table's points (bool, False for the
-        linear rows): points the incompressible model fits beyond its validity."""
+        linear rows): points the incompressible model fits beyond its validity. Computed on
+        first use (a harmonic balance per amplitude) and kept."""
         out = np.zeros(len(self.data), bool)
         for amp in self.data.amplitudes:
             rows = self.data.amplitude == amp

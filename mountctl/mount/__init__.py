@@ -99,9 +99,12 @@ __all__ = [
 ]
 
 
+_MODULE_OF = {k: f"{__name__}.{v}" for k, v in _LAZY.items()}  # absolute module names
+
+
 def __getattr__(name):
     """Import a public name or a submodule on first use (PEP 562)."""
-    value = _lazy.attribute(__name__, name, {k: f"{__name__}.{v}" for k, v in _LAZY.items()})
+    value = _lazy.attribute(__name__, name, _MODULE_OF)
     globals()[name] = value
     return value
 

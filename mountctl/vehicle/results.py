@@ -83,11 +83,11 @@ class SimulationOptions:
         exact Jacobian, for stiff models. ``"auto"`` (default) runs ``"dopri5"`` and changes
         to ``"cvodes"`` where an output interval needs more than 64 substeps of less than
         1/64 ms each (a stiff model, e.g. a decoupler's cage; a coarse output grid stays
-        explicit); the result's ``options["solver"]``
-        says which ran and ``options["explicit"]`` why. The tolerances bound each step's local
-        error: the explicit pair's accumulated error is typically below ``reltol``, CVODES's
-        (BDF, lower order) one to two orders above it, so tighten ``reltol`` where a run
-        that may change to CVODES must keep its accuracy.
+        explicit); the result's ``options["solver"]`` says which ran and
+        ``options["explicit"]`` why. The tolerances bound each step's local error: the
+        explicit pair's accumulated error is typically below ``reltol``, CVODES's (BDF,
+        lower order) one to two orders above it, so tighten ``reltol`` where a run that may
+        change to CVODES must keep its accuracy.
     reltol, abstol : float
         Tolerances (abstol in the state units: m, m/s, N for the road states...).
     max_num_steps : int
