@@ -149,10 +149,15 @@ def _column_name(raw: str) -> str:
     m = _BRACKETED.match(name)
     if m is None:
         return name
-    unit = (m["u1"] if m["u1"] is not None else m["u2"]).strip()
+    unit = _bracket_unit(m)
     if unit not in _UNITS:
         return name
     return f"{_stem(m['stem'])}_{_UNITS[unit]}"
+
+
+def _bracket_unit(match) -> str:
+    """The unit of a :data:`_BRACKETED` match, from its square or its round brackets."""
+    return (match["u1"] if match["u1"] is not None else match["u2"]).strip()
 
 
 def _stem(text: str) -> str:
@@ -196,7 +201,7 @@ def _unknown(raw: str, index: int) -> str:
         return f"column {raw!r} has no unit: give {_forms(quantity)}"
     if stem in _ALIASES:
         return f"column {raw!r}: the {quantity} column is spelled {_forms(quantity)}"
-    unit = (m["u1"] if m["u1"] is not None else m["u2"]).strip()
+    unit = _bracket_unit(m)
     return f"column {raw!r}: {unit!r} is not a unit the reader converts: give {_forms(quantity)}"
 
 
