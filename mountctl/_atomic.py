@@ -1,12 +1,17 @@
-"""Writing a file so that readers see the old content or the new, never a part of it."""
+"""Writing a file so that readers see the old content or the new, never a part of it, and the
+one CSV writer of every table the package writes (results, sweeps, measured tables)."""
 
 from __future__ import annotations
 
 import os
+import sys
 import threading
 from pathlib import Path
 
-__all__ = ["os_error", "write_atomic"]
+import numpy as np
+import pandas as pd
+
+__all__ = ["os_error", "write_atomic", "write_csv"]
 
 
 def os_error(err, message: str) -> OSError:
@@ -58,3 +63,55 @@ def write_atomic(path, write) -> Path:
     finally:
         tmp.unlink(missing_ok=True)
     return path
+
+
+def write_csv(path, table, *, float_format=None) -> Path | None:
+    """Write a table as a tidy CSV (a header, one row per point), atomically.
+
+    Parameters
+    ----------
+    path : str, Path or None
+        The file, written to a temporary file in its folder and then ``os.replace``-d into
+        place (:func:`write_atomic`); None writes to standard output.
+    table : pandas.DataFrame or dict of str to array_like
+        The columns, names with their units (``freq_hz``); a dict's arrays are flattened and
+        must be of one length. Flags (booleans) are written 0/1, NaN as ``nan``.
+    float_format : str, optional
+        A ``%`` format of the floats (``"%.6g"``); by default every digit (the shortest text
+        that reads back to the same double).
+
+    Returns
+    -------
+    Path or None
+        The file written (None for standard output).
+
+    Raises
+    ------
+    ValueError
+        Columns of different lengths.
+    OSError
+        ``cannot write <path>: <reason>``; ``path`` keeps its old content.
+
+    Examples
+    --------
+    >>> write_csv(None, {"freq_hz": [5.0, 10.0], "cavitation": [False, True]})
+    freq_hz,cavitation
+    5.0,0
+    10.0,1
+    """
+    frame = table if isinstance(table, pd.DataFrame) else _frame(table)
+    flags = {c: int for c in frame.columns if pd.api.types.is_bool_dtype(frame[c])}
+    frame = frame.astype(flags) if flags else frame
+    options = dict(index=False, lineterminator="\n", na_rep="nan", float_format=float_format)
+    if path is None:
+        frame.to_csv(sys.stdout, **options)
+        return None
+    return write_atomic(path, lambda tmp: frame.to_csv(tmp, encoding="utf-8", **options))
+
+
+def _frame(columns: dict) -> pd.DataFrame:
+    """A DataFrame of equal-length columns (each flattened); a ValueError names the lengths."""
+    data = {str(k): np.asarray(v).ravel() for k, v in columns.items()}
+    if len({d.size for d in data.values()}) > 1:
+        raise ValueError(f"columns of different lengths: { {k: d.size for k, d in data.items()} }")
+    return pd.DataFrame(data)

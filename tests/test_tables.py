@@ -194,3 +194,23 @@ def test_a_frequency_that_is_not_positive_is_named_by_file_row_and_value(tmp_pat
 def test_a_table_with_a_frequency_that_is_not_positive_is_an_error():
     with pytest.raises(ValueError, match=r"freq\[1\] = 0.0 Hz, must be > 0"):
         StiffnessTable([5.0, 0.0], [0.0, 0.0], [1e5, 1e5], [5.0, 5.0])
+
+
+def test_quoted_fields_read_as_their_text(tmp_path):
+    text = '"freq [Hz]","amplitude [mm]","stiffness [N/mm]","loss angle [deg]"\n'
+    text += '"10","1.0",450,"30"\n20,0,"500",5\n'
+    _same_as_plain(read_stiffness_csv(_write(tmp_path, text)))
+
+
+@pytest.mark.parametrize(
+    ("rows", "match"),
+    [
+        ("10,1.0,450,30\n20,0,500,5,6\n", r"bad.csv: row 4: 5 fields, header has 4"),
+        ("10,1.0,450,30\n20,0,1_000,5\n", r"bad.csv: row 4, column 'stiffness_n_per_mm': not a"),
+        ("10,1.0,,30\n", r"bad.csv: row 3, column 'stiffness_n_per_mm': not a number: ''"),
+        ('10,1.0,"450\n",30\n', r"bad.csv: a quoted field spans lines"),
+    ],
+)
+def test_a_bad_row_is_named_by_file_and_line(tmp_path, rows, match):
+    with pytest.raises(ValueError, match=match):
+        read_stiffness_csv(_write(tmp_path, f"# rig\n{HEAD}\n{rows}", "bad.csv"))

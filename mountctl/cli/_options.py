@@ -1,17 +1,16 @@
 """Shared pieces of the computing subcommands (``stiffness``, ``engine``): the
-``START:STOP:COUNT`` grids, the display units, atomic file writes and the cavitation note."""
+``START:STOP:COUNT`` grids, the display units, atomic file writes (the package's one CSV
+writer) and the cavitation note."""
 
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from .._atomic import write_atomic
+from .._atomic import write_atomic, write_csv
 
 __all__ = [
     "UNITS",
@@ -53,28 +52,6 @@ def linspace(text: str) -> np.ndarray:
     if count < 1 or not (np.isfinite(start) and np.isfinite(stop)):
         raise argparse.ArgumentTypeError(f"{text!r}: COUNT must be >= 1, START and STOP finite")
     return np.linspace(start, stop, count)
-
-
-def write_csv(path, header, rows) -> None:
-    """Write a tidy CSV (one row per point) to ``path``, or to standard output for None.
-
-    Parameters
-    ----------
-    path : str, Path or None
-        The file (written atomically), or None for standard output.
-    header : list of str
-        Column names, units in the names.
-    rows : iterable of sequence
-        The rows.
-    """
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
-    w.writerows(rows)
-    if path is None:
-        sys.stdout.write(buf.getvalue())
-        return
-    write_atomic(path, lambda tmp: Path(tmp).write_text(buf.getvalue(), encoding="utf-8"))
 
 
 def write_figure(fig, path) -> None:

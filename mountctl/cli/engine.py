@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import sys
 
+import matplotlib.pyplot as plt
+
 import mountctl
 
+from ..mount.plots import engine_response_plot
 from ..warnings import cavitation_expected
 from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
 
@@ -109,7 +112,7 @@ def run(args) -> int:
         report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
-            write_csv(args.csv, *_table(res, scale, length))
+            write_csv(args.csv, _table(res, scale, length), float_format="%.6g")
         if args.plot:
             write_figure(engine_figure(res, args.unit), args.plot)
     except OSError as exc:
@@ -121,22 +124,21 @@ def run(args) -> int:
     return 0
 
 
-def _table(res, scale, length):
-    """Header and rows of the tidy CSV of an EngineResponseResult."""
-    header = ["rpm", "frequency_hz", f"displacement_{length}", "transmitted_force_n"]
-    header.append("chamber_pressure_kpa")
-    known, floor = res.min_pressure is not None, res.min_linear_pressure is not None
-    header += ["min_pressure_kpa", "cavitation"] * known + ["min_linear_pressure_kpa"] * floor
-    rows = []
-    for k, r in enumerate(res.rpm):
-        row = [f"{r:.6g}", f"{res.frequency[k]:.6g}", f"{res.displacement[k] / scale:.6g}"]
-        row += [f"{res.transmitted_force[k]:.6g}", f"{res.chamber_pressure[k] / 1e3:.6g}"]
-        if known:
-            row += [f"{res.min_pressure[k] / 1e3:.6g}", str(int(res.cavitation[k]))]
-        if floor:
-            row.append(f"{res.min_linear_pressure[k] / 1e3:.6g}")
-        rows.append(row)
-    return header, rows
+def _table(res, scale, length) -> dict:
+    """The columns of the tidy CSV of an EngineResponseResult, lengths in the command's unit."""
+    cols = {
+        "rpm": res.rpm,
+        "frequency_hz": res.frequency,
+        f"displacement_{length}": res.displacement / scale,
+        "transmitted_force_n": res.transmitted_force,
+        "chamber_pressure_kpa": res.chamber_pressure / 1e3,
+    }
+    if res.min_pressure is not None:
+        cols["min_pressure_kpa"] = res.min_pressure / 1e3
+        cols["cavitation"] = res.cavitation
+    if res.min_linear_pressure is not None:
+        cols["min_linear_pressure_kpa"] = res.min_linear_pressure / 1e3
+    return cols
 
 
 def engine_figure(res, unit: str = "mm"):
@@ -152,24 +154,13 @@ def engine_figure(res, unit: str = "mm"):
     -------
     matplotlib Figure
     """
-    import matplotlib.pyplot as plt
-
-    scale = UNITS[unit][0]
-    fig, (ax_x, ax_f) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
-    ax_x.plot(res.rpm, res.displacement / scale, label="engine on the mount")
-    ax_f.plot(res.rpm, res.transmitted_force)
-    cav = res.cavitation
-    if cav.any():
-        kw = dict(marker="x", ls="none", color="C3", ms=5)
-        ax_x.plot(res.rpm[cav], res.displacement[cav] / scale, label="cavitates", **kw)
-        ax_f.plot(res.rpm[cav], res.transmitted_force[cav], **kw)
-        for ax in (ax_x, ax_f):
-            ax.axvspan(res.rpm[cav].min(), res.rpm[cav].max(), color="C3", alpha=0.08, lw=0)
-    ax_x.set_ylabel(f"engine displacement ({unit}, 0-pk)")
-    ax_f.set_ylabel("transmitted force (N, 0-pk)")
-    ax_f.set_xlabel("engine speed (rpm); excitation at 2 x rpm / 60 Hz")
-    for ax in (ax_x, ax_f):
-        ax.grid(True, alpha=0.3)
-    ax_x.set_title(f"Engine on the mount ({res.force_model} force, H = {res.harmonics})")
-    fig.legend(loc="outside lower center", ncols=2, fontsize="small")
+    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+    engine_response_plot(
+        res, axs, label="engine on the mount", legend=False, cavitation="span", unit=unit
+    )
+    axs[0].set_xlabel("")
+    axs[1].set_xlabel("engine speed (rpm); excitation at 2 x rpm / 60 Hz")
+    axs[0].set_title(f"Engine on the mount ({res.force_model} force, H = {res.harmonics})")
+    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
+               fontsize="small")  # fmt: skip
     return fig

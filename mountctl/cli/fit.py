@@ -96,32 +96,18 @@ def run(args) -> int:
             "(beyond the incompressible model; crossed out in fit.png, 1 in residuals.csv's "
             "cavitation column)"
         )
-    rows = [
-        [
-            f"{data.freq[i]:.6g}",
-            f"{data.amplitude[i] * 1e3:.6g}",
-            f"{data.magnitude[i] * 1e-3:.6g}",
-            f"{res.predicted_magnitude[i] * 1e-3:.6g}",
-            f"{data.loss_angle[i]:.6g}",
-            f"{res.predicted_loss_angle[i]:.6g}",
-            f"{res.residuals[i]:.6g}",
-            f"{np.degrees(res.residuals[n + i]):.6g}",
-            str(int(cav[i])),
-        ]
-        for i in range(n)
-    ]
-    header = [
-        "freq_hz",
-        "amplitude_mm",
-        "measured_stiffness_n_per_mm",
-        "fitted_stiffness_n_per_mm",
-        "measured_loss_angle_deg",
-        "fitted_loss_angle_deg",
-        "residual_ln_stiffness",
-        "residual_loss_angle_deg",
-        "cavitation",
-    ]
-    write_csv(out / "residuals.csv", header, rows)
+    residuals = {
+        "freq_hz": data.freq,
+        "amplitude_mm": data.amplitude * 1e3,
+        "measured_stiffness_n_per_mm": data.magnitude * 1e-3,
+        "fitted_stiffness_n_per_mm": res.predicted_magnitude * 1e-3,
+        "measured_loss_angle_deg": data.loss_angle,
+        "fitted_loss_angle_deg": res.predicted_loss_angle,
+        "residual_ln_stiffness": res.residuals[:n],
+        "residual_loss_angle_deg": np.degrees(res.residuals[n : 2 * n]),
+        "cavitation": np.asarray(cav, bool),
+    }
+    write_csv(out / "residuals.csv", residuals, float_format="%.6g")
     axes = fit_plot(res)
     write_figure(axes[0].figure, out / "fit.png")
     text = _report(res, args)

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import sys
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 import mountctl
 
+from ..mount.plots import dynamic_stiffness_plot
 from ..warnings import cavitation_expected
 from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
 
@@ -105,13 +107,12 @@ def run(args) -> int:
     except (ValueError, OSError) as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
-    header, rows = _table(res, scale, length, stiff)
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
     if not args.quiet:
         report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
-            write_csv(args.csv, header, rows)
+            write_csv(args.csv, _table(res, scale, length, stiff), float_format="%.6g")
         if args.plot:
             write_figure(stiffness_figure(res, args.unit), args.plot)
     except OSError as exc:
@@ -123,9 +124,9 @@ def run(args) -> int:
     return 0
 
 
-def _table(res, scale, length, stiff):
-    """Header and rows of the tidy CSV of a DynamicStiffnessResult: the result's own columns
-    (those of ``to_csv``), amplitude and stiffness in the command's unit."""
+def _table(res, scale, length, stiff) -> dict:
+    """The columns of the tidy CSV of a DynamicStiffnessResult: the result's own (those of
+    ``to_csv``), amplitude and stiffness in the command's unit."""
     cols = {}
     for name, values in res._columns().items():
         if name == "amplitude_mm":
@@ -133,13 +134,7 @@ def _table(res, scale, length, stiff):
         elif name == "stiffness_n_per_mm":
             name, values = f"stiffness_{stiff}", values * 1e3 * scale
         cols[name] = np.ravel(values)
-    rows = zip(*cols.values(), strict=True)
-    return list(cols), [[_cell(v) for v in row] for row in rows]
-
-
-def _cell(value) -> str:
-    """A CSV cell: a flag as 0/1, a number to six significant digits."""
-    return str(int(value)) if isinstance(value, np.bool_) else f"{value:.6g}"
+    return cols
 
 
 def stiffness_figure(res, unit: str = "mm"):
@@ -155,31 +150,10 @@ def stiffness_figure(res, unit: str = "mm"):
     -------
     matplotlib Figure
     """
-    import matplotlib.pyplot as plt
-
-    scale, length, _ = UNITS[unit]
-    fig, (ax_k, ax_d) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
-    cav = res.cavitation
-    for i, a in enumerate(res.amplitude):
-        lab = "linear (X -> 0)" if a == 0 else f"X = {a / scale:g} {length}"
-        (line,) = ax_k.plot(res.freq, res.magnitude[i] * scale, label=lab)
-        ax_d.plot(res.freq, res.loss_angle[i], color=line.get_color())
-        if cav[i].any():
-            kw = dict(marker="x", ls="none", color=line.get_color(), ms=5)
-            ax_k.plot(res.freq[cav[i]], res.magnitude[i, cav[i]] * scale, **kw)
-            ax_d.plot(res.freq[cav[i]], res.loss_angle[i, cav[i]], **kw)
-    if cav.any():
-        label = (
-            "vapour floor acts"
-            if cavitation_model(res.mount) == "model"
-            else "cavitates (p_min < p_vapour)"
-        )
-        ax_k.plot([], [], "kx", ls="none", label=label)
-    ax_k.set_ylabel(f"|K*| (N/{unit})")
-    ax_d.set_ylabel("loss angle (deg)")
-    ax_d.set_xlabel("frequency (Hz)")
-    for ax in (ax_k, ax_d):
-        ax.grid(True, alpha=0.3)
-    ax_k.set_title(f"Dynamic stiffness, base fixed ({res.method}, H = {res.harmonics})")
-    fig.legend(loc="outside lower center", ncols=min(4, len(res.amplitude) + 1), fontsize="small")
+    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+    dynamic_stiffness_plot(res, axs, legend=False, cavitation=True, unit=unit)
+    axs[0].set_xlabel("")
+    axs[0].set_title(f"Dynamic stiffness, base fixed ({res.method}, H = {res.harmonics})")
+    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center",
+               ncols=min(4, len(res.amplitude) + 1), fontsize="small")  # fmt: skip
     return fig

@@ -12,15 +12,16 @@ An amplitude of 0 stands for the small-amplitude (linear) limit.
 
 from __future__ import annotations
 
-import csv
+import io
 import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
-from ..mount.results import write_csv
+from .._atomic import write_csv
 
 __all__ = ["StiffnessTable", "read_stiffness_csv", "write_stiffness_csv"]
 
@@ -287,32 +288,69 @@ def read_stiffness_csv(path) -> StiffnessTable:
     ]
     if not lines:
         raise ValueError(f"{where}: empty file, no header")
-    rows = list(csv.reader([line for _, line in lines]))
-    head = rows[0]
+    cells = _cells(lines, where)
+    fields = cells.notna().sum(axis=1).to_numpy()  # a row's cells; missing ones are NaN
+    cells = cells.fillna("")
+    head = [str(c) for c in cells.iloc[0, : fields[0]]]
     width = len(head)  # the header's cells, with empty ones at its end (a trailing comma)
     while head and not head[-1].strip():
         head = head[:-1]
     columns = _header(head, where)
     n = len(columns)
-    values: dict[str, list[float]] = {q: [] for _, q, _ in columns if q}
-    for (lineno, _), row in zip(lines[1:], rows[1:], strict=True):
-        if not any(cell.strip() for cell in row):
-            continue  # a row of separators only, as spreadsheets export an empty row
-        if not n <= len(row) <= max(n, width):
-            raise ValueError(f"{where}: row {lineno}: {len(row)} fields, header has {n}")
-        extra = [c for c in row[n:] if c.strip()]
-        if extra:
-            raise ValueError(
-                f"{where}: row {lineno}: a value {extra[0]!r} under an empty header cell "
-                f"(the header names {n} columns)"
-            )
-        for (name, quantity, factor), cell in zip(columns, row[:n], strict=True):
-            if quantity is None:
-                continue
-            values[quantity].append(_number(cell.strip(), lineno, name, where, quantity) * factor)
-    if not values["freq"]:
+    body = cells.iloc[1:].apply(lambda c: c.str.strip())
+    kept = body.ne("").any(axis=1).to_numpy()  # a row of separators only: an empty row
+    lineno = np.array([i for i, _ in lines[1:]])[kept]
+    body, fields = body[kept], fields[1:][kept]
+    short = np.flatnonzero((fields < n) | (fields > max(n, width)))
+    extra = body.iloc[:, n:].ne("").to_numpy()
+    bad = np.flatnonzero(extra.any(axis=1))
+    for k in sorted({*short[:1], *bad[:1]})[:1]:
+        if k in short:
+            raise ValueError(f"{where}: row {lineno[k]}: {fields[k]} fields, header has {n}")
+        cell = body.iloc[k, n + int(np.argmax(extra[k]))]
+        raise ValueError(
+            f"{where}: row {lineno[k]}: a value {cell!r} under an empty header cell (the "
+            f"header names {n} columns)"
+        )
+    if body.empty:
         raise ValueError(f"{where}: no data rows")
-    return StiffnessTable(**values, source=path.name)
+    read = [(j, *c) for j, c in enumerate(columns) if c[1] is not None]
+    numbers = body.iloc[:, [j for j, *_ in read]].apply(pd.to_numeric, errors="coerce")
+    values = numbers.to_numpy(float)
+    ok = np.isfinite(values)
+    for col, (_, _, quantity, _) in enumerate(read):
+        v = np.where(ok[:, col], values[:, col], 1.0)
+        ok[:, col] &= v > 0 if quantity == "freq" else (v >= 0) | (quantity == "loss_angle")
+    if not ok.all():
+        k, col = np.argwhere(~ok)[0]  # the first bad cell, row by row
+        j, name, quantity, _ = read[col]
+        text = body.iloc[k, j]
+        _number(text, int(lineno[k]), name, where, quantity)  # raises, naming the cell
+        raise ValueError(f"{where}: row {lineno[k]}, column {name!r}: not a number: {text!r}")
+    table = {q: values[:, col] * factor for col, (_, _, q, factor) in enumerate(read)}
+    return StiffnessTable(**table, source=path.name)
+
+
+def _cells(lines, where: str) -> pd.DataFrame:
+    """The cells of the kept lines as text, one row per line (``pandas.read_csv``, quoted
+    fields as in any CSV); a row's missing cells at its end are NaN, empty ones ``""``."""
+    text = "\n".join(line for _, line in lines)
+    widest = max(line.count(",") for _, line in lines) + 1  # at least the most fields of a row
+    try:
+        cells = pd.read_csv(
+            io.StringIO(text),
+            header=None,
+            names=range(widest),
+            dtype=str,
+            keep_default_na=False,
+            skip_blank_lines=False,
+            engine="python",  # the C engine pads missing cells with "" and hides a short row
+        )
+    except (pd.errors.ParserError, ValueError) as exc:
+        raise ValueError(f"{where}: not a CSV table: {exc}") from None
+    if len(cells) != len(lines):
+        raise ValueError(f"{where}: a quoted field spans lines; write each row on one line")
+    return cells
 
 
 def write_stiffness_csv(table: StiffnessTable, path) -> Path:
@@ -330,7 +368,6 @@ def write_stiffness_csv(table: StiffnessTable, path) -> Path:
     -------
     Path
     """
-    path = Path(path)
     columns = {
         "freq_hz": table.freq,
         "amplitude_mm": table.amplitude * 1e3,
@@ -339,4 +376,4 @@ def write_stiffness_csv(table: StiffnessTable, path) -> Path:
     }
     if table.pressure is not None:
         columns["pressure_kpa"] = table.pressure * 1e-3
-    return write_csv(path, columns)  # a temporary file in the folder, then os.replace
+    return write_csv(path, pd.DataFrame(columns))  # a temporary file, then os.replace

@@ -1,14 +1,13 @@
 """What every single-mount result shares: the ``.plot``/``.to_csv``/``repr`` protocol, the
-tidy CSV writer and the small helpers of the results' one-screen reprs and FRD exports."""
+CSV writer they call and the small helpers of the results' one-screen reprs and FRD exports."""
 
 from __future__ import annotations
 
-import csv
 import pathlib
 
 import numpy as np
 
-from .._atomic import write_atomic
+from .._atomic import write_csv
 
 __all__ = ["write_csv"]
 
@@ -26,7 +25,8 @@ class _Result:
     def to_csv(self, path) -> pathlib.Path:
         """Write a tidy CSV, one row per point, units in the column names; returns the path.
 
-        Written to a temporary file beside ``path`` and moved into place (``os.replace``).
+        Written to a temporary file beside ``path`` and moved into place (``os.replace``) by
+        :func:`mountctl._atomic.write_csv`, the one CSV writer of the package.
         """
         return write_csv(path, self._columns())
 
@@ -36,42 +36,6 @@ class _Result:
 
 def _friction(self):
     return getattr(self.mount, "friction", None)
-
-
-def write_csv(path, columns: dict) -> pathlib.Path:
-    """Write equal-length columns as a tidy CSV (header, one row per point), atomically.
-
-    Parameters
-    ----------
-    path : str or Path
-        The file; written to a temporary file in its folder, then ``os.replace``.
-    columns : dict of str to array_like
-        Column name (with its unit, e.g. ``freq_hz``) to values; floats keep every digit,
-        booleans are written 0/1.
-
-    Returns
-    -------
-    Path
-    """
-    path = pathlib.Path(path)
-    data = [np.asarray(v).ravel() for v in columns.values()]
-    if len({d.size for d in data}) != 1:
-        sizes = {k: d.size for k, d in zip(columns, data, strict=True)}
-        raise ValueError(f"columns of different lengths: {sizes}")
-
-    def write(tmp):
-        with open(tmp, "w", newline="", encoding="utf-8") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(list(columns))
-            writer.writerows([_cell(v) for v in row] for row in zip(*data, strict=True))
-
-    return write_atomic(path, write)
-
-
-def _cell(v) -> str:
-    if isinstance(v, bool | np.bool_):
-        return str(int(v))
-    return str(v) if isinstance(v, str | np.str_) else repr(float(v))
 
 
 def span(values, unit: str, scale: float = 1.0) -> str:

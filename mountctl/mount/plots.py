@@ -1,17 +1,25 @@
-"""Plot twins of the compute functions. Each returns the matplotlib Axes it drew on."""
+"""Plot twins of the compute functions. Each returns the matplotlib Axes it drew on.
+
+The stiffness and engine figures cross out, on request, the points where the chamber
+cavitates (``cavitation=True``): below the vapour pressure under the paper's linear chamber
+(``cavitation="flag"``), or where the vapour floor acts (``cavitation="model"``).
+"""
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 __all__ = ["dynamic_stiffness_plot", "engine_response_plot", "transmissibility_plot"]
+
+# --unit -> metres per unit of a length
+_LENGTHS = {"mm": 1e-3, "m": 1.0}
+_CROSS = dict(marker="x", ls="none", color="k", ms=4, mew=1.0, zorder=4)
 
 
 def _axes(ax, nrows=1):
     if ax is not None:
         return ax
-    import matplotlib.pyplot as plt
-
     fig, axes = plt.subplots(nrows, 1, sharex=True, figsize=(6.4, 2.6 + 2.2 * nrows))
     fig.set_layout_engine("constrained")
     return axes
@@ -33,14 +41,70 @@ def _quantity_axes(ax, quantity, both, singles):
     return axes, wanted
 
 
-def _amplitude_label(a: float) -> str:
-    return "linear (X -> 0)" if a == 0 else f"X = {a * 1e3:g} mm"
+def _amplitude_label(a: float, unit: str = "mm") -> str:
+    return "linear (X -> 0)" if a == 0 else f"X = {a / _LENGTHS[unit]:g} {unit}"
+
+
+def _length_unit(unit) -> float:
+    """Metres per ``unit`` ("mm" or "m"); another unit raises, naming the valid ones."""
+    if unit not in _LENGTHS:
+        raise ValueError(f"unit must be one of {tuple(_LENGTHS)}, got {unit!r}")
+    return _LENGTHS[unit]
+
+
+def _cavitation_mask(result, cavitation, shape) -> np.ndarray | None:
+    """The points to cross out: None for ``cavitation=False``, the result's own
+    ``cavitation`` for True, else the boolean array given (of the result's shape)."""
+    if cavitation is False or cavitation is None:
+        return None
+    mask = result.cavitation if cavitation is True else cavitation
+    mask = np.asarray(mask)
+    if mask.dtype != bool or mask.shape != shape:
+        raise ValueError(
+            f"cavitation must be True, False or a boolean array of shape {shape}, got "
+            f"{cavitation!r}"
+        )
+    return mask
+
+
+def _cavitation_label(mount) -> str:
+    """The legend entry of the crosses, after the mount's ``cavitation`` field."""
+    if getattr(mount, "cavitation", "flag") == "model":
+        return "vapour floor acts"
+    return "chamber cavitates (p_min < p_vapour)"
+
+
+def _cross(ax, x, y, mask) -> bool:
+    """Cross out the points of one curve where ``mask``; whether there were any."""
+    if not mask.any():
+        return False
+    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], **_CROSS)
+    return True
+
+
+def _cross_legend(ax, mount) -> None:
+    """One legend entry for the crosses on ``ax`` (not repeated by later calls)."""
+    label = _cavitation_label(mount)
+    if label not in ax.get_legend_handles_labels()[1]:
+        ax.plot([], [], label=label, **_CROSS)
 
 
 def dynamic_stiffness_plot(
-    result, ax=None, *, quantity="both", label=None, legend=True, **line_kw
+    result,
+    ax=None,
+    *,
+    quantity="both",
+    label=None,
+    legend=True,
+    cavitation=False,
+    unit="mm",
+    **line_kw,
 ):
-    """Plot |K*| (N/mm) and the loss angle (deg) against frequency, one line per amplitude.
+    """Plot |K*| and the loss angle (deg) against frequency, one line per amplitude.
+
+    Amplitude ``i`` is drawn in colour ``C{i}`` (unless ``color`` is given), so that two
+    results drawn on the same Axes (one-term and multi-harmonic, with and without a
+    decoupler) match by colour.
 
     Parameters
     ----------
@@ -52,31 +116,55 @@ def dynamic_stiffness_plot(
         Prefix of the legend entries.
     legend : bool
         Draw a legend on the first Axes.
+    cavitation : bool or ndarray of bool (n_amplitude, n_freq)
+        Cross out the points where the chamber cavitates: True for the result's own
+        ``cavitation`` (below the vapour pressure, or where the vapour floor acts under
+        ``cavitation="model"``), or the points of a boolean array (e.g. the union of two
+        results' flags). One legend entry names the crosses.
+    unit : {"mm", "m"}
+        Unit of lengths: |K*| in N/mm or N/m, amplitudes in mm or m.
+    **line_kw
+        Passed to ``Axes.plot``.
 
     Returns
     -------
     Axes or ndarray of Axes
+
+    Examples
+    --------
+    >>> import mountctl
+    >>> res = mountctl.dynamic_stiffness(mountctl.presets.yim2002_mount(), [5.0, 10.0], 2e-3)
+    >>> axs = dynamic_stiffness_plot(res, cavitation=True)
+    >>> [ax.get_ylabel() for ax in axs]
+    ['|K*| (N/mm)', 'loss angle (deg)']
     """
     axes, wanted = _quantity_axes(
         ax, quantity, ("magnitude", "loss_angle"), ("magnitude", "loss_angle", "loss_factor")
     )
     if not hasattr(result, "stiffness"):
         raise ValueError(f"dynamic_stiffness_plot needs a DynamicStiffnessResult, got {result!r}")
+    scale = _length_unit(unit)
+    mask = _cavitation_mask(result, cavitation, result.stiffness.shape)
     pairs = {
-        "magnitude": (result.magnitude / 1e3, "|K*| (N/mm)"),
+        "magnitude": (result.magnitude * scale, f"|K*| (N/{unit})"),
         "loss_angle": (result.loss_angle, "loss angle (deg)"),
         "loss_factor": (result.loss_factor, "loss factor Im K*/Re K*"),
     }
     axs = np.atleast_1d(axes)
+    crossed = False
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
         for i, amp in enumerate(result.amplitude):
-            lab = _amplitude_label(amp)
+            lab = _amplitude_label(amp, unit)
             if label:
                 lab = f"{label}, {lab}"
-            a_ax.plot(result.freq, data[i], label=lab, **line_kw)
+            a_ax.plot(result.freq, data[i], label=lab, **({"color": f"C{i}"} | line_kw))
+            if mask is not None:
+                crossed |= _cross(a_ax, result.freq, data[i], mask[i])
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
+    if crossed:
+        _cross_legend(axs[0], result.mount)
     if legend:
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("frequency (Hz)")
@@ -119,35 +207,72 @@ def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
     return ax
 
 
-def engine_response_plot(result, ax=None, *, quantity="both", label=None, **line_kw):
-    """Plot engine displacement (mm) and transmitted force (N) against engine speed (rpm).
+def engine_response_plot(
+    result, ax=None, *, quantity="both", label=None, legend=True, cavitation=False, unit="mm",
+    **line_kw,
+):  # fmt: skip
+    """Plot engine displacement and transmitted force (0-pk) against engine speed (rpm).
 
     Parameters
     ----------
     result : EngineResponseResult
     ax : Axes or array of two Axes, optional
+        For ``quantity="both"`` two Axes (displacement, force); otherwise one.
     quantity : {"both", "displacement", "transmitted_force"}
     label : str, optional
+        Legend entry of the curve.
+    legend : bool
+        Draw a legend on the first Axes (when there is a label).
+    cavitation : bool, "span" or ndarray of bool (n_rpm,)
+        Cross out the speeds where the chamber cavitates: True for the result's own
+        ``cavitation``, or the speeds of a boolean array; ``"span"`` also shades the range of
+        cavitating speeds. One legend entry names the crosses.
+    unit : {"mm", "m"}
+        Unit of the displacement.
+    **line_kw
+        Passed to ``Axes.plot``.
 
     Returns
     -------
     Axes or ndarray of Axes
+
+    Examples
+    --------
+    >>> import mountctl
+    >>> m, e = mountctl.presets.yim2002_mount(), mountctl.presets.yim2002_engine()
+    >>> res = mountctl.engine_response(m, e, [300.0, 1000.0])
+    >>> axs = engine_response_plot(res, cavitation="span")
+    >>> axs[1].get_ylabel()
+    'transmitted force (N, 0-pk)'
     """
     both = ("displacement", "transmitted_force")
     axes, wanted = _quantity_axes(ax, quantity, both, both)
     if not hasattr(result, "transmitted_force"):
         raise ValueError(f"engine_response_plot needs an EngineResponseResult, got {result!r}")
+    scale = _length_unit(unit)
+    span = isinstance(cavitation, str) and cavitation == "span"
+    if isinstance(cavitation, str) and not span:
+        raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
+    mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
     pairs = {
-        "displacement": (result.displacement * 1e3, "engine displacement amplitude (mm)"),
-        "transmitted_force": (result.transmitted_force, "transmitted force amplitude (N)"),
+        "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
+        "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),
     }
     axs = np.atleast_1d(axes)
+    crossed = False
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
         a_ax.plot(result.rpm, data, label=label, **line_kw)
+        if mask is not None:
+            crossed |= _cross(a_ax, result.rpm, data, mask)
+        if span and mask.any():
+            lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
+            a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
-    if label:
+    if crossed:
+        _cross_legend(axs[0], result.mount)
+    if legend and (label or crossed):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")
     return axes
