@@ -14,7 +14,7 @@ __all__ = ["dynamic_stiffness_plot", "engine_response_plot", "transmissibility_p
 
 # --unit -> metres per unit of a length
 _LENGTHS = {"mm": 1e-3, "m": 1.0}
-_CROSS = dict(marker="x", ls="none", color="k", ms=4, mew=1.0, zorder=4)
+_CROSS = dict(marker="x", ls="none", ms=4.5, mew=1.0, zorder=4)
 
 
 def _axes(ax, nrows=1):
@@ -74,19 +74,19 @@ def _cavitation_label(mount) -> str:
     return "chamber cavitates (p_min < p_vapour)"
 
 
-def _cross(ax, x, y, mask) -> bool:
+def _cross(ax, x, y, mask, color) -> bool:
     """Cross out the points of one curve where ``mask``; whether there were any."""
     if not mask.any():
         return False
-    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], **_CROSS)
+    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], color=color, **_CROSS)
     return True
 
 
-def _cross_legend(ax, mount) -> None:
+def _cross_legend(ax, mount, color) -> None:
     """One legend entry for the crosses on ``ax`` (not repeated by later calls)."""
     label = _cavitation_label(mount)
     if label not in ax.get_legend_handles_labels()[1]:
-        ax.plot([], [], label=label, **_CROSS)
+        ax.plot([], [], label=label, color=color, **_CROSS)
 
 
 def dynamic_stiffness_plot(
@@ -117,10 +117,10 @@ def dynamic_stiffness_plot(
     legend : bool
         Draw a legend on the first Axes.
     cavitation : bool or ndarray of bool (n_amplitude, n_freq)
-        Cross out the points where the chamber cavitates: True for the result's own
-        ``cavitation`` (below the vapour pressure, or where the vapour floor acts under
-        ``cavitation="model"``), or the points of a boolean array (e.g. the union of two
-        results' flags). One legend entry names the crosses.
+        Cross out (in the colour of each line) the points where the chamber cavitates: True
+        for the result's own ``cavitation`` (below the vapour pressure, or where the vapour
+        floor acts under ``cavitation="model"``), or the points of a boolean array (e.g. the
+        union of two results' flags). One legend entry names the crosses.
     unit : {"mm", "m"}
         Unit of lengths: |K*| in N/mm or N/m, amplitudes in mm or m.
     **line_kw
@@ -158,13 +158,13 @@ def dynamic_stiffness_plot(
             lab = _amplitude_label(amp, unit)
             if label:
                 lab = f"{label}, {lab}"
-            a_ax.plot(result.freq, data[i], label=lab, **({"color": f"C{i}"} | line_kw))
-            if mask is not None:
-                crossed |= _cross(a_ax, result.freq, data[i], mask[i])
+            (line,) = a_ax.plot(result.freq, data[i], label=lab, **({"color": f"C{i}"} | line_kw))
+            if mask is not None:  # in the colour of the amplitude's line
+                crossed |= _cross(a_ax, result.freq, data[i], mask[i], line.get_color())
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
     if crossed:
-        _cross_legend(axs[0], result.mount)
+        _cross_legend(axs[0], result.mount, "k")
     if legend:
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("frequency (Hz)")
@@ -224,7 +224,7 @@ def engine_response_plot(
     legend : bool
         Draw a legend on the first Axes (when there is a label).
     cavitation : bool, "span" or ndarray of bool (n_rpm,)
-        Cross out the speeds where the chamber cavitates: True for the result's own
+        Cross out (in red) the speeds where the chamber cavitates: True for the result's own
         ``cavitation``, or the speeds of a boolean array; ``"span"`` also shades the range of
         cavitating speeds. One legend entry names the crosses.
     unit : {"mm", "m"}
@@ -264,14 +264,14 @@ def engine_response_plot(
         data, ylabel = pairs[q]
         a_ax.plot(result.rpm, data, label=label, **line_kw)
         if mask is not None:
-            crossed |= _cross(a_ax, result.rpm, data, mask)
+            crossed |= _cross(a_ax, result.rpm, data, mask, "C3")
         if span and mask.any():
             lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
             a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
     if crossed:
-        _cross_legend(axs[0], result.mount)
+        _cross_legend(axs[0], result.mount, "C3")
     if legend and (label or crossed):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")

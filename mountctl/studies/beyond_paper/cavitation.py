@@ -22,7 +22,7 @@ from ..._context import figure_markdown
 from ...mount.cavitation import chamber_pressure, solve_chamber
 from ...mount.channels import mount_plant
 from ...mount.engine import engine_response
-from ...mount.plots import engine_response_plot
+from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
 from ...mount.results import EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
@@ -172,18 +172,13 @@ def _plot_engine(res, plt):
               ("flag", "hydraulic, flag (paper, H = 1)", {"color": "C0", "ls": "--"}),
               ("model", "hydraulic, vapour floor (H = 1)", {"color": "C3"}),
               ("model_multi", f"vapour floor (H = {h})", {"color": "C1", "ls": ":"}))  # fmt: skip
-    for key, lab, style in curves:
-        engine_response_plot(res.engine[key], axs, label=lab, **style)
-    cav = res.engine["model"].cavitation
-    for ax, q, scale in zip(axs, ("displacement", "transmitted_force"), (1e3, 1.0), strict=True):
-        if ax.get_legend() is not None:
-            ax.get_legend().remove()
+    for key, lab, style in curves:  # crosses: the speeds where the floor acts (H = 1)
+        engine_response_plot(res.engine[key], axs, label=lab, legend=False,
+                             cavitation=key == "model", **style)  # fmt: skip
+    for ax in axs:
         ax.set_xscale("log")
         ax.set_yscale("log")
-        r = res.engine["model"]
-        ax.plot(r.rpm[cav], getattr(r, q)[cav] * scale, "x", color="k", ms=3)
-    axs[0].set_ylabel("engine displacement (mm, 0-pk)")
-    axs[1].set_ylabel("transmitted force (N, 0-pk)")
+    axs[0].set_xlabel("")
     axs[1].set_xlabel("engine speed (rpm); x: the floor acts")
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
                fontsize="small")  # fmt: skip
@@ -192,21 +187,10 @@ def _plot_engine(res, plt):
 
 def _plot_stiffness(res, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
-    for name, ls in (("flag", "--"), ("model", "-")):
-        r = res.stiffness[name]
-        for i, a in enumerate(r.amplitude):
-            lab = f"{name}, X = {a * 1e3:g} mm"
-            axs[0].plot(r.freq, r.magnitude[i] / 1e3, color=f"C{i}", ls=ls, label=lab)
-            axs[1].plot(r.freq, r.loss_angle[i], color=f"C{i}", ls=ls)
-    r = res.stiffness["model"]
-    ia, jf = np.nonzero(r.cavitation)
-    axs[0].plot(r.freq[jf], r.magnitude[ia, jf] / 1e3, "x", color="k", ms=3, label="floor acts")
-    axs[1].plot(r.freq[jf], r.loss_angle[ia, jf], "x", color="k", ms=3)
-    axs[0].set_ylabel("|K*| (N/mm)")
-    axs[1].set_ylabel("loss angle (deg)")
-    axs[1].set_xlabel("frequency (Hz)")
-    for ax in axs:
-        ax.grid(True, alpha=0.3)
+    for name, ls in (("flag", "--"), ("model", "-")):  # crosses: where the floor acts
+        dynamic_stiffness_plot(res.stiffness[name], axs, label=name, legend=False,
+                               cavitation=name == "model", ls=ls)  # fmt: skip
+    axs[0].set_xlabel("")
     axs[0].set_title(f"solid: vapour floor, dashed: flag (H = {res.harmonics})", fontsize="medium")
     axs[0].legend(fontsize="x-small", ncols=2)
     return fig

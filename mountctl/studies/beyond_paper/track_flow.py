@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...mount.engine import engine_response
+from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
 from ...mount.results import EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness
 from ...mount.track_flow import (
@@ -168,17 +169,12 @@ def compute(quick: bool = True) -> TrackFlowStudyResult:
 
 def _stiffness_figure(result, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
-    for k, ls in ((0, "--"), (1, "-")):
-        lin, nl = result.linear[k], result.nonlinear[k]
-        runs = [(lin, 0, "small amplitude", "k")]
-        runs += [(nl, i, f"X = {a * 1e3:g} mm", f"C{i}") for i, a in enumerate(AMPLITUDES)]
-        for res, i, lab, color in runs:
-            label = lab if k == 1 else None
-            axs[0].plot(res.freq, res.magnitude[i] / 1e3, ls=ls, color=color, label=label)
-            axs[1].plot(res.freq, res.loss_angle[i], ls=ls, color=color)
-    axs[0].set_ylabel("|K*| (N/mm)")
-    axs[1].set_ylabel("loss angle (deg)")
-    axs[1].set_xlabel("frequency (Hz)")
+    for k, ls in ((1, "-"), (0, "--")):  # the legend names the solid lines only
+        hidden = None if k == 1 else "_quasi-steady"  # "_...": not in the legend
+        dynamic_stiffness_plot(result.linear[k], axs, label=hidden, legend=False, color="k",
+                               ls=ls)  # fmt: skip
+        dynamic_stiffness_plot(result.nonlinear[k], axs, label=hidden, legend=False, ls=ls)
+    axs[0].set_xlabel("")
     q, u = result.peak_loss_angle
     axs[0].set_title(
         f"Unsteady (solid) vs quasi-steady (dashed): small-amplitude peak {u:.1f} vs {q:.1f} deg",
@@ -215,12 +211,11 @@ def _engine_figure(result, plt):
             (result.engine[0], "hydraulic, quasi-steady track", "C0", "--"),
             (result.engine[1], "hydraulic, unsteady track", "C1", "-"))  # fmt: skip
     for res, lab, color, ls in runs:
-        axs[0].loglog(res.rpm, res.displacement * 1e3, color=color, ls=ls, label=lab)
-        axs[1].loglog(res.rpm, res.transmitted_force, color=color, ls=ls)
-    axs[0].set_ylabel("engine displacement (mm, 0-pk)")
-    axs[1].set_ylabel("transmitted force (N, 0-pk)")
-    axs[1].set_xlabel("engine speed (rpm)")
+        engine_response_plot(res, axs, label=lab, legend=False, color=color, ls=ls)
+    axs[0].set_xlabel("")
     for ax in axs:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
         ax.axvline(300.0, color="0.5", lw=0.8, ls="--")
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
                fontsize="small")  # fmt: skip

@@ -21,16 +21,6 @@ FIGURES = {
 """File name and caption of each figure of :func:`plot`."""
 
 
-def _mark_cavitation(ax, x, y, mask, label=None):
-    """Cross the cavitating points of one curve (min. chamber pressure below the vapour)."""
-    mask = np.asarray(mask, bool)
-    if mask.any():
-        ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], "x", color="k", ms=4, mew=1.0,
-                label=label, zorder=4)  # fmt: skip
-        return True
-    return False
-
-
 def _engine(part, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
     curves = (
@@ -41,19 +31,14 @@ def _engine(part, plt):
     )  # fmt: skip
     i = part.i300
     for res, lab, style in curves:
-        engine_response_plot(res, axs, label=lab, **style)
+        engine_response_plot(res, axs, label=lab, legend=False, cavitation=True, **style)
     for ax, q, scale in zip(axs, ("displacement", "transmitted_force"), (1e3, 1.0), strict=True):
-        if ax.get_legend() is not None:
-            ax.get_legend().remove()
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.axvline(300.0, color="0.5", lw=0.8, ls="--")
         for res, _, style in curves[:2]:
             y = getattr(res, q) * scale
             ax.plot(res.rpm[i], y[i], "o", mfc="none", color=style["color"], ms=7)
-        cav = [
-            _mark_cavitation(ax, r.rpm, getattr(r, q) * scale, r.cavitation) for r, *_ in curves
-        ]
     ticks = [50, 100, 200, 300, 500, 1000, 2000, 3000]
     axs[1].set_xticks(ticks, [str(t) for t in ticks])
     axs[1].minorticks_off()
@@ -67,8 +52,6 @@ def _engine(part, plt):
         "(rubber)",
         fontsize="medium",
     )
-    if any(cav):
-        axs[0].plot([], [], "x", color="k", label="chamber cavitates (p_min < p_vapour)")
     axs[0].plot([], [], "o", mfc="none", color="0.3", label="300 rpm")
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
                fontsize="small")  # fmt: skip
@@ -78,19 +61,13 @@ def _engine(part, plt):
 def _stiffness(part, plt):
     one, many = part.one, part.many
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
-    dynamic_stiffness_plot(one, axs[0], quantity="magnitude", legend=False)
-    dynamic_stiffness_plot(one, axs[1], quantity="loss_factor", legend=False)
-    for i in range(len(AMPLITUDES)):
-        axs[0].plot(one.freq, many.magnitude[i] / 1e3, "k:", lw=0.8)
-        axs[1].plot(one.freq, many.loss_factor[i], "k:", lw=0.8)
-    cav = many.cavitation | one.cavitation
-    marked = False
-    for i in range(len(AMPLITUDES)):
-        marked |= _mark_cavitation(axs[0], one.freq, one.magnitude[i] / 1e3, cav[i])
-        _mark_cavitation(axs[1], one.freq, one.loss_factor[i], cav[i])
+    cav = many.cavitation | one.cavitation  # crossed where either method cavitates
+    for ax, q in zip(axs, ("magnitude", "loss_factor"), strict=True):
+        dynamic_stiffness_plot(one, ax, quantity=q, legend=False, cavitation=cav)
+        # label "_...": the multi-harmonic lines stay out of the legend, one entry names them
+        dynamic_stiffness_plot(many, ax, quantity=q, legend=False, label="_H", color="k",
+                               ls=":", lw=0.8)  # fmt: skip
     axs[0].plot([], [], "k:", lw=0.8, label=f"H = {many.harmonics}")
-    if marked:
-        axs[0].plot([], [], "x", color="k", label="chamber cavitates (p_min < p_vapour)")
     axs[0].set_xlabel("")
     axs[0].set_title(f"Figs. 7-8: one-term (lines) and H = {many.harmonics} (dotted)")
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
@@ -126,16 +103,9 @@ def _cavitation(part, plt):
 
 def _decoupler(part, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
-    dynamic_stiffness_plot(part.with_decoupler, axs, legend=False)
-    dynamic_stiffness_plot(
-        part.without, axs, label="no decoupler", color="k", ls=":", legend=False
-    )
-    for res in (part.with_decoupler, part.without):
-        for i in range(res.amplitude.size):
-            _mark_cavitation(axs[0], res.freq, res.magnitude[i] / 1e3, res.cavitation[i])
-            _mark_cavitation(axs[1], res.freq, res.loss_angle[i], res.cavitation[i])
-    if part.with_decoupler.cavitation.any() or part.without.cavitation.any():
-        axs[0].plot([], [], "x", color="k", label="chamber cavitates (p_min < p_vapour)")
+    dynamic_stiffness_plot(part.with_decoupler, axs, legend=False, cavitation=True)
+    dynamic_stiffness_plot(part.without, axs, label="no decoupler", color="k", ls=":",
+                           legend=False, cavitation=True)  # fmt: skip
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
                fontsize="small")  # fmt: skip
     axs[0].set_title("Decoupler (assumed plate, gap +-0.5 mm): amplitude switching")
