@@ -75,7 +75,8 @@ def compute(designs=1000, *, quick=False, workers=2):
 def report(result):
     """Lines of text: fitted values, the tuned track, the spread of the peak frequency."""
     fit, tuned, table = result["fit"], result["tune"], result["table"]
-    f = table["peak_freq_hz"][~table.failed]
+    failed = int((table["error"] != "").sum())
+    f = table["peak_freq_hz"][table["error"] == ""]
     lo, med, hi = np.percentile(f, [2.5, 50, 97.5])
     lines = [
         f"Fit ({fit.jacobian_method} Jacobian, {fit.nfev} harmonic balances; true: k_rubber "
@@ -89,7 +90,7 @@ def report(result):
     lines += [f"  {n}: {a:.6g} -> {b:.6g}" for n, (a, b) in tuned.values.items()]
     lines += [f"  {c.text}" for c in tuned.checks]
     lines.append(
-        f"Tolerances (+-5 %, {len(table)} designs, {int(table.failed.sum())} failed): 1 mm loss "
+        f"Tolerances (+-5 %, {len(table)} designs, {failed} failed): 1 mm loss "
         f"peak median {med:.3f} Hz, 95 % in {lo:.3f}-{hi:.3f} Hz"
     )
     return lines
@@ -105,7 +106,7 @@ def plot(result):
     figs["design_tune"] = tune_plot(result["tune"], freq=(2.0, 20.0))[0].figure
     fig, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
     table = result["table"]
-    ax.hist(table["peak_freq_hz"][~table.failed], bins=30, color="C0")
+    ax.hist(table["peak_freq_hz"][table["error"] == ""], bins=30, color="C0")
     ax.axvline(9.0, color="k", ls=":", label="target 9 Hz")
     ax.set_xlabel("1 mm loss-peak frequency (Hz)")
     ax.set_ylabel("designs")

@@ -95,7 +95,8 @@ def main(argv=None):
                 f"sweep {args.designs} designs, {workers} worker(s)",
                 wall,
                 f"{1e3 * wall * workers / args.designs:.2f} ms/design/worker, chunk "
-                f"{table.chunk_size}, overhead {100 * table.overhead_share:.1f} %, "
+                f"{table.attrs['chunk_size']}, overhead "
+                f"{100 * table.attrs['overhead_share']:.1f} %, "
                 f"speed-up {base / wall:.2f}",
             )
         )

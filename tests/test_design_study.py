@@ -25,7 +25,7 @@ def test_design_study_quick(tmp_path):
     assert abs(res["fit"].mount.k_rubber / 393e3 - 1) < 0.03
     assert res["tune"].feasible and abs(res["tune"].checks[0].value - 9.0) < 0.1
     f = res["table"]["peak_freq_hz"]
-    assert len(f) == 40 and not res["table"].failed.any()
+    assert len(f) == 40 and not (res["table"]["error"] != "").any()
     assert 8.3 < np.median(f) < 9.7 and np.ptp(f) > 0.05
     assert sorted(p.name for p in tmp_path.glob("*.png")) == [
         "design_fit.png",

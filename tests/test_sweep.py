@@ -6,9 +6,11 @@ import json
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+import pandas as pd
 import pytest
 
-from mountctl.identify import SweepTable, grid, latin_hypercube, loss_peak, monte_carlo, sweep
+from mountctl._atomic import write_csv
+from mountctl.identify import grid, latin_hypercube, loss_peak, monte_carlo, sweep
 from mountctl.mount.presets import yim2002_mount
 
 BASE = yim2002_mount()
@@ -40,15 +42,18 @@ def test_design_helpers():
 def test_serial_sweep_keeps_order_and_turns_errors_into_rows(tmp_path):
     designs = grid(None, {"x": (0.0, 4.0)}, 5)
     table = sweep(_counting, designs, progress=False)
-    assert isinstance(table, SweepTable) and len(table) == 5
+    assert isinstance(table, pd.DataFrame) and len(table) == 5
     np.testing.assert_array_equal(table["x"], [0, 1, 2, 3, 4])
     assert np.isnan(table["y"][2]) and table["y"][3] == 9.0
-    assert table["error"][2] == "ValueError: x = 2 is not allowed" and table.failed.sum() == 1
-    text = table.to_csv(tmp_path / "t.csv").read_text().splitlines()
+    assert (
+        table["error"][2] == "ValueError: x = 2 is not allowed"
+        and (table["error"] != "").sum() == 1
+    )
+    text = write_csv(tmp_path / "t.csv", table).read_text().splitlines()  # atomic
     assert text[0] == "index,key,x,y,error" and text[3].endswith(
         "nan,ValueError: x = 2 is not allowed"
     )
-    with pytest.raises(KeyError, match="no column 'z'"):
+    with pytest.raises(KeyError, match="'z'"):
         table["z"]
 
 
@@ -81,8 +86,8 @@ def test_process_pool_matches_serial_and_keeps_overhead_small():
     with ProcessPoolExecutor(2) as pool:
         table = sweep(PEAK, designs, pool, progress=False)
     np.testing.assert_allclose(table["peak_freq_hz"][:-1], serial["peak_freq_hz"][:-1])
-    assert "ValueError" in table["error"][-1] and "not a mount" in table["error"][-1]
-    assert table.chunk_size > 1 and table.overhead_share < 0.1 + 1e-9
+    assert "ValueError" in table["error"].iloc[-1] and "not a mount" in table["error"].iloc[-1]
+    assert table.attrs["chunk_size"] > 1 and table.attrs["overhead_share"] < 0.1 + 1e-9
     assert 9 < np.nanmean(table["peak_freq_hz"]) < 13
 
 
@@ -98,7 +103,7 @@ def _dask_sweep(processes):
         table = sweep(PEAK, designs, client.get_executor(), progress=False)
     serial = sweep(PEAK, designs, progress=False)
     np.testing.assert_allclose(table["peak_loss_angle_deg"], serial["peak_loss_angle_deg"])
-    assert not table.failed.any() and len(table) == 16
+    assert not (table["error"] != "").any() and len(table) == 16
 
 
 @pytest.mark.slow

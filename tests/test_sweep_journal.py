@@ -204,7 +204,7 @@ def test_a_dead_worker_stops_the_sweep_and_the_finished_rows_resume(tmp_path, mo
     table = sweep(_dies, designs, path=journal, chunk_size=1, progress=False)
     assert sorted(CALLS) == [float(i) for i in range(8) if i not in done]
     np.testing.assert_array_equal(table["y"], [x**2 for x in range(8)])
-    assert not table.failed.any()
+    assert not (table["error"] != "").any()
 
 
 def test_a_dead_worker_without_a_journal_says_nothing_is_kept():

@@ -11,10 +11,11 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from ..identify import sweep
 from ..identify.spec import load_spec
-from ._options import write_atomic
+from ._options import write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]
 
@@ -106,14 +107,14 @@ def run(args) -> int:
     finally:
         close()
     wall = time.perf_counter() - t
-    table.to_csv(out / "sweep.csv")  # written atomically
+    write_csv(out / "sweep.csv", table)  # written atomically
     text = _report(table, spec, wall)
     write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     if not quiet:
         print(
             f"mountctl sweep: wrote sweep.csv, report.md to {out} ({wall:.1f} s)", file=sys.stderr
         )
-    failed = int(table.failed.sum())
+    failed = int((table["error"] != "").sum())
     if failed:
         print(f"mountctl: error: {failed} of {len(table)} designs failed", file=sys.stderr)
         return 1
@@ -131,13 +132,13 @@ def _study(spec) -> str:
 
 
 def _report(table, spec, wall) -> str:
-    f = table.columns.get("peak_freq_hz", np.full(len(table), np.nan))
+    f = table.get("peak_freq_hz", pd.Series(np.nan, index=table.index)).to_numpy(float)
     ok = np.isfinite(f)
     lines = [
         "# Design sweep",
         "",
         f"Spec: `{spec.source}`, method {spec.sweep.get('method')}, {len(table)} designs, "
-        f"{wall:.1f} s, chunk size {table.chunk_size}.",
+        f"{wall:.1f} s, chunk size {table.attrs['chunk_size']}.",
         "",
     ]
     if ok.any():
@@ -145,5 +146,5 @@ def _report(table, spec, wall) -> str:
         lines.append(
             f"Loss-peak frequency: median {med:.3f} Hz, 95 % of designs in {lo:.3f} - {hi:.3f} Hz."
         )
-    lines.append(f"Failed designs: {int(table.failed.sum())}.")
+    lines.append(f"Failed designs: {int((table['error'] != '').sum())}.")
     return "\n".join(lines) + "\n"

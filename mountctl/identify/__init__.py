@@ -6,9 +6,8 @@ The steps in order: :mod:`~mountctl.identify.model` (the predicted |K*| and loss
 table's points, parameters in logarithms), :mod:`~mountctl.identify.fit` (least squares and its
 statistics), :mod:`~mountctl.identify.targets` and :mod:`~mountctl.identify.tune` (design
 targets and the constrained tuning), :mod:`~mountctl.identify.designs` (grids, Latin
-hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` and
-:mod:`~mountctl.identify.table` (chunked sweeps, resumable from a journal that records
-which study wrote it, and their tidy table),
+hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` (chunked sweeps,
+resumable from a journal that records which study wrote it, into a pandas DataFrame),
 :mod:`~mountctl.identify.plots` (measured against fitted, before against after).
 """
 
@@ -17,7 +16,6 @@ from .fit import BoundWarning, FitResult, fit_mount
 from .plots import fit_plot, tune_plot
 from .spec import target_from_dict
 from .sweep import study_fingerprint, sweep
-from .table import SweepTable
 from .targets import (
     LossPeakAt,
     MinPeakLossAngle,
@@ -33,7 +31,6 @@ __all__ = [
     "LossPeakAt",
     "MinPeakLossAngle",
     "StiffnessBelow",
-    "SweepTable",
     "TargetCheck",
     "TransmittedForceBelow",
     "TuneResult",
