@@ -6,6 +6,17 @@ After a kill at any moment ``<out>`` holds either the previous complete run or t
 an abandoned build folder is removed by the next run. Each run carries a manifest,
 :data:`MANIFEST`, with every study's summary entries, figures and report sections, so that a
 run of some studies carries the others over from the previous run.
+
+The portable standard-library alternative is a pointer: versioned run folders
+``<out>.<run-id>`` and ``<out>`` a symbolic link to the current one, switched by
+``os.replace`` of a new link (atomic on POSIX). It is not used because it is functionally
+worse here: ``<out>`` would stop being a folder (tools that copy, archive or sync it follow or
+drop the link, a user's ``rm -r <out>`` leaves the runs behind), the first run onto an existing
+folder of results cannot become a link without a moment where ``<out>`` is missing, and on
+Windows a symbolic link needs a privilege. ``renameat2(RENAME_EXCHANGE)`` keeps ``<out>`` a plain
+folder and swaps it in one system call, so a run never leaves a mix of old and new results;
+where it is missing (not Linux, or a file system without it) the two-rename fallback below is
+used, the only path with a window (``<out>`` briefly absent, never mixed).
 """
 
 from __future__ import annotations
@@ -167,7 +178,7 @@ def commit(build: Path, out: Path) -> None:
         raise os_error(exc.errno, f"cannot switch {out} to the new run: {exc.strerror}") from None
 
 
-DEPENDENCIES = ("control", "numpy", "scipy", "casadi", "matplotlib", "scikit-fem")
+DEPENDENCIES = ("control", "numpy", "scipy", "casadi", "matplotlib", "scikit-fem", "pandas")
 """The distributions whose versions ``summary.json`` records under ``meta.versions``."""
 
 

@@ -12,13 +12,7 @@ function raises becomes a row with the error message; a worker process that dies
 sweep with a ``RuntimeError``, the finished rows kept in the journal. Serial by default; a
 ``ProcessPoolExecutor``, or a dask.distributed ``Client``'s ``client.get_executor()``, run the
 same script on a laptop or a cluster (dask is imported only by whoever creates the client).
-
-The result is a :class:`pandas.DataFrame`, one row per design in the order given: the
-design's ``index`` and ``key``, the inputs that vary, the outputs (NaN in a failed row) and
-``error`` ("" when none). ``DataFrame.attrs`` says how it ran: ``chunk_size``,
-``task_overhead`` (s), ``design_time`` (s) and ``overhead_share`` (the per-task overhead over
-the work of one chunk). ``table.to_csv`` or :func:`mountctl._atomic.write_csv` (atomic)
-write it.
+The result is a pandas DataFrame (:func:`~mountctl.identify.table.sweep_frame`).
 """
 
 from __future__ import annotations
@@ -29,18 +23,17 @@ import functools
 import hashlib
 import json
 import math
-import numbers
 import sys
 import time
 import types
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from .._atomic import write_atomic
+from .table import design_inputs, sweep_frame
 
-__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "design_inputs", "study_fingerprint", "sweep"]
+__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "study_fingerprint", "sweep"]
 
 MIN_TASK_SECONDS = 0.1
 """Work per task aimed at when the designs allow at least eight chunks, s: the round trip of
@@ -327,8 +320,6 @@ def sweep(
     >>> table = sweep(lambda d: {"y": 2 * d["x"]}, designs, progress=False)
     >>> table["y"].tolist(), table["error"].tolist()
     ([0.0, 1.0, 2.0], ['', '', ''])
-    >>> table.attrs["chunk_size"]
-    1
     """
     designs = list(designs)
     keys = [design_key(d) for d in designs]
@@ -378,69 +369,13 @@ def sweep(
                 record(fut.result())
         raise RuntimeError(_died(path, rows, keys)) from exc
     ordered = [rows[(i, k)] for i, k in enumerate(keys)]
-    table = _table(ordered, design_inputs(designs))
-    work = chunk_size * design_time
-    table.attrs = {
-        "chunk_size": chunk_size,
-        "task_overhead": overhead,
-        "design_time": design_time,
-        "overhead_share": overhead / work if work > 0 else 0.0,
-    }
-    return table
-
-
-def _numbers(design) -> dict:
-    """The numeric fields of a design (a dataclass or a dict), by name."""
-    if dataclasses.is_dataclass(design):
-        items = ((f.name, getattr(design, f.name)) for f in dataclasses.fields(design))
-    elif isinstance(design, dict):
-        items = design.items()
-    else:
-        return {}
-    return {
-        str(k): float(v)
-        for k, v in items
-        if isinstance(v, numbers.Real) and not isinstance(v, bool)
-    }
-
-
-def design_inputs(designs) -> dict:
-    """name -> array of the numeric inputs that vary across ``designs`` (all, for one design).
-
-    Parameters
-    ----------
-    designs : sequence
-        Dataclass instances (their number fields) or dicts.
-
-    Returns
-    -------
-    dict
-    """
-    rows = [_numbers(d) for d in designs]
-    names = [n for n in (rows[0] if rows else {}) if all(n in r for r in rows)]
-    out = {}
-    for n in names:
-        v = np.array([r[n] for r in rows])
-        if len(rows) == 1 or np.ptp(v) > 0:
-            out[n] = v
-    return out
-
-
-def _table(rows, inputs) -> pd.DataFrame:
-    """The sweep's DataFrame from its row dicts (index, key, outputs, error), in order, and
-    the input columns; an output a row lacks is NaN there."""
-    fixed = ("index", "key", "error")
-    outputs = []
-    for r in rows:
-        outputs += [k for k in r if k not in fixed and k not in outputs]
-    cols = {
-        "index": np.array([r["index"] for r in rows], int),
-        "key": np.array([r["key"] for r in rows], dtype=object),
-    }
-    cols |= {n: np.asarray(v, float) for n, v in inputs.items() if n not in outputs}
-    cols |= {n: np.array([r.get(n, np.nan) for r in rows], float) for n in outputs}
-    cols["error"] = np.array([r["error"] for r in rows], dtype=object)
-    return pd.DataFrame(cols)
+    return sweep_frame(
+        ordered,
+        design_inputs(designs),
+        chunk_size=chunk_size,
+        task_overhead=overhead,
+        design_time=design_time,
+    )
 
 
 def _died(path, rows, keys) -> str:

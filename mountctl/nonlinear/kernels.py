@@ -11,6 +11,14 @@ place with ``os.replace`` (safe for concurrent processes). Without a C compiler 
 
 Evaluation goes through CasADi's zero-copy function buffers on NumPy arrays, block by block;
 ``threads > 1`` maps the blocks over CasADi threads.
+
+The library alternatives are CasADi's own virtual machine (``law_kernel(law, compiled=False)``,
+the fallback above) and the law's NumPy form (:func:`mountctl.mount.laws.loss_force`, values
+only, the slope a second formula). They stay the fallback and the oracle, not the path, because
+the compiled kernel is measurably faster: on the Table 3 track law over 100 000 samples (this
+2-core machine, best of 20) the compiled kernel gives value and slope in 4.8 ms, the CasADi
+virtual machine in 27 ms, and NumPy the value alone in 6.2 ms. ``benchmarks/harmonic_balance.py``
+times the whole H = 7 map with the law's kernel against its table (its "law kernels only" row).
 """
 
 from __future__ import annotations

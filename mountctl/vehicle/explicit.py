@@ -25,6 +25,16 @@ structure (cached on disk by :func:`mountctl.nonlinear.kernels.compile_function`
 virtual machine without a C compiler), called through CasADi's buffer interface on NumPy
 memory. Its right-hand side is :func:`mountctl.vehicle.compiled_rhs.rhs_function`: the model's
 numbers are an input, so other designs of the structure reuse the block.
+
+The library alternatives are ``scipy.integrate.solve_ivp`` (RK45, the same Dormand–Prince pair,
+through ``control.input_output_response`` of :func:`mountctl.vehicle.nonlinear_iosys`) and
+CasADi's CVODES (``integrator="cvodes"``). They stay options and references, not the default,
+because this integrator is measurably faster at the same accuracy: ``benchmarks/vehicle.py``
+(the 80-state full vehicle on three hydraulic mounts, 5 s of rough road and the engine at
+1500 rpm, output at 1 kHz, on this 2-core machine) gives 0.027 s warm (0.08 s on the first
+call) against 0.32 s for compiled CVODES and 2.35 s for python-control's RK45 at rtol 1e-6,
+with an RMS error of 1.5e-7 against CVODES at rtol 1e-10: 88 times python-control, 12 times
+CVODES. A Python right-hand side per stage is what costs ``solve_ivp`` the difference.
 """
 
 from __future__ import annotations
