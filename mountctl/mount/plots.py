@@ -98,13 +98,10 @@ def dynamic_stiffness_plot(
     legend=True,
     cavitation=False,
     unit="mm",
+    colors=None,
     **line_kw,
 ):
     """Plot |K*| and the loss angle (deg) against frequency, one line per amplitude.
-
-    Amplitude ``i`` is drawn in colour ``C{i}`` (unless ``color`` is given), so that two
-    results drawn on the same Axes (one-term and multi-harmonic, with and without a
-    decoupler) match by colour.
 
     Parameters
     ----------
@@ -123,6 +120,9 @@ def dynamic_stiffness_plot(
         union of two results' flags). One legend entry names the crosses.
     unit : {"mm", "m"}
         Unit of lengths: |K*| in N/mm or N/m, amplitudes in mm or m.
+    colors : sequence, optional
+        One colour per amplitude (e.g. ``["C0", "C1"]``, so that two results drawn on the
+        same Axes match by amplitude); by default ``color`` or the Axes' colour cycle.
     **line_kw
         Passed to ``Axes.plot``.
 
@@ -150,6 +150,10 @@ def dynamic_stiffness_plot(
         "loss_angle": (result.loss_angle, "loss angle (deg)"),
         "loss_factor": (result.loss_factor, "loss factor Im K*/Re K*"),
     }
+    if colors is not None and len(colors) < result.amplitude.size:
+        raise ValueError(
+            f"colors has {len(colors)} entries, the result {result.amplitude.size} amplitudes"
+        )
     axs = np.atleast_1d(axes)
     crossed = False
     for a_ax, q in zip(axs, wanted, strict=True):
@@ -158,7 +162,8 @@ def dynamic_stiffness_plot(
             lab = _amplitude_label(amp, unit)
             if label:
                 lab = f"{label}, {lab}"
-            (line,) = a_ax.plot(result.freq, data[i], label=lab, **({"color": f"C{i}"} | line_kw))
+            kw = line_kw if colors is None else line_kw | {"color": colors[i]}
+            (line,) = a_ax.plot(result.freq, data[i], label=lab, **kw)
             if mask is not None:  # in the colour of the amplitude's line
                 crossed |= _cross(a_ax, result.freq, data[i], mask[i], line.get_color())
         a_ax.set_ylabel(ylabel)
@@ -224,7 +229,7 @@ def engine_response_plot(
     legend : bool
         Draw a legend on the first Axes (when there is a label).
     cavitation : bool, "span" or ndarray of bool (n_rpm,)
-        Cross out (in red) the speeds where the chamber cavitates: True for the result's own
+        Cross out (in black) the speeds where the chamber cavitates: True for the result's own
         ``cavitation``, or the speeds of a boolean array; ``"span"`` also shades the range of
         cavitating speeds. One legend entry names the crosses.
     unit : {"mm", "m"}
@@ -264,14 +269,14 @@ def engine_response_plot(
         data, ylabel = pairs[q]
         a_ax.plot(result.rpm, data, label=label, **line_kw)
         if mask is not None:
-            crossed |= _cross(a_ax, result.rpm, data, mask, "C3")
+            crossed |= _cross(a_ax, result.rpm, data, mask, "k")
         if span and mask.any():
             lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
             a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
     if crossed:
-        _cross_legend(axs[0], result.mount, "C3")
+        _cross_legend(axs[0], result.mount, "k")
     if legend and (label or crossed):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")

@@ -188,8 +188,10 @@ def _plot_engine(res, plt):
 def _plot_stiffness(res, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
     for name, ls in (("flag", "--"), ("model", "-")):  # crosses: where the floor acts
-        dynamic_stiffness_plot(res.stiffness[name], axs, label=name, legend=False,
-                               cavitation=name == "model", ls=ls)  # fmt: skip
+        r = res.stiffness[name]
+        colors = [f"C{i}" for i in range(r.amplitude.size)]  # matched by amplitude
+        dynamic_stiffness_plot(r, axs, label=name, legend=False, cavitation=name == "model",
+                               ls=ls, colors=colors)  # fmt: skip
     axs[0].set_xlabel("")
     axs[0].set_title(f"solid: vapour floor, dashed: flag (H = {res.harmonics})", fontsize="medium")
     axs[0].legend(fontsize="x-small", ncols=2)

@@ -173,7 +173,8 @@ def _stiffness_figure(result, plt):
         hidden = None if k == 1 else "_quasi-steady"  # "_...": not in the legend
         dynamic_stiffness_plot(result.linear[k], axs, label=hidden, legend=False, color="k",
                                ls=ls)  # fmt: skip
-        dynamic_stiffness_plot(result.nonlinear[k], axs, label=hidden, legend=False, ls=ls)
+        dynamic_stiffness_plot(result.nonlinear[k], axs, label=hidden, legend=False, ls=ls,
+                               colors=[f"C{i}" for i in range(len(AMPLITUDES))])  # fmt: skip
     axs[0].set_xlabel("")
     q, u = result.peak_loss_angle
     axs[0].set_title(
