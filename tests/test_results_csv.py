@@ -92,3 +92,26 @@ def test_fe_result_csv(tmp_path):
         np.testing.assert_array_equal(cols["pressure_real_pa"], res.pressure.real)
         np.testing.assert_array_equal(cols["pressure_imag_pa"], res.pressure.imag)
     assert all(k.endswith(("_m", "_pa")) for k in cols)
+
+
+def test_one_csv_writer_is_atomic_and_names_unequal_columns(tmp_path, monkeypatch, capsys):
+    from mountctl import _atomic
+
+    path = tmp_path / "t.csv"
+    _atomic.write_csv(path, {"freq_hz": [1.0, 0.1 + 0.2], "cavitation": [True, False]})
+    assert path.read_text() == "freq_hz,cavitation\n1.0,1\n0.30000000000000004,0\n"
+    _atomic.write_csv(None, {"x": [1 / 3]}, float_format="%.6g")
+    assert capsys.readouterr().out == "x\n0.333333\n"
+    with pytest.raises(ValueError, match="columns of different lengths"):
+        _atomic.write_csv(path, {"a": [1.0], "b": [1.0, 2.0]})
+
+    def broken(self, target, **kw):  # a write cut short: the old content stays
+        with open(target, "w") as fh:
+            fh.write("freq_hz\n1")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("pandas.DataFrame.to_csv", broken)
+    with pytest.raises(OSError, match=f"cannot write {path}: No space left"):
+        _atomic.write_csv(path, {"freq_hz": [2.0]})
+    assert path.read_text().startswith("freq_hz,cavitation\n1.0,1")
+    assert not list(tmp_path.glob(".*.tmp"))
