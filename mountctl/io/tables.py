@@ -301,11 +301,11 @@ def read_stiffness_csv(path) -> StiffnessTable:
     kept = body.ne("").any(axis=1).to_numpy()  # a row of separators only: an empty row
     lineno = np.array([i for i, _ in lines[1:]])[kept]
     body, fields = body[kept], fields[1:][kept]
-    short = np.flatnonzero((fields < n) | (fields > max(n, width)))
-    extra = body.iloc[:, n:].ne("").to_numpy()
-    bad = np.flatnonzero(extra.any(axis=1))
-    for k in sorted({*short[:1], *bad[:1]})[:1]:
-        if k in short:
+    extra = body.iloc[:, n:].ne("").to_numpy()  # values under empty header cells
+    wrong = (fields < n) | (fields > max(n, width)) | extra.any(axis=1)
+    if wrong.any():
+        k = int(np.argmax(wrong))  # the first wrong row
+        if not n <= fields[k] <= max(n, width):
             raise ValueError(f"{where}: row {lineno[k]}: {fields[k]} fields, header has {n}")
         cell = body.iloc[k, n + int(np.argmax(extra[k]))]
         raise ValueError(
