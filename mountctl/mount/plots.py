@@ -7,7 +7,6 @@ cavitates (``cavitation=True``): below the vapour pressure under the paper's lin
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 __all__ = ["dynamic_stiffness_plot", "engine_response_plot", "transmissibility_plot"]
@@ -20,6 +19,9 @@ _CROSS = dict(marker="x", ls="none", ms=4.5, mew=1.0, zorder=4)
 def _axes(ax, nrows=1):
     if ax is not None:
         return ax
+    # matplotlib loads with the first figure: computing a result does not pay for it
+    import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(nrows, 1, sharex=True, figsize=(6.4, 2.6 + 2.2 * nrows))
     fig.set_layout_engine("constrained")
     return axes
