@@ -4,7 +4,7 @@ Run ``python benchmarks/powertrain.py``. Prints a table of wall times (best of N
 ratio to a baseline measured in the same run:
 
 * forced response of the Table 4 powertrain on hydraulic mounts, 2000 engine speeds: the
-  batched complex solve of :func:`mountctl.powertrain.forced_response` against the same
+  batched complex solve of :func:`mountctl.powertrain.order_response` against the same
   response from the LTI block (:func:`powertrain_block`, ``ct.frequency_response``; rubber
   "viscous", so the two differ away from the reference frequency: timing only);
 * consistent hydraulic modes: the safeguarded secant of :func:`modes` against plain
@@ -25,8 +25,8 @@ from scipy.linalg import eigh
 
 from mountctl.powertrain import (
     engine_excitation,
-    forced_response,
     modes,
+    order_response,
     powertrain_block,
     stiffness_matrix,
     yim2002_powertrain,
@@ -68,7 +68,7 @@ def main():
     rpm = np.linspace(150, 6000, 2000)
     exc = engine_excitation(pt)
     rows = []
-    t_fr, _ = _best(lambda: forced_response(pt, rpm, exc))
+    t_fr, _ = _best(lambda: order_response(pt, rpm, exc))
     sys = powertrain_block(pt)
     omega = 2 * math.pi * exc.frequencies(rpm)[0]
 
@@ -84,8 +84,8 @@ def main():
     t_scan, _ = _best(lambda: modes(pt))
     rows.append(("  same, with the root scan", "secant + scan", t_scan, t_fp))
     r200 = np.linspace(150, 3000, 200)
-    t_hb, _ = _best(lambda: forced_response(pt, r200, exc, amplitude_dependent=True), repeat=1)
-    t_lin, _ = _best(lambda: forced_response(pt, r200, exc))
+    t_hb, _ = _best(lambda: order_response(pt, r200, exc, amplitude_dependent=True), repeat=1)
+    t_lin, _ = _best(lambda: order_response(pt, r200, exc))
     rows.append(("amplitude-dependent response, 200", "harmonic bal.", t_hb, t_lin))
     print(f"{'case':38s} {'method':14s} {'time (s)':>10s} {'baseline (s)':>13s} {'ratio':>8s}")
     for case, meth, t, base in rows:

@@ -14,9 +14,8 @@ Analysis of Hydraulic Engine Mount System*:
 5. the main rubber by finite elements (:mod:`mountctl.fe`), and the paper's studies
    (:mod:`mountctl.studies`, run by ``mountctl reproduce``).
 
-``import mountctl`` is light: the names below and the subpackages are imported when first read
-(PEP 562), so python-control, CasADi, scikit-fem and matplotlib load only when a model,
-solver or plot needs them.
+``import mountctl`` imports the subpackages and the names below with them (python-control,
+CasADi, scikit-fem and matplotlib included); ``mountctl --version`` answers without loading them.
 
 >>> import mountctl
 >>> mount = mountctl.presets.yim2002_mount()          # Tables 2-3, SI units
@@ -37,113 +36,71 @@ solver or plot needs them.
 True
 """
 
-from . import _compat as _compat
-from . import _lazy
-from ._version import __version__ as __version__
+from . import comfort, fe, identify, mount, nonlinear, powertrain, presets, road, vehicle
+from ._version import __version__
+from .errors import ConvergenceError
+from .identify import sweep
+from .io import load_toml, save_toml
+from .mount import (
+    Decoupler,
+    DynamicStiffnessResult,
+    Engine,
+    HydraulicMount,
+    RubberMount,
+    TransmissibilityResult,
+    dynamic_stiffness,
+    dynamic_stiffness_plot,
+    engine_response,
+    engine_response_plot,
+    equivalent_damping,
+    hydraulic_mount,
+    linear_dynamic_stiffness,
+    mount_block,
+    rubber_mount,
+    stiffness_tf,
+    track_damping,
+    track_velocity_for_damping,
+    transmissibility,
+    transmissibility_plot,
+    transmissibility_tf,
+)
+from .warnings import CavitationWarning
 
-# public name -> the module it lives in (imported when the name is first read)
-_LAZY = {
-    **dict.fromkeys(
-        [
-            "Decoupler",
-            "DynamicStiffnessResult",
-            "Engine",
-            "HydraulicMount",
-            "RubberMount",
-            "TransmissibilityResult",
-            "dynamic_stiffness",
-            "dynamic_stiffness_plot",
-            "engine_response",
-            "engine_response_plot",
-            "equivalent_damping",
-            "hydraulic_mount",
-            "linear_dynamic_stiffness",
-            "linear_two_port",
-            "mount_block",
-            "rubber_mount",
-            "track_damping",
-            "track_velocity_for_damping",
-            "transmissibility",
-            "transmissibility_plot",
-        ],
-        "mountctl.mount",
-    ),
-    "load_toml": "mountctl.io",
-    "save_toml": "mountctl.io",
-    "stiffness_tf": "mountctl.mount.transfer",
-    "transmissibility_tf": "mountctl.mount.transfer",
-    "sweep": "mountctl.identify",
-    "CavitationWarning": "mountctl.warnings",
-    "ConvergenceError": "mountctl.errors",
-}
-# public modules: the subpackages, and two laws that kept their flat-layout name
-_MODULES = {
-    "comfort": "mountctl.comfort",
-    "fe": "mountctl.fe",
-    "identify": "mountctl.identify",
-    "friction": "mountctl.mount.friction",
-    "mount": "mountctl.mount",
-    "nonlinear": "mountctl.nonlinear",
-    "powertrain": "mountctl.powertrain",
-    "presets": "mountctl.presets",
-    "road": "mountctl.road",
-    "rubber": "mountctl.mount.rubber",
-    "vehicle": "mountctl.vehicle",
-}
-
-_OLD = _compat.install(
-    __name__,
-    {
-        # public modules of the flat layout: their names stay, without a warning
-        "channels": (
-            ("mountctl.mount.channels", "mountctl.mount.laws", "mountctl.nonlinear.describing"),
-            ["Channel", "cage_force", "cage_small_signal_stiffness", "first_harmonic_gain",
-             "nonlinear_channels"],
-            False,
-        ),
-        "harmonic_balance": (
-            ("mountctl.nonlinear.harmonic_balance", "mountctl.nonlinear.describing",
-             "mountctl.mount.channels", "mountctl.mount.stiffness"),
-            ["HBOptions", "PeriodicSolution", "describing_function", "mount_plant",
-             "nonlinear_dynamic_stiffness", "solve_periodic"],
-            False,
-        ),
-        "track": (
-            ("mountctl.mount.laws",),
-            ["PAPER_TRACK_DAMPING", "TRACK_DAMPING_METHODS", "equivalent_damping", "loss_force",
-             "track_damping", "track_velocity_for_damping"],
-            False,
-        ),
-        "friction": (("mountctl.mount.friction",), None, False),
-        "rubber": (("mountctl.mount.rubber",), None, False),
-        # internal modules of the flat layout: a DeprecationWarning names the new place
-        "blocks": (("mountctl.mount.blocks",), None, True),
-        "engine": (("mountctl.mount.engine", "mountctl.mount.results"), None, True),
-        "frequency": (
-            ("mountctl.mount.linear", "mountctl.mount.results"),
-            ["DynamicStiffnessResult", "TransmissibilityResult", "linear_dynamic_stiffness",
-             "linear_two_port", "transmissibility"],
-            True,
-        ),
-        "lure": (("mountctl.nonlinear.lure",), ["LurePlant"], True),
-        "params": (("mountctl.mount.params",), None, True),
-        "plots": (("mountctl.mount.plots",), None, True),
-        "stiffness": (("mountctl.mount.stiffness",), ["dynamic_stiffness"], True),
-    },
-)  # fmt: skip
-channels = _OLD["channels"]
-harmonic_balance = _OLD["harmonic_balance"]
-track = _OLD["track"]
-
-__all__ = sorted([*_LAZY, *_MODULES, "__version__", "channels", "harmonic_balance", "track"])
-
-
-def __getattr__(name):
-    """Import a public name, a public module or a subpackage on first use (PEP 562)."""
-    value = _lazy.attribute(__name__, name, _LAZY, _MODULES)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__all__ = [
+    "CavitationWarning",
+    "ConvergenceError",
+    "Decoupler",
+    "DynamicStiffnessResult",
+    "Engine",
+    "HydraulicMount",
+    "RubberMount",
+    "TransmissibilityResult",
+    "__version__",
+    "comfort",
+    "dynamic_stiffness",
+    "dynamic_stiffness_plot",
+    "engine_response",
+    "engine_response_plot",
+    "equivalent_damping",
+    "fe",
+    "hydraulic_mount",
+    "identify",
+    "linear_dynamic_stiffness",
+    "load_toml",
+    "mount",
+    "mount_block",
+    "nonlinear",
+    "powertrain",
+    "presets",
+    "road",
+    "rubber_mount",
+    "save_toml",
+    "stiffness_tf",
+    "sweep",
+    "track_damping",
+    "track_velocity_for_damping",
+    "transmissibility",
+    "transmissibility_plot",
+    "transmissibility_tf",
+    "vehicle",
+]

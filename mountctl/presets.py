@@ -12,39 +12,21 @@ and mm^2 are converted to m, N/m and m^2 where each set is built.
 1.67
 """
 
-import importlib as _importlib
-
+from .fe.material import yim2002_rubber_material
 from .mount.presets import (
     assumed_decoupler,
     yim2002_engine,
     yim2002_mount,
     yim2002_rubber_mount,
 )
-
-# sets whose wing is heavy (scikit-fem, the powertrain): imported when first read (PEP 562)
-_LAZY = {
-    "yim2002_rubber_material": "mountctl.fe.material",
-    "yim2002_crank_train": "mountctl.powertrain.presets",
-    "yim2002_powertrain": "mountctl.powertrain.presets",
-}
+from .powertrain.presets import yim2002_crank_train, yim2002_powertrain
 
 __all__ = [
     "assumed_decoupler",
+    "yim2002_crank_train",
     "yim2002_engine",
     "yim2002_mount",
+    "yim2002_powertrain",
+    "yim2002_rubber_material",
     "yim2002_rubber_mount",
-    *_LAZY,
 ]
-
-
-def __getattr__(name):
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(_importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(__all__)

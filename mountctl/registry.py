@@ -1,8 +1,8 @@
 """Registry of the analyses that ``mountctl reproduce`` runs.
 
-An analysis is a function ``run(ctx) -> None`` registered with :func:`register`; it lives in a
-module of :mod:`mountctl.studies`, which :func:`discover` imports by name (every module there is
-found automatically: a new study is a new file, the CLI is not touched). Each study computes a
+An analysis is a function ``run(ctx) -> None`` of a module of :mod:`mountctl.studies`; the
+table :data:`ANALYSES` names each with its title and run order (a new study is a new module and
+a new row). Each study computes a
 frozen result, draws its figures from it and writes its report from it; ``run`` hands the three
 to :meth:`Context.publish`, which saves the figures, adds the headline numbers to
 ``summary.json`` (dotted keys become nested objects) and appends the sections of ``report.md``.
@@ -13,8 +13,6 @@ to :meth:`Context.publish`, which saves the figures, adds the headline numbers t
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
 import shutil
 import sys
 import time
@@ -22,18 +20,20 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import _rundir, studies
+import matplotlib
+
+from . import _rundir
 from ._context import Context, StudyError, figure_markdown, save_figures
 from ._version import __version__
+from .studies import beyond_paper, linear_mount, nonlinear_mount, powertrain, rubber_fe, vehicle
 
 __all__ = [
+    "ANALYSES",
     "Analysis",
     "Context",
     "StudyError",
     "analyses",
-    "discover",
     "figure_markdown",
-    "register",
     "run_all",
     "save_figures",
 ]
@@ -61,50 +61,48 @@ class Analysis:
     order: int = 100
 
 
-_REGISTRY: dict[str, Analysis] = {}
+#: The paper's studies, each with its ``mountctl reproduce --only`` name and report title.
+ANALYSES = (
+    Analysis(
+        "rubber_fe", "Main rubber by finite elements (Tables 1-2, Figs. 2-3)", rubber_fe.run, 5
+    ),
+    Analysis("linear_mount", "Linear mount: Table 3 derived quantities", linear_mount.run, 10),
+    Analysis(
+        "nonlinear_mount",
+        "Nonlinear hydraulic mount: Figs. 5-8, decoupler, cavitation",
+        nonlinear_mount.run,
+        20,
+    ),
+    Analysis(
+        "powertrain",
+        "Powertrain on three mounts: modes, energy decoupling, torque roll axis (Table 4)",
+        powertrain.run,
+        40,
+    ),
+    Analysis(
+        "vehicle",
+        "Vehicle over a rough road: Figs. 9-10, ride comfort, run-up",
+        vehicle.run,
+        60,
+    ),
+    Analysis(
+        "beyond_paper",
+        "Beyond the paper: cavitation, unsteady track flow and the engine's torques",
+        beyond_paper.run,
+        70,
+    ),
+)
 
-
-def register(name: str, title: str, order: int = 100):
-    """Decorator: register ``run(ctx)`` under ``name``; duplicate names raise.
-
-    Parameters
-    ----------
-    name : str
-        Short name of the analysis.
-    title : str
-        Section title in ``report.md``.
-    order : int
-        Sort key of the run order (smaller first).
-
-    Returns
-    -------
-    callable
-        The decorator; it returns the function unchanged.
-    """
-
-    def deco(func):
-        if name in _REGISTRY and _REGISTRY[name].run is not func:
-            raise ValueError(f"analysis {name!r} is registered twice")
-        _REGISTRY[name] = Analysis(name=name, title=title, run=func, order=order)
-        return func
-
-    return deco
-
-
-def discover() -> None:
-    """Import every module of :mod:`mountctl.studies` so that they register."""
-    for mod in pkgutil.iter_modules(studies.__path__):
-        importlib.import_module(f"{studies.__name__}.{mod.name}")
+_REGISTRY: dict[str, Analysis] = {a.name: a for a in ANALYSES}
 
 
 def analyses() -> list[Analysis]:
-    """All registered analyses, in run order.
+    """The analyses of :data:`ANALYSES`, in run order.
 
     Returns
     -------
     list of Analysis
     """
-    discover()
     return sorted(_REGISTRY.values(), key=lambda a: (a.order, a.name))
 
 
@@ -204,8 +202,6 @@ def run_all(
     Context
         With the summary and the report sections; ``out`` is the output folder.
     """
-    import matplotlib
-
     matplotlib.use("Agg")
     t0 = time.perf_counter()
     out = _rundir.out_path(out)

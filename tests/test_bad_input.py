@@ -89,9 +89,9 @@ CASES = [
     ("rpm 2-D", _er(rpm=[[300.0, 400.0]]), "rpm"),
     ("rubber rpm huge", _er(rpm=[1e200], mount=R), "rpm"),
     ("rpm harmonics over 64", _er(harmonics=100), "harmonics"),
-    ("powertrain rpm huge", lambda: powertrain.forced_response(PT, [1e300]), "rpm"),
-    ("powertrain rpm nan", lambda: powertrain.forced_response(PT, [NAN]), "rpm"),
-    ("powertrain rpm complex", lambda: powertrain.forced_response(PT, [1e3j]), "rpm"),
+    ("powertrain rpm huge", lambda: powertrain.order_response(PT, [1e300]), "rpm"),
+    ("powertrain rpm nan", lambda: powertrain.order_response(PT, [NAN]), "rpm"),
+    ("powertrain rpm complex", lambda: powertrain.order_response(PT, [1e3j]), "rpm"),
     # powertrain
     (
         "powertrain mount loss_factor text",

@@ -137,7 +137,7 @@ def test_transmissibility_viscous_rubber_closed_form(rubber):
 
 def test_prony_block_static_deflection_uses_its_dc_stiffness(mount):
     sys = hydraulic_mount(mount, rubber="prony")
-    el = mountctl.rubber.causal_rubber(mount.k_rubber, mount.eta_rubber, "prony")
+    el = mountctl.mount.rubber.causal_rubber(mount.k_rubber, mount.eta_rubber, "prony")
     closed = _engine_on_mount(sys, 75.0)
     z_static = ct.dcgain(closed)[0, 0] * (-75 * 9.81)
     assert z_static == pytest.approx(-75 * 9.81 / el.static_stiffness, rel=1e-8)

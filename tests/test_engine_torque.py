@@ -25,8 +25,8 @@ from mountctl.powertrain import (
     Mount,
     Powertrain,
     engine_excitation,
-    forced_response,
     inertia_torque_coefficient,
+    order_response,
     yim2002_inertia,
     yim2002_powertrain,
 )
@@ -154,7 +154,7 @@ def test_roll_response_against_modal_superposition():
     k_r = np.einsum("ir,ij,jr->r", phi, stiff, phi)
     rpm = np.array([150.0, 190.0, 260.0, 800.0, 1500.0])
     exc = engine_excitation(pt, firing=FiringTorque())
-    res = forced_response(pt, rpm, exc)
+    res = order_response(pt, rpm, exc)
     omega = 2 * np.pi * 2 * rpm / 60.0
     for j, w in enumerate(omega):
         load = exc.load(rpm[j])[0, 0]
@@ -165,7 +165,7 @@ def test_roll_response_against_modal_superposition():
     want = inertia_torque_coefficient(pt.crank_train) * w**2 - FiringTorque().phasor
     np.testing.assert_allclose(res.load[0, :, 4], want, rtol=1e-12)
     # the torque rolls the powertrain: without it the roll is the force's lever arm only
-    no_torque = forced_response(pt, rpm, engine_excitation(pt, inertia_torque=False))
+    no_torque = order_response(pt, rpm, engine_excitation(pt, inertia_torque=False))
     assert np.all(np.abs(res.displacement[0, :, 4]) > 2 * np.abs(no_torque.displacement[0, :, 4]))
 
 

@@ -1,65 +1,64 @@
-"""``import mountctl`` is light: the heavy dependencies load when first
-needed, through the package's module ``__getattr__`` (PEP 562), and every public name still
-resolves."""
+"""``mountctl --version`` answers without importing the package, and the package's public names
+are plain attributes of the modules that import them."""
 
 from __future__ import annotations
 
+import pathlib
+import shutil
 import subprocess
 import sys
+import time
+import tomllib
 
 import pytest
 
 import mountctl
+import mountctl_cli
 
-HEAVY = ("control", "scipy.signal", "casadi", "skfem", "matplotlib")
+HEAVY = ("mountctl", "numpy", "control", "scipy", "casadi", "skfem", "matplotlib")
 
 
-def _python(code: str) -> str:
+def test_version_loads_neither_the_package_nor_its_numerics():
+    code = (
+        "import sys, mountctl_cli\n"
+        "mountctl_cli.main(['--version'])\n"
+        f"print(*[m for m in {HEAVY!r} if m in sys.modules])\n"
+    )
     out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60
     )
-    return out.stdout.strip()
+    version_line, loaded = [*out.stdout.splitlines(), ""][:2]
+    assert version_line == f"mountctl {mountctl.__version__}"
+    assert not loaded.split(), f"mountctl --version loaded {loaded}"
 
 
-def test_import_loads_none_of_the_heavy_dependencies_and_takes_under_a_second():
-    code = (
-        "import sys, time\n"
-        "t = time.perf_counter()\n"
-        "import mountctl\n"
-        "t = time.perf_counter() - t\n"
-        f"print(t, *[m for m in {HEAVY!r} if m in sys.modules])\n"
-    )
-    seconds, *loaded = _python(code).split()
-    assert not loaded, f"import mountctl loaded {loaded}"
-    assert float(seconds) < 1.0
+def test_the_console_command_answers_the_version_fast():
+    exe = shutil.which("mountctl")
+    if exe is None:
+        pytest.skip("the console command is not installed")
+    best = float("inf")
+    for _ in range(3):  # the best of three, on a shared machine
+        t = time.perf_counter()
+        out = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60)
+        best = min(best, time.perf_counter() - t)
+    assert out.returncode == 0 and out.stdout.strip() == f"mountctl {mountctl.__version__}"
+    assert best < 1.0  # s; importing the package and its numerics takes about as long
 
 
-def test_a_public_name_loads_its_dependencies_on_first_use():
-    code = (
-        "import sys, mountctl\n"
-        "before = 'control' in sys.modules\n"
-        "mountctl.hydraulic_mount\n"
-        "print(before, 'control' in sys.modules)\n"
-    )
-    assert _python(code) == "False True"
+def test_the_package_and_its_distribution_carry_one_version():
+    pyproject = pathlib.Path(__file__).parents[1] / "pyproject.toml"
+    assert tomllib.loads(pyproject.read_text())["project"]["version"] == mountctl.__version__
+    assert mountctl.__version__ == "0.2.0"
+
+
+def test_the_launcher_hands_other_commands_to_the_command_line(capsys):
+    assert mountctl_cli.main(["list"]) == 0
+    assert "rubber_fe" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("name", mountctl.__all__)
-def test_every_public_name_resolves(name):
+def test_every_public_name_is_an_attribute(name):
     assert getattr(mountctl, name) is not None
-    assert name in dir(mountctl)
-
-
-def test_subpackages_and_old_paths_resolve_lazily():
-    code = (
-        "import mountctl\n"
-        "import mountctl.friction, mountctl.channels\n"
-        "from mountctl.harmonic_balance import solve_periodic\n"
-        "print(mountctl.friction is mountctl.mount.friction,\n"
-        "      solve_periodic is mountctl.nonlinear.harmonic_balance.solve_periodic,\n"
-        "      mountctl.registry.__name__, mountctl.studies.__name__)\n"
-    )
-    assert _python(code) == "True True mountctl.registry mountctl.studies"
 
 
 def test_an_unknown_name_is_an_attribute_error():

@@ -1,115 +1,15 @@
-"""The package's layout: the public names of the flat layout still import from where they did,
-old internal module paths forward with a DeprecationWarning, and the import graph has no loop
-and no package import hidden inside a function."""
+"""The package's layout: the import graph has no loop, no package import hidden inside a
+function, and the reproduction app (the studies, their registry, run folder and context) sits on
+top: no library module imports it."""
 
 from __future__ import annotations
 
 import ast
-import importlib
 import pathlib
-import warnings
-
-import pytest
 
 import mountctl
 
 PACKAGE = pathlib.Path(mountctl.__file__).parent
-
-# mountctl.__all__ and the subpackages' __all__ of the flat layout (0.1.0)
-OLD_ALL = {
-    "mountctl": (
-        "Decoupler DynamicStiffnessResult Engine HydraulicMount RubberMount "
-        "TransmissibilityResult channels comfort dynamic_stiffness dynamic_stiffness_plot "
-        "engine_response engine_response_plot equivalent_damping fe friction harmonic_balance "
-        "hydraulic_mount linear_dynamic_stiffness linear_two_port load_toml mount_block "
-        "powertrain presets road rubber rubber_mount track track_damping "
-        "track_velocity_for_damping transmissibility transmissibility_plot vehicle"
-    ),
-    "mountctl.fe": (
-        "CASES DEFAULT_GRADING AnnularBush Discretization FEResult MainRubber "
-        "MainRubberStiffness RubberMaterial ShapeFit ThickTube complex_stiffness "
-        "deformed_shape_plot discretize fe_hydraulic_mount fit_main_rubber "
-        "hydraulic_mount_fields main_rubber_stiffness mapped_quad_mesh mesh_plot solve"
-    ),
-    "mountctl.powertrain": (
-        "CG_INPUTS CG_OUTPUTS COORDINATES DEFAULT_LAYOUT CrankSeries CrankTrain "
-        "EngineExcitation ForcedResponseResult ModesResult Mount Powertrain crank_train_series "
-        "default_mounts elastic_centre energy_plot engine_excitation forced_response "
-        "forced_response_plot modes mount_block_3d powertrain_block powertrain_channels "
-        "rigid_body_block table4_inertia torque_roll_axis yim2002_crank_train yim2002_inertia "
-        "yim2002_powertrain"
-    ),
-    "mountctl.vehicle": (
-        "CORNERS Corner EngineDrive FullVehicleParams HalfCarParams PitchPlaneEngine "
-        "QuarterCarParams RunUpResult SimulationOptions TimeResponse TransferResult "
-        "default_full_vehicle default_half_car default_half_car_engine default_quarter_car "
-        "engine_on_mount full_vehicle half_car linear_steady_state mount_names nonlinear_iosys "
-        "plots point_mass quarter_car rigid_body road_psd_response road_transfer run_up "
-        "run_up_drive simulate_linear simulate_nonlinear spring_damper transfer_function "
-        "tyre_spring vehicle_transfers"
-    ),
-    # public modules of the flat layout, with their __all__
-    "mountctl.channels": (
-        "Channel cage_force cage_small_signal_stiffness first_harmonic_gain nonlinear_channels"
-    ),
-    "mountctl.harmonic_balance": (
-        "HBOptions PeriodicSolution describing_function mount_plant "
-        "nonlinear_dynamic_stiffness solve_periodic"
-    ),
-    "mountctl.track": (
-        "PAPER_TRACK_DAMPING TRACK_DAMPING_METHODS equivalent_damping loss_force "
-        "track_damping track_velocity_for_damping"
-    ),
-    "mountctl.friction": (
-        "FRICTION_MODELS check_friction friction_factor friction_loss loss_pressure "
-        "reynolds_number"
-    ),
-    "mountctl.presets": (
-        "assumed_decoupler yim2002_engine yim2002_mount yim2002_powertrain "
-        "yim2002_rubber_material yim2002_rubber_mount"
-    ),
-}
-
-
-@pytest.mark.parametrize("module", sorted(OLD_ALL))
-def test_public_names_of_the_flat_layout_still_import(module):
-    mod = importlib.import_module(module)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", DeprecationWarning)  # deliberate unifications warn
-        missing = [n for n in OLD_ALL[module].split() if not hasattr(mod, n)]
-    assert not missing, f"{module} lost {missing}"
-
-
-def test_public_modules_of_the_flat_layout_forward_to_the_same_objects():
-    from mountctl.harmonic_balance import mount_plant, solve_periodic
-    from mountctl.track import track_damping
-
-    assert solve_periodic is mountctl.nonlinear.harmonic_balance.solve_periodic
-    assert mount_plant is mountctl.mount.channels.mount_plant
-    assert track_damping is mountctl.mount.laws.track_damping
-    assert mountctl.channels.Channel is mountctl.nonlinear.lure.Channel
-    assert mountctl.friction is mountctl.mount.friction
-
-
-# internal modules of the flat layout: name -> (a name it exported, its new module)
-MOVED = {
-    "blocks": ("hydraulic_mount", "mountctl.mount.blocks"),
-    "engine": ("engine_response", "mountctl.mount.engine"),
-    "frequency": ("linear_two_port", "mountctl.mount.linear"),
-    "lure": ("LurePlant", "mountctl.nonlinear.lure"),
-    "params": ("HydraulicMount", "mountctl.mount.params"),
-    "plots": ("dynamic_stiffness_plot", "mountctl.mount.plots"),
-    "stiffness": ("dynamic_stiffness", "mountctl.mount.stiffness"),
-}
-
-
-@pytest.mark.parametrize("old", sorted(MOVED))
-def test_internal_module_paths_warn_and_forward(old):
-    name, new = MOVED[old]
-    mod = importlib.import_module(f"mountctl.{old}")
-    with pytest.warns(DeprecationWarning, match=new):
-        obj = getattr(mod, name)
-    assert obj is getattr(importlib.import_module(new), name)
 
 
 def _imports(path: pathlib.Path):

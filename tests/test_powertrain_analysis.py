@@ -12,9 +12,9 @@ import pytest
 import mountctl
 from mountctl.powertrain import (
     energy_plot,
-    forced_response,
-    forced_response_plot,
     modes,
+    order_response,
+    order_response_plot,
     yim2002_powertrain,
 )
 from mountctl.studies import powertrain as study
@@ -48,15 +48,15 @@ def test_plots_return_axes():
     pt = yim2002_powertrain("rubber")
     ax = energy_plot(modes(pt), title="rubber")
     assert len(ax.patches) == 36
-    res = forced_response(pt, np.linspace(200, 3000, 8))
-    ax2 = forced_response_plot(res)
+    res = order_response(pt, np.linspace(200, 3000, 8))
+    ax2 = order_response_plot(res)
     assert len(ax2.lines) == 3
-    ax3 = forced_response_plot(res, quantity="acceleration", coordinate="ry")
+    ax3 = order_response_plot(res, quantity="acceleration", coordinate="ry")
     assert ax3.get_ylabel().startswith("|ry|")
     with pytest.raises(ValueError, match="quantity"):
-        forced_response_plot(res, quantity="phase")
+        order_response_plot(res, quantity="phase")
     with pytest.raises(ValueError, match="order"):
-        forced_response_plot(res, order=3)
+        order_response_plot(res, order=3)
     plt.close("all")
 
 

@@ -14,9 +14,9 @@ from mountctl.powertrain import (
     Mount,
     Powertrain,
     engine_excitation,
-    forced_response,
     modes,
     mount_block_3d,
+    order_response,
     powertrain_block,
     powertrain_channels,
     rigid_body_block,
@@ -82,7 +82,7 @@ def test_forced_response_matches_the_block_at_its_reference_frequency(kind):
     # the causal "viscous" rubber equals K (1 + i eta) exactly at the reference frequency
     pt = yim2002_powertrain(kind)
     exc = engine_excitation(pt, crank_position=(0.05, 0.0, -0.1), firing_torque=50.0)
-    res = forced_response(pt, [300.0], exc)  # order 2 at 300 rpm = 10 Hz
+    res = order_response(pt, [300.0], exc)  # order 2 at 300 rpm = 10 Hz
     sys = powertrain_block(pt, reference_frequency=10.0)
     g = sys(1j * TWO_PI * 10.0)
     y = g[:, :6] @ res.load[0, 0]
@@ -100,7 +100,7 @@ def test_forced_response_of_a_symmetric_layout_is_the_one_dof_closed_form():
     crank = mountctl.powertrain.yim2002_crank_train()
     pt = Powertrain(m, np.diag([9.0, 14.0, 12.0]), mounts, crank_train=crank)
     rpm = np.array([300.0, 900.0, 2000.0])
-    res = forced_response(pt, rpm)
+    res = order_response(pt, rpm)
     f2 = mountctl.powertrain.crank_train_series(crank).coefficient(2)
     w = TWO_PI * 2 * rpm / 60
     z = f2 * (w / 2) ** 2 / (4 * k * (1 + 1j * eta) - w**2 * m)
@@ -227,7 +227,7 @@ def test_amplitude_dependent_response_is_the_single_mount_harmonic_balance():
         constant=np.zeros((1, 6), dtype=complex),
     )
     rpm = np.array([250.0, 330.0, 400.0, 900.0])
-    res = forced_response(pt, rpm, exc, amplitude_dependent=True)
+    res = order_response(pt, rpm, exc, amplitude_dependent=True)
     ref = mountctl.engine_response(hyd, eng, rpm, harmonics=1)
     np.testing.assert_allclose(np.abs(res.displacement[0, :, 2]), ref.displacement, rtol=1e-7)
     np.testing.assert_allclose(np.abs(res.mount_force[0, :, 0, 2]), ref.transmitted_force,
@@ -236,9 +236,9 @@ def test_amplitude_dependent_response_is_the_single_mount_harmonic_balance():
     assert res.options == mountctl.nonlinear.harmonic_balance.HBOptions()
     # a vanishing load recovers the linear (laminar) response
     small = EngineExcitation(exc.orders, exc.per_omega2 * 1e-6, exc.constant)
-    lin = forced_response(pt, rpm, small)
-    nl = forced_response(pt, rpm, small, amplitude_dependent=True)
+    lin = order_response(pt, rpm, small)
+    nl = order_response(pt, rpm, small, amplitude_dependent=True)
     np.testing.assert_allclose(nl.displacement, lin.displacement, rtol=1e-3,
                                atol=1e-12 * np.abs(lin.displacement).max())  # fmt: skip
     with pytest.raises(ValueError, match="rpm > 0"):
-        forced_response(pt, [0.0, 300.0], exc, amplitude_dependent=True)
+        order_response(pt, [0.0, 300.0], exc, amplitude_dependent=True)

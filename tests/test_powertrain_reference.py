@@ -21,16 +21,11 @@ from mountctl.mount.params import Engine
 from mountctl.powertrain import (
     CG_INPUTS,
     CG_OUTPUTS,
-    CrankTrain,
-    elastic_centre,
+    crank_train,
     engine_excitation,
-    forced_response,
-    modes,
-    mount_stiffness,
+    order_response,
     rigid_body_block,
-    static_deflection,
     stiffness_matrix,
-    torque_roll_axis,
     yim2002_crank_train,
     yim2002_inertia,
     yim2002_powertrain,
@@ -179,7 +174,7 @@ def test_amplitude_dependent_response_matches_the_previous_fixed_point():
     # accuracy (1e-8 on the amplitudes, amplified near the mounts' resonance; measured
     # 4.7e-8 at 250 rpm) plus its spline-interpolated describing function
     pt = yim2002_powertrain()
-    res = forced_response(
+    res = order_response(
         pt, OLD_RPM, engine_excitation(pt, orders=(2,)), amplitude_dependent=True
     )
     assert _rel(res.displacement[0], OLD_Q, 1).max() < 2e-7
@@ -192,7 +187,7 @@ def test_amplitude_dependent_response_with_a_firing_torque_matches_the_previous_
     pt = yim2002_powertrain()
     exc = engine_excitation(pt, orders=(2, 4), crank_position=(0.05, 0.0, -0.1),
                             firing_torque=50.0)  # fmt: skip
-    res = forced_response(pt, OLD_RPM_FIRING, exc, amplitude_dependent=True)
+    res = order_response(pt, OLD_RPM_FIRING, exc, amplitude_dependent=True)
     assert _rel(res.displacement, OLD_Q_FIRING, 2).max() < 2e-7
     f, f_old = res.mount_force.reshape(2, 3, -1), OLD_F_FIRING.reshape(2, 3, -1)
     assert _rel(f, f_old, 2).max() < 2e-7
@@ -248,38 +243,17 @@ def test_one_engine_class():
                                rtol=1e-12, atol=1e-15)  # fmt: skip
 
 
-def test_deprecated_spellings():
-    pt = yim2002_powertrain()
-    rub = yim2002_powertrain("rubber")
-    m = pt.mounts[0]
-    with pytest.warns(DeprecationWarning, match="CrankTrain"):
-        ct = CrankTrain(1.34, 1.13, 0.00349, 0.045, 0.11, 0.0445, 0.155)
+def test_crank_train_builds_the_table4_engine():
+    ct = crank_train(1.34, 1.13, 0.00349, 0.045, 0.11, 0.0445, 0.155)
     assert ct == yim2002_crank_train()
-    with (
-        pytest.raises(ValueError, match="must equal rod_length"),
-        pytest.warns(DeprecationWarning),
-    ):
-        CrankTrain(1.34, 1.13, 0.00349, 0.045, 0.12, 0.0445, 0.155)
-    with pytest.warns(DeprecationWarning, match="Mount.local_stiffness"):
-        k = m.local_stiffness([5.0, 20.0])
-    np.testing.assert_array_equal(k, mount_stiffness(m, [5.0, 20.0]))
-    with pytest.warns(DeprecationWarning, match="Powertrain.stiffness_matrix"):
-        k = pt.stiffness_matrix(12.0, amplitude=1e-4)
-    np.testing.assert_array_equal(k, stiffness_matrix(pt, 12.0, amplitude=1e-4))
-    with pytest.warns(DeprecationWarning, match="Powertrain.static_deflection"):
-        _, f = pt.static_deflection(9.81)
-    np.testing.assert_array_equal(f, static_deflection(pt, 9.81)[1])
-    with pytest.warns(DeprecationWarning, match="Powertrain.modes"):
-        res = rub.modes()
-    np.testing.assert_array_equal(res.frequencies, modes(rub).frequencies)
-    with pytest.warns(DeprecationWarning, match="Powertrain.forced_response"):
-        res = rub.forced_response([900.0])
-    np.testing.assert_array_equal(res.displacement, forced_response(rub, [900.0]).displacement)
-    with pytest.warns(DeprecationWarning, match="Powertrain.torque_roll_axis"):
-        np.testing.assert_array_equal(pt.torque_roll_axis(), torque_roll_axis(pt))
-    with pytest.warns(DeprecationWarning, match="Powertrain.elastic_centre"):
-        np.testing.assert_array_equal(pt.elastic_centre(), elastic_centre(pt))
-    # the static stiffness matrix is data, not deprecated
+    # M_p = piston + rod mass x (big-end distance / rod length)
+    assert ct.reciprocating_mass == pytest.approx(1.34 + 1.13 * 0.045 / 0.155, rel=1e-12)
+    with pytest.raises(ValueError, match="must equal rod_length"):
+        crank_train(1.34, 1.13, 0.00349, 0.045, 0.12, 0.0445, 0.155)
+
+
+def test_the_static_stiffness_matrix_is_the_dynamic_one_at_zero_frequency():
+    pt = yim2002_powertrain()
     np.testing.assert_array_equal(pt.stiffness_matrix(), stiffness_matrix(pt))
 
 
@@ -306,7 +280,7 @@ def test_one_rpm_validator():
     pt = yim2002_powertrain("rubber")
     eng = mountctl.presets.yim2002_engine()
     calls = [
-        lambda: forced_response(pt, [-1.0]),
+        lambda: order_response(pt, [-1.0]),
         lambda: engine_excitation(pt).load([float("nan")]),
         lambda: eng.shaking_force_amplitude(-1),
         lambda: shaking_force_harmonics(eng, [0.0], 1),

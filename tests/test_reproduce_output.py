@@ -35,7 +35,6 @@ def _study(name, value, *, fail=False):
 @pytest.fixture
 def fake(monkeypatch):
     """Register stand-in studies: ``fake(name, value, fail=False)``."""
-    registry.discover()
 
     def add(name, value, fail=False):
         monkeypatch.setitem(registry._REGISTRY, name, _study(name, value, fail=fail))

@@ -10,7 +10,7 @@ import pytest
 from mountctl import fe
 from mountctl.fe import MainRubber, RubberMaterial
 from mountctl.mount.engine import engine_response
-from mountctl.powertrain import forced_response, yim2002_powertrain
+from mountctl.powertrain import order_response, yim2002_powertrain
 from mountctl.presets import yim2002_engine, yim2002_mount
 from mountctl.warnings import cavitation_expected
 
@@ -41,7 +41,7 @@ def test_engine_response_csv(tmp_path):
 
 @pytest.fixture(scope="module")
 def forced():
-    return forced_response(yim2002_powertrain(), np.linspace(600.0, 3000.0, 7))
+    return order_response(yim2002_powertrain(), np.linspace(600.0, 3000.0, 7))
 
 
 def test_forced_response_csv(tmp_path, forced):

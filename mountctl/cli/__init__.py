@@ -1,8 +1,8 @@
 """The ``mountctl`` command line.
 
 Each subcommand is a module of this package that defines ``NAME``, ``HELP``,
-``add_arguments(parser)`` and ``run(args) -> int`` (the exit status); the parser is assembled from
-the modules found here, so a new command is a new module. ``mountctl reproduce --out DIR
+``add_arguments(parser)`` and ``run(args) -> int`` (the exit status), listed in
+:data:`COMMANDS`; the parser is assembled from that table. ``mountctl reproduce --out DIR
 [--quick] [--only NAME...]`` runs the registered analyses (:mod:`mountctl.registry`),
 ``mountctl list`` lists them.
 
@@ -18,14 +18,16 @@ rubber_fe                Main rubber by finite elements (Tables 1-2, Figs. 2-3)
 from __future__ import annotations
 
 import argparse
-import importlib
-import pkgutil
 import sys
 import warnings
 
 from .._version import __version__
+from . import engine, fit, listing, reproduce, stiffness, sweep, tune
 
-__all__ = ["commands", "main"]
+__all__ = ["COMMANDS", "commands", "main"]
+
+#: The subcommand modules of the command line, in name order.
+COMMANDS = (engine, fit, listing, reproduce, stiffness, sweep, tune)
 
 
 def commands() -> list:
@@ -36,14 +38,7 @@ def commands() -> list:
     list of module
         Each with ``NAME``, ``HELP``, ``add_arguments`` and ``run``.
     """
-    mods = []
-    for info in pkgutil.iter_modules(__path__):
-        if info.name.startswith("_"):
-            continue
-        mod = importlib.import_module(f"{__name__}.{info.name}")
-        if hasattr(mod, "NAME") and hasattr(mod, "run"):
-            mods.append(mod)
-    return sorted(mods, key=lambda m: m.NAME)
+    return sorted(COMMANDS, key=lambda m: m.NAME)
 
 
 def _parser(mods) -> argparse.ArgumentParser:
@@ -84,9 +79,6 @@ def main(argv=None) -> int:
         130 on Ctrl-C.
     """
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv in (["--version"], ["-V"]):  # answered before the commands (and numpy) load
-        print(f"mountctl {__version__}")
-        return 0
     parser = _parser(commands())
     args = parser.parse_args(argv)
     if args.command is None:

@@ -12,10 +12,6 @@ harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
 (:mod:`~mountctl.mount.engine`, its excitation :mod:`~mountctl.mount.crank_train`), the results
 and their plots.
 
-The names load with their modules on first use (PEP 562), so that the harmonic-balance map
-(:func:`dynamic_stiffness`) does not import python-control, which the blocks, the engine and
-the transfer functions need.
-
 >>> from mountctl import mount
 >>> m = mount.presets.yim2002_mount()
 >>> res = mount.dynamic_stiffness(m, [5.0, 20.0], amplitude=1e-3, harmonics=3)
@@ -23,37 +19,25 @@ the transfer functions need.
 (True, 'churchill')
 """
 
-from .. import _lazy
+from . import cavitation, crank_train, friction, laws, presets, rubber, track_flow
+from .blocks import hydraulic_mount, mount_block, rubber_mount
+from .channels import block_channels, mount_plant, nonlinear_channels
+from .engine import engine_on_mount, engine_plant, engine_response, shaking_force_harmonics
+from .laws import (
+    cage_force,
+    equivalent_damping,
+    loss_force,
+    track_damping,
+    track_velocity_for_damping,
+)
+from .linear import linear_dynamic_stiffness, linear_two_port_omega, transmissibility
+from .params import Decoupler, Engine, HydraulicMount, RubberMount
+from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
+from .results import DynamicStiffnessResult, EngineResponseResult, TransmissibilityResult
+from .rubber import DEFAULT_RUBBER
+from .stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
+from .transfer import stiffness_tf, transmissibility_tf
 
-# public name -> the submodule it lives in (imported when the name is first read)
-_LAZY = {
-    **dict.fromkeys(["hydraulic_mount", "mount_block", "rubber_mount"], "blocks"),
-    **dict.fromkeys(["block_channels", "mount_plant", "nonlinear_channels"], "channels"),
-    **dict.fromkeys(
-        ["engine_on_mount", "engine_plant", "engine_response", "shaking_force_harmonics"],
-        "engine",
-    ),
-    **dict.fromkeys(
-        ["cage_force", "equivalent_damping", "loss_force", "track_damping",
-         "track_velocity_for_damping"],
-        "laws",
-    ),
-    **dict.fromkeys(
-        ["linear_dynamic_stiffness", "linear_two_port", "linear_two_port_omega",
-         "transmissibility"],
-        "linear",
-    ),
-    **dict.fromkeys(["Decoupler", "Engine", "HydraulicMount", "RubberMount"], "params"),
-    **dict.fromkeys(
-        ["dynamic_stiffness_plot", "engine_response_plot", "transmissibility_plot"], "plots"
-    ),
-    **dict.fromkeys(
-        ["DynamicStiffnessResult", "EngineResponseResult", "TransmissibilityResult"], "results"
-    ),
-    "DEFAULT_RUBBER": "rubber",
-    **dict.fromkeys(["dynamic_stiffness", "nonlinear_dynamic_stiffness"], "stiffness"),
-    **dict.fromkeys(["stiffness_tf", "transmissibility_tf"], "transfer"),
-}  # fmt: skip
 __all__ = [
     "DEFAULT_RUBBER",
     "Decoupler",
@@ -78,7 +62,6 @@ __all__ = [
     "hydraulic_mount",
     "laws",
     "linear_dynamic_stiffness",
-    "linear_two_port",
     "linear_two_port_omega",
     "loss_force",
     "mount_block",
@@ -97,17 +80,3 @@ __all__ = [
     "transmissibility_plot",
     "transmissibility_tf",
 ]
-
-
-_MODULE_OF = {k: f"{__name__}.{v}" for k, v in _LAZY.items()}  # absolute module names
-
-
-def __getattr__(name):
-    """Import a public name or a submodule on first use (PEP 562)."""
-    value = _lazy.attribute(__name__, name, _MODULE_OF)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))

@@ -39,7 +39,7 @@ def yim2002_mount(friction="churchill") -> HydraulicMount:
     Parameters
     ----------
     friction : str or float
-        Friction-factor model, see :mod:`mountctl.friction`.
+        Friction-factor model, see :mod:`mountctl.mount.friction`.
 
     Returns
     -------

@@ -10,12 +10,12 @@ engine's loads at the CG (:func:`engine_excitation`, built on the single-mount e
 crank-slider series :func:`crank_train_series`; the torques about the crank axis in closed
 form, :func:`inertia_torque_coefficient` and :class:`FiringTorque`), the LTI blocks
 (:func:`rigid_body_block`, :func:`mount_block_3d`, :func:`powertrain_block`,
-:func:`powertrain_channels`), the forced response (:func:`forced_response`: a batched
-linear solve, or with the hydraulic mounts' nonlinear tracks the harmonic balance of the
-open block), results and plots. The parameters are data: every analysis is a function that
-takes them.
+:func:`powertrain_channels`), the steady-state response to each engine order
+(:func:`order_response`: a batched linear solve, or with the hydraulic mounts' nonlinear
+tracks the harmonic balance of the open block), results and plots. The parameters are data:
+every analysis is a function that takes them.
 
->>> from mountctl.powertrain import engine_excitation, forced_response, modes
+>>> from mountctl.powertrain import engine_excitation, modes, order_response
 >>> from mountctl.powertrain import yim2002_powertrain
 >>> pt = yim2002_powertrain("rubber")
 >>> res = modes(pt)
@@ -23,7 +23,7 @@ takes them.
 ('z', 11.52)
 >>> round(pt.crank_train.reciprocating_mass, 2)  # Table 3's M_p from Table 4
 1.67
->>> resp = forced_response(pt, [1500.0, 3000.0], engine_excitation(pt, orders=(2,)))
+>>> resp = order_response(pt, [1500.0, 3000.0], engine_excitation(pt, orders=(2,)))
 >>> [round(float(f), 1) for f in resp.total_transmitted_force[0, :, 2]]  # N, vertical
 [120.8, 115.9]
 """
@@ -37,10 +37,10 @@ from .blocks import (
     rigid_body_block,
 )
 from .excitation import CrankSeries, EngineExcitation, crank_train_series, engine_excitation
-from .model import COORDINATES, CrankTrain, Powertrain
+from .model import COORDINATES, Powertrain, crank_train
 from .modes import elastic_centre, modes, torque_roll_axis
 from .mounts import Mount
-from .plots import energy_plot, forced_response_plot
+from .plots import energy_plot, order_response_plot
 from .presets import (
     DEFAULT_LAYOUT,
     default_mounts,
@@ -49,8 +49,8 @@ from .presets import (
     yim2002_inertia,
     yim2002_powertrain,
 )
-from .response import forced_response
-from .results import ForcedResponseResult, ModesResult
+from .response import order_response
+from .results import ModesResult, OrderResponseResult
 from .stiffness import mount_stiffness, static_deflection, stiffness_matrix
 from .torque import FiringTorque, inertia_torque_coefficient, torque_polynomials
 
@@ -60,24 +60,24 @@ __all__ = [
     "COORDINATES",
     "DEFAULT_LAYOUT",
     "CrankSeries",
-    "CrankTrain",
     "EngineExcitation",
     "FiringTorque",
-    "ForcedResponseResult",
     "ModesResult",
     "Mount",
+    "OrderResponseResult",
     "Powertrain",
+    "crank_train",
     "crank_train_series",
     "default_mounts",
     "elastic_centre",
     "energy_plot",
     "engine_excitation",
-    "forced_response",
-    "forced_response_plot",
     "inertia_torque_coefficient",
     "modes",
     "mount_block_3d",
     "mount_stiffness",
+    "order_response",
+    "order_response_plot",
     "powertrain_block",
     "powertrain_channels",
     "rigid_body_block",

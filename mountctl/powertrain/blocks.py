@@ -19,7 +19,7 @@ mount (:func:`mount_block_3d`):
     fy_base, fz_base`` (on the base) and ``fu, fv, fw``: the force on the base in mount axes
     (the transmitted force; the foundation's ``f_base`` along each axis). A hydraulic mount
     adds ``p_chamber, x_chamber, v_chamber`` (and ``x_plate``), and, with ``track="open"``,
-    the inputs ``f_track`` (and ``f_cage``) of :func:`mountctl.channels.nonlinear_channels`.
+    the inputs ``f_track`` (and ``f_cage``) of :func:`mountctl.mount.channels.nonlinear_channels`.
 powertrain (:func:`powertrain_block`), mount ``n``:
     the CG inputs and outputs of the rigid body; base motions ``xb_n, yb_n, zb_n, vxb_n,
     vyb_n, vzb_n`` (with ``base="moving"``); outputs ``fu_n, fv_n, fw_n`` and, hydraulic,
@@ -156,8 +156,9 @@ def mount_block_3d(
         System name (sub-blocks are named ``<name>_u``, ``<name>_v``, ``<name>_w``).
     track : str or float
         Track of a hydraulic mount: ``"open"`` keeps the nonlinear channel open (input
-        ``f_track``, output ``v_chamber``, closed by :func:`mountctl.channels.nonlinear_channels`),
-        otherwise a linear damping (see :func:`mountctl.hydraulic_mount`).
+        ``f_track``, output ``v_chamber``, closed by
+        :func:`mountctl.mount.channels.nonlinear_channels`), otherwise a linear damping (see
+        :func:`mountctl.hydraulic_mount`).
     rubber : {"prony", "viscous", "elastic"}
         Causal rubber model of all three directions (see :mod:`mountctl.mount.rubber`; the
         default, :data:`~mountctl.mount.rubber.DEFAULT_RUBBER`, is the four-state

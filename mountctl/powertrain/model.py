@@ -6,13 +6,12 @@ Axes and coordinates are those of :mod:`mountctl.powertrain.geometry`. The mass 
 
 The inertia tensor is the tensor itself: its off-diagonal entries are *minus* the products of
 inertia, ``J_xy = -P_xy = -int x y dm``. The parameters here are data: the analyses take them
-(:func:`~mountctl.powertrain.modes`, :func:`~mountctl.powertrain.forced_response`,
+(:func:`~mountctl.powertrain.modes`, :func:`~mountctl.powertrain.order_response`,
 :func:`~mountctl.powertrain.stiffness_matrix`, ...).
 """
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -23,7 +22,7 @@ from ..mount.params import Engine
 from .geometry import COORDINATES, _as_tuple, _vector3, point_transform, skew
 from .mounts import Mount
 
-__all__ = ["COORDINATES", "CrankTrain", "Mount", "Powertrain", "point_transform", "skew"]
+__all__ = ["COORDINATES", "Mount", "Powertrain", "crank_train", "point_transform", "skew"]
 
 
 @dataclass(frozen=True)
@@ -138,7 +137,7 @@ class Powertrain:
         return k
 
 
-def CrankTrain(
+def crank_train(
     piston_mass: float,
     rod_mass: float,
     rod_inertia: float,
@@ -148,11 +147,11 @@ def CrankTrain(
     rod_length: float,
     cylinders: int = 4,
 ) -> Engine:
-    """The crank train of Table 4 as the one engine class (the old class name, deprecated).
+    """The crank train of Table 4 (piston and connecting rod) as the package's engine class.
 
-    Use :class:`mountctl.mount.params.Engine` with ``reciprocating_mass = piston_mass +
-    rod_mass rod_cg_big_end / rod_length`` and the keywords ``rod_mass``, ``rod_inertia``,
-    ``rod_cg_big_end`` (``mass=None``).
+    The piston and the rod's share at the crank pin make up the reciprocating mass
+    ``M_p = piston_mass + rod_mass rod_cg_big_end / rod_length``; the rod's own mass, inertia
+    and CG position feed the inertia torque.
 
     Parameters
     ----------
@@ -179,13 +178,6 @@ def CrankTrain(
     Engine
         Without ``mass``.
     """
-    warnings.warn(
-        "CrankTrain is deprecated; use mountctl.mount.params.Engine (reciprocating_mass and "
-        "the rod_mass, rod_inertia, rod_cg_big_end keywords); the old spelling goes in the "
-        "next release",
-        DeprecationWarning,
-        stacklevel=2,
-    )
     for f, v in (("piston_mass", piston_mass), ("rod_mass", rod_mass)):
         positive(f, v)
     big = positive("rod_cg_big_end", rod_cg_big_end)

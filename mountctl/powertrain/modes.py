@@ -28,7 +28,6 @@ import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import brentq, root
 
-from .._compat import deprecated
 from .._validate import positive
 from .geometry import skew
 from .model import Powertrain
@@ -332,14 +331,3 @@ def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
         roots.append(found)
     return roots
 
-
-# the old method spellings, kept for one release (the parameters are data)
-Powertrain.modes = deprecated(modes, "Powertrain.modes", "mountctl.powertrain.modes(powertrain)")
-Powertrain.torque_roll_axis = deprecated(
-    torque_roll_axis,
-    "Powertrain.torque_roll_axis",
-    "mountctl.powertrain.torque_roll_axis(powertrain)",
-)
-Powertrain.elastic_centre = deprecated(
-    elastic_centre, "Powertrain.elastic_centre", "mountctl.powertrain.elastic_centre(powertrain)"
-)

@@ -6,7 +6,7 @@ import numpy as np
 
 from .geometry import COORDINATES
 
-__all__ = ["energy_plot", "forced_response_plot"]
+__all__ = ["energy_plot", "order_response_plot"]
 
 
 def _axes(ax):
@@ -47,7 +47,7 @@ def energy_plot(result, ax=None, *, title=None):
     return ax
 
 
-def forced_response_plot(
+def order_response_plot(
     result, ax=None, *, quantity="mount_force", axis="w", coordinate="z", order=None,
     label=None, title=None, **line_kw,
 ):  # fmt: skip
@@ -55,7 +55,7 @@ def forced_response_plot(
 
     Parameters
     ----------
-    result : ForcedResponseResult
+    result : OrderResponseResult
     ax : Axes, optional
     quantity : {"mount_force", "displacement", "acceleration"}
         ``"mount_force"``: |force on the base| along mount ``axis`` for every mount, shown

@@ -1,4 +1,4 @@
-"""Steady-state forced response of the powertrain to the engine excitation.
+"""Steady-state order response of the powertrain: its periodic response to each engine order.
 
 For each engine order k at crank speed omega the linear CG response solves
 
@@ -27,7 +27,6 @@ from dataclasses import replace
 import control as ct
 import numpy as np
 
-from .._compat import deprecated
 from .._validate import harmonics_count, speed_grid
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.lure import LurePlant
@@ -35,13 +34,13 @@ from .blocks import CG_INPUTS, powertrain_block, powertrain_channels
 from .excitation import EngineExcitation, engine_excitation
 from .geometry import COORDINATES
 from .model import Powertrain
-from .results import ForcedResponseResult
+from .results import OrderResponseResult
 from .stiffness import mount_stiffness
 
-__all__ = ["ForcedResponseResult", "forced_response"]
+__all__ = ["OrderResponseResult", "order_response"]
 
 
-def forced_response(
+def order_response(
     powertrain: Powertrain,
     rpm,
     excitation: EngineExcitation | None = None,
@@ -52,7 +51,7 @@ def forced_response(
     tol: float | None = None,
     max_iter: int | None = None,
     options: HBOptions | None = None,
-) -> ForcedResponseResult:
+) -> OrderResponseResult:
     """Steady-state response of the powertrain to its engine's excitation.
 
     Parameters
@@ -81,7 +80,7 @@ def forced_response(
 
     Returns
     -------
-    ForcedResponseResult
+    OrderResponseResult
     """
     if not isinstance(powertrain, Powertrain):
         raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
@@ -104,7 +103,7 @@ def forced_response(
         fields = {"harmonics": h, "options": opts, "solutions": sols}
     else:
         q, force = _linear_response(powertrain, freq.ravel(), load.reshape(-1, 6), track)
-    return ForcedResponseResult(
+    return OrderResponseResult(
         powertrain=powertrain,
         excitation=exc,
         rpm=r,
@@ -192,10 +191,3 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
         sols.append(sol)
     return np.concatenate(qs), np.concatenate(fs), tuple(sols)
 
-
-# the old method spelling, kept for one release (the parameters are data)
-Powertrain.forced_response = deprecated(
-    forced_response,
-    "Powertrain.forced_response",
-    "mountctl.powertrain.forced_response(powertrain, rpm, ...)",
-)

@@ -12,11 +12,11 @@ from ..nonlinear.harmonic_balance import HBOptions
 from .excitation import EngineExcitation
 from .geometry import COORDINATES
 from .model import Powertrain
-from .plots import energy_plot, forced_response_plot
+from .plots import energy_plot, order_response_plot
 
 _COORD_UNITS = ("m", "m", "m", "rad", "rad", "rad")
 
-__all__ = ["ForcedResponseResult", "ModesResult"]
+__all__ = ["ModesResult", "OrderResponseResult"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -125,7 +125,7 @@ class ModesResult(_Result):
 
 
 @dataclass(frozen=True, repr=False)
-class ForcedResponseResult(_Result):
+class OrderResponseResult(_Result):
     """Steady-state response to an engine excitation, one engine order at a time.
 
     Attributes
@@ -183,7 +183,7 @@ class ForcedResponseResult(_Result):
     options: HBOptions | None = None
     solutions: tuple = ()
 
-    _plotter = staticmethod(forced_response_plot)
+    _plotter = staticmethod(order_response_plot)
 
     def _summary(self):
         return [

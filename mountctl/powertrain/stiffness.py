@@ -11,11 +11,8 @@ Assembled about the CG:
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
-from .._compat import deprecated
 from .._validate import frequency_grid, nonnegative, positive
 from ..mount.linear import linear_dynamic_stiffness
 from ..mount.params import HydraulicMount, RubberMount
@@ -164,33 +161,3 @@ def static_deflection(powertrain: Powertrain, gravity: float = 9.81):
     forces = np.array([-(m.static_stiffness * (m.transform @ q)) for m in powertrain.mounts])
     return q, forces
 
-
-def _stiffness_matrix_method(self, freq=None, **kwargs):
-    """6 x 6 stiffness matrix about the CG; with ``freq``, see :func:`stiffness_matrix`.
-
-    The static matrix (no arguments) is data; the dynamic one through this method is the
-    deprecated spelling of :func:`mountctl.powertrain.stiffness_matrix`.
-    """
-    if freq is None and not kwargs:
-        return _static_stiffness_matrix(self)
-    warnings.warn(
-        "Powertrain.stiffness_matrix(freq, ...) is deprecated; use "
-        "mountctl.powertrain.stiffness_matrix(powertrain, freq, ...) (the old spelling goes in "
-        "the next release)",
-        DeprecationWarning,
-        stacklevel=2,
-    )
-    return stiffness_matrix(self, freq, **kwargs)
-
-
-# the old method spellings, kept for one release (the parameters are data)
-_static_stiffness_matrix = Powertrain.stiffness_matrix
-Powertrain.stiffness_matrix = _stiffness_matrix_method
-Mount.local_stiffness = deprecated(
-    mount_stiffness, "Mount.local_stiffness", "mountctl.powertrain.mount_stiffness(mount, ...)"
-)
-Powertrain.static_deflection = deprecated(
-    static_deflection,
-    "Powertrain.static_deflection",
-    "mountctl.powertrain.static_deflection(powertrain, ...)",
-)

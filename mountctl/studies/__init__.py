@@ -1,5 +1,5 @@
-"""Analyses registered with ``mountctl reproduce``: one module per study, found automatically.
+"""The paper's studies run by ``mountctl reproduce``: one module or package per study.
 
-Each module registers a ``run(ctx)`` function with :func:`mountctl.registry.register`; see
-:mod:`mountctl.registry` for the context it receives.
+Each defines ``run(ctx)`` with a :class:`mountctl._context.Context`; the table
+:data:`mountctl.registry.ANALYSES` names them, and no library module imports them.
 """

@@ -11,13 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._context import figure_markdown
 from ..mount.laws import track_damping, track_velocity_for_damping
 from ..mount.linear import linear_dynamic_stiffness, transmissibility
 from ..mount.params import Engine, HydraulicMount, RubberMount
 from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
 from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from ..registry import figure_markdown, register
 
 __all__ = [
     "FIGURES",
@@ -230,13 +230,12 @@ def report(result: LinearMountResult) -> list[str]:
     return [table, *(figure_markdown(f, c) for f, c in FIGURES.items())]
 
 
-@register("linear_mount", "Linear mount: Table 3 derived quantities", order=10)
 def run(ctx):
-    """Registered analysis: derived quantities, linear stiffness and transmissibility.
+    """The study: derived quantities, linear stiffness and transmissibility.
 
     Parameters
     ----------
-    ctx : mountctl.registry.Context
+    ctx : mountctl._context.Context
         Output folder, quick flag and sinks.
     """
     result = compute(**settings(ctx.quick))

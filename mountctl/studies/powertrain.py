@@ -12,19 +12,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._context import figure_markdown
 from ..powertrain import (
-    ForcedResponseResult,
     ModesResult,
+    OrderResponseResult,
     Powertrain,
     energy_plot,
     engine_excitation,
-    forced_response,
-    forced_response_plot,
     modes,
+    order_response,
+    order_response_plot,
     static_deflection,
     yim2002_powertrain,
 )
-from ..registry import figure_markdown, register
 from ..warnings import cavitation_expected
 
 __all__ = [
@@ -60,13 +60,13 @@ class PowertrainCase:
         The Table 4 powertrain on rubber or on hydraulic mounts.
     modes : ModesResult
         Undamped modes (each consistent with the mounts' linear dynamic stiffness).
-    response : ForcedResponseResult
+    response : OrderResponseResult
         Linear response to the orders 2 and 4 of the inertia excitation.
     """
 
     powertrain: Powertrain
     modes: ModesResult
-    response: ForcedResponseResult
+    response: OrderResponseResult
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +85,7 @@ class PowertrainStudyResult:
         Modal amplitude of the amplitude-dependent hydraulic results, m.
     modes_amplitude : ModesResult or None
         Hydraulic modes at ``amplitude`` (harmonic-balance mount stiffness).
-    response_hb : ForcedResponseResult or None
+    response_hb : OrderResponseResult or None
         Amplitude-dependent (harmonic-balance) order-2 response of the hydraulic powertrain.
     """
 
@@ -95,7 +95,7 @@ class PowertrainStudyResult:
     static_load_kg: np.ndarray
     amplitude: float | None = None
     modes_amplitude: ModesResult | None = None
-    response_hb: ForcedResponseResult | None = None
+    response_hb: OrderResponseResult | None = None
 
     @property
     def reciprocating_mass(self) -> float:
@@ -135,7 +135,7 @@ def settings(quick: bool) -> dict:
 
 def _case(pt: Powertrain, rpm) -> PowertrainCase:
     exc = engine_excitation(pt, orders=(2, 4))
-    return PowertrainCase(pt, modes(pt), forced_response(pt, rpm, exc))
+    return PowertrainCase(pt, modes(pt), order_response(pt, rpm, exc))
 
 
 @cavitation_expected()  # the amplitude-dependent modes pass through cavitating mount states
@@ -161,7 +161,7 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainSt
     modes_a = response_hb = None
     if amplitude is not None:
         modes_a = modes(hydraulic, amplitude=amplitude)
-        response_hb = forced_response(
+        response_hb = order_response(
             hydraulic, rpm, engine_excitation(hydraulic, orders=(2,)), amplitude_dependent=True
         )
     return PowertrainStudyResult(
@@ -196,8 +196,8 @@ def plot(result: PowertrainStudyResult) -> dict:
     energy_plot(result.hydraulic.modes, axs[1], title="hydraulic mounts (linear)")
     fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
     fig2.suptitle("Second-order axial mount forces (inertia excitation)", fontsize="medium")
-    forced_response_plot(rub, axs[0], label="rubber", order=2, title="rubber mounts")
-    forced_response_plot(
+    order_response_plot(rub, axs[0], label="rubber", order=2, title="rubber mounts")
+    order_response_plot(
         hyd if hb is None else hb,
         axs[1],
         label="hydraulic" + ("" if hb is None else " (HB)"),
@@ -205,7 +205,7 @@ def plot(result: PowertrainStudyResult) -> dict:
         title="hydraulic mounts",
     )
     if hb is not None:
-        forced_response_plot(
+        order_response_plot(
             hyd, axs[1], label="hydraulic (linear)", order=2, ls="--", title="hydraulic mounts"
         )
     fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
@@ -217,7 +217,7 @@ def plot(result: PowertrainStudyResult) -> dict:
         for ax, coordinate, title in zip(
             axs, ("z", "ry"), ("heave z", "rotation ry"), strict=True
         ):
-            forced_response_plot(
+            order_response_plot(
                 res,
                 ax,
                 quantity="displacement",
@@ -330,17 +330,12 @@ def report(result: PowertrainStudyResult) -> list[str]:
     return out + [figure_markdown(f, c) for f, c in FIGURES.items()]
 
 
-@register(
-    "powertrain",
-    "Powertrain on three mounts: modes, energy decoupling, torque roll axis (Table 4)",
-    order=40,
-)
 def run(ctx):
-    """Registered analysis: mode tables, TRA, engine-order response, rubber vs hydraulic.
+    """The study: mode tables, TRA, engine-order response, rubber vs hydraulic.
 
     Parameters
     ----------
-    ctx : mountctl.registry.Context
+    ctx : mountctl._context.Context
         Output folder, quick flag and sinks.
     """
     ctx.log("powertrain: modes and forced response ...")

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._context import figure_markdown
 from ..fe import (
     MainRubber,
     MainRubberStiffness,
@@ -24,7 +25,6 @@ from ..mount.plots import dynamic_stiffness_plot
 from ..mount.results import DynamicStiffnessResult
 from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
-from ..registry import figure_markdown, register
 
 __all__ = [
     "CONVERGENCE_MESH_SIZES",
@@ -354,13 +354,12 @@ def report(result: RubberFEResult) -> list[str]:
     return out
 
 
-@register("rubber_fe", "Main rubber by finite elements (Tables 1-2, Figs. 2-3)", order=5)
 def run(ctx):
-    """Registered analysis: Table 2 by FE, mesh, deformed shapes, the mount's stiffness.
+    """The study: Table 2 by FE, mesh, deformed shapes, the mount's stiffness.
 
     Parameters
     ----------
-    ctx : mountctl.registry.Context
+    ctx : mountctl._context.Context
         Output folder, quick flag and sinks.
     """
     ctx.log("  FE: vertical, bulge, horizontal (Taylor-Hood P2/P1, n = 0 and n = 1)")

@@ -1,7 +1,8 @@
 """Plot twins of the vehicle computations. Each returns the matplotlib Axes it drew on.
 
 Transmissibility-type plots of a :class:`~mountctl.vehicle.frequency.TransferResult` go through
-the package's :func:`mountctl.plots.transmissibility_plot` (it has ``freq`` and ``magnitude``).
+the package's :func:`mountctl.mount.plots.transmissibility_plot` (it has ``freq`` and
+``magnitude``).
 """
 
 from __future__ import annotations

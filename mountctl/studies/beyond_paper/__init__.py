@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ...registry import register
 from . import cavitation, engine_torque, track_flow
 from .cavitation import CavitationStudyResult
 from .engine_torque import EngineTorqueStudyResult
@@ -145,17 +144,12 @@ def report(result: BeyondPaperResult) -> list[str]:
     return [intro] + [s for name, mod in EFFECTS for s in mod.report(getattr(result, name))]
 
 
-@register(
-    "beyond_paper",
-    "Beyond the paper: cavitation, unsteady track flow and the engine's torques",
-    order=70,
-)
 def run(ctx):
-    """Registered analysis: each effect beyond the paper against the paper's model.
+    """The study: each effect beyond the paper against the paper's model.
 
     Parameters
     ----------
-    ctx : mountctl.registry.Context
+    ctx : mountctl._context.Context
         Output folder, quick flag and sinks.
     """
     ctx.log("beyond_paper: cavitation, unsteady track flow, engine torques ...")

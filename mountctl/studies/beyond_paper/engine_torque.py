@@ -16,7 +16,7 @@ Two comparisons, each with and without the torques:
   their nonlinear track, the rubber mounts linear), the torque fed as the sampled input
   ``t_engine`` (:class:`mountctl.vehicle.EngineTorque`) in the phase of the engine drive;
 * the powertrain on its mounts on a rigid base, its linear forced response over engine speed
-  (:func:`mountctl.powertrain.forced_response`) with the torques and with the shaking forces
+  (:func:`mountctl.powertrain.order_response`) with the torques and with the shaking forces
   only.
 """
 
@@ -28,15 +28,15 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ..._context import figure_markdown
 from ...powertrain import (
     FiringTorque,
-    ForcedResponseResult,
+    OrderResponseResult,
     engine_excitation,
-    forced_response,
     inertia_torque_coefficient,
+    order_response,
 )
 from ...presets import yim2002_engine
-from ...registry import figure_markdown
 from ...vehicle import (
     EngineDrive,
     EngineTorque,
@@ -119,7 +119,7 @@ class EngineTorqueStudyResult:
         ``"<case>.<variant>"`` for case rubber, hydraulic and variant force_only, with_torque.
     stats : mapping of str to TorqueRunStats
         Their statistics, by the same keys.
-    forced : mapping of str to ForcedResponseResult
+    forced : mapping of str to OrderResponseResult
         The powertrain's order-2 forced response, by the same keys (hydraulic: its linear,
         small-amplitude limit).
     """
@@ -129,7 +129,7 @@ class EngineTorqueStudyResult:
     torque: EngineTorque
     responses: Mapping[str, TimeResponse]
     stats: Mapping[str, TorqueRunStats]
-    forced: Mapping[str, ForcedResponseResult]
+    forced: Mapping[str, OrderResponseResult]
 
 
 def _order2(res: TimeResponse, name: str, rpm: float) -> float:
@@ -191,10 +191,10 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
     rpm = np.unique(np.append(np.linspace(600.0, 6000.0, 120 if quick else 400), IDLE_RPM))
     forced = {}
     for case, pt in zip(CASES, (pt_r, pt_h), strict=True):
-        forced[f"{case}.with_torque"] = forced_response(
+        forced[f"{case}.with_torque"] = order_response(
             pt, rpm, engine_excitation(pt, firing=torque.firing)
         )
-        forced[f"{case}.force_only"] = forced_response(
+        forced[f"{case}.force_only"] = order_response(
             pt, rpm, engine_excitation(pt, inertia_torque=False)
         )
     names = list(mounts)
@@ -208,7 +208,7 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
     )
 
 
-def _forced_curves(res: ForcedResponseResult):
+def _forced_curves(res: OrderResponseResult):
     """Order-2 roll amplitude (rad) and the largest axial mount force (N) against rpm."""
     roll = np.abs(res.displacement[0, :, 4])
     force = np.abs(res.mount_force[0, :, :, 2]).max(axis=1)

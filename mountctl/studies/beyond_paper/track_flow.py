@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..._context import figure_markdown
 from ...mount.engine import engine_response
 from ...mount.results import EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness
@@ -31,7 +32,6 @@ from ...mount.track_flow import (
     womersley_number,
 )
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from ...registry import figure_markdown
 from ...warnings import cavitation_expected
 from ..nonlinear_mount.parts import AMPLITUDES, crossings
 

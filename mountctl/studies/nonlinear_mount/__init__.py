@@ -6,7 +6,6 @@ The study in three steps: :func:`compute` (:mod:`.parts`) returns a frozen
 :func:`run` hands them to ``mountctl reproduce``.
 """
 
-from ...registry import register
 from .parts import (
     AMPLITUDES,
     DECOUPLER_AMPLITUDES,
@@ -51,13 +50,12 @@ __all__ = [
 ]
 
 
-@register("nonlinear_mount", "Nonlinear hydraulic mount: Figs. 5-8, decoupler, cavitation", 20)
 def run(ctx):
-    """Registered analysis: the four parts, their figures and report.
+    """The study: the four parts, their figures and report.
 
     Parameters
     ----------
-    ctx : mountctl.registry.Context
+    ctx : mountctl._context.Context
         Output folder, quick flag and sinks.
     """
     result = compute(**settings(ctx.quick), log=ctx.log)

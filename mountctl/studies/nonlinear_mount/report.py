@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...registry import figure_markdown
+from ..._context import figure_markdown
 from .parts import AMPLITUDES, DECOUPLER_AMPLITUDES
 from .plots import FIGURES
 

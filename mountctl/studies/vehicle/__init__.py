@@ -20,7 +20,6 @@ The parts, each computed into a frozen result: the rough road in the time domain
 (:func:`compute`, :func:`plot`, :func:`summary`, :func:`report`) for :func:`run`.
 """
 
-from ...registry import register
 from .frequency import (
     ClassCCase,
     ClassCResult,
@@ -79,13 +78,12 @@ __all__ = [
 ]
 
 
-@register("vehicle", "Vehicle over a rough road: Figs. 9-10, ride comfort, run-up", order=60)
 def run(ctx):
-    """Registered analysis: see the package docstring.
+    """The study: see the package docstring.
 
     Parameters
     ----------
-    ctx : mountctl.registry.Context
+    ctx : mountctl._context.Context
         Output folder, quick flag and sinks.
     """
     result = compute(**settings(ctx.quick), log=ctx.log)

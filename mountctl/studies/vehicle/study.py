@@ -7,8 +7,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ..._context import figure_markdown
 from ...presets import yim2002_mount
-from ...registry import figure_markdown
 from ...warnings import cavitation_expected
 from .frequency import (
     ClassCResult,
