@@ -221,10 +221,12 @@ def test_vehicle_time_simulation_with_the_floor():
     with warnings.catch_warnings():
         warnings.simplefilter("error", CavitationWarning)
         res = vehicle.simulate_nonlinear(qc, t, mounts=m, road=z)
-    p_abs = m.static_pressure + res["p_chamber"]
+    p_abs = m.static_pressure + res.outputs["p_chamber"]
     assert np.all(p_abs >= m.vapour_pressure)
-    assert np.min(m.static_pressure + res["p_linear_mount"]) < m.vapour_pressure  # floored
-    assert np.allclose(p_abs, chamber_pressure(m, res["p_linear_mount"]), rtol=0, atol=1e-6)
+    assert np.min(m.static_pressure + res.outputs["p_linear_mount"]) < m.vapour_pressure  # floored
+    assert np.allclose(
+        p_abs, chamber_pressure(m, res.outputs["p_linear_mount"]), rtol=0, atol=1e-6
+    )
 
 
 def test_toml_round_trip_keeps_the_chamber_law(tmp_path):

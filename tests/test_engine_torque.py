@@ -209,9 +209,9 @@ def test_torque_in_time_simulation_against_the_frequency_response():
     res = vehicle.simulate_linear(sys, t, inputs=torque.inputs(drive, t))
     sel = t >= 0.4  # 20 cycles of the 50 Hz order
     theta = drive.omega0 * t[sel]
-    y = res["crank_roll_acc_engine"][sel]
+    y = res.outputs["crank_roll_acc_engine"][sel]
     got = 2 * np.mean(y * np.exp(-2j * theta))
-    h = vehicle.transfer_function(sys, "t_engine", "crank_roll_acc_engine", [50.0]).response[0]
+    h = vehicle.frequency_response(sys, "t_engine", "crank_roll_acc_engine", [50.0]).complex[0]
     want = h * (torque.per_omega2 * drive.omega0**2 + torque.constant)
     assert abs(got - want) < 3e-3 * abs(want)
 
@@ -235,8 +235,8 @@ def test_engine_torque_study_quick():
     drive = vehicle.EngineDrive(yim2002_engine(), res.rpm)
     f2 = 2 * res.rpm / 60.0
     out = "relative_crank_roll_engine"
-    h_f = vehicle.transfer_function(sys, "f_engine", out, [f2]).response[0]
-    h_t = vehicle.transfer_function(sys, "t_engine", out, [f2]).response[0]
+    h_f = vehicle.frequency_response(sys, "f_engine", out, [f2]).complex[0]
+    h_t = vehicle.frequency_response(sys, "t_engine", out, [f2]).complex[0]
     force = drive.force_coefficient * drive.omega0**2
     torque = res.torque.per_omega2 * drive.omega0**2 + res.torque.constant
     cases = {"force_only": h_f * force, "with_torque": h_f * force + h_t * torque}

@@ -67,8 +67,10 @@ def test_complex_name_and_aliases(hb):
     t = mount.transmissibility(mount.presets.yim2002_mount(), 75.0, [1.0])
     assert t.complex is t.transmissibility
     qc = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3)
-    tr = vehicle.transfer_function(qc, "z_road", "a_body", [1.0, 2.0])
-    assert tr.complex is tr.response
+    tr = vehicle.frequency_response(qc, "z_road", "a_body", [1.0, 2.0])
+    i, o = qc.input_labels.index("z_road"), qc.output_labels.index("a_body")
+    h = [qc(2j * math.pi * f)[o, i] for f in (1.0, 2.0)]  # the state space at s = i w
+    np.testing.assert_allclose(tr.complex, h, rtol=1e-12)
 
 
 def test_plots_return_their_axes(hb):
@@ -93,7 +95,11 @@ def test_vehicle_results(tmp_path):
     rows = _rows(resp.to_csv(tmp_path / "t.csv"))
     assert len(rows) == t.size and "time_s" in rows[0] and "a_body_m_s2" in rows[0]
     assert len(repr(resp)) < 800 and "array" not in repr(resp)
-    assert resp.plot("a_body") is not None
+    assert isinstance(resp, ct.TimeResponseData)
+    np.testing.assert_array_equal(
+        resp.outputs["a_body"], resp.outputs[qc.output_labels.index("a_body")]
+    )
+    assert vehicle.plots.time_response_plot(resp, "a_body") is not None
     assert tr.plot() is not None
     plt.close("all")
 

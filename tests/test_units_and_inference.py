@@ -20,7 +20,7 @@ def test_simulate_nonlinear_finds_the_mounts_of_the_vehicle(mount, engine):
     drive = vehicle.EngineDrive(engine, 1500.0)
     inferred = vehicle.simulate_nonlinear(qc, t, engine=drive)
     explicit = vehicle.simulate_nonlinear(qc, t, engine=drive, mounts={"mount": mount})
-    np.testing.assert_array_equal(inferred["a_engine"], explicit["a_engine"])
+    np.testing.assert_array_equal(inferred.outputs["a_engine"], explicit.outputs["a_engine"])
     closed = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3, engine, mount)
     assert "mounts" not in closed.params  # a closed track needs no mounts
     pt = mountctl.presets.yim2002_powertrain()

@@ -169,16 +169,16 @@ def test_full_vehicle_without_powertrain_matches_two_quarter_cars_in_heave():
 
 def test_transfer_functions(qc, mount, engine):
     sys = vehicle.quarter_car(**dataclasses.asdict(qc), engine=engine, mount=mount)
-    low = vehicle.transfer_function(sys, "z_road", "z_body", [0.0, 100.0])
+    low = vehicle.frequency_response(sys, "z_road", "z_body", [0.0, 100.0])
     assert low.magnitude[0] == pytest.approx(1.0, rel=1e-12)
     assert low.magnitude[1] < 1e-3
     tr = vehicle.vehicle_transfers(sys, [0.0, 1.0, 50.0], road.PAPER_SPEED)
     assert tr["engine_force_to_body_force"].magnitude[0] == pytest.approx(1.0, rel=1e-12)
     assert tr["road_to_body_acceleration"].magnitude[0] == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="no output"):
-        vehicle.transfer_function(sys, "z_road", "a_nothing", [1.0])
+        vehicle.frequency_response(sys, "z_road", "a_nothing", [1.0])
     with pytest.raises(ValueError, match="freq"):
-        vehicle.transfer_function(sys, "z_road", "a_body", [-1.0])
+        vehicle.frequency_response(sys, "z_road", "a_body", [-1.0])
 
 
 def test_road_transfer_against_a_delayed_sine_simulation():
@@ -192,7 +192,7 @@ def test_road_transfer_against_a_delayed_sine_simulation():
     z = road.road_inputs(prof, t, speed, wheelbase=p.wheelbase)
     res = vehicle.simulate_linear(sys, t, road=z)
     tail = t > 15.0
-    amp = 0.5 * np.ptp(res["a_body"][tail])
+    amp = 0.5 * np.ptp(res.outputs["a_body"][tail])
     h = vehicle.road_transfer(sys, "a_body", [f], speed, wheelbase=p.wheelbase)
     assert amp == pytest.approx(0.01 * h.magnitude[0], rel=2e-3)
 

@@ -63,7 +63,7 @@ def test_vehicle_plots_return_axes():
     sys = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3, engine=eng, mount=mnt)
     t = np.arange(0.0, 2.0, 1e-3)
     res = vehicle.simulate_linear(sys, t, road=road.road_inputs(road.Bump(0.02, 0.5), t, 8.0))
-    tr = vehicle.transfer_function(sys, "f_engine", "f_mount", np.logspace(0, 2, 20))
+    tr = vehicle.frequency_response(sys, "f_engine", "f_mount", np.logspace(0, 2, 20))
     ru = vehicle.run_up(sys, eng, 300.0, 400.0, 3.0)
     axes = [
         vehicle.plots.transfer_plot(tr, label="rubber"),

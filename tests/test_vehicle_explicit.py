@@ -43,7 +43,9 @@ def test_quarter_car_on_the_rough_road_equals_tight_cvodes(parts):
     names = ["a_engine", "a_body", "f_mount", "v_chamber_mount"]
     assert _rel_rms(fast, ref, names) < 1e-6
     for n in names:
-        assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
+        assert np.max(np.abs(fast.outputs[n] - ref.outputs[n])) < 1e-5 * np.max(
+            np.abs(ref.outputs[n])
+        ), n
 
 
 def test_decoupler_cage_contacts_are_refined_and_match_cvodes(parts):
@@ -60,7 +62,9 @@ def test_decoupler_cage_contacts_are_refined_and_match_cvodes(parts):
     names = ["a_engine", "x_plate_mount", "f_mount"]
     assert _rel_rms(fast, ref, names) < 2e-6
     for n in names:
-        assert np.max(np.abs(fast[n] - ref[n])) < 2e-5 * np.max(np.abs(ref[n])), n
+        assert np.max(np.abs(fast.outputs[n] - ref.outputs[n])) < 2e-5 * np.max(
+            np.abs(ref.outputs[n])
+        ), n
 
 
 def test_a_coarse_output_grid_is_subdivided(parts):
@@ -73,7 +77,9 @@ def test_a_coarse_output_grid_is_subdivided(parts):
     ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
     assert fast.options["max_substeps"] >= 4
     for n in ("z_engine", "f_mount"):
-        assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
+        assert np.max(np.abs(fast.outputs[n] - ref.outputs[n])) < 1e-5 * np.max(
+            np.abs(ref.outputs[n])
+        ), n
 
 
 def test_an_unstable_first_step_on_a_very_coarse_grid_is_refined_not_a_crash(parts):
@@ -89,7 +95,7 @@ def test_an_unstable_first_step_on_a_very_coarse_grid_is_refined_not_a_crash(par
     assert _rel_rms(fast, ref, ["a_engine", "f_mount"]) < 1e-6
     # "auto" too: more than 64 substeps, but of more than 1/64 ms, are a coarse grid (not stiff)
     auto = vehicle.simulate_nonlinear(sys, t, **kw)
-    np.testing.assert_array_equal(auto["a_engine"], fast["a_engine"])
+    np.testing.assert_array_equal(auto.outputs["a_engine"], fast.outputs["a_engine"])
 
 
 def test_a_max_step_beyond_the_substep_limit(parts):
@@ -125,9 +131,9 @@ def test_a_system_without_channels(parts):
     # python-control interpolates the road linearly between samples, the splines cubically
     lin = vehicle.simulate_linear(sys, t, road=z)
     for n in ("a_engine", "a_body", "f_mount"):
-        peak = np.max(np.abs(ref[n]))
-        assert np.max(np.abs(fast[n] - ref[n])) < 1e-6 * peak, n
-        assert np.max(np.abs(fast[n] - lin[n])) < 1e-4 * peak, n
+        peak = np.max(np.abs(ref.outputs[n]))
+        assert np.max(np.abs(fast.outputs[n] - ref.outputs[n])) < 1e-6 * peak, n
+        assert np.max(np.abs(fast.outputs[n] - lin.outputs[n])) < 1e-4 * peak, n
 
 
 def test_too_few_substeps_raise_or_change_to_cvodes(parts, monkeypatch):
@@ -157,11 +163,11 @@ def test_the_error_test_follows_the_tolerance(parts):
     for rtol in (1e-5, 1e-9):
         opts = vehicle.SimulationOptions(integrator="dopri5", reltol=rtol, abstol=rtol * 1e-3)
         res = vehicle.simulate_nonlinear(sys, t, **kw, options=opts)
-        errs.append(np.max(np.abs(res["f_mount"] - ref["f_mount"])))
+        errs.append(np.max(np.abs(res.outputs["f_mount"] - ref.outputs["f_mount"])))
         steps.append(res.options["steps"])
     assert steps[1] > steps[0]
     assert errs[1] < 0.1 * errs[0]
-    assert errs[1] < 1e-7 * np.max(np.abs(ref["f_mount"]))
+    assert errs[1] < 1e-7 * np.max(np.abs(ref.outputs["f_mount"]))
 
 
 def test_threads_share_one_build(parts, monkeypatch):
@@ -173,7 +179,7 @@ def test_threads_share_one_build(parts, monkeypatch):
     out = [None, None]
 
     def run(i):
-        out[i] = vehicle.simulate_nonlinear(sys, t, **kw)["f_mount"]
+        out[i] = vehicle.simulate_nonlinear(sys, t, **kw).outputs["f_mount"]
 
     threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
     for th in threads:
@@ -227,7 +233,9 @@ def test_full_vehicle_designs_share_one_factored_block_and_match_cvodes(monkeypa
         ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
         assert _rel_rms(fast, ref, names) < 1e-6
         for n in names:
-            assert np.max(np.abs(fast[n] - ref[n])) < 1e-5 * np.max(np.abs(ref[n])), n
+            assert np.max(np.abs(fast.outputs[n] - ref.outputs[n])) < 1e-5 * np.max(
+                np.abs(ref.outputs[n])
+            ), n
         runs.append(fast)
     assert len(explicit._BUILT) == 1
     assert abs(runs[1].rms("a_engine") / runs[0].rms("a_engine") - 1) > 1e-3  # its own answer
@@ -242,7 +250,9 @@ def test_the_least_recently_used_block_is_dropped(parts, monkeypatch):
     laminar = dataclasses.replace(mount, friction="laminar")  # another law: another structure
     monkeypatch.setattr(explicit, "_BUILT", {})
     monkeypatch.setattr(explicit, "MAX_BUILT", 2)
-    first = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)["a_engine"]
+    first = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive).outputs[
+        "a_engine"
+    ]
     vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount)  # no engine: another structure
     with_engine, without = list(explicit._BUILT)
     vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)  # now the newest
@@ -250,7 +260,9 @@ def test_the_least_recently_used_block_is_dropped(parts, monkeypatch):
     vehicle.simulate_nonlinear(sys, t, **kw, mounts=laminar)
     assert len(explicit._BUILT) == 2 and without not in explicit._BUILT
     assert with_engine in explicit._BUILT
-    again = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive)["a_engine"]
+    again = vehicle.simulate_nonlinear(sys, t, **kw, mounts=mount, engine=drive).outputs[
+        "a_engine"
+    ]
     np.testing.assert_array_equal(again, first)
 
 
@@ -265,7 +277,7 @@ def test_implicit_runs_of_two_designs_in_threads_give_the_serial_numbers(parts):
 
     def run(i):
         kw = {"mounts": designs[i], "engine": drive, "options": opts}
-        return vehicle.simulate_nonlinear(systems[i], t, **kw)["a_engine"]
+        return vehicle.simulate_nonlinear(systems[i], t, **kw).outputs["a_engine"]
 
     serial = [run(0), run(1)]
     assert not np.array_equal(serial[0], serial[1])
@@ -308,4 +320,6 @@ def test_a_small_max_step_runs_in_bounded_pieces(parts, monkeypatch):
     res = vehicle.simulate_nonlinear(sys, t, **kw, options=fine)
     assert max(sizes) <= 2048 and sum(sizes) >= 49 * 256
     ref = vehicle.simulate_nonlinear(sys, t, **kw, options=TIGHT)
-    assert np.max(np.abs(res["f_mount"] - ref["f_mount"])) < 1e-6 * np.max(np.abs(ref["f_mount"]))
+    assert np.max(np.abs(res.outputs["f_mount"] - ref.outputs["f_mount"])) < 1e-6 * np.max(
+        np.abs(ref.outputs["f_mount"])
+    )

@@ -14,7 +14,7 @@ SIMULATE_NAMES = [
     "EngineDrive",
     "EngineTorque",
     "SimulationOptions",
-    "TimeResponse",
+    "VehicleResponseData",
     "nonlinear_iosys",
     "run_up_drive",
     "simulate_linear",
@@ -31,7 +31,7 @@ def test_simulate_module_keeps_its_names(name):
         "EngineTorque": excitation,
         "run_up_drive": excitation,
         "SimulationOptions": results,
-        "TimeResponse": results,
+        "VehicleResponseData": results,
         "simulate_linear": linear_sim,
         "simulate_nonlinear": nonlinear_sim,
         "nonlinear_iosys": nonlinear_sim,
@@ -54,7 +54,7 @@ def test_one_mount_parameter_set_closes_every_open_mount(open_half_car, mount):
     by_name = vehicle.simulate_nonlinear(sys, t, mounts=dict.fromkeys(names, mount), road=z)
     one = vehicle.simulate_nonlinear(sys, t, mounts=mount, road=z)
     for out in ("a_engine", "f_mount1", "v_chamber_mount3"):
-        assert np.array_equal(one[out], by_name[out]), out
+        assert np.array_equal(one.outputs[out], by_name.outputs[out]), out
 
 
 def test_missing_mounts_name_the_open_mounts(open_half_car):
@@ -77,7 +77,7 @@ def test_a_closed_system_needs_no_mounts(rubber, engine):
     opts = vehicle.SimulationOptions(reltol=1e-9, abstol=1e-12)
     nl = vehicle.simulate_nonlinear(sys, t, road=z, options=opts)
     lin = vehicle.simulate_linear(sys, t, road=z, input_refine=16)
-    assert np.max(np.abs(nl["a_body"] - lin["a_body"])) < 1e-3 * lin.peak("a_body")
+    assert np.max(np.abs(nl.outputs["a_body"] - lin.outputs["a_body"])) < 1e-3 * lin.peak("a_body")
 
 
 def test_builders_use_the_mount_wing_blocks(mount, rubber, engine):

@@ -29,7 +29,7 @@ def _compare_with_nlsys(sys, mounts, t, z, drive, outputs):
     res = vehicle.simulate_nonlinear(sys, t, mounts=mounts, road=z, engine=drive, options=TIGHT)
     for name in outputs:
         y = ref.outputs[sys.output_labels.index(name)]
-        assert np.max(np.abs(res[name] - y)) < 1e-6 * np.max(np.abs(y)), name
+        assert np.max(np.abs(res.outputs[name] - y)) < 1e-6 * np.max(np.abs(y)), name
     return res
 
 
@@ -92,7 +92,9 @@ def test_nonlinear_tends_to_the_small_amplitude_linear_model(qc_kw, mount, engin
 
     small, a, b = gap(1e-4)
     assert abs(small) < 2e-3
-    assert np.max(np.abs(a["a_engine"] - b["a_engine"])) < 0.01 * a.peak("a_engine")
+    assert np.max(np.abs(a.outputs["a_engine"] - b.outputs["a_engine"])) < 0.01 * a.peak(
+        "a_engine"
+    )
     large, _, _ = gap(2.0)
     assert abs(large) > 0.05  # the turbulent and minor losses enter at 10 cm road range
 
@@ -103,13 +105,13 @@ def test_linear_engine_response_is_the_frequency_response(qc_kw, rubber, engine)
     t = np.arange(0.0, 6.0, 2e-3)  # coarse output grid; the force is refined internally
     res = vehicle.simulate_linear(sys, t, engine=vehicle.EngineDrive(engine, rpm))
     assert res.options["refine"] >= 8
-    h = vehicle.transfer_function(sys, "f_engine", "a_engine", [2 * rpm / 60])
+    h = vehicle.frequency_response(sys, "f_engine", "a_engine", [2 * rpm / 60])
     # least-squares phasor of the steady state at the force frequency
     tail = t > 4.0
     w = 2 * 2 * math.pi * rpm / 60
     basis = np.column_stack([np.cos(w * t[tail]), np.sin(w * t[tail])])
-    (ca, sa), *_ = np.linalg.lstsq(basis, res["a_engine"][tail], rcond=None)
-    expected = h.response[0] * engine.shaking_force_amplitude(rpm)  # a = Re(H F e^{iwt})
+    (ca, sa), *_ = np.linalg.lstsq(basis, res.outputs["a_engine"][tail], rcond=None)
+    expected = h.complex[0] * engine.shaking_force_amplitude(rpm)  # a = Re(H F e^{iwt})
     assert ca - 1j * sa == pytest.approx(expected, rel=1e-3)
 
 
@@ -227,7 +229,7 @@ def test_half_car_nonlinear_small_road_is_linear(mount):
     )
     lin = vehicle.simulate_linear(vehicle.half_car(p, e, mount, rubber="viscous"), t, road=z)
     for name in ("a_engine", "a_body", "f_mount2"):
-        assert np.max(np.abs(nl[name] - lin[name])) < 5e-3 * lin.peak(name), name
+        assert np.max(np.abs(nl.outputs[name] - lin.outputs[name])) < 5e-3 * lin.peak(name), name
 
 
 def test_compiled_rhs_equals_the_virtual_machine(qc_kw, mount, engine, monkeypatch):
@@ -244,7 +246,9 @@ def test_compiled_rhs_equals_the_virtual_machine(qc_kw, mount, engine, monkeypat
         ref = vehicle.simulate_nonlinear(sys, t, **kw, options=opts)
         for name in ("a_engine", "a_body", "v_chamber_mount"):
             assert fast.rms(name) == pytest.approx(ref.rms(name), rel=1e-9), name
-            assert np.max(np.abs(fast[name] - ref[name])) < 1e-9 * np.max(np.abs(ref[name]))
+            assert np.max(np.abs(fast.outputs[name] - ref.outputs[name])) < 1e-9 * np.max(
+                np.abs(ref.outputs[name])
+            )
     # another linear solver for CVODES's Newton matrix: the same answer to the tolerance
     monkeypatch.setattr(implicit, "LINEAR_SOLVER", "lapacklu")
     kw["options"] = opts
@@ -261,7 +265,9 @@ def test_a_short_grid_with_a_sampled_road_and_a_closed_track(qc_kw, mount, engin
         vehicle.simulate_nonlinear(sys, t, mounts=mount, road=z, options=cvodes)
     # the explicit scheme's not-a-knot spline of 3 points is the parabola through them
     res = vehicle.simulate_nonlinear(sys, t, mounts=mount, road=z)
-    assert res.options["solver"].startswith("dopri5") and np.all(np.isfinite(res["a_engine"]))
+    assert res.options["solver"].startswith("dopri5") and np.all(
+        np.isfinite(res.outputs["a_engine"])
+    )
     # one hydraulic parameter set for a system whose track is closed: named, not ignored
     closed = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount, track="paper")
     t = np.arange(0.0, 0.05, 1e-3)

@@ -7,8 +7,8 @@ the models (:func:`quarter_car`, :func:`engine_on_mount`, :func:`half_car`,
 simulation (:mod:`~mountctl.vehicle.simulate`): the excitation (:class:`EngineDrive`, sampled
 road inputs), :func:`simulate_linear` with python-control, :func:`simulate_nonlinear` with a
 compiled Dormand–Prince scheme (CVODES for stiff models) on the Lur'e partition of
-:mod:`mountctl.nonlinear.lure`, both returning a :class:`TimeResponse`; run-ups
-(:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`).
+:mod:`mountctl.nonlinear.lure`, both returning a :class:`VehicleResponseData` (a
+``control.TimeResponseData``); run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`).
 Road inputs are in :mod:`mountctl.road`, ride comfort in :mod:`mountctl.comfort`.
 
 A model built with ``track="open"`` leaves each hydraulic mount's nonlinear channels open, named
@@ -34,10 +34,10 @@ True
 from . import plots
 from .blocks import point_mass, rigid_body, spring_damper, tyre_spring
 from .frequency import (
-    TransferResult,
+    FrequencyResponseResult,
+    frequency_response,
     road_psd_response,
     road_transfer,
-    transfer_function,
     vehicle_transfers,
 )
 from .full import CORNERS, full_vehicle
@@ -59,7 +59,7 @@ from .simulate import (
     EngineDrive,
     EngineTorque,
     SimulationOptions,
-    TimeResponse,
+    VehicleResponseData,
     nonlinear_iosys,
     run_up_drive,
     simulate_linear,
@@ -71,19 +71,20 @@ __all__ = [
     "Corner",
     "EngineDrive",
     "EngineTorque",
+    "FrequencyResponseResult",
     "FullVehicleParams",
     "HalfCarParams",
     "PitchPlaneEngine",
     "QuarterCarParams",
     "RunUpResult",
     "SimulationOptions",
-    "TimeResponse",
-    "TransferResult",
+    "VehicleResponseData",
     "default_full_vehicle",
     "default_half_car",
     "default_half_car_engine",
     "default_quarter_car",
     "engine_on_mount",
+    "frequency_response",
     "full_vehicle",
     "half_car",
     "linear_steady_state",
@@ -100,7 +101,6 @@ __all__ = [
     "simulate_linear",
     "simulate_nonlinear",
     "spring_damper",
-    "transfer_function",
     "tyre_spring",
     "vehicle_transfers",
 ]

@@ -33,16 +33,16 @@ from .plots import transfer_plot
 from .results import signal_unit
 
 __all__ = [
-    "TransferResult",
+    "FrequencyResponseResult",
+    "frequency_response",
     "road_psd_response",
     "road_transfer",
-    "transfer_function",
     "vehicle_transfers",
 ]
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class TransferResult(_Result):
+class FrequencyResponseResult(_Result):
     """A frequency response of a vehicle model.
 
     Attributes
@@ -53,23 +53,18 @@ class TransferResult(_Result):
         Signal names (the input may be a combined road input, e.g. ``"road"``).
     freq : ndarray
         Hz.
-    response : ndarray, complex
-        Output phasor per unit input phasor (SI units of output per input); also
-        ``.complex``, python-control's name.
+    complex : ndarray, complex
+        H, the output phasor per unit input phasor (SI units of output per input);
+        python-control's name.
     """
 
     system: str
     input: str
     output: str
     freq: np.ndarray
-    response: np.ndarray
+    complex: np.ndarray
 
     _plotter = staticmethod(transfer_plot)
-
-    @property
-    def complex(self) -> np.ndarray:
-        """H, SI units of output per input (python-control's name; alias ``response``)."""
-        return self.response
 
     def _summary(self):
         return [
@@ -90,17 +85,17 @@ class TransferResult(_Result):
 
     def to_frd(self) -> ct.FrequencyResponseData:
         """H as ``ct.FrequencyResponseData`` in rad/s, named by the system and its signals."""
-        return frd(self.response, self.omega, [self.input], [self.output], self.system)
+        return frd(self.complex, self.omega, [self.input], [self.output], self.system)
 
     @property
     def magnitude(self) -> np.ndarray:
         """|H|."""
-        return np.abs(self.response)
+        return np.abs(self.complex)
 
     @property
     def phase(self) -> np.ndarray:
         """arg H, degrees (unwrapped)."""
-        return np.degrees(np.unwrap(np.angle(self.response)))
+        return np.degrees(np.unwrap(np.angle(self.complex)))
 
     @property
     def omega(self) -> np.ndarray:
@@ -121,7 +116,7 @@ def _response(system, freq):
     return f, np.asarray(resp).reshape(system.noutputs, system.ninputs, f.size)
 
 
-def transfer_function(system, input: str, output: str, freq) -> TransferResult:
+def frequency_response(system, input: str, output: str, freq) -> FrequencyResponseResult:
     """Frequency response from one input to one output, at ``freq`` (Hz).
 
     Parameters
@@ -137,21 +132,21 @@ def transfer_function(system, input: str, output: str, freq) -> TransferResult:
 
     Returns
     -------
-    TransferResult
+    FrequencyResponseResult
         Output per unit input (SI units of output per input).
 
     Examples
     --------
     >>> from mountctl.vehicle import quarter_car
     >>> qc = quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3)
-    >>> tr = transfer_function(qc, "z_road", "z_body", [0.0])
+    >>> tr = frequency_response(qc, "z_road", "z_body", [0.0])
     >>> round(float(tr.magnitude[0]), 6)  # the body follows a slow road
     1.0
     """
     i = _check_signal(system, input, "input")
     o = _check_signal(system, output, "output")
     f, h = _response(system, freq)
-    return TransferResult(system.name, input, output, f, h[o, i])
+    return FrequencyResponseResult(system.name, input, output, f, h[o, i])
 
 
 def _road_groups(system):
@@ -189,7 +184,7 @@ def _track_responses(system, output, freq, speed, wheelbase):
 
 def road_transfer(
     system, output: str, freq, speed: float, *, wheelbase: float | None = None
-) -> TransferResult:
+) -> FrequencyResponseResult:
     """Response of ``output`` to the road height, all wheels on the same profile, per m.
 
     The rear wheels see the front's input delayed by ``wheelbase / speed``; for a full
@@ -211,7 +206,7 @@ def road_transfer(
 
     Returns
     -------
-    TransferResult
+    FrequencyResponseResult
         Input ``"road"``: output per metre of road height.
 
     Examples
@@ -224,7 +219,7 @@ def road_transfer(
     """
     positive("speed", speed)
     f, tracks = _track_responses(system, output, freq, speed, wheelbase)
-    return TransferResult(system.name, "road", output, f, sum(tracks))
+    return FrequencyResponseResult(system.name, "road", output, f, sum(tracks))
 
 
 def road_psd_response(
@@ -295,7 +290,7 @@ def vehicle_transfers(system, freq, speed: float, *, wheelbase=None) -> dict:
 
     Returns
     -------
-    dict of str to TransferResult
+    dict of str to FrequencyResponseResult
         ``"road_to_body_acceleration"`` (1/s^2), ``"road_to_engine_acceleration"``
         (1/s^2), ``"engine_force_to_body_force"`` (the mounts' total force on the body per
         engine force, dimensionless: the force transmissibility) and
@@ -311,12 +306,16 @@ def vehicle_transfers(system, freq, speed: float, *, wheelbase=None) -> dict:
         "road_to_engine_acceleration": road_transfer(
             system, "a_engine", freq, speed, wheelbase=wheelbase
         ),
-        "engine_force_to_body_force": transfer_function(system, "f_engine", "f_mount", freq),
-        "engine_force_to_body_acceleration": transfer_function(system, "f_engine", "a_body", freq),
+        "engine_force_to_body_force": frequency_response(system, "f_engine", "f_mount", freq),
+        "engine_force_to_body_acceleration": frequency_response(
+            system, "f_engine", "a_body", freq
+        ),
     }
     if "t_engine" in system.input_labels:
-        out["engine_torque_to_engine_roll"] = transfer_function(
+        out["engine_torque_to_engine_roll"] = frequency_response(
             system, "t_engine", "relative_crank_roll_engine", freq
         )
-        out["engine_torque_to_body_force"] = transfer_function(system, "t_engine", "f_mount", freq)
+        out["engine_torque_to_body_force"] = frequency_response(
+            system, "t_engine", "f_mount", freq
+        )
     return out

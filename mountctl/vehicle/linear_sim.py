@@ -16,7 +16,7 @@ import numpy as np
 from .._validate import finite_output, positive
 from ._assembly import open_channel_inputs
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
-from .results import TimeResponse, _time_response
+from .results import VehicleResponseData, _time_response
 
 __all__ = ["simulate_linear"]
 
@@ -30,7 +30,7 @@ def simulate_linear(
     inputs: Mapping | None = None,
     samples_per_period: int = 100,
     input_refine: int = 4,
-) -> TimeResponse:
+) -> VehicleResponseData:
     """Linear time response with python-control (``control.forced_response``).
 
     Parameters
@@ -56,8 +56,9 @@ def simulate_linear(
 
     Returns
     -------
-    TimeResponse
-        ``options`` records the solver and the grid refinement.
+    VehicleResponseData
+        A ``control.TimeResponseData`` with named signals; ``options`` records the solver and
+        the grid refinement.
 
     Examples
     --------
@@ -91,11 +92,8 @@ def simulate_linear(
     u = np.zeros((len(labels), tf.size))
     for name, spline in _input_splines(t, given).items():
         u[labels.index(name)] = spline(tf)
-    force = None
     if engine is not None:
-        fe = engine.force(tf)
-        u[labels.index(engine.input)] = fe
-        force = (engine.input, fe[::refine])
+        u[labels.index(engine.input)] = engine.force(tf)
     resp = ct.forced_response(system, tf, u, return_x=True)
     x = np.atleast_2d(resp.states)[:, ::refine]
     finite_output(
@@ -106,8 +104,6 @@ def simulate_linear(
         t,
         x,
         u[:, ::refine],
-        given,
-        force,
         "linear",
         {"solver": "control.forced_response", "refine": refine},
     )

@@ -41,7 +41,7 @@ from ._assembly import open_channel_inputs, open_mount_names
 from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
 from .explicit import integrate_explicit
 from .implicit import _excitation_blocks, implicit_states
-from .results import SimulationOptions, TimeResponse, _time_response, cavitating_outputs
+from .results import SimulationOptions, VehicleResponseData, _time_response, cavitating_outputs
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
 
@@ -147,7 +147,7 @@ def simulate_nonlinear(
     engine: EngineDrive | None = None,
     inputs: Mapping | None = None,
     options: SimulationOptions | None = None,
-) -> TimeResponse:
+) -> VehicleResponseData:
     """Nonlinear time response: the mounts' loss laws closed in a compiled integrator.
 
     .. math::
@@ -184,9 +184,9 @@ def simulate_nonlinear(
 
     Returns
     -------
-    TimeResponse
-        ``options`` records the solver, the tolerances, the number of steps and right-hand
-        side evaluations.
+    VehicleResponseData
+        A ``control.TimeResponseData`` with named signals; ``options`` records the solver,
+        the tolerances, the number of steps and right-hand side evaluations.
 
     Examples
     --------
@@ -241,14 +241,12 @@ def simulate_nonlinear(
         details.update(stats)
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
-    u_full, force = _full_inputs(system, part, t, given, engine, x)
+    u_full, _ = _full_inputs(system, part, t, given, engine, x)
     res = _time_response(
         system,
         t,
         x,
         u_full,
-        given,
-        force,
         "nonlinear",
         {"reltol": options.reltol, "abstol": options.abstol, **details},
     )

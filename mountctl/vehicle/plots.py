@@ -1,8 +1,8 @@
 """Plot twins of the vehicle computations. Each returns the matplotlib Axes it drew on.
 
-Transmissibility-type plots of a :class:`~mountctl.vehicle.frequency.TransferResult` go through
-the package's :func:`mountctl.mount.plots.transmissibility_plot` (it has ``freq`` and
-``magnitude``).
+Transmissibility-type plots of a :class:`~mountctl.vehicle.frequency.FrequencyResponseResult`
+go through the package's :func:`mountctl.mount.plots.transmissibility_plot` (it has ``freq``
+and ``magnitude``).
 """
 
 from __future__ import annotations
@@ -23,11 +23,11 @@ __all__ = [
 
 
 def transfer_plot(result, ax=None, *, label=None, phase: bool = False, **line_kw):
-    """Bode plot of a :class:`~mountctl.vehicle.frequency.TransferResult`.
+    """Bode plot of a :class:`~mountctl.vehicle.frequency.FrequencyResponseResult`.
 
     Parameters
     ----------
-    result : TransferResult
+    result : FrequencyResponseResult
         The frequency response (Hz, SI units of output per input).
     ax : matplotlib Axes or array of two, optional
         Where to draw (new axes if omitted).
@@ -58,11 +58,11 @@ def transfer_plot(result, ax=None, *, label=None, phase: bool = False, **line_kw
 
 
 def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw):
-    """Plot one output of a :class:`~mountctl.vehicle.results.TimeResponse` against time.
+    """Plot one output of a :class:`~mountctl.vehicle.results.VehicleResponseData` against time.
 
     Parameters
     ----------
-    response : TimeResponse
+    response : VehicleResponseData
         The simulation (time in s).
     output : str
         Output name (SI units).
@@ -78,7 +78,7 @@ def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw)
     Axes
     """
     ax = _axes(ax)
-    ax.plot(response.time, response[output], label=label, **line_kw)
+    ax.plot(response.time, response.outputs[output], label=label, **line_kw)
     ax.set_xlabel("time (s)")
     ax.set_ylabel(output)
     ax.grid(True, alpha=0.3)
@@ -90,14 +90,14 @@ def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw)
 def spectrum_plot(
     response, output: str, ax=None, *, transient: float = 0.0, label=None, **line_kw
 ):
-    """Welch PSD of one output (semilog-y) of a TimeResponse.
+    """Welch PSD of one output (semilog-y) of a VehicleResponseData.
 
     The y axis spans eight decades below the largest value drawn so far (numerical floor
     values of the PSD would otherwise stretch it over twenty).
 
     Parameters
     ----------
-    response : TimeResponse
+    response : VehicleResponseData
         The simulation.
     output : str
         Output name; the PSD is in its SI unit squared per Hz.

@@ -1,24 +1,25 @@
 """Options and results of the vehicle time simulations.
 
 :class:`SimulationOptions` holds the settings of the nonlinear (compiled) integrators;
-:class:`TimeResponse` the time histories of either solver, with the excitation applied and
-the solver's details, and the statistics of ride comfort (RMS, ISO 2631 weighted RMS, PSD).
+:class:`VehicleResponseData` is python-control's ``TimeResponseData`` of either solver (the
+outputs, states and inputs named by the system's signals, ``response.outputs["a_body"]``),
+with the solver's details and the statistics of ride comfort (RMS, ISO 2631 weighted RMS, PSD).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
+import control as ct
 import numpy as np
 from scipy.signal import welch
 
 from .._validate import nonnegative, positive
 from ..comfort import rms, weighted_rms
 from ..mount.params import HydraulicMount
-from ..mount.results import _Result, span
-from .plots import time_response_plot
+from ..mount.results import span, write_csv
 
-__all__ = ["INTEGRATORS", "SimulationOptions", "TimeResponse", "signal_unit"]
+__all__ = ["INTEGRATORS", "SimulationOptions", "VehicleResponseData", "signal_unit"]
 
 INTEGRATORS = ("auto", "dopri5", "cvodes", "idas")
 """The integrators of :func:`mountctl.vehicle.simulate_nonlinear`."""
@@ -120,63 +121,90 @@ class SimulationOptions:
             positive("max_step", self.max_step)
 
 
-@dataclass(frozen=True, eq=False, repr=False)
-class TimeResponse(_Result):
-    """Time histories of a vehicle simulation.
+class VehicleResponseData(ct.TimeResponseData):
+    """Time histories of a vehicle simulation: a ``control.TimeResponseData``.
+
+    The signals are named by the system's labels: ``outputs["a_body"]`` (SI units, see the
+    builder's docstring), ``inputs["f_engine"]`` (the excitation actually applied, every input
+    of the system, zero where none was given) and ``states`` with ``state_labels`` (m, m/s,
+    N, ...); ``time`` in s, ``sysname`` the system's name. Beyond python-control's container,
+    the solver's details and the statistics of ride comfort of one output.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The simulated system (its names and signal labels).
+    time : ndarray (n_time,)
+        Output times, s.
+    outputs : ndarray (n_outputs, n_time)
+        Every output of the system, SI units.
+    states : ndarray (n_states, n_time)
+        The state trajectory.
+    inputs : ndarray (n_inputs, n_time)
+        Every input of the system as applied.
+    method : str
+        ``"linear"`` (python-control) or ``"nonlinear"`` (CasADi).
+    options : dict
+        Solver and excitation details (solver, tolerances, steps, grid refinement).
 
     Attributes
     ----------
-    time : ndarray
-        Output times, s.
-    outputs : dict of str to ndarray
-        Every output of the system, SI units (see the builder's docstring).
-    inputs : dict of str to ndarray
-        The excitation actually applied: sampled inputs and the engine force.
-    states : ndarray (n_states, n_time)
-        The state trajectory (units of each state: m, m/s, N, ...).
-    state_labels : list of str
-        Names of the states, in the system's order.
     method : str
-        ``"linear"`` (python-control) or ``"nonlinear"`` (CasADi) or ``"nlsys"``.
-    system : str
-        Name of the simulated system.
+        As the parameter.
     options : dict
-        Solver and excitation details.
+        As the parameter.
     """
 
-    time: np.ndarray
-    outputs: dict
-    inputs: dict
-    states: np.ndarray
-    state_labels: list
-    method: str
-    system: str
-    options: dict = field(default_factory=dict)
+    def __init__(self, system, time, outputs, states, inputs, *, method: str, options: dict):
+        super().__init__(
+            time,
+            outputs,
+            states,
+            inputs,
+            issiso=False,
+            squeeze=False,
+            output_labels=list(system.output_labels),
+            state_labels=list(system.state_labels),
+            input_labels=list(system.input_labels),
+            sysname=system.name,
+            title=f"{method} simulation of {system.name}",
+        )
+        self.method = method
+        self.options = dict(options)
 
-    _plotter = staticmethod(time_response_plot)
-
-    def _summary(self):
-        names = sorted(self.outputs)
+    def __repr__(self) -> str:
+        names = list(self.output_labels)
         shown = ", ".join(names[:8]) + (f", ... ({len(names)} in all)" if len(names) > 8 else "")
-        return [
-            f"system={self.system!r}, method={self.method!r}",
-            f"time: {span(self.time, 's')}; states: {len(self.state_labels)}",
+        lines = [
+            f"system={self.sysname!r}, method={self.method!r}",
+            f"time: {span(self.time, 's')}; states: {self.nstates}",
             f"outputs: {shown}",
-            f"inputs: {', '.join(sorted(self.inputs))}",
         ]
+        return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
-    def _columns(self):
-        """``time_s`` and every output, then every applied input, named with its unit."""
+    def to_csv(self, path):
+        """Write a tidy CSV: ``time_s``, every output, then every input, units in the names.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file (written beside it, then moved into place).
+
+        Returns
+        -------
+        Path
+        """
         cols = {"time_s": self.time}
-        for name, values in {**self.outputs, **self.inputs}.items():
-            v = np.broadcast_to(np.asarray(values, dtype=float), self.time.shape)
+        signals = [*zip(self.output_labels, np.asarray(self.outputs), strict=True)]
+        signals += zip(self.input_labels, np.asarray(self.inputs), strict=True)
+        for name, v in signals:
             cols.setdefault(f"{name}_{signal_unit(name)}", v)
-        return cols
+        return write_csv(path, cols)
 
-    def __getitem__(self, name: str) -> np.ndarray:
-        if name not in self.outputs:
-            raise KeyError(f"no output {name!r}; outputs are {sorted(self.outputs)}")
-        return self.outputs[name]
+    def _signal(self, name: str) -> np.ndarray:
+        if name not in self.output_labels:
+            raise KeyError(f"no output {name!r}; outputs are {sorted(self.output_labels)}")
+        return np.asarray(self.outputs[name])
 
     def _mask(self, transient: float):
         keep = self.time >= self.time[0] + nonnegative("transient", transient)
@@ -185,51 +213,38 @@ class TimeResponse(_Result):
         return keep
 
     def rms(self, name: str, *, transient: float = 0.0) -> float:
-        """RMS of an output over ``t >= t0 + transient``."""
-        return rms(self.time, self[name], transient=transient)
+        """RMS of output ``name`` over ``t >= t0 + transient`` (s), in its SI unit."""
+        return rms(self.time, self._signal(name), transient=transient)
 
     def peak(self, name: str, *, transient: float = 0.0) -> float:
-        """max |output| over ``t >= t0 + transient``."""
-        return float(np.max(np.abs(self[name][self._mask(transient)])))
+        """max |output| over ``t >= t0 + transient`` (s), in its SI unit."""
+        return float(np.max(np.abs(self._signal(name)[self._mask(transient)])))
 
     def weighted_rms(self, name: str, weighting: str = "Wk", *, transient: float = 0.0):
         """ISO 2631 frequency-weighted RMS of an acceleration output, m/s^2."""
-        return weighted_rms(self.time, self[name], weighting, transient=transient)
+        return weighted_rms(self.time, self._signal(name), weighting, transient=transient)
 
     def psd(self, name: str, *, transient: float = 0.0, segment: float = 4.0):
-        """One-sided PSD (Welch, Hann windows of ``segment`` s, 50 % overlap): (freq, psd)."""
+        """One-sided PSD (Welch, Hann windows of ``segment`` s, 50 % overlap): (Hz, unit^2/Hz)."""
         keep = self._mask(transient)
         dt = float(self.time[1] - self.time[0])
-        x = self[name][keep]
+        x = self._signal(name)[keep]
         nper = min(x.size, max(8, round(positive("segment", segment) / dt)))
         return welch(x, fs=1.0 / dt, nperseg=nper)
 
 
-def _time_response(system, t, x, u_full, given, engine_force, method, options):
-    """The :class:`TimeResponse` of states ``x`` under the full input matrix ``u_full``."""
+def _time_response(system, t, x, u_full, method, options) -> VehicleResponseData:
+    """The :class:`VehicleResponseData` of states ``x`` under the full input matrix ``u_full``."""
     y = system.C @ x + system.D @ u_full
-    outputs = {name: y[i] for i, name in enumerate(system.output_labels)}
-    inputs = dict(given)
-    if engine_force is not None:
-        inputs[engine_force[0]] = engine_force[1]
-    return TimeResponse(
-        time=t,
-        outputs=outputs,
-        inputs=inputs,
-        states=x,
-        state_labels=list(system.state_labels),
-        method=method,
-        system=system.name,
-        options=options,
-    )
+    return VehicleResponseData(system, t, y, x, u_full, method=method, options=options)
 
 
-def cavitating_outputs(res: TimeResponse, mounts: dict) -> list[str]:
+def cavitating_outputs(res: VehicleResponseData, mounts: dict) -> list[str]:
     """The chamber-pressure outputs of a time response that fall below the vapour pressure.
 
     Parameters
     ----------
-    res : TimeResponse
+    res : VehicleResponseData
         With outputs ``p_chamber`` or ``p_chamber_<mount>`` (Pa, gauge).
     mounts : dict
         Mount block name to its parameters (``"mount"`` for an unprefixed ``p_chamber``).
@@ -241,7 +256,7 @@ def cavitating_outputs(res: TimeResponse, mounts: dict) -> list[str]:
         ``cavitation="flag"``; a mount under ``"model"`` has its floor and is never listed.
     """
     out, first = [], next(iter(mounts.values()), None)
-    for name, p in res.outputs.items():
+    for name, p in zip(res.output_labels, np.asarray(res.outputs), strict=True):
         m = mounts.get(name.removeprefix("p_chamber").lstrip("_") or "mount", first)
         if not name.startswith("p_chamber") or not isinstance(m, HydraulicMount):
             continue

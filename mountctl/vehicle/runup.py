@@ -20,11 +20,11 @@ from .._validate import positive
 from ..mount.params import Engine
 from ..mount.results import _Result, span
 from .excitation import EngineDrive, run_up_drive
-from .frequency import transfer_function
+from .frequency import frequency_response
 from .linear_sim import simulate_linear
 from .nonlinear_sim import simulate_nonlinear
 from .plots import run_up_plot
-from .results import TimeResponse, signal_unit
+from .results import VehicleResponseData, signal_unit
 
 __all__ = ["RunUpResult", "linear_steady_state", "run_up"]
 
@@ -39,7 +39,7 @@ class RunUpResult(_Result):
         Mean crank speed of each window, rev/min.
     amplitude : dict of str to ndarray
         Half the peak-to-peak value of each output in each window (SI units).
-    response : TimeResponse
+    response : VehicleResponseData
         The time histories.
     drive : EngineDrive
         The engine sweep (rev/min at t = 0 and its rate, rev/min per s).
@@ -49,7 +49,7 @@ class RunUpResult(_Result):
 
     rpm: np.ndarray
     amplitude: dict
-    response: TimeResponse
+    response: VehicleResponseData
     drive: EngineDrive
     cycles: int
 
@@ -57,7 +57,7 @@ class RunUpResult(_Result):
 
     def _summary(self):
         return [
-            f"system={self.response.system!r}, {self.cycles} force cycles per window",
+            f"system={self.response.sysname!r}, {self.cycles} force cycles per window",
             f"rpm: {span(self.rpm, 'rpm')}; outputs: {', '.join(self.amplitude)}",
         ]
 
@@ -132,7 +132,7 @@ def run_up(
     rpm = np.array([drive.rpm_at(t[a:b]).mean() for a, b in bounds])
     amp = {}
     for name in outputs:
-        y = resp[name]
+        y = resp.outputs[name]
         amp[name] = np.array([0.5 * (y[a:b].max() - y[a:b].min()) for a, b in bounds])
     return RunUpResult(rpm=rpm, amplitude=amp, response=resp, drive=drive, cycles=int(cycles))
 
@@ -166,5 +166,5 @@ def linear_steady_state(system, engine: Engine, rpm, output: str) -> np.ndarray:
     ((3,), True)
     """
     rpm = np.asarray(rpm, dtype=float)
-    tr = transfer_function(system, "f_engine", output, 2 * rpm / 60.0)
+    tr = frequency_response(system, "f_engine", output, 2 * rpm / 60.0)
     return tr.magnitude * engine.shaking_force_amplitude(rpm)

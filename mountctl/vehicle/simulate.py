@@ -9,7 +9,7 @@ The stages, one module each:
     speed (constant, or a linear run-up, :func:`run_up_drive`), and the engine's torque
     about its crank axis :class:`EngineTorque`, a sampled input in the drive's phase;
 :mod:`~mountctl.vehicle.results`
-    :class:`SimulationOptions` of the nonlinear integrator and the :class:`TimeResponse`
+    :class:`SimulationOptions` of the nonlinear integrator and the :class:`VehicleResponseData`
     both solvers return;
 :mod:`~mountctl.vehicle.linear_sim`
     :func:`simulate_linear`, ``control.forced_response`` on a refined grid;
@@ -30,20 +30,20 @@ Examples
 >>> sys = vehicle.engine_on_mount(engine, mount)
 >>> t = np.arange(0.0, 0.5, 1e-3)
 >>> res = simulate_linear(sys, t, engine=EngineDrive(engine, 1500.0))
->>> sorted(res.inputs)
-['f_engine']
+>>> res.input_labels, float(np.max(np.abs(res.inputs["gravity"])))  # gravity not applied
+(['f_engine', 'gravity'], 0.0)
 """
 
 from .excitation import EngineDrive, EngineTorque, run_up_drive
 from .linear_sim import simulate_linear
 from .nonlinear_sim import nonlinear_iosys, simulate_nonlinear
-from .results import SimulationOptions, TimeResponse
+from .results import SimulationOptions, VehicleResponseData
 
 __all__ = [
     "EngineDrive",
     "EngineTorque",
     "SimulationOptions",
-    "TimeResponse",
+    "VehicleResponseData",
     "nonlinear_iosys",
     "run_up_drive",
     "simulate_linear",

@@ -40,7 +40,7 @@ from ...presets import yim2002_engine
 from ...vehicle import (
     EngineDrive,
     EngineTorque,
-    TimeResponse,
+    VehicleResponseData,
     default_full_vehicle,
     full_vehicle,
     simulate_linear,
@@ -115,7 +115,7 @@ class EngineTorqueStudyResult:
         Engine speed of the runs, rev/min.
     torque : EngineTorque
         The torque on the powertrain (inertia and firing).
-    responses : mapping of str to TimeResponse
+    responses : mapping of str to VehicleResponseData
         ``"<case>.<variant>"`` for case rubber, hydraulic and variant force_only, with_torque.
     stats : mapping of str to TorqueRunStats
         Their statistics, by the same keys.
@@ -127,12 +127,12 @@ class EngineTorqueStudyResult:
     duration: float
     rpm: float
     torque: EngineTorque
-    responses: Mapping[str, TimeResponse]
+    responses: Mapping[str, VehicleResponseData]
     stats: Mapping[str, TorqueRunStats]
     forced: Mapping[str, OrderResponseResult]
 
 
-def _order2(res: TimeResponse, name: str, rpm: float) -> float:
+def _order2(res: VehicleResponseData, name: str, rpm: float) -> float:
     """Amplitude of the second engine order of an output after TRANSIENT.
 
     A lock-in with a Hann window over whole cycles: the road's low-frequency motion, a
@@ -144,10 +144,10 @@ def _order2(res: TimeResponse, name: str, rpm: float) -> float:
     sel = (t >= TRANSIENT) & (t < TRANSIENT + n_cycles * period - 1e-9)
     theta = 2 * np.pi * rpm / 60.0 * t[sel]
     w = np.hanning(int(np.count_nonzero(sel)) + 2)[1:-1]
-    return float(2 * abs(np.sum(w * res[name][sel] * np.exp(-2j * theta))) / np.sum(w))
+    return float(2 * abs(np.sum(w * res.outputs[name][sel] * np.exp(-2j * theta))) / np.sum(w))
 
 
-def _stats(res: TimeResponse, rpm: float, mounts) -> TorqueRunStats:
+def _stats(res: VehicleResponseData, rpm: float, mounts) -> TorqueRunStats:
     return TorqueRunStats(
         roll_rms=res.rms("relative_crank_roll_engine", transient=TRANSIENT),
         roll_order2=_order2(res, "relative_crank_roll_engine", rpm),
@@ -238,9 +238,9 @@ def plot(result: EngineTorqueStudyResult) -> dict:
             res = result.responses[f"{case}.{variant}"]
             sel = (res.time >= t0) & (res.time <= t0 + ZOOM)
             lab = variant.replace("_", " ")
-            axs[0, j].plot(res.time[sel], 1e3 * res["relative_crank_roll_engine"][sel],
+            axs[0, j].plot(res.time[sel], 1e3 * res.outputs["relative_crank_roll_engine"][sel],
                            label=lab, **style)  # fmt: skip
-            axs[1, j].plot(res.time[sel], res["f_mount_engine"][sel], label=lab, **style)
+            axs[1, j].plot(res.time[sel], res.outputs["f_mount_engine"][sel], label=lab, **style)
         axs[0, j].set_title(f"{case} mounts", fontsize="medium")
         axs[1, j].set_xlabel("time (s)")
     axs[0, 0].set_ylabel("engine roll rel. to body (mrad)")

@@ -78,7 +78,7 @@ class TransfersResult:
         Frequencies, Hz.
     speed : float
         Vehicle speed (for the wheelbase delay), m/s.
-    hydraulic, rubber : mapping of str to TransferResult
+    hydraulic, rubber : mapping of str to FrequencyResponseResult
         :func:`mountctl.vehicle.vehicle_transfers` of each vehicle.
     """
 

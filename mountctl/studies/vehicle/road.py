@@ -13,7 +13,7 @@ from ...powertrain import yim2002_powertrain
 from ...presets import yim2002_engine, yim2002_mount
 from ...vehicle import (
     EngineDrive,
-    TimeResponse,
+    VehicleResponseData,
     default_full_vehicle,
     full_vehicle,
     simulate_linear,
@@ -101,12 +101,12 @@ class RideStats:
     mount_force_peak: float
 
     @classmethod
-    def of(cls, res: TimeResponse) -> RideStats:
+    def of(cls, res: VehicleResponseData) -> RideStats:
         """The statistics of a time response.
 
         Parameters
         ----------
-        res : TimeResponse
+        res : VehicleResponseData
             A run with the outputs ``a_engine``, ``a_body``, ``a_body_mount_engine``,
             ``f_mount``, ``relative_crank_roll_engine`` and ``f_mount_<n>`` per mount.
 
@@ -120,7 +120,7 @@ class RideStats:
             out[f"{name}_peak"] = res.peak(name, transient=TRANSIENT)
         out["a_body_wk"] = res.weighted_rms("a_body", "Wk", transient=TRANSIENT)
         out["roll_rms"] = res.rms("relative_crank_roll_engine", transient=TRANSIENT)
-        per_mount = [k for k in res.outputs if k.startswith("f_mount_")]
+        per_mount = [k for k in res.output_labels if k.startswith("f_mount_")]
         out["mount_force_peak"] = max(res.peak(k, transient=TRANSIENT) for k in per_mount)
         return cls(**out)
 
@@ -139,7 +139,7 @@ class RoughRoadResult:
         Engine speed, rev/min; ``None``: engine off (road only).
     rubber : str
         Causal rubber model of the headline runs (``"viscous"`` or ``"prony"``).
-    responses : mapping of str to TimeResponse
+    responses : mapping of str to VehicleResponseData
         By case: ``"hydraulic"`` (nonlinear track), ``"rubber"`` and, with the paper
         variant, ``"paper_hydraulic"`` and ``"paper_rubber"``.
     stats : mapping of str to RideStats
@@ -150,7 +150,7 @@ class RoughRoadResult:
     dt: float
     rpm: float | None
     rubber: str
-    responses: Mapping[str, TimeResponse]
+    responses: Mapping[str, VehicleResponseData]
     stats: Mapping[str, RideStats]
 
 
@@ -255,12 +255,12 @@ def running_rms(t, y, window: float = RMS_WINDOW) -> np.ndarray:
     return np.sqrt((c[hi] - c[lo]) / (hi - lo))
 
 
-def cavitating_times(res: TimeResponse, mount=None) -> np.ndarray:
+def cavitating_times(res: VehicleResponseData, mount=None) -> np.ndarray:
     """Times at which any hydraulic mount's chamber falls below the vapour pressure.
 
     Parameters
     ----------
-    res : TimeResponse
+    res : VehicleResponseData
         A run whose outputs include the chamber gauge pressures ``p_chamber*``, Pa.
     mount : HydraulicMount, optional
         Gives the static and the vapour pressure (default: Table 3's mount).
@@ -272,7 +272,7 @@ def cavitating_times(res: TimeResponse, mount=None) -> np.ndarray:
     """
     mount = mount or yim2002_mount()
     mask = np.zeros(res.time.shape, bool)
-    for name, p in res.outputs.items():
+    for name, p in zip(res.output_labels, res.outputs, strict=True):
         if name.startswith("p_chamber"):
             mask |= mount.static_pressure + np.asarray(p) < mount.vapour_pressure
     return res.time[mask]
@@ -290,7 +290,7 @@ def _history(fig, axs, data, name, unit):
         if key not in data:
             continue
         res = data[key]
-        ax_rms.plot(res.time, running_rms(res.time, res[name]), label=lab, **style)
+        ax_rms.plot(res.time, running_rms(res.time, res.outputs[name]), label=lab, **style)
     ax_rms.axvspan(0.0, TRANSIENT, color="0.85", lw=0, label="start-up (left out of the RMS)")
     cav = cavitating_times(data["hydraulic"])
     if cav.size:
@@ -305,7 +305,7 @@ def _history(fig, axs, data, name, unit):
     for key, style in (("rubber", {"color": "k", "lw": 1.0}), ("hydraulic", {"color": "C3"})):
         res = data[key]
         sel = (res.time >= t0) & (res.time <= t0 + ZOOM)
-        ax_zoom.plot(res.time[sel], res[name][sel], **style)
+        ax_zoom.plot(res.time[sel], res.outputs[name][sel], **style)
     inside = cav[(cav >= t0) & (cav <= t0 + ZOOM)]
     if inside.size:
         ax_zoom.plot(inside, np.zeros_like(inside), "|", color="C1", ms=10, mew=1.5)

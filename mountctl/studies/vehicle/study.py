@@ -259,7 +259,7 @@ def _cavitation_line(res, duration: float) -> str:
         name.removeprefix("p_chamber").lstrip("_") or "mount": float(
             np.count_nonzero(m.static_pressure + np.asarray(p) < m.vapour_pressure) * dt
         )
-        for name, p in res.outputs.items()
+        for name, p in zip(res.output_labels, res.outputs, strict=True)
         if name.startswith("p_chamber")
     }
     hit = {k: v for k, v in below.items() if v > 0}
@@ -284,7 +284,7 @@ def _rough_section(rough: RoughRoadResult) -> str:
     return (
         f"Full vehicle (default sedan, powertrain of Table 4 on three mounts), {duration:g} s "
         f"at 18 mph over the paper's rough road (5 cm crest to trough, independent tracks; "
-        f"`{rough.responses['hydraulic'].system}`), engine at {rpm:g} rpm; statistics after "
+        f"`{rough.responses['hydraulic'].sysname}`), engine at {rpm:g} rpm; statistics after "
         f"{TRANSIENT:g} s. Headline: nonlinear hydraulic mount vs rubber mount, both with "
         "their rubber loss.\n\n"
         + head
