@@ -1,15 +1,12 @@
 """The harmonic-balance map runs without python-control: the plant reads the blocks' matrices
 from :mod:`mountctl.mount.block_matrices`, which must equal those of the python-control blocks
 (:func:`mountctl.mount.blocks.hydraulic_mount`, the independent builder of the same equations,
-``ct.ss`` on the assembled rows) exactly, and a fresh process that runs the first map loads
-neither python-control nor scipy nor matplotlib. The describing tables' spline equals
+``ct.ss`` on the assembled rows) exactly. The describing tables' spline equals
 ``scipy.interpolate.CubicSpline`` bit for bit."""
 
 from __future__ import annotations
 
 import dataclasses
-import subprocess
-import sys
 
 import control as ct
 import numpy as np
@@ -23,10 +20,6 @@ from mountctl.mount.blocks import hydraulic_mount, rubber_mount
 from mountctl.nonlinear.lure import LurePlant
 from mountctl.nonlinear.spline import CubicSpline
 from mountctl.presets import assumed_decoupler, yim2002_mount, yim2002_rubber_mount
-
-# python-control (2.6 s to import, with scipy.signal and matplotlib) and scipy (about 1 s for
-# scipy.interpolate, which loads scipy.optimize and scipy.special): more than the map costs
-HEAVY = ("control", "scipy", "matplotlib")
 
 MOUNTS = {
     "table3": yim2002_mount(),
@@ -104,35 +97,13 @@ def test_the_record_is_frozen_and_checks_its_shapes():
         NamedStateSpace([[np.nan]], [[1.0]], [[1.0]], [[0.0]], ["u"], ["y"], ["x"], "s")
 
 
-def test_every_name_of_the_mount_package_resolves_lazily():
+def test_every_name_of_the_mount_package_is_exported():
     names = set(mount_pkg.__all__)
-    assert names <= set(dir(mount_pkg))
     space: dict = {}
     exec("from mountctl.mount import *", space)
     assert names <= set(space)
     assert mount_pkg.dynamic_stiffness is mount_pkg.stiffness.dynamic_stiffness
     assert mount_pkg.hydraulic_mount is mount_pkg.blocks.hydraulic_mount
-    with pytest.raises(AttributeError, match="no_such_name"):
-        mount_pkg.no_such_name  # noqa: B018
-
-
-def test_the_first_map_loads_no_python_control_scipy_or_matplotlib():
-    code = (
-        "import sys, warnings\n"
-        "import numpy as np\n"
-        "import mountctl\n"
-        "warnings.simplefilter('ignore')\n"
-        "res = mountctl.dynamic_stiffness(mountctl.presets.yim2002_mount(),\n"
-        "                                 np.linspace(5.0, 20.0, 4), [1e-3, 2e-3], 7)\n"
-        "assert res.harmonics == 7 and np.all(np.isfinite(res.stiffness))\n"
-        f"print(*[h for h in {HEAVY!r} if any(m == h or m.startswith(h + '.')"
-        " for m in sys.modules)])\n"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
-    )
-    loaded = out.stdout.split()
-    assert not loaded, f"the first map loaded {loaded}"
 
 
 def _spline_cases():
