@@ -174,9 +174,7 @@ def test_amplitude_dependent_response_matches_the_previous_fixed_point():
     # accuracy (1e-8 on the amplitudes, amplified near the mounts' resonance; measured
     # 4.7e-8 at 250 rpm) plus its spline-interpolated describing function
     pt = yim2002_powertrain()
-    res = order_response(
-        pt, OLD_RPM, engine_excitation(pt, orders=(2,)), amplitude_dependent=True
-    )
+    res = order_response(pt, OLD_RPM, engine_excitation(pt, orders=(2,)), amplitude_dependent=True)
     assert _rel(res.displacement[0], OLD_Q, 1).max() < 2e-7
     assert _rel(res.mount_force[0].reshape(6, -1), OLD_F.reshape(6, -1), 1).max() < 2e-7
     assert res.solutions[0].residual.max() < 1e-8

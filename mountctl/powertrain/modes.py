@@ -330,4 +330,3 @@ def _scan_roots(pt, m, f0, vec, track, n_grid: int = 400):
                     found.append(r)
         roots.append(found)
     return roots
-

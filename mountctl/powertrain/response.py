@@ -190,4 +190,3 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
         fs.append(z[:, 6:].reshape(rpm.size, len(mounts), 3))
         sols.append(sol)
     return np.concatenate(qs), np.concatenate(fs), tuple(sols)
-

@@ -160,4 +160,3 @@ def static_deflection(powertrain: Powertrain, gravity: float = 9.81):
     q = np.linalg.solve(powertrain.stiffness_matrix(), load)
     forces = np.array([-(m.static_stiffness * (m.transform @ q)) for m in powertrain.mounts])
     return q, forces
-
