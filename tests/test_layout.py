@@ -95,3 +95,35 @@ def test_no_module_over_400_lines():
         if (n := len(p.read_text().splitlines())) > 400
     ]
     assert not long, "\n".join(long)
+
+
+# the reproduction app: the studies, their table, run folder and context, and the command line
+APP = ("mountctl.studies", "mountctl.registry", "mountctl._context", "mountctl._rundir")
+
+
+def _in_app(module: str) -> bool:
+    return any(module == a or module.startswith(a + ".") for a in APP)
+
+
+def test_no_library_module_imports_the_reproduction_app():
+    graph, _ = _graph()
+    arrows = [
+        f"{mod} imports {dep}"
+        for mod, deps in graph.items()
+        if not _in_app(mod) and not mod.startswith("mountctl.cli")
+        for dep in deps
+        if _in_app(dep)
+    ]
+    assert not arrows, "\n".join(arrows)
+
+
+def test_the_studies_import_neither_the_registry_nor_the_command_line():
+    graph, _ = _graph()
+    arrows = [
+        f"{mod} imports {dep}"
+        for mod, deps in graph.items()
+        if mod.startswith("mountctl.studies")
+        for dep in deps
+        if dep == "mountctl.registry" or dep.startswith("mountctl.cli")
+    ]
+    assert not arrows, "\n".join(arrows)
