@@ -2,10 +2,10 @@
 
 An analysis is a function ``run(ctx) -> None`` of a module of :mod:`mountctl.studies`; the
 table :data:`ANALYSES` names each with its title and run order (a new study is a new module and
-a new row). Each study computes a
-frozen result, draws its figures from it and writes its report from it; ``run`` hands the three
-to :meth:`Context.publish`, which saves the figures, adds the headline numbers to
-``summary.json`` (dotted keys become nested objects) and appends the sections of ``report.md``.
+a new row). Each study computes a frozen result, draws its figures from it and writes its report
+from it; ``run`` hands the three to :meth:`Context.publish`, which saves the figures, adds the
+headline numbers to ``summary.json`` (dotted keys become nested objects) and appends the
+sections of ``report.md``.
 
 >>> [a.name for a in analyses()]
 ['rubber_fe', 'linear_mount', 'nonlinear_mount', 'powertrain', 'vehicle', 'beyond_paper']
