@@ -153,9 +153,6 @@ class OrderResponseResult(_Result):
     amplitude_dependent : bool
         True if the hydraulic mounts' nonlinear tracks were balanced at the response's own
         amplitude (:func:`mountctl.nonlinear.harmonic_balance.solve_periodic`).
-    iterations : int
-        0: the harmonic balance is solved by Newton's method (its options in ``options``,
-        its residuals in ``solutions``).
     harmonics : int
         Harmonics of each order's frequency balanced (amplitude-dependent only; the response
         fields hold the first).
@@ -178,7 +175,6 @@ class OrderResponseResult(_Result):
     mount_names: list
     track: object = "small_amplitude"
     amplitude_dependent: bool = False
-    iterations: int = 0
     harmonics: int = 1
     options: HBOptions | None = None
     solutions: tuple = ()
