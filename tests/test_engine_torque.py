@@ -25,8 +25,8 @@ from mountctl.powertrain import (
     Mount,
     Powertrain,
     engine_excitation,
-    forced_response,
     inertia_torque_coefficient,
+    order_response,
     yim2002_inertia,
     yim2002_powertrain,
 )
@@ -154,7 +154,7 @@ def test_roll_response_against_modal_superposition():
     k_r = np.einsum("ir,ij,jr->r", phi, stiff, phi)
     rpm = np.array([150.0, 190.0, 260.0, 800.0, 1500.0])
     exc = engine_excitation(pt, firing=FiringTorque())
-    res = forced_response(pt, rpm, exc)
+    res = order_response(pt, rpm, exc)
     omega = 2 * np.pi * 2 * rpm / 60.0
     for j, w in enumerate(omega):
         load = exc.load(rpm[j])[0, 0]
@@ -165,7 +165,7 @@ def test_roll_response_against_modal_superposition():
     want = inertia_torque_coefficient(pt.crank_train) * w**2 - FiringTorque().phasor
     np.testing.assert_allclose(res.load[0, :, 4], want, rtol=1e-12)
     # the torque rolls the powertrain: without it the roll is the force's lever arm only
-    no_torque = forced_response(pt, rpm, engine_excitation(pt, inertia_torque=False))
+    no_torque = order_response(pt, rpm, engine_excitation(pt, inertia_torque=False))
     assert np.all(np.abs(res.displacement[0, :, 4]) > 2 * np.abs(no_torque.displacement[0, :, 4]))
 
 
@@ -209,9 +209,9 @@ def test_torque_in_time_simulation_against_the_frequency_response():
     res = vehicle.simulate_linear(sys, t, inputs=torque.inputs(drive, t))
     sel = t >= 0.4  # 20 cycles of the 50 Hz order
     theta = drive.omega0 * t[sel]
-    y = res["crank_roll_acc_engine"][sel]
+    y = res.outputs["crank_roll_acc_engine"][sel]
     got = 2 * np.mean(y * np.exp(-2j * theta))
-    h = vehicle.transfer_function(sys, "t_engine", "crank_roll_acc_engine", [50.0]).response[0]
+    h = vehicle.frequency_response(sys, "t_engine", "crank_roll_acc_engine", [50.0]).complex[0]
     want = h * (torque.per_omega2 * drive.omega0**2 + torque.constant)
     assert abs(got - want) < 3e-3 * abs(want)
 
@@ -235,8 +235,8 @@ def test_engine_torque_study_quick():
     drive = vehicle.EngineDrive(yim2002_engine(), res.rpm)
     f2 = 2 * res.rpm / 60.0
     out = "relative_crank_roll_engine"
-    h_f = vehicle.transfer_function(sys, "f_engine", out, [f2]).response[0]
-    h_t = vehicle.transfer_function(sys, "t_engine", out, [f2]).response[0]
+    h_f = vehicle.frequency_response(sys, "f_engine", out, [f2]).complex[0]
+    h_t = vehicle.frequency_response(sys, "t_engine", out, [f2]).complex[0]
     force = drive.force_coefficient * drive.omega0**2
     torque = res.torque.per_omega2 * drive.omega0**2 + res.torque.constant
     cases = {"force_only": h_f * force, "with_torque": h_f * force + h_t * torque}

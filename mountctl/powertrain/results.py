@@ -12,11 +12,11 @@ from ..nonlinear.harmonic_balance import HBOptions
 from .excitation import EngineExcitation
 from .geometry import COORDINATES
 from .model import Powertrain
-from .plots import energy_plot, forced_response_plot
+from .plots import energy_plot, order_response_plot
 
 _COORD_UNITS = ("m", "m", "m", "rad", "rad", "rad")
 
-__all__ = ["ForcedResponseResult", "ModesResult"]
+__all__ = ["ModesResult", "OrderResponseResult"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -125,7 +125,7 @@ class ModesResult(_Result):
 
 
 @dataclass(frozen=True, repr=False)
-class ForcedResponseResult(_Result):
+class OrderResponseResult(_Result):
     """Steady-state response to an engine excitation, one engine order at a time.
 
     Attributes
@@ -153,9 +153,6 @@ class ForcedResponseResult(_Result):
     amplitude_dependent : bool
         True if the hydraulic mounts' nonlinear tracks were balanced at the response's own
         amplitude (:func:`mountctl.nonlinear.harmonic_balance.solve_periodic`).
-    iterations : int
-        0: the harmonic balance is solved by Newton's method (its options in ``options``,
-        its residuals in ``solutions``).
     harmonics : int
         Harmonics of each order's frequency balanced (amplitude-dependent only; the response
         fields hold the first).
@@ -178,12 +175,11 @@ class ForcedResponseResult(_Result):
     mount_names: list
     track: object = "small_amplitude"
     amplitude_dependent: bool = False
-    iterations: int = 0
     harmonics: int = 1
     options: HBOptions | None = None
     solutions: tuple = ()
 
-    _plotter = staticmethod(forced_response_plot)
+    _plotter = staticmethod(order_response_plot)
 
     def _summary(self):
         return [

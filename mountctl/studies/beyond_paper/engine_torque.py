@@ -16,7 +16,7 @@ Two comparisons, each with and without the torques:
   their nonlinear track, the rubber mounts linear), the torque fed as the sampled input
   ``t_engine`` (:class:`mountctl.vehicle.EngineTorque`) in the phase of the engine drive;
 * the powertrain on its mounts on a rigid base, its linear forced response over engine speed
-  (:func:`mountctl.powertrain.forced_response`) with the torques and with the shaking forces
+  (:func:`mountctl.powertrain.order_response`) with the torques and with the shaking forces
   only.
 """
 
@@ -28,19 +28,19 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ..._context import figure_markdown
 from ...powertrain import (
     FiringTorque,
-    ForcedResponseResult,
+    OrderResponseResult,
     engine_excitation,
-    forced_response,
     inertia_torque_coefficient,
+    order_response,
 )
 from ...presets import yim2002_engine
-from ...registry import figure_markdown
 from ...vehicle import (
     EngineDrive,
     EngineTorque,
-    TimeResponse,
+    VehicleResponseData,
     default_full_vehicle,
     full_vehicle,
     simulate_linear,
@@ -115,11 +115,11 @@ class EngineTorqueStudyResult:
         Engine speed of the runs, rev/min.
     torque : EngineTorque
         The torque on the powertrain (inertia and firing).
-    responses : mapping of str to TimeResponse
+    responses : mapping of str to VehicleResponseData
         ``"<case>.<variant>"`` for case rubber, hydraulic and variant force_only, with_torque.
     stats : mapping of str to TorqueRunStats
         Their statistics, by the same keys.
-    forced : mapping of str to ForcedResponseResult
+    forced : mapping of str to OrderResponseResult
         The powertrain's order-2 forced response, by the same keys (hydraulic: its linear,
         small-amplitude limit).
     """
@@ -127,12 +127,12 @@ class EngineTorqueStudyResult:
     duration: float
     rpm: float
     torque: EngineTorque
-    responses: Mapping[str, TimeResponse]
+    responses: Mapping[str, VehicleResponseData]
     stats: Mapping[str, TorqueRunStats]
-    forced: Mapping[str, ForcedResponseResult]
+    forced: Mapping[str, OrderResponseResult]
 
 
-def _order2(res: TimeResponse, name: str, rpm: float) -> float:
+def _order2(res: VehicleResponseData, name: str, rpm: float) -> float:
     """Amplitude of the second engine order of an output after TRANSIENT.
 
     A lock-in with a Hann window over whole cycles: the road's low-frequency motion, a
@@ -144,10 +144,10 @@ def _order2(res: TimeResponse, name: str, rpm: float) -> float:
     sel = (t >= TRANSIENT) & (t < TRANSIENT + n_cycles * period - 1e-9)
     theta = 2 * np.pi * rpm / 60.0 * t[sel]
     w = np.hanning(int(np.count_nonzero(sel)) + 2)[1:-1]
-    return float(2 * abs(np.sum(w * res[name][sel] * np.exp(-2j * theta))) / np.sum(w))
+    return float(2 * abs(np.sum(w * res.outputs[name][sel] * np.exp(-2j * theta))) / np.sum(w))
 
 
-def _stats(res: TimeResponse, rpm: float, mounts) -> TorqueRunStats:
+def _stats(res: VehicleResponseData, rpm: float, mounts) -> TorqueRunStats:
     return TorqueRunStats(
         roll_rms=res.rms("relative_crank_roll_engine", transient=TRANSIENT),
         roll_order2=_order2(res, "relative_crank_roll_engine", rpm),
@@ -191,10 +191,10 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
     rpm = np.unique(np.append(np.linspace(600.0, 6000.0, 120 if quick else 400), IDLE_RPM))
     forced = {}
     for case, pt in zip(CASES, (pt_r, pt_h), strict=True):
-        forced[f"{case}.with_torque"] = forced_response(
+        forced[f"{case}.with_torque"] = order_response(
             pt, rpm, engine_excitation(pt, firing=torque.firing)
         )
-        forced[f"{case}.force_only"] = forced_response(
+        forced[f"{case}.force_only"] = order_response(
             pt, rpm, engine_excitation(pt, inertia_torque=False)
         )
     names = list(mounts)
@@ -208,7 +208,7 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
     )
 
 
-def _forced_curves(res: ForcedResponseResult):
+def _forced_curves(res: OrderResponseResult):
     """Order-2 roll amplitude (rad) and the largest axial mount force (N) against rpm."""
     roll = np.abs(res.displacement[0, :, 4])
     force = np.abs(res.mount_force[0, :, :, 2]).max(axis=1)
@@ -238,9 +238,9 @@ def plot(result: EngineTorqueStudyResult) -> dict:
             res = result.responses[f"{case}.{variant}"]
             sel = (res.time >= t0) & (res.time <= t0 + ZOOM)
             lab = variant.replace("_", " ")
-            axs[0, j].plot(res.time[sel], 1e3 * res["relative_crank_roll_engine"][sel],
+            axs[0, j].plot(res.time[sel], 1e3 * res.outputs["relative_crank_roll_engine"][sel],
                            label=lab, **style)  # fmt: skip
-            axs[1, j].plot(res.time[sel], res["f_mount_engine"][sel], label=lab, **style)
+            axs[1, j].plot(res.time[sel], res.outputs["f_mount_engine"][sel], label=lab, **style)
         axs[0, j].set_title(f"{case} mounts", fontsize="medium")
         axs[1, j].set_xlabel("time (s)")
     axs[0, 0].set_ylabel("engine roll rel. to body (mrad)")
