@@ -11,7 +11,7 @@ the Table 3 mount:
    about 8.4 Hz to 9 Hz (:func:`mountctl.identify.tune_mount`, IPOPT with exact gradients),
    checked independently;
 3. a tolerance Monte Carlo of the tuned mount, +-5 % on the rubber stiffnesses and the track
-   dimensions, on a local dask cluster (:func:`mountctl.identify.sweep`), and the spread of
+   dimensions, on a local dask cluster (:func:`mountctl.sweeps.run`), and the spread of
    the loss-peak frequency plotted.
 
 Headline check: the tuned 1 mm loss peak is within 0.1 Hz of 9 Hz and the tolerance spread of

@@ -8,8 +8,8 @@ its two PNG figures.
 
 import argparse
 
-from mountctl.registry import save_figures
 from mountctl.studies import linear_mount as study
+from mountctl.studies.registry import save_figures
 
 
 def main(argv=None):

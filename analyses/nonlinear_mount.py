@@ -10,8 +10,8 @@ figures.
 
 import argparse
 
-from mountctl.registry import save_figures
 from mountctl.studies import nonlinear_mount as study
+from mountctl.studies.registry import save_figures
 
 
 def main(argv=None):

@@ -13,8 +13,8 @@ and Table 4's crank train gives Table 3's reciprocating mass 1.67 kg.
 
 import argparse
 
-from mountctl.registry import save_figures
 from mountctl.studies import powertrain as study
+from mountctl.studies.registry import save_figures
 
 
 def main(argv=None):

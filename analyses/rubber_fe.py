@@ -9,8 +9,8 @@ writes three PNG figures.
 
 import argparse
 
-from mountctl.registry import save_figures
 from mountctl.studies import rubber_fe as study
+from mountctl.studies.registry import save_figures
 
 
 def main(argv=None):

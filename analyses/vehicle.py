@@ -13,8 +13,8 @@ dotted). The whole study (class C road, transfer functions, run-up) is
 import argparse
 from dataclasses import asdict
 
-from mountctl.registry import save_figures
 from mountctl.studies import vehicle as study
+from mountctl.studies.registry import save_figures
 
 
 def main(argv=None):

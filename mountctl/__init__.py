@@ -10,7 +10,7 @@ Analysis of Hydraulic Engine Mount System*:
    generic Lur'e machinery (:mod:`mountctl.nonlinear`);
 4. the engine on the mount (eq. 9), the powertrain (:mod:`mountctl.powertrain`) and the
    vehicle over a road (:mod:`mountctl.vehicle`, :mod:`mountctl.road`,
-   :mod:`mountctl.comfort`);
+   :mod:`mountctl.vehicle.comfort`);
 5. the main rubber by finite elements (:mod:`mountctl.fe`), and the paper's studies
    (:mod:`mountctl.studies`, run by ``mountctl reproduce``).
 
@@ -36,7 +36,7 @@ CasADi, scikit-fem and matplotlib included); ``mountctl --version`` answers with
 True
 """
 
-from . import comfort, fe, identify, mount, nonlinear, powertrain, presets, road, vehicle
+from . import fe, identify, mount, nonlinear, powertrain, presets, road, vehicle
 from ._version import __version__
 from .errors import ConvergenceError
 from .identify import sweep
@@ -64,6 +64,7 @@ from .mount import (
     transmissibility_plot,
     transmissibility_tf,
 )
+from .vehicle import comfort
 from .warnings import CavitationWarning
 
 __all__ = [

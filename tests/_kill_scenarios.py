@@ -26,7 +26,9 @@ from pathlib import Path
 
 import matplotlib.figure
 
-from mountctl import _rundir, cli, registry
+from mountctl import cli
+from mountctl.studies import registry
+from mountctl.studies import rundir as _rundir
 
 BASE = Path(sys.argv[1])
 ONLY = ["linear_mount"]

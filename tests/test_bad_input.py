@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl import comfort, powertrain, presets, road, vehicle
+from mountctl import powertrain, presets, road, vehicle
 from mountctl.powertrain import stiffness as pt_stiffness
+from mountctl.vehicle import comfort
 
 M = presets.yim2002_mount()
 R = presets.yim2002_rubber_mount()

@@ -6,8 +6,8 @@ import pytest
 
 import mountctl
 from mountctl import vehicle
+from mountctl.engine.on_mount import engine_on_mount
 from mountctl.mount.blocks import hydraulic_mount, rubber_mount
-from mountctl.mount.engine import engine_on_mount
 from mountctl.mount.rubber import DEFAULT_RUBBER, RUBBER_MODELS
 from mountctl.powertrain import mount_block_3d, powertrain_block
 

@@ -13,10 +13,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from mountctl import road, vehicle
+from mountctl.engine.on_mount import engine_response
 from mountctl.io.toml import load_toml, save_toml
 from mountctl.mount.cavitation import cavitation_law, chamber_pressure
 from mountctl.mount.channels import mount_plant
-from mountctl.mount.engine import engine_response
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.nonlinear.harmonic_balance import solve_periodic
 from mountctl.presets import assumed_decoupler, yim2002_engine, yim2002_mount

@@ -6,7 +6,7 @@ import warnings
 import numpy as np
 import pytest
 
-from mountctl.mount.engine import engine_response
+from mountctl.engine.on_mount import engine_response
 from mountctl.mount.stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
 from mountctl.mount.transfer import stiffness_tf
 from mountctl.presets import yim2002_engine, yim2002_mount

@@ -106,7 +106,7 @@ def test_tune_infeasible_names_target(tmp_path, capsys):
 
 
 def test_example_tune_spec_reads():
-    from mountctl.identify.spec import load_spec
+    from mountctl.design.spec import load_spec
 
     spec = load_spec(DATA / "tune_spec.toml")
     assert spec.targets[0].amplitude == 1e-3 and spec.harmonics == 3

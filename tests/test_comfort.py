@@ -4,7 +4,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from mountctl import comfort
+from mountctl.vehicle import comfort
 
 # ISO 2631-1:1997 Table 3 (weighting factors x 1000) at the nominal one-third-octave centres.
 NOMINAL = [0.1, 0.125, 0.16, 0.2, 0.25, 0.315, 0.4, 0.5, 0.63, 0.8, 1, 1.25, 1.6, 2, 2.5, 3.15,

@@ -93,14 +93,14 @@ ENTRY_POINTS = [
     "mountctl.mount.presets.yim2002_mount",
     "mountctl.mount.blocks.hydraulic_mount",
     "mountctl.mount.stiffness.dynamic_stiffness",
-    "mountctl.mount.engine.engine_response",
+    "mountctl.engine.on_mount.engine_response",
     "mountctl.nonlinear.harmonic_balance.solve_periodic",
     "mountctl.fe",
     "mountctl.fe.mount.main_rubber_stiffness",
     "mountctl.powertrain",
     "mountctl.vehicle",
     "mountctl.road",
-    "mountctl.comfort",
+    "mountctl.vehicle.comfort",
 ]
 
 

@@ -14,9 +14,10 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl import comfort, fe, road, vehicle
+from mountctl import fe, road, vehicle
 from mountctl._validate import finite_output
 from mountctl.presets import yim2002_mount
+from mountctl.vehicle import comfort
 
 
 def test_finite_output_names_the_first_bad_point():

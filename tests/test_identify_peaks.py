@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
+from mountctl.design.peaks import grid_peak
+from mountctl.design.tune import _stages
 from mountctl.identify import LossPeakAt, MinPeakLossAngle, StiffnessBelow, loss_peak
-from mountctl.identify.peaks import grid_peak
-from mountctl.identify.tune import _stages
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
 

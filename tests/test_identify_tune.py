@@ -108,7 +108,7 @@ def test_tune_plot_and_spec_targets():
 
 def test_the_continuation_starts_at_the_initial_peak_outside_the_targets_check_band():
     # a 30 Hz target checks [15, 60] Hz; the Table 3 mount's 1 mm peak (about 8 Hz) lies below
-    from mountctl.identify import tune
+    from mountctl.design import tune
 
     m = yim2002_mount()
     target = LossPeakAt(30.0, 1e-3)

@@ -122,7 +122,8 @@ def test_result_method_labels(mount, rubber):
 
 
 def test_inputs_of_fe_comfort_and_powertrain():
-    from mountctl import comfort, fe, powertrain
+    from mountctl import fe, powertrain
+    from mountctl.vehicle import comfort
 
     assert comfort.weighting("wk") is not None
     with pytest.raises(ValueError, match="metres"):

@@ -98,7 +98,12 @@ def test_no_module_over_400_lines():
 
 
 # the reproduction app: the studies, their table, run folder and context, and the command line
-APP = ("mountctl.studies", "mountctl.registry", "mountctl._context", "mountctl._rundir")
+APP = (
+    "mountctl.studies",
+    "mountctl.studies.registry",
+    "mountctl.studies.context",
+    "mountctl.studies.rundir",
+)
 
 
 def _in_app(module: str) -> bool:
@@ -124,6 +129,6 @@ def test_the_studies_import_neither_the_registry_nor_the_command_line():
         for mod, deps in graph.items()
         if mod.startswith("mountctl.studies")
         for dep in deps
-        if dep == "mountctl.registry" or dep.startswith("mountctl.cli")
+        if dep == "mountctl.studies.registry" or dep.startswith("mountctl.cli")
     ]
     assert not arrows, "\n".join(arrows)

@@ -9,8 +9,8 @@ import control as ct
 import numpy as np
 import pytest
 
+from mountctl.engine.on_mount import engine_plant
 from mountctl.mount.channels import mount_plant
-from mountctl.mount.engine import engine_plant
 from mountctl.mount.presets import assumed_decoupler, yim2002_engine, yim2002_mount
 from mountctl.nonlinear import modal
 from mountctl.nonlinear.lure import Channel, LurePlant

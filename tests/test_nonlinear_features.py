@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl.mount.engine import shaking_force_harmonics
+from mountctl.engine.on_mount import shaking_force_harmonics
 from mountctl.vehicle import engine_on_mount
 
 

@@ -16,7 +16,7 @@ import pytest
 from scipy.special import binom
 
 import mountctl
-from mountctl.mount.engine import crank_train_series, shaking_force_harmonics
+from mountctl.engine.on_mount import crank_train_series, shaking_force_harmonics
 from mountctl.mount.params import Engine
 from mountctl.powertrain import (
     CG_INPUTS,

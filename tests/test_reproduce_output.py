@@ -15,8 +15,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from mountctl import cli, registry
-from mountctl._rundir import DEPENDENCIES, MANIFEST
+from mountctl import cli
+from mountctl.studies import registry
+from mountctl.studies.rundir import DEPENDENCIES, MANIFEST
 
 HERE = pathlib.Path(__file__).parent
 

@@ -60,8 +60,8 @@ import pytest
 
 from mountctl import cli
 from mountctl.powertrain import modes, yim2002_powertrain
-from mountctl.registry import run_all
 from mountctl.studies import beyond_paper
+from mountctl.studies.registry import run_all
 
 REFERENCE = json.loads(
     (pathlib.Path(__file__).parent / "data" / "reference_summary_quick.json").read_text()

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from mountctl import fe
+from mountctl.engine.on_mount import engine_response
 from mountctl.fe import MainRubber, RubberMaterial
-from mountctl.mount.engine import engine_response
 from mountctl.powertrain import order_response, yim2002_powertrain
 from mountctl.presets import yim2002_engine, yim2002_mount
 from mountctl.warnings import cavitation_expected

@@ -10,7 +10,7 @@ import inspect
 
 import pytest
 
-from mountctl import registry
+from mountctl.studies import registry
 
 STUDIES = [a.run.__module__ for a in registry.analyses()]
 

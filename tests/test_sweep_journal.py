@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 from mountctl.identify import grid, loss_peak, sweep
-from mountctl.identify.sweep import study_fingerprint
 from mountctl.mount.presets import yim2002_mount
+from mountctl.sweeps.run import study_fingerprint
 
 CALLS = []
 DIE_FROM = math.inf  # designs with x >= DIE_FROM kill their worker process
@@ -121,7 +121,7 @@ def test_fingerprint_reads_slots_numpy_scalars_and_object_arrays_by_value():
 def test_fingerprint_is_the_same_in_another_interpreter():
     code = (
         "import functools; from mountctl.identify import loss_peak; "
-        "from mountctl.identify.sweep import study_fingerprint as fp; "
+        "from mountctl.sweeps.run import study_fingerprint as fp; "
         "print(fp(functools.partial(loss_peak, amplitude=2e-3, freq=(4, 16), points=25), 's'))"
     )
     env = {**os.environ, "PYTHONHASHSEED": "12345"}

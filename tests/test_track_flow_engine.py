@@ -11,7 +11,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from mountctl.mount.engine import engine_mass, engine_response
+from mountctl.engine.on_mount import engine_mass, engine_response
 from mountctl.mount.linear import linear_dynamic_stiffness
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.presets import yim2002_engine, yim2002_mount

@@ -10,8 +10,8 @@ import pytest
 
 import mountctl
 from mountctl import road, vehicle
-from mountctl.registry import analyses
 from mountctl.studies import vehicle as study
+from mountctl.studies.registry import analyses
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl import comfort, road, vehicle
+from mountctl import road, vehicle
+from mountctl.vehicle import comfort
 
 TIGHT = vehicle.SimulationOptions(integrator="cvodes", reltol=1e-10, abstol=1e-13)
 SOLVE_IVP = {"method": "LSODA", "rtol": 1e-10, "atol": 1e-13}
@@ -147,7 +148,7 @@ def test_rms_from_psd_long_simulation_slow(qc_kw):
 
 
 def test_run_up_follows_the_harmonic_balance(engine):
-    engine_mod = mountctl.mount.engine
+    engine_mod = mountctl.engine.on_mount
     if not hasattr(engine_mod, "engine_response"):
         pytest.skip("engine_response not available")
     # loss-free rubber: the only damping is the nonlinear track, the same law in both solvers

@@ -3,7 +3,7 @@
 Each subcommand is a module of this package that defines ``NAME``, ``HELP``,
 ``add_arguments(parser)`` and ``run(args) -> int`` (the exit status), listed in
 :data:`COMMANDS`; the parser is assembled from that table. ``mountctl reproduce --out DIR
-[--quick] [--only NAME...]`` runs the registered analyses (:mod:`mountctl.registry`),
+[--quick] [--only NAME...]`` runs the registered analyses (:mod:`mountctl.studies.registry`),
 ``mountctl list`` lists them.
 
 Errors end the command with one line on stderr: exit status 1 for an error, 130 for Ctrl-C;

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .. import registry
+from ..studies import registry
 
 __all__ = ["add_arguments", "run"]
 

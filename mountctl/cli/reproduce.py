@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from .. import registry
+from ..studies import registry
 
 __all__ = ["add_arguments", "run"]
 

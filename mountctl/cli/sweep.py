@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..design.spec import load_spec
 from ..identify import sweep
-from ..identify.spec import load_spec
 from ._options import write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]

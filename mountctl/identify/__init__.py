@@ -4,26 +4,26 @@ targets (:func:`tune_mount`) and sweep a function over many designs on any execu
 
 The steps in order: :mod:`~mountctl.identify.model` (the predicted |K*| and loss angle at a
 table's points, parameters in logarithms), :mod:`~mountctl.identify.fit` (least squares and its
-statistics), :mod:`~mountctl.identify.targets` and :mod:`~mountctl.identify.tune` (design
-targets and the constrained tuning), :mod:`~mountctl.identify.designs` (grids, Latin
-hypercubes, tolerance Monte Carlo), :mod:`~mountctl.identify.sweep` (chunked sweeps,
+statistics), :mod:`~mountctl.design.targets` and :mod:`~mountctl.design.tune` (design
+targets and the constrained tuning), :mod:`~mountctl.sweeps.designs` (grids, Latin
+hypercubes, tolerance Monte Carlo), :mod:`~mountctl.sweeps.run` (chunked sweeps,
 resumable from a journal that records which study wrote it, into a pandas DataFrame),
 :mod:`~mountctl.identify.plots` (measured against fitted, before against after).
 """
 
-from .designs import grid, latin_hypercube, loss_peak, monte_carlo
-from .fit import BoundWarning, FitResult, fit_mount
-from .plots import fit_plot, tune_plot
-from .spec import target_from_dict
-from .sweep import study_fingerprint, sweep
-from .targets import (
+from ..design.spec import target_from_dict
+from ..design.targets import (
     LossPeakAt,
     MinPeakLossAngle,
     StiffnessBelow,
     TargetCheck,
     TransmittedForceBelow,
 )
-from .tune import TuneResult, tune_mount
+from ..design.tune import TuneResult, tune_mount
+from ..sweeps.designs import grid, latin_hypercube, loss_peak, monte_carlo
+from ..sweeps.run import study_fingerprint, sweep
+from .fit import BoundWarning, FitResult, fit_mount
+from .plots import fit_plot, tune_plot
 
 __all__ = [
     "BoundWarning",

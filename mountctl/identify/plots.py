@@ -80,7 +80,7 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
     Parameters
     ----------
     result : TuneResult
-        From :func:`~mountctl.identify.tune.tune_mount`.
+        From :func:`~mountctl.design.tune.tune_mount`.
     ax : array of two Axes, optional
         Magnitude and loss-angle Axes; new ones by default.
     freq : tuple of float, optional

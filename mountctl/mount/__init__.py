@@ -9,7 +9,7 @@ vapour-pressure floor :mod:`~mountctl.mount.cavitation` and the track's Womersle
 the exact linear response (:mod:`~mountctl.mount.linear`) and the transfer functions K*(s) and
 T(s) (:mod:`~mountctl.mount.transfer`), the dynamic stiffness, linear or by
 harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
-(:mod:`~mountctl.mount.engine`, its excitation :mod:`~mountctl.mount.crank_train`), the results
+(:mod:`~mountctl.engine.on_mount`, its excitation :mod:`~mountctl.engine.crank_train`), the results
 and their plots.
 
 >>> from mountctl import mount
@@ -19,10 +19,16 @@ and their plots.
 (True, 'churchill')
 """
 
-from . import cavitation, crank_train, friction, laws, presets, rubber, track_flow
+from ..engine import crank_train
+from ..engine.on_mount import (
+    engine_on_mount,
+    engine_plant,
+    engine_response,
+    shaking_force_harmonics,
+)
+from . import cavitation, friction, laws, presets, rubber, track_flow
 from .blocks import hydraulic_mount, mount_block, rubber_mount
 from .channels import block_channels, mount_plant, nonlinear_channels
-from .engine import engine_on_mount, engine_plant, engine_response, shaking_force_harmonics
 from .laws import (
     cage_force,
     equivalent_damping,

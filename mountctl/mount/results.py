@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._results import _friction, _Result, frd, span, write_csv
 from ..nonlinear.harmonic_balance import HBOptions
-from ._result_base import _friction, _Result, frd, span, write_csv
 from .params import Engine, HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
 from .track_flow import laminar_breakdown

@@ -28,6 +28,7 @@ every analysis is a function that takes them.
 [120.8, 115.9]
 """
 
+from ..engine.torque import FiringTorque, inertia_torque_coefficient, torque_polynomials
 from .blocks import (
     CG_INPUTS,
     CG_OUTPUTS,
@@ -52,7 +53,6 @@ from .presets import (
 from .response import order_response
 from .results import ModesResult, OrderResponseResult
 from .stiffness import mount_stiffness, static_deflection, stiffness_matrix
-from .torque import FiringTorque, inertia_torque_coefficient, torque_polynomials
 
 __all__ = [
     "CG_INPUTS",

@@ -1,7 +1,7 @@
 """Engine excitation of an in-line four at the powertrain CG: inertia series and firing torque.
 
 The crank train's inertia loads per omega^2 are the one crank-slider series of the single-mount
-engine (:func:`mountctl.mount.engine.crank_train_series`, re-exported here): forces along the
+engine (:func:`mountctl.engine.on_mount.crank_train_series`, re-exported here): forces along the
 cylinder axis u and along s = n x u (crank axis n), the torque about n. Placed at the crank's
 mid-plane and summed with an optional firing torque, they become the generalized load of the
 powertrain's six coordinates, by engine order. For the in-line four (crank throws 0, 180, 180,
@@ -17,10 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import nonnegative, positive, speed_grid
-from ..mount.engine import CrankSeries, crank_train_series
+from ..engine.on_mount import CrankSeries, crank_train_series
+from ..engine.torque import FiringTorque
 from .geometry import _unit, _vector3
 from .model import Powertrain
-from .torque import FiringTorque
 
 __all__ = [
     "CrankSeries",
@@ -111,11 +111,11 @@ def engine_excitation(
         gas-pressure data: a user value, 0 by default.
     firing_phase : float
         Phase of the gas torque (rad) relative to cos(2 theta), 0 by default (a
-        :class:`~mountctl.powertrain.torque.FiringTorque` carries its own, assumed -96 deg).
+        :class:`~mountctl.engine.torque.FiringTorque` carries its own, assumed -96 deg).
     n_samples : int
         Samples per revolution of :func:`crank_train_series`.
     firing : FiringTorque, optional
-        The gas torque's second order (:class:`~mountctl.powertrain.torque.FiringTorque`,
+        The gas torque's second order (:class:`~mountctl.engine.torque.FiringTorque`,
         phase against cos 2 theta); the block receives its reaction. Not with
         ``firing_torque``. Its mean is a static load and is not part of the orders.
     inertia_torque : bool

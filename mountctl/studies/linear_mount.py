@@ -11,13 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._context import figure_markdown
 from ..mount.laws import track_damping, track_velocity_for_damping
 from ..mount.linear import linear_dynamic_stiffness, transmissibility
 from ..mount.params import Engine, HydraulicMount, RubberMount
 from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
 from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
+from .context import figure_markdown
 
 __all__ = [
     "FIGURES",
@@ -235,7 +235,7 @@ def run(ctx):
 
     Parameters
     ----------
-    ctx : mountctl._context.Context
+    ctx : mountctl.studies.context.Context
         Output folder, quick flag and sinks.
     """
     result = compute(**settings(ctx.quick))

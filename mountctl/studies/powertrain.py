@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._context import figure_markdown
 from ..powertrain import (
     ModesResult,
     OrderResponseResult,
@@ -26,6 +25,7 @@ from ..powertrain import (
     yim2002_powertrain,
 )
 from ..warnings import cavitation_expected
+from .context import figure_markdown
 
 __all__ = [
     "FIGURES",
@@ -335,7 +335,7 @@ def run(ctx):
 
     Parameters
     ----------
-    ctx : mountctl._context.Context
+    ctx : mountctl.studies.context.Context
         Output folder, quick flag and sinks.
     """
     ctx.log("powertrain: modes and forced response ...")

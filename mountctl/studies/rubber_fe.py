@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._context import figure_markdown
 from ..fe import (
     MainRubber,
     MainRubberStiffness,
@@ -25,6 +24,7 @@ from ..mount.plots import dynamic_stiffness_plot
 from ..mount.results import DynamicStiffnessResult
 from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
+from .context import figure_markdown
 
 __all__ = [
     "CONVERGENCE_MESH_SIZES",
@@ -359,7 +359,7 @@ def run(ctx):
 
     Parameters
     ----------
-    ctx : mountctl._context.Context
+    ctx : mountctl.studies.context.Context
         Output folder, quick flag and sinks.
     """
     ctx.log("  FE: vertical, bulge, horizontal (Taylor-Hood P2/P1, n = 0 and n = 1)")

@@ -9,7 +9,7 @@ road inputs), :func:`simulate_linear` with python-control, :func:`simulate_nonli
 compiled Dormand–Prince scheme (CVODES for stiff models) on the Lur'e partition of
 :mod:`mountctl.nonlinear.lure`, both returning a :class:`VehicleResponseData` (a
 ``control.TimeResponseData``); run-ups (:func:`run_up`) and plots (:mod:`~mountctl.vehicle.plots`).
-Road inputs are in :mod:`mountctl.road`, ride comfort in :mod:`mountctl.comfort`.
+Road inputs are in :mod:`mountctl.road`, ride comfort in :mod:`mountctl.vehicle.comfort`.
 
 A model built with ``track="open"`` leaves each hydraulic mount's nonlinear channels open, named
 after the mount block (``f_track_mount``/``v_chamber_mount`` for the quarter car);

@@ -28,8 +28,8 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from .._validate import nonnegative, positive
+from ..engine.torque import FiringTorque, inertia_torque_coefficient
 from ..mount.params import Engine
-from ..powertrain.torque import FiringTorque, inertia_torque_coefficient
 
 __all__ = ["EngineDrive", "EngineTorque", "run_up_drive"]
 
@@ -158,7 +158,7 @@ class EngineTorque:
         e^{i (2\\theta + \\varphi_0)}\\right]
 
     with the inertia torque c omega^2 of the crank train
-    (:func:`mountctl.powertrain.torque.inertia_torque_coefficient`, c omega^2 sin 2 theta on
+    (:func:`mountctl.engine.torque.inertia_torque_coefficient`, c omega^2 sin 2 theta on
     the block) and the reaction of the firing torque's second order A e^{i phi}
     (:class:`~mountctl.powertrain.FiringTorque`), in the crank angle theta and the phase
     phi_0 of an :class:`EngineDrive` (whose force is F cos(2 theta + phi_0)). The mean firing

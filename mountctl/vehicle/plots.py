@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..comfort import weighting_magnitude
 from ..mount.plots import _axes, transmissibility_plot
+from .comfort import weighting_magnitude
 
 __all__ = [
     "run_up_plot",
@@ -161,7 +161,7 @@ def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0,
 
 
 def weighting_plot(names=("Wk", "Wd", "Wb"), ax=None, freq=None):
-    """Magnitudes of the ISO 2631 weightings (:func:`mountctl.comfort.weighting`).
+    """Magnitudes of the ISO 2631 weightings (:func:`mountctl.vehicle.comfort.weighting`).
 
     Parameters
     ----------

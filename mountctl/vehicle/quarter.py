@@ -13,8 +13,8 @@ import control as ct
 
 from .._validate import nonnegative, positive
 from ..bodies import point_mass, spring_damper, tyre_spring
+from ..engine.on_mount import engine_mass, engine_on_mount
 from ..mount.blocks import mount_block
-from ..mount.engine import engine_mass, engine_on_mount
 from ..mount.rubber import DEFAULT_RUBBER
 from ._assembly import _open_mounts, add_mount_signals, mount_list
 

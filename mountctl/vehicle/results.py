@@ -15,9 +15,9 @@ import numpy as np
 from scipy.signal import welch
 
 from .._validate import nonnegative, positive
-from ..comfort import rms, weighted_rms
 from ..mount.params import HydraulicMount
 from ..mount.results import span, write_csv
+from .comfort import rms, weighted_rms
 
 __all__ = ["INTEGRATORS", "SimulationOptions", "VehicleResponseData", "signal_unit"]
 

@@ -149,7 +149,7 @@ def run(ctx):
 
     Parameters
     ----------
-    ctx : mountctl._context.Context
+    ctx : mountctl.studies.context.Context
         Output folder, quick flag and sinks.
     """
     ctx.log("beyond_paper: cavitation, unsteady track flow, engine torques ...")

@@ -18,15 +18,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..._context import figure_markdown
+from ...engine.on_mount import engine_response
 from ...mount.cavitation import chamber_pressure, solve_chamber
 from ...mount.channels import mount_plant
-from ...mount.engine import engine_response
 from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
 from ...mount.results import EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected
+from ..context import figure_markdown
 
 __all__ = ["AMPLITUDES", "FIGURES", "CavitationStudyResult", "compute", "plot", "report",
            "summary"]  # fmt: skip

@@ -28,7 +28,6 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..._context import figure_markdown
 from ...powertrain import (
     FiringTorque,
     OrderResponseResult,
@@ -47,6 +46,7 @@ from ...vehicle import (
     simulate_nonlinear,
 )
 from ...warnings import cavitation_expected
+from ..context import figure_markdown
 from ..vehicle.road import ENGINE_RPM, TRANSIENT, _roads, powertrains
 
 __all__ = [

@@ -20,8 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..._context import figure_markdown
-from ...mount.engine import engine_response
+from ...engine.on_mount import engine_response
 from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
 from ...mount.results import EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness
@@ -34,6 +33,7 @@ from ...mount.track_flow import (
 )
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected
+from ..context import figure_markdown
 from ..nonlinear_mount.parts import AMPLITUDES, crossings
 
 __all__ = ["FIGURES", "MODELS", "TrackFlowStudyResult", "compute", "plot", "report", "summary"]

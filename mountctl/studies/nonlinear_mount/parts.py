@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...mount.engine import engine_response
+from ...engine.on_mount import engine_response
 from ...mount.params import HydraulicMount
 from ...mount.results import DynamicStiffnessResult, EngineResponseResult
 from ...mount.stiffness import dynamic_stiffness

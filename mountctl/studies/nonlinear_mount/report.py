@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..._context import figure_markdown
+from ..context import figure_markdown
 from .parts import AMPLITUDES, DECOUPLER_AMPLITUDES
 from .plots import FIGURES
 

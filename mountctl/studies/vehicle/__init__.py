@@ -83,7 +83,7 @@ def run(ctx):
 
     Parameters
     ----------
-    ctx : mountctl._context.Context
+    ctx : mountctl.studies.context.Context
         Output folder, quick flag and sinks.
     """
     result = compute(**settings(ctx.quick), log=ctx.log)

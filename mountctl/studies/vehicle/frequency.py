@@ -8,9 +8,15 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ... import comfort, road
+from ... import road
 from ...mount.plots import transmissibility_plot
-from ...vehicle import default_full_vehicle, full_vehicle, road_psd_response, vehicle_transfers
+from ...vehicle import (
+    comfort,
+    default_full_vehicle,
+    full_vehicle,
+    road_psd_response,
+    vehicle_transfers,
+)
 from .road import powertrains
 
 __all__ = [

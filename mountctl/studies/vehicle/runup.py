@@ -15,7 +15,7 @@ from functools import partial
 
 import numpy as np
 
-from ...mount.engine import engine_response
+from ...engine.on_mount import engine_response
 from ...mount.params import Engine, HydraulicMount
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...vehicle import (

@@ -7,9 +7,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..._context import figure_markdown
 from ...presets import yim2002_mount
 from ...warnings import cavitation_expected
+from ..context import figure_markdown
 from .frequency import (
     ClassCResult,
     TransfersResult,

@@ -46,7 +46,7 @@ from functools import lru_cache
 import control as ct
 import numpy as np
 
-from ._validate import finite_output, finite_values, frequency_grid
+from .._validate import finite_output, finite_values, frequency_grid
 
 __all__ = [
     "WEIGHTINGS",

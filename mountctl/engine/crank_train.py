@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import harmonics_count, speed_grid
-from .params import Engine
+from ..mount.params import Engine
 
 __all__ = ["FORCE_MODELS", "CrankSeries", "crank_train_series", "shaking_force_harmonics"]
 

@@ -7,7 +7,7 @@ import pathlib
 
 import numpy as np
 
-from .._atomic import write_csv
+from ._atomic import write_csv
 
 __all__ = ["write_csv"]
 

@@ -7,16 +7,16 @@ In log-parameters theta = ln p of the fields named ``design``:
     \\min_\\theta \\|\\theta - \\theta_0\\|^2 \\quad \\text{s.t.} \\quad
     g_{lo} \\le g(\\theta) \\le g_{hi}, \\quad \\ln p_{lo} \\le \\theta \\le \\ln p_{hi}
 
-with g the stacked constraint values of the targets (:mod:`~mountctl.identify.targets`),
+with g the stacked constraint values of the targets (:mod:`~mountctl.design.targets`),
 solved by IPOPT through CasADi (``casadi.nlpsol("ipopt")``). The objective is an exact CasADi
 expression; the constraints enter as a ``casadi.Callback`` whose Jacobian callback returns
 the exact gradients through the harmonic balance (``jacobian="exact"``, taken by the default
 ``"auto"`` where they cover the mount's model:
-:mod:`~mountctl.identify.target_gradients`, the implicit function theorem on the balance,
+:mod:`~mountctl.design.target_gradients`, the implicit function theorem on the balance,
 with the exact frequency derivative for a loss peak), or central differences in ln p (step
 :data:`~mountctl.identify.model.FD_STEP`, ``jacobian="fd"``, kept for comparison; a
-:class:`~mountctl.identify.targets.TransmittedForceBelow` differentiates the engine on the
-mount, :mod:`~mountctl.identify.engine_gradients`). The
+:class:`~mountctl.design.targets.TransmittedForceBelow` differentiates the engine on the
+mount, :mod:`~mountctl.design.engine_gradients`). The
 Hessian of the Lagrangian is IPOPT's limited-memory (L-BFGS) approximation.
 
 Whatever IPOPT reports, every target is then checked by an independent evaluation (a dense
@@ -33,12 +33,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import iteration_limit
+from ..identify.fit import _bounds
+from ..identify.model import FD_STEP, check_free, mount_at
+from ..identify.residuals import resolve_jacobian
 from ..mount.params import HydraulicMount
 from ..nonlinear.harmonic_balance import HBOptions
-from .fit import _bounds
-from .model import FD_STEP, check_free, mount_at
 from .peaks import wide_peak
-from .residuals import resolve_jacobian
 from .target_gradients import exact_constraints
 from .targets import LossPeakAt, _angles
 
@@ -313,7 +313,7 @@ def tune_mount(
     bounds : dict, optional
         name -> (low, high), SI units; by default a factor 20 either side of the start.
     targets : sequence
-        :class:`~mountctl.identify.targets.LossPeakAt`, ``MinPeakLossAngle``,
+        :class:`~mountctl.design.targets.LossPeakAt`, ``MinPeakLossAngle``,
         ``StiffnessBelow``, ``TransmittedForceBelow``.
     harmonics : int
         Harmonics balanced in every evaluation.
@@ -330,7 +330,7 @@ def tune_mount(
         slope at a fixed frequency is not monotone in the design while a sharp peak sweeps
         past it). ``None``: one stage.
     jacobian : {"auto", "exact", "fd"}
-        The constraints' exact gradients (:mod:`~mountctl.identify.target_gradients`, for
+        The constraints' exact gradients (:mod:`~mountctl.design.target_gradients`, for
         every target), or central differences for all; ``"auto"`` (the default) takes the
         exact ones where they cover the mount's model and the design fields
         (:func:`~mountctl.identify.residuals.resolve_jacobian`), differences otherwise.

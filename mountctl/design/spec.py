@@ -30,7 +30,7 @@ from pathlib import Path
 
 from ..io.toml import load_toml
 from ..mount.params import Engine, HydraulicMount
-from .designs import grid, latin_hypercube, loss_peak, monte_carlo
+from ..sweeps.designs import grid, latin_hypercube, loss_peak, monte_carlo
 from .targets import LossPeakAt, MinPeakLossAngle, StiffnessBelow, TransmittedForceBelow
 
 __all__ = ["DesignSpec", "load_spec", "target_from_dict"]
@@ -100,7 +100,7 @@ class DesignSpec:
 
         Returns
         -------
-        functools.partial of :func:`~mountctl.identify.designs.loss_peak`
+        functools.partial of :func:`~mountctl.sweeps.designs.loss_peak`
         """
         s = self.sweep
         return functools.partial(

@@ -32,8 +32,8 @@ import shutil
 import time
 from pathlib import Path
 
-from ._atomic import os_error
-from ._atomic import write_atomic as replace_atomic
+from .._atomic import os_error
+from .._atomic import write_atomic as replace_atomic
 
 __all__: list[str] = []
 

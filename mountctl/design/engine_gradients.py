@@ -1,10 +1,10 @@
 """Exact derivatives of the force the engine transmits through its mount (eq. 9).
 
 The engine (mass m) sits on the mount, the base fixed, and the shaking force F_e drives it at
-the harmonics of the excitation frequency 2 omega_crank (:func:`~mountctl.mount.engine.
+the harmonics of the excitation frequency 2 omega_crank (:func:`~mountctl.engine.on_mount.
 engine_response`). Its gains follow from the displacement-driven two-port of the mount
 (:mod:`~mountctl.identify.gains`, the rubber hysteretic K (1 + i eta) at each harmonic: the
-viscous rubber :func:`~mountctl.mount.engine.engine_plant` matches there): with the channel
+viscous rubber :func:`~mountctl.engine.on_mount.engine_plant` matches there): with the channel
 outputs Y = G_yx X + G_yu U and the base force F_base = G_fx X + G_fu U, the engine's
 
 .. math::
@@ -33,15 +33,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import harmonics_count, speed_grid
+from ..engine.on_mount import engine_mass, engine_plant, shaking_force_harmonics
+from ..identify.gains import PARAMS, mount_gains, param_vector
+from ..identify.gradients import _RESID, _TWO_PI, _check_names, _scales, _theta
 from ..mount.channels import nonlinear_channels
-from ..mount.engine import engine_mass, engine_plant, shaking_force_harmonics
 from ..mount.params import Engine
 from ..mount.stiffness import min_pressure
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.sensitivity import Balance
 from ..warnings import warn_cavitation
-from .gains import PARAMS, mount_gains, param_vector
-from .gradients import _RESID, _TWO_PI, _check_names, _scales, _theta
 
 __all__ = ["ForceSensitivity", "engine_gains", "transmitted_force_sensitivity"]
 
@@ -92,7 +92,7 @@ def _close(ax, au, gfu, d, ax_p, au_p, gfu_p, d_p):
 
 
 def engine_gains(mount, engine, omega):
-    """Gains of the engine on the mount (:func:`~mountctl.mount.engine.engine_plant`) and
+    """Gains of the engine on the mount (:func:`~mountctl.engine.on_mount.engine_plant`) and
     their exact derivatives in the mount's numbers, from the closed-form two-port.
 
     Parameters
@@ -158,7 +158,7 @@ def transmitted_force_sensitivity(
     *,
     force: str = "paper",
 ) -> ForceSensitivity:
-    """F_1 of :func:`~mountctl.mount.engine.engine_response` and its exact d / d ln p.
+    """F_1 of :func:`~mountctl.engine.on_mount.engine_response` and its exact d / d ln p.
 
     Parameters
     ----------
@@ -175,7 +175,7 @@ def transmitted_force_sensitivity(
     options : HBOptions, optional
         Harmonic-balance options.
     force : {"paper", "exact"}
-        The shaking-force model (:func:`~mountctl.mount.engine.shaking_force_harmonics`).
+        The shaking-force model (:func:`~mountctl.engine.on_mount.shaking_force_harmonics`).
 
     Returns
     -------
@@ -184,7 +184,7 @@ def transmitted_force_sensitivity(
     Examples
     --------
     >>> import numpy as np
-    >>> from mountctl.mount.engine import engine_response
+    >>> from mountctl.engine.on_mount import engine_response
     >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
     >>> m, e = yim2002_mount(), yim2002_engine()
     >>> s = transmitted_force_sensitivity(m, e, [1500.0], ["k_rubber"])

@@ -1,11 +1,11 @@
-"""Design targets for :func:`~mountctl.identify.tune.tune_mount`.
+"""Design targets for :func:`~mountctl.design.tune.tune_mount`.
 
 Each target turns a mount into smooth constraint values with their bounds
 (:meth:`constraints`), computed from the public
 :func:`~mountctl.mount.stiffness.dynamic_stiffness` and
-:func:`~mountctl.mount.engine.engine_response`, and checks a mount independently
+:func:`~mountctl.engine.on_mount.engine_response`, and checks a mount independently
 (:meth:`check`: a dense evaluation, not the constraint formula). Targets read from a TOML
-``[[target]]`` table with :func:`~mountctl.identify.spec.target_from_dict`.
+``[[target]]`` table with :func:`~mountctl.design.spec.target_from_dict`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..mount.engine import engine_response
+from ..engine.on_mount import engine_response
 from ..mount.params import Engine
 from ..mount.stiffness import dynamic_stiffness
 from .peaks import check_band, grid_peak, search_peak
@@ -115,7 +115,7 @@ class LossPeakAt:
 
         The grid spans [freq / 2, 2 freq] (from 0.1 Hz at least); when the loss angle is
         largest at an end of it, the search is widened to [0.1 Hz, 8 freq]
-        (:func:`~mountctl.identify.peaks.search_peak`). With no peak there either, the value
+        (:func:`~mountctl.design.peaks.search_peak`). With no peak there either, the value
         is NaN, the text says "no loss peak in [a, b] Hz" and the target is violated.
 
         Parameters

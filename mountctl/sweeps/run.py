@@ -12,7 +12,7 @@ function raises becomes a row with the error message; a worker process that dies
 sweep with a ``RuntimeError``, the finished rows kept in the journal. Serial by default; a
 ``ProcessPoolExecutor``, or a dask.distributed ``Client``'s ``client.get_executor()``, run the
 same script on a laptop or a cluster (dask is imported only by whoever creates the client).
-The result is a pandas DataFrame (:func:`~mountctl.identify.table.sweep_frame`).
+The result is a pandas DataFrame (:func:`~mountctl.sweeps.table.sweep_frame`).
 """
 
 from __future__ import annotations

@@ -12,8 +12,8 @@ import math
 import numpy as np
 from scipy.stats import qmc
 
+from ..design.peaks import check_band, grid_peak
 from ..mount.stiffness import dynamic_stiffness
-from .peaks import check_band, grid_peak
 
 __all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
 

@@ -22,10 +22,10 @@ from pathlib import Path
 
 import matplotlib
 
-from . import _rundir
-from ._context import Context, StudyError, figure_markdown, save_figures
-from ._version import __version__
-from .studies import beyond_paper, linear_mount, nonlinear_mount, powertrain, rubber_fe, vehicle
+from .._version import __version__
+from . import beyond_paper, linear_mount, nonlinear_mount, powertrain, rubber_fe, vehicle
+from . import rundir as _rundir
+from .context import Context, StudyError, figure_markdown, save_figures
 
 __all__ = [
     "ANALYSES",
@@ -175,7 +175,7 @@ def run_all(
     """Run the registered analyses (or those named in ``only``) and write the outputs.
 
     The run is built in a sibling folder and replaces ``out`` atomically when it is complete
-    (:mod:`mountctl._rundir`): a kill at any moment leaves the previous run or the new one.
+    (:mod:`mountctl.studies.rundir`): a kill at any moment leaves the previous run or the new one.
     With ``only``, the other studies' figures, summary entries and report sections are carried
     over from the previous run. If a study raises, the studies finished before it are kept
     (the rest carried over) and :class:`StudyError` names it.

@@ -2,7 +2,7 @@
 
 :class:`Context` collects a study's headline numbers (strict JSON, checked at record time),
 figures and report sections; :func:`save_figures` writes figures without ever leaving a
-truncated file. :mod:`mountctl.registry` re-exports them.
+truncated file. :mod:`mountctl.studies.registry` re-exports them.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._atomic import write_atomic
+from .._atomic import write_atomic
 
 __all__ = ["Context", "StudyError", "figure_markdown", "save_figures"]
 

@@ -1,7 +1,7 @@
 """The engine on the mount (eq. 9) and its periodic response.
 
 The crank train's inertia loads (the exact crank-slider series and the paper's force) are in
-:mod:`mountctl.mount.crank_train`; the engine is a rigid mass on the mount, excited by them.
+:mod:`mountctl.engine.crank_train`; the engine is a rigid mass on the mount, excited by them.
 """
 
 from __future__ import annotations
@@ -14,17 +14,17 @@ import numpy as np
 
 from .._validate import harmonics_count, speed_grid
 from ..bodies import point_mass
+from ..mount.blocks import mount_block
+from ..mount.cavitation import solve_chamber
+from ..mount.channels import block_channels, nonlinear_channels
+from ..mount.params import Engine, HydraulicMount, RubberMount
+from ..mount.results import EngineResponseResult
+from ..mount.rubber import DEFAULT_RUBBER
+from ..mount.track_flow import track_elements
 from ..nonlinear.harmonic_balance import HBOptions
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation
-from .blocks import mount_block
-from .cavitation import solve_chamber
-from .channels import block_channels, nonlinear_channels
 from .crank_train import CrankSeries, crank_train_series, shaking_force_harmonics
-from .params import Engine, HydraulicMount, RubberMount
-from .results import EngineResponseResult
-from .rubber import DEFAULT_RUBBER
-from .track_flow import track_elements
 
 __all__ = [
     "CrankSeries",

@@ -4,23 +4,23 @@ Each function returns (values, jacobian (m, p), lower, upper) for one target at 
 :func:`~mountctl.identify.gradients.stiffness_sensitivity` (the implicit function theorem on the
 harmonic balance; the closed form at zero amplitude):
 
-* :class:`~mountctl.identify.targets.StiffnessBelow`: ln(|K*| / bound) <= 0, gradient
+* :class:`~mountctl.design.targets.StiffnessBelow`: ln(|K*| / bound) <= 0, gradient
   Re(dK*/K*).
-* :class:`~mountctl.identify.targets.LossPeakAt`: the relative slope of the loss angle
+* :class:`~mountctl.design.targets.LossPeakAt`: the relative slope of the loss angle
   delta = arg K*, s = (d delta / df) / |delta| = 0, exact in f (d delta/df = Im(K*_f / K*)) and
   differentiated exactly in ln p through the mixed second derivative,
   ds/dp = Im(K*_fp / K* - K*_f K*_p / K*^2) / |delta| - s Im(K*_p / K*) / delta; and the
   curvature as the second difference (delta(f + h) - 2 delta(f) + delta(f - h)) / (h^2 delta)
   <= 0 (h = 0.05 Hz) with its exact gradient (an inequality that only keeps the iterate off a
   minimum; it needs no third derivative this way).
-* :class:`~mountctl.identify.targets.MinPeakLossAngle`: the parabola-refined grid peak
-  (as :meth:`~mountctl.identify.targets.MinPeakLossAngle.constraints`) minus the bound, >= 0,
+* :class:`~mountctl.design.targets.MinPeakLossAngle`: the parabola-refined grid peak
+  (as :meth:`~mountctl.design.targets.MinPeakLossAngle.constraints`) minus the bound, >= 0,
   with the exact gradient of the three-point formula at the grid's maximum (of the end sample
   when the parabola's vertex lies beyond the three points).
 
-* :class:`~mountctl.identify.targets.TransmittedForceBelow`: ln(|F_1| / bound) <= 0 at each
+* :class:`~mountctl.design.targets.TransmittedForceBelow`: ln(|F_1| / bound) <= 0 at each
   speed, gradient Re(dF_1 / F_1), from
-  :func:`~mountctl.identify.engine_gradients.transmitted_force_sensitivity` (the engine on the
+  :func:`~mountctl.design.engine_gradients.transmitted_force_sensitivity` (the engine on the
   mount: the mount's closed-form two-port closed by the engine's mass, then the same implicit
   function theorem).
 
@@ -34,8 +34,8 @@ import math
 
 import numpy as np
 
+from ..identify.gradients import stiffness_sensitivity
 from .engine_gradients import transmitted_force_sensitivity
-from .gradients import stiffness_sensitivity
 from .peaks import parabola
 from .targets import (
     _FD_HZ,
@@ -125,7 +125,7 @@ def exact_constraints(target, mount, names, harmonics=1, options=None):
     Parameters
     ----------
     target : object
-        A target of :mod:`~mountctl.identify.targets`.
+        A target of :mod:`~mountctl.design.targets`.
     mount : HydraulicMount
         The mount evaluated.
     names : sequence of str
