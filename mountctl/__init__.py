@@ -8,11 +8,14 @@ Analysis of Hydraulic Engine Mount System*:
 2. the mount's laws and its python-control blocks (:mod:`mountctl.mount`);
 3. the exact linear response, then the amplitude-dependent one by harmonic balance on the
    generic Lur'e machinery (:mod:`mountctl.nonlinear`);
-4. the engine on the mount (eq. 9), the powertrain (:mod:`mountctl.powertrain`) and the
-   vehicle over a road (:mod:`mountctl.vehicle`, :mod:`mountctl.road`,
-   :mod:`mountctl.vehicle.comfort`);
-5. the main rubber by finite elements (:mod:`mountctl.fe`), and the paper's studies
-   (:mod:`mountctl.studies`, run by ``mountctl reproduce``).
+4. the engine and the engine on the mount (eq. 9, :mod:`mountctl.engine`), the powertrain
+   (:mod:`mountctl.powertrain`) and the vehicle over a road (:mod:`mountctl.vehicle`,
+   :mod:`mountctl.road`, ride comfort in :mod:`mountctl.vehicle.comfort`);
+5. the main rubber by finite elements (:mod:`mountctl.fe`);
+6. fitting a mount to test-rig data (:mod:`mountctl.identify`), tuning a design to targets
+   (:mod:`mountctl.design`) and sweeps over many designs (:mod:`mountctl.sweeps`);
+7. on top, the paper's studies (:mod:`mountctl.studies`, run by ``mountctl reproduce``) and
+   the command line (:mod:`mountctl.cli`), which no library module imports.
 
 ``import mountctl`` imports the subpackages and the names below with them (python-control,
 CasADi, scikit-fem and matplotlib included); ``mountctl --version`` answers without loading them.
@@ -36,21 +39,20 @@ CasADi, scikit-fem and matplotlib included); ``mountctl --version`` answers with
 True
 """
 
-from . import fe, identify, mount, nonlinear, powertrain, presets, road, vehicle
+from . import design, engine, fe, identify, mount, nonlinear, powertrain, presets, road, sweeps, vehicle
 from ._version import __version__
 from .errors import ConvergenceError
-from .identify import sweep
+from .sweeps import sweep
 from .io import load_toml, save_toml
+from .engine import Engine, engine_response
 from .mount import (
     Decoupler,
     DynamicStiffnessResult,
-    Engine,
     HydraulicMount,
     RubberMount,
     TransmissibilityResult,
     dynamic_stiffness,
     dynamic_stiffness_plot,
-    engine_response,
     engine_response_plot,
     equivalent_damping,
     hydraulic_mount,
@@ -64,7 +66,6 @@ from .mount import (
     transmissibility_plot,
     transmissibility_tf,
 )
-from .vehicle import comfort
 from .warnings import CavitationWarning
 
 __all__ = [
@@ -77,9 +78,10 @@ __all__ = [
     "RubberMount",
     "TransmissibilityResult",
     "__version__",
-    "comfort",
+    "design",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
+    "engine",
     "engine_response",
     "engine_response_plot",
     "equivalent_damping",
@@ -98,6 +100,7 @@ __all__ = [
     "save_toml",
     "stiffness_tf",
     "sweep",
+    "sweeps",
     "track_damping",
     "track_velocity_for_damping",
     "transmissibility",

@@ -8,9 +8,8 @@ vapour-pressure floor :mod:`~mountctl.mount.cavitation` and the track's Womersle
 (:mod:`~mountctl.mount.blocks`) and their nonlinear channels (:mod:`~mountctl.mount.channels`),
 the exact linear response (:mod:`~mountctl.mount.linear`) and the transfer functions K*(s) and
 T(s) (:mod:`~mountctl.mount.transfer`), the dynamic stiffness, linear or by
-harmonic balance (:mod:`~mountctl.mount.stiffness`), the engine on the mount
-(:mod:`~mountctl.engine.on_mount`, its excitation :mod:`~mountctl.engine.crank_train`), the results
-and their plots.
+harmonic balance (:mod:`~mountctl.mount.stiffness`), the results and their plots. The engine
+on the mount is the engine wing's (:mod:`mountctl.engine`).
 
 >>> from mountctl import mount
 >>> m = mount.presets.yim2002_mount()
@@ -19,13 +18,6 @@ and their plots.
 (True, 'churchill')
 """
 
-from ..engine import crank_train
-from ..engine.on_mount import (
-    engine_on_mount,
-    engine_plant,
-    engine_response,
-    shaking_force_harmonics,
-)
 from . import cavitation, friction, laws, presets, rubber, track_flow
 from .blocks import hydraulic_mount, mount_block, rubber_mount
 from .channels import block_channels, mount_plant, nonlinear_channels
@@ -37,7 +29,7 @@ from .laws import (
     track_velocity_for_damping,
 )
 from .linear import linear_dynamic_stiffness, linear_two_port_omega, transmissibility
-from .params import Decoupler, Engine, HydraulicMount, RubberMount
+from .params import Decoupler, HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
 from .results import DynamicStiffnessResult, EngineResponseResult, TransmissibilityResult
 from .rubber import DEFAULT_RUBBER
@@ -48,7 +40,6 @@ __all__ = [
     "DEFAULT_RUBBER",
     "Decoupler",
     "DynamicStiffnessResult",
-    "Engine",
     "EngineResponseResult",
     "HydraulicMount",
     "RubberMount",
@@ -56,12 +47,8 @@ __all__ = [
     "block_channels",
     "cage_force",
     "cavitation",
-    "crank_train",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
-    "engine_on_mount",
-    "engine_plant",
-    "engine_response",
     "engine_response_plot",
     "equivalent_damping",
     "friction",
@@ -77,7 +64,6 @@ __all__ = [
     "presets",
     "rubber",
     "rubber_mount",
-    "shaking_force_harmonics",
     "stiffness_tf",
     "track_damping",
     "track_flow",

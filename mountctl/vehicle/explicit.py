@@ -162,7 +162,7 @@ class _Excitation:
     """The excitation w(t) = (sampled inputs, engine force) at any times from the grid start.
 
     The sampled inputs share one not-a-knot cubic spline with a column per input (the same
-    spline as :func:`mountctl.vehicle.excitation._input_splines`, evaluated in one call).
+    spline as :func:`mountctl.vehicle.sampled_inputs._input_splines`, evaluated in one call).
     """
 
     def __init__(self, t, given, engine):

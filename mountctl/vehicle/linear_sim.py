@@ -15,7 +15,8 @@ import numpy as np
 
 from .._validate import finite_output, positive
 from ._assembly import open_channel_inputs
-from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
+from ..engine.drive import EngineDrive
+from .sampled_inputs import _input_splines, _sampled_inputs, _time_grid
 from .results import VehicleResponseData, _time_response
 
 __all__ = ["simulate_linear"]

@@ -38,7 +38,8 @@ from ..mount.params import HydraulicMount, RubberMount
 from ..nonlinear.lure import LurePartition, lure_partition
 from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
-from .excitation import EngineDrive, _input_splines, _sampled_inputs, _time_grid
+from ..engine.drive import EngineDrive
+from .sampled_inputs import _input_splines, _sampled_inputs, _time_grid
 from .explicit import integrate_explicit
 from .implicit import _excitation_blocks, implicit_states
 from .results import SimulationOptions, VehicleResponseData, _time_response, cavitating_outputs

@@ -19,7 +19,7 @@ import numpy as np
 from .._validate import positive
 from ..mount.params import Engine
 from ..mount.results import _Result, span
-from .excitation import EngineDrive, run_up_drive
+from ..engine.drive import EngineDrive, run_up_drive
 from .frequency import frequency_response
 from .linear_sim import simulate_linear
 from .nonlinear_sim import simulate_nonlinear

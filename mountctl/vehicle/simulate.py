@@ -2,7 +2,7 @@
 
 The stages, one module each:
 
-:mod:`~mountctl.vehicle.excitation`
+:mod:`~mountctl.vehicle.sampled_inputs`
     the excitation both solvers share: sampled inputs (road heights from
     :func:`mountctl.road.road_inputs`, any other named input) through their cubic spline,
     and the engine's shaking force :class:`EngineDrive` generated exactly from the crank
@@ -34,7 +34,7 @@ Examples
 (['f_engine', 'gravity'], 0.0)
 """
 
-from .excitation import EngineDrive, EngineTorque, run_up_drive
+from ..engine.drive import EngineDrive, EngineTorque, run_up_drive
 from .linear_sim import simulate_linear
 from .nonlinear_sim import nonlinear_iosys, simulate_nonlinear
 from .results import SimulationOptions, VehicleResponseData

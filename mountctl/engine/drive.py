@@ -1,21 +1,13 @@
-"""The excitation of the time simulations: the engine drive and the sampled inputs.
+"""The engine running on a crank-speed schedule: its shaking force and its torque in time.
 
 * the engine's second-order shaking force :class:`EngineDrive`, generated exactly from the
-  crank speed (constant, or a linear run-up), never sampled coarsely:
+  crank speed (constant, or a linear run-up :func:`run_up_drive`), never sampled coarsely:
   F = 4 M_p omega^2 R^2/L cos(2 theta), theta' = omega (paper eq. 9);
 * the engine's torque on the powertrain about its crank axis :class:`EngineTorque` (the crank
   train's second-order inertia torque and the firing torque's reaction), sampled on the
   time grid in the phase of an :class:`EngineDrive` and given to the simulators as the
   sampled input ``t_engine`` of :func:`mountctl.vehicle.full_vehicle` and
-  :func:`mountctl.vehicle.half_car`;
-* sampled inputs (road heights under the wheels from :func:`mountctl.road.road_inputs`, any
-  other named input) on a uniform time grid, interpolated between the time points by the
-  not-a-knot cubic spline through the samples (C2, so that the integrators need not restart
-  at every sample; CasADi's ``bspline`` interpolant and ``scipy.interpolate.CubicSpline`` are
-  the same spline).
-
-Inputs not given are zero, so the motion is about static equilibrium (the ``gravity`` input
-is 0).
+  :func:`mountctl.vehicle.half_car`.
 """
 
 from __future__ import annotations
@@ -25,11 +17,10 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from .._validate import nonnegative, positive
-from ..engine.torque import FiringTorque, inertia_torque_coefficient
 from ..mount.params import Engine
+from .torque import FiringTorque, inertia_torque_coefficient
 
 __all__ = ["EngineDrive", "EngineTorque", "run_up_drive"]
 
@@ -269,60 +260,3 @@ class EngineTorque:
                 stacklevel=2,
             )
         return {self.input: self.torque(drive, t - t[0])}
-
-
-# ----------------------------------------------------------------------------------------
-# Sampled inputs (private to the simulation modules)
-# ----------------------------------------------------------------------------------------
-
-
-def _time_grid(time) -> np.ndarray:
-    """The output times as a validated 1-D array: at least two points, uniform, increasing."""
-    t = np.asarray(time, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
-        raise ValueError("time must be a 1-D array of at least two finite points (s)")
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        raise ValueError("time must be strictly increasing")
-    if np.max(np.abs(dt - dt.mean())) > 1e-6 * dt.mean():
-        raise ValueError("time must be uniformly spaced")
-    return t
-
-
-def _sampled_inputs(system, t, road, inputs, engine) -> dict:
-    """The sampled inputs by name, validated against the time grid and the system's inputs.
-
-    Also checks the engine drive (its input exists, is not sampled too, and its speed stays
-    non-negative over the grid).
-    """
-    given = {}
-    for src in (road or {}), (inputs or {}):
-        for name, val in src.items():
-            if name in given:
-                raise ValueError(f"input {name!r} is given twice")
-            arr = np.asarray(val, dtype=float)
-            if arr.shape != t.shape:
-                raise ValueError(
-                    f"input {name!r} must have the shape of time {t.shape}, got {arr.shape}"
-                )
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"input {name!r} is not finite")
-            given[name] = arr
-    labels = system.input_labels
-    for name in given:
-        if name not in labels:
-            raise ValueError(f"system {system.name!r} has no input {name!r}; inputs: {labels}")
-    if engine is not None:
-        if not isinstance(engine, EngineDrive):
-            raise ValueError(f"engine must be an EngineDrive, got {engine!r}")
-        if engine.input not in labels:
-            raise ValueError(f"system {system.name!r} has no input {engine.input!r}")
-        if engine.input in given:
-            raise ValueError(f"input {engine.input!r} is given both sampled and as the engine")
-        engine.rpm_at(t - t[0])  # validates the speed range
-    return given
-
-
-def _input_splines(t, given) -> dict:
-    """The not-a-knot cubic spline through each sampled input, in time from ``t[0]``."""
-    return {name: CubicSpline(t - t[0], arr) for name, arr in given.items()}
