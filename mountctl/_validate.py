@@ -6,7 +6,6 @@ import math
 import numbers
 import warnings
 from collections.abc import Mapping
-from dataclasses import fields
 
 import numpy as np
 
@@ -36,6 +35,14 @@ def nonnegative(name: str, value) -> float:
     return v
 
 
+def finite(name: str, value) -> float:
+    """Return ``value`` as float; raise ``ValueError`` unless a finite real number."""
+    v = _number(name, value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return v
+
+
 def loss_factor(name: str, value) -> float:
     """Return a loss factor; raise ``ValueError`` unless it lies in [0, 1)."""
     v = nonnegative(name, value)
@@ -44,13 +51,8 @@ def loss_factor(name: str, value) -> float:
     return v
 
 
-def field_rules(checker, names: str) -> dict:
-    """``{field: checker}`` for the space-separated field ``names`` (see :func:`check_fields`)."""
-    return dict.fromkeys(names.split(), checker)
-
-
 def one_of(choices: tuple):
-    """A checker that accepts exactly one of the strings ``choices`` (for :func:`check_fields`)."""
+    """A checker ``f(name, value) -> value`` accepting exactly one of the strings ``choices``."""
 
     def check(name: str, value):
         if not isinstance(value, str) or value not in choices:
@@ -76,17 +78,6 @@ def check_derived(params, derived: dict) -> None:
                 f"{type(params).__name__}: {fields_used} give {name} = {value!r}, not a "
                 "finite positive number; check their units and magnitudes"
             )
-
-
-def check_fields(obj, rules: dict) -> None:
-    """Validate and normalize the fields of a frozen dataclass in place.
-
-    ``rules`` maps a field name to a checker ``f(name, value) -> value``.
-    """
-    for f in fields(obj):
-        rule = rules.get(f.name)
-        if rule is not None:
-            object.__setattr__(obj, f.name, rule(f.name, getattr(obj, f.name)))
 
 
 MAX_HARMONICS = 64

@@ -13,12 +13,12 @@ named boundaries of the :class:`skfem.MeshTri` (``mesh.boundaries``). All length
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass
 
 import numpy as np
 
-from .._units import BODY_LENGTH, unit_hints, warn_unit_hints
-from .._validate import check_fields, positive
+from .._fields import checked, field_spec
+from .._validate import positive
 from .mesh import (
     DEFAULT_GRADING,
     _check_convex,
@@ -28,16 +28,11 @@ from .mesh import (
     mapped_quad_mesh,
 )
 
-_LENGTHS = (
-    "core_radius",
-    "core_top_radius",
-    "core_bond_length",
-    "core_height",
-    "can_radius",
-    "can_bond_length",
-    "can_top_radius",
-)
-_LENGTH_RULES = dict.fromkeys(_LENGTHS, BODY_LENGTH)
+
+def _length(doc: str, default, check="positive"):
+    """A dimension of the body, m: above 1 m it is almost surely in mm."""
+    return field_spec("m", doc, check, plausible=(0.0, 1.0), paper_unit="mm", default=default)
+
 
 __all__ = ["DEFAULT_GRADING", "AnnularBush", "MainRubber", "ThickTube", "mapped_quad_mesh"]
 
@@ -46,14 +41,12 @@ class _Annulus:
     """Shared rules and mesh of the rectangular annular sections (bush, tube)."""
 
     def __post_init__(self):
-        check_fields(
-            self, {"inner_radius": positive, "outer_radius": positive, "length": positive}
-        )
-        if self.outer_radius <= self.inner_radius:
-            raise ValueError(
-                f"outer_radius ({self.outer_radius!r} m) must exceed inner_radius "
-                f"({self.inner_radius!r} m)"
-            )
+        with checked(self):
+            if self.outer_radius <= self.inner_radius:
+                raise ValueError(
+                    f"outer_radius ({self.outer_radius!r} m) must exceed inner_radius "
+                    f"({self.inner_radius!r} m)"
+                )
 
     @property
     def thickness(self) -> float:
@@ -102,9 +95,9 @@ class AnnularBush(_Annulus):
         Axial length L of the rubber, m.
     """
 
-    inner_radius: float
-    outer_radius: float
-    length: float
+    inner_radius: float = _length("Radius a of the inner (driven) cylinder.", MISSING)
+    outer_radius: float = _length("Radius b > a of the outer (fixed) cylinder.", MISSING)
+    length: float = _length("Axial length L of the rubber.", MISSING)
 
     cases = ("axial", "radial", "torsional")
 
@@ -125,9 +118,9 @@ class ThickTube(_Annulus):
         Axial length, m.
     """
 
-    inner_radius: float
-    outer_radius: float
-    length: float
+    inner_radius: float = _length("Inner radius a, loaded by the pressure.", MISSING)
+    outer_radius: float = _length("Outer radius b > a, free.", MISSING)
+    length: float = _length("Axial length, the ends sliding on smooth plates.", MISSING)
 
     cases = ("pressure",)
 
@@ -194,44 +187,31 @@ class MainRubber:
         1000 times too large).
     """
 
-    core_radius: float = 9.7e-3
-    core_top_radius: float = 28.8e-3
-    core_bond_length: float = 9.3e-3
-    core_height: float = 28.5e-3
-    can_radius: float = 23.6e-3
-    can_bond_length: float = 9.3e-3
-    can_top_radius: float = 42.7e-3
+    core_radius: float = _length("Core radius at the lower (wetted) end of its bond.", 9.7e-3)
+    core_top_radius: float = _length("Core radius at the upper end of its bond.", 28.8e-3)
+    core_bond_length: float = _length("Axial length of the core bond.", 9.3e-3)
+    core_height: float = _length(
+        "Height of the core's lower bond end above the can's.", 28.5e-3, "finite"
+    )
+    can_radius: float = _length("Can (ring) radius at the lower end of its bond.", 23.6e-3)
+    can_bond_length: float = _length("Axial length of the can bond.", 9.3e-3)
+    can_top_radius: float = _length("Can radius at the upper end of its bond.", 42.7e-3)
 
     cases = ("vertical", "bulge", "horizontal")
 
     def __post_init__(self):
-        hints = unit_hints(
-            {f: getattr(self, f) for f in _LENGTHS}, _LENGTH_RULES, "MainRubber", "lengths in m"
-        )
-        try:
-            self._check()
-        except ValueError as exc:  # a shape in mm: say so with the error
-            raise ValueError("".join([str(exc), *(f"\n  {h}" for h in hints)])) from None
-        warn_unit_hints(hints, stacklevel=3)  # valid, but a radius or height over 1 m
-
-    def _check(self):
-        check_fields(self, dict.fromkeys(set(_LENGTHS) - {"core_height"}, positive))
-        h = self.core_height
-        try:
-            h = float(h)
-        except (TypeError, ValueError):
-            raise ValueError(f"core_height must be a number, got {self.core_height!r}") from None
-        if not math.isfinite(h):
-            raise ValueError(f"core_height must be finite, got {self.core_height!r}")
-        object.__setattr__(self, "core_height", h)
-        for inner, outer in (("core_radius", "can_radius"), ("core_top_radius", "can_top_radius")):
-            a, b = getattr(self, inner), getattr(self, outer)
-            if a >= b:
-                raise ValueError(
-                    f"{inner} = {a!r} m must be less than {outer} = {b!r} m: the core must lie "
-                    "inside the can, with the rubber between them"
-                )
-        _check_convex(self.corners)
+        with checked(self):
+            for inner, outer in (
+                ("core_radius", "can_radius"),
+                ("core_top_radius", "can_top_radius"),
+            ):
+                a, b = getattr(self, inner), getattr(self, outer)
+                if a >= b:
+                    raise ValueError(
+                        f"{inner} = {a!r} m must be less than {outer} = {b!r} m: the core "
+                        "must lie inside the can, with the rubber between them"
+                    )
+            _check_convex(self.corners)
 
     @classmethod
     def conical_ring(

@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .._validate import check_fields, loss_factor, nonnegative, positive
+from .._fields import checked, field_spec
+from .._validate import nonnegative
 
 __all__ = ["RubberMaterial", "yim2002_rubber_material"]
 
@@ -48,21 +49,18 @@ class RubberMaterial:
     (9.667, (1000000+100000j))
     """
 
-    shear_modulus: float
-    poisson_ratio: float
-    density: float
-    loss_factor: float
+    shear_modulus: float = field_spec("Pa", "Storage shear modulus G (Table 1: 9.8e5 N/m^2).")
+    poisson_ratio: float = field_spec(
+        "1", "Poisson's ratio nu; 0.5 is incompressible (Table 1).", _poisson, domain="[0, 0.5]"
+    )
+    density: float = field_spec(
+        "kg/m^3", "Mass density rho (Table 1: 920 kg/m^3).", "nonnegative", plausible=(1.0, 2e4)
+    )
+    loss_factor: float = field_spec("1", "Loss factor eta (Table 1: 0.08).", "loss_factor")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "shear_modulus": positive,
-                "poisson_ratio": _poisson,
-                "density": nonnegative,
-                "loss_factor": loss_factor,
-            },
-        )
+        with checked(self):
+            pass
 
     @property
     def incompressible(self) -> bool:

@@ -1,16 +1,18 @@
 """Parameter sets as TOML files (SI units): read with :func:`load_toml`, written with
-:func:`save_toml`. Values far outside the plausible SI range of their quantity (an area in mm^2,
-a stiffness in N/mm) are read but draw a :class:`UserWarning` naming the field and the likely
-unit."""
+:func:`save_toml`, each value with its unit and meaning as a comment, both from the set's field
+specs (:mod:`mountctl._fields`). Values far outside the plausible SI range of their field (an
+area in mm^2, a stiffness in N/mm) are read but draw a :class:`UserWarning` naming the file,
+the field and the likely unit: the parameter set's own hint, named after the file."""
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import tomllib
 from pathlib import Path
 
-from .._units import AREA, LENGTH, STIFFNESS, unit_hints, warn_unit_hints
+from .._fields import hints_named, specs
 from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
 __all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
@@ -26,21 +28,13 @@ _KINDS = {
 }
 
 
-_PLAUSIBLE = {
-    "chamber_area": AREA,
-    "track_area": AREA,
-    "area": AREA,
-    "track_length": LENGTH,
-    "track_diameter": LENGTH,
-    "crank_radius": LENGTH,
-    "rod_length": LENGTH,
-    "k_rubber": STIFFNESS,
-    "k_bulge": STIFFNESS,
-    "k_horizontal": STIFFNESS,
-}
+_NESTED = {(HydraulicMount, "decoupler"): Decoupler}
+"""Fields that hold a parameter set of their own: a sub-table in the file."""
+
+_NOTE = "the file is in SI units"
 
 
-def _build(cls, table, where: str):
+def _build(cls, table, where: str, *, warn: bool = True):
     if not isinstance(table, dict):
         what = "an array of tables" if isinstance(table, list) else f"{type(table).__name__}"
         raise ValueError(f"{where}: must be a table of {cls.__name__} fields, got {what}")
@@ -57,16 +51,15 @@ def _build(cls, table, where: str):
     if missing:
         raise ValueError(f"{where}: missing key {missing[0]!r} for {cls.__name__}")
     values = dict(table)
-    if cls is HydraulicMount and "decoupler" in values:
-        values["decoupler"] = _build(Decoupler, values["decoupler"], f"{where}.decoupler")
-    hints = unit_hints(table, _PLAUSIBLE, where, "the file is in SI units")
-    try:
-        built = cls(**values)
-    except ValueError as exc:
-        more = "".join(f"\n  {h}" for h in hints)
-        raise ValueError(f"{where}: {exc}{more}") from None
-    warn_unit_hints(hints, stacklevel=3)  # a valid set with implausible values: warn
-    return built
+    for name in values:
+        inner = _NESTED.get((cls, name))
+        if inner is not None:
+            values[name] = _build(inner, values[name], f"{where}.{name}", warn=warn)
+    with hints_named(where, _NOTE, warn=warn):  # the set's unit hints name the file
+        try:
+            return cls(**values)
+        except ValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
 
 
 def load_toml(path, kind: str | None = None):
@@ -92,8 +85,9 @@ def load_toml(path, kind: str | None = None):
     Warns
     -----
     UserWarning
-        For an area outside 1e-7-0.1 m^2, a length outside 1e-3-1 m or a stiffness outside
-        1e3-1e8 N/m, naming the field, its value and the likely unit (mm^2, mm, N/mm).
+        For a value outside the plausible range of its field spec (an area outside
+        1e-7-0.1 m^2, a length outside 1e-3-1 m, a stiffness outside 1e3-1e8 N/m, ...),
+        naming the file, the field, its value and the likely unit (mm^2, mm, N/mm, ...).
 
     Raises
     ------
@@ -159,21 +153,24 @@ def _toml_value(value, where: str) -> str:
             raise ValueError(f"{where}: {value!r} cannot be written to a parameter file")
         return repr(value)
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return json.dumps(value)  # a JSON string is a TOML basic string
+    if isinstance(value, tuple | list):
+        return "[" + ", ".join(_toml_value(v, where) for v in value) + "]"
     raise ValueError(f"{where}: cannot write a {type(value).__name__} to TOML")
 
 
 def _lines(obj, header: str) -> list[str]:
     lines = [f"[{header}]"]
     nested = []
-    for f in dataclasses.fields(obj):
-        value = getattr(obj, f.name)
+    for name, spec in specs(obj).items():
+        value = getattr(obj, name)
         if value is None:
             continue
-        if dataclasses.is_dataclass(value):
-            nested.append((f.name, value))
+        if (type(obj), name) in _NESTED:
+            nested.append((name, value))
             continue
-        lines.append(f"{f.name} = {_toml_value(value, f'{header}.{f.name}')}")
+        unit = "" if spec.unit in ("1", "-") else f"{spec.unit}: "
+        lines.append(f"{name} = {_toml_value(value, f'{header}.{name}')}  # {unit}{spec.doc}")
     for name, value in nested:
         lines += ["", *_lines(value, f"{header}.{name}")]
     return lines
@@ -199,7 +196,8 @@ def save_toml(obj, path, *, comment: str | None = None) -> Path:
     Raises
     ------
     ValueError
-        For an object that is not a parameter set or a value TOML cannot hold.
+        For an object that is not a parameter set, a value TOML cannot hold, or a set that
+        :func:`load_toml` would refuse or read back different (nothing is written then).
 
     Examples
     --------
@@ -218,5 +216,12 @@ def save_toml(obj, path, *, comment: str | None = None) -> Path:
     head.append("# SI units: m, m^2, N/m, kg, Pa, s")
     text = "\n".join([*head, *_lines(obj, kind)]) + "\n"
     path = Path(path)
+    where = f"{path} [{kind}]"
+    try:  # read back as load_toml would: what it refuses is not written
+        back = _build(_KINDS[kind], tomllib.loads(text)[kind], where, warn=False)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{where}: cannot be written as TOML: {exc}") from None
+    if back != obj:
+        raise ValueError(f"{where}: {obj!r} would read back as {back!r}; not written")
     path.write_text(text, encoding="utf-8")
     return path

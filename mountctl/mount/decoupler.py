@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import check_fields, field_rules, nonnegative, positive
+from .._fields import checked, field_spec
 from ..nonlinear.static_law import StaticLaw
 
 __all__ = ["Decoupler", "cage_force", "cage_law", "cage_small_signal_stiffness"]
@@ -48,21 +48,39 @@ class Decoupler:
         Width of the smooth switch at the gap, m (a fraction of ``gap``).
     """
 
-    area: float
-    gap: float
-    mass: float
-    stiffness: float
-    damping: float
-    cage_stiffness: float
-    smoothing: float
+    area: float = field_spec(
+        "m^2", "Plate area A_d (700 mm^2 assumed).", plausible=(1e-7, 0.1), paper_unit="mm^2"
+    )
+    gap: float = field_spec(
+        "m", "Free travel to either side (0.5 mm).", plausible=(0.0, 0.05), paper_unit="mm"
+    )
+    mass: float = field_spec("kg", "Plate mass plus entrained fluid (10 g).")
+    stiffness: float = field_spec(
+        "N/m",
+        "Centering (membrane) stiffness inside the gap (3 N/mm).",
+        plausible=(1.0, 1e9),
+        paper_unit="N/mm",
+    )
+    damping: float = field_spec("N s/m", "Linear loss of the plate's flow path.", "nonnegative")
+    cage_stiffness: float = field_spec(
+        "N/m",
+        "Contact stiffness of the cage once the gap is closed (500 N/mm).",
+        plausible=(1e3, 1e10),
+        paper_unit="N/mm",
+    )
+    smoothing: float = field_spec(
+        "m",
+        "Width of the smooth switch at the gap, a fraction of it (0.02 mm).",
+        plausible=(0.0, 0.05),
+        paper_unit="mm",
+    )
 
     def __post_init__(self):
-        rules = field_rules(positive, "area gap mass stiffness cage_stiffness smoothing")
-        check_fields(self, {**rules, "damping": nonnegative})
-        if self.smoothing >= self.gap:
-            raise ValueError(
-                f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
-            )
+        with checked(self):
+            if self.smoothing >= self.gap:
+                raise ValueError(
+                    f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
+                )
 
 
 def _smooth_plus(x, width):

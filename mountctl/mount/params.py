@@ -1,30 +1,22 @@
-"""Parameter sets of the mounts and the engine: frozen, validated dataclasses in SI units.
+"""Parameter sets of the mounts: frozen, validated dataclasses in SI units.
 
 The field names follow Table 3 of Yim, Choi, Lee, *A Computer Simulation Method for Dynamic
 Analysis of Hydraulic Engine Mount System*. The paper gives mm, mm^2 and N/mm; every field here is
-in m, m^2, N/m, kg, Pa and s. Published sets live in :mod:`mountctl.presets`; variants come from
-:func:`dataclasses.replace`, which validates again.
+in m, m^2, N/m, kg, Pa and s; each field's unit, valid values and plausible range are its
+field spec (:mod:`mountctl._fields`). The engine's set, :class:`Engine`, lives in
+:mod:`mountctl.mount.engine_params`. Published sets live in :mod:`mountctl.presets`; variants
+come from :func:`dataclasses.replace`, which validates again.
 """
 
 from __future__ import annotations
 
 import math
-import numbers
-from dataclasses import KW_ONLY, dataclass
+from dataclasses import dataclass, field
 
-import numpy as np
-
-from .._validate import (
-    check_derived,
-    check_fields,
-    field_rules,
-    loss_factor,
-    nonnegative,
-    one_of,
-    positive,
-    speed_grid,
-)
+from .._fields import checked, field_spec, spec
+from .._validate import check_derived
 from .decoupler import Decoupler
+from .engine_params import Engine
 from .friction import check_friction, friction_factor, friction_loss, reynolds_number
 
 __all__ = [
@@ -38,6 +30,28 @@ __all__ = [
 
 CAVITATION_MODELS = ("flag", "model")
 TRACK_FLOW_MODELS = ("quasi_steady", "unsteady")
+
+
+def _stiffness(doc: str):
+    return field_spec("N/m", doc, plausible=(1e3, 1e8), paper_unit="N/mm")
+
+
+def _loss(doc: str):
+    return field_spec("1", doc, "loss_factor")
+
+
+def _area(doc: str):
+    return field_spec("m^2", doc, plausible=(1e-7, 0.1), paper_unit="mm^2")
+
+
+def _length(doc: str):
+    return field_spec("m", doc, plausible=(1e-3, 1.0), paper_unit="mm")
+
+
+def _decoupler(name: str, value):
+    if not isinstance(value, Decoupler):
+        raise ValueError(f"{name} must be a Decoupler or None, got {value!r}")
+    return value
 
 
 _DERIVED = {
@@ -62,16 +76,14 @@ class RubberMount:
         Horizontal loss factor eta_h, in [0, 1).
     """
 
-    k_rubber: float
-    eta_rubber: float
-    k_horizontal: float
-    eta_horizontal: float
+    k_rubber: float = _stiffness("Vertical (axial) stiffness K_m (Table 2: 393 N/mm).")
+    eta_rubber: float = _loss("Vertical loss factor eta_m (Table 2: 0.077).")
+    k_horizontal: float = _stiffness("Horizontal (transverse) stiffness K_h (116 N/mm).")
+    eta_horizontal: float = _loss("Horizontal loss factor eta_h (Table 2: 0.050).")
 
     def __post_init__(self):
-        rules = field_rules(positive, "k_rubber k_horizontal") | field_rules(
-            loss_factor, "eta_rubber"
-        )
-        check_fields(self, rules | field_rules(loss_factor, "eta_horizontal"))
+        with checked(self):
+            pass
 
     @property
     def static_stiffness(self) -> float:
@@ -145,42 +157,74 @@ class HydraulicMount:
     (393000.0, 22.57, 11.11)
     """
 
-    k_rubber: float
-    eta_rubber: float
-    k_bulge: float
-    eta_bulge: float
-    k_horizontal: float
-    eta_horizontal: float
-    chamber_area: float
-    track_area: float
-    track_length: float
-    track_diameter: float
-    minor_loss: float
-    density: float
-    viscosity: float
-    friction: str | float = "churchill"
-    decoupler: Decoupler | None = None
-    vapour_pressure: float = 2.3e3
-    static_pressure: float = 101.325e3
-    cavitation: str = "flag"
-    cavitation_smoothing: float = 1e3
-    track_flow: str = "quasi_steady"
+    k_rubber: float = _stiffness("Main-rubber vertical stiffness K_m (Table 3: 393 N/mm).")
+    eta_rubber: float = _loss("Main-rubber vertical loss factor (Table 2: 0.077).")
+    k_bulge: float = _stiffness("Bulge stiffness K_b (Table 3: 110 N/mm).")
+    eta_bulge: float = _loss("Bulge loss factor (Table 2: 0.077).")
+    k_horizontal: float = _stiffness("Main-rubber horizontal stiffness K_h (116 N/mm).")
+    eta_horizontal: float = _loss("Horizontal loss factor (Table 2: 0.050).")
+    chamber_area: float = _area("Equivalent piston area of the upper chamber A_c (1250 mm^2).")
+    track_area: float = _area("Inertia-track cross section A_t (Table 3: 9 mm^2).")
+    track_length: float = _length("Inertia-track length L_t (Table 3: 125 mm).")
+    track_diameter: float = _length("Hydraulic diameter of the track D_h (Table 3: 3 mm).")
+    minor_loss: float = field_spec(
+        "1", "Minor-loss coefficient K of the track entry and exit (1.5).", "nonnegative"
+    )
+    density: float = field_spec(
+        "kg/m^3", "Fluid density rho (Table 3: 1040 kg/m^3).", plausible=(100.0, 2e4)
+    )
+    viscosity: float = field_spec("m^2/s", "Kinematic viscosity nu (Table 3: 1.8e-6 m^2/s).")
+    friction: str | float = field_spec(
+        "1",
+        "Darcy friction-factor model of the track: a name or a constant factor.",
+        check_friction,
+        domain="a model of mountctl.mount.friction or a constant >= 0",
+        default="churchill",
+    )
+    decoupler: Decoupler | None = field(
+        default=None,
+        metadata=spec(
+            "-",
+            "Decoupler plate in parallel with the track; None: the paper's mount.",
+            _decoupler,
+            domain="a Decoupler",
+            optional=True,
+        ),
+    )
+    vapour_pressure: float = field_spec(
+        "Pa",
+        "Absolute vapour pressure of the fluid (water-glycol: 2.3 kPa at 20 C).",
+        "nonnegative",
+        default=2.3e3,
+    )
+    static_pressure: float = field_spec(
+        "Pa",
+        "Absolute static pressure in the chambers (atmospheric).",
+        plausible=(1e4, 1e7),
+        paper_unit=("kPa", "bar"),
+        default=101.325e3,
+    )
+    cavitation: str = field_spec(
+        "-",
+        "Upper chamber below the vapour pressure: flagged (the paper) or modelled.",
+        CAVITATION_MODELS,
+        default="flag",
+    )
+    cavitation_smoothing: float = field_spec(
+        "Pa", "Width of the C1 smoothing of the vapour-pressure floor (1 kPa).", default=1e3
+    )
+    track_flow: str = field_spec(
+        "-",
+        "Track flow: a quasi-steady plug (the paper) or the unsteady laminar impedance.",
+        TRACK_FLOW_MODELS,
+        default="quasi_steady",
+    )
 
     def __post_init__(self):
-        check_fields(
-            self,
-            field_rules(positive, "k_rubber k_bulge k_horizontal chamber_area track_area")
-            | field_rules(
-                positive, "track_length track_diameter density viscosity static_pressure"
-            )
-            | field_rules(loss_factor, "eta_rubber eta_bulge eta_horizontal")
-            | field_rules(nonnegative, "minor_loss vapour_pressure")
-            | field_rules(positive, "cavitation_smoothing")
-            | {"friction": check_friction, "cavitation": one_of(CAVITATION_MODELS)}
-            | {"track_flow": one_of(TRACK_FLOW_MODELS)},
-        )
-        if self.decoupler is not None and not isinstance(self.decoupler, Decoupler):
-            raise ValueError(f"decoupler must be a Decoupler or None, got {self.decoupler!r}")
+        with checked(self):
+            self._check_together()
+
+    def _check_together(self):
         if self.decoupler is not None and self.decoupler.area >= self.chamber_area:
             raise ValueError(
                 f"decoupler.area ({self.decoupler.area!r} m^2) must be smaller than "
@@ -269,126 +313,3 @@ class HydraulicMount:
 
     def _friction_loss(self, u):
         return friction_loss(self.friction, u, self.track_diameter, self.viscosity)
-
-
-@dataclass(frozen=True)
-class Engine:
-    """An in-line four: its mass on the mount and its crank train (eq. 9, Tables 3 and 4).
-
-    Table 3's engine is lumped, ``Engine(mass, reciprocating_mass, crank_radius, rod_length)``:
-    all of M_p moves with the piston pin. Table 4 adds the rod (keywords ``rod_mass``,
-    ``rod_inertia``, ``rod_cg_big_end``), which the torque on the block needs; M_p then is
-    the piston plus the rod's small-end share, and :attr:`piston_mass` the difference. In a
-    :class:`~mountctl.powertrain.Powertrain` the ``mass`` is not used (``None`` there).
-
-    Parameters
-    ----------
-    mass : float or None
-        Engine mass on the mount M_en, kg (Table 3: 75 kg); ``None`` for a crank train only.
-    reciprocating_mass : float
-        Equivalent piston mass M_p per cylinder (the piston plus the rod's small-end share
-        ``rod_mass rod_cg_big_end / rod_length``), kg (Table 3: 1.67 kg).
-    crank_radius : float
-        Crank radius R, m (0.0445 m).
-    rod_length : float
-        Connecting-rod length L (centre to centre), m (0.155 m).
-    cylinders : int
-        Number of cylinders: the in-line four (the integer 4) of the paper's force formula
-        ``F = 4 M_p omega^2 R^2/L cos 2 omega t``.
-    rod_mass : float
-        Connecting-rod mass, kg (Table 4: 1.13 kg); 0 (default): the lumped engine.
-    rod_inertia : float
-        The rod's moment of inertia about its CG (axis parallel to the crankshaft), kg m^2
-        (Table 4: 0.00349 kg m^2; default 0).
-    rod_cg_big_end : float
-        Distance of the rod's CG from the crank-pin (big-end) centre, m, at most L (Table 4:
-        0.045 m; default 0).
-
-    Examples
-    --------
-    >>> table3 = Engine(75.0, 1.67, 0.0445, 0.155)
-    >>> round(float(table3.shaking_force_amplitude(3000.0)), 1)  # N, eq. (9)
-    8423.0
-    >>> table4 = Engine(None, 1.34 + 1.13 * 0.045 / 0.155, 0.0445, 0.155, rod_mass=1.13,
-    ...                 rod_inertia=0.00349, rod_cg_big_end=0.045)
-    >>> round(table4.reciprocating_mass, 3), round(table4.piston_mass, 12)
-    (1.668, 1.34)
-    """
-
-    mass: float | None = None
-    reciprocating_mass: float | None = None
-    crank_radius: float | None = None
-    rod_length: float | None = None
-    cylinders: int = 4
-    _: KW_ONLY
-    rod_mass: float = 0.0
-    rod_inertia: float = 0.0
-    rod_cg_big_end: float = 0.0
-
-    def __post_init__(self):
-        for f in ("reciprocating_mass", "crank_radius", "rod_length"):
-            if getattr(self, f) is None:
-                raise ValueError(f"{f} is required (SI units)")
-        rules = field_rules(positive, "reciprocating_mass crank_radius rod_length")
-        rules |= field_rules(nonnegative, "rod_mass rod_inertia rod_cg_big_end")
-        check_fields(self, rules | ({} if self.mass is None else {"mass": positive}))
-        r, length, c = self.crank_radius, self.rod_length, self.cylinders
-        if r >= length:
-            raise ValueError(
-                f"crank_radius ({r!r} m) must be smaller than rod_length ({length!r} m)"
-            )
-        if not isinstance(c, numbers.Integral) or isinstance(c, bool) or c != 4:
-            raise ValueError(
-                f"cylinders = {c!r}: only the in-line four (the integer 4) is modelled"
-            )
-        if self.rod_cg_big_end > length:
-            raise ValueError(f"rod_cg_big_end ({self.rod_cg_big_end!r} m) exceeds rod_length")
-        if self.piston_mass <= 0:
-            raise ValueError(
-                f"reciprocating_mass ({self.reciprocating_mass!r} kg) must exceed the rod's "
-                "small-end share rod_mass rod_cg_big_end / rod_length (the piston's mass)"
-            )
-
-    @property
-    def piston_mass(self) -> float:
-        """The piston's own mass, M_p less the rod's small-end share, kg (Table 4: 1.34)."""
-        return self.reciprocating_mass - self.rod_mass * self.rod_cg_big_end / self.rod_length
-
-    @property
-    def rod_cg_small_end(self) -> float:
-        """Distance of the rod's CG from the piston-pin (small-end) centre, L - d_big, m."""
-        return self.rod_length - self.rod_cg_big_end
-
-    @property
-    def two_mass_inertia(self) -> float:
-        """Rod inertia of the two-point-mass model, m_rod d_big d_small, kg m^2.
-
-        A rod with exactly this inertia about its CG is dynamically equivalent to two point
-        masses at its pins; the real rod's difference from it adds an inertia-torque term.
-        """
-        return self.rod_mass * self.rod_cg_big_end * self.rod_cg_small_end
-
-    @property
-    def rod_ratio(self) -> float:
-        """lambda = R / L."""
-        return self.crank_radius / self.rod_length
-
-    def shaking_force_amplitude(self, rpm):
-        """Amplitude of the second-order vertical shaking force, N: 4 M_p omega^2 R^2 / L (eq. 9).
-
-        Parameters
-        ----------
-        rpm : float or array_like
-            Crankshaft speed, rev/min (finite, >= 0); the force oscillates at twice the
-            crank frequency.
-
-        Returns
-        -------
-        float or ndarray
-            N, of the shape of ``rpm``.
-        """
-        shape = np.shape(rpm)
-        r = speed_grid(np.ravel(rpm) if shape else rpm, allow_zero=True)
-        omega = 2 * math.pi * r / 60.0
-        amp = 4.0 * self.reciprocating_mass * omega**2 * self.crank_radius**2 / self.rod_length
-        return amp.reshape(shape)[()]

@@ -10,11 +10,11 @@ the parameters here are data only.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._units import POSITION, unit_hints, warn_unit_hints
+from .._fields import field_spec, spec, unit_hints, warn_hints
 from .._validate import _float_array, positive
 from .._validate import loss_factor as _check_loss
 from ..mount.params import HydraulicMount, RubberMount
@@ -23,7 +23,6 @@ from .geometry import _as_tuple, _rotation, _vector3, point_transform
 __all__ = ["Mount"]
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-_POSITION_RULES = dict.fromkeys(("position x", "position y", "position z"), POSITION)
 
 
 @dataclass(frozen=True)
@@ -56,18 +55,34 @@ class Mount:
         For a coordinate of ``position`` over 10 m, naming it: most likely given in mm.
     """
 
-    position: tuple
-    stiffness: tuple | RubberMount | HydraulicMount
-    orientation: tuple | None = None
-    loss_factor: float | tuple = 0.0
-    name: str | None = None
+    position: tuple = field_spec(
+        "m",
+        "Elastic centre relative to the powertrain CG (powertrain axes).",
+        None,
+        plausible=(0.0, 10.0),
+        paper_unit="mm",
+        components="xyz",
+    )
+    stiffness: tuple | RubberMount | HydraulicMount = field(
+        metadata=spec(
+            "N/m", "Stiffnesses along the mount axes u, v, w, or a mount of the foundation.", None
+        )
+    )
+    orientation: tuple | None = field_spec(
+        "1", "Rotation from mount axes to powertrain axes (columns u, v, w).", None, default=None
+    )
+    loss_factor: float | tuple = field_spec(
+        "1", "Loss factors of numeric stiffnesses, one or one per axis.", None, default=0.0
+    )
+    name: str | None = field_spec(
+        "-", "Identifier used in signal names (letters, digits, underscores).", None, default=None
+    )
 
     def __post_init__(self):
         label = f"mount {self.name!r}" if self.name else "mount"
         position = _as_tuple(_vector3(f"{label} position", self.position))
         object.__setattr__(self, "position", position)
-        coords = {f"position {axis}": v for axis, v in zip("xyz", position, strict=True)}
-        hints = unit_hints(coords, _POSITION_RULES, label, "m, from the powertrain CG")
+        hints = unit_hints(Mount, {"position": position}, label, "m, from the powertrain CG")
         s = self.stiffness
         eta = _float_array(self.loss_factor, f"{label} loss_factor", "[0, 1)")
         if eta.size not in (1, 3) or eta.ndim != 1:
@@ -100,7 +115,7 @@ class Mount:
             raise ValueError(
                 f"mount name must be letters, digits and underscores, got {self.name!r}"
             )
-        warn_unit_hints(hints, stacklevel=3)  # valid, but a coordinate over 10 m (mm?)
+        warn_hints(hints, stacklevel=3)  # valid, but a coordinate over 10 m (mm?)
 
     # --- geometry -----------------------------------------------------------------------
     @property

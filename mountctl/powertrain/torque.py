@@ -40,13 +40,13 @@ phase (assumed: the paper gives no gas-pressure data).
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import check_fields, nonnegative, one_of, positive
-from ..mount.params import Engine
+from .._fields import checked, field_spec
+from .._validate import nonnegative, positive
+from ..mount.engine_params import Engine
 
 __all__ = [
     "DEFAULT_DISPLACEMENT",
@@ -168,29 +168,45 @@ class FiringTorque:
     (63.66, 120.96)
     """
 
-    imep: float = DEFAULT_IMEP
-    displacement: float = DEFAULT_DISPLACEMENT
-    amplitude: float | None = None
-    phase: float = DEFAULT_PHASE
-    source: str = "assumed"
+    imep: float = field_spec(
+        "Pa",
+        "Indicated mean effective pressure p_mi (4 bar, assumed).",
+        "nonnegative",
+        plausible=(1e3, 1e8),
+        paper_unit="bar",
+        default=DEFAULT_IMEP,
+    )
+    displacement: float = field_spec(
+        "m^3",
+        "Swept volume of all four cylinders V_d (2 L, assumed).",
+        plausible=(1e-5, 0.05),
+        paper_unit=("litres", "cm^3"),
+        default=DEFAULT_DISPLACEMENT,
+    )
+    amplitude: float | None = field_spec(
+        "N m",
+        "Second-order amplitude A; None: 1.9 times the mean torque (assumed).",
+        "nonnegative",
+        optional=True,
+        default=None,
+    )
+    phase: float = field_spec(
+        "rad",
+        "Phase phi of the second order against cos 2 theta (-96 deg, assumed).",
+        "finite",
+        plausible=(0.0, 2 * math.pi),
+        paper_unit="degrees",
+        default=DEFAULT_PHASE,
+    )
+    source: str = field_spec(
+        "-", "Where the second order comes from.", ("assumed", "pressure curve"), default="assumed"
+    )
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "imep": nonnegative,
-                "displacement": positive,
-                "source": one_of(("assumed", "pressure curve")),
-            },
-        )
-        amp = self.amplitude
-        amp = DEFAULT_AMPLITUDE_RATIO * self.mean_torque if amp is None else amp
-        object.__setattr__(self, "amplitude", nonnegative("amplitude (N m)", amp))
-        phase = float(self.phase)
-        if not math.isfinite(phase):
-            raise ValueError(f"phase must be finite (rad), got {self.phase!r}")
-        object.__setattr__(self, "phase", phase)
-        _warn_units(self)
+        with checked(self):
+            if self.amplitude is None:
+                amp = DEFAULT_AMPLITUDE_RATIO * self.mean_torque
+                object.__setattr__(self, "amplitude", amp)
 
     @property
     def mean_torque(self) -> float:
@@ -267,23 +283,3 @@ class FiringTorque:
             phase=float(np.angle(amp4)),
             source="pressure curve",
         )
-
-
-# (field, test of an implausible SI value, the unit it looks like, the SI reading)
-_UNIT_HINTS = (
-    ("imep", lambda v: 0 < v < 1e3, "bar", "Pa: 4e5 for 4 bar"),
-    ("displacement", lambda v: v > 0.05, "litres or cm^3", "m^3: 2e-3 for 2 L"),
-    ("phase", lambda v: abs(v) > 2 * math.pi, "degrees", "rad"),
-)
-
-
-def _warn_units(firing: FiringTorque) -> None:
-    """Warn when a field of a firing torque looks like it was given in a workshop unit."""
-    for name, implausible, unit, si in _UNIT_HINTS:
-        value = getattr(firing, name)
-        if implausible(value):
-            warnings.warn(
-                f"FiringTorque {name} = {value!r} looks like {unit} (it is in {si})",
-                UserWarning,
-                stacklevel=4,
-            )

@@ -10,11 +10,12 @@ is one raised-cosine bump.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validate import _number, finite_values, nonnegative, positive
+from .._fields import checked, field_spec, spec
+from .._validate import _number, finite_values, positive
 from .iso8608 import _ISO_BAND, _nearest_class, iso8608_class_value, iso8608_psd
 
 __all__ = ["PAPER_ROUGH_ROAD_RANGE", "Bump", "HarmonicRoad", "iso8608_road", "paper_rough_road"]
@@ -24,6 +25,13 @@ PAPER_ROUGH_ROAD_RANGE = 0.05
 
 _CHUNK = 2**20  # elements per block when summing cosines (memory bound, ~8 MB)
 _BLOCK = 256  # points per block of the uniform-grid evaluation
+
+
+def _height(name: str, value) -> float:
+    h = _number(name, value)
+    if not math.isfinite(h) or h == 0:
+        raise ValueError(f"{name} must be finite and non-zero (m), got {value!r}")
+    return h
 
 
 def _uniform(x: np.ndarray) -> bool:
@@ -64,13 +72,19 @@ class HarmonicRoad:
         How the profile was made (generator, class, seed).
     """
 
-    wavenumber: np.ndarray
-    amplitude: np.ndarray
-    phase: np.ndarray
-    fade_in: float = 0.0
-    description: str = ""
+    wavenumber: np.ndarray = field(metadata=spec("cycle/m", "Spatial frequencies n_i.", None))
+    amplitude: np.ndarray = field(metadata=spec("m", "Amplitudes a_i.", None))
+    phase: np.ndarray = field(metadata=spec("rad", "Phases phi_i.", None))
+    fade_in: float = field_spec("m", "Length of the ramp.", "nonnegative", default=0.0)
+    description: str = field_spec(
+        "-", "How the profile was made (generator, class, seed).", None, default=""
+    )
 
     def __post_init__(self):
+        with checked(self):
+            self._check_arrays()
+
+    def _check_arrays(self):
         n = finite_values(self.wavenumber, "wavenumber", "cycle/m").ravel()
         a = finite_values(self.amplitude, "amplitude", "m").ravel()
         p = finite_values(self.phase, "phase", "rad").ravel()
@@ -89,7 +103,6 @@ class HarmonicRoad:
         object.__setattr__(self, "wavenumber", n)
         object.__setattr__(self, "amplitude", a)
         object.__setattr__(self, "phase", p)
-        object.__setattr__(self, "fade_in", nonnegative("fade_in", self.fade_in))
 
     @property
     def variance(self) -> float:
@@ -160,20 +173,22 @@ class Bump:
         Start of the bump x_0, m.
     """
 
-    height: float
-    length: float
-    position: float = 5.0
+    height: float = field_spec(
+        "m",
+        "Bump height h (negative for a pothole).",
+        _height,
+        domain="finite, non-zero",
+        plausible=(0.0, 1.0),
+        paper_unit="mm",
+    )
+    length: float = field_spec(
+        "m", "Bump length l along the road.", plausible=(0.0, 100.0), paper_unit="mm"
+    )
+    position: float = field_spec("m", "Start of the bump x_0.", "finite", default=5.0)
 
     def __post_init__(self):
-        h = _number("height", self.height)
-        if not math.isfinite(h) or h == 0:
-            raise ValueError(f"height must be finite and non-zero (m), got {self.height!r}")
-        object.__setattr__(self, "height", h)
-        object.__setattr__(self, "length", positive("length", self.length))
-        p = _number("position", self.position)
-        if not math.isfinite(p):
-            raise ValueError(f"position must be finite (m), got {self.position!r}")
-        object.__setattr__(self, "position", p)
+        with checked(self):
+            pass
 
     def elevation(self, x) -> np.ndarray:
         """Road height z(x), m, at distance(s) ``x`` (m); non-finite distances raise.

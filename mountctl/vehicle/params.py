@@ -18,10 +18,10 @@ Variants come from :func:`dataclasses.replace`, which validates again.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
-from .._validate import check_fields, nonnegative, positive
+from .._fields import checked, field_spec, spec
+from .._validate import finite
 from ..powertrain.presets import DEFAULT_LAYOUT
 
 __all__ = [
@@ -37,11 +37,43 @@ __all__ = [
 ]
 
 
-def _finite(name, value):
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return v
+def _mass(doc: str):
+    return field_spec("kg", doc)
+
+
+def _inertia(doc: str):
+    return field_spec("kg m^2", doc)
+
+
+def _stiffness(doc: str):
+    return field_spec("N/m", doc, plausible=(1e3, 1e8), paper_unit="N/mm")
+
+
+def _damping(doc: str):
+    return field_spec("N s/m", doc, "nonnegative")
+
+
+def _distance(doc: str):
+    """A dimension of the car, m: above 20 m it is almost surely in mm."""
+    return field_spec("m", doc, plausible=(0.01, 20.0), paper_unit="mm")
+
+
+def _corner(name: str, value):
+    if not isinstance(value, Corner):
+        raise ValueError(f"{name} must be a Corner, got {value!r}")
+    return value
+
+
+def _axle(doc: str) -> dict:
+    return spec("-", doc, _corner, domain="a Corner")
+
+
+def _positions(name: str, value) -> tuple:
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of positions in m, got {value!r}") from None
+    return tuple(finite(f"{name}[{i}]", x) for i, x in enumerate(items))
 
 
 @dataclass(frozen=True)
@@ -62,23 +94,15 @@ class QuarterCarParams:
         Tyre radial stiffness, N/m.
     """
 
-    sprung_mass: float
-    unsprung_mass: float
-    k_suspension: float
-    c_suspension: float
-    k_tyre: float
+    sprung_mass: float = _mass("Body mass on this corner.")
+    unsprung_mass: float = _mass("Wheel, hub, brake and the unsprung share of the suspension.")
+    k_suspension: float = _stiffness("Suspension (wheel-rate) stiffness.")
+    c_suspension: float = _damping("Suspension damping at the wheel.")
+    k_tyre: float = _stiffness("Tyre radial stiffness.")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "sprung_mass": positive,
-                "unsprung_mass": positive,
-                "k_suspension": positive,
-                "c_suspension": nonnegative,
-                "k_tyre": positive,
-            },
-        )
+        with checked(self):
+            pass
 
 
 @dataclass(frozen=True)
@@ -97,21 +121,14 @@ class Corner:
         Tyre radial stiffness, N/m.
     """
 
-    k_suspension: float
-    c_suspension: float
-    unsprung_mass: float
-    k_tyre: float
+    k_suspension: float = _stiffness("Wheel-rate stiffness.")
+    c_suspension: float = _damping("Damping at the wheel.")
+    unsprung_mass: float = _mass("Unsprung mass.")
+    k_tyre: float = _stiffness("Tyre radial stiffness.")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "k_suspension": positive,
-                "c_suspension": nonnegative,
-                "unsprung_mass": positive,
-                "k_tyre": positive,
-            },
-        )
+        with checked(self):
+            pass
 
     def lumped(self, n: int = 2) -> Corner:
         """``n`` such corners in parallel (an axle of the pitch-plane model)."""
@@ -136,26 +153,16 @@ class HalfCarParams:
         Axle values (both wheels lumped).
     """
 
-    body_mass: float
-    pitch_inertia: float
-    cg_to_front: float
-    cg_to_rear: float
-    front: Corner
-    rear: Corner
+    body_mass: float = _mass("Sprung mass without the engine.")
+    pitch_inertia: float = _inertia("Pitch inertia about the body's CG, without the engine.")
+    cg_to_front: float = _distance("Distance from the body CG to the front axle.")
+    cg_to_rear: float = _distance("Distance from the body CG to the rear axle.")
+    front: Corner = field(metadata=_axle("Front axle (both wheels lumped)."))
+    rear: Corner = field(metadata=_axle("Rear axle (both wheels lumped)."))
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "body_mass": positive,
-                "pitch_inertia": positive,
-                "cg_to_front": positive,
-                "cg_to_rear": positive,
-            },
-        )
-        for name in ("front", "rear"):
-            if not isinstance(getattr(self, name), Corner):
-                raise ValueError(f"{name} must be a Corner, got {getattr(self, name)!r}")
+        with checked(self):
+            pass
 
     @property
     def wheelbase(self) -> float:
@@ -180,21 +187,30 @@ class PitchPlaneEngine:
         mounts attach to the body at the same x.
     """
 
-    mass: float
-    pitch_inertia: float
-    position: float
-    mount_positions: tuple = field(default=(-0.25, 0.0, 0.25))
+    mass: float = _mass("Engine mass.")
+    pitch_inertia: float = _inertia("Pitch inertia about the engine's CG.")
+    position: float = field_spec(
+        "m",
+        "Longitudinal position of the engine CG ahead of the body CG.",
+        "finite",
+        plausible=(0.0, 20.0),
+        paper_unit="mm",
+    )
+    mount_positions: tuple = field_spec(
+        "m",
+        "Longitudinal mount positions from the engine CG (+ forward).",
+        _positions,
+        domain="finite, at least two",
+        default=(-0.25, 0.0, 0.25),
+    )
 
     def __post_init__(self):
-        check_fields(self, {"mass": positive, "pitch_inertia": positive, "position": _finite})
-        pos = tuple(
-            _finite(f"mount_positions[{i}]", x) for i, x in enumerate(self.mount_positions)
-        )
-        if len(pos) < 2:
-            raise ValueError(
-                f"mount_positions needs at least two mounts (heave and pitch), got {pos!r}"
-            )
-        object.__setattr__(self, "mount_positions", pos)
+        with checked(self):
+            pos = self.mount_positions
+            if len(pos) < 2:
+                raise ValueError(
+                    f"mount_positions needs at least two mounts (heave and pitch), got {pos!r}"
+                )
 
 
 @dataclass(frozen=True)
@@ -217,41 +233,31 @@ class FullVehicleParams:
         Powertrain CG relative to the body CG, (x, y, z), m.
     """
 
-    body_mass: float
-    roll_inertia: float
-    pitch_inertia: float
-    cg_to_front: float
-    cg_to_rear: float
-    track_front: float
-    track_rear: float
-    front: Corner
-    rear: Corner
-    powertrain_position: tuple = (1.0, 0.0, 0.0)
+    body_mass: float = _mass("Sprung mass without the powertrain.")
+    roll_inertia: float = _inertia("Roll inertia about the body CG.")
+    pitch_inertia: float = _inertia("Pitch inertia about the body CG.")
+    cg_to_front: float = _distance("Distance from the body CG to the front axle.")
+    cg_to_rear: float = _distance("Distance from the body CG to the rear axle.")
+    track_front: float = _distance("Lateral distance between the front wheel centres.")
+    track_rear: float = _distance("Lateral distance between the rear wheel centres.")
+    front: Corner = field(metadata=_axle("Front wheel station (per wheel)."))
+    rear: Corner = field(metadata=_axle("Rear wheel station (per wheel)."))
+    powertrain_position: tuple = field_spec(
+        "m",
+        "Powertrain CG relative to the body CG, (x, y, z).",
+        _positions,
+        domain="finite (x, y, z)",
+        plausible=(0.0, 20.0),
+        paper_unit="mm",
+        components="xyz",
+        default=(1.0, 0.0, 0.0),
+    )
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "body_mass": positive,
-                "roll_inertia": positive,
-                "pitch_inertia": positive,
-                "cg_to_front": positive,
-                "cg_to_rear": positive,
-                "track_front": positive,
-                "track_rear": positive,
-            },
-        )
-        for name in ("front", "rear"):
-            if not isinstance(getattr(self, name), Corner):
-                raise ValueError(f"{name} must be a Corner, got {getattr(self, name)!r}")
-        pos = tuple(self.powertrain_position)
-        if len(pos) != 3:
-            raise ValueError(f"powertrain_position must be (x, y, z) in m, got {pos!r}")
-        object.__setattr__(
-            self,
-            "powertrain_position",
-            tuple(_finite(f"powertrain_position[{i}]", v) for i, v in enumerate(pos)),
-        )
+        with checked(self):
+            pos = self.powertrain_position
+            if len(pos) != 3:
+                raise ValueError(f"powertrain_position must be (x, y, z) in m, got {pos!r}")
 
     @property
     def wheelbase(self) -> float:

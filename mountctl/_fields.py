@@ -1,0 +1,391 @@
+"""One declarative spec per field of a parameter set: unit, valid domain, plausible range, doc.
+
+A parameter set is a frozen dataclass whose fields are declared with :func:`field_spec`; the
+spec sits in the field's metadata and drives
+
+* validation on construction (:func:`checked`): each field's checker (finite, sign, range,
+  choice), with errors naming the field and the value;
+* unit hints: a value far outside the plausible SI range of its quantity, but plausible in
+  the unit the paper gives it in (mm, mm^2, N/mm, ...), is accepted with a ``UserWarning``
+  naming the field, the value and the likely unit (:func:`unit_hints`); in the constructor,
+  and with the file's name when read from a parameter file (:func:`hints_named`);
+* the parameter files of :mod:`mountctl.io.toml` (unit comments);
+* the Parameters section of the docs (:func:`parameters_section`, :func:`parameters_table`).
+
+Cross-field rules (a core inside its can, a track narrower than the chamber) stay explicit
+code in each set's ``__post_init__``, inside ``with checked(self):``.
+
+>>> from dataclasses import dataclass
+>>> @dataclass(frozen=True)
+... class Spring:
+...     k: float = field_spec("N/m", "Stiffness", plausible=(1e3, 1e8), paper_unit="N/mm")
+...     def __post_init__(self):
+...         with checked(self):
+...             pass
+>>> print(unit_hints(Spring, {"k": 393.0}, "spring.toml")[0])
+spring.toml: k = 393.0 N/m is outside the plausible range 1000-1e+08 N/m (SI units); it
+looks like N/mm (393.0 N/mm = 393000 N/m)
+"""
+
+from __future__ import annotations
+
+import contextvars
+import dataclasses
+import math
+import numbers
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from ._validate import finite, loss_factor, nonnegative, one_of, positive
+
+__all__: list[str] = []  # private: the spec machinery of the parameter sets
+
+_KEY = "mountctl.spec"
+
+UNIT_FACTORS = {
+    "mm": 1e-3,
+    "mm^2": 1e-6,
+    "cm^3": 1e-6,
+    "litres": 1e-3,
+    "N/mm": 1e3,
+    "kPa": 1e3,
+    "bar": 1e5,
+    "MPa": 1e6,
+    "g": 1e-3,
+    "degrees": math.pi / 180.0,
+}
+"""SI value of one of each unit a parameter is commonly given in instead of SI."""
+
+
+_CHECKS = {
+    "positive": (positive, "> 0"),
+    "nonnegative": (nonnegative, ">= 0"),
+    "loss_factor": (loss_factor, "[0, 1)"),
+    "finite": (finite, "finite"),
+}
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """What a parameter-set field holds.
+
+    Attributes
+    ----------
+    unit : str
+        SI unit (``"1"``: dimensionless, ``"-"``: not a quantity, e.g. a model choice).
+    doc : str
+        One line of physics: what the field is.
+    check : callable or None
+        ``check(name, value) -> value`` (the normalized value); ``None``: checked by the set's
+        own code (a structured value).
+    domain : str
+        The valid values, in words (``"> 0"``, ``"[0, 1)"``, ...).
+    plausible : (float, float) or None
+        Plausible range of ``abs(value)`` in SI units; outside it a value warns (0 never does).
+    paper_units : tuple of str
+        Units (keys of :data:`UNIT_FACTORS`) the value is likely given in when implausible.
+    optional : bool
+        ``None`` is accepted (and not checked).
+    components : str
+        Labels of the components of a vector field, each hinted on its own (``"xyz"``).
+    """
+
+    unit: str
+    doc: str
+    check: Callable | None
+    domain: str
+    plausible: tuple[float, float] | None = None
+    paper_units: tuple[str, ...] = ()
+    optional: bool = False
+    components: str = ""
+
+
+def spec(
+    unit: str,
+    doc: str,
+    check="positive",
+    *,
+    plausible: tuple[float, float] | None = None,
+    paper_unit: str | tuple[str, ...] = (),
+    optional: bool = False,
+    domain: str | None = None,
+    components: str = "",
+) -> dict:
+    """The metadata of a dataclass field carrying its :class:`FieldSpec`.
+
+    ``field(default=..., metadata=spec(...))``; :func:`field_spec` is the shorthand.
+
+    Parameters
+    ----------
+    unit : str
+        SI unit of the field (``"1"`` dimensionless, ``"-"`` not a quantity).
+    doc : str
+        One line saying what the field is (physics, with the paper's symbol and value).
+    check : {"positive", "nonnegative", "loss_factor", "finite"}, tuple of str, callable or None
+        The validation: a named rule, a tuple of allowed strings, a checker
+        ``f(name, value) -> value`` (then give ``domain``), or ``None`` (checked by the set).
+    plausible : (float, float), optional
+        Plausible range of the magnitude in SI units (a value outside it warns).
+    paper_unit : str or tuple of str
+        The unit(s) an implausible value is likely in (keys of :data:`UNIT_FACTORS`).
+    optional : bool
+        Accept ``None``.
+    domain : str, optional
+        The valid values in words, for a callable ``check``.
+    components : str
+        Component labels of a vector field (``"xyz"``) for its hints.
+
+    Returns
+    -------
+    dict
+        ``{key: FieldSpec}``, for ``dataclasses.field(metadata=...)``.
+    """
+    if isinstance(check, str):
+        check, named = _CHECKS[check]
+    elif isinstance(check, tuple):
+        named = "one of " + ", ".join(map(repr, check))
+        check = one_of(check)
+    else:
+        named = "checked with the other fields" if check is None else None
+    if domain is None and named is None:
+        raise ValueError("a callable check needs a domain (the valid values in words)")
+    units = (paper_unit,) if isinstance(paper_unit, str) else tuple(paper_unit)
+    unknown = [u for u in units if u not in UNIT_FACTORS]
+    if unknown:
+        raise ValueError(f"unknown paper unit {unknown[0]!r}; known: {sorted(UNIT_FACTORS)}")
+    return {
+        _KEY: FieldSpec(unit, doc, check, domain or named, plausible, units, optional, components)
+    }
+
+
+def field_spec(unit: str, doc: str, check="positive", *, default=dataclasses.MISSING, **more):
+    """A dataclass field carrying its :class:`FieldSpec`: ``field(metadata=spec(...))``.
+
+    Parameters
+    ----------
+    unit, doc, check
+        As for :func:`spec`.
+    default : object, optional
+        The field's default.
+    **more
+        The keywords of :func:`spec`.
+
+    Returns
+    -------
+    dataclasses.Field
+    """
+    return dataclasses.field(default=default, metadata=spec(unit, doc, check, **more))
+
+
+def specs(cls) -> dict[str, FieldSpec]:
+    """``{field name: FieldSpec}`` of a parameter set (class or instance), in field order.
+
+    Raises
+    ------
+    ValueError
+        If a field has no spec.
+    """
+    out = {}
+    for f in dataclasses.fields(cls):
+        spec = f.metadata.get(_KEY)
+        if spec is None:
+            name = getattr(cls, "__name__", type(cls).__name__)
+            raise ValueError(f"{name}.{f.name} has no field spec")
+        out[f.name] = spec
+    return out
+
+
+def check_fields(obj) -> None:
+    """Validate and normalize every field of a frozen dataclass in place, by its spec."""
+    for name, spec in specs(obj).items():
+        value = getattr(obj, name)
+        if spec.check is None or (value is None and spec.optional):
+            continue
+        if value is None:
+            raise ValueError(f"{name} is required ({spec.unit})")
+        object.__setattr__(obj, name, spec.check(name, value))
+
+
+_HINT_SOURCE: contextvars.ContextVar = contextvars.ContextVar("hint_source", default=None)
+
+
+class hints_named:
+    """Context in which parameter sets built name ``where`` (a file) in their unit hints.
+
+    Parameters
+    ----------
+    where : str
+        What holds the values (a file and its table), first in each message.
+    note : str
+        The units the values are meant in.
+    warn : bool
+        ``False``: hints are still appended to errors, but not warned (a file being written).
+    """
+
+    def __init__(self, where: str, note: str = "SI units", *, warn: bool = True):
+        self._value = (where, note, warn)
+        self._token = None
+
+    def __enter__(self):
+        self._token = _HINT_SOURCE.set(self._value)
+        return self
+
+    def __exit__(self, *exc):
+        _HINT_SOURCE.reset(self._token)
+        return False
+
+
+def _plain_real(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _hint(where, name, value, spec, note) -> str | None:
+    low, high = spec.plausible
+    if value == 0 or low <= abs(value) <= high:
+        return None
+    likely = next(
+        (u for u in spec.paper_units if low <= abs(value) * UNIT_FACTORS[u] <= high), None
+    )
+    more = ""
+    if likely:
+        si = value * UNIT_FACTORS[likely]
+        more = f"; it looks like {likely} ({value!r} {likely} = {si:g} {spec.unit})"
+    return (
+        f"{where}: {name} = {value!r} {spec.unit} is outside the plausible range "
+        f"{low:g}-{high:g} {spec.unit} ({note}){more}"
+    )
+
+
+def unit_hints(cls, values: Mapping, where: str, note: str = "SI units") -> list[str]:
+    """One message per value outside the plausible SI range of its field.
+
+    Parameters
+    ----------
+    cls : type
+        The parameter set whose field specs give the ranges.
+    values : mapping
+        Field name -> value; fields without a plausible range, and values that are not real
+        numbers (or are bools), are skipped; a vector field's components are hinted one by
+        one (``position x``).
+    where : str
+        What holds the values (a file, a class), first in each message.
+    note : str
+        The units the values are meant in, for the message.
+
+    Returns
+    -------
+    list of str
+    """
+    out = []
+    all_specs = specs(cls)
+    for name, value in values.items():
+        spec = all_specs.get(name)
+        if spec is None or spec.plausible is None:
+            continue
+        if spec.components and not isinstance(value, str | bytes):
+            try:
+                items = list(zip(spec.components, value, strict=True))
+            except (TypeError, ValueError):
+                continue
+        else:
+            items = [("", value)]
+        for label, v in items:
+            if _plain_real(v):
+                full = f"{name} {label}" if label else name
+                out.append(_hint(where, full, v, spec, note))
+    return [h for h in out if h]
+
+
+def warn_hints(hints, stacklevel: int = 2) -> None:
+    """Warn (``UserWarning``) once per message of :func:`unit_hints`.
+
+    ``stacklevel`` counts from the caller of this function (2: the caller's caller).
+    """
+    for h in hints:
+        warnings.warn(h, UserWarning, stacklevel=stacklevel + 1)
+
+
+class checked:
+    """``with checked(self):`` in ``__post_init__``: the field specs, then the block's rules.
+
+    On entry the unit hints of the raw values are taken and each field is validated by its
+    spec; the block holds the cross-field rules. A ``ValueError`` (from a field or the block)
+    carries the hints on extra lines (a value in mm often fails an ordering rule too); a valid
+    set warns each hint.
+    """
+
+    def __init__(self, obj):
+        self._obj = obj
+        source = _HINT_SOURCE.get()
+        where, note, warn = source or (type(obj).__name__, "SI units", True)
+        values = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+        self._hints = unit_hints(type(obj), values, where, note)
+        self._warn = warn
+
+    def __enter__(self):
+        try:
+            check_fields(self._obj)
+        except ValueError as exc:
+            self._raise(exc)
+        return self
+
+    def _raise(self, exc):
+        if not self._hints:
+            raise exc
+        raise ValueError("".join([str(exc), *(f"\n  {h}" for h in self._hints)])) from None
+
+    def __exit__(self, kind, exc, tb):
+        if exc is not None:
+            if isinstance(exc, ValueError):
+                self._raise(exc)
+            return False
+        if self._warn:
+            # 1: here, 2: __post_init__, 3: the generated __init__, 4: who built the set
+            warn_hints(self._hints, stacklevel=3)
+        return False
+
+
+def _row(name: str, spec: FieldSpec) -> tuple[str, str, str, str]:
+    valid = spec.domain + (", or None" if spec.optional else "")
+    if spec.plausible is not None:
+        valid += f"; plausible {spec.plausible[0]:g} to {spec.plausible[1]:g}"
+    return name, spec.unit, valid, spec.doc
+
+
+def parameters_section(cls) -> str:
+    """The numpydoc Parameters section of a parameter set, rendered from its field specs.
+
+    Parameters
+    ----------
+    cls : type
+        A parameter set (a dataclass whose fields all carry a spec).
+
+    Returns
+    -------
+    str
+        ``Parameters`` heading, then per field ``name : unit`` and an indented line with the
+        doc and the valid values.
+    """
+    lines = ["Parameters", "----------"]
+    for name, spec in specs(cls).items():
+        _, unit, valid, doc = _row(name, spec)
+        lines += [f"{name} : {unit}", f"    {doc} Valid: {valid}."]
+    return "\n".join(lines) + "\n"
+
+
+def parameters_table(cls) -> str:
+    """A Markdown table (field, unit, valid values, doc) of a parameter set's field specs.
+
+    Parameters
+    ----------
+    cls : type
+        A parameter set (a dataclass whose fields all carry a spec).
+
+    Returns
+    -------
+    str
+    """
+    rows = [("field", "unit", "valid", "doc"), ("---",) * 4]
+    rows += [_row(name, spec) for name, spec in specs(cls).items()]
+    return "\n".join("| " + " | ".join(r) + " |" for r in rows) + "\n"
