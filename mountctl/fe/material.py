@@ -53,9 +53,7 @@ class RubberMaterial:
     poisson_ratio: float = field_spec(
         "1", "Poisson's ratio nu; 0.5 is incompressible (Table 1).", _poisson, domain="[0, 0.5]"
     )
-    density: float = field_spec(
-        "kg/m^3", "Mass density rho (Table 1: 920 kg/m^3).", "nonnegative", plausible=(1.0, 2e4)
-    )
+    density: float = field_spec("kg/m^3", "Mass density rho (Table 1: 920 kg/m^3).", "nonnegative")
     loss_factor: float = field_spec("1", "Loss factor eta (Table 1: 0.08).", "loss_factor")
 
     def __post_init__(self):
