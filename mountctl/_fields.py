@@ -203,7 +203,7 @@ def check_fields(obj) -> None:
         if spec.check is None or (value is None and spec.optional):
             continue
         if value is None:
-            raise ValueError(f"{name} is required ({spec.unit})")
+            raise ValueError(f"{name} is required ({spec.unit}), got None")
         object.__setattr__(obj, name, spec.check(name, value))
 
 

@@ -52,13 +52,13 @@ class Decoupler:
         "m^2", "Plate area A_d (700 mm^2 assumed).", plausible=(1e-7, 0.1), paper_unit="mm^2"
     )
     gap: float = field_spec(
-        "m", "Free travel to either side (0.5 mm).", plausible=(0.0, 0.05), paper_unit="mm"
+        "m", "Free travel to either side (0.5 mm).", plausible=(0.0, 0.01), paper_unit="mm"
     )
     mass: float = field_spec("kg", "Plate mass plus entrained fluid (10 g).")
     stiffness: float = field_spec(
         "N/m",
         "Centering (membrane) stiffness inside the gap (3 N/mm).",
-        plausible=(1.0, 1e9),
+        plausible=(100.0, 1e9),
         paper_unit="N/mm",
     )
     damping: float = field_spec("N s/m", "Linear loss of the plate's flow path.", "nonnegative")
@@ -71,7 +71,7 @@ class Decoupler:
     smoothing: float = field_spec(
         "m",
         "Width of the smooth switch at the gap, a fraction of it (0.02 mm).",
-        plausible=(0.0, 0.05),
+        plausible=(0.0, 5e-3),
         paper_unit="mm",
     )
 

@@ -7,7 +7,8 @@ N/mm are converted to SI here, at the edge.
 
 from __future__ import annotations
 
-from .params import Decoupler, Engine, HydraulicMount, RubberMount
+from .engine_params import Engine
+from .params import Decoupler, HydraulicMount, RubberMount
 
 __all__ = [
     "assumed_decoupler",

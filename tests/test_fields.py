@@ -1,0 +1,325 @@
+"""The field specs of the parameter sets: every field has one, and it drives validation, the
+unit hints (constructor and files), the parameter files and the rendered Parameters section."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import warnings
+
+import pytest
+
+from mountctl import presets
+from mountctl._fields import (
+    checked,
+    field_spec,
+    parameters_section,
+    parameters_table,
+    specs,
+    unit_hints,
+)
+from mountctl.fe.geometry import AnnularBush, MainRubber, ThickTube
+from mountctl.fe.material import RubberMaterial
+from mountctl.io import load_toml, save_toml
+from mountctl.mount.decoupler import Decoupler
+from mountctl.mount.engine_params import Engine
+from mountctl.mount.params import HydraulicMount, RubberMount
+from mountctl.powertrain.mounts import Mount
+from mountctl.powertrain.torque import FiringTorque
+from mountctl.road.profiles import Bump, HarmonicRoad
+from mountctl.vehicle.params import (
+    Corner,
+    FullVehicleParams,
+    HalfCarParams,
+    PitchPlaneEngine,
+    QuarterCarParams,
+    default_full_vehicle,
+    default_half_car,
+    default_half_car_engine,
+    default_quarter_car,
+)
+
+SETS = (
+    HydraulicMount,
+    RubberMount,
+    Decoupler,
+    Engine,
+    FiringTorque,
+    Mount,
+    RubberMaterial,
+    MainRubber,
+    AnnularBush,
+    ThickTube,
+    QuarterCarParams,
+    Corner,
+    HalfCarParams,
+    PitchPlaneEngine,
+    FullVehicleParams,
+    Bump,
+    HarmonicRoad,
+)
+
+# A valid instance of each set in SI units (published where the paper gives one).
+SI = {
+    HydraulicMount: presets.yim2002_mount(),
+    RubberMount: presets.yim2002_rubber_mount(),
+    Decoupler: presets.assumed_decoupler(),
+    Engine: presets.yim2002_engine(),
+    "crank train": presets.yim2002_crank_train(),
+    FiringTorque: FiringTorque(),
+    RubberMaterial: presets.yim2002_rubber_material(),
+    MainRubber: MainRubber(),
+    AnnularBush: AnnularBush(0.01, 0.03, 0.05),
+    ThickTube: ThickTube(0.01, 0.03, 0.05),
+    QuarterCarParams: default_quarter_car(),
+    Corner: default_full_vehicle().front,
+    HalfCarParams: default_half_car(),
+    PitchPlaneEngine: default_half_car_engine(),
+    FullVehicleParams: default_full_vehicle(),
+    Bump: Bump(0.05, 0.5),
+}
+
+# The units the literature gives each field in (Yim et al. Tables 1-4: mm, mm^2, N/mm; the
+# workshop's bar, litres and degrees), and one SI value per unit, written out here rather than
+# taken from the specs.
+MM, MM2, N_PER_MM = 1e-3, 1e-6, 1e3
+PAPER = {
+    (HydraulicMount, "k_rubber"): ("N/mm", N_PER_MM),
+    (HydraulicMount, "k_bulge"): ("N/mm", N_PER_MM),
+    (HydraulicMount, "k_horizontal"): ("N/mm", N_PER_MM),
+    (HydraulicMount, "chamber_area"): ("mm^2", MM2),
+    (HydraulicMount, "track_area"): ("mm^2", MM2),
+    (HydraulicMount, "track_length"): ("mm", MM),
+    (HydraulicMount, "track_diameter"): ("mm", MM),
+    (HydraulicMount, "static_pressure"): ("kPa", 1e3),
+    (RubberMount, "k_rubber"): ("N/mm", N_PER_MM),
+    (RubberMount, "k_horizontal"): ("N/mm", N_PER_MM),
+    (Decoupler, "area"): ("mm^2", MM2),
+    (Decoupler, "gap"): ("mm", MM),
+    (Decoupler, "smoothing"): ("mm", MM),
+    (Decoupler, "stiffness"): ("N/mm", N_PER_MM),
+    (Decoupler, "cage_stiffness"): ("N/mm", N_PER_MM),
+    (Engine, "crank_radius"): ("mm", MM),
+    (Engine, "rod_length"): ("mm", MM),
+    ("crank train", "rod_cg_big_end"): ("mm", MM),
+    (FiringTorque, "imep"): ("bar", 1e5),
+    (FiringTorque, "displacement"): ("litres", 1e-3),
+    (FiringTorque, "phase"): ("degrees", math.pi / 180),
+    **{(MainRubber, f.name): ("mm", MM) for f in dataclasses.fields(MainRubber)},
+    **{(c, f): ("mm", MM) for c in (AnnularBush, ThickTube) for f in ("inner_radius", "length")},
+    (QuarterCarParams, "k_suspension"): ("N/mm", N_PER_MM),
+    (QuarterCarParams, "k_tyre"): ("N/mm", N_PER_MM),
+    (Corner, "k_suspension"): ("N/mm", N_PER_MM),
+    (Corner, "k_tyre"): ("N/mm", N_PER_MM),
+    (HalfCarParams, "cg_to_front"): ("mm", MM),
+    (HalfCarParams, "cg_to_rear"): ("mm", MM),
+    (PitchPlaneEngine, "position"): ("mm", MM),
+    (FullVehicleParams, "cg_to_front"): ("mm", MM),
+    (FullVehicleParams, "track_rear"): ("mm", MM),
+    (Bump, "height"): ("mm", MM),
+    (Bump, "length"): ("mm", MM),
+}
+
+
+@pytest.mark.parametrize("cls", SETS, ids=lambda c: c.__name__)
+def test_every_field_of_every_set_has_a_unit_and_a_doc(cls):
+    got = specs(cls)
+    assert list(got) == [f.name for f in dataclasses.fields(cls)]
+    for name, spec in got.items():
+        assert spec.unit.strip(), f"{cls.__name__}.{name} has no unit"
+        assert len(spec.doc) > 10 and spec.doc.endswith("."), f"{cls.__name__}.{name}: doc"
+        assert spec.domain.strip(), f"{cls.__name__}.{name} has no valid values"
+
+
+@pytest.mark.parametrize("cls", SETS, ids=lambda c: c.__name__)
+def test_the_rendered_parameters_section_lists_every_field_with_its_unit(cls):
+    text = parameters_section(cls)
+    heads = [line for line in text.splitlines()[2:] if not line.startswith(" ")]
+    assert heads == [f"{n} : {s.unit}" for n, s in specs(cls).items()]
+    table = parameters_table(cls).splitlines()
+    assert len(table) == 2 + len(dataclasses.fields(cls))
+    assert all(row.count("|") == 5 for row in table)
+
+
+def test_the_parameters_section_of_the_mount_reads_as_numpydoc():
+    text = parameters_section(HydraulicMount)
+    assert text.startswith("Parameters\n----------\nk_rubber : N/m\n")
+    assert "    Main-rubber vertical stiffness K_m (Table 3: 393 N/mm). Valid: > 0;" in text
+    assert (
+        "eta_rubber : 1\n    Main-rubber vertical loss factor (Table 2: 0.077). Valid: [0, 1)."
+        in text
+    )
+    assert "cavitation : -\n" in text and "one of 'flag', 'model'" in text
+
+
+def test_a_field_without_a_spec_is_named():
+    @dataclasses.dataclass(frozen=True)
+    class Half:
+        a: float = field_spec("m", "A length.")
+        b: float = 1.0
+
+    with pytest.raises(ValueError, match=r"Half\.b has no field spec"):
+        specs(Half)
+
+
+@pytest.mark.parametrize("key", list(SI), ids=lambda k: getattr(k, "__name__", k))
+def test_si_values_of_every_set_do_not_warn(key):
+    obj = SI[key]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert dataclasses.replace(obj) == obj
+    values = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)}
+    assert unit_hints(type(obj), values, "here") == []
+
+
+@pytest.mark.parametrize(
+    "key", list(PAPER), ids=lambda k: f"{getattr(k[0], '__name__', k[0])}.{k[1]}"
+)
+def test_a_value_in_the_papers_unit_warns_naming_the_field_and_the_unit(key):
+    base, name = key
+    unit, factor = PAPER[key]
+    obj = SI[base]
+    si = getattr(obj, name)
+    given = si / factor  # the number as the paper prints it, typed into an SI field
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        try:
+            dataclasses.replace(obj, **{name: given})
+            messages = [str(w.message) for w in record]
+        except ValueError as exc:  # also breaks an ordering rule: the hint is in the error
+            messages = [str(exc)]
+    hits = [m for m in messages if f"{name} = {given!r}" in m]
+    assert len(hits) == 1, messages
+    assert f"looks like {unit}" in hits[0] and type(obj).__name__ in hits[0]
+    assert f"= {si:g} " in hits[0]  # and the value it most likely means
+
+
+def test_the_constructor_hints_with_no_file_involved():
+    si = dataclasses.asdict(presets.yim2002_mount())
+    with pytest.warns(UserWarning, match=r"^HydraulicMount: k_rubber = 393 N/m .*looks like N/mm"):
+        HydraulicMount(**(si | {"k_rubber": 393}))
+
+
+def test_a_mount_position_in_mm_warns_per_coordinate():
+    with pytest.warns(UserWarning) as got:
+        Mount((120.0, 0.0, -300.0), (1e5, 1e5, 1e5), name="front")
+    assert [str(w.message).split(" = ")[0] for w in got] == [
+        "mount 'front': position x",
+        "mount 'front': position z",
+    ]
+
+
+@pytest.mark.parametrize(
+    ("cls", "name", "value", "words"),
+    [
+        (HydraulicMount, "k_rubber", -1.0, "must be finite and positive"),
+        (HydraulicMount, "eta_bulge", 1.5, "must lie in [0, 1)"),
+        (HydraulicMount, "minor_loss", math.nan, "non-negative"),
+        (HydraulicMount, "cavitation", "vapour", "must be one of"),
+        (Decoupler, "damping", -2.0, "non-negative"),
+        (Engine, "reciprocating_mass", None, "is required"),
+        (Engine, "cylinders", 6, "in-line four"),
+        (FiringTorque, "phase", math.inf, "finite"),
+        (RubberMaterial, "poisson_ratio", 0.6, "[0, 0.5]"),
+        (Corner, "k_tyre", 0.0, "positive"),
+        (FullVehicleParams, "front", "soft", "must be a Corner"),
+        (Bump, "height", 0.0, "non-zero"),
+    ],
+)
+def test_a_field_error_names_the_field_and_the_value(cls, name, value, words):
+    with pytest.raises(ValueError) as info:
+        dataclasses.replace(SI[cls], **{name: value})
+    msg = str(info.value)
+    assert name in msg and repr(value) in msg and words in msg
+
+
+def test_cross_field_rules_stay_and_carry_the_hints():
+    m = presets.yim2002_mount()
+    with pytest.raises(ValueError, match=r"(?s)track_area .* must be smaller.*looks like mm\^2"):
+        dataclasses.replace(m, track_area=9.0 * 1e3)  # 9000 mm^2 read as m^2
+
+
+def test_hints_do_not_leak_out_of_a_failed_build():
+    @dataclasses.dataclass(frozen=True)
+    class Rod:
+        length: float = field_spec("m", "A rod.", plausible=(1e-3, 1.0), paper_unit="mm")
+
+        def __post_init__(self):
+            with checked(self):
+                if self.length > 100:
+                    raise ValueError("too long")
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"too long\n  Rod: length = 150.0 m .*mm"):
+            Rod(150.0)
+    with pytest.warns(UserWarning, match="looks like mm"):
+        Rod(50.0)
+
+
+# --- parameter files ----------------------------------------------------------------------
+
+_FILE_SETS = {
+    "hydraulic_mount": dataclasses.replace(
+        presets.yim2002_mount(friction=0.03), decoupler=presets.assumed_decoupler()
+    ),
+    "paper mount": presets.yim2002_mount(),
+    "rubber_mount": presets.yim2002_rubber_mount(),
+    "engine": presets.yim2002_engine(),
+    "crank train": presets.yim2002_crank_train(),
+    "decoupler": presets.assumed_decoupler(),
+}
+
+
+@pytest.mark.parametrize("key", list(_FILE_SETS))
+def test_every_preset_round_trips_through_a_file(tmp_path, key):
+    obj = _FILE_SETS[key]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert load_toml(save_toml(obj, tmp_path / "p.toml")) == obj
+
+
+def test_the_file_carries_each_unit_as_a_comment(tmp_path):
+    text = save_toml(_FILE_SETS["hydraulic_mount"], tmp_path / "m.toml").read_text()
+    units = dict(re.findall(r"^(\w+) = \S+  # ([^:\n]+): ", text, re.M))
+    assert units["k_rubber"] == "N/m" and units["track_area"] == "m^2"
+    assert units["density"] == "kg/m^3" and units["viscosity"] == "m^2/s"
+    assert units["cage_stiffness"] == "N/m" and units["gap"] == "m"  # the decoupler's table
+    assert re.search(r"^eta_rubber = 0\.077  # Main-rubber vertical loss factor", text, re.M)
+    assert "[hydraulic_mount.decoupler]" in text
+
+
+def test_a_file_in_mm_warns_once_naming_the_file(tmp_path):
+    p = save_toml(presets.yim2002_mount(), tmp_path / "m.toml")
+    p.write_text(p.read_text().replace("track_length = 0.125", "track_length = 125.0"))
+    with pytest.warns(UserWarning) as got:
+        load_toml(p)
+    assert len(got) == 1
+    msg = str(got[0].message)
+    assert msg.startswith(f"{p} [hydraulic_mount]: track_length = 125.0 m ")
+    assert "the file is in SI units" in msg and "looks like mm" in msg
+
+
+def test_save_refuses_what_load_refuses(tmp_path):
+    bad = presets.yim2002_mount()
+    object.__setattr__(bad, "k_rubber", -393e3)  # past the constructor
+    with pytest.raises(ValueError, match=r"k_rubber must be finite and positive, got -393000"):
+        save_toml(bad, tmp_path / "bad.toml")
+    assert not (tmp_path / "bad.toml").exists()
+    inf = presets.yim2002_engine()
+    object.__setattr__(inf, "mass", math.inf)
+    with pytest.raises(ValueError, match="cannot be written"):
+        save_toml(inf, tmp_path / "inf.toml")
+    crossed = presets.yim2002_mount()
+    object.__setattr__(crossed, "track_area", 0.5)
+    with pytest.raises(ValueError, match=r"track_area .* must be smaller than chamber_area"):
+        save_toml(crossed, tmp_path / "crossed.toml")
+    assert not (tmp_path / "crossed.toml").exists()
+
+
+def test_text_fields_are_written_as_valid_toml(tmp_path):
+    m = presets.yim2002_mount()
+    object.__setattr__(m, "friction", 'churchill"\n[engine]')  # past the constructor
+    with pytest.raises(ValueError, match="friction"):
+        save_toml(m, tmp_path / "m.toml")
