@@ -33,6 +33,8 @@ import contextvars
 import dataclasses
 import math
 import numbers
+import re
+import textwrap
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -89,6 +91,8 @@ class FieldSpec:
         ``None`` is accepted (and not checked).
     components : str
         Labels of the components of a vector field, each hinted on its own (``"xyz"``).
+    kind : str
+        The type as the docs name it (``"sequence of 3 float"``); by default the annotation.
     """
 
     unit: str
@@ -99,6 +103,7 @@ class FieldSpec:
     paper_units: tuple[str, ...] = ()
     optional: bool = False
     components: str = ""
+    kind: str = ""
 
 
 def spec(
@@ -111,6 +116,7 @@ def spec(
     optional: bool = False,
     domain: str | None = None,
     components: str = "",
+    kind: str = "",
 ) -> dict:
     """The metadata of a dataclass field carrying its :class:`FieldSpec`.
 
@@ -135,6 +141,8 @@ def spec(
         The valid values in words, for a callable ``check``.
     components : str
         Component labels of a vector field (``"xyz"``) for its hints.
+    kind : str
+        The type as the docs name it; by default the field's annotation.
 
     Returns
     -------
@@ -155,7 +163,9 @@ def spec(
     if unknown:
         raise ValueError(f"unknown paper unit {unknown[0]!r}; known: {sorted(UNIT_FACTORS)}")
     return {
-        _KEY: FieldSpec(unit, doc, check, domain or named, plausible, units, optional, components)
+        _KEY: FieldSpec(
+            unit, doc, check, domain or named, plausible, units, optional, components, kind
+        )
     }
 
 
@@ -346,11 +356,19 @@ class checked:
         return False
 
 
-def _row(name: str, spec: FieldSpec) -> tuple[str, str, str, str]:
+def _valid(spec: FieldSpec) -> str:
     valid = spec.domain + (", or None" if spec.optional else "")
     if spec.plausible is not None:
-        valid += f"; plausible {spec.plausible[0]:g} to {spec.plausible[1]:g}"
-    return name, spec.unit, valid, spec.doc
+        low, high = spec.plausible
+        span = f"{low:g} to {high:g}" if low else f"up to {high:g}"
+        valid += f" (plausibly {span} in magnitude)"
+    return valid
+
+
+def first_sentence(doc: str) -> str:
+    """The doc's first sentence (for a one-line comment)."""
+    m = re.match(r"(.*?[.!?])(\s|$)", doc)
+    return m.group(1) if m else doc
 
 
 def parameters_section(cls) -> str:
@@ -364,13 +382,19 @@ def parameters_section(cls) -> str:
     Returns
     -------
     str
-        ``Parameters`` heading, then per field ``name : unit`` and an indented line with the
-        doc and the valid values.
+        ``Parameters`` heading, then per field ``name : type`` and its doc, unit and valid
+        values, indented.
     """
     lines = ["Parameters", "----------"]
+    types = {f.name: f.type for f in dataclasses.fields(cls)}
     for name, spec in specs(cls).items():
-        _, unit, valid, doc = _row(name, spec)
-        lines += [f"{name} : {unit}", f"    {doc} Valid: {valid}."]
+        kind = spec.kind or (types[name] if isinstance(types[name], str) else types[name].__name__)
+        unit = "" if spec.unit == "-" else f" Unit: {spec.unit}."
+        text = f"{spec.doc}{unit} Valid: {_valid(spec)}."
+        lines += [
+            f"{name} : {kind}",
+            *textwrap.wrap(text, 92, initial_indent="    ", subsequent_indent="    "),
+        ]
     return "\n".join(lines) + "\n"
 
 
@@ -387,5 +411,29 @@ def parameters_table(cls) -> str:
     str
     """
     rows = [("field", "unit", "valid", "doc"), ("---",) * 4]
-    rows += [_row(name, spec) for name, spec in specs(cls).items()]
+    rows += [(name, s.unit, _valid(s), s.doc) for name, s in specs(cls).items()]
     return "\n".join("| " + " | ".join(r) + " |" for r in rows) + "\n"
+
+
+_HEADING = re.compile(r"^([ ]*)[A-Z][A-Za-z ]+\n\1-{3,}$", re.M)
+
+
+def parameter_set(cls):
+    """Class decorator of a parameter set: its docstring's Parameters section, from the specs.
+
+    The section is rendered by :func:`parameters_section` and inserted before the docstring's
+    first section (``Examples``, ``Raises``, ...), or at its end. Every field must carry a
+    spec, and the docstring must not carry a Parameters section of its own.
+    """
+    doc = cls.__doc__ or ""
+    if re.search(r"^\s*Parameters\n\s*-{3,}$", doc, re.M):
+        raise TypeError(f"{cls.__name__}: its Parameters are rendered from the field specs")
+    lines = [line for line in doc.splitlines()[1:] if line.strip()]
+    indent = min((len(x) - len(x.lstrip()) for x in lines), default=4) * " "
+    block = textwrap.indent(parameters_section(cls), indent) + "\n"
+    m = _HEADING.search(doc)
+    if m:
+        cls.__doc__ = doc[: m.start()] + block + doc[m.start() :]
+    else:
+        cls.__doc__ = doc.rstrip() + "\n\n" + block + indent
+    return cls

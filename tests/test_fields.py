@@ -4,6 +4,7 @@ unit hints (constructor and files), the parameter files and the rendered Paramet
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 import re
 import warnings
@@ -135,22 +136,39 @@ def test_every_field_of_every_set_has_a_unit_and_a_doc(cls):
 @pytest.mark.parametrize("cls", SETS, ids=lambda c: c.__name__)
 def test_the_rendered_parameters_section_lists_every_field_with_its_unit(cls):
     text = parameters_section(cls)
-    heads = [line for line in text.splitlines()[2:] if not line.startswith(" ")]
-    assert heads == [f"{n} : {s.unit}" for n, s in specs(cls).items()]
+    heads = [line.split(" : ")[0] for line in text.splitlines()[2:] if not line.startswith(" ")]
+    assert heads == [f.name for f in dataclasses.fields(cls)]
+    body = " ".join(text.split())
+    for spec in specs(cls).values():
+        assert spec.doc in body
+        assert spec.unit == "-" or f"Unit: {spec.unit}." in body
     table = parameters_table(cls).splitlines()
     assert len(table) == 2 + len(dataclasses.fields(cls))
     assert all(row.count("|") == 5 for row in table)
 
 
+@pytest.mark.parametrize(
+    "cls", [c for c in SETS if c is not HarmonicRoad], ids=lambda c: c.__name__
+)
+def test_the_class_docstring_carries_the_rendered_section(cls):
+    doc = inspect.cleandoc(cls.__doc__)
+    assert parameters_section(cls) in doc + "\n"
+    assert doc.count("Parameters\n----------") == 1
+
+
 def test_the_parameters_section_of_the_mount_reads_as_numpydoc():
     text = parameters_section(HydraulicMount)
-    assert text.startswith("Parameters\n----------\nk_rubber : N/m\n")
-    assert "    Main-rubber vertical stiffness K_m (Table 3: 393 N/mm). Valid: > 0;" in text
+    assert text.startswith("Parameters\n----------\nk_rubber : float\n")
+    body = " ".join(text.split())
     assert (
-        "eta_rubber : 1\n    Main-rubber vertical loss factor (Table 2: 0.077). Valid: [0, 1)."
-        in text
+        "Main-rubber vertical stiffness K_m (Table 3: 393 N/mm). Unit: N/m. Valid: > 0 "
+        "(plausibly 1000 to 1e+08 in magnitude)." in body
     )
-    assert "cavitation : -\n" in text and "one of 'flag', 'model'" in text
+    assert (
+        "eta_rubber : float Main-rubber vertical loss factor (Table 2: 0.077). Unit: 1. "
+        "Valid: [0, 1)." in body
+    )
+    assert "cavitation : str" in text and "Valid: one of 'flag', 'model'." in body
 
 
 def test_a_field_without_a_spec_is_named():

@@ -17,7 +17,7 @@ from dataclasses import MISSING, dataclass
 
 import numpy as np
 
-from .._fields import checked, field_spec
+from .._fields import checked, field_spec, parameter_set
 from .._validate import positive
 from .mesh import (
     DEFAULT_GRADING,
@@ -77,6 +77,7 @@ class _Annulus:
         )
 
 
+@parameter_set
 @dataclass(frozen=True)
 class AnnularBush(_Annulus):
     """Rubber bonded between an inner and an outer rigid cylinder, both ends free.
@@ -84,15 +85,6 @@ class AnnularBush(_Annulus):
     The inner cylinder (radius ``inner_radius``) is driven, the outer one (``outer_radius``) is
     fixed. Cases: ``"axial"`` (inner cylinder slides along z), ``"radial"`` (translates along
     x, Fourier harmonic n = 1) and ``"torsional"`` (turns about z).
-
-    Parameters
-    ----------
-    inner_radius : float
-        Radius a of the inner cylinder, m.
-    outer_radius : float
-        Radius b > a of the outer cylinder, m.
-    length : float
-        Axial length L of the rubber, m.
     """
 
     inner_radius: float = _length("Radius a of the inner (driven) cylinder.", MISSING)
@@ -102,6 +94,7 @@ class AnnularBush(_Annulus):
     cases = ("axial", "radial", "torsional")
 
 
+@parameter_set
 @dataclass(frozen=True)
 class ThickTube(_Annulus):
     """A thick-walled tube under internal pressure, in plane strain (Lame's problem).
@@ -109,13 +102,6 @@ class ThickTube(_Annulus):
     The ends slide on rigid smooth plates (``u_z = 0``), the outer surface is free and the
     inner surface carries the pressure. Case ``"pressure"``: the result's compliance is the
     change of the enclosed volume per unit pressure, m^3/Pa.
-
-    Parameters
-    ----------
-    inner_radius, outer_radius : float
-        Radii a < b, m.
-    length : float
-        Axial length, m.
     """
 
     inner_radius: float = _length("Inner radius a, loaded by the pressure.", MISSING)
@@ -125,6 +111,7 @@ class ThickTube(_Annulus):
     cases = ("pressure",)
 
 
+@parameter_set
 @dataclass(frozen=True)
 class MainRubber:
     """The main rubber of a hydraulic mount: a conical rubber wall between core and can.
@@ -154,24 +141,6 @@ class MainRubber:
     largest (no thin rubber wedges at the bond edges); the search is
     :func:`mountctl.fe.shape_search.fit_main_rubber`.
 
-    Parameters
-    ----------
-    core_radius : float
-        Core radius at the lower (wetted) end of its bond, m; less than ``can_radius``.
-    core_top_radius : float
-        Core radius at the upper end of its bond, m; less than ``can_top_radius``.
-    core_bond_length : float
-        Axial length of the core bond, m.
-    core_height : float
-        Height of the core's lower bond end above the can's lower bond end, m (may be
-        negative: a core hanging below the can's bond).
-    can_radius : float
-        Can (ring) radius at the lower end of its bond, m.
-    can_bond_length : float
-        Axial length of the can bond, m.
-    can_top_radius : float
-        Can radius at the upper end of its bond, m (``can_radius``: a cylindrical can).
-
     Raises
     ------
     ValueError
@@ -187,15 +156,24 @@ class MainRubber:
         1000 times too large).
     """
 
-    core_radius: float = _length("Core radius at the lower (wetted) end of its bond.", 9.7e-3)
-    core_top_radius: float = _length("Core radius at the upper end of its bond.", 28.8e-3)
+    core_radius: float = _length(
+        "Core radius at the lower (wetted) end of its bond; less than ``can_radius``.", 9.7e-3
+    )
+    core_top_radius: float = _length(
+        "Core radius at the upper end of its bond; less than ``can_top_radius``.", 28.8e-3
+    )
     core_bond_length: float = _length("Axial length of the core bond.", 9.3e-3)
     core_height: float = _length(
-        "Height of the core's lower bond end above the can's.", 28.5e-3, "finite"
+        "Height of the core's lower bond end above the can's lower bond end (negative: a core "
+        "hanging below the can's bond).",
+        28.5e-3,
+        "finite",
     )
     can_radius: float = _length("Can (ring) radius at the lower end of its bond.", 23.6e-3)
     can_bond_length: float = _length("Axial length of the can bond.", 9.3e-3)
-    can_top_radius: float = _length("Can radius at the upper end of its bond.", 42.7e-3)
+    can_top_radius: float = _length(
+        "Can radius at the upper end of its bond (``can_radius``: a cylindrical can).", 42.7e-3
+    )
 
     cases = ("vertical", "bulge", "horizontal")
 

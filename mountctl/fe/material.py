@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .._fields import checked, field_spec
+from .._fields import checked, field_spec, parameter_set
 from .._validate import nonnegative
 
 __all__ = ["RubberMaterial", "yim2002_rubber_material"]
@@ -22,6 +22,7 @@ def _poisson(name: str, value) -> float:
     return v
 
 
+@parameter_set
 @dataclass(frozen=True)
 class RubberMaterial:
     """A homogeneous, isotropic, linear viscoelastic rubber (hysteretic damping).
@@ -29,17 +30,6 @@ class RubberMaterial:
     The complex moduli are ``G* = G (1 + i eta)`` and ``kappa* = kappa (1 + i eta)``: Poisson's
     ratio is real, so the loss factor is the same in shear and in bulk (at ``nu = 0.5`` the bulk
     modulus is infinite and only the shear loss remains).
-
-    Parameters
-    ----------
-    shear_modulus : float
-        Storage shear modulus G, Pa (Table 1: 9.8e5 N/m^2).
-    poisson_ratio : float
-        Poisson's ratio nu in [0, 0.5]; 0.5 is incompressible (Table 1).
-    density : float
-        Mass density rho, kg/m^3 (Table 1: 920); used only when a frequency is given.
-    loss_factor : float
-        Loss factor eta in [0, 1) (Table 1: 0.08).
 
     Examples
     --------
@@ -53,7 +43,11 @@ class RubberMaterial:
     poisson_ratio: float = field_spec(
         "1", "Poisson's ratio nu; 0.5 is incompressible (Table 1).", _poisson, domain="[0, 0.5]"
     )
-    density: float = field_spec("kg/m^3", "Mass density rho (Table 1: 920 kg/m^3).", "nonnegative")
+    density: float = field_spec(
+        "kg/m^3",
+        "Mass density rho (Table 1: 920 kg/m^3); used only when a frequency is given.",
+        "nonnegative",
+    )
     loss_factor: float = field_spec("1", "Loss factor eta (Table 1: 0.08).", "loss_factor")
 
     def __post_init__(self):

@@ -12,7 +12,7 @@ import math
 import tomllib
 from pathlib import Path
 
-from .._fields import hints_named, specs
+from .._fields import first_sentence, hints_named, specs
 from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
 __all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
@@ -170,7 +170,8 @@ def _lines(obj, header: str) -> list[str]:
             nested.append((name, value))
             continue
         unit = "" if spec.unit in ("1", "-") else f"{spec.unit}: "
-        lines.append(f"{name} = {_toml_value(value, f'{header}.{name}')}  # {unit}{spec.doc}")
+        comment = f"{unit}{first_sentence(spec.doc)}"
+        lines.append(f"{name} = {_toml_value(value, f'{header}.{name}')}  # {comment}")
     for name, value in nested:
         lines += ["", *_lines(value, f"{header}.{name}")]
     return lines

@@ -13,12 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._fields import checked, field_spec
+from .._fields import checked, field_spec, parameter_set
 from ..nonlinear.static_law import StaticLaw
 
 __all__ = ["Decoupler", "cage_force", "cage_law", "cage_small_signal_stiffness"]
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Decoupler:
     """A floating decoupler plate in parallel with the inertia track.
@@ -29,23 +30,6 @@ class Decoupler:
     the volume it sweeps passes between the chambers without going through the track. Beyond
     the gap the cage stops it with stiffness ``cage_stiffness`` (smoothly switched, see
     :func:`cage_force`). Its own flow path loses ``damping`` (N s/m).
-
-    Parameters
-    ----------
-    area : float
-        Plate area A_d, m^2.
-    gap : float
-        Free travel to either side, m.
-    mass : float
-        Plate mass plus entrained fluid, kg.
-    stiffness : float
-        Centering (membrane) stiffness inside the gap, N/m.
-    damping : float
-        Linear loss of the plate's flow path, N s/m (on the plate).
-    cage_stiffness : float
-        Contact stiffness of the cage once the gap is closed, N/m.
-    smoothing : float
-        Width of the smooth switch at the gap, m (a fraction of ``gap``).
     """
 
     area: float = field_spec(
@@ -61,7 +45,9 @@ class Decoupler:
         plausible=(100.0, 1e9),
         paper_unit="N/mm",
     )
-    damping: float = field_spec("N s/m", "Linear loss of the plate's flow path.", "nonnegative")
+    damping: float = field_spec(
+        "N s/m", "Linear loss of the plate's flow path (on the plate).", "nonnegative"
+    )
     cage_stiffness: float = field_spec(
         "N/m",
         "Contact stiffness of the cage once the gap is closed (500 N/mm).",

@@ -14,7 +14,7 @@ from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 
-from .._fields import checked, field_spec
+from .._fields import checked, field_spec, parameter_set
 from .._validate import speed_grid
 
 __all__ = ["Engine"]
@@ -27,6 +27,7 @@ def _cylinders(name: str, value) -> int:
     return int(value)
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Engine:
     """An in-line four: its mass on the mount and its crank train (eq. 9, Tables 3 and 4).
@@ -36,29 +37,6 @@ class Engine:
     ``rod_inertia``, ``rod_cg_big_end``), which the torque on the block needs; M_p then is
     the piston plus the rod's small-end share, and :attr:`piston_mass` the difference. In a
     :class:`~mountctl.powertrain.Powertrain` the ``mass`` is not used (``None`` there).
-
-    Parameters
-    ----------
-    mass : float or None
-        Engine mass on the mount M_en, kg (Table 3: 75 kg); ``None`` for a crank train only.
-    reciprocating_mass : float
-        Equivalent piston mass M_p per cylinder (the piston plus the rod's small-end share
-        ``rod_mass rod_cg_big_end / rod_length``), kg (Table 3: 1.67 kg).
-    crank_radius : float
-        Crank radius R, m (0.0445 m).
-    rod_length : float
-        Connecting-rod length L (centre to centre), m (0.155 m).
-    cylinders : int
-        Number of cylinders: the in-line four (the integer 4) of the paper's force formula
-        ``F = 4 M_p omega^2 R^2/L cos 2 omega t``.
-    rod_mass : float
-        Connecting-rod mass, kg (Table 4: 1.13 kg); 0 (default): the lumped engine.
-    rod_inertia : float
-        The rod's moment of inertia about its CG (axis parallel to the crankshaft), kg m^2
-        (Table 4: 0.00349 kg m^2; default 0).
-    rod_cg_big_end : float
-        Distance of the rod's CG from the crank-pin (big-end) centre, m, at most L (Table 4:
-        0.045 m; default 0).
 
     Examples
     --------
@@ -72,10 +50,16 @@ class Engine:
     """
 
     mass: float | None = field_spec(
-        "kg", "Engine mass on the mount M_en (Table 3: 75 kg).", optional=True, default=None
+        "kg",
+        "Engine mass on the mount M_en (Table 3: 75 kg); None for a crank train only.",
+        optional=True,
+        default=None,
     )
     reciprocating_mass: float = field_spec(
-        "kg", "Equivalent piston mass M_p per cylinder (Table 3: 1.67 kg).", default=None
+        "kg",
+        "Equivalent piston mass M_p per cylinder: the piston plus the rod's small-end share "
+        "``rod_mass rod_cg_big_end / rod_length`` (Table 3: 1.67 kg).",
+        default=None,
     )
     crank_radius: float = field_spec(
         "m", "Crank radius R (0.0445 m).", plausible=(1e-3, 1.0), paper_unit="mm", default=None
@@ -88,21 +72,31 @@ class Engine:
         default=None,
     )
     cylinders: int = field_spec(
-        "1", "Number of cylinders: the in-line four.", _cylinders, domain="4", default=4
+        "1",
+        "Number of cylinders: the in-line four of the paper's force formula "
+        "``F = 4 M_p omega^2 R^2/L cos 2 omega t``.",
+        _cylinders,
+        domain="the integer 4",
+        default=4,
     )
     _: KW_ONLY
     rod_mass: float = field_spec(
-        "kg", "Connecting-rod mass (Table 4: 1.13 kg).", "nonnegative", default=0.0
+        "kg",
+        "Connecting-rod mass (Table 4: 1.13 kg); 0: the lumped engine.",
+        "nonnegative",
+        default=0.0,
     )
     rod_inertia: float = field_spec(
         "kg m^2",
-        "The rod's moment of inertia about its CG (Table 4: 0.00349 kg m^2).",
+        "The rod's moment of inertia about its CG, axis parallel to the crankshaft (Table 4: "
+        "0.00349 kg m^2).",
         "nonnegative",
         default=0.0,
     )
     rod_cg_big_end: float = field_spec(
         "m",
-        "Distance of the rod's CG from the crank-pin centre (Table 4: 0.045 m).",
+        "Distance of the rod's CG from the crank-pin (big-end) centre, at most L (Table 4: "
+        "0.045 m).",
         "nonnegative",
         plausible=(0.0, 1.0),
         paper_unit="mm",

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .._fields import checked, field_spec, spec
+from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import check_derived
 from .decoupler import Decoupler
 from .engine_params import Engine
@@ -60,21 +60,10 @@ _DERIVED = {
 }
 
 
+@parameter_set
 @dataclass(frozen=True)
 class RubberMount:
-    """A plain rubber mount: the main rubber of the hydraulic mount without the fluid.
-
-    Parameters
-    ----------
-    k_rubber : float
-        Vertical (axial) stiffness K_m, N/m.
-    eta_rubber : float
-        Vertical loss factor eta_m, in [0, 1).
-    k_horizontal : float
-        Horizontal (transverse) stiffness K_h, N/m.
-    eta_horizontal : float
-        Horizontal loss factor eta_h, in [0, 1).
-    """
+    """A plain rubber mount: the main rubber of the hydraulic mount without the fluid."""
 
     k_rubber: float = _stiffness("Vertical (axial) stiffness K_m (Table 2: 393 N/mm).")
     eta_rubber: float = _loss("Vertical loss factor eta_m (Table 2: 0.077).")
@@ -96,58 +85,10 @@ class RubberMount:
         return self.k_rubber
 
 
+@parameter_set
 @dataclass(frozen=True)
 class HydraulicMount:
     """A hydraulic engine mount (paper Fig. 4, eqs. 4-9, Table 3), SI units.
-
-    Parameters
-    ----------
-    k_rubber : float
-        Main-rubber vertical stiffness K_m, N/m (Table 3: 393 N/mm).
-    eta_rubber : float
-        Main-rubber vertical loss factor, in [0, 1).
-    k_bulge : float
-        Bulge stiffness K_b, N/m (Table 3: 110 N/mm).
-    eta_bulge : float
-        Bulge loss factor, in [0, 1).
-    k_horizontal : float
-        Main-rubber horizontal stiffness K_h, N/m.
-    eta_horizontal : float
-        Horizontal loss factor, in [0, 1).
-    chamber_area : float
-        Equivalent piston area of the upper chamber A_c, m^2 (Table 3: 1250 mm^2).
-    track_area : float
-        Inertia-track cross section A_t, m^2 (9 mm^2).
-    track_length : float
-        Inertia-track length L_t, m (125 mm).
-    track_diameter : float
-        Hydraulic diameter of the track D_h, m (3 mm).
-    minor_loss : float
-        Minor-loss coefficient K of the track entry and exit (1.5).
-    density : float
-        Fluid density rho, kg/m^3 (1040).
-    viscosity : float
-        Kinematic viscosity nu, m^2/s (1.8e-6).
-    friction : str or float
-        Friction-factor model, see :mod:`mountctl.friction`.
-    decoupler : Decoupler or None
-        Optional decoupler plate; ``None`` (the paper's model) by default.
-    vapour_pressure : float
-        Absolute vapour pressure of the fluid, Pa (water-glycol: about 2.3 kPa at 20 C).
-    static_pressure : float
-        Absolute static pressure in the chambers, Pa (atmospheric by default).
-    cavitation : {"flag", "model"}
-        ``"flag"`` (the paper's model): the upper chamber stays linear below the vapour
-        pressure and results that go there are flagged (``CavitationWarning``). ``"model"``:
-        the chamber's pressure-volume law has a floor at ``vapour_pressure`` (a vapour volume
-        grows at nearly constant pressure), see :mod:`mountctl.mount.cavitation`.
-    cavitation_smoothing : float
-        Width w of the one-sided C1 smoothing of the vapour-pressure floor, Pa (1 kPa): the
-        law is exactly linear above ``vapour_pressure + w``.
-    track_flow : {"quasi_steady", "unsteady"}
-        ``"quasi_steady"`` (the paper's model): a plug of fluid mass with the steady loss law.
-        ``"unsteady"``: the exact oscillating laminar (Womersley) impedance of the track, see
-        :mod:`mountctl.mount.track_flow`.
 
     Examples
     --------
@@ -176,7 +117,8 @@ class HydraulicMount:
     viscosity: float = field_spec("m^2/s", "Kinematic viscosity nu (Table 3: 1.8e-6 m^2/s).")
     friction: str | float = field_spec(
         "1",
-        "Darcy friction-factor model of the track: a name or a constant factor.",
+        "Darcy friction-factor model of the track: a model name or a constant factor (see "
+        ":mod:`mountctl.mount.friction`).",
         check_friction,
         domain="a model of mountctl.mount.friction or a constant >= 0",
         default="churchill",
@@ -206,16 +148,24 @@ class HydraulicMount:
     )
     cavitation: str = field_spec(
         "-",
-        "Upper chamber below the vapour pressure: flagged (the paper) or modelled.",
+        'The upper chamber below the vapour pressure. ``"flag"`` (the paper\'s model): the '
+        "chamber stays linear and results that go there are flagged (``CavitationWarning``). "
+        '``"model"``: its pressure-volume law has a floor at ``vapour_pressure`` (a vapour '
+        "volume grows at nearly constant pressure), see :mod:`mountctl.mount.cavitation`.",
         CAVITATION_MODELS,
         default="flag",
     )
     cavitation_smoothing: float = field_spec(
-        "Pa", "Width of the C1 smoothing of the vapour-pressure floor (1 kPa).", default=1e3
+        "Pa",
+        "Width w of the one-sided C1 smoothing of the vapour-pressure floor (1 kPa): the law "
+        "is exactly linear above ``vapour_pressure + w``.",
+        default=1e3,
     )
     track_flow: str = field_spec(
         "-",
-        "Track flow: a quasi-steady plug (the paper) or the unsteady laminar impedance.",
+        "The track's flow. ``\"quasi_steady\"`` (the paper's model): a plug of fluid mass "
+        'with the steady loss law. ``"unsteady"``: the exact oscillating laminar '
+        "(Womersley) impedance of the track, see :mod:`mountctl.mount.track_flow`.",
         TRACK_FLOW_MODELS,
         default="quasi_steady",
     )

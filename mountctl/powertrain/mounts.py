@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._fields import field_spec, spec, unit_hints, warn_hints
+from .._fields import field_spec, parameter_set, spec, unit_hints, warn_hints
 from .._validate import _float_array, positive
 from .._validate import loss_factor as _check_loss
 from ..mount.params import HydraulicMount, RubberMount
@@ -25,29 +25,10 @@ __all__ = ["Mount"]
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Mount:
     """A mount acting in three directions at a point of the powertrain.
-
-    Parameters
-    ----------
-    position : sequence of 3 float
-        Elastic centre of the mount relative to the powertrain CG, m (powertrain axes).
-    stiffness : sequence of 3 float, RubberMount or HydraulicMount
-        Local stiffnesses along the mount's axes u, v, w, N/m (all positive; a torque rod can
-        be given a small transverse stiffness). Or a mount of the foundation: its axial
-        (vertical) part along w (for a hydraulic mount the frequency- and amplitude-dependent
-        dynamic stiffness of :func:`mountctl.dynamic_stiffness`; ``K_m`` at 0 Hz), its
-        horizontal stiffness ``k_horizontal (1 + i eta_horizontal)`` along u and v.
-    orientation : 3 x 3 array, optional
-        Rotation from mount axes to powertrain axes: its columns are the mount's u, v, w axes in
-        powertrain axes. Identity (w along z, up) by default.
-    loss_factor : float or sequence of 3 float
-        Hysteretic loss factors of numeric stiffnesses, in [0, 1) (K (1 + i eta)). A
-        foundation mount carries its own loss factors; give 0 then.
-    name : str, optional
-        Identifier used in signal names (letters, digits, underscores). :class:`Powertrain`
-        names unnamed mounts ``mount1``, ``mount2``, ...
 
     Warns
     -----
@@ -57,25 +38,55 @@ class Mount:
 
     position: tuple = field_spec(
         "m",
-        "Elastic centre relative to the powertrain CG (powertrain axes).",
+        "Elastic centre of the mount relative to the powertrain CG (powertrain axes).",
         None,
+        domain="finite (x, y, z)",
+        kind="sequence of 3 float",
         plausible=(0.0, 10.0),
         paper_unit="mm",
         components="xyz",
     )
     stiffness: tuple | RubberMount | HydraulicMount = field(
         metadata=spec(
-            "N/m", "Stiffnesses along the mount axes u, v, w, or a mount of the foundation.", None
+            "N/m",
+            "Local stiffnesses along the mount's axes u, v, w (a torque rod can be given a "
+            "small transverse stiffness). Or a mount of the foundation: its axial (vertical) "
+            "part along w (for a hydraulic mount the frequency- and amplitude-dependent dynamic "
+            "stiffness of :func:`mountctl.dynamic_stiffness`; ``K_m`` at 0 Hz), its horizontal "
+            "stiffness ``k_horizontal (1 + i eta_horizontal)`` along u and v.",
+            None,
+            domain="three > 0, a RubberMount or a HydraulicMount",
+            kind="sequence of 3 float, RubberMount or HydraulicMount",
         )
     )
     orientation: tuple | None = field_spec(
-        "1", "Rotation from mount axes to powertrain axes (columns u, v, w).", None, default=None
+        "1",
+        "Rotation from mount axes to powertrain axes: its columns are the mount's u, v, w axes "
+        "in powertrain axes. None: the identity (w along z, up).",
+        None,
+        domain="a rotation matrix",
+        optional=True,
+        kind="3 x 3 array",
+        default=None,
     )
     loss_factor: float | tuple = field_spec(
-        "1", "Loss factors of numeric stiffnesses, one or one per axis.", None, default=0.0
+        "1",
+        "Hysteretic loss factors of numeric stiffnesses (K (1 + i eta)), one or one per axis. "
+        "A foundation mount carries its own loss factors; give 0 then.",
+        None,
+        domain="[0, 1)",
+        kind="float or sequence of 3 float",
+        default=0.0,
     )
     name: str | None = field_spec(
-        "-", "Identifier used in signal names (letters, digits, underscores).", None, default=None
+        "-",
+        "Identifier used in signal names. :class:`Powertrain` names unnamed mounts "
+        "``mount1``, ``mount2``, ...",
+        None,
+        domain="letters, digits and underscores",
+        optional=True,
+        kind="str",
+        default=None,
     )
 
     def __post_init__(self):

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._fields import checked, field_spec
+from .._fields import checked, field_spec, parameter_set
 from .._validate import nonnegative, positive
 from ..mount.engine_params import Engine
 
@@ -135,6 +135,7 @@ def inertia_torque_coefficient(crank_train: Engine) -> complex:
     return -1j * (crank_train.reciprocating_mass * crank_train.crank_radius**2 * p - defect * q)
 
 
+@parameter_set
 @dataclass(frozen=True)
 class FiringTorque:
     """The gas torque of the in-line four on its crankshaft: mean and second order.
@@ -145,21 +146,6 @@ class FiringTorque:
         \\bar T = \\frac{p_{mi} V_d}{4\\pi}
 
     The block (the powertrain) takes the reaction, -T_gas, about the crank axis.
-
-    Parameters
-    ----------
-    imep : float
-        Indicated mean effective pressure p_mi, Pa (default 4 bar, **assumed**).
-    displacement : float
-        Swept volume of all four cylinders V_d, m^3 (default 2 L, **assumed**).
-    amplitude : float, optional
-        Second-order amplitude A, N m; default :data:`DEFAULT_AMPLITUDE_RATIO` times the mean
-        torque (**assumed**).
-    phase : float
-        phi, rad, against cos 2 theta (theta = 0 at a TDC of cylinder 1); default
-        :data:`DEFAULT_PHASE` (**assumed**).
-    source : {"assumed", "pressure curve"}
-        Where the second order comes from (set by :meth:`from_pressure`).
 
     Examples
     --------
@@ -185,21 +171,26 @@ class FiringTorque:
     )
     amplitude: float | None = field_spec(
         "N m",
-        "Second-order amplitude A; None: 1.9 times the mean torque (assumed).",
+        "Second-order amplitude A; None: :data:`DEFAULT_AMPLITUDE_RATIO` times the mean "
+        "torque (assumed).",
         "nonnegative",
         optional=True,
         default=None,
     )
     phase: float = field_spec(
         "rad",
-        "Phase phi of the second order against cos 2 theta (-96 deg, assumed).",
+        "Phase phi of the second order against cos 2 theta, theta = 0 at a TDC of cylinder 1 "
+        "(:data:`DEFAULT_PHASE`, -96 deg, assumed).",
         "finite",
         plausible=(0.0, 2 * math.pi),
         paper_unit="degrees",
         default=DEFAULT_PHASE,
     )
     source: str = field_spec(
-        "-", "Where the second order comes from.", ("assumed", "pressure curve"), default="assumed"
+        "-",
+        "Where the second order comes from (set by :meth:`from_pressure`).",
+        ("assumed", "pressure curve"),
+        default="assumed",
     )
 
     def __post_init__(self):

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._fields import checked, field_spec, spec
+from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import _number, finite_values, positive
 from .iso8608 import _ISO_BAND, _nearest_class, iso8608_class_value, iso8608_psd
 
@@ -154,6 +154,7 @@ class HarmonicRoad:
         )
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Bump:
     """A single raised-cosine bump on a flat road.
@@ -162,15 +163,6 @@ class Bump:
 
         z(x) = \\frac{h}{2}\\left(1 - \\cos\\frac{2\\pi (x - x_0)}{\\ell}\\right),
         \\quad x_0 \\le x \\le x_0 + \\ell, \\qquad 0 \\text{ elsewhere}
-
-    Parameters
-    ----------
-    height : float
-        Bump height h, m (negative for a pothole).
-    length : float
-        Bump length l along the road, m.
-    position : float
-        Start of the bump x_0, m.
     """
 
     height: float = field_spec(

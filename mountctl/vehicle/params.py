@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .._fields import checked, field_spec, spec
+from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import finite
 from ..powertrain.presets import DEFAULT_LAYOUT
 
@@ -76,25 +76,14 @@ def _positions(name: str, value) -> tuple:
     return tuple(finite(f"{name}[{i}]", x) for i, x in enumerate(items))
 
 
+@parameter_set
 @dataclass(frozen=True)
 class QuarterCarParams:
-    """A quarter car: sprung mass on a spring-damper, on a wheel, on a tyre spring.
+    """A quarter car: sprung mass on a spring-damper, on a wheel, on a tyre spring."""
 
-    Parameters
-    ----------
-    sprung_mass : float
-        Body mass on this corner, kg (without the engine when an engine is added).
-    unsprung_mass : float
-        Wheel, hub, brake and the unsprung share of the suspension, kg.
-    k_suspension : float
-        Suspension (wheel-rate) stiffness, N/m.
-    c_suspension : float
-        Suspension damping at the wheel, N s/m.
-    k_tyre : float
-        Tyre radial stiffness, N/m.
-    """
-
-    sprung_mass: float = _mass("Body mass on this corner.")
+    sprung_mass: float = _mass(
+        "Body mass on this corner (without the engine when an engine is added)."
+    )
     unsprung_mass: float = _mass("Wheel, hub, brake and the unsprung share of the suspension.")
     k_suspension: float = _stiffness("Suspension (wheel-rate) stiffness.")
     c_suspension: float = _damping("Suspension damping at the wheel.")
@@ -105,21 +94,10 @@ class QuarterCarParams:
             pass
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Corner:
-    """Suspension, wheel and tyre of one wheel station (or of an axle, lumped).
-
-    Parameters
-    ----------
-    k_suspension : float
-        Wheel-rate stiffness, N/m.
-    c_suspension : float
-        Damping at the wheel, N s/m.
-    unsprung_mass : float
-        kg.
-    k_tyre : float
-        Tyre radial stiffness, N/m.
-    """
+    """Suspension, wheel and tyre of one wheel station (or of an axle, lumped)."""
 
     k_suspension: float = _stiffness("Wheel-rate stiffness.")
     c_suspension: float = _damping("Damping at the wheel.")
@@ -137,21 +115,10 @@ class Corner:
         )
 
 
+@parameter_set
 @dataclass(frozen=True)
 class HalfCarParams:
-    """A pitch-plane (bicycle) half car: body heave and pitch on a front and a rear axle.
-
-    Parameters
-    ----------
-    body_mass : float
-        Sprung mass without the engine, kg.
-    pitch_inertia : float
-        About the body's CG, kg m^2 (without the engine).
-    cg_to_front, cg_to_rear : float
-        Distances from the body CG to the front and rear axles, m.
-    front, rear : Corner
-        Axle values (both wheels lumped).
-    """
+    """A pitch-plane (bicycle) half car: body heave and pitch on a front and a rear axle."""
 
     body_mass: float = _mass("Sprung mass without the engine.")
     pitch_inertia: float = _inertia("Pitch inertia about the body's CG, without the engine.")
@@ -170,22 +137,10 @@ class HalfCarParams:
         return self.cg_to_front + self.cg_to_rear
 
 
+@parameter_set
 @dataclass(frozen=True)
 class PitchPlaneEngine:
-    """The engine in the pitch plane: heave and pitch, on vertical mounts.
-
-    Parameters
-    ----------
-    mass : float
-        kg.
-    pitch_inertia : float
-        About its CG, kg m^2.
-    position : float
-        Longitudinal position of its CG ahead of the body CG, m.
-    mount_positions : tuple of float
-        Longitudinal positions of the mounts relative to the engine CG, m (+ forward); the
-        mounts attach to the body at the same x.
-    """
+    """The engine in the pitch plane: heave and pitch, on vertical mounts."""
 
     mass: float = _mass("Engine mass.")
     pitch_inertia: float = _inertia("Pitch inertia about the engine's CG.")
@@ -198,7 +153,8 @@ class PitchPlaneEngine:
     )
     mount_positions: tuple = field_spec(
         "m",
-        "Longitudinal mount positions from the engine CG (+ forward).",
+        "Longitudinal positions of the mounts from the engine CG (+ forward); the mounts "
+        "attach to the body at the same x.",
         _positions,
         domain="finite, at least two",
         default=(-0.25, 0.0, 0.25),
@@ -213,25 +169,10 @@ class PitchPlaneEngine:
                 )
 
 
+@parameter_set
 @dataclass(frozen=True)
 class FullVehicleParams:
-    """Body heave, roll and pitch on four wheel stations (ISO 8855 axes, x forward, y left).
-
-    Parameters
-    ----------
-    body_mass : float
-        Sprung mass without the powertrain, kg.
-    roll_inertia, pitch_inertia : float
-        About the body CG, kg m^2.
-    cg_to_front, cg_to_rear : float
-        m.
-    track_front, track_rear : float
-        Lateral distance between the wheel centres, m.
-    front, rear : Corner
-        Per wheel.
-    powertrain_position : tuple of float
-        Powertrain CG relative to the body CG, (x, y, z), m.
-    """
+    """Body heave, roll and pitch on four wheel stations (ISO 8855 axes, x forward, y left)."""
 
     body_mass: float = _mass("Sprung mass without the powertrain.")
     roll_inertia: float = _inertia("Roll inertia about the body CG.")
