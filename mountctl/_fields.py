@@ -29,6 +29,7 @@ looks like N/mm (393.0 N/mm = 393000 N/m)
 
 from __future__ import annotations
 
+import contextlib
 import contextvars
 import dataclasses
 import math
@@ -53,8 +54,6 @@ UNIT_FACTORS = {
     "N/mm": 1e3,
     "kPa": 1e3,
     "bar": 1e5,
-    "MPa": 1e6,
-    "g": 1e-3,
     "degrees": math.pi / 180.0,
 }
 """SI value of one of each unit a parameter is commonly given in instead of SI."""
@@ -220,8 +219,9 @@ def check_fields(obj) -> None:
 _HINT_SOURCE: contextvars.ContextVar = contextvars.ContextVar("hint_source", default=None)
 
 
-class hints_named:
-    """Context in which parameter sets built name ``where`` (a file) in their unit hints.
+@contextlib.contextmanager
+def hints_named(where: str, note: str = "SI units", *, warn: bool = True):
+    """Context in which the parameter sets built name ``where`` (a file) in their unit hints.
 
     Parameters
     ----------
@@ -232,22 +232,16 @@ class hints_named:
     warn : bool
         ``False``: hints are still appended to errors, but not warned (a file being written).
     """
-
-    def __init__(self, where: str, note: str = "SI units", *, warn: bool = True):
-        self._value = (where, note, warn)
-        self._token = None
-
-    def __enter__(self):
-        self._token = _HINT_SOURCE.set(self._value)
-        return self
-
-    def __exit__(self, *exc):
-        _HINT_SOURCE.reset(self._token)
-        return False
+    token = _HINT_SOURCE.set((where, note, warn))
+    try:
+        yield
+    finally:
+        _HINT_SOURCE.reset(token)
 
 
 def _plain_real(value) -> bool:
-    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+    """A finite real number, not a bool (other values fail their checks, not their hints)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _hint(where, name, value, spec, note) -> str | None:
@@ -393,7 +387,9 @@ def parameters_section(cls) -> str:
         text = f"{spec.doc}{unit} Valid: {_valid(spec)}."
         lines += [
             f"{name} : {kind}",
-            *textwrap.wrap(text, 92, initial_indent="    ", subsequent_indent="    "),
+            *textwrap.wrap(
+                text, 92, initial_indent=" " * 4, subsequent_indent=" " * 4, break_on_hyphens=False
+            ),
         ]
     return "\n".join(lines) + "\n"
 

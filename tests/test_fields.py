@@ -26,6 +26,7 @@ from mountctl.io import load_toml, save_toml
 from mountctl.mount.decoupler import Decoupler
 from mountctl.mount.engine_params import Engine
 from mountctl.mount.params import HydraulicMount, RubberMount
+from mountctl.powertrain.model import Powertrain
 from mountctl.powertrain.mounts import Mount
 from mountctl.powertrain.torque import FiringTorque
 from mountctl.road.profiles import Bump, HarmonicRoad
@@ -48,6 +49,7 @@ SETS = (
     Engine,
     FiringTorque,
     Mount,
+    Powertrain,
     RubberMaterial,
     MainRubber,
     AnnularBush,
@@ -69,6 +71,8 @@ SI = {
     Engine: presets.yim2002_engine(),
     "crank train": presets.yim2002_crank_train(),
     FiringTorque: FiringTorque(),
+    Mount: presets.yim2002_powertrain().mounts[0],
+    Powertrain: presets.yim2002_powertrain(),
     RubberMaterial: presets.yim2002_rubber_material(),
     MainRubber: MainRubber(),
     AnnularBush: AnnularBush(0.01, 0.03, 0.05),

@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .._fields import check_fields, field_spec, parameter_set
 from .._validate import inertia_tensor as check_inertia
 from .._validate import positive
 from ..mount.params import Engine
@@ -26,27 +27,10 @@ from .mounts import Mount
 __all__ = ["COORDINATES", "CrankTrain", "Mount", "Powertrain", "point_transform", "skew"]
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Powertrain:
     """A powertrain (engine and transmission) as a rigid body on mounts.
-
-    Parameters
-    ----------
-    mass : float
-        kg.
-    inertia : 3 x 3 array
-        Inertia tensor about the CG in powertrain axes, kg m^2: the tensor itself, its
-        off-diagonal entries minus the products of inertia. Must be symmetric, positive
-        definite and physical (principal moments obey I1 + I2 >= I3).
-    mounts : sequence of Mount
-        At least three; together they must restrain all six rigid-body motions.
-    crank_axis : sequence of 3 float
-        Direction of the crankshaft (normalized here); the crank turns in the positive sense
-        about it. A transverse engine's crank runs along y (the default).
-    crank_train : Engine, optional
-        The engine's crank train, for the engine excitation
-        (:func:`mountctl.powertrain.engine_excitation`); its ``mass`` is not used (``None``
-        in :func:`~mountctl.powertrain.yim2002_crank_train`).
 
     Raises
     ------
@@ -55,14 +39,43 @@ class Powertrain:
         stiffness matrix has rank below 6.
     """
 
-    mass: float
-    inertia: tuple
-    mounts: tuple
-    crank_axis: tuple = (0.0, 1.0, 0.0)
-    crank_train: Engine | None = None
+    mass: float = field_spec("kg", "Mass of the engine and transmission (Table 4: 225 kg).")
+    inertia: tuple = field_spec(
+        "kg m^2",
+        "Inertia tensor about the CG in powertrain axes: the tensor itself, its off-diagonal "
+        "entries minus the products of inertia.",
+        None,
+        domain="symmetric, positive definite, principal moments with I1 + I2 >= I3",
+        kind="3 x 3 array",
+    )
+    mounts: tuple = field_spec(
+        "-",
+        "The mounts; together they must restrain all six rigid-body motions.",
+        None,
+        domain="at least three Mount",
+        kind="sequence of Mount",
+    )
+    crank_axis: tuple = field_spec(
+        "1",
+        "Direction of the crankshaft (normalized here); the crank turns in the positive sense "
+        "about it. A transverse engine's crank runs along y (the default).",
+        None,
+        domain="a non-zero vector",
+        kind="sequence of 3 float",
+        default=(0.0, 1.0, 0.0),
+    )
+    crank_train: Engine | None = field_spec(  # noqa: RUF009 (a Field, as dataclasses.field)
+        "-",
+        "The engine's crank train, for the engine excitation "
+        "(:func:`mountctl.powertrain.engine_excitation`); its ``mass`` is not used.",
+        None,
+        domain="an Engine",
+        optional=True,
+        default=None,
+    )
 
     def __post_init__(self):
-        object.__setattr__(self, "mass", positive("mass", self.mass))
+        check_fields(self)
         object.__setattr__(self, "inertia", _as_tuple(check_inertia("inertia", self.inertia)))
         n = _vector3("crank_axis", self.crank_axis)
         if np.linalg.norm(n) == 0:
