@@ -5,12 +5,13 @@ spec sits in the field's metadata and drives
 
 * validation on construction (:func:`checked`): each field's checker (finite, sign, range,
   choice), with errors naming the field and the value;
-* unit hints: a value far outside the plausible SI range of its quantity, but plausible in
-  the unit the paper gives it in (mm, mm^2, N/mm, ...), is accepted with a ``UserWarning``
-  naming the field, the value and the likely unit (:func:`unit_hints`); in the constructor,
-  and with the file's name when read from a parameter file (:func:`hints_named`);
+* unit hints: a value outside the plausible SI range of its field is accepted with a
+  ``UserWarning`` naming the field and the value, and the unit it is plausible in where one
+  of the field's paper units (mm, mm^2, N/mm, ...) explains it (:func:`unit_hints`); in the
+  constructor, and with the file's name when read from a parameter file (:func:`hints_named`);
 * the parameter files of :mod:`mountctl.io.toml` (unit comments);
-* the Parameters section of the docs (:func:`parameters_section`, :func:`parameters_table`).
+* the Parameters section of each set's docstring (:func:`parameter_set`, rendered by
+  :func:`parameters_section`).
 
 Cross-field rules (a core inside its can, a track narrower than the chamber) stay explicit
 code in each set's ``__post_init__``, inside ``with checked(self):``.
@@ -392,23 +393,6 @@ def parameters_section(cls) -> str:
             ),
         ]
     return "\n".join(lines) + "\n"
-
-
-def parameters_table(cls) -> str:
-    """A Markdown table (field, unit, valid values, doc) of a parameter set's field specs.
-
-    Parameters
-    ----------
-    cls : type
-        A parameter set (a dataclass whose fields all carry a spec).
-
-    Returns
-    -------
-    str
-    """
-    rows = [("field", "unit", "valid", "doc"), ("---",) * 4]
-    rows += [(name, s.unit, _valid(s), s.doc) for name, s in specs(cls).items()]
-    return "\n".join("| " + " | ".join(r) + " |" for r in rows) + "\n"
 
 
 _HEADING = re.compile(r"^([ ]*)[A-Z][A-Za-z ]+\n\1-{3,}$", re.M)

@@ -16,7 +16,6 @@ from mountctl._fields import (
     checked,
     field_spec,
     parameters_section,
-    parameters_table,
     specs,
     unit_hints,
 )
@@ -146,9 +145,6 @@ def test_the_rendered_parameters_section_lists_every_field_with_its_unit(cls):
     for spec in specs(cls).values():
         assert spec.doc in body
         assert spec.unit == "-" or f"Unit: {spec.unit}." in body
-    table = parameters_table(cls).splitlines()
-    assert len(table) == 2 + len(dataclasses.fields(cls))
-    assert all(row.count("|") == 5 for row in table)
 
 
 @pytest.mark.parametrize(
