@@ -124,25 +124,15 @@ def spec(
 
     Parameters
     ----------
-    unit : str
-        SI unit of the field (``"1"`` dimensionless, ``"-"`` not a quantity).
-    doc : str
-        One line saying what the field is (physics, with the paper's symbol and value).
+    unit, doc, plausible, optional, components, kind
+        As the attributes of :class:`FieldSpec`.
     check : {"positive", "nonnegative", "loss_factor", "finite"}, tuple of str, callable or None
         The validation: a named rule, a tuple of allowed strings, a checker
         ``f(name, value) -> value`` (then give ``domain``), or ``None`` (checked by the set).
-    plausible : (float, float), optional
-        Plausible range of the magnitude in SI units (a value outside it warns).
     paper_unit : str or tuple of str
         The unit(s) an implausible value is likely in (keys of :data:`UNIT_FACTORS`).
-    optional : bool
-        Accept ``None``.
     domain : str, optional
-        The valid values in words, for a callable ``check``.
-    components : str
-        Component labels of a vector field (``"xyz"``) for its hints.
-    kind : str
-        The type as the docs name it; by default the field's annotation.
+        The valid values in words; by default those of the named rule or the tuple.
 
     Returns
     -------
@@ -191,10 +181,7 @@ def field_spec(unit: str, doc: str, check="positive", *, default=dataclasses.MIS
 def specs(cls) -> dict[str, FieldSpec]:
     """``{field name: FieldSpec}`` of a parameter set (class or instance), in field order.
 
-    Raises
-    ------
-    ValueError
-        If a field has no spec.
+    A field without a spec raises ``ValueError`` naming it.
     """
     out = {}
     for f in dataclasses.fields(cls):
@@ -358,12 +345,6 @@ def _valid(spec: FieldSpec) -> str:
         span = f"{low:g} to {high:g}" if low else f"up to {high:g}"
         valid += f" (plausibly {span} in magnitude)"
     return valid
-
-
-def first_sentence(doc: str) -> str:
-    """The doc's first sentence (for a one-line comment)."""
-    m = re.match(r"(.*?[.!?])(\s|$)", doc)
-    return m.group(1) if m else doc
 
 
 def parameters_section(cls) -> str:

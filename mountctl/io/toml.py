@@ -9,10 +9,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 import tomllib
 from pathlib import Path
 
-from .._fields import first_sentence, hints_named, specs
+from .._fields import hints_named, specs
 from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
 
 __all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
@@ -32,6 +33,7 @@ _NESTED = {(HydraulicMount, "decoupler"): Decoupler}
 """Fields that hold a parameter set of their own: a sub-table in the file."""
 
 _NOTE = "the file is in SI units"
+_FIRST_SENTENCE = re.compile(r".*?[.!?](?=\s|$)|.*")  # of a field's doc: its comment
 
 
 def _build(cls, table, where: str, *, warn: bool = True):
@@ -170,7 +172,7 @@ def _lines(obj, header: str) -> list[str]:
             nested.append((name, value))
             continue
         unit = "" if spec.unit in ("1", "-") else f"{spec.unit}: "
-        comment = f"{unit}{first_sentence(spec.doc)}"
+        comment = unit + _FIRST_SENTENCE.match(spec.doc).group()
         lines.append(f"{name} = {_toml_value(value, f'{header}.{name}')}  # {comment}")
     for name, value in nested:
         lines += ["", *_lines(value, f"{header}.{name}")]

@@ -117,8 +117,8 @@ class HydraulicMount:
     viscosity: float = field_spec("m^2/s", "Kinematic viscosity nu (Table 3: 1.8e-6 m^2/s).")
     friction: str | float = field_spec(
         "1",
-        "Darcy friction-factor model of the track: a model name or a constant factor (see "
-        ":mod:`mountctl.mount.friction`).",
+        "Darcy friction-factor model of the track: a model name or a constant factor. See "
+        ":mod:`mountctl.mount.friction`.",
         check_friction,
         domain="a model of mountctl.mount.friction or a constant >= 0",
         default="churchill",
@@ -148,22 +148,24 @@ class HydraulicMount:
     )
     cavitation: str = field_spec(
         "-",
-        'The upper chamber below the vapour pressure. ``"flag"`` (the paper\'s model): the '
-        "chamber stays linear and results that go there are flagged (``CavitationWarning``). "
-        '``"model"``: its pressure-volume law has a floor at ``vapour_pressure`` (a vapour '
-        "volume grows at nearly constant pressure), see :mod:`mountctl.mount.cavitation`.",
+        'Upper chamber below the vapour pressure: flagged or modelled. ``"flag"`` (the '
+        "paper's model): the chamber stays linear and results that go there are flagged "
+        '(``CavitationWarning``). ``"model"``: its pressure-volume law has a floor at '
+        "``vapour_pressure`` (a vapour volume grows at nearly constant pressure), see "
+        ":mod:`mountctl.mount.cavitation`.",
         CAVITATION_MODELS,
         default="flag",
     )
     cavitation_smoothing: float = field_spec(
         "Pa",
-        "Width w of the one-sided C1 smoothing of the vapour-pressure floor (1 kPa): the law "
+        "Width w of the one-sided C1 smoothing of the vapour-pressure floor (1 kPa). The law "
         "is exactly linear above ``vapour_pressure + w``.",
         default=1e3,
     )
     track_flow: str = field_spec(
         "-",
-        "The track's flow. ``\"quasi_steady\"`` (the paper's model): a plug of fluid mass "
+        "Flow in the track: a quasi-steady plug or the unsteady laminar impedance. "
+        '``"quasi_steady"`` (the paper\'s model): a plug of fluid mass '
         'with the steady loss law. ``"unsteady"``: the exact oscillating laminar '
         "(Womersley) impedance of the track, see :mod:`mountctl.mount.track_flow`.",
         TRACK_FLOW_MODELS,
