@@ -33,6 +33,7 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import dataclasses
+import functools
 import math
 import numbers
 import re
@@ -118,9 +119,7 @@ def spec(
     components: str = "",
     kind: str = "",
 ) -> dict:
-    """The metadata of a dataclass field carrying its :class:`FieldSpec`.
-
-    ``field(default=..., metadata=spec(...))``; :func:`field_spec` is the shorthand.
+    """The metadata ``field(metadata=spec(...))`` of a field carrying its :class:`FieldSpec`.
 
     Parameters
     ----------
@@ -183,13 +182,15 @@ def specs(cls) -> dict[str, FieldSpec]:
 
     A field without a spec raises ``ValueError`` naming it.
     """
-    out = {}
-    for f in dataclasses.fields(cls):
-        spec = f.metadata.get(_KEY)
-        if spec is None:
-            name = getattr(cls, "__name__", type(cls).__name__)
-            raise ValueError(f"{name}.{f.name} has no field spec")
-        out[f.name] = spec
+    return _class_specs(cls if isinstance(cls, type) else type(cls))
+
+
+@functools.cache
+def _class_specs(cls) -> dict[str, FieldSpec]:
+    out = {f.name: f.metadata.get(_KEY) for f in dataclasses.fields(cls)}
+    missing = [name for name, spec in out.items() if spec is None]
+    if missing:
+        raise ValueError(f"{cls.__name__}.{missing[0]} has no field spec")
     return out
 
 
@@ -290,10 +291,7 @@ def unit_hints(cls, values: Mapping, where: str, note: str = "SI units") -> list
 
 
 def warn_hints(hints, stacklevel: int = 2) -> None:
-    """Warn (``UserWarning``) once per message of :func:`unit_hints`.
-
-    ``stacklevel`` counts from the caller of this function (2: the caller's caller).
-    """
+    """Warn (``UserWarning``) each hint; ``stacklevel`` counts from this function's caller."""
     for h in hints:
         warnings.warn(h, UserWarning, stacklevel=stacklevel + 1)
 

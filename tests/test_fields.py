@@ -111,7 +111,11 @@ PAPER = {
     (FiringTorque, "displacement"): ("litres", 1e-3),
     (FiringTorque, "phase"): ("degrees", math.pi / 180),
     **{(MainRubber, f.name): ("mm", MM) for f in dataclasses.fields(MainRubber)},
-    **{(c, f): ("mm", MM) for c in (AnnularBush, ThickTube) for f in ("inner_radius", "length")},
+    **{
+        (c, f): ("mm", MM)
+        for c in (AnnularBush, ThickTube)
+        for f in ("inner_radius", "outer_radius", "length")
+    },
     (QuarterCarParams, "k_suspension"): ("N/mm", N_PER_MM),
     (QuarterCarParams, "k_tyre"): ("N/mm", N_PER_MM),
     (Corner, "k_suspension"): ("N/mm", N_PER_MM),
@@ -119,8 +123,10 @@ PAPER = {
     (HalfCarParams, "cg_to_front"): ("mm", MM),
     (HalfCarParams, "cg_to_rear"): ("mm", MM),
     (PitchPlaneEngine, "position"): ("mm", MM),
-    (FullVehicleParams, "cg_to_front"): ("mm", MM),
-    (FullVehicleParams, "track_rear"): ("mm", MM),
+    **{
+        (FullVehicleParams, f): ("mm", MM)
+        for f in ("cg_to_front", "cg_to_rear", "track_front", "track_rear")
+    },
     (Bump, "height"): ("mm", MM),
     (Bump, "length"): ("mm", MM),
 }
@@ -213,19 +219,33 @@ def test_a_value_in_the_papers_unit_warns_naming_the_field_and_the_unit(key):
     assert f"= {si:g} " in hits[0]  # and the value it most likely means
 
 
+# Vector fields, hinted per component: (set, field, a value in mm, the components hinted).
+VECTORS = [
+    (Mount, "position", (120.0, 0.0, -300.0), ("x", "z")),
+    (FullVehicleParams, "powertrain_position", (1000.0, 0.0, 0.25), ("x",)),
+]
+
+
+def test_every_field_with_a_paper_unit_is_tested_above():
+    tested = {(getattr(k, "__name__", "Engine"), f) for k, f in PAPER}
+    tested |= {(c.__name__, f) for c, f, _, _ in VECTORS}
+    declared = {(c.__name__, n) for c in SETS for n, s in specs(c).items() if s.paper_units}
+    assert declared == tested
+
+
+@pytest.mark.parametrize(("cls", "name", "value", "hinted"), VECTORS)
+def test_a_vector_in_mm_warns_per_component(cls, name, value, hinted):
+    with pytest.warns(UserWarning) as got:
+        dataclasses.replace(SI[cls], **{name: value})
+    messages = [str(w.message) for w in got]
+    assert [m.split(" = ")[0].split(": ")[-1] for m in messages] == [f"{name} {c}" for c in hinted]
+    assert all("looks like mm" in m for m in messages)
+
+
 def test_the_constructor_hints_with_no_file_involved():
     si = dataclasses.asdict(presets.yim2002_mount())
     with pytest.warns(UserWarning, match=r"^HydraulicMount: k_rubber = 393 N/m .*looks like N/mm"):
         HydraulicMount(**(si | {"k_rubber": 393}))
-
-
-def test_a_mount_position_in_mm_warns_per_coordinate():
-    with pytest.warns(UserWarning) as got:
-        Mount((120.0, 0.0, -300.0), (1e5, 1e5, 1e5), name="front")
-    assert [str(w.message).split(" = ")[0] for w in got] == [
-        "mount 'front': position x",
-        "mount 'front': position z",
-    ]
 
 
 @pytest.mark.parametrize(
