@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .._validate import check_fields, loss_factor, nonnegative, positive
+from .._fields import checked, field_spec, parameter_set
+from .._validate import nonnegative
 
 __all__ = ["RubberMaterial", "yim2002_rubber_material"]
 
@@ -21,6 +22,7 @@ def _poisson(name: str, value) -> float:
     return v
 
 
+@parameter_set
 @dataclass(frozen=True)
 class RubberMaterial:
     """A homogeneous, isotropic, linear viscoelastic rubber (hysteretic damping).
@@ -28,17 +30,6 @@ class RubberMaterial:
     The complex moduli are ``G* = G (1 + i eta)`` and ``kappa* = kappa (1 + i eta)``: Poisson's
     ratio is real, so the loss factor is the same in shear and in bulk (at ``nu = 0.5`` the bulk
     modulus is infinite and only the shear loss remains).
-
-    Parameters
-    ----------
-    shear_modulus : float
-        Storage shear modulus G, Pa (Table 1: 9.8e5 N/m^2).
-    poisson_ratio : float
-        Poisson's ratio nu in [0, 0.5]; 0.5 is incompressible (Table 1).
-    density : float
-        Mass density rho, kg/m^3 (Table 1: 920); used only when a frequency is given.
-    loss_factor : float
-        Loss factor eta in [0, 1) (Table 1: 0.08).
 
     Examples
     --------
@@ -48,21 +39,20 @@ class RubberMaterial:
     (9.667, (1000000+100000j))
     """
 
-    shear_modulus: float
-    poisson_ratio: float
-    density: float
-    loss_factor: float
+    shear_modulus: float = field_spec("Pa", "Storage shear modulus G (Table 1: 9.8e5 N/m^2).")
+    poisson_ratio: float = field_spec(
+        "1", "Poisson's ratio nu; 0.5 is incompressible (Table 1).", _poisson, domain="[0, 0.5]"
+    )
+    density: float = field_spec(
+        "kg/m^3",
+        "Mass density rho (Table 1: 920 kg/m^3); used only when a frequency is given.",
+        "nonnegative",
+    )
+    loss_factor: float = field_spec("1", "Loss factor eta (Table 1: 0.08).", "loss_factor")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "shear_modulus": positive,
-                "poisson_ratio": _poisson,
-                "density": nonnegative,
-                "loss_factor": loss_factor,
-            },
-        )
+        with checked(self):
+            pass
 
     @property
     def incompressible(self) -> bool:

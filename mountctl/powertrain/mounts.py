@@ -10,11 +10,11 @@ the parameters here are data only.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._units import POSITION, unit_hints, warn_unit_hints
+from .._fields import field_spec, parameter_set, spec, unit_hints, warn_hints
 from .._validate import _float_array, positive
 from .._validate import loss_factor as _check_loss
 from ..mount.params import HydraulicMount, RubberMount
@@ -23,32 +23,12 @@ from .geometry import _as_tuple, _rotation, _vector3, point_transform
 __all__ = ["Mount"]
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-_POSITION_RULES = dict.fromkeys(("position x", "position y", "position z"), POSITION)
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Mount:
     """A mount acting in three directions at a point of the powertrain.
-
-    Parameters
-    ----------
-    position : sequence of 3 float
-        Elastic centre of the mount relative to the powertrain CG, m (powertrain axes).
-    stiffness : sequence of 3 float, RubberMount or HydraulicMount
-        Local stiffnesses along the mount's axes u, v, w, N/m (all positive; a torque rod can
-        be given a small transverse stiffness). Or a mount of the foundation: its axial
-        (vertical) part along w (for a hydraulic mount the frequency- and amplitude-dependent
-        dynamic stiffness of :func:`mountctl.dynamic_stiffness`; ``K_m`` at 0 Hz), its
-        horizontal stiffness ``k_horizontal (1 + i eta_horizontal)`` along u and v.
-    orientation : 3 x 3 array, optional
-        Rotation from mount axes to powertrain axes: its columns are the mount's u, v, w axes in
-        powertrain axes. Identity (w along z, up) by default.
-    loss_factor : float or sequence of 3 float
-        Hysteretic loss factors of numeric stiffnesses, in [0, 1) (K (1 + i eta)). A
-        foundation mount carries its own loss factors; give 0 then.
-    name : str, optional
-        Identifier used in signal names (letters, digits, underscores). :class:`Powertrain`
-        names unnamed mounts ``mount1``, ``mount2``, ...
 
     Warns
     -----
@@ -56,18 +36,64 @@ class Mount:
         For a coordinate of ``position`` over 10 m, naming it: most likely given in mm.
     """
 
-    position: tuple
-    stiffness: tuple | RubberMount | HydraulicMount
-    orientation: tuple | None = None
-    loss_factor: float | tuple = 0.0
-    name: str | None = None
+    position: tuple = field_spec(
+        "m",
+        "Elastic centre of the mount relative to the powertrain CG (powertrain axes).",
+        None,
+        domain="finite (x, y, z)",
+        kind="sequence of 3 float",
+        plausible=(0.0, 10.0),
+        paper_unit="mm",
+        components="xyz",
+    )
+    stiffness: tuple | RubberMount | HydraulicMount = field(
+        metadata=spec(
+            "N/m",
+            "Local stiffnesses along the mount's axes u, v, w (a torque rod can be given a "
+            "small transverse stiffness). Or a mount of the foundation: its axial (vertical) "
+            "part along w (for a hydraulic mount the frequency- and amplitude-dependent dynamic "
+            "stiffness of :func:`mountctl.dynamic_stiffness`; ``K_m`` at 0 Hz), its horizontal "
+            "stiffness ``k_horizontal (1 + i eta_horizontal)`` along u and v.",
+            None,
+            domain="three > 0, a RubberMount or a HydraulicMount",
+            kind="sequence of 3 float, RubberMount or HydraulicMount",
+        )
+    )
+    orientation: tuple | None = field_spec(
+        "1",
+        "Rotation from mount axes to powertrain axes: its columns are the mount's u, v, w axes "
+        "in powertrain axes. None: the identity (w along z, up).",
+        None,
+        domain="a rotation matrix",
+        optional=True,
+        kind="3 x 3 array",
+        default=None,
+    )
+    loss_factor: float | tuple = field_spec(
+        "1",
+        "Hysteretic loss factors of numeric stiffnesses (K (1 + i eta)), one or one per axis. "
+        "A foundation mount carries its own loss factors; give 0 then.",
+        None,
+        domain="[0, 1)",
+        kind="float or sequence of 3 float",
+        default=0.0,
+    )
+    name: str | None = field_spec(
+        "-",
+        "Identifier used in signal names. :class:`Powertrain` names unnamed mounts "
+        "``mount1``, ``mount2``, ...",
+        None,
+        domain="letters, digits and underscores",
+        optional=True,
+        kind="str",
+        default=None,
+    )
 
     def __post_init__(self):
         label = f"mount {self.name!r}" if self.name else "mount"
         position = _as_tuple(_vector3(f"{label} position", self.position))
         object.__setattr__(self, "position", position)
-        coords = {f"position {axis}": v for axis, v in zip("xyz", position, strict=True)}
-        hints = unit_hints(coords, _POSITION_RULES, label, "m, from the powertrain CG")
+        hints = unit_hints(Mount, {"position": position}, label, "m, from the powertrain CG")
         s = self.stiffness
         eta = _float_array(self.loss_factor, f"{label} loss_factor", "[0, 1)")
         if eta.size not in (1, 3) or eta.ndim != 1:
@@ -100,7 +126,7 @@ class Mount:
             raise ValueError(
                 f"mount name must be letters, digits and underscores, got {self.name!r}"
             )
-        warn_unit_hints(hints, stacklevel=3)  # valid, but a coordinate over 10 m (mm?)
+        warn_hints(hints, stacklevel=3)  # valid, but a coordinate over 10 m (mm?)
 
     # --- geometry -----------------------------------------------------------------------
     @property

@@ -40,13 +40,13 @@ phase (assumed: the paper gives no gas-pressure data).
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import check_fields, nonnegative, one_of, positive
-from ..mount.params import Engine
+from .._fields import checked, field_spec, parameter_set
+from .._validate import nonnegative, positive
+from ..mount.engine_params import Engine
 
 __all__ = [
     "DEFAULT_DISPLACEMENT",
@@ -135,6 +135,7 @@ def inertia_torque_coefficient(crank_train: Engine) -> complex:
     return -1j * (crank_train.reciprocating_mass * crank_train.crank_radius**2 * p - defect * q)
 
 
+@parameter_set
 @dataclass(frozen=True)
 class FiringTorque:
     """The gas torque of the in-line four on its crankshaft: mean and second order.
@@ -146,21 +147,6 @@ class FiringTorque:
 
     The block (the powertrain) takes the reaction, -T_gas, about the crank axis.
 
-    Parameters
-    ----------
-    imep : float
-        Indicated mean effective pressure p_mi, Pa (default 4 bar, **assumed**).
-    displacement : float
-        Swept volume of all four cylinders V_d, m^3 (default 2 L, **assumed**).
-    amplitude : float, optional
-        Second-order amplitude A, N m; default :data:`DEFAULT_AMPLITUDE_RATIO` times the mean
-        torque (**assumed**).
-    phase : float
-        phi, rad, against cos 2 theta (theta = 0 at a TDC of cylinder 1); default
-        :data:`DEFAULT_PHASE` (**assumed**).
-    source : {"assumed", "pressure curve"}
-        Where the second order comes from (set by :meth:`from_pressure`).
-
     Examples
     --------
     >>> ft = FiringTorque()
@@ -168,29 +154,50 @@ class FiringTorque:
     (63.66, 120.96)
     """
 
-    imep: float = DEFAULT_IMEP
-    displacement: float = DEFAULT_DISPLACEMENT
-    amplitude: float | None = None
-    phase: float = DEFAULT_PHASE
-    source: str = "assumed"
+    imep: float = field_spec(
+        "Pa",
+        "Indicated mean effective pressure p_mi (4 bar, assumed).",
+        "nonnegative",
+        plausible=(1e3, 1e8),
+        paper_unit="bar",
+        default=DEFAULT_IMEP,
+    )
+    displacement: float = field_spec(
+        "m^3",
+        "Swept volume of all four cylinders V_d (2 L, assumed).",
+        plausible=(1e-5, 0.05),
+        paper_unit=("litres", "cm^3"),
+        default=DEFAULT_DISPLACEMENT,
+    )
+    amplitude: float | None = field_spec(
+        "N m",
+        "Second-order amplitude A; None: :data:`DEFAULT_AMPLITUDE_RATIO` times the mean "
+        "torque (assumed).",
+        "nonnegative",
+        optional=True,
+        default=None,
+    )
+    phase: float = field_spec(
+        "rad",
+        "Phase phi of the second order against cos 2 theta, theta = 0 at a TDC of cylinder 1 "
+        "(:data:`DEFAULT_PHASE`, -96 deg, assumed).",
+        "finite",
+        plausible=(0.0, 2 * math.pi),
+        paper_unit="degrees",
+        default=DEFAULT_PHASE,
+    )
+    source: str = field_spec(
+        "-",
+        "Where the second order comes from (set by :meth:`from_pressure`).",
+        ("assumed", "pressure curve"),
+        default="assumed",
+    )
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "imep": nonnegative,
-                "displacement": positive,
-                "source": one_of(("assumed", "pressure curve")),
-            },
-        )
-        amp = self.amplitude
-        amp = DEFAULT_AMPLITUDE_RATIO * self.mean_torque if amp is None else amp
-        object.__setattr__(self, "amplitude", nonnegative("amplitude (N m)", amp))
-        phase = float(self.phase)
-        if not math.isfinite(phase):
-            raise ValueError(f"phase must be finite (rad), got {self.phase!r}")
-        object.__setattr__(self, "phase", phase)
-        _warn_units(self)
+        with checked(self):
+            if self.amplitude is None:
+                amp = DEFAULT_AMPLITUDE_RATIO * self.mean_torque
+                object.__setattr__(self, "amplitude", amp)
 
     @property
     def mean_torque(self) -> float:
@@ -267,23 +274,3 @@ class FiringTorque:
             phase=float(np.angle(amp4)),
             source="pressure curve",
         )
-
-
-# (field, test of an implausible SI value, the unit it looks like, the SI reading)
-_UNIT_HINTS = (
-    ("imep", lambda v: 0 < v < 1e3, "bar", "Pa: 4e5 for 4 bar"),
-    ("displacement", lambda v: v > 0.05, "litres or cm^3", "m^3: 2e-3 for 2 L"),
-    ("phase", lambda v: abs(v) > 2 * math.pi, "degrees", "rad"),
-)
-
-
-def _warn_units(firing: FiringTorque) -> None:
-    """Warn when a field of a firing torque looks like it was given in a workshop unit."""
-    for name, implausible, unit, si in _UNIT_HINTS:
-        value = getattr(firing, name)
-        if implausible(value):
-            warnings.warn(
-                f"FiringTorque {name} = {value!r} looks like {unit} (it is in {si})",
-                UserWarning,
-                stacklevel=4,
-            )

@@ -18,10 +18,10 @@ Variants come from :func:`dataclasses.replace`, which validates again.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
-from .._validate import check_fields, nonnegative, positive
+from .._fields import checked, field_spec, parameter_set, spec
+from .._validate import finite
 from ..powertrain.presets import DEFAULT_LAYOUT
 
 __all__ = [
@@ -37,81 +37,76 @@ __all__ = [
 ]
 
 
-def _finite(name, value):
-    v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return v
+def _mass(doc: str):
+    return field_spec("kg", doc)
 
 
+def _inertia(doc: str):
+    return field_spec("kg m^2", doc)
+
+
+def _stiffness(doc: str):
+    return field_spec("N/m", doc, plausible=(1e3, 1e8), paper_unit="N/mm")
+
+
+def _damping(doc: str):
+    return field_spec("N s/m", doc, "nonnegative")
+
+
+def _distance(doc: str):
+    """A dimension of the car, m: above 20 m it is almost surely in mm."""
+    return field_spec("m", doc, plausible=(0.01, 20.0), paper_unit="mm")
+
+
+def _corner(name: str, value):
+    if not isinstance(value, Corner):
+        raise ValueError(f"{name} must be a Corner, got {value!r}")
+    return value
+
+
+def _axle(doc: str) -> dict:
+    return spec("-", doc, _corner, domain="a Corner")
+
+
+def _positions(name: str, value) -> tuple:
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of positions in m, got {value!r}") from None
+    return tuple(finite(f"{name}[{i}]", x) for i, x in enumerate(items))
+
+
+@parameter_set
 @dataclass(frozen=True)
 class QuarterCarParams:
-    """A quarter car: sprung mass on a spring-damper, on a wheel, on a tyre spring.
+    """A quarter car: sprung mass on a spring-damper, on a wheel, on a tyre spring."""
 
-    Parameters
-    ----------
-    sprung_mass : float
-        Body mass on this corner, kg (without the engine when an engine is added).
-    unsprung_mass : float
-        Wheel, hub, brake and the unsprung share of the suspension, kg.
-    k_suspension : float
-        Suspension (wheel-rate) stiffness, N/m.
-    c_suspension : float
-        Suspension damping at the wheel, N s/m.
-    k_tyre : float
-        Tyre radial stiffness, N/m.
-    """
-
-    sprung_mass: float
-    unsprung_mass: float
-    k_suspension: float
-    c_suspension: float
-    k_tyre: float
+    sprung_mass: float = _mass(
+        "Body mass on this corner (without the engine when an engine is added)."
+    )
+    unsprung_mass: float = _mass("Wheel, hub, brake and the unsprung share of the suspension.")
+    k_suspension: float = _stiffness("Suspension (wheel-rate) stiffness.")
+    c_suspension: float = _damping("Suspension damping at the wheel.")
+    k_tyre: float = _stiffness("Tyre radial stiffness.")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "sprung_mass": positive,
-                "unsprung_mass": positive,
-                "k_suspension": positive,
-                "c_suspension": nonnegative,
-                "k_tyre": positive,
-            },
-        )
+        with checked(self):
+            pass
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Corner:
-    """Suspension, wheel and tyre of one wheel station (or of an axle, lumped).
+    """Suspension, wheel and tyre of one wheel station (or of an axle, lumped)."""
 
-    Parameters
-    ----------
-    k_suspension : float
-        Wheel-rate stiffness, N/m.
-    c_suspension : float
-        Damping at the wheel, N s/m.
-    unsprung_mass : float
-        kg.
-    k_tyre : float
-        Tyre radial stiffness, N/m.
-    """
-
-    k_suspension: float
-    c_suspension: float
-    unsprung_mass: float
-    k_tyre: float
+    k_suspension: float = _stiffness("Wheel-rate stiffness.")
+    c_suspension: float = _damping("Damping at the wheel.")
+    unsprung_mass: float = _mass("Unsprung mass.")
+    k_tyre: float = _stiffness("Tyre radial stiffness.")
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "k_suspension": positive,
-                "c_suspension": nonnegative,
-                "unsprung_mass": positive,
-                "k_tyre": positive,
-            },
-        )
+        with checked(self):
+            pass
 
     def lumped(self, n: int = 2) -> Corner:
         """``n`` such corners in parallel (an axle of the pitch-plane model)."""
@@ -120,42 +115,21 @@ class Corner:
         )
 
 
+@parameter_set
 @dataclass(frozen=True)
 class HalfCarParams:
-    """A pitch-plane (bicycle) half car: body heave and pitch on a front and a rear axle.
+    """A pitch-plane (bicycle) half car: body heave and pitch on a front and a rear axle."""
 
-    Parameters
-    ----------
-    body_mass : float
-        Sprung mass without the engine, kg.
-    pitch_inertia : float
-        About the body's CG, kg m^2 (without the engine).
-    cg_to_front, cg_to_rear : float
-        Distances from the body CG to the front and rear axles, m.
-    front, rear : Corner
-        Axle values (both wheels lumped).
-    """
-
-    body_mass: float
-    pitch_inertia: float
-    cg_to_front: float
-    cg_to_rear: float
-    front: Corner
-    rear: Corner
+    body_mass: float = _mass("Sprung mass without the engine.")
+    pitch_inertia: float = _inertia("Pitch inertia about the body's CG, without the engine.")
+    cg_to_front: float = _distance("Distance from the body CG to the front axle.")
+    cg_to_rear: float = _distance("Distance from the body CG to the rear axle.")
+    front: Corner = field(metadata=_axle("Front axle (both wheels lumped)."))
+    rear: Corner = field(metadata=_axle("Rear axle (both wheels lumped)."))
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "body_mass": positive,
-                "pitch_inertia": positive,
-                "cg_to_front": positive,
-                "cg_to_rear": positive,
-            },
-        )
-        for name in ("front", "rear"):
-            if not isinstance(getattr(self, name), Corner):
-                raise ValueError(f"{name} must be a Corner, got {getattr(self, name)!r}")
+        with checked(self):
+            pass
 
     @property
     def wheelbase(self) -> float:
@@ -163,95 +137,68 @@ class HalfCarParams:
         return self.cg_to_front + self.cg_to_rear
 
 
+@parameter_set
 @dataclass(frozen=True)
 class PitchPlaneEngine:
-    """The engine in the pitch plane: heave and pitch, on vertical mounts.
+    """The engine in the pitch plane: heave and pitch, on vertical mounts."""
 
-    Parameters
-    ----------
-    mass : float
-        kg.
-    pitch_inertia : float
-        About its CG, kg m^2.
-    position : float
-        Longitudinal position of its CG ahead of the body CG, m.
-    mount_positions : tuple of float
-        Longitudinal positions of the mounts relative to the engine CG, m (+ forward); the
-        mounts attach to the body at the same x.
-    """
-
-    mass: float
-    pitch_inertia: float
-    position: float
-    mount_positions: tuple = field(default=(-0.25, 0.0, 0.25))
+    mass: float = _mass("Engine mass.")
+    pitch_inertia: float = _inertia("Pitch inertia about the engine's CG.")
+    position: float = field_spec(
+        "m",
+        "Longitudinal position of the engine CG ahead of the body CG.",
+        "finite",
+        plausible=(0.0, 20.0),
+        paper_unit="mm",
+    )
+    mount_positions: tuple = field_spec(
+        "m",
+        "Longitudinal positions of the mounts from the engine CG (+ forward); the mounts "
+        "attach to the body at the same x.",
+        _positions,
+        domain="finite, at least two",
+        default=(-0.25, 0.0, 0.25),
+    )
 
     def __post_init__(self):
-        check_fields(self, {"mass": positive, "pitch_inertia": positive, "position": _finite})
-        pos = tuple(
-            _finite(f"mount_positions[{i}]", x) for i, x in enumerate(self.mount_positions)
-        )
-        if len(pos) < 2:
-            raise ValueError(
-                f"mount_positions needs at least two mounts (heave and pitch), got {pos!r}"
-            )
-        object.__setattr__(self, "mount_positions", pos)
+        with checked(self):
+            pos = self.mount_positions
+            if len(pos) < 2:
+                raise ValueError(
+                    f"mount_positions needs at least two mounts (heave and pitch), got {pos!r}"
+                )
 
 
+@parameter_set
 @dataclass(frozen=True)
 class FullVehicleParams:
-    """Body heave, roll and pitch on four wheel stations (ISO 8855 axes, x forward, y left).
+    """Body heave, roll and pitch on four wheel stations (ISO 8855 axes, x forward, y left)."""
 
-    Parameters
-    ----------
-    body_mass : float
-        Sprung mass without the powertrain, kg.
-    roll_inertia, pitch_inertia : float
-        About the body CG, kg m^2.
-    cg_to_front, cg_to_rear : float
-        m.
-    track_front, track_rear : float
-        Lateral distance between the wheel centres, m.
-    front, rear : Corner
-        Per wheel.
-    powertrain_position : tuple of float
-        Powertrain CG relative to the body CG, (x, y, z), m.
-    """
-
-    body_mass: float
-    roll_inertia: float
-    pitch_inertia: float
-    cg_to_front: float
-    cg_to_rear: float
-    track_front: float
-    track_rear: float
-    front: Corner
-    rear: Corner
-    powertrain_position: tuple = (1.0, 0.0, 0.0)
+    body_mass: float = _mass("Sprung mass without the powertrain.")
+    roll_inertia: float = _inertia("Roll inertia about the body CG.")
+    pitch_inertia: float = _inertia("Pitch inertia about the body CG.")
+    cg_to_front: float = _distance("Distance from the body CG to the front axle.")
+    cg_to_rear: float = _distance("Distance from the body CG to the rear axle.")
+    track_front: float = _distance("Lateral distance between the front wheel centres.")
+    track_rear: float = _distance("Lateral distance between the rear wheel centres.")
+    front: Corner = field(metadata=_axle("Front wheel station (per wheel)."))
+    rear: Corner = field(metadata=_axle("Rear wheel station (per wheel)."))
+    powertrain_position: tuple = field_spec(
+        "m",
+        "Powertrain CG relative to the body CG, (x, y, z).",
+        _positions,
+        domain="finite (x, y, z)",
+        plausible=(0.0, 20.0),
+        paper_unit="mm",
+        components="xyz",
+        default=(1.0, 0.0, 0.0),
+    )
 
     def __post_init__(self):
-        check_fields(
-            self,
-            {
-                "body_mass": positive,
-                "roll_inertia": positive,
-                "pitch_inertia": positive,
-                "cg_to_front": positive,
-                "cg_to_rear": positive,
-                "track_front": positive,
-                "track_rear": positive,
-            },
-        )
-        for name in ("front", "rear"):
-            if not isinstance(getattr(self, name), Corner):
-                raise ValueError(f"{name} must be a Corner, got {getattr(self, name)!r}")
-        pos = tuple(self.powertrain_position)
-        if len(pos) != 3:
-            raise ValueError(f"powertrain_position must be (x, y, z) in m, got {pos!r}")
-        object.__setattr__(
-            self,
-            "powertrain_position",
-            tuple(_finite(f"powertrain_position[{i}]", v) for i, v in enumerate(pos)),
-        )
+        with checked(self):
+            pos = self.powertrain_position
+            if len(pos) != 3:
+                raise ValueError(f"powertrain_position must be (x, y, z) in m, got {pos!r}")
 
     @property
     def wheelbase(self) -> float:
