@@ -13,12 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import check_fields, field_rules, nonnegative, positive
+from .._fields import checked, field_spec, parameter_set
 from ..nonlinear.static_law import StaticLaw
 
 __all__ = ["Decoupler", "cage_force", "cage_law", "cage_small_signal_stiffness"]
 
 
+@parameter_set
 @dataclass(frozen=True)
 class Decoupler:
     """A floating decoupler plate in parallel with the inertia track.
@@ -29,40 +30,43 @@ class Decoupler:
     the volume it sweeps passes between the chambers without going through the track. Beyond
     the gap the cage stops it with stiffness ``cage_stiffness`` (smoothly switched, see
     :func:`cage_force`). Its own flow path loses ``damping`` (N s/m).
-
-    Parameters
-    ----------
-    area : float
-        Plate area A_d, m^2.
-    gap : float
-        Free travel to either side, m.
-    mass : float
-        Plate mass plus entrained fluid, kg.
-    stiffness : float
-        Centering (membrane) stiffness inside the gap, N/m.
-    damping : float
-        Linear loss of the plate's flow path, N s/m (on the plate).
-    cage_stiffness : float
-        Contact stiffness of the cage once the gap is closed, N/m.
-    smoothing : float
-        Width of the smooth switch at the gap, m (a fraction of ``gap``).
     """
 
-    area: float
-    gap: float
-    mass: float
-    stiffness: float
-    damping: float
-    cage_stiffness: float
-    smoothing: float
+    area: float = field_spec(
+        "m^2", "Plate area A_d (700 mm^2 assumed).", plausible=(1e-7, 0.1), paper_unit="mm^2"
+    )
+    gap: float = field_spec(
+        "m", "Free travel to either side (0.5 mm).", plausible=(0.0, 0.01), paper_unit="mm"
+    )
+    mass: float = field_spec("kg", "Plate mass plus entrained fluid (10 g).")
+    stiffness: float = field_spec(
+        "N/m",
+        "Centering (membrane) stiffness inside the gap (3 N/mm).",
+        plausible=(100.0, 1e9),
+        paper_unit="N/mm",
+    )
+    damping: float = field_spec(
+        "N s/m", "Linear loss of the plate's flow path (on the plate).", "nonnegative"
+    )
+    cage_stiffness: float = field_spec(
+        "N/m",
+        "Contact stiffness of the cage once the gap is closed (500 N/mm).",
+        plausible=(1e3, 1e10),
+        paper_unit="N/mm",
+    )
+    smoothing: float = field_spec(
+        "m",
+        "Width of the smooth switch at the gap, a fraction of it (0.02 mm).",
+        plausible=(0.0, 5e-3),
+        paper_unit="mm",
+    )
 
     def __post_init__(self):
-        rules = field_rules(positive, "area gap mass stiffness cage_stiffness smoothing")
-        check_fields(self, {**rules, "damping": nonnegative})
-        if self.smoothing >= self.gap:
-            raise ValueError(
-                f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
-            )
+        with checked(self):
+            if self.smoothing >= self.gap:
+                raise ValueError(
+                    f"smoothing ({self.smoothing!r} m) must be a fraction of gap ({self.gap!r} m)"
+                )
 
 
 def _smooth_plus(x, width):
