@@ -8,7 +8,7 @@ the Table 3 mount:
    off (:func:`mountctl.identify.fit_mount`, Gauss-Newton with the exact Jacobian through the
    harmonic balance);
 2. tune the track length and area of the fitted mount so that its 1 mm loss peak moves from
-   about 8.4 Hz to 9 Hz (:func:`mountctl.identify.tune_mount`, IPOPT with exact gradients),
+   about 8.4 Hz to 9 Hz (:func:`mountctl.design.tune_mount`, IPOPT with exact gradients),
    checked independently;
 3. a tolerance Monte Carlo of the tuned mount, +-5 % on the rubber stiffnesses and the track
    dimensions, on a local dask cluster (:func:`mountctl.sweeps.run`), and the spread of
@@ -25,17 +25,21 @@ from pathlib import Path
 
 import numpy as np
 
-from mountctl.identify import (
+from mountctl.design import (
     LossPeakAt,
-    fit_mount,
-    loss_peak,
-    monte_carlo,
-    sweep,
     tune_mount,
+)
+from mountctl.identify import (
+    fit_mount,
 )
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
+from mountctl.sweeps import (
+    loss_peak,
+    monte_carlo,
+    sweep,
+)
 
 TOLERANCES = {"k_rubber": 0.05, "k_bulge": 0.05, "track_length": 0.05, "track_area": 0.05}
 
@@ -100,7 +104,8 @@ def plot(result):
     """Figures: the fit, before/after tuning, the histogram of the peak frequency."""
     import matplotlib.pyplot as plt
 
-    from mountctl.identify import fit_plot, tune_plot
+    from mountctl.design import tune_plot
+    from mountctl.identify import fit_plot
 
     figs = {"design_fit": fit_plot(result["fit"])[0].figure}
     figs["design_tune"] = tune_plot(result["tune"], freq=(2.0, 20.0))[0].figure

@@ -26,10 +26,12 @@ import time
 
 import numpy as np
 
-from mountctl.identify import LossPeakAt, fit_mount, loss_peak, monte_carlo, sweep, tune_mount
+from mountctl.design import LossPeakAt, tune_mount
+from mountctl.identify import fit_mount
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
+from mountctl.sweeps import loss_peak, monte_carlo, sweep
 
 
 def _table(mount):

@@ -39,12 +39,27 @@ CasADi, scikit-fem and matplotlib included); ``mountctl --version`` answers with
 True
 """
 
-from . import design, engine, fe, identify, mount, nonlinear, powertrain, presets, road, sweeps, vehicle
+from . import (
+    design,
+    engine,
+    fe,
+    identify,
+    mount,
+    nonlinear,
+    powertrain,
+    presets,
+    road,
+    sweeps,
+    vehicle,
+)
 from ._version import __version__
+from .engine import (
+    Engine,
+    engine_response,
+    engine_response_plot,
+)
 from .errors import ConvergenceError
-from .sweeps import sweep
 from .io import load_toml, save_toml
-from .engine import Engine, engine_response
 from .mount import (
     Decoupler,
     DynamicStiffnessResult,
@@ -53,7 +68,6 @@ from .mount import (
     TransmissibilityResult,
     dynamic_stiffness,
     dynamic_stiffness_plot,
-    engine_response_plot,
     equivalent_damping,
     hydraulic_mount,
     linear_dynamic_stiffness,
@@ -66,6 +80,7 @@ from .mount import (
     transmissibility_plot,
     transmissibility_tf,
 )
+from .sweeps import sweep
 from .warnings import CavitationWarning
 
 __all__ = [

@@ -12,10 +12,12 @@ and mm^2 are converted to m, N/m and m^2 where each set is built.
 1.67
 """
 
+from .engine.presets import (
+    yim2002_engine,
+)
 from .fe.material import yim2002_rubber_material
 from .mount.presets import (
     assumed_decoupler,
-    yim2002_engine,
     yim2002_mount,
     yim2002_rubber_mount,
 )

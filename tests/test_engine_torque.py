@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from mountctl import vehicle
-from mountctl.mount.presets import yim2002_crank_train, yim2002_engine
+from mountctl.engine.presets import yim2002_crank_train, yim2002_engine
 from mountctl.powertrain import (
     DEFAULT_LAYOUT,
     FiringTorque,

@@ -19,15 +19,15 @@ from mountctl._fields import (
     specs,
     unit_hints,
 )
+from mountctl.engine.params import Engine
+from mountctl.engine.torque import FiringTorque
 from mountctl.fe.geometry import AnnularBush, MainRubber, ThickTube
 from mountctl.fe.material import RubberMaterial
 from mountctl.io import load_toml, save_toml
 from mountctl.mount.decoupler import Decoupler
-from mountctl.mount.engine_params import Engine
 from mountctl.mount.params import HydraulicMount, RubberMount
 from mountctl.powertrain.model import Powertrain
 from mountctl.powertrain.mounts import Mount
-from mountctl.powertrain.torque import FiringTorque
 from mountctl.road.profiles import Bump, HarmonicRoad
 from mountctl.vehicle.params import (
     Corner,

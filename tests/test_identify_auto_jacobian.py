@@ -11,7 +11,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from mountctl.identify import LossPeakAt, fit_mount, tune_mount
+from mountctl.design import LossPeakAt, tune_mount
+from mountctl.identify import fit_mount
 from mountctl.identify.residuals import resolve_jacobian
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount

@@ -11,11 +11,12 @@ import math
 import numpy as np
 import pytest
 
+from mountctl.design import TransmittedForceBelow, tune_mount
 from mountctl.design.engine_gradients import engine_gains, transmitted_force_sensitivity
 from mountctl.design.target_gradients import exact_constraints
 from mountctl.engine.on_mount import engine_plant, engine_response
-from mountctl.identify import TransmittedForceBelow, tune_mount
-from mountctl.mount.presets import assumed_decoupler, yim2002_engine, yim2002_mount
+from mountctl.engine.presets import yim2002_engine
+from mountctl.mount.presets import assumed_decoupler, yim2002_mount
 from mountctl.nonlinear.harmonic_balance import HBOptions
 
 TIGHT = HBOptions(tol=1e-13)

@@ -8,11 +8,12 @@ import math
 import numpy as np
 import pytest
 
+from mountctl.design import LossPeakAt, MinPeakLossAngle, StiffnessBelow
 from mountctl.design.peaks import grid_peak
 from mountctl.design.tune import _stages
-from mountctl.identify import LossPeakAt, MinPeakLossAngle, StiffnessBelow, loss_peak
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
+from mountctl.sweeps import loss_peak
 
 M = yim2002_mount()
 
@@ -131,7 +132,7 @@ def test_a_non_finite_sample_is_no_peak():
 
 
 def test_a_tolerance_and_an_iteration_limit_are_checked():
-    from mountctl.identify import tune_mount
+    from mountctl.design import tune_mount
 
     with pytest.raises(ValueError, match=r"LossPeakAt: tol must be > 0 Hz, got 0\.0"):
         LossPeakAt(10.0, tol=0.0)

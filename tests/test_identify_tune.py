@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 
-from mountctl.identify import (
+from mountctl.design import (
     LossPeakAt,
     MinPeakLossAngle,
     StiffnessBelow,
@@ -22,7 +22,8 @@ from mountctl.identify import (
     tune_mount,
     tune_plot,
 )
-from mountctl.mount.presets import yim2002_engine, yim2002_mount
+from mountctl.engine.presets import yim2002_engine
+from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
 
 

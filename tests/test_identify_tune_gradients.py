@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pytest
 
+from mountctl.design import LossPeakAt, MinPeakLossAngle, StiffnessBelow, tune_mount
 from mountctl.design.target_gradients import exact_constraints
-from mountctl.identify import LossPeakAt, MinPeakLossAngle, StiffnessBelow, tune_mount
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.nonlinear.harmonic_balance import HBOptions

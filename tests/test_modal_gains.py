@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from mountctl.engine.on_mount import engine_plant
+from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.channels import mount_plant
-from mountctl.mount.presets import assumed_decoupler, yim2002_engine, yim2002_mount
+from mountctl.mount.presets import assumed_decoupler, yim2002_mount
 from mountctl.nonlinear import modal
 from mountctl.nonlinear.lure import Channel, LurePlant
 

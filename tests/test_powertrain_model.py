@@ -9,7 +9,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import mountctl
-from mountctl.mount.params import Engine
+from mountctl.engine.params import Engine
 from mountctl.powertrain import (
     Mount,
     Powertrain,

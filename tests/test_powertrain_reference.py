@@ -17,7 +17,7 @@ from scipy.special import binom
 
 import mountctl
 from mountctl.engine.on_mount import crank_train_series, shaking_force_harmonics
-from mountctl.mount.params import Engine
+from mountctl.engine.params import Engine
 from mountctl.powertrain import (
     CG_INPUTS,
     CG_OUTPUTS,

@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from mountctl._atomic import write_csv
-from mountctl.identify import grid, latin_hypercube, loss_peak, monte_carlo, sweep
 from mountctl.mount.presets import yim2002_mount
+from mountctl.sweeps import grid, latin_hypercube, loss_peak, monte_carlo, sweep
 
 BASE = yim2002_mount()
 PEAK = functools.partial(loss_peak, points=41)  # linear response: fast

@@ -18,8 +18,8 @@ from concurrent.futures.process import BrokenProcessPool
 import numpy as np
 import pytest
 
-from mountctl.identify import grid, loss_peak, sweep
 from mountctl.mount.presets import yim2002_mount
+from mountctl.sweeps import grid, loss_peak, sweep
 from mountctl.sweeps.run import study_fingerprint
 
 CALLS = []
@@ -120,7 +120,7 @@ def test_fingerprint_reads_slots_numpy_scalars_and_object_arrays_by_value():
 
 def test_fingerprint_is_the_same_in_another_interpreter():
     code = (
-        "import functools; from mountctl.identify import loss_peak; "
+        "import functools; from mountctl.sweeps import loss_peak; "
         "from mountctl.sweeps.run import study_fingerprint as fp; "
         "print(fp(functools.partial(loss_peak, amplitude=2e-3, freq=(4, 16), points=25), 's'))"
     )

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from mountctl import road, vehicle
-from mountctl.vehicle import excitation, linear_sim, nonlinear_sim, results, simulate
+from mountctl.engine import drive
+from mountctl.vehicle import linear_sim, nonlinear_sim, results, simulate
 
 SIMULATE_NAMES = [
     "EngineDrive",
@@ -27,9 +28,9 @@ def test_simulate_module_keeps_its_names(name):
     obj = getattr(simulate, name)
     assert getattr(vehicle, name) is obj
     home = {
-        "EngineDrive": excitation,
-        "EngineTorque": excitation,
-        "run_up_drive": excitation,
+        "EngineDrive": drive,
+        "EngineTorque": drive,
+        "run_up_drive": drive,
         "SimulationOptions": results,
         "VehicleResponseData": results,
         "simulate_linear": linear_sim,

@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt
 
 import mountctl
 
-from ..mount.plots import engine_response_plot
+from ..engine.plots import engine_response_plot
 from ..warnings import cavitation_expected
 from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
 

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..design.spec import load_spec
-from ..identify import sweep
+from ..sweeps import sweep
 from ._options import write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]

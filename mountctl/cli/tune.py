@@ -6,8 +6,8 @@ import sys
 import time
 from pathlib import Path
 
+from ..design import tune_mount, tune_plot
 from ..design.spec import load_spec
-from ..identify import tune_mount, tune_plot
 from ..io import save_toml
 from ..warnings import cavitation_expected
 from ._options import write_atomic, write_figure

@@ -34,10 +34,10 @@ import numpy as np
 
 from .._validate import harmonics_count, speed_grid
 from ..engine.on_mount import engine_mass, engine_plant, shaking_force_harmonics
+from ..engine.params import Engine
 from ..identify.gains import PARAMS, mount_gains, param_vector
 from ..identify.gradients import _RESID, _TWO_PI, _check_names, _scales, _theta
 from ..mount.channels import nonlinear_channels
-from ..mount.params import Engine
 from ..mount.stiffness import min_pressure
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.sensitivity import Balance
@@ -115,7 +115,8 @@ def engine_gains(mount, engine, omega):
     Examples
     --------
     >>> import numpy as np
-    >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
+    >>> from mountctl.engine.presets import yim2002_engine
+    >>> from mountctl.mount.presets import yim2002_mount
     >>> g = engine_gains(yim2002_mount(), yim2002_engine(), [0.0])
     >>> bool(np.isclose(g["g_zw"][0, 1], 1.0))  # statically the base carries the force
     True
@@ -185,7 +186,8 @@ def transmitted_force_sensitivity(
     --------
     >>> import numpy as np
     >>> from mountctl.engine.on_mount import engine_response
-    >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
+    >>> from mountctl.engine.presets import yim2002_engine
+    >>> from mountctl.mount.presets import yim2002_mount
     >>> m, e = yim2002_mount(), yim2002_engine()
     >>> s = transmitted_force_sensitivity(m, e, [1500.0], ["k_rubber"])
     >>> bool(np.allclose(s.amplitude, engine_response(m, e, [1500.0]).transmitted_force))

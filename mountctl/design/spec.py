@@ -28,8 +28,9 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..engine.params import Engine
 from ..io.toml import load_toml
-from ..mount.params import Engine, HydraulicMount
+from ..mount.params import HydraulicMount
 from ..sweeps.designs import grid, latin_hypercube, loss_peak, monte_carlo
 from .targets import LossPeakAt, MinPeakLossAngle, StiffnessBelow, TransmittedForceBelow
 

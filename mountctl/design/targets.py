@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine.on_mount import engine_response
-from ..mount.params import Engine
+from ..engine.params import Engine
 from ..mount.stiffness import dynamic_stiffness
 from .peaks import check_band, grid_peak, search_peak
 

@@ -344,7 +344,7 @@ def tune_mount(
     --------
     Move the linear loss peak of the Table 3 mount from 10.5 Hz to 10 Hz with the track length:
 
-    >>> from mountctl.identify import LossPeakAt
+    >>> from mountctl.design import LossPeakAt
     >>> from mountctl.mount.presets import yim2002_mount
     >>> res = tune_mount(yim2002_mount(), ["track_length"], targets=[LossPeakAt(10.0)])
     >>> res.feasible, round(res.checks[0].value, 1), round(res.mount.track_length, 4)

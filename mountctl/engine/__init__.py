@@ -5,8 +5,11 @@ Table 3), the crank train's inertia loads per omega^2 by engine order, exact or 
 force (:mod:`~mountctl.engine.crank_train`, eq. 9), the torques about the crankshaft: the
 crank train's inertia torque and the firing torque (:mod:`~mountctl.engine.torque`), the
 engine running on a crank-speed schedule in time, its shaking force and torque
-(:mod:`~mountctl.engine.drive`), and the engine as a rigid mass on one mount, against engine
-speed, linear or by harmonic balance (:mod:`~mountctl.engine.on_mount`, Figs. 5-6).
+(:mod:`~mountctl.engine.drive`), and the engine as a rigid mass on one mount, against
+engine speed, linear or by harmonic balance (:mod:`~mountctl.engine.on_mount`, Figs. 5-6),
+with its result and figure (:mod:`~mountctl.engine.results`, :mod:`~mountctl.engine.plots`).
+The paper's engine is :func:`yim2002_engine` (Table 3), its crank train
+:func:`yim2002_crank_train` (Table 4).
 
 >>> import math
 >>> import mountctl
@@ -23,10 +26,13 @@ True
 """
 
 from . import crank_train, drive, on_mount, torque
-from ..mount.params import Engine
 from .crank_train import FORCE_MODELS, CrankSeries, crank_train_series, shaking_force_harmonics
 from .drive import EngineDrive, EngineTorque, run_up_drive
 from .on_mount import engine_mass, engine_on_mount, engine_plant, engine_response
+from .params import Engine
+from .plots import engine_response_plot
+from .presets import yim2002_crank_train, yim2002_engine
+from .results import EngineResponseResult
 from .torque import FiringTorque, inertia_torque_coefficient, torque_polynomials
 
 __all__ = [
@@ -34,6 +40,7 @@ __all__ = [
     "CrankSeries",
     "Engine",
     "EngineDrive",
+    "EngineResponseResult",
     "EngineTorque",
     "FiringTorque",
     "crank_train",
@@ -43,10 +50,13 @@ __all__ = [
     "engine_on_mount",
     "engine_plant",
     "engine_response",
+    "engine_response_plot",
     "inertia_torque_coefficient",
     "on_mount",
     "run_up_drive",
     "shaking_force_harmonics",
     "torque",
     "torque_polynomials",
+    "yim2002_crank_train",
+    "yim2002_engine",
 ]

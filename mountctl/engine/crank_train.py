@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import harmonics_count, speed_grid
-from ..mount.params import Engine
+from .params import Engine
 
 __all__ = ["FORCE_MODELS", "CrankSeries", "crank_train_series", "shaking_force_harmonics"]
 
@@ -101,7 +101,7 @@ def crank_train_series(crank_train: Engine, *, n_samples: int = 256) -> CrankSer
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_engine
+    >>> from mountctl.engine.presets import yim2002_engine
     >>> s = crank_train_series(yim2002_engine())  # A_2 / lambda = 1 + lambda^2/4 + ...
     >>> round(s.coefficient(2).real / (4 * 1.67 * 0.0445 * (0.0445 / 0.155)), 4)
     1.0214

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import nonnegative, positive
-from ..mount.params import Engine
+from .._validate import nonnegative, positive, time_grid
+from .params import Engine
 from .torque import FiringTorque, inertia_torque_coefficient
 
 __all__ = ["EngineDrive", "EngineTorque", "run_up_drive"]
@@ -50,7 +50,7 @@ class EngineDrive:
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_engine
+    >>> from mountctl.engine.presets import yim2002_engine
     >>> drive = EngineDrive(yim2002_engine(), 1500.0)
     >>> drive.max_frequency(1.0)  # the second engine order, Hz
     50.0
@@ -131,7 +131,7 @@ def run_up_drive(
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_engine
+    >>> from mountctl.engine.presets import yim2002_engine
     >>> run_up_drive(yim2002_engine(), 300.0, 500.0, 20.0).rpm_rate
     10.0
     """
@@ -170,7 +170,7 @@ class EngineTorque:
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_crank_train, yim2002_engine
+    >>> from mountctl.engine.presets import yim2002_crank_train, yim2002_engine
     >>> tq = EngineTorque(yim2002_crank_train())
     >>> t = np.linspace(0.0, 0.01, 5)
     >>> bool(abs(tq.torque(EngineDrive(yim2002_engine(), 1500.0), t)).max() > 100.0)  # N m
@@ -249,7 +249,7 @@ class EngineTorque:
         dict
             ``{input: samples}`` in N m.
         """
-        t = _time_grid(time)
+        t = time_grid(time)
         per_period = 1.0 / ((t[1] - t[0]) * max(drive.max_frequency(t[-1] - t[0]), 1e-300))
         if per_period < 20 * (1 - 1e-9):
             warnings.warn(

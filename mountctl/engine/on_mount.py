@@ -17,14 +17,15 @@ from ..bodies import point_mass
 from ..mount.blocks import mount_block
 from ..mount.cavitation import solve_chamber
 from ..mount.channels import block_channels, nonlinear_channels
-from ..mount.params import Engine, HydraulicMount, RubberMount
-from ..mount.results import EngineResponseResult
+from ..mount.params import HydraulicMount, RubberMount
 from ..mount.rubber import DEFAULT_RUBBER
 from ..mount.track_flow import track_elements
 from ..nonlinear.harmonic_balance import HBOptions
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation
 from .crank_train import CrankSeries, crank_train_series, shaking_force_harmonics
+from .params import Engine
+from .results import EngineResponseResult
 
 __all__ = [
     "CrankSeries",
@@ -79,7 +80,8 @@ def engine_on_mount(
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
+    >>> from mountctl.engine.presets import yim2002_engine
+    >>> from mountctl.mount.presets import yim2002_mount
     >>> sys = engine_on_mount(yim2002_engine(), yim2002_mount(), track="open")
     >>> sys.input_labels
     ['f_engine', 'gravity', 'f_track_mount']
@@ -207,7 +209,8 @@ def engine_response(
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
+    >>> from mountctl.engine.presets import yim2002_engine
+    >>> from mountctl.mount.presets import yim2002_mount
     >>> res = engine_response(yim2002_mount(), yim2002_engine(), [400.0, 3000.0])
     >>> [round(1e3 * float(x), 3) for x in res.displacement]  # mm: near, above resonance
     [1.419, 0.289]

@@ -46,7 +46,7 @@ import numpy as np
 
 from .._fields import checked, field_spec, parameter_set
 from .._validate import nonnegative, positive
-from ..mount.engine_params import Engine
+from .params import Engine
 
 __all__ = [
     "DEFAULT_DISPLACEMENT",
@@ -122,7 +122,7 @@ def inertia_torque_coefficient(crank_train: Engine) -> complex:
 
     Examples
     --------
-    >>> from mountctl.mount.presets import yim2002_crank_train, yim2002_engine
+    >>> from mountctl.engine.presets import yim2002_crank_train, yim2002_engine
     >>> round(abs(inertia_torque_coefficient(yim2002_crank_train())), 5)  # Table 4
     0.00696
     >>> round(abs(inertia_torque_coefficient(yim2002_engine())), 5)  # Table 3, lumped

@@ -1,48 +1,16 @@
-"""Design studies: fit a mount to test-rig data (:func:`fit_mount`), tune its design to
-targets (:func:`tune_mount`) and sweep a function over many designs on any executor
-(:func:`sweep`).
+"""Identification: the mount parameters that reproduce a measured dynamic-stiffness table.
 
 The steps in order: :mod:`~mountctl.identify.model` (the predicted |K*| and loss angle at a
-table's points, parameters in logarithms), :mod:`~mountctl.identify.fit` (least squares and its
-statistics), :mod:`~mountctl.design.targets` and :mod:`~mountctl.design.tune` (design
-targets and the constrained tuning), :mod:`~mountctl.sweeps.designs` (grids, Latin
-hypercubes, tolerance Monte Carlo), :mod:`~mountctl.sweeps.run` (chunked sweeps,
-resumable from a journal that records which study wrote it, into a pandas DataFrame),
-:mod:`~mountctl.identify.plots` (measured against fitted, before against after).
+table's points, parameters in logarithms), :mod:`~mountctl.identify.gradients` (their exact
+derivatives by the implicit function theorem on the harmonic balance),
+:mod:`~mountctl.identify.residuals` (the residual vector and its Jacobian),
+:mod:`~mountctl.identify.fit` (least squares) with :mod:`~mountctl.identify.fit_statistics`
+(intervals, parameters on a bound), and :mod:`~mountctl.identify.plots` (measured against
+fitted). Tuning a design to targets is :mod:`mountctl.design`; sweeps over many designs are
+:mod:`mountctl.sweeps`.
 """
 
-from ..design.spec import target_from_dict
-from ..design.targets import (
-    LossPeakAt,
-    MinPeakLossAngle,
-    StiffnessBelow,
-    TargetCheck,
-    TransmittedForceBelow,
-)
-from ..design.tune import TuneResult, tune_mount
-from ..sweeps.designs import grid, latin_hypercube, loss_peak, monte_carlo
-from ..sweeps.run import study_fingerprint, sweep
 from .fit import BoundWarning, FitResult, fit_mount
-from .plots import fit_plot, tune_plot
+from .plots import fit_plot
 
-__all__ = [
-    "BoundWarning",
-    "FitResult",
-    "LossPeakAt",
-    "MinPeakLossAngle",
-    "StiffnessBelow",
-    "TargetCheck",
-    "TransmittedForceBelow",
-    "TuneResult",
-    "fit_mount",
-    "fit_plot",
-    "grid",
-    "latin_hypercube",
-    "loss_peak",
-    "monte_carlo",
-    "study_fingerprint",
-    "sweep",
-    "target_from_dict",
-    "tune_mount",
-    "tune_plot",
-]
+__all__ = ["BoundWarning", "FitResult", "fit_mount", "fit_plot"]

@@ -14,7 +14,8 @@ import tomllib
 from pathlib import Path
 
 from .._fields import hints_named, specs
-from ..mount.params import Decoupler, Engine, HydraulicMount, RubberMount
+from ..engine.params import Engine
+from ..mount.params import Decoupler, HydraulicMount, RubberMount
 
 __all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
 

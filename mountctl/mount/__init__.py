@@ -30,8 +30,8 @@ from .laws import (
 )
 from .linear import linear_dynamic_stiffness, linear_two_port_omega, transmissibility
 from .params import Decoupler, HydraulicMount, RubberMount
-from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
-from .results import DynamicStiffnessResult, EngineResponseResult, TransmissibilityResult
+from .plots import dynamic_stiffness_plot, transmissibility_plot
+from .results import DynamicStiffnessResult, TransmissibilityResult
 from .rubber import DEFAULT_RUBBER
 from .stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
 from .transfer import stiffness_tf, transmissibility_tf
@@ -40,7 +40,6 @@ __all__ = [
     "DEFAULT_RUBBER",
     "Decoupler",
     "DynamicStiffnessResult",
-    "EngineResponseResult",
     "HydraulicMount",
     "RubberMount",
     "TransmissibilityResult",
@@ -49,7 +48,6 @@ __all__ = [
     "cavitation",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",
-    "engine_response_plot",
     "equivalent_damping",
     "friction",
     "hydraulic_mount",

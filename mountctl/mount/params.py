@@ -4,7 +4,7 @@ The field names follow Table 3 of Yim, Choi, Lee, *A Computer Simulation Method 
 Analysis of Hydraulic Engine Mount System*. The paper gives mm, mm^2 and N/mm; every field here is
 in m, m^2, N/m, kg, Pa and s; each field's unit, valid values and plausible range are its
 field spec (:mod:`mountctl._fields`). The engine's set, :class:`Engine`, lives in
-:mod:`mountctl.mount.engine_params`. Published sets live in :mod:`mountctl.presets`; variants
+:mod:`mountctl.engine.params`. Published sets live in :mod:`mountctl.presets`; variants
 come from :func:`dataclasses.replace`, which validates again.
 """
 
@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 
 from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import check_derived
+from ..engine.params import Engine
 from .decoupler import Decoupler
-from .engine_params import Engine
 from .friction import check_friction, friction_factor, friction_loss, reynolds_number
 
 __all__ = [

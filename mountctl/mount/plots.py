@@ -9,86 +9,17 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["dynamic_stiffness_plot", "engine_response_plot", "transmissibility_plot"]
+from .._plotting import (
+    _amplitude_label,
+    _axes,
+    _cavitation_mask,
+    _cross,
+    _cross_legend,
+    _length_unit,
+    _quantity_axes,
+)
 
-# --unit -> metres per unit of a length
-_LENGTHS = {"mm": 1e-3, "m": 1.0}
-_CROSS = dict(marker="x", ls="none", ms=4.5, mew=1.0, zorder=4)
-
-
-def _axes(ax, nrows=1):
-    if ax is not None:
-        return ax
-    # matplotlib loads with the first figure: computing a result does not pay for it
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(nrows, 1, sharex=True, figsize=(6.4, 2.6 + 2.2 * nrows))
-    fig.set_layout_engine("constrained")
-    return axes
-
-
-def _quantity_axes(ax, quantity, both, singles):
-    """Validate ``quantity`` ("both" or one of ``singles``); return (axes, quantities drawn)."""
-    valid = ("both", *singles)
-    if quantity not in valid:
-        raise ValueError(f"quantity must be one of {valid}, got {quantity!r}")
-    wanted = list(both) if quantity == "both" else [quantity]
-    axes = _axes(ax, len(wanted))
-    got = np.atleast_1d(axes).size
-    if got != len(wanted):
-        raise ValueError(
-            f"quantity={quantity!r} draws on {len(wanted)} Axes, got {got}; with a single "
-            "Axes pass one quantity"
-        )
-    return axes, wanted
-
-
-def _amplitude_label(a: float, unit: str = "mm") -> str:
-    return "linear (X -> 0)" if a == 0 else f"X = {a / _LENGTHS[unit]:g} {unit}"
-
-
-def _length_unit(unit) -> float:
-    """Metres per ``unit`` ("mm" or "m"); another unit raises, naming the valid ones."""
-    if unit not in _LENGTHS:
-        raise ValueError(f"unit must be one of {tuple(_LENGTHS)}, got {unit!r}")
-    return _LENGTHS[unit]
-
-
-def _cavitation_mask(result, cavitation, shape) -> np.ndarray | None:
-    """The points to cross out: None for ``cavitation=False``, the result's own
-    ``cavitation`` for True, else the boolean array given (of the result's shape)."""
-    if cavitation is False or cavitation is None:
-        return None
-    mask = result.cavitation if cavitation is True else cavitation
-    mask = np.asarray(mask)
-    if mask.dtype != bool or mask.shape != shape:
-        raise ValueError(
-            f"cavitation must be True, False or a boolean array of shape {shape}, got "
-            f"{cavitation!r}"
-        )
-    return mask
-
-
-def _cavitation_label(mount) -> str:
-    """The legend entry of the crosses, after the mount's ``cavitation`` field."""
-    if getattr(mount, "cavitation", "flag") == "model":
-        return "vapour floor acts"
-    return "chamber cavitates (p_min < p_vapour)"
-
-
-def _cross(ax, x, y, mask, color) -> bool:
-    """Cross out the points of one curve where ``mask``; whether there were any."""
-    if not mask.any():
-        return False
-    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], color=color, **_CROSS)
-    return True
-
-
-def _cross_legend(ax, mount, color) -> None:
-    """One legend entry for the crosses on ``ax`` (not repeated by later calls)."""
-    label = _cavitation_label(mount)
-    if label not in ax.get_legend_handles_labels()[1]:
-        ax.plot([], [], label=label, color=color, **_CROSS)
+__all__ = ["dynamic_stiffness_plot", "transmissibility_plot"]
 
 
 def dynamic_stiffness_plot(
@@ -212,74 +143,3 @@ def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
     if label:
         ax.legend(fontsize="small")
     return ax
-
-
-def engine_response_plot(
-    result, ax=None, *, quantity="both", label=None, legend=True, cavitation=False, unit="mm",
-    **line_kw,
-):  # fmt: skip
-    """Plot engine displacement and transmitted force (0-pk) against engine speed (rpm).
-
-    Parameters
-    ----------
-    result : EngineResponseResult
-    ax : Axes or array of two Axes, optional
-        For ``quantity="both"`` two Axes (displacement, force); otherwise one.
-    quantity : {"both", "displacement", "transmitted_force"}
-    label : str, optional
-        Legend entry of the curve.
-    legend : bool
-        Draw a legend on the first Axes (when there is a label).
-    cavitation : bool, "span" or ndarray of bool (n_rpm,)
-        Cross out (in black) the speeds where the chamber cavitates: True for the result's own
-        ``cavitation``, or the speeds of a boolean array; ``"span"`` also shades the range of
-        cavitating speeds. One legend entry names the crosses.
-    unit : {"mm", "m"}
-        Unit of the displacement.
-    **line_kw
-        Passed to ``Axes.plot``.
-
-    Returns
-    -------
-    Axes or ndarray of Axes
-
-    Examples
-    --------
-    >>> import mountctl
-    >>> m, e = mountctl.presets.yim2002_mount(), mountctl.presets.yim2002_engine()
-    >>> res = mountctl.engine_response(m, e, [300.0, 1000.0])
-    >>> axs = engine_response_plot(res, cavitation="span")
-    >>> axs[1].get_ylabel()
-    'transmitted force (N, 0-pk)'
-    """
-    both = ("displacement", "transmitted_force")
-    axes, wanted = _quantity_axes(ax, quantity, both, both)
-    if not hasattr(result, "transmitted_force"):
-        raise ValueError(f"engine_response_plot needs an EngineResponseResult, got {result!r}")
-    scale = _length_unit(unit)
-    span = isinstance(cavitation, str) and cavitation == "span"
-    if isinstance(cavitation, str) and not span:
-        raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
-    mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
-    pairs = {
-        "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
-        "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),
-    }
-    axs = np.atleast_1d(axes)
-    crossed = False
-    for a_ax, q in zip(axs, wanted, strict=True):
-        data, ylabel = pairs[q]
-        a_ax.plot(result.rpm, data, label=label, **line_kw)
-        if mask is not None:
-            crossed |= _cross(a_ax, result.rpm, data, mask, "k")
-        if span and mask.any():
-            lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
-            a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
-        a_ax.set_ylabel(ylabel)
-        a_ax.grid(True, alpha=0.3)
-    if crossed:
-        _cross_legend(axs[0], result.mount, "k")
-    if legend and (label or crossed):
-        axs[0].legend(fontsize="small")
-    axs[-1].set_xlabel("engine speed (rpm)")
-    return axes

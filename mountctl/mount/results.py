@@ -5,19 +5,18 @@ with ``.plot()``, ``.to_csv()``, a one-screen repr and, in frequency, ``.to_frd(
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .._results import _friction, _Result, frd, span, write_csv
 from ..nonlinear.harmonic_balance import HBOptions
-from .params import Engine, HydraulicMount, RubberMount
-from .plots import dynamic_stiffness_plot, engine_response_plot, transmissibility_plot
+from .params import HydraulicMount, RubberMount
+from .plots import dynamic_stiffness_plot, transmissibility_plot
 from .track_flow import laminar_breakdown
 
 __all__ = [
     "DynamicStiffnessResult",
-    "EngineResponseResult",
     "TransmissibilityResult",
     "write_csv",
 ]
@@ -278,95 +277,3 @@ class TransmissibilityResult(_Result):
     def to_frd(self):
         """T as ``ct.FrequencyResponseData`` in rad/s (``x_base`` to ``x_top``)."""
         return frd(self.transmissibility, self.omega, ["x_base"], ["x_top"], "transmissibility")
-
-
-@dataclass(frozen=True, repr=False)
-class EngineResponseResult(_Result):
-    """Engine on the mount against engine speed (paper Figs. 5-6).
-
-    Attributes
-    ----------
-    mount : RubberMount or HydraulicMount
-        The mount the engine sits on.
-    engine : Engine
-        The engine and its crank train.
-    rpm : ndarray
-        Crankshaft speed, rev/min; the excitation is at 2 x rpm / 60 Hz.
-    harmonics : int
-        Harmonics of the excitation frequency balanced (1: the paper's one-term method).
-    force_model : str
-        ``"paper"`` (eq. 9's second order) or ``"exact"`` (the crank-slider series).
-    displacement : ndarray
-        First-harmonic amplitude of the engine displacement, m.
-    transmitted_force : ndarray
-        First-harmonic amplitude of the force on the base, N (the paper's
-        (K_m + K_b) x_en - K_b x_c).
-    displacement_harmonics, force_harmonics : ndarray, complex, (n_rpm, H + 1)
-        Phasors of all balanced harmonics k = 0..H of the excitation frequency (m, N).
-    excitation : ndarray, complex, (n_rpm, H + 1)
-        Phasors of the shaking force applied to the engine, N.
-    chamber_pressure : ndarray
-        First-harmonic chamber pressure amplitude, Pa (zero for a rubber mount).
-    min_pressure : ndarray or None
-        Minimum absolute chamber pressure over the cycle, Pa (under ``cavitation="model"``
-        after the vapour-pressure floor, >= p_v).
-    options : HBOptions
-        The harmonic-balance options of the solve.
-    min_linear_pressure : ndarray or None
-        Under ``cavitation="model"``: the minimum over the cycle of the linear chamber law's
-        absolute pressure, Pa; ``None`` otherwise.
-    """
-
-    mount: RubberMount | HydraulicMount
-    engine: Engine
-    rpm: np.ndarray
-    harmonics: int
-    force_model: str
-    displacement: np.ndarray
-    transmitted_force: np.ndarray
-    displacement_harmonics: np.ndarray
-    force_harmonics: np.ndarray
-    excitation: np.ndarray
-    chamber_pressure: np.ndarray
-    min_pressure: np.ndarray | None
-    options: HBOptions = field(default_factory=HBOptions)
-    min_linear_pressure: np.ndarray | None = None
-
-    friction = property(_friction, doc="The track friction law (None for a rubber mount).")
-
-    @property
-    def frequency(self) -> np.ndarray:
-        """Excitation (second-order) frequency, Hz."""
-        return 2 * self.rpm / 60.0
-
-    @property
-    def cavitation(self) -> np.ndarray:
-        """Where the chamber cavitates (see :func:`cavitating`)."""
-        return cavitating(self, self.rpm.shape)
-
-    _plotter = staticmethod(engine_response_plot)
-
-    def _summary(self):
-        cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
-        return [
-            f"{type(self.mount).__name__}, engine {self.engine.mass:g} kg, "
-            f"harmonics={self.harmonics}, force_model={self.force_model!r}",
-            f"rpm: {span(self.rpm, 'rpm')}; displacement: {span(self.displacement, 'mm', 1e3)}; "
-            f"force: {span(self.transmitted_force, 'N')}",
-            *cav,
-        ]
-
-    def _columns(self):
-        cols = {
-            "rpm": self.rpm,
-            "freq_hz": self.frequency,
-            "displacement_mm": 1e3 * self.displacement,
-            "force_n": self.transmitted_force,
-            "chamber_pressure_kpa": 1e-3 * self.chamber_pressure,
-        }
-        if self.min_pressure is not None:
-            cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
-            cols["cavitation"] = self.cavitation
-        if self.min_linear_pressure is not None:
-            cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
-        return cols

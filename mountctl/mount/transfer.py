@@ -184,7 +184,8 @@ def transmissibility_tf(
     Examples
     --------
     >>> import numpy as np, control as ct
-    >>> from mountctl.mount.presets import yim2002_engine, yim2002_mount
+    >>> from mountctl.engine.presets import yim2002_engine
+    >>> from mountctl.mount.presets import yim2002_mount
     >>> t = transmissibility_tf(yim2002_mount(), yim2002_engine().mass)
     >>> t.input_labels, t.output_labels
     (['x_base'], ['x_top'])

@@ -19,7 +19,7 @@ import numpy as np
 from .._fields import check_fields, field_spec, parameter_set
 from .._validate import inertia_tensor as check_inertia
 from .._validate import positive
-from ..mount.params import Engine
+from ..engine.params import Engine
 from .geometry import COORDINATES, _as_tuple, _vector3, point_transform, skew
 from .mounts import Mount
 

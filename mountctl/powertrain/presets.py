@@ -63,8 +63,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..engine.presets import yim2002_crank_train
 from ..mount.params import HydraulicMount, RubberMount
-from ..mount.presets import yim2002_crank_train, yim2002_mount, yim2002_rubber_mount
+from ..mount.presets import yim2002_mount, yim2002_rubber_mount
 from .model import Powertrain
 from .mounts import Mount
 

@@ -11,9 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine.params import Engine
 from ..mount.laws import track_damping, track_velocity_for_damping
 from ..mount.linear import linear_dynamic_stiffness, transmissibility
-from ..mount.params import Engine, HydraulicMount, RubberMount
+from ..mount.params import HydraulicMount, RubberMount
 from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
 from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount

@@ -315,7 +315,7 @@ def sweep(
 
     Examples
     --------
-    >>> from mountctl.identify import grid, sweep
+    >>> from mountctl.sweeps import grid, sweep
     >>> designs = grid(None, {"x": (0.0, 1.0)}, 3)
     >>> table = sweep(lambda d: {"y": 2 * d["x"]}, designs, progress=False)
     >>> table["y"].tolist(), table["error"].tolist()

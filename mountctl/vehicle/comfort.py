@@ -192,7 +192,7 @@ def weighting_magnitude(name: str, freq) -> np.ndarray:
     return finite_output(mag, f"the {name} weighting", [("freq", f, "Hz")])
 
 
-def _time_grid(time, signal):
+def time_grid(time, signal):
     t = finite_values(time, "time", "s")
     x = finite_values(signal, "signal", "(its units)")
     if t.ndim != 1 or t.size < 2:
@@ -228,7 +228,7 @@ def weighted_signal(time, signal, name: str) -> np.ndarray:
     ndarray
         Weighted acceleration at ``time``, m/s^2.
     """
-    t, x = _time_grid(time, signal)
+    t, x = time_grid(time, signal)
     w = ct.ss(weighting(name))
     with np.errstate(over="ignore", invalid="ignore"):  # a step beyond double precision
         out = np.asarray(ct.forced_response(w, t - t[0], x).outputs).ravel()
@@ -251,7 +251,7 @@ def rms(time, signal, *, transient: float = 0.0) -> float:
     -------
     float
     """
-    t, x = _time_grid(time, signal)
+    t, x = time_grid(time, signal)
     keep = t >= t[0] + transient
     if keep.sum() < 2:
         raise ValueError(f"transient = {transient!r} s leaves fewer than two samples")

@@ -13,11 +13,11 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
-from .._validate import finite_output, positive
-from ._assembly import open_channel_inputs
+from .._validate import finite_output, positive, time_grid
 from ..engine.drive import EngineDrive
-from .sampled_inputs import _input_splines, _sampled_inputs, _time_grid
+from ._assembly import open_channel_inputs
 from .results import VehicleResponseData, _time_response
+from .sampled_inputs import _input_splines, _sampled_inputs
 
 __all__ = ["simulate_linear"]
 
@@ -74,7 +74,7 @@ def simulate_linear(
     >>> bool(res.peak("z_body") > 0.0), res.method
     (True, 'linear')
     """
-    t = _time_grid(time)
+    t = time_grid(time)
     given = _sampled_inputs(system, t, road, inputs, engine)
     open_ch = open_channel_inputs(system)
     if open_ch:

@@ -33,16 +33,17 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
+from .._validate import time_grid
+from ..engine.drive import EngineDrive
 from ..mount.channels import block_channels
 from ..mount.params import HydraulicMount, RubberMount
 from ..nonlinear.lure import LurePartition, lure_partition
 from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
-from ..engine.drive import EngineDrive
-from .sampled_inputs import _input_splines, _sampled_inputs, _time_grid
 from .explicit import integrate_explicit
 from .implicit import _excitation_blocks, implicit_states
 from .results import SimulationOptions, VehicleResponseData, _time_response, cavitating_outputs
+from .sampled_inputs import _input_splines, _sampled_inputs
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
 
@@ -208,7 +209,7 @@ def simulate_nonlinear(
     options = options or SimulationOptions()
     if not isinstance(options, SimulationOptions):
         raise ValueError(f"options must be SimulationOptions, got {options!r}")
-    t = _time_grid(time)
+    t = time_grid(time)
     given = _sampled_inputs(system, t, road, inputs, engine)
     part = _partition(system, mounts, list(given), engine.input if engine else None)
     x, details = None, {}
@@ -293,7 +294,7 @@ def nonlinear_iosys(
     control.NonlinearIOSystem
         No inputs; the outputs and states of ``system``.
     """
-    t = _time_grid(time)
+    t = time_grid(time)
     given = _sampled_inputs(system, t, road, inputs, engine)
     part = _partition(system, mounts, list(given), engine.input if engine else None)
     b_s, b_e, _, _ = _excitation_blocks(part, len(given))

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mount.plots import _axes, transmissibility_plot
+from .._plotting import _axes
+from ..mount.plots import transmissibility_plot
 from .comfort import weighting_magnitude
 
 __all__ = [

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import positive
-from ..mount.params import Engine
-from ..mount.results import _Result, span
 from ..engine.drive import EngineDrive, run_up_drive
+from ..engine.params import Engine
+from ..mount.results import _Result, span
 from .frequency import frequency_response
 from .linear_sim import simulate_linear
 from .nonlinear_sim import simulate_nonlinear

@@ -26,19 +26,6 @@ __all__: list[str] = []
 # ----------------------------------------------------------------------------------------
 
 
-def _time_grid(time) -> np.ndarray:
-    """The output times as a validated 1-D array: at least two points, uniform, increasing."""
-    t = np.asarray(time, dtype=float)
-    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
-        raise ValueError("time must be a 1-D array of at least two finite points (s)")
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        raise ValueError("time must be strictly increasing")
-    if np.max(np.abs(dt - dt.mean())) > 1e-6 * dt.mean():
-        raise ValueError("time must be uniformly spaced")
-    return t
-
-
 def _sampled_inputs(system, t, road, inputs, engine) -> dict:
     """The sampled inputs by name, validated against the time grid and the system's inputs.
 

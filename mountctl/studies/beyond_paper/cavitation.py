@@ -19,10 +19,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...engine.on_mount import engine_response
+from ...engine.plots import engine_response_plot
+from ...engine.results import EngineResponseResult
 from ...mount.cavitation import chamber_pressure, solve_chamber
 from ...mount.channels import mount_plant
-from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
-from ...mount.results import EngineResponseResult
+from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected

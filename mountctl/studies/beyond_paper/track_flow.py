@@ -21,8 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...engine.on_mount import engine_response
-from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
-from ...mount.results import EngineResponseResult
+from ...engine.plots import engine_response_plot
+from ...engine.results import EngineResponseResult
+from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...mount.track_flow import (
     STOKES_REYNOLDS_LIMIT,

@@ -18,8 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...engine.on_mount import engine_response
+from ...engine.results import EngineResponseResult
 from ...mount.params import HydraulicMount
-from ...mount.results import DynamicStiffnessResult, EngineResponseResult
+from ...mount.results import DynamicStiffnessResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import assumed_decoupler, yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...mount.plots import dynamic_stiffness_plot, engine_response_plot
+from ...engine.plots import engine_response_plot
+from ...mount.plots import dynamic_stiffness_plot
 from .parts import AMPLITUDES
 
 __all__ = ["FIGURES", "plot"]

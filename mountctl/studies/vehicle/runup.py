@@ -16,7 +16,8 @@ from functools import partial
 import numpy as np
 
 from ...engine.on_mount import engine_response
-from ...mount.params import Engine, HydraulicMount
+from ...engine.params import Engine
+from ...mount.params import HydraulicMount
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...vehicle import (
     QuarterCarParams,

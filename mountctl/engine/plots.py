@@ -1,0 +1,80 @@
+"""Plot twin of the engine on its mount. It returns the matplotlib Axes it drew on."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._plotting import _cavitation_mask, _cross, _cross_legend, _length_unit, _quantity_axes
+
+__all__ = ["engine_response_plot"]
+
+
+def engine_response_plot(
+    result, ax=None, *, quantity="both", label=None, legend=True, cavitation=False, unit="mm",
+    **line_kw,
+):  # fmt: skip
+    """Plot engine displacement and transmitted force (0-pk) against engine speed (rpm).
+
+    Parameters
+    ----------
+    result : EngineResponseResult
+    ax : Axes or array of two Axes, optional
+        For ``quantity="both"`` two Axes (displacement, force); otherwise one.
+    quantity : {"both", "displacement", "transmitted_force"}
+    label : str, optional
+        Legend entry of the curve.
+    legend : bool
+        Draw a legend on the first Axes (when there is a label).
+    cavitation : bool, "span" or ndarray of bool (n_rpm,)
+        Cross out (in black) the speeds where the chamber cavitates: True for the result's own
+        ``cavitation``, or the speeds of a boolean array; ``"span"`` also shades the range of
+        cavitating speeds. One legend entry names the crosses.
+    unit : {"mm", "m"}
+        Unit of the displacement.
+    **line_kw
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    Axes or ndarray of Axes
+
+    Examples
+    --------
+    >>> import mountctl
+    >>> m, e = mountctl.presets.yim2002_mount(), mountctl.presets.yim2002_engine()
+    >>> res = mountctl.engine_response(m, e, [300.0, 1000.0])
+    >>> axs = engine_response_plot(res, cavitation="span")
+    >>> axs[1].get_ylabel()
+    'transmitted force (N, 0-pk)'
+    """
+    both = ("displacement", "transmitted_force")
+    axes, wanted = _quantity_axes(ax, quantity, both, both)
+    if not hasattr(result, "transmitted_force"):
+        raise ValueError(f"engine_response_plot needs an EngineResponseResult, got {result!r}")
+    scale = _length_unit(unit)
+    span = isinstance(cavitation, str) and cavitation == "span"
+    if isinstance(cavitation, str) and not span:
+        raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
+    mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
+    pairs = {
+        "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
+        "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),
+    }
+    axs = np.atleast_1d(axes)
+    crossed = False
+    for a_ax, q in zip(axs, wanted, strict=True):
+        data, ylabel = pairs[q]
+        a_ax.plot(result.rpm, data, label=label, **line_kw)
+        if mask is not None:
+            crossed |= _cross(a_ax, result.rpm, data, mask, "k")
+        if span and mask.any():
+            lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
+            a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
+        a_ax.set_ylabel(ylabel)
+        a_ax.grid(True, alpha=0.3)
+    if crossed:
+        _cross_legend(axs[0], result.mount, "k")
+    if legend and (label or crossed):
+        axs[0].legend(fontsize="small")
+    axs[-1].set_xlabel("engine speed (rpm)")
+    return axes
