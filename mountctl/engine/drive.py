@@ -38,7 +38,7 @@ class EngineDrive:
     Parameters
     ----------
     engine : Engine
-        Its :meth:`~mountctl.mount.params.Engine.shaking_force_amplitude` sets the force.
+        Its :meth:`~mountctl.engine.params.Engine.shaking_force_amplitude` sets the force.
     rpm : float
         Crank speed at t = 0, rev/min.
     rpm_rate : float
@@ -116,7 +116,7 @@ def run_up_drive(
     Parameters
     ----------
     engine : Engine
-        Sets the shaking force (:meth:`~mountctl.mount.params.Engine.shaking_force_amplitude`).
+        Sets the shaking force (:meth:`~mountctl.engine.params.Engine.shaking_force_amplitude`).
     rpm_start, rpm_end : float
         Crank speed at t = 0 and at t = ``duration``, rev/min.
     duration : float

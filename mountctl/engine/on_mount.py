@@ -124,7 +124,7 @@ def engine_mass(engine) -> float:
     Parameters
     ----------
     engine : Engine or float
-        An :class:`~mountctl.mount.params.Engine`, or the mass itself (kg, > 0).
+        An :class:`~mountctl.engine.params.Engine`, or the mass itself (kg, > 0).
     """
     if isinstance(engine, Engine):
         if engine.mass is None:

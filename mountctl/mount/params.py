@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import check_derived
-from ..engine.params import Engine
 from .decoupler import Decoupler
 from .friction import check_friction, friction_factor, friction_loss, reynolds_number
 
@@ -23,7 +22,6 @@ __all__ = [
     "CAVITATION_MODELS",
     "TRACK_FLOW_MODELS",
     "Decoupler",
-    "Engine",
     "HydraulicMount",
     "RubberMount",
 ]

@@ -2,7 +2,7 @@
 
 The data flow, one module per step: the geometry of the rigid body (:mod:`.geometry`), the
 parameters (:class:`Mount` in :mod:`.mounts`, :class:`Powertrain` in :mod:`.model`, holding
-the crank train as the package's one engine class :class:`mountctl.mount.params.Engine`; the
+the crank train as the package's one engine class :class:`mountctl.engine.params.Engine`; the
 paper's Table 4 in :func:`yim2002_powertrain`), the mounts' dynamic stiffness
 (:func:`mount_stiffness`, :func:`stiffness_matrix`, :func:`static_deflection`), the modes
 with their energy distribution, torque roll axis and elastic centre (:func:`modes`), the

@@ -95,7 +95,7 @@ def engine_excitation(
     ----------
     powertrain : Powertrain
         Supplies the crank axis and the crank train (``crank_train`` must be set, an
-        :class:`~mountctl.mount.params.Engine`).
+        :class:`~mountctl.engine.params.Engine`).
     orders : sequence of int
         Engine orders of the inertia series to keep (even orders for the in-line four;
         default the second).

@@ -170,7 +170,7 @@ def yim2002_powertrain(mount: str | RubberMount | HydraulicMount = "hydraulic") 
     -------
     Powertrain
         225 kg, Table 4's inertia in vehicle axes, crank along y, the Table 4 crank train
-        (:func:`yim2002_crank_train`, an :class:`~mountctl.mount.params.Engine`).
+        (:func:`yim2002_crank_train`, an :class:`~mountctl.engine.params.Engine`).
 
     Examples
     --------
