@@ -4,4 +4,4 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-collect_ignore = ["mountctl/__main__.py", "mountctl/cli/__main__.py", "tests/_kill_scenarios.py"]
+collect_ignore = ["mountctl/__main__.py", "mountctl/cli/__main__.py", "tests/studies/_kill_scenarios.py"]

@@ -13,7 +13,7 @@ from mountctl import road, vehicle
 from mountctl.studies import vehicle as study
 from mountctl.studies.registry import analyses
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_vehicle_script_reproduces_the_papers_conclusion(tmp_path):

@@ -13,7 +13,7 @@ import mountctl
 from mountctl import cli
 from mountctl.io import load_toml
 
-DATA = pathlib.Path(__file__).parents[1] / "analyses" / "data"
+DATA = pathlib.Path(__file__).parents[2] / "analyses" / "data"
 MOUNT, RUBBER, ENGINE = (
     str(DATA / f"yim2002_{n}.toml") for n in ("mount", "rubber_mount", "engine")
 )

@@ -64,7 +64,7 @@ from mountctl.studies import beyond_paper
 from mountctl.studies.registry import run_all
 
 REFERENCE = json.loads(
-    (pathlib.Path(__file__).parent / "data" / "reference_summary_quick.json").read_text()
+    (pathlib.Path(__file__).parents[1] / "data" / "reference_summary_quick.json").read_text()
 )
 RTOL, ATOL = 1e-9, 1e-15
 

@@ -19,7 +19,7 @@ from mountctl.powertrain import (
 )
 from mountctl.studies import powertrain as study
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_powertrain_script_headline(tmp_path, capsys):

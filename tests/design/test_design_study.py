@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import numpy as np
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "analyses" / "design_study.py"
+SCRIPT = Path(__file__).resolve().parents[2] / "analyses" / "design_study.py"
 
 
 @pytest.mark.slow

@@ -1,6 +1,6 @@
 """Run ``reproduce --only linear_mount`` into copies of a complete run and kill it.
 
-Called by ``tests/test_reproduce_output.py`` in a fresh interpreter:
+Called by ``tests/studies/test_reproduce_output.py`` in a fresh interpreter:
 ``python _kill_scenarios.py BASE``. The interpreter imports the package once, writes a
 complete run into ``BASE/template``, then forks one child per scenario, each into its own copy
 of the template (two children at a time); a child is SIGKILLed at a moment (a delay, or a

@@ -10,7 +10,7 @@ import pytest
 
 from mountctl.studies import rubber_fe
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def test_rubber_fe_script(tmp_path, capsys):

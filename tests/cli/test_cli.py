@@ -23,7 +23,7 @@ import pytest
 from mountctl import cli
 from mountctl._version import __version__
 
-ROOT = pathlib.Path(__file__).parents[1]
+ROOT = pathlib.Path(__file__).parents[2]
 
 
 @pytest.fixture(scope="module")

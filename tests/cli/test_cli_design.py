@@ -21,7 +21,7 @@ from mountctl.io import StiffnessTable, load_toml
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
 
-DATA = Path(__file__).resolve().parents[1] / "analyses" / "data"
+DATA = Path(__file__).resolve().parents[2] / "analyses" / "data"
 MOUNT = DATA / "yim2002_mount.toml"
 
 
