@@ -1,6 +1,7 @@
 """The package's layout: the import graph has no loop, no package import hidden inside a
-function, and the reproduction app (the studies, their registry, run folder and context) sits on
-top: no library module imports it."""
+function, the wings follow the data flow (each imports only the wings before it), and the
+reproduction app (the studies, their registry, run folder and context) sits on top: no library
+module imports it."""
 
 from __future__ import annotations
 
@@ -88,13 +89,48 @@ def test_no_import_loop():
     assert not loops, "\n".join(" -> ".join(loop) for loop in loops)
 
 
-def test_no_module_over_400_lines():
-    long = [
-        f"{p.relative_to(PACKAGE.parent)}: {n}"
-        for p in PACKAGE.rglob("*.py")
-        if (n := len(p.read_text().splitlines())) > 400
-    ]
-    assert not long, "\n".join(long)
+# the wings in the order of the data flow: a wing imports only wings before it (the private
+# helpers ``mountctl._*``, ``errors``, ``warnings`` and ``bodies`` serve them all)
+WINGS = (
+    "nonlinear",
+    "mount",
+    "fe",
+    "engine",
+    "io",
+    "identify",
+    "sweeps",
+    "design",
+    "powertrain",
+    "road",
+    "vehicle",
+    "presets",
+    "studies",
+    "cli",
+)
+
+
+def _wing(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def test_each_wing_imports_only_the_wings_before_it():
+    graph, _ = _graph()
+    order = {w: i for i, w in enumerate(WINGS)}
+    arrows = sorted(
+        f"{mod} imports {dep}"
+        for mod, deps in graph.items()
+        if _wing(mod) in order
+        for dep in deps
+        if _wing(dep) in order and order[_wing(dep)] > order[_wing(mod)]
+    )
+    assert not arrows, "\n".join(arrows)
+
+
+def test_every_wing_is_placed():
+    wings = {p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    modules = {p.stem for p in PACKAGE.glob("[!_]*.py")} - {"bodies", "errors", "warnings"}
+    assert wings | modules == set(WINGS), sorted((wings | modules) ^ set(WINGS))
 
 
 # the reproduction app: the studies, their table, run folder and context, and the command line

@@ -1,14 +1,14 @@
 """Design: the smallest change of a mount's design that meets a set of targets.
 
-The steps in order: the loss-angle peak of samples on a grid (:mod:`~mountctl.design.peaks`),
-the targets a design must meet (:mod:`~mountctl.design.targets`: loss peak at a frequency,
+The steps in order: the targets a design must meet (:mod:`~mountctl.design.targets`: loss peak at a frequency,
 a smallest peak loss angle, a stiffness bound, a transmitted-force bound), their constraint
 values with exact gradients (:mod:`~mountctl.design.target_gradients`, with the engine's
 transmitted force in :mod:`~mountctl.design.engine_gradients`), the constrained tuning
 (:mod:`~mountctl.design.tune`, IPOPT), the TOML specification that ``mountctl tune`` and
 ``mountctl sweep`` read (:mod:`~mountctl.design.spec`) and the before-after figure
 (:mod:`~mountctl.design.plots`). The model and its derivatives are those of the fit
-(:mod:`mountctl.identify`).
+(:mod:`mountctl.identify`); a loss-angle peak is located on its grid by
+:mod:`mountctl.mount.peaks`.
 """
 
 from .plots import tune_plot

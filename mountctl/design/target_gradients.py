@@ -35,8 +35,8 @@ import math
 import numpy as np
 
 from ..identify.gradients import stiffness_sensitivity
+from ..mount.peaks import parabola
 from .engine_gradients import transmitted_force_sensitivity
-from .peaks import parabola
 from .targets import (
     _FD_HZ,
     LossPeakAt,

@@ -17,8 +17,8 @@ import numpy as np
 
 from ..engine.on_mount import engine_response
 from ..engine.params import Engine
+from ..mount.peaks import check_band, grid_peak, search_peak
 from ..mount.stiffness import dynamic_stiffness
-from .peaks import check_band, grid_peak, search_peak
 
 __all__ = [
     "LossPeakAt",
@@ -115,7 +115,7 @@ class LossPeakAt:
 
         The grid spans [freq / 2, 2 freq] (from 0.1 Hz at least); when the loss angle is
         largest at an end of it, the search is widened to [0.1 Hz, 8 freq]
-        (:func:`~mountctl.design.peaks.search_peak`). With no peak there either, the value
+        (:func:`~mountctl.mount.peaks.search_peak`). With no peak there either, the value
         is NaN, the text says "no loss peak in [a, b] Hz" and the target is violated.
 
         Parameters

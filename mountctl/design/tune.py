@@ -37,8 +37,8 @@ from ..identify.fit import _bounds
 from ..identify.model import FD_STEP, check_free, mount_at
 from ..identify.residuals import resolve_jacobian
 from ..mount.params import HydraulicMount
+from ..mount.peaks import wide_peak
 from ..nonlinear.harmonic_balance import HBOptions
-from .peaks import wide_peak
 from .target_gradients import exact_constraints
 from .targets import LossPeakAt, _angles
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from scipy.stats import qmc
 
-from ..design.peaks import check_band, grid_peak
+from ..mount.peaks import check_band, grid_peak
 from ..mount.stiffness import dynamic_stiffness
 
 __all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]

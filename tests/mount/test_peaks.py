@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from mountctl.design import LossPeakAt, MinPeakLossAngle, StiffnessBelow
-from mountctl.design.peaks import grid_peak
 from mountctl.design.tune import _stages
+from mountctl.mount.peaks import grid_peak
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.sweeps import loss_peak
