@@ -1,7 +1,8 @@
 """Design: the smallest change of a mount's design that meets a set of targets.
 
-The steps in order: the targets a design must meet (:mod:`~mountctl.design.targets`: loss peak at a frequency,
-a smallest peak loss angle, a stiffness bound, a transmitted-force bound), their constraint
+The steps in order: the targets a design must meet (:mod:`~mountctl.design.targets`: a loss
+peak at a frequency, a smallest peak loss angle, a stiffness bound, a transmitted-force bound),
+their constraint
 values with exact gradients (:mod:`~mountctl.design.target_gradients`, with the engine's
 transmitted force in :mod:`~mountctl.design.engine_gradients`), the constrained tuning
 (:mod:`~mountctl.design.tune`, IPOPT), the TOML specification that ``mountctl tune`` and
