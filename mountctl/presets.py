@@ -13,6 +13,7 @@ and mm^2 are converted to m, N/m and m^2 where each set is built.
 """
 
 from .engine.presets import (
+    yim2002_crank_train,
     yim2002_engine,
 )
 from .fe.material import yim2002_rubber_material
@@ -21,7 +22,7 @@ from .mount.presets import (
     yim2002_mount,
     yim2002_rubber_mount,
 )
-from .powertrain.presets import yim2002_crank_train, yim2002_powertrain
+from .powertrain.presets import yim2002_powertrain
 
 __all__ = [
     "assumed_decoupler",

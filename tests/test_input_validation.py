@@ -134,7 +134,7 @@ def test_inputs_of_fe_comfort_and_powertrain():
         fe.MainRubber().mesh(1e-6)
     rubber_pt = mountctl.presets.yim2002_powertrain(mount="rubber")
     assert powertrain.modes(rubber_pt).frequencies.size == 6
-    ct_ = powertrain.yim2002_crank_train()
+    ct_ = mountctl.presets.yim2002_crank_train()
     with pytest.raises(ValueError, match="cylinders"):
         dataclasses.replace(ct_, cylinders=4.0)
     ex = powertrain.engine_excitation(mountctl.presets.yim2002_powertrain(), orders=2)

@@ -151,7 +151,7 @@ class EngineTorque:
     with the inertia torque c omega^2 of the crank train
     (:func:`mountctl.engine.torque.inertia_torque_coefficient`, c omega^2 sin 2 theta on
     the block) and the reaction of the firing torque's second order A e^{i phi}
-    (:class:`~mountctl.powertrain.FiringTorque`), in the crank angle theta and the phase
+    (:class:`~mountctl.engine.FiringTorque`), in the crank angle theta and the phase
     phi_0 of an :class:`EngineDrive` (whose force is F cos(2 theta + phi_0)). The mean firing
     torque is a static load (a static roll of the powertrain) and is left out: the
     simulations run about static equilibrium.

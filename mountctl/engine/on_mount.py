@@ -23,14 +23,11 @@ from ..mount.track_flow import track_elements
 from ..nonlinear.harmonic_balance import HBOptions
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation
-from .crank_train import CrankSeries, crank_train_series, shaking_force_harmonics
+from .crank_train import shaking_force_harmonics
 from .params import Engine
 from .results import EngineResponseResult
 
 __all__ = [
-    "CrankSeries",
-    "EngineResponseResult",
-    "crank_train_series",
     "engine_mass",
     "engine_on_mount",
     "engine_plant",

@@ -6,9 +6,8 @@ the crank train as the package's one engine class :class:`mountctl.engine.params
 paper's Table 4 in :func:`yim2002_powertrain`), the mounts' dynamic stiffness
 (:func:`mount_stiffness`, :func:`stiffness_matrix`, :func:`static_deflection`), the modes
 with their energy distribution, torque roll axis and elastic centre (:func:`modes`), the
-engine's loads at the CG (:func:`engine_excitation`, built on the single-mount engine's
-crank-slider series :func:`crank_train_series`; the torques about the crank axis in closed
-form, :func:`inertia_torque_coefficient` and :class:`FiringTorque`), the LTI blocks
+engine's loads at the CG (:func:`engine_excitation`, built on the engine wing's crank-slider
+series and torques about the crank axis, :mod:`mountctl.engine`), the LTI blocks
 (:func:`rigid_body_block`, :func:`mount_block_3d`, :func:`powertrain_block`,
 :func:`powertrain_channels`), the steady-state response to each engine order
 (:func:`order_response`: a batched linear solve, or with the hydraulic mounts' nonlinear
@@ -28,7 +27,6 @@ every analysis is a function that takes them.
 [120.8, 115.9]
 """
 
-from ..engine.torque import FiringTorque, inertia_torque_coefficient, torque_polynomials
 from .blocks import (
     CG_INPUTS,
     CG_OUTPUTS,
@@ -37,7 +35,7 @@ from .blocks import (
     powertrain_channels,
     rigid_body_block,
 )
-from .excitation import CrankSeries, EngineExcitation, crank_train_series, engine_excitation
+from .excitation import EngineExcitation, engine_excitation
 from .model import COORDINATES, Powertrain, crank_train
 from .modes import elastic_centre, modes, torque_roll_axis
 from .mounts import Mount
@@ -46,7 +44,6 @@ from .presets import (
     DEFAULT_LAYOUT,
     default_mounts,
     table4_inertia,
-    yim2002_crank_train,
     yim2002_inertia,
     yim2002_powertrain,
 )
@@ -59,20 +56,16 @@ __all__ = [
     "CG_OUTPUTS",
     "COORDINATES",
     "DEFAULT_LAYOUT",
-    "CrankSeries",
     "EngineExcitation",
-    "FiringTorque",
     "ModesResult",
     "Mount",
     "OrderResponseResult",
     "Powertrain",
     "crank_train",
-    "crank_train_series",
     "default_mounts",
     "elastic_centre",
     "energy_plot",
     "engine_excitation",
-    "inertia_torque_coefficient",
     "modes",
     "mount_block_3d",
     "mount_stiffness",
@@ -84,9 +77,7 @@ __all__ = [
     "static_deflection",
     "stiffness_matrix",
     "table4_inertia",
-    "torque_polynomials",
     "torque_roll_axis",
-    "yim2002_crank_train",
     "yim2002_inertia",
     "yim2002_powertrain",
 ]

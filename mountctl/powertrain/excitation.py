@@ -1,7 +1,7 @@
 """Engine excitation of an in-line four at the powertrain CG: inertia series and firing torque.
 
 The crank train's inertia loads per omega^2 are the one crank-slider series of the single-mount
-engine (:func:`mountctl.engine.on_mount.crank_train_series`, re-exported here): forces along the
+engine (:func:`mountctl.engine.crank_train.crank_train_series`, re-exported here): forces along the
 cylinder axis u and along s = n x u (crank axis n), the torque about n. Placed at the crank's
 mid-plane and summed with an optional firing torque, they become the generalized load of the
 powertrain's six coordinates, by engine order. For the in-line four (crank throws 0, 180, 180,
@@ -17,15 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import nonnegative, positive, speed_grid
-from ..engine.on_mount import CrankSeries, crank_train_series
+from ..engine.crank_train import crank_train_series
 from ..engine.torque import FiringTorque
 from .geometry import _unit, _vector3
 from .model import Powertrain
 
 __all__ = [
-    "CrankSeries",
     "EngineExcitation",
-    "crank_train_series",
     "engine_excitation",
 ]
 

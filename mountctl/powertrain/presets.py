@@ -74,7 +74,6 @@ __all__ = [
     "ENGINE_TO_VEHICLE",
     "default_mounts",
     "table4_inertia",
-    "yim2002_crank_train",
     "yim2002_inertia",
     "yim2002_powertrain",
 ]

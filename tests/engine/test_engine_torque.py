@@ -18,14 +18,16 @@ import numpy as np
 import pytest
 
 from mountctl import vehicle
+from mountctl.engine import (
+    FiringTorque,
+    inertia_torque_coefficient,
+)
 from mountctl.engine.presets import yim2002_crank_train, yim2002_engine
 from mountctl.powertrain import (
     DEFAULT_LAYOUT,
-    FiringTorque,
     Mount,
     Powertrain,
     engine_excitation,
-    inertia_torque_coefficient,
     order_response,
     yim2002_inertia,
     yim2002_powertrain,

@@ -97,16 +97,16 @@ def test_forced_response_of_a_symmetric_layout_is_the_one_dof_closed_form():
     k, eta, m = 2.0e5, 0.1, 150.0
     mounts = [Mount((sx * 0.3, sy * 0.2, 0.0), (k, k, k), loss_factor=eta)
               for sx in (1, -1) for sy in (1, -1)]  # fmt: skip
-    crank = mountctl.powertrain.yim2002_crank_train()
+    crank = mountctl.engine.yim2002_crank_train()
     pt = Powertrain(m, np.diag([9.0, 14.0, 12.0]), mounts, crank_train=crank)
     rpm = np.array([300.0, 900.0, 2000.0])
     res = order_response(pt, rpm)
-    f2 = mountctl.powertrain.crank_train_series(crank).coefficient(2)
+    f2 = mountctl.engine.crank_train_series(crank).coefficient(2)
     w = TWO_PI * 2 * rpm / 60
     z = f2 * (w / 2) ** 2 / (4 * k * (1 + 1j * eta) - w**2 * m)
     np.testing.assert_allclose(res.displacement[0, :, 2], z, rtol=1e-12)
     # the crank torque pitches the body about y alone: 4 k a^2 - w^2 J_yy
-    t2 = mountctl.powertrain.crank_train_series(crank).coefficient(2, "torque")
+    t2 = mountctl.engine.crank_train_series(crank).coefficient(2, "torque")
     ry = t2 * (w / 2) ** 2 / (4 * k * (1 + 1j * eta) * 0.3**2 - w**2 * 14.0)
     np.testing.assert_allclose(res.displacement[0, :, 4], ry, rtol=1e-12)
     np.testing.assert_allclose(res.displacement[0, :, [0, 1, 3, 5]], 0.0, atol=1e-15)

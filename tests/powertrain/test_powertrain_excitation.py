@@ -8,8 +8,9 @@ import pytest
 from scipy.integrate import quad
 
 import mountctl
-from mountctl.powertrain import crank_train_series, engine_excitation, yim2002_powertrain
-from mountctl.powertrain.presets import yim2002_crank_train
+from mountctl.engine import crank_train_series
+from mountctl.engine.presets import yim2002_crank_train
+from mountctl.powertrain import engine_excitation, yim2002_powertrain
 
 THROWS = (0.0, math.pi, math.pi, 0.0)
 

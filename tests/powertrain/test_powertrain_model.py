@@ -9,6 +9,9 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import mountctl
+from mountctl.engine import (
+    yim2002_crank_train,
+)
 from mountctl.engine.params import Engine
 from mountctl.powertrain import (
     Mount,
@@ -17,7 +20,6 @@ from mountctl.powertrain import (
     static_deflection,
     stiffness_matrix,
     table4_inertia,
-    yim2002_crank_train,
     yim2002_inertia,
     yim2002_powertrain,
 )

@@ -16,7 +16,11 @@ import pytest
 from scipy.special import binom
 
 import mountctl
-from mountctl.engine.on_mount import crank_train_series, shaking_force_harmonics
+from mountctl.engine import (
+    yim2002_crank_train,
+)
+from mountctl.engine.crank_train import crank_train_series
+from mountctl.engine.on_mount import shaking_force_harmonics
 from mountctl.engine.params import Engine
 from mountctl.powertrain import (
     CG_INPUTS,
@@ -26,7 +30,6 @@ from mountctl.powertrain import (
     order_response,
     rigid_body_block,
     stiffness_matrix,
-    yim2002_crank_train,
     yim2002_inertia,
     yim2002_powertrain,
 )

@@ -2,9 +2,9 @@
 
 The paper excites its vehicle (Figs. 9-10) by the engine's vertical shaking force only. An
 in-line four also rolls its powertrain about the crankshaft: the crank train's second-order
-inertia torque (:func:`mountctl.powertrain.inertia_torque_coefficient`, 0.00696 omega^2 N m
+inertia torque (:func:`mountctl.engine.inertia_torque_coefficient`, 0.00696 omega^2 N m
 with Table 4's rod) and the reaction of the firing torque's second order
-(:class:`mountctl.powertrain.FiringTorque`, **assumed**: the paper has no gas-pressure data;
+(:class:`mountctl.engine.FiringTorque`, **assumed**: the paper has no gas-pressure data;
 IMEP 4 bar, 2 L, amplitude 1.9 times the mean torque, phase -96 deg). At the road run's
 1500 rpm the two partly cancel (they are nearly in antiphase; at the default they cancel near
 1260 rpm).
@@ -28,11 +28,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ...powertrain import (
+from ...engine import (
     FiringTorque,
+    inertia_torque_coefficient,
+)
+from ...powertrain import (
     OrderResponseResult,
     engine_excitation,
-    inertia_torque_coefficient,
     order_response,
 )
 from ...presets import yim2002_engine
