@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 
 from mountctl.identify import fit_mount
-from mountctl.identify.gains import mount_gains, param_vector
+from mountctl.identify.gains import mount_gains
 from mountctl.identify.gradients import stiffness_sensitivity
 from mountctl.identify.model import predict
 from mountctl.io import StiffnessTable
-from mountctl.mount.channels import mount_plant
 from mountctl.mount.params import Decoupler
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
+from mountctl.mount.two_port import NUMBER_FIELDS
 from mountctl.nonlinear.harmonic_balance import HBOptions
 
 TIGHT = HBOptions(tol=1e-13)  # so that central differences of the solver are clean to ~1e-9
@@ -99,15 +99,32 @@ def test_decoupler_mount_two_channels():
     assert np.abs(exact - fd).max() < 1e-6 * np.abs(fd).max()
 
 
-def test_closed_form_gains_are_the_state_space_plant():
-    w = 2 * math.pi * np.array([0.0, 3.0, 11.0, 40.0])
+def test_exact_gain_derivatives_are_finite_differences_of_the_gains():
+    """d/d omega and d/d p of the CasADi gains against central differences of the values."""
+    w = 2 * math.pi * np.array([3.0, 11.0, 40.0])
+    hyst = np.ones(w.size)
     for mount in (yim2002_mount(), dataclasses.replace(yim2002_mount(), decoupler=DECOUPLER)):
-        gains, dec = mount_gains(mount)
-        g = gains.evaluate(w, (w > 0).astype(float), param_vector(mount), dec)
-        ref = mount_plant(mount).gains(w)  # C (i w I - A)^-1 B + D of the python-control block
-        for mine, theirs in zip(("g_yw", "g_yu", "g_zw", "g_zu"), ref, strict=True):
-            theirs = theirs[:, :2] if mine in ("g_zw", "g_zu") else theirs
-            assert np.allclose(g[mine], theirs, rtol=1e-12, atol=1e-12 * np.abs(theirs).max())
+        gains, numbers = mount_gains(mount)
+        g = gains.evaluate(w, hyst, numbers)
+        h = 1e-6
+        up, dn = (
+            gains.evaluate(w * (1 + h), hyst, numbers),
+            gains.evaluate(w * (1 - h), hyst, numbers),
+        )
+        for name in ("g_yw", "g_yu", "g_zw", "g_zu", "k_lin"):
+            fd = (up[name] - dn[name]) / (2 * h * w.reshape(-1, *[1] * (g[name].ndim - 1)))
+            scale = np.abs(g[name + "_d_w"]).max()
+            assert np.abs(g[name + "_d_w"] - fd).max() < 1e-6 * scale
+        for j, field in enumerate(NUMBER_FIELDS):
+            v = getattr(numbers, field)
+            if v == 0:
+                continue  # a constant friction factor the linear part does not read
+            pu = gains.evaluate(w, hyst, dataclasses.replace(numbers, **{field: v * (1 + h)}))
+            pd = gains.evaluate(w, hyst, dataclasses.replace(numbers, **{field: v * (1 - h)}))
+            for name in ("g_yw", "g_yu", "g_zw", "g_zu", "k_lin"):
+                fd = (pu[name] - pd[name]) / (2 * h * v)
+                exact = g[name + "_d_p"][..., j]
+                assert np.abs(exact - fd).max() <= 1e-6 * np.abs(g[name + "_d_p"]).max() + 1e-300
 
 
 def test_exact_fit_takes_fewer_evaluations_for_the_same_answer():

@@ -37,10 +37,11 @@ from ..mount.channels import nonlinear_channels
 from ..mount.engine import engine_mass, engine_plant, shaking_force_harmonics
 from ..mount.params import Engine
 from ..mount.stiffness import min_pressure
+from ..mount.two_port import NUMBER_FIELDS, MountNumbers
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.sensitivity import Balance
 from ..warnings import warn_cavitation
-from .gains import PARAMS, mount_gains, param_vector
+from .gains import mount_gains
 from .gradients import _RESID, _TWO_PI, _check_names, _scales, _theta
 
 __all__ = ["ForceSensitivity", "engine_gains", "transmitted_force_sensitivity"]
@@ -110,7 +111,7 @@ def engine_gains(mount, engine, omega):
         Complex arrays as :meth:`~mountctl.nonlinear.lure.LurePlant.gains`: ``g_yw`` (n, nc),
         ``g_yu`` (n, nc, nc), ``g_zw`` (n, 3), ``g_zu`` (n, 3, nc), the performance outputs
         z_engine (m), f_mount (N), p_chamber (Pa) per unit force, each with a ``_d_p`` twin
-        (d/dp, trailing axis 12, :data:`~mountctl.identify.gains.PARAMS`).
+        (d/dp, trailing axis :data:`~mountctl.mount.two_port.NUMBER_FIELDS`).
 
     Examples
     --------
@@ -120,13 +121,13 @@ def engine_gains(mount, engine, omega):
     >>> bool(np.isclose(g["g_zw"][0, 1], 1.0))  # statically the base carries the force
     True
     """
-    gains, dec = mount_gains(mount)
+    gains, numbers = mount_gains(mount)
     m = engine_mass(engine)
     w = np.atleast_1d(np.asarray(omega, float)).ravel()
     if np.any(~(w >= 0)):
         raise ValueError(f"omega must be >= 0, got {w[~(w >= 0)][0]!r} rad/s")
-    g = gains.evaluate(w, (w > 0).astype(float), param_vector(mount), dec)
-    n, nc, npar = w.size, gains.nc, len(PARAMS)
+    g = gains.evaluate(w, (w > 0).astype(float), numbers)
+    n, nc, npar = w.size, gains.nc, len(NUMBER_FIELDS)
     d = g["g_zw"][:, 0] - m * w**2
     d_p = g["g_zw_d_p"][:, 0]
     gfu, gfu_p = g["g_zu"][:, 0], g["g_zu_d_p"][:, 0]
@@ -169,7 +170,7 @@ def transmitted_force_sensitivity(
     rpm : array_like (n,)
         Crankshaft speeds, rev/min (> 0).
     names : sequence of str
-        Parameters to differentiate in ln p, from :data:`~mountctl.identify.gains.PARAMS`.
+        Parameters to differentiate in ln p, from :data:`~mountctl.mount.two_port.NUMBER_FIELDS`.
     harmonics : int
         Harmonics of the excitation frequency 2 omega_crank balanced.
     options : HBOptions, optional
@@ -212,8 +213,8 @@ def transmitted_force_sensitivity(
     w = (_TWO_PI * fx[:, None] * kk[None, :]).ravel()
     g = engine_gains(mount, engine, w)
     n, nk, nc = r.size, len(ks), len(channels)
-    idx = [PARAMS.index(x) for x in names]
-    sc = _scales(param_vector(mount), idx)
+    idx = [NUMBER_FIELDS.index(x) for x in names]
+    sc = _scales(MountNumbers.of(mount).vector(), idx)
 
     def at(name, *tail):
         return g[name].reshape(n, nk, *tail)
@@ -227,10 +228,10 @@ def transmitted_force_sensitivity(
         raise ValueError(
             f"the polished balance at {r[j]:g} rpm has a relative residual {bal.residual[j]:.3g}"
         )
-    npar = len(PARAMS)
+    npar = len(NUMBER_FIELDS)
     dg = at("g_yu_d_p", nc, nc, npar) @ sc
     dr = (at("g_yw_d_p", nc, npar) @ sc) * wk[..., None, None]
-    dtheta = [_theta(mount, idx)] + [np.zeros((len(c.law.params), len(idx))) for c in channels[1:]]
+    dtheta = [_theta(mount, idx)] + [np.zeros((len(c.law.values), len(idx))) for c in channels[1:]]
     _, du = bal.first(dg, dr, dtheta)
     k1 = ks.index(1)
     u1, du1 = bal.phasor(bal.u), bal.phasor(du)

@@ -258,7 +258,7 @@ def fit_mount(
         Largest number of model evaluations of the least-squares iteration (>= 1).
     jacobian : {"auto", "exact", "fd"}
         The exact Jacobian through the harmonic balance (for the quasi-steady track with
-        flagged cavitation and the fields of :data:`~mountctl.identify.gains.PARAMS`), or
+        flagged cavitation and the fields of :data:`~mountctl.mount.two_port.NUMBER_FIELDS`), or
         central differences in ln p; ``"auto"`` (the default) takes the exact one where it
         covers the mount and the free fields, differences otherwise (the method used is
         the result's ``jacobian_method``).

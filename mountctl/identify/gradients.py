@@ -19,22 +19,27 @@ differentiation of the balance. Points of zero amplitude take the closed-form li
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
+import casadi as ca
 import numpy as np
 
 from .._validate import harmonics_count
 from ..mount.channels import mount_plant, nonlinear_channels
-from ..mount.laws import track_law
+from ..mount.laws import TrackNumbers
 from ..mount.stiffness import min_pressure
+from ..mount.two_port import NUMBER_FIELDS, MountNumbers
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.sensitivity import Balance
 from ..warnings import warn_cavitation
-from .gains import PARAMS, mount_gains, param_vector
+from .gains import mount_gains
 
 __all__ = ["StiffnessSensitivity", "stiffness_sensitivity"]
 
+_NP = len(NUMBER_FIELDS)  # the mount's numbers differentiated
 _TWO_PI = 2 * math.pi
 _RESID = 1e-8  # largest relative residual of the polished balance
 
@@ -71,31 +76,24 @@ class StiffnessSensitivity:
 
 
 def _theta(mount, names_idx):
-    """Track-law numbers and their derivative in ln p (track_law's order, checked)."""
-    p = param_vector(mount)
-    km_ac, km_at = PARAMS.index("chamber_area"), PARAMS.index("track_area")
-    order = ("chamber_area", "track_length", "track_diameter", "viscosity", "density")
-    rows = np.zeros((8, len(PARAMS)))
-    rows[0, km_ac] = 1.0 / p[km_at]
-    rows[0, km_at] = -p[km_ac] / p[km_at] ** 2
-    for i, name in enumerate(order, start=1):
-        rows[i, PARAMS.index(name)] = 1.0
-    rows[6, PARAMS.index("minor_loss")] = 1.0
-    if not isinstance(mount.friction, str):
-        rows[7, PARAMS.index("friction")] = 1.0
-    mine = [p[km_ac] / p[km_at], *(p[PARAMS.index(n)] for n in order), p[8], p[11]]
-    law = track_law(mount)
-    if len(law.params) != 8 or not np.allclose(mine, law.params, rtol=1e-14, atol=0.0):
-        raise ValueError(
-            f"the track law's numbers {law.params} are not the ones differentiated here "
-            "(area ratio, A_c, L_t, D_h, nu, rho, K, f): use jacobian='fd'"
-        )
-    return rows @ _scales(p, names_idx)
+    """d(the track law's numbers, :class:`~mountctl.mount.laws.TrackNumbers`)/d ln p."""
+    return _track_jacobian()(MountNumbers.of(mount).vector()).full() @ _scales(
+        MountNumbers.of(mount).vector(), names_idx
+    )
+
+
+@lru_cache(maxsize=1)
+def _track_jacobian() -> ca.Function:
+    """d TrackNumbers / d MountNumbers (in :data:`NUMBER_FIELDS` order), exact (CasADi)."""
+    numbers, p, _ = MountNumbers.symbols(False)
+    law = TrackNumbers.of(numbers)
+    t = ca.vertcat(*(getattr(law, f.name) for f in dataclasses.fields(law)))
+    return ca.Function("track_numbers_jacobian", [p], [ca.jacobian(t, p)])
 
 
 def _scales(p, names_idx):
     """dP / d ln p: column j is e_i p_i for the i-th named number."""
-    s = np.zeros((len(PARAMS), len(names_idx)))
+    s = np.zeros((_NP, len(names_idx)))
     for j, i in enumerate(names_idx):
         s[i, j] = p[i]
     return s
@@ -104,8 +102,10 @@ def _scales(p, names_idx):
 def _check_names(names):
     names = tuple(names)
     for n in names:
-        if n not in PARAMS:
-            raise ValueError(f"exact sensitivities cover {PARAMS}, not {n!r}: use jacobian='fd'")
+        if n not in NUMBER_FIELDS:
+            raise ValueError(
+                f"exact sensitivities cover {NUMBER_FIELDS}, not {n!r}: use jacobian='fd'"
+            )
     return names
 
 
@@ -127,7 +127,7 @@ def exact_coverage(mount, names) -> str | None:
     try:
         names = _check_names(names)
         mount_gains(mount)
-        _theta(mount, [PARAMS.index(n) for n in names])
+        _theta(mount, [NUMBER_FIELDS.index(n) for n in names])
     except ValueError as exc:
         return str(exc)
     return None
@@ -154,7 +154,7 @@ def stiffness_sensitivity(
     amplitude : array_like (n,)
         Zero-to-peak amplitudes, m (0: the linear small-amplitude response).
     names : sequence of str
-        Parameters to differentiate in ln p, from :data:`~mountctl.identify.gains.PARAMS`.
+        Parameters to differentiate in ln p, from :data:`~mountctl.mount.two_port.NUMBER_FIELDS`.
     harmonics : int
         Harmonics balanced.
     options : HBOptions, optional
@@ -177,7 +177,7 @@ def stiffness_sensitivity(
     True
     """
     names = _check_names(names)
-    gains, dec = mount_gains(mount)
+    gains, numbers = mount_gains(mount)
     h = harmonics_count(harmonics)
     opts = options or HBOptions()
     f = np.atleast_1d(np.asarray(freq, float)).ravel()
@@ -186,8 +186,8 @@ def stiffness_sensitivity(
         raise ValueError(f"freq has {f.size} entries, amplitude {a.size}")
     if np.any(~(f > 0)):
         raise ValueError(f"freq must be positive, got {f[~(f > 0)][0]!r} Hz")
-    idx = [PARAMS.index(n) for n in names]
-    pv = param_vector(mount)
+    idx = [NUMBER_FIELDS.index(n) for n in names]
+    pv = numbers.vector()
     sc = _scales(pv, idx)
     n, npar = f.size, len(names)
     k = np.zeros(n, complex)
@@ -198,7 +198,7 @@ def stiffness_sensitivity(
     dfpk = np.zeros((n, npar), complex) if frequency else None
     lin = a == 0
     if lin.any():
-        g = gains.evaluate(_TWO_PI * f[lin], np.ones(lin.sum()), pv, dec)
+        g = gains.evaluate(_TWO_PI * f[lin], np.ones(lin.sum()), numbers)
         k[lin] = g["k_lin"]
         dk[lin] = g["k_lin_d_p"] @ sc
         if frequency:
@@ -206,14 +206,14 @@ def stiffness_sensitivity(
             dfpk[lin] = _TWO_PI * g["k_lin_d_wp"] @ sc
     nl = ~lin
     if nl.any():
-        out = _nonlinear(mount, gains, dec, f[nl], a[nl], idx, sc, h, opts, frequency)
+        out = _nonlinear(mount, gains, numbers, f[nl], a[nl], idx, sc, h, opts, frequency)
         k[nl], dk[nl], pr[nl], dpr[nl] = out[:4]
         if frequency:
             dfk[nl], dfpk[nl] = out[4:]
     return StiffnessSensitivity(names, k, dk, pr, dpr, dfk, dfpk)
 
 
-def _nonlinear(mount, gains, dec, f, a, idx, sc, h, opts, frequency):
+def _nonlinear(mount, gains, numbers, f, a, idx, sc, h, opts, frequency):
     """The balance at the points (f, a), its polish and sensitivities (see the module)."""
     plant = mount_plant(mount)
     channels = nonlinear_channels(mount)
@@ -231,7 +231,7 @@ def _nonlinear(mount, gains, dec, f, a, idx, sc, h, opts, frequency):
     n_s = n_s // 2 if symmetric else n_s
     kk = np.array(ks, float)
     w = _TWO_PI * fu[:, None] * kk[None, :]  # (n_fu, nk)
-    g = gains.evaluate(w.ravel(), (w.ravel() > 0).astype(float), param_vector(mount), dec)
+    g = gains.evaluate(w.ravel(), (w.ravel() > 0).astype(float), numbers)
     nfu, nk, nc = fu.size, len(ks), gains.nc
 
     def per_point(name, shape_tail):
@@ -254,16 +254,16 @@ def _nonlinear(mount, gains, dec, f, a, idx, sc, h, opts, frequency):
         )
     th_track = _theta(mount, idx)
     dtheta = [th_track] + [np.zeros((3, len(idx)))] * (nc - 1)
-    dg = per_point("g_yu_d_p", (nc, nc, len(PARAMS))) @ sc
+    dg = per_point("g_yu_d_p", (nc, nc, _NP)) @ sc
     dr = np.zeros((f.size, nk, nc, len(idx)), complex)
-    dr[:, k1] = (per_point("g_yw_d_p", (nc, len(PARAMS)))[:, k1] @ sc) * w1[:, None, None]
+    dr[:, k1] = (per_point("g_yw_d_p", (nc, _NP))[:, k1] @ sc) * w1[:, None, None]
     dy, du = bal.first(dg, dr, dtheta)
     u1 = bal.phasor(bal.u)  # (P, nc)
     du1 = bal.phasor(du)  # (P, nc, p)
     gzw = per_point("g_zw", (2,))[:, k1]
     gzu = per_point("g_zu", (2, nc))[:, k1]
-    gzw_p = per_point("g_zw_d_p", (2, len(PARAMS)))[:, k1] @ sc
-    gzu_p = per_point("g_zu_d_p", (2, nc, len(PARAMS)))[:, k1] @ sc
+    gzw_p = per_point("g_zw_d_p", (2, _NP))[:, k1] @ sc
+    gzu_p = per_point("g_zu_d_p", (2, nc, _NP))[:, k1] @ sc
     z1 = gzw * w1[:, None] + np.einsum("pzc,pc->pz", gzu, u1)
     dz = (
         gzw_p * w1[:, None, None]
@@ -276,24 +276,18 @@ def _nonlinear(mount, gains, dec, f, a, idx, sc, h, opts, frequency):
     dgf = _TWO_PI * kk[None, :, None, None, None] * per_point("g_yu_d_w", (nc, nc))[..., None]
     drf = np.zeros((f.size, nk, nc, 1), complex)
     drf[:, k1, :, 0] = _TWO_PI * per_point("g_yw_d_w", (nc,))[:, k1] * w1[:, None]
-    zero_th = [np.zeros((len(c.law.params), 1)) for c in channels]
+    zero_th = [np.zeros((len(c.law.values), 1)) for c in channels]
     dyf, duf = bal.first(dgf, drf, zero_th)
-    ddg = (
-        _TWO_PI
-        * kk[None, :, None, None, None]
-        * (per_point("g_yu_d_wp", (nc, nc, len(PARAMS))) @ sc)
-    )
+    ddg = _TWO_PI * kk[None, :, None, None, None] * (per_point("g_yu_d_wp", (nc, nc, _NP)) @ sc)
     ddr = np.zeros((f.size, nk, nc, len(idx)), complex)
-    ddr[:, k1] = (
-        _TWO_PI * (per_point("g_yw_d_wp", (nc, len(PARAMS)))[:, k1] @ sc) * w1[:, None, None]
-    )
+    ddr[:, k1] = _TWO_PI * (per_point("g_yw_d_wp", (nc, _NP))[:, k1] @ sc) * w1[:, None, None]
     _, ddu = bal.mixed((dyf, duf, dgf), (dy, du, dg), ddg, ddr, dtheta)
     duf1 = bal.phasor(duf)[..., 0]  # (P, nc)
     ddu1 = bal.phasor(ddu)  # (P, nc, p)
     gzw_w = _TWO_PI * per_point("g_zw_d_w", (2,))[:, k1]
     gzu_w = _TWO_PI * per_point("g_zu_d_w", (2, nc))[:, k1]
-    gzw_wp = _TWO_PI * per_point("g_zw_d_wp", (2, len(PARAMS)))[:, k1] @ sc
-    gzu_wp = _TWO_PI * per_point("g_zu_d_wp", (2, nc, len(PARAMS)))[:, k1] @ sc
+    gzw_wp = _TWO_PI * per_point("g_zw_d_wp", (2, _NP))[:, k1] @ sc
+    gzu_wp = _TWO_PI * per_point("g_zu_d_wp", (2, nc, _NP))[:, k1] @ sc
     dzf = (
         gzw_w * w1[:, None]
         + np.einsum("pzc,pc->pz", gzu_w, u1)

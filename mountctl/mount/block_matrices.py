@@ -1,29 +1,28 @@
-"""The mount blocks' matrices and signal names, without python-control (eqs. 4-7, 10-11).
+"""The state-space assembly of the mount blocks (eqs. 4-7, 10-11): ``control.StateSpace``.
 
-:func:`hydraulic_matrices` and :func:`rubber_matrices` assemble the state-space matrices of
+:func:`hydraulic_matrices` and :func:`rubber_matrices` assemble the blocks of
 :func:`mountctl.mount.blocks.hydraulic_mount` and :func:`mountctl.mount.blocks.rubber_mount`
-(same options, same signals, same numbers; the conventions are those of
-:mod:`mountctl.mount.blocks`) into a :class:`NamedStateSpace`, a frozen record with the
-attribute names of ``control.StateSpace`` (``A, B, C, D, input_labels, output_labels,
-state_labels, name``). The Lur'e machinery (:class:`mountctl.nonlinear.lure.LurePlant`) reads
-either, so the harmonic-balance map does not load python-control; the blocks module wraps the
-record in a ``control.StateSpace`` for interconnections and time simulation.
+from the elements' forces written as linear forms of the states and inputs (the conventions
+are those of :mod:`mountctl.mount.blocks`); the track arrives here already resolved to
+``"open"`` or a linear damping (:func:`mountctl.mount.stiffness.linear_track`). The blocks'
+frequency response is that of the mount's one linear model (:mod:`mountctl.mount.two_port`),
+which the tests check against these matrices' poles, static and high-frequency gains.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
+import control as ct
 import numpy as np
 
 from .cavitation import CAVITATION_OUTPUT, open_chamber
-from .laws import TRACK_ARGUMENTS, cage_small_signal_stiffness, track_damping
+from .laws import cage_small_signal_stiffness
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
 from .track_flow import add_fit_states
 
-__all__ = ["NamedStateSpace", "hydraulic_matrices", "rubber_matrices"]
+__all__ = ["hydraulic_matrices", "rubber_matrices"]
 
 _PORT_INPUTS = {"free": ["x_top", "v_top", "x_base", "v_base"], "fixed": ["x_top", "v_top"]}
 _X_REL = {
@@ -36,70 +35,15 @@ _V_REL = {
 }
 
 
-@dataclass(frozen=True, eq=False)
-class NamedStateSpace:
-    """A linear system x' = A x + B u, y = C x + D u with named signals (SI units).
-
-    The attribute names are those of ``control.StateSpace``, so code that reads a system's
-    matrices and labels takes either. The matrices are stored as read-only float arrays.
-
-    Attributes
-    ----------
-    A, B, C, D : ndarray
-        State (n_x, n_x), input (n_x, n_u), output (n_y, n_x) and feedthrough (n_y, n_u)
-        matrices.
-    input_labels, output_labels, state_labels : tuple of str
-        Signal names, in matrix order (units as the block says, e.g. ``x_top`` in m).
-    name : str
-        System name (used when the record is wrapped for ``ct.interconnect``).
-
-    Examples
-    --------
-    >>> sys = NamedStateSpace([[-1.0]], [[1.0]], [[2.0]], [[0.0]], ["u"], ["y"], ["x"], "lag")
-    >>> sys.input_labels, sys.B.shape, sys.B.flags.writeable
-    (('u',), (1, 1), False)
-    """
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    input_labels: tuple
-    output_labels: tuple
-    state_labels: tuple
-    name: str
-
-    def __post_init__(self):
-        labels = {}
-        for attr in ("input_labels", "output_labels", "state_labels"):
-            labels[attr] = tuple(str(s) for s in getattr(self, attr))
-            if len(set(labels[attr])) != len(labels[attr]):
-                raise ValueError(f"{attr}: repeated signal name in {labels[attr]}")
-            object.__setattr__(self, attr, labels[attr])
-        nx, nu = len(labels["state_labels"]), len(labels["input_labels"])
-        ny = len(labels["output_labels"])
-        for attr, shape in (("A", (nx, nx)), ("B", (nx, nu)), ("C", (ny, nx)), ("D", (ny, nu))):
-            m = np.array(getattr(self, attr), dtype=float)
-            if m.shape != shape and not (m.size == 0 and 0 in shape):
-                raise ValueError(f"{attr}: shape {m.shape}, the labels need {shape}")
-            m = m.reshape(shape)
-            if not np.all(np.isfinite(m)):
-                raise ValueError(f"{attr}: not finite in system {self.name!r}")
-            m.flags.writeable = False
-            object.__setattr__(self, attr, m)
-
-
 def _check_base(base) -> str:
     if base not in _PORT_INPUTS:
         raise ValueError(f"base must be 'free' or 'fixed', got {base!r}")
     return base
 
 
-def _reference(reference_frequency, frequency=None) -> float:
-    """The rubber's reference frequency, Hz: as given, else the operating point's, else 10."""
-    if reference_frequency is not None:
-        return reference_frequency
-    return 10.0 if frequency is None else frequency
+def _reference(reference_frequency) -> float:
+    """The rubber's reference frequency, Hz: as given, else 10."""
+    return 10.0 if reference_frequency is None else reference_frequency
 
 
 class _Assembler:
@@ -134,7 +78,7 @@ class _Assembler:
             _axpy(force, -k, {("x", y): 1.0})
         return force
 
-    def build(self, name: str, rename: Mapping[str, str] | None) -> NamedStateSpace:
+    def build(self, name: str, rename: Mapping[str, str] | None) -> ct.StateSpace:
         nx, nu, ny = len(self.states), len(self.inputs), len(self.outputs)
         a, b = np.zeros((nx, nx)), np.zeros((nx, nu))
         c, d = np.zeros((ny, nx)), np.zeros((ny, nu))
@@ -146,15 +90,15 @@ class _Assembler:
         unknown = set(rename) - set(self.inputs) - set(self.outputs) - set(self.states)
         if unknown:
             raise ValueError(f"rename: unknown signal(s) {sorted(unknown)}")
-        return NamedStateSpace(
+        return ct.ss(
             a,
             b,
             c,
             d,
-            [rename.get(s, s) for s in self.inputs],
-            [rename.get(s, s) for s in self.outputs],
-            [rename.get(s, s) for s in self.states],
-            name,
+            name=name,
+            inputs=[rename.get(s, s) for s in self.inputs],
+            outputs=[rename.get(s, s) for s in self.outputs],
+            states=[rename.get(s, s) for s in self.states],
         )
 
     def _fill(self, form, row_x, row_u):
@@ -186,7 +130,7 @@ def rubber_matrices(
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
-) -> NamedStateSpace:
+) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.rubber_mount`.
 
     Parameters
@@ -206,7 +150,7 @@ def rubber_matrices(
 
     Returns
     -------
-    NamedStateSpace
+    control.StateSpace
         The signals of :func:`~mountctl.mount.blocks.rubber_mount` (m, m/s in; N out).
     """
     if not isinstance(params, RubberMount | HydraulicMount):
@@ -225,15 +169,12 @@ def hydraulic_matrices(
     params: HydraulicMount,
     *,
     name: str = "mount",
-    track="small_amplitude",
-    chamber_amplitude: float | None = None,
-    frequency: float | None = None,
-    amplitude: float | None = None,
+    track="open",
     rubber: str = DEFAULT_RUBBER,
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
-) -> NamedStateSpace:
+) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.hydraulic_mount` (eqs. 4-7).
 
     Parameters
@@ -241,17 +182,13 @@ def hydraulic_matrices(
     params : HydraulicMount
     name : str
         System name.
-    track : "open", "small_amplitude", "paper", "equivalent", "harmonic_balance" or float
-        ``"open"`` leaves the nonlinear channel open (input ``f_track``, N); otherwise the
-        linear damping of :func:`mountctl.mount.laws.track_damping` (N s/m) closes it.
-    chamber_amplitude, frequency : float, optional
-        m and Hz, for ``track="equivalent"``.
-    amplitude : float, optional
-        Top displacement amplitude (m) for ``track="harmonic_balance"``.
+    track : "open" or float
+        ``"open"`` leaves the nonlinear channel open (input ``f_track``, N); a number is the
+        linear track damping (N s/m, chamber coordinates) that closes it.
     rubber : {"prony", "viscous", "elastic"}
         Causal model of the rubber and bulge losses (:mod:`mountctl.mount.rubber`).
     reference_frequency : float, optional
-        Hz, where the causal rubber equals K (1 + i eta): default ``frequency``, else 10 Hz.
+        Hz, where the causal rubber equals K (1 + i eta); default 10 Hz.
     base : {"free", "fixed"}
         ``"fixed"``: the base does not move and is no input.
     rename : mapping, optional
@@ -259,34 +196,24 @@ def hydraulic_matrices(
 
     Returns
     -------
-    NamedStateSpace
+    control.StateSpace
         The signals and states of :func:`~mountctl.mount.blocks.hydraulic_mount`.
 
     Examples
     --------
-    The open block of the Table 3 mount, as the harmonic balance reads it:
+    The open block of the Table 3 mount:
 
     >>> from mountctl.mount.presets import yim2002_mount
     >>> sys = hydraulic_matrices(yim2002_mount(), track="open", rubber="elastic", base="fixed")
     >>> sys.input_labels, sys.state_labels
-    (('x_top', 'v_top', 'f_track'), ('x_chamber', 'v_chamber'))
+    (['x_top', 'v_top', 'f_track'], ['x_chamber', 'v_chamber'])
     """
     if not isinstance(params, HydraulicMount):
         raise ValueError(f"params must be a HydraulicMount, got {params!r}")
     open_channel = isinstance(track, str) and track == "open"
-    c_track = (
-        0.0
-        if open_channel
-        else track_damping(
-            params,
-            track,
-            chamber_amplitude=chamber_amplitude,
-            frequency=frequency if "frequency" in TRACK_ARGUMENTS.get(track, ()) else None,
-            amplitude=amplitude,
-        )
-    )
+    c_track = 0.0 if open_channel else float(track)
     base = _check_base(base)
-    f_ref = _reference(reference_frequency, frequency)
+    f_ref = _reference(reference_frequency)
     x_rel, v_rel = _X_REL[base], _V_REL[base]
     dec = params.decoupler
     inputs = list(_PORT_INPUTS[base])

@@ -17,9 +17,9 @@ nonlinear channel is the input ``f_track`` (the track's loss force in chamber co
 output ``v_chamber``; the solvers close the loss law around it. With a linear damping
 (``track=...``, see :func:`mountctl.mount.laws.track_damping`) the builder closes it internally.
 
-The matrices and signal names are assembled without python-control by
-:mod:`mountctl.mount.block_matrices` (what the harmonic balance reads); the builders here wrap
-them in ``control.StateSpace``.
+The state-space matrices are assembled by :mod:`mountctl.mount.block_matrices`; the builders
+here resolve the track option (:func:`mountctl.mount.stiffness.linear_track`, the harmonic
+balance's linearization included) first.
 """
 
 from __future__ import annotations
@@ -28,25 +28,12 @@ from collections.abc import Mapping
 
 import control as ct
 
-from .block_matrices import NamedStateSpace, hydraulic_matrices, rubber_matrices
+from .block_matrices import hydraulic_matrices, rubber_matrices
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER
+from .stiffness import linear_track
 
 __all__ = ["hydraulic_mount", "mount_block", "rubber_mount"]
-
-
-def _statespace(sys: NamedStateSpace) -> ct.StateSpace:
-    """The record as a python-control system (same matrices, names and signal labels)."""
-    return ct.ss(
-        sys.A,
-        sys.B,
-        sys.C,
-        sys.D,
-        name=sys.name,
-        inputs=list(sys.input_labels),
-        outputs=list(sys.output_labels),
-        states=list(sys.state_labels),
-    )
 
 
 def rubber_mount(
@@ -86,11 +73,9 @@ def rubber_mount(
         Inputs ``x_top, v_top, x_base, v_base`` (m, m/s; ``x_top, v_top`` with the base
         fixed); outputs ``f_top, f_base`` (N); states: the Prony branches, if any.
     """
-    return _statespace(
-        rubber_matrices(
-            params, name=name, rubber=rubber, reference_frequency=reference_frequency,
-            base=base, rename=rename,
-        )
+    return rubber_matrices(
+        params, name=name, rubber=rubber, reference_frequency=reference_frequency, base=base,
+        rename=rename,
     )  # fmt: skip
 
 
@@ -182,12 +167,15 @@ def hydraulic_mount(
     >>> round(float(k_static) / 1e3)  # N/mm
     393
     """
-    return _statespace(
-        hydraulic_matrices(
-            params, name=name, track=track, chamber_amplitude=chamber_amplitude,
-            frequency=frequency, amplitude=amplitude, rubber=rubber,
-            reference_frequency=reference_frequency, base=base, rename=rename,
-        )
+    if not isinstance(params, HydraulicMount):
+        raise ValueError(f"params must be a HydraulicMount, got {params!r}")
+    resolved = linear_track(
+        params, track, chamber_amplitude=chamber_amplitude, frequency=frequency,
+        amplitude=amplitude,
+    )  # fmt: skip
+    return hydraulic_matrices(
+        params, name=name, track=resolved, rubber=rubber, base=base, rename=rename,
+        reference_frequency=frequency if reference_frequency is None else reference_frequency,
     )  # fmt: skip
 
 

@@ -1,9 +1,8 @@
-"""The nonlinear channels of a hydraulic mount, for the harmonic-balance and time-domain solvers.
+"""The nonlinear channels of a hydraulic mount and its Lur'e plant, for the periodic solvers.
 
-The open hydraulic block (``hydraulic_mount(params, track="open")``, read without
-python-control as :func:`~mountctl.mount.block_matrices.hydraulic_matrices`) is the linear part
-of a Lur'e system (:func:`mount_plant`); each :class:`Channel` names a block output it reads and a
-block input it drives, with the static law between them:
+The mount's linear part is its one linear model (:func:`mountctl.mount.two_port.two_port`,
+eqs. 4-7) with the channels open; each :class:`Channel` names an output it reads and an input
+it drives, with the static law between them:
 
 * the inertia track: ``f_track = loss_force(v_chamber)`` (eq. 5 in chamber coordinates);
 * the decoupler cage, if any: ``f_cage = cage_force(x_plate)``: zero inside the free gap,
@@ -14,23 +13,26 @@ block input it drives, with the static law between them:
 
 Every law is a :class:`~mountctl.nonlinear.static_law.StaticLaw` (the friction model or the
 cage as its structure, the mount's numbers as its parameters) and works on NumPy arrays and on
-CasADi symbols.
+CasADi symbols. The same signals name the inputs and outputs of the open python-control block
+(``hydraulic_mount(params, track="open")``), which the time simulation closes.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from functools import lru_cache
 
-from ..nonlinear.lure import Channel, LurePlant
-from .block_matrices import hydraulic_matrices, rubber_matrices
+import numpy as np
+
+from ..nonlinear.lure import Channel
 from .cavitation import cavitation_channel
 from .laws import cage_law, cage_small_signal_stiffness, track_damping, track_law
 from .params import HydraulicMount, RubberMount
-from .track_flow import track_elements
+from .track_flow import chamber_impedance
+from .two_port import MountNumbers, hysteretic, two_port
 
 __all__ = [
     "Channel",
+    "MountPlant",
     "block_channels",
     "mount_plant",
     "nonlinear_channels",
@@ -93,11 +95,96 @@ def block_channels(mount, name: str) -> list[Channel]:
     return [c.renamed(name) for c in nonlinear_channels(mount)]
 
 
-def mount_plant(mount) -> LurePlant:
+class MountPlant:
+    """The Lur'e plant of a mount driven at the top, base fixed: the one linear model's gains.
+
+    At each harmonic k omega the rubber is K (1 + i eta) (exact hysteresis; elastic at the
+    mean, k = 0) and an unsteady track has its exact Womersley impedance; the gains are those
+    of :func:`~mountctl.mount.two_port.two_port` with the channels open.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters (SI units).
+
+    Attributes
+    ----------
+    mount : RubberMount or HydraulicMount
+    channels : list of Channel
+        :func:`nonlinear_channels` (none for a rubber mount).
+    outputs : list of str
+        ``f_base`` (N) and, for a hydraulic mount, ``p_chamber`` (Pa) and ``x_chamber`` (m).
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> plant = MountPlant(yim2002_mount())
+    >>> g_yw, g_yu, g_zw, g_zu = plant.gains([0.0])
+    >>> round(float(g_zw[0, 0].real) / 1e3)  # static stiffness K_m, N/mm
+    393
+    """
+
+    def __init__(self, mount):
+        if isinstance(mount, HydraulicMount):
+            self.channels = nonlinear_channels(mount)
+            self.outputs = ["f_base", "p_chamber", "x_chamber"]
+            d = mount.decoupler
+            self._numbers = MountNumbers.of(
+                mount, None if d is None else cage_small_signal_stiffness(d)
+            )
+        elif isinstance(mount, RubberMount):
+            self.channels, self.outputs, self._numbers = [], ["f_base"], None
+        else:
+            raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
+        self.mount = mount
+
+    @property
+    def n_channels(self) -> int:
+        """Number of nonlinear channels."""
+        return len(self.channels)
+
+    def gains(self, omega):
+        """Gains at angular frequencies ``omega`` (rad/s, >= 0; 0 is the mean).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies, rad/s.
+
+        Returns
+        -------
+        g_yw, g_yu, g_zw, g_zu : ndarray, complex
+            Shapes (n, n_c), (n, n_c, n_c), (n, n_z), (n, n_z, n_c): channel outputs and
+            performance outputs per unit top displacement phasor (per m) and per unit channel
+            input phasor.
+        """
+        omega = np.atleast_1d(np.asarray(omega, dtype=float)).ravel()
+        rubber = hysteretic(omega > 0)
+        m = self.mount
+        if self._numbers is None:
+            g_zw = rubber(m.k_rubber, m.eta_rubber, omega)[:, None]
+            empty = np.zeros((omega.size, 0), complex)
+            return empty, np.zeros((omega.size, 0, 0), complex), g_zw, empty[:, None, :]
+        fluid = chamber_impedance(m, omega) if m.track_flow == "unsteady" else None
+        inputs = [c.input for c in self.channels]
+        res = two_port(self._numbers, omega, rubber=rubber, fluid=fluid, inputs=["x_top", *inputs])
+        ys = [res.output(c.output) for c in self.channels]
+        zs = [res.output(name) for name in self.outputs]
+
+        def stack(rows, cols):
+            return np.stack(
+                [np.stack([np.broadcast_to(r[c], omega.shape) for c in cols], -1) for r in rows],
+                1,
+            )
+
+        g_yw, g_zw = stack(ys, ["x_top"])[..., 0], stack(zs, ["x_top"])[..., 0]
+        return g_yw, stack(ys, inputs), g_zw, stack(zs, inputs)
+
+
+def mount_plant(mount) -> MountPlant:
     """Lur'e plant of a mount driven at the top (x_top, v_top), base fixed.
 
-    Plants are cached per parameter set (the last 64), since building one (three state-space
-    builds and the affine check of :class:`LurePlant`) costs more than a one-term map.
+    Plants are cached per parameter set (the last 64).
 
     Parameters
     ----------
@@ -106,39 +193,16 @@ def mount_plant(mount) -> LurePlant:
 
     Returns
     -------
-    LurePlant
+    MountPlant
         Excited by the top displacement; performance outputs ``f_base`` (N) and, for a
         hydraulic mount, ``p_chamber`` (Pa) and ``x_chamber`` (m).
     """
     try:
         return _cached_plant(mount)
     except TypeError:  # an unhashable parameter set
-        return _mount_plant(mount)
+        return MountPlant(mount)
 
 
 @lru_cache(maxsize=64)
-def _cached_plant(mount) -> LurePlant:
-    return _mount_plant(mount)
-
-
-def _mount_plant(mount) -> LurePlant:
-    if isinstance(mount, HydraulicMount):
-        # an unsteady track: the plug-flow block and the exact impedance at every harmonic
-        plug = dataclasses.replace(mount, track_flow="quasi_steady")
-        return LurePlant(
-            lambda f_ref: hydraulic_matrices(
-                plug, track="open", rubber="viscous", reference_frequency=f_ref
-            ),
-            excitation={"x_top": 0, "v_top": 1},
-            channels=nonlinear_channels(mount),
-            outputs=["f_base", "p_chamber", "x_chamber"],
-            elements=track_elements(mount),
-        )
-    if isinstance(mount, RubberMount):
-        return LurePlant(
-            lambda f_ref: rubber_matrices(mount, rubber="viscous", reference_frequency=f_ref),
-            excitation={"x_top": 0, "v_top": 1},
-            channels=[],
-            outputs=["f_base"],
-        )
-    raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
+def _cached_plant(mount) -> MountPlant:
+    return MountPlant(mount)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Callable
+from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
@@ -28,16 +28,17 @@ from ..nonlinear.static_law import StaticLaw
 from .decoupler import cage_force, cage_law, cage_small_signal_stiffness
 from .friction import loss_pressure
 from .params import HydraulicMount
+from .two_port import laminar_track_damping
 
 __all__ = [
     "PAPER_TRACK_DAMPING",
     "TRACK_DAMPING_METHODS",
+    "TrackNumbers",
     "cage_force",
     "cage_law",
     "cage_small_signal_stiffness",
     "equivalent_damping",
     "loss_force",
-    "register_track_linearization",
     "track_damping",
     "track_law",
     "track_velocity_for_damping",
@@ -46,31 +47,62 @@ __all__ = [
 PAPER_TRACK_DAMPING = 0.24
 """The paper's linear track damping for the vehicle simulation, N s/m in track coordinates."""
 
-TRACK_DAMPING_METHODS = ("small_amplitude", "paper", "equivalent", "harmonic_balance")
+TRACK_DAMPING_METHODS = ("small_amplitude", "paper", "equivalent")
+"""The linearizations of :func:`track_damping`; the blocks also accept ``"harmonic_balance"``
+(:func:`mountctl.mount.stiffness.harmonic_balance_track_damping`)."""
 
 _N_QUAD = 4096  # samples of the describing-function quadrature (periodic trapezoid)
 
-_LINEARIZATIONS: dict[str, Callable] = {}
 
+@dataclass(frozen=True)
+class TrackNumbers:
+    """The numbers of the track loss law (SI units; floats or CasADi scalars).
 
-def register_track_linearization(method: str, linearize: Callable) -> None:
-    """Make ``track_damping(mount, method, ...)`` call ``linearize``.
-
-    The linearizations that need a solver of the periodic steady state (``"harmonic_balance"``,
-    registered by :mod:`mountctl.mount.stiffness`) live above the solver; this table lets the
-    blocks, which the solver builds on, still accept them by name.
-
-    Parameters
+    Attributes
     ----------
-    method : str
-        The method name, one of :data:`TRACK_DAMPING_METHODS`.
-    linearize : callable
-        ``linearize(mount, *, amplitude, frequency) -> float``: the damping, N s/m in chamber
-        coordinates, at top amplitude ``amplitude`` (m) and frequency ``frequency`` (Hz).
+    area_ratio : float
+        A_c / A_t (eq. 4).
+    chamber_area : float
+        A_c, m^2.
+    track_length, track_diameter : float
+        L_t, D_h, m.
+    viscosity, density : float
+        nu (m^2/s), rho (kg/m^3).
+    minor_loss : float
+        K of eq. (5).
+    friction : float
+        A constant Darcy friction factor (0, unread, for a friction model given by name).
     """
-    if method not in TRACK_DAMPING_METHODS:
-        raise ValueError(f"method must be one of {TRACK_DAMPING_METHODS}, got {method!r}")
-    _LINEARIZATIONS[method] = linearize
+
+    area_ratio: object
+    chamber_area: object
+    track_length: object
+    track_diameter: object
+    viscosity: object
+    density: object
+    minor_loss: object
+    friction: object
+
+    @classmethod
+    def of(cls, p) -> TrackNumbers:
+        """The law's numbers of a :class:`HydraulicMount` (or of any record with its field
+        names, e.g. :class:`~mountctl.mount.two_port.MountNumbers` of CasADi symbols)."""
+        friction = p.friction
+        return cls(
+            area_ratio=p.chamber_area / p.track_area,
+            chamber_area=p.chamber_area,
+            track_length=p.track_length,
+            track_diameter=p.track_diameter,
+            viscosity=p.viscosity,
+            density=p.density,
+            minor_loss=p.minor_loss,
+            friction=0.0 if isinstance(friction, str) else friction,
+        )
+
+    @property
+    def track_area(self):
+        """A_t = A_c / (A_c/A_t), m^2."""
+        return self.chamber_area / self.area_ratio
 
 
 def loss_force(mount: HydraulicMount, v_chamber):
@@ -100,34 +132,35 @@ def loss_force(mount: HydraulicMount, v_chamber):
     return track_law(mount)(v_chamber)
 
 
-def _loss_law(kind, v_chamber, p):
-    """The loss force of :func:`loss_force` with the mount's numbers ``p`` (see
-    :func:`track_law`); ``kind`` is the friction model's name or ``"constant"``."""
-    friction = p[7] if kind == "constant" else kind
-    return p[1] * loss_pressure(
+def _loss_law(kind, v_chamber, p: TrackNumbers):
+    """The loss force of :func:`loss_force` with the mount's :class:`TrackNumbers` ``p``;
+    ``kind`` is the friction model's name or ``"constant"``."""
+    friction = p.friction if kind == "constant" else kind
+    return p.chamber_area * loss_pressure(
         friction,
-        p[0] * v_chamber,
-        length=p[2],
-        diameter=p[3],
-        viscosity=p[4],
-        density=p[5],
-        minor_loss=p[6],
+        p.area_ratio * v_chamber,
+        length=p.track_length,
+        diameter=p.track_diameter,
+        viscosity=p.viscosity,
+        density=p.density,
+        minor_loss=p.minor_loss,
     )
 
 
-def _unsteady_loss_law(kind, v_chamber, p):
-    """:func:`_loss_law` less its laminar part, (64 nu / D_h) (L_t / D_h) (rho / 2) u A_c."""
-    laminar = kind in ("laminar", "churchill")
-    lam = 32.0 * p[5] * p[4] * p[2] / (p[3] * p[3]) * p[0] * p[1] if laminar else 0.0
-    return _loss_law(kind, v_chamber, p) - lam * v_chamber
+def _unsteady_loss_law(kind, v_chamber, p: TrackNumbers):
+    """:func:`_loss_law` less its laminar part c_t v_c
+    (:func:`~mountctl.mount.two_port.laminar_track_damping`)."""
+    if kind not in ("laminar", "churchill"):
+        return _loss_law(kind, v_chamber, p)
+    return _loss_law(kind, v_chamber, p) - laminar_track_damping(p) * v_chamber
 
 
 def track_law(mount: HydraulicMount) -> StaticLaw:
     """The track loss force of :func:`loss_force` as a :class:`StaticLaw`.
 
     Its structure is the friction model (a name, or ``"constant"`` for a constant factor);
-    its parameters are (A_c/A_t, A_c (m^2), L_t (m), D_h (m), nu (m^2/s), rho (kg/m^3), K,
-    f), so that compiled solvers serve every mount with the same friction model. With
+    its parameters are the mount's :class:`TrackNumbers`, so that compiled solvers serve
+    every mount with the same friction model. With
     ``track_flow="unsteady"`` the laminar loss is in the track impedance
     (:mod:`mountctl.mount.track_flow`), so the law keeps the minor loss and the friction less
     its laminar part, f - 64/Re ("laminar": none; "churchill": the transitional and
@@ -155,16 +188,7 @@ def track_law(mount: HydraulicMount) -> StaticLaw:
     return StaticLaw(
         _unsteady_loss_law if mount.track_flow == "unsteady" else _loss_law,
         kind,
-        (
-            mount.area_ratio,
-            mount.chamber_area,
-            mount.track_length,
-            mount.track_diameter,
-            mount.viscosity,
-            mount.density,
-            mount.minor_loss,
-            0.0 if isinstance(friction, str) else friction,
-        ),
+        TrackNumbers.of(mount),
     )
 
 
@@ -176,14 +200,7 @@ def _small_amplitude(mount: HydraulicMount) -> float:
     if mount.track_flow == "unsteady":
         return 0.0
     if mount.friction in ("laminar", "churchill"):
-        return (
-            32.0
-            * mount.density
-            * mount.viscosity
-            * mount.track_length
-            * mount.chamber_area**2
-            / (mount.track_diameter**2 * mount.track_area)
-        )
+        return float(laminar_track_damping(mount))
     return 0.0
 
 
@@ -234,10 +251,7 @@ def _describing(mount: HydraulicMount, v_amp):
 
 
 # the operating-point arguments of track_damping that each method reads (the others: none)
-TRACK_ARGUMENTS = {
-    "equivalent": ("chamber_amplitude", "frequency"),
-    "harmonic_balance": ("amplitude", "frequency"),
-}
+TRACK_ARGUMENTS = {"equivalent": ("chamber_amplitude", "frequency")}
 
 
 def track_damping(
@@ -261,16 +275,13 @@ def track_damping(
         models; zero for the others). ``"paper"``: the paper's vehicle value c = 0.24 N s/m in
         track coordinates (eq. 10), times (A_c/A_t)^2. ``"equivalent"``: eq. (7)'s C_e at
         ``chamber_amplitude`` (m) and ``frequency`` (Hz), see :func:`equivalent_damping`.
-        ``"harmonic_balance"``: the equivalent damping of the one-term harmonic-balance solution
-        of the mount driven at ``amplitude`` (m, top displacement, base fixed) and
-        ``frequency`` (Hz): the amplitude-dependent linear mount.
         A number is taken as the damping itself (N s/m, chamber coordinates).
     chamber_amplitude : float
         X_c (m), for ``"equivalent"``.
     frequency : float
-        Hz, for ``"equivalent"`` and ``"harmonic_balance"``.
+        Hz, for ``"equivalent"``.
     amplitude : float
-        Top displacement amplitude X (m), for ``"harmonic_balance"``.
+        Read by no method here (``"harmonic_balance"``, in the blocks, reads it).
     """
     given = zip(
         ("chamber_amplitude", "frequency", "amplitude"),
@@ -300,8 +311,12 @@ def track_damping(
                 "frequency (use equivalent_damping for arrays)"
             )
         return float(equivalent_damping(mount, chamber_amplitude, frequency))
-    if method in _LINEARIZATIONS:
-        return float(_LINEARIZATIONS[method](mount, amplitude=amplitude, frequency=frequency))
+    if method == "harmonic_balance":
+        raise ValueError(
+            "track damping 'harmonic_balance' solves the mount's periodic steady state: call "
+            "mountctl.mount.stiffness.harmonic_balance_track_damping(mount, amplitude=..., "
+            "frequency=...), or pass track='harmonic_balance' to hydraulic_mount"
+        )
     raise ValueError(
         f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number "
         f"(or 'open' for a block's nonlinear channel), got {method!r}"

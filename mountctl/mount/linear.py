@@ -20,7 +20,6 @@ the small-amplitude limit, where Z carries the laminar loss).
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
@@ -30,12 +29,12 @@ from .params import HydraulicMount, RubberMount
 from .results import DynamicStiffnessResult, TransmissibilityResult
 from .rubber import check_rubber, rubber_stiffness
 from .track_flow import chamber_impedance
+from .two_port import MountNumbers, two_port
 
 __all__ = [
     "DynamicStiffnessResult",
     "TransmissibilityResult",
     "linear_dynamic_stiffness",
-    "linear_two_port",
     "linear_two_port_omega",
     "transmissibility",
 ]
@@ -83,63 +82,35 @@ def linear_two_port_omega(
     """
     check_rubber(rubber, hysteretic=True)
     omega = np.asarray(omega, dtype=float)
-    km = rubber_stiffness(mount.k_rubber, mount.eta_rubber, omega, rubber, reference_frequency)
+
+    def model(k, eta, w):
+        return rubber_stiffness(k, eta, w, rubber, reference_frequency)
+
     if isinstance(mount, RubberMount):
+        km = model(mount.k_rubber, mount.eta_rubber, omega)
         zero = np.zeros_like(km)
         return km, zero, zero
     c = track_damping(mount, track)
-    kb = rubber_stiffness(mount.k_bulge, mount.eta_bulge, omega, rubber, reference_frequency)
     dec = mount.decoupler
     with np.errstate(over="ignore"):
         inertia = omega**2 * max(mount.equivalent_fluid_mass, dec.mass if dec else 0.0)
     _check_finite(
-        inertia + km + kb, omega, "the frequency is too high: omega^2 times the fluid's mass "
-        "overflows floating point"
+        inertia + mount.k_rubber + mount.k_bulge, omega, "the frequency is too high: omega^2 "
+        "times the fluid's mass overflows floating point"
     )  # fmt: skip
-    if mount.track_flow == "unsteady":
-        # exact with the exact rubber; a causal rubber gives the blocks' K* (the fit)
-        zf = chamber_impedance(mount, omega, fit=rubber != "hysteretic") + 1j * omega * c
-    else:
-        zf = -(omega**2) * mount.equivalent_fluid_mass + 1j * omega * c
-    with np.errstate(divide="ignore", invalid="ignore"):
-        plate = 1.0
-        if dec is not None:
-            lever = dec.area / mount.chamber_area
-            k_plate = dec.stiffness + cage_small_signal_stiffness(dec)
-            zd = k_plate - omega**2 * dec.mass + 1j * omega * dec.damping
-            plate = 1.0 + lever**2 * kb / zd
-        gain = kb / (kb + zf * plate)  # X_c / X
-        f_b = zf * gain  # bulge force per unit top displacement
-        stiffness = km + f_b
-        pressure = -f_b / mount.chamber_area
-    _check_finite(stiffness, omega, "an undamped fluid resonance (no rubber or track loss)")
-    return stiffness, gain, pressure
-
-
-def linear_two_port(mount, omega, *, track="small_amplitude"):
-    """Deprecated name of :func:`linear_two_port_omega` (rad/s; in Hz: linear_dynamic_stiffness).
-
-    Parameters
-    ----------
-    mount : RubberMount or HydraulicMount
-        The mount's parameters.
-    omega : array_like
-        Angular frequencies, rad/s.
-    track : str or float
-        A linear track damping.
-
-    Returns
-    -------
-    stiffness, chamber_gain, pressure_gain : ndarray, complex
-        As :func:`linear_two_port_omega`.
-    """
-    warnings.warn(
-        "linear_two_port takes rad/s: call linear_two_port_omega (rad/s) or "
-        "linear_dynamic_stiffness (Hz)",
-        DeprecationWarning,
-        stacklevel=2,
+    # the unsteady track's exact impedance with the exact rubber; a causal rubber gives the
+    # blocks' K* (its rational fit)
+    fluid = (
+        chamber_impedance(mount, omega, fit=rubber != "hysteretic")
+        if mount.track_flow == "unsteady"
+        else None
     )
-    return linear_two_port_omega(mount, omega, track=track)
+    numbers = MountNumbers.of(mount, None if dec is None else cage_small_signal_stiffness(dec))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        res = two_port(numbers, omega, rubber=model, fluid=fluid, track_damping=c, cage=True)
+    stiffness = res.f_base["x_top"]
+    _check_finite(stiffness, omega, "an undamped fluid resonance (no rubber or track loss)")
+    return stiffness, res.x_chamber["x_top"], res.p_chamber["x_top"]
 
 
 def _check_finite(values, omega, why):

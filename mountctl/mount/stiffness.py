@@ -2,8 +2,8 @@
 
 The amplitude-dependent results come from :func:`~mountctl.nonlinear.harmonic_balance.
 solve_periodic` on the mount's Lur'e plant (:func:`~mountctl.mount.channels.mount_plant`); the
-track linearization by harmonic balance (``track_damping(mount, "harmonic_balance", ...)``) is
-defined here, above that solver, and registered with :mod:`mountctl.mount.laws`.
+track linearization by harmonic balance (:func:`harmonic_balance_track_damping`) is defined here,
+above that solver, and :func:`linear_track` resolves every track method a linear block accepts.
 """
 
 from __future__ import annotations
@@ -16,15 +16,17 @@ from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..warnings import warn_cavitation
 from .cavitation import solve_chamber
 from .channels import mount_plant
-from .laws import equivalent_damping, register_track_linearization
+from .laws import TRACK_ARGUMENTS, TRACK_DAMPING_METHODS, equivalent_damping, track_damping
 from .linear import linear_dynamic_stiffness
 from .params import HydraulicMount, RubberMount
 from .results import DynamicStiffnessResult
 from .rubber import check_rubber
 
 __all__ = [
+    "TRACK_METHODS",
     "dynamic_stiffness",
     "harmonic_balance_track_damping",
+    "linear_track",
     "min_pressure",
     "nonlinear_dynamic_stiffness",
 ]
@@ -258,7 +260,7 @@ def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequenc
 
     The mount is driven at the top, x_top = X sin(2 pi f t), base fixed; the one-term balance
     gives the chamber amplitude X_c, and eq. (7)'s C_e at X_c is the damping of the
-    amplitude-dependent linear mount (``track_damping(mount, "harmonic_balance", ...)``).
+    amplitude-dependent linear mount (``hydraulic_mount(mount, track="harmonic_balance", ...)``).
 
     Parameters
     ----------
@@ -285,10 +287,58 @@ def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequenc
         )
     res = _nonlinear_stiffness(mount, [frequency], [amplitude], 1, None)
     if res.cavitation[0, 0]:  # a linear track damping cannot hold the chamber's floor
-        where = "track_damping(method='harmonic_balance'), a linear block"
+        where = "track='harmonic_balance', a linear block"
         warn_cavitation([f"X = {amplitude * 1e3:g} mm, {frequency:g} Hz"], where, stacklevel=4)
     xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
     return float(equivalent_damping(mount, xc, frequency))
 
 
-register_track_linearization("harmonic_balance", harmonic_balance_track_damping)
+TRACK_METHODS = ("open", *TRACK_DAMPING_METHODS, "harmonic_balance")
+"""The track options of a linear block: the open channel and every linearization."""
+
+
+def linear_track(
+    mount: HydraulicMount,
+    track="small_amplitude",
+    *,
+    chamber_amplitude: float | None = None,
+    frequency: float | None = None,
+    amplitude: float | None = None,
+):
+    """The track of a linear block: ``"open"``, or its linear damping in N s/m.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    track : {"open", "small_amplitude", "paper", "equivalent", "harmonic_balance"} or float
+        ``"harmonic_balance"``: :func:`harmonic_balance_track_damping` at ``amplitude`` (m) and
+        ``frequency`` (Hz); the others: :func:`mountctl.mount.laws.track_damping`.
+    chamber_amplitude, frequency, amplitude : float, optional
+        The operating point the method reads (an argument it does not read is an error).
+
+    Returns
+    -------
+    str or float
+        ``"open"``, or N s/m in chamber coordinates.
+    """
+    if isinstance(track, str) and track == "open":
+        for name, v in (("chamber_amplitude", chamber_amplitude), ("amplitude", amplitude)):
+            if v is not None:
+                raise ValueError(f"{name} is not used by track='open': leave it out")
+        return "open"
+    if isinstance(track, str) and track == "harmonic_balance":
+        if chamber_amplitude is not None:
+            raise ValueError(
+                "chamber_amplitude is not used by track damping method 'harmonic_balance': "
+                "leave it out"
+            )
+        return harmonic_balance_track_damping(mount, amplitude=amplitude, frequency=frequency)
+    uses = TRACK_ARGUMENTS.get(track, ()) if isinstance(track, str) else ()
+    return track_damping(
+        mount,
+        track,
+        chamber_amplitude=chamber_amplitude,
+        frequency=frequency if "frequency" in uses else None,
+        amplitude=amplitude,
+    )

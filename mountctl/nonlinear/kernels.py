@@ -140,8 +140,8 @@ class LawKernel:
 
         u = ca.SX.sym("u")
         if isinstance(law, StaticLaw):
-            p = ca.SX.sym("p", len(law.params))
-            expr = law.fn(law.kind, u, [p[i] for i in range(len(law.params))])
+            p = ca.SX.sym("p", len(law.values))
+            expr = law.evaluate(u, [p[i] for i in range(len(law.values))])
             tag = f"{law.fn.__name__.strip('_')}_{law.kind}"
         else:
             p = ca.SX.sym("p", 1)
@@ -241,7 +241,7 @@ def law_kernel(law, compiled: bool = True) -> LawKernel:
 
 def law_params(law) -> np.ndarray:
     """The parameter vector a kernel of ``law`` is called with."""
-    return np.asarray(law.params if isinstance(law, StaticLaw) else [0.0], dtype=float)
+    return np.asarray(law.values if isinstance(law, StaticLaw) else [0.0], dtype=float)
 
 
 _CACHE: dict = {}

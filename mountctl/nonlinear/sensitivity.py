@@ -54,9 +54,9 @@ class _LawDerivatives:
 
     def __init__(self, law: StaticLaw, compiled: bool = True):
         u = ca.SX.sym("u")
-        npar = max(1, len(law.params))
+        npar = max(1, len(law.values))
         th = ca.SX.sym("th", npar)
-        expr = law.fn(law.kind, u, [th[i] for i in range(len(law.params))])
+        expr = law.evaluate(u, [th[i] for i in range(len(law.values))])
         lu = ca.jacobian(expr, u)
         lt = ca.jacobian(expr, th).T
         luu = ca.jacobian(lu, u)
@@ -244,7 +244,7 @@ class Balance:
         p, n = s.shape[0], s.shape[2]
         l_, lu, lt = [], [], []
         for j, law in enumerate(self.laws):
-            out = self.kernels[j](s[:, j], law.params, order=1 if theta else 0)
+            out = self.kernels[j](s[:, j], law.values, order=1 if theta else 0)
             l_.append(out[0].reshape(p, n))
             lu.append(out[1].reshape(p, n))
             if theta:
@@ -324,7 +324,7 @@ class Balance:
         s2 = self._samples(dy2)  # (P, nc, n, nd)
         curv = []
         for j, law in enumerate(self.laws):
-            luu, lut = self.kernels[j](self.samples[:, j], law.params, order=2)
+            luu, lut = self.kernels[j](self.samples[:, j], law.values, order=2)
             p, n = s1.shape[0], s1.shape[2]
             luu = luu.reshape(p, n)
             lut = lut.reshape(p, n, -1)

@@ -118,7 +118,7 @@ def model_numbers(part, n_sampled: int, has_engine: bool):
         d = m_dx[list(rows), cols[0]]
         values.append(m_dx[np.ix_(rows, cols[1:])].T @ d / (d @ d))
         values.append(d)
-    laws = [np.asarray(law.params) for law in part.laws if isinstance(law, StaticLaw)]
+    laws = [np.asarray(law.values) for law in part.laws if isinstance(law, StaticLaw)]
     theta = np.concatenate([*values, m_y[m_y != 0], *laws])
     structure = (
         m_dx.shape,
@@ -193,7 +193,7 @@ def rhs_function(part, n_sampled: int, has_engine: bool) -> ca.Function:
     phi = []
     for k, law in enumerate(part.laws):
         if isinstance(law, StaticLaw):
-            phi.append(law.fn(law.kind, y[k], take(len(law.params))))
+            phi.append(law.evaluate(y[k], take(len(law.values))))
         else:
             phi.append(law(y[k]))
     v = xs + phi

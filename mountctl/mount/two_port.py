@@ -1,0 +1,396 @@
+r"""The hydraulic mount's linear dynamics, written once for NumPy arrays and CasADi symbols.
+
+With the base fixed, the top driven at the phasor X, and at one angular frequency omega, the
+chamber displacement X_c (chamber coordinates, paper eq. 4) and the decoupler plate's X_d solve
+
+.. math::
+
+    \begin{pmatrix} K_b^* + Z_f & \lambda K_b^* \\ \lambda K_b^* & \lambda^2 K_b^* + Z_d
+    \end{pmatrix}
+    \begin{pmatrix} X_c \\ X_d \end{pmatrix}
+    = K_b^* X \begin{pmatrix} 1 \\ \lambda \end{pmatrix}
+    - \begin{pmatrix} U_t \\ U_c \end{pmatrix}
+    - A_c\,\delta p \begin{pmatrix} 1 \\ \lambda \end{pmatrix}
+
+with the main rubber K_m^* and the bulge compliance K_b^* (eq. 6) under their rubber model, the
+fluid's impedance Z_f = -omega^2 M_e + i omega c_t (plug flow, M_e = rho L_t A_c^2 / A_t, eq.
+7, with a linearised track damping c_t; or the Womersley impedance of
+:mod:`mountctl.mount.track_flow`), the plate Z_d = k_d + k_c - omega^2 m_d + i omega c_d
+(lambda = A_d / A_c; no decoupler: the first row alone), and the open channels' forces: the
+track's loss force U_t (eq. 5 in chamber coordinates), the cage force U_c and the cavitation
+law's pressure correction delta p (:mod:`mountctl.mount.cavitation`). The bulge force is
+F_b = K_b^* (X - X_c - lambda X_d), and
+
+.. math::
+
+    f_{base} = K_m^* X + F_b - A_c\,\delta p, \qquad p_{chamber} = -(F_b - A_c\,\delta p) / A_c,
+    \qquad p_{linear} = -F_b / A_c.
+
+Closed channels (U_t = c_t i omega X_c, U_c = k_c X_d) give K*(omega) = f_base / X: K_m at
+omega = 0 (with an elastic rubber) and K_m + K_b as omega -> infinity.
+
+:func:`two_port` evaluates these equations on NumPy complex arrays or, for CasADi symbols, on
+:class:`CasadiComplex` pairs (CasADi has no complex numbers), from the named numbers of
+:class:`MountNumbers`; the frequency response, the harmonic balance's gains at each harmonic
+and the exact derivatives of the fit and the tuning are all evaluations of it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .params import HydraulicMount
+
+__all__ = [
+    "NUMBER_FIELDS",
+    "CasadiComplex",
+    "MountNumbers",
+    "TwoPortResponse",
+    "hysteretic",
+    "laminar_track_damping",
+    "two_port",
+]
+
+
+def laminar_track_damping(p):
+    """The laminar (Poiseuille) track damping in chamber coordinates, N s/m.
+
+    .. math::
+
+        c_t = \\frac{32 \\rho \\nu L_t A_c^2}{D_h^2 A_t}
+
+    the slope of eq. (5)'s loss force at zero flow for f = 64 / Re, times (A_c/A_t)^2.
+
+    Parameters
+    ----------
+    p : HydraulicMount or MountNumbers
+        Any record with ``density`` (kg/m^3), ``viscosity`` (m^2/s), ``track_length`` (m),
+        ``chamber_area``, ``track_area`` (m^2) and ``track_diameter`` (m); floats or CasADi
+        symbols.
+
+    Returns
+    -------
+    float or CasADi symbol
+        N s/m.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> round(laminar_track_damping(yim2002_mount()), 3)
+    0.0
+    """
+    return (
+        32.0
+        * p.density
+        * p.viscosity
+        * p.track_length
+        * p.chamber_area
+        * p.chamber_area
+        / (p.track_diameter * p.track_diameter * p.track_area)
+    )
+
+
+@dataclass(frozen=True)
+class MountNumbers:
+    """The named numbers of a hydraulic mount's linear dynamics (SI units).
+
+    Fields are floats or CasADi scalars, so that :func:`two_port` runs on either. The
+    decoupler's fields are None without a decoupler.
+
+    Attributes
+    ----------
+    k_rubber, k_bulge : float
+        Main-rubber and bulge stiffness K_m, K_b, N/m.
+    eta_rubber, eta_bulge : float
+        Their loss factors.
+    chamber_area, track_area : float
+        A_c, A_t, m^2.
+    track_length, track_diameter : float
+        L_t, D_h, m.
+    minor_loss : float
+        Minor loss coefficient K of eq. (5).
+    density, viscosity : float
+        rho (kg/m^3), nu (m^2/s).
+    friction : float
+        A constant Darcy friction factor (0 for a friction model given by name).
+    decoupler_area, decoupler_mass, decoupler_stiffness, decoupler_damping : float or None
+        A_d (m^2), m_d (kg), k_d (N/m), c_d (N s/m).
+    cage_stiffness : float or None
+        The cage's small-signal stiffness k_c, N/m (the closed channel's slope).
+    """
+
+    k_rubber: object
+    eta_rubber: object
+    k_bulge: object
+    eta_bulge: object
+    chamber_area: object
+    track_area: object
+    track_length: object
+    track_diameter: object
+    minor_loss: object
+    density: object
+    viscosity: object
+    friction: object
+    decoupler_area: object = None
+    decoupler_mass: object = None
+    decoupler_stiffness: object = None
+    decoupler_damping: object = None
+    cage_stiffness: object = None
+
+    @classmethod
+    def of(cls, mount: HydraulicMount, cage_stiffness=None) -> MountNumbers:
+        """The numbers of a mount (``cage_stiffness``: the cage's slope, N/m, if any)."""
+        kw = {name: getattr(mount, name) for name in NUMBER_FIELDS}
+        if isinstance(kw["friction"], str):
+            kw["friction"] = 0.0
+        d = mount.decoupler
+        if d is not None:
+            kw.update(
+                decoupler_area=d.area,
+                decoupler_mass=d.mass,
+                decoupler_stiffness=d.stiffness,
+                decoupler_damping=d.damping,
+                cage_stiffness=cage_stiffness,
+            )
+        return cls(**kw)
+
+    @classmethod
+    def symbols(cls, decoupler: bool) -> tuple[MountNumbers, ca.SX, ca.SX | None]:
+        """Symbolic numbers: (record, SX vector of :data:`NUMBER_FIELDS`, SX of the
+        decoupler's five fields or None)."""
+        p = ca.SX.sym("p", len(NUMBER_FIELDS))
+        kw = {name: p[i] for i, name in enumerate(NUMBER_FIELDS)}
+        dec = None
+        if decoupler:
+            dec = ca.SX.sym("d", len(_DECOUPLER_FIELDS))
+            kw.update({name: dec[i] for i, name in enumerate(_DECOUPLER_FIELDS)})
+        return cls(**kw), p, dec
+
+    def vector(self) -> np.ndarray:
+        """The values of :data:`NUMBER_FIELDS`, in that order (float)."""
+        return np.array([float(getattr(self, n)) for n in NUMBER_FIELDS])
+
+    def decoupler_vector(self) -> np.ndarray | None:
+        """The decoupler's five values (A_d, m_d, k_d, c_d, k_c), or None."""
+        if self.decoupler_area is None:
+            return None
+        return np.array([float(getattr(self, n)) for n in _DECOUPLER_FIELDS])
+
+    @property
+    def fluid_mass(self):
+        """M_e = rho L_t A_c^2 / A_t, kg (eq. 7)."""
+        return self.density * self.track_length * self.chamber_area**2 / self.track_area
+
+
+_DECOUPLER_FIELDS = (
+    "decoupler_area",
+    "decoupler_mass",
+    "decoupler_stiffness",
+    "decoupler_damping",
+    "cage_stiffness",
+)
+NUMBER_FIELDS = tuple(
+    f.name for f in dataclasses.fields(MountNumbers) if f.name not in _DECOUPLER_FIELDS
+)
+"""The mount's own numbers of :class:`MountNumbers` (the decoupler's aside), in vector order."""
+
+
+class CasadiComplex:
+    """A complex number as a (real, imaginary) pair of CasADi expressions or floats.
+
+    Supports +, -, *, / with other pairs and with real numbers, so that :func:`two_port`'s
+    lines run on it as on NumPy complex arrays.
+
+    Examples
+    --------
+    >>> z = CasadiComplex(1.0, 2.0) / CasadiComplex(0.0, 1.0)
+    >>> (z.re, z.im)
+    (2.0, -1.0)
+    """
+
+    __slots__ = ("im", "re")
+
+    def __init__(self, re, im=0.0):
+        self.re, self.im = re, im
+
+    @staticmethod
+    def _of(x) -> CasadiComplex:
+        return x if isinstance(x, CasadiComplex) else CasadiComplex(x, 0.0)
+
+    def __add__(self, o):
+        o = self._of(o)
+        return CasadiComplex(self.re + o.re, self.im + o.im)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return CasadiComplex(-self.re, -self.im)
+
+    def __sub__(self, o):
+        return self + (-self._of(o))
+
+    def __rsub__(self, o):
+        return self._of(o) - self
+
+    def __mul__(self, o):
+        o = self._of(o)
+        return CasadiComplex(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o):
+        o = self._of(o)
+        den = o.re * o.re + o.im * o.im
+        return CasadiComplex(
+            (self.re * o.re + self.im * o.im) / den, (self.im * o.re - self.re * o.im) / den
+        )
+
+    def __rtruediv__(self, o):
+        return self._of(o) / self
+
+
+def _complex(re, im):
+    """re + i im on NumPy (complex arrays) or on CasADi symbols (:class:`CasadiComplex`)."""
+    if isinstance(re, ca.SX | ca.MX) or isinstance(im, ca.SX | ca.MX):
+        return CasadiComplex(re, im)
+    return np.asarray(re) + 1j * np.asarray(im)
+
+
+def hysteretic(hyst=1.0):
+    """The hysteretic rubber K (1 + i eta hyst) as a rubber model of :func:`two_port`.
+
+    Parameters
+    ----------
+    hyst : float, array or CasADi symbol
+        1 where the rubber is hysteretic (omega > 0), 0 where it is elastic (the mean).
+
+    Returns
+    -------
+    callable
+        ``rubber(k, eta, omega)`` -> complex stiffness, N/m.
+    """
+
+    def rubber(k, eta, omega):
+        return _complex(k + 0.0 * omega, k * eta * hyst + 0.0 * omega)
+
+    return rubber
+
+
+@dataclass(frozen=True, eq=False)
+class TwoPortResponse:
+    """The responses of :func:`two_port` to each of its inputs (complex; per unit input).
+
+    Each attribute maps an input name (``"x_top"`` per m; ``"f_track"``, ``"f_cage"`` per N;
+    ``"dp_cavitation"`` per Pa) to the response of one output.
+
+    Attributes
+    ----------
+    x_chamber, v_chamber, x_plate : dict
+        X_c (m), i omega X_c (m/s), X_d (m; absent without a decoupler).
+    f_base, p_chamber, p_linear : dict
+        f_base (N), p_chamber and p_linear (Pa).
+    """
+
+    x_chamber: dict
+    v_chamber: dict
+    x_plate: dict
+    f_base: dict
+    p_chamber: dict
+    p_linear: dict
+
+    def output(self, name: str) -> dict:
+        """The responses of the output ``name`` (one of the attributes)."""
+        return getattr(self, name)
+
+
+def two_port(
+    p: MountNumbers,
+    omega,
+    *,
+    rubber=None,
+    fluid=None,
+    track_damping=0.0,
+    cage: bool = False,
+    inputs=("x_top",),
+) -> TwoPortResponse:
+    """The module's equations at angular frequencies ``omega``: responses to each input.
+
+    Parameters
+    ----------
+    p : MountNumbers
+        The mount's numbers (floats, or CasADi symbols for exact derivatives).
+    omega : float, ndarray or CasADi symbol
+        Angular frequency, rad/s.
+    rubber : callable, optional
+        ``rubber(k, eta, omega)`` -> K^* (N/m) of the main rubber and the bulge; default
+        :func:`hysteretic`.
+    fluid : complex ndarray, optional
+        Z_f (N/m) of the track's fluid; default plug flow -omega^2 M_e.
+    track_damping : float
+        A linear track damping c_t closing the track (N s/m, chamber coordinates); 0 for the
+        open channel.
+    cage : bool
+        Close the cage with its small-signal stiffness (``p.cage_stiffness``).
+    inputs : sequence of str
+        Inputs to respond to: ``"x_top"``, ``"f_track"``, ``"f_cage"``, ``"dp_cavitation"``.
+
+    Returns
+    -------
+    TwoPortResponse
+
+    Examples
+    --------
+    Static and high-frequency stiffness of the Table 3 mount with an elastic rubber:
+
+    >>> import numpy as np
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> m = yim2002_mount()
+    >>> k = two_port(MountNumbers.of(m), np.array([0.0, 1e6]), rubber=hysteretic(0.0))
+    >>> np.round(k.f_base["x_top"].real / 1e3).tolist()  # N/mm: K_m, K_m + K_b
+    [393.0, 504.0]
+    """
+    rubber = hysteretic() if rubber is None else rubber
+    km = rubber(p.k_rubber, p.eta_rubber, omega)
+    kb = rubber(p.k_bulge, p.eta_bulge, omega)
+    iw = _complex(0.0 * omega, omega)
+    zf = (-(omega * omega) * p.fluid_mass if fluid is None else fluid) + iw * track_damping
+    ac = p.chamber_area
+    has_plate = p.decoupler_area is not None
+    if has_plate:
+        lam = p.decoupler_area / ac
+        k_plate = p.decoupler_stiffness + (p.cage_stiffness if cage else 0.0)
+        zd = k_plate - (omega * omega) * p.decoupler_mass + iw * p.decoupler_damping
+        a11, a12, a22 = kb + zf, lam * kb, lam * lam * kb + zd
+        det = a11 * a22 - a12 * a12
+        i11, i12, i22 = a22 / det, -a12 / det, a11 / det
+    else:
+        lam, i11 = 0.0, 1.0 / (kb + zf)
+    # each input: (right-hand side of the chamber row, of the plate row, direct F_b, direct
+    # correction of F_b, direct main-rubber force)
+    rows = {
+        "x_top": (kb, lam * kb, kb, 0.0, km),
+        "f_track": (-1.0, 0.0, 0.0, 0.0, 0.0),
+        "f_cage": (0.0, -1.0, 0.0, 0.0, 0.0),
+        "dp_cavitation": (-ac, -lam * ac, 0.0, -ac, 0.0),
+    }
+    out = {k: {} for k in ("x_chamber", "v_chamber", "x_plate", "f_base", "p_chamber", "p_linear")}
+    for name in inputs:
+        r1, r2, fb_direct, correction, main = rows[name]
+        if has_plate:
+            xc, xd = i11 * r1 + i12 * r2, i12 * r1 + i22 * r2
+            fb = fb_direct - kb * (xc + lam * xd)
+            out["x_plate"][name] = xd
+        else:
+            xc = i11 * r1
+            fb = fb_direct - kb * xc
+        f_eff = fb + correction
+        out["x_chamber"][name] = xc
+        out["v_chamber"][name] = iw * xc
+        out["f_base"][name] = main + f_eff
+        out["p_chamber"][name] = f_eff * (-1.0 / ac)
+        out["p_linear"][name] = fb * (-1.0 / ac)
+    return TwoPortResponse(**out)
