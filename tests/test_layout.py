@@ -21,7 +21,7 @@ OLD_ALL = {
         "Decoupler DynamicStiffnessResult Engine HydraulicMount RubberMount "
         "TransmissibilityResult channels comfort dynamic_stiffness dynamic_stiffness_plot "
         "engine_response engine_response_plot equivalent_damping fe friction harmonic_balance "
-        "hydraulic_mount linear_dynamic_stiffness linear_two_port load_toml mount_block "
+        "hydraulic_mount linear_dynamic_stiffness load_toml mount_block "
         "powertrain presets road rubber rubber_mount track track_damping "
         "track_velocity_for_damping transmissibility transmissibility_plot vehicle"
     ),
@@ -95,7 +95,7 @@ def test_public_modules_of_the_flat_layout_forward_to_the_same_objects():
 MOVED = {
     "blocks": ("hydraulic_mount", "mountctl.mount.blocks"),
     "engine": ("engine_response", "mountctl.mount.engine"),
-    "frequency": ("linear_two_port", "mountctl.mount.linear"),
+    "frequency": ("linear_dynamic_stiffness", "mountctl.mount.linear"),
     "lure": ("LurePlant", "mountctl.nonlinear.lure"),
     "params": ("HydraulicMount", "mountctl.mount.params"),
     "plots": ("dynamic_stiffness_plot", "mountctl.mount.plots"),

@@ -7,6 +7,7 @@ import control as ct
 import numpy as np
 import pytest
 
+from mountctl.mount.blocks import hydraulic_mount
 from mountctl.mount.channels import block_channels, mount_plant
 from mountctl.nonlinear.lure import Channel, LurePlant, lure_partition
 
@@ -96,8 +97,13 @@ def test_renamed_channel_keeps_its_law(mount):
     assert base.renamed("front").input == track.input
 
 
-def test_mount_plant_partition_names_its_signals(mount):
-    part = mount_plant(mount).partition
+def test_mount_block_partition_names_its_signals(mount):
+    part = lure_partition(
+        hydraulic_mount(mount, track="open", base="fixed"),
+        excitation=["x_top", "v_top"],
+        channels=mount_plant(mount).channels,
+        outputs=mount_plant(mount).outputs,
+    )
     assert part.excitation == ("x_top", "v_top")
     assert [c.input for c in part.channels] == ["f_track"]
     assert part.outputs == ("f_base", "p_chamber", "x_chamber")

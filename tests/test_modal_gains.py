@@ -9,7 +9,8 @@ import control as ct
 import numpy as np
 import pytest
 
-from mountctl.mount.channels import mount_plant
+from mountctl.mount.blocks import hydraulic_mount
+from mountctl.mount.channels import nonlinear_channels
 from mountctl.mount.engine import engine_plant
 from mountctl.mount.presets import assumed_decoupler, yim2002_engine, yim2002_mount
 from mountctl.nonlinear import modal
@@ -35,12 +36,24 @@ def _direct_gains(plant, omega):
     return [np.array(x) for x in zip(*out, strict=True)]
 
 
+def _block_plant(mount):
+    """The Lur'e plant on the mount's python-control block (open channels, base fixed)."""
+    return LurePlant(
+        lambda f: hydraulic_mount(
+            mount, track="open", rubber="viscous", reference_frequency=f, base="fixed"
+        ),
+        excitation={"x_top": 0, "v_top": 1},
+        channels=nonlinear_channels(mount),
+        outputs=["f_base", "p_chamber", "x_chamber"],
+    )
+
+
 def _plants():
     hyd = yim2002_mount()
     dec = dataclasses.replace(hyd, decoupler=assumed_decoupler())
     return {
-        "hydraulic (2 states, rank-1 rubber)": mount_plant(hyd),
-        "decoupler (4 states)": mount_plant(dec),
+        "hydraulic (2 states, rank-1 rubber)": _block_plant(hyd),
+        "decoupler (4 states)": _block_plant(dec),
         "engine on a decoupler mount (6 states, rank-2 rubber)": engine_plant(
             dec, yim2002_engine()
         ),
@@ -58,7 +71,7 @@ def test_modal_gains_equal_the_direct_solve(name):
 
 
 def test_frequencies_failing_the_backward_error_are_solved_directly(monkeypatch):
-    plant = mount_plant(yim2002_mount())
+    plant = _block_plant(yim2002_mount())
     omega = 2 * math.pi * np.linspace(1.0, 50.0, 9)
     calls = []
     direct = modal._direct

@@ -148,11 +148,20 @@ def test_linear_dynamic_stiffness_with_decoupler_matches_block(decoupled):
 def test_lure_plant_excitation_with_fixed_ratio(mount):
     # a displacement excitation written as x_top (order 0) and v_top = i w x_top (order 1)
     # equals the same with explicit gains; a gain of 2 doubles the response
+    from mountctl.mount.blocks import hydraulic_mount
     from mountctl.mount.channels import mount_plant
     from mountctl.nonlinear.lure import LurePlant
 
-    base = mount_plant(mount)
-    build = base._build
+    def build(f):
+        return hydraulic_mount(
+            mount, track="open", rubber="viscous", reference_frequency=f, base="fixed"
+        )
+
+    model = mount_plant(mount)
+    base = LurePlant(
+        build, excitation={"x_top": 0, "v_top": 1}, channels=model.channels,
+        outputs=model.outputs,
+    )  # fmt: skip
     pl2 = LurePlant(
         build,
         excitation={"x_top": (0, 2.0), "v_top": (1, 2.0)},
