@@ -139,18 +139,17 @@ def test_options_validated_by_name(field, value):
 
 
 def test_guess_from_the_coarse_describing_table(mount, monkeypatch):
-    """H > 1 starts from the coarse one-term table (cheap per design); H = 1 keeps the exact
-    one (its answer)."""
+    """H > 1 starts from the coarse one-term table; H = 1 keeps the exact one (its answer)."""
     from mountctl.nonlinear import describing
 
     calls = []
-    orig = describing._describing_table_cached
+    orig = describing._evaluator
 
-    def spy(key, odd=False, coarse=False):
+    def spy(channel, coarse=False):
         calls.append(coarse)
-        return orig(key, odd, coarse)
+        return orig(channel, coarse)
 
-    monkeypatch.setattr(describing, "_describing_table_cached", spy)
+    monkeypatch.setattr(describing, "_evaluator", spy)
     d = dataclasses.replace(mount, track_length=mount.track_length * 1.13)
     mountctl.dynamic_stiffness(d, [10.0], 1e-3, 5)
     assert calls and all(calls)

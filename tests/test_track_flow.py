@@ -13,6 +13,7 @@ import warnings
 import control as ct
 import numpy as np
 import pytest
+import scipy.special
 from scipy.integrate import solve_ivp
 
 from mountctl.mount.blocks import hydraulic_mount
@@ -292,3 +293,18 @@ def test_time_integration_of_the_fit_block_against_the_balance():
         k_exact = dynamic_stiffness(mount, [f], amplitude=x, harmonics=11).complex[0, 0]
     assert abs(k_time / k_fit - 1) < 1e-4
     assert abs(k_time / k_exact - 1) < 0.01
+
+
+def test_far_stokes_layer_asymptote_and_the_small_frequency_seam():
+    # I_0 / I_2 = (1 - 1/z)^-2 (1 + O(z^-3)) for large z = sqrt(i sigma), so
+    # zeta = s/8 + z/4 + 3/8 + O(1/z): relative 1e-11 at sigma = 1e8
+    sigma = np.array([1e8, 1e10, 1e12])
+    s = 1j * sigma
+    z = np.sqrt(s)
+    got = track_impedance(QUASI, sigma * QUASI.viscosity / A**2) / R0
+    assert np.allclose(got, s / 8 + z / 4 + 3 / 8, rtol=1e-9, atol=0)
+    # the small-sigma series at its seam (sigma = 1e-3) against the Bessel functions' ratio
+    s = 1e-3j
+    bessel = s * scipy.special.iv(0, np.sqrt(s)) / (8 * scipy.special.iv(2, np.sqrt(s)))
+    series = track_impedance(QUASI, 1e-3 * QUASI.viscosity / A**2) / R0
+    assert abs(series / bessel - 1) < 1e-13

@@ -24,9 +24,9 @@ import numpy as np
 
 from .._validate import positive
 from ..nonlinear.describing import first_harmonic_gain
-from ..nonlinear.static_law import StaticLaw
+from ..nonlinear.static_law import Similarity, StaticLaw
 from .decoupler import cage_force, cage_law, cage_small_signal_stiffness
-from .friction import loss_pressure
+from .friction import friction_loss, loss_pressure
 from .params import HydraulicMount
 from .two_port import laminar_track_damping
 
@@ -185,11 +185,43 @@ def track_law(mount: HydraulicMount) -> StaticLaw:
     """
     friction = mount.friction
     kind = friction if isinstance(friction, str) else "constant"
+    unsteady = mount.track_flow == "unsteady"
     return StaticLaw(
-        _unsteady_loss_law if mount.track_flow == "unsteady" else _loss_law,
+        _unsteady_loss_law if unsteady else _loss_law,
         kind,
         TrackNumbers.of(mount),
+        similarity=_similarity(mount, kind, unsteady),
     )
+
+
+def _unit_friction(kind, x, p):
+    """The friction loss f |x| x of the model ``kind`` at D_h = nu = 1 (x: the signed Reynolds
+    number)."""
+    return friction_loss(kind, x, 1.0, 1.0)
+
+
+def _similarity(mount: HydraulicMount, kind, unsteady: bool) -> Similarity:
+    """The loss force through the friction model's unit law.
+
+    With u = (A_c/A_t) v_c and Re = u D_h / nu, every model has f |u| u = (nu/D_h)^2
+    phi_1(Re), phi_1 its loss at D_h = nu = 1, so f_track = A_c (rho/2) [(L_t/D_h)
+    (nu/D_h)^2 phi_1((A_c/A_t) (D_h/nu) v_c) + K (A_c/A_t)^2 |v_c| v_c], less the laminar
+    c_t v_c for an unsteady track.
+    """
+    a, d, nu = mount.area_ratio, mount.track_diameter, mount.viscosity
+    half = 0.5 * mount.density * mount.chamber_area
+    quadratic = half * mount.minor_loss * a * a
+    lam = laminar_track_damping(mount) if kind in ("laminar", "churchill") else 0.0
+    linear = -lam if unsteady else 0.0
+    if kind == "constant":
+        return Similarity(
+            None, quadratic=quadratic + half * mount.friction * mount.track_length / d * a * a
+        )
+    if kind == "laminar":
+        return Similarity(None, quadratic=quadratic, linear=lam + linear)
+    unit = StaticLaw(_unit_friction, kind, ())
+    gain = half * mount.track_length / d * (nu / d) ** 2
+    return Similarity(unit, scale=a * d / nu, gain=gain, quadratic=quadratic, linear=linear)
 
 
 def _small_amplitude(mount: HydraulicMount) -> float:

@@ -8,9 +8,9 @@ exact linear impedance (pressure drop per volume flow, Pa s/m^3; Womersley's sol
     Z(\omega) = \frac{i\omega\rho L}{A\,(1 - 2 J_1(ka) / (ka J_0(ka)))},\qquad
     k = \sqrt{-i\omega/\nu}
 
-(1 - 2 J_1(ka) / (ka J_0(ka)) = -J_2(ka) / J_0(ka) by the recurrence, evaluated with the
-exponentially scaled Bessel functions ``jve``, so no overflow at large |k a|; below sigma = 16
-the power series of I_0 and I_2, exact at omega = 0). Its steady limit is Poiseuille's
+(1 - 2 J_1(ka) / (ka J_0(ka)) = -J_2(ka) / J_0(ka) by the recurrence; with J_n(i x) = i^n
+I_n(x) evaluated as below by ``scipy.special.ive``, exponentially scaled, so no overflow at
+large |k a|). Its steady limit is Poiseuille's
 resistance 8 mu L / (A a^2) (f Re = 64) with the inertance (4/3) rho L / A; its high-frequency
 limit the plug-flow inertance rho L / A. In chamber coordinates (paper eq. 4) the fluid's force
 per chamber displacement is Z_f = i omega A_c^2 Z(omega); plug flow gives Z_f = -omega^2 M_e.
@@ -37,9 +37,11 @@ import math
 from functools import partial
 
 import numpy as np
+from scipy.special import ive
 
 from ..nonlinear.lure import FrequencyElement
 from .params import HydraulicMount
+from .two_port import laminar_track_damping
 
 __all__ = [
     "FIT_POLES",
@@ -66,8 +68,7 @@ FIT_SIGMA_MAX = 6000.0
 STOKES_REYNOLDS_LIMIT = 500.0
 """Stokes-layer Reynolds number U delta / nu above which the laminar solution is doubtful."""
 
-_SERIES_SIGMA = 16.0  # below: the power series of I_0 and I_2 (no cancellation, exact at 0)
-_SERIES_TERMS = 40
+_SERIES_SIGMA = 1e-3  # below: the series of zeta in s~ (exact at 0)
 
 
 def _check_omega(omega) -> np.ndarray:
@@ -85,28 +86,21 @@ def _check_mount(mount) -> HydraulicMount:
 
 
 def _zeta(sigma):
-    """Z / R_0 at the dimensionless frequency sigma = omega a^2 / nu (>= 0), complex."""
-    sigma = np.asarray(sigma, dtype=float)
-    out = np.empty(sigma.shape, complex)
-    small = sigma <= _SERIES_SIGMA
-    t = 0.25j * sigma[small]  # s~ / 4 with s~ = i sigma
-    num = np.zeros_like(t)
-    den = np.zeros_like(t)
-    term = np.ones_like(t)  # t^m / (m!)^2
-    for m in range(_SERIES_TERMS):
-        num += term
-        den += term / ((m + 1) * (m + 2))  # t^m / (m! (m + 2)!)
-        term = term * t / ((m + 1) ** 2)
-    out[small] = num / (2 * den)
-    big = ~small
-    if not np.any(big):
-        return out
-    # scipy.special loads with the first large sigma, not with the track (about 0.4 s)
-    from scipy.special import jve
+    """Z / R_0 at the dimensionless frequency sigma = omega a^2 / nu (>= 0), complex.
 
-    z = np.sqrt(-1j * sigma[big])  # k a
-    out[big] = 1j * sigma[big] / (-8 * jve(2, z) / jve(0, z))
-    return out
+    s~ I_0(sqrt(s~)) / (8 I_2(sqrt(s~))) with the exponentially scaled ``scipy.special.ive``
+    (the scalings cancel: no overflow at large sigma); below sigma = 1e-3, where I_2 ~ s~/8
+    would underflow towards sigma = 0, its series 1 + s~/6 - s~^2/1152 (next term below
+    1e-13).
+    """
+    sigma = np.asarray(sigma, dtype=float)
+    small = sigma <= _SERIES_SIGMA
+    s = 1j * np.where(small, 1.0, sigma)
+    z = np.sqrt(s)
+    with np.errstate(invalid="ignore"):
+        out = s * ive(0, z) / (8.0 * ive(2, z))
+    t = 1j * sigma
+    return np.where(small, 1.0 + t / 6.0 - t * t / 1152.0, out)
 
 
 def womersley_number(mount: HydraulicMount, freq):
@@ -136,10 +130,10 @@ def womersley_number(mount: HydraulicMount, freq):
 
 
 def _scales(mount: HydraulicMount) -> tuple[float, float]:
-    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s)."""
+    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s): R_0 A_c^2 is the laminar
+    track damping of :func:`~mountctl.mount.two_port.laminar_track_damping`."""
     a = 0.5 * mount.track_diameter
-    r0 = 8 * mount.density * mount.viscosity * mount.track_length / (mount.track_area * a * a)
-    return r0, a * a / mount.viscosity
+    return laminar_track_damping(mount) / mount.chamber_area**2, a * a / mount.viscosity
 
 
 def track_impedance(mount: HydraulicMount, omega):

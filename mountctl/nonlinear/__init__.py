@@ -1,10 +1,11 @@
 """Generic Lur'e machinery: a linear part with static nonlinear channels, and its solvers.
 
 Nothing here knows about mounts: :class:`~mountctl.nonlinear.lure.LurePlant` wraps any
-state-space system with named signals (python-control's, or any record with its ``A, B, C, D``
-and labels) and named channels (:class:`~mountctl.nonlinear.lure.Channel`),
+state-space system with named signals (python-control's ``StateSpace``) and named channels
+(:class:`~mountctl.nonlinear.lure.Channel`); the periodic solvers read any plant with its
+``gains``, ``channels`` and ``outputs`` (the mount's own is its one linear model);
 :mod:`~mountctl.nonlinear.describing` holds the one-term describing function (the paper's
-eq. 7 method, its tables splined by :mod:`~mountctl.nonlinear.spline` without scipy),
+eq. 7 method, its tables splined by ``scipy.interpolate.CubicSpline``),
 :mod:`~mountctl.nonlinear.aft` the CasADi alternating frequency-time solver, and
 :func:`~mountctl.nonlinear.harmonic_balance.solve_periodic` the one periodic solver on top.
 

@@ -3,7 +3,17 @@
 For a single odd channel the one-term balance U_1 = N(|Y_1|) Y_1 is solved by a scalar
 safeguarded Newton iteration on |Y_1|; for the track loss law N is eq. (7)'s equivalent damping
 C_e. :func:`describing_function` interpolates N over the amplitude with a cubic spline in log V
-(built once per law and cached).
+(``scipy.interpolate.CubicSpline``, built once per law and cached).
+
+A law with a :class:`~mountctl.nonlinear.static_law.Similarity`,
+law(u) = g phi_1(s u) + q |u| u + l u with a design-independent phi_1, has
+
+.. math::
+
+    N(V) = g s N_1(s V) + \\frac{8 q V}{3 \\pi} + l
+
+so one table of N_1 in log(s V), built once per structure, serves every design (the track's
+friction models: phi_1 is the friction loss at D_h = nu = 1, s = (A_c/A_t) D_h / nu).
 """
 
 from __future__ import annotations
@@ -13,10 +23,10 @@ import threading
 from functools import lru_cache, partial
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from .kernels import law_kernel, law_params
 from .lure import Channel
-from .spline import CubicSpline
 from .static_law import StaticLaw
 
 __all__ = ["describing_function", "first_harmonic_gain"]
@@ -83,15 +93,22 @@ def _odd_first_harmonic_gain(law, amplitude, samples: int = 1024):
     return 2.0 * (2.0 * ((law(v[..., None] * s) * s) @ w) / samples) / v
 
 
+_V_RANGE = (math.log(1e-9), math.log(1e3))  # log V of a law's own table
+_UNIT_RANGE = (math.log(1e-7), math.log(1e11))  # log (s V) of a similarity's unit table
+
+
 @lru_cache(maxsize=32)
-def _describing_table_cached(law_key, odd: bool = False, coarse: bool = False):
+def _describing_table_cached(law_key, odd: bool = False, coarse: bool = False, unit=False):
     """Cubic spline of the describing function against log V over 1e-9..1e3 (a
     :class:`~mountctl.nonlinear.static_law.StaticLaw` evaluated by its compiled kernel).
 
     ``coarse``: 241 nodes and 64 samples per cycle instead of 1201 and 1024 (about 1e-4 of
     N, a hundredth of the cost), for the initial guesses of the harmonic balance, which set
-    where its Newton iteration starts but not where it stops."""
-    logv = np.linspace(math.log(1e-9), math.log(1e3), 241 if coarse else 1201)
+    where its Newton iteration starts but not where it stops. ``unit``: a similarity's unit
+    law over log (s V) in 1e-7..1e11, at half the node spacing (4001 nodes, 401 coarse)."""
+    lo, hi = _UNIT_RANGE if unit else _V_RANGE
+    nodes = (401 if coarse else 4001) if unit else (241 if coarse else 1201)
+    logv = np.linspace(lo, hi, nodes)
     gain = _odd_first_harmonic_gain if odd else first_harmonic_gain
     samples = 64 if coarse else 1024
     law = _rebuild_law(law_key)
@@ -101,12 +118,6 @@ def _describing_table_cached(law_key, odd: bool = False, coarse: bool = False):
             logv, gain(lambda u: kernel(u, params, slope=False), np.exp(logv), samples)
         )
     return CubicSpline(logv, gain(law, np.exp(logv), samples))
-
-
-def _describing_table(law_key, odd: bool = False, coarse: bool = False):
-    """The cached spline of :func:`_describing_table_cached`, built under a lock."""
-    with _TABLE_LOCK:
-        return _describing_table_cached(law_key, odd, coarse)
 
 
 def _rebuild_law(key):
@@ -139,18 +150,74 @@ def describing_function(channel: Channel, amplitude):
 
 def _describing(channel: Channel, amplitude, coarse: bool = False):
     """:func:`describing_function`, from the coarse table with ``coarse``."""
-    spline = _describing_table(_law_key(channel.law), bool(channel.odd), coarse)
+    ev = _evaluator(channel, coarse)
     v = np.asarray(amplitude, dtype=float)
-    lv = np.log(np.clip(v, 1e-9, 1e3))
-    out = spline(lv)
-    out = np.where(v <= 1e-9, spline(math.log(1e-9)), out)
-    big = v > 1e3
+    with np.errstate(divide="ignore"):
+        s = np.log(np.maximum(v, 1e-300)).ravel()
+    out, _ = ev.value_slope(s)
+    out = out.reshape(v.shape)
+    big = s.reshape(v.shape) > ev.s_hi
     if np.any(big):
         out = np.where(big, first_harmonic_gain(channel.law, np.where(big, v, 1.0)), out)
     return out
 
 
-def _pieces(channel: Channel, coarse: bool = False):
+class _Evaluator:
+    """N and dN/d log V of one channel's law from its cubic pieces (see the module: a
+    similarity's unit table shifted and scaled, or the law's own table).
+
+    Attributes
+    ----------
+    n0 : float
+        N at the small end (V -> 0 within the table).
+    s_hi : float
+        log V beyond which the table ends (the exact quadrature takes over).
+    """
+
+    def __init__(self, channel: Channel, coarse: bool):
+        law = channel.law
+        sim = law.similarity if isinstance(law, StaticLaw) else None
+        odd = bool(channel.odd)
+        if sim is None:
+            self.pieces = _pieces_cached(_law_key(law), odd, coarse, False)
+            self.shift, self.gain, self.quadratic, self.linear = 0.0, 1.0, 0.0, 0.0
+            self.s_hi = self.pieces[2]
+        else:
+            self.pieces = None if sim.unit is None else _pieces_cached(sim.unit, odd, coarse, True)
+            self.shift = math.log(sim.scale)
+            self.gain = sim.gain * sim.scale
+            self.quadratic = 8.0 * sim.quadratic / (3.0 * math.pi)
+            self.linear = sim.linear
+            self.s_hi = (_UNIT_RANGE[1] if self.pieces else math.inf) - self.shift
+        self.n0 = self.linear + (self.gain * self.pieces[0][0, 3] if self.pieces else 0.0)
+
+    def value_slope(self, s):
+        """N and dN/ds at s = log V (arrays)."""
+        if self.pieces is None:
+            n, dn = np.zeros_like(s), np.zeros_like(s)
+        elif self.shift == 0.0 and self.gain == 1.0:
+            n, dn = _value_slope_log(self.pieces, s)
+        else:
+            n, dn = _value_slope_log(self.pieces, s + self.shift)
+            n *= self.gain
+            dn *= self.gain
+        if self.quadratic:
+            q = self.quadratic * np.exp(s)
+            n += q
+            dn += q
+        if self.linear:
+            n += self.linear
+        return n, dn
+
+
+def _evaluator(channel: Channel, coarse: bool = False) -> _Evaluator:
+    """The :class:`_Evaluator` of a channel's law (its tables built once, under a lock)."""
+    with _TABLE_LOCK:
+        return _Evaluator(channel, coarse)
+
+
+@lru_cache(maxsize=64)
+def _pieces_cached(law_key, odd: bool, coarse: bool, unit: bool):
     """The describing table's cubic pieces in one array, for the Newton steps of
     :func:`_solve_one_term` (without the spline's per-call checks).
 
@@ -159,14 +226,7 @@ def _pieces(channel: Channel, coarse: bool = False):
     the local coordinate u = (s - s_i) / h in [0, 1], N = ((d0 u + d1) u + d2) u + d3, and
     those of the slope dN/ds = (e0 u + e1) u + e2.
     """
-    key = (_law_key(channel.law), bool(channel.odd), coarse)
-    with _TABLE_LOCK:
-        return _pieces_cached(*key)
-
-
-@lru_cache(maxsize=32)
-def _pieces_cached(law_key, odd: bool, coarse: bool):
-    spline = _describing_table_cached(law_key, odd, coarse)
+    spline = _describing_table_cached(law_key, odd, coarse, unit)
     x, c = np.asarray(spline.x), np.asarray(spline.c)
     h = float((x[-1] - x[0]) / (x.size - 1))
     d = c * (h ** np.arange(3, -1, -1.0))[:, None]  # coefficients of u = t / h
@@ -216,16 +276,16 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     live = rabs > 0
     all_live = bool(live.all())
     lr = np.log(rabs if all_live else np.where(live, rabs, 1.0))
-    pieces = _pieces(channel, coarse)
-    beyond = bool(np.any(rabs >= 1e3))  # V (<= |R|) may pass 1e3: exact quadrature there
-    n0 = pieces[0][0, 3]  # N at the table's small end
+    ev = _evaluator(channel, coarse)
+    beyond = bool(np.any(lr >= ev.s_hi))  # V (<= |R|) may pass the table: exact quadrature
+    n0 = ev.n0  # N at the table's small end
     s = lr - 0.5 * np.log(1.0 + n0 * (q * n0 - 2.0 * gr))
     lo, hi = lr - 745.0, lr + 1e-12  # V <= |R|
     converged = False
     for _ in range(max_iter):
-        n, dn = _value_slope_log(pieces, s)
+        n, dn = ev.value_slope(s)
         if beyond:
-            n, dn = _beyond(channel, s, pieces, n, dn)
+            n, dn = _beyond(channel, s, ev.s_hi, n, dn)
         nb = q * n - gr
         a = n * (nb - gr) + 1.0  # |1 - G N|^2
         phi = np.log(a) * 0.5 + s - lr
@@ -246,9 +306,9 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     if converged and not beyond:
         n -= dn * step
     else:
-        n, dn = _value_slope_log(pieces, s)
+        n, dn = ev.value_slope(s)
         if beyond:
-            n, _ = _beyond(channel, s, pieces, n, dn)
+            n, _ = _beyond(channel, s, ev.s_hi, n, dn)
     n, g_yu, r = n.reshape(shape), g_yu.reshape(shape), r.reshape(shape)
     m = 1.0 - g_yu * n
     y = r / m if all_live else np.where(live.reshape(shape), r / m, 0.0)
@@ -259,10 +319,10 @@ def _solve_one_term(channel, g_yu, r, tol, max_iter, coarse: bool = False):
     return y, n, resid
 
 
-def _beyond(channel: Channel, s, pieces, n, dn):
-    """N and dN/ds past the table's large end (V > 1e3) by the exact quadrature (the slope by
-    a central difference in s), in place of the table's clipped value and zero slope."""
-    big = s > pieces[2]
+def _beyond(channel: Channel, s, s_hi, n, dn):
+    """N and dN/ds past the table's large end (log V > s_hi) by the exact quadrature (the
+    slope by a central difference in s), in place of the table's clipped value and slope."""
+    big = s > s_hi
     if np.any(big):
         sb = s[big]
         lo, mid, hi = (first_harmonic_gain(channel.law, np.exp(sb + e)) for e in (-1e-4, 0, 1e-4))

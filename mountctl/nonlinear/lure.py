@@ -11,10 +11,9 @@ A system in Lur'e form is a linear part with three kinds of inputs and two kinds
 
 with the excitation w, the channel inputs u driven by the static laws phi of the channel
 outputs y (one :class:`Channel` per pair), and the performance outputs z.
-:func:`lure_partition` splits a state-space system (python-control's, or any record with
-its ``A, B, C, D, input_labels, output_labels``) into these index sets and matrices by signal
-name; it is the one partition used by the frequency domain (:class:`LurePlant`, the harmonic
-balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
+:func:`lure_partition` splits a state-space system (a ``control.StateSpace`` with named
+signals) into these index sets and matrices by signal name; it is the one partition used by
+the frequency domain (:class:`LurePlant`, the harmonic balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
 
 A :class:`LurePlant` wraps such a system with one scalar excitation (a force, or a displacement
 and its derivative), the nonlinear channels (:class:`Channel`) and the performance outputs, and
@@ -184,7 +183,7 @@ def lure_partition(
 
     Parameters
     ----------
-    system : control.StateSpace or NamedStateSpace
+    system : control.StateSpace
         The linear part with named inputs and outputs (SI units; see the module's text).
     excitation : sequence of str
         Input names of the excitation w (forces in N, displacements in m, ...).
@@ -234,10 +233,10 @@ class LurePlant:
 
     Parameters
     ----------
-    build : callable, control.StateSpace or NamedStateSpace
+    build : callable or control.StateSpace
         ``build(reference_frequency)`` returns the linear system (every rubber with
         ``rubber="viscous", reference_frequency=reference_frequency``), or a fixed system
-        (no hysteresis); a system is either record (see :func:`lure_partition`).
+        (no hysteresis).
     excitation : mapping of str to int or (int, complex)
         Input names driven by the scalar excitation and the time derivative each receives,
         e.g. ``{"x_top": 0, "v_top": 1}`` for a displacement, ``{"f_ext": 0}`` for a force;
@@ -252,7 +251,7 @@ class LurePlant:
 
     Attributes
     ----------
-    system : control.StateSpace or NamedStateSpace
+    system : control.StateSpace
         The linear part (built at the first reference frequency), as the builder returned it.
     partition : LurePartition
         Its split into excitation, channel and performance signals (:func:`lure_partition`).

@@ -13,9 +13,35 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Hashable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-__all__ = ["StaticLaw"]
+__all__ = ["Similarity", "StaticLaw"]
+
+
+@dataclass(frozen=True)
+class Similarity:
+    """A law written as ``gain * unit(scale * u) + quadratic |u| u + linear u``.
+
+    ``unit`` is design-independent (a law of the structure alone), so the describing tables
+    of :mod:`mountctl.nonlinear.describing` are built once per structure, not per design.
+
+    Attributes
+    ----------
+    unit : StaticLaw or None
+        The unit law (None: only the quadratic and linear terms).
+    scale : float
+        Unit input per law input (e.g. s per m/s).
+    gain : float
+        Law output per unit output.
+    quadratic, linear : float
+        Coefficients of |u| u and u (law output per input^2 and per input).
+    """
+
+    unit: StaticLaw | None
+    scale: float = 1.0
+    gain: float = 0.0
+    quadratic: float = 0.0
+    linear: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -31,10 +57,13 @@ class StaticLaw:
         The structure selector passed to ``fn`` (e.g. the friction model's name).
     params : frozen dataclass or tuple of float
         The design's numbers, in SI units: a record read by name, or a tuple.
+    similarity : Similarity, optional
+        The same law through a design-independent unit law (not part of the law's identity:
+        it follows from ``params``).
 
     Examples
     --------
-    >>> from dataclasses import dataclass
+    >>> from dataclasses import dataclass, field
     >>> @dataclass(frozen=True)
     ... class Gain:
     ...     slope: float
@@ -48,6 +77,7 @@ class StaticLaw:
     fn: Callable
     kind: Hashable
     params: object
+    similarity: Similarity | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not dataclasses.is_dataclass(self.params):
