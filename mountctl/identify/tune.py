@@ -30,6 +30,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from .._validate import iteration_limit
@@ -350,7 +351,6 @@ def tune_mount(
     >>> res.feasible, round(res.checks[0].value, 1), round(res.mount.track_length, 4)
     (True, 10.0, 0.137)
     """
-    import casadi as ca
 
     max_iter = iteration_limit(max_iter)
     names = check_free(initial, design)

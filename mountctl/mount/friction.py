@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 import numbers
 
+import casadi as ca
 import numpy as np
 
 __all__ = [
@@ -89,7 +90,6 @@ def _ops(u):
     """Return (sqrt, log, exp, fabs, logaddexp) for NumPy input or CasADi symbols."""
     if isinstance(u, np.ndarray | numbers.Real):
         return np.sqrt, np.log, np.exp, np.abs, np.logaddexp
-    import casadi as ca
 
     def logaddexp(a, b):
         m = ca.fmax(a, b)

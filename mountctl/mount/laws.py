@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
+from scipy.optimize import brentq
 
 from .._validate import positive
 from ..nonlinear.describing import first_harmonic_gain
@@ -385,7 +386,5 @@ def track_velocity_for_damping(mount: HydraulicMount, damping: float = PAPER_TRA
             f"no track velocity in [1e-6, 1e4] m/s gives C_e = {c_target:.4g} N s/m "
             f"(chamber coordinates) with friction={mount.friction!r}"
         )
-    # scipy.optimize loads here, not with the laws (about 0.5 s that the maps do not need)
-    from scipy.optimize import brentq
 
     return math.exp(brentq(gap, lo, hi, xtol=1e-12, rtol=1e-12))

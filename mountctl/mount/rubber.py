@@ -40,6 +40,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from scipy.optimize import least_squares
 
 from .._validate import loss_factor, positive
 
@@ -257,8 +258,6 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
         return np.concatenate([r.real / 0.01, r.imag / math.radians(0.3)])
 
     x0 = -np.log(np.logspace(math.log10(lo) - 0.2, math.log10(hi) + 0.2, PRONY_BRANCHES))
-    # scipy.optimize loads with the first fit, not with the rubber laws (about 0.5 s)
-    from scipy.optimize import least_squares
 
     fit = least_squares(residual, x0, method="lm")
     coef, tau, _ = coefficients(fit.x)

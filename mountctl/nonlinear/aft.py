@@ -15,6 +15,7 @@ import math
 import threading
 from functools import lru_cache
 
+import casadi as ca
 import numpy as np
 
 from . import batched as _batched
@@ -73,7 +74,6 @@ def _build_aft_solver(law_keys: tuple, ks: tuple, n: int, tol: float, max_iter: 
     parameters too); the rootfinder differentiates an outer call node, which with
     ``jac_penalty = 0`` uses it. Both are checked against finite differences in the tests.
     """
-    import casadi as ca
 
     laws = [_rebuild_law(k) for k in law_keys]
     nc = len(laws)
@@ -228,7 +228,6 @@ def _solve_rootfinder(plant, x0, scale, rcoef, g_sel, ks, n_s, span, opts):
     Jacobian are shared) with ``show_eval_warnings`` off. A failed point keeps its residual
     (which the caller turns into its one error naming the point) and is returned at zero.
     """
-    import casadi as ca  # heavy; loaded with the solver
 
     nc = plant.n_channels
     keys = tuple(_law_key(c.law) for c in plant.channels)

@@ -22,6 +22,7 @@ import subprocess
 import tempfile
 import threading
 
+import casadi as ca
 import numpy as np
 
 from .static_law import StaticLaw
@@ -87,7 +88,6 @@ def compile_function(fn, name: str, extra=()):
     casadi.Function or None
         The loaded external.
     """
-    import casadi as ca
 
     cc = _compiler()
     if cc is None:
@@ -136,7 +136,6 @@ class LawKernel:
     """
 
     def __init__(self, law, compiled: bool):
-        import casadi as ca
 
         u = ca.SX.sym("u")
         if isinstance(law, StaticLaw):

@@ -13,7 +13,8 @@ with the excitation w, the channel inputs u driven by the static laws phi of the
 outputs y (one :class:`Channel` per pair), and the performance outputs z.
 :func:`lure_partition` splits a state-space system (a ``control.StateSpace`` with named
 signals) into these index sets and matrices by signal name; it is the one partition used by
-the frequency domain (:class:`LurePlant`, the harmonic balance) and by the time simulation (:func:`mountctl.vehicle.simulate_nonlinear`).
+the frequency domain (:class:`LurePlant`, the harmonic balance) and by the time simulation
+(:func:`mountctl.vehicle.simulate_nonlinear`).
 
 A :class:`LurePlant` wraps such a system with one scalar excitation (a force, or a displacement
 and its derivative), the nonlinear channels (:class:`Channel`) and the performance outputs, and
