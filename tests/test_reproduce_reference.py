@@ -68,7 +68,14 @@ REFERENCE = json.loads(
 )
 RTOL, ATOL = 1e-9, 1e-15
 
+_UNIT_TABLE = (
+    "the one-term describing function of the track now comes from one table of the friction "
+    "model's unit law (D_h = nu = 1) at half the node spacing, with the minor loss's |u| u "
+    "term exact: its largest error against an 8192-sample quadrature of the Table 3 law on "
+    "1e-5..10 m/s fell from 1.6e-6 to 4.5e-8, which moves the one-term stiffness by about 1e-9"
+)
 CHANGED: dict[str, tuple[float, str]] = {
+    "dynamic_stiffness.peak_loss_angle_deg[0]": (3e-8, _UNIT_TABLE),
     "powertrain.peak_axial_mount_force_order2_n.hydraulic_hb": (
         1e-8,
         "the amplitude-dependent powertrain response is now solve_periodic on the powertrain "
@@ -109,11 +116,12 @@ CHANGED: dict[str, tuple[float, str]] = {
         )
     },
     "dynamic_stiffness.one_term_max_error[0]": (
-        1e-8,
+        2e-7,
         "the same difference of two stiffnesses at the first amplitude (2e-9): the batched "
         "Newton's fine stage became chord steps with the coarse Jacobian and the Churchill law "
         "a checked table (1e-13); each solve stops at residual 1e-10, and both the old and the "
-        "new solver are within 2e-9 of the same balance solved to 1e-14 (5.9e-13 apart there)",
+        "new solver are within 2e-9 of the same balance solved to 1e-14 (5.9e-13 apart there). "
+        "Then " + _UNIT_TABLE + " (7.9e-8 here, the difference amplifying it by about 100)",
     ),
 }
 """Keys allowed to differ from the reference: key -> (relative tolerance, reason)."""

@@ -81,17 +81,10 @@ def laminar_track_damping(p):
     --------
     >>> from mountctl.mount.presets import yim2002_mount
     >>> round(laminar_track_damping(yim2002_mount()), 3)
-    0.0
+    144.444
     """
-    return (
-        32.0
-        * p.density
-        * p.viscosity
-        * p.track_length
-        * p.chamber_area
-        * p.chamber_area
-        / (p.track_diameter * p.track_diameter * p.track_area)
-    )
+    mu_l = p.density * p.viscosity * p.track_length
+    return 32.0 * mu_l * p.chamber_area**2 / (p.track_diameter**2 * p.track_area)
 
 
 @dataclass(frozen=True)
@@ -204,6 +197,11 @@ class CasadiComplex:
 
     Supports +, -, *, / with other pairs and with real numbers, so that :func:`two_port`'s
     lines run on it as on NumPy complex arrays.
+
+    Parameters
+    ----------
+    re, im : CasADi expression or float
+        Real and imaginary part (the units of the quantity).
 
     Examples
     --------
@@ -349,9 +347,10 @@ def two_port(
     >>> import numpy as np
     >>> from mountctl.mount.presets import yim2002_mount
     >>> m = yim2002_mount()
-    >>> k = two_port(MountNumbers.of(m), np.array([0.0, 1e6]), rubber=hysteretic(0.0))
-    >>> np.round(k.f_base["x_top"].real / 1e3).tolist()  # N/mm: K_m, K_m + K_b
-    [393.0, 504.0]
+    >>> k = two_port(MountNumbers.of(m), np.array([0.0, 1e8]), rubber=hysteretic(0.0))
+    >>> k_static, k_high = k.f_base["x_top"].real
+    >>> bool(k_static == m.k_rubber), bool(np.isclose(k_high, m.k_rubber + m.k_bulge))
+    (True, True)
     """
     rubber = hysteretic() if rubber is None else rubber
     km = rubber(p.k_rubber, p.eta_rubber, omega)
