@@ -37,7 +37,7 @@ from mountctl.mount.channels import mount_plant
 from mountctl.mount.laws import loss_force
 from mountctl.nonlinear import batched, kernels, law_table
 from mountctl.nonlinear.aft import _build_aft_solver
-from mountctl.nonlinear.describing import _describing_table_cached
+from mountctl.nonlinear.describing import _describing_table_cached, _pieces_cached
 from mountctl.nonlinear.harmonic_balance import HBOptions, solve_periodic
 
 FREQ = np.linspace(1.0, 50.0, 200)
@@ -100,8 +100,21 @@ def _clear_caches():
     """Forget the solvers built in this process (the compiled kernels stay on disk)."""
     _build_aft_solver.cache_clear()
     _describing_table_cached.cache_clear()
+    _pieces_cached.cache_clear()
     kernels.clear_kernels()
     law_table.clear_tables()
+
+
+_DESIGNS = iter(range(1, 10**9))
+
+
+def new_design(mount):
+    """A design this process has not seen: K_b, L_t and D_h moved by a fresh small factor."""
+    e = 1.0 + 1e-4 * next(_DESIGNS)
+    return dataclasses.replace(
+        mount, k_bulge=mount.k_bulge * e, track_length=mount.track_length * e,
+        track_diameter=mount.track_diameter / e,
+    )  # fmt: skip
 
 
 def _grid_solve(mount, amps, freq, h):
@@ -169,6 +182,14 @@ def main(argv=None):
         finally:
             batched.TABLE_MIN_SAMPLES = limit
         rows.append((h, cold, warm, samples, table))
+    fresh = []  # (H, same design again, a new design each repeat), s
+    for h in (1, 7):
+        mountctl.dynamic_stiffness(m0, FREQ, AMPS, h)  # the solvers built
+        same, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h), repeat=7)
+        new, _ = _time(
+            lambda h=h: mountctl.dynamic_stiffness(new_design(m0), FREQ, AMPS, h), repeat=7
+        )
+        fresh.append((h, same, new))
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
     err = max(abs(kh / ki - 1) for kh, ki in zip(k_hb, k_int, strict=True))
 
@@ -183,6 +204,10 @@ def main(argv=None):
     print(f"{'CVODES, compiled RHS (baseline)':46s} {t_build:9.3f} {'':9s} "
           f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
     print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
+    print(f"\n{AMPS.size} x {FREQ.size} map, warm, best of 7: {'H':>3s} {'same design (ms)':>17s} "
+          f"{'new design (ms)':>16s}")  # fmt: skip
+    for h, same, new in fresh:
+        print(f"{'':31s} {h:3d} {same * 1e3:17.2f} {new * 1e3:16.2f}")
     runs = sorted((cold_start() for _ in range(3)), key=lambda r: r[1])
     t_imp, t_cold = runs[1]  # the median of 3 fresh processes
     print(f"cold start, fresh process (kernels on disk), median of 3: import mountctl "
@@ -190,7 +215,9 @@ def main(argv=None):
           f"(best {runs[0][1]:.2f} s)")  # fmt: skip
     h7 = next(r for r in rows if r[0] == 7 and r[3] is None and r[4])[2]
     targets = {"H = 7 map <= 0.25 s": h7 <= 0.25, "H = 7 >= 300x CVODES": per_int * npts / h7
-               >= 300, "cold start <= 3 s": t_cold <= 3.0}  # fmt: skip
+               >= 300, "cold start <= 3 s": t_cold <= 3.0,
+               "new design H = 1 <= 3 ms": fresh[0][2] <= 3e-3,
+               "new design H = 7 <= 35 ms": fresh[1][2] <= 35e-3}  # fmt: skip
 
     print("\nscaling, warm, H = 7, against grid size (points = amplitudes x frequencies):")
     print(f"{'points':>8s} {'time (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}")
