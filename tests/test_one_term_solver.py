@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from mountctl.mount.channels import mount_plant
+from mountctl.mount.channels import mount_plant, nonlinear_channels
 from mountctl.mount.presets import yim2002_mount
 from mountctl.nonlinear import Channel, LurePlant, describing_function, first_harmonic_gain
 from mountctl.nonlinear.harmonic_balance import solve_periodic
@@ -105,3 +105,25 @@ def test_unforced_points_stay_at_rest():
     sol = solve_periodic(plant, [5.0, 10.0, 20.0], forcing, 1)
     assert np.all(sol.y[0] == 0) and np.all(sol.z[0] == 0) and np.all(sol.residual[0] == 0)
     assert np.all(np.abs(sol.y[1, :, 1, 0]) > 0) and sol.residual[1].max() <= 1e-12
+
+
+@pytest.mark.parametrize(
+    ("friction", "track_flow"),
+    [("churchill", "quasi_steady"), ("blasius", "quasi_steady"), ("laminar", "quasi_steady"),
+     (0.04, "quasi_steady"), ("churchill", "unsteady"), ("laminar", "unsteady")],
+)  # fmt: skip
+def test_describing_function_of_every_design_against_the_quadrature(friction, track_flow):
+    """The one table per friction model (its unit law) serves designs of any size: N(V) of
+    the design's own law by an 8192-sample quadrature is the oracle."""
+    rng = np.random.default_rng(11)
+    v = np.exp(rng.uniform(math.log(1e-5), math.log(20.0), 400))
+    base = yim2002_mount(friction=friction)
+    for scale in (0.5, 1.0, 3.0):
+        m = dataclasses.replace(
+            base, track_flow=track_flow, track_diameter=base.track_diameter * scale,
+            track_area=base.track_area * scale**2, viscosity=base.viscosity / scale,
+        )  # fmt: skip
+        (track,) = nonlinear_channels(m)
+        exact = first_harmonic_gain(track.law, v, 8192)
+        scale_n = np.abs(exact).max()
+        assert np.abs(describing_function(track, v) - exact).max() <= 1e-7 * scale_n
