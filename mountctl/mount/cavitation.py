@@ -60,6 +60,7 @@ __all__ = [
     "CAVITATION_INPUT",
     "CAVITATION_OUTPUT",
     "ChamberSolution",
+    "FloorNumbers",
     "cavitation_channel",
     "cavitation_law",
     "chamber_pressure",
@@ -86,14 +87,33 @@ def _relu(x):
     return 0.5 * (x + abs(x))
 
 
-def _floor_law(kind, p_linear, p):
-    """The correction g(s) - s of the module's law; ``p`` = (p_s, p_v, w) in Pa.
+@dataclass(frozen=True)
+class FloorNumbers:
+    """The numbers of the vapour-pressure floor (Pa; floats or CasADi scalars).
+
+    Attributes
+    ----------
+    static_pressure : float
+        p_s, absolute.
+    floor : float
+        The floor p_v (plus its guard), absolute.
+    smoothing : float
+        The width w of the smoothing.
+    """
+
+    static_pressure: object
+    floor: object
+    smoothing: object
+
+
+def _floor_law(kind, p_linear, p: FloorNumbers):
+    """The correction g(s) - s of the module's law with the :class:`FloorNumbers` ``p``.
 
     With r = max(w - s, 0), r_1 = min(r, w): g(s) - s = max(r - w, 0) - (w - r_1) r_1^2 / w^2,
     which is exactly zero for s >= w (r = 0) and exactly -s for s <= 0.
     """
-    w = p[2]
-    r = _relu(p[1] + w - p[0] - p_linear)
+    w = p.smoothing
+    r = _relu(p.floor + w - p.static_pressure - p_linear)
     over = _relu(r - w)
     r1 = r - over
     return over - (w - r1) * r1 * r1 / (w * w)
@@ -106,7 +126,7 @@ def cavitation_law(mount: HydraulicMount) -> StaticLaw:
     ----------
     mount : HydraulicMount
         Its ``static_pressure`` p_s, ``vapour_pressure`` p_v (Pa, absolute) and
-        ``cavitation_smoothing`` w (Pa) are the law's parameters.
+        ``cavitation_smoothing`` w (Pa) give the law's :class:`FloorNumbers`.
 
     Returns
     -------
@@ -124,7 +144,9 @@ def cavitation_law(mount: HydraulicMount) -> StaticLaw:
         raise ValueError(f"mount must be a HydraulicMount, got {mount!r}")
     floor = mount.vapour_pressure + _GUARD * mount.static_pressure
     return StaticLaw(
-        _floor_law, "vapour_floor", (mount.static_pressure, floor, mount.cavitation_smoothing)
+        _floor_law,
+        "vapour_floor",
+        FloorNumbers(mount.static_pressure, floor, mount.cavitation_smoothing),
     )
 
 
