@@ -173,10 +173,10 @@ class MountNumbers:
             return None
         return np.array([float(getattr(self, n)) for n in _DECOUPLER_FIELDS])
 
-    @property
-    def fluid_mass(self):
-        """M_e = rho L_t A_c^2 / A_t, kg (eq. 7)."""
-        return self.density * self.track_length * self.chamber_area**2 / self.track_area
+    fluid_mass = property(
+        HydraulicMount.equivalent_fluid_mass.fget,
+        doc="M_e = rho L_t A_c^2 / A_t, kg (eq. 7): the parameter set's own formula.",
+    )
 
 
 _DECOUPLER_FIELDS = (
