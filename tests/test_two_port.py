@@ -1,8 +1,10 @@
 """The mount's one linear model (mountctl.mount.two_port) against independent oracles: closed
 forms written here (static K_m, high-frequency K_m + K_b, the fluid resonance, the decoupler's
-elimination), the python-control block's own state-space assembly (its poles and its
-C (i omega I - A)^-1 B + D), and NumPy complex arithmetic for the CasADi pairs. A fresh process
-builds the amplitude-dependent linear block by harmonic balance."""
+elimination), the python-control block's state space (the same equations evaluated over
+states, with causal rubber branches and the fit's states: its poles and its
+C (i omega I - A)^-1 B + D against the phasor evaluation), and NumPy complex arithmetic for the
+CasADi pairs. A fresh process builds the amplitude-dependent linear block by harmonic
+balance."""
 
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from mountctl.mount.algebra import CasadiComplex
 from mountctl.mount.blocks import hydraulic_mount
 from mountctl.mount.channels import MountPlant, mount_plant
 from mountctl.mount.laws import track_damping
@@ -22,7 +25,6 @@ from mountctl.mount.linear import linear_two_port_omega
 from mountctl.mount.presets import assumed_decoupler, yim2002_mount
 from mountctl.mount.track_flow import chamber_impedance
 from mountctl.mount.two_port import (
-    CasadiComplex,
     MountNumbers,
     hysteretic,
     laminar_track_damping,
@@ -120,7 +122,7 @@ def test_plant_gains_are_the_open_block_at_its_matched_frequency(key):
             fluid = chamber_impedance(mount, np.array([w]), fit=True)
             # the block's fit carries the laminar loss; the plant's law channel does not
             model = two_port(numbers, np.array([w]), fluid=fluid, inputs=["x_top", "f_track"])
-            gz = [model.output(n)["x_top"][0] for n in plant.outputs]
+            gz = [getattr(model, n)["x_top"][0] for n in plant.outputs]
             assert np.allclose(gz, col[[outs.index(n) for n in plant.outputs]], rtol=1e-11)
             continue
         g_yw, g_yu, g_zw, g_zu = plant.gains([w])

@@ -1,12 +1,13 @@
-"""The state-space assembly of the mount blocks (eqs. 4-7, 10-11): ``control.StateSpace``.
+"""The mount blocks as ``control.StateSpace`` (eqs. 4-7, 10-11), from the one linear model.
 
-:func:`hydraulic_matrices` and :func:`rubber_matrices` assemble the blocks of
-:func:`mountctl.mount.blocks.hydraulic_mount` and :func:`mountctl.mount.blocks.rubber_mount`
-from the elements' forces written as linear forms of the states and inputs (the conventions
-are those of :mod:`mountctl.mount.blocks`); the track arrives here already resolved to
-``"open"`` or a linear damping (:func:`mountctl.mount.stiffness.linear_track`). The blocks'
-frequency response is that of the mount's one linear model (:mod:`mountctl.mount.two_port`),
-which the tests check against these matrices' poles, static and high-frequency gains.
+:func:`hydraulic_matrices` evaluates :func:`mountctl.mount.two_port.mount_equations` with an
+assembler whose linear forms run over the block's states and inputs: the chamber and plate
+coordinates become position and velocity states, each causal rubber element its branch states
+(:mod:`mountctl.mount.rubber`) and an unsteady track the states of its rational fit
+(:func:`mountctl.mount.track_flow.fit_force`). :func:`rubber_matrices` assembles the rubber
+mount's single element. The conventions are those of :mod:`mountctl.mount.blocks`; the track
+arrives here already resolved to ``"open"`` or a linear damping
+(:func:`mountctl.mount.stiffness.linear_track`).
 """
 
 from __future__ import annotations
@@ -16,11 +17,12 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
-from .cavitation import CAVITATION_OUTPUT, open_chamber
+from .cavitation import CAVITATION_INPUT, CAVITATION_OUTPUT
 from .laws import cage_small_signal_stiffness
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
-from .track_flow import add_fit_states
+from .track_flow import fit_force
+from .two_port import Form, MountNumbers, mount_equations
 
 __all__ = ["hydraulic_matrices", "rubber_matrices"]
 
@@ -47,36 +49,54 @@ def _reference(reference_frequency) -> float:
 
 
 class _Assembler:
-    """Collects states, and rows of A/B/C/D for a small mechanical block."""
+    """Collects states, and rows of A/B/C/D for a small mechanical block; as the evaluator of
+    :func:`~mountctl.mount.two_port.mount_equations` its forms are over ``("x", state)`` and
+    ``("u", input)``."""
 
-    def __init__(self, inputs: list[str]):
+    def __init__(self, inputs: list[str], base: str = "fixed", model=None, f_ref=10.0):
         self.inputs = list(inputs)
         self.states: list[str] = []
-        self.rows_a: list[dict] = []  # state derivative rows: {("x"|"u", name): coef}
-        self.outputs: dict[str, dict] = {}
+        self.rows_a: list[Form] = []  # state derivative rows: {("x"|"u", name): coef}
+        self.outputs: dict[str, Form] = {}
+        self.base, self.model, self.f_ref = base, model, f_ref
+        self.track_damping, self.cage, self.fit = 0.0, False, None
 
-    def add_state(self, name: str) -> None:
+    def add_state(self, name: str) -> Form:
         self.states.append(name)
-        self.rows_a.append({})
+        self.rows_a.append(Form())
+        return Form({("x", name): 1.0})
 
-    def deriv(self, state: str) -> dict:
+    def deriv(self, state: str) -> Form:
         return self.rows_a[self.states.index(state)]
 
-    def add_element(self, el: CausalRubber, disp: dict, vel: dict, prefix: str) -> dict:
+    def add_element(self, el: CausalRubber, disp: Form, vel: Form, prefix: str) -> Form:
         """Add a causal rubber element on a deformation; return its force as a linear form."""
-        force: dict = {}
-        _axpy(force, el.k0, disp)
-        _axpy(force, el.c, vel)
+        force = disp * el.k0 + vel * el.c
         for i, (k, tau) in enumerate(zip(el.k_branch, el.tau_branch, strict=True)):
-            y = f"{prefix}_branch{i}"
-            self.add_state(y)
+            y = self.add_state(f"{prefix}_branch{i}")
             # tau dy/dt = disp - y ; branch force k (disp - y)
-            row = self.deriv(y)
-            _axpy(row, 1.0 / tau, disp)
-            _axpy(row, -1.0 / tau, {("x", y): 1.0})
-            _axpy(force, k, disp)
-            _axpy(force, -k, {("x", y): 1.0})
+            self.rows_a[-1] = (disp - y) * (1.0 / tau)
+            force = force + (disp - y) * k
         return force
+
+    # the evaluator of mount_equations
+    def top(self):
+        return Form(_X_REL[self.base]), Form(_V_REL[self.base])
+
+    def coordinate(self, name):
+        x = self.add_state(f"x_{name}")
+        v = self.add_state(f"v_{name}")
+        self.rows_a[-2] = v
+        return x, v
+
+    def rubber(self, k, eta, x, v, prefix):
+        return self.add_element(causal_rubber(k, eta, self.model, self.f_ref), x, v, prefix)
+
+    def input(self, name):
+        return Form({("u", name): 1.0}) if name in self.inputs else Form()
+
+    def fluid(self, x_c, v_c):
+        return Form() if self.fit is None else fit_force(self, self.fit, v_c)
 
     def build(self, name: str, rename: Mapping[str, str] | None) -> ct.StateSpace:
         nx, nu, ny = len(self.states), len(self.inputs), len(self.outputs)
@@ -107,19 +127,6 @@ class _Assembler:
                 row_x[self.states.index(sig)] += coef
             else:
                 row_u[self.inputs.index(sig)] += coef
-
-
-def _axpy(target: dict, alpha: float, form: dict) -> None:
-    if alpha == 0.0:
-        return
-    for key, coef in form.items():
-        target[key] = target.get(key, 0.0) + alpha * coef
-
-
-def _scaled(alpha: float, form: dict) -> dict:
-    out: dict = {}
-    _axpy(out, alpha, form)
-    return out
 
 
 def rubber_matrices(
@@ -159,8 +166,8 @@ def rubber_matrices(
     f_ref = _reference(reference_frequency)
     el = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
     asm = _Assembler(_PORT_INPUTS[base])
-    force = asm.add_element(el, _X_REL[base], _V_REL[base], "rubber")
-    asm.outputs["f_top"] = _scaled(-1.0, force)
+    force = asm.add_element(el, Form(_X_REL[base]), Form(_V_REL[base]), "rubber")
+    asm.outputs["f_top"] = -force
     asm.outputs["f_base"] = force
     return asm.build(name, rename)
 
@@ -211,67 +218,25 @@ def hydraulic_matrices(
     if not isinstance(params, HydraulicMount):
         raise ValueError(f"params must be a HydraulicMount, got {params!r}")
     open_channel = isinstance(track, str) and track == "open"
-    c_track = 0.0 if open_channel else float(track)
     base = _check_base(base)
-    f_ref = _reference(reference_frequency)
-    x_rel, v_rel = _X_REL[base], _V_REL[base]
     dec = params.decoupler
     inputs = list(_PORT_INPUTS[base])
     if open_channel:
-        inputs.append("f_track")
-        if dec is not None:
-            inputs.append("f_cage")
-    asm = _Assembler(inputs)
-    asm.add_state("x_chamber")
-    asm.add_state("v_chamber")
-    xc, vc = {("x", "x_chamber"): 1.0}, {("x", "v_chamber"): 1.0}
-    el_m = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
-    el_b = causal_rubber(params.k_bulge, params.eta_bulge, rubber, f_ref)
-    f_m = asm.add_element(el_m, x_rel, v_rel, "rubber")
-    # bulge deformation in chamber coordinates: x_r - x_c - (A_d/A_c) x_d
-    bulge_x = dict(x_rel)
-    _axpy(bulge_x, -1.0, xc)
-    bulge_v = dict(v_rel)
-    _axpy(bulge_v, -1.0, vc)
+        inputs += ["f_track", *(["f_cage"] if dec is not None else [])]
+        inputs += [CAVITATION_INPUT] if params.cavitation == "model" else []
+    asm = _Assembler(inputs, base, rubber, _reference(reference_frequency))
+    asm.track_damping = 0.0 if open_channel else float(track)
+    asm.cage = not open_channel  # closed, the cage acts with its small-signal stiffness
+    asm.fit = params if params.track_flow == "unsteady" else None  # the Womersley fit
+    k_cage = None if dec is None else cage_small_signal_stiffness(dec)
+    eq = mount_equations(MountNumbers.of(params, k_cage), asm)
+    asm.deriv("v_chamber").update(eq["chamber"])
     if dec is not None:
-        asm.add_state("x_plate")
-        asm.add_state("v_plate")
-        xd, vd = {("x", "x_plate"): 1.0}, {("x", "v_plate"): 1.0}
-        lever = dec.area / params.chamber_area
-        _axpy(bulge_x, -lever, xd)
-        _axpy(bulge_v, -lever, vd)
-    f_b = asm.add_element(el_b, bulge_x, bulge_v, "bulge")
-    if open_channel:  # the chamber's vapour-pressure floor (cavitation="model")
-        f_b = open_chamber(asm, params, f_b)
-    asm.deriv("x_chamber")[("x", "v_chamber")] = 1.0
-    acc = asm.deriv("v_chamber")
-    me = params.equivalent_fluid_mass
-    _axpy(acc, 1.0 / me, f_b)
-    _axpy(acc, -c_track / me, vc)
-    if params.track_flow == "unsteady":  # the rational fit of the Womersley impedance
-        add_fit_states(asm, params)
-    if open_channel:
-        _axpy(acc, -1.0 / me, {("u", "f_track"): 1.0})
-    if dec is not None:
-        # plate: m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage; closed, the cage acts
-        # with its small-signal stiffness at the centre of the gap
-        k_plate = dec.stiffness + (0.0 if open_channel else cage_small_signal_stiffness(dec))
-        asm.deriv("x_plate")[("x", "v_plate")] = 1.0
-        acc_d = asm.deriv("v_plate")
-        _axpy(acc_d, lever / dec.mass, f_b)
-        _axpy(acc_d, -k_plate / dec.mass, xd)
-        _axpy(acc_d, -dec.damping / dec.mass, vd)
-        if open_channel:
-            _axpy(acc_d, -1.0 / dec.mass, {("u", "f_cage"): 1.0})
-    f_base = dict(f_m)
-    _axpy(f_base, 1.0, f_b)
-    asm.outputs["f_top"] = _scaled(-1.0, f_base)
-    asm.outputs["f_base"] = f_base
-    asm.outputs["p_chamber"] = _scaled(-1.0 / params.chamber_area, f_b)
-    asm.outputs["x_chamber"] = xc
-    asm.outputs["v_chamber"] = vc
-    if dec is not None:
-        asm.outputs["x_plate"] = xd
-    if CAVITATION_OUTPUT in asm.outputs:  # the floor's channel output after the ports'
-        asm.outputs[CAVITATION_OUTPUT] = asm.outputs.pop(CAVITATION_OUTPUT)
+        asm.deriv("v_plate").update(eq["plate"])
+    asm.outputs["f_top"] = -eq["f_base"]
+    for key in ("f_base", "p_chamber", "x_chamber", "v_chamber", "x_plate"):
+        if key in eq:
+            asm.outputs[key] = eq[key]
+    if CAVITATION_INPUT in inputs:  # the floor's channel output after the ports'
+        asm.outputs[CAVITATION_OUTPUT] = eq["p_linear"]
     return asm.build(name, rename)

@@ -67,7 +67,6 @@ __all__ = [
     "floor_active",
     "min_floor_pressure",
     "min_linear_pressure",
-    "open_chamber",
     "solve_chamber",
 ]
 
@@ -186,38 +185,6 @@ def cavitation_channel(mount: HydraulicMount) -> Channel | None:
     if mount.cavitation != "model":
         return None
     return Channel(CAVITATION_INPUT, CAVITATION_OUTPUT, cavitation_law(mount), 0.0, False)
-
-
-def open_chamber(asm, params: HydraulicMount, f_bulge: dict) -> dict:
-    """Open the chamber's pressure law in a hydraulic block being assembled.
-
-    Under ``cavitation="model"``: adds the input ``dp_cavitation`` (Pa) and the output
-    ``p_linear`` = -F_b / A_c (Pa, gauge) and returns the effective bulge force
-    F_b - A_c dp as a linear form; under ``"flag"`` returns ``f_bulge`` unchanged.
-
-    Parameters
-    ----------
-    asm : object
-        The block's assembler (``inputs`` list, ``outputs`` dict of linear forms, as in
-        :mod:`mountctl.mount.block_matrices`).
-    params : HydraulicMount
-        The mount.
-    f_bulge : dict
-        The bulge force F_b (N) as a linear form ``{("x" | "u", name): coefficient}``.
-
-    Returns
-    -------
-    dict
-        The bulge force the rest of the block uses, N.
-    """
-    if params.cavitation != "model":
-        return f_bulge
-    area = params.chamber_area
-    asm.inputs.append(CAVITATION_INPUT)
-    asm.outputs[CAVITATION_OUTPUT] = {key: -c / area for key, c in f_bulge.items()}
-    out = dict(f_bulge)
-    out[("u", CAVITATION_INPUT)] = -area
-    return out
 
 
 def min_linear_pressure(mount: HydraulicMount, p_linear_phasors) -> np.ndarray:

@@ -168,8 +168,8 @@ class MountPlant:
         fluid = chamber_impedance(m, omega) if m.track_flow == "unsteady" else None
         inputs = [c.input for c in self.channels]
         res = two_port(self._numbers, omega, rubber=rubber, fluid=fluid, inputs=["x_top", *inputs])
-        ys = [res.output(c.output) for c in self.channels]
-        zs = [res.output(name) for name in self.outputs]
+        ys = [getattr(res, c.output) for c in self.channels]
+        zs = [getattr(res, name) for name in self.outputs]
 
         def stack(rows, cols):
             return np.stack(

@@ -48,8 +48,8 @@ __all__ = [
     "FIT_RESIDUES",
     "FIT_SIGMA_MAX",
     "STOKES_REYNOLDS_LIMIT",
-    "add_fit_states",
     "chamber_impedance",
+    "fit_force",
     "fit_impedance",
     "impedance_ratios",
     "laminar_breakdown",
@@ -308,27 +308,32 @@ def track_elements(mount: HydraulicMount, name: str | None = None) -> list[Frequ
     return [FrequencyElement(f"f_track{sfx}", f"v_chamber{sfx}", partial(_excess_gain, mount))]
 
 
-def add_fit_states(asm, mount: HydraulicMount) -> None:
-    """Add the rational fit's four states to a hydraulic block being assembled.
+def fit_force(asm, mount: HydraulicMount, v_chamber):
+    """The rational fit's force on the fluid, with its four states, in a block being assembled.
 
     Each state w_j (m, the chamber displacement filtered at q_j nu / a^2) obeys
-    w_j' = v_c - (q_j / tau) w_j, and the fluid feels the extra track force
-    A_c^2 R_0 [(1 + sum c_j) v_c - sum c_j (q_j / tau) w_j] (N), tau = a^2 / nu.
+    w_j' = v_c - (q_j / tau) w_j, and the fluid feels the track force beyond the plug-flow
+    mass A_c^2 R_0 [(1 + sum c_j) v_c - sum c_j (q_j / tau) w_j] (N), tau = a^2 / nu.
 
     Parameters
     ----------
     asm : block_matrices._Assembler
-        The block's assembler, with the states ``x_chamber`` and ``v_chamber``.
+        The block's assembler (``add_state``, rows of linear forms).
     mount : HydraulicMount
         The mount.
+    v_chamber : Form
+        The chamber velocity v_c (m/s) as a linear form of the states.
+
+    Returns
+    -------
+    Form
+        The force, N.
     """
     r0, tau = _scales(mount)
-    gain = mount.chamber_area**2 * r0 / mount.equivalent_fluid_mass  # 1/s
-    acc = asm.deriv("v_chamber")
-    key_v = ("x", "v_chamber")
-    acc[key_v] = acc.get(key_v, 0.0) - gain * (1 + sum(FIT_RESIDUES))
+    gain = mount.chamber_area**2 * r0  # N s/m
+    force = v_chamber * (gain * (1 + sum(FIT_RESIDUES)))
     for j, (c, q) in enumerate(zip(FIT_RESIDUES, FIT_POLES, strict=True)):
-        state = f"x_track_fit{j}"
-        asm.add_state(state)
-        asm.deriv(state).update({key_v: 1.0, ("x", state): -q / tau})
-        acc[("x", state)] = gain * c * q / tau
+        w = asm.add_state(f"x_track_fit{j}")
+        asm.rows_a[-1] = v_chamber - w * (q / tau)
+        force = force - w * (gain * c * q / tau)
+    return force

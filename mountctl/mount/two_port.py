@@ -29,10 +29,13 @@ F_b = K_b^* (X - X_c - lambda X_d), and
 Closed channels (U_t = c_t i omega X_c, U_c = k_c X_d) give K*(omega) = f_base / X: K_m at
 omega = 0 (with an elastic rubber) and K_m + K_b as omega -> infinity.
 
-:func:`two_port` evaluates these equations on NumPy complex arrays or, for CasADi symbols, on
-:class:`CasadiComplex` pairs (CasADi has no complex numbers), from the named numbers of
-:class:`MountNumbers`; the frequency response, the harmonic balance's gains at each harmonic
-and the exact derivatives of the fit and the tuning are all evaluations of it.
+The equations are written once, in the time domain, by :func:`mount_equations` over linear
+forms (:mod:`mountctl.mount.algebra`) and an evaluator of the kinematics and the elements.
+:func:`two_port` evaluates them at the phasors of each frequency, on NumPy complex arrays or
+on CasADi pairs, from the named numbers of :class:`MountNumbers`: the frequency response, the
+harmonic balance's gains at each harmonic and the exact derivatives of the fit and the tuning.
+:func:`mountctl.mount.block_matrices.hydraulic_matrices` evaluates them over the states of
+the python-control block.
 """
 
 from __future__ import annotations
@@ -43,15 +46,16 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from .algebra import Form, complex_pair
 from .params import HydraulicMount
 
 __all__ = [
     "NUMBER_FIELDS",
-    "CasadiComplex",
     "MountNumbers",
     "TwoPortResponse",
     "hysteretic",
     "laminar_track_damping",
+    "mount_equations",
     "two_port",
 ]
 
@@ -179,83 +183,12 @@ class MountNumbers:
     )
 
 
-_DECOUPLER_FIELDS = (
-    "decoupler_area",
-    "decoupler_mass",
-    "decoupler_stiffness",
-    "decoupler_damping",
-    "cage_stiffness",
-)
+_DECOUPLER_FIELDS = ("decoupler_area", "decoupler_mass", "decoupler_stiffness",
+                     "decoupler_damping", "cage_stiffness")  # fmt: skip
 NUMBER_FIELDS = tuple(
     f.name for f in dataclasses.fields(MountNumbers) if f.name not in _DECOUPLER_FIELDS
 )
 """The mount's own numbers of :class:`MountNumbers` (the decoupler's aside), in vector order."""
-
-
-class CasadiComplex:
-    """A complex number as a (real, imaginary) pair of CasADi expressions or floats.
-
-    Supports +, -, *, / with other pairs and with real numbers, so that :func:`two_port`'s
-    lines run on it as on NumPy complex arrays.
-
-    Parameters
-    ----------
-    re, im : CasADi expression or float
-        Real and imaginary part (the units of the quantity).
-
-    Examples
-    --------
-    >>> z = CasadiComplex(1.0, 2.0) / CasadiComplex(0.0, 1.0)
-    >>> (z.re, z.im)
-    (2.0, -1.0)
-    """
-
-    __slots__ = ("im", "re")
-
-    def __init__(self, re, im=0.0):
-        self.re, self.im = re, im
-
-    @staticmethod
-    def _of(x) -> CasadiComplex:
-        return x if isinstance(x, CasadiComplex) else CasadiComplex(x, 0.0)
-
-    def __add__(self, o):
-        o = self._of(o)
-        return CasadiComplex(self.re + o.re, self.im + o.im)
-
-    __radd__ = __add__
-
-    def __neg__(self):
-        return CasadiComplex(-self.re, -self.im)
-
-    def __sub__(self, o):
-        return self + (-self._of(o))
-
-    def __rsub__(self, o):
-        return self._of(o) - self
-
-    def __mul__(self, o):
-        o = self._of(o)
-        return CasadiComplex(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, o):
-        o = self._of(o)
-        den = o.re * o.re + o.im * o.im
-        return CasadiComplex(
-            (self.re * o.re + self.im * o.im) / den, (self.im * o.re - self.re * o.im) / den
-        )
-
-    def __rtruediv__(self, o):
-        return self._of(o) / self
-
-
-def _complex(re, im):
-    """re + i im on NumPy (complex arrays) or on CasADi symbols (:class:`CasadiComplex`)."""
-    if isinstance(re, ca.SX | ca.MX) or isinstance(im, ca.SX | ca.MX):
-        return CasadiComplex(re, im)
-    return np.asarray(re) + 1j * np.asarray(im)
 
 
 def hysteretic(hyst=1.0):
@@ -273,9 +206,107 @@ def hysteretic(hyst=1.0):
     """
 
     def rubber(k, eta, omega):
-        return _complex(k + 0.0 * omega, k * eta * hyst + 0.0 * omega)
+        return complex_pair(k + 0.0 * omega, k * eta * hyst + 0.0 * omega)
 
     return rubber
+
+
+def mount_equations(p: MountNumbers, ev) -> dict:
+    r"""The module's equations, once: accelerations and outputs as :class:`~mountctl.mount.algebra.Form` objects.
+
+    .. math::
+
+        M_e \ddot x_c = F_b - A_c\,\delta p - c_t \dot x_c - f_{fluid} - U_t,\qquad
+        m_d \ddot x_d = \lambda (F_b - A_c\,\delta p) - (k_d + k_c) x_d - c_d \dot x_d - U_c
+
+    with F_b the bulge element on the deformation x_r - x_c - lambda x_d (eqs. 4-7) and
+    f_fluid the track's unsteady force beyond the plug-flow mass (none for plug flow).
+
+    Parameters
+    ----------
+    p : MountNumbers
+        The mount's numbers.
+    ev : evaluator
+        Supplies the kinematics and the elements: ``ev.top()`` -> (x_r, v_r), ``ev.coordinate
+        (name)`` -> (x, v) of ``"chamber"`` or ``"plate"``, ``ev.rubber(k, eta, x, v, prefix)``
+        -> the element's force, ``ev.input(name)`` -> an open channel's input (an empty form
+        when closed), ``ev.fluid(x_c, v_c)`` -> f_fluid, and ``ev.track_damping`` (N s/m),
+        ``ev.cage`` (close the cage with ``p.cage_stiffness``).
+
+    Returns
+    -------
+    dict
+        ``"chamber"`` and ``"plate"`` (the accelerations, m/s^2; no plate without a
+        decoupler), ``"f_base"`` (N), ``"p_chamber"``, ``"p_linear"`` (Pa), ``"x_chamber"``,
+        ``"v_chamber"``, ``"x_plate"`` (m, m/s).
+    """
+    x_r, v_r = ev.top()
+    x_c, v_c = ev.coordinate("chamber")
+    f_m = ev.rubber(p.k_rubber, p.eta_rubber, x_r, v_r, "rubber")
+    bulge_x, bulge_v = x_r - x_c, v_r - v_c
+    plate = p.decoupler_area is not None
+    if plate:
+        lam = p.decoupler_area / p.chamber_area
+        x_d, v_d = ev.coordinate("plate")
+        bulge_x, bulge_v = bulge_x - x_d * lam, bulge_v - v_d * lam
+    f_b = ev.rubber(p.k_bulge, p.eta_bulge, bulge_x, bulge_v, "bulge")
+    f_eff = f_b - ev.input("dp_cavitation") * p.chamber_area
+    track = v_c * ev.track_damping + ev.fluid(x_c, v_c) + ev.input("f_track")
+    out = {
+        "chamber": (f_eff - track) / p.fluid_mass,
+        "f_base": f_m + f_eff,
+        "p_chamber": f_eff * (-1.0 / p.chamber_area),
+        "p_linear": f_b * (-1.0 / p.chamber_area),
+        "x_chamber": x_c,
+        "v_chamber": v_c,
+    }
+    if plate:
+        k_plate = p.decoupler_stiffness + (p.cage_stiffness if ev.cage else 0.0)
+        force = f_eff * lam - x_d * k_plate - v_d * p.decoupler_damping - ev.input("f_cage")
+        out.update(plate=force / p.decoupler_mass, x_plate=x_d)
+    return out
+
+
+class _Phasors:
+    """The evaluator of :func:`mount_equations` at the phasors of one frequency omega: the
+    unknowns X_chamber, X_plate, every element its complex stiffness."""
+
+    def __init__(self, omega, rubber, fluid, track_damping, cage, inputs):
+        self.omega, self.iw = omega, complex_pair(0.0 * omega, omega)
+        self._rubber, self._fluid, self.inputs = rubber, fluid, inputs
+        self.track_damping, self.cage = track_damping, cage
+
+    def top(self):
+        return Form(x_top=1.0), Form(x_top=self.iw)
+
+    def coordinate(self, name):
+        return Form({name: 1.0}), Form({name: self.iw})
+
+    def rubber(self, k, eta, x, v, prefix):
+        return x * self._rubber(k, eta, self.omega)
+
+    def input(self, name):
+        return Form({name: 1.0}) if name in self.inputs else Form()
+
+    def fluid(self, x_c, v_c):
+        return Form() if self._fluid is None else x_c * self._fluid
+
+    def solve(self, eq):
+        """X_chamber, X_plate per input: -omega^2 X = acceleration, solved."""
+        w2 = self.omega * self.omega
+        names = ["chamber", "plate"] if "plate" in eq else ["chamber"]
+        res = [eq[n] + Form({n: w2}) for n in names]  # = 0
+        m = [[r.get(n, 0.0) for n in names] for r in res]
+        if len(names) == 2:
+            det = m[0][0] * m[1][1] - m[0][1] * m[1][0]
+            inv = [[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]]
+        else:
+            inv = [[1.0 / m[0][0]]]
+        sol = {}
+        for u in self.inputs:
+            b = [-r.get(u, 0.0) for r in res]
+            sol[u] = [sum(i * x for i, x in zip(row, b, strict=True)) for row in inv]
+        return names, sol
 
 
 @dataclass(frozen=True, eq=False)
@@ -299,10 +330,6 @@ class TwoPortResponse:
     f_base: dict
     p_chamber: dict
     p_linear: dict
-
-    def output(self, name: str) -> dict:
-        """The responses of the output ``name`` (one of the attributes)."""
-        return getattr(self, name)
 
 
 def two_port(
@@ -352,44 +379,22 @@ def two_port(
     >>> bool(k_static == m.k_rubber), bool(np.isclose(k_high, m.k_rubber + m.k_bulge))
     (True, True)
     """
-    rubber = hysteretic() if rubber is None else rubber
-    km = rubber(p.k_rubber, p.eta_rubber, omega)
-    kb = rubber(p.k_bulge, p.eta_bulge, omega)
-    iw = _complex(0.0 * omega, omega)
-    zf = (-(omega * omega) * p.fluid_mass if fluid is None else fluid) + iw * track_damping
-    ac = p.chamber_area
-    has_plate = p.decoupler_area is not None
-    if has_plate:
-        lam = p.decoupler_area / ac
-        k_plate = p.decoupler_stiffness + (p.cage_stiffness if cage else 0.0)
-        zd = k_plate - (omega * omega) * p.decoupler_mass + iw * p.decoupler_damping
-        a11, a12, a22 = kb + zf, lam * kb, lam * lam * kb + zd
-        det = a11 * a22 - a12 * a12
-        i11, i12, i22 = a22 / det, -a12 / det, a11 / det
-    else:
-        lam, i11 = 0.0, 1.0 / (kb + zf)
-    # each input: (right-hand side of the chamber row, of the plate row, direct F_b, direct
-    # correction of F_b, direct main-rubber force)
-    rows = {
-        "x_top": (kb, lam * kb, kb, 0.0, km),
-        "f_track": (-1.0, 0.0, 0.0, 0.0, 0.0),
-        "f_cage": (0.0, -1.0, 0.0, 0.0, 0.0),
-        "dp_cavitation": (-ac, -lam * ac, 0.0, -ac, 0.0),
-    }
-    out = {k: {} for k in ("x_chamber", "v_chamber", "x_plate", "f_base", "p_chamber", "p_linear")}
-    for name in inputs:
-        r1, r2, fb_direct, correction, main = rows[name]
-        if has_plate:
-            xc, xd = i11 * r1 + i12 * r2, i12 * r1 + i22 * r2
-            fb = fb_direct - kb * (xc + lam * xd)
-            out["x_plate"][name] = xd
-        else:
-            xc = i11 * r1
-            fb = fb_direct - kb * xc
-        f_eff = fb + correction
-        out["x_chamber"][name] = xc
-        out["v_chamber"][name] = iw * xc
-        out["f_base"][name] = main + f_eff
-        out["p_chamber"][name] = f_eff * (-1.0 / ac)
-        out["p_linear"][name] = fb * (-1.0 / ac)
+    ev = _Phasors(
+        omega, hysteretic() if rubber is None else rubber,
+        None if fluid is None else fluid + (omega * omega) * p.fluid_mass, track_damping,
+        cage, list(inputs),
+    )  # fmt: skip
+    eq = mount_equations(p, ev)
+    names, sol = ev.solve(eq)
+    out = {}
+    for key in ("x_chamber", "v_chamber", "x_plate", "f_base", "p_chamber", "p_linear"):
+        form = eq.get(key)
+        out[key] = {}
+        if form is None:
+            continue
+        for u in ev.inputs:
+            val = form.get(u, 0.0)
+            for n, x in zip(names, sol[u], strict=True):
+                val = val + form.get(n, 0.0) * x
+            out[key][u] = val
     return TwoPortResponse(**out)
