@@ -77,7 +77,17 @@ class CasadiComplex:
 
 
 def complex_pair(re, im):
-    """re + i im on NumPy (complex arrays) or on CasADi symbols (:class:`CasadiComplex`)."""
+    """re + i im on NumPy (complex arrays) or on CasADi symbols (:class:`CasadiComplex`).
+
+    Parameters
+    ----------
+    re, im : float, ndarray or CasADi expression
+        Real and imaginary part (the quantity's units).
+
+    Returns
+    -------
+    complex ndarray or CasadiComplex
+    """
     if isinstance(re, ca.SX | ca.MX) or isinstance(im, ca.SX | ca.MX):
         return CasadiComplex(re, im)
     return np.asarray(re) + 1j * np.asarray(im)

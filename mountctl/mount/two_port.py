@@ -212,7 +212,7 @@ def hysteretic(hyst=1.0):
 
 
 def mount_equations(p: MountNumbers, ev) -> dict:
-    r"""The module's equations, once: accelerations and outputs as :class:`~mountctl.mount.algebra.Form` objects.
+    r"""The module's equations, once: accelerations and outputs as linear forms.
 
     .. math::
 
