@@ -352,7 +352,8 @@ def track_damping(
         )
     raise ValueError(
         f"track damping method must be one of {TRACK_DAMPING_METHODS} or a number "
-        f"(or 'open' for a block's nonlinear channel), got {method!r}"
+        f"(a block also takes 'open', its nonlinear channel, and 'harmonic_balance'), "
+        f"got {method!r}"
     )
 
 

@@ -288,7 +288,7 @@ def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequenc
     res = _nonlinear_stiffness(mount, [frequency], [amplitude], 1, None)
     if res.cavitation[0, 0]:  # a linear track damping cannot hold the chamber's floor
         where = "track='harmonic_balance', a linear block"
-        warn_cavitation([f"X = {amplitude * 1e3:g} mm, {frequency:g} Hz"], where, stacklevel=4)
+        warn_cavitation([f"X = {amplitude * 1e3:g} mm, {frequency:g} Hz"], where, stacklevel=5)
     xc = abs(res.chamber_gain[0, 0]) * float(amplitude)
     return float(equivalent_damping(mount, xc, frequency))
 
