@@ -351,7 +351,6 @@ def tune_mount(
     >>> res.feasible, round(res.checks[0].value, 1), round(res.mount.track_length, 4)
     (True, 10.0, 0.137)
     """
-
     max_iter = iteration_limit(max_iter)
     names = check_free(initial, design)
     jacobian = resolve_jacobian(jacobian, initial, names)

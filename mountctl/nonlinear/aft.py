@@ -74,7 +74,6 @@ def _build_aft_solver(law_keys: tuple, ks: tuple, n: int, tol: float, max_iter: 
     parameters too); the rootfinder differentiates an outer call node, which with
     ``jac_penalty = 0`` uses it. Both are checked against finite differences in the tests.
     """
-
     laws = [_rebuild_law(k) for k in law_keys]
     nc = len(laws)
     m = len(_layout(ks))
@@ -228,7 +227,6 @@ def _solve_rootfinder(plant, x0, scale, rcoef, g_sel, ks, n_s, span, opts):
     Jacobian are shared) with ``show_eval_warnings`` off. A failed point keeps its residual
     (which the caller turns into its one error naming the point) and is returned at zero.
     """
-
     nc = plant.n_channels
     keys = tuple(_law_key(c.law) for c in plant.channels)
     _, resf = _aft_solver(keys, ks, n_s, opts.tol, opts.max_iter, span)

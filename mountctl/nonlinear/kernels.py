@@ -88,7 +88,6 @@ def compile_function(fn, name: str, extra=()):
     casadi.Function or None
         The loaded external.
     """
-
     cc = _compiler()
     if cc is None:
         return None
