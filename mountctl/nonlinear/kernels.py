@@ -30,6 +30,7 @@ import subprocess
 import tempfile
 import threading
 
+import casadi as ca
 import numpy as np
 
 from .static_law import StaticLaw
@@ -95,8 +96,6 @@ def compile_function(fn, name: str, extra=()):
     casadi.Function or None
         The loaded external.
     """
-    import casadi as ca
-
     cc = _compiler()
     if cc is None:
         return None
@@ -144,12 +143,11 @@ class LawKernel:
     """
 
     def __init__(self, law, compiled: bool):
-        import casadi as ca
 
         u = ca.SX.sym("u")
         if isinstance(law, StaticLaw):
-            p = ca.SX.sym("p", len(law.params))
-            expr = law.fn(law.kind, u, [p[i] for i in range(len(law.params))])
+            p = ca.SX.sym("p", len(law.values))
+            expr = law.evaluate(u, [p[i] for i in range(len(law.values))])
             tag = f"{law.fn.__name__.strip('_')}_{law.kind}"
         else:
             p = ca.SX.sym("p", 1)
@@ -249,7 +247,7 @@ def law_kernel(law, compiled: bool = True) -> LawKernel:
 
 def law_params(law) -> np.ndarray:
     """The parameter vector a kernel of ``law`` is called with."""
-    return np.asarray(law.params if isinstance(law, StaticLaw) else [0.0], dtype=float)
+    return np.asarray(law.values if isinstance(law, StaticLaw) else [0.0], dtype=float)
 
 
 _CACHE: dict = {}
