@@ -1,29 +1,30 @@
-"""The mount blocks' matrices and signal names, without python-control (eqs. 4-7, 10-11).
+"""The mount blocks as ``control.StateSpace`` (eqs. 4-7, 10-11), from the one linear model.
 
-:func:`hydraulic_matrices` and :func:`rubber_matrices` assemble the state-space matrices of
-:func:`mountctl.mount.blocks.hydraulic_mount` and :func:`mountctl.mount.blocks.rubber_mount`
-(same options, same signals, same numbers; the conventions are those of
-:mod:`mountctl.mount.blocks`) into a :class:`NamedStateSpace`, a frozen record with the
-attribute names of ``control.StateSpace`` (``A, B, C, D, input_labels, output_labels,
-state_labels, name``). The Lur'e machinery (:class:`mountctl.nonlinear.lure.LurePlant`) reads
-either, so the harmonic-balance map does not load python-control; the blocks module wraps the
-record in a ``control.StateSpace`` for interconnections and time simulation.
+:func:`hydraulic_matrices` evaluates :func:`mountctl.mount.two_port.mount_equations` with an
+assembler whose linear forms run over the block's states and inputs: the chamber and plate
+coordinates become position and velocity states, each causal rubber element its branch states
+(:mod:`mountctl.mount.rubber`) and an unsteady track the states of its rational fit
+(:func:`mountctl.mount.track_flow.fit_force`). :func:`rubber_matrices` assembles the rubber
+mount's single element. The conventions are those of :mod:`mountctl.mount.blocks`; the track
+arrives here already resolved to ``"open"`` or a linear damping
+(:func:`mountctl.mount.stiffness.linear_track`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
+import control as ct
 import numpy as np
 
-from .cavitation import CAVITATION_OUTPUT, open_chamber
-from .laws import TRACK_ARGUMENTS, cage_small_signal_stiffness, track_damping
+from .cavitation import CAVITATION_INPUT, CAVITATION_OUTPUT
+from .laws import cage_small_signal_stiffness
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
-from .track_flow import add_fit_states
+from .track_flow import fit_force
+from .two_port import Form, MountNumbers, mount_equations
 
-__all__ = ["NamedStateSpace", "hydraulic_matrices", "rubber_matrices"]
+__all__ = ["hydraulic_matrices", "rubber_matrices"]
 
 _PORT_INPUTS = {"free": ["x_top", "v_top", "x_base", "v_base"], "fixed": ["x_top", "v_top"]}
 _X_REL = {
@@ -36,105 +37,68 @@ _V_REL = {
 }
 
 
-@dataclass(frozen=True, eq=False)
-class NamedStateSpace:
-    """A linear system x' = A x + B u, y = C x + D u with named signals (SI units).
-
-    The attribute names are those of ``control.StateSpace``, so code that reads a system's
-    matrices and labels takes either. The matrices are stored as read-only float arrays.
-
-    Attributes
-    ----------
-    A, B, C, D : ndarray
-        State (n_x, n_x), input (n_x, n_u), output (n_y, n_x) and feedthrough (n_y, n_u)
-        matrices.
-    input_labels, output_labels, state_labels : tuple of str
-        Signal names, in matrix order (units as the block says, e.g. ``x_top`` in m).
-    name : str
-        System name (used when the record is wrapped for ``ct.interconnect``).
-
-    Examples
-    --------
-    >>> sys = NamedStateSpace([[-1.0]], [[1.0]], [[2.0]], [[0.0]], ["u"], ["y"], ["x"], "lag")
-    >>> sys.input_labels, sys.B.shape, sys.B.flags.writeable
-    (('u',), (1, 1), False)
-    """
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    input_labels: tuple
-    output_labels: tuple
-    state_labels: tuple
-    name: str
-
-    def __post_init__(self):
-        labels = {}
-        for attr in ("input_labels", "output_labels", "state_labels"):
-            labels[attr] = tuple(str(s) for s in getattr(self, attr))
-            if len(set(labels[attr])) != len(labels[attr]):
-                raise ValueError(f"{attr}: repeated signal name in {labels[attr]}")
-            object.__setattr__(self, attr, labels[attr])
-        nx, nu = len(labels["state_labels"]), len(labels["input_labels"])
-        ny = len(labels["output_labels"])
-        for attr, shape in (("A", (nx, nx)), ("B", (nx, nu)), ("C", (ny, nx)), ("D", (ny, nu))):
-            m = np.array(getattr(self, attr), dtype=float)
-            if m.shape != shape and not (m.size == 0 and 0 in shape):
-                raise ValueError(f"{attr}: shape {m.shape}, the labels need {shape}")
-            m = m.reshape(shape)
-            if not np.all(np.isfinite(m)):
-                raise ValueError(f"{attr}: not finite in system {self.name!r}")
-            m.flags.writeable = False
-            object.__setattr__(self, attr, m)
-
-
 def _check_base(base) -> str:
     if base not in _PORT_INPUTS:
         raise ValueError(f"base must be 'free' or 'fixed', got {base!r}")
     return base
 
 
-def _reference(reference_frequency, frequency=None) -> float:
-    """The rubber's reference frequency, Hz: as given, else the operating point's, else 10."""
-    if reference_frequency is not None:
-        return reference_frequency
-    return 10.0 if frequency is None else frequency
+def _reference(reference_frequency) -> float:
+    """The rubber's reference frequency, Hz: as given, else 10."""
+    return 10.0 if reference_frequency is None else reference_frequency
 
 
 class _Assembler:
-    """Collects states, and rows of A/B/C/D for a small mechanical block."""
+    """Collects states, and rows of A/B/C/D for a small mechanical block; as the evaluator of
+    :func:`~mountctl.mount.two_port.mount_equations` its forms are over ``("x", state)`` and
+    ``("u", input)``."""
 
-    def __init__(self, inputs: list[str]):
+    def __init__(self, inputs: list[str], base: str = "fixed", model=None, f_ref=10.0):
         self.inputs = list(inputs)
         self.states: list[str] = []
-        self.rows_a: list[dict] = []  # state derivative rows: {("x"|"u", name): coef}
-        self.outputs: dict[str, dict] = {}
+        self.rows_a: list[Form] = []  # state derivative rows: {("x"|"u", name): coef}
+        self.outputs: dict[str, Form] = {}
+        self.base, self.model, self.f_ref = base, model, f_ref
+        self.track_damping, self.cage, self.fit = 0.0, False, None
 
-    def add_state(self, name: str) -> None:
+    def add_state(self, name: str) -> Form:
         self.states.append(name)
-        self.rows_a.append({})
+        self.rows_a.append(Form())
+        return Form({("x", name): 1.0})
 
-    def deriv(self, state: str) -> dict:
+    def deriv(self, state: str) -> Form:
         return self.rows_a[self.states.index(state)]
 
-    def add_element(self, el: CausalRubber, disp: dict, vel: dict, prefix: str) -> dict:
+    def add_element(self, el: CausalRubber, disp: Form, vel: Form, prefix: str) -> Form:
         """Add a causal rubber element on a deformation; return its force as a linear form."""
-        force: dict = {}
-        _axpy(force, el.k0, disp)
-        _axpy(force, el.c, vel)
+        force = disp * el.k0 + vel * el.c
         for i, (k, tau) in enumerate(zip(el.k_branch, el.tau_branch, strict=True)):
-            y = f"{prefix}_branch{i}"
-            self.add_state(y)
+            y = self.add_state(f"{prefix}_branch{i}")
             # tau dy/dt = disp - y ; branch force k (disp - y)
-            row = self.deriv(y)
-            _axpy(row, 1.0 / tau, disp)
-            _axpy(row, -1.0 / tau, {("x", y): 1.0})
-            _axpy(force, k, disp)
-            _axpy(force, -k, {("x", y): 1.0})
+            self.rows_a[-1] = (disp - y) * (1.0 / tau)
+            force = force + (disp - y) * k
         return force
 
-    def build(self, name: str, rename: Mapping[str, str] | None) -> NamedStateSpace:
+    # the evaluator of mount_equations
+    def top(self):
+        return Form(_X_REL[self.base]), Form(_V_REL[self.base])
+
+    def coordinate(self, name):
+        x = self.add_state(f"x_{name}")
+        v = self.add_state(f"v_{name}")
+        self.rows_a[-2] = v
+        return x, v
+
+    def rubber(self, k, eta, x, v, prefix):
+        return self.add_element(causal_rubber(k, eta, self.model, self.f_ref), x, v, prefix)
+
+    def input(self, name):
+        return Form({("u", name): 1.0}) if name in self.inputs else Form()
+
+    def fluid(self, x_c, v_c):
+        return Form() if self.fit is None else fit_force(self, self.fit, v_c)
+
+    def build(self, name: str, rename: Mapping[str, str] | None) -> ct.StateSpace:
         nx, nu, ny = len(self.states), len(self.inputs), len(self.outputs)
         a, b = np.zeros((nx, nx)), np.zeros((nx, nu))
         c, d = np.zeros((ny, nx)), np.zeros((ny, nu))
@@ -146,15 +110,15 @@ class _Assembler:
         unknown = set(rename) - set(self.inputs) - set(self.outputs) - set(self.states)
         if unknown:
             raise ValueError(f"rename: unknown signal(s) {sorted(unknown)}")
-        return NamedStateSpace(
+        return ct.ss(
             a,
             b,
             c,
             d,
-            [rename.get(s, s) for s in self.inputs],
-            [rename.get(s, s) for s in self.outputs],
-            [rename.get(s, s) for s in self.states],
-            name,
+            name=name,
+            inputs=[rename.get(s, s) for s in self.inputs],
+            outputs=[rename.get(s, s) for s in self.outputs],
+            states=[rename.get(s, s) for s in self.states],
         )
 
     def _fill(self, form, row_x, row_u):
@@ -165,19 +129,6 @@ class _Assembler:
                 row_u[self.inputs.index(sig)] += coef
 
 
-def _axpy(target: dict, alpha: float, form: dict) -> None:
-    if alpha == 0.0:
-        return
-    for key, coef in form.items():
-        target[key] = target.get(key, 0.0) + alpha * coef
-
-
-def _scaled(alpha: float, form: dict) -> dict:
-    out: dict = {}
-    _axpy(out, alpha, form)
-    return out
-
-
 def rubber_matrices(
     params: RubberMount | HydraulicMount,
     *,
@@ -186,7 +137,7 @@ def rubber_matrices(
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
-) -> NamedStateSpace:
+) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.rubber_mount`.
 
     Parameters
@@ -206,7 +157,7 @@ def rubber_matrices(
 
     Returns
     -------
-    NamedStateSpace
+    control.StateSpace
         The signals of :func:`~mountctl.mount.blocks.rubber_mount` (m, m/s in; N out).
     """
     if not isinstance(params, RubberMount | HydraulicMount):
@@ -215,8 +166,8 @@ def rubber_matrices(
     f_ref = _reference(reference_frequency)
     el = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
     asm = _Assembler(_PORT_INPUTS[base])
-    force = asm.add_element(el, _X_REL[base], _V_REL[base], "rubber")
-    asm.outputs["f_top"] = _scaled(-1.0, force)
+    force = asm.add_element(el, Form(_X_REL[base]), Form(_V_REL[base]), "rubber")
+    asm.outputs["f_top"] = -force
     asm.outputs["f_base"] = force
     return asm.build(name, rename)
 
@@ -225,15 +176,12 @@ def hydraulic_matrices(
     params: HydraulicMount,
     *,
     name: str = "mount",
-    track="small_amplitude",
-    chamber_amplitude: float | None = None,
-    frequency: float | None = None,
-    amplitude: float | None = None,
+    track="open",
     rubber: str = DEFAULT_RUBBER,
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
-) -> NamedStateSpace:
+) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.hydraulic_mount` (eqs. 4-7).
 
     Parameters
@@ -241,17 +189,13 @@ def hydraulic_matrices(
     params : HydraulicMount
     name : str
         System name.
-    track : "open", "small_amplitude", "paper", "equivalent", "harmonic_balance" or float
-        ``"open"`` leaves the nonlinear channel open (input ``f_track``, N); otherwise the
-        linear damping of :func:`mountctl.mount.laws.track_damping` (N s/m) closes it.
-    chamber_amplitude, frequency : float, optional
-        m and Hz, for ``track="equivalent"``.
-    amplitude : float, optional
-        Top displacement amplitude (m) for ``track="harmonic_balance"``.
+    track : "open" or float
+        ``"open"`` leaves the nonlinear channel open (input ``f_track``, N); a number is the
+        linear track damping (N s/m, chamber coordinates) that closes it.
     rubber : {"prony", "viscous", "elastic"}
         Causal model of the rubber and bulge losses (:mod:`mountctl.mount.rubber`).
     reference_frequency : float, optional
-        Hz, where the causal rubber equals K (1 + i eta): default ``frequency``, else 10 Hz.
+        Hz, where the causal rubber equals K (1 + i eta); default 10 Hz.
     base : {"free", "fixed"}
         ``"fixed"``: the base does not move and is no input.
     rename : mapping, optional
@@ -259,92 +203,40 @@ def hydraulic_matrices(
 
     Returns
     -------
-    NamedStateSpace
+    control.StateSpace
         The signals and states of :func:`~mountctl.mount.blocks.hydraulic_mount`.
 
     Examples
     --------
-    The open block of the Table 3 mount, as the harmonic balance reads it:
+    The open block of the Table 3 mount:
 
     >>> from mountctl.mount.presets import yim2002_mount
     >>> sys = hydraulic_matrices(yim2002_mount(), track="open", rubber="elastic", base="fixed")
     >>> sys.input_labels, sys.state_labels
-    (('x_top', 'v_top', 'f_track'), ('x_chamber', 'v_chamber'))
+    (['x_top', 'v_top', 'f_track'], ['x_chamber', 'v_chamber'])
     """
     if not isinstance(params, HydraulicMount):
         raise ValueError(f"params must be a HydraulicMount, got {params!r}")
     open_channel = isinstance(track, str) and track == "open"
-    c_track = (
-        0.0
-        if open_channel
-        else track_damping(
-            params,
-            track,
-            chamber_amplitude=chamber_amplitude,
-            frequency=frequency if "frequency" in TRACK_ARGUMENTS.get(track, ()) else None,
-            amplitude=amplitude,
-        )
-    )
     base = _check_base(base)
-    f_ref = _reference(reference_frequency, frequency)
-    x_rel, v_rel = _X_REL[base], _V_REL[base]
     dec = params.decoupler
     inputs = list(_PORT_INPUTS[base])
     if open_channel:
-        inputs.append("f_track")
-        if dec is not None:
-            inputs.append("f_cage")
-    asm = _Assembler(inputs)
-    asm.add_state("x_chamber")
-    asm.add_state("v_chamber")
-    xc, vc = {("x", "x_chamber"): 1.0}, {("x", "v_chamber"): 1.0}
-    el_m = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
-    el_b = causal_rubber(params.k_bulge, params.eta_bulge, rubber, f_ref)
-    f_m = asm.add_element(el_m, x_rel, v_rel, "rubber")
-    # bulge deformation in chamber coordinates: x_r - x_c - (A_d/A_c) x_d
-    bulge_x = dict(x_rel)
-    _axpy(bulge_x, -1.0, xc)
-    bulge_v = dict(v_rel)
-    _axpy(bulge_v, -1.0, vc)
+        inputs += ["f_track", *(["f_cage"] if dec is not None else [])]
+        inputs += [CAVITATION_INPUT] if params.cavitation == "model" else []
+    asm = _Assembler(inputs, base, rubber, _reference(reference_frequency))
+    asm.track_damping = 0.0 if open_channel else float(track)
+    asm.cage = not open_channel  # closed, the cage acts with its small-signal stiffness
+    asm.fit = params if params.track_flow == "unsteady" else None  # the Womersley fit
+    k_cage = None if dec is None else cage_small_signal_stiffness(dec)
+    eq = mount_equations(MountNumbers.of(params, k_cage), asm)
+    asm.deriv("v_chamber").update(eq["chamber"])
     if dec is not None:
-        asm.add_state("x_plate")
-        asm.add_state("v_plate")
-        xd, vd = {("x", "x_plate"): 1.0}, {("x", "v_plate"): 1.0}
-        lever = dec.area / params.chamber_area
-        _axpy(bulge_x, -lever, xd)
-        _axpy(bulge_v, -lever, vd)
-    f_b = asm.add_element(el_b, bulge_x, bulge_v, "bulge")
-    if open_channel:  # the chamber's vapour-pressure floor (cavitation="model")
-        f_b = open_chamber(asm, params, f_b)
-    asm.deriv("x_chamber")[("x", "v_chamber")] = 1.0
-    acc = asm.deriv("v_chamber")
-    me = params.equivalent_fluid_mass
-    _axpy(acc, 1.0 / me, f_b)
-    _axpy(acc, -c_track / me, vc)
-    if params.track_flow == "unsteady":  # the rational fit of the Womersley impedance
-        add_fit_states(asm, params)
-    if open_channel:
-        _axpy(acc, -1.0 / me, {("u", "f_track"): 1.0})
-    if dec is not None:
-        # plate: m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage; closed, the cage acts
-        # with its small-signal stiffness at the centre of the gap
-        k_plate = dec.stiffness + (0.0 if open_channel else cage_small_signal_stiffness(dec))
-        asm.deriv("x_plate")[("x", "v_plate")] = 1.0
-        acc_d = asm.deriv("v_plate")
-        _axpy(acc_d, lever / dec.mass, f_b)
-        _axpy(acc_d, -k_plate / dec.mass, xd)
-        _axpy(acc_d, -dec.damping / dec.mass, vd)
-        if open_channel:
-            _axpy(acc_d, -1.0 / dec.mass, {("u", "f_cage"): 1.0})
-    f_base = dict(f_m)
-    _axpy(f_base, 1.0, f_b)
-    asm.outputs["f_top"] = _scaled(-1.0, f_base)
-    asm.outputs["f_base"] = f_base
-    asm.outputs["p_chamber"] = _scaled(-1.0 / params.chamber_area, f_b)
-    asm.outputs["x_chamber"] = xc
-    asm.outputs["v_chamber"] = vc
-    if dec is not None:
-        asm.outputs["x_plate"] = xd
-    if CAVITATION_OUTPUT in asm.outputs:  # the floor's channel output after the ports'
-        asm.outputs[CAVITATION_OUTPUT] = asm.outputs.pop(CAVITATION_OUTPUT)
+        asm.deriv("v_plate").update(eq["plate"])
+    asm.outputs["f_top"] = -eq["f_base"]
+    for key in ("f_base", "p_chamber", "x_chamber", "v_chamber", "x_plate"):
+        if key in eq:
+            asm.outputs[key] = eq[key]
+    if CAVITATION_INPUT in inputs:  # the floor's channel output after the ports'
+        asm.outputs[CAVITATION_OUTPUT] = eq["p_linear"]
     return asm.build(name, rename)
