@@ -28,7 +28,7 @@ A seat vibrating at 5 Hz with 1 m/s^2 amplitude (RMS 0.71 m/s^2): the weighted R
 RMS times |Wk| at 5 Hz, where Wk is slightly above one (the band people feel most):
 
 >>> import numpy as np
->>> from mountctl import comfort
+>>> from mountctl.vehicle import comfort
 >>> t = np.linspace(0.0, 20.0, 4001)  # s
 >>> a = np.sin(2 * np.pi * 5.0 * t)  # m/s^2
 >>> round(comfort.rms(t, a), 3), round(float(comfort.weighting_magnitude("Wk", 5.0)[0]), 3)
