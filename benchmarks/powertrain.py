@@ -1,9 +1,9 @@
-"""Benchmark: powertrain forced response and consistent modes against in-run baselines.
+"""Benchmark: the powertrain's steady-state order response and consistent modes against in-run baselines.
 
 Run ``python benchmarks/powertrain.py``. Prints a table of wall times (best of N) with the
 ratio to a baseline measured in the same run:
 
-* forced response of the Table 4 powertrain on hydraulic mounts, 2000 engine speeds: the
+* the steady-state order response of the Table 4 powertrain on hydraulic mounts, 2000 engine speeds: the
   batched complex solve of :func:`mountctl.powertrain.order_response` against the same
   response from the LTI block (:func:`powertrain_block`, ``ct.frequency_response``; rubber
   "viscous", so the two differ away from the reference frequency: timing only);
@@ -77,7 +77,7 @@ def main():
         return resp.complex
 
     t_lti, _ = _best(lti)
-    rows.append(("forced response, 2000 speeds", "batched solve", t_fr, t_lti))
+    rows.append(("order response, 2000 speeds", "batched solve", t_fr, t_lti))
     t_modes, res = _best(lambda: modes(pt, scan=False))
     t_fp, (f_fp, iters) = _best(lambda: _fixed_point_modes(pt))
     rows.append(("consistent hydraulic modes", "secant", t_modes, t_fp))
