@@ -4,8 +4,7 @@ Run ``python benchmarks/powertrain.py``. Prints a table of wall times (best of N
 ratio to a baseline measured in the same run:
 
 * the steady-state order response of the Table 4 powertrain on hydraulic mounts, 2000 engine
-  speeds: the
-  batched complex solve of :func:`mountctl.powertrain.order_response` against the same
+  speeds: the batched complex solve of :func:`mountctl.powertrain.order_response` against the same
   response from the LTI block (:func:`powertrain_block`, ``ct.frequency_response``; rubber
   "viscous", so the two differ away from the reference frequency: timing only);
 * consistent hydraulic modes: the safeguarded secant of :func:`modes` against plain
