@@ -115,6 +115,20 @@ CHANGED: dict[str, tuple[float, str]] = {
             ("run_up.rigid.hydraulic_peak_displacement_m", 7e-6, "3.9e-6", "3.6e-7"),
         )
     },
+    **{
+        f"vehicle.{key}": (
+            3e-8,
+            "the rubber-mount vehicle runs through the explicit Dormand-Prince scheme at rtol "
+            "1e-6; on another CPU the same commit (6bd1955) gives these keys 2e-9 to 8e-9 "
+            "(relative) away from the stored values, a floating-point difference of the "
+            "compiled integrator far below its own error, not a change of the model",
+        )
+        for key in (
+            "class_c.body_wk_rms_m_s2.rubber",
+            "run_up.quarter_car.rubber_peak_displacement_m",
+            "run_up.rigid.rubber_peak_displacement_m",
+        )
+    },
     "dynamic_stiffness.one_term_max_error[0]": (
         2e-7,
         "the same difference of two stiffnesses at the first amplitude (2e-9): the batched "
