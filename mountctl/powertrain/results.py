@@ -254,7 +254,7 @@ class OrderResponseResult(_Result):
                 [self.displacement[o], self.mount_force[o].reshape(omega.size, -1)], 1
             )
             name = f"order_{self.orders[o]:g}".replace(".", "p")
-            out.append(frd(resp.T[:, None, :], omega, [name], outputs, f"forced_response_{name}"))
+            out.append(frd(resp.T[:, None, :], omega, [name], outputs, f"order_response_{name}"))
         return out[0] if len(out) == 1 else out
 
     def _order_index(self, order) -> int:

@@ -172,6 +172,23 @@ class VehicleResponseData(ct.TimeResponseData):
         self.method = method
         self.options = dict(options)
 
+    def __getitem__(self, index):
+        """python-control's ``t, y = response`` unpacking; a signal name is refused with its
+        spelling (``outputs[name]``), since the response itself is not indexed by name."""
+        if isinstance(index, str):
+            where = next(
+                (k for k, lab in (("outputs", self.output_labels), ("inputs", self.input_labels),
+                                  ("states", self.state_labels)) if index in lab),
+                None,
+            )  # fmt: skip
+            if where is None:
+                names = list(self.output_labels)
+                raise KeyError(f"{self.sysname!r} has no signal {index!r}; outputs: {names}")
+            raise KeyError(
+                f"a time response is indexed by position; use response.{where}[{index!r}]"
+            )
+        return super().__getitem__(index)
+
     def __repr__(self) -> str:
         names = list(self.output_labels)
         shown = ", ".join(names[:8]) + (f", ... ({len(names)} in all)" if len(names) > 8 else "")

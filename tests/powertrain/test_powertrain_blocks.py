@@ -242,3 +242,14 @@ def test_amplitude_dependent_response_is_the_single_mount_harmonic_balance():
                                atol=1e-12 * np.abs(lin.displacement).max())  # fmt: skip
     with pytest.raises(ValueError, match="rpm > 0"):
         order_response(pt, [0.0, 300.0], exc, amplitude_dependent=True)
+
+
+def test_order_response_frd_is_named_after_the_order_response():
+    pt = mountctl.presets.yim2002_powertrain("rubber")
+    res = mountctl.powertrain.order_response(
+        pt, [1000.0, 2000.0], mountctl.powertrain.engine_excitation(pt, orders=(2,))
+    )
+    frd = res.to_frd()
+    assert frd.name == "order_response_order_2"
+    # the FRD holds the order's displacement response at the order frequency 2 x rpm / 60
+    assert np.allclose(frd.omega, 2 * np.pi * 2 * np.array([1000.0, 2000.0]) / 60)

@@ -274,3 +274,17 @@ def test_a_short_grid_with_a_sampled_road_and_a_closed_track(qc_kw, mount, engin
     t = np.arange(0.0, 0.05, 1e-3)
     with pytest.raises(ValueError, match=r"no open mount channel .* track='open'"):
         vehicle.simulate_nonlinear(closed, t, mounts=mount, road=_rough(t))
+
+
+def test_a_signal_name_on_the_response_names_where_it_is(qc_kw, mount, engine):
+    qc = vehicle.quarter_car(**qc_kw, engine=engine, mount=mount)
+    t = np.linspace(0.0, 0.1, 101)
+    res = vehicle.simulate_linear(qc, t)
+    time, y = res  # python-control's unpacking still works
+    assert time is res.time and y.shape == (len(qc.output_labels), t.size)
+    with pytest.raises(KeyError, match=r"response\.outputs\['a_body'\]"):
+        res["a_body"]
+    with pytest.raises(KeyError, match=r"response\.inputs\['z_road'\]"):
+        res["z_road"]
+    with pytest.raises(KeyError, match="no signal 'a_bdy'"):
+        res["a_bdy"]
