@@ -64,7 +64,7 @@ def run(args) -> int:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")
     log(f"mountctl tune: {len(spec.targets)} targets, design {', '.join(spec.design)}")
     t = time.perf_counter()
-    with cavitation_expected():  # the designs on the way may cavitate; the targets decide
+    with cavitation_expected():  # the tuned design's cavitation is reported below
         res = tune_mount(
             spec.initial,
             list(spec.design),
@@ -79,6 +79,14 @@ def run(args) -> int:
     )
     for c in res.checks:
         log(f"mountctl tune: {c.text}")
+    if not res.feasible:
+        log(f"mountctl tune: best feasible design found (least violation): {res.selected}")
+        for b in res.active_bounds:
+            log(f"mountctl tune: active bound: {b}")
+        for c in res.best:
+            log(f"mountctl tune: best achievable within the bounds: {c.text}")
+    if res.cavitation_text:
+        log(f"mountctl tune: note: {res.cavitation_text} (shaded in tune.png)")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     comment = f"tuned by mountctl tune from {args.spec}: {res.message}"
@@ -105,4 +113,20 @@ def _report(res, args) -> str:
     lines += [f"| {n} | {a:.6g} | {b:.6g} |" for n, (a, b) in res.values.items()]
     lines += ["", "Independent check of each target:", ""]
     lines += [f"- {c.text}" for c in res.checks]
+    if not res.feasible:
+        lines += [
+            "",
+            "**The targets cannot all be met within the bounds.** The design above is the best "
+            f"feasible one found (least violation; from: {res.selected}), not IPOPT's last "
+            "iterate.",
+            "",
+            "Active bounds (widen them to go further):",
+            "",
+        ]
+        lines += [f"- {b}" for b in res.active_bounds] or ["- none"]
+        lines += ["", "Best value achievable within the bounds, per target:", ""]
+        lines += [f"- {c.text}" for c in res.best]
+    cav = res.cavitation_text
+    lines += ["", f"Cavitation: {cav} (shaded in tune.png)." if cav else (
+        "Cavitation: none at the targets' amplitudes on 1-40 Hz.")]  # fmt: skip
     return "\n".join(lines) + "\n"

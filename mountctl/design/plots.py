@@ -6,6 +6,7 @@ import numpy as np
 
 from .._plotting import _label, _two_axes
 from ..identify.model import predict
+from ..warnings import cavitation_expected
 
 __all__ = ["tune_plot"]
 
@@ -13,6 +14,10 @@ __all__ = ["tune_plot"]
 def tune_plot(result, ax=None, *, freq=None, points: int = 200):
     """Before and after tuning: |K*| (N/mm) and loss angle (deg) of the initial and tuned mount
     at each amplitude the targets name, the target frequencies marked.
+
+    The band where the tuned design cavitates is shaded (``result.cavitation``); when a
+    target is missed, the title says so and gives the best value achievable within the
+    bounds and the active bounds (``result.best``, ``result.active_bounds``).
 
     Parameters
     ----------
@@ -38,17 +43,48 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
     for i, amp in enumerate(amps or [0.0]):
         color = f"C{i % 10}"
         for mount, style, when in ((result.initial, "--", "before"), (result.mount, "-", "after")):
-            lm, ang = predict(mount, f, np.full_like(f, amp), result.harmonics, result.options)
+            with cavitation_expected():  # the tuned design's band is shaded below
+                lm, ang = predict(mount, f, np.full_like(f, amp), result.harmonics, result.options)
             axes[0].plot(f, np.exp(lm) / 1e3, style, color=color, label=f"{_label(amp)}, {when}")
             axes[1].plot(f, np.degrees(ang), style, color=color)
     for t in result.targets:
         if hasattr(t, "freq"):
             for a in axes:
                 a.axvline(t.freq, color="0.5", lw=0.8, ls=":")
+    shaded = False
+    for amp, fc in getattr(result, "cavitation", {}).items():
+        fc = fc[(fc >= lo) & (fc <= hi)]
+        if fc.size:
+            for a in axes:
+                a.axvspan(fc[0], fc[-1], color="tab:red", alpha=0.08, lw=0, zorder=0)
+            label = f"tuned design cavitates ({_label(amp)}, from {fc[0]:.3g} Hz)"
+            axes[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label=label)
+            shaded = True
+    if not result.feasible:
+        best = "; ".join(_short(c) for c in result.best)
+        bounds = ", ".join(b.split(" at its ")[0] + " " + b.split(" at its ")[1].split()[0]
+                           for b in result.active_bounds) or "none"  # fmt: skip
+        axes[0].set_title(
+            f"target not met: best achievable {best}\nbounds active: {bounds}",
+            fontsize="small",
+            color="tab:red",
+        )
+    elif shaded:
+        axes[0].set_title("all targets met", fontsize="small")
     axes[0].set_ylabel("|K*| (N/mm)")
     axes[1].set_ylabel("loss angle (deg)")
     axes[1].set_xlabel("frequency (Hz)")
-    axes[0].legend(fontsize="small")
+    axes[0].legend(fontsize="small", loc="best")
     for a in axes:
         a.grid(True, alpha=0.3)
     return axes
+
+
+def _short(check) -> str:
+    """The checked value of one target, short: ``loss peak 13.4 Hz (target 25 Hz)``."""
+    t, v = check.target, check.value
+    if hasattr(t, "freq") and not hasattr(t, "bound"):
+        return f"loss peak {v:.3g} Hz (target {t.freq:g} Hz)"
+    if hasattr(t, "degrees"):
+        return f"peak loss angle {v:.3g} deg (target >= {t.degrees:g})"
+    return f"{type(t).__name__} {v:.4g} (bound {t.bound:g})"

@@ -21,14 +21,27 @@ Hessian of the Lagrangian is IPOPT's limited-memory (L-BFGS) approximation.
 
 Whatever IPOPT reports, every target is then checked by an independent evaluation (a dense
 frequency grid for a loss peak, a fresh |K*|, a finer speed grid for a force); a target it
-misses is named in ``.violated`` and the result is marked infeasible.
+misses is named in ``.violated`` and the result is marked infeasible (``.met = False``).
+
+A target set that cannot be met inside the bounds has no solution to converge to, and IPOPT's
+last iterate is then only where it stopped. The result is instead the best feasible design
+found: among IPOPT's iterate of every stage, the initial design and the designs of a grid
+over the bounds (each field at its low bound, its geometric mid-point and its high bound,
+3^n designs for n <= 3 fields, the 2^n corners for n <= 6), the one of least violation, the
+sum over the targets of the checked miss in relative terms (|f_peak - f| / f for a loss peak,
+(d - delta_max) / d for a smallest peak loss angle, ln(value / bound) for an upper bound).
+``.active_bounds`` names the fields that sit on a bound there and ``.best`` holds, per target,
+the check of the design that comes closest to that target alone: the best value achievable
+within the bounds on the designs tried.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
@@ -39,11 +52,16 @@ from ..identify.model import FD_STEP, check_free, mount_at
 from ..identify.residuals import resolve_jacobian
 from ..mount.params import HydraulicMount
 from ..mount.peaks import wide_peak
+from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
+from ..warnings import cavitation_expected, warn_cavitation
 from .target_gradients import exact_constraints
-from .targets import LossPeakAt, _angles
+from .targets import LossPeakAt, MinPeakLossAngle, _angles
 
 __all__ = ["TuneResult", "tune_mount"]
+
+_CAVITATION_BAND = np.linspace(1.0, 40.0, 157)
+# the frequencies (Hz) on which a tuned design's cavitation is checked
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,6 +98,16 @@ class TuneResult:
         Harmonics balanced.
     options : HBOptions or None
         Harmonic-balance options.
+    active_bounds : tuple of str
+        The design fields on one of their bounds at ``mount``, each as
+        ``"name at its lower bound 0.08"`` (SI units).
+    best : tuple of TargetCheck
+        Per target, the check of the design tried that comes closest to that target alone:
+        the best value achievable within the bounds (``checks`` when every target is met).
+    selected : str
+        Where ``mount`` comes from: ``"ipopt"`` (the last stage's iterate), or, when the
+        targets are not all met, the least-violation candidate (``"ipopt stage k"``,
+        ``"initial"``, ``"bounds grid"``).
     """
 
     mount: HydraulicMount
@@ -95,6 +123,47 @@ class TuneResult:
     evaluations: int
     harmonics: int
     options: HBOptions | None = None
+    active_bounds: tuple = ()
+    best: tuple = ()
+    selected: str = "ipopt"
+
+    @cached_property
+    def cavitation(self) -> dict:
+        """amplitude (m) -> the frequencies (Hz) of 1-40 Hz (0.25 Hz apart) where the tuned
+        mount's chamber falls below the vapour pressure (under ``cavitation="model"``: where
+        its floor acts), at each positive amplitude the targets name; computed on first use
+        (one harmonic balance per amplitude) and kept."""
+        out = {}
+        amps = sorted({float(getattr(t, "amplitude", 0.0) or 0.0) for t in self.targets})
+        for amp in (a for a in amps if a > 0):
+            with cavitation_expected():  # reported by tune_mount, once
+                res = dynamic_stiffness(
+                    self.mount, _CAVITATION_BAND, [amp], self.harmonics, options=self.options
+                )
+            out[amp] = _CAVITATION_BAND[np.asarray(res.cavitation[0], bool)]
+        return out
+
+    @property
+    def cavitation_text(self) -> str:
+        """One sentence on the tuned design's cavitation (user's units: mm, Hz), or ''."""
+        parts = [
+            f"from {f[0]:.4g} Hz at X = {1e3 * a:g} mm ({f.size} of {_CAVITATION_BAND.size} "
+            f"frequencies)"
+            for a, f in self.cavitation.items()
+            if f.size
+        ]
+        if not parts:
+            return ""
+        band = f"{_CAVITATION_BAND[0]:g}-{_CAVITATION_BAND[-1]:g} Hz"
+        return (
+            "the tuned design cavitates (chamber below the vapour pressure, beyond the "
+            f"incompressible model) {'; '.join(parts)}, on {band}"
+        )
+
+    @property
+    def met(self) -> bool:
+        """Whether every target is met by the independent check (``feasible``)."""
+        return self.feasible
 
     def __repr__(self) -> str:
         fields = ", ".join(f"{n}={a:.6g} -> {b:.6g}" for n, (a, b) in self.values.items())
@@ -106,6 +175,10 @@ class TuneResult:
             f"iterations={self.iterations}, evaluations={self.evaluations}",
             *(f"violated: {v}" for v in self.violated),
         ]
+        if not self.feasible:
+            lines.append(f"best feasible design found (least violation): {self.selected}")
+            lines += [f"active bound: {b}" for b in self.active_bounds]
+            lines += [f"best achievable: {c.text}" for c in self.best]
         return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
     @property
@@ -122,6 +195,60 @@ class TuneResult:
         if self.feasible:
             return f"all {len(self.targets)} targets met (IPOPT: {self.status})"
         return f"infeasible (IPOPT: {self.status}); violated: " + "; ".join(self.violated)
+
+
+def _violation(check) -> float:
+    """The relative miss of one checked target (0 when met; 1e3 when no value was found)."""
+    t, v = check.target, check.value
+    if check.satisfied:
+        return 0.0
+    if not math.isfinite(v):
+        return 1e3
+    if isinstance(t, LossPeakAt):
+        return abs(v - t.freq) / t.freq
+    if isinstance(t, MinPeakLossAngle):
+        return max(0.0, (t.degrees - v) / abs(t.degrees)) if t.degrees else abs(v)
+    bound = getattr(t, "bound", None)
+    if bound and v > 0:
+        return max(0.0, math.log(v / bound))
+    return 1.0
+
+
+def _grid(lo, hi):
+    """ln p of the designs over the bounds: 3^n (low, mid, high) for n <= 3, else 2^n corners."""
+    n = lo.size
+    if n > 6:
+        return []
+    levels = [(a, 0.5 * (a + b), b) if n <= 3 else (a, b) for a, b in zip(lo, hi, strict=True)]
+    return [np.array(x) for x in itertools.product(*levels)]
+
+
+def _active(names, theta, lo, hi):
+    out = []
+    for n, x, a, b in zip(names, theta, lo, hi, strict=True):
+        tol = 1e-6 * (b - a)
+        if x - a <= tol:
+            out.append(f"{n} at its lower bound {math.exp(a):.6g}")
+        elif b - x <= tol:
+            out.append(f"{n} at its upper bound {math.exp(b):.6g}")
+    return tuple(out)
+
+
+def _least_violation(candidates, initial, names, targets, harmonics, options):
+    """The candidate of least summed violation and, per target, the best check found."""
+    best_total, pick, pick_checks = math.inf, None, None
+    per_target = [None] * len(targets)
+    for label, theta in candidates:
+        mount = mount_at(initial, names, theta)
+        checks = [t.check(mount, harmonics, options) for t in targets]
+        miss = [_violation(c) for c in checks]
+        total = sum(miss)
+        if total < best_total:
+            best_total, pick, pick_checks = total, (label, theta), checks
+        for i, (c, v) in enumerate(zip(checks, miss, strict=True)):
+            if per_target[i] is None or v < per_target[i][0]:
+                per_target[i] = (v, c)
+    return pick, tuple(pick_checks), tuple(c for _, c in per_target)
 
 
 def _stack(targets, mount, harmonics, options):
@@ -339,7 +466,16 @@ def tune_mount(
     Returns
     -------
     TuneResult
-        ``.mount``, ``.checks``, ``.feasible``, ``.violated``, ``.values``.
+        ``.mount``, ``.checks``, ``.feasible`` (``.met``), ``.violated``, ``.values``; when a
+        target is missed, ``.mount`` is the best feasible design found (least violation,
+        see the module docstring), with ``.active_bounds`` and ``.best`` (the best value
+        achievable per target); ``.cavitation`` where the tuned design cavitates.
+
+    Warns
+    -----
+    CavitationWarning
+        Once, when the tuned design cavitates at a target's amplitude on 1-40 Hz (the
+        designs IPOPT passes through are not warned about).
 
     Examples
     --------
@@ -364,21 +500,33 @@ def tune_mount(
     theta0 = np.log([float(getattr(initial, n)) for n in names])
     count = [0]
     theta, iterations = theta0, 0
-    for stage in _stages(targets, initial, harmonics, options, continuation):
-        theta, stats = _solve(
-            ca,
-            initial,
-            names,
-            stage,
-            (theta, theta0, lo, hi),
-            count,
-            (harmonics, options, max_iter, tol, jacobian),
-        )
-        iterations += int(stats.get("iter_count", 0))
-    mount = mount_at(initial, names, theta)
-    checks = tuple(t.check(mount, harmonics, options) for t in targets)
+    iterates = []
+    with cavitation_expected():  # designs on the way may cavitate; the result is reported
+        for stage in _stages(targets, initial, harmonics, options, continuation):
+            theta, stats = _solve(
+                ca,
+                initial,
+                names,
+                stage,
+                (theta, theta0, lo, hi),
+                count,
+                (harmonics, options, max_iter, tol, jacobian),
+            )
+            iterations += int(stats.get("iter_count", 0))
+            iterates.append(theta)
+        mount = mount_at(initial, names, theta)
+        checks = tuple(t.check(mount, harmonics, options) for t in targets)
+        selected, best = "ipopt", checks
+        if not all(c.satisfied for c in checks):
+            candidates = [("ipopt", theta)]
+            candidates += [(f"ipopt stage {k + 1}", x) for k, x in enumerate(iterates[:-1])]
+            candidates += [("initial", theta0)] + [("bounds grid", x) for x in _grid(lo, hi)]
+            (selected, theta), checks, best = _least_violation(
+                candidates, initial, names, targets, harmonics, options
+            )
+            mount = mount_at(initial, names, theta)
     violated = tuple(c.text for c in checks if not c.satisfied)
-    return TuneResult(
+    result = TuneResult(
         mount=mount,
         initial=initial,
         design=names,
@@ -392,4 +540,10 @@ def tune_mount(
         evaluations=count[0],
         harmonics=int(harmonics),
         options=options,
+        active_bounds=_active(names, theta, lo, hi),
+        best=best,
+        selected=selected,
     )
+    hot = [f"X = {1e3 * a:g} mm, {f:g} Hz" for a, fs in result.cavitation.items() for f in fs]
+    warn_cavitation(hot, "tune_mount (the tuned design)")
+    return result
