@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..identify import fit_mount, fit_plot
+from ..identify.fit import interval_digits
+from ..identify.fit_statistics import MisfitWarning
 from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
-from ..warnings import cavitation_expected
+from ..warnings import CavitationWarning, cavitation_expected
 from ._options import write_atomic, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -78,7 +81,9 @@ def run(args) -> int:
         )
     log(f"mountctl fit: read {len(data)} points at {data.amplitudes.size} amplitudes")
     t = time.perf_counter()
-    with cavitation_expected():  # the fitted mount's cavitating points are reported below
+    with warnings.catch_warnings():  # reported below and in report.md
+        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", MisfitWarning)
         res = fit_mount(data, initial, args.free, harmonics=args.harmonics, max_iter=args.max_iter)
     log(
         f"mountctl fit: fitted {', '.join(res.free)} in {time.perf_counter() - t:.1f} s "
@@ -88,6 +93,12 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     comment = f"fitted to {data.source} by mountctl fit (free: {', '.join(res.free)})"
     write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
+    log(
+        f"mountctl fit: rms misfit {res.rms_stiffness_percent:.3g} % of |K*|, "
+        f"{res.rms_loss_angle_deg:.3g} deg of loss angle"
+    )
+    if res.misfit_exceeds_scatter:
+        log(f"mountctl fit: warning: {_misfit_text(res)}")
     n = len(data)
     cav = res.cavitation
     if cav.any():
@@ -108,7 +119,8 @@ def run(args) -> int:
         "cavitation": np.asarray(cav, bool),
     }
     write_csv(out / "residuals.csv", residuals, float_format="%.6g")
-    axes = fit_plot(res)
+    with cavitation_expected():  # the figure crosses the cavitating points out itself
+        axes = fit_plot(res)
     write_figure(axes[0].figure, out / "fit.png")
     text = _report(res, args)
     write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
@@ -122,20 +134,46 @@ def _report(res, args) -> str:
         "",
         f"Data: `{args.data}` ({len(res.data)} points), start: `{args.initial}`, "
         f"H = {res.harmonics}.",
-        f"Converged: {res.converged} ({res.message}); RSS = {res.rss:.4g}; "
-        f"{res.nfev} model evaluations.",
+        f"Converged: {res.converged} ({res.message}); {res.nfev} model evaluations.",
         "",
-        "| parameter | initial | fitted | 95 % interval |",
-        "|---|---|---|---|",
+        f"Misfit (RMS): {res.rms_stiffness_percent:.3g} % of |K*| and "
+        f"{res.rms_loss_angle_deg:.3g} deg of loss angle; the data's scatter about a smooth "
+        f"curve: {res.scatter_stiffness_percent:.3g} % and {res.scatter_loss_angle_deg:.3g} "
+        f"deg (RSS of ln|K*| and loss angle in rad: {res.rss:.4g}).",
+    ]
+    if res.misfit_exceeds_scatter:
+        lines += ["", f"**Warning:** {_misfit_text(res)}"]
+    h2 = res.truncation_harmonics
+    lines += [
+        "",
+        "| parameter | initial | fitted | 95 % interval | statistical only | "
+        f"shift at H = {h2 or '-'} |",
+        "|---|---|---|---|---|---|",
     ]
     for name in res.free:
-        lo, hi = res.intervals[name]
-        interval = "none: on a bound" if name in res.at_bound else f"{lo:.6g} - {hi:.6g}"
+        value = getattr(res.mount, name)
         lines.append(
-            f"| {name} | {getattr(res.initial, name):.6g} | {getattr(res.mount, name):.6g} | "
-            f"{interval} |"
+            f"| {name} | {getattr(res.initial, name):.6g} | {_g(value, value)} | "
+            f"{_interval(res, name, res.intervals)} | "
+            f"{_interval(res, name, res.statistical_intervals or res.intervals)} | "
+            f"{_shift(res, name)} |"
         )
     lines.append("")
+    if h2:
+        lines.append(
+            f"The 95 % intervals include the model's truncation: the fit repeated at H = {h2} "
+            f"moves each parameter by the shift shown, which is added to the statistical "
+            "half-width (on data without scatter the residual is the truncation itself)."
+        )
+    if res.truncation_exceeds:
+        lines.append(
+            f"The truncation shift exceeds the statistical interval for "
+            f"{', '.join(res.truncation_exceeds)}: the interval given is the wider one; fit at "
+            "a higher --harmonics to narrow it."
+        )
+    for text, value, (lo, hi) in res.combinations:
+        d = interval_digits(value, lo, hi)
+        lines.append(f"The data determine {text} = {value:.{d}g} (95 %: {lo:.{d}g} - {hi:.{d}g}).")
     if res.at_bound:
         lines.append(
             f"On a bound (the data ask for a value beyond it; no interval, the others' "
@@ -146,3 +184,34 @@ def _report(res, args) -> str:
     else:
         lines.append("Every fitted parameter is identifiable from these data.")
     return "\n".join(lines) + "\n"
+
+
+def _misfit_text(res) -> str:
+    return (
+        f"the fitted model misses the data by {res.rms_stiffness_percent:.3g} % of |K*| and "
+        f"{res.rms_loss_angle_deg:.3g} deg of loss angle (RMS), more than twice the data's "
+        f"scatter ({res.scatter_stiffness_percent:.3g} %, {res.scatter_loss_angle_deg:.3g} "
+        "deg): the model (its laws or fixed fields) does not describe this mount, and the "
+        "intervals assume it does"
+    )
+
+
+def _g(value, ref, digits=6) -> str:
+    return f"{value:.{digits}g}"
+
+
+def _interval(res, name, intervals) -> str:
+    if name in res.at_bound:
+        return "none: on a bound"
+    lo, hi = intervals[name]
+    if name in res.unidentifiable:
+        return "none: unidentifiable"
+    d = max(6, interval_digits(getattr(res.mount, name), lo, hi))
+    return f"{lo:.{d}g} - {hi:.{d}g}"
+
+
+def _shift(res, name) -> str:
+    d = (res.truncation_shift or {}).get(name)
+    if d is None or not res.truncation_harmonics:
+        return "-"
+    return f"{100 * d:+.3g} %"

@@ -32,11 +32,23 @@ one of its bounds (within 1e-6 of ln(high / low)) is no stationary point of the 
 squares, so the Gaussian interval says nothing about it: it is named in ``.at_bound`` with a
 :class:`~mountctl.identify.fit_statistics.BoundWarning`, gets a NaN interval, and the
 statistics of the others are those with it held fixed on the bound.
+
+On data without scatter the residual is the model's own truncation (the harmonics left out of
+the balance), and the intervals above are then far too narrow: the fit is repeated at a
+higher H' (2 H + 1 by default) from its optimum, and each interval is widened by the shift
+of its parameter (:func:`~mountctl.identify.fit_statistics.widen_intervals`); the statistical
+intervals are kept in ``.statistical_intervals``. The misfit is given in the user's terms
+(RMS % of |K*| and degrees of loss angle) and compared with the data's scatter about a smooth
+curve (a :class:`~mountctl.identify.fit_statistics.MisfitWarning` when it is more than twice
+that), and the monomials of the parameters that the data determine are named from the
+Jacobian's singular vectors (``.combinations``, e.g. ``track_length / track_area`` when
+only their ratio is fixed).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -48,15 +60,25 @@ from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
-from ..warnings import cavitation_expected
-from .fit_statistics import BoundWarning, at_bound, held_statistics
+from ..warnings import cavitation_expected, warn_cavitation
+from .fit_statistics import (
+    BoundWarning,
+    MisfitWarning,
+    at_bound,
+    data_scatter,
+    held_statistics,
+    identifiable_combinations,
+    misfit,
+    widen_intervals,
+)
 from .model import check_free, mount_at
 from .residuals import TableResiduals
 
-__all__ = ["BoundWarning", "FitResult", "fit_mount"]
+__all__ = ["BoundWarning", "FitResult", "MisfitWarning", "fit_mount"]
 
 _SPREAD = 20.0  # default bounds: a factor 20 either side of the start
 _LOSS_FACTORS = {"eta_rubber", "eta_bulge", "eta_horizontal"}
+_MISFIT = 2.0  # a misfit beyond this many times the data's scatter is warned about
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,8 +106,9 @@ class FitResult:
         Covariance of the fitted parameters, SI units squared (NaN rows for unidentifiable
         parameters and those at a bound).
     intervals : dict
-        name -> (low, high), 95 %, SI units ((0, inf) for an unidentifiable parameter,
-        (NaN, NaN) for one at a bound).
+        name -> (low, high), 95 %, SI units, the model's truncation included (the
+        statistical half-width in ln p plus the shift at ``truncation_harmonics``); (0, inf)
+        for an unidentifiable parameter, (NaN, NaN) for one at a bound.
     correlation : ndarray (p, p)
         Correlation matrix of the parameters (NaN rows as ``covariance``).
     singular_values : ndarray (p - len(at_bound),)
@@ -101,8 +124,8 @@ class FitResult:
     message : str
         The iteration's termination message.
     nfev : int
-        Model evaluations (harmonic balances solved), including the Jacobians' (none more
-        for an exact Jacobian, 2 p for central differences).
+        Model evaluations (harmonic balances solved), the truncation refit's and the
+        Jacobians' included (none more for an exact Jacobian, 2 p for central differences).
     options : HBOptions or None
         Harmonic-balance options.
     jacobian_method : str
@@ -112,6 +135,28 @@ class FitResult:
     at_bound : tuple of str
         Parameters that ended on a bound (within 1e-6 of ln(high / low)); their intervals
         are NaN and the others' statistics hold them fixed.
+    statistical_intervals : dict
+        name -> (low, high), 95 %, from the residual alone (without the truncation).
+    truncation_harmonics : int
+        H' of the refit that measures the truncation (0: not measured).
+    truncation_shift : dict
+        name -> ln p_H' - ln p_H (about the relative change of the parameter).
+    truncation_exceeds : tuple of str
+        The parameters whose truncation shift exceeds their statistical interval's
+        half-width (their interval is mostly the truncation).
+    rms_stiffness_percent : float
+        RMS misfit of |K*|, % (from ln|K*|).
+    rms_loss_angle_deg : float
+        RMS misfit of the loss angle, degrees.
+    scatter_stiffness_percent, scatter_loss_angle_deg : float
+        The data's scatter about a smooth curve (NaN when it cannot be estimated).
+    misfit_exceeds_scatter : bool
+        Whether a misfit is more than twice the data's scatter (a
+        :class:`~mountctl.identify.fit_statistics.MisfitWarning` was issued).
+    combinations : tuple of (str, float, (float, float))
+        Monomials of the unidentifiable or strongly correlated parameters that the data
+        determine, e.g. ``track_length / track_area``, with value and 95 % interval
+        (:func:`~mountctl.identify.fit_statistics.identifiable_combinations`).
     """
 
     mount: HydraulicMount
@@ -134,18 +179,43 @@ class FitResult:
     jacobian_method: str = "exact"
     pressure_weight: float = 0.0
     at_bound: tuple = ()
+    statistical_intervals: dict | None = None
+    truncation_harmonics: int = 0
+    truncation_shift: dict | None = None
+    truncation_exceeds: tuple = ()
+    rms_stiffness_percent: float = math.nan
+    rms_loss_angle_deg: float = math.nan
+    scatter_stiffness_percent: float = math.nan
+    scatter_loss_angle_deg: float = math.nan
+    misfit_exceeds_scatter: bool = False
+    combinations: tuple = ()
 
     def __repr__(self) -> str:
         params = []
         for name in self.free:
             low, high = self.intervals[name]
-            params.append(f"{name}={getattr(self.mount, name):.6g} [{low:.4g}, {high:.4g}]")
+            value = getattr(self.mount, name)
+            digits = interval_digits(value, low, high)
+            params.append(
+                f"{name}={value:.{max(6, digits)}g} [{low:.{digits}g}, {high:.{digits}g}]"
+            )
         lines = [
             ", ".join(params),
             f"converged={self.converged}, rss={self.rss:.4g}, nfev={self.nfev}, "
             f"harmonics={self.harmonics}, points={len(self.data)}, "
             f"jacobian_method={self.jacobian_method!r}",
+            f"rms misfit {self.rms_stiffness_percent:.3g} % of |K*|, "
+            f"{self.rms_loss_angle_deg:.3g} deg of loss angle",
         ]
+        if self.truncation_exceeds:
+            lines.append(
+                f"truncation (H = {self.truncation_harmonics}) exceeds the statistical "
+                f"interval of {self.truncation_exceeds}"
+            )
+        for text, value, (low, high) in self.combinations:
+            digits = interval_digits(value, low, high)
+            lines.append(f"determined: {text} = {value:.{digits}g} [{low:.{digits}g}, "
+                         f"{high:.{digits}g}]")  # fmt: skip
         if self.at_bound:
             lines.append(f"at_bound={self.at_bound}")
         if self.unidentifiable:
@@ -201,6 +271,24 @@ class FitResult:
         return out
 
 
+def interval_digits(value, low, high) -> int:
+    """Significant digits that show an interval's ends apart (4 at least, 12 at most).
+
+    Parameters
+    ----------
+    value, low, high : float
+        The value and its interval.
+
+    Returns
+    -------
+    int
+    """
+    width = abs(high - low)
+    if not (math.isfinite(width) and width > 0 and math.isfinite(value) and value != 0):
+        return 4
+    return int(min(12, max(4, math.ceil(math.log10(abs(value) / width)) + 2)))
+
+
 def _bounds(initial, names, bounds):
     bounds = dict(bounds or {})
     unknown = [k for k in bounds if k not in names]
@@ -232,6 +320,7 @@ def fit_mount(
     max_iter: int = 50,
     jacobian: str = "auto",
     pressure_weight: float = 1.0,
+    truncation_harmonics: int | None = None,
 ) -> FitResult:
     """Fit the ``free`` fields of a hydraulic mount to a measured dynamic-stiffness table.
 
@@ -266,6 +355,10 @@ def fit_mount(
         Weight w_p of the log pressure residuals when ``data`` has the chamber pressure (1:
         a 1 % pressure error counts as a 1 % stiffness error; 0: the pressure is not
         fitted). Only points of positive amplitude carry a pressure.
+    truncation_harmonics : int, optional
+        H' > ``harmonics`` of the refit that measures the model's truncation error, which
+        widens the intervals; by default 2 H + 1; 0 for none (the intervals are then the
+        statistical ones).
 
     Returns
     -------
@@ -278,6 +371,11 @@ def fit_mount(
     BoundWarning
         For each parameter that ends on one of its bounds (named with the bound; its interval
         is NaN).
+    MisfitWarning
+        When the RMS misfit of |K*| or of the loss angle is more than twice the data's scatter
+        about a smooth curve.
+    CavitationWarning
+        Once, when the fitted mount cavitates at points of the table (named in mm and Hz).
 
     Examples
     --------
@@ -311,24 +409,48 @@ def fit_mount(
     lo, hi = _bounds(initial, names, bounds)
     if np.any(data.magnitude <= 0):
         raise ValueError("measured |K*| must be positive")
+    h_check = 2 * int(harmonics) + 1 if truncation_harmonics is None else truncation_harmonics
+    if h_check and not int(h_check) > int(harmonics):
+        raise ValueError(
+            f"truncation_harmonics must exceed harmonics = {harmonics} (or be 0), got {h_check!r}"
+        )
     model = TableResiduals(initial, names, data, harmonics, options, jacobian, pressure_weight)
 
     theta0 = np.log([float(getattr(initial, n)) for n in names])
-    sol = optimize.least_squares(
-        model,
-        theta0,
-        jac=model.jacobian,
-        bounds=(lo, hi),
-        method="trf",
-        x_scale=1.0,
-        xtol=1e-10,
-        ftol=1e-12,
-        gtol=1e-10,
-        max_nfev=max_iter,
-    )
+    with cavitation_expected():  # the fitted mount's cavitation is warned about once, below
+        sol = _least_squares(model, theta0, lo, hi, max_iter)
+        theta_high, extra = sol.x, 0
+        if h_check:
+            high = TableResiduals(
+                initial, names, data, int(h_check), options, model.method, pressure_weight
+            )
+            theta_high = _least_squares(high, sol.x, lo, hi, max(10, max_iter // 2)).x
+            extra = high.count
     at = at_bound(names, sol, lo, hi)
-    cov, intervals, corr, sv, bad, rss = held_statistics(list(names), sol, at)
-    return FitResult(
+    cov, stat_intervals, corr, sv, bad, rss = held_statistics(list(names), sol, at)
+    skip = set(bad) | {names[i] for i in at}
+    intervals, shift, exceeds = widen_intervals(names, sol.x, theta_high, stat_intervals, skip)
+    if not h_check:
+        intervals, exceeds = dict(stat_intervals), ()
+    n = len(data)
+    rms_k, rms_d = misfit(sol.fun, n)
+    scat_k, scat_d = data_scatter(data.freq, data.amplitude, np.log(data.magnitude),
+                                  data.loss_angle)  # fmt: skip
+    bad_fit = (rms_k > _MISFIT * scat_k) or (rms_d > _MISFIT * scat_d)  # NaN: False
+    if bad_fit:
+        warnings.warn(
+            f"fit_mount: the fitted model misses the data by {rms_k:.3g} % of |K*| and "
+            f"{rms_d:.3g} deg of loss angle (RMS), more than twice their scatter about a smooth "
+            f"curve ({scat_k:.3g} %, {scat_d:.3g} deg): the model's laws or its fixed fields "
+            "do not describe this mount, and the intervals assume they do",
+            MisfitWarning,
+            stacklevel=2,
+        )
+    off = [i for i in range(len(names)) if i not in at]
+    combos = identifiable_combinations(
+        [names[i] for i in off], sol.jac[:, off], sol.x[off], sol.fun, bad, shift
+    )
+    result = FitResult(
         mount=mount_at(initial, names, sol.x),
         initial=initial,
         free=names,
@@ -344,9 +466,42 @@ def fit_mount(
         rss=rss,
         converged=bool(sol.status > 0),
         message=str(sol.message),
-        nfev=model.count,
+        nfev=model.count + extra,
         options=options,
         jacobian_method=model.method,
         pressure_weight=model.weight if model.n_pressure else 0.0,
         at_bound=tuple(names[i] for i in at),
+        statistical_intervals=stat_intervals,
+        truncation_harmonics=int(h_check or 0),
+        truncation_shift=shift if h_check else {},
+        truncation_exceeds=exceeds,
+        rms_stiffness_percent=rms_k,
+        rms_loss_angle_deg=rms_d,
+        scatter_stiffness_percent=scat_k,
+        scatter_loss_angle_deg=scat_d,
+        misfit_exceeds_scatter=bool(bad_fit),
+        combinations=combos,
+    )
+    cav = result.cavitation
+    warn_cavitation(
+        [f"X = {1e3 * a:g} mm, {f:g} Hz" for f, a in zip(data.freq[cav], data.amplitude[cav],
+                                                           strict=True)],
+        "fit_mount (the fitted mount, at the table's points)",
+    )  # fmt: skip
+    return result
+
+
+def _least_squares(model, theta, lo, hi, max_iter):
+    """The bounded trust-region least squares of ``model`` from ``theta``."""
+    return optimize.least_squares(
+        model,
+        theta,
+        jac=model.jacobian,
+        bounds=(lo, hi),
+        method="trf",
+        x_scale=1.0,
+        xtol=1e-10,
+        ftol=1e-12,
+        gtol=1e-10,
+        max_nfev=max_iter,
     )

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from mountctl.identify import BoundWarning, fit_mount, fit_plot
+from mountctl.identify.fit import interval_digits
+from mountctl.identify.fit_statistics import MisfitWarning
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
@@ -112,7 +114,8 @@ def bounded():
     m = yim2002_mount()
     data = _table(m, np.linspace(2.0, 30.0, 10), [0.5e-3, 1e-3, 2e-3], noise=0.01, seed=0)
     start = dataclasses.replace(m, k_rubber=3e5, k_bulge=8e4)
-    with pytest.warns(BoundWarning) as record:
+    # k_rubber held 11 % below the truth: the model misses the data beyond their scatter
+    with pytest.warns(BoundWarning) as record, pytest.warns(MisfitWarning):
         fit = fit_mount(
             data, start, ["k_rubber", "k_bulge"], bounds={"k_rubber": (2e5, 3.5e5)}, harmonics=H
         )
@@ -135,7 +138,8 @@ def test_other_intervals_hold_the_bounded_parameter_fixed(bounded):
     bound (an independent fit of one parameter)."""
     data, m, fit, _ = bounded
     fixed = dataclasses.replace(m, k_rubber=3.5e5, k_bulge=8e4)
-    alone = fit_mount(data, fixed, ["k_bulge"], harmonics=H)
+    with pytest.warns(MisfitWarning):  # k_rubber 11 % below the truth
+        alone = fit_mount(data, fixed, ["k_bulge"], harmonics=H)
     assert alone.at_bound == ()
     assert fit.mount.k_bulge == pytest.approx(alone.mount.k_bulge, rel=1e-5)
     np.testing.assert_allclose(fit.intervals["k_bulge"], alone.intervals["k_bulge"], rtol=1e-4)
@@ -160,7 +164,8 @@ def test_repr_is_one_screen(bounded):
     text = repr(fit)
     assert len(text) < 400 and text.count("\n") <= 4
     low, high = fit.intervals["k_bulge"]
-    assert f"k_bulge={fit.mount.k_bulge:.6g} [{low:.4g}, {high:.4g}]" in text
+    d = interval_digits(fit.mount.k_bulge, low, high)  # enough digits to see the interval
+    assert f"k_bulge={fit.mount.k_bulge:.{max(6, d)}g} [{low:.{d}g}, {high:.{d}g}]" in text
     assert "k_rubber=350000 [nan, nan]" in text
     assert "converged=True" in text and "at_bound=('k_rubber',)" in text
 
