@@ -1,0 +1,78 @@
+"""What ``mountctl tune`` and ``mountctl fit`` tell a user who must decide: an unreachable
+target's best achievable value and active bounds, the misfit in % and degrees, the
+cavitation of the result, and nothing on stderr under ``--quiet``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.lines import Line2D
+
+from mountctl._plotting import _MAX_CROSSES, _cross
+from mountctl.cli import main
+from mountctl.io import load_toml
+
+DATA = Path(__file__).resolve().parents[2] / "analyses" / "data"
+MOUNT = DATA / "yim2002_mount.toml"
+
+SPEC = """harmonics = 1
+[design]
+track_length = [0.08, 0.20]
+track_area = [6e-6, 1.4e-5]
+[[target]]
+kind = "loss_peak_at"
+freq = 25.0
+"""
+
+
+def test_tune_unreachable_target_report(tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(f'initial = "{MOUNT.as_posix()}"\n' + SPEC, encoding="utf-8")
+    out = tmp_path / "tuned"
+    assert main(["tune", str(spec), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "best achievable within the bounds" in err and "active bound" in err
+    text = (out / "report.md").read_text(encoding="utf-8")
+    assert "cannot all be met within the bounds" in text
+    assert "track_length at its lower bound 0.08" in text
+    assert "track_area at its upper bound 1.4e-05" in text
+    assert "Best value achievable within the bounds" in text
+    tuned = load_toml(out / "mount.toml")  # the best corner, not the last iterate
+    assert np.isclose(tuned.track_length, 0.08) and np.isclose(tuned.track_area, 1.4e-5)
+
+
+def test_tune_and_fit_quiet_print_nothing_and_report_cavitation(tmp_path, capsys):
+    spec = tmp_path / "spec.toml"
+    body = SPEC.replace("freq = 25.0", "freq = 9.0\namplitude = 1e-3")
+    spec.write_text(f'initial = "{MOUNT.as_posix()}"\n' + body, encoding="utf-8")
+    assert main(["tune", str(spec), "--out", str(tmp_path / "t"), "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    text = (tmp_path / "t" / "report.md").read_text(encoding="utf-8")
+    assert "Cavitation: the tuned design cavitates" in text and "X = 1 mm" in text
+    args = ["fit", str(DATA / "yim2002_measured.csv"), "--initial", str(MOUNT)]
+    out = tmp_path / "f"
+    rc = main([*args, "--free", "k_rubber,k_bulge", "--out", str(out), "--quiet"])
+    assert rc == 0 and capsys.readouterr().err == ""
+    text = (out / "report.md").read_text(encoding="utf-8")
+    assert "% of |K*|" in text and "deg of loss angle" in text
+    assert "truncation" in text and "H = 15" in text
+
+
+def test_crosses_sit_behind_and_do_not_crowd_the_curve():
+    fig, ax = plt.subplots()
+    x = np.linspace(1, 50, 200)
+    (line,) = ax.plot(x, np.sin(x))
+    mask = x > 10
+    assert _cross(ax, x, np.sin(x), mask, "C0")
+    crosses = [a for a in ax.get_lines() if a is not line]
+    assert len(crosses) == 1 and isinstance(crosses[0], Line2D)
+    xs = crosses[0].get_xdata()
+    assert 2 <= len(xs) <= _MAX_CROSSES and xs[0] == x[mask][0] and xs[-1] == x[-1]
+    assert crosses[0].get_zorder() < line.get_zorder()
+    plt.close(fig)
