@@ -12,10 +12,10 @@ __all__: list[str] = []
 
 # --unit -> metres per unit of a length
 _LENGTHS = {"mm": 1e-3, "m": 1.0}
-# the crosses sit behind the curves, translucent, at most _MAX_CROSSES per curve: they mark
-# the cavitating band without hiding the curves that run through it
-_CROSS = dict(marker="x", ls="none", ms=5.0, mew=0.9, alpha=0.55, zorder=1.5)
-_MAX_CROSSES = 12
+# the crosses sit behind the curves (lines are at zorder 2), small, thin and translucent: on
+# a dense grid they make a light band along the cavitating stretch that the curve, drawn on
+# top of it, stays visible through
+_CROSS = dict(marker="x", ls="none", ms=4.5, mew=0.8, alpha=0.6, zorder=1.5)
 
 
 def _axes(ax, nrows=1):
@@ -79,14 +79,11 @@ def _cavitation_label(mount) -> str:
 
 
 def _cross(ax, x, y, mask, color) -> bool:
-    """Cross out the points of one curve where ``mask``; whether there were any."""
+    """Cross out the points of one curve where ``mask``, behind it; whether there were any."""
     mask = np.asarray(mask, bool)
     if not mask.any():
         return False
-    idx = np.flatnonzero(mask)
-    if idx.size > _MAX_CROSSES:  # evenly spaced over the band, its ends included
-        idx = idx[np.unique(np.linspace(0, idx.size - 1, _MAX_CROSSES).round().astype(int))]
-    ax.plot(np.asarray(x)[idx], np.asarray(y)[idx], color=color, **_CROSS)
+    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], color=color, **_CROSS)
     return True
 
 

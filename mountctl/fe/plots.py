@@ -108,8 +108,11 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     ax : Axes, optional
         Axes to draw into (default: a new figure).
     scale : float, optional
-        Displacement magnification; default: the largest displacement drawn as 8 % of the
-        section's size.
+        Displacement magnification of the field per unit input; default: the largest
+        displacement drawn as 8 % of the section's size. The result's displacements are per
+        unit input (per m of core motion, or per Pa of chamber pressure), so the scale is the
+        input drawn: the title gives it in mm of core motion or kPa of chamber pressure, and
+        the dotted outline is the undeformed section.
     quantity : {"pressure", "displacement"}
         Colour: hydrostatic pressure (per unit input, Pa) or displacement magnitude.
 
@@ -187,7 +190,12 @@ def deformed_shape_plot(result, ax=None, *, scale=None, quantity: str = "pressur
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
     k = result.stiffness
-    shown = f"(x{scale:.3g})" if scale else "(out-of-plane motion, colour only)"
+    if not scale:
+        shown = "(out-of-plane motion, colour only)"
+    elif per_pressure:  # displacement per Pa: the scale is the chamber pressure drawn
+        shown = f"\ndrawn at {scale / 1e3:.3g} kPa of chamber pressure; dotted: undeformed"
+    else:  # displacement per m of core motion: the scale is the motion drawn
+        shown = f"\ndrawn at {scale * 1e3:.3g} mm of core motion; dotted: undeformed"
     k_shown, units = (k.real / 1e3, "N/mm") if result.units == "N/m" else (k.real, result.units)
     ax.set_title(
         f"{result.case}: Re K* = {k_shown:.4g} {units}, eta = {result.loss_factor:.3f} {shown}",

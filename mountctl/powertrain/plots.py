@@ -97,7 +97,7 @@ def order_response_plot(
         for m, name in enumerate(result.mount_names):
             ax.plot(result.rpm, 1e-3 * np.abs(result.mount_force[i, :, m, a]),
                     label=f"{prefix}{name}", **line_kw)  # fmt: skip
-        ax.set_ylabel(f"|force on base| along {axis} (kN)")
+        ax.set_ylabel(f"|force on base| along mount axis {axis} (kN)")
     else:
         data = result.displacement if quantity == "displacement" else result.acceleration
         j = COORDINATES.index(coordinate)

@@ -178,6 +178,11 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainSt
 def plot(result: PowertrainStudyResult) -> dict:
     """Energy distributions, mount forces and CG response.
 
+    The speed axes are logarithmic, ticked at round speeds: the six modes (5.6-15 Hz) sit at
+    170-455 rpm, which a linear axis to 3000 rpm squeezes into its first sixth. "HB" is the
+    harmonic balance of the hydraulic mounts' nonlinear track losses; the mount forces are
+    along each mount's axis w (its axial direction, vertical here).
+
     Parameters
     ----------
     result : PowertrainStudyResult
@@ -195,24 +200,32 @@ def plot(result: PowertrainStudyResult) -> dict:
     energy_plot(result.rubber.modes, axs[0], title="rubber mounts")
     energy_plot(result.hydraulic.modes, axs[1], title="hydraulic mounts (linear)")
     fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
-    fig2.suptitle("Second-order axial mount forces (inertia excitation)", fontsize="medium")
+    fig2.suptitle(
+        "Second-order mount forces along each mount's axial axis w (inertia excitation)"
+        + ("" if hb is None else "; HB: harmonic balance of the nonlinear track losses"),
+        fontsize="medium",
+    )
     order_response_plot(rub, axs[0], label="rubber", order=2, title="rubber mounts")
     order_response_plot(
         hyd if hb is None else hb,
         axs[1],
-        label="hydraulic" + ("" if hb is None else " (HB)"),
+        label="HB" if hb is not None else "hydraulic",
         order=2,
         title="hydraulic mounts",
     )
     if hb is not None:
         order_response_plot(
-            hyd, axs[1], label="hydraulic (linear)", order=2, ls="--", title="hydraulic mounts"
+            hyd, axs[1], label="linear", order=2, ls="--", title="hydraulic mounts"
         )
     fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
-    fig3.suptitle("CG response, engine order 2", fontsize="medium")
+    fig3.suptitle(
+        "CG response, engine order 2"
+        + ("" if hb is None else "; HB: harmonic balance of the nonlinear track losses"),
+        fontsize="medium",
+    )
     curves = [("rubber", rub, "-"), ("hydraulic, linear", hyd, "--")]
     if hb is not None:
-        curves.append(("hydraulic, HB", hb, ":"))
+        curves.append(("hydraulic, HB (nonlinear track)", hb, ":"))
     for key, res, style in curves:
         for ax, coordinate, title in zip(
             axs, ("z", "ry"), ("heave z", "rotation ry"), strict=True
@@ -226,7 +239,25 @@ def plot(result: PowertrainStudyResult) -> dict:
                 title=title,
                 ls=style,
             )
+    for fig, loc, ncols in ((fig2, "lower right", 2), (fig3, "upper right", 1)):
+        for ax in fig.axes:
+            _log_rpm(ax, loc, ncols)
+        fig.suptitle(
+            fig.get_suptitle() + "\nshaded: 170-455 rpm, where order 2 excites the six modes",
+            fontsize="medium",
+        )
     return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
+
+
+def _log_rpm(ax, loc, ncols) -> None:
+    """A logarithmic speed axis ticked at round speeds, the modes' band marked."""
+    ax.set_xscale("log")
+    ticks = [150, 200, 300, 500, 1000, 2000, 3000]
+    ax.set_xticks(ticks, [str(t) for t in ticks])
+    ax.minorticks_off()
+    ax.axvspan(170.0, 455.0, color="0.93", lw=0, zorder=0)
+    ax.set_xlabel("engine speed (rpm, log scale)")
+    ax.legend(fontsize="x-small" if ncols > 1 else "small", loc=loc, ncols=ncols)
 
 
 def summary(result: PowertrainStudyResult) -> dict:

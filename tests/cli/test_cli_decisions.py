@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
 
-from mountctl._plotting import _MAX_CROSSES, _cross
+from mountctl._plotting import _cross
 from mountctl.cli import main
 from mountctl.io import load_toml
 
@@ -64,7 +64,7 @@ def test_tune_and_fit_quiet_print_nothing_and_report_cavitation(tmp_path, capsys
     assert "truncation" in text and "H = 15" in text
 
 
-def test_crosses_sit_behind_and_do_not_crowd_the_curve():
+def test_crosses_sit_behind_the_curve():
     fig, ax = plt.subplots()
     x = np.linspace(1, 50, 200)
     (line,) = ax.plot(x, np.sin(x))
@@ -73,6 +73,7 @@ def test_crosses_sit_behind_and_do_not_crowd_the_curve():
     crosses = [a for a in ax.get_lines() if a is not line]
     assert len(crosses) == 1 and isinstance(crosses[0], Line2D)
     xs = crosses[0].get_xdata()
-    assert 2 <= len(xs) <= _MAX_CROSSES and xs[0] == x[mask][0] and xs[-1] == x[-1]
-    assert crosses[0].get_zorder() < line.get_zorder()
+    np.testing.assert_array_equal(xs, x[mask])  # every cavitating point, once
+    assert crosses[0].get_zorder() < line.get_zorder()  # behind the curve
+    assert crosses[0].get_alpha() < 1 and crosses[0].get_markersize() < line.get_linewidth() * 3
     plt.close(fig)

@@ -77,11 +77,12 @@ def _stiffness(part, plt):
 
 
 def _error(part, plt):
-    fig, ax = plt.subplots(figsize=(6.4, 3.8), layout="constrained")
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
     for i, a in enumerate(AMPLITUDES):
         ax.semilogy(part.one.freq, np.maximum(part.error[i], 1e-12), label=f"X = {a * 1e3:g} mm")
     ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel(f"complex relative error |K*(H=1) / K*(H={part.many.harmonics}) - 1|")
+    # two lines: on one the label is longer than the axis and is clipped
+    ax.set_ylabel(f"complex relative error\n|K*(H=1) / K*(H={part.many.harmonics}) - 1|")
     ax.set_title("Error of the paper's one-term method")
     ax.grid(True, which="both", alpha=0.3)
     fig.legend(loc="outside lower center", ncols=len(AMPLITUDES), fontsize="small")

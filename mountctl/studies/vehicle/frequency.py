@@ -200,6 +200,10 @@ def transfers_plot(result: TransfersResult):
 def class_c_plot(result: ClassCResult):
     """Engine and body acceleration PSDs on the class C road.
 
+    ISO 8608's band ends at 2.83 cycle/m, so at the result's speed the road puts nothing in
+    above 2.83 cycle/m x speed (22.8 Hz at 18 mph): that band is shaded and the title says
+    where the spectra end and why.
+
     Parameters
     ----------
     result : ClassCResult
@@ -211,15 +215,22 @@ def class_c_plot(result: ClassCResult):
     """
     import matplotlib.pyplot as plt
 
-    fig, axs = plt.subplots(1, 2, figsize=(9.0, 3.8), layout="constrained")
-    for ax, name in zip(axs, ("a_engine", "a_body"), strict=True):
+    fig, axs = plt.subplots(1, 2, figsize=(9.0, 4.2), layout="constrained")
+    top = ISO_BAND[1] * result.speed  # Hz: the shortest wavelength of the band at this speed
+    for i, (ax, name) in enumerate(zip(axs, ("a_engine", "a_body"), strict=True)):
         for key, style in (("rubber", "k-"), ("hydraulic", "C3:")):
             psd = getattr(getattr(result, key), f"{name}_psd")
-            ax.semilogy(result.freq, psd, style, label=f"{key} mount")
+            ax.semilogy(result.freq, psd, style, label=f"{key} mount" if i == 0 else None)
+        ax.axvspan(top, 40.0, color="0.92", lw=0, label="no road input" if i == 0 else None)
         ax.set_xlabel("frequency (Hz)")
         ax.set_ylabel(f"PSD of {name} ((m/s$^2$)$^2$/Hz)")
         ax.set_xlim(0, 40)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="small")
-    fig.suptitle("ISO 8608 class C road at 18 mph, independent tracks (frequency domain)")
+    mph = result.speed / road.MPH
+    fig.suptitle(
+        f"ISO 8608 class C road at {mph:.0f} mph, independent tracks (frequency domain):\n"
+        f"the road holds {ISO_BAND[0]:g}-{ISO_BAND[1]:g} cycle/m, i.e. up to {top:.1f} Hz; "
+        "nothing above"
+    )
+    fig.legend(loc="outside lower center", ncols=3, fontsize="small")
     return fig

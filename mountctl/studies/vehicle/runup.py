@@ -188,6 +188,8 @@ def compute_run_up(duration: float = 30.0, rpm=(250.0, 500.0)) -> RunUpStudyResu
 def run_up_plot(result: RunUpStudyResult):
     """Run-up amplitudes against their steady-state references, one panel per base.
 
+    One legend for both panels, below them: inside a panel it would cover the rubber peaks.
+
     Parameters
     ----------
     result : RunUpStudyResult
@@ -199,7 +201,7 @@ def run_up_plot(result: RunUpStudyResult):
     """
     import matplotlib.pyplot as plt
 
-    fig, axs = plt.subplots(1, 2, figsize=(10.0, 4.0), layout="constrained")
+    fig, axs = plt.subplots(1, 2, figsize=(10.0, 4.6), layout="constrained")
     for ax, base in zip(axs, BASES, strict=True):
         d = result.case(base)
         ax.plot(d.rubber.rpm, 1e3 * d.rubber.amplitude["z_engine"], "k-", label="rubber, run-up")
@@ -225,5 +227,6 @@ def run_up_plot(result: RunUpStudyResult):
             fontsize="medium",
         )
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="small")
+    handles, labels = axs[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize="small")
     return fig
