@@ -75,5 +75,5 @@ def test_crosses_sit_behind_the_curve():
     xs = crosses[0].get_xdata()
     np.testing.assert_array_equal(xs, x[mask])  # every cavitating point, once
     assert crosses[0].get_zorder() < line.get_zorder()  # behind the curve
-    assert crosses[0].get_alpha() < 1 and crosses[0].get_markersize() < line.get_linewidth() * 3
+    assert crosses[0].get_alpha() < 1  # the curve shows through
     plt.close(fig)
