@@ -179,6 +179,17 @@ def _report(res, args) -> str:
             f"On a bound (the data ask for a value beyond it; no interval, the others' "
             f"intervals hold it fixed): {', '.join(res.at_bound)}."
         )
+    cav = res.cavitation
+    if cav.any():
+        where = ", ".join(
+            f"X = {1e3 * a:g} mm from {res.data.freq[cav & (res.data.amplitude == a)].min():g} Hz"
+            for a in np.unique(res.data.amplitude[cav])
+        )
+        lines.append(
+            f"Cavitation: the fitted mount cavitates at {int(cav.sum())} of {len(cav)} points "
+            f"({where}), beyond the incompressible model (crossed out in fit.png, 1 in "
+            "residuals.csv's cavitation column)."
+        )
     if res.unidentifiable:
         lines.append(f"Unidentifiable from these data: {', '.join(res.unidentifiable)}.")
     else:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._plotting import _label, _two_axes
+from ..warnings import cavitation_expected
 from .model import predict
 
 __all__ = ["fit_plot"]
@@ -13,7 +14,8 @@ __all__ = ["fit_plot"]
 def fit_plot(result, ax=None, *, points: int = 120):
     """Measured points against the fitted curves, |K*| (N/mm) and loss angle (deg), per amplitude.
 
-    The points where the fitted mount cavitates are crossed out.
+    The points where the fitted mount cavitates are crossed out (the curves' own balances
+    are not warned about: the crosses say it).
 
     Parameters
     ----------
@@ -37,7 +39,10 @@ def fit_plot(result, ax=None, *, points: int = 120):
         color = f"C{i % 10}"
         sel = data.amplitude == amp
         f = np.linspace(data.freq[sel].min(), data.freq[sel].max(), points)
-        lm, ang = predict(result.mount, f, np.full_like(f, amp), result.harmonics, result.options)
+        with cavitation_expected():  # the cavitating points are crossed out below
+            lm, ang = predict(
+                result.mount, f, np.full_like(f, amp), result.harmonics, result.options
+            )
         axes[0].plot(data.freq[sel], data.magnitude[sel] / 1e3, "o", color=color, ms=4)
         axes[0].plot(f, np.exp(lm) / 1e3, "-", color=color, label=_label(amp))
         axes[1].plot(data.freq[sel], data.loss_angle[sel], "o", color=color, ms=4)
