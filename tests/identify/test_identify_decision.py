@@ -149,3 +149,11 @@ def test_fit_cavitation_warned_once_naming_fit_mount(oracle):
     assert msg.startswith("fit_mount") and f"at {count} point(s)" in msg and " mm, " in msg
     assert cav[0].filename == __file__
     assert not math.isnan(fit.rms_stiffness_percent)
+
+
+def test_truncation_check_can_be_left_out_and_must_exceed_h(oracle):
+    start = dataclasses.replace(TRUTH, **{n: 1.2 * getattr(TRUTH, n) for n in FREE})
+    fit = _fit(oracle, start, FREE, truncation_harmonics=0)
+    assert fit.truncation_harmonics == 0 and fit.intervals == fit.statistical_intervals
+    with pytest.raises(ValueError, match="truncation_harmonics must exceed harmonics = 7"):
+        _fit(oracle, start, FREE, truncation_harmonics=7)
