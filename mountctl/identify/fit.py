@@ -55,7 +55,7 @@ from functools import cached_property
 import numpy as np
 from scipy import optimize
 
-from .._validate import iteration_limit
+from .._validate import MAX_HARMONICS, harmonics_count, iteration_limit
 from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
@@ -357,8 +357,8 @@ def fit_mount(
         fitted). Only points of positive amplitude carry a pressure.
     truncation_harmonics : int, optional
         H' > ``harmonics`` of the refit that measures the model's truncation error, which
-        widens the intervals; by default 2 H + 1; 0 for none (the intervals are then the
-        statistical ones).
+        widens the intervals; by default 2 H + 1 (at most 64, the limit of balanced
+        harmonics; none at H = 64); 0 for none (the intervals are then the statistical ones).
 
     Returns
     -------
@@ -409,11 +409,18 @@ def fit_mount(
     lo, hi = _bounds(initial, names, bounds)
     if np.any(data.magnitude <= 0):
         raise ValueError("measured |K*| must be positive")
-    h_check = 2 * int(harmonics) + 1 if truncation_harmonics is None else truncation_harmonics
-    if h_check and not int(h_check) > int(harmonics):
-        raise ValueError(
-            f"truncation_harmonics must exceed harmonics = {harmonics} (or be 0), got {h_check!r}"
-        )
+    harmonics = harmonics_count(harmonics)
+    if truncation_harmonics is None:  # 2 H + 1 within the limit; none at the limit itself
+        h_check = min(2 * harmonics + 1, MAX_HARMONICS) if harmonics < MAX_HARMONICS else 0
+    elif truncation_harmonics == 0 and not isinstance(truncation_harmonics, bool):
+        h_check = 0
+    else:
+        h_check = harmonics_count(truncation_harmonics, "truncation_harmonics")
+        if h_check <= harmonics:
+            raise ValueError(
+                f"truncation_harmonics must exceed harmonics = {harmonics} (or be 0), got "
+                f"{truncation_harmonics!r}"
+            )
     model = TableResiduals(initial, names, data, harmonics, options, jacobian, pressure_weight)
 
     theta0 = np.log([float(getattr(initial, n)) for n in names])
