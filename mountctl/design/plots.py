@@ -57,7 +57,7 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
         if fc.size:
             for a in axes:
                 a.axvspan(fc[0], fc[-1], color="tab:red", alpha=0.08, lw=0, zorder=0)
-            label = f"tuned design cavitates ({_label(amp)}, from {fc[0]:.3g} Hz)"
+            label = f"tuned design cavitates ({_label(amp)}, {fc[0]:.3g}-{fc[-1]:.3g} Hz)"
             axes[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label=label)
             shaded = True
     if not result.feasible:

@@ -147,8 +147,8 @@ class TuneResult:
     def cavitation_text(self) -> str:
         """One sentence on the tuned design's cavitation (user's units: mm, Hz), or ''."""
         parts = [
-            f"from {f[0]:.4g} Hz at X = {1e3 * a:g} mm ({f.size} of {_CAVITATION_BAND.size} "
-            f"frequencies)"
+            f"at X = {1e3 * a:g} mm from {f[0]:.4g} to {f[-1]:.4g} Hz ({f.size} of "
+            f"{_CAVITATION_BAND.size} frequencies)"
             for a, f in self.cavitation.items()
             if f.size
         ]
