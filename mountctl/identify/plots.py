@@ -10,6 +10,9 @@ from .model import predict
 
 __all__ = ["fit_plot"]
 
+# behind the dots and the curves, translucent: the measured point stays visible in its cross
+_CROSS_BEHIND = dict(marker="x", ls="none", ms=8, mew=0.9, alpha=0.5, zorder=1.5)
+
 
 def fit_plot(result, ax=None, *, points: int = 120):
     """Measured points against the fitted curves, |K*| (N/mm) and loss angle (deg), per amplitude.
@@ -50,9 +53,9 @@ def fit_plot(result, ax=None, *, points: int = 120):
         cav = cavitation[sel]
         if cav.any():
             for a, y in zip(axes, (data.magnitude[sel] / 1e3, data.loss_angle[sel]), strict=True):
-                a.plot(data.freq[sel][cav], y[cav], "x", color="k", ms=7)
+                a.plot(data.freq[sel][cav], y[cav], color="k", **_CROSS_BEHIND)
     if cavitation.any():
-        axes[0].plot([], [], "x", color="k", label="fitted mount cavitates")
+        axes[0].plot([], [], color="k", label="fitted mount cavitates", **_CROSS_BEHIND)
     axes[0].set_ylabel("|K*| (N/mm)")
     axes[1].set_ylabel("loss angle (deg)")
     axes[1].set_xlabel("frequency (Hz)")
