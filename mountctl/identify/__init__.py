@@ -5,12 +5,13 @@ table's points, parameters in logarithms), :mod:`~mountctl.identify.gradients` (
 derivatives by the implicit function theorem on the harmonic balance),
 :mod:`~mountctl.identify.residuals` (the residual vector and its Jacobian),
 :mod:`~mountctl.identify.fit` (least squares) with :mod:`~mountctl.identify.fit_statistics`
-(intervals, parameters on a bound), and :mod:`~mountctl.identify.plots` (measured against
-fitted). Tuning a design to targets is :mod:`mountctl.design`; sweeps over many designs are
-:mod:`mountctl.sweeps`.
+(intervals with the model's truncation, parameters on a bound, the misfit against the data's
+scatter, the combinations the data determine), and :mod:`~mountctl.identify.plots`
+(measured against fitted). Tuning a design to targets is :mod:`mountctl.design`; sweeps
+over many designs are :mod:`mountctl.sweeps`.
 """
 
-from .fit import BoundWarning, FitResult, fit_mount
+from .fit import BoundWarning, FitResult, MisfitWarning, fit_mount
 from .plots import fit_plot
 
-__all__ = ["BoundWarning", "FitResult", "fit_mount", "fit_plot"]
+__all__ = ["BoundWarning", "FitResult", "MisfitWarning", "fit_mount", "fit_plot"]
