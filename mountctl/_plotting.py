@@ -12,7 +12,10 @@ __all__: list[str] = []
 
 # --unit -> metres per unit of a length
 _LENGTHS = {"mm": 1e-3, "m": 1.0}
-_CROSS = dict(marker="x", ls="none", ms=4.5, mew=1.0, zorder=4)
+# the crosses sit behind the curves (lines are at zorder 2), small, thin and translucent: on
+# a dense grid they make a light band along the cavitating stretch that the curve, drawn on
+# top of it, stays visible through
+_CROSS = dict(marker="x", ls="none", ms=4.5, mew=0.8, alpha=0.6, zorder=1.5)
 
 
 def _axes(ax, nrows=1):
@@ -76,7 +79,8 @@ def _cavitation_label(mount) -> str:
 
 
 def _cross(ax, x, y, mask, color) -> bool:
-    """Cross out the points of one curve where ``mask``; whether there were any."""
+    """Cross out the points of one curve where ``mask``, behind it; whether there were any."""
+    mask = np.asarray(mask, bool)
     if not mask.any():
         return False
     ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], color=color, **_CROSS)

@@ -5,15 +5,20 @@ from __future__ import annotations
 import numpy as np
 
 from .._plotting import _label, _two_axes
+from ..warnings import cavitation_expected
 from .model import predict
 
 __all__ = ["fit_plot"]
+
+# behind the dots and the curves, translucent: the measured point stays visible in its cross
+_CROSS_BEHIND = dict(marker="x", ls="none", ms=8, mew=0.9, alpha=0.5, zorder=1.5)
 
 
 def fit_plot(result, ax=None, *, points: int = 120):
     """Measured points against the fitted curves, |K*| (N/mm) and loss angle (deg), per amplitude.
 
-    The points where the fitted mount cavitates are crossed out.
+    The points where the fitted mount cavitates are crossed out (the curves' own balances
+    are not warned about: the crosses say it).
 
     Parameters
     ----------
@@ -37,7 +42,10 @@ def fit_plot(result, ax=None, *, points: int = 120):
         color = f"C{i % 10}"
         sel = data.amplitude == amp
         f = np.linspace(data.freq[sel].min(), data.freq[sel].max(), points)
-        lm, ang = predict(result.mount, f, np.full_like(f, amp), result.harmonics, result.options)
+        with cavitation_expected():  # the cavitating points are crossed out below
+            lm, ang = predict(
+                result.mount, f, np.full_like(f, amp), result.harmonics, result.options
+            )
         axes[0].plot(data.freq[sel], data.magnitude[sel] / 1e3, "o", color=color, ms=4)
         axes[0].plot(f, np.exp(lm) / 1e3, "-", color=color, label=_label(amp))
         axes[1].plot(data.freq[sel], data.loss_angle[sel], "o", color=color, ms=4)
@@ -45,9 +53,9 @@ def fit_plot(result, ax=None, *, points: int = 120):
         cav = cavitation[sel]
         if cav.any():
             for a, y in zip(axes, (data.magnitude[sel] / 1e3, data.loss_angle[sel]), strict=True):
-                a.plot(data.freq[sel][cav], y[cav], "x", color="k", ms=7)
+                a.plot(data.freq[sel][cav], y[cav], color="k", **_CROSS_BEHIND)
     if cavitation.any():
-        axes[0].plot([], [], "x", color="k", label="fitted mount cavitates")
+        axes[0].plot([], [], color="k", label="fitted mount cavitates", **_CROSS_BEHIND)
     axes[0].set_ylabel("|K*| (N/mm)")
     axes[1].set_ylabel("loss angle (deg)")
     axes[1].set_xlabel("frequency (Hz)")
