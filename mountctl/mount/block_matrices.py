@@ -89,6 +89,9 @@ class _Assembler:
         self.rows_a[-2] = v
         return x, v
 
+    def current(self, name):
+        return self.add_state(name)
+
     def rubber(self, k, eta, x, v, prefix):
         return self.add_element(causal_rubber(k, eta, self.model, self.f_ref), x, v, prefix)
 
@@ -181,6 +184,7 @@ def hydraulic_matrices(
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
+    actuator=None,
 ) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.hydraulic_mount` (eqs. 4-7).
 
@@ -200,6 +204,11 @@ def hydraulic_matrices(
         ``"fixed"``: the base does not move and is no input.
     rename : mapping, optional
         New names for any of the signals.
+    actuator : record, optional
+        An actuator piston on the upper chamber (fields of
+        :meth:`~mountctl.mount.two_port.MountNumbers.of`): states ``x_act, v_act`` (m, m/s)
+        and, voltage-driven, ``i_act`` (A); input ``u_act`` (V) or, current-driven,
+        ``i_act`` (A); outputs ``i_act`` (voltage-driven), ``x_act``, ``v_act``.
 
     Returns
     -------
@@ -224,19 +233,29 @@ def hydraulic_matrices(
     if open_channel:
         inputs += ["f_track", *(["f_cage"] if dec is not None else [])]
         inputs += [CAVITATION_INPUT] if params.cavitation == "model" else []
+    voltage = actuator is not None and actuator.inductance is not None
+    if actuator is not None:
+        inputs.append("u_act" if voltage else "i_act")
     asm = _Assembler(inputs, base, rubber, _reference(reference_frequency))
     asm.track_damping = 0.0 if open_channel else float(track)
     asm.cage = not open_channel  # closed, the cage acts with its small-signal stiffness
     asm.fit = params if params.track_flow == "unsteady" else None  # the Womersley fit
     k_cage = None if dec is None else cage_small_signal_stiffness(dec)
-    eq = mount_equations(MountNumbers.of(params, k_cage), asm)
+    eq = mount_equations(MountNumbers.of(params, k_cage, actuator), asm)
     asm.deriv("v_chamber").update(eq["chamber"])
     if dec is not None:
         asm.deriv("v_plate").update(eq["plate"])
+    if actuator is not None:
+        asm.deriv("v_act").update(eq["act"])
+    if voltage:
+        asm.deriv("i_act").update(eq["coil"])
     asm.outputs["f_top"] = -eq["f_base"]
     for key in ("f_base", "p_chamber", "x_chamber", "v_chamber", "x_plate"):
         if key in eq:
             asm.outputs[key] = eq[key]
     if CAVITATION_INPUT in inputs:  # the floor's channel output after the ports'
         asm.outputs[CAVITATION_OUTPUT] = eq["p_linear"]
+    for key in ("i_act", "x_act", "v_act") if voltage else ("x_act", "v_act"):
+        if actuator is not None:
+            asm.outputs[key] = eq[key]
     return asm.build(name, rename)

@@ -91,6 +91,7 @@ def hydraulic_mount(
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
+    actuator=None,
 ) -> ct.StateSpace:
     """Hydraulic mount (paper Fig. 4, eqs. 4-7 and 10-11) as an LTI two-port.
 
@@ -129,6 +130,11 @@ def hydraulic_mount(
         ``"fixed"``: the base does not move and is no input (inputs ``x_top, v_top`` only).
     rename : mapping, optional
         New names for any of the signals.
+    actuator : record, optional
+        An actuator piston on the upper chamber (a
+        :class:`mountctl.active.params.VoiceCoil`): adds its states, its drive input
+        ``u_act`` (V; ``i_act``, A, current-driven) and outputs ``i_act``, ``x_act``,
+        ``v_act`` (see :func:`mountctl.mount.block_matrices.hydraulic_matrices`).
 
     Returns
     -------
@@ -176,6 +182,7 @@ def hydraulic_mount(
     return hydraulic_matrices(
         params, name=name, track=resolved, rubber=rubber, base=base, rename=rename,
         reference_frequency=frequency if reference_frequency is None else reference_frequency,
+        actuator=actuator,
     )  # fmt: skip
 
 

@@ -118,6 +118,13 @@ class MountNumbers:
         A_d (m^2), m_d (kg), k_d (N/m), c_d (N s/m).
     cage_stiffness : float or None
         The cage's small-signal stiffness k_c, N/m (the closed channel's slope).
+    actuator_area, actuator_mass, actuator_stiffness, actuator_damping : float or None
+        An actuator piston on the upper chamber: A_a (m^2), m_a (kg), its suspension k_a
+        (N/m) and c_a (N s/m); None without an actuator.
+    force_constant : float or None
+        The coil's force constant K_f, N/A (equal to its back-EMF constant, V s/m).
+    coil_resistance, coil_inductance : float or None
+        R (ohm) and L (H) of a voltage-driven coil; None for a current-driven coil.
     """
 
     k_rubber: object
@@ -137,11 +144,30 @@ class MountNumbers:
     decoupler_stiffness: object = None
     decoupler_damping: object = None
     cage_stiffness: object = None
+    actuator_area: object = None
+    actuator_mass: object = None
+    actuator_stiffness: object = None
+    actuator_damping: object = None
+    force_constant: object = None
+    coil_resistance: object = None
+    coil_inductance: object = None
 
     @classmethod
-    def of(cls, mount: HydraulicMount, cage_stiffness=None) -> MountNumbers:
-        """The numbers of a mount (``cage_stiffness``: the cage's slope, N/m, if any)."""
+    def of(cls, mount: HydraulicMount, cage_stiffness=None, actuator=None) -> MountNumbers:
+        """The numbers of a mount (``cage_stiffness``: the cage's slope, N/m, if any).
+
+        ``actuator`` is any record with ``area`` (m^2), ``mass`` (kg), ``stiffness`` (N/m),
+        ``damping`` (N s/m), ``force_constant`` (N/A), ``resistance`` (ohm) and
+        ``inductance`` (H, or None for a current-driven coil), or None.
+        """
         kw = {name: getattr(mount, name) for name in NUMBER_FIELDS}
+        if actuator is not None:
+            kw.update({
+                f: getattr(actuator, a) for f, a in zip(_ACTUATOR_FIELDS, _ACTUATOR_ATTRS,
+                                                        strict=True)
+            })  # fmt: skip
+            if actuator.inductance is None:
+                kw.update(coil_resistance=None, coil_inductance=None)
         if isinstance(kw["friction"], str):
             kw["friction"] = 0.0
         d = mount.decoupler
@@ -185,8 +211,14 @@ class MountNumbers:
 
 _DECOUPLER_FIELDS = ("decoupler_area", "decoupler_mass", "decoupler_stiffness",
                      "decoupler_damping", "cage_stiffness")  # fmt: skip
+_ACTUATOR_FIELDS = ("actuator_area", "actuator_mass", "actuator_stiffness", "actuator_damping",
+                    "force_constant", "coil_resistance", "coil_inductance")  # fmt: skip
+_ACTUATOR_ATTRS = ("area", "mass", "stiffness", "damping", "force_constant", "resistance",
+                   "inductance")  # fmt: skip
 NUMBER_FIELDS = tuple(
-    f.name for f in dataclasses.fields(MountNumbers) if f.name not in _DECOUPLER_FIELDS
+    f.name
+    for f in dataclasses.fields(MountNumbers)
+    if f.name not in _DECOUPLER_FIELDS + _ACTUATOR_FIELDS
 )
 """The mount's own numbers of :class:`MountNumbers` (the decoupler's aside), in vector order."""
 
@@ -220,7 +252,17 @@ def mount_equations(p: MountNumbers, ev) -> dict:
         m_d \ddot x_d = \lambda (F_b - A_c\,\delta p) - (k_d + k_c) x_d - c_d \dot x_d - U_c
 
     with F_b the bulge element on the deformation x_r - x_c - lambda x_d (eqs. 4-7) and
-    f_fluid the track's unsteady force beyond the plug-flow mass (none for plug flow).
+    f_fluid the track's unsteady force beyond the plug-flow mass (none for plug flow). An
+    actuator piston (area A_a, lambda_a = A_a / A_c, stroke x_a positive into the chamber)
+    sweeps the volume A_a x_a as the plate does, driven by its coil's force K_f i:
+
+    .. math::
+
+        m_a \ddot x_a = \lambda_a (F_b - A_c\,\delta p) - k_a x_a - c_a \dot x_a + K_f i,
+        \qquad L \dot i = u - R i - K_f \dot x_a
+
+    (the coil's back-EMF constant equals its force constant; a current-driven coil has the
+    current i as its input).
 
     Parameters
     ----------
@@ -231,14 +273,17 @@ def mount_equations(p: MountNumbers, ev) -> dict:
         (name)`` -> (x, v) of ``"chamber"`` or ``"plate"``, ``ev.rubber(k, eta, x, v, prefix)``
         -> the element's force, ``ev.input(name)`` -> an open channel's input (an empty form
         when closed), ``ev.fluid(x_c, v_c)`` -> f_fluid, and ``ev.track_damping`` (N s/m),
-        ``ev.cage`` (close the cage with ``p.cage_stiffness``).
+        ``ev.cage`` (close the cage with ``p.cage_stiffness``); with a voltage-driven
+        actuator ``ev.current(name)`` -> the coil current (a first-order unknown, A).
 
     Returns
     -------
     dict
         ``"chamber"`` and ``"plate"`` (the accelerations, m/s^2; no plate without a
         decoupler), ``"f_base"`` (N), ``"p_chamber"``, ``"p_linear"`` (Pa), ``"x_chamber"``,
-        ``"v_chamber"``, ``"x_plate"`` (m, m/s).
+        ``"v_chamber"``, ``"x_plate"`` (m, m/s); with an actuator ``"act"`` (its piston's
+        acceleration, m/s^2), ``"x_act"``, ``"v_act"`` (m, m/s), ``"i_act"`` (A) and, for a
+        voltage-driven coil, ``"coil"`` (di/dt, A/s) and ``"u_act"`` (the drive, V).
     """
     x_r, v_r = ev.top()
     x_c, v_c = ev.coordinate("chamber")
@@ -249,6 +294,11 @@ def mount_equations(p: MountNumbers, ev) -> dict:
         lam = p.decoupler_area / p.chamber_area
         x_d, v_d = ev.coordinate("plate")
         bulge_x, bulge_v = bulge_x - x_d * lam, bulge_v - v_d * lam
+    actuator = p.actuator_area is not None
+    if actuator:
+        lam_a = p.actuator_area / p.chamber_area
+        x_a, v_a = ev.coordinate("act")
+        bulge_x, bulge_v = bulge_x - x_a * lam_a, bulge_v - v_a * lam_a
     f_b = ev.rubber(p.k_bulge, p.eta_bulge, bulge_x, bulge_v, "bulge")
     f_eff = f_b - ev.input("dp_cavitation") * p.chamber_area
     track = v_c * ev.track_damping + ev.fluid(x_c, v_c) + ev.input("f_track")
@@ -264,6 +314,19 @@ def mount_equations(p: MountNumbers, ev) -> dict:
         k_plate = p.decoupler_stiffness + (p.cage_stiffness if ev.cage else 0.0)
         force = f_eff * lam - x_d * k_plate - v_d * p.decoupler_damping - ev.input("f_cage")
         out.update(plate=force / p.decoupler_mass, x_plate=x_d)
+    if actuator:
+        if p.coil_inductance is None:  # an ideal current amplifier: the current is the input
+            i_a = ev.input("i_act")
+        else:
+            i_a = ev.current("i_act")
+            u_a = ev.input("u_act")
+            emf = u_a - i_a * p.coil_resistance - v_a * p.force_constant
+            out.update(coil=emf / p.coil_inductance, u_act=u_a)
+        force = (
+            f_eff * lam_a - x_a * p.actuator_stiffness - v_a * p.actuator_damping
+            + i_a * p.force_constant
+        )  # fmt: skip
+        out.update(act=force / p.actuator_mass, x_act=x_a, v_act=v_a, i_act=i_a)
     return out
 
 
@@ -282,6 +345,9 @@ class _Phasors:
     def coordinate(self, name):
         return Form({name: 1.0}), Form({name: self.iw})
 
+    def current(self, name):
+        return Form({name: 1.0})
+
     def rubber(self, k, eta, x, v, prefix):
         return x * self._rubber(k, eta, self.omega)
 
@@ -296,6 +362,13 @@ class _Phasors:
         w2 = self.omega * self.omega
         names = ["chamber", "plate"] if "plate" in eq else ["chamber"]
         res = [eq[n] + Form({n: w2}) for n in names]  # = 0
+        if "act" in eq:  # the actuator's piston and, voltage-driven, its coil current
+            names.append("act")
+            res.append(eq["act"] + Form(act=w2))
+            if "coil" in eq:  # i omega I = di/dt
+                names.append("i_act")
+                res.append(eq["coil"] - Form(i_act=self.iw))
+            return names, self._eliminate(names, res)
         m = [[r.get(n, 0.0) for n in names] for r in res]
         if len(names) == 2:
             det = m[0][0] * m[1][1] - m[0][1] * m[1][0]
@@ -307,6 +380,25 @@ class _Phasors:
             b = [-r.get(u, 0.0) for r in res]
             sol[u] = [sum(i * x for i, x in zip(row, b, strict=True)) for row in inv]
         return names, sol
+
+    def _eliminate(self, names, res):
+        """Gaussian elimination of the residuals (no pivoting: each diagonal holds a mass,
+        stiffness or resistance term), on any number type."""
+        n = len(names)
+        m = [[r.get(c, 0.0) for c in names] for r in res]
+        rhs = [[-r.get(u, 0.0) for u in self.inputs] for r in res]
+        for k in range(n):
+            for i in range(k + 1, n):
+                f = m[i][k] / m[k][k]
+                m[i] = [a - f * b for a, b in zip(m[i], m[k], strict=True)]
+                rhs[i] = [a - f * b for a, b in zip(rhs[i], rhs[k], strict=True)]
+        x = [None] * n
+        for k in reversed(range(n)):
+            acc = rhs[k]
+            for j in range(k + 1, n):
+                acc = [a - m[k][j] * b for a, b in zip(acc, x[j], strict=True)]
+            x[k] = [a / m[k][k] for a in acc]
+        return {u: [x[k][j] for k in range(n)] for j, u in enumerate(self.inputs)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -322,6 +414,9 @@ class TwoPortResponse:
         X_c (m), i omega X_c (m/s), X_d (m; absent without a decoupler).
     f_base, p_chamber, p_linear : dict
         f_base (N), p_chamber and p_linear (Pa).
+    x_act, v_act, i_act : dict
+        The actuator's stroke (m), velocity (m/s) and coil current (A); empty without one
+        (responses per V of ``"u_act"`` or per A of ``"i_act"``).
     """
 
     x_chamber: dict
@@ -330,6 +425,9 @@ class TwoPortResponse:
     f_base: dict
     p_chamber: dict
     p_linear: dict
+    x_act: dict = dataclasses.field(default_factory=dict)
+    v_act: dict = dataclasses.field(default_factory=dict)
+    i_act: dict = dataclasses.field(default_factory=dict)
 
 
 def two_port(
@@ -361,7 +459,8 @@ def two_port(
     cage : bool
         Close the cage with its small-signal stiffness (``p.cage_stiffness``).
     inputs : sequence of str
-        Inputs to respond to: ``"x_top"``, ``"f_track"``, ``"f_cage"``, ``"dp_cavitation"``.
+        Inputs to respond to: ``"x_top"``, ``"f_track"``, ``"f_cage"``, ``"dp_cavitation"``
+        and, with an actuator, ``"u_act"`` (V, voltage-driven) or ``"i_act"`` (A).
 
     Returns
     -------
@@ -387,7 +486,9 @@ def two_port(
     eq = mount_equations(p, ev)
     names, sol = ev.solve(eq)
     out = {}
-    for key in ("x_chamber", "v_chamber", "x_plate", "f_base", "p_chamber", "p_linear"):
+    keys = ("x_chamber", "v_chamber", "x_plate", "f_base", "p_chamber", "p_linear", "x_act",
+            "v_act", "i_act")  # fmt: skip
+    for key in keys:
         form = eq.get(key)
         out[key] = {}
         if form is None:

@@ -1,0 +1,36 @@
+"""Active and semi-active mounts: actuators, paths, controllers and the closed loop.
+
+The data flow of the wing: the actuators' parameter sets (:mod:`~mountctl.active.params`,
+assumed sets in :mod:`~mountctl.active.presets`), the actuators as python-control blocks
+(:mod:`~mountctl.active.actuators`), the primary and secondary paths
+(:mod:`~mountctl.active.paths`), the controllers (adaptive feedforward in
+:mod:`~mountctl.active.fxlms`, feedback in :mod:`~mountctl.active.feedback`), then the
+closed-loop analysis (:mod:`~mountctl.active.closed_loop`) and the semi-active mount
+(:mod:`~mountctl.active.semi_active`).
+
+>>> from mountctl.mount.presets import yim2002_mount
+>>> from mountctl.active import active_hydraulic_mount, assumed_voice_coil
+>>> block = active_hydraulic_mount(yim2002_mount(), assumed_voice_coil())
+>>> block.input_labels
+['x_top', 'v_top', 'x_base', 'v_base', 'u_act']
+"""
+
+from .actuators import active_hydraulic_mount, electrical_power, inertial_actuator, with_power
+from .params import InertialActuator, VoiceCoil
+from .presets import (
+    assumed_current_driven_voice_coil,
+    assumed_inertial_actuator,
+    assumed_voice_coil,
+)
+
+__all__ = [
+    "InertialActuator",
+    "VoiceCoil",
+    "active_hydraulic_mount",
+    "assumed_current_driven_voice_coil",
+    "assumed_inertial_actuator",
+    "assumed_voice_coil",
+    "electrical_power",
+    "inertial_actuator",
+    "with_power",
+]
