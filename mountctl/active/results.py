@@ -1,0 +1,100 @@
+"""Warnings and small records shared by the controlled mounts' computations.
+
+A filter that diverges, an actuator past its rated current, voltage or stroke, and a closed
+loop that is not stable are each named with the quantity that left its bounds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "ActuatorLimitWarning",
+    "FilterDivergenceWarning",
+    "LimitEvents",
+    "UnstableLoopError",
+    "limit_events",
+]
+
+
+class FilterDivergenceWarning(UserWarning):
+    """An adaptive filter's weights grew without bound (the message names order and phase)."""
+
+
+class ActuatorLimitWarning(UserWarning):
+    """An actuator reached its rated current, voltage or stroke (the message names which)."""
+
+
+class UnstableLoopError(ValueError):
+    """A closed loop has a pole in the right half-plane (the message names it, in Hz)."""
+
+
+@dataclass(frozen=True, eq=False)
+class LimitEvents:
+    """Where an actuator's signals reach their limits during a run.
+
+    Attributes
+    ----------
+    limits : dict
+        ``{signal: limit}``: ``"current"`` (A), ``"voltage"`` (V), ``"stroke"`` (m).
+    peaks : dict
+        ``{signal: max |value|}`` over the run.
+    first_time : dict
+        ``{signal: time (s) of the first sample at or past the limit, or None}``.
+    fraction : dict
+        ``{signal: fraction of samples at or past the limit}``.
+    """
+
+    limits: dict
+    peaks: dict
+    first_time: dict
+    fraction: dict
+
+    @property
+    def any(self) -> bool:
+        """True if any signal reached its limit."""
+        return any(t is not None for t in self.first_time.values())
+
+    def describe(self) -> str:
+        """One line per signal that reached its limit."""
+        return "; ".join(
+            f"{k} peak {self.peaks[k]:.3g} >= limit {self.limits[k]:.3g} first at "
+            f"{self.first_time[k]:.3g} s ({100 * self.fraction[k]:.1f} % of samples)"
+            for k, t in self.first_time.items()
+            if t is not None
+        )
+
+
+def limit_events(time, signals: dict, limits: dict) -> LimitEvents:
+    """Where each signal reaches its limit (|value| >= limit).
+
+    Parameters
+    ----------
+    time : array_like
+        s.
+    signals : dict
+        ``{name: samples}`` (A, V, m).
+    limits : dict
+        ``{name: limit}`` in the same units (> 0).
+
+    Returns
+    -------
+    LimitEvents
+
+    Examples
+    --------
+    >>> ev = limit_events([0.0, 1.0, 2.0], {"voltage": [1.0, 12.0, 3.0]}, {"voltage": 12.0})
+    >>> ev.any, ev.first_time["voltage"]
+    (True, 1.0)
+    """
+    t = np.asarray(time, dtype=float)
+    peaks, first, frac = {}, {}, {}
+    for name, lim in limits.items():
+        x = np.abs(np.asarray(signals[name], dtype=float))
+        hit = x >= lim * (1 - 1e-12)
+        peaks[name] = float(x.max(initial=0.0))
+        first[name] = float(t[np.argmax(hit)]) if hit.any() else None
+        frac[name] = float(hit.mean()) if x.size else 0.0
+    return LimitEvents(dict(limits), peaks, first, frac)
