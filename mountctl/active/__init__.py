@@ -16,21 +16,53 @@ closed-loop analysis (:mod:`~mountctl.active.closed_loop`) and the semi-active m
 """
 
 from .actuators import active_hydraulic_mount, electrical_power, inertial_actuator, with_power
+from .fxlms import (
+    FxLMSAnalysis,
+    FxLMSOptions,
+    FxLMSRun,
+    fxlms_analysis,
+    optimal_filter,
+    order_frequencies,
+    simulate_fxlms,
+)
 from .params import InertialActuator, VoiceCoil
+from .paths import ControlPaths, control_paths, engine_on_active_mount
 from .presets import (
     assumed_current_driven_voice_coil,
     assumed_inertial_actuator,
     assumed_voice_coil,
 )
+from .results import (
+    ActuatorLimitWarning,
+    FilterDivergenceWarning,
+    LimitEvents,
+    UnstableLoopError,
+    limit_events,
+)
 
 __all__ = [
+    "ActuatorLimitWarning",
+    "ControlPaths",
+    "FilterDivergenceWarning",
+    "FxLMSAnalysis",
+    "FxLMSOptions",
+    "FxLMSRun",
     "InertialActuator",
+    "LimitEvents",
+    "UnstableLoopError",
     "VoiceCoil",
     "active_hydraulic_mount",
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
     "assumed_voice_coil",
+    "control_paths",
     "electrical_power",
+    "engine_on_active_mount",
+    "fxlms_analysis",
     "inertial_actuator",
+    "limit_events",
+    "optimal_filter",
+    "order_frequencies",
+    "simulate_fxlms",
     "with_power",
 ]

@@ -347,7 +347,7 @@ def simulate_fxlms(
     dt = 1.0 / paths.sample_rate
     loop = ct.c2d(paths.plant[paths.error, ["f_engine", paths.drive]], dt, "zoh")
     a, b, c, d = (np.asarray(m, dtype=float) for m in (loop.A, loop.B, loop.C, loop.D))
-    n = int(round(duration * paths.sample_rate))
+    n = round(duration * paths.sample_rate)
     t = np.arange(n) * dt
     orders = np.asarray(opts.orders)
     s_hat = ana.estimate[0]

@@ -63,7 +63,7 @@ def test_converged_filter_and_residual_match_the_closed_form(leakage):
 def _filtered_references(f=100.0, periods=100):
     """cos and sin through the sampled secondary path (ct.forced_response), transients gone."""
     dt = 1.0 / PATHS.sample_rate
-    n = int(round(periods / (f * dt)))
+    n = round(periods / (f * dt))
     t = np.arange(2 * n) * dt
     sec = ct.c2d(PATHS.plant["f_mount", "u_act"], dt)
     s_c = ct.forced_response(sec, t, np.cos(2 * np.pi * f * t)).outputs[n:]
