@@ -16,6 +16,16 @@ closed-loop analysis (:mod:`~mountctl.active.closed_loop`) and the semi-active m
 """
 
 from .actuators import active_hydraulic_mount, electrical_power, inertial_actuator, with_power
+from .feedback import (
+    LoopAnalysis,
+    LQGDesign,
+    check_stable,
+    closed_loop,
+    loop_analysis,
+    lqg_controller,
+    lqr_design,
+    mixsyn_design,
+)
 from .fxlms import (
     FxLMSAnalysis,
     FxLMSOptions,
@@ -48,6 +58,8 @@ __all__ = [
     "FxLMSOptions",
     "FxLMSRun",
     "InertialActuator",
+    "LQGDesign",
+    "LoopAnalysis",
     "LimitEvents",
     "UnstableLoopError",
     "VoiceCoil",
@@ -55,12 +67,18 @@ __all__ = [
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
     "assumed_voice_coil",
+    "check_stable",
+    "closed_loop",
     "control_paths",
     "electrical_power",
     "engine_on_active_mount",
     "fxlms_analysis",
     "inertial_actuator",
     "limit_events",
+    "loop_analysis",
+    "lqg_controller",
+    "lqr_design",
+    "mixsyn_design",
     "optimal_filter",
     "order_frequencies",
     "simulate_fxlms",
