@@ -28,13 +28,13 @@ import numpy as np
 from .results import UnstableLoopError
 
 __all__ = [
-    "LoopAnalysis",
     "LQGDesign",
+    "LoopAnalysis",
     "check_stable",
     "closed_loop",
+    "loop_analysis",
     "lqg_controller",
     "lqr_design",
-    "loop_analysis",
     "mixsyn_design",
 ]
 

@@ -12,9 +12,9 @@ from mountctl.active import assumed_voice_coil
 from mountctl.active.feedback import (
     check_stable,
     closed_loop,
+    loop_analysis,
     lqg_controller,
     lqr_design,
-    loop_analysis,
     mixsyn_design,
 )
 from mountctl.active.paths import engine_on_active_mount
