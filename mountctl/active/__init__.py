@@ -16,6 +16,12 @@ closed-loop analysis (:mod:`~mountctl.active.closed_loop`) and the semi-active m
 """
 
 from .actuators import active_hydraulic_mount, electrical_power, inertial_actuator, with_power
+from .closed_loop import (
+    ClosedLoopStiffness,
+    active_mount_loop,
+    closed_loop_stiffness,
+    zero_controller,
+)
 from .feedback import (
     LoopAnalysis,
     LQGDesign,
@@ -52,6 +58,7 @@ from .results import (
 
 __all__ = [
     "ActuatorLimitWarning",
+    "ClosedLoopStiffness",
     "ControlPaths",
     "FilterDivergenceWarning",
     "FxLMSAnalysis",
@@ -64,11 +71,13 @@ __all__ = [
     "UnstableLoopError",
     "VoiceCoil",
     "active_hydraulic_mount",
+    "active_mount_loop",
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
     "assumed_voice_coil",
     "check_stable",
     "closed_loop",
+    "closed_loop_stiffness",
     "control_paths",
     "electrical_power",
     "engine_on_active_mount",
@@ -83,4 +92,5 @@ __all__ = [
     "order_frequencies",
     "simulate_fxlms",
     "with_power",
+    "zero_controller",
 ]

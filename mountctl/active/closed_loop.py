@@ -1,0 +1,248 @@
+r"""The active mount in a closed loop: linear stiffness, and the nonlinear track in the loop.
+
+A linear controller K(s) from a mount output (``f_base``, N) to the drive (``u_act``, V)
+interconnected with the active mount (base fixed, top driven) is again a linear system with
+the track's channel open (``f_track`` from ``v_chamber``): a Lur'e plant. So the harmonic
+balance of :func:`mountctl.nonlinear.harmonic_balance.solve_periodic` gives its dynamic
+stiffness at amplitude,
+
+.. math::
+
+    K^*_{cl}(\omega, X) = F_{base,1} / X,
+
+where the linear design (the small-amplitude track damping) promised
+K*_cl(omega) = G_{f x}(i omega) + i omega G_{f v}(i omega).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+
+from .._validate import frequency_grid, harmonics_count
+from ..mount.channels import nonlinear_channels
+from ..mount.params import HydraulicMount
+from ..mount.stiffness import dynamic_stiffness
+from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.lure import LurePlant
+from .actuators import active_hydraulic_mount
+from .feedback import check_stable
+from .params import VoiceCoil
+
+__all__ = ["ClosedLoopStiffness", "active_mount_loop", "closed_loop_stiffness", "zero_controller"]
+
+
+def zero_controller(measurement: str = "f_base", drive: str = "u_act") -> ct.StateSpace:
+    """The actuator switched off: u = 0 (the coil shorted through the amplifier).
+
+    Parameters
+    ----------
+    measurement, drive : str
+        Signal names of the controller's input and output.
+
+    Returns
+    -------
+    control.StateSpace
+        A static zero gain named ``"controller"``.
+    """
+    return ct.ss([], [], [], [[0.0]], inputs=[measurement], outputs=[drive], name="controller")
+
+
+def active_mount_loop(
+    mount: HydraulicMount,
+    actuator: VoiceCoil,
+    controller: ct.StateSpace,
+    *,
+    track="open",
+    rubber: str = "viscous",
+    reference_frequency: float = 10.0,
+    name: str = "active_loop",
+) -> ct.StateSpace:
+    """The active mount (base fixed) with a controller from a mount output to its drive.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+    actuator : VoiceCoil
+    controller : control.StateSpace
+        SISO; its input names a mount output (``f_base``, ``p_chamber``, ``x_act``...), its
+        output the drive (``u_act``, or ``i_act`` current-driven).
+    track : str or float
+        ``"open"`` (input ``f_track``, output ``v_chamber``) or a linear track option.
+    rubber : {"viscous", "prony", "elastic"}
+        Causal rubber model (``"viscous"`` matched at ``reference_frequency`` for the
+        harmonic balance's exact hysteresis).
+    reference_frequency : float
+        Hz.
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``x_top, v_top`` (m, m/s) and, open, ``f_track`` (N); outputs ``f_base`` (N),
+        ``p_chamber`` (Pa), the drive, ``x_act`` (m) and, open, ``v_chamber`` (m/s).
+
+    Raises
+    ------
+    UnstableLoopError
+        If the linear loop (small-amplitude track) is unstable.
+    """
+    meas, drive = controller.input_labels[0], controller.output_labels[0]
+    mnt = active_hydraulic_mount(mount, actuator, name="mount", track=track, rubber=rubber,
+                                 reference_frequency=reference_frequency, base="fixed")  # fmt: skip
+    if meas not in mnt.output_labels or drive not in mnt.input_labels:
+        raise ValueError(
+            f"the controller must map a mount output {mnt.output_labels} to its drive "
+            f"{drive!r}; got {meas!r} -> {drive!r}"
+        )
+    ctrl = ct.ss(controller, name="controller", inputs=[meas], outputs=[drive])
+    is_open = isinstance(track, str) and track == "open"
+    outs = ["f_base", "p_chamber", "x_act", *(["v_chamber"] if is_open else [])]
+    sys = ct.interconnect(
+        [mnt, ctrl],
+        connections=[[f"mount.{drive}", f"controller.{drive}"],
+                     [f"controller.{meas}", f"mount.{meas}"]],
+        inplist=[["mount.x_top"], ["mount.v_top"], *([["mount.f_track"]] if is_open else [])],
+        inputs=["x_top", "v_top", *(["f_track"] if is_open else [])],
+        outlist=[*[f"mount.{o}" for o in outs], f"controller.{drive}"],
+        outputs=[*outs, drive],
+        name=name,
+        check_unused=False,
+    )  # fmt: skip
+    if not is_open:
+        check_stable(sys, "closed loop of the active mount")
+    return sys
+
+
+@dataclass(frozen=True, eq=False)
+class ClosedLoopStiffness:
+    """Dynamic stiffness of the passive mount, the active mount switched off, and in the loop.
+
+    Attributes
+    ----------
+    freq : ndarray (n_f,)
+        Hz.
+    amplitude : ndarray (n_a,) or None
+        Top displacement amplitudes, m (None: linear, small-amplitude track).
+    harmonics : int
+        Harmonics balanced (0 for linear).
+    passive, off, closed : ndarray (n_a, n_f), complex
+        K* (N/m) of the passive mount, of the active mount with u = 0, and in the loop.
+    drive : ndarray (n_a, n_f), complex
+        The drive's first-harmonic phasor in the loop (V or A).
+    """
+
+    freq: np.ndarray
+    amplitude: np.ndarray | None
+    harmonics: int
+    passive: np.ndarray
+    off: np.ndarray
+    closed: np.ndarray
+    drive: np.ndarray
+
+
+def _linear(sys, w, drive):
+    g = lambda o, i: ct.frequency_response(sys[o, i], w).complex.ravel()  # noqa: E731
+    k = g("f_base", "x_top") + 1j * w * g("f_base", "v_top")
+    u = g(drive, "x_top") + 1j * w * g(drive, "v_top")
+    return k, u
+
+
+def _balanced(mount, actuator, controller, f, x, h, options):
+    track = nonlinear_channels(mount)[0]
+    drive = controller.output_labels[0]
+
+    def build(f_ref):
+        return active_mount_loop(mount, actuator, controller, track="open", rubber="viscous",
+                                 reference_frequency=f_ref)  # fmt: skip
+
+    plant = LurePlant(build, excitation={"x_top": 0, "v_top": 1}, channels=[track],
+                      outputs=["f_base", drive])  # fmt: skip
+    forcing = np.zeros((x.size, f.size, 2), complex)
+    forcing[..., 1] = x[:, None]
+    sol = solve_periodic(plant, f, forcing, h, options, labels=x)
+    return sol.z[..., 1, 0] / x[:, None], sol.z[..., 1, 1]
+
+
+def closed_loop_stiffness(
+    mount: HydraulicMount,
+    actuator: VoiceCoil,
+    controller: ct.StateSpace,
+    freq,
+    *,
+    amplitude=None,
+    harmonics: int = 1,
+    options: HBOptions | None = None,
+) -> ClosedLoopStiffness:
+    """Closed-loop dynamic stiffness f_base / x_top (base fixed) against the passive mount.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The passive mount (a track channel only: no decoupler, no cavitation model).
+    actuator : VoiceCoil
+    controller : control.StateSpace
+        From a mount output to the drive (see :func:`active_mount_loop`).
+    freq : array_like
+        Hz (> 0).
+    amplitude : array_like, optional
+        Top displacement amplitudes, m: the harmonic balance with the nonlinear track in the
+        loop. None: the linear loop with the small-amplitude track damping.
+    harmonics : int
+        Harmonics of the balance.
+    options : HBOptions, optional
+
+    Returns
+    -------
+    ClosedLoopStiffness
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> from mountctl.active.presets import assumed_voice_coil
+    >>> k = ct.ss(ct.tf([-0.05 * 2 * 3.14159 * 30], [1, 2 * 3.14159 * 30]),
+    ...           inputs=["f_base"], outputs=["u_act"])
+    >>> res = closed_loop_stiffness(yim2002_mount(), assumed_voice_coil(), k, [20.0, 100.0])
+    >>> res.closed.shape, bool(abs(res.closed[0, 1]) < abs(res.off[0, 1]))
+    ((1, 2), True)
+    """
+    if (
+        not isinstance(mount, HydraulicMount)
+        or mount.decoupler is not None
+        or (mount.cavitation == "model")
+    ):
+        raise ValueError("closed_loop_stiffness needs a HydraulicMount with the track channel "
+                         "only (no decoupler, no cavitation model)")  # fmt: skip
+    f = frequency_grid(freq)
+    if np.any(f <= 0):
+        raise ValueError(f"freq must be > 0 Hz, got {f[f <= 0][0]!r}")
+    w = 2 * math.pi * f
+    drive = controller.output_labels[0]
+    off = zero_controller(controller.input_labels[0], drive)
+    if amplitude is None:
+        active_mount_loop(mount, actuator, controller, track="small_amplitude")  # stability
+        ks = [
+            _linear(
+                active_mount_loop(mount, actuator, c, track="small_amplitude", rubber="prony"),
+                w,
+                drive,
+            )  # fmt: skip
+            for c in (controller, off)
+        ]
+        passive = dynamic_stiffness(mount, f, rubber="prony").stiffness[0]
+        return ClosedLoopStiffness(f, None, 0, passive[None], ks[1][0][None], ks[0][0][None],
+                                   ks[0][1][None])  # fmt: skip
+    x = np.atleast_1d(np.asarray(amplitude, dtype=float))
+    if np.any(~np.isfinite(x)) or np.any(x <= 0):
+        raise ValueError(f"amplitude must be finite and > 0 m, got {amplitude!r}")
+    h = harmonics_count(harmonics)
+    active_mount_loop(mount, actuator, controller, track="small_amplitude")  # stability
+    k_cl, u_cl = _balanced(mount, actuator, controller, f, x, h, options)
+    k_off, _ = _balanced(mount, actuator, off, f, x, h, options)
+    passive = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options).stiffness
+    return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl)

@@ -1,0 +1,80 @@
+"""The closed loop with the nonlinear track: harmonic balance against a time integration of
+the same loop, and the linear loop against its limits."""
+
+from __future__ import annotations
+
+import math
+
+import control as ct
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from mountctl.active import assumed_voice_coil
+from mountctl.active.closed_loop import active_mount_loop, closed_loop_stiffness
+from mountctl.active.results import UnstableLoopError
+from mountctl.mount.channels import nonlinear_channels
+from mountctl.mount.presets import yim2002_mount
+from mountctl.nonlinear.harmonic_balance import HBOptions
+
+MOUNT = yim2002_mount()
+ACT = assumed_voice_coil()
+WC = 2 * math.pi * 30.0
+CTRL = ct.ss(ct.tf([-0.05 * WC], [1, WC]), inputs=["f_base"], outputs=["u_act"])
+
+
+def _time_integration(f, x_amp, periods=60):
+    """First harmonic of f_base / X from a brute-force integration of the loop."""
+    sys = active_mount_loop(MOUNT, ACT, CTRL, track="open", rubber="viscous",
+                            reference_frequency=f)  # fmt: skip
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+    ins, outs = list(sys.input_labels), list(sys.output_labels)
+    ix, iv, it = ins.index("x_top"), ins.index("v_top"), ins.index("f_track")
+    iy, iz = outs.index("v_chamber"), outs.index("f_base")
+    assert np.all(d[iy] == 0)
+    law = nonlinear_channels(MOUNT)[0].law
+    w = 2 * math.pi * f
+
+    def inputs(t, x):
+        u = np.zeros(len(ins))
+        u[ix], u[iv] = x_amp * math.cos(w * t), -x_amp * w * math.sin(w * t)
+        u[it] = float(law(c[iy] @ x))
+        return u
+
+    def rhs(t, x):
+        return a @ x + b @ inputs(t, x)
+
+    t_end = periods / f
+    t = t_end - 1 / f + np.arange(512) / (512 * f)
+    sol = solve_ivp(rhs, (0, t_end), np.zeros(a.shape[0]), t_eval=t, rtol=1e-10, atol=1e-14,
+                    method="LSODA", max_step=1 / (50 * f))  # fmt: skip
+    fb = np.array([c[iz] @ sol.y[:, k] + d[iz] @ inputs(tk, sol.y[:, k])
+                   for k, tk in enumerate(t)])  # fmt: skip
+    return 2 * np.mean(fb * np.exp(-1j * w * t)) / x_amp
+
+
+@pytest.mark.parametrize("f", [10.0, 40.0])
+def test_closed_loop_harmonic_balance_equals_the_time_integration(f):
+    x_amp = 1e-3
+    res = closed_loop_stiffness(MOUNT, ACT, CTRL, [f], amplitude=[x_amp], harmonics=7,
+                                options=HBOptions(samples=256))  # fmt: skip
+    ref = _time_integration(f, x_amp)
+    assert abs(res.closed[0, 0] - ref) < 2e-3 * abs(ref)
+    # the track's nonlinearity matters here: the linear design is off by more than that
+    lin = closed_loop_stiffness(MOUNT, ACT, CTRL, [f])
+    assert abs(lin.closed[0, 0] - ref) > 5 * abs(res.closed[0, 0] - ref)
+
+
+def test_linear_loop_limits():
+    f = np.array([1e-2, 2e4])
+    res = closed_loop_stiffness(MOUNT, ACT, CTRL, f)
+    # no static force through the actuator (the fluid escapes): K_cl(0) = K_off(0)
+    assert abs(res.closed[0, 0] - res.off[0, 0]) < 1e-4 * abs(res.off[0, 0])
+    # far above the piston's resonance its mass locks it: the passive mount again
+    assert abs(res.off[0, 1] - res.passive[0, 1]) < 1e-4 * abs(res.passive[0, 1])
+
+
+def test_unstable_linear_loop_raises_naming_the_pole():
+    bad = ct.ss([], [], [], [[5.0]], inputs=["f_base"], outputs=["u_act"])
+    with pytest.raises(UnstableLoopError, match="unstable: pole"):
+        closed_loop_stiffness(MOUNT, ACT, bad, [10.0])
