@@ -92,8 +92,15 @@ def active_mount_loop(
         If the linear loop (small-amplitude track) is unstable.
     """
     meas, drive = controller.input_labels[0], controller.output_labels[0]
-    mnt = active_hydraulic_mount(mount, actuator, name="mount", track=track, rubber=rubber,
-                                 reference_frequency=reference_frequency, base="fixed")  # fmt: skip
+    mnt = active_hydraulic_mount(
+        mount,
+        actuator,
+        name="mount",
+        track=track,
+        rubber=rubber,
+        reference_frequency=reference_frequency,
+        base="fixed",
+    )
     if meas not in mnt.output_labels or drive not in mnt.input_labels:
         raise ValueError(
             f"the controller must map a mount output {mnt.output_labels} to its drive "
@@ -104,15 +111,17 @@ def active_mount_loop(
     outs = ["f_base", "p_chamber", "x_act", *(["v_chamber"] if is_open else [])]
     sys = ct.interconnect(
         [mnt, ctrl],
-        connections=[[f"mount.{drive}", f"controller.{drive}"],
-                     [f"controller.{meas}", f"mount.{meas}"]],
+        connections=[
+            [f"mount.{drive}", f"controller.{drive}"],
+            [f"controller.{meas}", f"mount.{meas}"],
+        ],
         inplist=[["mount.x_top"], ["mount.v_top"], *([["mount.f_track"]] if is_open else [])],
         inputs=["x_top", "v_top", *(["f_track"] if is_open else [])],
         outlist=[*[f"mount.{o}" for o in outs], f"controller.{drive}"],
         outputs=[*outs, drive],
         name=name,
         check_unused=False,
-    )  # fmt: skip
+    )
     if not is_open:
         check_stable(sys, "closed loop of the active mount")
     return sys
@@ -157,11 +166,13 @@ def _balanced(mount, actuator, controller, f, x, h, options):
     drive = controller.output_labels[0]
 
     def build(f_ref):
-        return active_mount_loop(mount, actuator, controller, track="open", rubber="viscous",
-                                 reference_frequency=f_ref)  # fmt: skip
+        return active_mount_loop(
+            mount, actuator, controller, track="open", rubber="viscous", reference_frequency=f_ref
+        )
 
-    plant = LurePlant(build, excitation={"x_top": 0, "v_top": 1}, channels=[track],
-                      outputs=["f_base", drive])  # fmt: skip
+    plant = LurePlant(
+        build, excitation={"x_top": 0, "v_top": 1}, channels=[track], outputs=["f_base", drive]
+    )
     forcing = np.zeros((x.size, f.size, 2), complex)
     forcing[..., 1] = x[:, None]
     sol = solve_periodic(plant, f, forcing, h, options, labels=x)
@@ -216,8 +227,10 @@ def closed_loop_stiffness(
         or mount.decoupler is not None
         or (mount.cavitation == "model")
     ):
-        raise ValueError("closed_loop_stiffness needs a HydraulicMount with the track channel "
-                         "only (no decoupler, no cavitation model)")  # fmt: skip
+        raise ValueError(
+            "closed_loop_stiffness needs a HydraulicMount with the track channel "
+            "only (no decoupler, no cavitation model)"
+        )
     f = frequency_grid(freq)
     if np.any(f <= 0):
         raise ValueError(f"freq must be > 0 Hz, got {f[f <= 0][0]!r}")
@@ -231,12 +244,13 @@ def closed_loop_stiffness(
                 active_mount_loop(mount, actuator, c, track="small_amplitude", rubber="prony"),
                 w,
                 drive,
-            )  # fmt: skip
+            )
             for c in (controller, off)
         ]
         passive = dynamic_stiffness(mount, f, rubber="prony").stiffness[0]
-        return ClosedLoopStiffness(f, None, 0, passive[None], ks[1][0][None], ks[0][0][None],
-                                   ks[0][1][None])  # fmt: skip
+        return ClosedLoopStiffness(
+            f, None, 0, passive[None], ks[1][0][None], ks[0][0][None], ks[0][1][None]
+        )
     x = np.atleast_1d(np.asarray(amplitude, dtype=float))
     if np.any(~np.isfinite(x)) or np.any(x <= 0):
         raise ValueError(f"amplitude must be finite and > 0 m, got {amplitude!r}")
