@@ -46,6 +46,7 @@ from .paths import ControlPaths, control_paths, engine_on_active_mount
 from .presets import (
     assumed_current_driven_voice_coil,
     assumed_inertial_actuator,
+    assumed_switchable_mount,
     assumed_voice_coil,
 )
 from .results import (
@@ -54,6 +55,13 @@ from .results import (
     LimitEvents,
     UnstableLoopError,
     limit_events,
+)
+from .semi_active import (
+    OrificeSchedule,
+    SwitchableMount,
+    SwitchableResponse,
+    orifice_schedule,
+    switchable_response,
 )
 
 __all__ = [
@@ -68,12 +76,16 @@ __all__ = [
     "LQGDesign",
     "LimitEvents",
     "LoopAnalysis",
+    "OrificeSchedule",
+    "SwitchableMount",
+    "SwitchableResponse",
     "UnstableLoopError",
     "VoiceCoil",
     "active_hydraulic_mount",
     "active_mount_loop",
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
+    "assumed_switchable_mount",
     "assumed_voice_coil",
     "check_stable",
     "closed_loop",
@@ -90,7 +102,9 @@ __all__ = [
     "mixsyn_design",
     "optimal_filter",
     "order_frequencies",
+    "orifice_schedule",
     "simulate_fxlms",
+    "switchable_response",
     "with_power",
     "zero_controller",
 ]

@@ -10,11 +10,14 @@ from __future__ import annotations
 
 import dataclasses
 
+from ..mount.presets import yim2002_mount
 from .params import InertialActuator, VoiceCoil
+from .semi_active import SwitchableMount
 
 __all__ = [
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
+    "assumed_switchable_mount",
     "assumed_voice_coil",
 ]
 
@@ -73,3 +76,26 @@ def assumed_inertial_actuator() -> InertialActuator:
         mass=1.0, stiffness=10e3, damping=10.0, force_constant=15.0, resistance=2.0,
         inductance=1e-3, max_current=6.0, max_voltage=12.0, max_stroke=3e-3,
     )  # fmt: skip
+
+
+def assumed_switchable_mount() -> SwitchableMount:
+    """An assumed switchable mount: the Table 3 mount with an idle bypass.
+
+    With the valve open the fluid flows through a bypass of 45 mm^2 (hydraulic diameter
+    6.7 mm) and 62.5 mm length, M_e = 2.26 kg, a fluid resonance of 35 Hz near the idle
+    firing order; the valve closes at 1000 rpm and the Table 3 track (11.1 Hz) takes over.
+
+    Returns
+    -------
+    SwitchableMount
+
+    Examples
+    --------
+    >>> assumed_switchable_mount().switch_rpm  # rev/min
+    1000.0
+    """
+    drive = yim2002_mount()
+    idle = dataclasses.replace(
+        drive, track_area=45e-6, track_length=62.5e-3, track_diameter=6.7e-3
+    )
+    return SwitchableMount(idle=idle, drive=drive, switch_rpm=1000.0)
