@@ -59,13 +59,13 @@ class SwitchableMount:
     (35.1, 11.11)
     """
 
-    idle: HydraulicMount = field_spec(
+    idle: HydraulicMount = field_spec(  # noqa: RUF009 (a Field, as dataclasses.field)
         "-",
         "The mount with the valve open (the bypass), below the switching speed.",
         _mount,
         domain="a HydraulicMount",
     )
-    drive: HydraulicMount = field_spec(
+    drive: HydraulicMount = field_spec(  # noqa: RUF009 (a Field, as dataclasses.field)
         "-",
         "The mount with the valve closed (the inertia track), above it.",
         _mount,
