@@ -56,6 +56,7 @@ from .results import (
     UnstableLoopError,
     limit_events,
 )
+from .run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
 from .semi_active import (
     OrificeSchedule,
     SwitchableMount,
@@ -77,6 +78,8 @@ __all__ = [
     "LimitEvents",
     "LoopAnalysis",
     "OrificeSchedule",
+    "RunUpOptions",
+    "RunUpResult",
     "SwitchableMount",
     "SwitchableResponse",
     "UnstableLoopError",
@@ -101,8 +104,10 @@ __all__ = [
     "lqr_design",
     "mixsyn_design",
     "optimal_filter",
+    "order_amplitude",
     "order_frequencies",
     "orifice_schedule",
+    "run_up",
     "simulate_fxlms",
     "switchable_response",
     "with_power",

@@ -24,6 +24,12 @@ so the filter converges iff |1 - mu c| < 1, i.e. mu < 2 Re(c) / |c|^2: with no l
 estimate's phase error angle(S_hat / S) must lie within +-90 deg. It converges to
 W_inf = -(nu/2) conj(S_hat) D / c: the optimal W = -P F / S without leakage, and leaves the
 residual E_inf = gamma D / c.
+
+The averaging assumes the filter adapts slowly against the plant's own dynamics: on the
+engine and its mount (bounce modes near 8-13 Hz, decaying over a few tenths of a second) a
+normalised step of 0.02 per sample at 4 kHz already leaves a wandering residual at 50 Hz
+although the averaged bound is 4; steps of 0.01 and below converge as the averaged update
+predicts.
 """
 
 from __future__ import annotations
