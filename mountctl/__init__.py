@@ -40,6 +40,7 @@ True
 """
 
 from . import (
+    active,
     design,
     engine,
     fe,
@@ -93,6 +94,7 @@ __all__ = [
     "RubberMount",
     "TransmissibilityResult",
     "__version__",
+    "active",
     "design",
     "dynamic_stiffness",
     "dynamic_stiffness_plot",

@@ -103,6 +103,7 @@ WINGS = (
     "powertrain",
     "road",
     "vehicle",
+    "active",
     "presets",
     "studies",
     "cli",
