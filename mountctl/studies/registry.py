@@ -8,7 +8,8 @@ headline numbers to ``summary.json`` (dotted keys become nested objects) and app
 sections of ``report.md``.
 
 >>> [a.name for a in analyses()]
-['rubber_fe', 'linear_mount', 'nonlinear_mount', 'powertrain', 'vehicle', 'beyond_paper']
+['rubber_fe', 'linear_mount', 'nonlinear_mount', 'powertrain', 'vehicle', 'beyond_paper',
+ 'active_mount']
 """
 
 from __future__ import annotations
@@ -23,7 +24,15 @@ from pathlib import Path
 import matplotlib
 
 from .._version import __version__
-from . import beyond_paper, linear_mount, nonlinear_mount, powertrain, rubber_fe, vehicle
+from . import (
+    active_mount,
+    beyond_paper,
+    linear_mount,
+    nonlinear_mount,
+    powertrain,
+    rubber_fe,
+    vehicle,
+)
 from . import rundir as _rundir
 from .context import Context, StudyError, figure_markdown, save_figures
 
@@ -90,6 +99,12 @@ ANALYSES = (
         "Beyond the paper: cavitation, unsteady track flow and the engine's torques",
         beyond_paper.run,
         70,
+    ),
+    Analysis(
+        "active_mount",
+        "Active and semi-active mounts: passive, switchable and active (assumed actuator)",
+        active_mount.run,
+        80,
     ),
 )
 

@@ -1,0 +1,460 @@
+"""Study: passive, switchable and active mounts side by side (assumed actuator and bypass).
+
+The Table 3 mount (passive), the same mount with an idle bypass switched by engine speed
+(:func:`mountctl.active.presets.assumed_switchable_mount`) and with a voice-coil actuator in
+its upper chamber driven by a filtered-x LMS controller at the second engine order
+(:func:`mountctl.active.presets.assumed_voice_coil`): transmitted force against engine
+speed, a run-up with the filter converging against the nonlinear track, the filter under a
+wrong secondary-path estimate, an LQG feedback design, and the closed-loop stiffness at
+amplitude where the nonlinear track changes what the linear design promised.
+
+>>> FORCE_SHARE  # the share of the engine's second-order force on this mount
+0.2
+>>> sorted(settings(quick=True))
+['quick']
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+
+from ...active.closed_loop import closed_loop_stiffness
+from ...active.feedback import check_stable, closed_loop, loop_analysis, lqg_controller
+from ...active.fxlms import FxLMSOptions, fxlms_analysis, simulate_fxlms
+from ...active.params import VoiceCoil
+from ...active.paths import ControlPaths, control_paths
+from ...active.plots import (
+    closed_loop_stiffness_plot,
+    fxlms_stability_plot,
+    paths_plot,
+    run_up_plot,
+    switchable_plot,
+)
+from ...active.presets import assumed_switchable_mount, assumed_voice_coil
+from ...active.results import FilterDivergenceWarning
+from ...active.run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
+from ...active.semi_active import SwitchableMount, SwitchableResponse, switchable_response
+from ...engine.on_mount import engine_response
+from ...presets import yim2002_engine, yim2002_mount
+from ..context import figure_markdown
+
+__all__ = [
+    "FIGURES",
+    "FORCE_SHARE",
+    "ActiveMountStudyResult",
+    "compute",
+    "plot",
+    "report",
+    "run",
+    "settings",
+    "summary",
+]
+
+FORCE_SHARE = 0.2
+"""The assumed share of the engine's second-order shaking force (eq. 9) on this mount."""
+
+FIGURES = {
+    "active_mount_force.png": "Second-order force transmitted to the base against engine speed: "
+    "passive, switchable, active (converged filter, voltage-limited) and the run-up",
+    "active_mount_run_up.png": "Run-up with the filtered-x LMS against the nonlinear mount: "
+    "order force, drive voltage, coil current, stroke and electrical power (limits dotted)",
+    "active_mount_estimate_error.png": "Filtered-x LMS under a secondary-path estimate error: "
+    "step-size bound (colour), the step used (white contour) and simulated runs",
+    "active_mount_feedback.png": "Paths and feedback: primary and secondary paths, and the LQG "
+    "loop's sensitivity S and complementary sensitivity T",
+    "active_mount_closed_loop_stiffness.png": "Closed-loop dynamic stiffness: linear design "
+    "against the harmonic balance with the nonlinear track at 0.1 and 1 mm",
+}
+"""File name and caption of each figure of :func:`plot`."""
+
+_PREFIX = "active_mount."
+_STEP = 0.01  # normalised filtered-x LMS step per sample
+
+
+@dataclass(frozen=True, eq=False)
+class ActiveMountStudyResult:
+    """Passive, switchable and active mounts on the engine, and the controllers' analyses.
+
+    Attributes
+    ----------
+    actuator : VoiceCoil
+    switchable : SwitchableMount
+    rpm : ndarray
+        Engine speeds of the steady-state curves, rev/min.
+    passive_force : ndarray
+        Transmitted force of the passive mount (one-term balance), N.
+    switched : SwitchableResponse
+    active_force : ndarray
+        The converged filter's residual (linear paths, drive clipped at the voltage limit), N.
+    active_voltage : ndarray
+        The drive amplitude the converged filter asks for, V.
+    paths : ControlPaths
+    run_on, run_off : RunUpResult
+        The run-up with the filter and with the actuator off.
+    run_up_reduction_db : float
+        Median reduction of the order force over the run-up, dB.
+    estimate_gain, estimate_phase : ndarray
+        The estimate error grid (ratio, deg).
+    step_bound : ndarray (n_gain, n_phase)
+        Normalised step-size bound at 3000 rpm.
+    trials : tuple of (float, float, bool)
+        Simulated (gain, phase, converged) runs at 3000 rpm.
+    lqg_margins : tuple of float
+        Gain margin (ratio), phase margin (deg), peak |S|, peak |T| of the LQG loop.
+    lqg_freq, lqg_open, lqg_closed, lqg_s, lqg_t : ndarray
+        Hz, |f_mount / f_engine| open and closed, S and T of the LQG loop.
+    stiffness : tuple of mountctl.active.closed_loop.ClosedLoopStiffness
+        Linear and amplitude-dependent closed-loop stiffness.
+    quick : bool
+    """
+
+    actuator: VoiceCoil
+    switchable: SwitchableMount
+    rpm: np.ndarray
+    passive_force: np.ndarray
+    switched: SwitchableResponse
+    active_force: np.ndarray
+    active_voltage: np.ndarray
+    paths: ControlPaths
+    run_on: RunUpResult
+    run_off: RunUpResult
+    run_up_reduction_db: float
+    estimate_gain: np.ndarray
+    estimate_phase: np.ndarray
+    step_bound: np.ndarray
+    trials: tuple
+    lqg_margins: tuple
+    lqg_freq: np.ndarray
+    lqg_open: np.ndarray
+    lqg_closed: np.ndarray
+    lqg_s: np.ndarray
+    lqg_t: np.ndarray
+    stiffness: tuple
+    quick: bool
+
+
+def settings(quick: bool) -> dict:
+    """Keyword arguments of :func:`compute` for a quick or a full run.
+
+    Parameters
+    ----------
+    quick : bool
+        Coarse grids and a 4 s run-up (a few seconds) instead of 10 s and fine grids.
+
+    Returns
+    -------
+    dict
+    """
+    return {"quick": bool(quick)}
+
+
+def _stiffness_controller():
+    """Force feedback through a first-order low-pass (30 Hz), -0.05 V/N."""
+    wc = 2 * math.pi * 30.0
+    return ct.ss(ct.tf([-0.05 * wc], [1, wc]), inputs=["f_base"], outputs=["u_act"])
+
+
+def _trial(paths, gain, phase):
+    opts = FxLMSOptions(step_size=_STEP, normalised=True, estimate_gain=gain,
+                        estimate_phase=phase)  # fmt: skip
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FilterDivergenceWarning)
+        run = simulate_fxlms(paths, 3000.0, [10.0], opts, duration=2.0)
+    return (float(gain), float(phase), not run.diverged)
+
+
+def compute(quick: bool = True) -> ActiveMountStudyResult:
+    """Compute the study.
+
+    Parameters
+    ----------
+    quick : bool
+        Coarse grids and a short run-up.
+
+    Returns
+    -------
+    ActiveMountStudyResult
+    """
+    mount, engine = yim2002_mount(), yim2002_engine()
+    share = dataclasses.replace(engine, reciprocating_mass=FORCE_SHARE * engine.reciprocating_mass)
+    act, sw = assumed_voice_coil(), assumed_switchable_mount()
+    rpm = np.linspace(800.0, 6000.0, 40 if quick else 200)
+    passive = engine_response(mount, share, rpm).transmitted_force
+    switched = switchable_response(sw, share, rpm)
+    paths = control_paths(engine.mass, mount, act, sample_rate=4000.0)
+    p, s = paths.at(2 * rpm / 60)
+    force = share.shaking_force_amplitude(rpm)
+    volts = np.abs(p / s) * force
+    clip = np.minimum(1.0, act.max_voltage / volts)
+    active = np.abs(p) * force * (1.0 - clip)
+    fx = FxLMSOptions(step_size=_STEP, normalised=True)
+    ropts = RunUpOptions(duration=4.0 if quick else 10.0, force_share=FORCE_SHARE)
+    on = run_up(mount, act, engine, fx, ropts, warn=False)
+    off = run_up(mount, act, engine, None, ropts, warn=False)
+    _, f_on = order_amplitude(on)
+    _, f_off = order_amplitude(off)
+    reduction = float(np.median(20 * np.log10(f_off / np.maximum(f_on, 1e-12))))
+    gains = np.geomspace(0.5, 2.0, 7 if quick else 16)
+    phases = np.linspace(0.0, 120.0, 13 if quick else 49)
+    bound = np.array([[
+        fxlms_analysis(paths, [3000.0], dataclasses.replace(fx, estimate_gain=g,
+                                                            estimate_phase=ph))
+        .step_size_bound[0, 0] for ph in phases] for g in gains])  # fmt: skip
+    points = ((1.0, 0.0), (2.0, 60.0), (0.5, 80.0), (1.0, 100.0), (1.0, 120.0))
+    trials = tuple(_trial(paths, g, ph) for g, ph in (points[::2] if quick else points))
+    lqg = lqg_controller(paths.plant, r=1.0)
+    loop = closed_loop(paths.plant, lqg.controller, inputs=["f_engine"], outputs=["f_mount"])
+    check_stable(loop, "LQG loop")
+    lf = np.geomspace(1.0, 1000.0, 300 if quick else 1000)
+    la = loop_analysis(paths.plant["f_mount", "u_act"], lqg.controller, lf)
+    w = 2 * np.pi * lf
+    g_open = np.abs(ct.frequency_response(paths.primary, w).complex.ravel())
+    g_closed = np.abs(ct.frequency_response(loop, w).complex.ravel())
+    ctrl = _stiffness_controller()
+    sf = np.linspace(1.0, 50.0, 50 if quick else 197)
+    lin = closed_loop_stiffness(mount, act, ctrl, sf)
+    amp = closed_loop_stiffness(mount, act, ctrl, sf, amplitude=[1e-4, 1e-3],
+                                harmonics=3 if quick else 7)  # fmt: skip
+    return ActiveMountStudyResult(
+        act, sw, rpm, passive, switched, active, volts, paths, on, off, reduction, gains,
+        phases, bound, trials,
+        (la.gain_margin, la.phase_margin, la.sensitivity_peak, la.complementary_peak),
+        lf, g_open, g_closed, np.abs(la.sensitivity), np.abs(la.complementary), (lin, amp),
+        bool(quick),
+    )  # fmt: skip
+
+
+def _force_figure(result, plt):
+    fig, ax = plt.subplots(figsize=(6.8, 4.4), layout="constrained")
+    floor = 0.1  # N: the converged filter's zero residual is drawn on the axis
+    ax.semilogy(result.rpm, result.passive_force, "k-", lw=2.5, label="passive (Table 3)")
+    switchable_plot(result.switched, ax)
+    ax.semilogy(result.rpm, np.maximum(result.active_force, floor), "C0-", lw=2.0,
+                label="active, converged, 12 V rail (0 N drawn on the axis)")  # fmt: skip
+    r, f = order_amplitude(result.run_on)
+    ax.semilogy(r, f, "C0.", ms=3, label="active, run-up (nonlinear, time domain)")
+    ax.set_ylim(floor, None)
+    ax.legend(fontsize="small", ncols=2, loc="center right")
+    ax.set_title(f"Second-order force, {FORCE_SHARE:g} of the eq. (9) force on this mount",
+                 fontsize="medium")  # fmt: skip
+    return fig
+
+
+def _run_up_figure(result, plt):
+    fig, axs = plt.subplots(5, 1, sharex=True, figsize=(6.8, 8.6), layout="constrained")
+    run_up_plot(result.run_on, axs, reference=result.run_off)
+    axs[0].set_title(f"Run-up {result.run_on.options.rpm_start:.0f}-"
+                     f"{result.run_on.options.rpm_end:.0f} rpm in "
+                     f"{result.run_on.options.duration:g} s, 4 kHz controller",
+                     fontsize="medium")  # fmt: skip
+    return fig
+
+
+def _estimate_figure(result, plt):
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    fxlms_stability_plot(result.estimate_gain, result.estimate_phase, result.step_bound, ax,
+                         step_size=_STEP, trials=result.trials)  # fmt: skip
+    ax.set_yscale("log")
+    ax.set_title("3000 rpm (100 Hz): circles converged, crosses diverged", fontsize="medium")
+    return fig
+
+
+def _feedback_figure(result, plt):
+    fig, axs = plt.subplots(3, 1, sharex=True, figsize=(6.8, 7.8), layout="constrained")
+    paths_plot(result.paths, result.lqg_freq, axs[:2])
+    axs[2].loglog(result.lqg_freq, result.lqg_open, "k--", label="|P|, open loop (N/N)")
+    axs[2].loglog(result.lqg_freq, result.lqg_closed, "C0", label="|f_mount/f_engine|, LQG")
+    axs[2].loglog(result.lqg_freq, result.lqg_s, "C2", lw=0.8, label="|S|")
+    axs[2].loglog(result.lqg_freq, result.lqg_t, "C3", lw=0.8, label="|T|")
+    axs[2].legend(fontsize="small", ncols=2)
+    axs[2].grid(True, which="both", alpha=0.3)
+    axs[1].set_xlabel("")
+    axs[2].set_xlabel("frequency (Hz)")
+    return fig
+
+
+def _stiffness_figure(result, plt):
+    fig, ax = plt.subplots(figsize=(6.8, 4.4), layout="constrained")
+    closed_loop_stiffness_plot(result.stiffness, ax)
+    ax.set_title("Force feedback -0.05 V/N through a 30 Hz low-pass, base fixed",
+                 fontsize="medium")  # fmt: skip
+    return fig
+
+
+def plot(result: ActiveMountStudyResult) -> dict:
+    """The study's figures.
+
+    Parameters
+    ----------
+    result : ActiveMountStudyResult
+        From :func:`compute`.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Keyed by the file names of :data:`FIGURES`.
+    """
+    import matplotlib.pyplot as plt
+
+    figs = (_force_figure(result, plt), _run_up_figure(result, plt),
+            _estimate_figure(result, plt), _feedback_figure(result, plt),
+            _stiffness_figure(result, plt))  # fmt: skip
+    return dict(zip(FIGURES, figs, strict=True))
+
+
+def _at(result, rpm):
+    i = int(np.argmin(np.abs(result.rpm - rpm)))
+    return (float(result.passive_force[i]), float(result.switched.transmitted_force[i]),
+            float(result.active_force[i]))  # fmt: skip
+
+
+def summary(result: ActiveMountStudyResult) -> dict:
+    """Headline numbers, dotted keys ``active_mount.<name>`` (units in the names).
+
+    Parameters
+    ----------
+    result : ActiveMountStudyResult
+
+    Returns
+    -------
+    dict
+    """
+    out = {}
+    for rpm in (900.0, 3000.0):
+        for name, v in zip(("passive", "switchable", "active"), _at(result, rpm), strict=True):
+            out[f"force_{rpm:.0f}rpm_n.{name}"] = v
+    ev = result.run_on.events
+    out["run_up.reduction_db_median"] = result.run_up_reduction_db
+    out["run_up.peak_voltage_v"] = ev.peaks["voltage"]
+    out["run_up.peak_current_a"] = ev.peaks["current"]
+    out["run_up.peak_stroke_m"] = ev.peaks["stroke"]
+    out["run_up.peak_power_w"] = float(np.abs(result.run_on.power).max())
+    t = ev.first_time["voltage"]
+    out["run_up.voltage_limit_rpm"] = None if t is None else float(result.run_on.options.rpm(t))
+    j0 = int(np.argmin(np.abs(result.estimate_gain - 1.0)))
+    out["fxlms.step_bound_3000rpm"] = float(result.step_bound[j0, 0])
+    out["fxlms.trials_converged"] = [bool(ok) for _, _, ok in result.trials]
+    _, _, sp, tp = result.lqg_margins
+    out["lqg.sensitivity_peak"] = sp
+    out["lqg.complementary_peak"] = tp
+    lin, amp = result.stiffness
+    out["closed_loop.min_stiffness_linear_n_per_m"] = float(np.abs(lin.closed[0]).min())
+    out["closed_loop.min_stiffness_1mm_n_per_m"] = float(np.abs(amp.closed[1]).min())
+    return {_PREFIX + k: v for k, v in out.items()}
+
+
+def _assumed(result) -> str:
+    a, sw = result.actuator, result.switchable
+    rows = ["| quantity | value | note |", "|---|---|---|"]
+    for name, val, note in (
+        ("piston area A_a", f"{a.area * 1e6:g} mm^2", "upper chamber A_c = 1250 mm^2"),
+        ("moving mass m_a", f"{a.mass:g} kg", ""),
+        ("suspension k_a, c_a", f"{a.stiffness / 1e3:g} N/mm, {a.damping:g} N s/m", ""),
+        ("force constant K_f", f"{a.force_constant:g} N/A", "= back-EMF constant"),
+        ("coil R, L", f"{a.resistance:g} ohm, {a.inductance * 1e3:g} mH",
+         f"corner {a.electrical_pole_hz:.0f} Hz"),
+        ("limits", f"{a.max_current:g} A, {a.max_voltage:g} V, {a.max_stroke * 1e3:g} mm", ""),
+        ("idle bypass", f"{sw.idle.track_area * 1e6:g} mm^2, {sw.idle.track_length * 1e3:g} mm",
+         f"fluid resonance {sw.idle.fluid_resonance_hz:.1f} Hz"),
+        ("valve switch", f"{sw.switch_rpm:g} rpm", "open below"),
+        ("force share", f"{FORCE_SHARE:g}", "of the eq. (9) second-order force on this mount"),
+        ("controller rate", f"{result.paths.sample_rate:g} Hz", "zero-order hold"),
+        ("filtered-x LMS", f"normalised, step {_STEP:g} per sample", "order 2, no leakage"),
+        ("stiffness loop", "-0.05 V/N through a 30 Hz low-pass", "force feedback"),
+        ("LQG weights", "q = 1 /N^2, r = 1 /V^2, process 1e4 N^2 s, noise 1 N^2 s", ""),
+    ):  # fmt: skip
+        rows.append(f"| {name} | {val} | {note} |")
+    return ("### Assumed parameters\n\nNo published set is reproduced; every value below is "
+            "an assumption of realistic size.\n\n" + "\n".join(rows) + "\n")  # fmt: skip
+
+
+def report(result: ActiveMountStudyResult) -> list[str]:
+    """The study's Markdown report.
+
+    Parameters
+    ----------
+    result : ActiveMountStudyResult
+
+    Returns
+    -------
+    list of str
+    """
+    p9, s9, a9 = _at(result, 900.0)
+    p3, s3, a3 = _at(result, 3000.0)
+    ev = result.run_on.events
+    sat = ev.first_time["voltage"]
+    sat_txt = ("never reaches the 12 V rail" if sat is None else
+               f"reaches the {ev.limits['voltage']:g} V rail from "
+               f"{result.run_on.options.rpm(sat):.0f} rpm ({100 * ev.fraction['voltage']:.1f} % "
+               "of the samples)")  # fmt: skip
+    intro = (
+        "## Active and semi-active mounts\n\n"
+        f"At 900 rpm (idle, 30 Hz) the passive mount transmits {p9:.1f} N, the switchable "
+        f"mount with its bypass open {s9:.1f} N and the active mount {a9:.2g} N; at 3000 rpm "
+        f"{p3:.1f} N, {s3:.1f} N and {a3:.2g} N. The active curve is the converged filter's "
+        "residual with the drive clipped at the amplifier's rail (the filter cancels the order "
+        "wherever the voltage it asks for is available).\n\n"
+        + figure_markdown("active_mount_force.png", FIGURES["active_mount_force.png"])
+    )
+    run = (
+        "### Run-up\n\n"
+        f"Over the run-up the filter lowers the second-order force by a median "
+        f"{result.run_up_reduction_db:.0f} dB against the actuator switched off; the drive "
+        f"{sat_txt}; peak current {ev.peaks['current']:.2f} A, stroke "
+        f"{ev.peaks['stroke'] * 1e3:.3f} mm, electrical power "
+        f"{np.abs(result.run_on.power).max():.1f} W. The time integration carries the track's "
+        "nonlinear loss law; the filter's secondary-path estimate is the linear sampled path.\n\n"
+        + figure_markdown("active_mount_run_up.png", FIGURES["active_mount_run_up.png"])
+    )
+    conv = ", ".join(f"({g:g}, {ph:g} deg): {'converged' if ok else 'diverged'}"
+                     for g, ph, ok in result.trials)  # fmt: skip
+    est = (
+        "### Secondary-path error\n\n"
+        "The averaged update converges for a step below 2 Re(c) / |c|^2 and for no step once "
+        f"the estimate's phase error passes 90 deg. Simulated runs (gain, phase): {conv}.\n\n"
+        + figure_markdown(
+            "active_mount_estimate_error.png", FIGURES["active_mount_estimate_error.png"]
+        )
+    )
+    gm, pm, sp, tp = result.lqg_margins
+    fb = (
+        "### Feedback\n\n"
+        f"An LQG design on the transmitted force: peak |S| = {sp:.2f}, peak |T| = {tp:.2f} "
+        f"(gain margin {gm:.2f}, phase margin {pm:.0f} deg on the grid). Feedback moves force "
+        "between frequencies (|S| above 1 somewhere); the order-synchronous filter does not.\n\n"
+        + figure_markdown("active_mount_feedback.png", FIGURES["active_mount_feedback.png"])
+    )
+    lin, amp = result.stiffness
+    i = int(np.argmin(np.abs(lin.closed[0])))
+    st = (
+        "### Closed-loop stiffness at amplitude\n\n"
+        f"The linear design's closed-loop stiffness dips to {abs(lin.closed[0, i]) / 1e3:.0f} "
+        f"N/mm at {lin.freq[i]:.1f} Hz; with the nonlinear track in the loop (harmonic balance, "
+        f"H = {amp.harmonics}) the minimum is {np.abs(amp.closed[0]).min() / 1e3:.0f} N/mm at "
+        f"0.1 mm and {np.abs(amp.closed[1]).min() / 1e3:.0f} N/mm at 1 mm: the track's "
+        "amplitude-dependent damping changes what the linear design promised.\n\n"
+        + figure_markdown(
+            "active_mount_closed_loop_stiffness.png",
+            FIGURES["active_mount_closed_loop_stiffness.png"],
+        )
+    )
+    return [intro, run, est, fb, st, _assumed(result)]
+
+
+def run(ctx):
+    """The study: passive, switchable and active mounts.
+
+    Parameters
+    ----------
+    ctx : mountctl.studies.context.Context
+        Output folder, quick flag and sinks.
+    """
+    ctx.log("active_mount: passive, switchable, active; run-up, estimate error, feedback ...")
+    result = compute(**settings(ctx.quick))
+    ctx.publish(summary(result), plot(result), report(result))

@@ -1,0 +1,42 @@
+"""The active-mount study and its script at quick settings: the headline results."""
+
+from __future__ import annotations
+
+import importlib.util
+import pathlib
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from mountctl.studies import active_mount
+
+ROOT = pathlib.Path(__file__).parents[2]
+
+
+def test_script_writes_the_figures_and_the_headlines_hold(tmp_path, capsys):
+    spec = importlib.util.spec_from_file_location(
+        "active_mount_script", ROOT / "analyses" / "active_mount.py"
+    )
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    res = mod.main(["--out", str(tmp_path), "--quick"])
+    plt.close("all")
+    assert all((tmp_path / f).stat().st_size > 1000 for f in active_mount.FIGURES)
+    text = capsys.readouterr().out
+    assert "Assumed parameters" in text and "700 mm^2" in text and "20 N/A" in text
+    s = active_mount.summary(res)
+    # the bypass softens the mount at idle; the active mount cancels the order
+    assert (
+        s["active_mount.force_900rpm_n.switchable"]
+        < 0.5 * s["active_mount.force_900rpm_n.passive"]
+    )
+    assert (
+        s["active_mount.force_3000rpm_n.active"] < 1e-6 * s["active_mount.force_3000rpm_n.passive"]
+    )
+    assert s["active_mount.run_up.reduction_db_median"] > 20
+    # past 90 deg no step converges; the simulated runs agree with the averaged update
+    assert np.all(res.step_bound[:, res.estimate_phase > 90] == 0)
+    assert [ok for _, ph, ok in res.trials] == [ph < 90 for _, ph, _ in res.trials]
+    # the nonlinear track changes the closed-loop stiffness the linear design promised
+    lin, amp = res.stiffness
+    assert np.abs(amp.closed[1]).max() < 0.8 * np.abs(lin.closed[0]).max()
