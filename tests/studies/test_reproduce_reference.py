@@ -60,7 +60,7 @@ import pytest
 
 from mountctl import cli
 from mountctl.powertrain import modes, yim2002_powertrain
-from mountctl.studies import beyond_paper
+from mountctl.studies import active_mount, beyond_paper
 from mountctl.studies.registry import run_all
 
 REFERENCE = json.loads(
@@ -257,13 +257,13 @@ def test_full_quick_reproduction_matches_the_reference(tmp_path):
     assert cli.main(["reproduce", "--out", str(tmp_path), "--quick"]) == 0
     plt.close("all")
     summary = json.loads((tmp_path / "summary.json").read_text())
-    # meta: versions, date, wall time; beyond_paper: the models beyond the paper (no reference)
-    assert set(summary) - {"meta", "beyond_paper"} == set(REFERENCE)
+    # meta: versions, date, wall time; beyond_paper, active_mount: beyond the paper (no reference)
+    assert set(summary) - {"meta", "beyond_paper", "active_mount"} == set(REFERENCE)
     bad = _differences(summary, STUDIES)
     assert not bad, "\n".join(bad)
     assert set(summary["beyond_paper"]) == {"cavitation", "track_flow", "engine_torque"}
     want = {f for _, figures in STUDIES.values() for f in figures}
-    want |= set(beyond_paper.FIGURES)
+    want |= set(beyond_paper.FIGURES) | set(active_mount.FIGURES)
     assert {p.name for p in tmp_path.glob("*.png")} == want
     # the paper's conclusion (Figs. 9-10): lower engine and body accelerations
     v = summary["vehicle"]
