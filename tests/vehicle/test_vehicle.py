@@ -174,7 +174,8 @@ def test_transfer_functions(qc, mount, engine):
     assert low.magnitude[1] < 1e-3
     tr = vehicle.vehicle_transfers(sys, [0.0, 1.0, 50.0], road.PAPER_SPEED)
     assert tr["engine_force_to_body_force"].magnitude[0] == pytest.approx(1.0, rel=1e-12)
-    assert tr["road_to_body_acceleration"].magnitude[0] == pytest.approx(0.0, abs=1e-12)
+    # 0 at DC up to round-off: 3e-12 when python-control evaluates through slycot (tb05ad)
+    assert tr["road_to_body_acceleration"].magnitude[0] == pytest.approx(0.0, abs=1e-11)
     with pytest.raises(ValueError, match="no output"):
         vehicle.frequency_response(sys, "z_road", "a_nothing", [1.0])
     with pytest.raises(ValueError, match="freq"):
