@@ -18,8 +18,10 @@ closed-loop analysis (:mod:`~mountctl.active.closed_loop`) and the semi-active m
 from .actuators import active_hydraulic_mount, electrical_power, inertial_actuator, with_power
 from .closed_loop import (
     ClosedLoopStiffness,
+    FeedforwardResponse,
     active_mount_loop,
     closed_loop_stiffness,
+    feedforward_response,
     zero_controller,
 )
 from .feedback import (
@@ -69,6 +71,7 @@ __all__ = [
     "ActuatorLimitWarning",
     "ClosedLoopStiffness",
     "ControlPaths",
+    "FeedforwardResponse",
     "FilterDivergenceWarning",
     "FxLMSAnalysis",
     "FxLMSOptions",
@@ -96,6 +99,7 @@ __all__ = [
     "control_paths",
     "electrical_power",
     "engine_on_active_mount",
+    "feedforward_response",
     "fxlms_analysis",
     "inertial_actuator",
     "limit_events",

@@ -31,8 +31,16 @@ from ..nonlinear.lure import LurePlant
 from .actuators import active_hydraulic_mount
 from .feedback import check_stable
 from .params import VoiceCoil
+from .paths import engine_on_active_mount
 
-__all__ = ["ClosedLoopStiffness", "active_mount_loop", "closed_loop_stiffness", "zero_controller"]
+__all__ = [
+    "ClosedLoopStiffness",
+    "FeedforwardResponse",
+    "active_mount_loop",
+    "closed_loop_stiffness",
+    "feedforward_response",
+    "zero_controller",
+]
 
 
 def zero_controller(measurement: str = "f_base", drive: str = "u_act") -> ct.StateSpace:
@@ -260,3 +268,116 @@ def closed_loop_stiffness(
     k_off, _ = _balanced(mount, actuator, off, f, x, h, options)
     passive = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options).stiffness
     return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl)
+
+
+@dataclass(frozen=True, eq=False)
+class FeedforwardResponse:
+    """The engine on the active mount at one order with a converged feedforward filter.
+
+    Attributes
+    ----------
+    freq : ndarray (n,)
+        Order frequencies, Hz.
+    force : ndarray (n,), complex
+        Engine-force phasors F, N.
+    filter : ndarray (n,), complex
+        The filter's drive per unit engine force W (V/N).
+    transmitted : ndarray (n,), complex
+        First-harmonic phasor of f_mount, N.
+    displacement : ndarray (n,), complex
+        First-harmonic phasor of the engine's displacement, m.
+    drive_current : ndarray (n,), complex
+        First-harmonic coil current, A.
+    harmonics : int
+    """
+
+    freq: np.ndarray
+    force: np.ndarray
+    filter: np.ndarray
+    transmitted: np.ndarray
+    displacement: np.ndarray
+    drive_current: np.ndarray
+    harmonics: int
+
+
+def feedforward_response(
+    engine_mass: float,
+    mount: HydraulicMount,
+    actuator: VoiceCoil,
+    freq,
+    force,
+    filter,
+    *,
+    harmonics: int = 5,
+    rubber: str = "hysteretic",
+    options: HBOptions | None = None,
+) -> FeedforwardResponse:
+    r"""Steady state of the engine on the active mount with the nonlinear track and a fixed
+    feedforward drive u = Re(W F e^{i omega t}): a converged single-order filter.
+
+    .. math::
+
+        u_{act}(t) = \operatorname{Re}(W F e^{i \omega t}),\qquad
+        f_{engine}(t) = \operatorname{Re}(F e^{i \omega t})
+
+    Parameters
+    ----------
+    engine_mass : float
+        kg.
+    mount : HydraulicMount
+        Track channel only (no decoupler, no cavitation model).
+    actuator : VoiceCoil
+        Voltage-driven.
+    freq : array_like
+        Order frequencies, Hz (> 0).
+    force : array_like, complex
+        Engine-force phasors, N (one per frequency).
+    filter : array_like, complex
+        W, V per N of engine force (one per frequency).
+    harmonics : int
+        Harmonics of the balance.
+    rubber : {"hysteretic", "prony"}
+        The exact K (1 + i eta) at every harmonic, or the blocks' causal ladder (as the time
+        simulation uses).
+    options : HBOptions, optional
+
+    Returns
+    -------
+    FeedforwardResponse
+    """
+    f = frequency_grid(freq)
+    fo = np.broadcast_to(np.asarray(force, dtype=complex), f.shape)
+    w = np.broadcast_to(np.asarray(filter, dtype=complex), f.shape)
+    if actuator.current_driven:
+        raise ValueError("feedforward_response drives the coil's voltage (u_act)")
+    track = nonlinear_channels(mount)[0].renamed("mount")
+    outs = ["f_mount", "z_engine", "i_act"]
+    if rubber not in ("hysteretic", "prony"):
+        raise ValueError(f"rubber must be 'hysteretic' or 'prony', got {rubber!r}")
+    out = np.zeros((3, f.size), complex)
+    for k in range(f.size):  # the drive's ratio to the force is a property of each plant
+        excitation = {"f_engine": 0, "u_act": (0, complex(w[k]))}
+        if rubber == "prony":
+            build = engine_on_active_mount(
+                engine_mass, mount, actuator, track="open", rubber="prony"
+            )
+        else:
+
+            def build(f_ref):
+                return engine_on_active_mount(
+                    engine_mass,
+                    mount,
+                    actuator,
+                    track="open",
+                    rubber="viscous",
+                    reference_frequency=f_ref,
+                )
+
+        plant = LurePlant(build, excitation=excitation, channels=[track], outputs=outs)
+        forcing = np.zeros((1, 1, 2), complex)
+        forcing[0, 0, 1] = fo[k]
+        sol = solve_periodic(plant, [f[k]], forcing, harmonics_count(harmonics), options)
+        out[:, k] = sol.z[0, 0, 1, :]
+    return FeedforwardResponse(
+        f, np.array(fo), np.array(w), out[0], out[1], out[2], harmonics_count(harmonics)
+    )

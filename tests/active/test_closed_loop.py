@@ -11,8 +11,15 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from mountctl.active import assumed_voice_coil
-from mountctl.active.closed_loop import active_mount_loop, closed_loop_stiffness
+from mountctl.active.closed_loop import (
+    active_mount_loop,
+    closed_loop_stiffness,
+    feedforward_response,
+)
+from mountctl.active.fxlms import FxLMSOptions
 from mountctl.active.results import UnstableLoopError
+from mountctl.active.run_up import RunUpOptions, run_up
+from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.channels import nonlinear_channels
 from mountctl.mount.presets import yim2002_mount
 from mountctl.nonlinear.harmonic_balance import HBOptions
@@ -25,8 +32,9 @@ CTRL = ct.ss(ct.tf([-0.05 * WC], [1, WC]), inputs=["f_base"], outputs=["u_act"])
 
 def _time_integration(f, x_amp, periods=60):
     """First harmonic of f_base / X from a brute-force integration of the loop."""
-    sys = active_mount_loop(MOUNT, ACT, CTRL, track="open", rubber="viscous",
-                            reference_frequency=f)  # fmt: skip
+    sys = active_mount_loop(
+        MOUNT, ACT, CTRL, track="open", rubber="viscous", reference_frequency=f
+    )
     a, b, c, d = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
     ins, outs = list(sys.input_labels), list(sys.output_labels)
     ix, iv, it = ins.index("x_top"), ins.index("v_top"), ins.index("f_track")
@@ -46,18 +54,28 @@ def _time_integration(f, x_amp, periods=60):
 
     t_end = periods / f
     t = t_end - 1 / f + np.arange(512) / (512 * f)
-    sol = solve_ivp(rhs, (0, t_end), np.zeros(a.shape[0]), t_eval=t, rtol=1e-10, atol=1e-14,
-                    method="LSODA", max_step=1 / (50 * f))  # fmt: skip
-    fb = np.array([c[iz] @ sol.y[:, k] + d[iz] @ inputs(tk, sol.y[:, k])
-                   for k, tk in enumerate(t)])  # fmt: skip
+    sol = solve_ivp(
+        rhs,
+        (0, t_end),
+        np.zeros(a.shape[0]),
+        t_eval=t,
+        rtol=1e-10,
+        atol=1e-14,
+        method="LSODA",
+        max_step=1 / (50 * f),
+    )
+    fb = np.array(
+        [c[iz] @ sol.y[:, k] + d[iz] @ inputs(tk, sol.y[:, k]) for k, tk in enumerate(t)]
+    )
     return 2 * np.mean(fb * np.exp(-1j * w * t)) / x_amp
 
 
 @pytest.mark.parametrize("f", [10.0, 40.0])
 def test_closed_loop_harmonic_balance_equals_the_time_integration(f):
     x_amp = 1e-3
-    res = closed_loop_stiffness(MOUNT, ACT, CTRL, [f], amplitude=[x_amp], harmonics=7,
-                                options=HBOptions(samples=256))  # fmt: skip
+    res = closed_loop_stiffness(
+        MOUNT, ACT, CTRL, [f], amplitude=[x_amp], harmonics=7, options=HBOptions(samples=256)
+    )
     ref = _time_integration(f, x_amp)
     assert abs(res.closed[0, 0] - ref) < 2e-3 * abs(ref)
     # the track's nonlinearity matters here: the linear design is off by more than that
@@ -78,3 +96,34 @@ def test_unstable_linear_loop_raises_naming_the_pole():
     bad = ct.ss([], [], [], [[5.0]], inputs=["f_base"], outputs=["u_act"])
     with pytest.raises(UnstableLoopError, match="unstable: pole"):
         closed_loop_stiffness(MOUNT, ACT, bad, [10.0])
+
+
+def test_filter_converged_in_time_cancels_in_the_balance():
+    """The weight the filter converged to in the nonlinear run-up, fed as a fixed gain to the
+    harmonic balance of the same loop, cancels the order there (measured 1.2e-5)."""
+    engine = yim2002_engine()
+    rpm, share = 1500.0, 0.05
+    opts = RunUpOptions(rpm_start=rpm, rpm_end=rpm, duration=3.0, force_share=share)
+    run = run_up(MOUNT, ACT, engine, FxLMSOptions(step_size=0.005, normalised=True), opts)
+    amp = share * 4 * engine.reciprocating_mass * engine.crank_radius**2 / engine.rod_length
+    amp *= (2 * np.pi * rpm / 60) ** 2
+    f = 2 * rpm / 60
+    # the run holds the drive over a sample (T) and the engine force over a substep (h): as
+    # continuous phasors they carry the zero-order holds (1 - e^{-i w T}) / (i w T)
+    zoh = lambda dt: (1 - np.exp(-2j * np.pi * f * dt)) / (2j * np.pi * f * dt)  # noqa: E731
+    t_s, h = 1 / opts.sample_rate, 1 / (opts.sample_rate * opts.substeps)
+    w_time = run.weights[-1, 0] * zoh(t_s) / (amp * zoh(h))
+    hb = feedforward_response(
+        engine.mass,
+        MOUNT,
+        ACT,
+        [f],
+        [amp * zoh(h)],
+        [w_time],
+        rubber="prony",
+        options=HBOptions(samples=256),
+    )
+    off = feedforward_response(
+        engine.mass, MOUNT, ACT, [f], [amp], [0.0], rubber="prony", options=HBOptions(samples=256)
+    )
+    assert abs(hb.transmitted[0]) < 1e-4 * abs(off.transmitted[0])
