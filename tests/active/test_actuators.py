@@ -164,3 +164,32 @@ def test_bad_actuator_parameters_name_the_field():
         dataclasses.replace(ACT, resistance=-1.0)
     with pytest.raises(ValueError, match="VoiceCoil"):
         active_hydraulic_mount(MOUNT, assumed_inertial_actuator())
+
+
+def test_inertial_actuator_on_a_body_in_a_loop():
+    """A current-driven proof mass on a sprung body with velocity feedback i = g v_body,
+    joined by ct.interconnect: the closed-loop poles equal those of the matrices written by
+    hand from m_b a_b = -k_b x_b + f_body, m_p a_p = -k_p s - c_p s' + K_f i."""
+    a = dataclasses.replace(assumed_inertial_actuator(), inductance=None)
+    m_b, k_b, g = 50.0, 2e5, 20.0  # kg, N/m, A per m/s
+    body = ct.ss([[0, 1], [-k_b / m_b, 0]], [[0], [1 / m_b]], [[1, 0], [0, 1]], 0,
+                 inputs=["f"], outputs=["x", "v"], name="body")  # fmt: skip
+    act = inertial_actuator(a, name="act")
+    fb = ct.ss([], [], [], [[g]], inputs=["v"], outputs=["i"], name="fb")
+    loop = ct.interconnect(
+        [body, act, fb],
+        connections=[["act.x_body", "body.x"], ["act.v_body", "body.v"], ["body.f", "act.f_body"],
+                     ["fb.v", "body.v"], ["act.i_act", "fb.i"]],
+        inplist=["body.f"], inputs=["f_ext"], outlist=["body.x"], outputs=["x"],
+        check_unused=False,
+    )  # fmt: skip
+    k, c, m, kf = a.stiffness, a.damping, a.mass, a.force_constant
+    # states x_b, v_b, x_p, v_p; i = g v_b
+    hand = np.array([
+        [0, 1, 0, 0],
+        [-(k_b + k) / m_b, (-c - kf * g) / m_b, k / m_b, c / m_b],
+        [0, 0, 0, 1],
+        [k / m, (c + kf * g) / m, -k / m, -c / m],
+    ])  # fmt: skip
+    got = np.sort_complex(np.linalg.eigvals(np.asarray(loop.A)))
+    np.testing.assert_allclose(got, np.sort_complex(np.linalg.eigvals(hand)), rtol=1e-10)
