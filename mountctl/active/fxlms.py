@@ -196,7 +196,7 @@ class FxLMSAnalysis:
     rate : ndarray (n, n_o), complex
         c of the averaged update W <- (1 - mu c) W + ... (per update).
     step_size_bound : ndarray (n, n_o)
-        mu_max = 2 Re(c) / |c|^2 (0 where Re(c) <= 0: no step converges).
+        mu_max = 2 Re(c) / |c|^2 (0 where Re(c) <= 0, to round-off: no step converges).
     spectral_radius : ndarray (n, n_o)
         |1 - mu c| at the options' step size.
     converges : ndarray of bool (n, n_o)
@@ -264,7 +264,8 @@ def fxlms_analysis(
     s_hat = opts.estimate_error * s
     nu = _weights(opts, s_hat)
     c = opts.leakage + 0.5 * nu * np.conj(s_hat) * s
-    bound = np.where(c.real > 0, 2 * c.real / np.abs(c) ** 2, 0.0)
+    # Re(c) at round-off (a 90 deg phase error exactly) converges for no step either
+    bound = np.where(c.real > 1e-12 * np.abs(c), 2 * c.real / np.abs(c) ** 2, 0.0)
     rho = np.abs(1 - opts.step_size * c)
     w_inf = -(0.5 * nu * np.conj(s_hat) * p) / c
     return FxLMSAnalysis(

@@ -231,7 +231,7 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
 
 
 def _force_figure(result, plt):
-    fig, ax = plt.subplots(figsize=(6.8, 4.4), layout="constrained")
+    fig, ax = plt.subplots(figsize=(6.8, 5.2), layout="constrained")
     floor = 0.1  # N: the converged filter's zero residual is drawn on the axis
     ax.semilogy(result.rpm, result.passive_force, "k-", lw=2.5, label="passive (Table 3)")
     switchable_plot(result.switched, ax)
@@ -240,7 +240,9 @@ def _force_figure(result, plt):
     r, f = order_amplitude(result.run_on)
     ax.semilogy(r, f, "C0.", ms=3, label="active, run-up (nonlinear, time domain)")
     ax.set_ylim(floor, None)
-    ax.legend(fontsize="small", ncols=2, loc="center right")
+    ax.get_legend().remove()
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=2,
+               fontsize="small")  # fmt: skip
     ax.set_title(f"Second-order force, {FORCE_SHARE:g} of the eq. (9) force on this mount",
                  fontsize="medium")  # fmt: skip
     return fig
