@@ -6,7 +6,8 @@ assumed sets in :mod:`~mountctl.active.presets`), the actuators as python-contro
 (:mod:`~mountctl.active.paths`), the controllers (adaptive feedforward in
 :mod:`~mountctl.active.fxlms`, feedback in :mod:`~mountctl.active.feedback`), then the
 closed-loop analysis (:mod:`~mountctl.active.closed_loop`) and the semi-active mount
-(:mod:`~mountctl.active.semi_active`).
+(:mod:`~mountctl.active.semi_active`) and the engine on the active mount in a quarter car
+(:mod:`~mountctl.active.quarter_car`).
 
 >>> from mountctl.mount.presets import yim2002_mount
 >>> from mountctl.active import active_hydraulic_mount, assumed_voice_coil
@@ -58,6 +59,7 @@ from .results import (
     UnstableLoopError,
     limit_events,
 )
+from .quarter_car import BodyOrderResponse, active_quarter_car, body_order_response
 from .run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
 from .semi_active import (
     OrificeSchedule,
@@ -69,6 +71,7 @@ from .semi_active import (
 
 __all__ = [
     "ActuatorLimitWarning",
+    "BodyOrderResponse",
     "ClosedLoopStiffness",
     "ControlPaths",
     "FeedforwardResponse",
@@ -89,10 +92,12 @@ __all__ = [
     "VoiceCoil",
     "active_hydraulic_mount",
     "active_mount_loop",
+    "active_quarter_car",
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
     "assumed_switchable_mount",
     "assumed_voice_coil",
+    "body_order_response",
     "check_stable",
     "closed_loop",
     "closed_loop_stiffness",

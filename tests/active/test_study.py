@@ -40,3 +40,6 @@ def test_script_writes_the_figures_and_the_headlines_hold(tmp_path, capsys):
     # the nonlinear track changes the closed-loop stiffness the linear design promised
     lin, amp = res.stiffness
     assert np.abs(amp.closed[1]).max() < 0.8 * np.abs(lin.closed[0]).max()
+    # in the quarter car the body no longer sees the order
+    body = s["active_mount.body_wk_3000rpm_m_s2.active"]
+    assert body < 1e-9 * s["active_mount.body_wk_3000rpm_m_s2.passive"]

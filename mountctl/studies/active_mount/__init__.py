@@ -37,11 +37,15 @@ from ...active.plots import (
     switchable_plot,
 )
 from ...active.presets import assumed_switchable_mount, assumed_voice_coil
+from ...active.quarter_car import active_quarter_car, body_order_response
 from ...active.results import FilterDivergenceWarning
 from ...active.run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
 from ...active.semi_active import SwitchableMount, SwitchableResponse, switchable_response
 from ...engine.on_mount import engine_response
 from ...presets import yim2002_engine, yim2002_mount
+from ...vehicle.comfort import weighting_magnitude
+from ...vehicle.params import default_quarter_car
+from ...vehicle.quarter import quarter_car
 from ..context import figure_markdown
 
 __all__ = [
@@ -70,6 +74,8 @@ FIGURES = {
     "loop's sensitivity S and complementary sensitivity T",
     "active_mount_closed_loop_stiffness.png": "Closed-loop dynamic stiffness: linear design "
     "against the harmonic balance with the nonlinear track at 0.1 and 1 mm",
+    "active_mount_body.png": "Quarter car: ISO 2631 Wk-weighted body acceleration at the "
+    "second order against engine speed, passive, switchable and active (12 V rail)",
 }
 """File name and caption of each figure of :func:`plot`."""
 
@@ -111,6 +117,9 @@ class ActiveMountStudyResult:
         Hz, |f_mount / f_engine| open and closed, S and T of the LQG loop.
     stiffness : tuple of mountctl.active.closed_loop.ClosedLoopStiffness
         Linear and amplitude-dependent closed-loop stiffness.
+    body_wk : dict
+        ``{"passive", "switchable", "active"}``: Wk-weighted body acceleration at the second
+        order on ``rpm`` in the default quarter car (linear, small-amplitude track), m/s^2.
     quick : bool
     """
 
@@ -136,6 +145,7 @@ class ActiveMountStudyResult:
     lqg_s: np.ndarray
     lqg_t: np.ndarray
     stiffness: tuple
+    body_wk: dict
     quick: bool
 
 
@@ -161,8 +171,7 @@ def _stiffness_controller():
 
 
 def _trial(paths, gain, phase):
-    opts = FxLMSOptions(step_size=_STEP, normalised=True, estimate_gain=gain,
-                        estimate_phase=phase)  # fmt: skip
+    opts = FxLMSOptions(step_size=_STEP, normalised=True, estimate_gain=gain, estimate_phase=phase)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FilterDivergenceWarning)
         run = simulate_fxlms(paths, 3000.0, [10.0], opts, duration=2.0)
@@ -202,10 +211,17 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
     reduction = float(np.median(20 * np.log10(f_off / np.maximum(f_on, 1e-12))))
     gains = np.geomspace(0.5, 2.0, 7 if quick else 16)
     phases = np.linspace(0.0, 120.0, 13 if quick else 49)
-    bound = np.array([[
-        fxlms_analysis(paths, [3000.0], dataclasses.replace(fx, estimate_gain=g,
-                                                            estimate_phase=ph))
-        .step_size_bound[0, 0] for ph in phases] for g in gains])  # fmt: skip
+    bound = np.array(
+        [
+            [
+                fxlms_analysis(
+                    paths, [3000.0], dataclasses.replace(fx, estimate_gain=g, estimate_phase=ph)
+                ).step_size_bound[0, 0]
+                for ph in phases
+            ]
+            for g in gains
+        ]
+    )
     points = ((1.0, 0.0), (2.0, 60.0), (0.5, 80.0), (1.0, 100.0), (1.0, 120.0))
     trials = tuple(_trial(paths, g, ph) for g, ph in (points[::2] if quick else points))
     lqg = lqg_controller(paths.plant, r=1.0)
@@ -219,15 +235,60 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
     ctrl = _stiffness_controller()
     sf = np.linspace(1.0, 50.0, 50 if quick else 197)
     lin = closed_loop_stiffness(mount, act, ctrl, sf)
-    amp = closed_loop_stiffness(mount, act, ctrl, sf, amplitude=[1e-4, 1e-3],
-                                harmonics=3 if quick else 7)  # fmt: skip
+    amp = closed_loop_stiffness(
+        mount, act, ctrl, sf, amplitude=[1e-4, 1e-3], harmonics=3 if quick else 7
+    )
+    qp = default_quarter_car()
+    wk = weighting_magnitude("Wk", 2 * rpm / 60)
+
+    def passive_body(m):
+        qc = quarter_car(
+            sprung_mass=qp.sprung_mass,
+            unsprung_mass=qp.unsprung_mass,
+            k_suspension=qp.k_suspension,
+            c_suspension=qp.c_suspension,
+            k_tyre=qp.k_tyre,
+            engine=engine.mass,
+            mount=m,
+        )
+        g = ct.frequency_response(qc["a_body", "f_engine"], 2 * np.pi * 2 * rpm / 60)
+        return np.abs(g.complex.ravel()) * force * wk
+
+    idle_state = sw.state(rpm)
+    body = body_order_response(
+        active_quarter_car(qp, engine.mass, mount, act), rpm, force, act.max_voltage
+    )
+    body_wk = {
+        "passive": passive_body(mount),
+        "switchable": np.where(idle_state, passive_body(sw.idle), passive_body(sw.drive)),
+        "active": body.active_weighted,
+    }
     return ActiveMountStudyResult(
-        act, sw, rpm, passive, switched, active, volts, paths, on, off, reduction, gains,
-        phases, bound, trials,
+        act,
+        sw,
+        rpm,
+        passive,
+        switched,
+        active,
+        volts,
+        paths,
+        on,
+        off,
+        reduction,
+        gains,
+        phases,
+        bound,
+        trials,
         (la.gain_margin, la.phase_margin, la.sensitivity_peak, la.complementary_peak),
-        lf, g_open, g_closed, np.abs(la.sensitivity), np.abs(la.complementary), (lin, amp),
+        lf,
+        g_open,
+        g_closed,
+        np.abs(la.sensitivity),
+        np.abs(la.complementary),
+        (lin, amp),
+        body_wk,
         bool(quick),
-    )  # fmt: skip
+    )
 
 
 def _force_figure(result, plt):
@@ -235,33 +296,49 @@ def _force_figure(result, plt):
     floor = 0.1  # N: the converged filter's zero residual is drawn on the axis
     ax.semilogy(result.rpm, result.passive_force, "k-", lw=2.5, label="passive (Table 3)")
     switchable_plot(result.switched, ax)
-    ax.semilogy(result.rpm, np.maximum(result.active_force, floor), "C0-", lw=2.0,
-                label="active, converged, 12 V rail (0 N drawn on the axis)")  # fmt: skip
+    ax.semilogy(
+        result.rpm,
+        np.maximum(result.active_force, floor),
+        "C0-",
+        lw=2.0,
+        label="active, converged, 12 V rail (0 N drawn on the axis)",
+    )
     r, f = order_amplitude(result.run_on)
     ax.semilogy(r, f, "C0.", ms=3, label="active, run-up (nonlinear, time domain)")
     ax.set_ylim(floor, None)
     ax.get_legend().remove()
-    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=2,
-               fontsize="small")  # fmt: skip
-    ax.set_title(f"Second-order force, {FORCE_SHARE:g} of the eq. (9) force on this mount",
-                 fontsize="medium")  # fmt: skip
+    fig.legend(
+        *ax.get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize="small"
+    )
+    ax.set_title(
+        f"Second-order force, {FORCE_SHARE:g} of the eq. (9) force on this mount",
+        fontsize="medium",
+    )
     return fig
 
 
 def _run_up_figure(result, plt):
     fig, axs = plt.subplots(5, 1, sharex=True, figsize=(6.8, 8.6), layout="constrained")
     run_up_plot(result.run_on, axs, reference=result.run_off)
-    axs[0].set_title(f"Run-up {result.run_on.options.rpm_start:.0f}-"
-                     f"{result.run_on.options.rpm_end:.0f} rpm in "
-                     f"{result.run_on.options.duration:g} s, 4 kHz controller",
-                     fontsize="medium")  # fmt: skip
+    axs[0].set_title(
+        f"Run-up {result.run_on.options.rpm_start:.0f}-"
+        f"{result.run_on.options.rpm_end:.0f} rpm in "
+        f"{result.run_on.options.duration:g} s, 4 kHz controller",
+        fontsize="medium",
+    )
     return fig
 
 
 def _estimate_figure(result, plt):
     fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
-    fxlms_stability_plot(result.estimate_gain, result.estimate_phase, result.step_bound, ax,
-                         step_size=_STEP, trials=result.trials)  # fmt: skip
+    fxlms_stability_plot(
+        result.estimate_gain,
+        result.estimate_phase,
+        result.step_bound,
+        ax,
+        step_size=_STEP,
+        trials=result.trials,
+    )
     ax.set_yscale("log")
     ax.set_title("3000 rpm (100 Hz): circles converged, crosses diverged", fontsize="medium")
     return fig
@@ -284,8 +361,29 @@ def _feedback_figure(result, plt):
 def _stiffness_figure(result, plt):
     fig, ax = plt.subplots(figsize=(6.8, 4.4), layout="constrained")
     closed_loop_stiffness_plot(result.stiffness, ax)
-    ax.set_title("Force feedback -0.05 V/N through a 30 Hz low-pass, base fixed",
-                 fontsize="medium")  # fmt: skip
+    ax.set_title(
+        "Force feedback -0.05 V/N through a 30 Hz low-pass, base fixed", fontsize="medium"
+    )
+    return fig
+
+
+def _body_figure(result, plt):
+    fig, ax = plt.subplots(figsize=(6.8, 4.4), layout="constrained")
+    floor = 1e-4
+    for key, style, lw in (
+        ("passive", "k-", 2.5),
+        ("switchable", "C2-", 1.2),
+        ("active", "C0-", 2.0),
+    ):
+        ax.semilogy(result.rpm, np.maximum(result.body_wk[key], floor), style, lw=lw, label=key)
+    ax.set_ylim(floor, None)
+    ax.set_xlabel("engine speed (rpm)")
+    ax.set_ylabel("Wk-weighted body acceleration (m/s^2)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    ax.set_title(
+        "Default quarter car, second order (active: 0 drawn on the axis)", fontsize="medium"
+    )
     return fig
 
 
@@ -304,16 +402,24 @@ def plot(result: ActiveMountStudyResult) -> dict:
     """
     import matplotlib.pyplot as plt
 
-    figs = (_force_figure(result, plt), _run_up_figure(result, plt),
-            _estimate_figure(result, plt), _feedback_figure(result, plt),
-            _stiffness_figure(result, plt))  # fmt: skip
+    figs = (
+        _force_figure(result, plt),
+        _run_up_figure(result, plt),
+        _estimate_figure(result, plt),
+        _feedback_figure(result, plt),
+        _stiffness_figure(result, plt),
+        _body_figure(result, plt),
+    )
     return dict(zip(FIGURES, figs, strict=True))
 
 
 def _at(result, rpm):
     i = int(np.argmin(np.abs(result.rpm - rpm)))
-    return (float(result.passive_force[i]), float(result.switched.transmitted_force[i]),
-            float(result.active_force[i]))  # fmt: skip
+    return (
+        float(result.passive_force[i]),
+        float(result.switched.transmitted_force[i]),
+        float(result.active_force[i]),
+    )
 
 
 def summary(result: ActiveMountStudyResult) -> dict:
@@ -348,6 +454,9 @@ def summary(result: ActiveMountStudyResult) -> dict:
     lin, amp = result.stiffness
     out["closed_loop.min_stiffness_linear_n_per_m"] = float(np.abs(lin.closed[0]).min())
     out["closed_loop.min_stiffness_1mm_n_per_m"] = float(np.abs(amp.closed[1]).min())
+    i3 = int(np.argmin(np.abs(result.rpm - 3000.0)))
+    for key, val in result.body_wk.items():
+        out[f"body_wk_3000rpm_m_s2.{key}"] = float(val[i3])
     return {_PREFIX + k: v for k, v in out.items()}
 
 
@@ -359,21 +468,29 @@ def _assumed(result) -> str:
         ("moving mass m_a", f"{a.mass:g} kg", ""),
         ("suspension k_a, c_a", f"{a.stiffness / 1e3:g} N/mm, {a.damping:g} N s/m", ""),
         ("force constant K_f", f"{a.force_constant:g} N/A", "= back-EMF constant"),
-        ("coil R, L", f"{a.resistance:g} ohm, {a.inductance * 1e3:g} mH",
-         f"corner {a.electrical_pole_hz:.0f} Hz"),
+        (
+            "coil R, L",
+            f"{a.resistance:g} ohm, {a.inductance * 1e3:g} mH",
+            f"corner {a.electrical_pole_hz:.0f} Hz",
+        ),
         ("limits", f"{a.max_current:g} A, {a.max_voltage:g} V, {a.max_stroke * 1e3:g} mm", ""),
-        ("idle bypass", f"{sw.idle.track_area * 1e6:g} mm^2, {sw.idle.track_length * 1e3:g} mm",
-         f"fluid resonance {sw.idle.fluid_resonance_hz:.1f} Hz"),
+        (
+            "idle bypass",
+            f"{sw.idle.track_area * 1e6:g} mm^2, {sw.idle.track_length * 1e3:g} mm",
+            f"fluid resonance {sw.idle.fluid_resonance_hz:.1f} Hz",
+        ),
         ("valve switch", f"{sw.switch_rpm:g} rpm", "open below"),
         ("force share", f"{FORCE_SHARE:g}", "of the eq. (9) second-order force on this mount"),
         ("controller rate", f"{result.paths.sample_rate:g} Hz", "zero-order hold"),
         ("filtered-x LMS", f"normalised, step {_STEP:g} per sample", "order 2, no leakage"),
         ("stiffness loop", "-0.05 V/N through a 30 Hz low-pass", "force feedback"),
         ("LQG weights", "q = 1 /N^2, r = 1 /V^2, process 1e4 N^2 s, noise 1 N^2 s", ""),
-    ):  # fmt: skip
+    ):
         rows.append(f"| {name} | {val} | {note} |")
-    return ("### Assumed parameters\n\nNo published set is reproduced; every value below is "
-            "an assumption of realistic size.\n\n" + "\n".join(rows) + "\n")  # fmt: skip
+    return (
+        "### Assumed parameters\n\nNo published set is reproduced; every value below is "
+        "an assumption of realistic size.\n\n" + "\n".join(rows) + "\n"
+    )
 
 
 def report(result: ActiveMountStudyResult) -> list[str]:
@@ -391,10 +508,13 @@ def report(result: ActiveMountStudyResult) -> list[str]:
     p3, s3, a3 = _at(result, 3000.0)
     ev = result.run_on.events
     sat = ev.first_time["voltage"]
-    sat_txt = ("never reaches the 12 V rail" if sat is None else
-               f"reaches the {ev.limits['voltage']:g} V rail from "
-               f"{result.run_on.options.rpm(sat):.0f} rpm ({100 * ev.fraction['voltage']:.1f} % "
-               "of the samples)")  # fmt: skip
+    sat_txt = (
+        "never reaches the 12 V rail"
+        if sat is None
+        else f"reaches the {ev.limits['voltage']:g} V rail from "
+        f"{result.run_on.options.rpm(sat):.0f} rpm ({100 * ev.fraction['voltage']:.1f} % "
+        "of the samples)"
+    )
     intro = (
         "## Active and semi-active mounts\n\n"
         f"At 900 rpm (idle, 30 Hz) the passive mount transmits {p9:.1f} N, the switchable "
@@ -414,8 +534,9 @@ def report(result: ActiveMountStudyResult) -> list[str]:
         "nonlinear loss law; the filter's secondary-path estimate is the linear sampled path.\n\n"
         + figure_markdown("active_mount_run_up.png", FIGURES["active_mount_run_up.png"])
     )
-    conv = ", ".join(f"({g:g}, {ph:g} deg): {'converged' if ok else 'diverged'}"
-                     for g, ph, ok in result.trials)  # fmt: skip
+    conv = ", ".join(
+        f"({g:g}, {ph:g} deg): {'converged' if ok else 'diverged'}" for g, ph, ok in result.trials
+    )
     est = (
         "### Secondary-path error\n\n"
         "The averaged update converges for a step below 2 Re(c) / |c|^2 and for no step once "
@@ -446,7 +567,18 @@ def report(result: ActiveMountStudyResult) -> list[str]:
             FIGURES["active_mount_closed_loop_stiffness.png"],
         )
     )
-    return [intro, run, est, fb, st, _assumed(result)]
+    i3 = int(np.argmin(np.abs(result.rpm - 3000.0)))
+    bw = {k: v[i3] for k, v in result.body_wk.items()}
+    body = (
+        "### Body acceleration\n\n"
+        "In the default quarter car (linear, small-amplitude track), the Wk-weighted body "
+        f"acceleration at the second order at 3000 rpm is {bw['passive']:.3g} m/s^2 passive, "
+        f"{bw['switchable']:.3g} switchable and {bw['active']:.2g} active: cancelling the "
+        "mount's force cancels the engine's order at the body. The road's part of the ride "
+        "(Figs. 9-10) is not changed by an order-synchronous filter.\n\n"
+        + figure_markdown("active_mount_body.png", FIGURES["active_mount_body.png"])
+    )
+    return [intro, run, est, fb, st, body, _assumed(result)]
 
 
 def run(ctx):
