@@ -52,6 +52,7 @@ from .presets import (
     assumed_switchable_mount,
     assumed_voice_coil,
 )
+from .quarter_car import BodyOrderResponse, active_quarter_car, body_order_response
 from .results import (
     ActuatorLimitWarning,
     FilterDivergenceWarning,
@@ -59,7 +60,6 @@ from .results import (
     UnstableLoopError,
     limit_events,
 )
-from .quarter_car import BodyOrderResponse, active_quarter_car, body_order_response
 from .run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
 from .semi_active import (
     OrificeSchedule,
