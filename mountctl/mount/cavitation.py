@@ -270,6 +270,8 @@ class ChamberSolution:
         The solver options.
     equivalent_gain : ndarray or None
         The one-term describing-function gain, where the whole grid was solved with it.
+    floquet_multipliers : ndarray, complex (n_a, n_f, n_x), or None
+        Floquet multipliers of each orbit, largest modulus first (None when unknown).
     """
 
     z: np.ndarray
@@ -279,11 +281,12 @@ class ChamberSolution:
     floor: np.ndarray
     options: HBOptions
     equivalent_gain: np.ndarray | None
+    floquet_multipliers: np.ndarray | None = None
 
 
 def solve_chamber(
     plant_of, mount: HydraulicMount, freq, forcing, harmonics: int, options=None, *,
-    pressure: int, describe=None,
+    pressure: int, describe=None, linear_of=None,
 ) -> ChamberSolution:  # fmt: skip
     """Harmonic balance of a plant with a hydraulic mount, with its chamber's pressure law.
 
@@ -312,6 +315,9 @@ def solve_chamber(
         Index of the chamber pressure ``p_chamber`` among the plant's performance outputs.
     describe : callable, optional
         ``describe(i_amplitude, i_freq) -> str`` names a point in error messages.
+    linear_of : callable, optional
+        ``linear_of(mount) -> LurePlant or None``: the causal state space of the plant for
+        the Floquet multipliers (default the plant itself).
 
     Returns
     -------
@@ -322,17 +328,21 @@ def solve_chamber(
     where = describe or (lambda ia, jf: f"{f[jf]:g} Hz, point {ia}")
     model = isinstance(mount, HydraulicMount) and mount.cavitation == "model"
     flag = dataclasses.replace(mount, cavitation="flag") if model else mount
-    base = solve_periodic(plant_of(flag), f, w, harmonics, options, describe=where)
-    z = base.z
+    lin = (lambda m: None) if linear_of is None else linear_of
+    base = solve_periodic(plant_of(flag), f, w, harmonics, options, describe=where,
+                          linear=lin(flag))  # fmt: skip
+    z, mu = base.z, base.floquet_multipliers
     if not isinstance(mount, HydraulicMount):  # a rubber mount: no chamber
         none = np.zeros(z.shape[:2], bool)
-        return ChamberSolution(z, None, None, None, none, base.options, base.equivalent_gain)
+        return ChamberSolution(
+            z, None, None, None, none, base.options, base.equivalent_gain, mu
+        )  # fmt: skip
     p_lin = z[..., pressure]
     if not model:
         p_min = mount.static_pressure + sampled_minimum(p_lin)
         return ChamberSolution(
             z, p_lin, p_min, None, np.zeros(p_min.shape, bool), base.options,
-            base.equivalent_gain,
+            base.equivalent_gain, mu,
         )  # fmt: skip
     z, p_lin = z.copy(), p_lin.copy()
     floor = floor_active(mount, min_linear_pressure(mount, p_lin))
@@ -342,10 +352,15 @@ def solve_chamber(
         cav = [i for i, c in enumerate(plant.channels) if c.input.startswith(CAVITATION_INPUT)]
         sub = solve_periodic(
             plant, f[jf], w[ia, jf][None], harmonics, base.options,
-            describe=lambda _, j: where(ia[j], jf[j]),
+            describe=lambda _, j: where(ia[j], jf[j]), linear=lin(mount),
         )  # fmt: skip
         z[ia, jf] = sub.z[0]
         p_lin[ia, jf] = sub.y[0, :, :, cav[0]]
+        if mu is not None and sub.floquet_multipliers is not None:
+            mu = mu.copy()
+            mu[ia, jf] = sub.floquet_multipliers[0]
+        else:
+            mu = None
     p_min_lin = min_linear_pressure(mount, p_lin)
     return ChamberSolution(
         z=z,
@@ -355,4 +370,5 @@ def solve_chamber(
         floor=floor_active(mount, p_min_lin) | floor,
         options=base.options,
         equivalent_gain=None if ia.size else base.equivalent_gain,
+        floquet_multipliers=mu,
     )

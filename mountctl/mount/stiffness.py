@@ -8,14 +8,18 @@ above that solver, and :func:`linear_track` resolves every track method a linear
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation
+from .block_matrices import hydraulic_matrices
 from .cavitation import solve_chamber
-from .channels import mount_plant
+from .channels import mount_plant, nonlinear_channels
 from .laws import TRACK_ARGUMENTS, TRACK_DAMPING_METHODS, equivalent_damping, track_damping
 from .linear import linear_dynamic_stiffness
 from .params import HydraulicMount, RubberMount
@@ -24,6 +28,7 @@ from .rubber import check_rubber
 
 __all__ = [
     "TRACK_METHODS",
+    "causal_plant",
     "dynamic_stiffness",
     "harmonic_balance_track_damping",
     "linear_track",
@@ -217,11 +222,11 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
     if isinstance(mount, HydraulicMount) and mount.cavitation == "model":
         floor = solve_chamber(
             mount_plant, mount, f, forcing, h, options, pressure=1,
-            describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m",
+            describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m", linear_of=causal_plant,
         )  # fmt: skip
         sol = floor
     else:
-        sol = solve_periodic(plant, f, forcing, h, options, labels=a)
+        sol = solve_periodic(plant, f, forcing, h, options, labels=a, linear=causal_plant(mount))
     x1 = -1j * a[:, None]
     stiffness = sol.z[..., 1, 0] / x1
     if isinstance(mount, HydraulicMount):
@@ -253,6 +258,48 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         track="nonlinear",
         min_linear_pressure=None if floor is None else floor.min_linear_pressure,
     )
+
+
+def causal_plant(mount) -> LurePlant | None:
+    """The mount's Lur'e plant on its causal block, for the orbits' Floquet multipliers.
+
+    The open block (``track="open"``, base fixed, driven by ``x_top``/``v_top``) with the
+    viscous rubber matched at each fundamental frequency
+    (:meth:`~mountctl.nonlinear.lure.LurePlant.channel_matrices`): K (1 + i eta) is exact at the
+    fundamental, and an unsteady track enters through the blocks' rational fit of its
+    Womersley impedance. Cached per parameter set (the last 64).
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+
+    Returns
+    -------
+    LurePlant or None
+        None for a rubber mount (linear, with no channel: always stable).
+    """
+    if not isinstance(mount, HydraulicMount):
+        return None
+    try:
+        return _cached_causal_plant(mount)
+    except TypeError:  # an unhashable parameter set
+        return _causal_plant(mount)
+
+
+def _causal_plant(mount: HydraulicMount) -> LurePlant:
+    def build(f_ref):
+        return hydraulic_matrices(
+            mount, track="open", rubber="viscous", reference_frequency=f_ref, base="fixed"
+        )
+
+    return LurePlant(
+        build, excitation={"x_top": 0, "v_top": 1}, channels=nonlinear_channels(mount),
+        outputs=["f_base"],
+    )  # fmt: skip
+
+
+_cached_causal_plant = lru_cache(maxsize=64)(_causal_plant)
 
 
 def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequency) -> float:

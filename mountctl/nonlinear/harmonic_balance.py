@@ -32,6 +32,7 @@ from .._validate import frequency_grid, harmonics_count
 from ..errors import ConvergenceError
 from .aft import _law_harmonics, _solve_aft
 from .describing import _solve_one_term
+from .floquet import FLOQUET_SAMPLES, STABILITY_MARGIN, classify, floquet_multipliers
 from .lure import LurePlant
 
 __all__ = ["HBOptions", "PeriodicSolution", "solve_periodic"]
@@ -67,6 +68,12 @@ class HBOptions:
         identically; the solver then balances the odd harmonics on half a period (the same
         solution at about half the cost; the tests check it against ``symmetry=False``).
         An excitation with even harmonics (the exact crank-slider force) balances all.
+    stability : bool
+        Compute the Floquet multipliers of every orbit (:mod:`~mountctl.nonlinear.floquet`)
+        when the plant has a causal state space; ``False`` skips them (``.stable`` is then
+        unknown, ``None``).
+    floquet_samples : int
+        Sub-intervals of the period in the monodromy product (midpoint exponentials).
     """
 
     samples: int | None = None
@@ -74,6 +81,8 @@ class HBOptions:
     max_iter: int = 60
     threads: int = 2
     symmetry: bool = True
+    stability: bool = True
+    floquet_samples: int = FLOQUET_SAMPLES
 
     def __post_init__(self):
         if self.samples is not None and (
@@ -89,12 +98,13 @@ class HBOptions:
             or self.tol <= 0
         ):
             raise ValueError(f"tol must be a finite number > 0, got {self.tol!r}")
-        for name in ("max_iter", "threads"):
+        for name in ("max_iter", "threads", "floquet_samples"):
             v = getattr(self, name)
             if isinstance(v, bool | np.bool_) or not isinstance(v, numbers.Integral) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
-        if not isinstance(self.symmetry, bool | np.bool_):
-            raise ValueError(f"symmetry must be a bool, got {self.symmetry!r}")
+        for name in ("symmetry", "stability"):
+            if not isinstance(getattr(self, name), bool | np.bool_):
+                raise ValueError(f"{name} must be a bool, got {getattr(self, name)!r}")
 
     def n_samples(self, harmonics: int) -> int:
         """Number of AFT samples used for ``harmonics``."""
@@ -124,6 +134,10 @@ class PeriodicSolution:
         H = 1 with one channel: the describing-function gain C_e (N s/m for the track).
     options : HBOptions
         The solver options the solution was computed with.
+    floquet_multipliers : ndarray, complex (n_a, n_f, n_x), or None
+        Floquet multipliers of each orbit, largest modulus first
+        (:func:`~mountctl.nonlinear.floquet.floquet_multipliers`); ``None`` when the plant
+        has no state space or ``options.stability`` is off.
     """
 
     freq: np.ndarray
@@ -135,6 +149,26 @@ class PeriodicSolution:
     residual: np.ndarray
     equivalent_gain: np.ndarray | None = None
     options: HBOptions = field(default_factory=HBOptions)
+    floquet_multipliers: np.ndarray | None = None
+
+    @property
+    def max_multiplier(self) -> np.ndarray | None:
+        """Largest Floquet multiplier modulus per point, (n_a, n_f) (None when unknown)."""
+        return _max_multiplier(self.floquet_multipliers)
+
+    @property
+    def stable(self) -> np.ndarray | None:
+        """Where the orbit is asymptotically stable (every multiplier inside the unit circle,
+        to :data:`~mountctl.nonlinear.floquet.STABILITY_MARGIN`), (n_a, n_f) (None when
+        unknown)."""
+        return _stable(self.floquet_multipliers)
+
+    @property
+    def instability(self) -> np.ndarray | None:
+        """How each orbit loses stability: ``""``, ``"fold"``, ``"period doubling"`` or
+        ``"Neimark-Sacker"`` (:func:`~mountctl.nonlinear.floquet.classify`)."""
+        mu = self.floquet_multipliers
+        return None if mu is None else classify(mu)
 
     def time_series(self, which: str = "z", index: int = 0, samples: int = 256):
         """Waveforms over one period, shape (n_a, n_f, samples), from the harmonics."""
@@ -153,6 +187,7 @@ def solve_periodic(
     *,
     labels=None,
     describe=None,
+    linear=None,
 ) -> PeriodicSolution:
     """Periodic steady state of a Lur'e plant under a periodic excitation.
 
@@ -170,6 +205,11 @@ def solve_periodic(
         Amplitudes (m) named in error messages.
     describe : callable, optional
         ``describe(i_amplitude, i_freq) -> str`` names a point in error messages instead.
+    linear : LurePlant, optional
+        The causal state space of the same channels (by name, in order) for the orbits'
+        Floquet multipliers: default ``plant`` itself when it is a
+        :class:`~mountctl.nonlinear.lure.LurePlant`; a frequency-domain plant without one
+        gives ``floquet_multipliers=None``.
 
     Returns
     -------
@@ -233,6 +273,7 @@ def solve_periodic(
         return PeriodicSolution(
             freq=f, y=y, u=u, z=z, harmonics=h, samples=opts.n_samples(h), residual=resid,
             equivalent_gain=gain, options=opts,
+            floquet_multipliers=_multipliers(plant, linear, y, f, opts),
         )  # fmt: skip
     omega = 2 * math.pi * f[:, None] * np.arange(h + 1)[None, :]
     g_yw, g_yu, g_zw, g_zu = plant.gains(omega.ravel())
@@ -262,8 +303,39 @@ def solve_periodic(
     _check_converged(resid, opts, f, h, labels, describe)
     z = g_zw[None] * w[..., None] + np.einsum("fkzc,afkc->afkz", g_zu, u)
     return PeriodicSolution(
-        freq=f, y=y, u=u, z=z, harmonics=h, samples=n_samp, residual=resid, options=opts
-    )
+        freq=f, y=y, u=u, z=z, harmonics=h, samples=n_samp, residual=resid, options=opts,
+        floquet_multipliers=_multipliers(plant, linear, y, f, opts),
+    )  # fmt: skip
+
+
+def _multipliers(plant, linear, y, f, opts):
+    """Floquet multipliers (n_a, n_f, n_x) of the orbits, or None without a state space."""
+    lin = linear if linear is not None else plant
+    if not opts.stability or not hasattr(lin, "channel_matrices") or plant.n_channels == 0:
+        return None
+    names = [(c.input, c.output) for c in plant.channels]
+    if [(c.input, c.output) for c in lin.channels] != names:
+        raise ValueError(f"the linear part's channels differ from the plant's {names}")
+    n_a, n_f = y.shape[:2]
+    half = all(c.odd for c in plant.channels) and not np.any(y[..., 0::2, :])
+    mu = floquet_multipliers(
+        lin.channel_matrices, plant.channels, y.reshape(n_a * n_f, *y.shape[2:]), f,
+        np.tile(np.arange(n_f), n_a), opts.floquet_samples, half_wave=bool(half),
+    )  # fmt: skip
+    return mu.reshape(n_a, n_f, -1)
+
+
+def _max_multiplier(mu):
+    """Largest multiplier modulus over the last axis (None stays None)."""
+    if mu is None:
+        return None
+    return np.abs(mu[..., 0]) if mu.shape[-1] else np.zeros(mu.shape[:-1])
+
+
+def _stable(mu):
+    """Every multiplier inside the unit circle (None stays None)."""
+    top = _max_multiplier(mu)
+    return None if top is None else top <= 1 + STABILITY_MARGIN
 
 
 def _check_converged(resid, opts, f, h, labels, describe):

@@ -330,6 +330,50 @@ class LurePlant:
 
     _matrices = staticmethod(_abcd)
 
+    def state_matrices(self, reference_frequency) -> tuple:
+        """The linear part's A, B, C, D with its rubber matched at ``reference_frequency``.
+
+        Parameters
+        ----------
+        reference_frequency : float or array_like (n,)
+            Hz (> 0): the causal (viscous) rubber equals K (1 + i eta) there.
+
+        Returns
+        -------
+        tuple of ndarray
+            A, B, C, D of the whole system (all its inputs and outputs, SI); stacked along a
+            first axis (n, ...) for an array of frequencies.
+        """
+        f = np.asarray(reference_frequency, dtype=float)
+        if f.ndim == 0:
+            return tuple(m[0] for m in self.state_matrices(f[None]))
+        if self._build is None:
+            return tuple(np.broadcast_to(m, (f.size, *m.shape)) for m in self._fixed)
+        if self._affine is not None:
+            mats, slope, rho0 = self._affine
+            d = (1.0 / f - rho0)[:, None, None]
+            return tuple(m[None] + d * s[None] for m, s in zip(mats, slope, strict=True))
+        mats = [self._matrices(self._build(float(x))) for x in f]
+        return tuple(np.stack(ms) for ms in zip(*mats, strict=True))
+
+    def channel_matrices(self, reference_frequency) -> tuple:
+        """A, B_u, C_y, D_yu of the channels (the Lur'e partition) at ``reference_frequency``.
+
+        Parameters
+        ----------
+        reference_frequency : float or array_like (n,)
+            Hz (> 0), see :meth:`state_matrices`.
+
+        Returns
+        -------
+        tuple of ndarray
+            A (n_x, n_x), B_u (n_x, n_c), C_y (n_c, n_x), D_yu (n_c, n_c), channels in order
+            (stacked along a first axis for an array of frequencies).
+        """
+        a, b, c, d = self.state_matrices(reference_frequency)
+        iu, iy = self._iu, self._iy
+        return a, b[..., iu], c[..., iy, :], d[..., iy, :][..., iu]
+
     def _reduced(self):
         """The outputs and inputs the gains need (rows, cols), each set's positions in them
         and, for a fixed or affine plant, their :func:`~mountctl.nonlinear.modal.affine_family`."""

@@ -1,0 +1,283 @@
+r"""Floquet stability of a periodic solution: the monodromy matrix of the linearised system.
+
+A periodic orbit x*(t) of the Lur'e system (:mod:`~mountctl.nonlinear.lure`)
+x' = A x + B_w w + B_u u, y = C_y x + D_yw w + D_yu u, u = phi(y) is perturbed by dx; to first
+order
+
+.. math::
+
+    \delta\dot x = J(t)\,\delta x,\qquad
+    J(t) = A + B_u \left(I - L(t) D_{yu}\right)^{-1} L(t)\, C_y,\qquad
+    L(t) = \mathrm{diag}\,\varphi_j'(y_j^*(t)),
+
+a linear system with T-periodic coefficients. Its monodromy matrix Phi(T) (the state
+transition over one period) has the Floquet multipliers as eigenvalues: the orbit is
+asymptotically stable when all lie inside the unit circle. A multiplier leaving it through +1
+is a fold (saddle-node: the branch turns back, a jump), through -1 a period doubling (the
+response bifurcates to a period-2 orbit, a subharmonic at half the fundamental), as a complex
+pair a Neimark-Sacker bifurcation (a quasi-periodic response).
+
+The monodromy is the ordered product of the exact exponentials of J on M equal sub-intervals,
+J taken at each sub-interval's midpoint from the harmonic-balance orbit (the exponential
+midpoint rule, second order in T/M; the fast linear dynamics inside each sub-interval are
+exact, so M does not grow with the ratio of the plant's resonances to the fundamental). The
+2 x 2 exponentials have their closed form; larger ones are scaled, expanded in Taylor series
+and squared. The linear part is the causal state space of the plant (its rubber matched at the
+fundamental frequency, :meth:`~mountctl.nonlinear.lure.LurePlant.state_matrices`): the
+frequency-independent hysteresis of the balance has no time-domain form.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernels import law_kernel, law_params
+from .static_law import StaticLaw
+
+__all__ = ["FLOQUET_SAMPLES", "STABILITY_MARGIN", "classify", "floquet_multipliers", "monodromy"]
+
+FLOQUET_SAMPLES = 64
+"""Sub-intervals M of the period in the monodromy product (midpoint exponentials)."""
+
+STABILITY_MARGIN = 1e-6
+"""An orbit is called unstable when its largest multiplier modulus exceeds 1 + this."""
+
+
+def _expm2(a, b, c, d):
+    """exp of the 2 x 2 matrices [[a, b], [c, d]] (arrays), closed form, real, overflow-safe.
+
+    exp(M) = e^tau (C I + S (M - tau I)), tau = tr M / 2, delta^2 = ((a - d)/2)^2 + b c,
+    C = cosh delta, S = sinh(delta)/delta (cos and sin/|delta| when delta^2 < 0).
+    """
+    tau = 0.5 * (a + d)
+    d2 = (0.5 * (a - d)) ** 2 + b * c
+    r = np.sqrt(np.abs(d2))
+    hyp = d2 >= 0
+    small = r < 1e-4
+    safe = np.where(small, 1.0, r)
+    e1, e2 = np.exp(tau + np.where(hyp, r, 0.0)), np.exp(tau - np.where(hyp, r, 0.0))
+    et = np.exp(tau)
+    ch = np.where(hyp, 0.5 * (e1 + e2), et * np.cos(np.where(hyp, 0.0, r)))
+    sh = np.where(hyp, 0.5 * (e1 - e2), et * np.sin(np.where(hyp, 0.0, r))) / safe
+    sh = np.where(small, et * (1 + d2 / 6), sh)
+    return ch + sh * (a - tau), sh * b, sh * c, ch + sh * (d - tau)
+
+
+def _expm(m):
+    """exp of a stack of square matrices (..., n, n): scaling, Taylor series, squaring."""
+    n = m.shape[-1]
+    if n == 2:
+        out = _expm2(m[..., 0, 0], m[..., 0, 1], m[..., 1, 0], m[..., 1, 1])
+        return np.stack([np.stack(out[:2], -1), np.stack(out[2:], -1)], -2)
+    norm = np.abs(m).sum(-2).max(-1)
+    s = int(max(0, math.ceil(math.log2(max(float(norm.max(initial=0.0)), 1e-300) / 0.25))))
+    s = min(s, 60)
+    x = m / 2.0**s
+    eye = np.broadcast_to(np.eye(n), m.shape)
+    out = eye + x
+    term = x
+    for k in range(2, 11):  # |x| <= 1/4: the Taylor remainder after k = 10 is below 1e-16
+        term = term @ x / k
+        out = out + term
+    for _ in range(s):
+        out = out @ out
+    return out
+
+
+def _product(e):
+    """Ordered product e[..., M-1, :, :] ... e[..., 0, :, :] by pairwise reduction."""
+    while e.shape[-3] > 1:
+        if e.shape[-3] % 2:
+            last = e[..., -1:, :, :]
+            e = e[..., :-1, :, :]
+            e = np.concatenate([e[..., 1::2, :, :] @ e[..., 0::2, :, :], last], axis=-3)
+        else:
+            e = e[..., 1::2, :, :] @ e[..., 0::2, :, :]
+    return e[..., 0, :, :]
+
+
+def _product2(p, q, r, s):
+    """:func:`_product` for 2 x 2 matrices stored as four arrays (..., M)."""
+    while p.shape[-1] > 1:
+        if p.shape[-1] % 2:
+            tail = [x[..., -1:] for x in (p, q, r, s)]
+            head = [x[..., :-1] for x in (p, q, r, s)]
+        else:
+            tail, head = None, [p, q, r, s]
+        a, b, c, d = (x[..., 1::2] for x in head)  # later
+        e, f, g, h = (x[..., 0::2] for x in head)  # earlier
+        p, q, r, s = a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h
+        if tail is not None:
+            pairs = zip((p, q, r, s), tail, strict=True)
+            p, q, r, s = (np.concatenate([x, t], -1) for x, t in pairs)
+    top = np.stack([p[..., 0], q[..., 0]], -1)
+    return np.stack([top, np.stack([r[..., 0], s[..., 0]], -1)], -2)
+
+
+def monodromy(jac, period):
+    """Monodromy matrix of x' = J(t) x from J at the midpoints of M equal sub-intervals.
+
+    Parameters
+    ----------
+    jac : ndarray (..., M, n, n)
+        J at t_i = (i + 1/2) T / M, i = 0..M-1, 1/s.
+    period : array_like (...)
+        T, s.
+
+    Returns
+    -------
+    ndarray (..., n, n)
+        Phi(T) = exp(J_{M-1} h) ... exp(J_0 h), h = T / M.
+
+    Examples
+    --------
+    A damped oscillator x'' + 2 zeta w x' + w^2 x = 0 with constant coefficients: the
+    multipliers are exp(lambda T) exactly, whatever M:
+
+    >>> import numpy as np
+    >>> w, zeta, t = 2 * np.pi * 3.0, 0.05, 1.0
+    >>> j = np.broadcast_to([[0.0, 1.0], [-w * w, -2 * zeta * w]], (8, 2, 2))
+    >>> mu = np.linalg.eigvals(monodromy(j, t))
+    >>> bool(np.allclose(np.abs(mu), np.exp(-zeta * w * t)))
+    True
+    """
+    jac = np.asarray(jac, dtype=float)
+    m, n = jac.shape[-3], jac.shape[-1]
+    h = np.asarray(period, dtype=float)[..., None, None, None] / m
+    x = jac * h
+    if n == 2:
+        return _product2(*_expm2(x[..., 0, 0], x[..., 0, 1], x[..., 1, 0], x[..., 1, 1]))
+    return _product(_expm(x))
+
+
+def orbit_slopes(channels, y, samples: int = FLOQUET_SAMPLES, span: float = 2 * math.pi):
+    """Slopes of the channel laws along the orbit at the sub-intervals' midpoints.
+
+    Parameters
+    ----------
+    channels : sequence of Channel
+        The channels (their laws phi_j).
+    y : ndarray, complex (..., H + 1, n_c)
+        Phasors of the channel outputs, harmonics 0..H (y(t) = Re sum Y_k e^{ik omega t}).
+    samples : int
+        Sub-intervals M of ``span``.
+    span : float
+        The phase omega t covered, rad (2 pi: a period; pi: half of it).
+
+    Returns
+    -------
+    ndarray (..., M, n_c)
+        phi_j'(y_j(t_i)), input units per output unit.
+    """
+    k = np.arange(y.shape[-2])
+    theta = span * (np.arange(samples) + 0.5) / samples
+    waves = np.real(np.einsum("...kc,kt->...tc", y, np.exp(1j * np.outer(k, theta))))
+    out = np.empty(waves.shape)
+    for j, ch in enumerate(channels):
+        s = waves[..., j]
+        if isinstance(ch.law, StaticLaw):  # the exact slope of its compiled kernel
+            _, out[..., j] = law_kernel(ch.law)(s, law_params(ch.law), slope=True)
+        else:  # a NumPy law: central differences, step 1e-6 of the orbit's range
+            h = 1e-6 * max(float(np.abs(s).max(initial=0.0)), 1e-300)
+            law = ch.law
+            out[..., j] = (np.asarray(law(s + h), float) - np.asarray(law(s - h), float)) / (2 * h)
+    return out
+
+
+def floquet_multipliers(
+    linear, channels, y, freq, f_index, samples: int = FLOQUET_SAMPLES, half_wave: bool = False
+):
+    """Floquet multipliers of harmonic-balance orbits (see the module's equations).
+
+    Parameters
+    ----------
+    linear : callable
+        ``linear(f_hz) -> (A, B_u, C_y, D_yu)`` for an array of fundamental frequencies f
+        (n_f,): the causal linear part at each, stacked (n_f, n_x, n_x), (n_f, n_x, n_c),
+        (n_f, n_c, n_x), (n_f, n_c, n_c) (state units per input unit, SI), channels in the
+        order of ``channels``.
+    channels : sequence of Channel
+        The nonlinear channels.
+    y : ndarray, complex (P, H + 1, n_c)
+        Phasors of the orbits' channel outputs.
+    freq : ndarray (n_f,)
+        Fundamental frequencies, Hz.
+    f_index : ndarray of int (P,)
+        The frequency of each orbit.
+    samples : int
+        Sub-intervals M of the period.
+    half_wave : bool
+        The orbits are half-wave symmetric, y(t + T/2) = -y(t), with odd laws (even slopes):
+        J is then T/2-periodic and Phi(T) = Phi(T/2)^2, from M/2 sub-intervals of T/2 (the
+        same resolution at half the cost).
+
+    Returns
+    -------
+    ndarray, complex (P, n_x)
+        The multipliers of each orbit, largest modulus first.
+    """
+    m = max(1, samples // 2) if half_wave else samples
+    span = math.pi if half_wave else 2 * math.pi
+    slopes = orbit_slopes(channels, y, m, span)  # (P, M, nc)
+    a, bu, cy, dyu = (np.asarray(x, dtype=float)[f_index] for x in linear(np.asarray(freq)))
+    n = a.shape[-1]
+    p = y.shape[0]
+    if n == 0:
+        return np.zeros((p, 0), complex)
+    nc = slopes.shape[-1]
+    if np.any(dyu != 0):
+        lmat = slopes[..., :, None] * np.eye(nc)  # (P, M, nc, nc)
+        lmat = np.linalg.solve(np.eye(nc) - lmat @ dyu[:, None], lmat)
+        jac = a[:, None] + bu[:, None] @ lmat @ cy[:, None]
+    else:  # J = A + sum_j l_j b_j c_j^T
+        outer = bu.transpose(0, 2, 1)[..., :, None] * cy[..., :, None, :]  # (P, nc, n, n)
+        jac = a[:, None] + np.einsum("pmc,pcij->pmij", slopes, outer)
+    period = 1.0 / np.asarray(freq, dtype=float)[f_index]
+    with np.errstate(over="ignore", invalid="ignore"):
+        phi = monodromy(jac, period * span / (2 * math.pi))
+        if half_wave:
+            phi = phi @ phi
+    mu = np.full((p, n), np.nan + 0j)
+    ok = np.all(np.isfinite(phi), axis=(-2, -1))
+    if np.any(ok):
+        mu[ok] = np.linalg.eigvals(phi[ok])
+    order = np.argsort(-np.abs(np.nan_to_num(mu, nan=np.inf)), axis=-1)
+    return np.take_along_axis(mu, order, axis=-1)
+
+
+def classify(multipliers, margin: float = STABILITY_MARGIN):
+    """How each orbit loses stability, from its multipliers.
+
+    Parameters
+    ----------
+    multipliers : ndarray, complex (..., n_x)
+        Floquet multipliers, largest modulus first.
+    margin : float
+        Tolerance on the unit circle.
+
+    Returns
+    -------
+    ndarray of str (...)
+        ``""`` (stable), ``"fold"`` (a real multiplier beyond +1), ``"period doubling"``
+        (beyond -1), ``"Neimark-Sacker"`` (a complex pair) or ``"unknown"`` (not finite).
+
+    Examples
+    --------
+    >>> classify(np.array([[0.9, 0.1], [-1.3, 0.2], [2.0, 0.5], [1.1j, -1.1j]])).tolist()
+    ['', 'period doubling', 'fold', 'Neimark-Sacker']
+    """
+    mu = np.asarray(multipliers, dtype=complex)
+    out = np.full(mu.shape[:-1], "", dtype=object)
+    if mu.shape[-1] == 0:
+        return out.astype(str)
+    lead = mu[..., 0]
+    finite = np.all(np.isfinite(mu), axis=-1)
+    unstable = ~(np.abs(lead) <= 1 + margin)
+    real = np.abs(lead.imag) <= 1e-9 * np.maximum(np.abs(lead), 1.0)
+    out[unstable & real & (lead.real > 0)] = "fold"
+    out[unstable & real & (lead.real < 0)] = "period doubling"
+    out[unstable & ~real] = "Neimark-Sacker"
+    out[~finite] = "unknown"
+    return out.astype(str)
