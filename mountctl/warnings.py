@@ -66,3 +66,58 @@ def cavitation_expected():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", CavitationWarning)
         yield
+
+
+class UnstableOrbitWarning(UserWarning):
+    """A periodic solution of a result is unstable: the mount does not stay on it.
+
+    The harmonic balance finds periodic orbits whether they are stable or not. Where an
+    orbit's largest Floquet multiplier lies outside the unit circle, a small disturbance grows
+    and the mount settles elsewhere: on another periodic orbit (past a fold, multiplier
+    through +1, the response jumps), on a period-2 orbit with a subharmonic at half the
+    fundamental (period doubling, through -1) or on a quasi-periodic motion (a complex pair).
+    The result's ``.stable`` and ``.floquet_multipliers`` mark the points; filter the warning
+    with ``warnings.simplefilter("ignore", UnstableOrbitWarning)``.
+    """
+
+
+def warn_unstable(
+    points, where: str, *, stacklevel: int = 3, count: int | None = None
+) -> None:  # fmt: skip
+    """Warn with an :class:`UnstableOrbitWarning` that names the unstable points.
+
+    Parameters
+    ----------
+    points : sequence of str
+        Descriptions of the points with their loss of stability
+        (``"X = 2 mm, 45 Hz (period doubling, multiplier -1.3)"``); nothing is warned when it
+        is empty. At most five are named, then their count.
+    where : str
+        The function that computed them, for the message.
+    stacklevel : int
+        Passed to :func:`warnings.warn`.
+    count : int, optional
+        The number of unstable points when ``points`` names only the first of them.
+
+    Examples
+    --------
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warn_unstable(["X = 2 mm, 45 Hz (fold, multiplier 2.09)"], "dynamic_stiffness")
+    >>> caught[0].category.__name__
+    'UnstableOrbitWarning'
+    """
+    points = list(points)
+    if not points:
+        return
+    total = len(points) if count is None else int(count)
+    shown = ", ".join(points[:5]) + (f" and {total - 5} more" if total > 5 else "")
+    warnings.warn(
+        f"{where}: the periodic solution is unstable (a Floquet multiplier outside the unit "
+        f"circle: the mount does not stay on it) at {total} point(s): {shown}",
+        UnstableOrbitWarning,
+        stacklevel=stacklevel,
+    )
+
+
+__all__ += ["UnstableOrbitWarning", "warn_unstable"]

@@ -22,7 +22,7 @@ from ..mount.rubber import DEFAULT_RUBBER
 from ..mount.track_flow import track_elements
 from ..nonlinear.harmonic_balance import HBOptions
 from ..nonlinear.lure import LurePlant
-from ..warnings import warn_cavitation
+from ..warnings import warn_cavitation, warn_unstable
 from .crank_train import shaking_force_harmonics
 from .params import Engine
 from .results import EngineResponseResult
@@ -203,6 +203,8 @@ def engine_response(
     EngineResponseResult
         A :class:`~mountctl.warnings.CavitationWarning` names the speeds that cavitate under
         ``cavitation="flag"``; under ``"model"`` ``.cavitation`` marks where the floor acts.
+        An :class:`~mountctl.warnings.UnstableOrbitWarning` names the speeds whose periodic
+        orbit is unstable (``.stable``, ``.floquet_multipliers``).
 
     Examples
     --------
@@ -238,7 +240,16 @@ def engine_response(
         min_pressure=sol.min_pressure[0] if hyd else None,
         options=sol.options,
         min_linear_pressure=sol.min_linear_pressure[0] if cav else None,
+        floquet_multipliers=None
+        if sol.floquet_multipliers is None
+        else sol.floquet_multipliers[0],
     )
     if not cav:
         warn_cavitation([f"{x:g} rpm" for x in r[res.cavitation]], "engine_response")
+    bad = np.flatnonzero(~res.stable)
+    kind = res.instability
+    warn_unstable(
+        [f"{r[j]:g} rpm ({kind[j]}, |multiplier| {res.max_multiplier[j]:.3g})" for j in bad],
+        "engine_response",
+    )
     return res

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from .._plotting import _cavitation_mask, _cross, _cross_legend, _length_unit, _quantity_axes
+from ..mount.plots import _ring, _ring_legend, _unstable_mask
 
 __all__ = ["engine_response_plot"]
 
 
 def engine_response_plot(
     result, ax=None, *, quantity="both", label=None, legend=True, cavitation=False, unit="mm",
-    **line_kw,
+    stability=True, **line_kw,
 ):  # fmt: skip
     """Plot engine displacement and transmitted force (0-pk) against engine speed (rpm).
 
@@ -31,6 +32,9 @@ def engine_response_plot(
         cavitating speeds. One legend entry names the crosses.
     unit : {"mm", "m"}
         Unit of the displacement.
+    stability : bool or ndarray of bool (n_rpm,)
+        Ring (open circles) the speeds whose periodic orbit is unstable: True for the
+        result's own ``stable``, or a boolean array; False draws none.
     **line_kw
         Passed to ``Axes.plot``.
 
@@ -56,15 +60,17 @@ def engine_response_plot(
     if isinstance(cavitation, str) and not span:
         raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
     mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
+    rings = _unstable_mask(result, stability, result.rpm.shape)
     pairs = {
         "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
         "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),
     }
     axs = np.atleast_1d(axes)
-    crossed = False
+    crossed = ringed = False
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
-        a_ax.plot(result.rpm, data, label=label, **line_kw)
+        (line,) = a_ax.plot(result.rpm, data, label=label, **line_kw)
+        ringed |= _ring(a_ax, result.rpm, data, rings, line.get_color())
         if mask is not None:
             crossed |= _cross(a_ax, result.rpm, data, mask, "k")
         if span and mask.any():
@@ -74,7 +80,9 @@ def engine_response_plot(
         a_ax.grid(True, alpha=0.3)
     if crossed:
         _cross_legend(axs[0], result.mount, "k")
-    if legend and (label or crossed):
+    if ringed:
+        _ring_legend(axs[0], "k")
+    if legend and (label or crossed or ringed):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")
     return axes

@@ -8,7 +8,8 @@ import numpy as np
 
 from .._results import _friction, _Result, span
 from ..mount.params import HydraulicMount, RubberMount
-from ..mount.results import cavitating
+from ..mount.results import cavitating, max_multiplier, stable_points
+from ..nonlinear.floquet import classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import Engine
 from .plots import engine_response_plot
@@ -51,6 +52,10 @@ class EngineResponseResult(_Result):
     min_linear_pressure : ndarray or None
         Under ``cavitation="model"``: the minimum over the cycle of the linear chamber law's
         absolute pressure, Pa; ``None`` otherwise.
+    floquet_multipliers : ndarray, complex (n_rpm, n_x), or None
+        Floquet multipliers of each periodic orbit, largest modulus first
+        (:mod:`mountctl.nonlinear.floquet`; the plug-flow block for an unsteady track), or
+        None when not computed.
     """
 
     mount: RubberMount | HydraulicMount
@@ -67,6 +72,23 @@ class EngineResponseResult(_Result):
     min_pressure: np.ndarray | None
     options: HBOptions = field(default_factory=HBOptions)
     min_linear_pressure: np.ndarray | None = None
+    floquet_multipliers: np.ndarray | None = None
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """Largest Floquet multiplier modulus per speed (NaN where not computed)."""
+        return max_multiplier(self.floquet_multipliers, self.rpm.shape)
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Where the periodic orbit is stable (True where not computed)."""
+        return stable_points(self.floquet_multipliers, self.rpm.shape)
+
+    @property
+    def instability(self) -> np.ndarray:
+        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per speed."""
+        mu = self.floquet_multipliers
+        return np.full(self.rpm.shape, "") if mu is None else classify(mu)
 
     friction = property(_friction, doc="The track friction law (None for a rubber mount).")
 
@@ -84,6 +106,8 @@ class EngineResponseResult(_Result):
 
     def _summary(self):
         cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
+        if self.floquet_multipliers is not None:
+            cav.append(f"unstable periodic orbits {int((~self.stable).sum())}")
         return [
             f"{type(self.mount).__name__}, engine {self.engine.mass:g} kg, "
             f"harmonics={self.harmonics}, force_model={self.force_model!r}",
@@ -105,4 +129,7 @@ class EngineResponseResult(_Result):
             cols["cavitation"] = self.cavitation
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
+        if self.floquet_multipliers is not None:
+            cols["max_multiplier"] = self.max_multiplier
+            cols["stable"] = self.stable
         return cols

@@ -22,6 +22,34 @@ from .._plotting import (
 __all__ = ["dynamic_stiffness_plot", "transmissibility_plot"]
 
 
+def _unstable_mask(result, stability, shape) -> np.ndarray | None:
+    """The points to ring as unstable orbits: the result's own (``True``), an array, or none."""
+    if stability is False or stability is None:
+        return None
+    if stability is True:
+        mask = ~np.asarray(getattr(result, "stable", np.ones(shape, bool)), dtype=bool)
+    else:
+        mask = np.asarray(stability, dtype=bool)
+        if mask.shape != tuple(shape):
+            raise ValueError(f"stability mask has shape {mask.shape}, the result {tuple(shape)}")
+    return mask if mask.any() else None
+
+
+def _ring(ax, x, y, mask, color) -> bool:
+    """Open circles on the points of ``mask`` (unstable periodic orbits); True if any."""
+    if mask is None or not np.any(mask):
+        return False
+    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], "o", mfc="none", mec=color, ms=7, mew=1.2,
+            zorder=3)  # fmt: skip
+    return True
+
+
+def _ring_legend(ax, color) -> None:
+    """One legend entry for the rings."""
+    ax.plot([], [], "o", mfc="none", mec=color, ms=7, mew=1.2,
+            label="unstable periodic orbit (Floquet)")  # fmt: skip
+
+
 def dynamic_stiffness_plot(
     result,
     ax=None,
@@ -32,6 +60,7 @@ def dynamic_stiffness_plot(
     cavitation=False,
     unit="mm",
     colors=None,
+    stability=True,
     **line_kw,
 ):
     """Plot |K*| and the loss angle (deg) against frequency, one line per amplitude.
@@ -56,6 +85,10 @@ def dynamic_stiffness_plot(
     colors : sequence, optional
         One colour per amplitude (e.g. ``["C0", "C1"]``, so that two results drawn on the
         same Axes match by amplitude); by default ``color`` or the Axes' colour cycle.
+    stability : bool or ndarray of bool (n_amplitude, n_freq)
+        Ring (open circles in the colour of each line) the points whose periodic orbit is
+        unstable: True for the result's own ``stable`` (its Floquet multipliers), or the
+        points of a boolean array; False draws none. One legend entry names the rings.
     **line_kw
         Passed to ``Axes.plot``.
 
@@ -78,6 +111,7 @@ def dynamic_stiffness_plot(
         raise ValueError(f"dynamic_stiffness_plot needs a DynamicStiffnessResult, got {result!r}")
     scale = _length_unit(unit)
     mask = _cavitation_mask(result, cavitation, result.stiffness.shape)
+    rings = _unstable_mask(result, stability, result.stiffness.shape)
     pairs = {
         "magnitude": (result.magnitude * scale, f"|K*| (N/{unit})"),
         "loss_angle": (result.loss_angle, "loss angle (deg)"),
@@ -88,7 +122,7 @@ def dynamic_stiffness_plot(
             f"colors has {len(colors)} entries, the result {result.amplitude.size} amplitudes"
         )
     axs = np.atleast_1d(axes)
-    crossed = False
+    crossed = ringed = False
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
         for i, amp in enumerate(result.amplitude):
@@ -99,10 +133,14 @@ def dynamic_stiffness_plot(
             (line,) = a_ax.plot(result.freq, data[i], label=lab, **kw)
             if mask is not None:  # in the colour of the amplitude's line
                 crossed |= _cross(a_ax, result.freq, data[i], mask[i], line.get_color())
+            if rings is not None:
+                ringed |= _ring(a_ax, result.freq, data[i], rings[i], line.get_color())
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
     if crossed:
         _cross_legend(axs[0], result.mount, "k")
+    if ringed:
+        _ring_legend(axs[0], "k")
     if legend:
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("frequency (Hz)")

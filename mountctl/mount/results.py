@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import _friction, _Result, frd, span, write_csv
+from ..nonlinear.floquet import STABILITY_MARGIN, classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, transmissibility_plot
@@ -20,6 +21,43 @@ __all__ = [
     "TransmissibilityResult",
     "write_csv",
 ]
+
+
+def max_multiplier(mu, shape) -> np.ndarray:
+    """Largest Floquet multiplier modulus per point, NaN where unknown.
+
+    Parameters
+    ----------
+    mu : ndarray, complex (..., n_x), or None
+        Floquet multipliers, largest modulus first.
+    shape : tuple of int
+        The shape of the answer when they are unknown.
+
+    Returns
+    -------
+    ndarray (shape)
+    """
+    if mu is None:
+        return np.full(shape, np.nan)
+    return np.abs(mu[..., 0]) if mu.shape[-1] else np.zeros(mu.shape[:-1])
+
+
+def stable_points(mu, shape) -> np.ndarray:
+    """Where every Floquet multiplier lies inside the unit circle (True where unknown).
+
+    Parameters
+    ----------
+    mu : ndarray, complex (..., n_x), or None
+        Floquet multipliers.
+    shape : tuple of int
+        The shape of the answer when they are unknown.
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    top = max_multiplier(mu, shape)
+    return ~(top > 1 + STABILITY_MARGIN)
 
 
 def cavitating(result, shape) -> np.ndarray:
@@ -93,6 +131,10 @@ class DynamicStiffnessResult(_Result):
         Under ``cavitation="model"``: the minimum over the cycle of the linear chamber law's
         absolute pressure p_s + p_linear, Pa (below p_v where the floor holds the chamber);
         ``None`` otherwise.
+    floquet_multipliers : ndarray, complex (n_amplitude, n_freq, n_x), or None
+        Floquet multipliers of each periodic orbit of the harmonic balance, largest modulus
+        first (:mod:`mountctl.nonlinear.floquet`); None for a linear result (a passive linear
+        mount is stable) or when not computed.
     """
 
     mount: RubberMount | HydraulicMount
@@ -109,6 +151,26 @@ class DynamicStiffnessResult(_Result):
     track: str | float = "small_amplitude"
     rubber: str = "hysteretic"
     min_linear_pressure: np.ndarray | None = None
+    floquet_multipliers: np.ndarray | None = None
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """Largest Floquet multiplier modulus per point (NaN where not computed)."""
+        return max_multiplier(self.floquet_multipliers, self.stiffness.shape)
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Where the periodic orbit is stable (every multiplier inside the unit circle; True
+        for a linear result and where not computed)."""
+        return stable_points(self.floquet_multipliers, self.stiffness.shape)
+
+    @property
+    def instability(self) -> np.ndarray:
+        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per point."""
+        mu = self.floquet_multipliers
+        if mu is None:
+            return np.full(self.stiffness.shape, "")
+        return classify(mu)
 
     @property
     def complex(self) -> np.ndarray:
@@ -174,6 +236,11 @@ class DynamicStiffnessResult(_Result):
         cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
         if isinstance(self.mount, HydraulicMount) and self.mount.track_flow == "unsteady":
             cav.append(f"points beyond the laminar track flow {self.laminar_breakdown.sum()}")
+        if self.floquet_multipliers is not None:
+            cav.append(
+                f"unstable periodic orbits {int((~self.stable).sum())} "
+                f"(largest multiplier {np.nanmax(self.max_multiplier, initial=0.0):.3g})"
+            )
         return [
             f"{type(self.mount).__name__}, method={self.method!r}, harmonics={self.harmonics}, "
             f"rubber={self.rubber!r}, track={self.track!r}",
@@ -186,8 +253,9 @@ class DynamicStiffnessResult(_Result):
     def _columns(self):
         """``freq_hz, amplitude_mm, stiffness_n_per_mm`` (|K*|), ``loss_angle_deg`` (read by
         :func:`mountctl.io.read_stiffness_csv`), ``pressure_kpa`` (hydraulic, amplitudes > 0)
-        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1), and
-        ``min_linear_pressure_kpa`` under ``cavitation="model"``."""
+        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1),
+        ``min_linear_pressure_kpa`` under ``cavitation="model"``, and ``max_multiplier`` and
+        ``stable`` (0/1) where the Floquet multipliers are known."""
         shape = self.stiffness.shape
         cols = {
             "freq_hz": np.broadcast_to(self.freq[None, :], shape),
@@ -202,6 +270,9 @@ class DynamicStiffnessResult(_Result):
             cols["cavitation"] = self.cavitation
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
+        if self.floquet_multipliers is not None:
+            cols["max_multiplier"] = self.max_multiplier
+            cols["stable"] = self.stable
         return cols
 
     def to_frd(self):

@@ -16,7 +16,7 @@ from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.lure import LurePlant
-from ..warnings import warn_cavitation
+from ..warnings import warn_cavitation, warn_unstable
 from .block_matrices import hydraulic_matrices
 from .cavitation import solve_chamber
 from .channels import mount_plant, nonlinear_channels
@@ -119,10 +119,46 @@ def dynamic_stiffness(
 
 
 def _warn(res: DynamicStiffnessResult, where: str) -> None:
-    """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount."""
+    """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount and
+    the :class:`~mountctl.warnings.UnstableOrbitWarning` of unstable periodic orbits."""
     if getattr(res.mount, "cavitation", "flag") == "flag":
         count = int(np.count_nonzero(res.cavitation))
         warn_cavitation(_cavitating_points(res, 5), where, stacklevel=4, count=count)
+    unstable = ~res.stable
+    if np.any(unstable):
+        warn_unstable(_unstable_points(res, 5), where, stacklevel=4, count=int(unstable.sum()))
+
+
+def _unstable_points(res: DynamicStiffnessResult, first: int | None = None) -> list[str]:
+    """The (amplitude, frequency) points whose periodic orbit is unstable, as text.
+
+    Parameters
+    ----------
+    res : DynamicStiffnessResult
+        An amplitude-dependent result with its Floquet multipliers.
+    first : int, optional
+        Only the first this many.
+
+    Returns
+    -------
+    list of str
+        ``"X = 2 mm, 45 Hz (fold, multiplier 2.09)"`` per point, amplitude-major.
+    """
+    ia, jf = np.nonzero(~res.stable)
+    ia, jf = ia[:first], jf[:first]
+    kind, mu = res.instability, res.floquet_multipliers
+    return [
+        f"X = {1e3 * res.amplitude[i]:g} mm, {res.freq[j]:g} Hz ({kind[i, j]}, multiplier "
+        f"{_multiplier_text(mu[i, j, 0])})"
+        for i, j in zip(ia, jf, strict=True)
+    ]
+
+
+def _multiplier_text(mu: complex) -> str:
+    """A multiplier as ``-1.31`` (real) or ``0.2+1.1j`` (complex)."""
+    if abs(mu.imag) <= 1e-9 * max(abs(mu), 1.0):
+        return f"{mu.real:.3g}"
+    return f"{mu.real:.3g}{mu.imag:+.3g}j"
 
 
 def _cavitating_points(res: DynamicStiffnessResult, first: int | None = None) -> list[str]:
@@ -257,6 +293,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         options=sol.options,
         track="nonlinear",
         min_linear_pressure=None if floor is None else floor.min_linear_pressure,
+        floquet_multipliers=sol.floquet_multipliers,
     )
 
 
