@@ -129,7 +129,4 @@ class EngineResponseResult(_Result):
             cols["cavitation"] = self.cavitation
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
-        if self.floquet_multipliers is not None:
-            cols["max_multiplier"] = self.max_multiplier
-            cols["stable"] = self.stable
         return cols

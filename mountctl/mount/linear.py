@@ -26,7 +26,7 @@ import numpy as np
 from .._validate import frequency_grid, positive
 from .laws import cage_small_signal_stiffness, track_damping
 from .params import HydraulicMount, RubberMount
-from .results import DynamicStiffnessResult, TransmissibilityResult
+from .results import DynamicStiffnessResult, TransmissibilityResult, check_stiffness
 from .rubber import check_rubber, rubber_stiffness
 from .track_flow import chamber_impedance
 from .two_port import MountNumbers, two_port
@@ -152,7 +152,7 @@ def linear_dynamic_stiffness(
     k, g, p = linear_two_port_omega(
         mount, 2 * math.pi * f, track=track, rubber=rubber, reference_frequency=reference_frequency
     )
-    return DynamicStiffnessResult(
+    res = DynamicStiffnessResult(
         mount=mount,
         freq=f,
         amplitude=np.zeros(1),
@@ -162,6 +162,7 @@ def linear_dynamic_stiffness(
         track=track,
         rubber=rubber,
     )
+    return check_stiffness(res, "dynamic_stiffness")
 
 
 def transmissibility(

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import _friction, _Result, frd, span, write_csv
+from ..errors import ConvergenceError
 from ..nonlinear.floquet import STABILITY_MARGIN, classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import HydraulicMount, RubberMount
@@ -17,8 +18,10 @@ from .plots import dynamic_stiffness_plot, transmissibility_plot
 from .track_flow import laminar_breakdown
 
 __all__ = [
+    "RESOLUTION",
     "DynamicStiffnessResult",
     "TransmissibilityResult",
+    "check_stiffness",
     "write_csv",
 ]
 
@@ -58,6 +61,68 @@ def stable_points(mu, shape) -> np.ndarray:
     """
     top = max_multiplier(mu, shape)
     return ~(top > 1 + STABILITY_MARGIN)
+
+
+RESOLUTION = 1e-6
+"""Largest relative rounding error of K* a result may carry (see :func:`check_stiffness`)."""
+
+
+def check_stiffness(result, where: str = "dynamic_stiffness"):
+    """Refuse a dynamic stiffness that is not finite, not resolved or not dissipative.
+
+    Three checks per point:
+
+    * finite: K* and the chamber gain are finite numbers;
+    * resolved in double precision: the bulge branch carries the force
+      F_b = K_b^* (x_r - x_c), so its rounding error is about eps |K_b^*| (1 + |x_c / X|) per
+      unit X; above :data:`RESOLUTION` |K*| the digits of K* are lost to cancellation (a bulge
+      far stiffer than the rest of the mount);
+    * dissipative: a passive mount (non-negative loss factors and loss laws) has
+      Im K* >= 0 (the energy per cycle pi X^2 Im K* goes into the mount), to the resolution.
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult
+        The result to check.
+    where : str
+        The function that computed it, for the message.
+
+    Returns
+    -------
+    DynamicStiffnessResult
+        ``result`` itself.
+
+    Raises
+    ------
+    ConvergenceError
+        Naming the first point that fails and why.
+    """
+    k = result.stiffness
+    mag = np.abs(k)
+    err = np.zeros(k.shape)
+    m = result.mount
+    if isinstance(m, HydraulicMount):
+        kb = m.k_bulge * math.hypot(1.0, m.eta_bulge)
+        with np.errstate(invalid="ignore", over="ignore"):
+            err = np.finfo(float).eps * kb * (1 + np.abs(result.chamber_gain))
+    finite = np.isfinite(k) & np.isfinite(result.chamber_gain)
+    problems = (
+        (~finite, "K* is not finite"),
+        (finite & ~(err <= RESOLUTION * mag),
+         "K* is not resolved in double precision (the bulge stiffness's rounding error "
+         "exceeds 1e-6 |K*|)"),
+        (finite & ~(k.imag >= -np.maximum(1e-9 * mag, err)),
+         "Im K* < 0: the passive mount would deliver energy"),
+    )  # fmt: skip
+    for bad, why in problems:
+        if np.any(bad):
+            ia, jf = np.argwhere(bad)[0]
+            amp = result.amplitude[ia]
+            point = f"{result.freq[jf]:g} Hz" + (f", X = {1e3 * amp:g} mm" if amp > 0 else "")
+            raise ConvergenceError(
+                f"{where}: no trustworthy answer at {point}: {why} (K* = {k[ia, jf]:.6g} N/m)"
+            )
+    return result
 
 
 def cavitating(result, shape) -> np.ndarray:
@@ -254,8 +319,7 @@ class DynamicStiffnessResult(_Result):
         """``freq_hz, amplitude_mm, stiffness_n_per_mm`` (|K*|), ``loss_angle_deg`` (read by
         :func:`mountctl.io.read_stiffness_csv`), ``pressure_kpa`` (hydraulic, amplitudes > 0)
         and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1),
-        ``min_linear_pressure_kpa`` under ``cavitation="model"``, and ``max_multiplier`` and
-        ``stable`` (0/1) where the Floquet multipliers are known."""
+        and ``min_linear_pressure_kpa`` under ``cavitation="model"``."""
         shape = self.stiffness.shape
         cols = {
             "freq_hz": np.broadcast_to(self.freq[None, :], shape),
@@ -270,9 +334,6 @@ class DynamicStiffnessResult(_Result):
             cols["cavitation"] = self.cavitation
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
-        if self.floquet_multipliers is not None:
-            cols["max_multiplier"] = self.max_multiplier
-            cols["stable"] = self.stable
         return cols
 
     def to_frd(self):

@@ -226,16 +226,20 @@ def _ladder(w, tau):
 
 
 @lru_cache(maxsize=64)
-def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
+def _prony_shape(
+    eta: float, static: float | None = None, low: float = PRONY_BAND[0]
+) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
     """Four-branch ladder for K = 1 at omega_ref = 1 (normalized; scaled by the caller).
 
     The relaxation times are optimized (Levenberg-Marquardt on log tau); for each set the
     stiffnesses solve a weighted least-squares fit to the constant-loss model with the exact
-    match K (1 + i eta) at omega_ref as an equality constraint. The residual is the complex
-    log of the ratio, scaled by the targets (1 % in |K*|, 0.3 deg in the loss angle).
+    match K (1 + i eta) at omega_ref as an equality constraint (and, when ``static`` is given,
+    k_0 = static as a third). The residual is the complex log of the ratio, scaled by the
+    targets (1 % in |K*|, 0.3 deg in the loss angle). ``low`` is the band's lower end in
+    multiples of omega_ref.
     """
     a = 2.0 / math.pi * math.atan(eta)
-    lo, hi = PRONY_BAND
+    lo, hi = low, PRONY_BAND[1]
     w = np.logspace(math.log10(lo / _FIT_MARGIN), math.log10(hi * _FIT_MARGIN), _FIT_POINTS)
     target = (1j * w) ** a / math.cos(math.pi * a / 2)
 
@@ -246,10 +250,15 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
         lhs = np.vstack([(basis.real.T * wt).T, (basis.imag.T * wt * 3 / eta).T])
         rhs = np.concatenate([target.real * wt, target.imag * wt * 3 / eta])
         at_ref = _ladder(np.ones(1), tau)[0]
-        con = np.vstack([at_ref.real, at_ref.imag])
-        n = lhs.shape[1]
-        kkt = np.block([[lhs.T @ lhs, con.T], [con, np.zeros((2, 2))]])
-        sol = np.linalg.solve(kkt, np.concatenate([lhs.T @ rhs, [1.0, eta]]))
+        con = [at_ref.real, at_ref.imag]
+        val = [1.0, eta]
+        if static is not None:
+            con.append(np.eye(at_ref.size)[0])
+            val.append(static)
+        con = np.vstack(con)
+        n, nk = lhs.shape[1], con.shape[0]
+        kkt = np.block([[lhs.T @ lhs, con.T], [con, np.zeros((nk, nk))]])
+        sol = np.linalg.solve(kkt, np.concatenate([lhs.T @ rhs, val]))
         return sol[:n], tau, basis
 
     def residual(log_tau):
@@ -262,7 +271,8 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
     fit = least_squares(residual, x0, method="lm")
     coef, tau, _ = coefficients(fit.x)
     if np.any(coef <= 0):
-        raise ValueError(f"the constant-loss ladder has no passive fit at eta = {eta:g}")
+        given = "" if static is None else f" and static stiffness {static:g} K"
+        raise ValueError(f"the constant-loss ladder has no passive fit at eta = {eta:g}{given}")
     order = np.argsort(tau)[::-1]
     return (
         float(coef[0]),
@@ -272,7 +282,12 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
 
 
 def causal_rubber(
-    k: float, eta: float, model: str = DEFAULT_RUBBER, reference_frequency: float = 10.0
+    k: float,
+    eta: float,
+    model: str = DEFAULT_RUBBER,
+    reference_frequency: float = 10.0,
+    *,
+    static_stiffness: float | None = None,
 ) -> CausalRubber:
     """Causal time-domain model of the rubber K (1 + i eta).
 
@@ -288,6 +303,13 @@ def causal_rubber(
         one-frequency match.
     reference_frequency : float
         Hz, where the model equals K (1 + i eta) (``"prony"`` and ``"viscous"``).
+    static_stiffness : float, optional
+        N/m, the ``"prony"`` ladder's stiffness at 0 Hz k_0 (e.g. from a static sag test),
+        below K: the ladder still equals K (1 + i eta) at f_ref and is fitted to the
+        constant-loss model with that k_0, over 0.1-20 f_ref or, where no passive ladder has
+        that k_0, from 0.2, 0.5 or 1 f_ref up (a k_0 above the constant-loss model's own,
+        0.82 K at eta = 0.077, means less loss at low frequency: Kramers-Kronig ties the
+        storage rise to the loss). Default: the constant-loss fit's own k_0.
 
     Returns
     -------
@@ -302,17 +324,47 @@ def causal_rubber(
     >>> k10 = complex(el.complex_stiffness(2 * math.pi * 10.0))  # K (1 + i eta) at 10 Hz
     >>> round(k10.real / 1e3, 6), round(k10.imag / k10.real, 6)
     (393.0, 0.077)
+    >>> sag = causal_rubber(393e3, 0.077, static_stiffness=360e3)  # N/m, from a sag test
+    >>> k10 = complex(sag.complex_stiffness(2 * math.pi * 10.0))
+    >>> round(sag.static_stiffness / 1e3), round(k10.real / 1e3, 6), round(k10.imag / k10.real, 6)
+    (360, 393.0, 0.077)
     """
     k = positive("k", k)
     eta = loss_factor("eta", eta)
     f_ref = positive("reference_frequency", reference_frequency)
     check_rubber(model)
     w_ref = 2 * math.pi * f_ref
+    if static_stiffness is not None:
+        static_stiffness = positive("static_stiffness", static_stiffness)
+        if model != "prony":
+            raise ValueError(
+                f"static_stiffness is a parameter of the 'prony' ladder; rubber={model!r} has "
+                "the static stiffness K"
+            )
     if model == "elastic" or eta == 0.0:
         return CausalRubber(k0=k, c=0.0)
     if model == "viscous":
         return CausalRubber(k0=k, c=k * eta / w_ref)
-    k0, kb, tau = _prony_shape(round(eta, 12))
+    if static_stiffness is None:
+        k0, kb, tau = _prony_shape(round(eta, 12))
+    else:  # the band starts higher until the given k_0 has a passive ladder
+        ratio = round(static_stiffness / k, 12)
+        if ratio >= 1:
+            raise ValueError(
+                f"static_stiffness = {static_stiffness:g} N/m must be below K = {k:g} N/m: a "
+                "passive ladder's storage stiffness rises with frequency"
+            )
+        for low in (PRONY_BAND[0], 0.2, 0.5, 1.0):
+            try:
+                k0, kb, tau = _prony_shape(round(eta, 12), ratio, low)
+                break
+            except ValueError:
+                continue
+        else:
+            raise ValueError(
+                f"no passive four-branch ladder has static stiffness {static_stiffness:g} N/m "
+                f"and K (1 + i eta) = {k:g} (1 + {eta:g} i) at {f_ref:g} Hz"
+            )
     return CausalRubber(
         k0=k * k0,
         c=0.0,
@@ -321,7 +373,15 @@ def causal_rubber(
     )
 
 
-def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequency: float = 10.0):
+def rubber_stiffness(
+    k: float,
+    eta: float,
+    omega,
+    model: str,
+    reference_frequency: float = 10.0,
+    *,
+    static_stiffness: float | None = None,
+):
     """Complex stiffness of a rubber element under any model, N/m.
 
     Parameters
@@ -336,6 +396,8 @@ def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequenc
         The rubber model (module docstring).
     reference_frequency : float
         Hz, for the causal models.
+    static_stiffness : float, optional
+        N/m, the ``"prony"`` ladder's stiffness at 0 Hz (see :func:`causal_rubber`).
 
     Returns
     -------
@@ -344,5 +406,8 @@ def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequenc
     """
     check_rubber(model, hysteretic=True)
     if model == "hysteretic":
+        if static_stiffness is not None:
+            raise ValueError("static_stiffness is a parameter of the 'prony' ladder")
         return hysteretic_stiffness(k, eta, omega)
-    return causal_rubber(k, eta, model, reference_frequency).complex_stiffness(omega)
+    el = causal_rubber(k, eta, model, reference_frequency, static_stiffness=static_stiffness)
+    return el.complex_stiffness(omega)

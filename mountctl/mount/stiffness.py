@@ -23,7 +23,7 @@ from .channels import mount_plant, nonlinear_channels
 from .laws import TRACK_ARGUMENTS, TRACK_DAMPING_METHODS, equivalent_damping, track_damping
 from .linear import linear_dynamic_stiffness
 from .params import HydraulicMount, RubberMount
-from .results import DynamicStiffnessResult
+from .results import DynamicStiffnessResult, check_stiffness
 from .rubber import check_rubber
 
 __all__ = [
@@ -273,7 +273,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         chamber = np.zeros_like(stiffness)
         pressure = np.zeros_like(stiffness)
         pmin = None
-    return DynamicStiffnessResult(
+    res = DynamicStiffnessResult(
         mount=mount,
         freq=f,
         amplitude=a,
@@ -295,6 +295,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         min_linear_pressure=None if floor is None else floor.min_linear_pressure,
         floquet_multipliers=sol.floquet_multipliers,
     )
+    return check_stiffness(res, "dynamic_stiffness")
 
 
 def causal_plant(mount) -> LurePlant | None:

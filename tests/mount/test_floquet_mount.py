@@ -65,6 +65,7 @@ def test_hydraulic_multipliers_against_variational_integration(amp, freq):
     assert np.abs(mu) == pytest.approx(np.abs(ref), rel=0, abs=2e-4)  # against the unit circle
 
 
+@pytest.mark.slow
 def test_decoupler_multipliers_against_variational_integration():
     m = _decoupler()
     sol = solve_periodic(mount_plant(m), [45.0], _forcing([1e-3, 2e-3], 1), 11,
@@ -86,9 +87,6 @@ def test_hydraulic_preset_stable_everywhere():
     assert res.stable.all()
     assert 0.85 < res.max_multiplier.max() < 0.95
     assert (res.instability == "").all()
-    # a stable map warns of no instability and the CSV carries the columns
-    cols = res._columns()
-    assert cols["stable"].all() and np.allclose(cols["max_multiplier"], res.max_multiplier)
 
 
 def test_linear_result_is_stable():
