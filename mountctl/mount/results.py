@@ -200,6 +200,10 @@ class DynamicStiffnessResult(_Result):
         Floquet multipliers of each periodic orbit of the harmonic balance, largest modulus
         first (:mod:`mountctl.nonlinear.floquet`); None for a linear result (a passive linear
         mount is stable) or when not computed.
+    truncation : ndarray (n_amplitude, n_freq) or None
+        The relative change |K*_H - K*_{H-2}| / |K*_H| of the first-harmonic stiffness from
+        H - 2 to H harmonics where it was measured (``harmonics="auto"``); None otherwise
+        (:attr:`harmonic_tail` is the estimate every harmonic-balance result has).
     """
 
     mount: RubberMount | HydraulicMount
@@ -217,6 +221,17 @@ class DynamicStiffnessResult(_Result):
     rubber: str = "hysteretic"
     min_linear_pressure: np.ndarray | None = None
     floquet_multipliers: np.ndarray | None = None
+    truncation: np.ndarray | None = None
+
+    @property
+    def harmonic_tail(self) -> np.ndarray:
+        """|F_H| / |F_1|: the last balanced harmonic of the base force against the first, an
+        estimate of the harmonic truncation every harmonic-balance result has (zero for a
+        linear or one-term result, which balances the first harmonic only)."""
+        f = self.force_harmonics
+        if f is None or f.shape[-1] < 3:
+            return np.zeros(self.stiffness.shape)
+        return np.abs(f[..., -1]) / np.abs(f[..., 1])
 
     @property
     def max_multiplier(self) -> np.ndarray:

@@ -8,11 +8,13 @@ above that solver, and :func:`linear_track` resolves every track method a linear
 
 from __future__ import annotations
 
+import dataclasses
 from functools import lru_cache
 
 import numpy as np
 
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
+from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.lure import LurePlant
@@ -27,6 +29,8 @@ from .results import DynamicStiffnessResult, check_stiffness
 from .rubber import check_rubber
 
 __all__ = [
+    "AUTO_TOLERANCE",
+    "MAX_AUTO_HARMONICS",
     "TRACK_METHODS",
     "causal_plant",
     "dynamic_stiffness",
@@ -37,15 +41,22 @@ __all__ = [
 ]
 
 
+AUTO_TOLERANCE = 1e-4
+"""Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops."""
+MAX_AUTO_HARMONICS = 31
+"""The largest H that ``harmonics="auto"`` tries."""
+
+
 def dynamic_stiffness(
     mount,
     freq,
     amplitude=None,
-    harmonics: int = 1,
+    harmonics: int | str = 1,
     *,
     rubber: str = "hysteretic",
     reference_frequency: float = 10.0,
     options: HBOptions | None = None,
+    harmonic_tolerance: float = AUTO_TOLERANCE,
 ) -> DynamicStiffnessResult:
     """Dynamic stiffness K* = F_base / X of a mount driven x_top = X sin(2 pi f t), base fixed.
 
@@ -60,9 +71,12 @@ def dynamic_stiffness(
         rubber and the small-amplitude limit of the track loss law (laminar Poiseuille
         damping for ``friction="laminar"`` or ``"churchill"``; loss-free for ``"blasius"`` and
         a constant friction factor, whose losses vanish faster than linearly).
-    harmonics : int
+    harmonics : int or "auto"
         Harmonics balanced for the nonlinear track (1: the paper's one-term method, eq. 7).
-        A linear answer has only the first harmonic, whatever its value.
+        A linear answer has only the first harmonic, whatever its value. ``"auto"`` raises H
+        (1, 3, 5, ... up to :data:`MAX_AUTO_HARMONICS`) until the first-harmonic stiffness
+        changes from H - 2 to H by less than ``harmonic_tolerance`` (relative) at every point;
+        the result's ``truncation`` holds that change per point.
     rubber : {"hysteretic", "prony", "viscous", "elastic"}
         Rubber model (:mod:`mountctl.mount.rubber`). The default hysteretic K (1 + i eta) is
         exact in the frequency domain and not causal; a causal name gives the linear K* of the
@@ -72,11 +86,20 @@ def dynamic_stiffness(
         Hz, where a causal rubber model equals K (1 + i eta).
     options : HBOptions, optional
         Options of the harmonic-balance solver (amplitude-dependent results only).
+    harmonic_tolerance : float
+        Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops.
 
     Returns
     -------
     DynamicStiffnessResult
         ``.complex`` (alias ``.stiffness``) has shape (n_amplitude, n_freq).
+
+    Raises
+    ------
+    ConvergenceError
+        A point without a trustworthy answer (not converged, not finite, not resolved in
+        double precision or not dissipative), named; with ``harmonics="auto"`` also a point
+        whose K* still changes by more than the tolerance at :data:`MAX_AUTO_HARMONICS`.
 
     Warns
     -----
@@ -101,7 +124,8 @@ def dynamic_stiffness(
     """
     if not isinstance(mount, RubberMount | HydraulicMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
-    harmonics = harmonics_count(harmonics)
+    auto = isinstance(harmonics, str) and harmonics == "auto"
+    harmonics = 1 if auto else harmonics_count(harmonics)
     check_rubber(rubber, hysteretic=True)
     if amplitude is None:
         return linear_dynamic_stiffness(
@@ -113,9 +137,33 @@ def dynamic_stiffness(
             "compare a causal model at its operating point with "
             "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
         )
-    res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
+    if auto:
+        res = _auto_harmonics(mount, freq, amplitude, options, harmonic_tolerance)
+    else:
+        res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
     _warn(res, "dynamic_stiffness")
     return res
+
+
+def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessResult:
+    """The smallest odd H whose K* changed from H - 2 by less than ``tol`` at every point."""
+    if not (isinstance(tol, int | float) and not isinstance(tol, bool) and 0 < tol < 1):
+        raise ValueError(f"harmonic_tolerance must be a number in (0, 1), got {tol!r}")
+    prev = _nonlinear_stiffness(mount, freq, amplitude, 1, options)
+    for h in range(3, MAX_AUTO_HARMONICS + 1, 2):
+        res = _nonlinear_stiffness(mount, freq, amplitude, h, options)
+        change = np.abs(res.stiffness - prev.stiffness) / np.abs(res.stiffness)
+        if np.all(change < tol):
+            break
+        prev = res
+    else:
+        ia, jf = np.unravel_index(np.argmax(change), change.shape)
+        raise ConvergenceError(
+            f"dynamic_stiffness: K* at {res.freq[jf]:g} Hz, X = {1e3 * res.amplitude[ia]:g} mm "
+            f"still changes by {change[ia, jf]:.3g} from H = {MAX_AUTO_HARMONICS - 2} to "
+            f"{MAX_AUTO_HARMONICS} (harmonic_tolerance = {tol:g})"
+        )
+    return dataclasses.replace(res, truncation=change)
 
 
 def _warn(res: DynamicStiffnessResult, where: str) -> None:
