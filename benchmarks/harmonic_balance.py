@@ -6,7 +6,9 @@ scaling table). The map is the paper's Figs. 7-8: the Table 3 mount with its def
 (1-50 Hz), at H = 1 (eq. 7), 7 and 11; cold (first call, solvers built) and warm; H = 7 also
 with the law's compiled kernel instead of its table (the solver's path on small maps) and with
 512 samples. The cold start is a fresh process: ``import mountctl`` and the first H = 7 map,
-with the compiled kernels already on disk. The last line says which targets are met.
+with the compiled kernels already on disk. The hydraulic preset's H = 7 map is also timed with
+and without the orbits' Floquet multipliers (``HBOptions(stability=...)``). The last line says
+which targets are met.
 
 The baseline, measured in the same run, is the fastest time integration a user would write
 without mountctl: CasADi CVODES on a right-hand side generated to C and compiled with -O3, one
@@ -190,6 +192,13 @@ def main(argv=None):
             lambda h=h: mountctl.dynamic_stiffness(new_design(m0), FREQ, AMPS, h), repeat=7
         )
         fresh.append((h, same, new))
+    stability = []  # the Floquet multipliers' cost on the hydraulic preset's H = 7 map
+    for on in (False, True, False, True):
+        o = HBOptions(stability=on)
+        stability.append(
+            _time(lambda o=o: mountctl.dynamic_stiffness(mount, FREQ, AMPS, 7, options=o), 7)[0]
+        )
+    t_off, t_on = min(stability[0::2]), min(stability[1::2])
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
     err = max(abs(kh / ki - 1) for kh, ki in zip(k_hb, k_int, strict=True))
 
@@ -208,6 +217,9 @@ def main(argv=None):
           f"{'new design (ms)':>16s}")  # fmt: skip
     for h, same, new in fresh:
         print(f"{'':31s} {h:3d} {same * 1e3:17.2f} {new * 1e3:16.2f}")
+    print(f"hydraulic preset, 4 x 200 map, H = 7, warm, best of 14: Floquet multipliers off "
+          f"{t_off * 1e3:.2f} ms, on {t_on * 1e3:.2f} ms "
+          f"(+{100 * (t_on / t_off - 1):.0f} %)")  # fmt: skip
     runs = sorted((cold_start() for _ in range(3)), key=lambda r: r[1])
     t_imp, t_cold = runs[1]  # the median of 3 fresh processes
     print(f"cold start, fresh process (kernels on disk), median of 3: import mountctl "
@@ -217,7 +229,8 @@ def main(argv=None):
     targets = {"H = 7 map <= 0.25 s": h7 <= 0.25, "H = 7 >= 300x CVODES": per_int * npts / h7
                >= 300, "cold start <= 3 s": t_cold <= 3.0,
                "new design H = 1 <= 3 ms": fresh[0][2] <= 3e-3,
-               "new design H = 7 <= 35 ms": fresh[1][2] <= 35e-3}  # fmt: skip
+               "new design H = 7 <= 35 ms": fresh[1][2] <= 35e-3,
+               "Floquet multipliers <= +30 %": t_on <= 1.3 * t_off}  # fmt: skip
 
     print("\nscaling, warm, H = 7, against grid size (points = amplitudes x frequencies):")
     print(f"{'points':>8s} {'time (s)':>9s} {'per point (us)':>15s} {'x CVODES':>9s}")

@@ -306,11 +306,14 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
     if isinstance(mount, HydraulicMount) and mount.cavitation == "model":
         floor = solve_chamber(
             mount_plant, mount, f, forcing, h, options, pressure=1,
-            describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m", linear_of=causal_plant,
+            describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m",
+            linear_of=causal_plant if (options or HBOptions()).stability else None,
         )  # fmt: skip
         sol = floor
     else:
-        sol = solve_periodic(plant, f, forcing, h, options, labels=a, linear=causal_plant(mount))
+        stability = (options or HBOptions()).stability
+        linear = causal_plant(mount) if stability else None
+        sol = solve_periodic(plant, f, forcing, h, options, labels=a, linear=linear)
     x1 = -1j * a[:, None]
     stiffness = sol.z[..., 1, 0] / x1
     if isinstance(mount, HydraulicMount):
