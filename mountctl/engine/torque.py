@@ -23,7 +23,8 @@ load the block with T = (1/omega) dE/dt - dH/dt. Over an in-line four (throws 0,
 
 from the crank-angle averages <s^n / (1 - mu s)> of s = sin^2 theta (G_0 = g,
 G_n = (G_{n-1} - <s^{n-1}>)/mu). To leading order T_2 = 2 (M_p R^2 - dI lambda^2) omega^2
-sin 2 theta: 0.00661 omega^2 N m for Table 3's lumped M_p = 1.67 kg, 0.00696 omega^2 with
+sin 2 theta: 2 M_p R^2 = 0.006614 omega^2 N m for Table 3's lumped M_p = 1.67 kg (the exact
+series gives 0.006617 omega^2 for the four cylinders, mu^2/16 higher), 0.00696 omega^2 with
 Table 4's rod (dI = 0.00349 - 1.13 x 0.045 x 0.11 = -0.00210 kg m^2).
 
 Firing torque
