@@ -15,10 +15,18 @@ from ..nonlinear.floquet import STABILITY_MARGIN, classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, transmissibility_plot
-from .track_flow import laminar_breakdown
+from .track_flow import (
+    STOKES_REYNOLDS_LIMIT,
+    impedance_ratios,
+    laminar_breakdown,
+    stokes_reynolds_number,
+    womersley_number,
+)
 
 __all__ = [
+    "QUASI_STEADY_RESISTANCE_LIMIT",
     "RESOLUTION",
+    "TRANSITION_REYNOLDS",
     "DynamicStiffnessResult",
     "TransmissibilityResult",
     "check_stiffness",
@@ -62,6 +70,12 @@ def stable_points(mu, shape) -> np.ndarray:
     top = max_multiplier(mu, shape)
     return ~(top > 1 + STABILITY_MARGIN)
 
+
+QUASI_STEADY_RESISTANCE_LIMIT = 1.1
+"""The quasi-steady track holds while Womersley's exact resistance is within this factor of the
+steady (Poiseuille) one (Womersley number about 3.4)."""
+TRANSITION_REYNOLDS = 2300.0
+"""Reynolds number of the laminar-turbulent transition in a duct."""
 
 RESOLUTION = 1e-6
 """Largest relative rounding error of K* a result may carry (see :func:`check_stiffness`)."""
@@ -298,6 +312,71 @@ class DynamicStiffnessResult(_Result):
         if not isinstance(self.mount, HydraulicMount):
             return np.zeros(self.stiffness.shape, dtype=bool)
         return cavitating(self, self.stiffness.shape)
+
+    @property
+    def womersley(self) -> np.ndarray:
+        """Womersley number of the track a sqrt(omega / nu), a = D_h / 2, per point (zero for a
+        rubber mount; :func:`~mountctl.mount.track_flow.womersley_number`)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.stiffness.shape)
+        return np.broadcast_to(womersley_number(self.mount, self.freq), self.stiffness.shape)
+
+    @property
+    def stokes_reynolds(self) -> np.ndarray:
+        """Stokes-layer Reynolds number U delta / nu of the first harmonic, delta =
+        sqrt(2 nu / omega) (:func:`~mountctl.mount.track_flow.stokes_reynolds_number`)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.stiffness.shape)
+        v_c = np.abs(self.chamber_gain) * self.amplitude[:, None] * self.omega
+        f = np.where(self.freq > 0, self.freq, 1.0)[None, :]
+        return np.where(self.freq > 0, stokes_reynolds_number(self.mount, v_c, f), 0.0)
+
+    @property
+    def stroke_ratio(self) -> np.ndarray:
+        """Peak-to-peak fluid stroke in the track over its length, 2 (A_c/A_t) |x_c| / L_t, of
+        the first harmonic (above 1 the fluid leaves the track each cycle: its entry and exit
+        losses, not a developed duct flow, set the loss)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.stiffness.shape)
+        m = self.mount
+        xc = np.abs(self.chamber_gain) * self.amplitude[:, None]
+        return 2 * m.area_ratio * xc / m.track_length
+
+    @property
+    def validity(self) -> dict:
+        """Where the result passes a limit of the model in use, one mask per kind.
+
+        ``"womersley"``: a quasi-steady track where Womersley's exact resistance exceeds the
+        steady one by :data:`QUASI_STEADY_RESISTANCE_LIMIT`; ``"transition"``: laminar
+        friction (``friction="laminar"``) past :data:`TRANSITION_REYNOLDS`; ``"stokes_layer"``:
+        an unsteady (laminar) track past the Stokes-layer limit
+        (:data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`); ``"stroke"``: a fluid
+        stroke longer than the track; ``"cavitation"``: :attr:`cavitation`.
+
+        Returns
+        -------
+        dict of str to ndarray of bool (n_amplitude, n_freq)
+        """
+        shape = self.stiffness.shape
+        none = np.zeros(shape, dtype=bool)
+        m = self.mount
+        if not isinstance(m, HydraulicMount):
+            return dict.fromkeys(("womersley", "transition", "stokes_layer", "stroke",
+                                  "cavitation"), none)  # fmt: skip
+        resistance, _ = impedance_ratios(self.womersley)
+        return {
+            "womersley": (resistance > QUASI_STEADY_RESISTANCE_LIMIT)
+            if m.track_flow == "quasi_steady"
+            else none,
+            "transition": (self.reynolds > TRANSITION_REYNOLDS)
+            if isinstance(m.friction, str) and m.friction == "laminar"
+            else none,
+            "stokes_layer": (self.stokes_reynolds > STOKES_REYNOLDS_LIMIT)
+            if m.track_flow == "unsteady"
+            else none,
+            "stroke": self.stroke_ratio > 1.0,
+            "cavitation": self.cavitation,
+        }
 
     @property
     def laminar_breakdown(self) -> np.ndarray:
