@@ -65,6 +65,7 @@ __all__ = [
     "cavitation_law",
     "chamber_pressure",
     "floor_active",
+    "floor_pressure_series",
     "min_floor_pressure",
     "min_linear_pressure",
     "solve_chamber",
@@ -225,6 +226,36 @@ def min_floor_pressure(mount: HydraulicMount, p_linear_phasors) -> np.ndarray:
         Pa, absolute.
     """
     return mount.static_pressure + sampled_minimum(p_linear_phasors, law=cavitation_law(mount))
+
+
+def floor_pressure_series(mount: HydraulicMount, p_linear_phasors, samples: int = 256):
+    """The chamber's absolute pressure over one period under the floor, Pa.
+
+    The floor law applied sample by sample to the balanced linear pressure's waveform,
+    p_s + p_lin(t) + dp(p_lin(t)) (:func:`chamber_pressure`), >= p_v: the waveform the
+    balance evaluates. The truncated Fourier series of the floored pressure itself (its
+    harmonics 0..H, e.g. ``PeriodicSolution.time_series`` of ``p_chamber``) rings about the
+    floor's corner (Gibbs) and dips below p_v.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (static and vapour pressure, smoothing width).
+    p_linear_phasors : array_like, complex, (..., H + 1)
+        Phasors of ``p_linear`` at harmonics k = 0..H, Pa (``ChamberSolution.p_linear``).
+    samples : int
+        Time samples over the period, at theta = 2 pi j / samples.
+
+    Returns
+    -------
+    ndarray (..., samples)
+        Pa, absolute.
+    """
+    ph = np.asarray(p_linear_phasors, dtype=complex)
+    k = np.arange(ph.shape[-1])
+    theta = 2 * np.pi * np.arange(int(samples)) / int(samples)
+    p_lin = np.real(ph @ np.exp(1j * np.outer(k, theta)))
+    return chamber_pressure(mount, p_lin)
 
 
 def floor_active(mount: HydraulicMount, min_linear) -> np.ndarray:
