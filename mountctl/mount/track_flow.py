@@ -1,7 +1,12 @@
 r"""Unsteady laminar (Womersley) flow in the inertia track: its exact impedance and a fit.
 
-Oscillating laminar flow in a circular duct of radius a = D_h / 2 and flow area A = A_t has the
-exact linear impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution)
+Oscillating laminar flow in a circular duct of radius a and flow area A has the exact linear
+impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution) below. The track
+is modelled with a = D_h / 2 (its hydraulic diameter sets the Stokes layer and the steady
+resistance 8 mu L / (A a^2), i.e. f Re = 64) and A = A_t (its area sets the plug-flow mass):
+an assumption, not a real duct unless A_t = pi D_h^2 / 4 (the paper's 3 mm track has
+A_t = 9 mm^2 against pi (1.5 mm)^2 = 7.07 mm^2, as a square 3 mm x 3 mm duct, whose exact
+f Re is 56.9, not 64: its laminar resistance is about 11 % lower than the model's).
 
 .. math::
 
@@ -29,6 +34,9 @@ by least squares of the relative errors of the real and the imaginary part on 50
 points of sigma in [0.02, 6000] (30 random starts, then Lawson reweighting towards the
 minimax): both parts are within 0.94 % for every sigma <= 6000 (Womersley number <= 77;
 0.1-200 Hz of the Table 3 mount is sigma = 0.79-1571). Every design uses the same constants.
+In the blocks the fit's 0.94 % in the impedance becomes up to 2.7 % in |K*| and 1.1 deg in the
+loss angle near the track resonance (9.7 Hz for Table 3), where K* is most sensitive to the
+fluid's damping; the harmonic balance uses the exact impedance.
 """
 
 from __future__ import annotations
