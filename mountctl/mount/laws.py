@@ -166,6 +166,11 @@ def track_law(mount: HydraulicMount) -> StaticLaw:
     (:mod:`mountctl.mount.track_flow`), so the law keeps the minor loss and the friction less
     its laminar part, f - 64/Re ("laminar": none; "churchill": the transitional and
     turbulent excess; "blasius" and a constant f have no laminar part and stay as they are).
+    The excess is quasi-steady and adds to the full Womersley resistance, which is above the
+    steady 64/Re from about 1.5 Hz for Table 3's track: a modelling assumption that counts the
+    Stokes layer's extra laminar loss on top of the turbulent wall shear that partly replaces
+    it once the flow is turbulent, so it errs towards too much loss at mm amplitudes (of the
+    order of 5 % of the loss near the track resonance by an independent estimate).
 
     Parameters
     ----------
