@@ -75,6 +75,15 @@ class EngineResponseResult(_Result):
     floquet_multipliers: np.ndarray | None = None
 
     @property
+    def harmonic_tail(self) -> np.ndarray:
+        """|F_H| / |F_1|: the last balanced harmonic of the transmitted force against the
+        first, per speed, an estimate of the harmonic truncation (zero at H = 1)."""
+        f = self.force_harmonics
+        if f.shape[-1] < 3:
+            return np.zeros(self.rpm.shape)
+        return np.abs(f[:, -1]) / np.abs(f[:, 1])
+
+    @property
     def max_multiplier(self) -> np.ndarray:
         """Largest Floquet multiplier modulus per speed (NaN where not computed)."""
         return max_multiplier(self.floquet_multipliers, self.rpm.shape)

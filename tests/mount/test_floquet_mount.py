@@ -151,3 +151,14 @@ def test_unstable_orbit_warns_and_is_marked(monkeypatch):
     axs = bad.plot()
     labels = [t.get_text() for t in axs[0].get_legend().get_texts()]
     assert "unstable periodic orbit (Floquet)" in labels
+
+
+def test_engine_response_carries_stability_and_tail():
+    """The engine on the mount: stable orbits, and multipliers inside the unit circle that
+    approach 1 as the period shortens (exp(lambda T) of the lightly damped modes)."""
+    m, e = presets.yim2002_mount(), presets.yim2002_engine()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        res = mountctl.engine_response(m, e, [1000.0, 3000.0, 6000.0], 5)
+    assert res.stable.all() and np.all(np.diff(res.max_multiplier) > 0)
+    assert res.harmonic_tail.shape == (3,) and res.harmonic_tail.max() < 0.05
