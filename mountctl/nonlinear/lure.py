@@ -309,7 +309,7 @@ class LurePlant:
             raise ValueError(f"elements must be FrequencyElement on {ins}, {outs}") from None
         self._affine = None
         if self._build is not None:
-            mats = [self._matrices(self._build(f)) for f in _REF]
+            mats = [self._matrices(sys0)] + [self._matrices(self._build(f)) for f in _REF[1:]]
             rho = [1.0 / f for f in _REF]
             slope = [
                 (m1 - m0) / (rho[1] - rho[0]) for m0, m1 in zip(mats[0], mats[1], strict=True)
