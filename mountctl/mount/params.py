@@ -10,20 +10,28 @@ come from :func:`dataclasses.replace`, which validates again.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import check_derived
 from .decoupler import Decoupler
 from .friction import check_friction, friction_factor, friction_loss, reynolds_number
+from .rubber import rubber_at_temperature
 
 __all__ = [
     "CAVITATION_MODELS",
+    "GLYCOL_EXPANSION",
+    "GLYCOL_VISCOSITY",
     "TRACK_FLOW_MODELS",
     "Decoupler",
     "HydraulicMount",
     "RubberMount",
+    "fluid_at_temperature",
+    "mount_at_temperature",
 ]
 
 CAVITATION_MODELS = ("flag", "model")
@@ -263,3 +271,112 @@ class HydraulicMount:
 
     def _friction_loss(self, u):
         return friction_loss(self.friction, u, self.track_diameter, self.viscosity)
+
+
+GLYCOL_VISCOSITY = (-3.5156, 780.52, 131.35)
+"""ln A (A in mPa s), B (K) and C (K) of the Vogel-Fulcher-Tammann law mu = A exp(B / (T - C))
+through the viscosity of a 50 % (by volume) water-ethylene glycol coolant, taken as 32, 3.7
+and 0.75 mPa s at -30, 20 and 100 deg C: assumed round values of the kind tabulated for such
+coolants (e.g. ASHRAE Handbook, Fundamentals, the glycol-solution tables), not data of the
+paper's fill. Only the curve's shape is used: the mount's own viscosity is its value at the
+reference temperature."""
+GLYCOL_EXPANSION = 5.5e-4
+"""Volumetric thermal expansion of the coolant, 1/K (assumed, a water-glycol mixture)."""
+
+
+def fluid_at_temperature(viscosity: float, density: float, temperature_c, reference_c=20.0):
+    """Kinematic viscosity and density of a water-glycol fill at another temperature.
+
+    .. math::
+
+        \nu(T) = \nu_{ref} \frac{\rho_{ref}}{\rho(T)}
+            \\exp\\left(\frac{B}{T - C} - \frac{B}{T_{ref} - C}\right),\\qquad
+        \rho(T) = \frac{\rho_{ref}}{1 + \beta (T - T_{ref})}
+
+    (:data:`GLYCOL_VISCOSITY`, :data:`GLYCOL_EXPANSION`; T in K).
+
+    Parameters
+    ----------
+    viscosity : float
+        Kinematic viscosity at the reference temperature, m^2/s.
+    density : float
+        kg/m^3 at the reference temperature.
+    temperature_c : float or array_like
+        deg C (above C - 273.15 = -141.8 deg C; the fill freezes far above that).
+    reference_c : float
+        deg C, where ``viscosity`` and ``density`` hold.
+
+    Returns
+    -------
+    viscosity, density : ndarray
+        m^2/s and kg/m^3 at ``temperature_c``.
+
+    Examples
+    --------
+    >>> nu, rho = fluid_at_temperature(1.8e-6, 1040.0, [-30.0, 20.0, 100.0])
+    >>> [round(float(x) / 1.8e-6, 2) for x in nu]
+    [8.41, 1.0, 0.21]
+    """
+    _, b, c = GLYCOL_VISCOSITY
+    t = np.asarray(temperature_c, dtype=float) + 273.15
+    t0 = float(reference_c) + 273.15
+    if np.any(~np.isfinite(t)) or np.any(t <= c + 1.0):
+        raise ValueError(f"temperature must be finite and above {c - 272.15:g} deg C, got {t!r}")
+    rho = density / (1.0 + GLYCOL_EXPANSION * (t - t0))
+    mu_ratio = np.exp(b / (t - c) - b / (t0 - c))
+    return viscosity * mu_ratio * density / rho, rho
+
+
+def mount_at_temperature(mount, temperature_c: float, *, frequency: float = 10.0,
+                         reference_c: float = 20.0):  # fmt: skip
+    """The mount with its fluid and rubbers at another temperature.
+
+    The fill's viscosity and density by :func:`fluid_at_temperature`; the main rubber's and
+    the bulge's stiffness and loss factor by the WLF-shifted master curve of
+    :func:`~mountctl.mount.rubber.rubber_at_temperature`, evaluated at ``frequency`` (the
+    hysteretic K (1 + i eta) of the result then holds around that frequency). The mount's
+    parameters are taken as its values at ``reference_c``. The data are assumed (see the
+    constants), as the paper gives none.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount at the reference temperature.
+    temperature_c : float
+        deg C.
+    frequency : float
+        Hz, where the rubbers' K and eta are taken.
+    reference_c : float
+        deg C, where the mount's parameters hold.
+
+    Returns
+    -------
+    RubberMount or HydraulicMount
+        A copy with the changed parameters.
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> cold = mount_at_temperature(yim2002_mount(), -30.0)
+    >>> round(cold.k_rubber / 1e3), round(cold.viscosity / 1.8e-6, 2)
+    (1365, 8.41)
+    """
+    kw = {}
+    k, eta = rubber_at_temperature(
+        mount.k_rubber,
+        mount.eta_rubber,
+        temperature_c,
+        frequency=frequency,
+        reference_c=reference_c,
+    )
+    kw.update(k_rubber=float(k), eta_rubber=float(eta))
+    if isinstance(mount, HydraulicMount):
+        kb, eb = rubber_at_temperature(
+            mount.k_bulge, mount.eta_bulge, temperature_c, frequency=frequency,
+            reference_c=reference_c,
+        )  # fmt: skip
+        nu, rho = fluid_at_temperature(mount.viscosity, mount.density, temperature_c, reference_c)
+        kw.update(k_bulge=float(kb), eta_bulge=float(eb), viscosity=float(nu), density=float(rho))
+    elif not isinstance(mount, RubberMount):
+        raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
+    return dataclasses.replace(mount, **kw)

@@ -53,8 +53,10 @@ __all__ = [
     "check_rubber",
     "constant_loss_stiffness",
     "hysteretic_stiffness",
+    "rubber_at_temperature",
     "rubber_stiffness",
     "storage_rise_per_decade",
+    "wlf_shift",
 ]
 
 RUBBER_MODELS = ("prony", "viscous", "elastic")
@@ -411,3 +413,130 @@ def rubber_stiffness(
         return hysteretic_stiffness(k, eta, omega)
     el = causal_rubber(k, eta, model, reference_frequency, static_stiffness=static_stiffness)
     return el.complex_stiffness(omega)
+
+
+WLF_CONSTANTS = (8.86, 101.6, -20.0)
+"""C_1, C_2 (K) and the reference temperature T_s (deg C) of the WLF shift: the "universal"
+constants of Williams, Landel and Ferry (J. Am. Chem. Soc. 77, 3701, 1955) for T_s = T_g + 50 K,
+with T_g = -70 deg C assumed for a natural-rubber compound (the paper gives no temperature
+data)."""
+ZENER_ORDER = 0.4
+"""Order alpha of the fractional Zener master curve of :func:`rubber_at_temperature` (assumed)."""
+ZENER_RATIO = 300.0
+"""Glassy over rubbery stiffness K_inf / K_0 of that master curve (assumed, a filled rubber)."""
+
+
+def wlf_shift(temperature_c, reference_c: float = 20.0, constants=WLF_CONSTANTS):
+    """Time-temperature shift factor a_T of the rubber (Williams-Landel-Ferry).
+
+    .. math::
+
+        \\log_{10} a_T = -\\frac{C_1 (T - T_s)}{C_2 + T - T_s}, \\qquad
+        a_{T,\\mathrm{ref}} = a_T / a_{T_\\mathrm{ref}}
+
+    so that the rubber at temperature T and frequency f behaves as at the reference
+    temperature and frequency a f. WLF holds from T_g to about T_g + 100 K; above (100 deg C
+    for T_g = -70 deg C) it is an extrapolation.
+
+    Parameters
+    ----------
+    temperature_c : float or array_like
+        deg C (above T_s - C_2).
+    reference_c : float
+        deg C, where a = 1.
+    constants : tuple of float
+        C_1, C_2 (K) and T_s (deg C), :data:`WLF_CONSTANTS` by default.
+
+    Returns
+    -------
+    ndarray
+        a (dimensionless, > 1 colder than the reference).
+
+    Examples
+    --------
+    >>> round(float(wlf_shift(-20.0, 20.0) * wlf_shift(20.0, -20.0)), 12)
+    1.0
+    """
+    c1, c2, ts = (float(c) for c in constants)
+    t = np.asarray(temperature_c, dtype=float)
+    if np.any(~np.isfinite(t)) or np.any(t - ts <= -c2) or not reference_c - ts > -c2:
+        raise ValueError(f"temperature must be finite and above {ts - c2:g} deg C, got {t!r}")
+
+    def log_a(x):
+        return -c1 * (x - ts) / (c2 + x - ts)
+
+    return 10.0 ** (log_a(t) - log_a(float(reference_c)))
+
+
+def rubber_at_temperature(
+    k: float,
+    eta: float,
+    temperature_c,
+    *,
+    frequency: float = 10.0,
+    reference_c: float = 20.0,
+    order: float = ZENER_ORDER,
+    ratio: float = ZENER_RATIO,
+    constants=WLF_CONSTANTS,
+):
+    """Storage stiffness and loss factor of a rubber element at another temperature.
+
+    The rubber follows a fractional Zener master curve at the reference temperature,
+
+    .. math::
+
+        K^*(\\omega) = K_0 \\frac{1 + r\\, (i\\omega\\tau)^\\alpha}{1 + (i\\omega\\tau)^\\alpha},
+
+    calibrated so that K*(2 pi f) = K (1 + i eta) at ``frequency`` f and ``reference_c``
+    (on the rubbery side of its loss peak), and the temperature enters through the WLF shift
+    of the frequency, K*(omega, T) = K*(omega a_T) (:func:`wlf_shift`). The order alpha and
+    the glassy-to-rubbery ratio r are assumed (:data:`ZENER_ORDER`, :data:`ZENER_RATIO`);
+    measured master curves of the compound should replace them.
+
+    Parameters
+    ----------
+    k : float
+        Storage stiffness K at the reference, N/m.
+    eta : float
+        Loss factor at the reference.
+    temperature_c : float or array_like
+        deg C.
+    frequency : float
+        Hz, where K and eta are given and where the answer is evaluated.
+    reference_c : float
+        deg C, where K and eta are given.
+    order, ratio : float
+        alpha in (0, 1) and r > 1 of the master curve.
+    constants : tuple of float
+        The WLF constants (:data:`WLF_CONSTANTS`).
+
+    Returns
+    -------
+    k_t, eta_t : ndarray
+        Storage stiffness (N/m) and loss factor at ``temperature_c`` and ``frequency``.
+
+    Examples
+    --------
+    >>> k_t, eta_t = rubber_at_temperature(393e3, 0.077, [-30.0, 20.0, 100.0])
+    >>> [round(float(x) / 1e3) for x in k_t], [round(float(x), 3) for x in eta_t]
+    ([1365, 393, 356], [0.532, 0.077, 0.01])
+    """
+    k = positive("k", k)
+    eta = loss_factor("eta", eta)
+    if not (0 < order < 1 and ratio > 1):
+        raise ValueError(f"order must be in (0, 1) and ratio > 1, got {order!r}, {ratio!r}")
+    c, s = math.cos(math.pi * order / 2), math.sin(math.pi * order / 2)
+    # the rubbery-side root of eta = Im/Re of the master curve in z = (i omega tau)^alpha
+    # (|z| = x): eta = (r - 1) x s / (1 + (r + 1) x c + r x^2)
+    qa, qb, qc = eta * ratio, eta * (ratio + 1) * c - (ratio - 1) * s, eta
+    disc = qb * qb - 4 * qa * qc
+    if disc < 0 or eta <= 0:
+        raise ValueError(
+            f"no master curve of order {order:g} and ratio {ratio:g} has eta = {eta:g}"
+        )
+    x0 = (-qb - math.sqrt(disc)) / (2 * qa)
+    z0 = x0 * complex(c, s)
+    k0 = k / ((1 + ratio * z0) / (1 + z0)).real
+    z = z0 * np.asarray(wlf_shift(temperature_c, reference_c, constants)) ** order
+    kt = k0 * (1 + ratio * z) / (1 + z)
+    return kt.real, kt.imag / kt.real
