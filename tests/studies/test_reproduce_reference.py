@@ -261,7 +261,9 @@ def test_full_quick_reproduction_matches_the_reference(tmp_path):
     assert set(summary) - {"meta", "beyond_paper"} == set(REFERENCE)
     bad = _differences(summary, STUDIES)
     assert not bad, "\n".join(bad)
-    assert set(summary["beyond_paper"]) == {"cavitation", "track_flow", "engine_torque"}
+    assert set(summary["beyond_paper"]) == {
+        "cavitation", "track_flow", "engine_torque", "temperature",
+    }  # fmt: skip
     want = {f for _, figures in STUDIES.values() for f in figures}
     want |= set(beyond_paper.FIGURES)
     assert {p.name for p in tmp_path.glob("*.png")} == want

@@ -1,4 +1,4 @@
-"""Beyond the paper's physics: cavitation as a chamber law, unsteady track flow, engine torques.
+"""Beyond the paper's physics: cavitation, unsteady track flow, engine torques, temperature.
 
 The paper's model, which the other studies reproduce, has three limits an NVH engineer meets in
 practice. Each has its own module here (compute a frozen result, plot it, summarize it, report
@@ -9,18 +9,21 @@ it), side by side with the paper's model:
 * :mod:`.track_flow`: the track's oscillating laminar flow (Womersley) instead of the
   quasi-steady plug (``HydraulicMount(track_flow="unsteady")``), Figs. 5-8 recomputed;
 * :mod:`.engine_torque`: the crank train's second-order inertia torque and the firing torque
-  acting on the powertrain in the vehicle, Figs. 9-10 with engine roll and mount forces.
+  acting on the powertrain in the vehicle, Figs. 9-10 with engine roll and mount forces;
+* :mod:`.temperature`: the mount at -30, 20 and 100 deg C (the fill's viscosity, the rubbers
+  by a WLF shift; assumed data).
 
-:func:`run` publishes the three together.
+:func:`run` publishes them together.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from . import cavitation, engine_torque, track_flow
+from . import cavitation, engine_torque, temperature, track_flow
 from .cavitation import CavitationStudyResult
 from .engine_torque import EngineTorqueStudyResult
+from .temperature import TemperatureStudyResult
 from .track_flow import TrackFlowStudyResult
 
 __all__ = [
@@ -39,6 +42,7 @@ EFFECTS = (
     ("cavitation", cavitation),
     ("track_flow", track_flow),
     ("engine_torque", engine_torque),
+    ("temperature", temperature),
 )
 """Name (the result's attribute) and module of each effect, in the order of the report."""
 
@@ -58,11 +62,14 @@ class BeyondPaperResult:
         The Womersley track impedance against the quasi-steady plug flow.
     engine_torque : EngineTorqueStudyResult
         The vehicle and the powertrain with the engine's torques against the force only.
+    temperature : TemperatureStudyResult
+        The mount at -30, 20 and 100 deg C.
     """
 
     cavitation: CavitationStudyResult
     track_flow: TrackFlowStudyResult
     engine_torque: EngineTorqueStudyResult
+    temperature: TemperatureStudyResult
 
 
 def settings(quick: bool) -> dict:
@@ -81,7 +88,7 @@ def settings(quick: bool) -> dict:
 
 
 def compute(quick: bool = True) -> BeyondPaperResult:
-    """Compute the three effects beyond the paper.
+    """Compute every effect beyond the paper.
 
     Parameters
     ----------
@@ -135,10 +142,11 @@ def report(result: BeyondPaperResult) -> list[str]:
     list of str
     """
     intro = (
-        "The paper's model, reproduced above, has three limits. Each is lifted here on its own "
+        "The paper's model, reproduced above, has four limits. Each is lifted here on its own "
         "and set beside the paper's model: the chamber's vapour-pressure floor "
         '(`cavitation="model"`), the track\'s oscillating laminar flow '
-        "(`track_flow=\"unsteady\"`) and the engine's torques in the vehicle. The paper's "
+        '(`track_flow="unsteady"`), the engine\'s torques in the vehicle and the temperature '
+        "of the fill and the rubbers. The paper's "
         "defaults are unchanged; the other studies use them."
     )
     return [intro] + [s for name, mod in EFFECTS for s in mod.report(getattr(result, name))]
@@ -152,6 +160,6 @@ def run(ctx):
     ctx : mountctl.studies.context.Context
         Output folder, quick flag and sinks.
     """
-    ctx.log("beyond_paper: cavitation, unsteady track flow, engine torques ...")
+    ctx.log("beyond_paper: cavitation, unsteady track flow, engine torques, temperature ...")
     result = compute(**settings(ctx.quick))
     ctx.publish(summary(result), plot(result), report(result))
