@@ -6,8 +6,10 @@ state-space system with named signals (python-control's ``StateSpace``) and name
 ``gains``, ``channels`` and ``outputs`` (the mount's own is its one linear model);
 :mod:`~mountctl.nonlinear.describing` holds the one-term describing function (the paper's
 eq. 7 method, its tables splined by ``scipy.interpolate.CubicSpline``),
-:mod:`~mountctl.nonlinear.aft` the CasADi alternating frequency-time solver, and
-:func:`~mountctl.nonlinear.harmonic_balance.solve_periodic` the one periodic solver on top.
+:mod:`~mountctl.nonlinear.aft` the CasADi alternating frequency-time solver,
+:func:`~mountctl.nonlinear.harmonic_balance.solve_periodic` the one periodic solver on top, and
+:mod:`~mountctl.nonlinear.floquet` the stability of its orbits (Floquet multipliers from the
+monodromy matrix of the linearised periodic system).
 
 Design of the solve: CasADi is the engine of the nonlinear part. Each channel law is a
 :class:`~mountctl.nonlinear.static_law.StaticLaw` (a structure, e.g. the friction model, and
