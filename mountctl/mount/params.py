@@ -289,9 +289,9 @@ def fluid_at_temperature(viscosity: float, density: float, temperature_c, refere
 
     .. math::
 
-        \nu(T) = \nu_{ref} \frac{\rho_{ref}}{\rho(T)}
-            \\exp\\left(\frac{B}{T - C} - \frac{B}{T_{ref} - C}\right),\\qquad
-        \rho(T) = \frac{\rho_{ref}}{1 + \beta (T - T_{ref})}
+        \\nu(T) = \\nu_{ref} \\frac{\\rho_{ref}}{\\rho(T)}
+            \\exp\\left(\\frac{B}{T - C} - \\frac{B}{T_{ref} - C}\\right),\\qquad
+        \\rho(T) = \\frac{\\rho_{ref}}{1 + \\beta (T - T_{ref})}
 
     (:data:`GLYCOL_VISCOSITY`, :data:`GLYCOL_EXPANSION`; T in K).
 
