@@ -10,16 +10,133 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import _friction, _Result, frd, span, write_csv
+from ..errors import ConvergenceError
+from ..nonlinear.floquet import STABILITY_MARGIN, classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, transmissibility_plot
-from .track_flow import laminar_breakdown
+from .track_flow import (
+    STOKES_REYNOLDS_LIMIT,
+    impedance_ratios,
+    laminar_breakdown,
+    stokes_reynolds_number,
+    womersley_number,
+)
 
 __all__ = [
+    "QUASI_STEADY_RESISTANCE_LIMIT",
+    "RESOLUTION",
+    "TRANSITION_REYNOLDS",
     "DynamicStiffnessResult",
     "TransmissibilityResult",
+    "check_stiffness",
     "write_csv",
 ]
+
+
+def max_multiplier(mu, shape) -> np.ndarray:
+    """Largest Floquet multiplier modulus per point, NaN where unknown.
+
+    Parameters
+    ----------
+    mu : ndarray, complex (..., n_x), or None
+        Floquet multipliers, largest modulus first.
+    shape : tuple of int
+        The shape of the answer when they are unknown.
+
+    Returns
+    -------
+    ndarray (shape)
+    """
+    if mu is None:
+        return np.full(shape, np.nan)
+    return np.abs(mu[..., 0]) if mu.shape[-1] else np.zeros(mu.shape[:-1])
+
+
+def stable_points(mu, shape) -> np.ndarray:
+    """Where every Floquet multiplier lies inside the unit circle (True where unknown).
+
+    Parameters
+    ----------
+    mu : ndarray, complex (..., n_x), or None
+        Floquet multipliers.
+    shape : tuple of int
+        The shape of the answer when they are unknown.
+
+    Returns
+    -------
+    ndarray of bool
+    """
+    top = max_multiplier(mu, shape)
+    return ~(top > 1 + STABILITY_MARGIN)
+
+
+QUASI_STEADY_RESISTANCE_LIMIT = 1.1
+"""The quasi-steady track holds while Womersley's exact resistance is within this factor of the
+steady (Poiseuille) one (Womersley number about 3.4)."""
+TRANSITION_REYNOLDS = 2300.0
+"""Reynolds number of the laminar-turbulent transition in a duct."""
+
+RESOLUTION = 1e-6
+"""Largest relative rounding error of K* a result may carry (see :func:`check_stiffness`)."""
+
+
+def check_stiffness(result, where: str = "dynamic_stiffness"):
+    """Refuse a dynamic stiffness that is not finite, not resolved or not dissipative.
+
+    Three checks per point:
+
+    * finite: K* and the chamber gain are finite numbers;
+    * resolved in double precision: the bulge branch carries the force
+      F_b = K_b^* (x_r - x_c), so its rounding error is about eps |K_b^*| (1 + |x_c / X|) per
+      unit X; above :data:`RESOLUTION` |K*| the digits of K* are lost to cancellation (a bulge
+      far stiffer than the rest of the mount);
+    * dissipative: a passive mount (non-negative loss factors and loss laws) has
+      Im K* >= 0 (the energy per cycle pi X^2 Im K* goes into the mount), to the resolution.
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult
+        The result to check.
+    where : str
+        The function that computed it, for the message.
+
+    Returns
+    -------
+    DynamicStiffnessResult
+        ``result`` itself.
+
+    Raises
+    ------
+    ConvergenceError
+        Naming the first point that fails and why.
+    """
+    k = result.stiffness
+    mag = np.abs(k)
+    err = np.zeros(k.shape)
+    m = result.mount
+    if isinstance(m, HydraulicMount):
+        kb = m.k_bulge * math.hypot(1.0, m.eta_bulge)
+        with np.errstate(invalid="ignore", over="ignore"):
+            err = np.finfo(float).eps * kb * (1 + np.abs(result.chamber_gain))
+    finite = np.isfinite(k) & np.isfinite(result.chamber_gain)
+    problems = (
+        (~finite, "K* is not finite"),
+        (finite & ~(err <= RESOLUTION * mag),
+         "K* is not resolved in double precision (the bulge stiffness's rounding error "
+         "exceeds 1e-6 |K*|)"),
+        (finite & ~(k.imag >= -np.maximum(1e-9 * mag, err)),
+         "Im K* < 0: the passive mount would deliver energy"),
+    )  # fmt: skip
+    for bad, why in problems:
+        if np.any(bad):
+            ia, jf = np.argwhere(bad)[0]
+            amp = result.amplitude[ia]
+            point = f"{result.freq[jf]:g} Hz" + (f", X = {1e3 * amp:g} mm" if amp > 0 else "")
+            raise ConvergenceError(
+                f"{where}: no trustworthy answer at {point}: {why} (K* = {k[ia, jf]:.6g} N/m)"
+            )
+    return result
 
 
 def cavitating(result, shape) -> np.ndarray:
@@ -93,6 +210,14 @@ class DynamicStiffnessResult(_Result):
         Under ``cavitation="model"``: the minimum over the cycle of the linear chamber law's
         absolute pressure p_s + p_linear, Pa (below p_v where the floor holds the chamber);
         ``None`` otherwise.
+    floquet_multipliers : ndarray, complex (n_amplitude, n_freq, n_x), or None
+        Floquet multipliers of each periodic orbit of the harmonic balance, largest modulus
+        first (:mod:`mountctl.nonlinear.floquet`); None for a linear result (a passive linear
+        mount is stable) or when not computed.
+    truncation : ndarray (n_amplitude, n_freq) or None
+        The relative change |K*_H - K*_{H-2}| / |K*_H| of the first-harmonic stiffness from
+        H - 2 to H harmonics where it was measured (``harmonics="auto"``); None otherwise
+        (:attr:`harmonic_tail` is the estimate every harmonic-balance result has).
     """
 
     mount: RubberMount | HydraulicMount
@@ -109,6 +234,37 @@ class DynamicStiffnessResult(_Result):
     track: str | float = "small_amplitude"
     rubber: str = "hysteretic"
     min_linear_pressure: np.ndarray | None = None
+    floquet_multipliers: np.ndarray | None = None
+    truncation: np.ndarray | None = None
+
+    @property
+    def harmonic_tail(self) -> np.ndarray:
+        """|F_H| / |F_1|: the last balanced harmonic of the base force against the first, an
+        estimate of the harmonic truncation every harmonic-balance result has (zero for a
+        linear or one-term result, which balances the first harmonic only)."""
+        f = self.force_harmonics
+        if f is None or f.shape[-1] < 3:
+            return np.zeros(self.stiffness.shape)
+        return np.abs(f[..., -1]) / np.abs(f[..., 1])
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """Largest Floquet multiplier modulus per point (NaN where not computed)."""
+        return max_multiplier(self.floquet_multipliers, self.stiffness.shape)
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Where the periodic orbit is stable (every multiplier inside the unit circle; True
+        for a linear result and where not computed)."""
+        return stable_points(self.floquet_multipliers, self.stiffness.shape)
+
+    @property
+    def instability(self) -> np.ndarray:
+        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per point."""
+        mu = self.floquet_multipliers
+        if mu is None:
+            return np.full(self.stiffness.shape, "")
+        return classify(mu)
 
     @property
     def complex(self) -> np.ndarray:
@@ -158,6 +314,71 @@ class DynamicStiffnessResult(_Result):
         return cavitating(self, self.stiffness.shape)
 
     @property
+    def womersley(self) -> np.ndarray:
+        """Womersley number of the track a sqrt(omega / nu), a = D_h / 2, per point (zero for a
+        rubber mount; :func:`~mountctl.mount.track_flow.womersley_number`)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.stiffness.shape)
+        return np.broadcast_to(womersley_number(self.mount, self.freq), self.stiffness.shape)
+
+    @property
+    def stokes_reynolds(self) -> np.ndarray:
+        """Stokes-layer Reynolds number U delta / nu of the first harmonic, delta =
+        sqrt(2 nu / omega) (:func:`~mountctl.mount.track_flow.stokes_reynolds_number`)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.stiffness.shape)
+        v_c = np.abs(self.chamber_gain) * self.amplitude[:, None] * self.omega
+        f = np.where(self.freq > 0, self.freq, 1.0)[None, :]
+        return np.where(self.freq > 0, stokes_reynolds_number(self.mount, v_c, f), 0.0)
+
+    @property
+    def stroke_ratio(self) -> np.ndarray:
+        """Peak-to-peak fluid stroke in the track over its length, 2 (A_c/A_t) |x_c| / L_t, of
+        the first harmonic (above 1 the fluid leaves the track each cycle: its entry and exit
+        losses, not a developed duct flow, set the loss)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.stiffness.shape)
+        m = self.mount
+        xc = np.abs(self.chamber_gain) * self.amplitude[:, None]
+        return 2 * m.area_ratio * xc / m.track_length
+
+    @property
+    def validity(self) -> dict:
+        """Where the result passes a limit of the model in use, one mask per kind.
+
+        ``"womersley"``: a quasi-steady track where Womersley's exact resistance exceeds the
+        steady one by :data:`QUASI_STEADY_RESISTANCE_LIMIT`; ``"transition"``: laminar
+        friction (``friction="laminar"``) past :data:`TRANSITION_REYNOLDS`; ``"stokes_layer"``:
+        an unsteady (laminar) track past the Stokes-layer limit
+        (:data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`); ``"stroke"``: a fluid
+        stroke longer than the track; ``"cavitation"``: :attr:`cavitation`.
+
+        Returns
+        -------
+        dict of str to ndarray of bool (n_amplitude, n_freq)
+        """
+        shape = self.stiffness.shape
+        none = np.zeros(shape, dtype=bool)
+        m = self.mount
+        if not isinstance(m, HydraulicMount):
+            return dict.fromkeys(("womersley", "transition", "stokes_layer", "stroke",
+                                  "cavitation"), none)  # fmt: skip
+        resistance, _ = impedance_ratios(self.womersley)
+        return {
+            "womersley": (resistance > QUASI_STEADY_RESISTANCE_LIMIT)
+            if m.track_flow == "quasi_steady"
+            else none,
+            "transition": (self.reynolds > TRANSITION_REYNOLDS)
+            if isinstance(m.friction, str) and m.friction == "laminar"
+            else none,
+            "stokes_layer": (self.stokes_reynolds > STOKES_REYNOLDS_LIMIT)
+            if m.track_flow == "unsteady"
+            else none,
+            "stroke": self.stroke_ratio > 1.0,
+            "cavitation": self.cavitation,
+        }
+
+    @property
     def laminar_breakdown(self) -> np.ndarray:
         """Where an unsteady track's laminar solution is doubtful (Stokes-layer Reynolds number
         over :data:`mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`; see
@@ -174,6 +395,11 @@ class DynamicStiffnessResult(_Result):
         cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
         if isinstance(self.mount, HydraulicMount) and self.mount.track_flow == "unsteady":
             cav.append(f"points beyond the laminar track flow {self.laminar_breakdown.sum()}")
+        if self.floquet_multipliers is not None:
+            cav.append(
+                f"unstable periodic orbits {int((~self.stable).sum())} "
+                f"(largest multiplier {np.nanmax(self.max_multiplier, initial=0.0):.3g})"
+            )
         return [
             f"{type(self.mount).__name__}, method={self.method!r}, harmonics={self.harmonics}, "
             f"rubber={self.rubber!r}, track={self.track!r}",
@@ -186,8 +412,8 @@ class DynamicStiffnessResult(_Result):
     def _columns(self):
         """``freq_hz, amplitude_mm, stiffness_n_per_mm`` (|K*|), ``loss_angle_deg`` (read by
         :func:`mountctl.io.read_stiffness_csv`), ``pressure_kpa`` (hydraulic, amplitudes > 0)
-        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1), and
-        ``min_linear_pressure_kpa`` under ``cavitation="model"``."""
+        and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1),
+        and ``min_linear_pressure_kpa`` under ``cavitation="model"``."""
         shape = self.stiffness.shape
         cols = {
             "freq_hz": np.broadcast_to(self.freq[None, :], shape),

@@ -53,8 +53,10 @@ __all__ = [
     "check_rubber",
     "constant_loss_stiffness",
     "hysteretic_stiffness",
+    "rubber_at_temperature",
     "rubber_stiffness",
     "storage_rise_per_decade",
+    "wlf_shift",
 ]
 
 RUBBER_MODELS = ("prony", "viscous", "elastic")
@@ -226,16 +228,20 @@ def _ladder(w, tau):
 
 
 @lru_cache(maxsize=64)
-def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
+def _prony_shape(
+    eta: float, static: float | None = None, low: float = PRONY_BAND[0]
+) -> tuple[float, tuple[float, ...], tuple[float, ...]]:
     """Four-branch ladder for K = 1 at omega_ref = 1 (normalized; scaled by the caller).
 
     The relaxation times are optimized (Levenberg-Marquardt on log tau); for each set the
     stiffnesses solve a weighted least-squares fit to the constant-loss model with the exact
-    match K (1 + i eta) at omega_ref as an equality constraint. The residual is the complex
-    log of the ratio, scaled by the targets (1 % in |K*|, 0.3 deg in the loss angle).
+    match K (1 + i eta) at omega_ref as an equality constraint (and, when ``static`` is given,
+    k_0 = static as a third). The residual is the complex log of the ratio, scaled by the
+    targets (1 % in |K*|, 0.3 deg in the loss angle). ``low`` is the band's lower end in
+    multiples of omega_ref.
     """
     a = 2.0 / math.pi * math.atan(eta)
-    lo, hi = PRONY_BAND
+    lo, hi = low, PRONY_BAND[1]
     w = np.logspace(math.log10(lo / _FIT_MARGIN), math.log10(hi * _FIT_MARGIN), _FIT_POINTS)
     target = (1j * w) ** a / math.cos(math.pi * a / 2)
 
@@ -246,10 +252,15 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
         lhs = np.vstack([(basis.real.T * wt).T, (basis.imag.T * wt * 3 / eta).T])
         rhs = np.concatenate([target.real * wt, target.imag * wt * 3 / eta])
         at_ref = _ladder(np.ones(1), tau)[0]
-        con = np.vstack([at_ref.real, at_ref.imag])
-        n = lhs.shape[1]
-        kkt = np.block([[lhs.T @ lhs, con.T], [con, np.zeros((2, 2))]])
-        sol = np.linalg.solve(kkt, np.concatenate([lhs.T @ rhs, [1.0, eta]]))
+        con = [at_ref.real, at_ref.imag]
+        val = [1.0, eta]
+        if static is not None:
+            con.append(np.eye(at_ref.size)[0])
+            val.append(static)
+        con = np.vstack(con)
+        n, nk = lhs.shape[1], con.shape[0]
+        kkt = np.block([[lhs.T @ lhs, con.T], [con, np.zeros((nk, nk))]])
+        sol = np.linalg.solve(kkt, np.concatenate([lhs.T @ rhs, val]))
         return sol[:n], tau, basis
 
     def residual(log_tau):
@@ -262,7 +273,8 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
     fit = least_squares(residual, x0, method="lm")
     coef, tau, _ = coefficients(fit.x)
     if np.any(coef <= 0):
-        raise ValueError(f"the constant-loss ladder has no passive fit at eta = {eta:g}")
+        given = "" if static is None else f" and static stiffness {static:g} K"
+        raise ValueError(f"the constant-loss ladder has no passive fit at eta = {eta:g}{given}")
     order = np.argsort(tau)[::-1]
     return (
         float(coef[0]),
@@ -272,7 +284,12 @@ def _prony_shape(eta: float) -> tuple[float, tuple[float, ...], tuple[float, ...
 
 
 def causal_rubber(
-    k: float, eta: float, model: str = DEFAULT_RUBBER, reference_frequency: float = 10.0
+    k: float,
+    eta: float,
+    model: str = DEFAULT_RUBBER,
+    reference_frequency: float = 10.0,
+    *,
+    static_stiffness: float | None = None,
 ) -> CausalRubber:
     """Causal time-domain model of the rubber K (1 + i eta).
 
@@ -288,6 +305,13 @@ def causal_rubber(
         one-frequency match.
     reference_frequency : float
         Hz, where the model equals K (1 + i eta) (``"prony"`` and ``"viscous"``).
+    static_stiffness : float, optional
+        N/m, the ``"prony"`` ladder's stiffness at 0 Hz k_0 (e.g. from a static sag test),
+        below K: the ladder still equals K (1 + i eta) at f_ref and is fitted to the
+        constant-loss model with that k_0, over 0.1-20 f_ref or, where no passive ladder has
+        that k_0, from 0.2, 0.5 or 1 f_ref up (a k_0 above the constant-loss model's own,
+        0.82 K at eta = 0.077, means less loss at low frequency: Kramers-Kronig ties the
+        storage rise to the loss). Default: the constant-loss fit's own k_0.
 
     Returns
     -------
@@ -302,17 +326,47 @@ def causal_rubber(
     >>> k10 = complex(el.complex_stiffness(2 * math.pi * 10.0))  # K (1 + i eta) at 10 Hz
     >>> round(k10.real / 1e3, 6), round(k10.imag / k10.real, 6)
     (393.0, 0.077)
+    >>> sag = causal_rubber(393e3, 0.077, static_stiffness=360e3)  # N/m, from a sag test
+    >>> k10 = complex(sag.complex_stiffness(2 * math.pi * 10.0))
+    >>> round(sag.static_stiffness / 1e3), round(k10.real / 1e3, 6), round(k10.imag / k10.real, 6)
+    (360, 393.0, 0.077)
     """
     k = positive("k", k)
     eta = loss_factor("eta", eta)
     f_ref = positive("reference_frequency", reference_frequency)
     check_rubber(model)
     w_ref = 2 * math.pi * f_ref
+    if static_stiffness is not None:
+        static_stiffness = positive("static_stiffness", static_stiffness)
+        if model != "prony":
+            raise ValueError(
+                f"static_stiffness is a parameter of the 'prony' ladder; rubber={model!r} has "
+                "the static stiffness K"
+            )
     if model == "elastic" or eta == 0.0:
         return CausalRubber(k0=k, c=0.0)
     if model == "viscous":
         return CausalRubber(k0=k, c=k * eta / w_ref)
-    k0, kb, tau = _prony_shape(round(eta, 12))
+    if static_stiffness is None:
+        k0, kb, tau = _prony_shape(round(eta, 12))
+    else:  # the band starts higher until the given k_0 has a passive ladder
+        ratio = round(static_stiffness / k, 12)
+        if ratio >= 1:
+            raise ValueError(
+                f"static_stiffness = {static_stiffness:g} N/m must be below K = {k:g} N/m: a "
+                "passive ladder's storage stiffness rises with frequency"
+            )
+        for low in (PRONY_BAND[0], 0.2, 0.5, 1.0):
+            try:
+                k0, kb, tau = _prony_shape(round(eta, 12), ratio, low)
+                break
+            except ValueError:
+                continue
+        else:
+            raise ValueError(
+                f"no passive four-branch ladder has static stiffness {static_stiffness:g} N/m "
+                f"and K (1 + i eta) = {k:g} (1 + {eta:g} i) at {f_ref:g} Hz"
+            )
     return CausalRubber(
         k0=k * k0,
         c=0.0,
@@ -321,7 +375,15 @@ def causal_rubber(
     )
 
 
-def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequency: float = 10.0):
+def rubber_stiffness(
+    k: float,
+    eta: float,
+    omega,
+    model: str,
+    reference_frequency: float = 10.0,
+    *,
+    static_stiffness: float | None = None,
+):
     """Complex stiffness of a rubber element under any model, N/m.
 
     Parameters
@@ -336,6 +398,8 @@ def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequenc
         The rubber model (module docstring).
     reference_frequency : float
         Hz, for the causal models.
+    static_stiffness : float, optional
+        N/m, the ``"prony"`` ladder's stiffness at 0 Hz (see :func:`causal_rubber`).
 
     Returns
     -------
@@ -344,5 +408,135 @@ def rubber_stiffness(k: float, eta: float, omega, model: str, reference_frequenc
     """
     check_rubber(model, hysteretic=True)
     if model == "hysteretic":
+        if static_stiffness is not None:
+            raise ValueError("static_stiffness is a parameter of the 'prony' ladder")
         return hysteretic_stiffness(k, eta, omega)
-    return causal_rubber(k, eta, model, reference_frequency).complex_stiffness(omega)
+    el = causal_rubber(k, eta, model, reference_frequency, static_stiffness=static_stiffness)
+    return el.complex_stiffness(omega)
+
+
+WLF_CONSTANTS = (8.86, 101.6, -20.0)
+"""C_1, C_2 (K) and the reference temperature T_s (deg C) of the WLF shift: the "universal"
+constants of Williams, Landel and Ferry (J. Am. Chem. Soc. 77, 3701, 1955) for T_s = T_g + 50 K,
+with T_g = -70 deg C assumed for a natural-rubber compound (the paper gives no temperature
+data)."""
+ZENER_ORDER = 0.4
+"""Order alpha of the fractional Zener master curve of :func:`rubber_at_temperature` (assumed)."""
+ZENER_RATIO = 300.0
+"""Glassy over rubbery stiffness K_inf / K_0 of that master curve (assumed, a filled rubber)."""
+
+
+def wlf_shift(temperature_c, reference_c: float = 20.0, constants=WLF_CONSTANTS):
+    """Time-temperature shift factor a_T of the rubber (Williams-Landel-Ferry).
+
+    .. math::
+
+        \\log_{10} a_T = -\\frac{C_1 (T - T_s)}{C_2 + T - T_s}, \\qquad
+        a_{T,\\mathrm{ref}} = a_T / a_{T_\\mathrm{ref}}
+
+    so that the rubber at temperature T and frequency f behaves as at the reference
+    temperature and frequency a f. WLF holds from T_g to about T_g + 100 K; above (100 deg C
+    for T_g = -70 deg C) it is an extrapolation.
+
+    Parameters
+    ----------
+    temperature_c : float or array_like
+        deg C (above T_s - C_2).
+    reference_c : float
+        deg C, where a = 1.
+    constants : tuple of float
+        C_1, C_2 (K) and T_s (deg C), :data:`WLF_CONSTANTS` by default.
+
+    Returns
+    -------
+    ndarray
+        a (dimensionless, > 1 colder than the reference).
+
+    Examples
+    --------
+    >>> round(float(wlf_shift(-20.0, 20.0) * wlf_shift(20.0, -20.0)), 12)
+    1.0
+    """
+    c1, c2, ts = (float(c) for c in constants)
+    t = np.asarray(temperature_c, dtype=float)
+    if np.any(~np.isfinite(t)) or np.any(t - ts <= -c2) or not reference_c - ts > -c2:
+        raise ValueError(f"temperature must be finite and above {ts - c2:g} deg C, got {t!r}")
+
+    def log_a(x):
+        return -c1 * (x - ts) / (c2 + x - ts)
+
+    return 10.0 ** (log_a(t) - log_a(float(reference_c)))
+
+
+def rubber_at_temperature(
+    k: float,
+    eta: float,
+    temperature_c,
+    *,
+    frequency: float = 10.0,
+    reference_c: float = 20.0,
+    order: float = ZENER_ORDER,
+    ratio: float = ZENER_RATIO,
+    constants=WLF_CONSTANTS,
+):
+    """Storage stiffness and loss factor of a rubber element at another temperature.
+
+    The rubber follows a fractional Zener master curve at the reference temperature,
+
+    .. math::
+
+        K^*(\\omega) = K_0 \\frac{1 + r\\, (i\\omega\\tau)^\\alpha}{1 + (i\\omega\\tau)^\\alpha},
+
+    calibrated so that K*(2 pi f) = K (1 + i eta) at ``frequency`` f and ``reference_c``
+    (on the rubbery side of its loss peak), and the temperature enters through the WLF shift
+    of the frequency, K*(omega, T) = K*(omega a_T) (:func:`wlf_shift`). The order alpha and
+    the glassy-to-rubbery ratio r are assumed (:data:`ZENER_ORDER`, :data:`ZENER_RATIO`);
+    measured master curves of the compound should replace them.
+
+    Parameters
+    ----------
+    k : float
+        Storage stiffness K at the reference, N/m.
+    eta : float
+        Loss factor at the reference.
+    temperature_c : float or array_like
+        deg C.
+    frequency : float
+        Hz, where K and eta are given and where the answer is evaluated.
+    reference_c : float
+        deg C, where K and eta are given.
+    order, ratio : float
+        alpha in (0, 1) and r > 1 of the master curve.
+    constants : tuple of float
+        The WLF constants (:data:`WLF_CONSTANTS`).
+
+    Returns
+    -------
+    k_t, eta_t : ndarray
+        Storage stiffness (N/m) and loss factor at ``temperature_c`` and ``frequency``.
+
+    Examples
+    --------
+    >>> k_t, eta_t = rubber_at_temperature(393e3, 0.077, [-30.0, 20.0, 100.0])
+    >>> [round(float(x) / 1e3) for x in k_t], [round(float(x), 3) for x in eta_t]
+    ([1365, 393, 356], [0.532, 0.077, 0.01])
+    """
+    k = positive("k", k)
+    eta = loss_factor("eta", eta)
+    if not (0 < order < 1 and ratio > 1):
+        raise ValueError(f"order must be in (0, 1) and ratio > 1, got {order!r}, {ratio!r}")
+    c, s = math.cos(math.pi * order / 2), math.sin(math.pi * order / 2)
+    # the rubbery-side root of eta = Im/Re of the master curve in z = (i omega tau)^alpha
+    # (|z| = x): eta = (r - 1) x s / (1 + (r + 1) x c + r x^2)
+    qa, qb, qc = eta * ratio, eta * (ratio + 1) * c - (ratio - 1) * s, eta
+    disc = qb * qb - 4 * qa * qc
+    if disc < 0 or eta <= 0:
+        raise ValueError(
+            f"no master curve of order {order:g} and ratio {ratio:g} has eta = {eta:g}"
+        )
+    x0 = (-qb - math.sqrt(disc)) / (2 * qa)
+    z0 = x0 * complex(c, s)
+    k0 = k / ((1 + ratio * z0) / (1 + z0)).real
+    z = z0 * np.asarray(wlf_shift(temperature_c, reference_c, constants)) ** order
+    kt = k0 * (1 + ratio * z) / (1 + z)
+    return kt.real, kt.imag / kt.real

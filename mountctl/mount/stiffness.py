@@ -8,22 +8,31 @@ above that solver, and :func:`linear_track` resolves every track method a linear
 
 from __future__ import annotations
 
+import dataclasses
+from functools import lru_cache
+
 import numpy as np
 
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
+from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
-from ..warnings import warn_cavitation
+from ..nonlinear.lure import LurePlant
+from ..warnings import warn_cavitation, warn_unstable
+from .block_matrices import hydraulic_matrices
 from .cavitation import solve_chamber
-from .channels import mount_plant
+from .channels import mount_plant, nonlinear_channels
 from .laws import TRACK_ARGUMENTS, TRACK_DAMPING_METHODS, equivalent_damping, track_damping
 from .linear import linear_dynamic_stiffness
 from .params import HydraulicMount, RubberMount
-from .results import DynamicStiffnessResult
+from .results import DynamicStiffnessResult, check_stiffness
 from .rubber import check_rubber
 
 __all__ = [
+    "AUTO_TOLERANCE",
+    "MAX_AUTO_HARMONICS",
     "TRACK_METHODS",
+    "causal_plant",
     "dynamic_stiffness",
     "harmonic_balance_track_damping",
     "linear_track",
@@ -32,15 +41,22 @@ __all__ = [
 ]
 
 
+AUTO_TOLERANCE = 1e-4
+"""Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops."""
+MAX_AUTO_HARMONICS = 31
+"""The largest H that ``harmonics="auto"`` tries."""
+
+
 def dynamic_stiffness(
     mount,
     freq,
     amplitude=None,
-    harmonics: int = 1,
+    harmonics: int | str = 1,
     *,
     rubber: str = "hysteretic",
     reference_frequency: float = 10.0,
     options: HBOptions | None = None,
+    harmonic_tolerance: float = AUTO_TOLERANCE,
 ) -> DynamicStiffnessResult:
     """Dynamic stiffness K* = F_base / X of a mount driven x_top = X sin(2 pi f t), base fixed.
 
@@ -55,9 +71,12 @@ def dynamic_stiffness(
         rubber and the small-amplitude limit of the track loss law (laminar Poiseuille
         damping for ``friction="laminar"`` or ``"churchill"``; loss-free for ``"blasius"`` and
         a constant friction factor, whose losses vanish faster than linearly).
-    harmonics : int
+    harmonics : int or "auto"
         Harmonics balanced for the nonlinear track (1: the paper's one-term method, eq. 7).
-        A linear answer has only the first harmonic, whatever its value.
+        A linear answer has only the first harmonic, whatever its value. ``"auto"`` raises H
+        (1, 3, 5, ... up to :data:`MAX_AUTO_HARMONICS`) until the first-harmonic stiffness
+        changes from H - 2 to H by less than ``harmonic_tolerance`` (relative) at every point;
+        the result's ``truncation`` holds that change per point.
     rubber : {"hysteretic", "prony", "viscous", "elastic"}
         Rubber model (:mod:`mountctl.mount.rubber`). The default hysteretic K (1 + i eta) is
         exact in the frequency domain and not causal; a causal name gives the linear K* of the
@@ -67,11 +86,20 @@ def dynamic_stiffness(
         Hz, where a causal rubber model equals K (1 + i eta).
     options : HBOptions, optional
         Options of the harmonic-balance solver (amplitude-dependent results only).
+    harmonic_tolerance : float
+        Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops.
 
     Returns
     -------
     DynamicStiffnessResult
         ``.complex`` (alias ``.stiffness``) has shape (n_amplitude, n_freq).
+
+    Raises
+    ------
+    ConvergenceError
+        A point without a trustworthy answer (not converged, not finite, not resolved in
+        double precision or not dissipative), named; with ``harmonics="auto"`` also a point
+        whose K* still changes by more than the tolerance at :data:`MAX_AUTO_HARMONICS`.
 
     Warns
     -----
@@ -96,7 +124,8 @@ def dynamic_stiffness(
     """
     if not isinstance(mount, RubberMount | HydraulicMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
-    harmonics = harmonics_count(harmonics)
+    auto = isinstance(harmonics, str) and harmonics == "auto"
+    harmonics = 1 if auto else harmonics_count(harmonics)
     check_rubber(rubber, hysteretic=True)
     if amplitude is None:
         return linear_dynamic_stiffness(
@@ -108,16 +137,76 @@ def dynamic_stiffness(
             "compare a causal model at its operating point with "
             "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
         )
-    res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
+    if auto:
+        res = _auto_harmonics(mount, freq, amplitude, options, harmonic_tolerance)
+    else:
+        res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
     _warn(res, "dynamic_stiffness")
     return res
 
 
+def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessResult:
+    """The smallest odd H whose K* changed from H - 2 by less than ``tol`` at every point."""
+    if not (isinstance(tol, int | float) and not isinstance(tol, bool) and 0 < tol < 1):
+        raise ValueError(f"harmonic_tolerance must be a number in (0, 1), got {tol!r}")
+    prev = _nonlinear_stiffness(mount, freq, amplitude, 1, options)
+    for h in range(3, MAX_AUTO_HARMONICS + 1, 2):
+        res = _nonlinear_stiffness(mount, freq, amplitude, h, options)
+        change = np.abs(res.stiffness - prev.stiffness) / np.abs(res.stiffness)
+        if np.all(change < tol):
+            break
+        prev = res
+    else:
+        ia, jf = np.unravel_index(np.argmax(change), change.shape)
+        raise ConvergenceError(
+            f"dynamic_stiffness: K* at {res.freq[jf]:g} Hz, X = {1e3 * res.amplitude[ia]:g} mm "
+            f"still changes by {change[ia, jf]:.3g} from H = {MAX_AUTO_HARMONICS - 2} to "
+            f"{MAX_AUTO_HARMONICS} (harmonic_tolerance = {tol:g})"
+        )
+    return dataclasses.replace(res, truncation=change)
+
+
 def _warn(res: DynamicStiffnessResult, where: str) -> None:
-    """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount."""
+    """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount and
+    the :class:`~mountctl.warnings.UnstableOrbitWarning` of unstable periodic orbits."""
     if getattr(res.mount, "cavitation", "flag") == "flag":
         count = int(np.count_nonzero(res.cavitation))
         warn_cavitation(_cavitating_points(res, 5), where, stacklevel=4, count=count)
+    unstable = ~res.stable
+    if np.any(unstable):
+        warn_unstable(_unstable_points(res, 5), where, stacklevel=4, count=int(unstable.sum()))
+
+
+def _unstable_points(res: DynamicStiffnessResult, first: int | None = None) -> list[str]:
+    """The (amplitude, frequency) points whose periodic orbit is unstable, as text.
+
+    Parameters
+    ----------
+    res : DynamicStiffnessResult
+        An amplitude-dependent result with its Floquet multipliers.
+    first : int, optional
+        Only the first this many.
+
+    Returns
+    -------
+    list of str
+        ``"X = 2 mm, 45 Hz (fold, multiplier 2.09)"`` per point, amplitude-major.
+    """
+    ia, jf = np.nonzero(~res.stable)
+    ia, jf = ia[:first], jf[:first]
+    kind, mu = res.instability, res.floquet_multipliers
+    return [
+        f"X = {1e3 * res.amplitude[i]:g} mm, {res.freq[j]:g} Hz ({kind[i, j]}, multiplier "
+        f"{_multiplier_text(mu[i, j, 0])})"
+        for i, j in zip(ia, jf, strict=True)
+    ]
+
+
+def _multiplier_text(mu: complex) -> str:
+    """A multiplier as ``-1.31`` (real) or ``0.2+1.1j`` (complex)."""
+    if abs(mu.imag) <= 1e-9 * max(abs(mu), 1.0):
+        return f"{mu.real:.3g}"
+    return f"{mu.real:.3g}{mu.imag:+.3g}j"
 
 
 def _cavitating_points(res: DynamicStiffnessResult, first: int | None = None) -> list[str]:
@@ -218,10 +307,13 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         floor = solve_chamber(
             mount_plant, mount, f, forcing, h, options, pressure=1,
             describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m",
+            linear_of=causal_plant if (options or HBOptions()).stability else None,
         )  # fmt: skip
         sol = floor
     else:
-        sol = solve_periodic(plant, f, forcing, h, options, labels=a)
+        stability = (options or HBOptions()).stability
+        linear = causal_plant(mount) if stability else None
+        sol = solve_periodic(plant, f, forcing, h, options, labels=a, linear=linear)
     x1 = -1j * a[:, None]
     stiffness = sol.z[..., 1, 0] / x1
     if isinstance(mount, HydraulicMount):
@@ -232,7 +324,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         chamber = np.zeros_like(stiffness)
         pressure = np.zeros_like(stiffness)
         pmin = None
-    return DynamicStiffnessResult(
+    res = DynamicStiffnessResult(
         mount=mount,
         freq=f,
         amplitude=a,
@@ -252,7 +344,51 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         options=sol.options,
         track="nonlinear",
         min_linear_pressure=None if floor is None else floor.min_linear_pressure,
+        floquet_multipliers=sol.floquet_multipliers,
     )
+    return check_stiffness(res, "dynamic_stiffness")
+
+
+def causal_plant(mount) -> LurePlant | None:
+    """The mount's Lur'e plant on its causal block, for the orbits' Floquet multipliers.
+
+    The open block (``track="open"``, base fixed, driven by ``x_top``/``v_top``) with the
+    viscous rubber matched at each fundamental frequency
+    (:meth:`~mountctl.nonlinear.lure.LurePlant.channel_matrices`): K (1 + i eta) is exact at the
+    fundamental, and an unsteady track enters through the blocks' rational fit of its
+    Womersley impedance. Cached per parameter set (the last 64).
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+
+    Returns
+    -------
+    LurePlant or None
+        None for a rubber mount (linear, with no channel: always stable).
+    """
+    if not isinstance(mount, HydraulicMount):
+        return None
+    try:
+        return _cached_causal_plant(mount)
+    except TypeError:  # an unhashable parameter set
+        return _causal_plant(mount)
+
+
+def _causal_plant(mount: HydraulicMount) -> LurePlant:
+    def build(f_ref):
+        return hydraulic_matrices(
+            mount, track="open", rubber="viscous", reference_frequency=f_ref, base="fixed"
+        )
+
+    return LurePlant(
+        build, excitation={"x_top": 0, "v_top": 1}, channels=nonlinear_channels(mount),
+        outputs=["f_base"],
+    )  # fmt: skip
+
+
+_cached_causal_plant = lru_cache(maxsize=64)(_causal_plant)
 
 
 def harmonic_balance_track_damping(mount: HydraulicMount, *, amplitude, frequency) -> float:
