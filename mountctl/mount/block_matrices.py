@@ -237,6 +237,11 @@ def hydraulic_matrices(
     if actuator is not None:
         inputs.append("u_act" if voltage else "i_act")
     asm = _Assembler(inputs, base, rubber, _reference(reference_frequency))
+    if isinstance(track, str) and not open_channel:
+        raise ValueError(
+            f"track must be 'open' or a damping in N s/m here, got {track!r}; a method name is "
+            "resolved by mountctl.mount.stiffness.linear_track (as hydraulic_mount does)"
+        )
     asm.track_damping = 0.0 if open_channel else float(track)
     asm.cage = not open_channel  # closed, the cage acts with its small-signal stiffness
     asm.fit = params if params.track_flow == "unsteady" else None  # the Womersley fit

@@ -15,7 +15,8 @@ The hydraulic block's fluid states are the chamber displacement ``x_chamber`` an
 ``v_chamber`` (chamber coordinates, relative to the base, see :mod:`mountctl.mount.laws`). Its
 nonlinear channel is the input ``f_track`` (the track's loss force in chamber coordinates) and the
 output ``v_chamber``; the solvers close the loss law around it. With a linear damping
-(``track=...``, see :func:`mountctl.mount.laws.track_damping`) the builder closes it internally.
+(``track=...``, see :func:`mountctl.mount.stiffness.linear_track`) the builder closes it
+internally.
 
 The state-space matrices are assembled by :mod:`mountctl.mount.block_matrices`; the builders
 here resolve the track option (:func:`mountctl.mount.stiffness.linear_track`, the harmonic
@@ -112,8 +113,10 @@ def hydraulic_mount(
     track : "open", "small_amplitude", "paper", "equivalent", "harmonic_balance" or float
         ``"open"`` keeps the nonlinear channel open: input ``f_track`` (N, loss force on the
         fluid in chamber coordinates). Otherwise the channel is closed with the linear damping
-        of :func:`mountctl.mount.laws.track_damping` (N s/m, chamber coordinates); the default is
-        the small-amplitude (laminar) limit of the loss law.
+        the method gives (N s/m, chamber coordinates; :func:`mountctl.mount.stiffness.linear_track`
+        resolves the name, :func:`mountctl.mount.laws.track_damping` for all but
+        ``"harmonic_balance"``); the default is the small-amplitude (laminar) limit of the loss
+        law.
     chamber_amplitude, frequency : float, optional
         m and Hz, for ``track="equivalent"``.
     amplitude : float, optional

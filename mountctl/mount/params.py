@@ -243,7 +243,7 @@ class HydraulicMount:
 
         The loss force on the fluid in chamber coordinates is ``c_q |v_c| v_c``. Defined for a
         constant friction factor only; for Reynolds-dependent models see
-        :func:`mountctl.track.loss_force`.
+        :func:`mountctl.mount.laws.loss_force`.
         """
         if isinstance(self.friction, str):
             raise ValueError(

@@ -6,6 +6,7 @@ import pytest
 
 import mountctl
 from mountctl import hydraulic_mount, rubber_mount
+from mountctl.mount import block_matrices
 
 
 def _engine_block(mass, name="engine"):
@@ -159,3 +160,10 @@ def test_rename_and_errors(mount, rubber):
         rubber_mount(rubber, reference_frequency=-1.0)
     with pytest.raises(ValueError, match="track damping"):
         hydraulic_mount(mount, track=-5.0)
+
+
+@pytest.mark.parametrize("method", ["harmonic_balance", "small_amplitude", "paper"])
+def test_the_matrices_take_a_resolved_damping_and_name_the_resolver(method):
+    from_preset = mountctl.presets.yim2002_mount()
+    with pytest.raises(ValueError, match=r"got '" + method + r"'.*linear_track"):
+        block_matrices.hydraulic_matrices(from_preset, track=method)
