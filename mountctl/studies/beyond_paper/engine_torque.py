@@ -64,7 +64,7 @@ __all__ = [
 FIGURES = {
     "beyond_engine_torque_rough_road.png": "Engine roll and engine-side mount force over the "
     "rough road (Figs. 9-10 run), with and without the engine's torques, rubber and hydraulic",
-    "beyond_engine_torque_forced_response.png": "Powertrain on its mounts: second-order roll "
+    "beyond_engine_torque_order_response.png": "Powertrain on its mounts: second-order roll "
     "with the torques (the shaking force alone, at the CG, does not roll this layout) and the "
     "largest axial mount force with the torques and with the shaking forces only",
 }
