@@ -1,5 +1,11 @@
 """Design: the smallest change of a mount's design that meets a set of targets.
 
+:func:`tune_mount` changes the named fields of a mount, within bounds, until the targets
+(:class:`LossPeakAt`, :class:`MinPeakLossAngle`, :class:`StiffnessBelow`,
+:class:`TransmittedForceBelow`) are met, and returns a :class:`TuneResult` (the tuned mount, each
+target's :class:`TargetCheck`, and when a target is out of reach the best design found, its
+active bounds and the best value per target); :func:`tune_plot` draws before against after.
+
 The steps in order: the targets a design must meet (:mod:`~mountctl.design.targets`: a loss
 peak at a frequency, a smallest peak loss angle, a stiffness bound, a transmitted-force bound),
 their constraint

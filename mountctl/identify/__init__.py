@@ -1,5 +1,10 @@
 """Identification: the mount parameters that reproduce a measured dynamic-stiffness table.
 
+:func:`fit_mount` fits the named fields of a mount to a table read by
+:func:`mountctl.io.read_stiffness_csv` and returns a :class:`FitResult` (the fitted mount, 95 %
+intervals that include the model's truncation, the misfit against the data's scatter, the
+combinations the data determine); :func:`fit_plot` draws measured against fitted.
+
 The steps in order: :mod:`~mountctl.identify.model` (the predicted |K*| and loss angle at a
 table's points, parameters in logarithms), :mod:`~mountctl.identify.gradients` (their exact
 derivatives by the implicit function theorem on the harmonic balance),
