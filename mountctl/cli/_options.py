@@ -15,6 +15,7 @@ from .._atomic import write_atomic, write_csv
 __all__ = [
     "UNITS",
     "cavitation_model",
+    "count",
     "linspace",
     "report_cavitation",
     "write_atomic",
@@ -24,6 +25,44 @@ __all__ = [
 
 # --unit -> (metres per unit, column suffix of a length, column suffix of a stiffness)
 UNITS = {"mm": (1e-3, "mm", "n_per_mm"), "m": (1.0, "m", "n_per_m")}
+
+
+MAX_GRID_POINTS = 10_000_000
+"""Most points of a ``START:STOP:COUNT`` grid (80 MB of doubles)."""
+
+
+def count(option: str):
+    """An argparse type of a whole number >= 1 for ``option``; other text is an error naming it.
+
+    Parameters
+    ----------
+    option : str
+        The option, as the messages name it (``"--workers"``).
+
+    Returns
+    -------
+    callable
+        ``parse(text) -> int``.
+
+    Examples
+    --------
+    >>> count("--n")("12")
+    12
+    """
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text, 10)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{option} must be a whole number >= 1, got {text!r}"
+            ) from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{option} must be >= 1, got {text!r}")
+        return value
+
+    parse.__name__ = option.lstrip("-").replace("-", "_")
+    return parse
 
 
 def linspace(text: str) -> np.ndarray:
@@ -51,6 +90,10 @@ def linspace(text: str) -> np.ndarray:
         ) from None
     if count < 1 or not (np.isfinite(start) and np.isfinite(stop)):
         raise argparse.ArgumentTypeError(f"{text!r}: COUNT must be >= 1, START and STOP finite")
+    if count > MAX_GRID_POINTS:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: COUNT = {count} points is over the limit of {MAX_GRID_POINTS}"
+        )
     return np.linspace(start, stop, count)
 
 

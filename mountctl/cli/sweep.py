@@ -15,7 +15,8 @@ import pandas as pd
 
 from ..design.spec import load_spec
 from ..sweeps import sweep
-from ._options import write_atomic, write_csv
+from ..sweeps.run import abandon
+from ._options import count, write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]
 
@@ -46,10 +47,14 @@ def add_arguments(parser) -> None:
     parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     where = parser.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, metavar="N", help="a process pool of N workers")
+    where.add_argument(
+        "--workers", type=count("--workers"), metavar="N", help="a process pool of N workers"
+    )
     where.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler")
-    parser.add_argument("--n", type=int, help="designs (overrides [sweep] n)")
-    parser.add_argument("--chunk-size", type=int, help="designs per task (default: measured)")
+    parser.add_argument("--n", type=count("--n"), help="designs (overrides [sweep] n)")
+    parser.add_argument(
+        "--chunk-size", type=count("--chunk-size"), help="designs per task (default: measured)"
+    )
     parser.add_argument("--quiet", action="store_true", help="no log lines")
 
 
@@ -59,7 +64,7 @@ def _executor(args):
 
         client = Client(args.scheduler)
         return client.get_executor(), client.close
-    if args.workers:
+    if args.workers is not None:
         if args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
         pool = cf.ProcessPoolExecutor(args.workers)
@@ -78,7 +83,8 @@ def run(args) -> int:
     Returns
     -------
     int
-        0, or 1 when a design failed (the rows say why).
+        0, 1 when a design failed (the rows say why), 130 on Ctrl-C (the finished designs
+        are in the journal; the same command resumes).
     """
     quiet = args.quiet
     spec = load_spec(args.spec)
@@ -92,6 +98,7 @@ def run(args) -> int:
         if not quiet:
             print(f"mountctl sweep: {done}/{total} designs, {elapsed:.1f} s", file=sys.stderr)
 
+    journal = out / "journal.jsonl"
     executor, close = _executor(args)
     t = time.perf_counter()
     try:
@@ -99,13 +106,23 @@ def run(args) -> int:
             spec.function(),
             designs,
             executor,
-            path=out / "journal.jsonl",
+            path=journal,
             chunk_size=args.chunk_size,
             progress=progress,
             study=_study(spec),
         )
+    except KeyboardInterrupt:
+        abandon(executor)
+        close = None
+        print(
+            f"mountctl sweep: interrupted after {time.perf_counter() - t:.1f} s; the finished "
+            f"designs are in {journal}: the same command resumes",
+            file=sys.stderr,
+        )
+        return 130
     finally:
-        close()
+        if close is not None:
+            close()
     wall = time.perf_counter() - t
     write_csv(out / "sweep.csv", table)  # written atomically
     text = _report(table, spec, wall)

@@ -3,8 +3,13 @@
 The designs are cut into chunks, one task each, so that the executor's per-task overhead
 (measured with an empty task before the sweep) stays below a tenth of the work (the first
 design is timed in this process). With ``path``, every finished chunk is appended to a
-JSON-lines journal, one row per design keyed by its index and a hash of the design; a sweep
-started again with the same ``path`` skips the rows already there. The journal's first line
+JSON-lines journal as soon as it finishes (one write, flushed and ``fsync``-ed), one row per
+design keyed by its index and a hash of the design; a sweep started again with the same
+``path`` skips the rows already there, so a kill at any moment loses only the chunks in flight.
+The journal is strict JSON: a non-finite number is written as ``{"$float": "nan"}`` (or
+``"inf"``, ``"-inf"``) and read back as the float. Ctrl-C (``KeyboardInterrupt``) cancels the
+chunks not started, does not wait for the executor, and is raised again once the finished rows
+are in the journal. The journal's first line
 records a fingerprint of the study (the function, and for a :func:`functools.partial` its
 arguments, plus an optional ``study`` text such as a spec's content): a journal of another
 study is refused rather than resumed with rows the new function did not compute. A design whose
@@ -23,6 +28,7 @@ import functools
 import hashlib
 import json
 import math
+import os
 import sys
 import time
 import types
@@ -33,7 +39,7 @@ import numpy as np
 from .._atomic import write_atomic
 from .table import design_inputs, sweep_frame
 
-__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "study_fingerprint", "sweep"]
+__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "abandon", "study_fingerprint", "sweep"]
 
 MIN_TASK_SECONDS = 0.1
 """Work per task aimed at when the designs allow at least eight chunks, s: the round trip of
@@ -146,9 +152,13 @@ def study_fingerprint(function, study=None) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _run_chunk(function, items):
-    """Run ``function`` over [(index, key, design)]; one row dict per design, errors caught."""
-    rows = []
+def _run_chunk(function, items, rows=None):
+    """Run ``function`` over [(index, key, design)]; one row dict per design, errors caught.
+
+    The rows are appended to ``rows`` when given, so that the caller keeps the designs that
+    finished before an interrupt.
+    """
+    rows = [] if rows is None else rows
     for index, key, design in items:
         row = {"index": index, "key": key, "error": ""}
         try:
@@ -160,16 +170,40 @@ def _run_chunk(function, items):
     return rows
 
 
+_NON_FINITE = {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}
+
+
+def _encode(value):
+    """A row value as strict JSON data: a non-finite float as ``{"$float": "nan"}``."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return {"$float": "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")}
+    return value
+
+
+def _decode(value):
+    """The inverse of :func:`_encode`."""
+    if isinstance(value, dict) and set(value) == {"$float"} and value["$float"] in _NON_FINITE:
+        return _NON_FINITE[value["$float"]]
+    return value
+
+
+def _line(row: dict) -> str:
+    """One journal line of a row (strict JSON, non-finite numbers tagged)."""
+    return json.dumps({k: _encode(v) for k, v in row.items()}, allow_nan=False) + "\n"
+
+
 def _noop():
     return None
 
 
 class _Serial(cf.Executor):
+    """Runs each task when its result is asked for (the sweep runs serial chunks itself)."""
+
     def submit(self, fn, /, *args, **kwargs):
         fut = cf.Future()
         try:
             fut.set_result(fn(*args, **kwargs))
-        except BaseException as exc:  # pragma: no cover - _run_chunk catches
+        except Exception as exc:  # pragma: no cover - _run_chunk catches
             fut.set_exception(exc)
         return fut
 
@@ -197,17 +231,16 @@ def _journal(path, fingerprint: str, function) -> dict:
     path = Path(path)
     text = path.read_text(encoding="utf-8") if path.exists() else ""
     lines = [line for line in text.splitlines() if line.strip()]
-    if lines and not text.endswith("\n"):
+    if text and not text.endswith("\n"):
         try:
             json.loads(lines[-1])
-        except json.JSONDecodeError:  # a write cut short (the process killed): drop it
+        except (json.JSONDecodeError, IndexError):  # a write cut short (a kill): drop it
             lines = lines[:-1]
-            kept = "".join(line + "\n" for line in lines)
-            write_atomic(path, lambda tmp: Path(tmp).write_text(kept, encoding="utf-8"))
+        kept = "".join(line + "\n" for line in lines)
+        write_atomic(path, lambda tmp: Path(tmp).write_text(kept, encoding="utf-8"))
     if not lines:
         header = {"study": fingerprint, "function": _describe(function)}
-        with path.open("a", encoding="utf-8") as fh:
-            fh.write(json.dumps(header) + "\n")
+        _write_lines(path, [json.dumps(header) + "\n"])
         return done
     header = _record(lines[0], path, 1)
     if "study" not in header:
@@ -228,7 +261,7 @@ def _journal(path, fingerprint: str, function) -> dict:
             continue  # a second header of the same study (two sweeps started it at once)
         if "index" not in row or "key" not in row:
             raise ValueError(f"journal {path}, line {number}: not a sweep row: {line[:80]!r}")
-        done[(int(row["index"]), row["key"])] = row
+        done[(int(row["index"]), row["key"])] = {k: _decode(v) for k, v in row.items()}
     return done
 
 
@@ -288,7 +321,8 @@ def sweep(
         :func:`study_fingerprint` of ``function`` and ``study``; a journal with another
         fingerprint, or none, raises a ValueError (use a new path or delete it).
     chunk_size : int, optional
-        Designs per task; by default the smallest that keeps the measured per-task overhead
+        Designs per task (a whole number >= 1; anything else raises a ValueError naming
+        it); by default the smallest that keeps the measured per-task overhead
         below :data:`OVERHEAD_SHARE` of the work, and at least :data:`MIN_TASK_SECONDS` of
         work per task while that leaves eight chunks or more.
     progress : callable, False or None
@@ -312,6 +346,9 @@ def sweep(
     RuntimeError
         A worker process died (e.g. a native crash in ``function``); the designs finished
         until then are in the journal, and the same call resumes from there.
+    KeyboardInterrupt
+        Ctrl-C: raised again at once, the chunks not started cancelled and every finished
+        design in the journal (serially, the designs of the interrupted chunk too).
 
     Examples
     --------
@@ -322,32 +359,15 @@ def sweep(
     ([0.0, 1.0, 2.0], ['', '', ''])
     """
     designs = list(designs)
+    chunk_size = _count(chunk_size, "chunk_size")
     keys = [design_key(d) for d in designs]
     done = _journal(path, study_fingerprint(function, study), function)
     todo = [(i, k, d) for i, (k, d) in enumerate(zip(keys, designs, strict=True))]
     todo = [t for t in todo if (t[0], t[1]) not in done]
-    executor = _Serial() if executor is None else executor
+    serial = executor is None or isinstance(executor, _Serial)
     overhead = design_time = 0.0
     rows = dict(((i, k), r) for (i, k), r in done.items())
     bar = _Progress(len(todo), progress)
-    if todo and chunk_size is None:
-        t = time.perf_counter()
-        first = _run_chunk(function, todo[:1])
-        design_time = time.perf_counter() - t
-        _append(path, first)
-        rows[(todo[0][0], todo[0][1])] = first[0]
-        bar.update(1)
-        todo = todo[1:]
-        overhead = 0.0 if isinstance(executor, _Serial) else _task_overhead(executor)
-        work = max(design_time, 1e-9)
-        need = math.ceil(overhead / (OVERHEAD_SHARE * work))
-        floor = min(math.ceil(MIN_TASK_SECONDS / work), math.ceil(len(todo) / 8))
-        chunk_size = max(1, min(max(need, floor), len(todo)))
-    chunk_size = int(chunk_size or 1)
-    if chunk_size < 1:
-        raise ValueError(f"chunk_size must be >= 1, got {chunk_size!r}")
-    chunks = [todo[j : j + chunk_size] for j in range(0, len(todo), chunk_size)]
-    futures = [executor.submit(_run_chunk, function, c) for c in chunks]
 
     def record(got):
         _append(path, got)
@@ -355,19 +375,23 @@ def sweep(
             rows[(r["index"], r["key"])] = r
         bar.update(len(got))
 
-    pending = set(futures)
-    try:
-        for fut in cf.as_completed(futures):
-            pending.discard(fut)
-            record(fut.result())
-    except Exception as exc:
-        # a dead process pool, or dask's KilledWorker (a task that kept killing its workers)
-        if not (isinstance(exc, cf.BrokenExecutor) or type(exc).__name__ == "KilledWorker"):
-            raise
-        for fut in futures:  # chunks that finished before the worker died
-            if fut in pending and fut.done() and not fut.cancelled() and fut.exception() is None:
-                record(fut.result())
-        raise RuntimeError(_died(path, rows, keys)) from exc
+    if todo and chunk_size is None:
+        t = time.perf_counter()
+        _run_serial(function, todo[:1], record)
+        design_time = time.perf_counter() - t
+        todo = todo[1:]
+        overhead = 0.0 if serial else _task_overhead(executor)
+        work = max(design_time, 1e-9)
+        need = math.ceil(overhead / (OVERHEAD_SHARE * work))
+        floor = min(math.ceil(MIN_TASK_SECONDS / work), math.ceil(len(todo) / 8))
+        chunk_size = max(1, min(max(need, floor), len(todo)))
+    chunk_size = chunk_size or 1
+    chunks = [todo[j : j + chunk_size] for j in range(0, len(todo), chunk_size)]
+    if serial:
+        for c in chunks:  # each chunk journaled as it finishes; Ctrl-C keeps the finished rows
+            _run_serial(function, c, record)
+    else:
+        _run_parallel(function, chunks, executor, record, lambda: _died(path, rows, keys))
     ordered = [rows[(i, k)] for i, k in enumerate(keys)]
     return sweep_frame(
         ordered,
@@ -376,6 +400,83 @@ def sweep(
         task_overhead=overhead,
         design_time=design_time,
     )
+
+
+def _count(value, name: str):
+    """A count option: None, or an int >= 1 (a bool, a float or 0 is an error naming it)."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise ValueError(f"{name} must be a whole number >= 1, got {value!r}")
+    if value < 1:
+        raise ValueError(f"{name} must be >= 1, got {value!r}")
+    return int(value)
+
+
+def _run_serial(function, chunk, record) -> list:
+    """Run one chunk in this process and journal it; on Ctrl-C journal the finished designs."""
+    got: list = []
+    try:
+        _run_chunk(function, chunk, got)
+    except BaseException:
+        record(got)
+        raise
+    record(got)
+    return got
+
+
+def _run_parallel(function, chunks, executor, record, died) -> None:
+    """Submit the chunks, journal each as it finishes; on Ctrl-C cancel the rest at once."""
+    futures: list = []
+    pending: set = set()
+    try:
+        for c in chunks:
+            futures.append(executor.submit(_run_chunk, function, c))
+            pending.add(futures[-1])
+        for fut in cf.as_completed(futures):
+            pending.discard(fut)
+            record(fut.result())
+    except KeyboardInterrupt:
+        for fut in futures:
+            fut.cancel()
+        for fut in futures:  # chunks that finished while the interrupt arrived
+            if fut.done() and not fut.cancelled() and fut.exception() is None:
+                if fut in pending:
+                    pending.discard(fut)
+                    record(fut.result())
+        raise
+    except Exception as exc:
+        # a dead process pool, or dask's KilledWorker (a task that kept killing its workers)
+        if not (isinstance(exc, cf.BrokenExecutor) or type(exc).__name__ == "KilledWorker"):
+            raise
+        for fut in futures:  # chunks that finished before the worker died
+            if fut in pending and fut.done() and not fut.cancelled() and fut.exception() is None:
+                record(fut.result())
+        raise RuntimeError(died()) from exc
+
+
+def abandon(executor) -> None:
+    """Stop an executor at once after an interrupt: its queue cancelled, nothing waited for.
+
+    A ``ProcessPoolExecutor``'s worker processes are terminated (the chunks they ran are
+    lost, the finished ones are in the journal); a dask ``ClientExecutor`` is shut down
+    without waiting; ``None`` (the serial default) needs nothing.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor or None
+        The executor a sweep ran on.
+    """
+    if executor is None:
+        return
+    processes = dict(getattr(executor, "_processes", None) or {})
+    try:
+        executor.shutdown(wait=False, cancel_futures=True)
+    except TypeError:  # dask's ClientExecutor: no cancel_futures (sweep cancelled them)
+        executor.shutdown(wait=False)
+    for proc in processes.values():
+        if proc.is_alive():
+            proc.terminate()
 
 
 def _died(path, rows, keys) -> str:
@@ -392,8 +493,20 @@ def _died(path, rows, keys) -> str:
 
 
 def _append(path, rows) -> None:
+    """Append the rows to the journal in one write, flushed to disk."""
     if path is None or not rows:
         return
-    with Path(path).open("a", encoding="utf-8") as fh:
-        for r in rows:
-            fh.write(json.dumps(r) + "\n")
+    _write_lines(path, [_line(r) for r in rows])
+
+
+def _write_lines(path, lines) -> None:
+    """Append whole lines to ``path`` in one write, then ``flush`` and ``fsync``."""
+    data = "".join(lines).encode("utf-8")
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+    try:
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view) :]
+        os.fsync(fd)
+    finally:
+        os.close(fd)
