@@ -469,14 +469,13 @@ def abandon(executor) -> None:
     """
     if executor is None:
         return
-    processes = dict(getattr(executor, "_processes", None) or {})
+    for proc in dict(getattr(executor, "_processes", None) or {}).values():
+        if proc.is_alive():  # first: the pool then breaks and cleans up without waiting
+            proc.terminate()
     try:
         executor.shutdown(wait=False, cancel_futures=True)
     except TypeError:  # dask's ClientExecutor: no cancel_futures (sweep cancelled them)
         executor.shutdown(wait=False)
-    for proc in processes.values():
-        if proc.is_alive():
-            proc.terminate()
 
 
 def _died(path, rows, keys) -> str:

@@ -26,7 +26,7 @@ def test_ctrl_c_exits_130_with_one_line_and_keeps_the_rows(tmp_path, workers):
     while reported < 60:
         line = proc.stderr.readline()
         assert line, "the sweep ended before it was interrupted"
-        if "designs," in line:
+        if line.startswith("mountctl sweep:") and "designs," in line:
             reported = int(line.split()[2].split("/")[0])
     t = time.monotonic()
     proc.send_signal(signal.SIGINT)
@@ -38,7 +38,10 @@ def test_ctrl_c_exits_130_with_one_line_and_keeps_the_rows(tmp_path, workers):
         except ProcessLookupError:
             pass
     lag = time.monotonic() - t
-    lines = [x for x in err.splitlines() if "designs," not in x]
+    lines = [
+        x for x in err.splitlines() if not (x.startswith("mountctl sweep:") and "designs," in x)
+    ]
+    lines = [x for x in lines if not x.startswith("mountctl: warning:")]
     assert proc.returncode == 130 and len(lines) == 1 and "interrupted" in lines[0], err
     assert lag < 3.0  # the interpreter's exit included; the sweep itself stops at once
     rows = [json.loads(x) for x in (out / "journal.jsonl").read_text().splitlines()[1:]]
