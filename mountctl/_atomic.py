@@ -3,9 +3,12 @@ one CSV writer of every table the package writes (results, sweeps, measured tabl
 
 from __future__ import annotations
 
+import contextlib
 import os
+import re
+import stat
 import sys
-import threading
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -36,12 +39,18 @@ def os_error(err, message: str) -> OSError:
 def write_atomic(path, write) -> Path:
     """Write ``path`` through a temporary file in its folder, then ``os.replace`` it into place.
 
+    The temporary file is created with ``O_EXCL`` under a unique name (``tempfile.mkstemp``
+    in the same folder, so nobody else's file is ever written through), flushed to disk
+    before the replace and given the mode a new file would get (or the old file's mode).
+    Temporary files that a killed process left beside ``path`` are removed.
+
     Parameters
     ----------
     path : str or Path
         The file.
     write : callable
-        ``write(tmp)`` writes the whole content to the temporary path ``tmp``.
+        ``write(tmp)`` writes the whole content to the temporary path ``tmp`` (an empty
+        file that exists).
 
     Returns
     -------
@@ -54,15 +63,76 @@ def write_atomic(path, write) -> Path:
         old content.
     """
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
+    tmp = None
     try:
+        _remove_leftovers(path)
+        fd, name = tempfile.mkstemp(
+            prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp", dir=path.parent
+        )
+        os.close(fd)
+        tmp = Path(name)
         write(tmp)
+        fd = os.open(tmp, os.O_RDONLY | os.O_NOFOLLOW)
+        try:
+            os.fsync(fd)
+            os.fchmod(fd, _mode(path))
+        finally:
+            os.close(fd)
         os.replace(tmp, path)
+        tmp = None
     except OSError as exc:
         raise os_error(exc.errno, f"cannot write {path}: {exc.strerror or exc}") from None
     finally:
-        tmp.unlink(missing_ok=True)
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
     return path
+
+
+def _mode(path: Path) -> int:
+    """The mode of the file that ``path`` replaces, or of a new file (0666 less the umask)."""
+    try:
+        return stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        return 0o666 & ~_umask()
+
+
+def _umask() -> int:
+    """The process's umask, read without changing it (Linux); 022 where it cannot be read."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    return 0o022
+
+
+_LEFTOVER = re.compile(r"^\.(.+)\.(\d+)\.[^.]+\.tmp$")
+
+
+def _remove_leftovers(path: Path) -> None:
+    """Remove the temporary files of ``path`` whose writing process is gone."""
+    try:
+        names = os.listdir(path.parent)
+    except OSError:
+        return
+    for entry in names:
+        m = _LEFTOVER.match(entry)
+        if m and m[1] == path.name and not _alive(int(m[2])):
+            with contextlib.suppress(OSError):
+                os.remove(path.parent / entry)
+
+
+def _alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
 
 
 def write_csv(path, table, *, float_format=None) -> Path | None:

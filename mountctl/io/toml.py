@@ -13,6 +13,7 @@ import re
 import tomllib
 from pathlib import Path
 
+from .._atomic import write_atomic
 from .._fields import hints_named, specs
 from ..engine.params import Engine
 from ..mount.params import Decoupler, HydraulicMount, RubberMount
@@ -216,6 +217,14 @@ def save_toml(obj, path, *, comment: str | None = None) -> Path:
     kind = kinds.get(type(obj))
     if kind is None:
         raise ValueError(f"save_toml writes {sorted(_KINDS)}, got {type(obj).__name__}")
+    if comment is not None and not isinstance(comment, str):
+        raise ValueError(f"save_toml: comment must be a str, got {type(comment).__name__}")
+    bad = [c for c in (comment or "") if (ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127]
+    if bad:
+        raise ValueError(
+            f"save_toml: comment holds the control character {bad[0]!r}, which a TOML file "
+            "cannot hold (load_toml would refuse the file); nothing written"
+        )
     head = [f"# {line}" for line in (comment or "").splitlines()]
     head.append("# SI units: m, m^2, N/m, kg, Pa, s")
     text = "\n".join([*head, *_lines(obj, kind)]) + "\n"
@@ -227,5 +236,5 @@ def save_toml(obj, path, *, comment: str | None = None) -> Path:
         raise ValueError(f"{where}: cannot be written as TOML: {exc}") from None
     if back != obj:
         raise ValueError(f"{where}: {obj!r} would read back as {back!r}; not written")
-    path.write_text(text, encoding="utf-8")
+    write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     return path

@@ -5,8 +5,9 @@ works on CasADi symbols) becomes one scalar SX function ``law(u, p) -> (l, dl/du
 exact derivative, mapped over a block of :data:`BLOCK` samples. CasADi generates it to C once
 and a C compiler turns it into a shared library; the library is cached on disk under
 :func:`cache_dir`, named by a hash of the generated source (so by the law's structure, never by
-a design's numbers, which are the input ``p``), written to a temporary name and moved into
-place with ``os.replace`` (safe for concurrent processes). Without a C compiler (or with
+a design's numbers, which are the input ``p``), written to a unique temporary name and moved
+into place with ``os.replace`` (safe for concurrent processes), its sha256 beside it and
+checked before every load (:func:`compile_function`). Without a C compiler (or with
 ``MOUNTCTL_NO_COMPILE=1``) the same SX function runs in CasADi's virtual machine.
 
 Evaluation goes through CasADi's zero-copy function buffers on NumPy arrays, block by block;
@@ -23,12 +24,18 @@ times the whole H = 7 map with the law's kernel against its table (its "law kern
 
 from __future__ import annotations
 
+import atexit
+import contextlib
+import fcntl
 import hashlib
 import os
+import re
 import shutil
+import stat
 import subprocess
 import tempfile
 import threading
+import warnings
 
 import casadi as ca
 import numpy as np
@@ -48,7 +55,10 @@ def cache_dir() -> str:
     """Directory of the compiled kernels.
 
     ``$MOUNTCTL_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/mountctl``, else
-    ``~/.cache/mountctl``.
+    ``~/.cache/mountctl``. It is created with mode 0700 on first compile; a folder that
+    another user owns or can write to (group or other write permission, or a symbolic link)
+    is not used: the kernels then go to a private temporary folder of this process, with a
+    ``UserWarning`` naming the folder and why.
 
     Returns
     -------
@@ -74,12 +84,133 @@ def _compiler():
     return shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
 
 
+_PRIVATE: list = []  # this process's private cache folder, when the shared one is unsafe
+_SCHEME = "mountctl-cache-2"  # in every library's key: the digest beside it, the lock
+
+
+def _unsafe(folder: str) -> str | None:
+    """Why ``folder`` cannot hold libraries that this process loads, or None when it can."""
+    try:
+        st = os.lstat(folder)
+    except OSError as exc:
+        return f"it cannot be read ({exc.strerror})"
+    if stat.S_ISLNK(st.st_mode):
+        return "it is a symbolic link"
+    if not stat.S_ISDIR(st.st_mode):
+        return "it is not a folder"
+    if hasattr(os, "getuid") and st.st_uid != os.getuid():
+        return f"it is owned by another user (uid {st.st_uid})"
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        return f"other users can write to it (mode {stat.S_IMODE(st.st_mode):04o})"
+    return None
+
+
+def _folder() -> str:
+    """The cache folder to use: :func:`cache_dir` (created 0700) when it is safe, else a
+    private temporary folder of this process (with a warning naming the folder)."""
+    folder = cache_dir()
+    if _PRIVATE and _PRIVATE[0][0] == folder:
+        return _PRIVATE[0][1]
+    try:
+        os.makedirs(folder, mode=0o700, exist_ok=True)
+    except OSError:
+        pass  # _unsafe names the reason
+    why = _unsafe(folder)
+    if why is None:
+        return folder
+    private = tempfile.mkdtemp(prefix="mountctl-cache-")
+    atexit.register(shutil.rmtree, private, True)
+    _PRIVATE[:] = [(folder, private)]
+    warnings.warn(
+        f"the compiled-kernel cache {folder} is not used: {why}; this process compiles into "
+        f"the private folder {private} instead (set MOUNTCTL_CACHE_DIR to a folder of yours "
+        "with mode 0700)",
+        UserWarning,
+        stacklevel=4,
+    )
+    return private
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # pragma: no cover - another user's process
+        return True
+    return True
+
+
+def _remove_leftovers(folder: str) -> None:
+    """Remove the temporary files and folders of compiles whose process is gone."""
+    for entry in os.listdir(folder):
+        m = _LEFTOVER.match(entry)
+        if m and not _alive(int(m[1])):
+            path = os.path.join(folder, entry)
+            if os.path.isdir(path) and not os.path.islink(path):
+                shutil.rmtree(path, ignore_errors=True)
+            else:
+                with contextlib.suppress(OSError):
+                    os.remove(path)
+
+
+_LEFTOVER = re.compile(r"^\.(?:gen|part|sum)-(\d+)-")
+
+
+def _digest(path: str) -> str | None:
+    """The sha256 of a regular file of this user, or None (missing, a link, not ours)."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW)
+    except OSError:
+        return None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode) or (hasattr(os, "getuid") and st.st_uid != os.getuid()):
+            return None
+        h = hashlib.sha256()
+        while chunk := os.read(fd, 1 << 20):
+            h.update(chunk)
+        return h.hexdigest()
+    finally:
+        os.close(fd)
+
+
+def _verified(lib: str) -> bool | None:
+    """True when ``lib`` matches the digest written beside it; None when there is neither
+    (not built yet); False for a bad library (truncated, empty, replaced) or digest."""
+    have_lib, have_sum = os.path.lexists(lib), os.path.lexists(lib + ".sha256")
+    if not have_lib and not have_sum:
+        return None
+    try:
+        with open(lib + ".sha256", encoding="ascii") as fh:
+            expected = fh.read(200).strip()
+    except (OSError, UnicodeDecodeError):
+        return False
+    return expected == _digest(lib)
+
+
+def _write_new(folder: str, tag: str, data: bytes | None = None) -> str:
+    """A new file (O_EXCL, mode 0600, a unique name with this process's id) in ``folder``."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{tag}-{os.getpid()}-", dir=folder)
+    with os.fdopen(fd, "wb") as fh:
+        if data is not None:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+    return tmp
+
+
 def compile_function(fn, name: str, extra=()):
     """``fn`` (a CasADi Function) generated to C, compiled and loaded, or ``None``.
 
     The shared library is cached in :func:`cache_dir` under a hash of the generated source
-    and the CasADi version (written to a temporary name, then ``os.replace``); a missing
-    compiler, ``MOUNTCTL_NO_COMPILE=1`` or a failed compile returns ``None``.
+    and the CasADi version, with its sha256 in a file beside it. A cached library is loaded
+    only when its content matches that digest; a bad one (truncated, empty, replaced) is
+    rebuilt with a ``UserWarning``. Compiles are serialised per library by a lock file; the
+    library and its digest are written under unique temporary names (``O_EXCL``) and moved
+    into place with ``os.replace``, and the temporary files of a killed compile are removed
+    by the next one. A missing compiler, ``MOUNTCTL_NO_COMPILE=1`` or a failed compile
+    returns ``None``.
 
     Parameters
     ----------
@@ -99,41 +230,81 @@ def compile_function(fn, name: str, extra=()):
     cc = _compiler()
     if cc is None:
         return None
-    with tempfile.TemporaryDirectory(prefix="mountctl-gen-") as tmp:
+    try:
+        folder = _folder()
+        _remove_leftovers(folder)
+        gen_dir = tempfile.mkdtemp(prefix=f".gen-{os.getpid()}-", dir=folder)
+    except OSError:
+        return None
+    try:
         # generated into the private directory by prefix (no chdir: threads share the cwd)
         gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
         gen.add(fn)
         for f in extra:
             gen.add(f)
-        gen.generate(tmp + os.sep)
-        with open(os.path.join(tmp, f"{name}.c"), encoding="utf-8") as fh:
+        gen.generate(gen_dir + os.sep)
+        source = os.path.join(gen_dir, f"{name}.c")
+        with open(source, encoding="utf-8") as fh:
             src = fh.read()
         key = hashlib.sha256(
-            "\n".join([ca.__version__, " ".join(_CFLAGS), src]).encode()
+            "\n".join([_SCHEME, ca.__version__, " ".join(_CFLAGS), src]).encode()
         ).hexdigest()[:20]
-        folder = cache_dir()
         lib = os.path.join(folder, f"{name}-{key}.so")
-        if not os.path.exists(lib):
-            part = None
-            try:
-                os.makedirs(folder, exist_ok=True)
-                fd, part = tempfile.mkstemp(prefix=f".{name}-", suffix=".so", dir=folder)
-                os.close(fd)
-                subprocess.run(
-                    [cc, *_CFLAGS, os.path.join(tmp, f"{name}.c"), "-o", part, "-lm"],
-                    check=True,
-                    capture_output=True,
-                )
-                os.replace(part, lib)  # atomic: another process sees all of it or nothing
-                BUILDS["compiled"] += 1
-            except (OSError, subprocess.CalledProcessError):
-                if part is not None and os.path.exists(part):
-                    os.remove(part)
-                return None
+        with _locked(os.path.join(folder, f".{name}-{key}.lock")):
+            state = _verified(lib)
+            if state is not True:
+                if state is False:
+                    warnings.warn(
+                        f"the cached kernel library {lib} does not match its digest "
+                        "(truncated, empty or replaced); it is not loaded and is rebuilt",
+                        UserWarning,
+                        stacklevel=2,
+                    )
+                if not _build(cc, source, lib, folder):
+                    return None
+        try:
+            return ca.external(name, lib)
+        except RuntimeError:
+            return None
+    finally:
+        shutil.rmtree(gen_dir, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def _locked(path: str):
+    """Hold an exclusive ``flock`` on ``path`` (created 0600) for the block."""
+    fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o600)
     try:
-        return ca.external(name, lib)
-    except RuntimeError:
-        return None
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def _build(cc: str, source: str, lib: str, folder: str) -> bool:
+    """Compile ``source`` into ``lib`` and write its digest beside it; False on a failure."""
+    part = digest = None
+    try:
+        for old in (lib, lib + ".sha256"):  # a bad pair goes before anything is written
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(old)
+        part = _write_new(folder, "part")
+        subprocess.run([cc, *_CFLAGS, source, "-o", part, "-lm"], check=True, capture_output=True)
+        os.chmod(part, 0o700)
+        digest = _write_new(folder, "sum", (_digest(part) or "").encode() + b"\n")
+        os.replace(part, lib)  # atomic: another process sees all of it or nothing
+        part = None
+        os.replace(digest, lib + ".sha256")
+        digest = None
+        BUILDS["compiled"] += 1
+        return True
+    except (OSError, subprocess.CalledProcessError):
+        return False
+    finally:
+        for tmp in (part, digest):
+            if tmp is not None:
+                with contextlib.suppress(OSError):
+                    os.remove(tmp)
 
 
 class LawKernel:
