@@ -92,7 +92,8 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         if args.debug:
             raise
-        print("\nmountctl: interrupted", file=sys.stderr)
+        end_bar = "\n" if sys.stderr.isatty() else ""  # after a live progress line
+        print(f"{end_bar}mountctl: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:
         if args.debug:

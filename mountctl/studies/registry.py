@@ -140,12 +140,15 @@ def _header(quick: bool) -> str:
 
 
 def _run_one(a: Analysis, build: Path, quick: bool, progress: bool, run_id: str) -> dict:
-    sub = Context(out=build, quick=quick, progress=progress)
+    stage = _rundir.stage(build, a.name)  # moved into the build only when the study finished
+    sub = Context(out=stage, quick=quick, progress=progress)
     t = time.perf_counter()
     try:
         a.run(sub)
     except Exception as exc:
+        shutil.rmtree(stage, ignore_errors=True)
         raise StudyError(a.name, exc) from exc
+    _rundir.promote(stage, build)
     return {
         "title": a.title,
         "summary": sub.entries,
@@ -177,8 +180,10 @@ def run_all(
     The run is built in a sibling folder and replaces ``out`` atomically when it is complete
     (:mod:`mountctl.studies.rundir`): a kill at any moment leaves the previous run or the new one.
     With ``only``, the other studies' figures, summary entries and report sections are carried
-    over from the previous run. If a study raises, the studies finished before it are kept
-    (the rest carried over) and :class:`StudyError` names it.
+    over from the previous run. If a study raises, the studies finished before it are kept,
+    the failed one and the rest are carried over whole from the previous run (none of the
+    failed study's new figures) and :class:`StudyError` names it. Runs on one ``out`` wait for
+    each other (a lock file beside it); a symbolic link ``out`` is resolved.
 
     Parameters
     ----------
@@ -206,6 +211,12 @@ def run_all(
     t0 = time.perf_counter()
     out = _rundir.out_path(out)
     todo = _select(only)
+    with _rundir.lock(out):  # runs on one folder one after the other
+        return _run_locked(out, todo, t0, quick, only, progress, verbose, force)
+
+
+def _run_locked(out, todo, t0, quick, only, progress, verbose, force) -> Context:
+    _rundir.recover(out)
     state = _rundir.kind(out)
     _check_out(out, state, only, force)
     previous = (_rundir.read_manifest(out) or {}).get("studies", {}) if state == "run" else {}

@@ -3,9 +3,14 @@
 A run is built in a sibling folder ``<out>.<run-id>`` and made current in one step: by
 ``renameat2(RENAME_EXCHANGE)`` when the folder exists (Linux), by ``rename`` when it does not.
 After a kill at any moment ``<out>`` holds either the previous complete run or the new one;
-an abandoned build folder is removed by the next run. Each run carries a manifest,
-:data:`MANIFEST`, with every study's summary entries, figures and report sections, so that a
-run of some studies carries the others over from the previous run.
+an abandoned build folder is removed by the next run. Each study is built in a staging folder
+of its own inside the build and moved in only when it finished, so a study that fails leaves
+its previous figures and numbers whole (carried over), never a mix with its new ones. Runs on
+one ``<out>`` are serialised by an ``fcntl.flock`` on ``.<out>.lock`` beside it, and a
+symbolic link given as ``<out>`` is resolved (the run replaces the folder it points to).
+Each run carries a manifest, :data:`MANIFEST`, with every study's summary entries, figures
+and report sections, so that a run of some studies carries the others over from the previous
+run.
 
 The portable standard-library alternative is a pointer: versioned run folders
 ``<out>.<run-id>`` and ``<out>`` a symbolic link to the current one, switched by
@@ -15,15 +20,21 @@ drop the link, a user's ``rm -r <out>`` leaves the runs behind), the first run o
 folder of results cannot become a link without a moment where ``<out>`` is missing, and on
 Windows a symbolic link needs a privilege. ``renameat2(RENAME_EXCHANGE)`` keeps ``<out>`` a plain
 folder and swaps it in one system call, so a run never leaves a mix of old and new results;
-where it is missing (not Linux, or a file system without it) the two-rename fallback below is
-used, the only path with a window (``<out>`` briefly absent, never mixed).
+where it is missing (not Linux, or a file system without it: NFS, vfat, FUSE) the three-rename
+fallback of :func:`exchange` is used, the only path with a window: between two renames
+``<out>`` is absent (never mixed). A kill in that window leaves the complete new build and the
+previous run beside it, and the next run (or :func:`recover`) renames the newest complete
+one back to ``<out>`` before anything else; a complete build is never removed while ``<out>``
+is missing.
 """
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import datetime
 import errno
+import fcntl
 import importlib.metadata
 import json
 import os
@@ -59,17 +70,121 @@ _EXCHANGE = _renameat2()
 
 
 def exchange(a: Path, b: Path) -> None:
-    """Swap two existing paths atomically (or, without ``renameat2``, in two renames)."""
+    """Swap two existing paths atomically (or, without ``renameat2``, in three renames).
+
+    The fallback moves ``b`` aside to ``<a>.old``, ``a`` to ``b``, then ``<a>.old`` to ``a``;
+    after a kill between the first two renames :func:`recover` puts the newest complete run
+    back at ``b``.
+    """
     if _EXCHANGE is not None:
         if _EXCHANGE(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
             return
         err = ctypes.get_errno()
         if err not in (errno.EINVAL, errno.ENOSYS):  # not an unsupported file system
             raise os_error(err, f"cannot switch {b} to the new run: {os.strerror(err)}")
-    tmp = a.with_name(a.name + ".old")  # pragma: no cover - non-atomic fallback
-    os.rename(b, tmp)  # pragma: no cover
-    os.rename(a, b)  # pragma: no cover
-    os.rename(tmp, a)  # pragma: no cover
+    _rename_three(a, b)
+
+
+def _rename_three(a: Path, b: Path) -> None:
+    """The exchange of two folders without an atomic exchange (see :func:`exchange`)."""
+    old = a.with_name(a.name + OLD)
+    os.rename(b, old)  # b is missing from here ...
+    os.rename(a, b)  # ... to here: recover() restores it after a kill in between
+    os.rename(old, a)
+
+
+OLD = ".old"
+"""Suffix of the previous run while the fallback of :func:`exchange` moves it aside."""
+
+
+def recover(out: Path) -> str | None:
+    """Put a run back at ``out`` when a kill in the fallback's window left it missing.
+
+    The newest complete build folder ``<out>.<run-id>`` (one with a manifest, so finished)
+    becomes ``out``; failing that, the previous run moved aside (``<out>.<run-id>.old``).
+    Nothing is done when ``out`` exists.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder.
+
+    Returns
+    -------
+    str or None
+        The folder renamed to ``out``, or None.
+    """
+    if os.path.lexists(out):
+        return None
+    builds, aside = [], []
+    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
+        rest = p.name[len(out.name) :]
+        m = _RUN_ID.search(rest.removesuffix(OLD))
+        if not m or rest.removesuffix(OLD) != m.group(0) or not p.is_dir():
+            continue
+        if rest.endswith(OLD):
+            aside.append((m.group(1), p))
+        elif read_manifest(p) is not None:
+            builds.append((m.group(1), p))
+    for _, p in sorted(builds, reverse=True) + sorted(aside, reverse=True):
+        os.rename(p, out)
+        return p.name
+    return None
+
+
+@contextlib.contextmanager
+def lock(out: Path):
+    """Hold the lock of ``out`` (an exclusive ``fcntl.flock`` on ``.<out>.lock`` beside it).
+
+    A second run on the same folder waits until the first has committed. The lock file is
+    removed on release; a waiter that then holds a removed file's lock opens the new one.
+    Errors name ``out``.
+    """
+    path = out.with_name(f".{out.name}.lock")
+    while True:
+        fd = _open_lock(path, out)
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        try:
+            same = os.path.samestat(os.fstat(fd), os.stat(path, follow_symlinks=False))
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)  # the holder removed it as this run waited: lock the new one
+    try:
+        yield path
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(path)
+        os.close(fd)  # releases the lock
+
+
+def _open_lock(path: Path, out: Path) -> int:
+    try:
+        return os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+    except FileNotFoundError:
+        raise os_error(
+            errno.ENOENT, f"cannot create the output folder {out}: its parent does not exist"
+        ) from None
+    except OSError as exc:
+        raise os_error(
+            exc.errno, f"cannot write the output folder {out}: {exc.strerror} ({path})"
+        ) from None
+
+
+def stage(build: Path, name: str) -> Path:
+    """A fresh staging folder for one study inside ``build``."""
+    folder = build / f".stage-{name}"
+    shutil.rmtree(folder, ignore_errors=True)
+    folder.mkdir()
+    return folder
+
+
+def promote(folder: Path, build: Path) -> None:
+    """Move a finished study's files from its staging folder into ``build``."""
+    for p in sorted(folder.iterdir()):
+        os.replace(p, build / p.name)
+    folder.rmdir()
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -124,10 +239,14 @@ def _alive(pid: int) -> bool:
 
 
 def remove_abandoned(out: Path) -> None:
-    """Remove the build folders ``<out>.<run-id>`` of runs whose process is gone."""
+    """Remove the build folders ``<out>.<run-id>`` (and ``<out>.<run-id>.old``) of runs whose
+    process is gone; nothing while ``out`` is missing (:func:`recover` comes first)."""
+    if not os.path.lexists(out):
+        return
     for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
-        m = _RUN_ID.search(p.name)
-        if m and p.name == f"{out.name}{m.group(0)}" and p.is_dir() and not _alive(int(m[2])):
+        rest = p.name[len(out.name) :].removesuffix(OLD)
+        m = _RUN_ID.search(rest)
+        if m and rest == m.group(0) and p.is_dir() and not _alive(int(m[2])):
             shutil.rmtree(p, ignore_errors=True)
 
 
@@ -194,14 +313,16 @@ def versions() -> dict:
 
 
 def out_path(out) -> Path:
-    """The output folder as an absolute path; an empty or missing name raises."""
+    """The output folder as an absolute path, symbolic links resolved; an empty name raises."""
     if out is None or (isinstance(out, str | bytes) and not out.strip()):
         raise ValueError(f"out (--out) must name an output folder, got {out!r}")
     try:
         path = Path(os.fsdecode(out))
     except TypeError:
         raise ValueError(f"out (--out) must be a path, got {out!r}") from None
-    return path.absolute()
+    if "\x00" in str(path):
+        raise ValueError(f"out (--out) holds a NUL character: {out!r}")
+    return Path(os.path.realpath(path.absolute()))  # a symbolic link: the folder it names
 
 
 def carry_figures(entry: dict, old: Path, build: Path) -> list[str]:
