@@ -24,12 +24,15 @@ A spec holds (SI units throughout)::
 from __future__ import annotations
 
 import functools
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .._validate import MAX_HARMONICS, amplitude_grid, harmonics_count
 from ..engine.params import Engine
-from ..io.toml import load_toml
+from ..io.limits import read_limited
+from ..io.toml import MAX_TOML_BYTES, load_toml
 from ..mount.params import HydraulicMount
 from ..sweeps.designs import grid, latin_hypercube, loss_peak, monte_carlo
 from .targets import LossPeakAt, MinPeakLossAngle, StiffnessBelow, TransmittedForceBelow
@@ -85,16 +88,25 @@ class DesignSpec:
         method = s.get("method")
         if method not in _METHODS:
             raise ValueError(f"{self.source}: [sweep] method {method!r}; use one of {_METHODS}")
-        n = int(s.get("n", 10))
+        n = _whole(s.get("n", 10), f"{self.source}: [sweep] n")
+        if method == "grid" and n ** max(len(self.design), 1) > MAX_DESIGNS:
+            raise ValueError(
+                f"{self.source}: [sweep] n = {n} gives a grid of {n}**{len(self.design)} "
+                f"designs, over the limit of {MAX_DESIGNS}"
+            )
+        if n > MAX_DESIGNS:
+            raise ValueError(
+                f"{self.source}: [sweep] n = {n} designs is over the limit of {MAX_DESIGNS}"
+            )
         if method == "monte_carlo":
             if not s.get("tolerances"):
                 raise ValueError(f"{self.source}: [sweep] monte_carlo needs tolerances")
-            return monte_carlo(base, s["tolerances"], n, seed=int(s.get("seed", 0)))
+            return monte_carlo(base, s["tolerances"], n, seed=s.get("seed", 0))
         if not self.design:
             raise ValueError(f"{self.source}: [sweep] {method} needs a [design] table")
         if method == "grid":
             return grid(base, self.design, n)
-        return latin_hypercube(base, self.design, n, seed=int(s.get("seed", 0)))
+        return latin_hypercube(base, self.design, n, seed=s.get("seed", 0))
 
     def function(self):
         """The picklable function swept: the loss peak at the ``[sweep]`` amplitude.
@@ -108,9 +120,95 @@ class DesignSpec:
             loss_peak,
             amplitude=s.get("amplitude"),
             freq=tuple(s.get("freq", (2.0, 30.0))),
-            points=int(s.get("points", 113)),
-            harmonics=int(s.get("harmonics", self.harmonics)),
+            points=s.get("points", 113),
+            harmonics=s.get("harmonics", self.harmonics),
         )
+
+
+MAX_DESIGNS = 10_000_000
+"""Most designs a spec's ``[sweep]`` may ask for."""
+
+MAX_POINTS = 100_000
+"""Most frequencies of the band a sweep searches for its loss peak."""
+
+
+def _whole(value, where: str, low: int = 1, high: int | None = None) -> int:
+    """A TOML integer >= ``low`` (a float such as 2.7, a bool or a string is an error)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"{where} must be a whole number >= {low}, got {value!r}")
+    if value < low or (high is not None and value > high):
+        limit = f"from {low} to {high}" if high is not None else f">= {low}"
+        shown = value if abs(value) < 10**20 else f"an integer of {len(str(abs(value)))} digits"
+        raise ValueError(f"{where} must be {limit}, got {shown}")
+    return value
+
+
+def _real(value, where: str, *, positive: bool = False, nonnegative: bool = False) -> float:
+    """A finite TOML number (an integer too large for a float is an error naming it)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"{where} must be a number, got {value!r}")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise ValueError(
+            f"{where} = an integer of {len(str(abs(value)))} digits is too large for a number"
+        ) from None
+    if not math.isfinite(v):
+        raise ValueError(f"{where} must be finite, got {value!r}")
+    if positive and v <= 0:
+        raise ValueError(f"{where} must be > 0, got {value!r}")
+    if nonnegative and v < 0:
+        raise ValueError(f"{where} must be >= 0, got {value!r}")
+    return v
+
+
+def _check_sweep(sweep: dict, initial, where: str) -> dict:
+    """The ``[sweep]`` table with every value checked; errors name the file and the key."""
+    out = dict(sweep)
+    at = f"{where}: [sweep]"
+    if "method" in out and out["method"] not in _METHODS:
+        raise ValueError(f"{at} method {out['method']!r}; use one of {_METHODS}")
+    if "n" in out:
+        _whole(out["n"], f"{at} n", 1, MAX_DESIGNS)
+    if "seed" in out:
+        _whole(out["seed"], f"{at} seed", 0)
+    if "points" in out:
+        _whole(out["points"], f"{at} points", 3, MAX_POINTS)
+    if "harmonics" in out:
+        _harmonics(out["harmonics"], f"{at} harmonics")
+    if out.get("amplitude") is not None:
+        a = _real(out["amplitude"], f"{at} amplitude", positive=True)
+        amplitude_grid(a, f"{at} amplitude")  # warns when it looks like mm
+        out["amplitude"] = a
+    if "freq" in out:
+        f = out["freq"]
+        if not (isinstance(f, list) and len(f) == 2):
+            raise ValueError(f"{at} freq must be [low, high] in Hz, got {f!r}")
+        lo, hi = (_real(v, f"{at} freq[{i}]", positive=True) for i, v in enumerate(f))
+        if not lo < hi:
+            raise ValueError(f"{at} freq must have low < high, got {f!r}")
+        out["freq"] = (lo, hi)
+    if "tolerances" in out:
+        tol = out["tolerances"]
+        if not isinstance(tol, dict):
+            raise ValueError(f"{at} tolerances must be a table of field = relative tolerance")
+        for name, value in tol.items():
+            if not hasattr(initial, name):
+                raise ValueError(f"{at} tolerances: {name!r} is not a HydraulicMount field")
+            v = _real(value, f"{at} tolerances.{name}", nonnegative=True)
+            if v >= 1:
+                raise ValueError(
+                    f"{at} tolerances.{name} = {value!r} is relative (0.05 for +-5 %), must be < 1"
+                )
+    return out
+
+
+def _harmonics(value, where: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(
+            f"{where} must be a whole number from 1 to {MAX_HARMONICS}, got {value!r}"
+        )
+    return harmonics_count(value, where)
 
 
 def _mount(value, folder: Path, where: str) -> HydraulicMount:
@@ -119,7 +217,7 @@ def _mount(value, folder: Path, where: str) -> HydraulicMount:
     elif isinstance(value, dict):
         try:
             mount = HydraulicMount(**value)
-        except TypeError as exc:
+        except (TypeError, ValueError, OverflowError) as exc:
             raise ValueError(f"{where}: initial: {exc}") from None
     else:
         raise ValueError(f"{where}: initial must be a mount file name or a table")
@@ -131,7 +229,12 @@ def _mount(value, folder: Path, where: str) -> HydraulicMount:
 def _engine(value, folder: Path) -> Engine:
     if isinstance(value, str):
         return load_toml(folder / value, kind="engine")
-    return Engine(**dict(value))
+    if not isinstance(value, dict):
+        raise ValueError(f"engine must be an engine file name or a table, got {value!r}")
+    try:
+        return Engine(**value)
+    except (TypeError, OverflowError) as exc:
+        raise ValueError(f"engine: {exc}") from None
 
 
 def load_spec(path) -> DesignSpec:
@@ -157,9 +260,11 @@ def load_spec(path) -> DesignSpec:
     path = Path(path)
     where = str(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_limited(path, MAX_TOML_BYTES, "design-study spec"))
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{where}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ValueError(f"{where}: nested too deeply to be a spec") from None
     unknown = sorted(set(data) - _TOP)
     if unknown:
         raise ValueError(f"{where}: unknown key {unknown[0]!r}; known: {sorted(_TOP)}")
@@ -173,13 +278,18 @@ def load_spec(path) -> DesignSpec:
             raise ValueError(f"{where}: [design] {name!r} is not a HydraulicMount field")
         if not (isinstance(pair, list) and len(pair) == 2):
             raise ValueError(f"{where}: [design] {name} must be [low, high], got {pair!r}")
-        design[name] = (float(pair[0]), float(pair[1]))
+        low, high = (_real(v, f"{where}: [design] {name}[{i}]") for i, v in enumerate(pair))
+        if not low <= high:
+            raise ValueError(f"{where}: [design] {name} must have low <= high, got {pair!r}")
+        design[name] = (low, high)
     targets = []
     for i, table in enumerate(data.get("target", [])):
         try:
             targets.append(target_from_dict(table, lambda v: _engine(v, folder)))
         except (ValueError, TypeError) as exc:
             raise ValueError(f"{where}: [[target]] {i + 1}: {exc}") from None
+    if not isinstance(data.get("sweep", {}), dict):
+        raise ValueError(f"{where}: [sweep] must be a table")
     sweep = dict(data.get("sweep", {}))
     bad = sorted(set(sweep) - _SWEEP)
     if bad:
@@ -188,8 +298,8 @@ def load_spec(path) -> DesignSpec:
         initial=initial,
         design=design,
         targets=tuple(targets),
-        sweep=sweep,
-        harmonics=int(data.get("harmonics", 1)),
+        sweep=_check_sweep(sweep, initial, where),
+        harmonics=_harmonics(data.get("harmonics", 1), f"{where}: harmonics"),
         source=where,
     )
 
@@ -235,5 +345,5 @@ def target_from_dict(table: dict, engine_loader=None):
             table[name] = tuple(table[name])
     try:
         return cls(**table)
-    except TypeError as exc:
+    except (TypeError, OverflowError) as exc:
         raise ValueError(f"target {kind!r}: {exc}") from None

@@ -15,6 +15,7 @@ from __future__ import annotations
 import io
 import math
 import re
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,6 +23,8 @@ import numpy as np
 import pandas as pd
 
 from .._atomic import write_csv
+from .._validate import MAX_PLAUSIBLE_AMPLITUDE
+from .limits import MAX_TABLE_BYTES, read_limited
 
 __all__ = ["StiffnessTable", "read_stiffness_csv", "write_stiffness_csv"]
 
@@ -80,10 +83,24 @@ class StiffnessTable:
             if v.size != n:
                 raise ValueError(f"{name} has {v.size} entries, freq has {n}")
             if not np.all(np.isfinite(v)):
-                raise ValueError(f"{name} must be finite")
+                i = int(np.flatnonzero(~np.isfinite(v))[0])
+                raise ValueError(f"{name}[{i}] = {float(v[i])!r} must be finite")
             object.__setattr__(self, name, v)
         if n == 0:
             raise ValueError("the table is empty")
+        if np.any(self.amplitude < 0):
+            i = int(np.flatnonzero(self.amplitude < 0)[0])
+            raise ValueError(f"amplitude[{i}] = {float(self.amplitude[i])!r} m, must be >= 0")
+        if np.any(self.amplitude > MAX_PLAUSIBLE_AMPLITUDE):
+            i = int(np.flatnonzero(self.amplitude > MAX_PLAUSIBLE_AMPLITUDE)[0])
+            where = f" ({self.source})" if self.source else ""
+            warnings.warn(
+                f"stiffness table{where}: amplitude[{i}] = {float(self.amplitude[i])!r} m is "
+                f"over {MAX_PLAUSIBLE_AMPLITUDE * 1e3:g} mm, beyond a mount's travel: it looks "
+                "like mm (amplitudes are in m; a CSV column amplitude_mm is converted)",
+                UserWarning,
+                stacklevel=3,
+            )
         if np.any(self.freq <= 0):
             i = int(np.flatnonzero(self.freq <= 0)[0])
             raise ValueError(f"freq[{i}] = {float(self.freq[i])!r} Hz, must be > 0")
@@ -275,12 +292,8 @@ def read_stiffness_csv(path) -> StiffnessTable:
     """
     path = Path(path)
     where = str(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")  # a byte-order mark (Excel) is dropped
-    except OSError as exc:
-        raise ValueError(f"{where}: cannot be read: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{where}: not UTF-8 text (byte {exc.start})") from None
+    # a byte-order mark (Excel) is dropped; a file over MAX_TABLE_BYTES is refused
+    text = read_limited(path, MAX_TABLE_BYTES, "stiffness table", encoding="utf-8-sig")
     lines = [
         (i, line)
         for i, line in enumerate(text.splitlines(), start=1)

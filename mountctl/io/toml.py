@@ -59,10 +59,16 @@ def _build(cls, table, where: str, *, warn: bool = True):
         inner = _NESTED.get((cls, name))
         if inner is not None:
             values[name] = _build(inner, values[name], f"{where}.{name}", warn=warn)
+    for name, value in values.items():
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 1e308:
+            raise ValueError(
+                f"{where}: {name} = an integer of {len(str(abs(value)))} digits is too large "
+                "for a number (the largest is about 1.8e308)"
+            )
     with hints_named(where, _NOTE, warn=warn):  # the set's unit hints name the file
         try:
             return cls(**values)
-        except ValueError as exc:
+        except (ValueError, OverflowError) as exc:
             raise ValueError(f"{where}: {exc}") from None
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import numbers
 
 import numpy as np
 from scipy.stats import qmc
@@ -16,6 +17,19 @@ from ..mount.peaks import check_band, grid_peak
 from ..mount.stiffness import dynamic_stiffness
 
 __all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
+
+
+MAX_DESIGNS = 10_000_000
+"""Most designs a design set may hold."""
+
+
+def _count(value, name: str, low: int = 1) -> int:
+    """A whole number >= ``low`` (not a bool, not a float such as 2.7); errors name it."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be a whole number >= {low}, got {value!r}")
+    if value < low or value > MAX_DESIGNS:
+        raise ValueError(f"{name} must be from {low} to {MAX_DESIGNS}, got {value!r}")
+    return int(value)
 
 
 def _ranges(base, ranges) -> dict:
@@ -62,9 +76,13 @@ def grid(base, ranges, n: int) -> list:
         Designs, the last variable varying fastest.
     """
     r = _ranges(base, ranges)
-    if int(n) < 1:
-        raise ValueError(f"n must be >= 1, got {n!r}")
-    axes = [np.linspace(lo, hi, int(n)) if n > 1 else [(lo + hi) / 2] for lo, hi in r.values()]
+    n = _count(n, "n")
+    if n ** len(r) > MAX_DESIGNS:
+        raise ValueError(
+            f"n = {n} values of {len(r)} variables give {n}**{len(r)} designs, over the limit "
+            f"of {MAX_DESIGNS}"
+        )
+    axes = [np.linspace(lo, hi, n) if n > 1 else [(lo + hi) / 2] for lo, hi in r.values()]
     return _make(base, list(r), itertools.product(*axes))
 
 
@@ -88,7 +106,8 @@ def latin_hypercube(base, ranges, n: int, *, seed: int) -> list:
     """
     r = _ranges(base, ranges)
     lo, hi = np.array(list(r.values())).T
-    unit = qmc.LatinHypercube(len(r), rng=np.random.default_rng(seed)).random(int(n))
+    n, seed = _count(n, "n"), _count(seed, "seed", 0)
+    unit = qmc.LatinHypercube(len(r), rng=np.random.default_rng(seed)).random(n)
     return _make(base, list(r), lo + unit * (hi - lo))
 
 
@@ -122,9 +141,10 @@ def monte_carlo(base, tolerances, n: int, *, seed: int) -> list:
         v = float(getattr(base, name))
         ranges[name] = (v * (1 - tol), v * (1 + tol))
     r = _ranges(base, ranges)
+    n, seed = _count(n, "n"), _count(seed, "seed", 0)
     rng = np.random.default_rng(seed)
     lo, hi = np.array(list(r.values())).T
-    return _make(base, list(r), lo + rng.random((int(n), len(r))) * (hi - lo))
+    return _make(base, list(r), lo + rng.random((n, len(r))) * (hi - lo))
 
 
 def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, harmonics=1):
@@ -153,7 +173,7 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
         for that design, not the band's end).
     """
     check_band("loss_peak: freq", freq, "loss_peak: points", points)
-    f = np.linspace(float(freq[0]), float(freq[1]), int(points))
+    f = np.linspace(float(freq[0]), float(freq[1]), _count(points, "points", 3))
     amp = None if amplitude is None else [amplitude]
     ang = dynamic_stiffness(design, f, amp, harmonics=harmonics).loss_angle[0]
     peak, top = grid_peak(f, ang)

@@ -1,5 +1,7 @@
 """Measured stiffness tables: units from the header, SI inside, every bad cell named."""
 
+import contextlib
+
 import numpy as np
 import pytest
 
@@ -130,7 +132,12 @@ def test_an_unknown_column_is_rejected_listing_the_accepted_ones(tmp_path):
     ],
 )
 def test_units_in_brackets_read_as_the_named_columns(tmp_path, head, scale):
-    t = read_stiffness_csv(_write(tmp_path, f"{head}\n10,2,450,30,12\n"))
+    # 2 m in an SI table is beyond a mount's travel: read, with a warning naming it
+    hint = contextlib.nullcontext()
+    if scale == 1.0:
+        hint = pytest.warns(UserWarning, match=r"amplitude\[0\] = 2.0 m")
+    with hint:
+        t = read_stiffness_csv(_write(tmp_path, f"{head}\n10,2,450,30,12\n"))
     # by hand: 2 mm = 2e-3 m, 450 N/mm = 4.5e5 N/m, 12 kPa = 1.2e4 Pa; or all SI already
     np.testing.assert_array_equal(t.freq, [10.0])
     np.testing.assert_array_equal(t.amplitude, [2.0 / scale])
