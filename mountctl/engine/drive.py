@@ -18,11 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import nonnegative, positive, time_grid
+from .._validate import MAX_RPM, finite, nonnegative, positive, time_grid
 from .params import Engine
 from .torque import FiringTorque, inertia_torque_coefficient
 
-__all__ = ["EngineDrive", "EngineTorque", "run_up_drive"]
+__all__ = ["MAX_RPM_RATE", "EngineDrive", "EngineTorque", "run_up_drive"]
+
+MAX_RPM_RATE = 300_000.0
+"""Largest ramp of the crank speed, rev/min per s (the speed limit crossed in 0.1 s)."""
 
 
 @dataclass(frozen=True)
@@ -40,9 +43,11 @@ class EngineDrive:
     engine : Engine
         Its :meth:`~mountctl.engine.params.Engine.shaking_force_amplitude` sets the force.
     rpm : float
-        Crank speed at t = 0, rev/min.
+        Crank speed at t = 0, rev/min (0 to :data:`~mountctl._validate.MAX_RPM`, 30 000).
     rpm_rate : float
-        Ramp rate, rev/min per s (0: constant speed).
+        Ramp rate, rev/min per s (0: constant speed; at most :data:`MAX_RPM_RATE` in
+        magnitude); a speed the ramp reaches outside 0-30 000 rev/min raises where it is
+        evaluated.
     phase : float
         Force phase at t = 0, rad.
     input : str
@@ -65,12 +70,15 @@ class EngineDrive:
     def __post_init__(self):
         if not isinstance(self.engine, Engine):
             raise ValueError(f"engine must be an Engine, got {self.engine!r}")
-        object.__setattr__(self, "rpm", nonnegative("rpm", self.rpm))
+        object.__setattr__(self, "rpm", _speed("rpm", self.rpm))
         for name in ("rpm_rate", "phase"):
-            v = float(getattr(self, name))
-            if not math.isfinite(v):
-                raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
+            v = finite(name, getattr(self, name))
             object.__setattr__(self, name, v)
+        if abs(self.rpm_rate) > MAX_RPM_RATE:
+            raise ValueError(
+                f"rpm_rate = {self.rpm_rate!r} rev/min per s exceeds the limit of "
+                f"{MAX_RPM_RATE:.0f} rev/min per s (0 to {MAX_RPM:.0f} rev/min in 0.1 s)"
+            )
 
     @property
     def force_coefficient(self) -> float:
@@ -93,6 +101,11 @@ class EngineDrive:
         if np.any(n < 0):
             raise ValueError(
                 f"the run-up reaches a negative speed ({n.min():.4g} rpm) within the time span"
+            )
+        if np.any(n > MAX_RPM):
+            raise ValueError(
+                f"the run-up reaches {n.max():.6g} rev/min within the time span, over the limit "
+                f"of {MAX_RPM:.0f} rev/min (rpm = {self.rpm:g}, rpm_rate = {self.rpm_rate:g})"
             )
         return n
 
@@ -118,7 +131,8 @@ def run_up_drive(
     engine : Engine
         Sets the shaking force (:meth:`~mountctl.engine.params.Engine.shaking_force_amplitude`).
     rpm_start, rpm_end : float
-        Crank speed at t = 0 and at t = ``duration``, rev/min.
+        Crank speed at t = 0 and at t = ``duration``, rev/min (0 to 30 000; a value outside
+        raises a ValueError naming it).
     duration : float
         Length of the sweep, s (> 0).
     **kw
@@ -136,7 +150,16 @@ def run_up_drive(
     10.0
     """
     duration = positive("duration", duration)
-    return EngineDrive(engine, rpm_start, (float(rpm_end) - float(rpm_start)) / duration, **kw)
+    start, end = _speed("rpm_start", rpm_start), _speed("rpm_end", rpm_end)
+    return EngineDrive(engine, start, (end - start) / duration, **kw)
+
+
+def _speed(name: str, value) -> float:
+    """A crank speed, rev/min: finite, >= 0 and at most :data:`MAX_RPM`; errors name it."""
+    v = nonnegative(name, value)
+    if v > MAX_RPM:
+        raise ValueError(f"{name} = {value!r} rev/min exceeds the limit of {MAX_RPM:.0f} rev/min")
+    return v
 
 
 @dataclass(frozen=True)
@@ -211,6 +234,8 @@ class EngineTorque:
         w = 2 * math.pi * np.asarray(rpm, dtype=float) / 60.0
         if np.any(~np.isfinite(w)) or np.any(w < 0):
             raise ValueError(f"rpm must be finite and non-negative, got {rpm!r}")
+        if np.any(w > 2 * math.pi * MAX_RPM / 60.0):
+            raise ValueError(f"rpm exceeds the limit of {MAX_RPM:.0f} rev/min, got {rpm!r}")
         return np.abs(self.per_omega2 * w**2 + self.constant)
 
     def torque(self, drive: EngineDrive, t) -> np.ndarray:

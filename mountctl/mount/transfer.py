@@ -105,6 +105,12 @@ def stiffness_tf(
     >>> round(float(ct.dcgain(k)) / 1e3)  # static stiffness: the ladder's k_0, N/mm
     323
     """
+    if frequency is not None and amplitude is None:
+        raise ValueError(
+            f"stiffness_tf: frequency = {frequency!r} Hz is the operating point of an "
+            "amplitude-dependent mount and needs amplitude (m); for where the causal rubber "
+            "equals K (1 + i eta) give reference_frequency"
+        )
     proper, d_v = _stiffness_parts(mount, rubber, track, amplitude, frequency, reference_frequency)
     labels = {"inputs": ["x_top"], "outputs": ["f_base"], "name": name}
     if d_v == 0.0:

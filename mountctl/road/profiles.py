@@ -10,6 +10,7 @@ is one raised-cosine bump.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,12 @@ __all__ = ["PAPER_ROUGH_ROAD_RANGE", "Bump", "HarmonicRoad", "iso8608_road", "pa
 
 PAPER_ROUGH_ROAD_RANGE = 0.05
 """The paper's "rough road profile of 5 cm", read as the elevation range (max - min), m."""
+
+MAX_PLAUSIBLE_RANGE = 1.0
+"""Elevation ranges above this (m) warn: a 1 m crest-to-trough road is not driven."""
+
+MAX_ROUGH_ROAD_LENGTH = 100_000.0
+"""Longest :func:`paper_rough_road`, m (10 million samples of its 1 cm scaling grid)."""
 
 _CHUNK = 2**20  # elements per block when summing cosines (memory bound, ~8 MB)
 _BLOCK = 256  # points per block of the uniform-grid evaluation
@@ -291,7 +298,8 @@ def paper_rough_road(
     seed : int
         Seed of the phases.
     elevation_range : float
-        Max - min of the profile, m (0.05).
+        Max - min of the profile, m (0.05); over :data:`MAX_PLAUSIBLE_RANGE` it warns (a
+        value in mm or cm).
     band : (float, float)
         Spatial-frequency band, cycle/m.
     fade_in : float
@@ -301,10 +309,25 @@ def paper_rough_road(
     -------
     HarmonicRoad
     """
+    rng_value = positive("elevation_range", elevation_range)
+    if rng_value > MAX_PLAUSIBLE_RANGE:
+        warnings.warn(
+            f"paper_rough_road: elevation_range = {elevation_range!r} m is over "
+            f"{MAX_PLAUSIBLE_RANGE:g} m, not a road: it looks like mm ({elevation_range!r} mm "
+            f"= {rng_value * 1e-3:g} m) or cm ({rng_value * 1e-2:g} m); the paper's road is "
+            "0.05 m",
+            UserWarning,
+            stacklevel=2,
+        )
+    if positive("length", length) > MAX_ROUGH_ROAD_LENGTH:
+        raise ValueError(
+            f"length = {length!r} m is over the limit of {MAX_ROUGH_ROAD_LENGTH:g} m "
+            "(the profile is scaled on a 1 cm grid over its length)"
+        )
     base = iso8608_road("A", length, seed=seed, band=band, fade_in=fade_in)
     x = np.linspace(0.0, length, int(length / 0.01) + 1)
     z = base.elevation(x)
-    factor = positive("elevation_range", elevation_range) / (z.max() - z.min())
+    factor = rng_value / (z.max() - z.min())
     g0 = iso8608_class_value("A") * factor**2
     cls = _nearest_class(g0)
     return base.scaled(

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validate import positive
+from .._validate import iteration_limit, positive, speed_grid
 from ..engine.drive import EngineDrive, run_up_drive
 from ..engine.params import Engine
 from ..mount.results import _Result, span
@@ -26,7 +26,10 @@ from .nonlinear_sim import simulate_nonlinear
 from .plots import run_up_plot
 from .results import VehicleResponseData, signal_unit
 
-__all__ = ["RunUpResult", "linear_steady_state", "run_up"]
+__all__ = ["MAX_STEPS", "RunUpResult", "linear_steady_state", "run_up"]
+
+MAX_STEPS = 10_000_000
+"""Most output time steps of a run-up (80 MB per output)."""
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -103,7 +106,9 @@ def run_up(
     outputs : sequence of str
         Outputs whose amplitudes are measured.
     dt : float
-        Output time step, s.
+        Output time step, s: at least 10 samples per period of the force at the highest
+        speed (a coarser step raises a ValueError naming it), at most :data:`MAX_STEPS`
+        steps.
     mounts : mapping of str to mount parameters, or one mount parameter set, optional
         For :func:`mountctl.vehicle.simulate_nonlinear`; given, the sweep is simulated
         nonlinearly, otherwise linearly.
@@ -117,7 +122,20 @@ def run_up(
     RunUpResult
     """
     drive = run_up_drive(engine, rpm_start, rpm_end, duration)
-    t = np.arange(0.0, positive("duration", duration) + 0.5 * dt, positive("dt", dt))
+    duration, dt = positive("duration", duration), positive("dt", dt)
+    cycles = iteration_limit(cycles, "cycles")
+    f_max = drive.max_frequency(duration)
+    if dt * f_max > 0.1:
+        raise ValueError(
+            f"dt = {dt!r} s samples the force at {f_max:.4g} Hz (twice the crank speed at "
+            f"{max(drive.rpm_at([0.0, duration])):.6g} rev/min) {1 / (dt * f_max):.3g} times "
+            "per period; give dt <= 1 / (10 f), at least 10 samples per period"
+        )
+    if duration / dt > MAX_STEPS:
+        raise ValueError(
+            f"duration / dt = {duration / dt:.3g} time steps is over the limit of {MAX_STEPS}"
+        )
+    t = np.arange(0.0, duration + 0.5 * dt, dt)
     if mounts is not None:
         resp = simulate_nonlinear(system, t, mounts=mounts, engine=drive, options=options)
     else:
@@ -165,6 +183,6 @@ def linear_steady_state(system, engine: Engine, rpm, output: str) -> np.ndarray:
     >>> z.shape, bool(z.max() > 0.0)
     ((3,), True)
     """
-    rpm = np.asarray(rpm, dtype=float)
+    rpm = speed_grid(rpm, "rpm", allow_zero=True)
     tr = frequency_response(system, "f_engine", output, 2 * rpm / 60.0)
     return tr.magnitude * engine.shaking_force_amplitude(rpm)
