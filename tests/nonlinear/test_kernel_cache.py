@@ -43,8 +43,11 @@ def _library(cache):
 
 @pytest.mark.parametrize(
     "damage",
-    ["half", "empty"]
-    + [pytest.param(d, marks=pytest.mark.slow) for d in ("three_quarters", "foreign", "digest")],
+    ["half"]
+    + [
+        pytest.param(d, marks=pytest.mark.slow)
+        for d in ("empty", "three_quarters", "foreign", "digest")
+    ],
 )
 def test_a_bad_library_is_rebuilt_with_a_warning_never_loaded(tmp_path, damage):
     cache = tmp_path / "cache"
@@ -73,33 +76,42 @@ def test_a_bad_library_is_rebuilt_with_a_warning_never_loaded(tmp_path, damage):
     assert lib.read_bytes() == good or kernels._digest(str(lib))  # a whole library again
 
 
-def test_the_cache_folder_is_private_and_an_unsafe_one_is_not_used(tmp_path):
+def _folder_for(monkeypatch, folder):
+    monkeypatch.setenv("MOUNTCTL_CACHE_DIR", str(folder))
+    monkeypatch.setattr(kernels, "_PRIVATE", [])
+    return kernels._folder()
+
+
+def test_the_cache_folder_is_private_and_an_unsafe_one_is_not_used(tmp_path, monkeypatch):
     cache = tmp_path / "cache"
-    assert _run(cache).returncode == 0
+    assert _folder_for(monkeypatch, cache) == str(cache)
     assert (cache.stat().st_mode & 0o777) == 0o700
     shared = tmp_path / "shared"
     shared.mkdir()
     shared.chmod(0o777)
-    proc = _run(shared)
-    assert proc.returncode == 0 and "value 6.375" in proc.stdout
-    assert f"cache {shared} is not used: other users can write to it" in proc.stdout
-    assert list(shared.iterdir()) == []  # nothing written to, nothing loaded from it
+    with pytest.warns(UserWarning, match=f"cache {shared} is not used: other users can write"):
+        private = _folder_for(monkeypatch, shared)
+    assert private != str(shared) and (os.stat(private).st_mode & 0o777) == 0o700
+    x = ca.SX.sym("x")
+    f = kernels.compile_function(ca.Function("cube_shared", [x], [x**3]), "cube_shared")
+    assert float(f(2.0)) == 8.0 and list(shared.iterdir()) == []  # nothing written there
     link = tmp_path / "link"
     link.symlink_to(cache)
-    assert "it is a symbolic link" in _run(link).stdout
+    with pytest.warns(UserWarning, match="it is a symbolic link"):
+        _folder_for(monkeypatch, link)
 
 
 @pytest.mark.skipif(not hasattr(os, "getuid") or os.getuid() != 0, reason="needs root to chown")
-def test_a_cache_folder_of_another_user_is_not_used(tmp_path):
+def test_a_cache_folder_of_another_user_is_not_used(tmp_path, monkeypatch):
     other = tmp_path / "other"
     other.mkdir(mode=0o700)
     os.chown(other, 65534, 65534)
-    proc = _run(other)
-    assert "owned by another user (uid 65534)" in proc.stdout and "value 6.375" in proc.stdout
+    with pytest.warns(UserWarning, match=r"owned by another user \(uid 65534\)"):
+        assert _folder_for(monkeypatch, other) != str(other)
     assert list(other.iterdir()) == []
 
 
-def test_leftovers_of_a_killed_compile_are_removed(tmp_path):
+def test_leftovers_of_a_killed_compile_are_removed(tmp_path, monkeypatch):
     cache = tmp_path / "cache"
     cache.mkdir(mode=0o700)
     dead = subprocess.run(
@@ -110,7 +122,9 @@ def test_leftovers_of_a_killed_compile_are_removed(tmp_path):
     (cache / f".gen-{dead}-xyz").mkdir()
     mine = cache / f".part-{os.getpid()}-live"  # a compile in progress is left alone
     mine.write_bytes(b"")
-    assert _run(cache).returncode == 0
+    _folder_for(monkeypatch, cache)
+    x = ca.SX.sym("x")
+    assert kernels.compile_function(ca.Function("left", [x], [x + 1]), "left") is not None
     names = sorted(p.name for p in cache.iterdir())
     assert not any(dead in n for n in names) and mine.name in names
 

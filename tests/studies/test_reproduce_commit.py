@@ -99,7 +99,9 @@ def test_a_kill_inside_the_fallback_never_loses_the_complete_run(tmp_path, renam
         registry.run_all(sys.argv[1], only=["fa"], progress=False)
         """)
     run = [sys.executable, "-c", child, str(out)]
-    assert subprocess.run([*run, "1.0", "ok"], capture_output=True).returncode == 0
+    with pytest.MonkeyPatch.context() as mp:  # the first run in this process: the same study
+        mp.setitem(registry._REGISTRY, "fa", _study("fa", 1.0))
+        registry.run_all(out, only=["fa"], progress=False)
     killed = subprocess.run([*run, "2.0", "kill"], capture_output=True)
     assert killed.returncode == -9
     if rename == 1:
