@@ -5,6 +5,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import dataclasses
 import json
+import os
 import sys
 import time
 import tomllib
@@ -15,7 +16,7 @@ import pandas as pd
 
 from ..design.spec import load_spec
 from ..sweeps import sweep
-from ..sweeps.run import abandon
+from ..sweeps.run import abandon, exit_with_parent
 from ._options import count, write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]
@@ -67,7 +68,9 @@ def _executor(args):
     if args.workers is not None:
         if args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
-        pool = cf.ProcessPoolExecutor(args.workers)
+        pool = cf.ProcessPoolExecutor(
+            args.workers, initializer=exit_with_parent, initargs=(os.getpid(),)
+        )
         return pool, pool.shutdown
     return None, lambda: None
 

@@ -30,6 +30,7 @@ import json
 import math
 import os
 import sys
+import threading
 import time
 import types
 from pathlib import Path
@@ -39,7 +40,14 @@ import numpy as np
 from .._atomic import write_atomic
 from .table import design_inputs, sweep_frame
 
-__all__ = ["MIN_TASK_SECONDS", "OVERHEAD_SHARE", "abandon", "study_fingerprint", "sweep"]
+__all__ = [
+    "MIN_TASK_SECONDS",
+    "OVERHEAD_SHARE",
+    "abandon",
+    "exit_with_parent",
+    "study_fingerprint",
+    "sweep",
+]
 
 MIN_TASK_SECONDS = 0.1
 """Work per task aimed at when the designs allow at least eight chunks, s: the round trip of
@@ -476,6 +484,30 @@ def abandon(executor) -> None:
         executor.shutdown(wait=False, cancel_futures=True)
     except TypeError:  # dask's ClientExecutor: no cancel_futures (sweep cancelled them)
         executor.shutdown(wait=False)
+
+
+def exit_with_parent(parent: int, interval: float = 0.5) -> None:
+    """Make this worker process end when the process ``parent`` is gone (an initializer).
+
+    A ``ProcessPoolExecutor``'s workers outlive a parent killed with SIGKILL (they hold the
+    ends of their own task queue); given as ``initializer=exit_with_parent,
+    initargs=(os.getpid(),)``, each worker checks every ``interval`` seconds and exits once
+    its parent has changed.
+
+    Parameters
+    ----------
+    parent : int
+        The process id of the sweep's process.
+    interval : float
+        Seconds between checks.
+    """
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(interval)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 def _died(path, rows, keys) -> str:

@@ -49,8 +49,13 @@ def main(journal, kind, n):
     executor = None
     if kind == "pool":
         import concurrent.futures as cf
+        import os
 
-        executor = cf.ProcessPoolExecutor(2)
+        from mountctl.sweeps.run import exit_with_parent
+
+        executor = cf.ProcessPoolExecutor(
+            2, initializer=exit_with_parent, initargs=(os.getpid(), 0.1)
+        )
         close = executor.shutdown
     elif kind == "dask":
         import distributed

@@ -44,9 +44,18 @@ def _start(journal, kind, n=N):
 
 
 def _kill(proc):
-    """SIGKILL the sweep's process, then its orphaned workers, and reap it."""
+    """SIGKILL the sweep's process; its workers follow (exit_with_parent); reap them all."""
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
+    t = time.monotonic()
+    while time.monotonic() - t < 5.0:  # the pool's workers end by themselves
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        raise AssertionError("the workers outlived the killed sweep by 5 s")
     try:
         os.killpg(proc.pid, signal.SIGKILL)
     except ProcessLookupError:
