@@ -15,7 +15,9 @@ DESCRIPTION = (
     "numbers, and a meta object: versions, date, wall time) and report.md into --out.\n\n"
     "The run is built next to --out and replaces it in one step when complete, so an "
     "interrupted run leaves the previous one intact; --only carries the other studies over "
-    "from the previous run. One line per finished study and a closing line go to stderr "
+    "from the previous run; a study that fails keeps its previous figures and numbers whole. "
+    "Runs on one --out wait for each other (a lock file beside it); a symbolic link --out "
+    "is resolved. One line per finished study and a closing line go to stderr "
     "(--quiet silences them); on a terminal a live progress line shows the running study."
 )
 
