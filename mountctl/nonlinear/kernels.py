@@ -117,6 +117,9 @@ def _folder() -> str:
         pass  # _unsafe names the reason
     why = _unsafe(folder)
     if why is None:
+        if stat.S_IMODE(os.stat(folder).st_mode) & 0o077:
+            with contextlib.suppress(OSError):  # an older cache of ours, readable by others
+                os.chmod(folder, 0o700)
         return folder
     private = tempfile.mkdtemp(prefix="mountctl-cache-")
     atexit.register(shutil.rmtree, private, True)
