@@ -13,6 +13,7 @@ import re
 import tomllib
 from pathlib import Path
 
+from .._atomic import write_atomic
 from .._fields import hints_named, specs
 from ..engine.params import Engine
 from ..mount.params import Decoupler, HydraulicMount, RubberMount
@@ -58,10 +59,16 @@ def _build(cls, table, where: str, *, warn: bool = True):
         inner = _NESTED.get((cls, name))
         if inner is not None:
             values[name] = _build(inner, values[name], f"{where}.{name}", warn=warn)
+    for name, value in values.items():
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 1e308:
+            raise ValueError(
+                f"{where}: {name} = an integer of {len(str(abs(value)))} digits is too large "
+                "for a number (the largest is about 1.8e308)"
+            )
     with hints_named(where, _NOTE, warn=warn):  # the set's unit hints name the file
         try:
             return cls(**values)
-        except ValueError as exc:
+        except (ValueError, OverflowError) as exc:
             raise ValueError(f"{where}: {exc}") from None
 
 
@@ -216,6 +223,14 @@ def save_toml(obj, path, *, comment: str | None = None) -> Path:
     kind = kinds.get(type(obj))
     if kind is None:
         raise ValueError(f"save_toml writes {sorted(_KINDS)}, got {type(obj).__name__}")
+    if comment is not None and not isinstance(comment, str):
+        raise ValueError(f"save_toml: comment must be a str, got {type(comment).__name__}")
+    bad = [c for c in (comment or "") if (ord(c) < 32 and c not in "\t\n\r") or ord(c) == 127]
+    if bad:
+        raise ValueError(
+            f"save_toml: comment holds the control character {bad[0]!r}, which a TOML file "
+            "cannot hold (load_toml would refuse the file); nothing written"
+        )
     head = [f"# {line}" for line in (comment or "").splitlines()]
     head.append("# SI units: m, m^2, N/m, kg, Pa, s")
     text = "\n".join([*head, *_lines(obj, kind)]) + "\n"
@@ -227,5 +242,5 @@ def save_toml(obj, path, *, comment: str | None = None) -> Path:
         raise ValueError(f"{where}: cannot be written as TOML: {exc}") from None
     if back != obj:
         raise ValueError(f"{where}: {obj!r} would read back as {back!r}; not written")
-    path.write_text(text, encoding="utf-8")
+    write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     return path
