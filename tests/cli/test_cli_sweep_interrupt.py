@@ -43,7 +43,9 @@ def test_ctrl_c_exits_130_with_one_line_and_keeps_the_rows(tmp_path, workers):
     ]
     lines = [x for x in lines if not x.startswith("mountctl: warning:")]
     assert proc.returncode == 130 and len(lines) == 1 and "interrupted" in lines[0], err
-    assert lag < 3.0  # the interpreter's exit included; the sweep itself stops at once
+    # the interpreter's exit and the pool's teardown included, on a loaded 2-core machine;
+    # the sweep itself stops at once (tests/sweeps/test_sweep_kill.py)
+    assert lag < 10.0
     rows = [json.loads(x) for x in (out / "journal.jsonl").read_text().splitlines()[1:]]
     assert len(rows) >= reported and len({r["index"] for r in rows}) == len(rows)
     assert not (out / "sweep.csv").exists()
