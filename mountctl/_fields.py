@@ -57,6 +57,8 @@ UNIT_FACTORS = {
     "kPa": 1e3,
     "bar": 1e5,
     "degrees": math.pi / 180.0,
+    "g": 1e-3,
+    "cSt": 1e-6,
 }
 """SI value of one of each unit a parameter is commonly given in instead of SI."""
 
@@ -237,6 +239,8 @@ def _hint(where, name, value, spec, note) -> str | None:
     low, high = spec.plausible
     if value == 0 or low <= abs(value) <= high:
         return None
+    if value < 0 and spec.domain in ("> 0", ">= 0"):
+        return None  # a sign error, which the check names; no unit makes it plausible
     likely = next(
         (u for u in spec.paper_units if low <= abs(value) * UNIT_FACTORS[u] <= high), None
     )

@@ -579,6 +579,31 @@ CASES = [
         "warning",
     ),
     ("kernel cache writable by others", _unsafe_cache, "other users can write", "warning"),
+    # ---- units and types at the public entry points
+    (
+        "quarter car stiffness in N/mm",
+        _call(vehicle.quarter_car, 400.0, 40.0, 22.0, 1500.0, 2.0e5),
+        "k_suspension = 22.0 N/m",
+        "warning",
+    ),
+    (
+        "viscosity in cSt",
+        _call(dataclasses.replace, M, viscosity=1.8),
+        "it looks like cSt",
+        "warning",
+    ),
+    (
+        "engine mass in grams",
+        _call(dataclasses.replace, E, mass=75000.0),
+        "it looks like g",
+        "warning",
+    ),
+    (
+        "harmonic-balance options by name",
+        _call(mountctl.dynamic_stiffness, M, [10.0], 1e-3, 3, options="fast"),
+        "options must be an HBOptions",
+        "error",
+    ),
 ]
 
 
@@ -612,6 +637,17 @@ def test_bad_input_is_named(tmp_path, capsys, case, make, word, kind):
         text = str(info.value)
     assert word in text, f"{case}: {text}"
     assert "Traceback" not in text
+
+
+def test_a_negative_stiffness_is_a_sign_error_not_a_unit():
+    with pytest.raises(ValueError) as info:
+        dataclasses.replace(M, k_rubber=-1.0)
+    assert "k_rubber" in str(info.value) and "looks like" not in str(info.value)
+
+
+def test_a_sweep_of_something_not_callable_fails_before_any_design():
+    with pytest.raises(TypeError, match="function must be callable"):
+        sweep(None, [1, 2])
 
 
 def test_the_battery_holds_distinct_kinds():

@@ -52,6 +52,8 @@ class Engine:
     mass: float | None = field_spec(
         "kg",
         "Engine mass on the mount M_en (Table 3: 75 kg); None for a crank train only.",
+        plausible=(1.0, 2000.0),
+        paper_unit="g",
         optional=True,
         default=None,
     )

@@ -120,7 +120,12 @@ class HydraulicMount:
     density: float = field_spec(
         "kg/m^3", "Fluid density rho (Table 3: 1040 kg/m^3).", plausible=(100.0, 2e4)
     )
-    viscosity: float = field_spec("m^2/s", "Kinematic viscosity nu (Table 3: 1.8e-6 m^2/s).")
+    viscosity: float = field_spec(
+        "m^2/s",
+        "Kinematic viscosity nu (Table 3: 1.8e-6 m^2/s).",
+        plausible=(1e-7, 1e-3),
+        paper_unit="cSt",
+    )
     friction: str | float = field_spec(
         "1",
         "Darcy friction-factor model of the track: a model name or a constant factor. See "

@@ -290,6 +290,10 @@ def nonlinear_dynamic_stiffness(
 
 def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicStiffnessResult:
     """:func:`nonlinear_dynamic_stiffness` without the cavitation warning."""
+    if options is not None and not isinstance(options, HBOptions):
+        raise ValueError(
+            f"options must be an HBOptions (mountctl.nonlinear.harmonic_balance), got {options!r}"
+        )
     f = frequency_grid(freq)
     a = amplitude_grid(amplitude)
     if np.any(f <= 0):

@@ -366,6 +366,8 @@ def sweep(
     >>> table["y"].tolist(), table["error"].tolist()
     ([0.0, 1.0, 2.0], ['', '', ''])
     """
+    if not callable(function):
+        raise TypeError(f"function must be callable (design -> dict of outputs), got {function!r}")
     designs = list(designs)
     chunk_size = _count(chunk_size, "chunk_size")
     keys = [design_key(d) for d in designs]

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import control as ct
 
-from .._validate import nonnegative, positive
 from ..bodies import point_mass, spring_damper, tyre_spring
 from ..engine.on_mount import engine_mass, engine_on_mount
 from ..mount.blocks import mount_block
 from ..mount.rubber import DEFAULT_RUBBER
 from ._assembly import _open_mounts, add_mount_signals, mount_list
+from .params import QuarterCarParams
 
 __all__ = ["engine_on_mount", "quarter_car"]
 
@@ -98,11 +98,10 @@ def quarter_car(
     """
     if (engine is None) != (mount is None):
         raise ValueError("give both engine and mount, or neither (the classic quarter car)")
-    sprung_mass = positive("sprung_mass", sprung_mass)
-    unsprung_mass = positive("unsprung_mass", unsprung_mass)
-    k_suspension = positive("k_suspension", k_suspension)
-    c_suspension = nonnegative("c_suspension", c_suspension)
-    k_tyre = positive("k_tyre", k_tyre)
+    # the parameter set's field specs check the numbers and hint at mm or N/mm
+    p = QuarterCarParams(sprung_mass, unsprung_mass, k_suspension, c_suspension, k_tyre)
+    sprung_mass, unsprung_mass = p.sprung_mass, p.unsprung_mass
+    k_suspension, c_suspension, k_tyre = p.k_suspension, p.c_suspension, p.k_tyre
     body = point_mass(sprung_mass, name="body")
     wheel = point_mass(unsprung_mass, name="wheel")
     susp = spring_damper(k_suspension, c_suspension, name="suspension")

@@ -143,9 +143,17 @@ def test_concurrent_runs_on_one_out_are_serialised(tmp_path):
 
 @pytest.mark.parametrize("delay", [0.15, 0.4])
 def test_ctrl_c_during_the_imports_is_one_line_and_exit_130(tmp_path, delay):
-    code = "import sys, mountctl_cli; sys.exit(mountctl_cli.main(sys.argv[1:]))"
+    # the launcher is imported (it loads nothing of the package) before the signal's clock
+    # starts, so the signal falls inside main(), while it imports the package
+    code = (
+        "import sys, mountctl_cli; print('ready', flush=True); "
+        "sys.exit(mountctl_cli.main(sys.argv[1:]))"
+    )
     cmd = [sys.executable, "-c", code, "reproduce", "--out", str(tmp_path / "o"), "--quick"]
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT
+    )
+    assert proc.stdout.readline().strip() == "ready"
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
