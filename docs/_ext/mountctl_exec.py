@@ -38,7 +38,9 @@ class RunBlock(SphinxDirective):
                 exec(compile(code, f"<{self.env.docname}: mountctl-run>", "exec"), ns)
         except Exception:
             logger.warning(
-                "mountctl-run: the code raised\n%s", traceback.format_exc(), location=self
+                "mountctl-run: the code raised\n%s",
+                traceback.format_exc(),
+                location=self.get_location(),
             )
         finally:
             plt.close("all")
