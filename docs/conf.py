@@ -12,8 +12,8 @@ fetched at build or reading time.
 from __future__ import annotations
 
 import importlib.util
-import re
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -30,7 +30,7 @@ import mountctl  # noqa: E402
 
 project = "mountctl"
 author = "the mountctl developers"
-copyright = "2026, the mountctl developers"  # noqa: A001
+copyright = "2026, the mountctl developers"
 release = mountctl.__version__
 version = ".".join(release.split(".")[:2])
 

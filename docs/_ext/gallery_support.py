@@ -58,6 +58,7 @@ def copy_sources(analyses: Path, dest: Path) -> None:
         if not m:
             raise ValueError(f"{src}: no module docstring")
         title = m.group(2).strip()
+        title = title[:1].upper() + title[1:]
         rest = text[m.end() :]
         end = rest.index('"""')
         # the docstring becomes reST: |K*| would be a substitution

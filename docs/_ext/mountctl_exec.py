@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import io
 import traceback
+from typing import ClassVar
 
 from docutils import nodes
 from docutils.parsers.rst import directives
@@ -25,7 +26,7 @@ _namespaces: dict[str, dict] = {}
 
 class RunBlock(SphinxDirective):
     has_content = True
-    option_spec = {"hide-code": directives.flag, "rst": directives.flag}
+    option_spec: ClassVar[dict] = {"hide-code": directives.flag, "rst": directives.flag}
 
     def run(self):
         import matplotlib.pyplot as plt

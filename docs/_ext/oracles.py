@@ -28,7 +28,7 @@ def test_module(relpath: str):
 def _first_sentence(text: str) -> str:
     text = " ".join(text.split())
     m = re.match(r"(.+?[.:])(\s|$)", text)
-    return (m.group(1) if m else text).rstrip(":") + ("" if text.endswith(".") else "")
+    return (m.group(1) if m else text).rstrip(":")
 
 
 def index_rst() -> str:
