@@ -46,6 +46,7 @@ extensions = [
     "matplotlib.sphinxext.plot_directive",
     "sphinx-mathjax-offline",
     "mountctl_exec",
+    "reexports",
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
@@ -88,7 +89,40 @@ def _module_all() -> dict:
     return table
 
 
-autosummary_context = {"module_all": _module_all()}
+def _module_extra(table: dict) -> tuple[dict, dict]:
+    """Per module: re-exported names (canonical, documented elsewhere), and names defined in
+    it that autosummary cannot reach because a same-named function shadows the module in its
+    package (``mountctl.powertrain.modes`` is both)."""
+    import importlib
+    import inspect
+
+    links: dict = {}
+    shadowed: dict = {}
+    for name, public in table.items():
+        if not public:
+            continue
+        module = importlib.import_module(name)
+        parent, _, last = name.rpartition(".")
+        hidden = bool(parent) and not inspect.ismodule(
+            getattr(importlib.import_module(parent), last, None)
+        )
+        for item in public:
+            obj = getattr(module, item, None)
+            if not (inspect.isfunction(obj) or inspect.isclass(obj)):
+                continue
+            home = getattr(obj, "__module__", name)
+            canonical = f"{home}.{obj.__qualname__}"
+            if home == name and hidden:
+                kind = "autoclass" if inspect.isclass(obj) else "autofunction"
+                shadowed.setdefault(name, []).append((kind, canonical))
+            elif home != name and item in (table.get(home) or []):
+                links.setdefault(name, []).append(canonical)
+    return links, shadowed
+
+
+_ALL = _module_all()
+_LINKS, _SHADOWED = _module_extra(_ALL)
+autosummary_context = {"module_all": _ALL, "module_links": _LINKS, "module_shadowed": _SHADOWED}
 autodoc_typehints = "none"  # the numpydoc Parameters sections carry the types and units
 autodoc_default_options = {"member-order": "bysource"}
 numpydoc_show_class_members = False
@@ -155,8 +189,63 @@ html_show_sourcelink = False
 html_copy_source = False
 
 # -- cross-references: every internal reference must resolve --------------------------------
-nitpicky = False
-suppress_warnings: list[str] = []
+# (``reexports`` resolves references to re-exported names at the defining module.) No
+# intersphinx inventories are fetched (the build is offline), so references into the standard
+# library and the third-party packages cannot resolve: they are the ignored ones below.
+nitpicky = True
+_EXTERNAL = (
+    r"(numpy|np|scipy|control|ct|casadi|ca|pandas|pd|matplotlib|plt|skfem|dask|distributed"
+    r"|dataclasses|functools|concurrent|collections|typing|pathlib|os|io|argparse|warnings"
+    r"|json|tomllib|enum|abc|contextlib|multiprocessing|threading|numbers)(\..*)?"
+)
+nitpick_ignore_regex = [
+    (r"py:.*", _EXTERNAL),
+    # builtins
+    (
+        r"py:.*",
+        r"(int|float|str|bool|complex|dict|list|tuple|set|bytes|object|type|None"
+        r"|callable|Exception|ValueError|TypeError|RuntimeError|UserWarning|Warning"
+        r"|KeyboardInterrupt|OSError|SystemExit|BaseException|ArithmeticError)",
+    ),
+    # a role split over two lines (design/engine_gradients.py, mount/algebra.py,
+    # mount/stiffness.py): the target holds a line break
+    (
+        r"py:func",
+        r"mountctl\.(engine\.on_mount|mount\.two_port|nonlinear\.harmonic_balance)\.\s[\s\S]*",
+    ),
+    # private names (a leading underscore) are not part of the API reference
+    (r"py:.*", r"(.*\.)?_[A-Za-z]\w*(\..*)?"),
+]
+# References in docstrings of files outside this branch's scope (other branches edit them)
+# whose target is not documented: module constants without a doc comment or outside
+# ``__all__``, stale paths and truncated targets. Each is named here; fix at the source, then
+# delete the line.
+nitpick_ignore = [
+    ("py:attr", "LurePlant.partition"),  # nonlinear/lure.py: not a documented attribute
+    ("py:attr", "ModesResult.alternatives"),  # powertrain/modes.py (docstring of modes)
+    ("py:attr", "params"),  # nonlinear/static_law.py: StaticLaw.values
+    ("py:data", "BACKWARD_TOL"),  # nonlinear/modal.py: constant not in __all__
+    ("py:data", "NEAR_POLE"),  # nonlinear/modal.py
+    ("py:data", "COND_MAX"),  # nonlinear/modal.py
+    ("py:data", "BLOCK"),  # nonlinear/kernels.py, vehicle/explicit.py
+    ("py:data", "DEFAULT_AMPLITUDE_RATIO"),  # engine/torque.py
+    ("py:data", "DEFAULT_PHASE"),  # engine/torque.py
+    ("py:data", "FRICTION_MODELS"),  # mount/friction.py
+    ("py:data", "REL_TOL"),  # nonlinear/law_table.py
+    ("py:data", "TABLE_MIN_SAMPLES"),  # nonlinear/batched.py
+    ("py:data", "STOKES_REYNOLDS_LIMIT"),  # studies/beyond_paper/track_flow.py
+    ("py:data", "ENGINE_RPM"),  # studies/vehicle/__init__.py
+    ("py:data", "mountctl.studies.nonlinear_mount.AMPLITUDES"),  # studies/beyond_paper
+    ("py:data", "mountctl.powertrain.DEFAULT_LAYOUT"),  # vehicle/params.py
+    ("py:func", "cavitating"),  # mount/results.py, engine/results.py: no such function
+    ("py:func", "mount_equations"),  # mount/algebra.py: no such function
+    ("py:func", "mountctl.identify.gradients.exact_coverage"),  # identify/residuals.py
+    ("py:func", "mountctl.nonlinear.kernels.law_kernel"),  # nonlinear/law_table.py
+    ("py:func", "mountctl.track.loss_force"),  # mount/params.py: stale module path
+    ("py:func", "summary"),  # studies/nonlinear_mount/__init__.py
+    ("py:meth", "check"),  # design/targets.py: module docstring, no class context
+    ("py:meth", "constraints"),  # design/targets.py
+]
 
 # -- docstring problems outside the files this branch may edit ------------------------------
 # The docstrings of mountctl/fe, mountctl/road, the powertrain's model files, bodies.py and

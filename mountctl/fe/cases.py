@@ -7,7 +7,7 @@ geometry           case         input and output
 =================  ===========  =============================================================
 MainRubber         vertical     core moved 1 m up (z), can fixed, chamber pressure zero;
                                 force on the core, and the equivalent piston area
-                                A_c = |dV/dx_core| (chamber volume per core displacement)
+                                A_c = ``|dV/dx_core|`` (chamber volume per core displacement)
 MainRubber         bulge        chamber pressure 1 Pa, core and can held; chamber compliance
                                 C = dV/dp and the bulge stiffness K_b = A_c^2 / C
 MainRubber         horizontal   core moved 1 m along x (rotation held), can fixed; force F_x

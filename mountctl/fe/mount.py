@@ -50,7 +50,7 @@ class MainRubberStiffness:
 
     @property
     def chamber_area(self) -> float:
-        """Equivalent piston area A_c = |dV/dx_core|, m^2."""
+        """Equivalent piston area A_c = ``|dV/dx_core|``, m^2."""
         return self.vertical.piston_area
 
     @property

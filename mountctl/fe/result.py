@@ -35,7 +35,7 @@ class FEResult(_Result):
         torsional case, Pa/m^3 (pressure per volume) for the tube. For ``"bulge"`` it is
         ``K_b* = A_c^2 / C*`` with A_c the piston area of the vertical case.
     piston_area : float or None
-        Equivalent piston area A_c = |dV/dx_core|, m^2 (``"vertical"`` and ``"bulge"``).
+        Equivalent piston area A_c = ``|dV/dx_core|``, m^2 (``"vertical"`` and ``"bulge"``).
     volume_gain : complex or None
         dV/dx_core, m^2: chamber volume change per unit upward core displacement (vertical).
     compliance : complex or None
@@ -115,7 +115,7 @@ class FEResult(_Result):
 
     @property
     def storage_stiffness(self) -> float:
-        """Re K*, in the units of :attr:`stiffness`."""
+        """Re K*, in the units of ``stiffness``."""
         return float(np.real(self.stiffness))
 
     @property
@@ -125,5 +125,5 @@ class FEResult(_Result):
 
     @property
     def units(self) -> str:
-        """Units of :attr:`stiffness`."""
+        """Units of ``stiffness``."""
         return _UNITS[self.case]

@@ -44,7 +44,7 @@ class ModesResult(_Result):
     torque_roll_axis : ndarray (3,)
         Unit direction of J^-1 e_crank.
     elastic_centre : ndarray (3,)
-        See :func:`elastic_centre`, m.
+        See :func:`~mountctl.powertrain.modes.elastic_centre`, m.
     alternatives : tuple of tuple of float
         For each mode, the *other* frequencies (Hz) consistent with the mounts' dynamic
         stiffness found by a scan over 0.3-3 times its static-stiffness frequency (linear
@@ -213,7 +213,7 @@ class OrderResponseResult(_Result):
 
     @property
     def mount_force_magnitude(self) -> np.ndarray:
-        """|f| per order, speed, mount and axis, N."""
+        """``|f|`` per order, speed, mount and axis, N."""
         return np.abs(self.mount_force)
 
     @property

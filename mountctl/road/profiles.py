@@ -282,7 +282,7 @@ def paper_rough_road(
     engine bounce on the mounts near 11 Hz, wheel hop), so that the 5 cm is not spent on
     undulations too long to shake anything; it is scaled so that max - min over
     ``0 <= x <= length`` equals ``elevation_range`` exactly. For the default seed this is an
-    ISO class D (poor) road by its G_d(n_0) (:attr:`HarmonicRoad.description` gives the value).
+    ISO class D (poor) road by its G_d(n_0) (``HarmonicRoad.description`` gives the value).
 
     Parameters
     ----------
