@@ -51,3 +51,13 @@ def index_rst() -> str:
     for name, text in rows:
         out += [f"   * - ``{name}``", f"     - {text}"]
     return "\n".join(out)
+
+
+def table(headers, rows) -> str:
+    """A reST list-table of ``rows`` (sequences of cells) under ``headers``, for printing."""
+    out = [".. list-table::", "   :header-rows: 1", ""]
+    for row in [headers, *rows]:
+        cells = [str(c) if str(c) else " " for c in row]
+        out.append(f"   * - {cells[0]}")
+        out += [f"     - {c}" for c in cells[1:]]
+    return "\n".join(out) + "\n"
