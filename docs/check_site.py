@@ -219,7 +219,10 @@ async def _cdp_session(ws_url: str, root: Path, shots: Path) -> dict:
 def render(root: Path, shots: Path) -> dict:
     """Load the pages in headless Chromium; the probe's findings per page."""
     shots.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="mountctl-chromium-") as profile:
+    # chromium's helpers may still write the profile as the browser exits: a leftover is harmless
+    with tempfile.TemporaryDirectory(
+        prefix="mountctl-chromium-", ignore_cleanup_errors=True
+    ) as profile:
         proc = subprocess.Popen(
             [
                 chromium(),

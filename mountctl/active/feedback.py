@@ -1,8 +1,8 @@
 r"""Feedback control of an active mount: LQR, LQG, H-infinity mixed sensitivity, margins.
 
-The design model is the engine on the active mount (:func:`mountctl.active.paths.
-engine_on_active_mount`) with the track's linear damping, x' = A x + B_u u + B_w f_engine,
-y = C x (the measured error, ``f_mount`` by default).
+The design model is the engine on the active mount
+(:func:`~mountctl.active.paths.engine_on_active_mount`) with the track's linear damping,
+x' = A x + B_u u + B_w f_engine, y = C x (the measured error, ``f_mount`` by default).
 
 * :func:`lqr_design`: u = -K x minimising the integral of q y^2 + r u^2 (+ a small weight on
   every state), K = R^-1 B_u^T X with X the stabilising solution of the Riccati equation
@@ -93,7 +93,7 @@ def lqr_design(
     r: float = 1.0,
     state_weight: float = 1e-6,
 ) -> LQGDesign:
-    """The LQR gain minimising the integral of q y^2 + r u^2 + state_weight |x|^2.
+    """The LQR gain minimising the integral of ``q y^2 + r u^2 + state_weight |x|^2``.
 
     Parameters
     ----------

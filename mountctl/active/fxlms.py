@@ -20,7 +20,7 @@ conj(S_hat) D with
 
     c = \gamma + \tfrac{\nu}{2}\,\overline{\hat S}\,S,
 
-so the filter converges iff |1 - mu c| < 1, i.e. mu < 2 Re(c) / |c|^2: with no leakage the
+so the filter converges iff ``|1 - mu c| < 1``, i.e. ``mu < 2 Re(c) / |c|^2``: with no leakage the
 estimate's phase error angle(S_hat / S) must lie within +-90 deg. It converges to
 W_inf = -(nu/2) conj(S_hat) D / c: the optimal W = -P F / S without leakage, and leaves the
 residual E_inf = gamma D / c.
@@ -76,7 +76,7 @@ class FxLMSOptions:
         mu: V^2/N^2 per update for LMS on a voltage drive and a force error; dimensionless
         (per update) when ``normalised``.
     normalised : bool
-        Normalise the step by the filtered reference's power epsilon + |S_hat|^2.
+        Normalise the step by the filtered reference's power ``epsilon + |S_hat|^2``.
     leakage : float
         gamma, per update (>= 0): trades residual for robustness.
     regularisation : float
@@ -196,9 +196,9 @@ class FxLMSAnalysis:
     rate : ndarray (n, n_o), complex
         c of the averaged update W <- (1 - mu c) W + ... (per update).
     step_size_bound : ndarray (n, n_o)
-        mu_max = 2 Re(c) / |c|^2 (0 where Re(c) <= 0, to round-off: no step converges).
+        ``mu_max = 2 Re(c) / |c|^2`` (0 where Re(c) <= 0, to round-off: no step converges).
     spectral_radius : ndarray (n, n_o)
-        |1 - mu c| at the options' step size.
+        ``|1 - mu c|`` at the options' step size.
     converges : ndarray of bool (n, n_o)
         spectral_radius < 1.
     optimal, steady_filter : ndarray (n, n_o), complex

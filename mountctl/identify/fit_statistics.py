@@ -233,7 +233,8 @@ def misfit(residuals, n):
     Returns
     -------
     stiffness_percent, loss_angle_deg : float
-        100 sqrt(mean(ln(|K*|/|K*|_meas)^2)) and sqrt(mean((delta - delta_meas)^2)) in deg.
+        ``100 sqrt(mean(ln(|K*| / |K*|_meas)^2))`` and ``sqrt(mean((delta - delta_meas)^2))``
+        in deg.
     """
     r = np.asarray(residuals, float)
     k = 100.0 * math.sqrt(float(np.mean(r[:n] ** 2)))

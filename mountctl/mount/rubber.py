@@ -445,7 +445,7 @@ def wlf_shift(temperature_c, reference_c: float = 20.0, constants=WLF_CONSTANTS)
     reference_c : float
         deg C, where a = 1.
     constants : tuple of float
-        C_1, C_2 (K) and T_s (deg C), :data:`WLF_CONSTANTS` by default.
+        C_1, C_2 (K) and T_s (deg C), ``WLF_CONSTANTS`` by default.
 
     Returns
     -------
@@ -490,7 +490,7 @@ def rubber_at_temperature(
     calibrated so that K*(2 pi f) = K (1 + i eta) at ``frequency`` f and ``reference_c``
     (on the rubbery side of its loss peak), and the temperature enters through the WLF shift
     of the frequency, K*(omega, T) = K*(omega a_T) (:func:`wlf_shift`). The order alpha and
-    the glassy-to-rubbery ratio r are assumed (:data:`ZENER_ORDER`, :data:`ZENER_RATIO`);
+    the glassy-to-rubbery ratio r are assumed (``ZENER_ORDER``, ``ZENER_RATIO``);
     measured master curves of the compound should replace them.
 
     Parameters
@@ -508,7 +508,7 @@ def rubber_at_temperature(
     order, ratio : float
         alpha in (0, 1) and r > 1 of the master curve.
     constants : tuple of float
-        The WLF constants (:data:`WLF_CONSTANTS`).
+        The WLF constants (``WLF_CONSTANTS``).
 
     Returns
     -------

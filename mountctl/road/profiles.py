@@ -298,7 +298,7 @@ def paper_rough_road(
     seed : int
         Seed of the phases.
     elevation_range : float
-        Max - min of the profile, m (0.05); over :data:`MAX_PLAUSIBLE_RANGE` it warns (a
+        Max - min of the profile, m (0.05); over ``MAX_PLAUSIBLE_RANGE`` it warns (a
         value in mm or cm).
     band : (float, float)
         Spatial-frequency band, cycle/m.
