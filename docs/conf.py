@@ -207,88 +207,15 @@ nitpick_ignore_regex = [
         r"|callable|Exception|ValueError|TypeError|RuntimeError|UserWarning|Warning"
         r"|KeyboardInterrupt|OSError|SystemExit|BaseException|ArithmeticError)",
     ),
-    # a role split over two lines (design/engine_gradients.py, mount/algebra.py,
-    # mount/stiffness.py): the target holds a line break
-    (
-        r"py:func",
-        r"mountctl\.(engine\.on_mount|mount\.two_port|nonlinear\.harmonic_balance)\.\s[\s\S]*",
-    ),
     # private names (a leading underscore) are not part of the API reference
     (r"py:.*", r"(.*\.)?_[A-Za-z]\w*(\..*)?"),
 ]
-# References in docstrings of files outside this branch's scope (other branches edit them)
-# whose target is not documented: module constants without a doc comment or outside
-# ``__all__``, stale paths and truncated targets. Each is named here; fix at the source, then
-# delete the line.
-nitpick_ignore = [
-    ("py:attr", "LurePlant.partition"),  # nonlinear/lure.py: not a documented attribute
-    ("py:attr", "ModesResult.alternatives"),  # powertrain/modes.py (docstring of modes)
-    ("py:attr", "params"),  # nonlinear/static_law.py: StaticLaw.values
-    ("py:data", "BACKWARD_TOL"),  # nonlinear/modal.py: constant not in __all__
-    ("py:data", "NEAR_POLE"),  # nonlinear/modal.py
-    ("py:data", "COND_MAX"),  # nonlinear/modal.py
-    ("py:data", "BLOCK"),  # nonlinear/kernels.py, vehicle/explicit.py
-    ("py:data", "DEFAULT_AMPLITUDE_RATIO"),  # engine/torque.py
-    ("py:data", "DEFAULT_PHASE"),  # engine/torque.py
-    ("py:data", "FRICTION_MODELS"),  # mount/friction.py
-    ("py:data", "REL_TOL"),  # nonlinear/law_table.py
-    ("py:data", "TABLE_MIN_SAMPLES"),  # nonlinear/batched.py
-    ("py:data", "STOKES_REYNOLDS_LIMIT"),  # studies/beyond_paper/track_flow.py
-    ("py:data", "ENGINE_RPM"),  # studies/vehicle/__init__.py
-    ("py:data", "mountctl.studies.nonlinear_mount.AMPLITUDES"),  # studies/beyond_paper
-    ("py:data", "mountctl.powertrain.DEFAULT_LAYOUT"),  # vehicle/params.py
-    ("py:func", "cavitating"),  # mount/results.py, engine/results.py: no such function
-    ("py:func", "mount_equations"),  # mount/algebra.py: no such function
-    ("py:func", "mountctl.identify.gradients.exact_coverage"),  # identify/residuals.py
-    ("py:func", "mountctl.nonlinear.kernels.law_kernel"),  # nonlinear/law_table.py
-    ("py:func", "mountctl.track.loss_force"),  # mount/params.py: stale module path
-    ("py:func", "summary"),  # studies/nonlinear_mount/__init__.py
-    ("py:meth", "check"),  # design/targets.py: module docstring, no class context
-    ("py:meth", "constraints"),  # design/targets.py
-]
 
-# -- docstring problems outside the files this branch may edit ------------------------------
-# The docstrings of mountctl/fe, mountctl/road, the powertrain's model files, bodies.py and
-# errors.py are fixed at their source. Elsewhere other branches are editing the files, so the
-# few reST problems the build shows are mended here, each for the objects named below, when
-# the docstring is read; the source files are untouched.
-
-# plain-text absolute values |K*| read as reST substitutions: shown literally instead
+# -- plain-text absolute values in docstrings ----------------------------------------------
+# Docstrings write absolute values plainly (|K*|, |x|), as a terminal shows them; reST would read
+# |...| as a substitution, so the build shows them as literals (math and code blocks excepted).
 _ABS = re.compile(r"(?<![\w`\\|])\|([^|`\n]{1,60}?)\|(?![\w`_|])")
 _LITERAL = re.compile(r"(``.+?``|`[^`]*`)")
-_FIXED_AT_SOURCE = (
-    "mountctl.fe",
-    "mountctl.road",
-    "mountctl.bodies",
-    "mountctl.errors",
-    *(
-        f"mountctl.powertrain.{m}"
-        for m in (
-            "geometry model modes mounts presets response results stiffness excitation".split()
-        )
-    ),
-)
-
-#: (object name, text, replacement): one precise mend per docstring problem of a file
-#: outside this branch's scope.
-_MENDS = [
-    # "*" opens an emphasis
-    ("mountctl.mount.algebra.CasadiComplex", "+, -, *, /", "``+``, ``-``, ``*``, ``/``"),
-    # a definition-list term over two lines
-    (
-        "mountctl.powertrain.blocks",
-        "rigid-body builder\n:func:`mountctl.bodies.rigid_body`",
-        "rigid-body builder :func:`mountctl.bodies.rigid_body`",
-    ),
-    # text across the columns of a simple table
-    ("mountctl.vehicle.comfort", "(no step)                 1", "--     --    --     --    1"),
-    # "..." ends autosummary's first sentence inside a literal
-    ("mountctl.vehicle.half.mount_names", "``mount1 ... mount{n}``", "``mount1`` to ``mount{n}``"),
-]
-
-
-def _in_scope(name: str) -> bool:
-    return any(name == p or name.startswith(p + ".") for p in _FIXED_AT_SOURCE)
 
 
 def _escape_abs(line: str) -> str:
@@ -296,13 +223,8 @@ def _escape_abs(line: str) -> str:
     return "".join(p if i % 2 else _ABS.sub(r"``|\1|``", p) for i, p in enumerate(parts))
 
 
-def _mend_docstring(app, what, name, obj, options, lines):
-    if _in_scope(name):
-        return
+def _literal_absolute_values(app, what, name, obj, options, lines):
     text = "\n".join(lines)
-    for target, old, new in _MENDS:
-        if name == target:
-            text = text.replace(old, new)
     out, block, indent = [], False, 0
     for line in text.split("\n"):
         stripped = line.lstrip()
@@ -321,4 +243,4 @@ def _mend_docstring(app, what, name, obj, options, lines):
 
 
 def setup(app):
-    app.connect("autodoc-process-docstring", _mend_docstring, priority=400)
+    app.connect("autodoc-process-docstring", _literal_absolute_values, priority=400)

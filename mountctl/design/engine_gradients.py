@@ -1,11 +1,11 @@
 """Exact derivatives of the force the engine transmits through its mount (eq. 9).
 
-The engine (mass m) sits on the mount, the base fixed, and the shaking force F_e drives it at
-the harmonics of the excitation frequency 2 omega_crank (:func:`~mountctl.engine.on_mount.
-engine_response`). Its gains follow from the displacement-driven two-port of the mount
-(:mod:`~mountctl.identify.gains`, the rubber hysteretic K (1 + i eta) at each harmonic: the
-viscous rubber :func:`~mountctl.engine.on_mount.engine_plant` matches there): with the channel
-outputs Y = G_yx X + G_yu U and the base force F_base = G_fx X + G_fu U, the engine's
+The engine (mass m) sits on the mount, the base fixed, and the shaking force F_e drives it at the
+harmonics of the excitation frequency 2 omega_crank
+(:func:`~mountctl.engine.on_mount.engine_response`). Its gains follow from the displacement-driven
+two-port of the mount (:mod:`~mountctl.identify.gains`, the rubber hysteretic K (1 + i eta) at each
+harmonic: the viscous rubber :func:`~mountctl.engine.on_mount.engine_plant` matches there): with
+the channel outputs Y = G_yx X + G_yu U and the base force F_base = G_fx X + G_fu U, the engine's
 
 .. math::
 

@@ -1,10 +1,10 @@
 """Design targets for :func:`~mountctl.design.tune.tune_mount`.
 
 Each target turns a mount into smooth constraint values with their bounds
-(:meth:`constraints`), computed from the public
+(``constraints``), computed from the public
 :func:`~mountctl.mount.stiffness.dynamic_stiffness` and
 :func:`~mountctl.engine.on_mount.engine_response`, and checks a mount independently
-(:meth:`check`: a dense evaluation, not the constraint formula). Targets read from a TOML
+(``check``: a dense evaluation, not the constraint formula). Targets read from a TOML
 ``[[target]]`` table with :func:`~mountctl.design.spec.target_from_dict`.
 """
 

@@ -108,7 +108,7 @@ class EngineResponseResult(_Result):
 
     @property
     def cavitation(self) -> np.ndarray:
-        """Where the chamber cavitates (see :func:`cavitating`)."""
+        """Where the chamber cavitates (see ``mountctl.mount.results.cavitating``)."""
         return cavitating(self, self.rpm.shape)
 
     _plotter = staticmethod(engine_response_plot)

@@ -172,7 +172,7 @@ class FiringTorque:
     )
     amplitude: float | None = field_spec(
         "N m",
-        "Second-order amplitude A; None: :data:`DEFAULT_AMPLITUDE_RATIO` times the mean "
+        "Second-order amplitude A; None: ``DEFAULT_AMPLITUDE_RATIO`` times the mean "
         "torque (assumed).",
         "nonnegative",
         optional=True,
@@ -181,7 +181,7 @@ class FiringTorque:
     phase: float = field_spec(
         "rad",
         "Phase phi of the second order against cos 2 theta, theta = 0 at a TDC of cylinder 1 "
-        "(:data:`DEFAULT_PHASE`, -96 deg, assumed).",
+        "(``DEFAULT_PHASE``, -96 deg, assumed).",
         "finite",
         plausible=(0.0, 2 * math.pi),
         paper_unit="degrees",

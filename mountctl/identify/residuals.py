@@ -39,7 +39,7 @@ def resolve_jacobian(jacobian: str, mount, names) -> str:
     ----------
     jacobian : {"auto", "exact", "fd"}
         ``"auto"``: exact where the sensitivities cover the mount's model and parameters
-        (:func:`~mountctl.identify.gradients.exact_coverage`), central differences otherwise;
+        (``mountctl.identify.gradients.exact_coverage``), central differences otherwise;
         ``"exact"`` raises where they do not.
     mount : HydraulicMount
         The starting mount.

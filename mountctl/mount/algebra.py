@@ -2,9 +2,9 @@
 
 :class:`Form` is a linear combination of named signals (states, inputs, phasor unknowns) with
 coefficients of any number type; :class:`CasadiComplex` is a complex number as a pair of CasADi
-expressions (CasADi has no complex type). With them :func:`mountctl.mount.two_port.
-mount_equations` is written once and evaluated on NumPy arrays, on CasADi symbols and over the
-states of a python-control block.
+expressions (CasADi has no complex type). With them
+:func:`~mountctl.mount.two_port.mount_equations` is written once and evaluated on NumPy arrays, on
+CasADi symbols and over the states of a python-control block.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ __all__ = ["CasadiComplex", "Form", "complex_pair"]
 class CasadiComplex:
     """A complex number as a (real, imaginary) pair of CasADi expressions or floats.
 
-    Supports +, -, *, / with other pairs and with real numbers, so that :func:`two_port`'s
-    lines run on it as on NumPy complex arrays.
+    Supports ``+``, ``-``, ``*``, ``/`` with other pairs and with real numbers, so that
+    :func:`two_port`'s lines run on it as on NumPy complex arrays.
 
     Parameters
     ----------
@@ -97,7 +97,7 @@ class Form(dict):
     """A linear combination sum_k c_k s_k of named signals or unknowns, ``{name: c_k}``.
 
     The coefficients are floats, NumPy arrays or :class:`CasadiComplex` pairs; forms add,
-    subtract and scale, so :func:`mount_equations` runs on any of them.
+    subtract and scale, so :func:`~mountctl.mount.two_port.mount_equations` runs on any of them.
 
     Examples
     --------

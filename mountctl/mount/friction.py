@@ -58,7 +58,7 @@ def check_friction(name: str, value):
     name : str
         The field name, for the error message.
     value : str or float
-        One of :data:`FRICTION_MODELS`, or a constant Darcy friction factor (>= 0).
+        One of ``FRICTION_MODELS``, or a constant Darcy friction factor (>= 0).
 
     Returns
     -------

@@ -308,7 +308,7 @@ class DynamicStiffnessResult(_Result):
 
     @property
     def cavitation(self) -> np.ndarray:
-        """Where the chamber cavitates (see :func:`cavitating`)."""
+        """Where the chamber cavitates (see ``mountctl.mount.results.cavitating``)."""
         if not isinstance(self.mount, HydraulicMount):
             return np.zeros(self.stiffness.shape, dtype=bool)
         return cavitating(self, self.stiffness.shape)

@@ -1,9 +1,10 @@
 """Dynamic stiffness of a mount: linear, one-term (eq. 7) and multi-harmonic (harmonic balance).
 
-The amplitude-dependent results come from :func:`~mountctl.nonlinear.harmonic_balance.
-solve_periodic` on the mount's Lur'e plant (:func:`~mountctl.mount.channels.mount_plant`); the
-track linearization by harmonic balance (:func:`harmonic_balance_track_damping`) is defined here,
-above that solver, and :func:`linear_track` resolves every track method a linear block accepts.
+The amplitude-dependent results come from
+:func:`~mountctl.nonlinear.harmonic_balance.solve_periodic` on the mount's Lur'e plant
+(:func:`~mountctl.mount.channels.mount_plant`); the track linearization by harmonic balance
+(:func:`harmonic_balance_track_damping`) is defined here, above that solver, and
+:func:`linear_track` resolves every track method a linear block accepts.
 """
 
 from __future__ import annotations

@@ -255,7 +255,7 @@ def stokes_reynolds_number(mount: HydraulicMount, chamber_velocity, freq):
     Returns
     -------
     ndarray
-        Dimensionless; the laminar solution holds below about :data:`STOKES_REYNOLDS_LIMIT`.
+        Dimensionless; the laminar solution holds below about ``STOKES_REYNOLDS_LIMIT``.
     """
     f = np.asarray(freq, dtype=float)
     if np.any(~np.isfinite(f) | (f <= 0)):
@@ -277,7 +277,7 @@ def laminar_breakdown(result) -> np.ndarray:
     -------
     ndarray of bool, (n_amplitude, n_freq)
         True where the Stokes-layer Reynolds number of the first harmonic, with
-        |v_c| = |X_c / X| X omega, exceeds :data:`STOKES_REYNOLDS_LIMIT` (never for a linear
+        |v_c| = |X_c / X| X omega, exceeds ``STOKES_REYNOLDS_LIMIT`` (never for a linear
         result, whose amplitude is zero).
     """
     f = np.asarray(result.freq, dtype=float)

@@ -18,7 +18,7 @@ evaluated on the requested samples at the returned unknowns, is below the tolera
 that fail are retried by amplitude continuation (the forcing ramped from 1/steps to 1, all
 failed points together). A law of many operations per sample (Churchill's friction factor)
 is evaluated from a :class:`~mountctl.nonlinear.law_table.LawTable` built from its kernel and
-checked against it to 1e-13, on maps of at least :data:`TABLE_MIN_SAMPLES` point-samples. The
+checked against it to 1e-13, on maps of at least ``TABLE_MIN_SAMPLES`` point-samples. The
 grid is processed in chunks, so memory does not grow with the number of points beyond the
 results.
 """

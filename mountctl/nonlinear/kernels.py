@@ -2,7 +2,7 @@
 
 A channel's law (a :class:`~mountctl.nonlinear.static_law.StaticLaw`, or any callable that
 works on CasADi symbols) becomes one scalar SX function ``law(u, p) -> (l, dl/du)`` with the
-exact derivative, mapped over a block of :data:`BLOCK` samples. CasADi generates it to C once
+exact derivative, mapped over a block of ``BLOCK`` samples. CasADi generates it to C once
 and a C compiler turns it into a shared library; the library is cached on disk under
 :func:`cache_dir`, named by a hash of the generated source (so by the law's structure, never by
 a design's numbers, which are the input ``p``), written to a unique temporary name and moved

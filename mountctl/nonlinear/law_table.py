@@ -12,7 +12,7 @@ and the slope, in NumPy.
 
 Accuracy is checked, not assumed: every octave is built with K = 16 pieces, compared with the
 kernel at points between the interpolation nodes, and refined (K doubled, up to 1024) until
-the largest difference is at most :data:`REL_TOL` times the largest |law| on the octave; an
+the largest difference is at most ``REL_TOL`` times the largest |law| on the octave; an
 octave that cannot reach it makes the table refuse (``None``), and the solver keeps the
 kernel. Samples outside the tabulated octaves (|u| below 2^-28 of the largest sample, zero,
 non-finite) are evaluated by the kernel. The polynomials of a side u > 0 and u < 0 are
@@ -57,7 +57,7 @@ _TO_MONO = np.array([_cheb.cheb2poly(c) for c in np.linalg.inv(_VANDER).T]).T  #
 
 def _octaves(kernel, params, exps, sign: float) -> dict:
     """Monomial coefficients (K, d+1) of the octaves [2^(e-1), 2^e), e in ``exps``, of one
-    side (``sign``); an octave that does not reach :data:`REL_TOL` is missing."""
+    side (``sign``); an octave that does not reach ``REL_TOL`` is missing."""
     out, todo, k = {}, list(exps), _K0
     while todo and k <= _KMAX:
         e = np.array(todo, float)[:, None, None]
@@ -86,7 +86,7 @@ class LawTable:
     Parameters
     ----------
     kernel : LawKernel
-        The exact law and its slope (:func:`~mountctl.nonlinear.kernels.law_kernel`).
+        The exact law and its slope (``mountctl.nonlinear.kernels.law_kernel``).
     params : ndarray
         The design's numbers, the kernel's parameter input.
     odd : bool
@@ -102,7 +102,7 @@ class LawTable:
 
     def _ensure(self, e_max: int):
         """The table's state with the octaves up to exponent ``e_max`` (and _SPAN below it)
-        tabulated, or None if an octave misses :data:`REL_TOL`."""
+        tabulated, or None if an octave misses ``REL_TOL``."""
         e_lo = e_max - _SPAN
         with self._lock:
             st = self._state

@@ -32,7 +32,7 @@ damper) it rebuilds per frequency.
 Frequency elements. A :class:`FrequencyElement` adds G(omega) y_e to a block input at each
 harmonic, e.g. an exact impedance that no finite state space represents: with the open gains g
 and the elements' input and output columns E and O, g_cl = g + g_E D (I - g_OE D)^-1 g_O,
-D = diag(G_j(omega)). They act in the frequency domain only (:attr:`LurePlant.partition` is
+D = diag(G_j(omega)). They act in the frequency domain only (``LurePlant.partition`` is
 the state-space part without them; a time simulation needs a rational realization of G).
 """
 

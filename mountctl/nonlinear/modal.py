@@ -14,9 +14,9 @@ M_0 = i omega I - A_0, Woodbury's identity gives
 so X = (i omega I - A)^-1 B at n frequencies costs a few products of n x n_x x n_b arrays
 instead of n LU factorizations. Each column x of each frequency's X is checked by its
 backward error ||(i omega I - A) x - b|| / (||i omega I - A||_F ||x|| + ||b||), and frequencies
-where one exceeds :data:`BACKWARD_TOL` (an ill-conditioned V, a cancelling correction) or that lie
-next to an eigenvalue of A_0 (:data:`NEAR_POLE`, where LU reports a singular matrix) are
-solved directly; a defective or ill-conditioned A_0 (cond V > :data:`COND_MAX`) or a
+where one exceeds ``BACKWARD_TOL`` (an ill-conditioned V, a cancelling correction) or that lie
+next to an eigenvalue of A_0 (``NEAR_POLE``, where LU reports a singular matrix) are
+solved directly; a defective or ill-conditioned A_0 (cond V > ``COND_MAX``) or a
 full-rank A_1 uses the direct solve throughout. d is the rubber's 1/f_ref in 1/Hz (s) and the
 matrices carry the system's SI units.
 """
@@ -90,7 +90,7 @@ def affine_modal(a0, a1, b0, b1) -> AffineModal | None:
     -------
     AffineModal or None
         None for no states, a full-rank a1, or an eigenvector matrix with condition number
-        above :data:`COND_MAX` (a defective or nearly defective a0).
+        above ``COND_MAX`` (a defective or nearly defective a0).
     """
     a0, a1, b0, b1 = (np.asarray(m, dtype=float) for m in (a0, a1, b0, b1))
     nx = a0.shape[0]

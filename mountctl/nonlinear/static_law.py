@@ -89,7 +89,7 @@ class StaticLaw:
 
     @property
     def values(self) -> tuple:
-        """The numbers of :attr:`params` as floats, in field order (a kernel's input)."""
+        """The numbers of ``params`` as floats, in field order (a kernel's input)."""
         if dataclasses.is_dataclass(self.params):
             return tuple(float(getattr(self.params, f.name)) for f in self._fields())
         return self.params

@@ -5,8 +5,7 @@ All blocks are python-control ``StateSpace`` systems with named signals, wired w
 
 Signal names
 ------------
-rigid body (:func:`rigid_body_block`, the package's one rigid-body builder
-:func:`mountctl.bodies.rigid_body` with its vocabulary), for each attachment point ``p``:
+rigid body (:func:`rigid_body_block`, on :func:`mountctl.bodies.rigid_body`), per point ``p``:
     inputs ``fx_p, fy_p, fz_p`` (N, force on the body at p), at the CG ``fx, fy, fz`` (N)
     and ``mx, my, mz`` (N m), and ``g`` (m/s^2, the weight along -z); outputs ``x_p, y_p,
     z_p`` (m), ``vx_p, vy_p, vz_p`` (m/s) and ``ax_p, ay_p, az_p`` (m/s^2) of each point; the

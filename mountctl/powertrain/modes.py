@@ -131,7 +131,7 @@ def modes(
         Iterations per mode before giving up.
     scan : bool
         Also scan 0.3-3 times each static-stiffness frequency for the other consistent
-        roots (:attr:`ModesResult.alternatives`; linear stiffness only).
+        roots (``ModesResult.alternatives``; linear stiffness only).
 
     Returns
     -------

@@ -17,12 +17,12 @@ upward step (from (f5/f6)^2 below f5 to 1 above f6), times a gain K:
 name    f1 Hz  f2 Hz  f3 Hz  f4 Hz  Q4    f5 Hz  Q5    f6 Hz  Q6    K
 ======  =====  =====  =====  =====  ====  =====  ====  =====  ====  =====
 Wk      0.4    100    12.5   12.5   0.63  2.37   0.91  3.35   0.91  1
-Wd      0.4    100    2      2      0.63  (no step)                 1
+Wd      0.4    100    2      2      0.63  --     --    --     --    1
 Wb      0.4    100    16     16     0.55  2.5    0.9   4      0.95  1.024
 ======  =====  =====  =====  =====  ====  =====  ====  =====  ====  =====
 
-Wk: vertical whole-body vibration of a seated person (ISO 2631-1); Wd: horizontal; Wb:
-vertical, ISO 2631-4 / BS 6841.
+Wk: vertical whole-body vibration of a seated person (ISO 2631-1); Wd: horizontal, with no
+upward step (--); Wb: vertical, ISO 2631-4 / BS 6841.
 
 A seat vibrating at 5 Hz with 1 m/s^2 amplitude (RMS 0.71 m/s^2): the weighted RMS is the
 RMS times |Wk| at 5 Hz, where Wk is slightly above one (the band people feel most):

@@ -19,7 +19,7 @@ intervals take one step: six right-hand sides per output point.
 
 The excitation is known at every stage time before the run: the sampled inputs through the
 same not-a-knot cubic spline the implicit solver uses, the engine force from the crank angle
-in closed form. A block of :data:`BLOCK` substeps (the step, the error test and the
+in closed form. A block of ``BLOCK`` substeps (the step, the error test and the
 first-same-as-last stage) is one CasADi function generated to C and compiled once per model
 structure (cached on disk by :func:`mountctl.nonlinear.kernels.compile_function`; the CasADi
 virtual machine without a C compiler), called through CasADi's buffer interface on NumPy
@@ -112,7 +112,7 @@ class ExplicitRun:
 
 
 def _block(f: ca.Function, nx: int, nw: int, n_theta: int):
-    """The compiled block of :data:`BLOCK` substeps, acc = (x, f(x), local error estimate).
+    """The compiled block of ``BLOCK`` substeps, acc = (x, f(x), local error estimate).
 
     Per substep the parameters are (h, reltol, abstol) and the excitation at the five stage
     times t + c h of stages 2..6 (stage 7, t + h, shares stage 6's time); the model's numbers

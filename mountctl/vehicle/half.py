@@ -42,7 +42,7 @@ __all__ = ["half_car", "mount_names"]
 
 
 def mount_names(n: int) -> list[str]:
-    """Names of the ``n`` mounts of the half car: ``mount1 ... mount{n}``.
+    """Names of the ``n`` mounts of the half car: ``mount1`` to ``mount{n}``.
 
     (The full vehicle uses the powertrain's own mount names, e.g. ``engine``, ``rear``.)
 

@@ -258,7 +258,7 @@ def default_half_car_engine() -> PitchPlaneEngine:
 
     Pitch inertia 8.51 kg m^2 (Table 4's moment about the crank axis, not a principal
     value; the crankshaft of a transverse engine lies along the vehicle's y axis). The mounts
-    are the full vehicle's (:data:`mountctl.powertrain.DEFAULT_LAYOUT`, **assumed**): their
+    are the full vehicle's (``mountctl.powertrain.DEFAULT_LAYOUT``, **assumed**): their
     fore-aft positions, engine-side and gearbox-side mounts 0.10 m ahead of the engine CG
     and the rear mount 0.20 m behind it, so that each carries 75 kg statically (Table 3's
     M_en); the engine CG sits 1.0 m ahead of the body CG. These mounts act vertically only:

@@ -66,9 +66,9 @@ class TrackFlowStudyResult:
     linear : tuple of DynamicStiffnessResult
         Small-amplitude (linear, exact hysteretic) K* on 1-50 Hz in 0.01 Hz steps, per model.
     nonlinear : tuple of DynamicStiffnessResult
-        K* at :data:`~mountctl.studies.nonlinear_mount.AMPLITUDES` by harmonic balance.
+        K* at ``mountctl.studies.nonlinear_mount.AMPLITUDES`` by harmonic balance.
     stokes_reynolds : ndarray (n_amplitude, n_freq)
-        U delta / nu of the unsteady solution (flag: above :data:`STOKES_REYNOLDS_LIMIT`).
+        U delta / nu of the unsteady solution (flag: above ``STOKES_REYNOLDS_LIMIT``).
     womersley : ndarray
         Womersley numbers of the impedance curves.
     resistance_ratio, inertance_ratio : ndarray

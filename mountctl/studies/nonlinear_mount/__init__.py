@@ -2,8 +2,8 @@
 
 The study in three steps: :func:`compute` (:mod:`.parts`) returns a frozen
 :class:`NonlinearMountResult`, :func:`plot` (:mod:`.plots`) draws its figures and
-:func:`report` / :func:`summary` (:mod:`.report`) write its Markdown and headline numbers;
-:func:`run` hands them to ``mountctl reproduce``.
+:func:`~.report.report` / :func:`~.report.summary` (:mod:`.report`) write its Markdown and
+headline numbers; :func:`run` hands them to ``mountctl reproduce``.
 """
 
 from .parts import (

@@ -3,7 +3,7 @@
 The paper's vehicle is replaced by the full ride model of :mod:`mountctl.vehicle` (body heave,
 roll, pitch; four wheels; the 225 kg powertrain of Table 4 as a 6-DOF body on three mounts),
 driven at 18 mph over the paper's 5 cm rough road (:func:`mountctl.road.paper_rough_road`,
-independent left and right tracks) with the engine running at :data:`ENGINE_RPM`.
+independent left and right tracks) with the engine running at ``ENGINE_RPM``.
 
 Two comparisons of hydraulic against rubber mounts:
 
