@@ -599,6 +599,12 @@ CASES = [
         "warning",
     ),
     (
+        "spec without a sweep table",
+        _spec("[design]\ntrack_length = [0.05, 0.2]\n"),
+        "no [sweep] table",
+        "error",
+    ),
+    (
         "harmonic-balance options by name",
         _call(mountctl.dynamic_stiffness, M, [10.0], 1e-3, 3, options="fast"),
         "options must be an HBOptions",

@@ -239,6 +239,11 @@ def closed_loop_stiffness(
             "closed_loop_stiffness needs a HydraulicMount with the track channel "
             "only (no decoupler, no cavitation model)"
         )
+    if not isinstance(controller, ct.StateSpace):
+        raise ValueError(
+            "controller must be a control.StateSpace from the error signal to the drive (e.g. "
+            f"zero_controller() for the passive loop), got {controller!r}"
+        )
     f = frequency_grid(freq)
     if np.any(f <= 0):
         raise ValueError(f"freq must be > 0 Hz, got {f[f <= 0][0]!r}")

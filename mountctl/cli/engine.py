@@ -96,10 +96,12 @@ def run(args) -> int:
     try:
         mount = mountctl.load_toml(args.mount)
         if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
-            raise ValueError(f"{args.mount}: holds a {type(mount).__name__}, not a mount")
+            raise ValueError(f"{args.mount}: holds {type(mount).__name__} parameters, not a mount")
         engine = mountctl.load_toml(args.engine)
         if not isinstance(engine, mountctl.Engine):
-            raise ValueError(f"{args.engine}: holds a {type(engine).__name__}, not an engine")
+            raise ValueError(
+                f"{args.engine}: holds {type(engine).__name__} parameters, not an engine"
+            )
         with cavitation_expected():  # the command reports cavitating points itself
             res = mountctl.engine_response(
                 mount, engine, args.rpm, args.harmonics, force=args.force

@@ -77,7 +77,7 @@ def run(args) -> int:
     initial = load_toml(args.initial)
     if not isinstance(initial, HydraulicMount):
         raise ValueError(
-            f"{args.initial}: holds a {type(initial).__name__}, not a hydraulic mount"
+            f"{args.initial}: holds {type(initial).__name__} parameters, not a hydraulic mount"
         )
     log(f"mountctl fit: read {len(data)} points at {data.amplitudes.size} amplitudes")
     t = time.perf_counter()

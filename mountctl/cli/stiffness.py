@@ -97,7 +97,7 @@ def run(args) -> int:
     try:
         mount = mountctl.load_toml(args.mount)
         if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
-            raise ValueError(f"{args.mount}: holds a {type(mount).__name__}, not a mount")
+            raise ValueError(f"{args.mount}: holds {type(mount).__name__} parameters, not a mount")
         for a in args.amplitude or ():
             if not (np.isfinite(a) and a >= 0):
                 raise ValueError(f"--amplitude {a:g} {length}: amplitudes must be >= 0 {length}")

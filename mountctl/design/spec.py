@@ -85,6 +85,8 @@ class DesignSpec:
         """
         base = self.initial if base is None else base
         s = self.sweep
+        if not s:
+            raise ValueError(f"{self.source}: no [sweep] table (give method = one of {_METHODS})")
         method = s.get("method")
         if method not in _METHODS:
             raise ValueError(f"{self.source}: [sweep] method {method!r}; use one of {_METHODS}")

@@ -127,3 +127,8 @@ def test_filter_converged_in_time_cancels_in_the_balance():
         engine.mass, MOUNT, ACT, [f], [amp], [0.0], rubber="prony", options=HBOptions(samples=256)
     )
     assert abs(hb.transmitted[0]) < 1e-4 * abs(off.transmitted[0])
+
+
+def test_a_missing_controller_is_named():
+    with pytest.raises(ValueError, match=r"controller must be a control\.StateSpace"):
+        closed_loop_stiffness(yim2002_mount(), assumed_voice_coil(), None, [10.0])
