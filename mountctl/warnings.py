@@ -42,17 +42,24 @@ def warn_cavitation(points, where: str, *, stacklevel: int = 3, count: int | Non
     count : int, optional
         The number of cavitating points when ``points`` names only the first of them.
     """
+    _warn_points(
+        points,
+        f"{where}: the chamber pressure falls below the vapour pressure (the mount cavitates, "
+        "which the model does not represent)",
+        CavitationWarning,
+        stacklevel + 1,
+        count,
+    )
+
+
+def _warn_points(points, what: str, category, stacklevel: int, count: int | None) -> None:
+    """Warn ``what`` at the points named (at most five, then their count); none: no warning."""
     points = list(points)
     if not points:
         return
     total = len(points) if count is None else int(count)
     shown = ", ".join(points[:5]) + (f" and {total - 5} more" if total > 5 else "")
-    warnings.warn(
-        f"{where}: the chamber pressure falls below the vapour pressure (the mount cavitates, "
-        f"which the model does not represent) at {total} point(s): {shown}",
-        CavitationWarning,
-        stacklevel=stacklevel,
-    )
+    warnings.warn(f"{what} at {total} point(s): {shown}", category, stacklevel=stacklevel)
 
 
 @contextlib.contextmanager
@@ -107,16 +114,13 @@ def warn_unstable(
     >>> caught[0].category.__name__
     'UnstableOrbitWarning'
     """
-    points = list(points)
-    if not points:
-        return
-    total = len(points) if count is None else int(count)
-    shown = ", ".join(points[:5]) + (f" and {total - 5} more" if total > 5 else "")
-    warnings.warn(
+    _warn_points(
+        points,
         f"{where}: the periodic solution is unstable (a Floquet multiplier outside the unit "
-        f"circle: the mount does not stay on it) at {total} point(s): {shown}",
+        "circle: the mount does not stay on it)",
         UnstableOrbitWarning,
-        stacklevel=stacklevel,
+        stacklevel + 1,
+        count,
     )
 
 
