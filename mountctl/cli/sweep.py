@@ -169,5 +169,11 @@ def _report(table, spec, wall) -> str:
         lines.append(
             f"Loss-peak frequency: median {med:.3f} Hz, 95 % of designs in {lo:.3f} - {hi:.3f} Hz."
         )
+    if "cavitation" in table:
+        cav = table["cavitation"].fillna(False).astype(bool)
+        lines.append(
+            f"Designs whose chamber cavitates on the band: {int(cav.sum())} of {len(table)} "
+            "(column `cavitation`, from `cavitation_from_hz`)."
+        )
     lines.append(f"Failed designs: {int((table['error'] != '').sum())}.")
     return "\n".join(lines) + "\n"

@@ -15,6 +15,7 @@ from scipy.stats import qmc
 
 from ..mount.peaks import check_band, grid_peak
 from ..mount.stiffness import dynamic_stiffness
+from ..warnings import cavitation_expected
 
 __all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
 
@@ -167,18 +168,25 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
     Returns
     -------
     dict
-        ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``static_stiffness_n_per_m``.
-        When the loss angle is largest at an end of the band, the peak lies outside it:
-        ``peak_freq_hz`` and ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN
-        for that design, not the band's end).
+        ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``static_stiffness_n_per_m``,
+        ``cavitation`` (whether the chamber cavitates anywhere on the band: the design's own
+        column, instead of a warning from every worker) and ``cavitation_from_hz`` (the lowest
+        cavitating frequency of the band, Hz; NaN when none). When the loss angle is largest at
+        an end of the band, the peak lies outside it: ``peak_freq_hz`` and
+        ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN for that design, not
+        the band's end).
     """
     check_band("loss_peak: freq", freq, "loss_peak: points", points)
     f = np.linspace(float(freq[0]), float(freq[1]), _count(points, "points", 3))
     amp = None if amplitude is None else [amplitude]
-    ang = dynamic_stiffness(design, f, amp, harmonics=harmonics).loss_angle[0]
-    peak, top = grid_peak(f, ang)
+    with cavitation_expected():  # reported as the design's columns
+        res = dynamic_stiffness(design, f, amp, harmonics=harmonics)
+    peak, top = grid_peak(f, res.loss_angle[0])
+    cav = np.asarray(res.cavitation[0], dtype=bool)
     return {
         "peak_freq_hz": peak,
         "peak_loss_angle_deg": top if math.isfinite(peak) else math.nan,
         "static_stiffness_n_per_m": float(design.k_rubber),
+        "cavitation": bool(cav.any()),
+        "cavitation_from_hz": float(f[cav][0]) if cav.any() else math.nan,
     }

@@ -122,6 +122,9 @@ def test_sweep_serial_and_pool(tmp_path, capsys):
     assert err.count("designs,") == 2  # one line per finished chunk
     rows = _rows(out / "sweep.csv")
     assert len(rows) == 4 and all(7.5 < float(r["peak_freq_hz"]) < 9.5 for r in rows)
+    # each design's cavitation is a column (0/1) and the report counts the designs
+    assert {float(r["cavitation"]) for r in rows} <= {0.0, 1.0} and "cavitation_from_hz" in rows[0]
+    assert "cavitates on the band" in (out / "report.md").read_text()
     pool = tmp_path / "p"
     assert (
         main(["sweep", str(spec), "--out", str(pool), "--n", "4", "--workers", "2", "--quiet"])

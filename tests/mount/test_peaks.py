@@ -4,6 +4,7 @@ the band's end, a target's check widens its search, and targets reject bad field
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from mountctl.mount.peaks import grid_peak
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.sweeps import loss_peak
+from mountctl.warnings import CavitationWarning
 
 M = yim2002_mount()
 
@@ -138,3 +140,20 @@ def test_a_tolerance_and_an_iteration_limit_are_checked():
         LossPeakAt(10.0, tol=0.0)
     with pytest.raises(ValueError, match="max_iter must be an integer >= 1, got 0"):
         tune_mount(M, ["track_length"], targets=[LossPeakAt(10.0)], max_iter=0)
+
+
+def test_loss_peak_reports_where_the_design_cavitates_without_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the sweep's column replaces the warning
+        small = loss_peak(M, points=57)
+        large = loss_peak(M, amplitude=1e-3, points=57)
+    assert small["cavitation"] is False and math.isnan(small["cavitation_from_hz"])
+    # the one-term balance at 1 mm: the chamber's absolute pressure over a cycle is
+    # p_s + |P_1| cos(...), so it falls below p_v first where p_s - |P_1| < p_v
+    f = np.linspace(2.0, 30.0, 57)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        res = dynamic_stiffness(M, f, [1e-3], harmonics=1)
+    p_min = M.static_pressure - np.abs(res.chamber_pressure[0])
+    assert large["cavitation"] is True
+    assert large["cavitation_from_hz"] == f[np.flatnonzero(p_min < M.vapour_pressure)[0]]
