@@ -19,7 +19,7 @@ on the mount is the engine wing's (:mod:`mountctl.engine`).
 """
 
 from . import cavitation, friction, laws, presets, rubber, track_flow
-from .blocks import hydraulic_mount, mount_block, rubber_mount
+from .blocks import hydraulic_mount, mount_block, port_block, rubber_mount
 from .channels import block_channels, mount_plant, nonlinear_channels
 from .laws import (
     cage_force,
@@ -30,7 +30,7 @@ from .laws import (
 )
 from .linear import linear_dynamic_stiffness, linear_two_port_omega, transmissibility
 from .params import Decoupler, HydraulicMount, RubberMount
-from .plots import dynamic_stiffness_plot, transmissibility_plot
+from .plots import dynamic_stiffness_plot, stiffness_bode_plot, transmissibility_plot
 from .results import DynamicStiffnessResult, TransmissibilityResult
 from .rubber import DEFAULT_RUBBER
 from .stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
@@ -59,9 +59,11 @@ __all__ = [
     "mount_plant",
     "nonlinear_channels",
     "nonlinear_dynamic_stiffness",
+    "port_block",
     "presets",
     "rubber",
     "rubber_mount",
+    "stiffness_bode_plot",
     "stiffness_tf",
     "track_damping",
     "track_flow",

@@ -34,7 +34,14 @@ from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER
 from .stiffness import linear_track
 
-__all__ = ["hydraulic_mount", "mount_block", "rubber_mount"]
+__all__ = [
+    "PORT_INPUTS",
+    "PORT_OUTPUTS",
+    "hydraulic_mount",
+    "mount_block",
+    "port_block",
+    "rubber_mount",
+]
 
 
 def rubber_mount(
@@ -211,3 +218,53 @@ def mount_block(params, **kwargs) -> ct.StateSpace:
             kwargs.pop(key, None)
         return rubber_mount(params, **kwargs)
     raise ValueError(f"not a mount parameter set: {params!r}")
+
+
+PORT_INPUTS = ("x_top", "v_top", "x_base", "v_base")
+"""The two-port's inputs: absolute displacements (m) and velocities (m/s) of its two bodies."""
+PORT_OUTPUTS = ("f_top", "f_base")
+"""The two-port's outputs: the forces on its two bodies, N."""
+
+
+def port_block(block: ct.StateSpace) -> ct.StateSpace:
+    """A mount block with its two-port signals only, for a closed interconnection.
+
+    The hydraulic block also outputs its chamber signals (``p_chamber``, ``x_chamber``,
+    ``v_chamber``, ...) and may have more inputs; ``ct.interconnect`` warns about every output
+    a study leaves unconnected. This keeps the inputs ``x_top, v_top, x_base, v_base`` and the
+    outputs ``f_top, f_base`` (python-control's ``sys[outputs, inputs]``, labels and name kept).
+
+    Parameters
+    ----------
+    block : control.StateSpace
+        A mount block (:func:`hydraulic_mount`, :func:`rubber_mount`, :func:`mount_block`)
+        with its nonlinear channels closed.
+
+    Returns
+    -------
+    control.StateSpace
+        The same states, 4 inputs and 2 outputs.
+
+    Examples
+    --------
+    >>> import mountctl
+    >>> ports = port_block(hydraulic_mount(mountctl.presets.yim2002_mount()))
+    >>> ports.input_labels, ports.output_labels
+    (['x_top', 'v_top', 'x_base', 'v_base'], ['f_top', 'f_base'])
+    """
+    missing = [s for s in (*PORT_INPUTS, *PORT_OUTPUTS)
+               if s not in (*block.input_labels, *block.output_labels)]  # fmt: skip
+    if missing:
+        raise ValueError(f"{block.name!r} is not a mount two-port: it has no {missing}")
+    extra = [s for s in block.input_labels if s not in PORT_INPUTS]
+    if extra:
+        raise ValueError(
+            f"{block.name!r} has inputs beyond the two-port ({extra}): close its nonlinear "
+            "channels first (track='small_amplitude', 'equivalent', ... or a damping)"
+        )
+    rows = [block.output_labels.index(s) for s in PORT_OUTPUTS]
+    cols = [block.input_labels.index(s) for s in PORT_INPUTS]
+    sub = block[rows, cols]
+    return ct.ss(sub.A, sub.B, sub.C, sub.D, inputs=list(PORT_INPUTS),
+                 outputs=list(PORT_OUTPUTS), states=list(block.state_labels),
+                 name=block.name)  # fmt: skip

@@ -7,6 +7,7 @@ cavitates (``cavitation=True``): below the vapour pressure under the paper's lin
 
 from __future__ import annotations
 
+import control as ct
 import numpy as np
 
 from .._plotting import (
@@ -19,7 +20,7 @@ from .._plotting import (
     _quantity_axes,
 )
 
-__all__ = ["dynamic_stiffness_plot", "transmissibility_plot"]
+__all__ = ["dynamic_stiffness_plot", "stiffness_bode_plot", "transmissibility_plot"]
 
 
 def _unstable_mask(result, stability, shape) -> np.ndarray | None:
@@ -181,3 +182,59 @@ def transmissibility_plot(result, ax=None, *, label=None, **line_kw):
     if label:
         ax.legend(fontsize="small")
     return ax
+
+
+def stiffness_bode_plot(sys, freq, ax=None, *, label=None, **line_kw):
+    """Bode plot of a dynamic stiffness K*(s): |K*| in N/mm and its phase, the loss angle.
+
+    ``ct.bode_plot`` unwraps the phase from its first point, so a mount's K*(s), whose phase is
+    the loss angle (0 to 90 deg for a passive mount well away from a notch), shows as
+    -356..-285 deg there. Here the phase is the angle of K*(i omega) in (-180, 180] deg: the
+    loss angle of :func:`~mountctl.mount.stiffness.dynamic_stiffness` for the same model.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or control.TransferFunction
+        A SISO dynamic stiffness F / X in N/m, e.g. :func:`~mountctl.mount.transfer.stiffness_tf`.
+    freq : array_like
+        Frequencies, Hz (> 0).
+    ax : array of two Axes, optional
+        Magnitude and phase axes.
+    label : str, optional
+        Legend entry.
+    **line_kw
+        Passed to ``Axes.plot``.
+
+    Returns
+    -------
+    ndarray of Axes
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import mountctl
+    >>> k = mountctl.stiffness_tf(mountctl.presets.yim2002_mount())
+    >>> axs = stiffness_bode_plot(k, np.logspace(0, 2, 50))
+    >>> axs[1].get_ylabel()
+    'loss angle (deg)'
+    """
+    f = np.asarray(freq, dtype=float)
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f) & (f > 0)):
+        raise ValueError("freq must be a non-empty 1-D array of frequencies > 0 Hz")
+    if sys.ninputs != 1 or sys.noutputs != 1:
+        raise ValueError(
+            f"stiffness_bode_plot needs a SISO K*(s), got {sys.noutputs}x{sys.ninputs}"
+        )
+    k = np.ravel(ct.frequency_response(sys, 2 * np.pi * f).complex)
+    axes = _axes(ax, 2)
+    axs = np.atleast_1d(axes)
+    axs[0].semilogx(f, np.abs(k) / 1e3, label=label, **line_kw)
+    axs[0].set_ylabel("|K*| (N/mm)")
+    axs[1].semilogx(f, np.degrees(np.angle(k)), label=label, **line_kw)
+    axs[1].set_ylabel("loss angle (deg)")
+    axs[1].set_xlabel("frequency (Hz)")
+    for a in axs:
+        a.grid(True, which="both", alpha=0.3)
+    if label:
+        axs[0].legend(fontsize="small")
+    return axes

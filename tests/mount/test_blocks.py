@@ -167,3 +167,43 @@ def test_the_matrices_take_a_resolved_damping_and_name_the_resolver(method):
     from_preset = mountctl.presets.yim2002_mount()
     with pytest.raises(ValueError, match=r"got '" + method + r"'.*linear_track"):
         block_matrices.hydraulic_matrices(from_preset, track=method)
+
+
+def test_the_port_block_interconnects_without_unused_outputs():
+    m = mountctl.presets.yim2002_mount()
+    ports = mountctl.mount.port_block(hydraulic_mount(m))
+    mass = ct.ss([[0, 1], [0, 0]], [[0], [1 / 75.0]], [[1, 0], [0, 1]], [[0], [0]],
+                 inputs=["f"], outputs=["x", "v"], name="engine")  # fmt: skip
+    connections = [["mount.x_top", "engine.x"], ["mount.v_top", "engine.v"]]
+    connections.append(["engine.f", "mount.f_top"])
+    # the engine on the mount, the base shaken; warnings are errors in the suite, so this also
+    # checks that no chamber output is left unconnected
+    sys = ct.interconnect(
+        [ports, mass],
+        connections=connections,
+        inplist=["mount.x_base", "mount.v_base"],
+        inputs=["x_base", "v_base"],
+        outlist=["engine.x", "mount.f_base"],
+        outputs=["x_engine", "f_base"],
+    )
+    s = 2j * np.pi * np.array([5.0, 12.0, 40.0])
+    # X_engine / X_base with v_base = s x_base, against the package's own T(s)
+    t = mountctl.transmissibility_tf(m, 75.0)
+    got = np.array([sys(x)[0, 0] + x * sys(x)[0, 1] for x in s])
+    assert np.allclose(got, [t(x) for x in s], rtol=1e-9)
+
+
+def test_the_port_block_needs_closed_channels():
+    with pytest.raises(ValueError, match="close its nonlinear channels"):
+        mountctl.mount.port_block(hydraulic_mount(mountctl.presets.yim2002_mount(), track="open"))
+
+
+def test_the_bode_phase_of_k_is_the_loss_angle():
+    m = mountctl.presets.yim2002_mount()
+    f = np.logspace(0, 2, 40)
+    axs = mountctl.mount.stiffness_bode_plot(mountctl.stiffness_tf(m), f)
+    res = mountctl.dynamic_stiffness(m, f, rubber="prony")
+    mag, phase = (ax.get_lines()[0].get_ydata() for ax in axs)
+    assert np.allclose(mag, np.abs(res.stiffness[0]) / 1e3, rtol=1e-6)
+    assert np.allclose(phase, res.loss_angle[0], atol=1e-5)
+    assert 0 < phase.min() and phase.max() < 90  # not -356..-285 deg as bode_plot unwraps it
