@@ -71,7 +71,9 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--unit", choices=sorted(UNITS), default="mm", help="unit of lengths (default: mm)"
     )
-    parser.add_argument("--csv", metavar="PATH", help="write the tidy CSV here")
+    parser.add_argument(
+        "--csv", metavar="PATH", help="write the tidy CSV here ('-': standard output)"
+    )
     parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
     parser.add_argument(
         "--quiet", action="store_true", help="no notes or log lines (errors still print)"
@@ -114,13 +116,17 @@ def run(args) -> int:
         report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
-            write_csv(args.csv, _table(res, scale, length), float_format="%.6g")
+            write_csv(
+                None if args.csv == "-" else args.csv,
+                _table(res, scale, length),
+                float_format="%.6g",
+            )
         if args.plot:
             write_figure(engine_figure(res, args.unit), args.plot)
     except OSError as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
-    for path in filter(None, (args.csv, args.plot)):
+    for path in filter(lambda x: x not in (None, "-"), (args.csv, args.plot)):
         if not args.quiet:
             print(f"mountctl: wrote {path}", file=sys.stderr)
     return 0

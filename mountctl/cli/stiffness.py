@@ -73,7 +73,9 @@ def add_arguments(parser) -> None:
         metavar="H",
         help="harmonics balanced (default 1: the paper's one-term method)",
     )
-    parser.add_argument("--csv", metavar="PATH", help="write the tidy CSV here")
+    parser.add_argument(
+        "--csv", metavar="PATH", help="write the tidy CSV here ('-': standard output)"
+    )
     parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
     parser.add_argument(
         "--quiet", action="store_true", help="no notes or log lines (errors still print)"
@@ -100,7 +102,9 @@ def run(args) -> int:
             raise ValueError(f"{args.mount}: holds {type(mount).__name__} parameters, not a mount")
         for a in args.amplitude or ():
             if not (np.isfinite(a) and a >= 0):
-                raise ValueError(f"--amplitude {a:g} {length}: amplitudes must be >= 0 {length}")
+                raise ValueError(
+                    f"--amplitude {a:g} {length}: amplitudes must be finite and >= 0 {length}"
+                )
         amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
         with cavitation_expected():  # the command reports cavitating points itself
             res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
@@ -112,13 +116,17 @@ def run(args) -> int:
         report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
     try:
         if args.csv or not args.plot:
-            write_csv(args.csv, _table(res, scale, length, stiff), float_format="%.6g")
+            write_csv(
+                None if args.csv == "-" else args.csv,
+                _table(res, scale, length, stiff),
+                float_format="%.6g",
+            )
         if args.plot:
             write_figure(stiffness_figure(res, args.unit), args.plot)
     except OSError as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
         return 1
-    for path in filter(None, (args.csv, args.plot)):
+    for path in filter(lambda x: x not in (None, "-"), (args.csv, args.plot)):
         if not args.quiet:
             print(f"mountctl: wrote {path}", file=sys.stderr)
     return 0

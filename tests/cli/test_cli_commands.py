@@ -130,3 +130,15 @@ def test_a_bad_grid_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as exc:
         cli.main(["stiffness", MOUNT, "--freq", "1:50"])
     assert exc.value.code == 2 and "START:STOP:COUNT" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["stiffness", "engine"])
+def test_csv_dash_is_standard_output_beside_a_figure(command, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    files = [RUBBER] if command == "stiffness" else [RUBBER, ENGINE]
+    grid = ["--freq", "1:50:3"] if command == "stiffness" else ["--rpm", "500:3000:3"]
+    png = tmp_path / "k.png"
+    assert cli.main([command, *files, *grid, "--csv", "-", "--plot", str(png)]) == 0
+    out, err = capsys.readouterr()
+    assert len(out.splitlines()) == 4 and png.exists()  # header and three rows on stdout
+    assert not (tmp_path / "-").exists() and "wrote -" not in err and f"wrote {png}" in err
