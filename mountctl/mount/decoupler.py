@@ -16,7 +16,7 @@ import numpy as np
 from .._fields import checked, field_spec, parameter_set
 from ..nonlinear.static_law import StaticLaw
 
-__all__ = ["Decoupler", "cage_force", "cage_law", "cage_small_signal_stiffness"]
+__all__ = ["CageNumbers", "Decoupler", "cage_force", "cage_law", "cage_small_signal_stiffness"]
 
 
 @parameter_set
@@ -103,10 +103,30 @@ def cage_force(decoupler: Decoupler, x_plate):
     return cage_law(decoupler)(x_plate)
 
 
-def _cage_law(kind, x_plate, p):
-    """The cage force of :func:`cage_force` with (g, w, k_c) = ``p``."""
-    g, w, k = p[0], p[1], p[2]
-    return k * (_smooth_plus(x_plate - g, w) - _smooth_plus(-x_plate - g, w))
+@dataclass(frozen=True)
+class CageNumbers:
+    """The numbers of the cage law (SI units; floats or CasADi scalars).
+
+    Attributes
+    ----------
+    gap : float
+        Half the plate's free travel g, m.
+    smoothing : float
+        Width w of the smooth contact, m.
+    stiffness : float
+        Contact stiffness k_c, N/m.
+    """
+
+    gap: object
+    smoothing: object
+    stiffness: object
+
+
+def _cage_law(kind, x_plate, p: CageNumbers):
+    """The cage force of :func:`cage_force` with the numbers of ``p``."""
+    return p.stiffness * (
+        _smooth_plus(x_plate - p.gap, p.smoothing) - _smooth_plus(-x_plate - p.gap, p.smoothing)
+    )
 
 
 def cage_law(decoupler: Decoupler) -> StaticLaw:
@@ -122,9 +142,8 @@ def cage_law(decoupler: Decoupler) -> StaticLaw:
     StaticLaw
         ``law(x_plate)`` in N, x_plate in m.
     """
-    return StaticLaw(
-        _cage_law, "cage", (decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness)
-    )
+    numbers = CageNumbers(decoupler.gap, decoupler.smoothing, decoupler.cage_stiffness)
+    return StaticLaw(_cage_law, "cage", numbers)
 
 
 def cage_small_signal_stiffness(decoupler: Decoupler) -> float:

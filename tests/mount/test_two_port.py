@@ -20,6 +20,7 @@ import pytest
 from mountctl.mount.algebra import CasadiComplex
 from mountctl.mount.blocks import hydraulic_mount
 from mountctl.mount.channels import MountPlant, mount_plant
+from mountctl.mount.decoupler import CageNumbers, cage_law
 from mountctl.mount.laws import track_damping
 from mountctl.mount.linear import linear_two_port_omega
 from mountctl.mount.presets import assumed_decoupler, yim2002_mount
@@ -197,3 +198,18 @@ def test_harmonic_balance_track_in_a_fresh_process():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert int(out.stdout.split()[-1]) >= 2
+
+
+def test_the_cage_law_reads_its_numbers_by_name():
+    d = assumed_decoupler()
+    law = cage_law(d)
+    assert law.params == CageNumbers(d.gap, d.smoothing, d.cage_stiffness)
+    x = np.linspace(-3 * d.gap, 3 * d.gap, 13)
+
+    def s(y):  # the smooth ramp of the dead zone, written here
+        return 0.5 * (y + np.sqrt(y * y + d.smoothing**2))
+
+    expected = d.cage_stiffness * (s(x - d.gap) - s(-x - d.gap))
+    assert np.allclose(law(x), expected, rtol=1e-12, atol=1e-12 * d.cage_stiffness * d.gap)
+    # rebuilt from its vector, as a compiled kernel does
+    assert np.allclose(law.evaluate(x, law.values), expected, rtol=1e-12)
