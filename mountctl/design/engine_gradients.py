@@ -40,7 +40,7 @@ from ..identify.gradients import _RESID, _TWO_PI, _check_names, _scales, _theta
 from ..mount.channels import nonlinear_channels
 from ..mount.stiffness import min_pressure
 from ..mount.two_port import NUMBER_FIELDS, MountNumbers
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.sensitivity import Balance
 from ..warnings import warn_cavitation
 
@@ -199,7 +199,7 @@ def transmitted_force_sensitivity(
     names = _check_names(names)
     mount_gains(mount)  # the model checks, before any solve
     h = harmonics_count(harmonics)
-    opts = options or HBOptions()
+    opts = hb_options(options)
     r = speed_grid(rpm)
     fx = 2 * r / 60  # excitation frequency, Hz
     wf = shaking_force_harmonics(engine, r, h, force)  # (n, H + 1)

@@ -32,7 +32,7 @@ from ..mount.channels import mount_plant, nonlinear_channels
 from ..mount.laws import TrackNumbers
 from ..mount.stiffness import min_pressure
 from ..mount.two_port import NUMBER_FIELDS, MountNumbers
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.sensitivity import Balance
 from ..warnings import warn_cavitation
 from .gains import mount_gains
@@ -179,7 +179,7 @@ def stiffness_sensitivity(
     names = _check_names(names)
     gains, numbers = mount_gains(mount)
     h = harmonics_count(harmonics)
-    opts = options or HBOptions()
+    opts = hb_options(options)
     f = np.atleast_1d(np.asarray(freq, float)).ravel()
     a = np.atleast_1d(np.asarray(amplitude, float)).ravel()
     if f.shape != a.shape:

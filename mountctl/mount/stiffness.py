@@ -17,7 +17,7 @@ import numpy as np
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation, warn_unstable
 from .block_matrices import hydraulic_matrices
@@ -291,10 +291,7 @@ def nonlinear_dynamic_stiffness(
 
 def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicStiffnessResult:
     """:func:`nonlinear_dynamic_stiffness` without the cavitation warning."""
-    if options is not None and not isinstance(options, HBOptions):
-        raise ValueError(
-            f"options must be an HBOptions (mountctl.nonlinear.harmonic_balance), got {options!r}"
-        )
+    options = hb_options(options)
     f = frequency_grid(freq)
     a = amplitude_grid(amplitude)
     if np.any(f <= 0):
@@ -312,12 +309,11 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         floor = solve_chamber(
             mount_plant, mount, f, forcing, h, options, pressure=1,
             describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m",
-            linear_of=causal_plant if (options or HBOptions()).stability else None,
+            linear_of=causal_plant if options.stability else None,
         )  # fmt: skip
         sol = floor
     else:
-        stability = (options or HBOptions()).stability
-        linear = causal_plant(mount) if stability else None
+        linear = causal_plant(mount) if options.stability else None
         sol = solve_periodic(plant, f, forcing, h, options, labels=a, linear=linear)
     x1 = -1j * a[:, None]
     stiffness = sol.z[..., 1, 0] / x1

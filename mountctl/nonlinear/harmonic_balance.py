@@ -35,7 +35,7 @@ from .describing import _solve_one_term
 from .floquet import FLOQUET_SAMPLES, STABILITY_MARGIN, classify, floquet_multipliers
 from .lure import LurePlant
 
-__all__ = ["HBOptions", "PeriodicSolution", "solve_periodic"]
+__all__ = ["HBOptions", "PeriodicSolution", "hb_options", "solve_periodic"]
 
 
 @dataclass(frozen=True)
@@ -178,6 +178,27 @@ class PeriodicSolution:
         return np.real(np.einsum("afk,kt->aft", ph, np.exp(1j * np.outer(k, theta))))
 
 
+def hb_options(options) -> HBOptions:
+    """The options a solve runs with: ``None`` gives the defaults; anything else but an
+    :class:`HBOptions` is refused, naming it.
+
+    Parameters
+    ----------
+    options : HBOptions or None
+
+    Returns
+    -------
+    HBOptions
+    """
+    if options is None:
+        return HBOptions()
+    if not isinstance(options, HBOptions):
+        raise ValueError(
+            f"options must be an HBOptions (mountctl.nonlinear.harmonic_balance), got {options!r}"
+        )
+    return options
+
+
 def solve_periodic(
     plant: LurePlant,
     freq,
@@ -245,7 +266,7 @@ def solve_periodic(
     >>> bool(np.isclose((c1 + 8 * c * x * w / (3 * math.pi)) * x * w, 1.0, rtol=1e-6))
     True
     """
-    opts = options or HBOptions()
+    opts = hb_options(options)
     h = harmonics_count(harmonics)
     f = frequency_grid(freq)
     if np.any(f <= 0):

@@ -28,7 +28,7 @@ import control as ct
 import numpy as np
 
 from .._validate import harmonics_count, speed_grid
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from .blocks import CG_INPUTS, powertrain_block, powertrain_channels
 from .excitation import EngineExcitation, engine_excitation
@@ -131,9 +131,7 @@ def _linear_response(pt: Powertrain, freq, loads, track):
 
 
 def _options(options, tol, max_iter) -> HBOptions:
-    opts = HBOptions() if options is None else options
-    if not isinstance(opts, HBOptions):
-        raise ValueError(f"options must be an HBOptions, got {opts!r}")
+    opts = hb_options(options)
     change = {k: v for k, v in (("tol", tol), ("max_iter", max_iter)) if v is not None}
     return replace(opts, **change) if change else opts
 
