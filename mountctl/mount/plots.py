@@ -19,6 +19,7 @@ from .._plotting import (
     _length_unit,
     _quantity_axes,
 )
+from .._validate import frequency_grid
 
 __all__ = ["dynamic_stiffness_plot", "stiffness_bode_plot", "transmissibility_plot"]
 
@@ -218,9 +219,10 @@ def stiffness_bode_plot(sys, freq, ax=None, *, label=None, **line_kw):
     >>> axs[1].get_ylabel()
     'loss angle (deg)'
     """
-    f = np.asarray(freq, dtype=float)
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f) & (f > 0)):
-        raise ValueError("freq must be a non-empty 1-D array of frequencies > 0 Hz")
+    f = frequency_grid(freq)
+    if np.any(f <= 0):
+        i = int(np.flatnonzero(f <= 0)[0])
+        raise ValueError(f"freq[{i}] = {float(f[i]):g} Hz: a Bode plot needs frequencies > 0")
     if sys.ninputs != 1 or sys.noutputs != 1:
         raise ValueError(
             f"stiffness_bode_plot needs a SISO K*(s), got {sys.noutputs}x{sys.ninputs}"
