@@ -173,7 +173,8 @@ def mount_block_3d(
         See the module docstring for the signals.
     """
     if isinstance(mount, Mount):
-        rot = mount.rotation if orientation is None else _rotation("orientation", orientation)
+        given = mount.orientation if orientation is None else orientation
+        rot = _rotation("orientation", given)
         params = mount.stiffness
         eta = mount.loss_factor
     elif isinstance(mount, RubberMount | HydraulicMount):
@@ -300,7 +301,7 @@ def powertrain_block(
         raise ValueError(f"base must be 'fixed' or 'moving', got {base!r}")
     body = rigid_body_block(
         powertrain.mass,
-        powertrain.inertia_tensor,
+        np.asarray(powertrain.inertia),
         {m.name: m.position for m in powertrain.mounts},
         name=f"{name}_body",
     )

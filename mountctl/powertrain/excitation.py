@@ -128,7 +128,7 @@ def engine_excitation(
         raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
     if powertrain.crank_train is None:
         raise ValueError("the powertrain has no crank_train: give Powertrain(crank_train=...)")
-    n = powertrain.crank
+    n = np.asarray(powertrain.crank_axis)
     u = _unit("cylinder_axis", cylinder_axis)
     if abs(u @ n) > 1e-9:
         raise ValueError(

@@ -110,16 +110,6 @@ class Powertrain:
 
     # --- properties ---------------------------------------------------------------------
     @property
-    def inertia_tensor(self) -> np.ndarray:
-        """The inertia tensor about the CG, kg m^2."""
-        return np.array(self.inertia)
-
-    @property
-    def crank(self) -> np.ndarray:
-        """Unit vector of the crank axis."""
-        return np.array(self.crank_axis)
-
-    @property
     def mount_names(self) -> list[str]:
         """Names of the mounts, in order."""
         return [m.name for m in self.mounts]
@@ -134,7 +124,7 @@ class Powertrain:
         """6 x 6 mass matrix diag(m I, J) about the CG (kg, kg m^2)."""
         m = np.zeros((6, 6))
         m[:3, :3] = self.mass * np.eye(3)
-        m[3:, 3:] = self.inertia_tensor
+        m[3:, 3:] = self.inertia
         return m
 
     def stiffness_matrix(self) -> np.ndarray:

@@ -55,9 +55,9 @@ def torque_roll_axis(powertrain: Powertrain) -> np.ndarray:
     ndarray (3,)
         Unit vector, positive component along the crank axis.
     """
-    a = np.linalg.solve(powertrain.inertia_tensor, powertrain.crank)
+    a = np.linalg.solve(powertrain.inertia, powertrain.crank_axis)
     a /= np.linalg.norm(a)
-    return a if a @ powertrain.crank >= 0 else -a
+    return a if a @ np.asarray(powertrain.crank_axis) >= 0 else -a
 
 
 def elastic_centre(powertrain: Powertrain, freq=None) -> np.ndarray:

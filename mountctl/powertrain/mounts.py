@@ -130,19 +130,9 @@ class Mount:
 
     # --- geometry -----------------------------------------------------------------------
     @property
-    def r(self) -> np.ndarray:
-        """Position relative to the CG, m."""
-        return np.array(self.position)
-
-    @property
-    def rotation(self) -> np.ndarray:
-        """Rotation matrix from mount axes to powertrain axes."""
-        return np.array(self.orientation)
-
-    @property
     def transform(self) -> np.ndarray:
         """3 x 6 map from CG coordinates to the mount deflection in mount axes (u, v, w)."""
-        return self.rotation.T @ point_transform(self.position)
+        return np.asarray(self.orientation).T @ point_transform(self.position)
 
     @property
     def frequency_dependent(self) -> bool:

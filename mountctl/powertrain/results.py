@@ -222,7 +222,7 @@ class OrderResponseResult(_Result):
 
         Shape (n_orders, n_rpm, 3).
         """
-        rot = np.array([m.rotation for m in self.powertrain.mounts])
+        rot = np.array([m.orientation for m in self.powertrain.mounts])
         glob = np.einsum("mij,ormj->ormi", rot, self.mount_force)
         return np.abs(glob.sum(axis=2))
 

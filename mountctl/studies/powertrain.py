@@ -294,7 +294,7 @@ def summary(result: PowertrainStudyResult) -> dict:
 def _axis_table(modes) -> str:
     tra = modes.torque_roll_axis
     pt = modes.powertrain
-    angle = math.degrees(math.acos(min(1.0, float(tra @ pt.crank))))
+    angle = math.degrees(math.acos(min(1.0, float(tra @ np.asarray(pt.crank_axis)))))
     ec = modes.elastic_centre
     return (
         f"| torque roll axis J^-1 e_crank | ({tra[0]:+.3f}, {tra[1]:+.3f}, {tra[2]:+.3f}), "

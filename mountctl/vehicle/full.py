@@ -136,7 +136,7 @@ def full_vehicle(
         mounts = list(powertrain.mounts)
         p0 = np.array(params.powertrain_position)
         for m in mounts:
-            points[f"mount_{m.name}"] = _body_jacobian(p0 + m.r)
+            points[f"mount_{m.name}"] = _body_jacobian(p0 + np.asarray(m.position))
     body = rigid_body(
         params.body_mass,
         [params.roll_inertia, params.pitch_inertia],
@@ -168,11 +168,11 @@ def full_vehicle(
     if powertrain is not None:
         pt = rigid_body_block(
             powertrain.mass,
-            powertrain.inertia_tensor,
+            np.asarray(powertrain.inertia),
             {m.name: m.position for m in mounts},
             name="powertrain",
         )
-        systems += [pt, crank_axis_block(powertrain.crank, name="crank")]
+        systems += [pt, crank_axis_block(powertrain.crank_axis, name="crank")]
         connections += [[f"powertrain.m{ax}", f"crank.m{ax}"] for ax in _XYZ]
         connections += [[f"crank.r{ax}", f"powertrain.r{ax}"] for ax in _XYZ]
         connections += [[f"crank.ddr{ax}", f"powertrain.ddr{ax}"] for ax in _XYZ]

@@ -221,9 +221,9 @@ def half_car(
 
 def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position, name):
     """The half car with the pitch-plane part of a powertrain on its own mounts."""
-    if np.abs(pt.crank - np.array([0.0, 1.0, 0.0])).max() > 1e-9:
+    if np.abs(np.asarray(pt.crank_axis) - np.array([0.0, 1.0, 0.0])).max() > 1e-9:
         raise ValueError(
-            f"the half car's pitch plane needs the crank axis along +y, got {list(pt.crank)}"
+            f"the half car's pitch plane needs the crank axis along +y, got {list(pt.crank_axis)}"
         )
     p0 = default_full_vehicle().powertrain_position if position is None else position
     p0 = _vector3("position", p0)
@@ -231,15 +231,15 @@ def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position,
     points = {"front": [[0.0, 0.0], [1.0, -a]], "rear": [[0.0, 0.0], [1.0, b]]}
     epoints = {}
     for m in pt.mounts:
-        x, _, z = p0 + m.r
+        x, _, z = p0 + np.asarray(m.position)
         points[f"mount_{m.name}"] = [[0.0, z], [1.0, -x]]  # fore-aft theta z, heave z - theta x
-        epoints[m.name] = [[1.0, 0.0, m.r[2]], [0.0, 1.0, -m.r[0]]]
+        epoints[m.name] = [[1.0, 0.0, m.position[2]], [0.0, 1.0, -m.position[0]]]
     body = rigid_body(
         params.body_mass, [params.pitch_inertia], ["z", "pitch"], points, directions="xz",
         name="body",
     )  # fmt: skip
     eng = rigid_body(
-        pt.mass, [pt.inertia_tensor[1, 1]], ["x", "z", "pitch"], epoints, directions="xz",
+        pt.mass, [pt.inertia[1][1]], ["x", "z", "pitch"], epoints, directions="xz",
         translations=2, loads=["fx", "fz", "my"], vertical="z", name="engine",
     )  # fmt: skip
     parts = {

@@ -62,8 +62,8 @@ def test_static_gain_is_the_inverse_stiffness():
     k = np.zeros((6, 6))
     for m in pt.mounts:
         for a in range(3):
-            e = m.rotation[:, a]
-            g = np.concatenate([e, np.cross(m.r, e)])
+            e = np.asarray(m.orientation)[:, a]
+            g = np.concatenate([e, np.cross(m.position, e)])
             k += m.static_stiffness[a] * np.outer(g, g)
     sys = powertrain_block(pt)
     np.testing.assert_allclose(_cg_gain(sys, 0.0).real, np.linalg.inv(k), rtol=1e-9, atol=1e-14)

@@ -93,14 +93,14 @@ def test_energy_and_shapes_are_consistent():
 def test_torque_roll_axis_is_the_free_body_rotation_under_crank_torque():
     pt = yim2002_powertrain()
     tra = torque_roll_axis(pt)
-    ref = np.linalg.inv(pt.inertia_tensor) @ np.array([0.0, 1.0, 0.0])
+    ref = np.linalg.inv(np.asarray(pt.inertia)) @ np.array([0.0, 1.0, 0.0])
     np.testing.assert_allclose(tra, ref / np.linalg.norm(ref), rtol=1e-12)
     # independently: a free rigid body's angular acceleration under a torque about the crank
-    body = rigid_body_block(pt.mass, pt.inertia_tensor, {})
+    body = rigid_body_block(pt.mass, np.asarray(pt.inertia), {})
     d = body.D[[body.output_labels.index(s) for s in ("ddrx", "ddry", "ddrz")]]
     alpha = d[:, body.input_labels.index("my")]
     np.testing.assert_allclose(alpha / np.linalg.norm(alpha), tra, rtol=1e-12)
-    assert tra @ pt.crank > 0
+    assert tra @ np.asarray(pt.crank_axis) > 0
     np.testing.assert_allclose(modes(pt).torque_roll_axis, tra)
 
 
@@ -108,16 +108,19 @@ def test_rotating_the_whole_system_leaves_frequencies_unchanged():
     q = Rotation.from_euler("zyx", [40, -25, 70], degrees=True).as_matrix()
     base = yim2002_powertrain("rubber")
     tilted = [
-        Mount(m.r, (1.1e5, 0.9e5, 3e5), orientation=Rotation.from_rotvec(v).as_matrix())
+        Mount(m.position, (1.1e5, 0.9e5, 3e5), orientation=Rotation.from_rotvec(v).as_matrix())
         for m, v in zip(base.mounts, [(0.2, 0, 0), (0, 0.4, 0.1), (0.1, -0.2, 0.3)], strict=True)
     ]
     for mounts in (base.mounts, tilted):
-        pt = Powertrain(base.mass, base.inertia_tensor, mounts, crank_axis=base.crank)
+        pt = Powertrain(base.mass, np.asarray(base.inertia), mounts, crank_axis=base.crank_axis)
         rot = Powertrain(
             base.mass,
-            q @ base.inertia_tensor @ q.T,
-            [dataclasses.replace(m, position=q @ m.r, orientation=q @ m.rotation) for m in mounts],
-            crank_axis=q @ base.crank,
+            q @ np.asarray(base.inertia) @ q.T,
+            [
+                dataclasses.replace(m, position=q @ m.position, orientation=q @ m.orientation)
+                for m in mounts
+            ],
+            crank_axis=q @ np.asarray(base.crank_axis),
         )
         r0, r1 = modes(pt), modes(rot)
         np.testing.assert_allclose(r1.frequencies, r0.frequencies, rtol=1e-10)
@@ -169,7 +172,7 @@ def test_each_consistent_mode_solves_its_own_eigenproblem():
         for mt in pt.mounts:
             for a, ka in enumerate([116e3, 116e3, kw]):
                 e = np.eye(3)[:, a]
-                g = np.concatenate([e, np.cross(mt.r, e)])
+                g = np.concatenate([e, np.cross(mt.position, e)])
                 kk += ka * np.outer(g, g)
         lam = np.linalg.eigvals(np.linalg.solve(m, kk)).real
         assert np.min(np.abs(np.sqrt(lam) / TWO_PI - f)) < 1e-7 * f, k
@@ -209,7 +212,7 @@ def test_amplitude_dependent_modes():
         kw = mountctl.dynamic_stiffness(mount, [f], amplitude=max(a, 1e-6)).stiffness[0, 0].real
         for ax, ka in enumerate([116e3, 116e3, kw]):
             e = np.eye(3)[:, ax]
-            g = np.concatenate([e, np.cross(mt.r, e)])
+            g = np.concatenate([e, np.cross(mt.position, e)])
             kk += ka * np.outer(g, g)
     lam = np.linalg.eigvals(np.linalg.solve(m, kk)).real
     assert np.min(np.abs(np.sqrt(lam) / TWO_PI - f)) < 1e-4 * f
