@@ -18,7 +18,8 @@ from ..mount.params import HydraulicMount, RubberMount
 from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
 from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from .context import figure_markdown
+from .figures import subplots
+from .markdown import figures, table
 
 __all__ = [
     "FIGURES",
@@ -162,16 +163,14 @@ def plot(result: LinearMountResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
-    fig1, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
+    fig1, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
     dynamic_stiffness_plot(result.stiffness_rubber, axs, label="rubber", color="k")
     dynamic_stiffness_plot(result.stiffness_hydraulic, axs, label="hydraulic, laminar track")
     dynamic_stiffness_plot(
         result.stiffness_paper_c, axs, label="hydraulic, paper c = 0.24 N s/m", ls="--"
     )
     axs[0].set_title("Linear dynamic stiffness (exact hysteretic rubber)")
-    fig2, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
+    fig2, ax = subplots(figsize=(6.4, 4.0))
     transmissibility_plot(result.trans_rubber, ax, label="rubber mount", color="k")
     transmissibility_plot(result.trans_hydraulic, ax, label="hydraulic mount (laminar track)")
     ax.set_title("Transmissibility of the 75 kg engine mass (Table 3)")
@@ -215,20 +214,18 @@ def report(result: LinearMountResult) -> list[str]:
     """
     m, me = result.mount, result.equivalent_fluid_mass
     c_lam, c_pap, zeta = result.laminar_damping, result.paper_damping, result.damping_ratio
-    table = (
-        "| quantity | value |\n|---|---|\n"
-        f"| equivalent fluid mass M_e = rho L_t A_c^2/A_t (eq. 7) | {me:.2f} kg |\n"
-        f"| fluid mass in the track | {m.track_fluid_mass * 1e3:.3f} g |\n"
-        f"| undamped fluid resonance sqrt(K_b/M_e)/2pi | {m.fluid_resonance_hz:.2f} Hz |\n"
-        f"| static stiffness K_m | {m.static_stiffness / 1e3:.0f} N/mm |\n"
-        f"| high-frequency stiffness K_m + K_b | {m.high_frequency_stiffness / 1e3:.0f} N/mm |\n"
-        f"| laminar track damping (chamber coords) | {c_lam:.1f} N s/m (zeta {zeta(c_lam):.3f}) |"
-        "\n"
-        f"| paper's c = 0.24 N s/m in chamber coords | {c_pap:.0f} N s/m (zeta "
-        f"{zeta(c_pap):.2f}, overdamped) |\n"
-        f"| track velocity where eq. (7) C_e = paper's c | {result.damping_velocity:.1f} m/s |\n"
-    )
-    return [table, *(figure_markdown(f, c) for f, c in FIGURES.items())]
+    rows = [
+        f"equivalent fluid mass M_e = rho L_t A_c^2/A_t (eq. 7) | {me:.2f} kg",
+        f"fluid mass in the track | {m.track_fluid_mass * 1e3:.3f} g",
+        f"undamped fluid resonance sqrt(K_b/M_e)/2pi | {m.fluid_resonance_hz:.2f} Hz",
+        f"static stiffness K_m | {m.static_stiffness / 1e3:.0f} N/mm",
+        f"high-frequency stiffness K_m + K_b | {m.high_frequency_stiffness / 1e3:.0f} N/mm",
+        f"laminar track damping (chamber coords) | {c_lam:.1f} N s/m (zeta {zeta(c_lam):.3f})",
+        f"paper's c = 0.24 N s/m in chamber coords | {c_pap:.0f} N s/m (zeta "
+        f"{zeta(c_pap):.2f}, overdamped)",
+        f"track velocity where eq. (7) C_e = paper's c | {result.damping_velocity:.1f} m/s",
+    ]
+    return [table("quantity | value", rows), *figures(FIGURES)]
 
 
 def run(ctx):

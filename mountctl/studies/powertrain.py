@@ -25,7 +25,8 @@ from ..powertrain import (
     yim2002_powertrain,
 )
 from ..warnings import cavitation_expected
-from .context import figure_markdown
+from .figures import speed_ticks, subplots
+from .markdown import figures
 
 __all__ = [
     "FIGURES",
@@ -193,68 +194,46 @@ def plot(result: PowertrainStudyResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
     rub, hyd, hb = result.rubber.response, result.hydraulic.response, result.response_hb
-    fig1, axs = plt.subplots(2, 1, figsize=(6.4, 7.0), layout="constrained")
+    hb_note = "" if hb is None else "; HB: harmonic balance of the nonlinear track losses"
+    band = "\nshaded: 170-455 rpm, where order 2 excites the six modes"
+    fig1, axs = subplots(2, 1, figsize=(6.4, 7.0))
     energy_plot(result.rubber.modes, axs[0], title="rubber mounts")
     energy_plot(result.hydraulic.modes, axs[1], title="hydraulic mounts (linear)")
-    fig2, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained", sharey=True)
+    fig2, axs = subplots(1, 2, figsize=(10, 4.0), sharey=True)
     fig2.suptitle(
         "Second-order mount forces along each mount's axial axis w (inertia excitation)"
-        + ("" if hb is None else "; HB: harmonic balance of the nonlinear track losses"),
+        + hb_note
+        + band,
         fontsize="medium",
     )
     order_response_plot(rub, axs[0], label="rubber", order=2, title="rubber mounts")
-    order_response_plot(
-        hyd if hb is None else hb,
-        axs[1],
-        label="HB" if hb is not None else "hydraulic",
-        order=2,
-        title="hydraulic mounts",
+    hydraulic = (
+        [(hyd, "hydraulic", "-")] if hb is None else [(hb, "HB", "-"), (hyd, "linear", "--")]
     )
-    if hb is not None:
-        order_response_plot(
-            hyd, axs[1], label="linear", order=2, ls="--", title="hydraulic mounts"
-        )
-    fig3, axs = plt.subplots(1, 2, figsize=(10, 4.0), layout="constrained")
-    fig3.suptitle(
-        "CG response, engine order 2"
-        + ("" if hb is None else "; HB: harmonic balance of the nonlinear track losses"),
-        fontsize="medium",
-    )
+    for res, label, ls in hydraulic:
+        order_response_plot(res, axs[1], label=label, order=2, ls=ls, title="hydraulic mounts")
+    fig3, axs = subplots(1, 2, figsize=(10, 4.0))
+    fig3.suptitle("CG response, engine order 2" + hb_note + band, fontsize="medium")
     curves = [("rubber", rub, "-"), ("hydraulic, linear", hyd, "--")]
     if hb is not None:
         curves.append(("hydraulic, HB (nonlinear track)", hb, ":"))
-    for key, res, style in curves:
-        for ax, coordinate, title in zip(
-            axs, ("z", "ry"), ("heave z", "rotation ry"), strict=True
+    for key, res, ls in curves:
+        for ax, (coordinate, title) in zip(
+            axs, (("z", "heave z"), ("ry", "rotation ry")), strict=True
         ):
-            order_response_plot(
-                res,
-                ax,
-                quantity="displacement",
-                coordinate=coordinate,
-                label=key,
-                title=title,
-                ls=style,
-            )
+            kw = {"quantity": "displacement", "coordinate": coordinate, "title": title}
+            order_response_plot(res, ax, label=key, ls=ls, **kw)
     for fig, loc, ncols in ((fig2, "lower right", 2), (fig3, "upper right", 1)):
         for ax in fig.axes:
             _log_rpm(ax, loc, ncols)
-        fig.suptitle(
-            fig.get_suptitle() + "\nshaded: 170-455 rpm, where order 2 excites the six modes",
-            fontsize="medium",
-        )
     return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
 
 
 def _log_rpm(ax, loc, ncols) -> None:
     """A logarithmic speed axis ticked at round speeds, the modes' band marked."""
     ax.set_xscale("log")
-    ticks = [150, 200, 300, 500, 1000, 2000, 3000]
-    ax.set_xticks(ticks, [str(t) for t in ticks])
-    ax.minorticks_off()
+    speed_ticks(ax, [150, 200, 300, 500, 1000, 2000, 3000])
     ax.axvspan(170.0, 455.0, color="0.93", lw=0, zorder=0)
     ax.set_xlabel("engine speed (rpm, log scale)")
     ax.legend(fontsize="x-small" if ncols > 1 else "small", loc=loc, ncols=ncols)
@@ -358,7 +337,7 @@ def report(result: PowertrainStudyResult) -> list[str]:
         )
         + ".\n"
     )
-    return out + [figure_markdown(f, c) for f, c in FIGURES.items()]
+    return out + figures(FIGURES)
 
 
 def run(ctx):

@@ -24,7 +24,8 @@ from ..mount.plots import dynamic_stiffness_plot
 from ..mount.results import DynamicStiffnessResult
 from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
-from .context import figure_markdown
+from .figures import subplots
+from .markdown import figures, table
 
 __all__ = [
     "CONVERGENCE_MESH_SIZES",
@@ -211,16 +212,14 @@ def plot(result: RubberFEResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
     res = result.fe
-    fig1, ax = plt.subplots(figsize=(7.0, 3.6), layout="constrained")
+    fig1, ax = subplots(figsize=(7.0, 3.6))
     mesh_plot(res.vertical, ax)
     ax.set_title(f"Main rubber section (Fig. 2): {res.vertical.mesh.t.shape[1]} P2 triangles")
-    fig2, axs = plt.subplots(3, 1, figsize=(7.0, 10.0), layout="constrained")
+    fig2, axs = subplots(3, 1, figsize=(7.0, 10.0))
     for a, case in zip(axs, _CASES, strict=True):
         deformed_shape_plot(getattr(res, case), a)
-    fig3, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
+    fig3, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
     dynamic_stiffness_plot(result.stiffness_paper, axs, label="Table 2 values", color="k")
     dynamic_stiffness_plot(result.stiffness_fe, axs, label="FE main rubber", ls="--")
     axs[0].set_title("Linear dynamic stiffness of the hydraulic mount")
@@ -255,48 +254,42 @@ def summary(result: RubberFEResult) -> dict:
 
 
 def _table(res) -> str:
-    rows = [
-        "| quantity | paper (Tables 2-3) | FE | FE / paper - 1 | paper loss factor | FE loss "
-        "factor |",
-        "|---|---|---|---|---|---|",
-    ]
+    rows = []
     for case in _CASES:
         k, eta = TABLE2[case]
         r = getattr(res, case)
         rows.append(
-            f"| {case} stiffness | {k / 1e3:.0f} N/mm | {r.storage_stiffness / 1e3:.1f} N/mm | "
-            f"{r.storage_stiffness / k - 1:+.2%} | {eta:.3f} | {r.loss_factor:.3f} |"
+            f"{case} stiffness | {k / 1e3:.0f} N/mm | {r.storage_stiffness / 1e3:.1f} N/mm | "
+            f"{r.storage_stiffness / k - 1:+.2%} | {eta:.3f} | {r.loss_factor:.3f}"
         )
     a = TABLE2["chamber_area"]
     rows.append(
-        f"| piston area A_c | {a * 1e6:.0f} mm^2 | {res.chamber_area * 1e6:.1f} mm^2 | "
-        f"{res.chamber_area / a - 1:+.2%} | | |"
+        f"piston area A_c | {a * 1e6:.0f} mm^2 | {res.chamber_area * 1e6:.1f} mm^2 | "
+        f"{res.chamber_area / a - 1:+.2%} | |"
     )
-    return "\n".join(rows) + "\n"
+    header = (
+        "quantity | paper (Tables 2-3) | FE | FE / paper - 1 | paper loss factor | FE loss factor"
+    )
+    return table(header, rows)
 
 
 def _convergence_table(conv: ConvergenceResult) -> str:
     rows = [
-        "| h (mm) | unknowns n=0 / n=1 | vertical (N/mm) | bulge (N/mm) | horizontal "
-        "(N/mm) | A_c (mm^2) |",
-        "|---|---|---|---|---|---|",
+        f"{h * 1e3:.2g} | {n0} / {n1} | {v[0] / 1e3:.2f} | {v[1] / 1e3:.2f} "
+        f"| {v[2] / 1e3:.2f} | {v[3] * 1e6:.1f}"
+        for h, (n0, n1), v in zip(conv.mesh_size, conv.n_dofs, conv.values, strict=True)
     ]
-    for h, (n0, n1), v in zip(conv.mesh_size, conv.n_dofs, conv.values, strict=True):
-        rows.append(
-            f"| {h * 1e3:.2g} | {n0} / {n1} | {v[0] / 1e3:.2f} | {v[1] / 1e3:.2f} "
-            f"| {v[2] / 1e3:.2f} | {v[3] * 1e6:.1f} |"
-        )
     e, r = conv.extrapolated, conv.rate
     rows.append(
-        f"| Richardson | | {e[0] / 1e3:.2f} | {e[1] / 1e3:.2f} | {e[2] / 1e3:.2f} "
-        f"| {e[3] * 1e6:.1f} |"
+        f"Richardson | | {e[0] / 1e3:.2f} | {e[1] / 1e3:.2f} | {e[2] / 1e3:.2f} | {e[3] * 1e6:.1f}"
     )
-    rows.append(f"| observed rate | | {r[0]:.2f} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f} |")
-    return (
-        f"Mesh convergence (grading {conv.grading:g} towards the corners):\n\n"
-        + "\n".join(rows)
-        + "\n"
+    rows.append(f"observed rate | | {r[0]:.2f} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f}")
+    header = (
+        "h (mm) | unknowns n=0 / n=1 | vertical (N/mm) | bulge (N/mm) | horizontal (N/mm) "
+        "| A_c (mm^2)"
     )
+    grading = f"Mesh convergence (grading {conv.grading:g} towards the corners):\n\n"
+    return grading + table(header, rows)
 
 
 def report(result: RubberFEResult) -> list[str]:
@@ -340,7 +333,7 @@ def report(result: RubberFEResult) -> list[str]:
     ]
     if result.convergence is not None:
         out.append(_convergence_table(result.convergence))
-    out += [figure_markdown(f, c) for f, c in FIGURES.items()]
+    out += figures(FIGURES)
     sp, sf = result.stiffness_paper, result.stiffness_fe
     ratio = sf.magnitude[0] / sp.magnitude[0]
     out.append(

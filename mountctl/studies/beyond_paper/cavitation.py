@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...engine.on_mount import engine_response
-from ...engine.plots import engine_response_plot
 from ...engine.results import EngineResponseResult
 from ...mount.cavitation import chamber_pressure, solve_chamber
 from ...mount.channels import mount_plant
@@ -27,13 +26,12 @@ from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected
-from ..context import figure_markdown
+from ..figures import engine_figure, grid, legend_below, subplots
+from ..markdown import figure, table
+from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300
 
 __all__ = ["AMPLITUDES", "FIGURES", "CavitationStudyResult", "compute", "plot", "report",
            "summary"]  # fmt: skip
-
-AMPLITUDES = (0.1e-3, 0.5e-3, 1e-3, 2e-3)
-"""Input amplitudes of Figs. 7-8, m (those of :mod:`mountctl.studies.nonlinear_mount`)."""
 
 FIGURES = {
     "beyond_cavitation_waveform.png": "Force on the base and chamber pressure over one period, "
@@ -144,8 +142,8 @@ def compute(quick: bool = True) -> CavitationStudyResult:
 # --- figures ------------------------------------------------------------------------------
 
 
-def _plot_waveform(res, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 6.4), layout="constrained")
+def _plot_waveform(res):
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.8, 6.4))
     t_ms = 1e3 * res.time
     styles = {"flag": ("C0", "--", "paper's linear chamber (flag)"),
               "model": ("C3", "-", "vapour floor (model)")}  # fmt: skip
@@ -160,40 +158,35 @@ def _plot_waveform(res, plt):
     axs[0].set_ylabel("force on the base (N)")
     axs[1].set_ylabel("chamber pressure (kPa, absolute)")
     axs[1].set_xlabel("time over one period (ms)")
-    for ax in axs:
-        ax.grid(True, alpha=0.3)
+    grid(axs)
     axs[1].legend(fontsize="small")
     return fig
 
 
-def _plot_engine(res, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
+def _plot_engine(res):
     h = res.harmonics
     curves = (("rubber", "rubber mount", {"color": "k", "lw": 0.9}),
               ("flag", "hydraulic, flag (paper, H = 1)", {"color": "C0", "ls": "--"}),
               ("model", "hydraulic, vapour floor (H = 1)", {"color": "C3"}),
               ("model_multi", f"vapour floor (H = {h})", {"color": "C1", "ls": ":"}))  # fmt: skip
-    for key, lab, style in curves:  # crosses: the speeds where the floor acts (H = 1)
-        engine_response_plot(res.engine[key], axs, label=lab, legend=False,
-                             cavitation=key == "model", **style)  # fmt: skip
-    for ax in axs:
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-    axs[0].set_xlabel("")
+    # crosses: the speeds where the floor acts (H = 1)
+    fig, axs = engine_figure(
+        ((res.engine[key], lab, {"cavitation": key == "model", **style})
+         for key, lab, style in curves),
+        mark_300=False,
+    )  # fmt: skip
     axs[1].set_xlabel("engine speed (rpm); x: the floor acts")
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0], ncols=2)
     return fig
 
 
-def _plot_stiffness(res, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
+def _plot_stiffness(res):
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.8, 7.0))
     for name, ls in (("flag", "--"), ("model", "-")):  # crosses: where the floor acts
         r = res.stiffness[name]
         colors = [f"C{i}" for i in range(r.amplitude.size)]  # matched by amplitude
         dynamic_stiffness_plot(r, axs, label=name, legend=False, cavitation=name == "model",
                                ls=ls, colors=colors)  # fmt: skip
-    axs[0].set_xlabel("")
     axs[0].set_title(f"solid: vapour floor, dashed: flag (H = {res.harmonics})", fontsize="medium")
     axs[0].legend(fontsize="x-small", ncols=2)
     return fig
@@ -211,9 +204,7 @@ def plot(result: CavitationStudyResult) -> dict:
     -------
     dict of str to matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    figs = (_plot_waveform(result, plt), _plot_engine(result, plt), _plot_stiffness(result, plt))
+    figs = (_plot_waveform(result), _plot_engine(result), _plot_stiffness(result))
     return dict(zip(FIGURES, figs, strict=True))
 
 
@@ -221,11 +212,7 @@ def plot(result: CavitationStudyResult) -> dict:
 
 
 def _engine_numbers(e: EngineResponseResult, rubber: EngineResponseResult) -> dict:
-    rpm = e.rpm
-    i300 = int(np.flatnonzero(rpm == 300.0)[0])
-    d = e.transmitted_force - rubber.transmitted_force
-    cross = [float(rpm[i] - d[i] * (rpm[i + 1] - rpm[i]) / (d[i + 1] - d[i]))
-             for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)]  # fmt: skip
+    rpm, i300 = e.rpm, index_300(e.rpm)
     out = {
         "peak_rpm": float(rpm[np.argmax(e.displacement)]),
         "peak_displacement_m": float(e.displacement.max()),
@@ -234,9 +221,9 @@ def _engine_numbers(e: EngineResponseResult, rubber: EngineResponseResult) -> di
         "displacement_at_300rpm_m": float(e.displacement[i300]),
         "min_pressure_pa": float(e.min_pressure.min()),
     }
-    above = [c for c in cross if c > 300.0]
-    if above:
-        out["crossover_rpm"] = above[0]
+    cross = crossover(e, rubber)
+    if cross is not None:
+        out["crossover_rpm"] = cross
     return out
 
 
@@ -298,10 +285,6 @@ def summary(result: CavitationStudyResult) -> dict:
     return _flatten(_numbers(result), _PREFIX)
 
 
-def _fig(name: str) -> str:
-    return figure_markdown(name, FIGURES[name])
-
-
 def report(result: CavitationStudyResult) -> list[str]:
     """Markdown sections: the law, the waveform, the engine headline and Figs. 7-8 both ways.
 
@@ -327,7 +310,7 @@ def report(result: CavitationStudyResult) -> list[str]:
         'are the paper\'s (`"flag"`, the default) exactly.\n'
     )
     wave = (
-        _fig("beyond_cavitation_waveform.png")
+        figure(FIGURES, "beyond_cavitation_waveform.png")
         + f"\nAt X = {w['amplitude_m'] * 1e3:g} mm and {w['frequency_hz']:g} Hz the paper's "
         f"chamber reaches {w['flag_min_pressure_pa'] / 1e3:.1f} kPa absolute (a tension no "
         f"liquid holds); with the floor it stops at {w['model_min_pressure_pa'] / 1e3:.2f} kPa "
@@ -336,11 +319,10 @@ def report(result: CavitationStudyResult) -> list[str]:
         f" kPa against {w['flag_mean_pressure_pa'] / 1e3:.0f} kPa). The force clips: "
         f"peak-to-peak {w['flag_force_pk_pk_n']:.0f} N (flag) against "
         f"{w['model_force_pk_pk_n']:.0f} N, with a mean of {w['model_mean_force_n']:.1f} N and "
-        "even harmonics that the linear chamber "
-        "cannot produce.\n"
+        "even harmonics that the linear chamber cannot produce.\n"
     )
-    rows = "".join(
-        f"| {label} | {ef[k] * s:.{p}f} | {em[k] * s:.{p}f} | {emm[k] * s:.{p}f} |\n"
+    rows = (
+        f"{label} | {ef[k] * s:.{p}f} | {em[k] * s:.{p}f} | {emm[k] * s:.{p}f}"
         for label, k, s, p in (("peak speed (rpm)", "peak_rpm", 1, 0),
                                ("peak displacement (mm)", "peak_displacement_m", 1e3, 3),
                                ("peak transmitted force (N)", "peak_force_n", 1, 1),
@@ -355,10 +337,9 @@ def report(result: CavitationStudyResult) -> list[str]:
         else ""
     )
     engine = (
-        _fig("beyond_cavitation_engine.png")
-        + f"\n| engine on the mount | flag (paper, H = 1) | floor, H = 1 | floor, H = {h} |\n"
-        "|---|---|---|---|\n"
-        + rows
+        figure(FIGURES, "beyond_cavitation_engine.png")
+        + "\n"
+        + table(f"engine on the mount | flag (paper, H = 1) | floor, H = 1 | floor, H = {h}", rows)
         + (f"\nThe floor acts from {band[0]:.0f} to {band[1]:.0f} rpm (grid points). " if band
            else "\nThe floor never acts. ")
         + f"There the transmitted force changes by up to {n['max_force_change'] * 100:.1f} % "
@@ -368,18 +349,18 @@ def report(result: CavitationStudyResult) -> list[str]:
         f"read the H = {h} column.\n"
     )  # fmt: skip
     s = n["stiffness"]
-    srows = "".join(
-        f"| {a * 1e3:g} mm | {s['flag_peak_loss_angle_deg'][i]:.1f} deg at "
+    srows = (
+        f"{a * 1e3:g} mm | {s['flag_peak_loss_angle_deg'][i]:.1f} deg at "
         f"{s['flag_peak_loss_frequency_hz'][i]:.1f} Hz | {s['model_peak_loss_angle_deg'][i]:.1f} "
         f"deg at {s['model_peak_loss_frequency_hz'][i]:.1f} Hz | "
-        f"{s['max_magnitude_change'][i] * 100:.1f} % |\n"
+        f"{s['max_magnitude_change'][i] * 100:.1f} %"
         for i, a in enumerate(AMPLITUDES)
     )
     stiff = (
-        _fig("beyond_cavitation_stiffness.png")
-        + "\n| amplitude | peak loss angle, flag | with the floor | max. change of the stiffness "
-        "magnitude |\n"
-        "|---|---|---|---|\n" + srows
+        figure(FIGURES, "beyond_cavitation_stiffness.png")
+        + "\n"
+        + table("amplitude | peak loss angle, flag | with the floor | max. change of the "
+                "stiffness magnitude", srows)
         + f"\n{s['floor_points']} of the {len(AMPLITUDES)} x {result.stiffness['model'].freq.size}"
         f" points (H = {result.harmonics}) reach the floor; the small amplitudes are untouched.\n"
     )  # fmt: skip

@@ -48,7 +48,8 @@ from ...vehicle import (
     simulate_nonlinear,
 )
 from ...warnings import cavitation_expected
-from ..context import figure_markdown
+from ..figures import grid, subplots, window_plot
+from ..markdown import change, figures
 from ..vehicle.road import ENGINE_RPM, TRANSIENT, _roads, powertrains
 
 __all__ = [
@@ -230,31 +231,27 @@ def plot(result: EngineTorqueStudyResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
-    fig1, axs = plt.subplots(2, 2, figsize=(10.0, 6.4), layout="constrained", sharex=True)
+    fig1, axs = subplots(2, 2, figsize=(10.0, 6.4), sharex=True)
     t0 = TRANSIENT + 0.5
     for j, case in enumerate(CASES):
         for variant, style in (("force_only", {"color": "k", "lw": 1.0}), ("with_torque",
                                {"color": "C3", "ls": "--"})):  # fmt: skip
             res = result.responses[f"{case}.{variant}"]
-            sel = (res.time >= t0) & (res.time <= t0 + ZOOM)
             lab = variant.replace("_", " ")
-            axs[0, j].plot(res.time[sel], 1e3 * res.outputs["relative_crank_roll_engine"][sel],
-                           label=lab, **style)  # fmt: skip
-            axs[1, j].plot(res.time[sel], res.outputs["f_mount_engine"][sel], label=lab, **style)
+            window_plot(axs[0, j], res, "relative_crank_roll_engine", t0, ZOOM, scale=1e3,
+                        label=lab, **style)  # fmt: skip
+            window_plot(axs[1, j], res, "f_mount_engine", t0, ZOOM, label=lab, **style)
         axs[0, j].set_title(f"{case} mounts", fontsize="medium")
         axs[1, j].set_xlabel("time (s)")
     axs[0, 0].set_ylabel("engine roll rel. to body (mrad)")
     axs[1, 0].set_ylabel("engine-side mount force (N)")
-    for ax in axs.ravel():
-        ax.grid(True, alpha=0.3)
+    grid(axs)
     axs[0, 0].legend(fontsize="small")
     fig1.suptitle(
         f"Rough road at 18 mph, engine at {result.rpm:g} rpm: the shaking force only, and with "
         "the inertia and firing torques"
     )
-    fig2, axs2 = plt.subplots(1, 2, figsize=(10.0, 4.0), layout="constrained")
+    fig2, axs2 = subplots(1, 2, figsize=(10.0, 4.0))
     for case, color in zip(CASES, ("k", "C3"), strict=True):
         for variant, ls in (("force_only", "-"), ("with_torque", "--")):
             res = result.forced[f"{case}.{variant}"]
@@ -267,12 +264,10 @@ def plot(result: EngineTorqueStudyResult) -> dict:
     axs2[1].set_ylabel("largest order-2 axial mount force (N)")
     for ax in axs2:
         ax.set_xlabel("engine speed (rpm)")
-        ax.grid(True, which="both", alpha=0.3)
-    axs2[0].legend(fontsize="small")
-    axs2[1].legend(fontsize="small")
+        ax.legend(fontsize="small")
+    grid(axs2, "both")
     fig2.suptitle("Powertrain on its mounts, rigid base (hydraulic: small-amplitude limit)")
-    names = list(FIGURES)
-    return {names[0]: fig1, names[1]: fig2}
+    return dict(zip(FIGURES, (fig1, fig2), strict=True))
 
 
 def summary(result: EngineTorqueStudyResult) -> dict:
@@ -312,10 +307,6 @@ def summary(result: EngineTorqueStudyResult) -> dict:
         out[f"{p}.forced.idle_roll_rad.{key}"] = float(roll[idle])
         out[f"{p}.forced.idle_mount_force_n.{key}"] = float(force[idle])
     return {k: float(v) for k, v in out.items()}
-
-
-def _change(new, old):
-    return 100.0 * (new - old) / old
 
 
 def report(result: EngineTorqueStudyResult) -> list[str]:
@@ -364,7 +355,7 @@ def report(result: EngineTorqueStudyResult) -> list[str]:
         for case in CASES:
             a = getattr(result.stats[f"{case}.force_only"], attr)
             b = getattr(result.stats[f"{case}.with_torque"], attr)
-            cells.append(f"{scale * a:.4g} | {scale * b:.4g} | {_change(b, a):+.1f} %")
+            cells.append(f"{scale * a:.4g} | {scale * b:.4g} | {change(b, a):+.1f} %")
         table += f"| {label} | " + " | ".join(cells) + " |\n"
     lo, hi = result.forced["rubber.with_torque"].rpm[[0, -1]]
     forced = (
@@ -393,5 +384,5 @@ def report(result: EngineTorqueStudyResult) -> list[str]:
         "a few per cent at most; at 50 Hz the powertrain is far above its mount modes and "
         "its roll is mass-controlled.\n"
     )
-    fig = [figure_markdown(name, caption) for name, caption in FIGURES.items()]
+    fig = figures(FIGURES)
     return [intro, table, fig[0], forced, fig[1]]

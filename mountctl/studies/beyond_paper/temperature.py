@@ -23,7 +23,8 @@ from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_mount
 from ...warnings import cavitation_expected
-from ..context import figure_markdown
+from ..figures import subplots
+from ..markdown import figure, table
 
 __all__ = [
     "AMPLITUDE",
@@ -121,15 +122,12 @@ def plot(result: TemperatureStudyResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 6.8), layout="constrained")
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.8, 6.8))
     for i, t in enumerate(TEMPERATURES):
         dynamic_stiffness_plot(result.linear[i], axs, label=f"{t:g} deg C", legend=False,
                                color=f"C{i}")  # fmt: skip
         dynamic_stiffness_plot(result.nonlinear[i], axs, label="_1 mm", legend=False,
                                color=f"C{i}", ls="--")  # fmt: skip
-    axs[0].set_xlabel("")
     axs[0].set_title("Small amplitude (solid) and 1 mm (dashed)", fontsize="medium")
     handles, labels = axs[0].get_legend_handles_labels()
     keep = [(h, lab.split(",")[0]) for h, lab in zip(handles, labels, strict=True)
@@ -177,19 +175,17 @@ def report(result: TemperatureStudyResult) -> list[str]:
     list of str
         Markdown sections.
     """
-    rows = [
-        "| temperature | fill viscosity (mm^2/s) | K_m (N/mm) | eta_m | K* at 10 Hz (N/mm) | "
-        "loss peak | loss peak, 1 mm |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for i, t in enumerate(TEMPERATURES):
-        m = result.mounts[i]
-        rows.append(
-            f"| {t:g} deg C | {m.viscosity * 1e6:.2f} | {m.k_rubber / 1e3:.0f} | "
-            f"{m.eta_rubber:.3f} | {result.stiffness_10hz[i] / 1e3:.0f} | "
-            f"{result.peak_loss_angle[i]:.1f} deg at {result.peak_loss_frequency[i]:.1f} Hz | "
-            f"{result.nonlinear[i].loss_angle[0].max():.1f} deg |"
-        )
+    rows = (
+        f"{t:g} deg C | {m.viscosity * 1e6:.2f} | {m.k_rubber / 1e3:.0f} | "
+        f"{m.eta_rubber:.3f} | {result.stiffness_10hz[i] / 1e3:.0f} | "
+        f"{result.peak_loss_angle[i]:.1f} deg at {result.peak_loss_frequency[i]:.1f} Hz | "
+        f"{result.nonlinear[i].loss_angle[0].max():.1f} deg"
+        for i, (t, m) in enumerate(zip(TEMPERATURES, result.mounts, strict=True))
+    )
+    header = (
+        "temperature | fill viscosity (mm^2/s) | K_m (N/mm) | eta_m | K* at 10 Hz (N/mm) | "
+        "loss peak | loss peak, 1 mm"
+    )
     text = (
         "## Temperature\n\n"
         "The paper's parameters are taken as those at 20 deg C. The fill's viscosity follows an "
@@ -197,10 +193,8 @@ def report(result: TemperatureStudyResult) -> list[str]:
         "-30, 20 and 100 deg C), the rubbers a fractional Zener master curve shifted by WLF's "
         "universal constants (T_g = -70 deg C assumed), evaluated at 10 Hz. Both are assumptions "
         "for illustration, to be replaced by the compound's and the fill's data.\n\n"
-        + "\n".join(rows)
-        + "\n\n"
-        + figure_markdown(
-            "beyond_temperature_stiffness.png", FIGURES["beyond_temperature_stiffness.png"]
-        )
+        + table(header, rows)
+        + "\n"
+        + figure(FIGURES, "beyond_temperature_stiffness.png")
     )
     return [text]

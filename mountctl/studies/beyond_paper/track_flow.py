@@ -21,7 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...engine.on_mount import engine_response
-from ...engine.plots import engine_response_plot
 from ...engine.results import EngineResponseResult
 from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
@@ -34,8 +33,9 @@ from ...mount.track_flow import (
 )
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected
-from ..context import figure_markdown
-from ..nonlinear_mount.parts import AMPLITUDES, crossings
+from ..figures import engine_figure, grid, legend_below, subplots
+from ..markdown import figure, table
+from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300
 
 __all__ = ["FIGURES", "MODELS", "TrackFlowStudyResult", "compute", "plot", "report", "summary"]
 
@@ -117,14 +117,13 @@ class TrackFlowStudyResult:
         -------
         dict
         """
-        e, r = self.engine[i], self.engine_rubber
-        j = int(np.flatnonzero(e.rpm == 300.0)[0])
-        cross = [c for c in crossings(e.rpm, e.transmitted_force, r.transmitted_force) if c > 300]
+        e, j = self.engine[i], index_300(self.engine[i].rpm)
+        cross = crossover(e, self.engine_rubber)
         return {
             "displacement_300rpm_m": float(e.displacement[j]),
             "force_300rpm_n": float(e.transmitted_force[j]),
             "peak_rpm": float(e.rpm[np.argmax(e.displacement)]),
-            "crossover_rpm": cross[0] if cross else math.nan,
+            "crossover_rpm": math.nan if cross is None else cross,
         }
 
 
@@ -168,38 +167,37 @@ def compute(quick: bool = True) -> TrackFlowStudyResult:
     )
 
 
-def _stiffness_figure(result, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
+def _stiffness_figure(result):
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.8, 7.0))
     for k, ls in ((1, "-"), (0, "--")):  # the legend names the solid lines only
         hidden = None if k == 1 else "_quasi-steady"  # "_...": not in the legend
         dynamic_stiffness_plot(result.linear[k], axs, label=hidden, legend=False, color="k",
                                ls=ls)  # fmt: skip
         dynamic_stiffness_plot(result.nonlinear[k], axs, label=hidden, legend=False, ls=ls,
                                colors=[f"C{i}" for i in range(len(AMPLITUDES))])  # fmt: skip
-    axs[0].set_xlabel("")
     q, u = result.peak_loss_angle
     axs[0].set_title(
         f"Unsteady (solid) vs quasi-steady (dashed): small-amplitude peak {u:.1f} vs {q:.1f} deg",
         fontsize="medium",
     )
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0])
     return fig
 
 
-def _impedance_figure(result, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.6), layout="constrained")
+def _impedance_figure(result):
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.4, 5.6))
     wo = result.womersley
     axs[0].loglog(wo, result.resistance_ratio, color="C0")
     axs[0].set_ylabel("R / (8 mu L / (A a^2))")
     axs[1].semilogx(wo, result.inertance_ratio, color="C1")
-    axs[1].axhline(4 / 3, color="0.5", ls=":", lw=0.8)
-    axs[1].axhline(1.0, color="0.5", ls=":", lw=0.8)
+    axs[1].axhline(4 / 3, color="C2", ls=":", label="4/3: Poiseuille profile (Wo -> 0)")
+    axs[1].axhline(1.0, color="C3", ls=":", label="1: plug flow (Wo -> infinity)")
     axs[1].set_ylabel("inertance / (rho L / A)")
     axs[1].set_xlabel("Womersley number a sqrt(omega / nu)")
     for ax in axs:
         ax.axvline(result.womersley_at_resonance, color="k", ls="--", lw=0.8)
-        ax.grid(True, which="both", alpha=0.3)
+    grid(axs, "both")
+    axs[1].legend(fontsize="small", title="limits of the inertance")
     axs[0].set_title(
         f"Track impedance; dashed: the track resonance (Wo = {result.womersley_at_resonance:.1f})",
         fontsize="medium",
@@ -207,20 +205,12 @@ def _impedance_figure(result, plt):
     return fig
 
 
-def _engine_figure(result, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 6.4), layout="constrained")
-    runs = ((result.engine_rubber, "rubber mount", "k", "-"),
-            (result.engine[0], "hydraulic, quasi-steady track", "C0", "--"),
-            (result.engine[1], "hydraulic, unsteady track", "C1", "-"))  # fmt: skip
-    for res, lab, color, ls in runs:
-        engine_response_plot(res, axs, label=lab, legend=False, color=color, ls=ls)
-    axs[0].set_xlabel("")
-    for ax in axs:
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.axvline(300.0, color="0.5", lw=0.8, ls="--")
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
-               fontsize="small")  # fmt: skip
+def _engine_figure(result):
+    runs = ((result.engine_rubber, "rubber mount", {"color": "k"}),
+            (result.engine[0], "hydraulic, quasi-steady track", {"color": "C0", "ls": "--"}),
+            (result.engine[1], "hydraulic, unsteady track", {"color": "C1"}))  # fmt: skip
+    fig, axs = engine_figure(runs, figsize=(6.8, 6.4))
+    legend_below(fig, axs[0])
     return fig
 
 
@@ -237,13 +227,7 @@ def plot(result: TrackFlowStudyResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
-    figs = (
-        _stiffness_figure(result, plt),
-        _impedance_figure(result, plt),
-        _engine_figure(result, plt),
-    )
+    figs = (_stiffness_figure(result), _impedance_figure(result), _engine_figure(result))
     return dict(zip(FIGURES, figs, strict=True))
 
 
@@ -304,15 +288,12 @@ def report(result: TrackFlowStudyResult) -> list[str]:
         f"the effective fluid mass {ii:.3f} times the plug-flow mass. With the exact impedance "
         f"the small-amplitude loss peak falls from {q:.1f} deg at {fq:.1f} Hz (quasi-steady) to "
         f"{u:.1f} deg at {fu:.1f} Hz (unsteady).\n\n"
-        + figure_markdown(
-            "beyond_track_flow_impedance.png", FIGURES["beyond_track_flow_impedance.png"]
-        )
+        + figure(FIGURES, "beyond_track_flow_impedance.png")
     )
-    rows = ["| amplitude | peak loss angle, quasi-steady | unsteady |", "|---|---|---|"]
-    rows.append(f"| small | {q:.1f} deg | {u:.1f} deg |")
+    rows = [f"small | {q:.1f} deg | {u:.1f} deg"]
     for j, a in enumerate(AMPLITUDES):
         pk = [r.loss_angle[j].max() for r in result.nonlinear]
-        rows.append(f"| {a * 1e3:g} mm | {pk[0]:.1f} deg | {pk[1]:.1f} deg |")
+        rows.append(f"{a * 1e3:g} mm | {pk[0]:.1f} deg | {pk[1]:.1f} deg")
     re_max = float(result.stokes_reynolds.max())
     flags = laminar_breakdown(result.nonlinear[1])
     n_flag = int(flags.sum())
@@ -322,30 +303,28 @@ def report(result: TrackFlowStudyResult) -> list[str]:
     stiff = (
         "### Figs. 7-8 both ways\n\n"
         f"Harmonic balance with H = {result.nonlinear[0].harmonics}.\n\n"
-        + "\n".join(rows)
-        + "\n\n"
-        f"The larger amplitudes are dominated by the quadratic loss, so the two models close in "
-        f"there. The Stokes-layer Reynolds number U delta / nu reaches {re_max:.0f} "
+        + table("amplitude | peak loss angle, quasi-steady | unsteady", rows)
+        + "\nThe larger amplitudes are dominated by the quadratic loss, so the two models close "
+        f"in there. The Stokes-layer Reynolds number U delta / nu reaches {re_max:.0f} "
         f"({n_flag} point(s) above {STOKES_REYNOLDS_LIMIT:.0f}, at X = {flagged or 'none'} mm, "
         "near the resonance: there the Stokes layer may turn turbulent and the laminar "
-        "impedance is doubtful).\n\n"
-        + figure_markdown(
-            "beyond_track_flow_stiffness.png", FIGURES["beyond_track_flow_stiffness.png"]
-        )
+        "impedance is doubtful).\n\n" + figure(FIGURES, "beyond_track_flow_stiffness.png")
     )
     heads = [result.engine_headline(i) for i in range(2)]
-    eng = ["| engine (Figs. 5-6) | quasi-steady | unsteady |", "|---|---|---|"]
+    eng = []
     for key, lab, scale, fmt in (
         ("displacement_300rpm_m", "displacement at 300 rpm (mm)", 1e3, ".3f"),
         ("force_300rpm_n", "transmitted force at 300 rpm (N)", 1.0, ".1f"),
         ("peak_rpm", "displacement peak (rpm)", 1.0, ".0f"),
         ("crossover_rpm", "force crossover with the rubber mount (rpm)", 1.0, ".0f"),
     ):
-        eng.append(f"| {lab} | {heads[0][key] * scale:{fmt}} | {heads[1][key] * scale:{fmt}} |")
+        eng.append(f"{lab} | {heads[0][key] * scale:{fmt}} | {heads[1][key] * scale:{fmt}}")
     engine = (
-        "### Figs. 5-6 both ways\n\n" + "\n".join(eng) + "\n\n"
+        "### Figs. 5-6 both ways\n\n"
+        + table("engine (Figs. 5-6) | quasi-steady | unsteady", eng)
+        + "\n"
         "The engine runs use the one-term balance; the unsteady track enters with its exact "
         "impedance at the excitation frequency.\n\n"
-        + figure_markdown("beyond_track_flow_engine.png", FIGURES["beyond_track_flow_engine.png"])
+        + figure(FIGURES, "beyond_track_flow_engine.png")
     )
     return [intro, stiff, engine]

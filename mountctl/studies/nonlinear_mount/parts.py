@@ -40,6 +40,8 @@ __all__ = [
     "compute_engine",
     "compute_stiffness",
     "crossings",
+    "crossover",
+    "index_300",
     "settings",
 ]
 
@@ -68,6 +70,39 @@ def crossings(x, a, b) -> list[float]:
     d = np.asarray(a) - np.asarray(b)
     idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
     return [float(x[i] - d[i] * (x[i + 1] - x[i]) / (d[i + 1] - d[i])) for i in idx]
+
+
+def index_300(rpm) -> int:
+    """Index of 300 rpm, the paper's comparison point (Figs. 5-6), in a speed grid.
+
+    Parameters
+    ----------
+    rpm : array_like
+        Crank speeds that hold 300, rev/min.
+
+    Returns
+    -------
+    int
+    """
+    return int(np.flatnonzero(np.asarray(rpm) == 300.0)[0])
+
+
+def crossover(hydraulic, rubber) -> float | None:
+    """First speed above 300 rpm where the two mounts transmit the same force.
+
+    Parameters
+    ----------
+    hydraulic, rubber : EngineResponseResult
+        The engine on each mount, on one speed grid.
+
+    Returns
+    -------
+    float or None
+        rev/min; ``None`` if the forces do not cross above 300 rpm.
+    """
+    forces = (hydraulic.transmitted_force, rubber.transmitted_force)
+    above = [c for c in crossings(hydraulic.rpm, *forces) if c > 300]
+    return above[0] if above else None
 
 
 @cavitation_expected()
@@ -121,7 +156,7 @@ class EnginePart:
     @property
     def i300(self) -> int:
         """Index of 300 rpm, the paper's comparison point."""
-        return int(np.flatnonzero(self.rpm == 300.0)[0])
+        return index_300(self.rpm)
 
     @property
     def force_crossings(self) -> list[float]:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...engine.plots import engine_response_plot
 from ...mount.plots import dynamic_stiffness_plot
+from ..figures import engine_figure, grid, legend_below, speed_ticks, subplots
 from .parts import AMPLITUDES
 
 __all__ = ["FIGURES", "plot"]
@@ -22,29 +22,20 @@ FIGURES = {
 """File name and caption of each figure of :func:`plot`."""
 
 
-def _engine(part, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
+def _engine(part):
     curves = (
         (part.rubber, "rubber mount", {"color": "k"}),
         (part.hydraulic, "hydraulic mount (paper method, H = 1)", {"color": "C0"}),
         (part.hydraulic_multi, f"hydraulic mount (H = {part.multi_harmonics})",
          {"color": "C1", "ls": ":"}),
     )  # fmt: skip
+    fig, axs = engine_figure((res, lab, {"cavitation": True, **st}) for res, lab, st in curves)
     i = part.i300
-    for res, lab, style in curves:
-        engine_response_plot(res, axs, label=lab, legend=False, cavitation=True, **style)
     for ax, q, scale in zip(axs, ("displacement", "transmitted_force"), (1e3, 1.0), strict=True):
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.axvline(300.0, color="0.5", lw=0.8, ls="--")
         for res, _, style in curves[:2]:
             y = getattr(res, q) * scale
             ax.plot(res.rpm[i], y[i], "o", mfc="none", color=style["color"], ms=7)
-    ticks = [50, 100, 200, 300, 500, 1000, 2000, 3000]
-    axs[1].set_xticks(ticks, [str(t) for t in ticks])
-    axs[1].minorticks_off()
-    axs[0].set_ylabel("engine displacement (mm, 0-pk)")
-    axs[1].set_ylabel("transmitted force (N, 0-pk)")
+    speed_ticks(axs[1], [50, 100, 200, 300, 500, 1000, 2000, 3000])
     axs[1].set_xlabel("engine speed (rpm, log scale); dashed: 300 rpm, the paper's point")
     h, r = part.hydraulic, part.rubber
     axs[0].set_title(
@@ -54,14 +45,13 @@ def _engine(part, plt):
         fontsize="medium",
     )
     axs[0].plot([], [], "o", mfc="none", color="0.3", label="300 rpm")
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0], ncols=2)
     return fig
 
 
-def _stiffness(part, plt):
+def _stiffness(part):
     one, many = part.one, part.many
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 7.0), layout="constrained")
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.8, 7.0))
     cav = many.cavitation | one.cavitation  # crossed where either method cavitates
     for ax, q in zip(axs, ("magnitude", "loss_factor"), strict=True):
         dynamic_stiffness_plot(one, ax, quantity=q, legend=False, cavitation=cav)
@@ -71,28 +61,27 @@ def _stiffness(part, plt):
     axs[0].plot([], [], "k:", lw=0.8, label=f"H = {many.harmonics}")
     axs[0].set_xlabel("")
     axs[0].set_title(f"Figs. 7-8: one-term (lines) and H = {many.harmonics} (dotted)")
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0])
     return fig
 
 
-def _error(part, plt):
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
+def _error(part):
+    fig, ax = subplots(figsize=(6.4, 4.2))
     for i, a in enumerate(AMPLITUDES):
         ax.semilogy(part.one.freq, np.maximum(part.error[i], 1e-12), label=f"X = {a * 1e3:g} mm")
     ax.set_xlabel("frequency (Hz)")
     # two lines: on one the label is longer than the axis and is clipped
     ax.set_ylabel(f"complex relative error\n|K*(H=1) / K*(H={part.many.harmonics}) - 1|")
     ax.set_title("Error of the paper's one-term method")
-    ax.grid(True, which="both", alpha=0.3)
-    fig.legend(loc="outside lower center", ncols=len(AMPLITUDES), fontsize="small")
+    grid(ax, "both")
+    legend_below(fig, ncols=len(AMPLITUDES))
     return fig
 
 
-def _cavitation(part, plt):
+def _cavitation(part):
     res = part.map
     amps_mm = res.amplitude * 1e3
-    fig, ax = plt.subplots(figsize=(6.4, 4.2), layout="constrained")
+    fig, ax = subplots(figsize=(6.4, 4.2))
     shown = np.clip(res.min_pressure, 0.0, None) / 1e3
     cs = ax.contourf(res.freq, amps_mm, shown, levels=20, cmap="viridis")
     fig.colorbar(cs, ax=ax, label="min. absolute chamber pressure (kPa, clipped at 0)")
@@ -103,13 +92,12 @@ def _cavitation(part, plt):
     return fig
 
 
-def _decoupler(part, plt):
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.4, 6.0), layout="constrained")
+def _decoupler(part):
+    fig, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
     dynamic_stiffness_plot(part.with_decoupler, axs, legend=False, cavitation=True)
     dynamic_stiffness_plot(part.without, axs, label="no decoupler", color="k", ls=":",
                            legend=False, cavitation=True)  # fmt: skip
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0])
     axs[0].set_title("Decoupler (assumed plate, gap +-0.5 mm): amplitude switching")
     return fig
 
@@ -127,13 +115,11 @@ def plot(result) -> dict:
     dict of str to matplotlib.figure.Figure
         Keyed by the file names of :data:`FIGURES`.
     """
-    import matplotlib.pyplot as plt
-
     figs = (
-        _engine(result.engine, plt),
-        _stiffness(result.stiffness, plt),
-        _error(result.stiffness, plt),
-        _cavitation(result.cavitation, plt),
-        _decoupler(result.decoupler, plt),
+        _engine(result.engine),
+        _stiffness(result.stiffness),
+        _error(result.stiffness),
+        _cavitation(result.cavitation),
+        _decoupler(result.decoupler),
     )
     return dict(zip(FIGURES, figs, strict=True))

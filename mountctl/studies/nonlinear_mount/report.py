@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..context import figure_markdown
-from .parts import AMPLITUDES, DECOUPLER_AMPLITUDES
+from ...mount.track_flow import womersley_number
+from ..markdown import figure
+from .parts import AMPLITUDES, DECOUPLER_AMPLITUDES, crossover
 from .plots import FIGURES
 
 __all__ = ["report", "summary"]
@@ -26,11 +27,10 @@ def summary(result) -> dict:
     """
     e, s = result.engine, result.stiffness
     rpm, i = e.rpm, e.i300
-    cross = [c for c in e.force_crossings if c > 300]
     out = {
         "engine_response.rubber_peak_rpm": float(rpm[np.argmax(e.rubber.displacement)]),
         "engine_response.hydraulic_peak_rpm": float(rpm[np.argmax(e.hydraulic.displacement)]),
-        "engine_response.crossover_rpm": cross[0] if cross else None,
+        "engine_response.crossover_rpm": crossover(e.hydraulic, e.rubber),
     }
     for name, res in (("hydraulic", e.hydraulic), ("rubber", e.rubber)):
         out[f"engine_response.at_300rpm.{name}.displacement_m"] = res.displacement[i]
@@ -45,18 +45,14 @@ def summary(result) -> dict:
     return out
 
 
-def _figure(name: str) -> str:
-    return figure_markdown(name, FIGURES[name])
-
-
 def _engine(e) -> str:
     rpm, i = e.rpm, e.i300
     hyd, rub = e.hydraulic, e.rubber
-    cross = [c for c in e.force_crossings if c > 300]
+    cross = crossover(hyd, rub)
     lower = [c for c in e.force_crossings if c < 300]
     err = e.one_term_error
     return (
-        _figure("fig5_6_engine_response.png")
+        figure(FIGURES, "fig5_6_engine_response.png")
         + "\n| at 300 rpm | hydraulic | rubber |\n|---|---|---|\n"
         f"| engine displacement | {hyd.displacement[i] * 1e3:.3f} mm | "
         f"{rub.displacement[i] * 1e3:.3f} mm |\n"
@@ -67,9 +63,9 @@ def _engine(e) -> str:
         f"resonates at {rpm[np.argmax(rub.displacement)]:.0f} rpm (sqrt(K_m/M_en) as an order-2 "
         f"excitation), the hydraulic mount at {rpm[np.argmax(hyd.displacement)]:.0f} rpm. The "
         f"hydraulic mount transmits less force between "
-        f"{lower[-1] if lower else rpm[0]:.0f} and {cross[0] if cross else rpm[-1]:.0f} rpm and "
-        f"more above that crossover, where its dynamic stiffness is higher (up to K_m + K_b once "
-        f"the track fluid is blocked); it also transmits slightly more at the lowest speeds, "
+        f"{lower[-1] if lower else rpm[0]:.0f} and {rpm[-1] if cross is None else cross:.0f} rpm "
+        "and more above that crossover, where its dynamic stiffness is higher (up to K_m + K_b "
+        "once the track fluid is blocked); it also transmits slightly more at the lowest speeds, "
         f"where the forces are small. The one-term method's force error against "
         f"H = {e.multi_harmonics} is at most {err.max() * 100:.2f} % (at "
         f"{e.hydraulic_multi.rpm[np.argmax(err)]:.0f} rpm).\n\n" + _engine_cavitation(e)
@@ -95,11 +91,6 @@ def _engine_cavitation(e) -> str:
     )
 
 
-def _womersley(mount, freq: float) -> float:
-    """Womersley number of the inertia track at ``freq`` Hz."""
-    return mount.track_diameter / 2 * np.sqrt(2 * np.pi * freq / mount.viscosity)
-
-
 def _stiffness(s, mount) -> list[str]:
     one, freq, peak, err = s.one, s.one.freq, s.peak_index, s.error
     rows = "".join(
@@ -108,24 +99,25 @@ def _stiffness(s, mount) -> list[str]:
         for i, a in enumerate(AMPLITUDES)
     )
     worst = int(err.max(axis=1).argmax())
+    wo = [float(womersley_number(mount, f)) for f in (11.1, 5.0, 50.0)]
     return [
         f"Track friction: `{mount.friction}` (Churchill 1977, smooth pipe; the paper names no "
         "friction-factor model). It is **quasi-steady**: the steady-flow friction factor at "
         "the instantaneous Reynolds number. At the track resonance the Womersley number "
-        f"(D_h / 2) sqrt(omega / nu) is about {_womersley(mount, 11.1):.0f} "
-        f"({_womersley(mount, 5.0):.0f}-{_womersley(mount, 50.0):.0f} over 5-50 Hz), where the "
+        f"(D_h / 2) sqrt(omega / nu) is about {wo[0]:.0f} ({wo[1]:.0f}-{wo[2]:.0f} over 5-50 Hz), "
+        "where the "
         "oscillating flow's velocity profile is far from Poiseuille's and the wall shear "
         "differs from the steady value: a limit of the model (and of the paper's). Input "
         "amplitudes 0.1, 0.5, 1 and 2 mm are this package's choice: the paper shows several "
         "amplitudes without giving them.\n",
-        _figure("fig7_8_dynamic_stiffness.png")
+        figure(FIGURES, "fig7_8_dynamic_stiffness.png")
         + "\n| amplitude | peak loss angle | |K*| range |\n|---|---|---|\n"
         + rows
         + "\nThe paper: *the damping significantly affects the dynamic stiffness and the "
         "dynamic loss factor between 5 and 15 Hz*. Reproduced: the loss peak falls from "
         f"{freq[peak[0]]:.1f} Hz to {freq[peak[-1]]:.1f} Hz and flattens as the amplitude grows "
         "(C_e grows with X_c omega, eq. 7).\n",
-        _figure("one_term_error.png")
+        figure(FIGURES, "one_term_error.png")
         + f"\nThe one-term method's complex relative error is at most {err.max() * 100:.2f} % "
         f"(largest at {AMPLITUDES[worst] * 1e3:g} mm, {freq[int(err[worst].argmax())]:.1f} Hz).\n",
     ]
@@ -135,7 +127,7 @@ def _cavitation(c) -> str:
     first, below = c.threshold
     p1 = c.first_harmonic.chamber_pressure.max(axis=1)
     return (
-        _figure("cavitation_map.png")
+        figure(FIGURES, "cavitation_map.png")
         + f"\nFirst-harmonic chamber pressure at 1 and 2 mm peaks at {p1[0] / 1e3:.0f} and "
         f"{p1[1] / 1e3:.0f} kPa near the track resonance, so the absolute pressure would fall "
         "below the vapour pressure: "
@@ -153,7 +145,7 @@ def _cavitation(c) -> str:
 def _decoupler(d) -> str:
     res, i10 = d.with_decoupler, d.i10
     return (
-        _figure("decoupler.png")
+        figure(FIGURES, "decoupler.png")
         + "\nAt 10 Hz |K*| is "
         + ", ".join(
             f"{res.magnitude[i, i10] / 1e3:.0f} N/mm at {a * 1e3:g} mm"
