@@ -160,8 +160,15 @@ def lock(out: Path):
 
 
 def _open_lock(path: Path, out: Path) -> int:
-    try:
+    with _beside(out, path):
         return os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+
+
+@contextlib.contextmanager
+def _beside(out: Path, path: Path):
+    """Errors of creating ``path`` next to ``out`` name the output folder (and ``path``)."""
+    try:
+        yield
     except FileNotFoundError:
         raise os_error(
             errno.ENOENT, f"cannot create the output folder {out}: its parent does not exist"
@@ -259,16 +266,8 @@ def new_build(out: Path) -> Path:
     """Create the build folder of a new run next to ``out``; errors say where."""
     stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
     build = out.with_name(f"{out.name}.{stamp}-{os.getpid()}-{time.monotonic_ns() % 10**6}")
-    try:
+    with _beside(out, build):
         build.mkdir(parents=False)
-    except FileNotFoundError:
-        raise os_error(
-            errno.ENOENT, f"cannot create the output folder {out}: its parent does not exist"
-        ) from None
-    except OSError as exc:
-        raise os_error(
-            exc.errno, f"cannot write the output folder {out}: {exc.strerror} ({build})"
-        ) from None
     return build
 
 

@@ -17,6 +17,7 @@ from ...vehicle import (
     road_psd_response,
     vehicle_transfers,
 )
+from ..figures import grid, legend_below, subplots
 from .road import powertrains
 
 __all__ = [
@@ -31,6 +32,13 @@ __all__ = [
 
 ISO_BAND = (0.011, 2.83)
 """Spatial frequency band of ISO 8608, cycle/m."""
+
+TRANSFERS = {
+    "road_to_body_acceleration": "road to body acceleration (1/s$^2$)",
+    "road_to_engine_acceleration": "road to engine acceleration (1/s$^2$)",
+    "engine_force_to_body_force": "engine force to body force",
+}
+"""The transfer functions of :func:`transfers_plot` and their panel titles."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,21 +121,13 @@ def compute_class_c(freq=None, speed: float = road.PAPER_SPEED) -> ClassCResult:
     """
     veh = default_full_vehicle()
     f = np.linspace(0.05, 40.0, 4000) if freq is None else np.asarray(freq, dtype=float)
+    road_kw = {"wheelbase": veh.wheelbase, "tracks": "independent", "band": ISO_BAND}
     cases = {}
     for key, pt in zip(("hydraulic", "rubber"), powertrains(), strict=True):
         sys = full_vehicle(veh, pt)
         row = {}
         for name in ("a_engine", "a_body"):
-            ff, psd = road_psd_response(
-                sys,
-                name,
-                f,
-                speed,
-                "C",
-                wheelbase=veh.wheelbase,
-                tracks="independent",
-                band=ISO_BAND,
-            )
+            ff, psd = road_psd_response(sys, name, f, speed, "C", **road_kw)
             row[f"{name}_psd"] = psd
             row[f"{name}_rms"] = float(np.sqrt(np.trapezoid(psd, ff)))
         row["a_body_wk"] = comfort.weighted_rms_psd(ff, row["a_body_psd"], "Wk")
@@ -172,23 +172,8 @@ def transfers_plot(result: TransfersResult):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    fig, axs = plt.subplots(1, 3, figsize=(12.0, 3.8), layout="constrained")
-    for ax, key, title in zip(
-        axs,
-        (
-            "road_to_body_acceleration",
-            "road_to_engine_acceleration",
-            "engine_force_to_body_force",
-        ),
-        (
-            "road to body acceleration (1/s$^2$)",
-            "road to engine acceleration (1/s$^2$)",
-            "engine force to body force",
-        ),
-        strict=True,
-    ):
+    fig, axs = subplots(1, 3, figsize=(12.0, 3.8))
+    for ax, (key, title) in zip(axs, TRANSFERS.items(), strict=True):
         transmissibility_plot(result.rubber[key], ax, label="rubber", color="k")
         transmissibility_plot(result.hydraulic[key], ax, label="hydraulic (laminar)", ls=":")
         ax.set_xscale("log")
@@ -213,9 +198,7 @@ def class_c_plot(result: ClassCResult):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    fig, axs = plt.subplots(1, 2, figsize=(9.0, 4.2), layout="constrained")
+    fig, axs = subplots(1, 2, figsize=(9.0, 4.2))
     top = ISO_BAND[1] * result.speed  # Hz: the shortest wavelength of the band at this speed
     for i, (ax, name) in enumerate(zip(axs, ("a_engine", "a_body"), strict=True)):
         for key, style in (("rubber", "k-"), ("hydraulic", "C3:")):
@@ -225,12 +208,12 @@ def class_c_plot(result: ClassCResult):
         ax.set_xlabel("frequency (Hz)")
         ax.set_ylabel(f"PSD of {name} ((m/s$^2$)$^2$/Hz)")
         ax.set_xlim(0, 40)
-        ax.grid(True, which="both", alpha=0.3)
+        grid(ax, "both")
     mph = result.speed / road.MPH
     fig.suptitle(
         f"ISO 8608 class C road at {mph:.0f} mph, independent tracks (frequency domain):\n"
         f"the road holds {ISO_BAND[0]:g}-{ISO_BAND[1]:g} cycle/m, i.e. up to {top:.1f} Hz; "
         "nothing above"
     )
-    fig.legend(loc="outside lower center", ncols=3, fontsize="small")
+    legend_below(fig)
     return fig

@@ -21,12 +21,14 @@ from ...vehicle import (
 )
 from ...vehicle.plots import spectrum_plot
 from ...warnings import cavitation_expected
+from ..figures import grid, legend_below, subplots, window_plot
 
 __all__ = [
     "ENGINE_RPM",
     "TRANSIENT",
     "RideStats",
     "RoughRoadResult",
+    "cavitating",
     "cavitating_times",
     "compute_rough_road",
     "powertrains",
@@ -270,12 +272,34 @@ def cavitating_times(res: VehicleResponseData, mount=None) -> np.ndarray:
     ndarray
         The sample times, s (empty for a rubber-mounted run).
     """
-    mount = mount or yim2002_mount()
     mask = np.zeros(res.time.shape, bool)
-    for name, p in zip(res.output_labels, res.outputs, strict=True):
-        if name.startswith("p_chamber"):
-            mask |= mount.static_pressure + np.asarray(p) < mount.vapour_pressure
+    for below in cavitating(res, mount).values():
+        mask |= below
     return res.time[mask]
+
+
+def cavitating(res: VehicleResponseData, mount=None) -> dict:
+    """Where each hydraulic mount's chamber is below the vapour pressure in a run.
+
+    Parameters
+    ----------
+    res : VehicleResponseData
+        A run whose outputs include the chamber gauge pressures ``p_chamber*``, Pa.
+    mount : HydraulicMount, optional
+        Gives the static and the vapour pressure (default: Table 3's mount).
+
+    Returns
+    -------
+    dict of str to ndarray of bool
+        By chamber-pressure output name, a mask over the run's samples (empty for a
+        rubber-mounted run).
+    """
+    mount = mount or yim2002_mount()
+    return {
+        name: mount.static_pressure + np.asarray(p) < mount.vapour_pressure
+        for name, p in zip(res.output_labels, res.outputs, strict=True)
+        if name.startswith("p_chamber")
+    }
 
 
 def _history(fig, axs, data, name, unit):
@@ -303,9 +327,7 @@ def _history(fig, axs, data, name, unit):
                      fontsize="medium")  # fmt: skip
     t0 = TRANSIENT + 1.0
     for key, style in (("rubber", {"color": "k", "lw": 1.0}), ("hydraulic", {"color": "C3"})):
-        res = data[key]
-        sel = (res.time >= t0) & (res.time <= t0 + ZOOM)
-        ax_zoom.plot(res.time[sel], res.outputs[name][sel], **style)
+        window_plot(ax_zoom, data[key], name, t0, ZOOM, **style)
     inside = cav[(cav >= t0) & (cav <= t0 + ZOOM)]
     if inside.size:
         ax_zoom.plot(inside, np.zeros_like(inside), "|", color="C1", ms=10, mew=1.5)
@@ -313,9 +335,8 @@ def _history(fig, axs, data, name, unit):
     ax_zoom.set_ylabel(f"{name} ({unit})")
     ax_zoom.set_xlabel("time (s)")
     ax_zoom.set_title(f"zoom: {ZOOM:g} s of the headline runs (with losses)", fontsize="medium")
-    for ax in axs:
-        ax.grid(True, alpha=0.3)
-    fig.legend(loc="outside lower center", ncols=3, fontsize="small")
+    grid(axs)
+    legend_below(fig)
 
 
 def rough_road_plots(result: RoughRoadResult) -> dict:
@@ -331,19 +352,17 @@ def rough_road_plots(result: RoughRoadResult) -> dict:
     dict of str to matplotlib.figure.Figure
         Fig. 9 (engine), Fig. 10 (body), the Welch spectra, by file name.
     """
-    import matplotlib.pyplot as plt
-
     data = result.responses
     figs = []
     for name, title in (
         ("a_engine", "Fig. 9: vertical acceleration of the engine"),
         ("a_body", "Fig. 10: vertical acceleration of the body (at its CG)"),
     ):
-        fig, axs = plt.subplots(2, 1, figsize=(7.0, 6.6), layout="constrained")
+        fig, axs = subplots(2, 1, figsize=(7.0, 6.6))
         _history(fig, axs, data, name, "m/s$^2$")
         fig.suptitle(title)
         figs.append(fig)
-    fig, axs = plt.subplots(1, 2, figsize=(9.0, 4.4), layout="constrained")
+    fig, axs = subplots(1, 2, figsize=(9.0, 4.4))
     top = ROAD_BAND[1] * road.PAPER_SPEED  # Hz: the shortest road wavelength at 18 mph
     order2 = 2 * (result.rpm or 0.0) / 60.0
     for i, (ax, name) in enumerate(zip(axs, ("a_engine", "a_body"), strict=True)):
@@ -361,7 +380,7 @@ def rough_road_plots(result: RoughRoadResult) -> dict:
         f"Spectra over the rough road (Welch PSD): the road holds {ROAD_BAND[0]:g}-"
         f"{ROAD_BAND[1]:g} cycle/m, i.e. up to {top:.1f} Hz at 18 mph"
     )
-    fig.legend(loc="outside lower center", ncols=4, fontsize="small")
+    legend_below(fig, ncols=4)
     figs.append(fig)
     names = (
         "vehicle_fig9_engine_acceleration.png",

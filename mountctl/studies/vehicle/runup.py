@@ -28,7 +28,9 @@ from ...vehicle import (
     quarter_car,
     run_up,
 )
+from ...vehicle.plots import run_up_plot as response_run_up_plot
 from ...warnings import cavitation_expected
+from ..figures import legend_below, subplots
 
 __all__ = [
     "BASES",
@@ -199,34 +201,23 @@ def run_up_plot(result: RunUpStudyResult):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib.pyplot as plt
-
-    fig, axs = plt.subplots(1, 2, figsize=(10.0, 4.6), layout="constrained")
+    fig, axs = subplots(1, 2, figsize=(10.0, 4.6))
     for ax, base in zip(axs, BASES, strict=True):
         d = result.case(base)
-        ax.plot(d.rubber.rpm, 1e3 * d.rubber.amplitude["z_engine"], "k-", label="rubber, run-up")
-        ax.plot(d.rpm, 1e3 * d.rubber_steady, "k--", lw=0.8, label="rubber, steady state")
-        ax.plot(
-            d.hydraulic.rpm,
-            1e3 * d.hydraulic.amplitude["z_engine"],
-            "C3-",
-            label="hydraulic (nonlinear), run-up",
-        )
-        ax.plot(
-            d.rpm,
-            1e3 * d.hydraulic_small_amplitude_steady,
-            "C3--",
-            lw=0.8,
-            label="hydraulic, small-amplitude steady state",
-        )
+        runs = ((d.rubber, d.rubber_steady, "k", "rubber", "rubber, steady state"),
+                (d.hydraulic, d.hydraulic_small_amplitude_steady, "C3", "hydraulic (nonlinear)",
+                 "hydraulic, small-amplitude steady state"))  # fmt: skip
+        for run, steady, color, name, steady_label in runs:
+            response_run_up_plot(
+                run, "z_engine", ax, label=f"{name}, run-up", scale=1e3, color=color
+            )
+            ax.plot(d.rpm, 1e3 * steady, color=color, ls="--", lw=0.8, label=steady_label)
         ax.plot(d.rpm, 1e3 * d.hydraulic_hb, "C0:", label="hydraulic, harmonic balance")
-        ax.set_xlabel("engine speed (rpm)")
+        ax.get_legend().remove()  # one legend for both panels, below them
         ax.set_ylabel("engine displacement amplitude (mm)")
         ax.set_title(
             "engine on a rigid base (eq. 9)" if base == "rigid" else "engine on the quarter car",
             fontsize="medium",
         )
-        ax.grid(True, alpha=0.3)
-    handles, labels = axs[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize="small")
+    legend_below(fig, axs[0])
     return fig

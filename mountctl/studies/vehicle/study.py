@@ -7,9 +7,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ...presets import yim2002_mount
 from ...warnings import cavitation_expected
-from ..context import figure_markdown
+from ..markdown import change, figure, table
 from .frequency import (
     ClassCResult,
     TransfersResult,
@@ -18,7 +17,14 @@ from .frequency import (
     compute_transfers,
     transfers_plot,
 )
-from .road import ENGINE_RPM, TRANSIENT, RoughRoadResult, compute_rough_road, rough_road_plots
+from .road import (
+    ENGINE_RPM,
+    TRANSIENT,
+    RoughRoadResult,
+    cavitating,
+    compute_rough_road,
+    rough_road_plots,
+)
 from .runup import BASES, RunUpStudyResult, compute_run_up, run_up_plot
 
 __all__ = ["FIGURES", "VehicleResult", "compute", "plot", "report", "settings", "summary"]
@@ -181,7 +187,7 @@ def summary(result: VehicleResult) -> dict:
     dict
         Dotted keys (units in the names).
     """
-    st = result.rough.stats
+    st, road_only = result.rough.stats, result.road_only.stats
     out = {}
     for prefix, h, r in (
         ("vehicle", "hydraulic", "rubber"),
@@ -198,12 +204,9 @@ def summary(result: VehicleResult) -> dict:
         out[f"vehicle.engine_roll_rms_rad.{key}"] = st[key].roll_rms
         out[f"vehicle.peak_mount_force_n.{key}"] = st[key].mount_force_peak
         if result.prony is not None:
-            out[f"vehicle.prony_rubber.body_acceleration_rms_m_s2.{key}"] = result.prony.stats[
-                key
-            ].a_body_rms
-        out[f"vehicle.road_only.engine_acceleration_rms_m_s2.{key}"] = result.road_only.stats[
-            key
-        ].a_engine_rms
+            prony = result.prony.stats[key]
+            out[f"vehicle.prony_rubber.body_acceleration_rms_m_s2.{key}"] = prony.a_body_rms
+        out[f"vehicle.road_only.engine_acceleration_rms_m_s2.{key}"] = road_only[key].a_engine_rms
         out[f"vehicle.class_c.body_wk_rms_m_s2.{key}"] = getattr(result.class_c, key).a_body_wk
     out["vehicle.engine_rpm"] = result.rough.rpm
     out["vehicle.duration_s"] = result.duration
@@ -216,51 +219,33 @@ def summary(result: VehicleResult) -> dict:
     return out
 
 
-def _change(h, r):
-    return 100.0 * (h - r) / r
-
-
 _ROWS = (
-    ("engine vertical acceleration, RMS", "a_engine_rms"),
-    ("engine vertical acceleration, peak", "a_engine_peak"),
-    ("body vertical acceleration at the CG, RMS", "a_body_rms"),
-    ("body vertical acceleration at the CG, peak", "a_body_peak"),
-    ("body acceleration at the engine-side mount, RMS", "a_body_mount_engine_rms"),
-    ("body acceleration, Wk-weighted RMS (ISO 2631-1)", "a_body_wk"),
-    ("total vertical mount force on the body, RMS (N)", "f_mount_rms"),
-)
-
-
-_MOUNT_ROWS = (
+    ("engine vertical acceleration, RMS", "a_engine_rms", 1.0),
+    ("engine vertical acceleration, peak", "a_engine_peak", 1.0),
+    ("body vertical acceleration at the CG, RMS", "a_body_rms", 1.0),
+    ("body vertical acceleration at the CG, peak", "a_body_peak", 1.0),
+    ("body acceleration at the engine-side mount, RMS", "a_body_mount_engine_rms", 1.0),
+    ("body acceleration, Wk-weighted RMS (ISO 2631-1)", "a_body_wk", 1.0),
+    ("total vertical mount force on the body, RMS (N)", "f_mount_rms", 1.0),
     ("engine roll about the crank axis relative to the body, RMS (mrad)", "roll_rms", 1e3),
     ("largest vertical force of one mount on the body, peak (N)", "mount_force_peak", 1.0),
 )
-
-
-def _mount_rows(a, b) -> str:
-    return "".join(
-        f"| {label} | {s * a[k]:.3f} | {s * b[k]:.3f} | {_change(b[k], a[k]):+.1f} % |\n"
-        for label, k, s in _MOUNT_ROWS
-    )
+"""Rows of the rough-road tables: label, :class:`RideStats` field, factor to the label's unit."""
 
 
 def _rows(a, b, keys=_ROWS) -> str:
     return "".join(
-        f"| {label} | {a[k]:.3f} | {b[k]:.3f} | {_change(b[k], a[k]):+.1f} % |\n"
-        for label, k in keys
+        f"| {label} | {s * a[k]:.3f} | {s * b[k]:.3f} | {change(b[k], a[k]):+.1f} % |\n"
+        for label, k, s in keys
     )
 
 
 def _cavitation_line(res, duration: float) -> str:
     """How long each hydraulic mount's chamber is below the vapour pressure in a run."""
-    m = yim2002_mount()
     dt = res.time[1] - res.time[0]
     below = {
-        name.removeprefix("p_chamber").lstrip("_") or "mount": float(
-            np.count_nonzero(m.static_pressure + np.asarray(p) < m.vapour_pressure) * dt
-        )
-        for name, p in zip(res.output_labels, res.outputs, strict=True)
-        if name.startswith("p_chamber")
+        name.removeprefix("p_chamber").lstrip("_") or "mount": float(np.count_nonzero(m) * dt)
+        for name, m in cavitating(res).items()
     }
     hit = {k: v for k, v in below.items() if v > 0}
     if not hit:
@@ -289,15 +274,14 @@ def _rough_section(rough: RoughRoadResult) -> str:
         "their rubber loss.\n\n"
         + head
         + _rows(r, h)
-        + _mount_rows(r, h)
         + "\n"
         + _cavitation_line(rough.responses["hydraulic"], duration)
         + f"\n**Check of the paper's conclusion** (headline models): the hydraulic mount "
         f"{'lowers' if lower_e else 'does not lower'} the engine acceleration "
-        f"({_change(h['a_engine_rms'], r['a_engine_rms']):+.1f} % RMS) and "
+        f"({change(h['a_engine_rms'], r['a_engine_rms']):+.1f} % RMS) and "
         f"{'lowers' if lower_b else 'does not lower'} the body acceleration "
-        f"({_change(h['a_body_rms'], r['a_body_rms']):+.1f} % RMS, "
-        f"{_change(h['a_body_wk'], r['a_body_wk']):+.1f} % Wk-weighted). At "
+        f"({change(h['a_body_rms'], r['a_body_rms']):+.1f} % RMS, "
+        f"{change(h['a_body_wk'], r['a_body_wk']):+.1f} % Wk-weighted). At "
         f"{rpm:g} rpm the engine's own shaking force (at {2 * rpm / 60:g} Hz) "
         "dominates its acceleration, which is mass-controlled and hardly depends on the "
         "mount; the road-excited engine bounce near 11 Hz is what the fluid damps.\n\n"
@@ -319,11 +303,11 @@ def _prony_section(prony: RoughRoadResult) -> str:
         "Sensitivity to the rubber model (the causal constant-loss Prony ladder instead of "
         "the viscous match): engine RMS "
         f"{pr.a_engine_rms:.3f} (rubber) vs {ph.a_engine_rms:.3f} m/s^2 (hydraulic, "
-        f"{_change(ph.a_engine_rms, pr.a_engine_rms):+.1f} %), body RMS "
+        f"{change(ph.a_engine_rms, pr.a_engine_rms):+.1f} %), body RMS "
         f"{pr.a_body_rms:.3f} vs {ph.a_body_rms:.3f} m/s^2 "
-        f"({_change(ph.a_body_rms, pr.a_body_rms):+.1f} %), body Wk "
+        f"({change(ph.a_body_rms, pr.a_body_rms):+.1f} %), body Wk "
         f"{pr.a_body_wk:.3f} vs {ph.a_body_wk:.3f} m/s^2 "
-        f"({_change(ph.a_body_wk, pr.a_body_wk):+.1f} %). The conclusion holds with "
+        f"({change(ph.a_body_wk, pr.a_body_wk):+.1f} %). The conclusion holds with "
         "either model; the size of the benefit depends on it.\n"
     )
 
@@ -333,9 +317,9 @@ def _road_only_section(road_only: RoughRoadResult) -> str:
     return (
         f"Road only (engine off): engine acceleration RMS {r.a_engine_rms:.3f} (rubber) "
         f"vs {h.a_engine_rms:.3f} m/s^2 (hydraulic, "
-        f"{_change(h.a_engine_rms, r.a_engine_rms):+.1f} %), body "
+        f"{change(h.a_engine_rms, r.a_engine_rms):+.1f} %), body "
         f"{r.a_body_rms:.3f} vs {h.a_body_rms:.3f} m/s^2 "
-        f"({_change(h.a_body_rms, r.a_body_rms):+.1f} %).\n"
+        f"({change(h.a_body_rms, r.a_body_rms):+.1f} %).\n"
     )
 
 
@@ -356,12 +340,10 @@ def _run_up_section(ru: RunUpStudyResult) -> str:
     for base in BASES:
         for key in ("rubber", "hydraulic"):
             rpm_pk, amp_pk = getattr(ru.case(base), key).peak("z_engine")
-            rows.append(f"| {base} | {key} | {rpm_pk:.0f} | {amp_pk * 1e3:.2f} |")
+            rows.append(f"{base} | {key} | {rpm_pk:.0f} | {amp_pk * 1e3:.2f}")
     return (
         "Engine run-up 250-500 rpm (linear sweep; windowed amplitude of the engine "
-        "displacement):\n\n| base | mount | peak rpm | peak amplitude (mm) |\n|---|---|---|---|\n"
-        + "\n".join(rows)
-        + "\n"
+        "displacement):\n\n" + table("base | mount | peak rpm | peak amplitude (mm)", rows)
     )
 
 
@@ -378,7 +360,7 @@ def report(result: VehicleResult) -> list[str]:
     list of str
         Markdown sections.
     """
-    fig = {name: figure_markdown(name, caption) for name, caption in FIGURES.items()}
+    fig = {name: figure(FIGURES, name) for name in FIGURES}
     return [
         _rough_section(result.rough),
         *([] if result.prony is None else [_prony_section(result.prony)]),
