@@ -6,6 +6,7 @@ import numpy as np
 
 from .._plotting import _label, _two_axes
 from ..identify.model import predict
+from ..identify.plots import _finish_stiffness_axes
 from ..warnings import cavitation_expected
 
 __all__ = ["tune_plot"]
@@ -71,13 +72,7 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
         )
     elif shaded:
         axes[0].set_title("all targets met", fontsize="small")
-    axes[0].set_ylabel("|K*| (N/mm)")
-    axes[1].set_ylabel("loss angle (deg)")
-    axes[1].set_xlabel("frequency (Hz)")
-    axes[0].legend(fontsize="small", loc="best")
-    for a in axes:
-        a.grid(True, alpha=0.3)
-    return axes
+    return _finish_stiffness_axes(axes, loc="best")
 
 
 def _short(check) -> str:

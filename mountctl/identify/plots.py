@@ -56,10 +56,15 @@ def fit_plot(result, ax=None, *, points: int = 120):
                 a.plot(data.freq[sel][cav], y[cav], color="k", **_CROSS_BEHIND)
     if cavitation.any():
         axes[0].plot([], [], color="k", label="fitted mount cavitates", **_CROSS_BEHIND)
+    return _finish_stiffness_axes(axes, title="fitted (lines), measured (dots)")
+
+
+def _finish_stiffness_axes(axes, **legend_kw):
+    """Label a magnitude and loss-angle pair of Axes (N/mm, deg, Hz), add its legend and grid."""
     axes[0].set_ylabel("|K*| (N/mm)")
     axes[1].set_ylabel("loss angle (deg)")
     axes[1].set_xlabel("frequency (Hz)")
-    axes[0].legend(fontsize="small", title="fitted (lines), measured (dots)")
+    axes[0].legend(fontsize="small", **legend_kw)
     for a in axes:
         a.grid(True, alpha=0.3)
     return axes

@@ -28,15 +28,8 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ...engine import (
-    FiringTorque,
-    inertia_torque_coefficient,
-)
-from ...powertrain import (
-    OrderResponseResult,
-    engine_excitation,
-    order_response,
-)
+from ...engine import FiringTorque, inertia_torque_coefficient
+from ...powertrain import OrderResponseResult, engine_excitation, order_response
 from ...presets import yim2002_engine
 from ...vehicle import (
     EngineDrive,

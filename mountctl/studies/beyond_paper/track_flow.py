@@ -197,7 +197,8 @@ def _impedance_figure(result):
     for ax in axs:
         ax.axvline(result.womersley_at_resonance, color="k", ls="--", lw=0.8)
     grid(axs, "both")
-    axs[1].legend(fontsize="small", title="limits of the inertance")
+    axs[1].margins(y=0.1)  # the limit at 1 stays clear of the frame
+    axs[1].legend(fontsize="small", title="limits of the inertance", loc="center left")
     axs[0].set_title(
         f"Track impedance; dashed: the track resonance (Wo = {result.womersley_at_resonance:.1f})",
         fontsize="medium",

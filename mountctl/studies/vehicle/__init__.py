@@ -38,13 +38,7 @@ from .road import (
     powertrains,
     rough_road_plots,
 )
-from .runup import (
-    RunUpCase,
-    RunUpStudyResult,
-    compute_run_up,
-    quarter_car_hb,
-    run_up_plot,
-)
+from .runup import RunUpCase, RunUpStudyResult, compute_run_up, quarter_car_hb, run_up_plot
 from .study import FIGURES, VehicleResult, compute, plot, report, settings, summary
 
 __all__ = [
