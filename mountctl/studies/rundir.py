@@ -117,12 +117,8 @@ def recover(out: Path) -> str | None:
     if os.path.lexists(out):
         return None
     builds, aside = [], []
-    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
-        rest = p.name[len(out.name) :]
-        m = _RUN_ID.search(rest.removesuffix(OLD))
-        if not m or rest.removesuffix(OLD) != m.group(0) or not p.is_dir():
-            continue
-        if rest.endswith(OLD):
+    for p, m, moved in _run_folders(out):
+        if moved:
             aside.append((m.group(1), p))
         elif read_manifest(p) is not None:
             builds.append((m.group(1), p))
@@ -250,11 +246,19 @@ def remove_abandoned(out: Path) -> None:
     process is gone; nothing while ``out`` is missing (:func:`recover` comes first)."""
     if not os.path.lexists(out):
         return
-    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
-        rest = p.name[len(out.name) :].removesuffix(OLD)
-        m = _RUN_ID.search(rest)
-        if m and rest == m.group(0) and p.is_dir() and not _alive(int(m[2])):
+    for p, m, _ in _run_folders(out):
+        if not _alive(int(m[2])):
             shutil.rmtree(p, ignore_errors=True)
+
+
+def _run_folders(out: Path):
+    """The folders ``<out>.<run-id>`` (builds) and ``<out>.<run-id>.old`` (a previous run moved
+    aside) beside ``out``: ``(path, run-id match, moved aside)`` for each."""
+    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
+        rest = p.name[len(out.name) :]
+        m = _RUN_ID.search(rest.removesuffix(OLD))
+        if m and rest.removesuffix(OLD) == m.group(0) and p.is_dir():
+            yield p, m, rest.endswith(OLD)
 
 
 def glob_escape(name: str) -> str:
