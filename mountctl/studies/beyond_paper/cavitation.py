@@ -28,7 +28,7 @@ from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import cavitation_expected
 from ..figures import engine_figure, grid, legend_below, subplots
 from ..markdown import figure, table
-from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300
+from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300, rpm_grid
 
 __all__ = ["AMPLITUDES", "FIGURES", "CavitationStudyResult", "compute", "plot", "report",
            "summary"]  # fmt: skip
@@ -124,7 +124,7 @@ def compute(quick: bool = True) -> CavitationStudyResult:
     CavitationStudyResult
     """
     h = 5 if quick else 11
-    rpm = np.union1d(np.linspace(50.0, 3000.0, 150 if quick else 600), [300.0])
+    rpm = rpm_grid(150 if quick else 600)
     freq = np.linspace(1.0, 50.0, 60 if quick else 246)
     eng = yim2002_engine()
     engine, stiffness = {}, {}

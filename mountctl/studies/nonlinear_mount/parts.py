@@ -42,6 +42,7 @@ __all__ = [
     "crossings",
     "crossover",
     "index_300",
+    "rpm_grid",
     "settings",
 ]
 
@@ -265,7 +266,18 @@ class NonlinearMountResult:
     mount: HydraulicMount
 
 
-def _rpm_grid(n: int) -> np.ndarray:
+def rpm_grid(n: int) -> np.ndarray:
+    """The speed grid of Figs. 5-6: ``n`` speeds over 50-3000 rpm and 300 rpm, rev/min.
+
+    Parameters
+    ----------
+    n : int
+        Evenly spaced speeds between 50 and 3000 rpm.
+
+    Returns
+    -------
+    ndarray
+    """
     return np.union1d(np.linspace(50.0, 3000.0, n), [300.0])
 
 
@@ -286,9 +298,9 @@ def compute_engine(n_rpm: int = 600, n_rpm_multi: int | None = None, harmonics: 
     -------
     EnginePart
     """
-    rpm = _rpm_grid(n_rpm)
+    rpm = rpm_grid(n_rpm)
     hyd, rub = compare_engine(rpm)
-    rpm_m = rpm if n_rpm_multi is None else _rpm_grid(n_rpm_multi)
+    rpm_m = rpm if n_rpm_multi is None else rpm_grid(n_rpm_multi)
     multi = engine_response(yim2002_mount(), yim2002_engine(), rpm_m, harmonics)
     one = (
         hyd
