@@ -263,9 +263,9 @@ def cavitating_times(res: VehicleResponseData, mount=None) -> np.ndarray:
     Parameters
     ----------
     res : VehicleResponseData
-        A run whose outputs include the chamber gauge pressures ``p_chamber*``, Pa.
+        The run, as for :func:`cavitating`.
     mount : HydraulicMount, optional
-        Gives the static and the vapour pressure (default: Table 3's mount).
+        Its static and vapour pressures (default: Table 3's mount).
 
     Returns
     -------
