@@ -117,12 +117,8 @@ def recover(out: Path) -> str | None:
     if os.path.lexists(out):
         return None
     builds, aside = [], []
-    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
-        rest = p.name[len(out.name) :]
-        m = _RUN_ID.search(rest.removesuffix(OLD))
-        if not m or rest.removesuffix(OLD) != m.group(0) or not p.is_dir():
-            continue
-        if rest.endswith(OLD):
+    for p, m, moved in _run_folders(out):
+        if moved:
             aside.append((m.group(1), p))
         elif read_manifest(p) is not None:
             builds.append((m.group(1), p))
@@ -160,8 +156,15 @@ def lock(out: Path):
 
 
 def _open_lock(path: Path, out: Path) -> int:
-    try:
+    with _beside(out, path):
         return os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+
+
+@contextlib.contextmanager
+def _beside(out: Path, path: Path):
+    """Errors of creating ``path`` next to ``out`` name the output folder (and ``path``)."""
+    try:
+        yield
     except FileNotFoundError:
         raise os_error(
             errno.ENOENT, f"cannot create the output folder {out}: its parent does not exist"
@@ -243,11 +246,19 @@ def remove_abandoned(out: Path) -> None:
     process is gone; nothing while ``out`` is missing (:func:`recover` comes first)."""
     if not os.path.lexists(out):
         return
-    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
-        rest = p.name[len(out.name) :].removesuffix(OLD)
-        m = _RUN_ID.search(rest)
-        if m and rest == m.group(0) and p.is_dir() and not _alive(int(m[2])):
+    for p, m, _ in _run_folders(out):
+        if not _alive(int(m[2])):
             shutil.rmtree(p, ignore_errors=True)
+
+
+def _run_folders(out: Path):
+    """The folders ``<out>.<run-id>`` (builds) and ``<out>.<run-id>.old`` (a previous run moved
+    aside) beside ``out``: ``(path, run-id match, moved aside)`` for each."""
+    for p in out.parent.glob(f"{glob_escape(out.name)}.*"):
+        rest = p.name[len(out.name) :]
+        m = _RUN_ID.search(rest.removesuffix(OLD))
+        if m and rest.removesuffix(OLD) == m.group(0) and p.is_dir():
+            yield p, m, rest.endswith(OLD)
 
 
 def glob_escape(name: str) -> str:
@@ -259,16 +270,8 @@ def new_build(out: Path) -> Path:
     """Create the build folder of a new run next to ``out``; errors say where."""
     stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
     build = out.with_name(f"{out.name}.{stamp}-{os.getpid()}-{time.monotonic_ns() % 10**6}")
-    try:
+    with _beside(out, build):
         build.mkdir(parents=False)
-    except FileNotFoundError:
-        raise os_error(
-            errno.ENOENT, f"cannot create the output folder {out}: its parent does not exist"
-        ) from None
-    except OSError as exc:
-        raise os_error(
-            exc.errno, f"cannot write the output folder {out}: {exc.strerror} ({build})"
-        ) from None
     return build
 
 

@@ -40,6 +40,9 @@ __all__ = [
     "compute_engine",
     "compute_stiffness",
     "crossings",
+    "crossover",
+    "index_300",
+    "rpm_grid",
     "settings",
 ]
 
@@ -68,6 +71,39 @@ def crossings(x, a, b) -> list[float]:
     d = np.asarray(a) - np.asarray(b)
     idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
     return [float(x[i] - d[i] * (x[i + 1] - x[i]) / (d[i + 1] - d[i])) for i in idx]
+
+
+def index_300(rpm) -> int:
+    """Index of 300 rpm, the paper's comparison point (Figs. 5-6), in a speed grid.
+
+    Parameters
+    ----------
+    rpm : array_like
+        Crank speeds that hold 300, rev/min.
+
+    Returns
+    -------
+    int
+    """
+    return int(np.flatnonzero(np.asarray(rpm) == 300.0)[0])
+
+
+def crossover(hydraulic, rubber) -> float | None:
+    """First speed above 300 rpm where the two mounts transmit the same force.
+
+    Parameters
+    ----------
+    hydraulic, rubber : EngineResponseResult
+        The engine on each mount, on one speed grid.
+
+    Returns
+    -------
+    float or None
+        rev/min; ``None`` if the forces do not cross above 300 rpm.
+    """
+    forces = (hydraulic.transmitted_force, rubber.transmitted_force)
+    above = [c for c in crossings(hydraulic.rpm, *forces) if c > 300]
+    return above[0] if above else None
 
 
 @cavitation_expected()
@@ -121,7 +157,7 @@ class EnginePart:
     @property
     def i300(self) -> int:
         """Index of 300 rpm, the paper's comparison point."""
-        return int(np.flatnonzero(self.rpm == 300.0)[0])
+        return index_300(self.rpm)
 
     @property
     def force_crossings(self) -> list[float]:
@@ -230,7 +266,18 @@ class NonlinearMountResult:
     mount: HydraulicMount
 
 
-def _rpm_grid(n: int) -> np.ndarray:
+def rpm_grid(n: int) -> np.ndarray:
+    """The speed grid of Figs. 5-6: ``n`` speeds over 50-3000 rpm and 300 rpm, rev/min.
+
+    Parameters
+    ----------
+    n : int
+        Evenly spaced speeds between 50 and 3000 rpm.
+
+    Returns
+    -------
+    ndarray
+    """
     return np.union1d(np.linspace(50.0, 3000.0, n), [300.0])
 
 
@@ -251,9 +298,9 @@ def compute_engine(n_rpm: int = 600, n_rpm_multi: int | None = None, harmonics: 
     -------
     EnginePart
     """
-    rpm = _rpm_grid(n_rpm)
+    rpm = rpm_grid(n_rpm)
     hyd, rub = compare_engine(rpm)
-    rpm_m = rpm if n_rpm_multi is None else _rpm_grid(n_rpm_multi)
+    rpm_m = rpm if n_rpm_multi is None else rpm_grid(n_rpm_multi)
     multi = engine_response(yim2002_mount(), yim2002_engine(), rpm_m, harmonics)
     one = (
         hyd
