@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["os_error", "write_atomic", "write_csv"]
+__all__ = ["os_error", "process_alive", "write_atomic", "write_csv"]
 
 
 def os_error(err, message: str) -> OSError:
@@ -119,13 +119,13 @@ def _remove_leftovers(path: Path) -> None:
         return
     for entry in names:
         m = _LEFTOVER.match(entry)
-        if m and m[1] == path.name and not _alive(int(m[2])):
+        if m and m[1] == path.name and not process_alive(int(m[2])):
             with contextlib.suppress(OSError):
                 os.remove(path.parent / entry)
 
 
-def _alive(pid: int) -> bool:
-    """Whether a process ``pid`` exists."""
+def process_alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists (one of another user's counts as alive)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

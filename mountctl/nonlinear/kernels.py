@@ -40,6 +40,7 @@ import warnings
 import casadi as ca
 import numpy as np
 
+from .._atomic import process_alive
 from .static_law import StaticLaw
 
 __all__ = ["cache_dir", "compile_function"]
@@ -134,21 +135,11 @@ def _folder() -> str:
     return private
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # pragma: no cover - another user's process
-        return True
-    return True
-
-
 def _remove_leftovers(folder: str) -> None:
     """Remove the temporary files and folders of compiles whose process is gone."""
     for entry in os.listdir(folder):
         m = _LEFTOVER.match(entry)
-        if m and not _alive(int(m[1])):
+        if m and not process_alive(int(m[1])):
             path = os.path.join(folder, entry)
             if os.path.isdir(path) and not os.path.islink(path):
                 shutil.rmtree(path, ignore_errors=True)

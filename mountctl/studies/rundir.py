@@ -43,7 +43,7 @@ import shutil
 import time
 from pathlib import Path
 
-from .._atomic import os_error
+from .._atomic import os_error, process_alive
 from .._atomic import write_atomic as replace_atomic
 
 __all__: list[str] = []
@@ -231,23 +231,13 @@ def kind(out: Path) -> str:
     return "foreign"
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # pragma: no cover - another user's process
-        return True
-    return True
-
-
 def remove_abandoned(out: Path) -> None:
     """Remove the build folders ``<out>.<run-id>`` (and ``<out>.<run-id>.old``) of runs whose
     process is gone; nothing while ``out`` is missing (:func:`recover` comes first)."""
     if not os.path.lexists(out):
         return
     for p, m, _ in _run_folders(out):
-        if not _alive(int(m[2])):
+        if not process_alive(int(m[2])):
             shutil.rmtree(p, ignore_errors=True)
 
 
