@@ -133,6 +133,7 @@ def mount_block_3d(
     rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     rename: Mapping[str, str] | None = None,
+    actuator=None,
 ) -> ct.StateSpace:
     """A mount acting in three directions, as an LTI two-port between two bodies.
 
@@ -166,6 +167,12 @@ def mount_block_3d(
         Hz, where the causal rubber matches K (1 + i eta).
     rename : mapping, optional
         New names for any of the ports.
+    actuator : record, optional
+        An actuator piston on a hydraulic mount's upper chamber (a
+        :class:`mountctl.active.params.VoiceCoil`, passed to
+        :func:`mountctl.hydraulic_mount`): adds the drive input ``u_act`` (V; ``i_act``, A,
+        current-driven) and the outputs ``i_act`` (A, voltage-driven), ``x_act`` (m),
+        ``v_act`` (m/s) of the axial part. None (the default): the passive mount.
 
     Returns
     -------
@@ -209,7 +216,14 @@ def mount_block_3d(
             subs.append(rubber_mount(trans, name=f"{name}_{axis}", rename=port(axis), **kw))
         if hydraulic:
             subs.append(
-                hydraulic_mount(params, name=f"{name}_w", track=track, rename=port("w"), **kw)
+                hydraulic_mount(
+                    params,
+                    name=f"{name}_w",
+                    track=track,
+                    rename=port("w"),
+                    actuator=actuator,
+                    **kw,
+                )  # fmt: skip
             )
         else:
             subs.append(rubber_mount(params, name=f"{name}_w", rename=port("w"), **kw))
@@ -227,6 +241,12 @@ def mount_block_3d(
     subs.append(_static(np.kron(np.eye(2), rot), f_l, f_g, f"{name}_out"))
     cavitation = hydraulic and params.cavitation == "model"
     ins, outs = _port_names(hydraulic, open_channel, decoupler, cavitation)
+    if actuator is not None:
+        if not hydraulic:
+            raise ValueError("actuator: only a hydraulic mount carries an actuator piston")
+        volt = actuator.inductance is not None
+        ins.append("u_act" if volt else "i_act")
+        outs += ["i_act", "x_act", "v_act"] if volt else ["x_act", "v_act"]
     rename = dict(rename or {})
     unknown = set(rename) - set(ins) - set(outs)
     if unknown:

@@ -63,6 +63,7 @@ def full_vehicle(
     rubber: str = DEFAULT_RUBBER,
     reference_frequency: float = 10.0,
     name: str = "full_vehicle",
+    actuators=None,
 ) -> ct.StateSpace:
     """Full vehicle ride model with the powertrain as a 6-DOF rigid body on its mounts.
 
@@ -90,6 +91,12 @@ def full_vehicle(
         Hz, where the causal rubber matches K (1 + i eta).
     name : str
         System name.
+    actuators : mapping of str to record, optional
+        An actuator piston in the upper chamber of hydraulic mounts, by mount name (a
+        :class:`mountctl.active.params.VoiceCoil`, see :func:`mountctl.powertrain.mount_block_3d`).
+        Mount n with an actuator adds the input ``u_act_{n}`` (V; ``i_act_{n}``, A,
+        current-driven) and the outputs ``i_act_{n}`` (A, voltage-driven), ``x_act_{n}`` (m,
+        the piston's stroke). None (the default): passive mounts.
 
     Returns
     -------
@@ -130,13 +137,21 @@ def full_vehicle(
     corner_pos["rr"] = (-b, -tr, 0.0)
     points = {c: _body_jacobian(r) for c, r in corner_pos.items()}
     mounts = []
+    actuators = dict(actuators or {})
     if powertrain is not None:
         if not isinstance(powertrain, Powertrain):
             raise ValueError(f"powertrain must be a Powertrain, got {powertrain!r}")
         mounts = list(powertrain.mounts)
+        unknown = sorted(set(actuators) - {m.name for m in mounts})
+        if unknown:
+            raise ValueError(
+                f"actuators: no mount named {unknown}; mounts: {[m.name for m in mounts]}"
+            )
         p0 = np.array(params.powertrain_position)
         for m in mounts:
             points[f"mount_{m.name}"] = _body_jacobian(p0 + np.asarray(m.position))
+    elif actuators:
+        raise ValueError("actuators need a powertrain (its mounts carry them)")
     body = rigid_body(
         params.body_mass,
         [params.roll_inertia, params.pitch_inertia],
@@ -189,10 +204,19 @@ def full_vehicle(
         outputs += ["crank_roll_acc_engine", "relative_crank_roll_engine", "f_mount"]
         for m in mounts:
             n, bn = m.name, f"mount_{m.name}"
+            act = actuators.get(n)
             blk = mount_block_3d(
-                m, name=bn, track=track, rubber=rubber, reference_frequency=reference_frequency
-            )
+                m, name=bn, track=track, rubber=rubber, reference_frequency=reference_frequency,
+                actuator=act,
+            )  # fmt: skip
             systems.append(blk)
+            if act is not None:
+                drive = "u_act" if act.inductance is not None else "i_act"
+                inplist.append([f"{bn}.{drive}"])
+                inputs.append(f"{drive}_{n}")
+                coil = ["i_act"] if act.inductance is not None else []
+                outlist += [f"{bn}.{s}" for s in (*coil, "x_act")]
+                outputs += [f"{s}_{n}" for s in (*coil, "x_act")]
             connections += mount_connections(bn, "powertrain", n, "body", bn, axes=_XYZ)
             outlist += [f"body.az_{bn}", f"{bn}.fz_base", [f"powertrain.z_{n}", f"-body.z_{bn}"]]
             outputs += [f"a_body_{bn}", f"f_mount_{n}", f"mount_deflection_{n}"]
