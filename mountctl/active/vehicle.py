@@ -165,11 +165,10 @@ def active_vehicle(
             inputs=["y", "u_ff"],
             outputs=["u"],
             name=f"ctrl_{n}",
-        )  # fmt: skip
+        )
         for n in names
     ]
-    meas = {n: f"{measurement}_{n}" if measurement == "f_mount" else f"a_body_mount_{n}"
-            for n in names}  # fmt: skip
+    meas = {n: f"{measurement}_{n}" for n in names}
     outs = [o for o in veh.output_labels]
     sys = ct.interconnect(
         [veh, *ctrls],
@@ -308,6 +307,7 @@ def order_response(
     if torque is not None:
         loads["t_engine"] = torque.per_omega2 * omega2 + torque.constant
     names = _drive_names(system)
+    drives = [d for n in names for d in (f"u_act_{n}", f"i_act_{n}") if d in system.output_labels]
     act_out = [s for n in names for s in (f"i_act_{n}", f"x_act_{n}")]
     err = [f"{error}_{n}" for n in names]
     mount_outs = [
@@ -315,15 +315,16 @@ def order_response(
         for m in (names or _hydraulic_names(system))
         for k in ("a_body_mount", "f_mount")
     ]
-    want = list(dict.fromkeys([*outputs, *mount_outs, *err, *act_out]))
-    missing = [o for o in want if o not in system.output_labels]
-    want = [o for o in want if o in system.output_labels]
-    if missing and any(o in missing for o in (*outputs, *err)):
+    want = list(dict.fromkeys([*outputs, *mount_outs, *err, *act_out, *drives]))
+    missing = [o for o in (*outputs, *err) if o not in system.output_labels]
+    if missing:
         raise ValueError(f"system {system.name!r} has no output(s) {missing}")
+    want = [o for o in want if o in system.output_labels]
     h_d = _phasors(system, f, list(loads), want)
     dist = sum(h_d[:, i, :] * v[None, :] for i, v in enumerate(loads.values()))
     u = np.zeros((r.size, len(names)), complex)
     saturated = np.zeros(r.size, bool)
+    y = dist
     if names:
         h_u = _phasors(system, f, [f"u_ff_{n}" for n in names], want)
         if feedforward:
@@ -332,32 +333,29 @@ def order_response(
             u = -np.linalg.solve(s, np.moveaxis(dist[ie], -1, 0)[..., None])[..., 0]
             if actuator is not None:
                 peak = np.abs(u).max(axis=1)
-                scale = np.minimum(1.0, actuator.max_voltage / np.maximum(peak, 1e-300))
+                rail = actuator.max_current if actuator.current_driven else actuator.max_voltage
+                scale = np.minimum(1.0, rail / np.maximum(peak, 1e-300))
                 saturated = scale < 1.0
                 u = u * scale[:, None]
         y = dist + np.einsum("oif,fi->of", h_u, u)
-    else:
-        y = dist
     out = {o: y[want.index(o)] for o in want}
-    cur = np.stack([out[f"i_act_{n}"] for n in names], axis=1) if names and \
-        f"i_act_{names[0]}" in out else np.zeros((r.size, len(names)), complex)  # fmt: skip
-    stroke = np.stack([out[f"x_act_{n}"] for n in names], axis=1) if names else \
-        np.zeros((r.size, 0), complex)  # fmt: skip
+
+    def per_mount(prefix):
+        rows = [out[f"{prefix}_{n}"] for n in names if f"{prefix}_{n}" in out]
+        return np.stack(rows, axis=1) if rows else np.zeros((r.size, 0), complex)
+
+    cur, stroke = per_mount("i_act"), per_mount("x_act")
     limits = {}
     if actuator is not None and names:
-        tot = system[[f"{'u' if not actuator.current_driven else 'i'}_act_{n}" for n in names],
-                     [*loads, *[f"u_ff_{n}" for n in names]]]  # fmt: skip
-        g = np.asarray(ct.frequency_response(tot, 2 * math.pi * f).complex).reshape(
-            len(names), len(loads) + len(names), f.size
-        )
-        total = sum(g[:, i, :] * v[None, :] for i, v in enumerate(loads.values()))
-        total = total + np.einsum("oif,fi->of", g[:, len(loads) :, :], u)
-        amp_v = np.abs(total).max(axis=0)
+        total = per_mount("i_act" if actuator.current_driven else "u_act")
+        amp = np.abs(total).max(axis=1, initial=0.0)
         limits = {
-            "voltage": amp_v >= actuator.max_voltage * (1 - 1e-9),
-            "current": np.abs(cur).max(axis=1) >= actuator.max_current,
-            "stroke": np.abs(stroke).max(axis=1) >= actuator.max_stroke,
+            "voltage": amp >= actuator.max_voltage * (1 - 1e-9),  # the rail
+            "current": np.abs(cur).max(axis=1, initial=0.0) >= actuator.max_current,
+            "stroke": np.abs(stroke).max(axis=1, initial=0.0) >= actuator.max_stroke,
         }
+        if actuator.current_driven:  # the drive is the current
+            limits["current"], limits["voltage"] = amp >= actuator.max_current, 0 * amp > 0
         if warn and any(v.any() for v in limits.values()):
             warnings.warn(
                 "order_response: the actuator reaches its limits: "

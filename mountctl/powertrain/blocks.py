@@ -223,7 +223,7 @@ def mount_block_3d(
                     rename=port("w"),
                     actuator=actuator,
                     **kw,
-                )  # fmt: skip
+                )
             )
         else:
             subs.append(rubber_mount(params, name=f"{name}_w", rename=port("w"), **kw))
