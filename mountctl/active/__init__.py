@@ -45,7 +45,7 @@ from .fxlms import (
     simulate_fxlms,
 )
 from .params import InertialActuator, VoiceCoil
-from .paths import ControlPaths, control_paths, engine_on_active_mount
+from .paths import ControlPaths, control_paths, displacement_paths, engine_on_active_mount
 from .presets import (
     assumed_current_driven_voice_coil,
     assumed_inertial_actuator,
@@ -102,6 +102,7 @@ __all__ = [
     "closed_loop",
     "closed_loop_stiffness",
     "control_paths",
+    "displacement_paths",
     "electrical_power",
     "engine_on_active_mount",
     "feedforward_response",

@@ -17,6 +17,7 @@ K*_cl(omega) = G_{f x}(i omega) + i omega G_{f v}(i omega).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import control as ct
@@ -28,6 +29,7 @@ from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
 from ..nonlinear.lure import LurePlant
+from ..warnings import CavitationWarning, UnstableOrbitWarning, warn_cavitation, warn_unstable
 from .actuators import active_hydraulic_mount
 from .feedback import check_stable
 from .params import VoiceCoil
@@ -271,8 +273,27 @@ def closed_loop_stiffness(
     active_mount_loop(mount, actuator, controller, track="small_amplitude")  # stability
     k_cl, u_cl = _balanced(mount, actuator, controller, f, x, h, options)
     k_off, _ = _balanced(mount, actuator, off, f, x, h, options)
-    passive = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options).stiffness
+    passive = _passive(mount, f, x, h, options)
     return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl)
+
+
+def _points(mask, x, f):
+    ia, jf = np.nonzero(mask)
+    return [f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (passive mount)" for i, j in zip(ia, jf)]
+
+
+def _passive(mount, f, x, h, options):
+    """The passive mount's K* at amplitude; its validity warnings name closed_loop_stiffness."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", UnstableOrbitWarning)
+        res = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options)
+    if mount.cavitation == "flag":
+        hot = _points(res.cavitation, x, f)
+        warn_cavitation(hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
+    cold = _points(~res.stable, x, f)
+    warn_unstable(cold[:5], "closed_loop_stiffness", stacklevel=4, count=len(cold))
+    return res.stiffness
 
 
 @dataclass(frozen=True, eq=False)

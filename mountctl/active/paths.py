@@ -11,6 +11,11 @@ shaking force to it, the secondary path S(s) from the actuator's drive ``u_act``
 
 :func:`control_paths` returns both, continuous and discretised with a zero-order hold at a
 controller sample rate (``ct.c2d``), as python-control systems with named signals.
+
+:func:`displacement_paths` gives the primary path from a prescribed top displacement instead
+(the mount on a shaker, or between an engine and a body whose motion is known): with the
+base fixed, P(s) = F_base(s) / X_top(s) is the active mount's dynamic stiffness with the
+drive at zero, K*(s) = G_x(s) + s G_v(s) of the block's displacement and velocity inputs.
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ from ..mount.rubber import DEFAULT_RUBBER
 from .actuators import active_hydraulic_mount
 from .params import VoiceCoil
 
-__all__ = ["ControlPaths", "control_paths", "engine_on_active_mount"]
+__all__ = ["ControlPaths", "control_paths", "displacement_paths", "engine_on_active_mount"]
 
 
 def engine_on_active_mount(
@@ -209,6 +214,95 @@ def control_paths(
         raise ValueError(f"error must be one of {plant.output_labels}, got {error!r}")
     drive = "i_act" if actuator.current_driven else "u_act"
     primary, secondary = plant[error, "f_engine"], plant[error, drive]
+    dt = 1.0 / sample_rate
+    return ControlPaths(
+        plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),
+        float(sample_rate), error, drive,
+    )  # fmt: skip
+
+
+def _displacement_input(block: ct.StateSpace, output: str) -> ct.StateSpace:
+    """``output`` per top displacement x_top of a block with the inputs x_top and v_top.
+
+    With v_top = s x_top and no feedthrough from v_top: z = x - B_v x_top gives
+    z' = A z + (B_x + A B_v) x_top and y = C z + (D_x + C B_v) x_top, a proper realisation
+    of G_x(s) + s G_v(s).
+    """
+    sub = block[output, ["x_top", "v_top"]]
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (sub.A, sub.B, sub.C, sub.D))
+    if d[0, 1] != 0.0:
+        raise ValueError(
+            f"the path from the top displacement to {output!r} is improper (the velocity "
+            "feeds through: a viscous rubber); use rubber='prony' or 'elastic'"
+        )
+    return ct.ss(
+        a, (b[:, 0] + a @ b[:, 1])[:, None], c, [[d[0, 0] + (c @ b[:, 1]).item()]],
+        inputs=["x_top"], outputs=[output], name="primary",
+    )  # fmt: skip
+
+
+def displacement_paths(
+    mount: HydraulicMount,
+    actuator: VoiceCoil,
+    *,
+    sample_rate: float = 4000.0,
+    error: str = "f_base",
+    track="small_amplitude",
+    rubber: str = DEFAULT_RUBBER,
+    reference_frequency: float = 10.0,
+) -> ControlPaths:
+    r"""Primary path from a prescribed top displacement, and the secondary path, base fixed.
+
+    .. math::
+
+        F_{base}(s) = P(s)\,X_{top}(s) + S(s)\,U_{act}(s),\qquad
+        P(s) = G_{f x}(s) + s\,G_{f v}(s) = K^*(s)\;(u = 0)
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+    actuator : VoiceCoil
+    sample_rate : float
+        Controller sample rate, Hz (> 0).
+    error : str
+        Error signal: ``"f_base"`` (N, the force on the base) or ``"p_chamber"`` (Pa).
+    track : str or float
+        The track's linear damping; not ``"open"``.
+    rubber : {"prony", "elastic"}
+        Causal rubber model (a viscous rubber makes P improper).
+    reference_frequency : float
+        Hz, where the causal rubber matches K (1 + i eta).
+
+    Returns
+    -------
+    ControlPaths
+        ``primary``: ``x_top`` (m) -> ``error`` (N/m: the dynamic stiffness); ``secondary``:
+        the drive -> ``error``; ``plant``: the active mount block (base fixed).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> from mountctl.active.presets import assumed_voice_coil
+    >>> paths = displacement_paths(yim2002_mount(), assumed_voice_coil())
+    >>> p, s = paths.at([0.0], sampled=False)  # the static stiffness, N/m
+    >>> paths.primary.input_labels, bool(p[0].real > 0)
+    (['x_top'], True)
+    """
+    if not (isinstance(sample_rate, int | float) and math.isfinite(sample_rate)) or (
+        sample_rate <= 0
+    ):
+        raise ValueError(f"sample_rate must be a finite number > 0 Hz, got {sample_rate!r}")
+    if isinstance(track, str) and track == "open":
+        raise ValueError("displacement_paths needs a linear track (a damping), not 'open'")
+    plant = active_hydraulic_mount(
+        mount, actuator, track=track, rubber=rubber, reference_frequency=reference_frequency,
+        base="fixed",
+    )  # fmt: skip
+    if error not in ("f_base", "p_chamber"):
+        raise ValueError(f"error must be 'f_base' or 'p_chamber', got {error!r}")
+    drive = "i_act" if actuator.current_driven else "u_act"
+    primary, secondary = _displacement_input(plant, error), plant[error, drive]
     dt = 1.0 / sample_rate
     return ControlPaths(
         plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),

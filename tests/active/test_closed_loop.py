@@ -132,3 +132,51 @@ def test_filter_converged_in_time_cancels_in_the_balance():
 def test_a_missing_controller_is_named():
     with pytest.raises(ValueError, match=r"controller must be a control\.StateSpace"):
         closed_loop_stiffness(yim2002_mount(), assumed_voice_coil(), None, [10.0])
+
+
+def test_primary_path_from_the_top_displacement_is_the_dynamic_stiffness():
+    import dataclasses
+
+    from mountctl import linear_dynamic_stiffness
+    from mountctl.active.paths import displacement_paths
+    from mountctl.active.presets import assumed_voice_coil
+    from mountctl.mount.presets import yim2002_mount
+
+    mount = yim2002_mount()
+    # a piston of 1 mm^2 on a 1e8 N/m suspension: the mount is the passive one to ~1e-9
+    blocked = dataclasses.replace(assumed_voice_coil(), area=1e-6, stiffness=1e8)
+    f = np.array([0.5, 5.0, 11.0, 30.0, 120.0])
+    paths = displacement_paths(mount, blocked, rubber="prony")
+    p, _ = paths.at(f, sampled=False)
+    k = linear_dynamic_stiffness(mount, f, rubber="prony").stiffness[0]
+    np.testing.assert_allclose(p, k, rtol=1e-6)
+    # with the real actuator: the block's two inputs, x_top and v_top = i w x_top
+    act = assumed_voice_coil()
+    paths = displacement_paths(mount, act, rubber="prony")
+    p, _ = paths.at(f, sampled=False)
+    g = paths.plant["f_base", ["x_top", "v_top"]]
+    h = np.asarray(ct.frequency_response(g, 2 * np.pi * f).complex)[0]
+    np.testing.assert_allclose(p, h[0] + 2j * np.pi * f * h[1], rtol=1e-9)
+    assert np.abs(p - k).max() > 1e-3 * np.abs(k).max()  # the piston's compliance shows
+    with pytest.raises(ValueError, match="improper"):
+        displacement_paths(mount, act, rubber="viscous")
+
+
+def test_the_passive_comparison_warns_once_under_closed_loop_stiffness():
+    import warnings
+
+    from mountctl.active.presets import assumed_voice_coil
+    from mountctl.mount.presets import yim2002_mount
+    from mountctl.warnings import CavitationWarning
+
+    wc = 2 * math.pi * 30.0
+    k = ct.ss(ct.tf([-0.05 * wc], [1, wc]), inputs=["f_base"], outputs=["u_act"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        closed_loop_stiffness(
+            yim2002_mount(), assumed_voice_coil(), k, [5.0, 11.0], amplitude=[3e-3], harmonics=3
+        )
+    cav = [w for w in caught if issubclass(w.category, CavitationWarning)]
+    assert len(cav) == 1 and str(cav[0].message).startswith("closed_loop_stiffness:")
+    assert "X = 3 mm" in str(cav[0].message) and cav[0].filename == __file__
+    assert not any("dynamic_stiffness" in str(w.message) for w in caught)
