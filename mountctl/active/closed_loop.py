@@ -279,7 +279,9 @@ def closed_loop_stiffness(
 
 def _points(mask, x, f):
     ia, jf = np.nonzero(mask)
-    return [f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (passive mount)" for i, j in zip(ia, jf)]
+    return [
+        f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (passive mount)" for i, j in zip(ia, jf, strict=False)
+    ]
 
 
 def _passive(mount, f, x, h, options):

@@ -43,7 +43,7 @@ import control as ct
 import numpy as np
 
 from .paths import ControlPaths
-from .results import FilterDivergenceWarning
+from .results import ActuatorLimitWarning, FilterDivergenceWarning, LimitEvents, limit_events
 
 __all__ = [
     "FxLMSAnalysis",
@@ -291,6 +291,11 @@ class FxLMSRun:
     diverged : bool
         The run stopped early because the filter diverged (a warning was given).
     options : FxLMSOptions
+    events : LimitEvents or None
+        Where the drive (the command reaching the rail), the coil current and the stroke
+        reach the actuator's limits (None: the paths carry no actuator).
+    current, stroke : ndarray (n,) or None
+        Coil current (A, voltage-driven) and piston stroke (m) at the samples.
     """
 
     time: np.ndarray
@@ -299,6 +304,9 @@ class FxLMSRun:
     weights: np.ndarray
     diverged: bool
     options: FxLMSOptions
+    events: LimitEvents | None = None
+    current: np.ndarray | None = None
+    stroke: np.ndarray | None = None
 
 
 def simulate_fxlms(
@@ -309,6 +317,8 @@ def simulate_fxlms(
     *,
     duration: float = 1.0,
     divergence: float = 1e3,
+    saturate: bool = True,
+    warn: bool = True,
 ) -> FxLMSRun:
     """Run the filtered-x LMS at constant speed on the linear ZOH-sampled loop.
 
@@ -329,6 +339,13 @@ def simulate_fxlms(
         The filter is taken to diverge once |W| exceeds ``divergence`` times the optimal
         |W| (or the error is not finite): the run stops with a
         :class:`~mountctl.active.results.FilterDivergenceWarning`.
+    saturate : bool
+        Clip the drive at the actuator's ``max_voltage`` (``max_current`` current-driven),
+        the amplifier's rail, when the paths carry the actuator.
+    warn : bool
+        Warn (:class:`~mountctl.active.results.ActuatorLimitWarning`, naming the quantity)
+        when the drive, the current or the stroke reaches its limit; the result's ``events``
+        hold them either way.
 
     Returns
     -------
@@ -352,7 +369,9 @@ def simulate_fxlms(
     if fphase.shape != (len(opts.orders),):
         raise ValueError(f"force must hold one phasor per order {opts.orders}, got {force!r}")
     dt = 1.0 / paths.sample_rate
-    loop = ct.c2d(paths.plant[paths.error, ["f_engine", paths.drive]], dt, "zoh")
+    act = paths.actuator
+    watch = [s for s in ("i_act", "x_act") if act is not None and s in paths.plant.output_labels]
+    loop = ct.c2d(paths.plant[[paths.error, *watch], ["f_engine", paths.drive]], dt, "zoh")
     a, b, c, d = (np.asarray(m, dtype=float) for m in (loop.A, loop.B, loop.C, loop.D))
     n = round(duration * paths.sample_rate)
     t = np.arange(n) * dt
@@ -364,16 +383,22 @@ def simulate_fxlms(
     w = np.zeros(len(orders), complex)
     x = np.zeros(a.shape[0])
     err, drv, wts = np.zeros(n), np.zeros(n), np.zeros((n, len(orders)), complex)
+    cmd, seen = np.zeros(n), np.zeros((n, len(watch)))
+    rail = math.inf
+    if act is not None and saturate:
+        rail = act.max_current if act.current_driven else act.max_voltage
     omega = 2 * math.pi * rpm / 60.0
     diverged = False
     for k in range(n):
         z = np.exp(1j * orders * omega * t[k])
         fk = float(np.real(fphase @ z))
-        uk = float(np.real(w @ z))
-        ek = c[0] @ x + d[0, 0] * fk + d[0, 1] * uk
+        cmd[k] = float(np.real(w @ z))
+        uk = min(max(cmd[k], -rail), rail)
+        y = c @ x + d[:, 0] * fk + d[:, 1] * uk
+        ek = y[0]
         x = a @ x + b[:, 0] * fk + b[:, 1] * uk
         w = keep * w - mu_nu * ek * np.conj(s_hat * z)
-        err[k], drv[k], wts[k] = ek, uk, w
+        err[k], drv[k], wts[k], seen[k] = ek, uk, w, y[1:]
         if not math.isfinite(ek) or np.abs(w).max() > limit:
             diverged = True
             j = int(np.argmax(np.abs(w)))
@@ -387,5 +412,22 @@ def simulate_fxlms(
                 stacklevel=2,
             )
             err, drv, wts, t = err[: k + 1], drv[: k + 1], wts[: k + 1], t[: k + 1]
+            cmd, seen = cmd[: k + 1], seen[: k + 1]
             break
-    return FxLMSRun(t, err, drv, wts, diverged, opts)
+    if act is None:
+        return FxLMSRun(t, err, drv, wts, diverged, opts)
+    sig = {"voltage" if not act.current_driven else "current": cmd}
+    sig.update(
+        {("current" if s == "i_act" else "stroke"): seen[:, i] for i, s in enumerate(watch)}
+    )
+    lim = {"voltage": act.max_voltage, "current": act.max_current, "stroke": act.max_stroke}
+    events = limit_events(t, sig, {q: lim[q] for q in sig})
+    if warn and events.any:
+        warnings.warn(
+            f"simulate_fxlms: the actuator reached its limits: {events.describe()}",
+            ActuatorLimitWarning,
+            stacklevel=2,
+        )
+    cur = seen[:, watch.index("i_act")] if "i_act" in watch else (drv if act.current_driven
+                                                                   else None)  # fmt: skip
+    return FxLMSRun(t, err, drv, wts, diverged, opts, events, cur, seen[:, watch.index("x_act")])

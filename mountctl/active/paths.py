@@ -137,6 +137,8 @@ class ControlPaths:
         The error signal (an output of ``plant``).
     drive : str
         ``"u_act"`` (V) or ``"i_act"`` (A, current-driven).
+    actuator : VoiceCoil or None
+        The actuator, whose limits the simulations apply and report.
     """
 
     plant: ct.StateSpace
@@ -147,6 +149,7 @@ class ControlPaths:
     sample_rate: float
     error: str
     drive: str
+    actuator: VoiceCoil | None = None
 
     def at(self, freq, *, sampled: bool = True):
         """P and S at frequencies ``freq`` (Hz): (P, S), complex arrays (N/N, N/V).
@@ -217,7 +220,7 @@ def control_paths(
     dt = 1.0 / sample_rate
     return ControlPaths(
         plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),
-        float(sample_rate), error, drive,
+        float(sample_rate), error, drive, actuator,
     )  # fmt: skip
 
 
@@ -306,5 +309,5 @@ def displacement_paths(
     dt = 1.0 / sample_rate
     return ControlPaths(
         plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),
-        float(sample_rate), error, drive,
+        float(sample_rate), error, drive, actuator,
     )  # fmt: skip

@@ -60,11 +60,16 @@ class LimitEvents:
     def describe(self) -> str:
         """One line per signal that reached its limit."""
         return "; ".join(
-            f"{k} peak {self.peaks[k]:.3g} >= limit {self.limits[k]:.3g} first at "
+            f"{k} ({_QUANTITY.get(k, k)}) peak {self.peaks[k]:.3g} >= limit "
+            f"{self.limits[k]:.3g} first at "
             f"{self.first_time[k]:.3g} s ({100 * self.fraction[k]:.1f} % of samples)"
             for k, t in self.first_time.items()
             if t is not None
         )
+
+
+_QUANTITY = {"voltage": "drive voltage, V", "current": "coil current, A",
+             "stroke": "piston stroke, m"}  # fmt: skip
 
 
 def limit_events(time, signals: dict, limits: dict) -> LimitEvents:

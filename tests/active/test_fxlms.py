@@ -14,11 +14,12 @@ from mountctl.active import assumed_voice_coil
 from mountctl.active.fxlms import (
     FxLMSOptions,
     fxlms_analysis,
+    optimal_filter,
     order_frequencies,
     simulate_fxlms,
 )
 from mountctl.active.paths import control_paths
-from mountctl.active.results import FilterDivergenceWarning
+from mountctl.active.results import ActuatorLimitWarning, FilterDivergenceWarning
 from mountctl.mount.presets import yim2002_mount
 
 PATHS = control_paths(75.0, yim2002_mount(), assumed_voice_coil(), sample_rate=4000.0)
@@ -116,8 +117,9 @@ def test_plain_lms_bound_scales_with_the_secondary_gain():
 def test_past_90_degrees_the_run_diverges_with_a_warning_naming_the_phase():
     opts = FxLMSOptions(step_size=0.02, normalised=True, estimate_phase=110.0)
     with pytest.warns(FilterDivergenceWarning, match="phase error .* 110.0 deg"):
-        run = simulate_fxlms(PATHS, RPM, [10.0], opts, duration=3.0)
+        run = simulate_fxlms(PATHS, RPM, [10.0], opts, duration=3.0, warn=False)
     assert run.diverged and np.all(np.isfinite(run.error))
+    assert run.events.first_time["voltage"] is not None  # the diverging drive hits the rail
     ok = simulate_fxlms(
         PATHS,
         RPM,
@@ -142,3 +144,33 @@ def test_sample_rate_below_twice_the_order_frequency_raises():
     slow = control_paths(75.0, yim2002_mount(), assumed_voice_coil(), sample_rate=150.0)
     with pytest.raises(ValueError, match="below twice"):
         fxlms_analysis(slow, [3000.0])
+
+
+def test_the_drive_is_clipped_at_the_rail_and_the_limits_are_events_with_times():
+    act = PATHS.actuator
+    opts = FxLMSOptions(step_size=0.01, normalised=True)
+    big = 20.0 * act.max_voltage / abs(optimal_filter(PATHS, [100.0])[0])  # N: 20 x the rail
+    with pytest.warns(ActuatorLimitWarning, match=r"voltage \(drive voltage, V\)") as rec:
+        run = simulate_fxlms(PATHS, RPM, [big], opts, duration=0.5)
+    assert np.abs(run.drive).max() == pytest.approx(act.max_voltage)
+    t_v = run.events.first_time["voltage"]
+    assert t_v == run.time[np.argmax(np.abs(run.drive) >= act.max_voltage)]
+    # the stroke's events against its own samples, and its warning names the quantity
+    text = str(rec[0].message)
+    if run.events.first_time["stroke"] is not None:
+        assert "stroke (piston stroke, m)" in text
+    assert run.events.peaks["stroke"] == pytest.approx(np.abs(run.stroke).max())
+    free = simulate_fxlms(PATHS, RPM, [big], opts, duration=0.5, saturate=False, warn=False)
+    assert np.abs(free.drive).max() > 5 * act.max_voltage
+
+
+def test_an_actuator_past_its_stroke_warns_naming_the_stroke():
+    import dataclasses
+
+    short = dataclasses.replace(assumed_voice_coil(), max_stroke=1e-5)
+    paths = control_paths(75.0, yim2002_mount(), short)
+    opts = FxLMSOptions(step_size=0.01, normalised=True)
+    with pytest.warns(ActuatorLimitWarning, match=r"stroke \(piston stroke, m\) peak"):
+        run = simulate_fxlms(paths, RPM, [100.0], opts, duration=0.5)  # 0.5 V, 29 um
+    t_s = run.events.first_time["stroke"]
+    assert t_s == run.time[np.argmax(np.abs(run.stroke) >= 1e-5)]
