@@ -62,7 +62,9 @@ def test_filter_cancels_the_order_on_the_nonlinear_mount():
 
 def test_saturation_is_reported_naming_the_voltage():
     opts = RunUpOptions(rpm_start=3000.0, rpm_end=3300.0, duration=0.5, force_share=1.0)
-    with pytest.warns(ActuatorLimitWarning, match=r"voltage \(drive voltage, V\) peak .* >= limit 12"):
+    with pytest.warns(
+        ActuatorLimitWarning, match=r"voltage \(drive voltage, V\) peak .* >= limit 12"
+    ):
         res = run_up(*PARTS, FxLMSOptions(step_size=0.02, normalised=True), opts)
     assert res.events.first_time["voltage"] is not None
     assert np.abs(res.voltage).max() <= 12.0

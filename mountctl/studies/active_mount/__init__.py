@@ -174,7 +174,7 @@ def _trial(paths, gain, phase):
     opts = FxLMSOptions(step_size=_STEP, normalised=True, estimate_gain=gain, estimate_phase=phase)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FilterDivergenceWarning)
-        run = simulate_fxlms(paths, 3000.0, [10.0], opts, duration=2.0)
+        run = simulate_fxlms(paths, 3000.0, [10.0], opts, duration=2.0, warn=False)
     return (float(gain), float(phase), not run.diverged)
 
 
