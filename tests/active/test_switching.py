@@ -54,7 +54,7 @@ def test_the_switched_run_matches_solve_ivp_of_the_switched_ode():
             schedule=lambda t, r: t < t_s,
             rubber="viscous",
             reference_frequency=F,
-        )  # fmt: skip
+        )
         for m in (8, 16)
     ]
     run = runs[0]
