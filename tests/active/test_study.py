@@ -7,6 +7,7 @@ import pathlib
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pytest
 
 from mountctl.studies import active_mount
 
@@ -43,3 +44,12 @@ def test_script_writes_the_figures_and_the_headlines_hold(tmp_path, capsys):
     # in the quarter car the body no longer sees the order
     body = s["active_mount.body_wk_3000rpm_m_s2.active"]
     assert body < 1e-9 * s["active_mount.body_wk_3000rpm_m_s2.passive"]
+    # the full vehicle: the filter cancels the order at the mounts below the rail; the road
+    # dominates the comfort figure; the switch's transient is reported at 1000 rpm
+    veh = res.vehicle
+    m = f"a_body_mount_{veh.mounts[0]}"
+    assert veh.orders["FxLMS"].amplitude(m)[0] < 1e-9 * veh.orders["passive"].amplitude(m)[0]
+    assert s["active_mount.vehicle.fxlms_rail_from_rpm"] > 800.0
+    assert veh.roads["passive"].body_wk > 0.9 * veh.comfort["passive"].max()
+    assert s["active_mount.switch.rpm"] == [pytest.approx(1000.0, abs=1.0)]
+    assert "Full vehicle over the rough road" in text and "Switching in the time domain" in text

@@ -41,10 +41,12 @@ from ...active.quarter_car import active_quarter_car, body_order_response
 from ...active.results import FilterDivergenceWarning
 from ...active.run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
 from ...active.semi_active import SwitchableMount, SwitchableResponse, switchable_response
+from ...active.switching import SwitchedRun, switched_run
+from ...active.vehicle import VehicleComparison, vehicle_comparison, vehicle_comparison_plot
 from ...engine.on_mount import engine_response
 from ...presets import yim2002_engine, yim2002_mount
 from ...vehicle.comfort import weighting_magnitude
-from ...vehicle.params import default_quarter_car
+from ...vehicle.params import default_full_vehicle, default_quarter_car
 from ...vehicle.quarter import quarter_car
 from ..context import figure_markdown
 
@@ -76,11 +78,21 @@ FIGURES = {
     "against the harmonic balance with the nonlinear track at 0.1 and 1 mm",
     "active_mount_body.png": "Quarter car: ISO 2631 Wk-weighted body acceleration at the "
     "second order against engine speed, passive, switchable and active (12 V rail)",
+    "active_mount_vehicle.png": "Full vehicle, powertrain on three mounts, 18 mph on the "
+    "paper's rough road with the engine running: second-order body acceleration at the "
+    "engine-side mount and the ISO 2631 Wk-weighted RMS body acceleration against engine speed",
+    "active_mount_switch.png": "The switchable mount in a run-up through its 1000 rpm switch "
+    "(time domain, nonlinear track): transmitted force, its second-order amplitude and the "
+    "harmonic balance of each fixed state",
 }
 """File name and caption of each figure of :func:`plot`."""
 
 _PREFIX = "active_mount."
 _STEP = 0.01  # normalised filtered-x LMS step per sample
+VEHICLE_GAIN = -0.02
+"""Force feedback of each vehicle mount, V/N (through the 30 Hz low-pass): the single-mount
+loop's -0.05 V/N is unstable in the vehicle (the decentralised loop loses stability at about
+-0.041 V/N, a powertrain mode near 16 Hz), so about half of that: a 6 dB gain margin."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,6 +132,12 @@ class ActiveMountStudyResult:
     body_wk : dict
         ``{"passive", "switchable", "active"}``: Wk-weighted body acceleration at the second
         order on ``rpm`` in the default quarter car (linear, small-amplitude track), m/s^2.
+    vehicle : VehicleComparison
+        The full vehicle over the rough road with the engine running.
+    switch_run : SwitchedRun
+        The switchable mount through its switch in the time domain.
+    switch_levels : tuple of ndarray
+        (rpm, idle, drive): the harmonic balance's force of each fixed state, N.
     quick : bool
     """
 
@@ -146,6 +164,9 @@ class ActiveMountStudyResult:
     lqg_t: np.ndarray
     stiffness: tuple
     body_wk: dict
+    vehicle: VehicleComparison
+    switch_run: SwitchedRun
+    switch_levels: tuple
     quick: bool
 
 
@@ -164,10 +185,10 @@ def settings(quick: bool) -> dict:
     return {"quick": bool(quick)}
 
 
-def _stiffness_controller():
-    """Force feedback through a first-order low-pass (30 Hz), -0.05 V/N."""
+def _stiffness_controller(gain: float = -0.05):
+    """Force feedback through a first-order low-pass (30 Hz), ``gain`` V/N."""
     wc = 2 * math.pi * 30.0
-    return ct.ss(ct.tf([-0.05 * wc], [1, wc]), inputs=["f_base"], outputs=["u_act"])
+    return ct.ss(ct.tf([gain * wc], [1, wc]), inputs=["f_base"], outputs=["u_act"])
 
 
 def _trial(paths, gain, phase):
@@ -263,6 +284,18 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
         "switchable": np.where(idle_state, passive_body(sw.idle), passive_body(sw.drive)),
         "active": body.active_weighted,
     }
+    vrpm = np.linspace(800.0, 3000.0, 12 if quick else 45)
+    vehicle = vehicle_comparison(
+        default_full_vehicle(), engine, mount, sw, act, _stiffness_controller(VEHICLE_GAIN), vrpm
+    )
+    sopts = RunUpOptions(rpm_start=800.0, rpm_end=1200.0, duration=4.0, force_share=FORCE_SHARE)
+    srun = switched_run(sw, engine, sopts, rubber="viscous", reference_frequency=33.0)
+    srpm = np.linspace(800.0, 1200.0, 21)
+    levels = (
+        srpm,
+        engine_response(sw.idle, share, srpm, 3).transmitted_force,
+        engine_response(sw.drive, share, srpm, 3).transmitted_force,
+    )
     return ActiveMountStudyResult(
         act,
         sw,
@@ -287,6 +320,9 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
         np.abs(la.complementary),
         (lin, amp),
         body_wk,
+        vehicle,
+        srun,
+        levels,
         bool(quick),
     )
 
@@ -387,6 +423,46 @@ def _body_figure(result, plt):
     return fig
 
 
+def _vehicle_figure(result, plt):
+    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 6.4), layout="constrained")
+    vehicle_comparison_plot(result.vehicle, axs)
+    axs[0].set_title(
+        "Full vehicle, 18 mph, paper's rough road, engine running (0 drawn on the axis)",
+        fontsize="medium",
+    )
+    fig.legend(
+        *axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=3,
+        fontsize="small",
+    )  # fmt: skip
+    return fig
+
+
+def _switch_figure(result, plt):
+    run = result.switch_run
+    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 5.6), layout="constrained")
+    axs[0].plot(run.rpm, run.force, color="C0", lw=0.3)
+    axs[0].set_ylabel("f_mount (N)")
+    r, a = order_amplitude(run, window=0.05)
+    rpm, idle, drive = result.switch_levels
+    axs[1].plot(r, a, "C0.", ms=3, label="time domain, switched")
+    axs[1].plot(rpm, idle, "C2--", label="harmonic balance, bypass open")
+    axs[1].plot(rpm, drive, "k--", label="harmonic balance, track")
+    for ev in run.events:
+        for a_ in axs:
+            a_.axvline(ev.rpm, color="r", ls=":", lw=0.8)
+    axs[1].set_ylabel("order-2 force (N)")
+    axs[1].set_xlabel("engine speed (rpm)")
+    axs[1].legend(fontsize="small")
+    for a_ in axs:
+        a_.grid(True, alpha=0.3)
+    axs[0].set_title(
+        f"Run-up {run.options.rpm_start:.0f}-{run.options.rpm_end:.0f} rpm in "
+        f"{run.options.duration:g} s; the valve closes at the red line",
+        fontsize="medium",
+    )
+    return fig
+
+
 def plot(result: ActiveMountStudyResult) -> dict:
     """The study's figures.
 
@@ -409,6 +485,8 @@ def plot(result: ActiveMountStudyResult) -> dict:
         _feedback_figure(result, plt),
         _stiffness_figure(result, plt),
         _body_figure(result, plt),
+        _vehicle_figure(result, plt),
+        _switch_figure(result, plt),
     )
     return dict(zip(FIGURES, figs, strict=True))
 
@@ -457,6 +535,20 @@ def summary(result: ActiveMountStudyResult) -> dict:
     i3 = int(np.argmin(np.abs(result.rpm - 3000.0)))
     for key, val in result.body_wk.items():
         out[f"body_wk_3000rpm_m_s2.{key}"] = float(val[i3])
+    veh = result.vehicle
+    j = int(np.argmin(np.abs(veh.rpm - 1500.0)))
+    for case in veh.cases:
+        key = case.replace(" + ", "_").replace(" ", "_")
+        out[f"vehicle_wk_1500rpm_m_s2.{key}"] = float(veh.comfort[case][j])
+        out[f"vehicle_order_mount_1500rpm_m_s2.{key}"] = float(
+            veh.orders[case].amplitude(f"a_body_mount_{veh.mounts[0]}")[j]
+        )
+    sat = veh.orders["FxLMS"].saturated
+    out["vehicle.fxlms_rail_from_rpm"] = float(veh.rpm[sat][0]) if sat.any() else None
+    ev = result.switch_run.events
+    out["switch.rpm"] = [e.rpm for e in ev]
+    out["switch.peak_after_n"] = [e.peak_after for e in ev]
+    out["switch.settled_s"] = [e.settled for e in ev]
     return {_PREFIX + k: v for k, v in out.items()}
 
 
@@ -485,6 +577,34 @@ def _assumed(result) -> str:
         ("filtered-x LMS", f"normalised, step {_STEP:g} per sample", "order 2, no leakage"),
         ("stiffness loop", "-0.05 V/N through a 30 Hz low-pass", "force feedback"),
         ("LQG weights", "q = 1 /N^2, r = 1 /V^2, process 1e4 N^2 s, noise 1 N^2 s", ""),
+        ("vehicle", "default_full_vehicle(), Table 4 powertrain", "three Table 3 mounts"),
+        ("vehicle actuators", "the voice coil above in each of the three mounts", ""),
+        (
+            "vehicle FxLMS",
+            "converged, order 2, errors: body accel. at the 3 mounts",
+            "u = -S^-1 d, scaled to the 12 V rail",
+        ),
+        (
+            "vehicle feedback",
+            f"{VEHICLE_GAIN:g} V/N on each mount's force, 30 Hz low-pass",
+            "decentralised; unstable past -0.041 V/N",
+        ),
+        (
+            "vehicle engine",
+            "the eq. (9) second-order force at the powertrain CG",
+            "no engine torque (as the vehicle study)",
+        ),
+        (
+            "road",
+            f"paper's rough road, G_d(n0) = "
+            f"{result.vehicle.roads['passive'].class_value * 1e6:.0f}e-6 m^3, 0.1-2.83 cycle/m",
+            "two independent tracks, 18 mph (8.05 m/s)",
+        ),
+        (
+            "switch run",
+            "800-1200 rpm in 4 s, 4 kHz x 2 substeps, viscous rubber at 33 Hz",
+            "valve closes at 1000 rpm",
+        ),
     ):
         rows.append(f"| {name} | {val} | {note} |")
     return (
@@ -578,7 +698,66 @@ def report(result: ActiveMountStudyResult) -> list[str]:
         "(Figs. 9-10) is not changed by an order-synchronous filter.\n\n"
         + figure_markdown("active_mount_body.png", FIGURES["active_mount_body.png"])
     )
-    return [intro, run, est, fb, st, body, _assumed(result)]
+    return [intro, run, est, fb, st, body, _vehicle_section(result), _switch_section(result),
+            _assumed(result)]  # fmt: skip
+
+
+def _vehicle_section(result) -> str:
+    veh = result.vehicle
+    j = int(np.argmin(np.abs(veh.rpm - 1500.0)))
+    m = veh.mounts[0]
+    rows = ["| case | order-2 at the engine mount (m/s^2) | Wk-weighted RMS (m/s^2) |",
+            "|---|---|---|"]  # fmt: skip
+    for case in veh.cases:
+        a = veh.orders[case].amplitude(f"a_body_mount_{m}")[j]
+        rows.append(f"| {case} | {a:.3g} | {veh.comfort[case][j]:.3f} |")
+    sat = veh.orders["FxLMS"].saturated
+    rail = (
+        f"the drive it asks for reaches the 12 V rail from {veh.rpm[sat][0]:.0f} rpm (drive "
+        "scaled to the rail there: a residual remains)"
+        if sat.any()
+        else "the drive stays below the 12 V rail"
+    )
+    road = veh.roads
+    return (
+        "### Full vehicle over the rough road\n\n"
+        "The powertrain of Table 4 on its three mounts in the default full vehicle at 18 mph "
+        "over the paper's rough road, the engine's second-order force at its CG. The road "
+        "part comes from the road PSD through each loop's frequency response (two "
+        "independent tracks), the engine order from the steady state at each speed, added in "
+        "power. At 1500 rpm (50 Hz):\n\n" + "\n".join(rows) + "\n\n"
+        f"The converged filter cancels the order at the three mounts where its drive is "
+        f"available; {rail}. The road dominates the comfort figure (road part "
+        f"{road['passive'].body_wk:.3f} m/s^2 passive, {road['active'].body_wk:.3f} with the "
+        f"actuators off, {road['feedback'].body_wk:.3f} with feedback): the Wk weighting is "
+        "small at the engine orders, and the actuator's piston adds compliance to the chamber "
+        "(the switched-off active mount is a little worse than the passive one over the road). "
+        "The single-mount force feedback (-0.05 V/N) is unstable on the vehicle; at "
+        f"{VEHICLE_GAIN:g} V/N it lowers the road part a little. The switchable mount's bypass "
+        "(below 1000 rpm) softens the order at idle and worsens the road part.\n\n"
+        + figure_markdown("active_mount_vehicle.png", FIGURES["active_mount_vehicle.png"])
+    )
+
+
+def _switch_section(result) -> str:
+    run = result.switch_run
+    text = "; ".join(
+        f"at {e.time:.2f} s ({e.rpm:.0f} rpm) the valve {'opens' if e.opened else 'closes'}: "
+        f"{e.force_before:.1f} N peak before, {e.peak_after:.1f} N peak within 0.5 s after, "
+        + (
+            f"settled within 5 % after {e.settled:.2f} s"
+            if e.settled is not None
+            else "not settled within 0.5 s"
+        )
+        for e in run.events
+    )
+    return (
+        "### Switching in the time domain\n\n"
+        "The switchable mount in a run-up through its switching speed, integrated with the "
+        f"nonlinear track: {text}. Away from the switch the order amplitude follows the "
+        "harmonic balance of the fixed state.\n\n"
+        + figure_markdown("active_mount_switch.png", FIGURES["active_mount_switch.png"])
+    )
 
 
 def run(ctx):
