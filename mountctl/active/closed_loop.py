@@ -16,6 +16,7 @@ K*_cl(omega) = G_{f x}(i omega) + i omega G_{f v}(i omega).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
@@ -27,7 +28,7 @@ from .._validate import frequency_grid, harmonics_count
 from ..mount.channels import nonlinear_channels
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from ..warnings import CavitationWarning, UnstableOrbitWarning, warn_cavitation, warn_unstable
 from .actuators import active_hydraulic_mount
@@ -185,7 +186,9 @@ def _balanced(mount, actuator, controller, f, x, h, options):
     )
     forcing = np.zeros((x.size, f.size, 2), complex)
     forcing[..., 1] = x[:, None]
-    sol = solve_periodic(plant, f, forcing, h, options, labels=x)
+    # the result reports no orbit stability: its Floquet multipliers would cost half the time
+    quiet = dataclasses.replace(hb_options(options), stability=False)
+    sol = solve_periodic(plant, f, forcing, h, quiet, labels=x)
     return sol.z[..., 1, 0] / x[:, None], sol.z[..., 1, 1]
 
 
