@@ -165,6 +165,25 @@ class ControlPaths:
         return p, s
 
 
+def _check_design(sample_rate, track, where: str) -> None:
+    """A controller rate > 0 Hz and a linear track: the design model's two conditions."""
+    if not (isinstance(sample_rate, int | float) and math.isfinite(sample_rate)) or (
+        sample_rate <= 0
+    ):
+        raise ValueError(f"sample_rate must be a finite number > 0 Hz, got {sample_rate!r}")
+    if isinstance(track, str) and track == "open":
+        raise ValueError(f"{where} needs a linear track (a damping), not 'open'")
+
+
+def _sampled(plant, primary, secondary, sample_rate, error, drive, actuator) -> ControlPaths:
+    """The paths with their zero-order-hold discretisations at the controller's rate."""
+    dt = 1.0 / sample_rate
+    return ControlPaths(
+        plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),
+        float(sample_rate), error, drive, actuator,
+    )  # fmt: skip
+
+
 def control_paths(
     engine_mass: float,
     mount: HydraulicMount,
@@ -206,22 +225,13 @@ def control_paths(
     >>> paths.secondary_d.dt
     0.00025
     """
-    if not (isinstance(sample_rate, int | float) and math.isfinite(sample_rate)) or (
-        sample_rate <= 0
-    ):
-        raise ValueError(f"sample_rate must be a finite number > 0 Hz, got {sample_rate!r}")
-    if isinstance(track, str) and track == "open":
-        raise ValueError("control_paths needs a linear track (a damping), not 'open'")
+    _check_design(sample_rate, track, "control_paths")
     plant = engine_on_active_mount(engine_mass, mount, actuator, track=track, rubber=rubber)
     if error not in plant.output_labels:
         raise ValueError(f"error must be one of {plant.output_labels}, got {error!r}")
     drive = "i_act" if actuator.current_driven else "u_act"
     primary, secondary = plant[error, "f_engine"], plant[error, drive]
-    dt = 1.0 / sample_rate
-    return ControlPaths(
-        plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),
-        float(sample_rate), error, drive, actuator,
-    )  # fmt: skip
+    return _sampled(plant, primary, secondary, sample_rate, error, drive, actuator)
 
 
 def _displacement_input(block: ct.StateSpace, output: str) -> ct.StateSpace:
@@ -292,12 +302,7 @@ def displacement_paths(
     >>> paths.primary.input_labels, bool(p[0].real > 0)
     (['x_top'], True)
     """
-    if not (isinstance(sample_rate, int | float) and math.isfinite(sample_rate)) or (
-        sample_rate <= 0
-    ):
-        raise ValueError(f"sample_rate must be a finite number > 0 Hz, got {sample_rate!r}")
-    if isinstance(track, str) and track == "open":
-        raise ValueError("displacement_paths needs a linear track (a damping), not 'open'")
+    _check_design(sample_rate, track, "displacement_paths")
     plant = active_hydraulic_mount(
         mount, actuator, track=track, rubber=rubber, reference_frequency=reference_frequency,
         base="fixed",
@@ -306,8 +311,4 @@ def displacement_paths(
         raise ValueError(f"error must be 'f_base' or 'p_chamber', got {error!r}")
     drive = "i_act" if actuator.current_driven else "u_act"
     primary, secondary = _displacement_input(plant, error), plant[error, drive]
-    dt = 1.0 / sample_rate
-    return ControlPaths(
-        plant, primary, secondary, ct.c2d(primary, dt, "zoh"), ct.c2d(secondary, dt, "zoh"),
-        float(sample_rate), error, drive, actuator,
-    )  # fmt: skip
+    return _sampled(plant, primary, secondary, sample_rate, error, drive, actuator)
