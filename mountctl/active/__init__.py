@@ -45,7 +45,7 @@ from .fxlms import (
     simulate_fxlms,
 )
 from .params import InertialActuator, VoiceCoil
-from .paths import ControlPaths, control_paths, engine_on_active_mount
+from .paths import ControlPaths, control_paths, displacement_paths, engine_on_active_mount
 from .presets import (
     assumed_current_driven_voice_coil,
     assumed_inertial_actuator,
@@ -68,6 +68,18 @@ from .semi_active import (
     orifice_schedule,
     switchable_response,
 )
+from .switching import SwitchedRun, SwitchEvent, switched_run
+from .vehicle import (
+    OrderResponse,
+    RoadResponse,
+    VehicleComparison,
+    active_vehicle,
+    order_response,
+    paper_road_class_value,
+    road_response,
+    vehicle_comparison,
+    vehicle_comparison_plot,
+)
 
 __all__ = [
     "ActuatorLimitWarning",
@@ -83,16 +95,22 @@ __all__ = [
     "LQGDesign",
     "LimitEvents",
     "LoopAnalysis",
+    "OrderResponse",
     "OrificeSchedule",
+    "RoadResponse",
     "RunUpOptions",
     "RunUpResult",
+    "SwitchEvent",
     "SwitchableMount",
     "SwitchableResponse",
+    "SwitchedRun",
     "UnstableLoopError",
+    "VehicleComparison",
     "VoiceCoil",
     "active_hydraulic_mount",
     "active_mount_loop",
     "active_quarter_car",
+    "active_vehicle",
     "assumed_current_driven_voice_coil",
     "assumed_inertial_actuator",
     "assumed_switchable_mount",
@@ -102,6 +120,7 @@ __all__ = [
     "closed_loop",
     "closed_loop_stiffness",
     "control_paths",
+    "displacement_paths",
     "electrical_power",
     "engine_on_active_mount",
     "feedforward_response",
@@ -115,10 +134,16 @@ __all__ = [
     "optimal_filter",
     "order_amplitude",
     "order_frequencies",
+    "order_response",
     "orifice_schedule",
+    "paper_road_class_value",
+    "road_response",
     "run_up",
     "simulate_fxlms",
     "switchable_response",
+    "switched_run",
+    "vehicle_comparison",
+    "vehicle_comparison_plot",
     "with_power",
     "zero_controller",
 ]

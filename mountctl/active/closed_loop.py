@@ -16,7 +16,9 @@ K*_cl(omega) = G_{f x}(i omega) + i omega G_{f v}(i omega).
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import warnings
 from dataclasses import dataclass
 
 import control as ct
@@ -26,8 +28,9 @@ from .._validate import frequency_grid, harmonics_count
 from ..mount.channels import nonlinear_channels
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
-from ..nonlinear.harmonic_balance import HBOptions, solve_periodic
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
+from ..warnings import CavitationWarning, UnstableOrbitWarning, warn_cavitation, warn_unstable
 from .actuators import active_hydraulic_mount
 from .feedback import check_stable
 from .params import VoiceCoil
@@ -183,7 +186,9 @@ def _balanced(mount, actuator, controller, f, x, h, options):
     )
     forcing = np.zeros((x.size, f.size, 2), complex)
     forcing[..., 1] = x[:, None]
-    sol = solve_periodic(plant, f, forcing, h, options, labels=x)
+    # the result reports no orbit stability: its Floquet multipliers would cost half the time
+    quiet = dataclasses.replace(hb_options(options), stability=False)
+    sol = solve_periodic(plant, f, forcing, h, quiet, labels=x)
     return sol.z[..., 1, 0] / x[:, None], sol.z[..., 1, 1]
 
 
@@ -271,8 +276,29 @@ def closed_loop_stiffness(
     active_mount_loop(mount, actuator, controller, track="small_amplitude")  # stability
     k_cl, u_cl = _balanced(mount, actuator, controller, f, x, h, options)
     k_off, _ = _balanced(mount, actuator, off, f, x, h, options)
-    passive = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options).stiffness
+    passive = _passive(mount, f, x, h, options)
     return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl)
+
+
+def _points(mask, x, f):
+    ia, jf = np.nonzero(mask)
+    return [
+        f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (passive mount)" for i, j in zip(ia, jf, strict=False)
+    ]
+
+
+def _passive(mount, f, x, h, options):
+    """The passive mount's K* at amplitude; its validity warnings name closed_loop_stiffness."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", UnstableOrbitWarning)
+        res = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options)
+    if mount.cavitation == "flag":
+        hot = _points(res.cavitation, x, f)
+        warn_cavitation(hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
+    cold = _points(~res.stable, x, f)
+    warn_unstable(cold[:5], "closed_loop_stiffness", stacklevel=4, count=len(cold))
+    return res.stiffness
 
 
 @dataclass(frozen=True, eq=False)
