@@ -23,6 +23,7 @@ import warnings
 
 from .._version import __version__
 from . import engine, fit, listing, reproduce, stiffness, sweep, tune
+from ._options import Parser
 
 __all__ = ["COMMANDS", "commands", "main"]
 
@@ -42,7 +43,7 @@ def commands() -> list:
 
 
 def _parser(mods) -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = Parser(
         prog="mountctl",
         description="Dynamic analysis of rubber and hydraulic engine mounts (Yim, Choi, Lee).",
     )

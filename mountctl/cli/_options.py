@@ -1,26 +1,37 @@
-"""Shared pieces of the computing subcommands (``stiffness``, ``engine``): the
-``START:STOP:COUNT`` grids, the display units, atomic file writes (the package's one CSV
-writer) and the cavitation note."""
+"""Shared pieces of the subcommands: the parser, the typed options (counts, numbers,
+``START:STOP:COUNT`` grids) that refuse a bad value with one line naming the option and the
+value, the display units, the output options and atomic file writes (the package's one CSV
+writer), and the cavitation note."""
 
 from __future__ import annotations
 
 import argparse
+import math
+import re
 import sys
 from pathlib import Path
 
 import numpy as np
 
+import mountctl
+
 from .._atomic import write_atomic, write_csv
 
 __all__ = [
     "UNITS",
+    "Parser",
+    "add_output_options",
+    "add_study_options",
     "cavitation_model",
     "count",
-    "linspace",
+    "grid",
+    "load_mount",
+    "nonnegative",
     "report_cavitation",
     "write_atomic",
     "write_csv",
     "write_figure",
+    "write_outputs",
 ]
 
 # --unit -> (metres per unit, column suffix of a length, column suffix of a stiffness)
@@ -31,13 +42,28 @@ MAX_GRID_POINTS = 10_000_000
 """Most points of a ``START:STOP:COUNT`` grid (80 MB of doubles)."""
 
 
-def count(option: str):
-    """An argparse type of a whole number >= 1 for ``option``; other text is an error naming it.
+class Parser(argparse.ArgumentParser):
+    """The command line's parser: a word that starts with a minus sign and a digit
+    (``-1:50:10``, ``-1e-3``, ``-.5``) is a value, never an option (no option of mountctl
+    looks like one), so that a negative value reaches its option's check and is named there.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
+
+
+def count(maximum: int | None = None):
+    """An argparse type of a whole number from 1 (to ``maximum``).
+
+    Anything else (``1.5``, ``0``, ``-2``, ``two``) is refused with the value; nothing is
+    rounded. Argparse names the option: ``argument --n: must be a whole number >= 1, got
+    '1.5'``.
 
     Parameters
     ----------
-    option : str
-        The option, as the messages name it (``"--workers"``).
+    maximum : int, optional
+        The largest count accepted.
 
     Returns
     -------
@@ -46,55 +72,225 @@ def count(option: str):
 
     Examples
     --------
-    >>> count("--n")("12")
+    >>> count()("12")
     12
+    >>> count()("1.5")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: must be a whole number >= 1, got '1.5'
     """
+    valid = "a whole number >= 1" if maximum is None else f"a whole number from 1 to {maximum}"
 
     def parse(text: str) -> int:
         try:
             value = int(text, 10)
         except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{option} must be a whole number >= 1, got {text!r}"
-            ) from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{option} must be >= 1, got {text!r}")
+            value = 0
+        if value < 1 or (maximum is not None and value > maximum):
+            raise argparse.ArgumentTypeError(f"must be {valid}, got {text!r}")
         return value
 
-    parse.__name__ = option.lstrip("-").replace("-", "_")
     return parse
 
 
-def linspace(text: str) -> np.ndarray:
-    """Parse ``START:STOP:COUNT`` as ``numpy.linspace(START, STOP, COUNT)`` (an argparse type).
+def _finite(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+    return value
+
+
+def nonnegative(what: str = "a finite number >= 0"):
+    """An argparse type of a finite number >= 0; other text is refused with the value.
 
     Parameters
     ----------
-    text : str
-        ``"1:50:200"``; a single number is a one-point grid.
+    what : str
+        The valid values in words, for the message.
 
     Returns
     -------
-    ndarray
+    callable
+        ``parse(text) -> float``.
+
+    Examples
+    --------
+    >>> nonnegative()("-1")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: must be a finite number >= 0, got '-1'
     """
-    parts = text.split(":")
+
+    def parse(text: str) -> float:
+        value = _finite(text, what)
+        if value < 0:
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return value
+
+    return parse
+
+
+def grid(unit: str, what: str, *, positive: bool = False, maximum: float | None = None):
+    """An argparse type of ``START:STOP:COUNT`` as ``numpy.linspace(START, STOP, COUNT)``.
+
+    A single number is a one-point grid. The grid lies between its ends, so the ends are
+    checked: finite, >= 0 (> 0 with ``positive``), at most ``maximum``; COUNT is a whole
+    number from 1 to :data:`MAX_GRID_POINTS`. Each error names the end at fault and the text;
+    argparse names the option (``argument --freq: START = -1 Hz is negative: ...``).
+
+    Parameters
+    ----------
+    unit : str
+        The values' unit (``"Hz"``).
+    what : str
+        What the values are, plural (``"frequencies"``).
+    positive : bool
+        Zero is refused too.
+    maximum : float, optional
+        The largest value accepted, in ``unit``.
+
+    Returns
+    -------
+    callable
+        ``parse(text) -> ndarray``.
+
+    Examples
+    --------
+    >>> grid("Hz", "frequencies")("1:50:3")
+    array([ 1. , 25.5, 50. ])
+    >>> grid("Hz", "frequencies")("-1:50:10")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: START = -1 Hz is negative: frequencies are >= 0 Hz (got '-1:50:10')
+    """
+    low = "> 0" if positive else ">= 0"
+    count_of = count(MAX_GRID_POINTS)
+
+    def number(part: str) -> float:
+        return _finite(part, f"a finite number of {unit}")
+
+    def parse(text: str) -> np.ndarray:
+        parts = text.split(":")
+        if len(parts) not in (1, 3):
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is not START:STOP:COUNT (e.g. 1:50:200) or a number"
+            )
+        names = ("START", "STOP", "COUNT") if len(parts) == 3 else ("",)
+
+        def read(name, part, convert):
+            try:
+                return convert(part)
+            except argparse.ArgumentTypeError as exc:
+                where = f"{name} " if name else ""
+                raise argparse.ArgumentTypeError(f"{where}{exc} (in {text!r})") from None
+
+        ends = [read(name, part, number) for name, part in zip(names, parts[:2], strict=False)]
+        n = read("COUNT", parts[2], count_of) if len(parts) == 3 else 1
+        for name, value in zip(names, ends, strict=False):
+            at = f"{name} = {value:g} {unit}" if name else f"{value:g} {unit}"
+            if value <= 0 if positive else value < 0:
+                sign = "zero" if value == 0 else "negative"
+                raise argparse.ArgumentTypeError(
+                    f"{at} is {sign}: {what} are {low} {unit} (got {text!r})"
+                )
+            if maximum is not None and value > maximum:
+                raise argparse.ArgumentTypeError(
+                    f"{at} is over the limit of {maximum:g} {unit} (got {text!r})"
+                )
+        return np.linspace(ends[0], ends[-1], n)
+
+    return parse
+
+
+def add_study_options(parser) -> None:
+    """The arguments of a command that reads a design study: ``SPEC.toml``, ``--out DIR``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+
+
+def add_output_options(parser) -> None:
+    """``--unit``, ``--csv``, ``--plot`` and ``--quiet`` of a command that writes a table and
+    a figure (read back by :func:`write_outputs`).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    parser.add_argument(
+        "--unit", choices=sorted(UNITS), default="mm", help="unit of lengths (default: mm)"
+    )
+    parser.add_argument(
+        "--csv", metavar="PATH", help="write the tidy CSV here ('-': standard output)"
+    )
+    parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
+    parser.add_argument(
+        "--quiet", action="store_true", help="no notes or log lines (errors still print)"
+    )
+
+
+def load_mount(path):
+    """The mount of a parameter file: a ``HydraulicMount`` or a ``RubberMount``.
+
+    Parameters
+    ----------
+    path : str
+        The TOML file.
+
+    Returns
+    -------
+    HydraulicMount or RubberMount
+
+    Raises
+    ------
+    ValueError
+        For another parameter set, or a file :func:`mountctl.load_toml` refuses.
+    """
+    mount = mountctl.load_toml(path)
+    if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
+        raise ValueError(f"{path}: holds {type(mount).__name__} parameters, not a mount")
+    return mount
+
+
+def write_outputs(args, table: dict, figure) -> int:
+    """Write the tidy CSV (``--csv``; standard output without ``--csv`` and ``--plot``) and
+    the figure (``--plot``), then one ``wrote`` line per file unless ``--quiet``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        ``csv``, ``plot``, ``quiet`` (from :func:`add_output_options`).
+    table : dict
+        Column name -> values.
+    figure : callable
+        ``figure() -> matplotlib Figure``, called only for ``--plot``.
+
+    Returns
+    -------
+    int
+        0, or 1 on a file that cannot be written (one line on standard error).
+    """
     try:
-        if len(parts) == 1:
-            return np.array([float(parts[0])])
-        if len(parts) != 3:
-            raise ValueError
-        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"{text!r} is not START:STOP:COUNT (e.g. 1:50:200) or a number"
-        ) from None
-    if count < 1 or not (np.isfinite(start) and np.isfinite(stop)):
-        raise argparse.ArgumentTypeError(f"{text!r}: COUNT must be >= 1, START and STOP finite")
-    if count > MAX_GRID_POINTS:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: COUNT = {count} points is over the limit of {MAX_GRID_POINTS}"
-        )
-    return np.linspace(start, stop, count)
+        if args.csv or not args.plot:
+            write_csv(None if args.csv == "-" else args.csv, table, float_format="%.6g")
+        if args.plot:
+            write_figure(figure(), args.plot)
+    except OSError as exc:
+        print(f"mountctl: error: {exc}", file=sys.stderr)
+        return 1
+    for path in filter(lambda x: x not in (None, "-"), (args.csv, args.plot)):
+        if not args.quiet:
+            print(f"mountctl: wrote {path}", file=sys.stderr)
+    return 0
 
 
 def write_figure(fig, path) -> None:

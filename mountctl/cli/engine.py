@@ -8,9 +8,19 @@ import matplotlib.pyplot as plt
 
 import mountctl
 
+from .._validate import MAX_HARMONICS, MAX_RPM
 from ..engine.plots import engine_response_plot
 from ..warnings import cavitation_expected
-from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
+from ._options import (
+    UNITS,
+    add_output_options,
+    cavitation_model,
+    count,
+    grid,
+    load_mount,
+    report_cavitation,
+    write_outputs,
+)
 
 __all__ = ["add_arguments", "run"]
 
@@ -50,17 +60,18 @@ def add_arguments(parser) -> None:
     parser.add_argument("engine", metavar="ENGINE.toml", help="the engine's parameters (SI)")
     parser.add_argument(
         "--rpm",
-        type=linspace,
+        type=grid("rev/min", "engine speeds", positive=True, maximum=MAX_RPM),
         default="100:3000:300",
         metavar="START:STOP:COUNT",
-        help="engine speeds, rev/min, as numpy.linspace (default: 100:3000:300)",
+        help="engine speeds, rev/min (> 0), as numpy.linspace (default: 100:3000:300)",
     )
     parser.add_argument(
         "--harmonics",
-        type=int,
+        type=count(MAX_HARMONICS),
         default=1,
         metavar="H",
-        help="harmonics of the excitation balanced (default 1: the paper's method)",
+        help=f"harmonics of the excitation balanced, 1 to {MAX_HARMONICS} (default 1: the "
+        "paper's method)",
     )
     parser.add_argument(
         "--force",
@@ -68,16 +79,7 @@ def add_arguments(parser) -> None:
         default="paper",
         help="the paper's second-order force or the exact crank-slider series",
     )
-    parser.add_argument(
-        "--unit", choices=sorted(UNITS), default="mm", help="unit of lengths (default: mm)"
-    )
-    parser.add_argument(
-        "--csv", metavar="PATH", help="write the tidy CSV here ('-': standard output)"
-    )
-    parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
-    parser.add_argument(
-        "--quiet", action="store_true", help="no notes or log lines (errors still print)"
-    )
+    add_output_options(parser)
 
 
 def run(args) -> int:
@@ -96,9 +98,7 @@ def run(args) -> int:
     """
     scale, length, _ = UNITS[args.unit]
     try:
-        mount = mountctl.load_toml(args.mount)
-        if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
-            raise ValueError(f"{args.mount}: holds {type(mount).__name__} parameters, not a mount")
+        mount = load_mount(args.mount)
         engine = mountctl.load_toml(args.engine)
         if not isinstance(engine, mountctl.Engine):
             raise ValueError(
@@ -114,22 +114,7 @@ def run(args) -> int:
     if not args.quiet:
         labels = [f"{r:g} rpm" for r in res.rpm]
         report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
-    try:
-        if args.csv or not args.plot:
-            write_csv(
-                None if args.csv == "-" else args.csv,
-                _table(res, scale, length),
-                float_format="%.6g",
-            )
-        if args.plot:
-            write_figure(engine_figure(res, args.unit), args.plot)
-    except OSError as exc:
-        print(f"mountctl: error: {exc}", file=sys.stderr)
-        return 1
-    for path in filter(lambda x: x not in (None, "-"), (args.csv, args.plot)):
-        if not args.quiet:
-            print(f"mountctl: wrote {path}", file=sys.stderr)
-    return 0
+    return write_outputs(args, _table(res, scale, length), lambda: engine_figure(res, args.unit))
 
 
 def _table(res, scale, length) -> dict:

@@ -9,13 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
+from .._validate import MAX_HARMONICS
 from ..identify import fit_mount, fit_plot
 from ..identify.fit import interval_digits
 from ..identify.fit_statistics import MisfitWarning
 from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
 from ..warnings import CavitationWarning, cavitation_expected
-from ._options import write_atomic, write_csv, write_figure
+from ._options import count, write_atomic, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
 
@@ -49,10 +50,18 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     parser.add_argument(
-        "--harmonics", type=int, default=7, metavar="H", help="harmonics balanced (default 7)"
+        "--harmonics",
+        type=count(MAX_HARMONICS),
+        default=7,
+        metavar="H",
+        help=f"harmonics balanced, 1 to {MAX_HARMONICS} (default 7)",
     )
     parser.add_argument(
-        "--max-iter", type=int, default=50, help="least-squares model evaluations (>= 1)"
+        "--max-iter",
+        type=count(),
+        default=50,
+        metavar="N",
+        help="least-squares model evaluations, >= 1 (default 50)",
     )
     parser.add_argument("--quiet", action="store_true", help="no log lines")
 
@@ -71,8 +80,6 @@ def run(args) -> int:
         0, or 1 on an error (raised to :func:`mountctl.cli.main`, one line on stderr).
     """
     log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
-    if args.max_iter < 1:
-        raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
     data = read_stiffness_csv(args.data)
     initial = load_toml(args.initial)
     if not isinstance(initial, HydraulicMount):

@@ -9,9 +9,20 @@ import numpy as np
 
 import mountctl
 
+from .._validate import MAX_HARMONICS
 from ..mount.plots import dynamic_stiffness_plot
 from ..warnings import cavitation_expected
-from ._options import UNITS, cavitation_model, linspace, report_cavitation, write_csv, write_figure
+from ._options import (
+    UNITS,
+    add_output_options,
+    cavitation_model,
+    count,
+    grid,
+    load_mount,
+    nonnegative,
+    report_cavitation,
+    write_outputs,
+)
 
 __all__ = ["add_arguments", "run"]
 
@@ -52,34 +63,26 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--amplitude",
         nargs="+",
-        type=float,
+        type=nonnegative("a zero-to-peak amplitude, finite and >= 0"),
         metavar="X",
-        help="zero-to-peak amplitudes in --unit (default: the linear, small-amplitude answer)",
-    )
-    parser.add_argument(
-        "--unit", choices=sorted(UNITS), default="mm", help="unit of lengths (default: mm)"
+        help="zero-to-peak amplitudes in --unit, >= 0 (default: the linear, small-amplitude "
+        "answer)",
     )
     parser.add_argument(
         "--freq",
-        type=linspace,
+        type=grid("Hz", "frequencies"),
         default="1:50:200",
         metavar="START:STOP:COUNT",
-        help="frequencies, Hz, as numpy.linspace (default: 1:50:200)",
+        help="frequencies, Hz (>= 0), as numpy.linspace (default: 1:50:200)",
     )
     parser.add_argument(
         "--harmonics",
-        type=int,
+        type=count(MAX_HARMONICS),
         default=1,
         metavar="H",
-        help="harmonics balanced (default 1: the paper's one-term method)",
+        help=f"harmonics balanced, 1 to {MAX_HARMONICS} (default 1: the paper's one-term method)",
     )
-    parser.add_argument(
-        "--csv", metavar="PATH", help="write the tidy CSV here ('-': standard output)"
-    )
-    parser.add_argument("--plot", metavar="PATH", help="write the figure here (PNG, PDF, SVG)")
-    parser.add_argument(
-        "--quiet", action="store_true", help="no notes or log lines (errors still print)"
-    )
+    add_output_options(parser)
 
 
 def run(args) -> int:
@@ -97,14 +100,7 @@ def run(args) -> int:
     """
     scale, length, stiff = UNITS[args.unit]
     try:
-        mount = mountctl.load_toml(args.mount)
-        if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
-            raise ValueError(f"{args.mount}: holds {type(mount).__name__} parameters, not a mount")
-        for a in args.amplitude or ():
-            if not (np.isfinite(a) and a >= 0):
-                raise ValueError(
-                    f"--amplitude {a:g} {length}: amplitudes must be finite and >= 0 {length}"
-                )
+        mount = load_mount(args.mount)
         amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
         with cavitation_expected():  # the command reports cavitating points itself
             res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
@@ -114,22 +110,8 @@ def run(args) -> int:
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
     if not args.quiet:
         report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
-    try:
-        if args.csv or not args.plot:
-            write_csv(
-                None if args.csv == "-" else args.csv,
-                _table(res, scale, length, stiff),
-                float_format="%.6g",
-            )
-        if args.plot:
-            write_figure(stiffness_figure(res, args.unit), args.plot)
-    except OSError as exc:
-        print(f"mountctl: error: {exc}", file=sys.stderr)
-        return 1
-    for path in filter(lambda x: x not in (None, "-"), (args.csv, args.plot)):
-        if not args.quiet:
-            print(f"mountctl: wrote {path}", file=sys.stderr)
-    return 0
+    table = _table(res, scale, length, stiff)
+    return write_outputs(args, table, lambda: stiffness_figure(res, args.unit))
 
 
 def _table(res, scale, length, stiff) -> dict:

@@ -17,7 +17,7 @@ import pandas as pd
 from ..design.spec import load_spec
 from ..sweeps import sweep
 from ..sweeps.run import abandon, exit_with_parent
-from ._options import count, write_atomic, write_csv
+from ._options import add_study_options, count, write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]
 
@@ -48,16 +48,18 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser.
     """
-    parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
-    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    add_study_options(parser)
     where = parser.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers", type=count("--workers"), metavar="N", help="a process pool of N workers"
-    )
+    where.add_argument("--workers", type=count(), metavar="N", help="a process pool of N workers")
     where.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler")
-    parser.add_argument("--n", type=count("--n"), help="designs (overrides [sweep] n)")
     parser.add_argument(
-        "--chunk-size", type=count("--chunk-size"), help="designs per task (default: measured)"
+        "--n", type=count(), metavar="N", help="designs, >= 1 (overrides [sweep] n)"
+    )
+    parser.add_argument(
+        "--chunk-size",
+        type=count(),
+        metavar="N",
+        help="designs per task, >= 1 (default: measured)",
     )
     parser.add_argument("--quiet", action="store_true", help="no log lines")
 
@@ -69,8 +71,6 @@ def _executor(args):
         client = Client(args.scheduler)
         return client.get_executor(), client.close
     if args.workers is not None:
-        if args.workers < 1:
-            raise ValueError(f"--workers must be >= 1, got {args.workers}")
         pool = cf.ProcessPoolExecutor(
             args.workers, initializer=exit_with_parent, initargs=(os.getpid(),)
         )

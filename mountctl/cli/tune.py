@@ -10,7 +10,7 @@ from ..design import tune_mount, tune_plot
 from ..design.spec import load_spec
 from ..io import save_toml
 from ..warnings import cavitation_expected
-from ._options import write_atomic, write_figure
+from ._options import add_study_options, count, write_atomic, write_figure
 
 __all__ = ["add_arguments", "run"]
 
@@ -35,10 +35,13 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser.
     """
-    parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
-    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    add_study_options(parser)
     parser.add_argument(
-        "--max-iter", type=int, default=60, help="IPOPT iterations per stage (>= 1)"
+        "--max-iter",
+        type=count(),
+        default=60,
+        metavar="N",
+        help="IPOPT iterations per stage, >= 1 (default 60)",
     )
     parser.add_argument("--quiet", action="store_true", help="no log lines")
 
@@ -57,8 +60,6 @@ def run(args) -> int:
         0 when every target is met, 1 otherwise (the missed targets named on stderr).
     """
     log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
-    if args.max_iter < 1:
-        raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
     spec = load_spec(args.spec)
     if not spec.design or not spec.targets:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")

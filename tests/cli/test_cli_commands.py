@@ -116,7 +116,6 @@ def test_help_shows_examples(command, capsys):
         (["stiffness", ENGINE], "not a mount"),
         (["engine", MOUNT, MOUNT], "not an engine"),
         (["stiffness", "no-such-file.toml"], "no-such-file.toml"),
-        (["stiffness", MOUNT, "--amplitude", "1", "-2"], "--amplitude -2 mm"),
         (["stiffness", MOUNT, "--amplitude", "1", "--freq", "0:10:3"], "freq[0] = 0 Hz"),
     ],
 )

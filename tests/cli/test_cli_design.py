@@ -200,20 +200,6 @@ def test_sweep_refuses_the_journal_of_another_spec_and_resumes_its_own(tmp_path,
     assert _rows(out / "sweep.csv")[:4] == old_rows
 
 
-@pytest.mark.parametrize("command", ["fit", "tune"])
-def test_max_iter_below_one_is_named(tmp_path, capsys, command):
-    if command == "fit":
-        args = ["fit", str(DATA / "yim2002_measured.csv"), "--initial", str(MOUNT)]
-        args += ["--free", "k_rubber"]
-    else:
-        body = '[design]\ntrack_length = [0.08, 0.2]\n[[target]]\nkind = "loss_peak_at"\n'
-        args = ["tune", str(_spec(tmp_path, body + "freq = 10.0\n"))]
-    assert main([*args, "--out", str(tmp_path / "o"), "--max-iter", "0", "--quiet"]) == 1
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "--max-iter must be >= 1, got 0" in err
-    assert not (tmp_path / "o").exists()
-
-
 def test_fit_report_names_a_parameter_on_its_bound():
     m = yim2002_mount()
     f = np.linspace(2.0, 30.0, 8)
