@@ -7,8 +7,10 @@ the field and the likely unit: the parameter set's own hint, named after the fil
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import json
 import math
+import os
 import re
 import tomllib
 from pathlib import Path
@@ -17,6 +19,7 @@ from .._atomic import write_atomic
 from .._fields import hints_named, specs
 from ..engine.params import Engine
 from ..mount.params import Decoupler, HydraulicMount, RubberMount
+from .limits import read_limited
 
 __all__ = ["MAX_TOML_BYTES", "load_toml", "save_toml"]
 
@@ -35,6 +38,18 @@ _NESTED = {(HydraulicMount, "decoupler"): Decoupler}
 """Fields that hold a parameter set of their own: a sub-table in the file."""
 
 _NOTE = "the file is in SI units"
+_TABLES = ", ".join(f"[{k}]" for k in sorted(_KINDS))
+
+
+def _unknown(what: str, name, valid, owner: str = "") -> str:
+    """``unknown <what> 'x'; did you mean 'y'? (valid <what>s: a, b, c)``, the closest
+    valid names (:func:`difflib.get_close_matches`) first."""
+    valid = sorted(valid)
+    close = difflib.get_close_matches(str(name), valid, n=3, cutoff=0.6)
+    guess = f"; did you mean {' or '.join(map(repr, close))}?" if close else ""
+    return f"unknown {what} {name!r}{guess} (valid {what}s{owner}: {', '.join(valid)})"
+
+
 _FIRST_SENTENCE = re.compile(r".*?[.!?](?=\s|$)|.*")  # of a field's doc: its comment
 
 
@@ -45,15 +60,21 @@ def _build(cls, table, where: str, *, warn: bool = True):
     names = {f.name: f for f in dataclasses.fields(cls)}
     unknown = [k for k in table if k not in names]
     if unknown:
-        raise ValueError(f"{where}: unknown key {unknown[0]!r} for {cls.__name__}")
-    required = [
+        text = _unknown("key", unknown[0], names, f" of {cls.__name__}")
+        raise ValueError(f"{where}: {text}")
+    field_specs = specs(cls)
+    required = [  # no default, or a default of None that the field refuses
         n
         for n, f in names.items()
-        if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        if (f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING)
+        or (f.default is None and not field_specs[n].optional)
     ]
     missing = [k for k in required if k not in table]
     if missing:
-        raise ValueError(f"{where}: missing key {missing[0]!r} for {cls.__name__}")
+        keys = "key" if len(missing) == 1 else "keys"
+        raise ValueError(
+            f"{where}: missing {keys} {', '.join(map(repr, missing))} for {cls.__name__}"
+        )
     values = dict(table)
     for name in values:
         inner = _NESTED.get((cls, name))
@@ -101,10 +122,13 @@ def load_toml(path, kind: str | None = None):
 
     Raises
     ------
+    TypeError
+        For a ``path`` that is not a str or path-like, or a ``kind`` that is not a str.
     ValueError
-        Naming the file (and the table and key where there is one): unknown or missing keys,
-        an unknown kind, a value that fails validation, a table that is not a table, a file
-        that is too large, not UTF-8 or not valid TOML.
+        Naming the file (and the table and key where there is one): unknown keys and tables
+        (with the closest valid names), missing keys, an unknown kind, an empty file, a value
+        that fails validation, a table that is not a table, a file that is too large, not
+        UTF-8 or not valid TOML.
 
     Examples
     --------
@@ -116,17 +140,26 @@ def load_toml(path, kind: str | None = None):
     >>> load_toml(p).mass
     75.0
     """
+    if isinstance(path, bytes) or not isinstance(path, str | os.PathLike):
+        raise TypeError(
+            f"load_toml: path must be a str or a path-like (the TOML file), got "
+            f"{type(path).__name__} {path!r}"
+        )
+    if kind is not None and not isinstance(kind, str):
+        raise TypeError(f"load_toml: kind must be a str or None, got {type(kind).__name__}")
+    if kind is not None and kind not in _KINDS:
+        raise ValueError(f"load_toml: {_unknown('kind', kind, _KINDS)}")
     data = _read(Path(path))
-    tables = [k for k in data if k in _KINDS]
+    if not data:
+        raise ValueError(f"{path}: holds no parameter table; give one of {_TABLES}")
     extra = [k for k in data if k not in _KINDS]
     if extra:
-        raise ValueError(f"{path}: unknown table {extra[0]!r}; known: {sorted(_KINDS)}")
+        raise ValueError(f"{path}: {_unknown('table', extra[0], _KINDS)}")
+    tables = list(data)
     if kind is None:
         if len(tables) != 1:
             raise ValueError(f"{path}: give kind=..., the file has tables {tables}")
         kind = tables[0]
-    if kind not in _KINDS:
-        raise ValueError(f"unknown kind {kind!r}; known: {sorted(_KINDS)}")
     if kind not in data:
         raise ValueError(f"{path}: no [{kind}] table")
     return _build(_KINDS[kind], data[kind], f"{path} [{kind}]")
@@ -134,17 +167,7 @@ def load_toml(path, kind: str | None = None):
 
 def _read(path: Path) -> dict:
     """The parsed TOML of ``path``; every failure a ValueError naming the file."""
-    try:
-        with path.open("rb") as fh:
-            raw = fh.read(MAX_TOML_BYTES + 1)
-    except OSError as exc:
-        raise ValueError(f"{path}: cannot be read: {exc.strerror or exc}") from None
-    if len(raw) > MAX_TOML_BYTES:
-        raise ValueError(f"{path}: larger than {MAX_TOML_BYTES} bytes; not a parameter file")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+    text = read_limited(path, MAX_TOML_BYTES, "parameter file")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

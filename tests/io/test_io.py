@@ -1,12 +1,16 @@
 """Reading parameter files: every malformed file is a ValueError naming the file."""
 
 import dataclasses
+import pathlib
 import warnings
 
 import pytest
 
 import mountctl
+from mountctl import HydraulicMount
 from mountctl.io import MAX_TOML_BYTES, load_toml
+
+DATA = pathlib.Path(__file__).parents[2] / "analyses" / "data"
 
 
 def _mount_toml(mount):
@@ -120,3 +124,75 @@ def test_plausible_file_does_not_warn(tmp_path):
 
     p = save_toml(mountctl.presets.yim2002_mount(), tmp_path / "m.toml")
     load_toml(p)  # warnings are errors under pytest
+
+
+@pytest.mark.parametrize("path", [123, 1.5, None, b"mount.toml", ["mount.toml"]])
+def test_a_path_that_is_not_a_path_is_a_type_error_naming_it(path):
+    with pytest.raises(TypeError, match=r"load_toml: path must be a str or a path-like") as info:
+        load_toml(path)
+    assert repr(path) in str(info.value) and type(path).__name__ in str(info.value)
+
+
+def test_a_kind_that_is_not_a_str_or_unknown_is_named(tmp_path):
+    p = tmp_path / "engine.toml"
+    p.write_text(_ENGINE)
+    with pytest.raises(TypeError, match="kind must be a str or None, got int"):
+        load_toml(p, 3)
+    with pytest.raises(ValueError, match=r"unknown kind 'engin'; did you mean 'engine'\?"):
+        load_toml(p, "engin")
+
+
+_ENGINE = "[engine]\nmass = 75.0\nreciprocating_mass = 1.67\ncrank_radius = 0.0445\n"
+_ENGINE += "rod_length = 0.155\n"
+
+
+@pytest.mark.parametrize("content", ["", "\n\n", "# SI units\n"])
+def test_an_empty_file_says_that_a_table_is_missing_and_which(tmp_path, content):
+    p = tmp_path / "empty.toml"
+    p.write_text(content)
+    with pytest.raises(ValueError) as info:
+        load_toml(p)
+    text = str(info.value)
+    assert text.startswith(f"{p}: holds no parameter table")
+    assert all(f"[{k}]" in text for k in ("engine", "hydraulic_mount", "rubber_mount"))
+
+
+def test_an_empty_table_names_every_missing_key(tmp_path):
+    p = tmp_path / "engine.toml"
+    p.write_text("[engine]\n")
+    with pytest.raises(ValueError) as info:
+        load_toml(p)
+    for key in ("reciprocating_mass", "crank_radius", "rod_length"):
+        assert repr(key) in str(info.value)
+    assert "missing keys" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("typo", "meant"),
+    [("k_rubbr", "k_rubber"), ("trackarea", "track_area"), ("vapor_pressure", "vapour_pressure")],
+)
+def test_an_unknown_key_suggests_the_closest_and_lists_the_table(tmp_path, typo, meant):
+    text = (DATA / "yim2002_mount.toml").read_text(encoding="utf-8")
+    p = tmp_path / "typo.toml"
+    p.write_text(f"{text}{typo} = 1.0\n")
+    with pytest.raises(ValueError) as info:
+        load_toml(p)
+    msg = str(info.value)
+    assert f"[hydraulic_mount]: unknown key {typo!r}; did you mean {meant!r}" in msg
+    valid = msg.split("(valid keys of HydraulicMount: ")[1].rstrip(")").split(", ")
+    assert valid == sorted(f.name for f in dataclasses.fields(HydraulicMount))
+
+
+def test_an_unknown_key_far_from_every_field_only_lists_them(tmp_path):
+    p = tmp_path / "typo.toml"
+    p.write_text(_ENGINE + "zzz = 1\n")
+    with pytest.raises(ValueError, match=r"unknown key 'zzz' \(valid keys of Engine: ") as info:
+        load_toml(p)
+    assert "did you mean" not in str(info.value)
+
+
+def test_an_unknown_table_suggests_the_closest(tmp_path):
+    p = tmp_path / "typo.toml"
+    p.write_text(_ENGINE.replace("[engine]", "[engines]"))
+    with pytest.raises(ValueError, match=r"unknown table 'engines'; did you mean 'engine'\?"):
+        load_toml(p)
