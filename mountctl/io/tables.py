@@ -23,7 +23,9 @@ import numpy as np
 import pandas as pd
 
 from .._atomic import write_csv
+from .._fields import specs
 from .._validate import MAX_PLAUSIBLE_AMPLITUDE
+from ..mount.params import HydraulicMount
 from .limits import MAX_TABLE_BYTES, read_limited
 
 __all__ = ["StiffnessTable", "read_stiffness_csv", "write_stiffness_csv"]
@@ -341,7 +343,38 @@ def read_stiffness_csv(path) -> StiffnessTable:
         _number(text, int(lineno[k]), name, where, quantity)  # raises, naming the cell
         raise ValueError(f"{where}: row {lineno[k]}, column {name!r}: not a number: {text!r}")
     table = {q: values[:, col] * factor for col, (_, _, q, factor) in enumerate(read)}
+    for name, quantity, factor in columns:
+        if quantity == "magnitude":
+            _hint_stiffness_unit(where, name, table[quantity], factor)
     return StiffnessTable(**table, source=path.name)
+
+
+_PLAUSIBLE_STIFFNESS = specs(HydraulicMount)["k_rubber"].plausible
+"""Plausible |K*| of an engine mount, N/m: the range of its rubber's stiffness field."""
+
+
+def _hint_stiffness_unit(where: str, column: str, magnitude, factor: float) -> None:
+    """Warn when a stiffness column's values lie outside the plausible |K*| of a mount,
+    naming the column, its unit and the other unit when that one makes them plausible."""
+    low, high = _PLAUSIBLE_STIFFNESS
+    k = magnitude[magnitude > 0]
+    if k.size == 0 or (k.min() >= low and k.max() <= high):
+        return
+    unit = "N/mm" if factor == 1e3 else "N/m"
+    other, scale = ("N/m", 1e-3) if unit == "N/mm" else ("N/mm", 1e3)
+    bad = float(k.max() if k.max() > high else k.min())
+    fits = low <= k.min() * scale and k.max() * scale <= high
+    likely = f"; it looks like {other} (a column stiffness_{_SUFFIX[other]})" if fits else ""
+    si = f" = {bad:g} N/m" if unit != "N/m" else ""
+    warnings.warn(
+        f"{where}: column {column!r} holds |K*| = {bad / factor:g} {unit}{si}, outside the "
+        f"plausible {low:g}-{high:g} N/m of an engine mount{likely}",
+        UserWarning,
+        stacklevel=3,
+    )
+
+
+_SUFFIX = {"N/m": "n_per_m", "N/mm": "n_per_mm"}
 
 
 def _cells(lines, where: str) -> pd.DataFrame:

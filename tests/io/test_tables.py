@@ -132,12 +132,15 @@ def test_an_unknown_column_is_rejected_listing_the_accepted_ones(tmp_path):
     ],
 )
 def test_units_in_brackets_read_as_the_named_columns(tmp_path, head, scale):
-    # 2 m in an SI table is beyond a mount's travel: read, with a warning naming it
+    # 2 m and 450 N/m in an SI table are beyond a mount's travel and stiffness: read, with a
+    # warning naming each
     hint = contextlib.nullcontext()
     if scale == 1.0:
-        hint = pytest.warns(UserWarning, match=r"amplitude\[0\] = 2.0 m")
-    with hint:
+        hint = pytest.warns(UserWarning, match=r"amplitude\[0\] = 2.0 m|450 N/m, outside")
+    with hint as record:
         t = read_stiffness_csv(_write(tmp_path, f"{head}\n10,2,450,30,12\n"))
+    if scale == 1.0:
+        assert len(record) == 2
     # by hand: 2 mm = 2e-3 m, 450 N/mm = 4.5e5 N/m, 12 kPa = 1.2e4 Pa; or all SI already
     np.testing.assert_array_equal(t.freq, [10.0])
     np.testing.assert_array_equal(t.amplitude, [2.0 / scale])
@@ -221,3 +224,40 @@ def test_quoted_fields_read_as_their_text(tmp_path):
 def test_a_bad_row_is_named_by_file_and_line(tmp_path, rows, match):
     with pytest.raises(ValueError, match=match):
         read_stiffness_csv(_write(tmp_path, f"# rig\n{HEAD}\n{rows}", "bad.csv"))
+
+
+@pytest.mark.parametrize(
+    ("column", "value", "likely"),
+    [
+        ("stiffness_n_per_mm", "500000", "N/m"),  # 5e5 N/m written in an N/mm column
+        ("stiffness [N/mm]", "250000", "N/m"),
+        ("stiffness_n_per_m", "400", "N/mm"),  # 400 N/mm written in an N/m column
+    ],
+)
+def test_a_stiffness_in_the_other_unit_warns_naming_column_and_unit(
+    tmp_path, column, value, likely
+):
+    head = f"freq_hz,amplitude_mm,{column},loss_angle_deg"
+    path = _write(tmp_path, f"{head}\n5,1,{value},10\n10,1,{value},12\n")
+    with pytest.warns(UserWarning) as record:
+        t = read_stiffness_csv(path)
+    (w,) = record
+    text = str(w.message)
+    assert f"column {column!r}" in text and f"it looks like {likely}" in text, text
+    assert str(path) in text and w.filename == __file__  # attributed to the caller
+    # read as written all the same: the column's unit, by hand
+    factor = 1e3 if "mm" in column else 1.0
+    np.testing.assert_array_equal(t.magnitude, [float(value) * factor] * 2)
+
+
+def test_a_stiffness_outside_the_range_in_either_unit_names_no_unit(tmp_path):
+    path = _write(tmp_path, "freq_hz,amplitude_mm,stiffness_n_per_mm,loss_angle_deg\n5,1,1e9,10\n")
+    with pytest.warns(UserWarning, match="stiffness_n_per_mm") as record:
+        read_stiffness_csv(path)
+    assert "looks like" not in str(record[0].message)
+
+
+@pytest.mark.parametrize("value", ["1", "393", "450", "20000"])  # N/mm: 1e3 to 2e7 N/m
+def test_plausible_stiffness_columns_do_not_warn(tmp_path, value):
+    head = "freq_hz,amplitude_mm,stiffness_n_per_mm,loss_angle_deg"
+    read_stiffness_csv(_write(tmp_path, f"{head}\n5,1,{value},10\n"))  # warnings are errors
