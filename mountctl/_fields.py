@@ -55,9 +55,14 @@ UNIT_FACTORS = {
     "litres": 1e-3,
     "N/mm": 1e3,
     "kPa": 1e3,
+    "MPa": 1e6,
     "bar": 1e5,
     "degrees": math.pi / 180.0,
     "g": 1e-3,
+    "g/cm^3": 1e3,
+    "kg mm^2": 1e-6,
+    "g cm^2": 1e-7,
+    "g mm^2": 1e-9,
     "cSt": 1e-6,
 }
 """SI value of one of each unit a parameter is commonly given in instead of SI."""
@@ -92,8 +97,9 @@ class FieldSpec:
         Units (keys of :data:`UNIT_FACTORS`) the value is likely given in when implausible.
     optional : bool
         ``None`` is accepted (and not checked).
-    components : str
-        Labels of the components of a vector field, each hinted on its own (``"xyz"``).
+    components : str or tuple of str
+        Labels of the components of a vector field, each hinted on its own (``"xyz"``, or
+        ``("xx", "yy", "zz")`` for the moments of a tensor, which its set hints itself).
     kind : str
         The type as the docs name it (``"sequence of 3 float"``); by default the annotation.
     """
@@ -105,7 +111,7 @@ class FieldSpec:
     plausible: tuple[float, float] | None = None
     paper_units: tuple[str, ...] = ()
     optional: bool = False
-    components: str = ""
+    components: str | tuple[str, ...] = ""
     kind: str = ""
 
 
@@ -118,7 +124,7 @@ def spec(
     paper_unit: str | tuple[str, ...] = (),
     optional: bool = False,
     domain: str | None = None,
-    components: str = "",
+    components: str | tuple[str, ...] = "",
     kind: str = "",
 ) -> dict:
     """The metadata ``field(metadata=spec(...))`` of a field carrying its :class:`FieldSpec`.
@@ -335,8 +341,9 @@ class checked:
                 self._raise(exc)
             return False
         if self._warn:
-            # 1: here, 2: __post_init__, 3: the generated __init__, 4: who built the set
-            warn_hints(self._hints, stacklevel=3)
+            # from warn_hints' caller: 1 here, 2 __post_init__, 3 the generated __init__,
+            # 4 who built the set
+            warn_hints(self._hints, stacklevel=4)
         return False
 
 

@@ -106,6 +106,9 @@ PAPER = {
     (Decoupler, "stiffness"): ("N/mm", N_PER_MM),
     (Decoupler, "cage_stiffness"): ("N/mm", N_PER_MM),
     (Engine, "mass"): ("g", 1e-3),
+    (Powertrain, "mass"): ("g", 1e-3),
+    (RubberMaterial, "shear_modulus"): ("MPa", 1e6),  # Table 1's N/m^2 read as N/mm^2
+    (RubberMaterial, "density"): ("g/cm^3", 1e3),
     (Engine, "crank_radius"): ("mm", MM),
     (Engine, "rod_length"): ("mm", MM),
     ("crank train", "rod_cg_big_end"): ("mm", MM),
@@ -228,9 +231,17 @@ VECTORS = [
 ]
 
 
+# Tensor fields, hinted per moment (the diagonal): (set, field, unit, SI per unit).
+TENSORS = [
+    (Powertrain, "inertia", "kg mm^2", 1e-6),
+    (Powertrain, "inertia", "g mm^2", 1e-9),
+]
+
+
 def test_every_field_with_a_paper_unit_is_tested_above():
     tested = {(getattr(k, "__name__", "Engine"), f) for k, f in PAPER}
     tested |= {(c.__name__, f) for c, f, _, _ in VECTORS}
+    tested |= {(c.__name__, f) for c, f, _, _ in TENSORS}
     declared = {(c.__name__, n) for c in SETS for n, s in specs(c).items() if s.paper_units}
     assert declared == tested
 
@@ -242,6 +253,34 @@ def test_a_vector_in_mm_warns_per_component(cls, name, value, hinted):
     messages = [str(w.message) for w in got]
     assert [m.split(" = ")[0].split(": ")[-1] for m in messages] == [f"{name} {c}" for c in hinted]
     assert all("looks like mm" in m for m in messages)
+
+
+@pytest.mark.parametrize(("cls", "name", "unit", "factor"), TENSORS)
+def test_a_tensor_in_another_unit_warns_per_moment(cls, name, unit, factor):
+    si = SI[cls]
+    given = [[x / factor for x in row] for row in getattr(si, name)]
+    with pytest.warns(UserWarning) as got:
+        dataclasses.replace(si, **{name: given})
+    messages = [str(w.message) for w in got]
+    assert [m.split(" = ")[0] for m in messages] == [
+        f"Powertrain: {name} {c}" for c in TENSOR_AXES
+    ]
+    for m, moment in zip(messages, TENSOR_MOMENTS, strict=True):
+        assert f"looks like {unit}" in m and f"= {moment:g} kg m^2" in m
+    assert all(w.filename == dataclasses.__file__ for w in got)  # who built the set
+
+
+TENSOR_AXES = ("xx", "yy", "zz")
+TENSOR_MOMENTS = [SI[Powertrain].inertia[i][i] for i in range(3)]  # kg m^2, the preset's
+
+
+def test_a_hint_is_attributed_to_who_built_the_set():
+    with pytest.warns(UserWarning, match="shear_modulus") as got:
+        dataclasses.replace(SI[RubberMaterial], shear_modulus=0.98)
+    assert got[0].filename == dataclasses.__file__  # dataclasses.replace built it
+    with pytest.warns(UserWarning, match="density") as got:
+        RubberMaterial(shear_modulus=9.8e5, poisson_ratio=0.5, density=0.92, loss_factor=0.08)
+    assert got[0].filename == __file__
 
 
 def test_the_constructor_hints_with_no_file_involved():

@@ -31,6 +31,13 @@ class RubberMaterial:
     ratio is real, so the loss factor is the same in shear and in bulk (at ``nu = 0.5`` the bulk
     modulus is infinite and only the shear loss remains).
 
+    Warns
+    -----
+    UserWarning
+        For a shear modulus outside 1e4-1e8 Pa (most likely given in MPa, i.e. N/mm^2, or
+        kPa) or a density outside 500-3000 kg/m^3 (most likely in g/cm^3), naming the field,
+        the value and the likely unit.
+
     Examples
     --------
     >>> m = RubberMaterial(shear_modulus=1e6, poisson_ratio=0.45, density=1000.0,
@@ -39,7 +46,12 @@ class RubberMaterial:
     (9.667, (1000000+100000j))
     """
 
-    shear_modulus: float = field_spec("Pa", "Storage shear modulus G (Table 1: 9.8e5 N/m^2).")
+    shear_modulus: float = field_spec(
+        "Pa",
+        "Storage shear modulus G (Table 1: 9.8e5 N/m^2).",
+        plausible=(1e4, 1e8),
+        paper_unit=("MPa", "kPa"),
+    )
     poisson_ratio: float = field_spec(
         "1", "Poisson's ratio nu; 0.5 is incompressible (Table 1).", _poisson, domain="[0, 0.5]"
     )
@@ -47,6 +59,8 @@ class RubberMaterial:
         "kg/m^3",
         "Mass density rho (Table 1: 920 kg/m^3); used only when a frequency is given.",
         "nonnegative",
+        plausible=(500.0, 3000.0),
+        paper_unit="g/cm^3",
     )
     loss_factor: float = field_spec("1", "Loss factor eta (Table 1: 0.08).", "loss_factor")
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .._fields import check_fields, field_spec, parameter_set
+from .._fields import checked, field_spec, parameter_set, unit_hints, warn_hints
 from .._validate import inertia_tensor as check_inertia
 from .._validate import positive
 from ..engine.params import Engine
@@ -36,16 +36,32 @@ class Powertrain:
     ValueError
         On a bad inertia tensor, duplicate mount names, or a mount layout whose static
         stiffness matrix has rank below 6.
+
+    Warns
+    -----
+    UserWarning
+        For a mass outside 10-3000 kg (most likely given in g) or a moment of inertia
+        ``inertia[i][i]`` outside 0.05-500 kg m^2 (most likely in kg mm^2, g cm^2 or g mm^2),
+        naming the field, the value and the likely unit.
     """
 
-    mass: float = field_spec("kg", "Mass of the engine and transmission (Table 4: 225 kg).")
+    mass: float = field_spec(
+        "kg",
+        "Mass of the engine and transmission (Table 4: 225 kg); from a motorcycle's engine "
+        "to a truck's powertrain.",
+        plausible=(10.0, 3000.0),
+        paper_unit="g",
+    )
     inertia: tuple = field_spec(
         "kg m^2",
         "Inertia tensor about the CG in powertrain axes: the tensor itself, its off-diagonal "
-        "entries minus the products of inertia.",
+        "entries minus the products of inertia. Its moments (the diagonal) are hinted.",
         None,
         domain="symmetric, positive definite, principal moments with I1 + I2 >= I3",
         kind="3 x 3 array",
+        plausible=(0.05, 500.0),
+        paper_unit=("kg mm^2", "g cm^2", "g mm^2"),
+        components=("xx", "yy", "zz"),
     )
     mounts: tuple = field_spec(
         "-",
@@ -74,7 +90,12 @@ class Powertrain:
     )
 
     def __post_init__(self):
-        check_fields(self)
+        with checked(self):  # the mass's unit hint with the field checks
+            self._check()
+        moments = tuple(np.diag(np.asarray(self.inertia)).tolist())
+        warn_hints(unit_hints(Powertrain, {"inertia": moments}, "Powertrain"), stacklevel=3)
+
+    def _check(self):
         object.__setattr__(self, "inertia", _as_tuple(check_inertia("inertia", self.inertia)))
         n = _vector3("crank_axis", self.crank_axis)
         if np.linalg.norm(n) == 0:

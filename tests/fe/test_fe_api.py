@@ -213,3 +213,31 @@ def test_module_paths_keep_their_names():
     assert geometry.mapped_quad_mesh is mesh.mapped_quad_mesh is fe.mapped_quad_mesh
     assert geometry.DEFAULT_GRADING == mesh.DEFAULT_GRADING == fe.DEFAULT_GRADING
     assert callable(fe.solve) and fe.solve.__module__ == "mountctl.fe.solve"
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "unit", "si"),
+    [
+        ("shear_modulus", 0.5, "MPa", "500000 Pa"),  # 0.5 N/mm^2
+        ("shear_modulus", 980.0, "kPa", "980000 Pa"),
+        ("density", 1.1, "g/cm^3", "1100 kg/m^3"),
+    ],
+)
+def test_a_modulus_or_density_in_another_unit_warns_naming_field_and_unit(field, value, unit, si):
+    base = {"shear_modulus": 9.8e5, "poisson_ratio": 0.5, "density": 920.0, "loss_factor": 0.08}
+    with pytest.warns(UserWarning) as got:
+        m = RubberMaterial(**(base | {field: value}))
+    (w,) = got
+    text = str(w.message)
+    assert text.startswith(f"RubberMaterial: {field} = {value!r}")
+    assert f"it looks like {unit} ({value!r} {unit} = {si})" in text
+    assert getattr(m, field) == value  # kept as given: a hint, not a conversion
+
+
+@pytest.mark.parametrize(
+    ("shear_modulus", "density"),
+    [(3e5, 1100.0), (9.8e5, 920.0), (2e6, 1250.0), (1.5e7, 1900.0), (1e6, 0.0)],
+)  # soft natural rubber to filled and polyurethane elastomers; no inertia
+def test_rubbers_in_si_units_do_not_warn(shear_modulus, density):
+    RubberMaterial(shear_modulus=shear_modulus, poisson_ratio=0.49, density=density,
+                   loss_factor=0.1)  # fmt: skip  # warnings are errors

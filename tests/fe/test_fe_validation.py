@@ -152,7 +152,11 @@ def test_no_inertia_loss_factor_is_the_material_one():
         assert direct.loss_factor == pytest.approx(0.08, abs=1e-10)
         assert direct.stiffness == pytest.approx(scaled.stiffness, rel=1e-9)
     bush = solve(
-        AnnularBush(A, B, 0.02), rubber(0.45, 0.2, 1.0), "radial", frequency=0.0, mesh_size=0.0025
+        AnnularBush(A, B, 0.02),
+        rubber(0.45, 0.2, 1100.0),
+        "radial",
+        frequency=0.0,
+        mesh_size=0.0025,
     )
     assert bush.loss_factor == pytest.approx(0.2, abs=1e-10)
 
@@ -201,8 +205,9 @@ def test_the_stiffness_is_linear_in_the_shear_modulus_over_200_decades(frequency
     geom = MainRubber()
     base = solve(geom, rubber(rho=920.0), "vertical", mesh_size=4e-3, frequency=frequency)
     for s in (1e-106, 1e-3, 1e94):
-        m = RubberMaterial(shear_modulus=s * G, poisson_ratio=0.5, density=s * 920.0,
-                           loss_factor=0.1)  # fmt: skip
+        with pytest.warns(UserWarning, match="outside the plausible range"):  # no rubber's
+            m = RubberMaterial(shear_modulus=s * G, poisson_ratio=0.5, density=s * 920.0,
+                               loss_factor=0.1)  # fmt: skip
         r = solve(geom, m, "vertical", mesh_size=4e-3, frequency=frequency)
         assert r.stiffness / s == pytest.approx(base.stiffness, rel=1e-10)
         np.testing.assert_allclose(r.displacement, base.displacement, rtol=0, atol=1e-10)
