@@ -265,8 +265,8 @@ def unit_hints(cls, values: Mapping, where: str, note: str = "SI units") -> list
 
     Parameters
     ----------
-    cls : type
-        The parameter set whose field specs give the ranges.
+    cls : type or mapping
+        The parameter set whose field specs give the ranges, or its specs by field name.
     values : mapping
         Field name -> value; fields without a plausible range, and values that are not real
         numbers (or are bools), are skipped; a vector field's components are hinted one by
@@ -281,7 +281,7 @@ def unit_hints(cls, values: Mapping, where: str, note: str = "SI units") -> list
     list of str
     """
     out = []
-    all_specs = specs(cls)
+    all_specs = cls if isinstance(cls, Mapping) else specs(cls)
     for name, value in values.items():
         spec = all_specs.get(name)
         if spec is None or spec.plausible is None:

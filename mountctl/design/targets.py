@@ -10,11 +10,14 @@ Each target turns a mount into smooth constraint values with their bounds
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .._fields import FieldSpec, unit_hints, warn_hints
+from .._validate import MAX_PLAUSIBLE_AMPLITUDE, nonnegative
 from ..engine.on_mount import engine_response
 from ..engine.params import Engine
 from ..mount.peaks import check_band, grid_peak, search_peak
@@ -35,6 +38,64 @@ _RTOL = 1e-3  # an inequality counts as met within this relative margin
 def _angles(mount, freq, amplitude, harmonics, options):
     amp = None if not amplitude else [float(amplitude)]
     return dynamic_stiffness(mount, freq, amp, harmonics=harmonics, options=options)
+
+
+_AMPLITUDE = FieldSpec(
+    "m",
+    "Zero-to-peak amplitude; None or 0 for the linear response.",
+    nonnegative,
+    ">= 0",
+    plausible=(1e-7, MAX_PLAUSIBLE_AMPLITUDE),
+    paper_units=("mm",),
+    optional=True,
+)
+"""The amplitude of a target: 0.1 um to 20 mm (a mount's travel) is plausible; a value over
+it (1 for 1 mm) warns, naming the target, the field and mm."""
+
+
+def _check_amplitude(target) -> None:
+    """Validate a target's ``amplitude`` (None, or finite >= 0 m) and hint at mm."""
+    where = type(target).__name__
+    if target.amplitude is None:
+        return
+    value = _AMPLITUDE.check(f"{where}: amplitude", target.amplitude)
+    object.__setattr__(target, "amplitude", value)
+    hints = unit_hints({"amplitude": _AMPLITUDE}, {"amplitude": value}, where)
+    warn_hints(hints, stacklevel=4)  # 1 here, 2 __post_init__, 3 __init__, 4 who built it
+
+
+_PARAMETERS = """
+Parameters
+----------
+mount : HydraulicMount
+    The mount.
+harmonics : int
+    Harmonics balanced.
+options : HBOptions, optional
+    Harmonic-balance options.
+
+Returns
+-------
+"""
+
+
+def _documented(returns: str):
+    def document(summary: str):
+        def decorate(method):
+            method.__doc__ = inspect.cleandoc(summary) + "\n" + _PARAMETERS + returns
+            return method
+
+        return decorate
+
+    return document
+
+
+_constraints_doc = _documented(
+    "values, lower, upper : ndarray\n    The constraint values and their bounds.\n"
+)
+"""The docstring of a target's ``constraints``: its summary, then the shared sections."""
+_check_doc = _documented("TargetCheck\n")
+"""The docstring of a target's ``check``: its summary, then the shared sections."""
 
 
 @dataclass(frozen=True)
@@ -73,7 +134,8 @@ class LossPeakAt:
     freq : float
         Frequency of the peak, Hz.
     amplitude : float or None
-        Zero-to-peak amplitude, m; ``None`` or 0 for the linear response.
+        Zero-to-peak amplitude, m (>= 0); ``None`` or 0 for the linear response. Over 20 mm
+        it warns (``UserWarning``): most likely a value in mm.
     tol : float
         Largest distance of the checked peak from ``freq``, Hz.
     """
@@ -87,50 +149,27 @@ class LossPeakAt:
             raise ValueError(f"LossPeakAt: freq must be > {2 * _FD_HZ} Hz, got {self.freq!r}")
         if not (math.isfinite(self.tol) and self.tol > 0):
             raise ValueError(f"LossPeakAt: tol must be > 0 Hz, got {self.tol!r}")
+        _check_amplitude(self)
 
+    @_constraints_doc(
+        "Relative slope (1/Hz, = 0) and curvature (1/Hz^2, <= 0) of the loss angle at ``freq``."
+    )
     def constraints(self, mount, harmonics=1, options=None):
-        """Relative slope (1/Hz, = 0) and curvature (1/Hz^2, <= 0) of the loss angle at ``freq``.
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount evaluated.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        values, lower, upper : ndarray
-        """
         f = self.freq + _FD_HZ * np.array([-1.0, 0.0, 1.0])
         y0, y1, y2 = _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0]
         slope = (y2 - y0) / (2 * _FD_HZ * abs(y1))
         curv = (y2 - 2 * y1 + y0) / (_FD_HZ**2 * abs(y1))
         return np.array([slope, curv]), np.array([0.0, -np.inf]), np.array([0.0, 0.0])
 
-    def check(self, mount, harmonics=1, options=None) -> TargetCheck:
+    @_check_doc(
         """The peak found on a dense grid (0.01 Hz), against ``freq`` +- ``tol``.
 
         The grid spans [freq / 2, 2 freq] (from 0.1 Hz at least); when the loss angle is
         largest at an end of it, the search is widened to [0.1 Hz, 8 freq]
         (:func:`~mountctl.mount.peaks.search_peak`). With no peak there either, the value
-        is NaN, the text says "no loss peak in [a, b] Hz" and the target is violated.
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount checked.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        TargetCheck
-        """
+        is NaN, the text says "no loss peak in [a, b] Hz" and the target is violated."""
+    )
+    def check(self, mount, harmonics=1, options=None) -> TargetCheck:
 
         def angle(f):
             return _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0]
@@ -156,7 +195,8 @@ class MinPeakLossAngle:
     degrees : float
         Smallest peak loss angle, degrees.
     amplitude : float or None
-        Zero-to-peak amplitude, m; ``None`` or 0 for the linear response.
+        Zero-to-peak amplitude, m (>= 0); ``None`` or 0 for the linear response. Over 20 mm
+        it warns (``UserWarning``): most likely a value in mm.
     band : tuple of float
         Frequencies searched, Hz.
     points : int
@@ -173,47 +213,22 @@ class MinPeakLossAngle:
         if not math.isfinite(self.degrees):
             raise ValueError(f"MinPeakLossAngle: degrees must be finite, got {self.degrees!r}")
         check_band("MinPeakLossAngle: band", self.band, "MinPeakLossAngle: points", self.points)
+        _check_amplitude(self)
 
     def _peak(self, mount, harmonics, options, points):
         f = np.linspace(self.band[0], self.band[1], int(points))
         return grid_peak(f, _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0])
 
+    @_constraints_doc("Peak loss angle minus ``degrees`` (deg, >= 0).")
     def constraints(self, mount, harmonics=1, options=None):
-        """Peak loss angle minus ``degrees`` (deg, >= 0).
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount evaluated.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        values, lower, upper : ndarray
-        """
         _, top = self._peak(mount, harmonics, options, self.points)
         return np.array([top - self.degrees]), np.array([0.0]), np.array([np.inf])
 
+    @_check_doc(
+        "The peak loss angle on a grid four times finer (the text says when it is the value "
+        "at an end of the band)."
+    )
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        """The peak loss angle on a grid four times finer (the text says when it is the
-        value at an end of the band).
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount checked.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        TargetCheck
-        """
         freq, top = self._peak(mount, harmonics, options, 4 * self.points)
         ok = top >= self.degrees * (1 - _RTOL)
         where = "" if math.isfinite(freq) else " at an end of the band (the peak lies outside)"
@@ -230,7 +245,8 @@ class StiffnessBelow:
     freq : float
         Frequency, Hz.
     amplitude : float or None
-        Zero-to-peak amplitude, m; ``None`` (the default) or 0 for the linear response.
+        Zero-to-peak amplitude, m (>= 0); ``None`` (the default) or 0 for the linear response.
+        Over 20 mm it warns (``UserWarning``): most likely a value in mm.
     bound : float
         Largest |K*|, N/m (required; by keyword when ``amplitude`` is left out).
     """
@@ -244,46 +260,19 @@ class StiffnessBelow:
             raise ValueError("StiffnessBelow: bound (N/m) is required")
         if not self.bound > 0:
             raise ValueError(f"StiffnessBelow: bound must be > 0 N/m, got {self.bound!r}")
+        _check_amplitude(self)
 
     def _k(self, mount, harmonics, options):
         res = _angles(mount, [self.freq], self.amplitude, harmonics, options)
         return float(res.magnitude[0, 0])
 
+    @_constraints_doc("ln(|K*| / bound) (<= 0).")
     def constraints(self, mount, harmonics=1, options=None):
-        """ln(|K*| / bound) (<= 0).
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount evaluated.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        values, lower, upper : ndarray
-        """
         v = math.log(self._k(mount, harmonics, options) / self.bound)
         return np.array([v]), np.array([-np.inf]), np.array([0.0])
 
+    @_check_doc("|K*| by a fresh evaluation, against ``bound``.")
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        """|K*| by a fresh evaluation, against ``bound``.
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount checked.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        TargetCheck
-        """
         k = self._k(mount, harmonics, options)
         ok = k <= self.bound * (1 + _RTOL)
         return TargetCheck(self, k, bool(ok), f"{self}: |K*| = {k:.6g} N/m ({_verdict(ok)})")
@@ -323,41 +312,13 @@ class TransmittedForceBelow:
         res = engine_response(mount, self.engine, rpm, harmonics, options=options)
         return res.transmitted_force
 
+    @_constraints_doc("ln(force / bound) at each speed (<= 0).")
     def constraints(self, mount, harmonics=1, options=None):
-        """ln(force / bound) at each speed (<= 0).
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount evaluated.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        values, lower, upper : ndarray
-        """
         v = np.log(self._force(mount, harmonics, options, self.points) / self.bound)
         return v, np.full(v.size, -np.inf), np.zeros(v.size)
 
+    @_check_doc("The largest force on a grid four times finer, against ``bound``.")
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        """The largest force on a grid four times finer, against ``bound``.
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount checked.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-
-        Returns
-        -------
-        TargetCheck
-        """
         top = float(self._force(mount, harmonics, options, 4 * self.points - 3).max())
         ok = top <= self.bound * (1 + _RTOL)
         band = f"{self.rpm_band[0]:g}-{self.rpm_band[1]:g} rpm"
