@@ -4,13 +4,17 @@ unit hints (constructor and files), the parameter files and the rendered Paramet
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import inspect
 import math
+import pkgutil
 import re
 import warnings
 
+import numpy as np
 import pytest
 
+import mountctl
 from mountctl import presets
 from mountctl._fields import (
     checked,
@@ -402,3 +406,78 @@ def test_text_fields_are_written_as_valid_toml(tmp_path):
     object.__setattr__(m, "friction", 'churchill"\n[engine]')  # past the constructor
     with pytest.raises(ValueError, match="friction"):
         save_toml(m, tmp_path / "m.toml")
+
+
+# Every preset of the package that builds a parameter set without arguments, by module.
+PRESET_MODULES = (
+    "mountctl.presets",
+    "mountctl.mount.presets",
+    "mountctl.engine.presets",
+    "mountctl.powertrain.presets",
+    "mountctl.active.presets",
+    "mountctl.vehicle.params",
+)
+
+
+def _presets():
+    out = []
+    for name in PRESET_MODULES:
+        module = importlib.import_module(name)
+        for attr in module.__all__:
+            f = getattr(module, attr)
+            if not inspect.isfunction(f):
+                continue
+            params = inspect.signature(f).parameters.values()
+            if any(p.default is p.empty for p in params):
+                continue
+            if attr not in ("table4_inertia", "yim2002_inertia"):  # a matrix, not a set
+                out.append(pytest.param(f, id=f"{name}.{attr}"))
+    return out
+
+
+def _namespace() -> dict:
+    """Every dataclass of the package by its name (the names a repr writes)."""
+    ns = {}
+    for info in pkgutil.walk_packages(mountctl.__path__, "mountctl."):
+        if info.name.endswith("__main__") or ".cli" in info.name or ".studies" in info.name:
+            continue
+        for name, value in vars(importlib.import_module(info.name)).items():
+            if inspect.isclass(value) and dataclasses.is_dataclass(value):
+                ns.setdefault(name, value)
+    return ns
+
+
+@pytest.mark.parametrize("preset", _presets())
+def test_a_presets_repr_is_plain_numbers_that_build_it_again(preset):
+    obj = preset()
+    items = obj if isinstance(obj, tuple) else (obj,)
+    assert items and all(dataclasses.is_dataclass(x) for x in items)
+    text = repr(obj)
+    assert "np." not in text and "array(" not in text, text
+    assert eval(text, _namespace()) == obj  # copy-pasteable Python
+
+
+@pytest.mark.parametrize("key", list(SI), ids=lambda k: getattr(k, "__name__", k))
+def test_numpy_inputs_are_stored_as_plain_numbers(key):
+    obj = SI[key]
+
+    def numpy(v):
+        if isinstance(v, float):
+            return np.float64(v)
+        if isinstance(v, tuple) and v and all(isinstance(x, float | tuple) for x in v):
+            return np.asarray(v, dtype=float)
+        return v
+
+    fields = [f.name for f in dataclasses.fields(obj) if f.init]
+    again = dataclasses.replace(obj, **{n: numpy(getattr(obj, n)) for n in fields})
+    assert again == obj and repr(again) == repr(obj)
+    assert "np." not in repr(again) and "array(" not in repr(again)
+
+
+def test_a_powertrain_mount_built_from_arrays_reprs_plain_numbers():
+    m = Mount(np.array([0.1, 0.2, -0.3]), np.array([1e5, 2e5, 3e5]), orientation=np.eye(3))
+    assert repr(m) == (
+        "Mount(position=(0.1, 0.2, -0.3), stiffness=(100000.0, 200000.0, 300000.0), "
+        "orientation=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), "
+        "loss_factor=(0.0, 0.0, 0.0), name=None)"
+    )

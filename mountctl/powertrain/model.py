@@ -20,8 +20,8 @@ from .._fields import checked, field_spec, parameter_set, unit_hints, warn_hints
 from .._validate import inertia_tensor as check_inertia
 from .._validate import positive
 from ..engine.params import Engine
-from .geometry import COORDINATES, _as_tuple, _vector3, point_transform, skew
-from .mounts import Mount
+from .geometry import COORDINATES, _vector3, point_transform, skew
+from .mounts import Mount, _as_tuple
 
 __all__ = ["COORDINATES", "Mount", "Powertrain", "crank_train", "point_transform", "skew"]
 

@@ -18,11 +18,18 @@ from .._fields import field_spec, parameter_set, spec, unit_hints, warn_hints
 from .._validate import _float_array, positive
 from .._validate import loss_factor as _check_loss
 from ..mount.params import HydraulicMount, RubberMount
-from .geometry import _as_tuple, _rotation, _vector3, point_transform
+from .geometry import _rotation, _vector3, point_transform
 
 __all__ = ["Mount"]
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+def _as_tuple(a: np.ndarray) -> tuple:
+    """A vector or a matrix as (nested) tuples of Python floats: a field's value, whose repr is
+    plain numbers (``1.0``, not ``np.float64(1.0)``)."""
+    values = np.asarray(a, dtype=float).tolist()
+    return tuple(map(tuple, values)) if np.ndim(a) == 2 else tuple(values)
 
 
 @parameter_set
