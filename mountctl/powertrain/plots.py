@@ -51,7 +51,7 @@ def order_response_plot(
     result, ax=None, *, quantity="mount_force", axis="w", coordinate="z", order=None,
     label=None, title=None, **line_kw,
 ):  # fmt: skip
-    """Response amplitude against engine speed.
+    """Response amplitude (zero-to-peak: the phasor's modulus) against engine speed.
 
     Parameters
     ----------
@@ -97,7 +97,7 @@ def order_response_plot(
         for m, name in enumerate(result.mount_names):
             ax.plot(result.rpm, 1e-3 * np.abs(result.mount_force[i, :, m, a]),
                     label=f"{prefix}{name}", **line_kw)  # fmt: skip
-        ax.set_ylabel(f"|force on base| along mount axis {axis} (kN)")
+        ax.set_ylabel(f"force on base along mount axis {axis} (kN, 0-pk)")
     else:
         data = result.displacement if quantity == "displacement" else result.acceleration
         j = COORDINATES.index(coordinate)
@@ -107,7 +107,7 @@ def order_response_plot(
             scale, unit = 1.0, ("m/s^2" if j < 3 else "rad/s^2")
         ax.plot(result.rpm, scale * np.abs(data[i, :, j]), label=f"{prefix}{coordinate}",
                 **line_kw)  # fmt: skip
-        ax.set_ylabel(f"|{coordinate}| ({unit})")
+        ax.set_ylabel(f"|{coordinate}| ({unit}, 0-pk)")
     ax.set_yscale("log")
     ax.set_xlabel("engine speed (rpm)")
     title = f"engine order {order}" if title is None else title

@@ -22,6 +22,30 @@ __all__ = [
     "weighting_plot",
 ]
 
+_UNITS = {
+    "a": "m/s^2",
+    "f": "N",
+    "z": "m",
+    "v": "m/s",
+    "suspension": "m",
+    "tyre": "m",
+    "mount": "m",
+}
+"""SI unit of an output by the first word of its name (``a_body``: m/s^2,
+``suspension_travel_fl``: m); the body's angles (``pitch_body``, ``roll_rate_body``, ...) are
+in rad, rad/s and rad/s^2."""
+
+_ANGLES = {"rate": "rad/s", "acc": "rad/s^2"}
+
+
+def _unit(output: str) -> str | None:
+    words = output.split("_")
+    if len(words) < 2:
+        return None
+    if words[0] in ("pitch", "roll"):
+        return _ANGLES.get(words[1], "rad")
+    return _UNITS.get(words[0])
+
 
 def transfer_plot(result, ax=None, *, label=None, phase: bool = False, **line_kw):
     """Bode plot of a :class:`~mountctl.vehicle.frequency.FrequencyResponseResult`.
@@ -81,7 +105,8 @@ def time_response_plot(response, output: str, ax=None, *, label=None, **line_kw)
     ax = _axes(ax)
     ax.plot(response.time, response.outputs[output], label=label, **line_kw)
     ax.set_xlabel("time (s)")
-    ax.set_ylabel(output)
+    unit = _unit(output)
+    ax.set_ylabel(f"{output} ({unit})" if unit else output)
     ax.grid(True, alpha=0.3)
     if label:
         ax.legend(fontsize="small")
@@ -121,16 +146,20 @@ def spectrum_plot(
     top = max(float(np.max(line.get_ydata())) for line in ax.get_lines())
     ax.set_ylim(top * 1e-8, top * 3.0)
     ax.set_xlabel("frequency (Hz)")
-    unit = {"a": "(m/s^2)^2/Hz", "f": "N^2/Hz", "z": "m^2/Hz", "v": "(m/s)^2/Hz"}
-    ax.set_ylabel(f"PSD of {output} ({unit.get(output.split('_')[0], 'unit^2/Hz')})")
+    unit = _unit(output)
+    squared = "SI unit" if unit is None else f"({unit})" if "/" in unit else unit
+    ax.set_ylabel(f"PSD of {output} ({squared}^2/Hz)")
     ax.grid(True, which="both", alpha=0.3)
     if label:
         ax.legend(fontsize="small")
     return ax
 
 
-def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0, **line_kw):
-    """Windowed amplitude of ``output`` against crank speed along a run-up.
+def run_up_plot(
+    result, output: str, ax=None, *, label=None, scale: float = 1.0, unit=None, **line_kw
+):
+    """Windowed zero-to-peak amplitude (half the peak-to-peak value) of ``output`` against
+    crank speed along a run-up.
 
     Parameters
     ----------
@@ -144,6 +173,9 @@ def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0,
         Legend label.
     scale : float
         Factor on the amplitude (e.g. 1e3 for mm), dimensionless.
+    unit : str, optional
+        The unit of the scaled amplitude, for the label (default: the output's SI unit when
+        ``scale`` is 1, e.g. ``"m"`` for ``z_engine``; give ``"mm"`` with ``scale=1e3``).
     **line_kw
         Passed to ``Axes.plot``.
 
@@ -154,7 +186,8 @@ def run_up_plot(result, output: str, ax=None, *, label=None, scale: float = 1.0,
     ax = _axes(ax)
     ax.plot(result.rpm, scale * result.amplitude[output], label=label, **line_kw)
     ax.set_xlabel("engine speed (rpm)")
-    ax.set_ylabel(f"amplitude of {output}")
+    unit = unit or (_unit(output) if scale == 1.0 else None)
+    ax.set_ylabel(f"amplitude of {output} ({unit + ', ' if unit else ''}0-pk)")
     ax.grid(True, alpha=0.3)
     if label:
         ax.legend(fontsize="small")
