@@ -4,13 +4,17 @@ unit hints (constructor and files), the parameter files and the rendered Paramet
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import inspect
 import math
+import pkgutil
 import re
 import warnings
 
+import numpy as np
 import pytest
 
+import mountctl
 from mountctl import presets
 from mountctl._fields import (
     checked,
@@ -106,6 +110,9 @@ PAPER = {
     (Decoupler, "stiffness"): ("N/mm", N_PER_MM),
     (Decoupler, "cage_stiffness"): ("N/mm", N_PER_MM),
     (Engine, "mass"): ("g", 1e-3),
+    (Powertrain, "mass"): ("g", 1e-3),
+    (RubberMaterial, "shear_modulus"): ("MPa", 1e6),  # Table 1's N/m^2 read as N/mm^2
+    (RubberMaterial, "density"): ("g/cm^3", 1e3),
     (Engine, "crank_radius"): ("mm", MM),
     (Engine, "rod_length"): ("mm", MM),
     ("crank train", "rod_cg_big_end"): ("mm", MM),
@@ -228,9 +235,17 @@ VECTORS = [
 ]
 
 
+# Tensor fields, hinted per moment (the diagonal): (set, field, unit, SI per unit).
+TENSORS = [
+    (Powertrain, "inertia", "kg mm^2", 1e-6),
+    (Powertrain, "inertia", "g mm^2", 1e-9),
+]
+
+
 def test_every_field_with_a_paper_unit_is_tested_above():
     tested = {(getattr(k, "__name__", "Engine"), f) for k, f in PAPER}
     tested |= {(c.__name__, f) for c, f, _, _ in VECTORS}
+    tested |= {(c.__name__, f) for c, f, _, _ in TENSORS}
     declared = {(c.__name__, n) for c in SETS for n, s in specs(c).items() if s.paper_units}
     assert declared == tested
 
@@ -242,6 +257,34 @@ def test_a_vector_in_mm_warns_per_component(cls, name, value, hinted):
     messages = [str(w.message) for w in got]
     assert [m.split(" = ")[0].split(": ")[-1] for m in messages] == [f"{name} {c}" for c in hinted]
     assert all("looks like mm" in m for m in messages)
+
+
+@pytest.mark.parametrize(("cls", "name", "unit", "factor"), TENSORS)
+def test_a_tensor_in_another_unit_warns_per_moment(cls, name, unit, factor):
+    si = SI[cls]
+    given = [[x / factor for x in row] for row in getattr(si, name)]
+    with pytest.warns(UserWarning) as got:
+        dataclasses.replace(si, **{name: given})
+    messages = [str(w.message) for w in got]
+    assert [m.split(" = ")[0] for m in messages] == [
+        f"Powertrain: {name} {c}" for c in TENSOR_AXES
+    ]
+    for m, moment in zip(messages, TENSOR_MOMENTS, strict=True):
+        assert f"looks like {unit}" in m and f"= {moment:g} kg m^2" in m
+    assert all(w.filename == dataclasses.__file__ for w in got)  # who built the set
+
+
+TENSOR_AXES = ("xx", "yy", "zz")
+TENSOR_MOMENTS = [SI[Powertrain].inertia[i][i] for i in range(3)]  # kg m^2, the preset's
+
+
+def test_a_hint_is_attributed_to_who_built_the_set():
+    with pytest.warns(UserWarning, match="shear_modulus") as got:
+        dataclasses.replace(SI[RubberMaterial], shear_modulus=0.98)
+    assert got[0].filename == dataclasses.__file__  # dataclasses.replace built it
+    with pytest.warns(UserWarning, match="density") as got:
+        RubberMaterial(shear_modulus=9.8e5, poisson_ratio=0.5, density=0.92, loss_factor=0.08)
+    assert got[0].filename == __file__
 
 
 def test_the_constructor_hints_with_no_file_involved():
@@ -363,3 +406,78 @@ def test_text_fields_are_written_as_valid_toml(tmp_path):
     object.__setattr__(m, "friction", 'churchill"\n[engine]')  # past the constructor
     with pytest.raises(ValueError, match="friction"):
         save_toml(m, tmp_path / "m.toml")
+
+
+# Every preset of the package that builds a parameter set without arguments, by module.
+PRESET_MODULES = (
+    "mountctl.presets",
+    "mountctl.mount.presets",
+    "mountctl.engine.presets",
+    "mountctl.powertrain.presets",
+    "mountctl.active.presets",
+    "mountctl.vehicle.params",
+)
+
+
+def _presets():
+    out = []
+    for name in PRESET_MODULES:
+        module = importlib.import_module(name)
+        for attr in module.__all__:
+            f = getattr(module, attr)
+            if not inspect.isfunction(f):
+                continue
+            params = inspect.signature(f).parameters.values()
+            if any(p.default is p.empty for p in params):
+                continue
+            if attr not in ("table4_inertia", "yim2002_inertia"):  # a matrix, not a set
+                out.append(pytest.param(f, id=f"{name}.{attr}"))
+    return out
+
+
+def _namespace() -> dict:
+    """Every dataclass of the package by its name (the names a repr writes)."""
+    ns = {}
+    for info in pkgutil.walk_packages(mountctl.__path__, "mountctl."):
+        if info.name.endswith("__main__") or ".cli" in info.name or ".studies" in info.name:
+            continue
+        for name, value in vars(importlib.import_module(info.name)).items():
+            if inspect.isclass(value) and dataclasses.is_dataclass(value):
+                ns.setdefault(name, value)
+    return ns
+
+
+@pytest.mark.parametrize("preset", _presets())
+def test_a_presets_repr_is_plain_numbers_that_build_it_again(preset):
+    obj = preset()
+    items = obj if isinstance(obj, tuple) else (obj,)
+    assert items and all(dataclasses.is_dataclass(x) for x in items)
+    text = repr(obj)
+    assert "np." not in text and "array(" not in text, text
+    assert eval(text, _namespace()) == obj  # copy-pasteable Python
+
+
+@pytest.mark.parametrize("key", list(SI), ids=lambda k: getattr(k, "__name__", k))
+def test_numpy_inputs_are_stored_as_plain_numbers(key):
+    obj = SI[key]
+
+    def numpy(v):
+        if isinstance(v, float):
+            return np.float64(v)
+        if isinstance(v, tuple) and v and all(isinstance(x, float | tuple) for x in v):
+            return np.asarray(v, dtype=float)
+        return v
+
+    fields = [f.name for f in dataclasses.fields(obj) if f.init]
+    again = dataclasses.replace(obj, **{n: numpy(getattr(obj, n)) for n in fields})
+    assert again == obj and repr(again) == repr(obj)
+    assert "np." not in repr(again) and "array(" not in repr(again)
+
+
+def test_a_powertrain_mount_built_from_arrays_reprs_plain_numbers():
+    m = Mount(np.array([0.1, 0.2, -0.3]), np.array([1e5, 2e5, 3e5]), orientation=np.eye(3))
+    assert repr(m) == (
+        "Mount(position=(0.1, 0.2, -0.3), stiffness=(100000.0, 200000.0, 300000.0), "
+        "orientation=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), "
+        "loss_factor=(0.0, 0.0, 0.0), name=None)"
+    )
