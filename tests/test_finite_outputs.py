@@ -78,7 +78,8 @@ def test_fe_beyond_double_precision():
         fe.solve(geom, mat, "axial", mesh_size=0.004, frequency=1e300)
     # rubber at fixed Poisson ratio is linear in G: a stiff one is not an overflow
     k = fe.solve(geom, mat, "axial", mesh_size=0.004).stiffness
-    stiff = dataclasses.replace(mat, shear_modulus=1e300)
+    with pytest.warns(UserWarning, match="shear_modulus"):  # valid, and far from plausible
+        stiff = dataclasses.replace(mat, shear_modulus=1e300)
     assert fe.solve(geom, stiff, "axial", mesh_size=0.004).stiffness == pytest.approx(
         k * 1e294, rel=1e-9
     )

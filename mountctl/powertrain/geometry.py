@@ -85,7 +85,3 @@ def _rotation(name: str, value) -> np.ndarray:
     if det < 0:
         raise ValueError(f"{name} is a reflection (det = {det:.6f}), not a rotation")
     return r
-
-
-def _as_tuple(a: np.ndarray):
-    return tuple(map(tuple, a)) if a.ndim == 2 else tuple(a.tolist())

@@ -14,12 +14,6 @@ DELAYS = (0.1, 0.3, 0.6)  # s after the start: the imports take a second or more
 
 LAUNCHER = "import sys, mountctl_cli; sys.exit(mountctl_cli.main(['list']))"  # the console command
 
-NEEDS_PACKAGE = pytest.mark.xfail(
-    strict=True,
-    reason="python -m mountctl imports the package first: mountctl/__init__.py must end the "
-    "command on a Ctrl-C during its imports",
-)
-
 
 def _interrupted(argv, delay: float):
     """SIGINT ``delay`` s after starting ``argv``; None when the signal missed the run (it had
@@ -40,10 +34,8 @@ def _interrupted(argv, delay: float):
     "argv",
     [
         pytest.param([sys.executable, "-c", LAUNCHER], id="console-command"),
-        pytest.param([sys.executable, "-m", "mountctl", "list"], id="python-m-mountctl",
-                     marks=NEEDS_PACKAGE),
-        pytest.param([sys.executable, "-m", "mountctl.cli", "list"], id="python-m-mountctl.cli",
-                     marks=NEEDS_PACKAGE),
+        pytest.param([sys.executable, "-m", "mountctl", "list"], id="python-m-mountctl"),
+        pytest.param([sys.executable, "-m", "mountctl.cli", "list"], id="python-m-mountctl.cli"),
     ],
 )  # fmt: skip
 def test_ctrl_c_during_the_imports_is_one_line_and_status_130(argv):

@@ -427,7 +427,8 @@ def _vehicle_figure(result, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 6.4), layout="constrained")
     vehicle_comparison_plot(result.vehicle, axs)
     axs[0].set_title(
-        "Full vehicle, 18 mph, paper's rough road, engine running (0 drawn on the axis)",
+        "Full vehicle, 8.05 m/s (18 mph), paper's rough road, engine running "
+        "(0 drawn on the axis)",
         fontsize="medium",
     )
     fig.legend(

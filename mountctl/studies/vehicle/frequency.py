@@ -211,7 +211,8 @@ def class_c_plot(result: ClassCResult):
         grid(ax, "both")
     mph = result.speed / road.MPH
     fig.suptitle(
-        f"ISO 8608 class C road at {mph:.0f} mph, independent tracks (frequency domain):\n"
+        f"ISO 8608 class C road at {result.speed:.2f} m/s ({mph:.0f} mph), independent tracks "
+        "(frequency domain):\n"
         f"the road holds {ISO_BAND[0]:g}-{ISO_BAND[1]:g} cycle/m, i.e. up to {top:.1f} Hz; "
         "nothing above"
     )

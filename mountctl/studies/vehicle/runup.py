@@ -214,7 +214,7 @@ def run_up_plot(result: RunUpStudyResult):
             ax.plot(d.rpm, 1e3 * steady, color=color, ls="--", lw=0.8, label=steady_label)
         ax.plot(d.rpm, 1e3 * d.hydraulic_hb, "C0:", label="hydraulic, harmonic balance")
         ax.get_legend().remove()  # one legend for both panels, below them
-        ax.set_ylabel("engine displacement amplitude (mm)")
+        ax.set_ylabel("engine displacement (mm, 0-pk)")
         ax.set_title(
             "engine on a rigid base (eq. 9)" if base == "rigid" else "engine on the quarter car",
             fontsize="medium",
