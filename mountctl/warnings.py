@@ -14,10 +14,30 @@ from __future__ import annotations
 import contextlib
 import warnings
 
-__all__ = ["CavitationWarning", "cavitation_expected", "warn_cavitation"]
+__all__ = [
+    "VALIDITY_WARNINGS",
+    "CavitationWarning",
+    "FluidStrokeWarning",
+    "LaminarTransitionWarning",
+    "ModelValidityWarning",
+    "QuasiSteadyTrackWarning",
+    "StokesLayerWarning",
+    "cavitation_expected",
+    "warn_cavitation",
+    "warn_validity",
+]
 
 
-class CavitationWarning(UserWarning):
+class ModelValidityWarning(UserWarning):
+    """A result passes a limit of the model that computed it (the common base of each kind).
+
+    Each kind has its own subclass, so that ``warnings.filterwarnings("ignore",
+    category=FluidStrokeWarning)`` silences that kind only and ``category=ModelValidityWarning``
+    all of them. The result's ``.validity`` holds one mask per kind.
+    """
+
+
+class CavitationWarning(ModelValidityWarning):
     """The minimum chamber pressure of a result falls below the fluid's vapour pressure.
 
     The model keeps the fluid incompressible and single-phase, so at those points the real
@@ -42,14 +62,7 @@ def warn_cavitation(points, where: str, *, stacklevel: int = 3, count: int | Non
     count : int, optional
         The number of cavitating points when ``points`` names only the first of them.
     """
-    _warn_points(
-        points,
-        f"{where}: the chamber pressure falls below the vapour pressure (the mount cavitates, "
-        "which the model does not represent)",
-        CavitationWarning,
-        stacklevel + 1,
-        count,
-    )
+    warn_validity("cavitation", points, where, stacklevel=stacklevel + 1, count=count)
 
 
 def _warn_points(points, what: str, category, stacklevel: int, count: int | None) -> None:
@@ -125,3 +138,107 @@ def warn_unstable(
 
 
 __all__ += ["UnstableOrbitWarning", "warn_unstable"]
+
+
+class QuasiSteadyTrackWarning(ModelValidityWarning):
+    """The quasi-steady track (``track_flow="quasi_steady"``) is off by more than its tolerance.
+
+    The plug-flow track with the steady loss law ignores the oscillating laminar flow's
+    impedance (Womersley): its resistance grows and its inertance falls from 4/3 of the plug's
+    as the Womersley number a sqrt(omega / nu) grows. Where the first-order change of K* that
+    the exact impedance brings exceeds
+    :data:`~mountctl.mount.results.QUASI_STEADY_TOLERANCE` of |K*|, the result depends on
+    what the model leaves out: compute it with ``track_flow="unsteady"``.
+    """
+
+
+class LaminarTransitionWarning(ModelValidityWarning):
+    """Laminar friction (``friction="laminar"``) past the laminar-turbulent transition.
+
+    The track Reynolds number of the first harmonic exceeds
+    :data:`~mountctl.mount.results.TRANSITION_REYNOLDS`: the flow is no longer laminar and
+    f = 64 / Re underestimates the loss (``friction="churchill"`` covers every regime).
+    """
+
+
+class StokesLayerWarning(LaminarTransitionWarning):
+    """The unsteady laminar track (``track_flow="unsteady"``) past its Stokes-layer limit.
+
+    The Stokes-layer Reynolds number U delta / nu exceeds
+    :data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`, where oscillating pipe flow
+    becomes turbulent in the Stokes layer and Womersley's laminar impedance is doubtful. A
+    :class:`LaminarTransitionWarning`: filtering that category silences both.
+    """
+
+
+class FluidStrokeWarning(ModelValidityWarning):
+    """The fluid's stroke in the track exceeds the track's length.
+
+    The peak-to-peak fluid displacement in the track, 2 (A_c / A_t) |X_c|, is longer than L_t:
+    the fluid slug leaves the track every cycle, so the model's developed plug in a duct of
+    length L_t (its mass rho L_t A_c^2 / A_t and its friction over L_t) no longer describes it;
+    jets into the chambers and their entry and exit losses set the response.
+    """
+
+
+VALIDITY_WARNINGS = {
+    "womersley": (
+        QuasiSteadyTrackWarning,
+        "the quasi-steady track is off: the oscillating laminar (Womersley) impedance "
+        "would move K* by more than 5 % (track_flow='unsteady' computes it)",
+    ),
+    "transition": (
+        LaminarTransitionWarning,
+        "the track Reynolds number exceeds 2300 (laminar friction past the transition to "
+        "turbulence)",
+    ),
+    "stokes_layer": (
+        StokesLayerWarning,
+        "the Stokes-layer Reynolds number exceeds 500 (the unsteady laminar track past its "
+        "transition)",
+    ),
+    "stroke": (
+        FluidStrokeWarning,
+        "the fluid stroke in the track exceeds the track length (the fluid slug leaves the "
+        "track: the plug-flow track does not hold)",
+    ),
+    "cavitation": (
+        CavitationWarning,
+        "the chamber pressure falls below the vapour pressure (the mount cavitates, which the "
+        "model does not represent)",
+    ),
+}
+"""Kind of a result's ``.validity`` -> (warning class, what passes the limit)."""
+
+
+def warn_validity(
+    kind: str, points, where: str, *, stacklevel: int = 3, count: int | None = None
+) -> None:  # fmt: skip
+    """Warn, with the kind's class of :data:`VALIDITY_WARNINGS`, naming the points.
+
+    Parameters
+    ----------
+    kind : str
+        A key of :data:`VALIDITY_WARNINGS` (a key of a result's ``.validity``).
+    points : sequence of str
+        Descriptions of the points (``"X = 2 mm, 11.2 Hz"``); nothing is warned when it is
+        empty. At most five are named, then their count.
+    where : str
+        The function that computed them, for the message.
+    stacklevel : int
+        Passed to :func:`warnings.warn`.
+    count : int, optional
+        The number of points when ``points`` names only the first of them.
+
+    Examples
+    --------
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warn_validity("stroke", ["X = 2 mm, 11 Hz"], "dynamic_stiffness")
+    >>> caught[0].category.__name__, issubclass(caught[0].category, ModelValidityWarning)
+    ('FluidStrokeWarning', True)
+    """
+    if kind not in VALIDITY_WARNINGS:
+        raise ValueError(f"kind must be one of {tuple(VALIDITY_WARNINGS)}, got {kind!r}")
+    category, what = VALIDITY_WARNINGS[kind]
+    _warn_points(points, f"{where}: {what}", category, stacklevel + 1, count)

@@ -17,16 +17,18 @@ from .params import HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, transmissibility_plot
 from .track_flow import (
     STOKES_REYNOLDS_LIMIT,
-    impedance_ratios,
     laminar_breakdown,
+    quasi_steady_excess,
     stokes_reynolds_number,
     womersley_number,
 )
 
 __all__ = [
-    "QUASI_STEADY_RESISTANCE_LIMIT",
+    "QUASI_STEADY_TOLERANCE",
     "RESOLUTION",
+    "STROKE_LIMIT",
     "TRANSITION_REYNOLDS",
+    "VALIDITY_KINDS",
     "DynamicStiffnessResult",
     "TransmissibilityResult",
     "check_stiffness",
@@ -71,11 +73,20 @@ def stable_points(mu, shape) -> np.ndarray:
     return ~(top > 1 + STABILITY_MARGIN)
 
 
-QUASI_STEADY_RESISTANCE_LIMIT = 1.1
-"""The quasi-steady track holds while Womersley's exact resistance is within this factor of the
-steady (Poiseuille) one (Womersley number about 3.4)."""
+QUASI_STEADY_TOLERANCE = 0.05
+"""The quasi-steady track holds while the oscillating laminar (Womersley) impedance would move
+K* by at most this fraction of |K*| (first-order estimate |(X_c/X)^2 Delta Z_f| / |K*|,
+:func:`~mountctl.mount.track_flow.quasi_steady_excess`). Womersley's resistance alone is no
+measure: on the Table 3 track it is twice the steady one from 10 Hz (Womersley number 8.8) and
+four times at 50 Hz, where the chamber hardly moves and K* changes by 0.1 %."""
 TRANSITION_REYNOLDS = 2300.0
 """Reynolds number of the laminar-turbulent transition in a duct."""
+STROKE_LIMIT = 1.0
+"""The largest peak-to-peak fluid stroke in the track, in track lengths, of a plug in the
+track (:attr:`DynamicStiffnessResult.stroke_ratio`)."""
+VALIDITY_KINDS = ("womersley", "transition", "stokes_layer", "stroke", "cavitation")
+"""The keys of :attr:`DynamicStiffnessResult.validity`, one per limit (and warning class of
+:data:`mountctl.warnings.VALIDITY_WARNINGS`)."""
 
 RESOLUTION = 1e-6
 """Largest relative rounding error of K* a result may carry (see :func:`check_stiffness`)."""
@@ -343,38 +354,51 @@ class DynamicStiffnessResult(_Result):
         return 2 * m.area_ratio * xc / m.track_length
 
     @property
+    def quasi_steady_error(self) -> np.ndarray:
+        """First-order relative change of K* that the track's oscillating laminar (Womersley)
+        impedance would bring, |(X_c / X)^2 Delta Z_f| / |K*| per point, with Delta Z_f of
+        :func:`~mountctl.mount.track_flow.quasi_steady_excess` (zero for a rubber mount and for
+        ``track_flow="unsteady"``, which has that impedance).
+
+        Against the full harmonic balance of the unsteady track (Table 3, 1-50 Hz, 0.1-2 mm,
+        H = 1) the estimate's largest value per amplitude is 0.220, 0.055, 0.030 and 0.016
+        where the computed change is 0.218, 0.053, 0.029 and 0.016."""
+        m = self.mount
+        if not isinstance(m, HydraulicMount) or m.track_flow != "quasi_steady":
+            return np.zeros(self.stiffness.shape)
+        dz = quasi_steady_excess(m, self.omega)[None, :]
+        return np.abs(self.chamber_gain**2 * dz) / np.abs(self.stiffness)
+
+    @property
     def validity(self) -> dict:
         """Where the result passes a limit of the model in use, one mask per kind.
 
-        ``"womersley"``: a quasi-steady track where Womersley's exact resistance exceeds the
-        steady one by :data:`QUASI_STEADY_RESISTANCE_LIMIT`; ``"transition"``: laminar
-        friction (``friction="laminar"``) past :data:`TRANSITION_REYNOLDS`; ``"stokes_layer"``:
-        an unsteady (laminar) track past the Stokes-layer limit
-        (:data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`); ``"stroke"``: a fluid
-        stroke longer than the track; ``"cavitation"``: :attr:`cavitation`.
+        ``"womersley"``: a quasi-steady track (``track_flow="quasi_steady"``) whose
+        :attr:`quasi_steady_error` exceeds :data:`QUASI_STEADY_TOLERANCE`; ``"transition"``:
+        laminar friction (``friction="laminar"``) past :data:`TRANSITION_REYNOLDS` (in
+        :attr:`reynolds`); ``"stokes_layer"``: an unsteady (laminar) track past the
+        Stokes-layer limit (:data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`);
+        ``"stroke"``: a peak-to-peak fluid stroke longer than the track
+        (:attr:`stroke_ratio` > :data:`STROKE_LIMIT`); ``"cavitation"``: :attr:`cavitation`.
+        Each kind warns with its class of :data:`mountctl.warnings.VALIDITY_WARNINGS` (the
+        amplitude-dependent results of :func:`~mountctl.mount.stiffness.dynamic_stiffness`).
 
         Returns
         -------
         dict of str to ndarray of bool (n_amplitude, n_freq)
+            Keyed by :data:`VALIDITY_KINDS`.
         """
         shape = self.stiffness.shape
         none = np.zeros(shape, dtype=bool)
         m = self.mount
         if not isinstance(m, HydraulicMount):
-            return dict.fromkeys(("womersley", "transition", "stokes_layer", "stroke",
-                                  "cavitation"), none)  # fmt: skip
-        resistance, _ = impedance_ratios(self.womersley)
+            return dict.fromkeys(VALIDITY_KINDS, none)
+        laminar = isinstance(m.friction, str) and m.friction == "laminar"
         return {
-            "womersley": (resistance > QUASI_STEADY_RESISTANCE_LIMIT)
-            if m.track_flow == "quasi_steady"
-            else none,
-            "transition": (self.reynolds > TRANSITION_REYNOLDS)
-            if isinstance(m.friction, str) and m.friction == "laminar"
-            else none,
-            "stokes_layer": (self.stokes_reynolds > STOKES_REYNOLDS_LIMIT)
-            if m.track_flow == "unsteady"
-            else none,
-            "stroke": self.stroke_ratio > 1.0,
+            "womersley": self.quasi_steady_error > QUASI_STEADY_TOLERANCE,
+            "transition": (self.reynolds > TRANSITION_REYNOLDS) if laminar else none,
+            "stokes_layer": self.laminar_breakdown,
+            "stroke": self.stroke_ratio > STROKE_LIMIT,
             "cavitation": self.cavitation,
         }
 

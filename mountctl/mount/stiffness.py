@@ -19,7 +19,7 @@ from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
-from ..warnings import warn_cavitation, warn_unstable
+from ..warnings import warn_cavitation, warn_unstable, warn_validity
 from .block_matrices import hydraulic_matrices
 from .cavitation import solve_chamber
 from .channels import mount_plant, nonlinear_channels
@@ -104,11 +104,18 @@ def dynamic_stiffness(
 
     Warns
     -----
-    CavitationWarning
-        Once per call for an amplitude-dependent result of a ``cavitation="flag"`` mount,
-        naming the (amplitude, frequency) points where the minimum chamber pressure falls
-        below the vapour pressure. Under ``cavitation="model"`` the chamber's pressure has a
-        floor there (:mod:`mountctl.mount.cavitation`) and ``.cavitation`` marks where it acts.
+    ModelValidityWarning
+        Once per call and kind of the result's ``.validity`` that any point passes, naming the
+        (amplitude in mm, frequency in Hz) points, each kind its own subclass
+        (:data:`mountctl.warnings.VALIDITY_WARNINGS`; silence one with
+        ``warnings.filterwarnings("ignore", category=...)``): a quasi-steady track off by more
+        than 5 % (``QuasiSteadyTrackWarning``, also on a linear result), laminar friction past
+        the transition (``LaminarTransitionWarning``), an unsteady track past its Stokes-layer
+        limit (``StokesLayerWarning``), a fluid stroke longer than the track
+        (``FluidStrokeWarning``) and, under ``cavitation="flag"``, a chamber pressure below
+        the vapour pressure (``CavitationWarning``; under ``cavitation="model"`` the chamber's
+        pressure has a floor there, :mod:`mountctl.mount.cavitation`, and ``.cavitation``
+        marks where it acts).
 
     Examples
     --------
@@ -129,9 +136,11 @@ def dynamic_stiffness(
     harmonics = 1 if auto else harmonics_count(harmonics)
     check_rubber(rubber, hysteretic=True)
     if amplitude is None:
-        return linear_dynamic_stiffness(
+        res = linear_dynamic_stiffness(
             mount, freq, rubber=rubber, reference_frequency=reference_frequency
         )
+        _warn(res, "dynamic_stiffness")
+        return res
     if rubber != "hysteretic":
         raise ValueError(
             f"amplitude-dependent results use the hysteretic rubber, got rubber={rubber!r}: "
@@ -168,11 +177,16 @@ def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessRes
 
 
 def _warn(res: DynamicStiffnessResult, where: str) -> None:
-    """The :class:`~mountctl.warnings.CavitationWarning` of a ``cavitation="flag"`` mount and
-    the :class:`~mountctl.warnings.UnstableOrbitWarning` of unstable periodic orbits."""
-    if getattr(res.mount, "cavitation", "flag") == "flag":
-        count = int(np.count_nonzero(res.cavitation))
-        warn_cavitation(_cavitating_points(res, 5), where, stacklevel=4, count=count)
+    """One warning per kind of :attr:`~DynamicStiffnessResult.validity` passed (cavitation:
+    under ``cavitation="flag"`` only; the floor models it) and the
+    :class:`~mountctl.warnings.UnstableOrbitWarning` of unstable periodic orbits."""
+    validity = res.validity
+    if getattr(res.mount, "cavitation", "flag") != "flag":
+        validity.pop("cavitation")
+    for kind, mask in validity.items():
+        count = int(np.count_nonzero(mask))
+        if count:
+            warn_validity(kind, _points(res, mask, 5), where, stacklevel=4, count=count)
     unstable = ~res.stable
     if np.any(unstable):
         warn_unstable(_unstable_points(res, 5), where, stacklevel=4, count=int(unstable.sum()))
@@ -210,25 +224,29 @@ def _multiplier_text(mu: complex) -> str:
     return f"{mu.real:.3g}{mu.imag:+.3g}j"
 
 
-def _cavitating_points(res: DynamicStiffnessResult, first: int | None = None) -> list[str]:
-    """The (amplitude, frequency) points of a result whose chamber cavitates, as text.
+def _points(res: DynamicStiffnessResult, mask, first: int | None = None) -> list[str]:
+    """The (amplitude, frequency) points of a result where ``mask``, as text.
 
     Parameters
     ----------
     res : DynamicStiffnessResult
-        An amplitude-dependent result (``min_pressure`` known).
+        The result.
+    mask : ndarray of bool (n_amplitude, n_freq)
+        The points (e.g. a kind of ``res.validity``).
     first : int, optional
         Only the first this many.
 
     Returns
     -------
     list of str
-        ``"X = 2 mm, 11.2 Hz"`` per cavitating point, amplitude-major.
+        ``"X = 2 mm, 11.2 Hz"`` per point, amplitude-major (``"11.2 Hz"`` for a linear
+        result, X -> 0).
     """
-    ia, jf = np.nonzero(res.cavitation)
+    ia, jf = np.nonzero(mask)
     ia, jf = ia[:first], jf[:first]
     return [
-        f"X = {1e3 * res.amplitude[i]:g} mm, {res.freq[j]:g} Hz"
+        (f"X = {1e3 * res.amplitude[i]:g} mm, " if res.amplitude[i] > 0 else "")
+        + f"{res.freq[j]:g} Hz"
         for i, j in zip(ia, jf, strict=True)
     ]
 
@@ -280,9 +298,9 @@ def nonlinear_dynamic_stiffness(
 
     Warns
     -----
-    CavitationWarning
-        Once, naming the points where the minimum chamber pressure falls below the vapour
-        pressure (:class:`mountctl.warnings.CavitationWarning`; ``cavitation="flag"`` only).
+    ModelValidityWarning
+        Once per kind of the result's ``.validity`` passed, naming the points (as
+        :func:`dynamic_stiffness`).
     """
     res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
     _warn(res, "nonlinear_dynamic_stiffness")

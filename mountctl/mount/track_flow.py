@@ -61,6 +61,7 @@ __all__ = [
     "fit_impedance",
     "impedance_ratios",
     "laminar_breakdown",
+    "quasi_steady_excess",
     "stokes_reynolds_number",
     "track_elements",
     "track_impedance",
@@ -238,6 +239,41 @@ def impedance_ratios(womersley):
     with np.errstate(divide="ignore", invalid="ignore"):
         inertance = np.where(sigma > 0, 8 * zeta.imag / np.where(sigma > 0, sigma, 1), 4 / 3)
     return zeta.real, inertance
+
+
+def quasi_steady_excess(mount: HydraulicMount, omega):
+    r"""What the quasi-steady track leaves out of the fluid's impedance, N/m (chamber coordinates).
+
+    The unsteady track's Z_f = i omega A_c^2 Z(omega) (:func:`chamber_impedance`) replaces
+    the quasi-steady plug's -omega^2 M_e and the steady loss law's laminar slope c_0 (the
+    Poiseuille damping 32 rho nu L_t A_c^2 / (D_h^2 A_t) for ``friction="laminar"`` or
+    ``"churchill"``, zero for the other laws, which have no laminar branch); the rest of the
+    loss law is common to both. Their difference
+
+    .. math::
+
+        \Delta Z_f = i\omega A_c^2 Z(\omega) + \omega^2 M_e - i\omega c_0
+
+    moves the dynamic stiffness by about (X_c / X)^2 Delta Z_f (the derivative of K* with
+    respect to the chamber's impedance, for any linear mount with a symmetric impedance
+    matrix: the square of the chamber gain).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (its track and fluid).
+    omega : float or array_like
+        Angular frequency, rad/s (>= 0).
+
+    Returns
+    -------
+    complex ndarray
+        N/m, shaped as ``omega`` (zero at omega = 0 when the track's radius is D_h / 2).
+    """
+    w = _check_omega(omega)
+    m = _check_mount(mount)
+    c0 = laminar_track_damping(m) if m.friction in ("laminar", "churchill") else 0.0
+    return chamber_impedance(m, w) + w * w * m.equivalent_fluid_mass - 1j * w * c0
 
 
 def stokes_reynolds_number(mount: HydraulicMount, chamber_velocity, freq):

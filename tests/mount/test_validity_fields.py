@@ -9,12 +9,12 @@ import pytest
 
 import mountctl
 from mountctl import presets
-from mountctl.warnings import CavitationWarning
+from mountctl.warnings import ModelValidityWarning
 
 
 def _res(mount, h=7):
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", ModelValidityWarning)
         return mountctl.dynamic_stiffness(mount, [1.0, 1.5, 11.0, 30.0], [0.1e-3, 1e-3, 3e-3], h)
 
 
@@ -34,9 +34,11 @@ def test_closed_forms():
 
 def test_limits_of_the_model_in_use():
     m = presets.yim2002_mount()
-    v = _res(m).validity
-    # the quasi-steady track: Womersley's resistance is 10 % above steady from about 1.5 Hz
-    assert v["womersley"][:, 0].sum() == 0 and v["womersley"][:, 2:].all()
+    r = _res(m)
+    v = r.validity
+    # the quasi-steady track: off by more than 5 % near the track resonance at small amplitude
+    assert v["womersley"][0, 2] and not v["womersley"][:, [0, 1, 3]].any()
+    assert not v["womersley"][2].any()  # 3 mm: the turbulent loss dwarfs the laminar excess
     assert not v["transition"].any() and not v["stokes_layer"].any()  # not the models in use
     assert v["stroke"][2, 0] and not v["stroke"][0, 3]
     lam = _res(dataclasses.replace(m, friction="laminar")).validity
