@@ -21,7 +21,51 @@ from .._plotting import (
 )
 from .._validate import frequency_grid
 
-__all__ = ["dynamic_stiffness_plot", "stiffness_bode_plot", "transmissibility_plot"]
+__all__ = [
+    "VALIDITY_MARKS",
+    "dynamic_stiffness_plot",
+    "stiffness_bode_plot",
+    "transmissibility_plot",
+]
+
+VALIDITY_MARKS = {
+    "womersley": ("v", "quasi-steady track off by > 5 % (Womersley)"),
+    "transition": ("s", "laminar friction past Re = 2300"),
+    "stokes_layer": ("s", "laminar track past its Stokes layer"),
+    "stroke": ("D", "fluid stroke longer than the track"),
+}
+"""Marker and legend entry of each kind of a result's ``.validity`` but cavitation (crossed
+out instead): open markers in the colour of the amplitude's line, which they do not hide."""
+
+
+def _validity_masks(result, validity) -> dict:
+    """The kinds to mark: none (False), every kind of :data:`VALIDITY_MARKS` (True) or those
+    named, each with its mask where it has points."""
+    if validity is False or validity is None:
+        return {}
+    kinds = list(VALIDITY_MARKS) if validity is True else list(validity)
+    unknown = [k for k in kinds if k not in VALIDITY_MARKS]
+    if unknown:
+        raise ValueError(
+            f"validity must be True, False or kinds of {tuple(VALIDITY_MARKS)}, got {unknown!r} "
+            "(cavitation is crossed out with cavitation=True)"
+        )
+    masks = result.validity
+    return {k: np.asarray(masks[k], bool) for k in kinds if np.any(masks[k])}
+
+
+def _mark(ax, x, y, mask, kind, color) -> None:
+    """Open markers of ``kind`` on the points of one curve where ``mask``."""
+    if np.any(mask):
+        ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], VALIDITY_MARKS[kind][0], mfc="none",
+                mec=color, ms=5, mew=0.9, zorder=1.5)  # fmt: skip
+
+
+def _mark_legend(ax, kinds) -> None:
+    """One legend entry per kind marked."""
+    for kind in kinds:
+        marker, label = VALIDITY_MARKS[kind]
+        ax.plot([], [], marker, mfc="none", mec="k", ms=5, mew=0.9, label=label)
 
 
 def _unstable_mask(result, stability, shape) -> np.ndarray | None:
@@ -63,6 +107,7 @@ def dynamic_stiffness_plot(
     unit="mm",
     colors=None,
     stability=True,
+    validity=False,
     **line_kw,
 ):
     """Plot |K*| and the loss angle (deg) against frequency, one line per amplitude.
@@ -91,6 +136,11 @@ def dynamic_stiffness_plot(
         Ring (open circles in the colour of each line) the points whose periodic orbit is
         unstable: True for the result's own ``stable`` (its Floquet multipliers), or the
         points of a boolean array; False draws none. One legend entry names the rings.
+    validity : bool or sequence of str
+        Mark (open markers in the colour of each line, :data:`VALIDITY_MARKS`) the points
+        where the result passes a limit of its model (``result.validity``): True for every
+        kind but cavitation (see ``cavitation``), or the kinds named. One legend entry per
+        kind that has points.
     **line_kw
         Passed to ``Axes.plot``.
 
@@ -102,7 +152,7 @@ def dynamic_stiffness_plot(
     --------
     >>> import mountctl
     >>> res = mountctl.dynamic_stiffness(mountctl.presets.yim2002_mount(), [5.0, 10.0], 2e-3)
-    >>> axs = dynamic_stiffness_plot(res, cavitation=True)
+    >>> axs = dynamic_stiffness_plot(res, cavitation=True, validity=True)
     >>> [ax.get_ylabel() for ax in axs]
     ['|K*| (N/mm)', 'loss angle (deg)']
     """
@@ -114,6 +164,7 @@ def dynamic_stiffness_plot(
     scale = _length_unit(unit)
     mask = _cavitation_mask(result, cavitation, result.stiffness.shape)
     rings = _unstable_mask(result, stability, result.stiffness.shape)
+    marks = _validity_masks(result, validity)
     pairs = {
         "magnitude": (result.magnitude * scale, f"|K*| (N/{unit})"),
         "loss_angle": (result.loss_angle, "loss angle (deg)"),
@@ -137,12 +188,15 @@ def dynamic_stiffness_plot(
                 crossed |= _cross(a_ax, result.freq, data[i], mask[i], line.get_color())
             if rings is not None:
                 ringed |= _ring(a_ax, result.freq, data[i], rings[i], line.get_color())
+            for kind, m in marks.items():
+                _mark(a_ax, result.freq, data[i], m[i], kind, line.get_color())
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
     if crossed:
         _cross_legend(axs[0], result.mount, "k")
     if ringed:
         _ring_legend(axs[0], "k")
+    _mark_legend(axs[0], marks)
     if legend:
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("frequency (Hz)")

@@ -173,3 +173,26 @@ def test_the_papers_figure_grid_is_not_drowned():
     assert not v["womersley"][2:].any() and v["womersley"][0].sum() < 12
     assert f[v["womersley"][0]].min() > 5.0 and f[v["womersley"][0]].max() < 17.0
     assert not v["stroke"][0].any() and v["stroke"][3].sum() < 30
+
+
+def test_the_figure_marks_each_kind_at_its_points_with_one_legend_entry():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mountctl.mount.plots import VALIDITY_MARKS, dynamic_stiffness_plot
+
+    res, _ = _run(M)
+    axs = dynamic_stiffness_plot(res, validity=True, cavitation=True)
+    labels = axs[0].get_legend_handles_labels()[1]
+    for kind, (marker, label) in VALIDITY_MARKS.items():
+        on = res.validity[kind]
+        assert (label in labels) == bool(on.any())
+        drawn = [ln for ln in axs[0].lines if ln.get_marker() == marker and ln.get_xdata().size]
+        assert sum(ln.get_xdata().size for ln in drawn) == on.sum()
+    curves = [ln for ln in axs[0].lines if ln.get_linestyle() == "-"]
+    assert len(curves) == len(AMPS) and all(c.get_xdata().size == len(FREQ) for c in curves)
+    with pytest.raises(ValueError, match="validity must be True, False or kinds"):
+        dynamic_stiffness_plot(res, validity=["cavitation"])
+    plt.close("all")
