@@ -53,8 +53,10 @@ class _Assembler:
     :func:`~mountctl.mount.two_port.mount_equations` its forms are over ``("x", state)`` and
     ``("u", input)``."""
 
-    def __init__(self, inputs: list[str], base: str = "fixed", model=None, f_ref=10.0):
+    def __init__(self, inputs: list[str], base: str = "fixed", model=None, f_ref=10.0,
+                 static=None):  # fmt: skip
         self.inputs = list(inputs)
+        self.static = static  # the main rubber's static stiffness k_0, N/m (None: the model's)
         self.states: list[str] = []
         self.rows_a: list[Form] = []  # state derivative rows: {("x"|"u", name): coef}
         self.outputs: dict[str, Form] = {}
@@ -93,7 +95,9 @@ class _Assembler:
         return self.add_state(name)
 
     def rubber(self, k, eta, x, v, prefix):
-        return self.add_element(causal_rubber(k, eta, self.model, self.f_ref), x, v, prefix)
+        static = self.static if prefix == "rubber" else None
+        el = causal_rubber(k, eta, self.model, self.f_ref, static_stiffness=static)
+        return self.add_element(el, x, v, prefix)
 
     def input(self, name):
         return Form({("u", name): 1.0}) if name in self.inputs else Form()
@@ -140,6 +144,7 @@ def rubber_matrices(
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
+    static_stiffness: float | None = None,
 ) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.rubber_mount`.
 
@@ -157,6 +162,9 @@ def rubber_matrices(
         ``"fixed"``: the base does not move and is no input.
     rename : mapping, optional
         New names for any of the signals.
+    static_stiffness : float, optional
+        N/m, the main rubber's stiffness at 0 Hz (``rubber="prony"`` only; see
+        :func:`~mountctl.mount.blocks.rubber_mount`).
 
     Returns
     -------
@@ -167,7 +175,9 @@ def rubber_matrices(
         raise ValueError(f"params must be a RubberMount or HydraulicMount, got {params!r}")
     base = _check_base(base)
     f_ref = _reference(reference_frequency)
-    el = causal_rubber(params.k_rubber, params.eta_rubber, rubber, f_ref)
+    el = causal_rubber(
+        params.k_rubber, params.eta_rubber, rubber, f_ref, static_stiffness=static_stiffness
+    )
     asm = _Assembler(_PORT_INPUTS[base])
     force = asm.add_element(el, Form(_X_REL[base]), Form(_V_REL[base]), "rubber")
     asm.outputs["f_top"] = -force
@@ -185,6 +195,7 @@ def hydraulic_matrices(
     base: str = "free",
     rename: Mapping[str, str] | None = None,
     actuator=None,
+    static_stiffness: float | None = None,
 ) -> ct.StateSpace:
     """The matrices and signals of :func:`mountctl.mount.blocks.hydraulic_mount` (eqs. 4-7).
 
@@ -209,6 +220,9 @@ def hydraulic_matrices(
         :meth:`~mountctl.mount.two_port.MountNumbers.of`): states ``x_act, v_act`` (m, m/s)
         and, voltage-driven, ``i_act`` (A); input ``u_act`` (V) or, current-driven,
         ``i_act`` (A); outputs ``i_act`` (voltage-driven), ``x_act``, ``v_act``.
+    static_stiffness : float, optional
+        N/m, the main rubber's stiffness at 0 Hz (``rubber="prony"`` only; see
+        :func:`~mountctl.mount.blocks.rubber_mount`).
 
     Returns
     -------
@@ -236,7 +250,7 @@ def hydraulic_matrices(
     voltage = actuator is not None and actuator.inductance is not None
     if actuator is not None:
         inputs.append("u_act" if voltage else "i_act")
-    asm = _Assembler(inputs, base, rubber, _reference(reference_frequency))
+    asm = _Assembler(inputs, base, rubber, _reference(reference_frequency), static_stiffness)
     if isinstance(track, str) and not open_channel:
         raise ValueError(
             f"track must be 'open' or a damping in N s/m here, got {track!r}; a method name is "

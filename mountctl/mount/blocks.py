@@ -52,6 +52,7 @@ def rubber_mount(
     reference_frequency: float | None = None,
     base: str = "free",
     rename: Mapping[str, str] | None = None,
+    static_stiffness: float | None = None,
 ) -> ct.StateSpace:
     """Rubber mount (the main rubber's vertical stiffness K_m (1 + i eta_m)) as an LTI two-port.
 
@@ -66,7 +67,7 @@ def rubber_mount(
         ``"prony"`` is the four-state constant-loss ladder: K_m (1 + i eta_m) at the reference
         frequency, the causal constant-loss model elsewhere (about -11 % at 1 Hz and +16 % at
         200 Hz against K_m (1 + i eta_m)), static stiffness 0.82 K_m at eta = 0.077 (the
-        block's DC gain gives its static sag). ``"viscous"`` matches at the reference frequency
+        block's DC gain gives its static sag; ``static_stiffness`` sets it). ``"viscous"`` matches at the reference frequency
         only.
     reference_frequency : float, optional
         Hz, where the causal model equals K_m (1 + i eta_m); default 10 Hz.
@@ -74,6 +75,11 @@ def rubber_mount(
         ``"fixed"``: the base does not move and is no input (inputs ``x_top, v_top`` only).
     rename : mapping, optional
         New names for any of the signals, e.g. ``{"x_top": "z_engine"}``.
+    static_stiffness : float, optional
+        N/m, the main rubber's stiffness at 0 Hz (e.g. from a static sag test; the block's DC
+        gain f_base / x_top then equals it, the static sag under a load F is F / k_0); only
+        for ``rubber="prony"``, whose ladder otherwise has 0.82 K_m at eta = 0.077
+        (:func:`mountctl.mount.rubber.causal_rubber`). Default: the ladder's own.
 
     Returns
     -------
@@ -83,7 +89,7 @@ def rubber_mount(
     """
     return rubber_matrices(
         params, name=name, rubber=rubber, reference_frequency=reference_frequency, base=base,
-        rename=rename,
+        rename=rename, static_stiffness=static_stiffness,
     )  # fmt: skip
 
 
@@ -100,6 +106,7 @@ def hydraulic_mount(
     base: str = "free",
     rename: Mapping[str, str] | None = None,
     actuator=None,
+    static_stiffness: float | None = None,
 ) -> ct.StateSpace:
     """Hydraulic mount (paper Fig. 4, eqs. 4-7 and 10-11) as an LTI two-port.
 
@@ -145,6 +152,9 @@ def hydraulic_mount(
         :class:`mountctl.active.params.VoiceCoil`): adds its states, its drive input
         ``u_act`` (V; ``i_act``, A, current-driven) and outputs ``i_act``, ``x_act``,
         ``v_act`` (see :func:`mountctl.mount.block_matrices.hydraulic_matrices`).
+    static_stiffness : float, optional
+        N/m, the main rubber's stiffness at 0 Hz, the block's static stiffness (``rubber=
+        "prony"`` only; see :func:`rubber_mount`).
 
     Returns
     -------
@@ -192,7 +202,7 @@ def hydraulic_mount(
     return hydraulic_matrices(
         params, name=name, track=resolved, rubber=rubber, base=base, rename=rename,
         reference_frequency=frequency if reference_frequency is None else reference_frequency,
-        actuator=actuator,
+        actuator=actuator, static_stiffness=static_stiffness,
     )  # fmt: skip
 
 
