@@ -67,8 +67,8 @@ def rubber_mount(
         ``"prony"`` is the four-state constant-loss ladder: K_m (1 + i eta_m) at the reference
         frequency, the causal constant-loss model elsewhere (about -11 % at 1 Hz and +16 % at
         200 Hz against K_m (1 + i eta_m)), static stiffness 0.82 K_m at eta = 0.077 (the
-        block's DC gain gives its static sag; ``static_stiffness`` sets it). ``"viscous"`` matches at the reference frequency
-        only.
+        block's DC gain gives its static sag; ``static_stiffness`` sets it). ``"viscous"``
+        matches at the reference frequency only.
     reference_frequency : float, optional
         Hz, where the causal model equals K_m (1 + i eta_m); default 10 Hz.
     base : {"free", "fixed"}

@@ -16,7 +16,6 @@ from ..nonlinear.harmonic_balance import HBOptions
 from .params import HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, transmissibility_plot
 from .track_flow import (
-    STOKES_REYNOLDS_LIMIT,
     laminar_breakdown,
     quasi_steady_excess,
     stokes_reynolds_number,

@@ -43,20 +43,31 @@ def _womersley_z(m, w):
     a = m.track_diameter / 2
     k = np.sqrt(-1j * w / m.viscosity)
     ka = k * a
-    return 1j * w * m.density * m.track_length / (
-        m.track_area * (1 - 2 * jv(1, ka) / (ka * jv(0, ka)))
+    return (
+        1j
+        * w
+        * m.density
+        * m.track_length
+        / (m.track_area * (1 - 2 * jv(1, ka) / (ka * jv(0, ka))))
     )
 
 
 def _closed_masks(m, res):
     w = 2 * math.pi * res.freq
     xc = np.abs(res.chamber_gain) * res.amplitude[:, None]
-    c0 = 32 * m.density * m.viscosity * m.track_length * m.chamber_area**2 / (
-        m.track_diameter**2 * m.track_area
+    c0 = (
+        32
+        * m.density
+        * m.viscosity
+        * m.track_length
+        * m.chamber_area**2
+        / (m.track_diameter**2 * m.track_area)
     )
-    dz = 1j * w * m.chamber_area**2 * _womersley_z(m, w) + w**2 * (
-        m.density * m.track_length * m.chamber_area**2 / m.track_area
-    ) - 1j * w * c0
+    dz = (
+        1j * w * m.chamber_area**2 * _womersley_z(m, w)
+        + w**2 * (m.density * m.track_length * m.chamber_area**2 / m.track_area)
+        - 1j * w * c0
+    )
     error = np.abs(res.chamber_gain**2 * dz / res.stiffness)
     u = m.chamber_area / m.track_area * xc * w  # track velocity amplitude
     return {
@@ -78,7 +89,8 @@ def _named(caught, category):
 
 def _points(mask, res):
     ia, jf = np.nonzero(mask)
-    return [(round(1e3 * res.amplitude[i], 9), float(res.freq[j])) for i, j in zip(ia, jf, strict=True)][:5]
+    pts = zip(ia, jf, strict=True)
+    return [(round(1e3 * res.amplitude[i], 9), float(res.freq[j])) for i, j in pts][:5]
 
 
 def test_quasi_steady_error_is_the_womersley_closed_form():
