@@ -183,6 +183,19 @@ class HydraulicMount:
         default="quasi_steady",
     )
 
+    track_radius: float | None = field_spec(
+        "m",
+        "Radius a of the round duct whose oscillating laminar (Womersley) flow models the "
+        'track under ``track_flow="unsteady"``: its Stokes layer, its steady resistance '
+        "8 rho nu L_t / (A_t a^2) and its Womersley number a sqrt(omega / nu), with the flow "
+        "area A_t. None: D_h / 2, a duct of the track's hydraulic diameter and area A_t (a real "
+        "round duct only when A_t = pi D_h^2 / 4; the paper's 3 mm, 9 mm^2 track is not). A "
+        "round track of area A_t has sqrt(A_t / pi). See :mod:`mountctl.mount.track_flow`.",
+        plausible=(1e-4, 0.05),
+        default=None,
+        optional=True,
+    )
+
     def __post_init__(self):
         with checked(self):
             self._check_together()
@@ -216,6 +229,11 @@ class HydraulicMount:
     def area_ratio(self) -> float:
         """A_c / A_t: track velocity per chamber velocity (eq. 4)."""
         return self.chamber_area / self.track_area
+
+    @property
+    def womersley_radius(self) -> float:
+        """Radius of the unsteady track's round duct, m: ``track_radius``, else D_h / 2."""
+        return 0.5 * self.track_diameter if self.track_radius is None else self.track_radius
 
     @property
     def track_fluid_mass(self) -> float:

@@ -325,8 +325,9 @@ class DynamicStiffnessResult(_Result):
 
     @property
     def womersley(self) -> np.ndarray:
-        """Womersley number of the track a sqrt(omega / nu), a = D_h / 2, per point (zero for a
-        rubber mount; :func:`~mountctl.mount.track_flow.womersley_number`)."""
+        """Womersley number of the track a sqrt(omega / nu), a its ``womersley_radius`` (D_h / 2
+        by default), per point (zero for a rubber mount;
+        :func:`~mountctl.mount.track_flow.womersley_number`)."""
         if not isinstance(self.mount, HydraulicMount):
             return np.zeros(self.stiffness.shape)
         return np.broadcast_to(womersley_number(self.mount, self.freq), self.stiffness.shape)

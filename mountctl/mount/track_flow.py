@@ -1,12 +1,14 @@
 r"""Unsteady laminar (Womersley) flow in the inertia track: its exact impedance and a fit.
 
 Oscillating laminar flow in a circular duct of radius a and flow area A has the exact linear
-impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution) below. The track
-is modelled with a = D_h / 2 (its hydraulic diameter sets the Stokes layer and the steady
-resistance 8 mu L / (A a^2), i.e. f Re = 64) and A = A_t (its area sets the plug-flow mass):
-an assumption, not a real duct unless A_t = pi D_h^2 / 4 (the paper's 3 mm track has
-A_t = 9 mm^2 against pi (1.5 mm)^2 = 7.07 mm^2, as a square 3 mm x 3 mm duct, whose exact
-f Re is 56.9, not 64: its laminar resistance is about 11 % lower than the model's).
+impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution) below. The track is
+modelled as such a duct with A = A_t (its area sets the plug-flow mass) and the radius
+a = ``HydraulicMount.womersley_radius``: ``track_radius`` when given, else D_h / 2 (its hydraulic
+diameter then sets the Stokes layer and the steady resistance 8 mu L / (A a^2), i.e. f Re = 64).
+That default is an assumption, not a real duct unless A_t = pi D_h^2 / 4: the paper's 3 mm
+track has A_t = 9 mm^2 against pi (1.5 mm)^2 = 7.07 mm^2, as a square 3 mm x 3 mm duct, whose
+exact f Re is 56.9, not 64 (its laminar resistance is about 11 % lower than the model's). A
+round track of area A_t is ``track_radius = sqrt(A_t / pi)``.
 
 .. math::
 
@@ -118,7 +120,7 @@ def womersley_number(mount: HydraulicMount, freq):
     Parameters
     ----------
     mount : HydraulicMount
-        The mount (a = track_diameter / 2, nu = viscosity).
+        The mount (a = its ``womersley_radius``, nu = viscosity).
     freq : float or array_like
         Hz (>= 0).
 
@@ -135,14 +137,16 @@ def womersley_number(mount: HydraulicMount, freq):
     9.34
     """
     w = _check_omega(2 * math.pi * np.asarray(freq, dtype=float))
-    return 0.5 * _check_mount(mount).track_diameter * np.sqrt(w / mount.viscosity)
+    return _check_mount(mount).womersley_radius * np.sqrt(w / mount.viscosity)
 
 
 def _scales(mount: HydraulicMount) -> tuple[float, float]:
-    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s): R_0 A_c^2 is the laminar
-    track damping of :func:`~mountctl.mount.two_port.laminar_track_damping`."""
-    a = 0.5 * mount.track_diameter
-    return laminar_track_damping(mount) / mount.chamber_area**2, a * a / mount.viscosity
+    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s), a the ``womersley_radius``
+    (with a = D_h / 2, R_0 A_c^2 is the laminar track damping of
+    :func:`~mountctl.mount.two_port.laminar_track_damping`)."""
+    a2 = mount.womersley_radius**2
+    r0 = 8.0 * mount.density * mount.viscosity * mount.track_length / (mount.track_area * a2)
+    return r0, a2 / mount.viscosity
 
 
 def track_impedance(mount: HydraulicMount, omega):
