@@ -173,6 +173,11 @@ def hydraulic_mount(
 
     Notes
     -----
+    An unsteady track (``track_flow="unsteady"``) enters the block through the four-state
+    rational fit of its Womersley impedance (:mod:`mountctl.mount.track_flow`): within 0.93 %
+    of the exact impedance, it moves the block's K* by up to 2.66 % in |K*| and 1.08 deg in the
+    loss angle near the track resonance (9.7 Hz for Table 3, Prony rubber).
+
     The decoupler plate (area A_d, mass m_d) sweeps a volume A_d x_d that bypasses the track:
     the bulge deformation becomes x_r - x_c - (A_d/A_c) x_d and the plate obeys
     m_d a_d = (A_d/A_c) F_b - k_d x_d - c_d v_d - f_cage (the chamber pressure -F_b/A_c

@@ -36,9 +36,12 @@ by least squares of the relative errors of the real and the imaginary part on 50
 points of sigma in [0.02, 6000] (30 random starts, then Lawson reweighting towards the
 minimax): both parts are within 0.94 % for every sigma <= 6000 (Womersley number <= 77;
 0.1-200 Hz of the Table 3 mount is sigma = 0.79-1571). Every design uses the same constants.
-In the blocks the fit's 0.94 % in the impedance becomes up to 2.7 % in |K*| and 1.1 deg in the
-loss angle near the track resonance (9.7 Hz for Table 3), where K* is most sensitive to the
-fluid's damping; the harmonic balance uses the exact impedance.
+In the blocks the fit's 0.85 % (real part) and 0.93 % (imaginary part) in the impedance become
+up to 2.66 % in |K*| (at 9.72 Hz) and 1.08 deg in the loss angle (at 8.82 Hz) for Table 3 with
+the default Prony rubber (2.70 % and 1.15 deg with the viscous rubber, 4.5 % and 1.9 deg with
+the elastic one), against the same block with the exact impedance, 0.1-200 Hz: near the track
+resonance K* is most sensitive to the fluid's damping. The harmonic balance and the frequency
+response with the hysteretic rubber use the exact impedance.
 """
 
 from __future__ import annotations

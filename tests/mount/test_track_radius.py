@@ -3,11 +3,15 @@
 import dataclasses
 import math
 
+import control as ct
 import numpy as np
 import pytest
 from scipy.special import jv
 
+from mountctl.mount.blocks import hydraulic_mount
+from mountctl.mount.rubber import rubber_stiffness
 from mountctl.mount.track_flow import fit_impedance, track_impedance, womersley_number
+from mountctl.mount.two_port import MountNumbers, two_port
 from mountctl.presets import yim2002_mount
 
 M = dataclasses.replace(yim2002_mount(), track_flow="unsteady")
@@ -50,3 +54,21 @@ def test_default_is_the_hydraulic_radius_and_the_field_is_checked():
     assert M.track_radius is None and M.womersley_radius == M.track_diameter / 2
     with pytest.raises(ValueError, match="track_radius"):
         dataclasses.replace(M, track_radius=-1e-3)
+
+
+def test_the_blocks_error_from_the_fit_is_the_stated_one():
+    """The block's K* (the fit) against the same two-port with Womersley's exact impedance
+    from scipy's J_n: 2.66 % in |K*| near 9.7 Hz, 1.08 deg in the loss angle (the docstring)."""
+    f = np.linspace(5.0, 15.0, 1001)
+    w = 2 * math.pi * f
+    blk = hydraulic_mount(M, base="fixed")  # Prony rubber: no v_top feed-through
+    k_fit = ct.frequency_response(blk[["f_base"], ["x_top"]], w).complex.ravel()
+    z = 1j * w * M.chamber_area**2 * _womersley(M.track_diameter / 2, M.track_area, M, w)
+    k_exact = two_port(
+        MountNumbers.of(M), w, fluid=z, rubber=lambda k, e, om: rubber_stiffness(k, e, om, "prony")
+    ).f_base["x_top"]
+    mag = np.abs(k_fit) / np.abs(k_exact) - 1
+    ang = np.degrees(np.angle(k_fit) - np.angle(k_exact))
+    assert np.abs(mag).max() == pytest.approx(0.0266, abs=5e-4)
+    assert f[np.abs(mag).argmax()] == pytest.approx(9.72, abs=0.05)
+    assert np.abs(ang).max() == pytest.approx(1.08, abs=0.01)

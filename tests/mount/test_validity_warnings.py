@@ -10,12 +10,14 @@ import math
 import re
 import warnings
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from scipy.special import jv
 
 import mountctl
 from mountctl import presets
+from mountctl.mount.plots import VALIDITY_MARKS, dynamic_stiffness_plot
 from mountctl.warnings import (
     CavitationWarning,
     FluidStrokeWarning,
@@ -188,13 +190,6 @@ def test_the_papers_figure_grid_is_not_drowned():
 
 
 def test_the_figure_marks_each_kind_at_its_points_with_one_legend_entry():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from mountctl.mount.plots import VALIDITY_MARKS, dynamic_stiffness_plot
-
     res, _ = _run(M)
     axs = dynamic_stiffness_plot(res, validity=True, cavitation=True)
     labels = axs[0].get_legend_handles_labels()[1]
