@@ -28,6 +28,14 @@ plate, ``f_base`` and ``p_chamber``):
 
     F_{b,eff} = F_b - A_c \\delta p, \\quad p_{chamber} = -F_{b,eff} / A_c = p_{lin} + \\delta p
 
+The floor limits the chamber's pressure, the bulge's damping included: F_b is the whole bulge
+element (stiffness and loss, the loss acting on the chamber's volume rate A_c (v_r - v_c)), and
+p_lin = -F_b / A_c is floored as one; the bulge's velocity is not limited. Against a DOP853
+integration of that law with a viscous bulge (eta_bulge = 0.3, 3 mm, 11 Hz, on the floor) the
+balance of the viscous block agrees to 1.0e-6 (H = 21). A finer model, the bulge wall as its own
+coordinate relaxing at p_v while a vapour volume lies between it and the liquid, moves K* by
+4.0e-3 there (+0.37 % in |K*|, -0.10 deg) and by 3.1e-4 with Table 3's eta_bulge = 0.077.
+
 The law is not odd, so the harmonic balance carries the mean and every harmonic 0..H
 (``harmonics=1``: the mean and the first harmonic). Against a DOP853 integration of the same
 law (Table 3 with eta_bulge = 0, 1 and 3 mm, 8, 11 and 14 Hz) the first-harmonic
