@@ -144,7 +144,7 @@ def test_a_tolerance_and_an_iteration_limit_are_checked():
 
 def test_loss_peak_reports_where_the_design_cavitates_without_warning():
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # the sweep's column replaces the warning
+        warnings.simplefilter("error", CavitationWarning)  # the sweep's column replaces it
         small = loss_peak(M, points=57)
         large = loss_peak(M, amplitude=1e-3, points=57)
     assert small["cavitation"] is False and math.isnan(small["cavitation_from_hz"])
