@@ -1,12 +1,14 @@
 r"""Unsteady laminar (Womersley) flow in the inertia track: its exact impedance and a fit.
 
 Oscillating laminar flow in a circular duct of radius a and flow area A has the exact linear
-impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution) below. The track
-is modelled with a = D_h / 2 (its hydraulic diameter sets the Stokes layer and the steady
-resistance 8 mu L / (A a^2), i.e. f Re = 64) and A = A_t (its area sets the plug-flow mass):
-an assumption, not a real duct unless A_t = pi D_h^2 / 4 (the paper's 3 mm track has
-A_t = 9 mm^2 against pi (1.5 mm)^2 = 7.07 mm^2, as a square 3 mm x 3 mm duct, whose exact
-f Re is 56.9, not 64: its laminar resistance is about 11 % lower than the model's).
+impedance (pressure drop per volume flow, Pa s/m^3; Womersley's solution) below. The track is
+modelled as such a duct with A = A_t (its area sets the plug-flow mass) and the radius
+a = ``HydraulicMount.womersley_radius``: ``track_radius`` when given, else D_h / 2 (its hydraulic
+diameter then sets the Stokes layer and the steady resistance 8 mu L / (A a^2), i.e. f Re = 64).
+That default is an assumption, not a real duct unless A_t = pi D_h^2 / 4: the paper's 3 mm
+track has A_t = 9 mm^2 against pi (1.5 mm)^2 = 7.07 mm^2, as a square 3 mm x 3 mm duct, whose
+exact f Re is 56.9, not 64 (its laminar resistance is about 11 % lower than the model's). A
+round track of area A_t is ``track_radius = sqrt(A_t / pi)``.
 
 .. math::
 
@@ -34,9 +36,12 @@ by least squares of the relative errors of the real and the imaginary part on 50
 points of sigma in [0.02, 6000] (30 random starts, then Lawson reweighting towards the
 minimax): both parts are within 0.94 % for every sigma <= 6000 (Womersley number <= 77;
 0.1-200 Hz of the Table 3 mount is sigma = 0.79-1571). Every design uses the same constants.
-In the blocks the fit's 0.94 % in the impedance becomes up to 2.7 % in |K*| and 1.1 deg in the
-loss angle near the track resonance (9.7 Hz for Table 3), where K* is most sensitive to the
-fluid's damping; the harmonic balance uses the exact impedance.
+In the blocks the fit's 0.85 % (real part) and 0.93 % (imaginary part) in the impedance become
+up to 2.66 % in |K*| (at 9.72 Hz) and 1.08 deg in the loss angle (at 8.82 Hz) for Table 3 with
+the default Prony rubber (2.70 % and 1.15 deg with the viscous rubber, 4.5 % and 1.9 deg with
+the elastic one), against the same block with the exact impedance, 0.1-200 Hz: near the track
+resonance K* is most sensitive to the fluid's damping. The harmonic balance and the frequency
+response with the hysteretic rubber use the exact impedance.
 """
 
 from __future__ import annotations
@@ -61,6 +66,7 @@ __all__ = [
     "fit_impedance",
     "impedance_ratios",
     "laminar_breakdown",
+    "quasi_steady_excess",
     "stokes_reynolds_number",
     "track_elements",
     "track_impedance",
@@ -117,7 +123,7 @@ def womersley_number(mount: HydraulicMount, freq):
     Parameters
     ----------
     mount : HydraulicMount
-        The mount (a = track_diameter / 2, nu = viscosity).
+        The mount (a = its ``womersley_radius``, nu = viscosity).
     freq : float or array_like
         Hz (>= 0).
 
@@ -134,14 +140,16 @@ def womersley_number(mount: HydraulicMount, freq):
     9.34
     """
     w = _check_omega(2 * math.pi * np.asarray(freq, dtype=float))
-    return 0.5 * _check_mount(mount).track_diameter * np.sqrt(w / mount.viscosity)
+    return _check_mount(mount).womersley_radius * np.sqrt(w / mount.viscosity)
 
 
 def _scales(mount: HydraulicMount) -> tuple[float, float]:
-    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s): R_0 A_c^2 is the laminar
-    track damping of :func:`~mountctl.mount.two_port.laminar_track_damping`."""
-    a = 0.5 * mount.track_diameter
-    return laminar_track_damping(mount) / mount.chamber_area**2, a * a / mount.viscosity
+    """(R_0 = 8 mu L / (A a^2) in Pa s/m^3, tau = a^2 / nu in s), a the ``womersley_radius``
+    (with a = D_h / 2, R_0 A_c^2 is the laminar track damping of
+    :func:`~mountctl.mount.two_port.laminar_track_damping`)."""
+    a2 = mount.womersley_radius**2
+    r0 = 8.0 * mount.density * mount.viscosity * mount.track_length / (mount.track_area * a2)
+    return r0, a2 / mount.viscosity
 
 
 def track_impedance(mount: HydraulicMount, omega):
@@ -238,6 +246,41 @@ def impedance_ratios(womersley):
     with np.errstate(divide="ignore", invalid="ignore"):
         inertance = np.where(sigma > 0, 8 * zeta.imag / np.where(sigma > 0, sigma, 1), 4 / 3)
     return zeta.real, inertance
+
+
+def quasi_steady_excess(mount: HydraulicMount, omega):
+    r"""What the quasi-steady track leaves out of the fluid's impedance, N/m (chamber coordinates).
+
+    The unsteady track's Z_f = i omega A_c^2 Z(omega) (:func:`chamber_impedance`) replaces
+    the quasi-steady plug's -omega^2 M_e and the steady loss law's laminar slope c_0 (the
+    Poiseuille damping 32 rho nu L_t A_c^2 / (D_h^2 A_t) for ``friction="laminar"`` or
+    ``"churchill"``, zero for the other laws, which have no laminar branch); the rest of the
+    loss law is common to both. Their difference
+
+    .. math::
+
+        \Delta Z_f = i\omega A_c^2 Z(\omega) + \omega^2 M_e - i\omega c_0
+
+    moves the dynamic stiffness by about (X_c / X)^2 Delta Z_f (the derivative of K* with
+    respect to the chamber's impedance, for any linear mount with a symmetric impedance
+    matrix: the square of the chamber gain).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount (its track and fluid).
+    omega : float or array_like
+        Angular frequency, rad/s (>= 0).
+
+    Returns
+    -------
+    complex ndarray
+        N/m, shaped as ``omega`` (zero at omega = 0 when the track's radius is D_h / 2).
+    """
+    w = _check_omega(omega)
+    m = _check_mount(mount)
+    c0 = laminar_track_damping(m) if m.friction in ("laminar", "churchill") else 0.0
+    return chamber_impedance(m, w) + w * w * m.equivalent_fluid_mass - 1j * w * c0
 
 
 def stokes_reynolds_number(mount: HydraulicMount, chamber_velocity, freq):
