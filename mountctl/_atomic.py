@@ -125,7 +125,17 @@ def _remove_leftovers(path: Path) -> None:
 
 
 def process_alive(pid: int) -> bool:
-    """Whether a process ``pid`` exists (one of another user's counts as alive)."""
+    """Whether a process exists (one of another user's counts as alive).
+
+    Parameters
+    ----------
+    pid : int
+        The process id.
+
+    Returns
+    -------
+    bool
+    """
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

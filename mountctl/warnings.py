@@ -22,7 +22,7 @@ __all__ = [
     "ModelValidityWarning",
     "QuasiSteadyTrackWarning",
     "StokesLayerWarning",
-    "cavitation_expected",
+    "limits_expected",
     "warn_cavitation",
     "warn_validity",
 ]
@@ -76,15 +76,17 @@ def _warn_points(points, what: str, category, stacklevel: int, count: int | None
 
 
 @contextlib.contextmanager
-def cavitation_expected():
-    """Ignore :class:`CavitationWarning` inside: a study that computes cavitating points on
-    purpose (and marks them itself). A context manager, or a decorator of such a function.
+def limits_expected():
+    """Ignore the model-limit warnings inside (:class:`ModelValidityWarning`: cavitation and
+    every validity kind): code that computes points past the model's limits on purpose and
+    reports them itself (a figure's marks, a table's column, one warning of its own). A
+    context manager, or a decorator of such a function.
 
-    >>> with cavitation_expected():
+    >>> with limits_expected():
     ...     warn_cavitation(["405 rpm"], "engine_response")  # nothing is shown
     """
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", ModelValidityWarning)
         yield
 
 

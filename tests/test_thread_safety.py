@@ -27,7 +27,7 @@ SCRIPT = textwrap.dedent(
     from mountctl.nonlinear import aft, harmonic_balance as hb
 
     warnings.simplefilter("error")  # as the test suite: any warning would fail
-    warnings.simplefilter("ignore", mountctl.CavitationWarning)
+    warnings.simplefilter("ignore", mountctl.warnings.ModelValidityWarning)
     M = presets.yim2002_mount()
     D = dataclasses.replace(M, decoupler=presets.assumed_decoupler())
     ENGINE = presets.yim2002_engine()

@@ -30,7 +30,7 @@ from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
-from ..warnings import CavitationWarning, UnstableOrbitWarning, warn_cavitation, warn_unstable
+from ..warnings import ModelValidityWarning, UnstableOrbitWarning, warn_unstable, warn_validity
 from .actuators import active_hydraulic_mount
 from .feedback import check_stable
 from .params import VoiceCoil
@@ -290,12 +290,13 @@ def _points(mask, x, f):
 def _passive(mount, f, x, h, options):
     """The passive mount's K* at amplitude; its validity warnings name closed_loop_stiffness."""
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", ModelValidityWarning)
         warnings.simplefilter("ignore", UnstableOrbitWarning)
         res = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options)
-    if mount.cavitation == "flag":
-        hot = _points(res.cavitation, x, f)
-        warn_cavitation(hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
+    for kind, mask in res.validity.items():
+        if kind != "cavitation" or mount.cavitation == "flag":
+            hot = _points(mask, x, f)
+            warn_validity(kind, hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
     cold = _points(~res.stable, x, f)
     warn_unstable(cold[:5], "closed_loop_stiffness", stacklevel=4, count=len(cold))
     return res.stiffness

@@ -16,6 +16,7 @@ import numpy as np
 import mountctl
 
 from .._atomic import write_atomic, write_csv
+from ..warnings import VALIDITY_WARNINGS
 
 __all__ = [
     "UNITS",
@@ -353,3 +354,28 @@ def report_cavitation(mask, labels, model: str = "flag") -> None:
         "(marked in the CSV and the plot)",
         file=sys.stderr,
     )
+
+
+def report_limits(validity, labels) -> None:
+    """Print one note to standard error per model limit (other than cavitation, which
+    :func:`report_cavitation` reports) that some points pass.
+
+    Parameters
+    ----------
+    validity : dict of str to array_like of bool
+        A result's ``.validity`` masks.
+    labels : array_like of str
+        The points, the masks' shape.
+    """
+    for kind, mask in validity.items():
+        mask = np.asarray(mask, bool)
+        if kind == "cavitation" or not mask.any():
+            continue
+        names = np.asarray(labels)[mask.reshape(np.shape(labels))].tolist()
+        shown = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+        what = VALIDITY_WARNINGS[kind][1]
+        print(
+            f"mountctl: note: {what} at {len(names)} of {mask.size} points ({shown}) "
+            "(the CSV's model_limits column names them)",
+            file=sys.stderr,
+        )

@@ -10,7 +10,7 @@ import mountctl
 
 from .._validate import MAX_HARMONICS, MAX_RPM
 from ..engine.plots import engine_response_plot
-from ..warnings import cavitation_expected
+from ..warnings import limits_expected
 from ._options import (
     UNITS,
     add_output_options,
@@ -104,7 +104,7 @@ def run(args) -> int:
             raise ValueError(
                 f"{args.engine}: holds {type(engine).__name__} parameters, not an engine"
             )
-        with cavitation_expected():  # the command reports cavitating points itself
+        with limits_expected():  # the command reports cavitating points itself
             res = mountctl.engine_response(
                 mount, engine, args.rpm, args.harmonics, force=args.force
             )

@@ -15,7 +15,7 @@ from ..identify.fit import interval_digits
 from ..identify.fit_statistics import MisfitWarning
 from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
-from ..warnings import CavitationWarning, cavitation_expected
+from ..warnings import CavitationWarning, limits_expected
 from ._options import count, write_atomic, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -126,7 +126,7 @@ def run(args) -> int:
         "cavitation": np.asarray(cav, bool),
     }
     write_csv(out / "residuals.csv", residuals, float_format="%.6g")
-    with cavitation_expected():  # the figure crosses the cavitating points out itself
+    with limits_expected():  # the figure crosses the cavitating points out itself
         axes = fit_plot(res)
     write_figure(axes[0].figure, out / "fit.png")
     text = _report(res, args)

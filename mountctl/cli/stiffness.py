@@ -11,7 +11,7 @@ import mountctl
 
 from .._validate import MAX_HARMONICS
 from ..mount.plots import dynamic_stiffness_plot
-from ..warnings import cavitation_expected
+from ..warnings import limits_expected
 from ._options import (
     UNITS,
     add_output_options,
@@ -21,6 +21,7 @@ from ._options import (
     load_mount,
     nonnegative,
     report_cavitation,
+    report_limits,
     write_outputs,
 )
 
@@ -102,7 +103,7 @@ def run(args) -> int:
     try:
         mount = load_mount(args.mount)
         amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
-        with cavitation_expected():  # the command reports cavitating points itself
+        with limits_expected():  # the command reports the points past the limits itself
             res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
     except (ValueError, OSError) as exc:
         print(f"mountctl: error: {exc}", file=sys.stderr)
@@ -110,6 +111,7 @@ def run(args) -> int:
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
     if not args.quiet:
         report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
+        report_limits(res.validity, np.reshape(labels, res.stiffness.shape))
     table = _table(res, scale, length, stiff)
     return write_outputs(args, table, lambda: stiffness_figure(res, args.unit))
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from ..design import tune_mount, tune_plot
 from ..design.spec import load_spec
 from ..io import save_toml
-from ..warnings import cavitation_expected
+from ..warnings import limits_expected
 from ._options import add_study_options, count, write_atomic, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -65,7 +65,7 @@ def run(args) -> int:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")
     log(f"mountctl tune: {len(spec.targets)} targets, design {', '.join(spec.design)}")
     t = time.perf_counter()
-    with cavitation_expected():  # the tuned design's cavitation is reported below
+    with limits_expected():  # the tuned design's cavitation is reported below
         res = tune_mount(
             spec.initial,
             list(spec.design),

@@ -54,7 +54,7 @@ from ..mount.params import HydraulicMount
 from ..mount.peaks import wide_peak
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
-from ..warnings import cavitation_expected, warn_cavitation
+from ..warnings import limits_expected, warn_cavitation
 from .target_gradients import exact_constraints
 from .targets import LossPeakAt, MinPeakLossAngle, _angles
 
@@ -136,7 +136,7 @@ class TuneResult:
         out = {}
         amps = sorted({float(getattr(t, "amplitude", 0.0) or 0.0) for t in self.targets})
         for amp in (a for a in amps if a > 0):
-            with cavitation_expected():  # reported by tune_mount, once
+            with limits_expected():  # reported by tune_mount, once
                 res = dynamic_stiffness(
                     self.mount, _CAVITATION_BAND, [amp], self.harmonics, options=self.options
                 )
@@ -501,7 +501,7 @@ def tune_mount(
     count = [0]
     theta, iterations = theta0, 0
     iterates = []
-    with cavitation_expected():  # designs on the way may cavitate; the result is reported
+    with limits_expected():  # designs on the way may cavitate; the result is reported
         for stage in _stages(targets, initial, harmonics, options, continuation):
             theta, stats = _solve(
                 ca,

@@ -60,7 +60,7 @@ from ..io.tables import StiffnessTable
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
-from ..warnings import cavitation_expected, warn_cavitation
+from ..warnings import limits_expected, warn_cavitation
 from .fit_statistics import (
     BoundWarning,
     MisfitWarning,
@@ -262,7 +262,7 @@ class FitResult:
         for amp in self.data.amplitudes:
             rows = self.data.amplitude == amp
             if amp > 0:
-                with cavitation_expected():  # reported by the caller, point by point
+                with limits_expected():  # reported by the caller, point by point
                     res = dynamic_stiffness(
                         self.mount, self.data.freq[rows], [amp], self.harmonics,
                         options=self.options,
@@ -424,7 +424,7 @@ def fit_mount(
     model = TableResiduals(initial, names, data, harmonics, options, jacobian, pressure_weight)
 
     theta0 = np.log([float(getattr(initial, n)) for n in names])
-    with cavitation_expected():  # the fitted mount's cavitation is warned about once, below
+    with limits_expected():  # the fitted mount's cavitation is warned about once, below
         sol = _least_squares(model, theta0, lo, hi, max_iter)
         theta_high, extra = sol.x, 0
         if h_check:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._plotting import _label, _two_axes
-from ..warnings import cavitation_expected
+from ..warnings import limits_expected
 from .model import predict
 
 __all__ = ["fit_plot"]
@@ -42,7 +42,7 @@ def fit_plot(result, ax=None, *, points: int = 120):
         color = f"C{i % 10}"
         sel = data.amplitude == amp
         f = np.linspace(data.freq[sel].min(), data.freq[sel].max(), points)
-        with cavitation_expected():  # the cavitating points are crossed out below
+        with limits_expected():  # the cavitating points are crossed out below
             lm, ang = predict(
                 result.mount, f, np.full_like(f, amp), result.harmonics, result.options
             )

@@ -42,7 +42,13 @@ _COLUMNS = {
     "pressure_kpa": ("pressure", 1e3),
 }
 # columns a computed result's ``to_csv`` adds (model outputs, not measurements): accepted, not read
-_DERIVED = ("min_pressure_kpa", "min_pressure_pa", "min_linear_pressure_kpa", "cavitation")
+_DERIVED = (
+    "min_pressure_kpa",
+    "min_pressure_pa",
+    "min_linear_pressure_kpa",
+    "cavitation",
+    "model_limits",
+)
 _REQUIRED = ("freq", "amplitude", "magnitude", "loss_angle")
 
 

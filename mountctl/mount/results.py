@@ -437,7 +437,9 @@ class DynamicStiffnessResult(_Result):
         """``freq_hz, amplitude_mm, stiffness_n_per_mm`` (|K*|), ``loss_angle_deg`` (read by
         :func:`mountctl.io.read_stiffness_csv`), ``pressure_kpa`` (hydraulic, amplitudes > 0)
         and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1),
-        and ``min_linear_pressure_kpa`` under ``cavitation="model"``."""
+        and ``min_linear_pressure_kpa`` under ``cavitation="model"``; for a hydraulic mount
+        ``model_limits``, the kinds of :attr:`validity` a point passes (``"stroke;womersley"``,
+        empty where none)."""
         shape = self.stiffness.shape
         cols = {
             "freq_hz": np.broadcast_to(self.freq[None, :], shape),
@@ -452,6 +454,12 @@ class DynamicStiffnessResult(_Result):
             cols["cavitation"] = self.cavitation
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
+        if isinstance(self.mount, HydraulicMount):
+            passed = [(kind, mask) for kind, mask in self.validity.items() if kind != "cavitation"]
+            cols["model_limits"] = np.array(
+                [";".join(kind for kind, mask in passed if mask[i]) for i in np.ndindex(shape)],
+                dtype=object,
+            ).reshape(shape)
         return cols
 
     def to_frd(self):

@@ -22,6 +22,7 @@ law stores one side.
 
 from __future__ import annotations
 
+import os
 import threading
 from concurrent.futures import ThreadPoolExecutor
 
@@ -46,6 +47,18 @@ def _pool(threads: int) -> ThreadPoolExecutor:
         if threads not in _POOL:
             _POOL[threads] = ThreadPoolExecutor(threads, thread_name_prefix="mountctl-law")
         return _POOL[threads]
+
+
+def _forget_pools() -> None:
+    """In a forked child: the parent's pools have no threads there, and their lock may be
+    held by a thread that does not exist; start again (a process pool's workers, forked from a
+    parent that has already balanced, would otherwise wait for ever)."""
+    global _POOL_LOCK
+    _POOL.clear()
+    _POOL_LOCK = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forget_pools)
 
 
 _NODES = np.cos(np.pi * (np.arange(DEGREE + 1) + 0.5) / (DEGREE + 1))  # Chebyshev, [-1, 1]

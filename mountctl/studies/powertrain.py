@@ -24,7 +24,7 @@ from ..powertrain import (
     static_deflection,
     yim2002_powertrain,
 )
-from ..warnings import cavitation_expected
+from ..warnings import limits_expected
 from .figures import speed_ticks, subplots
 from .markdown import figures
 
@@ -139,7 +139,7 @@ def _case(pt: Powertrain, rpm) -> PowertrainCase:
     return PowertrainCase(pt, modes(pt), order_response(pt, rpm, exc))
 
 
-@cavitation_expected()  # the amplitude-dependent modes pass through cavitating mount states
+@limits_expected()  # the amplitude-dependent modes pass through cavitating mount states
 def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainStudyResult:
     """Modes and second/fourth-order response of the Table 4 powertrain, rubber and hydraulic.
 

@@ -15,7 +15,7 @@ from scipy.stats import qmc
 
 from ..mount.peaks import check_band, grid_peak
 from ..mount.stiffness import dynamic_stiffness
-from ..warnings import cavitation_expected
+from ..warnings import limits_expected
 
 __all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
 
@@ -179,7 +179,7 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
     check_band("loss_peak: freq", freq, "loss_peak: points", points)
     f = np.linspace(float(freq[0]), float(freq[1]), _count(points, "points", 3))
     amp = None if amplitude is None else [amplitude]
-    with cavitation_expected():  # reported as the design's columns
+    with limits_expected():  # reported as the design's columns
         res = dynamic_stiffness(design, f, amp, harmonics=harmonics)
     peak, top = grid_peak(f, res.loss_angle[0])
     cav = np.asarray(res.cavitation[0], dtype=bool)

@@ -10,7 +10,7 @@ from mountctl.engine.on_mount import engine_response
 from mountctl.mount.stiffness import dynamic_stiffness, nonlinear_dynamic_stiffness
 from mountctl.mount.transfer import stiffness_tf
 from mountctl.presets import yim2002_engine, yim2002_mount
-from mountctl.warnings import CavitationWarning, cavitation_expected
+from mountctl.warnings import CavitationWarning, limits_expected
 
 
 def _caught(fn, *args, **kwargs):
@@ -43,14 +43,14 @@ def test_engine_near_400rpm_warns_naming_the_speed():
     assert not caught
 
 
-def test_cavitation_expected_silences_and_keeps_the_numbers():
+def test_limits_expected_silences_and_keeps_the_numbers():
     loud, _ = _caught(dynamic_stiffness, yim2002_mount(), [12.0], [2e-3])
-    with cavitation_expected():
+    with limits_expected():
         quiet, _ = _caught(dynamic_stiffness, yim2002_mount(), [12.0], [2e-3])
     # record=True inside resets the filters; outside, the context manager ignores them:
     with warnings.catch_warnings():
         warnings.simplefilter("error", CavitationWarning)
-        with cavitation_expected():
+        with limits_expected():
             dynamic_stiffness(yim2002_mount(), [12.0], [2e-3])
     assert np.array_equal(loud.stiffness, quiet.stiffness)
 

@@ -7,7 +7,7 @@ import pytest
 
 import mountctl
 from mountctl.presets import yim2002_engine, yim2002_mount
-from mountctl.warnings import cavitation_expected
+from mountctl.warnings import limits_expected
 
 
 def _crosses(ax):
@@ -18,7 +18,7 @@ def _crosses(ax):
 
 @pytest.fixture(scope="module")
 def stiffness():
-    with cavitation_expected():
+    with limits_expected():
         return mountctl.dynamic_stiffness(yim2002_mount(), np.linspace(2, 40, 20), [1e-4, 2e-3])
 
 
@@ -58,7 +58,7 @@ def test_stiffness_crosses_follow_a_mask_and_are_off_by_default(stiffness):
 
 
 def test_engine_crosses_and_span_mark_the_cavitating_speeds():
-    with cavitation_expected():
+    with limits_expected():
         res = mountctl.engine_response(
             yim2002_mount(), yim2002_engine(), np.linspace(300, 600, 16)
         )

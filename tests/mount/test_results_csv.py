@@ -12,7 +12,7 @@ from mountctl.engine.on_mount import engine_response
 from mountctl.fe import MainRubber, RubberMaterial
 from mountctl.powertrain import order_response, yim2002_powertrain
 from mountctl.presets import yim2002_engine, yim2002_mount
-from mountctl.warnings import cavitation_expected
+from mountctl.warnings import limits_expected
 
 
 def _read(path):
@@ -23,7 +23,7 @@ def _read(path):
 
 
 def test_engine_response_csv(tmp_path):
-    with cavitation_expected():
+    with limits_expected():
         res = engine_response(yim2002_mount(), yim2002_engine(), [300.0, 400.0, 3000.0])
     cols = _read(res.to_csv(tmp_path / "engine.csv"))
     assert list(cols) == [

@@ -25,7 +25,7 @@ from ...mount.channels import mount_plant
 from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..figures import engine_figure, grid, legend_below, subplots
 from ..markdown import figure, table
 from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300, rpm_grid
@@ -109,7 +109,7 @@ def _waveform(amplitude: float, frequency: float, harmonics: int, n: int = 512):
     return theta / (2 * math.pi * frequency), force, pressure
 
 
-@cavitation_expected()
+@limits_expected()
 def compute(quick: bool = True) -> CavitationStudyResult:
     """Both chamber laws: the waveform point, the engine (Figs. 5-6), the stiffness (Figs. 7-8).
 

@@ -40,7 +40,7 @@ from ...vehicle import (
     simulate_linear,
     simulate_nonlinear,
 )
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..figures import grid, subplots, window_plot
 from ..markdown import change, figures
 from ..vehicle.road import ENGINE_RPM, TRANSIENT, _roads, powertrains
@@ -154,7 +154,7 @@ def _stats(res: VehicleResponseData, rpm: float, mounts) -> TorqueRunStats:
     )
 
 
-@cavitation_expected()
+@limits_expected()
 def compute(quick: bool = True) -> EngineTorqueStudyResult:
     """The rough-road runs and the forced responses, with and without the engine's torques.
 

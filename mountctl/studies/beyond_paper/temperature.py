@@ -22,7 +22,7 @@ from ...mount.params import mount_at_temperature
 from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_mount
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..figures import subplots
 from ..markdown import figure, table
 
@@ -85,7 +85,7 @@ class TemperatureStudyResult:
         return np.array([r.freq[r.loss_angle[0].argmax()] for r in self.linear])
 
 
-@cavitation_expected()
+@limits_expected()
 def compute(quick: bool = True) -> TemperatureStudyResult:
     """Compute the study.
 

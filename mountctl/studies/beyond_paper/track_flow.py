@@ -32,7 +32,7 @@ from ...mount.track_flow import (
     womersley_number,
 )
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..figures import engine_figure, grid, legend_below, subplots
 from ..markdown import figure, table
 from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300
@@ -127,7 +127,7 @@ class TrackFlowStudyResult:
         }
 
 
-@cavitation_expected()
+@limits_expected()
 def compute(quick: bool = True) -> TrackFlowStudyResult:
     """Compute the study: Figs. 7-8 and 5-6 with quasi-steady and unsteady track flow.
 

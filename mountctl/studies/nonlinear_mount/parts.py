@@ -23,7 +23,7 @@ from ...mount.params import HydraulicMount
 from ...mount.results import DynamicStiffnessResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import assumed_decoupler, yim2002_engine, yim2002_mount, yim2002_rubber_mount
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 
 __all__ = [
     "AMPLITUDES",
@@ -106,7 +106,7 @@ def crossover(hydraulic, rubber) -> float | None:
     return above[0] if above else None
 
 
-@cavitation_expected()
+@limits_expected()
 def compare_engine(rpm, harmonics: int = 1):
     """Engine response on the hydraulic and on the rubber mount (Figs. 5-6).
 
@@ -281,7 +281,7 @@ def rpm_grid(n: int) -> np.ndarray:
     return np.union1d(np.linspace(50.0, 3000.0, n), [300.0])
 
 
-@cavitation_expected()
+@limits_expected()
 def compute_engine(n_rpm: int = 600, n_rpm_multi: int | None = None, harmonics: int = 7):
     """Figs. 5-6: the engine on both mounts, and the one-term method against ``harmonics``.
 
@@ -310,7 +310,7 @@ def compute_engine(n_rpm: int = 600, n_rpm_multi: int | None = None, harmonics: 
     return EnginePart(hyd, rub, multi, one, harmonics)
 
 
-@cavitation_expected()
+@limits_expected()
 def compute_stiffness(n_freq: int = 246, harmonics: int = 11) -> StiffnessPart:
     """Figs. 7-8: dynamic stiffness at :data:`AMPLITUDES`, 1-50 Hz, H = 1 and ``harmonics``.
 
@@ -333,7 +333,7 @@ def compute_stiffness(n_freq: int = 246, harmonics: int = 11) -> StiffnessPart:
     )
 
 
-@cavitation_expected()
+@limits_expected()
 def compute_cavitation(n_freq: int = 120, n_amplitude: int = 30, harmonics: int = 7):
     """Cavitation map: minimum chamber pressure over 1-50 Hz and 0.1-3 mm.
 
@@ -359,7 +359,7 @@ def compute_cavitation(n_freq: int = 120, n_amplitude: int = 30, harmonics: int 
     )
 
 
-@cavitation_expected()
+@limits_expected()
 def compute_decoupler(n_freq: int = 99, harmonics: int = 7) -> DecouplerPart:
     """Dynamic stiffness with the assumed decoupler at :data:`DECOUPLER_AMPLITUDES`.
 
@@ -404,7 +404,7 @@ def settings(quick: bool) -> dict:
     return {"engine": {}, "stiffness": {}, "cavitation": {}, "decoupler": {}}
 
 
-@cavitation_expected()
+@limits_expected()
 def compute(
     engine=None, stiffness=None, cavitation=None, decoupler=None, *, log=None
 ) -> NonlinearMountResult:

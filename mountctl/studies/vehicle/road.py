@@ -20,7 +20,7 @@ from ...vehicle import (
     simulate_nonlinear,
 )
 from ...vehicle.plots import spectrum_plot
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..figures import grid, legend_below, subplots, window_plot
 
 __all__ = [
@@ -164,7 +164,7 @@ def _roads(duration, dt, wheelbase):
     return t, road.road_inputs(left, t, road.PAPER_SPEED, wheelbase=wheelbase, right=right)
 
 
-@cavitation_expected()
+@limits_expected()
 def compute_rough_road(
     duration: float = 20.0,
     dt: float = 1e-3,

@@ -29,7 +29,7 @@ from ...vehicle import (
     run_up,
 )
 from ...vehicle.plots import run_up_plot as response_run_up_plot
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..figures import legend_below, subplots
 
 __all__ = [
@@ -112,7 +112,7 @@ class RunUpStudyResult:
         return {"rigid": self.rigid, "quarter_car": self.on_quarter_car}[base]
 
 
-@cavitation_expected()
+@limits_expected()
 def quarter_car_hb(params: QuarterCarParams, engine: Engine, mount: HydraulicMount, rpm):
     """Engine displacement amplitude on the quarter car by the one-term harmonic balance.
 
@@ -136,7 +136,7 @@ def quarter_car_hb(params: QuarterCarParams, engine: Engine, mount: HydraulicMou
     return engine_response(mount, engine, rpm, 1, build=build).displacement
 
 
-@cavitation_expected()
+@limits_expected()
 def compute_run_up(duration: float = 30.0, rpm=(250.0, 500.0)) -> RunUpStudyResult:
     """Engine run-up on a rigid base and on the quarter car, hydraulic and rubber.
 

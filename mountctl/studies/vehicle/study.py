@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ...warnings import cavitation_expected
+from ...warnings import limits_expected
 from ..markdown import change, figure, table
 from .frequency import (
     ClassCResult,
@@ -104,7 +104,7 @@ def settings(quick: bool) -> dict:
     }
 
 
-@cavitation_expected()
+@limits_expected()
 def compute(
     duration: float = 20.0,
     *,
