@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._fields import specs
 from .._validate import MAX_HARMONICS
 from ..identify import fit_mount, fit_plot
 from ..identify.fit import interval_digits
@@ -28,7 +29,9 @@ DESCRIPTION = (
     "freq_hz, amplitude_mm (or amplitude_m; 0 for the small-amplitude limit),\n"
     "stiffness_n_per_mm (or _n_per_m) and loss_angle_deg. Writes into --out: mount.toml (the\n"
     "fitted mount, SI units), residuals.csv, fit.png and report.md (values, 95 % intervals,\n"
-    "unidentifiable parameters and those on a bound); each file through a temporary name.\n\n"
+    "unidentifiable parameters and those on a bound); each file through a temporary name.\n"
+    "Exit status 1 when the fit did not converge or misses the data by more than their\n"
+    "scatter explains (the files are written all the same).\n\n"
     "example:\n"
     "  mountctl fit analyses/data/yim2002_measured.csv \\\n"
     "      --initial analyses/data/yim2002_mount.toml --free k_rubber,k_bulge --out fitted"
@@ -77,7 +80,9 @@ def run(args) -> int:
     Returns
     -------
     int
-        0, or 1 on an error (raised to :func:`mountctl.cli.main`, one line on stderr).
+        0; 1 when the fit did not converge or its misfit exceeds the data's scatter (the
+        files written, one line on stderr), or on an error (raised to
+        :func:`mountctl.cli.main`, one line on stderr).
     """
     log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
     data = read_stiffness_csv(args.data)
@@ -132,6 +137,14 @@ def run(args) -> int:
     text = _report(res, args)
     write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     log(f"mountctl fit: wrote mount.toml, residuals.csv, fit.png, report.md to {out}")
+    if not res.converged or res.misfit_exceeds_scatter:
+        print(
+            "mountctl fit: error: "
+            + ("the fit did not converge" if not res.converged else "the model misses the data")
+            + f" (see {out / 'report.md'})",
+            file=sys.stderr,
+        )
+        return 1
     return 0
 
 
@@ -153,14 +166,16 @@ def _report(res, args) -> str:
     h2 = res.truncation_harmonics
     lines += [
         "",
-        "| parameter | initial | fitted | 95 % interval | statistical only | "
+        "| parameter | unit | initial | fitted | 95 % interval | statistical only | "
         f"shift at H = {h2 or '-'} |",
-        "|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|",
     ]
+    units = specs(type(res.mount))
     for name in res.free:
         value = getattr(res.mount, name)
         lines.append(
-            f"| {name} | {getattr(res.initial, name):.6g} | {_g(value, value)} | "
+            f"| {name} | {units[name].unit} | {getattr(res.initial, name):.6g} | "
+            f"{_g(value, value)} | "
             f"{_interval(res, name, res.intervals)} | "
             f"{_interval(res, name, res.statistical_intervals or res.intervals)} | "
             f"{_shift(res, name)} |"

@@ -434,12 +434,12 @@ def fit_mount(
             theta_high = _least_squares(high, sol.x, lo, hi, max(10, max_iter // 2)).x
             extra = high.count
     at = at_bound(names, sol, lo, hi)
-    cov, stat_intervals, corr, sv, bad, rss = held_statistics(list(names), sol, at)
+    n = len(data)
+    cov, stat_intervals, corr, sv, bad, rss = held_statistics(list(names), sol, at, (n, n))
     skip = set(bad) | {names[i] for i in at}
     intervals, shift, exceeds = widen_intervals(names, sol.x, theta_high, stat_intervals, skip)
     if not h_check:
         intervals, exceeds = dict(stat_intervals), ()
-    n = len(data)
     rms_k, rms_d = misfit(sol.fun, n)
     scat_k, scat_d = data_scatter(data.freq, data.amplitude, np.log(data.magnitude),
                                   data.loss_angle)  # fmt: skip
@@ -455,7 +455,7 @@ def fit_mount(
         )
     off = [i for i in range(len(names)) if i not in at]
     combos = identifiable_combinations(
-        [names[i] for i in off], sol.jac[:, off], sol.x[off], sol.fun, bad, shift
+        [names[i] for i in off], sol.jac[:, off], sol.x[off], sol.fun, bad, shift, (n, n)
     )
     result = FitResult(
         mount=mount_at(initial, names, sol.x),

@@ -1,12 +1,15 @@
 """The statistics of a least-squares fit in log-parameters theta = ln p.
 
-The covariance of theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p) (n residuals, p
-parameters); the 95 % intervals are exp(theta +- t sigma), Student's t with n - p degrees of
+The covariance of theta is s^2 (J^T J)^-1 with s^2 = RSS / (n - p) (n residuals, p parameters)
+when all residuals scatter alike; a table's ln|K*| and loss-angle residuals scatter by amounts
+of their own (a rig's 2 % of |K*| is not 0.02 rad of angle), so each block's variance is
+estimated by itself and the covariance is the sandwich (J^T J)^-1 J^T S J (J^T J)^-1, S =
+diag(s_b^2). The 95 % intervals are exp(theta +- t sigma), Student's t with n - p degrees of
 freedom. Directions whose singular value of J is below 1e-6 of the largest cannot be fixed by
-the data: the parameters that take part in them are unidentifiable and get no interval
-((0, inf)). A parameter that ends on a bound (closer than 1e-6 of ln(high / low)) is no
-stationary point of the least squares: it is warned about (:class:`BoundWarning`), gets a NaN
-interval, and the others' statistics are those with it held fixed (p counts the others only).
+the data: the parameters that take part in them are unidentifiable and get no interval ((0,
+inf)). A parameter that ends on a bound (closer than 1e-6 of ln(high / low)) is no stationary
+point of the least squares: it is warned about (:class:`BoundWarning`), gets a NaN interval,
+and the others' statistics are those with it held fixed (p counts the others only).
 
 Beyond the statistics of the residual:
 
@@ -58,20 +61,39 @@ class MisfitWarning(UserWarning):
     laws or its fixed fields) does not describe the measured mount."""
 
 
-def _statistics(names, theta, jac, residuals):
+def _covariance(jac, residuals, blocks):
+    """The covariance of the least-squares theta when each block of residuals has a variance
+    of its own (the sandwich (J^T J)^+ J^T S J (J^T J)^+, S = diag(s_b^2), s_b^2 = RSS_b /
+    (n_b - p n_b / n)); one block: s^2 (J^T J)^+ with s^2 = RSS / (n - p). Returns the
+    covariance, the singular values and right singular vectors of J, and the mask of its
+    determined directions."""
+    n, p = jac.shape
+    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
+    keep = sv >= _RANK_TOL * sv[0]
+    pinv = (vt[keep].T / sv[keep] ** 2) @ vt[keep]  # (J^T J)^+
+    scale = np.empty(n)
+    start = 0
+    for size in (*blocks, n - sum(blocks)):
+        if size <= 0:
+            continue
+        rows = slice(start, start + size)
+        scale[rows] = float(residuals[rows] @ residuals[rows]) / (size - p * size / n)
+        start += size
+    meat = jac.T @ (scale[:, None] * jac)
+    return pinv @ meat @ pinv, sv, vt, keep
+
+
+def _statistics(names, theta, jac, residuals, blocks=()):
     n, p = jac.shape
     rss = float(residuals @ residuals)
     dof = n - p
     if dof <= 0:
         raise ValueError(f"{n} residuals are too few for {p} parameters")
-    s2 = rss / dof
-    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
-    weak = sv < _RANK_TOL * sv[0]
+    cov_theta, sv, vt, keep = _covariance(jac, residuals, blocks)
+    weak = ~keep
     bad = sorted(
         {names[i] for k in np.flatnonzero(weak) for i in np.flatnonzero(abs(vt[k]) > 0.1)}
     )
-    keep = ~weak
-    cov_theta = s2 * (vt[keep].T / sv[keep] ** 2) @ vt[keep]
     values = np.exp(theta)
     cov = cov_theta * np.outer(values, values)
     idx = [names.index(b) for b in bad]
@@ -137,7 +159,7 @@ def at_bound(names, sol, lo, hi):
     return at
 
 
-def held_statistics(names, sol, at):
+def held_statistics(names, sol, at, blocks=()):
     """The statistics of the parameters off their bounds, with those at ``at`` held fixed.
 
     Parameters
@@ -148,6 +170,11 @@ def held_statistics(names, sol, at):
         The result of :func:`scipy.optimize.least_squares` (``x``, ``jac``, ``fun``), in ln p.
     at : sequence of int
         Indices of the parameters on a bound (:func:`at_bound`).
+    blocks : sequence of int
+        Sizes of the leading blocks of residuals whose scatter differs (the ln|K*| and the
+        loss-angle residuals of a table: ``(n, n)``); the rest is one more block. Each block's
+        variance is estimated on its own and the covariance is the sandwich of
+        :func:`_covariance`; empty: one variance for all.
 
     Returns
     -------
@@ -166,7 +193,7 @@ def held_statistics(names, sol, at):
     """
     p = len(names)
     if not at:
-        return _statistics(names, sol.x, sol.jac, sol.fun)
+        return _statistics(names, sol.x, sol.jac, sol.fun, blocks)
     off = [i for i in range(p) if i not in at]
     nan = np.full((p, p), np.nan)
     cov, corr = nan.copy(), nan.copy()
@@ -174,7 +201,7 @@ def held_statistics(names, sol, at):
     if not off:
         return cov, intervals, corr, np.empty(0), (), float(sol.fun @ sol.fun)
     sub = [names[i] for i in off]
-    c, iv, r, sv, bad, rss = _statistics(sub, sol.x[off], sol.jac[:, off], sol.fun)
+    c, iv, r, sv, bad, rss = _statistics(sub, sol.x[off], sol.jac[:, off], sol.fun, blocks)
     cov[np.ix_(off, off)] = c
     corr[np.ix_(off, off)] = r
     intervals.update(iv)
@@ -301,7 +328,7 @@ def _monomial(names, v):
     return text, v
 
 
-def identifiable_combinations(names, jacobian, theta, residuals, weak=(), shift=None):
+def identifiable_combinations(names, jacobian, theta, residuals, weak=(), shift=None, blocks=()):
     """The monomials of the parameters that the data determine, with 95 % intervals.
 
     The group G holds the unidentifiable parameters (``weak``) and those correlated with
@@ -309,9 +336,10 @@ def identifiable_combinations(names, jacobian, theta, residuals, weak=(), shift=
     (d residuals / d ln p) are the directions the data fix best: the strongest
     |G| - max(1, number of undetermined directions) of them are named as monomials
     prod p_i^v_i (``track_length / track_area`` for a track whose ratio alone is fixed).
-    Their variance is v^T C v with C = s^2 (J^T J)^+ of all the parameters (s^2 = RSS /
-    (n - p), the pseudo-inverse over the determined directions), and the half-width of the
-    interval adds |v . d| of the truncation shift d.
+    Their variance is v^T C v with C the covariance of all the parameters (the pseudo-inverse
+    over the determined directions; one variance per block of residuals, as
+    :func:`held_statistics`), and the half-width of the interval adds |v . d| of the
+    truncation shift d.
 
     Parameters
     ----------
@@ -327,6 +355,9 @@ def identifiable_combinations(names, jacobian, theta, residuals, weak=(), shift=
         Parameters that take part in an undetermined direction.
     shift : dict, optional
         name -> truncation shift of ln p.
+    blocks : sequence of int
+        Sizes of the leading blocks of residuals with a variance of their own
+        (:func:`held_statistics`).
 
     Returns
     -------
@@ -337,10 +368,7 @@ def identifiable_combinations(names, jacobian, theta, residuals, weak=(), shift=
     n, p = jacobian.shape
     if p < 2 or n <= p:
         return ()
-    _, sv, vt = np.linalg.svd(jacobian, full_matrices=False)
-    s2 = float(residuals @ residuals) / (n - p)
-    keep = sv >= _RANK_TOL * sv[0]
-    cov = s2 * (vt[keep].T / sv[keep] ** 2) @ vt[keep]
+    cov, _, _, _ = _covariance(jacobian, residuals, blocks)
     sigma = np.sqrt(np.diag(cov))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(sigma, sigma)

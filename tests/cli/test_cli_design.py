@@ -209,5 +209,5 @@ def test_fit_report_names_a_parameter_on_its_bound():
     with pytest.warns(BoundWarning, match="k_rubber"):
         fit = fit_mount(data, start, ["k_rubber", "k_bulge"], bounds={"k_rubber": (2e5, 3.5e5)})
     text = _report(fit, argparse.Namespace(data="d.csv", initial="m.toml"))
-    assert "| k_rubber | 300000 | 350000 | none: on a bound |" in text
+    assert "| k_rubber | N/m | 300000 | 350000 | none: on a bound |" in text
     assert "On a bound" in text and "k_rubber." in text

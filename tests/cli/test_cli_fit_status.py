@@ -1,0 +1,40 @@
+"""``mountctl fit`` exits 1 when the fit fails to describe the data (its files written all the
+same), 0 when it does: a script or CI job can tell a failed fit."""
+
+import numpy as np
+import pandas as pd
+
+from mountctl import cli, dynamic_stiffness
+from mountctl.presets import yim2002_mount
+
+MOUNT = "analyses/data/yim2002_mount.toml"
+
+
+def _table(path, sign=1.0):
+    f = np.linspace(2.0, 30.0, 15)
+    k = dynamic_stiffness(yim2002_mount(), f)
+    pd.DataFrame(
+        {
+            "freq_hz": f,
+            "amplitude_mm": 0.0,
+            "stiffness_n_per_mm": k.magnitude[0] / 1e3,
+            "loss_angle_deg": sign * k.loss_angle[0],
+        }
+    ).to_csv(path, index=False)
+
+
+def test_a_fit_that_describes_the_data_exits_0(tmp_path, monkeypatch):
+    monkeypatch.chdir(cli.__file__.rsplit("/mountctl/", 1)[0])
+    _table(tmp_path / "good.csv")
+    argv = ["fit", str(tmp_path / "good.csv"), "--initial", MOUNT, "--free", "k_rubber"]
+    assert cli.main([*argv, "--out", str(tmp_path / "a"), "--quiet", "--harmonics", "1"]) == 0
+
+
+def test_a_fit_that_misses_the_data_exits_1_and_writes_its_files(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(cli.__file__.rsplit("/mountctl/", 1)[0])
+    _table(tmp_path / "flipped.csv", sign=-1.0)  # the loss angle's sign convention flipped
+    argv = ["fit", str(tmp_path / "flipped.csv"), "--initial", MOUNT, "--free", "k_rubber"]
+    status = cli.main([*argv, "--out", str(tmp_path / "b"), "--quiet", "--harmonics", "1"])
+    assert status == 1
+    assert "misses the data" in capsys.readouterr().err
+    assert {p.name for p in (tmp_path / "b").iterdir()} >= {"mount.toml", "report.md", "fit.png"}
