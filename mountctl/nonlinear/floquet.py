@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from .kernels import law_kernel, law_params
+from .law_table import cached_table
 from .static_law import StaticLaw
 
 __all__ = ["FLOQUET_SAMPLES", "STABILITY_MARGIN", "classify", "floquet_multipliers", "monodromy"]
@@ -48,21 +49,33 @@ STABILITY_MARGIN = 1e-6
 def _expm2(a, b, c, d):
     """exp of the 2 x 2 matrices [[a, b], [c, d]] (arrays), closed form, real, overflow-safe.
 
-    exp(M) = e^tau (C I + S (M - tau I)), tau = tr M / 2, delta^2 = ((a - d)/2)^2 + b c,
-    C = cosh delta, S = sinh(delta)/delta (cos and sin/|delta| when delta^2 < 0).
+    exp(M) = e^tau (C I + S (M - tau I)), tau = tr M / 2, delta^2 = ((a - d)/2)^2 + b c:
+    C = cos r, S = sin(r) / r with r = |delta| when delta^2 <= 0; when delta^2 > 0,
+    e^tau C = e^(tau + r) (1 + e^(-2r)) / 2 and e^tau S = -e^(tau + r) expm1(-2r) / (2r),
+    which neither overflow nor cancel.
     """
     tau = 0.5 * (a + d)
-    d2 = (0.5 * (a - d)) ** 2 + b * c
+    hd = 0.5 * (a - d)
+    d2 = hd * hd + b * c
     r = np.sqrt(np.abs(d2))
-    hyp = d2 >= 0
-    small = r < 1e-4
-    safe = np.where(small, 1.0, r)
-    e1, e2 = np.exp(tau + np.where(hyp, r, 0.0)), np.exp(tau - np.where(hyp, r, 0.0))
-    et = np.exp(tau)
-    ch = np.where(hyp, 0.5 * (e1 + e2), et * np.cos(np.where(hyp, 0.0, r)))
-    sh = np.where(hyp, 0.5 * (e1 - e2), et * np.sin(np.where(hyp, 0.0, r))) / safe
-    sh = np.where(small, et * (1 + d2 / 6), sh)
-    return ch + sh * (a - tau), sh * b, sh * c, ch + sh * (d - tau)
+    hyp = d2 > 0
+    some = bool(hyp.any())
+    if some:
+        rh = np.where(hyp, r, 1.0)
+        scale = np.exp(tau + rh)
+        ch_h = 0.5 * scale * (1.0 + np.exp(-2.0 * rh))
+        sh_h = -0.5 * scale * np.expm1(-2.0 * rh) / rh
+    if some and bool(hyp.all()):
+        ch, sh = ch_h, sh_h
+    else:
+        et = np.exp(tau)
+        rt = np.where(r == 0, 1.0, r)
+        ch = et * np.cos(r)
+        sh = et * np.where(r == 0, 1.0, np.sin(r) / rt)
+        if some:
+            ch, sh = np.where(hyp, ch_h, ch), np.where(hyp, sh_h, sh)
+    shd = sh * hd
+    return ch + shd, sh * b, sh * c, ch - shd
 
 
 def _expm(m):
@@ -99,21 +112,18 @@ def _product(e):
 
 
 def _product2(p, q, r, s):
-    """:func:`_product` for 2 x 2 matrices stored as four arrays (..., M)."""
-    while p.shape[-1] > 1:
-        if p.shape[-1] % 2:
-            tail = [x[..., -1:] for x in (p, q, r, s)]
-            head = [x[..., :-1] for x in (p, q, r, s)]
-        else:
-            tail, head = None, [p, q, r, s]
-        a, b, c, d = (x[..., 1::2] for x in head)  # later
-        e, f, g, h = (x[..., 0::2] for x in head)  # earlier
-        p, q, r, s = a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h
-        if tail is not None:
-            pairs = zip((p, q, r, s), tail, strict=True)
-            p, q, r, s = (np.concatenate([x, t], -1) for x, t in pairs)
-    top = np.stack([p[..., 0], q[..., 0]], -1)
-    return np.stack([top, np.stack([r[..., 0], s[..., 0]], -1)], -2)
+    """:func:`_product` for 2 x 2 matrices stored as four arrays (M, ...), the sub-intervals
+    first: the ordered product, (..., 2, 2)."""
+    while p.shape[0] > 1:
+        n = p.shape[0] - p.shape[0] % 2
+        a, b, c, d = (x[1:n:2] for x in (p, q, r, s))  # later
+        e, f, g, h = (x[0:n:2] for x in (p, q, r, s))  # earlier
+        prod = (a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h)
+        if n < p.shape[0]:
+            prod = tuple(np.concatenate([x, t[-1:]]) for x, t in zip(prod, (p, q, r, s),
+                                                                    strict=True))  # fmt: skip
+        p, q, r, s = prod
+    return np.stack([np.stack([p[0], q[0]], -1), np.stack([r[0], s[0]], -1)], -2)
 
 
 def monodromy(jac, period):
@@ -148,6 +158,7 @@ def monodromy(jac, period):
     h = np.asarray(period, dtype=float)[..., None, None, None] / m
     x = jac * h
     if n == 2:
+        x = np.moveaxis(x, -3, 0)
         return _product2(*_expm2(x[..., 0, 0], x[..., 0, 1], x[..., 1, 0], x[..., 1, 1]))
     return _product(_expm(x))
 
@@ -174,22 +185,93 @@ def orbit_slopes(channels, y, samples: int = FLOQUET_SAMPLES, span: float = 2 * 
     k = np.arange(y.shape[-2])
     theta = span * (np.arange(samples) + 0.5) / samples
     waves = np.real(np.einsum("...kc,kt->...tc", y, np.exp(1j * np.outer(k, theta))))
+    return law_slopes(channels, waves)
+
+
+def law_slopes(channels, waves):
+    """The channel laws' slopes phi_j'(y_j) at samples of their outputs.
+
+    A :class:`~mountctl.nonlinear.static_law.StaticLaw` with a similarity
+    phi(u) = g phi_1(s u) + q |u| u + l u has phi'(u) = g s phi_1'(s u) + 2 q |u| + l, its
+    unit law's slope phi_1' read from that law's table (built once per structure, every
+    design sharing it: :mod:`~mountctl.nonlinear.law_table`, values to 1e-13, slopes to about
+    1e-10); another StaticLaw has its compiled kernel's exact slope, and a NumPy law central
+    differences (step 1e-6 of the samples' range).
+
+    Parameters
+    ----------
+    channels : sequence of Channel
+        The channels.
+    waves : ndarray (..., n_c)
+        Samples of the channel outputs (each channel's units).
+
+    Returns
+    -------
+    ndarray (..., n_c)
+        phi_j'(y_j), input units per output unit.
+    """
     out = np.empty(waves.shape)
     for j, ch in enumerate(channels):
         s = waves[..., j]
-        if isinstance(ch.law, StaticLaw):  # the exact slope of its compiled kernel
-            _, out[..., j] = law_kernel(ch.law)(s, law_params(ch.law), slope=True)
+        law = ch.law
+        sim = law.similarity if isinstance(law, StaticLaw) else None
+        unit = None
+        if sim is not None and sim.unit is not None:
+            table = cached_table(law_kernel(sim.unit), law_params(sim.unit), bool(ch.odd))
+            unit = table(sim.scale * s)
+        if sim is not None and (sim.unit is None or unit is not None):
+            d = 2.0 * sim.quadratic * np.abs(s) + sim.linear
+            out[..., j] = d if unit is None else d + (sim.gain * sim.scale) * unit[1]
+        elif isinstance(law, StaticLaw):  # the exact slope of its compiled kernel
+            _, out[..., j] = law_kernel(law)(s, law_params(law), slope=True)
         else:  # a NumPy law: central differences, step 1e-6 of the orbit's range
             h = 1e-6 * max(float(np.abs(s).max(initial=0.0)), 1e-300)
-            law = ch.law
             out[..., j] = (np.asarray(law(s + h), float) - np.asarray(law(s - h), float)) / (2 * h)
     return out
+
+
+def _aligned(y):
+    """The phasors with the time origin moved to the first channel's first-harmonic crest,
+    Y_k e^{-i k phi} (phi = arg Y_1 of channel 0): the monodromy from another starting time
+    is similar to the one from t = 0, so the multipliers are the same."""
+    if y.shape[-2] < 2:
+        return y
+    y1 = y[..., 1, 0]
+    rot = np.where(y1 != 0, np.conj(y1) / np.where(y1 != 0, np.abs(y1), 1.0), 1.0)
+    k = np.arange(y.shape[-2])
+    return y * (rot[..., None] ** k)[..., None]
+
+
+def _eig2(p, q, r, s):
+    """Eigenvalues of the 2 x 2 matrices [[p, q], [r, s]] (arrays), largest modulus first.
+
+    A real pair mu_1 = tau + sign(tau) sqrt(delta^2), mu_2 = det / mu_1 (no cancellation);
+    a complex pair tau +- i sqrt(-delta^2), positive imaginary part first.
+    """
+    tau = 0.5 * (p + s)
+    d2 = (0.5 * (p - s)) ** 2 + q * r
+    root = np.sqrt(np.abs(d2))
+    real = d2 >= 0
+    big = tau + np.copysign(root, tau)
+    det = p * s - q * r
+    small = np.where(big != 0, det / np.where(big != 0, big, 1.0), 0.0)
+    mu = np.empty((*p.shape, 2), complex)
+    mu[..., 0] = np.where(real, big, tau + 1j * root)
+    mu[..., 1] = np.where(real, small, tau - 1j * root)
+    return mu
 
 
 def floquet_multipliers(
     linear, channels, y, freq, f_index, samples: int = FLOQUET_SAMPLES, half_wave: bool = False
 ):
     """Floquet multipliers of harmonic-balance orbits (see the module's equations).
+
+    The time origin is put at the first channel's first-harmonic crest (the multipliers do not
+    depend on it). A half-wave symmetric orbit of one channel with its first harmonic alone
+    (H = 1), y(t) = |Y_1| cos(omega t), is moreover even about the quarter period, so are the
+    slopes: of the M/2 exponentials of the half period, E_{M/2-1-i} = E_i, and
+    Phi(T/2) = (E_0 ... E_{M/4-1}) (E_{M/4-1} ... E_0) from a quarter of the law evaluations and
+    exponentials (the same product as the half period's, to rounding).
 
     Parameters
     ----------
@@ -220,12 +302,55 @@ def floquet_multipliers(
     """
     m = max(1, samples // 2) if half_wave else samples
     span = math.pi if half_wave else 2 * math.pi
-    slopes = orbit_slopes(channels, y, m, span)  # (P, M, nc)
+    y = _aligned(np.asarray(y, dtype=complex))
+    p = y.shape[0]
+    nc = y.shape[-1]
+    quarter = half_wave and m % 2 == 0 and nc == 1 and not np.any(y[..., 2:, :])
+    if quarter:  # y = |Y_1| cos(theta): the slopes of the first quarter of the period
+        theta = span * (np.arange(m // 2) + 0.5) / m
+        slopes = law_slopes(channels, (y[:, 1, 0].real[:, None] * np.cos(theta))[..., None])
+    else:
+        slopes = orbit_slopes(channels, y, m, span)  # (P, M, nc)
     a, bu, cy, dyu = (np.asarray(x, dtype=float)[f_index] for x in linear(np.asarray(freq)))
     n = a.shape[-1]
-    p = y.shape[0]
     if n == 0:
         return np.zeros((p, 0), complex)
+    h = (1.0 / np.asarray(freq, dtype=float)[f_index]) * (span / (2 * math.pi)) / m
+    with np.errstate(over="ignore", invalid="ignore"):
+        if n == 2 and not np.any(dyu != 0):
+            phi = _monodromy2(a, bu, cy, slopes, h, quarter)
+        else:
+            phi = _monodromy(a, bu, cy, dyu, slopes, h, quarter)
+        if half_wave:
+            phi = phi @ phi
+    mu = np.full((p, n), np.nan + 0j)
+    ok = np.all(np.isfinite(phi), axis=(-2, -1))
+    if n == 2:
+        mu[ok] = _eig2(phi[ok, 0, 0], phi[ok, 0, 1], phi[ok, 1, 0], phi[ok, 1, 1])
+        return mu
+    if np.any(ok):
+        mu[ok] = np.linalg.eigvals(phi[ok])
+    order = np.argsort(-np.abs(np.nan_to_num(mu, nan=np.inf)), axis=-1)
+    return np.take_along_axis(mu, order, axis=-1)
+
+
+def _monodromy2(a, bu, cy, slopes, h, quarter):
+    """Phi of 2 x 2 plants without feedthrough, J = A + sum_c l_c b_c c_c^T entrywise (the
+    sub-intervals first, (M, P), in the exponentials and their product)."""
+    s = np.moveaxis(slopes, -2, 0)  # (M, P, nc)
+    x = [
+        (a[:, i, j] + np.einsum("mpc,pc->mp", s, bu[:, i, :] * cy[:, :, j])) * h
+        for i in range(2)
+        for j in range(2)
+    ]
+    e = _expm2(*x)
+    if not quarter:
+        return _product2(*e)
+    return _product2(*(z[::-1] for z in e)) @ _product2(*e)  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
+
+
+def _monodromy(a, bu, cy, dyu, slopes, h, quarter):
+    """Phi of any plant from J at each sub-interval (see the module's equations)."""
     nc = slopes.shape[-1]
     if np.any(dyu != 0):
         lmat = slopes[..., :, None] * np.eye(nc)  # (P, M, nc, nc)
@@ -234,17 +359,10 @@ def floquet_multipliers(
     else:  # J = A + sum_j l_j b_j c_j^T
         outer = bu.transpose(0, 2, 1)[..., :, None] * cy[..., :, None, :]  # (P, nc, n, n)
         jac = a[:, None] + np.einsum("pmc,pcij->pmij", slopes, outer)
-    period = 1.0 / np.asarray(freq, dtype=float)[f_index]
-    with np.errstate(over="ignore", invalid="ignore"):
-        phi = monodromy(jac, period * span / (2 * math.pi))
-        if half_wave:
-            phi = phi @ phi
-    mu = np.full((p, n), np.nan + 0j)
-    ok = np.all(np.isfinite(phi), axis=(-2, -1))
-    if np.any(ok):
-        mu[ok] = np.linalg.eigvals(phi[ok])
-    order = np.argsort(-np.abs(np.nan_to_num(mu, nan=np.inf)), axis=-1)
-    return np.take_along_axis(mu, order, axis=-1)
+    e = _expm(jac * h[:, None, None, None])
+    if not quarter:
+        return _product(e)
+    return _product(e[:, ::-1]) @ _product(e)
 
 
 def classify(multipliers, margin: float = STABILITY_MARGIN):
