@@ -7,7 +7,7 @@ The crank train's inertia loads (the exact crank-slider series and the paper's f
 from __future__ import annotations
 
 import dataclasses
-from functools import partial
+from functools import lru_cache, partial
 
 import control as ct
 import numpy as np
@@ -16,9 +16,10 @@ from .._validate import harmonics_count, speed_grid
 from ..bodies import point_mass
 from ..mount.blocks import mount_block
 from ..mount.cavitation import solve_chamber
-from ..mount.channels import block_channels, nonlinear_channels
+from ..mount.channels import block_channels, mount_plant, nonlinear_channels
 from ..mount.params import HydraulicMount, RubberMount
 from ..mount.rubber import DEFAULT_RUBBER
+from ..mount.stiffness import causal_plant
 from ..mount.track_flow import track_elements
 from ..nonlinear.harmonic_balance import HBOptions
 from ..nonlinear.lure import LurePlant
@@ -28,6 +29,8 @@ from .params import Engine
 from .results import EngineResponseResult
 
 __all__ = [
+    "EnginePlant",
+    "causal_engine_plant",
     "engine_mass",
     "engine_on_mount",
     "engine_plant",
@@ -132,7 +135,133 @@ def engine_mass(engine) -> float:
     raise ValueError(f"engine must be an Engine or a positive mass (kg), got {engine!r}")
 
 
-def engine_plant(mount, engine: Engine, *, build=engine_on_mount) -> LurePlant:
+class EnginePlant:
+    r"""Lur'e plant of the engine on the mount on a rigid base (eq. 9): the mount's one model.
+
+    At each harmonic the mount's gains (:class:`~mountctl.mount.channels.MountPlant`: exact
+    hysteretic rubber, an unsteady track's exact Womersley impedance) are closed by the
+    engine mass M_en at the top, M_en (i omega)^2 X = F - f_base(X, U):
+
+    .. math::
+
+        X = \frac{F - G_{fu} U}{D},\qquad D = G_{fx} - \omega^2 M_{en},
+
+    and every mount output follows from X and U. The orbits' Floquet multipliers use the
+    causal block (:meth:`channel_matrices`): the mount's causal plant
+    (:func:`~mountctl.mount.stiffness.causal_plant`, viscous rubber matched at the
+    fundamental, an unsteady track through its rational fit) with the mass on its top.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+        The mount's parameters.
+    engine : Engine or float
+        The engine, or its mass on the mount, kg.
+
+    Attributes
+    ----------
+    channels : list of Channel
+        The mount's channels named ``<channel>_mount`` (as in :func:`engine_on_mount`).
+    outputs : list of str
+        ``z_engine`` (m), ``f_mount`` (N) and, for a hydraulic mount, ``p_chamber`` (Pa).
+
+    Examples
+    --------
+    Statically the base carries the whole force:
+
+    >>> from mountctl.engine.presets import yim2002_engine
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> g_yw, g_yu, g_zw, g_zu = EnginePlant(yim2002_mount(), yim2002_engine()).gains([0.0])
+    >>> round(float(g_zw[0, 1].real), 12)
+    1.0
+    """
+
+    def __init__(self, mount, engine):
+        self.mount, self.mass = mount, engine_mass(engine)
+        self._plant = mount_plant(mount)
+        self.channels = block_channels(mount, "mount")
+        hyd = isinstance(mount, HydraulicMount)
+        self.outputs = ["z_engine", "f_mount", *(["p_chamber"] if hyd else [])]
+        self.excitation = {"f_engine": 0}
+
+    @property
+    def n_channels(self) -> int:
+        """Number of nonlinear channels."""
+        return len(self.channels)
+
+    def gains(self, omega):
+        """Gains at angular frequencies ``omega`` (rad/s, >= 0; 0 is the mean).
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies, rad/s.
+
+        Returns
+        -------
+        g_yw, g_yu, g_zw, g_zu : ndarray, complex
+            Shapes (n, n_c), (n, n_c, n_c), (n, n_z), (n, n_z, n_c): channel outputs and
+            performance outputs per unit engine force (per N) and per unit channel input.
+        """
+        w = np.atleast_1d(np.asarray(omega, dtype=float)).ravel()
+        g_yw, g_yu, g_zw, g_zu = self._plant.gains(w)  # per x_top; z: f_base, p_chamber, ...
+        d = g_zw[:, 0] - self.mass * w * w
+        x_f, x_u = 1.0 / d, -g_zu[:, 0, :] / d[:, None]
+        rows_w = np.concatenate([np.ones((w.size, 1)), g_zw[:, : len(self.outputs) - 1]], 1)
+        rows_u = np.concatenate([np.zeros((w.size, 1, self.n_channels)),
+                                 g_zu[:, : len(self.outputs) - 1]], 1)  # fmt: skip
+        z_w, z_u = rows_w * x_f[:, None], rows_u + rows_w[:, :, None] * x_u[:, None, :]
+        return g_yw * x_f[:, None], g_yu + g_yw[:, :, None] * x_u[:, None, :], z_w, z_u
+
+    def channel_matrices(self, reference_frequency) -> tuple:
+        """A, B_u, C_y, D_yu of the causal engine on the mount (states: the mount block's,
+        then x_en, v_en), rubber matched at ``reference_frequency``.
+
+        Parameters
+        ----------
+        reference_frequency : float or array_like (n,)
+            Hz (> 0).
+
+        Returns
+        -------
+        tuple of ndarray
+            Stacked along a first axis (n, ...) for an array of frequencies, SI units.
+
+        Raises
+        ------
+        ValueError
+            For a rubber mount (no channel, nothing to linearise).
+        """
+        f = np.asarray(reference_frequency, dtype=float)
+        if f.ndim == 0:
+            return tuple(m[0] for m in self.channel_matrices(f[None]))
+        cp = causal_plant(self.mount)
+        nc = self.n_channels
+        if cp is None:
+            raise ValueError("a rubber mount has no nonlinear channel: its orbit is linear")
+        a, b, c, d = cp.state_matrices(f)
+        ins, outs = list(cp.system.input_labels), list(cp.system.output_labels)
+        ix, iv, ft = ins.index("x_top"), ins.index("v_top"), outs.index("f_top")
+        iu, iy = cp._iu, cp._iy
+        n = a.shape[-1]
+        big = np.zeros((f.size, n + 2, n + 2))
+        big[:, :n, :n], big[:, :n, n], big[:, :n, n + 1] = a, b[:, :, ix], b[:, :, iv]
+        big[:, n, n + 1] = 1.0  # x_en' = v_en
+        # M_en v_en' = F + f_top (gravity is the static load, not in the periodic balance)
+        big[:, n + 1, :n] = c[:, ft, :] / self.mass
+        big[:, n + 1, n], big[:, n + 1, n + 1] = d[:, ft, ix] / self.mass, d[:, ft, iv] / self.mass
+        bu = np.zeros((f.size, n + 2, nc))
+        bu[:, :n], bu[:, n + 1] = b[:, :, iu], d[:, ft, iu] / self.mass
+        cy = np.concatenate([c[:, iy, :], d[:, iy, ix][..., None], d[:, iy, iv][..., None]], -1)
+        return big, bu, cy, d[:, iy][..., iu]
+
+
+@lru_cache(maxsize=64)
+def _cached_engine_plant(mount, engine) -> EnginePlant:
+    return EnginePlant(mount, engine)
+
+
+def engine_plant(mount, engine: Engine, *, build=engine_on_mount):
     """Lur'e plant of the engine on the mount (:func:`engine_on_mount`, eq. 9).
 
     Parameters
@@ -150,12 +279,20 @@ def engine_plant(mount, engine: Engine, *, build=engine_on_mount) -> LurePlant:
 
     Returns
     -------
-    LurePlant
+    EnginePlant or LurePlant
         Excited by ``f_engine`` (N); outputs ``z_engine`` (m), ``f_mount`` (N) and, for a
         hydraulic mount, ``p_chamber`` (Pa); its open channels are named ``<channel>_mount``.
-        An unsteady track (``track_flow="unsteady"``) enters with its exact impedance at every
-        harmonic (:func:`mountctl.mount.track_flow.track_elements`), not the blocks' fit.
+        On a rigid base (the default ``build``) the :class:`EnginePlant` of the mount's one
+        model, cached per mount and engine (the last 64); another ``build`` gives the
+        :class:`~mountctl.nonlinear.lure.LurePlant` of its system, an unsteady track
+        (``track_flow="unsteady"``) entering with its exact impedance at every harmonic
+        (:func:`mountctl.mount.track_flow.track_elements`), not the blocks' fit.
     """
+    if build is engine_on_mount:
+        try:
+            return _cached_engine_plant(mount, engine)
+        except TypeError:  # an unhashable parameter set
+            return EnginePlant(mount, engine)
     hyd = isinstance(mount, HydraulicMount)
     kw = {"track": "open" if hyd else "small_amplitude", "rubber": "viscous"}  # matched rubber
     # an unsteady track: the plug-flow block and the exact Womersley impedance per harmonic
@@ -167,6 +304,35 @@ def engine_plant(mount, engine: Engine, *, build=engine_on_mount) -> LurePlant:
         outputs=["z_engine", "f_mount", *(["p_chamber"] if hyd else [])],
         elements=track_elements(mount, "mount") if hyd else (),
     )
+
+
+def causal_engine_plant(mount, engine: Engine, *, build=engine_on_mount):
+    """The causal state space of :func:`engine_plant` for the orbits' Floquet multipliers.
+
+    Parameters
+    ----------
+    mount : RubberMount or HydraulicMount
+    engine : Engine
+    build : callable
+        As :func:`engine_plant`.
+
+    Returns
+    -------
+    EnginePlant or LurePlant
+        :func:`engine_plant` itself, except for another ``build`` with an unsteady track: the
+        LurePlant of that system on the blocks' rational fit of the track (viscous rubber
+        matched at the fundamental), as the mount's own multipliers
+        (:func:`~mountctl.mount.stiffness.causal_plant`).
+    """
+    if build is engine_on_mount or getattr(mount, "track_flow", None) != "unsteady":
+        return engine_plant(mount, engine, build=build)
+    return LurePlant(
+        lambda f_ref: build(engine=engine, mount=mount, reference_frequency=f_ref,
+                            track="open", rubber="viscous"),
+        excitation={"f_engine": 0},
+        channels=block_channels(mount, "mount"),
+        outputs=["z_engine", "f_mount", "p_chamber"],
+    )  # fmt: skip
 
 
 def engine_response(
@@ -223,7 +389,9 @@ def engine_response(
     forcing = shaking_force_harmonics(engine, r, h, force)[None]
     plants = partial(engine_plant, engine=engine, build=build)  # a plant per chamber law
     where = lambda ia, jf: f"{r[jf]:g} rpm (excitation {2 * r[jf] / 60:g} Hz)"  # noqa: E731
-    sol = solve_chamber(plants, mount, 2 * r / 60, forcing, h, options, pressure=2, describe=where)
+    causal = partial(causal_engine_plant, engine=engine, build=build)
+    sol = solve_chamber(plants, mount, 2 * r / 60, forcing, h, options, pressure=2,
+                        describe=where, linear_of=causal)  # fmt: skip
     z, hyd, cav = sol.z[0], isinstance(mount, HydraulicMount), sol.min_linear_pressure is not None
     res = EngineResponseResult(
         mount=mount,

@@ -54,8 +54,8 @@ class EngineResponseResult(_Result):
         absolute pressure, Pa; ``None`` otherwise.
     floquet_multipliers : ndarray, complex (n_rpm, n_x), or None
         Floquet multipliers of each periodic orbit, largest modulus first
-        (:mod:`mountctl.nonlinear.floquet`; the plug-flow block for an unsteady track), or
-        None when not computed.
+        (:mod:`mountctl.nonlinear.floquet`, on the causal block: an unsteady track through its
+        rational fit, as the mount's own), or None when not computed.
     """
 
     mount: RubberMount | HydraulicMount

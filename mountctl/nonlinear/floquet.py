@@ -349,8 +349,24 @@ def _monodromy2(a, bu, cy, slopes, h, quarter):
     return _product2(*(z[::-1] for z in e)) @ _product2(*e)  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
 
 
+def _balance(m, sweeps: int = 4):
+    """Diagonal scalings d (P, n), powers of 2, that balance the off-diagonal row and column
+    sums of D^-1 M D for each matrix M (P, n, n) (Osborne's iteration, all indices at once):
+    exact similarity transforms that shrink the norm the exponentials scale by."""
+    n = m.shape[-1]
+    off = np.abs(m) * (1.0 - np.eye(n))
+    d = np.ones(m.shape[:-1])
+    for _ in range(sweeps):
+        x = off * (d[:, None, :] / d[:, :, None])
+        c, r = x.sum(-2), x.sum(-1)
+        ok = (c > 0) & (r > 0)
+        d *= np.exp2(np.round(0.5 * np.log2(np.where(ok, r, 1.0) / np.where(ok, c, 1.0))))
+    return d
+
+
 def _monodromy(a, bu, cy, dyu, slopes, h, quarter):
-    """Phi of any plant from J at each sub-interval (see the module's equations)."""
+    """Phi of any plant from J at each sub-interval (see the module's equations), in the
+    coordinates D^-1 x of :func:`_balance` (a similarity: the same multipliers)."""
     nc = slopes.shape[-1]
     if np.any(dyu != 0):
         lmat = slopes[..., :, None] * np.eye(nc)  # (P, M, nc, nc)
@@ -359,7 +375,8 @@ def _monodromy(a, bu, cy, dyu, slopes, h, quarter):
     else:  # J = A + sum_j l_j b_j c_j^T
         outer = bu.transpose(0, 2, 1)[..., :, None] * cy[..., :, None, :]  # (P, nc, n, n)
         jac = a[:, None] + np.einsum("pmc,pcij->pmij", slopes, outer)
-    e = _expm(jac * h[:, None, None, None])
+    d = _balance(jac.mean(axis=1))
+    e = _expm(jac * (h[:, None] * d)[:, None, None, :] / d[:, None, :, None])
     if not quarter:
         return _product(e)
     return _product(e[:, ::-1]) @ _product(e)

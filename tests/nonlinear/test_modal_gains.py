@@ -9,10 +9,10 @@ import control as ct
 import numpy as np
 import pytest
 
-from mountctl.engine.on_mount import engine_plant
+from mountctl.engine.on_mount import engine_on_mount
 from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.blocks import hydraulic_mount
-from mountctl.mount.channels import nonlinear_channels
+from mountctl.mount.channels import block_channels, nonlinear_channels
 from mountctl.mount.presets import assumed_decoupler, yim2002_mount
 from mountctl.nonlinear import modal
 from mountctl.nonlinear.lure import Channel, LurePlant
@@ -49,13 +49,25 @@ def _block_plant(mount):
     )
 
 
+def _engine_block_plant(mount, engine):
+    """The Lur'e plant on the python-control system of the engine on the mount."""
+    return LurePlant(
+        lambda f: engine_on_mount(
+            engine, mount, track="open", rubber="viscous", reference_frequency=f
+        ),
+        excitation={"f_engine": 0},
+        channels=block_channels(mount, "mount"),
+        outputs=["z_engine", "f_mount", "p_chamber"],
+    )
+
+
 def _plants():
     hyd = yim2002_mount()
     dec = dataclasses.replace(hyd, decoupler=assumed_decoupler())
     return {
         "hydraulic (2 states, rank-1 rubber)": _block_plant(hyd),
         "decoupler (4 states)": _block_plant(dec),
-        "engine on a decoupler mount (6 states, rank-2 rubber)": engine_plant(
+        "engine on a decoupler mount (6 states, rank-2 rubber)": _engine_block_plant(
             dec, yim2002_engine()
         ),
     }
