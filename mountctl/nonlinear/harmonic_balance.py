@@ -22,20 +22,34 @@ the requested samples (failures are retried by amplitude continuation).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validate import frequency_grid, harmonics_count
+from .._validate import MAX_HARMONICS, frequency_grid, harmonics_count
 from ..errors import ConvergenceError
 from .aft import _law_harmonics, _solve_aft
 from .describing import _solve_one_term
 from .floquet import FLOQUET_SAMPLES, STABILITY_MARGIN, classify, floquet_multipliers
 from .lure import LurePlant
 
-__all__ = ["HBOptions", "PeriodicSolution", "hb_options", "solve_periodic"]
+__all__ = [
+    "AUTO_TOLERANCE",
+    "MAX_AUTO_HARMONICS",
+    "HBOptions",
+    "PeriodicSolution",
+    "hb_options",
+    "solve_periodic",
+]
+
+AUTO_TOLERANCE = 1e-4
+"""Default relative change of the first harmonic from H - 2 to H at which ``harmonics="auto"``
+stops raising H at a point."""
+MAX_AUTO_HARMONICS = 31
+"""Default largest H that ``harmonics="auto"`` tries."""
 
 
 @dataclass(frozen=True)
@@ -74,6 +88,12 @@ class HBOptions:
         unknown, ``None``).
     floquet_samples : int
         Sub-intervals of the period in the monodromy product (midpoint exponentials).
+    harmonic_tolerance : float
+        ``harmonics="auto"``: a point is converged when the first harmonic of the first
+        performance output (the mount's base force, so K* = F_1 / X; the engine's
+        displacement) changes from H - 2 to H by less than this, relative (default 1e-4).
+    max_harmonics : int
+        ``harmonics="auto"``: the largest H tried (odd, default 31).
     """
 
     samples: int | None = None
@@ -83,6 +103,8 @@ class HBOptions:
     symmetry: bool = True
     stability: bool = True
     floquet_samples: int = FLOQUET_SAMPLES
+    harmonic_tolerance: float = AUTO_TOLERANCE
+    max_harmonics: int = MAX_AUTO_HARMONICS
 
     def __post_init__(self):
         if self.samples is not None and (
@@ -98,6 +120,19 @@ class HBOptions:
             or self.tol <= 0
         ):
             raise ValueError(f"tol must be a finite number > 0, got {self.tol!r}")
+        t = self.harmonic_tolerance
+        if isinstance(t, bool | np.bool_) or not isinstance(t, numbers.Real) or not 0 < t < 1:
+            raise ValueError(f"harmonic_tolerance must be a number in (0, 1), got {t!r}")
+        h = self.max_harmonics
+        if (
+            isinstance(h, bool | np.bool_)
+            or not isinstance(h, numbers.Integral)
+            or not 3 <= h <= MAX_HARMONICS
+            or h % 2 == 0
+        ):
+            raise ValueError(
+                f"max_harmonics must be an odd integer in 3..{MAX_HARMONICS}, got {h!r}"
+            )
         for name in ("max_iter", "threads", "floquet_samples"):
             v = getattr(self, name)
             if isinstance(v, bool | np.bool_) or not isinstance(v, numbers.Integral) or v < 1:
@@ -127,7 +162,10 @@ class PeriodicSolution:
         Phasors of harmonics k = 0..H of channel outputs (n_a, n_f, H+1, n_c), channel inputs
         (same) and performance outputs (n_a, n_f, H+1, n_z).
     harmonics : int
+        H (under ``harmonics="auto"`` the largest of :attr:`point_harmonics`; the phasors of a
+        point solved with fewer are zero beyond its H).
     samples : int
+        AFT samples per period (of the largest H).
     residual : ndarray (n_a, n_f)
         Final relative residual of the balance.
     equivalent_gain : ndarray or None
@@ -138,6 +176,12 @@ class PeriodicSolution:
         Floquet multipliers of each orbit, largest modulus first
         (:func:`~mountctl.nonlinear.floquet.floquet_multipliers`); ``None`` when the plant
         has no state space or ``options.stability`` is off.
+    point_harmonics : ndarray of int (n_a, n_f) or None
+        The H each point was balanced with (all ``harmonics`` for a fixed H).
+    truncation : ndarray (n_a, n_f) or None
+        ``harmonics="auto"``: the relative change of the first harmonic of the first
+        performance output from H - 2 to the point's H, the estimate of its truncation error;
+        None for a fixed H.
     """
 
     freq: np.ndarray
@@ -150,6 +194,8 @@ class PeriodicSolution:
     equivalent_gain: np.ndarray | None = None
     options: HBOptions = field(default_factory=HBOptions)
     floquet_multipliers: np.ndarray | None = None
+    point_harmonics: np.ndarray | None = None
+    truncation: np.ndarray | None = None
 
     @property
     def max_multiplier(self) -> np.ndarray | None:
@@ -219,8 +265,14 @@ def solve_periodic(
         Fundamental frequency, Hz (> 0).
     forcing : array_like, complex, shape (n_a, n_f, H_f + 1)
         Phasors W_k of the excitation's harmonics k = 0..H_f (missing ones are zero).
-    harmonics : int
-        H: the mean and harmonics 1..H of the fundamental are balanced.
+    harmonics : int or "auto"
+        H: the mean and harmonics 1..H of the fundamental are balanced. ``"auto"`` chooses H
+        per point: from H = 1, H rises in odd steps (3, 5, ...) at every point whose first
+        harmonic of the first performance output still changes from H - 2 to H by
+        ``options.harmonic_tolerance`` or more (relative), up to ``options.max_harmonics``;
+        each point keeps the first H below the tolerance (:attr:`PeriodicSolution.point_harmonics`,
+        the change in :attr:`PeriodicSolution.truncation`). Only the unconverged points are
+        solved again.
     options : HBOptions, optional
     labels : array_like (n_a,), optional
         Amplitudes (m) named in error messages.
@@ -242,7 +294,9 @@ def solve_periodic(
     ------
     ConvergenceError
         If a point does not converge (a RuntimeError, and a ValueError as before): the message
-        names the frequency, the amplitude label and the residual.
+        names the frequency, the amplitude label and the residual; under ``"auto"`` also a
+        point whose first harmonic still changes by the tolerance or more at
+        ``options.max_harmonics`` (naming the point and the last change).
 
     Examples
     --------
@@ -267,6 +321,8 @@ def solve_periodic(
     True
     """
     opts = hb_options(options)
+    if isinstance(harmonics, str) and harmonics == "auto":
+        return _solve_auto(plant, freq, forcing, opts, labels, describe, linear)
     h = harmonics_count(harmonics)
     f = frequency_grid(freq)
     if np.any(f <= 0):
@@ -295,6 +351,7 @@ def solve_periodic(
             freq=f, y=y, u=u, z=z, harmonics=h, samples=opts.n_samples(h), residual=resid,
             equivalent_gain=gain, options=opts,
             floquet_multipliers=_multipliers(plant, linear, y, f, opts),
+            point_harmonics=np.full((n_a, n_f), h),
         )  # fmt: skip
     omega = 2 * math.pi * f[:, None] * np.arange(h + 1)[None, :]
     g_yw, g_yu, g_zw, g_zu = plant.gains(omega.ravel())
@@ -326,6 +383,55 @@ def solve_periodic(
     return PeriodicSolution(
         freq=f, y=y, u=u, z=z, harmonics=h, samples=n_samp, residual=resid, options=opts,
         floquet_multipliers=_multipliers(plant, linear, y, f, opts),
+        point_harmonics=np.full((n_a, n_f), h),
+    )  # fmt: skip
+
+
+def _solve_auto(plant, freq, forcing, opts, labels, describe, linear) -> PeriodicSolution:
+    """``harmonics="auto"`` (see :func:`solve_periodic`): H raised per point."""
+    f = frequency_grid(freq)
+    w_in = np.asarray(forcing, dtype=complex)
+    n_a, n_f = w_in.shape[:2]
+    quiet = dataclasses.replace(opts, stability=False)  # the multipliers once, at the end
+    first = solve_periodic(plant, f, w_in, 1, quiet, labels=labels, describe=describe)
+    cap, tol = opts.max_harmonics, opts.harmonic_tolerance
+    nc, nz = plant.n_channels, first.z.shape[-1]
+    y = np.zeros((n_a, n_f, cap + 1, nc), complex)
+    u, z = np.zeros_like(y), np.zeros((n_a, n_f, cap + 1, nz), complex)
+    resid, h_used, trunc = np.zeros((n_a, n_f)), np.zeros((n_a, n_f), int), np.zeros((n_a, n_f))
+    ia, jf = (i.ravel() for i in np.indices((n_a, n_f)))
+    prev = first.z[ia, jf, 1, 0]
+    change = np.full(ia.size, np.inf)
+    for h in range(3, cap + 1, 2):
+        sub = solve_periodic(
+            plant, f[jf], w_in[ia, jf][None], h, quiet,
+            describe=lambda _, j, ia=ia, jf=jf: _where(f, labels, describe, ia[j], jf[j]),
+        )  # fmt: skip
+        z1 = sub.z[0, :, 1, 0]
+        scale = np.abs(z1)
+        change = np.abs(z1 - prev) / np.where(scale > 0, scale, 1.0)
+        done = change < tol
+        i, j = ia[done], jf[done]
+        y[i, j, : h + 1], u[i, j, : h + 1], z[i, j, : h + 1] = (
+            sub.y[0, done], sub.u[0, done], sub.z[0, done],
+        )  # fmt: skip
+        resid[i, j], h_used[i, j], trunc[i, j] = sub.residual[0, done], h, change[done]
+        ia, jf, prev, change = ia[~done], jf[~done], z1[~done], change[~done]
+        if ia.size == 0:
+            break
+    if ia.size:
+        k = int(np.argmax(change))
+        raise ConvergenceError(
+            f"harmonic balance (harmonics='auto'): at {_where(f, labels, describe, ia[k], jf[k])}"
+            f" the first harmonic still changes by {change[k]:.3g} from H = {cap - 2} to {cap} "
+            f"(harmonic_tolerance = {tol:g}; {ia.size} point(s) unconverged)"
+        )
+    top = int(h_used.max())
+    y, u, z = y[..., : top + 1, :], u[..., : top + 1, :], z[..., : top + 1, :]
+    return PeriodicSolution(
+        freq=f, y=y, u=u, z=z, harmonics=top, samples=opts.n_samples(top), residual=resid,
+        options=opts, floquet_multipliers=_multipliers(plant, linear, y, f, opts),
+        point_harmonics=h_used, truncation=trunc,
     )  # fmt: skip
 
 
@@ -364,13 +470,18 @@ def _check_converged(resid, opts, f, h, labels, describe):
     bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
     if np.any(bad):
         ia, jf = np.argwhere(bad)[0]
-        if describe is not None:
-            where = describe(ia, jf)
-        else:
-            where = f"{float(f[jf]):g} Hz"
-            if labels is not None:
-                where += f", amplitude {float(np.asarray(labels)[ia]):g} m"
         raise ConvergenceError(
-            f"harmonic balance did not converge at {where} (harmonics={h}): "
-            f"relative residual {resid[ia, jf]:.3g}"
+            f"harmonic balance did not converge at {_where(f, labels, describe, ia, jf)} "
+            f"(harmonics={h}): relative residual {resid[ia, jf]:.3g}"
         )
+
+
+def _where(f, labels, describe, ia, jf) -> str:
+    """A point named for an error message: ``describe(ia, jf)``, or its frequency and
+    amplitude label."""
+    if describe is not None:
+        return describe(ia, jf)
+    where = f"{float(f[jf]):g} Hz"
+    if labels is not None:
+        where += f", amplitude {float(np.asarray(labels)[ia]):g} m"
+    return where
