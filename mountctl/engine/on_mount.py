@@ -21,7 +21,8 @@ from ..mount.params import HydraulicMount, RubberMount
 from ..mount.rubber import DEFAULT_RUBBER
 from ..mount.stiffness import causal_plant
 from ..mount.track_flow import track_elements
-from ..nonlinear.harmonic_balance import HBOptions
+from ..nonlinear.fourier import sampled_minimum
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation, warn_unstable
 from .crank_train import shaking_force_harmonics
@@ -339,7 +340,7 @@ def engine_response(
     mount,
     engine: Engine,
     rpm,
-    harmonics: int = 1,
+    harmonics: int | str = 1,
     *,
     force: str = "paper",
     options: HBOptions | None = None,
@@ -353,9 +354,14 @@ def engine_response(
     engine : Engine
     rpm : array_like
         Crankshaft speeds, rev/min (> 0).
-    harmonics : int
+    harmonics : int or "auto"
         Harmonics of the excitation frequency 2 omega balanced (1: the paper's method, with
-        C_e evaluated at 2 omega).
+        C_e evaluated at 2 omega). ``"auto"``: H per speed, raised in odd steps until the
+        first-harmonic engine displacement changes from H - 2 to H by less than
+        ``options.harmonic_tolerance`` (relative; up to ``options.max_harmonics``, see
+        :func:`~mountctl.nonlinear.harmonic_balance.solve_periodic`); the result's
+        ``point_harmonics`` and ``truncation`` hold each speed's H and change. Not with
+        ``cavitation="model"`` (its floor is solved at one H).
     force : {"paper", "exact"}
         The paper's second-order force, or the exact crank-slider series (all even orders).
     options : HBOptions, optional
@@ -385,14 +391,29 @@ def engine_response(
     if not isinstance(mount, HydraulicMount | RubberMount):
         raise ValueError(f"mount must be a RubberMount or HydraulicMount, got {mount!r}")
     r = speed_grid(rpm)
-    h = harmonics_count(harmonics)
+    auto = isinstance(harmonics, str) and harmonics == "auto"
+    hyd = isinstance(mount, HydraulicMount)
+    if auto and hyd and mount.cavitation == "model":
+        raise ValueError(
+            "harmonics='auto' balances each speed at its own H; the chamber's vapour-pressure "
+            "floor (cavitation='model') is solved at one H: give harmonics as an integer"
+        )
+    h = hb_options(options).max_harmonics if auto else harmonics_count(harmonics)
     forcing = shaking_force_harmonics(engine, r, h, force)[None]
     plants = partial(engine_plant, engine=engine, build=build)  # a plant per chamber law
     where = lambda ia, jf: f"{r[jf]:g} rpm (excitation {2 * r[jf] / 60:g} Hz)"  # noqa: E731
     causal = partial(causal_engine_plant, engine=engine, build=build)
-    sol = solve_chamber(plants, mount, 2 * r / 60, forcing, h, options, pressure=2,
-                        describe=where, linear_of=causal)  # fmt: skip
-    z, hyd, cav = sol.z[0], isinstance(mount, HydraulicMount), sol.min_linear_pressure is not None
+    if auto:  # cavitation flagged (or none): one balance, H per speed
+        sol = solve_periodic(plants(mount), 2 * r / 60, forcing, "auto", options,
+                             describe=where, linear=causal(mount))  # fmt: skip
+        p_min = mount.static_pressure + sampled_minimum(sol.z[..., 2]) if hyd else None
+        p_lin, h_used, trunc = None, sol.point_harmonics[0], sol.truncation[0]
+        h = sol.harmonics
+    else:
+        sol = solve_chamber(plants, mount, 2 * r / 60, forcing, h, options, pressure=2,
+                            describe=where, linear_of=causal)  # fmt: skip
+        p_min, p_lin, h_used, trunc = sol.min_pressure, sol.min_linear_pressure, None, None
+    z, cav = sol.z[0], p_lin is not None
     res = EngineResponseResult(
         mount=mount,
         engine=engine,
@@ -403,14 +424,16 @@ def engine_response(
         transmitted_force=np.abs(z[:, 1, 1]),
         displacement_harmonics=z[:, :, 0],
         force_harmonics=z[:, :, 1],
-        excitation=forcing[0],
+        excitation=forcing[0, :, : h + 1],
         chamber_pressure=np.abs(z[:, 1, 2]) if hyd else np.zeros(r.size),
-        min_pressure=sol.min_pressure[0] if hyd else None,
+        min_pressure=p_min[0] if hyd else None,
         options=sol.options,
-        min_linear_pressure=sol.min_linear_pressure[0] if cav else None,
+        min_linear_pressure=p_lin[0] if cav else None,
         floquet_multipliers=None
         if sol.floquet_multipliers is None
         else sol.floquet_multipliers[0],
+        point_harmonics=np.full(r.size, h) if h_used is None else h_used,
+        truncation=trunc,
     )
     if not cav:
         warn_cavitation([f"{x:g} rpm" for x in r[res.cavitation]], "engine_response")

@@ -56,6 +56,12 @@ class EngineResponseResult(_Result):
         Floquet multipliers of each periodic orbit, largest modulus first
         (:mod:`mountctl.nonlinear.floquet`, on the causal block: an unsteady track through its
         rational fit, as the mount's own), or None when not computed.
+    point_harmonics : ndarray of int (n_rpm,) or None
+        The H each speed was balanced with (``harmonics="auto"``: its own; the harmonics of
+        a speed balanced with fewer than ``harmonics`` are zero beyond its H).
+    truncation : ndarray (n_rpm,) or None
+        ``harmonics="auto"``: the relative change of the first-harmonic engine displacement
+        from H - 2 to each speed's H, the estimate of its truncation error; None otherwise.
     """
 
     mount: RubberMount | HydraulicMount
@@ -73,15 +79,22 @@ class EngineResponseResult(_Result):
     options: HBOptions = field(default_factory=HBOptions)
     min_linear_pressure: np.ndarray | None = None
     floquet_multipliers: np.ndarray | None = None
+    point_harmonics: np.ndarray | None = None
+    truncation: np.ndarray | None = None
 
     @property
     def harmonic_tail(self) -> np.ndarray:
-        """|F_H| / |F_1|: the last balanced harmonic of the transmitted force against the
-        first, per speed, an estimate of the harmonic truncation (zero at H = 1)."""
+        """|F_H| / |F_1|: the last balanced harmonic (each speed's own H) of the transmitted
+        force against the first, per speed, an estimate of the harmonic truncation (zero at
+        H = 1)."""
         f = self.force_harmonics
         if f.shape[-1] < 3:
             return np.zeros(self.rpm.shape)
-        return np.abs(f[:, -1]) / np.abs(f[:, 1])
+        h = np.full(self.rpm.shape, f.shape[-1] - 1)
+        if self.point_harmonics is not None:
+            h = np.asarray(self.point_harmonics)
+        tail = np.abs(np.take_along_axis(f, h[:, None], axis=1)[:, 0]) / np.abs(f[:, 1])
+        return np.where(h >= 2, tail, 0.0)
 
     @property
     def max_multiplier(self) -> np.ndarray:
