@@ -47,6 +47,7 @@ only their ratio is fixed).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
@@ -57,9 +58,10 @@ from scipy import optimize
 
 from .._validate import MAX_HARMONICS, harmonics_count, iteration_limit
 from ..io.tables import StiffnessTable
+from ..mount.channels import mount_plant
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
-from ..nonlinear.harmonic_balance import HBOptions
+from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..warnings import cavitation_expected, warn_cavitation
 from .fit_statistics import (
     BoundWarning,
@@ -96,7 +98,7 @@ class FitResult:
     data : StiffnessTable
         The measured table (SI units).
     harmonics : int
-        Harmonics balanced.
+        Harmonics balanced (``harmonics="auto"``: the largest of ``point_harmonics``).
     residuals : ndarray (2 n + n_p,)
         Model minus measurement: ln|K*| (first n), loss angle in rad (next n) and, with a
         fitted pressure, w_p times ln|P_1| at the n_p points of positive amplitude.
@@ -157,6 +159,9 @@ class FitResult:
         Monomials of the unidentifiable or strongly correlated parameters that the data
         determine, e.g. ``track_length / track_area``, with value and 95 % interval
         (:func:`~mountctl.identify.fit_statistics.identifiable_combinations`).
+    point_harmonics : ndarray of int (n,) or None
+        ``harmonics="auto"``: the H each table row was fitted with (1 for the linear rows),
+        chosen per point on the fitted mount; None for a fixed H.
     """
 
     mount: HydraulicMount
@@ -189,6 +194,7 @@ class FitResult:
     scatter_loss_angle_deg: float = math.nan
     misfit_exceeds_scatter: bool = False
     combinations: tuple = ()
+    point_harmonics: np.ndarray | None = None
 
     def __repr__(self) -> str:
         params = []
@@ -339,8 +345,13 @@ def fit_mount(
     bounds : dict, optional
         name -> (low, high), SI units; by default a factor 20 either side of the start (loss
         factors below 0.999).
-    harmonics : int
+    harmonics : int or "auto"
         Harmonics balanced in the model (7 reproduces a time integration to about 2e-4).
+        ``"auto"``: each row at its own H, the first odd H at which its K* changes from
+        H - 2 by less than ``options.harmonic_tolerance``
+        (:func:`~mountctl.nonlinear.harmonic_balance.solve_periodic`), chosen on the start and
+        chosen again on the optimum (refitted while a row's H grows, at most
+        :data:`AUTO_ROUNDS` times); the truncation refit then takes 2 H + 1 per row.
     options : HBOptions, optional
         Harmonic-balance options.
     max_iter : int
@@ -409,8 +420,22 @@ def fit_mount(
     lo, hi = _bounds(initial, names, bounds)
     if np.any(data.magnitude <= 0):
         raise ValueError("measured |K*| must be positive")
-    harmonics = harmonics_count(harmonics)
-    if truncation_harmonics is None:  # 2 H + 1 within the limit; none at the limit itself
+    auto = isinstance(harmonics, str) and harmonics == "auto"
+    if auto:
+        if truncation_harmonics not in (None, 0) or isinstance(truncation_harmonics, bool):
+            raise ValueError(
+                "truncation_harmonics is 2 H + 1 per row under harmonics='auto' (or 0 for "
+                f"none), got {truncation_harmonics!r}"
+            )
+        hrow = row_harmonics(initial, data, options)
+        harmonics = int(hrow.max())
+        h_check = 0 if truncation_harmonics == 0 else 1  # per row, below
+    else:
+        hrow = None
+        harmonics = harmonics_count(harmonics)
+    if auto:
+        pass  # per row (2 H + 1), or none
+    elif truncation_harmonics is None:  # 2 H + 1 within the limit; none at the limit itself
         h_check = min(2 * harmonics + 1, MAX_HARMONICS) if harmonics < MAX_HARMONICS else 0
     elif truncation_harmonics == 0 and not isinstance(truncation_harmonics, bool):
         h_check = 0
@@ -421,18 +446,31 @@ def fit_mount(
                 f"truncation_harmonics must exceed harmonics = {harmonics} (or be 0), got "
                 f"{truncation_harmonics!r}"
             )
-    model = TableResiduals(initial, names, data, harmonics, options, jacobian, pressure_weight)
 
+    def residuals(h, method):
+        if hrow is None:
+            return TableResiduals(initial, names, data, h, options, method, pressure_weight)
+        return _RowGroups(initial, names, data, h, options, method, pressure_weight)
+
+    model = residuals(harmonics if hrow is None else hrow, jacobian)
     theta0 = np.log([float(getattr(initial, n)) for n in names])
     with cavitation_expected():  # the fitted mount's cavitation is warned about once, below
         sol = _least_squares(model, theta0, lo, hi, max_iter)
-        theta_high, extra = sol.x, 0
+        extra = 0
+        for _ in range(AUTO_ROUNDS - 1 if auto else 0):  # the optimum's H per row, again
+            again = np.maximum(hrow, row_harmonics(mount_at(initial, names, sol.x), data,
+                                                   options))  # fmt: skip
+            if np.array_equal(again, hrow):
+                break
+            hrow, extra = again, extra + model.count
+            model = residuals(hrow, model.method)
+            sol = _least_squares(model, sol.x, lo, hi, max_iter)
+        theta_high = sol.x
         if h_check:
-            high = TableResiduals(
-                initial, names, data, int(h_check), options, model.method, pressure_weight
-            )
+            check = int(h_check) if hrow is None else np.minimum(2 * hrow + 1, MAX_HARMONICS)
+            high = residuals(check, model.method)
             theta_high = _least_squares(high, sol.x, lo, hi, max(10, max_iter // 2)).x
-            extra = high.count
+            extra += high.count
     at = at_bound(names, sol, lo, hi)
     cov, stat_intervals, corr, sv, bad, rss = held_statistics(list(names), sol, at)
     skip = set(bad) | {names[i] for i in at}
@@ -462,7 +500,7 @@ def fit_mount(
         initial=initial,
         free=names,
         data=data,
-        harmonics=int(harmonics),
+        harmonics=int(harmonics if hrow is None else hrow.max()),
         residuals=sol.fun,
         jacobian=sol.jac,
         covariance=cov,
@@ -479,7 +517,13 @@ def fit_mount(
         pressure_weight=model.weight if model.n_pressure else 0.0,
         at_bound=tuple(names[i] for i in at),
         statistical_intervals=stat_intervals,
-        truncation_harmonics=int(h_check or 0),
+        truncation_harmonics=int(
+            0
+            if not h_check
+            else h_check
+            if hrow is None
+            else np.minimum(2 * hrow + 1, MAX_HARMONICS).max()
+        ),
         truncation_shift=shift if h_check else {},
         truncation_exceeds=exceeds,
         rms_stiffness_percent=rms_k,
@@ -488,6 +532,7 @@ def fit_mount(
         scatter_loss_angle_deg=scat_d,
         misfit_exceeds_scatter=bool(bad_fit),
         combinations=combos,
+        point_harmonics=hrow,
     )
     cav = result.cavitation
     warn_cavitation(
@@ -496,6 +541,84 @@ def fit_mount(
         "fit_mount (the fitted mount, at the table's points)",
     )  # fmt: skip
     return result
+
+
+AUTO_ROUNDS = 3
+"""Fits of ``fit_mount(harmonics="auto")`` at most: the start's H per row, then again while the
+optimum needs a larger H somewhere."""
+
+
+def row_harmonics(mount, data: StiffnessTable, options=None) -> np.ndarray:
+    """Each table row's H by per-point harmonic convergence on ``mount`` (1: a linear row).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+    data : StiffnessTable
+    options : HBOptions, optional
+        Its ``harmonic_tolerance`` and ``max_harmonics`` apply.
+
+    Returns
+    -------
+    ndarray of int (n,)
+    """
+    opts = dataclasses.replace(hb_options(options), stability=False)
+    out = np.ones(len(data), int)
+    rows = np.flatnonzero(data.amplitude > 0)
+    if rows.size:
+        w = np.zeros((1, rows.size, 2), complex)
+        w[0, :, 1] = -1j * data.amplitude[rows]
+
+        def where(_, j):
+            return f"{data.freq[rows[j]]:g} Hz, X = {1e3 * data.amplitude[rows[j]]:g} mm"
+
+        with cavitation_expected():
+            sol = solve_periodic(mount_plant(mount), data.freq[rows], w, "auto", opts,
+                                 describe=where)  # fmt: skip
+        out[rows] = sol.point_harmonics[0]
+    return out
+
+
+class _RowGroups:
+    """The residuals of a table whose rows are balanced with their own H: one
+    :class:`~mountctl.identify.residuals.TableResiduals` per H, in the layout of one (ln|K*|
+    of every row, the loss angles, the pressures of the positive-amplitude rows)."""
+
+    def __init__(self, initial, names, data, hrow, options, jacobian, weight):
+        self.parts = []
+        n = len(data)
+        pos = np.cumsum(data.amplitude > 0) - 1  # a pressure row's place among them
+        has_p = data.pressure is not None and weight > 0
+        for h in np.unique(hrow):
+            idx = np.flatnonzero(hrow == h)
+            sub = dataclasses.replace(data, **{
+                k: getattr(data, k)[idx] for k in ("freq", "amplitude", "magnitude", "loss_angle")
+            }, pressure=None if data.pressure is None else data.pressure[idx])  # fmt: skip
+            model = TableResiduals(initial, names, sub, int(h), options, jacobian, weight)
+            prow = idx[model.pressure_rows]
+            place = np.concatenate([idx, n + idx, *([2 * n + pos[prow]] if has_p else [])])
+            self.parts.append((model, place))
+        self.size = 2 * n + (int(np.count_nonzero(data.amplitude > 0)) if has_p else 0)
+        first = self.parts[0][0]
+        self.method, self.weight = first.method, first.weight
+        self.n_pressure = sum(m.n_pressure for m, _ in self.parts)
+
+    @property
+    def count(self) -> int:
+        """Harmonic balances solved (one per group and evaluation)."""
+        return sum(m.count for m, _ in self.parts)
+
+    def __call__(self, theta):
+        out = np.empty(self.size)
+        for model, place in self.parts:
+            out[place] = model(theta)
+        return out
+
+    def jacobian(self, theta):
+        out = np.empty((self.size, np.size(theta)))
+        for model, place in self.parts:
+            out[place] = model.jacobian(theta)
+        return out
 
 
 def _least_squares(model, theta, lo, hi, max_iter):
