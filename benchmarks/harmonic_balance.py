@@ -7,8 +7,9 @@ scaling table). The map is the paper's Figs. 7-8: the Table 3 mount with its def
 with the law's compiled kernel instead of its table (the solver's path on small maps) and with
 512 samples. The cold start is a fresh process: ``import mountctl`` and the first H = 7 map,
 with the compiled kernels already on disk. The hydraulic preset's H = 7 map is also timed with
-and without the orbits' Floquet multipliers (``HBOptions(stability=...)``). The last line says
-which targets are met.
+and without the orbits' Floquet multipliers (``HBOptions(stability=...)``), and the maps of the
+same design again and of a new design each time at H = 1 and 7, with and without them (the
+new-design targets with them, the default). The last line says which targets are met.
 
 The baseline, measured in the same run, is the fastest time integration a user would write
 without mountctl: CasADi CVODES on a right-hand side generated to C and compiled with -O3, one
@@ -184,19 +185,24 @@ def main(argv=None):
         finally:
             batched.TABLE_MIN_SAMPLES = limit
         rows.append((h, cold, warm, samples, table))
-    fresh = []  # (H, same design again, a new design each repeat), s
+    fresh = []  # (H, stability, same design again, a new design each repeat), s
     for h in (1, 7):
-        mountctl.dynamic_stiffness(m0, FREQ, AMPS, h)  # the solvers built
-        same, _ = _time(lambda h=h: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h), repeat=7)
-        new, _ = _time(
-            lambda h=h: mountctl.dynamic_stiffness(new_design(m0), FREQ, AMPS, h), repeat=7
-        )
-        fresh.append((h, same, new))
+        for on in (False, True):
+            o = HBOptions(stability=on)
+            mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o)  # the solvers built
+            same, _ = _time(
+                lambda h=h, o=o: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o), 9
+            )
+            new, _ = _time(
+                lambda h=h, o=o: mountctl.dynamic_stiffness(new_design(m0), FREQ, AMPS, h,
+                                                            options=o), 9
+            )  # fmt: skip
+            fresh.append((h, on, same, new))
     stability = []  # the Floquet multipliers' cost on the hydraulic preset's H = 7 map
-    for on in (False, True, False, True):
+    for on in (False, True) * 3:
         o = HBOptions(stability=on)
         stability.append(
-            _time(lambda o=o: mountctl.dynamic_stiffness(mount, FREQ, AMPS, 7, options=o), 7)[0]
+            _time(lambda o=o: mountctl.dynamic_stiffness(mount, FREQ, AMPS, 7, options=o), 5)[0]
         )
     t_off, t_on = min(stability[0::2]), min(stability[1::2])
     k_hb = [mountctl.dynamic_stiffness(m0, [f], a, 11).stiffness[0, 0] for a, f in pts]
@@ -213,11 +219,12 @@ def main(argv=None):
     print(f"{'CVODES, compiled RHS (baseline)':46s} {t_build:9.3f} {'':9s} "
           f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
     print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
-    print(f"\n{AMPS.size} x {FREQ.size} map, warm, best of 7: {'H':>3s} {'same design (ms)':>17s} "
-          f"{'new design (ms)':>16s}")  # fmt: skip
-    for h, same, new in fresh:
-        print(f"{'':31s} {h:3d} {same * 1e3:17.2f} {new * 1e3:16.2f}")
-    print(f"hydraulic preset, 4 x 200 map, H = 7, warm, best of 14: Floquet multipliers off "
+    print(f"\n{AMPS.size} x {FREQ.size} map, warm, best of 9: {'H':>3s} {'stability':>9s} "
+          f"{'same design (ms)':>17s} {'new design (ms)':>16s}")  # fmt: skip
+    for h, on, same, new in fresh:
+        print(f"{'':31s} {h:3d} {'on' if on else 'off':>9s} {same * 1e3:17.2f} "
+              f"{new * 1e3:16.2f}")  # fmt: skip
+    print(f"hydraulic preset, 4 x 200 map, H = 7, warm, best of 15: Floquet multipliers off "
           f"{t_off * 1e3:.2f} ms, on {t_on * 1e3:.2f} ms "
           f"(+{100 * (t_on / t_off - 1):.0f} %)")  # fmt: skip
     runs = sorted((cold_start() for _ in range(3)), key=lambda r: r[1])
@@ -228,8 +235,8 @@ def main(argv=None):
     h7 = next(r for r in rows if r[0] == 7 and r[3] is None and r[4])[2]
     targets = {"H = 7 map <= 0.25 s": h7 <= 0.25, "H = 7 >= 300x CVODES": per_int * npts / h7
                >= 300, "cold start <= 3 s": t_cold <= 3.0,
-               "new design H = 1 <= 3 ms": fresh[0][2] <= 3e-3,
-               "new design H = 7 <= 35 ms": fresh[1][2] <= 35e-3,
+               "new design H = 1 <= 3 ms": fresh[1][3] <= 3e-3,
+               "new design H = 7 <= 35 ms": fresh[3][3] <= 35e-3,
                "Floquet multipliers <= +30 %": t_on <= 1.3 * t_off}  # fmt: skip
 
     print("\nscaling, warm, H = 7, against grid size (points = amplitudes x frequencies):")

@@ -59,11 +59,15 @@ def test_table_slopes_equal_the_kernel(friction):
     assert np.all(np.abs(fast - ref) <= 1e-8 * np.abs(ref) + 1e-12 * np.abs(ref).max())
 
 
-def test_expm2_against_scipy_in_every_regime():
+@pytest.mark.parametrize("top", [3.0, 30.0, 200.0])  # the series and doublings; closed forms
+def test_expm2_against_scipy_in_every_regime(top):
     rng = np.random.default_rng(3)
-    m = rng.normal(size=(200, 2, 2)) * np.geomspace(1e-6, 30.0, 200)[:, None, None]
-    m[:5] = [[[0, 1], [0, 0]], [[2, 0], [0, 2]], [[-40, 1], [0, -40.0]], [[0, 1], [-1e-12, 0]],
-             [[-700, 0], [0, 5.0]]]  # fmt: skip
+    m = rng.normal(size=(200, 2, 2)) * np.geomspace(1e-6, top, 200)[:, None, None]
+    if top > 64:  # |delta^2| beyond the series: stiff decaying modes (no overflow), closed forms
+        m -= np.abs(m).max(axis=(1, 2))[:, None, None] * np.eye(2)
+        assert np.abs(0.25 * (m[:, 0, 0] - m[:, 1, 1]) ** 2 + m[:, 0, 1] * m[:, 1, 0]).max() > 4096
+    m[:5] = [[[0, 1], [0, 0]], [[2, 0], [0, 2]], [[-4, 1], [0, -4.0]], [[0, 1], [-1e-12, 0]],
+             [[-0.7, 0], [0, 0.5]]]  # fmt: skip
     out = fq._expm2(m[:, 0, 0], m[:, 0, 1], m[:, 1, 0], m[:, 1, 1])
     got = np.stack([np.stack(out[:2], -1), np.stack(out[2:], -1)], -2)
     ref = np.array([scipy.linalg.expm(x) for x in m])
