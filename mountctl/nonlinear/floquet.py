@@ -29,9 +29,10 @@ has slopes even about the quarter period, and its product needs a quarter of the
 (:func:`floquet_multipliers`). The laws' slopes come from :func:`law_slopes`. Measured on the
 Table 3 mount's 4 x 200 map, the multipliers take about 0.8 ms at H = 1 and 1.4 ms at H = 7
 (3.1 and 3.3 ms before these shortcuts); their largest modulus agrees with DOP853 on the
-variational equation to 2e-4 (tests/nonlinear/test_floquet_fast.py). The linear part is the causal state space of the plant (its rubber matched at the
-fundamental frequency, :meth:`~mountctl.nonlinear.lure.LurePlant.state_matrices`): the
-frequency-independent hysteresis of the balance has no time-domain form.
+variational equation to 2e-4. The linear part is the causal state space of the plant (its
+rubber matched at the fundamental frequency,
+:meth:`~mountctl.nonlinear.lure.LurePlant.state_matrices`): the frequency-independent
+hysteresis of the balance has no time-domain form.
 """
 
 from __future__ import annotations
