@@ -148,7 +148,7 @@ class EnginePlant:
         X = \frac{F - G_{fu} U}{D},\qquad D = G_{fx} - \omega^2 M_{en},
 
     and every mount output follows from X and U. The orbits' Floquet multipliers use the
-    causal block (:meth:`channel_matrices`): the mount's causal plant
+    causal block (its ``channel_matrices``): the mount's causal plant
     (:func:`~mountctl.mount.stiffness.causal_plant`, viscous rubber matched at the
     fundamental, an unsteady track through its rational fit) with the mass on its top.
 

@@ -76,7 +76,14 @@ from .fit_statistics import (
 from .model import check_free, mount_at
 from .residuals import TableResiduals
 
-__all__ = ["BoundWarning", "FitResult", "MisfitWarning", "fit_mount"]
+__all__ = [
+    "AUTO_ROUNDS",
+    "BoundWarning",
+    "FitResult",
+    "MisfitWarning",
+    "fit_mount",
+    "row_harmonics",
+]
 
 _SPREAD = 20.0  # default bounds: a factor 20 either side of the start
 _LOSS_FACTORS = {"eta_rubber", "eta_bulge", "eta_horizontal"}

@@ -45,7 +45,14 @@ from .kernels import law_kernel, law_params
 from .law_table import cached_table
 from .static_law import StaticLaw
 
-__all__ = ["FLOQUET_SAMPLES", "STABILITY_MARGIN", "classify", "floquet_multipliers", "monodromy"]
+__all__ = [
+    "FLOQUET_SAMPLES",
+    "STABILITY_MARGIN",
+    "classify",
+    "floquet_multipliers",
+    "law_slopes",
+    "monodromy",
+]
 
 FLOQUET_SAMPLES = 64
 """Sub-intervals M of the period in the monodromy product (midpoint exponentials)."""

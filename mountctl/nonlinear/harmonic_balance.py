@@ -270,8 +270,8 @@ def solve_periodic(
         per point: from H = 1, H rises in odd steps (3, 5, ...) at every point whose first
         harmonic of the first performance output still changes from H - 2 to H by
         ``options.harmonic_tolerance`` or more (relative), up to ``options.max_harmonics``;
-        each point keeps the first H below the tolerance (:attr:`PeriodicSolution.point_harmonics`,
-        the change in :attr:`PeriodicSolution.truncation`). Only the unconverged points are
+        each point keeps the first H below the tolerance (the solution's ``point_harmonics``, the
+        change in its ``truncation``). Only the unconverged points are
         solved again.
     options : HBOptions, optional
     labels : array_like (n_a,), optional
