@@ -187,22 +187,22 @@ class EnginePlant:
 
     @property
     def n_channels(self) -> int:
-        """Number of nonlinear channels."""
+        """The mount's nonlinear channels, counted."""
         return len(self.channels)
 
     def gains(self, omega):
-        """Gains at angular frequencies ``omega`` (rad/s, >= 0; 0 is the mean).
+        """The closed gains per unit engine force (per N) and per unit channel input.
 
         Parameters
         ----------
         omega : array_like
-            Angular frequencies, rad/s.
+            rad/s (>= 0; 0 is the mean).
 
         Returns
         -------
         g_yw, g_yu, g_zw, g_zu : ndarray, complex
-            Shapes (n, n_c), (n, n_c, n_c), (n, n_z), (n, n_z, n_c): channel outputs and
-            performance outputs per unit engine force (per N) and per unit channel input.
+            As :meth:`mountctl.mount.channels.MountPlant.gains`, for the performance outputs
+            ``outputs``.
         """
         w = np.atleast_1d(np.asarray(omega, dtype=float)).ravel()
         g_yw, g_yu, g_zw, g_zu = self._plant.gains(w)  # per x_top; z: f_base, p_chamber, ...
