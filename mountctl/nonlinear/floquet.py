@@ -22,13 +22,15 @@ J taken at each sub-interval's midpoint from the harmonic-balance orbit (the exp
 midpoint rule, second order in T/M; the fast linear dynamics inside each sub-interval are
 exact, so M does not grow with the ratio of the plant's resonances to the fundamental). The
 2 x 2 exponentials are one power series in the discriminant, summed after halving and squared
-back (closed forms for very stiff ones), their eigenvalues a closed form; larger ones are
-balanced by a diagonal similarity, scaled, expanded in Taylor series and squared. The time
-origin is the first channel's first-harmonic crest; a one-term orbit of one odd channel then
-has slopes even about the quarter period, and its product needs a quarter of the exponentials
+back (closed forms for very stiff ones), their product and eigenvalues kept as entries;
+larger ones are balanced by a diagonal similarity, scaled, expanded in Taylor series and
+squared. The time origin is the first channel's first-harmonic crest; a one-term orbit of one
+odd channel then has slopes even about the quarter period, and its half-period product is
+(E_0 ... E_{q-1}) (E_{q-1} ... E_0) = S^-1 Q^T S Q from a quarter of the exponentials, with
+Q = E_{q-1} ... E_0 and a symmetric S for which S J S^-1 = J^T along the whole orbit
 (:func:`floquet_multipliers`). The laws' slopes come from :func:`law_slopes`. Measured on the
-Table 3 mount's 4 x 200 map, the multipliers take about 0.8 ms at H = 1 and 1.4 ms at H = 7
-(3.1 and 3.3 ms before these shortcuts); their largest modulus agrees with DOP853 on the
+Table 3 mount's 4 x 200 map, the multipliers take about 0.65 ms at H = 1 and 1.3 ms at H = 7
+(2.9 and 3.2 ms before these shortcuts); their largest modulus agrees with DOP853 on the
 variational equation to 2e-4. The linear part is the causal state space of the plant (its
 rubber matched at the fundamental frequency,
 :meth:`~mountctl.nonlinear.lure.LurePlant.state_matrices`): the frequency-independent
@@ -151,17 +153,28 @@ def _product(e):
 
 def _product2(p, q, r, s):
     """:func:`_product` for 2 x 2 matrices stored as four arrays (M, ...), the sub-intervals
-    first: the ordered product, (..., 2, 2)."""
+    first: the ordered product's four entries (...)."""
     while p.shape[0] > 1:
         n = p.shape[0] - p.shape[0] % 2
-        a, b, c, d = (x[1:n:2] for x in (p, q, r, s))  # later
-        e, f, g, h = (x[0:n:2] for x in (p, q, r, s))  # earlier
-        prod = (a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h)
+        later = tuple(x[1:n:2] for x in (p, q, r, s))
+        prod = _mul2(later, tuple(x[0:n:2] for x in (p, q, r, s)))
         if n < p.shape[0]:
             prod = tuple(np.concatenate([x, t[-1:]]) for x, t in zip(prod, (p, q, r, s),
                                                                     strict=True))  # fmt: skip
         p, q, r, s = prod
-    return np.stack([np.stack([p[0], q[0]], -1), np.stack([r[0], s[0]], -1)], -2)
+    return p[0], q[0], r[0], s[0]
+
+
+def _mul2(x, y):
+    """The product x y of 2 x 2 matrices stored as four arrays each (row-major entries)."""
+    a, b, c, d = x
+    e, f, g, h = y
+    return a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h
+
+
+def _stack2(p, q, r, s):
+    """Four entry arrays as matrices (..., 2, 2)."""
+    return np.stack([np.stack([p, q], -1), np.stack([r, s], -1)], -2)
 
 
 def monodromy(jac, period):
@@ -197,7 +210,7 @@ def monodromy(jac, period):
     x = jac * h
     if n == 2:
         x = np.moveaxis(x, -3, 0)
-        return _product2(*_expm2(x[..., 0, 0], x[..., 0, 1], x[..., 1, 0], x[..., 1, 1]))
+        return _stack2(*_product2(*_expm2(x[..., 0, 0], x[..., 0, 1], x[..., 1, 0], x[..., 1, 1])))
     return _product(_expm(x))
 
 
@@ -354,14 +367,19 @@ def floquet_multipliers(
     if n == 0:
         return np.zeros((p, 0), complex)
     h = (1.0 / np.asarray(freq, dtype=float)[f_index]) * (span / (2 * math.pi)) / m
+    mu = np.full((p, n), np.nan + 0j)
     with np.errstate(over="ignore", invalid="ignore"):
         if n == 2 and not np.any(dyu != 0):
             phi = _monodromy2(a, bu, cy, slopes, h, quarter)
-        else:
-            phi = _monodromy(a, bu, cy, dyu, slopes, h, quarter)
+            if half_wave:
+                phi = _mul2(phi, phi)
+            ok = np.isfinite(phi[0]) & np.isfinite(phi[1]) & np.isfinite(phi[2])
+            ok &= np.isfinite(phi[3])
+            mu[ok] = _eig2(*(x[ok] for x in phi))
+            return mu
+        phi = _monodromy(a, bu, cy, dyu, slopes, h, quarter)
         if half_wave:
             phi = phi @ phi
-    mu = np.full((p, n), np.nan + 0j)
     ok = np.all(np.isfinite(phi), axis=(-2, -1))
     if n == 2:
         mu[ok] = _eig2(phi[ok, 0, 0], phi[ok, 0, 1], phi[ok, 1, 0], phi[ok, 1, 1])
@@ -374,7 +392,7 @@ def floquet_multipliers(
 
 def _monodromy2(a, bu, cy, slopes, h, quarter):
     """Phi of 2 x 2 plants without feedthrough, J = A + sum_c l_c b_c c_c^T entrywise (the
-    sub-intervals first, (M, P), in the exponentials and their product)."""
+    sub-intervals first, (M, P), in the exponentials and their product): its four entries."""
     s = np.moveaxis(slopes, -2, 0)  # (M, P, nc)
     x = []
     for i in range(2):
@@ -383,9 +401,33 @@ def _monodromy2(a, bu, cy, slopes, h, quarter):
             ls = s[..., 0] * o[:, 0] if o.shape[1] == 1 else np.einsum("mpc,pc->mp", s, o)
             x.append((ls + a[:, i, j]) * h)
     e = _expm2(*x)
+    q = _product2(*e)  # E_{M-1} ... E_0 (quarter: E_{q-1} ... E_0)
     if not quarter:
-        return _product2(*e)
-    return _product2(*(z[::-1] for z in e)) @ _product2(*e)  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
+        return q
+    sym = _transposer(a, bu[:, :, 0, None] * cy[:, 0, None, :]) if bu.shape[-1] == 1 else None
+    if sym is None:
+        return _mul2(_product2(*(z[::-1] for z in e)), q)  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
+    # S J_i S^-1 = J_i^T for every i, so E_0 ... E_{q-1} = S^-1 Q^T S
+    s1, s2, s3, det = sym
+    adj = (s3 / det, -s2 / det, -s2 / det, s1 / det)
+    qt = (q[0], q[2], q[1], q[3])
+    return _mul2(_mul2(adj, _mul2(qt, (s1, s2, s2, s3))), q)
+
+
+def _transposer(a, b):
+    """The entries s_1, s_2, s_3 (and det) of a symmetric S with S A and S B symmetric (P, 2,
+    2), so that S J S^-1 = J^T for every J = A + l B; None where one is singular (relative
+    determinant below 1e-8).
+
+    S M is symmetric when s_1 m_01 + s_2 (m_11 - m_00) - s_3 m_10 = 0; S = (s_1, s_2, s_3)
+    is the cross product of the two equations' coefficients."""
+    va = np.stack([a[:, 0, 1], a[:, 1, 1] - a[:, 0, 0], -a[:, 1, 0]], -1)
+    vb = np.stack([b[:, 0, 1], b[:, 1, 1] - b[:, 0, 0], -b[:, 1, 0]], -1)
+    s1, s2, s3 = np.moveaxis(np.cross(va, vb), -1, 0)
+    det = s1 * s3 - s2 * s2
+    if not np.all(np.abs(det) > 1e-8 * (s1 * s1 + 2 * s2 * s2 + s3 * s3)):
+        return None
+    return s1, s2, s3, det
 
 
 def _balance(m, sweeps: int = 4):

@@ -132,3 +132,26 @@ def test_one_term_multipliers_against_variational_integration(amp, freq):
     ref = np.linalg.eigvals(s.y[:, -1].reshape(2, 2))
     ref = ref[np.argsort(-np.abs(ref))]
     assert np.abs(sol.floquet_multipliers[0, 0]) == pytest.approx(np.abs(ref), rel=0, abs=2e-4)
+
+
+@pytest.mark.parametrize("singular", [False, True])
+def test_quarter_product_from_the_transpose_similarity(singular):
+    """(E_0 ... E_{q-1}) (E_{q-1} ... E_0) of J_i = A + l_i b c^T: through S^-1 Q^T S (S J S^-1
+    = J^T), or the reversed product where no invertible S exists (S A and S b c^T symmetric
+    have only a singular S for A = [[-1, 2], [0, -1]], b c^T = [[0, 1], [0, 0]]), against the
+    public product of the palindromic sequence."""
+    rng = np.random.default_rng(5)
+    p, q = 6, 8
+    a = rng.normal(size=(p, 2, 2)) * 3.0
+    bu, cy = rng.normal(size=(p, 2, 1)), rng.normal(size=(p, 1, 2))
+    if singular:
+        a[:] = [[-1.0, 2.0], [0.0, -1.0]]
+        bu[:], cy[:] = [[1.0], [0.0]], [[0.0, 1.0]]
+    assert (fq._transposer(a, bu * cy) is None) is singular
+    slopes = rng.uniform(0.0, 2.0, size=(p, q, 1))
+    h = rng.uniform(0.01, 0.05, size=p)
+    fast = fq._stack2(*fq._monodromy2(a, bu, cy, slopes, h, quarter=True))
+    full = np.concatenate([slopes, slopes[:, ::-1]], axis=1)
+    jac = a[:, None] + full[..., None] * (bu * cy)[:, None]
+    ref = fq.monodromy(jac, h * 2 * q)
+    assert np.abs(fast - ref).max() <= 1e-12 * np.abs(ref).max()
