@@ -187,17 +187,18 @@ def main(argv=None):
         rows.append((h, cold, warm, samples, table))
     fresh = []  # (H, stability, same design again, a new design each repeat), s
     for h in (1, 7):
-        for on in (False, True):
-            o = HBOptions(stability=on)
+        best = {}  # (stability, same/new) -> s, best of 9 rounds interleaving the four
+        for o in (HBOptions(stability=False), HBOptions(stability=True)):
             mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o)  # the solvers built
-            same, _ = _time(
-                lambda h=h, o=o: mountctl.dynamic_stiffness(m0, FREQ, AMPS, h, options=o), 9
-            )
-            new, _ = _time(
-                lambda h=h, o=o: mountctl.dynamic_stiffness(new_design(m0), FREQ, AMPS, h,
-                                                            options=o), 9
-            )  # fmt: skip
-            fresh.append((h, on, same, new))
+        for _ in range(9):
+            for on in (False, True):
+                o = HBOptions(stability=on)
+                for key, mk in (("same", lambda: m0), ("new", lambda: new_design(m0))):
+                    mm = mk()
+                    dt, _ = _time(lambda h=h, o=o, mm=mm: mountctl.dynamic_stiffness(
+                        mm, FREQ, AMPS, h, options=o))  # fmt: skip
+                    best[on, key] = min(best.get((on, key), math.inf), dt)
+        fresh += [(h, on, best[on, "same"], best[on, "new"]) for on in (False, True)]
     stability = []  # the Floquet multipliers' cost on the hydraulic preset's H = 7 map
     for on in (False, True) * 3:
         o = HBOptions(stability=on)
@@ -219,10 +220,10 @@ def main(argv=None):
     print(f"{'CVODES, compiled RHS (baseline)':46s} {t_build:9.3f} {'':9s} "
           f"{per_int * 1e6:15.0f} {1.0:9.0f}")  # fmt: skip
     print(f"H = 11 against CVODES on {len(pts)} points: max relative difference {err:.2e}")
-    print(f"\n{AMPS.size} x {FREQ.size} map, warm, best of 9: {'H':>3s} {'stability':>9s} "
-          f"{'same design (ms)':>17s} {'new design (ms)':>16s}")  # fmt: skip
+    print(f"\n{AMPS.size} x {FREQ.size} map, warm, best of 9 interleaved: {'H':>3s} "
+          f"{'stability':>9s} {'same design (ms)':>17s} {'new design (ms)':>16s}")  # fmt: skip
     for h, on, same, new in fresh:
-        print(f"{'':31s} {h:3d} {'on' if on else 'off':>9s} {same * 1e3:17.2f} "
+        print(f"{'':43s} {h:3d} {'on' if on else 'off':>9s} {same * 1e3:17.2f} "
               f"{new * 1e3:16.2f}")  # fmt: skip
     print(f"hydraulic preset, 4 x 200 map, H = 7, warm, best of 15: Floquet multipliers off "
           f"{t_off * 1e3:.2f} ms, on {t_on * 1e3:.2f} ms "
