@@ -228,6 +228,9 @@ class DynamicStiffnessResult(_Result):
         The relative change |K*_H - K*_{H-2}| / |K*_H| of the first-harmonic stiffness from
         H - 2 to H harmonics where it was measured (``harmonics="auto"``); None otherwise
         (:attr:`harmonic_tail` is the estimate every harmonic-balance result has).
+    point_harmonics : ndarray of int (n_amplitude, n_freq) or None
+        The H each point was balanced at under ``harmonics="auto"`` (each point raises its own
+        H until K* settles; ``harmonics`` is then the largest); None otherwise.
     """
 
     mount: RubberMount | HydraulicMount
@@ -246,16 +249,26 @@ class DynamicStiffnessResult(_Result):
     min_linear_pressure: np.ndarray | None = None
     floquet_multipliers: np.ndarray | None = None
     truncation: np.ndarray | None = None
+    point_harmonics: np.ndarray | None = None
 
     @property
     def harmonic_tail(self) -> np.ndarray:
-        """|F_H| / |F_1|: the last balanced harmonic of the base force against the first, an
-        estimate of the harmonic truncation every harmonic-balance result has (zero for a
-        linear or one-term result, which balances the first harmonic only)."""
+        """|F_H| / |F_1|: the last balanced harmonic of the base force against the first (at
+        each point's own H under ``harmonics="auto"``), an estimate of the harmonic
+        truncation every harmonic-balance result has (zero for a linear or one-term result,
+        which balances the first harmonic only)."""
         f = self.force_harmonics
         if f is None or f.shape[-1] < 3:
             return np.zeros(self.stiffness.shape)
-        return np.abs(f[..., -1]) / np.abs(f[..., 1])
+        if self.point_harmonics is None:
+            last = f[..., -1]
+        else:
+            h = np.asarray(self.point_harmonics)[..., None]
+            last = np.take_along_axis(f, h, axis=-1)[..., 0]
+        tail = np.abs(last) / np.abs(f[..., 1])
+        if self.point_harmonics is not None:
+            tail = np.where(np.asarray(self.point_harmonics) > 1, tail, 0.0)
+        return tail
 
     @property
     def max_multiplier(self) -> np.ndarray:

@@ -17,7 +17,13 @@ import numpy as np
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
-from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
+from ..nonlinear.harmonic_balance import (
+    AUTO_TOLERANCE,
+    MAX_AUTO_HARMONICS,
+    HBOptions,
+    hb_options,
+    solve_periodic,
+)
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_cavitation, warn_unstable, warn_validity
 from .block_matrices import hydraulic_matrices
@@ -30,8 +36,6 @@ from .results import DynamicStiffnessResult, check_stiffness
 from .rubber import check_rubber
 
 __all__ = [
-    "AUTO_TOLERANCE",
-    "MAX_AUTO_HARMONICS",
     "TRACK_METHODS",
     "causal_plant",
     "dynamic_stiffness",
@@ -40,12 +44,6 @@ __all__ = [
     "min_pressure",
     "nonlinear_dynamic_stiffness",
 ]
-
-
-AUTO_TOLERANCE = 1e-4
-"""Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops."""
-MAX_AUTO_HARMONICS = 31
-"""The largest H that ``harmonics="auto"`` tries."""
 
 
 def dynamic_stiffness(
@@ -75,9 +73,12 @@ def dynamic_stiffness(
     harmonics : int or "auto"
         Harmonics balanced for the nonlinear track (1: the paper's one-term method, eq. 7).
         A linear answer has only the first harmonic, whatever its value. ``"auto"`` raises H
-        (1, 3, 5, ... up to :data:`MAX_AUTO_HARMONICS`) until the first-harmonic stiffness
-        changes from H - 2 to H by less than ``harmonic_tolerance`` (relative) at every point;
-        the result's ``truncation`` holds that change per point.
+        at each point (1, 3, 5, ... up to
+        :data:`~mountctl.nonlinear.harmonic_balance.MAX_AUTO_HARMONICS`) until its
+        first-harmonic stiffness changes from H - 2 to H by less than
+        ``harmonic_tolerance`` (relative); the result's ``point_harmonics`` holds each
+        point's H and ``truncation`` that change (under ``cavitation="model"`` one H for the
+        whole grid, the smallest that settles every point).
     rubber : {"hysteretic", "prony", "viscous", "elastic"}
         Rubber model (:mod:`mountctl.mount.rubber`). The default hysteretic K (1 + i eta) is
         exact in the frequency domain and not causal; a causal name gives the linear K* of the
@@ -100,7 +101,8 @@ def dynamic_stiffness(
     ConvergenceError
         A point without a trustworthy answer (not converged, not finite, not resolved in
         double precision or not dissipative), named; with ``harmonics="auto"`` also a point
-        whose K* still changes by more than the tolerance at :data:`MAX_AUTO_HARMONICS`.
+        whose K* still changes by more than the tolerance at
+        :data:`~mountctl.nonlinear.harmonic_balance.MAX_AUTO_HARMONICS`.
 
     Warns
     -----
@@ -147,18 +149,27 @@ def dynamic_stiffness(
             "compare a causal model at its operating point with "
             "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
         )
-    if auto:
+    if auto and getattr(mount, "cavitation", "flag") == "model":
         res = _auto_harmonics(mount, freq, amplitude, options, harmonic_tolerance)
+    elif auto:
+        _check_tolerance(harmonic_tolerance)
+        opts = dataclasses.replace(hb_options(options), harmonic_tolerance=harmonic_tolerance)
+        res = _nonlinear_stiffness(mount, freq, amplitude, "auto", opts)
     else:
         res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
     _warn(res, "dynamic_stiffness")
     return res
 
 
-def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessResult:
-    """The smallest odd H whose K* changed from H - 2 by less than ``tol`` at every point."""
+def _check_tolerance(tol) -> None:
     if not (isinstance(tol, int | float) and not isinstance(tol, bool) and 0 < tol < 1):
         raise ValueError(f"harmonic_tolerance must be a number in (0, 1), got {tol!r}")
+
+
+def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessResult:
+    """The smallest odd H whose K* changed from H - 2 by less than ``tol`` at every point (the
+    chamber with its vapour floor, whose solver balances one H for the whole grid)."""
+    _check_tolerance(tol)
     prev = _nonlinear_stiffness(mount, freq, amplitude, 1, options)
     for h in range(3, MAX_AUTO_HARMONICS + 1, 2):
         res = _nonlinear_stiffness(mount, freq, amplitude, h, options)
@@ -318,7 +329,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
             f"freq[{i}] = {float(f[i]):g} Hz: the harmonic balance needs frequencies > 0 "
             f"(0 Hz, the static stiffness, is the linear answer: amplitude=None)"
         )
-    h = harmonics_count(harmonics)
+    h = harmonics if harmonics == "auto" else harmonics_count(harmonics)
     plant = mount_plant(mount)
     forcing = np.zeros((a.size, f.size, 2), complex)
     forcing[..., 1] = -1j * a[:, None]
@@ -350,7 +361,7 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         stiffness=stiffness,
         chamber_gain=chamber,
         pressure_gain=pressure,
-        harmonics=h,
+        harmonics=h if floor is not None else int(sol.harmonics),
         method=(
             "linear"
             if plant.n_channels == 0
@@ -364,6 +375,8 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
         track="nonlinear",
         min_linear_pressure=None if floor is None else floor.min_linear_pressure,
         floquet_multipliers=sol.floquet_multipliers,
+        truncation=sol.truncation if h == "auto" else None,
+        point_harmonics=sol.point_harmonics if h == "auto" else None,
     )
     return check_stiffness(res, "dynamic_stiffness")
 

@@ -1,6 +1,8 @@
-"""harmonics="auto": the smallest odd H whose K* moved from H - 2 by less than the tolerance,
-checked against a balance at many more harmonics (the converged answer)."""
+"""harmonics="auto": each point raises its own H until its K* moves from H - 2 by less than
+the tolerance; checked point by point against balances at fixed H and against a balance at
+many more harmonics (the converged answer)."""
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -8,28 +10,32 @@ import pytest
 
 import mountctl
 from mountctl import ConvergenceError, presets
-from mountctl.warnings import CavitationWarning
+from mountctl.warnings import ModelValidityWarning
 
 F = np.linspace(2.0, 40.0, 12)
 A = [0.1e-3, 1e-3, 2e-3]
 
 
-def _k(h, **kw):
+def _k(h, mount=None, **kw):
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", CavitationWarning)
-        return mountctl.dynamic_stiffness(presets.yim2002_mount(), F, A, h, **kw)
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        return mountctl.dynamic_stiffness(mount or presets.yim2002_mount(), F, A, h, **kw)
 
 
-def test_auto_converges_to_the_many_harmonic_answer():
+def test_each_point_stops_at_the_first_h_that_settles_it():
     auto = _k("auto", harmonic_tolerance=1e-4)
-    h = auto.harmonics
-    prev = _k(h - 2)
-    change = np.abs(auto.stiffness - prev.stiffness) / np.abs(auto.stiffness)
-    assert np.allclose(auto.truncation, change, rtol=1e-9, atol=1e-15)
-    assert change.max() < 1e-4
-    if h > 3:  # and H - 2 was not enough
-        before = np.abs(prev.stiffness - _k(h - 4).stiffness) / np.abs(prev.stiffness)
-        assert before.max() >= 1e-4
+    hs = auto.point_harmonics
+    assert hs.shape == auto.stiffness.shape and auto.harmonics == hs.max()
+    assert len(np.unique(hs)) > 1  # the points need different H
+    fixed = {h: _k(h).stiffness for h in range(1, int(hs.max()) + 1, 2)}
+    for (i, j), h in np.ndenumerate(hs):
+        k_h, k_prev = fixed[h][i, j], fixed[h - 2][i, j]
+        change = abs(k_h - k_prev) / abs(k_h)
+        assert auto.stiffness[i, j] == pytest.approx(k_h, rel=1e-9)
+        assert auto.truncation[i, j] == pytest.approx(change, rel=1e-6, abs=1e-15)
+        assert change < 1e-4
+        if h > 3:  # and H - 2 was not enough there
+            assert abs(k_prev - fixed[h - 4][i, j]) / abs(k_prev) >= 1e-4
     ref = _k(31)
     assert np.abs(auto.stiffness - ref.stiffness).max() / np.abs(ref.stiffness).min() < 2e-4
 
@@ -39,8 +45,9 @@ def test_auto_gives_up_naming_the_point():
         _k("auto", harmonic_tolerance=1e-15)
 
 
-def test_every_result_has_a_tail_estimate():
-    r7 = _k(7)
-    assert r7.truncation is None
-    assert r7.harmonic_tail.shape == r7.stiffness.shape and r7.harmonic_tail.max() < 1e-2
-    assert (mountctl.dynamic_stiffness(presets.yim2002_mount(), F).harmonic_tail == 0).all()
+def test_the_vapour_floor_balances_one_h_for_the_grid():
+    m = dataclasses.replace(presets.yim2002_mount(), cavitation="model")
+    auto = _k("auto", m, harmonic_tolerance=1e-4)
+    assert auto.point_harmonics is None and auto.truncation.max() < 1e-4
+    ref = _k(auto.harmonics, m)
+    assert np.allclose(auto.stiffness, ref.stiffness, rtol=1e-12)
