@@ -16,7 +16,7 @@ from ..identify.fit import interval_digits
 from ..identify.fit_statistics import MisfitWarning
 from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
-from ..warnings import CavitationWarning, limits_expected
+from ..warnings import VALIDITY_WARNINGS, ModelValidityWarning, limits_expected
 from ._options import count, write_atomic, write_csv, write_figure
 
 __all__ = ["add_arguments", "run"]
@@ -94,7 +94,7 @@ def run(args) -> int:
     log(f"mountctl fit: read {len(data)} points at {data.amplitudes.size} amplitudes")
     t = time.perf_counter()
     with warnings.catch_warnings():  # reported below and in report.md
-        warnings.simplefilter("ignore", CavitationWarning)
+        warnings.simplefilter("ignore", ModelValidityWarning)
         warnings.simplefilter("ignore", MisfitWarning)
         res = fit_mount(data, initial, args.free, harmonics=args.harmonics, max_iter=args.max_iter)
     log(
@@ -119,6 +119,8 @@ def run(args) -> int:
             "(beyond the incompressible model; crossed out in fit.png, 1 in residuals.csv's "
             "cavitation column)"
         )
+    for kind, what, count in _limits(res):
+        log(f"mountctl fit: note: {what} at {count} of {n} points (report.md names them)")
     residuals = {
         "freq_hz": data.freq,
         "amplitude_mm": data.amplitude * 1e3,
@@ -212,11 +214,33 @@ def _report(res, args) -> str:
             f"({where}), beyond the incompressible model (crossed out in fit.png, 1 in "
             "residuals.csv's cavitation column)."
         )
+    for kind, what, count in _limits(res):
+        mask = res.validity[kind]
+        where = ", ".join(
+            f"X = {1e3 * a:g} mm at {_span(res.data.freq[mask & (res.data.amplitude == a)])} Hz"
+            for a in np.unique(res.data.amplitude[mask])
+        )
+        lines.append(f"Model limit: {what} at {count} of {len(mask)} points ({where}).")
     if res.unidentifiable:
         lines.append(f"Unidentifiable from these data: {', '.join(res.unidentifiable)}.")
     else:
         lines.append("Every fitted parameter is identifiable from these data.")
     return "\n".join(lines) + "\n"
+
+
+def _span(freq) -> str:
+    lo, hi = float(np.min(freq)), float(np.max(freq))
+    return f"{lo:g}" if lo == hi else f"{lo:g}-{hi:g}"
+
+
+def _limits(res):
+    """(kind, what passes the limit, count) of each model limit other than cavitation that the
+    fitted mount passes at the table's points."""
+    return [
+        (kind, VALIDITY_WARNINGS[kind][1], int(mask.sum()))
+        for kind, mask in res.validity.items()
+        if kind != "cavitation" and mask.any()
+    ]
 
 
 def _misfit_text(res) -> str:

@@ -62,7 +62,7 @@ from ..mount.channels import mount_plant
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
-from ..warnings import limits_expected, warn_cavitation
+from ..warnings import limits_expected, warn_validity
 from .fit_statistics import (
     BoundWarning,
     MisfitWarning,
@@ -266,22 +266,30 @@ class FitResult:
         return out
 
     @cached_property
+    def validity(self) -> dict:
+        """Where the fitted mount passes a limit of its model at the table's points: one mask
+        per kind of :attr:`mountctl.mount.DynamicStiffnessResult.validity` (bool per row;
+        the linear rows can pass only the quasi-steady track's limit). Computed on first use
+        (one balance per amplitude) and kept."""
+        out = {}
+        for amp in self.data.amplitudes:
+            rows = self.data.amplitude == amp
+            with limits_expected():  # reported by the caller, point by point
+                res = dynamic_stiffness(
+                    self.mount, self.data.freq[rows], None if amp == 0 else [amp],
+                    self.harmonics, options=self.options,
+                )  # fmt: skip
+            for kind, mask in res.validity.items():
+                out.setdefault(kind, np.zeros(len(self.data), bool))[rows] = mask[0]
+        return out
+
+    @property
     def cavitation(self) -> np.ndarray:
         """Where the fitted mount's chamber falls below the vapour pressure (or, under
         ``cavitation="model"``, reaches its floor) at the table's points (bool, False for the
-        linear rows): points the incompressible model fits beyond its validity. Computed on
-        first use (a harmonic balance per amplitude) and kept."""
-        out = np.zeros(len(self.data), bool)
-        for amp in self.data.amplitudes:
-            rows = self.data.amplitude == amp
-            if amp > 0:
-                with limits_expected():  # reported by the caller, point by point
-                    res = dynamic_stiffness(
-                        self.mount, self.data.freq[rows], [amp], self.harmonics,
-                        options=self.options,
-                    )  # fmt: skip
-                out[rows] = res.cavitation[0]
-        return out
+        linear rows): points the incompressible model fits beyond its validity
+        (``validity["cavitation"]``)."""
+        return self.validity["cavitation"]
 
 
 def interval_digits(value, low, high) -> int:
@@ -392,8 +400,11 @@ def fit_mount(
     MisfitWarning
         When the RMS misfit of |K*| or of the loss angle is more than twice the data's scatter
         about a smooth curve.
-    CavitationWarning
-        Once, when the fitted mount cavitates at points of the table (named in mm and Hz).
+    ModelValidityWarning
+        Once per kind, when the fitted mount passes a limit of its model at points of the
+        table (named in mm and Hz): ``CavitationWarning`` where it cavitates (under
+        ``cavitation="flag"``), ``FluidStrokeWarning``, ``QuasiSteadyTrackWarning`` and the
+        others of :data:`mountctl.warnings.VALIDITY_WARNINGS` (the result's ``.validity``).
 
     Examples
     --------
@@ -541,12 +552,15 @@ def fit_mount(
         combinations=combos,
         point_harmonics=hrow,
     )
-    cav = result.cavitation
-    warn_cavitation(
-        [f"X = {1e3 * a:g} mm, {f:g} Hz" for f, a in zip(data.freq[cav], data.amplitude[cav],
-                                                           strict=True)],
-        "fit_mount (the fitted mount, at the table's points)",
-    )  # fmt: skip
+    for kind, mask in result.validity.items():
+        if kind == "cavitation" and initial.cavitation != "flag":
+            continue  # the floor models it
+        warn_validity(
+            kind,
+            [f"X = {1e3 * a:g} mm, {f:g} Hz" for f, a in zip(data.freq[mask],
+                                                             data.amplitude[mask], strict=True)],
+            "fit_mount (the fitted mount, at the table's points)",
+        )  # fmt: skip
     return result
 
 

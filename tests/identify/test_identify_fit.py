@@ -14,6 +14,7 @@ from mountctl.identify.fit_statistics import MisfitWarning
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
+from mountctl.warnings import QuasiSteadyTrackWarning
 
 FREE = ("k_rubber", "k_bulge", "track_length")
 H = 3  # multi-harmonic, and fast
@@ -175,9 +176,25 @@ def test_a_one_sided_bound_far_from_the_optimum_is_not_reported():
     data = _table(m, np.linspace(2.0, 30.0, 8), None)  # the linear response
     start = dataclasses.replace(m, k_rubber=3e5)
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # no BoundWarning
+        warnings.simplefilter("error", BoundWarning)
         fit = fit_mount(data, start, ["k_rubber", "k_bulge"], bounds={"k_rubber": (1e5, math.inf)})
     assert fit.at_bound == ()
     low, high = fit.intervals["k_rubber"]  # exact data: an interval of zero width at 393e3
     assert low == pytest.approx(393e3, rel=1e-8) and high == pytest.approx(393e3, rel=1e-8)
     assert fit.mount.k_rubber == pytest.approx(393e3, rel=1e-8)
+
+
+def test_the_fit_warns_once_per_model_limit_its_mount_passes_at_the_tables_points():
+    m = yim2002_mount()
+    f = np.array([2.0, 10.0, 14.0, 30.0])
+    data = _table(m, f, None)  # linear rows: only the quasi-steady track's limit can apply
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        fit = fit_mount(data, m, ["k_rubber"])
+    flagged = fit.validity["womersley"]
+    ref = dynamic_stiffness(fit.mount, f).validity["womersley"][0]  # the closed-form limit
+    assert np.array_equal(flagged, ref) and flagged.any()
+    qs = [w for w in caught if issubclass(w.category, QuasiSteadyTrackWarning)]
+    assert len(qs) == 1 and str(qs[0].message).startswith("fit_mount")
+    named = [f"{x:g} Hz" for x in f[flagged]]
+    assert all(n in str(qs[0].message) for n in named)
