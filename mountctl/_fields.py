@@ -236,6 +236,65 @@ def hints_named(where: str, note: str = "SI units", *, warn: bool = True):
         _HINT_SOURCE.reset(token)
 
 
+_HINTS_SILENT: contextvars.ContextVar = contextvars.ContextVar("hints_silent", default=False)
+
+
+@contextlib.contextmanager
+def hints_silenced():
+    """Context in which the parameter sets built do not warn their unit hints.
+
+    For the sets a computation builds from values it chose rather than values a user typed:
+    an optimizer's trial points, the designs of a sweep or a fit (each built by
+    :func:`dataclasses.replace`). The user's own values are hinted once, where they enter
+    (the constructor, a parameter file, a spec's ranges). Validation is unchanged, and a set
+    that fails it still carries the hints in its error. A context variable: each thread and
+    each asyncio task sees its own setting.
+
+    >>> from dataclasses import dataclass
+    >>> import warnings
+    >>> @dataclass(frozen=True)
+    ... class Spring:
+    ...     k: float = field_spec("N/m", "Stiffness", plausible=(1e3, 1e8), paper_unit="N/mm")
+    ...     def __post_init__(self):
+    ...         with checked(self):
+    ...             pass
+    >>> with warnings.catch_warnings(record=True) as caught, hints_silenced():
+    ...     warnings.simplefilter("always")
+    ...     _ = Spring(393.0)
+    >>> caught
+    []
+    """
+    token = _HINTS_SILENT.set(True)
+    try:
+        yield
+    finally:
+        _HINTS_SILENT.reset(token)
+
+
+def hints_are_silenced() -> bool:
+    """Whether unit hints are silenced here (inside :func:`hints_silenced`)."""
+    return _HINTS_SILENT.get()
+
+
+_SUFFIX_WORDS = {"/": "_per_", " ": "_", "^": "", "*": "_"}
+
+
+def unit_suffix(unit: str) -> str:
+    """The column-name suffix of an SI unit: ``"N/m"`` -> ``"n_per_m"``, ``"m^2"`` -> ``"m2"``.
+
+    Dimensionless (``"1"``) and non-quantities (``"-"``) have none (``""``).
+
+    >>> unit_suffix("N/m"), unit_suffix("m^2/s"), unit_suffix("kg m^2"), unit_suffix("1")
+    ('n_per_m', 'm2_per_s', 'kg_m2', '')
+    """
+    if unit in ("1", "-", ""):
+        return ""
+    out = unit
+    for sign, word in _SUFFIX_WORDS.items():
+        out = out.replace(sign, word)
+    return out.lower()
+
+
 def _plain_real(value) -> bool:
     """A finite real number, not a bool (other values fail their checks, not their hints)."""
     return isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
@@ -300,8 +359,39 @@ def unit_hints(cls, values: Mapping, where: str, note: str = "SI units") -> list
     return [h for h in out if h]
 
 
+def range_hints(cls, ranges: Mapping, where: str, note: str = "SI units") -> list[str]:
+    """The unit hints of ranges of fields, at most one per field (the first end that hints).
+
+    For the bounds of a design study, hinted once where they are given rather than at each
+    design built inside them (:func:`hints_silenced`).
+
+    Parameters
+    ----------
+    cls : type or mapping
+        The parameter set, or its specs by field name (as for :func:`unit_hints`).
+    ranges : mapping
+        Field name -> (low, high).
+    where, note : str
+        As for :func:`unit_hints`.
+
+    Returns
+    -------
+    list of str
+    """
+    out = []
+    for name, ends in ranges.items():
+        hints = [h for end in ends for h in unit_hints(cls, {name: end}, where, note)]
+        out += hints[:1]
+    return out
+
+
 def warn_hints(hints, stacklevel: int = 2) -> None:
-    """Warn (``UserWarning``) each hint; ``stacklevel`` counts from this function's caller."""
+    """Warn (``UserWarning``) each hint; ``stacklevel`` counts from this function's caller.
+
+    Nothing is warned inside :func:`hints_silenced`.
+    """
+    if _HINTS_SILENT.get():
+        return
     for h in hints:
         warnings.warn(h, UserWarning, stacklevel=stacklevel + 1)
 

@@ -28,6 +28,8 @@ __all__ = [
     "grid",
     "load_mount",
     "nonnegative",
+    "output_folder",
+    "positive",
     "report_cavitation",
     "write_atomic",
     "write_csv",
@@ -134,6 +136,39 @@ def nonnegative(what: str = "a finite number >= 0"):
     return parse
 
 
+def positive(what: str = "a finite number > 0", zero: str = ""):
+    """An argparse type of a finite number > 0; other text is refused with the value.
+
+    Parameters
+    ----------
+    what : str
+        The valid values in words, for the message.
+    zero : str
+        What to do instead of giving 0, appended to the message of a zero.
+
+    Returns
+    -------
+    callable
+        ``parse(text) -> float``.
+
+    Examples
+    --------
+    >>> positive(zero="omit the option")("0")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: must be a finite number > 0, got '0': omit the option
+    """
+
+    def parse(text: str) -> float:
+        value = _finite(text, what)
+        if value <= 0:
+            more = f": {zero}" if zero and value == 0 else ""
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}{more}")
+        return value
+
+    return parse
+
+
 def grid(unit: str, what: str, *, positive: bool = False, maximum: float | None = None):
     """An argparse type of ``START:STOP:COUNT`` as ``numpy.linspace(START, STOP, COUNT)``.
 
@@ -216,6 +251,34 @@ def add_study_options(parser) -> None:
     """
     parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+
+
+def output_folder(path) -> Path:
+    """The ``--out`` folder, created with its parents when missing.
+
+    Parameters
+    ----------
+    path : str or Path
+        The folder.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ValueError
+        ``path`` (or a parent) exists and is not a folder: one line naming it.
+    """
+    out = Path(path)
+    for p in (out, *out.parents):
+        if p.exists() and not p.is_dir():
+            raise ValueError(
+                f"--out {path}: {p} is a file, not a folder; give a folder to write the "
+                "results into (it is created if missing)"
+            )
+    out.mkdir(parents=True, exist_ok=True)
+    return out
 
 
 def add_output_options(parser) -> None:

@@ -19,7 +19,7 @@ from ._options import (
     count,
     grid,
     load_mount,
-    nonnegative,
+    positive,
     report_cavitation,
     report_limits,
     write_outputs,
@@ -64,10 +64,13 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "--amplitude",
         nargs="+",
-        type=nonnegative("a zero-to-peak amplitude, finite and >= 0"),
+        type=positive(
+            "a zero-to-peak amplitude, finite and > 0",
+            zero="omit --amplitude for the linear (small-amplitude) answer",
+        ),
         metavar="X",
-        help="zero-to-peak amplitudes in --unit, >= 0 (default: the linear, small-amplitude "
-        "answer)",
+        help="zero-to-peak amplitudes in --unit, > 0 (default, without --amplitude: the "
+        "linear, small-amplitude answer)",
     )
     parser.add_argument(
         "--freq",

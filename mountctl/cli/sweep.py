@@ -14,10 +14,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .._validate import MAX_PLAUSIBLE_AMPLITUDE
 from ..design.spec import load_spec
 from ..sweeps import sweep
+from ..sweeps.designs import PEAK_ABOVE_BAND, PEAK_BELOW_BAND
 from ..sweeps.run import abandon, exit_with_parent
-from ._options import add_study_options, count, write_atomic, write_csv
+from ._options import add_study_options, count, output_folder, write_atomic, write_csv
 
 __all__ = ["add_arguments", "run"]
 
@@ -33,7 +35,9 @@ DESCRIPTION = (
     "finished chunk on stderr. Every chunk is in the journal as soon as it finishes: a kill\n"
     "loses only the chunks in flight, and Ctrl-C stops at once (exit 130) with the finished\n"
     "designs kept; the same command resumes. --workers, --n and --chunk-size are whole\n"
-    "numbers >= 1.\n\n"
+    "numbers >= 1; n counts the designs of lhs and monte_carlo, and the values of each\n"
+    "[design] field of a grid (n = 3 over two fields: 9 designs). Exit status 1 when a\n"
+    "design failed or when no design has its loss peak inside the band.\n\n"
     "examples:\n"
     "  mountctl sweep analyses/data/sweep_spec.toml --out spread --workers 2\n"
     "  mountctl sweep analyses/data/sweep_spec.toml --out spread --scheduler tcp://host:8786"
@@ -53,7 +57,11 @@ def add_arguments(parser) -> None:
     where.add_argument("--workers", type=count(), metavar="N", help="a process pool of N workers")
     where.add_argument("--scheduler", metavar="ADDRESS", help="a dask.distributed scheduler")
     parser.add_argument(
-        "--n", type=count(), metavar="N", help="designs, >= 1 (overrides [sweep] n)"
+        "--n",
+        type=count(),
+        metavar="N",
+        help="designs (lhs, monte_carlo), or values per [design] field (grid: N**fields "
+        "designs), >= 1; overrides [sweep] n",
     )
     parser.add_argument(
         "--chunk-size",
@@ -89,7 +97,8 @@ def run(args) -> int:
     Returns
     -------
     int
-        0, 1 when a design failed (the rows say why), 130 on Ctrl-C (the finished designs
+        0, 1 when a design failed (the rows say why) or no design has its loss peak in the
+        band (the column ``peak`` says on which side it lies), 130 on Ctrl-C (the finished designs
         are in the journal; the same command resumes).
     """
     quiet = args.quiet
@@ -97,8 +106,7 @@ def run(args) -> int:
     if args.n is not None:
         spec = dataclasses.replace(spec, sweep={**spec.sweep, "n": args.n})
     designs = spec.designs()
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(args.out)
 
     def progress(done, total, elapsed):
         if not quiet:
@@ -141,7 +149,37 @@ def run(args) -> int:
     if failed:
         print(f"mountctl: error: {failed} of {len(table)} designs failed", file=sys.stderr)
         return 1
+    if not _found(table).any():
+        print(f"mountctl: error: {_outside(table, spec)}", file=sys.stderr)
+        return 1
     return 0
+
+
+def _found(table) -> np.ndarray:
+    """True for the designs whose loss peak was found inside the band."""
+    f = table.get("peak_freq_hz", pd.Series(np.nan, index=table.index))
+    return np.isfinite(f.to_numpy(float))
+
+
+def _outside(table, spec) -> str:
+    """One sentence: for how many designs the loss peak lies outside the band, and where."""
+    ok = (table["error"] == "").to_numpy()
+    missing = ok & ~_found(table)
+    side = table.get("peak", pd.Series("", index=table.index)).to_numpy(object)
+    sides = [s for s in (PEAK_BELOW_BAND, PEAK_ABOVE_BAND) if (side[missing] == s).any()]
+    lo, hi = spec.function().keywords["freq"]
+    where = f" ({' or '.join(sides)})" if sides else ""
+    text = (
+        f"loss peak outside the band {lo:g}-{hi:g} Hz{where} for {int(missing.sum())} of "
+        f"{len(table)} designs (column `peak`)"
+    )
+    amp = spec.sweep.get("amplitude")
+    if amp is not None and amp > MAX_PLAUSIBLE_AMPLITUDE:
+        text += (
+            f"; the amplitude {amp:g} m is over {MAX_PLAUSIBLE_AMPLITUDE * 1e3:g} mm (a value "
+            "in mm?)"
+        )
+    return text
 
 
 def _study(spec) -> str:
@@ -169,6 +207,8 @@ def _report(table, spec, wall) -> str:
         lines.append(
             f"Loss-peak frequency: median {med:.3f} Hz, 95 % of designs in {lo:.3f} - {hi:.3f} Hz."
         )
+    if (~ok & (table["error"] == "").to_numpy()).any():
+        lines.append(f"No loss peak: {_outside(table, spec)}.")
     if "cavitation" in table:
         cav = table["cavitation"].fillna(False).astype(bool)
         lines.append(

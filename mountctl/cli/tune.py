@@ -10,7 +10,7 @@ from ..design import tune_mount, tune_plot
 from ..design.spec import load_spec
 from ..io import save_toml
 from ..warnings import limits_expected
-from ._options import add_study_options, count, write_atomic, write_figure
+from ._options import add_study_options, count, output_folder, write_atomic, write_figure
 
 __all__ = ["add_arguments", "run"]
 
@@ -63,7 +63,9 @@ def run(args) -> int:
     spec = load_spec(args.spec)
     if not spec.design or not spec.targets:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")
-    log(f"mountctl tune: {len(spec.targets)} targets, design {', '.join(spec.design)}")
+    out = output_folder(args.out)  # before the solve: a bad --out is told at once
+    n = len(spec.targets)
+    log(f"mountctl tune: {n} target{'s' if n != 1 else ''}, design {', '.join(spec.design)}")
     t = time.perf_counter()
     with limits_expected():  # the tuned design's cavitation is reported below
         res = tune_mount(
@@ -81,15 +83,16 @@ def run(args) -> int:
     for c in res.checks:
         log(f"mountctl tune: {c.text}")
     if not res.feasible:
-        log(f"mountctl tune: best feasible design found (least violation): {res.selected}")
+        log(
+            f"mountctl tune: no design meets the targets ({res.missed} of {len(res.checks)} "
+            f"missed); the least-violating design found is from: {res.selected}"
+        )
         for b in res.active_bounds:
             log(f"mountctl tune: active bound: {b}")
         for c in res.best:
-            log(f"mountctl tune: best achievable within the bounds: {c.text}")
+            log(f"mountctl tune: best achievable within the bounds: {c.summary}")
     if res.cavitation_text:
         log(f"mountctl tune: note: {res.cavitation_text} (shaded in tune.png)")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     comment = f"tuned by mountctl tune from {args.spec}: {res.message}"
     write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
     write_figure(tune_plot(res)[0].figure, out / "tune.png")
@@ -117,16 +120,16 @@ def _report(res, args) -> str:
     if not res.feasible:
         lines += [
             "",
-            "**The targets cannot all be met within the bounds.** The design above is the best "
-            f"feasible one found (least violation; from: {res.selected}), not IPOPT's last "
-            "iterate.",
+            f"**No design meets the targets within the bounds: {res.missed} of "
+            f"{len(res.checks)} targets missed.** The design above is the least-violating "
+            f"design found (from: {res.selected}), not IPOPT's last iterate.",
             "",
             "Active bounds (widen them to go further):",
             "",
         ]
         lines += [f"- {b}" for b in res.active_bounds] or ["- none"]
         lines += ["", "Best value achievable within the bounds, per target:", ""]
-        lines += [f"- {c.text}" for c in res.best]
+        lines += [f"- {c.summary}" for c in res.best]
     cav = res.cavitation_text
     lines += ["", f"Cavitation: {cav} (shaded in tune.png)." if cav else (
         "Cavitation: none at the targets' amplitudes on 1-40 Hz.")]  # fmt: skip

@@ -62,7 +62,7 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
             axes[0].plot([], [], color="tab:red", alpha=0.25, lw=6, label=label)
             shaded = True
     if not result.feasible:
-        best = "; ".join(_short(c) for c in result.best)
+        best = "; ".join(c.summary for c in result.best)
         bounds = ", ".join(b.split(" at its ")[0] + " " + b.split(" at its ")[1].split()[0]
                            for b in result.active_bounds) or "none"  # fmt: skip
         axes[0].set_title(
@@ -73,13 +73,3 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
     elif shaded:
         axes[0].set_title("all targets met", fontsize="small")
     return _finish_stiffness_axes(axes, loc="best")
-
-
-def _short(check) -> str:
-    """The checked value of one target, short: ``loss peak 13.4 Hz (target 25 Hz)``."""
-    t, v = check.target, check.value
-    if hasattr(t, "freq") and not hasattr(t, "bound"):
-        return f"loss peak {v:.3g} Hz (target {t.freq:g} Hz)"
-    if hasattr(t, "degrees"):
-        return f"peak loss angle {v:.3g} deg (target >= {t.degrees:g})"
-    return f"{type(t).__name__} {v:.4g} (bound {t.bound:g})"

@@ -23,12 +23,15 @@ A spec holds (SI units throughout)::
 
 from __future__ import annotations
 
+import dataclasses
+import difflib
 import functools
 import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .._fields import hints_silenced, range_hints, specs, warn_hints
 from .._validate import MAX_HARMONICS, amplitude_grid, harmonics_count
 from ..engine.params import Engine
 from ..io.limits import read_limited
@@ -106,9 +109,10 @@ class DesignSpec:
             return monte_carlo(base, s["tolerances"], n, seed=s.get("seed", 0))
         if not self.design:
             raise ValueError(f"{self.source}: [sweep] {method} needs a [design] table")
-        if method == "grid":
-            return grid(base, self.design, n)
-        return latin_hypercube(base, self.design, n, seed=s.get("seed", 0))
+        with hints_silenced():  # the ranges were hinted when the spec was read
+            if method == "grid":
+                return grid(base, self.design, n)
+            return latin_hypercube(base, self.design, n, seed=s.get("seed", 0))
 
     def function(self):
         """The picklable function swept: the loss peak at the ``[sweep]`` amplitude.
@@ -205,6 +209,21 @@ def _check_sweep(sweep: dict, initial, where: str) -> dict:
     return out
 
 
+def _design_end(value, name: str, i: int, where: str) -> float:
+    """One end of a ``[design]`` range: a number valid for the field (its spec's check)."""
+    at = f"{where}: [design] {name}[{i}]"
+    v = _real(value, at)
+    field = specs(HydraulicMount)[name]
+    if field.check is not None:
+        try:
+            field.check(name, v)
+        except ValueError as exc:
+            raise ValueError(
+                f"{at} = {value!r} is not a valid {name} ({field.domain} {field.unit}): {exc}"
+            ) from None
+    return v
+
+
 def _harmonics(value, where: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise ValueError(
@@ -280,10 +299,12 @@ def load_spec(path) -> DesignSpec:
             raise ValueError(f"{where}: [design] {name!r} is not a HydraulicMount field")
         if not (isinstance(pair, list) and len(pair) == 2):
             raise ValueError(f"{where}: [design] {name} must be [low, high], got {pair!r}")
-        low, high = (_real(v, f"{where}: [design] {name}[{i}]") for i, v in enumerate(pair))
+        low, high = (_design_end(v, name, i, where) for i, v in enumerate(pair))
         if not low <= high:
             raise ValueError(f"{where}: [design] {name} must have low <= high, got {pair!r}")
         design[name] = (low, high)
+    # the ranges' ends hinted once, naming the file; the designs inside them are not
+    warn_hints(range_hints(HydraulicMount, design, f"{where}: [design]"), stacklevel=2)
     targets = []
     for i, table in enumerate(data.get("target", [])):
         try:
@@ -345,6 +366,15 @@ def target_from_dict(table: dict, engine_loader=None):
     for name in ("band", "rpm_band"):
         if name in table:
             table[name] = tuple(table[name])
+    valid = [f.name for f in dataclasses.fields(cls)]
+    for key in table:
+        if key not in valid:
+            near = difflib.get_close_matches(key, valid, n=1)
+            guess = f"; did you mean {near[0]!r}?" if near else ""
+            raise ValueError(
+                f"target {kind!r} ({cls.__name__}) has no key {key!r}{guess} "
+                f"(valid keys: kind, {', '.join(valid)})"
+            )
     try:
         return cls(**table)
     except (TypeError, OverflowError) as exc:

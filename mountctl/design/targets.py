@@ -119,6 +119,17 @@ class TargetCheck:
     satisfied: bool
     text: str
 
+    @property
+    def summary(self) -> str:
+        """The value reached and the target, short: ``loss peak 13.4 Hz (target 25 Hz)``."""
+        t, v = self.target, self.value
+        if hasattr(t, "freq") and not hasattr(t, "bound"):
+            reached = f"{v:.4g} Hz" if math.isfinite(v) else "not found"
+            return f"loss peak {reached} (target {t.freq:g} Hz)"
+        if hasattr(t, "degrees"):
+            return f"peak loss angle {v:.4g} deg (target >= {t.degrees:g} deg)"
+        return f"{type(t).__name__} {v:.4g} (bound {t.bound:g})"
+
 
 @dataclass(frozen=True)
 class LossPeakAt:

@@ -19,20 +19,24 @@ with the exact frequency derivative for a loss peak), or central differences in 
 mount, :mod:`~mountctl.design.engine_gradients`). The
 Hessian of the Lagrangian is IPOPT's limited-memory (L-BFGS) approximation.
 
+The designs IPOPT and the checks try are built under :func:`~mountctl._fields.hints_silenced`:
+their values are the optimizer's, and a value that looks like mm is hinted where the user
+gave it (the initial mount, the spec), not at each trial point.
+
 Whatever IPOPT reports, every target is then checked by an independent evaluation (a dense
 frequency grid for a loss peak, a fresh |K*|, a finer speed grid for a force); a target it
 misses is named in ``.violated`` and the result is marked infeasible (``.met = False``).
 
 A target set that cannot be met inside the bounds has no solution to converge to, and IPOPT's
-last iterate is then only where it stopped. The result is instead the best feasible design
-found: among IPOPT's iterate of every stage, the initial design and the designs of a grid
-over the bounds (each field at its low bound, its geometric mid-point and its high bound,
-3^n designs for n <= 3 fields, the 2^n corners for n <= 6), the one of least violation, the
-sum over the targets of the checked miss in relative terms (|f_peak - f| / f for a loss peak,
-(d - delta_max) / d for a smallest peak loss angle, ln(value / bound) for an upper bound).
-``.active_bounds`` names the fields that sit on a bound there and ``.best`` holds, per target,
-the check of the design that comes closest to that target alone: the best value achievable
-within the bounds on the designs tried.
+last iterate is then only where it stopped. The result is instead the least-violating design
+found (no design meets the targets): among IPOPT's iterate of every stage, the initial design
+and the designs of a grid over the bounds (each field at its low bound, its geometric mid-point
+and its high bound, 3^n designs for n <= 3 fields, the 2^n corners for n <= 6), the one of
+least violation, the sum over the targets of the checked miss in relative terms (|f_peak - f| /
+f for a loss peak, (d - delta_max) / d for a smallest peak loss angle, ln(value / bound) for an
+upper bound). ``.active_bounds`` names the fields that sit on a bound there and ``.best``
+holds, per target, the check of the design that comes closest to that target alone: the best
+value achievable within the bounds on the designs tried.
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
+from .._fields import hints_silenced
 from .._validate import iteration_limit
 from ..identify.fit import _bounds
 from ..identify.model import FD_STEP, check_free, mount_at
@@ -59,6 +64,9 @@ from .target_gradients import exact_constraints
 from .targets import LossPeakAt, MinPeakLossAngle, _angles
 
 __all__ = ["TuneResult", "tune_mount"]
+
+_NONE_MEETS = "no design meets the targets"
+# the verdict on a target set that no design tried meets
 
 _CAVITATION_BAND = np.linspace(1.0, 40.0, 157)
 # the frequencies (Hz) on which a tuned design's cavitation is checked
@@ -176,9 +184,9 @@ class TuneResult:
             *(f"violated: {v}" for v in self.violated),
         ]
         if not self.feasible:
-            lines.append(f"best feasible design found (least violation): {self.selected}")
+            lines.append(f"{_NONE_MEETS}; the least-violating design found: {self.selected}")
             lines += [f"active bound: {b}" for b in self.active_bounds]
-            lines += [f"best achievable: {c.text}" for c in self.best]
+            lines += [f"best achievable: {c.summary}" for c in self.best]
         return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
     @property
@@ -190,11 +198,20 @@ class TuneResult:
         }
 
     @property
+    def missed(self) -> int:
+        """How many targets the independent check finds missed at ``mount``."""
+        return sum(not c.satisfied for c in self.checks)
+
+    @property
     def message(self) -> str:
-        """One line: feasible, or the violated targets named."""
+        """One line: how many targets are met, or missed (each named)."""
+        n = len(self.targets)
         if self.feasible:
-            return f"all {len(self.targets)} targets met (IPOPT: {self.status})"
-        return f"infeasible (IPOPT: {self.status}); violated: " + "; ".join(self.violated)
+            return f"{n} of {n} targets met (IPOPT: {self.status})"
+        return (
+            f"{_NONE_MEETS}: {self.missed} of {n} targets missed by the least-violating design "
+            f"found (IPOPT: {self.status}); missed: " + "; ".join(self.violated)
+        )
 
 
 def _violation(check) -> float:
@@ -467,9 +484,9 @@ def tune_mount(
     -------
     TuneResult
         ``.mount``, ``.checks``, ``.feasible`` (``.met``), ``.violated``, ``.values``; when a
-        target is missed, ``.mount`` is the best feasible design found (least violation,
-        see the module docstring), with ``.active_bounds`` and ``.best`` (the best value
-        achievable per target); ``.cavitation`` where the tuned design cavitates.
+        target is missed, ``.mount`` is the least-violating design found (no design tried
+        meets the targets, see the module docstring), with ``.active_bounds`` and ``.best``
+        (the best value achievable per target); ``.cavitation`` where the tuned design cavitates.
 
     Warns
     -----
@@ -501,7 +518,9 @@ def tune_mount(
     count = [0]
     theta, iterations = theta0, 0
     iterates = []
-    with limits_expected():  # designs on the way may cavitate; the result is reported
+    # designs on the way may cavitate (the result is reported), and their values are the
+    # optimizer's, not the user's: no unit hints for them
+    with limits_expected(), hints_silenced():
         for stage in _stages(targets, initial, harmonics, options, continuation):
             theta, stats = _solve(
                 ca,

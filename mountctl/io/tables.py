@@ -288,6 +288,13 @@ def read_stiffness_csv(path) -> StiffnessTable:
         value that is not a number, not finite or negative, a frequency that is not > 0, a row
         of the wrong length, an empty table.
 
+    Warns
+    -----
+    UserWarning
+        A stiffness column outside the plausible |K*| of a mount (naming the other unit when
+        it explains the values: N/mm written as N/m); a loss-angle column of negative values
+        only (a flipped sign convention: a passive mount's loss angle is > 0).
+
     Examples
     --------
     >>> import pathlib, tempfile
@@ -352,7 +359,26 @@ def read_stiffness_csv(path) -> StiffnessTable:
     for name, quantity, factor in columns:
         if quantity == "magnitude":
             _hint_stiffness_unit(where, name, table[quantity], factor)
+        if quantity == "loss_angle":
+            _hint_loss_sign(where, name, table[quantity])
     return StiffnessTable(**table, source=path.name)
+
+
+def _hint_loss_sign(where: str, column: str, angle) -> None:
+    """Warn when every loss angle is negative: a passive mount dissipates energy, so its
+    force leads its displacement (loss angle > 0); all below zero is a flipped sign."""
+    angle = np.asarray(angle, float)
+    if angle.size == 0 or not (angle <= 0).all() or not (angle < 0).any():
+        return
+    warnings.warn(
+        f"{where}: column {column!r} holds only negative loss angles ({angle.min():g} to "
+        f"{angle.max():g} deg); a passive mount dissipates energy, so its force leads the "
+        "displacement and the loss angle is > 0: the sign convention is likely flipped "
+        "(the phase of displacement over force, or a lag counted as negative); negate the "
+        "column",
+        UserWarning,
+        stacklevel=3,
+    )
 
 
 _PLAUSIBLE_STIFFNESS = specs(HydraulicMount)["k_rubber"].plausible

@@ -152,6 +152,12 @@ def load_toml(path, kind: str | None = None):
     data = _read(Path(path))
     if not data:
         raise ValueError(f"{path}: holds no parameter table; give one of {_TABLES}")
+    bare = [k for k, v in data.items() if k not in _KINDS and not isinstance(v, dict)]
+    if bare:
+        raise ValueError(
+            f"{path}: {bare[0]!r} is a key outside any table (before the file's first "
+            f"[table] header); put it inside one of the tables {_TABLES}"
+        )
     extra = [k for k in data if k not in _KINDS]
     if extra:
         raise ValueError(f"{path}: {_unknown('table', extra[0], _KINDS)}")

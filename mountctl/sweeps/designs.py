@@ -1,7 +1,9 @@
 """Design sets for sweeps: a full-factorial grid, a Latin hypercube, a seeded tolerance Monte
 Carlo. Each returns a list of designs: ``base`` with the named fields replaced (a
 :class:`~mountctl.mount.params.HydraulicMount` by :func:`dataclasses.replace`, so every design
-is validated), or plain dicts when ``base`` is ``None``."""
+is validated, and hints of values that look like mm or N/mm are warned once, for the ranges'
+ends, not per design: :func:`~mountctl._fields.hints_silenced`), or plain dicts when ``base``
+is ``None``."""
 
 from __future__ import annotations
 
@@ -9,16 +11,40 @@ import dataclasses
 import itertools
 import math
 import numbers
+import warnings
 
 import numpy as np
 from scipy.stats import qmc
 
+from .._fields import hints_are_silenced, hints_silenced, range_hints, specs, warn_hints
 from ..mount.peaks import check_band, grid_peak
 from ..mount.stiffness import dynamic_stiffness
 from ..warnings import limits_expected
 
-__all__ = ["grid", "latin_hypercube", "loss_peak", "monte_carlo"]
+__all__ = [
+    "PEAK_ABOVE_BAND",
+    "PEAK_BELOW_BAND",
+    "PEAK_IN_BAND",
+    "grid",
+    "latin_hypercube",
+    "loss_peak",
+    "monte_carlo",
+]
 
+
+PEAK_IN_BAND = "in the band"
+"""``loss_peak``'s ``peak``: the loss angle peaks inside the band searched."""
+
+PEAK_BELOW_BAND = "below the band"
+"""``loss_peak``'s ``peak``: the loss angle is largest at the band's low end (the peak, if
+any, lies below it)."""
+
+PEAK_ABOVE_BAND = "above the band"
+"""``loss_peak``'s ``peak``: the loss angle is largest at the band's high end (the peak, if
+any, lies above it)."""
+
+_AMPLITUDE_HINT = r"amplitude = .* beyond a mount's travel"
+# the start of the amplitude check's warning (mountctl._validate.amplitude_grid)
 
 MAX_DESIGNS = 10_000_000
 """Most designs a design set may hold."""
@@ -50,12 +76,25 @@ def _ranges(base, ranges) -> dict:
     return out
 
 
+def _hint_ranges(base, ranges) -> None:
+    """Warn once per field whose range has an end outside the field's plausible SI range."""
+    if base is None or not dataclasses.is_dataclass(base):
+        return
+    try:
+        field_specs = specs(base)
+    except ValueError:  # a dataclass without field specs: nothing to hint
+        return
+    hints = range_hints(field_specs, ranges, f"{type(base).__name__} design range")
+    warn_hints(hints, stacklevel=3)  # 1 here, 2 grid or latin_hypercube, 3 its caller
+
+
 def _make(base, names, rows) -> list:
     if base is None:
         return [dict(zip(names, map(float, r), strict=True)) for r in rows]
-    return [
-        dataclasses.replace(base, **dict(zip(names, map(float, r), strict=True))) for r in rows
-    ]
+    with hints_silenced():  # each design's values come from the ranges, hinted once
+        return [
+            dataclasses.replace(base, **dict(zip(names, map(float, r), strict=True))) for r in rows
+        ]
 
 
 def grid(base, ranges, n: int) -> list:
@@ -78,6 +117,7 @@ def grid(base, ranges, n: int) -> list:
     """
     r = _ranges(base, ranges)
     n = _count(n, "n")
+    _hint_ranges(base, r)
     if n ** len(r) > MAX_DESIGNS:
         raise ValueError(
             f"n = {n} values of {len(r)} variables give {n}**{len(r)} designs, over the limit "
@@ -108,6 +148,7 @@ def latin_hypercube(base, ranges, n: int, *, seed: int) -> list:
     r = _ranges(base, ranges)
     lo, hi = np.array(list(r.values())).T
     n, seed = _count(n, "n"), _count(seed, "seed", 0)
+    _hint_ranges(base, r)
     unit = qmc.LatinHypercube(len(r), rng=np.random.default_rng(seed)).random(n)
     return _make(base, list(r), lo + unit * (hi - lo))
 
@@ -168,25 +209,40 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
     Returns
     -------
     dict
-        ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``static_stiffness_n_per_m``,
-        ``cavitation`` (whether the chamber cavitates anywhere on the band: the design's own
-        column, instead of a warning from every worker) and ``cavitation_from_hz`` (the lowest
-        cavitating frequency of the band, Hz; NaN when none). When the loss angle is largest at
-        an end of the band, the peak lies outside it: ``peak_freq_hz`` and
-        ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN for that design, not
-        the band's end).
+        ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``peak`` (where the peak is:
+        :data:`PEAK_IN_BAND`, :data:`PEAK_BELOW_BAND` or :data:`PEAK_ABOVE_BAND`),
+        ``static_stiffness_n_per_m``, ``cavitation`` (whether the chamber cavitates anywhere
+        on the band, 0 or 1: the design's own column, instead of a warning from every worker)
+        and ``cavitation_from_hz`` (the lowest cavitating frequency of the band, Hz; NaN when
+        none). When the loss angle is largest at an end of the band, the peak lies outside it:
+        ``peak_freq_hz`` and ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN
+        for that design, not the band's end) and ``peak`` says on which side.
+
+    Notes
+    -----
+    Inside :func:`~mountctl._fields.hints_silenced` (every design of :func:`sweep`), an
+    amplitude that looks like mm is not warned: the spec that gives it warns once when read
+    (:func:`~mountctl.design.spec.load_spec`).
     """
     check_band("loss_peak: freq", freq, "loss_peak: points", points)
     f = np.linspace(float(freq[0]), float(freq[1]), _count(points, "points", 3))
     amp = None if amplitude is None else [amplitude]
     with limits_expected():  # reported as the design's columns
+        if hints_are_silenced():
+            warnings.filterwarnings("ignore", _AMPLITUDE_HINT, UserWarning)
         res = dynamic_stiffness(design, f, amp, harmonics=harmonics)
-    peak, top = grid_peak(f, res.loss_angle[0])
+    angle = np.asarray(res.loss_angle[0], float)
+    peak, top = grid_peak(f, angle)
     cav = np.asarray(res.cavitation[0], dtype=bool)
+    if math.isfinite(peak):
+        where = PEAK_IN_BAND
+    else:
+        where = PEAK_BELOW_BAND if np.nanargmax(angle) == 0 else PEAK_ABOVE_BAND
     return {
         "peak_freq_hz": peak,
         "peak_loss_angle_deg": top if math.isfinite(peak) else math.nan,
+        "peak": where,
         "static_stiffness_n_per_m": float(design.k_rubber),
-        "cavitation": bool(cav.any()),
+        "cavitation": int(cav.any()),
         "cavitation_from_hz": float(f[cav][0]) if cav.any() else math.nan,
     }

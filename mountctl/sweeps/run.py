@@ -28,6 +28,7 @@ import functools
 import hashlib
 import json
 import math
+import numbers
 import os
 import sys
 import threading
@@ -38,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import write_atomic
+from .._fields import hints_silenced
 from .table import design_inputs, sweep_frame
 
 __all__ = [
@@ -170,12 +172,25 @@ def _run_chunk(function, items, rows=None):
     for index, key, design in items:
         row = {"index": index, "key": key, "error": ""}
         try:
-            out = function(design)
-            row.update({str(k): float(v) for k, v in dict(out).items()})
+            with hints_silenced():  # the designs' values were hinted where they came from
+                out = function(design)
+            row.update({str(k): _output(k, v) for k, v in dict(out).items()})
         except Exception as exc:  # a failed design is a row, not a crashed sweep
             row["error"] = f"{type(exc).__name__}: {exc}"
         rows.append(row)
     return rows
+
+
+def _output(name, value):
+    """One output of a design: a str, an int (a bool as 0 or 1) or a float."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool | np.bool_ | numbers.Integral):
+        return int(value)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"output {name!r} must be a number or a str, got {value!r}") from None
 
 
 _NON_FINITE = {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}
@@ -315,7 +330,10 @@ def sweep(
     Parameters
     ----------
     function : callable
-        ``function(design) -> mapping`` of named numbers; picklable for a process or
+        ``function(design) -> mapping`` of named numbers (a bool is kept as 0 or 1, an int
+        as an int) or strings; run inside :func:`~mountctl._fields.hints_silenced`, so that
+        the parameter sets it builds from a design do not warn their unit hints per design
+        (the design sets hint their ranges once); picklable for a process or
         cluster executor (a module-level function or a :func:`functools.partial` of one).
     designs : sequence
         The designs (e.g. ``HydraulicMount`` instances from :func:`grid`,

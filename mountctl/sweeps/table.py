@@ -1,7 +1,8 @@
 """The tidy result of a sweep: a pandas DataFrame, one row per design, columns by name.
 
 The columns are the design's ``index`` and ``key`` (a hash of the design), the numeric inputs
-that vary across the designs, the outputs of the swept function (NaN in a failed row) and
+that vary across the designs (a parameter set's field with its unit: ``track_length_m``), the
+outputs of the swept function (NaN in a failed row) and
 ``error`` ("" when none). ``DataFrame.attrs`` says how the sweep ran: ``chunk_size``,
 ``task_overhead`` (s), ``design_time`` (s) and ``overhead_share``.
 :func:`mountctl._atomic.write_csv` writes it atomically.
@@ -15,13 +16,29 @@ import numbers
 import numpy as np
 import pandas as pd
 
+from .._fields import specs, unit_suffix
+
 __all__ = ["design_inputs", "sweep_frame"]
 
 
+def _column(cls, name: str) -> str:
+    """The column of a design field: its name and the unit of its field spec, if any
+    (``track_length_m``, ``k_bulge_n_per_m``)."""
+    try:
+        unit = specs(cls)[name].unit
+    except (ValueError, KeyError):
+        return name
+    suffix = unit_suffix(unit)
+    return f"{name}_{suffix}" if suffix else name
+
+
 def _numbers(design) -> dict:
-    """The numeric fields of a design (a dataclass or a dict), by name."""
+    """The numeric fields of a design (a dataclass or a dict), by column name."""
     if dataclasses.is_dataclass(design):
-        items = ((f.name, getattr(design, f.name)) for f in dataclasses.fields(design))
+        items = (
+            (_column(type(design), f.name), getattr(design, f.name))
+            for f in dataclasses.fields(design)
+        )
     elif isinstance(design, dict):
         items = design.items()
     else:
@@ -34,12 +51,13 @@ def _numbers(design) -> dict:
 
 
 def design_inputs(designs) -> dict:
-    """name -> array of the numeric inputs that vary across ``designs`` (all, for one design).
+    """column -> array of the numeric inputs that vary across ``designs`` (all, for one).
 
     Parameters
     ----------
     designs : sequence
-        Dataclass instances (their number fields) or dicts.
+        Dataclass instances (their number fields, each column named with the unit of its
+        field spec: ``track_length_m``, ``k_bulge_n_per_m``) or dicts (by key).
 
     Returns
     -------
@@ -53,6 +71,20 @@ def design_inputs(designs) -> dict:
         if len(rows) == 1 or np.ptp(v) > 0:
             out[n] = v
     return out
+
+
+def _output_column(values):
+    """One output's column: text ("" where missing), whole numbers (``Int64``, missing as
+    ``<NA>``) when the outputs are ints, else floats (NaN where missing)."""
+    given = [v for v in values if v is not None]
+    if any(isinstance(v, str) for v in given):
+        return np.array(["" if v is None else str(v) for v in values], dtype=object)
+    whole = any(isinstance(v, int) for v in given) and all(
+        isinstance(v, int) or float(v).is_integer() for v in given
+    )
+    if whole:  # a journal written before ints were kept holds them as floats
+        return pd.array([None if v is None else int(v) for v in values], dtype="Int64")
+    return np.array([np.nan if v is None else v for v in values], float)
 
 
 def sweep_frame(rows, inputs, *, chunk_size=1, task_overhead=0.0, design_time=0.0):
@@ -75,8 +107,9 @@ def sweep_frame(rows, inputs, *, chunk_size=1, task_overhead=0.0, design_time=0.
     Returns
     -------
     pandas.DataFrame
-        Columns ``index``, ``key``, the inputs, the outputs (NaN where a row lacks one: a
-        failed design) and ``error``; ``.attrs`` holds ``chunk_size``, ``task_overhead``,
+        Columns ``index``, ``key``, the inputs, the outputs (floats, NaN where a row lacks
+        one: a failed design; whole numbers as ``Int64``, missing as ``<NA>``; text, ""
+        where missing) and ``error``; ``.attrs`` holds ``chunk_size``, ``task_overhead``,
         ``design_time`` and ``overhead_share`` (the per-task overhead over the work of one
         chunk).
 
@@ -97,7 +130,7 @@ def sweep_frame(rows, inputs, *, chunk_size=1, task_overhead=0.0, design_time=0.
         "key": np.array([r["key"] for r in rows], dtype=object),
     }
     cols |= {n: np.asarray(v, float) for n, v in inputs.items() if n not in outputs}
-    cols |= {n: np.array([r.get(n, np.nan) for r in rows], float) for n in outputs}
+    cols |= {n: _output_column([r.get(n) for r in rows]) for n in outputs}
     cols["error"] = np.array([r["error"] for r in rows], dtype=object)
     table = pd.DataFrame(cols)
     work = chunk_size * design_time
