@@ -9,6 +9,7 @@ import inspect
 import math
 import pkgutil
 import re
+import threading
 import warnings
 
 import numpy as np
@@ -19,9 +20,13 @@ from mountctl import presets
 from mountctl._fields import (
     checked,
     field_spec,
+    hints_are_silenced,
+    hints_silenced,
     parameters_section,
+    range_hints,
     specs,
     unit_hints,
+    unit_suffix,
 )
 from mountctl.engine.params import Engine
 from mountctl.engine.torque import FiringTorque
@@ -481,3 +486,45 @@ def test_a_powertrain_mount_built_from_arrays_reprs_plain_numbers():
         "orientation=((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), "
         "loss_factor=(0.0, 0.0, 0.0), name=None)"
     )
+
+
+def test_hints_silenced_stops_the_hints_of_computed_sets_and_nothing_else():
+    """Inside hints_silenced a set built with a value in mm does not warn (an optimizer's
+    trial point); outside it, and in another thread started inside it, the same value warns;
+    an invalid set still carries the hint in its error."""
+    base = presets.yim2002_mount()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with hints_silenced():
+            assert hints_are_silenced()
+            dataclasses.replace(base, track_length=125.0)  # mm: no warning here
+            seen = []
+            thread = threading.Thread(
+                target=lambda: (
+                    seen.append(hints_are_silenced())
+                    or dataclasses.replace(base, track_length=125.0)
+                )
+            )
+            thread.start()
+            thread.join()
+            with pytest.raises(ValueError, match="looks like mm"):
+                dataclasses.replace(base, track_length=125.0, track_diameter=-1.0)
+        assert not hints_are_silenced()
+        dataclasses.replace(base, track_length=125.0)
+    hints = [str(w.message) for w in caught if "track_length = 125.0" in str(w.message)]
+    assert seen == [False]  # a thread has its own context
+    assert len(hints) == 2 and all("looks like mm" in h for h in hints)
+
+
+def test_range_hints_give_one_hint_per_field():
+    ranges = {"track_length": (80.0, 200.0), "k_bulge": (90e3, 130e3)}
+    hints = range_hints(HydraulicMount, ranges, "spec.toml: [design]")
+    assert len(hints) == 1 and hints[0].startswith("spec.toml: [design]: track_length = 80.0")
+
+
+@pytest.mark.parametrize(
+    ("unit", "suffix"),
+    [("N/m", "n_per_m"), ("m", "m"), ("m^2", "m2"), ("kg m^2", "kg_m2"), ("1", ""), ("-", "")],
+)
+def test_unit_suffix_of_a_column(unit, suffix):
+    assert unit_suffix(unit) == suffix

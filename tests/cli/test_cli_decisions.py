@@ -4,6 +4,7 @@ cavitation of the result, and nothing on stderr under ``--quiet``."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +18,7 @@ from matplotlib.lines import Line2D
 from mountctl._plotting import _cross
 from mountctl.cli import main
 from mountctl.io import load_toml
+from mountctl.mount.stiffness import dynamic_stiffness
 
 DATA = Path(__file__).resolve().parents[2] / "analyses" / "data"
 MOUNT = DATA / "yim2002_mount.toml"
@@ -37,14 +39,22 @@ def test_tune_unreachable_target_report(tmp_path, capsys):
     out = tmp_path / "tuned"
     assert main(["tune", str(spec), "--out", str(out)]) == 1
     err = capsys.readouterr().err
-    assert "best achievable within the bounds" in err and "active bound" in err
+    assert "best achievable within the bounds: loss peak" in err and "active bound" in err
+    assert "least-violating design found" in err and "best feasible" not in err
     text = (out / "report.md").read_text(encoding="utf-8")
-    assert "cannot all be met within the bounds" in text
+    assert "No design meets the targets within the bounds: 1 of 1 targets missed" in text
+    assert "best feasible" not in text and "targets met" not in text
+    best = re.search(r"- loss peak ([\d.]+) Hz \(target 25 Hz\)", text)
+    assert best is not None, text
     assert "track_length at its lower bound 0.08" in text
     assert "track_area at its upper bound 1.4e-05" in text
     assert "Best value achievable within the bounds" in text
     tuned = load_toml(out / "mount.toml")  # the best corner, not the last iterate
     assert np.isclose(tuned.track_length, 0.08) and np.isclose(tuned.track_area, 1.4e-5)
+    # the best value reported is the tuned corner's peak: argmax on a 0.01 Hz grid
+    f = np.arange(1.0, 60.0, 0.01)
+    brute = f[np.argmax(dynamic_stiffness(tuned, f).loss_angle[0])]
+    assert abs(float(best.group(1)) - brute) < 0.02
 
 
 def test_tune_and_fit_quiet_print_nothing_and_report_cavitation(tmp_path, capsys):

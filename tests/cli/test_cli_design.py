@@ -102,7 +102,7 @@ def test_tune_infeasible_names_target(tmp_path, capsys):
     rc = main(["tune", str(_spec(tmp_path, body)), "--out", str(tmp_path / "t"), "--quiet"])
     assert rc == 1
     err = capsys.readouterr().err
-    assert "infeasible" in err and "StiffnessBelow" in err
+    assert "no design meets the targets: 2 of 2 targets missed" in err and "StiffnessBelow" in err
 
 
 def test_example_tune_spec_reads():

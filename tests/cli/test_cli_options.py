@@ -53,6 +53,8 @@ BAD_NUMBERS = [
     ("stiffness", "--amplitude", "-1", "must be a zero-to-peak amplitude, finite and > 0"),
     ("stiffness", "--amplitude", "-1e-3", "finite and > 0"),
     ("stiffness", "--amplitude", "nan", "finite and > 0"),
+    ("stiffness", "--amplitude", "0", "omit --amplitude for the linear (small-amplitude) answer"),
+    ("stiffness", "--freq", "-5:50:5", "START = -5 Hz is negative: frequencies are >= 0 Hz"),
     ("stiffness", "--amplitude", "one", "finite and > 0"),
     ("engine", "--rpm", "-100:3000:10", "START = -100 rev/min is negative: engine speeds"),
     ("engine", "--rpm", "0:3000:10", "START = 0 rev/min is zero: engine speeds are > 0"),
@@ -118,9 +120,9 @@ def test_a_bad_choice_names_option_and_value(command, option, value, capsys):
 def test_negative_looking_values_reach_their_option():
     """``-1:50:10`` and ``-1e-3`` are values (argparse alone takes them for options)."""
     p = cli._parser(cli.commands())
-    args = p.parse_args(["stiffness", MOUNT, "--freq", "0:50:11", "--amplitude", "0", "2"])
+    args = p.parse_args(["stiffness", MOUNT, "--freq", "0:50:11", "--amplitude", "0.5", "2"])
     np.testing.assert_array_equal(args.freq, np.linspace(0.0, 50.0, 11))  # numpy's linspace
-    assert args.amplitude == [0.0, 2.0] and args.harmonics == 1
+    assert args.amplitude == [0.5, 2.0] and args.harmonics == 1
 
 
 def test_every_option_is_checked_here():

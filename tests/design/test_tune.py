@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import matplotlib
 
@@ -70,7 +71,8 @@ def test_infeasible_targets_are_named():
     res = tune_mount(m, ["track_length", "track_area"], bounds, targets, max_iter=30)
     assert not res.feasible
     assert any("StiffnessBelow" in v for v in res.violated)
-    assert "StiffnessBelow" in res.message and "infeasible" in res.message
+    assert "StiffnessBelow" in res.message and "no design meets the targets" in res.message
+    assert f"{res.missed} of 2 targets missed" in res.message and res.missed >= 1
     k = dynamic_stiffness(res.mount, [9.0]).magnitude[0, 0]
     assert k > bound  # the independent evaluation agrees
 
@@ -126,3 +128,16 @@ def test_a_far_loss_peak_is_reached_through_the_stages():
     res = tune_mount(m, ["track_length", "track_area"], targets=[LossPeakAt(30.0, 1e-3)])
     assert res.feasible, res.violated
     assert abs(_peak(res.mount, 1e-3, 1, lo=25.0, hi=35.0) - 30.0) < 0.1
+
+
+def test_the_optimizers_trial_points_do_not_warn_unit_hints():
+    """A 3 Hz peak pulls the track to its bound of 2.5 m (factor 20), past the plausible
+    1 m of a track: the trial points are the optimizer's values, so no hint is warned while
+    tuning; the same design built by hand warns (the hint is not lost, only not repeated)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = tune_mount(yim2002_mount(), ["track_length"], targets=[LossPeakAt(3.0)], max_iter=20)
+    assert res.mount.track_length > 1.0
+    assert [str(w.message) for w in caught if "plausible" in str(w.message)] == []
+    with pytest.warns(UserWarning, match="track_length = 2.5 m is outside the plausible"):
+        dataclasses.replace(yim2002_mount(), track_length=2.5)

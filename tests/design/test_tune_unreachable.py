@@ -60,7 +60,9 @@ def test_unreachable_peak_returns_best_feasible_design(unreachable):
     assert "track_length at its lower bound" in names
     assert "track_area at its upper bound" in names
     text = repr(res)
-    assert "best achievable" in text and "active bound" in text
+    assert "best achievable: loss peak" in text and "active bound" in text
+    assert "no design meets the targets" in text and "best feasible" not in text
+    assert res.message.startswith("no design meets the targets: 1 of 1 targets missed")
 
 
 def test_unreachable_plot_says_so(unreachable):
@@ -74,6 +76,7 @@ def test_reachable_target_keeps_ipopt_iterate():
         warnings.simplefilter("ignore", CavitationWarning)
         res = tune_mount(yim2002_mount(), ["track_length"], targets=[LossPeakAt(10.0)])
     assert res.met and res.selected == "ipopt" and res.best == res.checks
+    assert res.message.startswith("1 of 1 targets met") and res.missed == 0
 
 
 def test_tuned_design_cavitation_warned_once():

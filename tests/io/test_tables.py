@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 from mountctl.io import StiffnessTable, read_stiffness_csv, write_stiffness_csv
+from mountctl.mount.presets import yim2002_mount
+from mountctl.mount.stiffness import dynamic_stiffness
 
 HEAD = "freq_hz,amplitude_mm,stiffness_n_per_mm,loss_angle_deg"
 
@@ -261,3 +263,28 @@ def test_a_stiffness_outside_the_range_in_either_unit_names_no_unit(tmp_path):
 def test_plausible_stiffness_columns_do_not_warn(tmp_path, value):
     head = "freq_hz,amplitude_mm,stiffness_n_per_mm,loss_angle_deg"
     read_stiffness_csv(_write(tmp_path, f"{head}\n5,1,{value},10\n"))  # warnings are errors
+
+
+def test_negative_loss_angles_of_a_passive_mount_warn_a_flipped_sign(tmp_path):
+    """A passive mount dissipates: its loss angle is > 0 at every frequency (the model's own
+    answer shows it). The same table with the sign flipped warns, naming the column; one
+    negative angle among positive ones (noise near zero) does not."""
+    f = np.linspace(2.0, 30.0, 8)
+    res = dynamic_stiffness(yim2002_mount(), f)
+    k, angle = res.magnitude[0] / 1e3, res.loss_angle[0]
+    assert (angle > 0).all()
+    head = "freq_hz,amplitude_mm,stiffness_n_per_mm,loss_angle_deg"
+
+    def table(angles):
+        rows = "".join(f"{a},0,{b},{c}\n" for a, b, c in zip(f, k, angles, strict=True))
+        return _write(tmp_path, f"{head}\n{rows}")
+
+    with pytest.warns(UserWarning) as record:
+        t = read_stiffness_csv(table(-angle))
+    (w,) = record
+    text = str(w.message)
+    assert "column 'loss_angle_deg'" in text and "only negative loss angles" in text
+    assert "sign convention is likely flipped" in text and w.filename == __file__
+    np.testing.assert_allclose(t.loss_angle, -angle)  # read as written all the same
+    read_stiffness_csv(table(angle))  # warnings are errors: none
+    read_stiffness_csv(table(np.r_[-0.01, angle[1:]]))
