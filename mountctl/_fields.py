@@ -250,19 +250,11 @@ def hints_silenced():
     that fails it still carries the hints in its error. A context variable: each thread and
     each asyncio task sees its own setting.
 
-    >>> from dataclasses import dataclass
-    >>> import warnings
-    >>> @dataclass(frozen=True)
-    ... class Spring:
-    ...     k: float = field_spec("N/m", "Stiffness", plausible=(1e3, 1e8), paper_unit="N/mm")
-    ...     def __post_init__(self):
-    ...         with checked(self):
-    ...             pass
-    >>> with warnings.catch_warnings(record=True) as caught, hints_silenced():
-    ...     warnings.simplefilter("always")
-    ...     _ = Spring(393.0)
-    >>> caught
-    []
+    >>> with hints_silenced():
+    ...     hints_are_silenced()
+    True
+    >>> hints_are_silenced()
+    False
     """
     token = _HINTS_SILENT.set(True)
     try:

@@ -106,6 +106,19 @@ def _finite(text: str, what: str) -> float:
     return value
 
 
+def _bounded(what: str, strict: bool, zero: str = ""):
+    """``parse(text) -> float``: a finite number >= 0 (> 0 when ``strict``), or the message."""
+
+    def parse(text: str) -> float:
+        value = _finite(text, what)
+        if value < 0 or (strict and value == 0):
+            more = f": {zero}" if zero and value == 0 else ""
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}{more}")
+        return value
+
+    return parse
+
+
 def nonnegative(what: str = "a finite number >= 0"):
     """An argparse type of a finite number >= 0; other text is refused with the value.
 
@@ -126,14 +139,7 @@ def nonnegative(what: str = "a finite number >= 0"):
     ...
     argparse.ArgumentTypeError: must be a finite number >= 0, got '-1'
     """
-
-    def parse(text: str) -> float:
-        value = _finite(text, what)
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
-        return value
-
-    return parse
+    return _bounded(what, False)
 
 
 def positive(what: str = "a finite number > 0", zero: str = ""):
@@ -158,15 +164,7 @@ def positive(what: str = "a finite number > 0", zero: str = ""):
     ...
     argparse.ArgumentTypeError: must be a finite number > 0, got '0': omit the option
     """
-
-    def parse(text: str) -> float:
-        value = _finite(text, what)
-        if value <= 0:
-            more = f": {zero}" if zero and value == 0 else ""
-            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}{more}")
-        return value
-
-    return parse
+    return _bounded(what, True, zero)
 
 
 def grid(unit: str, what: str, *, positive: bool = False, maximum: float | None = None):
