@@ -212,7 +212,8 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
         ``peak_freq_hz`` (Hz), ``peak_loss_angle_deg`` (deg), ``peak`` (where the peak is:
         :data:`PEAK_IN_BAND`, :data:`PEAK_BELOW_BAND` or :data:`PEAK_ABOVE_BAND`),
         ``static_stiffness_n_per_m``, ``cavitation`` (whether the chamber cavitates anywhere
-        on the band, 0 or 1: the design's own column, instead of a warning from every worker)
+        on the band: the design's own column, 0 or 1 in a sweep's table, instead of a warning
+        from every worker)
         and ``cavitation_from_hz`` (the lowest cavitating frequency of the band, Hz; NaN when
         none). When the loss angle is largest at an end of the band, the peak lies outside it:
         ``peak_freq_hz`` and ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN
@@ -243,6 +244,6 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
         "peak_loss_angle_deg": top if math.isfinite(peak) else math.nan,
         "peak": where,
         "static_stiffness_n_per_m": float(design.k_rubber),
-        "cavitation": int(cav.any()),
+        "cavitation": bool(cav.any()),
         "cavitation_from_hz": float(f[cav][0]) if cav.any() else math.nan,
     }
