@@ -383,7 +383,7 @@ def _hydraulic_names(system) -> list[str]:
 def paper_road_class_value(length: float = 200.0, *, seed: int = 2002) -> float:
     """G_d(n_0) of the paper's rough road (:func:`mountctl.road.paper_rough_road`), m^3.
 
-    The profile is the ISO 8608 class A shape on :data:`ROAD_BAND` scaled to a 5 cm range;
+    The profile is the ISO 8608 class A shape on ``ROAD_BAND`` (0.1-2.83 cycle/m) scaled to a 5 cm range;
     its class value is class A's times the square of that scale (the ratio of the two
     profiles' variances).
 
@@ -447,7 +447,7 @@ def road_response(
 ) -> RoadResponse:
     """PSD and RMS of outputs over the paper's rough road, two independent tracks.
 
-    The road PSD G_d(n_0) (n / n_0)^-2 on :data:`ROAD_BAND` through
+    The road PSD G_d(n_0) (n / n_0)^-2 on ``ROAD_BAND`` (0.1-2.83 cycle/m) through
     :func:`mountctl.vehicle.road_psd_response` (computed for class A and scaled by
     G_d(n_0) / G_A: the output PSD is linear in it).
 

@@ -162,7 +162,7 @@ class PeriodicSolution:
         Phasors of harmonics k = 0..H of channel outputs (n_a, n_f, H+1, n_c), channel inputs
         (same) and performance outputs (n_a, n_f, H+1, n_z).
     harmonics : int
-        H (under ``harmonics="auto"`` the largest of :attr:`point_harmonics`; the phasors of a
+        H (under ``harmonics="auto"`` the largest of ``point_harmonics``; the phasors of a
         point solved with fewer are zero beyond its H).
     samples : int
         AFT samples per period (of the largest H).
