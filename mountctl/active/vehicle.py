@@ -383,8 +383,8 @@ def _hydraulic_names(system) -> list[str]:
 def paper_road_class_value(length: float = 200.0, *, seed: int = 2002) -> float:
     """G_d(n_0) of the paper's rough road (:func:`mountctl.road.paper_rough_road`), m^3.
 
-    The profile is the ISO 8608 class A shape on ``ROAD_BAND`` (0.1-2.83 cycle/m) scaled to a 5 cm range;
-    its class value is class A's times the square of that scale (the ratio of the two
+    The profile is the ISO 8608 class A shape on ``ROAD_BAND`` (0.1-2.83 cycle/m) scaled to a
+    5 cm range; its class value is class A's times the square of that scale (the ratio of the two
     profiles' variances).
 
     Parameters

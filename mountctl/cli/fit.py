@@ -119,8 +119,8 @@ def run(args) -> int:
             "(beyond the incompressible model; crossed out in fit.png, 1 in residuals.csv's "
             "cavitation column)"
         )
-    for kind, what, count in _limits(res):
-        log(f"mountctl fit: note: {what} at {count} of {n} points (report.md names them)")
+    for _, what, passed in _limits(res):
+        log(f"mountctl fit: note: {what} at {passed} of {n} points (report.md names them)")
     residuals = {
         "freq_hz": data.freq,
         "amplitude_mm": data.amplitude * 1e3,
@@ -214,13 +214,13 @@ def _report(res, args) -> str:
             f"({where}), beyond the incompressible model (crossed out in fit.png, 1 in "
             "residuals.csv's cavitation column)."
         )
-    for kind, what, count in _limits(res):
+    for kind, what, passed in _limits(res):
         mask = res.validity[kind]
         where = ", ".join(
             f"X = {1e3 * a:g} mm at {_span(res.data.freq[mask & (res.data.amplitude == a)])} Hz"
             for a in np.unique(res.data.amplitude[mask])
         )
-        lines.append(f"Model limit: {what} at {count} of {len(mask)} points ({where}).")
+        lines.append(f"Model limit: {what} at {passed} of {len(mask)} points ({where}).")
     if res.unidentifiable:
         lines.append(f"Unidentifiable from these data: {', '.join(res.unidentifiable)}.")
     else:
