@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from .._fields import hints_silenced
 from ..mount.params import HydraulicMount
 from ..mount.stiffness import dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
@@ -79,7 +80,8 @@ def mount_at(initial: HydraulicMount, names, theta) -> HydraulicMount:
     HydraulicMount
     """
     values = {n: float(math.exp(t)) for n, t in zip(names, theta, strict=True)}
-    return dataclasses.replace(initial, **values)
+    with hints_silenced():  # values the optimizer chose, not a user's: no unit hints
+        return dataclasses.replace(initial, **values)
 
 
 def predict(

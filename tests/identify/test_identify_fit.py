@@ -11,6 +11,7 @@ import pytest
 from mountctl.identify import BoundWarning, fit_mount, fit_plot
 from mountctl.identify.fit import interval_digits
 from mountctl.identify.fit_statistics import MisfitWarning
+from mountctl.identify.model import mount_at
 from mountctl.io import StiffnessTable
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import dynamic_stiffness
@@ -198,3 +199,14 @@ def test_the_fit_warns_once_per_model_limit_its_mount_passes_at_the_tables_point
     assert len(qs) == 1 and str(qs[0].message).startswith("fit_mount")
     named = [f"{x:g} Hz" for x in f[flagged]]
     assert all(n in str(qs[0].message) for n in named)
+
+
+def test_the_optimizers_trial_points_give_no_unit_hints():
+    m = yim2002_mount()
+    far = [math.log(2.5)]  # a 2.5 m track: a trial value the optimizer may visit
+    with pytest.warns(UserWarning, match="track_length"):  # typed by a user: hinted
+        dataclasses.replace(m, track_length=2.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        trial = mount_at(m, ["track_length"], far)  # chosen by the fit: not hinted
+    assert trial.track_length == pytest.approx(2.5)
