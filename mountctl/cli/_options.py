@@ -26,6 +26,8 @@ __all__ = [
     "cavitation_model",
     "count",
     "grid",
+    "harmonics_label",
+    "harmonics_option",
     "load_mount",
     "nonnegative",
     "output_folder",
@@ -94,6 +96,59 @@ def count(maximum: int | None = None):
         return value
 
     return parse
+
+
+def harmonics_option(maximum: int):
+    """An argparse type of a harmonic count: a whole number from 1 to ``maximum``, or ``auto``
+    (each point raises its own H until its first harmonic settles).
+
+    Parameters
+    ----------
+    maximum : int
+        The largest H accepted.
+
+    Returns
+    -------
+    callable
+        ``parse(text) -> int or "auto"``.
+
+    Examples
+    --------
+    >>> harmonics_option(64)("auto"), harmonics_option(64)("7")
+    ('auto', 7)
+    """
+    whole = count(maximum)
+
+    def parse(text: str):
+        if text.strip().lower() == "auto":
+            return "auto"
+        try:
+            return whole(text)
+        except argparse.ArgumentTypeError:
+            raise argparse.ArgumentTypeError(
+                f"must be a whole number from 1 to {maximum} or auto, got {text!r}"
+            ) from None
+
+    return parse
+
+
+def harmonics_label(result) -> str:
+    """``"H = 7"``, or ``"H = 3-9 (auto)"`` for a result whose points took their own H.
+
+    Parameters
+    ----------
+    result
+        A result with ``harmonics`` and, under ``harmonics="auto"``, ``point_harmonics``.
+
+    Returns
+    -------
+    str
+    """
+    per_point = getattr(result, "point_harmonics", None)
+    if per_point is None:
+        return f"H = {result.harmonics}"
+    lo, hi = int(np.min(per_point)), int(np.max(per_point))
+    return f"H = {lo} (auto)" if lo == hi else f"H = {lo}-{hi} (auto)"
 
 
 def _finite(text: str, what: str) -> float:

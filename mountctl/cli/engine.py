@@ -15,8 +15,9 @@ from ._options import (
     UNITS,
     add_output_options,
     cavitation_model,
-    count,
     grid,
+    harmonics_label,
+    harmonics_option,
     load_mount,
     report_cavitation,
     write_outputs,
@@ -67,11 +68,11 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument(
         "--harmonics",
-        type=count(MAX_HARMONICS),
+        type=harmonics_option(MAX_HARMONICS),
         default=1,
         metavar="H",
-        help=f"harmonics of the excitation balanced, 1 to {MAX_HARMONICS} (default 1: the "
-        "paper's method)",
+        help=f"harmonics of the excitation balanced, 1 to {MAX_HARMONICS} or auto (each speed "
+        "at the H that settles its first harmonic to 1e-4; default 1: the paper's method)",
     )
     parser.add_argument(
         "--force",
@@ -153,7 +154,7 @@ def engine_figure(res, unit: str = "mm"):
     )
     axs[0].set_xlabel("")
     axs[1].set_xlabel("engine speed (rpm); excitation at 2 x rpm / 60 Hz")
-    axs[0].set_title(f"Engine on the mount ({res.force_model} force, H = {res.harmonics})")
+    axs[0].set_title(f"Engine on the mount ({res.force_model} force, {harmonics_label(res)})")
     fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
                fontsize="small")  # fmt: skip
     return fig

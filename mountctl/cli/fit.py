@@ -17,7 +17,14 @@ from ..identify.fit_statistics import MisfitWarning
 from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
 from ..warnings import VALIDITY_WARNINGS, ModelValidityWarning, limits_expected
-from ._options import count, write_atomic, write_csv, write_figure
+from ._options import (
+    count,
+    harmonics_label,
+    harmonics_option,
+    write_atomic,
+    write_csv,
+    write_figure,
+)
 
 __all__ = ["add_arguments", "run"]
 
@@ -54,10 +61,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
     parser.add_argument(
         "--harmonics",
-        type=count(MAX_HARMONICS),
+        type=harmonics_option(MAX_HARMONICS),
         default=7,
         metavar="H",
-        help=f"harmonics balanced, 1 to {MAX_HARMONICS} (default 7)",
+        help=f"harmonics balanced, 1 to {MAX_HARMONICS} or auto (each table row at the H "
+        "that settles its first harmonic to 1e-4; default 7)",
     )
     parser.add_argument(
         "--max-iter",
@@ -155,7 +163,7 @@ def _report(res, args) -> str:
         "# Fit of a hydraulic mount",
         "",
         f"Data: `{args.data}` ({len(res.data)} points), start: `{args.initial}`, "
-        f"H = {res.harmonics}.",
+        f"{harmonics_label(res)}.",
         f"Converged: {res.converged} ({res.message}); {res.nfev} model evaluations.",
         "",
         f"Misfit (RMS): {res.rms_stiffness_percent:.3g} % of |K*| and "

@@ -16,8 +16,9 @@ from ._options import (
     UNITS,
     add_output_options,
     cavitation_model,
-    count,
     grid,
+    harmonics_label,
+    harmonics_option,
     load_mount,
     positive,
     report_cavitation,
@@ -81,10 +82,11 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument(
         "--harmonics",
-        type=count(MAX_HARMONICS),
+        type=harmonics_option(MAX_HARMONICS),
         default=1,
         metavar="H",
-        help=f"harmonics balanced, 1 to {MAX_HARMONICS} (default 1: the paper's one-term method)",
+        help=f"harmonics balanced, 1 to {MAX_HARMONICS} or auto (each point at the H that "
+        "settles its first harmonic to 1e-4; default 1: the paper's one-term method)",
     )
     add_output_options(parser)
 
@@ -146,9 +148,11 @@ def stiffness_figure(res, unit: str = "mm"):
     matplotlib Figure
     """
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
-    dynamic_stiffness_plot(res, axs, legend=False, cavitation=True, unit=unit)
+    dynamic_stiffness_plot(res, axs, legend=False, cavitation=True, validity=True, unit=unit)
     axs[0].set_xlabel("")
-    axs[0].set_title(f"Dynamic stiffness, base fixed ({res.method}, H = {res.harmonics})")
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center",
-               ncols=min(4, len(res.amplitude) + 1), fontsize="small")  # fmt: skip
+    axs[0].set_title(f"Dynamic stiffness, base fixed ({res.method}, {harmonics_label(res)})")
+    handles, labels = axs[0].get_legend_handles_labels()
+    curves = len(res.amplitude)  # the curves in a row (up to 4), the marks' kinds below them
+    fig.legend(handles, labels, loc="outside lower center", ncols=max(2, min(4, curves)),
+               fontsize="small")  # fmt: skip
     return fig

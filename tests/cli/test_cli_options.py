@@ -97,7 +97,7 @@ def test_a_count_is_a_whole_number_from_one(command, option, value, capsys):
 @pytest.mark.parametrize("command", ["stiffness", "engine", "fit"])
 def test_harmonics_above_the_limit_are_refused(command, capsys):
     line = _error_line([*HEAD[command], "--harmonics", str(MAX_HARMONICS + 1)], capsys)
-    assert f"from 1 to {MAX_HARMONICS}, got '{MAX_HARMONICS + 1}'" in line
+    assert f"from 1 to {MAX_HARMONICS} or auto, got '{MAX_HARMONICS + 1}'" in line
 
 
 @pytest.mark.parametrize("command, option, value, message", BAD_NUMBERS)
