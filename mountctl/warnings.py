@@ -65,13 +65,18 @@ def warn_cavitation(points, where: str, *, stacklevel: int = 3, count: int | Non
     warn_validity("cavitation", points, where, stacklevel=stacklevel + 1, count=count)
 
 
-def _warn_points(points, what: str, category, stacklevel: int, count: int | None) -> None:
-    """Warn ``what`` at the points named (at most five, then their count); none: no warning."""
+def _warn_points(
+    points, what: str, category, stacklevel: int, count: int | None, runs: bool = False
+) -> None:  # fmt: skip
+    """Warn ``what`` at the points named (at most five, then how many more); none: no warning.
+    With ``runs`` the entries are runs of points (``"X = 1 mm at 9-14 Hz"``), all given, and
+    ``count`` the number of points."""
     points = list(points)
     if not points:
         return
     total = len(points) if count is None else int(count)
-    shown = ", ".join(points[:5]) + (f" and {total - 5} more" if total > 5 else "")
+    more = len(points) - 5 if runs else total - 5
+    shown = ", ".join(points[:5]) + (f" and {more} more" if more > 0 else "")
     warnings.warn(f"{what} at {total} point(s): {shown}", category, stacklevel=stacklevel)
 
 
@@ -214,7 +219,8 @@ VALIDITY_WARNINGS = {
 
 
 def warn_validity(
-    kind: str, points, where: str, *, stacklevel: int = 3, count: int | None = None
+    kind: str, points, where: str, *, stacklevel: int = 3, count: int | None = None,
+    runs: bool = False,
 ) -> None:  # fmt: skip
     """Warn, with the kind's class of :data:`VALIDITY_WARNINGS`, naming the points.
 
@@ -230,7 +236,10 @@ def warn_validity(
     stacklevel : int
         Passed to :func:`warnings.warn`.
     count : int, optional
-        The number of points when ``points`` names only the first of them.
+        The number of points when ``points`` names only the first of them, or runs of them.
+    runs : bool
+        ``points`` are all the runs of neighbouring points (``"X = 1 mm at 9-14 Hz"``); the
+        first five are named, then how many more runs.
 
     Examples
     --------
@@ -243,4 +252,4 @@ def warn_validity(
     if kind not in VALIDITY_WARNINGS:
         raise ValueError(f"kind must be one of {tuple(VALIDITY_WARNINGS)}, got {kind!r}")
     category, what = VALIDITY_WARNINGS[kind]
-    _warn_points(points, f"{where}: {what}", category, stacklevel + 1, count)
+    _warn_points(points, f"{where}: {what}", category, stacklevel + 1, count, runs)

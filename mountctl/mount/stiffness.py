@@ -197,7 +197,7 @@ def _warn(res: DynamicStiffnessResult, where: str) -> None:
     for kind, mask in validity.items():
         count = int(np.count_nonzero(mask))
         if count:
-            warn_validity(kind, _points(res, mask, 5), where, stacklevel=4, count=count)
+            warn_validity(kind, _runs(res, mask), where, stacklevel=4, count=count, runs=True)
     unstable = ~res.stable
     if np.any(unstable):
         warn_unstable(_unstable_points(res, 5), where, stacklevel=4, count=int(unstable.sum()))
@@ -233,6 +233,20 @@ def _multiplier_text(mu: complex) -> str:
     if abs(mu.imag) <= 1e-9 * max(abs(mu), 1.0):
         return f"{mu.real:.3g}"
     return f"{mu.real:.3g}{mu.imag:+.3g}j"
+
+
+def _runs(res: DynamicStiffnessResult, mask) -> list[str]:
+    """The runs of neighbouring frequencies where ``mask``, per amplitude, as text:
+    ``"X = 0.1 mm at 6.5-15.5 Hz"`` (``"at 8 Hz"`` for a single point; no amplitude for a
+    linear result)."""
+    out = []
+    for i, row in enumerate(np.asarray(mask, bool)):
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], row.astype(int), [0]])))
+        amp = f"X = {1e3 * res.amplitude[i]:g} mm at " if res.amplitude[i] > 0 else ""
+        for lo, hi in zip(edges[::2], edges[1::2] - 1, strict=True):
+            span = f"{res.freq[lo]:.3g}" + (f"-{res.freq[hi]:.3g}" if hi > lo else "")
+            out.append(f"{amp}{span} Hz")
+    return out
 
 
 def _points(res: DynamicStiffnessResult, mask, first: int | None = None) -> list[str]:

@@ -21,7 +21,9 @@ def _caught(fn, *args, **kwargs):
 
 
 def test_2mm_near_12hz_warns_once_naming_the_points():
-    with pytest.warns(CavitationWarning, match=r"dynamic_stiffness: .*X = 2 mm, 12 Hz"):
+    with pytest.warns(
+        CavitationWarning, match=r"dynamic_stiffness: .* 3 point\(s\): X = 2 mm at 11-13 Hz"
+    ):
         dynamic_stiffness(yim2002_mount(), [11.0, 12.0, 13.0], [2e-3])
     res, caught = _caught(dynamic_stiffness, yim2002_mount(), [11.0, 12.0, 13.0], [2e-3])
     assert len(caught) == 1 and res.cavitation.any()

@@ -80,19 +80,26 @@ def _closed_masks(m, res):
 
 
 def _named(caught, category):
-    """(count, [(X mm, f Hz), ...]) of the one warning of ``category``."""
+    """(count, [(X mm, f_lo Hz, f_hi Hz), ...]) of the one warning of ``category``: the runs
+    of neighbouring frequencies it names."""
     mine = [c for c in caught if c.category is category]
     assert len(mine) == 1, [str(c.message) for c in caught]
     text = str(mine[0].message)
     count = int(re.search(r"at (\d+) point\(s\)", text).group(1))
-    pts = [(float(x), float(f)) for x, f in re.findall(r"X = ([\d.e-]+) mm, ([\d.e-]+) Hz", text)]
-    return count, pts
+    runs = re.findall(r"X = ([\d.e-]+) mm at ([\d.e+-]+?)(?:-([\d.e+]+))? Hz", text)
+    return count, [(float(x), float(lo), float(hi or lo)) for x, lo, hi in runs]
 
 
 def _points(mask, res):
-    ia, jf = np.nonzero(mask)
-    pts = zip(ia, jf, strict=True)
-    return [(round(1e3 * res.amplitude[i], 9), float(res.freq[j])) for i, j in pts][:5]
+    """The runs of ``mask`` along frequency at each amplitude, (X mm, f_lo, f_hi), to 3
+    digits as the warning writes them (the first five)."""
+    out = []
+    for i, row in enumerate(mask):
+        j = np.flatnonzero(row)
+        for run in np.split(j, np.flatnonzero(np.diff(j) > 1) + 1) if j.size else []:
+            lo, hi = (float(f"{res.freq[k]:.3g}") for k in (run[0], run[-1]))
+            out.append((round(1e3 * res.amplitude[i], 9), lo, hi))
+    return out[:5]
 
 
 def test_quasi_steady_error_is_the_womersley_closed_form():
@@ -157,9 +164,13 @@ def test_a_linear_result_warns_of_the_quasi_steady_track_only():
         res = mountctl.dynamic_stiffness(M, f)
     closed, _ = _closed_masks(M, res)
     assert [c.category for c in caught] == [QuasiSteadyTrackWarning]
-    hz = [float(x) for x in re.findall(r"([\d.]+) Hz", str(caught[0].message))]
-    assert hz == pytest.approx(list(f[closed["womersley"][0]][:5]))
-    assert 5.0 < hz[0] < 8.0  # near the track resonance, not everywhere above it
+    lo, hi = (
+        float(x) for x in re.search(r": ([\d.]+)-([\d.]+) Hz", str(caught[0].message)).groups()
+    )
+    flagged = f[closed["womersley"][0]]
+    assert (lo, hi) == (flagged[0], flagged[-1])
+    assert np.all(np.diff(np.flatnonzero(closed["womersley"][0])) == 1)  # one run
+    assert 5.0 < lo < 8.0  # near the track resonance, not everywhere above it
 
 
 def test_filtering_one_category_silences_that_kind_only():
