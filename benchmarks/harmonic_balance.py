@@ -151,7 +151,7 @@ def main(argv=None):
     args = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     args.add_argument("--quick", action="store_true", help="drop the 100 000-point scaling row")
     opts = args.parse_args(argv)
-    warnings.simplefilter("ignore", mountctl.CavitationWarning)  # the map crosses cavitation
+    warnings.simplefilter("ignore", mountctl.warnings.ModelValidityWarning)  # past the limits
     mount = mountctl.presets.yim2002_mount()
     m0 = dataclasses.replace(mount, eta_rubber=0.0, eta_bulge=0.0)
     npts = FREQ.size * AMPS.size
