@@ -20,6 +20,7 @@ from ._options import (
     harmonics_option,
     load_mount,
     report_cavitation,
+    report_limits,
     write_outputs,
 )
 
@@ -105,7 +106,7 @@ def run(args) -> int:
             raise ValueError(
                 f"{args.engine}: holds {type(engine).__name__} parameters, not an engine"
             )
-        with limits_expected():  # the command reports cavitating points itself
+        with limits_expected():  # the command reports the points past the limits itself
             res = mountctl.engine_response(
                 mount, engine, args.rpm, args.harmonics, force=args.force
             )
@@ -115,6 +116,7 @@ def run(args) -> int:
     if not args.quiet:
         labels = [f"{r:g} rpm" for r in res.rpm]
         report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
+        report_limits(res.validity, labels)
     return write_outputs(args, _table(res, scale, length), lambda: engine_figure(res, args.unit))
 
 
@@ -132,6 +134,8 @@ def _table(res, scale, length) -> dict:
         cols["cavitation"] = res.cavitation
     if res.min_linear_pressure is not None:
         cols["min_linear_pressure_kpa"] = res.min_linear_pressure / 1e3
+    if "model_limits" in (own := res._columns()):
+        cols["model_limits"] = own["model_limits"]
     return cols
 
 

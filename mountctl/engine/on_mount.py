@@ -24,7 +24,7 @@ from ..mount.track_flow import track_elements
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
-from ..warnings import warn_cavitation, warn_unstable
+from ..warnings import warn_unstable, warn_validity
 from .crank_train import shaking_force_harmonics
 from .params import Engine
 from .results import EngineResponseResult
@@ -409,10 +409,12 @@ def engine_response(
         p_min = mount.static_pressure + sampled_minimum(sol.z[..., 2]) if hyd else None
         p_lin, h_used, trunc = None, sol.point_harmonics[0], sol.truncation[0]
         h = sol.harmonics
+        v_c = sol.y[0, :, 1, 0] if hyd else None
     else:
         sol = solve_chamber(plants, mount, 2 * r / 60, forcing, h, options, pressure=2,
                             describe=where, linear_of=causal)  # fmt: skip
         p_min, p_lin, h_used, trunc = sol.min_pressure, sol.min_linear_pressure, None, None
+        v_c = sol.track_velocity[0] if hyd else None
     z, cav = sol.z[0], p_lin is not None
     res = EngineResponseResult(
         mount=mount,
@@ -434,9 +436,11 @@ def engine_response(
         else sol.floquet_multipliers[0],
         point_harmonics=np.full(r.size, h) if h_used is None else h_used,
         truncation=trunc,
+        chamber_velocity=v_c,
     )
-    if not cav:
-        warn_cavitation([f"{x:g} rpm" for x in r[res.cavitation]], "engine_response")
+    for kind, mask in res.validity.items():
+        if kind != "cavitation" or not cav:  # under "model" the floor models cavitation
+            warn_validity(kind, [f"{x:g} rpm" for x in r[mask]], "engine_response")
     bad = np.flatnonzero(~res.stable)
     kind = res.instability
     warn_unstable(

@@ -8,7 +8,8 @@ import numpy as np
 
 from .._results import _friction, _Result, span
 from ..mount.params import HydraulicMount, RubberMount
-from ..mount.results import cavitating, max_multiplier, stable_points
+from ..mount.results import cavitating, max_multiplier, model_limits, stable_points
+from ..mount.track_flow import STOKES_REYNOLDS_LIMIT, quasi_steady_excess, stokes_reynolds_number
 from ..nonlinear.floquet import classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import Engine
@@ -62,6 +63,12 @@ class EngineResponseResult(_Result):
     truncation : ndarray (n_rpm,) or None
         ``harmonics="auto"``: the relative change of the first-harmonic engine displacement
         from H - 2 to each speed's H, the estimate of its truncation error; None otherwise.
+    chamber_velocity : ndarray, complex (n_rpm,) or None
+        First harmonic of the chamber velocity v_c (m/s, chamber coordinates: the track's
+        channel input) for a hydraulic mount; the validity numbers (:attr:`reynolds`,
+        :attr:`stroke_ratio`, :attr:`stokes_reynolds`, :attr:`quasi_steady_error`,
+        :attr:`validity`) are computed from it as those of
+        :class:`~mountctl.mount.DynamicStiffnessResult` are from its chamber gain.
     """
 
     mount: RubberMount | HydraulicMount
@@ -81,6 +88,7 @@ class EngineResponseResult(_Result):
     floquet_multipliers: np.ndarray | None = None
     point_harmonics: np.ndarray | None = None
     truncation: np.ndarray | None = None
+    chamber_velocity: np.ndarray | None = None
 
     @property
     def harmonic_tail(self) -> np.ndarray:
@@ -124,6 +132,71 @@ class EngineResponseResult(_Result):
         """Where the chamber cavitates (see ``mountctl.mount.results.cavitating``)."""
         return cavitating(self, self.rpm.shape)
 
+    @property
+    def omega(self) -> np.ndarray:
+        """Excitation (second-order) angular frequency, rad/s."""
+        return 2 * np.pi * self.frequency
+
+    def _chamber_speed(self) -> np.ndarray:
+        if self.chamber_velocity is None or not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.rpm.shape)
+        return np.abs(self.chamber_velocity)
+
+    @property
+    def reynolds(self) -> np.ndarray:
+        """Track Reynolds number at the first-harmonic velocity amplitude (0 for a rubber
+        mount)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.rpm.shape)
+        return self.mount.reynolds_number(self.mount.area_ratio * self._chamber_speed())
+
+    @property
+    def stroke_ratio(self) -> np.ndarray:
+        """Peak-to-peak fluid stroke in the track over its length, 2 (A_c/A_t) |x_c| / L_t,
+        of the first harmonic."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.rpm.shape)
+        m = self.mount
+        return 2 * m.area_ratio * self._chamber_speed() / self.omega / m.track_length
+
+    @property
+    def stokes_reynolds(self) -> np.ndarray:
+        """Stokes-layer Reynolds number of the first harmonic
+        (:func:`~mountctl.mount.track_flow.stokes_reynolds_number`)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.rpm.shape)
+        return stokes_reynolds_number(self.mount, self._chamber_speed(), self.frequency)
+
+    @property
+    def laminar_breakdown(self) -> np.ndarray:
+        """Where an unsteady track's laminar solution is doubtful (Stokes-layer Reynolds number
+        over :data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`); all False otherwise."""
+        m = self.mount
+        if not isinstance(m, HydraulicMount) or m.track_flow != "unsteady":
+            return np.zeros(self.rpm.shape, dtype=bool)
+        return self.stokes_reynolds > STOKES_REYNOLDS_LIMIT
+
+    @property
+    def quasi_steady_error(self) -> np.ndarray:
+        """First-order relative change of the mount's force that the track's oscillating
+        laminar (Womersley) impedance would bring, |x_c|^2 |Delta Z_f| / (|X| |F|), X the
+        engine displacement and F the transmitted force of the first harmonic (as
+        :attr:`mountctl.mount.DynamicStiffnessResult.quasi_steady_error` with K* = F / X);
+        zero for a rubber mount and for ``track_flow="unsteady"``."""
+        m = self.mount
+        if not isinstance(m, HydraulicMount) or m.track_flow != "quasi_steady":
+            return np.zeros(self.rpm.shape)
+        x_c = self._chamber_speed() / self.omega
+        dz = np.abs(quasi_steady_excess(m, self.omega))
+        return x_c**2 * dz / (self.displacement * self.transmitted_force)
+
+    @property
+    def validity(self) -> dict:
+        """Where the response passes a limit of the model in use, one mask per kind
+        (:func:`mountctl.mount.results.model_limits`; each kind warns once per call of
+        :func:`~mountctl.engine.on_mount.engine_response`, naming the speeds)."""
+        return model_limits(self)
+
     _plotter = staticmethod(engine_response_plot)
 
     def _summary(self):
@@ -151,4 +224,10 @@ class EngineResponseResult(_Result):
             cols["cavitation"] = self.cavitation
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
+        if isinstance(self.mount, HydraulicMount):
+            passed = [(k, mask) for k, mask in self.validity.items() if k != "cavitation"]
+            cols["model_limits"] = np.array(
+                [";".join(k for k, mask in passed if mask[i]) for i in range(self.rpm.size)],
+                dtype=object,
+            )
         return cols

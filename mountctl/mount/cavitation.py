@@ -311,6 +311,9 @@ class ChamberSolution:
         The one-term describing-function gain, where the whole grid was solved with it.
     floquet_multipliers : ndarray, complex (n_a, n_f, n_x), or None
         Floquet multipliers of each orbit, largest modulus first (None when unknown).
+    track_velocity : ndarray, complex (n_a, n_f) or None
+        First harmonic of the track channel's input ``v_chamber`` (the chamber velocity,
+        m/s, chamber coordinates) for a hydraulic mount; None for a rubber mount.
     """
 
     z: np.ndarray
@@ -321,6 +324,7 @@ class ChamberSolution:
     options: HBOptions
     equivalent_gain: np.ndarray | None
     floquet_multipliers: np.ndarray | None = None
+    track_velocity: np.ndarray | None = None
 
 
 def solve_chamber(
@@ -371,6 +375,7 @@ def solve_chamber(
     base = solve_periodic(plant_of(flag), f, w, harmonics, options, describe=where,
                           linear=lin(flag))  # fmt: skip
     z, mu = base.z, base.floquet_multipliers
+    v_c = base.y[..., 1, 0] if base.y.shape[-1] else None  # the track channel comes first
     if not isinstance(mount, HydraulicMount):  # a rubber mount: no chamber
         none = np.zeros(z.shape[:2], bool)
         return ChamberSolution(
@@ -381,7 +386,7 @@ def solve_chamber(
         p_min = mount.static_pressure + sampled_minimum(p_lin)
         return ChamberSolution(
             z, p_lin, p_min, None, np.zeros(p_min.shape, bool), base.options,
-            base.equivalent_gain, mu,
+            base.equivalent_gain, mu, v_c,
         )  # fmt: skip
     z, p_lin = z.copy(), p_lin.copy()
     floor = floor_active(mount, min_linear_pressure(mount, p_lin))
@@ -395,6 +400,8 @@ def solve_chamber(
         )  # fmt: skip
         z[ia, jf] = sub.z[0]
         p_lin[ia, jf] = sub.y[0, :, :, cav[0]]
+        v_c = v_c.copy()
+        v_c[ia, jf] = sub.y[0, :, 1, 0]
         if mu is not None and sub.floquet_multipliers is not None:
             mu = mu.copy()
             mu[ia, jf] = sub.floquet_multipliers[0]
@@ -410,4 +417,5 @@ def solve_chamber(
         options=base.options,
         equivalent_gain=None if ia.size else base.equivalent_gain,
         floquet_multipliers=mu,
+        track_velocity=v_c,
     )

@@ -31,6 +31,7 @@ __all__ = [
     "DynamicStiffnessResult",
     "TransmissibilityResult",
     "check_stiffness",
+    "model_limits",
     "write_csv",
 ]
 
@@ -174,6 +175,38 @@ def cavitating(result, shape) -> np.ndarray:
     if result.min_linear_pressure is not None:
         return result.min_linear_pressure < m.vapour_pressure + m.cavitation_smoothing
     return result.min_pressure < m.vapour_pressure
+
+
+def model_limits(result) -> dict:
+    """Where a result of a mount passes a limit of the model in use, one mask per kind.
+
+    The one rule for every result that carries the validity numbers (``quasi_steady_error``,
+    ``reynolds``, ``laminar_breakdown``, ``stroke_ratio``, ``cavitation`` and ``mount``): the
+    dynamic stiffness and the engine on its mount.
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult or EngineResponseResult
+        The result.
+
+    Returns
+    -------
+    dict of str to ndarray of bool
+        Keyed by :data:`VALIDITY_KINDS`, each of the shape of ``result.cavitation``.
+    """
+    cavitation = np.asarray(result.cavitation, dtype=bool)
+    none = np.zeros(cavitation.shape, dtype=bool)
+    m = result.mount
+    if not isinstance(m, HydraulicMount):
+        return dict.fromkeys(VALIDITY_KINDS, none)
+    laminar = isinstance(m.friction, str) and m.friction == "laminar"
+    return {
+        "womersley": result.quasi_steady_error > QUASI_STEADY_TOLERANCE,
+        "transition": (result.reynolds > TRANSITION_REYNOLDS) if laminar else none,
+        "stokes_layer": result.laminar_breakdown,
+        "stroke": result.stroke_ratio > STROKE_LIMIT,
+        "cavitation": cavitation,
+    }
 
 
 @dataclass(frozen=True, repr=False)
@@ -401,19 +434,7 @@ class DynamicStiffnessResult(_Result):
         dict of str to ndarray of bool (n_amplitude, n_freq)
             Keyed by :data:`VALIDITY_KINDS`.
         """
-        shape = self.stiffness.shape
-        none = np.zeros(shape, dtype=bool)
-        m = self.mount
-        if not isinstance(m, HydraulicMount):
-            return dict.fromkeys(VALIDITY_KINDS, none)
-        laminar = isinstance(m.friction, str) and m.friction == "laminar"
-        return {
-            "womersley": self.quasi_steady_error > QUASI_STEADY_TOLERANCE,
-            "transition": (self.reynolds > TRANSITION_REYNOLDS) if laminar else none,
-            "stokes_layer": self.laminar_breakdown,
-            "stroke": self.stroke_ratio > STROKE_LIMIT,
-            "cavitation": self.cavitation,
-        }
+        return model_limits(self)
 
     @property
     def laminar_breakdown(self) -> np.ndarray:

@@ -19,7 +19,11 @@ def _read(path):
     with open(path, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     header, body = rows[0], rows[1:]
-    return {h: np.array([float(r[k]) for r in body]) for k, h in enumerate(header)}
+    text = {"model_limits"}  # the kinds of model limit a point passes, as text
+    return {
+        h: np.array([r[k] if h in text else float(r[k]) for r in body])
+        for k, h in enumerate(header)
+    }
 
 
 def test_engine_response_csv(tmp_path):
@@ -28,8 +32,11 @@ def test_engine_response_csv(tmp_path):
     cols = _read(res.to_csv(tmp_path / "engine.csv"))
     assert list(cols) == [
         "rpm", "freq_hz", "displacement_mm", "force_n", "chamber_pressure_kpa",
-        "min_pressure_kpa", "cavitation",
+        "min_pressure_kpa", "cavitation", "model_limits",
     ]  # fmt: skip
+    passed = [";".join(k for k, m in res.validity.items() if k != "cavitation" and m[i])
+              for i in range(res.rpm.size)]  # fmt: skip
+    assert list(cols["model_limits"]) == passed and any(passed)
     np.testing.assert_array_equal(cols["rpm"], res.rpm)
     np.testing.assert_array_equal(cols["freq_hz"], res.frequency)
     np.testing.assert_array_equal(cols["displacement_mm"], 1e3 * res.displacement)

@@ -1,0 +1,49 @@
+"""The engine on its mount reports the model's validity numbers and warns per kind, naming the
+speeds; at H = 1 (the engine's displacement a pure sinusoid) they equal those of the mount
+driven by that sinusoid (the dynamic stiffness at the same amplitude and frequency)."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import mountctl
+from mountctl.presets import yim2002_engine, yim2002_mount
+from mountctl.warnings import FluidStrokeWarning, ModelValidityWarning
+
+RPM = np.array([300.0, 405.0, 600.0, 1500.0])
+
+
+def _quiet(fn, *args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        return fn(*args, **kw)
+
+
+def test_validity_numbers_equal_the_mount_driven_by_the_engines_displacement():
+    m = yim2002_mount()
+    run = _quiet(mountctl.engine_response, m, yim2002_engine(), RPM, 1)
+    for j, (x, f) in enumerate(zip(run.displacement, run.frequency, strict=True)):
+        k = _quiet(mountctl.dynamic_stiffness, m, [f], [x], 1)
+        assert run.stroke_ratio[j] == pytest.approx(k.stroke_ratio[0, 0], rel=1e-6)
+        assert run.reynolds[j] == pytest.approx(k.reynolds[0, 0], rel=1e-6)
+        assert run.stokes_reynolds[j] == pytest.approx(k.stokes_reynolds[0, 0], rel=1e-6)
+        assert run.quasi_steady_error[j] == pytest.approx(k.quasi_steady_error[0, 0], rel=1e-6)
+        for kind, mask in run.validity.items():
+            assert mask[j] == k.validity[kind][0, 0], kind
+
+
+def test_a_kind_past_its_limit_warns_once_naming_the_speeds():
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run = mountctl.engine_response(yim2002_mount(), yim2002_engine(), RPM, 1)
+    stroke = run.validity["stroke"]
+    assert stroke.any()
+    mine = [w for w in caught if w.category is FluidStrokeWarning]
+    assert len(mine) == 1 and str(mine[0].message).startswith("engine_response")
+    assert all(f"{r:g} rpm" in str(mine[0].message) for r in RPM[stroke])
+
+
+def test_a_rubber_mount_passes_no_limit():
+    run = mountctl.engine_response(mountctl.presets.yim2002_rubber_mount(), yim2002_engine(), RPM)
+    assert not any(mask.any() for mask in run.validity.values())
