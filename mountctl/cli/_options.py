@@ -145,7 +145,8 @@ def harmonics_label(result) -> str:
     str
     """
     per_point = getattr(result, "point_harmonics", None)
-    if per_point is None:
+    fixed = hasattr(result, "truncation") and result.truncation is None  # no H was raised
+    if per_point is None or fixed:
         return f"H = {result.harmonics}"
     lo, hi = int(np.min(per_point)), int(np.max(per_point))
     return f"H = {lo} (auto)" if lo == hi else f"H = {lo}-{hi} (auto)"

@@ -154,8 +154,9 @@ def engine_figure(res, unit: str = "mm"):
     """
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
     engine_response_plot(
-        res, axs, label="engine on the mount", legend=False, cavitation="span", unit=unit
-    )
+        res, axs, label="engine on the mount", legend=False, cavitation="span", unit=unit,
+        validity=True,
+    )  # fmt: skip
     axs[0].set_xlabel("")
     axs[1].set_xlabel("engine speed (rpm); excitation at 2 x rpm / 60 Hz")
     axs[0].set_title(f"Engine on the mount ({res.force_model} force, {harmonics_label(res)})")

@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from .._plotting import _cavitation_mask, _cross, _cross_legend, _length_unit, _quantity_axes
-from ..mount.plots import _ring, _ring_legend, _unstable_mask
+from ..mount.plots import _mark, _mark_legend, _ring, _ring_legend, _unstable_mask, _validity_masks
 
 __all__ = ["engine_response_plot"]
 
 
 def engine_response_plot(
     result, ax=None, *, quantity="both", label=None, legend=True, cavitation=False, unit="mm",
-    stability=True, **line_kw,
+    stability=True, validity=False, **line_kw,
 ):  # fmt: skip
     """Plot engine displacement and transmitted force (0-pk) against engine speed (rpm).
 
@@ -35,6 +35,10 @@ def engine_response_plot(
     stability : bool or ndarray of bool (n_rpm,)
         Ring (open circles) the speeds whose periodic orbit is unstable: True for the
         result's own ``stable``, or a boolean array; False draws none.
+    validity : bool or sequence of str
+        Mark (open markers, one legend entry per kind) the speeds where the result passes a
+        limit of its model (``result.validity``): True for every kind but cavitation, or the
+        kinds named (as :func:`~mountctl.mount.plots.dynamic_stiffness_plot`).
     **line_kw
         Passed to ``Axes.plot``.
 
@@ -61,6 +65,7 @@ def engine_response_plot(
         raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
     mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
     rings = _unstable_mask(result, stability, result.rpm.shape)
+    marks = _validity_masks(result, validity)
     pairs = {
         "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
         "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),
@@ -71,6 +76,8 @@ def engine_response_plot(
         data, ylabel = pairs[q]
         (line,) = a_ax.plot(result.rpm, data, label=label, **line_kw)
         ringed |= _ring(a_ax, result.rpm, data, rings, line.get_color())
+        for kind, m in marks.items():
+            _mark(a_ax, result.rpm, data, m, kind, line.get_color())
         if mask is not None:
             crossed |= _cross(a_ax, result.rpm, data, mask, "k")
         if span and mask.any():
@@ -82,7 +89,8 @@ def engine_response_plot(
         _cross_legend(axs[0], result.mount, "k")
     if ringed:
         _ring_legend(axs[0], "k")
-    if legend and (label or crossed or ringed):
+    _mark_legend(axs[0], marks)
+    if legend and (label or crossed or ringed or marks):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")
     return axes

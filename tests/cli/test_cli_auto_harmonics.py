@@ -3,6 +3,7 @@ H, the same numbers as the library's ``harmonics="auto"``; anything else than a 
 is refused naming the option."""
 
 import pathlib
+import types
 import warnings
 
 import numpy as np
@@ -11,6 +12,7 @@ import pytest
 
 import mountctl
 from mountctl import cli
+from mountctl.cli._options import harmonics_label
 from mountctl.warnings import ModelValidityWarning
 
 DATA = pathlib.Path(__file__).parents[2] / "analyses" / "data"
@@ -46,3 +48,12 @@ def test_a_harmonics_value_that_is_neither_a_count_nor_auto_is_refused(value, ca
     assert stop.value.code == 2
     err = capsys.readouterr().err
     assert "--harmonics" in err and "or auto" in err and repr(value) in err
+
+
+def test_the_title_says_auto_only_when_the_points_chose_their_h():
+    fixed = types.SimpleNamespace(harmonics=3, point_harmonics=np.full(4, 3), truncation=None)
+    auto = types.SimpleNamespace(
+        harmonics=7, point_harmonics=np.array([3, 5, 7]), truncation=np.zeros(3)
+    )
+    assert harmonics_label(fixed) == "H = 3"
+    assert harmonics_label(auto) == "H = 3-7 (auto)"

@@ -47,3 +47,13 @@ def test_a_kind_past_its_limit_warns_once_naming_the_speeds():
 def test_a_rubber_mount_passes_no_limit():
     run = mountctl.engine_response(mountctl.presets.yim2002_rubber_mount(), yim2002_engine(), RPM)
     assert not any(mask.any() for mask in run.validity.values())
+
+
+def test_the_figure_marks_the_speeds_past_a_limit():
+    run = _quiet(mountctl.engine_response, yim2002_mount(), yim2002_engine(), RPM, 1)
+    axs = mountctl.engine_response_plot(run, validity=True)
+    marked = [ln for ln in axs[0].lines if ln.get_marker() == "D" and len(ln.get_xdata())]
+    assert len(marked) == 1
+    np.testing.assert_array_equal(marked[0].get_xdata(), RPM[run.validity["stroke"]])
+    labels = axs[0].get_legend_handles_labels()[1]
+    assert "fluid stroke longer than the track" in labels
