@@ -34,6 +34,7 @@ predicts.
 
 from __future__ import annotations
 
+import fractions
 import math
 import numbers
 import warnings
@@ -50,6 +51,7 @@ __all__ = [
     "FxLMSOptions",
     "FxLMSRun",
     "fxlms_analysis",
+    "fxlms_loop_radius",
     "optimal_filter",
     "order_frequencies",
     "simulate_fxlms",
@@ -195,12 +197,18 @@ class FxLMSAnalysis:
         angle(S_hat / S), deg: the filter can converge only within +-90 deg (no leakage).
     rate : ndarray (n, n_o), complex
         c of the averaged update W <- (1 - mu c) W + ... (per update).
-    step_size_bound : ndarray (n, n_o)
-        ``mu_max = 2 Re(c) / |c|^2`` (0 where Re(c) <= 0, to round-off: no step converges).
-    spectral_radius : ndarray (n, n_o)
-        ``|1 - mu c|`` at the options' step size.
+    averaged_step_bound : ndarray (n, n_o)
+        The averaged update's bound ``2 Re(c) / |c|^2`` (0 where Re(c) <= 0, to round-off):
+        it ignores the secondary path's dynamics within a period and over-predicts.
+    averaged_radius : ndarray (n, n_o)
+        ``|1 - mu c|`` at the options' step size (per update, averaged).
+    exact_step_bound : ndarray (n, n_o)
+        The largest step below which the exact per-sample loop (the discrete secondary path's
+        states and the two weights, :func:`fxlms_loop_radius`) is stable (0: none is).
+    exact_radius : ndarray (n, n_o)
+        The exact loop's spectral radius per sample at the options' step size.
     converges : ndarray of bool (n, n_o)
-        spectral_radius < 1.
+        ``exact_radius < 1``.
     optimal, steady_filter : ndarray (n, n_o), complex
         W = -P/S and the converged W_inf, V per N of engine force.
     residual_ratio : ndarray (n, n_o), complex
@@ -214,8 +222,10 @@ class FxLMSAnalysis:
     estimate: np.ndarray
     phase_error: np.ndarray
     rate: np.ndarray
-    step_size_bound: np.ndarray
-    spectral_radius: np.ndarray
+    averaged_step_bound: np.ndarray
+    averaged_radius: np.ndarray
+    exact_step_bound: np.ndarray
+    exact_radius: np.ndarray
     converges: np.ndarray
     optimal: np.ndarray
     steady_filter: np.ndarray
@@ -226,10 +236,128 @@ def _weights(options, s_hat):
     return 1.0 / (options.regularisation + np.abs(s_hat) ** 2) if options.normalised else 1.0
 
 
+_MAX_PERIOD = 1000  # samples: the longest order period analysed exactly
+
+
+def _loop_radius(sec, ratio, h, keep):
+    """Spectral radius per sample of the exact loop, batched over the gains h = mu nu conj(S_hat)
+    (complex, shape (m,)) and keep = 1 - mu gamma (shape (m,)).
+
+    ``sec`` holds the discrete secondary path's (A, B, C, D); ``ratio`` = f / f_s, replaced by
+    the nearest q / P with P <= _MAX_PERIOD (a relative frequency change below 1 / (q
+    _MAX_PERIOD)).
+    """
+    a, b, c, d = sec
+    n = a.shape[0]
+    h, keep = np.atleast_1d(h), np.atleast_1d(keep)
+    frac = fractions.Fraction(ratio).limit_denominator(_MAX_PERIOD)
+    period, ratio = frac.denominator, float(frac)
+    phi = np.broadcast_to(np.eye(n + 2), (h.size, n + 2, n + 2)).copy()
+    m = np.zeros((h.size, n + 2, n + 2))
+    m[:, :n, :n] = a
+    for k in range(period):
+        z = np.exp(2j * math.pi * ratio * k)
+        q = h * np.conj(z)  # W <- keep W - q e, W = a - i b
+        ce = np.concatenate([c[0], [d[0, 0] * z.real, d[0, 0] * z.imag]])
+        m[:, :n, n], m[:, :n, n + 1] = b[:, 0] * z.real, b[:, 0] * z.imag
+        m[:, n, :] = -q.real[:, None] * ce
+        m[:, n + 1, :] = q.imag[:, None] * ce
+        m[:, n, n] += keep
+        m[:, n + 1, n + 1] += keep
+        phi = m @ phi
+    return np.abs(np.linalg.eigvals(phi)).max(axis=1) ** (1.0 / period)
+
+
+def _exact_bound(sec, ratio, nu_s, leakage, c_avg):
+    """The first step mu where the exact loop's radius reaches 1 (0: below the grid's first)."""
+    grid = np.geomspace(1e-6, 1.0, 61) * 4.0 / abs(c_avg)
+    rho = _loop_radius(sec, ratio, grid * nu_s, 1.0 - grid * leakage)
+    out = np.flatnonzero(rho >= 1.0)
+    if out.size == 0:
+        return float(grid[-1])
+    if out[0] == 0:
+        return 0.0
+    lo, hi = grid[out[0] - 1], grid[out[0]]
+    for _ in range(3):  # 16 points a round: the bound to 1e-4 of its value
+        mid = np.geomspace(lo, hi, 18)[1:-1]
+        inside = _loop_radius(sec, ratio, mid * nu_s, 1.0 - mid * leakage) < 1.0
+        first = int(np.argmin(inside)) if not inside.all() else mid.size
+        lo = mid[first - 1] if first > 0 else lo
+        hi = mid[first] if first < mid.size else hi
+    return float(lo)
+
+
+def fxlms_loop_radius(paths: ControlPaths, freq: float, options: FxLMSOptions) -> float:
+    r"""Spectral radius per sample of the exact filtered-x LMS loop at one order frequency.
+
+    The loop's state is the discrete (ZOH) secondary path's state x and the two weights
+    (a, b), W = a - i b; with z_k = e^{i 2 pi f k / f_s},
+
+    .. math::
+
+        x_{k+1} = A x_k + B\,\operatorname{Re}(W_k z_k),\quad
+        e_k = C x_k + D\,\operatorname{Re}(W_k z_k),\quad
+        W_{k+1} = (1 - \mu\gamma) W_k - \mu\nu\, e_k\, \overline{\hat S z_k},
+
+    a linear periodic system (the disturbance only adds a forcing). Over the order's period of
+    P whole samples (f / f_s = q / P) the radius is that of the monodromy matrix,
+    ``rho(Phi_P)^(1/P)``. A frequency whose period is not a whole number of samples is
+    replaced by the nearest q / P with P <= 1000 (a relative change below 1 / (1000 q);
+    brute-force runs at 3000 and 3000.0003 rpm cross the bound at the same step). The loop in
+    the reference's rotating frame with the double-frequency term of the update averaged is
+    not exact: it puts the bound at 100 Hz 17 % low.
+
+    Parameters
+    ----------
+    paths : ControlPaths
+    freq : float
+        Order frequency, Hz (below the Nyquist frequency ``paths.sample_rate / 2``).
+    options : FxLMSOptions
+
+    Returns
+    -------
+    float
+        < 1: the filter converges (each order alone).
+
+    Examples
+    --------
+    >>> from mountctl.mount.presets import yim2002_mount
+    >>> from mountctl.active.paths import control_paths
+    >>> from mountctl.active.presets import assumed_voice_coil
+    >>> paths = control_paths(75.0, yim2002_mount(), assumed_voice_coil())
+    >>> opts = FxLMSOptions(step_size=0.01, normalised=True)
+    >>> bool(fxlms_loop_radius(paths, 100.0, opts) < 1.0)
+    True
+    """
+    f = _real("freq", freq, 0.0)
+    order_frequencies([60.0 * f], [1.0], paths.sample_rate)
+    _, s = paths.at([f])
+    s_hat = options.estimate_error * s[0]
+    nu = _weights(options, s_hat)
+    return float(
+        _loop_radius(
+            _discrete(paths), f / paths.sample_rate,
+            options.step_size * nu * np.conj(s_hat), 1.0 - options.step_size * options.leakage,
+        )[0]
+    )  # fmt: skip
+
+
+def _discrete(paths):
+    sec = paths.secondary_d
+    return tuple(np.asarray(m, dtype=float) for m in (sec.A, sec.B, sec.C, sec.D))
+
+
 def fxlms_analysis(
     paths: ControlPaths, rpm, options: FxLMSOptions | None = None, *, sampled: bool = True
 ) -> FxLMSAnalysis:
-    """The averaged update of the filtered-x LMS at each speed and order (module equations).
+    """The filtered-x LMS at each speed and order: the averaged update and the exact loop.
+
+    The averaged update (module equations) gives the rate c, the steady filter and the
+    averaged bound ``2 Re(c) / |c|^2``; it treats the secondary path as its gain at the order
+    and over-predicts the bound (4 for the normalised filter at 100 Hz, where the exact loop
+    is unstable above about 0.044). The exact per-sample loop (:func:`fxlms_loop_radius`,
+    with the secondary path's dynamics and delay) gives ``exact_step_bound``,
+    ``exact_radius`` and ``converges``, each order alone.
 
     Parameters
     ----------
@@ -238,7 +366,8 @@ def fxlms_analysis(
         Crank speeds, rev/min.
     options : FxLMSOptions, optional
     sampled : bool
-        Analyse the digital loop (zero-order-hold paths) or the continuous one.
+        Average the digital loop (zero-order-hold paths) or the continuous one; the exact
+        loop is always the digital one, so the orders must lie below the Nyquist frequency.
 
     Returns
     -------
@@ -253,12 +382,15 @@ def fxlms_analysis(
     >>> from mountctl.active.presets import assumed_voice_coil
     >>> paths = control_paths(75.0, yim2002_mount(), assumed_voice_coil())
     >>> a = fxlms_analysis(paths, [3000.0], FxLMSOptions(estimate_phase=100.0))
-    >>> float(a.step_size_bound[0, 0]), bool(a.converges[0, 0])
-    (0.0, False)
+    >>> float(a.averaged_step_bound[0, 0]), float(a.exact_step_bound[0, 0])
+    (0.0, 0.0)
+    >>> a = fxlms_analysis(paths, [3000.0], FxLMSOptions(step_size=0.01, normalised=True))
+    >>> round(float(a.averaged_step_bound[0, 0]), 3), bool(a.exact_step_bound[0, 0] < 0.05)
+    (4.0, True)
     """
     opts = options or FxLMSOptions()
     r = np.atleast_1d(np.asarray(rpm, dtype=float))
-    f = order_frequencies(r, opts.orders, paths.sample_rate if sampled else None)
+    f = order_frequencies(r, opts.orders, paths.sample_rate)
     p, s = paths.at(f.ravel(), sampled=sampled)
     p, s = p.reshape(f.shape), s.reshape(f.shape)
     s_hat = opts.estimate_error * s
@@ -268,9 +400,21 @@ def fxlms_analysis(
     bound = np.where(c.real > 1e-12 * np.abs(c), 2 * c.real / np.abs(c) ** 2, 0.0)
     rho = np.abs(1 - opts.step_size * c)
     w_inf = -(0.5 * nu * np.conj(s_hat) * p) / c
+    # the exact loop on the digital path, with the sampled estimate
+    _, s_d = paths.at(f.ravel())
+    sh_d = (opts.estimate_error * s_d).reshape(f.shape)
+    nu_d = np.broadcast_to(_weights(opts, sh_d), f.shape)
+    c_d = opts.leakage + 0.5 * nu_d * np.conj(sh_d) * s_d.reshape(f.shape)
+    sec = _discrete(paths)
+    keep = 1.0 - opts.step_size * opts.leakage
+    exact, radius = np.zeros(f.shape), np.zeros(f.shape)
+    for i, j in np.ndindex(f.shape):
+        ratio, nu_s = f[i, j] / paths.sample_rate, nu_d[i, j] * np.conj(sh_d[i, j])
+        radius[i, j] = _loop_radius(sec, ratio, opts.step_size * nu_s, keep)[0]
+        exact[i, j] = _exact_bound(sec, ratio, nu_s, opts.leakage, c_d[i, j])
     return FxLMSAnalysis(
-        r, f, opts, s, s_hat, np.degrees(np.angle(s_hat / s)), c, bound, rho, rho < 1,
-        -p / s, w_inf, opts.leakage / c,
+        r, f, opts, s, s_hat, np.degrees(np.angle(s_hat / s)), c, bound, rho, exact, radius,
+        radius < 1, -p / s, w_inf, opts.leakage / c,
     )  # fmt: skip
 
 
@@ -289,7 +433,9 @@ class FxLMSRun:
     weights : ndarray (n, n_o), complex
         The filter's W = a - i b per order after each update.
     diverged : bool
-        The run stopped early because the filter diverged (a warning was given).
+        The run stopped early because the filter diverged (a warning was given): the error
+        grew past ``error_growth`` times the uncontrolled error, or |W| past ``divergence``
+        times the optimal filter.
     options : FxLMSOptions
     events : LimitEvents or None
         Where the drive (the command reaching the rail), the coil current and the stroke
@@ -317,6 +463,7 @@ def simulate_fxlms(
     *,
     duration: float = 1.0,
     divergence: float = 1e3,
+    error_growth: float = 10.0,
     saturate: bool = True,
     warn: bool = True,
 ) -> FxLMSRun:
@@ -338,7 +485,12 @@ def simulate_fxlms(
     divergence : float
         The filter is taken to diverge once |W| exceeds ``divergence`` times the optimal
         |W| (or the error is not finite): the run stops with a
-        :class:`~mountctl.active.results.FilterDivergenceWarning`.
+        :class:`~mountctl.active.results.FilterDivergenceWarning`. The rail's clip bounds
+        the drive, so a filter diverging under saturation is caught by the error instead:
+    error_growth : float
+        The filter is taken to diverge once |e| exceeds ``error_growth`` times the
+        uncontrolled error's amplitude sum_n |P_n F_n| (the run stops with the warning,
+        naming the error signal).
     saturate : bool
         Clip the drive at the actuator's ``max_voltage`` (``max_current`` current-driven),
         the amplifier's rail, when the paths carry the actuator.
@@ -368,6 +520,11 @@ def simulate_fxlms(
     fphase = np.atleast_1d(np.asarray(force, dtype=complex))
     if fphase.shape != (len(opts.orders),):
         raise ValueError(f"force must hold one phasor per order {opts.orders}, got {force!r}")
+    if not np.all(np.isfinite(fphase)):
+        raise ValueError(f"force must be finite phasors (N), got {force!r}")
+    _real("error_growth", error_growth, 1.0)
+    p_d, _ = paths.at(ana.freq[0])
+    uncontrolled = float(np.abs(p_d * fphase).sum())  # the error's amplitude, u = 0
     dt = 1.0 / paths.sample_rate
     act = paths.actuator
     watch = [s for s in ("i_act", "x_act") if act is not None and s in paths.plant.output_labels]
@@ -399,15 +556,25 @@ def simulate_fxlms(
         x = a @ x + b[:, 0] * fk + b[:, 1] * uk
         w = keep * w - mu_nu * ek * np.conj(s_hat * z)
         err[k], drv[k], wts[k], seen[k] = ek, uk, w, y[1:]
-        if not math.isfinite(ek) or np.abs(w).max() > limit:
+        if (
+            not math.isfinite(ek)
+            or np.abs(w).max() > limit
+            or (abs(ek) > error_growth * uncontrolled)
+        ):
             diverged = True
             j = int(np.argmax(np.abs(w)))
+            what = (
+                f"error {paths.error} |e| = {abs(ek):.3g} > {error_growth:g} x the "
+                f"uncontrolled {uncontrolled:.3g}"
+                if abs(ek) > error_growth * uncontrolled
+                else f"filter weight |W| = {abs(w[j]):.3g} > {limit:.3g}"
+            )
             warnings.warn(
                 f"the filtered-x LMS diverged at {t[k]:.4g} s: order {orders[j]:g} "
-                f"({ana.freq[0, j]:g} Hz), filter weight |W| = {abs(w[j]):.3g} > "
-                f"{limit:.3g}; phase error of the secondary-path estimate "
-                f"{ana.phase_error[0, j]:.1f} deg, step size {opts.step_size:g} "
-                f"(bound {ana.step_size_bound[0, j]:.3g})",
+                f"({ana.freq[0, j]:g} Hz), {what}; phase error of the secondary-path "
+                f"estimate {ana.phase_error[0, j]:.1f} deg, step size {opts.step_size:g} "
+                f"(exact bound {ana.exact_step_bound[0, j]:.3g}, averaged "
+                f"{ana.averaged_step_bound[0, j]:.3g})",
                 FilterDivergenceWarning,
                 stacklevel=2,
             )

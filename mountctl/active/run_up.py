@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
+import scipy.linalg
 
 from ..engine.params import Engine
 from ..mount.channels import nonlinear_channels
@@ -64,6 +65,11 @@ class RunUpOptions:
     divergence : float
         The filter is taken to diverge once the commanded drive exceeds this many times the
         actuator's voltage limit.
+    error_growth : float
+        The filter is taken to diverge once |f_mount| exceeds this many times the
+        uncontrolled force's amplitude at the speed, |P| s F_en of the linear sampled primary
+        path (the rail's clip bounds the drive, so a filter diverging under saturation shows
+        in the error).
     """
 
     rpm_start: float = 800.0
@@ -74,6 +80,7 @@ class RunUpOptions:
     force_share: float = 0.2
     saturate: bool = True
     divergence: float = 100.0
+    error_growth: float = 10.0
 
     def __post_init__(self):
         for name in (
@@ -83,6 +90,7 @@ class RunUpOptions:
             "sample_rate",
             "force_share",
             "divergence",
+            "error_growth",
         ):
             v = getattr(self, name)
             if (
@@ -124,9 +132,12 @@ class RunUpResult:
         Transmitted force f_mount, N.
     engine_force : ndarray (n,)
         The engine's shaking force on the mount, N.
-    voltage, current, stroke, power : ndarray (n,)
-        Drive (V, after the clip), coil current (A), piston stroke (m), electrical power
-        u i (W).
+    voltage, current, stroke : ndarray (n,)
+        Drive (V, after the clip), coil current (A) and piston stroke (m) at the samples.
+    power : ndarray (n,)
+        Electrical power into the coil averaged over each sample, W: the held voltage times
+        the exact integral of the current over the sample (each substep's ZOH solution), so
+        ``sum(power) / sample_rate`` is the energy delivered.
     weights : ndarray (n, n_o), complex
         Filter weights W per order (zeros when uncontrolled).
     events : LimitEvents
@@ -167,8 +178,10 @@ def run_up_loop(mount, actuator, engine, options):
     -------
     dict
         ``ad, bd`` (the substep's ZOH matrices over the inputs ``f_engine, u_act,
-        f_track_mount``), ``c, d`` (outputs ``f_mount, i_act, x_act, v_chamber_mount``) and
-        ``law`` (the track's loss law, N from m/s).
+        f_track_mount``), ``c, d`` (outputs ``f_mount, i_act, x_act, v_chamber_mount``),
+        ``charge_x, charge_in`` (the coil's charge over a substep, the integral of i_act:
+        ``charge_x @ x + charge_in @ inputs``, C) and ``law`` (the track's loss law, N from
+        m/s).
     """
     if not isinstance(mount, HydraulicMount) or not isinstance(actuator, VoiceCoil):
         raise ValueError("run_up needs a HydraulicMount and a VoiceCoil")
@@ -184,7 +197,17 @@ def run_up_loop(mount, actuator, engine, options):
     mats = {k: np.asarray(getattr(disc, k.upper()), dtype=float) for k in ("a", "b", "c", "d")}
     if np.any(mats["d"][3] != 0):
         raise ValueError("the chamber velocity must not feed through (an algebraic loop)")
+    # the integral of the state over a substep under the hold: expm of [[0, I, 0], [0, A, B]]
+    a, b = np.asarray(sub.A, dtype=float), np.asarray(sub.B, dtype=float)
+    n, m = b.shape
+    big = np.zeros((2 * n + m, 2 * n + m))
+    big[:n, n : 2 * n] = np.eye(n)
+    big[n : 2 * n, n : 2 * n], big[n : 2 * n, 2 * n :] = a, b
+    integral = scipy.linalg.expm(big * h)[:n, n:]
+    c_i, d_i = np.asarray(sub.C, dtype=float)[1], np.asarray(sub.D, dtype=float)[1]
     return {
+        "charge_x": c_i @ integral[:, :n],
+        "charge_in": c_i @ integral[:, n:] + d_i * h,
         "ad": mats["a"],
         "bd": mats["b"],
         "c": mats["c"],
@@ -194,12 +217,13 @@ def run_up_loop(mount, actuator, engine, options):
 
 
 def _estimate_table(mount, actuator, engine, fx, opts):
-    """S_hat on a frequency grid covering the orders over the run, from the linear path."""
+    """S_hat and P on a frequency grid covering the orders over the run, from the linear
+    sampled paths."""
     f = order_frequencies([opts.rpm_start, opts.rpm_end], fx.orders, opts.sample_rate)
     grid = np.linspace(0.9 * f.min(), min(1.1 * f.max(), 0.499 * opts.sample_rate), 400)
     paths = control_paths(engine.mass, mount, actuator, sample_rate=opts.sample_rate)
-    _, s = paths.at(grid)
-    return grid, fx.estimate_error * s
+    p, s = paths.at(grid)
+    return grid, fx.estimate_error * s, np.abs(p)
 
 
 def run_up(
@@ -269,7 +293,7 @@ def run_up(
     f_eng = opts.force_share * k_f * omega**2 * np.cos(2 * theta)
     theta_k, omega_k = theta[: n * m : m], omega[: n * m : m]
     if fxlms is not None:  # the references, the estimate and the step, at every sample
-        grid, s_tab = _estimate_table(mount, actuator, engine, fxlms, opts)
+        grid, s_tab, p_tab = _estimate_table(mount, actuator, engine, fxlms, opts)
         orders = np.asarray(fxlms.orders)
         z_all = np.exp(1j * np.outer(theta_k, orders))
         fo = np.outer(omega_k, orders) / (2 * math.pi)
@@ -277,6 +301,9 @@ def run_up(
         nu = 1.0 / (fxlms.regularisation + np.abs(s_hat) ** 2) if fxlms.normalised else 1.0
         grad = fxlms.step_size * nu * np.conj(s_hat * z_all)  # W -= e grad
         keep = 1.0 - fxlms.step_size * fxlms.leakage
+        # the uncontrolled force's amplitude, second order only (the engine's force)
+        amp = opts.force_share * k_f * omega_k**2
+        uncontrolled = amp * np.interp(2 * omega_k / (2 * math.pi), grid, p_tab)
     else:
         orders = np.zeros(0)
     n_o = orders.size
@@ -284,7 +311,8 @@ def run_up(
     x = np.zeros(ad.shape[0])
     w = np.zeros(n_o, complex)
     out = np.zeros((n, 4))
-    volts, cmd = np.zeros(n), np.zeros(n)
+    volts, cmd, energy = np.zeros(n), np.zeros(n), np.zeros(n)
+    q_x, q_in = loop["charge_x"], loop["charge_in"]
     wts = np.zeros((n, n_o), complex)
     diverged = False
     d_f, d_u, d_t = d[:, 0], d[:, 1], d[:, 2]
@@ -298,22 +326,31 @@ def run_up(
         for j in range(j0, j0 + m):
             if j > j0:
                 ft = float(law(c_v @ x))
+            energy[k] += u * (q_x @ x + q_in[0] * f_eng[j] + q_in[1] * u + q_in[2] * ft)
             x = ad @ x + b_f * f_eng[j] + b_u * u + b_t * ft
         if n_o:
             w = keep * w - y[0] * grad[k]
             wts[k] = w
-            if not math.isfinite(y[0]) or abs(u_cmd) > opts.divergence * v_max:
+            grown = abs(y[0]) > opts.error_growth * uncontrolled[k]
+            if not math.isfinite(y[0]) or abs(u_cmd) > opts.divergence * v_max or grown:
                 diverged = True
+                what = (
+                    f"transmitted force f_mount |e| = {abs(y[0]):.3g} N > "
+                    f"{opts.error_growth:g} x the uncontrolled {uncontrolled[k]:.3g} N"
+                    if grown
+                    else f"commanded drive {u_cmd:.3g} V > {opts.divergence:g} x the "
+                    f"{v_max:g} V limit"
+                )
                 warnings.warn(
                     f"the filtered-x LMS diverged at {k / opts.sample_rate:.4g} s "
-                    f"({opts.rpm(k / opts.sample_rate):.0f} rpm): commanded drive "
-                    f"{u_cmd:.3g} V > {opts.divergence:g} x the {v_max:g} V limit; phase "
-                    f"error of the secondary-path estimate {fxlms.estimate_phase:g} deg",
+                    f"({opts.rpm(k / opts.sample_rate):.0f} rpm): {what}; phase "
+                    f"error of the secondary-path estimate {fxlms.estimate_phase:g} deg, "
+                    f"step size {fxlms.step_size:g}",
                     FilterDivergenceWarning,
                     stacklevel=2,
                 )
                 n = k + 1
-                out, volts, cmd, wts = out[:n], volts[:n], cmd[:n], wts[:n]
+                out, volts, cmd, wts, energy = out[:n], volts[:n], cmd[:n], wts[:n], energy[:n]
                 break
     t = np.arange(n) / opts.sample_rate
     events = limit_events(
@@ -335,7 +372,7 @@ def run_up(
         volts,
         out[:, 1],
         out[:, 2],
-        volts * out[:, 1],
+        energy * opts.sample_rate,
         wts,
         events,
         diverged,

@@ -90,10 +90,10 @@ def test_step_bound_and_phase_condition_against_eigenvalues(gain, phase):
     opts = FxLMSOptions(step_size=0.3, normalised=True, estimate_gain=gain, estimate_phase=phase)
     a = fxlms_analysis(PATHS, [RPM], opts)
     rho = max(abs(np.linalg.eigvals(_averaged_matrix(0.3, gain, phase))))
-    assert abs(a.spectral_radius[0, 0] - rho) < 1e-3
-    bound = a.step_size_bound[0, 0]
+    assert abs(a.averaged_radius[0, 0] - rho) < 1e-3
+    bound = a.averaged_step_bound[0, 0]
     assert (bound > 0) == (abs(phase) < 90)
-    assert bool(a.converges[0, 0]) == (0.3 < bound) == (rho < 1)
+    assert bool(a.averaged_radius[0, 0] < 1) == (0.3 < bound) == (rho < 1)
     if phase < 90:  # the eigenvalues cross the unit circle at the reported bound
         inside = max(abs(np.linalg.eigvals(_averaged_matrix(0.99 * bound, gain, phase))))
         outside = max(abs(np.linalg.eigvals(_averaged_matrix(1.01 * bound, gain, phase))))
@@ -108,10 +108,10 @@ def test_plain_lms_bound_scales_with_the_secondary_gain():
     a = fxlms_analysis(PATHS, [RPM], FxLMSOptions(step_size=1e-3))
     s = abs(_closed_form(100.0)[1])
     assert np.isclose(
-        a.step_size_bound[0, 0], 4.0 / s**2, rtol=1e-9
+        a.averaged_step_bound[0, 0], 4.0 / s**2, rtol=1e-9
     )  # 2 Re c / |c|^2, c = |S|^2/2
     rho = max(abs(np.linalg.eigvals(_averaged_matrix(1e-3, 1.0, 0.0, normalised=False))))
-    assert abs(a.spectral_radius[0, 0] - rho) < 1e-4
+    assert abs(a.averaged_radius[0, 0] - rho) < 1e-4
 
 
 def test_past_90_degrees_the_run_diverges_with_a_warning_naming_the_phase():
@@ -119,7 +119,8 @@ def test_past_90_degrees_the_run_diverges_with_a_warning_naming_the_phase():
     with pytest.warns(FilterDivergenceWarning, match="phase error .* 110.0 deg"):
         run = simulate_fxlms(PATHS, RPM, [10.0], opts, duration=3.0, warn=False)
     assert run.diverged and np.all(np.isfinite(run.error))
-    assert run.events.first_time["voltage"] is not None  # the diverging drive hits the rail
+    p, _ = PATHS.at([100.0])  # caught by the error, 10 x the uncontrolled, before the rail
+    assert np.abs(run.error).max() > 10 * abs(p[0]) * 10.0
     ok = simulate_fxlms(
         PATHS,
         RPM,
@@ -174,3 +175,52 @@ def test_an_actuator_past_its_stroke_warns_naming_the_stroke():
         run = simulate_fxlms(paths, RPM, [100.0], opts, duration=0.5)  # 0.5 V, 29 um
     t_s = run.events.first_time["stroke"]
     assert t_s == run.time[np.argmax(np.abs(run.stroke) >= 1e-5)]
+
+
+def _brute_force_growth(mu, n=80000):
+    """|W - W_end| growth of a few-line FxLMS on the ZOH secondary path from ct.c2d (no
+    disturbance: W's deviation from the optimum, started at 1 V), ratio of the last to the
+    middle 0.1 s of |W|."""
+    sec = ct.c2d(PATHS.plant["f_mount", "u_act"], 1.0 / PATHS.sample_rate, "zoh")
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (sec.A, sec.B, sec.C, sec.D))
+    th = 2 * np.pi * 100.0 / PATHS.sample_rate
+    z1 = np.exp(1j * th)
+    s_hat = (c @ np.linalg.solve(z1 * np.eye(a.shape[0]) - a, b) + d).item()
+    nu = 1.0 / (1e-9 + abs(s_hat) ** 2)
+    x, w, mags = np.zeros(a.shape[0]), 1.0 + 0j, []
+    for k in range(n):
+        z = np.exp(1j * th * k)
+        u = (w * z).real
+        e = c[0] @ x + d[0, 0] * u
+        x = a @ x + b[:, 0] * u
+        w = w - mu * nu * e * np.conj(s_hat * z)
+        mags.append(abs(w))
+    return max(mags[-400:]) / max(mags[n // 2 - 400 : n // 2])
+
+
+def test_exact_step_bound_against_a_brute_force_filter():
+    opts = FxLMSOptions(step_size=0.05, normalised=True)
+    a = fxlms_analysis(PATHS, [RPM], opts)
+    assert a.averaged_step_bound[0, 0] > 3.9  # the averaged update promises mu < 4
+    bound = a.exact_step_bound[0, 0]
+    assert 0.03 < bound < 0.06
+    assert not a.converges[0, 0] and a.exact_radius[0, 0] > 1
+    assert _brute_force_growth(0.92 * bound) < 1e-2  # decays on one side
+    assert _brute_force_growth(1.08 * bound) > 1e2  # grows on the other
+
+
+def test_a_diverging_filter_under_the_rail_is_caught_by_the_error():
+    opts = FxLMSOptions(step_size=0.05, normalised=True)
+    with pytest.warns(FilterDivergenceWarning, match=r"error f_mount \|e\|"):
+        run = simulate_fxlms(PATHS, RPM, [10.0], opts, duration=5.0, warn=False)
+    assert run.diverged and run.time[-1] < 4.9
+    p, _ = PATHS.at([100.0])
+    assert np.abs(run.error[-40:]).max() > 5 * abs(p[0]) * 10.0  # the error had grown
+    ok = simulate_fxlms(PATHS, RPM, [10.0], FxLMSOptions(step_size=0.03, normalised=True),
+                        duration=2.0, warn=False)  # fmt: skip
+    assert not ok.diverged and np.abs(ok.error[-400:]).max() < 0.05 * abs(p[0]) * 10.0
+
+
+def test_a_nan_force_is_refused_by_name():
+    with pytest.raises(ValueError, match="force"):
+        simulate_fxlms(PATHS, RPM, [np.nan], FxLMSOptions())

@@ -57,7 +57,23 @@ def test_filter_cancels_the_order_on_the_nonlinear_mount():
     hb = _hb_force(1500.0, 0.05)
     assert f_on[-1] < 1e-3 * hb  # measured 1e-4 N of 7.7 N
     assert not on.events.any and not on.diverged
-    np.testing.assert_allclose(on.power, on.voltage * on.current)
+
+
+def test_the_power_closes_the_coil_energy_balance():
+    """u i delivered = R i^2 + K_f i v_a + d(L i^2 / 2): the coil's circuit, the right side
+    from the sampled current and the stroke's finite-difference velocity (trapezoids)."""
+    opts = RunUpOptions(rpm_start=2000.0, rpm_end=2400.0, duration=1.0, force_share=0.2,
+                        substeps=4)  # fmt: skip
+    res = run_up(*PARTS, FxLMSOptions(step_size=0.01, normalised=True), opts, warn=False)
+    coil, dt = PARTS[1], 1.0 / opts.sample_rate
+    e_in = res.power.sum() * dt
+    i, v_a = res.current, np.gradient(res.stroke, dt)
+    e_out = (
+        np.trapezoid(coil.resistance * i**2, dx=dt)
+        + np.trapezoid(coil.force_constant * i * v_a, dx=dt)
+        + 0.5 * coil.inductance * (i[-1] ** 2 - i[0] ** 2)
+    )
+    assert abs(e_in - e_out) < 0.01 * e_out  # u_k i_k at the samples: 6 % off
 
 
 def test_saturation_is_reported_naming_the_voltage():

@@ -237,7 +237,7 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
             [
                 fxlms_analysis(
                     paths, [3000.0], dataclasses.replace(fx, estimate_gain=g, estimate_phase=ph)
-                ).step_size_bound[0, 0]
+                ).exact_step_bound[0, 0]
                 for ph in phases
             ]
             for g in gains
