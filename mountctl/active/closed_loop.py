@@ -35,6 +35,7 @@ from .actuators import active_hydraulic_mount
 from .feedback import check_stable
 from .params import VoiceCoil
 from .paths import engine_on_active_mount
+from .results import amplitude_limits
 
 __all__ = [
     "ClosedLoopStiffness",
@@ -44,6 +45,10 @@ __all__ = [
     "feedforward_response",
     "zero_controller",
 ]
+
+
+# the engine-on-mount plant's f_mount is the mount block's f_base: the force on the fixed base
+_SAME_SIGNAL = {"f_mount": "f_base"}
 
 
 def zero_controller(measurement: str = "f_base", drive: str = "u_act") -> ct.StateSpace:
@@ -79,8 +84,10 @@ def active_mount_loop(
     mount : HydraulicMount
     actuator : VoiceCoil
     controller : control.StateSpace
-        SISO; its input names a mount output (``f_base``, ``p_chamber``, ``x_act``...), its
-        output the drive (``u_act``, or ``i_act`` current-driven).
+        SISO; its input names a mount output (``f_base``, ``p_chamber``, ``x_act``...; or
+        ``f_mount``, the name of the same force on the fixed base in
+        :func:`~mountctl.active.paths.engine_on_active_mount`, so the LQR/LQG designs plug
+        in), its output the drive (``u_act``, or ``i_act`` current-driven).
     track : str or float
         ``"open"`` (input ``f_track``, output ``v_chamber``) or a linear track option.
     rubber : {"viscous", "prony", "elastic"}
@@ -95,14 +102,19 @@ def active_mount_loop(
     -------
     control.StateSpace
         Inputs ``x_top, v_top`` (m, m/s) and, open, ``f_track`` (N); outputs ``f_base`` (N),
-        ``p_chamber`` (Pa), the drive, ``x_act`` (m) and, open, ``v_chamber`` (m/s).
+        ``p_chamber`` (Pa), ``x_act`` (m), ``i_act`` (A, voltage-driven), open,
+        ``v_chamber`` (m/s), and the drive.
 
     Raises
     ------
     UnstableLoopError
         If the linear loop (small-amplitude track) is unstable.
     """
+    mats = [np.asarray(getattr(controller, m), dtype=float) for m in "ABCD"]
+    if not all(np.all(np.isfinite(m)) for m in mats):
+        raise ValueError(f"controller {controller.name!r} has a non-finite (NaN or inf) entry")
     meas, drive = controller.input_labels[0], controller.output_labels[0]
+    port = _SAME_SIGNAL.get(meas, meas)
     mnt = active_hydraulic_mount(
         mount,
         actuator,
@@ -112,19 +124,20 @@ def active_mount_loop(
         reference_frequency=reference_frequency,
         base="fixed",
     )
-    if meas not in mnt.output_labels or drive not in mnt.input_labels:
+    if port not in mnt.output_labels or drive not in mnt.input_labels:
         raise ValueError(
-            f"the controller must map a mount output {mnt.output_labels} to its drive "
-            f"{drive!r}; got {meas!r} -> {drive!r}"
+            f"the controller must map a mount output {mnt.output_labels} (or f_mount, the "
+            f"same force on the fixed base) to its drive {drive!r}; got {meas!r} -> {drive!r}"
         )
     ctrl = ct.ss(controller, name="controller", inputs=[meas], outputs=[drive])
     is_open = isinstance(track, str) and track == "open"
-    outs = ["f_base", "p_chamber", "x_act", *(["v_chamber"] if is_open else [])]
+    coil = ["i_act"] if drive != "i_act" and "i_act" in mnt.output_labels else []
+    outs = ["f_base", "p_chamber", "x_act", *coil, *(["v_chamber"] if is_open else [])]
     sys = ct.interconnect(
         [mnt, ctrl],
         connections=[
             [f"mount.{drive}", f"controller.{drive}"],
-            [f"controller.{meas}", f"mount.{meas}"],
+            [f"controller.{meas}", f"mount.{port}"],
         ],
         inplist=[["mount.x_top"], ["mount.v_top"], *([["mount.f_track"]] if is_open else [])],
         inputs=["x_top", "v_top", *(["f_track"] if is_open else [])],
@@ -153,7 +166,13 @@ class ClosedLoopStiffness:
     passive, off, closed : ndarray (n_a, n_f), complex
         K* (N/m) of the passive mount, of the active mount with u = 0, and in the loop.
     drive : ndarray (n_a, n_f), complex
-        The drive's first-harmonic phasor in the loop (V or A).
+        The drive's first-harmonic phasor in the loop (V or A; per metre of top displacement
+        when linear).
+    over_limit : dict or None
+        ``{"voltage" | "current", "current", "stroke": bool (n_a, n_f)}``: True where the
+        first-harmonic drive, coil current or piston stroke in the loop exceeds the
+        actuator's limit (an :class:`~mountctl.active.results.ActuatorLimitWarning` names
+        them). None when linear (per unit displacement: no amplitude to judge).
     """
 
     freq: np.ndarray
@@ -163,6 +182,7 @@ class ClosedLoopStiffness:
     off: np.ndarray
     closed: np.ndarray
     drive: np.ndarray
+    over_limit: dict | None = None
 
 
 def _linear(sys, w, drive):
@@ -181,15 +201,21 @@ def _balanced(mount, actuator, controller, f, x, h, options):
             mount, actuator, controller, track="open", rubber="viscous", reference_frequency=f_ref
         )
 
+    coil = ["i_act"] if drive != "i_act" else []
     plant = LurePlant(
-        build, excitation={"x_top": 0, "v_top": 1}, channels=[track], outputs=["f_base", drive]
-    )
+        build, excitation={"x_top": 0, "v_top": 1}, channels=[track],
+        outputs=["f_base", drive, "x_act", *coil],
+    )  # fmt: skip
     forcing = np.zeros((x.size, f.size, 2), complex)
     forcing[..., 1] = x[:, None]
     # the result reports no orbit stability: its Floquet multipliers would cost half the time
     quiet = dataclasses.replace(hb_options(options), stability=False)
     sol = solve_periodic(plant, f, forcing, h, quiet, labels=x)
-    return sol.z[..., 1, 0] / x[:, None], sol.z[..., 1, 1]
+    z = sol.z[..., 1, :]
+    amps = {("current" if drive == "i_act" else "voltage"): z[..., 1], "stroke": z[..., 2]}
+    if coil:
+        amps["current"] = z[..., 3]
+    return z[..., 0] / x[:, None], z[..., 1], amps
 
 
 def closed_loop_stiffness(
@@ -274,10 +300,14 @@ def closed_loop_stiffness(
         raise ValueError(f"amplitude must be finite and > 0 m, got {amplitude!r}")
     h = harmonics_count(harmonics)
     active_mount_loop(mount, actuator, controller, track="small_amplitude")  # stability
-    k_cl, u_cl = _balanced(mount, actuator, controller, f, x, h, options)
-    k_off, _ = _balanced(mount, actuator, off, f, x, h, options)
+    k_cl, u_cl, amps = _balanced(mount, actuator, controller, f, x, h, options)
+    k_off, _, _ = _balanced(mount, actuator, off, f, x, h, options)
     passive = _passive(mount, f, x, h, options)
-    return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl)
+    over = amplitude_limits(
+        amps, actuator, lambda i: f"X = {1e3 * x[i[0]]:g} mm, {f[i[1]]:g} Hz",
+        "closed_loop_stiffness",
+    )  # fmt: skip
+    return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl, over)
 
 
 def _points(mask, x, f):
@@ -321,6 +351,12 @@ class FeedforwardResponse:
     drive_current : ndarray (n,), complex
         First-harmonic coil current, A.
     harmonics : int
+    stroke : ndarray (n,), complex
+        First-harmonic piston stroke, m.
+    over_limit : dict
+        ``{"voltage", "current", "stroke": bool (n,)}``: True where the drive W F, the coil
+        current or the stroke exceeds the actuator's limit (an
+        :class:`~mountctl.active.results.ActuatorLimitWarning` names them).
     """
 
     freq: np.ndarray
@@ -330,6 +366,8 @@ class FeedforwardResponse:
     displacement: np.ndarray
     drive_current: np.ndarray
     harmonics: int
+    stroke: np.ndarray | None = None
+    over_limit: dict | None = None
 
 
 def feedforward_response(
@@ -380,13 +418,16 @@ def feedforward_response(
     f = frequency_grid(freq)
     fo = np.broadcast_to(np.asarray(force, dtype=complex), f.shape)
     w = np.broadcast_to(np.asarray(filter, dtype=complex), f.shape)
+    for label, v in (("force", fo), ("filter", w)):
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"{label} must be finite phasors, got {v[~np.isfinite(v)][0]!r}")
     if actuator.current_driven:
         raise ValueError("feedforward_response drives the coil's voltage (u_act)")
     track = nonlinear_channels(mount)[0].renamed("mount")
-    outs = ["f_mount", "z_engine", "i_act"]
+    outs = ["f_mount", "z_engine", "i_act", "x_act"]
     if rubber not in ("hysteretic", "prony"):
         raise ValueError(f"rubber must be 'hysteretic' or 'prony', got {rubber!r}")
-    out = np.zeros((3, f.size), complex)
+    out = np.zeros((4, f.size), complex)
     for k in range(f.size):  # the drive's ratio to the force is a property of each plant
         excitation = {"f_engine": 0, "u_act": (0, complex(w[k]))}
         if rubber == "prony":
@@ -410,6 +451,11 @@ def feedforward_response(
         forcing[0, 0, 1] = fo[k]
         sol = solve_periodic(plant, [f[k]], forcing, harmonics_count(harmonics), options)
         out[:, k] = sol.z[0, 0, 1, :]
+    over = amplitude_limits(
+        {"voltage": w * fo, "current": out[2], "stroke": out[3]}, actuator,
+        lambda i: f"{f[i[0]]:g} Hz", "feedforward_response",
+    )  # fmt: skip
     return FeedforwardResponse(
-        f, np.array(fo), np.array(w), out[0], out[1], out[2], harmonics_count(harmonics)
-    )
+        f, np.array(fo), np.array(w), out[0], out[1], out[2], harmonics_count(harmonics),
+        out[3], over,
+    )  # fmt: skip

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from .results import UnstableLoopError
+from .results import DesignSpecWarning, UnstableLoopError, UnstableLoopWarning
 
 __all__ = [
     "LQGDesign",
@@ -262,9 +262,17 @@ class LoopAnalysis:
     loop, sensitivity, complementary : ndarray, complex
         L = -K G, S = 1 / (1 + L), T = L / (1 + L) on ``freq``.
     gain_margin, phase_margin : float
-        Gain margin (ratio) and phase margin (deg) of ``ct.stability_margins``.
+        Gain margin (ratio) and phase margin (deg) of ``ct.stability_margins`` (NaN when the
+        closed loop is unstable: no margins then).
     sensitivity_peak, complementary_peak : float
         max |S|, max |T| on ``freq``.
+    stable : bool
+        The closed loop's poles (plant and controller joined) all in the left half-plane.
+    max_real_pole : float
+        Largest real part of the closed-loop poles, 1/s.
+    open_loop_unstable : int
+        Open-loop poles of L = -K G in the right half-plane (plant and controller): the
+        counter-clockwise encirclements of -1 the Nyquist criterion needs for stability.
     """
 
     freq: np.ndarray
@@ -275,6 +283,9 @@ class LoopAnalysis:
     phase_margin: float
     sensitivity_peak: float
     complementary_peak: float
+    stable: bool = True
+    max_real_pole: float = float("nan")
+    open_loop_unstable: int = 0
 
 
 def loop_analysis(plant_yu: ct.StateSpace, controller: ct.StateSpace, freq) -> LoopAnalysis:
@@ -293,15 +304,39 @@ def loop_analysis(plant_yu: ct.StateSpace, controller: ct.StateSpace, freq) -> L
     Returns
     -------
     LoopAnalysis
+
+    Notes
+    -----
+    The closed loop's stability comes from its poles (``stable``, ``max_real_pole``); an
+    unstable closed loop gets NaN margins and an
+    :class:`~mountctl.active.results.UnstableLoopWarning`. Classical margins are distances
+    of the Nyquist curve from -1; with an open-loop unstable or non-minimum-phase controller
+    (an LQG's often is) the curve must encircle -1 ``open_loop_unstable`` times
+    counter-clockwise (Nyquist), so a stable loop can show a negative phase margin: the phase
+    change at the crossover that would remove an encirclement and destabilise it.
     """
     f = np.asarray(freq, dtype=float)
     loop = -controller * plant_yu  # L = -K G: the loop gain of negative feedback
+    closed = ct.feedback(loop, 1)
+    poles = np.linalg.eigvals(np.asarray(closed.A, dtype=float))
+    top = float(poles.real.max()) if poles.size else -math.inf
+    ol = np.linalg.eigvals(np.asarray(loop.A, dtype=float))
+    n_unst = int(np.sum(ol.real > 0))
     lw = ct.frequency_response(loop, 2 * np.pi * f).complex.ravel()
-    gm, pm = ct.stability_margins(ct.frd(lw, 2 * np.pi * f))[:2]  # on the grid: dense it
     s = 1.0 / (1.0 + lw)
     t = lw / (1.0 + lw)
+    if top < 0:
+        gm, pm = ct.stability_margins(ct.frd(lw, 2 * np.pi * f))[:2]  # on the grid: dense it
+    else:
+        gm = pm = math.nan
+        warnings.warn(
+            f"loop_analysis: the closed loop is unstable (largest pole real part {top:.3g} "
+            f"1/s; {n_unst} open-loop unstable poles): no margins",
+            UnstableLoopWarning,
+            stacklevel=2,
+        )
     return LoopAnalysis(f, lw, s, t, float(gm), float(pm), float(np.abs(s).max()),
-                        float(np.abs(t).max()))  # fmt: skip
+                        float(np.abs(t).max()), top < 0, top, n_unst)  # fmt: skip
 
 
 def mixsyn_design(g: ct.StateSpace, w1, w2=None, w3=None):
@@ -321,13 +356,25 @@ def mixsyn_design(g: ct.StateSpace, w1, w2=None, w3=None):
     Returns
     -------
     controller : control.StateSpace
-        K with u = K y.
+        K with u = K y, from the plant's output (its measurement name) to its input (the
+        drive's name).
     closed : control.StateSpace
         The weighted closed loop (W1 S, W2 K S, W3 T) stacked.
     gamma : float
-        The H-infinity norm the synthesis reports.
+        The H-infinity norm the synthesis reports; >= 1: the weighted specification is not
+        met (a :class:`~mountctl.active.results.DesignSpecWarning` names it).
     """
     with warnings.catch_warnings():  # python-control's mixsyn calls its own deprecated connect
         warnings.simplefilter("ignore", FutureWarning)
         k, cl, info = ct.mixsyn(g, w1, w2, w3)
-    return -k, cl, float(info[0])
+    gamma = float(info[0])
+    if not gamma < 1.0:
+        warnings.warn(
+            f"mixsyn_design: gamma = {gamma:.4g} >= 1, the weighted specification (W1 S, W2 K S, "
+            "W3 T below 1) is not met",
+            DesignSpecWarning,
+            stacklevel=2,
+        )
+    ctrl = ct.ss(-k, inputs=list(g.output_labels), outputs=list(g.input_labels),
+                 name="mixsyn")  # fmt: skip
+    return ctrl, cl, gamma

@@ -144,7 +144,7 @@ def order_frequencies(rpm, orders, sample_rate: float | None = None) -> np.ndarr
     if sample_rate is not None and np.any(f >= sample_rate / 2):
         i, j = np.argwhere(f >= sample_rate / 2)[0]
         raise ValueError(
-            f"sample rate {sample_rate:g} Hz is below twice the order-{orders[j]:g} frequency "
+            f"sample rate {sample_rate:g} Hz is not above twice the order-{orders[j]:g} frequency "
             f"{f[i, j]:g} Hz at {r[i]:g} rpm (Nyquist {sample_rate / 2:g} Hz)"
         )
     return f
@@ -176,7 +176,14 @@ def optimal_filter(paths: ControlPaths, freq, *, sampled: bool = True) -> np.nda
     >>> bool(abs(p[0] + s[0] * optimal_filter(paths, [100.0])[0]) < 1e-12)
     True
     """
-    p, s = paths.at(freq, sampled=sampled)
+    f = np.atleast_1d(np.asarray(freq, dtype=float))
+    if sampled and np.any(f >= paths.sample_rate / 2):
+        bad = f[f >= paths.sample_rate / 2][0]
+        raise ValueError(
+            f"freq {bad:g} Hz is at or above the Nyquist frequency {paths.sample_rate / 2:g} Hz "
+            f"of the {paths.sample_rate:g} Hz controller (sampled=True)"
+        )
+    p, s = paths.at(f, sampled=sampled)
     return -p / s
 
 

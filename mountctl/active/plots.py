@@ -70,7 +70,8 @@ def fxlms_stability_plot(gain, phase, bound, ax=None, *, step_size=None, trials=
     step_size : float, optional
         The step used: the contour where the bound equals it is drawn.
     trials : sequence of (gain, phase, converged), optional
-        Simulated runs, drawn as circles (converged) or crosses (diverged).
+        Simulated runs, drawn as white circles (converged) or red crosses (not converged),
+        each with a black edge.
 
     Returns
     -------
@@ -78,17 +79,23 @@ def fxlms_stability_plot(gain, phase, bound, ax=None, *, step_size=None, trials=
     """
     ax = _axes(ax)
     b = np.where(bound > 0, bound, np.nan)
-    mesh = ax.pcolormesh(phase, gain, np.log10(b), shading="auto", cmap="viridis", vmin=-3)
+    mesh = ax.pcolormesh(phase, gain, np.log10(b), shading="auto", cmap="viridis")
     ax.figure.colorbar(mesh, ax=ax, label="log10 step-size bound (white: none converges)")
     ax.axvline(90.0, color="r", ls="--", lw=1.0, label="90 deg")
     if step_size is not None:
-        ax.contour(phase, gain, np.nan_to_num(bound), levels=[step_size], colors="w",
-                   linewidths=1.0)  # fmt: skip
-    for g, p, ok in trials or ():
-        ax.plot(p, g, "o" if ok else "x", color="w" if ok else "r", ms=6, mew=1.5)
+        ax.contour(phase, gain, np.nan_to_num(bound), levels=[step_size], colors="m",
+                   linewidths=1.5)  # fmt: skip
+        ax.plot([], [], "m-", lw=1.5, label=f"bound = step used ({step_size:g})")
+    marks = {True: ("o", "converged (run)"), False: ("X", "not converged (run)")}
+    for ok in (True, False):
+        pts = [(p, g) for g, p, o in trials or () if bool(o) == ok]
+        if pts:
+            m, lab = marks[ok]
+            ax.plot(*np.transpose(pts), m, ls="none", mfc="w" if ok else "r", mec="k", ms=8,
+                    mew=1.2, label=lab)  # fmt: skip
     ax.set_xlabel("phase error of the estimate (deg)")
     ax.set_ylabel("gain error of the estimate")
-    ax.legend(fontsize="small", loc="upper left")
+    ax.legend(fontsize="small", loc="upper left", framealpha=0.9)
     return ax
 
 
@@ -98,7 +105,8 @@ def closed_loop_stiffness_plot(results, ax=None, *, labels=None):
     Parameters
     ----------
     results : sequence of ClosedLoopStiffness
-        Linear and amplitude results (each amplitude a curve).
+        Linear and amplitude results (each amplitude a curve); points past an actuator limit
+        (``over_limit``) are marked with red crosses.
     ax : Axes, optional
     labels : sequence of str, optional
         A label per result.
@@ -117,6 +125,15 @@ def closed_loop_stiffness_plot(results, ax=None, *, labels=None):
                 f"X = {res.amplitude[j] * 1e3:g} mm, H = {res.harmonics}")  # fmt: skip
             lab = labels[i] if labels else f"closed loop, {amp}"
             ax.plot(res.freq, np.abs(res.closed[j]) / 1e3, label=lab)
+    marked = False
+    for res in results:
+        if getattr(res, "over_limit", None):
+            hot = np.logical_or.reduce([m for m in res.over_limit.values()])
+            for j in range(res.closed.shape[0]):
+                if hot[j].any():
+                    ax.plot(res.freq[hot[j]], np.abs(res.closed[j][hot[j]]) / 1e3, "rx", ms=5,
+                            label=None if marked else "past an actuator limit")  # fmt: skip
+                    marked = True
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("|K*| (N/mm)")
     ax.grid(True, alpha=0.3)

@@ -6,15 +6,19 @@ loop that is not stable are each named with the quantity that left its bounds.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 __all__ = [
     "ActuatorLimitWarning",
+    "DesignSpecWarning",
     "FilterDivergenceWarning",
     "LimitEvents",
     "UnstableLoopError",
+    "UnstableLoopWarning",
+    "amplitude_limits",
     "limit_events",
 ]
 
@@ -25,6 +29,14 @@ class FilterDivergenceWarning(UserWarning):
 
 class ActuatorLimitWarning(UserWarning):
     """An actuator reached its rated current, voltage or stroke (the message names which)."""
+
+
+class UnstableLoopWarning(UserWarning):
+    """A closed loop is unstable, so its classical margins mean nothing (the message says so)."""
+
+
+class DesignSpecWarning(UserWarning):
+    """A synthesis did not meet its weighted specification (the message names gamma)."""
 
 
 class UnstableLoopError(ValueError):
@@ -103,3 +115,46 @@ def limit_events(time, signals: dict, limits: dict) -> LimitEvents:
         first[name] = float(t[np.argmax(hit)]) if hit.any() else None
         frac[name] = float(hit.mean()) if x.size else 0.0
     return LimitEvents(dict(limits), peaks, first, frac)
+
+
+def amplitude_limits(amplitudes: dict, actuator, where, caller: str, *, warn: bool = True):
+    """Where steady harmonic amplitudes pass the actuator's limits; warn naming them.
+
+    Parameters
+    ----------
+    amplitudes : dict
+        ``{"voltage" | "current" | "stroke": array}`` of first-harmonic amplitudes (V, A, m),
+        all of one shape.
+    actuator : VoiceCoil
+        Its ``max_voltage``, ``max_current`` and ``max_stroke``.
+    where : callable
+        ``where(index) -> str``: names the point of an array index (a tuple).
+    caller : str
+        Named in the warning.
+    warn : bool
+        Give an :class:`ActuatorLimitWarning` when any point passes a limit.
+
+    Returns
+    -------
+    dict
+        ``{quantity: bool array}``, True where the amplitude exceeds the limit.
+    """
+    lim = {"voltage": actuator.max_voltage, "current": actuator.max_current,
+           "stroke": actuator.max_stroke}  # fmt: skip
+    over = {q: np.abs(np.asarray(a)) > lim[q] for q, a in amplitudes.items()}
+    lines = []
+    for q, mask in over.items():
+        if mask.any():
+            idx = [tuple(i) for i in np.argwhere(mask)]
+            peak = np.abs(np.asarray(amplitudes[q])).max()
+            pts = ", ".join(where(i) for i in idx[:4]) + (" ..." if len(idx) > 4 else "")
+            lines.append(f"{q} ({_QUANTITY[q]}) up to {peak:.3g} > limit {lim[q]:.3g} at "
+                         f"{len(idx)} points: {pts}")  # fmt: skip
+    if warn and lines:
+        warnings.warn(
+            f"{caller}: the steady state asks the actuator past its limits (the linear loop "
+            f"ignores them): {'; '.join(lines)}",
+            ActuatorLimitWarning,
+            stacklevel=3,
+        )
+    return over

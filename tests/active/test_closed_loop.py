@@ -4,6 +4,7 @@ the same loop, and the linear loop against its limits."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import control as ct
 import numpy as np
@@ -16,8 +17,9 @@ from mountctl.active.closed_loop import (
     closed_loop_stiffness,
     feedforward_response,
 )
-from mountctl.active.fxlms import FxLMSOptions
-from mountctl.active.results import UnstableLoopError
+from mountctl.active.fxlms import FxLMSOptions, optimal_filter
+from mountctl.active.paths import control_paths
+from mountctl.active.results import ActuatorLimitWarning, UnstableLoopError
 from mountctl.active.run_up import RunUpOptions, run_up
 from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.channels import nonlinear_channels
@@ -73,9 +75,11 @@ def _time_integration(f, x_amp, periods=60):
 @pytest.mark.parametrize("f", [10.0, 40.0])
 def test_closed_loop_harmonic_balance_equals_the_time_integration(f):
     x_amp = 1e-3
-    res = closed_loop_stiffness(
-        MOUNT, ACT, CTRL, [f], amplitude=[x_amp], harmonics=7, options=HBOptions(samples=256)
-    )
+    with warnings.catch_warnings():  # at 1 mm the linear drive passes the rail: flagged
+        warnings.simplefilter("ignore", ActuatorLimitWarning)
+        res = closed_loop_stiffness(
+            MOUNT, ACT, CTRL, [f], amplitude=[x_amp], harmonics=7, options=HBOptions(samples=256)
+        )
     ref = _time_integration(f, x_amp)
     assert abs(res.closed[0, 0] - ref) < 2e-3 * abs(ref)
     # the track's nonlinearity matters here: the linear design is off by more than that
@@ -180,3 +184,46 @@ def test_the_passive_comparison_warns_once_under_closed_loop_stiffness():
     assert len(cav) == 1 and str(cav[0].message).startswith("closed_loop_stiffness:")
     assert "X = 3 mm" in str(cav[0].message) and cav[0].filename == __file__
     assert not any("dynamic_stiffness" in str(w.message) for w in caught)
+
+
+def test_frequency_domain_tools_flag_the_actuator_limits():
+    mount, coil = yim2002_mount(), assumed_voice_coil()
+    wc = 2 * np.pi * 30.0
+    k = ct.ss(ct.tf([-0.05 * wc], [1, wc]), inputs=["f_base"], outputs=["u_act"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = closed_loop_stiffness(mount, coil, k, [5.0, 10.0], amplitude=[1e-3], harmonics=1)
+    # the oracle: the drive's own phasor against the 12 V rail
+    np.testing.assert_array_equal(res.over_limit["voltage"], np.abs(res.drive) > 12.0)
+    assert res.over_limit["voltage"].any()
+    with pytest.warns(
+        ActuatorLimitWarning, match=r"voltage \(drive voltage, V\) up to .* > limit 12"
+    ):
+        closed_loop_stiffness(mount, coil, k, [5.0], amplitude=[1e-3], harmonics=1)
+    paths = control_paths(75.0, mount, coil)
+    w = optimal_filter(paths, [100.0], sampled=False)
+    with pytest.warns(ActuatorLimitWarning, match="feedforward_response.*voltage"):
+        ff = feedforward_response(75.0, mount, coil, [100.0], [5000.0], w, harmonics=1)
+    assert ff.over_limit["voltage"][0] and abs(w[0] * 5000.0) > 12.0
+
+
+def test_lqg_controller_on_f_mount_is_accepted_as_the_base_force():
+    mount, coil = yim2002_mount(), assumed_voice_coil()
+    wc = 2 * np.pi * 30.0
+    tf = ct.tf([-0.05 * wc], [1, wc])
+    a = closed_loop_stiffness(mount, coil, ct.ss(tf, inputs=["f_base"], outputs=["u_act"]),
+                              [20.0, 100.0])  # fmt: skip
+    b = closed_loop_stiffness(mount, coil, ct.ss(tf, inputs=["f_mount"], outputs=["u_act"]),
+                              [20.0, 100.0])  # fmt: skip
+    np.testing.assert_allclose(a.closed, b.closed, rtol=1e-12)
+
+
+def test_nan_inputs_are_refused_by_name():
+    mount, coil = yim2002_mount(), assumed_voice_coil()
+    nan_k = ct.ss([], [], [], [[np.nan]], inputs=["f_base"], outputs=["u_act"], name="k")
+    with pytest.raises(ValueError, match=r"controller 'k'.*non-finite"):
+        closed_loop_stiffness(mount, coil, nan_k, [10.0])
+    with pytest.raises(ValueError, match="filter must be finite"):
+        feedforward_response(75.0, mount, coil, [100.0], [10.0], [np.nan])
+    with pytest.raises(ValueError, match="Nyquist"):
+        optimal_filter(control_paths(75.0, mount, coil), [3000.0])

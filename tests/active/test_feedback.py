@@ -18,7 +18,7 @@ from mountctl.active.feedback import (
     mixsyn_design,
 )
 from mountctl.active.paths import engine_on_active_mount
-from mountctl.active.results import UnstableLoopError
+from mountctl.active.results import DesignSpecWarning, UnstableLoopError, UnstableLoopWarning
 from mountctl.mount.presets import yim2002_mount
 
 PLANT = engine_on_active_mount(75.0, yim2002_mount(), assumed_voice_coil())
@@ -84,7 +84,8 @@ def test_mixsyn_norm_against_a_dense_singular_value_sweep():
     g = plant["f_mount", "u_act"]
     w1 = ct.ss(0.5 * ct.tf([1, 2 * np.pi * 5], [1, 2 * np.pi * 0.05]))
     w2 = ct.ss(ct.tf([0.01], [1]))
-    k, cl, gamma = mixsyn_design(g, w1, w2)
+    with pytest.warns(DesignSpecWarning):  # W1's DC gain 50 is out of reach: gamma = 50
+        k, cl, gamma = mixsyn_design(g, w1, w2)
     f = np.logspace(-2, 4, 3000)
     sv = [np.linalg.svd(cl(2j * np.pi * x), compute_uv=False).max() for x in f]
     assert max(sv) <= gamma * (1 + 1e-9)
@@ -92,3 +93,39 @@ def test_mixsyn_norm_against_a_dense_singular_value_sweep():
     loop = closed_loop(plant, ct.ss(k, inputs=["f_mount"], outputs=["u_act"], name="hinf"),
                        inputs=["f_engine"], outputs=["f_mount"])  # fmt: skip
     check_stable(loop)
+
+
+def test_loop_analysis_reports_closed_loop_stability_and_no_margins_when_unstable():
+    g = PLANT["f_mount", "u_act"]
+    k_un = ct.ss(ct.tf(1, [1, -10]), inputs=["f_mount"], outputs=["u_act"], name="k")
+    with pytest.raises(UnstableLoopError):  # the oracle: the interconnected loop's poles
+        check_stable(closed_loop(PLANT, k_un, inputs=["f_engine"], outputs=["f_mount"]))
+    with pytest.warns(UnstableLoopWarning, match="closed loop is unstable"):
+        la = loop_analysis(g, k_un, np.logspace(0, 3, 200))
+    assert not la.stable and la.max_real_pole > 0
+    assert np.isnan(la.gain_margin) and np.isnan(la.phase_margin)
+
+
+def test_lqg_loop_is_stable_and_counts_its_open_loop_unstable_poles():
+    lqg = lqg_controller(PLANT, r=1.0)
+    g = PLANT["f_mount", "u_act"]
+    la = loop_analysis(g, lqg.controller, np.logspace(0, 3, 300))
+    assert la.stable and la.max_real_pole < 0
+    unstable = int(np.sum(np.linalg.eigvals(np.asarray(lqg.controller.A)).real > 0))
+    unstable += int(np.sum(np.linalg.eigvals(np.asarray(g.A)).real > 0))
+    assert la.open_loop_unstable == unstable
+
+
+def test_mixsyn_names_its_signals_and_warns_on_a_failed_specification():
+    pytest.importorskip("slycot")
+    plant = engine_on_active_mount(75.0, yim2002_mount(), assumed_voice_coil(), rubber="elastic")
+    g = plant["f_mount", "u_act"]
+    w1 = ct.ss(0.5 * ct.tf([1, 2 * np.pi * 5], [1, 2 * np.pi * 0.05]))
+    # |S(0)| < 1/50 is out of reach
+    w2 = ct.ss(ct.tf([0.01], [1]))
+    with pytest.warns(DesignSpecWarning, match=r"gamma = .* >= 1"):
+        k, _, gamma = mixsyn_design(g, w1, w2)
+    # the oracle: the weighted S at DC, W1(0) / |1 - K(0) G(0)| (u = K y), is above 1
+    s0 = 1.0 / abs(1.0 - ct.dcgain(k) * ct.dcgain(g))
+    assert gamma >= 50.0 * s0 * (1 - 1e-6) and 50.0 * s0 > 1
+    assert k.input_labels == ["f_mount"] and k.output_labels == ["u_act"]

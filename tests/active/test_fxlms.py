@@ -143,7 +143,7 @@ def test_sample_rate_below_twice_the_order_frequency_raises():
     with pytest.raises(ValueError, match="order-4 frequency 400 Hz at 6000 rpm"):
         order_frequencies([1000.0, 6000.0], [2.0, 4.0], sample_rate=700.0)
     slow = control_paths(75.0, yim2002_mount(), assumed_voice_coil(), sample_rate=150.0)
-    with pytest.raises(ValueError, match="below twice"):
+    with pytest.raises(ValueError, match="not above twice"):
         fxlms_analysis(slow, [3000.0])
 
 

@@ -98,7 +98,7 @@ def test_a_wrong_estimate_diverges_with_a_warning():
 
 def test_sample_rate_below_twice_the_order_raises():
     opts = RunUpOptions(rpm_end=6000.0, sample_rate=300.0, duration=0.1)
-    with pytest.raises(ValueError, match="below twice the order-2 frequency 200 Hz"):
+    with pytest.raises(ValueError, match="not above twice the order-2 frequency 200 Hz"):
         run_up(*PARTS, FxLMSOptions(), opts)
 
 

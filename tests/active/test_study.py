@@ -35,9 +35,13 @@ def test_script_writes_the_figures_and_the_headlines_hold(tmp_path, capsys):
         s["active_mount.force_3000rpm_n.active"] < 1e-6 * s["active_mount.force_3000rpm_n.passive"]
     )
     assert s["active_mount.run_up.reduction_db_median"] > 20
-    # past 90 deg no step converges; the simulated runs agree with the averaged update
+    # past 90 deg no step converges; each run's verdict (from its error) agrees with the
+    # exact loop's bound, and a diverged run ends far above the uncontrolled error
     assert np.all(res.step_bound[:, res.estimate_phase > 90] == 0)
-    assert [ok for _, ph, ok in res.trials] == [ph < 90 for _, ph, _ in res.trials]
+    assert [v == "converged" for _, ph, v, _ in res.trials] == [
+        ph < 90 for _, ph, _, _ in res.trials
+    ]
+    assert all(r > 1 for _, ph, v, r in res.trials if ph > 90)
     # the nonlinear track changes the closed-loop stiffness the linear design promised
     lin, amp = res.stiffness
     assert np.abs(amp.closed[1]).max() < 0.8 * np.abs(lin.closed[0]).max()

@@ -38,7 +38,7 @@ from ...active.plots import (
 )
 from ...active.presets import assumed_switchable_mount, assumed_voice_coil
 from ...active.quarter_car import active_quarter_car, body_order_response
-from ...active.results import FilterDivergenceWarning
+from ...active.results import ActuatorLimitWarning, FilterDivergenceWarning
 from ...active.run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
 from ...active.semi_active import SwitchableMount, SwitchableResponse, switchable_response
 from ...active.switching import SwitchedRun, switched_run
@@ -120,11 +120,15 @@ class ActiveMountStudyResult:
     estimate_gain, estimate_phase : ndarray
         The estimate error grid (ratio, deg).
     step_bound : ndarray (n_gain, n_phase)
-        Normalised step-size bound at 3000 rpm.
-    trials : tuple of (float, float, bool)
-        Simulated (gain, phase, converged) runs at 3000 rpm.
+        Normalised step-size bound of the exact per-sample loop at 3000 rpm.
+    trials : tuple of (float, float, str, float)
+        Simulated runs at 3000 rpm: gain, phase (deg), the verdict from the error
+        (``"converged"``, ``"not settled"``, ``"diverged"``) and the error over the last 0.1 s
+        per the uncontrolled error.
     lqg_margins : tuple of float
         Gain margin (ratio), phase margin (deg), peak |S|, peak |T| of the LQG loop.
+    lqg_unstable : int
+        Open-loop unstable poles of the LQG loop (the Nyquist encirclements it needs).
     lqg_freq, lqg_open, lqg_closed, lqg_s, lqg_t : ndarray
         Hz, |f_mount / f_engine| open and closed, S and T of the LQG loop.
     stiffness : tuple of mountctl.active.closed_loop.ClosedLoopStiffness
@@ -157,6 +161,7 @@ class ActiveMountStudyResult:
     step_bound: np.ndarray
     trials: tuple
     lqg_margins: tuple
+    lqg_unstable: int
     lqg_freq: np.ndarray
     lqg_open: np.ndarray
     lqg_closed: np.ndarray
@@ -192,11 +197,20 @@ def _stiffness_controller(gain: float = -0.05):
 
 
 def _trial(paths, gain, phase):
+    """A 2 s run at 3000 rpm: (gain, phase, verdict, |e| over the last 0.1 s / uncontrolled).
+
+    The verdict comes from the error: ``"diverged"`` (it grew past 10 x the uncontrolled
+    error), ``"converged"`` (its last 0.1 s below a tenth of the uncontrolled error) or
+    ``"not settled"``.
+    """
     opts = FxLMSOptions(step_size=_STEP, normalised=True, estimate_gain=gain, estimate_phase=phase)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FilterDivergenceWarning)
         run = simulate_fxlms(paths, 3000.0, [10.0], opts, duration=2.0, warn=False)
-    return (float(gain), float(phase), not run.diverged)
+    p, _ = paths.at([100.0])
+    ratio = float(np.abs(run.error[-400:]).max() / (abs(p[0]) * 10.0))
+    verdict = "diverged" if run.diverged else ("converged" if ratio < 0.1 else "not settled")
+    return (float(gain), float(phase), verdict, ratio)
 
 
 def compute(quick: bool = True) -> ActiveMountStudyResult:
@@ -256,9 +270,11 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
     ctrl = _stiffness_controller()
     sf = np.linspace(1.0, 50.0, 50 if quick else 197)
     lin = closed_loop_stiffness(mount, act, ctrl, sf)
-    amp = closed_loop_stiffness(
-        mount, act, ctrl, sf, amplitude=[1e-4, 1e-3], harmonics=3 if quick else 7
-    )
+    with warnings.catch_warnings():  # the result's over_limit marks them in the figure
+        warnings.simplefilter("ignore", ActuatorLimitWarning)
+        amp = closed_loop_stiffness(
+            mount, act, ctrl, sf, amplitude=[1e-4, 1e-3], harmonics=3 if quick else 7
+        )
     qp = default_quarter_car()
     wk = weighting_magnitude("Wk", 2 * rpm / 60)
 
@@ -313,6 +329,7 @@ def compute(quick: bool = True) -> ActiveMountStudyResult:
         bound,
         trials,
         (la.gain_margin, la.phase_margin, la.sensitivity_peak, la.complementary_peak),
+        la.open_loop_unstable,
         lf,
         g_open,
         g_closed,
@@ -373,24 +390,28 @@ def _estimate_figure(result, plt):
         result.step_bound,
         ax,
         step_size=_STEP,
-        trials=result.trials,
+        trials=[(g, ph, v == "converged") for g, ph, v, _ in result.trials],
     )
     ax.set_yscale("log")
-    ax.set_title("3000 rpm (100 Hz): circles converged, crosses diverged", fontsize="medium")
+    ax.set_title("3000 rpm (100 Hz): the exact loop's step bound; 2 s runs", fontsize="medium")
     return fig
 
 
 def _feedback_figure(result, plt):
-    fig, axs = plt.subplots(3, 1, sharex=True, figsize=(6.8, 7.8), layout="constrained")
+    fig, axs = plt.subplots(4, 1, sharex=True, figsize=(6.8, 9.6), layout="constrained")
     paths_plot(result.paths, result.lqg_freq, axs[:2])
-    axs[2].loglog(result.lqg_freq, result.lqg_open, "k--", label="|P|, open loop (N/N)")
+    axs[2].loglog(result.lqg_freq, result.lqg_open, "k--", label="|P|, open loop")
     axs[2].loglog(result.lqg_freq, result.lqg_closed, "C0", label="|f_mount/f_engine|, LQG")
-    axs[2].loglog(result.lqg_freq, result.lqg_s, "C2", lw=0.8, label="|S|")
-    axs[2].loglog(result.lqg_freq, result.lqg_t, "C3", lw=0.8, label="|T|")
-    axs[2].legend(fontsize="small", ncols=2)
-    axs[2].grid(True, which="both", alpha=0.3)
+    axs[2].set_ylabel("force ratio (N/N)")
+    axs[3].loglog(result.lqg_freq, result.lqg_s, "C2", label="|S|")
+    axs[3].loglog(result.lqg_freq, result.lqg_t, "C3", label="|T|")
+    axs[3].axhline(1.0, color="0.5", lw=0.8)
+    axs[3].set_ylabel("|S|, |T| (-)")
+    for a in axs[2:]:
+        a.legend(fontsize="small", ncols=2)
+        a.grid(True, which="both", alpha=0.3)
     axs[1].set_xlabel("")
-    axs[2].set_xlabel("frequency (Hz)")
+    axs[3].set_xlabel("frequency (Hz)")
     return fig
 
 
@@ -427,7 +448,7 @@ def _vehicle_figure(result, plt):
     fig, axs = plt.subplots(2, 1, sharex=True, figsize=(6.8, 6.4), layout="constrained")
     vehicle_comparison_plot(result.vehicle, axs)
     axs[0].set_title(
-        "Full vehicle, 8.05 m/s (18 mph), paper's rough road, engine running "
+        "Full vehicle, 8.05 m/s (18 mph), paper's rough road, engine running\n"
         "(0 drawn on the axis)",
         fontsize="medium",
     )
@@ -526,7 +547,7 @@ def summary(result: ActiveMountStudyResult) -> dict:
     out["run_up.voltage_limit_rpm"] = None if t is None else float(result.run_on.options.rpm(t))
     j0 = int(np.argmin(np.abs(result.estimate_gain - 1.0)))
     out["fxlms.step_bound_3000rpm"] = float(result.step_bound[j0, 0])
-    out["fxlms.trials_converged"] = [bool(ok) for _, _, ok in result.trials]
+    out["fxlms.trials_converged"] = [v == "converged" for _, _, v, _ in result.trials]
     _, _, sp, tp = result.lqg_margins
     out["lqg.sensitivity_peak"] = sp
     out["lqg.complementary_peak"] = tp
@@ -656,12 +677,16 @@ def report(result: ActiveMountStudyResult) -> list[str]:
         + figure_markdown("active_mount_run_up.png", FIGURES["active_mount_run_up.png"])
     )
     conv = ", ".join(
-        f"({g:g}, {ph:g} deg): {'converged' if ok else 'diverged'}" for g, ph, ok in result.trials
+        f"({g:g}, {ph:g} deg): {v}, |e| at the end {r:.2g} x the uncontrolled"
+        for g, ph, v, r in result.trials
     )
     est = (
         "### Secondary-path error\n\n"
-        "The averaged update converges for a step below 2 Re(c) / |c|^2 and for no step once "
-        f"the estimate's phase error passes 90 deg. Simulated runs (gain, phase): {conv}.\n\n"
+        "The exact per-sample loop (the discrete secondary path's states and the filter's two "
+        "weights) converges for a step below the bound drawn, and for no step once the "
+        "estimate's phase error passes about 90 deg; the averaged update's bound 2 Re(c) / "
+        "|c|^2 ignores the path's dynamics and is about 80 times larger at 100 Hz. Simulated "
+        f"2 s runs, step {_STEP:g}, the verdict from the error (gain, phase): {conv}.\n\n"
         + figure_markdown(
             "active_mount_estimate_error.png", FIGURES["active_mount_estimate_error.png"]
         )
@@ -670,7 +695,8 @@ def report(result: ActiveMountStudyResult) -> list[str]:
     fb = (
         "### Feedback\n\n"
         f"An LQG design on the transmitted force: peak |S| = {sp:.2f}, peak |T| = {tp:.2f} "
-        f"(gain margin {gm:.2f}, phase margin {pm:.0f} deg on the grid). Feedback moves force "
+        f"(gain margin {gm:.2f}, phase margin {pm:.0f} deg on the grid{_pm_text(result)}). "
+        "Feedback moves force "
         "between frequencies (|S| above 1 somewhere); the order-synchronous filter does not.\n\n"
         + figure_markdown("active_mount_feedback.png", FIGURES["active_mount_feedback.png"])
     )
@@ -682,7 +708,8 @@ def report(result: ActiveMountStudyResult) -> list[str]:
         f"N/mm at {lin.freq[i]:.1f} Hz; with the nonlinear track in the loop (harmonic balance, "
         f"H = {amp.harmonics}) the minimum is {np.abs(amp.closed[0]).min() / 1e3:.0f} N/mm at "
         f"0.1 mm and {np.abs(amp.closed[1]).min() / 1e3:.0f} N/mm at 1 mm: the track's "
-        "amplitude-dependent damping changes what the linear design promised.\n\n"
+        "amplitude-dependent damping changes what the linear design promised. "
+        f"{_limits_text(amp)}\n\n"
         + figure_markdown(
             "active_mount_closed_loop_stiffness.png",
             FIGURES["active_mount_closed_loop_stiffness.png"],
@@ -701,6 +728,33 @@ def report(result: ActiveMountStudyResult) -> list[str]:
     )
     return [intro, run, est, fb, st, body, _vehicle_section(result), _switch_section(result),
             _assumed(result)]  # fmt: skip
+
+
+def _pm_text(result) -> str:
+    """What a negative phase margin of the (stable) LQG loop means."""
+    if result.lqg_margins[1] >= 0:
+        return ""
+    return (
+        f"; the closed loop is stable (its poles), and the LQG controller has "
+        f"{result.lqg_unstable} open-loop unstable poles, so by the Nyquist criterion the "
+        "curve must encircle -1 that many times: the negative phase margin is the phase "
+        "change at the crossover that would undo an encirclement, not an instability"
+    )
+
+
+def _limits_text(res) -> str:
+    """Which amplitudes and frequencies ask the actuator past a limit (marked in the figure)."""
+    parts = []
+    for q, mask in res.over_limit.items():
+        for i, x in enumerate(res.amplitude):
+            if mask[i].any():
+                f = res.freq[mask[i]]
+                parts.append(f"{q} at {1e3 * x:g} mm, {f.min():g}-{f.max():g} Hz")
+    if not parts:
+        return "The drive, current and stroke stay within the actuator's limits."
+    return ("The loop asks the actuator past its limits (red crosses in the figure: the "
+            "rail would clip there, which the balance does not model): " + "; ".join(parts)
+            + ".")  # fmt: skip
 
 
 def _vehicle_section(result) -> str:
