@@ -96,6 +96,12 @@ def active_hydraulic_mount(
     """
     if not isinstance(actuator, VoiceCoil):
         raise ValueError(f"actuator must be a VoiceCoil, got {actuator!r}")
+    if actuator.area >= mount.chamber_area:
+        raise ValueError(
+            f"actuator.area ({actuator.area!r} m^2) must be smaller than the mount's "
+            f"chamber_area A_c ({mount.chamber_area!r} m^2): the piston sits in the chamber's "
+            "wall"
+        )
     return hydraulic_mount(
         mount, name=name, track=track, rubber=rubber, reference_frequency=reference_frequency,
         frequency=frequency, amplitude=amplitude, base=base, rename=rename, actuator=actuator,

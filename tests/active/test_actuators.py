@@ -193,3 +193,10 @@ def test_inertial_actuator_on_a_body_in_a_loop():
     ])  # fmt: skip
     got = np.sort_complex(np.linalg.eigvals(np.asarray(loop.A)))
     np.testing.assert_allclose(got, np.sort_complex(np.linalg.eigvals(hand)), rtol=1e-10)
+
+
+def test_a_piston_larger_than_the_chamber_is_refused_naming_both_areas():
+    mount = yim2002_mount()
+    big = dataclasses.replace(assumed_voice_coil(), area=1.01 * mount.chamber_area)
+    with pytest.raises(ValueError, match=r"actuator.area .* chamber_area A_c"):
+        active_hydraulic_mount(mount, big)

@@ -106,14 +106,19 @@ def test_loop_analysis_reports_closed_loop_stability_and_no_margins_when_unstabl
     assert np.isnan(la.gain_margin) and np.isnan(la.phase_margin)
 
 
-def test_lqg_loop_is_stable_and_counts_its_open_loop_unstable_poles():
+def test_lqg_loop_encircles_minus_one_as_often_as_its_open_loop_unstable_poles():
     lqg = lqg_controller(PLANT, r=1.0)
     g = PLANT["f_mount", "u_act"]
     la = loop_analysis(g, lqg.controller, np.logspace(0, 3, 300))
     assert la.stable and la.max_real_pole < 0
     unstable = int(np.sum(np.linalg.eigvals(np.asarray(lqg.controller.A)).real > 0))
     unstable += int(np.sum(np.linalg.eigvals(np.asarray(g.A)).real > 0))
-    assert la.open_loop_unstable == unstable
+    assert la.open_loop_unstable == unstable == 2
+    # Nyquist: the winding number of 1 + L(i w) about 0 over the whole axis is P - Z = P
+    wp = np.logspace(-4, 7, 100000)
+    lp = ct.frequency_response(-lqg.controller * g, wp).complex.ravel()
+    turns = np.unwrap(np.angle(1.0 + np.concatenate([np.conj(lp[::-1]), lp])))
+    assert round((turns[-1] - turns[0]) / (2 * np.pi)) == la.open_loop_unstable
 
 
 def test_mixsyn_names_its_signals_and_warns_on_a_failed_specification():
