@@ -40,6 +40,7 @@ from .fxlms import (
     FxLMSOptions,
     FxLMSRun,
     fxlms_analysis,
+    fxlms_loop_radius,
     optimal_filter,
     order_frequencies,
     simulate_fxlms,
@@ -55,9 +56,11 @@ from .presets import (
 from .quarter_car import BodyOrderResponse, active_quarter_car, body_order_response
 from .results import (
     ActuatorLimitWarning,
+    DesignSpecWarning,
     FilterDivergenceWarning,
     LimitEvents,
     UnstableLoopError,
+    UnstableLoopWarning,
     limit_events,
 )
 from .run_up import RunUpOptions, RunUpResult, order_amplitude, run_up
@@ -86,6 +89,7 @@ __all__ = [
     "BodyOrderResponse",
     "ClosedLoopStiffness",
     "ControlPaths",
+    "DesignSpecWarning",
     "FeedforwardResponse",
     "FilterDivergenceWarning",
     "FxLMSAnalysis",
@@ -105,6 +109,7 @@ __all__ = [
     "SwitchableResponse",
     "SwitchedRun",
     "UnstableLoopError",
+    "UnstableLoopWarning",
     "VehicleComparison",
     "VoiceCoil",
     "active_hydraulic_mount",
@@ -125,6 +130,7 @@ __all__ = [
     "engine_on_active_mount",
     "feedforward_response",
     "fxlms_analysis",
+    "fxlms_loop_radius",
     "inertial_actuator",
     "limit_events",
     "loop_analysis",
