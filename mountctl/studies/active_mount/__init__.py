@@ -88,7 +88,7 @@ FIGURES = {
 """File name and caption of each figure of :func:`plot`."""
 
 _PREFIX = "active_mount."
-_STEP = 0.01  # normalised filtered-x LMS step per sample
+_STEP = 0.004  # normalised filtered-x LMS step per sample: below the exact bound from 800 rpm
 VEHICLE_GAIN = -0.02
 """Force feedback of each vehicle mount, V/N (through the 30 Hz low-pass): the single-mount
 loop's -0.05 V/N is unstable in the vehicle (the decentralised loop loses stability at about
