@@ -9,7 +9,12 @@ import numpy as np
 from .._results import _friction, _Result, span
 from ..mount.params import HydraulicMount, RubberMount
 from ..mount.results import cavitating, max_multiplier, model_limits, stable_points
-from ..mount.track_flow import STOKES_REYNOLDS_LIMIT, quasi_steady_excess, stokes_reynolds_number
+from ..mount.track_flow import (
+    laminar_breakdown,
+    quasi_steady_error,
+    stokes_reynolds_number,
+    stroke_ratio,
+)
 from ..nonlinear.floquet import classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .params import Engine
@@ -156,8 +161,7 @@ class EngineResponseResult(_Result):
         of the first harmonic."""
         if not isinstance(self.mount, HydraulicMount):
             return np.zeros(self.rpm.shape)
-        m = self.mount
-        return 2 * m.area_ratio * self._chamber_speed() / self.omega / m.track_length
+        return stroke_ratio(self.mount, self._chamber_speed() / self.omega)
 
     @property
     def stokes_reynolds(self) -> np.ndarray:
@@ -169,12 +173,12 @@ class EngineResponseResult(_Result):
 
     @property
     def laminar_breakdown(self) -> np.ndarray:
-        """Where an unsteady track's laminar solution is doubtful (Stokes-layer Reynolds number
-        over :data:`~mountctl.mount.track_flow.STOKES_REYNOLDS_LIMIT`); all False otherwise."""
+        """Where an unsteady track's laminar solution is doubtful
+        (:func:`~mountctl.mount.track_flow.laminar_breakdown`); all False otherwise."""
         m = self.mount
         if not isinstance(m, HydraulicMount) or m.track_flow != "unsteady":
             return np.zeros(self.rpm.shape, dtype=bool)
-        return self.stokes_reynolds > STOKES_REYNOLDS_LIMIT
+        return laminar_breakdown(self)
 
     @property
     def quasi_steady_error(self) -> np.ndarray:
@@ -186,9 +190,9 @@ class EngineResponseResult(_Result):
         m = self.mount
         if not isinstance(m, HydraulicMount) or m.track_flow != "quasi_steady":
             return np.zeros(self.rpm.shape)
-        x_c = self._chamber_speed() / self.omega
-        dz = np.abs(quasi_steady_excess(m, self.omega))
-        return x_c**2 * dz / (self.displacement * self.transmitted_force)
+        x = self.displacement  # K* = F / X and X_c / X of the first harmonic
+        gain = self._chamber_speed() / self.omega / x
+        return quasi_steady_error(m, self.omega, gain, self.transmitted_force / x)
 
     @property
     def validity(self) -> dict:

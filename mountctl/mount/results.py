@@ -17,8 +17,9 @@ from .params import HydraulicMount, RubberMount
 from .plots import dynamic_stiffness_plot, transmissibility_plot
 from .track_flow import (
     laminar_breakdown,
-    quasi_steady_excess,
+    quasi_steady_error,
     stokes_reynolds_number,
+    stroke_ratio,
     womersley_number,
 )
 
@@ -395,9 +396,7 @@ class DynamicStiffnessResult(_Result):
         losses, not a developed duct flow, set the loss)."""
         if not isinstance(self.mount, HydraulicMount):
             return np.zeros(self.stiffness.shape)
-        m = self.mount
-        xc = np.abs(self.chamber_gain) * self.amplitude[:, None]
-        return 2 * m.area_ratio * xc / m.track_length
+        return stroke_ratio(self.mount, np.abs(self.chamber_gain) * self.amplitude[:, None])
 
     @property
     def quasi_steady_error(self) -> np.ndarray:
@@ -412,8 +411,7 @@ class DynamicStiffnessResult(_Result):
         m = self.mount
         if not isinstance(m, HydraulicMount) or m.track_flow != "quasi_steady":
             return np.zeros(self.stiffness.shape)
-        dz = quasi_steady_excess(m, self.omega)[None, :]
-        return np.abs(self.chamber_gain**2 * dz) / np.abs(self.stiffness)
+        return quasi_steady_error(m, self.omega[None, :], self.chamber_gain, self.stiffness)
 
     @property
     def validity(self) -> dict:

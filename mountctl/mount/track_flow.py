@@ -66,8 +66,10 @@ __all__ = [
     "fit_impedance",
     "impedance_ratios",
     "laminar_breakdown",
+    "quasi_steady_error",
     "quasi_steady_excess",
     "stokes_reynolds_number",
+    "stroke_ratio",
     "track_elements",
     "track_impedance",
     "womersley_number",
@@ -309,25 +311,68 @@ def stokes_reynolds_number(mount: HydraulicMount, chamber_velocity, freq):
 
 
 def laminar_breakdown(result) -> np.ndarray:
-    """Points of a dynamic-stiffness result beyond the laminar solution's validity.
+    """Points of a result beyond the laminar solution's validity.
 
     Parameters
     ----------
-    result : DynamicStiffnessResult
-        Of a hydraulic mount (amplitudes X in m, chamber gains X_c / X, frequencies in Hz).
+    result : DynamicStiffnessResult or EngineResponseResult
+        Of a hydraulic mount, with its first harmonic's Stokes-layer Reynolds number
+        ``stokes_reynolds`` (:func:`stokes_reynolds_number`).
 
     Returns
     -------
-    ndarray of bool, (n_amplitude, n_freq)
-        True where the Stokes-layer Reynolds number of the first harmonic, with
-        |v_c| = |X_c / X| X omega, exceeds ``STOKES_REYNOLDS_LIMIT`` (never for a linear
-        result, whose amplitude is zero).
+    ndarray of bool, the shape of ``result.stokes_reynolds``
+        True where it exceeds ``STOKES_REYNOLDS_LIMIT`` (never for a linear result, whose
+        amplitude is zero).
     """
-    f = np.asarray(result.freq, dtype=float)
-    v_c = np.abs(result.chamber_gain) * np.asarray(result.amplitude)[:, None] * 2 * math.pi * f
-    with np.errstate(invalid="ignore"):
-        re = stokes_reynolds_number(result.mount, v_c, np.where(f > 0, f, 1.0)[None, :])
-    return re > STOKES_REYNOLDS_LIMIT
+    return np.asarray(result.stokes_reynolds) > STOKES_REYNOLDS_LIMIT
+
+
+def stroke_ratio(mount: HydraulicMount, chamber_displacement):
+    """Peak-to-peak fluid stroke in the track over its length, 2 (A_c / A_t) |x_c| / L_t.
+
+    Above 1 the fluid leaves the track each cycle: its entry and exit losses, not a developed
+    duct flow, set the loss.
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    chamber_displacement : float or array_like
+        Chamber displacement amplitude |x_c| of the first harmonic, m (chamber coordinates).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless.
+    """
+    m = _check_mount(mount)
+    return 2 * m.area_ratio * np.abs(np.asarray(chamber_displacement)) / m.track_length
+
+
+def quasi_steady_error(mount: HydraulicMount, omega, chamber_gain, stiffness):
+    """First-order relative change of K* that the track's oscillating laminar (Womersley)
+    impedance would bring to a quasi-steady track, |(X_c / X)^2 Delta Z_f| / |K*|
+    (:func:`quasi_steady_excess`).
+
+    Parameters
+    ----------
+    mount : HydraulicMount
+        The mount.
+    omega : array_like
+        Angular frequency, rad/s.
+    chamber_gain : array_like, complex
+        X_c / X of the first harmonic (chamber over top displacement).
+    stiffness : array_like, complex
+        K* = F_1 / X_1, N/m (the same shape as ``chamber_gain``).
+
+    Returns
+    -------
+    ndarray
+        Dimensionless.
+    """
+    dz = quasi_steady_excess(mount, omega)
+    return np.abs(np.asarray(chamber_gain) ** 2 * dz) / np.abs(stiffness)
 
 
 def _excess_gain(mount: HydraulicMount, omega):
