@@ -443,6 +443,12 @@ def cavitation_model(mount) -> str:
     return getattr(mount, "cavitation", "flag")
 
 
+def _named(mask, labels) -> tuple[list, str]:
+    """The labels of the points where ``mask`` and the first four of them as one text."""
+    names = np.asarray(labels)[np.reshape(mask, np.shape(labels))].tolist()
+    return names, ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+
+
 def report_cavitation(mask, labels, model: str = "flag") -> None:
     """Print one note to standard error when some points cavitate.
 
@@ -458,8 +464,7 @@ def report_cavitation(mask, labels, model: str = "flag") -> None:
     mask = np.asarray(mask, bool)
     if not mask.any():
         return
-    names = np.asarray(labels)[mask].tolist()
-    shown = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+    names, shown = _named(mask, labels)
     if model == "model":
         what = "the chamber pressure reaches the vapour floor"
         then = "the floor (cavitation='model') holds it there"
@@ -488,8 +493,7 @@ def report_limits(validity, labels) -> None:
         mask = np.asarray(mask, bool)
         if kind == "cavitation" or not mask.any():
             continue
-        names = np.asarray(labels)[mask.reshape(np.shape(labels))].tolist()
-        shown = ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+        names, shown = _named(mask, labels)
         what = VALIDITY_WARNINGS[kind][1]
         print(
             f"mountctl: note: {what} at {len(names)} of {mask.size} points ({shown}) "

@@ -10,6 +10,8 @@ import mountctl
 
 from .._validate import MAX_HARMONICS, MAX_RPM
 from ..engine.plots import engine_response_plot
+from ..mount.params import HydraulicMount
+from ..mount.results import limit_names
 from ..warnings import limits_expected
 from ._options import (
     UNITS,
@@ -134,8 +136,8 @@ def _table(res, scale, length) -> dict:
         cols["cavitation"] = res.cavitation
     if res.min_linear_pressure is not None:
         cols["min_linear_pressure_kpa"] = res.min_linear_pressure / 1e3
-    if "model_limits" in (own := res._columns()):
-        cols["model_limits"] = own["model_limits"]
+    if isinstance(res.mount, HydraulicMount):
+        cols["model_limits"] = limit_names(res.validity)
     return cols
 
 

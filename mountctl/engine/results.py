@@ -8,7 +8,13 @@ import numpy as np
 
 from .._results import _friction, _Result, span
 from ..mount.params import HydraulicMount, RubberMount
-from ..mount.results import cavitating, max_multiplier, model_limits, stable_points
+from ..mount.results import (
+    cavitating,
+    limit_names,
+    max_multiplier,
+    model_limits,
+    stable_points,
+)
 from ..mount.track_flow import (
     laminar_breakdown,
     quasi_steady_error,
@@ -229,9 +235,5 @@ class EngineResponseResult(_Result):
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
         if isinstance(self.mount, HydraulicMount):
-            passed = [(k, mask) for k, mask in self.validity.items() if k != "cavitation"]
-            cols["model_limits"] = np.array(
-                [";".join(k for k, mask in passed if mask[i]) for i in range(self.rpm.size)],
-                dtype=object,
-            )
+            cols["model_limits"] = limit_names(self.validity)
         return cols

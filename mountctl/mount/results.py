@@ -32,6 +32,7 @@ __all__ = [
     "DynamicStiffnessResult",
     "TransmissibilityResult",
     "check_stiffness",
+    "limit_names",
     "model_limits",
     "write_csv",
 ]
@@ -208,6 +209,27 @@ def model_limits(result) -> dict:
         "stroke": result.stroke_ratio > STROKE_LIMIT,
         "cavitation": cavitation,
     }
+
+
+def limit_names(validity) -> np.ndarray:
+    """The kinds of model limit (cavitation aside, which has its own column) each point
+    passes, joined by ``;`` (``"womersley;stroke"``, ``""`` where none): a CSV column.
+
+    Parameters
+    ----------
+    validity : dict of str to ndarray of bool
+        A result's ``.validity`` (:func:`model_limits`).
+
+    Returns
+    -------
+    ndarray of str (object), the masks' shape
+    """
+    passed = {k: np.asarray(m, bool) for k, m in validity.items() if k != "cavitation"}
+    shape = next(iter(passed.values())).shape
+    out = np.empty(shape, dtype=object)
+    for i in np.ndindex(shape):
+        out[i] = ";".join(k for k, m in passed.items() if m[i])
+    return out
 
 
 @dataclass(frozen=True, repr=False)
@@ -487,11 +509,7 @@ class DynamicStiffnessResult(_Result):
         if self.min_linear_pressure is not None:
             cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
         if isinstance(self.mount, HydraulicMount):
-            passed = [(kind, mask) for kind, mask in self.validity.items() if kind != "cavitation"]
-            cols["model_limits"] = np.array(
-                [";".join(kind for kind, mask in passed if mask[i]) for i in np.ndindex(shape)],
-                dtype=object,
-            ).reshape(shape)
+            cols["model_limits"] = limit_names(self.validity)
         return cols
 
     def to_frd(self):
