@@ -249,33 +249,6 @@ def _runs(res: DynamicStiffnessResult, mask) -> list[str]:
     return out
 
 
-def _points(res: DynamicStiffnessResult, mask, first: int | None = None) -> list[str]:
-    """The (amplitude, frequency) points of a result where ``mask``, as text.
-
-    Parameters
-    ----------
-    res : DynamicStiffnessResult
-        The result.
-    mask : ndarray of bool (n_amplitude, n_freq)
-        The points (e.g. a kind of ``res.validity``).
-    first : int, optional
-        Only the first this many.
-
-    Returns
-    -------
-    list of str
-        ``"X = 2 mm, 11.2 Hz"`` per point, amplitude-major (``"11.2 Hz"`` for a linear
-        result, X -> 0).
-    """
-    ia, jf = np.nonzero(mask)
-    ia, jf = ia[:first], jf[:first]
-    return [
-        (f"X = {1e3 * res.amplitude[i]:g} mm, " if res.amplitude[i] > 0 else "")
-        + f"{res.freq[j]:g} Hz"
-        for i, j in zip(ia, jf, strict=True)
-    ]
-
-
 def min_pressure(mount, p_ph, samples=512):
     """Minimum absolute chamber pressure over the cycle, Pa.
 
