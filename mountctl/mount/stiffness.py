@@ -19,7 +19,6 @@ from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import (
     AUTO_TOLERANCE,
-    MAX_AUTO_HARMONICS,
     HBOptions,
     hb_options,
     solve_periodic,
@@ -149,29 +148,25 @@ def dynamic_stiffness(
             "compare a causal model at its operating point with "
             "stiffness_tf(mount, rubber=..., amplitude=..., frequency=...)"
         )
-    if auto and getattr(mount, "cavitation", "flag") == "model":
-        res = _auto_harmonics(mount, freq, amplitude, options, harmonic_tolerance)
-    elif auto:
-        _check_tolerance(harmonic_tolerance)
-        opts = dataclasses.replace(hb_options(options), harmonic_tolerance=harmonic_tolerance)
-        res = _nonlinear_stiffness(mount, freq, amplitude, "auto", opts)
-    else:
+    if not auto:
         res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
+    else:  # the options check the tolerance
+        opts = dataclasses.replace(hb_options(options), harmonic_tolerance=harmonic_tolerance)
+        if getattr(mount, "cavitation", "flag") == "model":
+            res = _auto_harmonics(mount, freq, amplitude, opts)
+        else:
+            res = _nonlinear_stiffness(mount, freq, amplitude, "auto", opts)
     _warn(res, "dynamic_stiffness")
     return res
 
 
-def _check_tolerance(tol) -> None:
-    if not (isinstance(tol, int | float) and not isinstance(tol, bool) and 0 < tol < 1):
-        raise ValueError(f"harmonic_tolerance must be a number in (0, 1), got {tol!r}")
-
-
-def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessResult:
-    """The smallest odd H whose K* changed from H - 2 by less than ``tol`` at every point (the
-    chamber with its vapour floor, whose solver balances one H for the whole grid)."""
-    _check_tolerance(tol)
+def _auto_harmonics(mount, freq, amplitude, options) -> DynamicStiffnessResult:
+    """The smallest odd H whose K* changed from H - 2 by less than the options'
+    ``harmonic_tolerance`` at every point, up to their ``max_harmonics`` (the chamber with its
+    vapour floor, whose solver balances one H for the whole grid)."""
+    tol, cap = options.harmonic_tolerance, options.max_harmonics
     prev = _nonlinear_stiffness(mount, freq, amplitude, 1, options)
-    for h in range(3, MAX_AUTO_HARMONICS + 1, 2):
+    for h in range(3, cap + 1, 2):
         res = _nonlinear_stiffness(mount, freq, amplitude, h, options)
         change = np.abs(res.stiffness - prev.stiffness) / np.abs(res.stiffness)
         if np.all(change < tol):
@@ -181,8 +176,8 @@ def _auto_harmonics(mount, freq, amplitude, options, tol) -> DynamicStiffnessRes
         ia, jf = np.unravel_index(np.argmax(change), change.shape)
         raise ConvergenceError(
             f"dynamic_stiffness: K* at {res.freq[jf]:g} Hz, X = {1e3 * res.amplitude[ia]:g} mm "
-            f"still changes by {change[ia, jf]:.3g} from H = {MAX_AUTO_HARMONICS - 2} to "
-            f"{MAX_AUTO_HARMONICS} (harmonic_tolerance = {tol:g})"
+            f"still changes by {change[ia, jf]:.3g} from H = {cap - 2} to {cap} "
+            f"(harmonic_tolerance = {tol:g})"
         )
     return dataclasses.replace(res, truncation=change)
 
