@@ -378,7 +378,7 @@ def rough_road_plots(result: RoughRoadResult) -> dict:
             ax.get_legend().remove()
     fig.suptitle(
         f"Spectra over the rough road (Welch PSD): the road holds {ROAD_BAND[0]:g}-"
-        f"{ROAD_BAND[1]:g} cycle/m, i.e. up to {top:.1f} Hz at "
+        f"{ROAD_BAND[1]:g} cycle/m,\ni.e. up to {top:.1f} Hz at "
         f"{road.PAPER_SPEED:.2f} m/s (18 mph)"
     )
     legend_below(fig, ncols=4)
