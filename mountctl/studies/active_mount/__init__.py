@@ -48,6 +48,7 @@ from ...presets import yim2002_engine, yim2002_mount
 from ...vehicle.comfort import weighting_magnitude
 from ...vehicle.params import default_full_vehicle, default_quarter_car
 from ...vehicle.quarter import quarter_car
+from ...warnings import limits_expected
 from ..context import figure_markdown
 
 __all__ = [
@@ -213,6 +214,7 @@ def _trial(paths, gain, phase):
     return (float(gain), float(phase), verdict, ratio)
 
 
+@limits_expected()  # the passive comparisons pass the model's limits on purpose
 def compute(quick: bool = True) -> ActiveMountStudyResult:
     """Compute the study.
 
