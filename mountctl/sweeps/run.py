@@ -497,6 +497,9 @@ def abandon(executor) -> None:
     """
     if executor is None:
         return
+    manager = getattr(executor, "_executor_manager_thread", None)
+    if manager is not None:
+        _forgive_cancelled_futures(manager)
     for proc in dict(getattr(executor, "_processes", None) or {}).values():
         if proc.is_alive():  # first: the pool then breaks and cleans up without waiting
             proc.terminate()
@@ -504,6 +507,25 @@ def abandon(executor) -> None:
         executor.shutdown(wait=False, cancel_futures=True)
     except TypeError:  # dask's ClientExecutor: no cancel_futures (sweep cancelled them)
         executor.shutdown(wait=False)
+
+
+def _forgive_cancelled_futures(manager: threading.Thread) -> None:
+    """Keep a process pool's manager thread from printing a traceback after an interrupt.
+
+    When the workers are terminated, the pool's manager thread marks every pending future
+    broken; on CPython 3.11 it also does so for the futures the sweep has just cancelled, and
+    ``Future.set_exception`` then raises ``InvalidStateError`` in that thread (a traceback on
+    standard error, nothing lost). This hook drops that one exception of that one thread and
+    passes every other to the hook before it.
+    """
+    previous = threading.excepthook
+
+    def hook(args) -> None:
+        if args.thread is manager and issubclass(args.exc_type, cf.InvalidStateError):
+            return
+        previous(args)
+
+    threading.excepthook = hook
 
 
 def exit_with_parent(parent: int, interval: float = 0.5) -> None:
