@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pathlib
 
+import control as ct
 import numpy as np
 
 from ._atomic import write_csv
@@ -47,11 +48,7 @@ def span(values, unit: str, scale: float = 1.0) -> str:
 
 
 def frd(response, omega, inputs, outputs, name):
-    """A SISO ``control.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
-    # python-control (and with it scipy.signal and matplotlib) loads only for an FRD export,
-    # so that computing and saving a result does not pay for it
-    import control as ct
-
+    """A ``control.FrequencyResponseData`` of ``response`` on ``omega`` (rad/s)."""
     return ct.frd(
         np.asarray(response), np.asarray(omega), inputs=inputs, outputs=outputs, name=name
     )
