@@ -4,7 +4,7 @@
 assembler whose linear forms run over the block's states and inputs: the chamber and plate
 coordinates become position and velocity states, each causal rubber element its branch states
 (:mod:`mountctl.mount.rubber`) and an unsteady track the states of its rational fit
-(:func:`mountctl.mount.track_flow.fit_force`). :func:`rubber_matrices` assembles the rubber
+(:func:`mountctl.mount.track_flow.fit_force`). :func:`rubber_mount` assembles the rubber
 mount's single element. The conventions are those of :mod:`mountctl.mount.blocks`; the track
 arrives here already resolved to ``"open"`` or a linear damping
 (:func:`mountctl.mount.stiffness.linear_track`).
@@ -24,7 +24,7 @@ from .rubber import DEFAULT_RUBBER, CausalRubber, causal_rubber
 from .track_flow import fit_force
 from .two_port import Form, MountNumbers, mount_equations
 
-__all__ = ["hydraulic_matrices", "rubber_matrices"]
+__all__ = ["hydraulic_matrices", "rubber_mount"]
 
 _PORT_INPUTS = {"free": ["x_top", "v_top", "x_base", "v_base"], "fixed": ["x_top", "v_top"]}
 _X_REL = {
@@ -136,7 +136,7 @@ class _Assembler:
                 row_u[self.inputs.index(sig)] += coef
 
 
-def rubber_matrices(
+def rubber_mount(
     params: RubberMount | HydraulicMount,
     *,
     name: str = "mount",
@@ -146,30 +146,38 @@ def rubber_matrices(
     rename: Mapping[str, str] | None = None,
     static_stiffness: float | None = None,
 ) -> ct.StateSpace:
-    """The matrices and signals of :func:`mountctl.mount.blocks.rubber_mount`.
+    """Rubber mount (the main rubber's vertical stiffness K_m (1 + i eta_m)) as an LTI two-port.
 
     Parameters
     ----------
     params : RubberMount or HydraulicMount
-        Only ``k_rubber`` and ``eta_rubber`` are used.
+        Only ``k_rubber`` and ``eta_rubber`` are used (a hydraulic mount gives its main rubber).
     name : str
-        System name.
+        System name for ``ct.interconnect``.
     rubber : {"prony", "viscous", "elastic"}
-        Causal model of the rubber loss (:mod:`mountctl.mount.rubber`).
+        Causal model of the rubber loss, see :mod:`mountctl.mount.rubber`. The default
+        ``"prony"`` is the four-state constant-loss ladder: K_m (1 + i eta_m) at the reference
+        frequency, the causal constant-loss model elsewhere (about -11 % at 1 Hz and +16 % at
+        200 Hz against K_m (1 + i eta_m)), static stiffness 0.82 K_m at eta = 0.077 (the
+        block's DC gain gives its static sag; ``static_stiffness`` sets it). ``"viscous"``
+        matches at the reference frequency only.
     reference_frequency : float, optional
         Hz, where the causal model equals K_m (1 + i eta_m); default 10 Hz.
     base : {"free", "fixed"}
-        ``"fixed"``: the base does not move and is no input.
+        ``"fixed"``: the base does not move and is no input (inputs ``x_top, v_top`` only).
     rename : mapping, optional
-        New names for any of the signals.
+        New names for any of the signals, e.g. ``{"x_top": "z_engine"}``.
     static_stiffness : float, optional
-        N/m, the main rubber's stiffness at 0 Hz (``rubber="prony"`` only; see
-        :func:`~mountctl.mount.blocks.rubber_mount`).
+        N/m, the main rubber's stiffness at 0 Hz (e.g. from a static sag test; the block's DC
+        gain f_base / x_top then equals it, the static sag under a load F is F / k_0); only
+        for ``rubber="prony"``, whose ladder otherwise has 0.82 K_m at eta = 0.077
+        (:func:`mountctl.mount.rubber.causal_rubber`). Default: the ladder's own.
 
     Returns
     -------
     control.StateSpace
-        The signals of :func:`~mountctl.mount.blocks.rubber_mount` (m, m/s in; N out).
+        Inputs ``x_top, v_top, x_base, v_base`` (m, m/s; ``x_top, v_top`` with the base
+        fixed); outputs ``f_top, f_base`` (N); states: the Prony branches, if any.
     """
     if not isinstance(params, RubberMount | HydraulicMount):
         raise ValueError(f"params must be a RubberMount or HydraulicMount, got {params!r}")

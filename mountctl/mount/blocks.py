@@ -18,9 +18,11 @@ output ``v_chamber``; the solvers close the loss law around it. With a linear da
 (``track=...``, see :func:`mountctl.mount.stiffness.linear_track`) the builder closes it
 internally.
 
-The state-space matrices are assembled by :mod:`mountctl.mount.block_matrices`; the builders
-here resolve the track option (:func:`mountctl.mount.stiffness.linear_track`, the harmonic
-balance's linearization included) first.
+The state-space matrices are assembled by :mod:`mountctl.mount.block_matrices`, which also
+builds the rubber mount (:func:`rubber_mount`, re-exported here: it has no track to resolve);
+the hydraulic builder here resolves the track option
+(:func:`mountctl.mount.stiffness.linear_track`, the harmonic balance's linearization included)
+first.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from collections.abc import Mapping
 
 import control as ct
 
-from .block_matrices import hydraulic_matrices, rubber_matrices
+from .block_matrices import hydraulic_matrices, rubber_mount
 from .params import HydraulicMount, RubberMount
 from .rubber import DEFAULT_RUBBER
 from .stiffness import linear_track
@@ -42,55 +44,6 @@ __all__ = [
     "port_block",
     "rubber_mount",
 ]
-
-
-def rubber_mount(
-    params: RubberMount | HydraulicMount,
-    *,
-    name: str = "mount",
-    rubber: str = DEFAULT_RUBBER,
-    reference_frequency: float | None = None,
-    base: str = "free",
-    rename: Mapping[str, str] | None = None,
-    static_stiffness: float | None = None,
-) -> ct.StateSpace:
-    """Rubber mount (the main rubber's vertical stiffness K_m (1 + i eta_m)) as an LTI two-port.
-
-    Parameters
-    ----------
-    params : RubberMount or HydraulicMount
-        Only ``k_rubber`` and ``eta_rubber`` are used (a hydraulic mount gives its main rubber).
-    name : str
-        System name for ``ct.interconnect``.
-    rubber : {"prony", "viscous", "elastic"}
-        Causal model of the rubber loss, see :mod:`mountctl.mount.rubber`. The default
-        ``"prony"`` is the four-state constant-loss ladder: K_m (1 + i eta_m) at the reference
-        frequency, the causal constant-loss model elsewhere (about -11 % at 1 Hz and +16 % at
-        200 Hz against K_m (1 + i eta_m)), static stiffness 0.82 K_m at eta = 0.077 (the
-        block's DC gain gives its static sag; ``static_stiffness`` sets it). ``"viscous"``
-        matches at the reference frequency only.
-    reference_frequency : float, optional
-        Hz, where the causal model equals K_m (1 + i eta_m); default 10 Hz.
-    base : {"free", "fixed"}
-        ``"fixed"``: the base does not move and is no input (inputs ``x_top, v_top`` only).
-    rename : mapping, optional
-        New names for any of the signals, e.g. ``{"x_top": "z_engine"}``.
-    static_stiffness : float, optional
-        N/m, the main rubber's stiffness at 0 Hz (e.g. from a static sag test; the block's DC
-        gain f_base / x_top then equals it, the static sag under a load F is F / k_0); only
-        for ``rubber="prony"``, whose ladder otherwise has 0.82 K_m at eta = 0.077
-        (:func:`mountctl.mount.rubber.causal_rubber`). Default: the ladder's own.
-
-    Returns
-    -------
-    control.StateSpace
-        Inputs ``x_top, v_top, x_base, v_base`` (m, m/s; ``x_top, v_top`` with the base
-        fixed); outputs ``f_top, f_base`` (N); states: the Prony branches, if any.
-    """
-    return rubber_matrices(
-        params, name=name, rubber=rubber, reference_frequency=reference_frequency, base=base,
-        rename=rename, static_stiffness=static_stiffness,
-    )  # fmt: skip
 
 
 def hydraulic_mount(
