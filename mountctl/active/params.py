@@ -50,6 +50,18 @@ def _coil(cls_doc: str):
 _C = _coil("N/A")
 
 
+def _check_coil_set(self) -> None:
+    """The ``__post_init__`` of both actuators: their field specs (no cross-field rules)."""
+    with checked(self):
+        pass
+
+
+_current_driven = property(
+    lambda self: self.inductance is None,
+    doc="True when an ideal current amplifier drives the coil (no inductance given).",
+)
+
+
 @parameter_set
 @dataclass(frozen=True)
 class VoiceCoil:
@@ -85,14 +97,8 @@ class VoiceCoil:
     max_voltage: float = _C["max_voltage"]
     max_stroke: float = _C["max_stroke"]
 
-    def __post_init__(self):
-        with checked(self):
-            pass
-
-    @property
-    def current_driven(self) -> bool:
-        """True when an ideal current amplifier drives the coil (no inductance given)."""
-        return self.inductance is None
+    __post_init__ = _check_coil_set
+    current_driven = _current_driven
 
     @property
     def electrical_pole_hz(self) -> float:
@@ -138,14 +144,8 @@ class InertialActuator:
     max_voltage: float = _C["max_voltage"]
     max_stroke: float = _C["max_stroke"]
 
-    def __post_init__(self):
-        with checked(self):
-            pass
-
-    @property
-    def current_driven(self) -> bool:
-        """True when an ideal current amplifier drives the coil (no inductance given)."""
-        return self.inductance is None
+    __post_init__ = _check_coil_set
+    current_driven = _current_driven
 
     @property
     def suspension_frequency_hz(self) -> float:

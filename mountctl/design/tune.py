@@ -279,57 +279,41 @@ def _callbacks(ca, fun, jac, n, m, keep):
     CasADi holds callbacks by a weak reference: every one created is appended to ``keep``,
     which the caller holds for the life of the solver."""
 
-    class _Jac(ca.Callback):
-        def __init__(self):
+    class _Dense(ca.Callback):
+        """``f(theta)`` as a dense ``shape`` matrix; inputs of ``sizes`` (theta first)."""
+
+        def __init__(self, label, sizes, shape, f):
             ca.Callback.__init__(self)
-            self.construct("targets_jac", {})
+            self._sizes, self._shape, self._f = sizes, shape, f
+            self.construct(label, {})
 
         def get_n_in(self):
-            return 2
+            return len(self._sizes)
 
         def get_n_out(self):
             return 1
 
         def get_sparsity_in(self, i):
-            return ca.Sparsity.dense(n, 1) if i == 0 else ca.Sparsity.dense(m, 1)
+            return ca.Sparsity.dense(self._sizes[i], 1)
 
         def get_sparsity_out(self, i):
-            return ca.Sparsity.dense(m, n)
+            return ca.Sparsity.dense(*self._shape)
 
         def eval(self, arg):
-            return [ca.DM(jac(np.asarray(arg[0], float).ravel()))]
-
-    class _G(ca.Callback):
-        def __init__(self):
-            ca.Callback.__init__(self)
-            self.construct("targets", {})
-
-        def get_n_in(self):
-            return 1
-
-        def get_n_out(self):
-            return 1
-
-        def get_sparsity_in(self, i):
-            return ca.Sparsity.dense(n, 1)
-
-        def get_sparsity_out(self, i):
-            return ca.Sparsity.dense(m, 1)
-
-        def eval(self, arg):
-            return [ca.DM(fun(np.asarray(arg[0], float).ravel()))]
+            return [ca.DM(self._f(np.asarray(arg[0], float).ravel()))]
 
         def has_jacobian(self):
-            return True
+            return self._f is fun  # the constraints have one; their Jacobian has none
 
         def get_jacobian(self, name, inames, onames, opts):
-            jac = _Jac()
-            keep.append(jac)
-            return jac
+            # inputs: theta and the nominal output g (unused)
+            return _kept(_Dense("targets_jac", (n, m), (m, n), jac))
 
-    g = _G()
-    keep.append(g)
-    return g
+    def _kept(callback):
+        keep.append(callback)
+        return callback
+
+    return _kept(_Dense("targets", (n,), (m, 1), fun))
 
 
 def _stages(targets, initial, harmonics, options, step):
