@@ -27,6 +27,7 @@ import control as ct
 import numpy as np
 
 from ..bodies import point_mass
+from ..engine.on_mount import _engine_on_block
 from ..mount.channels import nonlinear_channels
 from ..mount.params import HydraulicMount
 from ..mount.rubber import DEFAULT_RUBBER
@@ -97,13 +98,8 @@ def engine_on_active_mount(
     is_open = isinstance(track, str) and track == "open"
     chans = nonlinear_channels(mount)[:1] if is_open else []  # the track
     act_out = ["x_act", "v_act"] if actuator.current_driven else ["i_act", "x_act", "v_act"]
-    return ct.interconnect(
-        [eng, mnt],
-        connections=[
-            ["mount.x_top", "engine.z"],
-            ["mount.v_top", "engine.v"],
-            ["engine.f", "mount.f_top"],
-        ],
+    return _engine_on_block(
+        eng, mnt,
         inplist=[["engine.f"], [f"mount.{drive}"], *[[f"mount.{c.input}"] for c in chans]],
         inputs=["f_engine", drive, *[f"{c.input}_mount" for c in chans]],
         outlist=[
@@ -115,7 +111,6 @@ def engine_on_active_mount(
             *[f"{c.output}_mount" for c in chans],
         ],
         name=name,
-        check_unused=False,
     )  # fmt: skip
 
 

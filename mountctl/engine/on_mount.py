@@ -103,20 +103,29 @@ def engine_on_mount(
     is_open = isinstance(mount, HydraulicMount) and isinstance(track, str) and track == "open"
     chans = nonlinear_channels(mount) if is_open else []
     named = [c.renamed("mount") for c in chans]
+    return _engine_on_block(
+        eng, mnt, name=name,
+        inplist=inplist + [[f"mount.{c.input}"] for c in chans],
+        inputs=inputs + [c.input for c in named],
+        outlist=outlist + [f"mount.{c.output}" for c in chans],
+        outputs=outputs + [c.output for c in named],
+    )  # fmt: skip
+
+
+def _engine_on_block(engine, block, *, name, inplist, inputs, outlist, outputs) -> ct.StateSpace:
+    """The engine (a :func:`~mountctl.bodies.point_mass` named ``engine``) on the top of the
+    mount ``block`` (named ``mount``, base fixed); the external signals as for
+    ``ct.interconnect``."""
     return ct.interconnect(
-        [eng, mnt],
+        [engine, block],
         connections=[
             ["mount.x_top", "engine.z"],
             ["mount.v_top", "engine.v"],
             ["engine.f", "mount.f_top"],
         ],
-        inplist=inplist + [[f"mount.{c.input}"] for c in chans],
-        inputs=inputs + [c.input for c in named],
-        outlist=outlist + [f"mount.{c.output}" for c in chans],
-        outputs=outputs + [c.output for c in named],
-        name=name,
+        inplist=inplist, inputs=inputs, outlist=outlist, outputs=outputs, name=name,
         check_unused=False,
-    )
+    )  # fmt: skip
 
 
 def engine_mass(engine) -> float:
