@@ -550,7 +550,7 @@ def simulate_fxlms(
     cmd, seen = np.zeros(n), np.zeros((n, len(watch)))
     rail = math.inf
     if act is not None and saturate:
-        rail = act.max_current if act.current_driven else act.max_voltage
+        rail = act.drive_limit
     omega = 2 * math.pi * rpm / 60.0
     diverged = False
     for k in range(n):

@@ -60,6 +60,14 @@ _current_driven = property(
     lambda self: self.inductance is None,
     doc="True when an ideal current amplifier drives the coil (no inductance given).",
 )
+_drive_input = property(
+    lambda self: "i_act" if self.inductance is None else "u_act",
+    doc="The coil's drive signal: ``i_act`` (A) when current-driven, else ``u_act`` (V).",
+)
+_drive_limit = property(
+    lambda self: self.max_current if self.inductance is None else self.max_voltage,
+    doc="The rail of the drive signal: ``max_current`` (A) or ``max_voltage`` (V).",
+)
 
 
 @parameter_set
@@ -99,6 +107,8 @@ class VoiceCoil:
 
     __post_init__ = _check_coil_set
     current_driven = _current_driven
+    drive_input = _drive_input
+    drive_limit = _drive_limit
 
     @property
     def electrical_pole_hz(self) -> float:
@@ -146,6 +156,8 @@ class InertialActuator:
 
     __post_init__ = _check_coil_set
     current_driven = _current_driven
+    drive_input = _drive_input
+    drive_limit = _drive_limit
 
     @property
     def suspension_frequency_hz(self) -> float:

@@ -94,7 +94,7 @@ def engine_on_active_mount(
         mount, actuator, name="mount", track=track, rubber=rubber,
         reference_frequency=reference_frequency, base="fixed",
     )  # fmt: skip
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     is_open = isinstance(track, str) and track == "open"
     chans = nonlinear_channels(mount)[:1] if is_open else []  # the track
     act_out = ["x_act", "v_act"] if actuator.current_driven else ["i_act", "x_act", "v_act"]
@@ -224,7 +224,7 @@ def control_paths(
     plant = engine_on_active_mount(engine_mass, mount, actuator, track=track, rubber=rubber)
     if error not in plant.output_labels:
         raise ValueError(f"error must be one of {plant.output_labels}, got {error!r}")
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     primary, secondary = plant[error, "f_engine"], plant[error, drive]
     return _sampled(plant, primary, secondary, sample_rate, error, drive, actuator)
 
@@ -304,6 +304,6 @@ def displacement_paths(
     )  # fmt: skip
     if error not in ("f_base", "p_chamber"):
         raise ValueError(f"error must be 'f_base' or 'p_chamber', got {error!r}")
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     primary, secondary = _displacement_input(plant, error), plant[error, drive]
     return _sampled(plant, primary, secondary, sample_rate, error, drive, actuator)

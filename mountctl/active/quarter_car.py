@@ -84,7 +84,7 @@ def active_quarter_car(
     tyre = tyre_spring(params.k_tyre, name="tyre")
     eng = point_mass(engine_mass, name="engine")
     mnt = active_hydraulic_mount(mount, actuator, name="mount", track=track, rubber=rubber)
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     return ct.interconnect(
         [body, wheel, susp, tyre, eng, mnt],
         connections=[

@@ -151,7 +151,7 @@ def active_vehicle(
     if not names or any(n not in hydraulic for n in names):
         raise ValueError(f"mounts must name hydraulic mounts of {hydraulic}, got {mounts!r}")
     veh = full_vehicle(params, powertrain, rubber=rubber, actuators=dict.fromkeys(names, actuator))
-    drive = "u_act" if not actuator.current_driven else "i_act"
+    drive = actuator.drive_input
     k = ct.ss([], [], [], [[0.0]]) if controller is None else controller
     if not isinstance(k, ct.StateSpace) or k.ninputs != 1 or k.noutputs != 1:
         raise ValueError(f"controller must be a SISO control.StateSpace, got {controller!r}")
@@ -333,7 +333,7 @@ def order_response(
             u = -np.linalg.solve(s, np.moveaxis(dist[ie], -1, 0)[..., None])[..., 0]
             if actuator is not None:
                 peak = np.abs(u).max(axis=1)
-                rail = actuator.max_current if actuator.current_driven else actuator.max_voltage
+                rail = actuator.drive_limit
                 scale = np.minimum(1.0, rail / np.maximum(peak, 1e-300))
                 saturated = scale < 1.0
                 u = u * scale[:, None]
@@ -347,7 +347,7 @@ def order_response(
     cur, stroke = per_mount("i_act"), per_mount("x_act")
     limits = {}
     if actuator is not None and names:
-        total = per_mount("i_act" if actuator.current_driven else "u_act")
+        total = per_mount(actuator.drive_input)
         amp = np.abs(total).max(axis=1, initial=0.0)
         limits = {
             "voltage": amp >= actuator.max_voltage * (1 - 1e-9),  # the rail

@@ -200,3 +200,16 @@ def test_a_piston_larger_than_the_chamber_is_refused_naming_both_areas():
     big = dataclasses.replace(assumed_voice_coil(), area=1.01 * mount.chamber_area)
     with pytest.raises(ValueError, match=r"actuator.area .* chamber_area A_c"):
         active_hydraulic_mount(mount, big)
+
+
+def test_drive_signal_and_rail_follow_the_amplifier():
+    """Voltage-driven coils take u_act up to max_voltage; current-driven ones i_act up to
+    max_current, the last input of the mount's block (the block's own wiring)."""
+    for act in (ACT, assumed_current_driven_voice_coil()):
+        block = active_hydraulic_mount(MOUNT, act, base="fixed")
+        volt = act.inductance is not None
+        assert act.drive_input == ("u_act" if volt else "i_act") == block.input_labels[-1]
+        assert act.drive_limit == (act.max_voltage if volt else act.max_current)
+    inertial = assumed_inertial_actuator()
+    for a in (inertial, dataclasses.replace(inertial, inductance=None)):
+        assert a.drive_input == inertial_actuator(a).input_labels[-1]
