@@ -522,16 +522,17 @@ class VehicleComparison:
 
     def order_wk(self, case: str) -> np.ndarray:
         """The order's Wk-weighted RMS body acceleration, m/s^2."""
-        o = self.orders[case]
-        return np.abs(o.outputs["a_body"]) * weighting_magnitude("Wk", o.freq) / math.sqrt(2)
+        return _order_wk(self.orders[case])
+
+
+def _order_wk(order: OrderResponse) -> np.ndarray:
+    """Wk-weighted RMS (m/s^2) of an order's body acceleration line (a phasor amplitude)."""
+    return np.abs(order.outputs["a_body"]) * weighting_magnitude("Wk", order.freq) / math.sqrt(2)
 
 
 def _combine(road: RoadResponse, order: OrderResponse, mounts):
     """Wk figure and per-mount RMS from the road's PSD and the order's line (in power)."""
-    wk = np.sqrt(
-        road.body_wk**2
-        + 0.5 * (np.abs(order.outputs["a_body"]) * weighting_magnitude("Wk", order.freq)) ** 2
-    )
+    wk = np.sqrt(road.body_wk**2 + _order_wk(order) ** 2)
     rms = np.stack(
         [
             np.sqrt(road.rms[f"a_body_mount_{m}"] ** 2

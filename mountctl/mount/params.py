@@ -19,7 +19,7 @@ import numpy as np
 from .._fields import checked, field_spec, parameter_set, spec
 from .._validate import check_derived
 from .decoupler import Decoupler
-from .friction import check_friction, friction_factor, friction_loss, reynolds_number
+from .friction import check_friction, friction_factor, reynolds_number
 from .rubber import rubber_at_temperature
 
 __all__ = [
@@ -291,9 +291,6 @@ class HydraulicMount:
     def friction_factor(self, u):
         """Darcy friction factor at track velocity ``u`` (m/s), per :attr:`friction`."""
         return friction_factor(self.friction, u, self.track_diameter, self.viscosity)
-
-    def _friction_loss(self, u):
-        return friction_loss(self.friction, u, self.track_diameter, self.viscosity)
 
 
 GLYCOL_VISCOSITY = (-3.5156, 780.52, 131.35)
