@@ -5,9 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._plotting import _label, _two_axes
-from ..identify.model import predict
-from ..identify.plots import _finish_stiffness_axes
-from ..warnings import limits_expected
+from ..identify.plots import _finish_stiffness_axes, _stiffness_curve
 
 __all__ = ["tune_plot"]
 
@@ -44,10 +42,8 @@ def tune_plot(result, ax=None, *, freq=None, points: int = 200):
     for i, amp in enumerate(amps or [0.0]):
         color = f"C{i % 10}"
         for mount, style, when in ((result.initial, "--", "before"), (result.mount, "-", "after")):
-            with limits_expected():  # the tuned design's band is shaded below
-                lm, ang = predict(mount, f, np.full_like(f, amp), result.harmonics, result.options)
-            axes[0].plot(f, np.exp(lm) / 1e3, style, color=color, label=f"{_label(amp)}, {when}")
-            axes[1].plot(f, np.degrees(ang), style, color=color)
+            # the tuned design's band is shaded below
+            _stiffness_curve(axes, result, mount, f, amp, style, color, f"{_label(amp)}, {when}")
     for t in result.targets:
         if hasattr(t, "freq"):
             for a in axes:

@@ -42,14 +42,10 @@ def fit_plot(result, ax=None, *, points: int = 120):
         color = f"C{i % 10}"
         sel = data.amplitude == amp
         f = np.linspace(data.freq[sel].min(), data.freq[sel].max(), points)
-        with limits_expected():  # the cavitating points are crossed out below
-            lm, ang = predict(
-                result.mount, f, np.full_like(f, amp), result.harmonics, result.options
-            )
         axes[0].plot(data.freq[sel], data.magnitude[sel] / 1e3, "o", color=color, ms=4)
-        axes[0].plot(f, np.exp(lm) / 1e3, "-", color=color, label=_label(amp))
         axes[1].plot(data.freq[sel], data.loss_angle[sel], "o", color=color, ms=4)
-        axes[1].plot(f, np.degrees(ang), "-", color=color)
+        # the cavitating points are crossed out below
+        _stiffness_curve(axes, result, result.mount, f, amp, "-", color, _label(amp))
         cav = cavitation[sel]
         if cav.any():
             for a, y in zip(axes, (data.magnitude[sel] / 1e3, data.loss_angle[sel]), strict=True):
@@ -57,6 +53,15 @@ def fit_plot(result, ax=None, *, points: int = 120):
     if cavitation.any():
         axes[0].plot([], [], color="k", label="fitted mount cavitates", **_CROSS_BEHIND)
     return _finish_stiffness_axes(axes, title="fitted (lines), measured (dots)")
+
+
+def _stiffness_curve(axes, result, mount, f, amp, style, color, label):
+    """Draw a mount's predicted |K*| (N/mm) and loss angle (deg) at ``f`` (Hz) and amplitude
+    ``amp`` (m), balanced with the result's harmonics and options, its limits not warned."""
+    with limits_expected():
+        lm, ang = predict(mount, f, np.full_like(f, amp), result.harmonics, result.options)
+    axes[0].plot(f, np.exp(lm) / 1e3, style, color=color, label=label)
+    axes[1].plot(f, np.degrees(ang), style, color=color)
 
 
 def _finish_stiffness_axes(axes, **legend_kw):
