@@ -50,6 +50,26 @@ def _coil(cls_doc: str):
 _C = _coil("N/A")
 
 
+def _check_coil_set(self) -> None:
+    """The ``__post_init__`` of both actuators: their field specs (no cross-field rules)."""
+    with checked(self):
+        pass
+
+
+_current_driven = property(
+    lambda self: self.inductance is None,
+    doc="True when an ideal current amplifier drives the coil (no inductance given).",
+)
+_drive_input = property(
+    lambda self: "i_act" if self.inductance is None else "u_act",
+    doc="The coil's drive signal: ``i_act`` (A) when current-driven, else ``u_act`` (V).",
+)
+_drive_limit = property(
+    lambda self: self.max_current if self.inductance is None else self.max_voltage,
+    doc="The rail of the drive signal: ``max_current`` (A) or ``max_voltage`` (V).",
+)
+
+
 @parameter_set
 @dataclass(frozen=True)
 class VoiceCoil:
@@ -85,14 +105,10 @@ class VoiceCoil:
     max_voltage: float = _C["max_voltage"]
     max_stroke: float = _C["max_stroke"]
 
-    def __post_init__(self):
-        with checked(self):
-            pass
-
-    @property
-    def current_driven(self) -> bool:
-        """True when an ideal current amplifier drives the coil (no inductance given)."""
-        return self.inductance is None
+    __post_init__ = _check_coil_set
+    current_driven = _current_driven
+    drive_input = _drive_input
+    drive_limit = _drive_limit
 
     @property
     def electrical_pole_hz(self) -> float:
@@ -138,14 +154,10 @@ class InertialActuator:
     max_voltage: float = _C["max_voltage"]
     max_stroke: float = _C["max_stroke"]
 
-    def __post_init__(self):
-        with checked(self):
-            pass
-
-    @property
-    def current_driven(self) -> bool:
-        """True when an ideal current amplifier drives the coil (no inductance given)."""
-        return self.inductance is None
+    __post_init__ = _check_coil_set
+    current_driven = _current_driven
+    drive_input = _drive_input
+    drive_limit = _drive_limit
 
     @property
     def suspension_frequency_hz(self) -> float:

@@ -27,6 +27,7 @@ import control as ct
 import numpy as np
 
 from ..bodies import point_mass
+from ..engine.on_mount import _engine_on_block
 from ..mount.channels import nonlinear_channels
 from ..mount.params import HydraulicMount
 from ..mount.rubber import DEFAULT_RUBBER
@@ -93,17 +94,12 @@ def engine_on_active_mount(
         mount, actuator, name="mount", track=track, rubber=rubber,
         reference_frequency=reference_frequency, base="fixed",
     )  # fmt: skip
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     is_open = isinstance(track, str) and track == "open"
     chans = nonlinear_channels(mount)[:1] if is_open else []  # the track
     act_out = ["x_act", "v_act"] if actuator.current_driven else ["i_act", "x_act", "v_act"]
-    return ct.interconnect(
-        [eng, mnt],
-        connections=[
-            ["mount.x_top", "engine.z"],
-            ["mount.v_top", "engine.v"],
-            ["engine.f", "mount.f_top"],
-        ],
+    return _engine_on_block(
+        eng, mnt,
         inplist=[["engine.f"], [f"mount.{drive}"], *[[f"mount.{c.input}"] for c in chans]],
         inputs=["f_engine", drive, *[f"{c.input}_mount" for c in chans]],
         outlist=[
@@ -115,7 +111,6 @@ def engine_on_active_mount(
             *[f"{c.output}_mount" for c in chans],
         ],
         name=name,
-        check_unused=False,
     )  # fmt: skip
 
 
@@ -229,7 +224,7 @@ def control_paths(
     plant = engine_on_active_mount(engine_mass, mount, actuator, track=track, rubber=rubber)
     if error not in plant.output_labels:
         raise ValueError(f"error must be one of {plant.output_labels}, got {error!r}")
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     primary, secondary = plant[error, "f_engine"], plant[error, drive]
     return _sampled(plant, primary, secondary, sample_rate, error, drive, actuator)
 
@@ -309,6 +304,6 @@ def displacement_paths(
     )  # fmt: skip
     if error not in ("f_base", "p_chamber"):
         raise ValueError(f"error must be 'f_base' or 'p_chamber', got {error!r}")
-    drive = "i_act" if actuator.current_driven else "u_act"
+    drive = actuator.drive_input
     primary, secondary = _displacement_input(plant, error), plant[error, drive]
     return _sampled(plant, primary, secondary, sample_rate, error, drive, actuator)
