@@ -15,8 +15,9 @@ import numpy as np
 
 from .._validate import finite_output, positive, time_grid
 from ..engine.drive import EngineDrive
+from ..mount.params import HydraulicMount, RubberMount
 from ._assembly import open_channel_inputs
-from .results import VehicleResponseData, _time_response
+from .results import VehicleResponseData, _recorded_mounts, _time_response
 from .sampled_inputs import _input_splines, _sampled_inputs
 
 __all__ = ["simulate_linear"]
@@ -29,6 +30,7 @@ def simulate_linear(
     road: Mapping | None = None,
     engine: EngineDrive | None = None,
     inputs: Mapping | None = None,
+    mounts: Mapping | None = None,
     samples_per_period: int = 100,
     input_refine: int = 4,
 ) -> VehicleResponseData:
@@ -48,6 +50,11 @@ def simulate_linear(
         The engine's shaking force, generated on the refined grid.
     inputs : mapping of str to array, optional
         Any other sampled inputs.
+    mounts : mapping of str to mount parameters, optional
+        The mounts by block name (``{"mount": params}`` for the quarter car), for the
+        validity numbers of the hydraulic ones (:meth:`VehicleResponseData.track_flow`).
+        ``None`` (default): the mounts the builder recorded (a powertrain's mounts, or
+        ``system.params["mounts"]``), none if it recorded none.
     samples_per_period : int
         Minimum samples per engine-force period of the internal grid (the linear
         interpolation of ``forced_response`` then changes the response by about
@@ -59,7 +66,8 @@ def simulate_linear(
     -------
     VehicleResponseData
         A ``control.TimeResponseData`` with named signals; ``options`` records the solver and
-        the grid refinement.
+        the grid refinement, ``mounts`` the mounts whose track flow
+        :meth:`~VehicleResponseData.validity` judges against the model's limits.
 
     Examples
     --------
@@ -107,4 +115,14 @@ def simulate_linear(
         u[:, ::refine],
         "linear",
         {"solver": "control.forced_response", "refine": refine},
+        _recorded_mounts(system) if mounts is None else _given_mounts(mounts),
     )
+
+
+def _given_mounts(mounts) -> dict:
+    """``mounts`` as a dict, refused unless it maps names to mount parameter sets."""
+    if not isinstance(mounts, Mapping) or not all(
+        isinstance(m, HydraulicMount | RubberMount) for m in mounts.values()
+    ):
+        raise ValueError(f"mounts must map mount block names to mount parameters, got {mounts!r}")
+    return dict(mounts)

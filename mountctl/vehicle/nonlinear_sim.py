@@ -42,7 +42,13 @@ from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
 from .explicit import integrate_explicit
 from .implicit import _excitation_blocks, implicit_states
-from .results import SimulationOptions, VehicleResponseData, _time_response, cavitating_outputs
+from .results import (
+    SimulationOptions,
+    VehicleResponseData,
+    _recorded_mounts,
+    _time_response,
+    cavitating_outputs,
+)
 from .sampled_inputs import _input_splines, _sampled_inputs
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
@@ -188,7 +194,9 @@ def simulate_nonlinear(
     -------
     VehicleResponseData
         A ``control.TimeResponseData`` with named signals; ``options`` records the solver,
-        the tolerances, the number of steps and right-hand side evaluations.
+        the tolerances, the number of steps and right-hand side evaluations; ``mounts`` the
+        mounts (``mounts``, else the builder's record), whose track flow
+        :meth:`~VehicleResponseData.validity` judges against the model's limits.
 
     Examples
     --------
@@ -244,6 +252,7 @@ def simulate_nonlinear(
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
     u_full, _ = _full_inputs(system, part, t, given, engine, x)
+    channel_mounts = _mount_map(system, mounts)
     res = _time_response(
         system,
         t,
@@ -251,8 +260,9 @@ def simulate_nonlinear(
         u_full,
         "nonlinear",
         {"reltol": options.reltol, "abstol": options.abstol, **details},
+        channel_mounts or _recorded_mounts(system),
     )
-    warn_cavitation(cavitating_outputs(res, _mount_map(system, mounts)), "simulate_nonlinear")
+    warn_cavitation(cavitating_outputs(res, channel_mounts), "simulate_nonlinear")
     return res
 
 

@@ -3,23 +3,53 @@
 :class:`SimulationOptions` holds the settings of the nonlinear (compiled) integrators;
 :class:`VehicleResponseData` is python-control's ``TimeResponseData`` of either solver (the
 outputs, states and inputs named by the system's signals, ``response.outputs["a_body"]``),
-with the solver's details and the statistics of ride comfort (RMS, ISO 2631 weighted RMS, PSD).
+with the solver's details, the statistics of ride comfort (RMS, ISO 2631 weighted RMS, PSD)
+and the track flow of each hydraulic mount against the mount model's limits
+(:class:`TrackFlowValidity`, :meth:`VehicleResponseData.validity`).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import control as ct
 import numpy as np
-from scipy.signal import welch
+from scipy.signal import periodogram, welch
 
 from .._validate import nonnegative, positive
 from ..mount.params import HydraulicMount
-from ..mount.results import span, write_csv
+from ..mount.results import (
+    QUASI_STEADY_TOLERANCE,
+    STROKE_LIMIT,
+    TRANSITION_REYNOLDS,
+    VALIDITY_KINDS,
+    model_limits,
+    span,
+    write_csv,
+)
+from ..mount.stiffness import dynamic_stiffness
+from ..mount.track_flow import (
+    STOKES_REYNOLDS_LIMIT,
+    laminar_breakdown,
+    stokes_reynolds_number,
+    stroke_ratio,
+    womersley_number,
+)
+from ..warnings import limits_expected, warn_validity
 from .comfort import rms, weighted_rms
 
-__all__ = ["INTEGRATORS", "SimulationOptions", "VehicleResponseData", "signal_unit"]
+__all__ = [
+    "FREQUENCY_PADDING",
+    "INTEGRATORS",
+    "SimulationOptions",
+    "TrackFlowValidity",
+    "VehicleResponseData",
+    "flow_frequency",
+    "signal_unit",
+]
 
 INTEGRATORS = ("auto", "dopri5", "cvodes", "idas")
 """The integrators of :func:`mountctl.vehicle.simulate_nonlinear`."""
@@ -121,6 +151,157 @@ class SimulationOptions:
             positive("max_step", self.max_step)
 
 
+FREQUENCY_PADDING = 8
+"""Zero padding of the track velocity's periodogram (:attr:`TrackFlowValidity.frequency`): the
+record of T seconds is padded to this many times its length, so the peak is located to
+1 / (8 T) (its Hann window's main lobe is 4 / T wide)."""
+
+
+def flow_frequency(time, velocity) -> float:
+    """The frequency that carries a track flow: the largest peak of its velocity's spectrum.
+
+    The one-sided periodogram (Hann window, mean removed, zero-padded to
+    :data:`FREQUENCY_PADDING` times the record) of the velocity; its largest value above 0 Hz.
+    The dominant frequency rather than a power-weighted mean: a harmonic response and the
+    free track resonance left by a transient each show as their own peak, where a mean of
+    the two would describe neither.
+
+    Parameters
+    ----------
+    time : ndarray (n_time,)
+        Uniformly spaced times, s.
+    velocity : ndarray (n_time,)
+        The track (or chamber) velocity, m/s.
+
+    Returns
+    -------
+    float
+        Hz; 0 for a flow at rest (no oscillation).
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 1.0, 1e-3)
+    >>> round(flow_frequency(t, np.cos(2 * np.pi * 25.3 * t)), 1)
+    25.3
+    """
+    v = np.asarray(velocity, dtype=float)
+    if v.size < 2 or not np.ptp(v) > 0:
+        return 0.0
+    fs = 1.0 / float(time[1] - time[0])
+    f, power = periodogram(v, fs=fs, window="hann", nfft=FREQUENCY_PADDING * v.size)
+    return float(f[1 + np.argmax(power[1:])])
+
+
+@dataclass(frozen=True)
+class TrackFlowValidity:
+    """The track flow of one hydraulic mount over a time simulation, against the model's limits.
+
+    The same numbers and limits as the dynamic stiffness's
+    (:class:`~mountctl.mount.results.DynamicStiffnessResult`), from the time histories: the
+    chamber displacement x_c and velocity v_c (chamber coordinates, the mount block's states)
+    give the track velocity u = (A_c / A_t) v_c and displacement (A_c / A_t) x_c.
+
+    Attributes
+    ----------
+    name : str
+        The mount's block name (``"mount"``, ``"mount1"``, a powertrain mount's name).
+    mount : HydraulicMount
+        Its parameters.
+    start : float
+        The first time of the record judged, s (after the transient).
+    reynolds : float
+        Peak track Reynolds number |u| D_h / nu over the record
+        (:meth:`~mountctl.mount.params.HydraulicMount.reynolds_number`).
+    stroke_ratio : float
+        Peak-to-peak fluid stroke in the track over its length, (A_c / A_t) (max x_c -
+        min x_c) / L_t (:func:`~mountctl.mount.track_flow.stroke_ratio` of half the range).
+    frequency : float
+        The frequency that carries the track flow, Hz (:func:`flow_frequency`: the dominant
+        peak of the velocity's spectrum); 0 for a fluid at rest.
+    womersley : float
+        Womersley number a sqrt(omega / nu) at ``frequency``
+        (:func:`~mountctl.mount.track_flow.womersley_number`).
+    quasi_steady_error : float
+        For ``track_flow="quasi_steady"``: the mount's small-amplitude (linear)
+        :attr:`~mountctl.mount.results.DynamicStiffnessResult.quasi_steady_error` at
+        ``frequency`` (the ratio (X_c / X)^2 / K* of a linear mount does not depend on the
+        amplitude; a larger flow adds loss and lowers it); zero otherwise.
+    stokes_reynolds : float
+        Peak Stokes-layer Reynolds number U delta / nu of the instantaneous track velocity
+        at ``frequency`` (:func:`~mountctl.mount.track_flow.stokes_reynolds_number`).
+    min_pressure : float or None
+        Minimum absolute chamber pressure p_s + p over the record, Pa (None when the system
+        has no chamber-pressure output for the mount).
+    cavitation : bool
+        The chamber goes below the vapour pressure (``cavitation="flag"``; under
+        ``"model"`` its floor holds the chamber, as :func:`cavitating_outputs`).
+    first_times : mapping of str to float
+        By kind of :data:`~mountctl.mount.results.VALIDITY_KINDS`: the first time (s) past
+        that limit (the peaks above and the running stroke; the record's start for the
+        frequency's quasi-steady error), NaN where the limit holds.
+    """
+
+    name: str
+    mount: HydraulicMount
+    start: float
+    reynolds: float
+    stroke_ratio: float
+    frequency: float
+    womersley: float
+    quasi_steady_error: float
+    stokes_reynolds: float
+    min_pressure: float | None
+    cavitation: bool
+    first_times: Mapping
+
+    @property
+    def laminar_breakdown(self) -> bool:
+        """An unsteady track (``track_flow="unsteady"``) past the Stokes-layer limit
+        (:func:`~mountctl.mount.track_flow.laminar_breakdown`); False for a quasi-steady one."""
+        return self.mount.track_flow == "unsteady" and bool(laminar_breakdown(self))
+
+    @property
+    def validity(self) -> dict:
+        """Whether the flow passes each limit of the model in use, by kind
+        (:func:`~mountctl.mount.results.model_limits`, the mount results' one rule).
+
+        Returns
+        -------
+        dict of str to bool
+            Keyed by :data:`~mountctl.mount.results.VALIDITY_KINDS`.
+        """
+        return {k: bool(v) for k, v in model_limits(self).items()}
+
+    def describe(self, kind: str) -> str:
+        """One line on a limit passed: ``"mount 'front' from t = 1.2 s: peak Reynolds 3100 >
+        2300"``.
+
+        Parameters
+        ----------
+        kind : str
+            A key of :data:`~mountctl.mount.results.VALIDITY_KINDS`.
+
+        Returns
+        -------
+        str
+        """
+        at = f" at {self.frequency:.3g} Hz"
+        p_v = self.mount.vapour_pressure
+        what = {
+            "womersley": f"quasi-steady error {self.quasi_steady_error:.3g} > "
+            f"{QUASI_STEADY_TOLERANCE:g}{at}",
+            "transition": f"peak Reynolds {self.reynolds:.4g} > {TRANSITION_REYNOLDS:g}",
+            "stokes_layer": f"Stokes-layer Reynolds {self.stokes_reynolds:.4g} > "
+            f"{STOKES_REYNOLDS_LIMIT:g}{at}",
+            "stroke": f"fluid stroke {self.stroke_ratio:.3g} > {STROKE_LIMIT:g} track lengths",
+            "cavitation": f"minimum pressure {1e-3 * (self.min_pressure or 0.0):.4g} kPa < "
+            f"{1e-3 * p_v:.4g} kPa",
+        }
+        if kind not in what:
+            raise ValueError(f"kind must be one of {VALIDITY_KINDS}, got {kind!r}")
+        return f"mount {self.name!r} from t = {self.first_times[kind]:.4g} s: {what[kind]}"
+
+
 class VehicleResponseData(ct.TimeResponseData):
     """Time histories of a vehicle simulation: a ``control.TimeResponseData``.
 
@@ -146,6 +327,9 @@ class VehicleResponseData(ct.TimeResponseData):
         ``"linear"`` (python-control) or ``"nonlinear"`` (CasADi).
     options : dict
         Solver and excitation details (solver, tolerances, steps, grid refinement).
+    mounts : mapping of str to mount parameters, optional
+        The mounts of the system by block name (the validity numbers of the hydraulic ones,
+        :meth:`track_flow`).
 
     Attributes
     ----------
@@ -153,9 +337,13 @@ class VehicleResponseData(ct.TimeResponseData):
         As the parameter.
     options : dict
         As the parameter.
+    mounts : mapping of str to mount parameters
+        As the parameter (read-only; empty when not given).
     """
 
-    def __init__(self, system, time, outputs, states, inputs, *, method: str, options: dict):
+    def __init__(
+        self, system, time, outputs, states, inputs, *, method: str, options: dict, mounts=None
+    ):  # fmt: skip
         super().__init__(
             time,
             outputs,
@@ -171,6 +359,7 @@ class VehicleResponseData(ct.TimeResponseData):
         )
         self.method = method
         self.options = dict(options)
+        self.mounts = MappingProxyType(dict(mounts or {}))
 
     def __getitem__(self, index):
         """python-control's ``t, y = response`` unpacking; a signal name is refused with its
@@ -249,11 +438,187 @@ class VehicleResponseData(ct.TimeResponseData):
         nper = min(x.size, max(8, round(positive("segment", segment) / dt)))
         return welch(x, fs=1.0 / dt, nperseg=nper)
 
+    def track_flow(self, *, transient: float = 0.0) -> dict:
+        """The track flow of each hydraulic mount against the model's limits.
 
-def _time_response(system, t, x, u_full, method, options) -> VehicleResponseData:
+        Over ``t >= t0 + transient`` (s), from the mount blocks' chamber states: the peak
+        track Reynolds number, the fluid stroke, the frequency that carries the flow (the
+        dominant peak of the track velocity's spectrum, :func:`flow_frequency`) with the
+        Womersley number, the quasi-steady error and the Stokes-layer Reynolds number there,
+        and the minimum chamber pressure (:class:`TrackFlowValidity`).
+
+        Parameters
+        ----------
+        transient : float
+            Start-up time left out, s (>= 0).
+
+        Returns
+        -------
+        dict of str to TrackFlowValidity
+            By mount block name, the hydraulic mounts of :attr:`mounts` in their order.
+
+        Raises
+        ------
+        ValueError
+            A hydraulic mount of :attr:`mounts` has no chamber states in the system.
+        """
+        keep = self._mask(transient)
+        return {
+            name: _track_flow(self, name, m, keep)
+            for name, m in self.mounts.items()
+            if isinstance(m, HydraulicMount)
+        }
+
+    def validity(self, *, transient: float = 0.0) -> dict:
+        """The hydraulic mounts whose track flow passes each limit of the model in use.
+
+        The kinds of the dynamic stiffness's ``validity``
+        (:data:`~mountctl.mount.results.VALIDITY_KINDS`, one rule:
+        :func:`~mountctl.mount.results.model_limits` on each :meth:`track_flow` record):
+        ``"transition"`` (laminar friction past
+        :data:`~mountctl.mount.results.TRANSITION_REYNOLDS` at the peak track velocity),
+        ``"stroke"`` (a peak-to-peak stroke longer than the track), ``"womersley"`` and
+        ``"stokes_layer"`` (at the flow's dominant frequency), ``"cavitation"``. Each kind
+        passed warns once per call, naming the mounts and when
+        (``"mount 'engine' from t = 0.61 s: peak Reynolds 3100 > 2300"``), with its class of
+        :data:`mountctl.warnings.VALIDITY_WARNINGS`; :func:`mountctl.warnings.limits_expected`
+        silences them.
+
+        Parameters
+        ----------
+        transient : float
+            Start-up time left out, s (>= 0).
+
+        Returns
+        -------
+        dict of str to list of str
+            Kind to the names of the mounts past that limit (empty lists where none).
+
+        Examples
+        --------
+        >>> from dataclasses import asdict
+        >>> from mountctl import presets, road, vehicle
+        >>> mount = presets.yim2002_mount()
+        >>> qc = vehicle.quarter_car(**asdict(vehicle.default_quarter_car()),
+        ...                          engine=presets.yim2002_engine(), mount=mount, track="open")
+        >>> t = np.arange(0.0, 1.0, 1e-3)
+        >>> z = road.road_inputs(road.Bump(0.002, 0.5), t, road.PAPER_SPEED)
+        >>> res = vehicle.simulate_nonlinear(qc, t, road=z)
+        >>> with limits_expected():
+        ...     res.validity()["stroke"]
+        []
+        """
+        records = self.track_flow(transient=transient)
+        passed = {kind: [] for kind in VALIDITY_KINDS}
+        for name, rec in records.items():
+            for kind, hit in rec.validity.items():
+                if hit:
+                    passed[kind].append(name)
+        where = f"the {self.method} simulation of {self.sysname!r}"
+        for kind, names in passed.items():
+            warn_validity(kind, [records[n].describe(kind) for n in names], where)
+        return passed
+
+
+def _time_response(system, t, x, u_full, method, options, mounts) -> VehicleResponseData:
     """The :class:`VehicleResponseData` of states ``x`` under the full input matrix ``u_full``."""
     y = system.C @ x + system.D @ u_full
-    return VehicleResponseData(system, t, y, x, u_full, method=method, options=options)
+    return VehicleResponseData(
+        system, t, y, x, u_full, method=method, options=options, mounts=mounts
+    )
+
+
+def _recorded_mounts(system) -> dict:
+    """The mounts a vehicle builder recorded in ``system.params``, by block name.
+
+    ``"mounts"`` (a system with open channels), else the parameters of ``"mount_layout"`` (the
+    powertrain's mounts of the half car and the full vehicle); empty when neither is there.
+    """
+    params = getattr(system, "params", None) or {}
+    if "mounts" in params:
+        return dict(params["mounts"])
+    return {name: entry[2] for name, entry in params.get("mount_layout", {}).items()}
+
+
+def _chamber_states(res: VehicleResponseData, name: str):
+    """Chamber displacement and velocity (m, m/s; chamber coordinates) of mount block ``name``.
+
+    The states ``{name}_x_chamber, {name}_v_chamber`` of a one-axis mount block, or those of
+    the axial part (``_w``) of the 3-D mount ``mount_{name}`` of a powertrain.
+    """
+    labels = list(res.state_labels)
+    for prefix in (f"{name}_", f"mount_{name}_mount_{name}_w_"):
+        if f"{prefix}x_chamber" in labels:
+            x = np.asarray(res.states)
+            return x[labels.index(f"{prefix}x_chamber")], x[labels.index(f"{prefix}v_chamber")]
+    raise ValueError(
+        f"mount {name!r} has no chamber states in {res.sysname!r} (a hydraulic mount block "
+        f"named {name!r} or a powertrain mount {name!r}); mounts: {list(res.mounts)}"
+    )
+
+
+def _chamber_pressure(res: VehicleResponseData, name: str) -> str | None:
+    """The output of mount ``name``'s chamber pressure (``p_chamber_<name>``, or the quarter
+    car's and the engine on its mount's ``p_chamber`` of the block ``mount``), if any."""
+    for label in (f"p_chamber_{name}", *(["p_chamber"] if name == "mount" else [])):
+        if label in res.output_labels:
+            return label
+    return None
+
+
+def _cavitating(mount: HydraulicMount, pressure) -> np.ndarray:
+    """Samples where the chamber's gauge ``pressure`` (Pa) falls below the vapour pressure
+    (absolute) under ``cavitation="flag"``; none under ``"model"``, whose floor holds it."""
+    p = np.asarray(pressure, dtype=float)
+    if mount.cavitation != "flag":
+        return np.zeros(p.shape, dtype=bool)
+    return mount.static_pressure + p < mount.vapour_pressure
+
+
+def _first_time(t: np.ndarray, passed: np.ndarray) -> float:
+    """The first time where ``passed`` holds, NaN if never."""
+    return float(t[np.argmax(passed)]) if np.any(passed) else math.nan
+
+
+def _track_flow(res: VehicleResponseData, name: str, mount: HydraulicMount, keep):
+    """The :class:`TrackFlowValidity` of mount ``name`` over the samples ``keep``."""
+    t = res.time[keep]
+    x_c, v_c = (s[keep] for s in _chamber_states(res, name))
+    re = mount.reynolds_number(mount.area_ratio * v_c)
+    stroke = stroke_ratio(mount, (np.maximum.accumulate(x_c) - np.minimum.accumulate(x_c)) / 2)
+    f = flow_frequency(t, v_c)
+    stokes, wo, qs = np.zeros(t.shape), 0.0, 0.0
+    if f > 0:
+        stokes = stokes_reynolds_number(mount, v_c, f)
+        wo = float(womersley_number(mount, f))
+        with limits_expected():  # the caller reports the limits passed
+            qs = float(dynamic_stiffness(mount, [f]).quasi_steady_error[0, 0])
+    label = _chamber_pressure(res, name)
+    p_min, cav = None, np.zeros(t.shape, dtype=bool)
+    if label is not None:
+        p = np.asarray(res.outputs[label])[keep]
+        p_min, cav = float(mount.static_pressure + p.min()), _cavitating(mount, p)
+    first = {
+        "womersley": float(t[0]) if qs > QUASI_STEADY_TOLERANCE else math.nan,
+        "transition": _first_time(t, re > TRANSITION_REYNOLDS),
+        "stokes_layer": _first_time(t, stokes > STOKES_REYNOLDS_LIMIT),
+        "stroke": _first_time(t, stroke > STROKE_LIMIT),
+        "cavitation": _first_time(t, cav),
+    }
+    return TrackFlowValidity(
+        name=name,
+        mount=mount,
+        start=float(t[0]),
+        reynolds=float(re.max()),
+        stroke_ratio=float(stroke[-1]),
+        frequency=f,
+        womersley=wo,
+        quasi_steady_error=qs,
+        stokes_reynolds=float(stokes.max()),
+        min_pressure=p_min,
+        cavitation=bool(cav.any()),
+        first_times=MappingProxyType(first),
+    )
 
 
 def cavitating_outputs(res: VehicleResponseData, mounts: dict) -> list[str]:
@@ -277,7 +642,6 @@ def cavitating_outputs(res: VehicleResponseData, mounts: dict) -> list[str]:
         m = mounts.get(name.removeprefix("p_chamber").lstrip("_") or "mount", first)
         if not name.startswith("p_chamber") or not isinstance(m, HydraulicMount):
             continue
-        if m.cavitation == "flag":
-            t = res.time[m.static_pressure + np.asarray(p) < m.vapour_pressure]
-            out += [f"{name} for {t.size} samples from t = {t[0]:g} s"] if t.size else []
+        t = res.time[_cavitating(m, p)]
+        out += [f"{name} for {t.size} samples from t = {t[0]:g} s"] if t.size else []
     return out
