@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import MappingProxyType
 
 import control as ct
@@ -161,7 +161,8 @@ def flow_frequency(time, velocity) -> float:
     """The frequency that carries a track flow: the largest peak of its velocity's spectrum.
 
     The one-sided periodogram (Hann window, mean removed, zero-padded to
-    :data:`FREQUENCY_PADDING` times the record) of the velocity; its largest value above 0 Hz.
+    :data:`FREQUENCY_PADDING` times the record) of the velocity: its largest value above 0 Hz,
+    placed between the bins by a parabola through the log power there and at its neighbours.
     The dominant frequency rather than a power-weighted mean: a harmonic response and the
     free track resonance left by a transient each show as their own peak, where a mean of
     the two would describe neither.
@@ -189,7 +190,11 @@ def flow_frequency(time, velocity) -> float:
         return 0.0
     fs = 1.0 / float(time[1] - time[0])
     f, power = periodogram(v, fs=fs, window="hann", nfft=FREQUENCY_PADDING * v.size)
-    return float(f[1 + np.argmax(power[1:])])
+    k = 1 + int(np.argmax(power[1:]))
+    if k + 1 >= power.size or not np.all(power[k - 1 : k + 2] > 0):
+        return float(f[k])
+    a, b, c = np.log(power[k - 1 : k + 2])  # a parabola through the log power at the peak
+    return float(f[k] + 0.5 * (a - c) / (a - 2 * b + c) * (f[1] - f[0]))
 
 
 @dataclass(frozen=True)
@@ -238,7 +243,8 @@ class TrackFlowValidity:
     first_times : mapping of str to float
         By kind of :data:`~mountctl.mount.results.VALIDITY_KINDS`: the first time (s) past
         that limit (the peaks above and the running stroke; the record's start for the
-        frequency's quasi-steady error), NaN where the limit holds.
+        frequency's quasi-steady error), NaN where the limit holds or does not apply to the
+        model in use (:attr:`validity`).
     """
 
     name: str
@@ -605,7 +611,7 @@ def _track_flow(res: VehicleResponseData, name: str, mount: HydraulicMount, keep
         "stroke": _first_time(t, stroke > STROKE_LIMIT),
         "cavitation": _first_time(t, cav),
     }
-    return TrackFlowValidity(
+    rec = TrackFlowValidity(
         name=name,
         mount=mount,
         start=float(t[0]),
@@ -619,6 +625,9 @@ def _track_flow(res: VehicleResponseData, name: str, mount: HydraulicMount, keep
         cavitation=bool(cav.any()),
         first_times=MappingProxyType(first),
     )
+    passed = rec.validity  # a limit that does not apply to the model in use is not passed
+    times = {k: t_k if passed[k] else math.nan for k, t_k in first.items()}
+    return replace(rec, first_times=MappingProxyType(times))
 
 
 def cavitating_outputs(res: VehicleResponseData, mounts: dict) -> list[str]:
