@@ -140,6 +140,26 @@ def _open_mounts(track, mounts: dict) -> dict:
     return {"mounts": dict(mounts)} if isinstance(track, str) and track == "open" else {}
 
 
+def vehicle_system(parts: dict, name: str, params: dict) -> ct.StateSpace:
+    """The vehicle's interconnection of the blocks and signals gathered in ``parts``.
+
+    ``parts`` holds the lists ``systems, connections, inplist, inputs, outlist, outputs`` of
+    ``ct.interconnect``; the blocks' outputs that no connection uses are left unused on
+    purpose (``check_unused=False``). ``params`` is recorded as the system's ``params``.
+    """
+    return ct.interconnect(
+        parts["systems"],
+        connections=parts["connections"],
+        inplist=parts["inplist"],
+        inputs=parts["inputs"],
+        outlist=parts["outlist"],
+        outputs=parts["outputs"],
+        name=name,
+        check_unused=False,
+        params=params,
+    )
+
+
 def mount_connections(
     block: str, top: str, top_point: str, base: str, base_point: str, axes=None
 ) -> list:

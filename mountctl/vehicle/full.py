@@ -35,6 +35,7 @@ from ._assembly import (
     crank_axis_block,
     mount_connections,
     mount_layout,
+    vehicle_system,
 )
 from .params import FullVehicleParams
 
@@ -223,16 +224,10 @@ def full_vehicle(
             add_mount_signals(parts, blk, m.stiffness, track, pressure=f"p_chamber_{n}", suffix=n)
     inplist.insert(4, gravity)
     inputs.insert(4, "gravity")
-    return ct.interconnect(
-        systems,
-        connections=connections,
-        inplist=inplist,
-        inputs=inputs,
-        outlist=outlist,
-        outputs=outputs,
-        name=name,
-        check_unused=False,
-        params={
+    return vehicle_system(
+        parts,
+        name,
+        {
             "wheelbase": params.wheelbase,
             **({"mount_layout": mount_layout(powertrain)} if powertrain is not None else {}),
             **_open_mounts(track, {m.name: m.stiffness for m in mounts}),

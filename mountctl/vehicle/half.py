@@ -35,6 +35,7 @@ from ._assembly import (
     mount_connections,
     mount_layout,
     mount_list,
+    vehicle_system,
 )
 from .params import HalfCarParams, PitchPlaneEngine, default_full_vehicle
 
@@ -206,16 +207,8 @@ def half_car(
             outlist += [f"body.a_{n}", f"{n}.f_base", [f"engine.z_{n}", f"-body.z_{n}"]]
             outputs += [f"a_body_{n}", f"f_{n}", f"mount_deflection{n[5:]}"]
             add_mount_signals(parts, blk, m, track, pressure=f"p_chamber_{n}")
-    return ct.interconnect(
-        systems,
-        connections=connections,
-        inplist=inplist,
-        inputs=inputs,
-        outlist=outlist,
-        outputs=outputs,
-        name=name,
-        check_unused=False,
-        params={"wheelbase": params.wheelbase, **_open_mounts(track, recorded)},
+    return vehicle_system(
+        parts, name, {"wheelbase": params.wheelbase, **_open_mounts(track, recorded)}
     )
 
 
@@ -271,16 +264,10 @@ def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position,
         parts["outlist"] += [f"body.az_{bn}", f"{bn}.fz_base", [f"engine.z_{n}", f"-body.z_{bn}"]]
         parts["outputs"] += [f"a_body_{bn}", f"f_mount_{n}", f"mount_deflection_{n}"]
         add_mount_signals(parts, blk, m.stiffness, track, pressure=f"p_chamber_{n}", suffix=n)
-    return ct.interconnect(
-        parts["systems"],
-        connections=parts["connections"],
-        inplist=parts["inplist"],
-        inputs=parts["inputs"],
-        outlist=parts["outlist"],
-        outputs=parts["outputs"],
-        name=name,
-        check_unused=False,
-        params={
+    return vehicle_system(
+        parts,
+        name,
+        {
             "wheelbase": params.wheelbase,
             "mount_layout": mount_layout(pt),
             **_open_mounts(track, {m.name: m.stiffness for m in pt.mounts}),

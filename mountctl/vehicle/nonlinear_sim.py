@@ -114,6 +114,15 @@ def _partition(system, mounts, sampled: list, engine_input) -> LurePartition:
     return part
 
 
+def _excitation(system, time, mounts, road, inputs, engine):
+    """The output times, the sampled inputs at them (by input name) and the Lur'e partition
+    with that excitation: the set-up both :func:`simulate_nonlinear` and
+    :func:`nonlinear_iosys` start from."""
+    t = time_grid(time)
+    given = _sampled_inputs(system, t, road, inputs, engine)
+    return t, given, _partition(system, mounts, list(given), engine.input if engine else None)
+
+
 def _channel_forces(part: LurePartition, x, s, f) -> np.ndarray:
     """The channel laws phi(y), y = C_n x + D_ns s + D_ne F, at one time or along a grid.
 
@@ -217,9 +226,7 @@ def simulate_nonlinear(
     options = options or SimulationOptions()
     if not isinstance(options, SimulationOptions):
         raise ValueError(f"options must be SimulationOptions, got {options!r}")
-    t = time_grid(time)
-    given = _sampled_inputs(system, t, road, inputs, engine)
-    part = _partition(system, mounts, list(given), engine.input if engine else None)
+    t, given, part = _excitation(system, time, mounts, road, inputs, engine)
     x, details = None, {}
     if options.integrator in ("auto", "dopri5"):
         limit = options.max_num_steps
@@ -304,9 +311,7 @@ def nonlinear_iosys(
     control.NonlinearIOSystem
         No inputs; the outputs and states of ``system``.
     """
-    t = time_grid(time)
-    given = _sampled_inputs(system, t, road, inputs, engine)
-    part = _partition(system, mounts, list(given), engine.input if engine else None)
+    t, given, part = _excitation(system, time, mounts, road, inputs, engine)
     b_s, b_e, _, _ = _excitation_blocks(part, len(given))
     splines = _input_splines(t, given)
     labels = system.input_labels

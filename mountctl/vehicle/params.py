@@ -115,9 +115,20 @@ class Corner:
         )
 
 
+class _TwoAxles:
+    """A body on a front and a rear axle (fields ``cg_to_front``, ``cg_to_rear``, m)."""
+
+    __slots__ = ()
+
+    @property
+    def wheelbase(self) -> float:
+        """Distance between the axles, cg_to_front + cg_to_rear, m."""
+        return self.cg_to_front + self.cg_to_rear
+
+
 @parameter_set
 @dataclass(frozen=True)
-class HalfCarParams:
+class HalfCarParams(_TwoAxles):
     """A pitch-plane (bicycle) half car: body heave and pitch on a front and a rear axle."""
 
     body_mass: float = _mass("Sprung mass without the engine.")
@@ -130,11 +141,6 @@ class HalfCarParams:
     def __post_init__(self):
         with checked(self):
             pass
-
-    @property
-    def wheelbase(self) -> float:
-        """m."""
-        return self.cg_to_front + self.cg_to_rear
 
 
 @parameter_set
@@ -171,7 +177,7 @@ class PitchPlaneEngine:
 
 @parameter_set
 @dataclass(frozen=True)
-class FullVehicleParams:
+class FullVehicleParams(_TwoAxles):
     """Body heave, roll and pitch on four wheel stations (ISO 8855 axes, x forward, y left)."""
 
     body_mass: float = _mass("Sprung mass without the powertrain.")
@@ -199,11 +205,6 @@ class FullVehicleParams:
             pos = self.powertrain_position
             if len(pos) != 3:
                 raise ValueError(f"powertrain_position must be (x, y, z) in m, got {pos!r}")
-
-    @property
-    def wheelbase(self) -> float:
-        """m."""
-        return self.cg_to_front + self.cg_to_rear
 
 
 def default_full_vehicle() -> FullVehicleParams:

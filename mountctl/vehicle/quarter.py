@@ -15,7 +15,7 @@ from ..bodies import point_mass, spring_damper, tyre_spring
 from ..engine.on_mount import engine_mass, engine_on_mount
 from ..mount.blocks import mount_block
 from ..mount.rubber import DEFAULT_RUBBER
-from ._assembly import _open_mounts, add_mount_signals, mount_list
+from ._assembly import _open_mounts, add_mount_signals, mount_list, vehicle_system
 from .params import QuarterCarParams
 
 __all__ = ["engine_on_mount", "quarter_car"]
@@ -165,19 +165,12 @@ def quarter_car(
         inputs.append("f_engine")
         outlist += ["engine.z", "engine.v", "engine.a", "mount.f_base", ["engine.z", "-body.z"]]
         outputs += ["z_engine", "v_engine", "a_engine", "f_mount", "mount_deflection"]
-        parts = {"inplist": inplist, "inputs": inputs, "outlist": outlist, "outputs": outputs}
+    parts = {"inplist": inplist, "inputs": inputs, "outlist": outlist, "outputs": outputs}
+    if engine is not None:
         add_mount_signals(parts, mnt, mount, track, pressure="p_chamber")
     connections.append(body_forces)
     inplist.insert(1, gravity)
     inputs.insert(1, "gravity")
-    return ct.interconnect(
-        systems,
-        connections=connections,
-        inplist=inplist,
-        inputs=inputs,
-        outlist=outlist,
-        outputs=outputs,
-        name=name,
-        check_unused=False,
-        params=_open_mounts(track, {"mount": mount} if mount is not None else {}),
-    )
+    parts.update(systems=systems, connections=connections)
+    recorded = _open_mounts(track, {"mount": mount} if mount is not None else {})
+    return vehicle_system(parts, name, recorded)
