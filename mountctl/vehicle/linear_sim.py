@@ -52,7 +52,8 @@ def simulate_linear(
         Any other sampled inputs.
     mounts : mapping of str to mount parameters, optional
         The mounts by block name (``{"mount": params}`` for the quarter car), for the
-        validity numbers of the hydraulic ones (:meth:`VehicleResponseData.track_flow`).
+        validity numbers of the hydraulic ones
+        (:meth:`~mountctl.vehicle.results.VehicleResponseData.track_flow`).
         ``None`` (default): the mounts the builder recorded (a powertrain's mounts, or
         ``system.params["mounts"]``), none if it recorded none.
     samples_per_period : int
@@ -67,7 +68,8 @@ def simulate_linear(
     VehicleResponseData
         A ``control.TimeResponseData`` with named signals; ``options`` records the solver and
         the grid refinement, ``mounts`` the mounts whose track flow
-        :meth:`~VehicleResponseData.validity` judges against the model's limits.
+        :meth:`~mountctl.vehicle.results.VehicleResponseData.validity` judges against the
+        model's limits.
 
     Examples
     --------

@@ -205,7 +205,8 @@ def simulate_nonlinear(
         A ``control.TimeResponseData`` with named signals; ``options`` records the solver,
         the tolerances, the number of steps and right-hand side evaluations; ``mounts`` the
         mounts (``mounts``, else the builder's record), whose track flow
-        :meth:`~VehicleResponseData.validity` judges against the model's limits.
+        :meth:`~mountctl.vehicle.results.VehicleResponseData.validity` judges against the
+        model's limits.
 
     Examples
     --------

@@ -239,7 +239,7 @@ class TrackFlowValidity:
         has no chamber-pressure output for the mount).
     cavitation : bool
         The chamber goes below the vapour pressure (``cavitation="flag"``; under
-        ``"model"`` its floor holds the chamber, as :func:`cavitating_outputs`).
+        ``"model"`` its floor holds the chamber, as the simulation's own cavitation warning).
     first_times : mapping of str to float
         By kind of :data:`~mountctl.mount.results.VALIDITY_KINDS`: the first time (s) past
         that limit (the peaks above and the running stroke; the record's start for the
@@ -461,12 +461,12 @@ class VehicleResponseData(ct.TimeResponseData):
         Returns
         -------
         dict of str to TrackFlowValidity
-            By mount block name, the hydraulic mounts of :attr:`mounts` in their order.
+            By mount block name, the hydraulic mounts of ``mounts`` in their order.
 
         Raises
         ------
         ValueError
-            A hydraulic mount of :attr:`mounts` has no chamber states in the system.
+            A hydraulic mount of ``mounts`` has no chamber states in the system.
         """
         keep = self._mask(transient)
         return {
