@@ -140,6 +140,20 @@ def _open_mounts(track, mounts: dict) -> dict:
     return {"mounts": dict(mounts)} if isinstance(track, str) and track == "open" else {}
 
 
+def vehicle_parts(body) -> dict:
+    """The lists of an interconnection being built around the body block ``body``.
+
+    ``systems`` (the body), ``connections``, ``gravity`` (the body's ``g``), ``inplist``,
+    ``inputs``, ``outlist`` and ``outputs``: filled in place by the builders,
+    :func:`add_wheel_corner` and :func:`add_mount_signals`, closed by :func:`vehicle_system`.
+    """
+    parts = {k: [] for k in ("systems", "connections", "gravity", "inplist", "inputs")}
+    parts.update(outlist=[], outputs=[])
+    parts["systems"].append(body)
+    parts["gravity"].append(f"{body.name}.g")
+    return parts
+
+
 def vehicle_system(parts: dict, name: str, params: dict) -> ct.StateSpace:
     """The vehicle's interconnection of the blocks and signals gathered in ``parts``.
 

@@ -35,6 +35,7 @@ from ._assembly import (
     crank_axis_block,
     mount_connections,
     mount_layout,
+    vehicle_parts,
     vehicle_system,
 )
 from .params import FullVehicleParams
@@ -161,23 +162,15 @@ def full_vehicle(
         directions="xyz",
         name="body",
     )
-    systems = [body]
-    connections = []
-    gravity = ["body.g"]
-    inplist, inputs = [], []
-    outlist = ["body.z", "body.roll", "body.pitch", "body.dz", "body.ddz", "body.ddroll"]
+    parts = vehicle_parts(body)
+    systems, connections, gravity = parts["systems"], parts["connections"], parts["gravity"]
+    inplist, inputs, outlist, outputs = (
+        parts[k] for k in ("inplist", "inputs", "outlist", "outputs")
+    )
+    outlist += ["body.z", "body.roll", "body.pitch", "body.dz", "body.ddz", "body.ddroll"]
     outlist += ["body.ddpitch"] + [f"body.az_{c}" for c in CORNERS]
-    outputs = ["z_body", "roll_body", "pitch_body", "v_body", "a_body", "roll_acc_body"]
+    outputs += ["z_body", "roll_body", "pitch_body", "v_body", "a_body", "roll_acc_body"]
     outputs += ["pitch_acc_body"] + [f"a_body_{c}" for c in CORNERS]
-    parts = {
-        "systems": systems,
-        "connections": connections,
-        "gravity": gravity,
-        "inplist": inplist,
-        "inputs": inputs,
-        "outlist": outlist,
-        "outputs": outputs,
-    }
     for c in CORNERS:
         corner = params.front if c[0] == "f" else params.rear
         add_wheel_corner(parts, corner, c, z=f"body.z_{c}", v=f"body.vz_{c}", f=f"body.fz_{c}")

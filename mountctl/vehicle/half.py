@@ -35,6 +35,7 @@ from ._assembly import (
     mount_connections,
     mount_layout,
     mount_list,
+    vehicle_parts,
     vehicle_system,
 )
 from .params import HalfCarParams, PitchPlaneEngine, default_full_vehicle
@@ -148,19 +149,11 @@ def half_car(
     body = rigid_body(
         params.body_mass, [params.pitch_inertia], ["z", "pitch"], points, name="body"
     )
-    systems = [body]
-    connections = []
-    inplist, inputs, outlist, outputs = [], [], [], []
-    gravity = ["body.g"]
-    parts = {
-        "systems": systems,
-        "connections": connections,
-        "gravity": gravity,
-        "inplist": inplist,
-        "inputs": inputs,
-        "outlist": outlist,
-        "outputs": outputs,
-    }
+    parts = vehicle_parts(body)
+    systems, connections, gravity = parts["systems"], parts["connections"], parts["gravity"]
+    inplist, inputs, outlist, outputs = (
+        parts[k] for k in ("inplist", "inputs", "outlist", "outputs")
+    )
     for ax, corner in (("front", params.front), ("rear", params.rear)):
         add_wheel_corner(parts, corner, ax, z=f"body.z_{ax}", v=f"body.v_{ax}", f=f"body.f_{ax}")
     inplist.append(gravity)
@@ -235,15 +228,11 @@ def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position,
         pt.mass, [pt.inertia[1][1]], ["x", "z", "pitch"], epoints, directions="xz",
         translations=2, loads=["fx", "fz", "my"], vertical="z", name="engine",
     )  # fmt: skip
-    parts = {
-        "systems": [body, eng],
-        "connections": [],
-        "gravity": ["body.g", "engine.g"],
-        "inplist": [],
-        "inputs": [],
-        "outlist": ["body.z", "body.pitch", "body.dz", "body.dpitch", "body.ddz"],
-        "outputs": ["z_body", "pitch_body", "v_body", "pitch_rate_body", "a_body"],
-    }
+    parts = vehicle_parts(body)
+    parts["systems"].append(eng)
+    parts["gravity"].append("engine.g")
+    parts["outlist"] += ["body.z", "body.pitch", "body.dz", "body.dpitch", "body.ddz"]
+    parts["outputs"] += ["z_body", "pitch_body", "v_body", "pitch_rate_body", "a_body"]
     parts["outlist"] += ["body.ddpitch", "body.az_front", "body.az_rear"]
     parts["outputs"] += ["pitch_acc_body", "a_body_front", "a_body_rear"]
     for ax, corner in (("front", params.front), ("rear", params.rear)):
