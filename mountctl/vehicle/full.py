@@ -35,6 +35,8 @@ from ._assembly import (
     crank_axis_block,
     mount_connections,
     mount_layout,
+    vehicle_parts,
+    vehicle_system,
 )
 from .params import FullVehicleParams
 
@@ -160,23 +162,15 @@ def full_vehicle(
         directions="xyz",
         name="body",
     )
-    systems = [body]
-    connections = []
-    gravity = ["body.g"]
-    inplist, inputs = [], []
-    outlist = ["body.z", "body.roll", "body.pitch", "body.dz", "body.ddz", "body.ddroll"]
+    parts = vehicle_parts(body)
+    systems, connections, gravity = parts["systems"], parts["connections"], parts["gravity"]
+    inplist, inputs, outlist, outputs = (
+        parts[k] for k in ("inplist", "inputs", "outlist", "outputs")
+    )
+    outlist += ["body.z", "body.roll", "body.pitch", "body.dz", "body.ddz", "body.ddroll"]
     outlist += ["body.ddpitch"] + [f"body.az_{c}" for c in CORNERS]
-    outputs = ["z_body", "roll_body", "pitch_body", "v_body", "a_body", "roll_acc_body"]
+    outputs += ["z_body", "roll_body", "pitch_body", "v_body", "a_body", "roll_acc_body"]
     outputs += ["pitch_acc_body"] + [f"a_body_{c}" for c in CORNERS]
-    parts = {
-        "systems": systems,
-        "connections": connections,
-        "gravity": gravity,
-        "inplist": inplist,
-        "inputs": inputs,
-        "outlist": outlist,
-        "outputs": outputs,
-    }
     for c in CORNERS:
         corner = params.front if c[0] == "f" else params.rear
         add_wheel_corner(parts, corner, c, z=f"body.z_{c}", v=f"body.vz_{c}", f=f"body.fz_{c}")
@@ -223,16 +217,10 @@ def full_vehicle(
             add_mount_signals(parts, blk, m.stiffness, track, pressure=f"p_chamber_{n}", suffix=n)
     inplist.insert(4, gravity)
     inputs.insert(4, "gravity")
-    return ct.interconnect(
-        systems,
-        connections=connections,
-        inplist=inplist,
-        inputs=inputs,
-        outlist=outlist,
-        outputs=outputs,
-        name=name,
-        check_unused=False,
-        params={
+    return vehicle_system(
+        parts,
+        name,
+        {
             "wheelbase": params.wheelbase,
             **({"mount_layout": mount_layout(powertrain)} if powertrain is not None else {}),
             **_open_mounts(track, {m.name: m.stiffness for m in mounts}),

@@ -42,7 +42,13 @@ from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
 from .explicit import integrate_explicit
 from .implicit import _excitation_blocks, implicit_states
-from .results import SimulationOptions, VehicleResponseData, _time_response, cavitating_outputs
+from .results import (
+    SimulationOptions,
+    VehicleResponseData,
+    _recorded_mounts,
+    _time_response,
+    cavitating_outputs,
+)
 from .sampled_inputs import _input_splines, _sampled_inputs
 
 __all__ = ["nonlinear_iosys", "simulate_nonlinear"]
@@ -106,6 +112,15 @@ def _partition(system, mounts, sampled: list, engine_input) -> LurePartition:
     if part.algebraic_loop:
         raise ValueError("the channel outputs feed through directly from the channel inputs")
     return part
+
+
+def _excitation(system, time, mounts, road, inputs, engine):
+    """The output times, the sampled inputs at them (by input name) and the Lur'e partition
+    with that excitation: the set-up both :func:`simulate_nonlinear` and
+    :func:`nonlinear_iosys` start from."""
+    t = time_grid(time)
+    given = _sampled_inputs(system, t, road, inputs, engine)
+    return t, given, _partition(system, mounts, list(given), engine.input if engine else None)
 
 
 def _channel_forces(part: LurePartition, x, s, f) -> np.ndarray:
@@ -188,7 +203,10 @@ def simulate_nonlinear(
     -------
     VehicleResponseData
         A ``control.TimeResponseData`` with named signals; ``options`` records the solver,
-        the tolerances, the number of steps and right-hand side evaluations.
+        the tolerances, the number of steps and right-hand side evaluations; ``mounts`` the
+        mounts (``mounts``, else the builder's record), whose track flow
+        :meth:`~mountctl.vehicle.results.VehicleResponseData.validity` judges against the
+        model's limits.
 
     Examples
     --------
@@ -209,9 +227,7 @@ def simulate_nonlinear(
     options = options or SimulationOptions()
     if not isinstance(options, SimulationOptions):
         raise ValueError(f"options must be SimulationOptions, got {options!r}")
-    t = time_grid(time)
-    given = _sampled_inputs(system, t, road, inputs, engine)
-    part = _partition(system, mounts, list(given), engine.input if engine else None)
+    t, given, part = _excitation(system, time, mounts, road, inputs, engine)
     x, details = None, {}
     if options.integrator in ("auto", "dopri5"):
         limit = options.max_num_steps
@@ -244,6 +260,7 @@ def simulate_nonlinear(
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
     u_full, _ = _full_inputs(system, part, t, given, engine, x)
+    channel_mounts = _mount_map(system, mounts)
     res = _time_response(
         system,
         t,
@@ -251,8 +268,9 @@ def simulate_nonlinear(
         u_full,
         "nonlinear",
         {"reltol": options.reltol, "abstol": options.abstol, **details},
+        channel_mounts or _recorded_mounts(system),
     )
-    warn_cavitation(cavitating_outputs(res, _mount_map(system, mounts)), "simulate_nonlinear")
+    warn_cavitation(cavitating_outputs(res, channel_mounts), "simulate_nonlinear")
     return res
 
 
@@ -294,9 +312,7 @@ def nonlinear_iosys(
     control.NonlinearIOSystem
         No inputs; the outputs and states of ``system``.
     """
-    t = time_grid(time)
-    given = _sampled_inputs(system, t, road, inputs, engine)
-    part = _partition(system, mounts, list(given), engine.input if engine else None)
+    t, given, part = _excitation(system, time, mounts, road, inputs, engine)
     b_s, b_e, _, _ = _excitation_blocks(part, len(given))
     splines = _input_splines(t, given)
     labels = system.input_labels
