@@ -9,17 +9,12 @@ import numpy as np
 from .._results import _friction, _Result, span
 from ..mount.params import HydraulicMount, RubberMount
 from ..mount.results import (
+    ValidityNumbers,
     cavitating,
-    limit_names,
+    limit_columns,
     max_multiplier,
     model_limits,
     stable_points,
-)
-from ..mount.track_flow import (
-    laminar_breakdown,
-    quasi_steady_error,
-    stokes_reynolds_number,
-    stroke_ratio,
 )
 from ..nonlinear.floquet import classify
 from ..nonlinear.harmonic_balance import HBOptions
@@ -148,43 +143,40 @@ class EngineResponseResult(_Result):
         """Excitation (second-order) angular frequency, rad/s."""
         return 2 * np.pi * self.frequency
 
-    def _chamber_speed(self) -> np.ndarray:
-        if self.chamber_velocity is None or not isinstance(self.mount, HydraulicMount):
-            return np.zeros(self.rpm.shape)
-        return np.abs(self.chamber_velocity)
+    def _numbers(self, name: str, dtype=float) -> np.ndarray:
+        """One of the mount's :class:`~mountctl.mount.results.ValidityNumbers` per speed
+        (zero, or False, for a rubber mount)."""
+        if not isinstance(self.mount, HydraulicMount):
+            return np.zeros(self.rpm.shape, dtype=dtype)
+        v_c = np.zeros(self.rpm.shape) if self.chamber_velocity is None else self.chamber_velocity
+        numbers = ValidityNumbers(
+            self.mount, self.frequency, v_c, self.displacement, self.transmitted_force
+        )
+        return getattr(numbers, name)
 
     @property
     def reynolds(self) -> np.ndarray:
         """Track Reynolds number at the first-harmonic velocity amplitude (0 for a rubber
         mount)."""
-        if not isinstance(self.mount, HydraulicMount):
-            return np.zeros(self.rpm.shape)
-        return self.mount.reynolds_number(self.mount.area_ratio * self._chamber_speed())
+        return self._numbers("reynolds")
 
     @property
     def stroke_ratio(self) -> np.ndarray:
         """Peak-to-peak fluid stroke in the track over its length, 2 (A_c/A_t) |x_c| / L_t,
         of the first harmonic."""
-        if not isinstance(self.mount, HydraulicMount):
-            return np.zeros(self.rpm.shape)
-        return stroke_ratio(self.mount, self._chamber_speed() / self.omega)
+        return self._numbers("stroke_ratio")
 
     @property
     def stokes_reynolds(self) -> np.ndarray:
         """Stokes-layer Reynolds number of the first harmonic
         (:func:`~mountctl.mount.track_flow.stokes_reynolds_number`)."""
-        if not isinstance(self.mount, HydraulicMount):
-            return np.zeros(self.rpm.shape)
-        return stokes_reynolds_number(self.mount, self._chamber_speed(), self.frequency)
+        return self._numbers("stokes_reynolds")
 
     @property
     def laminar_breakdown(self) -> np.ndarray:
         """Where an unsteady track's laminar solution is doubtful
         (:func:`~mountctl.mount.track_flow.laminar_breakdown`); all False otherwise."""
-        m = self.mount
-        if not isinstance(m, HydraulicMount) or m.track_flow != "unsteady":
-            return np.zeros(self.rpm.shape, dtype=bool)
-        return laminar_breakdown(self)
+        return self._numbers("laminar_breakdown", bool)
 
     @property
     def quasi_steady_error(self) -> np.ndarray:
@@ -193,12 +185,7 @@ class EngineResponseResult(_Result):
         engine displacement and F the transmitted force of the first harmonic (as
         :attr:`mountctl.mount.DynamicStiffnessResult.quasi_steady_error` with K* = F / X);
         zero for a rubber mount and for ``track_flow="unsteady"``."""
-        m = self.mount
-        if not isinstance(m, HydraulicMount) or m.track_flow != "quasi_steady":
-            return np.zeros(self.rpm.shape)
-        x = self.displacement  # K* = F / X and X_c / X of the first harmonic
-        gain = self._chamber_speed() / self.omega / x
-        return quasi_steady_error(m, self.omega, gain, self.transmitted_force / x)
+        return self._numbers("quasi_steady_error")
 
     @property
     def validity(self) -> dict:
@@ -229,11 +216,4 @@ class EngineResponseResult(_Result):
             "force_n": self.transmitted_force,
             "chamber_pressure_kpa": 1e-3 * self.chamber_pressure,
         }
-        if self.min_pressure is not None:
-            cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
-            cols["cavitation"] = self.cavitation
-        if self.min_linear_pressure is not None:
-            cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
-        if isinstance(self.mount, HydraulicMount):
-            cols["model_limits"] = limit_names(self.validity)
-        return cols
+        return cols | limit_columns(self)

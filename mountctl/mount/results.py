@@ -31,7 +31,9 @@ __all__ = [
     "VALIDITY_KINDS",
     "DynamicStiffnessResult",
     "TransmissibilityResult",
+    "ValidityNumbers",
     "check_stiffness",
+    "limit_columns",
     "limit_names",
     "model_limits",
     "write_csv",
@@ -162,7 +164,7 @@ def cavitating(result, shape) -> np.ndarray:
 
     Parameters
     ----------
-    result : DynamicStiffnessResult or EngineResponseResult
+    result : DynamicStiffnessResult, EngineResponseResult or ValidityNumbers
         The result (its mount, ``min_pressure`` and ``min_linear_pressure``).
     shape : tuple of int
         The shape of the answer when nothing is known (all False).
@@ -184,11 +186,12 @@ def model_limits(result) -> dict:
 
     The one rule for every result that carries the validity numbers (``quasi_steady_error``,
     ``reynolds``, ``laminar_breakdown``, ``stroke_ratio``, ``cavitation`` and ``mount``): the
-    dynamic stiffness and the engine on its mount.
+    dynamic stiffness, the engine on its mount and, through its :class:`ValidityNumbers`,
+    each hydraulic mount of a powertrain.
 
     Parameters
     ----------
-    result : DynamicStiffnessResult or EngineResponseResult
+    result : DynamicStiffnessResult, EngineResponseResult or ValidityNumbers
         The result.
 
     Returns
@@ -230,6 +233,168 @@ def limit_names(validity) -> np.ndarray:
     for i in np.ndindex(shape):
         out[i] = ";".join(k for k, m in passed.items() if m[i])
     return out
+
+
+def limit_columns(result, name: str | None = None) -> dict:
+    """The CSV columns of a result's chamber pressure and model limits.
+
+    ``min_pressure_kpa`` and ``cavitation`` (0/1) where the minimum pressure is known,
+    ``min_linear_pressure_kpa`` under ``cavitation="model"`` and, for a hydraulic mount,
+    ``model_limits`` (:func:`limit_names`); with ``name`` each column carries the mount's name
+    before its unit (``min_pressure_front_kpa``, ``model_limits_front``).
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult, EngineResponseResult or ValidityNumbers
+        The result (its ``mount``, ``min_pressure``, ``min_linear_pressure``, ``cavitation``
+        and ``validity``).
+    name : str, optional
+        The mount's name in a result of several mounts.
+
+    Returns
+    -------
+    dict of str to ndarray
+    """
+    tag = "" if name is None else f"_{name}"
+    cols = {}
+    if result.min_pressure is not None:
+        cols[f"min_pressure{tag}_kpa"] = 1e-3 * result.min_pressure
+        cols[f"cavitation{tag}"] = result.cavitation
+    if result.min_linear_pressure is not None:
+        cols[f"min_linear_pressure{tag}_kpa"] = 1e-3 * result.min_linear_pressure
+    if isinstance(result.mount, HydraulicMount):
+        cols[f"model_limits{tag}"] = limit_names(result.validity)
+    return cols
+
+
+@dataclass(frozen=True, repr=False)
+class ValidityNumbers:
+    r"""The validity numbers of a hydraulic mount's first harmonic, from its chamber velocity.
+
+    The numbers of :class:`DynamicStiffnessResult` (there from the chamber gain) for a mount
+    inside a larger system, where its top moves with the system's response: the engine on its
+    mount, each hydraulic mount of a powertrain. With v_c the first-harmonic chamber velocity
+    (chamber coordinates, the track's channel input), U = (A_c / A_t) |v_c| the track velocity
+    and |x_c| = |v_c| / omega:
+
+    .. math::
+
+        Re = \frac{\rho U D_h}{\mu},\qquad
+        \frac{2 (A_c / A_t) |x_c|}{L_t},\qquad
+        Re_\delta = \frac{U \delta}{\nu},\ \delta = \sqrt{2 \nu / \omega},\qquad
+        \frac{|x_c|^2 |\Delta Z_f|}{|X| |F|}
+
+    (Reynolds number, stroke ratio, Stokes-layer Reynolds number, quasi-steady error with
+    K* = F / X, :func:`~mountctl.mount.track_flow.quasi_steady_error`). Every number is zero
+    where omega = 0 (no motion at the mean).
+
+    Attributes
+    ----------
+    mount : HydraulicMount
+        The mount.
+    freq : ndarray
+        Frequency of the first harmonic, Hz (>= 0), broadcastable to ``chamber_velocity``.
+    chamber_velocity : ndarray, complex
+        First-harmonic chamber velocity v_c, m/s, per point.
+    displacement : ndarray
+        First-harmonic deflection X of the mount's top over its base along its axis, m
+        (complex or its modulus), the shape of ``chamber_velocity``.
+    force : ndarray
+        First-harmonic force F the mount puts on its base along its axis, N (complex or its
+        modulus).
+    min_pressure : ndarray or None
+        Minimum absolute chamber pressure over the cycle, Pa (after the vapour floor under
+        ``cavitation="model"``).
+    min_linear_pressure : ndarray or None
+        Under ``cavitation="model"``: the minimum of the linear chamber law's absolute
+        pressure, Pa; None otherwise.
+    """
+
+    mount: HydraulicMount
+    freq: np.ndarray
+    chamber_velocity: np.ndarray
+    displacement: np.ndarray
+    force: np.ndarray
+    min_pressure: np.ndarray | None = None
+    min_linear_pressure: np.ndarray | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.mount, HydraulicMount):
+            raise ValueError(f"mount must be a HydraulicMount, got {self.mount!r}")
+
+    @property
+    def _shape(self) -> tuple:
+        return np.shape(self.chamber_velocity)
+
+    @property
+    def _freq(self) -> np.ndarray:
+        return np.broadcast_to(np.asarray(self.freq, dtype=float), self._shape)
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular frequency of the first harmonic, rad/s, per point."""
+        return 2 * math.pi * self._freq
+
+    @property
+    def chamber_displacement(self) -> np.ndarray:
+        """First-harmonic chamber displacement amplitude |x_c| = |v_c| / omega, m (0 at 0 Hz)."""
+        w = self.omega
+        return np.where(w > 0, np.abs(self.chamber_velocity) / np.where(w > 0, w, 1.0), 0.0)
+
+    @property
+    def reynolds(self) -> np.ndarray:
+        """Track Reynolds number of the first harmonic, rho U D_h / mu."""
+        m = self.mount
+        return m.reynolds_number(m.area_ratio * np.abs(self.chamber_velocity))
+
+    @property
+    def stroke_ratio(self) -> np.ndarray:
+        """Peak-to-peak fluid stroke in the track over its length, 2 (A_c/A_t) |x_c| / L_t."""
+        return stroke_ratio(self.mount, self.chamber_displacement)
+
+    @property
+    def stokes_reynolds(self) -> np.ndarray:
+        """Stokes-layer Reynolds number U delta / nu of the first harmonic
+        (:func:`~mountctl.mount.track_flow.stokes_reynolds_number`)."""
+        f = self._freq
+        safe = np.where(f > 0, f, 1.0)
+        re = stokes_reynolds_number(self.mount, np.abs(self.chamber_velocity), safe)
+        return np.where(f > 0, re, 0.0)
+
+    @property
+    def laminar_breakdown(self) -> np.ndarray:
+        """Where an unsteady track's laminar solution is doubtful
+        (:func:`~mountctl.mount.track_flow.laminar_breakdown`); all False for a quasi-steady
+        track."""
+        if self.mount.track_flow != "unsteady":
+            return np.zeros(self._shape, dtype=bool)
+        return laminar_breakdown(self)
+
+    @property
+    def quasi_steady_error(self) -> np.ndarray:
+        """First-order relative change of the mount's force that the track's oscillating
+        laminar (Womersley) impedance would bring, |x_c|^2 |Delta Z_f| / (|X| |F|)
+        (:func:`~mountctl.mount.track_flow.quasi_steady_error` with K* = F / X); zero for
+        ``track_flow="unsteady"`` and where X or F vanish."""
+        if self.mount.track_flow != "quasi_steady":
+            return np.zeros(self._shape)
+        x, f = np.abs(self.displacement), np.abs(self.force)
+        moving = (x > 0) & (f > 0)
+        x_safe = np.where(moving, x, 1.0)
+        gain = self.chamber_displacement / x_safe
+        err = quasi_steady_error(self.mount, self.omega, gain, np.where(moving, f, 1.0) / x_safe)
+        return np.where(moving, err, 0.0)
+
+    @property
+    def cavitation(self) -> np.ndarray:
+        """Where the chamber cavitates (:func:`cavitating`)."""
+        return cavitating(self, self._shape)
+
+    @property
+    def validity(self) -> dict:
+        """Where the mount passes a limit of its model, one mask per kind
+        (:func:`model_limits`)."""
+        return model_limits(self)
 
 
 @dataclass(frozen=True, repr=False)
@@ -503,14 +668,7 @@ class DynamicStiffnessResult(_Result):
         }
         if isinstance(self.mount, HydraulicMount) and np.any(self.amplitude > 0):
             cols["pressure_kpa"] = 1e-3 * self.chamber_pressure
-        if self.min_pressure is not None:
-            cols["min_pressure_kpa"] = 1e-3 * self.min_pressure
-            cols["cavitation"] = self.cavitation
-        if self.min_linear_pressure is not None:
-            cols["min_linear_pressure_kpa"] = 1e-3 * self.min_linear_pressure
-        if isinstance(self.mount, HydraulicMount):
-            cols["model_limits"] = limit_names(self.validity)
-        return cols
+        return cols | limit_columns(self)
 
     def to_frd(self):
         """K* as ``ct.FrequencyResponseData`` in rad/s (``x_top`` to ``f_base``, N/m): one for a

@@ -315,7 +315,7 @@ def laminar_breakdown(result) -> np.ndarray:
 
     Parameters
     ----------
-    result : DynamicStiffnessResult or EngineResponseResult
+    result : DynamicStiffnessResult, EngineResponseResult or ValidityNumbers
         Of a hydraulic mount, with its first harmonic's Stokes-layer Reynolds number
         ``stokes_reynolds`` (:func:`stokes_reynolds_number`).
 
