@@ -1,4 +1,5 @@
-"""What the figures of every wing share: new Axes, length units, and the cavitation crosses.
+"""What the figures of every wing share: new Axes, length units, the cavitation crosses, the
+marks of the model's limits and the rings of unstable periodic orbits.
 
 matplotlib loads with the first figure a plot function makes, not with the package: a computed
 result does not pay for it.
@@ -109,3 +110,72 @@ def _two_axes(ax):
 
 def _label(a: float) -> str:
     return "linear (X -> 0)" if a == 0 else f"X = {a * 1e3:g} mm"
+
+
+_VALIDITY_MARKS = {
+    "womersley": ("v", "quasi-steady track off by > 5 % (Womersley)"),
+    "transition": ("s", "laminar friction past Re = 2300"),
+    "stokes_layer": ("s", "laminar track past its Stokes layer"),
+    "stroke": ("D", "fluid stroke longer than the track"),
+}
+"""Marker and legend entry of each kind of a result's ``.validity`` but cavitation (crossed
+out instead): open markers in the colour of the curve, which they do not hide
+(``mountctl.mount.plots.VALIDITY_MARKS``)."""
+
+
+def _validity_masks(result, validity) -> dict:
+    """The kinds to mark: none (False), every kind of ``_VALIDITY_MARKS`` (True) or those
+    named, each with its mask where it has points."""
+    if validity is False or validity is None:
+        return {}
+    kinds = list(_VALIDITY_MARKS) if validity is True else list(validity)
+    unknown = [k for k in kinds if k not in _VALIDITY_MARKS]
+    if unknown:
+        raise ValueError(
+            f"validity must be True, False or kinds of {tuple(_VALIDITY_MARKS)}, got {unknown!r} "
+            "(cavitation is crossed out with cavitation=True)"
+        )
+    masks = result.validity
+    return {k: np.asarray(masks[k], bool) for k in kinds if np.any(masks[k])}
+
+
+def _mark(ax, x, y, mask, kind, color) -> None:
+    """Open markers of ``kind`` on the points of one curve where ``mask``."""
+    if np.any(mask):
+        ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], _VALIDITY_MARKS[kind][0], mfc="none",
+                mec=color, ms=5, mew=0.9, zorder=1.5)  # fmt: skip
+
+
+def _mark_legend(ax, kinds) -> None:
+    """One legend entry per kind marked."""
+    for kind in kinds:
+        marker, label = _VALIDITY_MARKS[kind]
+        ax.plot([], [], marker, mfc="none", mec="k", ms=5, mew=0.9, label=label)
+
+
+def _unstable_mask(result, stability, shape) -> np.ndarray | None:
+    """The points to ring as unstable orbits: the result's own (``True``), an array, or none."""
+    if stability is False or stability is None:
+        return None
+    if stability is True:
+        mask = ~np.asarray(getattr(result, "stable", np.ones(shape, bool)), dtype=bool)
+    else:
+        mask = np.asarray(stability, dtype=bool)
+        if mask.shape != tuple(shape):
+            raise ValueError(f"stability mask has shape {mask.shape}, the result {tuple(shape)}")
+    return mask if mask.any() else None
+
+
+def _ring(ax, x, y, mask, color) -> bool:
+    """Open circles on the points of ``mask`` (unstable periodic orbits); True if any."""
+    if mask is None or not np.any(mask):
+        return False
+    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], "o", mfc="none", mec=color, ms=7, mew=1.2,
+            zorder=3)  # fmt: skip
+    return True
+
+
+def _ring_legend(ax, color) -> None:
+    """One legend entry for the rings."""
+    ax.plot([], [], "o", mfc="none", mec=color, ms=7, mew=1.2,
+            label="unstable periodic orbit (Floquet)")  # fmt: skip

@@ -4,8 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._plotting import _cavitation_mask, _cross, _cross_legend, _length_unit, _quantity_axes
-from ..mount.plots import _mark, _mark_legend, _ring, _ring_legend, _unstable_mask, _validity_masks
+from .._plotting import (
+    _cavitation_mask,
+    _cross,
+    _cross_legend,
+    _length_unit,
+    _mark,
+    _mark_legend,
+    _quantity_axes,
+    _ring,
+    _ring_legend,
+    _unstable_mask,
+    _validity_masks,
+)
 
 __all__ = ["engine_response_plot"]
 

@@ -11,13 +11,20 @@ import control as ct
 import numpy as np
 
 from .._plotting import (
+    _VALIDITY_MARKS,
     _amplitude_label,
     _axes,
     _cavitation_mask,
     _cross,
     _cross_legend,
     _length_unit,
+    _mark,
+    _mark_legend,
     _quantity_axes,
+    _ring,
+    _ring_legend,
+    _unstable_mask,
+    _validity_masks,
 )
 from .._validate import frequency_grid
 
@@ -28,72 +35,9 @@ __all__ = [
     "transmissibility_plot",
 ]
 
-VALIDITY_MARKS = {
-    "womersley": ("v", "quasi-steady track off by > 5 % (Womersley)"),
-    "transition": ("s", "laminar friction past Re = 2300"),
-    "stokes_layer": ("s", "laminar track past its Stokes layer"),
-    "stroke": ("D", "fluid stroke longer than the track"),
-}
+VALIDITY_MARKS = _VALIDITY_MARKS
 """Marker and legend entry of each kind of a result's ``.validity`` but cavitation (crossed
 out instead): open markers in the colour of the amplitude's line, which they do not hide."""
-
-
-def _validity_masks(result, validity) -> dict:
-    """The kinds to mark: none (False), every kind of :data:`VALIDITY_MARKS` (True) or those
-    named, each with its mask where it has points."""
-    if validity is False or validity is None:
-        return {}
-    kinds = list(VALIDITY_MARKS) if validity is True else list(validity)
-    unknown = [k for k in kinds if k not in VALIDITY_MARKS]
-    if unknown:
-        raise ValueError(
-            f"validity must be True, False or kinds of {tuple(VALIDITY_MARKS)}, got {unknown!r} "
-            "(cavitation is crossed out with cavitation=True)"
-        )
-    masks = result.validity
-    return {k: np.asarray(masks[k], bool) for k in kinds if np.any(masks[k])}
-
-
-def _mark(ax, x, y, mask, kind, color) -> None:
-    """Open markers of ``kind`` on the points of one curve where ``mask``."""
-    if np.any(mask):
-        ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], VALIDITY_MARKS[kind][0], mfc="none",
-                mec=color, ms=5, mew=0.9, zorder=1.5)  # fmt: skip
-
-
-def _mark_legend(ax, kinds) -> None:
-    """One legend entry per kind marked."""
-    for kind in kinds:
-        marker, label = VALIDITY_MARKS[kind]
-        ax.plot([], [], marker, mfc="none", mec="k", ms=5, mew=0.9, label=label)
-
-
-def _unstable_mask(result, stability, shape) -> np.ndarray | None:
-    """The points to ring as unstable orbits: the result's own (``True``), an array, or none."""
-    if stability is False or stability is None:
-        return None
-    if stability is True:
-        mask = ~np.asarray(getattr(result, "stable", np.ones(shape, bool)), dtype=bool)
-    else:
-        mask = np.asarray(stability, dtype=bool)
-        if mask.shape != tuple(shape):
-            raise ValueError(f"stability mask has shape {mask.shape}, the result {tuple(shape)}")
-    return mask if mask.any() else None
-
-
-def _ring(ax, x, y, mask, color) -> bool:
-    """Open circles on the points of ``mask`` (unstable periodic orbits); True if any."""
-    if mask is None or not np.any(mask):
-        return False
-    ax.plot(np.asarray(x)[mask], np.asarray(y)[mask], "o", mfc="none", mec=color, ms=7, mew=1.2,
-            zorder=3)  # fmt: skip
-    return True
-
-
-def _ring_legend(ax, color) -> None:
-    """One legend entry for the rings."""
-    ax.plot([], [], "o", mfc="none", mec=color, ms=7, mew=1.2,
-            label="unstable periodic orbit (Floquet)")  # fmt: skip
 
 
 def dynamic_stiffness_plot(

@@ -4,6 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._plotting import (
+    _cross,
+    _cross_legend,
+    _mark,
+    _mark_legend,
+    _ring,
+    _ring_legend,
+    _unstable_mask,
+    _validity_masks,
+)
 from .geometry import COORDINATES
 
 __all__ = ["energy_plot", "order_response_plot"]
@@ -49,7 +59,7 @@ def energy_plot(result, ax=None, *, title=None):
 
 def order_response_plot(
     result, ax=None, *, quantity="mount_force", axis="w", coordinate="z", order=None,
-    label=None, title=None, **line_kw,
+    label=None, title=None, validity=False, stability=True, cavitation=False, **line_kw,
 ):  # fmt: skip
     """Response amplitude (zero-to-peak: the phasor's modulus) against engine speed.
 
@@ -71,12 +81,32 @@ def order_response_plot(
         Prefix of the legend entries.
     title : str, optional
         Axes title (default ``"engine order <order>"``; ``""`` for none).
+    validity : bool or sequence of str
+        Mark (open markers in the colour of each curve, one legend entry per kind, as
+        :func:`~mountctl.mount.plots.dynamic_stiffness_plot`) the speeds where a hydraulic
+        mount passes a limit of its model (``result.validity``): True for every kind but
+        cavitation, or the kinds named. A mount's force curve carries its own mount's marks;
+        a CG curve the marks of every mount.
+    stability : bool
+        Ring (open circles) the speeds whose periodic orbit is unstable (``result.stable``;
+        the amplitude-dependent response); False draws none.
+    cavitation : bool
+        Cross out (in black) the speeds where a mount's chamber cavitates
+        (``result.cavitation``), as ``validity`` marks.
     **line_kw
         Passed to ``Axes.plot``.
 
     Returns
     -------
     Axes
+
+    Examples
+    --------
+    >>> from mountctl.powertrain import order_response, yim2002_powertrain
+    >>> res = order_response(yim2002_powertrain("hydraulic"), [300.0, 445.0, 600.0])
+    >>> ax = order_response_plot(res, validity=True, cavitation=True)
+    >>> sorted(t.get_text() for t in ax.get_legend().get_texts())[:2]
+    ['chamber cavitates (p_min < p_vapour)', 'engine']
     """
     valid = ("mount_force", "displacement", "acceleration")
     if quantity not in valid:
@@ -92,11 +122,16 @@ def order_response_plot(
     i = orders.index(order)
     ax = _axes(ax)
     prefix = f"{label}, " if label else ""
+    marks = {k: m[i] for k, m in _validity_masks(result, validity).items()}  # (n_rpm, n_m)
+    rings = _unstable_mask(result, stability, result.freq.shape)
+    rings = None if rings is None else rings[i]
+    crosses = np.asarray(result.cavitation, bool)[i] if cavitation else None
+    curves = []  # (values, label, the mounts whose marks it carries)
     if quantity == "mount_force":
         a = "uvw".index(axis)
         for m, name in enumerate(result.mount_names):
-            ax.plot(result.rpm, 1e-3 * np.abs(result.mount_force[i, :, m, a]),
-                    label=f"{prefix}{name}", **line_kw)  # fmt: skip
+            values = 1e-3 * np.abs(result.mount_force[i, :, m, a])
+            curves.append((values, f"{prefix}{name}", [m]))
         ax.set_ylabel(f"force on base along mount axis {axis} (kN, 0-pk)")
     else:
         data = result.displacement if quantity == "displacement" else result.acceleration
@@ -105,9 +140,23 @@ def order_response_plot(
             scale, unit = 1e3, ("mm" if j < 3 else "mrad")
         else:
             scale, unit = 1.0, ("m/s^2" if j < 3 else "rad/s^2")
-        ax.plot(result.rpm, scale * np.abs(data[i, :, j]), label=f"{prefix}{coordinate}",
-                **line_kw)  # fmt: skip
+        every = list(range(len(result.mount_names)))
+        curves.append((scale * np.abs(data[i, :, j]), f"{prefix}{coordinate}", every))
         ax.set_ylabel(f"|{coordinate}| ({unit}, 0-pk)")
+    crossed = ringed = False
+    for values, name, mounts in curves:
+        (line,) = ax.plot(result.rpm, values, label=name, **line_kw)
+        color = line.get_color()
+        ringed |= _ring(ax, result.rpm, values, rings, color)
+        for kind, mask in marks.items():
+            _mark(ax, result.rpm, values, mask[:, mounts].any(axis=1), kind, color)
+        if crosses is not None:
+            crossed |= _cross(ax, result.rpm, values, crosses[:, mounts].any(axis=1), "k")
+    if crossed:
+        _cross_legend(ax, _cavitating_mount(result), "k")
+    if ringed:
+        _ring_legend(ax, "k")
+    _mark_legend(ax, marks)
     ax.set_yscale("log")
     ax.set_xlabel("engine speed (rpm)")
     title = f"engine order {order}" if title is None else title
@@ -116,3 +165,9 @@ def order_response_plot(
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax
+
+
+def _cavitating_mount(result):
+    """A hydraulic mount of the result, whose ``cavitation`` field names the crosses."""
+    hydraulic = [m.stiffness for m in result.powertrain.mounts if m.frequency_dependent]
+    return hydraulic[0] if hydraulic else None

@@ -7,7 +7,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..mount.results import _Result, frd, span
+from ..mount.results import (
+    VALIDITY_KINDS,
+    ValidityNumbers,
+    _Result,
+    frd,
+    limit_columns,
+    max_multiplier,
+    span,
+    stable_points,
+)
+from ..nonlinear.floquet import classify
 from ..nonlinear.harmonic_balance import HBOptions
 from .excitation import EngineExcitation
 from .geometry import COORDINATES
@@ -159,9 +169,40 @@ class OrderResponseResult(_Result):
     options : HBOptions or None
         The solver options (amplitude-dependent only).
     solutions : tuple of PeriodicSolution
-        One per order (amplitude-dependent only): all harmonics of the CG coordinates and
-        mount forces (the performance outputs ``x..rz`` then ``fu_n, fv_n, fw_n``), the
-        channels and the residuals.
+        One per order (amplitude-dependent only): all harmonics of the CG coordinates, mount
+        forces and hydraulic chamber pressures (the performance outputs ``x..rz``, then
+        ``fu_n, fv_n, fw_n`` of every mount, then ``p_chamber_n`` of each hydraulic mount),
+        the channels and the residuals.
+    chamber_velocity : ndarray, complex (n_orders, n_rpm, n_mounts) or None
+        First harmonic of each hydraulic mount's chamber velocity v_c, m/s (chamber
+        coordinates, the track's channel input); zero for a mount without a chamber. Linear
+        response: from the mount's exact linear chamber gain at its axial deflection.
+    chamber_pressure : ndarray (n_orders, n_rpm, n_mounts) or None
+        First-harmonic chamber gauge pressure amplitude, Pa (zero without a chamber).
+    min_pressure : ndarray (n_orders, n_rpm, n_mounts) or None
+        Minimum absolute chamber pressure over the cycle, Pa: the linear chamber law in the
+        linear response, the balanced waveform (after the vapour floor of a mount with
+        ``cavitation="model"``) in the amplitude-dependent one; NaN for a mount without a
+        chamber.
+    min_linear_pressure : ndarray (n_orders, n_rpm, n_mounts) or None
+        Amplitude-dependent, for the mounts with ``cavitation="model"``: the minimum of the
+        linear chamber law's absolute pressure, Pa (below p_v where the floor holds the
+        chamber; NaN for the other mounts); None when no mount's floor was balanced.
+    floquet_multipliers : ndarray, complex (n_orders, n_rpm, n_x) or None
+        Floquet multipliers of each order's periodic orbit at each speed, largest modulus
+        first (amplitude-dependent only; :mod:`mountctl.nonlinear.floquet`, on the causal
+        block with its rubber matched at the order's frequency); None for the linear
+        response (a passive linear powertrain is stable) or when not computed.
+
+    Notes
+    -----
+    The mounts' validity numbers (:attr:`reynolds`, :attr:`stroke_ratio`,
+    :attr:`stokes_reynolds`, :attr:`quasi_steady_error`, :attr:`laminar_breakdown`,
+    :attr:`cavitation` and the masks of :attr:`validity`) are arrays (n_orders, n_rpm,
+    n_mounts), indexed like :attr:`mount_force`: ``res.reynolds[0, :, 1]`` is the second
+    mount's track Reynolds number over the speeds of the first order (zero, or False, for a
+    mount without a chamber). :meth:`validity_numbers` gives one mount's numbers as its own
+    :class:`~mountctl.mount.results.ValidityNumbers` (n_orders, n_rpm).
     """
 
     powertrain: Powertrain
@@ -178,20 +219,40 @@ class OrderResponseResult(_Result):
     harmonics: int = 1
     options: HBOptions | None = None
     solutions: tuple = ()
+    chamber_velocity: np.ndarray | None = None
+    chamber_pressure: np.ndarray | None = None
+    min_pressure: np.ndarray | None = None
+    min_linear_pressure: np.ndarray | None = None
+    floquet_multipliers: np.ndarray | None = None
 
     _plotter = staticmethod(order_response_plot)
 
     def _summary(self):
+        extra = []
+        if self.floquet_multipliers is not None:
+            extra.append(
+                f"unstable periodic orbits {int((~self.stable).sum())} "
+                f"(largest multiplier {np.nanmax(self.max_multiplier, initial=0.0):.3g})"
+            )
+        if self.chamber_velocity is not None and self.hydraulic_mounts:
+            passed = {k: int(m.any(axis=-1).sum()) for k, m in self.validity.items() if m.any()}
+            extra.append(f"points past the model's limits: {passed or 'none'}")
         return [
             f"{len(self.mount_names)} mounts, orders {[float(o) for o in self.orders]}, "
             f"amplitude_dependent={self.amplitude_dependent}, harmonics={self.harmonics}",
             f"rpm: {span(self.rpm, 'rpm')}; "
             f"|mount force|: {span(self.mount_force_magnitude, 'N')}",
+            *extra,
         ]
 
     def _columns(self):
         """One row per (order, speed): ``order, rpm, freq_hz``, the CG amplitudes
-        ``{coordinate}_m`` / ``_rad`` and each mount's force amplitudes ``f{axis}_{mount}_n``."""
+        ``{coordinate}_m`` / ``_rad``, each mount's force amplitudes ``f{axis}_{mount}_n``;
+        each hydraulic mount's chamber pressure amplitude ``pressure_{mount}_kpa``,
+        ``min_pressure_{mount}_kpa``, ``cavitation_{mount}`` (0/1),
+        ``min_linear_pressure_{mount}_kpa`` (its vapour floor balanced) and
+        ``model_limits_{mount}`` (the kinds of :attr:`validity` it passes, ``"stroke;womersley"``,
+        empty where none); amplitude-dependent, ``stable`` (0/1) and ``max_multiplier``."""
         n_o, n_r = self.freq.shape
         cols = {
             "order": np.repeat(self.orders, n_r),
@@ -203,7 +264,139 @@ class OrderResponseResult(_Result):
         for m, name in enumerate(self.mount_names):
             for a, axis in enumerate("uvw"):
                 cols[f"f{axis}_{name}_n"] = self.mount_force_magnitude[:, :, m, a]
+        if self.chamber_velocity is not None:
+            for name in self.hydraulic_mounts:
+                m = self.mount_names.index(name)
+                cols[f"pressure_{name}_kpa"] = 1e-3 * self.chamber_pressure[..., m]
+                cols |= limit_columns(self.validity_numbers(name), name)
+        if self.floquet_multipliers is not None:
+            cols["stable"] = self.stable
+            cols["max_multiplier"] = self.max_multiplier
         return cols
+
+    @property
+    def hydraulic_mounts(self) -> list[str]:
+        """Names of the mounts with a fluid chamber (the validity numbers' mounts)."""
+        return [m.name for m in self.powertrain.mounts if m.frequency_dependent]
+
+    @property
+    def mount_deflection(self) -> np.ndarray:
+        """Complex deflection of each mount's top over its (fixed) base along its axes u, v, w,
+        m: ``R_i^T T(r_i) q``, shape (n_orders, n_rpm, n_mounts, 3)."""
+        trans = np.array([m.transform for m in self.powertrain.mounts])  # (n_m, 3, 6)
+        return np.einsum("mai,ori->orma", trans, self.displacement)
+
+    def validity_numbers(self, name: str) -> ValidityNumbers:
+        """The validity numbers of the hydraulic mount ``name``, each (n_orders, n_rpm).
+
+        From its first-harmonic chamber velocity, its axial deflection (axis w) and axial
+        force on the base, and its chamber pressures.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`hydraulic_mounts`.
+
+        Returns
+        -------
+        ValidityNumbers
+        """
+        if name not in self.hydraulic_mounts:
+            raise ValueError(f"no hydraulic mount {name!r}; hydraulic mounts: "
+                             f"{self.hydraulic_mounts}")  # fmt: skip
+        if self.chamber_velocity is None:
+            raise ValueError("the result carries no chamber velocities (chamber_velocity=None)")
+        m = self.mount_names.index(name)
+        mount = self.powertrain.mounts[m].stiffness
+        lin = self.min_linear_pressure
+        floor = lin is not None and mount.cavitation == "model"
+        return ValidityNumbers(
+            mount=mount,
+            freq=self.freq,
+            chamber_velocity=self.chamber_velocity[..., m],
+            displacement=self.mount_deflection[..., m, 2],
+            force=self.mount_force[..., m, 2],
+            min_pressure=None if self.min_pressure is None else self.min_pressure[..., m],
+            min_linear_pressure=lin[..., m] if floor else None,
+        )
+
+    def _per_mount(self, name: str, dtype=float) -> np.ndarray:
+        """A validity number of every mount, (n_orders, n_rpm, n_mounts); zero (False) for a
+        mount without a chamber."""
+        out = np.zeros((*self.freq.shape, len(self.mount_names)), dtype=dtype)
+        for mt in self.hydraulic_mounts if self.chamber_velocity is not None else ():
+            out[..., self.mount_names.index(mt)] = getattr(self.validity_numbers(mt), name)
+        return out
+
+    @property
+    def reynolds(self) -> np.ndarray:
+        """Track Reynolds number rho U D_h / mu of each mount's first harmonic,
+        (n_orders, n_rpm, n_mounts)."""
+        return self._per_mount("reynolds")
+
+    @property
+    def stroke_ratio(self) -> np.ndarray:
+        """Peak-to-peak fluid stroke in each mount's track over its length,
+        2 (A_c/A_t) |x_c| / L_t, (n_orders, n_rpm, n_mounts)."""
+        return self._per_mount("stroke_ratio")
+
+    @property
+    def stokes_reynolds(self) -> np.ndarray:
+        """Stokes-layer Reynolds number U delta / nu of each mount's first harmonic,
+        (n_orders, n_rpm, n_mounts)."""
+        return self._per_mount("stokes_reynolds")
+
+    @property
+    def quasi_steady_error(self) -> np.ndarray:
+        """First-order relative change of each quasi-steady track's axial force that its
+        oscillating laminar (Womersley) impedance would bring, |x_c|^2 |Delta Z_f| / (|X| |F|)
+        with its axial deflection X and force F, (n_orders, n_rpm, n_mounts); zero for an
+        unsteady track."""
+        return self._per_mount("quasi_steady_error")
+
+    @property
+    def laminar_breakdown(self) -> np.ndarray:
+        """Where an unsteady track's laminar solution is doubtful, (n_orders, n_rpm,
+        n_mounts)."""
+        return self._per_mount("laminar_breakdown", bool)
+
+    @property
+    def cavitation(self) -> np.ndarray:
+        """Where a mount's chamber cavitates (below the vapour pressure; where the floor acts
+        for a balanced ``cavitation="model"``), (n_orders, n_rpm, n_mounts)."""
+        return self._per_mount("cavitation", bool)
+
+    @property
+    def validity(self) -> dict:
+        """Where a mount passes a limit of its model, one mask (n_orders, n_rpm, n_mounts) per
+        kind of :data:`~mountctl.mount.results.VALIDITY_KINDS`, each mount's by the one rule
+        :func:`~mountctl.mount.results.model_limits` (False for a mount without a
+        chamber)."""
+        shape = (*self.freq.shape, len(self.mount_names))
+        out = {k: np.zeros(shape, dtype=bool) for k in VALIDITY_KINDS}
+        for mt in self.hydraulic_mounts if self.chamber_velocity is not None else ():
+            m = self.mount_names.index(mt)
+            for k, mask in self.validity_numbers(mt).validity.items():
+                out[k][..., m] = mask
+        return out
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """Largest Floquet multiplier modulus per order and speed (NaN where not computed)."""
+        return max_multiplier(self.floquet_multipliers, self.freq.shape)
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Where the periodic orbit is stable, (n_orders, n_rpm) (True for the linear response
+        and where not computed)."""
+        return stable_points(self.floquet_multipliers, self.freq.shape)
+
+    @property
+    def instability(self) -> np.ndarray:
+        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per order and
+        speed."""
+        mu = self.floquet_multipliers
+        return np.full(self.freq.shape, "") if mu is None else classify(mu)
 
     @property
     def acceleration(self) -> np.ndarray:
