@@ -179,3 +179,23 @@ def _ring_legend(ax, color) -> None:
     """One legend entry for the rings."""
     ax.plot([], [], "o", mfc="none", mec=color, ms=7, mew=1.2,
             label="unstable periodic orbit (Floquet)")  # fmt: skip
+
+
+def _point_marks(ax, x, y, color, crosses=None, rings=None, marks=(), cross_color=None):
+    """Cross out (``crosses``: cavitating), ring (``rings``: unstable orbits) and mark (each
+    kind's mask of ``marks``: past a limit) the points of one curve, in its ``color`` (the
+    crosses in ``cross_color`` when given); whether any were crossed, and ringed."""
+    crossed = crosses is not None and _cross(ax, x, y, crosses, cross_color or color)
+    ringed = _ring(ax, x, y, rings, color)
+    for kind, mask in dict(marks).items():
+        _mark(ax, x, y, mask, kind, color)
+    return crossed, ringed
+
+
+def _marks_legend(ax, mount, crossed, ringed, marks) -> None:
+    """The legend entries of :func:`_point_marks`'s crosses, rings and kinds of marks."""
+    if crossed:
+        _cross_legend(ax, mount, "k")
+    if ringed:
+        _ring_legend(ax, "k")
+    _mark_legend(ax, marks)

@@ -6,14 +6,10 @@ import numpy as np
 
 from .._plotting import (
     _cavitation_mask,
-    _cross,
-    _cross_legend,
     _length_unit,
-    _mark,
-    _mark_legend,
+    _marks_legend,
+    _point_marks,
     _quantity_axes,
-    _ring,
-    _ring_legend,
     _unstable_mask,
     _validity_masks,
 )
@@ -86,21 +82,15 @@ def engine_response_plot(
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
         (line,) = a_ax.plot(result.rpm, data, label=label, **line_kw)
-        ringed |= _ring(a_ax, result.rpm, data, rings, line.get_color())
-        for kind, m in marks.items():
-            _mark(a_ax, result.rpm, data, m, kind, line.get_color())
-        if mask is not None:
-            crossed |= _cross(a_ax, result.rpm, data, mask, "k")
+        crossed_q, ringed_q = _point_marks(a_ax, result.rpm, data, line.get_color(), mask, rings,
+                                           marks, cross_color="k")  # fmt: skip
+        crossed, ringed = crossed or crossed_q, ringed or ringed_q
         if span and mask.any():
             lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
             a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
-    if crossed:
-        _cross_legend(axs[0], result.mount, "k")
-    if ringed:
-        _ring_legend(axs[0], "k")
-    _mark_legend(axs[0], marks)
+    _marks_legend(axs[0], result.mount, crossed, ringed, marks)
     if legend and (label or crossed or ringed or marks):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")

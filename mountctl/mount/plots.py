@@ -15,14 +15,10 @@ from .._plotting import (
     _amplitude_label,
     _axes,
     _cavitation_mask,
-    _cross,
-    _cross_legend,
     _length_unit,
-    _mark,
-    _mark_legend,
+    _marks_legend,
+    _point_marks,
     _quantity_axes,
-    _ring,
-    _ring_legend,
     _unstable_mask,
     _validity_masks,
 )
@@ -128,19 +124,15 @@ def dynamic_stiffness_plot(
                 lab = f"{label}, {lab}"
             kw = line_kw if colors is None else line_kw | {"color": colors[i]}
             (line,) = a_ax.plot(result.freq, data[i], label=lab, **kw)
-            if mask is not None:  # in the colour of the amplitude's line
-                crossed |= _cross(a_ax, result.freq, data[i], mask[i], line.get_color())
-            if rings is not None:
-                ringed |= _ring(a_ax, result.freq, data[i], rings[i], line.get_color())
-            for kind, m in marks.items():
-                _mark(a_ax, result.freq, data[i], m[i], kind, line.get_color())
+            crossed_i, ringed_i = _point_marks(  # in the colour of the amplitude's line
+                a_ax, result.freq, data[i], line.get_color(),
+                None if mask is None else mask[i], None if rings is None else rings[i],
+                {kind: m[i] for kind, m in marks.items()},
+            )  # fmt: skip
+            crossed, ringed = crossed or crossed_i, ringed or ringed_i
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
-    if crossed:
-        _cross_legend(axs[0], result.mount, "k")
-    if ringed:
-        _ring_legend(axs[0], "k")
-    _mark_legend(axs[0], marks)
+    _marks_legend(axs[0], result.mount, crossed, ringed, marks)
     if legend:
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("frequency (Hz)")

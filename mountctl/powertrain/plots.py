@@ -4,16 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._plotting import (
-    _cross,
-    _cross_legend,
-    _mark,
-    _mark_legend,
-    _ring,
-    _ring_legend,
-    _unstable_mask,
-    _validity_masks,
-)
+from .._plotting import _marks_legend, _point_marks, _unstable_mask, _validity_masks
 from .geometry import COORDINATES
 
 __all__ = ["energy_plot", "order_response_plot"]
@@ -146,17 +137,13 @@ def order_response_plot(
     crossed = ringed = False
     for values, name, mounts in curves:
         (line,) = ax.plot(result.rpm, values, label=name, **line_kw)
-        color = line.get_color()
-        ringed |= _ring(ax, result.rpm, values, rings, color)
-        for kind, mask in marks.items():
-            _mark(ax, result.rpm, values, mask[:, mounts].any(axis=1), kind, color)
-        if crosses is not None:
-            crossed |= _cross(ax, result.rpm, values, crosses[:, mounts].any(axis=1), "k")
-    if crossed:
-        _cross_legend(ax, _cavitating_mount(result), "k")
-    if ringed:
-        _ring_legend(ax, "k")
-    _mark_legend(ax, marks)
+        crossed_c, ringed_c = _point_marks(
+            ax, result.rpm, values, line.get_color(),
+            None if crosses is None else crosses[:, mounts].any(axis=1), rings,
+            {kind: mask[:, mounts].any(axis=1) for kind, mask in marks.items()}, cross_color="k",
+        )  # fmt: skip
+        crossed, ringed = crossed or crossed_c, ringed or ringed_c
+    _marks_legend(ax, _cavitating_mount(result), crossed, ringed, marks)
     ax.set_yscale("log")
     ax.set_xlabel("engine speed (rpm)")
     title = f"engine order {order}" if title is None else title
