@@ -181,6 +181,17 @@ def _ring_legend(ax, color) -> None:
             label="unstable periodic orbit (Floquet)")  # fmt: skip
 
 
+def _point_masks(result, cavitation, stability, validity, shape, orbits=None):
+    """The points a plot marks: the crosses (:func:`_cavitation_mask`, of ``shape``), the rings
+    (:func:`_unstable_mask`, of ``orbits``, default ``shape``) and the masks of the kinds of
+    limit (:func:`_validity_masks`)."""
+    return (
+        _cavitation_mask(result, cavitation, shape),
+        _unstable_mask(result, stability, shape if orbits is None else orbits),
+        _validity_masks(result, validity),
+    )
+
+
 def _point_marks(ax, x, y, color, crosses=None, rings=None, marks=(), cross_color=None):
     """Cross out (``crosses``: cavitating), ring (``rings``: unstable orbits) and mark (each
     kind's mask of ``marks``: past a limit) the points of one curve, in its ``color`` (the

@@ -4,15 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._plotting import (
-    _cavitation_mask,
-    _length_unit,
-    _marks_legend,
-    _point_marks,
-    _quantity_axes,
-    _unstable_mask,
-    _validity_masks,
-)
+from .._plotting import _length_unit, _marks_legend, _point_marks, _point_masks, _quantity_axes
 
 __all__ = ["engine_response_plot"]
 
@@ -70,9 +62,8 @@ def engine_response_plot(
     span = isinstance(cavitation, str) and cavitation == "span"
     if isinstance(cavitation, str) and not span:
         raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
-    mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
-    rings = _unstable_mask(result, stability, result.rpm.shape)
-    marks = _validity_masks(result, validity)
+    mask, rings, marks = _point_masks(result, True if span else cavitation, stability, validity,
+                                      result.rpm.shape)  # fmt: skip
     pairs = {
         "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
         "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),

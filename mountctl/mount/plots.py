@@ -14,13 +14,11 @@ from .._plotting import (
     _VALIDITY_MARKS,
     _amplitude_label,
     _axes,
-    _cavitation_mask,
     _length_unit,
     _marks_legend,
     _point_marks,
+    _point_masks,
     _quantity_axes,
-    _unstable_mask,
-    _validity_masks,
 )
 from .._validate import frequency_grid
 
@@ -102,9 +100,8 @@ def dynamic_stiffness_plot(
     if not hasattr(result, "stiffness"):
         raise ValueError(f"dynamic_stiffness_plot needs a DynamicStiffnessResult, got {result!r}")
     scale = _length_unit(unit)
-    mask = _cavitation_mask(result, cavitation, result.stiffness.shape)
-    rings = _unstable_mask(result, stability, result.stiffness.shape)
-    marks = _validity_masks(result, validity)
+    mask, rings, marks = _point_masks(result, cavitation, stability, validity,
+                                      result.stiffness.shape)  # fmt: skip
     pairs = {
         "magnitude": (result.magnitude * scale, f"|K*| (N/{unit})"),
         "loss_angle": (result.loss_angle, "loss angle (deg)"),

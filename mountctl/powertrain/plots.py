@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._plotting import _marks_legend, _point_marks, _unstable_mask, _validity_masks
+from .._plotting import _marks_legend, _point_marks, _point_masks
 from .geometry import COORDINATES
 
 __all__ = ["energy_plot", "order_response_plot"]
@@ -113,10 +113,11 @@ def order_response_plot(
     i = orders.index(order)
     ax = _axes(ax)
     prefix = f"{label}, " if label else ""
-    marks = {k: m[i] for k, m in _validity_masks(result, validity).items()}  # (n_rpm, n_m)
-    rings = _unstable_mask(result, stability, result.freq.shape)
-    rings = None if rings is None else rings[i]
-    crosses = np.asarray(result.cavitation, bool)[i] if cavitation else None
+    shape = (*result.freq.shape, len(result.mount_names))
+    crosses, rings, marks = _point_masks(result, bool(cavitation), stability, validity, shape,
+                                         result.freq.shape)  # fmt: skip
+    crosses, rings = (None if a is None else a[i] for a in (crosses, rings))  # order i's
+    marks = {k: m[i] for k, m in marks.items()}  # (n_rpm, n_mounts)
     curves = []  # (values, label, the mounts whose marks it carries)
     if quantity == "mount_force":
         a = "uvw".index(axis)
