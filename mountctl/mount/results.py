@@ -387,7 +387,7 @@ class ValidityNumbers:
 
     @property
     def cavitation(self) -> np.ndarray:
-        """Where the chamber cavitates (:func:`cavitating`)."""
+        """Where the chamber cavitates (see ``mountctl.mount.results.cavitating``)."""
         return cavitating(self, self._shape)
 
     @property

@@ -199,7 +199,7 @@ class OrderResponseResult(_Result):
     The mounts' validity numbers (:attr:`reynolds`, :attr:`stroke_ratio`,
     :attr:`stokes_reynolds`, :attr:`quasi_steady_error`, :attr:`laminar_breakdown`,
     :attr:`cavitation` and the masks of :attr:`validity`) are arrays (n_orders, n_rpm,
-    n_mounts), indexed like :attr:`mount_force`: ``res.reynolds[0, :, 1]`` is the second
+    n_mounts), indexed like ``mount_force``: ``res.reynolds[0, :, 1]`` is the second
     mount's track Reynolds number over the speeds of the first order (zero, or False, for a
     mount without a chamber). :meth:`validity_numbers` gives one mount's numbers as its own
     :class:`~mountctl.mount.results.ValidityNumbers` (n_orders, n_rpm).
