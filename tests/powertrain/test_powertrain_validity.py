@@ -360,3 +360,25 @@ def test_plot_marks_limits_unstable_orbits_and_cavitation(linear, balanced):
     assert "unstable periodic orbit (Floquet)" in ax.get_legend_handles_labels()[1]
     with pytest.raises(ValueError, match="validity must be"):
         order_response_plot(linear, validity=["cavitation"])
+
+
+def test_vapour_floor_balanced_where_it_does_not_act_is_the_linear_chamber(
+    hydraulic, balanced, tmp_path
+):
+    """Under cavitation="model" the balance carries each chamber's linear-law minimum; at
+    these speeds the floor never acts (p_lin > p_v + w), so the orbits are the flagged ones."""
+    mounts = tuple(dataclasses.replace(m, stiffness=dataclasses.replace(m.stiffness,
+                   cavitation="model")) for m in hydraulic.mounts)  # fmt: skip
+    pt = dataclasses.replace(hydraulic, mounts=mounts)
+    with limits_expected():
+        res = order_response(pt, RPM, engine_excitation(pt, orders=(2, 4)),
+                             amplitude_dependent=True)  # fmt: skip
+    s = mounts[0].stiffness
+    assert np.all(res.min_linear_pressure > s.vapour_pressure + s.cavitation_smoothing)
+    assert not res.cavitation.any()
+    np.testing.assert_allclose(res.min_pressure, res.min_linear_pressure, rtol=1e-12)
+    np.testing.assert_allclose(res.chamber_velocity, balanced.chamber_velocity, rtol=1e-8)
+    np.testing.assert_allclose(res.min_pressure, balanced.min_pressure, rtol=1e-8)
+    with open(res.to_csv(tmp_path / "floor.csv"), newline="", encoding="utf-8") as fh:
+        header = next(csv.reader(fh))
+    assert {"min_linear_pressure_rear_kpa", "cavitation_rear", "stable"} <= set(header)
