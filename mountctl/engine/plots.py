@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._plotting import _cavitation_mask, _cross, _cross_legend, _length_unit, _quantity_axes
-from ..mount.plots import _mark, _mark_legend, _ring, _ring_legend, _unstable_mask, _validity_masks
+from .._plotting import _length_unit, _marks_legend, _point_marks, _point_masks, _quantity_axes
 
 __all__ = ["engine_response_plot"]
 
@@ -63,9 +62,8 @@ def engine_response_plot(
     span = isinstance(cavitation, str) and cavitation == "span"
     if isinstance(cavitation, str) and not span:
         raise ValueError(f"cavitation must be True, False, 'span' or a mask, got {cavitation!r}")
-    mask = _cavitation_mask(result, True if span else cavitation, result.rpm.shape)
-    rings = _unstable_mask(result, stability, result.rpm.shape)
-    marks = _validity_masks(result, validity)
+    mask, rings, marks = _point_masks(result, True if span else cavitation, stability, validity,
+                                      result.rpm.shape)  # fmt: skip
     pairs = {
         "displacement": (result.displacement / scale, f"engine displacement ({unit}, 0-pk)"),
         "transmitted_force": (result.transmitted_force, "transmitted force (N, 0-pk)"),
@@ -75,21 +73,15 @@ def engine_response_plot(
     for a_ax, q in zip(axs, wanted, strict=True):
         data, ylabel = pairs[q]
         (line,) = a_ax.plot(result.rpm, data, label=label, **line_kw)
-        ringed |= _ring(a_ax, result.rpm, data, rings, line.get_color())
-        for kind, m in marks.items():
-            _mark(a_ax, result.rpm, data, m, kind, line.get_color())
-        if mask is not None:
-            crossed |= _cross(a_ax, result.rpm, data, mask, "k")
+        crossed_q, ringed_q = _point_marks(a_ax, result.rpm, data, line.get_color(), mask, rings,
+                                           marks, cross_color="k")  # fmt: skip
+        crossed, ringed = crossed or crossed_q, ringed or ringed_q
         if span and mask.any():
             lo, hi = result.rpm[mask].min(), result.rpm[mask].max()
             a_ax.axvspan(lo, hi, color="C3", alpha=0.08, lw=0)
         a_ax.set_ylabel(ylabel)
         a_ax.grid(True, alpha=0.3)
-    if crossed:
-        _cross_legend(axs[0], result.mount, "k")
-    if ringed:
-        _ring_legend(axs[0], "k")
-    _mark_legend(axs[0], marks)
+    _marks_legend(axs[0], result.mount, crossed, ringed, marks)
     if legend and (label or crossed or ringed or marks):
         axs[0].legend(fontsize="small")
     axs[-1].set_xlabel("engine speed (rpm)")

@@ -19,9 +19,9 @@ def _read(path):
     with open(path, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     header, body = rows[0], rows[1:]
-    text = {"model_limits"}  # the kinds of model limit a point passes, as text
+    text = "model_limits"  # the kinds of model limit a point passes (per mount), as text
     return {
-        h: np.array([r[k] if h in text else float(r[k]) for r in body])
+        h: np.array([r[k] if h.startswith(text) else float(r[k]) for r in body])
         for k, h in enumerate(header)
     }
 
