@@ -16,7 +16,10 @@ by the package's harmonic balance (:func:`mountctl.nonlinear.harmonic_balance.so
 over ``harmonics`` harmonics of each order's frequency. With one harmonic each mount's track
 sees its own first harmonic: the one-term equivalent damping of the paper (eq. 7) at every
 mount at once. Each engine order is solved on its own (a nonlinear mount does not superpose
-orders).
+orders). An unsteady track (``track_flow="unsteady"``) enters the balance with its exact
+Womersley impedance at every harmonic (:func:`mountctl.mount.track_flow.track_elements` on
+the plug-flow block), as in the single mount's balance; the blocks' rational fit of it
+serves only the causal plant of the Floquet multipliers.
 
 Stability and the model's limits. Each periodic orbit carries its Floquet multipliers (the
 causal block, rubber matched at the order's frequency, linearised about the orbit;
@@ -41,6 +44,7 @@ from .._validate import harmonics_count, speed_grid
 from ..mount.cavitation import CAVITATION_OUTPUT, min_floor_pressure, min_linear_pressure
 from ..mount.linear import linear_dynamic_stiffness
 from ..mount.results import VALIDITY_KINDS
+from ..mount.track_flow import track_elements
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_unstable, warn_validity
@@ -263,14 +267,20 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
     outputs = list(COORDINATES) + [f"f{a}_{n}" for n in mounts for a in "uvw"]
     outputs += [f"p_chamber_{n}" for n in hyd]
     channels = [ch for _, ch in powertrain_channels(pt)]
+    # an unsteady track: the plug-flow block and the exact Womersley impedance per harmonic,
+    # the blocks' rational fit of it only in the causal plant of the Floquet multipliers
+    plug = replace(pt, mounts=tuple(_plug_flow(mt) for mt in pt.mounts))
+    elements = [e for mt in pt.mounts if mt.frequency_dependent
+                for e in track_elements(mt.stiffness, mt.name)]  # fmt: skip
     blocks = {}
 
-    def build(f_ref, constant):
-        if f_ref not in blocks:
-            blocks[f_ref] = powertrain_block(
-                pt, track="open", rubber="viscous", reference_frequency=f_ref
+    def build(f_ref, constant, system=plug):
+        if (f_ref, system is plug) not in blocks:
+            blocks[f_ref, system is plug] = powertrain_block(
+                system, track="open", rubber="viscous", reference_frequency=f_ref
             )  # exact hysteresis: matched at each harmonic by the plant
-        return _with_constant_load(blocks[f_ref]) if constant else blocks[f_ref]
+        block = blocks[f_ref, system is plug]
+        return _with_constant_load(block) if constant else block
 
     forcing = np.zeros((1, rpm.size, 2), complex)
     forcing[..., 1] = 1.0
@@ -285,9 +295,17 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
             excitation=spec,
             channels=channels,
             outputs=outputs,
+            elements=elements,
         )
+        causal = None
+        if elements:
+            causal = LurePlant(
+                lambda f_ref, c=has_constant: build(f_ref, c, pt),
+                excitation=spec, channels=channels, outputs=outputs,
+            )  # fmt: skip
         where = lambda ia, jf, k=k: f"{rpm[jf]:g} rpm, order {k}"  # noqa: E731
-        sol = solve_periodic(plant, k * rpm / 60.0, forcing, harmonics, options, describe=where)
+        sol = solve_periodic(plant, k * rpm / 60.0, forcing, harmonics, options, describe=where,
+                             linear=causal)  # fmt: skip
         z = sol.z[0, :, 1]  # first harmonic, (n_r, n_z)
         qs.append(z[:, :6])
         fs.append(z[:, 6 : 6 + 3 * len(mounts)].reshape(rpm.size, len(mounts), 3))
@@ -295,6 +313,15 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
         sols.append(sol)
     chambers = tuple(None if c[0] is None else np.concatenate(c) for c in zip(*cs, strict=True))
     return np.concatenate(qs), np.concatenate(fs), chambers, tuple(sols)
+
+
+def _plug_flow(mt):
+    """The mount with an unsteady track's plug-flow block (its impedance then enters as a
+    frequency element, :func:`mountctl.mount.track_flow.track_elements`)."""
+    hm = mt.stiffness
+    if not mt.frequency_dependent or hm.track_flow != "unsteady":
+        return mt
+    return replace(mt, stiffness=replace(hm, track_flow="quasi_steady"))
 
 
 def _balanced_chambers(pt: Powertrain, sol, channels, first_pressure: int):

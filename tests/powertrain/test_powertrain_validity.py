@@ -29,7 +29,7 @@ from mountctl.powertrain import (
     yim2002_powertrain,
 )
 from mountctl.powertrain.response import _warn
-from mountctl.presets import yim2002_rubber_mount
+from mountctl.presets import yim2002_mount, yim2002_rubber_mount
 from mountctl.warnings import (
     CavitationWarning,
     FluidStrokeWarning,
@@ -382,3 +382,23 @@ def test_vapour_floor_balanced_where_it_does_not_act_is_the_linear_chamber(
     with open(res.to_csv(tmp_path / "floor.csv"), newline="", encoding="utf-8") as fh:
         header = next(csv.reader(fh))
     assert {"min_linear_pressure_rear_kpa", "cavitation_rear", "stable"} <= set(header)
+
+
+def test_an_unsteady_track_balances_with_its_exact_impedance():
+    """With ``track_flow="unsteady"`` each mount's chamber velocity is the single mount's
+    balance (exact Womersley impedance at every harmonic) at its own deflection, not the
+    blocks' rational fit of it (2.7 % off in |K*| near the track resonance)."""
+    unsteady = dataclasses.replace(yim2002_mount(), track_flow="unsteady")
+    pt = yim2002_powertrain(unsteady)
+    rpm = np.array([250.0, 300.0, 350.0, 1200.0])  # order 2 near the track resonance
+    with limits_expected():
+        res = order_response(pt, rpm, engine_excitation(pt, orders=(2,)), amplitude_dependent=True)
+    assert res.floquet_multipliers is not None and np.all(res.stable)
+    for m, mt in enumerate(pt.mounts):
+        for j, f in enumerate(res.freq[0]):
+            x_w = (np.asarray(mt.orientation).T @ _point_jacobian(mt.position)
+                   @ res.displacement[0, j])[2]  # fmt: skip
+            with limits_expected():
+                one = dynamic_stiffness(mt.stiffness, [f], amplitude=abs(x_w), harmonics=1)
+            v_c = 2j * math.pi * f * one.chamber_gain[0, 0] * x_w
+            assert abs(res.chamber_velocity[0, j, m] - v_c) <= 1e-7 * abs(v_c), (m, j)
