@@ -18,8 +18,9 @@ from scipy.stats import qmc
 
 from .._fields import hints_are_silenced, hints_silenced, range_hints, specs, warn_hints
 from ..mount.peaks import check_band, grid_peak
+from ..mount.results import limit_names
 from ..mount.stiffness import dynamic_stiffness
-from ..warnings import limits_expected
+from ..warnings import UnstableOrbitWarning, limits_expected
 
 __all__ = [
     "PEAK_ABOVE_BAND",
@@ -215,7 +216,17 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
         on the band: the design's own column, 0 or 1 in a sweep's table, instead of a warning
         from every worker)
         and ``cavitation_from_hz`` (the lowest cavitating frequency of the band, Hz; NaN when
-        none). When the loss angle is largest at an end of the band, the peak lies outside it:
+        none); the stability of the design's periodic orbits on the band (instead of an
+        :class:`~mountctl.warnings.UnstableOrbitWarning` from every worker): ``stable``
+        (every orbit of the band stable; 0 or 1 in a sweep's table; a linear response is
+        stable), ``max_multiplier`` (the largest Floquet multiplier modulus over the band;
+        NaN for a linear response, which has none) and ``unstable_from_hz`` (the lowest
+        frequency of an unstable orbit, Hz; NaN when none); and ``model_limits``, the kinds
+        of the model's limits (``.validity`` of
+        :class:`~mountctl.mount.results.DynamicStiffnessResult`, cavitation aside) that some
+        point of the band passes, joined by ``;`` (``"womersley;stroke"``, ``""`` when
+        none: :func:`~mountctl.mount.results.limit_names` over the band). When the loss
+        angle is largest at an end of the band, the peak lies outside it:
         ``peak_freq_hz`` and ``peak_loss_angle_deg`` are then NaN (a sweep's column shows NaN
         for that design, not the band's end) and ``peak`` says on which side.
 
@@ -229,12 +240,16 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
     f = np.linspace(float(freq[0]), float(freq[1]), _count(points, "points", 3))
     amp = None if amplitude is None else [amplitude]
     with limits_expected():  # reported as the design's columns
+        warnings.simplefilter("ignore", UnstableOrbitWarning)
         if hints_are_silenced():
             warnings.filterwarnings("ignore", _AMPLITUDE_HINT, UserWarning)
         res = dynamic_stiffness(design, f, amp, harmonics=harmonics)
     angle = np.asarray(res.loss_angle[0], float)
     peak, top = grid_peak(f, angle)
     cav = np.asarray(res.cavitation[0], dtype=bool)
+    unstable = ~np.asarray(res.stable[0], dtype=bool)
+    top_mu = res.max_multiplier[0]
+    passed = {kind: np.any(mask, axis=1) for kind, mask in res.validity.items()}
     if math.isfinite(peak):
         where = PEAK_IN_BAND
     else:
@@ -245,5 +260,14 @@ def loss_peak(design, *, amplitude=None, freq=(2.0, 30.0), points: int = 113, ha
         "peak": where,
         "static_stiffness_n_per_m": float(design.k_rubber),
         "cavitation": bool(cav.any()),
-        "cavitation_from_hz": float(f[cav][0]) if cav.any() else math.nan,
+        "cavitation_from_hz": _lowest(f, cav),
+        "stable": not unstable.any(),
+        "max_multiplier": float(np.nanmax(top_mu)) if np.isfinite(top_mu).any() else math.nan,
+        "unstable_from_hz": _lowest(f, unstable),
+        "model_limits": str(limit_names(passed)[0]),
     }
+
+
+def _lowest(freq, mask) -> float:
+    """The lowest frequency of ``freq`` where ``mask`` holds, Hz; NaN when nowhere."""
+    return float(freq[mask][0]) if mask.any() else math.nan
