@@ -230,6 +230,11 @@ class MinPeakLossAngle:
         f = np.linspace(self.band[0], self.band[1], int(points))
         return grid_peak(f, _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0])
 
+    @property
+    def check_freq(self) -> np.ndarray:
+        """The frequencies of :meth:`check`, Hz: ``band`` at four times ``points``."""
+        return np.linspace(self.band[0], self.band[1], 4 * self.points)
+
     @_constraints_doc("Peak loss angle minus ``degrees`` (deg, >= 0).")
     def constraints(self, mount, harmonics=1, options=None):
         _, top = self._peak(mount, harmonics, options, self.points)
@@ -240,7 +245,7 @@ class MinPeakLossAngle:
         "at an end of the band)."
     )
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        freq, top = self._peak(mount, harmonics, options, 4 * self.points)
+        freq, top = self._peak(mount, harmonics, options, self.check_freq.size)
         ok = top >= self.degrees * (1 - _RTOL)
         where = "" if math.isfinite(freq) else " at an end of the band (the peak lies outside)"
         text = f"{self}: peak {top:.3f} deg{where} ({_verdict(ok)})"
@@ -318,10 +323,31 @@ class TransmittedForceBelow:
         if not self.bound > 0:
             raise ValueError(f"TransmittedForceBelow: bound must be > 0 N, got {self.bound!r}")
 
-    def _force(self, mount, harmonics, options, points):
-        rpm = np.linspace(float(self.rpm_band[0]), float(self.rpm_band[1]), points)
-        res = engine_response(mount, self.engine, rpm, harmonics, options=options)
-        return res.transmitted_force
+    def response(self, mount, harmonics=1, options=None, points=None):
+        """The engine on ``mount`` at ``points`` speeds over ``rpm_band``.
+
+        Parameters
+        ----------
+        mount : HydraulicMount
+            The mount.
+        harmonics : int
+            Harmonics balanced.
+        options : HBOptions, optional
+            Harmonic-balance options.
+        points : int, optional
+            Speeds, evenly spaced over ``rpm_band``; by default those of :meth:`check`
+            (4 ``points`` - 3).
+
+        Returns
+        -------
+        EngineResponseResult
+        """
+        n = 4 * self.points - 3 if points is None else int(points)
+        rpm = np.linspace(float(self.rpm_band[0]), float(self.rpm_band[1]), n)
+        return engine_response(mount, self.engine, rpm, harmonics, options=options)
+
+    def _force(self, mount, harmonics, options, points=None):
+        return self.response(mount, harmonics, options, points).transmitted_force
 
     @_constraints_doc("ln(force / bound) at each speed (<= 0).")
     def constraints(self, mount, harmonics=1, options=None):
@@ -330,7 +356,7 @@ class TransmittedForceBelow:
 
     @_check_doc("The largest force on a grid four times finer, against ``bound``.")
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        top = float(self._force(mount, harmonics, options, 4 * self.points - 3).max())
+        top = float(self._force(mount, harmonics, options).max())
         ok = top <= self.bound * (1 + _RTOL)
         band = f"{self.rpm_band[0]:g}-{self.rpm_band[1]:g} rpm"
         text = f"TransmittedForceBelow({band}, bound={self.bound:g} N): max {top:.4g} N"

@@ -44,6 +44,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -57,11 +58,11 @@ from ..identify.model import FD_STEP, check_free, mount_at
 from ..identify.residuals import resolve_jacobian
 from ..mount.params import HydraulicMount
 from ..mount.peaks import wide_peak
-from ..mount.stiffness import dynamic_stiffness
+from ..mount.stiffness import _multiplier_text, _runs, _unstable_points, dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
-from ..warnings import limits_expected, warn_cavitation
+from ..warnings import UnstableOrbitWarning, limits_expected, warn_cavitation, warn_unstable
 from .target_gradients import exact_constraints
-from .targets import LossPeakAt, MinPeakLossAngle, _angles
+from .targets import LossPeakAt, MinPeakLossAngle, TransmittedForceBelow, _angles
 
 __all__ = ["TuneResult", "tune_mount"]
 
@@ -70,6 +71,19 @@ _NONE_MEETS = "no design meets the targets"
 
 _CAVITATION_BAND = np.linspace(1.0, 40.0, 157)
 # the frequencies (Hz) on which a tuned design's cavitation is checked
+
+
+def _target_freq(target) -> np.ndarray:
+    """The frequencies (Hz) at which a target of the mount's own stiffness is checked: a
+    loss peak's and a stiffness bound's frequency, a peak loss angle's check grid."""
+    if isinstance(target, MinPeakLossAngle):
+        return target.check_freq
+    return np.array([float(target.freq)])
+
+
+def _amplitude(target) -> float:
+    """A target's amplitude, m (0: the linear response)."""
+    return float(getattr(target, "amplitude", 0.0) or 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,20 +150,121 @@ class TuneResult:
     selected: str = "ipopt"
 
     @cached_property
+    def responses(self) -> tuple:
+        """The tuned mount's responses the stability, validity and cavitation come from: per
+        amplitude the targets name (0: the linear response), a
+        :class:`~mountctl.mount.results.DynamicStiffnessResult` at the frequencies of its
+        targets and, at a positive amplitude, on 1-40 Hz (0.25 Hz apart); per
+        :class:`~mountctl.design.targets.TransmittedForceBelow`, the engine's response at
+        the speeds of its check. Computed on first use (one harmonic balance each) and kept."""
+        out = []
+        own = [t for t in self.targets if not isinstance(t, TransmittedForceBelow)]
+        with limits_expected():  # reported by tune_mount, once
+            warnings.simplefilter("ignore", UnstableOrbitWarning)
+            for amp in sorted({_amplitude(t) for t in own}):
+                freq = [_target_freq(t) for t in own if _amplitude(t) == amp]
+                freq = np.unique(np.concatenate([*freq, _CAVITATION_BAND if amp > 0 else []]))
+                out.append(dynamic_stiffness(
+                    self.mount, freq, [amp] if amp > 0 else None, self.harmonics,
+                    options=self.options,
+                ))  # fmt: skip
+            out += [
+                t.response(self.mount, self.harmonics, self.options)
+                for t in self.targets
+                if isinstance(t, TransmittedForceBelow)
+            ]
+        return tuple(out)
+
+    @property
     def cavitation(self) -> dict:
         """amplitude (m) -> the frequencies (Hz) of 1-40 Hz (0.25 Hz apart) where the tuned
         mount's chamber falls below the vapour pressure (under ``cavitation="model"``: where
-        its floor acts), at each positive amplitude the targets name; computed on first use
-        (one harmonic balance per amplitude) and kept."""
+        its floor acts), at each positive amplitude the targets name (from
+        :attr:`responses`)."""
+        return {
+            float(res.amplitude[0]): res.freq[
+                np.asarray(res.cavitation[0], bool) & np.isin(res.freq, _CAVITATION_BAND)
+            ]
+            for res in self._stiffness
+            if res.amplitude[0] > 0
+        }
+
+    @property
+    def _stiffness(self) -> tuple:
+        """The :attr:`responses` of the mount's own stiffness (not the engine's)."""
+        return tuple(r for r in self.responses if hasattr(r, "stiffness"))
+
+    @property
+    def stable(self) -> bool:
+        """Whether every periodic orbit of the tuned mount at its targets' points and over
+        its cavitation band is stable (every Floquet multiplier inside the unit circle; the
+        linear response is stable)."""
+        return all(np.all(r.stable) for r in self.responses)
+
+    @property
+    def max_multiplier(self) -> float:
+        """The largest Floquet multiplier modulus of the tuned mount's orbits at its targets'
+        points and over its cavitation band (NaN when no orbit has them: linear targets
+        only)."""
+        top = np.concatenate([np.ravel(r.max_multiplier) for r in self.responses])
+        return float(np.nanmax(top)) if np.isfinite(top).any() else math.nan
+
+    @property
+    def unstable(self) -> tuple:
+        """The points of :attr:`responses` whose periodic orbit is unstable, as text in mm,
+        Hz and rev/min: ``"X = 1 mm, 140 Hz (fold, multiplier 1.43)"``, ``"2500 rpm (fold,
+        multiplier 1.2)"``."""
+        out = []
+        for r in self.responses:
+            if hasattr(r, "stiffness"):
+                out += _unstable_points(r)
+                continue
+            kind = r.instability
+            out += [
+                f"{r.rpm[j]:g} rpm ({kind[j]}, multiplier "
+                f"{_multiplier_text(r.floquet_multipliers[j, 0])})"
+                for j in np.flatnonzero(~r.stable)
+            ]
+        return tuple(out)
+
+    @property
+    def validity(self) -> dict:
+        """kind -> where the tuned mount passes that limit of its model (the kinds of
+        :attr:`mountctl.mount.results.DynamicStiffnessResult.validity` but cavitation, which
+        :attr:`cavitation` holds) at its targets' points and over its cavitation band: a
+        tuple of runs of neighbouring points in mm, Hz and rev/min (``"X = 1 mm at 9-14
+        Hz"``, ``"9-14 Hz"`` for the linear response, ``"2500 rpm"``); only the kinds
+        passed somewhere."""
         out = {}
-        amps = sorted({float(getattr(t, "amplitude", 0.0) or 0.0) for t in self.targets})
-        for amp in (a for a in amps if a > 0):
-            with limits_expected():  # reported by tune_mount, once
-                res = dynamic_stiffness(
-                    self.mount, _CAVITATION_BAND, [amp], self.harmonics, options=self.options
-                )
-            out[amp] = _CAVITATION_BAND[np.asarray(res.cavitation[0], bool)]
+        for r in self.responses:
+            for kind, mask in r.validity.items():
+                if kind == "cavitation" or not np.any(mask):
+                    continue
+                if hasattr(r, "stiffness"):
+                    where = _runs(r, mask)
+                else:
+                    where = [f"{x:g} rpm" for x in r.rpm[np.asarray(mask, bool)]]
+                out[kind] = (*out.get(kind, ()), *where)
         return out
+
+    @property
+    def stability_text(self) -> str:
+        """One sentence on the tuned design's unstable orbits and the model limits it
+        passes (user's units), or ''."""
+        parts = []
+        if not self.stable:
+            shown = self.unstable
+            more = f" and {len(shown) - 3} more" if len(shown) > 3 else ""
+            parts.append(
+                f"the tuned design's periodic orbit is unstable at {len(shown)} point(s): "
+                f"{', '.join(shown[:3])}{more} (largest multiplier {self.max_multiplier:.3g})"
+            )
+        if self.validity:
+            parts.append(
+                "it passes the model's limits: "
+                + "; ".join(f"{k} at {', '.join(v)}" for k, v in self.validity.items())
+            )
+        return "; ".join(parts)
 
     @property
     def cavitation_text(self) -> str:
@@ -187,6 +302,10 @@ class TuneResult:
             lines.append(f"{_NONE_MEETS}; the least-violating design found: {self.selected}")
             lines += [f"active bound: {b}" for b in self.active_bounds]
             lines += [f"best achievable: {c.summary}" for c in self.best]
+        lines.append(
+            f"stable={self.stable} (largest multiplier {self.max_multiplier:.3g}), "
+            f"validity={list(self.validity)}"
+        )
         return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
     @property
@@ -204,14 +323,18 @@ class TuneResult:
 
     @property
     def message(self) -> str:
-        """One line: how many targets are met, or missed (each named)."""
+        """One line: how many targets are met, or missed (each named), then the tuned
+        design's unstable orbits and model limits (:attr:`stability_text`), if any."""
         n = len(self.targets)
         if self.feasible:
-            return f"{n} of {n} targets met (IPOPT: {self.status})"
-        return (
-            f"{_NONE_MEETS}: {self.missed} of {n} targets missed by the least-violating design "
-            f"found (IPOPT: {self.status}); missed: " + "; ".join(self.violated)
-        )
+            text = f"{n} of {n} targets met (IPOPT: {self.status})"
+        else:
+            text = (
+                f"{_NONE_MEETS}: {self.missed} of {n} targets missed by the least-violating "
+                f"design found (IPOPT: {self.status}); missed: " + "; ".join(self.violated)
+            )
+        note = self.stability_text
+        return f"{text}; {note}" if note else text
 
 
 def _violation(check) -> float:
@@ -470,13 +593,20 @@ def tune_mount(
         ``.mount``, ``.checks``, ``.feasible`` (``.met``), ``.violated``, ``.values``; when a
         target is missed, ``.mount`` is the least-violating design found (no design tried
         meets the targets, see the module docstring), with ``.active_bounds`` and ``.best``
-        (the best value achievable per target); ``.cavitation`` where the tuned design cavitates.
+        (the best value achievable per target); ``.cavitation`` where the tuned design
+        cavitates; ``.stable``, ``.max_multiplier`` and ``.unstable``, the stability of its
+        periodic orbits, and ``.validity``, the limits of its model it passes, both at its
+        targets' points and over its cavitation band.
 
     Warns
     -----
     CavitationWarning
         Once, when the tuned design cavitates at a target's amplitude on 1-40 Hz (the
         designs IPOPT passes through are not warned about).
+    UnstableOrbitWarning
+        Once, naming the points, when a periodic orbit of the tuned design at its targets'
+        points or over its cavitation band is unstable (a Floquet multiplier outside the
+        unit circle: the mount does not stay on the orbit the targets were met on).
 
     Examples
     --------
@@ -502,9 +632,10 @@ def tune_mount(
     count = [0]
     theta, iterations = theta0, 0
     iterates = []
-    # designs on the way may cavitate (the result is reported), and their values are the
-    # optimizer's, not the user's: no unit hints for them
+    # designs on the way may cavitate or lose stability (the result is reported), and their
+    # values are the optimizer's, not the user's: no unit hints for them
     with limits_expected(), hints_silenced():
+        warnings.simplefilter("ignore", UnstableOrbitWarning)
         for stage in _stages(targets, initial, harmonics, options, continuation):
             theta, stats = _solve(
                 ca,
@@ -549,4 +680,5 @@ def tune_mount(
     )
     hot = [f"X = {1e3 * a:g} mm, {f:g} Hz" for a, fs in result.cavitation.items() for f in fs]
     warn_cavitation(hot, "tune_mount (the tuned design)")
+    warn_unstable(result.unstable, "tune_mount (the tuned design, at its targets' points)")
     return result
