@@ -60,9 +60,9 @@ from .._validate import MAX_HARMONICS, harmonics_count, iteration_limit
 from ..io.tables import StiffnessTable
 from ..mount.channels import mount_plant
 from ..mount.params import HydraulicMount
-from ..mount.stiffness import dynamic_stiffness
+from ..mount.stiffness import _unstable_points, dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
-from ..warnings import limits_expected, warn_validity
+from ..warnings import UnstableOrbitWarning, limits_expected, warn_unstable, warn_validity
 from .fit_statistics import (
     BoundWarning,
     MisfitWarning,
@@ -233,6 +233,11 @@ class FitResult:
             lines.append(f"at_bound={self.at_bound}")
         if self.unidentifiable:
             lines.append(f"unidentifiable={self.unidentifiable}")
+        if not self.stable.all():
+            lines.append(
+                f"unstable periodic orbit at {int((~self.stable).sum())} of {len(self.data)} "
+                f"rows (largest multiplier {np.nanmax(self.max_multiplier):.3g})"
+            )
         return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
     @property
@@ -266,22 +271,59 @@ class FitResult:
         return out
 
     @cached_property
-    def validity(self) -> dict:
-        """Where the fitted mount passes a limit of its model at the table's points: one mask
-        per kind of :attr:`mountctl.mount.DynamicStiffnessResult.validity` (bool per row;
-        the linear rows can pass only the quasi-steady track's limit). Computed on first use
-        (one balance per amplitude) and kept."""
-        out = {}
-        for amp in self.data.amplitudes:
-            rows = self.data.amplitude == amp
-            with limits_expected():  # reported by the caller, point by point
+    def responses(self) -> tuple:
+        """The fitted mount's response at the table's points: per amplitude of the table
+        (0: the linear rows), the rows (bool mask over the table) and the
+        :class:`~mountctl.mount.results.DynamicStiffnessResult` at their frequencies.
+        Computed on first use (one balance per amplitude) and kept."""
+        out = []
+        with limits_expected():  # reported by fit_mount, row by row
+            warnings.simplefilter("ignore", UnstableOrbitWarning)
+            for amp in self.data.amplitudes:
+                rows = self.data.amplitude == amp
                 res = dynamic_stiffness(
                     self.mount, self.data.freq[rows], None if amp == 0 else [amp],
                     self.harmonics, options=self.options,
                 )  # fmt: skip
-            for kind, mask in res.validity.items():
-                out.setdefault(kind, np.zeros(len(self.data), bool))[rows] = mask[0]
+                out.append((rows, res))
+        return tuple(out)
+
+    def _per_row(self, values) -> np.ndarray:
+        """One value per table row from each response's first (only) amplitude:
+        ``values(result)`` of shape (1, n_rows_of_that_amplitude)."""
+        parts = [(rows, np.asarray(values(res))[0]) for rows, res in self.responses]
+        out = np.empty(len(self.data), dtype=parts[0][1].dtype)
+        for rows, v in parts:
+            out[rows] = v
         return out
+
+    @property
+    def validity(self) -> dict:
+        """Where the fitted mount passes a limit of its model at the table's points: one mask
+        per kind of :attr:`mountctl.mount.DynamicStiffnessResult.validity` (bool per row;
+        the linear rows can pass only the quasi-steady track's limit), from
+        :attr:`responses`."""
+        kinds = self.responses[0][1].validity
+        return {k: self._per_row(lambda r, k=k: r.validity[k]).astype(bool) for k in kinds}
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Whether the fitted mount's periodic orbit at each table row is stable (bool per
+        row: every Floquet multiplier inside the unit circle; True for the linear rows),
+        from :attr:`responses`."""
+        return self._per_row(lambda r: r.stable).astype(bool)
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """The largest Floquet multiplier modulus of the fitted mount's orbit at each table
+        row (NaN for the linear rows, which have none)."""
+        return self._per_row(lambda r: r.max_multiplier).astype(float)
+
+    @property
+    def unstable(self) -> tuple:
+        """The rows whose fitted orbit is unstable, as text in mm and Hz (``"X = 1 mm, 140 Hz
+        (fold, multiplier 1.43)"``), in the order of the table's amplitudes."""
+        return tuple(p for _, res in self.responses for p in _unstable_points(res))
 
     @property
     def cavitation(self) -> np.ndarray:
@@ -405,6 +447,9 @@ def fit_mount(
         table (named in mm and Hz): ``CavitationWarning`` where it cavitates (under
         ``cavitation="flag"``), ``FluidStrokeWarning``, ``QuasiSteadyTrackWarning`` and the
         others of :data:`mountctl.warnings.VALIDITY_WARNINGS` (the result's ``.validity``).
+    UnstableOrbitWarning
+        Once, naming the rows (mm, Hz), when the fitted mount's periodic orbit at a row of
+        the table is unstable (the result's ``.stable`` per row, ``.max_multiplier``).
 
     Examples
     --------
@@ -561,6 +606,7 @@ def fit_mount(
                                                              data.amplitude[mask], strict=True)],
             "fit_mount (the fitted mount, at the table's points)",
         )  # fmt: skip
+    warn_unstable(result.unstable, "fit_mount (the fitted mount, at the table's points)")
     return result
 
 
