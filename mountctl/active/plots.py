@@ -106,7 +106,9 @@ def closed_loop_stiffness_plot(results, ax=None, *, labels=None):
     ----------
     results : sequence of ClosedLoopStiffness
         Linear and amplitude results (each amplitude a curve); points past an actuator limit
-        (``over_limit``) are marked with red crosses.
+        (``over_limit``) are marked with red crosses. The passive mount and the actuator off
+        are drawn from the first result (at its first amplitude, which their labels name,
+        or small-amplitude when it is linear).
     ax : Axes, optional
     labels : sequence of str, optional
         A label per result.
@@ -117,8 +119,10 @@ def closed_loop_stiffness_plot(results, ax=None, *, labels=None):
     """
     ax = _axes(ax)
     first = results[0]
-    ax.plot(first.freq, np.abs(first.passive[0]) / 1e3, "k-", label="passive, small amplitude")
-    ax.plot(first.freq, np.abs(first.off[0]) / 1e3, "k:", label="actuator off")
+    at = "" if first.amplitude is None else f", X = {first.amplitude[0] * 1e3:g} mm"
+    ax.plot(first.freq, np.abs(first.passive[0]) / 1e3, "k-",
+            label=f"passive{at or ', small amplitude'}")  # fmt: skip
+    ax.plot(first.freq, np.abs(first.off[0]) / 1e3, "k:", label=f"actuator off{at}")
     for i, res in enumerate(results):
         for j in range(res.closed.shape[0]):
             amp = "linear design" if res.amplitude is None else (
