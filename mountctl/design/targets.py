@@ -323,40 +323,26 @@ class TransmittedForceBelow:
         if not self.bound > 0:
             raise ValueError(f"TransmittedForceBelow: bound must be > 0 N, got {self.bound!r}")
 
-    def response(self, mount, harmonics=1, options=None, points=None):
-        """The engine on ``mount`` at ``points`` speeds over ``rpm_band``.
-
-        Parameters
-        ----------
-        mount : HydraulicMount
-            The mount.
-        harmonics : int
-            Harmonics balanced.
-        options : HBOptions, optional
-            Harmonic-balance options.
-        points : int, optional
-            Speeds, evenly spaced over ``rpm_band``; by default those of :meth:`check`
-            (4 ``points`` - 3).
-
-        Returns
-        -------
-        EngineResponseResult
-        """
-        n = 4 * self.points - 3 if points is None else int(points)
-        rpm = np.linspace(float(self.rpm_band[0]), float(self.rpm_band[1]), n)
+    def _response(self, mount, harmonics, options, points):
+        rpm = np.linspace(float(self.rpm_band[0]), float(self.rpm_band[1]), points)
         return engine_response(mount, self.engine, rpm, harmonics, options=options)
 
-    def _force(self, mount, harmonics, options, points=None):
-        return self.response(mount, harmonics, options, points).transmitted_force
+    @_documented("EngineResponseResult\n")(
+        "The engine on the mount at the speeds of :meth:`check` (4 ``points`` - 3 over "
+        "``rpm_band``)."
+    )
+    def response(self, mount, harmonics=1, options=None):
+        return self._response(mount, harmonics, options, 4 * self.points - 3)
 
     @_constraints_doc("ln(force / bound) at each speed (<= 0).")
     def constraints(self, mount, harmonics=1, options=None):
-        v = np.log(self._force(mount, harmonics, options, self.points) / self.bound)
+        force = self._response(mount, harmonics, options, self.points).transmitted_force
+        v = np.log(force / self.bound)
         return v, np.full(v.size, -np.inf), np.zeros(v.size)
 
     @_check_doc("The largest force on a grid four times finer, against ``bound``.")
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        top = float(self._force(mount, harmonics, options).max())
+        top = float(self.response(mount, harmonics, options).transmitted_force.max())
         ok = top <= self.bound * (1 + _RTOL)
         band = f"{self.rpm_band[0]:g}-{self.rpm_band[1]:g} rpm"
         text = f"TransmittedForceBelow({band}, bound={self.bound:g} N): max {top:.4g} N"

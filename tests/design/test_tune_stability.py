@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl.design import LossPeakAt, StiffnessBelow, tune_mount
+from mountctl.design import LossPeakAt, StiffnessBelow, TransmittedForceBelow, tune_mount
+from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.presets import assumed_decoupler, yim2002_mount
 from mountctl.warnings import UnstableOrbitWarning
 
@@ -82,3 +83,18 @@ def test_linear_targets_are_stable_without_multipliers():
     direct = mountctl.dynamic_stiffness(res.mount, [10.0])
     kinds = {k for k, m in direct.validity.items() if k != "cavitation" and m.any()}
     assert set(res.validity) == kinds
+
+
+def test_engine_target_stability_is_the_engine_responses():
+    """A transmitted-force bound: its speeds' orbits of the engine on the tuned mount count."""
+    from_engine = TransmittedForceBelow(yim2002_engine(), (1000.0, 3000.0), bound=1e4, points=3)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = tune_mount(PLAIN, ["k_rubber"], targets=[from_engine], harmonics=3)
+    assert res.met and res.stable
+    assert not [w for w in caught if w.category is UnstableOrbitWarning]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        direct = mountctl.engine_response(res.mount, yim2002_engine(), np.linspace(1e3, 3e3, 9), 3)
+    assert res.max_multiplier == pytest.approx(np.abs(direct.floquet_multipliers).max())
+    assert 0 < res.max_multiplier < 1
