@@ -4,7 +4,6 @@ arrays of the result it was given (Agg backend)."""
 from __future__ import annotations
 
 import dataclasses
-import math
 import warnings
 
 import control as ct
@@ -32,10 +31,9 @@ from mountctl.active.semi_active import switchable_response
 from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.presets import yim2002_mount
 
-MOUNT = yim2002_mount()
-ACT = assumed_voice_coil()
-WC = 2 * math.pi * 30.0
-CTRL = ct.ss(ct.tf([-0.05 * WC], [1, WC]), inputs=["f_base"], outputs=["u_act"])
+MOUNT, ACT = yim2002_mount(), assumed_voice_coil()
+# force feedback, a static -0.1 V/N (past the rail at 1 mm somewhere on 5-40 Hz)
+CTRL = ct.ss([], [], [], [[-0.1]], inputs=["f_base"], outputs=["u_act"])
 
 
 @pytest.fixture(autouse=True)
