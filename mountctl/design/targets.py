@@ -230,6 +230,11 @@ class MinPeakLossAngle:
         f = np.linspace(self.band[0], self.band[1], int(points))
         return grid_peak(f, _angles(mount, f, self.amplitude, harmonics, options).loss_angle[0])
 
+    @property
+    def check_freq(self) -> np.ndarray:
+        """The frequencies of :meth:`check`, Hz: ``band`` at four times ``points``."""
+        return np.linspace(self.band[0], self.band[1], 4 * self.points)
+
     @_constraints_doc("Peak loss angle minus ``degrees`` (deg, >= 0).")
     def constraints(self, mount, harmonics=1, options=None):
         _, top = self._peak(mount, harmonics, options, self.points)
@@ -240,7 +245,7 @@ class MinPeakLossAngle:
         "at an end of the band)."
     )
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        freq, top = self._peak(mount, harmonics, options, 4 * self.points)
+        freq, top = self._peak(mount, harmonics, options, self.check_freq.size)
         ok = top >= self.degrees * (1 - _RTOL)
         where = "" if math.isfinite(freq) else " at an end of the band (the peak lies outside)"
         text = f"{self}: peak {top:.3f} deg{where} ({_verdict(ok)})"
@@ -318,19 +323,26 @@ class TransmittedForceBelow:
         if not self.bound > 0:
             raise ValueError(f"TransmittedForceBelow: bound must be > 0 N, got {self.bound!r}")
 
-    def _force(self, mount, harmonics, options, points):
+    def _response(self, mount, harmonics, options, points):
         rpm = np.linspace(float(self.rpm_band[0]), float(self.rpm_band[1]), points)
-        res = engine_response(mount, self.engine, rpm, harmonics, options=options)
-        return res.transmitted_force
+        return engine_response(mount, self.engine, rpm, harmonics, options=options)
+
+    @_documented("EngineResponseResult\n")(
+        "The engine on the mount at the speeds of :meth:`check` (4 ``points`` - 3 over "
+        "``rpm_band``)."
+    )
+    def response(self, mount, harmonics=1, options=None):
+        return self._response(mount, harmonics, options, 4 * self.points - 3)
 
     @_constraints_doc("ln(force / bound) at each speed (<= 0).")
     def constraints(self, mount, harmonics=1, options=None):
-        v = np.log(self._force(mount, harmonics, options, self.points) / self.bound)
+        force = self._response(mount, harmonics, options, self.points).transmitted_force
+        v = np.log(force / self.bound)
         return v, np.full(v.size, -np.inf), np.zeros(v.size)
 
     @_check_doc("The largest force on a grid four times finer, against ``bound``.")
     def check(self, mount, harmonics=1, options=None) -> TargetCheck:
-        top = float(self._force(mount, harmonics, options, 4 * self.points - 3).max())
+        top = float(self.response(mount, harmonics, options).transmitted_force.max())
         ok = top <= self.bound * (1 + _RTOL)
         band = f"{self.rpm_band[0]:g}-{self.rpm_band[1]:g} rpm"
         text = f"TransmittedForceBelow({band}, bound={self.bound:g} N): max {top:.4g} N"
