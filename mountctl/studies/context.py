@@ -17,7 +17,7 @@ import numpy as np
 
 from .._atomic import write_atomic
 
-__all__ = ["Context", "StudyError", "figure_markdown", "save_figures"]
+__all__ = ["Context", "StudyError", "figure_markdown", "quiet", "save_figures"]
 
 
 def _jsonable(value, key: str, where: str = ""):
@@ -41,6 +41,16 @@ def _jsonable(value, key: str, where: str = ""):
     if value is None or isinstance(value, bool | int | float | str):
         return value
     raise ValueError(f"summary key {key!r}{where}: {type(value).__name__} is not JSON data")
+
+
+def quiet(message: str) -> None:
+    """The progress sink of a study computed outside ``mountctl reproduce``: drops the message.
+
+    Parameters
+    ----------
+    message : str
+        One line.
+    """
 
 
 def figure_markdown(filename: str, caption: str) -> str:

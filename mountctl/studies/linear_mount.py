@@ -18,6 +18,7 @@ from ..mount.params import HydraulicMount, RubberMount
 from ..mount.plots import dynamic_stiffness_plot, transmissibility_plot
 from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
+from .context import quiet
 from .figures import subplots
 from .markdown import figures, table
 
@@ -27,7 +28,6 @@ __all__ = [
     "compute",
     "plot",
     "report",
-    "run",
     "settings",
     "summary",
 ]
@@ -120,13 +120,15 @@ def settings(quick: bool) -> dict:
     return {"n_freq": 100 if quick else 400}
 
 
-def compute(n_freq: int = 400) -> LinearMountResult:
+def compute(n_freq: int = 400, *, log=quiet) -> LinearMountResult:
     """Linear dynamic stiffness and transmissibility of the paper's mounts (0.5-50 Hz).
 
     Parameters
     ----------
     n_freq : int
         Number of frequencies between 0.5 and 50 Hz.
+    log : callable
+        Progress lines, ``log(str)`` (none: the linear limit takes a moment).
 
     Returns
     -------
@@ -226,15 +228,3 @@ def report(result: LinearMountResult) -> list[str]:
         f"track velocity where eq. (7) C_e = paper's c | {result.damping_velocity:.1f} m/s",
     ]
     return [table("quantity | value", rows), *figures(FIGURES)]
-
-
-def run(ctx):
-    """The study: derived quantities, linear stiffness and transmissibility.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    result = compute(**settings(ctx.quick))
-    ctx.publish(summary(result), plot(result), report(result))

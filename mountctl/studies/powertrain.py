@@ -25,6 +25,7 @@ from ..powertrain import (
     yim2002_powertrain,
 )
 from ..warnings import limits_expected
+from .context import quiet
 from .figures import speed_ticks, subplots
 from .markdown import figures
 
@@ -35,7 +36,6 @@ __all__ = [
     "compute",
     "plot",
     "report",
-    "run",
     "settings",
     "summary",
 ]
@@ -140,7 +140,9 @@ def _case(pt: Powertrain, rpm) -> PowertrainCase:
 
 
 @limits_expected()  # the amplitude-dependent modes pass through cavitating mount states
-def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainStudyResult:
+def compute(
+    n_rpm: int = 300, *, amplitude: float | None = 1e-3, log=quiet
+) -> PowertrainStudyResult:
     """Modes and second/fourth-order response of the Table 4 powertrain, rubber and hydraulic.
 
     Parameters
@@ -152,11 +154,14 @@ def compute(n_rpm: int = 300, *, amplitude: float | None = 1e-3) -> PowertrainSt
     amplitude : float, optional
         Modal amplitude (m) of the amplitude-dependent hydraulic modes; with it also the
         amplitude-dependent (harmonic-balance) forced response. ``None``: linear results only.
+    log : callable
+        Progress lines, ``log(str)``.
 
     Returns
     -------
     PowertrainStudyResult
     """
+    log("powertrain: modes and forced response ...")
     rubber, hydraulic = yim2002_powertrain("rubber"), yim2002_powertrain("hydraulic")
     rpm = np.union1d(np.linspace(150.0, 3000.0, n_rpm), np.linspace(150.0, 650.0, 2 * n_rpm))
     modes_a = response_hb = None
@@ -338,16 +343,3 @@ def report(result: PowertrainStudyResult) -> list[str]:
         + ".\n"
     )
     return out + figures(FIGURES)
-
-
-def run(ctx):
-    """The study: mode tables, TRA, engine-order response, rubber vs hydraulic.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    ctx.log("powertrain: modes and forced response ...")
-    result = compute(**settings(ctx.quick))
-    ctx.publish(summary(result), plot(result), report(result))

@@ -1,10 +1,11 @@
 """Registry of the analyses that ``mountctl reproduce`` runs.
 
-An analysis is a function ``run(ctx) -> None`` of a module of :mod:`mountctl.studies`; the
-table :data:`ANALYSES` names each with its title and run order (a new study is a new module and
-a new row). Each study computes a frozen result, draws its figures from it and writes its report
-from it; ``run`` hands the three to :meth:`Context.publish`, which saves the figures, adds the
-headline numbers to ``summary.json`` (dotted keys become nested objects) and appends the
+An analysis is a function ``run(ctx) -> None``; the table :data:`ANALYSES` names each with its
+title and run order (a new study is a new module of :mod:`mountctl.studies` and a new row). A
+study module defines ``settings(quick)``, ``compute(**settings, log=...)`` returning a frozen
+result, and ``plot``, ``summary`` and ``report`` of that result; :func:`run_study` is the
+analysis of each: it hands the three to :meth:`Context.publish`, which saves the figures, adds
+the headline numbers to ``summary.json`` (dotted keys become nested objects) and appends the
 sections of ``report.md``.
 
 >>> [a.name for a in analyses()]
@@ -19,6 +20,7 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import matplotlib
@@ -44,6 +46,7 @@ __all__ = [
     "analyses",
     "figure_markdown",
     "run_all",
+    "run_study",
     "save_figures",
 ]
 
@@ -70,42 +73,46 @@ class Analysis:
     order: int = 100
 
 
-#: The paper's studies, each with its ``mountctl reproduce --only`` name and report title.
-ANALYSES = (
-    Analysis(
-        "rubber_fe", "Main rubber by finite elements (Tables 1-2, Figs. 2-3)", rubber_fe.run, 5
-    ),
-    Analysis("linear_mount", "Linear mount: Table 3 derived quantities", linear_mount.run, 10),
-    Analysis(
-        "nonlinear_mount",
-        "Nonlinear hydraulic mount: Figs. 5-8, decoupler, cavitation",
-        nonlinear_mount.run,
-        20,
-    ),
-    Analysis(
-        "powertrain",
-        "Powertrain on three mounts: modes, energy decoupling, torque roll axis (Table 4)",
-        powertrain.run,
-        40,
-    ),
-    Analysis(
-        "vehicle",
-        "Vehicle over a rough road: Figs. 9-10, ride comfort, run-up",
-        vehicle.run,
-        60,
-    ),
-    Analysis(
-        "beyond_paper",
-        "Beyond the paper: cavitation, unsteady track flow and the engine's torques",
-        beyond_paper.run,
-        70,
-    ),
-    Analysis(
-        "active_mount",
-        "Active and semi-active mounts: passive, switchable and active (assumed actuator)",
-        active_mount.run,
-        80,
-    ),
+def run_study(study, ctx: Context) -> None:
+    """The analysis of a study module: compute at the run's grids, publish the three outputs.
+
+    Parameters
+    ----------
+    study : module
+        With ``settings(quick) -> dict``, ``compute(**settings, log=...)`` (``log(str)``
+        receives progress lines) and ``plot``, ``summary``, ``report`` of its result.
+    ctx : Context
+        Output folder, quick flag and sinks.
+    """
+    result = study.compute(**study.settings(ctx.quick), log=ctx.log)
+    ctx.publish(study.summary(result), study.plot(result), study.report(result))
+
+
+#: The paper's studies, each with its ``mountctl reproduce --only`` name (the module's) and
+#: report title.
+ANALYSES = tuple(
+    Analysis(study.__name__.rpartition(".")[2], title, partial(run_study, study), order)
+    for study, title, order in (
+        (rubber_fe, "Main rubber by finite elements (Tables 1-2, Figs. 2-3)", 5),
+        (linear_mount, "Linear mount: Table 3 derived quantities", 10),
+        (nonlinear_mount, "Nonlinear hydraulic mount: Figs. 5-8, decoupler, cavitation", 20),
+        (
+            powertrain,
+            "Powertrain on three mounts: modes, energy decoupling, torque roll axis (Table 4)",
+            40,
+        ),
+        (vehicle, "Vehicle over a rough road: Figs. 9-10, ride comfort, run-up", 60),
+        (
+            beyond_paper,
+            "Beyond the paper: cavitation, unsteady track flow and the engine's torques",
+            70,
+        ),
+        (
+            active_mount,
+            "Active and semi-active mounts: passive, switchable and active (assumed actuator)",
+            80,
+        ),
+    )
 )
 
 _REGISTRY: dict[str, Analysis] = {a.name: a for a in ANALYSES}

@@ -24,6 +24,7 @@ from ..mount.plots import dynamic_stiffness_plot
 from ..mount.results import DynamicStiffnessResult
 from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
+from .context import quiet
 from .figures import subplots
 from .markdown import figures, table
 
@@ -37,7 +38,6 @@ __all__ = [
     "convergence",
     "plot",
     "report",
-    "run",
     "settings",
     "summary",
 ]
@@ -167,7 +167,9 @@ def settings(quick: bool) -> dict:
     return {"n_freq": 300, "convergence_mesh_sizes": CONVERGENCE_MESH_SIZES}
 
 
-def compute(mesh_size=None, n_freq: int = 300, convergence_mesh_sizes=None) -> RubberFEResult:
+def compute(
+    mesh_size=None, n_freq: int = 300, convergence_mesh_sizes=None, *, log=quiet
+) -> RubberFEResult:
     """FE stiffnesses of the default main rubber and the two mounts' dynamic stiffness.
 
     Parameters
@@ -178,11 +180,14 @@ def compute(mesh_size=None, n_freq: int = 300, convergence_mesh_sizes=None) -> R
         Frequencies between 0.5 and 50 Hz of the dynamic stiffness.
     convergence_mesh_sizes : sequence of float, optional
         Element sizes (m) of a mesh convergence study (:func:`convergence`); ``None``: none.
+    log : callable
+        Progress lines, ``log(str)``.
 
     Returns
     -------
     RubberFEResult
     """
+    log("  FE: vertical, bulge, horizontal (Taylor-Hood P2/P1, n = 0 and n = 1)")
     fe_res = main_rubber_stiffness(MainRubber(), yim2002_rubber_material(), mesh_size=mesh_size)
     paper = yim2002_mount()
     fe_mount = fe_hydraulic_mount(fe_res, paper)
@@ -345,16 +350,3 @@ def report(result: RubberFEResult) -> list[str]:
         f"{result.paper_mount.fluid_resonance_hz:.2f} Hz (Tables 2-3).\n"
     )
     return out
-
-
-def run(ctx):
-    """The study: Table 2 by FE, mesh, deformed shapes, the mount's stiffness.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    ctx.log("  FE: vertical, bulge, horizontal (Taylor-Hood P2/P1, n = 0 and n = 1)")
-    result = compute(**settings(ctx.quick))
-    ctx.publish(summary(result), plot(result), report(result))

@@ -1,7 +1,8 @@
-"""Every registered study has the same shape: settings, compute, plot, summary, report, run.
+"""Every registered study has the same shape: settings, compute, plot, summary, report.
 
 ``compute`` returns a frozen dataclass, ``plot`` figures keyed by the file names of
-``FIGURES``, ``report`` Markdown sections; ``run(ctx)`` only hands the three to the context.
+``FIGURES``, ``report`` Markdown sections; each analysis is ``run_study`` of its module, which
+only hands the three to the context.
 """
 
 import dataclasses
@@ -12,20 +13,24 @@ import pytest
 
 from mountctl.studies import registry
 
-STUDIES = [a.run.__module__ for a in registry.analyses()]
+STUDIES = [a.run.args[0].__name__ for a in registry.analyses()]
+
+
+def test_every_analysis_runs_its_study_module():
+    for a in registry.analyses():
+        assert a.run.func is registry.run_study
+        assert a.run.args[0].__name__ == f"mountctl.studies.{a.name}"
 
 
 @pytest.mark.parametrize("name", STUDIES)
 def test_study_has_the_four_steps(name):
     mod = importlib.import_module(name)
-    for attr in ("settings", "compute", "plot", "summary", "report", "run", "FIGURES"):
+    for attr in ("settings", "compute", "plot", "summary", "report", "FIGURES"):
         assert attr in mod.__all__, f"{name} does not export {attr}"
     params = inspect.signature(mod.compute).parameters
     for quick in (True, False):
-        assert set(mod.settings(quick)) <= set(params)
-    # run only wires the steps: no figure, number or text of its own
-    src = inspect.getsource(mod.run)
-    assert "compute(" in src and "publish(" in src and "savefig" not in src
+        assert set(mod.settings(quick)) <= set(params) - {"log"}
+    assert params["log"].kind is inspect.Parameter.KEYWORD_ONLY
 
 
 @pytest.mark.parametrize("name", STUDIES)

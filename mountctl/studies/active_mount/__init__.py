@@ -49,7 +49,7 @@ from ...vehicle.comfort import weighting_magnitude
 from ...vehicle.params import default_full_vehicle, default_quarter_car
 from ...vehicle.quarter import quarter_car
 from ...warnings import limits_expected
-from ..context import figure_markdown
+from ..context import figure_markdown, quiet
 
 __all__ = [
     "FIGURES",
@@ -58,7 +58,6 @@ __all__ = [
     "compute",
     "plot",
     "report",
-    "run",
     "settings",
     "summary",
 ]
@@ -215,18 +214,21 @@ def _trial(paths, gain, phase):
 
 
 @limits_expected()  # the passive comparisons pass the model's limits on purpose
-def compute(quick: bool = True) -> ActiveMountStudyResult:
+def compute(quick: bool = True, *, log=quiet) -> ActiveMountStudyResult:
     """Compute the study.
 
     Parameters
     ----------
     quick : bool
         Coarse grids and a short run-up.
+    log : callable
+        Progress lines, ``log(str)``.
 
     Returns
     -------
     ActiveMountStudyResult
     """
+    log("active_mount: passive, switchable, active; run-up, estimate error, feedback ...")
     mount, engine = yim2002_mount(), yim2002_engine()
     share = dataclasses.replace(engine, reciprocating_mass=FORCE_SHARE * engine.reciprocating_mass)
     act, sw = assumed_voice_coil(), assumed_switchable_mount()
@@ -815,16 +817,3 @@ def _switch_section(result) -> str:
         "harmonic balance of the fixed state.\n\n"
         + figure_markdown("active_mount_switch.png", FIGURES["active_mount_switch.png"])
     )
-
-
-def run(ctx):
-    """The study: passive, switchable and active mounts.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    ctx.log("active_mount: passive, switchable, active; run-up, estimate error, feedback ...")
-    result = compute(**settings(ctx.quick))
-    ctx.publish(summary(result), plot(result), report(result))

@@ -13,13 +13,14 @@ it), side by side with the paper's model:
 * :mod:`.temperature`: the mount at -30, 20 and 100 deg C (the fill's viscosity, the rubbers
   by a WLF shift; assumed data).
 
-:func:`run` publishes them together.
+:func:`mountctl.studies.registry.run_study` publishes them together.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..context import quiet
 from . import cavitation, engine_torque, temperature, track_flow
 from .cavitation import CavitationStudyResult
 from .engine_torque import EngineTorqueStudyResult
@@ -33,7 +34,6 @@ __all__ = [
     "compute",
     "plot",
     "report",
-    "run",
     "settings",
     "summary",
 ]
@@ -87,18 +87,21 @@ def settings(quick: bool) -> dict:
     return {"quick": bool(quick)}
 
 
-def compute(quick: bool = True) -> BeyondPaperResult:
+def compute(quick: bool = True, *, log=quiet) -> BeyondPaperResult:
     """Compute every effect beyond the paper.
 
     Parameters
     ----------
     quick : bool
         Coarse grids and short runs.
+    log : callable
+        Progress lines, ``log(str)``.
 
     Returns
     -------
     BeyondPaperResult
     """
+    log("beyond_paper: cavitation, unsteady track flow, engine torques, temperature ...")
     return BeyondPaperResult(**{name: module.compute(quick=quick) for name, module in EFFECTS})
 
 
@@ -150,16 +153,3 @@ def report(result: BeyondPaperResult) -> list[str]:
         "defaults are unchanged; the other studies use them."
     )
     return [intro] + [s for name, mod in EFFECTS for s in mod.report(getattr(result, name))]
-
-
-def run(ctx):
-    """The study: each effect beyond the paper against the paper's model.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    ctx.log("beyond_paper: cavitation, unsteady track flow, engine torques, temperature ...")
-    result = compute(**settings(ctx.quick))
-    ctx.publish(summary(result), plot(result), report(result))

@@ -3,7 +3,8 @@
 The study in three steps: :func:`compute` (:mod:`.parts`) returns a frozen
 :class:`NonlinearMountResult`, :func:`plot` (:mod:`.plots`) draws its figures and
 :func:`~.report.report` / :func:`~.report.summary` (:mod:`.report`) write its Markdown and
-headline numbers; :func:`run` hands them to ``mountctl reproduce``.
+headline numbers; :func:`mountctl.studies.registry.run_study` hands them to ``mountctl
+reproduce``.
 """
 
 from .parts import (
@@ -44,19 +45,6 @@ __all__ = [
     "crossings",
     "plot",
     "report",
-    "run",
     "settings",
     "summary",
 ]
-
-
-def run(ctx):
-    """The study: the four parts, their figures and report.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    result = compute(**settings(ctx.quick), log=ctx.log)
-    ctx.publish(summary(result), plot(result), report(result))

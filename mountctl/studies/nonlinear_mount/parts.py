@@ -24,6 +24,7 @@ from ...mount.results import DynamicStiffnessResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import assumed_decoupler, yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import limits_expected
+from ..context import quiet
 
 __all__ = [
     "AMPLITUDES",
@@ -406,7 +407,7 @@ def settings(quick: bool) -> dict:
 
 @limits_expected()
 def compute(
-    engine=None, stiffness=None, cavitation=None, decoupler=None, *, log=None
+    engine=None, stiffness=None, cavitation=None, decoupler=None, *, log=quiet
 ) -> NonlinearMountResult:
     """All four parts.
 
@@ -415,14 +416,13 @@ def compute(
     engine, stiffness, cavitation, decoupler : dict, optional
         Keyword arguments of :func:`compute_engine`, :func:`compute_stiffness`,
         :func:`compute_cavitation` and :func:`compute_decoupler` (default: their defaults).
-    log : callable, optional
+    log : callable
         Progress messages, ``log(str)``.
 
     Returns
     -------
     NonlinearMountResult
     """
-    log = log or (lambda message: None)
     log("  engine response (Figs. 5-6)")
     e = compute_engine(**(engine or {}))
     log("  dynamic stiffness (Figs. 7-8)")

@@ -17,7 +17,8 @@ Two comparisons of hydraulic against rubber mounts:
 The parts, each computed into a frozen result: the rough road in the time domain
 (:mod:`.road`), the class C road and the transfer functions in the frequency domain
 (:mod:`.frequency`), the engine run-up (:mod:`.runup`); :mod:`.study` gathers them
-(:func:`compute`, :func:`plot`, :func:`summary`, :func:`report`) for :func:`run`.
+(:func:`compute`, :func:`plot`, :func:`summary`, :func:`report`) for
+:func:`mountctl.studies.registry.run_study`.
 """
 
 from .frequency import (
@@ -64,21 +65,8 @@ __all__ = [
     "quarter_car_hb",
     "report",
     "rough_road_plots",
-    "run",
     "run_up_plot",
     "settings",
     "summary",
     "transfers_plot",
 ]
-
-
-def run(ctx):
-    """The study: see the package docstring.
-
-    Parameters
-    ----------
-    ctx : mountctl.studies.context.Context
-        Output folder, quick flag and sinks.
-    """
-    result = compute(**settings(ctx.quick), log=ctx.log)
-    ctx.publish(summary(result), plot(result), report(result))

@@ -21,6 +21,7 @@ from ...vehicle import (
 )
 from ...vehicle.plots import spectrum_plot
 from ...warnings import limits_expected
+from ..context import quiet
 from ..figures import grid, legend_below, subplots, window_plot
 
 __all__ = [
@@ -172,7 +173,7 @@ def compute_rough_road(
     *,
     rubber: str = "viscous",
     paper_variant: bool = True,
-    log=None,
+    log=quiet,
 ) -> RoughRoadResult:
     """Figs. 9-10: the full vehicle over the paper's rough road at 18 mph.
 
@@ -189,14 +190,13 @@ def compute_rough_road(
         ``"prony"``, the constant-loss ladder: slower, 164 states).
     paper_variant : bool
         Also run the paper's own vehicle models (eqs. 10-11, c = 0.24 N s/m, elastic rubber).
-    log : callable, optional
+    log : callable
         Progress messages, ``log(str)``.
 
     Returns
     -------
     RoughRoadResult
     """
-    log = log or (lambda message: None)
     veh = default_full_vehicle()
     pt_h, pt_r = powertrains()
     t, z = _roads(duration, dt, veh.wheelbase)

@@ -8,6 +8,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ...warnings import limits_expected
+from ..context import quiet
 from ..markdown import change, figure, table
 from .frequency import (
     ClassCResult,
@@ -112,7 +113,7 @@ def compute(
     n_transfer: int = 600,
     run_up_duration: float = 30.0,
     prony: bool = True,
-    log=None,
+    log=quiet,
 ) -> VehicleResult:
     """Every part of the vehicle study.
 
@@ -128,14 +129,13 @@ def compute(
         Duration of each run-up, s.
     prony : bool
         Also run the rough road with the Prony rubber (slow).
-    log : callable, optional
+    log : callable
         Progress messages, ``log(str)``.
 
     Returns
     -------
     VehicleResult
     """
-    log = log or (lambda message: None)
     log(f"  full vehicle, {duration:g} s over the rough road at 18 mph, {ENGINE_RPM:g} rpm")
     rough = compute_rough_road(duration, log=log)
     pr = None
