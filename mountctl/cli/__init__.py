@@ -1,7 +1,8 @@
 """The ``mountctl`` command line.
 
-Each subcommand is a module of this package that defines ``NAME``, ``HELP``,
-``add_arguments(parser)`` and ``run(args) -> int`` (the exit status), listed in
+Each subcommand is a module of this package that defines ``NAME``, ``HELP`` (optionally
+``DESCRIPTION`` and ``EPILOG``), ``add_arguments(parser)`` and ``run(args) -> int`` (the exit
+status), listed in
 :data:`COMMANDS`; the parser is assembled from that table. ``mountctl reproduce --out DIR
 [--quick] [--only NAME...]`` runs the registered analyses (:mod:`mountctl.studies.registry`),
 ``mountctl list`` lists them.
@@ -55,6 +56,7 @@ def _parser(mods) -> argparse.ArgumentParser:
             mod.NAME,
             help=mod.HELP,
             description=getattr(mod, "DESCRIPTION", mod.HELP),
+            epilog=getattr(mod, "EPILOG", None),
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         mod.add_arguments(sp)

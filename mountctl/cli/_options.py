@@ -16,11 +16,13 @@ import numpy as np
 import mountctl
 
 from .._atomic import write_atomic, write_csv
+from .._validate import MAX_HARMONICS
 from ..warnings import VALIDITY_WARNINGS
 
 __all__ = [
     "UNITS",
     "Parser",
+    "add_harmonics_option",
     "add_output_options",
     "add_study_options",
     "cavitation_model",
@@ -29,7 +31,7 @@ __all__ = [
     "harmonics_label",
     "harmonics_option",
     "load_mount",
-    "nonnegative",
+    "log_lines",
     "output_folder",
     "positive",
     "report_cavitation",
@@ -37,6 +39,7 @@ __all__ = [
     "write_csv",
     "write_figure",
     "write_outputs",
+    "write_text",
 ]
 
 # --unit -> (metres per unit, column suffix of a length, column suffix of a stiffness)
@@ -132,6 +135,30 @@ def harmonics_option(maximum: int):
     return parse
 
 
+def add_harmonics_option(parser, default: int, each: str, note: str = "") -> None:
+    """``--harmonics H``: the harmonics balanced, 1 to ``MAX_HARMONICS`` or ``auto``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser.
+    default : int
+        H without the option.
+    each : str
+        What takes its own H under ``auto`` (``"point"``, ``"speed"``, ``"table row"``).
+    note : str
+        Said of the default in the help, after ``default H``.
+    """
+    parser.add_argument(
+        "--harmonics",
+        type=harmonics_option(MAX_HARMONICS),
+        default=default,
+        metavar="H",
+        help=f"harmonics balanced, 1 to {MAX_HARMONICS} or auto (each {each} at the H that "
+        f"settles its first harmonic to 1e-4; default {default}{note})",
+    )
+
+
 def harmonics_label(result) -> str:
     """``"H = 7"``, or ``"H = 3-9 (auto)"`` for a result whose points took their own H.
 
@@ -162,42 +189,6 @@ def _finite(text: str, what: str) -> float:
     return value
 
 
-def _bounded(what: str, strict: bool, zero: str = ""):
-    """``parse(text) -> float``: a finite number >= 0 (> 0 when ``strict``), or the message."""
-
-    def parse(text: str) -> float:
-        value = _finite(text, what)
-        if value < 0 or (strict and value == 0):
-            more = f": {zero}" if zero and value == 0 else ""
-            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}{more}")
-        return value
-
-    return parse
-
-
-def nonnegative(what: str = "a finite number >= 0"):
-    """An argparse type of a finite number >= 0; other text is refused with the value.
-
-    Parameters
-    ----------
-    what : str
-        The valid values in words, for the message.
-
-    Returns
-    -------
-    callable
-        ``parse(text) -> float``.
-
-    Examples
-    --------
-    >>> nonnegative()("-1")
-    Traceback (most recent call last):
-    ...
-    argparse.ArgumentTypeError: must be a finite number >= 0, got '-1'
-    """
-    return _bounded(what, False)
-
-
 def positive(what: str = "a finite number > 0", zero: str = ""):
     """An argparse type of a finite number > 0; other text is refused with the value.
 
@@ -220,7 +211,15 @@ def positive(what: str = "a finite number > 0", zero: str = ""):
     ...
     argparse.ArgumentTypeError: must be a finite number > 0, got '0': omit the option
     """
-    return _bounded(what, True, zero)
+
+    def parse(text: str) -> float:
+        value = _finite(text, what)
+        if value <= 0:
+            more = f": {zero}" if zero and value == 0 else ""
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}{more}")
+        return value
+
+    return parse
 
 
 def grid(unit: str, what: str, *, positive: bool = False, maximum: float | None = None):
@@ -305,6 +304,33 @@ def add_study_options(parser) -> None:
     """
     parser.add_argument("spec", metavar="SPEC.toml", help="the design study")
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+
+
+def log_lines(quiet: bool):
+    """The command's log: one line per call on standard error, none under ``--quiet``.
+
+    Parameters
+    ----------
+    quiet : bool
+        The ``--quiet`` flag.
+
+    Returns
+    -------
+    callable
+        ``log(line)``.
+    """
+    return (lambda line: None) if quiet else (lambda line: print(line, file=sys.stderr))
+
+
+def write_text(path, text: str) -> None:
+    """Write a UTF-8 text file (a report) atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+    text : str
+    """
+    write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
 
 
 def output_folder(path) -> Path:
@@ -395,16 +421,13 @@ def write_outputs(args, table: dict, figure) -> int:
     Returns
     -------
     int
-        0, or 1 on a file that cannot be written (one line on standard error).
+        0; a file that cannot be written raises (:func:`mountctl.cli.main` tells it in one
+        line).
     """
-    try:
-        if args.csv or not args.plot:
-            write_csv(None if args.csv == "-" else args.csv, table, float_format="%.6g")
-        if args.plot:
-            write_figure(figure(), args.plot)
-    except OSError as exc:
-        print(f"mountctl: error: {exc}", file=sys.stderr)
-        return 1
+    if args.csv or not args.plot:
+        write_csv(None if args.csv == "-" else args.csv, table, float_format="%.6g")
+    if args.plot:
+        write_figure(figure(), args.plot)
     for path in filter(lambda x: x not in (None, "-"), (args.csv, args.plot)):
         if not args.quiet:
             print(f"mountctl: wrote {path}", file=sys.stderr)

@@ -2,24 +2,21 @@
 
 from __future__ import annotations
 
-import sys
-
-import matplotlib.pyplot as plt
-
 import mountctl
 
-from .._validate import MAX_HARMONICS, MAX_RPM
+from .._validate import MAX_RPM
 from ..engine.plots import engine_response_plot
 from ..mount.params import HydraulicMount
 from ..mount.results import limit_names
+from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
 from ._options import (
     UNITS,
+    add_harmonics_option,
     add_output_options,
     cavitation_model,
     grid,
     harmonics_label,
-    harmonics_option,
     load_mount,
     report_cavitation,
     report_limits,
@@ -59,7 +56,6 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser.
     """
-    parser.epilog = EPILOG
     parser.add_argument("mount", metavar="MOUNT.toml", help="the mount's parameters (SI units)")
     parser.add_argument("engine", metavar="ENGINE.toml", help="the engine's parameters (SI)")
     parser.add_argument(
@@ -69,14 +65,7 @@ def add_arguments(parser) -> None:
         metavar="START:STOP:COUNT",
         help="engine speeds, rev/min (> 0), as numpy.linspace (default: 100:3000:300)",
     )
-    parser.add_argument(
-        "--harmonics",
-        type=harmonics_option(MAX_HARMONICS),
-        default=1,
-        metavar="H",
-        help=f"harmonics of the excitation balanced, 1 to {MAX_HARMONICS} or auto (each speed "
-        "at the H that settles its first harmonic to 1e-4; default 1: the paper's method)",
-    )
+    add_harmonics_option(parser, 1, "speed", ": the paper's method")
     parser.add_argument(
         "--force",
         choices=("paper", "exact"),
@@ -98,23 +87,15 @@ def run(args) -> int:
     Returns
     -------
     int
-        0, or 1 on a bad file or argument (one line on standard error).
+        0; a bad file or argument raises (:func:`mountctl.cli.main` tells it in one line).
     """
     scale, length, _ = UNITS[args.unit]
-    try:
-        mount = load_mount(args.mount)
-        engine = mountctl.load_toml(args.engine)
-        if not isinstance(engine, mountctl.Engine):
-            raise ValueError(
-                f"{args.engine}: holds {type(engine).__name__} parameters, not an engine"
-            )
-        with limits_expected():  # the command reports the points past the limits itself
-            res = mountctl.engine_response(
-                mount, engine, args.rpm, args.harmonics, force=args.force
-            )
-    except (ValueError, OSError) as exc:
-        print(f"mountctl: error: {exc}", file=sys.stderr)
-        return 1
+    mount = load_mount(args.mount)
+    engine = mountctl.load_toml(args.engine)
+    if not isinstance(engine, mountctl.Engine):
+        raise ValueError(f"{args.engine}: holds {type(engine).__name__} parameters, not an engine")
+    with limits_expected():  # the command reports the points past the limits itself
+        res = mountctl.engine_response(mount, engine, args.rpm, args.harmonics, force=args.force)
     if not args.quiet:
         labels = [f"{r:g} rpm" for r in res.rpm]
         report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
@@ -154,7 +135,7 @@ def engine_figure(res, unit: str = "mm"):
     -------
     matplotlib Figure
     """
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+    fig, axs = subplots(2, 1, sharex=True, figsize=(7.0, 6.0))
     engine_response_plot(
         res, axs, label="engine on the mount", legend=False, cavitation="span", unit=unit,
         validity=True,
@@ -162,6 +143,5 @@ def engine_figure(res, unit: str = "mm"):
     axs[0].set_xlabel("")
     axs[1].set_xlabel("engine speed (rpm); excitation at 2 x rpm / 60 Hz")
     axs[0].set_title(f"Engine on the mount ({res.force_model} force, {harmonics_label(res)})")
-    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncols=2,
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0], ncols=2)
     return fig

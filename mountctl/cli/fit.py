@@ -5,12 +5,10 @@ from __future__ import annotations
 import sys
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 
 from .._fields import specs
-from .._validate import MAX_HARMONICS
 from ..identify import fit_mount, fit_plot
 from ..identify.fit import interval_digits
 from ..identify.fit_statistics import MisfitWarning
@@ -18,12 +16,15 @@ from ..io import load_toml, read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
 from ..warnings import VALIDITY_WARNINGS, ModelValidityWarning, limits_expected
 from ._options import (
+    add_harmonics_option,
     count,
     harmonics_label,
-    harmonics_option,
+    log_lines,
+    output_folder,
     write_atomic,
     write_csv,
     write_figure,
+    write_text,
 )
 
 __all__ = ["add_arguments", "run"]
@@ -59,14 +60,7 @@ def add_arguments(parser) -> None:
         "--free", required=True, help="comma-separated fields fitted, e.g. k_rubber,k_bulge"
     )
     parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    parser.add_argument(
-        "--harmonics",
-        type=harmonics_option(MAX_HARMONICS),
-        default=7,
-        metavar="H",
-        help=f"harmonics balanced, 1 to {MAX_HARMONICS} or auto (each table row at the H "
-        "that settles its first harmonic to 1e-4; default 7)",
-    )
+    add_harmonics_option(parser, 7, "table row")
     parser.add_argument(
         "--max-iter",
         type=count(),
@@ -92,7 +86,7 @@ def run(args) -> int:
         files written, one line on stderr), or on an error (raised to
         :func:`mountctl.cli.main`, one line on stderr).
     """
-    log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    log = log_lines(args.quiet)
     data = read_stiffness_csv(args.data)
     initial = load_toml(args.initial)
     if not isinstance(initial, HydraulicMount):
@@ -109,8 +103,7 @@ def run(args) -> int:
         f"mountctl fit: fitted {', '.join(res.free)} in {time.perf_counter() - t:.1f} s "
         f"({res.nfev} evaluations, converged: {res.converged})"
     )
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(args.out)
     comment = f"fitted to {data.source} by mountctl fit (free: {', '.join(res.free)})"
     write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
     log(
@@ -145,7 +138,7 @@ def run(args) -> int:
         axes = fit_plot(res)
     write_figure(axes[0].figure, out / "fit.png")
     text = _report(res, args)
-    write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    write_text(out / "report.md", text)
     log(f"mountctl fit: wrote mount.toml, residuals.csv, fit.png, report.md to {out}")
     if not res.converged or res.misfit_exceeds_scatter:
         print(
@@ -185,7 +178,7 @@ def _report(res, args) -> str:
         value = getattr(res.mount, name)
         lines.append(
             f"| {name} | {units[name].unit} | {getattr(res.initial, name):.6g} | "
-            f"{_g(value, value)} | "
+            f"{value:.6g} | "
             f"{_interval(res, name, res.intervals)} | "
             f"{_interval(res, name, res.statistical_intervals or res.intervals)} | "
             f"{_shift(res, name)} |"
@@ -259,10 +252,6 @@ def _misfit_text(res) -> str:
         "deg): the model (its laws or fixed fields) does not describe this mount, and the "
         "intervals assume it does"
     )
-
-
-def _g(value, ref, digits=6) -> str:
-    return f"{value:.{digits}g}"
 
 
 def _interval(res, name, intervals) -> str:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 from ..studies import registry
 
 __all__ = ["add_arguments", "run"]
@@ -54,27 +52,21 @@ def run(args) -> int:
     Parameters
     ----------
     args : argparse.Namespace
-        ``out``, ``quick``, ``only``, ``force``, ``quiet`` and ``debug``.
+        ``out``, ``quick``, ``only``, ``force`` and ``quiet``.
 
     Returns
     -------
     int
-        0, or 1 on a bad analysis name, an unusable folder or a failed study (one line on
-        stderr naming it; the traceback with ``--debug``).
+        0; a bad analysis name, an unusable folder or a failed study raises
+        (:func:`mountctl.cli.main` tells it in one line naming it, the traceback with
+        ``--debug``).
     """
-    quiet = getattr(args, "quiet", False)
-    try:
-        registry.run_all(
-            args.out,
-            quick=args.quick,
-            only=args.only,
-            progress=False if quiet else None,
-            verbose=not quiet,
-            force=getattr(args, "force", False),
-        )
-    except (ValueError, OSError, registry.StudyError) as exc:
-        if getattr(args, "debug", False):
-            raise
-        print(f"mountctl: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        return 1
+    registry.run_all(
+        args.out,
+        quick=args.quick,
+        only=args.only,
+        progress=False if args.quiet else None,
+        verbose=not args.quiet,
+        force=args.force,
+    )
     return 0

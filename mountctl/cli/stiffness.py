@@ -2,23 +2,20 @@
 
 from __future__ import annotations
 
-import sys
-
-import matplotlib.pyplot as plt
 import numpy as np
 
 import mountctl
 
-from .._validate import MAX_HARMONICS
 from ..mount.plots import dynamic_stiffness_plot
+from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
 from ._options import (
     UNITS,
+    add_harmonics_option,
     add_output_options,
     cavitation_model,
     grid,
     harmonics_label,
-    harmonics_option,
     load_mount,
     positive,
     report_cavitation,
@@ -60,7 +57,6 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser.
     """
-    parser.epilog = EPILOG
     parser.add_argument("mount", metavar="MOUNT.toml", help="the mount's parameters (SI units)")
     parser.add_argument(
         "--amplitude",
@@ -80,14 +76,7 @@ def add_arguments(parser) -> None:
         metavar="START:STOP:COUNT",
         help="frequencies, Hz (>= 0), as numpy.linspace (default: 1:50:200)",
     )
-    parser.add_argument(
-        "--harmonics",
-        type=harmonics_option(MAX_HARMONICS),
-        default=1,
-        metavar="H",
-        help=f"harmonics balanced, 1 to {MAX_HARMONICS} or auto (each point at the H that "
-        "settles its first harmonic to 1e-4; default 1: the paper's one-term method)",
-    )
+    add_harmonics_option(parser, 1, "point", ": the paper's one-term method")
     add_output_options(parser)
 
 
@@ -102,17 +91,13 @@ def run(args) -> int:
     Returns
     -------
     int
-        0, or 1 on a bad file or argument (one line on standard error).
+        0; a bad file or argument raises (:func:`mountctl.cli.main` tells it in one line).
     """
     scale, length, stiff = UNITS[args.unit]
-    try:
-        mount = load_mount(args.mount)
-        amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
-        with limits_expected():  # the command reports the points past the limits itself
-            res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
-    except (ValueError, OSError) as exc:
-        print(f"mountctl: error: {exc}", file=sys.stderr)
-        return 1
+    mount = load_mount(args.mount)
+    amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
+    with limits_expected():  # the command reports the points past the limits itself
+        res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
     if not args.quiet:
         report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
@@ -147,12 +132,10 @@ def stiffness_figure(res, unit: str = "mm"):
     -------
     matplotlib Figure
     """
-    fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), layout="constrained")
+    fig, axs = subplots(2, 1, sharex=True, figsize=(7.0, 6.0))
     dynamic_stiffness_plot(res, axs, legend=False, cavitation=True, validity=True, unit=unit)
     axs[0].set_xlabel("")
     axs[0].set_title(f"Dynamic stiffness, base fixed ({res.method}, {harmonics_label(res)})")
-    handles, labels = axs[0].get_legend_handles_labels()
     curves = len(res.amplitude)  # the curves in a row (up to 4), the marks' kinds below them
-    fig.legend(handles, labels, loc="outside lower center", ncols=max(2, min(4, curves)),
-               fontsize="small")  # fmt: skip
+    legend_below(fig, axs[0], ncols=max(2, min(4, curves)))
     return fig

@@ -19,7 +19,7 @@ from ..design.spec import load_spec
 from ..sweeps import sweep
 from ..sweeps.designs import PEAK_ABOVE_BAND, PEAK_BELOW_BAND
 from ..sweeps.run import abandon, exit_with_parent
-from ._options import add_study_options, count, output_folder, write_atomic, write_csv
+from ._options import add_study_options, count, log_lines, output_folder, write_csv, write_text
 
 __all__ = ["add_arguments", "run"]
 
@@ -101,7 +101,7 @@ def run(args) -> int:
         band (the column ``peak`` says on which side it lies), 130 on Ctrl-C (the finished designs
         are in the journal; the same command resumes).
     """
-    quiet = args.quiet
+    log = log_lines(args.quiet)
     spec = load_spec(args.spec)
     if args.n is not None:
         spec = dataclasses.replace(spec, sweep={**spec.sweep, "n": args.n})
@@ -109,8 +109,7 @@ def run(args) -> int:
     out = output_folder(args.out)
 
     def progress(done, total, elapsed):
-        if not quiet:
-            print(f"mountctl sweep: {done}/{total} designs, {elapsed:.1f} s", file=sys.stderr)
+        log(f"mountctl sweep: {done}/{total} designs, {elapsed:.1f} s")
 
     journal = out / "journal.jsonl"
     executor, close = _executor(args)
@@ -140,11 +139,8 @@ def run(args) -> int:
     wall = time.perf_counter() - t
     write_csv(out / "sweep.csv", table)  # written atomically
     text = _report(table, spec, wall)
-    write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
-    if not quiet:
-        print(
-            f"mountctl sweep: wrote sweep.csv, report.md to {out} ({wall:.1f} s)", file=sys.stderr
-        )
+    write_text(out / "report.md", text)
+    log(f"mountctl sweep: wrote sweep.csv, report.md to {out} ({wall:.1f} s)")
     failed = int((table["error"] != "").sum())
     if failed:
         print(f"mountctl: error: {failed} of {len(table)} designs failed", file=sys.stderr)

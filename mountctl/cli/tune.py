@@ -4,13 +4,20 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 
 from ..design import tune_mount, tune_plot
 from ..design.spec import load_spec
 from ..io import save_toml
 from ..warnings import limits_expected
-from ._options import add_study_options, count, output_folder, write_atomic, write_figure
+from ._options import (
+    add_study_options,
+    count,
+    log_lines,
+    output_folder,
+    write_atomic,
+    write_figure,
+    write_text,
+)
 
 __all__ = ["add_arguments", "run"]
 
@@ -59,7 +66,7 @@ def run(args) -> int:
     int
         0 when every target is met, 1 otherwise (the missed targets named on stderr).
     """
-    log = (lambda msg: None) if args.quiet else (lambda msg: print(msg, file=sys.stderr))
+    log = log_lines(args.quiet)
     spec = load_spec(args.spec)
     if not spec.design or not spec.targets:
         raise ValueError(f"{args.spec}: tune needs a [design] table and a [[target]]")
@@ -97,7 +104,7 @@ def run(args) -> int:
     write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
     write_figure(tune_plot(res)[0].figure, out / "tune.png")
     text = _report(res, args)
-    write_atomic(out / "report.md", lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+    write_text(out / "report.md", text)
     log(f"mountctl tune: wrote mount.toml, tune.png, report.md to {out}")
     if not res.feasible:
         print(f"mountctl: error: {res.message}", file=sys.stderr)
