@@ -61,3 +61,31 @@ def test_publish_records_saves_and_reports(tmp_path):
     assert ctx.sections == ["text\n", "more\n"]
     with pytest.raises(ValueError, match="collides"):
         ctx.record("a.b.c", 2.0)
+
+
+def test_run_study_computes_at_the_runs_grids_and_publishes_the_three(tmp_path):
+    import types
+
+    import matplotlib.pyplot as plt
+
+    calls = {}
+
+    def compute(n, *, log):
+        log("  computing")
+        calls["n"] = n
+        return types.SimpleNamespace(n=n)
+
+    study = types.SimpleNamespace(
+        settings=lambda quick: {"n": 2 if quick else 20},
+        compute=compute,
+        plot=lambda r: {"s.png": plt.figure(figsize=(1, 1))},
+        summary=lambda r: {"s.n": r.n},
+        report=lambda r: [f"n = {r.n}"],
+    )
+    lines = []
+    ctx = registry.Context(out=tmp_path, quick=True)
+    ctx.log = lines.append  # the progress sink the study receives
+    registry.run_study(study, ctx)
+    assert calls == {"n": 2} and lines == ["  computing"]
+    assert ctx.summary == {"s": {"n": 2}} and ctx.sections == ["n = 2\n"]
+    assert ctx.figures == ["s.png"] and (tmp_path / "s.png").exists()

@@ -65,7 +65,6 @@ FIGURES = {
 """File name and caption of each figure of :func:`plot`."""
 
 CASES = ("rubber", "hydraulic")
-VARIANTS = ("force_only", "with_torque")
 ZOOM = 0.1
 """Length of the zoomed time window of the rough-road figure, s (five 50 Hz cycles)."""
 
