@@ -25,7 +25,6 @@ __all__ = [
     "add_harmonics_option",
     "add_output_options",
     "add_study_options",
-    "cavitation_model",
     "count",
     "grid",
     "harmonics_label",
@@ -35,6 +34,8 @@ __all__ = [
     "output_folder",
     "positive",
     "report_cavitation",
+    "report_limits",
+    "report_points",
     "write_atomic",
     "write_csv",
     "write_figure",
@@ -451,19 +452,20 @@ def write_figure(fig, path) -> None:
         plt.close(fig)
 
 
-def cavitation_model(mount) -> str:
-    """The mount's ``cavitation`` field (``"flag"`` for a rubber mount, which has no chamber).
+def report_points(result, labels) -> None:
+    """Print the notes on a result's points to standard error: where the chamber cavitates
+    (:func:`report_cavitation`), then each model limit passed (:func:`report_limits`).
 
     Parameters
     ----------
-    mount : RubberMount or HydraulicMount
-        The mount of a result.
-
-    Returns
-    -------
-    str
+    result : EngineResponseResult or DynamicStiffnessResult
+        With ``cavitation``, ``validity`` and ``mount``.
+    labels : array_like of str
+        The points, in the shape of the result's masks.
     """
-    return getattr(mount, "cavitation", "flag")
+    model = getattr(result.mount, "cavitation", "flag")  # a rubber mount has no chamber
+    report_cavitation(result.cavitation, labels, model)
+    report_limits(result.validity, labels)
 
 
 def _named(mask, labels) -> tuple[list, str]:

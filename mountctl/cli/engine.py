@@ -14,12 +14,10 @@ from ._options import (
     UNITS,
     add_harmonics_option,
     add_output_options,
-    cavitation_model,
     grid,
     harmonics_label,
     load_mount,
-    report_cavitation,
-    report_limits,
+    report_points,
     write_outputs,
 )
 
@@ -97,9 +95,7 @@ def run(args) -> int:
     with limits_expected():  # the command reports the points past the limits itself
         res = mountctl.engine_response(mount, engine, args.rpm, args.harmonics, force=args.force)
     if not args.quiet:
-        labels = [f"{r:g} rpm" for r in res.rpm]
-        report_cavitation(res.cavitation, labels, cavitation_model(res.mount))
-        report_limits(res.validity, labels)
+        report_points(res, [f"{r:g} rpm" for r in res.rpm])
     return write_outputs(args, _table(res, scale, length), lambda: engine_figure(res, args.unit))
 
 

@@ -13,13 +13,11 @@ from ._options import (
     UNITS,
     add_harmonics_option,
     add_output_options,
-    cavitation_model,
     grid,
     harmonics_label,
     load_mount,
     positive,
-    report_cavitation,
-    report_limits,
+    report_points,
     write_outputs,
 )
 
@@ -100,8 +98,7 @@ def run(args) -> int:
         res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
     labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
     if not args.quiet:
-        report_cavitation(res.cavitation.ravel(), labels, cavitation_model(res.mount))
-        report_limits(res.validity, np.reshape(labels, res.stiffness.shape))
+        report_points(res, np.reshape(labels, res.stiffness.shape))
     table = _table(res, scale, length, stiff)
     return write_outputs(args, table, lambda: stiffness_figure(res, args.unit))
 
