@@ -8,6 +8,7 @@ only hands the three to the context.
 import dataclasses
 import importlib
 import inspect
+import pkgutil
 
 import pytest
 
@@ -33,10 +34,19 @@ def test_study_has_the_four_steps(name):
     assert params["log"].kind is inspect.Parameter.KEYWORD_ONLY
 
 
+def _modules(mod):
+    """The study's module and, for a package, each of its modules."""
+    yield mod
+    for info in pkgutil.iter_modules(getattr(mod, "__path__", [])):
+        yield importlib.import_module(f"{mod.__name__}.{info.name}")
+
+
 @pytest.mark.parametrize("name", STUDIES)
 def test_study_results_are_frozen(name):
     mod = importlib.import_module(name)
-    classes = [getattr(mod, n) for n in mod.__all__ if inspect.isclass(getattr(mod, n))]
+    classes = [
+        getattr(m, n) for m in _modules(mod) for n in m.__all__ if inspect.isclass(getattr(m, n))
+    ]
     results = [c for c in classes if dataclasses.is_dataclass(c)]
     assert results
     for cls in results:

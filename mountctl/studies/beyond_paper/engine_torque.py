@@ -30,20 +30,11 @@ import numpy as np
 
 from ...engine import FiringTorque, inertia_torque_coefficient
 from ...powertrain import OrderResponseResult, engine_excitation, order_response
-from ...presets import yim2002_engine
-from ...vehicle import (
-    EngineDrive,
-    EngineTorque,
-    VehicleResponseData,
-    default_full_vehicle,
-    full_vehicle,
-    simulate_linear,
-    simulate_nonlinear,
-)
+from ...vehicle import EngineTorque, VehicleResponseData
 from ...warnings import limits_expected
 from ..figures import grid, subplots, window_plot
 from ..markdown import change, figures
-from ..vehicle.road import ENGINE_RPM, TRANSIENT, _roads, powertrains
+from ..vehicle.road import ENGINE_RPM, TRANSIENT, compute_rough_road, powertrains
 
 __all__ = [
     "FIGURES",
@@ -168,21 +159,13 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
     EngineTorqueStudyResult
     """
     duration = 3.0 if quick else 12.0
-    veh = default_full_vehicle()
     pt_h, pt_r = powertrains()
-    t, z = _roads(duration, 1e-3, veh.wheelbase)
-    drive = EngineDrive(yim2002_engine(), ENGINE_RPM)
     torque = EngineTorque(pt_h.crank_train, FiringTorque())
-    samples = torque.inputs(drive, t)
-    mounts = {m.name: m.stiffness for m in pt_h.mounts}
-    open_h = full_vehicle(veh, pt_h, track="open", rubber="viscous")
-    lin_r = full_vehicle(veh, pt_r, rubber="viscous")
     out = {}
-    for variant, extra in (("force_only", None), ("with_torque", samples)):
-        out[f"hydraulic.{variant}"] = simulate_nonlinear(
-            open_h, t, mounts=mounts, road=z, engine=drive, inputs=extra
-        )
-        out[f"rubber.{variant}"] = simulate_linear(lin_r, t, road=z, engine=drive, inputs=extra)
+    for variant, tq in (("force_only", None), ("with_torque", torque)):
+        run = compute_rough_road(duration, ENGINE_RPM, paper_variant=False, torque=tq)
+        for case in ("hydraulic", "rubber"):
+            out[f"{case}.{variant}"] = run.responses[case]
     rpm = np.unique(np.append(np.linspace(600.0, 6000.0, 120 if quick else 400), IDLE_RPM))
     forced = {}
     for case, pt in zip(CASES, (pt_r, pt_h), strict=True):
@@ -192,7 +175,7 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
         forced[f"{case}.force_only"] = order_response(
             pt, rpm, engine_excitation(pt, inertia_torque=False)
         )
-    names = list(mounts)
+    names = [m.name for m in pt_h.mounts]
     return EngineTorqueStudyResult(
         duration=duration,
         rpm=ENGINE_RPM,

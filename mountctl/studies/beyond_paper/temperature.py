@@ -25,6 +25,7 @@ from ...presets import yim2002_mount
 from ...warnings import limits_expected
 from ..figures import subplots
 from ..markdown import figure, table
+from ..nonlinear_mount.parts import LinearLossPeaks
 
 __all__ = [
     "AMPLITUDE",
@@ -52,7 +53,7 @@ _PREFIX = "beyond_paper.temperature."
 
 
 @dataclass(frozen=True, eq=False)
-class TemperatureStudyResult:
+class TemperatureStudyResult(LinearLossPeaks):
     """Table 3's mount at :data:`TEMPERATURES`.
 
     Attributes
@@ -73,16 +74,6 @@ class TemperatureStudyResult:
     def stiffness_10hz(self) -> np.ndarray:
         """Small-amplitude |K*| at 10 Hz per temperature, N/m."""
         return np.array([np.interp(10.0, r.freq, r.magnitude[0]) for r in self.linear])
-
-    @property
-    def peak_loss_angle(self) -> np.ndarray:
-        """Small-amplitude peak loss angle per temperature, deg."""
-        return np.array([r.loss_angle[0].max() for r in self.linear])
-
-    @property
-    def peak_loss_frequency(self) -> np.ndarray:
-        """Frequency of the small-amplitude loss peak per temperature, Hz."""
-        return np.array([r.freq[r.loss_angle[0].argmax()] for r in self.linear])
 
 
 @limits_expected()

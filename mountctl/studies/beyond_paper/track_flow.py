@@ -35,7 +35,7 @@ from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import limits_expected
 from ..figures import engine_figure, grid, legend_below, subplots
 from ..markdown import figure, table
-from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300
+from ..nonlinear_mount.parts import AMPLITUDES, LinearLossPeaks, crossover, index_300
 
 __all__ = ["FIGURES", "MODELS", "TrackFlowStudyResult", "compute", "plot", "report", "summary"]
 
@@ -56,7 +56,7 @@ _PREFIX = "beyond_paper.track_flow."
 
 
 @dataclass(frozen=True, eq=False)
-class TrackFlowStudyResult:
+class TrackFlowStudyResult(LinearLossPeaks):
     """The paper's mount with quasi-steady and with unsteady track flow.
 
     Attributes
@@ -66,7 +66,7 @@ class TrackFlowStudyResult:
     linear : tuple of DynamicStiffnessResult
         Small-amplitude (linear, exact hysteretic) K* on 1-50 Hz in 0.01 Hz steps, per model.
     nonlinear : tuple of DynamicStiffnessResult
-        K* at ``mountctl.studies.nonlinear_mount.AMPLITUDES`` by harmonic balance.
+        K* at ``mountctl.studies.nonlinear_mount.parts.AMPLITUDES`` by harmonic balance.
     stokes_reynolds : ndarray (n_amplitude, n_freq)
         U delta / nu of the unsteady solution (flag: above ``STOKES_REYNOLDS_LIMIT``).
     womersley : ndarray
@@ -88,16 +88,6 @@ class TrackFlowStudyResult:
     inertance_ratio: np.ndarray
     engine: tuple
     engine_rubber: EngineResponseResult
-
-    @property
-    def peak_loss_angle(self) -> np.ndarray:
-        """Peak small-amplitude loss angle per model, deg."""
-        return np.array([r.loss_angle[0].max() for r in self.linear])
-
-    @property
-    def peak_loss_frequency(self) -> np.ndarray:
-        """Frequency of the small-amplitude loss peak per model, Hz."""
-        return np.array([r.freq[r.loss_angle[0].argmax()] for r in self.linear])
 
     @property
     def womersley_at_resonance(self) -> float:

@@ -7,44 +7,8 @@ headline numbers; :func:`mountctl.studies.registry.run_study` hands them to ``mo
 reproduce``.
 """
 
-from .parts import (
-    AMPLITUDES,
-    DECOUPLER_AMPLITUDES,
-    CavitationPart,
-    DecouplerPart,
-    EnginePart,
-    NonlinearMountResult,
-    StiffnessPart,
-    compare_engine,
-    compute,
-    compute_cavitation,
-    compute_decoupler,
-    compute_engine,
-    compute_stiffness,
-    crossings,
-    settings,
-)
+from .parts import NonlinearMountResult, compute, settings
 from .plots import FIGURES, plot
 from .report import report, summary
 
-__all__ = [
-    "AMPLITUDES",
-    "DECOUPLER_AMPLITUDES",
-    "FIGURES",
-    "CavitationPart",
-    "DecouplerPart",
-    "EnginePart",
-    "NonlinearMountResult",
-    "StiffnessPart",
-    "compare_engine",
-    "compute",
-    "compute_cavitation",
-    "compute_decoupler",
-    "compute_engine",
-    "compute_stiffness",
-    "crossings",
-    "plot",
-    "report",
-    "settings",
-    "summary",
-]
+__all__ = ["FIGURES", "NonlinearMountResult", "compute", "plot", "report", "settings", "summary"]

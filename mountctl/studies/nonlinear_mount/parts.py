@@ -32,6 +32,7 @@ __all__ = [
     "CavitationPart",
     "DecouplerPart",
     "EnginePart",
+    "LinearLossPeaks",
     "NonlinearMountResult",
     "StiffnessPart",
     "compare_engine",
@@ -72,6 +73,20 @@ def crossings(x, a, b) -> list[float]:
     d = np.asarray(a) - np.asarray(b)
     idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
     return [float(x[i] - d[i] * (x[i + 1] - x[i]) / (d[i + 1] - d[i])) for i in idx]
+
+
+class LinearLossPeaks:
+    """The small-amplitude loss peak of each dynamic stiffness in a study result's ``linear``."""
+
+    @property
+    def peak_loss_angle(self) -> np.ndarray:
+        """Peak small-amplitude loss angle per result of ``linear``, deg."""
+        return np.array([r.loss_angle[0].max() for r in self.linear])
+
+    @property
+    def peak_loss_frequency(self) -> np.ndarray:
+        """Frequency of the small-amplitude loss peak per result of ``linear``, Hz."""
+        return np.array([r.freq[r.loss_angle[0].argmax()] for r in self.linear])
 
 
 def index_300(rpm) -> int:

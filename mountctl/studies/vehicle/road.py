@@ -13,6 +13,7 @@ from ...powertrain import yim2002_powertrain
 from ...presets import yim2002_engine, yim2002_mount
 from ...vehicle import (
     EngineDrive,
+    EngineTorque,
     VehicleResponseData,
     default_full_vehicle,
     full_vehicle,
@@ -142,6 +143,8 @@ class RoughRoadResult:
         Engine speed, rev/min; ``None``: engine off (road only).
     rubber : str
         Causal rubber model of the headline runs (``"viscous"`` or ``"prony"``).
+    torque : EngineTorque or None
+        The engine's torques about the crank axis fed to every run; ``None``: none.
     responses : mapping of str to VehicleResponseData
         By case: ``"hydraulic"`` (nonlinear track), ``"rubber"`` and, with the paper
         variant, ``"paper_hydraulic"`` and ``"paper_rubber"``.
@@ -153,6 +156,7 @@ class RoughRoadResult:
     dt: float
     rpm: float | None
     rubber: str
+    torque: EngineTorque | None
     responses: Mapping[str, VehicleResponseData]
     stats: Mapping[str, RideStats]
 
@@ -173,6 +177,7 @@ def compute_rough_road(
     *,
     rubber: str = "viscous",
     paper_variant: bool = True,
+    torque: EngineTorque | None = None,
     log=quiet,
 ) -> RoughRoadResult:
     """Figs. 9-10: the full vehicle over the paper's rough road at 18 mph.
@@ -190,6 +195,9 @@ def compute_rough_road(
         ``"prony"``, the constant-loss ladder: slower, 164 states).
     paper_variant : bool
         Also run the paper's own vehicle models (eqs. 10-11, c = 0.24 N s/m, elastic rubber).
+    torque : EngineTorque, optional
+        The engine's torques about the crank axis (needs ``rpm``), fed to every run as the
+        sampled input ``t_engine`` in the phase of the engine drive.
     log : callable
         Progress messages, ``log(str)``.
 
@@ -201,6 +209,7 @@ def compute_rough_road(
     pt_h, pt_r = powertrains()
     t, z = _roads(duration, dt, veh.wheelbase)
     drive = EngineDrive(yim2002_engine(), rpm) if rpm else None
+    inputs = None if torque is None else torque.inputs(drive, t)
     mounts = {m.name: m.stiffness for m in pt_h.mounts}
     out = {}
     log("  rough road: hydraulic mount, nonlinear track (compiled Dormand-Prince)")
@@ -210,23 +219,23 @@ def compute_rough_road(
         mounts=mounts,
         road=z,
         engine=drive,
+        inputs=inputs,
     )
     log("  rough road: rubber mount" + (", paper variants" if paper_variant else ""))
-    out["rubber"] = simulate_linear(
-        full_vehicle(veh, pt_r, rubber=rubber), t, road=z, engine=drive
-    )
+    linear = {"rubber": (pt_r, {"rubber": rubber})}
     if paper_variant:
-        out["paper_hydraulic"] = simulate_linear(
-            full_vehicle(veh, pt_h, track="paper", rubber="elastic"), t, road=z, engine=drive
-        )
-        out["paper_rubber"] = simulate_linear(
-            full_vehicle(veh, pt_r, rubber="elastic"), t, road=z, engine=drive
+        linear["paper_hydraulic"] = (pt_h, {"track": "paper", "rubber": "elastic"})
+        linear["paper_rubber"] = (pt_r, {"rubber": "elastic"})
+    for case, (pt, models) in linear.items():
+        out[case] = simulate_linear(
+            full_vehicle(veh, pt, **models), t, road=z, engine=drive, inputs=inputs
         )
     return RoughRoadResult(
         duration=duration,
         dt=dt,
         rpm=rpm or None,
         rubber=rubber,
+        torque=torque,
         responses=MappingProxyType(out),
         stats=MappingProxyType({k: RideStats.of(v) for k, v in out.items()}),
     )
