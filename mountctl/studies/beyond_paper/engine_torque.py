@@ -163,7 +163,7 @@ def compute(quick: bool = True) -> EngineTorqueStudyResult:
     torque = EngineTorque(pt_h.crank_train, FiringTorque())
     out = {}
     for variant, tq in (("force_only", None), ("with_torque", torque)):
-        run = compute_rough_road(duration, ENGINE_RPM, paper_variant=False, torque=tq)
+        run = compute_rough_road(duration, paper_variant=False, torque=tq)
         for case in ("hydraulic", "rubber"):
             out[f"{case}.{variant}"] = run.responses[case]
     rpm = np.unique(np.append(np.linspace(600.0, 6000.0, 120 if quick else 400), IDLE_RPM))
