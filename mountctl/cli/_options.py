@@ -20,6 +20,7 @@ from .._validate import MAX_HARMONICS
 from ..warnings import VALIDITY_WARNINGS
 
 __all__ = [
+    "MOUNTS",
     "UNITS",
     "Parser",
     "add_harmonics_option",
@@ -29,7 +30,7 @@ __all__ = [
     "grid",
     "harmonics_label",
     "harmonics_option",
-    "load_mount",
+    "load_params",
     "log_lines",
     "output_folder",
     "positive",
@@ -383,27 +384,35 @@ def add_output_options(parser) -> None:
     )
 
 
-def load_mount(path):
-    """The mount of a parameter file: a ``HydraulicMount`` or a ``RubberMount``.
+MOUNTS = mountctl.HydraulicMount | mountctl.RubberMount
+"""The parameter sets a ``MOUNT.toml`` may hold."""
+
+
+def load_params(path, kind, what: str):
+    """The parameter set of a TOML file, refused unless it is of ``kind``.
 
     Parameters
     ----------
     path : str
         The TOML file.
+    kind : type or union of types
+        The parameter sets accepted (e.g. :data:`MOUNTS`).
+    what : str
+        Their name in the message (``"a mount"``).
 
     Returns
     -------
-    HydraulicMount or RubberMount
+    The parameter set.
 
     Raises
     ------
     ValueError
-        For another parameter set, or a file :func:`mountctl.load_toml` refuses.
+        For another parameter set (named), or a file :func:`mountctl.load_toml` refuses.
     """
-    mount = mountctl.load_toml(path)
-    if not isinstance(mount, mountctl.HydraulicMount | mountctl.RubberMount):
-        raise ValueError(f"{path}: holds {type(mount).__name__} parameters, not a mount")
-    return mount
+    params = mountctl.load_toml(path)
+    if not isinstance(params, kind):
+        raise ValueError(f"{path}: holds {type(params).__name__} parameters, not {what}")
+    return params
 
 
 def write_outputs(args, table: dict, figure) -> int:

@@ -11,12 +11,13 @@ from ..mount.results import limit_names
 from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
 from ._options import (
+    MOUNTS,
     UNITS,
     add_harmonics_option,
     add_output_options,
     grid,
     harmonics_label,
-    load_mount,
+    load_params,
     report_points,
     write_outputs,
 )
@@ -88,10 +89,8 @@ def run(args) -> int:
         0; a bad file or argument raises (:func:`mountctl.cli.main` tells it in one line).
     """
     scale, length, _ = UNITS[args.unit]
-    mount = load_mount(args.mount)
-    engine = mountctl.load_toml(args.engine)
-    if not isinstance(engine, mountctl.Engine):
-        raise ValueError(f"{args.engine}: holds {type(engine).__name__} parameters, not an engine")
+    mount = load_params(args.mount, MOUNTS, "a mount")
+    engine = load_params(args.engine, mountctl.Engine, "an engine")
     with limits_expected():  # the command reports the points past the limits itself
         res = mountctl.engine_response(mount, engine, args.rpm, args.harmonics, force=args.force)
     if not args.quiet:

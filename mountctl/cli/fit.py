@@ -12,13 +12,14 @@ from .._fields import specs
 from ..identify import fit_mount, fit_plot
 from ..identify.fit import interval_digits
 from ..identify.fit_statistics import MisfitWarning
-from ..io import load_toml, read_stiffness_csv, save_toml
+from ..io import read_stiffness_csv, save_toml
 from ..mount.params import HydraulicMount
 from ..warnings import VALIDITY_WARNINGS, ModelValidityWarning, limits_expected
 from ._options import (
     add_harmonics_option,
     count,
     harmonics_label,
+    load_params,
     log_lines,
     output_folder,
     write_atomic,
@@ -88,11 +89,7 @@ def run(args) -> int:
     """
     log = log_lines(args.quiet)
     data = read_stiffness_csv(args.data)
-    initial = load_toml(args.initial)
-    if not isinstance(initial, HydraulicMount):
-        raise ValueError(
-            f"{args.initial}: holds {type(initial).__name__} parameters, not a hydraulic mount"
-        )
+    initial = load_params(args.initial, HydraulicMount, "a hydraulic mount")
     log(f"mountctl fit: read {len(data)} points at {data.amplitudes.size} amplitudes")
     t = time.perf_counter()
     with warnings.catch_warnings():  # reported below and in report.md

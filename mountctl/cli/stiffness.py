@@ -10,12 +10,13 @@ from ..mount.plots import dynamic_stiffness_plot
 from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
 from ._options import (
+    MOUNTS,
     UNITS,
     add_harmonics_option,
     add_output_options,
     grid,
     harmonics_label,
-    load_mount,
+    load_params,
     positive,
     report_points,
     write_outputs,
@@ -92,7 +93,7 @@ def run(args) -> int:
         0; a bad file or argument raises (:func:`mountctl.cli.main` tells it in one line).
     """
     scale, length, stiff = UNITS[args.unit]
-    mount = load_mount(args.mount)
+    mount = load_params(args.mount, MOUNTS, "a mount")
     amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
     with limits_expected():  # the command reports the points past the limits itself
         res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
