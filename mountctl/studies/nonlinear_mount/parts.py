@@ -24,6 +24,7 @@ from ...mount.results import DynamicStiffnessResult
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import assumed_decoupler, yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import limits_expected
+from ..context import quiet
 
 __all__ = [
     "AMPLITUDES",
@@ -31,6 +32,7 @@ __all__ = [
     "CavitationPart",
     "DecouplerPart",
     "EnginePart",
+    "LinearLossPeaks",
     "NonlinearMountResult",
     "StiffnessPart",
     "compare_engine",
@@ -71,6 +73,20 @@ def crossings(x, a, b) -> list[float]:
     d = np.asarray(a) - np.asarray(b)
     idx = np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
     return [float(x[i] - d[i] * (x[i + 1] - x[i]) / (d[i + 1] - d[i])) for i in idx]
+
+
+class LinearLossPeaks:
+    """The small-amplitude loss peak of each dynamic stiffness in a study result's ``linear``."""
+
+    @property
+    def peak_loss_angle(self) -> np.ndarray:
+        """Peak small-amplitude loss angle per result of ``linear``, deg."""
+        return np.array([r.loss_angle[0].max() for r in self.linear])
+
+    @property
+    def peak_loss_frequency(self) -> np.ndarray:
+        """Frequency of the small-amplitude loss peak per result of ``linear``, Hz."""
+        return np.array([r.freq[r.loss_angle[0].argmax()] for r in self.linear])
 
 
 def index_300(rpm) -> int:
@@ -406,7 +422,7 @@ def settings(quick: bool) -> dict:
 
 @limits_expected()
 def compute(
-    engine=None, stiffness=None, cavitation=None, decoupler=None, *, log=None
+    engine=None, stiffness=None, cavitation=None, decoupler=None, *, log=quiet
 ) -> NonlinearMountResult:
     """All four parts.
 
@@ -415,14 +431,13 @@ def compute(
     engine, stiffness, cavitation, decoupler : dict, optional
         Keyword arguments of :func:`compute_engine`, :func:`compute_stiffness`,
         :func:`compute_cavitation` and :func:`compute_decoupler` (default: their defaults).
-    log : callable, optional
+    log : callable
         Progress messages, ``log(str)``.
 
     Returns
     -------
     NonlinearMountResult
     """
-    log = log or (lambda message: None)
     log("  engine response (Figs. 5-6)")
     e = compute_engine(**(engine or {}))
     log("  dynamic stiffness (Figs. 7-8)")
