@@ -28,7 +28,10 @@ squared. The time origin is the first channel's first-harmonic crest; a one-term
 odd channel then has slopes even about the quarter period, and its half-period product is
 (E_0 ... E_{q-1}) (E_{q-1} ... E_0) = S^-1 Q^T S Q from a quarter of the exponentials, with
 Q = E_{q-1} ... E_0 and a symmetric S for which S J S^-1 = J^T along the whole orbit
-(:func:`floquet_multipliers`). The laws' slopes come from :func:`law_slopes`. Measured on the
+(:func:`floquet_multipliers`). The laws' slopes come from :func:`law_slopes`. An orbit whose
+law turns within a small part of the period (a decoupler's cage) is computed again on 4 M,
+16 M, ... sub-intervals until its largest multiplier settles (:data:`FLOQUET_MAX_SAMPLES`,
+:data:`FLOQUET_TOLERANCE`); smooth laws never need it. Measured on the
 Table 3 mount's 4 x 200 map, the multipliers take about 0.65 ms at H = 1 and 1.3 ms at H = 7
 (2.9 and 3.2 ms before these shortcuts); their largest modulus agrees with DOP853 on the
 variational equation to 2e-4. The linear part is the causal state space of the plant (its
@@ -48,7 +51,9 @@ from .law_table import cached_table
 from .static_law import StaticLaw
 
 __all__ = [
+    "FLOQUET_MAX_SAMPLES",
     "FLOQUET_SAMPLES",
+    "FLOQUET_TOLERANCE",
     "STABILITY_MARGIN",
     "classify",
     "floquet_multipliers",
@@ -61,6 +66,15 @@ FLOQUET_SAMPLES = 64
 
 STABILITY_MARGIN = 1e-6
 """An orbit is called unstable when its largest multiplier modulus exceeds 1 + this."""
+
+FLOQUET_MAX_SAMPLES = 1024
+"""The most sub-intervals an orbit with a steep law is refined to
+(:func:`floquet_multipliers`)."""
+
+FLOQUET_TOLERANCE = 1e-3
+"""Refinement stops when the largest multiplier modulus changes by less than this."""
+
+_STEEP = 1.0  # an exponent jump h |Delta J| (balanced) above this between sub-intervals: refine
 
 
 _SERIES_TERMS = 7  # d2^n / (2n)!, n < 7, at |d2| <= 1/16: the remainder is below 1e-19
@@ -313,7 +327,15 @@ def _eig2(p, q, r, s):
 
 
 def floquet_multipliers(
-    linear, channels, y, freq, f_index, samples: int = FLOQUET_SAMPLES, half_wave: bool = False
+    linear,
+    channels,
+    y,
+    freq,
+    f_index,
+    samples: int = FLOQUET_SAMPLES,
+    half_wave: bool = False,
+    max_samples: int = FLOQUET_MAX_SAMPLES,
+    tolerance: float = FLOQUET_TOLERANCE,
 ):
     """Floquet multipliers of harmonic-balance orbits (see the module's equations).
 
@@ -345,15 +367,55 @@ def floquet_multipliers(
         The orbits are half-wave symmetric, y(t + T/2) = -y(t), with odd laws (even slopes):
         J is then T/2-periodic and Phi(T) = Phi(T/2)^2, from M/2 sub-intervals of T/2 (the
         same resolution at half the cost).
+    max_samples : int
+        An orbit whose laws are steep on the scale of one sub-interval (a decoupler's cage: the
+        exponent h J, in balanced coordinates, jumps by more than 1 between neighbouring
+        sub-intervals, so the midpoint rule misses where the slope turns) is computed again
+        with 4 M, 16 M, ... sub-intervals up to ``max_samples``, until its largest multiplier
+        modulus changes by less than ``tolerance``. Smooth laws (the track's loss law) never
+        trigger it. For the decoupler preset at 140 Hz, 1 mm, H = 3 the largest multiplier is
+        1.427 at M = 64, 1.4672 at 256, 1.4720 at 1024 and 1.4723 from an implicit (Radau)
+        integration of the variational equation.
+    tolerance : float
+        See ``max_samples``.
 
     Returns
     -------
     ndarray, complex (P, n_x)
         The multipliers of each orbit, largest modulus first.
     """
+    y = _aligned(np.asarray(y, dtype=complex))
+    f_index = np.asarray(f_index)
+    mats = tuple(np.asarray(x, dtype=float) for x in linear(np.asarray(freq)))
+    period = 1.0 / np.asarray(freq, dtype=float)
+    mu, steep = _multipliers(mats, channels, y, period, f_index, samples, half_wave)
+    todo, m = np.flatnonzero(steep > _STEEP), samples
+    while todo.size and m < max_samples:
+        m = min(4 * m, max_samples)
+        finer, _ = _multipliers(mats, channels, y[todo], period, f_index[todo], m, half_wave)
+        change = np.abs(np.abs(finer[:, 0]) - np.abs(mu[todo, 0]))
+        mu[todo] = finer
+        todo = todo[~(change < tolerance)]
+    return mu
+
+
+def _steepness(jac, h, cyclic: bool = True):
+    """The largest jump h |J_{i+1} - J_i| (entries, in the coordinates of :func:`_balance`)
+    between neighbouring sub-intervals of each orbit (across the period's end too when
+    ``cyclic``), (P,); ``jac`` (P, M, n, n), ``h`` scalar or (P,)."""
+    if jac.shape[1] < 2:
+        return np.zeros(jac.shape[0])
+    d = _balance(jac.mean(axis=1))
+    nxt = np.roll(jac, -1, axis=1) if cyclic else jac[:, 1:]
+    jump = np.abs(nxt - jac[:, : nxt.shape[1]]) * (d[:, None, None, :] / d[:, None, :, None])
+    return np.asarray(h) * jump.max(axis=(1, 2, 3))
+
+
+def _multipliers(mats, channels, y, period, f_index, samples, half_wave):
+    """The multipliers (P, n_x) at ``samples`` sub-intervals, and each orbit's
+    :func:`_steepness` (P,), of the aligned phasors ``y``."""
     m = max(1, samples // 2) if half_wave else samples
     span = math.pi if half_wave else 2 * math.pi
-    y = _aligned(np.asarray(y, dtype=complex))
     p = y.shape[0]
     nc = y.shape[-1]
     quarter = half_wave and m % 2 == 0 and nc == 1 and not np.any(y[..., 2:, :])
@@ -362,37 +424,38 @@ def floquet_multipliers(
         slopes = law_slopes(channels, (y[:, 1, 0].real[:, None] * np.cos(theta))[..., None])
     else:
         slopes = orbit_slopes(channels, y, m, span)  # (P, M, nc)
-    a, bu, cy, dyu = (np.asarray(x, dtype=float)[f_index] for x in linear(np.asarray(freq)))
+    a, bu, cy, dyu = (x[f_index] for x in mats)
     n = a.shape[-1]
     if n == 0:
-        return np.zeros((p, 0), complex)
-    h = (1.0 / np.asarray(freq, dtype=float)[f_index]) * (span / (2 * math.pi)) / m
+        return np.zeros((p, 0), complex), np.zeros(p)
+    h = period[f_index] * (span / (2 * math.pi)) / m
     mu = np.full((p, n), np.nan + 0j)
     with np.errstate(over="ignore", invalid="ignore"):
         if n == 2 and not np.any(dyu != 0):
-            phi = _monodromy2(a, bu, cy, slopes, h, quarter)
+            phi, steep = _monodromy2(a, bu, cy, slopes, h, quarter)
             if half_wave:
                 phi = _mul2(phi, phi)
             ok = np.isfinite(phi[0]) & np.isfinite(phi[1]) & np.isfinite(phi[2])
             ok &= np.isfinite(phi[3])
             mu[ok] = _eig2(*(x[ok] for x in phi))
-            return mu
-        phi = _monodromy(a, bu, cy, dyu, slopes, h, quarter)
+            return mu, steep
+        phi, steep = _monodromy(a, bu, cy, dyu, slopes, h, quarter)
         if half_wave:
             phi = phi @ phi
     ok = np.all(np.isfinite(phi), axis=(-2, -1))
     if n == 2:
         mu[ok] = _eig2(phi[ok, 0, 0], phi[ok, 0, 1], phi[ok, 1, 0], phi[ok, 1, 1])
-        return mu
+        return mu, steep
     if np.any(ok):
         mu[ok] = np.linalg.eigvals(phi[ok])
     order = np.argsort(-np.abs(np.nan_to_num(mu, nan=np.inf)), axis=-1)
-    return np.take_along_axis(mu, order, axis=-1)
+    return np.take_along_axis(mu, order, axis=-1), steep
 
 
 def _monodromy2(a, bu, cy, slopes, h, quarter):
     """Phi of 2 x 2 plants without feedthrough, J = A + sum_c l_c b_c c_c^T entrywise (the
-    sub-intervals first, (M, P), in the exponentials and their product): its four entries."""
+    sub-intervals first, (M, P), in the exponentials and their product): its four entries,
+    and each orbit's :func:`_steepness`."""
     s = np.moveaxis(slopes, -2, 0)  # (M, P, nc)
     x = []
     for i in range(2):
@@ -400,18 +463,39 @@ def _monodromy2(a, bu, cy, slopes, h, quarter):
             o = bu[:, i, :] * cy[:, :, j]  # (P, nc)
             ls = s[..., 0] * o[:, 0] if o.shape[1] == 1 else np.einsum("mpc,pc->mp", s, o)
             x.append((ls + a[:, i, j]) * h)
+    outer = bu.transpose(0, 2, 1)[..., :, None] * cy[..., :, None, :]  # (P, nc, 2, 2)
+    steep = _steepness2(a, outer, s, h, cyclic=not quarter)
     e = _expm2(*x)
     q = _product2(*e)  # E_{M-1} ... E_0 (quarter: E_{q-1} ... E_0)
     if not quarter:
-        return q
+        return q, steep
     sym = _transposer(a, bu[:, :, 0, None] * cy[:, 0, None, :]) if bu.shape[-1] == 1 else None
-    if sym is None:
-        return _mul2(_product2(*(z[::-1] for z in e)), q)  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
+    if sym is None:  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
+        return _mul2(_product2(*(z[::-1] for z in e)), q), steep
     # S J_i S^-1 = J_i^T for every i, so E_0 ... E_{q-1} = S^-1 Q^T S
     s1, s2, s3, det = sym
     adj = (s3 / det, -s2 / det, -s2 / det, s1 / det)
     qt = (q[0], q[2], q[1], q[3])
-    return _mul2(_mul2(adj, _mul2(qt, (s1, s2, s2, s3))), q)
+    return _mul2(_mul2(adj, _mul2(qt, (s1, s2, s2, s3))), q), steep
+
+
+def _steepness2(a, outer, slopes, h, cyclic: bool):
+    """:func:`_steepness` of 2 x 2 plants J = A + sum_c l_c o_c (``outer`` (P, nc, 2, 2) the
+    o_c = b_c c_c^T, ``slopes`` (M, P, nc)): h max_i sum_c |l_{c,i+1} - l_{c,i}| |o_c|, the
+    entries of o_c scaled as those of the mean J balanced, d_1 / d_0 =
+    sqrt(|m_10| / |m_01|)."""
+    if slopes.shape[0] < 2:
+        return np.zeros(slopes.shape[1])
+    ends = np.concatenate([slopes, slopes[:1]]) if cyclic else slopes
+    jump = np.abs(np.diff(ends, axis=0)).max(axis=0)  # (P, nc)
+    mean = a + np.einsum("pc,pcij->pij", slopes.mean(axis=0), outer)
+    m01, m10 = np.abs(mean[:, 0, 1]), np.abs(mean[:, 1, 0])
+    ok = (m01 > 0) & (m10 > 0)
+    r = np.sqrt(np.where(ok, m10, 1.0) / np.where(ok, m01, 1.0))[:, None]
+    o = np.abs(outer)
+    g = np.maximum(np.maximum(o[..., 0, 0], o[..., 1, 1]),
+                   np.maximum(o[..., 0, 1] * r, o[..., 1, 0] / r))  # fmt: skip
+    return h * (jump * g).sum(axis=-1)
 
 
 def _transposer(a, b):
@@ -447,7 +531,8 @@ def _balance(m, sweeps: int = 4):
 
 def _monodromy(a, bu, cy, dyu, slopes, h, quarter):
     """Phi of any plant from J at each sub-interval (see the module's equations), in the
-    coordinates D^-1 x of :func:`_balance` (a similarity: the same multipliers)."""
+    coordinates D^-1 x of :func:`_balance` (a similarity: the same multipliers), and each
+    orbit's :func:`_steepness`."""
     nc = slopes.shape[-1]
     if np.any(dyu != 0):
         lmat = slopes[..., :, None] * np.eye(nc)  # (P, M, nc, nc)
@@ -458,9 +543,10 @@ def _monodromy(a, bu, cy, dyu, slopes, h, quarter):
         jac = a[:, None] + np.einsum("pmc,pcij->pmij", slopes, outer)
     d = _balance(jac.mean(axis=1))
     e = _expm(jac * (h[:, None] * d)[:, None, None, :] / d[:, None, :, None])
+    steep = _steepness(jac, h, cyclic=not quarter)
     if not quarter:
-        return _product(e)
-    return _product(e[:, ::-1]) @ _product(e)
+        return _product(e), steep
+    return _product(e[:, ::-1]) @ _product(e), steep
 
 
 def classify(multipliers, margin: float = STABILITY_MARGIN):

@@ -31,9 +31,11 @@ def _forcing(amps, n_f):
     return w
 
 
-def _variational_multipliers(mount, sol, ia, jf):
-    """Monodromy by DOP853 on dx' = J(t) dx, J from the orbit's channel outputs at any t and
-    central differences of the NumPy laws (independent of the solver's exponential product)."""
+def _variational_multipliers(mount, sol, ia, jf, method="DOP853", rtol=1e-11):
+    """Monodromy by DOP853 (or an implicit method, given the Jacobian kron(J, I) of the
+    variational system: a steep cage law makes it stiff) on dx' = J(t) dx, J from the orbit's
+    channel outputs at any t and central differences of the NumPy laws (independent of the
+    solver's exponential product)."""
     cp = causal_plant(mount)
     a, bu, cy, dyu = cp.channel_matrices(float(sol.freq[jf]))
     assert not np.any(dyu)
@@ -42,16 +44,20 @@ def _variational_multipliers(mount, sol, ia, jf):
     w = 2 * math.pi * sol.freq[jf]
     laws = [c.law for c in cp.channels]
 
-    def rhs(t, s):
+    n = a.shape[0]
+
+    def jac(t):
         yt = np.real(np.exp(1j * k * w * t) @ y)
         sl = [(law(v * (1 + 1e-7) + 1e-12) - law(v * (1 - 1e-7) - 1e-12)) / (2e-7 * v + 2e-12)
               for law, v in zip(laws, yt, strict=True)]  # fmt: skip
-        jac = a + bu @ np.diag(sl) @ cy
-        n = a.shape[0]
-        return (jac @ s.reshape(n, n)).ravel()
+        return a + bu @ np.diag(sl) @ cy
 
-    n = a.shape[0]
-    s = solve_ivp(rhs, (0, 1 / sol.freq[jf]), np.eye(n).ravel(), "DOP853", rtol=1e-11, atol=1e-13)
+    def rhs(t, s):
+        return (jac(t) @ s.reshape(n, n)).ravel()
+
+    kw = {} if method == "DOP853" else {"jac": lambda t, s: np.kron(jac(t), np.eye(n))}
+    s = solve_ivp(rhs, (0, 1 / sol.freq[jf]), np.eye(n).ravel(), method, rtol=rtol,
+                  atol=1e-13, **kw)  # fmt: skip
     mu = np.linalg.eigvals(s.y[:, -1].reshape(n, n))
     return mu[np.argsort(-np.abs(mu))]
 
@@ -72,7 +78,7 @@ def test_decoupler_multipliers_against_variational_integration():
                          linear=causal_plant(m))  # fmt: skip
     for ia in range(2):
         mu = sol.floquet_multipliers[ia, 0]
-        ref = _variational_multipliers(m, sol, ia, 0)
+        ref = _variational_multipliers(m, sol, ia, 0, "Radau", rtol=1e-9)
         assert abs(mu[0]) == pytest.approx(abs(ref[0]), rel=1e-2)
 
 
@@ -162,3 +168,25 @@ def test_engine_response_carries_stability_and_tail():
         res = mountctl.engine_response(m, e, [1000.0, 3000.0, 6000.0], 5)
     assert res.stable.all() and np.all(np.diff(res.max_multiplier) > 0)
     assert res.harmonic_tail.shape == (3,) and res.harmonic_tail.max() < 0.05
+
+
+@pytest.mark.parametrize(
+    ("freq", "unstable"),
+    [(130.0, False), (140.0, True),
+     pytest.param(145.0, True, marks=pytest.mark.slow)],
+)  # fmt: skip
+def test_decoupler_fold_above_130_hz_against_variational_integration(freq, unstable):
+    """The decoupler preset at 1 mm, H = 3 (the point the sweeps', tuning's and fit's stability
+    tests rely on): its orbit loses stability through +1 (a fold) between 130 and 140 Hz; the
+    largest multiplier equals an implicit (Radau) integration of the variational equation
+    along the same orbit. The cage law turns within a small part of the period, so the
+    exponential product refines its sub-intervals there (64 would give 1.427 at 140 Hz
+    against 1.4723)."""
+    m = _decoupler()
+    sol = solve_periodic(mount_plant(m), [freq], _forcing([1e-3], 1), 3, linear=causal_plant(m))
+    mu = sol.floquet_multipliers[0, 0]
+    ref = _variational_multipliers(m, sol, 0, 0, "Radau", rtol=1e-9)
+    assert abs(mu[0]) == pytest.approx(abs(ref[0]), rel=2e-3)
+    assert (abs(ref[0]) > 1.0) == unstable and bool(sol.stable[0, 0]) == (not unstable)
+    if unstable:
+        assert ref[0].real > 1.0 and abs(ref[0].imag) < 1e-6  # through +1: a fold

@@ -96,7 +96,9 @@ def test_balanced_exponentials_of_a_decoupler_equal_the_plain_product():
     y, fi = _orbits(m, 3)
     cp = causal_plant(m)
     ch = mount_plant(m).channels
-    fast = fq.floquet_multipliers(cp.channel_matrices, ch, y, FREQ, fi, 64, half_wave=True)
+    fast = fq.floquet_multipliers(
+        cp.channel_matrices, ch, y, FREQ, fi, 64, half_wave=True, max_samples=64
+    )  # the product at M = 64 itself
     a, bu, cy, _ = (np.asarray(x)[fi] for x in cp.channel_matrices(FREQ))
     slopes = fq.orbit_slopes(ch, fq._aligned(y), 32, math.pi)
     jac = a[:, None] + np.einsum("pmc,pic,pcj->pmij", slopes, bu, cy)
@@ -150,8 +152,29 @@ def test_quarter_product_from_the_transpose_similarity(singular):
     assert (fq._transposer(a, bu * cy) is None) is singular
     slopes = rng.uniform(0.0, 2.0, size=(p, q, 1))
     h = rng.uniform(0.01, 0.05, size=p)
-    fast = fq._stack2(*fq._monodromy2(a, bu, cy, slopes, h, quarter=True))
+    fast = fq._stack2(*fq._monodromy2(a, bu, cy, slopes, h, quarter=True)[0])
     full = np.concatenate([slopes, slopes[:, ::-1]], axis=1)
     jac = a[:, None] + full[..., None] * (bu * cy)[:, None]
     ref = fq.monodromy(jac, h * 2 * q)
     assert np.abs(fast - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_smooth_laws_are_not_refined_and_a_cage_is():
+    """The track's loss law is resolved by 64 sub-intervals on the whole map (the product is
+    not computed again: the same multipliers as with ``max_samples=64``); the decoupler's cage
+    law is not, and its refined multipliers move towards M = 4096's."""
+    m = yim2002_mount()
+    y, fi = _orbits(m, 3)
+    cp, ch = causal_plant(m), mount_plant(m).channels
+    once = fq.floquet_multipliers(cp.channel_matrices, ch, y, FREQ, fi, 64, max_samples=64)
+    auto = fq.floquet_multipliers(cp.channel_matrices, ch, y, FREQ, fi, 64)
+    assert np.array_equal(once, auto)
+    d = dataclasses.replace(m, decoupler=assumed_decoupler())
+    y, fi = _orbits(d, 3)
+    cp, ch = causal_plant(d), mount_plant(d).channels
+    once = fq.floquet_multipliers(cp.channel_matrices, ch, y, FREQ, fi, 64, max_samples=64)
+    auto = fq.floquet_multipliers(cp.channel_matrices, ch, y, FREQ, fi, 64)
+    fine = fq.floquet_multipliers(cp.channel_matrices, ch, y, FREQ, fi, 4096, max_samples=4096)
+    err_once = np.abs(np.abs(once[:, 0]) - np.abs(fine[:, 0]))
+    err_auto = np.abs(np.abs(auto[:, 0]) - np.abs(fine[:, 0]))
+    assert err_once.max() > 5e-3 and err_auto.max() < 2e-3
