@@ -119,6 +119,12 @@ def run(args) -> int:
         )
     for _, what, passed in _limits(res):
         log(f"mountctl fit: note: {what} at {passed} of {n} points (report.md names them)")
+    if not np.all(res.stable):
+        log(
+            f"mountctl fit: note: the fitted mount's periodic orbit is unstable at "
+            f"{int(np.count_nonzero(~np.asarray(res.stable, bool)))} of {n} points (report.md "
+            "names them; residuals.csv's stable column)"
+        )
     residuals = {
         "freq_hz": data.freq,
         "amplitude_mm": data.amplitude * 1e3,
@@ -129,6 +135,8 @@ def run(args) -> int:
         "residual_ln_stiffness": res.residuals[:n],
         "residual_loss_angle_deg": np.degrees(res.residuals[n : 2 * n]),
         "cavitation": np.asarray(cav, bool),
+        "stable": np.asarray(res.stable, bool),
+        "max_multiplier": np.asarray(res.max_multiplier, float),
     }
     write_csv(out / "residuals.csv", residuals, float_format="%.6g")
     with limits_expected():  # the figure crosses the cavitating points out itself
@@ -219,6 +227,10 @@ def _report(res, args) -> str:
             for a in np.unique(res.data.amplitude[mask])
         )
         lines.append(f"Model limit: {what} at {passed} of {len(mask)} points ({where}).")
+    if res.unstable:
+        lines.append(
+            f"Unstable periodic orbits of the fitted mount (Floquet): {', '.join(res.unstable)}."
+        )
     if res.unidentifiable:
         lines.append(f"Unidentifiable from these data: {', '.join(res.unidentifiable)}.")
     else:

@@ -211,5 +211,19 @@ def _report(table, spec, wall) -> str:
             f"Designs whose chamber cavitates on the band: {int(cav.sum())} of {len(table)} "
             "(column `cavitation`, from `cavitation_from_hz`)."
         )
+    if "stable" in table:
+        bad = (table["stable"] == 0).to_numpy()
+        lines.append(
+            f"Designs with an unstable periodic orbit on the band: {int(bad.sum())} of "
+            f"{len(table)} (column `stable`, from `unstable_from_hz`; `max_multiplier` the "
+            "largest Floquet multiplier)."
+        )
+    if "model_limits" in table:
+        passed = table["model_limits"].fillna("").astype(str)
+        for kind in sorted({k for v in passed for k in v.split(";") if k}):
+            n = int(passed.map(lambda v, k=kind: k in v.split(";")).sum())
+            lines.append(
+                f"Designs past the model's {kind} limit on the band: {n} of {len(table)}."
+            )
     lines.append(f"Failed designs: {int((table['error'] != '').sum())}.")
     return "\n".join(lines) + "\n"

@@ -6,16 +6,19 @@ import argparse
 import csv
 import dataclasses
 from pathlib import Path
+from types import SimpleNamespace
 
 import matplotlib
 
 matplotlib.use("Agg")
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from mountctl.cli import main
 from mountctl.cli.fit import _report
+from mountctl.cli.sweep import _report as sweep_report
 from mountctl.identify import BoundWarning, fit_mount
 from mountctl.io import StiffnessTable, load_toml
 from mountctl.mount.presets import yim2002_mount
@@ -58,6 +61,25 @@ def test_fit_writes_mount_residuals_plot_report(tmp_path, capsys):
     cav = [r["cavitation"] == "1" for r in rows]
     assert any(cav) and f"cavitates at {sum(cav)} of 60 points" in err
     assert "CavitationWarning" not in err and ".py:" not in err
+    # the plain mount's orbits are stable at every row (largest multiplier below 1)
+    assert all(r["stable"] == "1" for r in rows) and "unstable" not in err
+    assert all(0.0 < float(r["max_multiplier"]) < 1.0 for r in rows if r["amplitude_mm"] != "0")
+
+
+def test_sweep_report_counts_unstable_designs_and_model_limits():
+    table = pd.DataFrame({
+        "peak_freq_hz": [10.0, 11.0, np.nan], "error": ["", "", "boom"],
+        "cavitation": [False, True, None], "stable": [1, 0, None],
+        "model_limits": ["stroke", "womersley;stroke", None],
+    })  # fmt: skip
+    table.attrs["chunk_size"] = 1
+    spec = SimpleNamespace(source="spec.toml", sweep={"method": "grid"})
+    text = sweep_report(table, spec, 1.0)
+    assert "unstable periodic orbit on the band: 1 of 3" in text
+    assert (
+        "stroke limit on the band: 2 of 3" in text
+        and "womersley limit on the band: 1 of 3" in text
+    )
 
 
 @pytest.mark.filterwarnings("default")  # shown, as outside the test suite
