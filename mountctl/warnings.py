@@ -253,3 +253,13 @@ def warn_validity(
         raise ValueError(f"kind must be one of {tuple(VALIDITY_WARNINGS)}, got {kind!r}")
     category, what = VALIDITY_WARNINGS[kind]
     _warn_points(points, f"{where}: {what}", category, stacklevel + 1, count, runs)
+
+
+class HarmonicTruncationWarning(UserWarning):
+    """``harmonics="auto"`` could not show a point's harmonic truncation below the tolerance:
+    the balance did not converge at a higher H (the point keeps its last converged H), or the
+    first harmonic still changed at ``max_harmonics``. The result's ``point_harmonics`` and
+    ``truncation`` hold each point's H and last change (NaN where it has none)."""
+
+
+__all__ += ["HarmonicTruncationWarning"]

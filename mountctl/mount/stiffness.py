@@ -99,12 +99,16 @@ def dynamic_stiffness(
     ------
     ConvergenceError
         A point without a trustworthy answer (not converged, not finite, not resolved in
-        double precision or not dissipative), named; with ``harmonics="auto"`` also a point
-        whose K* still changes by more than the tolerance at
-        :data:`~mountctl.nonlinear.harmonic_balance.MAX_AUTO_HARMONICS`.
+        double precision or not dissipative), named; with ``harmonics="auto"`` and the
+        vapour floor (``cavitation="model"``, one H for the grid) also a point whose K* still
+        changes by more than the tolerance at ``options.max_harmonics``.
 
     Warns
     -----
+    HarmonicTruncationWarning
+        ``harmonics="auto"``: the points whose balance did not converge at a higher H (they
+        keep their last converged H) or whose K* still changes at ``options.max_harmonics``
+        (see :func:`~mountctl.nonlinear.harmonic_balance.solve_periodic`).
     ModelValidityWarning
         Once per call and kind of the result's ``.validity`` that any point passes, naming the
         (amplitude in mm, frequency in Hz) points, each kind its own subclass
@@ -316,16 +320,16 @@ def _nonlinear_stiffness(mount, freq, amplitude, harmonics, options) -> DynamicS
     forcing = np.zeros((a.size, f.size, 2), complex)
     forcing[..., 1] = -1j * a[:, None]
     floor = None
+    where = lambda i, j: f"X = {1e3 * a[i]:g} mm, {f[j]:g} Hz"  # noqa: E731  (as the warnings)
     if isinstance(mount, HydraulicMount) and mount.cavitation == "model":
         floor = solve_chamber(
-            mount_plant, mount, f, forcing, h, options, pressure=1,
-            describe=lambda i, j: f"{f[j]:g} Hz, amplitude {a[i]:g} m",
+            mount_plant, mount, f, forcing, h, options, pressure=1, describe=where,
             linear_of=causal_plant if options.stability else None,
         )  # fmt: skip
         sol = floor
     else:
         linear = causal_plant(mount) if options.stability else None
-        sol = solve_periodic(plant, f, forcing, h, options, labels=a, linear=linear)
+        sol = solve_periodic(plant, f, forcing, h, options, describe=where, linear=linear)
     x1 = -1j * a[:, None]
     stiffness = sol.z[..., 1, 0] / x1
     if isinstance(mount, HydraulicMount):

@@ -25,12 +25,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._validate import MAX_HARMONICS, frequency_grid, harmonics_count
 from ..errors import ConvergenceError
+from ..warnings import HarmonicTruncationWarning
 from .aft import _law_harmonics, _solve_aft
 from .describing import _solve_one_term
 from .floquet import FLOQUET_SAMPLES, STABILITY_MARGIN, classify, floquet_multipliers
@@ -272,7 +274,11 @@ def solve_periodic(
         ``options.harmonic_tolerance`` or more (relative), up to ``options.max_harmonics``;
         each point keeps the first H below the tolerance (the solution's ``point_harmonics``, the
         change in its ``truncation``). Only the unconverged points are
-        solved again.
+        solved again. A point whose balance does not converge at a higher H keeps its last
+        converged H (its ``truncation`` the change that H had, NaN at H = 1), and a point
+        still changing by the tolerance at ``options.max_harmonics`` keeps that H and its
+        change: one :class:`~mountctl.warnings.HarmonicTruncationWarning` names both kinds
+        of point, and the rest of the grid is returned.
     options : HBOptions, optional
     labels : array_like (n_a,), optional
         Amplitudes (m) named in error messages.
@@ -294,9 +300,7 @@ def solve_periodic(
     ------
     ConvergenceError
         If a point does not converge (a RuntimeError, and a ValueError as before): the message
-        names the frequency, the amplitude label and the residual; under ``"auto"`` also a
-        point whose first harmonic still changes by the tolerance or more at
-        ``options.max_harmonics`` (naming the point and the last change).
+        names the frequency, the amplitude label and the residual (under ``"auto"``: at H = 1).
 
     Examples
     --------
@@ -323,6 +327,12 @@ def solve_periodic(
     opts = hb_options(options)
     if isinstance(harmonics, str) and harmonics == "auto":
         return _solve_auto(plant, freq, forcing, opts, labels, describe, linear)
+    return _solve_fixed(plant, freq, forcing, harmonics, opts, labels, describe, linear)
+
+
+def _solve_fixed(plant, freq, forcing, harmonics, opts, labels, describe, linear, check=True):
+    """:func:`solve_periodic` at one H; with ``check=False`` an unconverged point is left to
+    the caller (its residual above the threshold of :func:`_check_converged`)."""
     h = harmonics_count(harmonics)
     f = frequency_grid(freq)
     if np.any(f <= 0):
@@ -341,7 +351,8 @@ def solve_periodic(
                 plant.channels[0], g_yu[None, :, 0, 0], g_yw[None, :, 0] * w[..., 1], opts.tol,
                 opts.max_iter,
             )  # fmt: skip
-        _check_converged(resid, opts, f, h, labels, describe)
+        if check:
+            _check_converged(resid, opts, f, h, labels, describe)
         y = np.zeros((n_a, n_f, 2, 1), complex)
         y[..., 1, 0] = y1
         u = y * gain[..., None, None]
@@ -378,7 +389,8 @@ def solve_periodic(
             y, resid, u = _solve_aft(plant, r, g_yu, ks, n_samp, opts)
             if u is None:
                 u = _law_harmonics(plant.channels, y, n_samp)
-    _check_converged(resid, opts, f, h, labels, describe)
+    if check:
+        _check_converged(resid, opts, f, h, labels, describe)
     z = g_zw[None] * w[..., None] + np.einsum("fkzc,afkc->afkz", g_zu, u)
     return PeriodicSolution(
         freq=f, y=y, u=u, z=z, harmonics=h, samples=n_samp, residual=resid, options=opts,
@@ -398,34 +410,31 @@ def _solve_auto(plant, freq, forcing, opts, labels, describe, linear) -> Periodi
     nc, nz = plant.n_channels, first.z.shape[-1]
     y = np.zeros((n_a, n_f, cap + 1, nc), complex)
     u, z = np.zeros_like(y), np.zeros((n_a, n_f, cap + 1, nz), complex)
-    resid, h_used, trunc = np.zeros((n_a, n_f)), np.zeros((n_a, n_f), int), np.zeros((n_a, n_f))
+    y[..., :2, :], u[..., :2, :], z[..., :2, :] = first.y, first.u, first.z
+    resid, h_used = first.residual.copy(), np.ones((n_a, n_f), int)
+    trunc = np.full((n_a, n_f), np.nan)  # no estimate at H = 1
     ia, jf = (i.ravel() for i in np.indices((n_a, n_f)))
     prev = first.z[ia, jf, 1, 0]
-    change = np.full(ia.size, np.inf)
+    stuck = []  # (amplitude index, frequency index, the H that did not converge)
+    threshold = max(opts.tol * 1e3, 1e-8)  # as _check_converged
     for h in range(3, cap + 1, 2):
-        sub = solve_periodic(
-            plant, f[jf], w_in[ia, jf][None], h, quiet,
-            describe=lambda _, j, ia=ia, jf=jf: _where(f, labels, describe, ia[j], jf[j]),
-        )  # fmt: skip
+        sub = _solve_fixed(plant, f[jf], w_in[ia, jf][None], h, quiet, None, None, None,
+                           check=False)  # fmt: skip
+        ok = sub.residual[0] <= threshold
         z1 = sub.z[0, :, 1, 0]
         scale = np.abs(z1)
         change = np.abs(z1 - prev) / np.where(scale > 0, scale, 1.0)
-        done = change < tol
-        i, j = ia[done], jf[done]
+        i, j = ia[ok], jf[ok]
         y[i, j, : h + 1], u[i, j, : h + 1], z[i, j, : h + 1] = (
-            sub.y[0, done], sub.u[0, done], sub.z[0, done],
+            sub.y[0, ok], sub.u[0, ok], sub.z[0, ok],
         )  # fmt: skip
-        resid[i, j], h_used[i, j], trunc[i, j] = sub.residual[0, done], h, change[done]
-        ia, jf, prev, change = ia[~done], jf[~done], z1[~done], change[~done]
+        resid[i, j], h_used[i, j], trunc[i, j] = sub.residual[0, ok], h, change[ok]
+        stuck += [(a, b, h) for a, b in zip(ia[~ok], jf[~ok], strict=True)]
+        going = ok & ~(change < tol)
+        ia, jf, prev = ia[going], jf[going], z1[going]
         if ia.size == 0:
             break
-    if ia.size:
-        k = int(np.argmax(change))
-        raise ConvergenceError(
-            f"harmonic balance (harmonics='auto'): at {_where(f, labels, describe, ia[k], jf[k])}"
-            f" the first harmonic still changes by {change[k]:.3g} from H = {cap - 2} to {cap} "
-            f"(harmonic_tolerance = {tol:g}; {ia.size} point(s) unconverged)"
-        )
+    _warn_truncation(f, labels, describe, stuck, list(zip(ia, jf, strict=True)), trunc, tol, cap)
     top = int(h_used.max())
     y, u, z = y[..., : top + 1, :], u[..., : top + 1, :], z[..., : top + 1, :]
     return PeriodicSolution(
@@ -433,6 +442,33 @@ def _solve_auto(plant, freq, forcing, opts, labels, describe, linear) -> Periodi
         options=opts, floquet_multipliers=_multipliers(plant, linear, y, f, opts),
         point_harmonics=h_used, truncation=trunc,
     )  # fmt: skip
+
+
+def _warn_truncation(f, labels, describe, stuck, unsettled, trunc, tol, cap) -> None:
+    """One :class:`~mountctl.warnings.HarmonicTruncationWarning` naming the points whose H
+    could not be raised (the balance did not converge) and those still changing at the cap."""
+    parts = []
+    if stuck:
+        named = [f"{_where(f, labels, describe, a, b)} (kept H = {h - 2})" for a, b, h in stuck]
+        parts.append(
+            f"the balance did not converge at a higher H at {len(stuck)} point(s): "
+            + ", ".join(named[:5]) + (f" and {len(stuck) - 5} more" if len(stuck) > 5 else "")
+        )  # fmt: skip
+    if unsettled:
+        named = [f"{_where(f, labels, describe, a, b)} (change {trunc[a, b]:.3g})"
+                 for a, b in unsettled]  # fmt: skip
+        parts.append(
+            f"the first harmonic still changes by harmonic_tolerance = {tol:g} or more at "
+            f"H = {cap} (max_harmonics) at {len(unsettled)} point(s): "
+            + ", ".join(named[:5]) + (f" and {len(unsettled) - 5} more" if len(unsettled) > 5
+                                      else "")
+        )  # fmt: skip
+    if parts:
+        warnings.warn(
+            "harmonic balance (harmonics='auto'): " + "; ".join(parts)
+            + " (their truncation field holds the last change, NaN where none)",
+            HarmonicTruncationWarning, stacklevel=4,
+        )  # fmt: skip
 
 
 def _multipliers(plant, linear, y, f, opts):

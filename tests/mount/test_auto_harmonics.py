@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import mountctl
-from mountctl import ConvergenceError, presets
-from mountctl.warnings import ModelValidityWarning
+from mountctl import presets
+from mountctl.warnings import HarmonicTruncationWarning, ModelValidityWarning
 
 F = np.linspace(2.0, 40.0, 12)
 A = [0.1e-3, 1e-3, 2e-3]
@@ -40,9 +40,13 @@ def test_each_point_stops_at_the_first_h_that_settles_it():
     assert np.abs(auto.stiffness - ref.stiffness).max() / np.abs(ref.stiffness).min() < 2e-4
 
 
-def test_auto_gives_up_naming_the_point():
-    with pytest.raises(ConvergenceError, match=r"still changes by .* from H = 29 to 31"):
-        _k("auto", harmonic_tolerance=1e-15)
+def test_auto_names_the_points_still_changing_at_the_cap():
+    cap = r"1e-15 or more at H = 31 \(max_harmonics\) at [0-9]+ point\(s\): X = "
+    with pytest.warns(
+        HarmonicTruncationWarning, match=r"still changes by harmonic_tolerance = " + cap
+    ):
+        res = _k("auto", harmonic_tolerance=1e-15)
+    assert res.point_harmonics.max() == 31 and np.all(np.isfinite(res.stiffness))
 
 
 def test_the_vapour_floor_balances_one_h_for_the_grid():

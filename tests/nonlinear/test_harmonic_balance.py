@@ -229,7 +229,7 @@ def test_paper_headline_near_300_rpm(mount, rubber, engine):
 
 def test_non_convergence_raises_with_context(mount, monkeypatch):
     with pytest.raises(
-        mountctl.ConvergenceError, match=r"did not converge at 10 Hz, amplitude 0.002 m .*residual"
+        mountctl.ConvergenceError, match=r"did not converge at X = 2 mm, 10 Hz .*residual"
     ) as err:
         nonlinear_dynamic_stiffness(mount, [10.0], [2e-3], 1, HBOptions(max_iter=1, tol=1e-14))
     assert isinstance(err.value, RuntimeError) and isinstance(err.value, ValueError)
@@ -240,7 +240,7 @@ def test_non_convergence_raises_with_context(mount, monkeypatch):
         return np.full(x.shape[0], 1.0), np.zeros_like(x), np.zeros(x.shape[0], bool)
 
     monkeypatch.setattr(batched, "_newton", stalled)
-    where = r"at 10 Hz, amplitude 0.002 m \(harmonics=5\).*residual 1"
+    where = r"at X = 2 mm, 10 Hz \(harmonics=5\).*residual 1"
     with pytest.raises(ValueError, match=where):
         nonlinear_dynamic_stiffness(mount, [10.0], [2e-3], 5)
 

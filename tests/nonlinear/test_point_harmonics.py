@@ -9,12 +9,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from mountctl.errors import ConvergenceError
 from mountctl.mount.block_matrices import hydraulic_matrices
 from mountctl.mount.channels import mount_plant
 from mountctl.mount.presets import yim2002_mount
 from mountctl.mount.stiffness import causal_plant
 from mountctl.nonlinear import HBOptions, solve_periodic
+from mountctl.nonlinear import harmonic_balance as hb
+from mountctl.warnings import HarmonicTruncationWarning
 
 # eta = 0: the elastic rubber has a time-domain form, so an integration is the exact oracle
 MOUNT = dataclasses.replace(yim2002_mount(), eta_rubber=0.0, eta_bulge=0.0)
@@ -105,12 +106,48 @@ def test_auto_multipliers_are_those_at_each_points_h():
                                    rtol=1e-10, atol=1e-12)  # fmt: skip
 
 
-def test_unconverged_point_is_named():
+def test_unsettled_point_is_named_and_kept():
+    """A point still changing at max_harmonics keeps that H and its change, named in one
+    warning; the other points are returned as usual."""
     opts = HBOptions(harmonic_tolerance=1e-12, max_harmonics=5)
-    with pytest.raises(ConvergenceError, match=r"at 9 Hz, amplitude 0\.002 m the first harmonic "
-                       r"still changes by [0-9.e-]+ from H = 3 to 5"):  # fmt: skip
-        solve_periodic(mount_plant(MOUNT), [9.0], _forcing([2e-3], 1), "auto", opts,
-                       labels=[2e-3])  # fmt: skip
+    with pytest.warns(HarmonicTruncationWarning, match=r"still changes by harmonic_tolerance = "
+                      r"1e-12 or more at H = 5 .* 9 Hz, amplitude 0\.002 m \(change [0-9.e-]+"
+                      ):  # fmt: skip
+        sol = solve_periodic(mount_plant(MOUNT), [9.0], _forcing([2e-3], 1), "auto", opts,
+                             labels=[2e-3])  # fmt: skip
+    ref = solve_periodic(mount_plant(MOUNT), [9.0], _forcing([2e-3], 1), 5, opts)
+    assert sol.point_harmonics.tolist() == [[5]]
+    np.testing.assert_allclose(sol.z[0, 0, :6], ref.z[0, 0], rtol=1e-12, atol=1e-15)
+    three = solve_periodic(mount_plant(MOUNT), [9.0], _forcing([2e-3], 1), 3, opts)
+    z1, z3 = ref.z[0, 0, 1, 0], three.z[0, 0, 1, 0]
+    assert sol.truncation[0, 0] == pytest.approx(abs(z1 - z3) / abs(z1), rel=1e-9)
+
+
+def test_a_point_that_does_not_converge_at_a_higher_h_keeps_its_last_h(monkeypatch):
+    """The decoupler near its fold: where the balance does not converge at a higher H the
+    point keeps its last converged H (truncation NaN at H = 1), named in one warning; the
+    rest of the grid is returned."""
+    solve = hb._solve_fixed
+
+    def failing_above_3(plant, freq, forcing, h, opts, labels, describe, linear, check=True):
+        sol = solve(plant, freq, forcing, h, opts, labels, describe, linear, check)
+        if h > 3:  # the second point's balance fails above H = 3
+            r = sol.residual.copy()
+            r[0, np.isclose(freq, 20.0)] = 1.0
+            sol = dataclasses.replace(sol, residual=r)
+        return sol
+
+    monkeypatch.setattr(hb, "_solve_fixed", failing_above_3)
+    opts = HBOptions(harmonic_tolerance=1e-9)
+    with pytest.warns(HarmonicTruncationWarning, match=r"did not converge at a higher H at 1 "
+                      r"point\(s\): 20 Hz, amplitude 0\.001 m \(kept H = 3\)"):  # fmt: skip
+        sol = solve_periodic(mount_plant(MOUNT), [9.0, 20.0], _forcing([1e-3], 2), "auto", opts,
+                             labels=[1e-3])  # fmt: skip
+    assert sol.point_harmonics[0, 1] == 3 and sol.point_harmonics[0, 0] > 3
+    three = solve(mount_plant(MOUNT), np.array([20.0]), _forcing([1e-3], 1), 3, opts, None, None,
+                  None)  # fmt: skip
+    np.testing.assert_allclose(sol.z[0, 1, :4], three.z[0, 0], rtol=1e-12, atol=1e-15)
+    assert np.all(sol.z[0, 1, 4:] == 0) and np.isfinite(sol.truncation[0, 1])
 
 
 def test_fixed_h_reports_its_h_and_no_truncation():
