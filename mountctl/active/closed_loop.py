@@ -25,9 +25,12 @@ import control as ct
 import numpy as np
 
 from .._validate import frequency_grid, harmonics_count
+from ..mount.cavitation import min_linear_pressure
 from ..mount.channels import nonlinear_channels
 from ..mount.params import HydraulicMount
+from ..mount.results import VALIDITY_KINDS, ValidityNumbers, max_multiplier, stable_points
 from ..mount.stiffness import dynamic_stiffness
+from ..nonlinear.floquet import classify
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from ..warnings import ModelValidityWarning, UnstableOrbitWarning, warn_unstable, warn_validity
@@ -173,6 +176,14 @@ class ClosedLoopStiffness:
         first-harmonic drive, coil current or piston stroke in the loop exceeds the
         actuator's limit (an :class:`~mountctl.active.results.ActuatorLimitWarning` names
         them). None when linear (per unit displacement: no amplitude to judge).
+    floquet_multipliers : ndarray, complex (n_a, n_f, n_x) or None
+        Floquet multipliers of the loop's periodic orbits (mount, actuator and controller
+        states, the track's law linearised about the orbit; largest modulus first), or None
+        (linear, or not computed).
+    track : ValidityNumbers or None
+        The loop's track flow at each point (first-harmonic chamber velocity and the minimum
+        chamber pressure of the orbit in the loop, not the passive mount's): its
+        ``validity`` is this result's; None when linear.
     """
 
     freq: np.ndarray
@@ -183,6 +194,33 @@ class ClosedLoopStiffness:
     closed: np.ndarray
     drive: np.ndarray
     over_limit: dict | None = None
+    floquet_multipliers: np.ndarray | None = None
+    track: ValidityNumbers | None = None
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """Largest Floquet multiplier modulus of the loop's orbit per point (NaN where not
+        computed: a linear result has no orbit)."""
+        return max_multiplier(self.floquet_multipliers, self.closed.shape)
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Where the loop's periodic orbit is stable (True where not computed)."""
+        return stable_points(self.floquet_multipliers, self.closed.shape)
+
+    @property
+    def instability(self) -> np.ndarray:
+        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per point."""
+        mu = self.floquet_multipliers
+        return np.full(self.closed.shape, "") if mu is None else classify(mu)
+
+    @property
+    def validity(self) -> dict:
+        """Where the loop's orbit passes a limit of the mount model, one mask per kind
+        (:func:`mountctl.mount.results.model_limits`; all False when linear)."""
+        if self.track is None:
+            return dict.fromkeys(VALIDITY_KINDS, np.zeros(self.closed.shape, bool))
+        return self.track.validity
 
 
 def _linear(sys, w, drive):
@@ -192,7 +230,7 @@ def _linear(sys, w, drive):
     return k, u
 
 
-def _balanced(mount, actuator, controller, f, x, h, options):
+def _balanced(mount, actuator, controller, f, x, h, options, stability=True):
     track = nonlinear_channels(mount)[0]
     drive = controller.output_labels[0]
 
@@ -204,18 +242,23 @@ def _balanced(mount, actuator, controller, f, x, h, options):
     coil = ["i_act"] if drive != "i_act" else []
     plant = LurePlant(
         build, excitation={"x_top": 0, "v_top": 1}, channels=[track],
-        outputs=["f_base", drive, "x_act", *coil],
+        outputs=["f_base", drive, "x_act", *coil, "p_chamber"],
     )  # fmt: skip
     forcing = np.zeros((x.size, f.size, 2), complex)
     forcing[..., 1] = x[:, None]
-    # the result reports no orbit stability: its Floquet multipliers would cost half the time
-    quiet = dataclasses.replace(hb_options(options), stability=False)
-    sol = solve_periodic(plant, f, forcing, h, quiet, labels=x)
+    opts = hb_options(options) if stability else dataclasses.replace(
+        hb_options(options), stability=False)  # fmt: skip
+    where = lambda i, j: f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz"  # noqa: E731
+    sol = solve_periodic(plant, f, forcing, h, opts, describe=where)
     z = sol.z[..., 1, :]
     amps = {("current" if drive == "i_act" else "voltage"): z[..., 1], "stroke": z[..., 2]}
     if coil:
         amps["current"] = z[..., 3]
-    return z[..., 0] / x[:, None], z[..., 1], amps
+    flow = ValidityNumbers(
+        mount, f[None, :], sol.y[..., 1, 0], np.broadcast_to(x[:, None], z[..., 0].shape),
+        z[..., 0], min_pressure=min_linear_pressure(mount, sol.z[..., -1]),
+    )  # fmt: skip
+    return z[..., 0] / x[:, None], z[..., 1], amps, sol.floquet_multipliers, flow
 
 
 def closed_loop_stiffness(
@@ -300,36 +343,41 @@ def closed_loop_stiffness(
         raise ValueError(f"amplitude must be finite and > 0 m, got {amplitude!r}")
     h = harmonics_count(harmonics)
     active_mount_loop(mount, actuator, controller, track="small_amplitude")  # stability
-    k_cl, u_cl, amps = _balanced(mount, actuator, controller, f, x, h, options)
-    k_off, _, _ = _balanced(mount, actuator, off, f, x, h, options)
-    passive = _passive(mount, f, x, h, options)
+    k_cl, u_cl, amps, mu, flow = _balanced(mount, actuator, controller, f, x, h, options)
+    k_off = _balanced(mount, actuator, off, f, x, h, options, stability=False)[0]
+    with warnings.catch_warnings():  # the comparison: its limits are the passive mount's own
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        warnings.simplefilter("ignore", UnstableOrbitWarning)
+        passive = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options)
     over = amplitude_limits(
         amps, actuator, lambda i: f"X = {1e3 * x[i[0]]:g} mm, {f[i[1]]:g} Hz",
         "closed_loop_stiffness",
     )  # fmt: skip
-    return ClosedLoopStiffness(f, x, h, passive, k_off, k_cl, u_cl, over)
+    res = ClosedLoopStiffness(f, x, h, passive.stiffness, k_off, k_cl, u_cl, over, mu, flow)
+    _warn_loop(res)
+    return res
 
 
 def _points(mask, x, f):
     ia, jf = np.nonzero(mask)
     return [
-        f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (passive mount)" for i, j in zip(ia, jf, strict=False)
+        f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (in the loop)" for i, j in zip(ia, jf, strict=True)
     ]
 
 
-def _passive(mount, f, x, h, options):
-    """The passive mount's K* at amplitude; its validity warnings name closed_loop_stiffness."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ModelValidityWarning)
-        warnings.simplefilter("ignore", UnstableOrbitWarning)
-        res = dynamic_stiffness(mount, f, amplitude=x, harmonics=h, options=options)
+def _warn_loop(res: ClosedLoopStiffness) -> None:
+    """One warning per kind of model limit the loop's orbits pass, one for its unstable
+    orbits, naming the points."""
+    x, f = res.amplitude, res.freq
     for kind, mask in res.validity.items():
-        if kind != "cavitation" or mount.cavitation == "flag":
-            hot = _points(mask, x, f)
-            warn_validity(kind, hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
-    cold = _points(~res.stable, x, f)
-    warn_unstable(cold[:5], "closed_loop_stiffness", stacklevel=4, count=len(cold))
-    return res.stiffness
+        hot = _points(mask, x, f)
+        warn_validity(kind, hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
+    bad = ~res.stable
+    ia, jf = np.nonzero(bad)
+    kind, top = res.instability, res.max_multiplier
+    cold = [f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (in the loop; {kind[i, j]}, |multiplier| "
+            f"{top[i, j]:.3g})" for i, j in zip(ia[:5], jf[:5], strict=True)]  # fmt: skip
+    warn_unstable(cold, "closed_loop_stiffness", stacklevel=4, count=int(bad.sum()))
 
 
 @dataclass(frozen=True, eq=False)
