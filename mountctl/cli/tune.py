@@ -100,6 +100,8 @@ def run(args) -> int:
             log(f"mountctl tune: best achievable within the bounds: {c.summary}")
     if res.cavitation_text:
         log(f"mountctl tune: note: {res.cavitation_text} (shaded in tune.png)")
+    if res.stability_text:
+        log(f"mountctl tune: note: {res.stability_text}")
     comment = f"tuned by mountctl tune from {args.spec}: {res.message}"
     write_atomic(out / "mount.toml", lambda tmp: save_toml(res.mount, tmp, comment=comment))
     write_figure(tune_plot(res)[0].figure, out / "tune.png")

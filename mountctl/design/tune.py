@@ -261,7 +261,8 @@ class TuneResult:
             )
         if self.validity:
             parts.append(
-                "it passes the model's limits: "
+                "the tuned design goes beyond the model's limits (the answer there is "
+                "outside the model's range): "
                 + "; ".join(f"{k} at {', '.join(v)}" for k, v in self.validity.items())
             )
         return "; ".join(parts)
