@@ -134,10 +134,17 @@ def open_mount_names(system) -> list[str]:
     return [s[len(prefix) :] for s in system.input_labels if s.startswith(prefix)]
 
 
-def _open_mounts(track, mounts: dict) -> dict:
-    """``{"mounts": mounts}`` when the track channels are left open, for the system's
-    ``params`` (so that :func:`~mountctl.vehicle.simulate_nonlinear` finds its mounts)."""
-    return {"mounts": dict(mounts)} if isinstance(track, str) and track == "open" else {}
+def mount_record(mounts: dict) -> dict:
+    """``{"mounts": ...}`` for a vehicle's ``params``: its mount parameter sets by block name.
+
+    Every builder records the mounts it puts into a system, whatever the track, so that both
+    time simulations find them: the nonlinear laws of the open mounts and the track flow of
+    every hydraulic one (:meth:`~mountctl.vehicle.VehicleResponseData.track_flow`). A
+    powertrain mount given by its numeric stiffnesses has no parameter set and is left out.
+    """
+    return {
+        "mounts": {n: m for n, m in mounts.items() if isinstance(m, HydraulicMount | RubberMount)}
+    }
 
 
 def vehicle_parts(body) -> dict:

@@ -29,12 +29,12 @@ from ..mount.rubber import DEFAULT_RUBBER
 from ..powertrain.blocks import mount_block_3d, rigid_body_block
 from ..powertrain.model import Powertrain
 from ._assembly import (
-    _open_mounts,
     add_mount_signals,
     add_wheel_corner,
     crank_axis_block,
     mount_connections,
     mount_layout,
+    mount_record,
     vehicle_parts,
     vehicle_system,
 )
@@ -106,7 +106,9 @@ def full_vehicle(
         ``params["wheelbase"]`` holds the wheelbase (m), read by
         :func:`mountctl.vehicle.road_transfer` and :func:`mountctl.vehicle.road_psd_response`.
         ``params["mount_layout"]`` the mounts by name: (position relative to the powertrain
-        CG in m, orientation, stiffness or mount parameters), as the half car records them.
+        CG in m, orientation, stiffness or mount parameters), as the half car records them;
+        ``params["mounts"]`` the mount parameter sets by mount name (a mount given by numeric
+        stiffnesses has none), for both time simulations.
         Inputs ``z_road_fl, z_road_fr, z_road_rl, z_road_rr`` (m), ``gravity`` (m/s^2) and,
         with a powertrain, ``f_engine`` (N, vertical at its CG) and ``t_engine`` (N m, the
         engine's torque on the powertrain about its crank axis, e.g.
@@ -223,6 +225,6 @@ def full_vehicle(
         {
             "wheelbase": params.wheelbase,
             **({"mount_layout": mount_layout(powertrain)} if powertrain is not None else {}),
-            **_open_mounts(track, {m.name: m.stiffness for m in mounts}),
+            **mount_record({m.name: m.stiffness for m in mounts}),
         },
     )

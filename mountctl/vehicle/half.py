@@ -29,12 +29,12 @@ from ..powertrain.blocks import mount_block_3d
 from ..powertrain.geometry import _vector3
 from ..powertrain.model import Powertrain
 from ._assembly import (
-    _open_mounts,
     add_mount_signals,
     add_wheel_corner,
     mount_connections,
     mount_layout,
     mount_list,
+    mount_record,
     vehicle_parts,
     vehicle_system,
 )
@@ -111,7 +111,9 @@ def half_car(
     -------
     control.StateSpace
         ``params["wheelbase"]`` holds the wheelbase (m), read by
-        :func:`mountctl.vehicle.road_transfer` and :func:`mountctl.vehicle.road_psd_response`.
+        :func:`mountctl.vehicle.road_transfer` and :func:`mountctl.vehicle.road_psd_response`;
+        ``params["mounts"]`` the mount parameter sets by block name (``mount{i}``, or the
+        powertrain's mount names), for both time simulations.
         Inputs ``z_road_front, z_road_rear`` (m), ``gravity`` (m/s^2) and with an engine
         ``f_engine`` (N, vertical, at the engine CG). Outputs: ``z_body, pitch_body``
         (m, rad) with rates ``v_body, pitch_rate_body`` and accelerations ``a_body``
@@ -139,7 +141,7 @@ def half_car(
     a, b = params.cg_to_front, params.cg_to_rear
     points = {"front": [1.0, -a], "rear": [1.0, b]}
     names: list[str] = []
-    recorded = {}  # the mounts by block name, for simulate_nonlinear
+    recorded = {}  # the mounts by block name
     if engine is not None:
         if not isinstance(engine, PitchPlaneEngine):
             raise ValueError(f"engine must be a PitchPlaneEngine, got {engine!r}")
@@ -200,9 +202,7 @@ def half_car(
             outlist += [f"body.a_{n}", f"{n}.f_base", [f"engine.z_{n}", f"-body.z_{n}"]]
             outputs += [f"a_body_{n}", f"f_{n}", f"mount_deflection{n[5:]}"]
             add_mount_signals(parts, blk, m, track, pressure=f"p_chamber_{n}")
-    return vehicle_system(
-        parts, name, {"wheelbase": params.wheelbase, **_open_mounts(track, recorded)}
-    )
+    return vehicle_system(parts, name, {"wheelbase": params.wheelbase, **mount_record(recorded)})
 
 
 def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position, name):
@@ -259,6 +259,6 @@ def _half_car_powertrain(params, pt: Powertrain, track, rubber, f_ref, position,
         {
             "wheelbase": params.wheelbase,
             "mount_layout": mount_layout(pt),
-            **_open_mounts(track, {m.name: m.stiffness for m in pt.mounts}),
+            **mount_record({m.name: m.stiffness for m in pt.mounts}),
         },
     )

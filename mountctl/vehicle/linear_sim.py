@@ -54,8 +54,10 @@ def simulate_linear(
         The mounts by block name (``{"mount": params}`` for the quarter car), for the
         validity numbers of the hydraulic ones
         (:meth:`~mountctl.vehicle.results.VehicleResponseData.track_flow`).
-        ``None`` (default): the mounts the builder recorded (a powertrain's mounts, or
-        ``system.params["mounts"]``), none if it recorded none.
+        ``None`` (default): the mounts the builder recorded (``system.params["mounts"]``:
+        every builder of :mod:`mountctl.vehicle` records its mounts), none if it recorded
+        none; the track flow of a system with chamber states of a mount not recorded raises
+        rather than judge less than the system holds.
     samples_per_period : int
         Minimum samples per engine-force period of the internal grid (the linear
         interpolation of ``forced_response`` then changes the response by about
@@ -69,7 +71,8 @@ def simulate_linear(
         A ``control.TimeResponseData`` with named signals; ``options`` records the solver and
         the grid refinement, ``mounts`` the mounts whose track flow
         :meth:`~mountctl.vehicle.results.VehicleResponseData.validity` judges against the
-        model's limits.
+        model's limits (the linear simulation warns of no limit itself: ``validity()``
+        reports every kind, cavitation among them).
 
     Examples
     --------

@@ -38,7 +38,6 @@ from ..engine.drive import EngineDrive
 from ..mount.channels import block_channels
 from ..mount.params import HydraulicMount, RubberMount
 from ..nonlinear.lure import LurePartition, lure_partition
-from ..warnings import warn_cavitation
 from ._assembly import open_channel_inputs, open_mount_names
 from .explicit import integrate_explicit
 from .implicit import _excitation_blocks, implicit_states
@@ -47,7 +46,7 @@ from .results import (
     VehicleResponseData,
     _recorded_mounts,
     _time_response,
-    cavitating_outputs,
+    _warn_cavitation,
 )
 from .sampled_inputs import _input_splines, _sampled_inputs
 
@@ -69,7 +68,7 @@ answer at the same tolerances)."""
 def _mount_map(system, mounts) -> dict:
     """The mounts by block name: one set for every open mount, or the builder's record."""
     if mounts is None:
-        return dict((getattr(system, "params", None) or {}).get("mounts", {}))
+        return _recorded_mounts(system)
     if isinstance(mounts, HydraulicMount | RubberMount):
         names = open_mount_names(system)
         if not names and isinstance(mounts, HydraulicMount):
@@ -88,10 +87,10 @@ def _mount_map(system, mounts) -> dict:
 def _partition(system, mounts, sampled: list, engine_input) -> LurePartition:
     """The Lur'e partition of a vehicle: excitation (sampled inputs, engine force), channels."""
     labels_in, labels_out = system.input_labels, system.output_labels
-    channels = []
+    channels, opened = [], set(open_mount_names(system))
     for name, params in _mount_map(system, mounts).items():
-        if isinstance(params, RubberMount):
-            continue
+        if isinstance(params, RubberMount) or (mounts is None and name not in opened):
+            continue  # linear in the system: a rubber mount, a recorded mount's closed track
         if not isinstance(params, HydraulicMount):
             raise ValueError(f"mounts[{name!r}] must be a mount parameter set, got {params!r}")
         for ch in block_channels(params, name):
@@ -188,7 +187,9 @@ def simulate_nonlinear(
         ``{m.name: m.stiffness for m in powertrain.mounts}`` for the full vehicle. One
         parameter set applies to every open mount of ``system`` (a hydraulic one needs at
         least one, else ``ValueError``). ``None`` (default): the mounts the builder recorded
-        (``system.params["mounts"]``), none if it recorded none.
+        (``system.params["mounts"]``: every builder of :mod:`mountctl.vehicle` records its
+        mounts, whatever the track; the nonlinear laws close the open ones), none if it
+        recorded none.
     road : mapping of str to array, optional
         Road heights (m) at the ``time`` points by input name, e.g. from
         :func:`mountctl.road.road_inputs`.
@@ -207,6 +208,15 @@ def simulate_nonlinear(
         mounts (``mounts``, else the builder's record), whose track flow
         :meth:`~mountctl.vehicle.results.VehicleResponseData.validity` judges against the
         model's limits.
+
+    Warns
+    -----
+    CavitationWarning
+        A hydraulic mount's chamber (``cavitation="flag"``) goes below the vapour pressure
+        in the record: one warning naming the mounts, with the line of
+        :meth:`~mountctl.vehicle.results.VehicleResponseData.validity`, which then does not
+        repeat it (the response's ``cavitation_warned``). The other limits are reported by
+        ``validity()`` only.
 
     Examples
     --------
@@ -260,7 +270,6 @@ def simulate_nonlinear(
     if not np.all(np.isfinite(x)):
         raise RuntimeError(f"the nonlinear simulation of {system.name!r} diverged")
     u_full, _ = _full_inputs(system, part, t, given, engine, x)
-    channel_mounts = _mount_map(system, mounts)
     res = _time_response(
         system,
         t,
@@ -268,9 +277,9 @@ def simulate_nonlinear(
         u_full,
         "nonlinear",
         {"reltol": options.reltol, "abstol": options.abstol, **details},
-        channel_mounts or _recorded_mounts(system),
+        _mount_map(system, mounts),
     )
-    warn_cavitation(cavitating_outputs(res, channel_mounts), "simulate_nonlinear")
+    res.cavitation_warned = _warn_cavitation(res)
     return res
 
 

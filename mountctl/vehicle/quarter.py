@@ -15,7 +15,7 @@ from ..bodies import point_mass, spring_damper, tyre_spring
 from ..engine.on_mount import engine_mass, engine_on_mount
 from ..mount.blocks import mount_block
 from ..mount.rubber import DEFAULT_RUBBER
-from ._assembly import _open_mounts, add_mount_signals, mount_list, vehicle_system
+from ._assembly import add_mount_signals, mount_list, mount_record, vehicle_system
 from .params import QuarterCarParams
 
 __all__ = ["engine_on_mount", "quarter_car"]
@@ -87,6 +87,8 @@ def quarter_car(
         wheel); with an engine also ``z_engine, v_engine, a_engine, f_mount`` (the mount's
         force on the body), ``mount_deflection`` (z_engine - z_body) and, for a hydraulic
         mount, ``p_chamber`` (and with a decoupler ``x_plate_mount``, m).
+        ``params["mounts"]`` records the mount, ``{"mount": mount}`` (empty without an
+        engine), for both time simulations (the track flow's validity, the open track's law).
 
     Examples
     --------
@@ -172,5 +174,5 @@ def quarter_car(
     inplist.insert(1, gravity)
     inputs.insert(1, "gravity")
     parts.update(systems=systems, connections=connections)
-    recorded = _open_mounts(track, {"mount": mount} if mount is not None else {})
+    recorded = mount_record({"mount": mount} if engine is not None else {})
     return vehicle_system(parts, name, recorded)

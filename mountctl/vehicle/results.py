@@ -11,6 +11,7 @@ and the track flow of each hydraulic mount against the mount model's limits
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from types import MappingProxyType
@@ -212,8 +213,8 @@ class TrackFlowValidity:
         The mount's block name (``"mount"``, ``"mount1"``, a powertrain mount's name).
     mount : HydraulicMount
         Its parameters.
-    start : float
-        The first time of the record judged, s (after the transient).
+    start, end : float
+        The first and the last time of the record judged, s (``start`` after the transient).
     reynolds : float
         Peak track Reynolds number |u| D_h / nu over the record
         (:meth:`~mountctl.mount.params.HydraulicMount.reynolds_number`).
@@ -222,7 +223,8 @@ class TrackFlowValidity:
         min x_c) / L_t (:func:`~mountctl.mount.track_flow.stroke_ratio` of half the range).
     frequency : float
         The frequency that carries the track flow, Hz (:func:`flow_frequency`: the dominant
-        peak of the velocity's spectrum); 0 for a fluid at rest.
+        peak of the velocity's spectrum over the whole record judged, ``start`` to ``end``);
+        0 for a fluid at rest.
     womersley : float
         Womersley number a sqrt(omega / nu) at ``frequency``
         (:func:`~mountctl.mount.track_flow.womersley_number`).
@@ -242,14 +244,15 @@ class TrackFlowValidity:
         ``"model"`` its floor holds the chamber, as the simulation's own cavitation warning).
     first_times : mapping of str to float
         By kind of :data:`~mountctl.mount.results.VALIDITY_KINDS`: the first time (s) past
-        that limit (the peaks above and the running stroke; the record's start for the
-        frequency's quasi-steady error), NaN where the limit holds or does not apply to the
-        model in use (:attr:`validity`).
+        that limit (the peaks above and the running stroke), NaN where the limit holds or
+        does not apply to the model in use (:attr:`validity`). The quasi-steady error belongs
+        to the spectrum of the whole record, not to a time in it: its entry is ``start``.
     """
 
     name: str
     mount: HydraulicMount
     start: float
+    end: float
     reynolds: float
     stroke_ratio: float
     frequency: float
@@ -282,6 +285,12 @@ class TrackFlowValidity:
         """One line on a limit passed: ``"mount 'front' from t = 1.2 s: peak Reynolds 3100 >
         2300"``.
 
+        The quasi-steady error is a number of the flow's dominant frequency, found in the
+        spectrum of the whole record: its line names that frequency and the record
+        (``"mount 'front' at the flow's dominant frequency 10.7 Hz over t = 0-2 s:
+        quasi-steady error 0.12 > 0.05"``); the Stokes-layer line gives the first time the
+        instantaneous track velocity passes its limit and the frequency of the layer.
+
         Parameters
         ----------
         kind : str
@@ -291,21 +300,26 @@ class TrackFlowValidity:
         -------
         str
         """
-        at = f" at {self.frequency:.3g} Hz"
+        spectrum = (
+            f"the flow's dominant frequency {self.frequency:.3g} Hz over "
+            f"t = {self.start:.4g}-{self.end:.4g} s"
+        )
         p_v = self.mount.vapour_pressure
         what = {
             "womersley": f"quasi-steady error {self.quasi_steady_error:.3g} > "
-            f"{QUASI_STEADY_TOLERANCE:g}{at}",
+            f"{QUASI_STEADY_TOLERANCE:g}",
             "transition": f"peak Reynolds {self.reynolds:.4g} > {TRANSITION_REYNOLDS:g}",
             "stokes_layer": f"Stokes-layer Reynolds {self.stokes_reynolds:.4g} > "
-            f"{STOKES_REYNOLDS_LIMIT:g}{at}",
+            f"{STOKES_REYNOLDS_LIMIT:g} (the Stokes layer of {spectrum})",
             "stroke": f"fluid stroke {self.stroke_ratio:.3g} > {STROKE_LIMIT:g} track lengths",
             "cavitation": f"minimum pressure {1e-3 * (self.min_pressure or 0.0):.4g} kPa < "
             f"{1e-3 * p_v:.4g} kPa",
         }
         if kind not in what:
             raise ValueError(f"kind must be one of {VALIDITY_KINDS}, got {kind!r}")
-        return f"mount {self.name!r} from t = {self.first_times[kind]:.4g} s: {what[kind]}"
+        when = f"from t = {self.first_times[kind]:.4g} s"
+        when = f"at {spectrum}" if kind == "womersley" else when
+        return f"mount {self.name!r} {when}: {what[kind]}"
 
 
 class VehicleResponseData(ct.TimeResponseData):
@@ -345,6 +359,11 @@ class VehicleResponseData(ct.TimeResponseData):
         As the parameter.
     mounts : mapping of str to mount parameters
         As the parameter (read-only; empty when not given).
+    cavitation_warned : tuple of str
+        The hydraulic mounts whose cavitation the simulation itself warned of
+        (:func:`~mountctl.vehicle.simulate_nonlinear` does, over the whole record, with the
+        line of :meth:`validity`), which :meth:`validity` does not warn of again; empty
+        for a linear simulation.
     """
 
     def __init__(
@@ -366,6 +385,7 @@ class VehicleResponseData(ct.TimeResponseData):
         self.method = method
         self.options = dict(options)
         self.mounts = MappingProxyType(dict(mounts or {}))
+        self.cavitation_warned: tuple[str, ...] = ()
 
     def __getitem__(self, index):
         """python-control's ``t, y = response`` unpacking; a signal name is refused with its
@@ -466,14 +486,19 @@ class VehicleResponseData(ct.TimeResponseData):
         Raises
         ------
         ValueError
-            A hydraulic mount of ``mounts`` has no chamber states in the system.
+            A hydraulic mount of ``mounts`` has no chamber states in the system, or the system
+            has the chamber states of a mount block that ``mounts`` does not hold (a system
+            not built by the vehicle builders: give the simulation ``mounts=``).
         """
-        keep = self._mask(transient)
-        return {
-            name: _track_flow(self, name, m, keep)
-            for name, m in self.mounts.items()
-            if isinstance(m, HydraulicMount)
-        }
+        records = _records(self, self._mask(transient))
+        unknown = [n for n in _chamber_blocks(self.state_labels) if n not in records]
+        if unknown:
+            raise ValueError(
+                f"{self.sysname!r} has the chamber states of the hydraulic mount block(s) "
+                f"{unknown}, whose parameters the {self.method} simulation was not given: pass "
+                f"mounts={{{unknown[0]!r}: params, ...}} to it (mounts known: {list(self.mounts)})"
+            )
+        return records
 
     def validity(self, *, transient: float = 0.0) -> dict:
         """The hydraulic mounts whose track flow passes each limit of the model in use.
@@ -488,7 +513,10 @@ class VehicleResponseData(ct.TimeResponseData):
         passed warns once per call, naming the mounts and when
         (``"mount 'engine' from t = 0.61 s: peak Reynolds 3100 > 2300"``), with its class of
         :data:`mountctl.warnings.VALIDITY_WARNINGS`; :func:`mountctl.warnings.limits_expected`
-        silences them.
+        silences them. The cavitation of a mount that the simulation already warned of
+        (:attr:`cavitation_warned`: :func:`~mountctl.vehicle.simulate_nonlinear` warns of it
+        itself, with the same line, even under ``limits_expected``) is not warned again: a run
+        warns once of its cavitation. It stays in the returned ``"cavitation"`` list.
 
         Parameters
         ----------
@@ -520,9 +548,10 @@ class VehicleResponseData(ct.TimeResponseData):
             for kind, hit in rec.validity.items():
                 if hit:
                     passed[kind].append(name)
-        where = f"the {self.method} simulation of {self.sysname!r}"
         for kind, names in passed.items():
-            warn_validity(kind, [records[n].describe(kind) for n in names], where)
+            told = self.cavitation_warned if kind == "cavitation" else ()
+            lines = [records[n].describe(kind) for n in names if n not in told]
+            warn_validity(kind, lines, _where(self))
         return passed
 
 
@@ -535,15 +564,25 @@ def _time_response(system, t, x, u_full, method, options, mounts) -> VehicleResp
 
 
 def _recorded_mounts(system) -> dict:
-    """The mounts a vehicle builder recorded in ``system.params``, by block name.
+    """The mounts a vehicle builder recorded in ``system.params["mounts"]``, by block name
+    (:func:`~mountctl.vehicle._assembly.mount_record`); empty when it recorded none."""
+    return dict((getattr(system, "params", None) or {}).get("mounts", {}))
 
-    ``"mounts"`` (a system with open channels), else the parameters of ``"mount_layout"`` (the
-    powertrain's mounts of the half car and the full vehicle); empty when neither is there.
-    """
-    params = getattr(system, "params", None) or {}
-    if "mounts" in params:
-        return dict(params["mounts"])
-    return {name: entry[2] for name, entry in params.get("mount_layout", {}).items()}
+
+_CHAMBER_STATE = re.compile(r"mount_(?P<pt>.+)_mount_(?P=pt)_w_x_chamber|(?P<one>.+)_x_chamber")
+"""A chamber displacement state: of the axial part (``_w``) of the 3-D mount ``mount_{name}``
+of a powertrain, or of the one-axis mount block ``{name}``."""
+
+
+def _chamber_blocks(state_labels) -> dict:
+    """The mount blocks with chamber states, by name: the index of each one's chamber
+    displacement (its velocity's label is the same with ``v_chamber``)."""
+    found = {}
+    for i, label in enumerate(state_labels):
+        hit = _CHAMBER_STATE.fullmatch(label)
+        if hit:
+            found[hit["pt"] or hit["one"]] = i
+    return found
 
 
 def _chamber_states(res: VehicleResponseData, name: str):
@@ -553,14 +592,40 @@ def _chamber_states(res: VehicleResponseData, name: str):
     the axial part (``_w``) of the 3-D mount ``mount_{name}`` of a powertrain.
     """
     labels = list(res.state_labels)
-    for prefix in (f"{name}_", f"mount_{name}_mount_{name}_w_"):
-        if f"{prefix}x_chamber" in labels:
-            x = np.asarray(res.states)
-            return x[labels.index(f"{prefix}x_chamber")], x[labels.index(f"{prefix}v_chamber")]
-    raise ValueError(
-        f"mount {name!r} has no chamber states in {res.sysname!r} (a hydraulic mount block "
-        f"named {name!r} or a powertrain mount {name!r}); mounts: {list(res.mounts)}"
-    )
+    i = _chamber_blocks(labels).get(name)
+    if i is None:
+        raise ValueError(
+            f"mount {name!r} has no chamber states in {res.sysname!r} (a hydraulic mount block "
+            f"named {name!r} or a powertrain mount {name!r}); mounts: {list(res.mounts)}"
+        )
+    x = np.asarray(res.states)
+    return x[i], x[labels.index(labels[i].removesuffix("x_chamber") + "v_chamber")]
+
+
+def _where(res: VehicleResponseData) -> str:
+    """The computation named in the model-limit warnings of a response."""
+    return f"the {res.method} simulation of {res.sysname!r}"
+
+
+def _records(res: VehicleResponseData, keep) -> dict:
+    """The :class:`TrackFlowValidity` of each hydraulic mount of ``res.mounts`` over ``keep``."""
+    return {
+        name: _track_flow(res, name, m, keep)
+        for name, m in res.mounts.items()
+        if isinstance(m, HydraulicMount)
+    }
+
+
+def _warn_cavitation(res: VehicleResponseData) -> tuple[str, ...]:
+    """The simulation's own cavitation warning: the hydraulic mounts of ``res.mounts`` whose
+    chamber goes below the vapour pressure over the whole record, warned of with the lines
+    of :meth:`VehicleResponseData.validity` (stack level: the simulation's caller). Returns
+    their names (:attr:`VehicleResponseData.cavitation_warned`)."""
+    records = _records(res, np.ones(res.time.shape, dtype=bool))
+    names = tuple(n for n, rec in records.items() if rec.validity["cavitation"])
+    lines = [records[n].describe("cavitation") for n in names]
+    warn_validity("cavitation", lines, _where(res), stacklevel=4)
+    return names
 
 
 def _chamber_pressure(res: VehicleResponseData, name: str) -> str | None:
@@ -615,6 +680,7 @@ def _track_flow(res: VehicleResponseData, name: str, mount: HydraulicMount, keep
         name=name,
         mount=mount,
         start=float(t[0]),
+        end=float(t[-1]),
         reynolds=float(re.max()),
         stroke_ratio=float(stroke[-1]),
         frequency=f,
@@ -628,29 +694,3 @@ def _track_flow(res: VehicleResponseData, name: str, mount: HydraulicMount, keep
     passed = rec.validity  # a limit that does not apply to the model in use is not passed
     times = {k: t_k if passed[k] else math.nan for k, t_k in first.items()}
     return replace(rec, first_times=MappingProxyType(times))
-
-
-def cavitating_outputs(res: VehicleResponseData, mounts: dict) -> list[str]:
-    """The chamber-pressure outputs of a time response that fall below the vapour pressure.
-
-    Parameters
-    ----------
-    res : VehicleResponseData
-        With outputs ``p_chamber`` or ``p_chamber_<mount>`` (Pa, gauge).
-    mounts : dict
-        Mount block name to its parameters (``"mount"`` for an unprefixed ``p_chamber``).
-
-    Returns
-    -------
-    list of str
-        One line per output that goes below ``vapour_pressure`` (absolute) for a mount under
-        ``cavitation="flag"``; a mount under ``"model"`` has its floor and is never listed.
-    """
-    out, first = [], next(iter(mounts.values()), None)
-    for name, p in zip(res.output_labels, np.asarray(res.outputs), strict=True):
-        m = mounts.get(name.removeprefix("p_chamber").lstrip("_") or "mount", first)
-        if not name.startswith("p_chamber") or not isinstance(m, HydraulicMount):
-            continue
-        t = res.time[_cavitating(m, p)]
-        out += [f"{name} for {t.size} samples from t = {t[0]:g} s"] if t.size else []
-    return out

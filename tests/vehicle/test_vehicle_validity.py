@@ -50,10 +50,16 @@ def laminar_mount():
 
 
 @pytest.fixture(scope="module")
-def big_bump(laminar_mount):
-    """A 2 cm bump under the laminar-friction mount: past every limit but the Stokes layer's."""
-    with limits_expected():  # the simulation warns of its cavitation itself
-        return vehicle.simulate_nonlinear(_quarter_car(laminar_mount), T, road=_bump(0.02))
+def big_bump_run(laminar_mount):
+    """A 2 cm bump under the laminar-friction mount: past every limit but the Stokes layer's;
+    the response and the model-limit warnings of the simulation."""
+    qc = _quarter_car(laminar_mount)
+    return _model_warnings(lambda: vehicle.simulate_nonlinear(qc, T, road=_bump(0.02)))
+
+
+@pytest.fixture(scope="module")
+def big_bump(big_bump_run):
+    return big_bump_run[0]
 
 
 def _chamber(res, block="mount"):
@@ -104,6 +110,7 @@ def test_the_frequency_is_the_engine_order_driving_the_flow(mount):
 
 
 def test_past_the_limits_warns_once_per_kind_naming_the_mount(big_bump):
+    # the simulation warned of the cavitation already (test_one_cavitation_warning_per_run)
     passed, caught = _model_warnings(lambda: big_bump.validity(transient=0.2))
     # the Stokes-layer limit is the unsteady track's (this one is quasi-steady)
     assert passed == {
@@ -115,7 +122,6 @@ def test_past_the_limits_warns_once_per_kind_naming_the_mount(big_bump):
     }
     kinds = [w.category for w in caught]
     want = [QuasiSteadyTrackWarning, LaminarTransitionWarning, FluidStrokeWarning]
-    want.append(CavitationWarning)
     assert sorted(kinds, key=str) == sorted(want, key=str)  # one each, no Stokes layer here
     text = {w.category: str(w.message) for w in caught}
     rec = big_bump.track_flow(transient=0.2)["mount"]
@@ -125,6 +131,12 @@ def test_past_the_limits_warns_once_per_kind_naming_the_mount(big_bump):
     )
     assert f"{rec.reynolds:.4g} > 2300" in text[LaminarTransitionWarning]
     assert "nonlinear simulation of 'quarter_car'" in text[FluidStrokeWarning]
+    # the quasi-steady error is the spectrum's, of the record after the 0.2 s left out
+    assert (
+        f"mount 'mount' at the flow's dominant frequency {rec.frequency:.3g} Hz over "
+        f"t = 0.2-{T[-1]:.4g} s: quasi-steady error {rec.quasi_steady_error:.3g} > 0.05"
+    ) in text[QuasiSteadyTrackWarning]
+    assert "from t =" not in text[QuasiSteadyTrackWarning]
     # limits_expected silences every kind (the numbers stay)
     with limits_expected(), warnings.catch_warnings(record=True) as caught:
         assert big_bump.validity(transient=0.2) == passed
@@ -138,7 +150,15 @@ def test_an_unsteady_track_past_its_stokes_layer_warns_of_it(mount):
     passed, caught = _model_warnings(res.validity)
     assert passed["stokes_layer"] == ["mount"] and passed["womersley"] == []
     assert [w.category for w in caught].count(StokesLayerWarning) == 1
-    assert res.track_flow()["mount"].quasi_steady_error == 0.0
+    rec = res.track_flow()["mount"]
+    assert rec.quasi_steady_error == 0.0
+    # the first time the instantaneous velocity passes, and the frequency of the layer
+    (line,) = (str(w.message) for w in caught if w.category is StokesLayerWarning)
+    assert line.endswith(
+        f"mount 'mount' from t = {rec.first_times['stokes_layer']:.4g} s: Stokes-layer "
+        f"Reynolds {rec.stokes_reynolds:.4g} > 500 (the Stokes layer of the flow's dominant "
+        f"frequency {rec.frequency:.3g} Hz over t = 0-{T[-1]:.4g} s)"
+    )
 
 
 def test_a_small_road_is_quiet(mount):
@@ -173,7 +193,10 @@ def test_linear_simulations_of_the_full_vehicle_name_the_powertrain_mounts():
 def test_linear_quarter_car_takes_its_mounts_and_refuses_unknown_ones(mount):
     qc = _quarter_car(mount, track="small_amplitude")
     res = vehicle.simulate_linear(qc, T, road=_bump(0.0005))
-    assert dict(res.mounts) == {} and res.validity() == {k: [] for k in res.validity()}
+    assert dict(res.mounts) == {"mount": mount}  # the builder's record
+    with limits_expected():  # the quasi-steady track is off at the flow's frequency
+        passed = res.validity()
+    assert passed == {k: ["mount"] if k == "womersley" else [] for k in passed}
     res = vehicle.simulate_linear(qc, T, road=_bump(0.0005), mounts={"mount": mount})
     x_c, _ = _chamber(res)
     ratio = mount.chamber_area / mount.track_area
@@ -187,3 +210,126 @@ def test_linear_quarter_car_takes_its_mounts_and_refuses_unknown_ones(mount):
         res.track_flow()
     with pytest.raises(ValueError, match="transient"):
         res.validity(transient=5.0)
+
+
+T2 = np.arange(0.0, 2.0, 1e-3)
+
+
+def test_closed_track_linear_quarter_car_judges_its_recorded_mount(mount):
+    # the builder records its mount: the same numbers as with mounts= given, and the
+    # closed forms of the simulated chamber states
+    qc = _quarter_car(mount, track="small_amplitude")
+    z = road.road_inputs(road.Bump(0.02, 0.5), T2, road.PAPER_SPEED)
+    res = vehicle.simulate_linear(qc, T2, road=z)
+    given = vehicle.simulate_linear(qc, T2, road=z, mounts={"mount": mount})
+    assert dict(res.mounts) == {"mount": mount}
+    (rec,) = res.track_flow().values()
+    assert rec == given.track_flow()["mount"]
+    x_c, v_c = _chamber(res)
+    ratio = mount.chamber_area / mount.track_area
+    peak_re = ratio * np.max(np.abs(v_c)) * mount.track_diameter / mount.viscosity
+    assert rec.reynolds == pytest.approx(peak_re) and rec.reynolds > 4e4
+    assert rec.stroke_ratio == pytest.approx(ratio * np.ptp(x_c) / mount.track_length)
+    assert rec.stroke_ratio > 6
+    p_min = mount.static_pressure + np.min(res.outputs["p_chamber"])
+    assert rec.min_pressure == pytest.approx(p_min) and p_min < mount.vapour_pressure
+    passed, caught = _model_warnings(res.validity)
+    assert passed == {
+        "womersley": ["mount"],
+        "transition": [],
+        "stokes_layer": [],
+        "stroke": ["mount"],
+        "cavitation": ["mount"],
+    }
+    # the linear simulation warns of nothing itself: validity() reports its cavitation once
+    want = [QuasiSteadyTrackWarning, FluidStrokeWarning, CavitationWarning]
+    assert sorted((w.category for w in caught), key=str) == sorted(want, key=str)
+
+
+def _half_car(mount, track):
+    hc = vehicle.default_half_car()
+    return vehicle.half_car(hc, vehicle.default_half_car_engine(), mount, track=track)
+
+
+@pytest.mark.parametrize("track", ["small_amplitude", "open"])
+def test_every_builder_records_its_mounts(mount, track):
+    rubber = presets.yim2002_rubber_mount()
+    pt = presets.yim2002_powertrain()
+    names = vehicle.mount_names(3)
+    assert _quarter_car(mount, track).params["mounts"] == {"mount": mount}
+    assert _half_car(mount, track).params["mounts"] == dict.fromkeys(names, mount)
+    mixed = vehicle.half_car(
+        vehicle.default_half_car(), vehicle.default_half_car_engine(), [mount, rubber, mount]
+    )
+    assert mixed.params["mounts"] == dict(zip(names, [mount, rubber, mount], strict=True))
+    want = {m.name: m.stiffness for m in pt.mounts}
+    assert vehicle.half_car(vehicle.default_half_car(), pt, track=track).params["mounts"] == want
+    fv = vehicle.full_vehicle(vehicle.default_full_vehicle(), pt, track=track)
+    assert fv.params["mounts"] == want
+    classic = vehicle.full_vehicle(vehicle.default_full_vehicle(), None)
+    assert classic.params["mounts"] == {}
+    assert vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3).params["mounts"] == {}
+
+
+def test_a_closed_half_car_judges_each_of_its_mounts(mount):
+    hc = _half_car(mount, "small_amplitude")
+    z = _bump(0.005)["z_road"]
+    res = vehicle.simulate_linear(hc, T, road={"z_road_front": z})
+    flow = res.track_flow()
+    assert list(flow) == vehicle.mount_names(3)
+    ratio = mount.chamber_area / mount.track_area
+    for name, rec in flow.items():
+        x_c, _ = _chamber(res, name)
+        assert rec.stroke_ratio == pytest.approx(ratio * np.ptp(x_c) / mount.track_length)
+
+
+def test_chamber_states_of_an_unrecorded_mount_are_an_error(mount):
+    # the engine on its mount of the engine wing records no mounts
+    eng = presets.yim2002_engine()
+    sys = vehicle.engine_on_mount(eng, mount)
+    drive = vehicle.EngineDrive(eng, 1500.0)
+    res = vehicle.simulate_linear(sys, T, engine=drive)
+    unrecorded = r"'engine_on_mount' has the chamber states .*\['mount'\]"
+    for judge in (res.track_flow, res.validity):
+        with pytest.raises(ValueError, match=unrecorded):
+            judge()
+    given = vehicle.simulate_linear(sys, T, engine=drive, mounts={"mount": mount})
+    assert list(given.track_flow()) == ["mount"]
+    # mounts given for part of a half car's blocks: the others are named
+    hc = _half_car(mount, "small_amplitude")
+    res = vehicle.simulate_linear(hc, T[:100], mounts={"mount1": mount})
+    with pytest.raises(ValueError, match=r"block\(s\) \['mount2', 'mount3'\]"):
+        res.track_flow()
+
+
+def test_one_cavitation_warning_per_run(big_bump_run):
+    res, caught = big_bump_run
+    # the simulation warns of its cavitation, with the line validity() would give ...
+    (warned,) = caught
+    assert warned.category is CavitationWarning and res.cavitation_warned == ("mount",)
+    rec = res.track_flow()["mount"]
+    assert str(warned.message).endswith(rec.describe("cavitation"))
+    assert "nonlinear simulation of 'quarter_car'" in str(warned.message)
+    p = res.mounts["mount"].static_pressure + np.asarray(res.outputs["p_chamber"])
+    t_cav = res.time[p < res.mounts["mount"].vapour_pressure][0]
+    assert f"mount 'mount' from t = {t_cav:.4g} s: minimum pressure" in str(warned.message)
+    # ... and validity() lists it but does not warn of it again, call after call
+    for _ in range(2):
+        passed, again = _model_warnings(res.validity)
+        assert passed["cavitation"] == ["mount"]
+        assert CavitationWarning not in [w.category for w in again]
+
+
+def test_nonlinear_simulation_of_a_closed_track_judges_its_recorded_mount(mount):
+    # no channel to close: the compiled integration of the linear system, against
+    # python-control's, and its cavitation warned of once
+    qc = _quarter_car(mount, track="small_amplitude")
+    z = _bump(0.02)
+    res, caught = _model_warnings(lambda: vehicle.simulate_nonlinear(qc, T, road=z))
+    assert dict(res.mounts) == {"mount": mount} and res.cavitation_warned == ("mount",)
+    assert [w.category for w in caught] == [CavitationWarning]
+    with limits_expected():
+        lin = vehicle.simulate_linear(qc, T, road=z).track_flow()["mount"]
+    rec = res.track_flow()["mount"]
+    assert rec.stroke_ratio == pytest.approx(lin.stroke_ratio, rel=1e-4)
+    assert rec.reynolds == pytest.approx(lin.reynolds, rel=1e-4)
