@@ -514,7 +514,7 @@ class VehicleResponseData(ct.TimeResponseData):
         (``"mount 'engine' from t = 0.61 s: peak Reynolds 3100 > 2300"``), with its class of
         :data:`mountctl.warnings.VALIDITY_WARNINGS`; :func:`mountctl.warnings.limits_expected`
         silences them. The cavitation of a mount that the simulation already warned of
-        (:attr:`cavitation_warned`: :func:`~mountctl.vehicle.simulate_nonlinear` warns of it
+        (``cavitation_warned``: :func:`~mountctl.vehicle.simulate_nonlinear` warns of it
         itself, with the same line, even under ``limits_expected``) is not warned again: a run
         warns once of its cavitation. It stays in the returned ``"cavitation"`` list.
 
@@ -620,7 +620,7 @@ def _warn_cavitation(res: VehicleResponseData) -> tuple[str, ...]:
     """The simulation's own cavitation warning: the hydraulic mounts of ``res.mounts`` whose
     chamber goes below the vapour pressure over the whole record, warned of with the lines
     of :meth:`VehicleResponseData.validity` (stack level: the simulation's caller). Returns
-    their names (:attr:`VehicleResponseData.cavitation_warned`)."""
+    their names (``VehicleResponseData.cavitation_warned``)."""
     records = _records(res, np.ones(res.time.shape, dtype=bool))
     names = tuple(n for n, rec in records.items() if rec.validity["cavitation"])
     lines = [records[n].describe("cavitation") for n in names]
