@@ -224,7 +224,9 @@ def test_closed_track_linear_quarter_car_judges_its_recorded_mount(mount):
     given = vehicle.simulate_linear(qc, T2, road=z, mounts={"mount": mount})
     assert dict(res.mounts) == {"mount": mount}
     (rec,) = res.track_flow().values()
-    assert rec == given.track_flow()["mount"]
+    want = given.track_flow()["mount"]
+    assert dataclasses.replace(rec, first_times={}) == dataclasses.replace(want, first_times={})
+    np.testing.assert_array_equal([*rec.first_times.values()], [*want.first_times.values()])
     x_c, v_c = _chamber(res)
     ratio = mount.chamber_area / mount.track_area
     peak_re = ratio * np.max(np.abs(v_c)) * mount.track_diameter / mount.viscosity
