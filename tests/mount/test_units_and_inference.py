@@ -22,7 +22,7 @@ def test_simulate_nonlinear_finds_the_mounts_of_the_vehicle(mount, engine):
     explicit = vehicle.simulate_nonlinear(qc, t, engine=drive, mounts={"mount": mount})
     np.testing.assert_array_equal(inferred.outputs["a_engine"], explicit.outputs["a_engine"])
     closed = vehicle.quarter_car(300.0, 40.0, 24e3, 1800.0, 200e3, engine, mount)
-    assert "mounts" not in closed.params  # a closed track needs no mounts
+    assert closed.params["mounts"] == {"mount": mount}  # recorded whatever the track
     pt = mountctl.presets.yim2002_powertrain()
     full = vehicle.full_vehicle(vehicle.default_full_vehicle(), pt, track="open")
     assert full.params["mounts"] == {m.name: m.stiffness for m in pt.mounts}
