@@ -20,6 +20,7 @@ from ..mount.results import DynamicStiffnessResult, TransmissibilityResult
 from ..presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from .context import quiet
 from .figures import subplots
+from .limits import limits_sentence, limits_summary
 from .markdown import figures, table
 
 __all__ = [
@@ -167,10 +168,12 @@ def plot(result: LinearMountResult) -> dict:
     """
     fig1, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
     dynamic_stiffness_plot(result.stiffness_rubber, axs, label="rubber", color="k")
-    dynamic_stiffness_plot(result.stiffness_hydraulic, axs, label="hydraulic, laminar track")
+    dynamic_stiffness_plot(result.stiffness_hydraulic, axs, label="hydraulic, laminar track",
+                           validity=True)  # fmt: skip
     dynamic_stiffness_plot(
-        result.stiffness_paper_c, axs, label="hydraulic, paper c = 0.24 N s/m", ls="--"
-    )
+        result.stiffness_paper_c, axs, label="hydraulic, paper c = 0.24 N s/m", ls="--",
+        validity=True,
+    )  # fmt: skip
     axs[0].set_title("Linear dynamic stiffness (exact hysteretic rubber)")
     fig2, ax = subplots(figsize=(6.4, 4.0))
     transmissibility_plot(result.trans_rubber, ax, label="rubber mount", color="k")
@@ -198,6 +201,8 @@ def summary(result: LinearMountResult) -> dict:
         "mount.fluid_resonance_hz": m.fluid_resonance_hz,
         "mount.static_stiffness_n_per_m": m.static_stiffness,
         "mount.high_frequency_stiffness_n_per_m": m.high_frequency_stiffness,
+        **limits_summary(result.stiffness_hydraulic, "mount.laminar_track"),
+        **limits_summary(result.stiffness_paper_c, "mount.paper_track"),
     }
 
 
@@ -227,4 +232,10 @@ def report(result: LinearMountResult) -> list[str]:
         f"{zeta(c_pap):.2f}, overdamped)",
         f"track velocity where eq. (7) C_e = paper's c | {result.damping_velocity:.1f} m/s",
     ]
-    return [table("quantity | value", rows), *figures(FIGURES)]
+    limits = (
+        limits_sentence(result.stiffness_hydraulic, "The hydraulic mount with the laminar track")
+        + " "
+        + limits_sentence(result.stiffness_paper_c, "The mount with the paper's c")
+        + " The figure marks those points.\n"
+    )
+    return [table("quantity | value", rows), *figures(FIGURES), limits]

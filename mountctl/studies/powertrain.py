@@ -27,6 +27,7 @@ from ..powertrain import (
 from ..warnings import limits_expected
 from .context import quiet
 from .figures import speed_ticks, subplots
+from .limits import limits_sentence, limits_summary
 from .markdown import figures
 
 __all__ = [
@@ -217,7 +218,8 @@ def plot(result: PowertrainStudyResult) -> dict:
         [(hyd, "hydraulic", "-")] if hb is None else [(hb, "HB", "-"), (hyd, "linear", "--")]
     )
     for res, label, ls in hydraulic:
-        order_response_plot(res, axs[1], label=label, order=2, ls=ls, title="hydraulic mounts")
+        order_response_plot(res, axs[1], label=label, order=2, ls=ls, title="hydraulic mounts",
+                            validity=True, cavitation=True)  # fmt: skip
     fig3, axs = subplots(1, 2, figsize=(10, 4.0))
     fig3.suptitle("CG response, engine order 2" + hb_note + band, fontsize="medium")
     curves = [("rubber", rub, "-"), ("hydraulic, linear", hyd, "--")]
@@ -227,7 +229,8 @@ def plot(result: PowertrainStudyResult) -> dict:
         for ax, (coordinate, title) in zip(
             axs, (("z", "heave z"), ("ry", "rotation ry")), strict=True
         ):
-            kw = {"quantity": "displacement", "coordinate": coordinate, "title": title}
+            kw = {"quantity": "displacement", "coordinate": coordinate, "title": title,
+                  "validity": True, "cavitation": True}  # fmt: skip
             order_response_plot(res, ax, label=key, ls=ls, **kw)
     for fig, loc, ncols in ((fig2, "lower right", 2), (fig3, "upper right", 1)):
         for ax in fig.axes:
@@ -272,7 +275,16 @@ def summary(result: PowertrainStudyResult) -> dict:
         out["powertrain.hydraulic_frequencies_hz_at_amplitude"] = (
             result.modes_amplitude.frequencies
         )
+    for key, res in result.responses().items():
+        if key != "rubber":
+            out |= limits_summary(res, f"powertrain.{key}")
     return out
+
+
+_RESPONSE_NAMES = {
+    "hydraulic": "The linear order-2 response on hydraulic mounts",
+    "hydraulic_hb": "The harmonic-balance order-2 response on hydraulic mounts",
+}
 
 
 def _axis_table(modes) -> str:
@@ -341,5 +353,15 @@ def report(result: PowertrainStudyResult) -> list[str]:
             for k in peaks
         )
         + ".\n"
+    )
+    out.append(
+        " ".join(
+            limits_sentence(res, _RESPONSE_NAMES[key])
+            for key, res in result.responses().items()
+            if key != "rubber"
+        )
+        + " The rubber mounts have no fluid and no such limit. The figures mark each limit on "
+        "the hydraulic curves (a mount's force with its own mount's, the CG with every mount's) "
+        "and ring unstable orbits.\n"
     )
     return out + figures(FIGURES)

@@ -24,8 +24,10 @@ from ..mount.plots import dynamic_stiffness_plot
 from ..mount.results import DynamicStiffnessResult
 from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
+from ..warnings import limits_expected
 from .context import quiet
 from .figures import subplots
+from .limits import limits_sentence, limits_summary
 from .markdown import figures, table
 
 __all__ = [
@@ -167,6 +169,7 @@ def settings(quick: bool) -> dict:
     return {"n_freq": 300, "convergence_mesh_sizes": CONVERGENCE_MESH_SIZES}
 
 
+@limits_expected()  # the linear mounts pass the quasi-steady limit: the figure and report say so
 def compute(
     mesh_size=None, n_freq: int = 300, convergence_mesh_sizes=None, *, log=quiet
 ) -> RubberFEResult:
@@ -225,8 +228,10 @@ def plot(result: RubberFEResult) -> dict:
     for a, case in zip(axs, _CASES, strict=True):
         deformed_shape_plot(getattr(res, case), a)
     fig3, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
-    dynamic_stiffness_plot(result.stiffness_paper, axs, label="Table 2 values", color="k")
-    dynamic_stiffness_plot(result.stiffness_fe, axs, label="FE main rubber", ls="--")
+    dynamic_stiffness_plot(result.stiffness_paper, axs, label="Table 2 values", color="k",
+                           validity=True)  # fmt: skip
+    dynamic_stiffness_plot(result.stiffness_fe, axs, label="FE main rubber", ls="--",
+                           validity=True)  # fmt: skip
     axs[0].set_title("Linear dynamic stiffness of the hydraulic mount")
     return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
 
@@ -255,6 +260,8 @@ def summary(result: RubberFEResult) -> dict:
         for i, case in enumerate(_CASES):
             out[f"rubber_fe.converged.{case}.stiffness_n_per_m"] = e[i]
         out["rubber_fe.converged.chamber_area_m2"] = e[3]
+    out |= limits_summary(result.stiffness_paper, "rubber_fe.paper_mount")
+    out |= limits_summary(result.stiffness_fe, "rubber_fe.fe_mount")
     return out
 
 
@@ -347,6 +354,10 @@ def report(result: RubberFEResult) -> list[str]:
         f"{np.max(np.abs(sf.loss_angle - sp.loss_angle)):.2f} deg, mostly the 0.080 versus "
         "0.077 rubber loss factor. Fluid resonance sqrt(K_b/M_e)/2pi: "
         f"{result.fe_mount.fluid_resonance_hz:.2f} Hz (FE) versus "
-        f"{result.paper_mount.fluid_resonance_hz:.2f} Hz (Tables 2-3).\n"
+        f"{result.paper_mount.fluid_resonance_hz:.2f} Hz (Tables 2-3).\n\n"
+        + limits_sentence(sp, "The Table 2 mount")
+        + " "
+        + limits_sentence(sf, "The FE-rubber mount")
+        + " The figure marks those points.\n"
     )
     return out

@@ -29,7 +29,9 @@ def _engine(part):
         (part.hydraulic_multi, f"hydraulic mount (H = {part.multi_harmonics})",
          {"color": "C1", "ls": ":"}),
     )  # fmt: skip
-    fig, axs = engine_figure((res, lab, {"cavitation": True, **st}) for res, lab, st in curves)
+    fig, axs = engine_figure(
+        (res, lab, {"cavitation": True, "validity": True, **st}) for res, lab, st in curves
+    )
     i = part.i300
     for ax, q, scale in zip(axs, ("displacement", "transmitted_force"), (1e3, 1.0), strict=True):
         for res, _, style in curves[:2]:
@@ -41,7 +43,7 @@ def _engine(part):
     axs[0].set_title(
         f"Figs. 5-6: at 300 rpm {h.displacement[i] * 1e3:.2f} mm / {h.transmitted_force[i]:.0f} N "
         f"(hydraulic) vs {r.displacement[i] * 1e3:.2f} mm / {r.transmitted_force[i]:.0f} N "
-        "(rubber)",
+        "(rubber)" + _limits_at(h, i),
         fontsize="medium",
     )
     axs[0].plot([], [], "o", mfc="none", color="0.3", label="300 rpm")
@@ -49,12 +51,24 @@ def _engine(part):
     return fig
 
 
+def _limits_at(res, i) -> str:
+    """A second title line naming the limits the hydraulic response passes at point ``i``."""
+    passed = [k for k in ("stroke", "womersley") if res.validity[k][i]]
+    if not passed:
+        return ""
+    text = {
+        "stroke": f"fluid stroke {res.stroke_ratio[i]:.2f} track lengths",
+        "womersley": f"quasi-steady track off by {100 * res.quasi_steady_error[i]:.1f} %",
+    }
+    return "\nhydraulic at 300 rpm past the model's limits: " + ", ".join(text[k] for k in passed)
+
+
 def _stiffness(part):
     one, many = part.one, part.many
     fig, axs = subplots(2, 1, sharex=True, figsize=(6.8, 7.0))
     cav = many.cavitation | one.cavitation  # crossed where either method cavitates
     for ax, q in zip(axs, ("magnitude", "loss_factor"), strict=True):
-        dynamic_stiffness_plot(one, ax, quantity=q, legend=False, cavitation=cav)
+        dynamic_stiffness_plot(one, ax, quantity=q, legend=False, cavitation=cav, validity=True)
         # label "_...": the multi-harmonic lines stay out of the legend, one entry names them
         dynamic_stiffness_plot(many, ax, quantity=q, legend=False, label="_H", color="k",
                                ls=":", lw=0.8)  # fmt: skip
@@ -86,17 +100,28 @@ def _cavitation(part):
     cs = ax.contourf(res.freq, amps_mm, shown, levels=20, cmap="viridis")
     fig.colorbar(cs, ax=ax, label="min. absolute chamber pressure (kPa, clipped at 0)")
     ax.contour(res.freq, amps_mm, res.min_pressure, levels=[res.mount.vapour_pressure], colors="r")
+    # the other limits the map passes, as the boundaries of their regions
+    limits = (
+        (res.stroke_ratio, 1.0, "w", "--", "fluid stroke = track length"),
+        (res.quasi_steady_error, 0.05, "orange", ":", "quasi-steady track off by 5 % (Womersley)"),
+    )
+    for field, level, color, ls, label in limits:
+        if field.min() < level < field.max():
+            ax.contour(res.freq, amps_mm, field, levels=[level], colors=color, linestyles=ls)
+            ax.plot([], [], color=color, ls=ls, label=label)
+    ax.plot([], [], color="r", label="vapour pressure")
+    legend_below(fig, ax, ncols=2)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("input amplitude (mm)")
-    ax.set_title("Cavitation map (red: vapour pressure, static 101.3 kPa)")
+    ax.set_title("Cavitation map and the model's limits (static pressure 101.3 kPa)")
     return fig
 
 
 def _decoupler(part):
     fig, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
-    dynamic_stiffness_plot(part.with_decoupler, axs, legend=False, cavitation=True)
+    dynamic_stiffness_plot(part.with_decoupler, axs, legend=False, cavitation=True, validity=True)
     dynamic_stiffness_plot(part.without, axs, label="no decoupler", color="k", ls=":",
-                           legend=False, cavitation=True)  # fmt: skip
+                           legend=False, cavitation=True, validity=True)  # fmt: skip
     legend_below(fig, axs[0])
     axs[0].set_title("Decoupler (assumed plate, gap +-0.5 mm): amplitude switching")
     return fig

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...mount.track_flow import womersley_number
+from ..limits import limits_sentence, limits_summary
 from ..markdown import figure
 from .parts import AMPLITUDES, DECOUPLER_AMPLITUDES, crossover
 from .plots import FIGURES
@@ -42,7 +43,47 @@ def summary(result) -> dict:
     out["cavitation.amplitude_threshold_m"] = result.cavitation.threshold[0]
     d = result.decoupler
     out["decoupler.stiffness_10hz_n_per_m"] = d.with_decoupler.magnitude[:, d.i10]
+    h = e.hydraulic
+    out["engine_response.at_300rpm.hydraulic.stroke_ratio"] = h.stroke_ratio[i]
+    out["engine_response.at_300rpm.hydraulic.quasi_steady_error"] = h.quasi_steady_error[i]
+    out["engine_response.at_300rpm.hydraulic.model_limits"] = [
+        k for k, m in h.validity.items() if m[i]
+    ]
+    for prefix, res in (
+        ("engine_response.hydraulic", h),
+        ("engine_response.hydraulic_multi", e.hydraulic_multi),
+        ("dynamic_stiffness.one_term", s.one),
+        ("dynamic_stiffness.multi_harmonic", s.many),
+        ("cavitation.map", result.cavitation.map),
+        ("decoupler.with_decoupler", d.with_decoupler),
+        ("decoupler.without", d.without),
+    ):
+        out |= limits_summary(res, prefix)
     return out
+
+
+def _engine_limits(e) -> str:
+    """The limits the headline at 300 rpm and both hydraulic responses pass; their stability."""
+    h, i = e.hydraulic, e.i300
+    passed = [k for k in ("stroke", "womersley") if h.validity[k][i]]
+    at_300 = (
+        "At 300 rpm the hydraulic headline itself is past the model's limits: the fluid stroke "
+        f"is {h.stroke_ratio[i]:.2f} track lengths (limit 1) and the quasi-steady track would be "
+        f"off by {100 * h.quasi_steady_error[i]:.1f} % (limit 5 %), so read it as the model's "
+        "answer, not a mount's. "
+        if passed
+        else f"At 300 rpm the hydraulic response is within the model's limits (fluid stroke "
+        f"{h.stroke_ratio[i]:.2f} track lengths, quasi-steady error "
+        f"{100 * h.quasi_steady_error[i]:.1f} %). "
+    )
+    return (
+        at_300
+        + limits_sentence(h, "The one-term hydraulic response (Figs. 5-6)")
+        + " "
+        + limits_sentence(e.hydraulic_multi, f"The H = {e.multi_harmonics} hydraulic response")
+        + " Marked in the figure (open markers per limit, crosses: cavitation, rings: unstable "
+        "orbits).\n"
+    )
 
 
 def _engine(e) -> str:
@@ -68,7 +109,10 @@ def _engine(e) -> str:
         "once the track fluid is blocked); it also transmits slightly more at the lowest speeds, "
         f"where the forces are small. The one-term method's force error against "
         f"H = {e.multi_harmonics} is at most {err.max() * 100:.2f} % (at "
-        f"{e.hydraulic_multi.rpm[np.argmax(err)]:.0f} rpm).\n\n" + _engine_cavitation(e)
+        f"{e.hydraulic_multi.rpm[np.argmax(err)]:.0f} rpm).\n\n"
+        + _engine_cavitation(e)
+        + "\n"
+        + _engine_limits(e)
     )
 
 
@@ -117,6 +161,10 @@ def _stiffness(s, mount) -> list[str]:
         "dynamic loss factor between 5 and 15 Hz*. Reproduced: the loss peak falls from "
         f"{freq[peak[0]]:.1f} Hz to {freq[peak[-1]]:.1f} Hz and flattens as the amplitude grows "
         "(C_e grows with X_c omega, eq. 7).\n",
+        limits_sentence(s.one, "The one-term dynamic stiffness (Figs. 7-8)")
+        + " "
+        + limits_sentence(s.many, f"The H = {s.many.harmonics} dynamic stiffness")
+        + " The figure marks the one-term points past each limit.\n",
         figure(FIGURES, "one_term_error.png")
         + f"\nThe one-term method's complex relative error is at most {err.max() * 100:.2f} % "
         f"(largest at {AMPLITUDES[worst] * 1e3:g} mm, {freq[int(err[worst].argmax())]:.1f} Hz).\n",
@@ -139,6 +187,9 @@ def _cavitation(c) -> str:
             if first is not None
             else "no operating point of the map cavitates.\n"
         )
+        + "\n"
+        + limits_sentence(c.map, "The map")
+        + " The figure draws the boundaries of the stroke and quasi-steady limits.\n"
     )
 
 
@@ -154,7 +205,11 @@ def _decoupler(d) -> str:
         + ": at small amplitude the plate short-circuits the track (stiffness near K_m, no "
         "track resonance), at large amplitude it bottoms out and the track takes over. The "
         "plate's parameters are assumed (see `mountctl.presets.assumed_decoupler`); the paper "
-        "describes the decoupler but does not model it.\n"
+        "describes the decoupler but does not model it.\n\n"
+        + limits_sentence(res, "The mount with the decoupler")
+        + " "
+        + limits_sentence(d.without, "The mount without it (2 mm, one-term)")
+        + "\n"
     )
 
 
