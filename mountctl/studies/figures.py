@@ -51,12 +51,20 @@ def legend_below(fig, ax=None, *, ncols: int = 3) -> None:
     fig : matplotlib.figure.Figure
         The figure.
     ax : Axes, optional
-        Whose entries the legend shows (default: those of every Axes of the figure).
+        Whose entries the legend shows (default: those of every Axes of the figure); a label
+        shown twice (the marks of several curves) is shown once.
     ncols : int
         Columns of the legend.
     """
-    entries = () if ax is None else ax.get_legend_handles_labels()
-    fig.legend(*entries, loc="outside lower center", ncols=ncols, fontsize="small")
+    axes = fig.axes if ax is None else [ax]
+    entries = {}  # one entry per label: each curve adds the entries of its marks
+    for a in axes:
+        for handle, label in zip(*a.get_legend_handles_labels(), strict=True):
+            entries.setdefault(label, handle)
+    fig.legend(
+        list(entries.values()), list(entries), loc="outside lower center", ncols=ncols,
+        fontsize="small",
+    )  # fmt: skip
 
 
 def log_axes(axs) -> None:

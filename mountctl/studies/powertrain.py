@@ -26,7 +26,7 @@ from ..powertrain import (
 )
 from ..warnings import limits_expected
 from .context import quiet
-from .figures import speed_ticks, subplots
+from .figures import legend_below, speed_ticks, subplots
 from .limits import limits_sentence, limits_summary
 from .markdown import figures
 
@@ -217,10 +217,13 @@ def plot(result: PowertrainStudyResult) -> dict:
     hydraulic = (
         [(hyd, "hydraulic", "-")] if hb is None else [(hb, "HB", "-"), (hyd, "linear", "--")]
     )
+    # the amplitude-dependent response carries the marks of the model's limits and the rings
+    # of unstable orbits; the linear one (report.md names its limits) stays a plain line
+    marks = {"validity": True, "cavitation": True}
     for res, label, ls in hydraulic:
         order_response_plot(res, axs[1], label=label, order=2, ls=ls, title="hydraulic mounts",
-                            validity=True, cavitation=True)  # fmt: skip
-    fig3, axs = subplots(1, 2, figsize=(10, 4.0))
+                            **(marks if res is hb else {}))  # fmt: skip
+    fig3, axs = subplots(1, 2, figsize=(10, 4.6))
     fig3.suptitle("CG response, engine order 2" + hb_note + band, fontsize="medium")
     curves = [("rubber", rub, "-"), ("hydraulic, linear", hyd, "--")]
     if hb is not None:
@@ -229,22 +232,28 @@ def plot(result: PowertrainStudyResult) -> dict:
         for ax, (coordinate, title) in zip(
             axs, (("z", "heave z"), ("ry", "rotation ry")), strict=True
         ):
-            kw = {"quantity": "displacement", "coordinate": coordinate, "title": title,
-                  "validity": True, "cavitation": True}  # fmt: skip
-            order_response_plot(res, ax, label=key, ls=ls, **kw)
-    for fig, loc, ncols in ((fig2, "lower right", 2), (fig3, "upper right", 1)):
-        for ax in fig.axes:
-            _log_rpm(ax, loc, ncols)
+            kw = {"quantity": "displacement", "coordinate": coordinate, "title": title}
+            order_response_plot(res, ax, label=key, ls=ls, **kw, **(marks if res is hb else {}))
+    for ax in (*fig2.axes, *fig3.axes):
+        _log_rpm(ax)
+    fig2.axes[0].legend(fontsize="x-small", loc="lower right", ncols=2)
+    fig2.axes[1].set_ylabel("")  # the axis is shared with the rubber panel's
+    for ax in (fig2.axes[1], *fig3.axes):  # one legend below the figure instead of the Axes'
+        ax.get_legend().remove()
+    legend_below(fig2, fig2.axes[1], ncols=3)
+    for ax in fig3.axes:  # the legend below names the curves; the coordinate is in the title
+        for line in ax.get_lines():
+            line.set_label(line.get_label().removesuffix(f", {ax.get_title().split()[-1]}"))
+    legend_below(fig3, fig3.axes[0], ncols=3)
     return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
 
 
-def _log_rpm(ax, loc, ncols) -> None:
+def _log_rpm(ax) -> None:
     """A logarithmic speed axis ticked at round speeds, the modes' band marked."""
     ax.set_xscale("log")
     speed_ticks(ax, [150, 200, 300, 500, 1000, 2000, 3000])
     ax.axvspan(170.0, 455.0, color="0.93", lw=0, zorder=0)
     ax.set_xlabel("engine speed (rpm, log scale)")
-    ax.legend(fontsize="x-small" if ncols > 1 else "small", loc=loc, ncols=ncols)
 
 
 def summary(result: PowertrainStudyResult) -> dict:
@@ -361,7 +370,7 @@ def report(result: PowertrainStudyResult) -> list[str]:
             if key != "rubber"
         )
         + " The rubber mounts have no fluid and no such limit. The figures mark each limit on "
-        "the hydraulic curves (a mount's force with its own mount's, the CG with every mount's) "
-        "and ring unstable orbits.\n"
+        "the harmonic-balance curves (a mount's force with its own mount's, the CG with every "
+        "mount's) and would ring unstable orbits.\n"
     )
     return out + figures(FIGURES)

@@ -26,7 +26,7 @@ from ..mount.stiffness import dynamic_stiffness
 from ..presets import yim2002_mount, yim2002_rubber_material
 from ..warnings import limits_expected
 from .context import quiet
-from .figures import subplots
+from .figures import legend_below, subplots
 from .limits import limits_sentence, limits_summary
 from .markdown import figures, table
 
@@ -229,9 +229,10 @@ def plot(result: RubberFEResult) -> dict:
         deformed_shape_plot(getattr(res, case), a)
     fig3, axs = subplots(2, 1, sharex=True, figsize=(6.4, 6.0))
     dynamic_stiffness_plot(result.stiffness_paper, axs, label="Table 2 values", color="k",
-                           validity=True)  # fmt: skip
+                           validity=True, legend=False)  # fmt: skip
     dynamic_stiffness_plot(result.stiffness_fe, axs, label="FE main rubber", ls="--",
-                           validity=True)  # fmt: skip
+                           validity=True, legend=False)  # fmt: skip
+    legend_below(fig3, axs[0], ncols=2)  # one entry per kind of mark of the two curves
     axs[0].set_title("Linear dynamic stiffness of the hydraulic mount")
     return dict(zip(FIGURES, (fig1, fig2, fig3), strict=True))
 

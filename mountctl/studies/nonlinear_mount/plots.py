@@ -57,10 +57,10 @@ def _limits_at(res, i) -> str:
     if not passed:
         return ""
     text = {
-        "stroke": f"fluid stroke {res.stroke_ratio[i]:.2f} track lengths",
-        "womersley": f"quasi-steady track off by {100 * res.quasi_steady_error[i]:.1f} %",
+        "stroke": f"stroke {res.stroke_ratio[i]:.2f} L_t",
+        "womersley": f"quasi-steady error {100 * res.quasi_steady_error[i]:.1f} %",
     }
-    return "\nhydraulic at 300 rpm past the model's limits: " + ", ".join(text[k] for k in passed)
+    return "\nhydraulic there past the model's limits: " + ", ".join(text[k] for k in passed)
 
 
 def _stiffness(part):
@@ -102,7 +102,7 @@ def _cavitation(part):
     ax.contour(res.freq, amps_mm, res.min_pressure, levels=[res.mount.vapour_pressure], colors="r")
     # the other limits the map passes, as the boundaries of their regions
     limits = (
-        (res.stroke_ratio, 1.0, "w", "--", "fluid stroke = track length"),
+        (res.stroke_ratio, 1.0, "C6", "--", "fluid stroke = track length"),
         (res.quasi_steady_error, 0.05, "orange", ":", "quasi-steady track off by 5 % (Womersley)"),
     )
     for field, level, color, ls, label in limits:
