@@ -45,6 +45,21 @@ themselves did not move: every other vehicle key stayed within 1e-9):
 * ``vehicle.peak_mount_force_n.{hydraulic,rubber}``: the largest vertical force of one mount
   on the body, 487.85 and 713.04 N.
 
+Added when every study began to report the model limits its results pass and the stability
+of their periodic orbits (the same runs; no existing key moved). These keys are in
+``tests/studies/reference_limits_quick.json`` (:data:`ADDED`, merged into the reference, each
+compared like the others), one group per result under its study's section:
+
+* ``<result>.model_limits.<kind>_points`` and ``_hz`` / ``_rpm`` (and ``_amplitude_m`` for a
+  dynamic stiffness): how many points pass each limit of ``.validity`` and their span, e.g.
+  ``engine_response.hydraulic.model_limits.stroke_rpm`` [267.8, 485.6];
+* ``<result>.stability.all_stable``, ``.unstable_points``, ``.max_multiplier``: every orbit
+  stable, the largest Floquet multiplier (0.980 for the engine on the hydraulic mount; None
+  for the linear results);
+* ``engine_response.at_300rpm.hydraulic.{stroke_ratio, quasi_steady_error, model_limits}``:
+  the headline point's stroke (1.17 track lengths) and quasi-steady error (0.072), past the
+  ``stroke`` and ``womersley`` limits.
+
 The default run covers the studies that take seconds (FE rubber, linear and nonlinear mount,
 powertrain: about 12 s); the whole reproduction with the vehicle (about 20 s more) is marked
 slow. The paper's headline results are asserted on the same runs.
@@ -59,12 +74,40 @@ import numpy as np
 import pytest
 
 from mountctl import cli
+from mountctl.engine.on_mount import engine_response
 from mountctl.powertrain import modes, yim2002_powertrain
+from mountctl.presets import yim2002_engine, yim2002_mount
 from mountctl.studies import active_mount, beyond_paper
 from mountctl.studies.registry import run_all
+from mountctl.warnings import limits_expected
 
-REFERENCE = json.loads(
-    (pathlib.Path(__file__).parents[1] / "data" / "reference_summary_quick.json").read_text()
+ADDED = json.loads((pathlib.Path(__file__).with_name("reference_limits_quick.json")).read_text())
+"""The keys added with the studies' model limits and orbit stability (see the module's text)."""
+ADDED_REASON = (
+    "new key: the study reports which model limits each result passes (count and span of the "
+    "points of each kind of .validity) and the stability of its periodic orbits (largest "
+    "Floquet multiplier); the same runs, no existing key moved"
+)
+
+
+def _merge(base: dict, extra: dict) -> dict:
+    """``base`` with the keys of ``extra`` added, nested objects merged; a key of both raises."""
+    out = dict(base)
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        elif key in out:
+            raise ValueError(f"added reference key {key!r} is already in the reference")
+        else:
+            out[key] = value
+    return out
+
+
+REFERENCE = _merge(
+    json.loads(
+        (pathlib.Path(__file__).parents[1] / "data" / "reference_summary_quick.json").read_text()
+    ),
+    ADDED,
 )
 RTOL, ATOL = 1e-9, 1e-15
 
@@ -189,6 +232,9 @@ def _flatten(tree, prefix=""):
     return out
 
 
+CHANGED.update(dict.fromkeys(_flatten(ADDED), (RTOL, ADDED_REASON)))
+
+
 def _differences(summary, studies):
     """Keys that differ from the reference beyond their tolerance, as readable lines."""
     sections = [s for name in studies for s in STUDIES[name][0]]
@@ -264,6 +310,28 @@ def test_quick_run_shows_the_papers_headlines(fast_run):
     assert pt["static_load_per_mount_kg"] == pytest.approx([75.0] * 3)
     report = (out / "report.md").read_text()
     assert "0.077" in report and "torque roll axis" in report
+
+
+def test_quick_run_states_the_limits_of_its_headline(fast_run):
+    out, s = fast_run
+    # the 300 rpm headline, solved again on its own: past the stroke and quasi-steady limits
+    with limits_expected():
+        alone = engine_response(yim2002_mount(), yim2002_engine(), [300.0])
+    at = s["engine_response"]["at_300rpm"]["hydraulic"]
+    assert sorted(at["model_limits"]) == sorted(k for k, m in alone.validity.items() if m[0])
+    assert sorted(at["model_limits"]) == ["stroke", "womersley"]
+    assert at["stroke_ratio"] == pytest.approx(alone.stroke_ratio[0], rel=1e-9)
+    assert at["quasi_steady_error"] == pytest.approx(alone.quasi_steady_error[0], rel=1e-9)
+    lim = s["engine_response"]["hydraulic"]["model_limits"]
+    assert lim["stroke_rpm"][0] <= 300 <= lim["stroke_rpm"][1]
+    stab = s["engine_response"]["hydraulic"]["stability"]
+    assert stab["all_stable"] and 0 < stab["max_multiplier"] < 1
+    report = (out / "report.md").read_text()
+    assert f"fluid stroke is {alone.stroke_ratio[0]:.2f} track lengths" in report
+    assert f"off by {100 * alone.quasi_steady_error[0]:.1f} %" in report
+    assert f"every periodic orbit is stable (largest multiplier {stab['max_multiplier']:.3f})" in (
+        report
+    )
 
 
 @pytest.mark.slow
