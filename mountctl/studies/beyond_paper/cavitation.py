@@ -27,6 +27,7 @@ from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import limits_expected
 from ..figures import engine_figure, grid, legend_below, subplots
+from ..limits import limits_sentence
 from ..markdown import figure, table
 from ..nonlinear_mount.parts import AMPLITUDES, crossover, index_300, rpm_grid
 
@@ -171,7 +172,7 @@ def _plot_engine(res):
               ("model_multi", f"vapour floor (H = {h})", {"color": "C1", "ls": ":"}))  # fmt: skip
     # crosses: the speeds where the floor acts (H = 1)
     fig, axs = engine_figure(
-        ((res.engine[key], lab, {"cavitation": key == "model", **style})
+        ((res.engine[key], lab, {"cavitation": key == "model", "validity": True, **style})
          for key, lab, style in curves),
         mark_300=False,
     )  # fmt: skip
@@ -186,7 +187,7 @@ def _plot_stiffness(res):
         r = res.stiffness[name]
         colors = [f"C{i}" for i in range(r.amplitude.size)]  # matched by amplitude
         dynamic_stiffness_plot(r, axs, label=name, legend=False, cavitation=name == "model",
-                               ls=ls, colors=colors)  # fmt: skip
+                               ls=ls, colors=colors, validity=True)  # fmt: skip
     axs[0].set_title(f"solid: vapour floor, dashed: flag (H = {res.harmonics})", fontsize="medium")
     axs[0].legend(fontsize="x-small", ncols=2)
     return fig
@@ -364,4 +365,8 @@ def report(result: CavitationStudyResult) -> list[str]:
         + f"\n{s['floor_points']} of the {len(AMPLITUDES)} x {result.stiffness['model'].freq.size}"
         f" points (H = {result.harmonics}) reach the floor; the small amplitudes are untouched.\n"
     )  # fmt: skip
-    return [law, wave, engine, stiff]
+    limits = " ".join(
+        [limits_sentence(r, f"The engine on the {k} mount") for k, r in result.engine.items()]
+        + [limits_sentence(r, f"The {k} dynamic stiffness") for k, r in result.stiffness.items()]
+    )
+    return [law, wave, engine, stiff, limits + " The figures mark them.\n"]

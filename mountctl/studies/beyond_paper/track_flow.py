@@ -34,6 +34,7 @@ from ...mount.track_flow import (
 from ...presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from ...warnings import limits_expected
 from ..figures import engine_figure, grid, legend_below, subplots
+from ..limits import limits_sentence
 from ..markdown import figure, table
 from ..nonlinear_mount.parts import AMPLITUDES, LinearLossPeaks, crossover, index_300
 
@@ -164,7 +165,8 @@ def _stiffness_figure(result):
         dynamic_stiffness_plot(result.linear[k], axs, label=hidden, legend=False, color="k",
                                ls=ls)  # fmt: skip
         dynamic_stiffness_plot(result.nonlinear[k], axs, label=hidden, legend=False, ls=ls,
-                               colors=[f"C{i}" for i in range(len(AMPLITUDES))])  # fmt: skip
+                               colors=[f"C{i}" for i in range(len(AMPLITUDES))],
+                               validity=True)  # fmt: skip
     q, u = result.peak_loss_angle
     axs[0].set_title(
         f"Unsteady (solid) vs quasi-steady (dashed): small-amplitude peak {u:.1f} vs {q:.1f} deg",
@@ -198,8 +200,10 @@ def _impedance_figure(result):
 
 def _engine_figure(result):
     runs = ((result.engine_rubber, "rubber mount", {"color": "k"}),
-            (result.engine[0], "hydraulic, quasi-steady track", {"color": "C0", "ls": "--"}),
-            (result.engine[1], "hydraulic, unsteady track", {"color": "C1"}))  # fmt: skip
+            (result.engine[0], "hydraulic, quasi-steady track",
+             {"color": "C0", "ls": "--", "validity": True}),
+            (result.engine[1], "hydraulic, unsteady track",
+             {"color": "C1", "validity": True}))  # fmt: skip
     fig, axs = engine_figure(runs, figsize=(6.8, 6.4))
     legend_below(fig, axs[0])
     return fig
@@ -318,4 +322,15 @@ def report(result: TrackFlowStudyResult) -> list[str]:
         "impedance at the excitation frequency.\n\n"
         + figure(FIGURES, "beyond_track_flow_engine.png")
     )
-    return [intro, stiff, engine]
+    names = ("quasi-steady", "unsteady")
+    limits = " ".join(
+        [
+            limits_sentence(r, f"The {n} track at amplitude")
+            for n, r in zip(names, result.nonlinear, strict=True)
+        ]
+        + [
+            limits_sentence(r, f"The engine on the {n} track")
+            for n, r in zip(names, result.engine, strict=True)
+        ]
+    )
+    return [intro, stiff, engine, limits + " The figures mark them.\n"]
