@@ -189,7 +189,7 @@ def _plot_stiffness(res):
         dynamic_stiffness_plot(r, axs, label=name, legend=False, cavitation=name == "model",
                                ls=ls, colors=colors, validity=True)  # fmt: skip
     axs[0].set_title(f"solid: vapour floor, dashed: flag (H = {res.harmonics})", fontsize="medium")
-    axs[0].legend(fontsize="x-small", ncols=2)
+    legend_below(fig, axs[0], ncols=3)  # each mark's entry once, below the curves
     return fig
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...mount.params import mount_at_temperature
-from ...mount.plots import VALIDITY_MARKS, dynamic_stiffness_plot
+from ...mount.plots import dynamic_stiffness_plot
 from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_mount
 from ...warnings import limits_expected
@@ -101,10 +101,6 @@ def compute(quick: bool = True) -> TemperatureStudyResult:
     )
 
 
-_MARKS = {label for _, label in VALIDITY_MARKS.values()}
-"""The legend entries of the marks of the model's limits."""
-
-
 def plot(result: TemperatureStudyResult) -> dict:
     """The study's figure.
 
@@ -123,12 +119,13 @@ def plot(result: TemperatureStudyResult) -> dict:
         dynamic_stiffness_plot(result.linear[i], axs, label=f"{t:g} deg C", legend=False,
                                color=f"C{i}")  # fmt: skip
         dynamic_stiffness_plot(result.nonlinear[i], axs, label="_1 mm", legend=False,
-                               color=f"C{i}", ls="--", validity=True)  # fmt: skip
+                               color=f"C{i}", ls="--", validity=True,
+                               cavitation=True)  # fmt: skip
     axs[0].set_title("Small amplitude (solid) and 1 mm (dashed)", fontsize="medium")
     handles, labels = axs[0].get_legend_handles_labels()
-    keep = [(h, lab.split(",")[0]) for h, lab in zip(handles, labels, strict=True)
-            if "deg C" in lab or lab in _MARKS]  # fmt: skip
-    keep = list(dict((lab, (h, lab)) for h, lab in keep).values())  # each mark's entry once
+    # the dashed lines are "_..." (not in the legend): the temperatures and one entry per mark
+    keep = {lab.split(",")[0]: h for h, lab in zip(handles, labels, strict=True)}
+    keep = [(h, lab) for lab, h in keep.items()]
     fig.legend(*zip(*keep, strict=True), loc="outside lower center", ncols=3, fontsize="small")
     return dict(zip(FIGURES, [fig], strict=True))
 
