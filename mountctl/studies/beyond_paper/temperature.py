@@ -24,6 +24,7 @@ from ...mount.stiffness import dynamic_stiffness
 from ...presets import yim2002_mount
 from ...warnings import limits_expected
 from ..figures import subplots
+from ..limits import limits_sentence
 from ..markdown import figure, table
 from ..nonlinear_mount.parts import LinearLossPeaks
 
@@ -118,11 +119,13 @@ def plot(result: TemperatureStudyResult) -> dict:
         dynamic_stiffness_plot(result.linear[i], axs, label=f"{t:g} deg C", legend=False,
                                color=f"C{i}")  # fmt: skip
         dynamic_stiffness_plot(result.nonlinear[i], axs, label="_1 mm", legend=False,
-                               color=f"C{i}", ls="--")  # fmt: skip
+                               color=f"C{i}", ls="--", validity=True,
+                               cavitation=True)  # fmt: skip
     axs[0].set_title("Small amplitude (solid) and 1 mm (dashed)", fontsize="medium")
     handles, labels = axs[0].get_legend_handles_labels()
-    keep = [(h, lab.split(",")[0]) for h, lab in zip(handles, labels, strict=True)
-            if "deg C" in lab]  # fmt: skip
+    # the dashed lines are "_..." (not in the legend): the temperatures and one entry per mark
+    keep = {lab.split(",")[0]: h for h, lab in zip(handles, labels, strict=True)}
+    keep = [(h, lab) for lab, h in keep.items()]
     fig.legend(*zip(*keep, strict=True), loc="outside lower center", ncols=3, fontsize="small")
     return dict(zip(FIGURES, [fig], strict=True))
 
@@ -188,4 +191,8 @@ def report(result: TemperatureStudyResult) -> list[str]:
         + "\n"
         + figure(FIGURES, "beyond_temperature_stiffness.png")
     )
-    return [text]
+    limits = " ".join(
+        limits_sentence(r, f"At {t:g} deg C the 1 mm stiffness")
+        for t, r in zip(TEMPERATURES, result.nonlinear, strict=True)
+    )
+    return [text, limits + " The figure marks them on the dashed curves.\n"]
