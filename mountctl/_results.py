@@ -1,5 +1,6 @@
 """What every single-mount result shares: the ``.plot``/``.to_csv``/``repr`` protocol, the
-CSV writer they call and the small helpers of the results' one-screen reprs and FRD exports."""
+CSV writer they call and the small helpers of the results' one-screen reprs, warnings and FRD
+exports."""
 
 from __future__ import annotations
 
@@ -45,6 +46,69 @@ def span(values, unit: str, scale: float = 1.0) -> str:
     if v.size <= 1:
         return f"{v[0]:.4g} {unit}".strip() if v.size else "none"
     return f"{v.size} points, {np.nanmin(v):.4g}-{np.nanmax(v):.4g} {unit}".strip()
+
+
+def short(value: float) -> str:
+    """A number to three significant figures, without an exponent (``"197"``, ``"6120"``,
+    ``"15.5"``): the ends of a run in a warning."""
+    return np.format_float_positional(
+        float(value), precision=3, unique=False, fractional=False, trim="-"
+    )
+
+
+def runs(values, mask, unit: str) -> list[str]:
+    """The runs of neighbouring points of a grid where ``mask`` holds, as text.
+
+    Parameters
+    ----------
+    values : array_like (n,)
+        The grid (frequencies, speeds), in the unit of the text.
+    mask : array_like of bool (n,)
+        Where the points pass.
+    unit : str
+        The grid's unit.
+
+    Returns
+    -------
+    list of str
+        One entry per run, ``"197-296 rpm"`` (``"450 rpm"`` for a run of one point), its
+        ends to three significant figures (:func:`short`).
+
+    Examples
+    --------
+    >>> runs([100.0, 196.99, 246.5, 296.2, 400.0, 450.0], [0, 1, 1, 1, 0, 1], "rpm")
+    ['197-296 rpm', '450 rpm']
+    """
+    v = np.asarray(values, dtype=float)
+    row = np.asarray(mask, dtype=bool).astype(int)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], row, [0]])))
+    return [
+        short(v[lo]) + (f"-{short(v[hi])}" if hi > lo else "") + f" {unit}"
+        for lo, hi in zip(edges[::2], edges[1::2] - 1, strict=True)
+    ]
+
+
+def harmonics_text(result) -> str:
+    """``"harmonics=7"``, or ``"harmonics auto (3-9)"`` for a result whose points raised
+    their own H (``harmonics="auto"``: a ``truncation`` measured, ``point_harmonics`` from
+    its smallest to its largest), for a one-screen repr."""
+    per_point = getattr(result, "point_harmonics", None)
+    if per_point is None or getattr(result, "truncation", None) is None:
+        return f"harmonics={result.harmonics}"
+    lo, hi = int(np.min(per_point)), int(np.max(per_point))
+    return f"harmonics auto ({lo})" if lo == hi else f"harmonics auto ({lo}-{hi})"
+
+
+def orbit_summary(result) -> list[str]:
+    """``["unstable periodic orbits 2 (largest multiplier 1.31)"]`` for a result with its
+    Floquet multipliers (``floquet_multipliers``, ``stable``, ``max_multiplier``), ``[]``
+    without them, for a one-screen repr."""
+    if result.floquet_multipliers is None:
+        return []
+    top = np.nanmax(result.max_multiplier, initial=0.0)
+    return [
+        f"unstable periodic orbits {int((~result.stable).sum())} (largest multiplier {top:.3g})"
+    ]
 
 
 def frd(response, omega, inputs, outputs, name):

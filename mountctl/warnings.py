@@ -66,18 +66,19 @@ def warn_cavitation(points, where: str, *, stacklevel: int = 3, count: int | Non
 
 
 def _warn_points(
-    points, what: str, category, stacklevel: int, count: int | None, runs: bool = False
+    points, what: str, category, stacklevel: int, count: int | None, runs: bool = False,
+    unit: str = "point(s)",
 ) -> None:  # fmt: skip
     """Warn ``what`` at the points named (at most five, then how many more); none: no warning.
     With ``runs`` the entries are runs of points (``"X = 1 mm at 9-14 Hz"``), all given, and
-    ``count`` the number of points."""
+    ``count`` the number of points; ``unit`` names what is counted."""
     points = list(points)
     if not points:
         return
     total = len(points) if count is None else int(count)
     more = len(points) - 5 if runs else total - 5
     shown = ", ".join(points[:5]) + (f" and {more} more" if more > 0 else "")
-    warnings.warn(f"{what} at {total} point(s): {shown}", category, stacklevel=stacklevel)
+    warnings.warn(f"{what} at {total} {unit}: {shown}", category, stacklevel=stacklevel)
 
 
 @contextlib.contextmanager
@@ -220,7 +221,7 @@ VALIDITY_WARNINGS = {
 
 def warn_validity(
     kind: str, points, where: str, *, stacklevel: int = 3, count: int | None = None,
-    runs: bool = False,
+    runs: bool = False, unit: str = "point(s)",
 ) -> None:  # fmt: skip
     """Warn, with the kind's class of :data:`VALIDITY_WARNINGS`, naming the points.
 
@@ -240,6 +241,9 @@ def warn_validity(
     runs : bool
         ``points`` are all the runs of neighbouring points (``"X = 1 mm at 9-14 Hz"``); the
         first five are named, then how many more runs.
+    unit : str
+        What ``count`` counts, after it in the message: ``"point(s)"``, or the points of a
+        result of several mounts and orders, ``"(mount, speed, order) point(s)"``.
 
     Examples
     --------
@@ -252,4 +256,4 @@ def warn_validity(
     if kind not in VALIDITY_WARNINGS:
         raise ValueError(f"kind must be one of {tuple(VALIDITY_WARNINGS)}, got {kind!r}")
     category, what = VALIDITY_WARNINGS[kind]
-    _warn_points(points, f"{where}: {what}", category, stacklevel + 1, count, runs)
+    _warn_points(points, f"{where}: {what}", category, stacklevel + 1, count, runs, unit)

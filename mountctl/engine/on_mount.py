@@ -12,6 +12,7 @@ from functools import lru_cache, partial
 import control as ct
 import numpy as np
 
+from .._results import runs
 from .._validate import harmonics_count, speed_grid
 from ..bodies import point_mass
 from ..mount.blocks import mount_block
@@ -382,8 +383,10 @@ def engine_response(
     Returns
     -------
     EngineResponseResult
-        A :class:`~mountctl.warnings.CavitationWarning` names the speeds that cavitate under
-        ``cavitation="flag"``; under ``"model"`` ``.cavitation`` marks where the floor acts.
+        A :class:`~mountctl.warnings.CavitationWarning` names the runs of neighbouring speeds
+        that cavitate under ``cavitation="flag"`` (``"197-296 rpm"``), each other kind of
+        ``.validity`` passed its own warning; under ``"model"`` ``.cavitation`` marks where the
+        floor acts.
         An :class:`~mountctl.warnings.UnstableOrbitWarning` names the speeds whose periodic
         orbit is unstable (``.stable``, ``.floquet_multipliers``).
 
@@ -449,7 +452,8 @@ def engine_response(
     )
     for kind, mask in res.validity.items():
         if kind != "cavitation" or not cav:  # under "model" the floor models cavitation
-            warn_validity(kind, [f"{x:g} rpm" for x in r[mask]], "engine_response")
+            warn_validity(kind, runs(r, mask, "rpm"), "engine_response",
+                          count=int(np.count_nonzero(mask)), runs=True)  # fmt: skip
     bad = np.flatnonzero(~res.stable)
     kind = res.instability
     warn_unstable(

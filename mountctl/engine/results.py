@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._results import _friction, _Result, span
+from .._results import _friction, _Result, harmonics_text, orbit_summary, span
 from ..mount.params import HydraulicMount, RubberMount
 from ..mount.results import (
     ValidityNumbers,
@@ -14,6 +14,7 @@ from ..mount.results import (
     limit_columns,
     max_multiplier,
     model_limits,
+    stability_columns,
     stable_points,
 )
 from ..nonlinear.floquet import classify
@@ -112,12 +113,15 @@ class EngineResponseResult(_Result):
 
     @property
     def max_multiplier(self) -> np.ndarray:
-        """Largest Floquet multiplier modulus per speed (NaN where not computed)."""
+        """Largest Floquet multiplier modulus per speed; NaN on a rubber mount (a linear
+        response: no nonlinear channel, no multiplier) and where not computed."""
         return max_multiplier(self.floquet_multipliers, self.rpm.shape)
 
     @property
     def stable(self) -> np.ndarray:
-        """Where the periodic orbit is stable (True where not computed)."""
+        """Where the periodic orbit is stable (every multiplier inside the unit circle); True
+        on a rubber mount, whose linear response has no orbit to be unstable (its
+        :attr:`max_multiplier` is NaN), and where not computed."""
         return stable_points(self.floquet_multipliers, self.rpm.shape)
 
     @property
@@ -198,17 +202,21 @@ class EngineResponseResult(_Result):
 
     def _summary(self):
         cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
-        if self.floquet_multipliers is not None:
-            cav.append(f"unstable periodic orbits {int((~self.stable).sum())}")
+        cav += orbit_summary(self)
         return [
             f"{type(self.mount).__name__}, engine {self.engine.mass:g} kg, "
-            f"harmonics={self.harmonics}, force_model={self.force_model!r}",
+            f"{harmonics_text(self)}, force_model={self.force_model!r}",
             f"rpm: {span(self.rpm, 'rpm')}; displacement: {span(self.displacement, 'mm', 1e3)}; "
             f"force: {span(self.transmitted_force, 'N')}",
             *cav,
         ]
 
     def _columns(self):
+        """``rpm, freq_hz`` (the excitation), ``displacement_mm, force_n`` (first-harmonic
+        amplitudes), ``chamber_pressure_kpa``, the chamber's and model limits' columns
+        (:func:`~mountctl.mount.results.limit_columns`) and, where computed, ``stable`` (0/1),
+        ``max_multiplier``, ``harmonics`` (each speed's H) and ``truncation``
+        (:func:`~mountctl.mount.results.stability_columns`)."""
         cols = {
             "rpm": self.rpm,
             "freq_hz": self.frequency,
@@ -216,4 +224,4 @@ class EngineResponseResult(_Result):
             "force_n": self.transmitted_force,
             "chamber_pressure_kpa": 1e-3 * self.chamber_pressure,
         }
-        return cols | limit_columns(self)
+        return cols | limit_columns(self) | stability_columns(self)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._results import _friction, _Result, frd, span, write_csv
+from .._results import _friction, _Result, frd, harmonics_text, orbit_summary, span, write_csv
 from ..errors import ConvergenceError
 from ..nonlinear.floquet import STABILITY_MARGIN, classify
 from ..nonlinear.harmonic_balance import HBOptions
@@ -36,6 +36,7 @@ __all__ = [
     "limit_columns",
     "limit_names",
     "model_limits",
+    "stability_columns",
     "write_csv",
 ]
 
@@ -267,6 +268,38 @@ def limit_columns(result, name: str | None = None) -> dict:
     return cols
 
 
+def stability_columns(result) -> dict:
+    """The CSV columns of a result's orbit stability and harmonic truncation, where computed.
+
+    ``stable`` (0/1) and ``max_multiplier`` (the largest Floquet multiplier modulus) where the
+    result has its Floquet multipliers, ``harmonics`` (the H each point was balanced at) where
+    it has ``point_harmonics`` and ``truncation`` (the relative change of the first harmonic
+    from H - 2 to H) where that was measured (``harmonics="auto"``). A linear result has no
+    periodic orbit to be unstable and no harmonics: none of the columns.
+
+    Parameters
+    ----------
+    result : DynamicStiffnessResult, EngineResponseResult or OrderResponseResult
+        The result (its ``floquet_multipliers``, ``stable``, ``max_multiplier`` and, when it
+        has them, ``point_harmonics`` and ``truncation``).
+
+    Returns
+    -------
+    dict of str to ndarray
+    """
+    cols = {}
+    if result.floquet_multipliers is not None:
+        cols["stable"] = result.stable
+        cols["max_multiplier"] = result.max_multiplier
+    per_point = getattr(result, "point_harmonics", None)
+    if per_point is not None:
+        cols["harmonics"] = np.asarray(per_point, dtype=int)
+    truncation = getattr(result, "truncation", None)
+    if truncation is not None:
+        cols["truncation"] = truncation
+    return cols
+
+
 @dataclass(frozen=True, repr=False)
 class ValidityNumbers:
     r"""The validity numbers of a hydraulic mount's first harmonic, from its chamber velocity.
@@ -493,13 +526,16 @@ class DynamicStiffnessResult(_Result):
 
     @property
     def max_multiplier(self) -> np.ndarray:
-        """Largest Floquet multiplier modulus per point (NaN where not computed)."""
+        """Largest Floquet multiplier modulus per point; NaN for a linear result (a
+        small-amplitude answer has no periodic orbit, hence no multiplier) and where not
+        computed."""
         return max_multiplier(self.floquet_multipliers, self.stiffness.shape)
 
     @property
     def stable(self) -> np.ndarray:
-        """Where the periodic orbit is stable (every multiplier inside the unit circle; True
-        for a linear result and where not computed)."""
+        """Where the periodic orbit is stable (every multiplier inside the unit circle); True
+        for a linear result, whose small-amplitude answer has no orbit to be unstable (its
+        :attr:`max_multiplier` is NaN), and where not computed."""
         return stable_points(self.floquet_multipliers, self.stiffness.shape)
 
     @property
@@ -638,13 +674,9 @@ class DynamicStiffnessResult(_Result):
         cav = [] if self.min_pressure is None else [f"cavitating points {self.cavitation.sum()}"]
         if isinstance(self.mount, HydraulicMount) and self.mount.track_flow == "unsteady":
             cav.append(f"points beyond the laminar track flow {self.laminar_breakdown.sum()}")
-        if self.floquet_multipliers is not None:
-            cav.append(
-                f"unstable periodic orbits {int((~self.stable).sum())} "
-                f"(largest multiplier {np.nanmax(self.max_multiplier, initial=0.0):.3g})"
-            )
+        cav += orbit_summary(self)
         return [
-            f"{type(self.mount).__name__}, method={self.method!r}, harmonics={self.harmonics}, "
+            f"{type(self.mount).__name__}, method={self.method!r}, {harmonics_text(self)}, "
             f"rubber={self.rubber!r}, track={self.track!r}",
             f"freq: {span(self.freq, 'Hz')}; amplitude: {span(self.amplitude, 'mm', 1e3)}",
             f"|K*|: {span(self.magnitude, 'N/mm', 1e-3)}; "
@@ -658,7 +690,9 @@ class DynamicStiffnessResult(_Result):
         and, from the harmonic balance, ``min_pressure_kpa`` and ``cavitation`` (0/1),
         and ``min_linear_pressure_kpa`` under ``cavitation="model"``; for a hydraulic mount
         ``model_limits``, the kinds of :attr:`validity` a point passes (``"stroke;womersley"``,
-        empty where none)."""
+        empty where none); where computed, ``stable`` (0/1), ``max_multiplier``,
+        ``harmonics`` (each point's H) and ``truncation`` (:func:`stability_columns`; none of
+        them for a linear result)."""
         shape = self.stiffness.shape
         cols = {
             "freq_hz": np.broadcast_to(self.freq[None, :], shape),
@@ -668,7 +702,7 @@ class DynamicStiffnessResult(_Result):
         }
         if isinstance(self.mount, HydraulicMount) and np.any(self.amplitude > 0):
             cols["pressure_kpa"] = 1e-3 * self.chamber_pressure
-        return cols | limit_columns(self)
+        return cols | limit_columns(self) | stability_columns(self)
 
     def to_frd(self):
         """K* as ``ct.FrequencyResponseData`` in rad/s (``x_top`` to ``f_base``, N/m): one for a

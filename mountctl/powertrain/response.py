@@ -40,6 +40,7 @@ from dataclasses import replace
 import control as ct
 import numpy as np
 
+from .._results import runs
 from .._validate import harmonics_count, speed_grid
 from ..mount.cavitation import CAVITATION_OUTPUT, min_floor_pressure, min_linear_pressure
 from ..mount.linear import linear_dynamic_stiffness
@@ -176,10 +177,10 @@ def _warn(res: OrderResponseResult, balanced: bool) -> None:
             floor = [getattr(mt.stiffness, "cavitation", "flag") == "model" for mt in
                      res.powertrain.mounts]  # fmt: skip
             mask[..., np.asarray(floor, bool)] = False
-        count = int(np.count_nonzero(mask.any(axis=-1)))
+        count = int(np.count_nonzero(mask))
         if count:
             warn_validity(kind, _runs(res, mask), "order_response", stacklevel=4, count=count,
-                          runs=True)  # fmt: skip
+                          runs=True, unit="(mount, speed, order) point(s)")  # fmt: skip
     bad = np.argwhere(~res.stable)
     kind, top = res.instability, res.max_multiplier
     warn_unstable(
@@ -191,16 +192,13 @@ def _warn(res: OrderResponseResult, balanced: bool) -> None:
 
 def _runs(res: OrderResponseResult, mask) -> list[str]:
     """The runs of neighbouring speeds where ``mask`` (n_orders, n_rpm, n_mounts), per mount
-    and order, as text: ``"mount 'front' at 2400-3000 rpm, order 2"``."""
-    out = []
-    for m, name in enumerate(res.mount_names):
-        for o, order in enumerate(res.orders):
-            row = np.asarray(mask[o, :, m], int)
-            edges = np.flatnonzero(np.diff(np.concatenate([[0], row, [0]])))
-            for lo, hi in zip(edges[::2], edges[1::2] - 1, strict=True):
-                speeds = f"{res.rpm[lo]:g}" + (f"-{res.rpm[hi]:g}" if hi > lo else "")
-                out.append(f"mount {name!r} at {speeds} rpm, order {order:g}")
-    return out
+    and order, as text: ``"mount 'front' at 2400-3000 rpm (order 2)"``."""
+    return [
+        f"mount {name!r} at {speeds} (order {order:g})"
+        for m, name in enumerate(res.mount_names)
+        for o, order in enumerate(res.orders)
+        for speeds in runs(res.rpm, mask[o, :, m], "rpm")
+    ]
 
 
 def _linear_response(pt: Powertrain, freq, loads, track):

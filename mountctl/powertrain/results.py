@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._results import orbit_summary
 from ..mount.results import (
     VALIDITY_KINDS,
     ValidityNumbers,
@@ -15,6 +16,7 @@ from ..mount.results import (
     limit_columns,
     max_multiplier,
     span,
+    stability_columns,
     stable_points,
 )
 from ..nonlinear.floquet import classify
@@ -228,12 +230,7 @@ class OrderResponseResult(_Result):
     _plotter = staticmethod(order_response_plot)
 
     def _summary(self):
-        extra = []
-        if self.floquet_multipliers is not None:
-            extra.append(
-                f"unstable periodic orbits {int((~self.stable).sum())} "
-                f"(largest multiplier {np.nanmax(self.max_multiplier, initial=0.0):.3g})"
-            )
+        extra = orbit_summary(self)
         if self.chamber_velocity is not None and self.hydraulic_mounts:
             passed = {k: int(m.any(axis=-1).sum()) for k, m in self.validity.items() if m.any()}
             extra.append(f"points past the model's limits: {passed or 'none'}")
@@ -269,10 +266,7 @@ class OrderResponseResult(_Result):
                 m = self.mount_names.index(name)
                 cols[f"pressure_{name}_kpa"] = 1e-3 * self.chamber_pressure[..., m]
                 cols |= limit_columns(self.validity_numbers(name), name)
-        if self.floquet_multipliers is not None:
-            cols["stable"] = self.stable
-            cols["max_multiplier"] = self.max_multiplier
-        return cols
+        return cols | stability_columns(self)
 
     @property
     def hydraulic_mounts(self) -> list[str]:
@@ -382,13 +376,15 @@ class OrderResponseResult(_Result):
 
     @property
     def max_multiplier(self) -> np.ndarray:
-        """Largest Floquet multiplier modulus per order and speed (NaN where not computed)."""
+        """Largest Floquet multiplier modulus per order and speed; NaN for the linear response
+        (no periodic orbit, hence no multiplier) and where not computed."""
         return max_multiplier(self.floquet_multipliers, self.freq.shape)
 
     @property
     def stable(self) -> np.ndarray:
-        """Where the periodic orbit is stable, (n_orders, n_rpm) (True for the linear response
-        and where not computed)."""
+        """Where the periodic orbit is stable, (n_orders, n_rpm); True for the linear response,
+        a small-amplitude answer with no orbit to be unstable (its :attr:`max_multiplier` is
+        NaN), and where not computed."""
         return stable_points(self.floquet_multipliers, self.freq.shape)
 
     @property
