@@ -232,8 +232,10 @@ class OrderResponseResult(_Result):
     def _summary(self):
         extra = orbit_summary(self)
         if self.chamber_velocity is not None and self.hydraulic_mounts:
-            passed = {k: int(m.any(axis=-1).sum()) for k, m in self.validity.items() if m.any()}
-            extra.append(f"points past the model's limits: {passed or 'none'}")
+            passed = {k: int(m.sum()) for k, m in self.validity.items() if m.any()}
+            extra.append(
+                f"(mount, speed, order) points past the model's limits: {passed or 'none'}"
+            )
         return [
             f"{len(self.mount_names)} mounts, orders {[float(o) for o in self.orders]}, "
             f"amplitude_dependent={self.amplitude_dependent}, harmonics={self.harmonics}",

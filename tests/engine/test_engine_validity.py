@@ -9,7 +9,7 @@ import pytest
 
 import mountctl
 from mountctl.presets import yim2002_engine, yim2002_mount
-from mountctl.warnings import FluidStrokeWarning, ModelValidityWarning
+from mountctl.warnings import VALIDITY_WARNINGS, FluidStrokeWarning, ModelValidityWarning
 
 RPM = np.array([300.0, 405.0, 600.0, 1500.0])
 
@@ -41,7 +41,33 @@ def test_a_kind_past_its_limit_warns_once_naming_the_speeds():
     assert stroke.any()
     mine = [w for w in caught if w.category is FluidStrokeWarning]
     assert len(mine) == 1 and str(mine[0].message).startswith("engine_response")
-    assert all(f"{r:g} rpm" in str(mine[0].message) for r in RPM[stroke])
+    assert stroke.tolist() == [True, True, False, False]  # near the resonance, one run
+    assert str(mine[0].message).endswith(" at 2 point(s): 300-405 rpm")
+
+
+def test_the_warnings_name_runs_of_neighbouring_speeds():
+    """A fine grid through the resonance: each kind's warning counts its speeds and names
+    each run of neighbouring ones by its ends, as dynamic_stiffness names runs of
+    frequencies."""
+    rpm = np.linspace(150.0, 600.0, 31)  # 15 rpm apart: 196.99 would read 197
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run = mountctl.engine_response(yim2002_mount(), yim2002_engine(), rpm, 1)
+    text = {w.category: str(w.message) for w in caught}
+    for kind, (category, _) in VALIDITY_WARNINGS.items():
+        mask = run.validity[kind]
+        if not mask.any():
+            assert category not in text
+            continue
+        idx = np.flatnonzero(mask)
+        groups = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        named = ", ".join(
+            f"{rpm[g[0]]:g}-{rpm[g[-1]]:g} rpm" if g.size > 1 else f"{rpm[g[0]]:g} rpm"
+            for g in groups
+        )
+        assert text[category].endswith(f" at {idx.size} point(s): {named}"), kind
+    # the resonance's band, read off the mask: one run each, 255-480 rpm of the stroke
+    assert text[FluidStrokeWarning].endswith("at 16 point(s): 255-480 rpm")
 
 
 def test_a_rubber_mount_passes_no_limit():

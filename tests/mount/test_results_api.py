@@ -3,6 +3,7 @@ repr, .complex (old names as aliases) and, in frequency, .to_frd() in rad/s."""
 
 import csv
 import math
+import warnings
 
 import control as ct
 import matplotlib
@@ -12,6 +13,7 @@ import pytest
 
 from mountctl import mount, vehicle
 from mountctl.io.tables import read_stiffness_csv
+from mountctl.warnings import ModelValidityWarning
 
 matplotlib.use("Agg")
 
@@ -126,3 +128,32 @@ def test_powertrain_results(tmp_path):
     assert len(repr(res)) < 800 and "array" not in repr(res)
     assert res.plot() is not None
     plt.close("all")
+
+
+def test_stiffness_csv_carries_stability_and_truncation_where_computed(hb, tmp_path):
+    """The harmonic balance writes each point's stability and largest multiplier; under
+    harmonics="auto" also its own H and truncation; a linear result none of them (it has no
+    orbit, hence no multiplier: no column of NaN)."""
+    rows = _rows(hb.to_csv(tmp_path / "hb.csv"))
+    assert list(rows[0])[-2:] == ["stable", "max_multiplier"]
+    mu = np.abs(hb.floquet_multipliers[..., 0]).ravel()
+    np.testing.assert_array_equal([float(r["max_multiplier"]) for r in rows], mu)
+    assert [int(r["stable"]) for r in rows] == (mu <= 1.0).astype(int).tolist()
+    m = mount.presets.yim2002_mount()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ModelValidityWarning)
+        auto = mount.dynamic_stiffness(m, [5.0, 10.0, 40.0], amplitude=[1e-4, 2e-3],
+                                       harmonics="auto")  # fmt: skip
+    rows = _rows(auto.to_csv(tmp_path / "auto.csv"))
+    assert list(rows[0])[-4:] == ["stable", "max_multiplier", "harmonics", "truncation"]
+    hs = [int(r["harmonics"]) for r in rows]
+    assert hs == auto.point_harmonics.ravel().tolist() and len(set(hs)) > 1
+    np.testing.assert_array_equal([float(r["truncation"]) for r in rows],
+                                  auto.truncation.ravel())  # fmt: skip
+    assert f"harmonics auto ({min(hs)}-{max(hs)})" in repr(auto)
+    assert "harmonics=" not in repr(auto)
+    lin = mount.dynamic_stiffness(m, [1.0, 10.0])
+    header = list(_rows(lin.to_csv(tmp_path / "lin.csv"))[0])
+    assert not {"stable", "max_multiplier", "harmonics", "truncation"} & set(header)
+    assert lin.stable.all() and np.isnan(lin.max_multiplier).all()
+    assert "harmonics=1" in repr(lin) and "multiplier" not in repr(lin)

@@ -11,7 +11,7 @@ from mountctl import fe
 from mountctl.engine.on_mount import engine_response
 from mountctl.fe import MainRubber, RubberMaterial
 from mountctl.powertrain import order_response, yim2002_powertrain
-from mountctl.presets import yim2002_engine, yim2002_mount
+from mountctl.presets import yim2002_engine, yim2002_mount, yim2002_rubber_mount
 from mountctl.warnings import limits_expected
 
 
@@ -32,8 +32,12 @@ def test_engine_response_csv(tmp_path):
     cols = _read(res.to_csv(tmp_path / "engine.csv"))
     assert list(cols) == [
         "rpm", "freq_hz", "displacement_mm", "force_n", "chamber_pressure_kpa",
-        "min_pressure_kpa", "cavitation", "model_limits",
+        "min_pressure_kpa", "cavitation", "model_limits", "stable", "max_multiplier",
+        "harmonics",
     ]  # fmt: skip
+    np.testing.assert_array_equal(cols["stable"], res.stable.astype(float))
+    np.testing.assert_array_equal(cols["max_multiplier"], np.abs(res.floquet_multipliers[:, 0]))
+    np.testing.assert_array_equal(cols["harmonics"], [1, 1, 1])
     passed = [";".join(k for k, m in res.validity.items() if k != "cavitation" and m[i])
               for i in range(res.rpm.size)]  # fmt: skip
     assert list(cols["model_limits"]) == passed and any(passed)
@@ -44,6 +48,28 @@ def test_engine_response_csv(tmp_path):
     np.testing.assert_array_equal(cols["chamber_pressure_kpa"], 1e-3 * res.chamber_pressure)
     np.testing.assert_array_equal(cols["min_pressure_kpa"], 1e-3 * res.min_pressure)
     np.testing.assert_array_equal(cols["cavitation"], res.cavitation.astype(float))
+
+
+def test_engine_response_csv_with_harmonics_auto_and_on_a_rubber_mount(tmp_path):
+    """Each speed's own H and its truncation under harmonics="auto"; a rubber mount's linear
+    response has no multiplier, so no stable or max_multiplier column (not a column of NaN)."""
+    with limits_expected():
+        res = engine_response(yim2002_mount(), yim2002_engine(), [300.0, 3000.0], "auto")
+    cols = _read(res.to_csv(tmp_path / "auto.csv"))
+    assert list(cols)[-4:] == ["stable", "max_multiplier", "harmonics", "truncation"]
+    np.testing.assert_array_equal(cols["harmonics"], res.point_harmonics)
+    assert np.unique(res.point_harmonics).size == 2  # the speeds took their own H
+    np.testing.assert_array_equal(cols["truncation"], res.truncation)
+    np.testing.assert_array_equal(cols["max_multiplier"], np.abs(res.floquet_multipliers[:, 0]))
+    lo, hi = res.point_harmonics.min(), res.point_harmonics.max()
+    assert f"harmonics auto ({lo}-{hi})" in repr(res)
+    assert f"(largest multiplier {np.abs(res.floquet_multipliers[:, 0]).max():.3g})" in repr(res)
+    rubber = engine_response(yim2002_rubber_mount(), yim2002_engine(), [300.0, 3000.0], 3)
+    cols = _read(rubber.to_csv(tmp_path / "rubber.csv"))
+    assert "stable" not in cols and "max_multiplier" not in cols and "truncation" not in cols
+    np.testing.assert_array_equal(cols["harmonics"], [3, 3])
+    assert rubber.stable.all() and np.isnan(rubber.max_multiplier).all()
+    assert "harmonics=3," in repr(rubber) and "multiplier" not in repr(rubber)
 
 
 @pytest.fixture(scope="module")

@@ -31,6 +31,7 @@ from mountctl.powertrain import (
 from mountctl.powertrain.response import _warn
 from mountctl.presets import yim2002_mount, yim2002_rubber_mount
 from mountctl.warnings import (
+    VALIDITY_WARNINGS,
     CavitationWarning,
     FluidStrokeWarning,
     ModelValidityWarning,
@@ -287,20 +288,29 @@ def test_warnings_fire_once_per_kind_and_name_the_points(hydraulic):
     )
     text = {w.category: str(w.message) for w in caught}
     assert text[FluidStrokeWarning].startswith("order_response: the fluid stroke")
+    # the count is of the (mount, speed, order) points the runs list: 1 + 1 + 2 + 1
     assert text[FluidStrokeWarning].endswith(
-        "at 3 point(s): mount 'engine' at 445 rpm, order 2, mount 'transmission' at 445 rpm, "
-        "order 2, mount 'rear' at 250-300 rpm, order 2, mount 'rear' at 445 rpm, order 2"
+        "at 5 (mount, speed, order) point(s): mount 'engine' at 445 rpm (order 2), "
+        "mount 'transmission' at 445 rpm (order 2), mount 'rear' at 250-300 rpm (order 2), "
+        "mount 'rear' at 445 rpm (order 2)"
     )
-    assert text[CavitationWarning].endswith("at 1 point(s): mount 'engine' at 445 rpm, order 2, "
-        "mount 'transmission' at 445 rpm, order 2, mount 'rear' at 445 rpm, order 2")  # fmt: skip
-    assert "4 point(s): mount 'engine' at 250-445 rpm, order 2" in text[QuasiSteadyTrackWarning]
+    assert text[CavitationWarning].endswith(
+        "at 3 (mount, speed, order) point(s): mount 'engine' at 445 rpm (order 2), "
+        "mount 'transmission' at 445 rpm (order 2), mount 'rear' at 445 rpm (order 2)"
+    )
+    assert text[QuasiSteadyTrackWarning].endswith(
+        "at 12 (mount, speed, order) point(s): mount 'engine' at 250-445 rpm (order 2), "
+        "mount 'transmission' at 250-445 rpm (order 2), mount 'rear' at 250-445 rpm (order 2)"
+    )
     assert all(w.filename == __file__ for w in caught)  # at the caller's line
     _, quiet = _caught(lambda: _limits_expected_call(hydraulic, exc))
     assert quiet == []
     # the balance flags no cavitation where the linear chamber did, and warns once per kind
     _, caught = _caught(lambda: order_response(hydraulic, RPM, exc, amplitude_dependent=True))
     assert [w.category for w in caught] == [QuasiSteadyTrackWarning]
-    assert "3 point(s): mount 'engine' at 250-350 rpm, order 2" in str(caught[0].message)
+    assert "9 (mount, speed, order) point(s): mount 'engine' at 250-350 rpm (order 2), " in str(
+        caught[0].message
+    )
 
 
 def _limits_expected_call(pt, exc):
@@ -337,9 +347,34 @@ def test_csv_has_each_mount_model_limits_and_stability(tmp_path, balanced, linea
             p = [float(r[f"min_pressure_{name}_kpa"]) for r in rows]
             np.testing.assert_allclose(p, 1e-3 * res.min_pressure[..., m].ravel(), rtol=1e-15)
         assert any(r["model_limits_engine"] for r in rows)
-        assert ("stable" in rows[0]) is stable
+        assert ("stable" in rows[0]) is stable and ("max_multiplier" in rows[0]) is stable
+        assert "harmonics" not in rows[0] and "truncation" not in rows[0]  # one H for all
         if stable:
             assert [int(r["stable"]) for r in rows] == [1] * res.freq.size
+            top = [float(r["max_multiplier"]) for r in rows]
+            np.testing.assert_array_equal(top, np.abs(res.floquet_multipliers[..., 0]).ravel())
+
+
+def test_each_warning_counts_the_mount_speed_order_points_its_runs_list(linear):
+    """Two orders: the count of each kind's warning is its mask's count, and the runs it names
+    cover exactly that many grid points."""
+    _, caught = _caught(lambda: _warn(linear, False))
+    by_kind = {w.category: str(w.message) for w in caught}
+    assert FluidStrokeWarning in by_kind
+    for kind, (category, _) in VALIDITY_WARNINGS.items():
+        mask = linear.validity[kind]
+        if not mask.any():
+            assert category not in by_kind
+            continue
+        head, listed = by_kind[category].rsplit(" (mount, speed, order) point(s): ", 1)
+        assert int(head.rsplit(" at ", 1)[1]) == mask.sum()
+        assert " and " not in listed  # every run named
+        covered = 0
+        for entry in listed.split("), "):
+            speeds = entry.split(" at ")[1].split(" rpm")[0].split("-")
+            lo, hi = float(speeds[0]), float(speeds[-1])
+            covered += int(np.count_nonzero((RPM >= lo) & (RPM <= hi)))
+        assert covered == mask.sum()
 
 
 def test_plot_marks_limits_unstable_orbits_and_cavitation(linear, balanced):
