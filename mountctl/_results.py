@@ -88,14 +88,22 @@ def runs(values, mask, unit: str) -> list[str]:
     ]
 
 
-def harmonics_text(result) -> str:
-    """``"harmonics=7"``, or ``"harmonics auto (3-9)"`` for a result whose points raised
-    their own H (``harmonics="auto"``: a ``truncation`` measured, ``point_harmonics`` from
-    its smallest to its largest), for a one-screen repr."""
+def auto_harmonics(result) -> tuple[int, int] | None:
+    """The smallest and largest H of a result whose points raised their own H
+    (``harmonics="auto"``: a ``truncation`` measured and ``point_harmonics``), else None."""
     per_point = getattr(result, "point_harmonics", None)
     if per_point is None or getattr(result, "truncation", None) is None:
+        return None
+    return int(np.min(per_point)), int(np.max(per_point))
+
+
+def harmonics_text(result) -> str:
+    """``"harmonics=7"``, or ``"harmonics auto (3-9)"`` for a result whose points raised
+    their own H (:func:`auto_harmonics`), for a one-screen repr."""
+    span = auto_harmonics(result)
+    if span is None:
         return f"harmonics={result.harmonics}"
-    lo, hi = int(np.min(per_point)), int(np.max(per_point))
+    lo, hi = span
     return f"harmonics auto ({lo})" if lo == hi else f"harmonics auto ({lo}-{hi})"
 
 

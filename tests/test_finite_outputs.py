@@ -124,5 +124,5 @@ def test_an_overflowing_point_is_named_without_numpy_warnings_first(harmonics):
     with warnings.catch_warnings():
         warnings.filterwarnings("error")  # a RuntimeWarning of numpy would fail here
         warnings.filterwarnings("ignore", message="amplitude", category=UserWarning)
-        with pytest.raises(ValueError, match="did not converge at 10 Hz, amplitude 1e"):
+        with pytest.raises(ValueError, match=r"did not converge at X = 1e\+103 mm, 10 Hz"):
             mountctl.dynamic_stiffness(yim2002_mount(), [10.0], 1e100, harmonics)

@@ -16,6 +16,7 @@ import numpy as np
 import mountctl
 
 from .._atomic import write_atomic, write_csv
+from .._results import auto_harmonics
 from .._validate import MAX_HARMONICS
 from ..warnings import VALIDITY_WARNINGS
 
@@ -173,11 +174,10 @@ def harmonics_label(result) -> str:
     -------
     str
     """
-    per_point = getattr(result, "point_harmonics", None)
-    fixed = hasattr(result, "truncation") and result.truncation is None  # no H was raised
-    if per_point is None or fixed:
+    span = auto_harmonics(result)
+    if span is None:
         return f"H = {result.harmonics}"
-    lo, hi = int(np.min(per_point)), int(np.max(per_point))
+    lo, hi = span
     return f"H = {lo} (auto)" if lo == hi else f"H = {lo}-{hi} (auto)"
 
 

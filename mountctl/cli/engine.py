@@ -7,7 +7,7 @@ import mountctl
 from .._validate import MAX_RPM
 from ..engine.plots import engine_response_plot
 from ..mount.params import HydraulicMount
-from ..mount.results import limit_names
+from ..mount.results import limit_names, stability_columns
 from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
 from ._options import (
@@ -43,7 +43,10 @@ EPILOG = """examples:
 CSV columns (--unit mm): rpm, frequency_hz (the excitation), displacement_mm,
 transmitted_force_n, chamber_pressure_kpa (first-harmonic amplitude) and, for a hydraulic
 mount, min_pressure_kpa (absolute; below the vapour pressure, even below zero, where the model
-flags cavitation) and cavitation (1 below the vapour pressure).
+flags cavitation), cavitation (1 below the vapour pressure) and model_limits (the other limits of
+the model each speed passes, ";"-joined); then stable (1 where the periodic orbit is stable),
+max_multiplier (its largest Floquet multiplier), harmonics (each speed's H) and, with
+--harmonics auto, truncation (the change of the first harmonic from H - 2 to H).
 """
 
 
@@ -114,7 +117,7 @@ def _table(res, scale, length) -> dict:
         cols["min_linear_pressure_kpa"] = res.min_linear_pressure / 1e3
     if isinstance(res.mount, HydraulicMount):
         cols["model_limits"] = limit_names(res.validity)
-    return cols
+    return cols | stability_columns(res)
 
 
 def engine_figure(res, unit: str = "mm"):

@@ -44,7 +44,10 @@ hydraulic mount driven at an amplitude, pressure_kpa (the chamber pressure's fir
 amplitude), min_pressure_kpa (absolute; below the vapour pressure, even below zero, where the
 model flags cavitation) and cavitation (1 where the chamber falls below the vapour pressure;
 with cavitation = "model" in the TOML, where the vapour floor acts, and then also
-min_linear_pressure_kpa, the minimum without the floor).
+min_linear_pressure_kpa, the minimum without the floor), model_limits (the other limits of the
+model each point passes, ";"-joined), stable (1 where the periodic orbit is stable),
+max_multiplier (its largest Floquet multiplier) and, with --harmonics auto, harmonics (each
+point's H) and truncation (the change of the first harmonic from H - 2 to H).
 """
 
 

@@ -52,6 +52,7 @@ import casadi as ca
 import numpy as np
 
 from .._fields import hints_silenced
+from .._results import runs
 from .._validate import iteration_limit
 from ..identify.fit import _bounds
 from ..identify.model import FD_STEP, check_free, mount_at
@@ -243,7 +244,7 @@ class TuneResult:
                 if hasattr(r, "stiffness"):
                     where = _runs(r, mask)
                 else:
-                    where = [f"{x:g} rpm" for x in r.rpm[np.asarray(mask, bool)]]
+                    where = runs(r.rpm, mask, "rpm")
                 out[kind] = (*out.get(kind, ()), *where)
         return out
 

@@ -110,13 +110,18 @@ def engine_on_mount(
         inputs=inputs + [c.input for c in named],
         outlist=outlist + [f"mount.{c.output}" for c in chans],
         outputs=outputs + [c.output for c in named],
+        mount=mount,
     )  # fmt: skip
 
 
-def _engine_on_block(engine, block, *, name, inplist, inputs, outlist, outputs) -> ct.StateSpace:
+def _engine_on_block(
+    engine, block, *, name, inplist, inputs, outlist, outputs, mount=None
+) -> ct.StateSpace:
     """The engine (a :func:`~mountctl.bodies.point_mass` named ``engine``) on the top of the
     mount ``block`` (named ``mount``, base fixed); the external signals as for
-    ``ct.interconnect``."""
+    ``ct.interconnect``. The mount's parameter set, given, is recorded in the system's
+    ``params`` (``{"mounts": {"mount": mount}}``), as the vehicle builders record theirs, so
+    that a time simulation finds it."""
     return ct.interconnect(
         [engine, block],
         connections=[
@@ -125,7 +130,7 @@ def _engine_on_block(engine, block, *, name, inplist, inputs, outlist, outputs) 
             ["engine.f", "mount.f_top"],
         ],
         inplist=inplist, inputs=inputs, outlist=outlist, outputs=outputs, name=name,
-        check_unused=False,
+        check_unused=False, params={} if mount is None else {"mounts": {"mount": mount}},
     )  # fmt: skip
 
 

@@ -48,6 +48,10 @@ _DERIVED = (
     "min_linear_pressure_kpa",
     "cavitation",
     "model_limits",
+    "stable",
+    "max_multiplier",
+    "harmonics",
+    "truncation",
 )
 _REQUIRED = ("freq", "amplitude", "magnitude", "loss_angle")
 

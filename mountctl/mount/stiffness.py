@@ -14,6 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._results import runs
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
 from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
@@ -240,11 +241,8 @@ def _runs(res: DynamicStiffnessResult, mask) -> list[str]:
     linear result)."""
     out = []
     for i, row in enumerate(np.asarray(mask, bool)):
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], row.astype(int), [0]])))
         amp = f"X = {1e3 * res.amplitude[i]:g} mm at " if res.amplitude[i] > 0 else ""
-        for lo, hi in zip(edges[::2], edges[1::2] - 1, strict=True):
-            span = f"{res.freq[lo]:.3g}" + (f"-{res.freq[hi]:.3g}" if hi > lo else "")
-            out.append(f"{amp}{span} Hz")
+        out += [amp + run for run in runs(res.freq, row, "Hz")]
     return out
 
 

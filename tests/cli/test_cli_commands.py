@@ -37,7 +37,7 @@ def test_stiffness_writes_a_tidy_csv_in_mm_that_matches_the_library(tmp_path, ca
     rows = _rows(out)
     assert list(rows[0]) == [
         "freq_hz", "amplitude_mm", "stiffness_n_per_mm", "loss_angle_deg", "pressure_kpa",
-        "min_pressure_kpa", "cavitation", "model_limits",
+        "min_pressure_kpa", "cavitation", "model_limits", "stable", "max_multiplier",
     ]  # fmt: skip
     assert len(rows) == 8 and png.stat().st_size > 0
     ref = mountctl.dynamic_stiffness(

@@ -9,6 +9,7 @@ import dataclasses
 import math
 import warnings
 
+import control as ct
 import numpy as np
 import pytest
 
@@ -286,17 +287,23 @@ def test_a_closed_half_car_judges_each_of_its_mounts(mount):
 
 
 def test_chamber_states_of_an_unrecorded_mount_are_an_error(mount):
-    # the engine on its mount of the engine wing records no mounts
+    # the engine on its mount records its mount too; a system that has lost the record is
+    # refused, naming the block
     eng = presets.yim2002_engine()
     sys = vehicle.engine_on_mount(eng, mount)
+    assert sys.params["mounts"] == {"mount": mount}
     drive = vehicle.EngineDrive(eng, 1500.0)
-    res = vehicle.simulate_linear(sys, T, engine=drive)
+    found = vehicle.simulate_linear(sys, T, engine=drive)
+    given = vehicle.simulate_linear(sys, T, engine=drive, mounts={"mount": mount})
+    assert list(given.track_flow()) == list(found.track_flow()) == ["mount"]
+    assert given.track_flow()["mount"] == found.track_flow()["mount"]
+    bare = ct.ss(sys.A, sys.B, sys.C, sys.D, inputs=sys.input_labels, outputs=sys.output_labels,
+                 states=sys.state_labels, name="engine_on_mount")  # fmt: skip
+    res = vehicle.simulate_linear(bare, T, engine=drive)
     unrecorded = r"'engine_on_mount' has the chamber states .*\['mount'\]"
     for judge in (res.track_flow, res.validity):
         with pytest.raises(ValueError, match=unrecorded):
             judge()
-    given = vehicle.simulate_linear(sys, T, engine=drive, mounts={"mount": mount})
-    assert list(given.track_flow()) == ["mount"]
     # mounts given for part of a half car's blocks: the others are named
     hc = _half_car(mount, "small_amplitude")
     res = vehicle.simulate_linear(hc, T[:100], mounts={"mount1": mount})
