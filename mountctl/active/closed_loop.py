@@ -154,8 +154,39 @@ def active_mount_loop(
     return sys
 
 
+class _OrbitJudgement:
+    """Stability and model limits of a loop's periodic orbits, from its
+    ``floquet_multipliers`` and its track flow ``track`` (:class:`ValidityNumbers`), on the
+    grid of shape ``_points``."""
+
+    @property
+    def max_multiplier(self) -> np.ndarray:
+        """Largest Floquet multiplier modulus of the orbit per point (NaN where not computed:
+        a linear result has no orbit)."""
+        return max_multiplier(self.floquet_multipliers, self._points)
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Where the periodic orbit is stable (True where not computed)."""
+        return stable_points(self.floquet_multipliers, self._points)
+
+    @property
+    def instability(self) -> np.ndarray:
+        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per point."""
+        mu = self.floquet_multipliers
+        return np.full(self._points, "") if mu is None else classify(mu)
+
+    @property
+    def validity(self) -> dict:
+        """Where the orbit passes a limit of the mount model, one mask per kind
+        (:func:`mountctl.mount.results.model_limits`; all False when linear)."""
+        if self.track is None:
+            return dict.fromkeys(VALIDITY_KINDS, np.zeros(self._points, bool))
+        return self.track.validity
+
+
 @dataclass(frozen=True, eq=False)
-class ClosedLoopStiffness:
+class ClosedLoopStiffness(_OrbitJudgement):
     """Dynamic stiffness of the passive mount, the active mount switched off, and in the loop.
 
     Attributes
@@ -198,29 +229,8 @@ class ClosedLoopStiffness:
     track: ValidityNumbers | None = None
 
     @property
-    def max_multiplier(self) -> np.ndarray:
-        """Largest Floquet multiplier modulus of the loop's orbit per point (NaN where not
-        computed: a linear result has no orbit)."""
-        return max_multiplier(self.floquet_multipliers, self.closed.shape)
-
-    @property
-    def stable(self) -> np.ndarray:
-        """Where the loop's periodic orbit is stable (True where not computed)."""
-        return stable_points(self.floquet_multipliers, self.closed.shape)
-
-    @property
-    def instability(self) -> np.ndarray:
-        """``""``, ``"fold"``, ``"period doubling"`` or ``"Neimark-Sacker"`` per point."""
-        mu = self.floquet_multipliers
-        return np.full(self.closed.shape, "") if mu is None else classify(mu)
-
-    @property
-    def validity(self) -> dict:
-        """Where the loop's orbit passes a limit of the mount model, one mask per kind
-        (:func:`mountctl.mount.results.model_limits`; all False when linear)."""
-        if self.track is None:
-            return dict.fromkeys(VALIDITY_KINDS, np.zeros(self.closed.shape, bool))
-        return self.track.validity
+    def _points(self) -> tuple:
+        return self.closed.shape
 
 
 def _linear(sys, w, drive):
@@ -354,34 +364,27 @@ def closed_loop_stiffness(
         "closed_loop_stiffness",
     )  # fmt: skip
     res = ClosedLoopStiffness(f, x, h, passive.stiffness, k_off, k_cl, u_cl, over, mu, flow)
-    _warn_loop(res)
+    names = [f"X = {1e3 * a:g} mm, {fj:g} Hz (in the loop)" for a in x for fj in f]
+    _warn_orbits(res, names, "closed_loop_stiffness")
     return res
 
 
-def _points(mask, x, f):
-    ia, jf = np.nonzero(mask)
-    return [
-        f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (in the loop)" for i, j in zip(ia, jf, strict=True)
-    ]
-
-
-def _warn_loop(res: ClosedLoopStiffness) -> None:
-    """One warning per kind of model limit the loop's orbits pass, one for its unstable
-    orbits, naming the points."""
-    x, f = res.amplitude, res.freq
+def _warn_orbits(res: _OrbitJudgement, names, where: str) -> None:
+    """One warning per kind of model limit the orbits pass and one for the unstable orbits,
+    naming the points (``names``, flat in the grid's order)."""
+    names = np.asarray(names, dtype=object).reshape(res._points)
     for kind, mask in res.validity.items():
-        hot = _points(mask, x, f)
-        warn_validity(kind, hot[:5], "closed_loop_stiffness", stacklevel=4, count=len(hot))
+        hot = list(names[np.asarray(mask, bool)])
+        warn_validity(kind, hot[:5], where, stacklevel=4, count=len(hot))
     bad = ~res.stable
-    ia, jf = np.nonzero(bad)
     kind, top = res.instability, res.max_multiplier
-    cold = [f"X = {1e3 * x[i]:g} mm, {f[j]:g} Hz (in the loop; {kind[i, j]}, |multiplier| "
-            f"{top[i, j]:.3g})" for i, j in zip(ia[:5], jf[:5], strict=True)]  # fmt: skip
-    warn_unstable(cold, "closed_loop_stiffness", stacklevel=4, count=int(bad.sum()))
+    at = [tuple(i) for i in np.argwhere(bad)]
+    cold = [f"{names[i]} ({kind[i]}, |multiplier| {top[i]:.3g})" for i in at]
+    warn_unstable(cold[:5], where, stacklevel=4, count=int(bad.sum()))
 
 
 @dataclass(frozen=True, eq=False)
-class FeedforwardResponse:
+class FeedforwardResponse(_OrbitJudgement):
     """The engine on the active mount at one order with a converged feedforward filter.
 
     Attributes
@@ -405,6 +408,12 @@ class FeedforwardResponse:
         ``{"voltage", "current", "stroke": bool (n,)}``: True where the drive W F, the coil
         current or the stroke exceeds the actuator's limit (an
         :class:`~mountctl.active.results.ActuatorLimitWarning` names them).
+    floquet_multipliers : ndarray, complex (n, n_x) or None
+        Floquet multipliers of each order's periodic orbit (largest modulus first); None
+        when not computed (``HBOptions(stability=False)``).
+    track : ValidityNumbers or None
+        The track flow of each orbit (chamber velocity, minimum chamber pressure): its
+        ``validity`` is this result's.
     """
 
     freq: np.ndarray
@@ -416,6 +425,12 @@ class FeedforwardResponse:
     harmonics: int
     stroke: np.ndarray | None = None
     over_limit: dict | None = None
+    floquet_multipliers: np.ndarray | None = None
+    track: ValidityNumbers | None = None
+
+    @property
+    def _points(self) -> tuple:
+        return self.freq.shape
 
 
 def feedforward_response(
@@ -472,10 +487,11 @@ def feedforward_response(
     if actuator.current_driven:
         raise ValueError("feedforward_response drives the coil's voltage (u_act)")
     track = nonlinear_channels(mount)[0].renamed("mount")
-    outs = ["f_mount", "z_engine", "i_act", "x_act"]
+    outs = ["f_mount", "z_engine", "i_act", "x_act", "p_chamber"]
     if rubber not in ("hysteretic", "prony"):
         raise ValueError(f"rubber must be 'hysteretic' or 'prony', got {rubber!r}")
     out = np.zeros((4, f.size), complex)
+    v_c, p_min, mus = np.zeros(f.size, complex), np.zeros(f.size), []
     for k in range(f.size):  # the drive's ratio to the force is a property of each plant
         excitation = {"f_engine": 0, "u_act": (0, complex(w[k]))}
         if rubber == "prony":
@@ -498,12 +514,19 @@ def feedforward_response(
         forcing = np.zeros((1, 1, 2), complex)
         forcing[0, 0, 1] = fo[k]
         sol = solve_periodic(plant, [f[k]], forcing, harmonics_count(harmonics), options)
-        out[:, k] = sol.z[0, 0, 1, :]
+        out[:, k] = sol.z[0, 0, 1, :4]
+        v_c[k] = sol.y[0, 0, 1, 0]  # the track channel's input: the chamber velocity
+        p_min[k] = min_linear_pressure(mount, sol.z[0, 0, :, 4])
+        mus.append(sol.floquet_multipliers)
     over = amplitude_limits(
         {"voltage": w * fo, "current": out[2], "stroke": out[3]}, actuator,
         lambda i: f"{f[i[0]]:g} Hz", "feedforward_response",
     )  # fmt: skip
-    return FeedforwardResponse(
+    mu = None if any(m is None for m in mus) else np.concatenate([m[0] for m in mus])
+    flow = ValidityNumbers(mount, f, v_c, out[1], out[0], min_pressure=p_min)
+    res = FeedforwardResponse(
         f, np.array(fo), np.array(w), out[0], out[1], out[2], harmonics_count(harmonics),
-        out[3], over,
+        out[3], over, mu, flow,
     )  # fmt: skip
+    _warn_orbits(res, [f"{x:g} Hz" for x in f], "feedforward_response")
+    return res

@@ -131,6 +131,12 @@ def test_filter_converged_in_time_cancels_in_the_balance():
         engine.mass, MOUNT, ACT, [f], [amp], [0.0], rubber="prony", options=HBOptions(samples=256)
     )
     assert abs(hb.transmitted[0]) < 1e-4 * abs(off.transmitted[0])
+    # both orbits are stable (the run settled on the first), and their track flow is judged
+    assert hb.stable.all() and off.stable.all() and np.all(hb.max_multiplier < 1.0)
+    u_t = MOUNT.area_ratio * np.abs(off.track.chamber_velocity)
+    reynolds = MOUNT.density * u_t * MOUNT.track_diameter / (MOUNT.density * MOUNT.viscosity)
+    np.testing.assert_allclose(off.track.reynolds, reynolds, rtol=1e-12)
+    assert sorted(off.validity) == sorted(hb.validity)
 
 
 def test_a_missing_controller_is_named():
