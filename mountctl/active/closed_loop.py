@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
+from .._results import orbit_summary, span
 from .._validate import frequency_grid, harmonics_count
 from ..mount.cavitation import min_linear_pressure
 from ..mount.channels import nonlinear_channels
@@ -184,8 +185,17 @@ class _OrbitJudgement:
             return dict.fromkeys(VALIDITY_KINDS, np.zeros(self._points, bool))
         return self.track.validity
 
+    def __repr__(self) -> str:
+        passed = [f"{k} {int(np.count_nonzero(m))}" for k, m in self.validity.items() if np.any(m)]
+        lines = [
+            f"{int(np.prod(self._points))} points, freq {span(self.freq, 'Hz')}",
+            *orbit_summary(self),
+            f"points past the model's limits: {', '.join(passed) or 'none'}",
+        ]
+        return f"{type(self).__name__}(" + ",\n    ".join(lines) + ")"
 
-@dataclass(frozen=True, eq=False)
+
+@dataclass(frozen=True, eq=False, repr=False)
 class ClosedLoopStiffness(_OrbitJudgement):
     """Dynamic stiffness of the passive mount, the active mount switched off, and in the loop.
 
@@ -383,7 +393,7 @@ def _warn_orbits(res: _OrbitJudgement, names, where: str) -> None:
     warn_unstable(cold[:5], where, stacklevel=4, count=int(bad.sum()))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class FeedforwardResponse(_OrbitJudgement):
     """The engine on the active mount at one order with a converged feedforward filter.
 

@@ -61,7 +61,13 @@ from ..mount.params import HydraulicMount
 from ..mount.peaks import wide_peak
 from ..mount.stiffness import _multiplier_text, _runs, _unstable_points, dynamic_stiffness
 from ..nonlinear.harmonic_balance import HBOptions
-from ..warnings import UnstableOrbitWarning, limits_expected, warn_cavitation, warn_unstable
+from ..warnings import (
+    UnstableOrbitWarning,
+    limits_expected,
+    warn_cavitation,
+    warn_unstable,
+    warn_validity,
+)
 from .target_gradients import exact_constraints
 from .targets import LossPeakAt, MinPeakLossAngle, TransmittedForceBelow, _angles
 
@@ -682,5 +688,9 @@ def tune_mount(
     )
     hot = [f"X = {1e3 * a:g} mm, {f:g} Hz" for a, fs in result.cavitation.items() for f in fs]
     warn_cavitation(hot, "tune_mount (the tuned design)")
+    for kind, where in result.validity.items():  # the other limits, as runs of points
+        warn_validity(
+            kind, where, "tune_mount (the tuned design)", runs=True, unit="run(s) of points"
+        )
     warn_unstable(result.unstable, "tune_mount (the tuned design, at its targets' points)")
     return result

@@ -10,22 +10,21 @@ The amplitude-dependent results come from
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from functools import lru_cache
 
 import numpy as np
 
 from .._results import runs
 from .._validate import amplitude_grid, frequency_grid, harmonics_count
-from ..errors import ConvergenceError
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import (
-    AUTO_TOLERANCE,
     HBOptions,
     hb_options,
     solve_periodic,
 )
 from ..nonlinear.lure import LurePlant
-from ..warnings import warn_cavitation, warn_unstable, warn_validity
+from ..warnings import HarmonicTruncationWarning, warn_cavitation, warn_unstable, warn_validity
 from .block_matrices import hydraulic_matrices
 from .cavitation import solve_chamber
 from .channels import mount_plant, nonlinear_channels
@@ -55,7 +54,7 @@ def dynamic_stiffness(
     rubber: str = "hysteretic",
     reference_frequency: float = 10.0,
     options: HBOptions | None = None,
-    harmonic_tolerance: float = AUTO_TOLERANCE,
+    harmonic_tolerance: float | None = None,
 ) -> DynamicStiffnessResult:
     """Dynamic stiffness K* = F_base / X of a mount driven x_top = X sin(2 pi f t), base fixed.
 
@@ -88,8 +87,9 @@ def dynamic_stiffness(
         Hz, where a causal rubber model equals K (1 + i eta).
     options : HBOptions, optional
         Options of the harmonic-balance solver (amplitude-dependent results only).
-    harmonic_tolerance : float
-        Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops.
+    harmonic_tolerance : float, optional
+        Relative change of K* from H - 2 to H at which ``harmonics="auto"`` stops (default
+        ``options.harmonic_tolerance``, 1e-4 unless set there).
 
     Returns
     -------
@@ -100,16 +100,16 @@ def dynamic_stiffness(
     ------
     ConvergenceError
         A point without a trustworthy answer (not converged, not finite, not resolved in
-        double precision or not dissipative), named; with ``harmonics="auto"`` and the
-        vapour floor (``cavitation="model"``, one H for the grid) also a point whose K* still
-        changes by more than the tolerance at ``options.max_harmonics``.
+        double precision or not dissipative), named.
 
     Warns
     -----
     HarmonicTruncationWarning
         ``harmonics="auto"``: the points whose balance did not converge at a higher H (they
         keep their last converged H) or whose K* still changes at ``options.max_harmonics``
-        (see :func:`~mountctl.nonlinear.harmonic_balance.solve_periodic`).
+        (see :func:`~mountctl.nonlinear.harmonic_balance.solve_periodic`; with the vapour
+        floor, ``cavitation="model"``, one H for the whole grid: the points still changing at
+        ``max_harmonics``).
     ModelValidityWarning
         Once per call and kind of the result's ``.validity`` that any point passes, naming the
         (amplitude in mm, frequency in Hz) points, each kind its own subclass
@@ -156,7 +156,9 @@ def dynamic_stiffness(
     if not auto:
         res = _nonlinear_stiffness(mount, freq, amplitude, harmonics, options)
     else:  # the options check the tolerance
-        opts = dataclasses.replace(hb_options(options), harmonic_tolerance=harmonic_tolerance)
+        opts = hb_options(options)
+        if harmonic_tolerance is not None:
+            opts = dataclasses.replace(opts, harmonic_tolerance=harmonic_tolerance)
         if getattr(mount, "cavitation", "flag") == "model":
             res = _auto_harmonics(mount, freq, amplitude, opts)
         else:
@@ -178,12 +180,17 @@ def _auto_harmonics(mount, freq, amplitude, options) -> DynamicStiffnessResult:
             break
         prev = res
     else:
-        ia, jf = np.unravel_index(np.argmax(change), change.shape)
-        raise ConvergenceError(
-            f"dynamic_stiffness: K* at {res.freq[jf]:g} Hz, X = {1e3 * res.amplitude[ia]:g} mm "
-            f"still changes by {change[ia, jf]:.3g} from H = {cap - 2} to {cap} "
-            f"(harmonic_tolerance = {tol:g})"
-        )
+        ia, jf = np.nonzero(~(change < tol))
+        named = [f"X = {1e3 * res.amplitude[i]:g} mm, {res.freq[j]:g} Hz (change "
+                 f"{change[i, j]:.3g})" for i, j in zip(ia, jf, strict=True)]  # fmt: skip
+        warnings.warn(
+            f"dynamic_stiffness (harmonics='auto', the vapour floor's one H for the grid): K* "
+            f"still changes by harmonic_tolerance = {tol:g} or more from H = {cap - 2} to "
+            f"{cap} (max_harmonics) at {len(named)} point(s): {', '.join(named[:5])}"
+            + (f" and {len(named) - 5} more" if len(named) > 5 else "")
+            + " (the result holds H = max_harmonics; its truncation field the change)",
+            HarmonicTruncationWarning, stacklevel=3,
+        )  # fmt: skip
     return dataclasses.replace(res, truncation=change)
 
 

@@ -13,7 +13,7 @@ import mountctl
 from mountctl.design import LossPeakAt, StiffnessBelow, TransmittedForceBelow, tune_mount
 from mountctl.engine.presets import yim2002_engine
 from mountctl.mount.presets import assumed_decoupler, yim2002_mount
-from mountctl.warnings import UnstableOrbitWarning
+from mountctl.warnings import VALIDITY_WARNINGS, UnstableOrbitWarning
 
 PLAIN = yim2002_mount()
 DECOUPLER = dataclasses.replace(PLAIN, decoupler=assumed_decoupler())
@@ -64,6 +64,16 @@ def test_tuned_design_model_limits_in_users_units():
     assert expected and res.validity == expected
     for kind, (where,) in expected.items():
         assert f"{kind} at {where}" in res.message
+    # and one warning per kind names its runs, as dynamic_stiffness's do
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        tune_mount(DECOUPLER, ["k_rubber"], targets=[StiffnessBelow(140.0, 1e-3, bound=1e7)],
+                   harmonics=3)  # fmt: skip
+    for kind, (where,) in expected.items():
+        category = VALIDITY_WARNINGS[kind][0]
+        hits = [w for w in caught if w.category is category]
+        assert len(hits) == 1 and where in str(hits[0].message), kind
+        assert "tune_mount (the tuned design)" in str(hits[0].message)
 
 
 def test_stable_tuned_design_warns_nothing():

@@ -10,6 +10,7 @@ import pytest
 
 import mountctl
 from mountctl import presets
+from mountctl.nonlinear import HBOptions
 from mountctl.warnings import HarmonicTruncationWarning, ModelValidityWarning
 
 F = np.linspace(2.0, 40.0, 12)
@@ -55,3 +56,25 @@ def test_the_vapour_floor_balances_one_h_for_the_grid():
     assert auto.point_harmonics is None and auto.truncation.max() < 1e-4
     ref = _k(auto.harmonics, m)
     assert np.allclose(auto.stiffness, ref.stiffness, rtol=1e-12)
+
+
+def test_the_options_tolerance_is_honoured():
+    """``HBOptions(harmonic_tolerance=)`` sets the auto mode's tolerance as the keyword does
+    (the keyword, given, wins)."""
+    via_options = _k("auto", options=HBOptions(harmonic_tolerance=1e-2))
+    via_keyword = _k("auto", harmonic_tolerance=1e-2)
+    default = _k("auto")
+    assert np.array_equal(via_options.point_harmonics, via_keyword.point_harmonics)
+    assert via_options.point_harmonics.sum() < default.point_harmonics.sum()
+    both = _k("auto", options=HBOptions(harmonic_tolerance=1e-2), harmonic_tolerance=1e-4)
+    assert np.array_equal(both.point_harmonics, default.point_harmonics)
+
+
+def test_the_vapour_floor_keeps_its_grid_past_max_harmonics():
+    m = dataclasses.replace(presets.yim2002_mount(), cavitation="model")
+    with pytest.warns(HarmonicTruncationWarning, match=r"vapour floor.*from H = 3 to 5 "
+                      r"\(max_harmonics\) at [0-9]+ point\(s\): X = "):  # fmt: skip
+        res = _k("auto", m, options=HBOptions(max_harmonics=5), harmonic_tolerance=1e-12)
+    ref = _k(5, m)
+    assert res.harmonics == 5 and np.allclose(res.stiffness, ref.stiffness, rtol=1e-12)
+    assert np.all(res.truncation > 0)
