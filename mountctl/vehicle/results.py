@@ -153,7 +153,7 @@ class SimulationOptions:
 
 
 FREQUENCY_PADDING = 8
-"""Zero padding of the track velocity's periodogram (:attr:`TrackFlowValidity.frequency`): the
+"""Zero padding of the track velocity's periodogram (``TrackFlowValidity.frequency``): the
 record of T seconds is padded to this many times its length, so the peak is located to
 1 / (8 T) (its Hann window's main lobe is 4 / T wide)."""
 
