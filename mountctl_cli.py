@@ -9,10 +9,45 @@ at any moment, the imports included, ends the command with the one line
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
+import threading
 from importlib.metadata import version
 
-__all__ = ["main"]
+__all__ = ["deferred_interrupt", "main"]
+
+
+@contextlib.contextmanager
+def deferred_interrupt():
+    """Hold a Ctrl-C (SIGINT) that comes while the block runs until it ends.
+
+    A KeyboardInterrupt raised inside a native library's loading can abort the interpreter
+    (SIGABRT) instead of unwinding; the command's imports run under this instead, and the
+    caller ends the command with its one line when the block is over. A second Ctrl-C raises
+    KeyboardInterrupt at once. Outside the main thread (where signal handlers cannot be set)
+    nothing is held.
+
+    Yields
+    ------
+    list
+        The signals held (empty when none came).
+    """
+    held = []
+    if threading.current_thread() is not threading.main_thread():
+        yield held
+        return
+
+    def hold(signum, frame):
+        held.append(signum)
+        if len(held) > 1:
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, hold)
+    try:
+        yield held
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def main(argv=None) -> int:
@@ -34,8 +69,10 @@ def main(argv=None) -> int:
         return 0
     try:
         # the package, and with it the numerics, loads only for a command that needs it
-        from mountctl.cli import main as run_command
-
+        with deferred_interrupt() as held:
+            from mountctl.cli import main as run_command
+        if held:
+            raise KeyboardInterrupt
         return run_command(argv)
     except KeyboardInterrupt:
         if "--debug" in argv:

@@ -39,61 +39,69 @@ CasADi, scikit-fem and matplotlib included); ``mountctl --version`` answers with
 True
 """
 
+import contextlib
 import os
 import sys
 
+import mountctl_cli
+
+# ``python -m mountctl`` imports the package before its command line runs: a Ctrl-C during these
+# imports is held until they end (a KeyboardInterrupt inside a native library's loading can
+# abort the interpreter), then ends the command as at any later moment: one line, status 130
+# (os._exit: nothing half-loaded runs on). A second Ctrl-C raises at once. A program that
+# imports the package keeps its own KeyboardInterrupt.
+_COMMAND = sys.argv[:1] == ["-m"]
 try:
-    from . import (
-        active,
-        design,
-        engine,
-        fe,
-        identify,
-        mount,
-        nonlinear,
-        powertrain,
-        presets,
-        road,
-        sweeps,
-        vehicle,
-    )
-    from ._version import __version__
-    from .engine import (
-        Engine,
-        engine_response,
-        engine_response_plot,
-    )
-    from .errors import ConvergenceError
-    from .io import load_toml, save_toml
-    from .mount import (
-        Decoupler,
-        DynamicStiffnessResult,
-        HydraulicMount,
-        RubberMount,
-        TransmissibilityResult,
-        dynamic_stiffness,
-        dynamic_stiffness_plot,
-        equivalent_damping,
-        hydraulic_mount,
-        linear_dynamic_stiffness,
-        mount_block,
-        rubber_mount,
-        stiffness_tf,
-        track_damping,
-        track_velocity_for_damping,
-        transmissibility,
-        transmissibility_plot,
-        transmissibility_tf,
-    )
-    from .sweeps import sweep
-    from .warnings import CavitationWarning
+    with mountctl_cli.deferred_interrupt() if _COMMAND else contextlib.nullcontext([]) as _held:
+        from . import (
+            active,
+            design,
+            engine,
+            fe,
+            identify,
+            mount,
+            nonlinear,
+            powertrain,
+            presets,
+            road,
+            sweeps,
+            vehicle,
+        )
+        from ._version import __version__
+        from .engine import (
+            Engine,
+            engine_response,
+            engine_response_plot,
+        )
+        from .errors import ConvergenceError
+        from .io import load_toml, save_toml
+        from .mount import (
+            Decoupler,
+            DynamicStiffnessResult,
+            HydraulicMount,
+            RubberMount,
+            TransmissibilityResult,
+            dynamic_stiffness,
+            dynamic_stiffness_plot,
+            equivalent_damping,
+            hydraulic_mount,
+            linear_dynamic_stiffness,
+            mount_block,
+            rubber_mount,
+            stiffness_tf,
+            track_damping,
+            track_velocity_for_damping,
+            transmissibility,
+            transmissibility_plot,
+            transmissibility_tf,
+        )
+        from .sweeps import sweep
+        from .warnings import CavitationWarning
 except KeyboardInterrupt:
-    # ``python -m mountctl`` imports the package before its command line runs: a Ctrl-C during
-    # these imports ends the command as at any later moment (one line, status 130). os._exit,
-    # because a SIGINT inside a native library's loading otherwise ends the process by the
-    # signal. A program that imports the package keeps its own KeyboardInterrupt.
-    if sys.argv[:1] != ["-m"]:
+    if not _COMMAND:
         raise
+    _held = [True]
+if _COMMAND and _held:
     print("mountctl: interrupted", file=sys.stderr, flush=True)
     os._exit(130)
 

@@ -469,18 +469,24 @@ def report_points(result, labels) -> None:
     ----------
     result : EngineResponseResult or DynamicStiffnessResult
         With ``cavitation``, ``validity`` and ``mount``.
-    labels : array_like of str
-        The points, in the shape of the result's masks.
+    labels : array_like of str or callable
+        The points, in the shape of the result's masks, or ``labels(mask) -> list of str``
+        naming the runs of neighbouring points of a mask.
     """
     model = getattr(result.mount, "cavitation", "flag")  # a rubber mount has no chamber
     report_cavitation(result.cavitation, labels, model)
     report_limits(result.validity, labels)
 
 
-def _named(mask, labels) -> tuple[list, str]:
-    """The labels of the points where ``mask`` and the first four of them as one text."""
-    names = np.asarray(labels)[np.reshape(mask, np.shape(labels))].tolist()
-    return names, ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
+def _named(mask, labels) -> tuple[int, str]:
+    """How many points ``mask`` holds and the first four of their names as one text:
+    ``labels`` names each point (an array of the masks' shape) or is a callable naming the
+    runs of neighbouring points of a mask (``"X = 1 mm at 9.5-32.5 Hz"``)."""
+    if callable(labels):
+        names = list(labels(mask))
+    else:
+        names = np.asarray(labels)[np.reshape(mask, np.shape(labels))].tolist()
+    return int(np.count_nonzero(mask)), ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
 
 
 def report_cavitation(mask, labels, model: str = "flag") -> None:
@@ -490,15 +496,15 @@ def report_cavitation(mask, labels, model: str = "flag") -> None:
     ----------
     mask : array_like of bool
         True where the chamber cavitates (under ``"model"``: where the vapour floor acts).
-    labels : array_like of str
-        The points, same shape.
+    labels : array_like of str or callable
+        The points, same shape (or a callable naming runs, see :func:`report_points`).
     model : {"flag", "model"}
         The mount's ``cavitation`` field.
     """
     mask = np.asarray(mask, bool)
     if not mask.any():
         return
-    names, shown = _named(mask, labels)
+    count, shown = _named(mask, labels)
     if model == "model":
         what = "the chamber pressure reaches the vapour floor"
         then = "the floor (cavitation='model') holds it there"
@@ -506,7 +512,7 @@ def report_cavitation(mask, labels, model: str = "flag") -> None:
         what = "the chamber pressure falls below the vapour pressure"
         then = "the model (cavitation='flag') does not represent cavitation there"
     print(
-        f"mountctl: note: {what} at {len(names)} of {mask.size} points ({shown}); {then} "
+        f"mountctl: note: {what} at {count} of {mask.size} points ({shown}); {then} "
         "(marked in the CSV and the plot)",
         file=sys.stderr,
     )
@@ -520,17 +526,17 @@ def report_limits(validity, labels) -> None:
     ----------
     validity : dict of str to array_like of bool
         A result's ``.validity`` masks.
-    labels : array_like of str
-        The points, the masks' shape.
+    labels : array_like of str or callable
+        The points, the masks' shape (or a callable naming runs, see :func:`report_points`).
     """
     for kind, mask in validity.items():
         mask = np.asarray(mask, bool)
         if kind == "cavitation" or not mask.any():
             continue
-        names, shown = _named(mask, labels)
+        count, shown = _named(mask, labels)
         what = VALIDITY_WARNINGS[kind][1]
         print(
-            f"mountctl: note: {what} at {len(names)} of {mask.size} points ({shown}) "
+            f"mountctl: note: {what} at {count} of {mask.size} points ({shown}) "
             "(the CSV's model_limits column names them)",
             file=sys.stderr,
         )

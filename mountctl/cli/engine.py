@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import mountctl
 
+from .._results import runs
 from .._validate import MAX_RPM
 from ..engine.plots import engine_response_plot
 from ..mount.params import HydraulicMount
@@ -97,7 +98,7 @@ def run(args) -> int:
     with limits_expected():  # the command reports the points past the limits itself
         res = mountctl.engine_response(mount, engine, args.rpm, args.harmonics, force=args.force)
     if not args.quiet:
-        report_points(res, [f"{r:g} rpm" for r in res.rpm])
+        report_points(res, lambda mask: runs(res.rpm, mask, "rpm"))
     return write_outputs(args, _table(res, scale, length), lambda: engine_figure(res, args.unit))
 
 

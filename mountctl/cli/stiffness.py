@@ -6,6 +6,7 @@ import numpy as np
 
 import mountctl
 
+from .._results import runs
 from ..mount.plots import dynamic_stiffness_plot
 from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
@@ -100,9 +101,16 @@ def run(args) -> int:
     amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
     with limits_expected():  # the command reports the points past the limits itself
         res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
-    labels = [f"X = {a / scale:g} {length}, {f:.3g} Hz" for a in res.amplitude for f in res.freq]
+
+    def named(mask):  # the runs of neighbouring frequencies per amplitude, in the unit given
+        return [
+            (f"X = {a / scale:g} {length} at " if a > 0 else "") + run
+            for a, row in zip(res.amplitude, np.asarray(mask, bool), strict=True)
+            for run in runs(res.freq, row, "Hz")
+        ]
+
     if not args.quiet:
-        report_points(res, np.reshape(labels, res.stiffness.shape))
+        report_points(res, named)
     table = _table(res, scale, length, stiff)
     return write_outputs(args, table, lambda: stiffness_figure(res, args.unit))
 
