@@ -72,16 +72,27 @@ class LimitEvents:
     def describe(self) -> str:
         """One line per signal that reached its limit."""
         return "; ".join(
-            f"{k} ({_QUANTITY.get(k, k)}) peak {self.peaks[k]:.3g} >= limit "
-            f"{self.limits[k]:.3g} first at "
+            f"{quantity_name(k)} peak {quantity_value(k, self.peaks[k])} >= limit "
+            f"{quantity_value(k, self.limits[k])} first at "
             f"{self.first_time[k]:.3g} s ({100 * self.fraction[k]:.1f} % of samples)"
             for k, t in self.first_time.items()
             if t is not None
         )
 
 
-_QUANTITY = {"voltage": "drive voltage, V", "current": "coil current, A",
-             "stroke": "piston stroke, m"}  # fmt: skip
+_QUANTITY = {"voltage": ("drive voltage", "V", 1.0), "current": ("coil current", "A", 1.0),
+             "stroke": ("piston stroke", "mm", 1e3)}  # fmt: skip
+
+
+def quantity_name(q: str) -> str:
+    """``"stroke (piston stroke, mm)"``: an actuator signal named with the unit it is told in."""
+    name, unit, _ = _QUANTITY.get(q, (q, "", 1.0))
+    return f"{q} ({name}, {unit})" if unit else q
+
+
+def quantity_value(q: str, value: float) -> str:
+    """An actuator signal's value (SI) in the unit it is told in, ``"1.76"`` for 1.76 mm."""
+    return f"{value * _QUANTITY.get(q, (q, '', 1.0))[2]:.3g}"
 
 
 def limit_events(time, signals: dict, limits: dict) -> LimitEvents:
@@ -148,8 +159,8 @@ def amplitude_limits(amplitudes: dict, actuator, where, caller: str, *, warn: bo
             idx = [tuple(i) for i in np.argwhere(mask)]
             peak = np.abs(np.asarray(amplitudes[q])).max()
             pts = ", ".join(where(i) for i in idx[:4]) + (" ..." if len(idx) > 4 else "")
-            lines.append(f"{q} ({_QUANTITY[q]}) up to {peak:.3g} > limit {lim[q]:.3g} at "
-                         f"{len(idx)} points: {pts}")  # fmt: skip
+            lines.append(f"{quantity_name(q)} up to {quantity_value(q, peak)} > limit "
+                         f"{quantity_value(q, lim[q])} at {len(idx)} points: {pts}")  # fmt: skip
     if warn and lines:
         warnings.warn(
             f"{caller}: the steady state asks the actuator past its limits (the linear loop "

@@ -61,7 +61,7 @@ from ..vehicle.full import full_vehicle
 from ..vehicle.params import FullVehicleParams
 from .feedback import check_stable
 from .params import VoiceCoil
-from .results import ActuatorLimitWarning
+from .results import ActuatorLimitWarning, quantity_name
 from .semi_active import SwitchableMount
 
 __all__ = [
@@ -360,7 +360,7 @@ def order_response(
             warnings.warn(
                 "order_response: the actuator reaches its limits: "
                 + "; ".join(
-                    f"{k} ({_UNITS[k]}) from {r[v][0]:.0f} rpm at {int(v.sum())} of {r.size} "
+                    f"{quantity_name(k)} from {r[v][0]:.0f} rpm at {int(v.sum())} of {r.size} "
                     "speeds"
                     for k, v in limits.items()
                     if v.any()
@@ -369,10 +369,6 @@ def order_response(
                 stacklevel=2,
             )
     return OrderResponse(r, f, tuple(names), out, u, cur, stroke, saturated, limits)
-
-
-_UNITS = {"voltage": "drive amplitude, V", "current": "coil current, A",
-          "stroke": "piston stroke, m"}  # fmt: skip
 
 
 def _hydraulic_names(system) -> list[str]:

@@ -551,7 +551,7 @@ class VehicleResponseData(ct.TimeResponseData):
         for kind, names in passed.items():
             told = self.cavitation_warned if kind == "cavitation" else ()
             lines = [records[n].describe(kind) for n in names if n not in told]
-            warn_validity(kind, lines, _where(self))
+            warn_validity(kind, lines, _where(self), unit="mount(s)")
         return passed
 
 
@@ -624,7 +624,7 @@ def _warn_cavitation(res: VehicleResponseData) -> tuple[str, ...]:
     records = _records(res, np.ones(res.time.shape, dtype=bool))
     names = tuple(n for n, rec in records.items() if rec.validity["cavitation"])
     lines = [records[n].describe("cavitation") for n in names]
-    warn_validity("cavitation", lines, _where(res), stacklevel=4)
+    warn_validity("cavitation", lines, _where(res), stacklevel=4, unit="mount(s)")
     return names
 
 

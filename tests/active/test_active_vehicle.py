@@ -110,7 +110,7 @@ def test_limits_are_reported_by_speed_and_warned():
     veh, pt, engine = default_full_vehicle(), yim2002_powertrain(), yim2002_engine()
     act = assumed_voice_coil()
     sys = active_vehicle(veh, pt, act, rubber="viscous")
-    with pytest.warns(ActuatorLimitWarning, match=r"voltage \(drive amplitude, V\) from"):
+    with pytest.warns(ActuatorLimitWarning, match=r"voltage \(drive voltage, V\) from"):
         res = order_response(sys, [800.0, 3000.0], engine, actuator=act)
     assert res.saturated.tolist() == [False, True]
     assert np.abs(res.drive[1]).max() == pytest.approx(act.max_voltage)

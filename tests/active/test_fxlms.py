@@ -159,7 +159,7 @@ def test_the_drive_is_clipped_at_the_rail_and_the_limits_are_events_with_times()
     # the stroke's events against its own samples, and its warning names the quantity
     text = str(rec[0].message)
     if run.events.first_time["stroke"] is not None:
-        assert "stroke (piston stroke, m)" in text
+        assert "stroke (piston stroke, mm)" in text
     assert run.events.peaks["stroke"] == pytest.approx(np.abs(run.stroke).max())
     free = simulate_fxlms(PATHS, RPM, [big], opts, duration=0.5, saturate=False, warn=False)
     assert np.abs(free.drive).max() > 5 * act.max_voltage
@@ -171,7 +171,7 @@ def test_an_actuator_past_its_stroke_warns_naming_the_stroke():
     short = dataclasses.replace(assumed_voice_coil(), max_stroke=1e-5)
     paths = control_paths(75.0, yim2002_mount(), short)
     opts = FxLMSOptions(step_size=0.01, normalised=True)
-    with pytest.warns(ActuatorLimitWarning, match=r"stroke \(piston stroke, m\) peak"):
+    with pytest.warns(ActuatorLimitWarning, match=r"stroke \(piston stroke, mm\) peak"):
         run = simulate_fxlms(paths, RPM, [100.0], opts, duration=0.5)  # 0.5 V, 29 um
     t_s = run.events.first_time["stroke"]
     assert t_s == run.time[np.argmax(np.abs(run.stroke) >= 1e-5)]

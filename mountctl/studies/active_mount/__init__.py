@@ -662,7 +662,6 @@ def report(result: ActiveMountStudyResult) -> list[str]:
         "of the samples)"
     )
     intro = (
-        "## Active and semi-active mounts\n\n"
         f"At 900 rpm (idle, 30 Hz) the passive mount transmits {p9:.1f} N, the switchable "
         f"mount with its bypass open {s9:.1f} N and the active mount {a9:.2g} N; at 3000 rpm "
         f"{p3:.1f} N, {s3:.1f} N and {a3:.2g} N. The active curve is the converged filter's "

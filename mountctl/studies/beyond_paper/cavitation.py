@@ -365,8 +365,16 @@ def report(result: CavitationStudyResult) -> list[str]:
         + f"\n{s['floor_points']} of the {len(AMPLITUDES)} x {result.stiffness['model'].freq.size}"
         f" points (H = {result.harmonics}) reach the floor; the small amplitudes are untouched.\n"
     )  # fmt: skip
+    h = result.harmonics
+    mounts = {"flag": "the hydraulic mount (cavitation flagged, H = 1)",
+              "flag_multi": f"the hydraulic mount (cavitation flagged, H = {h})",
+              "model": "the mount with the vapour floor (H = 1)",
+              "model_multi": f"the mount with the vapour floor (H = {h})",
+              "rubber": "the rubber mount"}  # fmt: skip
+    stiffness = {"flag": f"The dynamic stiffness with cavitation flagged (H = {h})",
+                 "model": f"The dynamic stiffness with the vapour floor (H = {h})"}  # fmt: skip
     limits = " ".join(
-        [limits_sentence(r, f"The engine on the {k} mount") for k, r in result.engine.items()]
-        + [limits_sentence(r, f"The {k} dynamic stiffness") for k, r in result.stiffness.items()]
+        [limits_sentence(r, f"The engine on {mounts.get(k, k)}") for k, r in result.engine.items()]
+        + [limits_sentence(r, stiffness.get(k, k)) for k, r in result.stiffness.items()]
     )
     return [law, wave, engine, stiff, limits + " The figures mark them.\n"]
