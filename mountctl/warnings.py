@@ -76,9 +76,16 @@ def _warn_points(
     if not points:
         return
     total = len(points) if count is None else int(count)
-    more = len(points) - 5 if runs else total - 5
-    shown = ", ".join(points[:5]) + (f" and {more} more" if more > 0 else "")
+    shown = _listed(points, len(points) if runs else total)
     warnings.warn(f"{what} at {total} {unit}: {shown}", category, stacklevel=stacklevel)
+
+
+def _listed(points, total: int | None = None) -> str:
+    """The first five of ``points`` joined, then how many more there are of ``total`` (default
+    ``len(points)``): ``"a, b, c, d, e and 7 more"``, the listing of every warning."""
+    points = list(points)
+    more = (len(points) if total is None else int(total)) - 5
+    return ", ".join(points[:5]) + (f" and {more} more" if more > 0 else "")
 
 
 @contextlib.contextmanager

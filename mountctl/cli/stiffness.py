@@ -6,8 +6,8 @@ import numpy as np
 
 import mountctl
 
-from .._results import runs
 from ..mount.plots import dynamic_stiffness_plot
+from ..mount.stiffness import _runs
 from ..studies.figures import legend_below, subplots
 from ..warnings import limits_expected
 from ._options import (
@@ -101,16 +101,8 @@ def run(args) -> int:
     amplitude = None if args.amplitude is None else np.asarray(args.amplitude) * scale
     with limits_expected():  # the command reports the points past the limits itself
         res = mountctl.dynamic_stiffness(mount, args.freq, amplitude, args.harmonics)
-
-    def named(mask):  # the runs of neighbouring frequencies per amplitude, in the unit given
-        return [
-            (f"X = {a / scale:g} {length} at " if a > 0 else "") + run
-            for a, row in zip(res.amplitude, np.asarray(mask, bool), strict=True)
-            for run in runs(res.freq, row, "Hz")
-        ]
-
-    if not args.quiet:
-        report_points(res, named)
+    if not args.quiet:  # runs of neighbouring frequencies, amplitudes in the unit given
+        report_points(res, lambda mask: _runs(res, mask, length, scale))
     table = _table(res, scale, length, stiff)
     return write_outputs(args, table, lambda: stiffness_figure(res, args.unit))
 

@@ -24,7 +24,13 @@ from ..nonlinear.harmonic_balance import (
     solve_periodic,
 )
 from ..nonlinear.lure import LurePlant
-from ..warnings import HarmonicTruncationWarning, warn_cavitation, warn_unstable, warn_validity
+from ..warnings import (
+    HarmonicTruncationWarning,
+    _listed,
+    warn_cavitation,
+    warn_unstable,
+    warn_validity,
+)
 from .block_matrices import hydraulic_matrices
 from .cavitation import solve_chamber
 from .channels import mount_plant, nonlinear_channels
@@ -186,9 +192,8 @@ def _auto_harmonics(mount, freq, amplitude, options) -> DynamicStiffnessResult:
         warnings.warn(
             f"dynamic_stiffness (harmonics='auto', the vapour floor's one H for the grid): K* "
             f"still changes by harmonic_tolerance = {tol:g} or more from H = {cap - 2} to "
-            f"{cap} (max_harmonics) at {len(named)} point(s): {', '.join(named[:5])}"
-            + (f" and {len(named) - 5} more" if len(named) > 5 else "")
-            + " (the result holds H = max_harmonics; its truncation field the change)",
+            f"{cap} (max_harmonics) at {len(named)} point(s): {_listed(named)} (the result "
+            "holds H = max_harmonics; its truncation field the change)",
             HarmonicTruncationWarning, stacklevel=3,
         )  # fmt: skip
     return dataclasses.replace(res, truncation=change)
@@ -242,13 +247,14 @@ def _multiplier_text(mu: complex) -> str:
     return f"{mu.real:.3g}{mu.imag:+.3g}j"
 
 
-def _runs(res: DynamicStiffnessResult, mask) -> list[str]:
+def _runs(res: DynamicStiffnessResult, mask, length: str = "mm", scale: float = 1e-3) -> list[str]:
     """The runs of neighbouring frequencies where ``mask``, per amplitude, as text:
     ``"X = 0.1 mm at 6.5-15.5 Hz"`` (``"at 8 Hz"`` for a single point; no amplitude for a
-    linear result)."""
+    linear result); the amplitudes in ``length``, ``scale`` metres each."""
     out = []
     for i, row in enumerate(np.asarray(mask, bool)):
-        amp = f"X = {1e3 * res.amplitude[i]:g} mm at " if res.amplitude[i] > 0 else ""
+        a = res.amplitude[i]
+        amp = f"X = {a / scale:g} {length} at " if a > 0 else ""
         out += [amp + run for run in runs(res.freq, row, "Hz")]
     return out
 

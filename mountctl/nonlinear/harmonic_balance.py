@@ -32,7 +32,7 @@ import numpy as np
 
 from .._validate import MAX_HARMONICS, frequency_grid, harmonics_count
 from ..errors import ConvergenceError
-from ..warnings import HarmonicTruncationWarning
+from ..warnings import HarmonicTruncationWarning, _listed
 from .aft import _law_harmonics, _solve_aft
 from .describing import _solve_one_term
 from .floquet import FLOQUET_SAMPLES, STABILITY_MARGIN, classify, floquet_multipliers
@@ -416,11 +416,10 @@ def _solve_auto(plant, freq, forcing, opts, labels, describe, linear) -> Periodi
     ia, jf = (i.ravel() for i in np.indices((n_a, n_f)))
     prev = first.z[ia, jf, 1, 0]
     stuck = []  # (amplitude index, frequency index, the H that did not converge)
-    threshold = max(opts.tol * 1e3, 1e-8)  # as _check_converged
     for h in range(3, cap + 1, 2):
         sub = _solve_fixed(plant, f[jf], w_in[ia, jf][None], h, quiet, None, None, None,
                            check=False)  # fmt: skip
-        ok = sub.residual[0] <= threshold
+        ok = _converged(sub.residual[0], quiet)
         z1 = sub.z[0, :, 1, 0]
         scale = np.abs(z1)
         change = np.abs(z1 - prev) / np.where(scale > 0, scale, 1.0)
@@ -452,17 +451,15 @@ def _warn_truncation(f, labels, describe, stuck, unsettled, trunc, tol, cap) -> 
         named = [f"{_where(f, labels, describe, a, b)} (kept H = {h - 2})" for a, b, h in stuck]
         parts.append(
             f"the balance did not converge at a higher H at {len(stuck)} point(s): "
-            + ", ".join(named[:5]) + (f" and {len(stuck) - 5} more" if len(stuck) > 5 else "")
-        )  # fmt: skip
+            + _listed(named)
+        )
     if unsettled:
         named = [f"{_where(f, labels, describe, a, b)} (change {trunc[a, b]:.3g})"
                  for a, b in unsettled]  # fmt: skip
         parts.append(
             f"the first harmonic still changes by harmonic_tolerance = {tol:g} or more at "
-            f"H = {cap} (max_harmonics) at {len(unsettled)} point(s): "
-            + ", ".join(named[:5]) + (f" and {len(unsettled) - 5} more" if len(unsettled) > 5
-                                      else "")
-        )  # fmt: skip
+            f"H = {cap} (max_harmonics) at {len(unsettled)} point(s): " + _listed(named)
+        )
     if parts:
         warnings.warn(
             "harmonic balance (harmonics='auto'): " + "; ".join(parts)
@@ -501,9 +498,14 @@ def _stable(mu):
     return None if top is None else top <= 1 + STABILITY_MARGIN
 
 
+def _converged(resid, opts) -> np.ndarray:
+    """Where a balance's relative residual is at most ``max(1e3 tol, 1e-8)``: converged."""
+    return resid <= max(opts.tol * 1e3, 1e-8)
+
+
 def _check_converged(resid, opts, f, h, labels, describe):
-    """Raise naming the first point whose residual is above ``max(1e3 tol, 1e-8)``."""
-    bad = ~(resid <= max(opts.tol * 1e3, 1e-8))
+    """Raise naming the first point that has not :func:`_converged`."""
+    bad = ~_converged(resid, opts)
     if np.any(bad):
         ia, jf = np.argwhere(bad)[0]
         raise ConvergenceError(
