@@ -399,13 +399,12 @@ def floquet_multipliers(
     return mu
 
 
-def _steepness(jac, h, cyclic: bool = True):
-    """The largest jump h |J_{i+1} - J_i| (entries, in the coordinates of :func:`_balance`)
-    between neighbouring sub-intervals of each orbit (across the period's end too when
-    ``cyclic``), (P,); ``jac`` (P, M, n, n), ``h`` scalar or (P,)."""
+def _steepness(jac, h, d, cyclic: bool = True):
+    """The largest jump h |J_{i+1} - J_i| (entries, in the coordinates D^-1 x of
+    :func:`_balance`'s scalings ``d`` (P, n)) between neighbouring sub-intervals of each orbit
+    (across the period's end too when ``cyclic``), (P,); ``jac`` (P, M, n, n), ``h`` (P,)."""
     if jac.shape[1] < 2:
         return np.zeros(jac.shape[0])
-    d = _balance(jac.mean(axis=1))
     nxt = np.roll(jac, -1, axis=1) if cyclic else jac[:, 1:]
     jump = np.abs(nxt - jac[:, : nxt.shape[1]]) * (d[:, None, None, :] / d[:, None, :, None])
     return np.asarray(h) * jump.max(axis=(1, 2, 3))
@@ -469,7 +468,7 @@ def _monodromy2(a, bu, cy, slopes, h, quarter):
     q = _product2(*e)  # E_{M-1} ... E_0 (quarter: E_{q-1} ... E_0)
     if not quarter:
         return q, steep
-    sym = _transposer(a, bu[:, :, 0, None] * cy[:, 0, None, :]) if bu.shape[-1] == 1 else None
+    sym = _transposer(a, outer[:, 0]) if bu.shape[-1] == 1 else None
     if sym is None:  # (E_0 ... E_{q-1}) (E_{q-1} ... E_0)
         return _mul2(_product2(*(z[::-1] for z in e)), q), steep
     # S J_i S^-1 = J_i^T for every i, so E_0 ... E_{q-1} = S^-1 Q^T S
@@ -481,9 +480,10 @@ def _monodromy2(a, bu, cy, slopes, h, quarter):
 
 def _steepness2(a, outer, slopes, h, cyclic: bool):
     """:func:`_steepness` of 2 x 2 plants J = A + sum_c l_c o_c (``outer`` (P, nc, 2, 2) the
-    o_c = b_c c_c^T, ``slopes`` (M, P, nc)): h max_i sum_c |l_{c,i+1} - l_{c,i}| |o_c|, the
-    entries of o_c scaled as those of the mean J balanced, d_1 / d_0 =
-    sqrt(|m_10| / |m_01|)."""
+    o_c = b_c c_c^T, ``slopes`` (M, P, nc)) from the slopes alone: h max_i sum_c
+    |l_{c,i+1} - l_{c,i}| max |o_c|, the entries of o_c scaled as those of the mean J
+    balanced in closed form, d_1 / d_0 = sqrt(|m_10| / |m_01|) (the same as the entries' jump
+    for one channel, a bound for several)."""
     if slopes.shape[0] < 2:
         return np.zeros(slopes.shape[1])
     ends = np.concatenate([slopes, slopes[:1]]) if cyclic else slopes
@@ -543,7 +543,7 @@ def _monodromy(a, bu, cy, dyu, slopes, h, quarter):
         jac = a[:, None] + np.einsum("pmc,pcij->pmij", slopes, outer)
     d = _balance(jac.mean(axis=1))
     e = _expm(jac * (h[:, None] * d)[:, None, None, :] / d[:, None, :, None])
-    steep = _steepness(jac, h, cyclic=not quarter)
+    steep = _steepness(jac, h, d, cyclic=not quarter)
     if not quarter:
         return _product(e), steep
     return _product(e[:, ::-1]) @ _product(e), steep
