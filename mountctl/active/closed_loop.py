@@ -384,13 +384,11 @@ def _warn_orbits(res: _OrbitJudgement, names, where: str) -> None:
     naming the points (``names``, flat in the grid's order)."""
     names = np.asarray(names, dtype=object).reshape(res._points)
     for kind, mask in res.validity.items():
-        hot = list(names[np.asarray(mask, bool)])
-        warn_validity(kind, hot[:5], where, stacklevel=4, count=len(hot))
-    bad = ~res.stable
+        warn_validity(kind, list(names[np.asarray(mask, bool)]), where, stacklevel=4)
     kind, top = res.instability, res.max_multiplier
-    at = [tuple(i) for i in np.argwhere(bad)]
+    at = [tuple(i) for i in np.argwhere(~res.stable)]
     cold = [f"{names[i]} ({kind[i]}, |multiplier| {top[i]:.3g})" for i in at]
-    warn_unstable(cold[:5], where, stacklevel=4, count=int(bad.sum()))
+    warn_unstable(cold, where, stacklevel=4)
 
 
 @dataclass(frozen=True, eq=False, repr=False)
