@@ -6,7 +6,6 @@ The crank train's inertia loads (the exact crank-slider series and the paper's f
 
 from __future__ import annotations
 
-import dataclasses
 from functools import lru_cache, partial
 
 import control as ct
@@ -21,7 +20,7 @@ from ..mount.channels import block_channels, mount_plant, nonlinear_channels
 from ..mount.params import HydraulicMount, RubberMount
 from ..mount.rubber import DEFAULT_RUBBER
 from ..mount.stiffness import causal_plant
-from ..mount.track_flow import track_elements
+from ..mount.track_flow import plug_flow_block, track_elements
 from ..nonlinear.fourier import sampled_minimum
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
@@ -312,7 +311,7 @@ def engine_plant(mount, engine: Engine, *, build=engine_on_mount):
     hyd = isinstance(mount, HydraulicMount)
     kw = {"track": "open" if hyd else "small_amplitude", "rubber": "viscous"}  # matched rubber
     # an unsteady track: the plug-flow block and the exact Womersley impedance per harmonic
-    block = dataclasses.replace(mount, track_flow="quasi_steady") if hyd else mount
+    block = plug_flow_block(mount)
     return LurePlant(
         lambda f_ref: build(engine=engine, mount=block, reference_frequency=f_ref, **kw),
         excitation={"f_engine": 0},

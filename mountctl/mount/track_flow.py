@@ -46,6 +46,7 @@ response with the hysteretic rubber use the exact impedance.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from functools import partial
 
@@ -66,6 +67,7 @@ __all__ = [
     "fit_impedance",
     "impedance_ratios",
     "laminar_breakdown",
+    "plug_flow_block",
     "quasi_steady_error",
     "quasi_steady_excess",
     "stokes_reynolds_number",
@@ -379,6 +381,27 @@ def _excess_gain(mount: HydraulicMount, omega):
     """A_c^2 Z(omega) - i omega M_e: the track force per chamber velocity beyond the plug mass."""
     w = np.asarray(omega, dtype=float)
     return mount.chamber_area**2 * track_impedance(mount, w) - 1j * w * mount.equivalent_fluid_mass
+
+
+def plug_flow_block(mount):
+    """The mount whose block carries an unsteady track as plug flow (``track_flow=
+    "quasi_steady"``): with :func:`track_elements` on that block's ``f_track``/``v_chamber``
+    the balance holds the exact Womersley impedance at every harmonic. Any other mount (a
+    quasi-steady track, a rubber mount, numeric stiffnesses) is returned as it is.
+
+    Parameters
+    ----------
+    mount : HydraulicMount, RubberMount or other
+        The mount (or a powertrain mount's stiffnesses).
+
+    Returns
+    -------
+    HydraulicMount, RubberMount or other
+        The mount, its track as plug flow where it was unsteady.
+    """
+    if isinstance(mount, HydraulicMount) and mount.track_flow == "unsteady":
+        return dataclasses.replace(mount, track_flow="quasi_steady")
+    return mount
 
 
 def track_elements(mount: HydraulicMount, name: str | None = None) -> list[FrequencyElement]:

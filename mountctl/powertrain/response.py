@@ -45,7 +45,7 @@ from .._validate import harmonics_count, speed_grid
 from ..mount.cavitation import CAVITATION_OUTPUT, min_floor_pressure, min_linear_pressure
 from ..mount.linear import linear_dynamic_stiffness
 from ..mount.results import VALIDITY_KINDS
-from ..mount.track_flow import track_elements
+from ..mount.track_flow import plug_flow_block, track_elements
 from ..nonlinear.harmonic_balance import HBOptions, hb_options, solve_periodic
 from ..nonlinear.lure import LurePlant
 from ..warnings import warn_unstable, warn_validity
@@ -267,9 +267,11 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
     channels = [ch for _, ch in powertrain_channels(pt)]
     # an unsteady track: the plug-flow block and the exact Womersley impedance per harmonic,
     # the blocks' rational fit of it only in the causal plant of the Floquet multipliers
-    plug = replace(pt, mounts=tuple(_plug_flow(mt) for mt in pt.mounts))
     elements = [e for mt in pt.mounts if mt.frequency_dependent
                 for e in track_elements(mt.stiffness, mt.name)]  # fmt: skip
+    plug = pt if not elements else replace(
+        pt, mounts=tuple(replace(mt, stiffness=plug_flow_block(mt.stiffness)) for mt in pt.mounts)
+    )  # fmt: skip
     blocks = {}
 
     def build(f_ref, constant, system=plug):
@@ -311,15 +313,6 @@ def _periodic_response(pt: Powertrain, exc: EngineExcitation, rpm, harmonics, op
         sols.append(sol)
     chambers = tuple(None if c[0] is None else np.concatenate(c) for c in zip(*cs, strict=True))
     return np.concatenate(qs), np.concatenate(fs), chambers, tuple(sols)
-
-
-def _plug_flow(mt):
-    """The mount with an unsteady track's plug-flow block (its impedance then enters as a
-    frequency element, :func:`mountctl.mount.track_flow.track_elements`)."""
-    hm = mt.stiffness
-    if not mt.frequency_dependent or hm.track_flow != "unsteady":
-        return mt
-    return replace(mt, stiffness=replace(hm, track_flow="quasi_steady"))
 
 
 def _balanced_chambers(pt: Powertrain, sol, channels, first_pressure: int):
