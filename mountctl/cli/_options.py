@@ -461,7 +461,7 @@ def write_figure(fig, path) -> None:
         plt.close(fig)
 
 
-def report_points(result, labels) -> None:
+def report_points(result, runs_of) -> None:
     """Print the notes on a result's points to standard error: where the chamber cavitates
     (:func:`report_cavitation`), then each model limit passed (:func:`report_limits`).
 
@@ -469,42 +469,38 @@ def report_points(result, labels) -> None:
     ----------
     result : EngineResponseResult or DynamicStiffnessResult
         With ``cavitation``, ``validity`` and ``mount``.
-    labels : array_like of str or callable
-        The points, in the shape of the result's masks, or ``labels(mask) -> list of str``
-        naming the runs of neighbouring points of a mask.
+    runs_of : callable
+        ``runs_of(mask) -> list of str``: the runs of neighbouring points of a mask of the
+        result's shape, as text (``"X = 1 mm at 9.5-32.5 Hz"``, ``"372-488 rpm"``).
     """
     model = getattr(result.mount, "cavitation", "flag")  # a rubber mount has no chamber
-    report_cavitation(result.cavitation, labels, model)
-    report_limits(result.validity, labels)
+    report_cavitation(result.cavitation, runs_of, model)
+    report_limits(result.validity, runs_of)
 
 
-def _named(mask, labels) -> tuple[int, str]:
-    """How many points ``mask`` holds and the first four of their names as one text:
-    ``labels`` names each point (an array of the masks' shape) or is a callable naming the
-    runs of neighbouring points of a mask (``"X = 1 mm at 9.5-32.5 Hz"``)."""
-    if callable(labels):
-        names = list(labels(mask))
-    else:
-        names = np.asarray(labels)[np.reshape(mask, np.shape(labels))].tolist()
+def _named(mask, runs_of) -> tuple[int, str]:
+    """How many points ``mask`` holds and the first four runs of them (``runs_of(mask)``,
+    ``"X = 1 mm at 9.5-32.5 Hz"``) as one text."""
+    names = list(runs_of(mask))
     return int(np.count_nonzero(mask)), ", ".join(names[:4]) + (", ..." if len(names) > 4 else "")
 
 
-def report_cavitation(mask, labels, model: str = "flag") -> None:
+def report_cavitation(mask, runs_of, model: str = "flag") -> None:
     """Print one note to standard error when some points cavitate.
 
     Parameters
     ----------
     mask : array_like of bool
         True where the chamber cavitates (under ``"model"``: where the vapour floor acts).
-    labels : array_like of str or callable
-        The points, same shape (or a callable naming runs, see :func:`report_points`).
+    runs_of : callable
+        Names the runs of a mask (see :func:`report_points`).
     model : {"flag", "model"}
         The mount's ``cavitation`` field.
     """
     mask = np.asarray(mask, bool)
     if not mask.any():
         return
-    count, shown = _named(mask, labels)
+    count, shown = _named(mask, runs_of)
     if model == "model":
         what = "the chamber pressure reaches the vapour floor"
         then = "the floor (cavitation='model') holds it there"
@@ -518,7 +514,7 @@ def report_cavitation(mask, labels, model: str = "flag") -> None:
     )
 
 
-def report_limits(validity, labels) -> None:
+def report_limits(validity, runs_of) -> None:
     """Print one note to standard error per model limit (other than cavitation, which
     :func:`report_cavitation` reports) that some points pass.
 
@@ -526,14 +522,14 @@ def report_limits(validity, labels) -> None:
     ----------
     validity : dict of str to array_like of bool
         A result's ``.validity`` masks.
-    labels : array_like of str or callable
-        The points, the masks' shape (or a callable naming runs, see :func:`report_points`).
+    runs_of : callable
+        Names the runs of a mask (see :func:`report_points`).
     """
     for kind, mask in validity.items():
         mask = np.asarray(mask, bool)
         if kind == "cavitation" or not mask.any():
             continue
-        count, shown = _named(mask, labels)
+        count, shown = _named(mask, runs_of)
         what = VALIDITY_WARNINGS[kind][1]
         print(
             f"mountctl: note: {what} at {count} of {mask.size} points ({shown}) "
