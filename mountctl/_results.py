@@ -79,12 +79,38 @@ def runs(values, mask, unit: str) -> list[str]:
     >>> runs([100.0, 196.99, 246.5, 296.2, 400.0, 450.0], [0, 1, 1, 1, 0, 1], "rpm")
     ['197-296 rpm', '450 rpm']
     """
+    return [
+        short(lo) + (f"-{short(hi)}" if hi != lo else "") + f" {unit}"
+        for lo, hi in run_bounds(values, mask)
+    ]
+
+
+def run_bounds(values, mask) -> list[tuple[float, float]]:
+    """The runs of neighbouring points of a grid where ``mask`` holds, each as its first and
+    last value.
+
+    Parameters
+    ----------
+    values : array_like (n,)
+        The grid, increasing (any unit).
+    mask : array_like of bool (n,)
+        Where the points pass.
+
+    Returns
+    -------
+    list of (float, float)
+        One (first, last) per run, in the unit of ``values``.
+
+    Examples
+    --------
+    >>> run_bounds([1.0, 2.0, 3.0, 4.0, 5.0], [True, True, False, True, False])
+    [(1.0, 2.0), (4.0, 4.0)]
+    """
     v = np.asarray(values, dtype=float)
     row = np.asarray(mask, dtype=bool).astype(int)
     edges = np.flatnonzero(np.diff(np.concatenate([[0], row, [0]])))
     return [
-        short(v[lo]) + (f"-{short(v[hi])}" if hi > lo else "") + f" {unit}"
-        for lo, hi in zip(edges[::2], edges[1::2] - 1, strict=True)
+        (float(v[lo]), float(v[hi])) for lo, hi in zip(edges[::2], edges[1::2] - 1, strict=True)
     ]
 
 

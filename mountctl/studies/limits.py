@@ -5,22 +5,20 @@ Every amplitude-dependent result of a mount carries ``.validity`` (one mask per 
 Floquet multipliers (``.stable``, ``.max_multiplier``). :func:`limits_summary` turns them into
 ``summary.json`` keys and :func:`limits_sentence` into the report's sentences, with the points
 in the user's units: Hz at each input amplitude (mm) for a dynamic stiffness, rev/min for the
-engine on its mount and for the powertrain's order response.
-
->>> import numpy as np
->>> runs(np.array([1.0, 2.0, 3.0, 4.0, 5.0]), np.array([True, True, False, True, False]))
-[(1.0, 2.0), (4.0, 4.0)]
+engine on its mount and for the powertrain's order response (the runs of neighbouring points
+by :func:`mountctl._results.run_bounds`, as the warnings find them).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .._results import run_bounds
 from ..engine.results import EngineResponseResult
 from ..mount.results import VALIDITY_KINDS, DynamicStiffnessResult
 from ..powertrain.results import OrderResponseResult
 
-__all__ = ["LIMIT_NAMES", "limits_sentence", "limits_summary", "runs"]
+__all__ = ["LIMIT_NAMES", "limits_sentence", "limits_summary"]
 
 LIMIT_NAMES = {
     "womersley": "quasi-steady track (Womersley change > 5 %)",
@@ -30,30 +28,6 @@ LIMIT_NAMES = {
     "cavitation": "cavitation (below the vapour pressure)",
 }
 """Each kind of a result's ``.validity``, as the report names the limit it passes."""
-
-
-def runs(x, mask) -> list[tuple[float, float]]:
-    """The runs of neighbouring points where ``mask``, each as its first and last abscissa.
-
-    Parameters
-    ----------
-    x : ndarray (n,)
-        Abscissae of the points, increasing (any unit).
-    mask : ndarray of bool (n,)
-        The points.
-
-    Returns
-    -------
-    list of (float, float)
-        One (first, last) per run, in the unit of ``x``.
-    """
-    idx = np.flatnonzero(np.asarray(mask, bool))
-    if idx.size == 0:
-        return []
-    breaks = np.flatnonzero(np.diff(idx) > 1)
-    starts = np.r_[idx[0], idx[breaks + 1]]
-    ends = np.r_[idx[breaks], idx[-1]]
-    return [(float(x[s]), float(x[e])) for s, e in zip(starts, ends, strict=True)]
 
 
 def _grid(result):
@@ -132,7 +106,7 @@ def _where(labels, amps, x, unit, mask) -> str:
     digits = ".0f" if unit == "rpm" else ".3g"
     parts = []
     for i in rows:
-        spans = runs(x, mask[i])
+        spans = run_bounds(x, mask[i])
         text = ", ".join(
             f"{a:{digits}}" if a == b else f"{a:{digits}}-{b:{digits}}" for a, b in spans
         )

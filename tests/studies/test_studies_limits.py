@@ -3,17 +3,18 @@
 import numpy as np
 import pytest
 
+from mountctl._results import run_bounds
 from mountctl.mount.stiffness import dynamic_stiffness
 from mountctl.presets import yim2002_mount
-from mountctl.studies.limits import limits_sentence, limits_summary, runs
+from mountctl.studies.limits import limits_sentence, limits_summary
 from mountctl.warnings import limits_expected
 
 
 def test_runs_are_the_neighbouring_points():
     x = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
-    assert runs(x, [False, True, True, False, True, True]) == [(2.0, 3.0), (5.0, 6.0)]
-    assert runs(x, [True] * 6) == [(1.0, 6.0)]
-    assert runs(x, [False] * 6) == []
+    assert run_bounds(x, [False, True, True, False, True, True]) == [(2.0, 3.0), (5.0, 6.0)]
+    assert run_bounds(x, [True] * 6) == [(1.0, 6.0)]
+    assert run_bounds(x, [False] * 6) == []
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +45,7 @@ def test_summary_counts_and_spans_each_limit(stiffness):
 def test_sentence_names_each_limit_where_it_is_passed(stiffness):
     text = limits_sentence(stiffness, "The mount")
     stroke = stiffness.validity["stroke"][1]  # at 2 mm
-    first, last = runs(stiffness.freq, stroke)[0]
+    first, last = run_bounds(stiffness.freq, stroke)[0]
     assert f"X = 2 mm at {first:.3g}-{last:.3g} Hz" in text
     assert "fluid stroke" in text and "every periodic orbit is stable" in text
     assert text.endswith(".")
