@@ -85,7 +85,8 @@ def order_response_plot(
         Cross out (in black) the speeds where a mount's chamber cavitates
         (``result.cavitation``), as ``validity`` marks.
     **line_kw
-        Passed to ``Axes.plot``.
+        Passed to ``Axes.plot``. Mount forces draw mount k in colour ``C{k}`` unless ``color``
+        is given, so that two responses on one Axes show each mount in one colour.
 
     Returns
     -------
@@ -118,12 +119,14 @@ def order_response_plot(
                                          result.freq.shape)  # fmt: skip
     crosses, rings = (None if a is None else a[i] for a in (crosses, rings))  # order i's
     marks = {k: m[i] for k, m in marks.items()}  # (n_rpm, n_mounts)
-    curves = []  # (values, label, the mounts whose marks it carries)
+    curves = []  # (values, label, the mounts whose marks it carries, line options)
     if quantity == "mount_force":
         a = "uvw".index(axis)
         for m, name in enumerate(result.mount_names):
             values = 1e-3 * np.abs(result.mount_force[i, :, m, a])
-            curves.append((values, f"{prefix}{name}", [m]))
+            # each mount its colour, whatever else the Axes holds: two responses drawn on one
+            # Axes (line styles apart) show each mount in the same colour
+            curves.append((values, f"{prefix}{name}", [m], {"color": f"C{m}", **line_kw}))
         ax.set_ylabel(f"force on base along mount axis {axis} (kN, 0-pk)")
     else:
         data = result.displacement if quantity == "displacement" else result.acceleration
@@ -133,11 +136,11 @@ def order_response_plot(
         else:
             scale, unit = 1.0, ("m/s^2" if j < 3 else "rad/s^2")
         every = list(range(len(result.mount_names)))
-        curves.append((scale * np.abs(data[i, :, j]), f"{prefix}{coordinate}", every))
+        curves.append((scale * np.abs(data[i, :, j]), f"{prefix}{coordinate}", every, line_kw))
         ax.set_ylabel(f"|{coordinate}| ({unit}, 0-pk)")
     crossed = ringed = False
-    for values, name, mounts in curves:
-        (line,) = ax.plot(result.rpm, values, label=name, **line_kw)
+    for values, name, mounts, kw in curves:
+        (line,) = ax.plot(result.rpm, values, label=name, **kw)
         crossed_c, ringed_c = _point_marks(
             ax, result.rpm, values, line.get_color(),
             None if crosses is None else crosses[:, mounts].any(axis=1), rings,
